@@ -1,0 +1,34 @@
+# relmc: two commands on a fresh Debian 12 machine, as root.
+#   make run   installs what is missing, builds (Release, -O3) and runs the default study
+#   make test  the same, then runs the whole test suite
+BUILD ?= build
+JOBS ?= 2
+STUDY ?= studies/default.toml
+
+.PHONY: all deps configure build run test bench figures clean asan
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD).configure.log 2>&1 || (cat $(BUILD).configure.log; exit 1)
+
+build: configure
+	@cmake --build $(BUILD) -j$(JOBS)
+
+run: build
+	./$(BUILD)/relmc demo
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
+
+# AddressSanitizer + UndefinedBehaviorSanitizer build of the same suite.
+asan: deps
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRELMC_SANITIZE=ON -DRELMC_BUILD_BENCH=OFF
+	cmake --build build-asan -j$(JOBS)
+	ctest --test-dir build-asan --output-on-failure -j$(JOBS)
+
+clean:
+	rm -rf $(BUILD) build-asan $(BUILD).configure.log

@@ -1,0 +1,81 @@
+// The catalogue of prediction models and initialization rules, and one dispatch entry point for each kind.
+//
+// Every model has the uniform signature
+//     state6 model(const constants& c, const elements& chief0, const state6& rel0_H, double t)
+// : the chief's osculating elements and the deputy's relative state at epoch (LVLH, rotating-frame rate),
+// and the predicted relative state (LVLH of the chief at epoch + t, rotating-frame rate) t seconds later.
+// The batch form takes per-lane chiefs and states in structure-of-arrays form (6 x n each) and one time.
+//
+// Every initialization rule has the uniform signature
+//     state6 rule(const constants& c, const elements& chief, const state6& rel_H, const rule_params& p)
+// : it returns rel_H with the components it solves for overwritten (rotating-frame rate on input and output;
+// rules whose equations use the inertial difference convert inside).
+#pragma once
+
+#include "relmc/kernels/constants.hpp"
+#include "relmc/kernels/elements.hpp"
+#include "relmc/kernels/types.hpp"
+
+#include <array>
+#include <optional>
+#include <span>
+#include <string_view>
+
+namespace relmc {
+
+enum class model_id { cw, zhang_exact, zhang_first_order, lawden_periodic, yamanaka_ankersen };
+
+enum class rule_id {
+    given,
+    cw_no_drift,
+    energy_match,
+    zhang_circle,
+    hill_circle,
+    lawden_periodic,
+    j2_rule1,
+    j2_rule1_nl,
+    j2_rule2,
+    j2_rule2_nl,
+};
+
+struct model_info {
+    model_id id;
+    std::string_view name;     //!< identifier used in study files and on the command line
+    std::string_view source;   //!< paper and equations implemented
+    std::string_view validity; //!< where the model holds
+};
+
+struct rule_info {
+    rule_id id;
+    std::string_view name;
+    std::string_view source;
+    std::string_view validity;
+    std::array<bool, 6> solves; //!< which of [x, y, z, vx, vy, vz] the rule sets (the others are inputs)
+    bool needs_rho;             //!< takes the track radius rule_params::rho_m
+};
+
+// Parameters of the rules that need more than the given state components.
+struct rule_params {
+    double rho_m = 0.0; //!< [m] track radius of the circle designs (zhang_circle, hill_circle)
+};
+
+[[nodiscard]] std::span<const model_info> model_catalogue() noexcept;
+[[nodiscard]] std::span<const rule_info> rule_catalogue() noexcept;
+[[nodiscard]] std::optional<model_id> model_from_name(std::string_view name) noexcept;
+[[nodiscard]] std::optional<rule_id> rule_from_name(std::string_view name) noexcept;
+[[nodiscard]] const model_info& info(model_id id) noexcept;
+[[nodiscard]] const rule_info& info(rule_id id) noexcept;
+
+// Prediction by model `id`; see the header comment for the meaning of the arguments.
+[[nodiscard]] state6 predict(model_id id, const constants& c, const elements& chief0, const state6& rel0_H, double t);
+// Batch prediction: chief0 and rel0 are 6 x n structure-of-arrays, out is 6 x n.
+void predict_batch(model_id id, const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out);
+
+// Initialization by rule `id`; see the header comment.
+[[nodiscard]] state6 initialize(rule_id id, const constants& c, const elements& chief, const state6& rel_H,
+                                const rule_params& p);
+// Batch initialization: chief is 6 x n elements, rel (6 x n) is read and overwritten, rho_m has n values
+// (or is empty for rules that take no track radius).
+void initialize_batch(rule_id id, const constants& c, soa_cview chief, soa_view rel, std::span<const double> rho_m);
+
+} // namespace relmc

@@ -1,0 +1,69 @@
+#include "relmc/kernels/lvlh.hpp"
+
+namespace relmc {
+
+lvlh_frame lvlh_from_chief(const state6& rv_C_N, const vec3& a_C_N) noexcept
+{
+    const vec3 r = rv_C_N.head<3>();
+    const vec3 v = rv_C_N.tail<3>();
+    const vec3 h = r.cross(v);
+    const double rn = r.norm();
+    const double hn = h.norm();
+    const vec3 x_hat = r / rn;
+    const vec3 z_hat = h / hn;
+    const vec3 y_hat = z_hat.cross(x_hat);
+    lvlh_frame fr;
+    fr.dcm_HN.row(0) = x_hat.transpose();
+    fr.dcm_HN.row(1) = y_hat.transpose();
+    fr.dcm_HN.row(2) = z_hat.transpose();
+    fr.omega_HN_H = vec3(rn * a_C_N.dot(z_hat) / hn, 0.0, hn / (rn * rn));
+    return fr;
+}
+
+lvlh_frame lvlh_from_elements(const elements& chief, double mu) noexcept
+{
+    return lvlh_from_chief(cartesian_from_elements(chief, mu));
+}
+
+vec3 inertial_from_rotating_velocity(const vec3& r_DC_H, const vec3& v_DC_H, const vec3& omega_HN_H) noexcept
+{
+    return v_DC_H + omega_HN_H.cross(r_DC_H);
+}
+
+vec3 rotating_from_inertial_velocity(const vec3& r_DC_H, const vec3& w_DC_H, const vec3& omega_HN_H) noexcept
+{
+    return w_DC_H - omega_HN_H.cross(r_DC_H);
+}
+
+state6 convert_velocity(const state6& rel_H, velocity_frame from, velocity_frame to, const vec3& omega_HN_H) noexcept
+{
+    if (from == to) return rel_H;
+    state6 out = rel_H;
+    const vec3 r = rel_H.head<3>();
+    const vec3 v = rel_H.tail<3>();
+    out.tail<3>() = from == velocity_frame::rotating ? inertial_from_rotating_velocity(r, v, omega_HN_H)
+                                                     : rotating_from_inertial_velocity(r, v, omega_HN_H);
+    return out;
+}
+
+state6 relative_from_inertial(const state6& rv_C_N, const state6& rv_D_N, const lvlh_frame& frame,
+                              velocity_frame velocity) noexcept
+{
+    const state6 d = rv_D_N - rv_C_N;
+    state6 rel;
+    rel.head<3>() = frame.dcm_HN * d.head<3>();
+    rel.tail<3>() = frame.dcm_HN * d.tail<3>();
+    return convert_velocity(rel, velocity_frame::inertial, velocity, frame.omega_HN_H);
+}
+
+state6 inertial_from_relative(const state6& rv_C_N, const state6& rel_H, const lvlh_frame& frame,
+                              velocity_frame velocity) noexcept
+{
+    const state6 w = convert_velocity(rel_H, velocity, velocity_frame::inertial, frame.omega_HN_H);
+    state6 d;
+    d.head<3>() = frame.dcm_HN.transpose() * w.head<3>();
+    d.tail<3>() = frame.dcm_HN.transpose() * w.tail<3>();
+    return rv_C_N + d;
+}
+
+} // namespace relmc
