@@ -1,9 +1,41 @@
+// relmc: Monte Carlo analysis of spacecraft relative-motion models against numerical truth.
+#include "case_input.hpp"
+#include "commands.hpp"
+
 #include "relmc/engine/version.hpp"
 
 #include <fmt/core.h>
 
-int main()
+#include <exception>
+#include <string>
+
+int main(int argc, char** argv)
 {
-    fmt::print("relmc {} ({})\n", relmc::engine_version(), relmc::engine_commit());
+    CLI::App app{"relmc: how good are relative-motion models? Monte Carlo sweeps of Hill/CW, Zhang, Lawden,\n"
+                 "Yamanaka-Ankersen and the J2-invariant rules of Hou et al. against numerical truth.\n"
+                 "Units are SI (m, m/s, s); angles in degrees only where a key or flag ends in _deg.\n"
+                 "Relative states are in the chief's LVLH frame: x radial, y along-track, z orbit normal.",
+                 "relmc"};
+    app.set_version_flag("--version", std::string(relmc::engine_version()) + " (" +
+                                          std::string(relmc::engine_commit()) + ")");
+    app.require_subcommand(1);
+    relmc::cli::add_init_command(app);
+    relmc::cli::add_propagate_command(app);
+    relmc::cli::add_models_command(app);
+    relmc::cli::add_demo_command(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::Success& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 2;
+    } catch (const relmc::cli::input_error& e) {
+        fmt::print(stderr, "relmc: {}\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "relmc: error: {}\n", e.what());
+        return 1;
+    }
     return 0;
 }

@@ -1,0 +1,167 @@
+#include "case_input.hpp"
+
+#include <fmt/core.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace relmc::cli {
+
+namespace {
+
+constexpr std::array<const char*, 6> deputy_keys{"x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"};
+
+std::string trim(std::string s)
+{
+    const auto b = s.find_first_not_of(" \t");
+    const auto e = s.find_last_not_of(" \t");
+    return b == std::string::npos ? std::string{} : s.substr(b, e - b + 1);
+}
+
+} // namespace
+
+key_values split_key_values(const std::string& flag, const std::string& text)
+{
+    key_values kv{flag, {}};
+    std::size_t pos = 0;
+    while (pos <= text.size()) {
+        const std::size_t comma = text.find(',', pos);
+        const std::string item = trim(text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
+        if (!item.empty()) {
+            const std::size_t eq = item.find('=');
+            if (eq == std::string::npos)
+                throw input_error(fmt::format("{}: '{}' is not of the form key=value", flag, item));
+            const std::string key = trim(item.substr(0, eq));
+            for (const auto& [k, v] : kv.items)
+                if (k == key) throw input_error(fmt::format("{}: {} is given twice", flag, key));
+            kv.items.emplace_back(key, trim(item.substr(eq + 1)));
+        }
+        if (comma == std::string::npos) break;
+        pos = comma + 1;
+    }
+    return kv;
+}
+
+double parse_number(const std::string& flag, const std::string& key, const std::string& text)
+{
+    if (text.empty()) throw input_error(fmt::format("{}: {} has no value", flag, key));
+    errno = 0;
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (end != text.c_str() + text.size() || errno == ERANGE)
+        throw input_error(fmt::format("{}: {} = '{}' is not a number", flag, key, text));
+    if (!std::isfinite(v)) throw input_error(fmt::format("{}: {} = {} is not a finite number", flag, key, text));
+    return v;
+}
+
+elements parse_chief(const std::string& text, const constants& c)
+{
+    const key_values kv = split_key_values("--chief", text);
+    std::optional<double> a, e;
+    elements el{};
+    for (const auto& [key, value] : kv.items) {
+        const double v = parse_number(kv.flag, key, value);
+        if (key == "a_m") a = v;
+        else if (key == "e") e = v;
+        else if (key == "i_deg") el.i = v * deg;
+        else if (key == "raan_deg") el.raan = v * deg;
+        else if (key == "argp_deg") el.argp = v * deg;
+        else if (key == "f_deg") el.f = v * deg;
+        else
+            throw input_error(fmt::format(
+                "--chief: unknown element '{}' (expected a_m, e, i_deg, raan_deg, argp_deg, f_deg)", key));
+    }
+    if (!a) throw input_error("--chief: a_m (semi-major axis, m) is missing");
+    if (!e) throw input_error("--chief: e (eccentricity) is missing");
+    el.a = *a;
+    el.e = *e;
+    if (el.a <= 0.0) throw input_error(fmt::format("--chief: a_m = {} must be positive", el.a));
+    if (el.e < 0.0 || el.e >= 1.0) throw input_error(fmt::format("--chief: e = {} must be in [0, 1)", el.e));
+    const double perigee = el.a * (1.0 - el.e);
+    if (perigee <= c.r_e)
+        throw input_error(fmt::format("--chief: perigee radius a_m (1 - e) = {:.1f} m is inside the Earth (R_E = {} m)",
+                                      perigee, c.r_e));
+    return el;
+}
+
+deputy_components parse_deputy(const std::string& text)
+{
+    const key_values kv = split_key_values("--deputy", text);
+    deputy_components d{};
+    for (const auto& [key, value] : kv.items) {
+        std::size_t j = 0;
+        while (j < deputy_keys.size() && key != deputy_keys[j]) ++j;
+        if (j == deputy_keys.size())
+            throw input_error(fmt::format(
+                "--deputy: unknown component '{}' (expected x_m, y_m, z_m, vx_mps, vy_mps, vz_mps)", key));
+        d[j] = parse_number(kv.flag, key, value);
+    }
+    return d;
+}
+
+rule_params parse_rule_params(const std::string& text, rule_id rule)
+{
+    const key_values kv = split_key_values("--param", text);
+    rule_params p;
+    bool have_rho = false;
+    for (const auto& [key, value] : kv.items) {
+        if (key != "rho_m") throw input_error(fmt::format("--param: unknown parameter '{}' (expected rho_m)", key));
+        p.rho_m = parse_number(kv.flag, key, value);
+        have_rho = true;
+    }
+    if (info(rule).needs_rho) {
+        if (!have_rho)
+            throw input_error(fmt::format("--param: rule {} needs rho_m (track radius, m)", info(rule).name));
+        if (p.rho_m <= 0.0) throw input_error(fmt::format("--param: rho_m = {} must be positive", p.rho_m));
+    }
+    return p;
+}
+
+constants resolve_constants(const std::string& preset, std::optional<double> mu, std::optional<double> re,
+                            std::optional<double> j2)
+{
+    const auto base = constants_preset(preset);
+    if (!base)
+        throw input_error(
+            fmt::format("--constants: unknown preset '{}' (expected egm2008, hou2012, zhang2002)", preset));
+    constants c = *base;
+    auto check = [](const char* flag, double v, bool positive) {
+        if (!std::isfinite(v) || (positive && v <= 0.0) || (!positive && v < 0.0))
+            throw input_error(fmt::format("{}: {} must be a finite {} number", flag, v,
+                                          positive ? "positive" : "non-negative"));
+    };
+    if (mu) check("--mu", *mu, true), c.mu = *mu;
+    if (re) check("--re", *re, true), c.r_e = *re;
+    if (j2) check("--j2", *j2, false), c.j2 = *j2;
+    return c;
+}
+
+velocity_frame parse_velocity_frame(const std::string& text)
+{
+    if (text == "rotating") return velocity_frame::rotating;
+    if (text == "inertial") return velocity_frame::inertial;
+    throw input_error(fmt::format("--velocity: '{}' is neither rotating nor inertial", text));
+}
+
+state6 assemble_deputy(const deputy_components& given, velocity_frame frame, rule_id rule, const elements& chief,
+                       const constants& c)
+{
+    const rule_info& r = info(rule);
+    state6 rel = state6::Zero();
+    for (std::size_t j = 0; j < 6; ++j) {
+        if (r.solves[j]) continue;
+        if (!given[j])
+            throw input_error(fmt::format("--deputy: {} is missing (rule {} does not solve it)", deputy_keys[j], r.name));
+        rel[static_cast<Eigen::Index>(j)] = *given[j];
+    }
+    if (frame == velocity_frame::inertial) {
+        // w = v + omega x rho with omega = (0, 0, f_dot) for a two-body chief: each component converts alone.
+        const double fdot = lvlh_from_elements(chief, c.mu).omega_HN_H.z();
+        if (!r.solves[3]) rel[3] += fdot * rel[1];
+        if (!r.solves[4]) rel[4] -= fdot * rel[0];
+    }
+    return rel;
+}
+
+} // namespace relmc::cli

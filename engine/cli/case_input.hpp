@@ -1,0 +1,58 @@
+// Command-line input of a single case (relmc init / relmc propagate): chief elements, deputy components,
+// constants, rule parameters. Values arrive as "key=value,key=value" lists in SI units (degrees where a key
+// ends in _deg) and leave as validated SI / radian values. Every rejection names the flag and the field.
+#pragma once
+
+#include "relmc/kernels/constants.hpp"
+#include "relmc/kernels/elements.hpp"
+#include "relmc/kernels/lvlh.hpp"
+#include "relmc/kernels/models.hpp"
+
+#include <array>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace relmc::cli {
+
+// Bad command-line input; main() prints what() on one line and exits with code 2.
+class input_error : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// One "key=value" list as given after a flag, in the order given.
+struct key_values {
+    std::string flag;                                        //!< e.g. "--chief", for messages
+    std::vector<std::pair<std::string, std::string>> items;  //!< raw key and value text
+};
+
+[[nodiscard]] key_values split_key_values(const std::string& flag, const std::string& text);
+// The finite number in `text`, or input_error naming flag and key.
+[[nodiscard]] double parse_number(const std::string& flag, const std::string& key, const std::string& text);
+
+// Chief from --chief a_m=..,e=..,i_deg=..,raan_deg=..,argp_deg=..,f_deg=.. (a_m and e required, angles
+// default to 0). Checks 0 <= e < 1 and that the perigee a (1 - e) lies above the surface r_e.
+[[nodiscard]] elements parse_chief(const std::string& text, const constants& c);
+
+// Deputy components from --deputy x_m=..,y_m=..,z_m=..,vx_mps=..,vy_mps=..,vz_mps=..; absent ones are nullopt.
+using deputy_components = std::array<std::optional<double>, 6>;
+[[nodiscard]] deputy_components parse_deputy(const std::string& text);
+
+// Rule parameters from --param NAME=VALUE,.. (rho_m).
+[[nodiscard]] rule_params parse_rule_params(const std::string& text, rule_id rule);
+
+// Constants from --constants PRESET and the single overrides --mu, --re, --j2 (each nullopt when not given).
+[[nodiscard]] constants resolve_constants(const std::string& preset, std::optional<double> mu, std::optional<double> re,
+                                          std::optional<double> j2);
+
+[[nodiscard]] velocity_frame parse_velocity_frame(const std::string& text);
+
+// The deputy's relative state (rotating-frame rate) ready for a rule: given components converted from
+// `frame` to the rotating convention, the components the rule solves set to zero. A component the rule needs
+// but that is absent is an input_error naming it.
+[[nodiscard]] state6 assemble_deputy(const deputy_components& given, velocity_frame frame, rule_id rule,
+                                     const elements& chief, const constants& c);
+
+} // namespace relmc::cli

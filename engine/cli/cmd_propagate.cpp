@@ -1,0 +1,89 @@
+// relmc propagate: the relative state predicted by one model (or numerical truth) at given times.
+#include "case_options.hpp"
+#include "commands.hpp"
+#include "json_out.hpp"
+
+#include <fmt/core.h>
+
+#include <memory>
+#include <vector>
+
+namespace relmc::cli {
+
+namespace {
+
+struct propagate_options {
+    case_options c;
+    std::string model;
+    std::string rule = "given";
+    std::string times;
+};
+
+std::vector<double> parse_times(const std::string& text)
+{
+    std::vector<double> t;
+    std::size_t pos = 0;
+    while (pos <= text.size()) {
+        const std::size_t comma = text.find(',', pos);
+        const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+        t.push_back(parse_number("--t_s", fmt::format("time #{}", t.size() + 1), item));
+        if (comma == std::string::npos) break;
+        pos = comma + 1;
+    }
+    if (t.empty()) throw input_error("--t_s: no times given");
+    return t;
+}
+
+} // namespace
+
+void add_propagate_command(CLI::App& app)
+{
+    auto o = std::make_shared<propagate_options>();
+    auto* cmd = app.add_subcommand("propagate", "Predict the deputy's relative state at given times with one model");
+    cmd->add_option("--model", o->model, "Prediction model (relmc models lists them)")->required();
+    cmd->add_option("--t_s", o->times, "Times after epoch [s], comma separated, e.g. 0,600,1200")->required();
+    cmd->add_option("--rule", o->rule, "Initialize the deputy by this rule first (default: given, all six components)")
+        ->capture_default_str();
+    add_case_options(*cmd, o->c, true);
+    cmd->footer("Positions and velocities are printed in the chief's LVLH frame at each time.\n"
+                "Example: relmc propagate --model yamanaka_ankersen --chief a_m=7e6,e=0.1 \\\n"
+                "           --deputy x_m=100,y_m=0,z_m=50,vx_mps=0,vy_mps=-0.2,vz_mps=0.1 --t_s 0,3000,6000 --json");
+    cmd->callback([o] {
+        const auto model = model_from_name(o->model);
+        if (!model) {
+            std::string names;
+            for (const auto& m : model_catalogue()) names += fmt::format("{}{}", names.empty() ? "" : ", ", m.name);
+            throw input_error(fmt::format("--model: unknown model '{}' (known: {})", o->model, names));
+        }
+        const std::vector<double> times = parse_times(o->times);
+        const single_case sc = resolve_case(o->c, o->rule);
+        std::vector<printed_state> states;
+        for (double t : times) {
+            const state6 rel = predict(*model, sc.c, sc.chief, sc.rel0_H, t);
+            const vec3 omega = lvlh_from_elements(kepler_advance(sc.chief, sc.c.mu, t), sc.c.mu).omega_HN_H;
+            states.push_back(both_conventions(rel, omega));
+        }
+        if (o->c.json) {
+            std::string body;
+            for (std::size_t k = 0; k < times.size(); ++k)
+                body += fmt::format("{}{{\"t_s\": {}, \"position_m\": {}, \"velocity_rotating_mps\": {}, "
+                                    "\"velocity_inertial_mps\": {}}}",
+                                    k ? ", " : "", json_number(times[k]), json_vec3(states[k].position_m),
+                                    json_vec3(states[k].velocity_rotating_mps), json_vec3(states[k].velocity_inertial_mps));
+            fmt::print("{{\"model\": {}, \"states\": [{}]}}\n", json_string(o->model), body);
+            return;
+        }
+        fmt::print("model {} ({})\n", o->model, info(*model).source);
+        fmt::print("{:>12} {:>15} {:>15} {:>15} {:>13} {:>13} {:>13}\n", "t [s]", "x [m]", "y [m]", "z [m]",
+                   "vx [m/s]", "vy [m/s]", "vz [m/s]");
+        for (std::size_t k = 0; k < times.size(); ++k) {
+            const auto& s = states[k];
+            fmt::print("{:>12.6g} {:>15.8g} {:>15.8g} {:>15.8g} {:>13.6g} {:>13.6g} {:>13.6g}\n", times[k],
+                       s.position_m.x(), s.position_m.y(), s.position_m.z(), s.velocity_rotating_mps.x(),
+                       s.velocity_rotating_mps.y(), s.velocity_rotating_mps.z());
+        }
+        fmt::print("(velocities: rotating-frame rate; --json also gives the inertial difference)\n");
+    });
+}
+
+} // namespace relmc::cli

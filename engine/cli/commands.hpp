@@ -1,0 +1,14 @@
+// The relmc subcommands. Each add_* registers one subcommand on the application; its callback does the work
+// and throws input_error for bad input (exit code 2).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace relmc::cli {
+
+void add_init_command(CLI::App& app);
+void add_propagate_command(CLI::App& app);
+void add_models_command(CLI::App& app);
+void add_demo_command(CLI::App& app);
+
+} // namespace relmc::cli
