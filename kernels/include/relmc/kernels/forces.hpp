@@ -1,0 +1,84 @@
+// Force models of the numerical truth: inertial accelerations of a spacecraft, and the differential acceleration
+// of a deputy relative to its chief computed without catastrophic cancellation.
+//
+// Frame N: Earth-centred inertial, equator = XY plane, +Z along the Earth's spin axis. Positions [m],
+// accelerations [m/s^2], time [s] since the epoch of the study (the Moon's phase is given at t = 0).
+//
+// Models (each switchable in force_model):
+//  - two-body:  a = -mu r / r^3;
+//  - J2:        a = -3/2 J2 mu R_E^2 / r^5 [x (1 - 5 z^2/r^2), y (1 - 5 z^2/r^2), z (3 - 5 z^2/r^2)]
+//               (gradient of the zonal potential -mu J2 R_E^2 / r^3 P2(z/r));
+//  - Moon:      third body on the circular orbit of moon_model, a = mu_M [(r_M - r)/|r_M - r|^3 - r_M/|r_M|^3]
+//               (direct minus indirect term: N is centred on the Earth, which the Moon accelerates too).
+//
+// Differential accelerations. For a deputy at r_D = r_C + rho the difference a(r_D) - a(r_C) is formed by exact
+// algebraic rearrangements whose rounding error stays relative to |rho| (so that a 1 m separation keeps its digits
+// next to a 7000 km radius; a direct difference would lose r / rho ~ 1e7 of the 1e16):
+//  - two-body (Encke / Battin): with q = rho . (2 r_C + rho) / r_C^2 (so r_D^2 = r_C^2 (1 + q)),
+//        a(r_D) - a(r_C) = -mu / r_D^3 (rho - F(q) r_C),  F(q) = (1+q)^{3/2} - 1 = q (3 + 3q + q^2) / (1 + (1+q)^{3/2});
+//  - J2: a_J2 = P(r) A(r) with P = -3/2 J2 mu R_E^2 / r^5 and A = [x (1 - 5w), y (1 - 5w), z (3 - 5w)], w = z^2/r^2;
+//        Delta(P A) = Delta P A(r_D) + P(r_C) Delta A, with
+//        Delta P = -P(r_D) G(q),  G(q) = (1+q)^{5/2} - 1 = q (5 + 10q + 10q^2 + 5q^3 + q^4) / (1 + (1+q)^{5/2}),
+//        Delta w = (rho_z (2 z_C + rho_z) - w_C r_C^2 q) / r_D^2,
+//        Delta A = [rho_x (1 - 5 w_D) - 5 x_C Delta w, rho_y (1 - 5 w_D) - 5 y_C Delta w, rho_z (3 - 5 w_D) - 5 z_C Delta w];
+//  - Moon: with s = r_M - r the direct term is mu_M s/|s|^3, the same function as two-body, so the Encke form applies
+//        to s_D = s_C - rho; the indirect term cancels exactly. The chief's own third-body acceleration uses Battin's
+//        form of the same identity, -mu_M / |s|^3 (r + F(q) r_M) with q = r . (r - 2 r_M) / r_M^2, which avoids the
+//        cancellation between the direct and the indirect terms.
+// Every quantity that is subtracted is itself O(|rho|) (q, rho, Delta w), so the result carries a relative error of
+// a few ulp of the differential (tests/test_forces.cpp checks 1 m .. 1000 km against a quad-precision difference).
+//
+// Batch forms take structure-of-arrays data (component-major, element (j, i) at j * n + i, see types.hpp) and are
+// vectorized over lanes; each lane equals the scalar call to rounding.
+#pragma once
+
+#include "relmc/kernels/constants.hpp"
+#include "relmc/kernels/types.hpp"
+
+namespace relmc {
+
+// Which forces act. Two-body is on by default, the perturbations off.
+struct force_model {
+    bool two_body = true; //!< [-] central term -mu r / r^3
+    bool j2 = false;      //!< [-] Earth oblateness (constants::j2)
+    bool moon = false;    //!< [-] lunar third body, direct minus indirect term
+    moon_model moon_params{};
+};
+
+// Angular rate of the Moon's circular orbit, Kepler's third law with mu_earth + mu_moon [rad/s].
+[[nodiscard]] double moon_rate(const moon_model& m, double mu_earth) noexcept;
+// Moon position in N at time t: phase + rate t along its orbit, the equatorial circle turned by the inclination
+// about +X, i.e. R (cos u, sin u cos i, sin u sin i) with u = phase + rate t.
+[[nodiscard]] vec3 moon_position(const moon_model& m, double mu_earth, double t) noexcept;
+
+// F(q) = (1 + q)^{3/2} - 1 without cancellation for small q (q > -1).
+[[nodiscard]] double encke_f(double q) noexcept;
+
+// Single-force accelerations of a body at r (N frame).
+[[nodiscard]] vec3 accel_two_body(double mu, const vec3& r_N) noexcept;
+[[nodiscard]] vec3 accel_j2(const constants& c, const vec3& r_N) noexcept;
+// Third body of parameter mu_b at r_B: direct minus indirect term, Battin's form (no cancellation).
+[[nodiscard]] vec3 accel_third_body(double mu_b, const vec3& r_B_N, const vec3& r_N) noexcept;
+
+// Single-force differential accelerations a(r_C + rho) - a(r_C), forms of the header comment.
+[[nodiscard]] vec3 daccel_two_body(double mu, const vec3& r_C_N, const vec3& rho_N) noexcept;
+[[nodiscard]] vec3 daccel_j2(const constants& c, const vec3& r_C_N, const vec3& rho_N) noexcept;
+[[nodiscard]] vec3 daccel_third_body(double mu_b, const vec3& r_B_N, const vec3& r_C_N, const vec3& rho_N) noexcept;
+
+// Total acceleration of a body at r under the force model at time t.
+[[nodiscard]] vec3 acceleration(const constants& c, const force_model& fm, double t, const vec3& r_N) noexcept;
+
+struct chief_deputy_accel {
+    vec3 a_C_N;  //!< [m/s^2] chief's total acceleration
+    vec3 da_N;   //!< [m/s^2] deputy's minus chief's total acceleration
+};
+// Chief acceleration and deputy-minus-chief differential acceleration at time t.
+[[nodiscard]] chief_deputy_accel accelerations(const constants& c, const force_model& fm, double t, const vec3& r_C_N,
+                                               const vec3& rho_N) noexcept;
+
+// Batch form of accelerations(): r_C, rho, a_C, da are 3 x n structure-of-arrays views (x, y, z rows), all lanes at
+// the same time t. Inputs and outputs must not overlap.
+void accelerations_batch(const constants& c, const force_model& fm, double t, soa_cview r_C_N, soa_cview rho_N,
+                         soa_view a_C_N, soa_view da_N) noexcept;
+
+} // namespace relmc

@@ -1,0 +1,273 @@
+// Tests of relmc/kernels/forces.hpp: accelerations against independent direct evaluations, differential
+// accelerations against a quad-precision direct difference, the Moon's orbit, batch lanes against the scalar call.
+//
+// References are evaluated in __float128 (113-bit significand, GCC's software quad; only +, -, *, / are used and
+// the square root is refined by Newton steps from the double one). With r ~ 7e6 m and rho = 1 m, r_C + rho is exact in
+// quad (it needs ~75 bits), and the direct difference a(r_C + rho) - a(r_C) loses log2(r / rho) ~ 23 bits of the
+// 113, leaving ~1e-27 relative: the reference is exact for the purpose. long double (64 bits) would leave only
+// ~1e-19 * r / rho ~ 1e-12 at 1 m, the very size of the error being tested.
+#include "relmc/kernels/constants.hpp"
+#include "relmc/kernels/forces.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <random>
+#include <vector>
+
+using namespace relmc;
+
+namespace {
+
+using quad = __float128;
+using q3 = std::array<quad, 3>;
+
+quad qsqrt(quad x)
+{
+    if (x <= 0) return 0;
+    quad y = std::sqrt(static_cast<double>(x));
+    for (int k = 0; k < 3; ++k) y = 0.5 * (y + x / y);
+    return y;
+}
+q3 to_q(const vec3& v) { return {v.x(), v.y(), v.z()}; }
+q3 add(const q3& a, const q3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+q3 sub(const q3& a, const q3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+quad norm(const q3& a) { return qsqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+vec3 to_d(const q3& a) { return {double(a[0]), double(a[1]), double(a[2])}; }
+
+// Direct textbook formulas (not the rearranged forms under test).
+q3 ref_two_body(quad mu, const q3& r)
+{
+    const quad rn = norm(r);
+    const quad k = -mu / (rn * rn * rn);
+    return {k * r[0], k * r[1], k * r[2]};
+}
+// a = -grad V, V = -mu/r + mu J2 R^2 / r^3 P2(z/r): a = -3/2 J2 mu R^2 / r^5 [x (1 - 5 z^2/r^2), ..., z (3 - 5 z^2/r^2)]
+q3 ref_j2(const constants& c, const q3& r)
+{
+    const quad rn = norm(r);
+    const quad r2 = rn * rn;
+    const quad w = r[2] * r[2] / r2;
+    const quad k = quad(-1.5) * quad(c.j2) * quad(c.mu) * quad(c.r_e) * quad(c.r_e) / (r2 * r2 * rn);
+    return {k * r[0] * (1 - 5 * w), k * r[1] * (1 - 5 * w), k * r[2] * (3 - 5 * w)};
+}
+// Third body: direct term minus indirect term.
+q3 ref_third(quad mu_b, const q3& r_B, const q3& r)
+{
+    const q3 s = sub(r_B, r);
+    const quad sn = norm(s), bn = norm(r_B);
+    const quad ks = mu_b / (sn * sn * sn), kb = mu_b / (bn * bn * bn);
+    return {ks * s[0] - kb * r_B[0], ks * s[1] - kb * r_B[1], ks * s[2] - kb * r_B[2]};
+}
+
+template <class F>
+vec3 ref_diff(F&& accel, const vec3& r_C, const vec3& rho)
+{
+    const q3 rc = to_q(r_C);
+    const q3 rd = add(rc, to_q(rho));
+    return to_d(sub(accel(rd), accel(rc)));
+}
+
+// Chief positions (LEO, high latitude for the J2 z terms, GEO-like) and relative directions (radial, along-track,
+// cross-track, and random) for separations 1 m .. 1000 km.
+struct geometry_case {
+    vec3 r_C;
+    vec3 rho;
+};
+std::vector<geometry_case> cases()
+{
+    std::vector<geometry_case> out;
+    const std::array<vec3, 4> chiefs{vec3(7.0e6, 0.0, 0.0), vec3(3.1e6, -4.2e6, 4.9e6), vec3(1.0e5, 2.0e5, -6.9e6),
+                                     vec3(-3.0e7, 2.8e7, 1.0e6)};
+    std::mt19937_64 rng(20240611);
+    std::normal_distribution<double> nd;
+    for (const vec3& rc : chiefs) {
+        const vec3 x = rc.normalized();
+        const vec3 z = x.cross(vec3(0.3, 0.5, 0.8)).normalized();
+        const vec3 y = z.cross(x);
+        std::vector<vec3> dirs{x, y, z, -x};
+        for (int k = 0; k < 6; ++k) dirs.push_back(vec3(nd(rng), nd(rng), nd(rng)).normalized());
+        for (double sep : {1.0, 1e3, 1e5, 1e6})
+            for (const vec3& d : dirs) out.push_back({rc, sep * d});
+    }
+    return out;
+}
+
+double rel_err(const vec3& got, const vec3& ref) { return (got - ref).norm() / ref.norm(); }
+
+} // namespace
+
+// Tolerance of the differential accelerations: the rearranged forms round each O(rho) term to a few ulp, so the
+// error is a small multiple of 1e-16 of the differential itself; 1e-13 leaves room for the partial cancellations
+// of the J2 sum. A direct double difference misses it by r/rho ~ 1e7 at 1 m (checked below), so the test can fail.
+constexpr double diff_tol = 1e-13;
+
+TEST(forces, two_body_differential_matches_quad_difference)
+{
+    const double mu = egm2008.mu;
+    double worst = 0.0;
+    for (const auto& [rc, rho] : cases()) {
+        const vec3 ref = ref_diff([&](const q3& r) { return ref_two_body(mu, r); }, rc, rho);
+        const double e = rel_err(daccel_two_body(mu, rc, rho), ref);
+        worst = std::max(worst, e);
+        EXPECT_LT(e, diff_tol) << "r_C = " << rc.transpose() << " rho = " << rho.transpose();
+    }
+    std::printf("two-body differential: worst relative error %.3g\n", worst);
+}
+
+TEST(forces, naive_difference_loses_digits_at_one_metre)
+{
+    // The reason for the Encke form: the double-precision direct difference at 1 m is wrong by ~1e-9 relative.
+    const vec3 rc(7.0e6, 0.0, 0.0), rho(0.6, 0.8, 0.0);
+    const vec3 ref = ref_diff([&](const q3& r) { return ref_two_body(egm2008.mu, r); }, rc, rho);
+    const vec3 naive = accel_two_body(egm2008.mu, rc + rho) - accel_two_body(egm2008.mu, rc);
+    EXPECT_GT(rel_err(naive, ref), 1e3 * diff_tol);
+    EXPECT_LT(rel_err(daccel_two_body(egm2008.mu, rc, rho), ref), diff_tol);
+}
+
+TEST(forces, j2_differential_matches_quad_difference)
+{
+    double worst = 0.0;
+    for (const auto& [rc, rho] : cases()) {
+        const vec3 ref = ref_diff([&](const q3& r) { return ref_j2(egm2008, r); }, rc, rho);
+        const double e = rel_err(daccel_j2(egm2008, rc, rho), ref);
+        worst = std::max(worst, e);
+        EXPECT_LT(e, diff_tol) << "r_C = " << rc.transpose() << " rho = " << rho.transpose();
+    }
+    std::printf("J2 differential: worst relative error %.3g\n", worst);
+}
+
+TEST(forces, moon_differential_matches_quad_difference)
+{
+    moon_model m;
+    m.inclination = 0.3;
+    m.phase = 1.1;
+    const vec3 rM = moon_position(m, egm2008.mu, 86400.0 * 3.3);
+    double worst = 0.0;
+    for (const auto& [rc, rho] : cases()) {
+        const vec3 ref = ref_diff([&](const q3& r) { return ref_third(m.mu, to_q(rM), r); }, rc, rho);
+        const double e = rel_err(daccel_third_body(m.mu, rM, rc, rho), ref);
+        worst = std::max(worst, e);
+        EXPECT_LT(e, diff_tol) << "r_C = " << rc.transpose() << " rho = " << rho.transpose();
+    }
+    std::printf("Moon differential: worst relative error %.3g\n", worst);
+}
+
+TEST(forces, absolute_accelerations_match_direct_formulas)
+{
+    // Two-body and J2 against the textbook forms; the Moon against direct minus indirect term (in quad, where the
+    // two-digit cancellation between the terms is harmless). Battin's form loses nothing, so 1e-14.
+    moon_model m;
+    m.inclination = 5.1 * deg;
+    const vec3 rM = moon_position(m, egm2008.mu, 1.0e5);
+    for (const auto& gc : cases()) {
+        const vec3 r = gc.r_C + gc.rho;
+        EXPECT_LT(rel_err(accel_two_body(egm2008.mu, r), to_d(ref_two_body(egm2008.mu, to_q(r)))), 1e-14);
+        EXPECT_LT(rel_err(accel_j2(egm2008, r), to_d(ref_j2(egm2008, to_q(r)))), 1e-14);
+        EXPECT_LT(rel_err(accel_third_body(m.mu, rM, r), to_d(ref_third(m.mu, to_q(rM), to_q(r)))), 1e-14);
+    }
+}
+
+TEST(forces, j2_is_minus_gradient_of_zonal_potential)
+{
+    // Independent check of the J2 formula's factors and signs: V_J2 = mu J2 R^2 / r^3 P2(z / r),
+    // P2(s) = (3 s^2 - 1) / 2, a_J2 = -grad V_J2 by central differences in quad (step 1 m: truncation
+    // h^2/6 V''' ~ 1e-14 relative of a_J2, rounding 1e-34 * V / h negligible).
+    auto V = [](const q3& r) {
+        const quad rn = norm(r);
+        const quad s = r[2] / rn;
+        return quad(egm2008.mu) * quad(egm2008.j2) * quad(egm2008.r_e) * quad(egm2008.r_e) / (rn * rn * rn) *
+               (3 * s * s - 1) / 2;
+    };
+    for (const vec3& r : {vec3(7.0e6, 0.0, 0.0), vec3(3.1e6, -4.2e6, 4.9e6), vec3(1.0e5, 2.0e5, -6.9e6)}) {
+        q3 g{};
+        const quad h = 1.0;
+        for (int j = 0; j < 3; ++j) {
+            q3 rp = to_q(r), rm = to_q(r);
+            rp[j] += h;
+            rm[j] -= h;
+            g[j] = -(V(rp) - V(rm)) / (2 * h);
+        }
+        EXPECT_LT(rel_err(accel_j2(egm2008, r), to_d(g)), 1e-12) << r.transpose();
+    }
+}
+
+TEST(forces, moon_orbit_is_circular_kepler_orbit)
+{
+    moon_model m;
+    m.inclination = 0.4;
+    m.phase = 0.0;
+    const double n = moon_rate(m, egm2008.mu);
+    // Kepler's third law with mu_earth + mu_moon (SPEC section 2): n^2 R^3 = mu + mu_M; period ~ 27.3 days.
+    EXPECT_NEAR(n * n * std::pow(m.radius, 3) / (egm2008.mu + m.mu), 1.0, 1e-15);
+    EXPECT_NEAR(two_pi / n / 86400.0, 27.3, 0.1);
+    // On +X at t = 0 (phase 0); a quarter period later at (0, R cos i, R sin i): the plane is turned about +X.
+    EXPECT_LT((moon_position(m, egm2008.mu, 0.0) - vec3(m.radius, 0, 0)).norm(), 1e-6);
+    const vec3 quarter = moon_position(m, egm2008.mu, 0.25 * two_pi / n);
+    EXPECT_LT((quarter - m.radius * vec3(0, std::cos(0.4), std::sin(0.4))).norm(), 1e-6 * m.radius);
+    // The finite-difference acceleration of the position is the relative two-body acceleration of the Earth-Moon
+    // pair, -(mu + mu_M) r / R^3 (central differences, step 100 s: truncation (n h)^2 / 12 ~ 6e-9 relative).
+    const double t = 1.7e6, h = 100.0;
+    const vec3 acc = (moon_position(m, egm2008.mu, t + h) - 2.0 * moon_position(m, egm2008.mu, t) +
+                      moon_position(m, egm2008.mu, t - h)) /
+                     (h * h);
+    const vec3 r = moon_position(m, egm2008.mu, t);
+    const vec3 kepler = -(egm2008.mu + m.mu) / std::pow(m.radius, 3) * r;
+    EXPECT_LT((acc - kepler).norm() / kepler.norm(), 1e-7);
+    // A phase shifts the start: phase = pi/2 at t = 0 is the quarter-period position of phase 0.
+    m.phase = 0.5 * pi;
+    EXPECT_LT((moon_position(m, egm2008.mu, 0.0) - quarter).norm(), 1e-6 * m.radius);
+}
+
+TEST(forces, totals_are_sums_of_switched_forces)
+{
+    force_model fm;
+    fm.two_body = true;
+    fm.j2 = true;
+    fm.moon = true;
+    fm.moon_params.phase = 0.7;
+    const double t = 5000.0;
+    const vec3 rM = moon_position(fm.moon_params, egm2008.mu, t);
+    const vec3 rc(3.1e6, -4.2e6, 4.9e6), rho(120.0, -40.0, 75.0);
+    const auto both = accelerations(egm2008, fm, t, rc, rho);
+    const vec3 a = accel_two_body(egm2008.mu, rc) + accel_j2(egm2008, rc) + accel_third_body(fm.moon_params.mu, rM, rc);
+    const vec3 da = daccel_two_body(egm2008.mu, rc, rho) + daccel_j2(egm2008, rc, rho) +
+                    daccel_third_body(fm.moon_params.mu, rM, rc, rho);
+    EXPECT_LT((both.a_C_N - a).norm(), 1e-15 * a.norm());
+    EXPECT_LT((both.da_N - da).norm(), 1e-15 * da.norm());
+    EXPECT_LT((acceleration(egm2008, fm, t, rc) - a).norm(), 1e-15 * a.norm());
+    // Switched off means absent.
+    force_model none{false, false, false, {}};
+    EXPECT_EQ(accelerations(egm2008, none, t, rc, rho).a_C_N.norm(), 0.0);
+    force_model j2only{false, true, false, {}};
+    EXPECT_LT((accelerations(egm2008, j2only, t, rc, rho).da_N - daccel_j2(egm2008, rc, rho)).norm(),
+              1e-15 * da.norm());
+}
+
+TEST(forces, batch_lanes_equal_scalar_call)
+{
+    force_model fm;
+    fm.j2 = true;
+    fm.moon = true;
+    fm.moon_params.inclination = 0.2;
+    const double t = 12345.0;
+    const auto cs = cases();
+    for (std::size_t n : {1, 2, 5, 8, 33}) {
+        std::vector<double> rc(3 * n), rh(3 * n), ac(3 * n), da(3 * n);
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t j = 0; j < 3; ++j) {
+                rc[j * n + i] = cs[(7 * i) % cs.size()].r_C[static_cast<Eigen::Index>(j)];
+                rh[j * n + i] = cs[(7 * i) % cs.size()].rho[static_cast<Eigen::Index>(j)];
+            }
+        accelerations_batch(egm2008, fm, t, {rc, n}, {rh, n}, {ac, n}, {da, n});
+        for (std::size_t i = 0; i < n; ++i) {
+            const vec3 r(rc[i], rc[n + i], rc[2 * n + i]), p(rh[i], rh[n + i], rh[2 * n + i]);
+            const auto s = accelerations(egm2008, fm, t, r, p);
+            const vec3 a(ac[i], ac[n + i], ac[2 * n + i]), d(da[i], da[n + i], da[2 * n + i]);
+            // Same formulas; only FMA contraction may differ between the SIMD and scalar code: a few ulp.
+            EXPECT_LT((a - s.a_C_N).norm(), 1e-15 * s.a_C_N.norm()) << "n = " << n << " lane " << i;
+            EXPECT_LT((d - s.da_N).norm(), 1e-14 * s.da_N.norm()) << "n = " << n << " lane " << i;
+        }
+    }
+}
