@@ -28,7 +28,7 @@ int main(int argc, char** argv)
     } catch (const CLI::Success& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        app.exit(e);
+        fmt::print(stderr, "relmc: {} (relmc --help explains every flag)\n", e.what());
         return 2;
     } catch (const relmc::cli::input_error& e) {
         fmt::print(stderr, "relmc: {}\n", e.what());

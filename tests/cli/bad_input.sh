@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Every kind of bad input gets exit code 2 and a one-line message naming the bad field.
+set -uo pipefail
+relmc="$1"
+chief="a_m=7e6,e=0.01"
+dep="x_m=100,y_m=0,z_m=50,vx_mps=0,vy_mps=-0.2,vz_mps=0.1"
+fail=0
+expect() { # expect "description" "needle in stderr" command...
+  local what="$1" needle="$2"; shift 2
+  local err rc
+  err=$("$@" 2>&1 >/dev/null); rc=$?
+  if [ "$rc" -ne 2 ]; then echo "FAIL ($what): exit $rc, expected 2: $err"; fail=1; return; fi
+  if ! grep -qF -- "$needle" <<<"$err"; then echo "FAIL ($what): message '$err' does not name '$needle'"; fail=1; return; fi
+  if [ "$(wc -l <<<"$err")" -ne 1 ]; then echo "FAIL ($what): message is not one line: $err"; fail=1; return; fi
+  echo "ok   ($what): $err"
+}
+expect "unknown rule" "--rule" "$relmc" init --rule nope --chief "$chief" --deputy "$dep"
+expect "unknown model" "--model" "$relmc" propagate --model nope --chief "$chief" --deputy "$dep" --t_s 1
+expect "missing component" "vz_mps" "$relmc" init --rule j2_rule1 --chief "$chief" --deputy x_m=1,y_m=2,z_m=3
+expect "e above 1" "e = 1.2" "$relmc" init --rule given --chief a_m=7e6,e=1.2 --deputy "$dep"
+expect "e negative" "e = -0.1" "$relmc" init --rule given --chief a_m=7e6,e=-0.1 --deputy "$dep"
+expect "perigee inside Earth" "perigee" "$relmc" init --rule given --chief a_m=7e6,e=0.5 --deputy "$dep"
+expect "non-number" "x_m" "$relmc" init --rule given --chief "$chief" --deputy x_m=abc,y_m=0,z_m=0,vx_mps=0,vy_mps=0,vz_mps=0
+expect "NaN" "y_m" "$relmc" init --rule given --chief "$chief" --deputy x_m=1,y_m=nan,z_m=0,vx_mps=0,vy_mps=0,vz_mps=0
+expect "NaN element" "a_m" "$relmc" init --rule given --chief a_m=NaN,e=0 --deputy "$dep"
+expect "unknown chief key" "q_deg" "$relmc" init --rule given --chief a_m=7e6,e=0,q_deg=3 --deputy "$dep"
+expect "missing chief a" "a_m" "$relmc" init --rule given --chief e=0 --deputy "$dep"
+expect "bad time" "--t_s" "$relmc" propagate --model cw --chief "$chief" --deputy "$dep" --t_s 1,x
+expect "bad velocity frame" "--velocity" "$relmc" init --rule given --chief "$chief" --deputy "$dep" --velocity sideways
+expect "bad preset" "--constants" "$relmc" init --rule given --chief "$chief" --deputy "$dep" --constants mars
+expect "missing rho" "rho_m" "$relmc" init --rule zhang_circle --chief "$chief"
+expect "missing flag" "--chief" "$relmc" init --rule given --deputy "$dep"
+exit $fail
