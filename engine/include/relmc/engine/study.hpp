@@ -1,0 +1,123 @@
+// Study files: parsing and validation of a TOML study into a `study` (SI units, radians inside).
+//
+// A study names the chief orbit, the deputy's initial LVLH components, the initialization rules and prediction
+// models to compare, the truth force model, the time grid and the output. Numeric initial conditions may be fixed,
+// swept (lists, grids: their full factorial) or drawn (uniform, normal) `samples` times per sweep point; see
+// docs/studies.md for every key and sampling.hpp for how sample i is computed.
+//
+// Every error in a study, syntactic or physical, is reported as one `study_error` naming the file, line, column
+// and key, before any work is done:
+//     studies/x.toml:12:1: [chief] e = 1.2: eccentricity must be in [0, 1)
+#pragma once
+
+#include "relmc/engine/parameter.hpp"
+#include "relmc/kernels/constants.hpp"
+#include "relmc/kernels/lvlh.hpp"
+#include "relmc/kernels/models.hpp"
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace relmc {
+
+// An invalid study. what() is the full one-line message "file:line:col: context: reason" (line and column are
+// omitted when 0, e.g. for a missing section). The CLI maps it to exit code 2.
+class study_error : public std::runtime_error {
+public:
+    study_error(std::string file, int line, int column, std::string key, std::string reason);
+
+    [[nodiscard]] const std::string& file() const noexcept { return file_; }
+    [[nodiscard]] int line() const noexcept { return line_; }     //!< 1-based, 0 if unknown
+    [[nodiscard]] int column() const noexcept { return column_; } //!< 1-based, 0 if unknown
+    // The offending key as "[section] key" (with ".sub" or "[index]" inside inline tables and arrays), possibly
+    // followed by " = value"; empty for TOML syntax errors.
+    [[nodiscard]] const std::string& key() const noexcept { return key_; }
+    [[nodiscard]] const std::string& reason() const noexcept { return reason_; }
+
+private:
+    std::string file_;
+    int line_ = 0;
+    int column_ = 0;
+    std::string key_;
+    std::string reason_;
+};
+
+enum class sampling_method { random, lhs, sobol };
+
+[[nodiscard]] std::string_view name(sampling_method m) noexcept;
+
+struct truth_config {
+    bool two_body = true; //!< always true in a valid study
+    bool j2 = false;
+    bool moon = false;
+    double rtol = 1e-10;  //!< [-] relative tolerance of the integrator
+    double atol_m = 1e-8; //!< [m] absolute tolerance on the relative position
+    moon_model moon_params{}; //!< inclination and phase from the study, radians
+};
+
+// Output times: either `orbits` chief periods with `points_per_orbit` steps each (t_k = k T / points_per_orbit,
+// k = 0 .. orbits * points_per_orbit, T the two-body period of the sample's chief), or explicit times.
+struct time_config {
+    bool explicit_times = false;
+    std::uint64_t orbits = 0;           //!< [-] number of chief periods
+    std::uint64_t points_per_orbit = 0; //!< [-] output steps per period
+    std::vector<double> t_s;            //!< [s] explicit output times, strictly increasing, >= 0
+};
+
+struct output_config {
+    std::string path;               //!< result file (as written in the study; default "<study name>.h5")
+    std::uint64_t trajectories = 0; //!< [-] number of samples (indices 0 .. trajectories-1) that keep trajectories
+};
+
+struct study {
+    // --- provenance
+    std::string file; //!< path as given to the parser (used in messages)
+    std::string text; //!< full study text, verbatim (stored in the result file)
+
+    // --- [study]
+    std::string name;
+    std::string description;
+    std::uint64_t seed = 0;
+    std::uint64_t samples = 1; //!< draws per sweep point
+
+    // --- [sampling]
+    sampling_method method = sampling_method::random;
+    bool scramble = true; //!< Owen scrambling of the Sobol points (method = sobol only)
+
+    // --- [constants]
+    std::string constants_preset = "egm2008";
+    constants consts = egm2008;
+
+    // --- [chief], [deputy]: the sampleable parameters in canonical order (param_catalogue())
+    std::array<parameter, n_params> params{};
+    bool chief_by_perigee_altitude = false; //!< hp_m given instead of a_m
+    velocity_frame deputy_velocity = velocity_frame::rotating; //!< convention of vx_mps, vy_mps, vz_mps
+
+    // --- [initializations], [models]
+    std::vector<rule_id> rules;
+    std::vector<model_id> models;
+
+    truth_config truth;
+    time_config time;
+    output_config output;
+
+    // --- derived by the parser
+    std::vector<param_id> swept;       //!< swept parameters, canonical order (last varies fastest)
+    std::vector<param_id> random;      //!< distributed parameters, canonical order (Sobol dimension = rank)
+    std::uint64_t sweep_points = 1;    //!< product of the swept parameters' value counts
+    std::uint64_t total_samples = 1;   //!< sweep_points * samples
+
+    [[nodiscard]] const parameter& param(param_id id) const noexcept { return params[index(id)]; }
+};
+
+// Parse and validate a study file. Throws study_error (also when the file cannot be read).
+[[nodiscard]] study parse_study_file(const std::filesystem::path& path);
+// Parse and validate study text; pseudo_path names it in error messages and in study::file.
+[[nodiscard]] study parse_study_text(std::string_view text, std::string_view pseudo_path);
+
+} // namespace relmc

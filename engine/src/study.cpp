@@ -1,0 +1,718 @@
+// Study-file parsing and validation (see study.hpp and docs/studies.md).
+#include "relmc/engine/study.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+namespace relmc {
+
+namespace {
+
+std::string format_message(const std::string& file, int line, int column, const std::string& key,
+                           const std::string& reason)
+{
+    std::string out = file;
+    if (line > 0) {
+        out += fmt::format(":{}", line);
+        if (column > 0) out += fmt::format(":{}", column);
+    }
+    out += ": ";
+    if (!key.empty()) out += key + ": ";
+    out += reason;
+    return out;
+}
+
+} // namespace
+
+study_error::study_error(std::string file, int line, int column, std::string key, std::string reason)
+    : std::runtime_error(format_message(file, line, column, key, reason)), file_(std::move(file)), line_(line),
+      column_(column), key_(std::move(key)), reason_(std::move(reason))
+{
+}
+
+std::string_view name(sampling_method m) noexcept
+{
+    switch (m) {
+    case sampling_method::random: return "random";
+    case sampling_method::lhs: return "lhs";
+    case sampling_method::sobol: return "sobol";
+    }
+    return "?";
+}
+
+namespace {
+
+// Upper limits that keep index arithmetic exact and runs finite.
+constexpr std::uint64_t max_total_samples = std::uint64_t{1} << 48;
+constexpr std::uint64_t max_sobol_samples = std::uint64_t{1} << 32;
+constexpr std::uint64_t max_time_points = 10'000'000;
+
+// A value in the study together with where it was written and how to name it in a message.
+struct field {
+    const toml::node* node = nullptr;
+    toml::source_position pos{};
+    std::string label; //!< "[chief] e", "[deputy] rho_m[1]", "[chief] e.count"
+};
+
+// Text of a scalar value as it would be written in TOML (nothing for arrays and tables).
+std::optional<std::string> display(const toml::node& n)
+{
+    if (const auto* v = n.as_integer()) return fmt::format("{}", v->get());
+    if (const auto* v = n.as_floating_point()) {
+        const double d = v->get();
+        if (std::isnan(d)) return std::string("nan");
+        if (std::isinf(d)) return std::string(d > 0 ? "inf" : "-inf");
+        return fmt::format("{}", d);
+    }
+    if (const auto* v = n.as_string()) return fmt::format("\"{}\"", v->get());
+    if (const auto* v = n.as_boolean()) return std::string(v->get() ? "true" : "false");
+    return std::nullopt;
+}
+
+class parser {
+public:
+    parser(std::string file) : file_(std::move(file)) {}
+
+    [[noreturn]] void fail(const field& f, const std::string& reason) const
+    {
+        std::string key = f.label;
+        if (f.node != nullptr) {
+            if (auto d = display(*f.node)) key += " = " + *d;
+        }
+        throw study_error(file_, static_cast<int>(f.pos.line), static_cast<int>(f.pos.column), key, reason);
+    }
+    [[noreturn]] void fail_at(toml::source_position pos, const std::string& key, const std::string& reason) const
+    {
+        throw study_error(file_, static_cast<int>(pos.line), static_cast<int>(pos.column), key, reason);
+    }
+
+    const std::string& file() const noexcept { return file_; }
+
+private:
+    std::string file_;
+};
+
+// One section of the study: its table, where its header is, and the keys it allows.
+struct section {
+    const parser* p = nullptr;
+    std::string name;
+    const toml::table* tbl = nullptr; //!< nullptr when the section is absent
+    toml::source_position pos{};
+
+    [[nodiscard]] bool present() const noexcept { return tbl != nullptr; }
+
+    // The key's field, or nothing when absent.
+    [[nodiscard]] std::optional<field> get(std::string_view key) const
+    {
+        if (tbl == nullptr) return std::nullopt;
+        auto it = tbl->find(key);
+        if (it == tbl->end()) return std::nullopt;
+        return field{&it->second, it->first.source().begin, fmt::format("[{}] {}", name, key)};
+    }
+    [[nodiscard]] field require(std::string_view key, std::string_view what) const
+    {
+        if (auto f = get(key)) return *f;
+        p->fail_at(pos, fmt::format("[{}]", name), fmt::format("missing key {} ({})", key, what));
+    }
+    void allow_only(std::initializer_list<std::string_view> keys) const
+    {
+        if (tbl == nullptr) return;
+        for (auto&& [k, v] : *tbl) {
+            if (std::find(keys.begin(), keys.end(), k.str()) == keys.end()) {
+                std::string list;
+                for (auto key : keys) list += (list.empty() ? "" : ", ") + std::string(key);
+                p->fail_at(k.source().begin, fmt::format("[{}] {}", name, k.str()),
+                           fmt::format("unknown key (allowed in [{}]: {})", name, list));
+            }
+        }
+    }
+};
+
+field sub(const field& parent, const toml::key& k, const toml::node& n)
+{
+    return field{&n, k.source().begin, fmt::format("{}.{}", parent.label, k.str())};
+}
+
+field element(const field& parent, std::size_t idx, const toml::node& n)
+{
+    return field{&n, n.source().begin, fmt::format("{}[{}]", parent.label, idx)};
+}
+
+// --- scalar readers -----------------------------------------------------------------------------------------------
+
+double get_number(const parser& p, const field& f)
+{
+    double v = 0.0;
+    if (const auto* i = f.node->as_integer()) v = static_cast<double>(i->get());
+    else if (const auto* d = f.node->as_floating_point()) v = d->get();
+    else p.fail(f, "expected a number");
+    if (!std::isfinite(v)) p.fail(f, "must be a finite number");
+    return v;
+}
+
+std::int64_t get_integer(const parser& p, const field& f)
+{
+    if (const auto* i = f.node->as_integer()) return i->get();
+    if (const auto* d = f.node->as_floating_point()) {
+        const double v = d->get();
+        if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 1e15)
+            p.fail(f, fmt::format("expected an integer (write {:.0f} without a decimal point or exponent)", v));
+    }
+    p.fail(f, "expected an integer");
+}
+
+std::uint64_t get_count(const parser& p, const field& f, std::int64_t min, std::string_view what)
+{
+    const std::int64_t v = get_integer(p, f);
+    if (v < min) p.fail(f, fmt::format("{} must be >= {}", what, min));
+    return static_cast<std::uint64_t>(v);
+}
+
+std::string get_string(const parser& p, const field& f)
+{
+    if (const auto* s = f.node->as_string()) return s->get();
+    p.fail(f, "expected a string");
+}
+
+bool get_bool(const parser& p, const field& f)
+{
+    if (const auto* b = f.node->as_boolean()) return b->get();
+    p.fail(f, "expected true or false");
+}
+
+template <class Choices>
+std::string get_choice(const parser& p, const field& f, const Choices& choices, std::string_view what)
+{
+    const std::string s = get_string(p, f);
+    std::string list;
+    for (const auto& c : choices) {
+        if (s == c) return s;
+        list += (list.empty() ? "" : ", ") + fmt::format("\"{}\"", c);
+    }
+    p.fail(f, fmt::format("unknown {} (expected one of {})", what, list));
+}
+
+const toml::array& get_array(const parser& p, const field& f, std::string_view what)
+{
+    const auto* a = f.node->as_array();
+    if (a == nullptr) p.fail(f, fmt::format("expected a list of {}", what));
+    if (a->empty()) p.fail(f, fmt::format("the list of {} is empty", what));
+    return *a;
+}
+
+// --- physical domains of the sampleable parameters, in file units ---------------------------------------------
+
+struct domain {
+    double lo = -std::numeric_limits<double>::infinity();
+    double hi = std::numeric_limits<double>::infinity();
+    bool lo_open = false;
+    bool hi_open = false;
+    std::string_view message; //!< reason when a value is outside
+
+    [[nodiscard]] bool contains(double v) const noexcept
+    {
+        return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    }
+    [[nodiscard]] bool bounded_below() const noexcept { return std::isfinite(lo); }
+    [[nodiscard]] bool bounded_above() const noexcept { return std::isfinite(hi); }
+};
+
+domain domain_of(param_id id)
+{
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    switch (id) {
+    case param_id::a: return {0.0, inf, true, false, "semi-major axis must be > 0"};
+    case param_id::hp: return {0.0, inf, true, false, "perigee altitude must be > 0 (perigee above the Earth's surface)"};
+    case param_id::e: return {0.0, 1.0, false, true, "eccentricity must be in [0, 1)"};
+    case param_id::i: return {0.0, 180.0, false, false, "inclination must be in [0, 180] deg"};
+    case param_id::rho: return {0.0, inf, true, false, "track radius must be > 0"};
+    default: return {-inf, inf, false, false, "must be finite"};
+    }
+}
+
+std::string domain_text(const domain& d)
+{
+    if (d.bounded_below() && d.bounded_above())
+        return fmt::format("{}{}, {}{}", d.lo_open ? "(" : "[", d.lo, d.hi, d.hi_open ? ")" : "]");
+    if (d.bounded_below()) return fmt::format("{} {}", d.lo_open ? ">" : ">=", d.lo);
+    return fmt::format("{} {}", d.hi_open ? "<" : "<=", d.hi);
+}
+
+// Value of a parameter field in file units, checked against its domain.
+double get_in_domain(const parser& p, const field& f, const domain& d)
+{
+    const double v = get_number(p, f);
+    if (!d.contains(v)) p.fail(f, std::string(d.message));
+    return v;
+}
+
+// --- one sampleable parameter -----------------------------------------------------------------------------------
+
+parameter parse_parameter(const parser& p, const field& f, const param_info& pi)
+{
+    const domain dom = domain_of(pi.id);
+    const double s = pi.to_si;
+    parameter out;
+    out.present = true;
+
+    if (f.node->is_number()) {
+        out.kind = param_kind::fixed;
+        out.values = {s * get_in_domain(p, f, dom)};
+        return out;
+    }
+    if (const auto* arr = f.node->as_array()) {
+        if (arr->empty()) p.fail(f, "the list of values is empty");
+        out.kind = param_kind::list;
+        for (std::size_t j = 0; j < arr->size(); ++j) {
+            const field el = element(f, j, *arr->get(j));
+            if (!el.node->is_number()) p.fail(el, "expected a number");
+            out.values.push_back(s * get_in_domain(p, el, dom));
+        }
+        return out;
+    }
+    const auto* tbl = f.node->as_table();
+    if (tbl == nullptr)
+        p.fail(f, "expected a number, a list of numbers, a grid {grid = ...} or a distribution {dist = ...}");
+
+    const toml::node* g = tbl->get("grid");
+    const toml::node* dn = tbl->get("dist");
+    if ((g == nullptr) == (dn == nullptr))
+        p.fail(f, "a table parameter needs exactly one of grid = \"linear\" | \"log\" or dist = \"uniform\" | \"normal\"");
+
+    // Sub-fields of the inline table, with their keys' positions.
+    auto subfield = [&](std::string_view key) -> std::optional<field> {
+        auto it = tbl->find(key);
+        if (it == tbl->end()) return std::nullopt;
+        return sub(f, it->first, it->second);
+    };
+    auto require_sub = [&](std::string_view key, std::string_view what) -> field {
+        if (auto sf = subfield(key)) return *sf;
+        p.fail(f, fmt::format("missing {} ({})", key, what));
+    };
+    auto allow_sub = [&](std::initializer_list<std::string_view> keys, std::string_view kind) {
+        for (auto&& [k, v] : *tbl) {
+            if (std::find(keys.begin(), keys.end(), k.str()) == keys.end()) {
+                std::string list;
+                for (auto key : keys) list += (list.empty() ? "" : ", ") + std::string(key);
+                p.fail(sub(f, k, v), fmt::format("unknown key in a {} (allowed: {})", kind, list));
+            }
+        }
+    };
+
+    if (g != nullptr) {
+        allow_sub({"grid", "from", "to", "count"}, "grid");
+        const std::string type = get_choice(p, *subfield("grid"), std::array{"linear", "log"}, "grid type");
+        const field ff = require_sub("from", "first value of the grid");
+        const field ft = require_sub("to", "last value of the grid");
+        const field fc = require_sub("count", "number of grid values");
+        const double from = get_in_domain(p, ff, dom);
+        const double to = get_in_domain(p, ft, dom);
+        const std::uint64_t count = get_count(p, fc, 2, "count");
+        if (count > 1'000'000) p.fail(fc, "count must be <= 1000000");
+        if (from == to) p.fail(ft, "to must differ from from");
+        out.kind = param_kind::grid;
+        out.values.resize(count);
+        if (type == "log") {
+            if (from <= 0.0) p.fail(ff, "a log grid needs from > 0");
+            if (to <= 0.0) p.fail(ft, "a log grid needs to > 0");
+            const double l0 = std::log10(from);
+            const double l1 = std::log10(to);
+            for (std::uint64_t j = 0; j < count; ++j)
+                out.values[j] = std::pow(10.0, l0 + (l1 - l0) * static_cast<double>(j) / static_cast<double>(count - 1));
+        } else {
+            for (std::uint64_t j = 0; j < count; ++j)
+                out.values[j] = from + (to - from) * static_cast<double>(j) / static_cast<double>(count - 1);
+        }
+        out.values.front() = from;
+        out.values.back() = to;
+        for (double& v : out.values) v *= s;
+        return out;
+    }
+
+    const std::string dist = get_choice(p, *subfield("dist"), std::array{"uniform", "normal"}, "distribution");
+    if (dist == "uniform") {
+        allow_sub({"dist", "min", "max"}, "uniform distribution");
+        const field fmin = require_sub("min", "lower bound");
+        const field fmax = require_sub("max", "upper bound");
+        const double lo = get_in_domain(p, fmin, dom);
+        const double hi = get_in_domain(p, fmax, dom);
+        if (!(lo < hi)) p.fail(fmax, "max must be > min");
+        out.kind = param_kind::uniform;
+        out.lo = s * lo;
+        out.hi = s * hi;
+        return out;
+    }
+    allow_sub({"dist", "mean", "sd", "min", "max"}, "normal distribution");
+    const field fmean = require_sub("mean", "mean value");
+    const field fsd = require_sub("sd", "standard deviation");
+    const double mean = get_number(p, fmean);
+    const double sd = get_number(p, fsd);
+    if (!(sd > 0.0)) p.fail(fsd, "sd must be > 0");
+    out.kind = param_kind::normal;
+    out.mean = s * mean;
+    out.sd = s * sd;
+    const auto fmin = subfield("min");
+    const auto fmax = subfield("max");
+    if (!fmin && dom.bounded_below())
+        p.fail(f, fmt::format("a normal distribution is unbounded; give min (truncation) with {} in {}", pi.key,
+                              domain_text(dom)));
+    if (!fmax && dom.bounded_above())
+        p.fail(f, fmt::format("a normal distribution is unbounded; give max (truncation) with {} in {}", pi.key,
+                              domain_text(dom)));
+    double lo = -std::numeric_limits<double>::infinity();
+    double hi = std::numeric_limits<double>::infinity();
+    if (fmin) lo = get_in_domain(p, *fmin, dom);
+    if (fmax) hi = get_in_domain(p, *fmax, dom);
+    if (fmin && fmax && !(lo < hi)) p.fail(*fmax, "max must be > min");
+    // The truncated normal must keep a usable probability mass for the inverse-CDF map.
+    const double plo = fmin ? normal_cdf((lo - mean) / sd) : 0.0;
+    const double phi = fmax ? normal_cdf((hi - mean) / sd) : 1.0;
+    if (!(phi - plo > 1e-12)) p.fail(f, "the truncation [min, max] holds almost no probability (< 1e-12) of the normal");
+    out.lo = s * lo;
+    out.hi = s * hi;
+    return out;
+}
+
+// --- sections -------------------------------------------------------------------------------------------------
+
+constexpr std::array<std::string_view, 10> section_names{"study",  "sampling", "constants",       "chief",
+                                                         "deputy", "initializations", "models", "truth",
+                                                         "time",   "output"};
+
+bool valid_name(std::string_view s)
+{
+    if (s.empty()) return false;
+    return std::all_of(s.begin(), s.end(), [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+               c == '.';
+    });
+}
+
+void parse_study_section(const parser& p, const section& sec, study& st, std::optional<field>& samples_field)
+{
+    sec.allow_only({"name", "seed", "samples", "description"});
+    const field fname = sec.require("name", "a short identifier of the study");
+    st.name = get_string(p, fname);
+    if (!valid_name(st.name)) p.fail(fname, "name must be non-empty and use only letters, digits, '_', '-' and '.'");
+    const field fseed = sec.require("seed", "the integer seed of the random draws");
+    st.seed = get_count(p, fseed, 0, "seed");
+    if (auto f = sec.get("samples")) {
+        st.samples = get_count(p, *f, 1, "samples");
+        samples_field = f;
+    }
+    if (auto f = sec.get("description")) st.description = get_string(p, *f);
+}
+
+void parse_sampling_section(const parser& p, const section& sec, study& st)
+{
+    sec.allow_only({"method", "scramble"});
+    if (auto f = sec.get("method")) {
+        const std::string m = get_choice(p, *f, std::array{"random", "lhs", "sobol"}, "sampling method");
+        st.method = m == "lhs" ? sampling_method::lhs : m == "sobol" ? sampling_method::sobol : sampling_method::random;
+    }
+    if (auto f = sec.get("scramble")) {
+        st.scramble = get_bool(p, *f);
+        if (st.method != sampling_method::sobol) p.fail(*f, "scramble applies to method = \"sobol\" only");
+    }
+}
+
+void parse_constants_section(const parser& p, const section& sec, study& st)
+{
+    sec.allow_only({"preset", "mu_m3ps2", "re_m", "j2"});
+    if (auto f = sec.get("preset")) {
+        std::vector<std::string> names;
+        for (const auto& c : constant_presets) names.emplace_back(c.name);
+        st.constants_preset = get_choice(p, *f, names, "constants preset");
+        st.consts = *constants_preset(st.constants_preset);
+    }
+    if (auto f = sec.get("mu_m3ps2")) {
+        st.consts.mu = get_number(p, *f);
+        if (!(st.consts.mu > 0.0)) p.fail(*f, "gravitational parameter must be > 0");
+    }
+    if (auto f = sec.get("re_m")) {
+        st.consts.r_e = get_number(p, *f);
+        if (!(st.consts.r_e > 0.0)) p.fail(*f, "Earth radius must be > 0");
+    }
+    if (auto f = sec.get("j2")) {
+        st.consts.j2 = get_number(p, *f);
+        if (!(st.consts.j2 >= 0.0 && st.consts.j2 < 1.0)) p.fail(*f, "j2 must be in [0, 1)");
+    }
+}
+
+void parse_parameters(const parser& p, const section& sec, study& st, std::string_view section_name)
+{
+    for (const auto& pi : param_catalogue()) {
+        if (pi.section != section_name) continue;
+        if (auto f = sec.get(pi.key)) st.params[index(pi.id)] = parse_parameter(p, *f, pi);
+    }
+}
+
+void parse_chief_section(const parser& p, const section& sec, study& st)
+{
+    if (!sec.present()) p.fail_at({}, "[chief]", "missing section (the chief's orbital elements)");
+    sec.allow_only({"a_m", "hp_m", "e", "i_deg", "raan_deg", "argp_deg", "f_deg"});
+    parse_parameters(p, sec, st, "chief");
+    const bool has_a = st.param(param_id::a).present;
+    const bool has_hp = st.param(param_id::hp).present;
+    if (!has_a && !has_hp)
+        p.fail_at(sec.pos, "[chief]", "missing key a_m (semi-major axis) or hp_m (perigee altitude)");
+    if (has_a && has_hp) p.fail(*sec.get("hp_m"), "give either a_m or hp_m, not both");
+    st.chief_by_perigee_altitude = has_hp;
+    if (has_a) {
+        // Worst case over every value the sweep or distribution can take: smallest a with largest e.
+        const double a_min = st.param(param_id::a).min_value();
+        const double e_max = st.param(param_id::e).present ? st.param(param_id::e).max_value() : 0.0;
+        const double rp = a_min * (1.0 - e_max);
+        if (!(rp > st.consts.r_e)) {
+            field fa = *sec.get("a_m");
+            p.fail(fa, fmt::format("perigee radius a (1 - e) = {:.1f} m (smallest a_m, largest e) is below the "
+                                   "Earth's radius {} m",
+                                   rp, st.consts.r_e));
+        }
+    }
+}
+
+void parse_deputy_section(const parser& p, const section& sec, study& st)
+{
+    sec.allow_only({"x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps", "velocity", "rho_m"});
+    parse_parameters(p, sec, st, "deputy");
+    if (auto f = sec.get("velocity"))
+        st.deputy_velocity = get_choice(p, *f, std::array{"rotating", "inertial"}, "velocity convention") == "inertial"
+                                 ? velocity_frame::inertial
+                                 : velocity_frame::rotating;
+}
+
+template <class Id, class Catalogue, class FromName>
+std::vector<Id> parse_names(const parser& p, const field& f, const Catalogue& cat, FromName from_name,
+                            std::string_view what)
+{
+    const toml::array& arr = get_array(p, f, fmt::format("{} names", what));
+    std::vector<Id> out;
+    for (std::size_t j = 0; j < arr.size(); ++j) {
+        const field el = element(f, j, *arr.get(j));
+        const std::string s = get_string(p, el);
+        const auto id = from_name(s);
+        if (!id) {
+            std::string list;
+            for (const auto& c : cat) list += (list.empty() ? "" : ", ") + std::string(c.name);
+            p.fail(el, fmt::format("unknown {} (known: {})", what, list));
+        }
+        if (std::find(out.begin(), out.end(), *id) != out.end()) p.fail(el, fmt::format("{} listed twice", what));
+        out.push_back(*id);
+    }
+    return out;
+}
+
+void parse_truth_section(const parser& p, const section& sec, study& st)
+{
+    sec.allow_only({"forces", "rtol", "atol_m", "moon_inclination_deg", "moon_phase_deg"});
+    if (auto f = sec.get("forces")) {
+        const toml::array& arr = get_array(p, *f, "forces");
+        st.truth.two_body = st.truth.j2 = st.truth.moon = false;
+        std::vector<std::string> seen;
+        for (std::size_t j = 0; j < arr.size(); ++j) {
+            const field el = element(*f, j, *arr.get(j));
+            const std::string s = get_choice(p, el, std::array{"two_body", "j2", "moon"}, "force");
+            if (std::find(seen.begin(), seen.end(), s) != seen.end()) p.fail(el, "force listed twice");
+            seen.push_back(s);
+            (s == "two_body" ? st.truth.two_body : s == "j2" ? st.truth.j2 : st.truth.moon) = true;
+        }
+        if (!st.truth.two_body) p.fail(*f, "forces must include \"two_body\"");
+    } else {
+        st.truth.two_body = true;
+        st.truth.j2 = true;
+    }
+    if (auto f = sec.get("rtol")) {
+        st.truth.rtol = get_number(p, *f);
+        if (!(st.truth.rtol >= 1e-15 && st.truth.rtol < 1.0)) p.fail(*f, "rtol must be in [1e-15, 1)");
+    }
+    if (auto f = sec.get("atol_m")) {
+        st.truth.atol_m = get_number(p, *f);
+        if (!(st.truth.atol_m > 0.0)) p.fail(*f, "atol_m must be > 0");
+    }
+    if (auto f = sec.get("moon_inclination_deg")) {
+        const double v = get_number(p, *f);
+        if (!(v >= 0.0 && v <= 180.0)) p.fail(*f, "inclination must be in [0, 180] deg");
+        st.truth.moon_params.inclination = v * deg;
+    }
+    if (auto f = sec.get("moon_phase_deg")) st.truth.moon_params.phase = get_number(p, *f) * deg;
+}
+
+void parse_time_section(const parser& p, const section& sec, study& st)
+{
+    if (!sec.present()) p.fail_at({}, "[time]", "missing section (orbits and points_per_orbit, or t_s)");
+    sec.allow_only({"orbits", "points_per_orbit", "t_s"});
+    const auto ft = sec.get("t_s");
+    const auto fo = sec.get("orbits");
+    const auto fp = sec.get("points_per_orbit");
+    if (ft) {
+        if (fo) p.fail(*fo, "give either t_s or orbits (with points_per_orbit), not both");
+        if (fp) p.fail(*fp, "points_per_orbit goes with orbits, not with t_s");
+        const toml::array& arr = get_array(p, *ft, "times");
+        if (arr.size() > max_time_points) p.fail(*ft, fmt::format("more than {} output times", max_time_points));
+        st.time.explicit_times = true;
+        for (std::size_t j = 0; j < arr.size(); ++j) {
+            const field el = element(*ft, j, *arr.get(j));
+            const double t = get_number(p, el);
+            if (t < 0.0) p.fail(el, "times must be >= 0");
+            if (!st.time.t_s.empty() && !(t > st.time.t_s.back())) p.fail(el, "times must be strictly increasing");
+            st.time.t_s.push_back(t);
+        }
+        return;
+    }
+    if (!fo) p.fail_at(sec.pos, "[time]", "missing key orbits (or t_s)");
+    st.time.orbits = get_count(p, *fo, 1, "orbits");
+    st.time.points_per_orbit = 64;
+    if (fp) st.time.points_per_orbit = get_count(p, *fp, 1, "points_per_orbit");
+    if (st.time.orbits > max_time_points || st.time.points_per_orbit > max_time_points ||
+        st.time.orbits * st.time.points_per_orbit > max_time_points)
+        p.fail(fp ? *fp : *fo, fmt::format("orbits * points_per_orbit must be <= {}", max_time_points));
+}
+
+void parse_output_section(const parser& p, const section& sec, study& st, std::optional<field>& traj_field)
+{
+    sec.allow_only({"path", "trajectories"});
+    st.output.path = st.name + ".h5";
+    if (auto f = sec.get("path")) {
+        st.output.path = get_string(p, *f);
+        if (st.output.path.empty()) p.fail(*f, "path must not be empty");
+    }
+    if (auto f = sec.get("trajectories")) {
+        st.output.trajectories = get_count(p, *f, 0, "trajectories");
+        traj_field = f;
+    }
+}
+
+study parse_table(const parser& p, const toml::table& root, std::string_view text)
+{
+    // Unknown top-level entries first: a misspelt section would otherwise hide behind a "missing section".
+    for (auto&& [k, v] : root) {
+        const bool known = std::find(section_names.begin(), section_names.end(), k.str()) != section_names.end();
+        if (!known) {
+            if (v.is_table())
+                p.fail_at(k.source().begin, fmt::format("[{}]", k.str()),
+                          "unknown section (sections: study, sampling, constants, chief, deputy, initializations, "
+                          "models, truth, time, output)");
+            p.fail_at(k.source().begin, std::string(k.str()),
+                      "unknown top-level key (every key belongs in a section such as [study])");
+        }
+        if (!v.is_table())
+            p.fail(field{&v, k.source().begin, std::string(k.str())},
+                   fmt::format("expected a section [{}], not a value", k.str()));
+    }
+    auto get_section = [&](std::string_view name) {
+        section s;
+        s.p = &p;
+        s.name = std::string(name);
+        if (const auto* n = root.get(name)) {
+            s.tbl = n->as_table();
+            s.pos = n->source().begin;
+        }
+        return s;
+    };
+
+    study st;
+    st.file = p.file();
+    st.text = std::string(text);
+
+    std::optional<field> samples_field;
+    std::optional<field> traj_field;
+    const section s_study = get_section("study");
+    if (!s_study.present()) p.fail_at({}, "[study]", "missing section (name, seed, samples)");
+    parse_study_section(p, s_study, st, samples_field);
+    parse_sampling_section(p, get_section("sampling"), st);
+    parse_constants_section(p, get_section("constants"), st);
+    parse_chief_section(p, get_section("chief"), st);
+    parse_deputy_section(p, get_section("deputy"), st);
+
+    const section s_init = get_section("initializations");
+    if (!s_init.present()) p.fail_at({}, "[initializations]", "missing section (rules = [...])");
+    s_init.allow_only({"rules"});
+    const field frules = s_init.require("rules", "list of initialization rule names");
+    st.rules = parse_names<rule_id>(p, frules, rule_catalogue(), rule_from_name, "rule");
+
+    const section s_models = get_section("models");
+    if (!s_models.present()) p.fail_at({}, "[models]", "missing section (list = [...])");
+    s_models.allow_only({"list"});
+    st.models = parse_names<model_id>(p, s_models.require("list", "list of prediction model names"), model_catalogue(),
+                                      model_from_name, "model");
+
+    parse_truth_section(p, get_section("truth"), st);
+    parse_time_section(p, get_section("time"), st);
+    parse_output_section(p, get_section("output"), st, traj_field);
+
+    // A rule that designs a circular track needs its radius.
+    if (!st.param(param_id::rho).present) {
+        for (std::size_t j = 0; j < st.rules.size(); ++j) {
+            if (info(st.rules[j]).needs_rho)
+                p.fail(element(frules, j, *frules.node->as_array()->get(j)), "this rule needs [deputy] rho_m");
+        }
+    }
+
+    // Derived sweep and sampling structure.
+    for (const auto& pi : param_catalogue()) {
+        const parameter& prm = st.param(pi.id);
+        if (!prm.present) continue;
+        if (prm.swept()) st.swept.push_back(pi.id);
+        if (prm.random()) st.random.push_back(pi.id);
+    }
+    st.sweep_points = 1;
+    for (param_id id : st.swept) {
+        const auto n = static_cast<std::uint64_t>(st.param(id).values.size());
+        if (st.sweep_points > max_total_samples / n) {
+            const auto& pi = info(id);
+            p.fail_at(s_study.pos, "[study]",
+                      fmt::format("the sweep has more than {} points (at {})", max_total_samples, pi.key));
+        }
+        st.sweep_points *= n;
+    }
+    if (st.random.empty() && st.samples > 1)
+        p.fail(*samples_field, "no parameter is a distribution, so every sweep point would repeat identically; "
+                               "use samples = 1 or give a distribution");
+    if (st.samples > max_total_samples / st.sweep_points)
+        p.fail(samples_field ? *samples_field : field{nullptr, s_study.pos, "[study]"},
+               fmt::format("sweep points * samples = {} * {} exceeds {}", st.sweep_points, st.samples,
+                           max_total_samples));
+    if (st.method == sampling_method::sobol && st.samples > max_sobol_samples)
+        p.fail(*samples_field, fmt::format("method = \"sobol\" allows at most {} samples per sweep point",
+                                           max_sobol_samples));
+    st.total_samples = st.sweep_points * st.samples;
+    if (st.output.trajectories > st.total_samples)
+        p.fail(*traj_field, fmt::format("trajectories must be <= the number of samples ({})", st.total_samples));
+    return st;
+}
+
+} // namespace
+
+study parse_study_text(std::string_view text, std::string_view pseudo_path)
+{
+    const parser p{std::string(pseudo_path)};
+    toml::table root;
+    try {
+        root = toml::parse(text, pseudo_path);
+    } catch (const toml::parse_error& err) {
+        throw study_error(std::string(pseudo_path), static_cast<int>(err.source().begin.line),
+                          static_cast<int>(err.source().begin.column), "",
+                          fmt::format("TOML syntax error: {}", err.description()));
+    }
+    return parse_table(p, root, text);
+}
+
+study parse_study_file(const std::filesystem::path& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw study_error(path.string(), 0, 0, "", fmt::format("cannot read the study file ({})", std::strerror(errno)));
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return parse_study_text(ss.str(), path.string());
+}
+
+} // namespace relmc
