@@ -1,0 +1,559 @@
+// Exact, mergeable cross-sample statistics; see statistics.hpp for the method and its accuracy.
+#include "relmc/engine/statistics.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace relmc {
+
+namespace {
+
+__extension__ typedef unsigned __int128 u128; // NOLINT(modernize-use-using): __extension__ silences -Wpedantic
+
+constexpr std::uint64_t mantissa_mask = (std::uint64_t{1} << 52) - 1;
+constexpr std::uint64_t digit_mask = 0xffffffffULL;
+constexpr std::int64_t digit_base = std::int64_t{1} << 32;
+// Carries are propagated every 2^20 adds: after normalization every digit is in [0, 2^32) and each add contributes
+// less than 2^32 to a limb, so no limb exceeds 2^53 in magnitude (2^63 would be the limit); the 70-limb pass costs
+// well under 1e-4 of the adds it follows.
+constexpr std::uint32_t pending_limit = std::uint32_t{1} << 20;
+
+std::uint64_t take(std::span<const std::uint64_t>& in, const char* what)
+{
+    if (in.empty()) throw std::invalid_argument(std::string("statistics state truncated while reading ") + what);
+    const std::uint64_t v = in.front();
+    in = in.subspan(1);
+    return v;
+}
+
+double nan_value() noexcept { return std::numeric_limits<double>::quiet_NaN(); }
+
+} // namespace
+
+// ---------------------------------------------------------------------------------------------------------
+// exact_sum
+
+void exact_sum::add(double x) noexcept
+{
+    const auto bits = std::bit_cast<std::uint64_t>(x);
+    const auto biased = static_cast<int>((bits >> 52) & 0x7ff);
+    std::uint64_t mant = bits & mantissa_mask;
+    const bool negative = (bits >> 63) != 0;
+    if (biased == 0x7ff) {
+        if (mant != 0)
+            special_ |= 4;
+        else
+            special_ |= negative ? 2 : 1;
+        return;
+    }
+    int e = -1074; // exponent of the mantissa's unit bit
+    if (biased != 0) {
+        mant |= std::uint64_t{1} << 52;
+        e = biased - 1075;
+    }
+    if (mant == 0) return;
+    const int pos = e - bit0_exponent; // >= 14
+    const int k = pos >> 5;
+    const int s = pos & 31;
+    const u128 v = static_cast<u128>(mant) << s; // < 2^85
+    const auto d0 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v) & digit_mask);
+    const auto d1 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v >> 32) & digit_mask);
+    const auto d2 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v >> 64));
+    if (negative) {
+        limb_[k] -= d0;
+        limb_[k + 1] -= d1;
+        limb_[k + 2] -= d2;
+    } else {
+        limb_[k] += d0;
+        limb_[k + 1] += d1;
+        limb_[k + 2] += d2;
+    }
+    if (++pending_ >= pending_limit) normalize();
+}
+
+void exact_sum::normalize() noexcept
+{
+    for (int k = 0; k + 1 < n_limbs; ++k) {
+        const std::int64_t carry = limb_[k] >> 32; // floor division by 2^32 (arithmetic shift)
+        limb_[k] -= carry * digit_base;
+        limb_[k + 1] += carry;
+    }
+    pending_ = 0;
+}
+
+std::array<std::int64_t, exact_sum::n_limbs> exact_sum::normalized() const noexcept
+{
+    exact_sum c = *this;
+    c.normalize();
+    return c.limb_;
+}
+
+void exact_sum::merge(const exact_sum& other) noexcept
+{
+    normalize();
+    const auto o = other.normalized();
+    for (int k = 0; k < n_limbs; ++k) limb_[k] += o[k];
+    normalize();
+    special_ |= other.special_;
+}
+
+bool exact_sum::operator==(const exact_sum& other) const noexcept
+{
+    return special_ == other.special_ && normalized() == other.normalized();
+}
+
+double exact_sum::value() const noexcept
+{
+    if ((special_ & 4) != 0 || (special_ & 3) == 3) return nan_value();
+    if ((special_ & 1) != 0) return std::numeric_limits<double>::infinity();
+    if ((special_ & 2) != 0) return -std::numeric_limits<double>::infinity();
+
+    auto d = normalized(); // digits 0..n-2 in [0, 2^32), top limb signed
+    const bool negative = d[n_limbs - 1] < 0;
+    if (negative) { // magnitude: negate every limb and propagate carries again
+        for (auto& x : d) x = -x;
+        for (int k = 0; k + 1 < n_limbs; ++k) {
+            const std::int64_t carry = d[k] >> 32;
+            d[k] -= carry * digit_base;
+            d[k + 1] += carry;
+        }
+    }
+    int h = n_limbs - 1;
+    while (h >= 0 && d[h] == 0) --h;
+    if (h < 0) return 0.0;
+    if (h == n_limbs - 1 && d[h] >= digit_base) // beyond 2^1120: far outside the double range
+        return negative ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+    const int lead = h * limb_bits + (63 - std::countl_zero(static_cast<std::uint64_t>(d[h])));
+    auto bit = [&d](int i) -> std::uint64_t {
+        return (static_cast<std::uint64_t>(d[i >> 5]) >> (i & 31)) & 1U;
+    };
+    constexpr int min_ulp_bit = -1074 - bit0_exponent; // bit index of 2^-1074
+    const int ulp = std::max(lead - 52, min_ulp_bit);
+    std::uint64_t m = 0;
+    for (int i = lead; i >= ulp; --i) m = (m << 1) | bit(i);
+    bool round_bit = false;
+    bool sticky = false;
+    if (ulp > 0) {
+        round_bit = bit(ulp - 1) != 0;
+        const int below = ulp - 1; // bits [0, below) form the sticky part
+        const int full = below >> 5;
+        for (int k = 0; k < full && !sticky; ++k) sticky = d[k] != 0;
+        if (!sticky && (below & 31) != 0)
+            sticky = (static_cast<std::uint64_t>(d[full]) & ((std::uint64_t{1} << (below & 31)) - 1)) != 0;
+    }
+    if (round_bit && (sticky || (m & 1U) != 0)) ++m; // round to nearest, ties to even
+    const double r = std::ldexp(static_cast<double>(m), ulp + bit0_exponent);
+    return negative ? -r : r;
+}
+
+void exact_sum::serialize(std::vector<std::uint64_t>& out) const
+{
+    const auto d = normalized();
+    int first = 0;
+    while (first < n_limbs && d[first] == 0) ++first;
+    int last = n_limbs - 1;
+    while (last >= first && d[last] == 0) --last;
+    const int count = first > last ? 0 : last - first + 1;
+    out.push_back(special_);
+    out.push_back(static_cast<std::uint64_t>(count == 0 ? 0 : first));
+    out.push_back(static_cast<std::uint64_t>(count));
+    for (int k = 0; k < count; ++k) out.push_back(std::bit_cast<std::uint64_t>(d[first + k]));
+}
+
+exact_sum exact_sum::deserialize(std::span<const std::uint64_t>& in)
+{
+    exact_sum s;
+    const auto special = take(in, "exact_sum flags");
+    const auto first = take(in, "exact_sum first limb");
+    const auto count = take(in, "exact_sum limb count");
+    if (special > 7 || first > static_cast<std::uint64_t>(n_limbs) || count > n_limbs - first)
+        throw std::invalid_argument("statistics state: malformed exact_sum header");
+    s.special_ = static_cast<std::uint8_t>(special);
+    for (std::uint64_t k = 0; k < count; ++k) {
+        const auto v = std::bit_cast<std::int64_t>(take(in, "exact_sum limb"));
+        const bool top = first + k == static_cast<std::uint64_t>(n_limbs - 1);
+        if (!top && (v < 0 || v >= digit_base))
+            throw std::invalid_argument("statistics state: exact_sum digit out of range");
+        s.limb_[first + k] = v;
+    }
+    return s;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// quantile_sketch
+
+quantile_sketch::quantile_sketch(int precision_bits) : p_(precision_bits)
+{
+    if (precision_bits < 0 || precision_bits > max_precision_bits)
+        throw std::invalid_argument("quantile_sketch: precision_bits = " + std::to_string(precision_bits) +
+                                    " outside [0, " + std::to_string(max_precision_bits) + "]");
+}
+
+std::int64_t quantile_sketch::key_of(double magnitude) const noexcept
+{
+    return static_cast<std::int64_t>(std::bit_cast<std::uint64_t>(magnitude) >> (52 - p_));
+}
+
+double quantile_sketch::midpoint_of(std::int64_t key) const noexcept
+{
+    const int shift = 52 - p_;
+    const double lo = std::bit_cast<double>(static_cast<std::uint64_t>(key) << shift);
+    const double hi = std::bit_cast<double>(static_cast<std::uint64_t>(key + 1) << shift);
+    if (std::isinf(hi)) return lo; // top bucket of the double range; the caller clamps to max
+    return lo + 0.5 * (hi - lo);    // exact: p + 1 significant bits
+}
+
+double quantile_sketch::relative_accuracy() const noexcept { return std::ldexp(1.0, -(p_ + 1)); }
+
+void quantile_sketch::store::add(std::int64_t key, std::uint64_t n)
+{
+    if (counts.empty()) {
+        offset = key;
+        counts.assign(1, 0);
+    } else if (key < offset) {
+        const auto grow = static_cast<std::int64_t>(std::max<std::size_t>(16, counts.size() / 2));
+        const std::int64_t new_offset = key - grow;
+        counts.insert(counts.begin(), static_cast<std::size_t>(offset - new_offset), 0);
+        offset = new_offset;
+    } else if (key >= offset + static_cast<std::int64_t>(counts.size())) {
+        const auto grow = static_cast<std::int64_t>(std::max<std::size_t>(16, counts.size() / 2));
+        counts.resize(static_cast<std::size_t>(key - offset + 1 + grow), 0);
+    }
+    counts[static_cast<std::size_t>(key - offset)] += n;
+    total += n;
+}
+
+void quantile_sketch::store::merge(const store& other)
+{
+    if (other.total == 0) return;
+    std::size_t lo = 0;
+    while (other.counts[lo] == 0) ++lo;
+    std::size_t hi = other.counts.size() - 1;
+    while (other.counts[hi] == 0) --hi;
+    // Make room for the whole range first, then add bucket by bucket.
+    add(other.offset + static_cast<std::int64_t>(lo), 0);
+    add(other.offset + static_cast<std::int64_t>(hi), 0);
+    for (std::size_t i = lo; i <= hi; ++i)
+        counts[static_cast<std::size_t>(other.offset + static_cast<std::int64_t>(i) - offset)] += other.counts[i];
+    total += other.total;
+}
+
+bool quantile_sketch::store::same_as(const store& other) const noexcept
+{
+    if (total != other.total) return false;
+    if (total == 0) return true;
+    auto trimmed = [](const store& s) {
+        std::size_t lo = 0;
+        while (s.counts[lo] == 0) ++lo;
+        std::size_t hi = s.counts.size() - 1;
+        while (s.counts[hi] == 0) --hi;
+        return std::pair{lo, hi};
+    };
+    const auto [a0, a1] = trimmed(*this);
+    const auto [b0, b1] = trimmed(other);
+    if (offset + static_cast<std::int64_t>(a0) != other.offset + static_cast<std::int64_t>(b0) || a1 - a0 != b1 - b0)
+        return false;
+    return std::equal(counts.begin() + static_cast<std::ptrdiff_t>(a0),
+                      counts.begin() + static_cast<std::ptrdiff_t>(a1 + 1),
+                      other.counts.begin() + static_cast<std::ptrdiff_t>(b0));
+}
+
+void quantile_sketch::store::serialize(std::vector<std::uint64_t>& out) const
+{
+    if (total == 0) {
+        out.push_back(0);
+        out.push_back(0);
+        return;
+    }
+    std::size_t lo = 0;
+    while (counts[lo] == 0) ++lo;
+    std::size_t hi = counts.size() - 1;
+    while (counts[hi] == 0) --hi;
+    out.push_back(static_cast<std::uint64_t>(offset + static_cast<std::int64_t>(lo)));
+    out.push_back(hi - lo + 1);
+    out.insert(out.end(), counts.begin() + static_cast<std::ptrdiff_t>(lo),
+               counts.begin() + static_cast<std::ptrdiff_t>(hi + 1));
+}
+
+quantile_sketch::store quantile_sketch::store::deserialize(std::span<const std::uint64_t>& in)
+{
+    store s;
+    const auto first = take(in, "histogram offset");
+    const auto n = take(in, "histogram length");
+    if (n > (std::uint64_t{1} << 24) || n > in.size())
+        throw std::invalid_argument("statistics state: histogram length " + std::to_string(n) + " is not plausible");
+    if (n == 0) return s;
+    s.offset = static_cast<std::int64_t>(first);
+    s.counts.assign(in.begin(), in.begin() + static_cast<std::ptrdiff_t>(n));
+    in = in.subspan(n);
+    for (auto c : s.counts) s.total += c;
+    return s;
+}
+
+void quantile_sketch::add(double x) noexcept
+{
+    if (x == 0.0) {
+        ++zero_;
+    } else if (x > 0.0) {
+        // The store grows only when a new bucket is outside its window; allocation failure terminates.
+        pos_.add(key_of(x), 1);
+    } else {
+        neg_.add(key_of(-x), 1);
+    }
+}
+
+void quantile_sketch::merge(const quantile_sketch& other)
+{
+    if (other.p_ != p_)
+        throw std::invalid_argument("quantile_sketch::merge: precision_bits differ (" + std::to_string(p_) + " vs " +
+                                    std::to_string(other.p_) + ")");
+    zero_ += other.zero_;
+    neg_.merge(other.neg_);
+    pos_.merge(other.pos_);
+}
+
+double quantile_sketch::value_at_rank(std::uint64_t k) const noexcept
+{
+    if (k == 0 || k > count()) return nan_value();
+    std::uint64_t seen = 0;
+    // Negative values, most negative first: keys of |x| descending.
+    for (std::size_t i = neg_.counts.size(); i-- > 0;) {
+        seen += neg_.counts[i];
+        if (seen >= k) return -midpoint_of(neg_.offset + static_cast<std::int64_t>(i));
+    }
+    seen += zero_;
+    if (seen >= k) return 0.0;
+    for (std::size_t i = 0; i < pos_.counts.size(); ++i) {
+        seen += pos_.counts[i];
+        if (seen >= k) return midpoint_of(pos_.offset + static_cast<std::int64_t>(i));
+    }
+    return nan_value(); // unreachable: counts add up to count()
+}
+
+bool quantile_sketch::operator==(const quantile_sketch& other) const noexcept
+{
+    return p_ == other.p_ && zero_ == other.zero_ && neg_.same_as(other.neg_) && pos_.same_as(other.pos_);
+}
+
+void quantile_sketch::serialize(std::vector<std::uint64_t>& out) const
+{
+    out.push_back(static_cast<std::uint64_t>(p_));
+    out.push_back(zero_);
+    neg_.serialize(out);
+    pos_.serialize(out);
+}
+
+quantile_sketch quantile_sketch::deserialize(std::span<const std::uint64_t>& in)
+{
+    const auto p = take(in, "quantile precision");
+    if (p > static_cast<std::uint64_t>(max_precision_bits))
+        throw std::invalid_argument("statistics state: quantile precision " + std::to_string(p) + " out of range");
+    quantile_sketch s(static_cast<int>(p));
+    s.zero_ = take(in, "zero count");
+    s.neg_ = store::deserialize(in);
+    s.pos_ = store::deserialize(in);
+    return s;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// scalar_accumulator
+
+scalar_accumulator::scalar_accumulator(int precision_bits) : sketch_(precision_bits) {}
+
+void scalar_accumulator::add(double x) noexcept
+{
+    if (!std::isfinite(x)) {
+        ++nonfinite_;
+        return;
+    }
+    if (x == 0.0) x = 0.0; // -0.0 -> +0.0, so that min/max do not depend on the order of +-0
+    if (count_ == 0) {
+        min_ = x;
+        max_ = x;
+    } else {
+        min_ = std::min(min_, x);
+        max_ = std::max(max_, x);
+    }
+    ++count_;
+    sum_.add(x);
+    sumsq_.add(x * x);
+    sketch_.add(x);
+}
+
+void scalar_accumulator::add(std::span<const double> xs) noexcept
+{
+    for (double x : xs) add(x);
+}
+
+void scalar_accumulator::merge(const scalar_accumulator& other)
+{
+    if (other.precision_bits() != precision_bits())
+        throw std::invalid_argument("scalar_accumulator::merge: quantile precision_bits differ (" +
+                                    std::to_string(precision_bits()) + " vs " +
+                                    std::to_string(other.precision_bits()) + ")");
+    if (other.count_ > 0) {
+        if (count_ == 0) {
+            min_ = other.min_;
+            max_ = other.max_;
+        } else {
+            min_ = std::min(min_, other.min_);
+            max_ = std::max(max_, other.max_);
+        }
+    }
+    count_ += other.count_;
+    nonfinite_ += other.nonfinite_;
+    sum_.merge(other.sum_);
+    sumsq_.merge(other.sumsq_);
+    sketch_.merge(other.sketch_);
+}
+
+double scalar_accumulator::sum() const noexcept { return sum_.value(); }
+
+double scalar_accumulator::mean() const noexcept
+{
+    return count_ == 0 ? nan_value() : sum_.value() / static_cast<double>(count_);
+}
+
+double scalar_accumulator::rms() const noexcept
+{
+    return count_ == 0 ? nan_value() : std::sqrt(sumsq_.value() / static_cast<double>(count_));
+}
+
+double scalar_accumulator::min() const noexcept { return count_ == 0 ? nan_value() : min_; }
+double scalar_accumulator::max() const noexcept { return count_ == 0 ? nan_value() : max_; }
+
+double scalar_accumulator::quantile_ratio(std::uint64_t num, std::uint64_t den) const noexcept
+{
+    if (count_ == 0 || den == 0 || num > den) return nan_value();
+    const auto prod = static_cast<u128>(num) * count_;
+    auto k = static_cast<std::uint64_t>((prod + den - 1) / den); // ceil(num * n / den)
+    k = std::clamp<std::uint64_t>(k, 1, count_);
+    if (k == 1) return min_;
+    if (k == count_) return max_;
+    return std::clamp(sketch_.value_at_rank(k), min_, max_);
+}
+
+double scalar_accumulator::quantile(double q) const noexcept
+{
+    if (!(q >= 0.0 && q <= 1.0)) return nan_value();
+    constexpr std::uint64_t den = 1000000;
+    return quantile_ratio(static_cast<std::uint64_t>(std::llround(q * static_cast<double>(den))), den);
+}
+
+stat_summary scalar_accumulator::summary() const noexcept
+{
+    return {count_, mean(), rms(), min(), max(), quantile_ratio(50, 100), quantile_ratio(90, 100),
+            quantile_ratio(99, 100)};
+}
+
+bool scalar_accumulator::operator==(const scalar_accumulator& other) const noexcept
+{
+    if (count_ != other.count_ || nonfinite_ != other.nonfinite_) return false;
+    if (count_ > 0 && (std::bit_cast<std::uint64_t>(min_) != std::bit_cast<std::uint64_t>(other.min_) ||
+                       std::bit_cast<std::uint64_t>(max_) != std::bit_cast<std::uint64_t>(other.max_)))
+        return false;
+    return sum_ == other.sum_ && sumsq_ == other.sumsq_ && sketch_ == other.sketch_;
+}
+
+void scalar_accumulator::serialize(std::vector<std::uint64_t>& out) const
+{
+    out.push_back(count_);
+    out.push_back(nonfinite_);
+    out.push_back(count_ > 0 ? std::bit_cast<std::uint64_t>(min_) : 0);
+    out.push_back(count_ > 0 ? std::bit_cast<std::uint64_t>(max_) : 0);
+    sum_.serialize(out);
+    sumsq_.serialize(out);
+    sketch_.serialize(out);
+}
+
+scalar_accumulator scalar_accumulator::deserialize(std::span<const std::uint64_t>& in)
+{
+    const auto count = take(in, "count");
+    const auto nonfinite = take(in, "non-finite count");
+    const auto mn = std::bit_cast<double>(take(in, "min"));
+    const auto mx = std::bit_cast<double>(take(in, "max"));
+    auto sum = exact_sum::deserialize(in);
+    auto sumsq = exact_sum::deserialize(in);
+    auto sketch = quantile_sketch::deserialize(in);
+    if (sketch.count() != count)
+        throw std::invalid_argument("statistics state: histogram holds " + std::to_string(sketch.count()) +
+                                    " values, count says " + std::to_string(count));
+    scalar_accumulator a(sketch.precision_bits());
+    a.count_ = count;
+    a.nonfinite_ = nonfinite;
+    a.min_ = count > 0 ? mn : 0.0;
+    a.max_ = count > 0 ? mx : 0.0;
+    a.sum_ = sum;
+    a.sumsq_ = sumsq;
+    a.sketch_ = std::move(sketch);
+    return a;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// time_series_accumulator
+
+time_series_accumulator::time_series_accumulator(std::size_t n_times, int precision_bits)
+    : p_(precision_bits), acc_(n_times, scalar_accumulator(precision_bits))
+{
+}
+
+void time_series_accumulator::add_series(std::span<const double> series)
+{
+    if (series.size() != acc_.size())
+        throw std::invalid_argument("time_series_accumulator::add_series: series of " +
+                                    std::to_string(series.size()) + " values for " + std::to_string(acc_.size()) +
+                                    " time points");
+    for (std::size_t k = 0; k < acc_.size(); ++k) acc_[k].add(series[k]);
+}
+
+void time_series_accumulator::merge(const time_series_accumulator& other)
+{
+    if (other.acc_.size() != acc_.size() || other.p_ != p_)
+        throw std::invalid_argument("time_series_accumulator::merge: " + std::to_string(acc_.size()) +
+                                    " time points, precision " + std::to_string(p_) + " vs " +
+                                    std::to_string(other.acc_.size()) + ", precision " + std::to_string(other.p_));
+    for (std::size_t k = 0; k < acc_.size(); ++k) acc_[k].merge(other.acc_[k]);
+}
+
+std::vector<stat_summary> time_series_accumulator::summaries() const
+{
+    std::vector<stat_summary> out;
+    out.reserve(acc_.size());
+    for (const auto& a : acc_) out.push_back(a.summary());
+    return out;
+}
+
+bool time_series_accumulator::operator==(const time_series_accumulator& other) const noexcept
+{
+    return p_ == other.p_ && acc_ == other.acc_;
+}
+
+void time_series_accumulator::serialize(std::vector<std::uint64_t>& out) const
+{
+    out.push_back(static_cast<std::uint64_t>(p_));
+    out.push_back(acc_.size());
+    for (const auto& a : acc_) a.serialize(out);
+}
+
+time_series_accumulator time_series_accumulator::deserialize(std::span<const std::uint64_t>& in)
+{
+    const auto p = take(in, "series precision");
+    const auto n = take(in, "series length");
+    if (p > static_cast<std::uint64_t>(quantile_sketch::max_precision_bits) || n > in.size())
+        throw std::invalid_argument("statistics state: malformed time series header");
+    time_series_accumulator s;
+    s.p_ = static_cast<int>(p);
+    s.acc_.reserve(n);
+    for (std::uint64_t k = 0; k < n; ++k) {
+        s.acc_.push_back(scalar_accumulator::deserialize(in));
+        if (s.acc_.back().precision_bits() != s.p_)
+            throw std::invalid_argument("statistics state: time point precision differs from the series");
+    }
+    return s;
+}
+
+} // namespace relmc

@@ -1,0 +1,438 @@
+// Tests of relmc/engine/statistics.hpp: exact sums, bit-identical merging in any split and order, quantile
+// accuracy against exact order statistics, mean/RMS against a compensated long-double reference.
+#include "relmc/engine/statistics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <iostream>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+using relmc::exact_sum;
+using relmc::scalar_accumulator;
+using relmc::stat_summary;
+using relmc::time_series_accumulator;
+
+__extension__ typedef __int128 i128; // NOLINT(modernize-use-using): __extension__ silences -Wpedantic
+
+constexpr double u = 0x1p-53; // unit roundoff of double
+
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+// Bitwise equality of every field of two summaries (NaN == NaN when the bit patterns agree).
+void expect_bit_equal(const stat_summary& a, const stat_summary& b, const std::string& what)
+{
+    EXPECT_EQ(a.count, b.count) << what;
+    EXPECT_EQ(bits(a.mean), bits(b.mean)) << what << " mean " << a.mean << " vs " << b.mean;
+    EXPECT_EQ(bits(a.rms), bits(b.rms)) << what << " rms";
+    EXPECT_EQ(bits(a.min), bits(b.min)) << what << " min";
+    EXPECT_EQ(bits(a.max), bits(b.max)) << what << " max";
+    EXPECT_EQ(bits(a.p50), bits(b.p50)) << what << " p50";
+    EXPECT_EQ(bits(a.p90), bits(b.p90)) << what << " p90";
+    EXPECT_EQ(bits(a.p99), bits(b.p99)) << what << " p99";
+}
+
+// Distributions the statistics must handle. Values span 1e-12 .. 1e6, include exact zeros, ties, negatives.
+std::vector<double> make_data(const std::string& kind, std::size_t n, std::uint64_t seed)
+{
+    std::mt19937_64 rng(seed);
+    std::vector<double> x(n);
+    std::uniform_real_distribution<double> uni(0.0, 1.0);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    for (auto& v : x) {
+        if (kind == "uniform") {
+            v = uni(rng);
+        } else if (kind == "lognormal") {
+            v = std::exp(3.0 * gauss(rng));
+        } else if (kind == "log_uniform_1e-12_1e6") {
+            v = std::pow(10.0, -12.0 + 18.0 * uni(rng));
+        } else if (kind == "zeros_and_tiny") { // 30 % exact zeros, rest log-uniform over 1e-12 .. 1e6
+            v = uni(rng) < 0.3 ? 0.0 : std::pow(10.0, -12.0 + 18.0 * uni(rng));
+        } else if (kind == "normal_signed") {
+            v = 1e3 * gauss(rng);
+        } else if (kind == "ties") { // few distinct values: quantiles sit on ties
+            v = std::ldexp(1.0, static_cast<int>(rng() % 5)) * 0.1;
+        } else if (kind == "cancellation") { // huge values of both signs and tiny ones
+            const double r = uni(rng);
+            v = r < 0.4 ? 1e15 * (1.0 + uni(rng)) : (r < 0.8 ? -1e15 * (1.0 + uni(rng)) : 1e-9 * uni(rng));
+        } else {
+            throw std::invalid_argument(kind);
+        }
+    }
+    return x;
+}
+
+const std::vector<std::string> kinds = {"uniform", "lognormal", "log_uniform_1e-12_1e6", "zeros_and_tiny",
+                                        "normal_signed", "ties", "cancellation"};
+
+// ------------------------------------------------------------------------------------------------------
+// exact_sum
+
+TEST(ExactSum, CancellationIsExact)
+{
+    // 1e100 + 1 - 1e100 = 1 exactly; naive double summation gives 0.
+    exact_sum s;
+    s.add(1e100);
+    s.add(1.0);
+    s.add(-1e100);
+    EXPECT_EQ(s.value(), 1.0);
+    // Smallest subnormal and largest finite survive together: (max + min_sub) - max = min_sub exactly.
+    exact_sum t;
+    t.add(std::numeric_limits<double>::max());
+    t.add(std::numeric_limits<double>::denorm_min());
+    t.add(-std::numeric_limits<double>::max());
+    EXPECT_EQ(t.value(), std::numeric_limits<double>::denorm_min());
+}
+
+TEST(ExactSum, RoundsToNearestTiesToEven)
+{
+    // 1 + 2^-53 is exactly half-way between 1 and 1 + 2^-52: ties to even gives 1.
+    exact_sum a;
+    a.add(1.0);
+    a.add(0x1p-53);
+    EXPECT_EQ(a.value(), 1.0);
+    // A sticky bit far below breaks the tie upwards.
+    a.add(0x1p-200);
+    EXPECT_EQ(a.value(), std::nextafter(1.0, 2.0));
+    // (1 + 2^-52) + 2^-53 is a tie whose even neighbour is 1 + 2^-51.
+    exact_sum b;
+    b.add(1.0 + 0x1p-52);
+    b.add(0x1p-53);
+    EXPECT_EQ(b.value(), 1.0 + 0x1p-51);
+    // Negative values round symmetrically.
+    exact_sum c;
+    c.add(-1.0);
+    c.add(-0x1p-53);
+    EXPECT_EQ(c.value(), -1.0);
+}
+
+TEST(ExactSum, MatchesInt128Reference)
+{
+    // Values k * 2^-30 with |k| < 2^62: the exact sum is an int128 times 2^-30; (double)int128 rounds to nearest
+    // (GCC's __floattidf), so the superaccumulator must agree bit for bit.
+    std::mt19937_64 rng(7);
+    for (int trial = 0; trial < 20; ++trial) {
+        exact_sum s;
+        i128 ref = 0;
+        for (int i = 0; i < 5000; ++i) {
+            auto k = static_cast<std::int64_t>(rng() >> 2) * ((rng() & 1) ? 1 : -1);
+            k = static_cast<std::int64_t>(static_cast<double>(k)); // keep k representable as a double
+            ref += k;
+            s.add(std::ldexp(static_cast<double>(k), -30));
+        }
+        EXPECT_EQ(s.value(), std::ldexp(static_cast<double>(ref), -30)) << "trial " << trial;
+    }
+}
+
+TEST(ExactSum, SurvivesCarryPropagation)
+{
+    // More adds than the carry-propagation interval (2^20), of a value with all 53 mantissa bits set, so that
+    // every digit is large. Reference: the exact sum is n * x, and fl(n * x) is its correctly rounded value.
+    exact_sum s;
+    const double x = std::nextafter(2.0, 0.0);
+    const std::int64_t n = 3 * (std::int64_t{1} << 20) + 1000;
+    for (std::int64_t i = 0; i < n; ++i) s.add(x);
+    EXPECT_EQ(s.value(), static_cast<double>(n) * x);
+}
+
+TEST(ExactSum, NonFiniteFlags)
+{
+    exact_sum s;
+    s.add(1.0);
+    s.add(std::numeric_limits<double>::infinity());
+    EXPECT_EQ(s.value(), std::numeric_limits<double>::infinity());
+    s.add(-std::numeric_limits<double>::infinity());
+    EXPECT_TRUE(std::isnan(s.value()));
+}
+
+TEST(ExactSum, SerializationRoundTrip)
+{
+    exact_sum s;
+    for (double v : make_data("cancellation", 1000, 3)) s.add(v);
+    std::vector<std::uint64_t> w;
+    s.serialize(w);
+    std::span<const std::uint64_t> in(w);
+    const auto r = exact_sum::deserialize(in);
+    EXPECT_TRUE(in.empty());
+    EXPECT_TRUE(r == s);
+    EXPECT_EQ(bits(r.value()), bits(s.value()));
+}
+
+// ------------------------------------------------------------------------------------------------------
+// Reproducibility: any split, any merge order -> bit-identical state and summaries.
+
+scalar_accumulator accumulate_split(const std::vector<double>& x, std::uint64_t seed, int precision)
+{
+    std::mt19937_64 rng(seed);
+    // Random chunk boundaries.
+    std::vector<std::size_t> cuts{0, x.size()};
+    const std::size_t n_cuts = 1 + rng() % 40;
+    for (std::size_t i = 0; i < n_cuts; ++i) cuts.push_back(rng() % (x.size() + 1));
+    std::sort(cuts.begin(), cuts.end());
+    std::vector<scalar_accumulator> parts;
+    for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
+        scalar_accumulator a(precision);
+        // Within a chunk the order is also shuffled.
+        std::vector<double> chunk(x.begin() + static_cast<std::ptrdiff_t>(cuts[c]),
+                                  x.begin() + static_cast<std::ptrdiff_t>(cuts[c + 1]));
+        std::shuffle(chunk.begin(), chunk.end(), rng);
+        a.add(chunk);
+        parts.push_back(std::move(a));
+    }
+    // Merge random pairs until one is left (a random merge tree).
+    while (parts.size() > 1) {
+        const std::size_t i = rng() % parts.size();
+        std::size_t j = rng() % (parts.size() - 1);
+        if (j >= i) ++j;
+        parts[i].merge(parts[j]);
+        parts.erase(parts.begin() + static_cast<std::ptrdiff_t>(j));
+    }
+    return parts.front();
+}
+
+TEST(ScalarAccumulator, MergeOrderAndSplitGiveBitIdenticalResults)
+{
+    for (const auto& kind : kinds) {
+        const auto x = make_data(kind, 20000, 11);
+        scalar_accumulator ref;
+        ref.add(x);
+        std::vector<std::uint64_t> ref_words;
+        ref.serialize(ref_words);
+        for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+            const auto a = accumulate_split(x, seed, relmc::quantile_sketch::default_precision_bits);
+            EXPECT_TRUE(a == ref) << kind << " seed " << seed;
+            std::vector<std::uint64_t> words;
+            a.serialize(words);
+            EXPECT_EQ(words, ref_words) << kind << " seed " << seed;
+            expect_bit_equal(a.summary(), ref.summary(), kind + " seed " + std::to_string(seed));
+        }
+    }
+}
+
+TEST(ScalarAccumulator, NaiveSummationWouldNotBeReproducible)
+{
+    // Guard that the reproducibility test above is meaningful: on the cancellation data, plain double sums in
+    // two different orders differ, while the exact sums agree.
+    auto x = make_data("cancellation", 20000, 11);
+    const double s1 = std::accumulate(x.begin(), x.end(), 0.0);
+    std::reverse(x.begin(), x.end());
+    const double s2 = std::accumulate(x.begin(), x.end(), 0.0);
+    EXPECT_NE(bits(s1), bits(s2));
+    scalar_accumulator a;
+    scalar_accumulator b;
+    a.add(x);
+    std::reverse(x.begin(), x.end());
+    b.add(x);
+    EXPECT_EQ(bits(a.sum()), bits(b.sum()));
+}
+
+TEST(ScalarAccumulator, SignedZeroDoesNotDependOnOrder)
+{
+    scalar_accumulator a;
+    scalar_accumulator b;
+    a.add(-0.0);
+    a.add(0.0);
+    b.add(0.0);
+    b.add(-0.0);
+    EXPECT_EQ(bits(a.min()), bits(b.min()));
+    EXPECT_EQ(bits(a.max()), bits(0.0));
+}
+
+TEST(ScalarAccumulator, NonFiniteValuesAreCountedApart)
+{
+    scalar_accumulator a;
+    a.add(1.0);
+    a.add(std::numeric_limits<double>::quiet_NaN());
+    a.add(std::numeric_limits<double>::infinity());
+    a.add(3.0);
+    EXPECT_EQ(a.count(), 2U);
+    EXPECT_EQ(a.nonfinite_count(), 2U);
+    EXPECT_EQ(a.mean(), 2.0);
+    EXPECT_EQ(a.max(), 3.0);
+    scalar_accumulator empty;
+    EXPECT_TRUE(std::isnan(empty.mean()));
+    EXPECT_TRUE(std::isnan(empty.quantile(0.5)));
+}
+
+TEST(ScalarAccumulator, MergeRejectsDifferentPrecision)
+{
+    scalar_accumulator a(7);
+    scalar_accumulator b(5);
+    EXPECT_THROW(a.merge(b), std::invalid_argument);
+}
+
+// ------------------------------------------------------------------------------------------------------
+// Accuracy
+
+// Neumaier-compensated long-double sum: error <= 2 u_ld |S| + O(n u_ld^2) sum|x|, u_ld = 2^-64; far below the
+// double-precision tolerance used below for the data sets here.
+long double neumaier(const std::vector<double>& x, bool squares)
+{
+    long double s = 0;
+    long double c = 0;
+    for (double v : x) {
+        const long double t = squares ? static_cast<long double>(v) * v : static_cast<long double>(v);
+        const long double y = s + t;
+        c += std::fabs(s) >= std::fabs(t) ? (s - y) + t : (t - y) + s;
+        s = y;
+    }
+    return s + c;
+}
+
+TEST(ScalarAccumulator, MeanAndRmsAgainstLongDoubleReference)
+{
+    double worst_mean = 0; // observed relative errors, in units of u
+    double worst_rms = 0;
+    for (const auto& kind : kinds) {
+        const auto x = make_data(kind, 50000, 5);
+        scalar_accumulator a;
+        a.add(x);
+        const long double n = static_cast<long double>(x.size());
+        const long double mean_ref = neumaier(x, false) / n;
+        // The reference for rms sums exact squares; the accumulator sums squares rounded to double (relative
+        // error <= u each, all positive), then divides (u) and takes sqrt (u/2 + half the relative error).
+        const long double rms_ref = std::sqrt(neumaier(x, true) / n);
+        // mean = fl(fl(S)/n): <= 2 u relative to the exact mean. For the cancellation data the exact mean is
+        // small relative to the terms; the bound is relative to the exact value all the same, because S is exact.
+        const double tol_mean = 2.0 * u * static_cast<double>(std::fabs(mean_ref)) + 1e-300;
+        EXPECT_NEAR(a.mean(), static_cast<double>(mean_ref), tol_mean) << kind;
+        // rms: (u from squares + u division)/2 + u sqrt = 2 u.
+        const double tol_rms = 2.0 * u * static_cast<double>(rms_ref);
+        EXPECT_NEAR(a.rms(), static_cast<double>(rms_ref), tol_rms) << kind;
+        worst_mean = std::max(worst_mean, static_cast<double>(std::fabs(a.mean() - mean_ref) / std::fabs(mean_ref)) / u);
+        worst_rms = std::max(worst_rms, static_cast<double>(std::fabs(a.rms() - rms_ref) / rms_ref) / u);
+        const auto [mn, mx] = std::minmax_element(x.begin(), x.end());
+        EXPECT_EQ(a.min(), *mn == 0.0 ? 0.0 : *mn) << kind;
+        EXPECT_EQ(a.max(), *mx) << kind;
+        EXPECT_EQ(a.count(), x.size());
+    }
+    std::cout << "worst relative error: mean " << worst_mean << " u, rms " << worst_rms << " u (bound 2 u)\n";
+}
+
+TEST(ScalarAccumulator, QuantilesWithinStatedRelativeAccuracy)
+{
+    for (int precision : {7, 4, 10}) {
+        double worst = 0; // observed max relative error
+
+        for (const auto& kind : kinds) {
+            for (std::size_t n : {1UL, 2UL, 7UL, 100UL, 30001UL}) {
+                const auto x = make_data(kind, n, 17 + n);
+                scalar_accumulator a(precision);
+                a.add(x);
+                auto sorted = x;
+                for (auto& v : sorted)
+                    if (v == 0.0) v = 0.0;
+                std::sort(sorted.begin(), sorted.end());
+                const double bound = std::ldexp(1.0, -(precision + 1)); // stated: 2^-(p+1)
+                EXPECT_EQ(a.quantile_relative_accuracy(), bound);
+                for (double q : {0.0, 0.01, 0.1, 0.25, 0.5, 0.9, 0.99, 0.999, 1.0}) {
+                    // Exact order statistic, rank k = ceil(q n) clamped to [1, n], computed in integers from
+                    // q in millionths.
+                    const auto qm = static_cast<std::uint64_t>(std::llround(q * 1e6));
+                    std::uint64_t k = (qm * n + 999999) / 1000000;
+                    k = std::clamp<std::uint64_t>(k, 1, n);
+                    const double exact = sorted[k - 1];
+                    const double est = a.quantile(q);
+                    if (exact != 0.0) worst = std::max(worst, std::fabs(est - exact) / std::fabs(exact));
+                    if (exact == 0.0) {
+                        EXPECT_EQ(est, 0.0) << kind << " q=" << q << " n=" << n;
+                    } else {
+                        EXPECT_LE(std::fabs(est - exact), bound * std::fabs(exact))
+                            << kind << " q=" << q << " n=" << n << " p=" << precision << " exact=" << exact
+                            << " est=" << est;
+                    }
+                    if (k == 1 || k == n) {
+                        EXPECT_EQ(est, exact) << "min/max are exact";
+                    }
+                }
+            }
+        }
+        std::cout << "precision " << precision << ": worst quantile relative error " << worst << " (bound "
+                  << std::ldexp(1.0, -(precision + 1)) << ")\n";
+    }
+}
+
+TEST(ScalarAccumulator, QuantileRankConvention)
+{
+    // 10 values 1..10: p90 is the 9th (k = ceil(0.9 * 10) = 9, although 0.9 * 10 in exact arithmetic on the
+    // double 0.9 is slightly above 9), p50 the 5th, p99 the 10th = max (exact). Inner ranks carry the
+    // sketch's relative error bound.
+    scalar_accumulator a;
+    for (int i = 10; i >= 1; --i) a.add(static_cast<double>(i));
+    const double b = a.quantile_relative_accuracy();
+    EXPECT_NEAR(a.quantile(0.9), 9.0, 9.0 * b);
+    EXPECT_NEAR(a.quantile(0.5), 5.0, 5.0 * b);
+    EXPECT_EQ(a.quantile(0.99), 10.0);
+    EXPECT_EQ(a.quantile(0.0), 1.0);
+    const auto s = a.summary();
+    EXPECT_EQ(bits(s.p90), bits(a.quantile(0.9)));
+}
+
+// ------------------------------------------------------------------------------------------------------
+// Time series
+
+TEST(TimeSeriesAccumulator, SplitAndMergeOrderGiveIdenticalState)
+{
+    const std::size_t n_times = 16;
+    const std::size_t n_samples = 3000;
+    std::mt19937_64 rng(99);
+    std::lognormal_distribution<double> ln(0.0, 2.0);
+    std::vector<std::vector<double>> series(n_samples, std::vector<double>(n_times));
+    for (auto& s : series)
+        for (std::size_t k = 0; k < n_times; ++k) s[k] = (k == 0 ? 0.0 : ln(rng) * static_cast<double>(k));
+
+    time_series_accumulator ref(n_times);
+    for (const auto& s : series) ref.add_series(s);
+
+    // Chunks of 256 samples merged in reverse order, and the samples of each chunk in reverse order.
+    const std::size_t chunk = 256;
+    std::vector<time_series_accumulator> parts;
+    for (std::size_t c = 0; c * chunk < n_samples; ++c) {
+        time_series_accumulator p(n_times);
+        for (std::size_t i = std::min(n_samples, (c + 1) * chunk); i-- > c * chunk;) p.add_series(series[i]);
+        parts.push_back(std::move(p));
+    }
+    time_series_accumulator merged(n_times);
+    for (std::size_t c = parts.size(); c-- > 0;) merged.merge(parts[c]);
+    EXPECT_TRUE(merged == ref);
+
+    const auto a = merged.summaries();
+    const auto b = ref.summaries();
+    ASSERT_EQ(a.size(), n_times);
+    for (std::size_t k = 0; k < n_times; ++k) expect_bit_equal(a[k], b[k], "time " + std::to_string(k));
+    EXPECT_EQ(a[0].p99, 0.0); // all zeros at t = 0
+    EXPECT_EQ(a[3].count, n_samples);
+
+    std::vector<std::uint64_t> w;
+    merged.serialize(w);
+    std::span<const std::uint64_t> in(w);
+    const auto back = time_series_accumulator::deserialize(in);
+    EXPECT_TRUE(in.empty());
+    EXPECT_TRUE(back == ref);
+
+    time_series_accumulator wrong(n_times + 1);
+    EXPECT_THROW(wrong.merge(ref), std::invalid_argument);
+    EXPECT_THROW(wrong.add_series(series[0]), std::invalid_argument);
+}
+
+TEST(TimeSeriesAccumulator, DeserializeRejectsTruncatedState)
+{
+    time_series_accumulator t(4);
+    t.add_series(std::vector<double>{1.0, 2.0, 3.0, 4.0});
+    std::vector<std::uint64_t> w;
+    t.serialize(w);
+    w.pop_back();
+    std::span<const std::uint64_t> in(w);
+    EXPECT_THROW((void)time_series_accumulator::deserialize(in), std::invalid_argument);
+}
+
+} // namespace
