@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -70,7 +71,12 @@ std::optional<std::string> display(const toml::node& n)
         const double d = v->get();
         if (std::isnan(d)) return std::string("nan");
         if (std::isinf(d)) return std::string(d > 0 ? "inf" : "-inf");
-        return fmt::format("{}", d);
+        // Shortest %g form that reads back to the same double: 1.2, 7e+06, -3.986e+14.
+        for (int prec = 1; prec < 17; ++prec) {
+            std::string t = fmt::format("{:.{}g}", d, prec);
+            if (std::strtod(t.c_str(), nullptr) == d) return t;
+        }
+        return fmt::format("{:.17g}", d);
     }
     if (const auto* v = n.as_string()) return fmt::format("\"{}\"", v->get());
     if (const auto* v = n.as_boolean()) return std::string(v->get() ? "true" : "false");
