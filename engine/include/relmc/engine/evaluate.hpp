@@ -1,0 +1,104 @@
+// Evaluation of one chunk of study samples: initialization by every rule, truth propagation in batches, every
+// model's prediction from the same initialized state, per-sample error and drift metrics, and mergeable
+// cross-sample statistics.
+//
+// Reproducibility. Truth integrates `truth_batch_lanes` samples as one system with a shared step size, so a
+// sample's truth depends (within tolerance) on the samples it is batched with. Batches are therefore fixed by
+// the sample index alone: samples [b L, (b + 1) L) of one rule form batch b, with L = truth_batch_lanes, and
+// chunks are whole numbers of batches. Thread count, chunk size and how a run is split or resumed then never
+// change a result bit. Statistics are exact-sum / fixed-bucket accumulators (statistics.hpp): merging chunks in
+// any order gives the same bits.
+//
+// Time axis. A study's grid is either explicit times [s] (the same for every sample), or `orbits` x
+// `points_per_orbit` steps of the sample's own chief period: then every sample has the same number of grid
+// points, and point k is the same phase k / points_per_orbit [orbits] for all samples, whatever their period.
+// Error-vs-time statistics are indexed by grid point k.
+#pragma once
+
+#include "relmc/engine/statistics.hpp"
+#include "relmc/engine/study.hpp"
+#include "relmc/engine/truth.hpp"
+#include "relmc/kernels/drift_metrics.hpp"
+#include "relmc/kernels/error_metrics.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace relmc {
+
+inline constexpr std::size_t truth_batch_lanes = 16; //!< [-] samples per truth system (see header comment)
+
+// Per-sample error of one model against truth.
+struct model_error_row {
+    error_summary position;            //!< [m] |r_model - r_truth| over the grid
+    error_summary position_normalized; //!< [-] the same divided by the initial separation |rho_0|
+    error_summary velocity;            //!< [m/s] |v_model - v_truth| (rotating-frame rates)
+    error_summary velocity_normalized; //!< [1/s] the same divided by |rho_0|
+};
+
+// Per-sample truth outcome for one rule.
+struct rule_sample_row {
+    std::uint64_t sample = 0;          //!< [-] global sample index
+    truth_status status = truth_status::ok;
+    double t_stop = 0;                 //!< [s] see truth_batch_result::t_stop
+    state6 rel0_H = state6::Zero();    //!< [m, m/s] initialized deputy state, rotating-frame rate
+    state6 rel0_w_H = state6::Zero();  //!< [m, m/s] the same with the inertial-difference velocity
+    double separation0 = 0;            //!< [m] |rho_0|
+    drift_metrics drift;               //!< formation drift under truth
+};
+
+// Statistics of one (rule, model) pair.
+struct model_statistics {
+    time_series_accumulator position_vs_time; //!< [m] position error at each grid point
+    std::array<scalar_accumulator, 4> position; //!< [m]: max, rms, final, and normalized max [-]
+    std::array<scalar_accumulator, 4> velocity; //!< [m/s]: max, rms, final, and normalized max [1/s]
+};
+
+// Statistics of one rule's truth drift.
+struct drift_statistics {
+    std::array<scalar_accumulator, 5> rates; //!< d_raan, d_arglat, d_mean_anomaly [rad/rev], along-track,
+                                             //!< max-separation growth [m/rev]
+};
+
+// Trajectory of one sample for one rule: truth and every model, relative state (rotating rate) per grid point.
+struct sample_trajectory {
+    std::uint64_t sample = 0;
+    std::vector<double> t;                  //!< [s]
+    std::vector<state6> truth;              //!< [m, m/s]
+    std::vector<std::vector<state6>> model; //!< [model][k], [m, m/s]
+};
+
+// Everything a chunk produces. Index order: rules r (study.rules order), models m (study.models order).
+struct chunk_result {
+    std::uint64_t first = 0; //!< [-] first sample index
+    std::uint64_t count = 0; //!< [-] samples in the chunk
+    std::vector<std::vector<rule_sample_row>> rule_rows;               //!< [r][sample in chunk]
+    std::vector<std::vector<std::vector<model_error_row>>> model_rows; //!< [r][m][sample in chunk]
+    std::vector<std::vector<model_statistics>> model_stats;            //!< [r][m]
+    std::vector<drift_statistics> drift_stats;                         //!< [r]
+    std::vector<std::vector<sample_trajectory>> trajectories;          //!< [r][kept sample]
+    truth_stats work;                                                  //!< integrator work of the chunk
+};
+
+// Number of grid points every sample has (see header comment).
+[[nodiscard]] std::size_t grid_points(const study& st) noexcept;
+// Grid axis for output: explicit times [s], or the phase k / points_per_orbit [orbits].
+[[nodiscard]] std::vector<double> grid_axis(const study& st);
+[[nodiscard]] bool grid_in_orbits(const study& st) noexcept;
+
+// Empty statistics shaped for the study (for merging into).
+[[nodiscard]] std::vector<std::vector<model_statistics>> empty_model_statistics(const study& st);
+[[nodiscard]] std::vector<drift_statistics> empty_drift_statistics(const study& st);
+void merge_into(std::vector<std::vector<model_statistics>>& into, const std::vector<std::vector<model_statistics>>& from);
+void merge_into(std::vector<drift_statistics>& into, const std::vector<drift_statistics>& from);
+
+// The force model the study's [truth] section asks for.
+[[nodiscard]] force_model study_forces(const study& st);
+[[nodiscard]] truth_options study_truth_options(const study& st);
+
+// Evaluate samples [first, first + count). first and count must be multiples of truth_batch_lanes, except that
+// the chunk may end at the study's last sample. `prop` must have been made with study_forces / study_truth_options.
+[[nodiscard]] chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t count,
+                                          truth_propagator& prop);
+
+} // namespace relmc

@@ -1,0 +1,65 @@
+// The run loop of `relmc run`: chunks of samples over OpenMP threads, each thread with its own truth propagator,
+// completed chunks handed to a sink (the HDF5 result file) in completion order under one lock, statistics merged
+// exactly, progress on stderr, and a clean stop after the current chunks on SIGINT / SIGTERM.
+//
+// Chunks are fixed by the sample index: chunk j holds samples [j C, min((j + 1) C, N)) with C = chunk_samples
+// (a multiple of truth_batch_lanes). A resumed run skips the chunks its sink reports as complete. See
+// evaluate.hpp for why results do not depend on threads, chunk size or resumption.
+#pragma once
+
+#include "relmc/engine/evaluate.hpp"
+#include "relmc/engine/study.hpp"
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+namespace relmc {
+
+// Where completed chunks go. Calls come from one thread at a time.
+class chunk_sink {
+public:
+    virtual ~chunk_sink() = default;
+    // Chunks already complete (a resumed run): flags per chunk index, or empty when none.
+    [[nodiscard]] virtual std::vector<bool> completed_chunks(std::uint64_t n_chunks) = 0;
+    // Statistics of the chunks already complete, to merge with the new ones (resumed runs).
+    virtual void previous_statistics(std::vector<std::vector<model_statistics>>& models,
+                                     std::vector<drift_statistics>& drift) = 0;
+    virtual void write_chunk(std::uint64_t chunk_index, const chunk_result& chunk) = 0;
+    // After the last chunk (also after an interruption: complete = false).
+    virtual void finish(const std::vector<std::vector<model_statistics>>& models,
+                        const std::vector<drift_statistics>& drift, bool complete) = 0;
+};
+
+struct run_options {
+    int threads = 0;                     //!< [-] OpenMP threads; <= 0: all cores
+    std::uint64_t chunk_samples = 256;   //!< [-] samples per chunk, rounded up to a multiple of truth_batch_lanes
+    bool progress = true;                //!< [-] progress on stderr
+};
+
+struct run_report {
+    std::uint64_t samples_total = 0;
+    std::uint64_t samples_done = 0;   //!< [-] including chunks done by earlier (resumed) runs
+    std::uint64_t samples_this_run = 0;
+    std::uint64_t chunks_total = 0;
+    bool interrupted = false;
+    double seconds = 0;               //!< [s] wall time of this run
+    int threads = 0;
+    truth_stats work;                 //!< integrator work of this run
+    std::vector<std::vector<model_statistics>> model_stats; //!< [rule][model], all complete chunks
+    std::vector<drift_statistics> drift_stats;              //!< [rule]
+};
+
+// The stop flag the signal handlers set (install_stop_handlers). A run checks it before each chunk.
+[[nodiscard]] std::atomic<bool>& stop_requested() noexcept;
+// SIGINT and SIGTERM set stop_requested(); a second signal ends the process at once (exit code 130). Completed
+// chunks are already on disk either way.
+void install_stop_handlers();
+
+[[nodiscard]] run_report run_study(const study& st, const run_options& opt, chunk_sink& sink);
+
+// The end-of-run table: per rule and model, median / p90 / max of the per-sample maximum position error, and
+// per rule the median drift rates.
+[[nodiscard]] std::string summary_table(const study& st, const run_report& report);
+
+} // namespace relmc

@@ -1,0 +1,250 @@
+#include "relmc/engine/evaluate.hpp"
+
+#include "relmc/engine/sampling.hpp"
+#include "relmc/kernels/lvlh.hpp"
+#include "relmc/kernels/models.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace relmc {
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+drift_metrics nan_drift()
+{
+    drift_metrics d;
+    d.d_raan_first = d.d_raan_rate = d.d_arglat_first = d.d_arglat_rate = nan;
+    d.d_mean_anomaly_first = d.d_mean_anomaly_rate = d.along_track_rate = d.max_separation_rate = nan;
+    return d;
+}
+
+// Drift of one lane from the truth outputs idx[k] (k over the lane's own grid t).
+drift_metrics lane_drift(const constants& c, const truth_batch_result& tr, std::size_t lane,
+                         std::span<const std::size_t> idx, std::span<const double> t, double period)
+{
+    std::vector<element_differences> diffs(idx.size());
+    std::vector<vec3> r(idx.size());
+    element_differences prev{0.0, 0.0, 0.0};
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+        const state6 chief = tr.lane(tr.chief_N, idx[k], lane);
+        const state6 deputy = chief + tr.lane(tr.rel_N, idx[k], lane);
+        prev = diffs[k] = element_difference(elements_from_cartesian(chief, c.mu),
+                                             elements_from_cartesian(deputy, c.mu), prev);
+        r[k] = tr.lane(tr.rel_H, idx[k], lane).head<3>();
+    }
+    return compute_drift_metrics(t, diffs, r, period);
+}
+
+} // namespace
+
+std::size_t grid_points(const study& st) noexcept
+{
+    return st.time.explicit_times ? st.time.t_s.size()
+                                  : static_cast<std::size_t>(st.time.orbits * st.time.points_per_orbit + 1);
+}
+
+bool grid_in_orbits(const study& st) noexcept { return !st.time.explicit_times; }
+
+std::vector<double> grid_axis(const study& st)
+{
+    if (st.time.explicit_times) return st.time.t_s;
+    std::vector<double> x(grid_points(st));
+    for (std::size_t k = 0; k < x.size(); ++k)
+        x[k] = static_cast<double>(k) / static_cast<double>(st.time.points_per_orbit);
+    return x;
+}
+
+std::vector<std::vector<model_statistics>> empty_model_statistics(const study& st)
+{
+    const std::size_t K = grid_points(st);
+    std::vector<std::vector<model_statistics>> s(st.rules.size());
+    for (auto& per_rule : s) {
+        per_rule.resize(st.models.size());
+        for (auto& m : per_rule) m.position_vs_time = time_series_accumulator(K);
+    }
+    return s;
+}
+
+std::vector<drift_statistics> empty_drift_statistics(const study& st) { return std::vector<drift_statistics>(st.rules.size()); }
+
+void merge_into(std::vector<std::vector<model_statistics>>& into, const std::vector<std::vector<model_statistics>>& from)
+{
+    for (std::size_t r = 0; r < into.size(); ++r)
+        for (std::size_t m = 0; m < into[r].size(); ++m) {
+            into[r][m].position_vs_time.merge(from[r][m].position_vs_time);
+            for (std::size_t j = 0; j < 4; ++j) {
+                into[r][m].position[j].merge(from[r][m].position[j]);
+                into[r][m].velocity[j].merge(from[r][m].velocity[j]);
+            }
+        }
+}
+
+void merge_into(std::vector<drift_statistics>& into, const std::vector<drift_statistics>& from)
+{
+    for (std::size_t r = 0; r < into.size(); ++r)
+        for (std::size_t j = 0; j < into[r].rates.size(); ++j) into[r].rates[j].merge(from[r].rates[j]);
+}
+
+force_model study_forces(const study& st)
+{
+    force_model fm;
+    fm.two_body = st.truth.two_body;
+    fm.j2 = st.truth.j2;
+    fm.moon = st.truth.moon;
+    fm.moon_params = st.truth.moon_params;
+    return fm;
+}
+
+truth_options study_truth_options(const study& st)
+{
+    truth_options o;
+    o.tol.rtol = st.truth.rtol;
+    o.tol.atol_pos = st.truth.atol_m;
+    // Velocity floor: the position floor times a LEO mean motion (1e-3 rad/s), so both floors matter alike.
+    o.tol.atol_vel = st.truth.atol_m * 1e-3;
+    return o;
+}
+
+chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t count, truth_propagator& prop)
+{
+    const constants& c = st.consts;
+    const std::size_t R = st.rules.size();
+    const std::size_t M = st.models.size();
+    const std::size_t K = grid_points(st);
+
+    chunk_result out;
+    out.first = first;
+    out.count = count;
+    out.rule_rows.assign(R, std::vector<rule_sample_row>(count));
+    out.model_rows.assign(R, std::vector<std::vector<model_error_row>>(M, std::vector<model_error_row>(count)));
+    out.model_stats = empty_model_statistics(st);
+    out.drift_stats = empty_drift_statistics(st);
+    out.trajectories.resize(R);
+
+    std::vector<sample_values> samples(count);
+    draw_samples(st, first, samples);
+
+    truth_batch_result tr;
+    std::vector<double> chief_soa, rel_soa, pred_soa;
+    std::vector<double> pos_err(K), vel_err(K);
+
+    for (std::size_t r = 0; r < R; ++r) {
+        const rule_id rule = st.rules[r];
+        for (std::size_t b0 = 0; b0 < count; b0 += truth_batch_lanes) {
+            const std::size_t B = std::min<std::size_t>(truth_batch_lanes, count - b0);
+            chief_soa.assign(6 * B, 0.0);
+            rel_soa.assign(6 * B, 0.0);
+            const soa_view chief_v{chief_soa, B};
+            const soa_view rel_v{rel_soa, B};
+            std::vector<std::vector<double>> lane_t(B);
+            bool same_grid = true;
+            for (std::size_t i = 0; i < B; ++i) {
+                const sample_values& s = samples[b0 + i];
+                set_lane_elements(chief_v, i, s.chief);
+                set_lane6(rel_v, i, initialize(rule, c, s.chief, deputy_state_rotating(s, c), s.rule));
+                lane_t[i] = output_times(st, s);
+                same_grid = same_grid && lane_t[i] == lane_t[0];
+            }
+            // Lanes with different grids (different chief periods) share one integration on the union of grids.
+            std::vector<double> t_all;
+            if (same_grid) {
+                t_all = lane_t[0];
+            } else {
+                for (const auto& t : lane_t) t_all.insert(t_all.end(), t.begin(), t.end());
+                std::sort(t_all.begin(), t_all.end());
+                t_all.erase(std::unique(t_all.begin(), t_all.end()), t_all.end());
+            }
+            prop.propagate(soa_cview(chief_v), soa_cview(rel_v), t_all, tr);
+            out.work.steps += tr.stats.steps;
+            out.work.rhs_evals += tr.stats.rhs_evals;
+            out.work.err_fails += tr.stats.err_fails;
+            out.work.restarts += tr.stats.restarts;
+            out.work.systems += tr.stats.systems;
+            out.work.lane_steps += tr.stats.lane_steps;
+
+            // Model predictions: one batch call per grid point when the lanes share the grid.
+            std::vector<std::vector<std::vector<state6>>> pred(M, std::vector<std::vector<state6>>(B));
+            for (std::size_t m = 0; m < M; ++m) {
+                for (auto& p : pred[m]) p.resize(K);
+                if (same_grid) {
+                    pred_soa.assign(6 * B, 0.0);
+                    const soa_view pv{pred_soa, B};
+                    for (std::size_t k = 0; k < K; ++k) {
+                        predict_batch(st.models[m], c, chief_v, rel_v, t_all[k], pv);
+                        for (std::size_t i = 0; i < B; ++i) pred[m][i][k] = lane6(pv, i);
+                    }
+                } else {
+                    for (std::size_t i = 0; i < B; ++i)
+                        for (std::size_t k = 0; k < K; ++k)
+                            pred[m][i][k] = predict(st.models[m], c, samples[b0 + i].chief, lane6(rel_v, i), lane_t[i][k]);
+                }
+            }
+
+            for (std::size_t i = 0; i < B; ++i) {
+                const sample_values& s = samples[b0 + i];
+                std::vector<std::size_t> idx(K);
+                for (std::size_t k = 0; k < K; ++k)
+                    idx[k] = same_grid ? k
+                                       : static_cast<std::size_t>(
+                                             std::lower_bound(t_all.begin(), t_all.end(), lane_t[i][k]) - t_all.begin());
+                rule_sample_row& row = out.rule_rows[r][b0 + i];
+                row.sample = s.index;
+                row.status = tr.status[i];
+                row.t_stop = tr.t_stop[i];
+                row.rel0_H = lane6(rel_v, i);
+                row.rel0_w_H = convert_velocity(row.rel0_H, velocity_frame::rotating, velocity_frame::inertial,
+                                                lvlh_from_elements(s.chief, c.mu).omega_HN_H);
+                row.separation0 = row.rel0_H.head<3>().norm();
+                const double period = two_pi / mean_motion(s.chief.a, c.mu);
+                row.drift = row.status == truth_status::ok ? lane_drift(c, tr, i, idx, lane_t[i], period) : nan_drift();
+                drift_statistics& ds = out.drift_stats[r];
+                ds.rates[0].add(row.drift.d_raan_rate);
+                ds.rates[1].add(row.drift.d_arglat_rate);
+                ds.rates[2].add(row.drift.d_mean_anomaly_rate);
+                ds.rates[3].add(row.drift.along_track_rate);
+                ds.rates[4].add(row.drift.max_separation_rate);
+
+                const bool keep = s.index < st.output.trajectories;
+                sample_trajectory traj;
+                if (keep) {
+                    traj.sample = s.index;
+                    traj.t = lane_t[i];
+                    traj.truth.resize(K);
+                    for (std::size_t k = 0; k < K; ++k) traj.truth[k] = tr.lane(tr.rel_H, idx[k], i);
+                }
+                for (std::size_t m = 0; m < M; ++m) {
+                    for (std::size_t k = 0; k < K; ++k) {
+                        const state6 truth = tr.lane(tr.rel_H, idx[k], i);
+                        const state6 d = pred[m][i][k] - truth;
+                        pos_err[k] = d.head<3>().norm();
+                        vel_err[k] = d.tail<3>().norm();
+                    }
+                    model_error_row& e = out.model_rows[r][m][b0 + i];
+                    e.position = summarize_errors(pos_err);
+                    e.velocity = summarize_errors(vel_err);
+                    e.position_normalized = normalized(e.position, row.separation0);
+                    e.velocity_normalized = normalized(e.velocity, row.separation0);
+                    model_statistics& ms = out.model_stats[r][m];
+                    ms.position_vs_time.add_series(pos_err);
+                    ms.position[0].add(e.position.max);
+                    ms.position[1].add(e.position.rms);
+                    ms.position[2].add(e.position.final);
+                    ms.position[3].add(e.position_normalized.max);
+                    ms.velocity[0].add(e.velocity.max);
+                    ms.velocity[1].add(e.velocity.rms);
+                    ms.velocity[2].add(e.velocity.final);
+                    ms.velocity[3].add(e.velocity_normalized.max);
+                    if (keep) traj.model.push_back(pred[m][i]);
+                }
+                if (keep) out.trajectories[r].push_back(std::move(traj));
+            }
+        }
+    }
+    return out;
+}
+
+} // namespace relmc
