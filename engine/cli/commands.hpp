@@ -10,5 +10,6 @@ void add_init_command(CLI::App& app);
 void add_propagate_command(CLI::App& app);
 void add_models_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
+void add_validate_command(CLI::App& app);
 
 } // namespace relmc::cli

@@ -2,6 +2,7 @@
 #include "case_input.hpp"
 #include "commands.hpp"
 
+#include "relmc/engine/study.hpp"
 #include "relmc/engine/version.hpp"
 
 #include <fmt/core.h>
@@ -23,12 +24,16 @@ int main(int argc, char** argv)
     relmc::cli::add_propagate_command(app);
     relmc::cli::add_models_command(app);
     relmc::cli::add_demo_command(app);
+    relmc::cli::add_validate_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         fmt::print(stderr, "relmc: {} (relmc --help explains every flag)\n", e.what());
+        return 2;
+    } catch (const relmc::study_error& e) {
+        fmt::print(stderr, "relmc: {}\n", e.what());
         return 2;
     } catch (const relmc::cli::input_error& e) {
         fmt::print(stderr, "relmc: {}\n", e.what());

@@ -1,0 +1,38 @@
+// relmc validate: check a study file without running it.
+#include "commands.hpp"
+
+#include "relmc/engine/evaluate.hpp"
+#include "relmc/engine/study.hpp"
+#include "relmc/kernels/models.hpp"
+
+#include <fmt/core.h>
+
+#include <memory>
+
+namespace relmc::cli {
+
+void add_validate_command(CLI::App& app)
+{
+    auto path = std::make_shared<std::string>();
+    auto* cmd = app.add_subcommand("validate", "Check a study file without running it (exit 2 and one message if invalid)");
+    cmd->add_option("STUDY", *path, "Study file (TOML), see docs/studies.md")->required();
+    cmd->callback([path] {
+        const study st = parse_study_file(*path);
+        std::string rules, models;
+        for (auto r : st.rules) rules += fmt::format("{}{}", rules.empty() ? "" : ", ", info(r).name);
+        for (auto m : st.models) models += fmt::format("{}{}", models.empty() ? "" : ", ", info(m).name);
+        fmt::print("{}: valid study '{}'\n", *path, st.name);
+        fmt::print("  samples: {} ({} sweep points x {} draws, {} sampling, seed {})\n", st.total_samples,
+                   st.sweep_points, st.samples, name(st.method), st.seed);
+        fmt::print("  rules:   {}\n  models:  {}\n", rules, models);
+        fmt::print("  truth:   two_body{}{}, rtol {:g}, atol {:g} m\n", st.truth.j2 ? " + j2" : "",
+                   st.truth.moon ? " + moon" : "", st.truth.rtol, st.truth.atol_m);
+        fmt::print("  time:    {} grid points{}\n", grid_points(st),
+                   st.time.explicit_times ? std::string(" (explicit)")
+                                          : fmt::format(" ({} orbits x {} per orbit)", st.time.orbits,
+                                                        st.time.points_per_orbit));
+        fmt::print("  output:  {}\n", st.output.path);
+    });
+}
+
+} // namespace relmc::cli
