@@ -106,7 +106,8 @@ mat36 to_paper_units(const constants& c, const mat36& J)
 std::string coef_name(int r, int j)
 {
     static const int paper_index[6] = {1, 2, 5, 3, 4, 6};
-    return std::string(1, "ABC"[r]) + std::to_string(paper_index[j]);
+    const char name[3] = {"ABC"[r], static_cast<char>('0' + paper_index[j]), 0};
+    return name;
 }
 
 // Solve rule 1 or 2 with a coefficient matrix in the paper's units (linear only).
@@ -274,8 +275,9 @@ TEST(j2_rules, appendix_closed_forms_agree_after_corrections)
                 if (typo) {
                     // Shown at Hou's two chiefs (a = 1.3156e7 m, e = 0.5, f = 30 deg). B4's typo only touches its
                     // J2 term, by a factor 1/(1 + e cos f): 2e-4 of the coefficient there, less at small e.
-                    if (chief.a == hou_chief_sec3.a)
+                    if (chief.a == hou_chief_sec3.a) {
                         EXPECT_GT(rel, name == "B4" ? 1e-4 : 1e-2) << name << " i = " << chief.i;
+                    }
                 } else {
                     EXPECT_LT(rel, 1e-12) << name;
                 }
