@@ -6,12 +6,14 @@ namespace relmc {
 
 namespace {
 
-// Eq. (11) and its derivative. The lane arithmetic is shared by the scalar and the batch form.
+// Eq. (11) and its derivative. The lane arithmetic is shared by the scalar and the batch form; not inlined, so that
+// both run the same machine code (identical results whatever the lane's position in a batch, whatever FMA
+// contraction the compiler would choose per context).
 struct cw_out {
     double x, y, z, vx, vy, vz;
 };
 
-inline cw_out cw_eval(double n, double x0, double y0, double z0, double vx0, double vy0, double vz0,
+[[gnu::noinline]] cw_out cw_eval(double n, double x0, double y0, double z0, double vx0, double vy0, double vz0,
                       double t) noexcept
 {
     const double nt = n * t;

@@ -93,8 +93,10 @@ inline coeffs<T> make_coeffs(T mu, T R0, T x0, T y0, T z0, T vx0, T vy0, T vz0) 
     return k;
 }
 
+// One lane. Not inlined, so that the scalar and batch forms run the same machine code (identical results whatever
+// the lane's position in a batch, whatever FMA contraction the compiler would choose per context).
 template <class T>
-inline void zhang_exact_eval(T mu, T R0, const T in[6], T t, T out[6]) noexcept
+[[gnu::noinline]] void zhang_exact_eval(T mu, T R0, const T in[6], T t, T out[6]) noexcept
 {
     const coeffs<T> k = make_coeffs<T>(mu, R0, in[0], in[1], in[2], in[3], in[4], in[5]);
     // theta(t) from (7c) = Kepler's equation, E0 from the two terms of (7a):
