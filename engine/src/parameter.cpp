@@ -38,6 +38,7 @@ double normal_quantile(double u) noexcept
 {
     if (!(u > 0.0)) return -std::numeric_limits<double>::infinity();
     if (!(u < 1.0)) return std::numeric_limits<double>::infinity();
+    if (u == 0.5) return 0.0;
     // Work in the lower tail, where Phi is computed without cancellation; 1 - u is exact for u >= 0.5 (Sterbenz).
     const bool upper = u > 0.5;
     const double p = upper ? 1.0 - u : u;

@@ -151,8 +151,9 @@ std::uint64_t keyed_permutation(std::uint64_t k, std::uint64_t n, std::uint64_t 
 
 double philox_u01(std::uint64_t k0, std::uint64_t k1, std::uint64_t c0, std::uint64_t c1, std::uint64_t c2) noexcept
 {
+    // 52 random bits plus one half: exactly representable, so u lies in [2^-53, 1 - 2^-53], never 0 or 1.
     const std::uint64_t w = philox_word(k0, k1, c0, c1, c2);
-    return (static_cast<double>(w >> 11) + 0.5) * 0x1p-53;
+    return (static_cast<double>(w >> 12) + 0.5) * 0x1p-52;
 }
 
 double unit_draw(const study& st, std::uint64_t k, param_id id)
@@ -163,7 +164,13 @@ double unit_draw(const study& st, std::uint64_t k, param_id id)
     case sampling_method::lhs: {
         const std::uint64_t stratum = keyed_permutation(k, st.samples, st.seed ^ mix64(p), tag_lhs_perm);
         const double v = philox_u01(st.seed, tag_lhs_jitter, k, p, 0);
-        return open01((static_cast<double>(stratum) + v) / static_cast<double>(st.samples));
+        const auto n = static_cast<double>(st.samples);
+        const auto j = static_cast<double>(stratum);
+        double u = open01((j + v) / n);
+        // Rounding of (j + v) / n can land on the stratum's upper edge; step back inside so that floor(u n) = j.
+        while (std::floor(u * n) > j) u = std::nextafter(u, 0.0);
+        while (std::floor(u * n) < j) u = std::nextafter(u, 1.0);
+        return u;
     }
     case sampling_method::sobol: {
         const auto it = std::find(st.random.begin(), st.random.end(), id);

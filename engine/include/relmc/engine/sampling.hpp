@@ -8,7 +8,7 @@
 // function (parameter::quantile). u depends only on (seed, k, p) and the method, never on the sweep point: the
 // k-th draw is the same at every sweep point (common random numbers, so differences across a sweep are not
 // sampling noise), and never on thread count, batch size or how a run is split.
-//  - random: u = Philox4x64-10 (Random123) of counter (k, p, 0, 0) under key (seed, "random"), 53-bit open (0, 1).
+//  - random: u = Philox4x64-10 (Random123) of counter (k, p, 0, 0) under key (seed, "random"), 52 random bits + 1/2, in (0, 1).
 //  - lhs:    u = (pi_p(k) + v) / samples, where pi_p is a pseudo-random permutation of [0, samples) keyed by
 //            (seed, p) (a 4-round Feistel network on the next even power of two, cycle-walked into range: a
 //            bijection evaluated point-wise, no stored state) and v a Philox jitter in (0, 1). Each parameter
