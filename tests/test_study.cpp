@@ -348,3 +348,21 @@ TEST(study, shipped_studies_hold_the_paper_cases)
     EXPECT_EQ(def.models.size(), model_catalogue().size());
     EXPECT_GE(def.total_samples, 1000U);
 }
+
+// The complete example of docs/studies.md parses, with the sample count the text states.
+TEST(study, documented_example_parses)
+{
+    const std::string doc = read_text(fs::path(RELMC_SOURCE_DIR) / "docs" / "studies.md");
+    const std::string open = "## A complete example";
+    const auto at = doc.find(open);
+    ASSERT_NE(at, std::string::npos);
+    const auto begin = doc.find("```toml\n", at);
+    ASSERT_NE(begin, std::string::npos);
+    const auto end = doc.find("```", begin + 8);
+    ASSERT_NE(end, std::string::npos);
+    const study st = parse_study_text(doc.substr(begin + 8, end - begin - 8), "docs/studies.md");
+    EXPECT_EQ(st.sweep_points, 10U);
+    EXPECT_EQ(st.total_samples, 5120U);
+    EXPECT_EQ(st.swept, (std::vector<param_id>{param_id::e, param_id::i}));
+    EXPECT_EQ(st.rules.size(), 4U);
+}
