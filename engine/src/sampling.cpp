@@ -134,12 +134,16 @@ std::uint64_t keyed_permutation(std::uint64_t k, std::uint64_t n, std::uint64_t 
     const unsigned bits = static_cast<unsigned>(std::bit_width(n - 1));
     const unsigned h = (bits + 1) / 2;
     const std::uint64_t mask = (std::uint64_t{1} << h) - 1;
+    // Round keys from (key0, key1) by Philox once; the round function is the SplitMix64 finalizer of
+    // (round key ^ right half), a fast well-mixing hash (Philox per round made LHS draws 4x slower).
+    using rng = r123::Philox4x64;
+    const rng::ctr_type rk = rng{}(rng::ctr_type{{0x4665697374656cULL, 0, 0, 0}}, rng::key_type{{key0, key1}});
     std::uint64_t x = k;
     do {
         std::uint64_t left = x >> h;
         std::uint64_t right = x & mask;
-        for (std::uint64_t round = 0; round < 4; ++round) {
-            const std::uint64_t f = philox_word(key0, key1, right, round, 0) & mask;
+        for (std::size_t round = 0; round < 4; ++round) {
+            const std::uint64_t f = mix64(rk.v[round] ^ right) & mask;
             const std::uint64_t next = left ^ f;
             left = right;
             right = next;
