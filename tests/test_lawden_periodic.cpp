@@ -3,6 +3,7 @@
 // motion while the transcribed sign gives O(rho), the rule equals the model's velocity at epoch, the model's
 // error against two-body truth is second order in the separation, and batch lanes equal scalar calls.
 #include "relmc/kernels/constants.hpp"
+#include "relmc/kernels/j2_linear_map.hpp"
 #include "relmc/kernels/lawden_periodic.hpp"
 #include "relmc/kernels/lvlh.hpp"
 
@@ -115,6 +116,21 @@ TEST(lawden_periodic, rule_gives_second_order_semi_major_axis_difference)
             const double tol = rho <= 1.0 ? 0.10 : rho <= 1e4 ? 0.03 : 0.25;
             EXPECT_NEAR(ratio, 1.0, tol) << "e = " << ch.e << " rho = " << rho;
         }
+    }
+}
+
+// Hou's statement under eq. (27): Lawden's solution substituted into eq. (23) gives Delta a = 0. Check it with
+// the linear map of eq. (23) (inertial-difference velocity) for rule-initialized deputies: zero to round-off
+// against the size of its terms (2 a^2/r^2 x ~ 1e3 m for x ~ 300 m).
+TEST(lawden_periodic, rule_has_zero_linear_delta_a_of_eq23)
+{
+    for (const elements& ch : chiefs) {
+        const state6 rel = lawden_periodic_rule(hou2012, ch, deputy(500.0), {});
+        const vec3 w = lvlh_from_elements(ch, hou2012.mu).omega_HN_H;
+        const state6 rel_w = convert_velocity(rel, velocity_frame::rotating, velocity_frame::inertial, w);
+        const mat56 L = j2_linear_map(hou2012, ch);
+        const double terms = (L.row(0).cwiseProduct(rel_w.transpose())).cwiseAbs().sum();
+        EXPECT_LT(std::abs((L.row(0) * rel_w)(0)), 1e-13 * terms) << "e = " << ch.e;
     }
 }
 
