@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 using namespace relmc;
@@ -77,7 +78,9 @@ TEST(j2_linear_map, equals_finite_difference_jacobian_of_exact_element_map)
             }
         }
     }
-    RecordProperty("worst_relative_error", std::to_string(worst));
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3e", worst);
+    RecordProperty("worst_relative_error", buf);
 }
 
 // Erratum of eq. (26): the transcription's last term is -a/r^2 zeta-tilde; the exact map shows that a/r does not
