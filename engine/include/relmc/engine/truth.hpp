@@ -1,0 +1,192 @@
+// Numerical truth: nonlinear relative motion integrated with SUNDIALS CVODE (Adams, fixed-point iteration).
+//
+// Formulation (Encke-like). Each sample is a (chief, deputy) pair; its 12 state variables are the chief's
+// inertial state [r_C, v_C] and the deputy's inertial state relative to the chief [rho, rho_dot] = [r_D - r_C,
+// v_D - v_C], all on N axes (Earth-centred inertial, equator = XY plane), SI units (m, m/s, s since epoch).
+// The deputy's acceleration enters only as the differential a(r_C + rho) - a(r_C) of relmc/kernels/forces.hpp,
+// formed without cancellation, so that a 1 m separation keeps its digits next to a 7000 km radius.
+//
+// Batching. B samples are integrated as one ODE system of 12 B variables stored structure-of-arrays
+// (component j of lane i at j * B + i; components r_C x,y,z, v_C x,y,z, rho x,y,z, rho_dot x,y,z), with the
+// vectorized right-hand side accelerations_batch. Every lane carries its own chief, so Monte Carlo samples with
+// different chief orbits can share a batch. All lanes share one step-size sequence and one method order:
+// the step is what the most demanding lane needs, and easier lanes take more steps than they would alone.
+// Samples that share (or nearly share) a chief orbit need the same steps and batch best; batching very
+// different chiefs (a LEO with a Molniya orbit) is correct but wastes work on the easy lanes, so a caller that
+// cares should sort samples by chief before forming batches.
+//
+// Error control. The tolerances are per lane and scaled to each lane's own magnitudes (CVodeWFtolerances):
+// chief position and velocity components are weighted by 1 / (rtol_chief |r_C| + atol_pos) and
+// 1 / (rtol_chief |v_C| + atol_vel); relative components by 1 / (rtol |rho| + atol_pos) and 1 / (rtol (|rho_dot| + n_C |rho|) + atol_vel)
+// with n_C = |v_C| / |r_C|, so the relative state is controlled relative to the separation, not to the orbit
+// radius. All weights are multiplied by sqrt(B): CVODE's WRMS norm over the 12 B components then equals the root
+// sum of squares of the per-lane WRMS norms, so each lane meets at least the error test it would meet alone and
+// a sample's result does not degrade with the batch it was integrated in.
+//
+// Output. At each requested time (non-decreasing, >= 0, first time may be 0 = epoch) through CVODE's own
+// interpolation (CVode in CV_NORMAL mode, which evaluates the Nordsieck history with CVodeGetDky), with the stop
+// time set to the last output time so that no step goes beyond it. The LVLH frame at each output time comes
+// from relmc::lvlh_from_chief with the chief's total acceleration (perturbations turn H about its x axis).
+//
+// Faults. A sample is flagged with a truth_status, never thrown:
+//  - impact: the chief or the deputy reaches |r| = R_E. Found by CVODE root finding on
+//    min(|r_C|^2, |r_D|^2) / R_E^2 - 1 (one function per lane, decreasing crossings); at the root the lane is
+//    frozen (its derivatives are zero from then on), t_stop records the impact time, and the solver is re-started
+//    from the root (CVodeReInit) so that the other lanes continue on a smooth right-hand side. Outputs after the
+//    impact are NaN. A lane that starts below R_E is flagged at t = 0.
+//  - solver_failure: CVODE returned an error (too much work, repeated error-test failures, ...). A failing batch
+//    cannot tell which lane caused it, so every lane of the batch is re-run alone; only lanes that fail alone get
+//    this status (outputs NaN from the failing interval on), the others get their per-sample result.
+//  - invalid_input: non-finite initial values or chief elements outside 0 <= e < 1, a > 0; never integrated,
+//    outputs NaN.
+//
+// Threads. A truth_propagator owns one SUNContext and its CVODE instances: use one per thread. The parallel
+// driver truth_propagate_parallel does exactly that over OpenMP threads.
+#pragma once
+
+#include "relmc/kernels/constants.hpp"
+#include "relmc/kernels/elements.hpp"
+#include "relmc/kernels/forces.hpp"
+#include "relmc/kernels/types.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string_view>
+#include <vector>
+
+namespace relmc {
+
+enum class truth_status : std::uint8_t {
+    ok = 0,             //!< integrated to the last output time
+    impact = 1,         //!< chief or deputy reached the Earth's surface (|r| = R_E) at t_stop
+    solver_failure = 2, //!< CVODE failed at t_stop
+    invalid_input = 3,  //!< initial conditions not finite or not an elliptic chief orbit
+};
+[[nodiscard]] std::string_view to_string(truth_status s) noexcept;
+
+// The relative state's error is driven by the chief's: a chief phase error d_theta rotates the relative motion by
+// d_theta (|rho| d_theta of error), and in eccentric orbits a timing error near perigee moves it along its fast
+// perigee arc. So the chief is integrated to a tighter relative tolerance than the separation. Measured against
+// quad-precision Kepler solutions of both spacecraft (tests/test_truth.cpp), the defaults keep the relative state
+// within 1e-9 of the separation over 10 orbits for chiefs with e <= 0.5; e = 0.7 needs rtol 1e-14,
+// rtol_chief 2e-16 (see the test for the numbers).
+struct truth_tolerances {
+    double rtol = 1e-13;       //!< [-] relative tolerance on each lane's |rho| and |rho_dot| + n_C |rho|
+    double rtol_chief = 1e-15; //!< [-] relative tolerance on each lane's |r_C| and |v_C|
+    double atol_pos = 1e-30; //!< [m] floor of the position scales (only keeps the weights finite for rho = 0)
+    double atol_vel = 1e-33; //!< [m/s] floor of the velocity scales
+};
+
+struct truth_options {
+    truth_tolerances tol{};
+    bool detect_impact = true;   //!< [-] root finding on |r| = R_E for chief and deputy
+    int max_order = 12;          //!< [-] maximum Adams order (1..12)
+    long max_steps = 10'000'000; //!< [-] maximum steps between two output times before solver_failure
+};
+
+// How a propagator call integrates its lanes.
+enum class truth_mode {
+    batch,      //!< all lanes as one system (the fast path)
+    per_sample, //!< each lane alone, B = 1 (the reference path and benchmark baseline)
+};
+
+// Integrator work of one call, summed over the systems it integrated.
+struct truth_stats {
+    long steps = 0;        //!< [-] CVODE steps
+    long rhs_evals = 0;    //!< [-] right-hand-side calls (each over all lanes of its system)
+    long err_fails = 0;    //!< [-] local error test failures
+    long restarts = 0;     //!< [-] CVodeReInit calls after impacts
+    long systems = 0;      //!< [-] systems integrated (1 per batch, n per per-sample call, + re-runs)
+    long lane_steps = 0;   //!< [-] sum over systems of steps x lanes
+};
+
+// Results of n samples on a grid of m output times. Each trajectory array holds m blocks of 6 x n
+// structure-of-arrays: component j of lane i at output k sits at 6 n k + j n + i (see block()).
+struct truth_batch_result {
+    std::size_t n = 0; //!< [-] samples (lanes)
+    std::size_t m = 0; //!< [-] output times
+    std::vector<double> t;       //!< [s] output times, m values
+    std::vector<double> rel_H;   //!< [m, m/s] r_DC_H and its rotating-frame rate, LVLH of the chief at t
+    std::vector<double> rel_w_H; //!< [m, m/s] r_DC_H and the inertial difference v_D - v_C on H axes
+    std::vector<double> chief_N; //!< [m, m/s] chief inertial state
+    std::vector<double> rel_N;   //!< [m, m/s] deputy minus chief inertial state on N axes (deputy = chief + rel)
+    std::vector<truth_status> status; //!< [-] per lane
+    std::vector<double> t_stop;  //!< [s] per lane: last output time if ok, impact or failure time otherwise
+    truth_stats stats{};
+
+    // Resize for n lanes and m times (values unspecified until a propagator call fills them).
+    void resize(std::size_t n_lanes, std::size_t n_times);
+    // The 6 x n block of output k of one of the trajectory arrays.
+    [[nodiscard]] soa_cview block(const std::vector<double>& arr, std::size_t k) const noexcept
+    {
+        return {std::span<const double>(arr).subspan(6 * n * k, 6 * n), n};
+    }
+    // One lane's state6 at output k of one of the trajectory arrays.
+    [[nodiscard]] state6 lane(const std::vector<double>& arr, std::size_t k, std::size_t i) const noexcept
+    {
+        return lane6(block(arr, k), i);
+    }
+};
+
+// Inertial initial conditions of a batch from chief elements (6 x n SoA: a, e, i, raan, argp, f) and LVLH
+// relative states (6 x n SoA, rotating-frame rate): chief0_N and rel0_N are resized to 6 x n. The LVLH frame at
+// epoch includes the perturbation's omega_x (force model at t = 0).
+void truth_initial_states(const constants& c, const force_model& fm, soa_cview chief0_el, soa_cview rel0_H,
+                          std::vector<double>& chief0_N, std::vector<double>& rel0_N);
+
+// Per-thread propagator: one SUNContext and a small cache of CVODE instances (one per system size; a size
+// change re-creates, same size re-initializes with CVodeReInit). Not thread-safe: one object per thread.
+class truth_propagator {
+public:
+    truth_propagator(const constants& c, const force_model& fm, const truth_options& opt = {});
+    ~truth_propagator();
+    truth_propagator(truth_propagator&&) noexcept;
+    truth_propagator& operator=(truth_propagator&&) noexcept;
+    truth_propagator(const truth_propagator&) = delete;
+    truth_propagator& operator=(const truth_propagator&) = delete;
+
+    // Propagate n samples from inertial initial conditions (chief0_N, rel0_N: 6 x n SoA, N axes) to the times t
+    // (non-decreasing, t[0] >= 0; throws std::invalid_argument otherwise). out is resized to n x t.size().
+    void propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, std::span<const double> t, truth_batch_result& out,
+                            truth_mode mode = truth_mode::batch);
+    // Same from chief elements and LVLH relative states (rotating-frame rate), see truth_initial_states.
+    void propagate(soa_cview chief0_el, soa_cview rel0_H, std::span<const double> t, truth_batch_result& out,
+                   truth_mode mode = truth_mode::batch);
+
+    [[nodiscard]] const constants& constants_used() const noexcept;
+    [[nodiscard]] const force_model& forces() const noexcept;
+    [[nodiscard]] const truth_options& options() const noexcept;
+
+private:
+    struct impl;
+    std::unique_ptr<impl> impl_;
+};
+
+// One case, as the CLI needs it (relmc propagate --model truth).
+struct truth_trajectory {
+    truth_status status = truth_status::ok;
+    double t_stop = 0.0;          //!< [s] see truth_batch_result::t_stop
+    std::vector<double> t;        //!< [s] output times
+    std::vector<state6> rel_H;    //!< [m, m/s] LVLH of the chief at t, rotating-frame rate
+    std::vector<state6> rel_w_H;  //!< [m, m/s] LVLH positions, inertial-difference velocity
+    std::vector<state6> chief_N;  //!< [m, m/s] chief inertial state
+    std::vector<state6> deputy_N; //!< [m, m/s] deputy inertial state (chief_N + rel_N)
+    std::vector<state6> rel_N;    //!< [m, m/s] deputy minus chief, N axes
+    truth_stats stats{};
+};
+[[nodiscard]] truth_trajectory truth_propagate(const constants& c, const force_model& fm, const elements& chief0,
+                                               const state6& rel0_H, std::span<const double> t,
+                                               const truth_options& opt = {});
+
+// Many samples over OpenMP threads: samples are cut into consecutive batches of batch_size lanes (the last may be
+// shorter), each thread owns a truth_propagator and takes batches dynamically. Inputs 6 x N SoA as in
+// truth_propagator::propagate; out holds all N lanes in input order; out.stats sums every thread's work.
+// n_threads <= 0 uses the OpenMP default. Results do not depend on the thread count; they depend on batch_size
+// and mode only within the tolerances (lane-conservative error control, header comment).
+void truth_propagate_parallel(const constants& c, const force_model& fm, const truth_options& opt,
+                              soa_cview chief0_el, soa_cview rel0_H, std::span<const double> t,
+                              std::size_t batch_size, int n_threads, truth_batch_result& out,
+                              truth_mode mode = truth_mode::batch);
+
+} // namespace relmc

@@ -1,0 +1,577 @@
+#include "relmc/engine/truth.hpp"
+
+#include "relmc/kernels/lvlh.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+// GCC 12 reports -Wmaybe-uninitialized inside avx512fintrin.h for _mm512_sqrt_pd (its _mm512_undefined_pd()
+// pass-through operand), a known false positive, wherever Eigen's packet sqrt is inlined.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+namespace relmc {
+
+std::string_view to_string(truth_status s) noexcept
+{
+    switch (s) {
+    case truth_status::ok: return "ok";
+    case truth_status::impact: return "impact";
+    case truth_status::solver_failure: return "solver_failure";
+    case truth_status::invalid_input: return "invalid_input";
+    }
+    return "unknown";
+}
+
+void truth_batch_result::resize(std::size_t n_lanes, std::size_t n_times)
+{
+    n = n_lanes;
+    m = n_times;
+    t.resize(m);
+    for (auto* v : {&rel_H, &rel_w_H, &chief_N, &rel_N}) v->resize(6 * n * m);
+    status.assign(n, truth_status::ok);
+    t_stop.assign(n, 0.0);
+    stats = {};
+}
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+constexpr std::size_t nvar = 12; // variables per lane
+
+// ---- RAII wrappers of the SUNDIALS C handles ------------------------------------------------------------------
+
+struct context_deleter {
+    void operator()(SUNContext c) const noexcept { SUNContext_Free(&c); }
+};
+struct nvector_deleter {
+    void operator()(N_Vector v) const noexcept { N_VDestroy(v); }
+};
+struct cvode_deleter {
+    void operator()(void* m) const noexcept { CVodeFree(&m); }
+};
+struct nls_deleter {
+    void operator()(SUNNonlinearSolver s) const noexcept { SUNNonlinSolFree(s); }
+};
+using context_ptr = std::unique_ptr<std::remove_pointer_t<SUNContext>, context_deleter>;
+using nvector_ptr = std::unique_ptr<std::remove_pointer_t<N_Vector>, nvector_deleter>;
+using cvode_ptr = std::unique_ptr<void, cvode_deleter>;
+using nls_ptr = std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, nls_deleter>;
+
+void check(int flag, const char* what)
+{
+    if (flag < 0) throw std::runtime_error(std::string("SUNDIALS setup failed in ") + what + " (flag " +
+                                           std::to_string(flag) + ")");
+}
+
+// CVODE prints its error messages through this handler; faults are reported as truth_status instead.
+void silent_handler(int, const char*, const char*, char*, void*) {}
+
+bool finite6(soa_cview v, std::size_t i) noexcept
+{
+    for (std::size_t j = 0; j < 6; ++j)
+        if (!std::isfinite(v.at(j, i))) return false;
+    return true;
+}
+
+using arr = Eigen::Map<Eigen::ArrayXd>;
+using carr = Eigen::Map<const Eigen::ArrayXd>;
+
+} // namespace
+
+// Problem data seen by the CVODE callbacks (user_data), and the solver instances.
+struct truth_propagator::impl {
+    constants c;
+    force_model fm;
+    truth_options opt;
+    context_ptr ctx;
+
+    // Current system.
+    std::size_t nb = 0;             // lanes in the system being integrated
+    std::vector<unsigned char> frozen; // per lane: derivatives are zero (impacted)
+    bool any_frozen = false;
+    double sqrt_nb = 1.0;
+
+    struct solver {
+        std::size_t n = 0;
+        nvector_ptr y;
+        cvode_ptr mem;
+        nls_ptr nls;
+        std::vector<int> rootsfound;
+    };
+    std::vector<std::unique_ptr<solver>> cache; // most recently used last
+    std::vector<double> scratch;                // output-time accelerations
+    std::vector<double> ewt_scratch;            // per-lane norms in the weight function
+
+    impl(const constants& c_, const force_model& fm_, const truth_options& o) : c(c_), fm(fm_), opt(o)
+    {
+        SUNContext raw = nullptr;
+        check(SUNContext_Create(nullptr, &raw), "SUNContext_Create");
+        ctx.reset(raw);
+    }
+
+    // ---- callbacks -----------------------------------------------------------------------------------------
+
+    static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* ud)
+    {
+        auto* P = static_cast<impl*>(ud);
+        const std::size_t n = P->nb;
+        const double* Y = N_VGetArrayPointer(y);
+        double* D = N_VGetArrayPointer(ydot);
+        std::memcpy(D, Y + 3 * n, 3 * n * sizeof(double));         // r_C' = v_C
+        std::memcpy(D + 6 * n, Y + 9 * n, 3 * n * sizeof(double));  // rho' = rho_dot
+        accelerations_batch(P->c, P->fm, t, {std::span<const double>(Y, 3 * n), n},
+                            {std::span<const double>(Y + 6 * n, 3 * n), n}, {std::span<double>(D + 3 * n, 3 * n), n},
+                            {std::span<double>(D + 9 * n, 3 * n), n});
+        if (P->any_frozen)
+            for (std::size_t i = 0; i < n; ++i)
+                if (P->frozen[i])
+                    for (std::size_t j = 0; j < nvar; ++j) D[j * n + i] = 0.0;
+        return 0;
+    }
+
+    static int ewt(N_Vector y, N_Vector w, void* ud)
+    {
+        auto* P = static_cast<impl*>(ud);
+        const std::size_t n = P->nb;
+        const Eigen::Index ni = static_cast<Eigen::Index>(n);
+        const double* Y = N_VGetArrayPointer(y);
+        double* W = N_VGetArrayPointer(w);
+        const truth_tolerances& tol = P->opt.tol;
+        P->ewt_scratch.resize(4 * n);
+        double* S = P->ewt_scratch.data();
+        // Norms of the four 3-vectors of every lane, into S (rows |r_C|, |v_C|, |rho|, |rho_dot|).
+        for (std::size_t v = 0; v < 4; ++v) {
+            const carr x(Y + 3 * v * n, ni), yy(Y + (3 * v + 1) * n, ni), z(Y + (3 * v + 2) * n, ni);
+            arr(S + v * n, ni) = (x.square() + yy.square() + z.square()).sqrt();
+        }
+        const carr rc(S, ni), vc(S + n, ni), rh(S + 2 * n, ni), vh(S + 3 * n, ni);
+        const double s = P->sqrt_nb;
+        for (std::size_t j = 0; j < 3; ++j) {
+            arr(W + j * n, ni) = s / (tol.rtol_chief * rc + tol.atol_pos);
+            arr(W + (j + 3) * n, ni) = s / (tol.rtol_chief * vc + tol.atol_vel);
+            arr(W + (j + 6) * n, ni) = s / (tol.rtol * rh + tol.atol_pos);
+            arr(W + (j + 9) * n, ni) = s / (tol.rtol * (vh + vc / rc * rh) + tol.atol_vel);
+        }
+        return 0;
+    }
+
+    static int roots(sunrealtype, N_Vector y, sunrealtype* g, void* ud)
+    {
+        auto* P = static_cast<impl*>(ud);
+        const std::size_t n = P->nb;
+        const double* Y = N_VGetArrayPointer(y);
+        const double ire2 = 1.0 / (P->c.r_e * P->c.r_e);
+        for (std::size_t i = 0; i < n; ++i) {
+            double rc2 = 0.0, rd2 = 0.0;
+            for (std::size_t j = 0; j < 3; ++j) {
+                const double a = Y[j * n + i], b = Y[(j + 6) * n + i];
+                rc2 += a * a;
+                rd2 += (a + b) * (a + b);
+            }
+            g[i] = P->frozen[i] ? 1.0 : std::min(rc2, rd2) * ire2 - 1.0;
+        }
+        return 0;
+    }
+
+    // ---- solver instances ----------------------------------------------------------------------------------
+
+    solver& get_solver(std::size_t n)
+    {
+        for (std::size_t k = 0; k < cache.size(); ++k)
+            if (cache[k]->n == n) {
+                std::rotate(cache.begin() + static_cast<long>(k), cache.begin() + static_cast<long>(k) + 1,
+                            cache.end());
+                return *cache.back();
+            }
+        constexpr std::size_t max_cached = 3;
+        if (cache.size() >= max_cached) cache.erase(cache.begin());
+        auto s = std::make_unique<solver>();
+        s->n = n;
+        s->y.reset(N_VNew_Serial(static_cast<sunindextype>(nvar * n), ctx.get()));
+        if (!s->y) throw std::runtime_error("N_VNew_Serial failed");
+        N_VConst(0.0, s->y.get());
+        check(N_VEnableFusedOps_Serial(s->y.get(), SUNTRUE), "N_VEnableFusedOps_Serial");
+        s->mem.reset(CVodeCreate(CV_ADAMS, ctx.get()));
+        if (!s->mem) throw std::runtime_error("CVodeCreate failed");
+        void* m = s->mem.get();
+        // CVodeInit evaluates nothing; the state is set by CVodeReInit before every integration.
+        check(CVodeInit(m, &impl::rhs, 0.0, s->y.get()), "CVodeInit");
+        check(CVodeSetUserData(m, this), "CVodeSetUserData");
+        check(CVodeWFtolerances(m, &impl::ewt), "CVodeWFtolerances");
+        s->nls.reset(SUNNonlinSol_FixedPoint(s->y.get(), 0, ctx.get()));
+        if (!s->nls) throw std::runtime_error("SUNNonlinSol_FixedPoint failed");
+        check(CVodeSetNonlinearSolver(m, s->nls.get()), "CVodeSetNonlinearSolver");
+        check(CVodeSetMaxOrd(m, std::clamp(opt.max_order, 1, 12)), "CVodeSetMaxOrd");
+        check(CVodeSetMaxNumSteps(m, opt.max_steps), "CVodeSetMaxNumSteps");
+        check(CVodeSetErrHandlerFn(m, &silent_handler, nullptr), "CVodeSetErrHandlerFn");
+        check(CVodeSetMaxHnilWarns(m, -1), "CVodeSetMaxHnilWarns");
+        if (opt.detect_impact) {
+            check(CVodeRootInit(m, static_cast<int>(n), &impl::roots), "CVodeRootInit");
+            std::vector<int> dir(n, -1);
+            check(CVodeSetRootDirection(m, dir.data()), "CVodeSetRootDirection");
+            check(CVodeSetNoInactiveRootWarn(m), "CVodeSetNoInactiveRootWarn");
+            s->rootsfound.resize(n);
+        }
+        cache.push_back(std::move(s));
+        return *cache.back();
+    }
+
+    // ---- integration ---------------------------------------------------------------------------------------
+
+    // Write output k for the lanes of the current system (state Y, 12 x nb) into out.
+    void write_output(const double* Y, std::span<const std::size_t> lanes, double tk, std::size_t k,
+                      truth_batch_result& out)
+    {
+        const std::size_t n = nb, N = out.n;
+        scratch.resize(6 * n);
+        accelerations_batch(c, fm, tk, {std::span<const double>(Y, 3 * n), n},
+                            {std::span<const double>(Y + 6 * n, 3 * n), n},
+                            {std::span<double>(scratch.data(), 3 * n), n},
+                            {std::span<double>(scratch.data() + 3 * n, 3 * n), n});
+        const std::size_t base = 6 * N * k;
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t g = lanes[i];
+            const bool gone = out.status[g] != truth_status::ok && tk > out.t_stop[g];
+            state6 rvC, rel;
+            for (std::size_t j = 0; j < 6; ++j) {
+                rvC[static_cast<Eigen::Index>(j)] = Y[j * n + i];
+                rel[static_cast<Eigen::Index>(j)] = Y[(j + 6) * n + i];
+            }
+            const vec3 aC(scratch[i], scratch[n + i], scratch[2 * n + i]);
+            const lvlh_frame fr = lvlh_from_chief(rvC, aC);
+            state6 w;
+            w.head<3>() = fr.dcm_HN * rel.head<3>();
+            w.tail<3>() = fr.dcm_HN * rel.tail<3>();
+            const state6 rot = convert_velocity(w, velocity_frame::inertial, velocity_frame::rotating, fr.omega_HN_H);
+            for (std::size_t j = 0; j < 6; ++j) {
+                const auto jj = static_cast<Eigen::Index>(j);
+                const std::size_t idx = base + j * N + g;
+                out.chief_N[idx] = gone ? nan : rvC[jj];
+                out.rel_N[idx] = gone ? nan : rel[jj];
+                out.rel_w_H[idx] = gone ? nan : w[jj];
+                out.rel_H[idx] = gone ? nan : rot[jj];
+            }
+        }
+    }
+
+    void fill_nan_from(std::size_t g, std::size_t k0, truth_batch_result& out) const
+    {
+        const std::size_t N = out.n;
+        for (std::size_t k = k0; k < out.m; ++k)
+            for (std::size_t j = 0; j < 6; ++j) {
+                const std::size_t idx = 6 * N * k + j * N + g;
+                out.chief_N[idx] = out.rel_N[idx] = out.rel_w_H[idx] = out.rel_H[idx] = nan;
+            }
+    }
+
+    // Integrate the lanes `lanes` of the call (initial states y0: 12 x N SoA over all N lanes of out) as one system.
+    // Returns false if CVODE failed (out for these lanes is then incomplete and must be redone or flagged).
+    void run(std::span<const std::size_t> lanes, const std::vector<double>& y0, std::span<const double> t,
+             truth_batch_result& out)
+    {
+        const std::size_t n = lanes.size(), N = out.n;
+        if (n == 0) return;
+        solver& s = get_solver(n);
+        nb = n;
+        sqrt_nb = std::sqrt(static_cast<double>(n));
+        frozen.assign(n, 0);
+        any_frozen = false;
+        double* Y = N_VGetArrayPointer(s.y.get());
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t j = 0; j < nvar; ++j) Y[j * n + i] = y0[j * N + lanes[i]];
+        // A lane that starts below the surface is an impact at t = 0.
+        if (opt.detect_impact) {
+            std::vector<double> g(n);
+            roots(0.0, s.y.get(), g.data(), this);
+            for (std::size_t i = 0; i < n; ++i)
+                if (g[i] < 0.0) {
+                    frozen[i] = 1;
+                    any_frozen = true;
+                    out.status[lanes[i]] = truth_status::impact;
+                    out.t_stop[lanes[i]] = 0.0;
+                }
+        }
+        void* m = s.mem.get();
+        const double t_end = t.back();
+        auto restart = [&](double t0) {
+            check(CVodeReInit(m, t0, s.y.get()), "CVodeReInit");
+            if (t_end > t0) check(CVodeSetStopTime(m, t_end), "CVodeSetStopTime");
+        };
+        restart(0.0);
+        out.stats.systems += 1;
+        double tcur = 0.0;
+        long steps_before = 0, rhs_before = 0, fails_before = 0;
+        auto collect = [&]() {
+            long ns = 0, nf = 0, ne = 0;
+            CVodeGetNumSteps(m, &ns);
+            CVodeGetNumRhsEvals(m, &nf);
+            CVodeGetNumErrTestFails(m, &ne);
+            out.stats.steps += ns - steps_before;
+            out.stats.lane_steps += (ns - steps_before) * static_cast<long>(n);
+            out.stats.rhs_evals += nf - rhs_before;
+            out.stats.err_fails += ne - fails_before;
+            steps_before = ns;
+            rhs_before = nf;
+            fails_before = ne;
+        };
+        constexpr double eps = std::numeric_limits<double>::epsilon();
+        for (std::size_t k = 0; k < t.size(); ++k) {
+            const double tk = t[k];
+            // CVODE cannot start a step for a vanishing interval: an output within rounding of the current
+            // time (t = 0, repeated times, an impact just before tk) is the current state.
+            while (tk - tcur > 4.0 * eps * std::max(std::abs(tk), std::abs(tcur))) {
+                sunrealtype tret = tcur;
+                const int flag = CVode(m, tk, s.y.get(), &tret, CV_NORMAL);
+                if (flag == CV_ROOT_RETURN) {
+                    check(CVodeGetRootInfo(m, s.rootsfound.data()), "CVodeGetRootInfo");
+                    for (std::size_t i = 0; i < n; ++i)
+                        if (s.rootsfound[i] != 0 && !frozen[i]) {
+                            frozen[i] = 1;
+                            any_frozen = true;
+                            out.status[lanes[i]] = truth_status::impact;
+                            out.t_stop[lanes[i]] = tret;
+                        }
+                    collect();
+                    tcur = tret;
+                    restart(tcur);
+                    out.stats.restarts += 1;
+                    continue;
+                }
+                if (flag < 0) {
+                    collect();
+                    if (n > 1) {
+                        // Which lane failed is unknown: every lane gets its own run.
+                        const std::vector<std::size_t> all(lanes.begin(), lanes.end());
+                        for (std::size_t g : all) {
+                            out.status[g] = truth_status::ok;
+                            run(std::span<const std::size_t>(&g, 1), y0, t, out);
+                        }
+                        return;
+                    }
+                    const std::size_t g = lanes[0];
+                    if (out.status[g] == truth_status::ok) {
+                        out.status[g] = truth_status::solver_failure;
+                        out.t_stop[g] = tret;
+                    }
+                    fill_nan_from(g, k, out);
+                    return;
+                }
+                tcur = tret; // CV_SUCCESS: tret == tk; CV_TSTOP_RETURN: tret == t_end == tk
+                break;
+            }
+            write_output(Y, lanes, tk, k, out);
+        }
+        collect();
+        for (std::size_t i = 0; i < n; ++i)
+            if (out.status[lanes[i]] == truth_status::ok) out.t_stop[lanes[i]] = t_end;
+    }
+};
+
+// ---- public API ------------------------------------------------------------------------------------------------
+
+void truth_initial_states(const constants& c, const force_model& fm, soa_cview chief0_el, soa_cview rel0_H,
+                          std::vector<double>& chief0_N, std::vector<double>& rel0_N)
+{
+    const std::size_t n = chief0_el.n;
+    chief0_N.assign(6 * n, nan);
+    rel0_N.assign(6 * n, nan);
+    const soa_view cN{chief0_N, n}, rN{rel0_N, n};
+    for (std::size_t i = 0; i < n; ++i) {
+        const elements el = lane_elements(chief0_el, i);
+        if (!finite6(chief0_el, i) || !finite6(rel0_H, i) || !(el.a > 0.0) || !(el.e >= 0.0 && el.e < 1.0)) continue;
+        const state6 rvC = cartesian_from_elements(el, c.mu);
+        const vec3 aC = acceleration(c, fm, 0.0, rvC.head<3>());
+        const lvlh_frame fr = lvlh_from_chief(rvC, aC);
+        const state6 w = convert_velocity(lane6(rel0_H, i), velocity_frame::rotating, velocity_frame::inertial,
+                                          fr.omega_HN_H);
+        state6 rel;
+        rel.head<3>() = fr.dcm_HN.transpose() * w.head<3>();
+        rel.tail<3>() = fr.dcm_HN.transpose() * w.tail<3>();
+        set_lane6(cN, i, rvC);
+        set_lane6(rN, i, rel);
+    }
+}
+
+truth_propagator::truth_propagator(const constants& c, const force_model& fm, const truth_options& opt)
+    : impl_(std::make_unique<impl>(c, fm, opt))
+{
+}
+truth_propagator::~truth_propagator() = default;
+truth_propagator::truth_propagator(truth_propagator&&) noexcept = default;
+truth_propagator& truth_propagator::operator=(truth_propagator&&) noexcept = default;
+
+const constants& truth_propagator::constants_used() const noexcept { return impl_->c; }
+const force_model& truth_propagator::forces() const noexcept { return impl_->fm; }
+const truth_options& truth_propagator::options() const noexcept { return impl_->opt; }
+
+static void check_times(std::span<const double> t)
+{
+    if (t.empty()) throw std::invalid_argument("truth: empty output time grid");
+    if (!std::isfinite(t[0]) || t[0] < 0.0)
+        throw std::invalid_argument("truth: first output time " + std::to_string(t[0]) + " s is negative or not finite");
+    for (std::size_t k = 1; k < t.size(); ++k)
+        if (!std::isfinite(t[k]) || t[k] < t[k - 1])
+            throw std::invalid_argument("truth: output time t[" + std::to_string(k) + "] = " + std::to_string(t[k]) +
+                                        " s is not finite or decreases");
+}
+
+void truth_propagator::propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, std::span<const double> t,
+                                          truth_batch_result& out, truth_mode mode)
+{
+    check_times(t);
+    if (rel0_N.n != chief0_N.n) throw std::invalid_argument("truth: chief and relative batches differ in size");
+    const std::size_t N = chief0_N.n;
+    out.resize(N, t.size());
+    std::copy(t.begin(), t.end(), out.t.begin());
+    std::vector<double> y0(nvar * N);
+    std::vector<std::size_t> valid;
+    valid.reserve(N);
+    for (std::size_t i = 0; i < N; ++i) {
+        for (std::size_t j = 0; j < 6; ++j) {
+            y0[j * N + i] = chief0_N.at(j, i);
+            y0[(j + 6) * N + i] = rel0_N.at(j, i);
+        }
+        if (finite6(chief0_N, i) && finite6(rel0_N, i)) {
+            valid.push_back(i);
+        } else {
+            out.status[i] = truth_status::invalid_input;
+            impl_->fill_nan_from(i, 0, out);
+        }
+    }
+    if (mode == truth_mode::batch) {
+        impl_->run(valid, y0, t, out);
+    } else {
+        for (std::size_t g : valid) impl_->run(std::span<const std::size_t>(&g, 1), y0, t, out);
+    }
+}
+
+void truth_propagator::propagate(soa_cview chief0_el, soa_cview rel0_H, std::span<const double> t,
+                                 truth_batch_result& out, truth_mode mode)
+{
+    if (rel0_H.n != chief0_el.n) throw std::invalid_argument("truth: chief and relative batches differ in size");
+    std::vector<double> cN, rN;
+    truth_initial_states(impl_->c, impl_->fm, chief0_el, rel0_H, cN, rN);
+    propagate_inertial({cN, chief0_el.n}, {rN, chief0_el.n}, t, out, mode);
+}
+
+truth_trajectory truth_propagate(const constants& c, const force_model& fm, const elements& chief0,
+                                 const state6& rel0_H, std::span<const double> t, const truth_options& opt)
+{
+    std::vector<double> el(6), rel(6);
+    set_lane_elements({el, 1}, 0, chief0);
+    set_lane6({rel, 1}, 0, rel0_H);
+    truth_propagator prop(c, fm, opt);
+    truth_batch_result r;
+    prop.propagate({el, 1}, {rel, 1}, t, r, truth_mode::per_sample);
+    truth_trajectory out;
+    out.status = r.status[0];
+    out.t_stop = r.t_stop[0];
+    out.t = r.t;
+    out.stats = r.stats;
+    for (std::size_t k = 0; k < r.m; ++k) {
+        out.rel_H.push_back(r.lane(r.rel_H, k, 0));
+        out.rel_w_H.push_back(r.lane(r.rel_w_H, k, 0));
+        out.chief_N.push_back(r.lane(r.chief_N, k, 0));
+        out.rel_N.push_back(r.lane(r.rel_N, k, 0));
+        out.deputy_N.push_back(out.chief_N.back() + out.rel_N.back());
+    }
+    return out;
+}
+
+void truth_propagate_parallel(const constants& c, const force_model& fm, const truth_options& opt,
+                              soa_cview chief0_el, soa_cview rel0_H, std::span<const double> t,
+                              std::size_t batch_size, int n_threads, truth_batch_result& out, truth_mode mode)
+{
+    check_times(t);
+    if (rel0_H.n != chief0_el.n) throw std::invalid_argument("truth: chief and relative batches differ in size");
+    if (batch_size == 0) throw std::invalid_argument("truth: batch size 0");
+    const std::size_t N = chief0_el.n, M = t.size();
+    out.resize(N, M);
+    std::copy(t.begin(), t.end(), out.t.begin());
+    const std::size_t n_batches = (N + batch_size - 1) / batch_size;
+    const int threads = n_threads > 0 ? n_threads : omp_get_max_threads();
+    const long nb_long = static_cast<long>(n_batches);
+    std::exception_ptr error;
+    truth_stats total{};
+
+#pragma omp parallel num_threads(threads) default(none) \
+    shared(c, fm, opt, chief0_el, rel0_H, t, batch_size, out, mode, N, M, nb_long, error, total)
+    {
+        truth_stats mine{};
+        std::unique_ptr<truth_propagator> prop;
+        try {
+            prop = std::make_unique<truth_propagator>(c, fm, opt);
+        } catch (...) {
+#pragma omp critical(relmc_truth_error)
+            if (!error) error = std::current_exception();
+        }
+        truth_batch_result part;
+        std::vector<double> el, rel;
+#pragma omp for schedule(dynamic, 1)
+        for (long b = 0; b < nb_long; ++b) {
+            if (!prop) continue;
+            // Exceptions must not leave an iteration of a worksharing loop: caught here, rethrown after the region.
+            try {
+                const std::size_t i0 = static_cast<std::size_t>(b) * batch_size;
+                const std::size_t nb = std::min(batch_size, N - i0);
+                el.resize(6 * nb);
+                rel.resize(6 * nb);
+                for (std::size_t j = 0; j < 6; ++j)
+                    for (std::size_t i = 0; i < nb; ++i) {
+                        el[j * nb + i] = chief0_el.at(j, i0 + i);
+                        rel[j * nb + i] = rel0_H.at(j, i0 + i);
+                    }
+                prop->propagate({el, nb}, {rel, nb}, t, part, mode);
+                for (std::size_t k = 0; k < M; ++k)
+                    for (std::size_t j = 0; j < 6; ++j)
+                        for (std::size_t i = 0; i < nb; ++i) {
+                            const std::size_t src = 6 * nb * k + j * nb + i, dst = 6 * N * k + j * N + i0 + i;
+                            out.rel_H[dst] = part.rel_H[src];
+                            out.rel_w_H[dst] = part.rel_w_H[src];
+                            out.chief_N[dst] = part.chief_N[src];
+                            out.rel_N[dst] = part.rel_N[src];
+                        }
+                for (std::size_t i = 0; i < nb; ++i) {
+                    out.status[i0 + i] = part.status[i];
+                    out.t_stop[i0 + i] = part.t_stop[i];
+                }
+                mine.steps += part.stats.steps;
+                mine.rhs_evals += part.stats.rhs_evals;
+                mine.err_fails += part.stats.err_fails;
+                mine.restarts += part.stats.restarts;
+                mine.systems += part.stats.systems;
+                mine.lane_steps += part.stats.lane_steps;
+            } catch (...) {
+#pragma omp critical(relmc_truth_error)
+                if (!error) error = std::current_exception();
+            }
+        }
+#pragma omp critical(relmc_truth_stats)
+        {
+            total.steps += mine.steps;
+            total.rhs_evals += mine.rhs_evals;
+            total.err_fails += mine.err_fails;
+            total.restarts += mine.restarts;
+            total.systems += mine.systems;
+            total.lane_steps += mine.lane_steps;
+        }
+    }
+    if (error) std::rethrow_exception(error);
+    out.stats = total;
+}
+
+} // namespace relmc

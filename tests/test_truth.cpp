@@ -1,0 +1,583 @@
+// Tests of relmc/engine/truth.hpp: two-body truth against Kepler propagation of both spacecraft, J2 secular rates,
+// the Moon's term, batch lanes against the per-sample path, impact flagging.
+#include "relmc/engine/truth.hpp"
+#include "relmc/kernels/constants.hpp"
+#include "relmc/kernels/elements.hpp"
+#include "relmc/kernels/forces.hpp"
+#include "relmc/kernels/lvlh.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+using namespace relmc;
+
+namespace {
+
+// ---- extended-precision two-body reference ---------------------------------------------------------------------
+//
+// Why not double: the test resolves 1e-9 of a 1 m separation, i.e. 1e-9 m on positions of ~7e6 m (1.4e-16 relative),
+// below the resolution of a double (ulp(7e6 m) = 9.3e-10 m). Propagating chief and deputy separately in double and
+// subtracting would itself be wrong by ~1e-9 m. The propagation is templated on the number type; long double
+// (64-bit significand) was tried first, but after 10 orbits its rounding of the ~63 rad phase (ulp 7e-18 rad) leaves
+// independent chief and deputy errors of up to ~5e-9 m at e = 0.7 (measured by splitting the interval in two), too
+// close to the 1e-9 m under test. GCC's __float128 (113-bit significand, software arithmetic) removes that floor
+// (~1e-27 relative); its sqrt, sin and cos are written below from +, -, *, / only.
+
+using quad = __float128;
+using std::cos;
+using std::sin;
+using std::sqrt;
+quad sqrt(quad x)
+{
+    if (x <= 0) return 0;
+    quad y = std::sqrt(static_cast<double>(x));
+    for (int k = 0; k < 3; ++k) y = quad(0.5) * (y + x / y); // Newton, doubling the digits: 53 -> 106 -> 212 bits
+    return y;
+}
+// pi as a sum of three doubles (triple-double split, 159 bits): exact to quad precision.
+const quad quad_pi = quad(3.141592653589793116e+00) + quad(1.224646799147353207e-16) + quad(-2.994769809718339666e-33);
+// sin and cos together: reduce to [-pi, pi], Taylor series at x / 2^10 (|y| < 0.0031, 14 terms: < 1e-45), then ten
+// double-angle steps (rounding growth ~2^10 ulp ~ 1e-31).
+void sincos_q(quad x, quad& s, quad& c)
+{
+    const quad k = static_cast<quad>(static_cast<long long>(static_cast<double>(x / (2 * quad_pi))));
+    x -= k * 2 * quad_pi;
+    const quad y = x / 1024;
+    quad term = y, ss = 0, cc = 0, tc = 1;
+    for (int n = 0; n < 14; ++n) {
+        ss += term;
+        cc += tc;
+        term *= -y * y / ((2 * n + 2) * (2 * n + 3));
+        tc *= -y * y / ((2 * n + 1) * (2 * n + 2));
+    }
+    for (int n = 0; n < 10; ++n) {
+        const quad s2 = 2 * ss * cc, c2 = 1 - 2 * ss * ss;
+        ss = s2;
+        cc = c2;
+    }
+    s = ss;
+    c = cc;
+}
+quad sin(quad x)
+{
+    quad s, c;
+    sincos_q(x, s, c);
+    return s;
+}
+quad cos(quad x)
+{
+    quad s, c;
+    sincos_q(x, s, c);
+    return c;
+}
+
+using ref_t = quad; // the reference's number type
+using ref3 = std::array<ref_t, 3>;
+struct ref_state {
+    ref3 r, v;
+};
+ref_t dot(const ref3& a, const ref3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// Elements -> Cartesian (same formulas as relmc::cartesian_from_elements, in T).
+template <class T>
+ref_state cartesian_t(T a, T e, T i, T raan, T argp, T f, T mu)
+{
+    const T p = a * (1 - e * e);
+    const T r = p / (1 + e * cos(f));
+    const T vk = sqrt(mu / p);
+    const T u = argp + f;
+    const T cu = cos(u), su = sin(u), cO = cos(raan), sO = sin(raan), ci = cos(i), si = sin(i);
+    const std::array<T, 3> ir{cO * cu - sO * su * ci, sO * cu + cO * su * ci, su * si};
+    const std::array<T, 3> it{-cO * su - sO * cu * ci, -sO * su + cO * cu * ci, cu * si};
+    const T vr = vk * e * sin(f), vt = vk * (1 + e * cos(f));
+    ref_state s;
+    for (int j = 0; j < 3; ++j) {
+        s.r[j] = r * ir[j];
+        s.v[j] = vr * ir[j] + vt * it[j];
+    }
+    return s;
+}
+
+// Two-body propagation by the Lagrange f and g functions with Kepler's equation in the eccentric-anomaly change
+// dE (Battin 1999, sec. 4.7; Vallado, Fundamentals, alg. 8), c1 = e cos E0 = 1 - r0/a, c2 = e sin E0 = r0.v0/sqrt(mu a):
+//   n dt = dE - c1 sin dE + c2 (1 - cos dE),   r = a (1 - c1 cos dE + c2 sin dE),
+//   f = 1 - a/r0 (1 - cos dE),   g = ((1 - c1) sin dE + c2 (1 - cos dE)) / n,
+//   fdot = -sqrt(mu a) sin dE / (r r0),   gdot = 1 - a/r (1 - cos dE).
+// (g is the textbook dt - (dE - sin dE)/n with Kepler's equation substituted, which avoids the cancellation of two
+// multi-revolution terms.) Started from the double-precision Kepler solution, refined by Newton in T.
+template <class T>
+ref_state kepler_t(const ref_state& s0, T mu, T dt)
+{
+    const T r0 = sqrt(dot(s0.r, s0.r));
+    const T alpha = 2 / r0 - dot(s0.v, s0.v) / mu; // 1/a
+    const T a = 1 / alpha;
+    const T n = sqrt(mu * alpha * alpha * alpha);
+    const T c1 = 1 - r0 / a;
+    const T c2 = dot(s0.r, s0.v) / sqrt(mu * a);
+    const T M = n * dt;
+    const double e = std::hypot(double(c1), double(c2));
+    const double E0 = std::atan2(double(c2), double(c1));
+    const double M0 = E0 - e * std::sin(E0);
+    T dE = solve_kepler(M0 + double(M), e) - E0;
+    for (int k = 0; k < 4; ++k) {
+        const T F = dE - c1 * sin(dE) + c2 * (1 - cos(dE)) - M;
+        const T dF = 1 - c1 * cos(dE) + c2 * sin(dE);
+        dE -= F / dF;
+    }
+    const T s = sin(dE);
+    const T sh = sin(dE / 2);
+    const T omc = 2 * sh * sh; // 1 - cos dE
+    const T r = a * (1 - c1 * cos(dE) + c2 * s);
+    const T f = 1 - a / r0 * omc, g = ((1 - c1) * s + c2 * omc) / n;
+    const T fd = -sqrt(mu * a) * s / (r * r0), gd = 1 - a / r * omc;
+    ref_state out;
+    for (int j = 0; j < 3; ++j) {
+        out.r[j] = f * s0.r[j] + g * s0.v[j];
+        out.v[j] = fd * s0.r[j] + gd * s0.v[j];
+    }
+    return out;
+}
+ref_state kepler_ref(const ref_state& s0, double mu, double dt) { return kepler_t<ref_t>(s0, mu, dt); }
+
+state6 to_state6(const ref_state& s)
+{
+    state6 x;
+    x << double(s.r[0]), double(s.r[1]), double(s.r[2]), double(s.v[0]), double(s.v[1]), double(s.v[2]);
+    return x;
+}
+
+// One (chief, deputy) pair of the two-body test: chief elements, and a deputy with the same semi-major axis
+// (bounded relative motion) and the other elements offset by ~sep / a.
+struct pair_case {
+    state6 chief_N;
+    state6 rel_N;
+    double period;
+};
+pair_case make_pair(double a, double e, double sep, double mu)
+{
+    using T = ref_t;
+    const T i = 0.9, raan = 0.4, argp = 1.3, f = 0.25;
+    const T d = T(sep) / T(a);
+    const ref_state C = cartesian_t<T>(a, e, i, raan, argp, f, mu);
+    const ref_state D = cartesian_t<T>(a, e + 0.4 * d, i + 0.5 * d, raan + 0.3 * d, argp + 0.2 * d, f - 0.6 * d, mu);
+    pair_case pc;
+    for (int j = 0; j < 3; ++j) {
+        pc.chief_N[j] = double(C.r[j]);
+        pc.chief_N[j + 3] = double(C.v[j]);
+        pc.rel_N[j] = double(D.r[j] - C.r[j]);
+        pc.rel_N[j + 3] = double(D.v[j] - C.v[j]);
+    }
+    pc.period = two_pi * std::sqrt(a * a * a / mu);
+    return pc;
+}
+
+ref_state to_ld(const state6& x, const state6& add = state6::Zero())
+{
+    ref_state s;
+    for (int j = 0; j < 3; ++j) {
+        s.r[j] = ref_t(x[j]) + ref_t(add[j]);
+        s.v[j] = ref_t(x[j + 3]) + ref_t(add[j + 3]);
+    }
+    return s;
+}
+
+std::vector<double> grid(double t_end, int n)
+{
+    std::vector<double> t(static_cast<std::size_t>(n) + 1);
+    for (int k = 0; k <= n; ++k) t[static_cast<std::size_t>(k)] = t_end * k / n;
+    return t;
+}
+
+} // namespace
+
+// ---- two-body truth equals Kepler ------------------------------------------------------------------------------
+
+// SPEC section 4: two-body truth equals Kepler propagation to <= 1e-9 of the separation after 10 orbits.
+// Chiefs e = 0, 0.1, 0.5, 0.7 (perigee radius 7000 km), separations 1 m, 1 km, 100 km; the error of the relative
+// state on N axes is measured against the long-double Kepler solutions of both spacecraft at 20 points per orbit.
+TEST(truth, two_body_equals_kepler_after_ten_orbits)
+{
+    const double mu = egm2008.mu;
+    const force_model fm{true, false, false, {}};
+    // Default tolerances for e <= 0.5; the e = 0.7 chief needs the tighter setting named in truth.hpp. The errors seen
+    // (max over the grid / max separation): defaults <= 5.8e-10 for e <= 0.5; tight <= 5.6e-10 at e = 0.7, where the
+    // defaults give ~5e-9 (the chief's own error, ~4e-4 m at 2.3e7 m, drives it).
+    truth_options tight;
+    tight.tol.rtol = 1e-14;
+    tight.tol.rtol_chief = 2e-16;
+    truth_propagator prop_default(egm2008, fm), prop_tight(egm2008, fm, tight);
+    for (double e : {0.0, 0.1, 0.5, 0.7}) {
+        truth_propagator& prop = e > 0.5 ? prop_tight : prop_default;
+        const double a = 7.0e6 / (1.0 - e);
+        for (double sep : {1.0, 1e3, 1e5}) {
+            const pair_case pc = make_pair(a, e, sep, mu);
+            const std::vector<double> t = grid(10 * pc.period, 200);
+            truth_batch_result res;
+            prop.propagate_inertial({std::span<const double>(pc.chief_N.data(), 6), 1},
+                                    {std::span<const double>(pc.rel_N.data(), 6), 1}, t, res);
+            ASSERT_EQ(res.status[0], truth_status::ok);
+            const ref_state C0 = to_ld(pc.chief_N), D0 = to_ld(pc.chief_N, pc.rel_N);
+            double worst = 0.0, rho_max = 0.0, err_final = 0.0, rho_final = 0.0, chief_worst = 0.0;
+            for (std::size_t k = 0; k < t.size(); ++k) {
+                const ref_state C = kepler_ref(C0, mu, t[k]), D = kepler_ref(D0, mu, t[k]);
+                vec3 rho_ref;
+                for (int j = 0; j < 3; ++j) rho_ref[j] = double(D.r[j] - C.r[j]);
+                const vec3 rho = res.lane(res.rel_N, k, 0).head<3>();
+                const double err = (rho - rho_ref).norm();
+                worst = std::max(worst, err);
+                rho_max = std::max(rho_max, rho_ref.norm());
+                err_final = err;
+                rho_final = rho_ref.norm();
+                chief_worst = std::max(chief_worst, (res.lane(res.chief_N, k, 0).head<3>() -
+                                                     to_state6(C).head<3>()).norm());
+            }
+            std::printf("e = %.1f sep = %8.0f m: max |drho| / max|rho| = %.2e, final %.2e, chief max err %.2e m, "
+                        "steps %ld\n",
+                        e, sep, worst / rho_max, err_final / rho_final, chief_worst, res.stats.steps);
+            EXPECT_LT(worst / rho_max, 1e-9) << "e = " << e << " sep = " << sep;
+            EXPECT_LT(err_final / rho_final, 1e-9) << "e = " << e << " sep = " << sep;
+        }
+    }
+}
+
+// ---- J2: secular node and perigee rates ------------------------------------------------------------------------
+
+namespace {
+double unwrap(double x, double prev) { return x + two_pi * std::nearbyint((prev - x) / two_pi); }
+
+// Least-squares slope of y against x.
+double slope(const std::vector<double>& x, const std::vector<double>& y)
+{
+    const double n = static_cast<double>(x.size());
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+        sx += x[k];
+        sy += y[k];
+        sxx += x[k] * x[k];
+        sxy += x[k] * y[k];
+    }
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+} // namespace
+
+// Hou eqs (14)-(15) (classical first-order secular rates, e.g. Vallado eqs 9-41, 9-39):
+//   dOmega/dt = -3/2 n J2 (R_E/p)^2 cos i,   domega/dt = 3/4 n J2 (R_E/p)^2 (5 cos^2 i - 1).
+// Truth with J2 over 20 orbits; osculating elements of the chief at 64 points per orbit are averaged over each
+// revolution (removing the short-period terms to O(J2^2)) and the rate is the least-squares slope of the 20
+// revolution means. The formula is evaluated with the run-averaged a, e, i (mean elements to O(J2)); first-order
+// theory and that O(J2) element offset leave ~1e-3 relative disagreement, so 1% is the test's tolerance.
+TEST(truth, j2_reproduces_secular_node_and_perigee_rates)
+{
+    const force_model fm{true, true, false, {}};
+    for (double inc_deg : {28.5, 50.0, 98.0}) {
+        const elements chief0{8.0e6, 0.1, inc_deg * deg, 0.3, 0.7, 0.2};
+        const double T = two_pi / mean_motion(chief0.a, egm2008.mu);
+        constexpr int per_rev = 64, revs = 20;
+        const std::vector<double> t = grid(revs * T, revs * per_rev);
+        state6 rel0;
+        rel0 << 100.0, 0.0, 50.0, 0.0, -0.2, 0.0;
+        const truth_trajectory tr = truth_propagate(egm2008, fm, chief0, rel0, t);
+        ASSERT_EQ(tr.status, truth_status::ok);
+        std::vector<double> tm, Om, om;
+        double a_sum = 0, e_sum = 0, i_sum = 0, raan_prev = 0, argp_prev = 0;
+        for (int r = 0; r < revs; ++r) {
+            double so = 0, sw = 0;
+            for (int k = 0; k < per_rev; ++k) {
+                const auto idx = static_cast<std::size_t>(r * per_rev + k);
+                const elements el = elements_from_cartesian(tr.chief_N[idx], egm2008.mu);
+                const double O = idx == 0 ? el.raan : unwrap(el.raan, raan_prev);
+                const double w = idx == 0 ? el.argp : unwrap(el.argp, argp_prev);
+                raan_prev = O;
+                argp_prev = w;
+                so += O;
+                sw += w;
+                a_sum += el.a;
+                e_sum += el.e;
+                i_sum += el.i;
+            }
+            tm.push_back((r + 0.5) * T);
+            Om.push_back(so / per_rev);
+            om.push_back(sw / per_rev);
+        }
+        const double N = revs * per_rev;
+        const double a = a_sum / N, e = e_sum / N, i = i_sum / N;
+        const double n = mean_motion(a, egm2008.mu), p = a * (1 - e * e);
+        const double k = n * egm2008.j2 * std::pow(egm2008.r_e / p, 2);
+        const double dOmega = -1.5 * k * std::cos(i);
+        const double domega = 0.75 * k * (5 * std::cos(i) * std::cos(i) - 1);
+        const double fit_O = slope(tm, Om), fit_w = slope(tm, om);
+        std::printf("i = %5.1f deg: dOmega/dt fit %.6e formula %.6e (rel %.2e); domega/dt fit %.6e formula %.6e "
+                    "(rel %.2e)\n",
+                    inc_deg, fit_O, dOmega, fit_O / dOmega - 1, fit_w, domega, fit_w / domega - 1);
+        EXPECT_NEAR(fit_O / dOmega, 1.0, 0.01) << "i = " << inc_deg;
+        EXPECT_NEAR(fit_w / domega, 1.0, 0.01) << "i = " << inc_deg;
+    }
+}
+
+// ---- Moon term inside the truth -------------------------------------------------------------------------------
+
+namespace {
+using ld = long double;
+using ldv = std::array<ld, 3>;
+// Direct textbook accelerations in long double: two-body plus the Moon as direct minus indirect term.
+ldv accel_ref(const ldv& r, const ldv& rM, ld mu, ld muM, bool moon)
+{
+    const ld rn = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    ldv a;
+    for (int j = 0; j < 3; ++j) a[j] = -mu * r[j] / (rn * rn * rn);
+    if (moon) {
+        const ldv s{rM[0] - r[0], rM[1] - r[1], rM[2] - r[2]};
+        const ld sn = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+        const ld mn = std::sqrt(rM[0] * rM[0] + rM[1] * rM[1] + rM[2] * rM[2]);
+        for (int j = 0; j < 3; ++j) a[j] += muM * (s[j] / (sn * sn * sn) - rM[j] / (mn * mn * mn));
+    }
+    return a;
+}
+// Classical RK4 of one spacecraft in long double, fixed step h.
+std::array<ld, 6> rk4_ref(std::array<ld, 6> y, double t_end, double h, const moon_model& m, bool moon)
+{
+    auto f = [&](double t, const std::array<ld, 6>& s) {
+        const vec3 rM = moon_position(m, egm2008.mu, t);
+        const ldv a = accel_ref({s[0], s[1], s[2]}, {rM[0], rM[1], rM[2]}, egm2008.mu, m.mu, moon);
+        return std::array<ld, 6>{s[3], s[4], s[5], a[0], a[1], a[2]};
+    };
+    const int steps = static_cast<int>(std::lround(t_end / h));
+    for (int k = 0; k < steps; ++k) {
+        const double t = k * h;
+        std::array<ld, 6> k1 = f(t, y), y2, y3, y4;
+        for (int j = 0; j < 6; ++j) y2[j] = y[j] + 0.5L * h * k1[j];
+        const auto k2 = f(t + 0.5 * h, y2);
+        for (int j = 0; j < 6; ++j) y3[j] = y[j] + 0.5L * h * k2[j];
+        const auto k3 = f(t + 0.5 * h, y3);
+        for (int j = 0; j < 6; ++j) y4[j] = y[j] + h * k3[j];
+        const auto k4 = f(t + h, y4);
+        for (int j = 0; j < 6; ++j) y[j] += h / 6.0L * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
+    }
+    return y;
+}
+} // namespace
+
+// The lunar perturbation of the chief and of the relative motion over one LEO orbit equals that of an independent
+// long-double RK4 integration of both spacecraft with the direct-minus-indirect formula (forces.hpp's Battin/Encke
+// forms are not used by the reference). Perturbation = (with Moon) - (without); its RK4 error (h = 2 s, global
+// ~(n h)^4 ~ 1e-11 relative of the orbit) is far below the effect: chief ~10 m, relative ~1e-3 m at 1 km.
+TEST(truth, moon_perturbation_matches_independent_integration)
+{
+    moon_model m;
+    m.inclination = 0.3;
+    m.phase = 0.8;
+    force_model with{true, false, true, m}, without{true, false, false, m};
+    const elements chief0{6.9e6, 0.01, 51.6 * deg, 0.2, 0.4, 0.1};
+    const double T = two_pi / mean_motion(chief0.a, egm2008.mu);
+    const std::vector<double> t{0.0, T};
+    state6 rel0;
+    rel0 << 1000.0, 0.0, 0.0, 0.0, -2.0, 0.0;
+    const truth_trajectory a = truth_propagate(egm2008, with, chief0, rel0, t);
+    const truth_trajectory b = truth_propagate(egm2008, without, chief0, rel0, t);
+    ASSERT_EQ(a.status, truth_status::ok);
+    ASSERT_EQ(b.status, truth_status::ok);
+    const state6 c0 = a.chief_N[0], d0 = a.chief_N[0] + a.rel_N[0];
+    std::array<ld, 6> yc, yd;
+    for (int j = 0; j < 6; ++j) {
+        yc[j] = c0[j];
+        yd[j] = ld(c0[j]) + ld(a.rel_N[0][j]);
+    }
+    (void)d0;
+    const double h = T / std::round(T / 2.0);
+    const auto cw = rk4_ref(yc, T, h, m, true), cn = rk4_ref(yc, T, h, m, false);
+    const auto dw = rk4_ref(yd, T, h, m, true), dn = rk4_ref(yd, T, h, m, false);
+    vec3 dchief_ref, drel_ref;
+    for (int j = 0; j < 3; ++j) {
+        dchief_ref[j] = double(cw[j] - cn[j]);
+        drel_ref[j] = double((dw[j] - cw[j]) - (dn[j] - cn[j]));
+    }
+    const vec3 dchief = (a.chief_N[1] - b.chief_N[1]).head<3>();
+    const vec3 drel = (a.rel_N[1] - b.rel_N[1]).head<3>();
+    std::printf("Moon effect after one orbit: chief %.4e m (ref %.4e, rel diff %.2e), relative %.4e m (ref %.4e, "
+                "rel diff %.2e)\n",
+                dchief.norm(), dchief_ref.norm(), (dchief - dchief_ref).norm() / dchief_ref.norm(), drel.norm(),
+                drel_ref.norm(), (drel - drel_ref).norm() / drel_ref.norm());
+    EXPECT_LT((dchief - dchief_ref).norm(), 1e-6 * dchief_ref.norm());
+    EXPECT_LT((drel - drel_ref).norm(), 1e-3 * drel_ref.norm());
+}
+
+// ---- batch lanes against the per-sample path ------------------------------------------------------------------
+
+namespace {
+// n samples with different chiefs (a 7000-7450 km, e up to 0.07, perigee >= 6900 km, various planes) and
+// separations 1 m .. 100 km.
+void sample_set(std::size_t n, std::vector<double>& el, std::vector<double>& rel)
+{
+    el.assign(6 * n, 0.0);
+    rel.assign(6 * n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double u = static_cast<double>(i);
+        const double a = 7.0e6 + 1.5e5 * std::fmod(u * 0.37, 3.0);
+        const double e = std::min(0.1 * std::fmod(u * 0.61, 3.0), 1.0 - 6.9e6 / a); // perigee >= 6900 km
+        const elements c{a, e, (20.0 + 7.0 * u) * deg, 0.1 * u, 0.3 + 0.2 * u, 0.5 * u};
+        set_lane_elements({el, n}, i, c);
+        const double sep = std::pow(10.0, static_cast<double>(i % 6));
+        const double nn = mean_motion(c.a, egm2008.mu);
+        state6 r;
+        r << 0.5 * sep, 0.3 * sep, 0.8 * sep, 0.1 * nn * sep, -nn * sep, 0.2 * nn * sep;
+        set_lane6({rel, n}, i, r);
+    }
+}
+} // namespace
+
+// SPEC section 4: a sample's result does not depend on the batch it was integrated in beyond tolerance. Each lane of
+// batches B = 1, 2, 5, 8, 33 (J2 + Moon, 3 orbits of the first chief) is compared with the same sample integrated
+// alone. Both are within ~2e-10 of the separation of the exact solution (two-body test), so they must agree to 1e-9
+// of the separation; chiefs to 2e-11 of the radius (their global error in the two-body test is <= 4e-11 of the
+// radius after 10 orbits).
+TEST(truth, batch_lanes_equal_per_sample_path)
+{
+    force_model fm{true, true, true, {}};
+    fm.moon_params.inclination = 0.2;
+    truth_propagator prop(egm2008, fm);
+    const std::vector<double> t = grid(3 * 5830.0, 30);
+    for (std::size_t n : {1, 2, 5, 8, 33}) {
+        std::vector<double> el, rel;
+        sample_set(n, el, rel);
+        truth_batch_result rb, rs;
+        prop.propagate({el, n}, {rel, n}, t, rb, truth_mode::batch);
+        prop.propagate({el, n}, {rel, n}, t, rs, truth_mode::per_sample);
+        double worst = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+            ASSERT_EQ(rb.status[i], truth_status::ok);
+            ASSERT_EQ(rs.status[i], truth_status::ok);
+            double rho_max = 0.0, err = 0.0, chief_err = 0.0;
+            for (std::size_t k = 0; k < t.size(); ++k) {
+                const state6 b = rb.lane(rb.rel_H, k, i), s = rs.lane(rs.rel_H, k, i);
+                rho_max = std::max(rho_max, s.head<3>().norm());
+                err = std::max(err, (b.head<3>() - s.head<3>()).norm());
+                const state6 cb = rb.lane(rb.chief_N, k, i), cs = rs.lane(rs.chief_N, k, i);
+                chief_err = std::max(chief_err, (cb - cs).head<3>().norm() / cs.head<3>().norm());
+            }
+            worst = std::max(worst, err / rho_max);
+            EXPECT_LT(err, 1e-9 * rho_max) << "n = " << n << " lane " << i;
+            EXPECT_LT(chief_err, 2e-11) << "n = " << n << " lane " << i;
+        }
+        std::printf("B = %2zu: worst batch vs per-sample |d rho| / max|rho| = %.2e; steps batch %ld, per-sample %ld\n",
+                    n, worst, rb.stats.steps, rs.stats.steps);
+    }
+}
+
+// ---- faults ----------------------------------------------------------------------------------------------------
+
+// An impacting chief, an impacting deputy and a non-finite input in one batch are flagged; the other lanes equal
+// their results in a batch without the bad lanes (within the batch tolerance) and are ok. The chief's impact time
+// is checked against two-body Kepler timing: r = p / (1 + e cos f) = R_E at f_imp, t = (M(2 pi - f_imp) - M(pi)) / n
+// from apogee; CVODE's root finding places the root to ~1e-10 s and the interpolant is accurate to ~1e-9 m / 8 km/s.
+TEST(truth, impact_and_invalid_lanes_are_flagged_neighbours_unchanged)
+{
+    const force_model fm{true, false, false, {}};
+    truth_propagator prop(egm2008, fm);
+    const std::size_t n = 7;
+    std::vector<double> el, rel;
+    sample_set(n, el, rel);
+    // Lane 2: chief from apogee of an orbit with perigee 6000 km.
+    const elements bad_chief{0.5 * (6.0e6 + 8.0e6), 2.0e6 / 14.0e6, 0.5, 0.1, 0.2, pi};
+    set_lane_elements({el, n}, 2, bad_chief);
+    state6 above;
+    above << 100.0, 0.0, 0.0, 0.0, 0.0, 0.0; // deputy 100 m above: the chief reaches the surface first
+    set_lane6({rel, n}, 2, above);
+    // Lane 4: circular chief at 7000 km; deputy 620 km below it, co-rotating with the frame: it starts at the
+    // apogee of an orbit that dips below the surface.
+    set_lane_elements({el, n}, 4, elements{7.0e6, 0.0, 0.7, 0.0, 0.0, 0.0});
+    state6 dive;
+    dive << -6.2e5, 0.0, 0.0, 0.0, 0.0, 0.0;
+    set_lane6({rel, n}, 4, dive);
+    // Lane 5: not a number.
+    rel[5] = std::numeric_limits<double>::quiet_NaN();
+    const std::vector<double> t = grid(2 * 5830.0, 40);
+    truth_batch_result r;
+    prop.propagate({el, n}, {rel, n}, t, r);
+    EXPECT_EQ(r.status[2], truth_status::impact);
+    EXPECT_EQ(r.status[4], truth_status::impact);
+    EXPECT_EQ(r.status[5], truth_status::invalid_input);
+    for (std::size_t i : {0, 1, 3, 6}) EXPECT_EQ(r.status[i], truth_status::ok) << i;
+
+    const double e = bad_chief.e, p = bad_chief.a * (1 - e * e);
+    const double f_imp = std::acos((p / egm2008.r_e - 1) / e);
+    const double t_imp = (mean_from_true(two_pi - f_imp, e) - mean_from_true(pi, e)) /
+                         mean_motion(bad_chief.a, egm2008.mu);
+    std::printf("chief impact at %.6f s (Kepler %.6f s), deputy impact at %.3f s\n", r.t_stop[2], t_imp, r.t_stop[4]);
+    EXPECT_NEAR(r.t_stop[2], t_imp, 1e-3);
+    EXPECT_GT(r.t_stop[4], 0.0);
+    EXPECT_LT(r.t_stop[4], t.back());
+    // Outputs before the impact are finite and above the surface; after it NaN.
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        const state6 c = r.lane(r.chief_N, k, 2);
+        if (t[k] <= r.t_stop[2]) {
+            EXPECT_GE(c.head<3>().norm(), egm2008.r_e * (1 - 1e-12));
+        } else {
+            EXPECT_TRUE(std::isnan(c[0]));
+        }
+        EXPECT_TRUE(std::isnan(r.lane(r.rel_H, k, 5)[0]));
+    }
+    // The deputy reached the surface at its t_stop: |r_C + rho| = R_E there (per-sample run with t_stop in the grid).
+    {
+        std::vector<double> el4(el.begin(), el.end()), rel4(rel.begin(), rel.end());
+        std::vector<double> e1(6), r1(6);
+        for (std::size_t j = 0; j < 6; ++j) {
+            e1[j] = el[j * n + 4];
+            r1[j] = rel[j * n + 4];
+        }
+        truth_batch_result one;
+        const std::vector<double> t1{0.0, r.t_stop[4]};
+        prop.propagate({e1, 1}, {r1, 1}, t1, one);
+        const vec3 rD = (one.lane(one.chief_N, 1, 0) + one.lane(one.rel_N, 1, 0)).head<3>();
+        EXPECT_NEAR(rD.norm(), egm2008.r_e, 1e-3);
+    }
+    // Neighbours: same as a batch of the good lanes only.
+    const std::vector<std::size_t> good{0, 1, 3, 6};
+    std::vector<double> eg(6 * good.size()), rg(6 * good.size());
+    for (std::size_t g = 0; g < good.size(); ++g)
+        for (std::size_t j = 0; j < 6; ++j) {
+            eg[j * good.size() + g] = el[j * n + good[g]];
+            rg[j * good.size() + g] = rel[j * n + good[g]];
+        }
+    truth_batch_result rgood;
+    prop.propagate({eg, good.size()}, {rg, good.size()}, t, rgood);
+    for (std::size_t g = 0; g < good.size(); ++g) {
+        double rho_max = 0.0, err = 0.0;
+        for (std::size_t k = 0; k < t.size(); ++k) {
+            const state6 a = r.lane(r.rel_H, k, good[g]), b = rgood.lane(rgood.rel_H, k, g);
+            rho_max = std::max(rho_max, b.head<3>().norm());
+            err = std::max(err, (a - b).head<3>().norm());
+        }
+        EXPECT_LT(err, 1e-9 * rho_max) << "lane " << good[g];
+    }
+}
+
+// Output conventions: at t = 0 the rotating-frame output reproduces the input; rel_w_H differs from it by
+// omega_HN x rho (lvlh.hpp); deputy_N = chief_N + rel_N.
+TEST(truth, outputs_follow_lvlh_conventions)
+{
+    const force_model fm{true, true, false, {}};
+    const elements chief0{7.2e6, 0.05, 0.9, 0.3, 0.2, 0.1};
+    state6 rel0;
+    rel0 << 300.0, -200.0, 100.0, 0.1, -0.3, 0.05;
+    const std::vector<double> t{0.0, 100.0, 2000.0};
+    const truth_trajectory tr = truth_propagate(egm2008, fm, chief0, rel0, t);
+    ASSERT_EQ(tr.status, truth_status::ok);
+    EXPECT_LT((tr.rel_H[0] - rel0).norm(), 1e-12 * rel0.norm());
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        const vec3 aC = acceleration(egm2008, fm, t[k], tr.chief_N[k].head<3>());
+        const lvlh_frame fr = lvlh_from_chief(tr.chief_N[k], aC);
+        const state6 w = convert_velocity(tr.rel_H[k], velocity_frame::rotating, velocity_frame::inertial, fr.omega_HN_H);
+        EXPECT_LT((w - tr.rel_w_H[k]).norm(), 1e-12 * rel0.norm());
+        EXPECT_LT((tr.deputy_N[k] - tr.chief_N[k] - tr.rel_N[k]).norm(), 1e-6);
+        EXPECT_LT((fr.dcm_HN * tr.rel_N[k].head<3>() - tr.rel_H[k].head<3>()).norm(), 1e-12 * rel0.norm());
+    }
+    // A bad grid is rejected.
+    const std::vector<double> bad{0.0, 10.0, 5.0};
+    EXPECT_THROW((void)truth_propagate(egm2008, fm, chief0, rel0, bad), std::invalid_argument);
+}
