@@ -262,10 +262,11 @@ bool quantile_sketch::store::same_as(const store& other) const noexcept
                       other.counts.begin() + static_cast<std::ptrdiff_t>(b0));
 }
 
+// Encoding: [0] empty; [1, first key, n, n counts] dense; [2, nnz, nnz (key, count) pairs] sparse. The shorter
+// one is used (dense on a tie), so equal histograms give equal words.
 void quantile_sketch::store::serialize(std::vector<std::uint64_t>& out) const
 {
     if (total == 0) {
-        out.push_back(0);
         out.push_back(0);
         return;
     }
@@ -273,23 +274,61 @@ void quantile_sketch::store::serialize(std::vector<std::uint64_t>& out) const
     while (counts[lo] == 0) ++lo;
     std::size_t hi = counts.size() - 1;
     while (counts[hi] == 0) --hi;
-    out.push_back(static_cast<std::uint64_t>(offset + static_cast<std::int64_t>(lo)));
-    out.push_back(hi - lo + 1);
-    out.insert(out.end(), counts.begin() + static_cast<std::ptrdiff_t>(lo),
-               counts.begin() + static_cast<std::ptrdiff_t>(hi + 1));
+    const std::size_t n = hi - lo + 1;
+    std::size_t nnz = 0;
+    for (std::size_t i = lo; i <= hi; ++i) nnz += counts[i] != 0 ? 1 : 0;
+    if (n <= 2 * nnz) {
+        out.push_back(1);
+        out.push_back(static_cast<std::uint64_t>(offset + static_cast<std::int64_t>(lo)));
+        out.push_back(n);
+        out.insert(out.end(), counts.begin() + static_cast<std::ptrdiff_t>(lo),
+                   counts.begin() + static_cast<std::ptrdiff_t>(hi + 1));
+        return;
+    }
+    out.push_back(2);
+    out.push_back(nnz);
+    for (std::size_t i = lo; i <= hi; ++i) {
+        if (counts[i] == 0) continue;
+        out.push_back(static_cast<std::uint64_t>(offset + static_cast<std::int64_t>(i)));
+        out.push_back(counts[i]);
+    }
 }
 
 quantile_sketch::store quantile_sketch::store::deserialize(std::span<const std::uint64_t>& in)
 {
     store s;
-    const auto first = take(in, "histogram offset");
-    const auto n = take(in, "histogram length");
-    if (n > (std::uint64_t{1} << 24) || n > in.size())
-        throw std::invalid_argument("statistics state: histogram length " + std::to_string(n) + " is not plausible");
-    if (n == 0) return s;
-    s.offset = static_cast<std::int64_t>(first);
-    s.counts.assign(in.begin(), in.begin() + static_cast<std::ptrdiff_t>(n));
-    in = in.subspan(n);
+    const auto mode = take(in, "histogram encoding");
+    if (mode == 0) return s;
+    if (mode == 1) {
+        const auto first = take(in, "histogram offset");
+        const auto n = take(in, "histogram length");
+        if (n == 0 || n > (std::uint64_t{1} << 24) || n > in.size())
+            throw std::invalid_argument("statistics state: histogram length " + std::to_string(n) + " is not plausible");
+        s.offset = static_cast<std::int64_t>(first);
+        s.counts.assign(in.begin(), in.begin() + static_cast<std::ptrdiff_t>(n));
+        in = in.subspan(n);
+    } else if (mode == 2) {
+        const auto nnz = take(in, "histogram bucket count");
+        if (nnz == 0 || nnz > in.size() / 2)
+            throw std::invalid_argument("statistics state: sparse histogram of " + std::to_string(nnz) + " buckets");
+        std::int64_t prev = 0;
+        for (std::uint64_t i = 0; i < nnz; ++i) {
+            const auto key = static_cast<std::int64_t>(in[2 * i]);
+            if (i > 0 && key <= prev) throw std::invalid_argument("statistics state: sparse keys not increasing");
+            prev = key;
+        }
+        const auto first = static_cast<std::int64_t>(in[0]);
+        const auto last = static_cast<std::int64_t>(in[2 * (nnz - 1)]);
+        if (last - first >= (std::int64_t{1} << 24))
+            throw std::invalid_argument("statistics state: sparse histogram range is not plausible");
+        s.offset = first;
+        s.counts.assign(static_cast<std::size_t>(last - first + 1), 0);
+        for (std::uint64_t i = 0; i < nnz; ++i)
+            s.counts[static_cast<std::size_t>(static_cast<std::int64_t>(in[2 * i]) - first)] = in[2 * i + 1];
+        in = in.subspan(2 * nnz);
+    } else {
+        throw std::invalid_argument("statistics state: unknown histogram encoding " + std::to_string(mode));
+    }
     for (auto c : s.counts) s.total += c;
     return s;
 }

@@ -1,0 +1,286 @@
+// The relmc result file (HDF5): writer with chunked, crash-tolerant appends and resume; reader for `relmc info`.
+//
+// Layout (schema version 1; docs/hdf5-schema.md is the full reference):
+//   /                       attributes: schema_version, engine_version, engine_commit, creation_time (UTC ISO 8601),
+//                           study_name, seed, status ("running" | "complete"), samples_total, samples_done,
+//                           chunk_size, chunks_total, chunks_done, rules, models, n_trajectories,
+//                           quantile_precision_bits, quantile_relative_accuracy
+//   /study/text             the full study TOML, one fixed-length UTF-8 string
+//   /constants/{mu,r_e,j2}  scalars with units; attribute preset
+//   /time/t                 [T] time grid, dimension scale; units "s" (or "orbit" for grids in chief orbits)
+//   /sample_index           [N] uint64 0..N-1, dimension scale of every per-sample table
+//   /progress/chunk_written [chunks] uint8, 1 once a chunk's rows are on disk
+//   /results/<rule>/truth/samples              [N] compound truth_sample_row (initial state, status, drift)
+//   /results/<rule>/truth/summary              compound summary_row per numeric column (finalize)
+//   /results/<rule>/<model>/samples            [N] compound model_sample_row (errors vs truth)
+//   /results/<rule>/<model>/summary            compound summary_row per numeric column (finalize)
+//   /results/<rule>/<model>/error_vs_time/<metric>/{count,mean,rms,min,max,p50,p90,p99}  [T] (finalize)
+//   /trajectories/<rule>/t, /trajectories/<rule>/{truth,<model>}/{r_DC_H,v_DC_H}  [K,T] / [K,T,3] (optional)
+//   /checkpoint/state_0, state_1  internal: merged error-vs-time accumulator state for --resume
+//
+// Crash tolerance and resume. Rows of chunk c go to rows [c C, c C + len) of every table (C = chunk_size), so the
+// tables do not depend on the order in which chunks complete. append() writes a chunk's rows, flushes, marks the
+// chunk in /progress/chunk_written, flushes again. The metadata cache never evicts between flushes
+// (hdf5_file.hpp), so a process killed at any time leaves the last flushed state readable. Error-vs-time
+// statistics need the per-time accumulators of every chunk, which are not in the tables: the writer merges them
+// and saves the merged state (exact integers, statistics.hpp) in one of two checkpoint slots, alternately, each
+// with a checksum and the list of chunks it holds, every `checkpoint_interval_s` and on close(). resume() takes
+// the valid slot holding the most chunks; chunks written after it are simply computed again and their rows
+// rewritten with the same values. Summary tables are computed at finalize() from the rows in the file. The final
+// file of an interrupted and resumed run therefore holds the same data values as an uninterrupted one.
+//
+// Units: SI; the `units` attribute of every numeric dataset says which ("1" = dimensionless); compound tables
+// carry a `units` string array aligned with their columns. Velocities in the tables are rotating-frame rates
+// unless the column name ends in _w (inertial difference on LVLH axes).
+//
+// Not thread-safe: one thread calls the writer (the run loop serializes chunk completion).
+#pragma once
+
+#include "relmc/engine/hdf5_file.hpp"
+#include "relmc/engine/statistics.hpp"
+#include "relmc/kernels/constants.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace relmc {
+
+inline constexpr std::int64_t result_schema_version = 1;
+
+// Reserved status codes of the sample tables; the runner's own codes (truth_status) are >= 0 with 0 = ok.
+inline constexpr std::int32_t sample_status_ok = 0;
+inline constexpr std::int32_t sample_status_not_computed = -1; //!< fill value: the row's chunk is not written
+
+// Per sample, per (rule, model): prediction error against truth over the time grid.
+struct model_sample_row {
+    std::uint64_t sample_index = std::numeric_limits<std::uint64_t>::max(); //!< [-] global sample index
+    std::int32_t status = sample_status_not_computed;                      //!< [-] 0 = ok
+    double pos_err_max = 0;        //!< [m] max over the grid of |r_model - r_truth|
+    double pos_err_rms = 0;        //!< [m] RMS over the grid
+    double pos_err_final = 0;      //!< [m] at the last grid point
+    double pos_err_norm_max = 0;   //!< [1] the same divided by the initial separation |rho_0|
+    double pos_err_norm_rms = 0;   //!< [1]
+    double pos_err_norm_final = 0; //!< [1]
+    double vel_err_max = 0;        //!< [m/s] max over the grid of |v_model - v_truth| (rotating-frame rates)
+    double vel_err_rms = 0;        //!< [m/s]
+    double vel_err_final = 0;      //!< [m/s]
+    double vel_err_norm_max = 0;   //!< [1/s] the same divided by |rho_0|
+    double vel_err_norm_rms = 0;   //!< [1/s]
+    double vel_err_norm_final = 0; //!< [1/s]
+};
+
+// Per sample, per rule: the initialized state and the truth outcome, including formation drift (Hou eqs 34-35).
+struct truth_sample_row {
+    std::uint64_t sample_index = std::numeric_limits<std::uint64_t>::max(); //!< [-] global sample index
+    std::int32_t status = sample_status_not_computed;                      //!< [-] 0 = ok
+    std::int32_t revolutions = 0;     //!< [-] complete revolutions on the grid used for the drift rates
+    double t_stop = 0;                //!< [s] time the truth integration reached
+    double x0 = 0;                    //!< [m] initial relative position, LVLH x (radial)
+    double y0 = 0;                    //!< [m] LVLH y (along-track)
+    double z0 = 0;                    //!< [m] LVLH z (orbit normal)
+    double vx0 = 0;                   //!< [m/s] initial relative velocity, rotating-frame rate
+    double vy0 = 0;                   //!< [m/s]
+    double vz0 = 0;                   //!< [m/s]
+    double vx0_w = 0;                 //!< [m/s] initial relative velocity, inertial difference on LVLH axes
+    double vy0_w = 0;                 //!< [m/s]
+    double vz0_w = 0;                 //!< [m/s]
+    double separation0 = 0;           //!< [m] |rho_0|
+    double d_raan_first = 0;          //!< [rad] revolution-averaged Omega_D - Omega_C, first revolution
+    double d_raan_rate = 0;           //!< [rad/rev] its drift rate
+    double d_arglat_first = 0;        //!< [rad] revolution-averaged (M + omega)_D - (M + omega)_C
+    double d_arglat_rate = 0;         //!< [rad/rev]
+    double d_mean_anomaly_first = 0;  //!< [rad] revolution-averaged M_D - M_C
+    double d_mean_anomaly_rate = 0;   //!< [rad/rev]
+    double along_track_rate = 0;      //!< [m/rev] drift of the revolution-averaged along-track coordinate
+    double max_separation_rate = 0;   //!< [m/rev] growth of the per-revolution maximum of |rho|
+};
+
+// One column of a per-sample table: name, unit, byte offset in the row struct and kind.
+struct column_def {
+    const char* name;
+    const char* units;
+    std::size_t offset;
+    enum class kind { u64, i32, f64 } type;
+};
+[[nodiscard]] std::span<const column_def> model_sample_columns() noexcept;
+[[nodiscard]] std::span<const column_def> truth_sample_columns() noexcept;
+
+// A per-time-step metric of the model errors (e.g. {"position_error", "m"}).
+struct metric_def {
+    std::string name;
+    std::string units;
+    bool operator==(const metric_def&) const = default;
+};
+
+// What a result file holds: rules x models, the time grid, how samples are chunked.
+struct result_layout {
+    std::vector<std::string> rules;   //!< initialization rule ids (group names)
+    std::vector<std::string> models;  //!< prediction model ids (group names); "truth" is reserved
+    std::vector<double> time;         //!< [time_units] grid, shared by every sample
+    std::string time_units = "s";     //!< "s", or "orbit" when the grid is in chief orbits
+    std::uint64_t n_samples = 0;      //!< [-] N
+    std::uint64_t chunk_size = 0;     //!< [-] samples per chunk C; chunk c = samples [c C, min((c+1) C, N))
+    std::vector<metric_def> time_metrics{{"position_error", "m"}}; //!< per-time-step error statistics
+    std::uint64_t n_trajectories = 0; //!< [-] K: trajectories stored for samples [0, K)
+    int precision_bits = quantile_sketch::default_precision_bits; //!< quantile sketch precision
+
+    [[nodiscard]] std::uint64_t n_chunks() const noexcept;
+    [[nodiscard]] std::uint64_t chunk_first(std::uint64_t c) const noexcept { return c * chunk_size; }
+    [[nodiscard]] std::uint64_t chunk_length(std::uint64_t c) const noexcept;
+    // Throws std::invalid_argument naming the offending field.
+    void validate() const;
+    bool operator==(const result_layout&) const = default;
+};
+
+// Study-level description stamped into the file.
+struct result_metadata {
+    std::string study_name;
+    std::string study_text;            //!< full TOML text of the study
+    std::uint64_t seed = 0;            //!< [-] study seed
+    std::string constants_preset;      //!< e.g. "egm2008"
+    relmc::constants constants{};      //!< [SI] mu, r_e, j2 actually used
+};
+
+// Everything one chunk produces, shaped by the layout; filled by the caller, handed to result_writer::append.
+class chunk_data {
+public:
+    chunk_data(const result_layout& layout, std::uint64_t chunk_index);
+
+    [[nodiscard]] std::uint64_t index() const noexcept { return index_; }
+    [[nodiscard]] std::uint64_t first_sample() const noexcept { return first_; }
+    [[nodiscard]] std::uint64_t size() const noexcept { return size_; }
+
+    // size() rows each; sample_index is preset to first_sample() + i, status to not_computed.
+    [[nodiscard]] std::span<model_sample_row> model_rows(std::size_t rule, std::size_t model);
+    [[nodiscard]] std::span<const model_sample_row> model_rows(std::size_t rule, std::size_t model) const;
+    [[nodiscard]] std::span<truth_sample_row> truth_rows(std::size_t rule);
+    [[nodiscard]] std::span<const truth_sample_row> truth_rows(std::size_t rule) const;
+    // Per-time-step accumulator of metric `metric` (layout.time_metrics order) for this chunk's samples.
+    [[nodiscard]] time_series_accumulator& time_stats(std::size_t rule, std::size_t model, std::size_t metric);
+    [[nodiscard]] const time_series_accumulator& time_stats(std::size_t rule, std::size_t model,
+                                                            std::size_t metric) const;
+
+    // Trajectories of the samples of this chunk with index < K: j = 0 .. trajectory_count() - 1 is sample
+    // first_sample() + j. source 0 = truth, 1 + m = model m. Time-major: element [k * 3 + c]. Preset to NaN.
+    [[nodiscard]] std::uint64_t trajectory_count() const noexcept { return n_traj_; }
+    [[nodiscard]] std::span<double> trajectory_t(std::size_t rule, std::size_t j);                 //!< [s] T
+    [[nodiscard]] std::span<double> trajectory_r(std::size_t rule, std::size_t source, std::size_t j); //!< [m] T*3
+    [[nodiscard]] std::span<double> trajectory_v(std::size_t rule, std::size_t source, std::size_t j); //!< [m/s] T*3
+    [[nodiscard]] std::span<const double> trajectory_t(std::size_t rule, std::size_t j) const;
+    [[nodiscard]] std::span<const double> trajectory_r(std::size_t rule, std::size_t source, std::size_t j) const;
+    [[nodiscard]] std::span<const double> trajectory_v(std::size_t rule, std::size_t source, std::size_t j) const;
+
+private:
+    std::size_t n_rules_, n_models_, n_metrics_, n_times_;
+    std::uint64_t index_, first_, size_, n_traj_;
+    std::vector<model_sample_row> model_rows_;   // [(r * M + m) * size + i]
+    std::vector<truth_sample_row> truth_rows_;   // [r * size + i]
+    std::vector<time_series_accumulator> stats_; // [(r * M + m) * n_metrics + k]
+    std::vector<double> traj_t_;                 // [(r * n_traj + j) * T + k]
+    std::vector<double> traj_r_;                 // [((r * (1 + M) + s) * n_traj + j) * T * 3 + ...]
+    std::vector<double> traj_v_;
+};
+
+struct writer_options {
+    bool force = false;                 //!< overwrite an existing file (create only)
+    double checkpoint_interval_s = 10;  //!< [s] min wall time between checkpoints; 0: after every chunk
+    int gzip_level = 4;                 //!< [-] deflate level of the datasets, 1..9
+};
+
+// Thrown for anything wrong with a result file as a result file (exists, wrong layout, not resumable, ...).
+class result_file_error : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+class result_writer {
+public:
+    // Create a new file; refuses to overwrite an existing one unless options.force.
+    [[nodiscard]] static result_writer create(const std::filesystem::path& path, const result_layout& layout,
+                                              const result_metadata& meta, const writer_options& options = {});
+    // Reopen an unfinished file. `layout` must equal the stored one (the message names the first difference).
+    [[nodiscard]] static result_writer resume(const std::filesystem::path& path, const result_layout& layout,
+                                              const writer_options& options = {});
+
+    result_writer(result_writer&&) noexcept;
+    result_writer& operator=(result_writer&&) noexcept;
+    result_writer(const result_writer&) = delete;
+    result_writer& operator=(const result_writer&) = delete;
+    ~result_writer(); // close(), errors swallowed
+
+    [[nodiscard]] const result_layout& layout() const noexcept { return layout_; }
+    [[nodiscard]] const std::filesystem::path& path() const noexcept { return path_; }
+    // Chunks whose rows are written and whose statistics are merged (resume: those in the checkpoint).
+    [[nodiscard]] const std::vector<bool>& completed_chunks() const noexcept { return done_; }
+    [[nodiscard]] std::uint64_t samples_done() const noexcept;
+    [[nodiscard]] bool finalized() const noexcept { return finalized_; }
+
+    [[nodiscard]] chunk_data make_chunk(std::uint64_t chunk_index) const { return {layout_, chunk_index}; }
+    // Write one completed chunk (rows, trajectories), flush, mark it, merge its per-time statistics, and
+    // checkpoint if the interval has passed. Throws std::logic_error for a chunk already completed.
+    void append(const chunk_data& chunk);
+    // Save the merged per-time statistics now.
+    void checkpoint();
+
+    // Merged error-vs-time statistics of the completed chunks.
+    [[nodiscard]] const time_series_accumulator& merged_time_stats(std::size_t rule, std::size_t model,
+                                                                   std::size_t metric) const;
+    // Statistics of one column over the rows of completed chunks with status 0 (as finalize() computes them).
+    // model = npos selects the rule's truth table.
+    static constexpr std::size_t npos = static_cast<std::size_t>(-1);
+    [[nodiscard]] scalar_accumulator column_statistics(std::size_t rule, std::size_t model,
+                                                       const std::string& column) const;
+
+    // All chunks complete: write summaries and error-vs-time statistics, mark the file complete, flush.
+    void finalize();
+    // Checkpoint if needed, flush and close. Idempotent.
+    void close();
+
+private:
+    result_writer() = default;
+    void init_state();
+    void write_checkpoint_slot(int slot);
+    void load_checkpoint();
+    void write_rows(const chunk_data& chunk);
+
+    std::filesystem::path path_;
+    result_layout layout_;
+    writer_options options_;
+    h5::file file_;
+    std::vector<bool> done_;
+    std::vector<time_series_accumulator> merged_; // [(r * M + m) * n_metrics + k]
+    int active_slot_ = -1;                        // slot holding the newest valid checkpoint
+    bool dirty_ = false;                          // chunks merged since the last checkpoint
+    bool finalized_ = false;
+    std::chrono::steady_clock::time_point last_checkpoint_{};
+};
+
+// What `relmc info` prints.
+struct result_info {
+    std::filesystem::path path;
+    std::int64_t schema_version = 0;
+    std::string engine_version, engine_commit, creation_time, study_name, status;
+    std::uint64_t seed = 0;
+    std::uint64_t samples_total = 0, samples_done = 0, chunks_total = 0, chunks_done = 0, chunk_size = 0;
+    std::vector<std::string> rules, models;
+    std::uint64_t time_points = 0;
+    std::string time_units;
+    std::vector<h5::object_description> objects;
+};
+
+// Read the description of a result file (throws result_file_error if it is not one).
+[[nodiscard]] result_info read_result_info(const std::filesystem::path& path);
+// Human-readable listing: study, progress, rules, models, then every dataset with shape, type and units.
+void print_result_info(const result_info& info, std::ostream& out);
+// The layout stored in a file (what resume() compares against).
+[[nodiscard]] result_layout read_result_layout(const std::filesystem::path& path);
+// The study TOML stored in /study/text.
+[[nodiscard]] std::string read_study_text(const std::filesystem::path& path);
+
+} // namespace relmc

@@ -1,0 +1,1136 @@
+// The relmc result file; see result_file.hpp and docs/hdf5-schema.md.
+#include "relmc/engine/result_file.hpp"
+
+#include "relmc/engine/version.hpp"
+
+#include <hdf5_hl.h>
+#include <malloc.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cctype>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <ctime>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+namespace relmc {
+
+namespace {
+
+constexpr double nan_v = std::numeric_limits<double>::quiet_NaN();
+constexpr std::uint64_t state_magic = 0x3154534d4c4552ULL; // "RELMST1" little-endian
+constexpr std::uint64_t state_format = 1;
+constexpr const char* reserved_truth = "truth";
+
+using ck = column_def::kind;
+
+const std::array<column_def, 14> model_columns{{
+    {"sample_index", "1", offsetof(model_sample_row, sample_index), ck::u64},
+    {"status", "1", offsetof(model_sample_row, status), ck::i32},
+    {"pos_err_max", "m", offsetof(model_sample_row, pos_err_max), ck::f64},
+    {"pos_err_rms", "m", offsetof(model_sample_row, pos_err_rms), ck::f64},
+    {"pos_err_final", "m", offsetof(model_sample_row, pos_err_final), ck::f64},
+    {"pos_err_norm_max", "1", offsetof(model_sample_row, pos_err_norm_max), ck::f64},
+    {"pos_err_norm_rms", "1", offsetof(model_sample_row, pos_err_norm_rms), ck::f64},
+    {"pos_err_norm_final", "1", offsetof(model_sample_row, pos_err_norm_final), ck::f64},
+    {"vel_err_max", "m/s", offsetof(model_sample_row, vel_err_max), ck::f64},
+    {"vel_err_rms", "m/s", offsetof(model_sample_row, vel_err_rms), ck::f64},
+    {"vel_err_final", "m/s", offsetof(model_sample_row, vel_err_final), ck::f64},
+    {"vel_err_norm_max", "1/s", offsetof(model_sample_row, vel_err_norm_max), ck::f64},
+    {"vel_err_norm_rms", "1/s", offsetof(model_sample_row, vel_err_norm_rms), ck::f64},
+    {"vel_err_norm_final", "1/s", offsetof(model_sample_row, vel_err_norm_final), ck::f64},
+}};
+
+const std::array<column_def, 22> truth_columns{{
+    {"sample_index", "1", offsetof(truth_sample_row, sample_index), ck::u64},
+    {"status", "1", offsetof(truth_sample_row, status), ck::i32},
+    {"revolutions", "1", offsetof(truth_sample_row, revolutions), ck::i32},
+    {"t_stop", "s", offsetof(truth_sample_row, t_stop), ck::f64},
+    {"x0", "m", offsetof(truth_sample_row, x0), ck::f64},
+    {"y0", "m", offsetof(truth_sample_row, y0), ck::f64},
+    {"z0", "m", offsetof(truth_sample_row, z0), ck::f64},
+    {"vx0", "m/s", offsetof(truth_sample_row, vx0), ck::f64},
+    {"vy0", "m/s", offsetof(truth_sample_row, vy0), ck::f64},
+    {"vz0", "m/s", offsetof(truth_sample_row, vz0), ck::f64},
+    {"vx0_w", "m/s", offsetof(truth_sample_row, vx0_w), ck::f64},
+    {"vy0_w", "m/s", offsetof(truth_sample_row, vy0_w), ck::f64},
+    {"vz0_w", "m/s", offsetof(truth_sample_row, vz0_w), ck::f64},
+    {"separation0", "m", offsetof(truth_sample_row, separation0), ck::f64},
+    {"d_raan_first", "rad", offsetof(truth_sample_row, d_raan_first), ck::f64},
+    {"d_raan_rate", "rad/rev", offsetof(truth_sample_row, d_raan_rate), ck::f64},
+    {"d_arglat_first", "rad", offsetof(truth_sample_row, d_arglat_first), ck::f64},
+    {"d_arglat_rate", "rad/rev", offsetof(truth_sample_row, d_arglat_rate), ck::f64},
+    {"d_mean_anomaly_first", "rad", offsetof(truth_sample_row, d_mean_anomaly_first), ck::f64},
+    {"d_mean_anomaly_rate", "rad/rev", offsetof(truth_sample_row, d_mean_anomaly_rate), ck::f64},
+    {"along_track_rate", "m/rev", offsetof(truth_sample_row, along_track_rate), ck::f64},
+    {"max_separation_rate", "m/rev", offsetof(truth_sample_row, max_separation_rate), ck::f64},
+}};
+
+std::span<const column_def> truth_span() noexcept { return truth_columns; }
+
+// One row of a summary table: statistics of one column over the samples with status 0.
+struct summary_row {
+    char column[32];
+    char units[16];
+    std::uint64_t count;     // finite values among rows with status 0
+    std::uint64_t nonfinite; // NaN / inf among rows with status 0
+    std::uint64_t excluded;  // rows with status != 0
+    double mean, rms, min, max, p50, p90, p99;
+};
+
+const std::array<const char*, 8> stat_names{"count", "mean", "rms", "min", "max", "p50", "p90", "p99"};
+
+struct row_types {
+    h5::datatype mem;
+    h5::datatype file;
+};
+
+row_types make_row_types(std::span<const column_def> cols, std::size_t struct_size)
+{
+    h5::compound_builder b(struct_size);
+    for (const auto& c : cols) {
+        switch (c.type) {
+        case ck::u64: b.add(c.name, c.offset, H5T_NATIVE_UINT64, H5T_STD_U64LE); break;
+        case ck::i32: b.add(c.name, c.offset, H5T_NATIVE_INT32, H5T_STD_I32LE); break;
+        case ck::f64: b.add(c.name, c.offset, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE); break;
+        }
+    }
+    return {b.memory_type(), b.file_type()};
+}
+
+row_types summary_types()
+{
+    h5::compound_builder b(sizeof(summary_row));
+    const h5::datatype s32 = h5::string_type(32);
+    const h5::datatype s16 = h5::string_type(16);
+    b.add("column", offsetof(summary_row, column), s32.id(), s32.id());
+    b.add("units", offsetof(summary_row, units), s16.id(), s16.id());
+    b.add("count", offsetof(summary_row, count), H5T_NATIVE_UINT64, H5T_STD_U64LE);
+    b.add("nonfinite", offsetof(summary_row, nonfinite), H5T_NATIVE_UINT64, H5T_STD_U64LE);
+    b.add("excluded", offsetof(summary_row, excluded), H5T_NATIVE_UINT64, H5T_STD_U64LE);
+    b.add("mean", offsetof(summary_row, mean), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+    b.add("rms", offsetof(summary_row, rms), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+    b.add("min", offsetof(summary_row, min), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+    b.add("max", offsetof(summary_row, max), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+    b.add("p50", offsetof(summary_row, p50), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+    b.add("p90", offsetof(summary_row, p90), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+    b.add("p99", offsetof(summary_row, p99), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+    return {b.memory_type(), b.file_type()};
+}
+
+// zlib allocates and frees ~270 kB of deflate state for every compressed HDF5 chunk. With glibc's default dynamic
+// thresholds each free at the top of the heap trims it (brk), and on virtual machines the TLB shootdown of that
+// trim cost milliseconds: it dominated append() (measured 50 ms per 64-sample chunk, 2 rules x 4 tables). Keep
+// freed memory up to 256 MiB in the heap instead; this raises neither the peak RSS nor the work done. Process-wide,
+// set once.
+void tune_allocator_once()
+{
+    static const bool done = [] {
+        mallopt(M_MMAP_THRESHOLD, 32 << 20);
+        mallopt(M_TRIM_THRESHOLD, 256 << 20);
+        return true;
+    }();
+    (void)done;
+}
+
+std::string utc_now_iso8601()
+{
+    const std::time_t t = std::time(nullptr);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return buf;
+}
+
+std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = 0xcbf29ce484222325ULL) noexcept
+{
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) {
+        h ^= p[i];
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+// Checksum of the checkpoint words (word-wise multiply-xorshift; detects torn or partial writes).
+std::uint64_t word_checksum(const std::uint64_t* w, std::size_t n) noexcept
+{
+    std::uint64_t h = 0x9E3779B97F4A7C15ULL ^ n;
+    for (std::size_t i = 0; i < n; ++i) {
+        h = (h ^ w[i]) * 0xBF58476D1CE4E5B9ULL;
+        h ^= h >> 31;
+    }
+    return h;
+}
+
+std::uint64_t layout_fingerprint(const result_layout& l)
+{
+    std::ostringstream s;
+    for (const auto& r : l.rules) s << r << '\x1f';
+    s << '\x1e';
+    for (const auto& m : l.models) s << m << '\x1f';
+    s << '\x1e';
+    for (double t : l.time) s << std::bit_cast<std::uint64_t>(t) << ',';
+    s << '\x1e' << l.time_units << '\x1e' << l.n_samples << '\x1e' << l.chunk_size << '\x1e';
+    for (const auto& m : l.time_metrics) s << m.name << '\x1f' << m.units << '\x1f';
+    s << '\x1e' << l.n_trajectories << '\x1e' << l.precision_bits;
+    const std::string str = s.str();
+    return fnv1a(str.data(), str.size());
+}
+
+bool valid_name(const std::string& n)
+{
+    if (n.empty() || n.size() > 63 || n == "." || n == "..") return false;
+    return std::all_of(n.begin(), n.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+    });
+}
+
+// HDF5 chunk rows for per-sample tables: a divisor of the run's chunk size, so that every run chunk writes whole
+// HDF5 chunks (written once, never rewritten in place), and not larger than 16384 rows when a divisor allows.
+hsize_t table_chunk_rows(const result_layout& l)
+{
+    const std::uint64_t c = l.chunk_size;
+    std::uint64_t rows = c;
+    if (c > 16384) {
+        for (std::uint64_t d = 16384; d >= 256; --d)
+            if (c % d == 0) {
+                rows = d;
+                break;
+            }
+    }
+    return std::max<hsize_t>(1, std::min<std::uint64_t>(rows, l.n_samples));
+}
+
+std::string model_group(const result_layout& l, std::size_t r, std::size_t m)
+{
+    return "/results/" + l.rules[r] + "/" + (m == result_writer::npos ? std::string(reserved_truth) : l.models[m]);
+}
+
+void write_units(hid_t obj, std::string_view units) { h5::write_attribute(obj, "units", units); }
+
+void write_column_units(hid_t obj, std::span<const column_def> cols)
+{
+    std::vector<std::string> u;
+    for (const auto& c : cols) u.emplace_back(c.units);
+    h5::write_attribute_strings(obj, "units", u);
+}
+
+double read_f64_at(const void* row, std::size_t offset)
+{
+    double v;
+    std::memcpy(&v, static_cast<const char*>(row) + offset, sizeof v);
+    return v;
+}
+
+void copy_fixed(char* dst, std::size_t n, const std::string& s)
+{
+    std::memset(dst, 0, n);
+    std::memcpy(dst, s.data(), std::min(s.size(), n - 1));
+}
+
+// Accumulate every f64 column of the rows of the given chunks; returns per-column accumulators and the number
+// of rows excluded (status != 0). Rows are read chunk by chunk (memory O(chunk)).
+template <class Row>
+std::pair<std::vector<scalar_accumulator>, std::uint64_t>
+accumulate_columns(hid_t ds, std::span<const column_def> cols, const result_layout& l, const std::vector<bool>& chunks)
+{
+    const auto types = make_row_types(cols, sizeof(Row));
+    std::vector<scalar_accumulator> acc(cols.size(), scalar_accumulator(l.precision_bits));
+    std::uint64_t excluded = 0;
+    std::vector<Row> rows;
+    for (std::uint64_t c = 0; c < l.n_chunks(); ++c) {
+        if (!chunks[c]) continue;
+        const hsize_t off = l.chunk_first(c);
+        const hsize_t cnt = l.chunk_length(c);
+        rows.assign(cnt, Row{});
+        h5::read_block(ds, types.mem.id(), std::span<const hsize_t>(&off, 1), std::span<const hsize_t>(&cnt, 1),
+                       rows.data());
+        for (const auto& row : rows) {
+            if (row.status != sample_status_ok) {
+                ++excluded;
+                continue;
+            }
+            for (std::size_t i = 0; i < cols.size(); ++i)
+                if (cols[i].type == ck::f64) acc[i].add(read_f64_at(&row, cols[i].offset));
+        }
+    }
+    return {std::move(acc), excluded};
+}
+
+void write_summary_table(hid_t loc, const std::string& name, std::span<const column_def> cols,
+                         const std::vector<scalar_accumulator>& acc, std::uint64_t excluded, int gzip)
+{
+    std::vector<summary_row> rows;
+    for (std::size_t i = 0; i < cols.size(); ++i) {
+        if (cols[i].type != ck::f64) continue;
+        const auto s = acc[i].summary();
+        summary_row r{};
+        copy_fixed(r.column, sizeof r.column, cols[i].name);
+        copy_fixed(r.units, sizeof r.units, cols[i].units);
+        r.count = s.count;
+        r.nonfinite = acc[i].nonfinite_count();
+        r.excluded = excluded;
+        r.mean = s.mean;
+        r.rms = s.rms;
+        r.min = s.min;
+        r.max = s.max;
+        r.p50 = s.p50;
+        r.p90 = s.p90;
+        r.p99 = s.p99;
+        rows.push_back(r);
+    }
+    h5::unlink_if_exists(loc, name);
+    const auto types = summary_types();
+    const hsize_t n = rows.size();
+    h5::dataset_options o;
+    o.chunk = {std::max<hsize_t>(1, n)};
+    o.gzip_level = gzip;
+    h5::dataset ds = h5::create_dataset(loc, name, types.file.id(), std::span<const hsize_t>(&n, 1), {}, o);
+    if (n > 0) h5::write_all(ds.id(), types.mem.id(), rows.data());
+    h5::write_attribute_strings(ds.id(), "units", std::vector<std::string>{"", "", "1", "1", "1", "(units column)",
+                                                                           "(units column)", "(units column)",
+                                                                           "(units column)", "(units column)",
+                                                                           "(units column)", "(units column)"});
+    h5::write_attribute(ds.id(), "description",
+                        "statistics of each numeric column of `samples` over the rows with status 0; quantile k = "
+                        "ceil(q n) order statistic within quantile_relative_accuracy");
+}
+
+std::vector<std::uint64_t> read_u64_dataset(hid_t ds)
+{
+    std::vector<std::uint64_t> v(h5::element_count(ds));
+    if (!v.empty()) h5::read_all(ds, H5T_NATIVE_UINT64, v.data());
+    return v;
+}
+
+} // namespace
+
+std::span<const column_def> model_sample_columns() noexcept { return model_columns; }
+std::span<const column_def> truth_sample_columns() noexcept { return truth_span(); }
+
+// ---------------------------------------------------------------------------------------------------------
+// result_layout
+
+std::uint64_t result_layout::n_chunks() const noexcept
+{
+    return chunk_size == 0 ? 0 : (n_samples + chunk_size - 1) / chunk_size;
+}
+
+std::uint64_t result_layout::chunk_length(std::uint64_t c) const noexcept
+{
+    const std::uint64_t first = chunk_first(c);
+    return first >= n_samples ? 0 : std::min(chunk_size, n_samples - first);
+}
+
+void result_layout::validate() const
+{
+    auto fail = [](const std::string& m) { throw std::invalid_argument("result layout: " + m); };
+    if (rules.empty()) fail("no initialization rules");
+    if (models.empty()) fail("no models");
+    auto check_names = [&](const std::vector<std::string>& v, const char* what) {
+        for (std::size_t i = 0; i < v.size(); ++i) {
+            if (!valid_name(v[i])) fail(std::string(what) + " name '" + v[i] + "' is not a valid group name");
+            for (std::size_t j = 0; j < i; ++j)
+                if (v[i] == v[j]) fail(std::string(what) + " '" + v[i] + "' listed twice");
+        }
+    };
+    check_names(rules, "rule");
+    check_names(models, "model");
+    for (const auto& m : models)
+        if (m == reserved_truth) fail("model name 'truth' is reserved for the truth table");
+    if (time.empty()) fail("empty time grid");
+    for (std::size_t k = 0; k < time.size(); ++k) {
+        if (!std::isfinite(time[k])) fail("time[" + std::to_string(k) + "] is not finite");
+        if (k > 0 && !(time[k] > time[k - 1])) fail("time grid not strictly increasing at index " + std::to_string(k));
+    }
+    if (time_units.empty()) fail("time_units empty");
+    if (n_samples == 0) fail("n_samples = 0");
+    if (chunk_size == 0) fail("chunk_size = 0");
+    if (n_trajectories > n_samples) fail("n_trajectories > n_samples");
+    std::vector<std::string> mnames;
+    for (const auto& m : time_metrics) {
+        mnames.push_back(m.name);
+        if (m.units.empty()) fail("time metric '" + m.name + "' has no units");
+    }
+    check_names(mnames, "time metric");
+    if (precision_bits < 0 || precision_bits > quantile_sketch::max_precision_bits)
+        fail("precision_bits = " + std::to_string(precision_bits));
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// chunk_data
+
+chunk_data::chunk_data(const result_layout& l, std::uint64_t chunk_index)
+    : n_rules_(l.rules.size()), n_models_(l.models.size()), n_metrics_(l.time_metrics.size()), n_times_(l.time.size()),
+      index_(chunk_index), first_(l.chunk_first(chunk_index)), size_(l.chunk_length(chunk_index))
+{
+    if (chunk_index >= l.n_chunks())
+        throw std::out_of_range("chunk index " + std::to_string(chunk_index) + " >= " + std::to_string(l.n_chunks()));
+    n_traj_ = first_ >= l.n_trajectories ? 0 : std::min(size_, l.n_trajectories - first_);
+    model_rows_.resize(n_rules_ * n_models_ * size_);
+    truth_rows_.resize(n_rules_ * size_);
+    for (std::size_t p = 0; p < n_rules_ * n_models_; ++p)
+        for (std::uint64_t i = 0; i < size_; ++i) model_rows_[p * size_ + i].sample_index = first_ + i;
+    for (std::size_t r = 0; r < n_rules_; ++r)
+        for (std::uint64_t i = 0; i < size_; ++i) truth_rows_[r * size_ + i].sample_index = first_ + i;
+    stats_.assign(n_rules_ * n_models_ * n_metrics_, time_series_accumulator(n_times_, l.precision_bits));
+    traj_t_.assign(n_rules_ * n_traj_ * n_times_, nan_v);
+    traj_r_.assign(n_rules_ * (1 + n_models_) * n_traj_ * n_times_ * 3, nan_v);
+    traj_v_.assign(traj_r_.size(), nan_v);
+}
+
+std::span<model_sample_row> chunk_data::model_rows(std::size_t r, std::size_t m)
+{
+    return {model_rows_.data() + (r * n_models_ + m) * size_, size_};
+}
+std::span<const model_sample_row> chunk_data::model_rows(std::size_t r, std::size_t m) const
+{
+    return {model_rows_.data() + (r * n_models_ + m) * size_, size_};
+}
+std::span<truth_sample_row> chunk_data::truth_rows(std::size_t r) { return {truth_rows_.data() + r * size_, size_}; }
+std::span<const truth_sample_row> chunk_data::truth_rows(std::size_t r) const
+{
+    return {truth_rows_.data() + r * size_, size_};
+}
+time_series_accumulator& chunk_data::time_stats(std::size_t r, std::size_t m, std::size_t k)
+{
+    return stats_.at((r * n_models_ + m) * n_metrics_ + k);
+}
+const time_series_accumulator& chunk_data::time_stats(std::size_t r, std::size_t m, std::size_t k) const
+{
+    return stats_.at((r * n_models_ + m) * n_metrics_ + k);
+}
+std::span<double> chunk_data::trajectory_t(std::size_t r, std::size_t j)
+{
+    return {traj_t_.data() + (r * n_traj_ + j) * n_times_, n_times_};
+}
+std::span<const double> chunk_data::trajectory_t(std::size_t r, std::size_t j) const
+{
+    return {traj_t_.data() + (r * n_traj_ + j) * n_times_, n_times_};
+}
+std::span<double> chunk_data::trajectory_r(std::size_t r, std::size_t s, std::size_t j)
+{
+    return {traj_r_.data() + ((r * (1 + n_models_) + s) * n_traj_ + j) * n_times_ * 3, n_times_ * 3};
+}
+std::span<const double> chunk_data::trajectory_r(std::size_t r, std::size_t s, std::size_t j) const
+{
+    return {traj_r_.data() + ((r * (1 + n_models_) + s) * n_traj_ + j) * n_times_ * 3, n_times_ * 3};
+}
+std::span<double> chunk_data::trajectory_v(std::size_t r, std::size_t s, std::size_t j)
+{
+    return {traj_v_.data() + ((r * (1 + n_models_) + s) * n_traj_ + j) * n_times_ * 3, n_times_ * 3};
+}
+std::span<const double> chunk_data::trajectory_v(std::size_t r, std::size_t s, std::size_t j) const
+{
+    return {traj_v_.data() + ((r * (1 + n_models_) + s) * n_traj_ + j) * n_times_ * 3, n_times_ * 3};
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// result_writer
+
+result_writer::result_writer(result_writer&&) noexcept = default;
+result_writer& result_writer::operator=(result_writer&& o) noexcept
+{
+    if (this != &o) {
+        try {
+            close();
+        } catch (...) { // NOLINT(bugprone-empty-catch): nothing sensible to do while being overwritten
+        }
+        path_ = std::move(o.path_);
+        layout_ = std::move(o.layout_);
+        options_ = o.options_;
+        file_ = std::move(o.file_);
+        done_ = std::move(o.done_);
+        merged_ = std::move(o.merged_);
+        active_slot_ = o.active_slot_;
+        dirty_ = o.dirty_;
+        finalized_ = o.finalized_;
+        last_checkpoint_ = o.last_checkpoint_;
+    }
+    return *this;
+}
+
+result_writer::~result_writer()
+{
+    try {
+        close();
+    } catch (...) { // NOLINT(bugprone-empty-catch): a destructor must not throw; the last flushed state stays valid
+    }
+}
+
+void result_writer::init_state()
+{
+    done_.assign(layout_.n_chunks(), false);
+    merged_.assign(layout_.rules.size() * layout_.models.size() * layout_.time_metrics.size(),
+                   time_series_accumulator(layout_.time.size(), layout_.precision_bits));
+    last_checkpoint_ = std::chrono::steady_clock::now();
+}
+
+result_writer result_writer::create(const std::filesystem::path& path, const result_layout& layout,
+                                    const result_metadata& meta, const writer_options& options)
+{
+    layout.validate();
+    tune_allocator_once();
+    std::error_code ec;
+    if (!options.force && std::filesystem::exists(path, ec))
+        throw result_file_error(path.string() + " already exists; it is never overwritten without --force");
+    result_writer w;
+    w.path_ = path;
+    w.layout_ = layout;
+    w.options_ = options;
+    w.file_ = h5::create_file(path, options.force);
+    w.init_state();
+    const hid_t root = w.file_.id();
+    const auto& l = w.layout_;
+    const int gz = options.gzip_level;
+
+    // Root attributes: provenance, study, progress, layout.
+    h5::write_attribute_i64(root, "schema_version", result_schema_version);
+    h5::write_attribute(root, "engine_version", engine_version());
+    h5::write_attribute(root, "engine_commit", engine_commit());
+    h5::write_attribute(root, "creation_time", utc_now_iso8601());
+    h5::write_attribute(root, "study_name", meta.study_name);
+    h5::write_attribute_u64(root, "seed", meta.seed);
+    h5::write_attribute(root, "status", "running");
+    h5::write_attribute_u64(root, "samples_total", l.n_samples);
+    h5::write_attribute_u64(root, "samples_done", 0);
+    h5::write_attribute_u64(root, "chunk_size", l.chunk_size);
+    h5::write_attribute_u64(root, "chunks_total", l.n_chunks());
+    h5::write_attribute_u64(root, "chunks_done", 0);
+    h5::write_attribute_strings(root, "rules", l.rules);
+    h5::write_attribute_strings(root, "models", l.models);
+    h5::write_attribute_u64(root, "n_trajectories", l.n_trajectories);
+    h5::write_attribute_i64(root, "quantile_precision_bits", l.precision_bits);
+    h5::write_attribute_f64(root, "quantile_relative_accuracy", std::ldexp(1.0, -(l.precision_bits + 1)));
+
+    {
+        h5::group g = h5::create_group(root, "study");
+        h5::write_string_dataset(g.id(), "text", meta.study_text);
+        h5::write_attribute(g.id(), "format", "TOML");
+    }
+    {
+        h5::group g = h5::create_group(root, "constants");
+        h5::write_attribute(g.id(), "preset", meta.constants_preset);
+        const std::array<std::tuple<const char*, double, const char*>, 3> c{{
+            {"mu", meta.constants.mu, "m^3/s^2"}, {"r_e", meta.constants.r_e, "m"}, {"j2", meta.constants.j2, "1"}}};
+        for (const auto& [name, value, units] : c) {
+            h5::dataset ds = h5::create_scalar_dataset(g.id(), name, H5T_IEEE_F64LE);
+            h5::write_all(ds.id(), H5T_NATIVE_DOUBLE, &value);
+            write_units(ds.id(), units);
+        }
+    }
+    h5::dataset time_ds;
+    {
+        h5::group g = h5::create_group(root, "time");
+        const hsize_t n = l.time.size();
+        h5::dataset_options o;
+        o.chunk = {n};
+        o.gzip_level = gz;
+        time_ds = h5::create_dataset(g.id(), "t", H5T_IEEE_F64LE, std::span<const hsize_t>(&n, 1), {}, o);
+        h5::write_all(time_ds.id(), H5T_NATIVE_DOUBLE, l.time.data());
+        write_units(time_ds.id(), l.time_units);
+        h5::make_dimension_scale(time_ds.id(), "time");
+    }
+    h5::dataset index_ds;
+    {
+        const hsize_t n = l.n_samples;
+        h5::dataset_options o;
+        o.chunk = {std::min<hsize_t>(n, 65536)};
+        o.gzip_level = gz;
+        index_ds = h5::create_dataset(root, "sample_index", H5T_STD_U64LE, std::span<const hsize_t>(&n, 1), {}, o);
+        std::vector<std::uint64_t> idx(std::min<std::uint64_t>(l.n_samples, 1U << 20));
+        for (std::uint64_t first = 0; first < l.n_samples; first += idx.size()) {
+            const hsize_t cnt = std::min<std::uint64_t>(idx.size(), l.n_samples - first);
+            for (hsize_t i = 0; i < cnt; ++i) idx[i] = first + i;
+            const hsize_t off = first;
+            h5::write_block(index_ds.id(), H5T_NATIVE_UINT64, std::span<const hsize_t>(&off, 1),
+                            std::span<const hsize_t>(&cnt, 1), idx.data());
+        }
+        write_units(index_ds.id(), "1");
+        h5::make_dimension_scale(index_ds.id(), "sample index");
+    }
+    {
+        h5::group g = h5::create_group(root, "progress");
+        const hsize_t n = l.n_chunks();
+        const std::uint8_t zero = 0;
+        h5::dataset_options o; // contiguous, allocated at creation: marking a chunk is an in-place byte write
+        o.fill_value = &zero;
+        o.fill_type = H5T_NATIVE_UINT8;
+        o.allocate_early = true;
+        h5::dataset ds = h5::create_dataset(g.id(), "chunk_written", H5T_STD_U8LE, std::span<const hsize_t>(&n, 1), {}, o);
+        write_units(ds.id(), "1");
+        h5::write_attribute(ds.id(), "description", "1 once the rows of chunk c (samples [c C, (c+1) C)) are on disk");
+    }
+    {
+        h5::group res = h5::create_group(root, "results");
+        std::vector<std::string> mn, mu;
+        for (const auto& m : l.time_metrics) {
+            mn.push_back(m.name);
+            mu.push_back(m.units);
+        }
+        h5::write_attribute_strings(res.id(), "time_metrics", mn);
+        h5::write_attribute_strings(res.id(), "time_metric_units", mu);
+        const hsize_t zero = 0;
+        const hsize_t unlimited = H5S_UNLIMITED;
+        h5::dataset_options o;
+        o.chunk = {table_chunk_rows(l)};
+        o.gzip_level = gz;
+        const auto mt = make_row_types(model_columns, sizeof(model_sample_row));
+        const auto tt = make_row_types(truth_span(), sizeof(truth_sample_row));
+        for (std::size_t r = 0; r < l.rules.size(); ++r) {
+            for (std::size_t m = 0; m <= l.models.size(); ++m) {
+                const bool truth = m == l.models.size();
+                h5::group g = h5::create_group(root, model_group(l, r, truth ? npos : m));
+                // Fill rows: sample_index = UINT64_MAX, status = not computed, every value NaN.
+                truth_sample_row tfill{};
+                model_sample_row mf{};
+                for (const auto& c : model_columns)
+                    if (c.type == ck::f64) std::memcpy(reinterpret_cast<char*>(&mf) + c.offset, &nan_v, sizeof nan_v);
+                for (const auto& c : truth_span())
+                    if (c.type == ck::f64) std::memcpy(reinterpret_cast<char*>(&tfill) + c.offset, &nan_v, sizeof nan_v);
+                o.fill_value = truth ? static_cast<const void*>(&tfill) : static_cast<const void*>(&mf);
+                o.fill_type = truth ? tt.mem.id() : mt.mem.id();
+                h5::dataset ds = h5::create_dataset(g.id(), "samples", truth ? tt.file.id() : mt.file.id(),
+                                                    std::span<const hsize_t>(&zero, 1),
+                                                    std::span<const hsize_t>(&unlimited, 1), o);
+                write_column_units(ds.id(), truth ? truth_span() : std::span<const column_def>(model_columns));
+                h5::write_attribute(ds.id(), "description",
+                                    truth ? "per sample: initialized state, truth status, formation drift"
+                                          : "per sample: model prediction error against truth over the time grid");
+                h5::attach_dimension_scale(ds.id(), index_ds.id(), 0);
+                h5::write_attribute(g.id(), "rule", l.rules[r]);
+                h5::write_attribute(g.id(), "model", truth ? std::string(reserved_truth) : l.models[m]);
+            }
+        }
+    }
+    if (l.n_trajectories > 0) {
+        h5::group tr = h5::create_group(root, "trajectories");
+        const hsize_t K = l.n_trajectories;
+        const hsize_t T = l.time.size();
+        h5::dataset_options o;
+        o.gzip_level = gz;
+        o.fill_value = &nan_v;
+        o.fill_type = H5T_NATIVE_DOUBLE;
+        {
+            h5::dataset_options oi;
+            oi.chunk = {K};
+            oi.gzip_level = gz;
+            h5::dataset ki = h5::create_dataset(tr.id(), "sample_index", H5T_STD_U64LE, std::span<const hsize_t>(&K, 1), {}, oi);
+            std::vector<std::uint64_t> idx(K);
+            for (hsize_t i = 0; i < K; ++i) idx[i] = i;
+            h5::write_all(ki.id(), H5T_NATIVE_UINT64, idx.data());
+            write_units(ki.id(), "1");
+            h5::make_dimension_scale(ki.id(), "trajectory sample index");
+            for (const auto& rule : l.rules) {
+                h5::group g = h5::create_group(tr.id(), rule);
+                o.chunk = {1, T};
+                const std::array<hsize_t, 2> d2{K, T};
+                h5::dataset t = h5::create_dataset(g.id(), "t", H5T_IEEE_F64LE, d2, {}, o);
+                write_units(t.id(), "s");
+                h5::attach_dimension_scale(t.id(), ki.id(), 0);
+                h5::attach_dimension_scale(t.id(), time_ds.id(), 1);
+                for (std::size_t s = 0; s <= l.models.size(); ++s) {
+                    h5::group sg = h5::create_group(g.id(), s == 0 ? std::string(reserved_truth) : l.models[s - 1]);
+                    o.chunk = {1, T, 3};
+                    const std::array<hsize_t, 3> d3{K, T, 3};
+                    for (const auto& [name, units] :
+                         {std::pair{"r_DC_H", "m"}, std::pair{"v_DC_H", "m/s"}}) {
+                        h5::dataset ds = h5::create_dataset(sg.id(), name, H5T_IEEE_F64LE, d3, {}, o);
+                        write_units(ds.id(), units);
+                        h5::attach_dimension_scale(ds.id(), ki.id(), 0);
+                        h5::attach_dimension_scale(ds.id(), time_ds.id(), 1);
+                        h5::label_dimension(ds.id(), 2, "LVLH x, y, z");
+                    }
+                    h5::write_attribute(sg.id(), "velocity", "rotating-frame rate (d/dt of LVLH coordinates)");
+                }
+            }
+        }
+    }
+    {
+        h5::group g = h5::create_group(root, "checkpoint");
+        h5::write_attribute(g.id(), "description",
+                            "internal: merged error-vs-time accumulator state (relmc statistics serialization) for "
+                            "--resume; two slots written alternately, each with its own checksum");
+        const hsize_t zero = 0;
+        const hsize_t unlimited = H5S_UNLIMITED;
+        h5::dataset_options o;
+        o.chunk = {65536};
+        o.gzip_level = 1; // written often; speed over size
+        for (const char* name : {"state_0", "state_1"}) {
+            h5::dataset ds = h5::create_dataset(g.id(), name, H5T_STD_U64LE, std::span<const hsize_t>(&zero, 1),
+                                                std::span<const hsize_t>(&unlimited, 1), o);
+            write_units(ds.id(), "1");
+        }
+    }
+    h5::flush(w.file_);
+    return w;
+}
+
+result_writer result_writer::resume(const std::filesystem::path& path, const result_layout& layout,
+                                    const writer_options& options)
+{
+    tune_allocator_once();
+    const result_layout stored = read_result_layout(path);
+    auto mismatch = [&](const std::string& what, const std::string& file_v, const std::string& now_v) {
+        throw result_file_error("cannot resume " + path.string() + ": " + what + " in the file is " + file_v +
+                                ", the study gives " + now_v);
+    };
+    auto join = [](const std::vector<std::string>& v) {
+        std::string s;
+        for (const auto& x : v) s += (s.empty() ? "" : ",") + x;
+        return s;
+    };
+    if (stored.rules != layout.rules) mismatch("rules", join(stored.rules), join(layout.rules));
+    if (stored.models != layout.models) mismatch("models", join(stored.models), join(layout.models));
+    if (stored.n_samples != layout.n_samples)
+        mismatch("samples_total", std::to_string(stored.n_samples), std::to_string(layout.n_samples));
+    if (stored.chunk_size != layout.chunk_size)
+        mismatch("chunk_size", std::to_string(stored.chunk_size), std::to_string(layout.chunk_size));
+    if (stored.time.size() != layout.time.size())
+        mismatch("number of time points", std::to_string(stored.time.size()), std::to_string(layout.time.size()));
+    for (std::size_t k = 0; k < stored.time.size(); ++k)
+        if (std::bit_cast<std::uint64_t>(stored.time[k]) != std::bit_cast<std::uint64_t>(layout.time[k]))
+            mismatch("time[" + std::to_string(k) + "]", std::to_string(stored.time[k]), std::to_string(layout.time[k]));
+    if (stored.time_units != layout.time_units) mismatch("time units", stored.time_units, layout.time_units);
+    if (stored.time_metrics != layout.time_metrics) mismatch("time metrics", "different", "different");
+    if (stored.n_trajectories != layout.n_trajectories)
+        mismatch("n_trajectories", std::to_string(stored.n_trajectories), std::to_string(layout.n_trajectories));
+    if (stored.precision_bits != layout.precision_bits)
+        mismatch("quantile_precision_bits", std::to_string(stored.precision_bits), std::to_string(layout.precision_bits));
+
+    result_writer w;
+    w.path_ = path;
+    w.layout_ = layout;
+    w.options_ = options;
+    w.file_ = h5::open_file(path, true);
+    if (h5::read_attribute_string(w.file_.id(), "status") == "complete")
+        throw result_file_error("cannot resume " + path.string() + ": the run is already complete");
+    w.init_state();
+    w.load_checkpoint();
+    // Only chunks both in the checkpoint and marked written count as done.
+    h5::dataset prog = h5::open_dataset(w.file_.id(), "/progress/chunk_written");
+    std::vector<std::uint8_t> written(layout.n_chunks());
+    if (!written.empty()) h5::read_all(prog.id(), H5T_NATIVE_UINT8, written.data());
+    for (std::uint64_t c = 0; c < layout.n_chunks(); ++c)
+        if (w.done_[c] && written[c] == 0)
+            throw result_file_error("cannot resume " + path.string() + ": checkpoint holds chunk " + std::to_string(c) +
+                                    " whose rows are not marked written (file modified?)");
+    return w;
+}
+
+std::uint64_t result_writer::samples_done() const noexcept
+{
+    std::uint64_t n = 0;
+    for (std::uint64_t c = 0; c < done_.size(); ++c)
+        if (done_[c]) n += layout_.chunk_length(c);
+    return n;
+}
+
+void result_writer::write_rows(const chunk_data& chunk)
+{
+    const auto& l = layout_;
+    const hid_t root = file_.id();
+    const hsize_t off = chunk.first_sample();
+    const hsize_t cnt = chunk.size();
+    const auto mt = make_row_types(model_columns, sizeof(model_sample_row));
+    const auto tt = make_row_types(truth_span(), sizeof(truth_sample_row));
+    for (std::size_t r = 0; r < l.rules.size(); ++r) {
+        for (std::size_t m = 0; m <= l.models.size(); ++m) {
+            const bool truth = m == l.models.size();
+            h5::dataset ds = h5::open_dataset(root, model_group(l, r, truth ? npos : m) + "/samples");
+            h5::ensure_extent0(ds.id(), off + cnt);
+            const void* data = truth ? static_cast<const void*>(chunk.truth_rows(r).data())
+                                     : static_cast<const void*>(chunk.model_rows(r, m).data());
+            h5::write_block(ds.id(), truth ? tt.mem.id() : mt.mem.id(), std::span<const hsize_t>(&off, 1),
+                            std::span<const hsize_t>(&cnt, 1), data);
+        }
+    }
+    const std::uint64_t nt = chunk.trajectory_count();
+    if (nt > 0) {
+        const hsize_t T = l.time.size();
+        for (std::size_t r = 0; r < l.rules.size(); ++r) {
+            const std::string base = "/trajectories/" + l.rules[r];
+            {
+                h5::dataset ds = h5::open_dataset(root, base + "/t");
+                const std::array<hsize_t, 2> o2{off, 0};
+                const std::array<hsize_t, 2> c2{nt, T};
+                h5::write_block(ds.id(), H5T_NATIVE_DOUBLE, o2, c2, chunk.trajectory_t(r, 0).data());
+            }
+            for (std::size_t s = 0; s <= l.models.size(); ++s) {
+                const std::string g = base + "/" + (s == 0 ? std::string(reserved_truth) : l.models[s - 1]);
+                const std::array<hsize_t, 3> o3{off, 0, 0};
+                const std::array<hsize_t, 3> c3{nt, T, 3};
+                h5::dataset dr = h5::open_dataset(root, g + "/r_DC_H");
+                h5::write_block(dr.id(), H5T_NATIVE_DOUBLE, o3, c3, chunk.trajectory_r(r, s, 0).data());
+                h5::dataset dv = h5::open_dataset(root, g + "/v_DC_H");
+                h5::write_block(dv.id(), H5T_NATIVE_DOUBLE, o3, c3, chunk.trajectory_v(r, s, 0).data());
+            }
+        }
+    }
+}
+
+void result_writer::append(const chunk_data& chunk)
+{
+    if (!file_.valid()) throw std::logic_error("result_writer::append: file is closed");
+    if (finalized_) throw std::logic_error("result_writer::append: file is finalized");
+    const std::uint64_t c = chunk.index();
+    if (c >= done_.size() || chunk.first_sample() != layout_.chunk_first(c) || chunk.size() != layout_.chunk_length(c))
+        throw std::invalid_argument("result_writer::append: chunk " + std::to_string(c) + " does not fit the layout");
+    if (done_[c]) throw std::logic_error("result_writer::append: chunk " + std::to_string(c) + " is already complete");
+    for (std::size_t r = 0; r < layout_.rules.size(); ++r) {
+        for (std::size_t i = 0; i < chunk.size(); ++i) {
+            if (chunk.truth_rows(r)[i].sample_index != chunk.first_sample() + i)
+                throw std::invalid_argument("result_writer::append: truth row " + std::to_string(i) + " of chunk " +
+                                            std::to_string(c) + " has sample_index " +
+                                            std::to_string(chunk.truth_rows(r)[i].sample_index));
+            for (std::size_t m = 0; m < layout_.models.size(); ++m)
+                if (chunk.model_rows(r, m)[i].sample_index != chunk.first_sample() + i)
+                    throw std::invalid_argument("result_writer::append: model row " + std::to_string(i) + " of chunk " +
+                                                std::to_string(c) + " has a wrong sample_index");
+        }
+    }
+    // 1. rows, then flush: the chunk's data are on disk before it is marked.
+    write_rows(chunk);
+    h5::flush(file_);
+    // 2. mark the chunk and update the progress attributes, flush.
+    {
+        h5::dataset prog = h5::open_dataset(file_.id(), "/progress/chunk_written");
+        const std::uint8_t one = 1;
+        const hsize_t off = c;
+        const hsize_t cnt = 1;
+        h5::write_block(prog.id(), H5T_NATIVE_UINT8, std::span<const hsize_t>(&off, 1),
+                        std::span<const hsize_t>(&cnt, 1), &one);
+        std::vector<std::uint8_t> written(done_.size());
+        h5::read_all(prog.id(), H5T_NATIVE_UINT8, written.data());
+        std::uint64_t chunks = 0;
+        std::uint64_t samples = 0;
+        for (std::uint64_t k = 0; k < written.size(); ++k)
+            if (written[k] != 0) {
+                ++chunks;
+                samples += layout_.chunk_length(k);
+            }
+        h5::write_attribute_u64(file_.id(), "chunks_done", chunks);
+        h5::write_attribute_u64(file_.id(), "samples_done", samples);
+    }
+    h5::flush(file_);
+    // 3. merge the statistics; checkpoint when due.
+    for (std::size_t p = 0; p < merged_.size(); ++p) {
+        const std::size_t k = p % layout_.time_metrics.size();
+        const std::size_t rm = p / layout_.time_metrics.size();
+        merged_[p].merge(chunk.time_stats(rm / layout_.models.size(), rm % layout_.models.size(), k));
+    }
+    done_[c] = true;
+    dirty_ = true;
+    const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint_).count();
+    if (since >= options_.checkpoint_interval_s) checkpoint();
+}
+
+void result_writer::write_checkpoint_slot(int slot)
+{
+    std::vector<std::uint64_t> w;
+    w.push_back(state_magic);
+    w.push_back(state_format);
+    w.push_back(layout_fingerprint(layout_));
+    w.push_back(done_.size());
+    const std::size_t nwords = (done_.size() + 63) / 64;
+    w.push_back(nwords);
+    const std::size_t base = w.size();
+    w.resize(base + nwords, 0);
+    for (std::size_t c = 0; c < done_.size(); ++c)
+        if (done_[c]) w[base + c / 64] |= std::uint64_t{1} << (c % 64);
+    w.push_back(merged_.size());
+    for (const auto& s : merged_) s.serialize(w);
+    w.push_back(word_checksum(w.data(), w.size()));
+    h5::dataset ds = h5::open_dataset(file_.id(), "/checkpoint/state_" + std::to_string(slot));
+    const hsize_t n = w.size();
+    h5::set_extent(ds.id(), std::span<const hsize_t>(&n, 1));
+    h5::write_all(ds.id(), H5T_NATIVE_UINT64, w.data());
+}
+
+void result_writer::checkpoint()
+{
+    if (!file_.valid()) throw std::logic_error("result_writer::checkpoint: file is closed");
+    const int slot = active_slot_ == 0 ? 1 : 0;
+    write_checkpoint_slot(slot);
+    h5::flush(file_);
+    active_slot_ = slot;
+    dirty_ = false;
+    last_checkpoint_ = std::chrono::steady_clock::now();
+}
+
+void result_writer::load_checkpoint()
+{
+    const std::uint64_t fp = layout_fingerprint(layout_);
+    std::size_t best_count = 0;
+    bool have = false;
+    for (int slot = 0; slot < 2; ++slot) {
+        std::vector<std::uint64_t> w;
+        try {
+            h5::dataset ds = h5::open_dataset(file_.id(), "/checkpoint/state_" + std::to_string(slot));
+            w = read_u64_dataset(ds.id());
+        } catch (const h5::error&) { // unreadable slot (interrupted write): ignore it
+            continue;
+        }
+        if (w.size() < 7 || w[0] != state_magic || w[1] != state_format || w[2] != fp || w[3] != done_.size()) continue;
+        if (word_checksum(w.data(), w.size() - 1) != w.back()) continue;
+        try {
+            std::span<const std::uint64_t> in(w.data() + 4, w.size() - 5);
+            const std::uint64_t nwords = in.front();
+            in = in.subspan(1);
+            if (nwords != (done_.size() + 63) / 64 || in.size() < nwords + 1) continue;
+            std::vector<bool> done(done_.size());
+            std::size_t count = 0;
+            for (std::size_t c = 0; c < done.size(); ++c) {
+                done[c] = ((in[c / 64] >> (c % 64)) & 1U) != 0;
+                count += done[c] ? 1 : 0;
+            }
+            in = in.subspan(nwords);
+            const std::uint64_t nseries = in.front();
+            in = in.subspan(1);
+            if (nseries != merged_.size()) continue;
+            std::vector<time_series_accumulator> series;
+            for (std::uint64_t i = 0; i < nseries; ++i) series.push_back(time_series_accumulator::deserialize(in));
+            if (!in.empty()) continue;
+            if (!have || count > best_count) {
+                have = true;
+                best_count = count;
+                done_ = std::move(done);
+                merged_ = std::move(series);
+                active_slot_ = slot;
+            }
+        } catch (const std::invalid_argument&) {
+            continue;
+        }
+    }
+}
+
+const time_series_accumulator& result_writer::merged_time_stats(std::size_t r, std::size_t m, std::size_t k) const
+{
+    return merged_.at((r * layout_.models.size() + m) * layout_.time_metrics.size() + k);
+}
+
+scalar_accumulator result_writer::column_statistics(std::size_t r, std::size_t m, const std::string& column) const
+{
+    const bool truth = m == npos;
+    const auto cols = truth ? truth_span() : std::span<const column_def>(model_columns);
+    const auto it = std::find_if(cols.begin(), cols.end(), [&](const column_def& c) { return column == c.name; });
+    if (it == cols.end() || it->type != ck::f64)
+        throw std::invalid_argument("column_statistics: no numeric column '" + column + "'");
+    h5::dataset ds = h5::open_dataset(file_.id(), model_group(layout_, r, m) + "/samples");
+    // Status is needed for the filter: read it along with the column.
+    std::vector<column_def> with_status{cols[1], *it};
+    auto [acc, excluded] = truth ? accumulate_columns<truth_sample_row>(ds.id(), with_status, layout_, done_)
+                                 : accumulate_columns<model_sample_row>(ds.id(), with_status, layout_, done_);
+    (void)excluded;
+    return acc[1];
+}
+
+void result_writer::finalize()
+{
+    if (!file_.valid()) throw std::logic_error("result_writer::finalize: file is closed");
+    std::uint64_t missing = 0;
+    for (bool d : done_) missing += d ? 0 : 1;
+    if (missing > 0)
+        throw std::logic_error("result_writer::finalize: " + std::to_string(missing) + " of " +
+                               std::to_string(done_.size()) + " chunks are not complete");
+    const auto& l = layout_;
+    const hid_t root = file_.id();
+    // Final accumulator state, then the other slot emptied (the file keeps the exact merged state).
+    checkpoint();
+    {
+        h5::dataset other = h5::open_dataset(root, "/checkpoint/state_" + std::to_string(active_slot_ == 0 ? 1 : 0));
+        const hsize_t zero = 0;
+        h5::set_extent(other.id(), std::span<const hsize_t>(&zero, 1));
+    }
+    h5::dataset time_ds = h5::open_dataset(root, "/time/t");
+    const hsize_t T = l.time.size();
+    for (std::size_t r = 0; r < l.rules.size(); ++r) {
+        for (std::size_t m = 0; m <= l.models.size(); ++m) {
+            const bool truth = m == l.models.size();
+            const std::string gname = model_group(l, r, truth ? npos : m);
+            h5::group g = h5::open_group(root, gname);
+            h5::dataset ds = h5::open_dataset(g.id(), "samples");
+            h5::ensure_extent0(ds.id(), l.n_samples);
+            if (truth) {
+                auto [acc, ex] = accumulate_columns<truth_sample_row>(ds.id(), truth_span(), l, done_);
+                write_summary_table(g.id(), "summary", truth_span(), acc, ex, options_.gzip_level);
+                continue;
+            }
+            auto [acc, ex] = accumulate_columns<model_sample_row>(ds.id(), model_columns, l, done_);
+            write_summary_table(g.id(), "summary", model_columns, acc, ex, options_.gzip_level);
+            h5::unlink_if_exists(g.id(), "error_vs_time");
+            h5::group evt = h5::create_group(g.id(), "error_vs_time");
+            h5::write_attribute_f64(evt.id(), "quantile_relative_accuracy", std::ldexp(1.0, -(l.precision_bits + 1)));
+            h5::write_attribute(evt.id(), "description",
+                                "per time grid point, over the samples the run loop added (status 0): count, mean, "
+                                "RMS, min, max and order-statistic quantiles k = ceil(q n)");
+            for (std::size_t k = 0; k < l.time_metrics.size(); ++k) {
+                const auto s = merged_time_stats(r, m, k).summaries();
+                h5::group mg = h5::create_group(evt.id(), l.time_metrics[k].name);
+                std::array<std::vector<double>, 7> cols;
+                std::vector<std::uint64_t> count(T);
+                for (auto& c : cols) c.resize(T);
+                for (hsize_t t = 0; t < T; ++t) {
+                    count[t] = s[t].count;
+                    cols[0][t] = s[t].mean;
+                    cols[1][t] = s[t].rms;
+                    cols[2][t] = s[t].min;
+                    cols[3][t] = s[t].max;
+                    cols[4][t] = s[t].p50;
+                    cols[5][t] = s[t].p90;
+                    cols[6][t] = s[t].p99;
+                }
+                h5::dataset_options o;
+                o.chunk = {T};
+                o.gzip_level = options_.gzip_level;
+                for (std::size_t j = 0; j < stat_names.size(); ++j) {
+                    h5::dataset d = h5::create_dataset(mg.id(), stat_names[j], j == 0 ? H5T_STD_U64LE : H5T_IEEE_F64LE,
+                                                       std::span<const hsize_t>(&T, 1), {}, o);
+                    if (j == 0)
+                        h5::write_all(d.id(), H5T_NATIVE_UINT64, count.data());
+                    else
+                        h5::write_all(d.id(), H5T_NATIVE_DOUBLE, cols[j - 1].data());
+                    write_units(d.id(), j == 0 ? std::string("1") : l.time_metrics[k].units);
+                    h5::attach_dimension_scale(d.id(), time_ds.id(), 0);
+                }
+            }
+        }
+    }
+    h5::write_attribute(root, "status", "complete");
+    h5::write_attribute(root, "completion_time", utc_now_iso8601());
+    h5::flush(file_);
+    finalized_ = true;
+}
+
+void result_writer::close()
+{
+    if (!file_.valid()) return;
+    if (dirty_ && !finalized_) checkpoint();
+    h5::flush(file_);
+    file_.reset();
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// reader
+
+result_layout read_result_layout(const std::filesystem::path& path)
+{
+    h5::file f;
+    try {
+        f = h5::open_file(path, false);
+    } catch (const h5::error& e) {
+        throw result_file_error(std::string("cannot open result file: ") + e.what());
+    }
+    const hid_t root = f.id();
+    if (!h5::has_attribute(root, "schema_version"))
+        throw result_file_error(path.string() + " is not a relmc result file (no schema_version attribute)");
+    const auto v = h5::read_attribute_i64(root, "schema_version");
+    if (v != result_schema_version)
+        throw result_file_error(path.string() + ": schema_version " + std::to_string(v) + ", this engine reads " +
+                                std::to_string(result_schema_version));
+    result_layout l;
+    l.rules = h5::read_attribute_strings(root, "rules");
+    l.models = h5::read_attribute_strings(root, "models");
+    l.n_samples = h5::read_attribute_u64(root, "samples_total");
+    l.chunk_size = h5::read_attribute_u64(root, "chunk_size");
+    l.n_trajectories = h5::read_attribute_u64(root, "n_trajectories");
+    l.precision_bits = static_cast<int>(h5::read_attribute_i64(root, "quantile_precision_bits"));
+    {
+        h5::dataset t = h5::open_dataset(root, "/time/t");
+        l.time.resize(h5::element_count(t.id()));
+        h5::read_all(t.id(), H5T_NATIVE_DOUBLE, l.time.data());
+        l.time_units = h5::read_attribute_string(t.id(), "units");
+    }
+    {
+        h5::group res = h5::open_group(root, "results");
+        const auto names = h5::read_attribute_strings(res.id(), "time_metrics");
+        const auto units = h5::read_attribute_strings(res.id(), "time_metric_units");
+        l.time_metrics.clear();
+        for (std::size_t i = 0; i < names.size() && i < units.size(); ++i) l.time_metrics.push_back({names[i], units[i]});
+    }
+    return l;
+}
+
+std::string read_study_text(const std::filesystem::path& path)
+{
+    h5::file f = h5::open_file(path, false);
+    return h5::read_string_dataset(f.id(), "/study/text");
+}
+
+result_info read_result_info(const std::filesystem::path& path)
+{
+    const result_layout l = read_result_layout(path);
+    h5::file f = h5::open_file(path, false);
+    const hid_t root = f.id();
+    result_info i;
+    i.path = path;
+    i.schema_version = h5::read_attribute_i64(root, "schema_version");
+    i.engine_version = h5::read_attribute_string(root, "engine_version");
+    i.engine_commit = h5::read_attribute_string(root, "engine_commit");
+    i.creation_time = h5::read_attribute_string(root, "creation_time");
+    i.study_name = h5::read_attribute_string(root, "study_name");
+    i.status = h5::read_attribute_string(root, "status");
+    i.seed = h5::read_attribute_u64(root, "seed");
+    i.samples_total = l.n_samples;
+    i.samples_done = h5::read_attribute_u64(root, "samples_done");
+    i.chunks_total = l.n_chunks();
+    i.chunks_done = h5::read_attribute_u64(root, "chunks_done");
+    i.chunk_size = l.chunk_size;
+    i.rules = l.rules;
+    i.models = l.models;
+    i.time_points = l.time.size();
+    i.time_units = l.time_units;
+    i.objects = h5::describe_objects(root);
+    return i;
+}
+
+void print_result_info(const result_info& i, std::ostream& out)
+{
+    auto join = [](const std::vector<std::string>& v) {
+        std::string s;
+        for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+        return s;
+    };
+    out << "file:      " << i.path.string() << "\n";
+    out << "study:     " << i.study_name << " (seed " << i.seed << ")\n";
+    out << "engine:    relmc " << i.engine_version << " (" << i.engine_commit << "), schema " << i.schema_version
+        << ", created " << i.creation_time << "\n";
+    out << "status:    " << i.status << "\n";
+    out << "samples:   " << i.samples_done << " / " << i.samples_total << " written (chunks " << i.chunks_done << " / "
+        << i.chunks_total << ", chunk size " << i.chunk_size << ")\n";
+    out << "rules:     " << join(i.rules) << "\n";
+    out << "models:    " << join(i.models) << "\n";
+    out << "time grid: " << i.time_points << " points [" << i.time_units << "]\n";
+    out << "datasets:\n";
+    std::size_t width = 0;
+    for (const auto& o : i.objects)
+        if (!o.is_group) width = std::max(width, o.path.size());
+    for (const auto& o : i.objects) {
+        if (o.is_group) continue;
+        std::string shape;
+        if (o.dims.empty()) {
+            shape = "scalar";
+        } else {
+            for (std::size_t k = 0; k < o.dims.size(); ++k) shape += (k ? " x " : "") + std::to_string(o.dims[k]);
+        }
+        std::string type = o.type;
+        if (type.rfind("compound{", 0) == 0) {
+            const auto n = static_cast<std::size_t>(std::count(type.begin(), type.end(), ',')) + 1;
+            type = "table(" + std::to_string(n) + " columns)";
+        }
+        out << "  " << std::left << std::setw(static_cast<int>(width)) << o.path << "  " << std::setw(14) << shape
+            << "  " << std::setw(18) << type;
+        if (!o.units.empty()) out << "  [" << o.units << "]";
+        out << "\n";
+    }
+}
+
+} // namespace relmc

@@ -1,0 +1,660 @@
+// Tests of relmc/engine/result_file.hpp (and the hdf5_file.hpp layer under it): layout and contents checked with
+// the HDF5 C API, refusal to overwrite, interrupted writes (graceful close, process exit without close, SIGKILL at
+// random times) that reopen readable and resume to the same data bytes as an uninterrupted write, and an h5py +
+// pandas check of the finished file (tests/py/check_result_file.py).
+#include "relmc/engine/result_file.hpp"
+#include "relmc/engine/version.hpp"
+
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <hdf5_hl.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <sstream>
+#include <thread>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace relmc;
+
+// Deterministic pseudo-random values of a sample (splitmix64 of a key): the "computation" of the synthetic runs.
+double synth(std::uint64_t a, std::uint64_t b, std::uint64_t c = 0, std::uint64_t d = 0)
+{
+    std::uint64_t z = a * 0x9E3779B97F4A7C15ULL ^ (b + 0x632BE59BD9B4E019ULL) * 0xBF58476D1CE4E5B9ULL ^
+                      (c + 17) * 0x94D049BB133111EBULL ^ (d + 3) * 0xD6E8FEB86659FD93ULL;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    z ^= z >> 31;
+    const double u = static_cast<double>(z >> 11) * 0x1p-53;
+    return std::exp(18.0 * (u - 0.5)); // spans about 1e-4 .. 1e4
+}
+
+std::int32_t synth_status(std::uint64_t sample) { return sample % 37 == 5 ? 2 : 0; }
+
+result_layout small_layout()
+{
+    result_layout l;
+    l.rules = {"cw_no_drift", "j2_rule1"};
+    l.models = {"cw", "yamanaka_ankersen", "zhang_exact"};
+    for (int k = 0; k < 24; ++k) l.time.push_back(60.0 * k);
+    l.n_samples = 1000;
+    l.chunk_size = 250;
+    l.time_metrics = {{"position_error", "m"}, {"velocity_error", "m/s"}};
+    l.n_trajectories = 300; // chunk 0 and part of chunk 1
+    return l;
+}
+
+result_layout long_layout()
+{
+    result_layout l = small_layout();
+    l.n_samples = 3000;
+    l.chunk_size = 64; // 47 chunks, the last one partial
+    l.n_trajectories = 70;
+    return l;
+}
+
+result_metadata meta()
+{
+    result_metadata m;
+    m.study_name = "synthetic test study";
+    m.study_text = "[study]\nname = \"synthetic test study\"\nseed = 42\n# UTF-8: \xce\x94\xce\xa9\n";
+    m.seed = 42;
+    m.constants_preset = "egm2008";
+    m.constants = egm2008;
+    return m;
+}
+
+void fill_chunk(const result_layout& l, chunk_data& c)
+{
+    const std::size_t T = l.time.size();
+    std::vector<double> series(T);
+    for (std::size_t r = 0; r < l.rules.size(); ++r) {
+        auto tr = c.truth_rows(r);
+        for (std::size_t i = 0; i < c.size(); ++i) {
+            const std::uint64_t s = c.first_sample() + i;
+            auto& row = tr[i];
+            row.status = synth_status(s);
+            row.revolutions = 3;
+            row.t_stop = l.time.back();
+            row.x0 = synth(s, r, 1) - 1.0;
+            row.y0 = synth(s, r, 2);
+            row.z0 = synth(s, r, 3);
+            row.vx0 = synth(s, r, 4) * 1e-3;
+            row.vy0 = -synth(s, r, 5) * 1e-3;
+            row.vz0 = synth(s, r, 6) * 1e-3;
+            row.vx0_w = row.vx0 + 1e-4;
+            row.vy0_w = row.vy0 - 1e-4;
+            row.vz0_w = row.vz0;
+            row.separation0 = std::hypot(row.x0, row.y0, row.z0);
+            row.d_raan_first = synth(s, r, 7) * 1e-9;
+            row.d_raan_rate = (synth(s, r, 8) - 1.0) * 1e-10;
+            row.d_arglat_first = synth(s, r, 9) * 1e-9;
+            row.d_arglat_rate = (synth(s, r, 10) - 1.0) * 1e-10;
+            row.d_mean_anomaly_first = synth(s, r, 11) * 1e-9;
+            row.d_mean_anomaly_rate = -synth(s, r, 12) * 1e-10;
+            row.along_track_rate = synth(s, r, 13) - 1.0;
+            row.max_separation_rate = synth(s, r, 14);
+        }
+        for (std::size_t m = 0; m < l.models.size(); ++m) {
+            auto mr = c.model_rows(r, m);
+            for (std::size_t i = 0; i < c.size(); ++i) {
+                const std::uint64_t s = c.first_sample() + i;
+                auto& row = mr[i];
+                row.status = synth_status(s);
+                for (std::size_t metric = 0; metric < l.time_metrics.size(); ++metric) {
+                    for (std::size_t k = 0; k < T; ++k) series[k] = k == 0 ? 0.0 : synth(s, r, 100 + m, k + 50 * metric) * static_cast<double>(k);
+                    if (row.status == sample_status_ok) c.time_stats(r, m, metric).add_series(series);
+                    double mx = 0;
+                    double ss = 0;
+                    for (double e : series) {
+                        mx = std::max(mx, e);
+                        ss += e * e;
+                    }
+                    const double rms = std::sqrt(ss / static_cast<double>(T));
+                    const double rho0 = c.truth_rows(r)[i].separation0;
+                    if (metric == 0) {
+                        row.pos_err_max = mx;
+                        row.pos_err_rms = rms;
+                        row.pos_err_final = series.back();
+                        row.pos_err_norm_max = mx / rho0;
+                        row.pos_err_norm_rms = rms / rho0;
+                        row.pos_err_norm_final = series.back() / rho0;
+                    } else {
+                        row.vel_err_max = mx;
+                        row.vel_err_rms = rms;
+                        row.vel_err_final = series.back();
+                        row.vel_err_norm_max = mx / rho0;
+                        row.vel_err_norm_rms = rms / rho0;
+                        row.vel_err_norm_final = series.back() / rho0;
+                    }
+                }
+            }
+        }
+        for (std::size_t j = 0; j < c.trajectory_count(); ++j) {
+            const std::uint64_t s = c.first_sample() + j;
+            auto t = c.trajectory_t(r, j);
+            for (std::size_t k = 0; k < T; ++k) t[k] = l.time[k];
+            for (std::size_t src = 0; src <= l.models.size(); ++src) {
+                auto rr = c.trajectory_r(r, src, j);
+                auto vv = c.trajectory_v(r, src, j);
+                for (std::size_t q = 0; q < rr.size(); ++q) {
+                    rr[q] = synth(s, r, 200 + src, q);
+                    vv[q] = synth(s, r, 300 + src, q) * 1e-3;
+                }
+            }
+        }
+    }
+}
+
+void append_chunk(result_writer& w, std::uint64_t c)
+{
+    auto chunk = w.make_chunk(c);
+    fill_chunk(w.layout(), chunk);
+    w.append(chunk);
+}
+
+class ResultFile : public ::testing::Test {
+protected:
+    void SetUp() override
+    {
+        dir_ = fs::temp_directory_path() /
+               ("relmc_test_result_file_" + std::to_string(::getpid()) + "_" +
+                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override
+    {
+        if (!HasFailure()) fs::remove_all(dir_);
+    }
+    fs::path file(const std::string& name) const { return dir_ / name; }
+
+    fs::path write_uninterrupted(const std::string& name, const result_layout& l)
+    {
+        const auto p = file(name);
+        writer_options o;
+        o.checkpoint_interval_s = 0;
+        auto w = result_writer::create(p, l, meta(), o);
+        for (std::uint64_t c = 0; c < l.n_chunks(); ++c) append_chunk(w, c);
+        w.finalize();
+        w.close();
+        return p;
+    }
+
+    fs::path dir_;
+};
+
+// Every dataset of a file (except the internal /checkpoint) with its stored bytes.
+std::map<std::string, std::vector<unsigned char>> data_bytes(const fs::path& p)
+{
+    std::map<std::string, std::vector<unsigned char>> out;
+    h5::file f = h5::open_file(p, false);
+    for (const auto& o : h5::describe_objects(f.id())) {
+        if (o.is_group || o.path.rfind("/checkpoint", 0) == 0) continue;
+        h5::dataset ds = h5::open_dataset(f.id(), o.path);
+        out[o.path] = h5::read_raw(ds.id());
+    }
+    return out;
+}
+
+void expect_same_data(const fs::path& a, const fs::path& b)
+{
+    const auto da = data_bytes(a);
+    const auto db = data_bytes(b);
+    ASSERT_EQ(da.size(), db.size());
+    std::size_t compared = 0;
+    for (const auto& [path, bytes] : da) {
+        ASSERT_TRUE(db.count(path)) << path;
+        EXPECT_TRUE(bytes == db.at(path)) << "dataset " << path << " differs";
+        compared += bytes.size();
+    }
+    EXPECT_GT(compared, 100000U); // the comparison covered the tables, not just a few scalars
+}
+
+std::vector<std::uint8_t> chunk_written(const fs::path& p)
+{
+    h5::file f = h5::open_file(p, false);
+    h5::dataset ds = h5::open_dataset(f.id(), "/progress/chunk_written");
+    std::vector<std::uint8_t> v(h5::element_count(ds.id()));
+    h5::read_all(ds.id(), H5T_NATIVE_UINT8, v.data());
+    return v;
+}
+
+// Rows of chunk c in the file equal the synthetic ones, read through the plain C API with a hand-made type.
+void expect_chunk_rows(const fs::path& p, const result_layout& l, std::uint64_t c)
+{
+    chunk_data ref(l, c);
+    fill_chunk(l, ref);
+    const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    struct pick {
+        std::uint64_t sample_index;
+        std::int32_t status;
+        double pos_err_max;
+        double vel_err_final;
+    };
+    const hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(pick));
+    H5Tinsert(t, "sample_index", offsetof(pick, sample_index), H5T_NATIVE_UINT64);
+    H5Tinsert(t, "status", offsetof(pick, status), H5T_NATIVE_INT32);
+    H5Tinsert(t, "pos_err_max", offsetof(pick, pos_err_max), H5T_NATIVE_DOUBLE);
+    H5Tinsert(t, "vel_err_final", offsetof(pick, vel_err_final), H5T_NATIVE_DOUBLE);
+    const std::string path = "/results/" + l.rules[1] + "/" + l.models[2] + "/samples";
+    const hid_t ds = H5Dopen2(f, path.c_str(), H5P_DEFAULT);
+    ASSERT_GE(ds, 0);
+    const hid_t fsp = H5Dget_space(ds);
+    const hsize_t off = l.chunk_first(c);
+    const hsize_t cnt = l.chunk_length(c);
+    H5Sselect_hyperslab(fsp, H5S_SELECT_SET, &off, nullptr, &cnt, nullptr);
+    const hid_t msp = H5Screate_simple(1, &cnt, nullptr);
+    std::vector<pick> rows(cnt);
+    ASSERT_GE(H5Dread(ds, t, msp, fsp, H5P_DEFAULT, rows.data()), 0);
+    for (hsize_t i = 0; i < cnt; ++i) {
+        const auto& e = ref.model_rows(1, 2)[i];
+        EXPECT_EQ(rows[i].sample_index, off + i);
+        EXPECT_EQ(rows[i].status, e.status);
+        EXPECT_EQ(rows[i].pos_err_max, e.pos_err_max); // stored bytes, no arithmetic: exact
+        EXPECT_EQ(rows[i].vel_err_final, e.vel_err_final);
+    }
+    H5Sclose(msp);
+    H5Sclose(fsp);
+    H5Dclose(ds);
+    H5Tclose(t);
+    H5Fclose(f);
+}
+
+// ------------------------------------------------------------------------------------------------------
+
+TEST_F(ResultFile, RefusesToOverwriteWithoutForce)
+{
+    const auto l = small_layout();
+    const auto p = file("a.h5");
+    { auto w = result_writer::create(p, l, meta()); }
+    const auto size = fs::file_size(p);
+    try {
+        auto w = result_writer::create(p, l, meta());
+        FAIL() << "created over an existing file";
+    } catch (const result_file_error& e) {
+        EXPECT_NE(std::string(e.what()).find("--force"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(fs::file_size(p), size); // untouched
+    writer_options o;
+    o.force = true;
+    EXPECT_NO_THROW({ auto w = result_writer::create(p, l, meta(), o); });
+}
+
+TEST_F(ResultFile, InvalidLayoutIsRejected)
+{
+    auto l = small_layout();
+    l.models.push_back("truth");
+    EXPECT_THROW((void)result_writer::create(file("x.h5"), l, meta()), std::invalid_argument);
+    l = small_layout();
+    l.time[3] = l.time[2];
+    EXPECT_THROW((void)result_writer::create(file("x.h5"), l, meta()), std::invalid_argument);
+    l = small_layout();
+    l.rules[0] = "a/b";
+    EXPECT_THROW((void)result_writer::create(file("x.h5"), l, meta()), std::invalid_argument);
+    EXPECT_FALSE(fs::exists(file("x.h5"))); // nothing is written for an invalid layout
+}
+
+TEST_F(ResultFile, UninterruptedWriteHasTheDocumentedContents)
+{
+    const auto l = small_layout();
+    const auto p = write_uninterrupted("full.h5", l);
+    h5::file f = h5::open_file(p, false);
+    const hid_t root = f.id();
+    EXPECT_EQ(h5::read_attribute_i64(root, "schema_version"), result_schema_version);
+    EXPECT_EQ(h5::read_attribute_string(root, "engine_version"), std::string(engine_version()));
+    EXPECT_EQ(h5::read_attribute_string(root, "engine_commit"), std::string(engine_commit()));
+    EXPECT_EQ(h5::read_attribute_string(root, "status"), "complete");
+    EXPECT_EQ(h5::read_attribute_string(root, "study_name"), meta().study_name);
+    EXPECT_EQ(h5::read_attribute_u64(root, "seed"), 42U);
+    EXPECT_EQ(h5::read_attribute_u64(root, "samples_done"), l.n_samples);
+    EXPECT_EQ(h5::read_attribute_strings(root, "models"), l.models);
+    const auto ct = h5::read_attribute_string(root, "creation_time");
+    EXPECT_EQ(ct.size(), 20U) << ct; // YYYY-MM-DDTHH:MM:SSZ
+    EXPECT_EQ(ct.back(), 'Z');
+    EXPECT_EQ(h5::read_string_dataset(root, "/study/text"), meta().study_text);
+    {
+        h5::dataset mu = h5::open_dataset(root, "/constants/mu");
+        double v = 0;
+        h5::read_all(mu.id(), H5T_NATIVE_DOUBLE, &v);
+        EXPECT_EQ(v, egm2008.mu);
+        EXPECT_EQ(h5::read_attribute_string(mu.id(), "units"), "m^3/s^2");
+    }
+
+    // Every numeric dataset has units; compound tables have one unit per column.
+    for (const auto& o : h5::describe_objects(root)) {
+        if (o.is_group || o.path == "/study/text") continue;
+        EXPECT_FALSE(o.units.empty()) << o.path << " has no units";
+    }
+    h5::dataset samples = h5::open_dataset(root, "/results/j2_rule1/cw/samples");
+    EXPECT_EQ(h5::read_attribute_strings(samples.id(), "units").size(), model_sample_columns().size());
+    EXPECT_EQ(h5::dims(samples.id()), std::vector<hsize_t>{l.n_samples});
+
+    // Dimension scales.
+    h5::dataset t = h5::open_dataset(root, "/time/t");
+    h5::dataset idx = h5::open_dataset(root, "/sample_index");
+    EXPECT_GT(H5DSis_scale(t.id()), 0);
+    EXPECT_GT(H5DSis_attached(samples.id(), idx.id(), 0), 0);
+    h5::dataset p90 = h5::open_dataset(root, "/results/j2_rule1/cw/error_vs_time/position_error/p90");
+    EXPECT_GT(H5DSis_attached(p90.id(), t.id(), 0), 0);
+    h5::dataset traj = h5::open_dataset(root, "/trajectories/cw_no_drift/zhang_exact/r_DC_H");
+    EXPECT_EQ(h5::dims(traj.id()), (std::vector<hsize_t>{300, 24, 3}));
+
+    // Filters: chunked, shuffle + deflate on the tables.
+    {
+        const hid_t dcpl = H5Dget_create_plist(samples.id());
+        EXPECT_EQ(H5Pget_layout(dcpl), H5D_CHUNKED);
+        EXPECT_EQ(H5Pget_nfilters(dcpl), 2);
+        unsigned flags = 0;
+        EXPECT_GE(H5Pget_filter_by_id2(dcpl, H5Z_FILTER_SHUFFLE, &flags, nullptr, nullptr, 0, nullptr, nullptr), 0);
+        EXPECT_GE(H5Pget_filter_by_id2(dcpl, H5Z_FILTER_DEFLATE, &flags, nullptr, nullptr, 0, nullptr, nullptr), 0);
+        H5Pclose(dcpl);
+    }
+
+    // Error-vs-time statistics equal an independent accumulation over the same synthetic samples (the merged
+    // accumulators are exact, so bit equality is the expected outcome).
+    const std::size_t r = 1;
+    const std::size_t m = 0;
+    time_series_accumulator ref(l.time.size(), l.precision_bits);
+    scalar_accumulator ref_max(l.precision_bits);
+    std::uint64_t excluded = 0;
+    for (std::uint64_t c = 0; c < l.n_chunks(); ++c) {
+        chunk_data ch(l, c);
+        fill_chunk(l, ch);
+        ref.merge(ch.time_stats(r, m, 0));
+        for (const auto& row : ch.model_rows(r, m)) {
+            if (row.status == 0)
+                ref_max.add(row.pos_err_max);
+            else
+                ++excluded;
+        }
+    }
+    const auto s = ref.summaries();
+    std::vector<double> got(l.time.size());
+    h5::read_all(p90.id(), H5T_NATIVE_DOUBLE, got.data());
+    for (std::size_t k = 0; k < got.size(); ++k) EXPECT_EQ(got[k], s[k].p90) << "k=" << k;
+    h5::dataset cnt = h5::open_dataset(root, "/results/j2_rule1/cw/error_vs_time/position_error/count");
+    std::vector<std::uint64_t> counts(l.time.size());
+    h5::read_all(cnt.id(), H5T_NATIVE_UINT64, counts.data());
+    EXPECT_EQ(counts[5], l.n_samples - excluded);
+    EXPECT_GT(excluded, 0U);
+
+    // The summary table row for pos_err_max equals the independent accumulator.
+    struct srow {
+        char column[32];
+        std::uint64_t count;
+        std::uint64_t excluded;
+        double mean;
+        double p99;
+    };
+    const hid_t st = H5Tcreate(H5T_COMPOUND, sizeof(srow));
+    const hid_t s32 = H5Tcopy(H5T_C_S1);
+    H5Tset_size(s32, 32);
+    H5Tset_cset(s32, H5T_CSET_UTF8);
+    H5Tinsert(st, "column", offsetof(srow, column), s32);
+    H5Tinsert(st, "count", offsetof(srow, count), H5T_NATIVE_UINT64);
+    H5Tinsert(st, "excluded", offsetof(srow, excluded), H5T_NATIVE_UINT64);
+    H5Tinsert(st, "mean", offsetof(srow, mean), H5T_NATIVE_DOUBLE);
+    H5Tinsert(st, "p99", offsetof(srow, p99), H5T_NATIVE_DOUBLE);
+    h5::dataset sum = h5::open_dataset(root, "/results/j2_rule1/cw/summary");
+    std::vector<srow> rows(h5::element_count(sum.id()));
+    h5::read_all(sum.id(), st, rows.data());
+    H5Tclose(st);
+    H5Tclose(s32);
+    bool found = false;
+    for (const auto& row : rows) {
+        if (std::string(row.column) != "pos_err_max") continue;
+        found = true;
+        EXPECT_EQ(row.count, ref_max.count());
+        EXPECT_EQ(row.excluded, excluded);
+        EXPECT_EQ(row.mean, ref_max.mean());
+        EXPECT_EQ(row.p99, ref_max.quantile_ratio(99, 100));
+    }
+    EXPECT_TRUE(found);
+    EXPECT_EQ(rows.size(), 12U); // the 12 numeric columns of model_sample_row
+}
+
+TEST_F(ResultFile, ChunkOrderDoesNotChangeTheData)
+{
+    const auto l = small_layout();
+    const auto a = write_uninterrupted("in_order.h5", l);
+    const auto b = file("shuffled.h5");
+    {
+        auto w = result_writer::create(b, l, meta());
+        for (std::uint64_t c : {3, 1, 0, 2}) append_chunk(w, c);
+        w.finalize();
+    }
+    expect_same_data(a, b);
+}
+
+TEST_F(ResultFile, InterruptedGracefullyThenResumed)
+{
+    const auto l = small_layout();
+    const auto ref = write_uninterrupted("ref.h5", l);
+    const auto p = file("interrupted.h5");
+    {
+        writer_options o;
+        o.checkpoint_interval_s = 1e9; // no periodic checkpoint: close() must save the state
+        auto w = result_writer::create(p, l, meta(), o);
+        append_chunk(w, 2);
+        append_chunk(w, 0);
+        EXPECT_THROW(w.finalize(), std::logic_error);
+        EXPECT_THROW(append_chunk(w, 2), std::logic_error);
+        w.close();
+    }
+    // Readable, holding the two chunks; rows of the others are fill rows.
+    EXPECT_EQ(chunk_written(p), (std::vector<std::uint8_t>{1, 0, 1, 0}));
+    expect_chunk_rows(p, l, 0);
+    expect_chunk_rows(p, l, 2);
+    {
+        const auto info = read_result_info(p);
+        EXPECT_EQ(info.samples_done, 500U);
+        EXPECT_EQ(info.status, "running");
+        h5::file f = h5::open_file(p, false);
+        h5::dataset ds = h5::open_dataset(f.id(), "/results/cw_no_drift/truth/samples");
+        EXPECT_EQ(h5::dims(ds.id()), std::vector<hsize_t>{750}); // extent grows to the highest chunk written
+    }
+    {
+        auto w = result_writer::resume(p, l);
+        EXPECT_EQ(w.completed_chunks(), (std::vector<bool>{true, false, true, false}));
+        EXPECT_EQ(w.samples_done(), 500U);
+        // Accumulators restored from the checkpoint equal those of the two chunks.
+        time_series_accumulator expect(l.time.size(), l.precision_bits);
+        for (std::uint64_t c : {0, 2}) {
+            chunk_data ch(l, c);
+            fill_chunk(l, ch);
+            expect.merge(ch.time_stats(1, 2, 1));
+        }
+        EXPECT_TRUE(w.merged_time_stats(1, 2, 1) == expect);
+        // Column statistics rebuilt from the rows in the file.
+        const auto col = w.column_statistics(0, 1, "vel_err_rms");
+        scalar_accumulator col_ref(l.precision_bits);
+        for (std::uint64_t c : {0, 2}) {
+            chunk_data ch(l, c);
+            fill_chunk(l, ch);
+            for (const auto& row : ch.model_rows(0, 1))
+                if (row.status == 0) col_ref.add(row.vel_err_rms);
+        }
+        EXPECT_TRUE(col == col_ref);
+        append_chunk(w, 3);
+        append_chunk(w, 1);
+        w.finalize();
+    }
+    expect_same_data(ref, p);
+}
+
+TEST_F(ResultFile, ProcessDiesWithoutCloseThenResumed)
+{
+    // The child appends two chunks with no checkpoint due and ends with _exit (no close, no HDF5 atexit):
+    // what kill -9 right after the second chunk leaves.
+    const auto l = small_layout();
+    const auto ref = write_uninterrupted("ref.h5", l);
+    const auto q = file("crashed.h5");
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        writer_options o;
+        o.checkpoint_interval_s = 1e9;
+        auto* w = new result_writer(result_writer::create(q, l, meta(), o)); // never destroyed
+        append_chunk(*w, 0);
+        append_chunk(*w, 1);
+        _exit(0); // no destructor, no H5Fclose, no atexit handlers
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    ASSERT_EQ(WEXITSTATUS(status), 0);
+    EXPECT_EQ(chunk_written(q), (std::vector<std::uint8_t>{1, 1, 0, 0}));
+    expect_chunk_rows(q, l, 0);
+    expect_chunk_rows(q, l, 1);
+    EXPECT_EQ(read_result_info(q).samples_done, 500U);
+    {
+        auto w = result_writer::resume(q, l);
+        // No checkpoint was written: the chunks' error-vs-time statistics are lost, so they count as not done.
+        EXPECT_EQ(w.completed_chunks(), (std::vector<bool>(4, false)));
+        for (std::uint64_t c = 0; c < 4; ++c) append_chunk(w, c);
+        w.finalize();
+    }
+    expect_same_data(ref, q);
+}
+
+TEST_F(ResultFile, SigkillAtRandomTimesLeavesAReadableResumableFile)
+{
+    const auto l = long_layout();
+    const auto ref = write_uninterrupted("ref.h5", l);
+    std::mt19937 rng(2024);
+    int killed_mid_run = 0;
+    for (int trial = 0; trial < 6; ++trial) {
+        const auto p = file("killed_" + std::to_string(trial) + ".h5");
+        int fds[2];
+        ASSERT_EQ(pipe(fds), 0);
+        const pid_t pid = fork();
+        ASSERT_GE(pid, 0);
+        if (pid == 0) {
+            close(fds[0]);
+            writer_options o;
+            o.checkpoint_interval_s = 0; // checkpoint after every chunk
+            auto* w = new result_writer(result_writer::create(p, l, meta(), o));
+            const char ready = 'r';
+            (void)!write(fds[1], &ready, 1); // file created and flushed
+            for (std::uint64_t c = 0; c < l.n_chunks(); ++c) append_chunk(*w, c);
+            w->finalize();
+            _exit(0);
+        }
+        close(fds[1]);
+        char ready = 0;
+        ASSERT_EQ(read(fds[0], &ready, 1), 1);
+        close(fds[0]);
+        std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(5, 400)(rng)));
+        kill(pid, SIGKILL);
+        int status = 0;
+        waitpid(pid, &status, 0);
+        if (WIFSIGNALED(status)) ++killed_mid_run;
+
+        // Readable; every chunk marked written holds the right rows.
+        const auto written = chunk_written(p);
+        std::uint64_t n_written = 0;
+        for (std::uint64_t c = 0; c < written.size(); ++c)
+            if (written[c]) {
+                ++n_written;
+                expect_chunk_rows(p, l, c);
+            }
+        const auto info = read_result_info(p);
+        std::cout << "trial " << trial << ": " << n_written << " of " << l.n_chunks() << " chunks written, status "
+                  << info.status << (WIFSIGNALED(status) ? " (killed)" : " (finished first)") << "\n";
+        if (info.status == "complete") {
+            expect_same_data(ref, p);
+            continue;
+        }
+        auto w = result_writer::resume(p, l);
+        std::uint64_t done = 0;
+        for (std::uint64_t c = 0; c < l.n_chunks(); ++c) {
+            if (w.completed_chunks()[c]) {
+                ++done;
+                continue;
+            }
+            append_chunk(w, c);
+        }
+        EXPECT_GE(done + 1, n_written); // at most the chunk being checkpointed is lost
+        w.finalize();
+        w.close();
+        expect_same_data(ref, p);
+    }
+    EXPECT_GT(killed_mid_run, 0) << "no trial was killed during the run; the test did not test anything";
+}
+
+TEST_F(ResultFile, ResumeRefusesAnotherLayoutOrAFinishedFile)
+{
+    const auto l = small_layout();
+    const auto p = file("r.h5");
+    {
+        auto w = result_writer::create(p, l, meta());
+        append_chunk(w, 0);
+    }
+    auto other = l;
+    other.chunk_size = 200;
+    try {
+        (void)result_writer::resume(p, other);
+        FAIL() << "resumed with a different chunk size";
+    } catch (const result_file_error& e) {
+        EXPECT_NE(std::string(e.what()).find("chunk_size"), std::string::npos) << e.what();
+    }
+    other = l;
+    other.models[1] = "lawden_periodic";
+    EXPECT_THROW((void)result_writer::resume(p, other), result_file_error);
+    const auto full = write_uninterrupted("full.h5", l);
+    EXPECT_THROW((void)result_writer::resume(full, l), result_file_error);
+    EXPECT_THROW((void)read_result_info(file("missing.h5")), result_file_error);
+}
+
+TEST_F(ResultFile, InfoListsStudyProgressAndDatasets)
+{
+    const auto l = small_layout();
+    const auto p = file("info.h5");
+    {
+        auto w = result_writer::create(p, l, meta());
+        append_chunk(w, 1);
+        append_chunk(w, 0);
+    }
+    std::ostringstream s;
+    print_result_info(read_result_info(p), s);
+    const std::string out = s.str();
+    for (const char* expect : {"synthetic test study", "seed 42", "500 / 1000 written", "chunks 2 / 4",
+                               "cw_no_drift, j2_rule1", "cw, yamanaka_ankersen, zhang_exact", "24 points [s]",
+                               "/results/j2_rule1/zhang_exact/samples", "table(14 columns)",
+                               "/trajectories/j2_rule1/truth/v_DC_H", "300 x 24 x 3", "[m/s]", "status:    running"})
+        EXPECT_NE(out.find(expect), std::string::npos) << "missing '" << expect << "' in\n" << out;
+}
+
+// h5py + pandas read the file as documented (tests/py/check_result_file.py).
+TEST_F(ResultFile, PythonH5pyAndPandasReadTheFile)
+{
+    std::string python;
+    for (const char* candidate : {static_cast<const char*>(std::getenv("RELMC_PYTHON")), "/usr/bin/python3", "python3"}) {
+        if (candidate == nullptr) continue;
+        const std::string probe = std::string(candidate) + " -c 'import h5py, pandas' >/dev/null 2>&1";
+        if (std::system(probe.c_str()) == 0) {
+            python = candidate;
+            break;
+        }
+    }
+    if (python.empty()) GTEST_SKIP() << "no python3 with h5py and pandas";
+    const auto l = small_layout();
+    const auto p = write_uninterrupted("py.h5", l);
+    const std::string cmd = python + " " RELMC_SOURCE_DIR "/tests/py/check_result_file.py " + p.string();
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+} // namespace
