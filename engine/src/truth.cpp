@@ -87,6 +87,32 @@ bool finite6(soa_cview v, std::size_t i) noexcept
     return true;
 }
 
+// Lane-wise error norm: the maximum over lanes of each lane's WRMS norm over its 12 components, installed as the
+// N_Vector's WRMS norm so that CVODE's error test, step-size and order selection and its nonlinear convergence test
+// all require every lane to meet its own tolerance (the plain WRMS norm over 12 B components would let one lane's
+// error be diluted by the B - 1 others).
+sunrealtype lane_max_wrms_norm(N_Vector x, N_Vector w)
+{
+    const std::size_t len = static_cast<std::size_t>(N_VGetLength_Serial(x));
+    const std::size_t n = len / nvar;
+    const double* X = N_VGetArrayPointer_Serial(x);
+    const double* W = N_VGetArrayPointer_Serial(w);
+    thread_local std::vector<double> acc;
+    acc.assign(n, 0.0);
+    double* A = acc.data();
+    for (std::size_t j = 0; j < nvar; ++j) {
+        const double* xj = X + j * n;
+        const double* wj = W + j * n;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double p = xj[i] * wj[i];
+            A[i] += p * p;
+        }
+    }
+    double m = 0.0;
+    for (std::size_t i = 0; i < n; ++i) m = std::max(m, A[i]);
+    return std::sqrt(m / static_cast<double>(nvar));
+}
+
 using arr = Eigen::Map<Eigen::ArrayXd>;
 using carr = Eigen::Map<const Eigen::ArrayXd>;
 
@@ -103,7 +129,6 @@ struct truth_propagator::impl {
     std::size_t nb = 0;             // lanes in the system being integrated
     std::vector<unsigned char> frozen; // per lane: derivatives are zero (impacted)
     bool any_frozen = false;
-    double sqrt_nb = 1.0;
 
     struct solver {
         std::size_t n = 0;
@@ -159,12 +184,11 @@ struct truth_propagator::impl {
             arr(S + v * n, ni) = (x.square() + yy.square() + z.square()).sqrt();
         }
         const carr rc(S, ni), vc(S + n, ni), rh(S + 2 * n, ni), vh(S + 3 * n, ni);
-        const double s = P->sqrt_nb;
         for (std::size_t j = 0; j < 3; ++j) {
-            arr(W + j * n, ni) = s / (tol.rtol_chief * rc + tol.atol_pos);
-            arr(W + (j + 3) * n, ni) = s / (tol.rtol_chief * vc + tol.atol_vel);
-            arr(W + (j + 6) * n, ni) = s / (tol.rtol * rh + tol.atol_pos);
-            arr(W + (j + 9) * n, ni) = s / (tol.rtol * (vh + vc / rc * rh) + tol.atol_vel);
+            arr(W + j * n, ni) = 1.0 / (tol.rtol_chief * rc + tol.atol_pos);
+            arr(W + (j + 3) * n, ni) = 1.0 / (tol.rtol_chief * vc + tol.atol_vel);
+            arr(W + (j + 6) * n, ni) = 1.0 / (tol.rtol * rh + tol.atol_pos);
+            arr(W + (j + 9) * n, ni) = 1.0 / (tol.rtol * (vh + vc / rc * rh) + tol.atol_vel);
         }
         return 0;
     }
@@ -205,6 +229,10 @@ struct truth_propagator::impl {
         if (!s->y) throw std::runtime_error("N_VNew_Serial failed");
         N_VConst(0.0, s->y.get());
         check(N_VEnableFusedOps_Serial(s->y.get(), SUNTRUE), "N_VEnableFusedOps_Serial");
+        // The fused WRMS-norm array op would bypass the lane-wise norm: off, so CVODE calls nvwrmsnorm per vector.
+        check(N_VEnableWrmsNormVectorArray_Serial(s->y.get(), SUNFALSE), "N_VEnableWrmsNormVectorArray_Serial");
+        check(N_VEnableWrmsNormMaskVectorArray_Serial(s->y.get(), SUNFALSE), "N_VEnableWrmsNormMaskVectorArray");
+        s->y->ops->nvwrmsnorm = &lane_max_wrms_norm; // clones made by CVODE copy this table
         s->mem.reset(CVodeCreate(CV_ADAMS, ctx.get()));
         if (!s->mem) throw std::runtime_error("CVodeCreate failed");
         void* m = s->mem.get();
@@ -287,7 +315,6 @@ struct truth_propagator::impl {
         if (n == 0) return;
         solver& s = get_solver(n);
         nb = n;
-        sqrt_nb = std::sqrt(static_cast<double>(n));
         frozen.assign(n, 0);
         any_frozen = false;
         double* Y = N_VGetArrayPointer(s.y.get());

@@ -19,9 +19,11 @@
 // chief position and velocity components are weighted by 1 / (rtol_chief |r_C| + atol_pos) and
 // 1 / (rtol_chief |v_C| + atol_vel); relative components by 1 / (rtol |rho| + atol_pos) and 1 / (rtol (|rho_dot| + n_C |rho|) + atol_vel)
 // with n_C = |v_C| / |r_C|, so the relative state is controlled relative to the separation, not to the orbit
-// radius. All weights are multiplied by sqrt(B): CVODE's WRMS norm over the 12 B components then equals the root
-// sum of squares of the per-lane WRMS norms, so each lane meets at least the error test it would meet alone and
-// a sample's result does not degrade with the batch it was integrated in.
+// radius. The N_Vector's WRMS norm is replaced by the maximum over lanes of each lane's own WRMS norm (over its 12
+// components), so CVODE's error test, step and order selection and nonlinear convergence test require every lane
+// to meet the test it would meet alone: a sample's result does not degrade with the batch it is integrated in (a
+// plain WRMS norm over 12 B components would dilute one lane's error by the others; scaling the weights by sqrt(B)
+// instead would push the effective tolerance below rounding for large B).
 //
 // Output. At each requested time (non-decreasing, >= 0, first time may be 0 = epoch) through CVODE's own
 // interpolation (CVode in CV_NORMAL mode, which evaluates the Nordsieck history with CVodeGetDky), with the stop

@@ -1,0 +1,98 @@
+// Throughput of the numerical truth (relmc/engine/truth.hpp): sample-orbits per second, batch vs per-sample CVODE
+// path, 1 and 2 OpenMP threads (truth_propagate_parallel).
+//
+// Problem: LEO two-body + J2 (egm2008), a Monte Carlo cloud around one nominal chief (a = 6978 km +- 10 km,
+// e <= 0.002, i = 51.6 deg +- 0.5 deg, angles spread) with deputies at 100 m .. 10 km; 2 orbits with an output
+// every 1/8 orbit. Default tolerances (rtol 1e-13 on the relative state, 1e-15 on the chief): verified in
+// tests/test_truth.cpp to keep the separation within 2.2e-10 of the exact two-body solution over 10 LEO orbits
+// (the SPEC asks 1e-9), and batch lanes within 6e-11 of the per-sample path. Both paths run the same tolerances,
+// so the ratio is at equal accuracy.
+//
+// Counters: sample_orbits/s (wall clock), steps per orbit of one system, lanes per system.
+#include "relmc/engine/truth.hpp"
+#include "relmc/kernels/constants.hpp"
+#include "relmc/kernels/elements.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <vector>
+
+using namespace relmc;
+
+namespace {
+
+struct cloud {
+    std::vector<double> el, rel, t;
+    std::size_t n = 0;
+    double orbits = 2.0;
+};
+
+cloud make_cloud(std::size_t n)
+{
+    cloud c;
+    c.n = n;
+    c.el.resize(6 * n);
+    c.rel.resize(6 * n);
+    const double a0 = 6.978e6;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double u = static_cast<double>(i) / static_cast<double>(n);
+        const double s1 = std::sin(12.9898 * static_cast<double>(i)), s2 = std::cos(78.233 * static_cast<double>(i));
+        const elements ch{a0 + 1.0e4 * s1, 0.001 * (1.0 + s2), (51.6 + 0.5 * s2) * deg, 0.3 * u, 1.0 + s1, two_pi * u};
+        set_lane_elements({c.el, n}, i, ch);
+        const double sep = 100.0 * std::pow(100.0, u); // 100 m .. 10 km
+        const double nn = mean_motion(ch.a, egm2008.mu);
+        state6 r;
+        r << 0.5 * sep * s1, sep, 0.5 * sep * s2, 0.5 * nn * sep * s2, -nn * sep * s1, nn * sep * s1;
+        set_lane6({c.rel, n}, i, r);
+    }
+    const double T = two_pi / mean_motion(a0, egm2008.mu);
+    const int outputs = static_cast<int>(8 * c.orbits);
+    for (int k = 0; k <= outputs; ++k) c.t.push_back(c.orbits * T * k / outputs);
+    return c;
+}
+
+// args: batch size, threads, mode (0 batch, 1 per-sample), samples
+void bm_truth(benchmark::State& state)
+{
+    const auto batch = static_cast<std::size_t>(state.range(0));
+    const int threads = static_cast<int>(state.range(1));
+    const truth_mode mode = state.range(2) == 0 ? truth_mode::batch : truth_mode::per_sample;
+    const auto n = static_cast<std::size_t>(state.range(3));
+    const cloud c = make_cloud(n);
+    const force_model fm{true, true, false, {}};
+    const truth_options opt{};
+    truth_batch_result out;
+    long steps = 0, systems = 0;
+    for (auto _ : state) {
+        truth_propagate_parallel(egm2008, fm, opt, {c.el, n}, {c.rel, n}, c.t, batch, threads, out, mode);
+        benchmark::DoNotOptimize(out.rel_H.data());
+        steps += out.stats.steps;
+        systems += out.stats.systems;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+        if (out.status[i] != truth_status::ok) state.SkipWithError("a sample failed");
+    state.counters["sample_orbits/s"] =
+        benchmark::Counter(static_cast<double>(n) * c.orbits * static_cast<double>(state.iterations()),
+                           benchmark::Counter::kIsRate);
+    state.counters["steps/orbit"] = static_cast<double>(steps) / static_cast<double>(systems) / c.orbits;
+    state.counters["lanes/system"] = static_cast<double>(n) * static_cast<double>(state.iterations()) /
+                                     static_cast<double>(systems);
+    state.counters["threads"] = threads;
+}
+
+} // namespace
+
+// Per-sample CVODE path (B = 1), the baseline.
+BENCHMARK(bm_truth)->Args({1, 1, 1, 64})->Args({1, 2, 1, 64})->UseRealTime()->Unit(benchmark::kMillisecond);
+// Batch path, several batch sizes.
+BENCHMARK(bm_truth)
+    ->Args({16, 1, 0, 512})
+    ->Args({64, 1, 0, 512})
+    ->Args({256, 1, 0, 512})
+    ->Args({64, 2, 0, 512})
+    ->Args({256, 2, 0, 1024})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
