@@ -1,4 +1,5 @@
-// Minimal JSON writing for the command line: numbers with 17 significant digits (round-trip exact).
+// Minimal JSON writing for the command line: numbers in their shortest round-trip form, always with a decimal
+// point or exponent so that every reader sees a floating-point value.
 #pragma once
 
 #include "relmc/kernels/types.hpp"
@@ -13,7 +14,9 @@ namespace relmc::cli {
 [[nodiscard]] inline std::string json_number(double v)
 {
     if (!std::isfinite(v)) return "null";
-    return fmt::format("{:.17g}", v);
+    std::string s = fmt::format("{}", v);
+    if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+    return s;
 }
 
 [[nodiscard]] inline std::string json_vec3(const vec3& v)

@@ -28,7 +28,9 @@ assert [s["t_s"] for s in d["states"]] == [0.0, 3000.0, 6000.0]
 for s in d["states"]:
     assert set(s) == {"t_s", "position_m", "velocity_rotating_mps", "velocity_inertial_mps"}, s
     assert all(len(s[k]) == 3 for k in ("position_m", "velocity_rotating_mps", "velocity_inertial_mps"))
+# At t = 0 the prediction is the initial state (to round-off of the state transition matrix at t = 0).
 s0 = d["states"][0]
-assert s0["position_m"] == [100.0, 0.0, 50.0] and s0["velocity_rotating_mps"] == [0.0, -0.2, 0.1], s0
+for got, want in zip(s0["position_m"] + s0["velocity_rotating_mps"], [100.0, 0.0, 50.0, 0.0, -0.2, 0.1]):
+    assert abs(got - want) < 1e-12, s0
 PY
 echo "json shape: ok"
