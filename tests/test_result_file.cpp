@@ -533,7 +533,10 @@ TEST_F(ResultFile, ProcessDiesWithoutCloseThenResumed)
 TEST_F(ResultFile, SigkillAtRandomTimesLeavesAReadableResumableFile)
 {
     const auto l = long_layout();
+    const auto t0 = std::chrono::steady_clock::now();
     const auto ref = write_uninterrupted("ref.h5", l);
+    const double t_ref = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << "uninterrupted write of " << l.n_chunks() << " chunks: " << t_ref << " s\n";
     std::mt19937 rng(2024);
     int killed_mid_run = 0;
     for (int trial = 0; trial < 6; ++trial) {
@@ -545,7 +548,7 @@ TEST_F(ResultFile, SigkillAtRandomTimesLeavesAReadableResumableFile)
         if (pid == 0) {
             close(fds[0]);
             writer_options o;
-            o.checkpoint_interval_s = 0; // checkpoint after every chunk
+            o.checkpoint_interval_s = trial % 2 == 0 ? 0.0 : 0.05; // after every chunk, or time-based
             auto* w = new result_writer(result_writer::create(p, l, meta(), o));
             const char ready = 'r';
             (void)!write(fds[1], &ready, 1); // file created and flushed
@@ -557,7 +560,10 @@ TEST_F(ResultFile, SigkillAtRandomTimesLeavesAReadableResumableFile)
         char ready = 0;
         ASSERT_EQ(read(fds[0], &ready, 1), 1);
         close(fds[0]);
-        std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(5, 400)(rng)));
+        // Kill somewhere in the run: a random fraction of the time an uninterrupted write took.
+        // Time-based checkpoints make the child faster than the reference, so its window is shorter.
+        const double frac = std::uniform_real_distribution<double>(0.02, 0.95)(rng) * (trial % 2 == 0 ? 1.0 : 0.3);
+        std::this_thread::sleep_for(std::chrono::duration<double>(frac * t_ref));
         kill(pid, SIGKILL);
         int status = 0;
         waitpid(pid, &status, 0);
@@ -587,7 +593,10 @@ TEST_F(ResultFile, SigkillAtRandomTimesLeavesAReadableResumableFile)
             }
             append_chunk(w, c);
         }
-        EXPECT_GE(done + 1, n_written); // at most the chunk being checkpointed is lost
+        // With a checkpoint after every chunk, at most the chunk being checkpointed is lost; with time-based
+        // checkpoints, the chunks since the last one (they are recomputed, same values).
+        if (trial % 2 == 0) EXPECT_GE(done + 1, n_written);
+        EXPECT_LE(done, n_written);
         w.finalize();
         w.close();
         expect_same_data(ref, p);

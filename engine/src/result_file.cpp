@@ -209,6 +209,21 @@ hsize_t table_chunk_rows(const result_layout& l)
     return std::max<hsize_t>(1, std::min<std::uint64_t>(rows, l.n_samples));
 }
 
+// HDF5 chunk rows (samples) for trajectories: a divisor of the chunk size with at most ~1 MiB per HDF5 chunk of
+// a [K, T, 3] dataset. One sample per HDF5 chunk would cost a deflate setup (~270 kB zeroed state) per sample.
+hsize_t trajectory_chunk_rows(const result_layout& l)
+{
+    const std::uint64_t per_sample = std::max<std::uint64_t>(1, l.time.size() * 3 * sizeof(double));
+    const std::uint64_t cap = std::max<std::uint64_t>(1, (std::uint64_t{1} << 20) / per_sample);
+    std::uint64_t rows = 1;
+    for (std::uint64_t d = std::min(cap, l.chunk_size); d >= 1; --d)
+        if (l.chunk_size % d == 0) {
+            rows = d;
+            break;
+        }
+    return std::max<hsize_t>(1, std::min<std::uint64_t>(rows, l.n_trajectories));
+}
+
 std::string model_group(const result_layout& l, std::size_t r, std::size_t m)
 {
     return "/results/" + l.rules[r] + "/" + (m == result_writer::npos ? std::string(reserved_truth) : l.models[m]);
@@ -631,7 +646,8 @@ result_writer result_writer::create(const std::filesystem::path& path, const res
             h5::make_dimension_scale(ki.id(), "trajectory sample index");
             for (const auto& rule : l.rules) {
                 h5::group g = h5::create_group(tr.id(), rule);
-                o.chunk = {1, T};
+                const hsize_t tc = trajectory_chunk_rows(l);
+                o.chunk = {tc, T};
                 const std::array<hsize_t, 2> d2{K, T};
                 h5::dataset t = h5::create_dataset(g.id(), "t", H5T_IEEE_F64LE, d2, {}, o);
                 write_units(t.id(), "s");
@@ -639,7 +655,7 @@ result_writer result_writer::create(const std::filesystem::path& path, const res
                 h5::attach_dimension_scale(t.id(), time_ds.id(), 1);
                 for (std::size_t s = 0; s <= l.models.size(); ++s) {
                     h5::group sg = h5::create_group(g.id(), s == 0 ? std::string(reserved_truth) : l.models[s - 1]);
-                    o.chunk = {1, T, 3};
+                    o.chunk = {tc, T, 3};
                     const std::array<hsize_t, 3> d3{K, T, 3};
                     for (const auto& [name, units] :
                          {std::pair{"r_DC_H", "m"}, std::pair{"v_DC_H", "m/s"}}) {
