@@ -595,7 +595,9 @@ TEST_F(ResultFile, SigkillAtRandomTimesLeavesAReadableResumableFile)
         }
         // With a checkpoint after every chunk, at most the chunk being checkpointed is lost; with time-based
         // checkpoints, the chunks since the last one (they are recomputed, same values).
-        if (trial % 2 == 0) EXPECT_GE(done + 1, n_written);
+        if (trial % 2 == 0) {
+            EXPECT_GE(done + 1, n_written);
+        }
         EXPECT_LE(done, n_written);
         w.finalize();
         w.close();
