@@ -163,15 +163,16 @@ std::string summary_table(const study& st, const run_report& rep)
     std::string s;
     s += fmt::format("Study {}: {} of {} samples, {} rules x {} models, {:.2f} s on {} threads\n", st.name,
                      rep.samples_done, rep.samples_total, st.rules.size(), st.models.size(), rep.seconds, rep.threads);
-    s += "\nMaximum position error over the time grid, model vs truth [m] (median / p90 / max over samples)\n";
-    s += fmt::format("  {:<16} {:<18} {:>10} {:>10} {:>10} {:>12}\n", "rule", "model", "median", "p90", "max",
-                     "median norm.");
+    s += "\nMaximum position error over the time grid, model vs truth [m] (median / p90 / max over the valid samples;\n"
+         "a sample is invalid when its rule has no solution or its truth failed, see the status column in the file)\n";
+    s += fmt::format("  {:<16} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12}\n", "rule", "model", "valid", "median", "p90",
+                     "max", "median norm.");
     for (std::size_t r = 0; r < st.rules.size(); ++r)
         for (std::size_t m = 0; m < st.models.size(); ++m) {
             const auto& a = rep.model_stats[r][m].position[0];
             const auto& n = rep.model_stats[r][m].position[3];
-            s += fmt::format("  {:<16} {:<18} {:>10} {:>10} {:>10} {:>12}\n", info(st.rules[r]).name,
-                             info(st.models[m]).name, fmt_g(a.quantile(0.5)), fmt_g(a.quantile(0.9)), fmt_g(a.max()),
+            s += fmt::format("  {:<16} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12}\n", info(st.rules[r]).name,
+                             info(st.models[m]).name, a.count(), fmt_g(a.quantile(0.5)), fmt_g(a.quantile(0.9)), fmt_g(a.max()),
                              fmt_g(n.quantile(0.5)));
         }
     s += "\nFormation drift under truth (median over samples, per revolution)\n";

@@ -46,11 +46,12 @@ constexpr std::array<rule_info, 10> rules{{
      "any 0 <= e < 1; Delta a = O(rho^2) under two-body motion", solves_vx_vy, false},
     {rule_id::j2_rule1, "j2_rule1",
      "Hou et al. 2012 eq. (28): Delta Omega_dot = 0, Delta(M + omega)_dot = 0, linearized",
-     "any 0 <= e < 1 with J2; x-, y-velocities solved (inertial-difference convention)", solves_vx_vy, false},
+     "0 < e < 1 with J2, sin f != 0 (at e sin f = 0 the radial velocity drops out: no solution, NaN); "
+     "x-, y-velocities solved (inertial-difference convention)", solves_vx_vy, false},
     {rule_id::j2_rule1_nl, "j2_rule1_nl", "Hou et al. 2012 eqs (29)-(30): eq. (28) with nonlinear compensation",
      "as j2_rule1", solves_vx_vy, false},
     {rule_id::j2_rule2, "j2_rule2", "Hou et al. 2012 eq. (31): eq. (28) plus Delta M_dot = 0",
-     "any 0 <= e < 1 with J2; all three velocities solved", solves_v, false},
+     "0 < e < 1 with J2, sin f != 0 (singular at e sin f = 0, NaN); all three velocities solved", solves_v, false},
     {rule_id::j2_rule2_nl, "j2_rule2_nl", "Hou et al. 2012 eq. (32): eq. (31) with nonlinear compensation",
      "as j2_rule2", solves_v, false},
 }};

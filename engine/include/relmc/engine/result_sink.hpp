@@ -1,0 +1,37 @@
+// The HDF5 result file as the run loop's chunk sink: converts each evaluated chunk (evaluate.hpp) into the
+// result file's rows (result_file.hpp) and hands them to the writer; on resume reports the chunks already on disk.
+#pragma once
+
+#include "relmc/engine/result_file.hpp"
+#include "relmc/engine/runner.hpp"
+
+#include <filesystem>
+
+namespace relmc {
+
+// The file layout a study produces (rules x models, time grid, chunking, trajectories).
+[[nodiscard]] result_layout study_result_layout(const study& st, std::uint64_t chunk_samples);
+[[nodiscard]] result_metadata study_result_metadata(const study& st);
+
+class result_sink final : public chunk_sink {
+public:
+    // Create `path` (refusing an existing file unless force) or, with resume, reopen it; a resumed file must
+    // hold the same study text and layout (result_file_error otherwise).
+    result_sink(const study& st, const std::filesystem::path& path, std::uint64_t chunk_samples, bool force,
+                bool resume);
+
+    [[nodiscard]] std::vector<bool> completed_chunks(std::uint64_t n_chunks) override;
+    void previous_statistics(std::vector<std::vector<model_statistics>>& models,
+                             std::vector<drift_statistics>& drift) override;
+    void write_chunk(std::uint64_t chunk_index, const chunk_result& chunk) override;
+    void finish(const std::vector<std::vector<model_statistics>>& models, const std::vector<drift_statistics>& drift,
+                bool complete) override;
+
+    [[nodiscard]] const result_writer& writer() const noexcept { return writer_; }
+
+private:
+    const study& st_;
+    result_writer writer_;
+};
+
+} // namespace relmc

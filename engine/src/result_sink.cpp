@@ -1,0 +1,151 @@
+#include "relmc/engine/result_sink.hpp"
+
+#include "relmc/kernels/models.hpp"
+
+#include <fmt/core.h>
+
+namespace relmc {
+
+namespace {
+
+result_writer open_writer(const study& st, const std::filesystem::path& path, std::uint64_t chunk_samples, bool force,
+                          bool resume)
+{
+    const result_layout layout = study_result_layout(st, chunk_samples);
+    if (!resume) {
+        writer_options o;
+        o.force = force;
+        return result_writer::create(path, layout, study_result_metadata(st), o);
+    }
+    if (!std::filesystem::exists(path))
+        throw result_file_error(fmt::format("{}: --resume given but the file does not exist", path.string()));
+    if (read_study_text(path) != st.text)
+        throw result_file_error(fmt::format("{}: holds a different study than {}; cannot resume", path.string(), st.file));
+    return result_writer::resume(path, layout);
+}
+
+void fill_model_row(model_sample_row& row, const rule_sample_row& truth, const model_error_row& e)
+{
+    row.status = static_cast<std::int32_t>(truth.status);
+    row.pos_err_max = e.position.max;
+    row.pos_err_rms = e.position.rms;
+    row.pos_err_final = e.position.final;
+    row.pos_err_norm_max = e.position_normalized.max;
+    row.pos_err_norm_rms = e.position_normalized.rms;
+    row.pos_err_norm_final = e.position_normalized.final;
+    row.vel_err_max = e.velocity.max;
+    row.vel_err_rms = e.velocity.rms;
+    row.vel_err_final = e.velocity.final;
+    row.vel_err_norm_max = e.velocity_normalized.max;
+    row.vel_err_norm_rms = e.velocity_normalized.rms;
+    row.vel_err_norm_final = e.velocity_normalized.final;
+}
+
+void fill_truth_row(truth_sample_row& row, const rule_sample_row& t)
+{
+    row.status = static_cast<std::int32_t>(t.status);
+    row.revolutions = t.drift.revolutions;
+    row.t_stop = t.t_stop;
+    row.x0 = t.rel0_H[0], row.y0 = t.rel0_H[1], row.z0 = t.rel0_H[2];
+    row.vx0 = t.rel0_H[3], row.vy0 = t.rel0_H[4], row.vz0 = t.rel0_H[5];
+    row.vx0_w = t.rel0_w_H[3], row.vy0_w = t.rel0_w_H[4], row.vz0_w = t.rel0_w_H[5];
+    row.separation0 = t.separation0;
+    row.d_raan_first = t.drift.d_raan_first;
+    row.d_raan_rate = t.drift.d_raan_rate;
+    row.d_arglat_first = t.drift.d_arglat_first;
+    row.d_arglat_rate = t.drift.d_arglat_rate;
+    row.d_mean_anomaly_first = t.drift.d_mean_anomaly_first;
+    row.d_mean_anomaly_rate = t.drift.d_mean_anomaly_rate;
+    row.along_track_rate = t.drift.along_track_rate;
+    row.max_separation_rate = t.drift.max_separation_rate;
+}
+
+void copy_trajectory(std::span<double> r, std::span<double> v, const std::vector<state6>& states)
+{
+    for (std::size_t k = 0; k < states.size(); ++k)
+        for (std::size_t c = 0; c < 3; ++c) {
+            r[3 * k + c] = states[k][static_cast<Eigen::Index>(c)];
+            v[3 * k + c] = states[k][static_cast<Eigen::Index>(3 + c)];
+        }
+}
+
+} // namespace
+
+result_layout study_result_layout(const study& st, std::uint64_t chunk_samples)
+{
+    result_layout l;
+    for (auto r : st.rules) l.rules.emplace_back(info(r).name);
+    for (auto m : st.models) l.models.emplace_back(info(m).name);
+    l.time = grid_axis(st);
+    l.time_units = grid_in_orbits(st) ? "orbit" : "s";
+    l.n_samples = st.total_samples;
+    const std::uint64_t L = truth_batch_lanes;
+    l.chunk_size = std::max<std::uint64_t>(L, (chunk_samples + L - 1) / L * L);
+    l.n_trajectories = std::min<std::uint64_t>(st.output.trajectories, st.total_samples);
+    return l;
+}
+
+result_metadata study_result_metadata(const study& st)
+{
+    return {st.name, st.text, st.seed, st.constants_preset, st.consts};
+}
+
+result_sink::result_sink(const study& st, const std::filesystem::path& path, std::uint64_t chunk_samples, bool force,
+                         bool resume)
+    : st_(st), writer_(open_writer(st, path, chunk_samples, force, resume))
+{
+}
+
+std::vector<bool> result_sink::completed_chunks(std::uint64_t) { return writer_.completed_chunks(); }
+
+void result_sink::previous_statistics(std::vector<std::vector<model_statistics>>& models,
+                                      std::vector<drift_statistics>& drift)
+{
+    if (writer_.samples_done() == 0) return;
+    static constexpr std::array<const char*, 4> pos{"pos_err_max", "pos_err_rms", "pos_err_final", "pos_err_norm_max"};
+    static constexpr std::array<const char*, 4> vel{"vel_err_max", "vel_err_rms", "vel_err_final", "vel_err_norm_max"};
+    static constexpr std::array<const char*, 5> rates{"d_raan_rate", "d_arglat_rate", "d_mean_anomaly_rate",
+                                                      "along_track_rate", "max_separation_rate"};
+    for (std::size_t r = 0; r < st_.rules.size(); ++r) {
+        for (std::size_t m = 0; m < st_.models.size(); ++m) {
+            models[r][m].position_vs_time.merge(writer_.merged_time_stats(r, m, 0));
+            for (std::size_t j = 0; j < 4; ++j) {
+                models[r][m].position[j].merge(writer_.column_statistics(r, m, pos[j]));
+                models[r][m].velocity[j].merge(writer_.column_statistics(r, m, vel[j]));
+            }
+        }
+        for (std::size_t j = 0; j < rates.size(); ++j)
+            drift[r].rates[j].merge(writer_.column_statistics(r, result_writer::npos, rates[j]));
+    }
+}
+
+void result_sink::write_chunk(std::uint64_t chunk_index, const chunk_result& res)
+{
+    chunk_data cd = writer_.make_chunk(chunk_index);
+    for (std::size_t r = 0; r < st_.rules.size(); ++r) {
+        auto truth = cd.truth_rows(r);
+        for (std::size_t i = 0; i < res.count; ++i) fill_truth_row(truth[i], res.rule_rows[r][i]);
+        for (std::size_t m = 0; m < st_.models.size(); ++m) {
+            auto rows = cd.model_rows(r, m);
+            for (std::size_t i = 0; i < res.count; ++i) fill_model_row(rows[i], res.rule_rows[r][i], res.model_rows[r][m][i]);
+            cd.time_stats(r, m, 0).merge(res.model_stats[r][m].position_vs_time);
+        }
+        for (const sample_trajectory& tr : res.trajectories[r]) {
+            const std::size_t j = tr.sample - cd.first_sample();
+            std::copy(tr.t.begin(), tr.t.end(), cd.trajectory_t(r, j).begin());
+            copy_trajectory(cd.trajectory_r(r, 0, j), cd.trajectory_v(r, 0, j), tr.truth);
+            for (std::size_t m = 0; m < tr.model.size(); ++m)
+                copy_trajectory(cd.trajectory_r(r, 1 + m, j), cd.trajectory_v(r, 1 + m, j), tr.model[m]);
+        }
+    }
+    writer_.append(cd);
+}
+
+void result_sink::finish(const std::vector<std::vector<model_statistics>>&, const std::vector<drift_statistics>&,
+                         bool complete)
+{
+    if (complete) writer_.finalize();
+    writer_.close();
+}
+
+} // namespace relmc
