@@ -113,6 +113,61 @@ sunrealtype lane_max_wrms_norm(N_Vector x, N_Vector w)
     return std::sqrt(m / static_cast<double>(nvar));
 }
 
+// The hot N_Vector kernels of CVODE's Adams method (Nordsieck prediction and correction, fixed-point iteration)
+// re-implemented as plain loops compiled with this library's flags: the distribution's SUNDIALS build does not
+// vectorize them, and with the vectorized right-hand side they took ~85% of the time in callgrind. Same semantics
+// as the serial N_Vector (z may alias the inputs elementwise; LinearCombination's z may be X[0]).
+double* data_of(N_Vector v) noexcept { return N_VGetArrayPointer_Serial(v); }
+std::size_t length_of(N_Vector v) noexcept { return static_cast<std::size_t>(N_VGetLength_Serial(v)); }
+
+void fast_linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z)
+{
+    const std::size_t n = length_of(x);
+    const double* X = data_of(x);
+    const double* Y = data_of(y);
+    double* Z = data_of(z);
+    for (std::size_t i = 0; i < n; ++i) Z[i] = a * X[i] + b * Y[i];
+}
+void fast_scale(sunrealtype c, N_Vector x, N_Vector z)
+{
+    const std::size_t n = length_of(x);
+    const double* X = data_of(x);
+    double* Z = data_of(z);
+    for (std::size_t i = 0; i < n; ++i) Z[i] = c * X[i];
+}
+void fast_const(sunrealtype c, N_Vector z)
+{
+    const std::size_t n = length_of(z);
+    double* Z = data_of(z);
+    for (std::size_t i = 0; i < n; ++i) Z[i] = c;
+}
+int fast_scale_add_multi(int nvec, sunrealtype* a, N_Vector x, N_Vector* Y, N_Vector* Z)
+{
+    const std::size_t n = length_of(x);
+    const double* X = data_of(x);
+    for (int k = 0; k < nvec; ++k) {
+        const double* Yk = data_of(Y[k]);
+        double* Zk = data_of(Z[k]);
+        const double ak = a[k];
+        for (std::size_t i = 0; i < n; ++i) Zk[i] = ak * X[i] + Yk[i];
+    }
+    return 0;
+}
+int fast_linear_combination(int nvec, sunrealtype* c, N_Vector* X, N_Vector z)
+{
+    const std::size_t n = length_of(z);
+    double* Z = data_of(z);
+    const double* X0 = data_of(X[0]);
+    const double c0 = c[0];
+    for (std::size_t i = 0; i < n; ++i) Z[i] = c0 * X0[i];
+    for (int k = 1; k < nvec; ++k) {
+        const double* Xk = data_of(X[k]);
+        const double ck = c[k];
+        for (std::size_t i = 0; i < n; ++i) Z[i] += ck * Xk[i];
+    }
+    return 0;
+}
+
 using arr = Eigen::Map<Eigen::ArrayXd>;
 using carr = Eigen::Map<const Eigen::ArrayXd>;
 
@@ -232,7 +287,13 @@ struct truth_propagator::impl {
         // The fused WRMS-norm array op would bypass the lane-wise norm: off, so CVODE calls nvwrmsnorm per vector.
         check(N_VEnableWrmsNormVectorArray_Serial(s->y.get(), SUNFALSE), "N_VEnableWrmsNormVectorArray_Serial");
         check(N_VEnableWrmsNormMaskVectorArray_Serial(s->y.get(), SUNFALSE), "N_VEnableWrmsNormMaskVectorArray");
-        s->y->ops->nvwrmsnorm = &lane_max_wrms_norm; // clones made by CVODE copy this table
+        // Clones made by CVODE copy this operations table.
+        s->y->ops->nvwrmsnorm = &lane_max_wrms_norm;
+        s->y->ops->nvlinearsum = &fast_linear_sum;
+        s->y->ops->nvscale = &fast_scale;
+        s->y->ops->nvconst = &fast_const;
+        s->y->ops->nvscaleaddmulti = &fast_scale_add_multi;
+        s->y->ops->nvlinearcombination = &fast_linear_combination;
         s->mem.reset(CVodeCreate(CV_ADAMS, ctx.get()));
         if (!s->mem) throw std::runtime_error("CVodeCreate failed");
         void* m = s->mem.get();
