@@ -18,8 +18,19 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
 
+# The default study; the result file is rewritten on every `make run` (hence --force).
 run: build
-	./$(BUILD)/relmc demo
+	@mkdir -p results
+	./$(BUILD)/relmc run $(STUDY) --output results/$(notdir $(STUDY:.toml=.h5)) --force
+
+# Google Benchmark programs (bench/), JSON into results/bench/.
+bench: build
+	@mkdir -p results/bench
+	@for b in $(BUILD)/bench/bench_*; do echo "== $$b"; $$b --benchmark_out=results/bench/$$(basename $$b).json --benchmark_out_format=json || exit 1; done
+
+# Paper studies and the figures of docs/figures/.
+figures: build
+	bash scripts/make_figures.sh $(BUILD)/relmc
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
@@ -31,4 +42,4 @@ asan: deps
 	ctest --test-dir build-asan --output-on-failure -j$(JOBS)
 
 clean:
-	rm -rf $(BUILD) build-asan $(BUILD).configure.log
+	rm -rf $(BUILD) build-asan $(BUILD).configure.log results

@@ -3,6 +3,8 @@
 #include "commands.hpp"
 #include "json_out.hpp"
 
+#include "relmc/engine/truth.hpp"
+
 #include <fmt/core.h>
 
 #include <memory>
@@ -17,7 +19,32 @@ struct propagate_options {
     std::string model;
     std::string rule = "given";
     std::string times;
+    std::string forces = "two_body";
+    double rtol = 1e-12;
+    double moon_inclination_deg = 0.0;
+    double moon_phase_deg = 0.0;
 };
+
+force_model parse_forces(const std::string& text, const propagate_options& o)
+{
+    force_model fm;
+    fm.two_body = false;
+    std::size_t pos = 0;
+    while (pos <= text.size()) {
+        const std::size_t comma = text.find(',', pos);
+        const std::string f = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+        if (f == "two_body") fm.two_body = true;
+        else if (f == "j2") fm.j2 = true;
+        else if (f == "moon") fm.moon = true;
+        else throw input_error(fmt::format("--forces: unknown force '{}' (expected two_body, j2, moon)", f));
+        if (comma == std::string::npos) break;
+        pos = comma + 1;
+    }
+    if (!fm.two_body) throw input_error("--forces: two_body is required (the other forces perturb it)");
+    fm.moon_params.inclination = o.moon_inclination_deg * deg;
+    fm.moon_params.phase = o.moon_phase_deg * deg;
+    return fm;
+}
 
 std::vector<double> parse_times(const std::string& text)
 {
@@ -40,25 +67,50 @@ void add_propagate_command(CLI::App& app)
 {
     auto o = std::make_shared<propagate_options>();
     auto* cmd = app.add_subcommand("propagate", "Predict the deputy's relative state at given times with one model");
-    cmd->add_option("--model", o->model, "Prediction model (relmc models lists them)")->required();
+    cmd->add_option("--model", o->model, "Prediction model (relmc models lists them), or truth (numerical integration)")
+        ->required();
     cmd->add_option("--t_s", o->times, "Times after epoch [s], comma separated, e.g. 0,600,1200")->required();
     cmd->add_option("--rule", o->rule, "Initialize the deputy by this rule first (default: given, all six components)")
+        ->capture_default_str();
+    cmd->add_option("--forces", o->forces, "Truth only: forces two_body[,j2][,moon]")->capture_default_str();
+    cmd->add_option("--rtol", o->rtol, "Truth only: relative tolerance on each state's own scale (separation for the\n"
+                                       "deputy)")
+        ->capture_default_str()
+        ->check(CLI::Range(1e-15, 1e-3));
+    cmd->add_option("--moon_inclination_deg", o->moon_inclination_deg,
+                    "Truth only: inclination of the Moon's circular orbit to the equator")
+        ->capture_default_str();
+    cmd->add_option("--moon_phase_deg", o->moon_phase_deg, "Truth only: the Moon's angle from +X at t = 0")
         ->capture_default_str();
     add_case_options(*cmd, o->c, true);
     cmd->footer("Positions and velocities are printed in the chief's LVLH frame at each time.\n"
                 "Example: relmc propagate --model yamanaka_ankersen --chief a_m=7e6,e=0.1 \\\n"
                 "           --deputy x_m=100,y_m=0,z_m=50,vx_mps=0,vy_mps=-0.2,vz_mps=0.1 --t_s 0,3000,6000 --json");
     cmd->callback([o] {
+        const bool truth = o->model == "truth";
         const auto model = model_from_name(o->model);
-        if (!model) {
+        if (!model && !truth) {
             std::string names;
             for (const auto& m : model_catalogue()) names += fmt::format("{}{}", names.empty() ? "" : ", ", m.name);
-            throw input_error(fmt::format("--model: unknown model '{}' (known: {})", o->model, names));
+            throw input_error(fmt::format("--model: unknown model '{}' (known: {}, truth)", o->model, names));
         }
         const std::vector<double> times = parse_times(o->times);
         const single_case sc = resolve_case(o->c, o->rule);
+        for (std::size_t k = 1; k < times.size(); ++k)
+            if (times[k] < times[k - 1]) throw input_error("--t_s: times must be non-decreasing");
+        if (times.front() < 0.0) throw input_error("--t_s: times must be >= 0");
         std::vector<printed_state> states;
-        for (double t : times) {
+        if (truth) {
+            truth_options topt;
+            topt.tol.rtol = o->rtol;
+            const truth_trajectory tr = truth_propagate(sc.c, parse_forces(o->forces, *o), sc.chief, sc.rel0_H, times, topt);
+            if (tr.status != truth_status::ok)
+                fmt::print(stderr, "relmc: truth: {} at t = {} s; later states are NaN\n", to_string(tr.status), tr.t_stop);
+            for (std::size_t k = 0; k < times.size(); ++k)
+                states.push_back({tr.rel_H[k].head<3>(), tr.rel_H[k].tail<3>(), tr.rel_w_H[k].tail<3>()});
+        }
+        if (!truth)
+            for (double t : times) {
             const state6 rel = predict(*model, sc.c, sc.chief, sc.rel0_H, t);
             const vec3 omega = lvlh_from_elements(kepler_advance(sc.chief, sc.c.mu, t), sc.c.mu).omega_HN_H;
             states.push_back(both_conventions(rel, omega));
@@ -73,7 +125,8 @@ void add_propagate_command(CLI::App& app)
             fmt::print("{{\"model\": {}, \"states\": [{}]}}\n", json_string(o->model), body);
             return;
         }
-        fmt::print("model {} ({})\n", o->model, info(*model).source);
+        fmt::print("model {} ({})\n", o->model,
+                   truth ? fmt::format("SUNDIALS CVODE, forces {}, rtol {:g}", o->forces, o->rtol) : info(*model).source);
         fmt::print("{:>12} {:>15} {:>15} {:>15} {:>13} {:>13} {:>13}\n", "t [s]", "x [m]", "y [m]", "z [m]",
                    "vx [m/s]", "vy [m/s]", "vz [m/s]");
         for (std::size_t k = 0; k < times.size(); ++k) {
