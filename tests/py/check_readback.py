@@ -1,0 +1,207 @@
+#!/usr/bin/env python3
+"""Read a relmc result file back with h5py and pandas and check it against the study and the kernels.
+
+Usage: check_readback.py RELMC STUDY.toml RESULT.h5
+
+For a study whose inputs are all fixed (one sample, explicit t_s times, one stored trajectory; e.g.
+tests/data/studies/e2e/readback.toml), checks (docs/hdf5-schema.md):
+  - root provenance attributes (schema_version 1, engine_version, engine_commit, creation_time in UTC ISO 8601,
+    study_name, seed = the study's, status complete) and /study/text equal to the study file, byte for byte;
+  - every numeric dataset has a `units` attribute, compound tables one entry per column, and the documented units
+    of the key datasets and columns;
+  - every per-sample table and summary table loads into a pandas DataFrame with the documented columns;
+  - /time/t equals the study's t_s, and /trajectories/<rule>/t too;
+  - the initial state in /results/<rule>/truth/samples equals `relmc init --rule <rule> --json` (both velocity
+    conventions), and separation0 = |rho_0|;
+  - /trajectories/<rule>/<model>/{r_DC_H, v_DC_H} equal `relmc propagate --model <model> --rule <rule> --json` at
+    the same times, to 1e-9 relative (the run uses the batch kernels, the CLI the scalar ones; both are the same
+    closed form evaluated in double precision, so they agree to rounding, ~1e-15; 1e-9 leaves room for the
+    Kepler-solver iterations and the conversion of times);
+  - the error columns of /results/<rule>/<model>/samples (pos/vel, max/rms/final, absolute and normalized) equal
+    the errors recomputed from the stored model and truth trajectories, to 1e-12 relative (the same doubles, only
+    the order of the norm's operations may differ), and error_vs_time/position_error/{mean,max} (one sample)
+    equal |model - truth| at each time point to the same tolerance.
+Prints each check's worst deviation; exit 0 when all pass.
+"""
+import json
+import re
+import subprocess
+import sys
+import tomllib
+
+import h5py
+import numpy as np
+import pandas as pd
+
+MODEL_COLUMNS = ["sample_index", "status", "pos_err_max", "pos_err_rms", "pos_err_final", "pos_err_norm_max",
+                 "pos_err_norm_rms", "pos_err_norm_final", "vel_err_max", "vel_err_rms", "vel_err_final",
+                 "vel_err_norm_max", "vel_err_norm_rms", "vel_err_norm_final"]
+MODEL_UNITS = ["1", "1", "m", "m", "m", "1", "1", "1", "m/s", "m/s", "m/s", "1/s", "1/s", "1/s"]
+TRUTH_UNITS = {"sample_index": "1", "status": "1", "revolutions": "1", "t_stop": "s", "x0": "m", "y0": "m",
+               "z0": "m", "vx0": "m/s", "vy0": "m/s", "vz0": "m/s", "vx0_w": "m/s", "vy0_w": "m/s", "vz0_w": "m/s",
+               "separation0": "m", "d_raan_first": "rad", "d_raan_rate": "rad/rev", "d_arglat_first": "rad",
+               "d_arglat_rate": "rad/rev", "d_mean_anomaly_first": "rad", "d_mean_anomaly_rate": "rad/rev",
+               "along_track_rate": "m/rev", "max_separation_rate": "m/rev"}
+SUMMARY_COLUMNS = ["column", "units", "count", "nonfinite", "excluded", "mean", "rms", "min", "max", "p50", "p90",
+                   "p99"]
+
+failures = []
+
+
+def check(cond, msg):
+    if not cond:
+        failures.append(msg)
+    return cond
+
+
+def text(v):
+    return v.decode("utf-8") if isinstance(v, (bytes, np.bytes_)) else str(v)
+
+
+def rel_dev(got, want):
+    got, want = np.asarray(got, float), np.asarray(want, float)
+    scale = np.maximum(np.abs(want).max(), 1e-300)
+    return float(np.abs(got - want).max() / scale)
+
+
+def cli_json(relmc, args):
+    p = subprocess.run([relmc] + args + ["--json"], capture_output=True, text=True)
+    if p.returncode != 0:
+        raise SystemExit(f"FAIL: relmc {' '.join(args)} exited {p.returncode}: {p.stderr.strip()}")
+    return json.loads(p.stdout)
+
+
+def main(relmc, study_path, path):
+    raw = open(study_path, "rb").read()
+    st = tomllib.loads(raw.decode("utf-8"))
+    ch, dep = st["chief"], st["deputy"]
+    chief_arg = ",".join(f"{k}={ch[k]!r}" for k in ("a_m", "e", "i_deg", "raan_deg", "argp_deg", "f_deg"))
+    deputy_arg = ",".join(f"{k}={dep[k]!r}" for k in ("x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"))
+    common = ["--chief", chief_arg, "--deputy", deputy_arg, "--velocity", dep.get("velocity", "rotating"),
+              "--constants", st.get("constants", {}).get("preset", "egm2008")]
+    t_s = np.array(st["time"]["t_s"], float)
+    rules, models = st["initializations"]["rules"], st["models"]["list"]
+    worst = {}
+
+    with h5py.File(path, "r") as f:
+        # Provenance.
+        a = f.attrs
+        for k in ("schema_version", "engine_version", "engine_commit", "creation_time", "completion_time",
+                  "study_name", "seed", "status"):
+            check(k in a, f"root attribute {k} missing")
+        check(int(a["schema_version"]) == 1, f"schema_version = {a['schema_version']}")
+        check(re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", text(a["creation_time"])) is not None,
+              f"creation_time {text(a['creation_time'])!r} is not UTC ISO 8601")
+        check(re.fullmatch(r"[0-9a-f]{7,40}(-dirty)?|unknown", text(a["engine_commit"])) is not None,
+              f"engine_commit {text(a['engine_commit'])!r}")
+        check(len(text(a["engine_version"])) > 0, "empty engine_version")
+        check(text(a["study_name"]) == st["study"]["name"], f"study_name {text(a['study_name'])!r}")
+        check(int(a["seed"]) == st["study"]["seed"], f"seed {a['seed']}")
+        check(text(a["status"]) == "complete", f"status {text(a['status'])!r}")
+        check([text(r) for r in a["rules"]] == rules, f"rules attribute {a['rules']}")
+        check([text(m) for m in a["models"]] == models, f"models attribute {a['models']}")
+        stored = f["/study/text"][()]
+        check(stored == raw, "/study/text differs from the study file")
+
+        # Units on every numeric dataset.
+        n_units = 0
+
+        def visit(name, obj):
+            nonlocal n_units
+            if not isinstance(obj, h5py.Dataset) or obj.dtype.kind in "SUO":
+                return
+            if not check("units" in obj.attrs, f"/{name} has no units attribute"):
+                return
+            n_units += 1
+            if obj.dtype.names is not None:
+                check(len(obj.attrs["units"]) == len(obj.dtype.names), f"/{name}: units per column")
+
+        f.visititems(visit)
+        check(text(f["/constants/mu"].attrs["units"]) == "m^3/s^2", "/constants/mu units")
+        check(text(f["/constants/r_e"].attrs["units"]) == "m", "/constants/r_e units")
+        check(text(f["/time/t"].attrs["units"]) == "s", "/time/t units (explicit t_s grid)")
+        check(np.array_equal(f["/time/t"][()], t_s), "/time/t differs from the study's t_s")
+
+        for rule in rules:
+            tr = pd.DataFrame(f[f"/results/{rule}/truth/samples"][()])
+            u = [text(x) for x in f[f"/results/{rule}/truth/samples"].attrs["units"]]
+            check(list(tr.columns) == list(TRUTH_UNITS), f"{rule}/truth/samples columns {list(tr.columns)}")
+            check(u == list(TRUTH_UNITS.values()), f"{rule}/truth/samples units {u}")
+            check(len(tr) == 1 and tr.status[0] == 0 and tr.sample_index[0] == 0, f"{rule}: truth row {tr}")
+            summ = pd.DataFrame(f[f"/results/{rule}/truth/summary"][()])
+            check(list(summ.columns) == SUMMARY_COLUMNS, f"{rule}/truth/summary columns {list(summ.columns)}")
+
+            # Initial state vs relmc init.
+            ini = cli_json(relmc, ["init", "--rule", rule] + common)
+            got = tr.loc[0, ["x0", "y0", "z0", "vx0", "vy0", "vz0", "vx0_w", "vy0_w", "vz0_w"]].to_numpy(float)
+            want = np.array(ini["position_m"] + ini["velocity_rotating_mps"] + ini["velocity_inertial_mps"])
+            worst[f"{rule} init"] = d = rel_dev(got, want)
+            check(d <= 1e-12, f"{rule}: initial state {got} vs relmc init {want} (rel {d:.2e})")
+            sep = np.linalg.norm(want[:3])
+            check(abs(tr.separation0[0] - sep) <= 1e-14 * sep, f"{rule}: separation0 {tr.separation0[0]} vs {sep}")
+
+            tt = f[f"/trajectories/{rule}/t"][()]
+            check(tt.shape == (1, len(t_s)) and np.array_equal(tt[0], t_s), f"{rule}: trajectory times")
+            check(text(f[f"/trajectories/{rule}/t"].attrs["units"]) == "s", f"{rule}: trajectory t units")
+            r_truth = f[f"/trajectories/{rule}/truth/r_DC_H"][()]
+            v_truth = f[f"/trajectories/{rule}/truth/v_DC_H"][()]
+            check(r_truth.shape == (1, len(t_s), 3), f"{rule}: truth r_DC_H shape {r_truth.shape}")
+            check(np.allclose(r_truth[0, 0], want[:3], rtol=1e-12, atol=0), f"{rule}: truth r at t = 0")
+            for model in models:
+                base = f"/trajectories/{rule}/{model}"
+                check(text(f[base + "/r_DC_H"].attrs["units"]) == "m", f"{base}/r_DC_H units")
+                check(text(f[base + "/v_DC_H"].attrs["units"]) == "m/s", f"{base}/v_DC_H units")
+                r_m, v_m = f[base + "/r_DC_H"][()][0], f[base + "/v_DC_H"][()][0]
+                prop = cli_json(relmc, ["propagate", "--model", model, "--rule", rule,
+                                        "--t_s", ",".join(repr(float(t)) for t in t_s)] + common)
+                check([s["t_s"] for s in prop["states"]] == list(t_s), f"{model}: propagate times")
+                r_c = np.array([s["position_m"] for s in prop["states"]])
+                v_c = np.array([s["velocity_rotating_mps"] for s in prop["states"]])
+                worst[f"{rule}/{model} r vs propagate"] = d = rel_dev(r_m, r_c)
+                check(d <= 1e-9, f"{base}/r_DC_H vs relmc propagate: rel {d:.2e}")
+                worst[f"{rule}/{model} v vs propagate"] = d = rel_dev(v_m, v_c)
+                check(d <= 1e-9, f"{base}/v_DC_H vs relmc propagate: rel {d:.2e}")
+
+                # Error metrics from the stored trajectories.
+                ds = f[f"/results/{rule}/{model}/samples"]
+                df = pd.DataFrame(ds[()])
+                check(list(df.columns) == MODEL_COLUMNS, f"{rule}/{model}/samples columns")
+                check([text(x) for x in ds.attrs["units"]] == MODEL_UNITS, f"{rule}/{model}/samples units")
+                ep = np.linalg.norm(r_m - r_truth[0], axis=1)
+                ev = np.linalg.norm(v_m - v_truth[0], axis=1)
+                rec = {"pos_err_max": ep.max(), "pos_err_rms": np.sqrt(np.mean(ep ** 2)), "pos_err_final": ep[-1],
+                       "vel_err_max": ev.max(), "vel_err_rms": np.sqrt(np.mean(ev ** 2)), "vel_err_final": ev[-1]}
+                for k in list(rec):
+                    rec[k.replace("_err_", "_err_norm_")] = rec[k] / sep
+                dev = max(abs(df.loc[0, k] - v) / abs(v) for k, v in rec.items())
+                worst[f"{rule}/{model} errors"] = dev
+                check(dev <= 1e-12, f"{rule}/{model}: error columns vs recomputed from trajectories: rel {dev:.2e}")
+                g = f[f"/results/{rule}/{model}/error_vs_time/position_error"]
+                for stat in ("mean", "max", "min"):
+                    d = rel_dev(g[stat][()], ep)
+                    worst[f"{rule}/{model} error_vs_time {stat}"] = d
+                    check(d <= 1e-12, f"{rule}/{model}: error_vs_time/{stat} vs |model - truth|: rel {d:.2e}")
+                check(np.array_equal(g["count"][()], np.ones(len(t_s), np.uint64)), f"{rule}/{model}: count")
+                summ = pd.DataFrame(f[f"/results/{rule}/{model}/summary"][()])
+                summ["column"] = summ["column"].str.decode("utf-8")
+                row = summ[summ.column == "pos_err_max"].iloc[0]
+                check(row["max"] == df.pos_err_max[0] and row["count"] == 1, f"{rule}/{model}: summary pos_err_max")
+
+    kinds = {}
+    for k, v in worst.items():  # worst deviation per kind of check, and where
+        kind = k.split(" ", 1)[1]
+        if kind not in kinds or v > kinds[kind][0]:
+            kinds[kind] = (v, k.split(" ", 1)[0])
+    for kind, (v, where) in kinds.items():
+        print(f"  {kind:<28} worst rel. deviation {v:.2e} ({where})")
+    print(f"  {n_units} numeric datasets, all with units")
+    for m in failures:
+        print("FAIL:", m)
+    print(f"check_readback: {path}: {'ok' if not failures else str(len(failures)) + ' failures'}")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 4:
+        sys.exit(__doc__)
+    sys.exit(main(*sys.argv[1:]))
