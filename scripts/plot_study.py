@@ -26,6 +26,7 @@ computed) are left out of every figure.
 Exit status: 0 on success, 2 when the file is not a readable relmc result file (one message on stderr).
 """
 import argparse
+import io
 import math
 import os
 import sys
@@ -35,6 +36,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 import numpy as np  # noqa: E402
 
 try:
@@ -69,6 +71,9 @@ DRIFT_COLUMNS = [("d_raan_rate", "|d_raan_rate|", "drift of ΔΩ (RAAN)"),
                  ("d_arglat_rate", "|d_arglat_rate|", "drift of Δ(M + ω)"),
                  ("d_mean_anomaly_rate", "|d_mean_anomaly_rate|", "drift of ΔM"),
                  ("along_track_rate", "|along_track_rate|", "along-track drift")]
+
+
+FEW = 6  # at most this many samples: show each one rather than percentiles
 
 
 class NotAResultFile(Exception):
@@ -158,15 +163,26 @@ class Result:
                     if model != "truth" and g in f:
                         self.evt[(rule, model)] = {k: f[g][k][()] for k in f[g].keys()}
 
-            self.trajectories = {}  # rule -> {"truth": r[K, T, 3]}
+            # Stored trajectories: the truth of the first (at most 3) samples for the track figure, and every
+            # model's when all samples are stored and there are few of them (per-sample error curves).
+            self.trajectories = {}  # rule -> truth r_DC_H[k, T, 3]
+            self.model_traj = {}    # (rule, model) -> r_DC_H[N, T, 3], only when N <= FEW and K == N
+            self.traj_units = "m"
             self.n_traj = int(f.attrs.get("n_trajectories", 0))
             if self.n_traj > 0 and "/trajectories" in f:
+                per_sample = self.n_traj >= self.samples_total and self.samples_total <= FEW
                 for rule in self.rules:
                     p = f"/trajectories/{rule}/truth/r_DC_H"
-                    if p in f:
-                        k = min(self.n_traj, 3)
-                        self.trajectories[rule] = f[p][:k]
-                        self.traj_units = text(f[p].attrs.get("units", b"m"))
+                    if p not in f:
+                        continue
+                    self.trajectories[rule] = f[p][:min(self.n_traj, 3)]
+                    self.traj_units = text(f[p].attrs.get("units", b"m"))
+                    if per_sample:
+                        truth = f[p][()]
+                        for model in self.models:
+                            q = f"/trajectories/{rule}/{model}/r_DC_H"
+                            if q in f:
+                                self.model_traj[(rule, model)] = np.linalg.norm(f[q][()] - truth, axis=2)
 
         try:
             self.study = tomllib.loads(self.study_text)
@@ -199,6 +215,15 @@ def grid_values(spec):
     return v
 
 
+def swept_or_fixed(spec):
+    """Every value a fixed, listed or gridded parameter takes; None for a distribution."""
+    if isinstance(spec, (int, float)):
+        return [float(spec)]
+    if isinstance(spec, list) or (isinstance(spec, dict) and "grid" in spec):
+        return grid_values(spec)
+    return None
+
+
 def swept_parameters(study):
     """[(key, values, is_log_grid)] of the swept parameters (lists and grids) in canonical order."""
     out = []
@@ -227,48 +252,116 @@ def sample_sweep_values(sweeps, draws, total):
 # Figures
 
 
-def panel_grid(n, width=4.6, height=3.3, max_cols=3):
+def panel_grid(n, width=4.6, height=3.3, max_cols=3, extra=1.2):
+    """n panels in rows of at most max_cols; extra [in] of height for the title and the legends."""
     cols = min(n, max_cols)
     rows = math.ceil(n / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows + 0.9), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows + extra), squeeze=False)
     for ax in axes.flat[n:]:
         ax.set_visible(False)
     return fig, list(axes.flat[:n])
+
+
+def finish(fig, title, legends=(), ncol=6):
+    """Suptitle on top, legends [(handles, labels, legend title)] stacked under the panels, then tight layout.
+
+    Legends go below the panels rather than inside one, where they would hide curves."""
+    w, h = fig.get_size_inches()
+    y = 0.05 / h
+    for handles, labels, ltitle in reversed(legends):
+        if not handles:
+            continue
+        n = min(len(handles), ncol)
+        rows = math.ceil(len(handles) / n) + (1 if ltitle else 0)
+        fig.legend(handles, labels, loc="lower center", bbox_to_anchor=(0.5, y), ncol=n, fontsize=8,
+                   title=ltitle, title_fontsize=8, frameon=False)
+        y += (0.2 * rows + 0.08) / h
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout(rect=(0, y, 1, 1))
 
 
 def time_label(res):
     return "time [orbits of the chief]" if res.t_units == "orbit" else f"time{unit_label(res.t_units)}"
 
 
+def sample_tag(res, j):
+    """'rho_m = 1e+04 m' for sample j of a sweep, or 'sample j'."""
+    parts = []
+    for key, _, _ in res.sweeps:
+        unit = PARAM_LABEL.get(key, (key, ""))[1]
+        parts.append(f"{key} = {res.sweep_value[key][j]:.4g}" + ("" if unit in ("", "1") else f" {unit}"))
+    return ", ".join(parts) if parts else f"sample {j}"
+
+
+def log_floor(ax, curves, t):
+    """Lower y limit of a log axis: the smallest positive value after the first 2 % of the span, / 3.
+
+    The error is ~0 at t = 0 by construction (the model starts from the truth's initial state); without this the
+    axis would spend many decades on the first grid point."""
+    late = t >= t[0] + 0.02 * (t[-1] - t[0])
+    lo = [np.min(c[late][c[late] > 0]) for c in curves if np.any(c[late] > 0)]
+    hi = [np.max(c[np.isfinite(c)]) for c in curves if np.any(np.isfinite(c))]
+    if lo and hi:
+        ax.set_ylim(min(lo) / 3, max(hi) * 3)
+
+
 def fig_error_vs_time(res):
     fig, axes = panel_grid(len(res.rules))
+    per_sample = bool(res.model_traj)
+    styles = ["-", "--", ":", "-.", (0, (5, 1, 1, 1)), (0, (1, 3))]
     n_max = 0
     for ax, rule in zip(axes, res.rules):
-        for model in res.models:
+        curves = []
+        for m, model in enumerate(res.models):
+            c = colour(model, MODEL_ORDER)
+            lw = max(2.4 - 0.45 * m, 0.9)  # earlier models wider: coinciding curves stay visible
+            if per_sample:
+                err = res.model_traj.get((rule, model))
+                if err is None:
+                    continue
+                ok = set(res.index[(rule, model)].tolist())
+                for j in range(err.shape[0]):
+                    if j in ok:
+                        ax.plot(res.t, err[j], color=c, lw=lw * 0.7, ls=styles[j % len(styles)])
+                        curves.append(err[j])
+                ax.plot([], [], color=c, lw=lw, label=model)
+                continue
             s = res.evt.get((rule, model))
             if s is None:
                 continue
-            c = colour(model, MODEL_ORDER)
             count = s.get("count", np.zeros_like(res.t))
             n_max = max(n_max, int(np.max(count)) if len(count) else 0)
-            ax.plot(res.t, s["p50"], color=c, lw=1.4, label=model)
+            ax.plot(res.t, s["p50"], color=c, lw=lw, label=model)
+            curves.append(s["p50"])
             if n_max > 1:
-                ax.fill_between(res.t, s["p50"], s["p90"], color=c, alpha=0.18, lw=0)
+                ax.fill_between(res.t, s["p50"], s["p90"], color=c, alpha=0.15, lw=0)
                 ax.plot(res.t, s["p99"], color=c, lw=0.8, ls=":")
+                curves.append(s["p99"])
         ax.set_yscale("log", nonpositive="mask")
+        log_floor(ax, curves, res.t)
         ax.set_title(RULE_LABEL.get(rule, rule), fontsize=10)
         ax.set_xlabel(time_label(res), fontsize=9)
         ax.set_ylabel(f"{res.metric.replace('_', ' ')}{unit_label(res.metric_units)}", fontsize=9)
         ax.grid(True, which="major", alpha=0.3)
         ax.tick_params(labelsize=8)
-    axes[0].legend(fontsize=8, loc="best")
-    if n_max > 1:
+    handles, labels = axes[0].get_legend_handles_labels()
+    if per_sample:
+        n = max(e.shape[0] for e in res.model_traj.values())
+        if n > 1:
+            for j in range(n):
+                handles.append(Line2D([], [], color="0.3", lw=1, ls=styles[j % len(styles)]))
+                labels.append(sample_tag(res, j))
+            how = "one line per sample (|r_model - r_truth| from the stored trajectories)"
+        else:
+            how = "one sample: |r_model - r_truth| from its stored trajectory"
+    elif n_max > 1:
         how = (f"line: median over samples; band: median to p90; dotted: p99 "
                f"(up to {n_max} samples per time point)")
     else:
-        how = "one sample per time point: the line is that sample's error"
-    fig.suptitle(f"{res.title()}: model position error against truth\n{how}", fontsize=10)
-    fig.tight_layout()
+        how = "one sample: the line is that sample's error"
+    if res.sweeps and not per_sample:
+        how += f", pooled over the swept {', '.join(k for k, _, _ in res.sweeps)}"
+    finish(fig, f"{res.title()}: model position error against truth\n{how}", [(handles, labels, None)])
     return fig
 
 
@@ -277,25 +370,33 @@ def fig_sweep(res, key, values, is_log):
     sv = res.sweep_value[key]
     others = [k for k, _, _ in res.sweeps if k != key]
     n_panels = len(res.rules) + 1
-    fig, axes = panel_grid(n_panels)
+    fig, axes = panel_grid(n_panels, extra=1.6 + 0.2 * math.ceil(len(res.rules) / 6))
     xs = np.asarray(values)
     positive = np.all(xs > 0)
     logx = is_log or (positive and xs.max() / xs.min() >= 100)
     col = "pos_err_max"
     for ax, rule in zip(axes, res.rules):
-        for model in res.models:
+        empty = set()
+        for m, model in enumerate(res.models):
             rows = res.samples[(rule, model)]
             idx = res.index[(rule, model)]
             med, p90 = [], []
             for v in values:
                 y = rows[col][sv[idx] == v]
                 y = y[np.isfinite(y)]
+                if not len(y):
+                    empty.add(v)
                 med.append(np.percentile(y, 50) if len(y) else np.nan)
                 p90.append(np.percentile(y, 90) if len(y) else np.nan)
             c = colour(model, MODEL_ORDER)
-            ax.plot(xs, med, color=c, marker="o", ms=3.5, lw=1.4, label=model)
+            lw = max(2.6 - 0.5 * m, 0.9)  # earlier models wider: coinciding curves stay visible
+            ax.plot(xs, med, color=c, marker="o", ms=lw + 2, lw=lw, label=model)
             if res.draws > 1:
                 ax.plot(xs, p90, color=c, marker="^", ms=3, lw=0.9, ls="--")
+        if empty:
+            vals = ", ".join(f"{v:.3g}" for v in values if v in empty)
+            ax.text(0.02, 0.98, f"no valid sample at {key} = {vals}", transform=ax.transAxes, fontsize=7.5,
+                    va="top", color="0.3")
         units = res.units[(rule, res.models[0])].get(col, "m")
         ax.set_yscale("log", nonpositive="mask")
         if logx:
@@ -305,12 +406,15 @@ def fig_sweep(res, key, values, is_log):
         ax.set_ylabel(f"max position error{unit_label(units)}", fontsize=9)
         ax.grid(True, which="major", alpha=0.3)
         ax.tick_params(labelsize=8)
-    axes[0].legend(fontsize=8, loc="best")
+    for ax in axes:
+        pad = 0.04 * (xs.max() - xs.min()) if not logx else 0
+        ax.set_xlim(xs.min() - pad, xs.max() + pad) if not logx else ax.set_xlim(xs.min() / 1.3, xs.max() * 1.3)
+    model_legend = axes[0].get_legend_handles_labels()
 
     # Last panel: the truth's along-track drift per rule against the same swept value.
     ax = axes[-1]
     dcol = "along_track_rate"
-    for rule in res.rules:
+    for r, rule in enumerate(res.rules):
         rows = res.samples[(rule, "truth")]
         idx = res.index[(rule, "truth")]
         med = []
@@ -318,7 +422,8 @@ def fig_sweep(res, key, values, is_log):
             y = np.abs(rows[dcol][sv[idx] == v])
             y = y[np.isfinite(y)]
             med.append(np.percentile(y, 50) if len(y) else np.nan)
-        ax.plot(xs, med, color=colour(rule, RULE_ORDER), marker="s", ms=3.5, lw=1.4,
+        lw = max(2.6 - 0.4 * r, 0.9)
+        ax.plot(xs, med, color=colour(rule, RULE_ORDER), marker="s", ms=lw + 2, lw=lw,
                 label=RULE_LABEL.get(rule, rule))
     du = res.units[(res.rules[0], "truth")].get(dcol, "m/rev")
     ax.set_yscale("log", nonpositive="mask")
@@ -329,7 +434,7 @@ def fig_sweep(res, key, values, is_log):
     ax.set_ylabel(f"|along_track_rate|{unit_label(du)}", fontsize=9)
     ax.grid(True, which="major", alpha=0.3)
     ax.tick_params(labelsize=8)
-    ax.legend(fontsize=8, loc="best")
+    rule_legend = ax.get_legend_handles_labels()
 
     if res.draws > 1:
         how = f"solid: median, dashed: p90 over the {res.draws} draws at each value"
@@ -337,39 +442,55 @@ def fig_sweep(res, key, values, is_log):
         how = "one sample per value"
     if others:
         how += f", pooled over the other swept parameters ({', '.join(others)})"
-    fig.suptitle(f"{res.title()}: maximum position error over the time grid against {key}\n{how}", fontsize=10)
-    fig.tight_layout()
+    finish(fig, f"{res.title()}: maximum position error over the time grid against {key}\n{how}",
+           [(*model_legend, "models (error panels)"), (*rule_legend, "rules (drift panel)")])
     return fig
 
 
 def fig_drift(res):
-    fig, axes = plt.subplots(1, 4, figsize=(4.2 * 4, 4.4), squeeze=False)
+    fig, axes = plt.subplots(1, 4, figsize=(4.2 * 4, 5.0), squeeze=False)
     axes = list(axes.flat)
     chief = res.study.get("chief", {})
-    circular = chief.get("e", 0.0) == 0.0 or chief.get("e", 0.0) == [0.0]
+    e_values = swept_or_fixed(chief.get("e", 0.0))
+    i_values = swept_or_fixed(chief.get("i_deg", 0.0))
+    circular = e_values is not None and 0.0 in e_values
+    equatorial = i_values is not None and (0.0 in i_values or 180.0 in i_values)
+    partly = lambda values: values is not None and len(values) > 1  # noqa: E731
     labels = [RULE_LABEL.get(r, r) for r in res.rules]
+    few = max(len(res.samples[(r, "truth")]) for r in res.rules) <= FEW
+    markers = ["o", "s", "^", "D", "v", "P"]
+    pos = np.arange(1, len(res.rules) + 1)
     for ax, (col, ylabel, title) in zip(axes, DRIFT_COLUMNS):
-        data, hidden = [], 0
+        data, signed, hidden = [], [], 0
         for rule in res.rules:
-            y = np.abs(res.samples[(rule, "truth")][col])
-            y = y[np.isfinite(y)]
-            hidden += int(np.sum(y == 0))
-            data.append(y[y > 0])
+            rows = res.samples[(rule, "truth")]
+            y = rows[col]
+            keep = np.isfinite(y)
+            data.append(np.abs(y[keep]))
+            signed.append((y[keep], res.index[(rule, "truth")][keep]))
+        allv = np.concatenate(data) if data else np.zeros(0)
+        posv = allv[allv > 0]
+        logy = len(posv) > 0 and posv.max() / posv.min() >= 10
+        if logy:
+            hidden = int(np.sum(allv == 0))
         units = res.units[(res.rules[0], "truth")].get(col, "")
-        pos = np.arange(1, len(res.rules) + 1)
-        few = max((len(d) for d in data), default=0) < 5
         if few:
-            for p, d, rule in zip(pos, data, res.rules):
-                ax.plot(np.full(len(d), p), d, ls="none", marker="o", ms=6, color=colour(rule, RULE_ORDER))
-                if len(d) == 1:
-                    ax.annotate(f"{d[0]:.3g}", (p, d[0]), textcoords="offset points", xytext=(6, 0),
-                                fontsize=7, va="center")
+            for p, (y, idx), rule in zip(pos, signed, res.rules):
+                for v, j in zip(y, idx):
+                    mk = markers[j % len(markers)] if len(res.samples[(rule, "truth")]) > 1 else "o"
+                    ax.plot([p], [abs(v)], ls="none", marker=mk, ms=6, color=colour(rule, RULE_ORDER))
+                    if len(y) == 1:
+                        ax.annotate(f"{v:.3g}", (p, abs(v)), textcoords="offset points", xytext=(6, 0),
+                                    fontsize=7, va="center")
         else:
-            nonempty = [(p, d) for p, d in zip(pos, data) if len(d)]
+            nonempty = [(p, d) for p, d in zip(pos, data) if len(d[d > 0] if logy else d)]
             if nonempty:
-                ax.boxplot([d for _, d in nonempty], positions=[p for p, _ in nonempty], widths=0.6,
-                           whis=(5, 95), showfliers=True, flierprops={"markersize": 2, "alpha": 0.4})
-        ax.set_yscale("log")
+                ax.boxplot([d[d > 0] if logy else d for _, d in nonempty], positions=[p for p, _ in nonempty],
+                           widths=0.6, whis=(5, 95), showfliers=True, flierprops={"markersize": 2, "alpha": 0.4})
+        if logy:
+            ax.set_yscale("log")
+        else:
+            ax.set_ylim(bottom=0, top=(allv.max() * 1.15 if len(allv) and allv.max() > 0 else 1))
         ax.set_xticks(pos)
         ax.set_xticklabels(labels, rotation=35, ha="right", fontsize=8)
         ax.set_xlim(0.4, len(res.rules) + 0.6)
@@ -378,51 +499,70 @@ def fig_drift(res):
         if hidden:
             t += f"\n({hidden} exact zeros not shown)"
         if col == "d_mean_anomaly_rate" and circular:
-            t += "\n(chief e = 0: M is undefined, do not read)"
+            t += ("\n(includes chief e = 0, where M is undefined)" if partly(e_values) else
+                  "\n(chief e = 0: M undefined, do not read)")
+        if col == "d_raan_rate" and equatorial:
+            t += ("\n(includes an equatorial chief: node undefined)" if partly(i_values) else
+                  "\n(equatorial chief: node undefined, do not read)")
         ax.set_title(t, fontsize=9)
         ax.grid(True, axis="y", which="major", alpha=0.3)
         ax.tick_params(axis="y", labelsize=8)
-    n = max(len(res.samples[(r, "truth")]) for r in res.rules)
-    how = ("values of the individual samples" if n < 5 else
-           "box: quartiles and median, whiskers: 5th-95th percentile, points beyond")
-    fig.suptitle(f"{res.title()}: formation drift under truth, per revolution (absolute values; {how})",
-                 fontsize=10)
-    fig.tight_layout()
+    legends = []
+    if few:
+        n = max(len(res.samples[(r, "truth")]) for r in res.rules)
+        if n > 1:
+            handles = [Line2D([], [], ls="none", marker=markers[j % len(markers)], color="0.3")
+                       for j in range(n)]
+            legends.append((handles, [sample_tag(res, j) for j in range(n)], None))
+        how = "the individual samples" + ("; numbers: signed value" if n == 1 else "")
+    else:
+        how = "box: quartiles and median, whiskers: 5th-95th percentile, points beyond"
+    finish(fig, f"{res.title()}: formation drift under truth, per revolution\n(absolute values; {how})",
+           legends)
     return fig
 
 
 def fig_tracks(res):
     k = min(len(r) for r in res.trajectories.values())
-    fig, axes = plt.subplots(k, 2, figsize=(9.5, 3.8 * k + 0.7), squeeze=False)
-    u = unit_label(res.traj_units)
-    scale, su = (1e3, " [km]") if res.traj_units == "m" else (1.0, u)
+    fig, axes = plt.subplots(2, k, figsize=(4.2 * k + 0.6, 8.0), squeeze=False)
+    scale, su = (1e3, " [km]") if res.traj_units == "m" else (1.0, unit_label(res.traj_units))
     for j in range(k):
-        tag = f"sample {j}"
-        for key, _, _ in res.sweeps:
-            lab, unit = PARAM_LABEL.get(key, (key, ""))
-            tag += f", {key} = {res.sweep_value[key][j]:.6g}"
+        tag = sample_tag(res, j)
         for rule, r in res.trajectories.items():
             c = colour(rule, RULE_ORDER)
             x, y, z = r[j, :, 0] / scale, r[j, :, 1] / scale, r[j, :, 2] / scale
-            axes[j][0].plot(y, x, color=c, lw=0.9, label=RULE_LABEL.get(rule, rule))
-            axes[j][1].plot(y, z, color=c, lw=0.9, label=RULE_LABEL.get(rule, rule))
-            axes[j][0].plot(y[0], x[0], marker="o", color=c, ms=4)
-            axes[j][1].plot(y[0], z[0], marker="o", color=c, ms=4)
-        axes[j][0].set_xlabel(f"y, along-track{su}", fontsize=9)
-        axes[j][0].set_ylabel(f"x, radial{su}", fontsize=9)
-        axes[j][0].set_title(f"in-plane, {tag}", fontsize=9)
-        axes[j][1].set_xlabel(f"y, along-track{su}", fontsize=9)
-        axes[j][1].set_ylabel(f"z, cross-track{su}", fontsize=9)
-        axes[j][1].set_title(f"track plane, {tag}", fontsize=9)
-        for ax in axes[j]:
+            axes[0][j].plot(y, x, color=c, lw=0.8, label=RULE_LABEL.get(rule, rule))
+            axes[1][j].plot(y, z, color=c, lw=0.8, label=RULE_LABEL.get(rule, rule))
+            axes[0][j].plot(y[0], x[0], marker="o", color=c, ms=4)
+            axes[1][j].plot(y[0], z[0], marker="o", color=c, ms=4)
+        axes[0][j].set_ylabel(f"x, radial{su}", fontsize=9)
+        axes[0][j].set_title(f"in-plane, {tag}", fontsize=9)
+        axes[1][j].set_ylabel(f"z, cross-track{su}", fontsize=9)
+        axes[1][j].set_title(f"track plane, {tag}", fontsize=9)
+        for ax in (axes[0][j], axes[1][j]):
+            ax.set_xlabel(f"y, along-track{su}", fontsize=9)
             ax.set_aspect("equal", adjustable="datalim")
             ax.grid(True, alpha=0.3)
             ax.tick_params(labelsize=8)
-    axes[0][0].legend(fontsize=8, loc="best")
-    span = f"{res.t[-1]:g} orbits" if res.t_units == "orbit" else f"{res.t[-1]:g}{u}"
-    fig.suptitle(f"{res.title()}: truth relative trajectory in LVLH over {span} (dot: start)", fontsize=10)
-    fig.tight_layout()
+    span = f"{res.t[-1]:g} orbits" if res.t_units == "orbit" else f"{res.t[-1]:g}{unit_label(res.t_units)}"
+    finish(fig, f"{res.title()}: truth relative trajectory in LVLH over {span} (dot: start)",
+           [(*axes[0][0].get_legend_handles_labels(), None)])
     return fig
+
+
+def save_png(fig, path, dpi):
+    """PNG with a 256-colour palette when Pillow is there: a third of the size of the RGBA file, same look."""
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=dpi, format="png")
+    try:
+        from PIL import Image
+    except ImportError:
+        with open(path, "wb") as out:
+            out.write(buf.getvalue())
+        return
+    buf.seek(0)
+    with Image.open(buf) as im:
+        im.convert("RGB").quantize(colors=256, method=Image.Quantize.MEDIANCUT).save(path, optimize=True)
 
 
 def main(argv=None):
@@ -454,7 +594,7 @@ def main(argv=None):
 
     for tag, fig in figures:
         path = os.path.join(args.out, f"{prefix}_{tag}.png")
-        fig.savefig(path, dpi=args.dpi)
+        save_png(fig, path, args.dpi)
         plt.close(fig)
         print(path)
     return 0
