@@ -84,7 +84,7 @@ void add_propagate_command(CLI::App& app)
         ->capture_default_str();
     add_case_options(*cmd, o->c, true);
     cmd->footer("Positions and velocities are printed in the chief's LVLH frame at each time.\n"
-                "Example: relmc propagate --model yamanaka_ankersen --chief a_m=7e6,e=0.1 \\\n"
+                "Example: relmc propagate --model yamanaka_ankersen --chief a_m=7.5e6,e=0.1 \\\n"
                 "           --deputy x_m=100,y_m=0,z_m=50,vx_mps=0,vy_mps=-0.2,vz_mps=0.1 --t_s 0,3000,6000 --json");
     cmd->callback([o] {
         const bool truth = o->model == "truth";
