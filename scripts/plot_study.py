@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Draw the figures of a relmc result file (docs/hdf5-schema.md) as PNG files.
 
-Usage: plot_study.py FILE.h5 --out DIR [--prefix NAME] [--dpi N]
+Usage: plot_study.py FILE.h5 --out DIR [--prefix NAME] [--dpi N] [--figures error_vs_time,sweep,drift,tracks]
 
 Writes into DIR (created if missing) and prints the path of every PNG it wrote, one per line:
 
@@ -73,6 +73,7 @@ DRIFT_COLUMNS = [("d_raan_rate", "|d_raan_rate|", "drift of ΔΩ (RAAN)"),
                  ("along_track_rate", "|along_track_rate|", "along-track drift")]
 
 
+KINDS = ["error_vs_time", "sweep", "drift", "tracks"]
 FEW = 6  # at most this many samples: show each one rather than percentiles
 
 
@@ -551,18 +552,25 @@ def fig_tracks(res):
 
 
 def save_png(fig, path, dpi):
-    """PNG with a 256-colour palette when Pillow is there: a third of the size of the RGBA file, same look."""
+    """PNG with a 256-colour palette when Pillow is there and the palette keeps every pixel within 16 levels per
+    channel of the full-colour image (a third of the file size); the full-colour PNG otherwise."""
     buf = io.BytesIO()
     fig.savefig(buf, dpi=dpi, format="png")
     try:
         from PIL import Image
     except ImportError:
-        with open(path, "wb") as out:
-            out.write(buf.getvalue())
-        return
-    buf.seek(0)
-    with Image.open(buf) as im:
-        im.convert("RGB").quantize(colors=256, method=Image.Quantize.MEDIANCUT).save(path, optimize=True)
+        Image = None
+    if Image is not None:
+        buf.seek(0)
+        with Image.open(buf) as im:
+            rgb = im.convert("RGB")
+            pal = rgb.quantize(colors=256, method=Image.Quantize.MAXCOVERAGE)
+            err = np.abs(np.asarray(rgb, dtype=np.int16) - np.asarray(pal.convert("RGB"), dtype=np.int16)).max()
+            if err <= 16:
+                pal.save(path, optimize=True)
+                return
+    with open(path, "wb") as out:
+        out.write(buf.getvalue())
 
 
 def main(argv=None):
@@ -571,7 +579,13 @@ def main(argv=None):
     ap.add_argument("--out", required=True, help="output directory (created if missing)")
     ap.add_argument("--prefix", help="file name prefix (default: the study name)")
     ap.add_argument("--dpi", type=int, default=100, help="resolution of the PNG files (default 100)")
+    ap.add_argument("--figures", default=",".join(KINDS),
+                    help=f"comma-separated subset of {','.join(KINDS)} (default: all that apply)")
     args = ap.parse_args(argv)
+    kinds = [k.strip() for k in args.figures.split(",") if k.strip()]
+    unknown = [k for k in kinds if k not in KINDS]
+    if unknown:
+        ap.error(f"--figures: unknown kind(s) {', '.join(unknown)} (known: {', '.join(KINDS)})")
 
     try:
         res = Result(args.file)
@@ -584,12 +598,16 @@ def main(argv=None):
 
     os.makedirs(args.out, exist_ok=True)
     prefix = args.prefix or res.name
-    figures = [("error_vs_time", fig_error_vs_time(res))]
-    for key, values, is_log in res.sweeps:
-        if len(values) >= 2:
-            figures.append((f"sweep_{key}", fig_sweep(res, key, values, is_log)))
-    figures.append(("drift", fig_drift(res)))
-    if res.trajectories:
+    figures = []
+    if "error_vs_time" in kinds:
+        figures.append(("error_vs_time", fig_error_vs_time(res)))
+    if "sweep" in kinds:
+        for key, values, is_log in res.sweeps:
+            if len(values) >= 2:
+                figures.append((f"sweep_{key}", fig_sweep(res, key, values, is_log)))
+    if "drift" in kinds:
+        figures.append(("drift", fig_drift(res)))
+    if "tracks" in kinds and res.trajectories:
         figures.append(("tracks", fig_tracks(res)))
 
     for tag, fig in figures:

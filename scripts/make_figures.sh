@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Run the paper studies with a built relmc and draw the figures of docs/figures/ (docs/reproduction.md says what
+# each one reproduces).
+#
+# Usage: scripts/make_figures.sh [RELMC]
+#   RELMC        relmc executable (default: $RELMC, else build/relmc)
+#   RESULTS_DIR  where the result files go (default: build/figure-results); existing files are overwritten
+#   FIGURES_DIR  where the PNG files go (default: docs/figures)
+#   PYTHON       a Python 3.11+ with h5py, numpy and matplotlib (default: /usr/bin/python3)
+#   THREADS      relmc run --threads (default: relmc's own default)
+#
+# Run from anywhere; paths are relative to the source directory. Prints each study's wall time and every PNG.
+set -euo pipefail
+
+src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+relmc="${1:-${RELMC:-build/relmc}}"
+results="${RESULTS_DIR:-build/figure-results}"
+figures="${FIGURES_DIR:-docs/figures}"
+python="${PYTHON:-/usr/bin/python3}"
+
+cd "$src"
+if [[ ! -x "$relmc" ]]; then
+    echo "make_figures.sh: relmc executable '$relmc' not found (build it, or pass its path / set RELMC)" >&2
+    exit 2
+fi
+relmc="$(cd "$(dirname "$relmc")" && pwd)/$(basename "$relmc")"
+mkdir -p "$results" "$figures"
+threads=()
+[[ -n "${THREADS:-}" ]] && threads=(--threads "$THREADS")
+
+# study name and the figure kinds that go into docs/figures (plot_study.py --figures)
+studies=(
+    "zhang2002_fig3 tracks,sweep,error_vs_time"
+    "hou2012_rules drift,tracks"
+    "separation_sweep sweep"
+    "eccentricity_sweep sweep,drift"
+)
+
+for entry in "${studies[@]}"; do
+    read -r name kinds <<<"$entry"
+    out="$results/$name.h5"
+    start=$(date +%s%N)
+    "$relmc" run "studies/$name.toml" --output "$out" --force --quiet ${threads[@]+"${threads[@]}"} \
+        >"$results/$name.log"
+    end=$(date +%s%N)
+    ms=$(( (end - start) / 1000000 ))
+    printf '%s: relmc run %d.%01d s (summary table in %s)\n' "$name" $((ms / 1000)) $((ms % 1000 / 100)) \
+        "$results/$name.log"
+    "$python" scripts/plot_study.py "$out" --out "$figures" --figures "$kinds"
+done
