@@ -2,6 +2,8 @@
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/cw.hpp"
 
+#include "support/model_test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -11,6 +13,7 @@
 #include <vector>
 
 using namespace relmc;
+using relmc::test::random_rel;
 
 namespace {
 
@@ -50,15 +53,6 @@ mat6l cw_expm_reference(long double n, long double t)
             if (i >= 3 && j < 3) sum(i, j) *= n; // velocity from position: [1/s]
         }
     return sum;
-}
-
-state6 random_rel(std::mt19937_64& rng, double n, double scale)
-{
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    state6 r;
-    for (int j = 0; j < 3; ++j) r[j] = scale * u(rng);
-    for (int j = 3; j < 6; ++j) r[j] = n * scale * u(rng);
-    return r;
 }
 
 } // namespace
@@ -142,29 +136,11 @@ TEST(cw, stm_composes_and_matches_propagate)
 
 TEST(cw, batch_equals_scalar)
 {
-    std::mt19937_64 rng(13);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (std::size_t n : {1u, 2u, 5u, 8u, 33u}) {
-        std::vector<double> chief(6 * n), rel(6 * n), out(6 * n);
-        std::vector<elements> ch(n);
-        std::vector<state6> r(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            ch[i] = {6.8e6 + 3.0e7 * u(rng), 0.3 * u(rng), 1.0, 2.0, 3.0, 4.0};
-            r[i] = random_rel(rng, mean_motion(ch[i].a, egm2008.mu), 1.0e3);
-            set_lane_elements({chief, n}, i, ch[i]);
-            set_lane6({rel, n}, i, r[i]);
-        }
-        const double t = 4321.0;
-        cw_predict_batch(egm2008, {chief, n}, {rel, n}, t, {out, n});
-        for (std::size_t i = 0; i < n; ++i) {
-            const state6 s = cw_predict(egm2008, ch[i], r[i], t);
-            for (int j = 0; j < 6; ++j) EXPECT_EQ(out[j * n + i], s[j]) << "lane " << i << " comp " << j;
-        }
-        // In place (out aliases rel0).
-        cw_predict_batch(egm2008, {chief, n}, {rel, n}, t, {rel, n});
-        for (std::size_t i = 0; i < n; ++i)
-            for (int j = 0; j < 6; ++j) EXPECT_EQ(rel[j * n + i], out[j * n + i]);
-    }
+    test::expect_batch_equals_scalar(
+        cw_predict, cw_predict_batch, egm2008,
+        [&](std::mt19937_64& rng) { return elements{6.8e6 + 3.0e7 * u(rng), 0.3 * u(rng), 1.0, 2.0, 3.0, 4.0}; }, 1.0e3,
+        4321.0, 13);
 }
 
 // cw_no_drift: vy = -2 n x, and with it the secular term of eq. (11) vanishes: the state returns after one period.

@@ -6,6 +6,8 @@
 #include "relmc/kernels/energy_match.hpp"
 #include "relmc/kernels/lvlh.hpp"
 
+#include "support/model_test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,17 +16,9 @@
 #include <vector>
 
 using namespace relmc;
+using relmc::test::random_rel;
 
 namespace {
-
-state6 random_rel(std::mt19937_64& rng, double n, double scale)
-{
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    state6 r;
-    for (int j = 0; j < 3; ++j) r[j] = scale * u(rng);
-    for (int j = 3; j < 6; ++j) r[j] = n * scale * u(rng);
-    return r;
-}
 
 // Deputy semi-major axis through the independent elements.hpp / lvlh.hpp route (vis-viva of the inertial state).
 double deputy_a(const elements& chief, const state6& rel, double mu)

@@ -6,6 +6,8 @@
 #include "relmc/kernels/lvlh.hpp"
 #include "relmc/kernels/yamanaka_ankersen.hpp"
 
+#include "support/model_test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,17 +16,9 @@
 #include <vector>
 
 using namespace relmc;
+using relmc::test::random_rel;
 
 namespace {
-
-state6 random_rel(std::mt19937_64& rng, double n, double scale)
-{
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    state6 r;
-    for (int j = 0; j < 3; ++j) r[j] = scale * u(rng);
-    for (int j = 3; j < 6; ++j) r[j] = n * scale * u(rng);
-    return r;
-}
 
 // Size of a linear relative motion after time t: (|r0| + |v0| / n) (1 + 3 n t) (the secular growth of CW / YA).
 double motion_scale(const state6& rel0, double n, double t)
@@ -160,9 +154,10 @@ TEST(yamanaka_ankersen, error_against_kepler_scales_as_rho_squared)
             sxy += lx * ly;
         }
         const double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
-        std::printf("yamanaka_ankersen vs Kepler after 1 orbit, e = %.1f: errors %.3g %.3g %.3g %.3g m at rho = 10 m .. "
-                    "10 km, slope %.4f\n",
-                    e, errs[0], errs[1], errs[2], errs[3], slope);
+        std::printf(
+            "yamanaka_ankersen vs Kepler after 1 orbit, e = %.1f: errors %.3g %.3g %.3g %.3g m at rho = 10 m .. "
+            "10 km, slope %.4f\n",
+            e, errs[0], errs[1], errs[2], errs[3], slope);
         // Linearization error O(rho^2 / a); the smallest case is ~1e-4 m, far above the ~1e-8 m round-off of the
         // double reference, so the slope is clean: 2 within 0.05.
         EXPECT_NEAR(slope, 2.0, 0.05) << "e " << e;
@@ -187,25 +182,11 @@ TEST(yamanaka_ankersen, stm_matches_propagate)
 
 TEST(yamanaka_ankersen, batch_equals_scalar)
 {
-    std::mt19937_64 rng(46);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (std::size_t n : {1u, 2u, 5u, 8u, 33u}) {
-        std::vector<double> chief(6 * n), rel(6 * n), out(6 * n);
-        std::vector<elements> ch(n);
-        std::vector<state6> r(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            ch[i] = {6.8e6 + 3.0e7 * u(rng), 0.9 * u(rng), 1.0, 2.0, 3.0, two_pi * u(rng)};
-            r[i] = random_rel(rng, mean_motion(ch[i].a, egm2008.mu), 1.0e3);
-            set_lane_elements({chief, n}, i, ch[i]);
-            set_lane6({rel, n}, i, r[i]);
-        }
-        const double t = 7654.0;
-        yamanaka_ankersen_predict_batch(egm2008, {chief, n}, {rel, n}, t, {out, n});
-        for (std::size_t i = 0; i < n; ++i) {
-            const state6 s = yamanaka_ankersen_predict(egm2008, ch[i], r[i], t);
-            for (int j = 0; j < 6; ++j) EXPECT_EQ(out[j * n + i], s[j]) << "lane " << i;
-        }
-        yamanaka_ankersen_predict_batch(egm2008, {chief, n}, {rel, n}, t, {rel, n}); // in place
-        for (std::size_t k = 0; k < 6 * n; ++k) EXPECT_EQ(rel[k], out[k]);
-    }
+    test::expect_batch_equals_scalar(
+        yamanaka_ankersen_predict, yamanaka_ankersen_predict_batch, egm2008,
+        [&](std::mt19937_64& rng) {
+            return elements{6.8e6 + 3.0e7 * u(rng), 0.9 * u(rng), 1.0, 2.0, 3.0, two_pi * u(rng)};
+        },
+        1.0e3, 7654.0, 46);
 }

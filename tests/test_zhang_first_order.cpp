@@ -3,8 +3,8 @@
 // Derivation check of the printed (10) (done by hand, summarized here; the tests below check its consequences).
 // Coplanar part of Theorem 1 in the paper's proof: with phi = theta - w t,
 //   x + R0 = (r_theta / r0) [(x0 + R0) cos phi - y0 sin phi],   y = (r_theta / r0) [y0 cos phi + (x0 + R0) sin phi].
-// To first order in e with omega_f = w:  phi = 2e [sin(wt + f0) - sin f0],  r_theta / r0 = 1 + e cos f0 - e cos(wt + f0).
-// Hence x = x0 + A - A cos wt + B sin wt and y = y0 + C - C cos wt + D sin wt with
+// To first order in e with omega_f = w:  phi = 2e [sin(wt + f0) - sin f0],  r_theta / r0 = 1 + e cos f0 - e cos(wt +
+// f0). Hence x = x0 + A - A cos wt + B sin wt and y = y0 + C - C cos wt + D sin wt with
 //   A = e (x0 + R0) cos f0 + 2 e y0 sin f0,    B = e (x0 + R0) sin f0 - 2 e y0 cos f0,
 //   C = e y0 cos f0 - 2 e (x0 + R0) sin f0,    D = e y0 sin f0 + 2 e (x0 + R0) cos f0.
 // Initial rates: vx0 = w B and vy0 = w D. (6c) to first order: e cos f0 = R0/r0 - 1, e sin f0 = rdot0 / (w R0). Then
@@ -18,6 +18,8 @@
 #include "relmc/kernels/zhang_exact.hpp"
 #include "relmc/kernels/zhang_first_order.hpp"
 
+#include "support/model_test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,19 +28,7 @@
 #include <vector>
 
 using namespace relmc;
-
-namespace {
-
-state6 random_rel(std::mt19937_64& rng, double w, double scale)
-{
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    state6 r;
-    for (int j = 0; j < 3; ++j) r[j] = scale * u(rng);
-    for (int j = 3; j < 6; ++j) r[j] = w * scale * u(rng);
-    return r;
-}
-
-} // namespace
+using relmc::test::random_rel;
 
 TEST(zhang_first_order, initial_conditions_and_derivatives)
 {
@@ -135,25 +125,9 @@ TEST(zhang_first_order, error_against_zhang_exact_is_order_e_squared)
 
 TEST(zhang_first_order, batch_equals_scalar)
 {
-    std::mt19937_64 rng(33);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (std::size_t n : {1u, 2u, 5u, 8u, 33u}) {
-        std::vector<double> chief(6 * n), rel(6 * n), out(6 * n);
-        std::vector<elements> ch(n);
-        std::vector<state6> r(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            ch[i] = {6.8e6 + 3.0e7 * u(rng), 0.0, 1.0, 2.0, 3.0, 4.0};
-            r[i] = random_rel(rng, mean_motion(ch[i].a, egm2008.mu), 1.0e4);
-            set_lane_elements({chief, n}, i, ch[i]);
-            set_lane6({rel, n}, i, r[i]);
-        }
-        const double t = 2345.0;
-        zhang_first_order_predict_batch(egm2008, {chief, n}, {rel, n}, t, {out, n});
-        for (std::size_t i = 0; i < n; ++i) {
-            const state6 s = zhang_first_order_predict(egm2008, ch[i], r[i], t);
-            for (int j = 0; j < 6; ++j) EXPECT_EQ(out[j * n + i], s[j]) << "lane " << i;
-        }
-        zhang_first_order_predict_batch(egm2008, {chief, n}, {rel, n}, t, {rel, n}); // in place
-        for (std::size_t k = 0; k < 6 * n; ++k) EXPECT_EQ(rel[k], out[k]);
-    }
+    test::expect_batch_equals_scalar(
+        zhang_first_order_predict, zhang_first_order_predict_batch, egm2008,
+        [&](std::mt19937_64& rng) { return elements{6.8e6 + 3.0e7 * u(rng), 0.0, 1.0, 2.0, 3.0, 4.0}; }, 1.0e4, 2345.0,
+        47);
 }

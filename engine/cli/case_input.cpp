@@ -62,15 +62,21 @@ elements parse_chief(const std::string& text, const constants& c)
     elements el{};
     for (const auto& [key, value] : kv.items) {
         const double v = parse_number(kv.flag, key, value);
-        if (key == "a_m") a = v;
-        else if (key == "e") e = v;
-        else if (key == "i_deg") el.i = v * deg;
-        else if (key == "raan_deg") el.raan = v * deg;
-        else if (key == "argp_deg") el.argp = v * deg;
-        else if (key == "f_deg") el.f = v * deg;
+        if (key == "a_m")
+            a = v;
+        else if (key == "e")
+            e = v;
+        else if (key == "i_deg")
+            el.i = v * deg;
+        else if (key == "raan_deg")
+            el.raan = v * deg;
+        else if (key == "argp_deg")
+            el.argp = v * deg;
+        else if (key == "f_deg")
+            el.f = v * deg;
         else
-            throw input_error(fmt::format(
-                "--chief: unknown element '{}' (expected a_m, e, i_deg, raan_deg, argp_deg, f_deg)", key));
+            throw input_error(
+                fmt::format("--chief: unknown element '{}' (expected a_m, e, i_deg, raan_deg, argp_deg, f_deg)", key));
     }
     if (!a) throw input_error("--chief: a_m (semi-major axis, m) is missing");
     if (!e) throw input_error("--chief: e (eccentricity) is missing");
@@ -93,8 +99,8 @@ deputy_components parse_deputy(const std::string& text)
         std::size_t j = 0;
         while (j < deputy_keys.size() && key != deputy_keys[j]) ++j;
         if (j == deputy_keys.size())
-            throw input_error(fmt::format(
-                "--deputy: unknown component '{}' (expected x_m, y_m, z_m, vx_mps, vy_mps, vz_mps)", key));
+            throw input_error(
+                fmt::format("--deputy: unknown component '{}' (expected x_m, y_m, z_m, vx_mps, vy_mps, vz_mps)", key));
         d[j] = parse_number(kv.flag, key, value);
     }
     return d;
@@ -128,8 +134,8 @@ constants resolve_constants(const std::string& preset, std::optional<double> mu,
     constants c = *base;
     auto check = [](const char* flag, double v, bool positive) {
         if (!std::isfinite(v) || (positive && v <= 0.0) || (!positive && v < 0.0))
-            throw input_error(fmt::format("{}: {} must be a finite {} number", flag, v,
-                                          positive ? "positive" : "non-negative"));
+            throw input_error(
+                fmt::format("{}: {} must be a finite {} number", flag, v, positive ? "positive" : "non-negative"));
     };
     if (mu) check("--mu", *mu, true), c.mu = *mu;
     if (re) check("--re", *re, true), c.r_e = *re;
@@ -152,7 +158,8 @@ state6 assemble_deputy(const deputy_components& given, velocity_frame frame, rul
     for (std::size_t j = 0; j < 6; ++j) {
         if (r.solves[j]) continue;
         if (!given[j])
-            throw input_error(fmt::format("--deputy: {} is missing (rule {} does not solve it)", deputy_keys[j], r.name));
+            throw input_error(
+                fmt::format("--deputy: {} is missing (rule {} does not solve it)", deputy_keys[j], r.name));
         rel[static_cast<Eigen::Index>(j)] = *given[j];
     }
     if (frame == velocity_frame::inertial) {

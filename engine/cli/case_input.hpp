@@ -18,14 +18,14 @@ namespace relmc::cli {
 
 // Bad command-line input; main() prints what() on one line and exits with code 2.
 class input_error : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 
 // One "key=value" list as given after a flag, in the order given.
 struct key_values {
-    std::string flag;                                        //!< e.g. "--chief", for messages
-    std::vector<std::pair<std::string, std::string>> items;  //!< raw key and value text
+    std::string flag;                                       //!< e.g. "--chief", for messages
+    std::vector<std::pair<std::string, std::string>> items; //!< raw key and value text
 };
 
 [[nodiscard]] key_values split_key_values(const std::string& flag, const std::string& text);

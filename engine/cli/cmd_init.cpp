@@ -16,7 +16,8 @@ void add_init_command(CLI::App& app)
         std::string rule;
     };
     auto o = std::make_shared<init_options>();
-    auto* cmd = app.add_subcommand("init", "Initialize a deputy by a rule and print its state (relmc models lists the rules)");
+    auto* cmd =
+        app.add_subcommand("init", "Initialize a deputy by a rule and print its state (relmc models lists the rules)");
     cmd->add_option("--rule", o->rule, "Initialization rule, e.g. j2_rule1, lawden_periodic, zhang_circle")->required();
     add_case_options(*cmd, o->c, false);
     cmd->footer("Example (Hou 2012 sec. 3, eq. 28):\n"
@@ -28,9 +29,10 @@ void add_init_command(CLI::App& app)
         const vec3 omega = lvlh_from_elements(sc.chief, sc.c.mu).omega_HN_H;
         const printed_state s = both_conventions(sc.rel0_H, omega);
         if (o->c.json) {
-            fmt::print("{{\"rule\": {}, \"position_m\": {}, \"velocity_rotating_mps\": {}, \"velocity_inertial_mps\": {}}}\n",
-                       json_string(o->rule), json_vec3(s.position_m), json_vec3(s.velocity_rotating_mps),
-                       json_vec3(s.velocity_inertial_mps));
+            fmt::print(
+                "{{\"rule\": {}, \"position_m\": {}, \"velocity_rotating_mps\": {}, \"velocity_inertial_mps\": {}}}\n",
+                json_string(o->rule), json_vec3(s.position_m), json_vec3(s.velocity_rotating_mps),
+                json_vec3(s.velocity_inertial_mps));
             return;
         }
         fmt::print("rule {} ({})\n", o->rule, info(sc.rule).source);

@@ -29,9 +29,10 @@ void add_models_command(CLI::App& app)
                 m += fmt::format("{}{{\"name\": {}, \"source\": {}, \"validity\": {}}}", m.empty() ? "" : ", ",
                                  json_string(x.name), json_string(x.source), json_string(x.validity));
             for (const auto& x : rule_catalogue())
-                r += fmt::format("{}{{\"name\": {}, \"solves\": {}, \"needs_rho\": {}, \"source\": {}, \"validity\": {}}}",
-                                 r.empty() ? "" : ", ", json_string(x.name), json_string(solved(x)),
-                                 x.needs_rho ? "true" : "false", json_string(x.source), json_string(x.validity));
+                r += fmt::format(
+                    "{}{{\"name\": {}, \"solves\": {}, \"needs_rho\": {}, \"source\": {}, \"validity\": {}}}",
+                    r.empty() ? "" : ", ", json_string(x.name), json_string(solved(x)), x.needs_rho ? "true" : "false",
+                    json_string(x.source), json_string(x.validity));
             fmt::print("{{\"models\": [{}], \"rules\": [{}]}}\n", m, r);
             return;
         }

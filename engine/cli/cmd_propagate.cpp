@@ -33,10 +33,14 @@ force_model parse_forces(const std::string& text, const propagate_options& o)
     while (pos <= text.size()) {
         const std::size_t comma = text.find(',', pos);
         const std::string f = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-        if (f == "two_body") fm.two_body = true;
-        else if (f == "j2") fm.j2 = true;
-        else if (f == "moon") fm.moon = true;
-        else throw input_error(fmt::format("--forces: unknown force '{}' (expected two_body, j2, moon)", f));
+        if (f == "two_body")
+            fm.two_body = true;
+        else if (f == "j2")
+            fm.j2 = true;
+        else if (f == "moon")
+            fm.moon = true;
+        else
+            throw input_error(fmt::format("--forces: unknown force '{}' (expected two_body, j2, moon)", f));
         if (comma == std::string::npos) break;
         pos = comma + 1;
     }
@@ -73,8 +77,9 @@ void add_propagate_command(CLI::App& app)
     cmd->add_option("--rule", o->rule, "Initialize the deputy by this rule first (default: given, all six components)")
         ->capture_default_str();
     cmd->add_option("--forces", o->forces, "Truth only: forces two_body[,j2][,moon]")->capture_default_str();
-    cmd->add_option("--rtol", o->rtol, "Truth only: relative tolerance on each state's own scale (separation for the\n"
-                                       "deputy)")
+    cmd->add_option("--rtol", o->rtol,
+                    "Truth only: relative tolerance on each state's own scale (separation for the\n"
+                    "deputy)")
         ->capture_default_str()
         ->check(CLI::Range(1e-15, 1e-3));
     cmd->add_option("--moon_inclination_deg", o->moon_inclination_deg,
@@ -103,32 +108,36 @@ void add_propagate_command(CLI::App& app)
         if (truth) {
             truth_options topt;
             topt.tol.rtol = o->rtol;
-            const truth_trajectory tr = truth_propagate(sc.c, parse_forces(o->forces, *o), sc.chief, sc.rel0_H, times, topt);
+            const truth_trajectory tr =
+                truth_propagate(sc.c, parse_forces(o->forces, *o), sc.chief, sc.rel0_H, times, topt);
             if (tr.status != truth_status::ok)
-                fmt::print(stderr, "relmc: truth: {} at t = {} s; later states are NaN\n", to_string(tr.status), tr.t_stop);
+                fmt::print(stderr, "relmc: truth: {} at t = {} s; later states are NaN\n", to_string(tr.status),
+                           tr.t_stop);
             for (std::size_t k = 0; k < times.size(); ++k)
                 states.push_back({tr.rel_H[k].head<3>(), tr.rel_H[k].tail<3>(), tr.rel_w_H[k].tail<3>()});
         }
         if (!truth)
             for (double t : times) {
-            const state6 rel = predict(*model, sc.c, sc.chief, sc.rel0_H, t);
-            const vec3 omega = lvlh_from_elements(kepler_advance(sc.chief, sc.c.mu, t), sc.c.mu).omega_HN_H;
-            states.push_back(both_conventions(rel, omega));
-        }
+                const state6 rel = predict(*model, sc.c, sc.chief, sc.rel0_H, t);
+                const vec3 omega = lvlh_from_elements(kepler_advance(sc.chief, sc.c.mu, t), sc.c.mu).omega_HN_H;
+                states.push_back(both_conventions(rel, omega));
+            }
         if (o->c.json) {
             std::string body;
             for (std::size_t k = 0; k < times.size(); ++k)
-                body += fmt::format("{}{{\"t_s\": {}, \"position_m\": {}, \"velocity_rotating_mps\": {}, "
-                                    "\"velocity_inertial_mps\": {}}}",
-                                    k ? ", " : "", json_number(times[k]), json_vec3(states[k].position_m),
-                                    json_vec3(states[k].velocity_rotating_mps), json_vec3(states[k].velocity_inertial_mps));
+                body +=
+                    fmt::format("{}{{\"t_s\": {}, \"position_m\": {}, \"velocity_rotating_mps\": {}, "
+                                "\"velocity_inertial_mps\": {}}}",
+                                k ? ", " : "", json_number(times[k]), json_vec3(states[k].position_m),
+                                json_vec3(states[k].velocity_rotating_mps), json_vec3(states[k].velocity_inertial_mps));
             fmt::print("{{\"model\": {}, \"states\": [{}]}}\n", json_string(o->model), body);
             return;
         }
         fmt::print("model {} ({})\n", o->model,
-                   truth ? fmt::format("SUNDIALS CVODE, forces {}, rtol {:g}", o->forces, o->rtol) : info(*model).source);
-        fmt::print("{:>12} {:>15} {:>15} {:>15} {:>13} {:>13} {:>13}\n", "t [s]", "x [m]", "y [m]", "z [m]",
-                   "vx [m/s]", "vy [m/s]", "vz [m/s]");
+                   truth ? fmt::format("SUNDIALS CVODE, forces {}, rtol {:g}", o->forces, o->rtol)
+                         : info(*model).source);
+        fmt::print("{:>12} {:>15} {:>15} {:>15} {:>13} {:>13} {:>13}\n", "t [s]", "x [m]", "y [m]", "z [m]", "vx [m/s]",
+                   "vy [m/s]", "vz [m/s]");
         for (std::size_t k = 0; k < times.size(); ++k) {
             const auto& s = states[k];
             fmt::print("{:>12.6g} {:>15.8g} {:>15.8g} {:>15.8g} {:>13.6g} {:>13.6g} {:>13.6g}\n", times[k],

@@ -30,7 +30,8 @@ struct run_cli_options {
 void add_run_command(CLI::App& app)
 {
     auto o = std::make_shared<run_cli_options>();
-    auto* cmd = app.add_subcommand("run", "Run a study: sample, initialize, propagate truth, compare every model, write HDF5");
+    auto* cmd =
+        app.add_subcommand("run", "Run a study: sample, initialize, propagate truth, compare every model, write HDF5");
     cmd->add_option("STUDY", o->study_path, "Study file (TOML); docs/studies.md documents every key")->required();
     cmd->add_option("--output", o->output, "Result file (default: the study's [output] path)");
     cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
@@ -38,15 +39,18 @@ void add_run_command(CLI::App& app)
     cmd->add_flag("--resume", o->resume,
                   "Finish an interrupted run: keep its completed chunks, compute the rest (same study file)");
     cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
-    cmd->footer("Ctrl-C or SIGTERM stops after the chunks in progress and leaves a valid file holding every\n"
-                "completed chunk (exit code 130); `relmc run STUDY --resume` completes it. A second Ctrl-C stops at once.\n"
-                "Results do not depend on --threads: samples, batches and statistics are fixed by the study.");
+    cmd->footer(
+        "Ctrl-C or SIGTERM stops after the chunks in progress and leaves a valid file holding every\n"
+        "completed chunk (exit code 130); `relmc run STUDY --resume` completes it. A second Ctrl-C stops at once.\n"
+        "Results do not depend on --threads: samples, batches and statistics are fixed by the study.");
     cmd->callback([o] {
         if (o->force && o->resume) throw input_error("--force and --resume exclude each other");
         const study st = parse_study_file(o->study_path);
-        const std::filesystem::path out = o->output.empty() ? std::filesystem::path(st.output.path) : std::filesystem::path(o->output);
+        const std::filesystem::path out =
+            o->output.empty() ? std::filesystem::path(st.output.path) : std::filesystem::path(o->output);
         if (!o->resume && !o->force && std::filesystem::exists(out))
-            throw input_error(fmt::format("{}: exists; use --force to overwrite it or --resume to finish it", out.string()));
+            throw input_error(
+                fmt::format("{}: exists; use --force to overwrite it or --resume to finish it", out.string()));
         if (o->resume && !std::filesystem::exists(out))
             throw input_error(fmt::format("{}: --resume given but the file does not exist", out.string()));
         run_options ro;
@@ -74,7 +78,8 @@ void add_run_command(CLI::App& app)
 void add_info_command(CLI::App& app)
 {
     auto path = std::make_shared<std::string>();
-    auto* cmd = app.add_subcommand("info", "Describe a result file: study, progress, rules, models, datasets and units");
+    auto* cmd =
+        app.add_subcommand("info", "Describe a result file: study, progress, rules, models, datasets and units");
     cmd->add_option("FILE", *path, "Result file (HDF5) written by relmc run")->required();
     cmd->callback([path] {
         if (!std::filesystem::exists(*path)) throw input_error(fmt::format("{}: no such file", *path));

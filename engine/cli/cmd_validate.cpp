@@ -14,7 +14,8 @@ namespace relmc::cli {
 void add_validate_command(CLI::App& app)
 {
     auto path = std::make_shared<std::string>();
-    auto* cmd = app.add_subcommand("validate", "Check a study file without running it (exit 2 and one message if invalid)");
+    auto* cmd =
+        app.add_subcommand("validate", "Check a study file without running it (exit 2 and one message if invalid)");
     cmd->add_option("STUDY", *path, "Study file (TOML), see docs/studies.md")->required();
     cmd->callback([path] {
         const study st = parse_study_file(*path);
@@ -28,9 +29,9 @@ void add_validate_command(CLI::App& app)
         fmt::print("  truth:   two_body{}{}, rtol {:g}, atol {:g} m\n", st.truth.j2 ? " + j2" : "",
                    st.truth.moon ? " + moon" : "", st.truth.rtol, st.truth.atol_m);
         fmt::print("  time:    {} grid points{}\n", grid_points(st),
-                   st.time.explicit_times ? std::string(" (explicit)")
-                                          : fmt::format(" ({} orbits x {} per orbit)", st.time.orbits,
-                                                        st.time.points_per_orbit));
+                   st.time.explicit_times
+                       ? std::string(" (explicit)")
+                       : fmt::format(" ({} orbits x {} per orbit)", st.time.orbits, st.time.points_per_orbit));
         fmt::print("  output:  {}\n", st.output.path);
     });
 }

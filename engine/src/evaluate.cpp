@@ -32,8 +32,8 @@ drift_metrics lane_drift(const constants& c, const truth_batch_result& tr, std::
     for (std::size_t k = 0; k < idx.size(); ++k) {
         const state6 chief = tr.lane(tr.chief_N, idx[k], lane);
         const state6 deputy = chief + tr.lane(tr.rel_N, idx[k], lane);
-        prev = diffs[k] = element_difference(elements_from_cartesian(chief, c.mu),
-                                             elements_from_cartesian(deputy, c.mu), prev);
+        prev = diffs[k] =
+            element_difference(elements_from_cartesian(chief, c.mu), elements_from_cartesian(deputy, c.mu), prev);
         r[k] = tr.lane(tr.rel_H, idx[k], lane).head<3>();
     }
     return compute_drift_metrics(t, diffs, r, period);
@@ -47,7 +47,10 @@ std::size_t grid_points(const study& st) noexcept
                                   : static_cast<std::size_t>(st.time.orbits * st.time.points_per_orbit + 1);
 }
 
-bool grid_in_orbits(const study& st) noexcept { return !st.time.explicit_times; }
+bool grid_in_orbits(const study& st) noexcept
+{
+    return !st.time.explicit_times;
+}
 
 std::vector<double> grid_axis(const study& st)
 {
@@ -69,9 +72,13 @@ std::vector<std::vector<model_statistics>> empty_model_statistics(const study& s
     return s;
 }
 
-std::vector<drift_statistics> empty_drift_statistics(const study& st) { return std::vector<drift_statistics>(st.rules.size()); }
+std::vector<drift_statistics> empty_drift_statistics(const study& st)
+{
+    return std::vector<drift_statistics>(st.rules.size());
+}
 
-void merge_into(std::vector<std::vector<model_statistics>>& into, const std::vector<std::vector<model_statistics>>& from)
+void merge_into(std::vector<std::vector<model_statistics>>& into,
+                const std::vector<std::vector<model_statistics>>& from)
 {
     for (std::size_t r = 0; r < into.size(); ++r)
         for (std::size_t m = 0; m < into[r].size(); ++m) {
@@ -183,7 +190,8 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 } else {
                     for (std::size_t i = 0; i < B; ++i)
                         for (std::size_t k = 0; k < K; ++k)
-                            pred[m][i][k] = predict(st.models[m], c, samples[b0 + i].chief, lane6(rel_v, i), lane_t[i][k]);
+                            pred[m][i][k] =
+                                predict(st.models[m], c, samples[b0 + i].chief, lane6(rel_v, i), lane_t[i][k]);
                 }
             }
 
@@ -191,9 +199,10 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 const sample_values& s = samples[b0 + i];
                 std::vector<std::size_t> idx(K);
                 for (std::size_t k = 0; k < K; ++k)
-                    idx[k] = same_grid ? k
-                                       : static_cast<std::size_t>(
-                                             std::lower_bound(t_all.begin(), t_all.end(), lane_t[i][k]) - t_all.begin());
+                    idx[k] = same_grid
+                                 ? k
+                                 : static_cast<std::size_t>(std::lower_bound(t_all.begin(), t_all.end(), lane_t[i][k]) -
+                                                            t_all.begin());
                 rule_sample_row& row = out.rule_rows[r][b0 + i];
                 row.sample = s.index;
                 row.status = tr.status[i];

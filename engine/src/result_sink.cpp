@@ -20,7 +20,8 @@ result_writer open_writer(const study& st, const std::filesystem::path& path, st
     if (!std::filesystem::exists(path))
         throw result_file_error(fmt::format("{}: --resume given but the file does not exist", path.string()));
     if (read_study_text(path) != st.text)
-        throw result_file_error(fmt::format("{}: holds a different study than {}; cannot resume", path.string(), st.file));
+        throw result_file_error(
+            fmt::format("{}: holds a different study than {}; cannot resume", path.string(), st.file));
     return result_writer::resume(path, layout);
 }
 
@@ -96,7 +97,10 @@ result_sink::result_sink(const study& st, const std::filesystem::path& path, std
 {
 }
 
-std::vector<bool> result_sink::completed_chunks(std::uint64_t) { return writer_.completed_chunks(); }
+std::vector<bool> result_sink::completed_chunks(std::uint64_t)
+{
+    return writer_.completed_chunks();
+}
 
 void result_sink::previous_statistics(std::vector<std::vector<model_statistics>>& models,
                                       std::vector<drift_statistics>& drift)
@@ -127,7 +131,8 @@ void result_sink::write_chunk(std::uint64_t chunk_index, const chunk_result& res
         for (std::size_t i = 0; i < res.count; ++i) fill_truth_row(truth[i], res.rule_rows[r][i]);
         for (std::size_t m = 0; m < st_.models.size(); ++m) {
             auto rows = cd.model_rows(r, m);
-            for (std::size_t i = 0; i < res.count; ++i) fill_model_row(rows[i], res.rule_rows[r][i], res.model_rows[r][m][i]);
+            for (std::size_t i = 0; i < res.count; ++i)
+                fill_model_row(rows[i], res.rule_rows[r][i], res.model_rows[r][m][i]);
             cd.time_stats(r, m, 0).merge(res.model_stats[r][m].position_vs_time);
         }
         for (const sample_trajectory& tr : res.trajectories[r]) {

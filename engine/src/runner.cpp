@@ -25,7 +25,7 @@ extern "C" void on_stop_signal(int)
 
 // Progress on stderr: a bar redrawn in place on a terminal, a plain line every few seconds otherwise.
 class progress_meter {
-public:
+  public:
     progress_meter(bool enabled, std::uint64_t total, std::uint64_t done)
         : enabled_(enabled), tty_(isatty(STDERR_FILENO) != 0), total_(total), start_done_(done), done_(done),
           start_(clock::now()), last_(start_)
@@ -62,18 +62,24 @@ public:
         if (enabled_ && tty_) fmt::print(stderr, "\n");
     }
 
-private:
+  private:
     using clock = std::chrono::steady_clock;
     bool enabled_, tty_;
     std::uint64_t total_, start_done_, done_;
     clock::time_point start_, last_;
 };
 
-std::string fmt_g(double v) { return std::isfinite(v) ? fmt::format("{:.3g}", v) : std::string("-"); }
+std::string fmt_g(double v)
+{
+    return std::isfinite(v) ? fmt::format("{:.3g}", v) : std::string("-");
+}
 
 } // namespace
 
-std::atomic<bool>& stop_requested() noexcept { return g_stop; }
+std::atomic<bool>& stop_requested() noexcept
+{
+    return g_stop;
+}
 
 void install_stop_handlers()
 {
@@ -101,8 +107,10 @@ run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
     std::vector<std::uint64_t> todo;
     std::uint64_t already = 0;
     for (std::uint64_t j = 0; j < n_chunks; ++j) {
-        if (done[j]) already += std::min(C, N - j * C);
-        else todo.push_back(j);
+        if (done[j])
+            already += std::min(C, N - j * C);
+        else
+            todo.push_back(j);
     }
     rep.samples_done = already;
 
@@ -115,7 +123,7 @@ run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
     std::exception_ptr failure;
     std::atomic<bool>& stop = g_stop;
 
-#pragma omp parallel num_threads(threads) default(none) \
+#pragma omp parallel num_threads(threads) default(none)                                                                \
     shared(st, fm, topt, todo, n_todo, C, N, sink, rep, meter, failure, stop)
     {
         truth_propagator prop(st.consts, fm, topt);
@@ -172,8 +180,8 @@ std::string summary_table(const study& st, const run_report& rep)
             const auto& a = rep.model_stats[r][m].position[0];
             const auto& n = rep.model_stats[r][m].position[3];
             s += fmt::format("  {:<16} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12}\n", info(st.rules[r]).name,
-                             info(st.models[m]).name, a.count(), fmt_g(a.quantile(0.5)), fmt_g(a.quantile(0.9)), fmt_g(a.max()),
-                             fmt_g(n.quantile(0.5)));
+                             info(st.models[m]).name, a.count(), fmt_g(a.quantile(0.5)), fmt_g(a.quantile(0.9)),
+                             fmt_g(a.max()), fmt_g(n.quantile(0.5)));
         }
     s += "\nFormation drift under truth (median over samples, per revolution)\n";
     s += fmt::format("  {:<16} {:>14} {:>14} {:>14} {:>14} {:>14}\n", "rule", "dOmega [rad]", "d(M+w) [rad]",

@@ -20,7 +20,6 @@ double continuous_difference(double a, double b, double near) noexcept
 
 } // namespace
 
-
 element_differences element_difference(const elements& chief, const elements& deputy,
                                        const element_differences& previous) noexcept
 {
