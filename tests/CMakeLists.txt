@@ -20,3 +20,8 @@ foreach(script ${RELMC_CLI_TESTS})
   add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:relmc> ${CMAKE_SOURCE_DIR})
   set_tests_properties(cli_${name} PROPERTIES LABELS cli)
 endforeach()
+
+# Post-processing script check (Debian's python3 has h5py and matplotlib; pyenv's may not).
+add_test(NAME py_plot_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/test_plot_study.py
+                                    $<TARGET_FILE:relmc> ${CMAKE_SOURCE_DIR})
+set_tests_properties(py_plot_study PROPERTIES LABELS python)
