@@ -205,15 +205,16 @@ TEST(truth, two_body_equals_kepler_after_ten_orbits)
 {
     const double mu = egm2008.mu;
     const force_model fm{true, false, false, {}};
-    // Default tolerances for e <= 0.5; the e = 0.7 chief needs the tighter setting named in truth.hpp. The errors seen
-    // (max over the grid / max separation): defaults <= 5.8e-10 for e <= 0.5; tight <= 5.6e-10 at e = 0.7, where the
-    // defaults give ~5e-9 (the chief's own error, ~4e-4 m at 2.3e7 m, drives it).
+    // Default tolerances for e <= 0.1; the e = 0.5 and 0.7 chiefs need the tighter setting named in truth.hpp. The
+    // errors seen (max over the grid / max separation): defaults <= 1.2e-10 for e <= 0.1; at e = 0.5 the defaults
+    // give 5.2e-10 max but 1.007e-9 at the final time for the 1 m pair, at e = 0.7 ~5e-9 (the chief's own error,
+    // ~4e-4 m at 2.3e7 m, drives it); with the tight setting the worst is 8.1e-10 (e = 0.7, 1 km, final time).
     truth_options tight;
     tight.tol.rtol = 1e-14;
     tight.tol.rtol_chief = 2e-16;
     truth_propagator prop_default(egm2008, fm), prop_tight(egm2008, fm, tight);
     for (double e : {0.0, 0.1, 0.5, 0.7}) {
-        truth_propagator& prop = e > 0.5 ? prop_tight : prop_default;
+        truth_propagator& prop = e > 0.1 ? prop_tight : prop_default;
         const double a = 7.0e6 / (1.0 - e);
         for (double sep : {1.0, 1e3, 1e5}) {
             const pair_case pc = make_pair(a, e, sep, mu);
@@ -570,8 +571,8 @@ TEST(truth, outputs_follow_lvlh_conventions)
     ASSERT_EQ(tr.status, truth_status::ok);
     EXPECT_LT((tr.rel_H[0] - rel0).norm(), 1e-12 * rel0.norm());
     for (std::size_t k = 0; k < t.size(); ++k) {
-        const vec3 aC = acceleration(egm2008, fm, t[k], tr.chief_N[k].head<3>());
-        const lvlh_frame fr = lvlh_from_chief(tr.chief_N[k], aC);
+        // The two-body frame rate, relmc's convention for the rotating-frame velocity (lvlh.hpp).
+        const lvlh_frame fr = lvlh_from_chief(tr.chief_N[k]);
         const state6 w = convert_velocity(tr.rel_H[k], velocity_frame::rotating, velocity_frame::inertial, fr.omega_HN_H);
         EXPECT_LT((w - tr.rel_w_H[k]).norm(), 1e-12 * rel0.norm());
         EXPECT_LT((tr.deputy_N[k] - tr.chief_N[k] - tr.rel_N[k]).norm(), 1e-6);

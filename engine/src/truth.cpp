@@ -193,7 +193,6 @@ struct truth_propagator::impl {
         std::vector<int> rootsfound;
     };
     std::vector<std::unique_ptr<solver>> cache; // most recently used last
-    std::vector<double> scratch;                // output-time accelerations
     std::vector<double> ewt_scratch;            // per-lane norms in the weight function
 
     impl(const constants& c_, const force_model& fm_, const truth_options& o) : c(c_), fm(fm_), opt(o)
@@ -227,23 +226,29 @@ struct truth_propagator::impl {
     {
         auto* P = static_cast<impl*>(ud);
         const std::size_t n = P->nb;
-        const Eigen::Index ni = static_cast<Eigen::Index>(n);
         const double* Y = N_VGetArrayPointer(y);
         double* W = N_VGetArrayPointer(w);
         const truth_tolerances& tol = P->opt.tol;
         P->ewt_scratch.resize(4 * n);
         double* S = P->ewt_scratch.data();
-        // Norms of the four 3-vectors of every lane, into S (rows |r_C|, |v_C|, |rho|, |rho_dot|).
+        // Plain loops: every lane takes the same operations whatever the buffers' alignment.
         for (std::size_t v = 0; v < 4; ++v) {
-            const carr x(Y + 3 * v * n, ni), yy(Y + (3 * v + 1) * n, ni), z(Y + (3 * v + 2) * n, ni);
-            arr(S + v * n, ni) = (x.square() + yy.square() + z.square()).sqrt();
+            const double* x = Y + 3 * v * n;
+            for (std::size_t i = 0; i < n; ++i)
+                S[v * n + i] = std::sqrt(x[i] * x[i] + x[n + i] * x[n + i] + x[2 * n + i] * x[2 * n + i]);
         }
-        const carr rc(S, ni), vc(S + n, ni), rh(S + 2 * n, ni), vh(S + 3 * n, ni);
-        for (std::size_t j = 0; j < 3; ++j) {
-            arr(W + j * n, ni) = 1.0 / (tol.rtol_chief * rc + tol.atol_pos);
-            arr(W + (j + 3) * n, ni) = 1.0 / (tol.rtol_chief * vc + tol.atol_vel);
-            arr(W + (j + 6) * n, ni) = 1.0 / (tol.rtol * rh + tol.atol_pos);
-            arr(W + (j + 9) * n, ni) = 1.0 / (tol.rtol * (vh + vc / rc * rh) + tol.atol_vel);
+        for (std::size_t i = 0; i < n; ++i) {
+            const double rc = S[i], vc = S[n + i], rh = S[2 * n + i], vh = S[3 * n + i];
+            const double wr = 1.0 / (tol.rtol_chief * rc + tol.atol_pos);
+            const double wv = 1.0 / (tol.rtol_chief * vc + tol.atol_vel);
+            const double wrh = 1.0 / (tol.rtol * rh + tol.atol_pos);
+            const double wvh = 1.0 / (tol.rtol * (vh + vc / rc * rh) + tol.atol_vel);
+            for (std::size_t j = 0; j < 3; ++j) {
+                W[j * n + i] = wr;
+                W[(j + 3) * n + i] = wv;
+                W[(j + 6) * n + i] = wrh;
+                W[(j + 9) * n + i] = wvh;
+            }
         }
         return 0;
     }
@@ -326,11 +331,6 @@ struct truth_propagator::impl {
                       truth_batch_result& out)
     {
         const std::size_t n = nb, N = out.n;
-        scratch.resize(6 * n);
-        accelerations_batch(c, fm, tk, {std::span<const double>(Y, 3 * n), n},
-                            {std::span<const double>(Y + 6 * n, 3 * n), n},
-                            {std::span<double>(scratch.data(), 3 * n), n},
-                            {std::span<double>(scratch.data() + 3 * n, 3 * n), n});
         const std::size_t base = 6 * N * k;
         for (std::size_t i = 0; i < n; ++i) {
             const std::size_t g = lanes[i];
@@ -340,8 +340,9 @@ struct truth_propagator::impl {
                 rvC[static_cast<Eigen::Index>(j)] = Y[j * n + i];
                 rel[static_cast<Eigen::Index>(j)] = Y[(j + 6) * n + i];
             }
-            const vec3 aC(scratch[i], scratch[n + i], scratch[2 * n + i]);
-            const lvlh_frame fr = lvlh_from_chief(rvC, aC);
+            // Two-body frame rate (0, 0, |h| / r^2), as everywhere in relmc (lvlh.hpp): rules, models and truth then
+            // convert between the velocity conventions identically.
+            const lvlh_frame fr = lvlh_from_chief(rvC);
             state6 w;
             w.head<3>() = fr.dcm_HN * rel.head<3>();
             w.tail<3>() = fr.dcm_HN * rel.tail<3>();
@@ -471,8 +472,8 @@ struct truth_propagator::impl {
 
 // ---- public API ------------------------------------------------------------------------------------------------
 
-void truth_initial_states(const constants& c, const force_model& fm, soa_cview chief0_el, soa_cview rel0_H,
-                          std::vector<double>& chief0_N, std::vector<double>& rel0_N)
+void truth_initial_states(const constants& c, soa_cview chief0_el, soa_cview rel0_H, std::vector<double>& chief0_N,
+                          std::vector<double>& rel0_N)
 {
     const std::size_t n = chief0_el.n;
     chief0_N.assign(6 * n, nan);
@@ -482,8 +483,9 @@ void truth_initial_states(const constants& c, const force_model& fm, soa_cview c
         const elements el = lane_elements(chief0_el, i);
         if (!finite6(chief0_el, i) || !finite6(rel0_H, i) || !(el.a > 0.0) || !(el.e >= 0.0 && el.e < 1.0)) continue;
         const state6 rvC = cartesian_from_elements(el, c.mu);
-        const vec3 aC = acceleration(c, fm, 0.0, rvC.head<3>());
-        const lvlh_frame fr = lvlh_from_chief(rvC, aC);
+        // The same two-body frame rate as the rules that produced rel0_H (lvlh.hpp): with the perturbed rate the
+        // deputy would start off the rule's inertial velocity by omega_x x rho.
+        const lvlh_frame fr = lvlh_from_chief(rvC);
         const state6 w = convert_velocity(lane6(rel0_H, i), velocity_frame::rotating, velocity_frame::inertial,
                                           fr.omega_HN_H);
         state6 rel;
@@ -552,7 +554,7 @@ void truth_propagator::propagate(soa_cview chief0_el, soa_cview rel0_H, std::spa
 {
     if (rel0_H.n != chief0_el.n) throw std::invalid_argument("truth: chief and relative batches differ in size");
     std::vector<double> cN, rN;
-    truth_initial_states(impl_->c, impl_->fm, chief0_el, rel0_H, cN, rN);
+    truth_initial_states(impl_->c, chief0_el, rel0_H, cN, rN);
     propagate_inertial({cN, chief0_el.n}, {rN, chief0_el.n}, t, out, mode);
 }
 

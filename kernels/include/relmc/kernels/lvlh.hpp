@@ -7,7 +7,10 @@
 //  - rotating: v_DC_H = d/dt of the H coordinates of rho (CW, Lawden, Zhang, Yamanaka-Ankersen);
 //  - inertial: w_DC_H = dcm_HN * (v_D - v_C), the inertial velocity difference on H axes (Hou eqs 23-33).
 // They differ by omega_HN x rho:  w_DC_H = v_DC_H + omega_HN_H x r_DC_H.
-// All conversions between them live in this header.
+// All conversions between them live in this header. relmc defines the rotating-frame rate with the two-body frame
+// rate omega_HN_H = (0, 0, |h| / r^2) everywhere, also under perturbations (rules, models, truth output): the
+// out-of-plane turn of a perturbed chief's frame (J2 in LEO: ~1e-6 rad/s) is left out, so that all parts of the
+// engine convert identically and a rule's inertial velocity is the one integrated.
 #pragma once
 
 #include "relmc/kernels/elements.hpp"
