@@ -206,7 +206,8 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 rule_sample_row& row = out.rule_rows[r][b0 + i];
                 row.sample = s.index;
                 row.status = tr.status[i];
-                row.t_stop = tr.t_stop[i];
+                // A lane integrated on the union of several grids reports its own last time, not the union's.
+                row.t_stop = row.status == truth_status::ok ? lane_t[i].back() : tr.t_stop[i];
                 row.rel0_H = lane6(rel_v, i);
                 row.rel0_w_H = convert_velocity(row.rel0_H, velocity_frame::rotating, velocity_frame::inertial,
                                                 lvlh_from_elements(s.chief, c.mu).omega_HN_H);
