@@ -67,14 +67,20 @@ std::vector<std::vector<model_statistics>> empty_model_statistics(const study& s
     std::vector<std::vector<model_statistics>> s(st.rules.size());
     for (auto& per_rule : s) {
         per_rule.resize(st.models.size());
-        for (auto& m : per_rule) m.position_vs_time = time_series_accumulator(K);
+        for (auto& m : per_rule) {
+            m.position_vs_time = time_series_accumulator(K, statistics_precision_bits);
+            m.position.fill(scalar_accumulator(statistics_precision_bits));
+            m.velocity.fill(scalar_accumulator(statistics_precision_bits));
+        }
     }
     return s;
 }
 
 std::vector<drift_statistics> empty_drift_statistics(const study& st)
 {
-    return std::vector<drift_statistics>(st.rules.size());
+    std::vector<drift_statistics> d(st.rules.size());
+    for (auto& r : d) r.rates.fill(scalar_accumulator(statistics_precision_bits));
+    return d;
 }
 
 void merge_into(std::vector<std::vector<model_statistics>>& into,

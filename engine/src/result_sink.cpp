@@ -83,6 +83,7 @@ result_layout study_result_layout(const study& st, std::uint64_t chunk_samples)
     const std::uint64_t L = truth_batch_lanes;
     l.chunk_size = std::max<std::uint64_t>(L, (chunk_samples + L - 1) / L * L);
     l.n_trajectories = std::min<std::uint64_t>(st.output.trajectories, st.total_samples);
+    l.precision_bits = statistics_precision_bits;
     return l;
 }
 

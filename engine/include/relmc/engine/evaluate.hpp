@@ -27,6 +27,11 @@
 namespace relmc {
 
 inline constexpr std::size_t truth_batch_lanes = 16; //!< [-] samples per truth system (see header comment)
+// Quantile precision of every statistic of a run (and of its result file): 2^5 buckets per binade, relative
+// accuracy 2^-6 = 1.6 %. The error-vs-time statistics hold one accumulator per (rule, model, grid point) (16 050
+// in the default study); at the sketch's default precision (0.39 %) their histograms took four times the memory
+// and dominated the run time.
+inline constexpr int statistics_precision_bits = 5;
 
 // Per-sample error of one model against truth.
 struct model_error_row {
