@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS ?= 2
 STUDY ?= studies/default.toml
 
-.PHONY: all deps configure build run test bench figures clean asan
+.PHONY: all deps configure build relmc run test bench figures clean asan
 
 all: build
 
@@ -18,8 +18,12 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
 
+# Only the relmc command (what `make run` needs; tests and benchmarks are built by `make build` / `make test`).
+relmc: configure
+	@cmake --build $(BUILD) -j$(JOBS) --target relmc
+
 # The default study; the result file is rewritten on every `make run` (hence --force).
-run: build
+run: relmc
 	@mkdir -p results
 	./$(BUILD)/relmc run $(STUDY) --output results/$(notdir $(STUDY:.toml=.h5)) --force
 
@@ -29,7 +33,7 @@ bench: build
 	@for b in $(BUILD)/bench/bench_*; do echo "== $$b"; $$b --benchmark_out=results/bench/$$(basename $$b).json --benchmark_out_format=json || exit 1; done
 
 # Paper studies and the figures of docs/figures/.
-figures: build
+figures: relmc
 	bash scripts/make_figures.sh $(BUILD)/relmc
 
 test: build
