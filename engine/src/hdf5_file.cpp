@@ -549,33 +549,42 @@ void set_extent(hid_t ds, std::span<const hsize_t> new_dims)
     check(H5Dset_extent(ds, new_dims.data()), "H5Dset_extent", object_name(ds));
 }
 
-void write_block(hid_t ds, hid_t mem_type, std::span<const hsize_t> offset, std::span<const hsize_t> count,
-                 const void* data)
+namespace {
+
+// File and memory selections and transfer properties of one hyperslab block of a dataset.
+struct block_selection {
+    std::string what;
+    dataspace file_space;
+    dataspace memory_space;
+    plist transfer;
+};
+
+block_selection select_block(hid_t ds, hid_t mem_type, std::span<const hsize_t> offset, std::span<const hsize_t> count)
 {
     quiet_errors();
-    const std::string what = object_name(ds);
+    std::string what = object_name(ds);
     dataspace fs(check(H5Dget_space(ds), "H5Dget_space", what));
     check(H5Sselect_hyperslab(fs.id(), H5S_SELECT_SET, offset.data(), nullptr, count.data(), nullptr),
           "H5Sselect_hyperslab", what);
-    dataspace ms = simple_space(count);
     hsize_t n = 1;
     for (auto c : count) n *= c;
     plist dxpl = transfer_plist(ds, mem_type, n);
-    check(H5Dwrite(ds, mem_type, ms.id(), fs.id(), dxpl.id(), data), "H5Dwrite", what);
+    return {std::move(what), std::move(fs), simple_space(count), std::move(dxpl)};
+}
+
+} // namespace
+
+void write_block(hid_t ds, hid_t mem_type, std::span<const hsize_t> offset, std::span<const hsize_t> count,
+                 const void* data)
+{
+    const block_selection b = select_block(ds, mem_type, offset, count);
+    check(H5Dwrite(ds, mem_type, b.memory_space.id(), b.file_space.id(), b.transfer.id(), data), "H5Dwrite", b.what);
 }
 
 void read_block(hid_t ds, hid_t mem_type, std::span<const hsize_t> offset, std::span<const hsize_t> count, void* data)
 {
-    quiet_errors();
-    const std::string what = object_name(ds);
-    dataspace fs(check(H5Dget_space(ds), "H5Dget_space", what));
-    check(H5Sselect_hyperslab(fs.id(), H5S_SELECT_SET, offset.data(), nullptr, count.data(), nullptr),
-          "H5Sselect_hyperslab", what);
-    dataspace ms = simple_space(count);
-    hsize_t n = 1;
-    for (auto c : count) n *= c;
-    plist dxpl = transfer_plist(ds, mem_type, n);
-    check(H5Dread(ds, mem_type, ms.id(), fs.id(), dxpl.id(), data), "H5Dread", what);
+    const block_selection b = select_block(ds, mem_type, offset, count);
+    check(H5Dread(ds, mem_type, b.memory_space.id(), b.file_space.id(), b.transfer.id(), data), "H5Dread", b.what);
 }
 
 void write_all(hid_t ds, hid_t mem_type, const void* data)

@@ -203,7 +203,8 @@ vec3 accel_j2(const constants& c, const vec3& r_N) noexcept
     return eval_scalar(p, r_N, vec3::Zero()).a_C_N;
 }
 
-vec3 accel_third_body(double mu_b, const vec3& r_B_N, const vec3& r_N) noexcept
+// Parameters of a lone third body of gravitational parameter mu_b at r_B_N.
+static force_params third_body_params(double mu_b, const vec3& r_B_N) noexcept
 {
     force_params p;
     p.moon = true;
@@ -211,7 +212,12 @@ vec3 accel_third_body(double mu_b, const vec3& r_B_N, const vec3& r_N) noexcept
     for (int j = 0; j < 3; ++j) p.r_M[j] = r_B_N[j];
     p.rm2 = r_B_N.squaredNorm();
     p.rm3 = p.rm2 * std::sqrt(p.rm2);
-    return eval_scalar(p, r_N, vec3::Zero()).a_C_N;
+    return p;
+}
+
+vec3 accel_third_body(double mu_b, const vec3& r_B_N, const vec3& r_N) noexcept
+{
+    return eval_scalar(third_body_params(mu_b, r_B_N), r_N, vec3::Zero()).a_C_N;
 }
 
 vec3 daccel_two_body(double mu, const vec3& r_C_N, const vec3& rho_N) noexcept
@@ -230,13 +236,7 @@ vec3 daccel_j2(const constants& c, const vec3& r_C_N, const vec3& rho_N) noexcep
 
 vec3 daccel_third_body(double mu_b, const vec3& r_B_N, const vec3& r_C_N, const vec3& rho_N) noexcept
 {
-    force_params p;
-    p.moon = true;
-    p.mu_m = mu_b;
-    for (int j = 0; j < 3; ++j) p.r_M[j] = r_B_N[j];
-    p.rm2 = r_B_N.squaredNorm();
-    p.rm3 = p.rm2 * std::sqrt(p.rm2);
-    return eval_scalar(p, r_C_N, rho_N).da_N;
+    return eval_scalar(third_body_params(mu_b, r_B_N), r_C_N, rho_N).da_N;
 }
 
 vec3 acceleration(const constants& c, const force_model& fm, double t, const vec3& r_N) noexcept
