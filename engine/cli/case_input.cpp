@@ -21,24 +21,30 @@ std::string trim(std::string s)
 
 } // namespace
 
+std::vector<std::string> split_list(const std::string& text)
+{
+    std::vector<std::string> items;
+    std::size_t pos = 0;
+    while (true) {
+        const std::size_t comma = text.find(',', pos);
+        items.push_back(trim(text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos)));
+        if (comma == std::string::npos) return items;
+        pos = comma + 1;
+    }
+}
+
 key_values split_key_values(const std::string& flag, const std::string& text)
 {
     key_values kv{flag, {}};
-    std::size_t pos = 0;
-    while (pos <= text.size()) {
-        const std::size_t comma = text.find(',', pos);
-        const std::string item = trim(text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
-        if (!item.empty()) {
-            const std::size_t eq = item.find('=');
-            if (eq == std::string::npos)
-                throw input_error(fmt::format("{}: '{}' is not of the form key=value", flag, item));
-            const std::string key = trim(item.substr(0, eq));
-            for (const auto& [k, v] : kv.items)
-                if (k == key) throw input_error(fmt::format("{}: {} is given twice", flag, key));
-            kv.items.emplace_back(key, trim(item.substr(eq + 1)));
-        }
-        if (comma == std::string::npos) break;
-        pos = comma + 1;
+    for (const std::string& item : split_list(text)) {
+        if (item.empty()) continue;
+        const std::size_t eq = item.find('=');
+        if (eq == std::string::npos)
+            throw input_error(fmt::format("{}: '{}' is not of the form key=value", flag, item));
+        const std::string key = trim(item.substr(0, eq));
+        for (const auto& [k, v] : kv.items)
+            if (k == key) throw input_error(fmt::format("{}: {} is given twice", flag, key));
+        kv.items.emplace_back(key, trim(item.substr(eq + 1)));
     }
     return kv;
 }

@@ -28,6 +28,8 @@ struct key_values {
     std::vector<std::pair<std::string, std::string>> items; //!< raw key and value text
 };
 
+// The comma-separated items of `text`, each trimmed of blanks (empty items kept, so callers can reject them).
+[[nodiscard]] std::vector<std::string> split_list(const std::string& text);
 [[nodiscard]] key_values split_key_values(const std::string& flag, const std::string& text);
 // The finite number in `text`, or input_error naming flag and key.
 [[nodiscard]] double parse_number(const std::string& flag, const std::string& key, const std::string& text);

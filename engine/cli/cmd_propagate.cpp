@@ -29,10 +29,7 @@ force_model parse_forces(const std::string& text, const propagate_options& o)
 {
     force_model fm;
     fm.two_body = false;
-    std::size_t pos = 0;
-    while (pos <= text.size()) {
-        const std::size_t comma = text.find(',', pos);
-        const std::string f = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    for (const std::string& f : split_list(text)) {
         if (f == "two_body")
             fm.two_body = true;
         else if (f == "j2")
@@ -41,8 +38,6 @@ force_model parse_forces(const std::string& text, const propagate_options& o)
             fm.moon = true;
         else
             throw input_error(fmt::format("--forces: unknown force '{}' (expected two_body, j2, moon)", f));
-        if (comma == std::string::npos) break;
-        pos = comma + 1;
     }
     if (!fm.two_body) throw input_error("--forces: two_body is required (the other forces perturb it)");
     fm.moon_params.inclination = o.moon_inclination_deg * deg;
@@ -53,15 +48,8 @@ force_model parse_forces(const std::string& text, const propagate_options& o)
 std::vector<double> parse_times(const std::string& text)
 {
     std::vector<double> t;
-    std::size_t pos = 0;
-    while (pos <= text.size()) {
-        const std::size_t comma = text.find(',', pos);
-        const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    for (const std::string& item : split_list(text))
         t.push_back(parse_number("--t_s", fmt::format("time #{}", t.size() + 1), item));
-        if (comma == std::string::npos) break;
-        pos = comma + 1;
-    }
-    if (t.empty()) throw input_error("--t_s: no times given");
     return t;
 }
 

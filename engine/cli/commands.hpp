@@ -9,7 +9,6 @@ namespace relmc::cli {
 void add_init_command(CLI::App& app);
 void add_propagate_command(CLI::App& app);
 void add_models_command(CLI::App& app);
-void add_demo_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_info_command(CLI::App& app);

@@ -23,7 +23,6 @@ int main(int argc, char** argv)
     relmc::cli::add_init_command(app);
     relmc::cli::add_propagate_command(app);
     relmc::cli::add_models_command(app);
-    relmc::cli::add_demo_command(app);
     relmc::cli::add_run_command(app);
     relmc::cli::add_validate_command(app);
     relmc::cli::add_info_command(app);

@@ -175,12 +175,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 t_all.erase(std::unique(t_all.begin(), t_all.end()), t_all.end());
             }
             prop.propagate(soa_cview(chief_v), soa_cview(rel_v), t_all, tr);
-            out.work.steps += tr.stats.steps;
-            out.work.rhs_evals += tr.stats.rhs_evals;
-            out.work.err_fails += tr.stats.err_fails;
-            out.work.restarts += tr.stats.restarts;
-            out.work.systems += tr.stats.systems;
-            out.work.lane_steps += tr.stats.lane_steps;
+            out.work += tr.stats;
 
             // Model predictions: one batch call per grid point when the lanes share the grid.
             std::vector<std::vector<std::vector<state6>>> pred(M, std::vector<std::vector<state6>>(B));

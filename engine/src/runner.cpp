@@ -120,16 +120,17 @@ run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
     const force_model fm = study_forces(st);
     const truth_options topt = study_truth_options(st);
     const auto n_todo = static_cast<std::int64_t>(todo.size());
-    std::exception_ptr failure;
+    std::exception_ptr failure;      // written under the critical section only
+    std::atomic<bool> failed{false}; // read by every thread before it starts a chunk
     std::atomic<bool>& stop = g_stop;
 
 #pragma omp parallel num_threads(threads) default(none)                                                                \
-    shared(st, fm, topt, todo, n_todo, C, N, sink, rep, meter, failure, stop)
+    shared(st, fm, topt, todo, n_todo, C, N, sink, rep, meter, failure, failed, stop)
     {
         truth_propagator prop(st.consts, fm, topt);
 #pragma omp for schedule(dynamic, 1)
         for (std::int64_t q = 0; q < n_todo; ++q) {
-            if (stop.load() || failure) continue;
+            if (stop.load() || failed.load()) continue;
             const std::uint64_t j = todo[static_cast<std::size_t>(q)];
             const std::uint64_t first = j * C;
             const std::uint64_t count = std::min(C, N - first);
@@ -143,18 +144,19 @@ run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
                         merge_into(rep.drift_stats, res.drift_stats);
                         rep.samples_done += count;
                         rep.samples_this_run += count;
-                        rep.work.steps += res.work.steps;
-                        rep.work.rhs_evals += res.work.rhs_evals;
-                        rep.work.systems += res.work.systems;
-                        rep.work.lane_steps += res.work.lane_steps;
+                        rep.work += res.work;
                         meter.advance(count);
                     } catch (...) {
                         if (!failure) failure = std::current_exception();
+                        failed = true;
                     }
                 }
             } catch (...) {
 #pragma omp critical(relmc_run_output)
-                if (!failure) failure = std::current_exception();
+                {
+                    if (!failure) failure = std::current_exception();
+                    failed = true;
+                }
             }
         }
     }

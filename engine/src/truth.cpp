@@ -28,10 +28,14 @@ namespace relmc {
 std::string_view to_string(truth_status s) noexcept
 {
     switch (s) {
-    case truth_status::ok: return "ok";
-    case truth_status::impact: return "impact";
-    case truth_status::solver_failure: return "solver_failure";
-    case truth_status::invalid_input: return "invalid_input";
+    case truth_status::ok:
+        return "ok";
+    case truth_status::impact:
+        return "impact";
+    case truth_status::solver_failure:
+        return "solver_failure";
+    case truth_status::invalid_input:
+        return "invalid_input";
     }
     return "unknown";
 }
@@ -73,8 +77,9 @@ using nls_ptr = std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, nls_d
 
 void check(int flag, const char* what)
 {
-    if (flag < 0) throw std::runtime_error(std::string("SUNDIALS setup failed in ") + what + " (flag " +
-                                           std::to_string(flag) + ")");
+    if (flag < 0)
+        throw std::runtime_error(std::string("SUNDIALS setup failed in ") + what + " (flag " + std::to_string(flag) +
+                                 ")");
 }
 
 // CVODE prints its error messages through this handler; faults are reported as truth_status instead.
@@ -117,8 +122,14 @@ sunrealtype lane_max_wrms_norm(N_Vector x, N_Vector w)
 // re-implemented as plain loops compiled with this library's flags: the distribution's SUNDIALS build does not
 // vectorize them, and with the vectorized right-hand side they took ~85% of the time in callgrind. Same semantics
 // as the serial N_Vector (z may alias the inputs elementwise; LinearCombination's z may be X[0]).
-double* data_of(N_Vector v) noexcept { return N_VGetArrayPointer_Serial(v); }
-std::size_t length_of(N_Vector v) noexcept { return static_cast<std::size_t>(N_VGetLength_Serial(v)); }
+double* data_of(N_Vector v) noexcept
+{
+    return N_VGetArrayPointer_Serial(v);
+}
+std::size_t length_of(N_Vector v) noexcept
+{
+    return static_cast<std::size_t>(N_VGetLength_Serial(v));
+}
 
 void fast_linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z)
 {
@@ -181,7 +192,7 @@ struct truth_propagator::impl {
     context_ptr ctx;
 
     // Current system.
-    std::size_t nb = 0;             // lanes in the system being integrated
+    std::size_t nb = 0;                // lanes in the system being integrated
     std::vector<unsigned char> frozen; // per lane: derivatives are zero (impacted)
     bool any_frozen = false;
 
@@ -211,7 +222,7 @@ struct truth_propagator::impl {
         const double* Y = N_VGetArrayPointer(y);
         double* D = N_VGetArrayPointer(ydot);
         std::memcpy(D, Y + 3 * n, 3 * n * sizeof(double));         // r_C' = v_C
-        std::memcpy(D + 6 * n, Y + 9 * n, 3 * n * sizeof(double));  // rho' = rho_dot
+        std::memcpy(D + 6 * n, Y + 9 * n, 3 * n * sizeof(double)); // rho' = rho_dot
         accelerations_batch(P->c, P->fm, t, {std::span<const double>(Y, 3 * n), n},
                             {std::span<const double>(Y + 6 * n, 3 * n), n}, {std::span<double>(D + 3 * n, 3 * n), n},
                             {std::span<double>(D + 9 * n, 3 * n), n});
@@ -486,8 +497,8 @@ void truth_initial_states(const constants& c, soa_cview chief0_el, soa_cview rel
         // The same two-body frame rate as the rules that produced rel0_H (lvlh.hpp): with the perturbed rate the
         // deputy would start off the rule's inertial velocity by omega_x x rho.
         const lvlh_frame fr = lvlh_from_chief(rvC);
-        const state6 w = convert_velocity(lane6(rel0_H, i), velocity_frame::rotating, velocity_frame::inertial,
-                                          fr.omega_HN_H);
+        const state6 w =
+            convert_velocity(lane6(rel0_H, i), velocity_frame::rotating, velocity_frame::inertial, fr.omega_HN_H);
         state6 rel;
         rel.head<3>() = fr.dcm_HN.transpose() * w.head<3>();
         rel.tail<3>() = fr.dcm_HN.transpose() * w.tail<3>();
@@ -504,15 +515,25 @@ truth_propagator::~truth_propagator() = default;
 truth_propagator::truth_propagator(truth_propagator&&) noexcept = default;
 truth_propagator& truth_propagator::operator=(truth_propagator&&) noexcept = default;
 
-const constants& truth_propagator::constants_used() const noexcept { return impl_->c; }
-const force_model& truth_propagator::forces() const noexcept { return impl_->fm; }
-const truth_options& truth_propagator::options() const noexcept { return impl_->opt; }
+const constants& truth_propagator::constants_used() const noexcept
+{
+    return impl_->c;
+}
+const force_model& truth_propagator::forces() const noexcept
+{
+    return impl_->fm;
+}
+const truth_options& truth_propagator::options() const noexcept
+{
+    return impl_->opt;
+}
 
 static void check_times(std::span<const double> t)
 {
     if (t.empty()) throw std::invalid_argument("truth: empty output time grid");
     if (!std::isfinite(t[0]) || t[0] < 0.0)
-        throw std::invalid_argument("truth: first output time " + std::to_string(t[0]) + " s is negative or not finite");
+        throw std::invalid_argument("truth: first output time " + std::to_string(t[0]) +
+                                    " s is negative or not finite");
     for (std::size_t k = 1; k < t.size(); ++k)
         if (!std::isfinite(t[k]) || t[k] < t[k - 1])
             throw std::invalid_argument("truth: output time t[" + std::to_string(k) + "] = " + std::to_string(t[k]) +
@@ -582,9 +603,9 @@ truth_trajectory truth_propagate(const constants& c, const force_model& fm, cons
     return out;
 }
 
-void truth_propagate_parallel(const constants& c, const force_model& fm, const truth_options& opt,
-                              soa_cview chief0_el, soa_cview rel0_H, std::span<const double> t,
-                              std::size_t batch_size, int n_threads, truth_batch_result& out, truth_mode mode)
+void truth_propagate_parallel(const constants& c, const force_model& fm, const truth_options& opt, soa_cview chief0_el,
+                              soa_cview rel0_H, std::span<const double> t, std::size_t batch_size, int n_threads,
+                              truth_batch_result& out, truth_mode mode)
 {
     check_times(t);
     if (rel0_H.n != chief0_el.n) throw std::invalid_argument("truth: chief and relative batches differ in size");
@@ -598,7 +619,7 @@ void truth_propagate_parallel(const constants& c, const force_model& fm, const t
     std::exception_ptr error;
     truth_stats total{};
 
-#pragma omp parallel num_threads(threads) default(none) \
+#pragma omp parallel num_threads(threads) default(none)                                                                \
     shared(c, fm, opt, chief0_el, rel0_H, t, batch_size, out, mode, N, M, nb_long, error, total)
     {
         truth_stats mine{};
@@ -639,26 +660,14 @@ void truth_propagate_parallel(const constants& c, const force_model& fm, const t
                     out.status[i0 + i] = part.status[i];
                     out.t_stop[i0 + i] = part.t_stop[i];
                 }
-                mine.steps += part.stats.steps;
-                mine.rhs_evals += part.stats.rhs_evals;
-                mine.err_fails += part.stats.err_fails;
-                mine.restarts += part.stats.restarts;
-                mine.systems += part.stats.systems;
-                mine.lane_steps += part.stats.lane_steps;
+                mine += part.stats;
             } catch (...) {
 #pragma omp critical(relmc_truth_error)
                 if (!error) error = std::current_exception();
             }
         }
 #pragma omp critical(relmc_truth_stats)
-        {
-            total.steps += mine.steps;
-            total.rhs_evals += mine.rhs_evals;
-            total.err_fails += mine.err_fails;
-            total.restarts += mine.restarts;
-            total.systems += mine.systems;
-            total.lane_steps += mine.lane_steps;
-        }
+        total += mine;
     }
     if (error) std::rethrow_exception(error);
     out.stats = total;

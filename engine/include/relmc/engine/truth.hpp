@@ -17,10 +17,10 @@
 //
 // Error control. The tolerances are per lane and scaled to each lane's own magnitudes (CVodeWFtolerances):
 // chief position and velocity components are weighted by 1 / (rtol_chief |r_C| + atol_pos) and
-// 1 / (rtol_chief |v_C| + atol_vel); relative components by 1 / (rtol |rho| + atol_pos) and 1 / (rtol (|rho_dot| + n_C |rho|) + atol_vel)
-// with n_C = |v_C| / |r_C|, so the relative state is controlled relative to the separation, not to the orbit
-// radius. The N_Vector's WRMS norm is replaced by the maximum over lanes of each lane's own WRMS norm (over its 12
-// components), so CVODE's error test, step and order selection and nonlinear convergence test require every lane
+// 1 / (rtol_chief |v_C| + atol_vel); relative components by 1 / (rtol |rho| + atol_pos) and 1 / (rtol (|rho_dot| + n_C
+// |rho|) + atol_vel) with n_C = |v_C| / |r_C|, so the relative state is controlled relative to the separation, not to
+// the orbit radius. The N_Vector's WRMS norm is replaced by the maximum over lanes of each lane's own WRMS norm (over
+// its 12 components), so CVODE's error test, step and order selection and nonlinear convergence test require every lane
 // to meet the test it would meet alone: a sample's result does not degrade with the batch it is integrated in (a
 // plain WRMS norm over 12 B components would dilute one lane's error by the others; scaling the weights by sqrt(B)
 // instead would push the effective tolerance below rounding for large B).
@@ -78,8 +78,8 @@ enum class truth_status : std::uint8_t {
 struct truth_tolerances {
     double rtol = 1e-13;       //!< [-] relative tolerance on each lane's |rho| and |rho_dot| + n_C |rho|
     double rtol_chief = 1e-15; //!< [-] relative tolerance on each lane's |r_C| and |v_C|
-    double atol_pos = 1e-30; //!< [m] floor of the position scales (only keeps the weights finite for rho = 0)
-    double atol_vel = 1e-33; //!< [m/s] floor of the velocity scales
+    double atol_pos = 1e-30;   //!< [m] floor of the position scales (only keeps the weights finite for rho = 0)
+    double atol_vel = 1e-33;   //!< [m/s] floor of the velocity scales
 };
 
 struct truth_options {
@@ -97,26 +97,37 @@ enum class truth_mode {
 
 // Integrator work of one call, summed over the systems it integrated.
 struct truth_stats {
-    long steps = 0;        //!< [-] CVODE steps
-    long rhs_evals = 0;    //!< [-] right-hand-side calls (each over all lanes of its system)
-    long err_fails = 0;    //!< [-] local error test failures
-    long restarts = 0;     //!< [-] CVodeReInit calls after impacts
-    long systems = 0;      //!< [-] systems integrated (1 per batch, n per per-sample call, + re-runs)
-    long lane_steps = 0;   //!< [-] sum over systems of steps x lanes
+    long steps = 0;      //!< [-] CVODE steps
+    long rhs_evals = 0;  //!< [-] right-hand-side calls (each over all lanes of its system)
+    long err_fails = 0;  //!< [-] local error test failures
+    long restarts = 0;   //!< [-] CVodeReInit calls after impacts
+    long systems = 0;    //!< [-] systems integrated (1 per batch, n per per-sample call, + re-runs)
+    long lane_steps = 0; //!< [-] sum over systems of steps x lanes
+
+    truth_stats& operator+=(const truth_stats& o) noexcept
+    {
+        steps += o.steps;
+        rhs_evals += o.rhs_evals;
+        err_fails += o.err_fails;
+        restarts += o.restarts;
+        systems += o.systems;
+        lane_steps += o.lane_steps;
+        return *this;
+    }
 };
 
 // Results of n samples on a grid of m output times. Each trajectory array holds m blocks of 6 x n
 // structure-of-arrays: component j of lane i at output k sits at 6 n k + j n + i (see block()).
 struct truth_batch_result {
-    std::size_t n = 0; //!< [-] samples (lanes)
-    std::size_t m = 0; //!< [-] output times
-    std::vector<double> t;       //!< [s] output times, m values
-    std::vector<double> rel_H;   //!< [m, m/s] r_DC_H and its rotating-frame rate, LVLH of the chief at t
-    std::vector<double> rel_w_H; //!< [m, m/s] r_DC_H and the inertial difference v_D - v_C on H axes
-    std::vector<double> chief_N; //!< [m, m/s] chief inertial state
-    std::vector<double> rel_N;   //!< [m, m/s] deputy minus chief inertial state on N axes (deputy = chief + rel)
+    std::size_t n = 0;                //!< [-] samples (lanes)
+    std::size_t m = 0;                //!< [-] output times
+    std::vector<double> t;            //!< [s] output times, m values
+    std::vector<double> rel_H;        //!< [m, m/s] r_DC_H and its rotating-frame rate, LVLH of the chief at t
+    std::vector<double> rel_w_H;      //!< [m, m/s] r_DC_H and the inertial difference v_D - v_C on H axes
+    std::vector<double> chief_N;      //!< [m, m/s] chief inertial state
+    std::vector<double> rel_N;        //!< [m, m/s] deputy minus chief inertial state on N axes (deputy = chief + rel)
     std::vector<truth_status> status; //!< [-] per lane
-    std::vector<double> t_stop;  //!< [s] per lane: last output time if ok, impact or failure time otherwise
+    std::vector<double> t_stop;       //!< [s] per lane: last output time if ok, impact or failure time otherwise
     truth_stats stats{};
 
     // Resize for n lanes and m times (values unspecified until a propagator call fills them).
@@ -142,7 +153,7 @@ void truth_initial_states(const constants& c, soa_cview chief0_el, soa_cview rel
 // Per-thread propagator: one SUNContext and a small cache of CVODE instances (one per system size; a size
 // change re-creates, same size re-initializes with CVodeReInit). Not thread-safe: one object per thread.
 class truth_propagator {
-public:
+  public:
     truth_propagator(const constants& c, const force_model& fm, const truth_options& opt = {});
     ~truth_propagator();
     truth_propagator(truth_propagator&&) noexcept;
@@ -162,7 +173,7 @@ public:
     [[nodiscard]] const force_model& forces() const noexcept;
     [[nodiscard]] const truth_options& options() const noexcept;
 
-private:
+  private:
     struct impl;
     std::unique_ptr<impl> impl_;
 };
@@ -188,9 +199,8 @@ struct truth_trajectory {
 // truth_propagator::propagate; out holds all N lanes in input order; out.stats sums every thread's work.
 // n_threads <= 0 uses the OpenMP default. Results do not depend on the thread count; they depend on batch_size
 // and mode only within the tolerances (lane-conservative error control, header comment).
-void truth_propagate_parallel(const constants& c, const force_model& fm, const truth_options& opt,
-                              soa_cview chief0_el, soa_cview rel0_H, std::span<const double> t,
-                              std::size_t batch_size, int n_threads, truth_batch_result& out,
-                              truth_mode mode = truth_mode::batch);
+void truth_propagate_parallel(const constants& c, const force_model& fm, const truth_options& opt, soa_cview chief0_el,
+                              soa_cview rel0_H, std::span<const double> t, std::size_t batch_size, int n_threads,
+                              truth_batch_result& out, truth_mode mode = truth_mode::batch);
 
 } // namespace relmc
