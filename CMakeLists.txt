@@ -50,6 +50,8 @@ target_link_libraries(relmc_kernels PUBLIC Eigen3::Eigen)
 file(GLOB RELMC_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/src/*.cpp)
 add_library(relmc_engine STATIC ${RELMC_ENGINE_SOURCES})
 add_library(relmc::engine ALIAS relmc_engine)
+# sqrt without errno lets the truth's per-lane loops (error weights) vectorize; nothing in relmc reads errno.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/engine/src/truth.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_include_directories(relmc_engine PUBLIC ${CMAKE_SOURCE_DIR}/engine/include ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(relmc_engine PUBLIC RELMC_VERSION="${PROJECT_VERSION}"
                                                RELMC_GIT_COMMIT="${RELMC_GIT_COMMIT}")

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <limits>
@@ -179,6 +180,26 @@ int fast_linear_combination(int nvec, sunrealtype* c, N_Vector* X, N_Vector z)
     return 0;
 }
 
+// CVODE makes its work vectors by cloning y. The serial N_Vector's clone uses malloc (16-byte alignment); this one
+// aligns the data to 64 bytes, a cache line and one AVX-512 register, so that the component blocks of the
+// structure-of-arrays state start on cache lines and the loops above do no split loads. N_VDestroy_Serial frees
+// the data with free(), which is valid for aligned_alloc memory.
+N_Vector aligned_clone(N_Vector w)
+{
+    N_Vector v = N_VCloneEmpty_Serial(w);
+    if (v == nullptr) return nullptr;
+    const std::size_t n = length_of(w);
+    const std::size_t bytes = ((n * sizeof(double) + 63) / 64) * 64;
+    auto* data = static_cast<double*>(std::aligned_alloc(64, bytes == 0 ? 64 : bytes));
+    if (data == nullptr) {
+        N_VDestroy_Serial(v);
+        return nullptr;
+    }
+    NV_OWN_DATA_S(v) = SUNTRUE;
+    NV_DATA_S(v) = data;
+    return v;
+}
+
 using arr = Eigen::Map<Eigen::ArrayXd>;
 using carr = Eigen::Map<const Eigen::ArrayXd>;
 
@@ -205,6 +226,7 @@ struct truth_propagator::impl {
     };
     std::vector<std::unique_ptr<solver>> cache; // most recently used last
     std::vector<double> ewt_scratch;            // per-lane norms in the weight function
+    std::vector<double> ewt_weights;            // per-lane weights in the weight function
 
     impl(const constants& c_, const force_model& fm_, const truth_options& o) : c(c_), fm(fm_), opt(o)
     {
@@ -237,30 +259,30 @@ struct truth_propagator::impl {
     {
         auto* P = static_cast<impl*>(ud);
         const std::size_t n = P->nb;
-        const double* Y = N_VGetArrayPointer(y);
-        double* W = N_VGetArrayPointer(w);
+        const double* __restrict Y = N_VGetArrayPointer(y);
+        double* __restrict W = N_VGetArrayPointer(w);
         const truth_tolerances& tol = P->opt.tol;
         P->ewt_scratch.resize(4 * n);
-        double* S = P->ewt_scratch.data();
+        double* __restrict S = P->ewt_scratch.data();
         // Plain loops: every lane takes the same operations whatever the buffers' alignment.
         for (std::size_t v = 0; v < 4; ++v) {
             const double* x = Y + 3 * v * n;
             for (std::size_t i = 0; i < n; ++i)
                 S[v * n + i] = std::sqrt(x[i] * x[i] + x[n + i] * x[n + i] + x[2 * n + i] * x[2 * n + i]);
         }
+        // Four weights per lane (chief position, chief velocity, relative position, relative velocity), each in its
+        // own row of the scratch, then copied to the lane's three components: loops the compiler vectorizes.
+        P->ewt_weights.resize(4 * n);
+        double* __restrict V = P->ewt_weights.data();
         for (std::size_t i = 0; i < n; ++i) {
             const double rc = S[i], vc = S[n + i], rh = S[2 * n + i], vh = S[3 * n + i];
-            const double wr = 1.0 / (tol.rtol_chief * rc + tol.atol_pos);
-            const double wv = 1.0 / (tol.rtol_chief * vc + tol.atol_vel);
-            const double wrh = 1.0 / (tol.rtol * rh + tol.atol_pos);
-            const double wvh = 1.0 / (tol.rtol * (vh + vc / rc * rh) + tol.atol_vel);
-            for (std::size_t j = 0; j < 3; ++j) {
-                W[j * n + i] = wr;
-                W[(j + 3) * n + i] = wv;
-                W[(j + 6) * n + i] = wrh;
-                W[(j + 9) * n + i] = wvh;
-            }
+            V[i] = 1.0 / (tol.rtol_chief * rc + tol.atol_pos);
+            V[n + i] = 1.0 / (tol.rtol_chief * vc + tol.atol_vel);
+            V[2 * n + i] = 1.0 / (tol.rtol * rh + tol.atol_pos);
+            V[3 * n + i] = 1.0 / (tol.rtol * (vh + vc / rc * rh) + tol.atol_vel);
         }
+        for (std::size_t v = 0; v < 4; ++v)
+            for (std::size_t j = 0; j < 3; ++j) std::copy(V + v * n, V + (v + 1) * n, W + (3 * v + j) * n);
         return 0;
     }
 
@@ -296,7 +318,12 @@ struct truth_propagator::impl {
         if (cache.size() >= max_cached) cache.erase(cache.begin());
         auto s = std::make_unique<solver>();
         s->n = n;
-        s->y.reset(N_VNew_Serial(static_cast<sunindextype>(nvar * n), ctx.get()));
+        {
+            // y itself through the aligned clone of an empty template of the right length.
+            nvector_ptr tmpl(N_VNewEmpty_Serial(static_cast<sunindextype>(nvar * n), ctx.get()));
+            if (!tmpl) throw std::runtime_error("N_VNewEmpty_Serial failed");
+            s->y.reset(aligned_clone(tmpl.get()));
+        }
         if (!s->y) throw std::runtime_error("N_VNew_Serial failed");
         N_VConst(0.0, s->y.get());
         check(N_VEnableFusedOps_Serial(s->y.get(), SUNTRUE), "N_VEnableFusedOps_Serial");
@@ -308,6 +335,7 @@ struct truth_propagator::impl {
         s->y->ops->nvlinearsum = &fast_linear_sum;
         s->y->ops->nvscale = &fast_scale;
         s->y->ops->nvconst = &fast_const;
+        s->y->ops->nvclone = &aligned_clone;
         s->y->ops->nvscaleaddmulti = &fast_scale_add_multi;
         s->y->ops->nvlinearcombination = &fast_linear_combination;
         s->mem.reset(CVodeCreate(CV_ADAMS, ctx.get()));
