@@ -8,13 +8,18 @@
 // (the SPEC asks 1e-9), and batch lanes within 6e-11 of the per-sample path. Both paths run the same tolerances,
 // so the ratio is at equal accuracy.
 //
-// Counters: sample_orbits/s (wall clock), steps per orbit of one system, lanes per system.
+// Counters: sample_orbits/s (wall clock), steps per orbit of one system, lanes per system, and max_rel_err: the
+// largest position error over all samples and output times, relative to the separation, against a reference run of
+// the same cloud at tolerances 100 times tighter (rtol 1e-15, rtol_chief 3e-16, near the rounding
+// limit), measured once per benchmark outside the timed loop, so that each rate is reported with the accuracy it
+// was obtained at.
 #include "relmc/engine/truth.hpp"
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/elements.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -52,6 +57,31 @@ cloud make_cloud(std::size_t n)
     return c;
 }
 
+// Largest |rho - rho_ref| / |rho_ref| over samples and output times.
+double max_relative_error(const truth_batch_result& x, const truth_batch_result& ref)
+{
+    double worst = 0.0;
+    for (std::size_t k = 1; k < ref.m; ++k)
+        for (std::size_t i = 0; i < ref.n; ++i) {
+            const state6 a = ref.lane(ref.rel_N, k, i), b = x.lane(x.rel_N, k, i);
+            worst = std::max(worst, (a - b).head<3>().norm() / a.head<3>().norm());
+        }
+    return worst;
+}
+
+const truth_batch_result& reference_run(const cloud& c)
+{
+    static truth_batch_result ref;
+    if (ref.n != c.n) {
+        truth_options tight{};
+        tight.tol.rtol = 1e-15;
+        tight.tol.rtol_chief = 3e-16;
+        truth_propagate_parallel(egm2008, {true, true, false, {}}, tight, {c.el, c.n}, {c.rel, c.n}, c.t, 64, 0,
+                                 ref, truth_mode::batch);
+    }
+    return ref;
+}
+
 // args: batch size, threads, mode (0 batch, 1 per-sample), samples
 void bm_truth(benchmark::State& state)
 {
@@ -79,6 +109,7 @@ void bm_truth(benchmark::State& state)
     state.counters["lanes/system"] = static_cast<double>(n) * static_cast<double>(state.iterations()) /
                                      static_cast<double>(systems);
     state.counters["threads"] = threads;
+    state.counters["max_rel_err"] = max_relative_error(out, reference_run(c));
 }
 
 } // namespace
