@@ -12,3 +12,15 @@ foreach(src ${RELMC_BENCH_SOURCES})
     set_tests_properties(smoke_${name} PROPERTIES LABELS bench_smoke)
   endif()
 endforeach()
+
+# bench_study finds studies/default.toml in the source tree; its smoke run uses a tiny study instead.
+target_compile_definitions(bench_study PRIVATE RELMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(RELMC_BUILD_TESTS)
+  set_tests_properties(smoke_bench_study PROPERTIES
+    ENVIRONMENT "RELMC_BENCH_STUDY=${CMAKE_CURRENT_SOURCE_DIR}/studies/smoke_study.toml")
+  # The SciPy baseline of bench_truth (bench/baselines/truth_scipy.py) on 2 samples.
+  add_test(NAME smoke_truth_scipy
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/baselines/truth_scipy.py
+                   ${CMAKE_CURRENT_BINARY_DIR}/smoke_truth_scipy.json --samples 2)
+  set_tests_properties(smoke_truth_scipy PROPERTIES LABELS bench_smoke)
+endif()
