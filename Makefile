@@ -27,10 +27,15 @@ run: relmc
 	@mkdir -p results
 	./$(BUILD)/relmc run $(STUDY) --output results/$(notdir $(STUDY:.toml=.h5)) --force
 
-# Google Benchmark programs (bench/), JSON into results/bench/.
+# Benchmarks (SPEC section 7): every Google Benchmark program (bench/) with its JSON in results/bench/, the SciPy
+# truth baseline, the peak RSS of a 1e6-sample study, then docs/benchmarks.md from all of them (~10 min on 2 cores).
 bench: build
 	@mkdir -p results/bench
-	@for b in $(BUILD)/bench/bench_*; do echo "== $$b"; $$b --benchmark_out=results/bench/$$(basename $$b).json --benchmark_out_format=json || exit 1; done
+	@for b in $(BUILD)/bench/bench_*; do [ -f $$b ] && [ -x $$b ] || continue; echo "== $$b"; \
+	  $$b --benchmark_out=results/bench/$$(basename $$b).json --benchmark_out_format=json || exit 1; done
+	/usr/bin/python3 bench/baselines/truth_scipy.py results/bench/truth_scipy.json --relmc $(BUILD)/relmc
+	bash scripts/bench_memory.sh $(BUILD)/relmc
+	/usr/bin/python3 scripts/bench_report.py --results results/bench --output docs/benchmarks.md
 
 # Paper studies and the figures of docs/figures/.
 figures: relmc

@@ -21,7 +21,11 @@ component at the orbit radius's precision).
 Accuracy. Every benchmarked sample is integrated again at rtol = 1e-13 (the reference); the report gives the largest
 relative separation error |rho - rho_ref| / |rho_ref| over samples at the final time and over all output times.
 
-Usage:  truth_scipy.py OUTPUT.json [--samples N] [--rtol R]
+With --relmc PATH, the first few samples are also propagated by `relmc propagate --model truth` (bench_truth's
+tolerances) and compared with the same reference: both integrators are then measured against one yardstick, and the
+yardstick is checked against an independent integrator (CVODE Adams vs DOP853).
+
+Usage:  truth_scipy.py OUTPUT.json [--samples N] [--rtol R] [--relmc build/relmc]
 Writes a JSON with sample_orbits/s (wall clock of the timed integrations only), samples, orbits, tolerances, the
 measured accuracy, machine and versions.
 """
@@ -32,6 +36,7 @@ import json
 import math
 import os
 import platform
+import subprocess
 import sys
 import time
 
@@ -77,7 +82,7 @@ def lvlh_dcm(r, v):
 
 def make_cloud(n):
     """Initial 12-variable states of bench_truth.cpp's make_cloud(n) and its output times."""
-    y0 = []
+    y0, inputs = [], []
     for k in range(n):
         u = k / n
         s1, s2 = math.sin(12.9898 * k), math.cos(78.233 * k)
@@ -91,10 +96,11 @@ def make_cloud(n):
         # rotating-frame rate -> inertial difference on H axes: w_H = v_H + omega x r_H, omega = (0, 0, w)
         winert_H = vrel_H + np.cross([0.0, 0.0, w], rel_H)
         y0.append(np.concatenate([r_C, v_C, dcm_HN.T @ rel_H, dcm_HN.T @ winert_H]))
+        inputs.append(((a, e, inc, raan, argp, f), np.concatenate([rel_H, vrel_H])))
     period = TWO_PI / math.sqrt(MU / A0**3)
     outputs = int(8 * ORBITS)
     t = np.array([ORBITS * period * k / outputs for k in range(outputs + 1)])
-    return y0, t
+    return y0, t, inputs
 
 
 def rhs(_t, y):
@@ -139,13 +145,33 @@ def scales(y0):
     return np.repeat([rc, vc, rho, rhod + n * rho], 3)
 
 
-def integrate(y0, t, rtol):
-    """One sample: relative positions rho(t) on N axes at the output times (3 x m), and the solver's rhs count."""
+def integrate(y0, t, rtol, full=False):
+    """One sample: relative positions rho(t) on N axes at the output times (3 x m), and the solver's rhs count
+    (with full: the whole 12 x m state instead of rho)."""
     atol = rtol * scales(y0)
     sol = solve_ivp(rhs, (t[0], t[-1]), y0, method="DOP853", t_eval=t, rtol=rtol, atol=atol)
     if not sol.success:
         raise RuntimeError(f"solve_ivp failed: {sol.message}")
-    return sol.y[6:9], sol.nfev
+    return (sol.y if full else sol.y[6:9]), sol.nfev
+
+
+def relmc_check(relmc, inputs, t, ref_rtol, y0s):
+    """relmc's own truth (`relmc propagate --model truth`, bench_truth's tolerances rtol 1e-13, rtol_chief 1e-15)
+    for the given samples against this script's reference: max relative separation error at the final time."""
+    worst = 0.0
+    for (el, rel), y0 in zip(inputs, y0s):
+        a, e, inc, raan, argp, f = el
+        chief = f"a_m={a!r},e={e!r},i_deg={inc / DEG!r},raan_deg={raan / DEG!r},argp_deg={argp / DEG!r},f_deg={f / DEG!r}"
+        deputy = ",".join(f"{k}={v!r}" for k, v in zip(["x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"], rel))
+        cmd = [relmc, "propagate", "--model", "truth", "--forces", "two_body,j2", "--rtol", "1e-13", "--chief", chief,
+               "--deputy", deputy, "--t_s", f"0,{t[-1]!r}", "--json"]
+        out = json.loads(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout)
+        rho_H = np.array(out["states"][-1]["position_m"])
+        ref = integrate(y0, t, ref_rtol, full=True)[0][:, -1]
+        dcm_HN, _ = lvlh_dcm(ref[0:3], ref[3:6])
+        ref_H = dcm_HN @ ref[6:9]
+        worst = max(worst, float(np.linalg.norm(rho_H - ref_H) / np.linalg.norm(ref_H)))
+    return worst
 
 
 def machine():
@@ -167,9 +193,11 @@ def main():
     ap.add_argument("--samples", type=int, default=48, help="Monte Carlo samples (make_cloud(n))")
     ap.add_argument("--rtol", type=float, default=3e-12, help="DOP853 relative tolerance (atol scaled, see doc)")
     ap.add_argument("--ref-rtol", type=float, default=1e-13, help="tolerance of the accuracy reference")
+    ap.add_argument("--relmc", help="relmc executable: also measure relmc's truth against the reference")
+    ap.add_argument("--relmc-samples", type=int, default=4, help="samples of the relmc check (the first ones)")
     args = ap.parse_args()
 
-    y0s, t = make_cloud(args.samples)
+    y0s, t, inputs = make_cloud(args.samples)
     start = time.perf_counter()
     runs = [integrate(y0, t, args.rtol) for y0 in y0s]
     seconds = time.perf_counter() - start
@@ -181,6 +209,8 @@ def main():
         err_final = max(err_final, float(e[-1]))
         err_all = max(err_all, float(e.max()))
     nfev = sum(r[1] for r in runs)
+    k = min(args.relmc_samples, args.samples)
+    relmc_err = relmc_check(args.relmc, inputs[:k], t, args.ref_rtol, y0s[:k]) if args.relmc else None
     result = {
         "name": "truth_scipy_dop853",
         "problem": "bench_truth.cpp make_cloud: LEO two-body + J2 (egm2008), Encke 12-variable state, "
@@ -197,6 +227,8 @@ def main():
         "reference_rtol": args.ref_rtol,
         "max_rel_sep_error_final": err_final,
         "max_rel_sep_error_all_outputs": err_all,
+        "relmc_truth_max_rel_sep_error_final": relmc_err,
+        "relmc_truth_check_samples": k if args.relmc else 0,
         "threads": 1,
         "machine": machine(),
         "python": platform.python_version(),
@@ -211,6 +243,8 @@ def main():
         f"{result['sample_orbits/s']:.3g} sample-orbits/s; rtol {args.rtol:g}; max rel. separation error "
         f"{err_final:.2e} (final), {err_all:.2e} (all outputs) vs rtol {args.ref_rtol:g}"
     )
+    if relmc_err is not None:
+        print(f"truth_scipy: relmc truth (rtol 1e-13) vs the same reference, {k} samples: {relmc_err:.2e}")
     return 0
 
 

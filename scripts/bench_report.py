@@ -1,0 +1,355 @@
+#!/usr/bin/python3
+"""Write docs/benchmarks.md from the benchmark results in results/bench/ (runs nothing itself).
+
+Reads the Google Benchmark JSON files bench_analytic.json, bench_truth.json, bench_elements.json, bench_study.json,
+the SciPy baseline truth_scipy.json (bench/baselines/truth_scipy.py) and memory.json (scripts/bench_memory.sh), and
+writes one table with every row of SPEC section 7: the figure measured, its target, met or not, and its baseline
+ratio; then every benchmark as measured. A figure whose benchmark is missing is reported as "not measured".
+
+Usage: bench_report.py [--results results/bench] [--output docs/benchmarks.md]
+
+Benchmark names are mapped to SPEC rows by the table PATTERNS below (one regular expression per benchmark family,
+with named groups for the fields the rows select on): adapt it there when a benchmark is renamed.
+"""
+
+import argparse
+import datetime
+import json
+import os
+import re
+import subprocess
+import sys
+
+# ---------------------------------------------------------------------------------------------------------------------
+# Mapping from benchmark names to SPEC section 7 rows. Edit here when a benchmark is renamed.
+#   family: (result file stem, full-match regex on the benchmark name without Google Benchmark's suffixes
+#            /real_time, /iterations:N, ..., counter holding the figure)
+# Named groups: model (analytic kernel), path ("scalar" | "batch"), batch (batch size), threads (OpenMP threads),
+# mode (truth: "0" batch, "1" per-sample), samples.
+PATTERNS = {
+    "analytic": (
+        "bench_analytic",
+        r"bm_(?P<model>[a-z0-9_]+)/(?P<path>scalar|batch)/(?P<batch>\d+)/(?P<threads>\d+)",
+        "evals/s",
+    ),
+    "truth": (
+        "bench_truth",
+        r"bm_truth/(?P<batch>\d+)/(?P<threads>\d+)/(?P<mode>[01])/(?P<samples>\d+)",
+        "sample_orbits/s",
+    ),
+    "study": ("bench_study", r"bm_study_default/(?P<threads>\d+)", "seconds"),
+}
+TRUTH_MODES = {"batch": "0", "per_sample": "1"}
+# SPEC section 7 targets.
+ANALYTIC_BATCH = "4096"  # initial conditions per batch of the SPEC row (x 256 times)
+ANALYTIC_TARGETS = [  # (model in the benchmark name, label, evals/s on 2 threads)
+    ("cw", "CW", 1e9),
+    ("yamanaka_ankersen", "Yamanaka-Ankersen", 3e8),
+    ("lawden_periodic", "Lawden periodic", 3e8),
+    ("zhang_exact", "zhang_exact", 5e7),
+]
+BATCH_VS_SCALAR_TARGET = 4.0  # per core (1 thread)
+TRUTH_TARGET = 1e5  # sample-orbits/s on 2 threads
+TRUTH_VS_PER_SAMPLE_TARGET = 20.0
+TRUTH_ACCURACY = 1e-9  # relative accuracy on the separation
+SCALING_TARGET = 1.85  # 2 threads / 1 thread
+MEMORY_TARGET_MB = 500.0  # peak RSS, 1e6 samples without trajectories
+MEMORY_SAMPLES = 1_000_000
+STUDY_TARGET_S = 10.0  # default study end to end on 2 cores
+# ---------------------------------------------------------------------------------------------------------------------
+
+SUFFIX = re.compile(r"(/(real_time|process_time|manual_time|iterations:\d+|min_time:[0-9.e+-]+s?|repeats:\d+))+$")
+
+
+def load_json(path):
+    try:
+        with open(path) as fh:
+            return json.load(fh)
+    except (OSError, ValueError):
+        return None
+
+
+class bench_file:
+    """One Google Benchmark JSON file: its context and its runs by name (median aggregate if repeated)."""
+
+    def __init__(self, path):
+        self.path = path
+        data = load_json(path)
+        self.ok = data is not None
+        self.context = data.get("context", {}) if data else {}
+        self.runs = {}
+        for b in data.get("benchmarks", []) if data else []:
+            name = SUFFIX.sub("", b.get("run_name", b["name"]))
+            if b.get("run_type") == "aggregate":
+                if b.get("aggregate_name") == "median":
+                    self.runs[name] = b
+            elif name not in self.runs or self.runs[name].get("run_type") != "aggregate":
+                self.runs[name] = b
+
+    def match(self, regex, counter, **fields):
+        """Runs whose name matches regex with the given group values: list of (name, value of counter, groups)."""
+        out = []
+        for name, b in self.runs.items():
+            m = re.fullmatch(regex, name)
+            if not m or b.get("error_occurred"):
+                continue
+            g = m.groupdict()
+            if any(g.get(k) != str(v) for k, v in fields.items()):
+                continue
+            if counter in b:
+                out.append((name, float(b[counter]), g))
+        return out
+
+
+def family(files, key, **fields):
+    stem, regex, counter = PATTERNS[key]
+    f = files.get(stem)
+    return f.match(regex, counter, **fields) if f and f.ok else []
+
+
+def best(rows):
+    """The row with the highest value, or None."""
+    return max(rows, key=lambda r: r[1]) if rows else None
+
+
+def fmt_rate(v, unit):
+    return f"{v:.3g} {unit}"
+
+
+def verdict(ok):
+    return "**met**" if ok else "**not met**"
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return "unknown"
+
+
+def git_commit(src):
+    try:
+        rev = subprocess.run(["git", "-C", src, "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                             check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", src, "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, check=True).stdout.strip()
+        return rev + (" (with uncommitted changes)" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+NOT_MEASURED = "not measured"
+
+
+def spec_rows(files, scipy, memory):
+    """Rows of the SPEC table: (what, measured, target, met, baseline ratio)."""
+    rows = []
+
+    # --- analytic kernels, batch of 4096 x 256, 2 threads; batch vs scalar per core; thread scaling
+    for model, label, target in ANALYTIC_TARGETS:
+        b2 = best(family(files, "analytic", model=model, path="batch", batch=ANALYTIC_BATCH, threads=2))
+        s2 = best(family(files, "analytic", model=model, path="scalar", threads=2))
+        what = f"analytic {label}, batch {ANALYTIC_BATCH} x 256 times, 2 threads"
+        if b2 is None:
+            rows.append((what, NOT_MEASURED, f">= {target:.0e} evals/s", "-", "-"))
+        else:
+            ratio = f"{b2[1] / s2[1]:.1f}x the scalar path (2 threads)" if s2 else "scalar path not measured"
+            rows.append((what, fmt_rate(b2[1], "evals/s"), f">= {target:.0e} evals/s", verdict(b2[1] >= target),
+                         ratio))
+    for model, label, _ in ANALYTIC_TARGETS:
+        b1 = best(family(files, "analytic", model=model, path="batch", batch=ANALYTIC_BATCH, threads=1))
+        s1 = best(family(files, "analytic", model=model, path="scalar", threads=1))
+        what = f"analytic {label}: batch vs scalar path, 1 thread (per core)"
+        if b1 is None or s1 is None:
+            rows.append((what, NOT_MEASURED, f">= {BATCH_VS_SCALAR_TARGET:g}x", "-", "-"))
+        else:
+            r = b1[1] / s1[1]
+            rows.append((what, f"{r:.1f}x", f">= {BATCH_VS_SCALAR_TARGET:g}x", verdict(r >= BATCH_VS_SCALAR_TARGET),
+                         f"{fmt_rate(b1[1], 'evals/s')} vs {fmt_rate(s1[1], 'evals/s')}"))
+
+    # --- truth
+    tb2 = best(family(files, "truth", mode=TRUTH_MODES["batch"], threads=2))
+    tp2 = best(family(files, "truth", mode=TRUTH_MODES["per_sample"], threads=2))
+    tb1 = best(family(files, "truth", mode=TRUTH_MODES["batch"], threads=1))
+    tp1 = best(family(files, "truth", mode=TRUTH_MODES["per_sample"], threads=1))
+    sp = scipy.get("sample_orbits/s") if scipy else None
+    what = "truth, two-body + J2, LEO, 1e-9 on the separation, 2 threads"
+    if tb2 is None:
+        rows.append((what, NOT_MEASURED, f">= {TRUTH_TARGET:.0e} sample-orbits/s", "-", "-"))
+    else:
+        ratios = []
+        ratios.append(f"{tb2[1] / tp2[1]:.1f}x per-sample CVODE (2 threads)" if tp2 else "per-sample not measured")
+        if sp:
+            ratios.append(f"{tb2[1] / sp:.0f}x SciPy DOP853 (1 core)")
+            if tb1:
+                ratios.append(f"{tb1[1] / sp:.0f}x SciPy per core")
+        else:
+            ratios.append("SciPy not measured")
+        rows.append((what, f"{fmt_rate(tb2[1], 'sample-orbits/s')} (batch {tb2[2].get('batch')})",
+                     f">= {TRUTH_TARGET:.0e} sample-orbits/s", verdict(tb2[1] >= TRUTH_TARGET), "; ".join(ratios)))
+    what = "truth: batch vs per-sample CVODE path at equal accuracy"
+    pairs = []
+    for threads, b, p in ((1, tb1, tp1), (2, tb2, tp2)):
+        if b and p:
+            pairs.append((threads, b[1] / p[1]))
+    if not pairs:
+        rows.append((what, NOT_MEASURED, f">= {TRUTH_VS_PER_SAMPLE_TARGET:g}x", "-", "-"))
+    else:
+        r = dict(pairs).get(2, pairs[-1][1])
+        rows.append((what, ", ".join(f"{v:.1f}x ({t} thr.)" for t, v in pairs), f">= {TRUTH_VS_PER_SAMPLE_TARGET:g}x",
+                     verdict(r >= TRUTH_VS_PER_SAMPLE_TARGET),
+                     f"per-sample {fmt_rate(tp2[1], 'sample-orbits/s')} (2 threads)" if tp2 else "-"))
+    what = "truth baseline: SciPy solve_ivp DOP853, same problem, 1 core"
+    if not scipy:
+        rows.append((what, NOT_MEASURED, f"accuracy <= {TRUTH_ACCURACY:.0e}", "-", "-"))
+    else:
+        err = scipy["max_rel_sep_error_final"]
+        rows.append((what, f"{fmt_rate(sp, 'sample-orbits/s')}, max rel. separation error {err:.1e}",
+                     f"accuracy <= {TRUTH_ACCURACY:.0e}", verdict(err <= TRUTH_ACCURACY),
+                     f"rtol {scipy['rtol']:g}, {scipy['samples']} samples"))
+
+    # --- thread scaling: every hot path measured at 1 and 2 threads with otherwise identical arguments
+    for key, label, unit in (("analytic", "analytic", "evals/s"), ("truth", "truth", "sample-orbits/s")):
+        by_rest = {}
+        for name, v, g in family(files, key):
+            rest = tuple(sorted((k, x) for k, x in g.items() if k != "threads"))
+            by_rest.setdefault(rest, {})[g["threads"]] = (name, v)
+        for rest, th in sorted(by_rest.items()):
+            if "1" in th and "2" in th:
+                r = th["2"][1] / th["1"][1]
+                g = dict(rest)
+                if key == "truth":
+                    mode = "per-sample" if g.get("mode") == TRUTH_MODES["per_sample"] else "batch"
+                    desc = f"{mode}, batch size {g.get('batch')}, {g.get('samples')} samples"
+                else:
+                    desc = f"{g.get('model')} {g.get('path')} {g.get('batch')}"
+                rows.append((f"thread scaling: {label} {desc}", f"{r:.2f}x", f">= {SCALING_TARGET:g}x",
+                             verdict(r >= SCALING_TARGET),
+                             f"{fmt_rate(th['2'][1], unit)} vs {fmt_rate(th['1'][1], unit)}"))
+    st = {g["threads"]: v for _, v, g in family(files, "study")}
+    if "1" in st and "2" in st:
+        r = st["1"] / st["2"]
+        rows.append(("thread scaling: default study end to end", f"{r:.2f}x", f">= {SCALING_TARGET:g}x",
+                     verdict(r >= SCALING_TARGET), f"{st['2']:.2f} s vs {st['1']:.2f} s"))
+    if not any(r[0].startswith("thread scaling") for r in rows):
+        rows.append(("thread scaling", NOT_MEASURED, f">= {SCALING_TARGET:g}x", "-", "-"))
+
+    # --- memory
+    what = f"memory: {MEMORY_SAMPLES:.0e} samples without trajectories, peak RSS"
+    if not memory:
+        rows.append((what, NOT_MEASURED, f"< {MEMORY_TARGET_MB:g} MB", "-", "-"))
+    else:
+        mb = memory["peak_rss_kB"] / 1024.0
+        full = int(memory["samples"]) >= MEMORY_SAMPLES
+        what = f"memory: {int(memory['samples']):.0e} samples without trajectories, peak RSS"
+        rows.append((what, f"{mb:.0f} MB ({memory['threads']} threads, {memory['seconds']:.0f} s)",
+                     f"< {MEMORY_TARGET_MB:g} MB", verdict(full and mb < MEMORY_TARGET_MB) if full else
+                     f"{verdict(mb < MEMORY_TARGET_MB)} at {int(memory['samples']):.0e} only",
+                     f"{memory['peak_rss_kB'] * 1024.0 / int(memory['samples']):.0f} B per sample"))
+
+    # --- default study end to end
+    what = "default study end to end, 2 threads"
+    if "2" not in st:
+        rows.append((what, NOT_MEASURED, f"< {STUDY_TARGET_S:g} s", "-", "-"))
+    else:
+        sps = best(files["bench_study"].match(PATTERNS["study"][1], "samples/s", threads=2))
+        rate = f", {fmt_rate(sps[1], 'samples/s')}" if sps else ""
+        rows.append((what, f"{st['2']:.2f} s{rate}", f"< {STUDY_TARGET_S:g} s", verdict(st["2"] < STUDY_TARGET_S),
+                     f"{st['1'] / st['2']:.2f}x 1 thread ({st['1']:.2f} s)" if "1" in st else "-"))
+    return rows
+
+
+def all_runs_table(files):
+    lines = ["| file | benchmark | real time | counters |", "|---|---|---|---|"]
+    skip = {"name", "run_name", "run_type", "repetitions", "repetition_index", "threads", "iterations", "real_time",
+            "cpu_time", "time_unit", "family_index", "per_family_instance_index", "aggregate_name", "aggregate_unit",
+            "label", "error_occurred", "error_message"}
+    for stem, f in files.items():
+        if not f.ok:
+            lines.append(f"| {stem} | {NOT_MEASURED} | | |")
+            continue
+        for name, b in f.runs.items():
+            counters = ", ".join(f"{k} {v:.4g}" for k, v in b.items() if k not in skip and isinstance(v, (int, float)))
+            err = f" (error: {b.get('error_message')})" if b.get("error_occurred") else ""
+            lines.append(f"| {stem} | `{name}`{err} | {b.get('real_time', float('nan')):.4g} {b.get('time_unit', '')} "
+                         f"| {counters} |")
+    return lines
+
+
+def main():
+    src = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--results", default=os.path.join(src, "results", "bench"))
+    ap.add_argument("--output", default=os.path.join(src, "docs", "benchmarks.md"))
+    args = ap.parse_args()
+
+    stems = ["bench_analytic", "bench_truth", "bench_elements", "bench_study"]
+    files = {s: bench_file(os.path.join(args.results, s + ".json")) for s in stems}
+    scipy = load_json(os.path.join(args.results, "truth_scipy.json"))
+    memory = load_json(os.path.join(args.results, "memory.json"))
+
+    ctx = next((f.context for f in files.values() if f.ok), {})
+    cores = ctx.get("num_cpus", os.cpu_count())
+    dates = sorted(f.context.get("date", "") for f in files.values() if f.ok)
+    mhz = ctx.get("mhz_per_cpu")
+    lines = [
+        "# Benchmarks",
+        "",
+        "Generated by `scripts/bench_report.py` from the results of `make bench` (results/bench/*.json); do not edit.",
+        "Targets: SPEC section 7. Ratios are measured in the same run on the same machine.",
+        "",
+        f"- machine: {cpu_model()}, {cores} cores" + (f" ({mhz} MHz)" if mhz else "") +
+        (f", host {ctx['host_name']}" if ctx.get("host_name") else ""),
+        f"- benchmark run: {dates[0] if dates else 'unknown'}" + (f" .. {dates[-1]}" if len(dates) > 1 else ""),
+        f"- report written: {datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')}",
+        f"- commit: {git_commit(src)}",
+        f"- build: {ctx.get('library_build_type', 'unknown')} Google Benchmark library; relmc Release (-O3)",
+    ]
+    if scipy:
+        lines.append(f"- SciPy baseline: Python {scipy.get('python')}, SciPy {scipy.get('scipy')}, "
+                     f"NumPy {scipy.get('numpy')}, on {scipy.get('machine', {}).get('cpu_model', 'unknown')}")
+    lines += ["", "## SPEC section 7", "", "| what | measured | target | | baseline ratio |", "|---|---|---|---|---|"]
+    for row in spec_rows(files, scipy, memory):
+        lines.append("| " + " | ".join(row) + " |")
+    lines += [
+        "",
+        "Notes:",
+        "",
+        "- Analytic rows: `evals/s` = (initial condition, time) evaluations per second, errors reduced in cache "
+        "(bench/bench_analytic.cpp). \"Scalar path\" is the one-sample-at-a-time kernel.",
+        "- Truth rows: bench/bench_truth.cpp, LEO two-body + J2 Monte Carlo cloud, 2 orbits, output every 1/8 orbit; "
+        "batch and per-sample CVODE run the same tolerances (equal accuracy). The SciPy baseline "
+        "(bench/baselines/truth_scipy.py) integrates the same cloud in the same 12-variable Encke formulation with "
+        "solve_ivp(DOP853), its tolerance chosen so that its measured error on the separation at the final time, "
+        "against a rtol 1e-13 reference, is within 1e-9.",
+        "- Memory: scripts/bench_memory.sh, `relmc run bench/studies/memory_1e6.toml` under `/usr/bin/time`.",
+        "- Default study: bench/bench_study.cpp, studies/default.toml through run_study with the HDF5 result sink, "
+        "as `relmc run` (parsing excluded).",
+        "",
+    ]
+    if scipy:
+        lines += [
+            "## SciPy baseline",
+            "",
+            f"{scipy['samples']} samples x {scipy['orbits']:g} orbits in {scipy['seconds']:.2f} s: "
+            f"{scipy['sample_orbits/s']:.3g} sample-orbits/s on one core; DOP853 rtol {scipy['rtol']:g}, atol "
+            f"{scipy['atol']}; {scipy['rhs_evals_per_orbit']:.0f} right-hand-side calls per orbit; max relative "
+            f"separation error {scipy['max_rel_sep_error_final']:.2e} at the final time, "
+            f"{scipy['max_rel_sep_error_all_outputs']:.2e} over all outputs (reference: DOP853 at rtol "
+            f"{scipy['reference_rtol']:g}).",
+            "",
+        ]
+    lines += ["## Every benchmark", ""] + all_runs_table(files) + [""]
+    os.makedirs(os.path.dirname(args.output), exist_ok=True)
+    with open(args.output, "w") as fh:
+        fh.write("\n".join(lines))
+    print(f"bench_report: wrote {args.output}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
