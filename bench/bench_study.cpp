@@ -60,8 +60,8 @@ void report(benchmark::State& state, const run_report& rep, int threads)
 {
     if (rep.interrupted || rep.samples_this_run != rep.samples_total) state.SkipWithError("run incomplete");
     state.counters["seconds"] = rep.seconds;
-    state.counters["samples/s"] = benchmark::Counter(static_cast<double>(rep.samples_this_run),
-                                                     benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["samples/s"] =
+        benchmark::Counter(static_cast<double>(rep.samples_this_run), benchmark::Counter::kIsIterationInvariantRate);
     state.counters["samples"] = static_cast<double>(rep.samples_total);
     state.counters["threads"] = threads;
 }

@@ -264,19 +264,20 @@ def spec_rows(files, scipy, memory):
 
 
 def all_runs_table(files):
-    lines = ["| file | benchmark | real time | counters |", "|---|---|---|---|"]
+    lines = ["| file | benchmark | real time | CPU time (main thread) | counters |", "|---|---|---|---|---|"]
     skip = {"name", "run_name", "run_type", "repetitions", "repetition_index", "threads", "iterations", "real_time",
             "cpu_time", "time_unit", "family_index", "per_family_instance_index", "aggregate_name", "aggregate_unit",
             "label", "error_occurred", "error_message"}
     for stem, f in files.items():
         if not f.ok:
-            lines.append(f"| {stem} | {NOT_MEASURED} | | |")
+            lines.append(f"| {stem} | {NOT_MEASURED} | | | |")
             continue
         for name, b in f.runs.items():
             counters = ", ".join(f"{k} {v:.4g}" for k, v in b.items() if k not in skip and isinstance(v, (int, float)))
             err = f" (error: {b.get('error_message')})" if b.get("error_occurred") else ""
-            lines.append(f"| {stem} | `{name}`{err} | {b.get('real_time', float('nan')):.4g} {b.get('time_unit', '')} "
-                         f"| {counters} |")
+            unit = b.get("time_unit", "")
+            lines.append(f"| {stem} | `{name}`{err} | {b.get('real_time', float('nan')):.4g} {unit} "
+                         f"| {b.get('cpu_time', float('nan')):.4g} {unit} | {counters} |")
     return lines
 
 
@@ -305,6 +306,10 @@ def main():
         f"- machine: {cpu_model()}, {cores} cores" + (f" ({mhz} MHz)" if mhz else "") +
         (f", host {ctx['host_name']}" if ctx.get("host_name") else ""),
         f"- benchmark run: {dates[0] if dates else 'unknown'}" + (f" .. {dates[-1]}" if len(dates) > 1 else ""),
+        "- load average when each program started (1, 5, 15 min; 2 cores shared with other work make 2-thread "
+        "figures and ratios unreliable when it exceeds ~2): " +
+        ", ".join(f"{stem} {' / '.join(f'{x:.1f}' for x in f.context.get('load_avg', []))}"
+                  for stem, f in files.items() if f.ok and f.context.get("load_avg")),
         f"- report written: {datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')}",
         f"- commit: {git_commit(src)}",
         f"- build: {ctx.get('library_build_type', 'unknown')} Google Benchmark library; relmc Release (-O3)",
