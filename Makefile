@@ -28,11 +28,14 @@ run: relmc
 	./$(BUILD)/relmc run $(STUDY) --output results/$(notdir $(STUDY:.toml=.h5)) --force
 
 # Benchmarks (SPEC section 7): every Google Benchmark program (bench/) with its JSON in results/bench/, the SciPy
-# truth baseline, the peak RSS of a 1e6-sample study, then docs/benchmarks.md from all of them (~10 min on 2 cores).
-bench: build
+# truth baseline, the peak RSS of a 1e6-sample study, then docs/benchmarks.md from all of them. Builds only relmc and
+# the benchmark programs.
+BENCH_PROGRAMS = $(basename $(notdir $(wildcard bench/bench_*.cpp)))
+bench: configure
+	@cmake --build $(BUILD) -j$(JOBS) --target relmc $(BENCH_PROGRAMS)
 	@mkdir -p results/bench
-	@for b in $(BUILD)/bench/bench_*; do [ -f $$b ] && [ -x $$b ] || continue; echo "== $$b"; \
-	  $$b --benchmark_out=results/bench/$$(basename $$b).json --benchmark_out_format=json || exit 1; done
+	@for b in $(BENCH_PROGRAMS); do echo "== $$b"; \
+	  ./$(BUILD)/bench/$$b --benchmark_out=results/bench/$$b.json --benchmark_out_format=json || exit 1; done
 	/usr/bin/python3 bench/baselines/truth_scipy.py results/bench/truth_scipy.json --relmc $(BUILD)/relmc
 	bash scripts/bench_memory.sh $(BUILD)/relmc
 	/usr/bin/python3 scripts/bench_report.py --results results/bench --output docs/benchmarks.md

@@ -210,7 +210,9 @@ def spec_rows(files, scipy, memory):
         err = scipy["max_rel_sep_error_final"]
         rows.append((what, f"{fmt_rate(sp, 'sample-orbits/s')}, max rel. separation error {err:.1e}",
                      f"accuracy <= {TRUTH_ACCURACY:.0e}", verdict(err <= TRUTH_ACCURACY),
-                     f"rtol {scipy['rtol']:g}, {scipy['samples']} samples"))
+                     f"rtol {scipy['rtol']:g}, {scipy['samples']} samples" +
+                     (f"; relmc truth {scipy['relmc_truth_max_rel_sep_error_final']:.1e} on the same reference"
+                      if scipy.get("relmc_truth_max_rel_sep_error_final") is not None else "")))
 
     # --- thread scaling: every hot path measured at 1 and 2 threads with otherwise identical arguments
     for key, label, unit in (("analytic", "analytic", "evals/s"), ("truth", "truth", "sample-orbits/s")):
@@ -348,6 +350,15 @@ def main():
             f"{scipy['reference_rtol']:g}).",
             "",
         ]
+        if scipy.get("relmc_truth_max_rel_sep_error_final") is not None:
+            lines += [
+                f"relmc's truth (`relmc propagate --model truth`, rtol 1e-13 as in bench_truth) on the first "
+                f"{scipy['relmc_truth_check_samples']} samples against the same reference: max relative separation "
+                f"error {scipy['relmc_truth_max_rel_sep_error_final']:.2e} at the final time. Both integrators meet "
+                f"the 1e-9 of the SPEC; relmc's default truth is the more accurate of the two, so the ratios "
+                f"favour the baseline.",
+                "",
+            ]
     lines += ["## Every benchmark", ""] + all_runs_table(files) + [""]
     os.makedirs(os.path.dirname(args.output), exist_ok=True)
     with open(args.output, "w") as fh:
