@@ -2,7 +2,8 @@
 # Peak resident memory of a large study without trajectories (SPEC section 7: 1e6 samples under 500 MB peak RSS).
 #
 # Runs bench/studies/memory_1e6.toml with `relmc run` under /usr/bin/time -f "%e %M" (wall seconds, peak RSS in kB)
-# and writes results/bench/memory.json: {samples, seconds, peak_rss_kB, threads, study, ...}.
+# and writes results/bench/memory.json: {samples, seconds, peak_rss_kB, threads, study, ...}, after a run of the same
+# study at SMALL_SAMPLES (default 1e4) samples whose peak RSS goes beside it (small_samples, small_peak_rss_kB).
 #
 # Usage: scripts/bench_memory.sh [RELMC]
 #   RELMC    relmc executable (default: $RELMC, else build/relmc)
@@ -32,6 +33,14 @@ if [[ -n "${SAMPLES:-}" ]]; then
 fi
 samples="$(sed -nE 's/^samples = ([0-9]+).*/\1/p' "$study")"
 
+# The same study at a small sample count first: the ratio of the two peaks shows what grows with the sample count.
+small="${SMALL_SAMPLES:-10000}"
+sed -E "s/^samples = [0-9]+/samples = ${small}/" "$study_src" > "$tmp/small.toml"
+/usr/bin/time -f "%e %M" -o "$tmp/time_small" "$relmc" run "$tmp/small.toml" --output "$tmp/small.h5" \
+    --threads "$threads" --quiet > /dev/null
+read -r small_seconds small_rss_kb < "$tmp/time_small"
+rm -f "$tmp/small.h5"
+
 echo "bench_memory: $samples samples, $threads threads ($study_src)"
 /usr/bin/time -f "%e %M" -o "$tmp/time" "$relmc" run "$study" --output "$tmp/memory.h5" --threads "$threads" \
     --quiet > "$tmp/summary.txt"
@@ -47,6 +56,9 @@ cat > "$out" <<EOF
   "seconds": $seconds,
   "peak_rss_kB": $rss_kb,
   "result_file_kB": $file_kb,
+  "small_samples": $small,
+  "small_seconds": $small_seconds,
+  "small_peak_rss_kB": $small_rss_kb,
   "measured_with": "/usr/bin/time -f '%e %M' relmc run --threads $threads",
   "date": "$(date -u +%Y-%m-%dT%H:%M:%SZ)"
 }

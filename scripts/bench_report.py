@@ -112,6 +112,14 @@ def best(rows):
     return max(rows, key=lambda r: r[1]) if rows else None
 
 
+def truth_cpu_rate(files, name):
+    """A 1-thread truth benchmark's rate on CPU time instead of wall time (robust on a shared machine)."""
+    b = files["bench_truth"].runs.get(name, {})
+    if b.get("cpu_time") and b.get("real_time"):
+        return float(b[PATTERNS["truth"][2]]) * b["real_time"] / b["cpu_time"]
+    return None
+
+
 def fmt_rate(v, unit):
     return f"{v:.3g} {unit}"
 
@@ -184,9 +192,12 @@ def spec_rows(files, scipy, memory):
         ratios = []
         ratios.append(f"{tb2[1] / tp2[1]:.1f}x per-sample CVODE (2 threads)" if tp2 else "per-sample not measured")
         if sp:
-            ratios.append(f"{tb2[1] / sp:.0f}x SciPy DOP853 (1 core)")
+            ratios.append(f"{tb2[1] / sp:.0f}x SciPy DOP853 (relmc 2 threads vs SciPy 1 core)")
             if tb1:
-                ratios.append(f"{tb1[1] / sp:.0f}x SciPy per core")
+                ratios.append(f"{tb1[1] / sp:.0f}x SciPy per core (1 thread each)")
+                cpu = truth_cpu_rate(files, tb1[0])
+                if cpu and scipy.get("sample_orbits/s_cpu"):
+                    ratios.append(f"{cpu / scipy['sample_orbits/s_cpu']:.0f}x on CPU time")
         else:
             ratios.append("SciPy not measured")
         rows.append((what, f"{fmt_rate(tb2[1], 'sample-orbits/s')} (batch {tb2[2].get('batch')})",
@@ -251,7 +262,9 @@ def spec_rows(files, scipy, memory):
         rows.append((what, f"{mb:.0f} MB ({memory['threads']} threads, {memory['seconds']:.0f} s)",
                      f"< {MEMORY_TARGET_MB:g} MB", verdict(full and mb < MEMORY_TARGET_MB) if full else
                      f"{verdict(mb < MEMORY_TARGET_MB)} at {int(memory['samples']):.0e} only",
-                     f"{memory['peak_rss_kB'] * 1024.0 / int(memory['samples']):.0f} B per sample"))
+                     f"{memory['peak_rss_kB'] / memory['small_peak_rss_kB']:.2f}x the peak RSS at "
+                     f"{int(memory['small_samples']):.0e} samples ({memory['small_peak_rss_kB'] / 1024.0:.0f} MB)"
+                     if memory.get("small_peak_rss_kB") else "-"))
 
     # --- default study end to end
     what = "default study end to end, 2 threads"

@@ -26,7 +26,8 @@ tolerances) and compared with the same reference: both integrators are then meas
 yardstick is checked against an independent integrator (CVODE Adams vs DOP853).
 
 Usage:  truth_scipy.py OUTPUT.json [--samples N] [--rtol R] [--relmc build/relmc]
-Writes a JSON with sample_orbits/s (wall clock of the timed integrations only), samples, orbits, tolerances, the
+Writes a JSON with sample_orbits/s (wall clock of the timed integrations only; sample_orbits/s_cpu on process CPU
+time, the robust figure on a shared machine), samples, orbits, tolerances, the
 measured accuracy, machine and versions.
 """
 
@@ -190,7 +191,7 @@ def machine():
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("output", help="JSON result file")
-    ap.add_argument("--samples", type=int, default=48, help="Monte Carlo samples (make_cloud(n))")
+    ap.add_argument("--samples", type=int, default=128, help="Monte Carlo samples (make_cloud(n))")
     ap.add_argument("--rtol", type=float, default=3e-12, help="DOP853 relative tolerance (atol scaled, see doc)")
     ap.add_argument("--ref-rtol", type=float, default=1e-13, help="tolerance of the accuracy reference")
     ap.add_argument("--relmc", help="relmc executable: also measure relmc's truth against the reference")
@@ -198,9 +199,9 @@ def main():
     args = ap.parse_args()
 
     y0s, t, inputs = make_cloud(args.samples)
-    start = time.perf_counter()
+    start, start_cpu = time.perf_counter(), time.process_time()
     runs = [integrate(y0, t, args.rtol) for y0 in y0s]
-    seconds = time.perf_counter() - start
+    seconds, cpu_seconds = time.perf_counter() - start, time.process_time() - start_cpu
     refs = [integrate(y0, t, args.ref_rtol)[0] for y0 in y0s]
 
     err_final, err_all = 0.0, 0.0
@@ -220,6 +221,8 @@ def main():
         "orbits": ORBITS,
         "seconds": seconds,
         "sample_orbits/s": args.samples * ORBITS / seconds,
+        "cpu_seconds": cpu_seconds,
+        "sample_orbits/s_cpu": args.samples * ORBITS / cpu_seconds,
         "rhs_evals_per_orbit": nfev / args.samples / ORBITS,
         "method": "DOP853",
         "rtol": args.rtol,
@@ -240,7 +243,7 @@ def main():
         fh.write("\n")
     print(
         f"truth_scipy: {args.samples} samples x {ORBITS:g} orbits in {seconds:.2f} s = "
-        f"{result['sample_orbits/s']:.3g} sample-orbits/s; rtol {args.rtol:g}; max rel. separation error "
+        f"{result['sample_orbits/s']:.3g} sample-orbits/s ({result['sample_orbits/s_cpu']:.3g} on CPU time); rtol {args.rtol:g}; max rel. separation error "
         f"{err_final:.2e} (final), {err_all:.2e} (all outputs) vs rtol {args.ref_rtol:g}"
     )
     if relmc_err is not None:
