@@ -63,4 +63,5 @@ cat > "$out" <<EOF
   "date": "$(date -u +%Y-%m-%dT%H:%M:%SZ)"
 }
 EOF
-echo "bench_memory: $samples samples in $seconds s, peak RSS $((rss_kb / 1024)) MB (result file $((file_kb / 1024)) MB) -> $out"
+echo "bench_memory: $samples samples in $seconds s, peak RSS $((rss_kb / 1024)) MB (result file" \
+    "$((file_kb / 1024)) MB; $small samples: $((small_rss_kb / 1024)) MB) -> $out"

@@ -363,6 +363,13 @@ def main():
             f"{scipy['reference_rtol']:g}).",
             "",
         ]
+        if scipy.get("reference_sample_orbits/s_cpu"):
+            lines += [
+                f"At the reference's own rtol {scipy['reference_rtol']:g} (roughly relmc's accuracy: the two agree "
+                f"to the figure below) SciPy runs {scipy['reference_sample_orbits/s_cpu']:.3g} sample-orbits/s on "
+                f"CPU time, against {scipy['sample_orbits/s_cpu']:.3g} at rtol {scipy['rtol']:g}.",
+                "",
+            ]
         if scipy.get("relmc_truth_max_rel_sep_error_final") is not None:
             lines += [
                 f"relmc's truth (`relmc propagate --model truth`, rtol 1e-13 as in bench_truth) on the first "

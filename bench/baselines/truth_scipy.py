@@ -9,14 +9,14 @@ Formulation (the same 12 variables per sample as relmc/engine/truth.hpp): chief 
 relative state [rho, rho_dot] = [r_D - r_C, v_D - v_C] on N axes, SI units. The deputy's two-body differential
 acceleration uses Encke's form -mu / r_D^3 (rho - F(q) r_C) (forces.hpp), so it keeps its digits at 100 m next to
 7000 km; its J2 differential is the plain difference a_J2(r_C + rho) - a_J2(r_C) (J2 is 1e-3 of the central term,
-so the cancellation costs r / rho x 1e-3 x eps, below 1e-12 of the differential at 100 m). Each sample is one
+so the cancellation costs about eps x r / rho x 1e-3, ~2e-14 of the differential at 100 m). Each sample is one
 scipy.integrate.solve_ivp(method="DOP853") call, outputs from DOP853's dense output (t_eval).
 
 Error control. solve_ivp's test is |err_k| <= atol_k + rtol |y_k| per component. The scale of each component is set
 like relmc's per-lane weights: rtol on the chief (|r_C|, |v_C| as atol scale), and for the relative state
 atol = rtol x |rho_0| on positions and rtol x (|rho_dot_0| + n |rho_0|) on velocities, so the relative state is
-controlled relative to the separation, not to the orbit radius (a plain rtol would leave the separation's along-track
-component at the orbit radius's precision).
+controlled relative to the separation, not to the orbit radius (one scalar atol for a cloud of 100 m .. 10 km
+separations would be too loose for the first or needlessly tight for the last).
 
 Accuracy. Every benchmarked sample is integrated again at rtol = 1e-13 (the reference); the report gives the largest
 relative separation error |rho - rho_ref| / |rho_ref| over samples at the final time and over all output times.
@@ -27,8 +27,7 @@ yardstick is checked against an independent integrator (CVODE Adams vs DOP853).
 
 Usage:  truth_scipy.py OUTPUT.json [--samples N] [--rtol R] [--relmc build/relmc]
 Writes a JSON with sample_orbits/s (wall clock of the timed integrations only; sample_orbits/s_cpu on process CPU
-time, the robust figure on a shared machine), samples, orbits, tolerances, the
-measured accuracy, machine and versions.
+time, the robust figure on a shared machine), samples, orbits, tolerances, the measured accuracy, machine and versions.
 """
 
 import argparse
@@ -87,7 +86,8 @@ def make_cloud(n):
     for k in range(n):
         u = k / n
         s1, s2 = math.sin(12.9898 * k), math.cos(78.233 * k)
-        a, e, inc, raan, argp, f = A0 + 1.0e4 * s1, 0.001 * (1.0 + s2), (51.6 + 0.5 * s2) * DEG, 0.3 * u, 1.0 + s1, TWO_PI * u
+        a, e, inc = A0 + 1.0e4 * s1, 0.001 * (1.0 + s2), (51.6 + 0.5 * s2) * DEG
+        raan, argp, f = 0.3 * u, 1.0 + s1, TWO_PI * u
         sep = 100.0 * 100.0**u  # 100 m .. 10 km
         nn = math.sqrt(MU / a**3)
         rel_H = np.array([0.5 * sep * s1, sep, 0.5 * sep * s2])
@@ -162,7 +162,8 @@ def relmc_check(relmc, inputs, t, ref_rtol, y0s):
     worst = 0.0
     for (el, rel), y0 in zip(inputs, y0s):
         a, e, inc, raan, argp, f = el
-        chief = f"a_m={a!r},e={e!r},i_deg={inc / DEG!r},raan_deg={raan / DEG!r},argp_deg={argp / DEG!r},f_deg={f / DEG!r}"
+        chief = (f"a_m={a!r},e={e!r},i_deg={inc / DEG!r},raan_deg={raan / DEG!r},argp_deg={argp / DEG!r},"
+                 f"f_deg={f / DEG!r}")
         deputy = ",".join(f"{k}={v!r}" for k, v in zip(["x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"], rel))
         cmd = [relmc, "propagate", "--model", "truth", "--forces", "two_body,j2", "--rtol", "1e-13", "--chief", chief,
                "--deputy", deputy, "--t_s", f"0,{t[-1]!r}", "--json"]
@@ -195,14 +196,16 @@ def main():
     ap.add_argument("--rtol", type=float, default=3e-12, help="DOP853 relative tolerance (atol scaled, see doc)")
     ap.add_argument("--ref-rtol", type=float, default=1e-13, help="tolerance of the accuracy reference")
     ap.add_argument("--relmc", help="relmc executable: also measure relmc's truth against the reference")
-    ap.add_argument("--relmc-samples", type=int, default=4, help="samples of the relmc check (the first ones)")
+    ap.add_argument("--relmc-samples", type=int, default=8, help="samples of the relmc check (the first ones)")
     args = ap.parse_args()
 
     y0s, t, inputs = make_cloud(args.samples)
     start, start_cpu = time.perf_counter(), time.process_time()
     runs = [integrate(y0, t, args.rtol) for y0 in y0s]
     seconds, cpu_seconds = time.perf_counter() - start, time.process_time() - start_cpu
+    ref_cpu = time.process_time()
     refs = [integrate(y0, t, args.ref_rtol)[0] for y0 in y0s]
+    ref_cpu = time.process_time() - ref_cpu
 
     err_final, err_all = 0.0, 0.0
     for (rho, _), ref in zip(runs, refs):
@@ -228,6 +231,7 @@ def main():
         "rtol": args.rtol,
         "atol": "rtol x per-sample scale: |r_C|, |v_C|, |rho_0|, |rho_dot_0| + n |rho_0|",
         "reference_rtol": args.ref_rtol,
+        "reference_sample_orbits/s_cpu": args.samples * ORBITS / ref_cpu,
         "max_rel_sep_error_final": err_final,
         "max_rel_sep_error_all_outputs": err_all,
         "relmc_truth_max_rel_sep_error_final": relmc_err,
@@ -243,7 +247,8 @@ def main():
         fh.write("\n")
     print(
         f"truth_scipy: {args.samples} samples x {ORBITS:g} orbits in {seconds:.2f} s = "
-        f"{result['sample_orbits/s']:.3g} sample-orbits/s ({result['sample_orbits/s_cpu']:.3g} on CPU time); rtol {args.rtol:g}; max rel. separation error "
+        f"{result['sample_orbits/s']:.3g} sample-orbits/s ({result['sample_orbits/s_cpu']:.3g} on CPU time); "
+        f"rtol {args.rtol:g}; max rel. separation error "
         f"{err_final:.2e} (final), {err_all:.2e} (all outputs) vs rtol {args.ref_rtol:g}"
     )
     if relmc_err is not None:
