@@ -6,7 +6,8 @@
 //    `relmc run` except parsing the study (done once, outside the timing) and printing the summary table;
 //  - bm_study_discard/<threads>: the same run with a sink that drops every chunk, to show what the file costs.
 //
-// Counters: seconds (wall time of one run, run_report::seconds), samples/s (wall clock), threads.
+// Counters: seconds (wall time of one run, run_report::seconds), samples/s (wall clock), threads. CPU time is the
+// process's (all threads).
 // Each benchmark runs once (Iterations(1)): a run of the default study takes ~8 s on 2 threads.
 //
 // The study file is studies/default.toml of the source tree, or the file named by the environment variable
@@ -104,7 +105,15 @@ void bm_study_discard(benchmark::State& state)
 
 } // namespace
 
-BENCHMARK(bm_study_default)->Arg(1)->Arg(2)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
-BENCHMARK(bm_study_discard)->Arg(2)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+// Process CPU time (all threads): CPU time / (wall time x threads) shows how much of the cores the run got on a
+// shared machine.
+BENCHMARK(bm_study_default)
+    ->Arg(1)
+    ->Arg(2)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
+BENCHMARK(bm_study_discard)->Arg(2)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime()->Unit(benchmark::kSecond);
 
 BENCHMARK_MAIN();

@@ -278,21 +278,35 @@ def spec_rows(files, scipy, memory):
     return rows
 
 
+def cpu_share(b):
+    """CPU time / (wall time x threads): the share of its cores a run got. Known when the benchmark measures process
+    CPU time (name ending /process_time) or runs one thread (then the main thread's CPU time is all of it)."""
+    real, cpu = b.get("real_time"), b.get("cpu_time")
+    threads = b.get("threads", 1)  # the "threads" counter of relmc's benchmarks overrides Google Benchmark's field
+    if not real or cpu is None:
+        return None
+    if "/process_time" in b.get("name", ""):
+        return cpu / (real * max(threads, 1))
+    return cpu / real if threads == 1 else None
+
+
 def all_runs_table(files):
-    lines = ["| file | benchmark | real time | CPU time (main thread) | counters |", "|---|---|---|---|---|"]
+    lines = ["| file | benchmark | real time | CPU time | CPU share | counters |", "|---|---|---|---|---|---|"]
     skip = {"name", "run_name", "run_type", "repetitions", "repetition_index", "threads", "iterations", "real_time",
             "cpu_time", "time_unit", "family_index", "per_family_instance_index", "aggregate_name", "aggregate_unit",
             "label", "error_occurred", "error_message"}
     for stem, f in files.items():
         if not f.ok:
-            lines.append(f"| {stem} | {NOT_MEASURED} | | | |")
+            lines.append(f"| {stem} | {NOT_MEASURED} | | | | |")
             continue
         for name, b in f.runs.items():
             counters = ", ".join(f"{k} {v:.4g}" for k, v in b.items() if k not in skip and isinstance(v, (int, float)))
             err = f" (error: {b.get('error_message')})" if b.get("error_occurred") else ""
             unit = b.get("time_unit", "")
+            share = cpu_share(b)
             lines.append(f"| {stem} | `{name}`{err} | {b.get('real_time', float('nan')):.4g} {unit} "
-                         f"| {b.get('cpu_time', float('nan')):.4g} {unit} | {counters} |")
+                         f"| {b.get('cpu_time', float('nan')):.4g} {unit} | {'-' if share is None else f'{share:.0%}'} "
+                         f"| {counters} |")
     return lines
 
 
@@ -346,6 +360,8 @@ def main():
         "(bench/baselines/truth_scipy.py) integrates the same cloud in the same 12-variable Encke formulation with "
         "solve_ivp(DOP853), its tolerance chosen so that its measured error on the separation at the final time, "
         "against a rtol 1e-13 reference, is within 1e-9.",
+        "- CPU share (table below) = CPU time / (wall time x threads), where known: under 100 % the run waited for "
+        "a core held by other processes, and its rate and thread scaling understate the code.",
         "- Memory: scripts/bench_memory.sh, `relmc run bench/studies/memory_1e6.toml` under `/usr/bin/time`.",
         "- Default study: bench/bench_study.cpp, studies/default.toml through run_study with the HDF5 result sink, "
         "as `relmc run` (parsing excluded).",
@@ -363,11 +379,12 @@ def main():
             f"{scipy['reference_rtol']:g}).",
             "",
         ]
-        if scipy.get("reference_sample_orbits/s_cpu"):
+        if scipy.get("reference_rhs_evals_per_orbit"):
             lines += [
                 f"At the reference's own rtol {scipy['reference_rtol']:g} (roughly relmc's accuracy: the two agree "
-                f"to the figure below) SciPy runs {scipy['reference_sample_orbits/s_cpu']:.3g} sample-orbits/s on "
-                f"CPU time, against {scipy['sample_orbits/s_cpu']:.3g} at rtol {scipy['rtol']:g}.",
+                f"to the figure below) DOP853 needs {scipy['reference_rhs_evals_per_orbit']:.0f} right-hand-side "
+                f"calls per orbit, {scipy['reference_rhs_evals_per_orbit'] / scipy['rhs_evals_per_orbit']:.2f}x the "
+                f"work at rtol {scipy['rtol']:g}: at relmc's accuracy the ratios to SciPy would be that much larger.",
                 "",
             ]
         if scipy.get("relmc_truth_max_rel_sep_error_final") is not None:

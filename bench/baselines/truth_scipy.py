@@ -203,9 +203,8 @@ def main():
     start, start_cpu = time.perf_counter(), time.process_time()
     runs = [integrate(y0, t, args.rtol) for y0 in y0s]
     seconds, cpu_seconds = time.perf_counter() - start, time.process_time() - start_cpu
-    ref_cpu = time.process_time()
-    refs = [integrate(y0, t, args.ref_rtol)[0] for y0 in y0s]
-    ref_cpu = time.process_time() - ref_cpu
+    ref_runs = [integrate(y0, t, args.ref_rtol) for y0 in y0s]
+    refs = [r[0] for r in ref_runs]
 
     err_final, err_all = 0.0, 0.0
     for (rho, _), ref in zip(runs, refs):
@@ -231,7 +230,7 @@ def main():
         "rtol": args.rtol,
         "atol": "rtol x per-sample scale: |r_C|, |v_C|, |rho_0|, |rho_dot_0| + n |rho_0|",
         "reference_rtol": args.ref_rtol,
-        "reference_sample_orbits/s_cpu": args.samples * ORBITS / ref_cpu,
+        "reference_rhs_evals_per_orbit": sum(r[1] for r in ref_runs) / args.samples / ORBITS,
         "max_rel_sep_error_final": err_final,
         "max_rel_sep_error_all_outputs": err_all,
         "relmc_truth_max_rel_sep_error_final": relmc_err,
