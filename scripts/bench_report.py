@@ -343,7 +343,10 @@ def main():
                   for stem, f in files.items() if f.ok and f.context.get("load_avg")),
         f"- report written: {datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')}",
         f"- commit: {git_commit(src)}",
-        f"- build: {ctx.get('library_build_type', 'unknown')} Google Benchmark library; relmc Release (-O3)",
+        f"- build: relmc Release (-O3)" +
+        (f", `relmc --version` {memory['relmc_version']}" if memory and memory.get("relmc_version") else "") +
+        f"; Google Benchmark library built as {ctx.get('library_build_type', 'unknown')} (Debian's package; "
+        "relmc's own code is what is timed)",
     ]
     if scipy:
         lines.append(f"- SciPy baseline: Python {scipy.get('python')}, SciPy {scipy.get('scipy')}, "
