@@ -241,7 +241,9 @@ def spec_rows(files, scipy, memory):
                     mode = "per-sample" if g.get("mode") == TRUTH_MODES["per_sample"] else "batch"
                     desc = f"{mode}, batch size {g.get('batch')}, {g.get('samples')} samples"
                 else:
-                    desc = f"{g.get('model')} {g.get('path')} {g.get('batch')}"
+                    desc = f"{g.get('model')} {g.get('path')}"
+                    if g.get("path") == "batch":
+                        desc += f" {g.get('batch')}"
                 rows.append((f"thread scaling: {label} {desc}", f"{r:.2f}x", f">= {SCALING_TARGET:g}x",
                              verdict(r >= SCALING_TARGET),
                              f"{fmt_rate(th['2'][1], unit)} vs {fmt_rate(th['1'][1], unit)}"))
@@ -285,6 +287,10 @@ def cpu_share(b):
     CPU time (name ending /process_time) or runs one thread (then the main thread's CPU time is all of it)."""
     real, cpu = b.get("real_time"), b.get("cpu_time")
     threads = b.get("threads", 1)  # the "threads" counter of relmc's benchmarks overrides Google Benchmark's field
+    for _, regex, _ in PATTERNS.values():  # or the thread count in the benchmark's name
+        m = re.fullmatch(regex, SUFFIX.sub("", b.get("run_name", b.get("name", ""))))
+        if m and m.groupdict().get("threads"):
+            threads = int(m.group("threads"))
     if not real or cpu is None:
         return None
     if "/process_time" in b.get("name", ""):
