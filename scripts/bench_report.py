@@ -360,6 +360,12 @@ def main():
     lines += ["", "## SPEC section 7", "", "| what | measured | target | | baseline ratio |", "|---|---|---|---|---|"]
     for row in spec_rows(files, scipy, memory):
         lines.append("| " + " | ".join(row) + " |")
+    unmatched = [(key, stem) for key, (stem, regex, counter) in PATTERNS.items()
+                 if files.get(stem) and files[stem].ok and not family(files, key)]
+    lines += [""] + [
+        f"{stem}.json has no benchmark named like `{PATTERNS[key][1]}` with counter `{PATTERNS[key][2]}` "
+        f"(PATTERNS in scripts/bench_report.py), so its rows read \"not measured\"; its benchmarks are listed at "
+        "the end." for key, stem in unmatched]
     lines += [
         "",
         "Notes:",
