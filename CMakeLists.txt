@@ -53,8 +53,9 @@ add_library(relmc::engine ALIAS relmc_engine)
 # sqrt without errno lets the truth's per-lane loops (error weights) vectorize; nothing in relmc reads errno.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/engine/src/truth.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_include_directories(relmc_engine PUBLIC ${CMAKE_SOURCE_DIR}/engine/include ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(relmc_engine PUBLIC RELMC_VERSION="${PROJECT_VERSION}"
-                                               RELMC_GIT_COMMIT="${RELMC_GIT_COMMIT}")
+# Only version.cpp sees the version and commit: a new commit recompiles one file, not every target.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/engine/src/version.cpp PROPERTIES COMPILE_DEFINITIONS
+                            "RELMC_VERSION=\"${PROJECT_VERSION}\";RELMC_GIT_COMMIT=\"${RELMC_GIT_COMMIT}\"")
 target_link_libraries(relmc_engine PUBLIC relmc::kernels OpenMP::OpenMP_CXX
   SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
   ${HDF5_LIBRARIES} ${HDF5_HL_LIBRARIES} fmt::fmt tomlplusplus::tomlplusplus)
