@@ -56,6 +56,8 @@ void add_run_command(CLI::App& app)
         run_options ro;
         ro.threads = o->threads;
         ro.progress = !o->quiet;
+        // Controlled samples each run their own control loop: the smallest chunks spread them over the threads.
+        if (st.control.enabled) ro.chunk_samples = truth_batch_lanes;
         std::unique_ptr<result_sink> sink;
         try {
             sink = std::make_unique<result_sink>(st, out, ro.chunk_samples, o->force, o->resume);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 namespace relmc {
 
@@ -140,6 +141,9 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
     out.model_stats = empty_model_statistics(st);
     out.drift_stats = empty_drift_statistics(st);
     out.trajectories.resize(R);
+    if (st.control.enabled) out.control.assign(R, std::vector<control_record>(count));
+    // Controlled samples are integrated one at a time (hou_control.hpp), uncontrolled ones in batches.
+    const std::size_t lanes = st.control.enabled ? 1 : truth_batch_lanes;
 
     std::vector<sample_values> samples(count);
     draw_samples(st, first, samples);
@@ -150,8 +154,8 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
 
     for (std::size_t r = 0; r < R; ++r) {
         const rule_id rule = st.rules[r];
-        for (std::size_t b0 = 0; b0 < count; b0 += truth_batch_lanes) {
-            const std::size_t B = std::min<std::size_t>(truth_batch_lanes, count - b0);
+        for (std::size_t b0 = 0; b0 < count; b0 += lanes) {
+            const std::size_t B = std::min<std::size_t>(lanes, count - b0);
             chief_soa.assign(6 * B, 0.0);
             rel_soa.assign(6 * B, 0.0);
             const soa_view chief_v{chief_soa, B};
@@ -174,7 +178,15 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 std::sort(t_all.begin(), t_all.end());
                 t_all.erase(std::unique(t_all.begin(), t_all.end()), t_all.end());
             }
-            prop.propagate(soa_cview(chief_v), soa_cview(rel_v), t_all, tr);
+            if (st.control.enabled) {
+                std::unique_ptr<bool[]> keep(new bool[B]);
+                for (std::size_t i = 0; i < B; ++i) keep[i] = samples[b0 + i].index < st.output.trajectories;
+                propagate_with_control_batch(st, prop, soa_cview(chief_v), soa_cview(rel_v), t_all,
+                                             std::span<const bool>(keep.get(), B), tr,
+                                             std::span<control_record>(out.control[r]).subspan(b0, B));
+            } else {
+                prop.propagate(soa_cview(chief_v), soa_cview(rel_v), t_all, tr);
+            }
             out.work += tr.stats;
 
             // Model predictions: one batch call per grid point when the lanes share the grid.

@@ -74,6 +74,46 @@ const std::array<column_def, 22> truth_columns{{
 
 std::span<const column_def> truth_span() noexcept { return truth_columns; }
 
+const std::array<column_def, 8> control_columns{{
+    {"sample_index", "1", offsetof(control_sample_row, sample_index), ck::u64},
+    {"status", "1", offsetof(control_sample_row, status), ck::i32},
+    {"maneuvers", "1", offsetof(control_sample_row, maneuvers), ck::i32},
+    {"final_revolutions", "1", offsetof(control_sample_row, final_revolutions), ck::i32},
+    {"dv_total", "m/s", offsetof(control_sample_row, dv_total), ck::f64},
+    {"final_d_raan_rate", "rad/s", offsetof(control_sample_row, final_d_raan_rate), ck::f64},
+    {"final_d_arglat_rate", "rad/s", offsetof(control_sample_row, final_d_arglat_rate), ck::f64},
+    {"final_d_mean_anomaly_rate", "rad/s", offsetof(control_sample_row, final_d_mean_anomaly_rate), ck::f64},
+}};
+
+const std::array<column_def, 16> maneuver_columns{{
+    {"sample_index", "1", offsetof(control_maneuver_row, sample_index), ck::u64},
+    {"maneuver", "1", offsetof(control_maneuver_row, maneuver), ck::i32},
+    {"status", "1", offsetof(control_maneuver_row, status), ck::i32},
+    {"revolutions", "1", offsetof(control_maneuver_row, revolutions), ck::i32},
+    {"first_window", "1", offsetof(control_maneuver_row, first_window), ck::i32},
+    {"t", "s", offsetof(control_maneuver_row, t), ck::f64},
+    {"revolution", "orbit", offsetof(control_maneuver_row, revolution), ck::f64},
+    {"chief_f", "rad", offsetof(control_maneuver_row, chief_f), ck::f64},
+    {"dv_x", "m/s", offsetof(control_maneuver_row, dv_x), ck::f64},
+    {"dv_y", "m/s", offsetof(control_maneuver_row, dv_y), ck::f64},
+    {"dv_z", "m/s", offsetof(control_maneuver_row, dv_z), ck::f64},
+    {"dv", "m/s", offsetof(control_maneuver_row, dv), ck::f64},
+    {"condition", "1", offsetof(control_maneuver_row, condition), ck::f64},
+    {"d_raan_rate", "rad/s", offsetof(control_maneuver_row, d_raan_rate), ck::f64},
+    {"d_arglat_rate", "rad/s", offsetof(control_maneuver_row, d_arglat_rate), ck::f64},
+    {"d_mean_anomaly_rate", "rad/s", offsetof(control_maneuver_row, d_mean_anomaly_rate), ck::f64},
+}};
+
+// Row with every f64 column NaN (fill value of the tables).
+template <class Row>
+Row nan_row(std::span<const column_def> cols)
+{
+    Row r{};
+    for (const auto& c : cols)
+        if (c.type == ck::f64) std::memcpy(reinterpret_cast<char*>(&r) + c.offset, &nan_v, sizeof nan_v);
+    return r;
+}
+
 // One row of a summary table: statistics of one column over the samples with status 0.
 struct summary_row {
     char column[32];
@@ -181,6 +221,7 @@ std::uint64_t layout_fingerprint(const result_layout& l)
     s << '\x1e' << l.time_units << '\x1e' << l.n_samples << '\x1e' << l.chunk_size << '\x1e';
     for (const auto& m : l.time_metrics) s << m.name << '\x1f' << m.units << '\x1f';
     s << '\x1e' << l.n_trajectories << '\x1e' << l.precision_bits;
+    if (l.control_slots > 0) s << '\x1e' << "control" << '\x1f' << l.control_slots << '\x1f' << l.control_revolutions;
     const std::string str = s.str();
     return fnv1a(str.data(), str.size());
 }
@@ -330,6 +371,8 @@ std::vector<std::uint64_t> read_u64_dataset(hid_t ds)
 
 std::span<const column_def> model_sample_columns() noexcept { return model_columns; }
 std::span<const column_def> truth_sample_columns() noexcept { return truth_span(); }
+std::span<const column_def> control_sample_columns() noexcept { return control_columns; }
+std::span<const column_def> control_maneuver_columns() noexcept { return maneuver_columns; }
 
 // ---------------------------------------------------------------------------------------------------------
 // result_layout
@@ -378,6 +421,7 @@ void result_layout::validate() const
     check_names(mnames, "time metric");
     if (precision_bits < 0 || precision_bits > quantile_sketch::max_precision_bits)
         fail("precision_bits = " + std::to_string(precision_bits));
+    if (control_slots > 0 && control_revolutions == 0) fail("control without revolution windows");
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -400,6 +444,54 @@ chunk_data::chunk_data(const result_layout& l, std::uint64_t chunk_index)
     traj_t_.assign(n_rules_ * n_traj_ * n_times_, nan_v);
     traj_r_.assign(n_rules_ * (1 + n_models_) * n_traj_ * n_times_ * 3, nan_v);
     traj_v_.assign(traj_r_.size(), nan_v);
+    if (l.control_slots > 0) {
+        n_slots_ = l.control_slots;
+        n_revs_ = l.control_revolutions;
+        control_rows_.assign(n_rules_ * size_, nan_row<control_sample_row>(control_columns));
+        maneuver_rows_.assign(n_rules_ * size_ * n_slots_, nan_row<control_maneuver_row>(maneuver_columns));
+        for (std::size_t r = 0; r < n_rules_; ++r)
+            for (std::uint64_t i = 0; i < size_; ++i) {
+                control_rows_[r * size_ + i].sample_index = first_ + i;
+                for (std::uint64_t j = 0; j < n_slots_; ++j) {
+                    control_maneuver_row& row = maneuver_rows_[(r * size_ + i) * n_slots_ + j];
+                    row.sample_index = first_ + i;
+                    row.maneuver = static_cast<std::int32_t>(j);
+                    row.status = maneuver_status_none;
+                }
+            }
+        rev_avg_.assign(n_rules_ * n_traj_ * n_revs_ * 3, nan_v);
+    }
+}
+
+std::span<control_sample_row> chunk_data::control_rows(std::size_t r)
+{
+    return n_slots_ ? std::span<control_sample_row>(control_rows_.data() + r * size_, size_) : std::span<control_sample_row>{};
+}
+std::span<const control_sample_row> chunk_data::control_rows(std::size_t r) const
+{
+    return n_slots_ ? std::span<const control_sample_row>(control_rows_.data() + r * size_, size_)
+                    : std::span<const control_sample_row>{};
+}
+std::span<control_maneuver_row> chunk_data::maneuver_rows(std::size_t r)
+{
+    return n_slots_ ? std::span<control_maneuver_row>(maneuver_rows_.data() + r * size_ * n_slots_, size_ * n_slots_)
+                    : std::span<control_maneuver_row>{};
+}
+std::span<const control_maneuver_row> chunk_data::maneuver_rows(std::size_t r) const
+{
+    return n_slots_ ? std::span<const control_maneuver_row>(maneuver_rows_.data() + r * size_ * n_slots_,
+                                                            size_ * n_slots_)
+                    : std::span<const control_maneuver_row>{};
+}
+std::span<double> chunk_data::revolution_averages(std::size_t r, std::size_t j)
+{
+    return n_slots_ ? std::span<double>(rev_avg_.data() + (r * n_traj_ + j) * n_revs_ * 3, n_revs_ * 3)
+                    : std::span<double>{};
+}
+std::span<const double> chunk_data::revolution_averages(std::size_t r, std::size_t j) const
+{
+    return n_slots_ ? std::span<const double>(rev_avg_.data() + (r * n_traj_ + j) * n_revs_ * 3, n_revs_ * 3)
+                    : std::span<const double>{};
 }
 
 std::span<model_sample_row> chunk_data::model_rows(std::size_t r, std::size_t m)
@@ -670,6 +762,76 @@ result_writer result_writer::create(const std::filesystem::path& path, const res
             }
         }
     }
+    if (l.control_slots > 0) {
+        h5::group cg = h5::create_group(root, "control");
+        h5::write_attribute_u64(cg.id(), "maneuver_slots", l.control_slots);
+        h5::write_attribute_u64(cg.id(), "revolutions", l.control_revolutions);
+        h5::write_attribute(cg.id(), "description",
+                            "Hou et al. 2012 sec. 4 loose control inside the truth integration (hou_control.hpp): "
+                            "per sample the total delta-v and final drift rates, per maneuver slot the impulse on "
+                            "LVLH axes and the drift rates estimated before it");
+        h5::dataset rev_ds;
+        if (l.n_trajectories > 0) {
+            const hsize_t R = l.control_revolutions;
+            h5::dataset_options o;
+            o.chunk = {R};
+            o.gzip_level = gz;
+            rev_ds = h5::create_dataset(cg.id(), "revolution", H5T_IEEE_F64LE, std::span<const hsize_t>(&R, 1), {}, o);
+            std::vector<double> mid(R);
+            for (hsize_t w = 0; w < R; ++w) mid[w] = static_cast<double>(w) + 0.5;
+            h5::write_all(rev_ds.id(), H5T_NATIVE_DOUBLE, mid.data());
+            write_units(rev_ds.id(), "orbit");
+            h5::write_attribute(rev_ds.id(), "description", "centre of revolution window w = [w T, (w + 1) T)");
+            h5::make_dimension_scale(rev_ds.id(), "revolution");
+        }
+        const hsize_t zero = 0;
+        const hsize_t unlimited = H5S_UNLIMITED;
+        const auto ct = make_row_types(control_columns, sizeof(control_sample_row));
+        const auto mt2 = make_row_types(maneuver_columns, sizeof(control_maneuver_row));
+        const control_sample_row cfill = nan_row<control_sample_row>(control_columns);
+        const control_maneuver_row mfill = nan_row<control_maneuver_row>(maneuver_columns);
+        for (const auto& rule : l.rules) {
+            h5::group g = h5::create_group(cg.id(), rule);
+            h5::write_attribute(g.id(), "rule", rule);
+            h5::dataset_options o;
+            o.gzip_level = gz;
+            o.chunk = {table_chunk_rows(l)};
+            o.fill_value = &cfill;
+            o.fill_type = ct.mem.id();
+            h5::dataset ds = h5::create_dataset(g.id(), "samples", ct.file.id(), std::span<const hsize_t>(&zero, 1),
+                                                std::span<const hsize_t>(&unlimited, 1), o);
+            write_column_units(ds.id(), control_columns);
+            h5::write_attribute(ds.id(), "description", "per sample: outcome of the control loop");
+            h5::attach_dimension_scale(ds.id(), index_ds.id(), 0);
+            o.chunk = {table_chunk_rows(l) * l.control_slots};
+            o.fill_value = &mfill;
+            o.fill_type = mt2.mem.id();
+            h5::dataset md = h5::create_dataset(g.id(), "maneuvers", mt2.file.id(), std::span<const hsize_t>(&zero, 1),
+                                                std::span<const hsize_t>(&unlimited, 1), o);
+            write_column_units(md.id(), maneuver_columns);
+            h5::write_attribute(md.id(), "description",
+                                "row sample * maneuver_slots + j: maneuver slot j of the sample; status 0 applied, "
+                                "1 singular (not applied), 2 recorded only (apply = false), 3 no maneuver");
+            if (l.n_trajectories > 0) {
+                const hsize_t K = l.n_trajectories;
+                const hsize_t R = l.control_revolutions;
+                const std::array<hsize_t, 3> d3{K, R, 3};
+                h5::dataset_options oa;
+                oa.gzip_level = gz;
+                oa.fill_value = &nan_v;
+                oa.fill_type = H5T_NATIVE_DOUBLE;
+                oa.chunk = {1, R, 3};
+                h5::dataset ra = h5::create_dataset(g.id(), "revolution_averages", H5T_IEEE_F64LE, d3, {}, oa);
+                write_units(ra.id(), "rad");
+                h5::write_attribute(ra.id(), "description",
+                                    "eq. (34) revolution averages of Delta Omega, Delta (M + omega), Delta M (deputy - "
+                                    "chief, osculating), per trajectory sample and revolution window");
+                h5::attach_dimension_scale(ra.id(), h5::open_dataset(root, "/trajectories/sample_index").id(), 0);
+                h5::attach_dimension_scale(ra.id(), rev_ds.id(), 1);
+                h5::label_dimension(ra.id(), 2, "d_raan, d_arglat, d_mean_anomaly");
+            }
+        }
+    }
     {
         h5::group g = h5::create_group(root, "checkpoint");
         h5::write_attribute(g.id(), "description",
@@ -719,6 +881,10 @@ result_writer result_writer::resume(const std::filesystem::path& path, const res
     if (stored.time_metrics != layout.time_metrics) mismatch("time metrics", "different", "different");
     if (stored.n_trajectories != layout.n_trajectories)
         mismatch("n_trajectories", std::to_string(stored.n_trajectories), std::to_string(layout.n_trajectories));
+    if (stored.control_slots != layout.control_slots || stored.control_revolutions != layout.control_revolutions)
+        mismatch("control maneuver slots / revolutions",
+                 std::to_string(stored.control_slots) + "/" + std::to_string(stored.control_revolutions),
+                 std::to_string(layout.control_slots) + "/" + std::to_string(layout.control_revolutions));
     if (stored.precision_bits != layout.precision_bits)
         mismatch("quantile_precision_bits", std::to_string(stored.precision_bits), std::to_string(layout.precision_bits));
 
@@ -767,6 +933,29 @@ void result_writer::write_rows(const chunk_data& chunk)
                                      : static_cast<const void*>(chunk.model_rows(r, m).data());
             h5::write_block(ds.id(), truth ? tt.mem.id() : mt.mem.id(), std::span<const hsize_t>(&off, 1),
                             std::span<const hsize_t>(&cnt, 1), data);
+        }
+    }
+    if (l.control_slots > 0) {
+        const auto ct = make_row_types(control_columns, sizeof(control_sample_row));
+        const auto mt2 = make_row_types(maneuver_columns, sizeof(control_maneuver_row));
+        const hsize_t moff = off * l.control_slots;
+        const hsize_t mcnt = cnt * l.control_slots;
+        for (std::size_t r = 0; r < l.rules.size(); ++r) {
+            const std::string base = "/control/" + l.rules[r];
+            h5::dataset ds = h5::open_dataset(root, base + "/samples");
+            h5::ensure_extent0(ds.id(), off + cnt);
+            h5::write_block(ds.id(), ct.mem.id(), std::span<const hsize_t>(&off, 1), std::span<const hsize_t>(&cnt, 1),
+                            chunk.control_rows(r).data());
+            h5::dataset md = h5::open_dataset(root, base + "/maneuvers");
+            h5::ensure_extent0(md.id(), moff + mcnt);
+            h5::write_block(md.id(), mt2.mem.id(), std::span<const hsize_t>(&moff, 1),
+                            std::span<const hsize_t>(&mcnt, 1), chunk.maneuver_rows(r).data());
+            if (chunk.trajectory_count() > 0) {
+                h5::dataset ra = h5::open_dataset(root, base + "/revolution_averages");
+                const std::array<hsize_t, 3> o3{off, 0, 0};
+                const std::array<hsize_t, 3> c3{chunk.trajectory_count(), l.control_revolutions, 3};
+                h5::write_block(ra.id(), H5T_NATIVE_DOUBLE, o3, c3, chunk.revolution_averages(r, 0).data());
+            }
         }
     }
     const std::uint64_t nt = chunk.trajectory_count();
@@ -949,6 +1138,19 @@ scalar_accumulator result_writer::column_statistics(std::size_t r, std::size_t m
     return acc[1];
 }
 
+scalar_accumulator result_writer::control_column_statistics(std::size_t r, const std::string& column) const
+{
+    const auto it = std::find_if(control_columns.begin(), control_columns.end(),
+                                 [&](const column_def& c) { return column == c.name; });
+    if (layout_.control_slots == 0 || it == control_columns.end() || it->type != ck::f64)
+        throw std::invalid_argument("control_column_statistics: no numeric control column '" + column + "'");
+    h5::dataset ds = h5::open_dataset(file_.id(), "/control/" + layout_.rules[r] + "/samples");
+    std::vector<column_def> with_status{control_columns[1], *it};
+    auto [acc, excluded] = accumulate_columns<control_sample_row>(ds.id(), with_status, layout_, done_);
+    (void)excluded;
+    return acc[1];
+}
+
 void result_writer::finalize()
 {
     if (!file_.valid()) throw std::logic_error("result_writer::finalize: file is closed");
@@ -1020,6 +1222,17 @@ void result_writer::finalize()
             }
         }
     }
+    if (l.control_slots > 0) {
+        for (std::size_t r = 0; r < l.rules.size(); ++r) {
+            h5::group g = h5::open_group(root, "/control/" + l.rules[r]);
+            h5::dataset ds = h5::open_dataset(g.id(), "samples");
+            h5::ensure_extent0(ds.id(), l.n_samples);
+            h5::dataset md = h5::open_dataset(g.id(), "maneuvers");
+            h5::ensure_extent0(md.id(), l.n_samples * l.control_slots);
+            auto [acc, ex] = accumulate_columns<control_sample_row>(ds.id(), control_columns, l, done_);
+            write_summary_table(g.id(), "summary", control_columns, acc, ex, options_.gzip_level);
+        }
+    }
     h5::write_attribute(root, "status", "complete");
     h5::write_attribute(root, "completion_time", utc_now_iso8601());
     h5::flush(file_);
@@ -1059,6 +1272,11 @@ result_layout read_result_layout(const std::filesystem::path& path)
     l.chunk_size = h5::read_attribute_u64(root, "chunk_size");
     l.n_trajectories = h5::read_attribute_u64(root, "n_trajectories");
     l.precision_bits = static_cast<int>(h5::read_attribute_i64(root, "quantile_precision_bits"));
+    if (h5::exists(root, "control")) {
+        h5::group cg = h5::open_group(root, "control");
+        l.control_slots = h5::read_attribute_u64(cg.id(), "maneuver_slots");
+        l.control_revolutions = h5::read_attribute_u64(cg.id(), "revolutions");
+    }
     {
         h5::dataset t = h5::open_dataset(root, "/time/t");
         l.time.resize(h5::element_count(t.id()));

@@ -70,6 +70,41 @@ void copy_trajectory(std::span<double> r, std::span<double> v, const std::vector
         }
 }
 
+void fill_control_rows(std::span<control_sample_row> rows, std::span<control_maneuver_row> mrows, std::uint64_t J,
+                       const std::vector<control_record>& recs)
+{
+    for (std::size_t i = 0; i < recs.size(); ++i) {
+        const control_record& cr = recs[i];
+        control_sample_row& row = rows[i];
+        row.status = static_cast<std::int32_t>(cr.status);
+        row.maneuvers = 0;
+        for (const auto& mv : cr.maneuvers) row.maneuvers += mv.status == maneuver_status::applied ? 1 : 0;
+        row.final_revolutions = cr.final_revolutions;
+        row.dv_total = cr.dv_total;
+        row.final_d_raan_rate = cr.final_drift_rates.x();
+        row.final_d_arglat_rate = cr.final_drift_rates.y();
+        row.final_d_mean_anomaly_rate = cr.final_drift_rates.z();
+        for (const auto& mv : cr.maneuvers) {
+            if (mv.index < 0 || static_cast<std::uint64_t>(mv.index) >= J) continue;
+            control_maneuver_row& m = mrows[i * J + static_cast<std::size_t>(mv.index)];
+            m.status = static_cast<std::int32_t>(mv.status);
+            m.revolutions = mv.revolutions;
+            m.first_window = mv.first_window;
+            m.t = mv.t;
+            m.revolution = mv.revolution;
+            m.chief_f = mv.chief_f;
+            m.dv_x = mv.dv_H.x();
+            m.dv_y = mv.dv_H.y();
+            m.dv_z = mv.dv_H.z();
+            m.dv = mv.dv;
+            m.condition = mv.condition;
+            m.d_raan_rate = mv.drift_rates.x();
+            m.d_arglat_rate = mv.drift_rates.y();
+            m.d_mean_anomaly_rate = mv.drift_rates.z();
+        }
+    }
+}
+
 } // namespace
 
 result_layout study_result_layout(const study& st, std::uint64_t chunk_samples)
@@ -84,6 +119,10 @@ result_layout study_result_layout(const study& st, std::uint64_t chunk_samples)
     l.chunk_size = std::max<std::uint64_t>(L, (chunk_samples + L - 1) / L * L);
     l.n_trajectories = std::min<std::uint64_t>(st.output.trajectories, st.total_samples);
     l.precision_bits = statistics_precision_bits;
+    if (st.control.enabled) {
+        l.control_slots = control_maneuver_slots(st.time.orbits, st.control.every_revs);
+        l.control_revolutions = st.time.orbits;
+    }
     return l;
 }
 
@@ -124,6 +163,12 @@ void result_sink::previous_statistics(std::vector<std::vector<model_statistics>>
     }
 }
 
+void result_sink::previous_control_statistics(std::vector<scalar_accumulator>& dv_total)
+{
+    if (writer_.samples_done() == 0 || writer_.layout().control_slots == 0) return;
+    for (std::size_t r = 0; r < dv_total.size(); ++r) dv_total[r].merge(writer_.control_column_statistics(r, "dv_total"));
+}
+
 void result_sink::write_chunk(std::uint64_t chunk_index, const chunk_result& res)
 {
     chunk_data cd = writer_.make_chunk(chunk_index);
@@ -135,6 +180,16 @@ void result_sink::write_chunk(std::uint64_t chunk_index, const chunk_result& res
             for (std::size_t i = 0; i < res.count; ++i)
                 fill_model_row(rows[i], res.rule_rows[r][i], res.model_rows[r][m][i]);
             cd.time_stats(r, m, 0).merge(res.model_stats[r][m].position_vs_time);
+        }
+        if (!res.control.empty()) {
+            fill_control_rows(cd.control_rows(r), cd.maneuver_rows(r), writer_.layout().control_slots,
+                              res.control[r]);
+            for (std::size_t i = 0; i < res.count && cd.first_sample() + i < writer_.layout().n_trajectories; ++i) {
+                const auto& avg = res.control[r][i].revolution_averages;
+                auto dst = cd.revolution_averages(r, i);
+                for (std::size_t w = 0; w < avg.size() && 3 * w + 2 < dst.size(); ++w)
+                    for (std::size_t c = 0; c < 3; ++c) dst[3 * w + c] = avg[w][static_cast<Eigen::Index>(c)];
+            }
         }
         for (const sample_trajectory& tr : res.trajectories[r]) {
             const std::size_t j = tr.sample - cd.first_sample();

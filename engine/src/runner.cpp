@@ -74,6 +74,11 @@ std::string fmt_g(double v)
     return std::isfinite(v) ? fmt::format("{:.3g}", v) : std::string("-");
 }
 
+std::string fmt_g4(double v)
+{
+    return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("-");
+}
+
 } // namespace
 
 std::atomic<bool>& stop_requested() noexcept
@@ -101,6 +106,10 @@ run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
     rep.model_stats = empty_model_statistics(st);
     rep.drift_stats = empty_drift_statistics(st);
     sink.previous_statistics(rep.model_stats, rep.drift_stats);
+    if (st.control.enabled) {
+        rep.control_dv.assign(st.rules.size(), scalar_accumulator(statistics_precision_bits));
+        sink.previous_control_statistics(rep.control_dv);
+    }
 
     std::vector<bool> done = sink.completed_chunks(n_chunks);
     done.resize(n_chunks, false);
@@ -142,6 +151,9 @@ run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
                         sink.write_chunk(j, res);
                         merge_into(rep.model_stats, res.model_stats);
                         merge_into(rep.drift_stats, res.drift_stats);
+                        for (std::size_t r = 0; r < res.control.size(); ++r)
+                            for (const control_record& cr : res.control[r])
+                                if (cr.status == truth_status::ok) rep.control_dv[r].add(cr.dv_total);
                         rep.samples_done += count;
                         rep.samples_this_run += count;
                         rep.work += res.work;
@@ -193,6 +205,18 @@ std::string summary_table(const study& st, const run_report& rep)
         s += fmt::format("  {:<16} {:>14} {:>14} {:>14} {:>14} {:>14}\n", info(st.rules[r]).name,
                          fmt_g(d[0].quantile(0.5)), fmt_g(d[1].quantile(0.5)), fmt_g(d[2].quantile(0.5)),
                          fmt_g(d[3].quantile(0.5)), fmt_g(d[4].quantile(0.5)));
+    }
+    if (st.control.enabled && !rep.control_dv.empty()) {
+        s += fmt::format("\nHou sec. 4 loose control: one maneuver every {} revolutions{} (total delta-v per sample "
+                         "[m/s], samples with truth status ok; paper: 0.0944 m/s for its 5000-revolution case)\n",
+                         st.control.every_revs, st.control.apply ? "" : ", NOT applied (maneuvers only recorded)");
+        s += fmt::format("  {:<16} {:>8} {:>12} {:>12} {:>12} {:>12}\n", "rule", "samples", "mean", "min", "median",
+                         "max");
+        for (std::size_t r = 0; r < st.rules.size(); ++r) {
+            const auto& a = rep.control_dv[r];
+            s += fmt::format("  {:<16} {:>8} {:>12} {:>12} {:>12} {:>12}\n", info(st.rules[r]).name, a.count(),
+                             fmt_g4(a.mean()), fmt_g4(a.min()), fmt_g4(a.quantile(0.5)), fmt_g4(a.max()));
+        }
     }
     return s;
 }

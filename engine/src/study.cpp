@@ -389,9 +389,9 @@ parameter parse_parameter(const parser& p, const field& f, const param_info& pi)
 
 // --- sections -------------------------------------------------------------------------------------------------
 
-constexpr std::array<std::string_view, 10> section_names{"study",  "sampling", "constants",       "chief",
+constexpr std::array<std::string_view, 11> section_names{"study",  "sampling", "constants",       "chief",
                                                          "deputy", "initializations", "models", "truth",
-                                                         "time",   "output"};
+                                                         "time",   "output",   "control"};
 
 bool valid_name(std::string_view s)
 {
@@ -597,6 +597,30 @@ void parse_output_section(const parser& p, const section& sec, study& st, std::o
     }
 }
 
+// [control] (optional): Hou sec. 4 loose control (hou_control.hpp). Needs the [time] grid in chief revolutions.
+void parse_control_section(const parser& p, const section& sec, study& st)
+{
+    if (!sec.present()) return;
+    sec.allow_only({"every_revs", "apply", "control_f_deg"});
+    st.control.enabled = true;
+    const field fk = sec.require("every_revs", "chief revolutions between maneuvers");
+    st.control.every_revs = get_count(p, fk, 3, "every_revs");
+    if (auto f = sec.get("apply")) st.control.apply = get_bool(p, *f);
+    if (auto f = sec.get("control_f_deg")) {
+        st.control.f_given = true;
+        st.control.f_control = get_number(p, *f) * deg;
+    }
+    if (st.time.explicit_times)
+        p.fail_at(sec.pos, "[control]",
+                  "needs [time] orbits and points_per_orbit (the drift estimate averages whole revolutions), not t_s");
+    if (st.control.every_revs >= st.time.orbits)
+        p.fail(fk, fmt::format("every_revs must be < [time] orbits = {} (at least one maneuver)", st.time.orbits));
+    if (st.time.points_per_orbit < 8)
+        p.fail_at(sec.pos, "[control]",
+                  fmt::format("needs [time] points_per_orbit >= 8 for the revolution averages (got {})",
+                              st.time.points_per_orbit));
+}
+
 study parse_table(const parser& p, const toml::table& root, std::string_view text)
 {
     // Unknown top-level entries first: a misspelt section would otherwise hide behind a "missing section".
@@ -606,7 +630,7 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
             if (v.is_table())
                 p.fail_at(k.source().begin, fmt::format("[{}]", k.str()),
                           "unknown section (sections: study, sampling, constants, chief, deputy, initializations, "
-                          "models, truth, time, output)");
+                          "models, truth, time, output, control)");
             p.fail_at(k.source().begin, std::string(k.str()),
                       "unknown top-level key (every key belongs in a section such as [study])");
         }
@@ -654,6 +678,7 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
     parse_truth_section(p, get_section("truth"), st);
     parse_time_section(p, get_section("time"), st);
     parse_output_section(p, get_section("output"), st, traj_field);
+    parse_control_section(p, get_section("control"), st);
 
     // A rule that designs a circular track needs its radius.
     if (!st.param(param_id::rho).present) {

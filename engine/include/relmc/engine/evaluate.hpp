@@ -13,8 +13,13 @@
 // `points_per_orbit` steps of the sample's own chief period: then every sample has the same number of grid
 // points, and point k is the same phase k / points_per_orbit [orbits] for all samples, whatever their period.
 // Error-vs-time statistics are indexed by grid point k.
+//
+// Control. A study with [control] runs each sample's truth through its own control loop (hou_control.hpp) instead
+// of the batched truth: batches of one lane, so that a chunk's samples are independent and only the chunks run in
+// parallel. Every per-sample metric below is then of the controlled trajectory.
 #pragma once
 
+#include "relmc/engine/hou_control.hpp"
 #include "relmc/engine/statistics.hpp"
 #include "relmc/engine/study.hpp"
 #include "relmc/engine/truth.hpp"
@@ -82,6 +87,7 @@ struct chunk_result {
     std::vector<std::vector<model_statistics>> model_stats;            //!< [r][m]
     std::vector<drift_statistics> drift_stats;                         //!< [r]
     std::vector<std::vector<sample_trajectory>> trajectories;          //!< [r][kept sample]
+    std::vector<std::vector<control_record>> control;                  //!< [r][sample in chunk]; empty without [control]
     truth_stats work;                                                  //!< integrator work of the chunk
 };
 

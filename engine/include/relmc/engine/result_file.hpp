@@ -16,6 +16,10 @@
 //   /results/<rule>/<model>/summary            compound summary_row per numeric column (finalize)
 //   /results/<rule>/<model>/error_vs_time/<metric>/{count,mean,rms,min,max,p50,p90,p99}  [T] (finalize)
 //   /trajectories/<rule>/t, /trajectories/<rule>/{truth,<model>}/{r_DC_H,v_DC_H}  [K,T] / [K,T,3] (optional)
+//   /control/<rule>/samples    [N] compound control_sample_row (studies with [control] only)
+//   /control/<rule>/maneuvers  [N J] compound control_maneuver_row, row sample * J + slot
+//   /control/<rule>/summary    compound summary_row per numeric column of samples (finalize)
+//   /control/<rule>/revolution_averages [K,R,3], /control/revolution [R]  (with trajectories)
 //   /checkpoint/state_0, state_1  internal: merged error-vs-time accumulator state for --resume
 //
 // Crash tolerance and resume. Rows of chunk c go to rows [c C, c C + len) of every table (C = chunk_size), so the
@@ -101,6 +105,43 @@ struct truth_sample_row {
     double max_separation_rate = 0;   //!< [m/rev] growth of the per-revolution maximum of |rho|
 };
 
+// Studies with [control] (Hou sec. 4 loose control, hou_control.hpp) only: per sample, per rule, the outcome of
+// the control loop (/control/<rule>/samples).
+struct control_sample_row {
+    std::uint64_t sample_index = std::numeric_limits<std::uint64_t>::max(); //!< [-] global sample index
+    std::int32_t status = sample_status_not_computed; //!< [-] truth status of the controlled run, 0 = ok
+    std::int32_t maneuvers = 0;                       //!< [-] impulses applied
+    std::int32_t final_revolutions = 0;               //!< [-] N of eq. (35) of the final drift estimate
+    std::int32_t pad = 0;                             //!< [-] (alignment, always 0)
+    double dv_total = 0;                              //!< [m/s] sum of |dv| over the applied impulses
+    double final_d_raan_rate = 0;                     //!< [rad/s] Delta_1 over the segment after the last maneuver
+    double final_d_arglat_rate = 0;                   //!< [rad/s] Delta_2
+    double final_d_mean_anomaly_rate = 0;             //!< [rad/s] Delta_3
+};
+
+// Maneuver status codes of control_maneuver_row (0..2 as hou_control.hpp maneuver_status).
+inline constexpr std::int32_t maneuver_status_none = 3; //!< no maneuver in this slot (truth failed, or past the end)
+
+// One maneuver slot j of one sample (/control/<rule>/maneuvers, row sample * J + j).
+struct control_maneuver_row {
+    std::uint64_t sample_index = std::numeric_limits<std::uint64_t>::max(); //!< [-] global sample index
+    std::int32_t maneuver = -1;                       //!< [-] j, 0-based
+    std::int32_t status = sample_status_not_computed; //!< [-] 0 applied, 1 singular, 2 recorded only, 3 none
+    std::int32_t revolutions = 0;                     //!< [-] N of eq. (35) of the drift estimate
+    std::int32_t first_window = 0;                    //!< [-] first revolution window of the estimate
+    double t = 0;                                     //!< [s] time of the impulse (control point)
+    double revolution = 0;                            //!< [orbit] t / T, T the chief's two-body period at epoch
+    double chief_f = 0;                               //!< [rad] chief osculating true anomaly at t
+    double dv_x = 0;                                  //!< [m/s] impulse, LVLH x (radial)
+    double dv_y = 0;                                  //!< [m/s] LVLH y (along-track)
+    double dv_z = 0;                                  //!< [m/s] LVLH z (orbit normal)
+    double dv = 0;                                    //!< [m/s] |dv|
+    double condition = 0;                             //!< [1] condition number of the 3x3 of eq. (33)
+    double d_raan_rate = 0;                           //!< [rad/s] Delta_1 estimated before the maneuver
+    double d_arglat_rate = 0;                         //!< [rad/s] Delta_2
+    double d_mean_anomaly_rate = 0;                   //!< [rad/s] Delta_3
+};
+
 // One column of a per-sample table: name, unit, byte offset in the row struct and kind.
 struct column_def {
     const char* name;
@@ -110,6 +151,8 @@ struct column_def {
 };
 [[nodiscard]] std::span<const column_def> model_sample_columns() noexcept;
 [[nodiscard]] std::span<const column_def> truth_sample_columns() noexcept;
+[[nodiscard]] std::span<const column_def> control_sample_columns() noexcept;
+[[nodiscard]] std::span<const column_def> control_maneuver_columns() noexcept;
 
 // A per-time-step metric of the model errors (e.g. {"position_error", "m"}).
 struct metric_def {
@@ -129,6 +172,8 @@ struct result_layout {
     std::vector<metric_def> time_metrics{{"position_error", "m"}}; //!< per-time-step error statistics
     std::uint64_t n_trajectories = 0; //!< [-] K: trajectories stored for samples [0, K)
     int precision_bits = quantile_sketch::default_precision_bits; //!< quantile sketch precision
+    std::uint64_t control_slots = 0;       //!< [-] J maneuver slots per sample; 0: the study has no [control]
+    std::uint64_t control_revolutions = 0; //!< [-] R revolution windows of the stored averages (with control)
 
     [[nodiscard]] std::uint64_t n_chunks() const noexcept;
     [[nodiscard]] std::uint64_t chunk_first(std::uint64_t c) const noexcept { return c * chunk_size; }
@@ -176,6 +221,16 @@ public:
     [[nodiscard]] std::span<const double> trajectory_r(std::size_t rule, std::size_t source, std::size_t j) const;
     [[nodiscard]] std::span<const double> trajectory_v(std::size_t rule, std::size_t source, std::size_t j) const;
 
+    // Control tables (layout.control_slots > 0; empty spans otherwise): size() rows, size() * J maneuver rows
+    // (sample first_sample() + i, slot j at i * J + j; preset to status none), and the revolution averages of
+    // trajectory sample j ([w * 3 + c], c = d_raan, d_arglat, d_mean_anomaly; preset to NaN).
+    [[nodiscard]] std::span<control_sample_row> control_rows(std::size_t rule);
+    [[nodiscard]] std::span<const control_sample_row> control_rows(std::size_t rule) const;
+    [[nodiscard]] std::span<control_maneuver_row> maneuver_rows(std::size_t rule);
+    [[nodiscard]] std::span<const control_maneuver_row> maneuver_rows(std::size_t rule) const;
+    [[nodiscard]] std::span<double> revolution_averages(std::size_t rule, std::size_t j);
+    [[nodiscard]] std::span<const double> revolution_averages(std::size_t rule, std::size_t j) const;
+
 private:
     std::size_t n_rules_, n_models_, n_metrics_, n_times_;
     std::uint64_t index_, first_, size_, n_traj_;
@@ -185,6 +240,10 @@ private:
     std::vector<double> traj_t_;                 // [(r * n_traj + j) * T + k]
     std::vector<double> traj_r_;                 // [((r * (1 + M) + s) * n_traj + j) * T * 3 + ...]
     std::vector<double> traj_v_;
+    std::uint64_t n_slots_ = 0, n_revs_ = 0;
+    std::vector<control_sample_row> control_rows_;    // [r * size + i]
+    std::vector<control_maneuver_row> maneuver_rows_; // [(r * size + i) * J + j]
+    std::vector<double> rev_avg_;                     // [((r * n_traj + j) * R + w) * 3 + c]
 };
 
 struct writer_options {
@@ -236,6 +295,8 @@ public:
     static constexpr std::size_t npos = static_cast<std::size_t>(-1);
     [[nodiscard]] scalar_accumulator column_statistics(std::size_t rule, std::size_t model,
                                                        const std::string& column) const;
+    // The same for a column of /control/<rule>/samples.
+    [[nodiscard]] scalar_accumulator control_column_statistics(std::size_t rule, const std::string& column) const;
 
     // All chunks complete: write summaries and error-vs-time statistics, mark the file complete, flush.
     void finalize();

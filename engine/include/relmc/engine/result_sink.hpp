@@ -23,6 +23,7 @@ public:
     [[nodiscard]] std::vector<bool> completed_chunks(std::uint64_t n_chunks) override;
     void previous_statistics(std::vector<std::vector<model_statistics>>& models,
                              std::vector<drift_statistics>& drift) override;
+    void previous_control_statistics(std::vector<scalar_accumulator>& dv_total) override;
     void write_chunk(std::uint64_t chunk_index, const chunk_result& chunk) override;
     void finish(const std::vector<std::vector<model_statistics>>& models, const std::vector<drift_statistics>& drift,
                 bool complete) override;

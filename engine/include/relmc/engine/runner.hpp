@@ -25,6 +25,8 @@ public:
     // Statistics of the chunks already complete, to merge with the new ones (resumed runs).
     virtual void previous_statistics(std::vector<std::vector<model_statistics>>& models,
                                      std::vector<drift_statistics>& drift) = 0;
+    // Per rule, total delta-v of the controlled samples already complete (studies with [control]; resumed runs).
+    virtual void previous_control_statistics(std::vector<scalar_accumulator>& /*dv_total*/) {}
     virtual void write_chunk(std::uint64_t chunk_index, const chunk_result& chunk) = 0;
     // After the last chunk (also after an interruption: complete = false).
     virtual void finish(const std::vector<std::vector<model_statistics>>& models,
@@ -48,6 +50,8 @@ struct run_report {
     truth_stats work;                 //!< integrator work of this run
     std::vector<std::vector<model_statistics>> model_stats; //!< [rule][model], all complete chunks
     std::vector<drift_statistics> drift_stats;              //!< [rule]
+    std::vector<scalar_accumulator> control_dv;             //!< [rule] total delta-v [m/s], status-0 samples
+                                                            //!< (studies with [control]; empty otherwise)
 };
 
 // The stop flag the signal handlers set (install_stop_handlers). A run checks it before each chunk.

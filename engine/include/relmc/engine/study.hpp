@@ -74,6 +74,15 @@ struct output_config {
     std::uint64_t trajectories = 0; //!< [-] number of samples (indices 0 .. trajectories-1) that keep trajectories
 };
 
+// [control]: Hou sec. 4 loose control inside the truth integration (hou_control.hpp); absent = no control.
+struct control_config {
+    bool enabled = false;         //!< [-] the study has a [control] table
+    bool apply = true;            //!< [-] apply the impulses (false: uncontrolled reference, maneuvers only recorded)
+    std::uint64_t every_revs = 0; //!< [-] chief revolutions between maneuvers (>= 3, < [time] orbits)
+    bool f_given = false;         //!< [-] control_f_deg given; otherwise the control point is the chief's initial f
+    double f_control = 0;         //!< [rad] chief true anomaly of the control point
+};
+
 struct study {
     // --- provenance
     std::string file; //!< path as given to the parser (used in messages)
@@ -105,6 +114,7 @@ struct study {
     truth_config truth;
     time_config time;
     output_config output;
+    control_config control;
 
     // --- derived by the parser
     std::vector<param_id> swept;       //!< swept parameters, canonical order (last varies fastest)
