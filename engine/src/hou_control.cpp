@@ -95,6 +95,7 @@ hou_control_settings study_control_settings(const study& st, double chief_f0) no
     s.every_revs = st.control.every_revs;
     s.apply = st.control.apply;
     s.f_control = st.control.f_given ? st.control.f_control : chief_f0;
+    s.points_per_rev = st.control.points_per_orbit;
     return s;
 }
 
@@ -128,15 +129,24 @@ void propagate_with_control(truth_propagator& prop, const hou_control_settings& 
                             control_record& rec)
 {
     const constants& c = prop.constants_used();
-    const std::size_t m = t.size();
-    const std::size_t P = points_per_rev;
-    if (P == 0 || m < 2 || (m - 1) % P != 0)
+    const std::size_t Ps = points_per_rev;         // study grid points per revolution
+    const std::size_t P = settings.points_per_rev; // control grid points per revolution
+    if (Ps == 0 || t.size() < 2 || (t.size() - 1) % Ps != 0)
         throw std::invalid_argument("propagate_with_control: the grid must hold R * points_per_rev + 1 points");
+    if (P < 8 || P % Ps != 0)
+        throw std::invalid_argument("propagate_with_control: settings.points_per_rev must be >= 8 and a multiple of "
+                                    "the grid's points per revolution");
+    const std::size_t ratio = P / Ps;
+    const std::size_t m = (t.size() - 1) * ratio + 1; // control grid points
     if (settings.every_revs < 3)
         throw std::invalid_argument("propagate_with_control: every_revs must be >= 3 (two complete revolutions "
                                     "between maneuvers for eq. (35))");
-    if (out.m != m || lane >= out.n) throw std::invalid_argument("propagate_with_control: `out` has the wrong shape");
+    if (out.m != t.size() || lane >= out.n) throw std::invalid_argument("propagate_with_control: `out` has the wrong shape");
     const std::size_t R = (m - 1) / P;
+    // Control grid point k: the study's own time where the grids coincide, k T / P elsewhere.
+    auto tg = [&](std::size_t k) {
+        return k % ratio == 0 ? t[k / ratio] : period_s * static_cast<double>(k) / static_cast<double>(P);
+    };
     const std::size_t K = settings.every_revs;
     const double f_c = settings.f_control;
 
@@ -169,7 +179,7 @@ void propagate_with_control(truth_propagator& prop, const hou_control_settings& 
     auto fail = [&](truth_status st, double at, std::size_t from_k) {
         status = st;
         t_stop = at;
-        fill_nan(out, from_k, lane);
+        fill_nan(out, (from_k + ratio - 1) / ratio, lane);
         std::fill(diffs.begin() + static_cast<std::ptrdiff_t>(std::min(from_k, m)), diffs.end(),
                   element_differences{nan, nan, nan});
     };
@@ -184,18 +194,19 @@ void propagate_with_control(truth_propagator& prop, const hou_control_settings& 
         const std::size_t k_hi = has_maneuver ? k_target + P + P / 4 + 1 : m - 1;
         ts.clear();
         for (std::size_t k = k_lo; k <= k_hi; ++k)
-            ts.push_back(k < m ? t[k] : t.back() + static_cast<double>(k - (m - 1)) * dt_grid);
+            ts.push_back(k < m ? tg(k) : t.back() + static_cast<double>(k - (m - 1)) * dt_grid);
         tau.resize(ts.size());
         for (std::size_t q = 0; q < ts.size(); ++q) tau[q] = std::max(0.0, ts[q] - t_s);
         integ.run(t_s, s, tau, seg);
         out.stats += seg.stats;
         const std::size_t n_grid = std::min(k_hi, m - 1) + 1 - k_lo; // segment outputs on the grid
-        for (std::size_t q = 0; q < n_grid; ++q) copy_output(seg, q, out, k_lo + q, lane);
+        for (std::size_t q = 0; q < n_grid; ++q)
+            if ((k_lo + q) % ratio == 0) copy_output(seg, q, out, (k_lo + q) / ratio, lane);
         if (seg.status[0] != truth_status::ok) {
             const double at = t_s + seg.t_stop[0];
             if (at <= t.back()) {
                 std::size_t k_bad = k_lo;
-                while (k_bad < m && t[k_bad] < at) ++k_bad;
+                while (k_bad < m && tg(k_bad) < at) ++k_bad;
                 fail(seg.status[0], at, k_bad);
             }
             break; // (a failure past the end of the grid only loses the maneuver due there)
@@ -258,7 +269,7 @@ void propagate_with_control(truth_propagator& prop, const hou_control_settings& 
             if (!ok) break;
             t_c = ts[qb] + std::max(0.0, dt);
             k_c = std::min(k_lo + qb, m - 1);
-            while (k_c + 1 < m && t[k_c + 1] <= t_c) ++k_c;
+            while (k_c + 1 < m && tg(k_c + 1) <= t_c) ++k_c;
         }
 
         // Drift estimate over the complete revolution windows inside [t_s, min(t_c, end of grid)].

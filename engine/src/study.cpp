@@ -601,7 +601,7 @@ void parse_output_section(const parser& p, const section& sec, study& st, std::o
 void parse_control_section(const parser& p, const section& sec, study& st)
 {
     if (!sec.present()) return;
-    sec.allow_only({"every_revs", "apply", "control_f_deg"});
+    sec.allow_only({"every_revs", "apply", "control_f_deg", "points_per_orbit"});
     st.control.enabled = true;
     const field fk = sec.require("every_revs", "chief revolutions between maneuvers");
     st.control.every_revs = get_count(p, fk, 3, "every_revs");
@@ -615,10 +615,18 @@ void parse_control_section(const parser& p, const section& sec, study& st)
                   "needs [time] orbits and points_per_orbit (the drift estimate averages whole revolutions), not t_s");
     if (st.control.every_revs >= st.time.orbits)
         p.fail(fk, fmt::format("every_revs must be < [time] orbits = {} (at least one maneuver)", st.time.orbits));
-    if (st.time.points_per_orbit < 8)
-        p.fail_at(sec.pos, "[control]",
-                  fmt::format("needs [time] points_per_orbit >= 8 for the revolution averages (got {})",
-                              st.time.points_per_orbit));
+    if (auto f = sec.get("points_per_orbit")) {
+        st.control.points_per_orbit = get_count(p, *f, 8, "points_per_orbit");
+        if (st.control.points_per_orbit > 4096) p.fail(*f, "points_per_orbit must be <= 4096");
+    }
+    if (st.control.points_per_orbit % st.time.points_per_orbit != 0) {
+        const auto f = sec.get("points_per_orbit");
+        const std::string why = fmt::format("the control grid ({} points per orbit) must contain the [time] grid: "
+                                            "a multiple of [time] points_per_orbit = {}",
+                                            st.control.points_per_orbit, st.time.points_per_orbit);
+        if (f) p.fail(*f, why);
+        p.fail_at(sec.pos, "[control]", why);
+    }
 }
 
 study parse_table(const parser& p, const toml::table& root, std::string_view text)

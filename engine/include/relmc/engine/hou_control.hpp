@@ -3,9 +3,12 @@
 // element histories since the last maneuver (eqs (34)-(35)), the impulse of eq. (33) is solved at the control
 // point and added to the deputy's velocity, and the truth integration continues from there.
 //
-// Time axis. The sample's grid is t_k = k T / P, k = 0 .. R P (T the chief's two-body period at epoch, P points per
-// revolution, R revolutions; sampling.hpp output_times). Revolution window w holds the grid points k with
-// floor(k / P) = w, i.e. [w T, (w + 1) T): exactly P points each, the same windows as compute_drift_metrics.
+// Time axis. The sample's study grid is t_k = k T / P_s, k = 0 .. R P_s (T the chief's two-body period at epoch,
+// R revolutions; sampling.hpp output_times). The control loop works on its own finer grid of P points per
+// revolution (settings.points_per_rev, a multiple of P_s; the element differences are needed densely, the study's
+// per-time-step statistics cost memory per grid point), of which the study grid is a subset. Below, "grid" is the
+// control grid. Revolution window w holds the grid points k with floor(k / P) = w, i.e. [w T, (w + 1) T): exactly P
+// points each, the same windows as compute_drift_metrics.
 //
 // Segments. Segment j (j = 1, 2, ...) starts at t_{j-1} (t_0 = 0, otherwise the previous maneuver) from the state
 // after that maneuver and is integrated, with a fresh truth_propagator call, through the grid points up to the
@@ -52,6 +55,7 @@ struct hou_control_settings {
     std::uint64_t every_revs = 1000; //!< [-] K: revolutions between maneuvers (>= 3)
     bool apply = true;               //!< [-] false: estimate and record the maneuvers, do not apply them
     double f_control = 0;            //!< [rad] chief true anomaly of the control point
+    std::uint64_t points_per_rev = 32; //!< [-] P of the control grid (>= 8, a multiple of the study grid's)
 };
 
 enum class maneuver_status : std::int32_t {
@@ -90,8 +94,8 @@ struct control_record {
     return every == 0 ? 0 : revolutions / every;
 }
 
-// One sample: chief elements at epoch, deputy LVLH state (rotating-frame rate) at epoch, grid t (R P + 1 points,
-// t_k = k T / P with T = period_s). `out` must be resized for at least lane + 1 lanes and t.size() times (its t is
+// One sample: chief elements at epoch, deputy LVLH state (rotating-frame rate) at epoch, study grid t (R P_s + 1
+// points, t_k = k T / P_s with T = period_s, P_s = points_per_rev). `out` must be resized for at least lane + 1 lanes and t.size() times (its t is
 // set); lane `lane` of its trajectory arrays, status and t_stop are filled and out.stats is incremented. `prop`
 // provides constants, forces and options (and integrates the segments when there is no Moon).
 void propagate_with_control(truth_propagator& prop, const hou_control_settings& settings, const elements& chief0,
@@ -103,8 +107,8 @@ void propagate_with_control(truth_propagator& prop, const hou_control_settings& 
 [[nodiscard]] hou_control_settings study_control_settings(const study& st, double chief_f0) noexcept;
 
 // What evaluate_chunk calls for a study with [control]: every lane i of a batch (chief elements and initialized
-// deputy states rel0_H, 6 x B SoA, rotating-frame rate) through its own control loop on the common grid t of the
-// study's orbits x points_per_orbit (all lanes must share it, i.e. the same chief period). out is resized to
+// deputy states rel0_H, 6 x B SoA, rotating-frame rate) through its own control loop; t is the study grid of
+// orbits x points_per_orbit of the lanes (all lanes must share it, i.e. the same chief period). out is resized to
 // B x t.size(); records gets one entry per lane. Revolution averages are kept only for lanes with keep[i].
 void propagate_with_control_batch(const study& st, truth_propagator& prop, soa_cview chief0_el, soa_cview rel0_H,
                                   std::span<const double> t, std::span<const bool> keep, truth_batch_result& out,

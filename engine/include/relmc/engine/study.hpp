@@ -81,6 +81,7 @@ struct control_config {
     std::uint64_t every_revs = 0; //!< [-] chief revolutions between maneuvers (>= 3, < [time] orbits)
     bool f_given = false;         //!< [-] control_f_deg given; otherwise the control point is the chief's initial f
     double f_control = 0;         //!< [rad] chief true anomaly of the control point
+    std::uint64_t points_per_orbit = 32; //!< [-] control grid (drift estimates), a multiple of [time] points_per_orbit
 };
 
 struct study {
