@@ -349,6 +349,46 @@ TEST(study, shipped_studies_hold_the_paper_cases)
     EXPECT_GE(def.total_samples, 1000U);
 }
 
+// Hou et al. 2012 sec. 4 (text after Fig. 9): the control studies hold the paper's case and the [control] table.
+TEST(study, shipped_control_studies_hold_the_hou_section4_case)
+{
+    const fs::path dir = fs::path(RELMC_SOURCE_DIR) / "studies";
+    for (const char* name : {"hou2012_control", "hou2012_control_free", "hou2012_control_moon",
+                             "hou2012_control_moon_free", "hou2012_control_mc"}) {
+        const study st = parse_study_file(dir / (std::string(name) + ".toml"));
+        SCOPED_TRACE(name);
+        EXPECT_EQ(st.consts.j2, 1.0820e-3);
+        EXPECT_EQ(st.param(param_id::a).values.front(), 1.3156e7);
+        EXPECT_EQ(st.param(param_id::e).values.front(), 0.5);
+        EXPECT_EQ(st.param(param_id::i).values.front(), 88.0 * deg);
+        EXPECT_EQ(st.param(param_id::raan).values.front(), 0.0);
+        EXPECT_EQ(st.param(param_id::argp).values.front(), 30.0 * deg);
+        EXPECT_EQ(st.param(param_id::f).values.front(), 30.0 * deg);
+        EXPECT_EQ(st.rules, (std::vector<rule_id>{rule_id::j2_rule2_nl}));
+        EXPECT_EQ(st.deputy_velocity, velocity_frame::inertial);
+        EXPECT_TRUE(st.truth.j2);
+        EXPECT_EQ(st.time.orbits, 5000U);
+        ASSERT_TRUE(st.control.enabled);
+        EXPECT_EQ(st.control.every_revs, 1000U);
+        EXPECT_FALSE(st.control.f_given); // the control point is the chief's initial f = 30 deg
+        EXPECT_EQ(st.control.points_per_orbit % st.time.points_per_orbit, 0U);
+        const std::string n(name);
+        EXPECT_EQ(st.control.apply, n.find("free") == std::string::npos);
+        EXPECT_EQ(st.truth.moon, n.find("moon") != std::string::npos);
+        if (n == "hou2012_control_mc") {
+            EXPECT_EQ(st.param(param_id::x).kind, param_kind::uniform);
+            EXPECT_DOUBLE_EQ(st.param(param_id::x).lo, 0.5 * 6378.1363);
+            EXPECT_DOUBLE_EQ(st.param(param_id::x).hi, 1.5 * 6378.1363);
+        } else {
+            EXPECT_EQ(st.param(param_id::x).values.front(), 6378.1363);
+            EXPECT_EQ(st.param(param_id::y).values.front(), 6378.1363);
+            EXPECT_EQ(st.param(param_id::z).values.front(), 6378.1363);
+        }
+    }
+    // A study without [control] has none.
+    EXPECT_FALSE(parse_study_file(dir / "hou2012_rules.toml").control.enabled);
+}
+
 // The complete example of docs/studies.md parses, with the sample count the text states.
 TEST(study, documented_example_parses)
 {

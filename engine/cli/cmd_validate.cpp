@@ -32,6 +32,11 @@ void add_validate_command(CLI::App& app)
                    st.time.explicit_times
                        ? std::string(" (explicit)")
                        : fmt::format(" ({} orbits x {} per orbit)", st.time.orbits, st.time.points_per_orbit));
+        if (st.control.enabled)
+            fmt::print("  control: Hou sec. 4 loose control, a maneuver every {} revolutions ({} slots){}, control grid "
+                       "{} per orbit\n",
+                       st.control.every_revs, st.time.orbits / st.control.every_revs,
+                       st.control.apply ? "" : ", not applied (recorded only)", st.control.points_per_orbit);
         fmt::print("  output:  {}\n", st.output.path);
     });
 }
