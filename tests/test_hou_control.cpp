@@ -206,9 +206,9 @@ TEST(hou_control, uncontrolled_segments_equal_one_integration_with_the_moon)
     truth_batch_result no_moon;
     p2.propagate(soa_cview{el, 1}, soa_cview{rel, 1}, t, no_moon);
     const std::size_t k_end = t.size() - 1;
-    const double moon_effect = (no_moon.lane(no_moon.rel_H, k_end, 0).head<3>() - ref.lane(ref.rel_H, k_end, 0).head<3>())
-                                   .norm() /
-                               ref.lane(ref.rel_H, k_end, 0).head<3>().norm();
+    const double moon_effect =
+        (no_moon.lane(no_moon.rel_H, k_end, 0).head<3>() - ref.lane(ref.rel_H, k_end, 0).head<3>()).norm() /
+        ref.lane(ref.rel_H, k_end, 0).head<3>().norm();
     std::printf("Moon's effect on the separation after %zu rev: %.3e of |rho|\n", revs, moon_effect);
     EXPECT_GT(moon_effect, 100 * 1e-6);
 }

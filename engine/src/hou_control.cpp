@@ -72,8 +72,7 @@ class segment_integrator {
 };
 
 // Copy output q of a one-lane result into output k, lane `lane`, of `out`.
-void copy_output(const truth_batch_result& seg, std::size_t q, truth_batch_result& out, std::size_t k,
-                 std::size_t lane)
+void copy_output(const truth_batch_result& seg, std::size_t q, truth_batch_result& out, std::size_t k, std::size_t lane)
 {
     for (auto [src, dst] : {std::pair{&seg.rel_H, &out.rel_H}, std::pair{&seg.rel_w_H, &out.rel_w_H},
                             std::pair{&seg.chief_N, &out.chief_N}, std::pair{&seg.rel_N, &out.rel_N}})
@@ -141,7 +140,8 @@ void propagate_with_control(truth_propagator& prop, const hou_control_settings& 
     if (settings.every_revs < 3)
         throw std::invalid_argument("propagate_with_control: every_revs must be >= 3 (two complete revolutions "
                                     "between maneuvers for eq. (35))");
-    if (out.m != t.size() || lane >= out.n) throw std::invalid_argument("propagate_with_control: `out` has the wrong shape");
+    if (out.m != t.size() || lane >= out.n)
+        throw std::invalid_argument("propagate_with_control: `out` has the wrong shape");
     const std::size_t R = (m - 1) / P;
     // Control grid point k: the study's own time where the grids coincide, k T / P elsewhere.
     auto tg = [&](std::size_t k) {

@@ -52,9 +52,9 @@ namespace relmc {
 struct study;
 
 struct hou_control_settings {
-    std::uint64_t every_revs = 1000; //!< [-] K: revolutions between maneuvers (>= 3)
-    bool apply = true;               //!< [-] false: estimate and record the maneuvers, do not apply them
-    double f_control = 0;            //!< [rad] chief true anomaly of the control point
+    std::uint64_t every_revs = 1000;   //!< [-] K: revolutions between maneuvers (>= 3)
+    bool apply = true;                 //!< [-] false: estimate and record the maneuvers, do not apply them
+    double f_control = 0;              //!< [rad] chief true anomaly of the control point
     std::uint64_t points_per_rev = 32; //!< [-] P of the control grid (>= 8, a multiple of the study grid's)
 };
 
@@ -65,27 +65,27 @@ enum class maneuver_status : std::int32_t {
 };
 
 struct control_maneuver {
-    int index = 0;                        //!< [-] 0-based maneuver number
+    int index = 0; //!< [-] 0-based maneuver number
     maneuver_status status = maneuver_status::applied;
-    double t = 0;                         //!< [s] time of the impulse (control point)
-    double revolution = 0;                //!< [orbit] t / T
-    double chief_f = 0;                   //!< [rad] chief osculating true anomaly at t
-    vec3 dv_H = vec3::Zero();             //!< [m/s] impulse on LVLH axes (x radial, y along-track, z normal)
-    double dv = 0;                        //!< [m/s] |dv_H|
-    double condition = 0;                 //!< [-] condition number of the 3x3 of eq. (33)
-    vec3 drift_rates = vec3::Zero();      //!< [rad/s] Delta_1..3 (Omega, M + omega, M) estimated before the maneuver
-    int revolutions = 0;                  //!< [-] N of eq. (35) for that estimate
-    int first_window = 0;                 //!< [-] index of the first revolution window of the estimate
+    double t = 0;                    //!< [s] time of the impulse (control point)
+    double revolution = 0;           //!< [orbit] t / T
+    double chief_f = 0;              //!< [rad] chief osculating true anomaly at t
+    vec3 dv_H = vec3::Zero();        //!< [m/s] impulse on LVLH axes (x radial, y along-track, z normal)
+    double dv = 0;                   //!< [m/s] |dv_H|
+    double condition = 0;            //!< [-] condition number of the 3x3 of eq. (33)
+    vec3 drift_rates = vec3::Zero(); //!< [rad/s] Delta_1..3 (Omega, M + omega, M) estimated before the maneuver
+    int revolutions = 0;             //!< [-] N of eq. (35) for that estimate
+    int first_window = 0;            //!< [-] index of the first revolution window of the estimate
 };
 
 struct control_record {
     truth_status status = truth_status::ok;
     std::vector<control_maneuver> maneuvers;
-    double dv_total = 0;                    //!< [m/s] sum of |dv| over the applied maneuvers
-    vec3 final_drift_rates = vec3::Zero();  //!< [rad/s] estimate over the last segment (see the header comment)
-    int final_revolutions = 0;              //!< [-] N of eq. (35) for that estimate
-    std::vector<vec3> revolution_averages;  //!< [rad] per window w = 0 .. R-1: eq. (34) averages of Delta Omega,
-                                            //!< Delta (M + omega), Delta M (NaN where truth failed)
+    double dv_total = 0;                   //!< [m/s] sum of |dv| over the applied maneuvers
+    vec3 final_drift_rates = vec3::Zero(); //!< [rad/s] estimate over the last segment (see the header comment)
+    int final_revolutions = 0;             //!< [-] N of eq. (35) for that estimate
+    std::vector<vec3> revolution_averages; //!< [rad] per window w = 0 .. R-1: eq. (34) averages of Delta Omega,
+                                           //!< Delta (M + omega), Delta M (NaN where truth failed)
 };
 
 // Maneuver slots of a run of R revolutions with one maneuver every K: j = 1 .. R / K (integer division).
@@ -95,9 +95,9 @@ struct control_record {
 }
 
 // One sample: chief elements at epoch, deputy LVLH state (rotating-frame rate) at epoch, study grid t (R P_s + 1
-// points, t_k = k T / P_s with T = period_s, P_s = points_per_rev). `out` must be resized for at least lane + 1 lanes and t.size() times (its t is
-// set); lane `lane` of its trajectory arrays, status and t_stop are filled and out.stats is incremented. `prop`
-// provides constants, forces and options (and integrates the segments when there is no Moon).
+// points, t_k = k T / P_s with T = period_s, P_s = points_per_rev). `out` must be resized for at least lane + 1 lanes
+// and t.size() times (its t is set); lane `lane` of its trajectory arrays, status and t_stop are filled and out.stats
+// is incremented. `prop` provides constants, forces and options (and integrates the segments when there is no Moon).
 void propagate_with_control(truth_propagator& prop, const hou_control_settings& settings, const elements& chief0,
                             const state6& rel0_H, std::span<const double> t, double period_s,
                             std::uint64_t points_per_rev, truth_batch_result& out, std::size_t lane,
