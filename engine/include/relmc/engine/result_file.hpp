@@ -112,7 +112,7 @@ struct control_sample_row {
     std::int32_t status = sample_status_not_computed; //!< [-] truth status of the controlled run, 0 = ok
     std::int32_t maneuvers = 0;                       //!< [-] impulses applied
     std::int32_t final_revolutions = 0;               //!< [-] N of eq. (35) of the final drift estimate
-    std::int32_t pad = 0;                             //!< [-] (alignment, always 0)
+    std::int32_t pad = 0;                             //!< [-] alignment only, not a column of the file
     double dv_total = 0;                              //!< [m/s] sum of |dv| over the applied impulses
     double final_d_raan_rate = 0;                     //!< [rad/s] Delta_1 over the segment after the last maneuver
     double final_d_arglat_rate = 0;                   //!< [rad/s] Delta_2
