@@ -48,3 +48,16 @@ for entry in "${studies[@]}"; do
         "$results/$name.log"
     "$python" scripts/plot_study.py "$out" --out "$figures" --figures "$kinds"
 done
+
+# Hou sec. 4 control studies (docs/hou-control.md): four single-sample runs of 5000 revolutions, ~10 s each, and
+# the 32-sample Monte Carlo (~2 min on 2 cores).
+for name in hou2012_control hou2012_control_free hou2012_control_moon hou2012_control_moon_free hou2012_control_mc; do
+    start=$(date +%s%N)
+    "$relmc" run "studies/$name.toml" --output "$results/$name.h5" --force --quiet ${threads[@]+"${threads[@]}"} \
+        >"$results/$name.log"
+    end=$(date +%s%N)
+    ms=$(( (end - start) / 1000000 ))
+    printf '%s: relmc run %d.%01d s (summary table in %s)\n' "$name" $((ms / 1000)) $((ms % 1000 / 100)) \
+        "$results/$name.log"
+done
+"$python" scripts/plot_control.py "$results" --out "$figures"
