@@ -1,36 +1,53 @@
 #include "relmc/kernels/cw.hpp"
 
+#include "relmc/kernels/vector_math.hpp"
+
 #include <cmath>
 
 namespace relmc {
 
 namespace {
 
-// Eq. (11) and its derivative. The lane arithmetic is shared by the scalar and the batch form; not inlined, so that
-// both run the same machine code (identical results whatever the lane's position in a batch, whatever FMA
-// contraction the compiler would choose per context).
-struct cw_out {
-    double x, y, z, vx, vy, vz;
-};
+using simd::vd;
 
-[[gnu::noinline]] cw_out cw_eval(double n, double x0, double y0, double z0, double vx0, double vy0, double vz0,
-                      double t) noexcept
+// Eq. (11) and its derivative for a block of 8 lanes of mean motion n, at times t[0..nt): the coefficients of the
+// constant, cos nt, sin nt and t terms are formed once per block, then each time costs one sincos and a few FMAs.
+// Every entry point (scalar, batch, multi-time) runs this one function, so a lane's bits never depend on the call.
+[[gnu::noinline]] void cw_block_n(const vd& n, const vd (&rel)[6], const double* t, std::size_t nt,
+                                  const simd::block_out& out) noexcept
 {
-    const double nt = n * t;
-    const double s = std::sin(nt);
-    const double c = std::cos(nt);
-    const double vx_n = vx0 / n;
-    const double vy_n = vy0 / n;
-    const double vz_n = vz0 / n;
-    const double drift = 6.0 * n * x0 + 3.0 * vy0; //!< [m/s] secular along-track rate of eq. (11)
-    cw_out o;
-    o.x = (4.0 * x0 + 2.0 * vy_n) - (3.0 * x0 + 2.0 * vy_n) * c + vx_n * s;
-    o.y = (y0 - 2.0 * vx_n) + 2.0 * vx_n * c + (6.0 * x0 + 4.0 * vy_n) * s - drift * t;
-    o.z = z0 * c + vz_n * s;
-    o.vx = (3.0 * n * x0 + 2.0 * vy0) * s + vx0 * c;
-    o.vy = -2.0 * vx0 * s + (6.0 * n * x0 + 4.0 * vy0) * c - drift;
-    o.vz = -z0 * n * s + vz0 * c;
-    return o;
+    const vd x0 = rel[0], y0 = rel[1], z0 = rel[2], vx0 = rel[3], vy0 = rel[4], vz0 = rel[5];
+    const vd vx_n = vx0 / n;
+    const vd vy_n = vy0 / n;
+    const vd vz_n = vz0 / n;
+    const vd drift = 6.0 * n * x0 + 3.0 * vy0; // [m/s] secular along-track rate of eq. (11)
+    const vd x_0 = 4.0 * x0 + 2.0 * vy_n, x_c = -(3.0 * x0 + 2.0 * vy_n);
+    const vd y_0 = y0 - 2.0 * vx_n, y_c = 2.0 * vx_n, y_s = 6.0 * x0 + 4.0 * vy_n;
+    const vd vx_s = 3.0 * n * x0 + 2.0 * vy0;
+    const vd vy_s = -2.0 * vx0, vy_c = 6.0 * n * x0 + 4.0 * vy0;
+    const vd vz_s = -z0 * n;
+    for (std::size_t k = 0; k < nt; ++k) {
+        const simd::sincos_result sc = simd::sincos(n * t[k]);
+        const vd s = sc.s, c = sc.c;
+        const vd o[6] = {
+            x_0 + x_c * c + vx_n * s,
+            y_0 + y_c * c + y_s * s - drift * t[k],
+            z0 * c + vz_n * s,
+            vx_s * s + vx0 * c,
+            vy_s * s + vy_c * c - drift,
+            vz_s * s + vz0 * c,
+        };
+        out.put(k, o);
+    }
+}
+
+// Block function of the uniform model signature: n = sqrt(mu / a^3) per lane (correctly rounded operations only, so
+// it equals mean_motion(a, mu) bit for bit).
+void cw_block(const constants& c, const vd (&chief)[6], const vd (&rel)[6], const double* t, std::size_t nt,
+              const simd::block_out& out) noexcept
+{
+    const vd a = chief[0];
+    cw_block_n(simd::sqrt(c.mu / (a * a * a)), rel, t, nt, out);
 }
 
 } // namespace
@@ -69,34 +86,28 @@ mat6 cw_stm(double n, double t) noexcept
 
 state6 cw_propagate(double n, const state6& rel0_H, double t) noexcept
 {
-    const cw_out o = cw_eval(n, rel0_H[0], rel0_H[1], rel0_H[2], rel0_H[3], rel0_H[4], rel0_H[5], t);
+    const vd rel[6] = {rel0_H[0], rel0_H[1], rel0_H[2], rel0_H[3], rel0_H[4], rel0_H[5]};
+    double o[6];
+    cw_block_n(n, rel, &t, 1, simd::block_out{o, 1, 6, 1});
     state6 r;
-    r << o.x, o.y, o.z, o.vx, o.vy, o.vz;
+    r << o[0], o[1], o[2], o[3], o[4], o[5];
     return r;
 }
 
 state6 cw_predict(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept
 {
-    return cw_propagate(mean_motion(chief0.a, c.mu), rel0_H, t);
+    return simd::run_scalar<cw_block>(c, chief0, rel0_H, t);
 }
 
 void cw_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept
 {
-    const std::size_t n = rel0.n;
-    const double* a = chief0.comp(0);
-    const double *x = rel0.comp(0), *y = rel0.comp(1), *z = rel0.comp(2);
-    const double *vx = rel0.comp(3), *vy = rel0.comp(4), *vz = rel0.comp(5);
-    double *ox = out.comp(0), *oy = out.comp(1), *oz = out.comp(2);
-    double *ovx = out.comp(3), *ovy = out.comp(4), *ovz = out.comp(5);
-    for (std::size_t i = 0; i < n; ++i) {
-        const cw_out o = cw_eval(mean_motion(a[i], c.mu), x[i], y[i], z[i], vx[i], vy[i], vz[i], t);
-        ox[i] = o.x;
-        oy[i] = o.y;
-        oz[i] = o.z;
-        ovx[i] = o.vx;
-        ovy[i] = o.vy;
-        ovz[i] = o.vz;
-    }
+    simd::run_batch<cw_block>(c, chief0, rel0, t, out);
+}
+
+void cw_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                            std::span<double> out) noexcept
+{
+    simd::run_batch_times<cw_block>(c, chief0, rel0, t, out);
 }
 
 state6 cw_no_drift_rule(const constants& c, const elements& chief, const state6& rel_H,

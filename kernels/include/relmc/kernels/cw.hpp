@@ -29,6 +29,10 @@ namespace relmc {
 // Batch: chief0 is 6 x n elements (a, e, i, raan, argp, f), rel0 and out are 6 x n relative states; out may be the
 // same storage as rel0.
 void cw_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept;
+// Multi-time batch: the n lanes at every time t[k]; out holds t.size() consecutive 6 x n blocks (component j of lane
+// i at t[k] at out[(6 k + j) n + i]), out.size() >= 6 n t.size(). Same bits as the single-time and scalar forms.
+void cw_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                            std::span<double> out) noexcept;
 
 // Rule cw_no_drift: returns rel_H with vy = -2 n x (n = sqrt(mu / a^3) of the chief), which makes the secular
 // along-track rate -(6 n x0 + 3 vy0) of eq. (11) vanish. Only vy is overwritten; p is unused.
