@@ -1,61 +1,72 @@
 #include "relmc/kernels/zhang_first_order.hpp"
 
+#include "relmc/kernels/vector_math.hpp"
+
 #include <cmath>
 
 namespace relmc {
 
 namespace {
 
-// One lane of eq. (10). Not inlined, so that the scalar and batch forms run the same machine code (identical
-// results whatever the lane's position in a batch, whatever FMA contraction the compiler would choose per context).
-[[gnu::noinline]] void first_order_eval(double mu, double R0, const double in[6], double t, double out[6]) noexcept
+using simd::vd;
+
+// Eq. (10) for a block of 8 lanes at times t[0..nt): the per-lane coefficients once, then one sincos and a few FMAs per
+// time. Every entry point runs this one function, so a lane's bits never depend on the call.
+[[gnu::noinline]] void first_order_block(const constants& c, const vd (&chief)[6], const vd (&rel)[6], const double* t,
+                                         std::size_t nt, const simd::block_out& out) noexcept
 {
-    const double x0 = in[0], y0 = in[1], z0 = in[2], vx0 = in[3], vy0 = in[4], vz0 = in[5];
-    const double w = std::sqrt(mu / (R0 * R0 * R0));
-    const double X = x0 + R0;
-    const double r0 = std::sqrt(X * X + y0 * y0 + z0 * z0);  // (6a)
-    const double rdot0 = (vx0 * X + vy0 * y0 + vz0 * z0) / r0; // (6b)
+    const vd R0 = chief[0];
+    const vd x0 = rel[0], y0 = rel[1], z0 = rel[2], vx0 = rel[3], vy0 = rel[4], vz0 = rel[5];
+    const vd w = simd::sqrt(c.mu / (R0 * R0 * R0));
+    const vd X = x0 + R0;
+    const vd r0 = simd::sqrt(X * X + y0 * y0 + z0 * z0); // (6a)
+    const vd rdot0 = (vx0 * X + vy0 * y0 + vz0 * z0) / r0; // (6b)
     // R0 / r0 - 1 = (R0 - r0) / r0 without cancellation: R0 - r0 = -(r0^2 - R0^2) / (r0 + R0).
-    const double q = -(2.0 * R0 * x0 + x0 * x0 + y0 * y0 + z0 * z0) / ((r0 + R0) * r0);
-    const double s = std::sin(w * t), c = std::cos(w * t);
-    const double ax = vy0 / (2.0 * w) + 1.5 * (rdot0 / (w * R0)) * y0; // (10a) braces
-    const double by = 2.0 * vx0 / w + 3.0 * q * y0;                     // (10b) braces
-    out[0] = x0 + ax - ax * c + (vx0 / w) * s;                           // (10a)
-    out[1] = y0 - by + by * c + (vy0 / w) * s;                           // (10b)
-    out[2] = z0 * c + (vz0 / w) * s;                                     // (10c)
-    out[3] = w * ax * s + vx0 * c;
-    out[4] = -w * by * s + vy0 * c;
-    out[5] = -w * z0 * s + vz0 * c;
+    const vd q = -(2.0 * R0 * x0 + x0 * x0 + y0 * y0 + z0 * z0) / ((r0 + R0) * r0);
+    const vd ax = vy0 / (2.0 * w) + 1.5 * (rdot0 / (w * R0)) * y0; // (10a) braces
+    const vd by = 2.0 * vx0 / w + 3.0 * q * y0;                     // (10b) braces
+    const vd x_0 = x0 + ax, y_0 = y0 - by;
+    const vd vx_w = vx0 / w, vy_w = vy0 / w, vz_w = vz0 / w;
+    const vd w_ax = w * ax, w_by = -w * by, w_z0 = -w * z0;
+    for (std::size_t k = 0; k < nt; ++k) {
+        const simd::sincos_result sc = simd::sincos(w * t[k]);
+        const vd s = sc.s, cs = sc.c;
+        const vd o[6] = {
+            x_0 - ax * cs + vx_w * s, // (10a)
+            y_0 + by * cs + vy_w * s, // (10b)
+            z0 * cs + vz_w * s,       // (10c)
+            w_ax * s + vx0 * cs,
+            w_by * s + vy0 * cs,
+            w_z0 * s + vz0 * cs,
+        };
+        out.put(k, o);
+    }
 }
 
 } // namespace
 
 state6 zhang_first_order_propagate(double mu, double r0_ref, const state6& rel0_H, double t) noexcept
 {
-    double in[6], out[6];
-    for (int j = 0; j < 6; ++j) in[j] = rel0_H[j];
-    first_order_eval(mu, r0_ref, in, t, out);
-    state6 r;
-    for (int j = 0; j < 6; ++j) r[j] = out[j];
-    return r;
+    elements ref;
+    ref.a = r0_ref;
+    return simd::run_scalar<first_order_block>(constants{mu, 0.0, 0.0}, ref, rel0_H, t);
 }
 
 state6 zhang_first_order_predict(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept
 {
-    return zhang_first_order_propagate(c.mu, chief0.a, rel0_H, t);
+    return simd::run_scalar<first_order_block>(c, chief0, rel0_H, t);
 }
 
 void zhang_first_order_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t,
                                      soa_view out) noexcept
 {
-    const std::size_t n = rel0.n;
-    const double* a = chief0.comp(0);
-    for (std::size_t i = 0; i < n; ++i) {
-        double in[6], o[6];
-        for (std::size_t j = 0; j < 6; ++j) in[j] = rel0.at(j, i);
-        first_order_eval(c.mu, a[i], in, t, o);
-        for (std::size_t j = 0; j < 6; ++j) out.at(j, i) = o[j];
-    }
+    simd::run_batch<first_order_block>(c, chief0, rel0, t, out);
+}
+
+void zhang_first_order_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0,
+                                           std::span<const double> t, std::span<double> out) noexcept
+{
+    simd::run_batch_times<first_order_block>(c, chief0, rel0, t, out);
 }
 
 } // namespace relmc

@@ -24,6 +24,8 @@
 #include "relmc/kernels/elements.hpp"
 #include "relmc/kernels/types.hpp"
 
+#include <span>
+
 namespace relmc {
 
 // The relative state t seconds after rel0_H, for a chief of semi-major axis a [m], eccentricity e and true anomaly
@@ -39,5 +41,8 @@ namespace relmc {
 // Batch: chief0 6 x n elements, rel0 and out 6 x n; out may be the same storage as rel0.
 void yamanaka_ankersen_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t,
                                      soa_view out) noexcept;
+// Multi-time batch, layout as cw_predict_batch_times (cw.hpp): out[(6 k + j) n + i] for time t[k].
+void yamanaka_ankersen_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0,
+                                           std::span<const double> t, std::span<double> out) noexcept;
 
 } // namespace relmc

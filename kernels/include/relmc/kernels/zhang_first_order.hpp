@@ -20,6 +20,8 @@
 #include "relmc/kernels/elements.hpp"
 #include "relmc/kernels/types.hpp"
 
+#include <span>
+
 namespace relmc {
 
 // Eq. (10) for a reference orbit of radius r0_ref [m].
@@ -31,5 +33,8 @@ namespace relmc {
 // Batch: chief0 6 x n elements, rel0 and out 6 x n; out may be the same storage as rel0.
 void zhang_first_order_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t,
                                      soa_view out) noexcept;
+// Multi-time batch, layout as cw_predict_batch_times (cw.hpp): out[(6 k + j) n + i] for time t[k].
+void zhang_first_order_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0,
+                                           std::span<const double> t, std::span<double> out) noexcept;
 
 } // namespace relmc
