@@ -1,5 +1,9 @@
 #include "relmc/kernels/lawden_periodic.hpp"
 
+#include "relmc/kernels/vector_math.hpp"
+
+#include "elements_simd.hpp"
+
 #include <cmath>
 
 namespace relmc {
@@ -44,13 +48,63 @@ inline state6 from_scaled(const scaling& s, const state6& q) noexcept
     return rel;
 }
 
-inline state6 predict_one(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept
+using simd::vd;
+
+// The prediction model for a block of 8 lanes at times t[0..nt). The fit of lawden_fit is kept in Cartesian form,
+// (C, S) = alpha (cos theta1, sin theta1) and (Cz, Sz) = beta (cos theta2, sin theta2) at f0, and carried to f by the
+// rotation through f - f0 (theta1(f) = theta1(f0) + f - f0): no atan2, hypot or further sincos per time. cos f and
+// sin f come from Kepler's E as in yamanaka_ankersen.cpp. Every entry point runs this one function, so a lane's bits
+// never depend on the call.
+[[gnu::noinline]] void lawden_block(const constants& cst, const vd (&chief)[6], const vd (&rel)[6], const double* t,
+                                    std::size_t nt, const simd::block_out& out) noexcept
 {
-    const scaling s0 = scaling_at(c.mu, chief0.a, chief0.e, chief0.f);
-    const lawden_amplitudes k = lawden_fit(chief0.e, chief0.f, to_scaled(s0, rel0_H));
-    const double f = kepler_advance(chief0, c.mu, t).f;
-    const scaling s = scaling_at(c.mu, chief0.a, chief0.e, f);
-    return from_scaled(s, lawden_periodic_scaled(k, chief0.e, f));
+    const vd a = chief[0], e = chief[1], f0 = chief[5];
+    const vd one_e2 = (1.0 - e) * (1.0 + e);
+    const vd p = a * one_e2;
+    const vd k2 = simd::sqrt(cst.mu / (p * p * p)); // f_dot = k2 (1 + e cos f)^2
+    const vd n = simd::sqrt(cst.mu / (a * a * a));
+    const vd s1e = simd::sqrt(one_e2);
+
+    // Scaled state at the epoch (to_scaled) and the fit (lawden_fit).
+    const simd::sincos_result sc0 = simd::sincos(f0);
+    const vd c0 = sc0.c, s0 = sc0.s;
+    const vd k0 = 1.0 + e * c0;
+    const vd r0 = p / k0;
+    const vd fd0 = k2 * k0 * k0;
+    const vd g0 = e * s0 / k0;
+    const vd xi = rel[0] / r0, eta = rel[1] / r0, zeta = rel[2] / r0;
+    const vd zeta_p = (rel[5] / fd0 - g0 * rel[2]) / r0;
+    const vd C = xi / k0;
+    const vd S = -(eta + 0.5 * e * s0 * C) / (2.0 + 0.5 * e * c0);
+
+    const vd E0 = simd::eccentric_from_true(f0, s0, c0, e);
+    const vd M0 = E0 - e * simd::sincos(E0).s;
+
+    for (std::size_t kt = 0; kt < nt; ++kt) {
+        const simd::kepler_solution ks = simd::solve_kepler(M0 + n * t[kt], e);
+        const vd iden = 1.0 / (1.0 - e * ks.cE);
+        const vd cf = (ks.cE - e) * iden, sf = s1e * ks.sE * iden;
+        const vd dc = cf * c0 + sf * s0; // cos(f - f0)
+        const vd ds = sf * c0 - cf * s0; // sin(f - f0)
+        const vd A = C * dc - S * ds;    // alpha cos theta1(f)
+        const vd B = S * dc + C * ds;    // alpha sin theta1(f)
+        const vd Cz = zeta * dc + zeta_p * ds;  // beta cos theta2(f), theta2(f0) = atan2(-zeta', zeta)
+        const vd Sz = -zeta_p * dc + zeta * ds; // beta sin theta2(f)
+        const vd k = 1.0 + e * cf;
+        // Eqs (7)-(8) and their f-derivatives (lawden_periodic_scaled).
+        const vd q0 = k * A;
+        const vd q1 = -2.0 * B - 0.5 * e * (B * cf + A * sf);
+        const vd q2 = Cz;
+        const vd q3 = -e * sf * A - k * B;
+        const vd q4 = -2.0 * A - e * (A * cf - B * sf);
+        const vd q5 = -Sz;
+        // Back to LVLH (from_scaled).
+        const vd r = p / k;
+        const vd fr = k2 * k * k * r;
+        const vd g = e * sf / k;
+        const vd o[6] = {r * q0, r * q1, r * q2, fr * (q3 + g * q0), fr * (q4 + g * q1), fr * (q5 + g * q2)};
+        out.put(kt, o);
+    }
 }
 
 } // namespace
@@ -105,14 +159,19 @@ state6 lawden_periodic_scaled(const lawden_amplitudes& k, double e, double f) no
 
 state6 lawden_periodic_predict(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept
 {
-    return predict_one(c, chief0, rel0_H, t);
+    return simd::run_scalar<lawden_block>(c, chief0, rel0_H, t);
 }
 
 void lawden_periodic_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t,
                                    soa_view out) noexcept
 {
-    const std::size_t n = rel0.n;
-    for (std::size_t i = 0; i < n; ++i) set_lane6(out, i, predict_one(c, lane_elements(chief0, i), lane6(rel0, i), t));
+    simd::run_batch<lawden_block>(c, chief0, rel0, t, out);
+}
+
+void lawden_periodic_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0,
+                                         std::span<const double> t, std::span<double> out) noexcept
+{
+    simd::run_batch_times<lawden_block>(c, chief0, rel0, t, out);
 }
 
 state6 lawden_periodic_rule(const constants& c, const elements& chief, const state6& rel_H,

@@ -69,6 +69,9 @@ struct lawden_amplitudes {
 // Batch form: chief0 and rel0 are 6 x n (elements a, e, i, raan, argp, f; rel0 rotating-frame rate), out 6 x n.
 void lawden_periodic_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t,
                                    soa_view out) noexcept;
+// Multi-time batch, layout as cw_predict_batch_times (cw.hpp): out[(6 k + j) n + i] for time t[k].
+void lawden_periodic_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0,
+                                         std::span<const double> t, std::span<double> out) noexcept;
 
 // Initialization rule (eq. (11), corrected): overwrite the x- and y-rates (rotating-frame rate) of rel_H.
 [[nodiscard]] state6 lawden_periodic_rule(const constants& c, const elements& chief, const state6& rel_H,
