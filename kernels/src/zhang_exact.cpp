@@ -1,7 +1,11 @@
 #include "relmc/kernels/zhang_exact.hpp"
 
-#include <cmath>
+#include "relmc/kernels/vector_math.hpp"
+
+#include "elements_simd.hpp"
+
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numbers>
 
@@ -9,7 +13,7 @@ namespace relmc {
 
 namespace {
 
-// Kepler's equation for the long double path (the double path uses relmc::solve_kepler of elements.hpp). Newton from E = M + e sin M on the reduced M, iterated to a step
+// Kepler's equation for the long double path (the double path uses simd::solve_kepler of elements_simd.hpp). Newton from E = M + e sin M on the reduced M, iterated to a step
 // below 2 ulp (at most 50 steps; Newton's convergence is quadratic from this starter for e < 1 once |dE| < 1).
 long double solve_kepler_ld(long double M, long double e) noexcept
 {
@@ -25,15 +29,33 @@ long double solve_kepler_ld(long double M, long double e) noexcept
     return E + k * tau;
 }
 
-inline double kepler_E(double M, double e) noexcept { return solve_kepler(M, e); }
-inline long double kepler_E(long double M, long double e) noexcept { return solve_kepler_ld(M, e); }
+using simd::vd;
+
+// sin and cos together, and Kepler's equation with sin E and cos E of the solution: the vd versions (vector_math.hpp,
+// elements_simd.hpp) for the double path, libm's long double functions for the extended path.
+struct sincos_ld {
+    long double s, c;
+};
+inline sincos_ld sincos_of(long double x) noexcept { return {std::sin(x), std::cos(x)}; }
+inline simd::sincos_result sincos_of(vd x) noexcept { return simd::sincos(x); }
+
+struct kepler_ld {
+    long double E, sE, cE;
+};
+inline kepler_ld kepler_of(long double M, long double e) noexcept
+{
+    const long double E = solve_kepler_ld(M, e);
+    return {E, std::sin(E), std::cos(E)};
+}
+inline simd::kepler_solution kepler_of(vd M, vd e) noexcept { return simd::solve_kepler(M, e); }
 
 // f - M as a function of E (the equation of the centre): small, O(e), and free of the revolution count.
 template <class T>
-inline T centre_of_E(T E, T e) noexcept
+inline T centre_of_E(T sE, T cE, T e) noexcept
 {
-    const T b = e / (T(1) + std::sqrt((T(1) - e) * (T(1) + e)));
-    return T(2) * std::atan2(b * std::sin(E), T(1) - b * std::cos(E)) + e * std::sin(E);
+    using std::atan2, std::sqrt;
+    const T b = e / (T(1) + sqrt((T(1) - e) * (T(1) + e)));
+    return T(2) * atan2(b * sE, T(1) - b * cE) + e * sE;
 }
 
 template <class T>
@@ -55,10 +77,11 @@ struct coeffs {
 template <class T>
 inline coeffs<T> make_coeffs(T mu, T R0, T x0, T y0, T z0, T vx0, T vy0, T vz0) noexcept
 {
+    using std::sqrt, std::expm1, std::log1p;
     coeffs<T> k;
-    k.wr = std::sqrt(mu / (R0 * R0 * R0));
+    k.wr = sqrt(mu / (R0 * R0 * R0));
     k.X = x0 + R0;
-    k.r0 = std::sqrt(k.X * k.X + y0 * y0 + z0 * z0);                          // (6a)
+    k.r0 = sqrt(k.X * k.X + y0 * y0 + z0 * z0);                          // (6a)
     const T dr = (T(2) * R0 * x0 + x0 * x0 + y0 * y0 + z0 * z0) / (k.r0 + R0); // r0 - R0
     k.rdot0 = (vx0 * k.X + vy0 * y0 + vz0 * z0) / k.r0;                        // (6b)
     // Inertial velocity on the rotating axes, and the deputy's energy relative to the reference orbit's
@@ -72,12 +95,12 @@ inline coeffs<T> make_coeffs(T mu, T R0, T x0, T y0, T z0, T vx0, T vy0, T vz0) 
     const T energy_f = energy_r + d_energy;
     k.r_f = -mu / (T(2) * energy_f);
     const T d_rf = mu * d_energy / (T(2) * energy_r * energy_f); // R_f - R0
-    k.wf = std::sqrt(mu / (k.r_f * k.r_f * k.r_f));
-    k.dwf = k.wr * std::expm1(T(1.5) * std::log1p(-d_rf / k.r_f)); // omega_r ((R0 / R_f)^(3/2) - 1)
+    k.wf = sqrt(mu / (k.r_f * k.r_f * k.r_f));
+    k.dwf = k.wr * expm1(T(1.5) * log1p(-d_rf / k.r_f)); // omega_r ((R0 / R_f)^(3/2) - 1)
     k.ecE = (d_rf - dr) / k.r_f;                                      // (7a), first term: 1 - r0 / R_f
     k.esE = (k.r0 / k.r_f) * (k.rdot0 / (k.wf * k.r_f));              // (7a), second term
-    k.e = std::sqrt(k.ecE * k.ecE + k.esE * k.esE);                   // (7a)
-    k.s1e = std::sqrt((T(1) - k.e) * (T(1) + k.e));
+    k.e = sqrt(k.ecE * k.ecE + k.esE * k.esE);                   // (7a)
+    k.s1e = sqrt((T(1) - k.e) * (T(1) + k.e));
     k.ecf = (d_rf - dr) / k.r0 - k.e * k.e * (k.r_f / k.r0);           // (6c): (1 - e^2) R_f / r0 - 1
     k.esf = k.s1e * (k.rdot0 / (k.wf * k.r_f));                        // (6c)
     const T rr = k.r_f / k.r0;
@@ -93,34 +116,58 @@ inline coeffs<T> make_coeffs(T mu, T R0, T x0, T y0, T z0, T vx0, T vy0, T vz0) 
     return k;
 }
 
-// One lane. Not inlined, so that the scalar and batch forms run the same machine code (identical results whatever
-// the lane's position in a batch, whatever FMA contraction the compiler would choose per context).
+// The per-lane constants of one initial state: the coefficients and the epoch's eccentric anomaly terms.
 template <class T>
-[[gnu::noinline]] void zhang_exact_eval(T mu, T R0, const T in[6], T t, T out[6]) noexcept
+struct epoch {
+    coeffs<T> k;
+    T centre0; // (f - M)(E0)
+    T E0;
+    T N;    // numerator of (7b)
+    T s1e3; // (1 - e^2)^(3/2)
+};
+
+template <class T>
+inline epoch<T> make_epoch(T mu, T R0, const T (&in)[6]) noexcept
 {
-    const coeffs<T> k = make_coeffs<T>(mu, R0, in[0], in[1], in[2], in[3], in[4], in[5]);
+    using std::atan2;
+    epoch<T> ep;
+    ep.k = make_coeffs<T>(mu, R0, in[0], in[1], in[2], in[3], in[4], in[5]);
+    const coeffs<T>& k = ep.k;
+    ep.E0 = atan2(k.esE, k.ecE);
+    const auto sc0 = sincos_of(ep.E0);
+    ep.centre0 = centre_of_E(sc0.s, sc0.c, k.e);
+    ep.N = k.s1e * (k.r0 / (k.wf * k.r_f));
+    ep.s1e3 = k.s1e * k.s1e * k.s1e;
+    return ep;
+}
+
+// The state at time t.
+template <class T>
+inline void at_time(const epoch<T>& ep, T R0, T t, T (&out)[6]) noexcept
+{
+    const coeffs<T>& k = ep.k;
     // theta(t) from (7c) = Kepler's equation, E0 from the two terms of (7a):
     //   theta = f(t) - f(0) = [(f - M)(E) - (f - M)(E0)] + omega_f t.
     // The argument theta - omega_r t of the dominant terms of (8a) is formed as
     //   [(f - M)(E) - (f - M)(E0)] + (omega_f - omega_r) t,
     // so that it does not inherit the round-off of two R0-scaled phases of up to omega t.
-    const T E0 = std::atan2(k.esE, k.ecE);
-    const T E = kepler_E(E0 - k.esE + k.wf * t, k.e);
-    const T am = (centre_of_E(E, k.e) - centre_of_E(E0, k.e)) + k.dwf * t; // theta - omega_r t
+    const auto ks = kepler_of(ep.E0 - k.esE + k.wf * t, k.e);
+    const T am = (centre_of_E(ks.sE, ks.cE, k.e) - ep.centre0) + k.dwf * t; // theta - omega_r t
     const T theta = am + k.wr * t;
     const T ap = am + T(2) * k.wr * t; // theta + omega_r t
-    const T ct = std::cos(theta), st = std::sin(theta);
+    const auto sct = sincos_of(theta);
+    const T ct = sct.c, st = sct.s;
     // (7b): lambda = N / D, D = 1 + e cos(theta + theta_f0).
-    const T N = k.s1e * (k.r0 / (k.wf * k.r_f));
     const T D = T(1) + k.ecf * ct - k.esf * st;
-    const T lam = N / D;
+    const T lam = ep.N / D;
     // (4b) theta_dot; lambda_dot = -N D_theta theta_dot / D^2.
-    const T s1e3 = k.s1e * k.s1e * k.s1e;
-    const T thd = k.wf * D * D / s1e3;
+    const T thd = k.wf * D * D / ep.s1e3;
     const T Dth = -k.ecf * st - k.esf * ct;
-    const T lamd = -N * Dth * thd / (D * D);
+    const T lamd = -ep.N * Dth * thd / (D * D);
     // (8a) with omega_r t (erratum 1).
-    const T cp = std::cos(ap), sp = std::sin(ap), cm = std::cos(am), sm = std::sin(am);
+    const auto scp = sincos_of(ap);
+    const auto scm = sincos_of(am);
+    const T cp = scp.c, sp = scp.s, cm = scm.c, sm = scm.s;
     const T Sx = k.v1 * cp + k.v3 * sp + k.v2 * cm - k.v4 * sm;
     const T Sy = k.v3 * cp - k.v1 * sp + k.v4 * cm + k.v2 * sm;
     const T Sz = k.v5 * ct + k.v6 * st;
@@ -139,80 +186,96 @@ template <class T>
     out[5] = lamd * Sz + lam * thd * Sz_th;
 }
 
-template <class T>
-inline state6 propagate_as(double mu, double R0, const state6& rel0, double t) noexcept
+// Double path: a block of 8 lanes at times t[0..nt), the epoch constants once per block. Every double entry point
+// runs this one function, so a lane's bits never depend on the call.
+[[gnu::noinline]] void zhang_exact_block(const constants& c, const vd (&chief)[6], const vd (&rel)[6], const double* t,
+                                         std::size_t nt, const simd::block_out& out) noexcept
 {
-    T in[6], out[6];
-    for (int j = 0; j < 6; ++j) in[j] = static_cast<T>(rel0[j]);
-    zhang_exact_eval<T>(static_cast<T>(mu), static_cast<T>(R0), in, static_cast<T>(t), out);
+    const vd R0 = chief[0];
+    const epoch<vd> ep = make_epoch<vd>(vd(c.mu), R0, rel);
+    for (std::size_t kt = 0; kt < nt; ++kt) {
+        vd o[6];
+        at_time<vd>(ep, R0, vd(t[kt]), o);
+        out.put(kt, o);
+    }
+}
+
+// Extended path: one lane in long double.
+[[gnu::noinline]] void zhang_exact_eval_ld(long double mu, long double R0, const long double (&in)[6], long double t,
+                                           long double (&out)[6]) noexcept
+{
+    at_time<long double>(make_epoch<long double>(mu, R0, in), R0, t, out);
+}
+
+inline state6 propagate_ld(double mu, double R0, const state6& rel0, double t) noexcept
+{
+    long double in[6], out[6];
+    for (int j = 0; j < 6; ++j) in[j] = static_cast<long double>(rel0[j]);
+    zhang_exact_eval_ld(mu, R0, in, t, out);
     state6 r;
     for (int j = 0; j < 6; ++j) r[j] = static_cast<double>(out[j]);
     return r;
-}
-
-template <class T>
-inline void batch_as(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept
-{
-    const std::size_t n = rel0.n;
-    const double* a = chief0.comp(0);
-    for (std::size_t i = 0; i < n; ++i) {
-        T in[6], o[6];
-        for (std::size_t j = 0; j < 6; ++j) in[j] = static_cast<T>(rel0.at(j, i));
-        zhang_exact_eval<T>(static_cast<T>(c.mu), static_cast<T>(a[i]), in, static_cast<T>(t), o);
-        for (std::size_t j = 0; j < 6; ++j) out.at(j, i) = static_cast<double>(o[j]);
-    }
 }
 
 } // namespace
 
 zhang_exact_coefficients zhang_exact_coefficients_of(double mu, double r0_ref, const state6& rel0_H) noexcept
 {
-    const coeffs<double> k =
-        make_coeffs<double>(mu, r0_ref, rel0_H[0], rel0_H[1], rel0_H[2], rel0_H[3], rel0_H[4], rel0_H[5]);
+    // The double path's coefficients are the vd ones (lane 0 of a broadcast), as used by the prediction.
+    const coeffs<vd> k = make_coeffs<vd>(mu, r0_ref, rel0_H[0], rel0_H[1], rel0_H[2], rel0_H[3], rel0_H[4], rel0_H[5]);
     zhang_exact_coefficients z;
-    z.r0 = k.r0;
-    z.rdot0 = k.rdot0;
-    z.r_f = k.r_f;
-    z.omega_f = k.wf;
-    z.omega_r = k.wr;
-    z.e = k.e;
-    z.e_cos_f0 = k.ecf;
-    z.e_sin_f0 = k.esf;
-    z.theta_dot0 = k.om;
-    z.v = {k.v1, k.v2, k.v3, k.v4, k.v5, k.v6};
+    z.r0 = k.r0[0];
+    z.rdot0 = k.rdot0[0];
+    z.r_f = k.r_f[0];
+    z.omega_f = k.wf[0];
+    z.omega_r = k.wr[0];
+    z.e = k.e[0];
+    z.e_cos_f0 = k.ecf[0];
+    z.e_sin_f0 = k.esf[0];
+    z.theta_dot0 = k.om[0];
+    z.v = {k.v1[0], k.v2[0], k.v3[0], k.v4[0], k.v5[0], k.v6[0]};
     return z;
 }
 
 state6 zhang_exact_propagate(double mu, double r0_ref, const state6& rel0_H, double t) noexcept
 {
-    return propagate_as<double>(mu, r0_ref, rel0_H, t);
+    elements ref;
+    ref.a = r0_ref;
+    return simd::run_scalar<zhang_exact_block>(constants{mu, 0.0, 0.0}, ref, rel0_H, t);
 }
 
 state6 zhang_exact_propagate_extended(double mu, double r0_ref, const state6& rel0_H, double t) noexcept
 {
-    return propagate_as<long double>(mu, r0_ref, rel0_H, t);
+    return propagate_ld(mu, r0_ref, rel0_H, t);
 }
 
 state6 zhang_exact_predict(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept
 {
-    return propagate_as<double>(c.mu, chief0.a, rel0_H, t);
+    return simd::run_scalar<zhang_exact_block>(c, chief0, rel0_H, t);
 }
 
 void zhang_exact_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept
 {
-    batch_as<double>(c, chief0, rel0, t, out);
+    simd::run_batch<zhang_exact_block>(c, chief0, rel0, t, out);
+}
+
+void zhang_exact_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                                     std::span<double> out) noexcept
+{
+    simd::run_batch_times<zhang_exact_block>(c, chief0, rel0, t, out);
 }
 
 state6 zhang_exact_predict_extended(const constants& c, const elements& chief0, const state6& rel0_H,
                                     double t) noexcept
 {
-    return propagate_as<long double>(c.mu, chief0.a, rel0_H, t);
+    return propagate_ld(c.mu, chief0.a, rel0_H, t);
 }
 
 void zhang_exact_predict_extended_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t,
                                         soa_view out) noexcept
 {
-    batch_as<long double>(c, chief0, rel0, t, out);
+    const std::size_t n = rel0.n;
+    for (std::size_t i = 0; i < n; ++i) set_lane6(out, i, propagate_ld(c.mu, chief0.at(0, i), lane6(rel0, i), t));
 }
 
 } // namespace relmc

@@ -26,6 +26,7 @@
 #include "relmc/kernels/types.hpp"
 
 #include <array>
+#include <span>
 
 namespace relmc {
 
@@ -58,6 +59,9 @@ struct zhang_exact_coefficients {
                                          double t) noexcept;
 // Batch: chief0 6 x n elements, rel0 and out 6 x n; out may be the same storage as rel0.
 void zhang_exact_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept;
+// Multi-time batch, layout as cw_predict_batch_times (cw.hpp): out[(6 k + j) n + i] for time t[k].
+void zhang_exact_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                                     std::span<double> out) noexcept;
 
 // Long double versions of the two above.
 [[nodiscard]] state6 zhang_exact_predict_extended(const constants& c, const elements& chief0, const state6& rel0_H,
