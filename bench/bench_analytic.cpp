@@ -1,65 +1,261 @@
-// Analytic prediction models: batch throughput over 4096 initial conditions x 256 output times, single thread.
-// Items = (initial condition, time) evaluations. Errors are reduced in cache (a running max of |rho| per lane stands
-// in for the engine's error reduction) so that memory traffic does not dominate.
+// Analytic prediction models: throughput of the scalar and the batch kernel paths, SPEC section 7 ("analytic kernels,
+// batch of 4096 initial conditions x 256 times, errors reduced in cache").
+//
+// Workload, the same for every benchmark: 4096 initial conditions (chief a uniform in [7000, 7200] km, the model's
+// eccentricity, f0 uniform in [-3, 3] rad; relative positions uniform in [-1, 1] km, velocities in [-n, n] km/s), each
+// predicted at the 256 times t_k = k T / 256 over one orbit (T = 5800 s): 4096 x 256 = 1048576 evaluations per
+// iteration. "Errors reduced in cache": every predicted state is compared with a reference state and the error is
+// folded into per-time accumulators (max and sum of squares of |position error| and of |velocity error|), and no
+// prediction is ever written to a buffer larger than the cache:
+//   - reference: ref(k, l), 8 states per time, lane i compared with ref(k, i mod 8) (98 KB, L2-resident; it stands
+//     in for a truth tile held in cache, with the same arithmetic per evaluation);
+//   - accumulators: for each time k and slot l = i mod 8, max |dr|^2, sum |dr|^2, max |dv|^2, sum |dv|^2 (64 KB per
+//     thread), merged over threads and slots after the timed loop;
+//   - batch path (path "batch"): the initial conditions are cut into batches of B lanes (B = 64, 512, 4096), the times
+//     into two halves of 128; each (batch, half) is one call of relmc::predict_batch_reduce, which runs each block of
+//     8 lanes through all its times (per-lane constants once per block) and hands every (block, time) as 6 x 8
+//     doubles from its stack to the sink, which folds them into the accumulators at once;
+//   - scalar path (path "scalar"): relmc::predict(model, ...) per initial condition and time, reduced at once.
+// Threads: OpenMP over the (batch, half) work items, or over initial conditions for the scalar path, static
+// schedule; each thread owns its accumulators and buffer. evals/s is per wall-clock second of the timed loop (the
+// Time/CPU columns are Google Benchmark's, of the main thread).
+//
+// Names: bm_<model>/<path>/<B>/<threads> (B = 1 for the scalar path); counter evals/s = evaluations per second.
 #include "relmc/kernels/constants.hpp"
-#include "relmc/kernels/cw.hpp"
 #include "relmc/kernels/elements.hpp"
-#include "relmc/kernels/yamanaka_ankersen.hpp"
-#include "relmc/kernels/zhang_exact.hpp"
-#include "relmc/kernels/zhang_first_order.hpp"
+#include "relmc/kernels/models.hpp"
 
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace {
 
-using batch_fn = void (*)(const relmc::constants&, relmc::soa_cview, relmc::soa_cview, double, relmc::soa_view);
-
 constexpr std::size_t n_ic = 4096;
-constexpr int n_t = 256;
+constexpr std::size_t n_t = 256;
+constexpr std::size_t ref_lanes = 8;
+constexpr double period_s = 5800.0;
 
-void run(benchmark::State& state, batch_fn fn, double ecc)
+// Per-thread accumulators, [time][slot] each.
+struct accumulators {
+    std::vector<double> pos_max, pos_ss, vel_max, vel_ss;
+    accumulators()
+        : pos_max(n_t * ref_lanes, 0.0), pos_ss(n_t * ref_lanes, 0.0), vel_max(n_t * ref_lanes, 0.0),
+          vel_ss(n_t * ref_lanes, 0.0)
+    {
+    }
+    void clear()
+    {
+        std::fill(pos_max.begin(), pos_max.end(), 0.0);
+        std::fill(pos_ss.begin(), pos_ss.end(), 0.0);
+        std::fill(vel_max.begin(), vel_max.end(), 0.0);
+        std::fill(vel_ss.begin(), vel_ss.end(), 0.0);
+    }
+};
+
+struct workload {
+    std::vector<relmc::elements> chief;
+    std::vector<relmc::state6> rel;
+    std::vector<double> t;
+    std::vector<double> ref; //!< ref[(k * 6 + j) * ref_lanes + l]
+};
+
+workload make_workload(double ecc)
 {
+    workload w;
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
-    std::vector<double> chief(6 * n_ic), rel(6 * n_ic), out(6 * n_ic), err(n_ic, 0.0);
+    w.chief.resize(n_ic);
+    w.rel.resize(n_ic);
     for (std::size_t i = 0; i < n_ic; ++i) {
         const double a = 7.0e6 + 1.0e5 * (u(rng) + 1.0);
-        relmc::set_lane_elements({chief, n_ic}, i, {a, ecc, 1.0, 0.0, 0.0, 3.0 * u(rng)});
+        w.chief[i] = {a, ecc, 1.0, 0.0, 0.0, 3.0 * u(rng)};
         const double n = relmc::mean_motion(a, relmc::egm2008.mu);
-        for (int j = 0; j < 3; ++j) rel[j * n_ic + i] = 1.0e3 * u(rng);
-        for (int j = 3; j < 6; ++j) rel[j * n_ic + i] = 1.0e3 * n * u(rng);
+        for (int j = 0; j < 3; ++j) w.rel[i][j] = 1.0e3 * u(rng);
+        for (int j = 3; j < 6; ++j) w.rel[i][j] = 1.0e3 * n * u(rng);
     }
-    const double T = 5800.0;
-    for (auto _ : state) {
-        for (int k = 0; k < n_t; ++k) {
-            fn(relmc::egm2008, {chief, n_ic}, {rel, n_ic}, T * k / n_t, {out, n_ic});
-            for (std::size_t i = 0; i < n_ic; ++i) {
-                const double d = std::abs(out[i]) + std::abs(out[n_ic + i]) + std::abs(out[2 * n_ic + i]);
-                err[i] = std::max(err[i], d);
-            }
-        }
-        benchmark::DoNotOptimize(err.data());
-    }
-    state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(n_ic) * n_t);
+    w.t.resize(n_t);
+    for (std::size_t k = 0; k < n_t; ++k) w.t[k] = period_s * static_cast<double>(k) / static_cast<double>(n_t);
+    w.ref.resize(n_t * 6 * ref_lanes);
+    for (double& r : w.ref) r = 10.0 * u(rng);
+    return w;
 }
 
-void bm_cw(benchmark::State& s) { run(s, relmc::cw_predict_batch, 0.0); }
-void bm_zhang_first_order(benchmark::State& s) { run(s, relmc::zhang_first_order_predict_batch, 0.0); }
-void bm_zhang_exact(benchmark::State& s) { run(s, relmc::zhang_exact_predict_batch, 0.0); }
-void bm_zhang_exact_extended(benchmark::State& s) { run(s, relmc::zhang_exact_predict_extended_batch, 0.0); }
-void bm_yamanaka_ankersen(benchmark::State& s) { run(s, relmc::yamanaka_ankersen_predict_batch, 0.1); }
+// Fold the states of lanes [0, m) (m a multiple of 8) at time k (component j of lane i at p[j * stride + i]) into acc.
+inline void reduce(const double* p, std::size_t stride, std::size_t m, std::size_t k, const double* ref,
+                   accumulators& acc)
+{
+    const double* rk = ref + k * 6 * ref_lanes;
+    double* pm = acc.pos_max.data() + k * ref_lanes;
+    double* ps = acc.pos_ss.data() + k * ref_lanes;
+    double* vm = acc.vel_max.data() + k * ref_lanes;
+    double* vs = acc.vel_ss.data() + k * ref_lanes;
+    for (std::size_t b = 0; b < m; b += ref_lanes) {
+        for (std::size_t l = 0; l < ref_lanes; ++l) {
+            const std::size_t i = b + l;
+            const double dx = p[i] - rk[l];
+            const double dy = p[stride + i] - rk[ref_lanes + l];
+            const double dz = p[2 * stride + i] - rk[2 * ref_lanes + l];
+            const double dvx = p[3 * stride + i] - rk[3 * ref_lanes + l];
+            const double dvy = p[4 * stride + i] - rk[4 * ref_lanes + l];
+            const double dvz = p[5 * stride + i] - rk[5 * ref_lanes + l];
+            const double dr2 = dx * dx + dy * dy + dz * dz;
+            const double dv2 = dvx * dvx + dvy * dvy + dvz * dvz;
+            pm[l] = std::max(pm[l], dr2);
+            ps[l] += dr2;
+            vm[l] = std::max(vm[l], dv2);
+            vs[l] += dv2;
+        }
+    }
+}
+
+double checksum(const std::vector<accumulators>& accs)
+{
+    double s = 0.0;
+    for (const auto& a : accs)
+        for (std::size_t q = 0; q < a.pos_max.size(); ++q) s += a.pos_max[q] + a.pos_ss[q] + a.vel_max[q] + a.vel_ss[q];
+    return s;
+}
+
+using wall_clock = std::chrono::steady_clock;
+
+// evals/s over the wall-clock time of the whole timed loop (the time columns are the main thread's CPU time).
+void set_counters(benchmark::State& state, wall_clock::time_point t0)
+{
+    const double wall = std::chrono::duration<double>(wall_clock::now() - t0).count();
+    const double evals = static_cast<double>(state.iterations()) * static_cast<double>(n_ic * n_t);
+    state.counters["evals/s"] = benchmark::Counter(evals / wall);
+}
+
+// The batch path's consumer: each (block of 8 lanes, time) reduced at once from the kernel's stack buffer.
+class error_sink final : public relmc::prediction_sink {
+public:
+    error_sink(const double* ref, accumulators& acc) : ref_(ref), acc_(acc) {}
+    void consume(std::size_t k, std::size_t /*i0*/, std::size_t /*m*/, const double* s) override
+    {
+        reduce(s, ref_lanes, ref_lanes, k, ref_, acc_);
+    }
+
+private:
+    const double* ref_;
+    accumulators& acc_;
+};
+
+void run_batch(benchmark::State& state, relmc::model_id model, double ecc, std::size_t B, int threads)
+{
+    const workload w = make_workload(ecc);
+    const std::size_t n_batches = n_ic / B;
+    constexpr std::size_t n_chunks = 2; // time halves, so that one batch of 4096 still feeds 2 threads
+    constexpr std::size_t chunk = n_t / n_chunks;
+    // Batch-major storage: batch b's 6 x B chief elements and relative states contiguous.
+    std::vector<double> chief(6 * n_ic), rel(6 * n_ic);
+    for (std::size_t b = 0; b < n_batches; ++b)
+        for (std::size_t i = 0; i < B; ++i) {
+            relmc::set_lane_elements({std::span<double>(chief).subspan(6 * B * b, 6 * B), B}, i, w.chief[b * B + i]);
+            relmc::set_lane6({std::span<double>(rel).subspan(6 * B * b, 6 * B), B}, i, w.rel[b * B + i]);
+        }
+    std::vector<accumulators> accs(static_cast<std::size_t>(threads));
+    const relmc::constants c = relmc::egm2008;
+    const double* ref = w.ref.data();
+    const double* t = w.t.data();
+    const std::size_t n_items = n_batches * n_chunks;
+    const auto t0 = wall_clock::now();
+    for (auto _ : state) {
+        for (auto& a : accs) a.clear();
+#pragma omp parallel num_threads(threads) default(none) shared(accs, chief, rel, c, ref, t, model, B, n_items)
+        {
+            error_sink sink(ref, accs[static_cast<std::size_t>(omp_get_thread_num())]);
+#pragma omp for schedule(static)
+            for (std::size_t item = 0; item < n_items; ++item) {
+                const std::size_t b = item / n_chunks;
+                const std::size_t k0 = (item % n_chunks) * chunk;
+                const relmc::soa_cview cv{std::span<const double>(chief).subspan(6 * B * b, 6 * B), B};
+                const relmc::soa_cview rv{std::span<const double>(rel).subspan(6 * B * b, 6 * B), B};
+                relmc::predict_batch_reduce(model, c, cv, rv, std::span<const double>(t + k0, chunk), sink, k0);
+            }
+        }
+        benchmark::DoNotOptimize(checksum(accs));
+    }
+    set_counters(state, t0);
+}
+
+void run_scalar(benchmark::State& state, relmc::model_id model, double ecc, int threads)
+{
+    const workload w = make_workload(ecc);
+    std::vector<accumulators> accs(static_cast<std::size_t>(threads));
+    const relmc::constants c = relmc::egm2008;
+    const double* ref = w.ref.data();
+    const auto t0 = wall_clock::now();
+    for (auto _ : state) {
+        for (auto& a : accs) a.clear();
+#pragma omp parallel num_threads(threads) default(none) shared(accs, w, c, ref, model)
+        {
+            accumulators& acc = accs[static_cast<std::size_t>(omp_get_thread_num())];
+            // Lanes in groups of 8 (one per reference slot) so that the reduction is the batch path's.
+#pragma omp for schedule(static)
+            for (std::size_t g = 0; g < n_ic / ref_lanes; ++g) {
+                for (std::size_t k = 0; k < n_t; ++k) {
+                    double p[6 * ref_lanes];
+                    for (std::size_t l = 0; l < ref_lanes; ++l) {
+                        const std::size_t i = g * ref_lanes + l;
+                        const relmc::state6 s = relmc::predict(model, c, w.chief[i], w.rel[i], w.t[k]);
+                        for (std::size_t j = 0; j < 6; ++j) p[j * ref_lanes + l] = s[static_cast<Eigen::Index>(j)];
+                    }
+                    reduce(p, ref_lanes, ref_lanes, k, ref, acc);
+                }
+            }
+        }
+        benchmark::DoNotOptimize(checksum(accs));
+    }
+    set_counters(state, t0);
+}
+
+struct model_case {
+    const char* name;
+    relmc::model_id id;
+    double ecc; //!< [-] chief eccentricity of the workload (0 for the circular-reference models)
+};
+
+constexpr model_case models[] = {
+    {"cw", relmc::model_id::cw, 0.0},
+    {"zhang_first_order", relmc::model_id::zhang_first_order, 0.0},
+    {"zhang_exact", relmc::model_id::zhang_exact, 0.0},
+    {"yamanaka_ankersen", relmc::model_id::yamanaka_ankersen, 0.1},
+    {"lawden_periodic", relmc::model_id::lawden_periodic, 0.1},
+};
+
+void register_all()
+{
+    for (const model_case& m : models) {
+        for (int threads : {1, 2}) {
+            const std::string base = std::string("bm_") + m.name;
+            benchmark::RegisterBenchmark((base + "/scalar/1/" + std::to_string(threads)).c_str(),
+                                         [m, threads](benchmark::State& s) { run_scalar(s, m.id, m.ecc, threads); })
+                ->Unit(benchmark::kMillisecond);
+            for (std::size_t B : {64u, 512u, 4096u})
+                benchmark::RegisterBenchmark(
+                    (base + "/batch/" + std::to_string(B) + "/" + std::to_string(threads)).c_str(),
+                    [m, B, threads](benchmark::State& s) { run_batch(s, m.id, m.ecc, B, threads); })
+                    ->Unit(benchmark::kMillisecond);
+        }
+    }
+}
 
 } // namespace
 
-BENCHMARK(bm_cw)->Unit(benchmark::kMillisecond);
-BENCHMARK(bm_zhang_first_order)->Unit(benchmark::kMillisecond);
-BENCHMARK(bm_zhang_exact)->Unit(benchmark::kMillisecond);
-BENCHMARK(bm_zhang_exact_extended)->Unit(benchmark::kMillisecond);
-BENCHMARK(bm_yamanaka_ankersen)->Unit(benchmark::kMillisecond);
-
-BENCHMARK_MAIN();
+int main(int argc, char** argv)
+{
+    register_all();
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

@@ -171,3 +171,26 @@ TEST(cw, no_drift_rule_removes_secular_term)
         }
     }
 }
+
+// A lane's bits do not depend on its position in a batch, the batch length or the batch form (support header).
+TEST(cw, lane_independent_of_batch_position_and_length)
+{
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    test::expect_lane_independent_of_batch(
+        model_id::cw, egm2008, [&](std::mt19937_64& rng) { return elements{6.8e6 + 3.0e7 * u(rng), 0.0, 1.0, 2.0, 3.0, 4.0}; },
+        1.0e3, 113);
+}
+
+// cw_propagate with n and cw_predict with the a of that n run the same code: identical bits.
+TEST(cw, propagate_equals_predict)
+{
+    const elements chief{7.1e6, 0.0, 0.5, 0.1, 0.2, 0.3};
+    std::mt19937_64 rng(114);
+    const double n = mean_motion(chief.a, egm2008.mu);
+    for (int k = 0; k < 20; ++k) {
+        const state6 rel = random_rel(rng, n, 1.0e3);
+        const state6 a = cw_propagate(n, rel, 100.0 * k);
+        const state6 b = cw_predict(egm2008, chief, rel, 100.0 * k);
+        for (int j = 0; j < 6; ++j) EXPECT_EQ(test::bits_of(a[j]), test::bits_of(b[j]));
+    }
+}

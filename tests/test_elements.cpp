@@ -1,10 +1,12 @@
 // Tests of relmc/kernels/elements.hpp: anomaly conversions, the Kepler solver, element <-> Cartesian round trips.
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/elements.hpp"
+#include "relmc/kernels/vector_math.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <vector>
@@ -77,4 +79,42 @@ TEST(elements, kepler_propagation_conserves_energy_and_returns_after_a_period)
     const double T = two_pi / mean_motion(el.a, hou2012.mu);
     const state6 rv1 = kepler_propagate(rv0, hou2012.mu, 3.0 * T);
     EXPECT_LT((rv1 - rv0).head<3>().norm(), 1e-12 * 3.0 * el.a * two_pi);
+}
+
+// The eight-lane sincos of vector_math.hpp against long double sinl / cosl (64-bit mantissa: its own error is ~1e-19,
+// negligible), in ulp of the double result, for |x| up to 1e5 rad and at multiples of pi/2 (the reduction's hard
+// cases). 2 ulp: the three-part reduction leaves two roundings in r (<= 1 ulp) and the Taylor sums add < 1 ulp
+// (header comment); measured 1.46.
+TEST(elements, vector_sincos_accuracy)
+{
+    std::mt19937_64 rng(31);
+    double worst = 0.0;
+    auto ulp_err = [](double got, long double ref) {
+        const double r = static_cast<double>(ref);
+        const double ulp = std::nextafter(std::abs(r), 2.0) - std::abs(r);
+        return static_cast<double>(std::abs(static_cast<long double>(got) - ref)) / ulp;
+    };
+    auto check = [&](const simd::vd& x) {
+        const simd::sincos_result sc = simd::sincos(x);
+        for (std::size_t l = 0; l < simd::width; ++l) {
+            const long double xl = x[l];
+            worst = std::max(worst, ulp_err(sc.s[l], std::sin(xl)));
+            worst = std::max(worst, ulp_err(sc.c[l], std::cos(xl)));
+        }
+    };
+    for (double range : {1.0, 10.0, 1e3, 1e5}) {
+        std::uniform_real_distribution<double> u(-range, range);
+        for (int it = 0; it < 20000; ++it) {
+            simd::vd x;
+            for (std::size_t l = 0; l < simd::width; ++l) x.set(l, u(rng));
+            check(x);
+        }
+    }
+    for (int k = -400; k < 400; k += 8) {
+        simd::vd x;
+        for (std::size_t l = 0; l < simd::width; ++l) x.set(l, static_cast<double>(k + static_cast<int>(l)) * (pi / 2));
+        check(x);
+    }
+    std::printf("vector sincos: worst %.3f ulp\n", worst);
+    EXPECT_LE(worst, 2.0);
 }

@@ -7,10 +7,13 @@
 #include "relmc/kernels/lawden_periodic.hpp"
 #include "relmc/kernels/lvlh.hpp"
 
+#include "support/model_test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <vector>
 
 using namespace relmc;
@@ -232,4 +235,16 @@ TEST(lawden_periodic, batch_equals_scalar)
             for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(rel[j * n + k], ref[static_cast<Eigen::Index>(j)]);
         }
     }
+}
+
+// A lane's bits do not depend on its position in a batch, the batch length or the batch form (support header).
+TEST(lawden_periodic, lane_independent_of_batch_position_and_length)
+{
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    test::expect_lane_independent_of_batch(
+        model_id::lawden_periodic, hou2012,
+        [&](std::mt19937_64& rng) {
+            return elements{6.8e6 + 3.0e7 * u(rng), 0.8 * u(rng), 1.0, 2.0, 3.0, two_pi * u(rng)};
+        },
+        1.0e3, 49);
 }

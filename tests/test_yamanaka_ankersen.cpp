@@ -190,3 +190,15 @@ TEST(yamanaka_ankersen, batch_equals_scalar)
         },
         1.0e3, 7654.0, 46);
 }
+
+// A lane's bits do not depend on its position in a batch, the batch length or the batch form (support header).
+TEST(yamanaka_ankersen, lane_independent_of_batch_position_and_length)
+{
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    test::expect_lane_independent_of_batch(
+        model_id::yamanaka_ankersen, egm2008,
+        [&](std::mt19937_64& rng) {
+            return elements{6.8e6 + 3.0e7 * u(rng), 0.9 * u(rng), 1.0, 2.0, 3.0, two_pi * u(rng)};
+        },
+        1.0e3, 47);
+}

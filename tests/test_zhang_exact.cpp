@@ -13,6 +13,8 @@
 #include "relmc/kernels/lvlh.hpp"
 #include "relmc/kernels/zhang_exact.hpp"
 
+#include "support/model_test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -309,4 +311,13 @@ TEST(zhang_exact, batch_equals_scalar)
         zhang_exact_predict_batch(egm2008, {chief, n}, {rel, n}, t, {rel, n}); // in place
         for (std::size_t k = 0; k < 6 * n; ++k) EXPECT_EQ(rel[k], out[k]);
     }
+}
+
+// A lane's bits do not depend on its position in a batch, the batch length or the batch form (support header).
+TEST(zhang_exact, lane_independent_of_batch_position_and_length)
+{
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    test::expect_lane_independent_of_batch(
+        model_id::zhang_exact, egm2008,
+        [&](std::mt19937_64& rng) { return elements{6.8e6 + 3.0e7 * u(rng), 0.0, 1.0, 2.0, 3.0, 4.0}; }, 1.0e5, 27);
 }

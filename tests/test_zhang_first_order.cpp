@@ -131,3 +131,12 @@ TEST(zhang_first_order, batch_equals_scalar)
         [&](std::mt19937_64& rng) { return elements{6.8e6 + 3.0e7 * u(rng), 0.0, 1.0, 2.0, 3.0, 4.0}; }, 1.0e4, 2345.0,
         47);
 }
+
+// A lane's bits do not depend on its position in a batch, the batch length or the batch form (support header).
+TEST(zhang_first_order, lane_independent_of_batch_position_and_length)
+{
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    test::expect_lane_independent_of_batch(
+        model_id::zhang_first_order, egm2008,
+        [&](std::mt19937_64& rng) { return elements{6.8e6 + 3.0e7 * u(rng), 0.0, 1.0, 2.0, 3.0, 4.0}; }, 1.0e4, 48);
+}

@@ -110,6 +110,12 @@ void cw_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0
     simd::run_batch_times<cw_block>(c, chief0, rel0, t, out);
 }
 
+void cw_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                             prediction_sink& sink, std::size_t k0)
+{
+    simd::run_batch_sink<cw_block>(c, chief0, rel0, t, sink, k0);
+}
+
 state6 cw_no_drift_rule(const constants& c, const elements& chief, const state6& rel_H,
                         const rule_params& /*p*/) noexcept
 {

@@ -52,6 +52,50 @@ void predict_batch(model_id id, const constants& c, soa_cview chief0, soa_cview 
     }
 }
 
+void predict_batch_times(model_id id, const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                         std::span<double> out)
+{
+    switch (id) {
+    case model_id::cw:
+        cw_predict_batch_times(c, chief0, rel0, t, out);
+        return;
+    case model_id::zhang_exact:
+        zhang_exact_predict_batch_times(c, chief0, rel0, t, out);
+        return;
+    case model_id::zhang_first_order:
+        zhang_first_order_predict_batch_times(c, chief0, rel0, t, out);
+        return;
+    case model_id::lawden_periodic:
+        lawden_periodic_predict_batch_times(c, chief0, rel0, t, out);
+        return;
+    case model_id::yamanaka_ankersen:
+        yamanaka_ankersen_predict_batch_times(c, chief0, rel0, t, out);
+        return;
+    }
+}
+
+void predict_batch_reduce(model_id id, const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                          prediction_sink& sink, std::size_t k0)
+{
+    switch (id) {
+    case model_id::cw:
+        cw_predict_batch_reduce(c, chief0, rel0, t, sink, k0);
+        return;
+    case model_id::zhang_exact:
+        zhang_exact_predict_batch_reduce(c, chief0, rel0, t, sink, k0);
+        return;
+    case model_id::zhang_first_order:
+        zhang_first_order_predict_batch_reduce(c, chief0, rel0, t, sink, k0);
+        return;
+    case model_id::lawden_periodic:
+        lawden_periodic_predict_batch_reduce(c, chief0, rel0, t, sink, k0);
+        return;
+    case model_id::yamanaka_ankersen:
+        yamanaka_ankersen_predict_batch_reduce(c, chief0, rel0, t, sink, k0);
+        return;
+    }
+}
+
 state6 initialize(rule_id id, const constants& c, const elements& chief, const state6& rel_H, const rule_params& p)
 {
     switch (id) {

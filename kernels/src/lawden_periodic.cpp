@@ -174,6 +174,12 @@ void lawden_periodic_predict_batch_times(const constants& c, soa_cview chief0, s
     simd::run_batch_times<lawden_block>(c, chief0, rel0, t, out);
 }
 
+void lawden_periodic_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                                          prediction_sink& sink, std::size_t k0)
+{
+    simd::run_batch_sink<lawden_block>(c, chief0, rel0, t, sink, k0);
+}
+
 state6 lawden_periodic_rule(const constants& c, const elements& chief, const state6& rel_H,
                             const rule_params&) noexcept
 {

@@ -124,4 +124,10 @@ void yamanaka_ankersen_predict_batch_times(const constants& c, soa_cview chief0,
     simd::run_batch_times<ya_block>(c, chief0, rel0, t, out);
 }
 
+void yamanaka_ankersen_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                                            prediction_sink& sink, std::size_t k0)
+{
+    simd::run_batch_sink<ya_block>(c, chief0, rel0, t, sink, k0);
+}
+
 } // namespace relmc

@@ -265,6 +265,12 @@ void zhang_exact_predict_batch_times(const constants& c, soa_cview chief0, soa_c
     simd::run_batch_times<zhang_exact_block>(c, chief0, rel0, t, out);
 }
 
+void zhang_exact_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                                      prediction_sink& sink, std::size_t k0)
+{
+    simd::run_batch_sink<zhang_exact_block>(c, chief0, rel0, t, sink, k0);
+}
+
 state6 zhang_exact_predict_extended(const constants& c, const elements& chief0, const state6& rel0_H,
                                     double t) noexcept
 {

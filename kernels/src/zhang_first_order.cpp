@@ -69,4 +69,10 @@ void zhang_first_order_predict_batch_times(const constants& c, soa_cview chief0,
     simd::run_batch_times<first_order_block>(c, chief0, rel0, t, out);
 }
 
+void zhang_first_order_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                                            prediction_sink& sink, std::size_t k0)
+{
+    simd::run_batch_sink<first_order_block>(c, chief0, rel0, t, sink, k0);
+}
+
 } // namespace relmc

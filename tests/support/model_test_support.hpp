@@ -3,10 +3,12 @@
 
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/elements.hpp"
+#include "relmc/kernels/models.hpp"
 #include "relmc/kernels/types.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -47,6 +49,70 @@ void expect_batch_equals_scalar(Scalar scalar, Batch batch, const constants& c, 
         }
         batch(c, soa_cview{chief, n}, soa_cview{rel, n}, t, soa_view{rel, n});
         for (std::size_t k = 0; k < 6 * n; ++k) EXPECT_EQ(rel[k], out[k]) << "in place, n " << n;
+    }
+}
+
+// Bits of a double, for identity checks that also hold for NaN.
+inline std::uint64_t bits_of(double x)
+{
+    std::uint64_t b;
+    std::memcpy(&b, &x, sizeof b);
+    return b;
+}
+
+// Determinism of the batch forms (the engine's results must not depend on how samples fall into batches): one probe
+// lane, placed at every position of batches of lengths 1..19 and 37 among other random lanes (so it falls in vector
+// bodies and in padded tails), gets bit for bit the scalar call's result from predict_batch, predict_batch_times and
+// predict_batch_reduce, at three times.
+class collect_sink final : public prediction_sink {
+public:
+    collect_sink(std::size_t n, std::size_t nt) : n_(n), out_(6 * n * nt) {}
+    void consume(std::size_t k, std::size_t i0, std::size_t m, const double* s) override
+    {
+        for (std::size_t l = 0; l < m; ++l)
+            for (std::size_t j = 0; j < 6; ++j) out_[(6 * k + j) * n_ + i0 + l] = s[j * 8 + l];
+    }
+    [[nodiscard]] double at(std::size_t k, std::size_t j, std::size_t i) const { return out_[(6 * k + j) * n_ + i]; }
+
+private:
+    std::size_t n_;
+    std::vector<double> out_;
+};
+
+template <class ChiefGen>
+void expect_lane_independent_of_batch(model_id id, const constants& c, ChiefGen make_chief, double rel_scale,
+                                      std::uint64_t seed)
+{
+    std::mt19937_64 rng(seed);
+    const elements probe_chief = make_chief(rng);
+    const state6 probe_rel = random_rel(rng, mean_motion(probe_chief.a, c.mu), rel_scale);
+    const std::vector<double> t = {0.0, 1234.5, 17000.25};
+    std::vector<state6> want(t.size());
+    for (std::size_t k = 0; k < t.size(); ++k) want[k] = predict(id, c, probe_chief, probe_rel, t[k]);
+    std::vector<std::size_t> lengths;
+    for (std::size_t n = 1; n <= 19; ++n) lengths.push_back(n);
+    lengths.push_back(37);
+    for (std::size_t n : lengths) {
+        for (std::size_t pos = 0; pos < n; ++pos) {
+            std::vector<double> chief(6 * n), rel(6 * n), out(6 * n), out_t(6 * n * t.size());
+            for (std::size_t i = 0; i < n; ++i) {
+                const elements ch = i == pos ? probe_chief : make_chief(rng);
+                set_lane_elements({chief, n}, i, ch);
+                set_lane6({rel, n}, i, i == pos ? probe_rel : random_rel(rng, mean_motion(ch.a, c.mu), rel_scale));
+            }
+            predict_batch_times(id, c, soa_cview{chief, n}, soa_cview{rel, n}, t, out_t);
+            collect_sink sink(n, t.size());
+            predict_batch_reduce(id, c, soa_cview{chief, n}, soa_cview{rel, n}, t, sink);
+            for (std::size_t k = 0; k < t.size(); ++k) {
+                predict_batch(id, c, soa_cview{chief, n}, soa_cview{rel, n}, t[k], soa_view{out, n});
+                for (std::size_t j = 0; j < 6; ++j) {
+                    const std::uint64_t w = bits_of(want[k][static_cast<Eigen::Index>(j)]);
+                    EXPECT_EQ(bits_of(out[j * n + pos]), w) << "batch, n " << n << " pos " << pos << " t " << t[k];
+                    EXPECT_EQ(bits_of(out_t[(6 * k + j) * n + pos]), w) << "times, n " << n << " pos " << pos;
+                    EXPECT_EQ(bits_of(sink.at(k, j, pos)), w) << "reduce, n " << n << " pos " << pos;
+                }
+            }
+        }
     }
 }
 

@@ -33,6 +33,9 @@ void cw_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, doub
 // i at t[k] at out[(6 k + j) n + i]), out.size() >= 6 n t.size(). Same bits as the single-time and scalar forms.
 void cw_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
                             std::span<double> out) noexcept;
+// Multi-time batch into a sink (models.hpp predict_batch_reduce).
+void cw_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                             prediction_sink& sink, std::size_t k0 = 0);
 
 // Rule cw_no_drift: returns rel_H with vy = -2 n x (n = sqrt(mu / a^3) of the chief), which makes the secular
 // along-track rate -(6 n x0 + 3 vy0) of eq. (11) vanish. Only vy is overwritten; p is unused.

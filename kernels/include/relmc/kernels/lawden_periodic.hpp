@@ -72,6 +72,9 @@ void lawden_periodic_predict_batch(const constants& c, soa_cview chief0, soa_cvi
 // Multi-time batch, layout as cw_predict_batch_times (cw.hpp): out[(6 k + j) n + i] for time t[k].
 void lawden_periodic_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0,
                                          std::span<const double> t, std::span<double> out) noexcept;
+// Multi-time batch into a sink (models.hpp predict_batch_reduce).
+void lawden_periodic_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                                          prediction_sink& sink, std::size_t k0 = 0);
 
 // Initialization rule (eq. (11), corrected): overwrite the x- and y-rates (rotating-frame rate) of rel_H.
 [[nodiscard]] state6 lawden_periodic_rule(const constants& c, const elements& chief, const state6& rel_H,

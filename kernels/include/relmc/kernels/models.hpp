@@ -4,7 +4,9 @@
 //     state6 model(const constants& c, const elements& chief0, const state6& rel0_H, double t)
 // : the chief's osculating elements and the deputy's relative state at epoch (LVLH, rotating-frame rate),
 // and the predicted relative state (LVLH of the chief at epoch + t, rotating-frame rate) t seconds later.
-// The batch form takes per-lane chiefs and states in structure-of-arrays form (6 x n each) and one time.
+// The batch form takes per-lane chiefs and states in structure-of-arrays form (6 x n each) and one time; the
+// multi-time batch form a list of times. All three forms give a lane the same bits (kernels evaluate every lane, also
+// a scalar call, through one eight-lane vector code path: vector_math.hpp).
 //
 // Every initialization rule has the uniform signature
 //     state6 rule(const constants& c, const elements& chief, const state6& rel_H, const rule_params& p)
@@ -70,6 +72,27 @@ struct rule_params {
 [[nodiscard]] state6 predict(model_id id, const constants& c, const elements& chief0, const state6& rel0_H, double t);
 // Batch prediction: chief0 and rel0 are 6 x n structure-of-arrays, out is 6 x n.
 void predict_batch(model_id id, const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out);
+// Multi-time batch prediction: the n lanes at every time t[k]; out holds t.size() consecutive 6 x n blocks (component j
+// of lane i at t[k] at out[(6 k + j) n + i]), out.size() >= 6 n t.size(). Every lane has the same bits as from
+// predict_batch and predict at the same time.
+void predict_batch_times(model_id id, const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                         std::span<double> out);
+
+// Consumer of predictions that are reduced at once instead of stored (e.g. errors against a truth tile in cache).
+// consume(k, i0, m, s) receives the states of batch lanes [i0, i0 + m) (m <= 8) at time index k: component j of lane
+// i0 + l at s[j * 8 + l]; s is valid during the call only.
+class prediction_sink {
+public:
+    virtual void consume(std::size_t k, std::size_t i0, std::size_t m, const double* s) = 0;
+
+protected:
+    ~prediction_sink() = default;
+};
+
+// Batch prediction at the times t into a sink: the n lanes in blocks of 8, each block at every time before the next
+// block (per-lane constants formed once per block), time indices k0 + [0, t.size()). Same bits as predict_batch.
+void predict_batch_reduce(model_id id, const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                          prediction_sink& sink, std::size_t k0 = 0);
 
 // Initialization by rule `id`; see the header comment.
 [[nodiscard]] state6 initialize(rule_id id, const constants& c, const elements& chief, const state6& rel_H,

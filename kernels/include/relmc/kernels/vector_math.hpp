@@ -12,6 +12,7 @@
 
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/elements.hpp"
+#include "relmc/kernels/models.hpp"
 #include "relmc/kernels/types.hpp"
 
 #include <algorithm>
@@ -200,15 +201,25 @@ inline void store(double* p, vd x, std::size_t m) noexcept
 // ---- blocks of lanes: the batch kernels' common driver ----------------------------------------------------------
 
 // Where a block of up to 8 lanes puts its predicted states: component j at time index k of block lane l goes to
-// p[k * time_stride + j * comp_stride + l], for l < m.
+// p[k * time_stride + j * comp_stride + l], for l < m; or, with a sink, each time's 6 x 8 states are handed to
+// sink->consume(t_index + k, lane0, m, s) from a stack buffer (s[j * 8 + l]) and never stored elsewhere.
 struct block_out {
     double* p;
     std::size_t comp_stride;
     std::size_t time_stride;
     std::size_t m;
+    prediction_sink* sink = nullptr;
+    std::size_t lane0 = 0;
+    std::size_t t_index = 0;
 
-    void put(std::size_t k, const vd (&s)[6]) const noexcept
+    void put(std::size_t k, const vd (&s)[6]) const
     {
+        if (sink != nullptr) {
+            alignas(64) double buf[6 * width];
+            for (std::size_t j = 0; j < 6; ++j) store(buf + j * width, s[j], width);
+            sink->consume(t_index + k, lane0, m, buf);
+            return;
+        }
         for (std::size_t j = 0; j < 6; ++j) store(p + k * time_stride + j * comp_stride, s[j], m);
     }
 };
@@ -249,6 +260,23 @@ inline void run_batch_times(const constants& c, soa_cview chief0, soa_cview rel0
                             std::span<double> out) noexcept
 {
     run_blocks<F>(c, chief0, rel0, t.data(), t.size(), out.data(), rel0.n, 6 * rel0.n);
+}
+
+// Many times for n lanes, every (block, time) handed to sink (t_index0 is added to the time index it sees).
+template <block_fn F>
+inline void run_batch_sink(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                           prediction_sink& sink, std::size_t t_index0)
+{
+    const std::size_t n = rel0.n;
+    for (std::size_t i0 = 0; i0 < n; i0 += width) {
+        const std::size_t m = std::min(width, n - i0);
+        vd chief[6], rel[6];
+        for (std::size_t j = 0; j < 6; ++j) {
+            chief[j] = load(chief0.comp(j) + i0, m);
+            rel[j] = load(rel0.comp(j) + i0, m);
+        }
+        F(c, chief, rel, t.data(), t.size(), block_out{nullptr, 0, 0, m, &sink, i0, t_index0});
+    }
 }
 
 // Scalar call: every lane of the block a copy of the one input, lane 0 kept.

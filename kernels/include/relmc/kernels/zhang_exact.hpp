@@ -23,6 +23,7 @@
 
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/elements.hpp"
+#include "relmc/kernels/models.hpp"
 #include "relmc/kernels/types.hpp"
 
 #include <array>
@@ -62,6 +63,9 @@ void zhang_exact_predict_batch(const constants& c, soa_cview chief0, soa_cview r
 // Multi-time batch, layout as cw_predict_batch_times (cw.hpp): out[(6 k + j) n + i] for time t[k].
 void zhang_exact_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
                                      std::span<double> out) noexcept;
+// Multi-time batch into a sink (models.hpp predict_batch_reduce).
+void zhang_exact_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                                      prediction_sink& sink, std::size_t k0 = 0);
 
 // Long double versions of the two above.
 [[nodiscard]] state6 zhang_exact_predict_extended(const constants& c, const elements& chief0, const state6& rel0_H,
