@@ -45,6 +45,11 @@ add_library(relmc_kernels STATIC ${RELMC_KERNEL_SOURCES})
 add_library(relmc::kernels ALIAS relmc_kernels)
 target_include_directories(relmc_kernels PUBLIC ${CMAKE_SOURCE_DIR}/kernels/include)
 target_link_libraries(relmc_kernels PUBLIC Eigen3::Eigen)
+# The batch kernels' vector code (kernels/include/relmc/kernels/vector_math.hpp): -fno-math-errno lets the sqrt, fma and
+# nearbyint lane loops compile to single vector instructions (nothing in relmc reads errno); atan2, cbrt, expm1, log1p
+# come from glibc's libmvec. Never -ffast-math: several kernels rely on IEEE rounding (compensated sums).
+target_compile_options(relmc_kernels PRIVATE -fno-math-errno)
+target_link_libraries(relmc_kernels PUBLIC mvec)
 
 # --- engine: orchestration, truth, studies, output ------------------------------------------------
 file(GLOB RELMC_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/src/*.cpp)

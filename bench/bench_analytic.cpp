@@ -13,7 +13,7 @@
 //     thread), merged over threads and slots after the timed loop;
 //   - batch path (path "batch"): the initial conditions are cut into batches of B lanes (B = 64, 512, 4096), the times
 //     into two halves of 128; each (batch, half) is one call of relmc::predict_batch_reduce, which runs each block of
-//     8 lanes through all its times (per-lane constants once per block) and hands every (block, time) as 6 x 8
+//     16 lanes through all its times (per-lane constants once per block) and hands every (block, time) as 6 x 16
 //     doubles from its stack to the sink, which folds them into the accumulators at once;
 //   - scalar path (path "scalar"): relmc::predict(model, ...) per initial condition and time, reduced at once.
 // Threads: OpenMP over the (batch, half) work items, or over initial conditions for the scalar path, static
@@ -88,15 +88,19 @@ workload make_workload(double ecc)
     return w;
 }
 
-// Fold the states of lanes [0, m) (m a multiple of 8) at time k (component j of lane i at p[j * stride + i]) into acc.
-inline void reduce(const double* p, std::size_t stride, std::size_t m, std::size_t k, const double* ref,
-                   accumulators& acc)
+// Fold the states of lanes [0, m) (m a multiple of 8) at time k (component j of lane i at p[j * stride + i]) into
+// acc. The accumulators go through local arrays so that the compiler sees no aliasing and vectorizes the 8 slots.
+[[gnu::always_inline]] inline void reduce(const double* __restrict p, std::size_t stride, std::size_t m, std::size_t k,
+                                          const double* __restrict ref, accumulators& acc)
 {
-    const double* rk = ref + k * 6 * ref_lanes;
-    double* pm = acc.pos_max.data() + k * ref_lanes;
-    double* ps = acc.pos_ss.data() + k * ref_lanes;
-    double* vm = acc.vel_max.data() + k * ref_lanes;
-    double* vs = acc.vel_ss.data() + k * ref_lanes;
+    const double* __restrict rk = ref + k * 6 * ref_lanes;
+    double pm[ref_lanes], ps[ref_lanes], vm[ref_lanes], vs[ref_lanes];
+    for (std::size_t l = 0; l < ref_lanes; ++l) {
+        pm[l] = acc.pos_max[k * ref_lanes + l];
+        ps[l] = acc.pos_ss[k * ref_lanes + l];
+        vm[l] = acc.vel_max[k * ref_lanes + l];
+        vs[l] = acc.vel_ss[k * ref_lanes + l];
+    }
     for (std::size_t b = 0; b < m; b += ref_lanes) {
         for (std::size_t l = 0; l < ref_lanes; ++l) {
             const std::size_t i = b + l;
@@ -113,6 +117,12 @@ inline void reduce(const double* p, std::size_t stride, std::size_t m, std::size
             vm[l] = std::max(vm[l], dv2);
             vs[l] += dv2;
         }
+    }
+    for (std::size_t l = 0; l < ref_lanes; ++l) {
+        acc.pos_max[k * ref_lanes + l] = pm[l];
+        acc.pos_ss[k * ref_lanes + l] = ps[l];
+        acc.vel_max[k * ref_lanes + l] = vm[l];
+        acc.vel_ss[k * ref_lanes + l] = vs[l];
     }
 }
 
@@ -140,7 +150,7 @@ public:
     error_sink(const double* ref, accumulators& acc) : ref_(ref), acc_(acc) {}
     void consume(std::size_t k, std::size_t /*i0*/, std::size_t /*m*/, const double* s) override
     {
-        reduce(s, ref_lanes, ref_lanes, k, ref_, acc_);
+        reduce(s, relmc::prediction_block_lanes, relmc::prediction_block_lanes, k, ref_, acc_);
     }
 
 private:

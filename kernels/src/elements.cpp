@@ -2,6 +2,8 @@
 
 #include "relmc/kernels/constants.hpp"
 
+#include "elements_simd.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -44,41 +46,25 @@ double mean_from_true(double f, double e) noexcept { return mean_from_eccentric(
 
 double true_from_mean(double M, double e) noexcept { return true_from_eccentric(solve_kepler(M, e), e); }
 
-// Kepler solver. M is reduced to [-pi, pi] (the revolution is added back at the end). Mikkola's cubic starter
-// (Celest. Mech. 40, 1987) is refined by a fixed number of Halley steps; three reach machine precision for every
-// 0 <= e <= 0.9999 (tests/test_elements.cpp sweeps M and e). A fixed count keeps the loop branch-free.
-static constexpr int kepler_halley_steps = 3;
-
-static inline double solve_kepler_reduced(double M, double e) noexcept
+// Kepler solver: one block function of vector lanes (elements_simd.hpp) for scalar and batch calls alike (a scalar call
+// fills a whole vector with its argument; not inlined, so both run the same machine code), so that a lane's result
+// never depends on how it is called.
+namespace {
+[[gnu::noinline]] simd::vd kepler_block(const simd::vd& M, const simd::vd& e) noexcept
 {
-    const double d = 4.0 * e + 0.5;
-    const double alpha = (1.0 - e) / d;
-    const double beta = M / (2.0 * d);
-    const double z = std::cbrt(beta + std::copysign(std::sqrt(beta * beta + alpha * alpha * alpha), beta));
-    double s = z - alpha / z;
-    s -= 0.078 * s * s * s * s * s / (1.0 + e);
-    double E = M + e * s * (3.0 - 4.0 * s * s);
-    for (int k = 0; k < kepler_halley_steps; ++k) {
-        const double es = e * std::sin(E);
-        const double ec = e * std::cos(E);
-        const double f0 = E - es - M;
-        const double f1 = 1.0 - ec;
-        E -= 2.0 * f0 * f1 / (2.0 * f1 * f1 - f0 * es);
-    }
-    return E;
+    return simd::solve_kepler(M, e).E;
 }
+} // namespace
 
-double solve_kepler(double M, double e) noexcept
-{
-    const double k = std::nearbyint(M / two_pi);
-    const double Mr = M - k * two_pi;
-    return solve_kepler_reduced(Mr, e) + k * two_pi;
-}
+double solve_kepler(double M, double e) noexcept { return kepler_block(M, e)[0]; }
 
 void solve_kepler_batch(std::span<const double> M, std::span<const double> e, std::span<double> E) noexcept
 {
     const std::size_t n = M.size();
-    for (std::size_t i = 0; i < n; ++i) E[i] = solve_kepler(M[i], e[i]);
+    for (std::size_t i0 = 0; i0 < n; i0 += simd::width) {
+        const std::size_t m = std::min(simd::width, n - i0);
+        simd::store(E.data() + i0, kepler_block(simd::load(M.data() + i0, m), simd::load(e.data() + i0, m)), m);
+    }
 }
 
 double mean_motion(double a, double mu) noexcept { return std::sqrt(mu / (a * a * a)); }

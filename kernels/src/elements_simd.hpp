@@ -29,8 +29,9 @@ struct kepler_solution {
 // Kepler's equation M = E - e sin E for any real M (the result keeps M's revolution). M is reduced to [-pi, pi];
 // Mikkola's cubic starter (Celest. Mech. 40, 1987) is refined by three Halley steps, which reach machine precision
 // for every 0 <= e <= 0.9999 (tests/test_elements.cpp sweeps M and e). A fixed count keeps the code branch-free.
-// sin E and cos E of the result come from the last iterate's by the angle sum with the last step d
-// (|d| < 1e-14 after two Halley steps: sin d = d and cos d = 1 - d^2/2 to far below an ulp).
+// Only the first two steps evaluate sin and cos; the third step and the result take them from the previous iterate by
+// the angle sum with its step d (measured over the test sweep: |d| <= 5.1e-9 after two steps, 1.6e-15 after three,
+// so sin d = d and cos d = 1 - d^2/2 hold to far below an ulp).
 [[nodiscard]] inline kepler_solution solve_kepler(vd M, vd e) noexcept
 {
     const vd k = nearbyint(M * (1.0 / two_pi));
@@ -42,23 +43,37 @@ struct kepler_solution {
     vd s = z - alpha / z;
     s -= 0.078 * s * s * s * s * s / (1.0 + e);
     vd E = Mr + e * s * (3.0 - 4.0 * s * s);
-    constexpr int halley_steps = 3;
-    kepler_solution out;
-    for (int step = 0; step < halley_steps; ++step) {
-        const sincos_result sc = sincos(E);
-        const vd es = e * sc.s;
-        const vd ec = e * sc.c;
+    vd sE, cE, dE;
+    // One Halley step from E with sin E, cos E; returns the step.
+    auto halley = [&](vd sin_E, vd cos_E) {
+        const vd es = e * sin_E;
+        const vd ec = e * cos_E;
         const vd f0 = E - es - Mr;
         const vd f1 = 1.0 - ec;
-        const vd dE = -2.0 * f0 * f1 / (2.0 * f1 * f1 - f0 * es);
+        return -2.0 * f0 * f1 / (2.0 * f1 * f1 - f0 * es);
+    };
+    // sin and cos of E + d from those of E, for |d| < 1e-8.
+    auto advance = [&](vd d) {
+        const vd cd = 1.0 - 0.5 * d * d;
+        const vd s_new = sE * cd + cE * d;
+        cE = cE * cd - sE * d;
+        sE = s_new;
+    };
+    for (int step = 0; step < 2; ++step) {
+        const sincos_result sc = sincos(E);
+        sE = sc.s;
+        cE = sc.c;
+        dE = halley(sE, cE);
         E += dE;
-        if (step == halley_steps - 1) {
-            const vd cd = 1.0 - 0.5 * dE * dE;
-            out.sE = sc.s * cd + sc.c * dE;
-            out.cE = sc.c * cd - sc.s * dE;
-        }
     }
+    advance(dE);
+    dE = halley(sE, cE);
+    E += dE;
+    advance(dE);
+    kepler_solution out;
     out.E = E + k * two_pi;
+    out.sE = sE;
+    out.cE = cE;
     return out;
 }
 

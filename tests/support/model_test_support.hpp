@@ -61,7 +61,7 @@ inline std::uint64_t bits_of(double x)
 }
 
 // Determinism of the batch forms (the engine's results must not depend on how samples fall into batches): one probe
-// lane, placed at every position of batches of lengths 1..19 and 37 among other random lanes (so it falls in vector
+// lane, placed at every position of batches of lengths 1..19 and 37 (blocks of 16 lanes) (so it falls in vector
 // bodies and in padded tails), gets bit for bit the scalar call's result from predict_batch, predict_batch_times and
 // predict_batch_reduce, at three times.
 class collect_sink final : public prediction_sink {
@@ -70,7 +70,7 @@ public:
     void consume(std::size_t k, std::size_t i0, std::size_t m, const double* s) override
     {
         for (std::size_t l = 0; l < m; ++l)
-            for (std::size_t j = 0; j < 6; ++j) out_[(6 * k + j) * n_ + i0 + l] = s[j * 8 + l];
+            for (std::size_t j = 0; j < 6; ++j) out_[(6 * k + j) * n_ + i0 + l] = s[j * prediction_block_lanes + l];
     }
     [[nodiscard]] double at(std::size_t k, std::size_t j, std::size_t i) const { return out_[(6 * k + j) * n_ + i]; }
 

@@ -78,9 +78,12 @@ void predict_batch(model_id id, const constants& c, soa_cview chief0, soa_cview 
 void predict_batch_times(model_id id, const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
                          std::span<double> out);
 
+// Lanes per block of the batch kernels (vector_math.hpp): batches are evaluated in blocks of this many lanes.
+inline constexpr std::size_t prediction_block_lanes = 16;
+
 // Consumer of predictions that are reduced at once instead of stored (e.g. errors against a truth tile in cache).
-// consume(k, i0, m, s) receives the states of batch lanes [i0, i0 + m) (m <= 8) at time index k: component j of lane
-// i0 + l at s[j * 8 + l]; s is valid during the call only.
+// consume(k, i0, m, s) receives the states of batch lanes [i0, i0 + m) (m <= prediction_block_lanes) at time index k:
+// component j of lane i0 + l at s[j * prediction_block_lanes + l]; s is valid during the call only.
 class prediction_sink {
 public:
     virtual void consume(std::size_t k, std::size_t i0, std::size_t m, const double* s) = 0;
@@ -89,7 +92,7 @@ protected:
     ~prediction_sink() = default;
 };
 
-// Batch prediction at the times t into a sink: the n lanes in blocks of 8, each block at every time before the next
+// Batch prediction at the times t into a sink: the n lanes in blocks of prediction_block_lanes, each block at every time before the next
 // block (per-lane constants formed once per block), time indices k0 + [0, t.size()). Same bits as predict_batch.
 void predict_batch_reduce(model_id id, const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
                           prediction_sink& sink, std::size_t k0 = 0);

@@ -1,7 +1,9 @@
-// Eight-lane double vectors for the batch kernels, with elementary functions from glibc's libmvec.
+// Sixteen-lane double vectors for the batch kernels, with elementary functions from glibc's libmvec.
 //
-// vd holds 8 doubles (one AVX-512 register; GCC vector extension, so + - * / compile to vector instructions without
-// intrinsics). The transcendental functions call libmvec's vector-ABI entry points (_ZGVeN8v_sin etc., glibc >= 2.35
+// vd holds 16 doubles: two AVX-512 registers (GCC vector extension, so + - * / compile to pairs of vector instructions
+// without intrinsics). Two registers rather than one because the kernels' per-time work is one long dependency chain
+// (Kepler: three Halley steps, each a sincos and a division): the pair gives the core two independent chains to
+// overlap, measured 1.6x faster than 8 lanes on yamanaka_ankersen (bench_analytic). The transcendental functions call libmvec's vector-ABI entry points (_ZGVeN8v_sin etc., glibc >= 2.35
 // for atan2, cbrt, expm1, log1p; documented accuracy <= 4 ulp) when AVX-512F is enabled, and otherwise fall back to
 // the scalar libm function lane by lane. sqrt, +, -, *, / are correctly rounded either way.
 //
@@ -21,17 +23,21 @@
 
 namespace relmc::simd {
 
-inline constexpr std::size_t width = 8; //!< [-] lanes per vector
+inline constexpr std::size_t width = prediction_block_lanes; //!< [-] lanes per vector (models.hpp)
 
-using v8df = double __attribute__((vector_size(64)));
-using v8di = long long __attribute__((vector_size(64)));
+using vdf = double __attribute__((vector_size(8 * width)));
+using vdi = long long __attribute__((vector_size(8 * width)));
+using v8df = double __attribute__((vector_size(64))); // one AVX-512 register: libmvec's 'e' variants
 
 struct vd {
-    v8df v;
+    vdf v;
 
     vd() noexcept : v{} {}
-    vd(double s) noexcept : v{s, s, s, s, s, s, s, s} {} // NOLINT(google-explicit-constructor): broadcast
-    vd(v8df x) noexcept : v(x) {}                        // NOLINT(google-explicit-constructor)
+    vd(double s) noexcept : v{} // NOLINT(google-explicit-constructor): broadcast
+    {
+        for (std::size_t i = 0; i < width; ++i) v[i] = s;
+    }
+    vd(vdf x) noexcept : v(x) {} // NOLINT(google-explicit-constructor)
 
     [[nodiscard]] double operator[](std::size_t i) const noexcept { return v[i]; }
     void set(std::size_t i, double s) noexcept { v[i] = s; }
@@ -80,17 +86,43 @@ struct vd {
 [[nodiscard]] inline vd min(vd a, vd b) noexcept { return b.v < a.v ? b.v : a.v; }
 
 #if defined(__AVX512F__)
-// glibc libmvec, x86_64 vector function ABI, 'e' = AVX-512, 8 lanes (nm -D libmvec.so.1).
+// glibc libmvec, x86_64 vector function ABI, 'e' = AVX-512, 8 lanes (nm -D libmvec.so.1), called per half.
 extern "C" {
 v8df _ZGVeN8vv_atan2(v8df, v8df);
 v8df _ZGVeN8v_cbrt(v8df);
 v8df _ZGVeN8v_expm1(v8df);
 v8df _ZGVeN8v_log1p(v8df);
 }
-[[nodiscard]] inline vd atan2(vd y, vd x) noexcept { return _ZGVeN8vv_atan2(y.v, x.v); }
-[[nodiscard]] inline vd cbrt(vd x) noexcept { return _ZGVeN8v_cbrt(x.v); }
-[[nodiscard]] inline vd expm1(vd x) noexcept { return _ZGVeN8v_expm1(x.v); }
-[[nodiscard]] inline vd log1p(vd x) noexcept { return _ZGVeN8v_log1p(x.v); }
+// f applied to each 8-lane half.
+template <class F>
+[[nodiscard]] inline vd by_halves(F f, vd x) noexcept
+{
+    vd r;
+    for (std::size_t h = 0; h < width; h += 8) {
+        v8df a;
+        for (std::size_t i = 0; i < 8; ++i) a[i] = x.v[h + i];
+        const v8df b = f(a);
+        for (std::size_t i = 0; i < 8; ++i) r.v[h + i] = b[i];
+    }
+    return r;
+}
+[[nodiscard]] inline vd cbrt(vd x) noexcept { return by_halves(_ZGVeN8v_cbrt, x); }
+[[nodiscard]] inline vd expm1(vd x) noexcept { return by_halves(_ZGVeN8v_expm1, x); }
+[[nodiscard]] inline vd log1p(vd x) noexcept { return by_halves(_ZGVeN8v_log1p, x); }
+[[nodiscard]] inline vd atan2(vd y, vd x) noexcept
+{
+    vd r;
+    for (std::size_t h = 0; h < width; h += 8) {
+        v8df a, b;
+        for (std::size_t i = 0; i < 8; ++i) {
+            a[i] = y.v[h + i];
+            b[i] = x.v[h + i];
+        }
+        const v8df c = _ZGVeN8vv_atan2(a, b);
+        for (std::size_t i = 0; i < 8; ++i) r.v[h + i] = c[i];
+    }
+    return r;
+}
 #else
 #define RELMC_SIMD_LANEWISE_1(name)                                                                                    \
     [[nodiscard]] inline vd name(vd x) noexcept                                                                        \
@@ -161,21 +193,21 @@ struct sincos_result {
     pc = pc * z + 0.5;
     const vd cr = 1.0 - z * pc;
     // Quadrant q = k mod 4: sin x = (s, c, -s, -c)[q], cos x = (c, -s, -c, s)[q].
-    const v8di q = __builtin_convertvector(k.v, v8di);
-    const v8di swap = (q & 1) != 0;
-    const v8df s_sel = swap ? cr.v : sr.v;
-    const v8df c_sel = swap ? sr.v : cr.v;
-    const v8di sign_s = (q & 2) << 62;       // sign bit when q is 2 or 3
-    const v8di sign_c = ((q + 1) & 2) << 62; // sign bit when q is 1 or 2
+    const vdi q = __builtin_convertvector(k.v, vdi);
+    const vdi swap = (q & 1) != 0;
+    const vdf s_sel = swap ? cr.v : sr.v;
+    const vdf c_sel = swap ? sr.v : cr.v;
+    const vdi sign_s = (q & 2) << 62;       // sign bit when q is 2 or 3
+    const vdi sign_c = ((q + 1) & 2) << 62; // sign bit when q is 1 or 2
     sincos_result out;
-    out.s = reinterpret_cast<v8df>(reinterpret_cast<v8di>(s_sel) ^ sign_s);
-    out.c = reinterpret_cast<v8df>(reinterpret_cast<v8di>(c_sel) ^ sign_c);
+    out.s = reinterpret_cast<vdf>(reinterpret_cast<vdi>(s_sel) ^ sign_s);
+    out.c = reinterpret_cast<vdf>(reinterpret_cast<vdi>(c_sel) ^ sign_c);
     return out;
 }
 
 // ---- moving lanes between structure-of-arrays storage and vectors --------------------------------------------------
 
-// Lanes [0, m) from p[0..m), m <= width; lanes m..7 repeat lane 0 (padding with valid data, so that padded lanes
+// Lanes [0, m) from p[0..m), m <= width; lanes m.. repeat lane 0 (padding with valid data, so that padded lanes
 // compute finite values and never raise anything the real lanes would not).
 [[nodiscard]] inline vd load(const double* p, std::size_t m) noexcept
 {
@@ -200,9 +232,9 @@ inline void store(double* p, vd x, std::size_t m) noexcept
 
 // ---- blocks of lanes: the batch kernels' common driver ----------------------------------------------------------
 
-// Where a block of up to 8 lanes puts its predicted states: component j at time index k of block lane l goes to
+// Where a block of up to `width` lanes puts its predicted states: component j at time index k of block lane l goes to
 // p[k * time_stride + j * comp_stride + l], for l < m; or, with a sink, each time's 6 x 8 states are handed to
-// sink->consume(t_index + k, lane0, m, s) from a stack buffer (s[j * 8 + l]) and never stored elsewhere.
+// sink->consume(t_index + k, lane0, m, s) from a stack buffer (s[j * width + l]) and never stored elsewhere.
 struct block_out {
     double* p;
     std::size_t comp_stride;
@@ -229,7 +261,7 @@ struct block_out {
 using block_fn = void (*)(const constants& c, const vd (&chief)[6], const vd (&rel)[6], const double* t,
                           std::size_t nt, const block_out& out);
 
-// Batch driver: lanes in blocks of 8, the last block padded (load) and cut (store), every block through F.
+// Batch driver: lanes in blocks of `width`, the last block padded (load) and cut (store), every block through F.
 // out as block_out with comp_stride and time_stride; may alias rel0 for nt = 1 (a block reads all its lanes first).
 template <block_fn F>
 inline void run_blocks(const constants& c, soa_cview chief0, soa_cview rel0, const double* t, std::size_t nt,
