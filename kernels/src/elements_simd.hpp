@@ -32,16 +32,36 @@ struct kepler_solution {
 // Only the first two steps evaluate sin and cos; the third step and the result take them from the previous iterate by
 // the angle sum with its step d (measured over the test sweep: |d| <= 5.1e-9 after two steps, 1.6e-15 after three,
 // so sin d = d and cos d = 1 - d^2/2 hold to far below an ulp).
-[[nodiscard]] inline kepler_solution solve_kepler(vd M, vd e) noexcept
+// The parts of the solver that depend on e only: formed once per block when one e is solved for many M.
+struct kepler_constants {
+    vd e;
+    vd alpha;   //!< (1 - e) / (4 e + 1/2)
+    vd alpha3;  //!< alpha^3
+    vd half_id; //!< 1 / (2 (4 e + 1/2))
+    vd c5;      //!< 0.078 / (1 + e)
+};
+
+[[nodiscard]] inline kepler_constants kepler_constants_of(vd e) noexcept
 {
+    kepler_constants k;
+    k.e = e;
+    const vd d = 4.0 * e + 0.5;
+    k.alpha = (1.0 - e) / d;
+    k.alpha3 = k.alpha * k.alpha * k.alpha;
+    k.half_id = 0.5 / d;
+    k.c5 = 0.078 / (1.0 + e);
+    return k;
+}
+
+[[nodiscard]] inline kepler_solution solve_kepler(vd M, const kepler_constants& kc) noexcept
+{
+    const vd e = kc.e;
     const vd k = nearbyint(M * (1.0 / two_pi));
     const vd Mr = M - k * two_pi;
-    const vd d = 4.0 * e + 0.5;
-    const vd alpha = (1.0 - e) / d;
-    const vd beta = Mr / (2.0 * d);
-    const vd z = cbrt(beta + copysign(sqrt(beta * beta + alpha * alpha * alpha), beta));
-    vd s = z - alpha / z;
-    s -= 0.078 * s * s * s * s * s / (1.0 + e);
+    const vd beta = Mr * kc.half_id;
+    const vd z = cbrt(beta + copysign(sqrt(beta * beta + kc.alpha3), beta));
+    vd s = z - kc.alpha / z;
+    s -= kc.c5 * s * s * s * s * s;
     vd E = Mr + e * s * (3.0 - 4.0 * s * s);
     vd sE, cE, dE;
     // One Halley step from E with sin E, cos E; returns the step.
@@ -76,5 +96,7 @@ struct kepler_solution {
     out.cE = cE;
     return out;
 }
+
+[[nodiscard]] inline kepler_solution solve_kepler(vd M, vd e) noexcept { return solve_kepler(M, kepler_constants_of(e)); }
 
 } // namespace relmc::simd

@@ -79,9 +79,10 @@ using simd::vd;
 
     const vd E0 = simd::eccentric_from_true(f0, s0, c0, e);
     const vd M0 = E0 - e * simd::sincos(E0).s;
+    const simd::kepler_constants kc = simd::kepler_constants_of(e);
 
     for (std::size_t kt = 0; kt < nt; ++kt) {
-        const simd::kepler_solution ks = simd::solve_kepler(M0 + n * t[kt], e);
+        const simd::kepler_solution ks = simd::solve_kepler(M0 + n * t[kt], kc);
         const vd iden = 1.0 / (1.0 - e * ks.cE);
         const vd cf = (ks.cE - e) * iden, sf = s1e * ks.sE * iden;
         const vd dc = cf * c0 + sf * s0; // cos(f - f0)

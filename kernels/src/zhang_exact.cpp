@@ -47,7 +47,16 @@ inline kepler_ld kepler_of(long double M, long double e) noexcept
     const long double E = solve_kepler_ld(M, e);
     return {E, std::sin(E), std::cos(E)};
 }
-inline simd::kepler_solution kepler_of(vd M, vd e) noexcept { return simd::solve_kepler(M, e); }
+inline simd::kepler_solution kepler_of(vd M, const simd::kepler_constants& kc) noexcept
+{
+    return simd::solve_kepler(M, kc);
+}
+// The e-only part of the solver, formed once per initial state (the long double solver needs e alone).
+struct kepler_constants_ld {
+    long double e;
+};
+inline kepler_constants_ld kepler_constants_of(long double e) noexcept { return {e}; }
+inline kepler_ld kepler_of(long double M, const kepler_constants_ld& kc) noexcept { return kepler_of(M, kc.e); }
 
 // f - M as a function of E (the equation of the centre): small, O(e), and free of the revolution count.
 template <class T>
@@ -124,6 +133,7 @@ struct epoch {
     T E0;
     T N;    // numerator of (7b)
     T s1e3; // (1 - e^2)^(3/2)
+    decltype(kepler_constants_of(T{})) kc; // Kepler's equation for the deputy's e
 };
 
 template <class T>
@@ -138,6 +148,7 @@ inline epoch<T> make_epoch(T mu, T R0, const T (&in)[6]) noexcept
     ep.centre0 = centre_of_E(sc0.s, sc0.c, k.e);
     ep.N = k.s1e * (k.r0 / (k.wf * k.r_f));
     ep.s1e3 = k.s1e * k.s1e * k.s1e;
+    ep.kc = kepler_constants_of(k.e);
     return ep;
 }
 
@@ -151,7 +162,7 @@ inline void at_time(const epoch<T>& ep, T R0, T t, T (&out)[6]) noexcept
     // The argument theta - omega_r t of the dominant terms of (8a) is formed as
     //   [(f - M)(E) - (f - M)(E0)] + (omega_f - omega_r) t,
     // so that it does not inherit the round-off of two R0-scaled phases of up to omega t.
-    const auto ks = kepler_of(ep.E0 - k.esE + k.wf * t, k.e);
+    const auto ks = kepler_of(ep.E0 - k.esE + k.wf * t, ep.kc);
     const T am = (centre_of_E(ks.sE, ks.cE, k.e) - ep.centre0) + k.dwf * t; // theta - omega_r t
     const T theta = am + k.wr * t;
     const T ap = am + T(2) * k.wr * t; // theta + omega_r t

@@ -3,7 +3,8 @@
 // vd holds 16 doubles: two AVX-512 registers (GCC vector extension, so + - * / compile to pairs of vector instructions
 // without intrinsics). Two registers rather than one because the kernels' per-time work is one long dependency chain
 // (Kepler: three Halley steps, each a sincos and a division): the pair gives the core two independent chains to
-// overlap, measured 1.6x faster than 8 lanes on yamanaka_ankersen (bench_analytic). The transcendental functions call libmvec's vector-ABI entry points (_ZGVeN8v_sin etc., glibc >= 2.35
+// overlap. Measured against 8 lanes (bench_analytic batch/64/1, CPU time): 1.35x cw, 1.36x zhang_exact, 1.48x
+// yamanaka_ankersen, 1.44x lawden_periodic; 32 lanes was slower for cw and within 5 % for the others. The transcendental functions call libmvec's vector-ABI entry points (_ZGVeN8v_sin etc., glibc >= 2.35
 // for atan2, cbrt, expm1, log1p; documented accuracy <= 4 ulp) when AVX-512F is enabled, and otherwise fall back to
 // the scalar libm function lane by lane. sqrt, +, -, *, / are correctly rounded either way.
 //
@@ -20,13 +21,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 
 namespace relmc::simd {
 
 inline constexpr std::size_t width = prediction_block_lanes; //!< [-] lanes per vector (models.hpp)
 
 using vdf = double __attribute__((vector_size(8 * width)));
-using vdi = long long __attribute__((vector_size(8 * width)));
 using v8df = double __attribute__((vector_size(64))); // one AVX-512 register: libmvec's 'e' variants
 
 struct vd {
@@ -53,6 +54,19 @@ struct vd {
 [[nodiscard]] inline vd operator*(vd a, vd b) noexcept { return a.v * b.v; }
 [[nodiscard]] inline vd operator/(vd a, vd b) noexcept { return a.v / b.v; }
 [[nodiscard]] inline vd operator-(vd a) noexcept { return -a.v; }
+
+// The 8-lane halves of a vd (one AVX-512 register each), and back; memcpy compiles to register moves.
+using v8di = long long __attribute__((vector_size(64)));
+[[nodiscard]] inline v8df half(const vd& x, std::size_t h) noexcept
+{
+    v8df a;
+    std::memcpy(&a, reinterpret_cast<const char*>(&x.v) + 64 * h, 64);
+    return a;
+}
+inline void set_half(vd& x, std::size_t h, v8df a) noexcept
+{
+    std::memcpy(reinterpret_cast<char*>(&x.v) + 64 * h, &a, 64);
+}
 
 // Lane-wise functions that compile to one vector instruction each (vsqrtpd, vrndscalepd, ...): written as lane loops,
 // which GCC's SLP vectorizer turns into the vector instruction (checked in the disassembly; kernels build with
@@ -98,12 +112,7 @@ template <class F>
 [[nodiscard]] inline vd by_halves(F f, vd x) noexcept
 {
     vd r;
-    for (std::size_t h = 0; h < width; h += 8) {
-        v8df a;
-        for (std::size_t i = 0; i < 8; ++i) a[i] = x.v[h + i];
-        const v8df b = f(a);
-        for (std::size_t i = 0; i < 8; ++i) r.v[h + i] = b[i];
-    }
+    for (std::size_t h = 0; h < width / 8; ++h) set_half(r, h, f(half(x, h)));
     return r;
 }
 [[nodiscard]] inline vd cbrt(vd x) noexcept { return by_halves(_ZGVeN8v_cbrt, x); }
@@ -112,15 +121,7 @@ template <class F>
 [[nodiscard]] inline vd atan2(vd y, vd x) noexcept
 {
     vd r;
-    for (std::size_t h = 0; h < width; h += 8) {
-        v8df a, b;
-        for (std::size_t i = 0; i < 8; ++i) {
-            a[i] = y.v[h + i];
-            b[i] = x.v[h + i];
-        }
-        const v8df c = _ZGVeN8vv_atan2(a, b);
-        for (std::size_t i = 0; i < 8; ++i) r.v[h + i] = c[i];
-    }
+    for (std::size_t h = 0; h < width / 8; ++h) set_half(r, h, _ZGVeN8vv_atan2(half(y, h), half(x, h)));
     return r;
 }
 #else
@@ -144,8 +145,8 @@ RELMC_SIMD_LANEWISE_1(log1p)
 #endif
 
 // sin and cos of the same argument together. Own code (plain C++ on vd, no intrinsics) rather than libmvec's: the
-// kernels need both of each argument, and libmvec's _ZGVeN8v_sin + _ZGVeN8v_cos cost 62 TSC cycles per 8 lanes on the
-// Zen machine of SPEC section 7 (its vvv sincos scatters through vectors of pointers), this one ~15 (bench_elements).
+// kernels need both of each argument, and libmvec's _ZGVeN8v_sin + _ZGVeN8v_cos cost about 3x this (bench_elements:
+// bm_sincos_libmvec vs bm_sincos; its vvv sincos variant scatters through vectors of pointers).
 // Method: x = k pi/2 + r with k = nearbyint(x 2/pi) and r by a three-part Cody-Waite reduction with FMA (pi/2 =
 // C1 + C2 + C3 + O(2^-160); x - k C1 is exact for every |x| < 2^52 because both terms are multiples of 2^-52 and the
 // difference is < 1, the later two products are exact inside the FMA, so r carries two roundings: <= 1 ulp of r);
@@ -158,32 +159,32 @@ struct sincos_result {
     vd c; //!< cos x
 };
 
-[[nodiscard]] inline sincos_result sincos(vd x) noexcept
+// One 8-lane half (the integer quadrant logic stays on 64-byte vectors, which GCC maps to single AVX-512 instructions;
+// on 128-byte vectors it falls back to lane-by-lane code).
+inline void sincos8(v8df x, v8df& s_out, v8df& c_out) noexcept
 {
     constexpr double two_over_pi = 0.6366197723675814;
     constexpr double c1 = 0x1.921fb54442d18p+0;   // pi/2 rounded to double
     constexpr double c2 = 0x1.1a62633145c07p-54;  // pi/2 - c1 rounded
     constexpr double c3 = -0x1.f1976b7ed8fbcp-110; // pi/2 - c1 - c2 rounded
-    const vd k = nearbyint(x * two_over_pi);
-    vd r;
-    for (std::size_t i = 0; i < width; ++i) {
-        double t = std::fma(-k.v[i], c1, x.v[i]);
-        t = std::fma(-k.v[i], c2, t);
-        r.v[i] = std::fma(-k.v[i], c3, t);
+    v8df k, r;
+    for (std::size_t i = 0; i < 8; ++i) {
+        k[i] = std::nearbyint(x[i] * two_over_pi);
+        double t = std::fma(-k[i], c1, x[i]);
+        t = std::fma(-k[i], c2, t);
+        r[i] = std::fma(-k[i], c3, t);
     }
-    const vd z = r * r;
-    // sin r = r + r z (-1/3! + z (1/5! - ...)), cos r = 1 + z (-1/2! + z (1/4! - ...)), Horner in z.
-    vd ps = -1.0 / 355687428096000.0; // -1/17!
-    ps = ps * z + 1.0 / 1307674368000.0;
+    const v8df z = r * r;
+    // sin r = r - r z (1/3! - z (1/5! - ...)), cos r = 1 - z (1/2! - z (1/4! - ...)), Horner in z.
+    v8df ps = z * (-1.0 / 355687428096000.0) + 1.0 / 1307674368000.0; // -1/17!, 1/15!
     ps = ps * z - 1.0 / 6227020800.0;
     ps = ps * z + 1.0 / 39916800.0;
     ps = ps * z - 1.0 / 362880.0;
     ps = ps * z + 1.0 / 5040.0;
     ps = ps * z - 1.0 / 120.0;
     ps = ps * z + 1.0 / 6.0;
-    const vd sr = r - (r * z) * ps;
-    vd pc = 1.0 / 6402373705728000.0; // 1/18!
-    pc = pc * z - 1.0 / 20922789888000.0;
+    const v8df sr = r - (r * z) * ps;
+    v8df pc = z * (1.0 / 6402373705728000.0) - 1.0 / 20922789888000.0; // 1/18!, 1/16!
     pc = pc * z + 1.0 / 87178291200.0;
     pc = pc * z - 1.0 / 479001600.0;
     pc = pc * z + 1.0 / 3628800.0;
@@ -191,17 +192,27 @@ struct sincos_result {
     pc = pc * z + 1.0 / 720.0;
     pc = pc * z - 1.0 / 24.0;
     pc = pc * z + 0.5;
-    const vd cr = 1.0 - z * pc;
+    const v8df cr = 1.0 - z * pc;
     // Quadrant q = k mod 4: sin x = (s, c, -s, -c)[q], cos x = (c, -s, -c, s)[q].
-    const vdi q = __builtin_convertvector(k.v, vdi);
-    const vdi swap = (q & 1) != 0;
-    const vdf s_sel = swap ? cr.v : sr.v;
-    const vdf c_sel = swap ? sr.v : cr.v;
-    const vdi sign_s = (q & 2) << 62;       // sign bit when q is 2 or 3
-    const vdi sign_c = ((q + 1) & 2) << 62; // sign bit when q is 1 or 2
+    const v8di q = __builtin_convertvector(k, v8di);
+    const v8di swap = (q & 1) != 0;
+    const v8df s_sel = swap ? cr : sr;
+    const v8df c_sel = swap ? sr : cr;
+    const v8di sign_s = (q & 2) << 62;       // sign bit when q is 2 or 3
+    const v8di sign_c = ((q + 1) & 2) << 62; // sign bit when q is 1 or 2
+    s_out = reinterpret_cast<v8df>(reinterpret_cast<v8di>(s_sel) ^ sign_s);
+    c_out = reinterpret_cast<v8df>(reinterpret_cast<v8di>(c_sel) ^ sign_c);
+}
+
+[[nodiscard]] inline sincos_result sincos(vd x) noexcept
+{
     sincos_result out;
-    out.s = reinterpret_cast<vdf>(reinterpret_cast<vdi>(s_sel) ^ sign_s);
-    out.c = reinterpret_cast<vdf>(reinterpret_cast<vdi>(c_sel) ^ sign_c);
+    for (std::size_t h = 0; h < width / 8; ++h) {
+        v8df s, c;
+        sincos8(half(x, h), s, c);
+        set_half(out.s, h, s);
+        set_half(out.c, h, c);
+    }
     return out;
 }
 
