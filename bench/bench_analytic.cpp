@@ -144,16 +144,16 @@ void set_counters(benchmark::State& state, wall_clock::time_point t0)
     state.counters["evals/s"] = benchmark::Counter(evals / wall);
 }
 
-// The batch path's consumer: each (block of 8 lanes, time) reduced at once from the kernel's stack buffer.
+// The batch path's consumer: each (block of 16 lanes, time) reduced at once from the kernel's stack buffer.
 class error_sink final : public relmc::prediction_sink {
-public:
+  public:
     error_sink(const double* ref, accumulators& acc) : ref_(ref), acc_(acc) {}
     void consume(std::size_t k, std::size_t /*i0*/, std::size_t /*m*/, const double* s) override
     {
         reduce(s, relmc::prediction_block_lanes, relmc::prediction_block_lanes, k, ref_, acc_);
     }
 
-private:
+  private:
     const double* ref_;
     accumulators& acc_;
 };

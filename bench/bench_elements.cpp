@@ -45,8 +45,7 @@ void bm_kepler_batch(benchmark::State& state)
     state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * n));
 }
 
-template <class F>
-void sincos_loop(benchmark::State& state, F f)
+template <class F> void sincos_loop(benchmark::State& state, F f)
 {
     const auto n = static_cast<std::size_t>(state.range(0));
     const std::vector<double> x = anomalies(n);

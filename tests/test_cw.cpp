@@ -177,8 +177,8 @@ TEST(cw, lane_independent_of_batch_position_and_length)
 {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     test::expect_lane_independent_of_batch(
-        model_id::cw, egm2008, [&](std::mt19937_64& rng) { return elements{6.8e6 + 3.0e7 * u(rng), 0.0, 1.0, 2.0, 3.0, 4.0}; },
-        1.0e3, 113);
+        model_id::cw, egm2008,
+        [&](std::mt19937_64& rng) { return elements{6.8e6 + 3.0e7 * u(rng), 0.0, 1.0, 2.0, 3.0, 4.0}; }, 1.0e3, 113);
 }
 
 // cw_propagate with n and cw_predict with the a of that n run the same code: identical bits.

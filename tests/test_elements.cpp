@@ -58,8 +58,8 @@ TEST(elements, cartesian_round_trip)
     std::mt19937_64 rng(20021);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     for (int k = 0; k < 2000; ++k) {
-        elements el{7.0e6 + 3.0e7 * u(rng), 0.9 * u(rng), 0.05 + 3.0 * u(rng), two_pi * u(rng), two_pi * u(rng),
-                    two_pi * u(rng)};
+        elements el{7.0e6 + 3.0e7 * u(rng), 0.9 * u(rng),    0.05 + 3.0 * u(rng),
+                    two_pi * u(rng),        two_pi * u(rng), two_pi * u(rng)};
         const state6 rv = cartesian_from_elements(el, egm2008.mu);
         const elements back = elements_from_cartesian(rv, egm2008.mu);
         const state6 rv2 = cartesian_from_elements(back, egm2008.mu);

@@ -40,8 +40,8 @@ void chief_at(const circ_chief& c, ld t, v3l& r, v3l& v)
     const ld w = std::sqrt(c.mu / (c.R0 * c.R0 * c.R0));
     const ld u = c.u0 + w * t;
     const ld cO = std::cos(c.raan), sO = std::sin(c.raan), ci = std::cos(c.inc), si = std::sin(c.inc);
-    const v3l p{cO, sO, 0.0L};             // node direction
-    const v3l q{-sO * ci, cO * ci, si};     // 90 deg ahead in the plane
+    const v3l p{cO, sO, 0.0L};          // node direction
+    const v3l q{-sO * ci, cO * ci, si}; // 90 deg ahead in the plane
     r = c.R0 * (std::cos(u) * p + std::sin(u) * q);
     v = c.R0 * w * (-std::sin(u) * p + std::cos(u) * q);
 }
@@ -127,8 +127,8 @@ sample random_sample(std::mt19937_64& rng, double rho_min, double rho_max)
     sample s;
     const double R0 = 6.8e6 + 3.5e7 * u(rng) * u(rng);
     s.el = {R0, 0.0, 3.0 * u(rng), two_pi * u(rng), 0.0, two_pi * u(rng)};
-    s.chief = {static_cast<ld>(egm2008.mu), static_cast<ld>(R0), static_cast<ld>(s.el.i),
-               static_cast<ld>(s.el.raan), static_cast<ld>(s.el.f)};
+    s.chief = {static_cast<ld>(egm2008.mu), static_cast<ld>(R0), static_cast<ld>(s.el.i), static_cast<ld>(s.el.raan),
+               static_cast<ld>(s.el.f)};
     s.rho = rho_min * std::pow(rho_max / rho_min, u(rng));
     const double w = mean_motion(R0, egm2008.mu);
     vec3 d{g(rng), g(rng), g(rng)};
@@ -274,8 +274,7 @@ TEST(zhang_exact, printed_omega_f_in_8a_is_wrong)
         auto x_of = [&](double w) {
             const double ap = th + w * t, am = th - w * t;
             return 0.5 * lam *
-                       (z.v[0] * std::cos(ap) + z.v[2] * std::sin(ap) + z.v[1] * std::cos(am) -
-                        z.v[3] * std::sin(am)) -
+                       (z.v[0] * std::cos(ap) + z.v[2] * std::sin(ap) + z.v[1] * std::cos(am) - z.v[3] * std::sin(am)) -
                    s.el.a;
         };
         const state6 ref = reference_ld(s.chief, s.rel0, static_cast<ld>(t));

@@ -10,8 +10,8 @@ namespace {
 
 using simd::vd;
 
-// Eq. (11) and its derivative for a block of 8 lanes of mean motion n, at times t[0..nt): the coefficients of the
-// constant, cos nt, sin nt and t terms are formed once per block, then each time costs one sincos and a few FMAs.
+// Eq. (11) and its derivative for a block of simd::width lanes of mean motion n, at times t[0..nt): the coefficients of
+// the constant, cos nt, sin nt and t terms are formed once per block, then each time costs one sincos and a few FMAs.
 // Every entry point (scalar, batch, multi-time) runs this one function, so a lane's bits never depend on the call.
 [[gnu::noinline]] void cw_block_n(const vd& n, const vd (&rel)[6], const double* t, std::size_t nt,
                                   const simd::block_out& out) noexcept
@@ -30,12 +30,9 @@ using simd::vd;
         const simd::sincos_result sc = simd::sincos(n * t[k]);
         const vd s = sc.s, c = sc.c;
         const vd o[6] = {
-            x_0 + x_c * c + vx_n * s,
-            y_0 + y_c * c + y_s * s - drift * t[k],
-            z0 * c + vz_n * s,
-            vx_s * s + vx0 * c,
-            vy_s * s + vy_c * c - drift,
-            vz_s * s + vz0 * c,
+            x_0 + x_c * c + vx_n * s,    y_0 + y_c * c + y_s * s - drift * t[k],
+            z0 * c + vz_n * s,           vx_s * s + vx0 * c,
+            vy_s * s + vy_c * c - drift, vz_s * s + vz0 * c,
         };
         out.put(k, o);
     }

@@ -26,7 +26,10 @@ void set_lane_elements(const soa_view& v, std::size_t i, const elements& el) noe
 
 // beta = e / (1 + sqrt(1 - e^2)) turns the half-angle tangent relation between f and E into an atan2 of a
 // continuous function, so that both conversions stay in the revolution of their argument.
-static double half_angle_beta(double e) noexcept { return e / (1.0 + std::sqrt((1.0 - e) * (1.0 + e))); }
+static double half_angle_beta(double e) noexcept
+{
+    return e / (1.0 + std::sqrt((1.0 - e) * (1.0 + e)));
+}
 
 double eccentric_from_true(double f, double e) noexcept
 {
@@ -40,11 +43,20 @@ double true_from_eccentric(double E, double e) noexcept
     return E + 2.0 * std::atan2(b * std::sin(E), 1.0 - b * std::cos(E));
 }
 
-double mean_from_eccentric(double E, double e) noexcept { return E - e * std::sin(E); }
+double mean_from_eccentric(double E, double e) noexcept
+{
+    return E - e * std::sin(E);
+}
 
-double mean_from_true(double f, double e) noexcept { return mean_from_eccentric(eccentric_from_true(f, e), e); }
+double mean_from_true(double f, double e) noexcept
+{
+    return mean_from_eccentric(eccentric_from_true(f, e), e);
+}
 
-double true_from_mean(double M, double e) noexcept { return true_from_eccentric(solve_kepler(M, e), e); }
+double true_from_mean(double M, double e) noexcept
+{
+    return true_from_eccentric(solve_kepler(M, e), e);
+}
 
 // Kepler solver: one block function of vector lanes (elements_simd.hpp) for scalar and batch calls alike (a scalar call
 // fills a whole vector with its argument; not inlined, so both run the same machine code), so that a lane's result
@@ -56,7 +68,10 @@ namespace {
 }
 } // namespace
 
-double solve_kepler(double M, double e) noexcept { return kepler_block(M, e)[0]; }
+double solve_kepler(double M, double e) noexcept
+{
+    return kepler_block(M, e)[0];
+}
 
 void solve_kepler_batch(std::span<const double> M, std::span<const double> e, std::span<double> E) noexcept
 {
@@ -67,7 +82,10 @@ void solve_kepler_batch(std::span<const double> M, std::span<const double> e, st
     }
 }
 
-double mean_motion(double a, double mu) noexcept { return std::sqrt(mu / (a * a * a)); }
+double mean_motion(double a, double mu) noexcept
+{
+    return std::sqrt(mu / (a * a * a));
+}
 
 state6 cartesian_from_elements(const elements& el, double mu) noexcept
 {

@@ -1,6 +1,7 @@
-// Eight-lane forms of the anomaly conversions and the Kepler solver of elements.hpp, for the batch kernels (private to
-// kernels/src). Angles in radians, 0 <= e < 1 per lane. solve_kepler / solve_kepler_batch of elements.hpp run this
-// code, so every Kepler solution in relmc, scalar or batch, has the same bits for the same (M, e).
+// Vector-lane (simd::width) forms of the anomaly conversions and the Kepler solver of elements.hpp, for the batch
+// kernels (private to kernels/src). Angles in radians, 0 <= e < 1 per lane. solve_kepler / solve_kepler_batch of
+// elements.hpp run this code, so every Kepler solution in relmc, scalar or batch, has the same bits for the same (M,
+// e).
 #pragma once
 
 #include "relmc/kernels/constants.hpp"
@@ -10,7 +11,10 @@ namespace relmc::simd {
 
 // beta = e / (1 + sqrt(1 - e^2)): the half-angle tangent relation between f and E as an atan2 of a continuous
 // function, so that the conversions stay in the revolution of their argument (elements.cpp).
-[[nodiscard]] inline vd half_angle_beta(vd e) noexcept { return e / (1.0 + sqrt((1.0 - e) * (1.0 + e))); }
+[[nodiscard]] inline vd half_angle_beta(vd e) noexcept
+{
+    return e / (1.0 + sqrt((1.0 - e) * (1.0 + e)));
+}
 
 // E from f, given sin f and cos f.
 [[nodiscard]] inline vd eccentric_from_true(vd f, vd sf, vd cf, vd e) noexcept
@@ -97,6 +101,9 @@ struct kepler_constants {
     return out;
 }
 
-[[nodiscard]] inline kepler_solution solve_kepler(vd M, vd e) noexcept { return solve_kepler(M, kepler_constants_of(e)); }
+[[nodiscard]] inline kepler_solution solve_kepler(vd M, vd e) noexcept
+{
+    return solve_kepler(M, kepler_constants_of(e));
+}
 
 } // namespace relmc::simd

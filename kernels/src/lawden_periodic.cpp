@@ -50,9 +50,9 @@ inline state6 from_scaled(const scaling& s, const state6& q) noexcept
 
 using simd::vd;
 
-// The prediction model for a block of 8 lanes at times t[0..nt). The fit of lawden_fit is kept in Cartesian form,
-// (C, S) = alpha (cos theta1, sin theta1) and (Cz, Sz) = beta (cos theta2, sin theta2) at f0, and carried to f by the
-// rotation through f - f0 (theta1(f) = theta1(f0) + f - f0): no atan2, hypot or further sincos per time. cos f and
+// The prediction model for a block of simd::width lanes at times t[0..nt). The fit of lawden_fit is kept in Cartesian
+// form, (C, S) = alpha (cos theta1, sin theta1) and (Cz, Sz) = beta (cos theta2, sin theta2) at f0, and carried to f by
+// the rotation through f - f0 (theta1(f) = theta1(f0) + f - f0): no atan2, hypot or further sincos per time. cos f and
 // sin f come from Kepler's E as in yamanaka_ankersen.cpp. Every entry point runs this one function, so a lane's bits
 // never depend on the call.
 [[gnu::noinline]] void lawden_block(const constants& cst, const vd (&chief)[6], const vd (&rel)[6], const double* t,
@@ -85,10 +85,10 @@ using simd::vd;
         const simd::kepler_solution ks = simd::solve_kepler(M0 + n * t[kt], kc);
         const vd iden = 1.0 / (1.0 - e * ks.cE);
         const vd cf = (ks.cE - e) * iden, sf = s1e * ks.sE * iden;
-        const vd dc = cf * c0 + sf * s0; // cos(f - f0)
-        const vd ds = sf * c0 - cf * s0; // sin(f - f0)
-        const vd A = C * dc - S * ds;    // alpha cos theta1(f)
-        const vd B = S * dc + C * ds;    // alpha sin theta1(f)
+        const vd dc = cf * c0 + sf * s0;        // cos(f - f0)
+        const vd ds = sf * c0 - cf * s0;        // sin(f - f0)
+        const vd A = C * dc - S * ds;           // alpha cos theta1(f)
+        const vd B = S * dc + C * ds;           // alpha sin theta1(f)
         const vd Cz = zeta * dc + zeta_p * ds;  // beta cos theta2(f), theta2(f0) = atan2(-zeta', zeta)
         const vd Sz = -zeta_p * dc + zeta * ds; // beta sin theta2(f)
         const vd k = 1.0 + e * cf;
@@ -175,14 +175,13 @@ void lawden_periodic_predict_batch_times(const constants& c, soa_cview chief0, s
     simd::run_batch_times<lawden_block>(c, chief0, rel0, t, out);
 }
 
-void lawden_periodic_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                                          prediction_sink& sink, std::size_t k0)
+void lawden_periodic_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0,
+                                          std::span<const double> t, prediction_sink& sink, std::size_t k0)
 {
     simd::run_batch_sink<lawden_block>(c, chief0, rel0, t, sink, k0);
 }
 
-state6 lawden_periodic_rule(const constants& c, const elements& chief, const state6& rel_H,
-                            const rule_params&) noexcept
+state6 lawden_periodic_rule(const constants& c, const elements& chief, const state6& rel_H, const rule_params&) noexcept
 {
     const double e = chief.e;
     const double ec = e * std::cos(chief.f), es = e * std::sin(chief.f);

@@ -12,10 +12,10 @@ namespace {
 
 using simd::vd;
 
-// A block of 8 lanes at times t[0..nt). Per block: the scaled initial state, the pseudo-initial values K (YA's
-// closed-form inverse) and the epoch's mean anomaly. Per time: Kepler's equation, cos f and sin f from E
-// (cos f = (cos E - e) / (1 - e cos E), sin f = sqrt(1 - e^2) sin E / (1 - e cos E): no atan2 and no second sincos),
-// then Phi(f) K. Every entry point runs this one function, so a lane's bits never depend on the call.
+// A block of simd::width lanes at times t[0..nt). Per block: the scaled initial state, the pseudo-initial values K
+// (YA's closed-form inverse) and the epoch's mean anomaly. Per time: Kepler's equation, cos f and sin f from E (cos f =
+// (cos E - e) / (1 - e cos E), sin f = sqrt(1 - e^2) sin E / (1 - e cos E): no atan2 and no second sincos), then Phi(f)
+// K. Every entry point runs this one function, so a lane's bits never depend on the call.
 [[gnu::noinline]] void ya_block(const constants& cst, const vd (&chief)[6], const vd (&rel)[6], const double* t,
                                 std::size_t nt, const simd::block_out& out) noexcept
 {
@@ -79,7 +79,12 @@ using simd::vd;
         const vd W1 = W * dc + Wp * ds;
         const vd W1p = -W * ds + Wp * dc;
         const vd o[6] = {
-            -Z1 * ir, X1 * ir, W1 * ir, -k2 * (r * Z1p + esf * Z1), k2 * (r * X1p + esf * X1), k2 * (r * W1p + esf * W1),
+            -Z1 * ir,
+            X1 * ir,
+            W1 * ir,
+            -k2 * (r * Z1p + esf * Z1),
+            k2 * (r * X1p + esf * X1),
+            k2 * (r * W1p + esf * W1),
         };
         out.put(kt, o);
     }
@@ -125,8 +130,8 @@ void yamanaka_ankersen_predict_batch_times(const constants& c, soa_cview chief0,
     simd::run_batch_times<ya_block>(c, chief0, rel0, t, out);
 }
 
-void yamanaka_ankersen_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                                            prediction_sink& sink, std::size_t k0)
+void yamanaka_ankersen_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0,
+                                            std::span<const double> t, prediction_sink& sink, std::size_t k0)
 {
     simd::run_batch_sink<ya_block>(c, chief0, rel0, t, sink, k0);
 }

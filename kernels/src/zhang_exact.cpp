@@ -13,8 +13,9 @@ namespace relmc {
 
 namespace {
 
-// Kepler's equation for the long double path (the double path uses simd::solve_kepler of elements_simd.hpp). Newton from E = M + e sin M on the reduced M, iterated to a step
-// below 2 ulp (at most 50 steps; Newton's convergence is quadratic from this starter for e < 1 once |dE| < 1).
+// Kepler's equation for the long double path (the double path uses simd::solve_kepler of elements_simd.hpp). Newton
+// from E = M + e sin M on the reduced M, iterated to a step below 2 ulp (at most 50 steps; Newton's convergence is
+// quadratic from this starter for e < 1 once |dE| < 1).
 long double solve_kepler_ld(long double M, long double e) noexcept
 {
     constexpr long double tau = 2.0L * std::numbers::pi_v<long double>;
@@ -36,8 +37,14 @@ using simd::vd;
 struct sincos_ld {
     long double s, c;
 };
-inline sincos_ld sincos_of(long double x) noexcept { return {std::sin(x), std::cos(x)}; }
-inline simd::sincos_result sincos_of(vd x) noexcept { return simd::sincos(x); }
+inline sincos_ld sincos_of(long double x) noexcept
+{
+    return {std::sin(x), std::cos(x)};
+}
+inline simd::sincos_result sincos_of(vd x) noexcept
+{
+    return simd::sincos(x);
+}
 
 struct kepler_ld {
     long double E, sE, cE;
@@ -55,20 +62,24 @@ inline simd::kepler_solution kepler_of(vd M, const simd::kepler_constants& kc) n
 struct kepler_constants_ld {
     long double e;
 };
-inline kepler_constants_ld kepler_constants_of(long double e) noexcept { return {e}; }
-inline kepler_ld kepler_of(long double M, const kepler_constants_ld& kc) noexcept { return kepler_of(M, kc.e); }
+inline kepler_constants_ld kepler_constants_of(long double e) noexcept
+{
+    return {e};
+}
+inline kepler_ld kepler_of(long double M, const kepler_constants_ld& kc) noexcept
+{
+    return kepler_of(M, kc.e);
+}
 
 // f - M as a function of E (the equation of the centre): small, O(e), and free of the revolution count.
-template <class T>
-inline T centre_of_E(T sE, T cE, T e) noexcept
+template <class T> inline T centre_of_E(T sE, T cE, T e) noexcept
 {
     using std::atan2, std::sqrt;
     const T b = e / (T(1) + sqrt((T(1) - e) * (T(1) + e)));
     return T(2) * atan2(b * sE, T(1) - b * cE) + e * sE;
 }
 
-template <class T>
-struct coeffs {
+template <class T> struct coeffs {
     T X;              // x0 + R0
     T r0, rdot0;      // (6a), (6b)
     T r_f, wf, wr, e; // vis-viva, omega_f, omega_r, (7a)
@@ -83,14 +94,13 @@ struct coeffs {
 // Eqs (6a)-(6c), (7a), (8b). Differences of R0-sized quantities that the formulas need (r0 - R0, R_f - R0, R_f - r0,
 // omega_f - omega_r) are formed from the relative state without cancellation; the values are those of the paper's
 // expressions, only rounded less.
-template <class T>
-inline coeffs<T> make_coeffs(T mu, T R0, T x0, T y0, T z0, T vx0, T vy0, T vz0) noexcept
+template <class T> inline coeffs<T> make_coeffs(T mu, T R0, T x0, T y0, T z0, T vx0, T vy0, T vz0) noexcept
 {
     using std::sqrt, std::expm1, std::log1p;
     coeffs<T> k;
     k.wr = sqrt(mu / (R0 * R0 * R0));
     k.X = x0 + R0;
-    k.r0 = sqrt(k.X * k.X + y0 * y0 + z0 * z0);                          // (6a)
+    k.r0 = sqrt(k.X * k.X + y0 * y0 + z0 * z0);                                // (6a)
     const T dr = (T(2) * R0 * x0 + x0 * x0 + y0 * y0 + z0 * z0) / (k.r0 + R0); // r0 - R0
     k.rdot0 = (vx0 * k.X + vy0 * y0 + vz0 * z0) / k.r0;                        // (6b)
     // Inertial velocity on the rotating axes, and the deputy's energy relative to the reference orbit's
@@ -106,17 +116,17 @@ inline coeffs<T> make_coeffs(T mu, T R0, T x0, T y0, T z0, T vx0, T vy0, T vz0) 
     const T d_rf = mu * d_energy / (T(2) * energy_r * energy_f); // R_f - R0
     k.wf = sqrt(mu / (k.r_f * k.r_f * k.r_f));
     k.dwf = k.wr * expm1(T(1.5) * log1p(-d_rf / k.r_f)); // omega_r ((R0 / R_f)^(3/2) - 1)
-    k.ecE = (d_rf - dr) / k.r_f;                                      // (7a), first term: 1 - r0 / R_f
-    k.esE = (k.r0 / k.r_f) * (k.rdot0 / (k.wf * k.r_f));              // (7a), second term
-    k.e = sqrt(k.ecE * k.ecE + k.esE * k.esE);                   // (7a)
+    k.ecE = (d_rf - dr) / k.r_f;                         // (7a), first term: 1 - r0 / R_f
+    k.esE = (k.r0 / k.r_f) * (k.rdot0 / (k.wf * k.r_f)); // (7a), second term
+    k.e = sqrt(k.ecE * k.ecE + k.esE * k.esE);           // (7a)
     k.s1e = sqrt((T(1) - k.e) * (T(1) + k.e));
-    k.ecf = (d_rf - dr) / k.r0 - k.e * k.e * (k.r_f / k.r0);           // (6c): (1 - e^2) R_f / r0 - 1
-    k.esf = k.s1e * (k.rdot0 / (k.wf * k.r_f));                        // (6c)
+    k.ecf = (d_rf - dr) / k.r0 - k.e * k.e * (k.r_f / k.r0); // (6c): (1 - e^2) R_f / r0 - 1
+    k.esf = k.s1e * (k.rdot0 / (k.wf * k.r_f));              // (6c)
     const T rr = k.r_f / k.r0;
     k.om = k.s1e * rr * rr * k.wf;
     const T dw = k.wr - k.om;
     const T rd_r = k.rdot0 / k.r0;
-    k.v1 = -vy0 - dw * k.X + rd_r * y0;                               // (8b)
+    k.v1 = -vy0 - dw * k.X + rd_r * y0; // (8b)
     k.v2 = -k.v1 + T(2) * k.om * k.X;
     k.v3 = vx0 - dw * y0 - rd_r * k.X;
     k.v4 = -k.v3 + T(2) * k.om * y0;
@@ -126,18 +136,16 @@ inline coeffs<T> make_coeffs(T mu, T R0, T x0, T y0, T z0, T vx0, T vy0, T vz0) 
 }
 
 // The per-lane constants of one initial state: the coefficients and the epoch's eccentric anomaly terms.
-template <class T>
-struct epoch {
+template <class T> struct epoch {
     coeffs<T> k;
     T centre0; // (f - M)(E0)
     T E0;
-    T N;    // numerator of (7b)
-    T s1e3; // (1 - e^2)^(3/2)
+    T N;                                   // numerator of (7b)
+    T s1e3;                                // (1 - e^2)^(3/2)
     decltype(kepler_constants_of(T{})) kc; // Kepler's equation for the deputy's e
 };
 
-template <class T>
-inline epoch<T> make_epoch(T mu, T R0, const T (&in)[6]) noexcept
+template <class T> inline epoch<T> make_epoch(T mu, T R0, const T (&in)[6]) noexcept
 {
     using std::atan2;
     epoch<T> ep;
@@ -153,8 +161,7 @@ inline epoch<T> make_epoch(T mu, T R0, const T (&in)[6]) noexcept
 }
 
 // The state at time t.
-template <class T>
-inline void at_time(const epoch<T>& ep, T R0, T t, T (&out)[6]) noexcept
+template <class T> inline void at_time(const epoch<T>& ep, T R0, T t, T (&out)[6]) noexcept
 {
     const coeffs<T>& k = ep.k;
     // theta(t) from (7c) = Kepler's equation, E0 from the two terms of (7a):
@@ -197,8 +204,8 @@ inline void at_time(const epoch<T>& ep, T R0, T t, T (&out)[6]) noexcept
     out[5] = lamd * Sz + lam * thd * Sz_th;
 }
 
-// Double path: a block of 8 lanes at times t[0..nt), the epoch constants once per block. Every double entry point
-// runs this one function, so a lane's bits never depend on the call.
+// Double path: a block of simd::width lanes at times t[0..nt), the epoch constants once per block. Every double entry
+// point runs this one function, so a lane's bits never depend on the call.
 [[gnu::noinline]] void zhang_exact_block(const constants& c, const vd (&chief)[6], const vd (&rel)[6], const double* t,
                                          std::size_t nt, const simd::block_out& out) noexcept
 {
@@ -282,8 +289,7 @@ void zhang_exact_predict_batch_reduce(const constants& c, soa_cview chief0, soa_
     simd::run_batch_sink<zhang_exact_block>(c, chief0, rel0, t, sink, k0);
 }
 
-state6 zhang_exact_predict_extended(const constants& c, const elements& chief0, const state6& rel0_H,
-                                    double t) noexcept
+state6 zhang_exact_predict_extended(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept
 {
     return propagate_ld(c.mu, chief0.a, rel0_H, t);
 }

@@ -65,7 +65,7 @@ inline std::uint64_t bits_of(double x)
 // bodies and in padded tails), gets bit for bit the scalar call's result from predict_batch, predict_batch_times and
 // predict_batch_reduce, at three times.
 class collect_sink final : public prediction_sink {
-public:
+  public:
     collect_sink(std::size_t n, std::size_t nt) : n_(n), out_(6 * n * nt) {}
     void consume(std::size_t k, std::size_t i0, std::size_t m, const double* s) override
     {
@@ -74,7 +74,7 @@ public:
     }
     [[nodiscard]] double at(std::size_t k, std::size_t j, std::size_t i) const { return out_[(6 * k + j) * n_ + i]; }
 
-private:
+  private:
     std::size_t n_;
     std::vector<double> out_;
 };

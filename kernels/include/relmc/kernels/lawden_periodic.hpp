@@ -51,8 +51,7 @@ struct lawden_amplitudes {
 
 // LVLH state (rotating-frame rate) [m, m/s] -> scaled state (xi, eta, zeta, xi', eta', zeta') [-], and back.
 [[nodiscard]] state6 lawden_scaled_from_lvlh(const constants& c, const elements& chief, const state6& rel_H) noexcept;
-[[nodiscard]] state6 lvlh_from_lawden_scaled(const constants& c, const elements& chief,
-                                             const state6& scaled) noexcept;
+[[nodiscard]] state6 lvlh_from_lawden_scaled(const constants& c, const elements& chief, const state6& scaled) noexcept;
 
 // Amplitudes and phases through the scaled positions xi, eta and the out-of-plane state zeta, zeta' at true
 // anomaly f (the scaled in-plane rates are not used).
@@ -73,8 +72,8 @@ void lawden_periodic_predict_batch(const constants& c, soa_cview chief0, soa_cvi
 void lawden_periodic_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0,
                                          std::span<const double> t, std::span<double> out) noexcept;
 // Multi-time batch into a sink (models.hpp predict_batch_reduce).
-void lawden_periodic_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                                          prediction_sink& sink, std::size_t k0 = 0);
+void lawden_periodic_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0,
+                                          std::span<const double> t, prediction_sink& sink, std::size_t k0 = 0);
 
 // Initialization rule (eq. (11), corrected): overwrite the x- and y-rates (rotating-frame rate) of rel_H.
 [[nodiscard]] state6 lawden_periodic_rule(const constants& c, const elements& chief, const state6& rel_H,

@@ -6,7 +6,7 @@
 // and the predicted relative state (LVLH of the chief at epoch + t, rotating-frame rate) t seconds later.
 // The batch form takes per-lane chiefs and states in structure-of-arrays form (6 x n each) and one time; the
 // multi-time batch form a list of times. All three forms give a lane the same bits (kernels evaluate every lane, also
-// a scalar call, through one eight-lane vector code path: vector_math.hpp).
+// a scalar call, through one vector code path of prediction_block_lanes lanes: vector_math.hpp).
 //
 // Every initialization rule has the uniform signature
 //     state6 rule(const constants& c, const elements& chief, const state6& rel_H, const rule_params& p)
@@ -85,15 +85,16 @@ inline constexpr std::size_t prediction_block_lanes = 16;
 // consume(k, i0, m, s) receives the states of batch lanes [i0, i0 + m) (m <= prediction_block_lanes) at time index k:
 // component j of lane i0 + l at s[j * prediction_block_lanes + l]; s is valid during the call only.
 class prediction_sink {
-public:
+  public:
     virtual void consume(std::size_t k, std::size_t i0, std::size_t m, const double* s) = 0;
 
-protected:
+  protected:
     ~prediction_sink() = default;
 };
 
-// Batch prediction at the times t into a sink: the n lanes in blocks of prediction_block_lanes, each block at every time before the next
-// block (per-lane constants formed once per block), time indices k0 + [0, t.size()). Same bits as predict_batch.
+// Batch prediction at the times t into a sink: the n lanes in blocks of prediction_block_lanes, each block at every
+// time before the next block (per-lane constants formed once per block), time indices k0 + [0, t.size()). Same bits as
+// predict_batch.
 void predict_batch_reduce(model_id id, const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
                           prediction_sink& sink, std::size_t k0 = 0);
 

@@ -4,9 +4,10 @@
 // without intrinsics). Two registers rather than one because the kernels' per-time work is one long dependency chain
 // (Kepler: three Halley steps, each a sincos and a division): the pair gives the core two independent chains to
 // overlap. Measured against 8 lanes (bench_analytic batch/64/1, CPU time): 1.35x cw, 1.36x zhang_exact, 1.48x
-// yamanaka_ankersen, 1.44x lawden_periodic; 32 lanes was slower for cw and within 5 % for the others. The transcendental functions call libmvec's vector-ABI entry points (_ZGVeN8v_sin etc., glibc >= 2.35
-// for atan2, cbrt, expm1, log1p; documented accuracy <= 4 ulp) when AVX-512F is enabled, and otherwise fall back to
-// the scalar libm function lane by lane. sqrt, +, -, *, / are correctly rounded either way.
+// yamanaka_ankersen, 1.44x lawden_periodic; 32 lanes was slower for cw and within 5 % for the others. The
+// transcendental functions call libmvec's vector-ABI entry points (_ZGVeN8v_sin etc., glibc >= 2.35 for atan2, cbrt,
+// expm1, log1p; documented accuracy <= 4 ulp) when AVX-512F is enabled, and otherwise fall back to the scalar libm
+// function lane by lane. sqrt, +, -, *, / are correctly rounded either way.
 //
 // Determinism: a kernel evaluates EVERY lane, also a single scalar call, through the same vd code (the scalar forms
 // fill a whole vector with copies of their input), so a lane's bits never depend on its position in a batch, on the
@@ -43,17 +44,48 @@ struct vd {
     [[nodiscard]] double operator[](std::size_t i) const noexcept { return v[i]; }
     void set(std::size_t i, double s) noexcept { v[i] = s; }
 
-    vd& operator+=(vd o) noexcept { v += o.v; return *this; }
-    vd& operator-=(vd o) noexcept { v -= o.v; return *this; }
-    vd& operator*=(vd o) noexcept { v *= o.v; return *this; }
-    vd& operator/=(vd o) noexcept { v /= o.v; return *this; }
+    vd& operator+=(vd o) noexcept
+    {
+        v += o.v;
+        return *this;
+    }
+    vd& operator-=(vd o) noexcept
+    {
+        v -= o.v;
+        return *this;
+    }
+    vd& operator*=(vd o) noexcept
+    {
+        v *= o.v;
+        return *this;
+    }
+    vd& operator/=(vd o) noexcept
+    {
+        v /= o.v;
+        return *this;
+    }
 };
 
-[[nodiscard]] inline vd operator+(vd a, vd b) noexcept { return a.v + b.v; }
-[[nodiscard]] inline vd operator-(vd a, vd b) noexcept { return a.v - b.v; }
-[[nodiscard]] inline vd operator*(vd a, vd b) noexcept { return a.v * b.v; }
-[[nodiscard]] inline vd operator/(vd a, vd b) noexcept { return a.v / b.v; }
-[[nodiscard]] inline vd operator-(vd a) noexcept { return -a.v; }
+[[nodiscard]] inline vd operator+(vd a, vd b) noexcept
+{
+    return a.v + b.v;
+}
+[[nodiscard]] inline vd operator-(vd a, vd b) noexcept
+{
+    return a.v - b.v;
+}
+[[nodiscard]] inline vd operator*(vd a, vd b) noexcept
+{
+    return a.v * b.v;
+}
+[[nodiscard]] inline vd operator/(vd a, vd b) noexcept
+{
+    return a.v / b.v;
+}
+[[nodiscard]] inline vd operator-(vd a) noexcept
+{
+    return -a.v;
+}
 
 // The 8-lane halves of a vd (one AVX-512 register each), and back; memcpy compiles to register moves.
 using v8di = long long __attribute__((vector_size(64)));
@@ -96,8 +128,14 @@ inline void set_half(vd& x, std::size_t h, v8df a) noexcept
     for (std::size_t i = 0; i < width; ++i) r.v[i] = std::nearbyint(x.v[i]);
     return r;
 }
-[[nodiscard]] inline vd max(vd a, vd b) noexcept { return a.v < b.v ? b.v : a.v; }
-[[nodiscard]] inline vd min(vd a, vd b) noexcept { return b.v < a.v ? b.v : a.v; }
+[[nodiscard]] inline vd max(vd a, vd b) noexcept
+{
+    return a.v < b.v ? b.v : a.v;
+}
+[[nodiscard]] inline vd min(vd a, vd b) noexcept
+{
+    return b.v < a.v ? b.v : a.v;
+}
 
 #if defined(__AVX512F__)
 // glibc libmvec, x86_64 vector function ABI, 'e' = AVX-512, 8 lanes (nm -D libmvec.so.1), called per half.
@@ -108,16 +146,24 @@ v8df _ZGVeN8v_expm1(v8df);
 v8df _ZGVeN8v_log1p(v8df);
 }
 // f applied to each 8-lane half.
-template <class F>
-[[nodiscard]] inline vd by_halves(F f, vd x) noexcept
+template <class F> [[nodiscard]] inline vd by_halves(F f, vd x) noexcept
 {
     vd r;
     for (std::size_t h = 0; h < width / 8; ++h) set_half(r, h, f(half(x, h)));
     return r;
 }
-[[nodiscard]] inline vd cbrt(vd x) noexcept { return by_halves(_ZGVeN8v_cbrt, x); }
-[[nodiscard]] inline vd expm1(vd x) noexcept { return by_halves(_ZGVeN8v_expm1, x); }
-[[nodiscard]] inline vd log1p(vd x) noexcept { return by_halves(_ZGVeN8v_log1p, x); }
+[[nodiscard]] inline vd cbrt(vd x) noexcept
+{
+    return by_halves(_ZGVeN8v_cbrt, x);
+}
+[[nodiscard]] inline vd expm1(vd x) noexcept
+{
+    return by_halves(_ZGVeN8v_expm1, x);
+}
+[[nodiscard]] inline vd log1p(vd x) noexcept
+{
+    return by_halves(_ZGVeN8v_log1p, x);
+}
 [[nodiscard]] inline vd atan2(vd y, vd x) noexcept
 {
     vd r;
@@ -145,8 +191,9 @@ RELMC_SIMD_LANEWISE_1(log1p)
 #endif
 
 // sin and cos of the same argument together. Own code (plain C++ on vd, no intrinsics) rather than libmvec's: the
-// kernels need both of each argument, and libmvec's _ZGVeN8v_sin + _ZGVeN8v_cos cost about 3x this (bench_elements:
-// bm_sincos_libmvec vs bm_sincos; its vvv sincos variant scatters through vectors of pointers).
+// kernels need both of each argument, and this one is 1.8x faster than libmvec's _ZGVeN8v_sin + _ZGVeN8v_cos
+// (bench_elements: bm_sincos 1.41 G/s vs bm_sincos_libmvec 0.76 G/s; libmvec's vvv sincos variant scatters through
+// vectors of pointers).
 // Method: x = k pi/2 + r with k = nearbyint(x 2/pi) and r by a three-part Cody-Waite reduction with FMA (pi/2 =
 // C1 + C2 + C3 + O(2^-160); x - k C1 is exact for every |x| < 2^52 because both terms are multiples of 2^-52 and the
 // difference is < 1, the later two products are exact inside the FMA, so r carries two roundings: <= 1 ulp of r);
@@ -164,8 +211,8 @@ struct sincos_result {
 inline void sincos8(v8df x, v8df& s_out, v8df& c_out) noexcept
 {
     constexpr double two_over_pi = 0.6366197723675814;
-    constexpr double c1 = 0x1.921fb54442d18p+0;   // pi/2 rounded to double
-    constexpr double c2 = 0x1.1a62633145c07p-54;  // pi/2 - c1 rounded
+    constexpr double c1 = 0x1.921fb54442d18p+0;    // pi/2 rounded to double
+    constexpr double c2 = 0x1.1a62633145c07p-54;   // pi/2 - c1 rounded
     constexpr double c3 = -0x1.f1976b7ed8fbcp-110; // pi/2 - c1 - c2 rounded
     v8df k, r;
     for (std::size_t i = 0; i < 8; ++i) {
@@ -269,8 +316,8 @@ struct block_out {
 
 // A model's block function: the lanes' chief elements (a, e, i, raan, argp, f) and relative states at epoch, the
 // states at times t[0..nt) into out.
-using block_fn = void (*)(const constants& c, const vd (&chief)[6], const vd (&rel)[6], const double* t,
-                          std::size_t nt, const block_out& out);
+using block_fn = void (*)(const constants& c, const vd (&chief)[6], const vd (&rel)[6], const double* t, std::size_t nt,
+                          const block_out& out);
 
 // Batch driver: lanes in blocks of `width`, the last block padded (load) and cut (store), every block through F.
 // out as block_out with comp_stride and time_stride; may alias rel0 for nt = 1 (a block reads all its lanes first).

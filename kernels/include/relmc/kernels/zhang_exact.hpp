@@ -33,15 +33,15 @@ namespace relmc {
 
 // The constants of Corollary 1 for one initial state: eqs (6a)-(6c), (7a), (8b).
 struct zhang_exact_coefficients {
-    double r0 = 0;         //!< [m] deputy radius at t = 0, (6a)
-    double rdot0 = 0;      //!< [m/s] deputy radial rate at t = 0, (6b)
-    double r_f = 0;        //!< [m] deputy semi-major axis (vis-viva)
-    double omega_f = 0;    //!< [rad/s] deputy mean motion sqrt(mu / R_f^3)
-    double omega_r = 0;    //!< [rad/s] reference-orbit rate sqrt(mu / R0^3)
-    double e = 0;          //!< [-] deputy eccentricity, (7a)
-    double e_cos_f0 = 0;   //!< [-] e cos theta_f0, (6c)
-    double e_sin_f0 = 0;   //!< [-] e sin theta_f0, (6c)
-    double theta_dot0 = 0; //!< [rad/s] sqrt(1 - e^2) (R_f / r0)^2 omega_f, the deputy's angular rate at t = 0
+    double r0 = 0;             //!< [m] deputy radius at t = 0, (6a)
+    double rdot0 = 0;          //!< [m/s] deputy radial rate at t = 0, (6b)
+    double r_f = 0;            //!< [m] deputy semi-major axis (vis-viva)
+    double omega_f = 0;        //!< [rad/s] deputy mean motion sqrt(mu / R_f^3)
+    double omega_r = 0;        //!< [rad/s] reference-orbit rate sqrt(mu / R0^3)
+    double e = 0;              //!< [-] deputy eccentricity, (7a)
+    double e_cos_f0 = 0;       //!< [-] e cos theta_f0, (6c)
+    double e_sin_f0 = 0;       //!< [-] e sin theta_f0, (6c)
+    double theta_dot0 = 0;     //!< [rad/s] sqrt(1 - e^2) (R_f / r0)^2 omega_f, the deputy's angular rate at t = 0
     std::array<double, 6> v{}; //!< [m/s] v1..v6 of (8b)
 };
 
@@ -51,8 +51,7 @@ struct zhang_exact_coefficients {
 // Corollary 1 for a reference orbit of radius r0_ref [m]: the relative state t seconds after rel0_H.
 [[nodiscard]] state6 zhang_exact_propagate(double mu, double r0_ref, const state6& rel0_H, double t) noexcept;
 // The same formulas evaluated in long double (see the accuracy note above); result rounded to double.
-[[nodiscard]] state6 zhang_exact_propagate_extended(double mu, double r0_ref, const state6& rel0_H,
-                                                    double t) noexcept;
+[[nodiscard]] state6 zhang_exact_propagate_extended(double mu, double r0_ref, const state6& rel0_H, double t) noexcept;
 
 // Uniform model signature (models.hpp): R0 = chief0.a; the chief is taken as circular (chief0.e and the angles do not
 // enter: about a circular reference the relative motion does not depend on the orbit's orientation or phase).

@@ -38,7 +38,7 @@ void zhang_first_order_predict_batch(const constants& c, soa_cview chief0, soa_c
 void zhang_first_order_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0,
                                            std::span<const double> t, std::span<double> out) noexcept;
 // Multi-time batch into a sink (models.hpp predict_batch_reduce).
-void zhang_first_order_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                                            prediction_sink& sink, std::size_t k0 = 0);
+void zhang_first_order_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0,
+                                            std::span<const double> t, prediction_sink& sink, std::size_t k0 = 0);
 
 } // namespace relmc
