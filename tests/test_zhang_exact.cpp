@@ -13,6 +13,8 @@
 #include "relmc/kernels/lvlh.hpp"
 #include "relmc/kernels/zhang_exact.hpp"
 
+#include "support/model_test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -38,8 +40,8 @@ void chief_at(const circ_chief& c, ld t, v3l& r, v3l& v)
     const ld w = std::sqrt(c.mu / (c.R0 * c.R0 * c.R0));
     const ld u = c.u0 + w * t;
     const ld cO = std::cos(c.raan), sO = std::sin(c.raan), ci = std::cos(c.inc), si = std::sin(c.inc);
-    const v3l p{cO, sO, 0.0L};             // node direction
-    const v3l q{-sO * ci, cO * ci, si};     // 90 deg ahead in the plane
+    const v3l p{cO, sO, 0.0L};          // node direction
+    const v3l q{-sO * ci, cO * ci, si}; // 90 deg ahead in the plane
     r = c.R0 * (std::cos(u) * p + std::sin(u) * q);
     v = c.R0 * w * (-std::sin(u) * p + std::cos(u) * q);
 }
@@ -125,8 +127,8 @@ sample random_sample(std::mt19937_64& rng, double rho_min, double rho_max)
     sample s;
     const double R0 = 6.8e6 + 3.5e7 * u(rng) * u(rng);
     s.el = {R0, 0.0, 3.0 * u(rng), two_pi * u(rng), 0.0, two_pi * u(rng)};
-    s.chief = {static_cast<ld>(egm2008.mu), static_cast<ld>(R0), static_cast<ld>(s.el.i),
-               static_cast<ld>(s.el.raan), static_cast<ld>(s.el.f)};
+    s.chief = {static_cast<ld>(egm2008.mu), static_cast<ld>(R0), static_cast<ld>(s.el.i), static_cast<ld>(s.el.raan),
+               static_cast<ld>(s.el.f)};
     s.rho = rho_min * std::pow(rho_max / rho_min, u(rng));
     const double w = mean_motion(R0, egm2008.mu);
     vec3 d{g(rng), g(rng), g(rng)};
@@ -272,8 +274,7 @@ TEST(zhang_exact, printed_omega_f_in_8a_is_wrong)
         auto x_of = [&](double w) {
             const double ap = th + w * t, am = th - w * t;
             return 0.5 * lam *
-                       (z.v[0] * std::cos(ap) + z.v[2] * std::sin(ap) + z.v[1] * std::cos(am) -
-                        z.v[3] * std::sin(am)) -
+                       (z.v[0] * std::cos(ap) + z.v[2] * std::sin(ap) + z.v[1] * std::cos(am) - z.v[3] * std::sin(am)) -
                    s.el.a;
         };
         const state6 ref = reference_ld(s.chief, s.rel0, static_cast<ld>(t));
@@ -309,4 +310,13 @@ TEST(zhang_exact, batch_equals_scalar)
         zhang_exact_predict_batch(egm2008, {chief, n}, {rel, n}, t, {rel, n}); // in place
         for (std::size_t k = 0; k < 6 * n; ++k) EXPECT_EQ(rel[k], out[k]);
     }
+}
+
+// A lane's bits do not depend on its position in a batch, the batch length or the batch form (support header).
+TEST(zhang_exact, lane_independent_of_batch_position_and_length)
+{
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    test::expect_lane_independent_of_batch(
+        model_id::zhang_exact, egm2008,
+        [&](std::mt19937_64& rng) { return elements{6.8e6 + 3.0e7 * u(rng), 0.0, 1.0, 2.0, 3.0, 4.0}; }, 1.0e5, 27);
 }
