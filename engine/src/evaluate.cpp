@@ -149,7 +149,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
     draw_samples(st, first, samples);
 
     truth_batch_result tr;
-    std::vector<double> chief_soa, rel_soa, pred_soa;
+    std::vector<double> chief_soa, rel_soa;
     std::vector<double> pos_err(K), vel_err(K);
 
     for (std::size_t r = 0; r < R; ++r) {
@@ -189,24 +189,30 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
             }
             out.work += tr.stats;
 
-            // Model predictions: one batch call per grid point when the lanes share the grid.
-            std::vector<std::vector<std::vector<state6>>> pred(M, std::vector<std::vector<state6>>(B));
+            // Model predictions, pred[m]: component j of lane i at grid point k at (6 k + j) B + i. One multi-time
+            // batch call per model when the lanes share the grid, else one per lane on its own grid (the kernels
+            // give a lane the same bits either way, models.hpp).
+            std::vector<std::vector<double>> pred(M, std::vector<double>(6 * B * K));
             for (std::size_t m = 0; m < M; ++m) {
-                for (auto& p : pred[m]) p.resize(K);
                 if (same_grid) {
-                    pred_soa.assign(6 * B, 0.0);
-                    const soa_view pv{pred_soa, B};
-                    for (std::size_t k = 0; k < K; ++k) {
-                        predict_batch(st.models[m], c, chief_v, rel_v, t_all[k], pv);
-                        for (std::size_t i = 0; i < B; ++i) pred[m][i][k] = lane6(pv, i);
-                    }
+                    predict_batch_times(st.models[m], c, chief_v, rel_v, std::span<const double>(t_all).first(K), pred[m]);
                 } else {
-                    for (std::size_t i = 0; i < B; ++i)
+                    std::vector<double> el1(6), rel1(6), one(6 * K);
+                    for (std::size_t i = 0; i < B; ++i) {
+                        set_lane_elements({el1, 1}, 0, samples[b0 + i].chief);
+                        set_lane6({rel1, 1}, 0, lane6(rel_v, i));
+                        predict_batch_times(st.models[m], c, {el1, 1}, {rel1, 1}, std::span<const double>(lane_t[i]).first(K),
+                                            one);
                         for (std::size_t k = 0; k < K; ++k)
-                            pred[m][i][k] =
-                                predict(st.models[m], c, samples[b0 + i].chief, lane6(rel_v, i), lane_t[i][k]);
+                            for (std::size_t j = 0; j < 6; ++j) pred[m][(6 * k + j) * B + i] = one[6 * k + j];
+                    }
                 }
             }
+            auto predicted = [&](std::size_t m, std::size_t i, std::size_t k) {
+                state6 x;
+                for (std::size_t j = 0; j < 6; ++j) x[static_cast<Eigen::Index>(j)] = pred[m][(6 * k + j) * B + i];
+                return x;
+            };
 
             for (std::size_t i = 0; i < B; ++i) {
                 const sample_values& s = samples[b0 + i];
@@ -245,7 +251,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 for (std::size_t m = 0; m < M; ++m) {
                     for (std::size_t k = 0; k < K; ++k) {
                         const state6 truth = tr.lane(tr.rel_H, idx[k], i);
-                        const state6 d = pred[m][i][k] - truth;
+                        const state6 d = predicted(m, i, k) - truth;
                         pos_err[k] = d.head<3>().norm();
                         vel_err[k] = d.tail<3>().norm();
                     }
@@ -264,7 +270,11 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                     ms.velocity[1].add(e.velocity.rms);
                     ms.velocity[2].add(e.velocity.final);
                     ms.velocity[3].add(e.velocity_normalized.max);
-                    if (keep) traj.model.push_back(pred[m][i]);
+                    if (keep) {
+                        std::vector<state6> series(K);
+                        for (std::size_t k = 0; k < K; ++k) series[k] = predicted(m, i, k);
+                        traj.model.push_back(std::move(series));
+                    }
                 }
                 if (keep) out.trajectories[r].push_back(std::move(traj));
             }
