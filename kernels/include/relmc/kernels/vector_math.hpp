@@ -103,17 +103,21 @@ inline void set_half(vd& x, std::size_t h, v8df a) noexcept
 // Lane-wise functions that compile to one vector instruction each (vsqrtpd, vrndscalepd, ...): written as lane loops,
 // which GCC's SLP vectorizer turns into the vector instruction (checked in the disassembly; kernels build with
 // -fno-math-errno). Correctly rounded, so the fallback gives the same bits.
-[[nodiscard]] inline vd sqrt(vd x) noexcept
+// f applied to every lane of x (and of s): the loop GCC turns into one vector instruction when f is one.
+template <class F>
+[[nodiscard]] inline vd lanewise(vd x, F f) noexcept
 {
     vd r;
-    for (std::size_t i = 0; i < width; ++i) r.v[i] = std::sqrt(x.v[i]);
+    for (std::size_t i = 0; i < width; ++i) r.v[i] = f(x.v[i]);
     return r;
+}
+[[nodiscard]] inline vd sqrt(vd x) noexcept
+{
+    return lanewise(x, [](double a) { return std::sqrt(a); });
 }
 [[nodiscard]] inline vd abs(vd x) noexcept
 {
-    vd r;
-    for (std::size_t i = 0; i < width; ++i) r.v[i] = std::fabs(x.v[i]);
-    return r;
+    return lanewise(x, [](double a) { return std::fabs(a); });
 }
 [[nodiscard]] inline vd copysign(vd x, vd s) noexcept
 {
@@ -124,9 +128,7 @@ inline void set_half(vd& x, std::size_t h, v8df a) noexcept
 // Round to the nearest integer, ties to even (the default rounding mode), as std::nearbyint.
 [[nodiscard]] inline vd nearbyint(vd x) noexcept
 {
-    vd r;
-    for (std::size_t i = 0; i < width; ++i) r.v[i] = std::nearbyint(x.v[i]);
-    return r;
+    return lanewise(x, [](double a) { return std::nearbyint(a); });
 }
 [[nodiscard]] inline vd max(vd a, vd b) noexcept
 {
