@@ -48,7 +48,8 @@ target_link_libraries(relmc_kernels PUBLIC Eigen3::Eigen)
 # The batch kernels' vector code (kernels/include/relmc/kernels/vector_math.hpp): -fno-math-errno lets the sqrt, fma and
 # nearbyint lane loops compile to single vector instructions (nothing in relmc reads errno); atan2, cbrt, expm1, log1p
 # come from glibc's libmvec. Never -ffast-math: several kernels rely on IEEE rounding (compensated sums).
-target_compile_options(relmc_kernels PRIVATE -fno-math-errno)
+# -Wno-psabi: GCC notes that passing 128-byte vectors by value changed ABI in GCC 4.6; every caller is compiled here.
+target_compile_options(relmc_kernels PRIVATE -fno-math-errno -Wno-psabi)
 target_link_libraries(relmc_kernels PUBLIC mvec)
 
 # --- engine: orchestration, truth, studies, output ------------------------------------------------

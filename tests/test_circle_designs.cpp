@@ -77,7 +77,9 @@ TEST(circle_designs, zhang_x0_solves_the_energy_equation)
         const ld res = (1 + ul + sl) * (1 + ul + sl) + 1 - 2 / q;
         // The root in double is exact to half an ulp of u; the residual is then ~ |G'| ulp(u) ~ 4 eps |u|.
         EXPECT_LT(std::abs(static_cast<double>(res)), 8.0 * 2.2e-16 * std::max(std::abs(u), 1e-300) + 1e-300) << s;
-        if (s > 0 && s < 1e-3) EXPECT_NEAR(u / s, -0.5, 2.0 * s);
+        if (s > 0 && s < 1e-3) {
+            EXPECT_NEAR(u / s, -0.5, 2.0 * s);
+        }
     }
     EXPECT_TRUE(std::isnan(zhang_circle_x0_scaled(1.5))); // s > sqrt(2): no root
 }
@@ -121,9 +123,10 @@ TEST(circle_designs, zhang_design_does_not_drift_hill_design_does)
         EXPECT_LT(std::abs(z.per_orbit), 1e-4);
         // A period error dT/T drifts the deputy by -2 pi R0 dT / (T + dT) per chief orbit on average; the
         // deputy's own equation of centre (e ~ rho / (2 R0)) adds a periodic part, small below ~150 km: 5 %.
-        if (rho <= 1.5e5)
+        if (rho <= 1.5e5) {
             EXPECT_NEAR(h.per_orbit, -two_pi * chief7500.a * h.period_err / (1.0 + h.period_err),
                         0.05 * std::abs(h.per_orbit));
+        }
         EXPECT_GT(std::abs(h.per_orbit), 1.0e3 * std::abs(z.per_orbit) + 1e-3);
         hill_drift.push_back(std::abs(h.per_orbit));
     }

@@ -281,7 +281,9 @@ TEST(zhang_exact, printed_omega_f_in_8a_is_wrong)
         EXPECT_NEAR(x_of(z.omega_r), ref[0], 1e-9 * s.rho);
         // omega_f != omega_r by ~1.5 |R_f - R0| / R0; the printed form is off by far more than the tolerance
         // whenever the deputy's period differs measurably from the chief's.
-        if (std::abs(z.omega_f - z.omega_r) * t > 1e-6) EXPECT_GT(std::abs(x_of(z.omega_f) - ref[0]), 1e-6 * s.rho);
+        if (std::abs(z.omega_f - z.omega_r) * t > 1e-6) {
+            EXPECT_GT(std::abs(x_of(z.omega_f) - ref[0]), 1e-6 * s.rho);
+        }
     }
 }
 

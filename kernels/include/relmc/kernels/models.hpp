@@ -84,6 +84,7 @@ inline constexpr std::size_t prediction_block_lanes = 16;
 // Consumer of predictions that are reduced at once instead of stored (e.g. errors against a truth tile in cache).
 // consume(k, i0, m, s) receives the states of batch lanes [i0, i0 + m) (m <= prediction_block_lanes) at time index k:
 // component j of lane i0 + l at s[j * prediction_block_lanes + l]; s is valid during the call only.
+// consume is called from noexcept kernels: it must not throw (an exception would end the program).
 class prediction_sink {
   public:
     virtual void consume(std::size_t k, std::size_t i0, std::size_t m, const double* s) = 0;
