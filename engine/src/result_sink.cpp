@@ -169,7 +169,7 @@ void result_sink::previous_control_statistics(std::vector<scalar_accumulator>& d
     for (std::size_t r = 0; r < dv_total.size(); ++r) dv_total[r].merge(writer_.control_column_statistics(r, "dv_total"));
 }
 
-void result_sink::write_chunk(std::uint64_t chunk_index, const chunk_result& res)
+chunk_data result_sink::convert(std::uint64_t chunk_index, const chunk_result& res) const
 {
     chunk_data cd = writer_.make_chunk(chunk_index);
     for (std::size_t r = 0; r < st_.rules.size(); ++r) {
@@ -199,6 +199,28 @@ void result_sink::write_chunk(std::uint64_t chunk_index, const chunk_result& res
                 copy_trajectory(cd.trajectory_r(r, 1 + m, j), cd.trajectory_v(r, 1 + m, j), tr.model[m]);
         }
     }
+    return cd;
+}
+
+void result_sink::prepare_chunk(std::uint64_t chunk_index, const chunk_result& res)
+{
+    chunk_data cd = convert(chunk_index, res);
+    const std::lock_guard<std::mutex> lock(prepared_mutex_);
+    prepared_.insert_or_assign(chunk_index, std::move(cd));
+}
+
+void result_sink::write_chunk(std::uint64_t chunk_index, const chunk_result& res)
+{
+    std::unique_lock<std::mutex> lock(prepared_mutex_);
+    auto it = prepared_.find(chunk_index);
+    if (it == prepared_.end()) {
+        lock.unlock();
+        writer_.append(convert(chunk_index, res));
+        return;
+    }
+    const chunk_data cd = std::move(it->second);
+    prepared_.erase(it);
+    lock.unlock();
     writer_.append(cd);
 }
 

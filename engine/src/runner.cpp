@@ -145,6 +145,7 @@ run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
             const std::uint64_t count = std::min(C, N - first);
             try {
                 const chunk_result res = evaluate_chunk(st, first, count, prop);
+                sink.prepare_chunk(j, res);
 #pragma omp critical(relmc_run_output)
                 {
                     try {

@@ -6,6 +6,8 @@
 #include "relmc/engine/runner.hpp"
 
 #include <filesystem>
+#include <map>
+#include <mutex>
 
 namespace relmc {
 
@@ -24,6 +26,9 @@ public:
     void previous_statistics(std::vector<std::vector<model_statistics>>& models,
                              std::vector<drift_statistics>& drift) override;
     void previous_control_statistics(std::vector<scalar_accumulator>& dv_total) override;
+    // Converts the chunk into the file's rows and statistics (thread-safe; kept until write_chunk takes it).
+    void prepare_chunk(std::uint64_t chunk_index, const chunk_result& chunk) override;
+    // Appends the prepared chunk (prepares it first if prepare_chunk was not called).
     void write_chunk(std::uint64_t chunk_index, const chunk_result& chunk) override;
     void finish(const std::vector<std::vector<model_statistics>>& models, const std::vector<drift_statistics>& drift,
                 bool complete) override;
@@ -31,8 +36,12 @@ public:
     [[nodiscard]] const result_writer& writer() const noexcept { return writer_; }
 
 private:
+    [[nodiscard]] chunk_data convert(std::uint64_t chunk_index, const chunk_result& chunk) const;
+
     const study& st_;
     result_writer writer_;
+    std::mutex prepared_mutex_;
+    std::map<std::uint64_t, chunk_data> prepared_; //!< chunks converted by prepare_chunk, not yet written
 };
 
 } // namespace relmc

@@ -27,6 +27,10 @@ public:
                                      std::vector<drift_statistics>& drift) = 0;
     // Per rule, total delta-v of the controlled samples already complete (studies with [control]; resumed runs).
     virtual void previous_control_statistics(std::vector<scalar_accumulator>& /*dv_total*/) {}
+    // Called by the thread that computed the chunk, outside the output lock, before write_chunk: work that needs
+    // no shared state (result_sink formats the chunk's rows and statistics here), so that what runs under the lock
+    // is the writing alone. Calls for different chunks may run concurrently. Default: nothing.
+    virtual void prepare_chunk(std::uint64_t /*chunk_index*/, const chunk_result& /*chunk*/) {}
     virtual void write_chunk(std::uint64_t chunk_index, const chunk_result& chunk) = 0;
     // After the last chunk (also after an interruption: complete = false).
     virtual void finish(const std::vector<std::vector<model_statistics>>& models,
