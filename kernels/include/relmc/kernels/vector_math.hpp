@@ -321,6 +321,16 @@ struct block_out {
 using block_fn = void (*)(const constants& c, const vd (&chief)[6], const vd (&rel)[6], const double* t, std::size_t nt,
                           const block_out& out);
 
+// Lanes [i0, i0 + m) of the chief and relative batches into one block (padded past m, see load).
+inline void load_block(soa_cview chief0, soa_cview rel0, std::size_t i0, std::size_t m, vd (&chief)[6],
+                       vd (&rel)[6]) noexcept
+{
+    for (std::size_t j = 0; j < 6; ++j) {
+        chief[j] = load(chief0.comp(j) + i0, m);
+        rel[j] = load(rel0.comp(j) + i0, m);
+    }
+}
+
 // Batch driver: lanes in blocks of `width`, the last block padded (load) and cut (store), every block through F.
 // out as block_out with comp_stride and time_stride; may alias rel0 for nt = 1 (a block reads all its lanes first).
 template <block_fn F>
@@ -331,10 +341,7 @@ inline void run_blocks(const constants& c, soa_cview chief0, soa_cview rel0, con
     for (std::size_t i0 = 0; i0 < n; i0 += width) {
         const std::size_t m = std::min(width, n - i0);
         vd chief[6], rel[6];
-        for (std::size_t j = 0; j < 6; ++j) {
-            chief[j] = load(chief0.comp(j) + i0, m);
-            rel[j] = load(rel0.comp(j) + i0, m);
-        }
+        load_block(chief0, rel0, i0, m, chief, rel);
         F(c, chief, rel, t, nt, block_out{out + i0, comp_stride, time_stride, m});
     }
 }
@@ -363,10 +370,7 @@ inline void run_batch_sink(const constants& c, soa_cview chief0, soa_cview rel0,
     for (std::size_t i0 = 0; i0 < n; i0 += width) {
         const std::size_t m = std::min(width, n - i0);
         vd chief[6], rel[6];
-        for (std::size_t j = 0; j < 6; ++j) {
-            chief[j] = load(chief0.comp(j) + i0, m);
-            rel[j] = load(rel0.comp(j) + i0, m);
-        }
+        load_block(chief0, rel0, i0, m, chief, rel);
         F(c, chief, rel, t.data(), t.size(), block_out{nullptr, 0, 0, m, &sink, i0, t_index0});
     }
 }
