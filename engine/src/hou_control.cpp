@@ -79,12 +79,6 @@ void copy_output(const truth_batch_result& seg, std::size_t q, truth_batch_resul
         for (std::size_t j = 0; j < 6; ++j) (*dst)[6 * out.n * k + j * out.n + lane] = (*src)[6 * q + j];
 }
 
-void fill_nan(truth_batch_result& out, std::size_t from_k, std::size_t lane)
-{
-    for (std::size_t k = from_k; k < out.m; ++k)
-        for (auto* arr : {&out.rel_H, &out.rel_w_H, &out.chief_N, &out.rel_N})
-            for (std::size_t j = 0; j < 6; ++j) (*arr)[6 * out.n * k + j * out.n + lane] = nan;
-}
 
 } // namespace
 
@@ -179,7 +173,7 @@ void propagate_with_control(truth_propagator& prop, const hou_control_settings& 
     auto fail = [&](truth_status st, double at, std::size_t from_k) {
         status = st;
         t_stop = at;
-        fill_nan(out, (from_k + ratio - 1) / ratio, lane);
+        out.set_nan_from(lane, (from_k + ratio - 1) / ratio);
         std::fill(diffs.begin() + static_cast<std::ptrdiff_t>(std::min(from_k, m)), diffs.end(),
                   element_differences{nan, nan, nan});
     };

@@ -55,6 +55,18 @@ void truth_batch_result::resize(std::size_t n_lanes, std::size_t n_times)
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+} // namespace
+
+void truth_batch_result::set_nan_from(std::size_t lane, std::size_t k0) noexcept
+{
+    for (std::size_t k = k0; k < m; ++k)
+        for (auto* arr : {&rel_H, &rel_w_H, &chief_N, &rel_N})
+            for (std::size_t j = 0; j < 6; ++j) (*arr)[6 * n * k + j * n + lane] = nan;
+}
+
+namespace {
+
 constexpr std::size_t nvar = 12; // variables per lane
 
 // ---- RAII wrappers of the SUNDIALS C handles ------------------------------------------------------------------
@@ -397,15 +409,6 @@ struct truth_propagator::impl {
         }
     }
 
-    void fill_nan_from(std::size_t g, std::size_t k0, truth_batch_result& out) const
-    {
-        const std::size_t N = out.n;
-        for (std::size_t k = k0; k < out.m; ++k)
-            for (std::size_t j = 0; j < 6; ++j) {
-                const std::size_t idx = 6 * N * k + j * N + g;
-                out.chief_N[idx] = out.rel_N[idx] = out.rel_w_H[idx] = out.rel_H[idx] = nan;
-            }
-    }
 
     // Integrate the lanes `lanes` of the call (initial states y0: 12 x N SoA over all N lanes of out) as one system.
     // Returns false if CVODE failed (out for these lanes is then incomplete and must be redone or flagged).
@@ -495,7 +498,7 @@ struct truth_propagator::impl {
                         out.status[g] = truth_status::solver_failure;
                         out.t_stop[g] = tret;
                     }
-                    fill_nan_from(g, k, out);
+                    out.set_nan_from(g, k);
                     return;
                 }
                 tcur = tret; // CV_SUCCESS: tret == tk; CV_TSTOP_RETURN: tret == t_end == tk
@@ -588,7 +591,7 @@ void truth_propagator::propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, 
             valid.push_back(i);
         } else {
             out.status[i] = truth_status::invalid_input;
-            impl_->fill_nan_from(i, 0, out);
+            out.set_nan_from(i, 0);
         }
     }
     if (mode == truth_mode::batch) {

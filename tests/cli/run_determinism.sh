@@ -12,11 +12,8 @@
 # to run A, NaNs included; attributes too except creation_time / completion_time. The comparator is first shown to
 # detect a one-ulp change in one element, so the test can fail.
 set -uo pipefail
-relmc="$1"; src="$2"
-py=/usr/bin/python3
+source "$(dirname "${BASH_SOURCE[0]}")/lib/setup.sh" "$@"
 study="$src/tests/data/studies/e2e/determinism.toml"
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
 
 run() { # run NAME THREADS [env assignments...]
   local name="$1" threads="$2"; shift 2

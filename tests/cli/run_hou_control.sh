@@ -7,10 +7,7 @@
 # (That the drift falls after each maneuver is checked on the paper's case in tests/test_hou_control.cpp: on these
 # short 25-revolution segments at rtol 1e-11 the estimates are at their noise floor and it need not.)
 set -uo pipefail
-relmc="$1"; src="$2"
-py=/usr/bin/python3
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib/setup.sh" "$@"
 for s in "$src"/studies/hou2012_control*.toml; do
     "$relmc" validate "$s" >/dev/null || fail "$s does not validate"
 done

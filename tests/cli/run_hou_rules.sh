@@ -5,11 +5,8 @@
 # compensation < rule 1 < Lawden for the drift of Delta(M + omega); Delta Omega and Delta M as Hou describes.
 # Numbers and tolerances: tests/py/check_orderings.py.
 set -uo pipefail
-relmc="$1"; src="$2"
-py=/usr/bin/python3
+source "$(dirname "${BASH_SOURCE[0]}")/lib/setup.sh" "$@"
 study="$src/tests/data/studies/e2e/hou2012_rules_short.toml"
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
 "$relmc" validate "$src/studies/hou2012_rules.toml" >/dev/null || fail "studies/hou2012_rules.toml does not validate"
 "$relmc" run "$study" --output "$tmp/h.h5" --quiet >"$tmp/run.out" 2>"$tmp/run.err" || fail "run exited $?: $(cat "$tmp/run.err")"
 "$py" "$src/tests/py/check_orderings.py" hou "$study" "$tmp/h.h5" || fail "Hou sec. 3 drift checks"

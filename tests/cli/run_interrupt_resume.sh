@@ -8,11 +8,8 @@
 #    --resume of a complete file is refused (exit 2, file unchanged); --resume of a missing file exits 2.
 # Signal times are fractions of the measured uninterrupted run time, so the test adapts to the machine's speed.
 set -uo pipefail
-relmc="$1"; src="$2"
-py=/usr/bin/python3
+source "$(dirname "${BASH_SOURCE[0]}")/lib/setup.sh" "$@"
 study="$src/tests/data/studies/e2e/interrupt.toml"
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
 now() { date +%s.%N; }
 
 # The uninterrupted reference run, timed.

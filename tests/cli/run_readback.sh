@@ -4,11 +4,8 @@
 # error columns vs errors recomputed from the stored trajectories). See tests/py/check_readback.py.
 # Also runs the generic schema check tests/py/check_result_file.py on the same file, and `relmc info` on it.
 set -uo pipefail
-relmc="$1"; src="$2"
-py=/usr/bin/python3
+source "$(dirname "${BASH_SOURCE[0]}")/lib/setup.sh" "$@"
 study="$src/tests/data/studies/e2e/readback.toml"
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
 "$relmc" run "$study" --output "$tmp/r.h5" --quiet >"$tmp/run.out" 2>"$tmp/run.err" || fail "run exited $?: $(cat "$tmp/run.err")"
 grep -q "wrote $tmp/r.h5" "$tmp/run.out" || fail "run did not report the file it wrote: $(tail -2 "$tmp/run.out")"
 "$py" "$src/tests/py/check_readback.py" "$relmc" "$study" "$tmp/r.h5" || fail "read-back checks"

@@ -132,6 +132,8 @@ struct truth_batch_result {
 
     // Resize for n lanes and m times (values unspecified until a propagator call fills them).
     void resize(std::size_t n_lanes, std::size_t n_times);
+    // Lane `lane` at outputs k >= k0 set to NaN in every trajectory array (an impacted, failed or invalid lane).
+    void set_nan_from(std::size_t lane, std::size_t k0) noexcept;
     // The 6 x n block of output k of one of the trajectory arrays.
     [[nodiscard]] soa_cview block(const std::vector<double>& arr, std::size_t k) const noexcept
     {
