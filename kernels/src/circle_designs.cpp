@@ -66,6 +66,18 @@ inline state6 to_state(const double o[6]) noexcept
     return s;
 }
 
+// A circle rule over a batch: each lane from its chief's a and its track radius.
+template <void (*lane_fn)(double, double, double, double[6]) noexcept>
+void circle_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double> rho_m) noexcept
+{
+    const double* a = chief.comp(0);
+    for (std::size_t i = 0; i < rel.n; ++i) {
+        double o[6];
+        lane_fn(c.mu, a[i], rho_m[i], o);
+        for (std::size_t j = 0; j < 6; ++j) rel.at(j, i) = o[j];
+    }
+}
+
 } // namespace
 
 state6 zhang_circle_rule(const constants& c, const elements& chief, const state6& /*rel_H*/,
@@ -86,22 +98,12 @@ state6 hill_circle_rule(const constants& c, const elements& chief, const state6&
 
 void zhang_circle_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double> rho_m) noexcept
 {
-    const double* a = chief.comp(0);
-    for (std::size_t i = 0; i < rel.n; ++i) {
-        double o[6];
-        zhang_circle_lane(c.mu, a[i], rho_m[i], o);
-        for (std::size_t j = 0; j < 6; ++j) rel.at(j, i) = o[j];
-    }
+    circle_rule_batch<zhang_circle_lane>(c, chief, rel, rho_m);
 }
 
 void hill_circle_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double> rho_m) noexcept
 {
-    const double* a = chief.comp(0);
-    for (std::size_t i = 0; i < rel.n; ++i) {
-        double o[6];
-        hill_circle_lane(c.mu, a[i], rho_m[i], o);
-        for (std::size_t j = 0; j < 6; ++j) rel.at(j, i) = o[j];
-    }
+    circle_rule_batch<hill_circle_lane>(c, chief, rel, rho_m);
 }
 
 } // namespace relmc
