@@ -83,6 +83,15 @@ def load(results, stem, required):
     return control_file(path)
 
 
+def save(fig, out, name, dpi):
+    """Lay out, write out/name and close the figure; returns the path."""
+    fig.tight_layout()
+    path = os.path.join(out, name)
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
 def plot_tracks(files, out, dpi):
     fig, ax = plt.subplots(2, 2, figsize=(10, 9))
     for row, stem in enumerate(["hou2012_control", "hou2012_control_free"]):
@@ -103,11 +112,7 @@ def plot_tracks(files, out, dpi):
             a.plot(r[0, 0 if a is ax[row, 0] else 1], r[0, 1 if a is ax[row, 0] else 2], "k.", ms=6)
     fig.suptitle("Hou et al. 2012 sec. 4 formation over 5000 revolutions (relmc truth, J2; dot: start)\n"
                  "top: one maneuver every 1000 revolutions (Fig. 8); bottom: no control (Fig. 10)")
-    fig.tight_layout()
-    path = os.path.join(out, "hou_control_tracks.png")
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
-    return path
+    return save(fig, out, "hou_control_tracks.png", dpi)
 
 
 def plot_elements(files, out, dpi):
@@ -131,11 +136,7 @@ def plot_elements(files, out, dpi):
     ax[2].set_xlabel("revolution")
     fig.suptitle("Revolution-averaged element differences deputy - chief (eq. (34)); dotted: maneuvers\n"
                  "(Hou Fig. 9 with control, Fig. 11 without)")
-    fig.tight_layout()
-    path = os.path.join(out, "hou_control_elements.png")
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
-    return path
+    return save(fig, out, "hou_control_elements.png", dpi)
 
 
 def plot_maneuvers(files, mc, out, dpi):
@@ -172,11 +173,7 @@ def plot_maneuvers(files, mc, out, dpi):
                     f"max {ok['dv_total'].max():.4f} m/s", fontsize=9)
         b.legend(fontsize=8)
         b.grid(alpha=0.3, axis="y")
-    fig.tight_layout()
-    path = os.path.join(out, "hou_control_maneuvers.png")
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
-    return path
+    return save(fig, out, "hou_control_maneuvers.png", dpi)
 
 
 def main():
