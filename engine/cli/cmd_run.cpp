@@ -77,20 +77,4 @@ void add_run_command(CLI::App& app)
     });
 }
 
-void add_info_command(CLI::App& app)
-{
-    auto path = std::make_shared<std::string>();
-    auto* cmd =
-        app.add_subcommand("info", "Describe a result file: study, progress, rules, models, datasets and units");
-    cmd->add_option("FILE", *path, "Result file (HDF5) written by relmc run")->required();
-    cmd->callback([path] {
-        if (!std::filesystem::exists(*path)) throw input_error(fmt::format("{}: no such file", *path));
-        try {
-            print_result_info(read_result_info(*path), std::cout);
-        } catch (const result_file_error& e) {
-            throw input_error(e.what());
-        }
-    });
-}
-
 } // namespace relmc::cli

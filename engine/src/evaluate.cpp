@@ -42,6 +42,12 @@ drift_metrics lane_drift(const constants& c, const truth_batch_result& tr, std::
 
 } // namespace
 
+bool bound_orbit(const state6& rv_N, double mu) noexcept
+{
+    const double energy = 0.5 * rv_N.tail<3>().squaredNorm() - mu / rv_N.head<3>().norm();
+    return std::isfinite(energy) && energy < 0.0;
+}
+
 std::size_t grid_points(const study& st) noexcept
 {
     return st.time.explicit_times ? st.time.t_s.size()
@@ -224,15 +230,21 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                                                             t_all.begin());
                 rule_sample_row& row = out.rule_rows[r][b0 + i];
                 row.sample = s.index;
-                row.status = tr.status[i];
                 // A lane integrated on the union of several grids reports its own last time, not the union's.
-                row.t_stop = row.status == truth_status::ok ? lane_t[i].back() : tr.t_stop[i];
+                row.t_stop = tr.status[i] == truth_status::ok ? lane_t[i].back() : tr.t_stop[i];
                 row.rel0_H = lane6(rel_v, i);
+                const lvlh_frame frame0 = lvlh_from_elements(s.chief, c.mu);
                 row.rel0_w_H = convert_velocity(row.rel0_H, velocity_frame::rotating, velocity_frame::inertial,
-                                                lvlh_from_elements(s.chief, c.mu).omega_HN_H);
+                                                frame0.omega_HN_H);
+                const state6 chief0_N = cartesian_from_elements(s.chief, c.mu);
+                const bool bound = bound_orbit(
+                    inertial_from_relative(chief0_N, row.rel0_w_H, frame0, velocity_frame::inertial), c.mu);
+                row.status = tr.status[i] == truth_status::invalid_input || bound ? to_sample_status(tr.status[i])
+                                                                                  : sample_status::unbound;
+                const bool valid = row.status == sample_status::ok;
                 row.separation0 = row.rel0_H.head<3>().norm();
                 const double period = two_pi / mean_motion(s.chief.a, c.mu);
-                row.drift = row.status == truth_status::ok ? lane_drift(c, tr, i, idx, lane_t[i], period) : nan_drift();
+                row.drift = valid ? lane_drift(c, tr, i, idx, lane_t[i], period) : nan_drift();
                 drift_statistics& ds = out.drift_stats[r];
                 ds.rates[0].add(row.drift.d_raan_rate);
                 ds.rates[1].add(row.drift.d_arglat_rate);
@@ -260,6 +272,14 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                     e.velocity = summarize_errors(vel_err);
                     e.position_normalized = normalized(e.position, row.separation0);
                     e.velocity_normalized = normalized(e.velocity, row.separation0);
+                    if (keep) {
+                        std::vector<state6> series(K);
+                        for (std::size_t k = 0; k < K; ++k) series[k] = predicted(m, i, k);
+                        traj.model.push_back(std::move(series));
+                    }
+                    // Statistics over the valid samples only (status 0), as the file's summary tables: an
+                    // impacting sample's errors before its impact, or an unbound deputy's, would skew them.
+                    if (!valid) continue;
                     model_statistics& ms = out.model_stats[r][m];
                     ms.position_vs_time.add_series(pos_err);
                     ms.position[0].add(e.position.max);
@@ -270,16 +290,12 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                     ms.velocity[1].add(e.velocity.rms);
                     ms.velocity[2].add(e.velocity.final);
                     ms.velocity[3].add(e.velocity_normalized.max);
-                    if (keep) {
-                        std::vector<state6> series(K);
-                        for (std::size_t k = 0; k < K; ++k) series[k] = predicted(m, i, k);
-                        traj.model.push_back(std::move(series));
-                    }
                 }
                 if (keep) out.trajectories[r].push_back(std::move(traj));
             }
         }
     }
+    out.samples = std::move(samples);
     return out;
 }
 

@@ -194,6 +194,31 @@ std::vector<std::string> read_strings(hid_t type, std::size_t count, const std::
     return out;
 }
 
+// Variable-length UTF-8 string type (h5py reads it as str, MATLAB as char / cellstr).
+datatype vlen_utf8_type()
+{
+    datatype t(check(H5Tcopy(H5T_C_S1), "H5Tcopy", "string type"));
+    check(H5Tset_size(t.id(), H5T_VARIABLE), "H5Tset_size", "string type");
+    check(H5Tset_cset(t.id(), H5T_CSET_UTF8), "H5Tset_cset", "string type");
+    return t;
+}
+
+// A variable-length UTF-8 string attribute: scalar (as_array false, one value) or a 1-D array.
+void write_attribute_strings_shaped(hid_t obj, const std::string& name, std::span<const std::string> values,
+                                    bool as_array)
+{
+    quiet_errors();
+    const datatype t = vlen_utf8_type();
+    const hsize_t n = values.size();
+    const dataspace s = as_array ? simple_space(std::span<const hsize_t>(&n, 1)) : simple_space({});
+    const attribute a = create_or_open_attribute(obj, name, t.id(), s.id());
+    if (values.empty()) return; // an empty array: nothing to write (HDF5 refuses a null buffer)
+    std::vector<const char*> ptrs;
+    ptrs.reserve(values.size());
+    for (const auto& v : values) ptrs.push_back(v.c_str());
+    check(H5Awrite(a.id(), t.id(), ptrs.data()), "H5Awrite", object_name(obj) + "@" + name);
+}
+
 } // namespace
 
 template <kind K>
@@ -380,12 +405,8 @@ datatype compound_builder::file_type() const
 
 void write_attribute(hid_t obj, const std::string& name, std::string_view value)
 {
-    quiet_errors();
-    datatype t = string_type(value.size() + 1);
-    dataspace s = simple_space({});
-    attribute a = create_or_open_attribute(obj, name, t.id(), s.id());
-    std::string buf(value);
-    check(H5Awrite(a.id(), t.id(), buf.c_str()), "H5Awrite", object_name(obj) + "@" + name);
+    write_attribute_strings_shaped(obj, name, std::span<const std::string>(std::vector<std::string>{std::string(value)}),
+                                   false);
 }
 
 void write_attribute_f64(hid_t obj, const std::string& name, double value)
@@ -408,16 +429,7 @@ void write_attribute_u64(hid_t obj, const std::string& name, std::uint64_t value
 
 void write_attribute_strings(hid_t obj, const std::string& name, std::span<const std::string> values)
 {
-    quiet_errors();
-    std::size_t width = 1;
-    for (const auto& v : values) width = std::max(width, v.size() + 1);
-    datatype t = string_type(width);
-    const hsize_t n = values.size();
-    dataspace s = simple_space(std::span<const hsize_t>(&n, 1));
-    attribute a = create_or_open_attribute(obj, name, t.id(), s.id());
-    std::vector<char> buf(width * values.size() + 1, '\0');
-    for (std::size_t i = 0; i < values.size(); ++i) std::memcpy(buf.data() + i * width, values[i].data(), values[i].size());
-    check(H5Awrite(a.id(), t.id(), buf.data()), "H5Awrite", object_name(obj) + "@" + name);
+    write_attribute_strings_shaped(obj, name, values, true);
 }
 
 void write_attribute_f64s(hid_t obj, const std::string& name, std::span<const double> values)
@@ -507,6 +519,9 @@ void write_string_dataset(hid_t loc, const std::string& name, std::string_view t
 {
     quiet_errors();
     datatype t = string_type(text.size() + 1);
+    // Pure ASCII text is labelled ASCII: Octave's load (7.x) stops reading a file at a UTF-8 string dataset.
+    const bool ascii = std::all_of(text.begin(), text.end(), [](char c) { return static_cast<unsigned char>(c) < 0x80; });
+    if (ascii) check(H5Tset_cset(t.id(), H5T_CSET_ASCII), "H5Tset_cset", name);
     dataset ds = create_scalar_dataset(loc, name, t.id());
     std::string buf(text);
     check(H5Dwrite(ds.id(), t.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.c_str()), "H5Dwrite", name);
@@ -634,11 +649,6 @@ void attach_dimension_scale(hid_t ds, hid_t scale, unsigned dim)
     check(H5DSattach_scale(ds, scale, dim), "H5DSattach_scale", object_name(ds) + " <- " + object_name(scale));
 }
 
-void label_dimension(hid_t ds, unsigned dim, const std::string& label)
-{
-    quiet_errors();
-    check(H5DSset_label(ds, dim, label.c_str()), "H5DSset_label", object_name(ds));
-}
 
 // --- introspection -------------------------------------------------------------------------------------------
 

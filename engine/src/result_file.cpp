@@ -1,6 +1,7 @@
 // The relmc result file; see result_file.hpp and docs/hdf5-schema.md.
 #include "relmc/engine/result_file.hpp"
 
+#include "relmc/engine/sample_status.hpp"
 #include "relmc/engine/version.hpp"
 
 #include <hdf5_hl.h>
@@ -15,6 +16,7 @@
 #include <cstring>
 #include <ctime>
 #include <iomanip>
+#include <map>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -27,8 +29,44 @@ constexpr double nan_v = std::numeric_limits<double>::quiet_NaN();
 constexpr std::uint64_t state_magic = 0x3154534d4c4552ULL; // "RELMST1" little-endian
 constexpr std::uint64_t state_format = 1;
 constexpr const char* reserved_truth = "truth";
+// What every stored rotating-frame velocity is (v_DC_H, the truth tables' vx0.. and the model errors).
+constexpr const char* rotating_velocity_description =
+    "rotating-frame rate: d/dt of the LVLH coordinates, frame angular velocity including the chief's perturbing "
+    "acceleration";
+const std::vector<std::string> lvlh_components{"x (radial)", "y (along-track)", "z (orbit normal)"};
 
 using ck = column_def::kind;
+
+const std::array<column_def, 28> input_columns{{
+    {"sample_index", "1", offsetof(sample_input_row, sample_index), ck::u64},
+    {"sweep_point", "1", offsetof(sample_input_row, sweep_point), ck::u64},
+    {"draw", "1", offsetof(sample_input_row, draw), ck::u64},
+    {"a_m", "m", offsetof(sample_input_row, a_m), ck::f64},
+    {"hp_m", "m", offsetof(sample_input_row, hp_m), ck::f64},
+    {"e", "1", offsetof(sample_input_row, e), ck::f64},
+    {"i_deg", "deg", offsetof(sample_input_row, i_deg), ck::f64},
+    {"raan_deg", "deg", offsetof(sample_input_row, raan_deg), ck::f64},
+    {"argp_deg", "deg", offsetof(sample_input_row, argp_deg), ck::f64},
+    {"f_deg", "deg", offsetof(sample_input_row, f_deg), ck::f64},
+    {"i_rad", "rad", offsetof(sample_input_row, i_rad), ck::f64},
+    {"raan_rad", "rad", offsetof(sample_input_row, raan_rad), ck::f64},
+    {"argp_rad", "rad", offsetof(sample_input_row, argp_rad), ck::f64},
+    {"f_rad", "rad", offsetof(sample_input_row, f_rad), ck::f64},
+    {"period", "s", offsetof(sample_input_row, period), ck::f64},
+    {"x_m", "m", offsetof(sample_input_row, x_m), ck::f64},
+    {"y_m", "m", offsetof(sample_input_row, y_m), ck::f64},
+    {"z_m", "m", offsetof(sample_input_row, z_m), ck::f64},
+    {"vx_mps", "m/s", offsetof(sample_input_row, vx_mps), ck::f64},
+    {"vy_mps", "m/s", offsetof(sample_input_row, vy_mps), ck::f64},
+    {"vz_mps", "m/s", offsetof(sample_input_row, vz_mps), ck::f64},
+    {"vx_rot", "m/s", offsetof(sample_input_row, vx_rot), ck::f64},
+    {"vy_rot", "m/s", offsetof(sample_input_row, vy_rot), ck::f64},
+    {"vz_rot", "m/s", offsetof(sample_input_row, vz_rot), ck::f64},
+    {"vx_w", "m/s", offsetof(sample_input_row, vx_w), ck::f64},
+    {"vy_w", "m/s", offsetof(sample_input_row, vy_w), ck::f64},
+    {"vz_w", "m/s", offsetof(sample_input_row, vz_w), ck::f64},
+    {"rho_m", "m", offsetof(sample_input_row, rho_m), ck::f64},
+}};
 
 const std::array<column_def, 14> model_columns{{
     {"sample_index", "1", offsetof(model_sample_row, sample_index), ck::u64},
@@ -360,6 +398,61 @@ void write_summary_table(hid_t loc, const std::string& name, std::span<const col
                         "ceil(q n) order statistic within quantile_relative_accuracy");
 }
 
+// An extendible per-sample table: rows are added as chunks are written, unwritten rows read as the fill row
+// (sample_index 2^64 - 1, status -1, every float NaN); per-column units; `index_scale` (if valid) on dimension 0.
+template <class Row>
+h5::dataset create_row_table(hid_t loc, const std::string& name, std::span<const column_def> cols, hsize_t chunk_rows,
+                             int gzip, std::string_view description, hid_t index_scale)
+{
+    const auto types = make_row_types(cols, sizeof(Row));
+    const Row fill = nan_row<Row>(cols);
+    const hsize_t zero = 0;
+    const hsize_t unlimited = H5S_UNLIMITED;
+    h5::dataset_options o;
+    o.chunk = {chunk_rows};
+    o.gzip_level = gzip;
+    o.fill_value = &fill;
+    o.fill_type = types.mem.id();
+    h5::dataset ds = h5::create_dataset(loc, name, types.file.id(), std::span<const hsize_t>(&zero, 1),
+                                        std::span<const hsize_t>(&unlimited, 1), o);
+    write_column_units(ds.id(), cols);
+    h5::write_attribute(ds.id(), "description", description);
+    if (index_scale >= 0) h5::attach_dimension_scale(ds.id(), index_scale, 0);
+    return ds;
+}
+
+// /sweep: the swept parameters (attribute `parameters`, nesting order), each one's values (/sweep/<key>, in the
+// key's units) and the coordinates of every sweep point (/sweep/points [G, S], row g = /samples sweep_point).
+void write_sweep(hid_t root, const result_metadata& meta, int gzip)
+{
+    h5::group g = h5::create_group(root, "sweep");
+    std::vector<std::string> keys;
+    for (const auto& a : meta.sweep) keys.push_back(a.key);
+    h5::write_attribute_strings(g.id(), "parameters", keys);
+    h5::write_attribute(g.id(), "description",
+                        "sweep point g has value /sweep/<key>[points[g, s]] of parameters[s]; the last parameter "
+                        "varies fastest; sample i is at sweep point i div samples");
+    if (meta.sweep.empty()) return;
+    const hsize_t S = meta.sweep.size();
+    const hsize_t G = meta.sweep_points.size() / S;
+    if (G * S != meta.sweep_points.size()) throw std::invalid_argument("result metadata: sweep_points is not G x S");
+    h5::dataset_options o;
+    o.gzip_level = gzip;
+    for (const auto& a : meta.sweep) {
+        const hsize_t n = a.values.size();
+        o.chunk = {std::max<hsize_t>(1, n)};
+        h5::dataset ds = h5::create_dataset(g.id(), a.key, H5T_IEEE_F64LE, std::span<const hsize_t>(&n, 1), {}, o);
+        h5::write_all(ds.id(), H5T_NATIVE_DOUBLE, a.values.data());
+        write_units(ds.id(), a.units);
+    }
+    const std::array<hsize_t, 2> d2{G, S};
+    o.chunk = {std::min<hsize_t>(G, 65536), S};
+    h5::dataset pts = h5::create_dataset(g.id(), "points", H5T_STD_U64LE, d2, {}, o);
+    h5::write_all(pts.id(), H5T_NATIVE_UINT64, meta.sweep_points.data());
+    write_units(pts.id(), "1");
+    h5::write_attribute_strings(pts.id(), "columns", keys);
+}
+
 std::vector<std::uint64_t> read_u64_dataset(hid_t ds)
 {
     std::vector<std::uint64_t> v(h5::element_count(ds));
@@ -369,6 +462,7 @@ std::vector<std::uint64_t> read_u64_dataset(hid_t ds)
 
 } // namespace
 
+std::span<const column_def> sample_input_columns() noexcept { return input_columns; }
 std::span<const column_def> model_sample_columns() noexcept { return model_columns; }
 std::span<const column_def> truth_sample_columns() noexcept { return truth_span(); }
 std::span<const column_def> control_sample_columns() noexcept { return control_columns; }
@@ -434,6 +528,8 @@ chunk_data::chunk_data(const result_layout& l, std::uint64_t chunk_index)
     if (chunk_index >= l.n_chunks())
         throw std::out_of_range("chunk index " + std::to_string(chunk_index) + " >= " + std::to_string(l.n_chunks()));
     n_traj_ = first_ >= l.n_trajectories ? 0 : std::min(size_, l.n_trajectories - first_);
+    input_rows_.assign(size_, nan_row<sample_input_row>(input_columns));
+    for (std::uint64_t i = 0; i < size_; ++i) input_rows_[i].sample_index = first_ + i;
     model_rows_.resize(n_rules_ * n_models_ * size_);
     truth_rows_.resize(n_rules_ * size_);
     for (std::size_t p = 0; p < n_rules_ * n_models_; ++p)
@@ -494,6 +590,8 @@ std::span<const double> chunk_data::revolution_averages(std::size_t r, std::size
                     : std::span<const double>{};
 }
 
+std::span<sample_input_row> chunk_data::input_rows() { return input_rows_; }
+std::span<const sample_input_row> chunk_data::input_rows() const { return input_rows_; }
 std::span<model_sample_row> chunk_data::model_rows(std::size_t r, std::size_t m)
 {
     return {model_rows_.data() + (r * n_models_ + m) * size_, size_};
@@ -617,6 +715,7 @@ result_writer result_writer::create(const std::filesystem::path& path, const res
     h5::write_attribute_u64(root, "n_trajectories", l.n_trajectories);
     h5::write_attribute_i64(root, "quantile_precision_bits", l.precision_bits);
     h5::write_attribute_f64(root, "quantile_relative_accuracy", std::ldexp(1.0, -(l.precision_bits + 1)));
+    h5::write_attribute(root, "deputy_velocity", meta.deputy_velocity);
 
     {
         h5::group g = h5::create_group(root, "study");
@@ -664,6 +763,13 @@ result_writer result_writer::create(const std::filesystem::path& path, const res
         write_units(index_ds.id(), "1");
         h5::make_dimension_scale(index_ds.id(), "sample index");
     }
+    (void)create_row_table<sample_input_row>(
+        root, "samples", input_columns, table_chunk_rows(l), gz,
+        "per sample, shared by every rule: the drawn inputs (chief osculating elements at t = 0, deputy LVLH state "
+        "before any rule, track radius) and the chief period that scales an orbit time grid; columns named as the "
+        "study keys are in the study's units",
+        index_ds.id());
+    write_sweep(root, meta, gz);
     {
         h5::group g = h5::create_group(root, "progress");
         const hsize_t n = l.n_chunks();
@@ -685,34 +791,22 @@ result_writer result_writer::create(const std::filesystem::path& path, const res
         }
         h5::write_attribute_strings(res.id(), "time_metrics", mn);
         h5::write_attribute_strings(res.id(), "time_metric_units", mu);
-        const hsize_t zero = 0;
-        const hsize_t unlimited = H5S_UNLIMITED;
-        h5::dataset_options o;
-        o.chunk = {table_chunk_rows(l)};
-        o.gzip_level = gz;
-        const auto mt = make_row_types(model_columns, sizeof(model_sample_row));
-        const auto tt = make_row_types(truth_span(), sizeof(truth_sample_row));
         for (std::size_t r = 0; r < l.rules.size(); ++r) {
             for (std::size_t m = 0; m <= l.models.size(); ++m) {
                 const bool truth = m == l.models.size();
                 h5::group g = h5::create_group(root, model_group(l, r, truth ? npos : m));
-                // Fill rows: sample_index = UINT64_MAX, status = not computed, every value NaN.
-                truth_sample_row tfill{};
-                model_sample_row mf{};
-                for (const auto& c : model_columns)
-                    if (c.type == ck::f64) std::memcpy(reinterpret_cast<char*>(&mf) + c.offset, &nan_v, sizeof nan_v);
-                for (const auto& c : truth_span())
-                    if (c.type == ck::f64) std::memcpy(reinterpret_cast<char*>(&tfill) + c.offset, &nan_v, sizeof nan_v);
-                o.fill_value = truth ? static_cast<const void*>(&tfill) : static_cast<const void*>(&mf);
-                o.fill_type = truth ? tt.mem.id() : mt.mem.id();
-                h5::dataset ds = h5::create_dataset(g.id(), "samples", truth ? tt.file.id() : mt.file.id(),
-                                                    std::span<const hsize_t>(&zero, 1),
-                                                    std::span<const hsize_t>(&unlimited, 1), o);
-                write_column_units(ds.id(), truth ? truth_span() : std::span<const column_def>(model_columns));
-                h5::write_attribute(ds.id(), "description",
-                                    truth ? "per sample: initialized state, truth status, formation drift"
-                                          : "per sample: model prediction error against truth over the time grid");
-                h5::attach_dimension_scale(ds.id(), index_ds.id(), 0);
+                if (truth) {
+                    h5::dataset ds = create_row_table<truth_sample_row>(
+                        g.id(), "samples", truth_span(), table_chunk_rows(l), gz,
+                        "per sample: status, initialized state (both velocity conventions), formation drift",
+                        index_ds.id());
+                    h5::write_attribute(ds.id(), "velocity",
+                                        std::string("vx0, vy0, vz0: ") + rotating_velocity_description +
+                                            "; vx0_w, vy0_w, vz0_w: inertial difference v_D - v_C on LVLH axes");
+                } else
+                    (void)create_row_table<model_sample_row>(
+                        g.id(), "samples", model_columns, table_chunk_rows(l), gz,
+                        "per sample: model prediction error against truth over the time grid", index_ds.id());
                 h5::write_attribute(g.id(), "rule", l.rules[r]);
                 h5::write_attribute(g.id(), "model", truth ? std::string(reserved_truth) : l.models[m]);
             }
@@ -755,9 +849,11 @@ result_writer result_writer::create(const std::filesystem::path& path, const res
                         write_units(ds.id(), units);
                         h5::attach_dimension_scale(ds.id(), ki.id(), 0);
                         h5::attach_dimension_scale(ds.id(), time_ds.id(), 1);
-                        h5::label_dimension(ds.id(), 2, "LVLH x, y, z");
+                        // The axis names go in an attribute, not an H5DS dimension label: PyTables 3.7 crashes
+                        // (segfault) on dimension labels.
+                        h5::write_attribute_strings(ds.id(), "components", lvlh_components);
                     }
-                    h5::write_attribute(sg.id(), "velocity", "rotating-frame rate (d/dt of LVLH coordinates)");
+                    h5::write_attribute(sg.id(), "velocity", rotating_velocity_description);
                 }
             }
         }
@@ -784,34 +880,16 @@ result_writer result_writer::create(const std::filesystem::path& path, const res
             h5::write_attribute(rev_ds.id(), "description", "centre of revolution window w = [w T, (w + 1) T)");
             h5::make_dimension_scale(rev_ds.id(), "revolution");
         }
-        const hsize_t zero = 0;
-        const hsize_t unlimited = H5S_UNLIMITED;
-        const auto ct = make_row_types(control_columns, sizeof(control_sample_row));
-        const auto mt2 = make_row_types(maneuver_columns, sizeof(control_maneuver_row));
-        const control_sample_row cfill = nan_row<control_sample_row>(control_columns);
-        const control_maneuver_row mfill = nan_row<control_maneuver_row>(maneuver_columns);
         for (const auto& rule : l.rules) {
             h5::group g = h5::create_group(cg.id(), rule);
             h5::write_attribute(g.id(), "rule", rule);
-            h5::dataset_options o;
-            o.gzip_level = gz;
-            o.chunk = {table_chunk_rows(l)};
-            o.fill_value = &cfill;
-            o.fill_type = ct.mem.id();
-            h5::dataset ds = h5::create_dataset(g.id(), "samples", ct.file.id(), std::span<const hsize_t>(&zero, 1),
-                                                std::span<const hsize_t>(&unlimited, 1), o);
-            write_column_units(ds.id(), control_columns);
-            h5::write_attribute(ds.id(), "description", "per sample: outcome of the control loop");
-            h5::attach_dimension_scale(ds.id(), index_ds.id(), 0);
-            o.chunk = {table_chunk_rows(l) * l.control_slots};
-            o.fill_value = &mfill;
-            o.fill_type = mt2.mem.id();
-            h5::dataset md = h5::create_dataset(g.id(), "maneuvers", mt2.file.id(), std::span<const hsize_t>(&zero, 1),
-                                                std::span<const hsize_t>(&unlimited, 1), o);
-            write_column_units(md.id(), maneuver_columns);
-            h5::write_attribute(md.id(), "description",
-                                "row sample * maneuver_slots + j: maneuver slot j of the sample; status 0 applied, "
-                                "1 singular (not applied), 2 recorded only (apply = false), 3 no maneuver");
+            (void)create_row_table<control_sample_row>(g.id(), "samples", control_columns, table_chunk_rows(l), gz,
+                                                       "per sample: outcome of the control loop", index_ds.id());
+            (void)create_row_table<control_maneuver_row>(
+                g.id(), "maneuvers", maneuver_columns, table_chunk_rows(l) * l.control_slots, gz,
+                "row sample * maneuver_slots + j: maneuver slot j of the sample; status 0 applied, 1 singular (not "
+                "applied), 2 recorded only (apply = false), 3 no maneuver",
+                H5I_INVALID_HID);
             if (l.n_trajectories > 0) {
                 const hsize_t K = l.n_trajectories;
                 const hsize_t R = l.control_revolutions;
@@ -828,7 +906,8 @@ result_writer result_writer::create(const std::filesystem::path& path, const res
                                     "chief, osculating), per trajectory sample and revolution window");
                 h5::attach_dimension_scale(ra.id(), h5::open_dataset(root, "/trajectories/sample_index").id(), 0);
                 h5::attach_dimension_scale(ra.id(), rev_ds.id(), 1);
-                h5::label_dimension(ra.id(), 2, "d_raan, d_arglat, d_mean_anomaly");
+                h5::write_attribute_strings(ra.id(), "components",
+                                            std::vector<std::string>{"d_raan", "d_arglat", "d_mean_anomaly"});
             }
         }
     }
@@ -924,6 +1003,13 @@ void result_writer::write_rows(const chunk_data& chunk)
     const hsize_t cnt = chunk.size();
     const auto mt = make_row_types(model_columns, sizeof(model_sample_row));
     const auto tt = make_row_types(truth_span(), sizeof(truth_sample_row));
+    {
+        const auto it = make_row_types(input_columns, sizeof(sample_input_row));
+        h5::dataset ds = h5::open_dataset(root, "/samples");
+        h5::ensure_extent0(ds.id(), off + cnt);
+        h5::write_block(ds.id(), it.mem.id(), std::span<const hsize_t>(&off, 1), std::span<const hsize_t>(&cnt, 1),
+                        chunk.input_rows().data());
+    }
     for (std::size_t r = 0; r < l.rules.size(); ++r) {
         for (std::size_t m = 0; m <= l.models.size(); ++m) {
             const bool truth = m == l.models.size();
@@ -990,6 +1076,10 @@ void result_writer::append(const chunk_data& chunk)
     if (c >= done_.size() || chunk.first_sample() != layout_.chunk_first(c) || chunk.size() != layout_.chunk_length(c))
         throw std::invalid_argument("result_writer::append: chunk " + std::to_string(c) + " does not fit the layout");
     if (done_[c]) throw std::logic_error("result_writer::append: chunk " + std::to_string(c) + " is already complete");
+    for (std::size_t i = 0; i < chunk.size(); ++i)
+        if (chunk.input_rows()[i].sample_index != chunk.first_sample() + i)
+            throw std::invalid_argument("result_writer::append: input row " + std::to_string(i) + " of chunk " +
+                                        std::to_string(c) + " has a wrong sample_index");
     for (std::size_t r = 0; r < layout_.rules.size(); ++r) {
         for (std::size_t i = 0; i < chunk.size(); ++i) {
             if (chunk.truth_rows(r)[i].sample_index != chunk.first_sample() + i)
@@ -1168,6 +1258,10 @@ void result_writer::finalize()
         const hsize_t zero = 0;
         h5::set_extent(other.id(), std::span<const hsize_t>(&zero, 1));
     }
+    {
+        h5::dataset inputs = h5::open_dataset(root, "/samples");
+        h5::ensure_extent0(inputs.id(), l.n_samples);
+    }
     h5::dataset time_ds = h5::open_dataset(root, "/time/t");
     const hsize_t T = l.time.size();
     for (std::size_t r = 0; r < l.rules.size(); ++r) {
@@ -1299,6 +1393,58 @@ std::string read_study_text(const std::filesystem::path& path)
     return h5::read_string_dataset(f.id(), "/study/text");
 }
 
+namespace {
+
+// Rows per status code of a per-sample table's status column (read alone, chunk by chunk).
+std::vector<std::pair<std::int32_t, std::uint64_t>> count_statuses(hid_t ds)
+{
+    h5::compound_builder b(sizeof(std::int32_t));
+    b.add("status", 0, H5T_NATIVE_INT32, H5T_STD_I32LE);
+    const h5::datatype mem = b.memory_type();
+    const hsize_t n = h5::dims(ds).at(0);
+    std::map<std::int32_t, std::uint64_t> counts;
+    std::vector<std::int32_t> status;
+    for (hsize_t first = 0; first < n; first += 1U << 16) {
+        const hsize_t cnt = std::min<hsize_t>(1U << 16, n - first);
+        status.resize(cnt);
+        h5::read_block(ds, mem.id(), std::span<const hsize_t>(&first, 1), std::span<const hsize_t>(&cnt, 1),
+                       status.data());
+        for (std::int32_t v : status) ++counts[v];
+    }
+    return {counts.begin(), counts.end()};
+}
+
+// The median and p90 of pos_err_max from a model's summary table.
+result_info::model_headline read_model_headline(hid_t summary, const std::string& model)
+{
+    const auto types = summary_types();
+    std::vector<summary_row> rows(h5::element_count(summary));
+    if (!rows.empty()) h5::read_all(summary, types.mem.id(), rows.data());
+    result_info::model_headline h{model, nan_v, nan_v};
+    for (const auto& r : rows)
+        if (std::string_view(r.column) == "pos_err_max") {
+            h.pos_err_max_p50 = r.p50;
+            h.pos_err_max_p90 = r.p90;
+        }
+    return h;
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep)
+{
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+    return s;
+}
+
+std::string fmt_g3(double v)
+{
+    std::ostringstream s;
+    s << std::setprecision(3) << v;
+    return s.str();
+}
+
+} // namespace
+
 result_info read_result_info(const std::filesystem::path& path)
 {
     const result_layout l = read_result_layout(path);
@@ -1310,6 +1456,7 @@ result_info read_result_info(const std::filesystem::path& path)
     i.engine_version = h5::read_attribute_string(root, "engine_version");
     i.engine_commit = h5::read_attribute_string(root, "engine_commit");
     i.creation_time = h5::read_attribute_string(root, "creation_time");
+    if (h5::has_attribute(root, "completion_time")) i.completion_time = h5::read_attribute_string(root, "completion_time");
     i.study_name = h5::read_attribute_string(root, "study_name");
     i.status = h5::read_attribute_string(root, "status");
     i.seed = h5::read_attribute_u64(root, "seed");
@@ -1318,32 +1465,73 @@ result_info read_result_info(const std::filesystem::path& path)
     i.chunks_total = l.n_chunks();
     i.chunks_done = h5::read_attribute_u64(root, "chunks_done");
     i.chunk_size = l.chunk_size;
+    i.n_trajectories = l.n_trajectories;
     i.rules = l.rules;
     i.models = l.models;
-    i.time_points = l.time.size();
+    i.time = l.time;
     i.time_units = l.time_units;
+    for (std::size_t r = 0; r < l.rules.size(); ++r) {
+        result_info::rule_headline h;
+        h.rule = l.rules[r];
+        h5::dataset truth = h5::open_dataset(root, model_group(l, r, result_writer::npos) + "/samples");
+        h.status_counts = count_statuses(truth.id());
+        for (std::size_t m = 0; m < l.models.size(); ++m) {
+            const std::string summary = model_group(l, r, m) + "/summary";
+            if (!h5::exists(root, summary)) continue;
+            h5::dataset ds = h5::open_dataset(root, summary);
+            h.models.push_back(read_model_headline(ds.id(), l.models[m]));
+        }
+        i.headlines.push_back(std::move(h));
+    }
     i.objects = h5::describe_objects(root);
     return i;
 }
 
-void print_result_info(const result_info& i, std::ostream& out)
+void print_result_summary(const result_info& i, std::ostream& out)
 {
-    auto join = [](const std::vector<std::string>& v) {
-        std::string s;
-        for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-        return s;
-    };
     out << "file:      " << i.path.string() << "\n";
     out << "study:     " << i.study_name << " (seed " << i.seed << ")\n";
     out << "engine:    relmc " << i.engine_version << " (" << i.engine_commit << "), schema " << i.schema_version
-        << ", created " << i.creation_time << "\n";
-    out << "status:    " << i.status << "\n";
-    out << "samples:   " << i.samples_done << " / " << i.samples_total << " written (chunks " << i.chunks_done << " / "
-        << i.chunks_total << ", chunk size " << i.chunk_size << ")\n";
-    out << "rules:     " << join(i.rules) << "\n";
-    out << "models:    " << join(i.models) << "\n";
-    out << "time grid: " << i.time_points << " points [" << i.time_units << "]\n";
-    out << "datasets:\n";
+        << ", created " << i.creation_time;
+    if (!i.completion_time.empty()) out << ", completed " << i.completion_time;
+    out << "\n";
+    out << "status:    " << i.status << ", " << i.samples_done << " / " << i.samples_total << " samples written (chunks "
+        << i.chunks_done << " / " << i.chunks_total << " of " << i.chunk_size << ")\n";
+    out << "rules:     " << i.rules.size() << ": " << join(i.rules, ", ") << "\n";
+    out << "models:    " << i.models.size() << ": " << join(i.models, ", ") << "\n";
+    out << "time grid: " << i.time.size() << " points";
+    if (!i.time.empty()) out << ", " << i.time.front() << " .. " << i.time.back() << " [" << i.time_units << "]";
+    out << "; trajectories stored for " << i.n_trajectories << " samples\n";
+    out << "\nSamples by status, and the maximum position error over the grid [m] of the best and worst model\n"
+           "(median / p90 over the valid samples; status 0 = ok, others are excluded from every statistic)\n";
+    std::size_t width = 4;
+    for (const auto& h : i.headlines) width = std::max(width, h.rule.size());
+    const auto w = static_cast<int>(width);
+    out << "  " << std::left << std::setw(w) << "rule" << "  " << std::setw(34) << "samples by status" << "  "
+        << std::setw(30) << "best model" << "  " << "worst model\n";
+    for (const auto& h : i.headlines) {
+        std::string counts;
+        for (const auto& [code, n] : h.status_counts)
+            counts += (counts.empty() ? "" : ", ") + std::string(sample_status_name(code)) + " " + std::to_string(n);
+        std::string best = "(not finalized)";
+        std::string worst;
+        const auto by_median = [](const result_info::model_headline& a, const result_info::model_headline& b) {
+            return a.pos_err_max_p50 < b.pos_err_max_p50;
+        };
+        if (!h.models.empty()) {
+            const auto lo = std::min_element(h.models.begin(), h.models.end(), by_median);
+            const auto hi = std::max_element(h.models.begin(), h.models.end(), by_median);
+            best = lo->model + " " + fmt_g3(lo->pos_err_max_p50) + " / " + fmt_g3(lo->pos_err_max_p90);
+            worst = hi->model + " " + fmt_g3(hi->pos_err_max_p50) + " / " + fmt_g3(hi->pos_err_max_p90);
+        }
+        out << "  " << std::setw(w) << h.rule << "  " << std::setw(34) << counts << "  " << std::setw(30) << best
+            << "  " << worst << "\n";
+    }
+    out << std::right << "\n" << i.objects.size() << " objects; `relmc info --datasets` lists every dataset\n";
+}
+
+void print_result_datasets(const result_info& i, std::ostream& out)
+{
     std::size_t width = 0;
     for (const auto& o : i.objects)
         if (!o.is_group) width = std::max(width, o.path.size());
@@ -1360,10 +1548,10 @@ void print_result_info(const result_info& i, std::ostream& out)
             const auto n = static_cast<std::size_t>(std::count(type.begin(), type.end(), ',')) + 1;
             type = "table(" + std::to_string(n) + " columns)";
         }
-        out << "  " << std::left << std::setw(static_cast<int>(width)) << o.path << "  " << std::setw(14) << shape
-            << "  " << std::setw(18) << type;
+        out << std::left << std::setw(static_cast<int>(width)) << o.path << "  " << std::setw(14) << shape << "  "
+            << std::setw(18) << type;
         if (!o.units.empty()) out << "  [" << o.units << "]";
-        out << "\n";
+        out << std::right << "\n";
     }
 }
 

@@ -25,6 +25,39 @@ result_writer open_writer(const study& st, const std::filesystem::path& path, st
     return result_writer::resume(path, layout);
 }
 
+// The file's units of a parameter's study key: degrees for _deg keys, else the SI unit ("-" written as "1").
+std::string key_units(const param_info& p)
+{
+    if (p.key.ends_with("_deg")) return "deg";
+    return p.unit == "-" ? std::string("1") : std::string(p.unit);
+}
+
+void fill_input_row(sample_input_row& row, const sample_values& s, const constants& c)
+{
+    auto in_key_units = [&](param_id id) { return s[id] / info(id).to_si; };
+    row.sweep_point = s.sweep_point;
+    row.draw = s.draw;
+    row.a_m = s[param_id::a];
+    row.hp_m = s[param_id::hp];
+    row.e = s[param_id::e];
+    row.i_deg = in_key_units(param_id::i);
+    row.raan_deg = in_key_units(param_id::raan);
+    row.argp_deg = in_key_units(param_id::argp);
+    row.f_deg = in_key_units(param_id::f);
+    row.i_rad = s.chief.i;
+    row.raan_rad = s.chief.raan;
+    row.argp_rad = s.chief.argp;
+    row.f_rad = s.chief.f;
+    row.period = chief_period(s, c);
+    row.x_m = s.deputy_H[0], row.y_m = s.deputy_H[1], row.z_m = s.deputy_H[2];
+    row.vx_mps = s.deputy_H[3], row.vy_mps = s.deputy_H[4], row.vz_mps = s.deputy_H[5];
+    const state6 rot = deputy_state_rotating(s, c);
+    const state6 w = deputy_state_inertial(s, c);
+    row.vx_rot = rot[3], row.vy_rot = rot[4], row.vz_rot = rot[5];
+    row.vx_w = w[3], row.vy_w = w[4], row.vz_w = w[5];
+    row.rho_m = s.rule.rho_m;
+}
+
 void fill_model_row(model_sample_row& row, const rule_sample_row& truth, const model_error_row& e)
 {
     row.status = static_cast<std::int32_t>(truth.status);
@@ -128,7 +161,23 @@ result_layout study_result_layout(const study& st, std::uint64_t chunk_samples)
 
 result_metadata study_result_metadata(const study& st)
 {
-    return {st.name, st.text, st.seed, st.constants_preset, st.consts};
+    result_metadata m;
+    m.study_name = st.name;
+    m.study_text = st.text;
+    m.seed = st.seed;
+    m.constants_preset = st.constants_preset;
+    m.constants = st.consts;
+    m.deputy_velocity = st.deputy_velocity == velocity_frame::inertial ? "inertial" : "rotating";
+    for (param_id id : st.swept) {
+        const param_info& p = info(id);
+        sweep_axis a{std::string(p.key), key_units(p), {}};
+        for (double v : st.param(id).values) a.values.push_back(v / p.to_si);
+        m.sweep.push_back(std::move(a));
+    }
+    if (!st.swept.empty())
+        for (std::uint64_t g = 0; g < st.sweep_points; ++g)
+            for (std::size_t c : sweep_coordinates(st, g)) m.sweep_points.push_back(c);
+    return m;
 }
 
 result_sink::result_sink(const study& st, const std::filesystem::path& path, std::uint64_t chunk_samples, bool force,
@@ -172,6 +221,7 @@ void result_sink::previous_control_statistics(std::vector<scalar_accumulator>& d
 chunk_data result_sink::convert(std::uint64_t chunk_index, const chunk_result& res) const
 {
     chunk_data cd = writer_.make_chunk(chunk_index);
+    for (std::size_t i = 0; i < res.count; ++i) fill_input_row(cd.input_rows()[i], res.samples[i], st_.consts);
     for (std::size_t r = 0; r < st_.rules.size(); ++r) {
         auto truth = cd.truth_rows(r);
         for (std::size_t i = 0; i < res.count; ++i) fill_truth_row(truth[i], res.rule_rows[r][i]);

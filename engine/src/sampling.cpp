@@ -251,10 +251,29 @@ state6 deputy_state_rotating(const sample_values& s, const constants& c)
     return convert_velocity(s.deputy_H, velocity_frame::inertial, velocity_frame::rotating, frame.omega_HN_H);
 }
 
+state6 deputy_state_inertial(const sample_values& s, const constants& c)
+{
+    if (s.velocity == velocity_frame::inertial) return s.deputy_H;
+    // deputy_state_rotating is linear in the velocity: given a zero inertial-difference velocity it returns
+    // -omega x rho, the term that tells the conventions apart, with exactly the frame rate it uses.
+    sample_values position_only = s;
+    position_only.velocity = velocity_frame::inertial;
+    position_only.deputy_H.tail<3>().setZero();
+    const vec3 minus_omega_cross_rho = deputy_state_rotating(position_only, c).tail<3>();
+    state6 out = s.deputy_H;
+    out.tail<3>() -= minus_omega_cross_rho;
+    return out;
+}
+
+double chief_period(const sample_values& s, const constants& c) noexcept
+{
+    return two_pi / mean_motion(s.chief.a, c.mu);
+}
+
 std::vector<double> output_times(const study& st, const sample_values& s)
 {
     if (st.time.explicit_times) return st.time.t_s;
-    const double period = two_pi / mean_motion(s.chief.a, st.consts.mu);
+    const double period = chief_period(s, st.consts);
     const std::uint64_t n = st.time.orbits * st.time.points_per_orbit;
     std::vector<double> t(n + 1);
     for (std::uint64_t k = 0; k <= n; ++k)

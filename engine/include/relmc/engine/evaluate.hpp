@@ -20,6 +20,8 @@
 #pragma once
 
 #include "relmc/engine/hou_control.hpp"
+#include "relmc/engine/sample_status.hpp"
+#include "relmc/engine/sampling.hpp"
 #include "relmc/engine/statistics.hpp"
 #include "relmc/engine/study.hpp"
 #include "relmc/engine/truth.hpp"
@@ -46,10 +48,23 @@ struct model_error_row {
     error_summary velocity_normalized; //!< [1/s] the same divided by |rho_0|
 };
 
+// The sample status (sample_status.hpp) of a truth outcome: the same code.
+[[nodiscard]] constexpr sample_status to_sample_status(truth_status s) noexcept
+{
+    return static_cast<sample_status>(static_cast<std::int32_t>(s));
+}
+static_assert(to_sample_status(truth_status::impact) == sample_status::impact &&
+              to_sample_status(truth_status::solver_failure) == sample_status::solver_failure &&
+              to_sample_status(truth_status::invalid_input) == sample_status::invalid_input);
+
+// True when the inertial state rv_N [m, m/s] is on a bound two-body orbit: finite, specific energy
+// |v|^2 / 2 - mu / |r| < 0.
+[[nodiscard]] bool bound_orbit(const state6& rv_N, double mu) noexcept;
+
 // Per-sample truth outcome for one rule.
 struct rule_sample_row {
     std::uint64_t sample = 0;          //!< [-] global sample index
-    truth_status status = truth_status::ok;
+    sample_status status = sample_status::ok;
     double t_stop = 0;                 //!< [s] see truth_batch_result::t_stop
     state6 rel0_H = state6::Zero();    //!< [m, m/s] initialized deputy state, rotating-frame rate
     state6 rel0_w_H = state6::Zero();  //!< [m, m/s] the same with the inertial-difference velocity
@@ -88,6 +103,7 @@ struct chunk_result {
     std::vector<drift_statistics> drift_stats;                         //!< [r]
     std::vector<std::vector<sample_trajectory>> trajectories;          //!< [r][kept sample]
     std::vector<std::vector<control_record>> control;                  //!< [r][sample in chunk]; empty without [control]
+    std::vector<sample_values> samples;                                //!< [sample in chunk] the drawn inputs
     truth_stats work;                                                  //!< integrator work of the chunk
 };
 

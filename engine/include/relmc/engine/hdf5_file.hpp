@@ -4,8 +4,8 @@
 // - Every HDF5 call is checked; failures throw relmc::h5::error naming the HDF5 call, the object and the message
 //   of the innermost entry of the HDF5 error stack. HDF5's automatic error printing to stderr is switched off
 //   (per thread) by every entry point of this layer.
-// - Helpers produce only what h5py, pandas and MATLAB read: fixed-length UTF-8 strings (attributes and compound
-//   members), little-endian IEEE / two's-complement numbers, packed compound types without variable-length
+// - Helpers produce only what h5py, pandas and MATLAB read: variable-length UTF-8 string attributes, fixed-length
+//   strings in datasets and compound members (Octave's load stops at variable-length or UTF-8 string datasets), little-endian IEEE / two's-complement numbers, packed compound types without variable-length
 //   members, chunked datasets with shuffle + gzip, dimension scales (H5DS). Files use the default (earliest)
 //   format, readable by HDF5 1.8 and later.
 // - Files are opened with a metadata cache that never evicts dirty entries: between two flushes the file on disk
@@ -134,7 +134,8 @@ private:
 
 // --- attributes ----------------------------------------------------------------------------------------------
 // Create or overwrite an attribute of object `obj` (overwritten in place when type and shape agree).
-void write_attribute(hid_t obj, const std::string& name, std::string_view value); // fixed-length string
+// String attributes are variable-length UTF-8 (h5py: str, so attrs["units"] == "m" holds; MATLAB: char / cellstr).
+void write_attribute(hid_t obj, const std::string& name, std::string_view value); // scalar string
 void write_attribute_f64(hid_t obj, const std::string& name, double value);
 void write_attribute_i64(hid_t obj, const std::string& name, std::int64_t value);
 void write_attribute_u64(hid_t obj, const std::string& name, std::uint64_t value);
@@ -164,7 +165,7 @@ struct dataset_options {
                                      const dataset_options& options);
 // Scalar dataset (contiguous).
 [[nodiscard]] dataset create_scalar_dataset(hid_t loc, const std::string& name, hid_t file_type);
-// Scalar fixed-length UTF-8 string dataset holding `text`.
+// Scalar fixed-length string dataset holding `text` (character set ASCII when every byte is, else UTF-8).
 void write_string_dataset(hid_t loc, const std::string& name, std::string_view text);
 [[nodiscard]] std::string read_string_dataset(hid_t loc, const std::string& name);
 
@@ -189,7 +190,6 @@ void read_all(hid_t ds, hid_t mem_type, void* data);
 // --- dimension scales ----------------------------------------------------------------------------------------
 void make_dimension_scale(hid_t ds, const std::string& name);
 void attach_dimension_scale(hid_t ds, hid_t scale, unsigned dim);
-void label_dimension(hid_t ds, unsigned dim, const std::string& label);
 
 // --- introspection -------------------------------------------------------------------------------------------
 struct object_description {

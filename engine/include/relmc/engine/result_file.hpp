@@ -1,14 +1,16 @@
 // The relmc result file (HDF5): writer with chunked, crash-tolerant appends and resume; reader for `relmc info`.
 //
-// Layout (schema version 1; docs/hdf5-schema.md is the full reference):
+// Layout (schema version 2; docs/hdf5-schema.md is the full reference):
 //   /                       attributes: schema_version, engine_version, engine_commit, creation_time (UTC ISO 8601),
 //                           study_name, seed, status ("running" | "complete"), samples_total, samples_done,
 //                           chunk_size, chunks_total, chunks_done, rules, models, n_trajectories,
-//                           quantile_precision_bits, quantile_relative_accuracy
-//   /study/text             the full study TOML, one fixed-length UTF-8 string
+//                           quantile_precision_bits, quantile_relative_accuracy, deputy_velocity
+//   /study/text             the full study TOML, one fixed-length string (bytes of the UTF-8 text)
 //   /constants/{mu,r_e,j2}  scalars with units; attribute preset
 //   /time/t                 [T] time grid, dimension scale; units "s" (or "orbit" for grids in chief orbits)
 //   /sample_index           [N] uint64 0..N-1, dimension scale of every per-sample table
+//   /samples                [N] compound sample_input_row: each sample's drawn inputs (chief, deputy, rho, period)
+//   /sweep/points, /sweep/<key>  [G, S] uint64 coordinates of each sweep point, [n] values of each swept key
 //   /progress/chunk_written [chunks] uint8, 1 once a chunk's rows are on disk
 //   /results/<rule>/truth/samples              [N] compound truth_sample_row (initial state, status, drift)
 //   /results/<rule>/truth/summary              compound summary_row per numeric column (finalize)
@@ -34,7 +36,7 @@
 // file of an interrupted and resumed run therefore holds the same data values as an uninterrupted one.
 //
 // Units: SI; the `units` attribute of every numeric dataset says which ("1" = dimensionless); compound tables
-// carry a `units` string array aligned with their columns. Velocities in the tables are rotating-frame rates
+// carry a `units` string array aligned with their columns. String attributes are variable-length UTF-8. Velocities in the tables are rotating-frame rates
 // unless the column name ends in _w (inertial difference on LVLH axes).
 //
 // Not thread-safe: one thread calls the writer (the run loop serializes chunk completion).
@@ -55,11 +57,44 @@
 
 namespace relmc {
 
-inline constexpr std::int64_t result_schema_version = 1;
+inline constexpr std::int64_t result_schema_version = 2;
 
-// Reserved status codes of the sample tables; the runner's own codes (truth_status) are >= 0 with 0 = ok.
+// Reserved status codes of the sample tables; the runner's own codes (sample_status.hpp) are >= 0 with 0 = ok.
 inline constexpr std::int32_t sample_status_ok = 0;
 inline constexpr std::int32_t sample_status_not_computed = -1; //!< fill value: the row's chunk is not written
+
+// Per sample, shared by every rule (/samples): the inputs the sampler drew, so that a sample can be re-run, binned or
+// plotted from the file alone. Columns named as the study keys hold the study's units (degrees for _deg keys).
+struct sample_input_row {
+    std::uint64_t sample_index = std::numeric_limits<std::uint64_t>::max(); //!< [-] global sample index i
+    std::uint64_t sweep_point = 0; //!< [-] g = i div samples: row of /sweep/points
+    std::uint64_t draw = 0;        //!< [-] k = i mod samples
+    double a_m = 0;                //!< [m] chief osculating semi-major axis at t = 0
+    double hp_m = 0;               //!< [m] chief perigee altitude a (1 - e) - R_E
+    double e = 0;                  //!< [1] chief eccentricity
+    double i_deg = 0;              //!< [deg] chief inclination
+    double raan_deg = 0;           //!< [deg] chief right ascension of the ascending node
+    double argp_deg = 0;           //!< [deg] chief argument of perigee
+    double f_deg = 0;              //!< [deg] chief true anomaly at t = 0
+    double i_rad = 0;              //!< [rad] the same four angles in radians
+    double raan_rad = 0;           //!< [rad]
+    double argp_rad = 0;           //!< [rad]
+    double f_rad = 0;              //!< [rad]
+    double period = 0;             //!< [s] chief two-body period 2 pi sqrt(a^3 / mu): scale of an orbit time grid
+    double x_m = 0;                //!< [m] deputy LVLH position as drawn (before any rule)
+    double y_m = 0;                //!< [m]
+    double z_m = 0;                //!< [m]
+    double vx_mps = 0;             //!< [m/s] deputy LVLH velocity as drawn, in the study's convention
+    double vy_mps = 0;             //!< [m/s] (root attribute deputy_velocity)
+    double vz_mps = 0;             //!< [m/s]
+    double vx_rot = 0;             //!< [m/s] the drawn velocity as a rotating-frame rate
+    double vy_rot = 0;             //!< [m/s]
+    double vz_rot = 0;             //!< [m/s]
+    double vx_w = 0;               //!< [m/s] the drawn velocity as an inertial difference on LVLH axes
+    double vy_w = 0;               //!< [m/s]
+    double vz_w = 0;               //!< [m/s]
+    double rho_m = 0;              //!< [m] track radius of the circle rules (0 when the study does not give it)
+};
 
 // Per sample, per (rule, model): prediction error against truth over the time grid.
 struct model_sample_row {
@@ -149,6 +184,7 @@ struct column_def {
     std::size_t offset;
     enum class kind { u64, i32, f64 } type;
 };
+[[nodiscard]] std::span<const column_def> sample_input_columns() noexcept;
 [[nodiscard]] std::span<const column_def> model_sample_columns() noexcept;
 [[nodiscard]] std::span<const column_def> truth_sample_columns() noexcept;
 [[nodiscard]] std::span<const column_def> control_sample_columns() noexcept;
@@ -183,6 +219,13 @@ struct result_layout {
     bool operator==(const result_layout&) const = default;
 };
 
+// One swept parameter of the study (/sweep/<key>).
+struct sweep_axis {
+    std::string key;            //!< study key, e.g. "e", "i_deg"
+    std::string units;          //!< units of `values` (the study key's: "deg" for _deg keys)
+    std::vector<double> values; //!< [units] the swept values, in order
+};
+
 // Study-level description stamped into the file.
 struct result_metadata {
     std::string study_name;
@@ -190,6 +233,10 @@ struct result_metadata {
     std::uint64_t seed = 0;            //!< [-] study seed
     std::string constants_preset;      //!< e.g. "egm2008"
     relmc::constants constants{};      //!< [SI] mu, r_e, j2 actually used
+    std::string deputy_velocity = "rotating"; //!< convention of the drawn vx_mps, vy_mps, vz_mps
+    std::vector<sweep_axis> sweep;     //!< swept parameters, nesting order (the last varies fastest)
+    //! [-] G x S: index into sweep[s].values of sweep point g at [g * S + s] (G = product of the value counts)
+    std::vector<std::uint64_t> sweep_points;
 };
 
 // Everything one chunk produces, shaped by the layout; filled by the caller, handed to result_writer::append.
@@ -202,6 +249,8 @@ public:
     [[nodiscard]] std::uint64_t size() const noexcept { return size_; }
 
     // size() rows each; sample_index is preset to first_sample() + i, status to not_computed.
+    [[nodiscard]] std::span<sample_input_row> input_rows();
+    [[nodiscard]] std::span<const sample_input_row> input_rows() const;
     [[nodiscard]] std::span<model_sample_row> model_rows(std::size_t rule, std::size_t model);
     [[nodiscard]] std::span<const model_sample_row> model_rows(std::size_t rule, std::size_t model) const;
     [[nodiscard]] std::span<truth_sample_row> truth_rows(std::size_t rule);
@@ -234,6 +283,7 @@ public:
 private:
     std::size_t n_rules_, n_models_, n_metrics_, n_times_;
     std::uint64_t index_, first_, size_, n_traj_;
+    std::vector<sample_input_row> input_rows_;   // [i]
     std::vector<model_sample_row> model_rows_;   // [(r * M + m) * size + i]
     std::vector<truth_sample_row> truth_rows_;   // [r * size + i]
     std::vector<time_series_accumulator> stats_; // [(r * M + m) * n_metrics + k]
@@ -324,21 +374,38 @@ private:
 
 // What `relmc info` prints.
 struct result_info {
+    // Headline of one (rule, model) pair, from its summary table (finalized files only).
+    struct model_headline {
+        std::string model;
+        double pos_err_max_p50 = 0; //!< [m] median over the valid samples of the per-sample maximum position error
+        double pos_err_max_p90 = 0; //!< [m]
+    };
+    // Per rule: samples by status (from the truth table's status column) and the models' headlines.
+    struct rule_headline {
+        std::string rule;
+        std::vector<std::pair<std::int32_t, std::uint64_t>> status_counts; //!< (status code, rows), ascending
+        std::vector<model_headline> models;                                  //!< empty until finalized
+    };
     std::filesystem::path path;
     std::int64_t schema_version = 0;
-    std::string engine_version, engine_commit, creation_time, study_name, status;
+    std::string engine_version, engine_commit, creation_time, completion_time, study_name, status;
     std::uint64_t seed = 0;
     std::uint64_t samples_total = 0, samples_done = 0, chunks_total = 0, chunks_done = 0, chunk_size = 0;
+    std::uint64_t n_trajectories = 0;
     std::vector<std::string> rules, models;
-    std::uint64_t time_points = 0;
+    std::vector<double> time;
     std::string time_units;
+    std::vector<rule_headline> headlines; //!< [rule]
     std::vector<h5::object_description> objects;
 };
 
 // Read the description of a result file (throws result_file_error if it is not one).
 [[nodiscard]] result_info read_result_info(const std::filesystem::path& path);
-// Human-readable listing: study, progress, rules, models, then every dataset with shape, type and units.
-void print_result_info(const result_info& info, std::ostream& out);
+// One screen: study, provenance, progress, rules, models, time grid, and per rule the samples by status and the
+// median / p90 of the maximum position error of its best and worst model.
+void print_result_summary(const result_info& info, std::ostream& out);
+// Every dataset with shape, type and units.
+void print_result_datasets(const result_info& info, std::ostream& out);
 // The layout stored in a file (what resume() compares against).
 [[nodiscard]] result_layout read_result_layout(const std::filesystem::path& path);
 // The study TOML stored in /study/text.

@@ -60,6 +60,11 @@ void draw_samples(const study& st, std::uint64_t first, std::span<sample_values>
 // The deputy's LVLH state with rotating-frame-rate velocity (what the rule and model kernels take), converting
 // from the inertial-difference convention when the study gave that, with the two-body frame of the chief.
 [[nodiscard]] state6 deputy_state_rotating(const sample_values& s, const constants& c);
+// The same drawn state with the inertial-difference velocity (v_D - v_C on LVLH axes): the inverse of
+// deputy_state_rotating, with the frame rate it uses (recorded in the result file's /samples table).
+[[nodiscard]] state6 deputy_state_inertial(const sample_values& s, const constants& c);
+// The chief's two-body period 2 pi sqrt(a^3 / mu) [s]: the scale of an orbit time grid (output_times).
+[[nodiscard]] double chief_period(const sample_values& s, const constants& c) noexcept;
 
 // Output times of a sample: the study's explicit t_s, or k T / points_per_orbit for k = 0 .. orbits *
 // points_per_orbit with T = 2 pi sqrt(a^3 / mu) the two-body period of the sample's chief. [s]
