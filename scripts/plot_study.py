@@ -128,8 +128,8 @@ class Result:
             if missing:
                 raise NotAResultFile(f"{path}: HDF5 but not a relmc result file (missing {', '.join(missing)})")
             version = int(f.attrs["schema_version"])
-            if version != 1:
-                raise NotAResultFile(f"{path}: relmc result schema version {version}; this script reads version 1")
+            if version not in (1, 2):
+                raise NotAResultFile(f"{path}: relmc result schema version {version}; this script reads 1 and 2")
             self.path = path
             self.name = text(f.attrs["study_name"])
             self.status = text(f.attrs.get("status", b"?"))

@@ -25,3 +25,11 @@ endforeach()
 add_test(NAME py_plot_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/test_plot_study.py
                                     $<TARGET_FILE:relmc> ${CMAKE_SOURCE_DIR})
 set_tests_properties(py_plot_study PROPERTIES LABELS python)
+
+# Octave 7 (Debian's) reads the result file with its own `load`; only where octave is installed.
+find_program(RELMC_OCTAVE octave)
+if(RELMC_OCTAVE)
+  add_test(NAME octave_readback COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/octave/run_octave_readback.sh
+                                        $<TARGET_FILE:relmc> ${CMAKE_SOURCE_DIR} ${RELMC_OCTAVE})
+  set_tests_properties(octave_readback PROPERTIES LABELS octave)
+endif()

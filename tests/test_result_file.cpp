@@ -71,6 +71,10 @@ result_metadata meta()
     m.seed = 42;
     m.constants_preset = "egm2008";
     m.constants = egm2008;
+    m.deputy_velocity = "inertial";
+    // Two swept keys, 2 x 3 sweep points: [g * 2 + s].
+    m.sweep = {{"e", "1", {0.0, 0.1}}, {"i_deg", "deg", {10.0, 50.0, 90.0}}};
+    m.sweep_points = {0, 0, 0, 1, 0, 2, 1, 0, 1, 1, 1, 2};
     return m;
 }
 
@@ -78,6 +82,19 @@ void fill_chunk(const result_layout& l, chunk_data& c)
 {
     const std::size_t T = l.time.size();
     std::vector<double> series(T);
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        const std::uint64_t s = c.first_sample() + i;
+        sample_input_row& in = c.input_rows()[i];
+        // Consistent with meta(): sweep point g = s % 6 at (e, i_deg) = coordinates (g / 3, g % 3).
+        in.sweep_point = s % 6;
+        in.draw = s / 6;
+        in.a_m = 7e6 + synth(s, 0, 200);
+        in.e = meta().sweep[0].values[in.sweep_point / 3];
+        in.i_deg = meta().sweep[1].values[in.sweep_point % 3];
+        in.i_rad = in.i_deg * deg;
+        in.period = two_pi * std::sqrt(in.a_m * in.a_m * in.a_m / egm2008.mu);
+        in.rho_m = synth(s, 0, 202);
+    }
     for (std::size_t r = 0; r < l.rules.size(); ++r) {
         auto tr = c.truth_rows(r);
         for (std::size_t i = 0; i < c.size(); ++i) {
@@ -639,14 +656,75 @@ TEST_F(ResultFile, InfoListsStudyProgressAndDatasets)
         append_chunk(w, 1);
         append_chunk(w, 0);
     }
-    std::ostringstream s;
-    print_result_info(read_result_info(p), s);
-    const std::string out = s.str();
-    for (const char* expect : {"synthetic test study", "seed 42", "500 / 1000 written", "chunks 2 / 4",
-                               "cw_no_drift, j2_rule1", "cw, yamanaka_ankersen, zhang_exact", "24 points [s]",
-                               "/results/j2_rule1/zhang_exact/samples", "table(14 columns)",
-                               "/trajectories/j2_rule1/truth/v_DC_H", "300 x 24 x 3", "[m/s]", "status:    running"})
+    const result_info info = read_result_info(p);
+    std::ostringstream summary;
+    print_result_summary(info, summary);
+    const std::string out = summary.str();
+    // Samples 0..499 are written; synth_status gives 2 (solver failure) to s % 37 == 5: 14 of them.
+    for (const char* expect : {"synthetic test study", "seed 42", "running, 500 / 1000 samples written",
+                               "chunks 2 / 4", "2: cw_no_drift, j2_rule1", "3: cw, yamanaka_ankersen, zhang_exact",
+                               "24 points, 0 .. 1380 [s]", "ok 486, solver_failure 14", "(not finalized)",
+                               "relmc info --datasets"})
         EXPECT_NE(out.find(expect), std::string::npos) << "missing '" << expect << "' in\n" << out;
+    EXPECT_EQ(out.find("/results/j2_rule1/zhang_exact/samples"), std::string::npos) << "summary lists datasets";
+    EXPECT_LE(std::count(out.begin(), out.end(), '\n'), 25) << out;
+    std::ostringstream datasets;
+    print_result_datasets(info, datasets);
+    const std::string all = datasets.str();
+    for (const char* expect : {"/results/j2_rule1/zhang_exact/samples", "table(14 columns)", "/samples ",
+                               "table(28 columns)", "/trajectories/j2_rule1/truth/v_DC_H", "300 x 24 x 3", "[m/s]",
+                               "/sweep/points", "6 x 2"})
+        EXPECT_NE(all.find(expect), std::string::npos) << "missing '" << expect << "' in\n" << all;
+}
+
+// Schema 2 contents: /samples keyed by sample index and complete after finalize, /sweep from the metadata, string
+// attributes variable-length UTF-8 (h5py reads them as str), no H5DS dimension labels (PyTables crashes on them).
+TEST_F(ResultFile, InputsSweepAndStringAttributes)
+{
+    const auto l = small_layout();
+    const auto p = write_uninterrupted("inputs.h5", l);
+    h5::file f = h5::open_file(p, false);
+    const hid_t root = f.id();
+    h5::dataset in = h5::open_dataset(root, "/samples");
+    ASSERT_EQ(h5::dims(in.id()), std::vector<hsize_t>{l.n_samples});
+    std::vector<sample_input_row> rows(l.n_samples);
+    h5::compound_builder b(sizeof(sample_input_row));
+    for (const auto& c : sample_input_columns())
+        b.add(c.name, c.offset, c.type == column_def::kind::u64 ? H5T_NATIVE_UINT64 : H5T_NATIVE_DOUBLE,
+              c.type == column_def::kind::u64 ? H5T_STD_U64LE : H5T_IEEE_F64LE);
+    h5::read_all(in.id(), b.memory_type().id(), rows.data());
+    for (std::uint64_t s = 0; s < l.n_samples; ++s) {
+        ASSERT_EQ(rows[s].sample_index, s);
+        EXPECT_EQ(rows[s].sweep_point, s % 6);
+        EXPECT_EQ(rows[s].rho_m, synth(s, 0, 202));
+        EXPECT_TRUE(std::isnan(rows[s].hp_m)) << "a column the chunk did not set keeps the NaN fill";
+    }
+    EXPECT_EQ(h5::read_attribute_string(root, "deputy_velocity"), "inertial");
+    h5::group sweep = h5::open_group(root, "sweep");
+    EXPECT_EQ(h5::read_attribute_strings(sweep.id(), "parameters"), (std::vector<std::string>{"e", "i_deg"}));
+    h5::dataset pts = h5::open_dataset(root, "/sweep/points");
+    EXPECT_EQ(h5::dims(pts.id()), (std::vector<hsize_t>{6, 2}));
+    std::vector<std::uint64_t> coords(12);
+    h5::read_all(pts.id(), H5T_NATIVE_UINT64, coords.data());
+    EXPECT_EQ(coords, meta().sweep_points);
+    h5::dataset ideg = h5::open_dataset(root, "/sweep/i_deg");
+    EXPECT_EQ(h5::read_attribute_string(ideg.id(), "units"), "deg");
+    // Variable-length UTF-8 string attributes, scalar and array.
+    for (const char* name : {"status", "rules"}) {
+        h5::attribute a(H5Aopen(root, name, H5P_DEFAULT));
+        h5::datatype t(H5Aget_type(a.id()));
+        EXPECT_GT(H5Tis_variable_str(t.id()), 0) << name;
+        EXPECT_EQ(H5Tget_cset(t.id()), H5T_CSET_UTF8) << name;
+    }
+    // Dimension labels replaced by a components attribute.
+    h5::dataset r = h5::open_dataset(root, "/trajectories/cw_no_drift/truth/r_DC_H");
+    EXPECT_LE(H5DSget_label(r.id(), 2, nullptr, 0), 0);
+    EXPECT_EQ(h5::read_attribute_strings(r.id(), "components").size(), 3U);
+    h5::group truth_traj = h5::open_group(root, "/trajectories/cw_no_drift/truth");
+    EXPECT_NE(h5::read_attribute_string(truth_traj.id(), "velocity").find("perturbing acceleration"),
+              std::string::npos);
+    // The study text is not ASCII here (it holds a Greek Delta Omega): stored as UTF-8, read back unchanged.
+    EXPECT_EQ(h5::read_string_dataset(root, "/study/text"), meta().study_text);
 }
 
 // h5py + pandas read the file as documented (tests/py/check_result_file.py).

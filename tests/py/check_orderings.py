@@ -39,7 +39,7 @@ def check(cond, msg):
 
 def truth_rows(path):
     with h5py.File(path, "r") as f:
-        rules = [r.decode() for r in f.attrs["rules"]]
+        rules = list(f.attrs["rules"])  # variable-length UTF-8: str
         return {r: f[f"/results/{r}/truth/samples"][()] for r in rules}
 
 

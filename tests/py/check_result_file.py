@@ -29,12 +29,31 @@ def main(path):
         for key in ("schema_version", "engine_version", "engine_commit", "creation_time", "study_name", "seed",
                     "status", "samples_total", "samples_done"):
             check(key in f.attrs, f"root attribute {key} missing")
-        check(int(f.attrs["schema_version"]) == 1, "schema_version != 1")
+        check(int(f.attrs["schema_version"]) == 2, "schema_version != 2")
+        # String attributes are variable-length UTF-8: h5py gives str, so they compare as they look.
+        check(isinstance(f.attrs["status"], str) and f.attrs["status"] in ("running", "complete"), "status is a str")
+        check(f["/time/t"].attrs["units"] in ("s", "orbit"), "/time/t units is the str 's' or 'orbit'")
+        check(f["/constants/mu"].attrs["units"] == "m^3/s^2", "/constants/mu units == 'm^3/s^2'")
         study = text(f["/study/text"][()])
         check(len(study) > 0, "empty /study/text")
         rules = [text(r) for r in f.attrs["rules"]]
         models = [text(m) for m in f.attrs["models"]]
         n = int(f.attrs["samples_total"])
+
+        inputs = pd.DataFrame(f["/samples"][()])
+        check(list(inputs["sample_index"]) == list(range(n)), "/samples sample_index not 0..N-1")
+        for col in ("a_m", "e", "i_deg", "raan_deg", "argp_deg", "f_deg", "i_rad", "period", "x_m", "vx_rot", "vx_w"):
+            check(col in inputs.columns, f"/samples has no column {col}")
+        check(np.allclose(np.deg2rad(inputs["i_deg"]), inputs["i_rad"], rtol=1e-15, atol=0), "/samples i_deg vs i_rad")
+        check(np.allclose(inputs["period"], 2 * np.pi * np.sqrt(inputs["a_m"] ** 3 / f["/constants/mu"][()]),
+                          rtol=1e-14, atol=0), "/samples period = 2 pi sqrt(a^3 / mu)")
+        for key in f["/sweep"].attrs["parameters"]:
+            values = f[f"/sweep/{key}"][()]
+            column = {"a_m": "a_m", "hp_m": "hp_m"}.get(key, key)
+            if column in inputs.columns:
+                s_idx = list(f["/sweep"].attrs["parameters"]).index(key)
+                coords = f["/sweep/points"][()][inputs["sweep_point"], s_idx]
+                check(np.array_equal(values[coords], inputs[column].to_numpy()), f"/sweep/{key} vs /samples {column}")
 
         tables = 0
         for rule in rules:
