@@ -200,11 +200,11 @@ std::string summary_table(const study& st, const run_report& rep)
         }
     s += "\nFormation drift under truth: rates per revolution (median over the valid samples; columns d_raan_rate,\n"
          "d_arglat_rate, d_mean_anomaly_rate, along_track_rate, max_separation_rate of the truth table)\n";
-    s += fmt::format("  {:<16} {:>16} {:>16} {:>16} {:>16} {:>16}\n", "rule", "dOmega [rad/rev]", "d(M+w) [rad/rev]",
+    s += fmt::format("  {:<16} {:>17} {:>17} {:>17} {:>17} {:>17}\n", "rule", "dOmega [rad/rev]", "d(M+w) [rad/rev]",
                      "dM [rad/rev]", "along [m/rev]", "max sep [m/rev]");
     for (std::size_t r = 0; r < st.rules.size(); ++r) {
         const auto& d = rep.drift_stats[r].rates;
-        s += fmt::format("  {:<16} {:>16} {:>16} {:>16} {:>16} {:>16}\n", info(st.rules[r]).name,
+        s += fmt::format("  {:<16} {:>17} {:>17} {:>17} {:>17} {:>17}\n", info(st.rules[r]).name,
                          fmt_g(d[0].quantile(0.5)), fmt_g(d[1].quantile(0.5)), fmt_g(d[2].quantile(0.5)),
                          fmt_g(d[3].quantile(0.5)), fmt_g(d[4].quantile(0.5)));
     }

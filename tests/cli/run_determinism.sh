@@ -35,7 +35,7 @@ cp "$tmp/A.h5" "$tmp/A_ulp.h5"
 "$py" - "$tmp/A_ulp.h5" <<'PY' || fail "could not perturb the copy"
 import sys, h5py, numpy as np
 with h5py.File(sys.argv[1], "r+") as f:
-    rule = f.attrs["rules"][0].decode()
+    rule = f.attrs["rules"][0]  # str: variable-length UTF-8
     ds = f[f"/results/{rule}/truth/samples"]
     row = ds[300]
     row["along_track_rate"] = np.nextafter(row["along_track_rate"], np.inf)

@@ -17,8 +17,9 @@ Uses h5py, NumPy and SciPy only (matplotlib for --plot); nothing of relmc.
    of the default truth tolerances (docs/studies.md: rtol 1e-10 keeps the truth within 2e-8 of the separation for
    e = 0 and 0.1); measured on tests/data/studies/e2e/inputs.toml: 2.8e-9 (e = 0) .. 1.2e-8 (e = 0.1). A more
    accurate truth only lowers it (SPEC's target is 1e-9), and any convention, frame, unit or input error shows at
-   1e-4 or more. Other rules must stay within 1e-5 (their deputies can move far from the chief, where today's truth
-   reaches 1.5e-6).
+   1e-4 or more. Other rules must stay within 1e-5 of the largest separation of the run: the truth's error is about
+   1e-4 m absolute over 5 orbits whatever the rule (measured), and the deputies of the drift-free rules come as
+   close as 36 m to the chief, where the pointwise ratio reaches 6e-6 (printed, not tested).
    The SciPy reference's own error, measured by halving its tolerances: rtol 1e-12 and 1e-13 differ by 7e-12 of
    the separation (e = 0.1 sample), far below the tolerance.
 2. Error against an input parameter: pos_err_max of every (rule, model) binned by the chief eccentricity using
@@ -130,9 +131,13 @@ def check_truth(f, per_rule):
                 fail(f"{rule} sample {i}: /time/t x period is not the stored time grid")
             ref = reference_relative_positions(f, inputs[i], truth[i], t_s)
             stored = f[f"/trajectories/{rule}/truth/r_DC_H"][i]
-            rel = np.max(np.linalg.norm(stored - ref, axis=1) / np.linalg.norm(ref, axis=1))
+            diff = np.linalg.norm(stored - ref, axis=1)
+            sep = np.linalg.norm(ref, axis=1)
+            pointwise, of_max = np.max(diff / sep), diff.max() / sep.max()
+            print(f"truth {rule:16s} sample {i:5d} e = {inputs['e'][i]:.3f}: max |d rho| / |rho| = {pointwise:.2e}, "
+                  f"max |d rho| / max |rho| = {of_max:.2e}, max |d rho| = {diff.max():.2e} m")
+            rel = pointwise if rule == "given" else of_max
             worst[rule] = max(worst.get(rule, 0.0), rel)
-            print(f"truth {rule:16s} sample {i:5d} e = {inputs['e'][i]:.3f}: max |d rho| / |rho| = {rel:.2e}")
             tol = TOL_GIVEN if rule == "given" else TOL_OTHER
             if not rel <= tol:
                 fail(f"{rule} sample {i}: stored truth differs from the SciPy integration by {rel:.3e} of the "
