@@ -661,19 +661,19 @@ TEST_F(ResultFile, InfoListsStudyProgressAndDatasets)
     print_result_summary(info, summary);
     const std::string out = summary.str();
     // Samples 0..499 are written; synth_status gives 2 (solver failure) to s % 37 == 5: 14 of them.
-    for (const char* expect : {"synthetic test study", "seed 42", "running, 500 / 1000 samples written",
-                               "chunks 2 / 4", "2: cw_no_drift, j2_rule1", "3: cw, yamanaka_ankersen, zhang_exact",
-                               "24 points, 0 .. 1380 [s]", "ok 486, solver_failure 14", "(not finalized)",
-                               "relmc info --datasets"})
+    for (const char* expect :
+         {"synthetic test study", "seed 42", "running, 500 / 1000 samples written", "chunks 2 / 4",
+          "2: cw_no_drift, j2_rule1", "3: cw, yamanaka_ankersen, zhang_exact", "24 points, 0 .. 1380 [s]",
+          "ok 486, solver_failure 14", "(not finalized)", "relmc info --datasets"})
         EXPECT_NE(out.find(expect), std::string::npos) << "missing '" << expect << "' in\n" << out;
     EXPECT_EQ(out.find("/results/j2_rule1/zhang_exact/samples"), std::string::npos) << "summary lists datasets";
     EXPECT_LE(std::count(out.begin(), out.end(), '\n'), 25) << out;
     std::ostringstream datasets;
     print_result_datasets(info, datasets);
     const std::string all = datasets.str();
-    for (const char* expect : {"/results/j2_rule1/zhang_exact/samples", "table(14 columns)", "/samples ",
-                               "table(28 columns)", "/trajectories/j2_rule1/truth/v_DC_H", "300 x 24 x 3", "[m/s]",
-                               "/sweep/points", "6 x 2"})
+    for (const char* expect :
+         {"/results/j2_rule1/zhang_exact/samples", "table(14 columns)", "/samples ", "table(28 columns)",
+          "/trajectories/j2_rule1/truth/v_DC_H", "300 x 24 x 3", "[m/s]", "/sweep/points", "6 x 2"})
         EXPECT_NE(all.find(expect), std::string::npos) << "missing '" << expect << "' in\n" << all;
 }
 

@@ -234,11 +234,11 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 row.t_stop = tr.status[i] == truth_status::ok ? lane_t[i].back() : tr.t_stop[i];
                 row.rel0_H = lane6(rel_v, i);
                 const lvlh_frame frame0 = lvlh_from_elements(s.chief, c.mu);
-                row.rel0_w_H = convert_velocity(row.rel0_H, velocity_frame::rotating, velocity_frame::inertial,
-                                                frame0.omega_HN_H);
+                row.rel0_w_H =
+                    convert_velocity(row.rel0_H, velocity_frame::rotating, velocity_frame::inertial, frame0.omega_HN_H);
                 const state6 chief0_N = cartesian_from_elements(s.chief, c.mu);
-                const bool bound = bound_orbit(
-                    inertial_from_relative(chief0_N, row.rel0_w_H, frame0, velocity_frame::inertial), c.mu);
+                const bool bound =
+                    bound_orbit(inertial_from_relative(chief0_N, row.rel0_w_H, frame0, velocity_frame::inertial), c.mu);
                 row.status = tr.status[i] == truth_status::invalid_input || bound ? to_sample_status(tr.status[i])
                                                                                   : sample_status::unbound;
                 const bool valid = row.status == sample_status::ok;

@@ -405,8 +405,8 @@ datatype compound_builder::file_type() const
 
 void write_attribute(hid_t obj, const std::string& name, std::string_view value)
 {
-    write_attribute_strings_shaped(obj, name, std::span<const std::string>(std::vector<std::string>{std::string(value)}),
-                                   false);
+    write_attribute_strings_shaped(obj, name,
+                                   std::span<const std::string>(std::vector<std::string>{std::string(value)}), false);
 }
 
 void write_attribute_f64(hid_t obj, const std::string& name, double value)
@@ -520,7 +520,8 @@ void write_string_dataset(hid_t loc, const std::string& name, std::string_view t
     quiet_errors();
     datatype t = string_type(text.size() + 1);
     // Pure ASCII text is labelled ASCII: Octave's load (7.x) stops reading a file at a UTF-8 string dataset.
-    const bool ascii = std::all_of(text.begin(), text.end(), [](char c) { return static_cast<unsigned char>(c) < 0x80; });
+    const bool ascii =
+        std::all_of(text.begin(), text.end(), [](char c) { return static_cast<unsigned char>(c) < 0x80; });
     if (ascii) check(H5Tset_cset(t.id(), H5T_CSET_ASCII), "H5Tset_cset", name);
     dataset ds = create_scalar_dataset(loc, name, t.id());
     std::string buf(text);
@@ -648,7 +649,6 @@ void attach_dimension_scale(hid_t ds, hid_t scale, unsigned dim)
     quiet_errors();
     check(H5DSattach_scale(ds, scale, dim), "H5DSattach_scale", object_name(ds) + " <- " + object_name(scale));
 }
-
 
 // --- introspection -------------------------------------------------------------------------------------------
 

@@ -462,7 +462,10 @@ std::vector<std::uint64_t> read_u64_dataset(hid_t ds)
 
 } // namespace
 
-std::span<const column_def> sample_input_columns() noexcept { return input_columns; }
+std::span<const column_def> sample_input_columns() noexcept
+{
+    return input_columns;
+}
 std::span<const column_def> model_sample_columns() noexcept { return model_columns; }
 std::span<const column_def> truth_sample_columns() noexcept { return truth_span(); }
 std::span<const column_def> control_sample_columns() noexcept { return control_columns; }
@@ -590,8 +593,14 @@ std::span<const double> chunk_data::revolution_averages(std::size_t r, std::size
                     : std::span<const double>{};
 }
 
-std::span<sample_input_row> chunk_data::input_rows() { return input_rows_; }
-std::span<const sample_input_row> chunk_data::input_rows() const { return input_rows_; }
+std::span<sample_input_row> chunk_data::input_rows()
+{
+    return input_rows_;
+}
+std::span<const sample_input_row> chunk_data::input_rows() const
+{
+    return input_rows_;
+}
 std::span<model_sample_row> chunk_data::model_rows(std::size_t r, std::size_t m)
 {
     return {model_rows_.data() + (r * n_models_ + m) * size_, size_};
@@ -1456,7 +1465,8 @@ result_info read_result_info(const std::filesystem::path& path)
     i.engine_version = h5::read_attribute_string(root, "engine_version");
     i.engine_commit = h5::read_attribute_string(root, "engine_commit");
     i.creation_time = h5::read_attribute_string(root, "creation_time");
-    if (h5::has_attribute(root, "completion_time")) i.completion_time = h5::read_attribute_string(root, "completion_time");
+    if (h5::has_attribute(root, "completion_time"))
+        i.completion_time = h5::read_attribute_string(root, "completion_time");
     i.study_name = h5::read_attribute_string(root, "study_name");
     i.status = h5::read_attribute_string(root, "status");
     i.seed = h5::read_attribute_u64(root, "seed");
@@ -1495,8 +1505,8 @@ void print_result_summary(const result_info& i, std::ostream& out)
         << ", created " << i.creation_time;
     if (!i.completion_time.empty()) out << ", completed " << i.completion_time;
     out << "\n";
-    out << "status:    " << i.status << ", " << i.samples_done << " / " << i.samples_total << " samples written (chunks "
-        << i.chunks_done << " / " << i.chunks_total << " of " << i.chunk_size << ")\n";
+    out << "status:    " << i.status << ", " << i.samples_done << " / " << i.samples_total
+        << " samples written (chunks " << i.chunks_done << " / " << i.chunks_total << " of " << i.chunk_size << ")\n";
     out << "rules:     " << i.rules.size() << ": " << join(i.rules, ", ") << "\n";
     out << "models:    " << i.models.size() << ": " << join(i.models, ", ") << "\n";
     out << "time grid: " << i.time.size() << " points";
@@ -1507,8 +1517,11 @@ void print_result_summary(const result_info& i, std::ostream& out)
     std::size_t width = 4;
     for (const auto& h : i.headlines) width = std::max(width, h.rule.size());
     const auto w = static_cast<int>(width);
-    out << "  " << std::left << std::setw(w) << "rule" << "  " << std::setw(34) << "samples by status" << "  "
-        << std::setw(30) << "best model" << "  " << "worst model\n";
+    out << "  " << std::left << std::setw(w) << "rule"
+        << "  " << std::setw(34) << "samples by status"
+        << "  " << std::setw(30) << "best model"
+        << "  "
+        << "worst model\n";
     for (const auto& h : i.headlines) {
         std::string counts;
         for (const auto& [code, n] : h.status_counts)

@@ -5,9 +5,10 @@
 //   of the innermost entry of the HDF5 error stack. HDF5's automatic error printing to stderr is switched off
 //   (per thread) by every entry point of this layer.
 // - Helpers produce only what h5py, pandas and MATLAB read: variable-length UTF-8 string attributes, fixed-length
-//   strings in datasets and compound members (Octave's load stops at variable-length or UTF-8 string datasets), little-endian IEEE / two's-complement numbers, packed compound types without variable-length
-//   members, chunked datasets with shuffle + gzip, dimension scales (H5DS). Files use the default (earliest)
-//   format, readable by HDF5 1.8 and later.
+//   strings in datasets and compound members (Octave's load stops at variable-length or UTF-8 string datasets),
+//   little-endian IEEE / two's-complement numbers, packed compound types without variable-length members, chunked
+//   datasets with shuffle + gzip, dimension scales (H5DS). Files use the default (earliest) format, readable by
+//   HDF5 1.8 and later.
 // - Files are opened with a metadata cache that never evicts dirty entries: between two flushes the file on disk
 //   keeps its previously flushed, consistent metadata, so a process killed between flushes leaves the last
 //   flushed state readable (raw data written after it are ignored).

@@ -36,8 +36,8 @@
 // file of an interrupted and resumed run therefore holds the same data values as an uninterrupted one.
 //
 // Units: SI; the `units` attribute of every numeric dataset says which ("1" = dimensionless); compound tables
-// carry a `units` string array aligned with their columns. String attributes are variable-length UTF-8. Velocities in the tables are rotating-frame rates
-// unless the column name ends in _w (inertial difference on LVLH axes).
+// carry a `units` string array aligned with their columns. String attributes are variable-length UTF-8. Velocities in
+// the tables are rotating-frame rates unless the column name ends in _w (inertial difference on LVLH axes).
 //
 // Not thread-safe: one thread calls the writer (the run loop serializes chunk completion).
 #pragma once
@@ -234,7 +234,7 @@ struct result_metadata {
     std::string constants_preset;      //!< e.g. "egm2008"
     relmc::constants constants{};      //!< [SI] mu, r_e, j2 actually used
     std::string deputy_velocity = "rotating"; //!< convention of the drawn vx_mps, vy_mps, vz_mps
-    std::vector<sweep_axis> sweep;     //!< swept parameters, nesting order (the last varies fastest)
+    std::vector<sweep_axis> sweep;            //!< swept parameters, nesting order (the last varies fastest)
     //! [-] G x S: index into sweep[s].values of sweep point g at [g * S + s] (G = product of the value counts)
     std::vector<std::uint64_t> sweep_points;
 };
@@ -384,7 +384,7 @@ struct result_info {
     struct rule_headline {
         std::string rule;
         std::vector<std::pair<std::int32_t, std::uint64_t>> status_counts; //!< (status code, rows), ascending
-        std::vector<model_headline> models;                                  //!< empty until finalized
+        std::vector<model_headline> models;                                //!< empty until finalized
     };
     std::filesystem::path path;
     std::int64_t schema_version = 0;

@@ -20,8 +20,8 @@ enum class sample_status : std::int32_t {
     unbound = 4,
 };
 
-inline constexpr std::array<std::string_view, 5> sample_status_names{"ok", "impact", "solver_failure",
-                                                                     "invalid_input", "unbound"};
+inline constexpr std::array<std::string_view, 5> sample_status_names{"ok", "impact", "solver_failure", "invalid_input",
+                                                                     "unbound"};
 
 // Name of a status code of the tables; -1 is a row not computed yet.
 [[nodiscard]] constexpr std::string_view sample_status_name(std::int32_t code) noexcept
