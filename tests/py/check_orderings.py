@@ -27,6 +27,7 @@ import tomllib
 
 import h5py
 import numpy as np
+from orbit_elements import cartesian_from_elements
 
 failures = []
 
@@ -64,18 +65,6 @@ def zhang(path):
 
 # ---- independent first-order J2 mean rates (Hou eqs 14-17), SI units ----------------------------------------
 
-def cartesian(a, e, i, raan, argp, f, mu):
-    p = a * (1 - e * e)
-    r = p / (1 + e * np.cos(f))
-    r_pf = np.array([r * np.cos(f), r * np.sin(f), 0.0])
-    v_pf = np.sqrt(mu / p) * np.array([-np.sin(f), e + np.cos(f), 0.0])
-    cO, sO, ci, si, cw, sw = np.cos(raan), np.sin(raan), np.cos(i), np.sin(i), np.cos(argp), np.sin(argp)
-    R = np.array([[cO * cw - sO * sw * ci, -cO * sw - sO * cw * ci, sO * si],
-                  [sO * cw + cO * sw * ci, -sO * sw + cO * cw * ci, -cO * si],
-                  [sw * si, cw * si, ci]])
-    return R @ r_pf, R @ v_pf
-
-
 def mean_rates(r, v, mu, re, j2):
     """Omega-dot, omega-dot, M-dot [rad/s] to first order in J2 from the osculating state (Hou eqs 14-16, with
     a-bar = a - a_s, a_s of eq. 17 evaluated with osculating elements: O(J2^2) error)."""
@@ -101,7 +90,7 @@ def hou(study_path, path):
     with h5py.File(path, "r") as f:
         mu, re, j2 = (float(f[f"/constants/{k}"][()]) for k in ("mu", "r_e", "j2"))
     ch = st["chief"]
-    rc, vc = cartesian(ch["a_m"], ch["e"], *(np.radians(ch[k]) for k in ("i_deg", "raan_deg", "argp_deg", "f_deg")),
+    rc, vc = cartesian_from_elements(ch["a_m"], ch["e"], *(np.radians(ch[k]) for k in ("i_deg", "raan_deg", "argp_deg", "f_deg")),
                        mu)
     xh = rc / np.linalg.norm(rc)
     zh = np.cross(rc, vc) / np.linalg.norm(np.cross(rc, vc))

@@ -5,7 +5,7 @@ Usage: check_readback.py RELMC STUDY.toml RESULT.h5
 
 For a study whose inputs are all fixed (one sample, explicit t_s times, one stored trajectory; e.g.
 tests/data/studies/e2e/readback.toml), checks (docs/hdf5-schema.md):
-  - root provenance attributes (schema_version 1, engine_version, engine_commit, creation_time in UTC ISO 8601,
+  - root provenance attributes (schema_version 2, engine_version, engine_commit, creation_time in UTC ISO 8601,
     study_name, seed = the study's, status complete) and /study/text equal to the study file, byte for byte;
   - every numeric dataset has a `units` attribute, compound tables one entry per column, and the documented units
     of the key datasets and columns;
@@ -89,7 +89,7 @@ def main(relmc, study_path, path):
         for k in ("schema_version", "engine_version", "engine_commit", "creation_time", "completion_time",
                   "study_name", "seed", "status"):
             check(k in a, f"root attribute {k} missing")
-        check(int(a["schema_version"]) == 1, f"schema_version = {a['schema_version']}")
+        check(int(a["schema_version"]) == 2, f"schema_version = {a['schema_version']}")
         check(re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", text(a["creation_time"])) is not None,
               f"creation_time {text(a['creation_time'])!r} is not UTC ISO 8601")
         check(re.fullmatch(r"[0-9a-f]{7,40}(-dirty)?|unknown", text(a["engine_commit"])) is not None,
@@ -98,6 +98,18 @@ def main(relmc, study_path, path):
         check(text(a["study_name"]) == st["study"]["name"], f"study_name {text(a['study_name'])!r}")
         check(int(a["seed"]) == st["study"]["seed"], f"seed {a['seed']}")
         check(text(a["status"]) == "complete", f"status {text(a['status'])!r}")
+        # /samples holds the study's inputs exactly (the one fixed sample): the keys' values in the keys' units.
+        inp = f["/samples"][0]
+        for k in ("a_m", "e", "i_deg", "raan_deg", "argp_deg", "f_deg"):
+            check(np.isclose(inp[k], ch[k], rtol=1e-15, atol=0), f"/samples {k} = {inp[k]!r}, study {ch[k]!r}")
+        for k in ("x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"):
+            check(inp[k] == dep[k], f"/samples {k} = {inp[k]!r}, study {dep[k]!r}")
+        check(a["deputy_velocity"] == dep.get("velocity", "rotating"), f"deputy_velocity {a['deputy_velocity']!r}")
+        check(np.array_equal([inp["vx_rot"], inp["vy_rot"], inp["vz_rot"]], [dep["vx_mps"], dep["vy_mps"], dep["vz_mps"]]),
+              "/samples v*_rot equals the drawn rotating-frame velocity")
+        given = f["/results/given/truth/samples"][0]
+        check(np.allclose([inp["vx_w"], inp["vy_w"], inp["vz_w"]], [given["vx0_w"], given["vy0_w"], given["vz0_w"]],
+                          rtol=1e-15, atol=1e-15), "/samples v*_w equals the given rule's inertial-difference velocity")
         check([text(r) for r in a["rules"]] == rules, f"rules attribute {a['rules']}")
         check([text(m) for m in a["models"]] == models, f"models attribute {a['models']}")
         stored = f["/study/text"][()]

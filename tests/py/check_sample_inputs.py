@@ -33,6 +33,8 @@ import h5py
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from orbit_elements import cartesian_from_elements
+
 TOL_GIVEN = 2e-8
 TOL_OTHER = 1e-5
 
@@ -40,18 +42,6 @@ TOL_OTHER = 1e-5
 def fail(msg):
     print("FAIL:", msg)
     sys.exit(1)
-
-
-def cartesian_from_elements(a, e, i, raan, argp, f, mu):
-    p = a * (1.0 - e * e)
-    r = p / (1.0 + e * np.cos(f))
-    r_pf = np.array([r * np.cos(f), r * np.sin(f), 0.0])
-    v_pf = np.sqrt(mu / p) * np.array([-np.sin(f), e + np.cos(f), 0.0])
-    cO, sO, cw, sw, ci, si = np.cos(raan), np.sin(raan), np.cos(argp), np.sin(argp), np.cos(i), np.sin(i)
-    rot = np.array([[cO * cw - sO * sw * ci, -cO * sw - sO * cw * ci, sO * si],
-                    [sO * cw + cO * sw * ci, -sO * sw + cO * cw * ci, -cO * si],
-                    [sw * si, cw * si, ci]])
-    return rot @ r_pf, rot @ v_pf
 
 
 def dcm_HN(r, v):
