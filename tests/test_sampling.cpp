@@ -171,6 +171,29 @@ TEST(sampling, sample_fields_follow_the_study)
     }
 }
 
+// deputy_state_inertial (what the result file records as vx_w..) inverts deputy_state_rotating whichever convention
+// the study gave: an inertial-convention sample returns its drawn state, and a rotating-convention copy of the
+// rotating state maps back to the drawn inertial one (to rounding: a few ulp of |omega x rho|).
+TEST(sampling, deputy_state_inertial_inverts_deputy_state_rotating)
+{
+    const study st = parse_study_text(make_study("random", 3, 8, chief_dist, deputy_dist), "a.toml");
+    for (std::uint64_t i = 0; i < st.total_samples; ++i) {
+        sample_values s = draw_sample(st, i);
+        s.velocity = velocity_frame::inertial;
+        EXPECT_TRUE(deputy_state_inertial(s, st.consts) == s.deputy_H);
+        sample_values rot = s;
+        rot.velocity = velocity_frame::rotating;
+        rot.deputy_H = deputy_state_rotating(s, st.consts);
+        const state6 back = deputy_state_inertial(rot, st.consts);
+        EXPECT_TRUE(back.head<3>() == s.deputy_H.head<3>());
+        const double scale = 1e-3 * s.deputy_H.head<3>().norm(); // [m/s] |omega x rho| with n ~ 1e-3 rad/s
+        for (int j = 3; j < 6; ++j) EXPECT_NEAR(back[j], s.deputy_H[j], 1e-14 * scale + 1e-17) << j;
+        EXPECT_GT((rot.deputy_H.tail<3>() - s.deputy_H.tail<3>()).norm(), 1e-2 * scale) << "conventions differ";
+        const double period = chief_period(s, st.consts);
+        EXPECT_NEAR(period, output_times(st, s).back() / static_cast<double>(st.time.orbits), 1e-15 * period);
+    }
+}
+
 TEST(sampling, keyed_permutation_is_a_bijection)
 {
     for (std::uint64_t n : {1ULL, 2ULL, 3ULL, 5ULL, 64ULL, 1000ULL, 4097ULL}) {

@@ -15,6 +15,10 @@ done
 "$py" "$src/tests/py/check_valid_statistics.py" "$tmp/invalid_samples.h5" || fail "valid statistics"
 "$py" "$src/tests/py/check_recipes.py" "$src/docs/hdf5-schema.md" "$tmp/inputs.h5" || fail "schema recipes"
 "$py" "$src/tests/py/check_result_file.py" "$tmp/invalid_samples.h5" || fail "schema check"
+# PyTables / pandas.read_hdf, where installed (python3-tables is not a dependency): no crash, documented reach.
+if "$py" -c "import tables" 2>/dev/null; then
+    "$py" "$src/tests/py/check_pytables.py" "$tmp/inputs.h5" || fail "PyTables read-back"
+fi
 # The printed drift table names rates with their units.
 grep -q "max sep \[m/rev\]" "$tmp/inputs.out" || fail "drift table: no 'max sep [m/rev]' column"
 info=$("$relmc" info "$tmp/invalid_samples.h5") || fail "relmc info exited $?"
