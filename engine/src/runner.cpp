@@ -187,7 +187,7 @@ std::string summary_table(const study& st, const run_report& rep)
     s += fmt::format("Study {}: {} of {} samples, {} rules x {} models, {:.2f} s on {} threads\n", st.name,
                      rep.samples_done, rep.samples_total, st.rules.size(), st.models.size(), rep.seconds, rep.threads);
     s += "\nMaximum position error over the time grid, model vs truth [m] (median / p90 / max over the valid samples;\n"
-         "a sample is invalid when its rule has no solution or its truth failed, see the status column in the file)\n";
+         "invalid: status != 0 in the file: the truth hit the Earth or failed, no solution, or an unbound deputy)\n";
     s += fmt::format("  {:<16} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12}\n", "rule", "model", "valid", "median", "p90",
                      "max", "median norm.");
     for (std::size_t r = 0; r < st.rules.size(); ++r)
