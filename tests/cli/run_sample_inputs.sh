@@ -6,6 +6,12 @@
 # recipes run. Also checks `relmc info` (one screen, --datasets) on the same files.
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib/setup.sh" "$@"
+# The default study's own file: one sample per rule re-integrated, errors against e (its trajectories are all at
+# e = 0; inputs.toml covers e = 0.1).
+"$relmc" run "$src/studies/default.toml" --output "$tmp/default.h5" --quiet >"$tmp/default.out" 2>&1 ||
+    fail "run default exited $?: $(tail -3 "$tmp/default.out")"
+"$py" "$src/tests/py/check_sample_inputs.py" "$tmp/default.h5" --samples 1 --plot "$tmp/default_ecc.png" ||
+    fail "sample inputs (default study)"
 for name in inputs invalid_samples; do
     "$relmc" run "$src/tests/data/studies/e2e/$name.toml" --output "$tmp/$name.h5" --quiet >"$tmp/$name.out" \
         2>"$tmp/$name.err" || fail "run $name exited $?: $(cat "$tmp/$name.err")"
