@@ -1290,9 +1290,10 @@ void result_writer::finalize()
             h5::unlink_if_exists(g.id(), "error_vs_time");
             h5::group evt = h5::create_group(g.id(), "error_vs_time");
             h5::write_attribute_f64(evt.id(), "quantile_relative_accuracy", std::ldexp(1.0, -(l.precision_bits + 1)));
-            h5::write_attribute(evt.id(), "description",
-                                "per time grid point, over the valid samples (status 0) with a finite value there: count, mean, "
-                                "RMS, min, max and order-statistic quantiles k = ceil(q n)");
+            h5::write_attribute(
+                evt.id(), "description",
+                "per time grid point, over the valid samples (status 0) with a finite value there: count, mean, "
+                "RMS, min, max and order-statistic quantiles k = ceil(q n)");
             for (std::size_t k = 0; k < l.time_metrics.size(); ++k) {
                 const auto s = merged_time_stats(r, m, k).summaries();
                 h5::group mg = h5::create_group(evt.id(), l.time_metrics[k].name);
