@@ -1,8 +1,20 @@
-// Tests of relmc/kernels/lvlh.hpp: frame axes, the two velocity conventions, round trips.
+// Tests of relmc/kernels/lvlh.hpp: frame axes, the velocity conventions, round trips, and the frame's true rate
+// under J2 and the Moon in the truth output and the engine's initial states.
+#include "relmc/engine/evaluate.hpp"
+#include "relmc/engine/sampling.hpp"
+#include "relmc/engine/study.hpp"
+#include "relmc/engine/truth.hpp"
 #include "relmc/kernels/constants.hpp"
+#include "relmc/kernels/j2_rules.hpp"
 #include "relmc/kernels/lvlh.hpp"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <string>
+#include <vector>
 
 using namespace relmc;
 
@@ -59,4 +71,197 @@ TEST(lvlh, conventions_round_trip)
     EXPECT_LT((again - rel).tail<3>().norm(), 1e-11);
     // v_D - v_C on H axes equals the inertial-difference velocity.
     EXPECT_LT((fr.dcm_HN * (rvD - rvC).tail<3>() - rel.tail<3>()).norm(), 1e-11);
+}
+
+// ---- The frame's true rate under perturbations (lvlh.hpp header comment) ---------------------------------------
+
+namespace {
+
+// Two force models of the tests below: J2, and J2 with the Moon (on an inclined orbit, so that its pull has a
+// component normal to every orbit plane).
+force_model j2_forces()
+{
+    force_model fm;
+    fm.j2 = true;
+    return fm;
+}
+
+force_model j2_moon_forces()
+{
+    force_model fm = j2_forces();
+    fm.moon = true;
+    fm.moon_params.inclination = 28.0 * deg;
+    fm.moon_params.phase = 1.0;
+    return fm;
+}
+
+// Fourth-order central difference of a sampled function at the middle of five points t - 2h .. t + 2h:
+// f' = (8 (f(t+h) - f(t-h)) - (f(t+2h) - f(t-2h))) / (12 h) + h^4 f^(5) / 30 + ...
+vec3 central_difference(const vec3 f[5], double h)
+{
+    return (8.0 * (f[3] - f[1]) - (f[4] - f[0])) / (12.0 * h);
+}
+
+} // namespace
+
+// omega_HN_H of lvlh_from_chief(c, fm, t, rv) against the frame's own motion: with C = dcm_HN, dC/dt = -[omega x] C,
+// so [omega x] = -C' C^T; C' by the central difference of the frames of a J2 (+ Moon) truth chief. The roll
+// omega_x is the term a two-body rate leaves out.
+TEST(lvlh, true_rate_is_the_rate_of_the_frame_axes)
+{
+    const elements chief{7.2e6, 0.05, 51.6 * deg, 0.4, 1.1, 2.0};
+    const double h = 2.0;
+    for (const force_model& fm : {j2_forces(), j2_moon_forces()}) {
+        std::vector<double> t;
+        for (double tk : {600.0, 2500.0, 4100.0})
+            for (int j = -2; j <= 2; ++j) t.push_back(tk + j * h);
+        const truth_trajectory tr = truth_propagate(egm2008, fm, chief, state6::Zero(), t);
+        ASSERT_EQ(tr.status, truth_status::ok);
+        double worst = 0.0, roll_min = 1.0, worst_j2_roll = 0.0;
+        for (std::size_t k = 2; k < t.size(); k += 5) {
+            mat3 C[5];
+            for (int j = 0; j < 5; ++j) C[j] = lvlh_from_chief(tr.chief_N[k - 2 + j]).dcm_HN;
+            const mat3 dC = (8.0 * (C[3] - C[1]) - (C[4] - C[0])) / (12.0 * h);
+            const mat3 W = -dC * C[2].transpose();
+            const vec3 omega_fd(W(2, 1), W(0, 2), W(1, 0));
+            const vec3 omega = lvlh_from_chief(egm2008, fm, t[k], tr.chief_N[k]).omega_HN_H;
+            worst = std::max(worst, (omega_fd - omega).norm());
+            const vec3 omega_j2 = lvlh_from_chief(egm2008, j2_forces(), t[k], tr.chief_N[k]).omega_HN_H;
+            worst_j2_roll = std::max(worst_j2_roll, (omega_fd - omega_j2).norm());
+            roll_min = std::min(roll_min, std::abs(omega.x()));
+        }
+        // The difference is h^4/30 of the fifth derivative (~ 16/30 n^5 = 1e-15 rad/s) plus rounding of the axes
+        // (1e-16) over 2h.
+        std::printf("moon %d: |omega - frame finite difference| %.2e rad/s (J2's roll alone: %.2e), min |omega_x| "
+                    "%.2e rad/s\n",
+                    fm.moon ? 1 : 0, worst, worst_j2_roll, roll_min);
+        // Measured 2.1e-15 rad/s; the roll itself is ~1e-6 rad/s under J2, the Moon's part ~1e-10 rad/s.
+        EXPECT_LT(worst, 2e-14) << "moon " << fm.moon;
+        EXPECT_GT(roll_min, 1e-8) << "moon " << fm.moon;
+        if (fm.moon) {
+            EXPECT_GT(worst_j2_roll, 100.0 * worst);
+        }
+    }
+}
+
+// The rotating-frame velocity the truth stores (rel_H) against a fourth-order central difference of the LVLH
+// positions it stores, under J2 and under J2 + Moon, on the deputy of the default study's `given` sample 777
+// (issue 10: its separation grows to ~1e5 m, where the two-body rate was off by up to 0.36 m/s).
+TEST(lvlh, truth_rotating_velocity_is_derivative_of_lvlh_positions)
+{
+    const study st = parse_study_file(std::string(RELMC_SOURCE_DIR) + "/studies/default.toml");
+    const sample_values s = draw_sample(st, 777);
+    const double h = 4.0;
+    std::vector<double> centre;
+    const std::vector<double> grid = output_times(st, s);
+    for (std::size_t k = 4; k < grid.size(); k += 4) centre.push_back(grid[k]);
+    for (const force_model& fm : {study_forces(st), j2_moon_forces()}) {
+        const initial_relative_state init =
+            initialize_deputy(rule_id::given, st.consts, fm, s.chief, s.deputy_H, s.velocity, s.rule);
+        std::vector<double> t;
+        for (double tk : centre)
+            for (int j = -2; j <= 2; ++j) t.push_back(tk + j * h);
+        const truth_trajectory tr = truth_propagate(st.consts, fm, s.chief, init.rotating, t);
+        ASSERT_EQ(tr.status, truth_status::ok);
+        double err_true = 0.0, err_two_body = 0.0, err_no_moon = 0.0, rho_max = 0.0;
+        for (std::size_t k = 2; k < t.size(); k += 5) {
+            vec3 r[5];
+            for (int j = 0; j < 5; ++j) r[j] = tr.rel_H[k - 2 + j].head<3>();
+            const vec3 fd = central_difference(r, h);
+            rho_max = std::max(rho_max, r[2].norm());
+            err_true = std::max(err_true, (tr.rel_H[k].tail<3>() - fd).norm());
+            // The same inertial state read with the two-body rate, and (with the Moon on) with J2's roll alone.
+            const lvlh_frame fr = lvlh_from_chief(st.consts, fm, t[k], tr.chief_N[k]);
+            const state6 osc = convert_velocity(tr.rel_w_H[k], velocity_frame::inertial, velocity_frame::osculating,
+                                                fr.omega_HN_H);
+            err_two_body = std::max(err_two_body, (osc.tail<3>() - fd).norm());
+            const vec3 omega_j2 = lvlh_from_chief(st.consts, j2_forces(), t[k], tr.chief_N[k]).omega_HN_H;
+            const state6 j2_only =
+                convert_velocity(tr.rel_w_H[k], velocity_frame::inertial, velocity_frame::rotating, omega_j2);
+            err_no_moon = std::max(err_no_moon, (j2_only.tail<3>() - fd).norm());
+        }
+        std::printf("moon %d: max |rho| %.3e m; |v - finite difference| true rate %.2e, J2 roll only %.2e, "
+                    "two-body rate %.3f m/s\n",
+                    fm.moon ? 1 : 0, rho_max, err_true, err_no_moon, err_two_body);
+        // Finite-difference accuracy: h^4/30 |rho^(5)| ~ 256/30 n^5 |rho| = 3.4e-9 m/s at |rho| = 2.5e5 m
+        // (n = 1.1e-3 rad/s), plus the integrator's smooth position error differenced over 2h (below that). Measured
+        // 1.5e-9 m/s with and without the Moon; the two-body rate is off by 0.35 m/s, J2's roll alone (Moon on) by
+        // 1.5e-5 m/s.
+        EXPECT_LT(err_true, 1e-8);
+        EXPECT_GT(err_two_body, 0.1);
+        if (fm.moon) {
+            EXPECT_GT(err_no_moon, 10.0 * err_true);
+        }
+    }
+}
+
+// Round trips through the three conventions with a rolling frame, and the forms that change nothing bit for bit:
+// the two-body force model (omega_x = 0 exactly) and rotating <-> osculating then.
+TEST(lvlh, conventions_round_trip_with_roll)
+{
+    const elements chief{6.9e6, 0.02, 97.0 * deg, 1.0, 2.0, 0.5};
+    const state6 rvC = cartesian_from_elements(chief, egm2008.mu);
+    const lvlh_frame fr = lvlh_from_chief(egm2008, j2_moon_forces(), 300.0, rvC);
+    ASSERT_GT(std::abs(fr.omega_HN_H.x()), 1e-7);
+    state6 rel;
+    rel << 2.0e4, -5.0e4, 3.0e4, 1.5, -40.0, 12.0;
+    const std::array<velocity_frame, 3> all{velocity_frame::rotating, velocity_frame::osculating,
+                                            velocity_frame::inertial};
+    for (velocity_frame a : all)
+        for (velocity_frame b : all) {
+            const state6 there = convert_velocity(rel, a, b, fr.omega_HN_H);
+            const state6 back = convert_velocity(there, b, a, fr.omega_HN_H);
+            EXPECT_TRUE(there.head<3>() == rel.head<3>());
+            // Rounding of v + omega x rho: |omega x rho| ~ 60 m/s, a few ulp of it.
+            EXPECT_LT((back - rel).norm(), 1e-13);
+            // Through the deputy's inertial state: the same as the direct conversion.
+            const state6 rvD = inertial_from_relative(rvC, rel, fr, a);
+            EXPECT_LT((relative_from_inertial(rvC, rvD, fr, b) - there).tail<3>().norm(), 1e-10);
+        }
+    // v_osc - v_rot = (omega_x, 0, 0) x rho = (0, -omega_x z, omega_x y), written out independently.
+    const state6 osc = convert_velocity(rel, velocity_frame::rotating, velocity_frame::osculating, fr.omega_HN_H);
+    const double wx = fr.omega_HN_H.x();
+    EXPECT_EQ(osc[3], rel[3]);
+    EXPECT_NEAR(osc[4], rel[4] - wx * rel[2], 1e-14);
+    EXPECT_NEAR(osc[5], rel[5] + wx * rel[1], 1e-14);
+    // Two-body forces: the frame of lvlh_from_chief(rv), omega_x = 0, and rotating == osculating bit for bit.
+    const lvlh_frame kep = lvlh_from_chief(egm2008, force_model{}, 300.0, rvC);
+    EXPECT_TRUE(kep.omega_HN_H == lvlh_from_chief(rvC).omega_HN_H);
+    EXPECT_EQ(kep.omega_HN_H.x(), 0.0);
+    EXPECT_TRUE(convert_velocity(rel, velocity_frame::rotating, velocity_frame::osculating, kep.omega_HN_H) == rel);
+}
+
+// The engine's initial states (initialize_deputy): a given deputy keeps its components in the convention it was
+// given in, and a J2 rule's inertial difference (Hou eq. 28, solved by j2_solve) is the inertial state the truth
+// integrates, under J2 truth, to rounding.
+TEST(lvlh, initial_states_keep_the_given_convention_and_the_rules_inertial_velocity)
+{
+    const force_model fm = j2_forces();
+    // Hou et al. 2012 sec. 3 chief and deputy (inertial-difference velocity, eq. 28 solves wx, wy).
+    const elements chief{1.3156e7, 0.5, 45.0 * deg, 0.0, 30.0 * deg, 30.0 * deg};
+    state6 given;
+    given << 344.2817, 0.0, 68.8564, 0.0, 0.0, 0.1070;
+    const vec3 omega = lvlh_from_chief(hou2012, fm, 0.0, cartesian_from_elements(chief, hou2012.mu)).omega_HN_H;
+    ASSERT_NE(omega.x(), 0.0);
+
+    const initial_relative_state rule1 =
+        initialize_deputy(rule_id::j2_rule1, hou2012, fm, chief, given, velocity_frame::inertial, {});
+    const state6 w = j2_solve(hou2012, chief, given, j2_rule_kind::rule1, 0);
+    // Through the kernel's two-body conversion and back: a few ulp of the 1 m/s velocities.
+    EXPECT_LT((rule1.inertial - w).norm(), 1e-15);
+    const std::vector<double> t0{0.0};
+    const truth_trajectory tr = truth_propagate(hou2012, fm, chief, rule1.rotating, t0);
+    ASSERT_EQ(tr.status, truth_status::ok);
+    EXPECT_LT((tr.rel_w_H[0] - w).tail<3>().norm(), 1e-15);
+    EXPECT_LT((tr.rel_H[0] - rule1.rotating).norm(), 1e-12);
+
+    // `given` in each convention: that convention's components come back, the others are its conversions.
+    state6 rel;
+    rel << 500.0, -300.0, 200.0, 0.1, -0.2, 0.3;
+    for (velocity_frame v : {velocity_frame::rotating, velocity_frame::inertial}) {
+        const initial_relative_state g = initialize_deputy(rule_id::given, hou2012, fm, chief, rel, v, {});
+        const state6& back = v == velocity_frame::rotating ? g.rotating : g.inertial;
+        EXPECT_LT((back - rel).norm(), 1e-15);
+        EXPECT_LT((convert_velocity(rel, v, velocity_frame::osculating, omega) - g.osculating).norm(), 1e-15);
+    }
 }

@@ -150,12 +150,14 @@ TEST(sampling, sample_fields_follow_the_study)
         EXPECT_EQ(s.velocity, velocity_frame::inertial);
         EXPECT_EQ(s.rule.rho_m, 50.0);
 
-        // Inertial difference -> rotating rate: v = w - omega x rho with omega = (0, 0, h / r^2) for a two-body
-        // chief (h = sqrt(mu p), r = p / (1 + e cos f)); independent of lvlh.hpp.
+        // Inertial difference -> rotating rate (the models' osculating one, and the true rate of a two-body chief):
+        // v = w - omega x rho with omega = (0, 0, h / r^2) for a two-body chief (h = sqrt(mu p), r = p / (1 + e cos f)); independent of lvlh.hpp.
         const double p = s.chief.a * (1.0 - s.chief.e * s.chief.e);
         const double r = p / (1.0 + s.chief.e * std::cos(s.chief.f));
         const double w = std::sqrt(st.consts.mu * p) / (r * r);
-        const state6 rot = deputy_state_rotating(s, st.consts);
+        const state6 rot =
+            initialize_deputy(rule_id::given, st.consts, force_model{}, s.chief, s.deputy_H, s.velocity, s.rule)
+                .osculating;
         // Rounding of a product of O(1e-3 rad/s x 5 m): 1e-15 m/s absolute is a few ulp.
         EXPECT_NEAR(rot[3], s.deputy_H[3] + w * s.deputy_H[1], 1e-15);
         EXPECT_NEAR(rot[4], s.deputy_H[4] - w * s.deputy_H[0], 1e-15);

@@ -571,8 +571,8 @@ TEST(truth, outputs_follow_lvlh_conventions)
     ASSERT_EQ(tr.status, truth_status::ok);
     EXPECT_LT((tr.rel_H[0] - rel0).norm(), 1e-12 * rel0.norm());
     for (std::size_t k = 0; k < t.size(); ++k) {
-        // The two-body frame rate, relmc's convention for the rotating-frame velocity (lvlh.hpp).
-        const lvlh_frame fr = lvlh_from_chief(tr.chief_N[k]);
+        // The frame's true rate under the forces, relmc's convention for the rotating-frame velocity (lvlh.hpp).
+        const lvlh_frame fr = lvlh_from_chief(egm2008, fm, t[k], tr.chief_N[k]);
         const state6 w = convert_velocity(tr.rel_H[k], velocity_frame::rotating, velocity_frame::inertial, fr.omega_HN_H);
         EXPECT_LT((w - tr.rel_w_H[k]).norm(), 1e-12 * rel0.norm());
         EXPECT_LT((tr.deputy_N[k] - tr.chief_N[k] - tr.rel_N[k]).norm(), 1e-6);

@@ -156,8 +156,7 @@ velocity_frame parse_velocity_frame(const std::string& text)
     throw input_error(fmt::format("--velocity: '{}' is neither rotating nor inertial", text));
 }
 
-state6 assemble_deputy(const deputy_components& given, velocity_frame frame, rule_id rule, const elements& chief,
-                       const constants& c)
+state6 assemble_deputy(const deputy_components& given, rule_id rule)
 {
     const rule_info& r = info(rule);
     state6 rel = state6::Zero();
@@ -167,12 +166,6 @@ state6 assemble_deputy(const deputy_components& given, velocity_frame frame, rul
             throw input_error(
                 fmt::format("--deputy: {} is missing (rule {} does not solve it)", deputy_keys[j], r.name));
         rel[static_cast<Eigen::Index>(j)] = *given[j];
-    }
-    if (frame == velocity_frame::inertial) {
-        // w = v + omega x rho with omega = (0, 0, f_dot) for a two-body chief: each component converts alone.
-        const double fdot = lvlh_from_elements(chief, c.mu).omega_HN_H.z();
-        if (!r.solves[3]) rel[3] += fdot * rel[1];
-        if (!r.solves[4]) rel[4] -= fdot * rel[0];
     }
     return rel;
 }

@@ -51,10 +51,10 @@ using deputy_components = std::array<std::optional<double>, 6>;
 
 [[nodiscard]] velocity_frame parse_velocity_frame(const std::string& text);
 
-// The deputy's relative state (rotating-frame rate) ready for a rule: given components converted from
-// `frame` to the rotating convention, the components the rule solves set to zero. A component the rule needs
-// but that is absent is an input_error naming it.
-[[nodiscard]] state6 assemble_deputy(const deputy_components& given, velocity_frame frame, rule_id rule,
-                                     const elements& chief, const constants& c);
+// The deputy's relative state ready for a rule, in the velocity convention it was given in: the given components,
+// the components the rule solves set to zero (a velocity conversion mixes in positions only, which are either all
+// given or all solved, so the zeros never leak into a given component). A component the rule needs but that is
+// absent is an input_error naming it.
+[[nodiscard]] state6 assemble_deputy(const deputy_components& given, rule_id rule);
 
 } // namespace relmc::cli

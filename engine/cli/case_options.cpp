@@ -24,6 +24,15 @@ void add_case_options(CLI::App& cmd, case_options& o, bool deputy_required)
     cmd.add_option("--mu", o.mu, "Override the gravitational parameter [m^3/s^2]");
     cmd.add_option("--re", o.re, "Override the Earth's equatorial radius [m]");
     cmd.add_option("--j2", o.j2, "Override J2 [-]");
+    cmd.add_option("--forces", o.forces,
+                   "Forces two_body[,j2][,moon]: the truth's, and those that set the LVLH frame's true rate\n"
+                   "(its roll r (a_p . h_hat) / |h| under J2 and the Moon), which rotating velocities use")
+        ->capture_default_str();
+    cmd.add_option("--moon_inclination_deg", o.moon_inclination_deg,
+                   "Inclination of the Moon's circular orbit to the equator (with --forces ..,moon)")
+        ->capture_default_str();
+    cmd.add_option("--moon_phase_deg", o.moon_phase_deg, "The Moon's angle from +X at t = 0 (with --forces ..,moon)")
+        ->capture_default_str();
     cmd.add_flag("--json", o.json, "Print JSON instead of a table");
 }
 
@@ -40,20 +49,40 @@ single_case resolve_case(const case_options& o, const std::string& rule_name)
     sc.c = resolve_constants(o.preset, o.mu, o.re, o.j2);
     sc.chief = parse_chief(o.chief, sc.c);
     sc.params = parse_rule_params(o.params, sc.rule);
+    sc.fm = parse_forces(o);
     const velocity_frame frame = parse_velocity_frame(o.velocity);
-    const state6 given = assemble_deputy(parse_deputy(o.deputy), frame, sc.rule, sc.chief, sc.c);
-    sc.rel0_H = initialize(sc.rule, sc.c, sc.chief, given, sc.params);
-    for (Eigen::Index j = 0; j < 6; ++j)
-        if (!std::isfinite(sc.rel0_H[j]))
-            throw input_error(fmt::format("--rule: {} has no solution for this chief and deputy", rule_name));
+    const state6 given = assemble_deputy(parse_deputy(o.deputy), sc.rule);
+    sc.rel0 = initialize_deputy(sc.rule, sc.c, sc.fm, sc.chief, given, frame, sc.params);
+    if (!sc.rel0.osculating.allFinite())
+        throw input_error(fmt::format("--rule: {} has no solution for this chief and deputy", rule_name));
     return sc;
 }
 
-printed_state both_conventions(const state6& rel_H_rotating, const vec3& omega_HN_H)
+force_model parse_forces(const case_options& o)
 {
-    const vec3 r = rel_H_rotating.head<3>();
-    const vec3 v = rel_H_rotating.tail<3>();
-    return {r, v, inertial_from_rotating_velocity(r, v, omega_HN_H)};
+    force_model fm;
+    fm.two_body = false;
+    for (const std::string& f : split_list(o.forces)) {
+        if (f == "two_body")
+            fm.two_body = true;
+        else if (f == "j2")
+            fm.j2 = true;
+        else if (f == "moon")
+            fm.moon = true;
+        else
+            throw input_error(fmt::format("--forces: unknown force '{}' (expected two_body, j2, moon)", f));
+    }
+    if (!fm.two_body) throw input_error("--forces: two_body is required (the other forces perturb it)");
+    fm.moon_params.inclination = o.moon_inclination_deg * deg;
+    fm.moon_params.phase = o.moon_phase_deg * deg;
+    return fm;
+}
+
+printed_state both_conventions(const state6& rel_H_osculating, const vec3& omega_HN_H)
+{
+    const state6 w =
+        convert_velocity(rel_H_osculating, velocity_frame::osculating, velocity_frame::inertial, omega_HN_H);
+    return {rel_H_osculating.head<3>(), rel_H_osculating.tail<3>(), w.tail<3>()};
 }
 
 } // namespace relmc::cli

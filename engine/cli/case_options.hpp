@@ -3,6 +3,9 @@
 
 #include "case_input.hpp"
 
+#include "relmc/engine/sampling.hpp"
+#include "relmc/kernels/forces.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <optional>
@@ -17,27 +20,35 @@ struct case_options {
     std::string params;
     std::string preset = "egm2008";
     std::optional<double> mu, re, j2;
+    std::string forces = "two_body";
+    double moon_inclination_deg = 0.0;
+    double moon_phase_deg = 0.0;
     bool json = false;
 };
 
-// A validated single case: constants, chief at epoch, rule and its parameters, deputy components as given.
+// A validated single case: constants, forces, chief at epoch, rule and its parameters, the deputy after the rule.
 struct single_case {
     constants c;
+    force_model fm;    //!< forces of the truth and of the LVLH frame's true rate (lvlh.hpp)
     elements chief;
     rule_id rule = rule_id::given;
     rule_params params;
-    state6 rel0_H; //!< deputy relative state after the rule, rotating-frame rate
+    initial_relative_state rel0; //!< deputy after the rule: osculating (models), rotating (truth), inertial
 };
 
 void add_case_options(CLI::App& cmd, case_options& o, bool deputy_required);
 [[nodiscard]] single_case resolve_case(const case_options& o, const std::string& rule_name);
 
-// The relative state in both conventions, as printed by init and propagate (omega_HN_H of the chief then).
+// Forces from --forces two_body[,j2][,moon] and the Moon's orbit flags.
+[[nodiscard]] force_model parse_forces(const case_options& o);
+
+// The relative state in both conventions, as printed by init and propagate.
 struct printed_state {
     vec3 position_m;
     vec3 velocity_rotating_mps;
     vec3 velocity_inertial_mps;
 };
-[[nodiscard]] printed_state both_conventions(const state6& rel_H_rotating, const vec3& omega_HN_H);
+// A model's prediction (osculating frame rate of its own two-body chief, omega_HN_H that chief's rate then).
+[[nodiscard]] printed_state both_conventions(const state6& rel_H_osculating, const vec3& omega_HN_H);
 
 } // namespace relmc::cli

@@ -26,8 +26,8 @@ void add_init_command(CLI::App& app)
                 "    --deputy x_m=344.2817,y_m=0,z_m=68.8564,vz_mps=0.1070 --velocity inertial --json");
     cmd->callback([o] {
         const single_case sc = resolve_case(o->c, o->rule);
-        const vec3 omega = lvlh_from_elements(sc.chief, sc.c.mu).omega_HN_H;
-        const printed_state s = both_conventions(sc.rel0_H, omega);
+        // Rotating: the true rate of the chief's frame under --forces (lvlh.hpp); inertial: v_D - v_C on LVLH axes.
+        const printed_state s{sc.rel0.rotating.head<3>(), sc.rel0.rotating.tail<3>(), sc.rel0.inertial.tail<3>()};
         if (o->c.json) {
             fmt::print(
                 "{{\"rule\": {}, \"position_m\": {}, \"velocity_rotating_mps\": {}, \"velocity_inertial_mps\": {}}}\n",

@@ -19,31 +19,8 @@ struct propagate_options {
     std::string model;
     std::string rule = "given";
     std::string times;
-    std::string forces = "two_body";
     double rtol = 1e-12;
-    double moon_inclination_deg = 0.0;
-    double moon_phase_deg = 0.0;
 };
-
-force_model parse_forces(const std::string& text, const propagate_options& o)
-{
-    force_model fm;
-    fm.two_body = false;
-    for (const std::string& f : split_list(text)) {
-        if (f == "two_body")
-            fm.two_body = true;
-        else if (f == "j2")
-            fm.j2 = true;
-        else if (f == "moon")
-            fm.moon = true;
-        else
-            throw input_error(fmt::format("--forces: unknown force '{}' (expected two_body, j2, moon)", f));
-    }
-    if (!fm.two_body) throw input_error("--forces: two_body is required (the other forces perturb it)");
-    fm.moon_params.inclination = o.moon_inclination_deg * deg;
-    fm.moon_params.phase = o.moon_phase_deg * deg;
-    return fm;
-}
 
 std::vector<double> parse_times(const std::string& text)
 {
@@ -64,19 +41,16 @@ void add_propagate_command(CLI::App& app)
     cmd->add_option("--t_s", o->times, "Times after epoch [s], comma separated, e.g. 0,600,1200")->required();
     cmd->add_option("--rule", o->rule, "Initialize the deputy by this rule first (default: given, all six components)")
         ->capture_default_str();
-    cmd->add_option("--forces", o->forces, "Truth only: forces two_body[,j2][,moon]")->capture_default_str();
     cmd->add_option("--rtol", o->rtol,
                     "Truth only: relative tolerance on each state's own scale (separation for the\n"
                     "deputy)")
         ->capture_default_str()
         ->check(CLI::Range(1e-15, 1e-3));
-    cmd->add_option("--moon_inclination_deg", o->moon_inclination_deg,
-                    "Truth only: inclination of the Moon's circular orbit to the equator")
-        ->capture_default_str();
-    cmd->add_option("--moon_phase_deg", o->moon_phase_deg, "Truth only: the Moon's angle from +X at t = 0")
-        ->capture_default_str();
     add_case_options(*cmd, o->c, true);
-    cmd->footer("Positions and velocities are printed in the chief's LVLH frame at each time.\n"
+    cmd->footer("Positions and velocities are printed in the chief's LVLH frame at each time. A given rotating\n"
+                "velocity is d/dt of the LVLH coordinates with the frame's true rate under --forces. Truth prints\n"
+                "that rate; a model prints its own prediction of it, made in the osculating two-body frame of its\n"
+                "chief (omega_x = 0), which it starts from the deputy's exact inertial state (docs/studies.md).\n"
                 "Example: relmc propagate --model yamanaka_ankersen --chief a_m=7.5e6,e=0.1 \\\n"
                 "           --deputy x_m=100,y_m=0,z_m=50,vx_mps=0,vy_mps=-0.2,vz_mps=0.1 --t_s 0,3000,6000 --json");
     cmd->callback([o] {
@@ -96,8 +70,7 @@ void add_propagate_command(CLI::App& app)
         if (truth) {
             truth_options topt;
             topt.tol.rtol = o->rtol;
-            const truth_trajectory tr =
-                truth_propagate(sc.c, parse_forces(o->forces, *o), sc.chief, sc.rel0_H, times, topt);
+            const truth_trajectory tr = truth_propagate(sc.c, sc.fm, sc.chief, sc.rel0.rotating, times, topt);
             if (tr.status != truth_status::ok)
                 fmt::print(stderr, "relmc: truth: {} at t = {} s; later states are NaN\n", to_string(tr.status),
                            tr.t_stop);
@@ -106,7 +79,7 @@ void add_propagate_command(CLI::App& app)
         }
         if (!truth)
             for (double t : times) {
-                const state6 rel = predict(*model, sc.c, sc.chief, sc.rel0_H, t);
+                const state6 rel = predict(*model, sc.c, sc.chief, sc.rel0.osculating, t);
                 const vec3 omega = lvlh_from_elements(kepler_advance(sc.chief, sc.c.mu, t), sc.c.mu).omega_HN_H;
                 states.push_back(both_conventions(rel, omega));
             }
@@ -122,7 +95,7 @@ void add_propagate_command(CLI::App& app)
             return;
         }
         fmt::print("model {} ({})\n", o->model,
-                   truth ? fmt::format("SUNDIALS CVODE, forces {}, rtol {:g}", o->forces, o->rtol)
+                   truth ? fmt::format("SUNDIALS CVODE, forces {}, rtol {:g}", o->c.forces, o->rtol)
                          : info(*model).source);
         fmt::print("{:>12} {:>15} {:>15} {:>15} {:>13} {:>13} {:>13}\n", "t [s]", "x [m]", "y [m]", "z [m]", "vx [m/s]",
                    "vy [m/s]", "vz [m/s]");

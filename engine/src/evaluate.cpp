@@ -149,7 +149,8 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
     draw_samples(st, first, samples);
 
     truth_batch_result tr;
-    std::vector<double> chief_soa, rel_soa;
+    std::vector<double> chief_soa, rel_soa, rel_truth_soa;
+    std::vector<initial_relative_state> init;
     std::vector<double> pos_err(K), vel_err(K);
 
     for (std::size_t r = 0; r < R; ++r) {
@@ -158,14 +159,19 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
             const std::size_t B = std::min<std::size_t>(lanes, count - b0);
             chief_soa.assign(6 * B, 0.0);
             rel_soa.assign(6 * B, 0.0);
+            rel_truth_soa.assign(6 * B, 0.0);
+            init.resize(B);
             const soa_view chief_v{chief_soa, B};
-            const soa_view rel_v{rel_soa, B};
+            const soa_view rel_v{rel_soa, B};             // models' input: osculating frame rate (lvlh.hpp)
+            const soa_view rel_truth_v{rel_truth_soa, B}; // truth's input: true rotating-frame rate
             std::vector<std::vector<double>> lane_t(B);
             bool same_grid = true;
             for (std::size_t i = 0; i < B; ++i) {
                 const sample_values& s = samples[b0 + i];
                 set_lane_elements(chief_v, i, s.chief);
-                set_lane6(rel_v, i, initialize(rule, c, s.chief, deputy_state_rotating(s, c), s.rule));
+                init[i] = initialize_deputy(rule, c, prop.forces(), s.chief, s.deputy_H, s.velocity, s.rule);
+                set_lane6(rel_v, i, init[i].osculating);
+                set_lane6(rel_truth_v, i, init[i].rotating);
                 lane_t[i] = output_times(st, s);
                 same_grid = same_grid && lane_t[i] == lane_t[0];
             }
@@ -181,11 +187,11 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
             if (st.control.enabled) {
                 std::unique_ptr<bool[]> keep(new bool[B]);
                 for (std::size_t i = 0; i < B; ++i) keep[i] = samples[b0 + i].index < st.output.trajectories;
-                propagate_with_control_batch(st, prop, soa_cview(chief_v), soa_cview(rel_v), t_all,
+                propagate_with_control_batch(st, prop, soa_cview(chief_v), soa_cview(rel_truth_v), t_all,
                                              std::span<const bool>(keep.get(), B), tr,
                                              std::span<control_record>(out.control[r]).subspan(b0, B));
             } else {
-                prop.propagate(soa_cview(chief_v), soa_cview(rel_v), t_all, tr);
+                prop.propagate(soa_cview(chief_v), soa_cview(rel_truth_v), t_all, tr);
             }
             out.work += tr.stats;
 
@@ -227,9 +233,8 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 row.status = tr.status[i];
                 // A lane integrated on the union of several grids reports its own last time, not the union's.
                 row.t_stop = row.status == truth_status::ok ? lane_t[i].back() : tr.t_stop[i];
-                row.rel0_H = lane6(rel_v, i);
-                row.rel0_w_H = convert_velocity(row.rel0_H, velocity_frame::rotating, velocity_frame::inertial,
-                                                lvlh_from_elements(s.chief, c.mu).omega_HN_H);
+                row.rel0_H = init[i].rotating;
+                row.rel0_w_H = init[i].inertial;
                 row.separation0 = row.rel0_H.head<3>().norm();
                 const double period = two_pi / mean_motion(s.chief.a, c.mu);
                 row.drift = row.status == truth_status::ok ? lane_drift(c, tr, i, idx, lane_t[i], period) : nan_drift();

@@ -154,7 +154,7 @@ void propagate_with_control(truth_propagator& prop, const hou_control_settings& 
         set_lane_elements(soa_view{el, 1}, 0, chief0);
         set_lane6(soa_view{rel, 1}, 0, rel0_H);
         std::vector<double> c0, r0;
-        truth_initial_states(c, soa_cview{el, 1}, soa_cview{rel, 1}, c0, r0);
+        truth_initial_states(c, prop.forces(), soa_cview{el, 1}, soa_cview{rel, 1}, c0, r0);
         s.chief_N = lane6(soa_cview{c0, 1}, 0);
         s.rel_N = lane6(soa_cview{r0, 1}, 0);
     }

@@ -244,11 +244,17 @@ void draw_samples(const study& st, std::uint64_t first, std::span<sample_values>
     for (std::size_t j = 0; j < out.size(); ++j) out[j] = draw_sample(st, first + j);
 }
 
-state6 deputy_state_rotating(const sample_values& s, const constants& c)
+initial_relative_state initialize_deputy(rule_id rule, const constants& c, const force_model& fm,
+                                         const elements& chief, const state6& deputy_H, velocity_frame given,
+                                         const rule_params& p)
 {
-    if (s.velocity == velocity_frame::rotating) return s.deputy_H;
-    const lvlh_frame frame = lvlh_from_elements(s.chief, c.mu);
-    return convert_velocity(s.deputy_H, velocity_frame::inertial, velocity_frame::rotating, frame.omega_HN_H);
+    const vec3 omega = lvlh_from_chief(c, fm, 0.0, cartesian_from_elements(chief, c.mu)).omega_HN_H;
+    initial_relative_state s;
+    s.osculating =
+        initialize(rule, c, chief, convert_velocity(deputy_H, given, velocity_frame::osculating, omega), p);
+    s.rotating = convert_velocity(s.osculating, velocity_frame::osculating, velocity_frame::rotating, omega);
+    s.inertial = convert_velocity(s.osculating, velocity_frame::osculating, velocity_frame::inertial, omega);
+    return s;
 }
 
 std::vector<double> output_times(const study& st, const sample_values& s)

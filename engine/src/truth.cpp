@@ -391,9 +391,9 @@ struct truth_propagator::impl {
                 rvC[static_cast<Eigen::Index>(j)] = Y[j * n + i];
                 rel[static_cast<Eigen::Index>(j)] = Y[(j + 6) * n + i];
             }
-            // Two-body frame rate (0, 0, |h| / r^2), as everywhere in relmc (lvlh.hpp): rules, models and truth then
-            // convert between the velocity conventions identically.
-            const lvlh_frame fr = lvlh_from_chief(rvC);
+            // The frame's true rate, its roll from the chief's perturbing acceleration included (lvlh.hpp): rel_H is
+            // d/dt of the LVLH coordinates.
+            const lvlh_frame fr = lvlh_from_chief(c, fm, tk, rvC);
             state6 w;
             w.head<3>() = fr.dcm_HN * rel.head<3>();
             w.tail<3>() = fr.dcm_HN * rel.tail<3>();
@@ -514,8 +514,8 @@ struct truth_propagator::impl {
 
 // ---- public API ------------------------------------------------------------------------------------------------
 
-void truth_initial_states(const constants& c, soa_cview chief0_el, soa_cview rel0_H, std::vector<double>& chief0_N,
-                          std::vector<double>& rel0_N)
+void truth_initial_states(const constants& c, const force_model& fm, soa_cview chief0_el, soa_cview rel0_H,
+                          std::vector<double>& chief0_N, std::vector<double>& rel0_N)
 {
     const std::size_t n = chief0_el.n;
     chief0_N.assign(6 * n, nan);
@@ -525,9 +525,9 @@ void truth_initial_states(const constants& c, soa_cview chief0_el, soa_cview rel
         const elements el = lane_elements(chief0_el, i);
         if (!finite6(chief0_el, i) || !finite6(rel0_H, i) || !(el.a > 0.0) || !(el.e >= 0.0 && el.e < 1.0)) continue;
         const state6 rvC = cartesian_from_elements(el, c.mu);
-        // The same two-body frame rate as the rules that produced rel0_H (lvlh.hpp): with the perturbed rate the
-        // deputy would start off the rule's inertial velocity by omega_x x rho.
-        const lvlh_frame fr = lvlh_from_chief(rvC);
+        // The true rate at epoch, the one the output at t = 0 uses (lvlh.hpp): the engine converts a rule's result to
+        // this convention with the same frame, so the rule's inertial velocity is what is integrated.
+        const lvlh_frame fr = lvlh_from_chief(c, fm, 0.0, rvC);
         const state6 w =
             convert_velocity(lane6(rel0_H, i), velocity_frame::rotating, velocity_frame::inertial, fr.omega_HN_H);
         state6 rel;
@@ -606,7 +606,7 @@ void truth_propagator::propagate(soa_cview chief0_el, soa_cview rel0_H, std::spa
 {
     if (rel0_H.n != chief0_el.n) throw std::invalid_argument("truth: chief and relative batches differ in size");
     std::vector<double> cN, rN;
-    truth_initial_states(impl_->c, chief0_el, rel0_H, cN, rN);
+    truth_initial_states(impl_->c, impl_->fm, chief0_el, rel0_H, cN, rN);
     propagate_inertial({cN, chief0_el.n}, {rN, chief0_el.n}, t, out, mode);
 }
 

@@ -244,6 +244,13 @@ vec3 acceleration(const constants& c, const force_model& fm, double t, const vec
     return eval_scalar(make_params(c, fm, t), r_N, vec3::Zero()).a_C_N;
 }
 
+vec3 perturbing_acceleration(const constants& c, const force_model& fm, double t, const vec3& r_N) noexcept
+{
+    force_model perturbations = fm;
+    perturbations.two_body = false;
+    return acceleration(c, perturbations, t, r_N);
+}
+
 chief_deputy_accel accelerations(const constants& c, const force_model& fm, double t, const vec3& r_C_N,
                                  const vec3& rho_N) noexcept
 {

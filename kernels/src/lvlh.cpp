@@ -20,6 +20,11 @@ lvlh_frame lvlh_from_chief(const state6& rv_C_N, const vec3& a_C_N) noexcept
     return fr;
 }
 
+lvlh_frame lvlh_from_chief(const constants& c, const force_model& fm, double t, const state6& rv_C_N) noexcept
+{
+    return lvlh_from_chief(rv_C_N, perturbing_acceleration(c, fm, t, rv_C_N.head<3>()));
+}
+
 lvlh_frame lvlh_from_elements(const elements& chief, double mu) noexcept
 {
     return lvlh_from_chief(cartesian_from_elements(chief, mu));
@@ -35,14 +40,32 @@ vec3 rotating_from_inertial_velocity(const vec3& r_DC_H, const vec3& w_DC_H, con
     return w_DC_H - omega_HN_H.cross(r_DC_H);
 }
 
+namespace {
+
+// The angular velocity whose cross product with rho takes a convention's velocity to the inertial difference.
+vec3 convention_rate(velocity_frame v, const vec3& omega_HN_H) noexcept
+{
+    switch (v) {
+    case velocity_frame::rotating:
+        return omega_HN_H;
+    case velocity_frame::osculating:
+        return {0.0, 0.0, omega_HN_H.z()};
+    case velocity_frame::inertial:
+        break;
+    }
+    return vec3::Zero();
+}
+
+} // namespace
+
 state6 convert_velocity(const state6& rel_H, velocity_frame from, velocity_frame to, const vec3& omega_HN_H) noexcept
 {
     if (from == to) return rel_H;
     state6 out = rel_H;
     const vec3 r = rel_H.head<3>();
     const vec3 v = rel_H.tail<3>();
-    out.tail<3>() = from == velocity_frame::rotating ? inertial_from_rotating_velocity(r, v, omega_HN_H)
-                                                     : rotating_from_inertial_velocity(r, v, omega_HN_H);
+    out.tail<3>() = inertial_from_rotating_velocity(
+        r, v, convention_rate(from, omega_HN_H) - convention_rate(to, omega_HN_H));
     return out;
 }
 

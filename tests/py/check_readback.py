@@ -78,7 +78,8 @@ def main(relmc, study_path, path):
     chief_arg = ",".join(f"{k}={ch[k]!r}" for k in ("a_m", "e", "i_deg", "raan_deg", "argp_deg", "f_deg"))
     deputy_arg = ",".join(f"{k}={dep[k]!r}" for k in ("x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"))
     common = ["--chief", chief_arg, "--deputy", deputy_arg, "--velocity", dep.get("velocity", "rotating"),
-              "--constants", st.get("constants", {}).get("preset", "egm2008")]
+              "--constants", st.get("constants", {}).get("preset", "egm2008"),
+              "--forces", ",".join(st.get("truth", {}).get("forces", ["two_body"]))]
     t_s = np.array(st["time"]["t_s"], float)
     rules, models = st["initializations"]["rules"], st["models"]["list"]
     worst = {}

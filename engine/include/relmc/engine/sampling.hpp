@@ -22,6 +22,9 @@
 
 #include "relmc/engine/study.hpp"
 #include "relmc/kernels/elements.hpp"
+#include "relmc/kernels/forces.hpp"
+#include "relmc/kernels/lvlh.hpp"
+#include "relmc/kernels/models.hpp"
 #include "relmc/kernels/types.hpp"
 
 #include <array>
@@ -57,9 +60,21 @@ void draw_samples(const study& st, std::uint64_t first, std::span<sample_values>
 // The unit draw u in (0, 1) of distributed parameter id for draw k (see the header comment).
 [[nodiscard]] double unit_draw(const study& st, std::uint64_t k, param_id id);
 
-// The deputy's LVLH state with rotating-frame-rate velocity (what the rule and model kernels take), converting
-// from the inertial-difference convention when the study gave that, with the two-body frame of the chief.
-[[nodiscard]] state6 deputy_state_rotating(const sample_values& s, const constants& c);
+// A deputy's initial relative state after its rule, in each velocity convention (lvlh.hpp).
+struct initial_relative_state {
+    state6 osculating; //!< [m, m/s] the rule's result: the models' input (osculating two-body frame rate)
+    state6 rotating;   //!< [m, m/s] the same deputy with the true rotating-frame rate: the truth's input, rel0_H
+    state6 inertial;   //!< [m, m/s] the same deputy, inertial-difference velocity: rel0_w_H
+};
+
+// Rule `rule` applied to the deputy deputy_H (velocity convention `given`) of a chief at epoch moving under the
+// forces fm: deputy_H converted to the osculating convention the rule kernels take, the rule, and its result in
+// the three conventions, all through the chief's LVLH frame at t = 0 with its true rate. The inertial velocity of
+// the rule's result (e.g. the inertial difference a J2 rule solves for) is therefore what the truth integrates, to
+// rounding.
+[[nodiscard]] initial_relative_state initialize_deputy(rule_id rule, const constants& c, const force_model& fm,
+                                                       const elements& chief, const state6& deputy_H,
+                                                       velocity_frame given, const rule_params& p);
 
 // Output times of a sample: the study's explicit t_s, or k T / points_per_orbit for k = 0 .. orbits *
 // points_per_orbit with T = 2 pi sqrt(a^3 / mu) the two-body period of the sample's chief. [s]

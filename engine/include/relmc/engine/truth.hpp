@@ -28,9 +28,8 @@
 // Output. At each requested time (non-decreasing, >= 0, first time may be 0 = epoch) through CVODE's own
 // interpolation (CVode in CV_NORMAL mode, which evaluates the Nordsieck history with CVodeGetDky), with the stop
 // time set to the last output time so that no step goes beyond it. The LVLH frame at each output time comes
-// from relmc::lvlh_from_chief with the two-body frame rate (0, 0, |h| / r^2), the convention of all of relmc
-// (lvlh.hpp), so that truth and the models' rotating-frame velocities are comparable and the rules' inertial
-// velocities reach the integrator unchanged.
+// from relmc::lvlh_from_chief(c, fm, t, chief) with its true rate (the roll from the chief's perturbing
+// acceleration included, lvlh.hpp): rel_H's velocity is d/dt of the LVLH coordinates.
 //
 // Faults. A sample is flagged with a truth_status, never thrown:
 //  - impact: the chief or the deputy reaches |r| = R_E. Found by CVODE root finding on
@@ -148,9 +147,9 @@ struct truth_batch_result {
 
 // Inertial initial conditions of a batch from chief elements (6 x n SoA: a, e, i, raan, argp, f) and LVLH
 // relative states (6 x n SoA, rotating-frame rate): chief0_N and rel0_N are resized to 6 x n. The LVLH frame at
-// epoch has the two-body rate, like the rules and models (lvlh.hpp).
-void truth_initial_states(const constants& c, soa_cview chief0_el, soa_cview rel0_H, std::vector<double>& chief0_N,
-                          std::vector<double>& rel0_N);
+// epoch has its true rate under the forces fm (lvlh.hpp), the convention of the output rel_H.
+void truth_initial_states(const constants& c, const force_model& fm, soa_cview chief0_el, soa_cview rel0_H,
+                          std::vector<double>& chief0_N, std::vector<double>& rel0_N);
 
 // Per-thread propagator: one SUNContext and a small cache of CVODE instances (one per system size; a size
 // change re-creates, same size re-initializes with CVodeReInit). Not thread-safe: one object per thread.

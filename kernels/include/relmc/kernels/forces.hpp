@@ -68,6 +68,11 @@ struct force_model {
 // Total acceleration of a body at r under the force model at time t.
 [[nodiscard]] vec3 acceleration(const constants& c, const force_model& fm, double t, const vec3& r_N) noexcept;
 
+// The perturbing part of acceleration(): every force of fm but the central two-body term (zero for two-body
+// alone). Its component normal to the orbit plane rolls the chief's LVLH frame (lvlh.hpp).
+[[nodiscard]] vec3 perturbing_acceleration(const constants& c, const force_model& fm, double t,
+                                           const vec3& r_N) noexcept;
+
 struct chief_deputy_accel {
     vec3 a_C_N;  //!< [m/s^2] chief's total acceleration
     vec3 da_N;   //!< [m/s^2] deputy's minus chief's total acceleration

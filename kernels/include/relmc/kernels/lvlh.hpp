@@ -3,32 +3,53 @@
 // H: x radial outward (chief position direction), y along-track (z cross x), z along the chief's orbital
 // angular momentum. dcm_HN maps inertial (N) components to H components: v_H = dcm_HN * v_N.
 //
-// Two velocity conventions for a relative state rho = r_D - r_C resolved on H axes:
-//  - rotating: v_DC_H = d/dt of the H coordinates of rho (CW, Lawden, Zhang, Yamanaka-Ankersen);
-//  - inertial: w_DC_H = dcm_HN * (v_D - v_C), the inertial velocity difference on H axes (Hou eqs 23-33).
-// They differ by omega_HN x rho:  w_DC_H = v_DC_H + omega_HN_H x r_DC_H.
-// All conversions between them live in this header. relmc defines the rotating-frame rate with the two-body frame
-// rate omega_HN_H = (0, 0, |h| / r^2) everywhere, also under perturbations (rules, models, truth output): the
-// out-of-plane turn of a perturbed chief's frame (J2 in LEO: ~1e-6 rad/s) is left out, so that all parts of the
-// engine convert identically and a rule's inertial velocity is the one integrated.
+// Angular velocity of H. For a chief at r with velocity v, h = r x v, and inertial acceleration a_C:
+//   omega_HN_H = (r (a_C . h_hat) / |h|, 0, |h| / r^2).
+// z: the turn of r in the orbit plane. x: the roll of the orbit plane about r, driven by the part of the chief's
+// acceleration normal to the plane (dh/dt = r x a_C); the central term is radial and adds nothing, so only the
+// perturbing acceleration a_p (J2, Moon) rolls the frame (J2 in LEO: up to ~2e-6 rad/s). y is zero: r stays in the
+// plane by definition. This is the frame's true rate, exact under any forces.
+//
+// Three velocity conventions for a relative state rho = r_D - r_C resolved on H axes:
+//  - rotating:   v_DC_H = d/dt of the H coordinates of rho, with the true rate above (omega_x from the forces).
+//                The convention at relmc's boundaries: study inputs with velocity = "rotating", truth outputs
+//                (truth_batch_result::rel_H, HDF5 v_DC_H of truth, rel0 columns), relmc init / propagate.
+//  - osculating: the rotating-frame rate of the chief's osculating two-body orbit, omega = (0, 0, |h| / r^2): d/dt of
+//                the H coordinates if the forces were two-body from now on. The convention of every model and rule
+//                kernel (models.hpp): they are two-body theories, and their frame is the osculating orbit's. The
+//                engine hands them the deputy's true inertial relative state expressed this way, so a model starts
+//                from the exact relative orbit and a rule's inertial design (J2 rules, energy match) is what the
+//                truth integrates. Under two-body forces it equals `rotating`.
+//  - inertial:   w_DC_H = dcm_HN * (v_D - v_C), the inertial velocity difference on H axes (Hou eqs 23-33).
+// Each pair differs by a cross product with rho: w = v_rot + omega x rho = v_osc + (0, 0, omega_z) x rho, so
+// v_osc - v_rot = (omega_x, 0, 0) x rho = (0, -omega_x z, omega_x y).
+// All conversions between them live in this header (convert_velocity); lvlh_from_chief(c, fm, t, rv) gives the
+// frame with its true rate for a force model, lvlh_from_chief(rv) the two-body rate (omega_x = 0).
 #pragma once
 
+#include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/elements.hpp"
+#include "relmc/kernels/forces.hpp"
 #include "relmc/kernels/types.hpp"
 
 namespace relmc {
 
-enum class velocity_frame { rotating, inertial };
+enum class velocity_frame { rotating, inertial, osculating };
 
 struct lvlh_frame {
     mat3 dcm_HN;     //!< [-] inertial -> LVLH rotation
     vec3 omega_HN_H; //!< [rad/s] angular velocity of H relative to N, H components
 };
 
-// LVLH frame of a chief with inertial state rv_C_N. a_C_N is the chief's total inertial acceleration; only its
-// component normal to the orbit plane matters: it turns H about its x axis at rate r (a . h_hat) / |h|. With the
-// default (zero perturbation), omega_HN_H = (0, 0, |h| / r^2), exact for two-body motion.
+// LVLH frame of a chief with inertial state rv_C_N. a_C_N is the chief's inertial acceleration (total or perturbing
+// alone: only its component normal to the orbit plane enters, and the central term has none). With the default
+// (zero), omega_HN_H = (0, 0, |h| / r^2), the two-body rate.
 [[nodiscard]] lvlh_frame lvlh_from_chief(const state6& rv_C_N, const vec3& a_C_N = vec3::Zero()) noexcept;
+
+// LVLH frame with its true rate for a chief moving under the forces fm at time t [s since epoch]:
+// lvlh_from_chief(rv_C_N, perturbing_acceleration(c, fm, t, r_C_N)). Two-body forces give omega_x = 0 exactly.
+[[nodiscard]] lvlh_frame lvlh_from_chief(const constants& c, const force_model& fm, double t,
+                                         const state6& rv_C_N) noexcept;
 
 // Frame of a two-body chief given by elements.
 [[nodiscard]] lvlh_frame lvlh_from_elements(const elements& chief, double mu) noexcept;
@@ -38,7 +59,10 @@ struct lvlh_frame {
                                                    const vec3& omega_HN_H) noexcept;
 [[nodiscard]] vec3 rotating_from_inertial_velocity(const vec3& r_DC_H, const vec3& w_DC_H,
                                                    const vec3& omega_HN_H) noexcept;
-// Whole relative state [r_DC_H, velocity] from one convention to the other.
+// Whole relative state [r_DC_H, velocity] from one convention to another, omega_HN_H the frame's true rate
+// (the osculating rate is its z component alone). The velocity changes by (Omega_from - Omega_to) x r_DC_H with
+// Omega = omega_HN_H (rotating), (0, 0, omega_z) (osculating), 0 (inertial); the difference of the two rates is
+// formed first, so rotating <-> osculating changes nothing, bit for bit, when omega_x = 0.
 [[nodiscard]] state6 convert_velocity(const state6& rel_H, velocity_frame from, velocity_frame to,
                                       const vec3& omega_HN_H) noexcept;
 
