@@ -19,9 +19,9 @@
 //            is what the paper does (and reproduces its numbers); j2_solve takes any number of steps
 //            (see tests/test_j2_rules.cpp for what iterating changes).
 //
-// The uniform rule functions (models.hpp) take and return the rotating-frame rate: they convert with the chief's
-// two-body LVLH angular velocity omega_HN_H = (0, 0, f_dot), whose cross product with rho has no z component,
-// so the z velocity is the same in both conventions.
+// The uniform rule functions (models.hpp) take and return the osculating frame rate (lvlh.hpp): they convert with
+// the chief's two-body LVLH angular velocity omega_HN_H = (0, 0, f_dot), whose cross product with rho has no z
+// component, so the z velocity is the same in both conventions.
 #pragma once
 
 #include "relmc/kernels/constants.hpp"

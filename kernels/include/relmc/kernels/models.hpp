@@ -2,16 +2,17 @@
 //
 // Every model has the uniform signature
 //     state6 model(const constants& c, const elements& chief0, const state6& rel0_H, double t)
-// : the chief's osculating elements and the deputy's relative state at epoch (LVLH, rotating-frame rate),
-// and the predicted relative state (LVLH of the chief at epoch + t, rotating-frame rate) t seconds later.
+// : the chief's osculating elements and the deputy's relative state at epoch (LVLH, rotating-frame rate of the
+// chief's osculating two-body orbit, lvlh.hpp's `osculating` convention), and the predicted relative state (LVLH of
+// the chief at epoch + t, same convention) t seconds later.
 // The batch form takes per-lane chiefs and states in structure-of-arrays form (6 x n each) and one time; the
 // multi-time batch form a list of times. All three forms give a lane the same bits (kernels evaluate every lane, also
 // a scalar call, through one vector code path of prediction_block_lanes lanes: vector_math.hpp).
 //
 // Every initialization rule has the uniform signature
 //     state6 rule(const constants& c, const elements& chief, const state6& rel_H, const rule_params& p)
-// : it returns rel_H with the components it solves for overwritten (rotating-frame rate on input and output;
-// rules whose equations use the inertial difference convert inside).
+// : it returns rel_H with the components it solves for overwritten (osculating two-body frame rate, lvlh.hpp, on
+// input and output; rules whose equations use the inertial difference convert inside).
 #pragma once
 
 #include "relmc/kernels/constants.hpp"
