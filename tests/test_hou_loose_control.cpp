@@ -127,6 +127,10 @@ TEST(hou_loose_control, maneuver_is_linear_in_the_drift)
     ASSERT_TRUE(z.solvable);
     EXPECT_EQ(z.dv_H, vec3::Zero());
     std::printf("condition number of V at the Hou sec. 4 control point (f = 30 deg): %.6e\n", m1.condition);
+    // The superposition bound above amplifies round-off by at most 1e5: the condition number must stay below it
+    // (measured 7e4), and far from the singular threshold.
+    EXPECT_LT(m1.condition, 1e5);
+    EXPECT_LT(m1.condition, 1e-3 * hou_max_condition);
     std::printf("dv for Delta = (3e-12, -7e-11, 5e-11) rad/s: (%.6e, %.6e, %.6e) m/s\n", m1.dv_H.x(), m1.dv_H.y(),
                 m1.dv_H.z());
 }

@@ -1,6 +1,6 @@
 // Tests of relmc/kernels/j2_linear_map.hpp: Hou et al. (2012) eqs (23)-(27) against the finite-difference
-// Jacobian of the exact element map (deputy's osculating a, e, i, a/r, sin phi from its Cartesian state), and
-// batch lanes against scalar calls.
+// Jacobian of the exact element map (deputy's osculating a, e, i, a/r, sin phi from its Cartesian state), for the
+// scalar map and for every batch lane.
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/j2_linear_map.hpp"
 #include "relmc/kernels/j2_mean_rates.hpp"
@@ -112,9 +112,12 @@ TEST(j2_linear_map, deltas_are_the_map_times_the_state)
     for (int k = 0; k < 5; ++k) EXPECT_EQ(d[k], m[k]);
 }
 
-TEST(j2_linear_map, batch_equals_scalar)
+// Batch lanes against the finite-difference Jacobian of the exact element map (finite_difference_map above,
+// independent of eqs (23)-(27)) applied to each lane's state.
+TEST(j2_linear_map, batch_lanes_equal_finite_difference_map)
 {
-    for (std::size_t n : {1u, 2u, 5u, 8u, 33u}) {
+    double worst = 0.0;
+    for (std::size_t n : {1u, 5u, 33u}) {
         std::vector<double> el(6 * n), rel(6 * n), out(5 * n);
         for (std::size_t k = 0; k < n; ++k) {
             const double t = static_cast<double>(k);
@@ -127,8 +130,22 @@ TEST(j2_linear_map, batch_equals_scalar)
         }
         j2_linear_deltas_batch(hou2012, soa_cview{el, n}, soa_cview{rel, n}, soa_view{out, n});
         for (std::size_t k = 0; k < n; ++k) {
-            const vec5 d = j2_linear_deltas(hou2012, lane_elements(soa_cview{el, n}, k), lane6(soa_cview{rel, n}, k));
-            for (std::size_t j = 0; j < 5; ++j) EXPECT_EQ(out[j * n + k], d[static_cast<Eigen::Index>(j)]);
+            const elements ch = lane_elements(soa_cview{el, n}, k);
+            const state6 s = lane6(soa_cview{rel, n}, k);
+            const mat56 F = finite_difference_map(hou2012, ch);
+            const vec5 ref = F * s;
+            const double nm = mean_motion(ch.a, hou2012.mu);
+            for (int r = 0; r < 5; ++r) {
+                // Each term's error is the Jacobian's (1e-6 of the row scale at most, first test) times its
+                // component: bound by the row scale times the state's size (positions in m, velocities / n).
+                double size = 0.0;
+                for (int j = 0; j < 6; ++j) size += std::abs(s[j]) / (j < 3 ? 1.0 : nm);
+                const double err = std::abs(out[static_cast<std::size_t>(r) * n + k] - ref[r]) /
+                                   (row_scale(F, r, nm) * size);
+                worst = std::max(worst, err);
+                EXPECT_LT(err, 1e-6) << "lane " << k << " row " << r;
+            }
         }
     }
+    std::printf("batch lanes vs finite-difference map: worst %.3e of the row scale x state size\n", worst);
 }

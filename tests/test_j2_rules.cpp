@@ -1,6 +1,7 @@
 // Tests of relmc/kernels/j2_rules.hpp: Hou et al. (2012) rules (28), (30), (31)+(32) against the published
 // numbers, the chain-rule coefficients against a finite-difference Jacobian of the exact rates and against the
-// appendix closed forms (A.1)-(A.16), the nonlinear compensation, and batch lanes against scalar calls.
+// appendix closed forms (A.1)-(A.16), the nonlinear compensation, and batch lanes against the conditions of the
+// exact rates.
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/j2_mean_rates.hpp"
 #include "relmc/kernels/j2_rules.hpp"
@@ -322,33 +323,77 @@ TEST(j2_rules, solutions_satisfy_the_linear_conditions)
     }
 }
 
-TEST(j2_rules, batch_equals_scalar)
+// Batch lanes against references independent of the chain-rule coefficients: the linear rules' inertial velocities
+// satisfy the linear conditions with the finite-difference Jacobian of the exact rates (the rows of the test
+// above), and the *_nl rules' one compensation step shrinks the exact rate differences of eq. (29) by orders of
+// magnitude. Given components come back bit for bit.
+TEST(j2_rules, batch_lanes_meet_the_conditions_of_the_exact_rates)
 {
-    using scalar_fn = state6 (*)(const constants&, const elements&, const state6&, const rule_params&) noexcept;
+    const constants c = hou2012;
     using batch_fn = void (*)(const constants&, soa_cview, soa_view, std::span<const double>) noexcept;
-    const std::pair<scalar_fn, batch_fn> rules[4] = {{j2_rule1_rule, j2_rule1_rule_batch},
-                                                     {j2_rule1_nl_rule, j2_rule1_nl_rule_batch},
-                                                     {j2_rule2_rule, j2_rule2_rule_batch},
-                                                     {j2_rule2_nl_rule, j2_rule2_nl_rule_batch}};
-    for (const auto& [scalar, batch] : rules) {
-        for (std::size_t n : {1u, 2u, 5u, 8u, 33u}) {
-            std::vector<double> el(6 * n), rel(6 * n);
-            for (std::size_t k = 0; k < n; ++k) {
-                const double t = static_cast<double>(k);
-                elements ch = chiefs[k % chiefs.size()];
-                ch.f += 0.3 * t;
-                set_lane_elements({el, n}, k, ch);
-                state6 s;
-                s << 200 + t, -30 * t, 80 - t, 0.1, -0.2, 0.01 * t;
-                set_lane6({rel, n}, k, s);
+    struct rule_case {
+        batch_fn batch;
+        int m;         // conditions imposed (rows of [A; B; C]) = velocity components solved
+        bool nonlinear; // one compensation step
+    };
+    const rule_case rules[4] = {{j2_rule1_rule_batch, 2, false},
+                                {j2_rule1_nl_rule_batch, 2, true},
+                                {j2_rule2_rule_batch, 3, false},
+                                {j2_rule2_nl_rule_batch, 3, true}};
+    double worst_linear = 0.0, worst_ratio = 0.0;
+    for (const rule_case& rc : rules) {
+        const std::size_t n = 13;
+        std::vector<double> el(6 * n), rel(6 * n);
+        for (std::size_t k = 0; k < n; ++k) {
+            const double t = static_cast<double>(k);
+            elements ch = chiefs[k % chiefs.size()];
+            ch.f += 0.3 * t;
+            set_lane_elements({el, n}, k, ch);
+            state6 s;
+            s << 200 + t, -30 * t, 80 - t, 0.1, -0.2, 0.01 * t;
+            set_lane6({rel, n}, k, s);
+        }
+        const std::vector<double> rel0 = rel;
+        rc.batch(c, soa_cview{el, n}, soa_view{rel, n}, {});
+        for (std::size_t k = 0; k < n; ++k) {
+            const elements ch = lane_elements(soa_cview{el, n}, k);
+            const state6 in = lane6(soa_cview{rel0, n}, k), out = lane6(soa_cview{rel, n}, k);
+            for (int j = 0; j < 6; ++j)
+                if (j < 3 || j >= 3 + rc.m) EXPECT_EQ(out[j], in[j]) << "lane " << k << " comp " << j;
+            const state6 w = to_inertial(ch, out);
+            const double nm = mean_motion(ch.a, c.mu);
+            // Central-difference Jacobian of the exact rate differences (1 m, 1 mm/s), row by row.
+            Eigen::Matrix<double, 3, 6> F;
+            for (int j = 0; j < 6; ++j) {
+                const double h = j < 3 ? 1.0 : 1e-3;
+                state6 d = state6::Zero();
+                d[j] = h;
+                F.col(j) = (j2_rate_differences(c, ch, d) - j2_rate_differences(c, ch, -d)) / (2 * h);
             }
-            const std::vector<double> rel0 = rel;
-            batch(hou2012, soa_cview{el, n}, soa_view{rel, n}, {});
-            for (std::size_t k = 0; k < n; ++k) {
-                const state6 ref = scalar(hou2012, lane_elements(soa_cview{el, n}, k), lane6(soa_cview{rel0, n}, k),
-                                          rule_params{});
-                for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(rel[j * n + k], ref[static_cast<Eigen::Index>(j)]);
+            double size = 0.0;
+            for (int j = 0; j < 6; ++j) size += std::abs(w[j]) / (j < 3 ? 1.0 : nm);
+            if (!rc.nonlinear) {
+                for (int r = 0; r < rc.m; ++r) {
+                    double scale = 0.0;
+                    for (int j = 0; j < 6; ++j) scale = std::max(scale, std::abs(F(r, j)) * (j < 3 ? 1.0 : nm));
+                    // The Jacobian's error (1e-6 of the row scale, test above) times the state's size bounds it.
+                    const double err = std::abs((F.row(r) * w)(0)) / (scale * size);
+                    worst_linear = std::max(worst_linear, err);
+                    EXPECT_LT(err, 1e-6) << "lane " << k << " row " << r;
+                }
+            } else {
+                // The linear solution from the same given components, the rows' exact residual before and after.
+                const state6 lin = j2_solve(c, ch, to_inertial(ch, in), rc.m == 2 ? j2_rule_kind::rule1 : j2_rule_kind::rule2, 0);
+                const double before = j2_rate_differences(c, ch, lin).head(rc.m).norm();
+                const double after = j2_rate_differences(c, ch, w).head(rc.m).norm();
+                worst_ratio = std::max(worst_ratio, after / before);
+                // The linear residual is second order (~ rho / r of the first-order terms), one chord step leaves
+                // ~ (rho / r)^2: a factor ~1e-5 at 200 m; 1e-2 leaves margin for the weakest chief.
+                EXPECT_LT(after, 1e-2 * before) << "lane " << k;
             }
         }
     }
+    std::printf("batch lanes: linear conditions %.3e of the row scale x state size; compensation shrinks the exact "
+                "residual to %.3e of the linear rule's\n",
+                worst_linear, worst_ratio);
 }

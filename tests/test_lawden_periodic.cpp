@@ -1,12 +1,14 @@
 // Tests of relmc/kernels/lawden_periodic.hpp (Hou et al. 2012 eqs (4)-(12)): the periodic solution satisfies
 // eq. (6), the fit and scaling round-trip, the rule (11) (sign corrected) gives Delta a = O(rho^2) under two-body
 // motion while the transcribed sign gives O(rho), the rule equals the model's velocity at epoch, the model's
-// error against two-body truth is second order in the separation, and batch lanes equal scalar calls.
+// error against two-body truth is second order in the separation, and batch lanes equal the linearized equations
+// integrated numerically.
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/j2_linear_map.hpp"
 #include "relmc/kernels/lawden_periodic.hpp"
 #include "relmc/kernels/lvlh.hpp"
 
+#include "support/linearized_reference.hpp"
 #include "support/model_test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -209,9 +211,14 @@ TEST(lawden_periodic, model_error_against_two_body_truth_is_second_order)
     }
 }
 
-TEST(lawden_periodic, batch_equals_scalar)
+// Batch lanes against an independent reference, the linearized equations integrated numerically
+// (tests/support/linearized_reference.hpp): the rule's states are periodic (one revolution brings them back), and
+// the model's batch predictions from them are the integrated motion. Chiefs e = 0 .. 0.8, separations ~100 m.
+TEST(lawden_periodic, batch_lanes_equal_integrated_linear_motion)
 {
-    for (std::size_t n : {1u, 2u, 5u, 8u, 33u}) {
+    const constants c = hou2012;
+    double worst_period = 0.0, worst_predict = 0.0;
+    for (std::size_t n : {1u, 5u, 33u}) {
         std::vector<double> el(6 * n), rel(6 * n), out(6 * n);
         for (std::size_t k = 0; k < n; ++k) {
             const double t = static_cast<double>(k);
@@ -219,24 +226,32 @@ TEST(lawden_periodic, batch_equals_scalar)
             ch.f += 0.37 * t;
             set_lane_elements({el, n}, k, ch);
             state6 s;
-            s << 100 + t, -40 * t, 60 - t, 0.01 * t, -0.03, 0.002 * t;
+            s << 100 + t, -40 * t, 60 - t, 0.0, 0.0, 0.002 * t;
             set_lane6({rel, n}, k, s);
         }
+        lawden_periodic_rule_batch(c, soa_cview{el, n}, soa_view{rel, n}, {});
         const double t = 5432.1;
-        lawden_periodic_predict_batch(hou2012, soa_cview{el, n}, soa_cview{rel, n}, t, soa_view{out, n});
+        lawden_periodic_predict_batch(c, soa_cview{el, n}, soa_cview{rel, n}, t, soa_view{out, n});
         for (std::size_t k = 0; k < n; ++k) {
-            const state6 ref =
-                lawden_periodic_predict(hou2012, lane_elements(soa_cview{el, n}, k), lane6(soa_cview{rel, n}, k), t);
-            for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(out[j * n + k], ref[static_cast<Eigen::Index>(j)]);
-        }
-        const std::vector<double> rel0 = rel;
-        lawden_periodic_rule_batch(hou2012, soa_cview{el, n}, soa_view{rel, n}, {});
-        for (std::size_t k = 0; k < n; ++k) {
-            const state6 ref = lawden_periodic_rule(hou2012, lane_elements(soa_cview{el, n}, k),
-                                                    lane6(soa_cview{rel0, n}, k), rule_params{});
-            for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(rel[j * n + k], ref[static_cast<Eigen::Index>(j)]);
+            const elements ch = lane_elements(soa_cview{el, n}, k);
+            const state6 r0 = lane6(soa_cview{rel, n}, k);
+            const double nm = mean_motion(ch.a, c.mu);
+            const double scale = r0.head<3>().norm() + r0.tail<3>().norm() / nm;
+            // Periodic: one revolution of f (one orbital period) returns the state.
+            const test::vec7 rev = test::integrate_linearized(c.mu, ch.a, ch.e, ch.f, r0, two_pi);
+            const double dp = (rev.tail<6>() - r0).head<3>().norm() / scale;
+            worst_period = std::max(worst_period, dp);
+            EXPECT_LT(dp, 1e-9) << "lane " << k << " e " << ch.e;
+            const state6 ref = test::linearized_reference(c.mu, ch.a, ch.e, ch.f, r0, t);
+            const double dm = (lane6(soa_cview{out, n}, k) - ref).head<3>().norm() / scale;
+            worst_predict = std::max(worst_predict, dm);
+            EXPECT_LT(dm, 1e-9) << "lane " << k << " e " << ch.e;
         }
     }
+    std::printf("batch lanes vs integrated linear equations: period closure %.3g, prediction %.3g of the motion\n",
+                worst_period, worst_predict);
+    // What the reference reaches (RK4 step error ~1e-12) is far below the tolerance; a rule off the periodic orbit
+    // by a first-order velocity error would drift by ~3 pi of it per revolution.
 }
 
 // A lane's bits do not depend on its position in a batch, the batch length or the batch form (support header).

@@ -6,10 +6,12 @@
 #include "relmc/kernels/lvlh.hpp"
 #include "relmc/kernels/yamanaka_ankersen.hpp"
 
+#include "support/linearized_reference.hpp"
 #include "support/model_test_support.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -164,20 +166,50 @@ TEST(yamanaka_ankersen, error_against_kepler_scales_as_rho_squared)
     }
 }
 
-TEST(yamanaka_ankersen, stm_matches_propagate)
+// The state transition matrix and the propagation against an independent reference: the linearized equations of
+// relative motion integrated numerically (tests/support/linearized_reference.hpp, RK4 in the true anomaly), column
+// by column for the STM and for random states for the propagation, at e = 0, 0.4 and 0.8 over up to 7 orbits.
+TEST(yamanaka_ankersen, stm_and_propagate_equal_numerical_integration)
 {
     std::mt19937_64 rng(45);
-    const double a = 1.2e7, e = 0.4, f0 = 1.3;
+    const double a = 1.2e7;
     const double n = mean_motion(a, egm2008.mu);
-    for (double t : {0.0, 5000.0, 40000.0}) {
-        const mat6 stm = yamanaka_ankersen_stm(egm2008.mu, a, e, f0, t);
-        for (int k = 0; k < 5; ++k) {
-            const state6 rel0 = random_rel(rng, n, 1.0e3);
-            const state6 d = stm * rel0 - yamanaka_ankersen_propagate(egm2008.mu, a, e, f0, rel0, t);
-            // Linear in rel0: equal to round-off of the motion size.
-            EXPECT_LT(d.head<3>().norm(), 1e-13 * motion_scale(rel0, n, t) * 10.0);
+    const double T = two_pi / n;
+    double worst = 0.0, worst_ref = 0.0;
+    for (double e : {0.0, 0.4, 0.8}) {
+        const double f0 = 1.3;
+        for (double t : {0.0, 0.37 * T, 2.5 * T, 7.0 * T}) {
+            const mat6 stm = yamanaka_ankersen_stm(egm2008.mu, a, e, f0, t);
+            // Columns: unit initial states, 1 m in position, n * 1 m in velocity (so every column has motion ~1 m).
+            for (int j = 0; j < 6; ++j) {
+                state6 u = state6::Zero();
+                u[j] = j < 3 ? 1.0 : n;
+                const state6 ref = test::linearized_reference(egm2008.mu, a, e, f0, u, t);
+                const double scale = motion_scale(u, n, t);
+                const double err = (stm * u - ref).head<3>().norm() / scale;
+                worst = std::max(worst, err);
+                EXPECT_LT(err, 1e-9) << "e " << e << " t " << t << " column " << j;
+                // The reference itself: halving the step moves it by (1 - 1/16) of its error.
+                if (t > 6.0 * T) {
+                    const state6 fine = test::linearized_reference(egm2008.mu, a, e, f0, u, t, 16000);
+                    worst_ref = std::max(worst_ref, (fine - ref).head<3>().norm() / scale);
+                }
+            }
+            for (int k = 0; k < 3; ++k) {
+                const state6 rel0 = random_rel(rng, n, 1.0e3);
+                const state6 ref = test::linearized_reference(egm2008.mu, a, e, f0, rel0, t);
+                const state6 got = yamanaka_ankersen_propagate(egm2008.mu, a, e, f0, rel0, t);
+                const double scale = motion_scale(rel0, n, t);
+                EXPECT_LT((got - ref).head<3>().norm() / scale, 1e-9) << "e " << e << " t " << t;
+                EXPECT_LT((got - ref).tail<3>().norm() / (n * scale), 1e-9) << "e " << e << " t " << t;
+            }
         }
     }
+    std::printf("yamanaka_ankersen vs integrated linear equations: worst %.3g of the motion size (reference step "
+                "error %.3g)\n",
+                worst, worst_ref);
+    // The reference is good to its step error, well below the tolerance.
+    EXPECT_LT(worst_ref, 1e-10);
 }
 
 TEST(yamanaka_ankersen, batch_equals_scalar)
