@@ -140,8 +140,8 @@ TEST(j2_linear_map, batch_lanes_equal_finite_difference_map)
                 // component: bound by the row scale times the state's size (positions in m, velocities / n).
                 double size = 0.0;
                 for (int j = 0; j < 6; ++j) size += std::abs(s[j]) / (j < 3 ? 1.0 : nm);
-                const double err = std::abs(out[static_cast<std::size_t>(r) * n + k] - ref[r]) /
-                                   (row_scale(F, r, nm) * size);
+                const double err =
+                    std::abs(out[static_cast<std::size_t>(r) * n + k] - ref[r]) / (row_scale(F, r, nm) * size);
                 worst = std::max(worst, err);
                 EXPECT_LT(err, 1e-6) << "lane " << k << " row " << r;
             }

@@ -333,7 +333,7 @@ TEST(j2_rules, batch_lanes_meet_the_conditions_of_the_exact_rates)
     using batch_fn = void (*)(const constants&, soa_cview, soa_view, std::span<const double>) noexcept;
     struct rule_case {
         batch_fn batch;
-        int m;         // conditions imposed (rows of [A; B; C]) = velocity components solved
+        int m;          // conditions imposed (rows of [A; B; C]) = velocity components solved
         bool nonlinear; // one compensation step
     };
     const rule_case rules[4] = {{j2_rule1_rule_batch, 2, false},
@@ -383,7 +383,8 @@ TEST(j2_rules, batch_lanes_meet_the_conditions_of_the_exact_rates)
                 }
             } else {
                 // The linear solution from the same given components, the rows' exact residual before and after.
-                const state6 lin = j2_solve(c, ch, to_inertial(ch, in), rc.m == 2 ? j2_rule_kind::rule1 : j2_rule_kind::rule2, 0);
+                const state6 lin =
+                    j2_solve(c, ch, to_inertial(ch, in), rc.m == 2 ? j2_rule_kind::rule1 : j2_rule_kind::rule2, 0);
                 const double before = j2_rate_differences(c, ch, lin).head(rc.m).norm();
                 const double after = j2_rate_differences(c, ch, w).head(rc.m).norm();
                 worst_ratio = std::max(worst_ratio, after / before);

@@ -172,8 +172,8 @@ TEST(lvlh, truth_rotating_velocity_is_derivative_of_lvlh_positions)
             err_true = std::max(err_true, (tr.rel_H[k].tail<3>() - fd).norm());
             // The same inertial state read with the two-body rate, and (with the Moon on) with J2's roll alone.
             const lvlh_frame fr = lvlh_from_chief(st.consts, fm, t[k], tr.chief_N[k]);
-            const state6 osc = convert_velocity(tr.rel_w_H[k], velocity_frame::inertial, velocity_frame::osculating,
-                                                fr.omega_HN_H);
+            const state6 osc =
+                convert_velocity(tr.rel_w_H[k], velocity_frame::inertial, velocity_frame::osculating, fr.omega_HN_H);
             err_two_body = std::max(err_two_body, (osc.tail<3>() - fd).norm());
             const vec3 omega_j2 = lvlh_from_chief(st.consts, j2_forces(), t[k], tr.chief_N[k]).omega_HN_H;
             const state6 j2_only =

@@ -151,7 +151,8 @@ TEST(sampling, sample_fields_follow_the_study)
         EXPECT_EQ(s.rule.rho_m, 50.0);
 
         // Inertial difference -> rotating rate (the models' osculating one, and the true rate of a two-body chief):
-        // v = w - omega x rho with omega = (0, 0, h / r^2) for a two-body chief (h = sqrt(mu p), r = p / (1 + e cos f)); independent of lvlh.hpp.
+        // v = w - omega x rho with omega = (0, 0, h / r^2) for a two-body chief (h = sqrt(mu p), r = p / (1 + e cos
+        // f)); independent of lvlh.hpp.
         const double p = s.chief.a * (1.0 - s.chief.e * s.chief.e);
         const double r = p / (1.0 + s.chief.e * std::cos(s.chief.f));
         const double w = std::sqrt(st.consts.mu * p) / (r * r);

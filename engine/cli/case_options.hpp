@@ -29,7 +29,7 @@ struct case_options {
 // A validated single case: constants, forces, chief at epoch, rule and its parameters, the deputy after the rule.
 struct single_case {
     constants c;
-    force_model fm;    //!< forces of the truth and of the LVLH frame's true rate (lvlh.hpp)
+    force_model fm; //!< forces of the truth and of the LVLH frame's true rate (lvlh.hpp)
     elements chief;
     rule_id rule = rule_id::given;
     rule_params params;

@@ -244,14 +244,12 @@ void draw_samples(const study& st, std::uint64_t first, std::span<sample_values>
     for (std::size_t j = 0; j < out.size(); ++j) out[j] = draw_sample(st, first + j);
 }
 
-initial_relative_state initialize_deputy(rule_id rule, const constants& c, const force_model& fm,
-                                         const elements& chief, const state6& deputy_H, velocity_frame given,
-                                         const rule_params& p)
+initial_relative_state initialize_deputy(rule_id rule, const constants& c, const force_model& fm, const elements& chief,
+                                         const state6& deputy_H, velocity_frame given, const rule_params& p)
 {
     const vec3 omega = lvlh_from_chief(c, fm, 0.0, cartesian_from_elements(chief, c.mu)).omega_HN_H;
     initial_relative_state s;
-    s.osculating =
-        initialize(rule, c, chief, convert_velocity(deputy_H, given, velocity_frame::osculating, omega), p);
+    s.osculating = initialize(rule, c, chief, convert_velocity(deputy_H, given, velocity_frame::osculating, omega), p);
     s.rotating = convert_velocity(s.osculating, velocity_frame::osculating, velocity_frame::rotating, omega);
     s.inertial = convert_velocity(s.osculating, velocity_frame::osculating, velocity_frame::inertial, omega);
     return s;

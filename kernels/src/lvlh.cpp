@@ -64,8 +64,8 @@ state6 convert_velocity(const state6& rel_H, velocity_frame from, velocity_frame
     state6 out = rel_H;
     const vec3 r = rel_H.head<3>();
     const vec3 v = rel_H.tail<3>();
-    out.tail<3>() = inertial_from_rotating_velocity(
-        r, v, convention_rate(from, omega_HN_H) - convention_rate(to, omega_HN_H));
+    out.tail<3>() =
+        inertial_from_rotating_velocity(r, v, convention_rate(from, omega_HN_H) - convention_rate(to, omega_HN_H));
     return out;
 }
 
