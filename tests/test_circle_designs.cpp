@@ -128,6 +128,10 @@ TEST(circle_designs, zhang_design_does_not_drift_hill_design_does)
                         0.05 * std::abs(h.per_orbit));
         }
         EXPECT_GT(std::abs(h.per_orbit), 1.0e3 * std::abs(z.per_orbit) + 1e-3);
+        // Track (the printed deviations): Zhang's design keeps |(y, z)| = rho to the first-order geometric term
+        // rho / R0 (measured 1.00, 1.00, 0.97 rho / R0 at 10, 150, 1000 km); Hill's departs 4.6x to 5.8x more.
+        EXPECT_LT(z.track_dev, 1.1 * rho / chief7500.a);
+        EXPECT_GT(h.track_dev, 3.0 * z.track_dev);
         hill_drift.push_back(std::abs(h.per_orbit));
     }
     EXPECT_LT(hill_drift[0], hill_drift[1]);

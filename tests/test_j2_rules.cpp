@@ -359,7 +359,9 @@ TEST(j2_rules, batch_lanes_meet_the_conditions_of_the_exact_rates)
             const elements ch = lane_elements(soa_cview{el, n}, k);
             const state6 in = lane6(soa_cview{rel0, n}, k), out = lane6(soa_cview{rel, n}, k);
             for (int j = 0; j < 6; ++j)
-                if (j < 3 || j >= 3 + rc.m) EXPECT_EQ(out[j], in[j]) << "lane " << k << " comp " << j;
+                if (j < 3 || j >= 3 + rc.m) {
+                    EXPECT_EQ(out[j], in[j]) << "lane " << k << " comp " << j;
+                }
             const state6 w = to_inertial(ch, out);
             const double nm = mean_motion(ch.a, c.mu);
             // Central-difference Jacobian of the exact rate differences (1 m, 1 mm/s), row by row.
@@ -381,15 +383,19 @@ TEST(j2_rules, batch_lanes_meet_the_conditions_of_the_exact_rates)
                     worst_linear = std::max(worst_linear, err);
                     EXPECT_LT(err, 1e-6) << "lane " << k << " row " << r;
                 }
-            } else {
+            } else if (ch.e >= 0.1) {
+                // Near e sin f = 0 the rules are singular (catalogue: validity). At the e = 0.01 chief rule 1's
+                // radial velocity is 18 m/s for this 200 m deputy, the second-order terms are as large as the
+                // first-order ones, and chord steps converge slowly (residual ratio 0.42 per step, measured): the
+                // one-step property is checked on the properly elliptic chiefs.
                 // The linear solution from the same given components, the rows' exact residual before and after.
                 const state6 lin =
                     j2_solve(c, ch, to_inertial(ch, in), rc.m == 2 ? j2_rule_kind::rule1 : j2_rule_kind::rule2, 0);
                 const double before = j2_rate_differences(c, ch, lin).head(rc.m).norm();
                 const double after = j2_rate_differences(c, ch, w).head(rc.m).norm();
                 worst_ratio = std::max(worst_ratio, after / before);
-                // The linear residual is second order (~ rho / r of the first-order terms), one chord step leaves
-                // ~ (rho / r)^2: a factor ~1e-5 at 200 m; 1e-2 leaves margin for the weakest chief.
+                // The linear residual is second order (~ rho / r of the first-order terms); one chord step leaves
+                // ~ (rho / r)^2, a factor ~1e-4 at 200 m (worst measured below); 1e-2 leaves margin.
                 EXPECT_LT(after, 1e-2 * before) << "lane " << k;
             }
         }

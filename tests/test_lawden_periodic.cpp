@@ -241,17 +241,17 @@ TEST(lawden_periodic, batch_lanes_equal_integrated_linear_motion)
             const test::vec7 rev = test::integrate_linearized(c.mu, ch.a, ch.e, ch.f, r0, two_pi);
             const double dp = (rev.tail<6>() - r0).head<3>().norm() / scale;
             worst_period = std::max(worst_period, dp);
-            EXPECT_LT(dp, 1e-9) << "lane " << k << " e " << ch.e;
+            EXPECT_LT(dp, 1e-11) << "lane " << k << " e " << ch.e;
             const state6 ref = test::linearized_reference(c.mu, ch.a, ch.e, ch.f, r0, t);
             const double dm = (lane6(soa_cview{out, n}, k) - ref).head<3>().norm() / scale;
             worst_predict = std::max(worst_predict, dm);
-            EXPECT_LT(dm, 1e-9) << "lane " << k << " e " << ch.e;
+            EXPECT_LT(dm, 1e-11) << "lane " << k << " e " << ch.e;
         }
     }
     std::printf("batch lanes vs integrated linear equations: period closure %.3g, prediction %.3g of the motion\n",
                 worst_period, worst_predict);
-    // What the reference reaches (RK4 step error ~1e-12) is far below the tolerance; a rule off the periodic orbit
-    // by a first-order velocity error would drift by ~3 pi of it per revolution.
+    // Measured 5.6e-13 and 1.1e-13: the reference's step error; 1e-11 bounds it. A rule off the periodic orbit by a
+    // relative velocity error d would drift by ~3 pi d per revolution.
 }
 
 // A lane's bits do not depend on its position in a batch, the batch length or the batch form (support header).

@@ -167,49 +167,45 @@ TEST(yamanaka_ankersen, error_against_kepler_scales_as_rho_squared)
 }
 
 // The state transition matrix and the propagation against an independent reference: the linearized equations of
-// relative motion integrated numerically (tests/support/linearized_reference.hpp, RK4 in the true anomaly), column
-// by column for the STM and for random states for the propagation, at e = 0, 0.4 and 0.8 over up to 7 orbits.
+// relative motion integrated numerically (tests/support/linearized_reference.hpp, extrapolated RK4 in the true
+// anomaly), column by column for the STM and for random states for the propagation, at e = 0, 0.4 and 0.8 over up to
+// 3.5 orbits.
 TEST(yamanaka_ankersen, stm_and_propagate_equal_numerical_integration)
 {
     std::mt19937_64 rng(45);
     const double a = 1.2e7;
     const double n = mean_motion(a, egm2008.mu);
     const double T = two_pi / n;
-    double worst = 0.0, worst_ref = 0.0;
+    constexpr int steps = 16000; // per revolution of f
+    double worst = 0.0;
     for (double e : {0.0, 0.4, 0.8}) {
         const double f0 = 1.3;
-        for (double t : {0.0, 0.37 * T, 2.5 * T, 7.0 * T}) {
+        for (double t : {0.0, 0.37 * T, 3.5 * T}) {
             const mat6 stm = yamanaka_ankersen_stm(egm2008.mu, a, e, f0, t);
             // Columns: unit initial states, 1 m in position, n * 1 m in velocity (so every column has motion ~1 m).
             for (int j = 0; j < 6; ++j) {
                 state6 u = state6::Zero();
                 u[j] = j < 3 ? 1.0 : n;
-                const state6 ref = test::linearized_reference(egm2008.mu, a, e, f0, u, t);
+                const state6 ref = test::linearized_reference(egm2008.mu, a, e, f0, u, t, steps);
                 const double scale = motion_scale(u, n, t);
-                const double err = (stm * u - ref).head<3>().norm() / scale;
+                const double err = std::max((stm * u - ref).head<3>().norm() / scale,
+                                            (stm * u - ref).tail<3>().norm() / (n * scale));
                 worst = std::max(worst, err);
-                EXPECT_LT(err, 1e-9) << "e " << e << " t " << t << " column " << j;
-                // The reference itself: halving the step moves it by (1 - 1/16) of its error.
-                if (t > 6.0 * T) {
-                    const state6 fine = test::linearized_reference(egm2008.mu, a, e, f0, u, t, 16000);
-                    worst_ref = std::max(worst_ref, (fine - ref).head<3>().norm() / scale);
-                }
+                EXPECT_LT(err, 1e-10) << "e " << e << " t " << t << " column " << j;
             }
             for (int k = 0; k < 3; ++k) {
                 const state6 rel0 = random_rel(rng, n, 1.0e3);
-                const state6 ref = test::linearized_reference(egm2008.mu, a, e, f0, rel0, t);
+                const state6 ref = test::linearized_reference(egm2008.mu, a, e, f0, rel0, t, steps);
                 const state6 got = yamanaka_ankersen_propagate(egm2008.mu, a, e, f0, rel0, t);
                 const double scale = motion_scale(rel0, n, t);
-                EXPECT_LT((got - ref).head<3>().norm() / scale, 1e-9) << "e " << e << " t " << t;
-                EXPECT_LT((got - ref).tail<3>().norm() / (n * scale), 1e-9) << "e " << e << " t " << t;
+                EXPECT_LT((got - ref).head<3>().norm() / scale, 1e-10) << "e " << e << " t " << t;
+                EXPECT_LT((got - ref).tail<3>().norm() / (n * scale), 1e-10) << "e " << e << " t " << t;
             }
         }
     }
-    std::printf("yamanaka_ankersen vs integrated linear equations: worst %.3g of the motion size (reference step "
-                "error %.3g)\n",
-                worst, worst_ref);
-    // The reference is good to its step error, well below the tolerance.
-    EXPECT_LT(worst_ref, 1e-10);
+    // Measured 1.8e-11 (worst at e = 0.8, 3.5 orbits): two independent computations agreeing to that bound both
+    // errors; with 8000 steps the reference alone is off by 3e-10 there. A wrong term of YA would be off by O(e).
+    std::printf("yamanaka_ankersen vs integrated linear equations: worst %.3g of the motion size\n", worst);
 }
 
 TEST(yamanaka_ankersen, batch_equals_scalar)

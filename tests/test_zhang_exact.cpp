@@ -19,6 +19,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -230,6 +231,9 @@ TEST(zhang_exact, equals_two_body_propagation_long_double_reference)
                 "  double:   worst position error %.3g rho, %.3g of (1e-9 rho + eps R0); velocity %.3g of "
                 "(1e-9 w rho + eps V)\n",
                 count, worst_ext, worst_ext_abs_over_R0wt, worst_vel_ext, worst_dbl, worst_dbl_floor, worst_vel_dbl);
+    // The explanation printed above: the extended form's worst error is the long double reference's own round-off
+    // of R0-scaled phases, a few eps_ld R0 (1 + w t) (measured 5.2e-19, 4.8 eps_ld); 50 eps_ld bounds it.
+    EXPECT_LT(worst_ext_abs_over_R0wt, 50.0 * std::numeric_limits<long double>::epsilon());
 }
 
 // Second reference: the double elements route of elements.hpp / lvlh.hpp, separations 10 km to 1000 km (the route's

@@ -10,8 +10,10 @@
 // r = p / (1 + e cos f), f_dot = sqrt(mu / p^3) (1 + e cos f)^2, r_dot = sqrt(mu / p) e sin f,
 // f_ddot = -2 r_dot f_dot / r. The true anomaly is the independent variable (d/df = (d/dt) / f_dot, time carried
 // along as a seventh variable), which keeps the step uniform in difficulty for eccentric chiefs. Fixed-step classic
-// Runge-Kutta 4: the global error is ~ (h)^4 with h the step in f; with steps_per_rev = 8000 (h = 7.9e-4 rad) it is
-// ~1e-12 of the motion per revolution (the tests check it by halving the step).
+// Runge-Kutta 4 with one Richardson extrapolation, (16 y(h/2) - y(h)) / 15, which removes the h^4 term of the
+// global error (h the step in f). At e = 0.8 over 3.5 orbits, 8000 steps per revolution leave ~3e-10 of the motion,
+// 16000 agree with Yamanaka-Ankersen to 1.8e-11 (tests/test_yamanaka_ankersen.cpp); over one revolution 8000 steps
+// reach ~1e-12 up to e = 0.8 (tests/test_lawden_periodic.cpp).
 //
 // The end anomaly for a time t comes from Kepler's equation solved here by Newton's method (independent of
 // relmc/kernels/elements.hpp).
@@ -47,13 +49,11 @@ inline vec7 linearized_rhs(double mu, double p, double e, double f, const vec7& 
     return d / f_dot;
 }
 
-// The relative state after the chief's true anomaly moves from f0 by df (any sign of df is not needed: df >= 0).
+// RK4 alone: the relative state after the chief's true anomaly moves from f0 by df >= 0, in n equal steps.
 // Returns [t - t0, x, y, z, x_dot, y_dot, z_dot].
-inline vec7 integrate_linearized(double mu, double a, double e, double f0, const state6& rel0, double df,
-                                 int steps_per_rev = 8000)
+inline vec7 integrate_linearized_rk4(double mu, double a, double e, double f0, const state6& rel0, double df, int n)
 {
     const double p = a * (1.0 - e * e);
-    const int n = std::max(1, static_cast<int>(std::ceil(df / (2.0 * M_PI) * steps_per_rev)));
     const double h = df / n;
     vec7 s;
     s[0] = 0.0;
@@ -68,6 +68,16 @@ inline vec7 integrate_linearized(double mu, double a, double e, double f0, const
         f = f0 + (i + 1) * h;
     }
     return s;
+}
+
+// RK4 with n steps (at most 2 pi / steps_per_rev each) and with 2 n, extrapolated.
+inline vec7 integrate_linearized(double mu, double a, double e, double f0, const state6& rel0, double df,
+                                 int steps_per_rev = 8000)
+{
+    const int n = std::max(1, static_cast<int>(std::ceil(df / (2.0 * M_PI) * steps_per_rev)));
+    const vec7 coarse = integrate_linearized_rk4(mu, a, e, f0, rel0, df, n);
+    const vec7 fine = integrate_linearized_rk4(mu, a, e, f0, rel0, df, 2 * n);
+    return (16.0 * fine - coarse) / 15.0;
 }
 
 // Unwrapped true anomaly reached t seconds after f0 on an orbit of semi-major axis a, eccentricity e (e < 1).
