@@ -394,8 +394,9 @@ TEST(j2_rules, batch_lanes_meet_the_conditions_of_the_exact_rates)
                 const double before = j2_rate_differences(c, ch, lin).head(rc.m).norm();
                 const double after = j2_rate_differences(c, ch, w).head(rc.m).norm();
                 worst_ratio = std::max(worst_ratio, after / before);
-                // The linear residual is second order (~ rho / r of the first-order terms); one chord step leaves
-                // ~ (rho / r)^2, a factor ~1e-4 at 200 m (worst measured below); 1e-2 leaves margin.
+                // The linear residual is second order; one chord step removes its leading part. Measured: the
+                // residual falls to 5.0e-3 of the linear rule's at worst over these lanes (printed below), 1e-2
+                // allowed; no step at all would leave 1.
                 EXPECT_LT(after, 1e-2 * before) << "lane " << k;
             }
         }
