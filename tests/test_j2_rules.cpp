@@ -2,6 +2,15 @@
 // numbers, the chain-rule coefficients against a finite-difference Jacobian of the exact rates and against the
 // appendix closed forms (A.1)-(A.16), the nonlinear compensation, and batch lanes against the conditions of the
 // exact rates.
+// GCC 12 reports -Wmaybe-uninitialized inside avx512fintrin.h (the _mm256_undefined_pd() pass-through operand of
+// _mm512_extractf64x4_pd), a known false positive, wherever Eigen's AVX-512 packet code is inlined (as in
+// kernels/src/forces.cpp); here also -Warray-bounds for the masked AVX-512 loads of Eigen's dynamic-size blocks
+// (topRows(m), head(m) of fixed 3-vectors), which read only within bounds.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Warray-bounds"
+#endif
+
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/j2_mean_rates.hpp"
 #include "relmc/kernels/j2_rules.hpp"

@@ -3,6 +3,13 @@
 // motion while the transcribed sign gives O(rho), the rule equals the model's velocity at epoch, the model's
 // error against two-body truth is second order in the separation, and batch lanes equal the linearized equations
 // integrated numerically.
+// GCC 12 reports -Wmaybe-uninitialized inside avx512fintrin.h (the _mm256_undefined_pd() pass-through operand of
+// _mm512_extractf64x4_pd), a known false positive, wherever Eigen's AVX-512 packet code is inlined (as in
+// kernels/src/forces.cpp).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/j2_linear_map.hpp"
 #include "relmc/kernels/lawden_periodic.hpp"
