@@ -150,12 +150,15 @@ TEST(sampling, sample_fields_follow_the_study)
         EXPECT_EQ(s.velocity, velocity_frame::inertial);
         EXPECT_EQ(s.rule.rho_m, 50.0);
 
-        // Inertial difference -> rotating rate: v = w - omega x rho with omega = (0, 0, h / r^2) for a two-body
-        // chief (h = sqrt(mu p), r = p / (1 + e cos f)); independent of lvlh.hpp.
+        // Inertial difference -> rotating rate (the models' osculating one, and the true rate of a two-body chief):
+        // v = w - omega x rho with omega = (0, 0, h / r^2) for a two-body chief (h = sqrt(mu p), r = p / (1 + e cos
+        // f)); independent of lvlh.hpp.
         const double p = s.chief.a * (1.0 - s.chief.e * s.chief.e);
         const double r = p / (1.0 + s.chief.e * std::cos(s.chief.f));
         const double w = std::sqrt(st.consts.mu * p) / (r * r);
-        const state6 rot = deputy_state_rotating(s, st.consts);
+        const state6 rot =
+            initialize_deputy(rule_id::given, st.consts, force_model{}, s.chief, s.deputy_H, s.velocity, s.rule)
+                .osculating;
         // Rounding of a product of O(1e-3 rad/s x 5 m): 1e-15 m/s absolute is a few ulp.
         EXPECT_NEAR(rot[3], s.deputy_H[3] + w * s.deputy_H[1], 1e-15);
         EXPECT_NEAR(rot[4], s.deputy_H[4] - w * s.deputy_H[0], 1e-15);
@@ -171,24 +174,25 @@ TEST(sampling, sample_fields_follow_the_study)
     }
 }
 
-// deputy_state_inertial (what the result file records as vx_w..) inverts deputy_state_rotating whichever convention
-// the study gave: an inertial-convention sample returns its drawn state, and a rotating-convention copy of the
-// rotating state maps back to the drawn inertial one (to rounding: a few ulp of |omega x rho|).
-TEST(sampling, deputy_state_inertial_inverts_deputy_state_rotating)
+// The /samples table records the drawn deputy in both conventions through initialize_deputy(given): an
+// inertial-convention sample keeps its drawn state as the inertial one, and the rotating state it gives maps back to
+// the drawn inertial one when read as a rotating-convention input (to rounding: a few ulp of |omega x rho|).
+TEST(sampling, drawn_state_conventions_invert)
 {
     const study st = parse_study_text(make_study("random", 3, 8, chief_dist, deputy_dist), "a.toml");
+    force_model fm;
+    fm.j2 = true;
     for (std::uint64_t i = 0; i < st.total_samples; ++i) {
-        sample_values s = draw_sample(st, i);
-        s.velocity = velocity_frame::inertial;
-        EXPECT_TRUE(deputy_state_inertial(s, st.consts) == s.deputy_H);
-        sample_values rot = s;
-        rot.velocity = velocity_frame::rotating;
-        rot.deputy_H = deputy_state_rotating(s, st.consts);
-        const state6 back = deputy_state_inertial(rot, st.consts);
-        EXPECT_TRUE(back.head<3>() == s.deputy_H.head<3>());
+        const sample_values s = draw_sample(st, i);
+        const initial_relative_state w =
+            initialize_deputy(rule_id::given, st.consts, fm, s.chief, s.deputy_H, velocity_frame::inertial, s.rule);
+        EXPECT_TRUE(w.inertial == s.deputy_H);
+        const initial_relative_state back =
+            initialize_deputy(rule_id::given, st.consts, fm, s.chief, w.rotating, velocity_frame::rotating, s.rule);
+        EXPECT_TRUE(back.inertial.head<3>() == s.deputy_H.head<3>());
         const double scale = 1e-3 * s.deputy_H.head<3>().norm(); // [m/s] |omega x rho| with n ~ 1e-3 rad/s
-        for (int j = 3; j < 6; ++j) EXPECT_NEAR(back[j], s.deputy_H[j], 1e-14 * scale + 1e-17) << j;
-        EXPECT_GT((rot.deputy_H.tail<3>() - s.deputy_H.tail<3>()).norm(), 1e-2 * scale) << "conventions differ";
+        for (int j = 3; j < 6; ++j) EXPECT_NEAR(back.inertial[j], s.deputy_H[j], 1e-14 * scale + 1e-17) << j;
+        EXPECT_GT((w.rotating.tail<3>() - s.deputy_H.tail<3>()).norm(), 1e-2 * scale) << "conventions differ";
         const double period = chief_period(s, st.consts);
         EXPECT_NEAR(period, output_times(st, s).back() / static_cast<double>(st.time.orbits), 1e-15 * period);
     }

@@ -1,5 +1,8 @@
 #include "relmc/engine/result_sink.hpp"
 
+#include "relmc/engine/evaluate.hpp"
+#include "relmc/engine/sampling.hpp"
+
 #include "relmc/kernels/models.hpp"
 
 #include <fmt/core.h>
@@ -32,7 +35,9 @@ std::string key_units(const param_info& p)
     return p.unit == "-" ? std::string("1") : std::string(p.unit);
 }
 
-void fill_input_row(sample_input_row& row, const sample_values& s, const constants& c)
+// The drawn deputy in both velocity conventions through the chief's LVLH frame with its true rate under the study's
+// forces, the frame the truth uses (initialize_deputy with rule `given` keeps the drawn components).
+void fill_input_row(sample_input_row& row, const sample_values& s, const constants& c, const force_model& fm)
 {
     auto in_key_units = [&](param_id id) { return s[id] / info(id).to_si; };
     row.sweep_point = s.sweep_point;
@@ -51,8 +56,9 @@ void fill_input_row(sample_input_row& row, const sample_values& s, const constan
     row.period = chief_period(s, c);
     row.x_m = s.deputy_H[0], row.y_m = s.deputy_H[1], row.z_m = s.deputy_H[2];
     row.vx_mps = s.deputy_H[3], row.vy_mps = s.deputy_H[4], row.vz_mps = s.deputy_H[5];
-    const state6 rot = deputy_state_rotating(s, c);
-    const state6 w = deputy_state_inertial(s, c);
+    const initial_relative_state drawn = initialize_deputy(rule_id::given, c, fm, s.chief, s.deputy_H, s.velocity, s.rule);
+    const state6& rot = drawn.rotating;
+    const state6& w = drawn.inertial;
     row.vx_rot = rot[3], row.vy_rot = rot[4], row.vz_rot = rot[5];
     row.vx_w = w[3], row.vy_w = w[4], row.vz_w = w[5];
     row.rho_m = s.rule.rho_m;
@@ -221,7 +227,8 @@ void result_sink::previous_control_statistics(std::vector<scalar_accumulator>& d
 chunk_data result_sink::convert(std::uint64_t chunk_index, const chunk_result& res) const
 {
     chunk_data cd = writer_.make_chunk(chunk_index);
-    for (std::size_t i = 0; i < res.count; ++i) fill_input_row(cd.input_rows()[i], res.samples[i], st_.consts);
+    const force_model fm = study_forces(st_);
+    for (std::size_t i = 0; i < res.count; ++i) fill_input_row(cd.input_rows()[i], res.samples[i], st_.consts, fm);
     for (std::size_t r = 0; r < st_.rules.size(); ++r) {
         auto truth = cd.truth_rows(r);
         for (std::size_t i = 0; i < res.count; ++i) fill_truth_row(truth[i], res.rule_rows[r][i]);

@@ -244,25 +244,15 @@ void draw_samples(const study& st, std::uint64_t first, std::span<sample_values>
     for (std::size_t j = 0; j < out.size(); ++j) out[j] = draw_sample(st, first + j);
 }
 
-state6 deputy_state_rotating(const sample_values& s, const constants& c)
+initial_relative_state initialize_deputy(rule_id rule, const constants& c, const force_model& fm, const elements& chief,
+                                         const state6& deputy_H, velocity_frame given, const rule_params& p)
 {
-    if (s.velocity == velocity_frame::rotating) return s.deputy_H;
-    const lvlh_frame frame = lvlh_from_elements(s.chief, c.mu);
-    return convert_velocity(s.deputy_H, velocity_frame::inertial, velocity_frame::rotating, frame.omega_HN_H);
-}
-
-state6 deputy_state_inertial(const sample_values& s, const constants& c)
-{
-    if (s.velocity == velocity_frame::inertial) return s.deputy_H;
-    // deputy_state_rotating is linear in the velocity: given a zero inertial-difference velocity it returns
-    // -omega x rho, the term that tells the conventions apart, with exactly the frame rate it uses.
-    sample_values position_only = s;
-    position_only.velocity = velocity_frame::inertial;
-    position_only.deputy_H.tail<3>().setZero();
-    const vec3 minus_omega_cross_rho = deputy_state_rotating(position_only, c).tail<3>();
-    state6 out = s.deputy_H;
-    out.tail<3>() -= minus_omega_cross_rho;
-    return out;
+    const vec3 omega = lvlh_from_chief(c, fm, 0.0, cartesian_from_elements(chief, c.mu)).omega_HN_H;
+    initial_relative_state s;
+    s.osculating = initialize(rule, c, chief, convert_velocity(deputy_H, given, velocity_frame::osculating, omega), p);
+    s.rotating = convert_velocity(s.osculating, velocity_frame::osculating, velocity_frame::rotating, omega);
+    s.inertial = convert_velocity(s.osculating, velocity_frame::osculating, velocity_frame::inertial, omega);
+    return s;
 }
 
 double chief_period(const sample_values& s, const constants& c) noexcept
