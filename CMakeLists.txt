@@ -58,6 +58,10 @@ add_library(relmc_engine STATIC ${RELMC_ENGINE_SOURCES})
 add_library(relmc::engine ALIAS relmc_engine)
 # sqrt without errno lets the truth's per-lane loops (error weights) vectorize; nothing in relmc reads errno.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/engine/src/truth.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# The DOP853 chunk loops (16 lanes a component): full-width vectors where the machine has them (GCC prefers 256-bit
+# vectors on AVX-512 machines unless told; a no-op without AVX-512).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/engine/src/truth_dop853.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-mprefer-vector-width=512")
 target_include_directories(relmc_engine PUBLIC ${CMAKE_SOURCE_DIR}/engine/include ${HDF5_INCLUDE_DIRS})
 # Only version.cpp sees the version and commit: a new commit recompiles one file, not every target.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/engine/src/version.cpp PROPERTIES COMPILE_DEFINITIONS

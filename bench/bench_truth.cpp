@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 using namespace relmc;
@@ -74,6 +75,7 @@ const truth_batch_result& reference_run(const cloud& c)
     static truth_batch_result ref;
     if (ref.n != c.n) {
         truth_options tight{};
+        tight.integrator = truth_integrator::cvode;
         tight.tol.rtol = 1e-15;
         tight.tol.rtol_chief = 3e-16;
         truth_propagate_parallel(egm2008, {true, true, false, {}}, tight, {c.el, c.n}, {c.rel, c.n}, c.t, 64, 0,
@@ -82,23 +84,26 @@ const truth_batch_result& reference_run(const cloud& c)
     return ref;
 }
 
-// args: batch size, threads, mode (0 batch, 1 per-sample), samples
+// args: batch size, threads, mode (0 batch, 1 per-sample), samples, integrator (0 dop853, 1 cvode)
 void bm_truth(benchmark::State& state)
 {
     const auto batch = static_cast<std::size_t>(state.range(0));
     const int threads = static_cast<int>(state.range(1));
     const truth_mode mode = state.range(2) == 0 ? truth_mode::batch : truth_mode::per_sample;
     const auto n = static_cast<std::size_t>(state.range(3));
+    const truth_integrator integrator = state.range(4) == 0 ? truth_integrator::dop853 : truth_integrator::cvode;
+    state.SetLabel(std::string(to_string(integrator)) + (mode == truth_mode::batch ? " batch" : " per-sample"));
     const cloud c = make_cloud(n);
     const force_model fm{true, true, false, {}};
-    const truth_options opt{};
+    const truth_options opt = truth_options_for(default_truth_accuracy, integrator);
     truth_batch_result out;
-    long steps = 0, systems = 0;
+    long steps = 0, systems = 0, rhs = 0;
     for (auto _ : state) {
         truth_propagate_parallel(egm2008, fm, opt, {c.el, n}, {c.rel, n}, c.t, batch, threads, out, mode);
         benchmark::DoNotOptimize(out.rel_H.data());
         steps += out.stats.steps;
         systems += out.stats.systems;
+        rhs += out.stats.rhs_evals;
     }
     for (std::size_t i = 0; i < n; ++i)
         if (out.status[i] != truth_status::ok) state.SkipWithError("a sample failed");
@@ -106,6 +111,7 @@ void bm_truth(benchmark::State& state)
         benchmark::Counter(static_cast<double>(n) * c.orbits * static_cast<double>(state.iterations()),
                            benchmark::Counter::kIsRate);
     state.counters["steps/orbit"] = static_cast<double>(steps) / static_cast<double>(systems) / c.orbits;
+    state.counters["rhs/orbit"] = static_cast<double>(rhs) / static_cast<double>(systems) / c.orbits;
     state.counters["lanes/system"] = static_cast<double>(n) * static_cast<double>(state.iterations()) /
                                      static_cast<double>(systems);
     state.counters["threads"] = threads;
@@ -114,15 +120,19 @@ void bm_truth(benchmark::State& state)
 
 } // namespace
 
-// Per-sample CVODE path (B = 1), the baseline.
-BENCHMARK(bm_truth)->Args({1, 1, 1, 64})->Args({1, 2, 1, 64})->UseRealTime()->Unit(benchmark::kMillisecond);
-// Batch path, several batch sizes.
+// CVODE (the reference integrator): per-sample path (B = 1) and batch path.
 BENCHMARK(bm_truth)
-    ->Args({16, 1, 0, 512})
-    ->Args({64, 1, 0, 512})
-    ->Args({256, 1, 0, 512})
-    ->Args({64, 2, 0, 512})
-    ->Args({256, 2, 0, 1024})
+    ->Args({1, 1, 1, 64, 1})
+    ->Args({1, 2, 1, 64, 1})
+    ->Args({64, 1, 0, 512, 1})
+    ->Args({64, 2, 0, 512, 1})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+// DOP853 (the default): batches of 64 and 256 lanes on 1 and 2 threads.
+BENCHMARK(bm_truth)
+    ->Args({64, 1, 0, 512, 0})
+    ->Args({64, 2, 0, 512, 0})
+    ->Args({256, 2, 0, 1024, 0})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

@@ -1,5 +1,8 @@
 #include "relmc/engine/truth.hpp"
 
+#include "truth_dop853.hpp"
+#include "truth_output.hpp"
+
 #include "relmc/kernels/lvlh.hpp"
 
 #include <cvode/cvode.h>
@@ -26,6 +29,18 @@
 
 namespace relmc {
 
+namespace {
+
+// Tolerances per unit of accuracy (truth_tolerances_for), calibrated in tests/test_truth_accuracy.cpp.
+constexpr double dop853_rel_factor = 1e-1;
+constexpr double dop853_chief_factor = 1e-2;
+constexpr double cvode_rel_factor = 1e-2;
+constexpr double cvode_chief_factor = 1e-4;
+// Below this the chief's tolerance asks for less than double rounding of |r_C| accumulates over a step.
+constexpr double chief_rtol_floor = 1e-16;
+
+} // namespace
+
 std::string_view to_string(truth_status s) noexcept
 {
     switch (s) {
@@ -39,6 +54,62 @@ std::string_view to_string(truth_status s) noexcept
         return "invalid_input";
     }
     return "unknown";
+}
+
+std::string_view to_string(truth_integrator i) noexcept
+{
+    switch (i) {
+    case truth_integrator::dop853:
+        return "dop853";
+    case truth_integrator::cvode:
+        return "cvode";
+    }
+    return "unknown";
+}
+
+std::optional<truth_integrator> truth_integrator_from_string(std::string_view name) noexcept
+{
+    for (const truth_integrator i : {truth_integrator::dop853, truth_integrator::cvode})
+        if (name == to_string(i)) return i;
+    return std::nullopt;
+}
+
+truth_tolerances truth_tolerances_for(truth_integrator i, double accuracy) noexcept
+{
+    const double a = std::clamp(accuracy, 1e-12, 1e-3);
+    truth_tolerances t;
+    if (i == truth_integrator::dop853) {
+        t.rtol = a * dop853_rel_factor;
+        t.rtol_chief = std::max(a * dop853_chief_factor, chief_rtol_floor);
+    } else {
+        t.rtol = a * cvode_rel_factor;
+        t.rtol_chief = std::max(a * cvode_chief_factor, chief_rtol_floor);
+    }
+    return t;
+}
+
+lane_tolerances lane_tolerances_for(const truth_tolerances& tol, const state6& chief0_N, double t_end,
+                                    double mu) noexcept
+{
+    const vec3 r = chief0_N.head<3>(), v = chief0_N.tail<3>();
+    const double rn = r.norm(), v2 = v.squaredNorm();
+    const double inv_a = 2.0 / rn - v2 / mu;
+    const vec3 e_vec = ((v2 / mu - 1.0 / rn) * r - r.dot(v) / mu * v);
+    const double e = std::isfinite(e_vec.norm()) ? std::min(e_vec.norm(), 0.9) : 0.9;
+    const double period = inv_a > 0.0 ? two_pi / std::sqrt(mu * inv_a * inv_a * inv_a) : t_end;
+    const double N = std::isfinite(period) && period > 0.0 ? std::max(1.0, t_end / period) : 1.0;
+    const double g = (1.0 + e) / (1.0 - e);
+    const double s = N * N * g * g * g;
+    return {tol.rtol / s, std::max(tol.rtol_chief / s, chief_rtol_floor)};
+}
+
+truth_options truth_options_for(double accuracy, truth_integrator i) noexcept
+{
+    truth_options o;
+    o.integrator = i;
+    o.tol = truth_tolerances_for(i, accuracy);
+    o.cvode_tol = truth_tolerances_for(truth_integrator::cvode, accuracy);
+    return o;
 }
 
 void truth_batch_result::resize(std::size_t n_lanes, std::size_t n_times)
@@ -222,6 +293,7 @@ struct truth_propagator::impl {
     constants c;
     force_model fm;
     truth_options opt;
+    truth_tolerances cvode_tol; // the active integrator's tolerances, or the fallback's under the DOP853
     context_ptr ctx;
 
     // Current system.
@@ -239,8 +311,10 @@ struct truth_propagator::impl {
     std::vector<std::unique_ptr<solver>> cache; // most recently used last
     std::vector<double> ewt_scratch;            // per-lane norms in the weight function
     std::vector<double> ewt_weights;            // per-lane weights in the weight function
+    std::vector<double> lane_rtol, lane_rtol_c; // per-lane tolerances of the current system (lane_tolerances_for)
 
-    impl(const constants& c_, const force_model& fm_, const truth_options& o) : c(c_), fm(fm_), opt(o)
+    impl(const constants& c_, const force_model& fm_, const truth_options& o)
+        : c(c_), fm(fm_), opt(o), cvode_tol(o.integrator == truth_integrator::cvode ? o.tol : o.cvode_tol)
     {
         SUNContext raw = nullptr;
         check(SUNContext_Create(nullptr, &raw), "SUNContext_Create");
@@ -273,7 +347,7 @@ struct truth_propagator::impl {
         const std::size_t n = P->nb;
         const double* __restrict Y = N_VGetArrayPointer(y);
         double* __restrict W = N_VGetArrayPointer(w);
-        const truth_tolerances& tol = P->opt.tol;
+        const truth_tolerances& tol = P->cvode_tol;
         P->ewt_scratch.resize(4 * n);
         double* __restrict S = P->ewt_scratch.data();
         // Plain loops: every lane takes the same operations whatever the buffers' alignment.
@@ -288,10 +362,11 @@ struct truth_propagator::impl {
         double* __restrict V = P->ewt_weights.data();
         for (std::size_t i = 0; i < n; ++i) {
             const double rc = S[i], vc = S[n + i], rh = S[2 * n + i], vh = S[3 * n + i];
-            V[i] = 1.0 / (tol.rtol_chief * rc + tol.atol_pos);
-            V[n + i] = 1.0 / (tol.rtol_chief * vc + tol.atol_vel);
-            V[2 * n + i] = 1.0 / (tol.rtol * rh + tol.atol_pos);
-            V[3 * n + i] = 1.0 / (tol.rtol * (vh + vc / rc * rh) + tol.atol_vel);
+            const double rtol_c = P->lane_rtol_c[i], rtol = P->lane_rtol[i];
+            V[i] = 1.0 / (rtol_c * rc + tol.atol_pos);
+            V[n + i] = 1.0 / (rtol_c * vc + tol.atol_vel);
+            V[2 * n + i] = 1.0 / (rtol * rh + tol.atol_pos);
+            V[3 * n + i] = 1.0 / (rtol * (vh + vc / rc * rh) + tol.atol_vel);
         }
         for (std::size_t v = 0; v < 4; ++v)
             for (std::size_t j = 0; j < 3; ++j) std::copy(V + v * n, V + (v + 1) * n, W + (3 * v + j) * n);
@@ -379,36 +454,18 @@ struct truth_propagator::impl {
 
     // Write output k for the lanes of the current system (state Y, 12 x nb) into out.
     void write_output(const double* Y, std::span<const std::size_t> lanes, double tk, std::size_t k,
-                      truth_batch_result& out)
+                      truth_batch_result& out) const
     {
-        const std::size_t n = nb, N = out.n;
-        const std::size_t base = 6 * N * k;
+        const std::size_t n = nb;
         for (std::size_t i = 0; i < n; ++i) {
-            const std::size_t g = lanes[i];
-            const bool gone = out.status[g] != truth_status::ok && tk > out.t_stop[g];
             state6 rvC, rel;
             for (std::size_t j = 0; j < 6; ++j) {
                 rvC[static_cast<Eigen::Index>(j)] = Y[j * n + i];
                 rel[static_cast<Eigen::Index>(j)] = Y[(j + 6) * n + i];
             }
-            // Two-body frame rate (0, 0, |h| / r^2), as everywhere in relmc (lvlh.hpp): rules, models and truth then
-            // convert between the velocity conventions identically.
-            const lvlh_frame fr = lvlh_from_chief(rvC);
-            state6 w;
-            w.head<3>() = fr.dcm_HN * rel.head<3>();
-            w.tail<3>() = fr.dcm_HN * rel.tail<3>();
-            const state6 rot = convert_velocity(w, velocity_frame::inertial, velocity_frame::rotating, fr.omega_HN_H);
-            for (std::size_t j = 0; j < 6; ++j) {
-                const auto jj = static_cast<Eigen::Index>(j);
-                const std::size_t idx = base + j * N + g;
-                out.chief_N[idx] = gone ? nan : rvC[jj];
-                out.rel_N[idx] = gone ? nan : rel[jj];
-                out.rel_w_H[idx] = gone ? nan : w[jj];
-                out.rel_H[idx] = gone ? nan : rot[jj];
-            }
+            store_truth_output(c, fm, tk, rvC, rel, k, lanes[i], out);
         }
     }
-
 
     // Integrate the lanes `lanes` of the call (initial states y0: 12 x N SoA over all N lanes of out) as one system.
     // Returns false if CVODE failed (out for these lanes is then incomplete and must be redone or flagged).
@@ -424,6 +481,15 @@ struct truth_propagator::impl {
         double* Y = N_VGetArrayPointer(s.y.get());
         for (std::size_t i = 0; i < n; ++i)
             for (std::size_t j = 0; j < nvar; ++j) Y[j * n + i] = y0[j * N + lanes[i]];
+        lane_rtol.resize(n);
+        lane_rtol_c.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            state6 rvC;
+            for (std::size_t j = 0; j < 6; ++j) rvC[static_cast<Eigen::Index>(j)] = Y[j * n + i];
+            const lane_tolerances lt = lane_tolerances_for(cvode_tol, rvC, t.back(), c.mu);
+            lane_rtol[i] = lt.rtol;
+            lane_rtol_c[i] = lt.rtol_chief;
+        }
         // A lane that starts below the surface is an impact at t = 0.
         if (opt.detect_impact) {
             std::vector<double> g(n);
@@ -512,6 +578,28 @@ struct truth_propagator::impl {
     }
 };
 
+void store_truth_output(const constants&, const force_model&, double t, const state6& chief_N, const state6& rel_N,
+                        std::size_t k, std::size_t lane, truth_batch_result& out) noexcept
+{
+    const std::size_t N = out.n, base = 6 * N * k;
+    const bool gone = out.status[lane] != truth_status::ok && t > out.t_stop[lane];
+    // Two-body frame rate (0, 0, |h| / r^2), as everywhere in relmc (lvlh.hpp): rules, models and truth then
+    // convert between the velocity conventions identically.
+    const lvlh_frame fr = lvlh_from_chief(chief_N);
+    state6 w;
+    w.head<3>() = fr.dcm_HN * rel_N.head<3>();
+    w.tail<3>() = fr.dcm_HN * rel_N.tail<3>();
+    const state6 rot = convert_velocity(w, velocity_frame::inertial, velocity_frame::rotating, fr.omega_HN_H);
+    for (std::size_t j = 0; j < 6; ++j) {
+        const auto jj = static_cast<Eigen::Index>(j);
+        const std::size_t idx = base + j * N + lane;
+        out.chief_N[idx] = gone ? nan : chief_N[jj];
+        out.rel_N[idx] = gone ? nan : rel_N[jj];
+        out.rel_w_H[idx] = gone ? nan : w[jj];
+        out.rel_H[idx] = gone ? nan : rot[jj];
+    }
+}
+
 // ---- public API ------------------------------------------------------------------------------------------------
 
 void truth_initial_states(const constants& c, soa_cview chief0_el, soa_cview rel0_H, std::vector<double>& chief0_N,
@@ -594,10 +682,27 @@ void truth_propagator::propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, 
             out.set_nan_from(i, 0);
         }
     }
+    if (impl_->opt.integrator == truth_integrator::cvode) {
+        if (mode == truth_mode::batch) {
+            impl_->run(valid, y0, t, out);
+        } else {
+            for (std::size_t g : valid) impl_->run(std::span<const std::size_t>(&g, 1), y0, t, out);
+        }
+        return;
+    }
+    // DOP853: a lane's bits do not depend on its batch (truth_dop853.hpp), so per_sample mode only changes the work.
+    std::vector<std::size_t> failed;
     if (mode == truth_mode::batch) {
-        impl_->run(valid, y0, t, out);
+        dop853_integrate(impl_->c, impl_->fm, impl_->opt, valid, y0, t, out, failed);
     } else {
-        for (std::size_t g : valid) impl_->run(std::span<const std::size_t>(&g, 1), y0, t, out);
+        for (std::size_t g : valid)
+            dop853_integrate(impl_->c, impl_->fm, impl_->opt, std::span<const std::size_t>(&g, 1), y0, t, out, failed);
+    }
+    // Lanes the DOP853 could not finish: CVODE alone (which flags solver_failure if it cannot either).
+    for (std::size_t g : failed) {
+        out.status[g] = truth_status::ok;
+        out.t_stop[g] = 0.0;
+        impl_->run(std::span<const std::size_t>(&g, 1), y0, t, out);
     }
 }
 

@@ -1,11 +1,14 @@
 #include "relmc/kernels/forces.hpp"
 
+#include "relmc/kernels/vector_math.hpp"
+
 #include <cmath>
 
 // GCC 12 reports -Wmaybe-uninitialized inside avx512fintrin.h for _mm512_sqrt_pd (its _mm512_undefined_pd()
 // pass-through operand), a known false positive, wherever Eigen's packet sqrt is inlined.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized" // the same operand, reported so once inlined into the per-lane form
 #endif
 
 namespace relmc {
@@ -107,21 +110,24 @@ inline void add_j2(const force_params& p, const geometry<T>& g, const T rc[3], c
     da[2] += dP * zD * c3_D + P_C * (rh[2] * c3_D - 5.0 * rc[2] * dw);
 }
 
-template <class T>
-inline void add_moon(const force_params& p, const T rc[3], const T rh[3], T ac[3], T da[3]) noexcept
+// The Moon at r_M (|r_M|^2 = rm2, |r_M|^3 = rm3): M = double for one Moon position shared by all lanes, M = T for a
+// Moon position per lane (lanes at different times, accelerations_batch_lanes).
+template <class T, class M>
+inline void add_moon(const force_params& p, const M r_M[3], const M& rm2, const M& rm3, const T rc[3], const T rh[3],
+                     T ac[3], T da[3]) noexcept
 {
     // Chief, Battin's form: a = -mu_M / |s|^3 (r + F(q) r_M), s = r_M - r, q = r . (r - 2 r_M) / |r_M|^2.
     T s[3];
-    for (int j = 0; j < 3; ++j) s[j] = p.r_M[j] - rc[j];
+    for (int j = 0; j < 3; ++j) s[j] = r_M[j] - rc[j];
     const T s2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
     const T sn = vsqrt(s2);
     const T s3 = s2 * sn;
-    const T qc = (rc[0] * (rc[0] - 2.0 * p.r_M[0]) + rc[1] * (rc[1] - 2.0 * p.r_M[1]) +
-                  rc[2] * (rc[2] - 2.0 * p.r_M[2])) /
-                 p.rm2;
-    const T Fc = encke_f_t<T>(qc, T(s3 / p.rm3));
+    const T qc = (rc[0] * (rc[0] - 2.0 * r_M[0]) + rc[1] * (rc[1] - 2.0 * r_M[1]) +
+                  rc[2] * (rc[2] - 2.0 * r_M[2])) /
+                 rm2;
+    const T Fc = encke_f_t<T>(qc, T(s3 / rm3));
     const T kc = -p.mu_m / s3;
-    for (int j = 0; j < 3; ++j) ac[j] += kc * (rc[j] + Fc * p.r_M[j]);
+    for (int j = 0; j < 3; ++j) ac[j] += kc * (rc[j] + Fc * r_M[j]);
     // Deputy minus chief: Encke form about s_C with offset -rho:
     //   -mu_M / |s_D|^3 (rho + F(q) s_C), q = rho . (rho - 2 s_C) / |s_C|^2.
     const T dq = rh[0] * (rh[0] - 2.0 * s[0]) + rh[1] * (rh[1] - 2.0 * s[1]) + rh[2] * (rh[2] - 2.0 * s[2]);
@@ -133,8 +139,10 @@ inline void add_moon(const force_params& p, const T rc[3], const T rh[3], T ac[3
     for (int j = 0; j < 3; ++j) da[j] += kd * (rh[j] + F * s[j]);
 }
 
+// All forces; r_M (with rm2, rm3) is the Moon per lane, or nullptr for the call's one Moon position p.r_M.
 template <class T>
-inline void all_forces(const force_params& p, const T rc[3], const T rh[3], T ac[3], T da[3]) noexcept
+inline void all_forces(const force_params& p, const T rc[3], const T rh[3], T ac[3], T da[3],
+                       const T* r_M = nullptr, const T* rm2 = nullptr, const T* rm3 = nullptr) noexcept
 {
     for (int j = 0; j < 3; ++j) {
         ac[j] = T(0.0 * rc[j]);
@@ -145,7 +153,12 @@ inline void all_forces(const force_params& p, const T rc[3], const T rh[3], T ac
         if (p.two_body) add_two_body<T>(p, g, rc, rh, ac, da);
         if (p.j2) add_j2<T>(p, g, rc, rh, ac, da);
     }
-    if (p.moon) add_moon<T>(p, rc, rh, ac, da);
+    if (p.moon) {
+        if (r_M != nullptr)
+            add_moon<T, T>(p, r_M, *rm2, *rm3, rc, rh, ac, da);
+        else
+            add_moon<T, double>(p, p.r_M, p.rm2, p.rm3, rc, rh, ac, da);
+    }
 }
 
 force_params make_params(const constants& c, const force_model& fm, double t) noexcept
@@ -279,6 +292,64 @@ void accelerations_batch(const constants& c, const force_model& fm, double t, so
             a_C_N.at(j, i) = ac[j];
             da_N.at(j, i) = da[j];
         }
+    }
+}
+
+void accelerations_batch_lanes(const constants& c, const force_model& fm, std::span<const double> t, soa_cview r_C_N,
+                               soa_cview rho_N, soa_view a_C_N, soa_view da_N) noexcept
+{
+    constexpr std::size_t W = simd::width;
+    static_assert(W % pack_width == 0);
+    const force_params p = make_params(c, fm, 0.0);
+    const moon_model& mm = fm.moon_params;
+    const double rate = fm.moon ? moon_rate(mm, c.mu) : 0.0;
+    const double ci = fm.moon ? std::cos(mm.inclination) : 0.0, si = fm.moon ? std::sin(mm.inclination) : 0.0;
+    const std::size_t n = r_C_N.n;
+    for (std::size_t i0 = 0; i0 < n; i0 += W) {
+        // Every lane, also those of a short last block, goes through the same vector code: padding lanes repeat
+        // the block's first lane (simd::load), so a lane's bits do not depend on its position or the batch length.
+        const std::size_t m = std::min(W, n - i0);
+        alignas(64) double rc[3][W], rh[3][W], rM[3][W], rm2[W], rm3[W], ac[3][W], da[3][W];
+        for (std::size_t j = 0; j < 3; ++j) {
+            simd::store(rc[j], simd::load(r_C_N.comp(j) + i0, m), W);
+            simd::store(rh[j], simd::load(rho_N.comp(j) + i0, m), W);
+        }
+        if (fm.moon) {
+            // moon_position() for each lane's own time: R (cos u, sin u cos i, sin u sin i), u = phase + rate t.
+            const simd::vd u = simd::vd(mm.phase) + simd::vd(rate) * simd::load(t.data() + i0, m);
+            const simd::sincos_result sc = simd::sincos(u);
+            const simd::vd x = mm.radius * sc.c, y = mm.radius * (sc.s * ci), z = mm.radius * (sc.s * si);
+            const simd::vd r2 = x * x + y * y + z * z;
+            simd::store(rM[0], x, W);
+            simd::store(rM[1], y, W);
+            simd::store(rM[2], z, W);
+            simd::store(rm2, r2, W);
+            simd::store(rm3, r2 * simd::sqrt(r2), W);
+        }
+        for (std::size_t l = 0; l < W; l += pack_width) {
+            pack prc[3], prh[3], pac[3], pda[3];
+            for (std::size_t j = 0; j < 3; ++j) {
+                prc[j] = Eigen::Map<const pack>(rc[j] + l);
+                prh[j] = Eigen::Map<const pack>(rh[j] + l);
+            }
+            if (fm.moon) {
+                pack pM[3];
+                for (std::size_t j = 0; j < 3; ++j) pM[j] = Eigen::Map<const pack>(rM[j] + l);
+                const pack pm2 = Eigen::Map<const pack>(rm2 + l), pm3 = Eigen::Map<const pack>(rm3 + l);
+                all_forces<pack>(p, prc, prh, pac, pda, pM, &pm2, &pm3);
+            } else {
+                all_forces<pack>(p, prc, prh, pac, pda);
+            }
+            for (std::size_t j = 0; j < 3; ++j) {
+                Eigen::Map<pack>(ac[j] + l) = pac[j];
+                Eigen::Map<pack>(da[j] + l) = pda[j];
+            }
+        }
+        for (std::size_t j = 0; j < 3; ++j)
+            for (std::size_t l = 0; l < m; ++l) {
+                a_C_N.at(j, i0 + l) = ac[j][l];
+                da_N.at(j, i0 + l) = da[j][l];
+            }
     }
 }
 

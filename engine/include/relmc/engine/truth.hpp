@@ -55,6 +55,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -69,12 +70,19 @@ enum class truth_status : std::uint8_t {
 };
 [[nodiscard]] std::string_view to_string(truth_status s) noexcept;
 
+// Which integrator a propagator uses.
+enum class truth_integrator : std::uint8_t {
+    dop853, //!< the structure-of-arrays DOP853 with per-lane step control (truth_dop853.hpp): the default
+    cvode,  //!< SUNDIALS CVODE Adams, lanes batched into one system: the reference and the fallback
+};
+[[nodiscard]] std::string_view to_string(truth_integrator i) noexcept;
+// "dop853" or "cvode"; anything else is an empty optional.
+[[nodiscard]] std::optional<truth_integrator> truth_integrator_from_string(std::string_view name) noexcept;
+
+// Integrator tolerances (the weights of the error norm; see the header comment and truth_dop853.hpp).
 // The relative state's error is driven by the chief's: a chief phase error d_theta rotates the relative motion by
 // d_theta (|rho| d_theta of error), and in eccentric orbits a timing error near perigee moves it along its fast
-// perigee arc. So the chief is integrated to a tighter relative tolerance than the separation. Measured against
-// quad-precision Kepler solutions of both spacecraft (tests/test_truth.cpp), the defaults keep the relative state
-// within 1e-9 of the separation over 10 orbits for chiefs with e <= 0.5; e = 0.7 needs rtol 1e-14,
-// rtol_chief 2e-16 (see the test for the numbers).
+// perigee arc. So the chief is integrated to a tighter relative tolerance than the separation.
 struct truth_tolerances {
     double rtol = 1e-13;       //!< [-] relative tolerance on each lane's |rho| and |rho_dot| + n_C |rho|
     double rtol_chief = 1e-15; //!< [-] relative tolerance on each lane's |r_C| and |v_C|
@@ -82,12 +90,40 @@ struct truth_tolerances {
     double atol_vel = 1e-33;   //!< [m/s] floor of the velocity scales
 };
 
-struct truth_options {
-    truth_tolerances tol{};
-    bool detect_impact = true;   //!< [-] root finding on |r| = R_E for chief and deputy
-    int max_order = 12;          //!< [-] maximum Adams order (1..12)
-    long max_steps = 10'000'000; //!< [-] maximum steps between two output times before solver_failure
+// A lane's own tolerances, derived from the options' tolerances (which are those of a one-orbit circular run) and the
+// lane's chief and run length: the chief's phase error, which drives the separation's, grows faster than linearly
+// with the number of orbits (an energy error turns into a phase drift) and with the eccentricity (perigee passages),
+// so both tolerances are divided by
+//   s = N^2 ((1 + e) / (1 - e))^3,   N = max(1, t_end / T) chief periods of the run, e the chief's
+// osculating eccentricity at t = 0 (clamped to 0.9), an envelope fitted to the measured error growth of both
+// integrators (tests/test_truth_accuracy.cpp). The chief's tolerance is floored at 1e-16 (double rounding).
+struct lane_tolerances {
+    double rtol = 0.0;       //!< [-] relative state
+    double rtol_chief = 0.0; //!< [-] chief
 };
+[[nodiscard]] lane_tolerances lane_tolerances_for(const truth_tolerances& tol, const state6& chief0_N, double t_end,
+                                                  double mu) noexcept;
+
+// The tolerances that give `accuracy` [-] (the relative position error over the run, relative to the separation,
+// SPEC section 4) with integrator i. Calibrated against quad-precision Kepler references and long-double reference
+// integrations (tests/test_truth_accuracy.cpp, which gives the numbers behind each factor); accuracy is clamped to
+// [1e-12, 1e-3] (below 1e-12 the chief's tolerance would reach double rounding).
+[[nodiscard]] truth_tolerances truth_tolerances_for(truth_integrator i, double accuracy) noexcept;
+
+inline constexpr double default_truth_accuracy = 1e-9; //!< [-] SPEC section 4
+
+struct truth_options {
+    truth_integrator integrator = truth_integrator::dop853;
+    //! [-] tolerances of `integrator` (default: those of default_truth_accuracy)
+    truth_tolerances tol = truth_tolerances_for(truth_integrator::dop853, default_truth_accuracy);
+    //! [-] CVODE's tolerances when it re-runs a lane the DOP853 could not finish
+    truth_tolerances cvode_tol = truth_tolerances_for(truth_integrator::cvode, default_truth_accuracy);
+    bool detect_impact = true;   //!< [-] root finding on |r| = R_E for chief and deputy
+    int max_order = 12;          //!< [-] maximum Adams order (1..12), CVODE only
+    long max_steps = 10'000'000; //!< [-] maximum steps between two output times before the lane fails
+};
+// Options of integrator i with the tolerances of `accuracy` (and CVODE's as fallback).
+[[nodiscard]] truth_options truth_options_for(double accuracy, truth_integrator i = truth_integrator::dop853) noexcept;
 
 // How a propagator call integrates its lanes.
 enum class truth_mode {

@@ -35,6 +35,8 @@
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/types.hpp"
 
+#include <span>
+
 namespace relmc {
 
 // Which forces act. Two-body is on by default, the perturbations off.
@@ -80,5 +82,11 @@ struct chief_deputy_accel {
 // the same time t. Inputs and outputs must not overlap.
 void accelerations_batch(const constants& c, const force_model& fm, double t, soa_cview r_C_N, soa_cview rho_N,
                          soa_view a_C_N, soa_view da_N) noexcept;
+
+// The same with a time per lane, t[i] for lane i (the Moon's position is each lane's own): the form for integrators
+// whose lanes take their own steps. Every lane goes through one vector code path, so a lane's result does not depend
+// on its position in the batch or on the batch length.
+void accelerations_batch_lanes(const constants& c, const force_model& fm, std::span<const double> t, soa_cview r_C_N,
+                               soa_cview rho_N, soa_view a_C_N, soa_view da_N) noexcept;
 
 } // namespace relmc

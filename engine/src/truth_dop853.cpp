@@ -1,0 +1,465 @@
+// DOP853 on structure-of-arrays chunks with per-lane step control; see truth_dop853.hpp.
+#include "truth_dop853.hpp"
+
+#include "truth_output.hpp"
+
+#include "relmc/kernels/forces.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <utility>
+
+namespace relmc {
+
+namespace {
+
+constexpr std::size_t W = dop853_chunk_lanes;
+constexpr std::size_t nvar = 12;
+
+// ---- the DOP853 tableau (Hairer's dop853.f, as published): nodes c, stage matrix a, 8th-order weights b, the
+// 3rd-order weights bhh of the second error estimate (e3 = b - bhh) and the 5th-order error weights e5. The last node
+// c = 1 with weights b is the new point, so f(t + h, y_new) is the next step's first stage (12 evaluations a step).
+// Checked when written: every row of a sums to its c, sum b = sum bhh = 1, sum e5 = 0, b . c^k = 1 / (k + 1) for
+// k <= 7, all to < 1e-27 in exact rational arithmetic on the decimal strings.
+inline constexpr double dop_c[12] = {0.0, 0.526001519587677318785587544488e-01, 0.789002279381515978178381316732e-01, 0.118350341907227396726757197510, 0.281649658092772603273242802490, 0.333333333333333333333333333333, 0.25, 0.307692307692307692307692307692, 0.651282051282051282051282051282, 0.6, 0.857142857142857142857142857142, 1.0};
+inline constexpr double dop_a[12][12] = {
+    {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {5.26001519587677318785587544488e-2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {1.97250569845378994544595329183e-2, 5.91751709536136983633785987549e-2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {2.95875854768068491816892993775e-2, 0.0, 8.87627564304205475450678981324e-2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {2.41365134159266685502369798665e-1, 0.0, -8.84549479328286085344864962717e-1, 9.24834003261792003115737966543e-1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {3.7037037037037037037037037037e-2, 0.0, 0.0, 1.70828608729473871279604482173e-1, 1.25467687566822425016691814123e-1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {3.7109375e-2, 0.0, 0.0, 1.70252211019544039314978060272e-1, 6.02165389804559606850219397283e-2, -1.7578125e-2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {3.70920001185047927108779319836e-2, 0.0, 0.0, 1.70383925712239993810214054705e-1, 1.07262030446373284651809199168e-1, -1.53194377486244017527936158236e-2, 8.27378916381402288758473766002e-3, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {6.24110958716075717114429577812e-1, 0.0, 0.0, -3.36089262944694129406857109825, -8.68219346841726006818189891453e-1, 2.75920996994467083049415600797e1, 2.01540675504778934086186788979e1, -4.34898841810699588477366255144e1, 0.0, 0.0, 0.0, 0.0},
+    {4.77662536438264365890433908527e-1, 0.0, 0.0, -2.48811461997166764192642586468, -5.90290826836842996371446475743e-1, 2.12300514481811942347288949897e1, 1.52792336328824235832596922938e1, -3.32882109689848629194453265587e1, -2.03312017085086261358222928593e-2, 0.0, 0.0, 0.0},
+    {-9.3714243008598732571704021658e-1, 0.0, 0.0, 5.18637242884406370830023853209, 1.09143734899672957818500254654, -8.14978701074692612513997267357, -1.85200656599969598641566180701e1, 2.27394870993505042818970056734e1, 2.49360555267965238987089396762, -3.0467644718982195003823669022, 0.0, 0.0},
+    {2.27331014751653820792359768449, 0.0, 0.0, -1.05344954667372501984066689879e1, -2.00087205822486249909675718444, -1.79589318631187989172765950534e1, 2.79488845294199600508499808837e1, -2.85899827713502369474065508674, -8.87285693353062954433549289258, 1.23605671757943030647266201528e1, 6.43392746015763530355970484046e-1, 0.0},
+};
+inline constexpr double dop_b[12] = {5.42937341165687622380535766363e-2, 0.0, 0.0, 0.0, 0.0, 4.45031289275240888144113950566, 1.89151789931450038304281599044, -5.8012039600105847814672114227, 3.1116436695781989440891606237e-1, -1.52160949662516078556178806805e-1, 2.01365400804030348374776537501e-1, 4.47106157277725905176885569043e-2};
+inline constexpr double dop_bhh[12] = {0.244094488188976377952755905512, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.733846688281611857341361741547, 0.0, 0.0, 0.220588235294117647058823529412e-1};
+inline constexpr double dop_e5[12] = {0.1312004499419488073250102996e-1, 0.0, 0.0, 0.0, 0.0, -0.1225156446376204440720569753e1, -0.4957589496572501915214079952, 0.1664377182454986536961530415e1, -0.3503288487499736816886487290, 0.3341791187130174790297318841, 0.8192320648511571246570742613e-1, -0.2235530786388629525884427845e-1};
+
+// One chunk of W slots. Component r of slot l at [r][l]; k[0] = f(t, y), k[1..11] the stages, k[12] = f(t + h, y_new).
+struct alignas(64) chunk {
+    double y[nvar][W];
+    double k[13][nvar][W];
+    double ys[nvar][W]; // stage state
+    double yn[nvar][W]; // candidate state at t + h
+    double t[W];        // [s] slot time
+    double h[W];        // [s] step being attempted
+    double ts[W];       // [s] stage time
+    double err[W];      // [-] error norm of the attempt
+    double g[W];        // [-] impact function at y_new
+    double fin[W];      // [-] sum of y_new and k[12]: finite iff both are
+    double rtol[W];     // [-] slot's relative-state tolerance (lane_tolerances_for)
+    double rtol_c[W];   // [-] slot's chief tolerance
+};
+
+// acc = sum_j coef[j] k[j] over the non-zero coefficients j < J, expanded at compile time.
+template <const double* coef, std::size_t... J>
+inline void combine(const chunk& ch, std::size_t r, double (&acc)[W], std::index_sequence<J...>) noexcept
+{
+    for (std::size_t l = 0; l < W; ++l) acc[l] = 0.0;
+    (
+        [&] {
+            if constexpr (coef[J] != 0.0)
+                for (std::size_t l = 0; l < W; ++l) acc[l] += coef[J] * ch.k[J][r][l];
+        }(),
+        ...);
+}
+
+template <std::size_t S>
+inline void stage_state(chunk& ch) noexcept
+{
+    for (std::size_t r = 0; r < nvar; ++r) {
+        double acc[W];
+        combine<dop_a[S]>(ch, r, acc, std::make_index_sequence<S>{});
+        for (std::size_t l = 0; l < W; ++l) ch.ys[r][l] = ch.y[r][l] + ch.h[l] * acc[l];
+    }
+    for (std::size_t l = 0; l < W; ++l) ch.ts[l] = ch.t[l] + dop_c[S] * ch.h[l];
+}
+
+// dy/dt of the states x at the times tt into dx: velocities copied, accelerations from the force kernel.
+inline void rhs(const constants& c, const force_model& fm, const double* tt, const double (&x)[nvar][W],
+                double (&dx)[nvar][W]) noexcept
+{
+    for (std::size_t l = 0; l < W; ++l) {
+        for (std::size_t j = 0; j < 3; ++j) {
+            dx[j][l] = x[3 + j][l];
+            dx[6 + j][l] = x[9 + j][l];
+        }
+    }
+    accelerations_batch_lanes(c, fm, std::span<const double>(tt, W), {std::span<const double>(&x[0][0], 3 * W), W},
+                              {std::span<const double>(&x[6][0], 3 * W), W}, {std::span<double>(&dx[3][0], 3 * W), W},
+                              {std::span<double>(&dx[9][0], 3 * W), W});
+}
+
+template <std::size_t... S>
+inline void all_stages(const constants& c, const force_model& fm, chunk& ch, std::index_sequence<S...>) noexcept
+{
+    ((stage_state<S + 1>(ch), rhs(c, fm, ch.ts, ch.ys, ch.k[S + 1])), ...);
+}
+
+// One DOP853 attempt of every slot from (t, y, k[0]) with its step h: y_new, the error norm, f(t + h, y_new), the
+// impact function and the finiteness check.
+void attempt(const constants& c, const force_model& fm, const truth_tolerances& tol, chunk& ch) noexcept
+{
+    all_stages(c, fm, ch, std::make_index_sequence<11>{});
+    // Error scales per slot from the state at the step start.
+    double sc[4][W];
+    for (std::size_t l = 0; l < W; ++l) {
+        double n2[4];
+        for (std::size_t v = 0; v < 4; ++v) {
+            const double a = ch.y[3 * v][l], b = ch.y[3 * v + 1][l], d = ch.y[3 * v + 2][l];
+            n2[v] = std::sqrt(a * a + b * b + d * d);
+        }
+        sc[0][l] = 1.0 / (ch.rtol_c[l] * n2[0] + tol.atol_pos);
+        sc[1][l] = 1.0 / (ch.rtol_c[l] * n2[1] + tol.atol_vel);
+        sc[2][l] = 1.0 / (ch.rtol[l] * n2[2] + tol.atol_pos);
+        sc[3][l] = 1.0 / (ch.rtol[l] * (n2[3] + n2[1] / n2[0] * n2[2]) + tol.atol_vel);
+    }
+    double s5[W] = {}, s3[W] = {};
+    for (std::size_t r = 0; r < nvar; ++r) {
+        double acc[W], e5[W], eb[W];
+        combine<dop_b>(ch, r, acc, std::make_index_sequence<12>{});
+        combine<dop_e5>(ch, r, e5, std::make_index_sequence<12>{});
+        combine<dop_bhh>(ch, r, eb, std::make_index_sequence<12>{});
+        for (std::size_t l = 0; l < W; ++l) {
+            ch.yn[r][l] = ch.y[r][l] + ch.h[l] * acc[l];
+            const double w = sc[r / 3][l];
+            const double d5 = e5[l] * w, d3 = (acc[l] - eb[l]) * w;
+            s5[l] += d5 * d5;
+            s3[l] += d3 * d3;
+        }
+    }
+    for (std::size_t l = 0; l < W; ++l) {
+        const double den = s5[l] + 0.01 * s3[l];
+        ch.err[l] = den > 0.0 ? std::abs(ch.h[l]) * s5[l] / std::sqrt(den * double(nvar)) : 0.0;
+        ch.ts[l] = ch.t[l] + ch.h[l];
+    }
+    rhs(c, fm, ch.ts, ch.yn, ch.k[12]);
+    const double ire2 = 1.0 / (c.r_e * c.r_e);
+    for (std::size_t l = 0; l < W; ++l) {
+        double rc2 = 0.0, rd2 = 0.0, s = 0.0;
+        for (std::size_t j = 0; j < 3; ++j) {
+            const double a = ch.yn[j][l], b = a + ch.yn[6 + j][l];
+            rc2 += a * a;
+            rd2 += b * b;
+        }
+        for (std::size_t r = 0; r < nvar; ++r) s += ch.yn[r][l] + ch.k[12][r][l];
+        ch.g[l] = std::min(rc2, rd2) * ire2 - 1.0;
+        ch.fin[l] = s + ch.err[l];
+    }
+}
+
+enum class slot_mode : std::uint8_t { idle, init, step, root };
+
+struct slot {
+    slot_mode mode = slot_mode::idle;
+    std::size_t lane = 0;   // index into out's lanes
+    std::size_t k = 0;      // next output index
+    double h_next = 0.0;    // [s] step the controller proposes
+    bool rejected = false;  // last attempt was rejected
+    bool clipped = false;   // the current attempt was shortened to reach t[k]
+    long steps_since_output = 0;
+    // Root search on the step length from the step start: g(lo) > 0 >= g(hi).
+    double lo = 0.0, g_lo = 0.0, hi = 0.0, g_hi = 0.0;
+    int side = 0; // Illinois: which end was kept last (-1 lo, +1 hi)
+    int root_iter = 0;
+};
+
+state6 lane_state(const double (&x)[nvar][W], std::size_t l, std::size_t offset) noexcept
+{
+    state6 s;
+    for (std::size_t j = 0; j < 6; ++j) s[static_cast<Eigen::Index>(j)] = x[offset + j][l];
+    return s;
+}
+
+class chunk_runner {
+  public:
+    chunk_runner(const constants& c, const force_model& fm, const truth_options& opt, std::span<const std::size_t> lanes,
+                 const std::vector<double>& y0, std::span<const double> t, truth_batch_result& out,
+                 std::vector<std::size_t>& failed)
+        : c_(c), fm_(fm), opt_(opt), lanes_(lanes), y0_(y0), t_(t), out_(out), failed_(failed)
+    {
+    }
+
+    void run()
+    {
+        ch_ = {};
+        for (std::size_t l = 0; l < W; ++l) fill(l);
+        // Slots left empty from the start carry slot 0's state (finite values, nothing raised).
+        for (std::size_t l = 1; l < W; ++l)
+            if (slots_[l].mode == slot_mode::idle)
+                for (std::size_t r = 0; r < nvar; ++r) ch_.y[r][l] = ch_.y[r][0];
+        for (std::size_t l = 0; l < W; ++l)
+            if (slots_[l].mode == slot_mode::idle) {
+                ch_.rtol[l] = ch_.rtol[0];
+                ch_.rtol_c[l] = ch_.rtol_c[0];
+            }
+        while (std::any_of(slots_, slots_ + W, [](const slot& s) { return s.mode != slot_mode::idle; })) {
+            if (std::any_of(slots_, slots_ + W, [](const slot& s) { return s.mode == slot_mode::init; })) {
+                rhs(c_, fm_, ch_.t, ch_.y, ch_.k[0]);
+                out_.stats.rhs_evals +=
+                    std::count_if(slots_, slots_ + W, [](const slot& s) { return s.mode == slot_mode::init; });
+                for (std::size_t l = 0; l < W; ++l)
+                    if (slots_[l].mode == slot_mode::init) slots_[l].mode = slot_mode::step;
+            }
+            for (std::size_t l = 0; l < W; ++l) choose_step(l);
+            attempt(c_, fm_, opt_.tol, ch_);
+            out_.stats.rhs_evals +=
+                12 * std::count_if(slots_, slots_ + W, [](const slot& s) { return s.mode != slot_mode::idle; });
+            bool any_accept = false;
+            for (std::size_t l = 0; l < W; ++l) {
+                accept_[l] = 0.0;
+                if (slots_[l].mode == slot_mode::step) {
+                    any_accept |= after_step(l);
+                } else if (slots_[l].mode == slot_mode::root) {
+                    any_accept |= after_root_trial(l);
+                }
+            }
+            if (any_accept) commit();
+            for (std::size_t l = 0; l < W; ++l)
+                if (finished_[l]) {
+                    finished_[l] = false;
+                    fill(l);
+                }
+        }
+    }
+
+  private:
+    const constants& c_;
+    const force_model& fm_;
+    const truth_options& opt_;
+    std::span<const std::size_t> lanes_;
+    const std::vector<double>& y0_;
+    std::span<const double> t_;
+    truth_batch_result& out_;
+    std::vector<std::size_t>& failed_;
+    std::size_t next_ = 0; // next lane of lanes_ to load
+    chunk ch_{};
+    slot slots_[W];
+    double accept_[W] = {};
+    bool finished_[W] = {};
+
+    static constexpr double eps = std::numeric_limits<double>::epsilon();
+
+    [[nodiscard]] bool at_time(double tk, double tc) const noexcept
+    {
+        return tk - tc <= 4.0 * eps * std::max(std::abs(tk), std::abs(tc));
+    }
+
+    // Load the next lane of the call into slot l, or leave it idle (its last state stays: finite, harmless).
+    void fill(std::size_t l)
+    {
+        slot& s = slots_[l];
+        s = slot{};
+        while (next_ < lanes_.size()) {
+            const std::size_t g = lanes_[next_++];
+            const std::size_t N = out_.n;
+            for (std::size_t r = 0; r < nvar; ++r) ch_.y[r][l] = y0_[r * N + g];
+            ch_.t[l] = 0.0;
+            s.lane = g;
+            out_.stats.systems += 1;
+            // A lane that starts below the surface is an impact at t = 0 (outputs at t = 0 kept).
+            const state6 rvC = lane_state(ch_.y, l, 0), rel = lane_state(ch_.y, l, 6);
+            if (opt_.detect_impact && std::min(rvC.head<3>().squaredNorm(), (rvC + rel).head<3>().squaredNorm()) <
+                                          c_.r_e * c_.r_e) {
+                out_.status[g] = truth_status::impact;
+                out_.t_stop[g] = 0.0;
+                std::size_t k = 0;
+                for (; k < t_.size() && at_time(t_[k], 0.0); ++k) store_truth_output(c_, fm_, t_[k], rvC, rel, k, g, out_);
+                out_.set_nan_from(g, k);
+                continue;
+            }
+            s.mode = slot_mode::init;
+            const lane_tolerances lt = lane_tolerances_for(opt_.tol, rvC, t_.back(), c_.mu);
+            ch_.rtol[l] = lt.rtol;
+            ch_.rtol_c[l] = lt.rtol_chief;
+            // First step: 1/50 rad of the chief's angular motion at its current radius and speed (the controller
+            // corrects it within a few steps).
+            s.h_next = 0.02 * rvC.head<3>().norm() / rvC.tail<3>().norm();
+            write_due_outputs(l, false);
+            if (s.k == t_.size()) finish_ok(l);
+            return;
+        }
+        // Nothing left: idle slot with a finite state and zero step.
+        s.mode = slot_mode::idle;
+    }
+
+    // Outputs whose time is the slot's current time; from_new reads the candidate state y_new (just accepted).
+    void write_due_outputs(std::size_t l, bool from_new)
+    {
+        slot& s = slots_[l];
+        const auto& x = from_new ? ch_.yn : ch_.y;
+        const double tc = ch_.t[l];
+        while (s.k < t_.size() && at_time(t_[s.k], tc)) {
+            store_truth_output(c_, fm_, t_[s.k], lane_state(x, l, 0), lane_state(x, l, 6), s.k, s.lane, out_);
+            ++s.k;
+            s.steps_since_output = 0;
+        }
+    }
+
+    void finish_ok(std::size_t l)
+    {
+        slot& s = slots_[l];
+        out_.t_stop[s.lane] = t_.back();
+        s.mode = slot_mode::idle;
+        finished_[l] = true;
+    }
+
+    void fail(std::size_t l)
+    {
+        slot& s = slots_[l];
+        failed_.push_back(s.lane);
+        s.mode = slot_mode::idle;
+        finished_[l] = true;
+    }
+
+    void choose_step(std::size_t l) noexcept
+    {
+        slot& s = slots_[l];
+        if (s.mode == slot_mode::step) {
+            const double to_out = t_[s.k] - ch_.t[l];
+            s.clipped = s.h_next >= to_out;
+            ch_.h[l] = s.clipped ? to_out : s.h_next;
+        } else if (s.mode == slot_mode::root) {
+            // Regula falsi on the step length, Illinois-weighted; the bracket's upper end once it is tight enough.
+            const double width = s.hi - s.lo;
+            double h = s.lo + width * s.g_lo / (s.g_lo - s.g_hi);
+            if (!(h > s.lo && h < s.hi)) h = 0.5 * (s.lo + s.hi);
+            if (width <= 8.0 * eps * (std::abs(ch_.t[l]) + s.hi) || s.root_iter >= 60) h = s.hi;
+            ch_.h[l] = h;
+        } else {
+            ch_.h[l] = 0.0;
+        }
+    }
+
+    // Controller after a normal attempt. Returns true if the step is accepted (commit() then moves y_new in).
+    bool after_step(std::size_t l)
+    {
+        slot& s = slots_[l];
+        const double err = ch_.err[l], h = ch_.h[l];
+        if (!std::isfinite(ch_.fin[l])) {
+            // A non-finite attempt: shrink like a rejection, give up below rounding.
+            out_.stats.err_fails += 1;
+            s.h_next = h / 6.0;
+            s.rejected = true;
+            if (s.h_next <= 4.0 * eps * std::abs(ch_.t[l])) fail(l);
+            return false;
+        }
+        // err^(-1/8) as three square roots: vectorizable and exact enough for a step factor.
+        const double q = err > 0.0 ? 1.0 / std::sqrt(std::sqrt(std::sqrt(err))) : 1e3;
+        if (err <= 1.0) {
+            if (opt_.detect_impact && ch_.g[l] < 0.0) {
+                s.mode = slot_mode::root;
+                s.lo = 0.0;
+                s.g_lo = impact_function_start(l);
+                s.hi = h;
+                s.g_hi = ch_.g[l];
+                s.side = 0;
+                s.root_iter = 0;
+                return false;
+            }
+            double fac = std::clamp(0.9 * q, 1.0 / 3.0, 6.0);
+            if (s.rejected) fac = std::min(fac, 1.0);
+            // After a clipped step, resume the step the controller wanted before the clip.
+            s.h_next = s.clipped ? std::max(h * fac, s.h_next) : h * fac;
+            s.rejected = false;
+            accept_[l] = 1.0;
+            ch_.t[l] = s.clipped ? t_[s.k] : ch_.t[l] + h;
+            out_.stats.steps += 1;
+            out_.stats.lane_steps += 1;
+            ++s.steps_since_output;
+            write_due_outputs(l, true);
+            if (s.k == t_.size()) {
+                finish_ok(l);
+            } else if (s.steps_since_output > opt_.max_steps) {
+                fail(l);
+            }
+            return true;
+        }
+        out_.stats.err_fails += 1;
+        s.h_next = h * std::max(0.9 * q, 1.0 / 3.0);
+        s.rejected = true;
+        if (s.h_next <= 4.0 * eps * std::abs(ch_.t[l])) fail(l);
+        return false;
+    }
+
+    [[nodiscard]] double impact_function_start(std::size_t l) const noexcept
+    {
+        double rc2 = 0.0, rd2 = 0.0;
+        for (std::size_t j = 0; j < 3; ++j) {
+            const double a = ch_.y[j][l], b = a + ch_.y[6 + j][l];
+            rc2 += a * a;
+            rd2 += b * b;
+        }
+        return std::min(rc2, rd2) / (c_.r_e * c_.r_e) - 1.0;
+    }
+
+    // Root search after one trial step of length h from the step start.
+    bool after_root_trial(std::size_t l)
+    {
+        slot& s = slots_[l];
+        const double h = ch_.h[l], g = ch_.g[l];
+        ++s.root_iter;
+        if (!std::isfinite(ch_.fin[l])) {
+            fail(l);
+            return false;
+        }
+        if (h == s.hi) {
+            // The bracket's upper end: the lane stops here (|r| = R_E to the bracket width).
+            accept_[l] = 1.0;
+            ch_.t[l] += h;
+            out_.stats.steps += 1;
+            out_.stats.lane_steps += 1;
+            const std::size_t g_lane = s.lane;
+            out_.status[g_lane] = truth_status::impact;
+            out_.t_stop[g_lane] = ch_.t[l];
+            write_due_outputs(l, true);
+            out_.set_nan_from(g_lane, s.k);
+            s.mode = slot_mode::idle;
+            finished_[l] = true;
+            return true;
+        }
+        if (g <= 0.0) {
+            s.hi = h;
+            s.g_hi = g;
+            if (s.side == 1) s.g_lo *= 0.5;
+            s.side = 1;
+        } else {
+            s.lo = h;
+            s.g_lo = g;
+            if (s.side == -1) s.g_hi *= 0.5;
+            s.side = -1;
+        }
+        return false;
+    }
+
+    // Move y_new and f(t + h, y_new) into the slots whose attempt was accepted.
+    void commit() noexcept
+    {
+        for (std::size_t r = 0; r < nvar; ++r)
+            for (std::size_t l = 0; l < W; ++l) {
+                const bool a = accept_[l] != 0.0;
+                ch_.y[r][l] = a ? ch_.yn[r][l] : ch_.y[r][l];
+                ch_.k[0][r][l] = a ? ch_.k[12][r][l] : ch_.k[0][r][l];
+            }
+    }
+};
+
+} // namespace
+
+void dop853_integrate(const constants& c, const force_model& fm, const truth_options& opt,
+                      std::span<const std::size_t> lanes, const std::vector<double>& y0, std::span<const double> t,
+                      truth_batch_result& out, std::vector<std::size_t>& failed)
+{
+    auto runner = std::make_unique<chunk_runner>(c, fm, opt, lanes, y0, t, out, failed);
+    runner->run();
+}
+
+} // namespace relmc

@@ -1,0 +1,45 @@
+// The default truth integrator: Dormand-Prince 8(5,3) (DOP853, Hairer, Norsett & Wanner, Solving Ordinary
+// Differential Equations I, 2nd ed., sec. II.10; coefficients of their dop853.f) on structure-of-arrays chunks of
+// lanes, each lane with its own step size, error control, output clipping and impact search.
+//
+// State per lane: the 12 variables of truth.hpp (chief r_C, v_C; relative rho, rho_dot, N axes, SI units).
+//
+// Layout and fusion. Lanes are integrated in chunks of dop853_chunk_lanes slots (16: two AVX-512 vectors, four AVX2
+// vectors per component). A chunk's state, its 13 stage derivatives and its stage state (12 x 16 doubles each, 24 KB
+// in all) stay in the L1 cache; each stage's sum over the earlier stages is one straight-line pass over the chunk
+// (the tableau's zeros are skipped at compile time) followed by the right-hand side of all 16 slots
+// (accelerations_batch_lanes, each slot at its own time). A slot whose lane finishes takes the next lane of the call,
+// so the vectors stay full until the call's last lanes.
+//
+// Per-lane control. Every slot has its own t, h and error norm: its step is accepted, rejected or clipped on its own
+// data only, and every slot goes through the same vector instructions, so a lane's result is bit-identical whatever
+// its slot, its chunk-mates, the batch it came in, or the thread count.
+//  - error norm: Hairer's combined 5th/3rd-order estimate, RMS over the 12 components, each scaled like CVODE's
+//    weights in truth.hpp: chief position / velocity by rtol_chief |r_C| / |v_C|, relative position by rtol |rho|,
+//    relative velocity by rtol (|rho_dot| + n_C |rho|), n_C = |v_C| / |r_C| (plus the atol floors), at the step start;
+//  - step factor 0.9 err^(-1/8) within [1/3, 6] (no increase right after a rejection);
+//  - steps end exactly on the output times (clipping; the step before the clip is resumed after it), so outputs are
+//    integrator states, not interpolants.
+// Impacts: after each accepted step min(|r_C|^2, |r_C + rho|^2) / R_E^2 - 1 is checked; a sign change starts an
+// Illinois root search on the step length from the step's start (each trial one DOP853 step), the lane stops at the
+// root with status impact. Failures (non-finite state or error, step below rounding of t, more than max_steps steps
+// between two outputs) are returned to the caller, which re-runs those lanes with CVODE.
+#pragma once
+
+#include "relmc/engine/truth.hpp"
+
+#include <span>
+#include <vector>
+
+namespace relmc {
+
+inline constexpr std::size_t dop853_chunk_lanes = 16; //!< [-] slots of a chunk
+
+// Integrate the lanes `lanes` of y0 (12 x N structure-of-arrays over the N lanes of out, N = out.n) to the output
+// times t, writing out's outputs, status and t_stop for them; lanes the method could not finish are appended to
+// `failed` (their outputs are then incomplete). Work is added to out.stats.
+void dop853_integrate(const constants& c, const force_model& fm, const truth_options& opt,
+                      std::span<const std::size_t> lanes, const std::vector<double>& y0, std::span<const double> t,
+                      truth_batch_result& out, std::vector<std::size_t>& failed);
+
+} // namespace relmc
