@@ -34,12 +34,13 @@ PATTERNS = {
     ),
     "truth": (
         "bench_truth",
-        r"bm_truth/(?P<batch>\d+)/(?P<threads>\d+)/(?P<mode>[01])/(?P<samples>\d+)",
+        r"bm_truth/(?P<batch>\d+)/(?P<threads>\d+)/(?P<mode>[01])/(?P<samples>\d+)/(?P<integrator>[01])",
         "sample_orbits/s",
     ),
     "study": ("bench_study", r"bm_study_default/(?P<threads>\d+)", "seconds"),
 }
 TRUTH_MODES = {"batch": "0", "per_sample": "1"}
+TRUTH_INTEGRATORS = {"dop853": "0", "cvode": "1"}
 # SPEC section 7 targets.
 ANALYTIC_BATCH = "4096"  # initial conditions per batch of the SPEC row (x 256 times)
 ANALYTIC_TARGETS = [  # (model in the benchmark name, label, evals/s on 2 threads)
@@ -49,13 +50,14 @@ ANALYTIC_TARGETS = [  # (model in the benchmark name, label, evals/s on 2 thread
     ("zhang_exact", "zhang_exact", 5e7),
 ]
 BATCH_VS_SCALAR_TARGET = 4.0  # per core (1 thread)
-TRUTH_TARGET = 1e5  # sample-orbits/s on 2 threads
+TRUTH_TARGET = 5e5  # sample-orbits/s on 2 threads (issue 10)
+TRUTH_VS_CVODE_TARGET = 10.0  # DOP853 vs the CVODE batch path, same run, equal accuracy (issue 10)
 TRUTH_VS_PER_SAMPLE_TARGET = 20.0
 TRUTH_ACCURACY = 1e-9  # relative accuracy on the separation
 SCALING_TARGET = 1.85  # 2 threads / 1 thread
 MEMORY_TARGET_MB = 500.0  # peak RSS, 1e6 samples without trajectories
 MEMORY_SAMPLES = 1_000_000
-STUDY_TARGET_S = 10.0  # default study end to end on 2 cores
+STUDY_TARGET_S = 2.0  # default study end to end on 2 cores (issue 10)
 # ---------------------------------------------------------------------------------------------------------------------
 
 SUFFIX = re.compile(r"(/(real_time|process_time|manual_time|iterations:\d+|min_time:[0-9.e+-]+s?|repeats:\d+))+$")
@@ -181,30 +183,48 @@ def spec_rows(files, scipy, memory):
             rows.append((what, f"{r:.1f}x", f">= {BATCH_VS_SCALAR_TARGET:g}x", verdict(r >= BATCH_VS_SCALAR_TARGET),
                          f"{fmt_rate(b1[1], 'evals/s')} vs {fmt_rate(s1[1], 'evals/s')}"))
 
-    # --- truth
-    tb2 = best(family(files, "truth", mode=TRUTH_MODES["batch"], threads=2))
-    tp2 = best(family(files, "truth", mode=TRUTH_MODES["per_sample"], threads=2))
-    tb1 = best(family(files, "truth", mode=TRUTH_MODES["batch"], threads=1))
-    tp1 = best(family(files, "truth", mode=TRUTH_MODES["per_sample"], threads=1))
+    # --- truth: the DOP853 (default) beside CVODE's batch and per-sample paths, all in the same bench_truth run
+    cv = TRUTH_INTEGRATORS["cvode"]
+    dp = TRUTH_INTEGRATORS["dop853"]
+    db2 = best(family(files, "truth", mode=TRUTH_MODES["batch"], threads=2, integrator=dp))
+    db1 = best(family(files, "truth", mode=TRUTH_MODES["batch"], threads=1, integrator=dp))
+    tb2 = best(family(files, "truth", mode=TRUTH_MODES["batch"], threads=2, integrator=cv))
+    tp2 = best(family(files, "truth", mode=TRUTH_MODES["per_sample"], threads=2, integrator=cv))
+    tb1 = best(family(files, "truth", mode=TRUTH_MODES["batch"], threads=1, integrator=cv))
+    tp1 = best(family(files, "truth", mode=TRUTH_MODES["per_sample"], threads=1, integrator=cv))
     sp = scipy.get("sample_orbits/s") if scipy else None
-    what = "truth, two-body + J2, LEO, 1e-9 on the separation, 2 threads"
-    if tb2 is None:
+
+    def err_of(row):
+        b = files["bench_truth"].runs.get(row[0], {}) if row else {}
+        return b.get("max_rel_err")
+
+    what = "truth (DOP853), two-body + J2, LEO, <= 1e-9 of the separation, 2 threads"
+    if db2 is None:
         rows.append((what, NOT_MEASURED, f">= {TRUTH_TARGET:.0e} sample-orbits/s", "-", "-"))
     else:
-        ratios = []
-        ratios.append(f"{tb2[1] / tp2[1]:.1f}x per-sample CVODE (2 threads)" if tp2 else "per-sample not measured")
+        e = err_of(db2)
+        ok = db2[1] >= TRUTH_TARGET and e is not None and e <= TRUTH_ACCURACY
+        ratios = [f"max rel. error {e:.1e}" if e is not None else "error not measured"]
+        if db1:
+            cpu = truth_cpu_rate(files, db1[0])
+            ratios.append(f"1 thread {fmt_rate(db1[1], 'sample-orbits/s')}" +
+                          (f" ({fmt_rate(cpu, 'on CPU time')})" if cpu else ""))
         if sp:
-            ratios.append(f"{tb2[1] / sp:.0f}x SciPy DOP853 (relmc 2 threads vs SciPy 1 core)")
-            if tb1:
-                ratios.append(f"{tb1[1] / sp:.0f}x SciPy per core (1 thread each)")
-                cpu = truth_cpu_rate(files, tb1[0])
-                if cpu and scipy.get("sample_orbits/s_cpu"):
-                    ratios.append(f"{cpu / scipy['sample_orbits/s_cpu']:.0f}x on CPU time")
-        else:
-            ratios.append("SciPy not measured")
-        rows.append((what, f"{fmt_rate(tb2[1], 'sample-orbits/s')} (batch {tb2[2].get('batch')})",
-                     f">= {TRUTH_TARGET:.0e} sample-orbits/s", verdict(tb2[1] >= TRUTH_TARGET), "; ".join(ratios)))
-    what = "truth: batch vs per-sample CVODE path at equal accuracy"
+            ratios.append(f"{db2[1] / sp:.0f}x SciPy DOP853 (relmc 2 threads vs SciPy 1 core)")
+        rows.append((what, f"{fmt_rate(db2[1], 'sample-orbits/s')} (batch {db2[2].get('batch')})",
+                     f">= {TRUTH_TARGET:.0e} sample-orbits/s", verdict(ok), "; ".join(ratios)))
+    what = "truth: DOP853 vs CVODE batch path, same run, equal accuracy target"
+    pairs = [(t, d[1] / c[1]) for t, d, c in ((1, db1, tb1), (2, db2, tb2)) if d and c]
+    if not pairs:
+        rows.append((what, NOT_MEASURED, f">= {TRUTH_VS_CVODE_TARGET:g}x", "-", "-"))
+    else:
+        r = dict(pairs).get(2, pairs[-1][1])
+        e_cv = err_of(tb2)
+        rows.append((what, ", ".join(f"{v:.1f}x ({t} thr.)" for t, v in pairs), f">= {TRUTH_VS_CVODE_TARGET:g}x",
+                     verdict(r >= TRUTH_VS_CVODE_TARGET),
+                     f"CVODE batch {fmt_rate(tb2[1], 'sample-orbits/s')} (2 threads)" +
+                     (f", max rel. error {e_cv:.1e}" if e_cv is not None else "") if tb2 else "-"))
+    what = "truth: CVODE batch vs per-sample path at equal accuracy"
     pairs = []
     for threads, b, p in ((1, tb1, tp1), (2, tb2, tp2)):
         if b and p:
@@ -239,7 +259,8 @@ def spec_rows(files, scipy, memory):
                 g = dict(rest)
                 if key == "truth":
                     mode = "per-sample" if g.get("mode") == TRUTH_MODES["per_sample"] else "batch"
-                    desc = f"{mode}, batch size {g.get('batch')}, {g.get('samples')} samples"
+                    integ = "cvode" if g.get("integrator") == TRUTH_INTEGRATORS["cvode"] else "dop853"
+                    desc = f"{integ} {mode}, batch size {g.get('batch')}, {g.get('samples')} samples"
                 else:
                     desc = f"{g.get('model')} {g.get('path')}"
                     if g.get("path") == "batch":
@@ -373,7 +394,8 @@ def main():
         "- Analytic rows: `evals/s` = (initial condition, time) evaluations per second, errors reduced in cache "
         "(bench/bench_analytic.cpp). \"Scalar path\" is the one-sample-at-a-time kernel.",
         "- Truth rows: bench/bench_truth.cpp, LEO two-body + J2 Monte Carlo cloud, 2 orbits, output every 1/8 orbit; "
-        "batch and per-sample CVODE run the same tolerances (equal accuracy). The SciPy baseline "
+        "the DOP853 (default) and CVODE's batch and per-sample paths run tolerances derived from the same accuracy "
+        "1e-9 (`max_rel_err`: each run's error against a CVODE reference at rtol 1e-15 / chief 3e-16). The SciPy baseline "
         "(bench/baselines/truth_scipy.py) integrates the same cloud in the same 12-variable Encke formulation with "
         "solve_ivp(DOP853), its tolerance chosen so that its measured error on the separation at the final time, "
         "against a rtol 1e-13 reference, is within 1e-9.",
@@ -406,7 +428,7 @@ def main():
             ]
         if scipy.get("relmc_truth_max_rel_sep_error_final") is not None:
             lines += [
-                f"relmc's truth (`relmc propagate --model truth`, rtol 1e-13 as in bench_truth) on the first "
+                f"relmc's truth (`relmc propagate --model truth`, default DOP853 at accuracy 1e-9 as in bench_truth) on the first "
                 f"{scipy['relmc_truth_check_samples']} samples against the same reference: max relative separation "
                 f"error {scipy['relmc_truth_max_rel_sep_error_final']:.2e} at the final time. Both integrators meet "
                 f"the 1e-9 of the SPEC; relmc's default truth is the more accurate of the two, so the ratios "

@@ -10,7 +10,13 @@ foreach(src ${RELMC_TEST_SOURCES})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE RELMC_BINARY_DIR="${CMAKE_BINARY_DIR}"
                                              RELMC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  if(name STREQUAL "test_truth_default_study")
+    # The default study's 10240 samples against the long-double reference: tens of seconds, label `accuracy`.
+    target_link_libraries(${name} PRIVATE OpenMP::OpenMP_CXX)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS accuracy TIMEOUT 600)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  endif()
 endforeach()
 
 # Command-line tests drive the built relmc binary.

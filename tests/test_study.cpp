@@ -66,6 +66,8 @@ list = ["yamanaka_ankersen", "cw"]
 
 [truth]
 forces = ["two_body", "moon"]
+accuracy = 1e-10
+integrator = "cvode"
 rtol = 1e-11
 atol_m = 1e-7
 moon_inclination_deg = 5.0
@@ -161,6 +163,8 @@ TEST(study, full_example_parses_to_si_values)
     EXPECT_TRUE(st.truth.two_body);
     EXPECT_FALSE(st.truth.j2);
     EXPECT_TRUE(st.truth.moon);
+    EXPECT_EQ(st.truth.accuracy, 1e-10);
+    EXPECT_TRUE(st.truth.cvode);
     EXPECT_EQ(st.truth.rtol, 1e-11);
     EXPECT_EQ(st.truth.atol_m, 1e-7);
     EXPECT_EQ(st.truth.moon_params.inclination, 5.0 * deg);
@@ -193,8 +197,11 @@ TEST(study, minimal_example_takes_the_documented_defaults)
     EXPECT_TRUE(st.truth.two_body);
     EXPECT_TRUE(st.truth.j2);
     EXPECT_FALSE(st.truth.moon);
-    EXPECT_EQ(st.truth.rtol, 1e-10);
-    EXPECT_EQ(st.truth.atol_m, 1e-8);
+    // No rtol / atol_m: the integrator's tolerances are derived from the default accuracy (truth.hpp).
+    EXPECT_EQ(st.truth.accuracy, 1e-9);
+    EXPECT_FALSE(st.truth.cvode);
+    EXPECT_EQ(st.truth.rtol, 0.0);
+    EXPECT_EQ(st.truth.atol_m, 0.0);
     EXPECT_FALSE(st.time.explicit_times);
     EXPECT_EQ(st.time.orbits, 2U);
     EXPECT_EQ(st.time.points_per_orbit, 64U);

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 using namespace relmc;
@@ -21,56 +22,8 @@ using namespace relmc;
 
 using namespace truth_reference;
 
-// ---- two-body truth equals Kepler ------------------------------------------------------------------------------
-
-// SPEC section 4: two-body truth equals Kepler propagation to <= 1e-9 of the separation after 10 orbits.
-// Chiefs e = 0, 0.1, 0.5, 0.7 (perigee radius 7000 km), separations 1 m, 1 km, 100 km; the error of the relative
-// state on N axes is measured against the long-double Kepler solutions of both spacecraft at 20 points per orbit.
-TEST(truth, two_body_equals_kepler_after_ten_orbits)
-{
-    const double mu = egm2008.mu;
-    const force_model fm{true, false, false, {}};
-    // Default tolerances for e <= 0.1; the e = 0.5 and 0.7 chiefs need the tighter setting named in truth.hpp. The
-    // errors seen (max over the grid / max separation): defaults <= 1.2e-10 for e <= 0.1; at e = 0.5 the defaults
-    // give 5.2e-10 max but 1.007e-9 at the final time for the 1 m pair, at e = 0.7 ~5e-9 (the chief's own error,
-    // ~4e-4 m at 2.3e7 m, drives it); with the tight setting the worst is 8.1e-10 (e = 0.7, 1 km, final time).
-    truth_options tight;
-    tight.tol.rtol = 1e-14;
-    tight.tol.rtol_chief = 2e-16;
-    truth_propagator prop_default(egm2008, fm), prop_tight(egm2008, fm, tight);
-    for (double e : {0.0, 0.1, 0.5, 0.7}) {
-        truth_propagator& prop = e > 0.1 ? prop_tight : prop_default;
-        const double a = 7.0e6 / (1.0 - e);
-        for (double sep : {1.0, 1e3, 1e5}) {
-            const pair_case pc = make_pair(a, e, sep, mu);
-            const std::vector<double> t = grid(10 * pc.period, 200);
-            truth_batch_result res;
-            prop.propagate_inertial({std::span<const double>(pc.chief_N.data(), 6), 1},
-                                    {std::span<const double>(pc.rel_N.data(), 6), 1}, t, res);
-            ASSERT_EQ(res.status[0], truth_status::ok);
-            const ref_state C0 = to_ld(pc.chief_N), D0 = to_ld(pc.chief_N, pc.rel_N);
-            double worst = 0.0, rho_max = 0.0, err_final = 0.0, rho_final = 0.0, chief_worst = 0.0;
-            for (std::size_t k = 0; k < t.size(); ++k) {
-                const ref_state C = kepler_ref(C0, mu, t[k]), D = kepler_ref(D0, mu, t[k]);
-                vec3 rho_ref;
-                for (int j = 0; j < 3; ++j) rho_ref[j] = double(D.r[j] - C.r[j]);
-                const vec3 rho = res.lane(res.rel_N, k, 0).head<3>();
-                const double err = (rho - rho_ref).norm();
-                worst = std::max(worst, err);
-                rho_max = std::max(rho_max, rho_ref.norm());
-                err_final = err;
-                rho_final = rho_ref.norm();
-                chief_worst = std::max(chief_worst, (res.lane(res.chief_N, k, 0).head<3>() -
-                                                     to_state6(C).head<3>()).norm());
-            }
-            std::printf("e = %.1f sep = %8.0f m: max |drho| / max|rho| = %.2e, final %.2e, chief max err %.2e m, "
-                        "steps %ld\n",
-                        e, sep, worst / rho_max, err_final / rho_final, chief_worst, res.stats.steps);
-            EXPECT_LT(worst / rho_max, 1e-9) << "e = " << e << " sep = " << sep;
-            EXPECT_LT(err_final / rho_final, 1e-9) << "e = " << e << " sep = " << sep;
-        }
-    }
-}
+// Two-body truth against quad-precision Kepler propagation (SPEC section 4, e = 0 .. 0.7, 1 m .. 100 km, up to 50
+// orbits): tests/test_truth_accuracy.cpp.
 
 // ---- J2: secular node and perigee rates ------------------------------------------------------------------------
 
@@ -257,41 +210,53 @@ void sample_set(std::size_t n, std::vector<double>& el, std::vector<double>& rel
 }
 } // namespace
 
-// SPEC section 4: a sample's result does not depend on the batch it was integrated in beyond tolerance. Each lane of
-// batches B = 1, 2, 5, 8, 33 (J2 + Moon, 3 orbits of the first chief) is compared with the same sample integrated
-// alone. Both are within ~2e-10 of the separation of the exact solution (two-body test), so they must agree to 1e-9
-// of the separation; chiefs to 2e-11 of the radius (their global error in the two-body test is <= 4e-11 of the
-// radius after 10 orbits).
+// SPEC section 4: a sample's result does not depend on the batch it was integrated in. Each lane of batches
+// B = 1, 2, 5, 8, 33 (J2 + Moon, 3 orbits of the first chief; 33 lanes fill two 16-slot chunks and part of a third)
+// is compared with the same sample integrated alone. The DOP853 gives every lane its own steps through the same vector
+// code (truth_dop853.hpp): the bits must be identical. CVODE shares one step sequence over a batch: its lanes must
+// agree within the accuracy target, 1e-9 of the separation (both runs are within it of the exact solution,
+// tests/test_truth_accuracy.cpp), chiefs within 1e-10 of the radius (a chief error of that relative size turns the
+// relative motion by at most ~1e-10 rad, a tenth of the target; measured up to 4e-11).
 TEST(truth, batch_lanes_equal_per_sample_path)
 {
     force_model fm{true, true, true, {}};
     fm.moon_params.inclination = 0.2;
-    truth_propagator prop(egm2008, fm);
     const std::vector<double> t = grid(3 * 5830.0, 30);
-    for (std::size_t n : {1, 2, 5, 8, 33}) {
-        std::vector<double> el, rel;
-        sample_set(n, el, rel);
-        truth_batch_result rb, rs;
-        prop.propagate({el, n}, {rel, n}, t, rb, truth_mode::batch);
-        prop.propagate({el, n}, {rel, n}, t, rs, truth_mode::per_sample);
-        double worst = 0.0;
-        for (std::size_t i = 0; i < n; ++i) {
-            ASSERT_EQ(rb.status[i], truth_status::ok);
-            ASSERT_EQ(rs.status[i], truth_status::ok);
-            double rho_max = 0.0, err = 0.0, chief_err = 0.0;
-            for (std::size_t k = 0; k < t.size(); ++k) {
-                const state6 b = rb.lane(rb.rel_H, k, i), s = rs.lane(rs.rel_H, k, i);
-                rho_max = std::max(rho_max, s.head<3>().norm());
-                err = std::max(err, (b.head<3>() - s.head<3>()).norm());
-                const state6 cb = rb.lane(rb.chief_N, k, i), cs = rs.lane(rs.chief_N, k, i);
-                chief_err = std::max(chief_err, (cb - cs).head<3>().norm() / cs.head<3>().norm());
+    for (truth_integrator integ : {truth_integrator::dop853, truth_integrator::cvode}) {
+        truth_propagator prop(egm2008, fm, truth_options_for(default_truth_accuracy, integ));
+        const bool bitwise = integ == truth_integrator::dop853;
+        for (std::size_t n : {1, 2, 5, 8, 33}) {
+            std::vector<double> el, rel;
+            sample_set(n, el, rel);
+            truth_batch_result rb, rs;
+            prop.propagate({el, n}, {rel, n}, t, rb, truth_mode::batch);
+            prop.propagate({el, n}, {rel, n}, t, rs, truth_mode::per_sample);
+            double worst = 0.0;
+            for (std::size_t i = 0; i < n; ++i) {
+                ASSERT_EQ(rb.status[i], truth_status::ok);
+                ASSERT_EQ(rs.status[i], truth_status::ok);
+                double rho_max = 0.0, err = 0.0, chief_err = 0.0;
+                for (std::size_t k = 0; k < t.size(); ++k) {
+                    const state6 b = rb.lane(rb.rel_H, k, i), s = rs.lane(rs.rel_H, k, i);
+                    rho_max = std::max(rho_max, s.head<3>().norm());
+                    err = std::max(err, (b - s).head<3>().norm());
+                    const state6 cb = rb.lane(rb.chief_N, k, i), cs = rs.lane(rs.chief_N, k, i);
+                    chief_err = std::max(chief_err, (cb - cs).head<3>().norm() / cs.head<3>().norm());
+                    if (bitwise) {
+                        for (int j = 0; j < 6; ++j) {
+                            ASSERT_EQ(b[j], s[j]) << "n = " << n << " lane " << i << " k " << k;
+                            ASSERT_EQ(cb[j], cs[j]) << "n = " << n << " lane " << i << " k " << k;
+                        }
+                    }
+                }
+                worst = std::max(worst, err / rho_max);
+                EXPECT_LT(err, default_truth_accuracy * rho_max) << "n = " << n << " lane " << i;
+                EXPECT_LT(chief_err, 0.1 * default_truth_accuracy) << "n = " << n << " lane " << i;
             }
-            worst = std::max(worst, err / rho_max);
-            EXPECT_LT(err, 1e-9 * rho_max) << "n = " << n << " lane " << i;
-            EXPECT_LT(chief_err, 2e-11) << "n = " << n << " lane " << i;
+            std::printf("%s B = %2zu: worst batch vs per-sample |d rho| / max|rho| = %.2e; steps batch %ld, "
+                        "per-sample %ld\n",
+                        std::string(to_string(integ)).c_str(), n, worst, rb.stats.steps, rs.stats.steps);
         }
-        std::printf("B = %2zu: worst batch vs per-sample |d rho| / max|rho| = %.2e; steps batch %ld, per-sample %ld\n",
-                    n, worst, rb.stats.steps, rs.stats.steps);
     }
 }
 
@@ -300,11 +265,14 @@ TEST(truth, batch_lanes_equal_per_sample_path)
 // An impacting chief, an impacting deputy and a non-finite input in one batch are flagged; the other lanes equal
 // their results in a batch without the bad lanes (within the batch tolerance) and are ok. The chief's impact time
 // is checked against two-body Kepler timing: r = p / (1 + e cos f) = R_E at f_imp, t = (M(2 pi - f_imp) - M(pi)) / n
-// from apogee; CVODE's root finding places the root to ~1e-10 s and the interpolant is accurate to ~1e-9 m / 8 km/s.
-TEST(truth, impact_and_invalid_lanes_are_flagged_neighbours_unchanged)
+// from apogee; both integrators place the root to ~1e-10 s (CVODE by its root finding on its interpolant, the DOP853
+// by an Illinois search on the step length, truth_dop853.hpp), and the states are accurate to ~1e-9 m / 8 km/s.
+namespace {
+void check_impacts_and_invalid_lanes(truth_integrator integ)
 {
+    SCOPED_TRACE(std::string(to_string(integ)));
     const force_model fm{true, false, false, {}};
-    truth_propagator prop(egm2008, fm);
+    truth_propagator prop(egm2008, fm, truth_options_for(default_truth_accuracy, integ));
     const std::size_t n = 7;
     std::vector<double> el, rel;
     sample_set(n, el, rel);
@@ -381,6 +349,14 @@ TEST(truth, impact_and_invalid_lanes_are_flagged_neighbours_unchanged)
         }
         EXPECT_LT(err, 1e-9 * rho_max) << "lane " << good[g];
     }
+}
+
+} // namespace
+
+TEST(truth, impact_and_invalid_lanes_are_flagged_neighbours_unchanged)
+{
+    for (truth_integrator integ : {truth_integrator::dop853, truth_integrator::cvode})
+        check_impacts_and_invalid_lanes(integ);
 }
 
 // Output conventions: at t = 0 the rotating-frame output reproduces the input; rel_w_H differs from it by

@@ -21,9 +21,9 @@ separations would be too loose for the first or needlessly tight for the last).
 Accuracy. Every benchmarked sample is integrated again at rtol = 1e-13 (the reference); the report gives the largest
 relative separation error |rho - rho_ref| / |rho_ref| over samples at the final time and over all output times.
 
-With --relmc PATH, the first few samples are also propagated by `relmc propagate --model truth` (bench_truth's
-tolerances) and compared with the same reference: both integrators are then measured against one yardstick, and the
-yardstick is checked against an independent integrator (CVODE Adams vs DOP853).
+With --relmc PATH, the first few samples are also propagated by `relmc propagate --model truth` (its defaults, the
+DOP853 at accuracy 1e-9, as in bench_truth) and compared with the same reference: both integrators are then measured
+against one yardstick.
 
 Usage:  truth_scipy.py OUTPUT.json [--samples N] [--rtol R] [--relmc build/relmc]
 Writes a JSON with sample_orbits/s (wall clock of the timed integrations only; sample_orbits/s_cpu on process CPU
@@ -157,7 +157,7 @@ def integrate(y0, t, rtol, full=False):
 
 
 def relmc_check(relmc, inputs, t, ref_rtol, y0s):
-    """relmc's own truth (`relmc propagate --model truth`, bench_truth's tolerances rtol 1e-13, rtol_chief 1e-15)
+    """relmc's own truth (`relmc propagate --model truth`, its defaults: DOP853 at accuracy 1e-9, as in bench_truth)
     for the given samples against this script's reference: max relative separation error at the final time."""
     worst = 0.0
     for (el, rel), y0 in zip(inputs, y0s):
@@ -165,7 +165,7 @@ def relmc_check(relmc, inputs, t, ref_rtol, y0s):
         chief = (f"a_m={a!r},e={e!r},i_deg={inc / DEG!r},raan_deg={raan / DEG!r},argp_deg={argp / DEG!r},"
                  f"f_deg={f / DEG!r}")
         deputy = ",".join(f"{k}={v!r}" for k, v in zip(["x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"], rel))
-        cmd = [relmc, "propagate", "--model", "truth", "--forces", "two_body,j2", "--rtol", "1e-13", "--chief", chief,
+        cmd = [relmc, "propagate", "--model", "truth", "--forces", "two_body,j2", "--chief", chief,
                "--deputy", deputy, "--t_s", f"0,{t[-1]!r}", "--json"]
         out = json.loads(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout)
         rho_H = np.array(out["states"][-1]["position_m"])

@@ -39,7 +39,8 @@ void add_models_command(CLI::App& app)
         fmt::print("Prediction models (relmc propagate --model NAME; [models] list in a study):\n");
         for (const auto& x : model_catalogue())
             fmt::print("  {:<20} {}\n  {:<20} valid: {}\n", x.name, x.source, "", x.validity);
-        fmt::print("  {:<20} {}\n\n", "truth", "numerical integration (SUNDIALS CVODE), forces two_body, j2, moon");
+        fmt::print("  {:<20} {}\n\n", "truth",
+                   "numerical integration (DOP853 SIMD batch; SUNDIALS CVODE as reference), forces two_body, j2, moon");
         fmt::print("Initialization rules (relmc init --rule NAME; [initializations] in a study):\n");
         for (const auto& x : rule_catalogue())
             fmt::print("  {:<16} solves {:<9} {}\n  {:<16}        {:<9} valid: {}{}\n", x.name, solved(x), x.source, "",

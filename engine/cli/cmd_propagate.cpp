@@ -20,7 +20,9 @@ struct propagate_options {
     std::string rule = "given";
     std::string times;
     std::string forces = "two_body";
-    double rtol = 1e-12;
+    double accuracy = default_truth_accuracy;
+    std::string integrator = "dop853";
+    double rtol = 0.0;
     double moon_inclination_deg = 0.0;
     double moon_phase_deg = 0.0;
 };
@@ -65,10 +67,17 @@ void add_propagate_command(CLI::App& app)
     cmd->add_option("--rule", o->rule, "Initialize the deputy by this rule first (default: given, all six components)")
         ->capture_default_str();
     cmd->add_option("--forces", o->forces, "Truth only: forces two_body[,j2][,moon]")->capture_default_str();
-    cmd->add_option("--rtol", o->rtol,
-                    "Truth only: relative tolerance on each state's own scale (separation for the\n"
-                    "deputy)")
+    cmd->add_option("--accuracy", o->accuracy,
+                    "Truth only: target relative position error over the run, relative to the\n"
+                    "separation (the integrator's tolerances are derived from it)")
         ->capture_default_str()
+        ->check(CLI::Range(1e-12, 1e-3));
+    cmd->add_option("--integrator", o->integrator, "Truth only: dop853 (default) or cvode (the reference)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"dop853", "cvode"}));
+    cmd->add_option("--rtol", o->rtol,
+                    "Truth only, expert override: the relative state's tolerance instead of the one\n"
+                    "derived from --accuracy (the chief's keeps its derived ratio to it)")
         ->check(CLI::Range(1e-15, 1e-3));
     cmd->add_option("--moon_inclination_deg", o->moon_inclination_deg,
                     "Truth only: inclination of the Moon's circular orbit to the equator")
@@ -94,8 +103,8 @@ void add_propagate_command(CLI::App& app)
         if (times.front() < 0.0) throw input_error("--t_s: times must be >= 0");
         std::vector<printed_state> states;
         if (truth) {
-            truth_options topt;
-            topt.tol.rtol = o->rtol;
+            truth_options topt = truth_options_for(o->accuracy, *truth_integrator_from_string(o->integrator));
+            apply_tolerance_overrides(topt, o->rtol, 0.0);
             const truth_trajectory tr =
                 truth_propagate(sc.c, parse_forces(o->forces, *o), sc.chief, sc.rel0_H, times, topt);
             if (tr.status != truth_status::ok)
@@ -122,7 +131,9 @@ void add_propagate_command(CLI::App& app)
             return;
         }
         fmt::print("model {} ({})\n", o->model,
-                   truth ? fmt::format("SUNDIALS CVODE, forces {}, rtol {:g}", o->forces, o->rtol)
+                   truth ? fmt::format("{}, forces {}, accuracy {:g}{}",
+                                       o->integrator == "cvode" ? "SUNDIALS CVODE" : "DOP853", o->forces, o->accuracy,
+                                       o->rtol > 0.0 ? fmt::format(", rtol {:g}", o->rtol) : std::string())
                          : info(*model).source);
         fmt::print("{:>12} {:>15} {:>15} {:>15} {:>13} {:>13} {:>13}\n", "t [s]", "x [m]", "y [m]", "z [m]", "vx [m/s]",
                    "vy [m/s]", "vz [m/s]");

@@ -26,8 +26,9 @@ void add_validate_command(CLI::App& app)
         fmt::print("  samples: {} ({} sweep points x {} draws, {} sampling, seed {})\n", st.total_samples,
                    st.sweep_points, st.samples, name(st.method), st.seed);
         fmt::print("  rules:   {}\n  models:  {}\n", rules, models);
-        fmt::print("  truth:   two_body{}{}, rtol {:g}, atol {:g} m\n", st.truth.j2 ? " + j2" : "",
-                   st.truth.moon ? " + moon" : "", st.truth.rtol, st.truth.atol_m);
+        fmt::print("  truth:   two_body{}{}, {}, accuracy {:g}{}\n", st.truth.j2 ? " + j2" : "",
+                   st.truth.moon ? " + moon" : "", st.truth.cvode ? "cvode" : "dop853", st.truth.accuracy,
+                   st.truth.rtol > 0.0 ? fmt::format(" (rtol override {:g})", st.truth.rtol) : std::string());
         fmt::print("  time:    {} grid points{}\n", grid_points(st),
                    st.time.explicit_times
                        ? std::string(" (explicit)")

@@ -115,14 +115,11 @@ force_model study_forces(const study& st)
 
 truth_options study_truth_options(const study& st)
 {
-    truth_options o;
-    o.tol.rtol = st.truth.rtol;
-    // The chief to the same relative accuracy: a chief error of eps |r_C| turns the LVLH frame and the gravity
-    // gradient by O(eps), i.e. an O(eps |rho|) error on the relative state, the same order as rtol asks for.
-    o.tol.rtol_chief = st.truth.rtol;
-    o.tol.atol_pos = st.truth.atol_m;
-    // Velocity floor: the position floor times a LEO mean motion (1e-3 rad/s), so both floors matter alike.
-    o.tol.atol_vel = st.truth.atol_m * 1e-3;
+    // The tolerances follow from the accuracy the study asks for (truth_tolerances_for: the chief's is the tighter,
+    // since its error drives the separation's); rtol and atol_m are expert overrides of the derived values.
+    truth_options o =
+        truth_options_for(st.truth.accuracy, st.truth.cvode ? truth_integrator::cvode : truth_integrator::dop853);
+    apply_tolerance_overrides(o, st.truth.rtol, st.truth.atol_m);
     return o;
 }
 

@@ -519,7 +519,7 @@ std::vector<Id> parse_names(const parser& p, const field& f, const Catalogue& ca
 
 void parse_truth_section(const parser& p, const section& sec, study& st)
 {
-    sec.allow_only({"forces", "rtol", "atol_m", "moon_inclination_deg", "moon_phase_deg"});
+    sec.allow_only({"forces", "accuracy", "integrator", "rtol", "atol_m", "moon_inclination_deg", "moon_phase_deg"});
     if (auto f = sec.get("forces")) {
         const toml::array& arr = get_array(p, *f, "forces");
         st.truth.two_body = st.truth.j2 = st.truth.moon = false;
@@ -536,6 +536,12 @@ void parse_truth_section(const parser& p, const section& sec, study& st)
         st.truth.two_body = true;
         st.truth.j2 = true;
     }
+    if (auto f = sec.get("accuracy")) {
+        st.truth.accuracy = get_number(p, *f);
+        if (!(st.truth.accuracy >= 1e-12 && st.truth.accuracy <= 1e-3)) p.fail(*f, "accuracy must be in [1e-12, 1e-3]");
+    }
+    if (auto f = sec.get("integrator"))
+        st.truth.cvode = get_choice(p, *f, std::array{"dop853", "cvode"}, "integrator") == "cvode";
     if (auto f = sec.get("rtol")) {
         st.truth.rtol = get_number(p, *f);
         if (!(st.truth.rtol >= 1e-15 && st.truth.rtol < 1.0)) p.fail(*f, "rtol must be in [1e-15, 1)");

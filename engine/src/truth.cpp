@@ -34,10 +34,12 @@ namespace {
 // Tolerances per unit of accuracy (truth_tolerances_for), calibrated in tests/test_truth_accuracy.cpp.
 constexpr double dop853_rel_factor = 1e-1;
 constexpr double dop853_chief_factor = 1e-2;
-constexpr double cvode_rel_factor = 1e-2;
-constexpr double cvode_chief_factor = 1e-4;
+constexpr double cvode_rel_factor = 1e-3;
+constexpr double cvode_chief_factor = 1e-5;
 // Below this the chief's tolerance asks for less than double rounding of |r_C| accumulates over a step.
 constexpr double chief_rtol_floor = 1e-16;
+// The relative state's floor: ten times the chief's (its rounding is relative to |rho|, the chief's to |r_C|).
+constexpr double rel_rtol_floor = 1e-15;
 
 } // namespace
 
@@ -100,7 +102,7 @@ lane_tolerances lane_tolerances_for(const truth_tolerances& tol, const state6& c
     const double N = std::isfinite(period) && period > 0.0 ? std::max(1.0, t_end / period) : 1.0;
     const double g = (1.0 + e) / (1.0 - e);
     const double s = N * N * g * g * g;
-    return {tol.rtol / s, std::max(tol.rtol_chief / s, chief_rtol_floor)};
+    return {std::max(tol.rtol / s, rel_rtol_floor), std::max(tol.rtol_chief / s, chief_rtol_floor)};
 }
 
 truth_options truth_options_for(double accuracy, truth_integrator i) noexcept
@@ -110,6 +112,18 @@ truth_options truth_options_for(double accuracy, truth_integrator i) noexcept
     o.tol = truth_tolerances_for(i, accuracy);
     o.cvode_tol = truth_tolerances_for(truth_integrator::cvode, accuracy);
     return o;
+}
+
+void apply_tolerance_overrides(truth_options& o, double rtol, double atol_m) noexcept
+{
+    if (rtol > 0.0) {
+        o.tol.rtol_chief *= rtol / o.tol.rtol;
+        o.tol.rtol = rtol;
+    }
+    if (atol_m > 0.0) {
+        o.tol.atol_pos = atol_m;
+        o.tol.atol_vel = atol_m * 1e-3;
+    }
 }
 
 void truth_batch_result::resize(std::size_t n_lanes, std::size_t n_times)

@@ -37,10 +37,12 @@ struct force_params {
     bool moon = false;
 };
 
-// Quantities of the chief/deputy geometry that several forces need.
+// Quantities of the chief/deputy geometry that several forces need. Divisions are the slow vector operations: the
+// powers of 1/r come from two reciprocals (1/r^3 of chief and deputy) and the square roots, everything else by
+// multiplication.
 template <class T>
 struct geometry {
-    T rc2, d, q, rd2, rc, rd, rc3, rd3;
+    T rc2, d, q, rd2, rc3, rd3, irc2, ird2, irc3, ird3, s3; // s3 = (r_D / r_C)^3 = (1+q)^{3/2}
 };
 
 template <class T>
@@ -50,12 +52,16 @@ inline geometry<T> make_geometry(const T rc[3], const T rh[3]) noexcept
     g.rc2 = rc[0] * rc[0] + rc[1] * rc[1] + rc[2] * rc[2];
     // d = rho . (2 r_C + rho) = r_D^2 - r_C^2, formed from O(rho) terms only.
     g.d = rh[0] * (2.0 * rc[0] + rh[0]) + rh[1] * (2.0 * rc[1] + rh[1]) + rh[2] * (2.0 * rc[2] + rh[2]);
-    g.q = g.d / g.rc2;
     g.rd2 = g.rc2 + g.d;
-    g.rc = vsqrt(g.rc2);
-    g.rd = vsqrt(g.rd2);
-    g.rc3 = g.rc2 * g.rc;
-    g.rd3 = g.rd2 * g.rd;
+    const T rcn = vsqrt(g.rc2), rdn = vsqrt(g.rd2);
+    g.rc3 = g.rc2 * rcn;
+    g.rd3 = g.rd2 * rdn;
+    g.irc3 = 1.0 / g.rc3;
+    g.ird3 = 1.0 / g.rd3;
+    g.irc2 = rcn * g.irc3;
+    g.ird2 = rdn * g.ird3;
+    g.q = g.d * g.irc2;
+    g.s3 = g.rd3 * g.irc3;
     return g;
 }
 
@@ -70,9 +76,9 @@ template <class T>
 inline void add_two_body(const force_params& p, const geometry<T>& g, const T rc[3], const T rh[3], T ac[3],
                          T da[3]) noexcept
 {
-    const T kc = -p.mu / g.rc3;
-    const T kd = -p.mu / g.rd3;
-    const T F = encke_f_t<T>(g.q, T(g.rd3 / g.rc3));
+    const T kc = -p.mu * g.irc3;
+    const T kd = -p.mu * g.ird3;
+    const T F = encke_f_t<T>(g.q, g.s3);
     for (int j = 0; j < 3; ++j) {
         ac[j] += kc * rc[j];
         da[j] += kd * (rh[j] - F * rc[j]);
@@ -83,15 +89,13 @@ template <class T>
 inline void add_j2(const force_params& p, const geometry<T>& g, const T rc[3], const T rh[3], T ac[3],
                    T da[3]) noexcept
 {
-    const T rc5 = g.rc3 * g.rc2;
-    const T rd5 = g.rd3 * g.rd2;
-    const T P_C = p.k_j2 / rc5;
-    const T P_D = p.k_j2 / rd5;
-    const T s5 = rd5 / rc5; // (1+q)^{5/2}
+    const T P_C = p.k_j2 * (g.irc3 * g.irc2);
+    const T P_D = p.k_j2 * (g.ird3 * g.ird2);
+    const T s5 = g.s3 * (g.rd2 * g.irc2); // (1+q)^{5/2}
     const T& q = g.q;
     const T G = q * (5.0 + q * (10.0 + q * (10.0 + q * (5.0 + q)))) / (1.0 + s5);
-    const T w_C = rc[2] * rc[2] / g.rc2;
-    const T dw = (rh[2] * (2.0 * rc[2] + rh[2]) - w_C * g.d) / g.rd2;
+    const T w_C = rc[2] * rc[2] * g.irc2;
+    const T dw = (rh[2] * (2.0 * rc[2] + rh[2]) - w_C * g.d) * g.ird2;
     const T w_D = w_C + dw;
     const T dP = -P_D * G;
     const T c_C = 1.0 - 5.0 * w_C;

@@ -222,59 +222,73 @@ inline reference_forces make_reference_forces(const constants& c, const force_mo
     f.moon_inc = fm.moon_params.inclination;
     return f;
 }
-// Textbook acceleration at r (N axes) at time t: -mu r / r^3, the J2 gradient, the Moon's direct minus indirect term.
-inline std::array<ld, 3> reference_accel(const reference_forces& f, ld t, const ld* r)
+// Textbook acceleration at r (N axes) at time t: -mu r / r^3, the J2 gradient, the Moon's direct minus indirect term;
+// in T = long double or quad.
+template <class T>
+std::array<T, 3> reference_accel(const reference_forces& f, ld t, const T* r)
 {
-    const ld r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2], rn = std::sqrt(r2), r3 = r2 * rn;
-    std::array<ld, 3> a{-f.mu * r[0] / r3, -f.mu * r[1] / r3, -f.mu * r[2] / r3};
+    const T r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2], rn = sqrt(r2), r3 = r2 * rn;
+    const T mu = f.mu;
+    std::array<T, 3> a{-mu * r[0] / r3, -mu * r[1] / r3, -mu * r[2] / r3};
     if (f.k_j2 != 0) {
-        const ld w = r[2] * r[2] / r2, k = -f.k_j2 / (r3 * r2);
+        const T w = r[2] * r[2] / r2, k = -T(f.k_j2) / (r3 * r2);
         a[0] += k * r[0] * (1 - 5 * w);
         a[1] += k * r[1] * (1 - 5 * w);
         a[2] += k * r[2] * (3 - 5 * w);
     }
     if (f.moon) {
-        const ld u = f.moon_phase + f.moon_rate * t;
-        const ld rm[3] = {f.moon_radius * std::cos(u), f.moon_radius * std::sin(u) * std::cos(f.moon_inc),
-                          f.moon_radius * std::sin(u) * std::sin(f.moon_inc)};
-        const ld s[3] = {rm[0] - r[0], rm[1] - r[1], rm[2] - r[2]};
-        const ld s2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2], s3 = s2 * std::sqrt(s2);
-        const ld m3 = f.moon_radius * f.moon_radius * f.moon_radius;
-        for (int j = 0; j < 3; ++j) a[j] += f.mu_m * (s[j] / s3 - rm[j] / m3);
+        const T u = T(f.moon_phase) + T(f.moon_rate) * T(t), R = f.moon_radius;
+        const T rm[3] = {R * cos(u), R * sin(u) * cos(T(f.moon_inc)), R * sin(u) * sin(T(f.moon_inc))};
+        const T s[3] = {rm[0] - r[0], rm[1] - r[1], rm[2] - r[2]};
+        const T s2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2], s3 = s2 * sqrt(s2);
+        const T m3 = R * R * R, muM = f.mu_m;
+        for (int j = 0; j < 3; ++j) a[j] += muM * (s[j] / s3 - rm[j] / m3);
     }
     return a;
 }
-inline ld12 reference_rhs(const reference_forces& f, ld t, const ld12& y)
+// dy/dt of the 12-variable state. The deputy's differential acceleration is the plain difference of two textbook
+// accelerations: in long double, or with quad_difference in quad (which removes the r / rho loss: needed for 1 m
+// separations at 40 000 km apogees, where long double's difference is off by ~4e-12 of the differential per call
+// and the run's accumulated rounding reaches 1e-10 of the separation).
+inline ld12 reference_rhs(const reference_forces& f, ld t, const ld12& y, bool quad_difference)
 {
-    const ld rd[3] = {y[0] + y[6], y[1] + y[7], y[2] + y[8]};
-    const auto ac = reference_accel(f, t, y.data()), ad = reference_accel(f, t, rd);
+    const auto ac = reference_accel<ld>(f, t, y.data());
     ld12 d;
+    if (quad_difference) {
+        const quad rc[3] = {y[0], y[1], y[2]}, rd[3] = {quad(y[0]) + quad(y[6]), quad(y[1]) + quad(y[7]),
+                                                        quad(y[2]) + quad(y[8])};
+        const auto qc = reference_accel<quad>(f, t, rc), qd = reference_accel<quad>(f, t, rd);
+        for (int j = 0; j < 3; ++j) d[9 + j] = ld(qd[j] - qc[j]);
+    } else {
+        const ld rd[3] = {y[0] + y[6], y[1] + y[7], y[2] + y[8]};
+        const auto ad = reference_accel<ld>(f, t, rd);
+        for (int j = 0; j < 3; ++j) d[9 + j] = ad[j] - ac[j];
+    }
     for (int j = 0; j < 3; ++j) {
         d[j] = y[3 + j];
         d[3 + j] = ac[j];
         d[6 + j] = y[9 + j];
-        d[9 + j] = ad[j] - ac[j];
     }
     return d;
 }
 // One extrapolated macro step of length H from (t, y).
-inline ld12 reference_macro_step(const reference_forces& f, ld t, const ld12& y, ld H, int levels)
+inline ld12 reference_macro_step(const reference_forces& f, ld t, const ld12& y, ld H, int levels, bool qd)
 {
     std::vector<ld12> T(static_cast<std::size_t>(levels));
     for (int j = 0; j < levels; ++j) {
         const int n = 2 * (j + 1);
         const ld h = H / n;
-        ld12 z0 = y, z1, d = reference_rhs(f, t, y);
+        ld12 z0 = y, z1, d = reference_rhs(f, t, y, qd);
         for (int i = 0; i < 12; ++i) z1[i] = z0[i] + h * d[i];
         for (int m = 1; m < n; ++m) {
-            d = reference_rhs(f, t + m * h, z1);
+            d = reference_rhs(f, t + m * h, z1, qd);
             for (int i = 0; i < 12; ++i) {
                 const ld z2 = z0[i] + 2 * h * d[i];
                 z0[i] = z1[i];
                 z1[i] = z2;
             }
         }
-        d = reference_rhs(f, t + H, z1);
+        d = reference_rhs(f, t + H, z1, qd);
         ld12 r;
         for (int i = 0; i < 12; ++i) r[i] = 0.5L * (z1[i] + z0[i] + h * d[i]);
         // Aitken-Neville in h^2 over the levels so far (T[k] holds the previous row's column k).
@@ -297,7 +311,7 @@ struct reference_trajectory {
 };
 inline reference_trajectory reference_integrate(const constants& c, const force_model& fm, const state6& chief0_N,
                                                 const state6& rel0_N, const std::vector<double>& t, int per_output,
-                                                int levels = 6)
+                                                bool quad_difference = false, int levels = 6)
 {
     const reference_forces f = make_reference_forces(c, fm);
     ld12 y;
@@ -311,7 +325,7 @@ inline reference_trajectory reference_integrate(const constants& c, const force_
         const ld H = (ld(t[k]) - tc) / per_output;
         if (H > 0)
             for (int s = 0; s < per_output; ++s) {
-                y = reference_macro_step(f, tc + s * H, y, H, levels);
+                y = reference_macro_step(f, tc + s * H, y, H, levels, quad_difference);
             }
         tc = t[k];
         state6 a, b;

@@ -2,9 +2,10 @@
 // model's prediction from the same initialized state, per-sample error and drift metrics, and mergeable
 // cross-sample statistics.
 //
-// Reproducibility. Truth integrates `truth_batch_lanes` samples as one system with a shared step size, so a
-// sample's truth depends (within tolerance) on the samples it is batched with. Batches are therefore fixed by
-// the sample index alone: samples [b L, (b + 1) L) of one rule form batch b, with L = truth_batch_lanes, and
+// Reproducibility. The default truth (DOP853) gives every sample its own steps, but samples batched together share
+// the union of their output grids (the steps end on every one of them), and CVODE (`integrator = "cvode"`) shares one
+// step size over a batch: either way a sample's truth depends (within tolerance) on the samples it is batched with.
+// Batches are therefore fixed by the sample index alone: samples [b L, (b + 1) L) of one rule form batch b, with L = truth_batch_lanes, and
 // chunks are whole numbers of batches. Thread count, chunk size and how a run is split or resumed then never
 // change a result bit. Statistics are exact-sum / fixed-bucket accumulators (statistics.hpp): merging chunks in
 // any order gives the same bits.

@@ -55,8 +55,10 @@ struct truth_config {
     bool two_body = true; //!< always true in a valid study
     bool j2 = false;
     bool moon = false;
-    double rtol = 1e-10;  //!< [-] relative tolerance of the integrator
-    double atol_m = 1e-8; //!< [m] absolute tolerance on the relative position
+    double accuracy = 1e-9; //!< [-] target relative position error over the run, relative to the separation
+    bool cvode = false;     //!< [-] integrator = "cvode" (the reference) instead of the default "dop853"
+    double rtol = 0.0;      //!< [-] expert override of the relative-state tolerance (0: derived from accuracy)
+    double atol_m = 0.0;    //!< [m] expert override of the relative position floor (0: derived)
     moon_model moon_params{}; //!< inclination and phase from the study, radians
 };
 

@@ -1,4 +1,6 @@
-// Numerical truth: nonlinear relative motion integrated with SUNDIALS CVODE (Adams, fixed-point iteration).
+// Numerical truth: nonlinear relative motion, integrated by the structure-of-arrays DOP853 of truth_dop853.hpp (the
+// default) or by SUNDIALS CVODE (Adams, fixed-point iteration; the reference, and the fallback for a lane the DOP853
+// cannot finish).
 //
 // Formulation (Encke-like). Each sample is a (chief, deputy) pair; its 12 state variables are the chief's
 // inertial state [r_C, v_C] and the deputy's inertial state relative to the chief [rho, rho_dot] = [r_D - r_C,
@@ -6,41 +8,39 @@
 // The deputy's acceleration enters only as the differential a(r_C + rho) - a(r_C) of relmc/kernels/forces.hpp,
 // formed without cancellation, so that a 1 m separation keeps its digits next to a 7000 km radius.
 //
-// Batching. B samples are integrated as one ODE system of 12 B variables stored structure-of-arrays
-// (component j of lane i at j * B + i; components r_C x,y,z, v_C x,y,z, rho x,y,z, rho_dot x,y,z), with the
-// vectorized right-hand side accelerations_batch. Every lane carries its own chief, so Monte Carlo samples with
-// different chief orbits can share a batch. All lanes share one step-size sequence and one method order:
-// the step is what the most demanding lane needs, and easier lanes take more steps than they would alone.
-// Samples that share (or nearly share) a chief orbit need the same steps and batch best; batching very
-// different chiefs (a LEO with a Molniya orbit) is correct but wastes work on the easy lanes, so a caller that
-// cares should sort samples by chief before forming batches.
+// Accuracy. truth_options_for(accuracy) derives the tolerances from the accuracy the user asks for (the relative
+// position error over the run relative to the separation, SPEC section 4), per integrator, and each lane scales them
+// to its own run (lane_tolerances_for: run length in chief periods, chief eccentricity). The chief gets the tighter
+// tolerance: its phase error rotates the relative motion and drives the separation's error.
 //
-// Error control. The tolerances are per lane and scaled to each lane's own magnitudes (CVodeWFtolerances):
+// DOP853 (default). Every lane has its own steps and error control and goes through the same vector code, so a lane's
+// result is bit-identical whatever its batch, position or thread (truth_dop853.hpp).
+//
+// CVODE batching. B samples are integrated as one ODE system of 12 B variables stored structure-of-arrays
+// (component j of lane i at j * B + i; components r_C x,y,z, v_C x,y,z, rho x,y,z, rho_dot x,y,z), with the
+// vectorized right-hand side accelerations_batch. All lanes share one step-size sequence and one method order:
+// the step is what the most demanding lane needs, and easier lanes take more steps than they would alone, so a
+// lane's result depends on its batch-mates within the tolerance.
+//
+// CVODE error control. The tolerances are per lane and scaled to each lane's own magnitudes (CVodeWFtolerances):
 // chief position and velocity components are weighted by 1 / (rtol_chief |r_C| + atol_pos) and
 // 1 / (rtol_chief |v_C| + atol_vel); relative components by 1 / (rtol |rho| + atol_pos) and 1 / (rtol (|rho_dot| + n_C
 // |rho|) + atol_vel) with n_C = |v_C| / |r_C|, so the relative state is controlled relative to the separation, not to
-// the orbit radius. The N_Vector's WRMS norm is replaced by the maximum over lanes of each lane's own WRMS norm (over
-// its 12 components), so CVODE's error test, step and order selection and nonlinear convergence test require every lane
-// to meet the test it would meet alone: a sample's result does not degrade with the batch it is integrated in (a
-// plain WRMS norm over 12 B components would dilute one lane's error by the others; scaling the weights by sqrt(B)
-// instead would push the effective tolerance below rounding for large B).
+// the orbit radius (the DOP853 weights its error norm the same way). The N_Vector's WRMS norm is replaced by the
+// maximum over lanes of each lane's own WRMS norm (over its 12 components), so CVODE's error test, step and order
+// selection and nonlinear convergence test require every lane to meet the test it would meet alone.
 //
-// Output. At each requested time (non-decreasing, >= 0, first time may be 0 = epoch) through CVODE's own
-// interpolation (CVode in CV_NORMAL mode, which evaluates the Nordsieck history with CVodeGetDky), with the stop
-// time set to the last output time so that no step goes beyond it. The LVLH frame at each output time comes
-// from relmc::lvlh_from_chief with the two-body frame rate (0, 0, |h| / r^2), the convention of all of relmc
-// (lvlh.hpp), so that truth and the models' rotating-frame velocities are comparable and the rules' inertial
-// velocities reach the integrator unchanged.
+// Output. At each requested time (non-decreasing, >= 0, first time may be 0 = epoch): the DOP853 ends a step on it,
+// CVODE interpolates (CV_NORMAL, with the stop time at the last output). Both convert to the chief's LVLH frame in
+// one function (store_truth_output) with the two-body frame rate (0, 0, |h| / r^2), the convention of all of relmc
+// (lvlh.hpp), so that truth and the models' rotating-frame velocities are comparable.
 //
 // Faults. A sample is flagged with a truth_status, never thrown:
-//  - impact: the chief or the deputy reaches |r| = R_E. Found by CVODE root finding on
-//    min(|r_C|^2, |r_D|^2) / R_E^2 - 1 (one function per lane, decreasing crossings); at the root the lane is
-//    frozen (its derivatives are zero from then on), t_stop records the impact time, and the solver is re-started
-//    from the root (CVodeReInit) so that the other lanes continue on a smooth right-hand side. Outputs after the
-//    impact are NaN. A lane that starts below R_E is flagged at t = 0.
-//  - solver_failure: CVODE returned an error (too much work, repeated error-test failures, ...). A failing batch
-//    cannot tell which lane caused it, so every lane of the batch is re-run alone; only lanes that fail alone get
-//    this status (outputs NaN from the failing interval on), the others get their per-sample result.
+//  - impact: the chief or the deputy reaches |r| = R_E (root finding on min(|r_C|^2, |r_D|^2) / R_E^2 - 1, decreasing
+//    crossings, per lane); t_stop records the impact time; outputs after it are NaN. A lane that starts below R_E is
+//    flagged at t = 0. CVODE freezes the lane and restarts (CVodeReInit) so the other lanes continue smoothly.
+//  - solver_failure: the lane could not be integrated (the DOP853 hands it to CVODE alone; CVODE failed too; in a
+//    CVODE batch every lane is re-run alone first). Outputs NaN from the failing interval on.
 //  - invalid_input: non-finite initial values or chief elements outside 0 <= e < 1, a > 0; never integrated,
 //    outputs NaN.
 //
@@ -65,7 +65,7 @@ namespace relmc {
 enum class truth_status : std::uint8_t {
     ok = 0,             //!< integrated to the last output time
     impact = 1,         //!< chief or deputy reached the Earth's surface (|r| = R_E) at t_stop
-    solver_failure = 2, //!< CVODE failed at t_stop
+    solver_failure = 2, //!< the integrators failed at t_stop
     invalid_input = 3,  //!< initial conditions not finite or not an elliptic chief orbit
 };
 [[nodiscard]] std::string_view to_string(truth_status s) noexcept;
@@ -96,7 +96,8 @@ struct truth_tolerances {
 // so both tolerances are divided by
 //   s = N^2 ((1 + e) / (1 - e))^3,   N = max(1, t_end / T) chief periods of the run, e the chief's
 // osculating eccentricity at t = 0 (clamped to 0.9), an envelope fitted to the measured error growth of both
-// integrators (tests/test_truth_accuracy.cpp). The chief's tolerance is floored at 1e-16 (double rounding).
+// integrators (tests/test_truth_accuracy.cpp). The tolerances are floored at 1e-16 (chief) and 1e-15 (relative
+// state): below, double rounding is the limit.
 struct lane_tolerances {
     double rtol = 0.0;       //!< [-] relative state
     double rtol_chief = 0.0; //!< [-] chief
@@ -124,6 +125,10 @@ struct truth_options {
 };
 // Options of integrator i with the tolerances of `accuracy` (and CVODE's as fallback).
 [[nodiscard]] truth_options truth_options_for(double accuracy, truth_integrator i = truth_integrator::dop853) noexcept;
+// Expert overrides ([truth] rtol / atol_m, relmc propagate --rtol), each ignored when <= 0: rtol replaces the
+// relative state's tolerance and scales the chief's with it (keeping the derived ratio); atol_m [m] replaces the
+// relative position floor, and the velocity floor becomes atol_m times 1e-3 rad/s (a LEO mean motion).
+void apply_tolerance_overrides(truth_options& o, double rtol, double atol_m) noexcept;
 
 // How a propagator call integrates its lanes.
 enum class truth_mode {
@@ -133,11 +138,12 @@ enum class truth_mode {
 
 // Integrator work of one call, summed over the systems it integrated.
 struct truth_stats {
-    long steps = 0;      //!< [-] CVODE steps
-    long rhs_evals = 0;  //!< [-] right-hand-side calls (each over all lanes of its system)
+    long steps = 0;      //!< [-] steps: CVODE's of each system; the DOP853's of each lane (systems = lanes)
+    long rhs_evals = 0;  //!< [-] right-hand-side calls (CVODE: each over all lanes of its system; DOP853: per lane)
     long err_fails = 0;  //!< [-] local error test failures
     long restarts = 0;   //!< [-] CVodeReInit calls after impacts
-    long systems = 0;    //!< [-] systems integrated (1 per batch, n per per-sample call, + re-runs)
+    long systems = 0;    //!< [-] systems integrated (CVODE: 1 per batch, n per per-sample call, + re-runs; DOP853:
+                         //!< 1 per lane)
     long lane_steps = 0; //!< [-] sum over systems of steps x lanes
 
     truth_stats& operator+=(const truth_stats& o) noexcept
@@ -235,8 +241,8 @@ struct truth_trajectory {
 // Many samples over OpenMP threads: samples are cut into consecutive batches of batch_size lanes (the last may be
 // shorter), each thread owns a truth_propagator and takes batches dynamically. Inputs 6 x N SoA as in
 // truth_propagator::propagate; out holds all N lanes in input order; out.stats sums every thread's work.
-// n_threads <= 0 uses the OpenMP default. Results do not depend on the thread count; they depend on batch_size
-// and mode only within the tolerances (lane-conservative error control, header comment).
+// n_threads <= 0 uses the OpenMP default. Results do not depend on the thread count; with the DOP853 not on
+// batch_size or mode either (bit for bit), with CVODE on those only within the tolerances (header comment).
 void truth_propagate_parallel(const constants& c, const force_model& fm, const truth_options& opt, soa_cview chief0_el,
                               soa_cview rel0_H, std::span<const double> t, std::size_t batch_size, int n_threads,
                               truth_batch_result& out, truth_mode mode = truth_mode::batch);

@@ -1,0 +1,96 @@
+// The default study's truth against an independent reference (SPEC section 4: 1e-9 of the separation on every rule's
+// samples). Every sample of studies/default.toml (1024 samples x 10 rules: LEO chiefs e = 0 and 0.1, 500 km perigee,
+// separations up to ~2 km, two-body + J2, 5 orbits, 64 points per orbit) is integrated as the study integrates it
+// (evaluate.cpp: batches of truth_batch_lanes samples on the union of their grids, study_truth_options) and compared
+// at its own output times with the long-double Gragg-Bulirsch-Stoer reference of tests/support/truth_reference.hpp
+// (2 macro steps an output interval; converged to < 1e-11 of the separation: test_truth_accuracy.cpp). The error of a
+// sample is max_k |rho_k - rho_ref,k| / max_{j <= k} |rho_ref,j|; the test prints the worst per rule and fails if any
+// reaches 1e-9. Run time: a few tens of seconds on 2 cores (the reference dominates); label `accuracy`.
+#include "relmc/engine/evaluate.hpp"
+#include "relmc/engine/sampling.hpp"
+#include "relmc/engine/study.hpp"
+#include "relmc/engine/truth.hpp"
+#include "relmc/kernels/models.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "support/truth_reference.hpp"
+
+using namespace relmc;
+using namespace truth_reference;
+
+TEST(truth_default_study, every_rule_within_target_against_long_double_reference)
+{
+    const study st = parse_study_file(std::string(RELMC_SOURCE_DIR) + "/studies/default.toml");
+    const constants& c = st.consts;
+    force_model fm;
+    fm.two_body = st.truth.two_body;
+    fm.j2 = st.truth.j2;
+    fm.moon = st.truth.moon;
+    fm.moon_params = st.truth.moon_params;
+    const std::size_t N = st.total_samples, L = truth_batch_lanes;
+    std::vector<sample_values> samples(N);
+    draw_samples(st, 0, samples);
+    truth_propagator prop(c, fm, study_truth_options(st));
+    for (const rule_id rule : st.rules) {
+        std::vector<double> err(N, 0.0);
+        std::vector<std::vector<double>> lane_t(N);
+        std::vector<state6> chief0(N), rel0(N);
+        std::vector<std::vector<vec3>> rho(N);
+        for (std::size_t b0 = 0; b0 < N; b0 += L) {
+            const std::size_t B = std::min(L, N - b0);
+            std::vector<double> el(6 * B), rel(6 * B), t_all;
+            for (std::size_t i = 0; i < B; ++i) {
+                const sample_values& s = samples[b0 + i];
+                set_lane_elements({el, B}, i, s.chief);
+                set_lane6({rel, B}, i, initialize(rule, c, s.chief, deputy_state_rotating(s, c), s.rule));
+                lane_t[b0 + i] = output_times(st, s);
+                t_all.insert(t_all.end(), lane_t[b0 + i].begin(), lane_t[b0 + i].end());
+            }
+            std::sort(t_all.begin(), t_all.end());
+            t_all.erase(std::unique(t_all.begin(), t_all.end()), t_all.end());
+            truth_batch_result tr;
+            prop.propagate({el, B}, {rel, B}, t_all, tr);
+            std::vector<double> cN, rN;
+            truth_initial_states(c, {el, B}, {rel, B}, cN, rN);
+            for (std::size_t i = 0; i < B; ++i) {
+                ASSERT_EQ(tr.status[i], truth_status::ok) << info(rule).name << " sample " << b0 + i;
+                chief0[b0 + i] = lane6({cN, B}, i);
+                rel0[b0 + i] = lane6({rN, B}, i);
+                for (double tk : lane_t[b0 + i]) {
+                    const auto k = static_cast<std::size_t>(std::lower_bound(t_all.begin(), t_all.end(), tk) -
+                                                            t_all.begin());
+                    rho[b0 + i].push_back(tr.lane(tr.rel_N, k, i).head<3>());
+                }
+            }
+        }
+        const long n = static_cast<long>(N);
+#pragma omp parallel for schedule(dynamic, 8) default(none) shared(c, fm, lane_t, chief0, rel0, rho, err, n)
+        for (long ii = 0; ii < n; ++ii) {
+            const auto i = static_cast<std::size_t>(ii);
+            const reference_trajectory ref = reference_integrate(c, fm, chief0[i], rel0[i], lane_t[i], 2);
+            double rho_max = 0.0, worst = 0.0;
+            for (std::size_t k = 0; k < lane_t[i].size(); ++k) {
+                const vec3 r = ref.rel_N[k].head<3>();
+                rho_max = std::max(rho_max, r.norm());
+                worst = std::max(worst, (rho[i][k] - r).norm() / rho_max);
+            }
+            err[i] = worst;
+        }
+        const auto worst = std::max_element(err.begin(), err.end());
+        const auto at = static_cast<std::size_t>(worst - err.begin());
+        std::printf("%-16s worst truth error / separation %.2e (sample %zu, e = %.1f, max separation %.3g m)\n",
+                    std::string(info(rule).name).c_str(), *worst, at, samples[at].chief.e,
+                    [&] {
+                        double m = 0.0;
+                        for (const vec3& r : rho[at]) m = std::max(m, r.norm());
+                        return m;
+                    }());
+        EXPECT_LT(*worst, 1e-9) << info(rule).name << " sample " << at;
+    }
+}
