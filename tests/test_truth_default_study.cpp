@@ -3,7 +3,7 @@
 // separations up to ~2 km, two-body + J2, 5 orbits, 64 points per orbit) is integrated as the study integrates it
 // (evaluate.cpp: batches of truth_batch_lanes samples on the union of their grids, study_truth_options) and compared
 // at its own output times with the long-double Gragg-Bulirsch-Stoer reference of tests/support/truth_reference.hpp
-// (2 macro steps an output interval; converged to < 1e-11 of the separation: test_truth_accuracy.cpp). The error of a
+// (one macro step an output interval; its convergence, against two, is checked on every 64th sample). The error of a
 // sample is max_k |rho_k - rho_ref,k| / max_{j <= k} |rho_ref,j|; the test prints the worst per rule and fails if any
 // reaches 1e-9. Run time: a few tens of seconds on 2 cores (the reference dominates); label `accuracy`.
 #include "relmc/engine/evaluate.hpp"
@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -59,7 +60,12 @@ TEST(truth_default_study, every_rule_within_target_against_long_double_reference
             std::vector<double> cN, rN;
             truth_initial_states(c, {el, B}, {rel, B}, cN, rN);
             for (std::size_t i = 0; i < B; ++i) {
-                ASSERT_EQ(tr.status[i], truth_status::ok) << info(rule).name << " sample " << b0 + i;
+                // A rule that cannot initialize a sample (e.g. the J2 rules on a circular chief) leaves it NaN:
+                // invalid_input, as in the study, and nothing to compare.
+                bool invalid = false;
+                for (std::size_t j = 0; j < 6; ++j) invalid = invalid || !std::isfinite(rel[j * B + i]);
+                ASSERT_EQ(tr.status[i], invalid ? truth_status::invalid_input : truth_status::ok)
+                    << info(rule).name << " sample " << b0 + i;
                 chief0[b0 + i] = lane6({cN, B}, i);
                 rel0[b0 + i] = lane6({rN, B}, i);
                 for (double tk : lane_t[b0 + i]) {
@@ -70,10 +76,22 @@ TEST(truth_default_study, every_rule_within_target_against_long_double_reference
             }
         }
         const long n = static_cast<long>(N);
-#pragma omp parallel for schedule(dynamic, 8) default(none) shared(c, fm, lane_t, chief0, rel0, rho, err, n)
+        std::vector<double> convergence(N, 0.0);
+#pragma omp parallel for schedule(dynamic, 8) default(none) shared(c, fm, lane_t, chief0, rel0, rho, err, convergence, n)
         for (long ii = 0; ii < n; ++ii) {
             const auto i = static_cast<std::size_t>(ii);
-            const reference_trajectory ref = reference_integrate(c, fm, chief0[i], rel0[i], lane_t[i], 2);
+            if (!rel0[i].allFinite()) continue;
+            const reference_trajectory ref = reference_integrate(c, fm, chief0[i], rel0[i], lane_t[i], 1);
+            if (i % 64 == 0) {
+                // The reference's own convergence on every 64th sample: two macro steps an output interval.
+                const reference_trajectory fine = reference_integrate(c, fm, chief0[i], rel0[i], lane_t[i], 2);
+                double m = 0.0, d = 0.0;
+                for (std::size_t k = 0; k < lane_t[i].size(); ++k) {
+                    m = std::max(m, fine.rel_N[k].head<3>().norm());
+                    d = std::max(d, (fine.rel_N[k] - ref.rel_N[k]).head<3>().norm() / m);
+                }
+                convergence[i] = d;
+            }
             double rho_max = 0.0, worst = 0.0;
             for (std::size_t k = 0; k < lane_t[i].size(); ++k) {
                 const vec3 r = ref.rel_N[k].head<3>();
@@ -82,15 +100,19 @@ TEST(truth_default_study, every_rule_within_target_against_long_double_reference
             }
             err[i] = worst;
         }
+        const double ref_conv = *std::max_element(convergence.begin(), convergence.end());
+        EXPECT_LT(ref_conv, 1e-11) << info(rule).name << ": the reference is not converged";
         const auto worst = std::max_element(err.begin(), err.end());
         const auto at = static_cast<std::size_t>(worst - err.begin());
-        std::printf("%-16s worst truth error / separation %.2e (sample %zu, e = %.1f, max separation %.3g m)\n",
+        std::printf("%-16s worst truth error / separation %.2e (sample %zu, e = %.1f, max separation %.3g m; "
+                    "reference converged to %.1e)\n",
                     std::string(info(rule).name).c_str(), *worst, at, samples[at].chief.e,
                     [&] {
                         double m = 0.0;
                         for (const vec3& r : rho[at]) m = std::max(m, r.norm());
                         return m;
-                    }());
+                    }(),
+                    ref_conv);
         EXPECT_LT(*worst, 1e-9) << info(rule).name << " sample " << at;
     }
 }
