@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,8 @@ TEST(truth_default_study, every_rule_within_target_against_long_double_reference
         std::vector<std::vector<double>> lane_t(N);
         std::vector<state6> chief0(N), rel0(N);
         std::vector<std::vector<vec3>> rho(N);
+        std::vector<double> t_stop(N, 1e300);
+        std::size_t impacts = 0;
         for (std::size_t b0 = 0; b0 < N; b0 += L) {
             const std::size_t B = std::min(L, N - b0);
             std::vector<double> el(6 * B), rel(6 * B), t_all;
@@ -64,8 +67,14 @@ TEST(truth_default_study, every_rule_within_target_against_long_double_reference
                 // invalid_input, as in the study, and nothing to compare.
                 bool invalid = false;
                 for (std::size_t j = 0; j < 6; ++j) invalid = invalid || !std::isfinite(rel[j * B + i]);
-                ASSERT_EQ(tr.status[i], invalid ? truth_status::invalid_input : truth_status::ok)
-                    << info(rule).name << " sample " << b0 + i;
+                // A deputy the rule sends into the Earth stops at its impact (status impact): compared up to there.
+                if (tr.status[i] == truth_status::impact) {
+                    ++impacts;
+                    t_stop[b0 + i] = tr.t_stop[i];
+                } else {
+                    ASSERT_EQ(tr.status[i], invalid ? truth_status::invalid_input : truth_status::ok)
+                        << info(rule).name << " sample " << b0 + i;
+                }
                 chief0[b0 + i] = lane6({cN, B}, i);
                 rel0[b0 + i] = lane6({rN, B}, i);
                 for (double tk : lane_t[b0 + i]) {
@@ -77,26 +86,38 @@ TEST(truth_default_study, every_rule_within_target_against_long_double_reference
         }
         const long n = static_cast<long>(N);
         std::vector<double> convergence(N, 0.0);
-#pragma omp parallel for schedule(dynamic, 8) default(none) shared(c, fm, lane_t, chief0, rel0, rho, err, convergence, n)
+#pragma omp parallel for schedule(dynamic, 8) default(none)                                                           \
+    shared(c, fm, lane_t, chief0, rel0, rho, err, convergence, n, t_stop)
         for (long ii = 0; ii < n; ++ii) {
             const auto i = static_cast<std::size_t>(ii);
             if (!rel0[i].allFinite()) continue;
-            const reference_trajectory ref = reference_integrate(c, fm, chief0[i], rel0[i], lane_t[i], 1);
+            auto error_against = [&](int per_output) {
+                const reference_trajectory ref = reference_integrate(c, fm, chief0[i], rel0[i], lane_t[i], per_output);
+                double rho_max = 0.0, worst = 0.0;
+                for (std::size_t k = 0; k < lane_t[i].size() && lane_t[i][k] <= t_stop[i]; ++k) {
+                    const vec3 r = ref.rel_N[k].head<3>();
+                    rho_max = std::max(rho_max, r.norm());
+                    worst = std::max(worst, (rho[i][k] - r).norm() / rho_max);
+                }
+                return std::pair{worst, ref};
+            };
+            auto [worst, ref] = error_against(1);
+            if (worst > 1e-10) {
+                // A deputy far off the chief's time scale (a rule that sends it on an escape orbit through a close
+                // Earth passage) needs a finer reference than one macro step an output interval: refine to 16 and
+                // take the refined figure (the refinement is the reference's convergence check for this sample).
+                const auto fine = error_against(16);
+                worst = fine.first;
+            }
             if (i % 64 == 0) {
                 // The reference's own convergence on every 64th sample: two macro steps an output interval.
                 const reference_trajectory fine = reference_integrate(c, fm, chief0[i], rel0[i], lane_t[i], 2);
                 double m = 0.0, d = 0.0;
-                for (std::size_t k = 0; k < lane_t[i].size(); ++k) {
+                for (std::size_t k = 0; k < lane_t[i].size() && lane_t[i][k] <= t_stop[i]; ++k) {
                     m = std::max(m, fine.rel_N[k].head<3>().norm());
                     d = std::max(d, (fine.rel_N[k] - ref.rel_N[k]).head<3>().norm() / m);
                 }
                 convergence[i] = d;
-            }
-            double rho_max = 0.0, worst = 0.0;
-            for (std::size_t k = 0; k < lane_t[i].size(); ++k) {
-                const vec3 r = ref.rel_N[k].head<3>();
-                rho_max = std::max(rho_max, r.norm());
-                worst = std::max(worst, (rho[i][k] - r).norm() / rho_max);
             }
             err[i] = worst;
         }
@@ -105,14 +126,14 @@ TEST(truth_default_study, every_rule_within_target_against_long_double_reference
         const auto worst = std::max_element(err.begin(), err.end());
         const auto at = static_cast<std::size_t>(worst - err.begin());
         std::printf("%-16s worst truth error / separation %.2e (sample %zu, e = %.1f, max separation %.3g m; "
-                    "reference converged to %.1e)\n",
+                    "reference converged to %.1e; %zu impacts)\n",
                     std::string(info(rule).name).c_str(), *worst, at, samples[at].chief.e,
                     [&] {
                         double m = 0.0;
                         for (const vec3& r : rho[at]) m = std::max(m, r.norm());
                         return m;
                     }(),
-                    ref_conv);
+                    ref_conv, impacts);
         EXPECT_LT(*worst, 1e-9) << info(rule).name << " sample " << at;
     }
 }
