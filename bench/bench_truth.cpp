@@ -78,8 +78,8 @@ const truth_batch_result& reference_run(const cloud& c)
         tight.integrator = truth_integrator::cvode;
         tight.tol.rtol = 1e-15;
         tight.tol.rtol_chief = 3e-16;
-        truth_propagate_parallel(egm2008, {true, true, false, {}}, tight, {c.el, c.n}, {c.rel, c.n}, c.t, 64, 0,
-                                 ref, truth_mode::batch);
+        truth_propagate_parallel(egm2008, {true, true, false, {}}, tight, {c.el, c.n}, {c.rel, c.n}, c.t, 64, 0, ref,
+                                 truth_mode::batch);
     }
     return ref;
 }
@@ -107,13 +107,12 @@ void bm_truth(benchmark::State& state)
     }
     for (std::size_t i = 0; i < n; ++i)
         if (out.status[i] != truth_status::ok) state.SkipWithError("a sample failed");
-    state.counters["sample_orbits/s"] =
-        benchmark::Counter(static_cast<double>(n) * c.orbits * static_cast<double>(state.iterations()),
-                           benchmark::Counter::kIsRate);
+    state.counters["sample_orbits/s"] = benchmark::Counter(
+        static_cast<double>(n) * c.orbits * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
     state.counters["steps/orbit"] = static_cast<double>(steps) / static_cast<double>(systems) / c.orbits;
     state.counters["rhs/orbit"] = static_cast<double>(rhs) / static_cast<double>(systems) / c.orbits;
-    state.counters["lanes/system"] = static_cast<double>(n) * static_cast<double>(state.iterations()) /
-                                     static_cast<double>(systems);
+    state.counters["lanes/system"] =
+        static_cast<double>(n) * static_cast<double>(state.iterations()) / static_cast<double>(systems);
     state.counters["threads"] = threads;
     state.counters["max_rel_err"] = max_relative_error(out, reference_run(c));
 }

@@ -28,7 +28,10 @@ using namespace truth_reference;
 // ---- J2: secular node and perigee rates ------------------------------------------------------------------------
 
 namespace {
-double unwrap(double x, double prev) { return x + two_pi * std::nearbyint((prev - x) / two_pi); }
+double unwrap(double x, double prev)
+{
+    return x + two_pi * std::nearbyint((prev - x) / two_pi);
+}
 
 // Least-squares slope of y against x.
 double slope(const std::vector<double>& x, const std::vector<double>& y)
@@ -300,8 +303,8 @@ void check_impacts_and_invalid_lanes(truth_integrator integ)
 
     const double e = bad_chief.e, p = bad_chief.a * (1 - e * e);
     const double f_imp = std::acos((p / egm2008.r_e - 1) / e);
-    const double t_imp = (mean_from_true(two_pi - f_imp, e) - mean_from_true(pi, e)) /
-                         mean_motion(bad_chief.a, egm2008.mu);
+    const double t_imp =
+        (mean_from_true(two_pi - f_imp, e) - mean_from_true(pi, e)) / mean_motion(bad_chief.a, egm2008.mu);
     std::printf("chief impact at %.6f s (Kepler %.6f s), deputy impact at %.3f s\n", r.t_stop[2], t_imp, r.t_stop[4]);
     EXPECT_NEAR(r.t_stop[2], t_imp, 1e-3);
     EXPECT_GT(r.t_stop[4], 0.0);
@@ -374,7 +377,8 @@ TEST(truth, outputs_follow_lvlh_conventions)
     for (std::size_t k = 0; k < t.size(); ++k) {
         // The two-body frame rate, relmc's convention for the rotating-frame velocity (lvlh.hpp).
         const lvlh_frame fr = lvlh_from_chief(tr.chief_N[k]);
-        const state6 w = convert_velocity(tr.rel_H[k], velocity_frame::rotating, velocity_frame::inertial, fr.omega_HN_H);
+        const state6 w =
+            convert_velocity(tr.rel_H[k], velocity_frame::rotating, velocity_frame::inertial, fr.omega_HN_H);
         EXPECT_LT((w - tr.rel_w_H[k]).norm(), 1e-12 * rel0.norm());
         EXPECT_LT((tr.deputy_N[k] - tr.chief_N[k] - tr.rel_N[k]).norm(), 1e-6);
         EXPECT_LT((fr.dcm_HN * tr.rel_N[k].head<3>() - tr.rel_H[k].head<3>()).norm(), 1e-12 * rel0.norm());

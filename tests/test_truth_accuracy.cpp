@@ -105,7 +105,10 @@ perturbed_case make_case(double e, double sep, int orbits)
 }
 // Reference macro steps an output interval (T / 20): 4 (80 an orbit) for near-circular chiefs, more at high e where
 // the perigee passage is (1 + e)^2 / (1 - e^2)^1.5 times faster than the mean motion.
-int macro_steps(double e) { return e < 0.2 ? 4 : e < 0.5 ? 16 : 64; }
+int macro_steps(double e)
+{
+    return e < 0.2 ? 4 : e < 0.5 ? 16 : 64;
+}
 
 std::vector<vec3> reference_rho(const force_model& fm, const perturbed_case& c, int per_output)
 {
@@ -163,8 +166,8 @@ TEST(truth_accuracy, j2_and_moon_within_target_against_long_double_reference)
         int orbits;
         const force_model* fm;
     };
-    const std::vector<spec> cases{{0.0, 1.0, 10, &j2},      {0.0, 1e5, 50, &j2},       {0.1, 1.0, 10, &j2_moon},
-                                  {0.1, 1e5, 10, &j2},      {0.7, 1.0, 3, &j2},       {0.7, 1e5, 10, &j2_moon},
+    const std::vector<spec> cases{{0.0, 1.0, 10, &j2},     {0.0, 1e5, 50, &j2}, {0.1, 1.0, 10, &j2_moon},
+                                  {0.1, 1e5, 10, &j2},     {0.7, 1.0, 3, &j2},  {0.7, 1e5, 10, &j2_moon},
                                   {0.7, 1e3, 50, &j2_moon}};
     for (const spec& s : cases) {
         const perturbed_case c = make_case(s.e, s.sep, s.orbits);
@@ -233,9 +236,10 @@ TEST(truth_accuracy, dop853_and_cvode_agree_within_target)
         std::vector<double> el(6 * n), rel(6 * n);
         const double a0 = 6.978e6;
         for (std::size_t i = 0; i < n; ++i) {
-            const double u = double(i) / double(n), s1 = std::sin(12.9898 * double(i)), s2 = std::cos(78.233 * double(i));
-            const elements ch{a0 + 1.0e4 * s1, 0.001 * (1.0 + s2), (51.6 + 0.5 * s2) * deg, 0.3 * u, 1.0 + s1,
-                              two_pi * u};
+            const double u = double(i) / double(n), s1 = std::sin(12.9898 * double(i)),
+                         s2 = std::cos(78.233 * double(i));
+            const elements ch{a0 + 1.0e4 * s1, 0.001 * (1.0 + s2), (51.6 + 0.5 * s2) * deg,
+                              0.3 * u,         1.0 + s1,           two_pi * u};
             set_lane_elements({el, n}, i, ch);
             const double sep = 100.0 * std::pow(100.0, u), nn = mean_motion(ch.a, egm2008.mu);
             state6 r;
@@ -250,7 +254,8 @@ TEST(truth_accuracy, dop853_and_cvode_agree_within_target)
         std::vector<double> el(6 * n), rel(6 * n);
         for (std::size_t i = 0; i < n; ++i) {
             const double e = 0.3 + 0.1 * double(i);
-            set_lane_elements({el, n}, i, elements{7.0e6 / (1.0 - e), e, 0.9 + 0.1 * double(i), 0.4, 1.3, 0.2 * double(i)});
+            set_lane_elements({el, n}, i,
+                              elements{7.0e6 / (1.0 - e), e, 0.9 + 0.1 * double(i), 0.4, 1.3, 0.2 * double(i)});
             const double sep = std::pow(10.0, double(i)), nn = mean_motion(7.0e6 / (1.0 - e), egm2008.mu);
             state6 r;
             r << 0.5 * sep, 0.3 * sep, 0.8 * sep, 0.1 * nn * sep, -nn * sep, 0.2 * nn * sep;

@@ -17,8 +17,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "support/truth_reference.hpp"
@@ -78,15 +78,15 @@ TEST(truth_default_study, every_rule_within_target_against_long_double_reference
                 chief0[b0 + i] = lane6({cN, B}, i);
                 rel0[b0 + i] = lane6({rN, B}, i);
                 for (double tk : lane_t[b0 + i]) {
-                    const auto k = static_cast<std::size_t>(std::lower_bound(t_all.begin(), t_all.end(), tk) -
-                                                            t_all.begin());
+                    const auto k =
+                        static_cast<std::size_t>(std::lower_bound(t_all.begin(), t_all.end(), tk) - t_all.begin());
                     rho[b0 + i].push_back(tr.lane(tr.rel_N, k, i).head<3>());
                 }
             }
         }
         const long n = static_cast<long>(N);
         std::vector<double> convergence(N, 0.0);
-#pragma omp parallel for schedule(dynamic, 8) default(none)                                                           \
+#pragma omp parallel for schedule(dynamic, 8) default(none)                                                            \
     shared(c, fm, lane_t, chief0, rel0, rho, err, convergence, n, t_stop)
         for (long ii = 0; ii < n; ++ii) {
             const auto i = static_cast<std::size_t>(ii);
@@ -125,15 +125,16 @@ TEST(truth_default_study, every_rule_within_target_against_long_double_reference
         EXPECT_LT(ref_conv, 1e-11) << info(rule).name << ": the reference is not converged";
         const auto worst = std::max_element(err.begin(), err.end());
         const auto at = static_cast<std::size_t>(worst - err.begin());
-        std::printf("%-16s worst truth error / separation %.2e (sample %zu, e = %.1f, max separation %.3g m; "
-                    "reference converged to %.1e; %zu impacts)\n",
-                    std::string(info(rule).name).c_str(), *worst, at, samples[at].chief.e,
-                    [&] {
-                        double m = 0.0;
-                        for (const vec3& r : rho[at]) m = std::max(m, r.norm());
-                        return m;
-                    }(),
-                    ref_conv, impacts);
+        std::printf(
+            "%-16s worst truth error / separation %.2e (sample %zu, e = %.1f, max separation %.3g m; "
+            "reference converged to %.1e; %zu impacts)\n",
+            std::string(info(rule).name).c_str(), *worst, at, samples[at].chief.e,
+            [&] {
+                double m = 0.0;
+                for (const vec3& r : rho[at]) m = std::max(m, r.norm());
+                return m;
+            }(),
+            ref_conv, impacts);
         EXPECT_LT(*worst, 1e-9) << info(rule).name << " sample " << at;
     }
 }

@@ -9,7 +9,7 @@ namespace relmc {
 
 // Output k of lane `lane` of out from the chief's inertial state chief_N and the deputy-minus-chief state rel_N
 // (N axes) at time t [s] under the force model fm. A lane that stopped before t (status not ok, t > t_stop) gets NaN.
-void store_truth_output(const constants& c, const force_model& fm, double t, const state6& chief_N,
-                        const state6& rel_N, std::size_t k, std::size_t lane, truth_batch_result& out) noexcept;
+void store_truth_output(const constants& c, const force_model& fm, double t, const state6& chief_N, const state6& rel_N,
+                        std::size_t k, std::size_t lane, truth_batch_result& out) noexcept;
 
 } // namespace relmc

@@ -38,7 +38,8 @@ inline quad sqrt(quad x)
     return y;
 }
 // pi as a sum of three doubles (triple-double split, 159 bits): exact to quad precision.
-inline const quad quad_pi = quad(3.141592653589793116e+00) + quad(1.224646799147353207e-16) + quad(-2.994769809718339666e-33);
+inline const quad quad_pi =
+    quad(3.141592653589793116e+00) + quad(1.224646799147353207e-16) + quad(-2.994769809718339666e-33);
 // sin and cos together: reduce to [-pi, pi], Taylor series at x / 2^10 (|y| < 0.0031, 14 terms: < 1e-45), then ten
 // double-angle steps (rounding growth ~2^10 ulp ~ 1e-31).
 inline void sincos_q(quad x, quad& s, quad& c)
@@ -79,11 +80,13 @@ using ref3 = std::array<ref_t, 3>;
 struct ref_state {
     ref3 r, v;
 };
-inline ref_t dot(const ref3& a, const ref3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline ref_t dot(const ref3& a, const ref3& b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
 // Elements -> Cartesian (same formulas as relmc::cartesian_from_elements, in T).
-template <class T>
-inline ref_state cartesian_t(T a, T e, T i, T raan, T argp, T f, T mu)
+template <class T> inline ref_state cartesian_t(T a, T e, T i, T raan, T argp, T f, T mu)
 {
     const T p = a * (1 - e * e);
     const T r = p / (1 + e * cos(f));
@@ -102,14 +105,14 @@ inline ref_state cartesian_t(T a, T e, T i, T raan, T argp, T f, T mu)
 }
 
 // Two-body propagation by the Lagrange f and g functions with Kepler's equation in the eccentric-anomaly change
-// dE (Battin 1999, sec. 4.7; Vallado, Fundamentals, alg. 8), c1 = e cos E0 = 1 - r0/a, c2 = e sin E0 = r0.v0/sqrt(mu a):
+// dE (Battin 1999, sec. 4.7; Vallado, Fundamentals, alg. 8), c1 = e cos E0 = 1 - r0/a, c2 = e sin E0 = r0.v0/sqrt(mu
+// a):
 //   n dt = dE - c1 sin dE + c2 (1 - cos dE),   r = a (1 - c1 cos dE + c2 sin dE),
 //   f = 1 - a/r0 (1 - cos dE),   g = ((1 - c1) sin dE + c2 (1 - cos dE)) / n,
 //   fdot = -sqrt(mu a) sin dE / (r r0),   gdot = 1 - a/r (1 - cos dE).
 // (g is the textbook dt - (dE - sin dE)/n with Kepler's equation substituted, which avoids the cancellation of two
 // multi-revolution terms.) Started from the double-precision Kepler solution, refined by Newton in T.
-template <class T>
-inline ref_state kepler_t(const ref_state& s0, T mu, T dt)
+template <class T> inline ref_state kepler_t(const ref_state& s0, T mu, T dt)
 {
     const T r0 = sqrt(dot(s0.r, s0.r));
     const T alpha = 2 / r0 - dot(s0.v, s0.v) / mu; // 1/a
@@ -140,7 +143,10 @@ inline ref_state kepler_t(const ref_state& s0, T mu, T dt)
     }
     return out;
 }
-inline ref_state kepler_ref(const ref_state& s0, double mu, double dt) { return kepler_t<ref_t>(s0, mu, dt); }
+inline ref_state kepler_ref(const ref_state& s0, double mu, double dt)
+{
+    return kepler_t<ref_t>(s0, mu, dt);
+}
 
 inline state6 to_state6(const ref_state& s)
 {
@@ -191,7 +197,6 @@ inline std::vector<double> grid(double t_end, int n)
     return t;
 }
 
-
 // ---- long-double reference integration (two-body, J2, Moon) ----------------------------------------------------
 //
 // State: chief [r_C, v_C] and relative [rho, rho_dot] on N axes, long double (64-bit significand). The deputy's
@@ -224,8 +229,7 @@ inline reference_forces make_reference_forces(const constants& c, const force_mo
 }
 // Textbook acceleration at r (N axes) at time t: -mu r / r^3, the J2 gradient, the Moon's direct minus indirect term;
 // in T = long double or quad.
-template <class T>
-std::array<T, 3> reference_accel(const reference_forces& f, ld t, const T* r)
+template <class T> std::array<T, 3> reference_accel(const reference_forces& f, ld t, const T* r)
 {
     const T r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2], rn = sqrt(r2), r3 = r2 * rn;
     const T mu = f.mu;
@@ -255,8 +259,8 @@ inline ld12 reference_rhs(const reference_forces& f, ld t, const ld12& y, bool q
     const auto ac = reference_accel<ld>(f, t, y.data());
     ld12 d;
     if (quad_difference) {
-        const quad rc[3] = {y[0], y[1], y[2]}, rd[3] = {quad(y[0]) + quad(y[6]), quad(y[1]) + quad(y[7]),
-                                                        quad(y[2]) + quad(y[8])};
+        const quad rc[3] = {y[0], y[1], y[2]},
+                   rd[3] = {quad(y[0]) + quad(y[6]), quad(y[1]) + quad(y[7]), quad(y[2]) + quad(y[8])};
         const auto qc = reference_accel<quad>(f, t, rc), qd = reference_accel<quad>(f, t, rd);
         for (int j = 0; j < 3; ++j) d[9 + j] = ld(qd[j] - qc[j]);
     } else {
