@@ -383,6 +383,21 @@ TEST(truth, outputs_follow_lvlh_conventions)
         EXPECT_LT((tr.deputy_N[k] - tr.chief_N[k] - tr.rel_N[k]).norm(), 1e-6);
         EXPECT_LT((fr.dcm_HN * tr.rel_N[k].head<3>() - tr.rel_H[k].head<3>()).norm(), 1e-12 * rel0.norm());
     }
+    // A grid of only t = 0 (twice) for more lanes than a DOP853 chunk holds: every lane's outputs are its initial
+    // state, all ok.
+    {
+        const std::size_t n = 40;
+        std::vector<double> el, rel;
+        sample_set(n, el, rel);
+        truth_propagator p0(egm2008, fm);
+        truth_batch_result r0;
+        const std::vector<double> t0{0.0, 0.0};
+        p0.propagate({el, n}, {rel, n}, t0, r0);
+        for (std::size_t i = 0; i < n; ++i) {
+            ASSERT_EQ(r0.status[i], truth_status::ok) << i;
+            EXPECT_LT((r0.lane(r0.rel_H, 1, i) - lane6({rel, n}, i)).norm(), 1e-9 * lane6({rel, n}, i).norm()) << i;
+        }
+    }
     // A bad grid is rejected.
     const std::vector<double> bad{0.0, 10.0, 5.0};
     EXPECT_THROW((void)truth_propagate(egm2008, fm, chief0, rel0, bad), std::invalid_argument);

@@ -334,7 +334,11 @@ class chunk_runner {
             // corrects it within a few steps).
             s.h_next = 0.02 * rvC.head<3>().norm() / rvC.tail<3>().norm();
             write_due_outputs(l, false);
-            if (s.k == t_.size()) finish_ok(l);
+            if (s.k == t_.size()) {
+                // Every output at t = 0: done at once, the slot takes the next lane.
+                out_.t_stop[g] = t_.back();
+                continue;
+            }
             return;
         }
         // Nothing left: idle slot with a finite state and zero step.
