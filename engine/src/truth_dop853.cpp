@@ -308,6 +308,7 @@ class chunk_runner {
         slot& s = slots_[l];
         s = slot{};
         while (next_ < lanes_.size()) {
+            s = slot{};
             const std::size_t g = lanes_[next_++];
             const std::size_t N = out_.n;
             for (std::size_t r = 0; r < nvar; ++r) ch_.y[r][l] = y0_[r * N + g];
