@@ -13,244 +13,25 @@
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 using namespace relmc;
 
-namespace {
+#include "support/truth_reference.hpp"
 
-// ---- extended-precision two-body reference ---------------------------------------------------------------------
-//
-// Why not double: the test resolves 1e-9 of a 1 m separation, i.e. 1e-9 m on positions of ~7e6 m (1.4e-16 relative),
-// below the resolution of a double (ulp(7e6 m) = 9.3e-10 m). Propagating chief and deputy separately in double and
-// subtracting would itself be wrong by ~1e-9 m. The propagation is templated on the number type; long double
-// (64-bit significand) was tried first, but after 10 orbits its rounding of the ~63 rad phase (ulp 7e-18 rad) leaves
-// independent chief and deputy errors of up to ~5e-9 m at e = 0.7 (measured by splitting the interval in two), too
-// close to the 1e-9 m under test. GCC's __float128 (113-bit significand, software arithmetic) removes that floor
-// (~1e-27 relative); its sqrt, sin and cos are written below from +, -, *, / only.
+using namespace truth_reference;
 
-using quad = __float128;
-using std::cos;
-using std::sin;
-using std::sqrt;
-quad sqrt(quad x)
-{
-    if (x <= 0) return 0;
-    quad y = std::sqrt(static_cast<double>(x));
-    for (int k = 0; k < 3; ++k) y = quad(0.5) * (y + x / y); // Newton, doubling the digits: 53 -> 106 -> 212 bits
-    return y;
-}
-// pi as a sum of three doubles (triple-double split, 159 bits): exact to quad precision.
-const quad quad_pi = quad(3.141592653589793116e+00) + quad(1.224646799147353207e-16) + quad(-2.994769809718339666e-33);
-// sin and cos together: reduce to [-pi, pi], Taylor series at x / 2^10 (|y| < 0.0031, 14 terms: < 1e-45), then ten
-// double-angle steps (rounding growth ~2^10 ulp ~ 1e-31).
-void sincos_q(quad x, quad& s, quad& c)
-{
-    const quad k = static_cast<quad>(static_cast<long long>(static_cast<double>(x / (2 * quad_pi))));
-    x -= k * 2 * quad_pi;
-    const quad y = x / 1024;
-    quad term = y, ss = 0, cc = 0, tc = 1;
-    for (int n = 0; n < 14; ++n) {
-        ss += term;
-        cc += tc;
-        term *= -y * y / ((2 * n + 2) * (2 * n + 3));
-        tc *= -y * y / ((2 * n + 1) * (2 * n + 2));
-    }
-    for (int n = 0; n < 10; ++n) {
-        const quad s2 = 2 * ss * cc, c2 = 1 - 2 * ss * ss;
-        ss = s2;
-        cc = c2;
-    }
-    s = ss;
-    c = cc;
-}
-quad sin(quad x)
-{
-    quad s, c;
-    sincos_q(x, s, c);
-    return s;
-}
-quad cos(quad x)
-{
-    quad s, c;
-    sincos_q(x, s, c);
-    return c;
-}
-
-using ref_t = quad; // the reference's number type
-using ref3 = std::array<ref_t, 3>;
-struct ref_state {
-    ref3 r, v;
-};
-ref_t dot(const ref3& a, const ref3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-// Elements -> Cartesian (same formulas as relmc::cartesian_from_elements, in T).
-template <class T>
-ref_state cartesian_t(T a, T e, T i, T raan, T argp, T f, T mu)
-{
-    const T p = a * (1 - e * e);
-    const T r = p / (1 + e * cos(f));
-    const T vk = sqrt(mu / p);
-    const T u = argp + f;
-    const T cu = cos(u), su = sin(u), cO = cos(raan), sO = sin(raan), ci = cos(i), si = sin(i);
-    const std::array<T, 3> ir{cO * cu - sO * su * ci, sO * cu + cO * su * ci, su * si};
-    const std::array<T, 3> it{-cO * su - sO * cu * ci, -sO * su + cO * cu * ci, cu * si};
-    const T vr = vk * e * sin(f), vt = vk * (1 + e * cos(f));
-    ref_state s;
-    for (int j = 0; j < 3; ++j) {
-        s.r[j] = r * ir[j];
-        s.v[j] = vr * ir[j] + vt * it[j];
-    }
-    return s;
-}
-
-// Two-body propagation by the Lagrange f and g functions with Kepler's equation in the eccentric-anomaly change
-// dE (Battin 1999, sec. 4.7; Vallado, Fundamentals, alg. 8), c1 = e cos E0 = 1 - r0/a, c2 = e sin E0 = r0.v0/sqrt(mu a):
-//   n dt = dE - c1 sin dE + c2 (1 - cos dE),   r = a (1 - c1 cos dE + c2 sin dE),
-//   f = 1 - a/r0 (1 - cos dE),   g = ((1 - c1) sin dE + c2 (1 - cos dE)) / n,
-//   fdot = -sqrt(mu a) sin dE / (r r0),   gdot = 1 - a/r (1 - cos dE).
-// (g is the textbook dt - (dE - sin dE)/n with Kepler's equation substituted, which avoids the cancellation of two
-// multi-revolution terms.) Started from the double-precision Kepler solution, refined by Newton in T.
-template <class T>
-ref_state kepler_t(const ref_state& s0, T mu, T dt)
-{
-    const T r0 = sqrt(dot(s0.r, s0.r));
-    const T alpha = 2 / r0 - dot(s0.v, s0.v) / mu; // 1/a
-    const T a = 1 / alpha;
-    const T n = sqrt(mu * alpha * alpha * alpha);
-    const T c1 = 1 - r0 / a;
-    const T c2 = dot(s0.r, s0.v) / sqrt(mu * a);
-    const T M = n * dt;
-    const double e = std::hypot(double(c1), double(c2));
-    const double E0 = std::atan2(double(c2), double(c1));
-    const double M0 = E0 - e * std::sin(E0);
-    T dE = solve_kepler(M0 + double(M), e) - E0;
-    for (int k = 0; k < 4; ++k) {
-        const T F = dE - c1 * sin(dE) + c2 * (1 - cos(dE)) - M;
-        const T dF = 1 - c1 * cos(dE) + c2 * sin(dE);
-        dE -= F / dF;
-    }
-    const T s = sin(dE);
-    const T sh = sin(dE / 2);
-    const T omc = 2 * sh * sh; // 1 - cos dE
-    const T r = a * (1 - c1 * cos(dE) + c2 * s);
-    const T f = 1 - a / r0 * omc, g = ((1 - c1) * s + c2 * omc) / n;
-    const T fd = -sqrt(mu * a) * s / (r * r0), gd = 1 - a / r * omc;
-    ref_state out;
-    for (int j = 0; j < 3; ++j) {
-        out.r[j] = f * s0.r[j] + g * s0.v[j];
-        out.v[j] = fd * s0.r[j] + gd * s0.v[j];
-    }
-    return out;
-}
-ref_state kepler_ref(const ref_state& s0, double mu, double dt) { return kepler_t<ref_t>(s0, mu, dt); }
-
-state6 to_state6(const ref_state& s)
-{
-    state6 x;
-    x << double(s.r[0]), double(s.r[1]), double(s.r[2]), double(s.v[0]), double(s.v[1]), double(s.v[2]);
-    return x;
-}
-
-// One (chief, deputy) pair of the two-body test: chief elements, and a deputy with the same semi-major axis
-// (bounded relative motion) and the other elements offset by ~sep / a.
-struct pair_case {
-    state6 chief_N;
-    state6 rel_N;
-    double period;
-};
-pair_case make_pair(double a, double e, double sep, double mu)
-{
-    using T = ref_t;
-    const T i = 0.9, raan = 0.4, argp = 1.3, f = 0.25;
-    const T d = T(sep) / T(a);
-    const ref_state C = cartesian_t<T>(a, e, i, raan, argp, f, mu);
-    const ref_state D = cartesian_t<T>(a, e + 0.4 * d, i + 0.5 * d, raan + 0.3 * d, argp + 0.2 * d, f - 0.6 * d, mu);
-    pair_case pc;
-    for (int j = 0; j < 3; ++j) {
-        pc.chief_N[j] = double(C.r[j]);
-        pc.chief_N[j + 3] = double(C.v[j]);
-        pc.rel_N[j] = double(D.r[j] - C.r[j]);
-        pc.rel_N[j + 3] = double(D.v[j] - C.v[j]);
-    }
-    pc.period = two_pi * std::sqrt(a * a * a / mu);
-    return pc;
-}
-
-ref_state to_ld(const state6& x, const state6& add = state6::Zero())
-{
-    ref_state s;
-    for (int j = 0; j < 3; ++j) {
-        s.r[j] = ref_t(x[j]) + ref_t(add[j]);
-        s.v[j] = ref_t(x[j + 3]) + ref_t(add[j + 3]);
-    }
-    return s;
-}
-
-std::vector<double> grid(double t_end, int n)
-{
-    std::vector<double> t(static_cast<std::size_t>(n) + 1);
-    for (int k = 0; k <= n; ++k) t[static_cast<std::size_t>(k)] = t_end * k / n;
-    return t;
-}
-
-} // namespace
-
-// ---- two-body truth equals Kepler ------------------------------------------------------------------------------
-
-// SPEC section 4: two-body truth equals Kepler propagation to <= 1e-9 of the separation after 10 orbits.
-// Chiefs e = 0, 0.1, 0.5, 0.7 (perigee radius 7000 km), separations 1 m, 1 km, 100 km; the error of the relative
-// state on N axes is measured against the long-double Kepler solutions of both spacecraft at 20 points per orbit.
-TEST(truth, two_body_equals_kepler_after_ten_orbits)
-{
-    const double mu = egm2008.mu;
-    const force_model fm{true, false, false, {}};
-    // Default tolerances for e <= 0.1; the e = 0.5 and 0.7 chiefs need the tighter setting named in truth.hpp. The
-    // errors seen (max over the grid / max separation): defaults <= 1.2e-10 for e <= 0.1; at e = 0.5 the defaults
-    // give 5.2e-10 max but 1.007e-9 at the final time for the 1 m pair, at e = 0.7 ~5e-9 (the chief's own error,
-    // ~4e-4 m at 2.3e7 m, drives it); with the tight setting the worst is 8.1e-10 (e = 0.7, 1 km, final time).
-    truth_options tight;
-    tight.tol.rtol = 1e-14;
-    tight.tol.rtol_chief = 2e-16;
-    truth_propagator prop_default(egm2008, fm), prop_tight(egm2008, fm, tight);
-    for (double e : {0.0, 0.1, 0.5, 0.7}) {
-        truth_propagator& prop = e > 0.1 ? prop_tight : prop_default;
-        const double a = 7.0e6 / (1.0 - e);
-        for (double sep : {1.0, 1e3, 1e5}) {
-            const pair_case pc = make_pair(a, e, sep, mu);
-            const std::vector<double> t = grid(10 * pc.period, 200);
-            truth_batch_result res;
-            prop.propagate_inertial({std::span<const double>(pc.chief_N.data(), 6), 1},
-                                    {std::span<const double>(pc.rel_N.data(), 6), 1}, t, res);
-            ASSERT_EQ(res.status[0], truth_status::ok);
-            const ref_state C0 = to_ld(pc.chief_N), D0 = to_ld(pc.chief_N, pc.rel_N);
-            double worst = 0.0, rho_max = 0.0, err_final = 0.0, rho_final = 0.0, chief_worst = 0.0;
-            for (std::size_t k = 0; k < t.size(); ++k) {
-                const ref_state C = kepler_ref(C0, mu, t[k]), D = kepler_ref(D0, mu, t[k]);
-                vec3 rho_ref;
-                for (int j = 0; j < 3; ++j) rho_ref[j] = double(D.r[j] - C.r[j]);
-                const vec3 rho = res.lane(res.rel_N, k, 0).head<3>();
-                const double err = (rho - rho_ref).norm();
-                worst = std::max(worst, err);
-                rho_max = std::max(rho_max, rho_ref.norm());
-                err_final = err;
-                rho_final = rho_ref.norm();
-                chief_worst = std::max(chief_worst, (res.lane(res.chief_N, k, 0).head<3>() -
-                                                     to_state6(C).head<3>()).norm());
-            }
-            std::printf("e = %.1f sep = %8.0f m: max |drho| / max|rho| = %.2e, final %.2e, chief max err %.2e m, "
-                        "steps %ld\n",
-                        e, sep, worst / rho_max, err_final / rho_final, chief_worst, res.stats.steps);
-            EXPECT_LT(worst / rho_max, 1e-9) << "e = " << e << " sep = " << sep;
-            EXPECT_LT(err_final / rho_final, 1e-9) << "e = " << e << " sep = " << sep;
-        }
-    }
-}
+// Two-body truth against quad-precision Kepler propagation (SPEC section 4, e = 0 .. 0.7, 1 m .. 100 km, up to 50
+// orbits): tests/test_truth_accuracy.cpp.
 
 // ---- J2: secular node and perigee rates ------------------------------------------------------------------------
 
 namespace {
-double unwrap(double x, double prev) { return x + two_pi * std::nearbyint((prev - x) / two_pi); }
+double unwrap(double x, double prev)
+{
+    return x + two_pi * std::nearbyint((prev - x) / two_pi);
+}
 
 // Least-squares slope of y against x.
 double slope(const std::vector<double>& x, const std::vector<double>& y)
@@ -432,41 +213,53 @@ void sample_set(std::size_t n, std::vector<double>& el, std::vector<double>& rel
 }
 } // namespace
 
-// SPEC section 4: a sample's result does not depend on the batch it was integrated in beyond tolerance. Each lane of
-// batches B = 1, 2, 5, 8, 33 (J2 + Moon, 3 orbits of the first chief) is compared with the same sample integrated
-// alone. Both are within ~2e-10 of the separation of the exact solution (two-body test), so they must agree to 1e-9
-// of the separation; chiefs to 2e-11 of the radius (their global error in the two-body test is <= 4e-11 of the
-// radius after 10 orbits).
+// SPEC section 4: a sample's result does not depend on the batch it was integrated in. Each lane of batches
+// B = 1, 2, 5, 8, 33 (J2 + Moon, 3 orbits of the first chief; 33 lanes fill two 16-slot chunks and part of a third)
+// is compared with the same sample integrated alone. The DOP853 gives every lane its own steps through the same vector
+// code (truth_dop853.hpp): the bits must be identical. CVODE shares one step sequence over a batch: its lanes must
+// agree within the accuracy target, 1e-9 of the separation (both runs are within it of the exact solution,
+// tests/test_truth_accuracy.cpp), chiefs within 1e-10 of the radius (a chief error of that relative size turns the
+// relative motion by at most ~1e-10 rad, a tenth of the target; measured up to 4e-11).
 TEST(truth, batch_lanes_equal_per_sample_path)
 {
     force_model fm{true, true, true, {}};
     fm.moon_params.inclination = 0.2;
-    truth_propagator prop(egm2008, fm);
     const std::vector<double> t = grid(3 * 5830.0, 30);
-    for (std::size_t n : {1, 2, 5, 8, 33}) {
-        std::vector<double> el, rel;
-        sample_set(n, el, rel);
-        truth_batch_result rb, rs;
-        prop.propagate({el, n}, {rel, n}, t, rb, truth_mode::batch);
-        prop.propagate({el, n}, {rel, n}, t, rs, truth_mode::per_sample);
-        double worst = 0.0;
-        for (std::size_t i = 0; i < n; ++i) {
-            ASSERT_EQ(rb.status[i], truth_status::ok);
-            ASSERT_EQ(rs.status[i], truth_status::ok);
-            double rho_max = 0.0, err = 0.0, chief_err = 0.0;
-            for (std::size_t k = 0; k < t.size(); ++k) {
-                const state6 b = rb.lane(rb.rel_H, k, i), s = rs.lane(rs.rel_H, k, i);
-                rho_max = std::max(rho_max, s.head<3>().norm());
-                err = std::max(err, (b.head<3>() - s.head<3>()).norm());
-                const state6 cb = rb.lane(rb.chief_N, k, i), cs = rs.lane(rs.chief_N, k, i);
-                chief_err = std::max(chief_err, (cb - cs).head<3>().norm() / cs.head<3>().norm());
+    for (truth_integrator integ : {truth_integrator::dop853, truth_integrator::cvode}) {
+        truth_propagator prop(egm2008, fm, truth_options_for(default_truth_accuracy, integ));
+        const bool bitwise = integ == truth_integrator::dop853;
+        for (std::size_t n : {1, 2, 5, 8, 33}) {
+            std::vector<double> el, rel;
+            sample_set(n, el, rel);
+            truth_batch_result rb, rs;
+            prop.propagate({el, n}, {rel, n}, t, rb, truth_mode::batch);
+            prop.propagate({el, n}, {rel, n}, t, rs, truth_mode::per_sample);
+            double worst = 0.0;
+            for (std::size_t i = 0; i < n; ++i) {
+                ASSERT_EQ(rb.status[i], truth_status::ok);
+                ASSERT_EQ(rs.status[i], truth_status::ok);
+                double rho_max = 0.0, err = 0.0, chief_err = 0.0;
+                for (std::size_t k = 0; k < t.size(); ++k) {
+                    const state6 b = rb.lane(rb.rel_H, k, i), s = rs.lane(rs.rel_H, k, i);
+                    rho_max = std::max(rho_max, s.head<3>().norm());
+                    err = std::max(err, (b - s).head<3>().norm());
+                    const state6 cb = rb.lane(rb.chief_N, k, i), cs = rs.lane(rs.chief_N, k, i);
+                    chief_err = std::max(chief_err, (cb - cs).head<3>().norm() / cs.head<3>().norm());
+                    if (bitwise) {
+                        for (int j = 0; j < 6; ++j) {
+                            ASSERT_EQ(b[j], s[j]) << "n = " << n << " lane " << i << " k " << k;
+                            ASSERT_EQ(cb[j], cs[j]) << "n = " << n << " lane " << i << " k " << k;
+                        }
+                    }
+                }
+                worst = std::max(worst, err / rho_max);
+                EXPECT_LT(err, default_truth_accuracy * rho_max) << "n = " << n << " lane " << i;
+                EXPECT_LT(chief_err, 0.1 * default_truth_accuracy) << "n = " << n << " lane " << i;
             }
-            worst = std::max(worst, err / rho_max);
-            EXPECT_LT(err, 1e-9 * rho_max) << "n = " << n << " lane " << i;
-            EXPECT_LT(chief_err, 2e-11) << "n = " << n << " lane " << i;
+            std::printf("%s B = %2zu: worst batch vs per-sample |d rho| / max|rho| = %.2e; steps batch %ld, "
+                        "per-sample %ld\n",
+                        std::string(to_string(integ)).c_str(), n, worst, rb.stats.steps, rs.stats.steps);
         }
-        std::printf("B = %2zu: worst batch vs per-sample |d rho| / max|rho| = %.2e; steps batch %ld, per-sample %ld\n",
-                    n, worst, rb.stats.steps, rs.stats.steps);
     }
 }
 
@@ -475,11 +268,14 @@ TEST(truth, batch_lanes_equal_per_sample_path)
 // An impacting chief, an impacting deputy and a non-finite input in one batch are flagged; the other lanes equal
 // their results in a batch without the bad lanes (within the batch tolerance) and are ok. The chief's impact time
 // is checked against two-body Kepler timing: r = p / (1 + e cos f) = R_E at f_imp, t = (M(2 pi - f_imp) - M(pi)) / n
-// from apogee; CVODE's root finding places the root to ~1e-10 s and the interpolant is accurate to ~1e-9 m / 8 km/s.
-TEST(truth, impact_and_invalid_lanes_are_flagged_neighbours_unchanged)
+// from apogee; both integrators place the root to ~1e-10 s (CVODE by its root finding on its interpolant, the DOP853
+// by an Illinois search on the step length, truth_dop853.hpp), and the states are accurate to ~1e-9 m / 8 km/s.
+namespace {
+void check_impacts_and_invalid_lanes(truth_integrator integ)
 {
+    SCOPED_TRACE(std::string(to_string(integ)));
     const force_model fm{true, false, false, {}};
-    truth_propagator prop(egm2008, fm);
+    truth_propagator prop(egm2008, fm, truth_options_for(default_truth_accuracy, integ));
     const std::size_t n = 7;
     std::vector<double> el, rel;
     sample_set(n, el, rel);
@@ -507,8 +303,8 @@ TEST(truth, impact_and_invalid_lanes_are_flagged_neighbours_unchanged)
 
     const double e = bad_chief.e, p = bad_chief.a * (1 - e * e);
     const double f_imp = std::acos((p / egm2008.r_e - 1) / e);
-    const double t_imp = (mean_from_true(two_pi - f_imp, e) - mean_from_true(pi, e)) /
-                         mean_motion(bad_chief.a, egm2008.mu);
+    const double t_imp =
+        (mean_from_true(two_pi - f_imp, e) - mean_from_true(pi, e)) / mean_motion(bad_chief.a, egm2008.mu);
     std::printf("chief impact at %.6f s (Kepler %.6f s), deputy impact at %.3f s\n", r.t_stop[2], t_imp, r.t_stop[4]);
     EXPECT_NEAR(r.t_stop[2], t_imp, 1e-3);
     EXPECT_GT(r.t_stop[4], 0.0);
@@ -558,6 +354,14 @@ TEST(truth, impact_and_invalid_lanes_are_flagged_neighbours_unchanged)
     }
 }
 
+} // namespace
+
+TEST(truth, impact_and_invalid_lanes_are_flagged_neighbours_unchanged)
+{
+    for (truth_integrator integ : {truth_integrator::dop853, truth_integrator::cvode})
+        check_impacts_and_invalid_lanes(integ);
+}
+
 // Output conventions: at t = 0 the rotating-frame output reproduces the input; rel_w_H differs from it by
 // omega_HN x rho (lvlh.hpp); deputy_N = chief_N + rel_N.
 TEST(truth, outputs_follow_lvlh_conventions)
@@ -577,6 +381,21 @@ TEST(truth, outputs_follow_lvlh_conventions)
         EXPECT_LT((w - tr.rel_w_H[k]).norm(), 1e-12 * rel0.norm());
         EXPECT_LT((tr.deputy_N[k] - tr.chief_N[k] - tr.rel_N[k]).norm(), 1e-6);
         EXPECT_LT((fr.dcm_HN * tr.rel_N[k].head<3>() - tr.rel_H[k].head<3>()).norm(), 1e-12 * rel0.norm());
+    }
+    // A grid of only t = 0 (twice) for more lanes than a DOP853 chunk holds: every lane's outputs are its initial
+    // state, all ok.
+    {
+        const std::size_t n = 40;
+        std::vector<double> el, rel;
+        sample_set(n, el, rel);
+        truth_propagator p0(egm2008, fm);
+        truth_batch_result r0;
+        const std::vector<double> t0{0.0, 0.0};
+        p0.propagate({el, n}, {rel, n}, t0, r0);
+        for (std::size_t i = 0; i < n; ++i) {
+            ASSERT_EQ(r0.status[i], truth_status::ok) << i;
+            EXPECT_LT((r0.lane(r0.rel_H, 1, i) - lane6({rel, n}, i)).norm(), 1e-9 * lane6({rel, n}, i).norm()) << i;
+        }
     }
     // A bad grid is rejected.
     const std::vector<double> bad{0.0, 10.0, 5.0};

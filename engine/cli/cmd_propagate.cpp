@@ -19,7 +19,9 @@ struct propagate_options {
     std::string model;
     std::string rule = "given";
     std::string times;
-    double rtol = 1e-12;
+    double accuracy = default_truth_accuracy;
+    std::string integrator = "dop853";
+    double rtol = 0.0;
 };
 
 std::vector<double> parse_times(const std::string& text)
@@ -41,10 +43,17 @@ void add_propagate_command(CLI::App& app)
     cmd->add_option("--t_s", o->times, "Times after epoch [s], comma separated, e.g. 0,600,1200")->required();
     cmd->add_option("--rule", o->rule, "Initialize the deputy by this rule first (default: given, all six components)")
         ->capture_default_str();
-    cmd->add_option("--rtol", o->rtol,
-                    "Truth only: relative tolerance on each state's own scale (separation for the\n"
-                    "deputy)")
+    cmd->add_option("--accuracy", o->accuracy,
+                    "Truth only: target relative position error over the run, relative to the\n"
+                    "separation (the integrator's tolerances are derived from it)")
         ->capture_default_str()
+        ->check(CLI::Range(1e-12, 1e-3));
+    cmd->add_option("--integrator", o->integrator, "Truth only: dop853 (default) or cvode (the reference)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"dop853", "cvode"}));
+    cmd->add_option("--rtol", o->rtol,
+                    "Truth only, expert override: the relative state's tolerance instead of the one\n"
+                    "derived from --accuracy (the chief's keeps its derived ratio to it)")
         ->check(CLI::Range(1e-15, 1e-3));
     add_case_options(*cmd, o->c, true);
     cmd->footer("Positions and velocities are printed in the chief's LVLH frame at each time. A given rotating\n"
@@ -68,8 +77,8 @@ void add_propagate_command(CLI::App& app)
         if (times.front() < 0.0) throw input_error("--t_s: times must be >= 0");
         std::vector<printed_state> states;
         if (truth) {
-            truth_options topt;
-            topt.tol.rtol = o->rtol;
+            truth_options topt = truth_options_for(o->accuracy, *truth_integrator_from_string(o->integrator));
+            apply_tolerance_overrides(topt, o->rtol, 0.0);
             const truth_trajectory tr = truth_propagate(sc.c, sc.fm, sc.chief, sc.rel0.rotating, times, topt);
             if (tr.status != truth_status::ok)
                 fmt::print(stderr, "relmc: truth: {} at t = {} s; later states are NaN\n", to_string(tr.status),
@@ -95,7 +104,9 @@ void add_propagate_command(CLI::App& app)
             return;
         }
         fmt::print("model {} ({})\n", o->model,
-                   truth ? fmt::format("SUNDIALS CVODE, forces {}, rtol {:g}", o->c.forces, o->rtol)
+                   truth ? fmt::format("{}, forces {}, accuracy {:g}{}",
+                                       o->integrator == "cvode" ? "SUNDIALS CVODE" : "DOP853", o->c.forces, o->accuracy,
+                                       o->rtol > 0.0 ? fmt::format(", rtol {:g}", o->rtol) : std::string())
                          : info(*model).source);
         fmt::print("{:>12} {:>15} {:>15} {:>15} {:>13} {:>13} {:>13}\n", "t [s]", "x [m]", "y [m]", "z [m]", "vx [m/s]",
                    "vy [m/s]", "vz [m/s]");

@@ -7,7 +7,8 @@ The file must store the trajectory of every sample and hold excluded samples: at
 one unbound deputy (status 4, specific energy >= 0 at t = 0). For every (rule, model) and time point k, the
 position error |r_model - r_truth| is recomputed from /trajectories for the samples with status 0 and compared
 with /results/<rule>/<model>/error_vs_time/position_error:
-  count, min, max: exact; mean, rms: within 1e-12 relative (the file's are exact sums rounded once, NumPy's are
+  count: exact; min, max: within 4 ulp (relmc forms |r_model - r_truth| with FMA contraction under -march, NumPy
+  without, so the same norm can round differently in its last bits); mean, rms: within 1e-12 relative (the file's are exact sums rounded once, NumPy's are
   pairwise sums: both within ~n eps); p50, p90, p99: within quantile_relative_accuracy of the order statistic
   x_(ceil(q n)) (the documented sketch accuracy, 1.5625 % at 5 bits).
 The test can fail: it also shows that the statistics with the excluded samples added differ (for the impact samples
@@ -75,7 +76,9 @@ def main(path):
                         fail(f"{rule}/{model} k={k}: count {stored['count'][k]}, valid samples give {len(x)}")
                     if len(x) == 0:
                         continue
-                    if stored["min"][k] != x.min() or stored["max"][k] != x.max():
+                    ulp4 = 4 * np.finfo(float).eps
+                    if (abs(stored["min"][k] - x.min()) > ulp4 * x.min()
+                            or abs(stored["max"][k] - x.max()) > ulp4 * x.max()):
                         fail(f"{rule}/{model} k={k}: min/max {stored['min'][k]}/{stored['max'][k]} vs "
                              f"{x.min()}/{x.max()}")
                     for name, ref in (("mean", x.mean()), ("rms", np.sqrt(np.mean(x * x)))):
