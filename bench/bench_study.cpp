@@ -35,7 +35,7 @@ class discard_sink final : public chunk_sink {
                              std::vector<drift_statistics>& /*drift*/) override
     {
     }
-    void write_chunk(std::uint64_t /*chunk_index*/, const chunk_result& chunk) override
+    void write_chunk(std::uint64_t /*chunk_index*/, chunk_result& chunk) override
     {
         benchmark::DoNotOptimize(chunk.count);
     }

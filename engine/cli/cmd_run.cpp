@@ -2,15 +2,19 @@
 #include "case_input.hpp"
 #include "commands.hpp"
 
+#include "relmc/engine/output_file.hpp"
 #include "relmc/engine/result_sink.hpp"
+#include "relmc/engine/run_estimate.hpp"
 #include "relmc/engine/runner.hpp"
 #include "relmc/engine/study.hpp"
 
 #include <fmt/core.h>
 
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 namespace relmc::cli {
 
@@ -44,34 +48,52 @@ void add_run_command(CLI::App& app)
         "completed chunk (exit code 130); `relmc run STUDY --resume` completes it. A second Ctrl-C stops at once.\n"
         "Results do not depend on --threads: samples, batches and statistics are fixed by the study.");
     cmd->callback([o] {
+        // Before any file work: a Ctrl-C from now on stops cleanly (runner.hpp).
+        install_stop_handlers();
         if (o->force && o->resume) throw input_error("--force and --resume exclude each other");
         const study st = parse_study_file(o->study_path);
         const std::filesystem::path out =
             o->output.empty() ? std::filesystem::path(st.output.path) : std::filesystem::path(o->output);
-        if (!o->resume && !o->force && std::filesystem::exists(out))
-            throw input_error(
-                fmt::format("{}: exists; use --force to overwrite it or --resume to finish it", out.string()));
-        if (o->resume && !std::filesystem::exists(out))
-            throw input_error(fmt::format("{}: --resume given but the file does not exist", out.string()));
         run_options ro;
         ro.threads = o->threads;
         ro.progress = !o->quiet;
         // Controlled samples each run their own control loop: the smallest chunks spread them over the threads.
         if (st.control.enabled) ro.chunk_samples = truth_batch_lanes;
+        output_lock lock;
+        std::uint64_t existing_bytes = 0;
+        try {
+            check_output_path(out, o->resume);
+            const run_estimate est = estimate_run(st, ro.threads, ro.chunk_samples, out);
+            std::error_code ec;
+            if (o->resume) existing_bytes = std::filesystem::file_size(out, ec);
+            if (!o->quiet) fmt::print(stderr, "relmc: {}\n", describe(est));
+            if (const std::string why = refusal(est, st, existing_bytes); !why.empty())
+                throw input_error(fmt::format("{}: {}", o->study_path, why));
+            // The lock first: nothing below touches an existing file without it.
+            lock = output_lock::acquire(out);
+            if (!o->resume && !o->force && std::filesystem::exists(out))
+                throw input_error(
+                    fmt::format("{}: exists; use --force to overwrite it or --resume to finish it", out.string()));
+        } catch (const output_error& e) {
+            throw input_error(e.what());
+        }
         std::unique_ptr<result_sink> sink;
         try {
             sink = std::make_unique<result_sink>(st, out, ro.chunk_samples, o->force, o->resume);
         } catch (const result_file_error& e) {
             throw input_error(e.what());
+        } catch (const output_error& e) {
+            throw input_error(e.what());
         }
-        install_stop_handlers();
         const run_report rep = run_study(st, ro, *sink);
+        sink.reset();
+        lock.release();
         fmt::print("{}", summary_table(st, rep));
         if (rep.interrupted) {
             fmt::print(stderr, "relmc: interrupted: {} of {} samples are in {}; finish with: relmc run {} --resume{}\n",
                        rep.samples_done, rep.samples_total, out.string(), o->study_path,
                        o->output.empty() ? "" : " --output " + o->output);
-            std::exit(130);
+            throw command_exit{130};
         }
         fmt::print("\nwrote {}\n", out.string());
     });
@@ -82,13 +104,35 @@ void add_info_command(CLI::App& app)
     auto path = std::make_shared<std::string>();
     auto* cmd =
         app.add_subcommand("info", "Describe a result file: study, progress, rules, models, datasets and units");
+    auto verify = std::make_shared<bool>(false);
     cmd->add_option("FILE", *path, "Result file (HDF5) written by relmc run")->required();
-    cmd->callback([path] {
+    cmd->add_flag("--verify", *verify,
+                  "Also read every dataset back and check its checksums; exit 1 naming the first damaged one");
+    cmd->footer("Works on a file a run is still writing (read-only, without the writer's lock): it shows the\n"
+                "progress of the last chunk the run has flushed.");
+    cmd->callback([path, verify] {
         if (!std::filesystem::exists(*path)) throw input_error(fmt::format("{}: no such file", *path));
-        try {
-            print_result_info(read_result_info(*path), std::cout);
-        } catch (const result_file_error& e) {
-            throw input_error(e.what());
+        if (std::filesystem::is_directory(*path)) throw input_error(fmt::format("{}: is a directory", *path));
+        // A run writing the file may be in the middle of a flush: a read that fails then is tried again.
+        result_info info;
+        for (int attempt = 0;; ++attempt) {
+            try {
+                info = read_result_info(*path);
+                break;
+            } catch (const std::exception& e) {
+                if (attempt >= 4) throw input_error(e.what());
+                std::this_thread::sleep_for(std::chrono::milliseconds(200));
+            }
+        }
+        print_result_info(info, std::cout);
+        if (*verify) {
+            try {
+                verify_result_file(*path);
+            } catch (const result_file_error& e) {
+                fmt::print(stderr, "relmc: {}\n", e.what());
+                throw command_exit{1};
+            }
+            fmt::print("verify:    every dataset read back, checksums correct\n");
         }
     });
 }

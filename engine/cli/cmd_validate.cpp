@@ -1,7 +1,11 @@
 // relmc validate: check a study file without running it.
 #include "commands.hpp"
 
+#include "case_input.hpp"
+
 #include "relmc/engine/evaluate.hpp"
+#include "relmc/engine/run_estimate.hpp"
+#include "relmc/engine/runner.hpp"
 #include "relmc/engine/study.hpp"
 #include "relmc/kernels/models.hpp"
 
@@ -38,6 +42,12 @@ void add_validate_command(CLI::App& app)
                        st.control.every_revs, st.time.orbits / st.control.every_revs,
                        st.control.apply ? "" : ", not applied (recorded only)", st.control.points_per_orbit);
         fmt::print("  output:  {}\n", st.output.path);
+        // What a run on this machine would need (all cores, the run's chunk size), and whether it fits.
+        const run_estimate est = estimate_run(st, 0, st.control.enabled ? truth_batch_lanes : run_options{}.chunk_samples,
+                                              st.output.path);
+        fmt::print("  needs:   {}\n", describe(est));
+        if (const std::string why = refusal(est, st); !why.empty())
+            throw input_error(fmt::format("{}: {}", *path, why));
     });
 }
 

@@ -6,6 +6,12 @@
 
 namespace relmc::cli {
 
+// Thrown by a subcommand that has cleaned up and wants the process to end with `code` (e.g. 130 after an
+// interrupted run): main() returns it, so that destructors (locks, files) run first.
+struct command_exit {
+    int code;
+};
+
 void add_init_command(CLI::App& app);
 void add_propagate_command(CLI::App& app);
 void add_models_command(CLI::App& app);

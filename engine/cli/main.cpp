@@ -2,6 +2,8 @@
 #include "case_input.hpp"
 #include "commands.hpp"
 
+#include "relmc/engine/hdf5_file.hpp"
+#include "relmc/engine/output_file.hpp"
 #include "relmc/engine/study.hpp"
 #include "relmc/engine/version.hpp"
 
@@ -9,6 +11,18 @@
 
 #include <exception>
 #include <string>
+
+namespace {
+
+// Messages end up on one line of stderr, whatever a library put in them.
+std::string one_line(std::string s)
+{
+    for (char& c : s)
+        if (c == '\n' || c == '\r') c = ' ';
+    return s;
+}
+
+} // namespace
 
 int main(int argc, char** argv)
 {
@@ -34,13 +48,25 @@ int main(int argc, char** argv)
         fmt::print(stderr, "relmc: {} (relmc --help explains every flag)\n", e.what());
         return 2;
     } catch (const relmc::study_error& e) {
-        fmt::print(stderr, "relmc: {}\n", e.what());
+        fmt::print(stderr, "relmc: {}\n", one_line(e.what()));
         return 2;
     } catch (const relmc::cli::input_error& e) {
-        fmt::print(stderr, "relmc: {}\n", e.what());
+        fmt::print(stderr, "relmc: {}\n", one_line(e.what()));
         return 2;
+    } catch (const relmc::cli::command_exit& e) {
+        return e.code;
+    } catch (const std::bad_alloc&) {
+        relmc::h5::close_all_files();
+        fmt::print(stderr, "relmc: out of memory: the study needs more memory than this machine has; reduce the "
+                           "time grid ([time] points_per_orbit, orbits or t_s), [output] trajectories or --threads\n");
+        return 2;
+    } catch (const relmc::disk_space_error& e) {
+        relmc::h5::close_all_files();
+        fmt::print(stderr, "relmc: {}\n", e.what());
+        return 1;
     } catch (const std::exception& e) {
-        fmt::print(stderr, "relmc: error: {}\n", e.what());
+        relmc::h5::close_all_files(); // nothing left for HDF5's exit handler to flush
+        fmt::print(stderr, "relmc: error: {}\n", one_line(e.what()));
         return 1;
     }
     return 0;

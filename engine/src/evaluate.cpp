@@ -89,7 +89,8 @@ void merge_into(std::vector<std::vector<model_statistics>>& into,
 {
     for (std::size_t r = 0; r < into.size(); ++r)
         for (std::size_t m = 0; m < into[r].size(); ++m) {
-            into[r][m].position_vs_time.merge(from[r][m].position_vs_time);
+            if (into[r][m].position_vs_time.size() > 0) // a target without time series keeps none
+                into[r][m].position_vs_time.merge(from[r][m].position_vs_time);
             for (std::size_t j = 0; j < 4; ++j) {
                 into[r][m].position[j].merge(from[r][m].position[j]);
                 into[r][m].velocity[j].merge(from[r][m].velocity[j]);

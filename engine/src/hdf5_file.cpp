@@ -253,7 +253,47 @@ file open_file(const std::filesystem::path& path, bool read_write)
                       path.string()));
 }
 
+file open_file_unlocked(const std::filesystem::path& path)
+{
+    quiet_errors();
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw error(path.string() + ": no such file");
+    plist fapl(check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate", "file access property list"));
+    check(H5Pset_file_locking(fapl.id(), false, true), "H5Pset_file_locking", path.string());
+    return file(check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id()), "H5Fopen", path.string()));
+}
+
 void flush(const file& f) { check(H5Fflush(f.id(), H5F_SCOPE_GLOBAL), "H5Fflush", object_name(f.id())); }
+
+void close(file& f)
+{
+    if (!f.valid()) return;
+    quiet_errors();
+    const hid_t id = f.release();
+    check(H5Fclose(id), "H5Fclose", "file");
+}
+
+std::size_t close_all_files() noexcept
+{
+    quiet_errors();
+    const ssize_t n = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL);
+    if (n <= 0) return 0;
+    std::vector<hid_t> ids(static_cast<std::size_t>(n));
+    const ssize_t got = H5Fget_obj_ids(H5F_OBJ_ALL, H5F_OBJ_ALL, ids.size(), ids.data());
+    std::size_t closed = 0;
+    for (ssize_t i = 0; i < got; ++i) {
+        const hid_t id = ids[static_cast<std::size_t>(i)];
+        const H5I_type_t t = H5Iget_type(id);
+        herr_t r = -1;
+        if (t == H5I_FILE) r = H5Fclose(id);
+        else if (t == H5I_DATASET) r = H5Dclose(id);
+        else if (t == H5I_GROUP) r = H5Gclose(id);
+        else if (t == H5I_DATATYPE) r = H5Tclose(id);
+        else if (t == H5I_ATTR) r = H5Aclose(id);
+        closed += r >= 0 ? 1 : 0;
+    }
+    return closed;
+}
 
 // --- groups and links ----------------------------------------------------------------------------------------
 
@@ -485,6 +525,8 @@ dataset create_dataset(hid_t loc, const std::string& name, hid_t file_type, std:
         check(H5Pset_chunk(dcpl.id(), static_cast<int>(o.chunk.size()), o.chunk.data()), "H5Pset_chunk", name);
         if (o.shuffle) check(H5Pset_shuffle(dcpl.id()), "H5Pset_shuffle", name);
         if (o.gzip_level > 0) check(H5Pset_deflate(dcpl.id(), static_cast<unsigned>(o.gzip_level)), "H5Pset_deflate", name);
+        // Last in the pipeline: the checksum covers the bytes as stored, so any damage on disk fails the read.
+        check(H5Pset_fletcher32(dcpl.id()), "H5Pset_fletcher32", name);
     }
     if (o.allocate_early) check(H5Pset_alloc_time(dcpl.id(), H5D_ALLOC_TIME_EARLY), "H5Pset_alloc_time", name);
     if (o.fill_value != nullptr) {
@@ -708,6 +750,51 @@ void describe_into(hid_t loc, const std::string& path, std::vector<object_descri
 }
 
 } // namespace
+
+void verify_dataset(hid_t ds)
+{
+    quiet_errors();
+    const std::string what = object_name(ds);
+    datatype t(check(H5Dget_type(ds), "H5Dget_type", what));
+    const std::vector<hsize_t> d = dims(ds);
+    plist dcpl(check(H5Dget_create_plist(ds), "H5Dget_create_plist", what));
+    const bool chunked = H5Pget_layout(dcpl.id()) == H5D_CHUNKED;
+    const std::size_t elem = H5Tget_size(t.id());
+    if (d.empty() || !chunked) {
+        std::vector<unsigned char> buf(elem * element_count(ds));
+        if (!buf.empty()) read_all(ds, t.id(), buf.data());
+        return;
+    }
+    // Chunk by chunk along dimension 0, so that memory stays one row of chunks.
+    std::vector<hsize_t> chunk(d.size());
+    check(H5Pget_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data()), "H5Pget_chunk", what);
+    std::vector<hsize_t> offset(d.size(), 0);
+    std::vector<hsize_t> count = d;
+    hsize_t rest = 1;
+    for (std::size_t k = 1; k < d.size(); ++k) rest *= d[k];
+    std::vector<unsigned char> buf;
+    for (hsize_t row = 0; row < d[0]; row += chunk[0]) {
+        offset[0] = row;
+        count[0] = std::min(chunk[0], d[0] - row);
+        buf.resize(elem * count[0] * rest);
+        if (!buf.empty()) read_block(ds, t.id(), offset, count, buf.data());
+    }
+}
+
+void verify_datasets(hid_t loc, std::string_view skip_prefix)
+{
+    quiet_errors();
+    for (const auto& o : describe_objects(loc)) {
+        if (o.is_group) continue;
+        if (!skip_prefix.empty() && o.path.rfind(skip_prefix, 0) == 0) continue;
+        dataset ds = open_dataset(loc, o.path);
+        try {
+            verify_dataset(ds.id());
+        } catch (const error& e) {
+            throw error("dataset " + o.path + " is damaged: " + e.what());
+        }
+    }
+}
 
 std::vector<object_description> describe_objects(hid_t loc)
 {

@@ -1,8 +1,10 @@
 // The relmc result file; see result_file.hpp and docs/hdf5-schema.md.
 #include "relmc/engine/result_file.hpp"
 
+#include "relmc/engine/output_file.hpp"
 #include "relmc/engine/version.hpp"
 
+#include <fmt/core.h>
 #include <hdf5_hl.h>
 #include <malloc.h>
 
@@ -367,6 +369,22 @@ std::vector<std::uint64_t> read_u64_dataset(hid_t ds)
     return v;
 }
 
+// [bytes] uncompressed size of what append() writes for a chunk of `samples` rows holding `trajectories`
+// trajectory samples (an upper bound of the compressed size on disk, chunk indexes aside).
+std::uint64_t chunk_bytes(const result_layout& l, std::uint64_t samples, std::uint64_t trajectories)
+{
+    const std::uint64_t R = l.rules.size();
+    const std::uint64_t M = l.models.size();
+    const std::uint64_t T = l.time.size();
+    std::uint64_t b = samples * R * (M * sizeof(model_sample_row) + sizeof(truth_sample_row));
+    b += trajectories * R * (T + (1 + M) * 6 * T) * sizeof(double);
+    if (l.control_slots > 0) {
+        b += samples * R * (sizeof(control_sample_row) + l.control_slots * sizeof(control_maneuver_row));
+        b += trajectories * R * l.control_revolutions * 3 * sizeof(double);
+    }
+    return b;
+}
+
 } // namespace
 
 std::span<const column_def> model_sample_columns() noexcept { return model_columns; }
@@ -561,6 +579,10 @@ result_writer& result_writer::operator=(result_writer&& o) noexcept
         dirty_ = o.dirty_;
         finalized_ = o.finalized_;
         last_checkpoint_ = o.last_checkpoint_;
+        written_ = std::move(o.written_);
+        chunks_written_ = o.chunks_written_;
+        samples_written_ = o.samples_written_;
+        last_checkpoint_bytes_ = o.last_checkpoint_bytes_;
     }
     return *this;
 }
@@ -576,6 +598,7 @@ result_writer::~result_writer()
 void result_writer::init_state()
 {
     done_.assign(layout_.n_chunks(), false);
+    written_.assign(layout_.n_chunks(), false);
     merged_.assign(layout_.rules.size() * layout_.models.size() * layout_.time_metrics.size(),
                    time_series_accumulator(layout_.time.size(), layout_.precision_bits));
     last_checkpoint_ = std::chrono::steady_clock::now();
@@ -589,11 +612,32 @@ result_writer result_writer::create(const std::filesystem::path& path, const res
     std::error_code ec;
     if (!options.force && std::filesystem::exists(path, ec))
         throw result_file_error(path.string() + " already exists; it is never overwritten without --force");
+    // Built under a temporary name and renamed into place once its skeleton is on disk: the output path holds
+    // either the previous file or a complete skeleton, never a half-made file. A partial file left by a killed
+    // run is stale (the caller holds the output's lock).
+    const std::filesystem::path partial = partial_path(path);
+    std::filesystem::remove(partial, ec);
+    register_partial_output(partial);
+    try {
+        result_writer w = create_skeleton(partial, layout, meta, options);
+        publish(partial, path);
+        w.path_ = path;
+        return w;
+    } catch (...) { // the writer of the partial file is closed by now
+        std::filesystem::remove(partial, ec);
+        register_partial_output({});
+        throw;
+    }
+}
+
+result_writer result_writer::create_skeleton(const std::filesystem::path& path, const result_layout& layout,
+                                             const result_metadata& meta, const writer_options& options)
+{
     result_writer w;
     w.path_ = path;
     w.layout_ = layout;
     w.options_ = options;
-    w.file_ = h5::create_file(path, options.force);
+    w.file_ = h5::create_file(path, true);
     w.init_state();
     const hid_t root = w.file_.id();
     const auto& l = w.layout_;
@@ -892,6 +936,8 @@ result_writer result_writer::resume(const std::filesystem::path& path, const res
     w.path_ = path;
     w.layout_ = layout;
     w.options_ = options;
+    // Read back and check everything on disk first: a damaged chunk would otherwise be kept as "complete".
+    verify_result_file(path);
     w.file_ = h5::open_file(path, true);
     if (h5::read_attribute_string(w.file_.id(), "status") == "complete")
         throw result_file_error("cannot resume " + path.string() + ": the run is already complete");
@@ -901,10 +947,16 @@ result_writer result_writer::resume(const std::filesystem::path& path, const res
     h5::dataset prog = h5::open_dataset(w.file_.id(), "/progress/chunk_written");
     std::vector<std::uint8_t> written(layout.n_chunks());
     if (!written.empty()) h5::read_all(prog.id(), H5T_NATIVE_UINT8, written.data());
-    for (std::uint64_t c = 0; c < layout.n_chunks(); ++c)
+    for (std::uint64_t c = 0; c < layout.n_chunks(); ++c) {
         if (w.done_[c] && written[c] == 0)
             throw result_file_error("cannot resume " + path.string() + ": checkpoint holds chunk " + std::to_string(c) +
                                     " whose rows are not marked written (file modified?)");
+        w.written_[c] = written[c] != 0;
+        if (w.written_[c]) {
+            ++w.chunks_written_;
+            w.samples_written_ += layout.chunk_length(c);
+        }
+    }
     return w;
 }
 
@@ -1002,6 +1054,9 @@ void result_writer::append(const chunk_data& chunk)
                                                 std::to_string(c) + " has a wrong sample_index");
         }
     }
+    // 0. room on the disk for the rows, the flushes and the next checkpoint; otherwise stop before writing, so
+    //    that the file stays at its last flushed, resumable state.
+    require_space(chunk_bytes(layout_, chunk.size(), chunk.trajectory_count()));
     // 1. rows, then flush: the chunk's data are on disk before it is marked.
     write_rows(chunk);
     h5::flush(file_);
@@ -1013,17 +1068,14 @@ void result_writer::append(const chunk_data& chunk)
         const hsize_t cnt = 1;
         h5::write_block(prog.id(), H5T_NATIVE_UINT8, std::span<const hsize_t>(&off, 1),
                         std::span<const hsize_t>(&cnt, 1), &one);
-        std::vector<std::uint8_t> written(done_.size());
-        h5::read_all(prog.id(), H5T_NATIVE_UINT8, written.data());
-        std::uint64_t chunks = 0;
-        std::uint64_t samples = 0;
-        for (std::uint64_t k = 0; k < written.size(); ++k)
-            if (written[k] != 0) {
-                ++chunks;
-                samples += layout_.chunk_length(k);
-            }
-        h5::write_attribute_u64(file_.id(), "chunks_done", chunks);
-        h5::write_attribute_u64(file_.id(), "samples_done", samples);
+        // Counted in memory (written_ mirrors /progress/chunk_written): O(1) per chunk, not O(chunks).
+        if (!written_[c]) {
+            written_[c] = true;
+            ++chunks_written_;
+            samples_written_ += layout_.chunk_length(c);
+        }
+        h5::write_attribute_u64(file_.id(), "chunks_done", chunks_written_);
+        h5::write_attribute_u64(file_.id(), "samples_done", samples_written_);
     }
     h5::flush(file_);
     // 3. merge the statistics; checkpoint when due.
@@ -1054,6 +1106,8 @@ void result_writer::write_checkpoint_slot(int slot)
     w.push_back(merged_.size());
     for (const auto& s : merged_) s.serialize(w);
     w.push_back(word_checksum(w.data(), w.size()));
+    last_checkpoint_bytes_ = w.size() * sizeof(std::uint64_t);
+    require_space(0);
     h5::dataset ds = h5::open_dataset(file_.id(), "/checkpoint/state_" + std::to_string(slot));
     const hsize_t n = w.size();
     h5::set_extent(ds.id(), std::span<const hsize_t>(&n, 1));
@@ -1242,9 +1296,35 @@ void result_writer::finalize()
 void result_writer::close()
 {
     if (!file_.valid()) return;
-    if (dirty_ && !finalized_) checkpoint();
-    h5::flush(file_);
-    file_.reset();
+    // The handle is closed whatever happens before (a failed flush must not leave HDF5 an open file to flush
+    // again from its exit handler); the first error is reported.
+    std::exception_ptr failure;
+    try {
+        if (dirty_ && !finalized_) checkpoint();
+        h5::flush(file_);
+    } catch (...) {
+        failure = std::current_exception();
+    }
+    try {
+        h5::close(file_);
+    } catch (...) {
+        if (!failure) failure = std::current_exception();
+    }
+    if (failure) std::rethrow_exception(failure);
+}
+
+void result_writer::require_space(std::uint64_t bytes)
+{
+    // Margin: the flushes rewrite metadata (B-tree nodes, attributes) and a checkpoint is as large as the last.
+    constexpr std::uint64_t metadata_margin = std::uint64_t{4} << 20;
+    const std::uint64_t need = bytes + 2 * last_checkpoint_bytes_ + metadata_margin;
+    const std::uint64_t have = available_bytes(path_);
+    if (have < need)
+        throw disk_space_error(fmt::format("{}: disk nearly full ({:.1f} MB free, the next chunk needs about {:.1f} "
+                                           "MB); the file holds every completed chunk: free space, then finish "
+                                           "with --resume",
+                                           path_.string(), static_cast<double>(have) / 1e6,
+                                           static_cast<double>(need) / 1e6));
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -1254,7 +1334,7 @@ result_layout read_result_layout(const std::filesystem::path& path)
 {
     h5::file f;
     try {
-        f = h5::open_file(path, false);
+        f = h5::open_file_unlocked(path);
     } catch (const h5::error& e) {
         throw result_file_error(std::string("cannot open result file: ") + e.what());
     }
@@ -1295,14 +1375,42 @@ result_layout read_result_layout(const std::filesystem::path& path)
 
 std::string read_study_text(const std::filesystem::path& path)
 {
-    h5::file f = h5::open_file(path, false);
+    h5::file f = h5::open_file_unlocked(path);
     return h5::read_string_dataset(f.id(), "/study/text");
+}
+
+std::uint64_t estimate_file_bytes(const result_layout& l)
+{
+    const std::uint64_t chunks = l.n_chunks();
+    const std::uint64_t T = l.time.size();
+    const std::uint64_t pairs = l.rules.size() * l.models.size() * l.time_metrics.size();
+    std::uint64_t b = chunk_bytes(l, l.n_samples, l.n_trajectories);
+    b += l.n_samples * sizeof(std::uint64_t);                      // /sample_index
+    b += chunks * (64 + l.rules.size() * (l.models.size() + 1) * 64); // progress flags and chunk index entries
+    b += pairs * T * (8 * sizeof(double) + 2 * 64 * sizeof(std::uint64_t)); // error-vs-time tables, checkpoints
+    return b + (std::uint64_t{1} << 20);                            // skeleton, attributes, study text
+}
+
+void verify_result_file(const std::filesystem::path& path)
+{
+    h5::file f;
+    try {
+        f = h5::open_file_unlocked(path);
+    } catch (const h5::error& e) {
+        throw result_file_error(path.string() + ": cannot be opened as HDF5: " + e.what());
+    }
+    try {
+        // The checkpoint slots carry their own checksums and a damaged slot is skipped (result_file.hpp).
+        h5::verify_datasets(f.id(), "/checkpoint/");
+    } catch (const h5::error& e) {
+        throw result_file_error(path.string() + ": " + e.what());
+    }
 }
 
 result_info read_result_info(const std::filesystem::path& path)
 {
     const result_layout l = read_result_layout(path);
-    h5::file f = h5::open_file(path, false);
+    h5::file f = h5::open_file_unlocked(path);
     const hid_t root = f.id();
     result_info i;
     i.path = path;

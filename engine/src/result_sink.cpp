@@ -152,7 +152,8 @@ void result_sink::previous_statistics(std::vector<std::vector<model_statistics>>
                                                       "along_track_rate", "max_separation_rate"};
     for (std::size_t r = 0; r < st_.rules.size(); ++r) {
         for (std::size_t m = 0; m < st_.models.size(); ++m) {
-            models[r][m].position_vs_time.merge(writer_.merged_time_stats(r, m, 0));
+            if (models[r][m].position_vs_time.size() > 0)
+                models[r][m].position_vs_time.merge(writer_.merged_time_stats(r, m, 0));
             for (std::size_t j = 0; j < 4; ++j) {
                 models[r][m].position[j].merge(writer_.column_statistics(r, m, pos[j]));
                 models[r][m].velocity[j].merge(writer_.column_statistics(r, m, vel[j]));
@@ -169,7 +170,7 @@ void result_sink::previous_control_statistics(std::vector<scalar_accumulator>& d
     for (std::size_t r = 0; r < dv_total.size(); ++r) dv_total[r].merge(writer_.control_column_statistics(r, "dv_total"));
 }
 
-chunk_data result_sink::convert(std::uint64_t chunk_index, const chunk_result& res) const
+chunk_data result_sink::convert(std::uint64_t chunk_index, chunk_result& res) const
 {
     chunk_data cd = writer_.make_chunk(chunk_index);
     for (std::size_t r = 0; r < st_.rules.size(); ++r) {
@@ -179,7 +180,7 @@ chunk_data result_sink::convert(std::uint64_t chunk_index, const chunk_result& r
             auto rows = cd.model_rows(r, m);
             for (std::size_t i = 0; i < res.count; ++i)
                 fill_model_row(rows[i], res.rule_rows[r][i], res.model_rows[r][m][i]);
-            cd.time_stats(r, m, 0).merge(res.model_stats[r][m].position_vs_time);
+            cd.time_stats(r, m, 0) = std::move(res.model_stats[r][m].position_vs_time); // moved: no copy
         }
         if (!res.control.empty()) {
             fill_control_rows(cd.control_rows(r), cd.maneuver_rows(r), writer_.layout().control_slots,
@@ -202,14 +203,14 @@ chunk_data result_sink::convert(std::uint64_t chunk_index, const chunk_result& r
     return cd;
 }
 
-void result_sink::prepare_chunk(std::uint64_t chunk_index, const chunk_result& res)
+void result_sink::prepare_chunk(std::uint64_t chunk_index, chunk_result& res)
 {
     chunk_data cd = convert(chunk_index, res);
     const std::lock_guard<std::mutex> lock(prepared_mutex_);
     prepared_.insert_or_assign(chunk_index, std::move(cd));
 }
 
-void result_sink::write_chunk(std::uint64_t chunk_index, const chunk_result& res)
+void result_sink::write_chunk(std::uint64_t chunk_index, chunk_result& res)
 {
     std::unique_lock<std::mutex> lock(prepared_mutex_);
     auto it = prepared_.find(chunk_index);

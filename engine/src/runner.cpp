@@ -1,5 +1,6 @@
 #include "relmc/engine/runner.hpp"
 
+#include "relmc/engine/output_file.hpp"
 #include "relmc/kernels/models.hpp"
 
 #include <fmt/core.h>
@@ -20,7 +21,10 @@ std::atomic<bool> g_stop{false};
 
 extern "C" void on_stop_signal(int)
 {
-    if (g_stop.exchange(true)) std::_Exit(130);
+    if (g_stop.exchange(true)) {
+        discard_partial_output(); // a file still under construction never appears under the output's name
+        std::_Exit(130);
+    }
 }
 
 // Progress on stderr: a bar redrawn in place on a terminal, a plain line every few seconds otherwise.
@@ -104,6 +108,10 @@ run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
     rep.samples_total = N;
     rep.chunks_total = n_chunks;
     rep.model_stats = empty_model_statistics(st);
+    // The error-vs-time statistics are merged by the sink (the result file), which owns them: the report keeps
+    // the per-sample ones only, so that no second copy of T accumulators per (rule, model) exists.
+    for (auto& per_rule : rep.model_stats)
+        for (auto& m : per_rule) m.position_vs_time = time_series_accumulator();
     rep.drift_stats = empty_drift_statistics(st);
     sink.previous_statistics(rep.model_stats, rep.drift_stats);
     if (st.control.enabled) {
@@ -144,7 +152,7 @@ run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
             const std::uint64_t first = j * C;
             const std::uint64_t count = std::min(C, N - first);
             try {
-                const chunk_result res = evaluate_chunk(st, first, count, prop);
+                chunk_result res = evaluate_chunk(st, first, count, prop);
                 sink.prepare_chunk(j, res);
 #pragma omp critical(relmc_run_output)
                 {
@@ -173,7 +181,14 @@ run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
             }
         }
     }
-    if (failure) std::rethrow_exception(failure);
+    if (failure) {
+        // Keep what is complete: close the sink (checkpoint, flush, close) before reporting the failure.
+        try {
+            sink.finish(rep.model_stats, rep.drift_stats, false);
+        } catch (...) { // NOLINT(bugprone-empty-catch): the first failure is the one to report
+        }
+        std::rethrow_exception(failure);
+    }
     rep.interrupted = rep.samples_done < N;
     if (rep.interrupted) meter.interrupted();
     sink.finish(rep.model_stats, rep.drift_stats, !rep.interrupted);

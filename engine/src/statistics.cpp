@@ -37,7 +37,7 @@ double nan_value() noexcept { return std::numeric_limits<double>::quiet_NaN(); }
 // ---------------------------------------------------------------------------------------------------------
 // exact_sum
 
-void exact_sum::add(double x) noexcept
+void exact_sum::add(double x)
 {
     const auto bits = std::bit_cast<std::uint64_t>(x);
     const auto biased = static_cast<int>((bits >> 52) & 0x7ff);
@@ -63,42 +63,76 @@ void exact_sum::add(double x) noexcept
     const auto d0 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v) & digit_mask);
     const auto d1 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v >> 32) & digit_mask);
     const auto d2 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v >> 64));
+    // One limb above the three touched ones takes the carries of the next normalization.
+    cover(k, k + 3);
+    std::int64_t* l = limb_.data() + (k - first_);
     if (negative) {
-        limb_[k] -= d0;
-        limb_[k + 1] -= d1;
-        limb_[k + 2] -= d2;
+        l[0] -= d0;
+        l[1] -= d1;
+        l[2] -= d2;
     } else {
-        limb_[k] += d0;
-        limb_[k + 1] += d1;
-        limb_[k + 2] += d2;
+        l[0] += d0;
+        l[1] += d1;
+        l[2] += d2;
     }
     if (++pending_ >= pending_limit) normalize();
 }
 
-void exact_sum::normalize() noexcept
+void exact_sum::cover(int lo, int hi)
 {
-    for (int k = 0; k + 1 < n_limbs; ++k) {
+    hi = std::min(hi, n_limbs - 1);
+    if (limb_.empty()) {
+        first_ = lo;
+        limb_.assign(static_cast<std::size_t>(hi - lo + 1), 0);
+        return;
+    }
+    if (lo < first_) {
+        limb_.insert(limb_.begin(), static_cast<std::size_t>(first_ - lo), 0);
+        first_ = lo;
+    }
+    const int last = first_ + static_cast<int>(limb_.size()) - 1;
+    if (hi > last) limb_.resize(limb_.size() + static_cast<std::size_t>(hi - last), 0);
+}
+
+void exact_sum::normalize()
+{
+    // Carries within the window; the window's top limb stays signed. The window grows upward (memory was
+    // reserved by cover() one limb ahead; growing further is rare) while the top is not a digit.
+    for (std::size_t k = 0; k + 1 < limb_.size(); ++k) {
         const std::int64_t carry = limb_[k] >> 32; // floor division by 2^32 (arithmetic shift)
         limb_[k] -= carry * digit_base;
         limb_[k + 1] += carry;
+    }
+    while (!limb_.empty() && first_ + static_cast<int>(limb_.size()) < n_limbs &&
+           (limb_.back() >= digit_base || limb_.back() < -digit_base)) {
+        const std::int64_t carry = limb_.back() >> 32;
+        limb_.back() -= carry * digit_base;
+        limb_.push_back(carry);
     }
     pending_ = 0;
 }
 
 std::array<std::int64_t, exact_sum::n_limbs> exact_sum::normalized() const noexcept
 {
-    exact_sum c = *this;
-    c.normalize();
-    return c.limb_;
+    std::array<std::int64_t, n_limbs> d{};
+    for (std::size_t k = 0; k < limb_.size(); ++k) d[static_cast<std::size_t>(first_) + k] = limb_[k];
+    for (int k = 0; k + 1 < n_limbs; ++k) {
+        const std::int64_t carry = d[k] >> 32;
+        d[k] -= carry * digit_base;
+        d[k + 1] += carry;
+    }
+    return d;
 }
 
-void exact_sum::merge(const exact_sum& other) noexcept
+void exact_sum::merge(const exact_sum& other)
 {
-    normalize();
-    const auto o = other.normalized();
-    for (int k = 0; k < n_limbs; ++k) limb_[k] += o[k];
-    normalize();
     special_ |= other.special_;
+    if (other.limb_.empty()) return;
+    normalize();
+    cover(other.first_, other.first_ + static_cast<int>(other.limb_.size()));
+    std::int64_t* l = limb_.data() + (other.first_ - first_);
+    for (std::size_t k = 0; k < other.limb_.size(); ++k) l[k] += other.limb_[k];
+    normalize();
 }
 
 bool exact_sum::operator==(const exact_sum& other) const noexcept
@@ -178,7 +212,8 @@ exact_sum exact_sum::deserialize(std::span<const std::uint64_t>& in)
         const bool top = first + k == static_cast<std::uint64_t>(n_limbs - 1);
         if (!top && (v < 0 || v >= digit_base))
             throw std::invalid_argument("statistics state: exact_sum digit out of range");
-        s.limb_[first + k] = v;
+        if (k == 0) s.cover(static_cast<int>(first), static_cast<int>(first + count - 1));
+        s.limb_[k] = v;
     }
     return s;
 }
@@ -186,11 +221,24 @@ exact_sum exact_sum::deserialize(std::span<const std::uint64_t>& in)
 // ---------------------------------------------------------------------------------------------------------
 // quantile_sketch
 
-quantile_sketch::quantile_sketch(int precision_bits) : p_(precision_bits)
+quantile_sketch::quantile_sketch(int precision_bits, int max_binades) : p_(precision_bits), max_binades_(max_binades)
 {
     if (precision_bits < 0 || precision_bits > max_precision_bits)
         throw std::invalid_argument("quantile_sketch: precision_bits = " + std::to_string(precision_bits) +
                                     " outside [0, " + std::to_string(max_precision_bits) + "]");
+    if (max_binades < 0 || max_binades > 2048)
+        throw std::invalid_argument("quantile_sketch: max_binades = " + std::to_string(max_binades) +
+                                    " outside [0, 2048]");
+}
+
+void quantile_sketch::bound(int max_binades)
+{
+    if (max_binades < 0 || max_binades > 2048)
+        throw std::invalid_argument("quantile_sketch: max_binades = " + std::to_string(max_binades));
+    max_binades_ = max_binades;
+    if (max_buckets() <= 0) return;
+    for (store* st : {&neg_, &pos_})
+        if (st->total > 0) st->collapse_below(st->top - max_buckets() + 1);
 }
 
 std::int64_t quantile_sketch::key_of(double magnitude) const noexcept
@@ -215,31 +263,60 @@ void quantile_sketch::store::add(std::int64_t key, std::uint64_t n)
         offset = key;
         counts.assign(1, 0);
     } else if (key < offset) {
-        const auto grow = static_cast<std::int64_t>(std::max<std::size_t>(16, counts.size() / 2));
+        const auto grow = static_cast<std::int64_t>(std::max<std::size_t>(8, counts.size() / 4));
         const std::int64_t new_offset = key - grow;
         counts.insert(counts.begin(), static_cast<std::size_t>(offset - new_offset), 0);
         offset = new_offset;
     } else if (key >= offset + static_cast<std::int64_t>(counts.size())) {
-        const auto grow = static_cast<std::int64_t>(std::max<std::size_t>(16, counts.size() / 2));
+        const auto grow = static_cast<std::int64_t>(std::max<std::size_t>(8, counts.size() / 4));
         counts.resize(static_cast<std::size_t>(key - offset + 1 + grow), 0);
     }
     counts[static_cast<std::size_t>(key - offset)] += n;
     total += n;
+    if (n > 0) top = std::max(top, key);
 }
 
-void quantile_sketch::store::merge(const store& other)
+void quantile_sketch::store::collapse_below(std::int64_t floor)
+{
+    if (total == 0 || offset >= floor) return;
+    const auto below = static_cast<std::size_t>(std::min<std::int64_t>(floor - offset, static_cast<std::int64_t>(counts.size())));
+    std::uint64_t moved = 0;
+    for (std::size_t i = 0; i < below; ++i) moved += counts[i];
+    counts.erase(counts.begin(), counts.begin() + static_cast<std::ptrdiff_t>(below));
+    offset = floor;
+    if (counts.empty()) counts.assign(1, 0);
+    counts.front() += moved;
+}
+
+void quantile_sketch::store::add_bounded(std::int64_t key, std::uint64_t n, std::int64_t max_buckets)
+{
+    if (max_buckets <= 0 || n == 0) return add(key, n);
+    if (total == 0 || key > top) {
+        if (total > 0) collapse_below(key - max_buckets + 1);
+        top = key;
+    }
+    add(std::max(key, top - max_buckets + 1), n);
+}
+
+void quantile_sketch::store::merge(const store& other, std::int64_t max_buckets)
 {
     if (other.total == 0) return;
     std::size_t lo = 0;
     while (other.counts[lo] == 0) ++lo;
     std::size_t hi = other.counts.size() - 1;
     while (other.counts[hi] == 0) --hi;
+    if (max_buckets > 0) { // highest first, so that the window is placed once
+        for (std::size_t i = hi + 1; i-- > lo;)
+            if (other.counts[i] != 0) add_bounded(other.offset + static_cast<std::int64_t>(i), other.counts[i], max_buckets);
+        return;
+    }
     // Make room for the whole range first, then add bucket by bucket.
     add(other.offset + static_cast<std::int64_t>(lo), 0);
     add(other.offset + static_cast<std::int64_t>(hi), 0);
     for (std::size_t i = lo; i <= hi; ++i)
         counts[static_cast<std::size_t>(other.offset + static_cast<std::int64_t>(i) - offset)] += other.counts[i];
     total += other.total;
+    top = std::max(top, other.top);
 }
 
 bool quantile_sketch::store::same_as(const store& other) const noexcept
@@ -329,19 +406,21 @@ quantile_sketch::store quantile_sketch::store::deserialize(std::span<const std::
     } else {
         throw std::invalid_argument("statistics state: unknown histogram encoding " + std::to_string(mode));
     }
-    for (auto c : s.counts) s.total += c;
+    for (std::size_t i = 0; i < s.counts.size(); ++i) {
+        s.total += s.counts[i];
+        if (s.counts[i] != 0) s.top = s.offset + static_cast<std::int64_t>(i);
+    }
     return s;
 }
 
-void quantile_sketch::add(double x) noexcept
+void quantile_sketch::add(double x)
 {
     if (x == 0.0) {
         ++zero_;
     } else if (x > 0.0) {
-        // The store grows only when a new bucket is outside its window; allocation failure terminates.
-        pos_.add(key_of(x), 1);
+        pos_.add_bounded(key_of(x), 1, max_buckets());
     } else {
-        neg_.add(key_of(-x), 1);
+        neg_.add_bounded(key_of(-x), 1, max_buckets());
     }
 }
 
@@ -351,8 +430,8 @@ void quantile_sketch::merge(const quantile_sketch& other)
         throw std::invalid_argument("quantile_sketch::merge: precision_bits differ (" + std::to_string(p_) + " vs " +
                                     std::to_string(other.p_) + ")");
     zero_ += other.zero_;
-    neg_.merge(other.neg_);
-    pos_.merge(other.pos_);
+    neg_.merge(other.neg_, max_buckets());
+    pos_.merge(other.pos_, max_buckets());
 }
 
 double quantile_sketch::value_at_rank(std::uint64_t k) const noexcept
@@ -401,9 +480,9 @@ quantile_sketch quantile_sketch::deserialize(std::span<const std::uint64_t>& in)
 // ---------------------------------------------------------------------------------------------------------
 // scalar_accumulator
 
-scalar_accumulator::scalar_accumulator(int precision_bits) : sketch_(precision_bits) {}
+scalar_accumulator::scalar_accumulator(int precision_bits, int max_binades) : sketch_(precision_bits, max_binades) {}
 
-void scalar_accumulator::add(double x) noexcept
+void scalar_accumulator::add(double x)
 {
     if (!std::isfinite(x)) {
         ++nonfinite_;
@@ -423,7 +502,7 @@ void scalar_accumulator::add(double x) noexcept
     sketch_.add(x);
 }
 
-void scalar_accumulator::add(std::span<const double> xs) noexcept
+void scalar_accumulator::add(std::span<const double> xs)
 {
     for (double x : xs) add(x);
 }
@@ -536,7 +615,7 @@ scalar_accumulator scalar_accumulator::deserialize(std::span<const std::uint64_t
 // time_series_accumulator
 
 time_series_accumulator::time_series_accumulator(std::size_t n_times, int precision_bits)
-    : p_(precision_bits), acc_(n_times, scalar_accumulator(precision_bits))
+    : p_(precision_bits), acc_(n_times, scalar_accumulator(precision_bits, time_series_binades))
 {
 }
 
@@ -589,6 +668,7 @@ time_series_accumulator time_series_accumulator::deserialize(std::span<const std
     s.acc_.reserve(n);
     for (std::uint64_t k = 0; k < n; ++k) {
         s.acc_.push_back(scalar_accumulator::deserialize(in));
+        s.acc_.back().bound_quantiles(time_series_binades);
         if (s.acc_.back().precision_bits() != s.p_)
             throw std::invalid_argument("statistics state: time point precision differs from the series");
     }

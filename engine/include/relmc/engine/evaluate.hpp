@@ -100,6 +100,7 @@ struct chunk_result {
 // Empty statistics shaped for the study (for merging into).
 [[nodiscard]] std::vector<std::vector<model_statistics>> empty_model_statistics(const study& st);
 [[nodiscard]] std::vector<drift_statistics> empty_drift_statistics(const study& st);
+// A target whose position_vs_time is empty (size 0) does not merge the time series.
 void merge_into(std::vector<std::vector<model_statistics>>& into, const std::vector<std::vector<model_statistics>>& from);
 void merge_into(std::vector<drift_statistics>& into, const std::vector<drift_statistics>& from);
 

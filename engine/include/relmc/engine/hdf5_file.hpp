@@ -86,8 +86,16 @@ hid_t check(hid_t status, std::string_view call, std::string_view what);
 // Create a file. If it exists: overwrite when `overwrite`, else throw h5::error saying so.
 [[nodiscard]] file create_file(const std::filesystem::path& path, bool overwrite);
 [[nodiscard]] file open_file(const std::filesystem::path& path, bool read_write);
+// Read-only, without HDF5's file lock: a file another process is writing (relmc info on a running run). What is
+// read is the writer's last flushed state; a read racing a flush may fail and can be retried.
+[[nodiscard]] file open_file_unlocked(const std::filesystem::path& path);
 // Flush all buffers of the file to disk (H5Fflush, global scope).
 void flush(const file& f);
+// Close the file now and report a failure (the handle is released either way).
+void close(file& f);
+// Close every HDF5 object still open in the process (the exit path after a failure, so that the library's
+// atexit handler has nothing left to flush). Returns the number closed.
+std::size_t close_all_files() noexcept;
 
 // --- groups and links ----------------------------------------------------------------------------------------
 // True if every component of the '/'-separated path exists below loc.
@@ -185,6 +193,13 @@ void read_all(hid_t ds, hid_t mem_type, void* data);
 [[nodiscard]] hsize_t element_count(hid_t ds);
 // The dataset's stored bytes, read with its own file type (no conversion).
 [[nodiscard]] std::vector<unsigned char> read_raw(hid_t ds);
+
+// Read every element of the dataset back (chunk row by chunk row), which checks each chunk's Fletcher32
+// checksum and decompression. Throws h5::error.
+void verify_dataset(hid_t ds);
+// verify_dataset for every dataset below loc whose path does not start with skip_prefix; the error names the
+// first damaged dataset ("dataset /x/y is damaged: ...").
+void verify_datasets(hid_t loc, std::string_view skip_prefix = {});
 
 // --- dimension scales ----------------------------------------------------------------------------------------
 void make_dimension_scale(hid_t ds, const std::string& name);

@@ -37,6 +37,13 @@
 // carry a `units` string array aligned with their columns. Velocities in the tables are rotating-frame rates
 // unless the column name ends in _w (inertial difference on LVLH axes).
 //
+// File life cycle (output_file.hpp): create() builds the file under a temporary name in the same directory and
+// renames it into place once the skeleton is flushed; append() checks the free space before writing and throws
+// disk_space_error instead of filling the disk; resume() reads every dataset back first (every chunked dataset
+// has a Fletcher32 checksum) and refuses a damaged file; close() releases the HDF5 handle even when its flush
+// fails. Readers open files without HDF5's lock (the writer's own lock is output_lock), so `relmc info` works
+// on a file a run is writing.
+//
 // Not thread-safe: one thread calls the writer (the run loop serializes chunk completion).
 #pragma once
 
@@ -305,6 +312,8 @@ public:
 
 private:
     result_writer() = default;
+    [[nodiscard]] static result_writer create_skeleton(const std::filesystem::path& path, const result_layout& layout,
+                                                       const result_metadata& meta, const writer_options& options);
     void init_state();
     void write_checkpoint_slot(int slot);
     void load_checkpoint();
@@ -314,7 +323,12 @@ private:
     result_layout layout_;
     writer_options options_;
     h5::file file_;
+    void require_space(std::uint64_t bytes); // throws disk_space_error (output_file.hpp)
+
     std::vector<bool> done_;
+    std::vector<bool> written_;                   // mirror of /progress/chunk_written
+    std::uint64_t chunks_written_ = 0, samples_written_ = 0;
+    std::uint64_t last_checkpoint_bytes_ = 0;     // [bytes] size of the last checkpoint state
     std::vector<time_series_accumulator> merged_; // [(r * M + m) * n_metrics + k]
     int active_slot_ = -1;                        // slot holding the newest valid checkpoint
     bool dirty_ = false;                          // chunks merged since the last checkpoint
@@ -343,5 +357,10 @@ void print_result_info(const result_info& info, std::ostream& out);
 [[nodiscard]] result_layout read_result_layout(const std::filesystem::path& path);
 // The study TOML stored in /study/text.
 [[nodiscard]] std::string read_study_text(const std::filesystem::path& path);
+// [bytes] upper estimate of the size of a complete file of this layout (uncompressed data plus indexes).
+[[nodiscard]] std::uint64_t estimate_file_bytes(const result_layout& layout);
+// Read every dataset back (Fletcher32 checksums, decompression; the checkpoint slots have their own checksum).
+// Throws result_file_error naming the first damaged dataset. Needs no lock: works on a file being written.
+void verify_result_file(const std::filesystem::path& path);
 
 } // namespace relmc

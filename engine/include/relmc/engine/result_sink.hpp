@@ -27,16 +27,16 @@ public:
                              std::vector<drift_statistics>& drift) override;
     void previous_control_statistics(std::vector<scalar_accumulator>& dv_total) override;
     // Converts the chunk into the file's rows and statistics (thread-safe; kept until write_chunk takes it).
-    void prepare_chunk(std::uint64_t chunk_index, const chunk_result& chunk) override;
+    void prepare_chunk(std::uint64_t chunk_index, chunk_result& chunk) override;
     // Appends the prepared chunk (prepares it first if prepare_chunk was not called).
-    void write_chunk(std::uint64_t chunk_index, const chunk_result& chunk) override;
+    void write_chunk(std::uint64_t chunk_index, chunk_result& chunk) override;
     void finish(const std::vector<std::vector<model_statistics>>& models, const std::vector<drift_statistics>& drift,
                 bool complete) override;
 
     [[nodiscard]] const result_writer& writer() const noexcept { return writer_; }
 
 private:
-    [[nodiscard]] chunk_data convert(std::uint64_t chunk_index, const chunk_result& chunk) const;
+    [[nodiscard]] chunk_data convert(std::uint64_t chunk_index, chunk_result& chunk) const;
 
     const study& st_;
     result_writer writer_;

@@ -29,9 +29,11 @@ public:
     virtual void previous_control_statistics(std::vector<scalar_accumulator>& /*dv_total*/) {}
     // Called by the thread that computed the chunk, outside the output lock, before write_chunk: work that needs
     // no shared state (result_sink formats the chunk's rows and statistics here), so that what runs under the lock
-    // is the writing alone. Calls for different chunks may run concurrently. Default: nothing.
-    virtual void prepare_chunk(std::uint64_t /*chunk_index*/, const chunk_result& /*chunk*/) {}
-    virtual void write_chunk(std::uint64_t chunk_index, const chunk_result& chunk) = 0;
+    // is the writing alone. Calls for different chunks may run concurrently. Default: nothing. The sink may move
+    // the chunk's error-vs-time statistics out (they are the largest part of a chunk): after prepare_chunk and
+    // write_chunk the chunk's position_vs_time may be empty.
+    virtual void prepare_chunk(std::uint64_t /*chunk_index*/, chunk_result& /*chunk*/) {}
+    virtual void write_chunk(std::uint64_t chunk_index, chunk_result& chunk) = 0;
     // After the last chunk (also after an interruption: complete = false).
     virtual void finish(const std::vector<std::vector<model_statistics>>& models,
                         const std::vector<drift_statistics>& drift, bool complete) = 0;
@@ -56,12 +58,15 @@ struct run_report {
     std::vector<drift_statistics> drift_stats;              //!< [rule]
     std::vector<scalar_accumulator> control_dv;             //!< [rule] total delta-v [m/s], status-0 samples
                                                             //!< (studies with [control]; empty otherwise)
+    // model_stats[r][m].position_vs_time is empty: the sink merges the error-vs-time statistics.
 };
 
 // The stop flag the signal handlers set (install_stop_handlers). A run checks it before each chunk.
 [[nodiscard]] std::atomic<bool>& stop_requested() noexcept;
-// SIGINT and SIGTERM set stop_requested(); a second signal ends the process at once (exit code 130). Completed
-// chunks are already on disk either way.
+// SIGINT and SIGTERM set stop_requested(); a second signal ends the process at once (exit code 130), removing a
+// result file still under construction (output_file.hpp). Completed chunks are already on disk either way.
+// Install them before any file work: a signal that arrives while the file is created stops the run before its
+// first chunk, with a complete, resumable skeleton.
 void install_stop_handlers();
 
 [[nodiscard]] run_report run_study(const study& st, const run_options& opt, chunk_sink& sink);

@@ -24,14 +24,25 @@
 //    Default p = 7: relative error <= 2^-8 = 0.39 %, 128 buckets per binade (about 425 per decade).
 //  - Non-finite values (NaN, +-inf) are not part of any statistic; they are counted in `nonfinite_count()`.
 //
-// Memory: an accumulator holds two 70-limb sums (1.1 kB) plus the histogram buckets between the smallest and
-// the largest |x| seen (dense window, 8 bytes a bucket). A `time_series_accumulator` holds one accumulator per
-// time grid point: O(time points x buckets).
+//  - Bounded sketches (max_binades B > 0, used for every per-time accumulator): each sign's histogram keeps at
+//    most B 2^p buckets, the window [top - B 2^p + 1, top] below the highest key `top` seen; a value below the
+//    window counts in the window's lowest bucket. top only grows and collapsing twice equals collapsing once, so
+//    the state is still a function of the multiset of values (merging stays exact and order-independent). The
+//    accuracy bound above then holds for every x_(k) with |x_(k)| >= 2^-B max|x|; a smaller x_(k) is reported as
+//    at most the lowest window bucket (<= 2^-B max|x| (1 + 2^-p)), never below min.
+//
+// Memory (sizes measured by allocated_limbs() / allocated_buckets()): an exact_sum stores only the window of its
+// 70 limbs that the added values touched (a few limbs for values spanning a few binades; 70 at most, 560 B), an
+// unbounded sketch the buckets between the smallest and the largest |x| seen (8 bytes a bucket). A
+// `time_series_accumulator` holds one accumulator per time grid point with sketches bounded to
+// time_series_binades: at most 2 x 8 x 2^p x 12 + 2 x 560 + ~200 bytes a time point (7.4 kB at p = 5), in
+// practice a few hundred bytes (the errors at one time point span few binades).
 //
 // Units: the accumulators are unit-agnostic; whatever the caller adds (e.g. [m]) comes out in the same unit.
 #pragma once
 
 #include <array>
+#include <limits>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -42,10 +53,10 @@ namespace relmc {
 // Exact sum of doubles (fixed-point superaccumulator). See the header comment.
 class exact_sum {
 public:
-    // Add x exactly. NaN and +-inf are remembered and make value() NaN / +-inf.
-    void add(double x) noexcept;
+    // Add x exactly. NaN and +-inf are remembered and make value() NaN / +-inf. May allocate (std::bad_alloc).
+    void add(double x);
     // Add the exact value of another sum.
-    void merge(const exact_sum& other) noexcept;
+    void merge(const exact_sum& other);
     // The exact sum rounded once to the nearest double (ties to even); +-inf if it exceeds the double range.
     [[nodiscard]] double value() const noexcept;
     // Exact equality of the represented values (and of the non-finite flags).
@@ -60,11 +71,16 @@ public:
     static constexpr int limb_bits = 32;   //!< [-] bits of a digit
     static constexpr int bit0_exponent = -1088; //!< [-] bit 0 of limb 0 weighs 2^-1088
 
+    // Limbs held (memory diagnostics): only the window of limbs the added values touched is stored.
+    [[nodiscard]] std::size_t allocated_limbs() const noexcept { return limb_.size(); }
+
 private:
-    void normalize() noexcept;
+    void normalize();
+    void cover(int lo, int hi); // grow the window to hold limbs [lo, min(hi, n_limbs - 1)]
     [[nodiscard]] std::array<std::int64_t, n_limbs> normalized() const noexcept;
 
-    std::array<std::int64_t, n_limbs> limb_{};
+    std::vector<std::int64_t> limb_; //!< window: limb_[k] is limb first_ + k of the 70-limb number
+    std::int32_t first_ = 0;
     std::uint32_t pending_ = 0; //!< [-] adds since the last carry propagation
     std::uint8_t special_ = 0;  //!< [-] bit 0: +inf seen, bit 1: -inf seen, bit 2: NaN seen
 };
@@ -75,10 +91,14 @@ public:
     static constexpr int default_precision_bits = 7; //!< [-] 2^7 buckets per binade, rel. error <= 2^-8
     static constexpr int max_precision_bits = 12;
 
-    // precision_bits p in [0, 12]: 2^p buckets per binade, relative error <= 2^-(p+1).
-    explicit quantile_sketch(int precision_bits = default_precision_bits);
+    // precision_bits p in [0, 12]: 2^p buckets per binade, relative error <= 2^-(p+1). max_binades B > 0 bounds
+    // the memory to B 2^p buckets per sign (see the header comment); 0: unbounded.
+    explicit quantile_sketch(int precision_bits = default_precision_bits, int max_binades = 0);
 
-    void add(double x) noexcept; // finite x only (callers filter); -0.0 counts as zero
+    void add(double x); // finite x only (callers filter); -0.0 counts as zero. May allocate.
+    // Bound the sketch to max_binades from now on (collapsing what is below the window); 0: unbounded.
+    void bound(int max_binades);
+    [[nodiscard]] int max_binades() const noexcept { return max_binades_; }
     // Throws std::invalid_argument if the precisions differ.
     void merge(const quantile_sketch& other);
 
@@ -102,8 +122,13 @@ private:
         std::int64_t offset = 0;            //!< [-] key of counts[0]
         std::vector<std::uint64_t> counts;  //!< [-] dense window of bucket counts
         std::uint64_t total = 0;            //!< [-] sum of counts
+        std::int64_t top = std::numeric_limits<std::int64_t>::min(); //!< [-] highest key with a count
         void add(std::int64_t key, std::uint64_t n);
-        void merge(const store& other);
+        // Add with at most max_buckets keys below and including `top` (0: unbounded): keys below the window
+        // count in its lowest bucket. The state is a function of the multiset of keys (top only grows).
+        void add_bounded(std::int64_t key, std::uint64_t n, std::int64_t max_buckets);
+        void collapse_below(std::int64_t floor); // counts of keys < floor move to key floor
+        void merge(const store& other, std::int64_t max_buckets);
         [[nodiscard]] bool same_as(const store& other) const noexcept; // trimmed comparison
         void serialize(std::vector<std::uint64_t>& out) const;
         static store deserialize(std::span<const std::uint64_t>& in);
@@ -111,7 +136,13 @@ private:
     [[nodiscard]] std::int64_t key_of(double magnitude) const noexcept;
     [[nodiscard]] double midpoint_of(std::int64_t key) const noexcept;
 
+    [[nodiscard]] std::int64_t max_buckets() const noexcept
+    {
+        return static_cast<std::int64_t>(max_binades_) << p_;
+    }
+
     int p_;
+    int max_binades_ = 0;
     std::uint64_t zero_ = 0;
     store neg_; //!< histogram of |x| for x < 0
     store pos_; //!< histogram of x for x > 0
@@ -132,10 +163,12 @@ struct stat_summary {
 // Mergeable accumulator of one scalar metric across samples.
 class scalar_accumulator {
 public:
-    explicit scalar_accumulator(int precision_bits = quantile_sketch::default_precision_bits);
+    explicit scalar_accumulator(int precision_bits = quantile_sketch::default_precision_bits, int max_binades = 0);
 
-    void add(double x) noexcept;
-    void add(std::span<const double> xs) noexcept;
+    void add(double x);                   // may allocate (std::bad_alloc)
+    void add(std::span<const double> xs);
+    // Bound the quantile sketch to max_binades below the largest magnitude (quantile_sketch::bound).
+    void bound_quantiles(int max_binades) { sketch_.bound(max_binades); }
     // Throws std::invalid_argument if the quantile precisions differ.
     void merge(const scalar_accumulator& other);
 
@@ -169,7 +202,12 @@ private:
     quantile_sketch sketch_;
 };
 
-// One accumulator per time grid point, for error-vs-time statistics and percentile bands.
+// Binades kept by every per-time quantile sketch (bounded sketch, header comment): quantiles of values down to
+// 2^-12 = 1/4096 of the largest value at that time point keep the sketch's relative accuracy.
+inline constexpr int time_series_binades = 12;
+
+// One accumulator per time grid point, for error-vs-time statistics and percentile bands. Sketches bounded to
+// time_series_binades.
 class time_series_accumulator {
 public:
     time_series_accumulator() = default;
@@ -177,7 +215,7 @@ public:
 
     [[nodiscard]] std::size_t size() const noexcept { return acc_.size(); }
     // Add value x at time index k (k < size(); checked only in debug builds).
-    void add(std::size_t k, double x) noexcept { acc_[k].add(x); }
+    void add(std::size_t k, double x) { acc_[k].add(x); }
     // Add one sample's whole series: series[k] at time index k; series.size() must equal size().
     void add_series(std::span<const double> series);
     // Throws std::invalid_argument if sizes or precisions differ.
