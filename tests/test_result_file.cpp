@@ -352,11 +352,12 @@ TEST_F(ResultFile, UninterruptedWriteHasTheDocumentedContents)
     h5::dataset traj = h5::open_dataset(root, "/trajectories/cw_no_drift/zhang_exact/r_DC_H");
     EXPECT_EQ(h5::dims(traj.id()), (std::vector<hsize_t>{300, 24, 3}));
 
-    // Filters: chunked, shuffle + deflate on the tables.
+    // Filters: chunked, shuffle + deflate + Fletcher32 checksum on the tables.
     {
         const hid_t dcpl = H5Dget_create_plist(samples.id());
         EXPECT_EQ(H5Pget_layout(dcpl), H5D_CHUNKED);
-        EXPECT_EQ(H5Pget_nfilters(dcpl), 2);
+        EXPECT_EQ(H5Pget_nfilters(dcpl), 3);
+        EXPECT_GE(H5Pget_filter_by_id2(dcpl, H5Z_FILTER_FLETCHER32, nullptr, nullptr, nullptr, 0, nullptr, nullptr), 0);
         unsigned flags = 0;
         EXPECT_GE(H5Pget_filter_by_id2(dcpl, H5Z_FILTER_SHUFFLE, &flags, nullptr, nullptr, 0, nullptr, nullptr), 0);
         EXPECT_GE(H5Pget_filter_by_id2(dcpl, H5Z_FILTER_DEFLATE, &flags, nullptr, nullptr, 0, nullptr, nullptr), 0);

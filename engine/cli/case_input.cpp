@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -55,9 +56,20 @@ double parse_number(const std::string& flag, const std::string& key, const std::
     errno = 0;
     char* end = nullptr;
     const double v = std::strtod(text.c_str(), &end);
-    if (end != text.c_str() + text.size() || errno == ERANGE)
+    if (end != text.c_str() + text.size())
         throw input_error(fmt::format("{}: {} = '{}' is not a number", flag, key, text));
-    if (!std::isfinite(v)) throw input_error(fmt::format("{}: {} = {} is not a finite number", flag, key, text));
+    // ERANGE on underflow gives the subnormal (or zero) the text denotes, which domains then judge; on overflow
+    // HUGE_VAL, refused below with NaN and inf.
+    if (!std::isfinite(v) || (errno == ERANGE && std::fabs(v) == HUGE_VAL))
+        throw input_error(fmt::format("{}: {} = {} is not a finite number", flag, key, text));
+    return v;
+}
+
+double parse_in_domain(const std::string& flag, const std::string& key, const std::string& text,
+                       const value_domain& d)
+{
+    const double v = parse_number(flag, key, text);
+    if (!d.contains(v)) throw input_error(fmt::format("{}: {} = {}: {}", flag, key, text, d.reason()));
     return v;
 }
 
@@ -66,30 +78,32 @@ elements parse_chief(const std::string& text, const constants& c)
     const key_values kv = split_key_values("--chief", text);
     std::optional<double> a, e;
     elements el{};
+    // The study's [chief] keys and domains (domains.hpp), read from one table.
+    const std::array<std::pair<const char*, param_id>, 6> keys{{{"a_m", param_id::a},
+                                                                {"e", param_id::e},
+                                                                {"i_deg", param_id::i},
+                                                                {"raan_deg", param_id::raan},
+                                                                {"argp_deg", param_id::argp},
+                                                                {"f_deg", param_id::f}}};
     for (const auto& [key, value] : kv.items) {
-        const double v = parse_number(kv.flag, key, value);
-        if (key == "a_m")
-            a = v;
-        else if (key == "e")
-            e = v;
-        else if (key == "i_deg")
-            el.i = v * deg;
-        else if (key == "raan_deg")
-            el.raan = v * deg;
-        else if (key == "argp_deg")
-            el.argp = v * deg;
-        else if (key == "f_deg")
-            el.f = v * deg;
-        else
+        const auto it = std::find_if(keys.begin(), keys.end(), [&](const auto& k) { return key == k.first; });
+        if (it == keys.end())
             throw input_error(
                 fmt::format("--chief: unknown element '{}' (expected a_m, e, i_deg, raan_deg, argp_deg, f_deg)", key));
+        const double v = parse_in_domain(kv.flag, key, value, param_domain(it->second));
+        switch (it->second) {
+        case param_id::a: a = v; break;
+        case param_id::e: e = v; break;
+        case param_id::i: el.i = v * deg; break;
+        case param_id::raan: el.raan = v * deg; break;
+        case param_id::argp: el.argp = v * deg; break;
+        default: el.f = v * deg; break;
+        }
     }
     if (!a) throw input_error("--chief: a_m (semi-major axis, m) is missing");
     if (!e) throw input_error("--chief: e (eccentricity) is missing");
     el.a = *a;
     el.e = *e;
-    if (el.a <= 0.0) throw input_error(fmt::format("--chief: a_m = {} must be positive", el.a));
-    if (el.e < 0.0 || el.e >= 1.0) throw input_error(fmt::format("--chief: e = {} must be in [0, 1)", el.e));
     const double perigee = el.a * (1.0 - el.e);
     if (perigee <= c.r_e)
         throw input_error(fmt::format("--chief: perigee radius a_m (1 - e) = {:.1f} m is inside the Earth (R_E = {} m)",
@@ -107,7 +121,7 @@ deputy_components parse_deputy(const std::string& text)
         if (j == deputy_keys.size())
             throw input_error(
                 fmt::format("--deputy: unknown component '{}' (expected x_m, y_m, z_m, vx_mps, vy_mps, vz_mps)", key));
-        d[j] = parse_number(kv.flag, key, value);
+        d[j] = parse_in_domain(kv.flag, key, value, param_domain(static_cast<param_id>(index(param_id::x) + j)));
     }
     return d;
 }
@@ -119,7 +133,7 @@ rule_params parse_rule_params(const std::string& text, rule_id rule)
     bool have_rho = false;
     for (const auto& [key, value] : kv.items) {
         if (key != "rho_m") throw input_error(fmt::format("--param: unknown parameter '{}' (expected rho_m)", key));
-        p.rho_m = parse_number(kv.flag, key, value);
+        p.rho_m = parse_in_domain(kv.flag, key, value, param_domain(param_id::rho));
         have_rho = true;
     }
     if (info(rule).needs_rho) {
@@ -138,14 +152,13 @@ constants resolve_constants(const std::string& preset, std::optional<double> mu,
         throw input_error(
             fmt::format("--constants: unknown preset '{}' (expected egm2008, hou2012, zhang2002)", preset));
     constants c = *base;
-    auto check = [](const char* flag, double v, bool positive) {
-        if (!std::isfinite(v) || (positive && v <= 0.0) || (!positive && v < 0.0))
-            throw input_error(
-                fmt::format("{}: {} must be a finite {} number", flag, v, positive ? "positive" : "non-negative"));
+    auto check = [](const char* flag, double v, const value_domain& d) {
+        if (!d.contains(v)) throw input_error(fmt::format("{} {:g}: {}", flag, v, d.reason()));
+        return v;
     };
-    if (mu) check("--mu", *mu, true), c.mu = *mu;
-    if (re) check("--re", *re, true), c.r_e = *re;
-    if (j2) check("--j2", *j2, false), c.j2 = *j2;
+    if (mu) c.mu = check("--mu", *mu, domains::mu);
+    if (re) c.r_e = check("--re", *re, domains::r_e);
+    if (j2) c.j2 = check("--j2", *j2, domains::j2);
     return c;
 }
 

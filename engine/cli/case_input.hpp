@@ -3,6 +3,7 @@
 // ends in _deg) and leave as validated SI / radian values. Every rejection names the flag and the field.
 #pragma once
 
+#include "relmc/engine/domains.hpp"
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/elements.hpp"
 #include "relmc/kernels/lvlh.hpp"
@@ -22,6 +23,12 @@ class input_error : public std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+// A model or truth produced no finite state for valid input; main() prints what() and exits with code 1.
+class prediction_error : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
 // One "key=value" list as given after a flag, in the order given.
 struct key_values {
     std::string flag;                                       //!< e.g. "--chief", for messages
@@ -33,9 +40,12 @@ struct key_values {
 [[nodiscard]] key_values split_key_values(const std::string& flag, const std::string& text);
 // The finite number in `text`, or input_error naming flag and key.
 [[nodiscard]] double parse_number(const std::string& flag, const std::string& key, const std::string& text);
+// The same, inside domain `d` (domains.hpp: the study parser's ranges).
+[[nodiscard]] double parse_in_domain(const std::string& flag, const std::string& key, const std::string& text,
+                                     const value_domain& d);
 
 // Chief from --chief a_m=..,e=..,i_deg=..,raan_deg=..,argp_deg=..,f_deg=.. (a_m and e required, angles
-// default to 0). Checks 0 <= e < 1 and that the perigee a (1 - e) lies above the surface r_e.
+// default to 0). Every element in its study domain (domains.hpp), and the perigee a (1 - e) above the surface r_e.
 [[nodiscard]] elements parse_chief(const std::string& text, const constants& c);
 
 // Deputy components from --deputy x_m=..,y_m=..,z_m=..,vx_mps=..,vy_mps=..,vz_mps=..; absent ones are nullopt.

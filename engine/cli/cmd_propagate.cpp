@@ -40,8 +40,12 @@ force_model parse_forces(const std::string& text, const propagate_options& o)
             throw input_error(fmt::format("--forces: unknown force '{}' (expected two_body, j2, moon)", f));
     }
     if (!fm.two_body) throw input_error("--forces: two_body is required (the other forces perturb it)");
-    fm.moon_params.inclination = o.moon_inclination_deg * deg;
-    fm.moon_params.phase = o.moon_phase_deg * deg;
+    auto in = [](const char* flag, double v, const value_domain& d) {
+        if (!d.contains(v)) throw input_error(fmt::format("{} {:g}: {}", flag, v, d.reason()));
+        return v;
+    };
+    fm.moon_params.inclination = in("--moon_inclination_deg", o.moon_inclination_deg, domains::moon_inclination_deg) * deg;
+    fm.moon_params.phase = in("--moon_phase_deg", o.moon_phase_deg, domains::moon_phase_deg) * deg;
     return fm;
 }
 
@@ -49,7 +53,7 @@ std::vector<double> parse_times(const std::string& text)
 {
     std::vector<double> t;
     for (const std::string& item : split_list(text))
-        t.push_back(parse_number("--t_s", fmt::format("time #{}", t.size() + 1), item));
+        t.push_back(parse_in_domain("--t_s", fmt::format("time #{}", t.size() + 1), item, domains::time_s));
     return t;
 }
 
@@ -69,7 +73,10 @@ void add_propagate_command(CLI::App& app)
                     "Truth only: relative tolerance on each state's own scale (separation for the\n"
                     "deputy)")
         ->capture_default_str()
-        ->check(CLI::Range(1e-15, 1e-3));
+        ->check([](const std::string& text) {
+            const double v = parse_number("--rtol", "value", text);
+            return domains::rtol.contains(v) ? std::string() : std::string(domains::rtol.reason());
+        });
     cmd->add_option("--moon_inclination_deg", o->moon_inclination_deg,
                     "Truth only: inclination of the Moon's circular orbit to the equator")
         ->capture_default_str();
@@ -110,6 +117,14 @@ void add_propagate_command(CLI::App& app)
                 const vec3 omega = lvlh_from_elements(kepler_advance(sc.chief, sc.c.mu, t), sc.c.mu).omega_HN_H;
                 states.push_back(both_conventions(rel, omega));
             }
+        // A state that is not finite is not an answer: say which and fail (a study flags such samples instead).
+        for (std::size_t k = 0; k < times.size(); ++k) {
+            const auto& s = states[k];
+            if (!s.position_m.allFinite() || !s.velocity_rotating_mps.allFinite() ||
+                !s.velocity_inertial_mps.allFinite())
+                throw prediction_error(fmt::format("{} gives no finite state at t = {:g} s (time #{})", o->model,
+                                                   times[k], k + 1));
+        }
         if (o->c.json) {
             std::string body;
             for (std::size_t k = 0; k < times.size(); ++k)

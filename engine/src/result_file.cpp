@@ -201,15 +201,28 @@ std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = 0xcbf29ce
     return h;
 }
 
-// Checksum of the checkpoint words (word-wise multiply-xorshift; detects torn or partial writes).
+// Checksum of the checkpoint words (word-wise multiply-xorshift; detects torn or partial writes), fed in pieces.
+class word_hasher {
+public:
+    explicit word_hasher(std::size_t n_words) noexcept : h_(0x9E3779B97F4A7C15ULL ^ n_words) {}
+    void add(const std::uint64_t* w, std::size_t n) noexcept
+    {
+        for (std::size_t i = 0; i < n; ++i) {
+            h_ = (h_ ^ w[i]) * 0xBF58476D1CE4E5B9ULL;
+            h_ ^= h_ >> 31;
+        }
+    }
+    [[nodiscard]] std::uint64_t value() const noexcept { return h_; }
+
+private:
+    std::uint64_t h_;
+};
+
 std::uint64_t word_checksum(const std::uint64_t* w, std::size_t n) noexcept
 {
-    std::uint64_t h = 0x9E3779B97F4A7C15ULL ^ n;
-    for (std::size_t i = 0; i < n; ++i) {
-        h = (h ^ w[i]) * 0xBF58476D1CE4E5B9ULL;
-        h ^= h >> 31;
-    }
-    return h;
+    word_hasher h(n);
+    h.add(w, n);
+    return h.value();
 }
 
 std::uint64_t layout_fingerprint(const result_layout& l)
@@ -1104,14 +1117,40 @@ void result_writer::write_checkpoint_slot(int slot)
     for (std::size_t c = 0; c < done_.size(); ++c)
         if (done_[c]) w[base + c / 64] |= std::uint64_t{1} << (c % 64);
     w.push_back(merged_.size());
-    for (const auto& s : merged_) s.serialize(w);
-    w.push_back(word_checksum(w.data(), w.size()));
-    last_checkpoint_bytes_ = w.size() * sizeof(std::uint64_t);
+    // The state is written in blocks, serialized one series at a time, so that it never exists twice in memory
+    // (it is as large as the merged error-vs-time statistics). Pass 1 sizes it (the checksum is seeded with the
+    // length), pass 2 writes it.
+    std::vector<std::uint64_t> series;
+    std::uint64_t n = w.size();
+    for (const auto& s : merged_) {
+        series.clear();
+        s.serialize(series);
+        n += series.size();
+    }
+    last_checkpoint_bytes_ = (n + 1) * sizeof(std::uint64_t);
     require_space(0);
     h5::dataset ds = h5::open_dataset(file_.id(), "/checkpoint/state_" + std::to_string(slot));
-    const hsize_t n = w.size();
-    h5::set_extent(ds.id(), std::span<const hsize_t>(&n, 1));
-    h5::write_all(ds.id(), H5T_NATIVE_UINT64, w.data());
+    const hsize_t total = n + 1;
+    h5::set_extent(ds.id(), std::span<const hsize_t>(&total, 1));
+    word_hasher hash(n);
+    hsize_t offset = 0;
+    auto write_out = [&](bool last) {
+        if (w.empty() || (!last && w.size() < (std::size_t{1} << 20))) return;
+        const hsize_t cnt = w.size();
+        h5::write_block(ds.id(), H5T_NATIVE_UINT64, std::span<const hsize_t>(&offset, 1),
+                        std::span<const hsize_t>(&cnt, 1), w.data());
+        offset += cnt;
+        w.clear();
+    };
+    hash.add(w.data(), w.size());
+    for (const auto& s : merged_) {
+        write_out(false);
+        const std::size_t at = w.size();
+        s.serialize(w);
+        hash.add(w.data() + at, w.size() - at);
+    }
+    w.push_back(hash.value());
+    write_out(true);
 }
 
 void result_writer::checkpoint()
@@ -1240,7 +1279,8 @@ void result_writer::finalize()
             write_summary_table(g.id(), "summary", model_columns, acc, ex, options_.gzip_level);
             h5::unlink_if_exists(g.id(), "error_vs_time");
             h5::group evt = h5::create_group(g.id(), "error_vs_time");
-            h5::write_attribute_f64(evt.id(), "quantile_relative_accuracy", std::ldexp(1.0, -(l.precision_bits + 1)));
+            h5::write_attribute_f64(evt.id(), "quantile_relative_accuracy",
+                                    merged_time_stats(r, m, 0).quantile_relative_accuracy());
             h5::write_attribute(evt.id(), "description",
                                 "per time grid point, over the samples the run loop added (status 0): count, mean, "
                                 "RMS, min, max and order-statistic quantiles k = ceil(q n)");

@@ -192,12 +192,13 @@ chunk_data result_sink::convert(std::uint64_t chunk_index, chunk_result& res) co
                     for (std::size_t c = 0; c < 3; ++c) dst[3 * w + c] = avg[w][static_cast<Eigen::Index>(c)];
             }
         }
-        for (const sample_trajectory& tr : res.trajectories[r]) {
+        for (sample_trajectory& tr : res.trajectories[r]) {
             const std::size_t j = tr.sample - cd.first_sample();
             std::copy(tr.t.begin(), tr.t.end(), cd.trajectory_t(r, j).begin());
             copy_trajectory(cd.trajectory_r(r, 0, j), cd.trajectory_v(r, 0, j), tr.truth);
             for (std::size_t m = 0; m < tr.model.size(); ++m)
                 copy_trajectory(cd.trajectory_r(r, 1 + m, j), cd.trajectory_v(r, 1 + m, j), tr.model[m]);
+            tr = sample_trajectory{}; // copied: freed now, so that a chunk's trajectories exist once at a time
         }
     }
     return cd;

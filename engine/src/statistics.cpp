@@ -86,12 +86,15 @@ void exact_sum::cover(int lo, int hi)
         limb_.assign(static_cast<std::size_t>(hi - lo + 1), 0);
         return;
     }
-    if (lo < first_) {
-        limb_.insert(limb_.begin(), static_cast<std::size_t>(first_ - lo), 0);
-        first_ = lo;
-    }
     const int last = first_ + static_cast<int>(limb_.size()) - 1;
-    if (hi > last) limb_.resize(limb_.size() + static_cast<std::size_t>(hi - last), 0);
+    if (lo >= first_ && hi <= last) return;
+    // A new window of exactly the needed size (std::vector's own growth would double the capacity).
+    const int new_first = std::min(lo, first_);
+    const int new_last = std::max(hi, last);
+    std::vector<std::int64_t> w(static_cast<std::size_t>(new_last - new_first + 1), 0);
+    std::copy(limb_.begin(), limb_.end(), w.begin() + (first_ - new_first));
+    limb_ = std::move(w);
+    first_ = new_first;
 }
 
 void exact_sum::normalize()
@@ -107,7 +110,9 @@ void exact_sum::normalize()
            (limb_.back() >= digit_base || limb_.back() < -digit_base)) {
         const std::int64_t carry = limb_.back() >> 32;
         limb_.back() -= carry * digit_base;
-        limb_.push_back(carry);
+        const int top = first_ + static_cast<int>(limb_.size());
+        cover(top, top);
+        limb_.back() = carry;
     }
     pending_ = 0;
 }
@@ -259,17 +264,20 @@ double quantile_sketch::relative_accuracy() const noexcept { return std::ldexp(1
 
 void quantile_sketch::store::add(std::int64_t key, std::uint64_t n)
 {
+    const auto size = static_cast<std::int64_t>(counts.size());
     if (counts.empty()) {
         offset = key;
         counts.assign(1, 0);
-    } else if (key < offset) {
-        const auto grow = static_cast<std::int64_t>(std::max<std::size_t>(8, counts.size() / 4));
-        const std::int64_t new_offset = key - grow;
-        counts.insert(counts.begin(), static_cast<std::size_t>(offset - new_offset), 0);
-        offset = new_offset;
-    } else if (key >= offset + static_cast<std::int64_t>(counts.size())) {
-        const auto grow = static_cast<std::int64_t>(std::max<std::size_t>(8, counts.size() / 4));
-        counts.resize(static_cast<std::size_t>(key - offset + 1 + grow), 0);
+    } else if (key < offset || key >= offset + size) {
+        // A new window of the needed size plus 1/8 slack on the growing side, allocated exactly (std::vector's
+        // own growth would double the capacity: the per-time sketches are most of a run's memory).
+        const std::int64_t slack = std::max<std::int64_t>(2, size / 8);
+        const std::int64_t lo = key < offset ? key - slack : offset;
+        const std::int64_t hi = key < offset ? offset + size - 1 : key + slack;
+        std::vector<std::uint64_t> w(static_cast<std::size_t>(hi - lo + 1), 0);
+        std::copy(counts.begin(), counts.end(), w.begin() + (offset - lo));
+        counts = std::move(w);
+        offset = lo;
     }
     counts[static_cast<std::size_t>(key - offset)] += n;
     total += n;
@@ -282,10 +290,11 @@ void quantile_sketch::store::collapse_below(std::int64_t floor)
     const auto below = static_cast<std::size_t>(std::min<std::int64_t>(floor - offset, static_cast<std::int64_t>(counts.size())));
     std::uint64_t moved = 0;
     for (std::size_t i = 0; i < below; ++i) moved += counts[i];
-    counts.erase(counts.begin(), counts.begin() + static_cast<std::ptrdiff_t>(below));
+    std::vector<std::uint64_t> w(counts.begin() + static_cast<std::ptrdiff_t>(below), counts.end());
+    if (w.empty()) w.assign(1, 0);
+    w.front() += moved;
+    counts = std::move(w);
     offset = floor;
-    if (counts.empty()) counts.assign(1, 0);
-    counts.front() += moved;
 }
 
 void quantile_sketch::store::add_bounded(std::int64_t key, std::uint64_t n, std::int64_t max_buckets)
@@ -615,7 +624,8 @@ scalar_accumulator scalar_accumulator::deserialize(std::span<const std::uint64_t
 // time_series_accumulator
 
 time_series_accumulator::time_series_accumulator(std::size_t n_times, int precision_bits)
-    : p_(precision_bits), acc_(n_times, scalar_accumulator(precision_bits, time_series_binades))
+    : p_(std::min(precision_bits, time_series_max_precision_bits)),
+      acc_(n_times, scalar_accumulator(p_, time_series_binades))
 {
 }
 

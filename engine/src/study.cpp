@@ -1,6 +1,8 @@
 // Study-file parsing and validation (see study.hpp and docs/studies.md).
 #include "relmc/engine/study.hpp"
 
+#include "relmc/engine/domains.hpp"
+
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
@@ -214,49 +216,13 @@ const toml::array& get_array(const parser& p, const field& f, std::string_view w
     return *a;
 }
 
-// --- physical domains of the sampleable parameters, in file units ---------------------------------------------
+// --- domains (domains.hpp), in file units ------------------------------------------------------------------
 
-struct domain {
-    double lo = -std::numeric_limits<double>::infinity();
-    double hi = std::numeric_limits<double>::infinity();
-    bool lo_open = false;
-    bool hi_open = false;
-    std::string_view message; //!< reason when a value is outside
-
-    [[nodiscard]] bool contains(double v) const noexcept
-    {
-        return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-    }
-    [[nodiscard]] bool bounded_below() const noexcept { return std::isfinite(lo); }
-    [[nodiscard]] bool bounded_above() const noexcept { return std::isfinite(hi); }
-};
-
-domain domain_of(param_id id)
-{
-    constexpr double inf = std::numeric_limits<double>::infinity();
-    switch (id) {
-    case param_id::a: return {0.0, inf, true, false, "semi-major axis must be > 0"};
-    case param_id::hp: return {0.0, inf, true, false, "perigee altitude must be > 0 (perigee above the Earth's surface)"};
-    case param_id::e: return {0.0, 1.0, false, true, "eccentricity must be in [0, 1)"};
-    case param_id::i: return {0.0, 180.0, false, false, "inclination must be in [0, 180] deg"};
-    case param_id::rho: return {0.0, inf, true, false, "track radius must be > 0"};
-    default: return {-inf, inf, false, false, "must be finite"};
-    }
-}
-
-std::string domain_text(const domain& d)
-{
-    if (d.bounded_below() && d.bounded_above())
-        return fmt::format("{}{}, {}{}", d.lo_open ? "(" : "[", d.lo, d.hi, d.hi_open ? ")" : "]");
-    if (d.bounded_below()) return fmt::format("{} {}", d.lo_open ? ">" : ">=", d.lo);
-    return fmt::format("{} {}", d.hi_open ? "<" : "<=", d.hi);
-}
-
-// Value of a parameter field in file units, checked against its domain.
-double get_in_domain(const parser& p, const field& f, const domain& d)
+// Value of a field in file units, checked against its domain.
+double get_in_domain(const parser& p, const field& f, const value_domain& d)
 {
     const double v = get_number(p, f);
-    if (!d.contains(v)) p.fail(f, std::string(d.message));
+    if (!d.contains(v)) p.fail(f, d.reason());
     return v;
 }
 
@@ -264,7 +230,7 @@ double get_in_domain(const parser& p, const field& f, const domain& d)
 
 parameter parse_parameter(const parser& p, const field& f, const param_info& pi)
 {
-    const domain dom = domain_of(pi.id);
+    const value_domain& dom = param_domain(pi.id);
     const double s = pi.to_si;
     parameter out;
     out.present = true;
@@ -369,15 +335,18 @@ parameter parse_parameter(const parser& p, const field& f, const param_info& pi)
     const auto fmax = subfield("max");
     if (!fmin && dom.bounded_below())
         p.fail(f, fmt::format("a normal distribution is unbounded; give min (truncation) with {} in {}", pi.key,
-                              domain_text(dom)));
+                              dom.interval()));
     if (!fmax && dom.bounded_above())
         p.fail(f, fmt::format("a normal distribution is unbounded; give max (truncation) with {} in {}", pi.key,
-                              domain_text(dom)));
+                              dom.interval()));
     double lo = -std::numeric_limits<double>::infinity();
     double hi = std::numeric_limits<double>::infinity();
     if (fmin) lo = get_in_domain(p, *fmin, dom);
     if (fmax) hi = get_in_domain(p, *fmax, dom);
     if (fmin && fmax && !(lo < hi)) p.fail(*fmax, "max must be > min");
+    // Draws reach |z| < 8.3 (inverse CDF of a 53-bit uniform): an untruncated side must stay within the limit.
+    if ((!fmin && !dom.contains(mean - 9.0 * sd)) || (!fmax && !dom.contains(mean + 9.0 * sd)))
+        p.fail(f, fmt::format("mean +- 9 sd leaves {}; give min and max (truncation) or a smaller sd", dom.interval()));
     // The truncated normal must keep a usable probability mass for the inverse-CDF map.
     const double plo = fmin ? normal_cdf((lo - mean) / sd) : 0.0;
     const double phi = fmax ? normal_cdf((hi - mean) / sd) : 1.0;
@@ -407,7 +376,9 @@ void parse_study_section(const parser& p, const section& sec, study& st, std::op
     sec.allow_only({"name", "seed", "samples", "description"});
     const field fname = sec.require("name", "a short identifier of the study");
     st.name = get_string(p, fname);
-    if (!valid_name(st.name)) p.fail(fname, "name must be non-empty and use only letters, digits, '_', '-' and '.'");
+    if (!valid_name(st.name) || st.name.front() == '.' || st.name.front() == '-' || st.name.size() > 200)
+        p.fail(fname, "name must start with a letter, a digit or '_', use only letters, digits, '_', '-' and '.', "
+                      "and have at most 200 characters (it names the default output file)");
     const field fseed = sec.require("seed", "the integer seed of the random draws");
     st.seed = get_count(p, fseed, 0, "seed");
     if (auto f = sec.get("samples")) {
@@ -439,18 +410,9 @@ void parse_constants_section(const parser& p, const section& sec, study& st)
         st.constants_preset = get_choice(p, *f, names, "constants preset");
         st.consts = *constants_preset(st.constants_preset);
     }
-    if (auto f = sec.get("mu_m3ps2")) {
-        st.consts.mu = get_number(p, *f);
-        if (!(st.consts.mu > 0.0)) p.fail(*f, "gravitational parameter must be > 0");
-    }
-    if (auto f = sec.get("re_m")) {
-        st.consts.r_e = get_number(p, *f);
-        if (!(st.consts.r_e > 0.0)) p.fail(*f, "Earth radius must be > 0");
-    }
-    if (auto f = sec.get("j2")) {
-        st.consts.j2 = get_number(p, *f);
-        if (!(st.consts.j2 >= 0.0 && st.consts.j2 < 1.0)) p.fail(*f, "j2 must be in [0, 1)");
-    }
+    if (auto f = sec.get("mu_m3ps2")) st.consts.mu = get_in_domain(p, *f, domains::mu);
+    if (auto f = sec.get("re_m")) st.consts.r_e = get_in_domain(p, *f, domains::r_e);
+    if (auto f = sec.get("j2")) st.consts.j2 = get_in_domain(p, *f, domains::j2);
 }
 
 void parse_parameters(const parser& p, const section& sec, study& st, std::string_view section_name)
@@ -472,6 +434,16 @@ void parse_chief_section(const parser& p, const section& sec, study& st)
         p.fail_at(sec.pos, "[chief]", "missing key a_m (semi-major axis) or hp_m (perigee altitude)");
     if (has_a && has_hp) p.fail(*sec.get("hp_m"), "give either a_m or hp_m, not both");
     st.chief_by_perigee_altitude = has_hp;
+    if (has_hp) {
+        // a = (R_E + hp) / (1 - e) at the largest hp and e must stay an Earth orbit.
+        const double hp_max = st.param(param_id::hp).max_value();
+        const double e_max = st.param(param_id::e).present ? st.param(param_id::e).max_value() : 0.0;
+        const double a_max = (st.consts.r_e + hp_max) / (1.0 - e_max);
+        if (!param_domain(param_id::a).contains(a_max))
+            p.fail(*sec.get("hp_m"), fmt::format("semi-major axis (R_E + hp_m) / (1 - e) = {:g} m (largest hp_m and e) "
+                                                 "is outside {}",
+                                                 a_max, param_domain(param_id::a).interval()));
+    }
     if (has_a) {
         // Worst case over every value the sweep or distribution can take: smallest a with largest e.
         const double a_min = st.param(param_id::a).min_value();
@@ -536,20 +508,12 @@ void parse_truth_section(const parser& p, const section& sec, study& st)
         st.truth.two_body = true;
         st.truth.j2 = true;
     }
-    if (auto f = sec.get("rtol")) {
-        st.truth.rtol = get_number(p, *f);
-        if (!(st.truth.rtol >= 1e-15 && st.truth.rtol < 1.0)) p.fail(*f, "rtol must be in [1e-15, 1)");
-    }
-    if (auto f = sec.get("atol_m")) {
-        st.truth.atol_m = get_number(p, *f);
-        if (!(st.truth.atol_m > 0.0)) p.fail(*f, "atol_m must be > 0");
-    }
-    if (auto f = sec.get("moon_inclination_deg")) {
-        const double v = get_number(p, *f);
-        if (!(v >= 0.0 && v <= 180.0)) p.fail(*f, "inclination must be in [0, 180] deg");
-        st.truth.moon_params.inclination = v * deg;
-    }
-    if (auto f = sec.get("moon_phase_deg")) st.truth.moon_params.phase = get_number(p, *f) * deg;
+    if (auto f = sec.get("rtol")) st.truth.rtol = get_in_domain(p, *f, domains::rtol);
+    if (auto f = sec.get("atol_m")) st.truth.atol_m = get_in_domain(p, *f, domains::atol_m);
+    if (auto f = sec.get("moon_inclination_deg"))
+        st.truth.moon_params.inclination = get_in_domain(p, *f, domains::moon_inclination_deg) * deg;
+    if (auto f = sec.get("moon_phase_deg"))
+        st.truth.moon_params.phase = get_in_domain(p, *f, domains::moon_phase_deg) * deg;
 }
 
 void parse_time_section(const parser& p, const section& sec, study& st)
@@ -567,8 +531,7 @@ void parse_time_section(const parser& p, const section& sec, study& st)
         st.time.explicit_times = true;
         for (std::size_t j = 0; j < arr.size(); ++j) {
             const field el = element(*ft, j, *arr.get(j));
-            const double t = get_number(p, el);
-            if (t < 0.0) p.fail(el, "times must be >= 0");
+            const double t = get_in_domain(p, el, domains::time_s);
             if (!st.time.t_s.empty() && !(t > st.time.t_s.back())) p.fail(el, "times must be strictly increasing");
             st.time.t_s.push_back(t);
         }
@@ -576,6 +539,7 @@ void parse_time_section(const parser& p, const section& sec, study& st)
     }
     if (!fo) p.fail_at(sec.pos, "[time]", "missing key orbits (or t_s)");
     st.time.orbits = get_count(p, *fo, 1, "orbits");
+    if (st.time.orbits > max_orbits) p.fail(*fo, fmt::format("orbits must be <= {}", max_orbits));
     st.time.points_per_orbit = 64;
     if (fp) st.time.points_per_orbit = get_count(p, *fp, 1, "points_per_orbit");
     if (st.time.orbits > max_time_points || st.time.points_per_orbit > max_time_points ||
@@ -747,6 +711,9 @@ study parse_study_text(std::string_view text, std::string_view pseudo_path)
 
 study parse_study_file(const std::filesystem::path& path)
 {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw study_error(path.string(), 0, 0, "", "is a directory, not a study file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw study_error(path.string(), 0, 0, "", fmt::format("cannot read the study file ({})", std::strerror(errno)));
     std::ostringstream ss;

@@ -35,14 +35,15 @@
 // 70 limbs that the added values touched (a few limbs for values spanning a few binades; 70 at most, 560 B), an
 // unbounded sketch the buckets between the smallest and the largest |x| seen (8 bytes a bucket). A
 // `time_series_accumulator` holds one accumulator per time grid point with sketches bounded to
-// time_series_binades: at most 2 x 8 x 2^p x 12 + 2 x 560 + ~200 bytes a time point (7.4 kB at p = 5), in
-// practice a few hundred bytes (the errors at one time point span few binades).
+// time_series_binades at time_series_max_precision_bits: at most 2 x 8 x 2^3 x 16 + 2 x 560 + 224 bytes a time
+// point (3.4 kB), in practice 0.3-1 kB (one sign, the errors at one time point span 5-15 binades).
 //
 // Units: the accumulators are unit-agnostic; whatever the caller adds (e.g. [m]) comes out in the same unit.
 #pragma once
 
 #include <array>
 #include <limits>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -203,14 +204,19 @@ private:
 };
 
 // Binades kept by every per-time quantile sketch (bounded sketch, header comment): quantiles of values down to
-// 2^-12 = 1/4096 of the largest value at that time point keep the sketch's relative accuracy.
-inline constexpr int time_series_binades = 12;
+// 2^-16 = 1/65536 of the largest value at that time point keep the sketch's relative accuracy.
+inline constexpr int time_series_binades = 16;
+// Finest quantile precision of a per-time sketch: a time_series_accumulator made with a finer precision uses
+// this one (2^3 buckets per binade, relative accuracy 2^-4 = 6.25 %). The per-time sketches are most of a run's
+// memory (one per rule, model and grid point); bands over time need less precision than the per-sample tables.
+inline constexpr int time_series_max_precision_bits = 3;
 
 // One accumulator per time grid point, for error-vs-time statistics and percentile bands. Sketches bounded to
 // time_series_binades.
 class time_series_accumulator {
 public:
     time_series_accumulator() = default;
+    // Precision min(precision_bits, time_series_max_precision_bits), sketches bounded to time_series_binades.
     time_series_accumulator(std::size_t n_times, int precision_bits = quantile_sketch::default_precision_bits);
 
     [[nodiscard]] std::size_t size() const noexcept { return acc_.size(); }
@@ -224,6 +230,7 @@ public:
     [[nodiscard]] const scalar_accumulator& at(std::size_t k) const { return acc_.at(k); }
     [[nodiscard]] std::vector<stat_summary> summaries() const;
     [[nodiscard]] int precision_bits() const noexcept { return p_; }
+    [[nodiscard]] double quantile_relative_accuracy() const noexcept { return std::ldexp(1.0, -(p_ + 1)); }
 
     [[nodiscard]] bool operator==(const time_series_accumulator& other) const noexcept;
     void serialize(std::vector<std::uint64_t>& out) const;
