@@ -74,6 +74,7 @@ target_link_libraries(relmc PRIVATE relmc::engine CLI11::CLI11)
 if(RELMC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(fuzz) # libFuzzer tests (label fuzz), only when clang++ is installed
 endif()
 if(RELMC_BUILD_BENCH)
   add_subdirectory(bench)

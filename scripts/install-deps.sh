@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages relmc needs, only those missing. Run as root (make run / make test do).
 set -euo pipefail
 packages=(
-  build-essential cmake git pkg-config
+  build-essential cmake git pkg-config clang libclang-rt-14-dev
   libeigen3-dev libsundials-dev libhdf5-dev hdf5-tools
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev librandom123-dev libfmt-dev

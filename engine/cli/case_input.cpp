@@ -73,6 +73,16 @@ double parse_in_domain(const std::string& flag, const std::string& key, const st
     return v;
 }
 
+std::vector<double> parse_times(const std::string& text)
+{
+    std::vector<double> t;
+    for (const std::string& item : split_list(text))
+        t.push_back(parse_in_domain("--t_s", fmt::format("time #{}", t.size() + 1), item, domains::time_s));
+    for (std::size_t k = 1; k < t.size(); ++k)
+        if (t[k] < t[k - 1]) throw input_error("--t_s: times must be non-decreasing");
+    return t;
+}
+
 elements parse_chief(const std::string& text, const constants& c)
 {
     const key_values kv = split_key_values("--chief", text);
@@ -85,8 +95,10 @@ elements parse_chief(const std::string& text, const constants& c)
                                                                 {"raan_deg", param_id::raan},
                                                                 {"argp_deg", param_id::argp},
                                                                 {"f_deg", param_id::f}}};
-    for (const auto& [key, value] : kv.items) {
-        const auto it = std::find_if(keys.begin(), keys.end(), [&](const auto& k) { return key == k.first; });
+    for (const auto& item : kv.items) {
+        const std::string& key = item.first;
+        const std::string& value = item.second;
+        const auto it = std::find_if(keys.begin(), keys.end(), [&key](const auto& k) { return key == k.first; });
         if (it == keys.end())
             throw input_error(
                 fmt::format("--chief: unknown element '{}' (expected a_m, e, i_deg, raan_deg, argp_deg, f_deg)", key));

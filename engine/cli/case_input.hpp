@@ -44,6 +44,9 @@ struct key_values {
 [[nodiscard]] double parse_in_domain(const std::string& flag, const std::string& key, const std::string& text,
                                      const value_domain& d);
 
+// Output times from --t_s T1,T2,..: each in domains::time_s, non-decreasing.
+[[nodiscard]] std::vector<double> parse_times(const std::string& text);
+
 // Chief from --chief a_m=..,e=..,i_deg=..,raan_deg=..,argp_deg=..,f_deg=.. (a_m and e required, angles
 // default to 0). Every element in its study domain (domains.hpp), and the perigee a (1 - e) above the surface r_e.
 [[nodiscard]] elements parse_chief(const std::string& text, const constants& c);

@@ -49,14 +49,6 @@ force_model parse_forces(const std::string& text, const propagate_options& o)
     return fm;
 }
 
-std::vector<double> parse_times(const std::string& text)
-{
-    std::vector<double> t;
-    for (const std::string& item : split_list(text))
-        t.push_back(parse_in_domain("--t_s", fmt::format("time #{}", t.size() + 1), item, domains::time_s));
-    return t;
-}
-
 } // namespace
 
 void add_propagate_command(CLI::App& app)
@@ -96,9 +88,6 @@ void add_propagate_command(CLI::App& app)
         }
         const std::vector<double> times = parse_times(o->times);
         const single_case sc = resolve_case(o->c, o->rule);
-        for (std::size_t k = 1; k < times.size(); ++k)
-            if (times[k] < times[k - 1]) throw input_error("--t_s: times must be non-decreasing");
-        if (times.front() < 0.0) throw input_error("--t_s: times must be >= 0");
         std::vector<printed_state> states;
         if (truth) {
             truth_options topt;

@@ -68,9 +68,11 @@ run_estimate estimate_run(const study& st, int threads, std::uint64_t chunk_samp
     const std::uint64_t accumulators = R * M * T;
     run_estimate e;
     e.memory_bytes = (1 + 2 * W) * accumulators * time_point_bytes; // merged + chunks in flight
-    e.memory_bytes += accumulators * 64 * sizeof(std::uint64_t);    // checkpoint serialization
+    e.memory_bytes += accumulators * 16 * sizeof(std::uint64_t);    // checkpoint read back on --resume
     e.memory_bytes += 2 * W * C * R * (M + 1) * 200;
-    e.memory_bytes += 2 * K * R * (M + 2) * T * 6 * sizeof(double);
+    // Chunks holding trajectories in flight at once (each thread's), plus the file's copy of one.
+    const std::uint64_t traj_chunks = std::min<std::uint64_t>(W, (st.output.trajectories + C - 1) / C);
+    e.memory_bytes += (traj_chunks + (traj_chunks > 0 ? 1 : 0)) * K * R * (M + 2) * T * 7 * sizeof(double);
     e.memory_bytes += W * (M + 2) * 6 * L * T * sizeof(double);
     e.memory_bytes += std::uint64_t{64} << 20; // program, HDF5 caches, deflate state
 
@@ -105,7 +107,8 @@ std::string refusal(const run_estimate& e, const study& st, std::uint64_t existi
 {
     const std::string time_keys =
         st.time.explicit_times ? std::string("the number of [time] t_s") : std::string("[time] points_per_orbit or orbits");
-    if (e.memory_available > 0 && e.memory_bytes > e.memory_available)
+    // A fifth of the available memory stays for the page cache, the other processes and the estimate's error.
+    if (e.memory_available > 0 && e.memory_bytes > e.memory_available / 5 * 4)
         return fmt::format("the run needs about {:.0f} MB of memory, {:.0f} MB are available: reduce {}{}, or --threads",
                            mb(e.memory_bytes), mb(e.memory_available), time_keys,
                            st.output.trajectories > 0 ? ", [output] trajectories" : "");

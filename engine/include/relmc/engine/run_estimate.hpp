@@ -4,10 +4,12 @@
 // Memory model (bytes), with R rules, M models, T grid points, C samples a chunk, W threads, K trajectories:
 //  - error-vs-time statistics: one accumulator per (rule, model, grid point) merged in the result writer, plus
 //    one per chunk in flight (each thread's chunk, moved into the file's chunk): (1 + 2 W) R M T a, with a the
-//    size of an accumulator (statistics.hpp: its bound is 7.4 kB; `time_point_bytes` is the measured typical
-//    size, per-time sketches over a few binades), and the checkpoint serialization of the merged state;
+//    size of an accumulator (statistics.hpp: its bound is 3.4 kB; `time_point_bytes` is the measured typical
+//    size, per-time sketches over a few binades), and the checkpoint state read back by --resume (the writer
+//    streams it);
 //  - per-sample rows of the chunks in flight: 2 W C R (M + 1) 200;
-//  - trajectories of the chunk that holds them: 2 K R (M + 2) T 6 8 (the evaluated states and the file's copy);
+//  - trajectories of the chunks that hold them: (w + 1) K R (M + 2) T 7 8 with w = min(W, chunks holding
+//    trajectories) (each thread's evaluated states and the file's copy of one chunk), K = min(trajectories, C);
 //  - the truth integrator and model batches: W (M + 2) 6 L T 8 (L = truth_batch_lanes), plus a fixed base.
 // The output size is result_file.hpp's estimate_file_bytes (uncompressed, an upper bound).
 #pragma once
@@ -36,7 +38,8 @@ struct run_estimate {
 // One line "estimated peak memory ... MB of ... MB available, output up to ... MB of ... MB free".
 [[nodiscard]] std::string describe(const run_estimate& e);
 
-// Empty when the run fits; otherwise one line saying what exceeds what and which study keys to change.
+// Empty when the run fits (memory within 80 % of what is available, output within the free space); otherwise
+// one line saying what exceeds what and which study keys to change.
 // `existing_file_bytes`: the size of the file a resumed run continues (it already holds part of the output).
 [[nodiscard]] std::string refusal(const run_estimate& e, const study& st, std::uint64_t existing_file_bytes = 0);
 

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Build the libFuzzer harnesses (fuzz/CMakeLists.txt, standalone, clang++) and run one of them.
+# usage: run_fuzz.sh CLANGXX BUILD_DIR TARGET SECONDS [JOBS]
+#   TARGET study | case_input. First every file of fuzz/regressions/TARGET (inputs that once crashed or hung)
+#   is replayed; then the fuzzer runs SECONDS seconds from a corpus seeded with tests/data (study files) or
+#   fuzz/seeds/case_input. Exit 0 when nothing crashed, hung (10 s per input) or leaked; a finding is left in
+#   BUILD_DIR/artifacts-TARGET/ and printed.
+set -euo pipefail
+clangxx="$1"; build="$2"; target="$3"; seconds="$4"; jobs="${5:-1}"
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(dirname "$here")"
+mkdir -p "$build"
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  cmake -S "$here" -B "$build" -DCMAKE_CXX_COMPILER="$clangxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$build/configure.log"
+fi
+cmake --build "$build" --target "fuzz_$target" -j2 > "$build/build-$target.log" 2>&1 || { tail -30 "$build/build-$target.log"; exit 1; }
+exe="$build/fuzz_$target"
+regressions="$here/regressions/$target"
+if compgen -G "$regressions/*" > /dev/null; then
+  "$exe" -runs=1 "$regressions"/* > "$build/regressions-$target.log" 2>&1 || { tail -30 "$build/regressions-$target.log"; echo "FAIL: a regression input crashes again"; exit 1; }
+  echo "ok   $(ls "$regressions" | wc -l) regression inputs of $target replayed"
+fi
+corpus="$build/corpus-$target"
+mkdir -p "$corpus"
+if [ "$target" = study ]; then
+  find "$root/tests/data" "$root/studies" -name '*.toml' -exec cp {} "$corpus/" \;
+else
+  cp "$here/seeds/case_input/"* "$corpus/"
+fi
+artifacts="$build/artifacts-$target"
+mkdir -p "$artifacts"
+set +e
+"$exe" "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 -jobs="$jobs" \
+  -workers="$jobs" -artifact_prefix="$artifacts/" -print_final_stats=1 > "$build/fuzz-$target.log" 2>&1
+rc=$?
+set -e
+grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb|^#[0-9]+.*DONE" "$build/fuzz-$target.log" | tail -3 || true
+if [ "$rc" -ne 0 ] || compgen -G "$artifacts/*" > /dev/null; then
+  grep -E "ERROR|SUMMARY|Test unit written" "$build/fuzz-$target.log" | head -10
+  echo "FAIL: fuzz_$target found a crash, hang or leak (inputs in $artifacts)"
+  exit 1
+fi
+echo "fuzz_$target: ok (${seconds} s, no finding)"

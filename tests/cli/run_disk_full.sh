@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# A full disk (issue 15, finding 2), on a small tmpfs (root only; skipped otherwise): the run stops with a non-zero
+# exit and one line saying the disk is full, with no crash (no exit >= 128) and a file that `relmc info --verify`
+# accepts; after space is freed (the tmpfs is enlarged), `relmc run --resume` completes it to the same bytes as an
+# uninterrupted run. A study whose estimated output exceeds the free space is refused up front (exit 2).
+set -uo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/lib/setup.sh" "$@"
+if [ "$(id -u)" -ne 0 ]; then echo "disk full: skipped (needs root to mount a tmpfs)"; exit 0; fi
+study="$src/tests/data/studies/e2e/interrupt.toml"
+mnt="$tmp/small"; mkdir -p "$mnt"
+mount -t tmpfs -o size=6m tmpfs "$mnt" || { echo "disk full: skipped (mount failed)"; exit 0; }
+trap 'umount "$mnt" 2>/dev/null; rm -rf "$tmp"' EXIT
+"$relmc" run "$study" --output "$tmp/ref.h5" --threads 2 --quiet >/dev/null 2>"$tmp/ref.err" || fail "reference run: $(cat "$tmp/ref.err")"
+# Fill the tmpfs so that the skeleton fits but not the whole file.
+size=$(stat -c %s "$tmp/ref.h5")
+head -c $((6 * 1024 * 1024 - size / 2)) /dev/zero > "$mnt/filler" 2>/dev/null || true
+err=$("$relmc" run "$study" --output "$mnt/d.h5" --threads 2 --quiet 2>&1 >/dev/null); rc=$?
+echo "full disk run: exit $rc: $err"
+[ "$rc" -ne 0 ] && [ "$rc" -lt 128 ] || fail "full disk: exit $rc, expected a clean non-zero exit"
+[ "$(wc -l <<<"$err")" -le 2 ] || fail "full disk: more than one message line: $err"
+grep -qiE "disk|space" <<<"$err" || fail "full disk: message does not say the disk is full: $err"
+if [ -e "$mnt/d.h5" ]; then
+  "$relmc" info "$mnt/d.h5" --verify >/dev/null 2>"$tmp/info.err" || fail "full disk left an unreadable file: $(cat "$tmp/info.err")"
+  mount -o remount,size=64m "$mnt" || fail "cannot enlarge the tmpfs"
+  "$relmc" run "$study" --output "$mnt/d.h5" --threads 2 --resume --quiet >/dev/null 2>"$tmp/resume.err" \
+    || fail "--resume after freeing space: $(cat "$tmp/resume.err")"
+  "$py" "$src/tests/py/compare_results.py" "$tmp/ref.h5" "$mnt/d.h5" >/dev/null || fail "resumed file differs from the uninterrupted run"
+  echo "ok   resumed after freeing space to the uninterrupted result"
+else
+  echo "ok   refused before writing (no file)"
+fi
+ls -a "$mnt" | grep -q partial && fail "a temporary file is left on the full disk"
+echo "disk full: ok"
