@@ -2,7 +2,7 @@
 #  - standalone project (cmake -S fuzz -B build/fuzz -DCMAKE_CXX_COMPILER=clang++): builds the harnesses with
 #    -fsanitize=fuzzer,address,undefined from the parser sources only (no HDF5, SUNDIALS or OpenMP needed);
 #  - included from the main build (add_subdirectory): registers the ctest tests (label `fuzz`) that configure,
-#    build and run the standalone project through run_fuzz.sh, when clang++ is installed. A GCC-only machine
+#    build (in BUILD/fuzz-clang) and run the standalone project through run_fuzz.sh, when clang++ is installed. A GCC-only machine
 #    gets no fuzz tests and an unchanged build.
 cmake_minimum_required(VERSION 3.20)
 
@@ -36,7 +36,7 @@ else()
   if(RELMC_CLANGXX)
     foreach(target study case_input)
       add_test(NAME fuzz_${target}
-               COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh ${RELMC_CLANGXX} ${CMAKE_BINARY_DIR}/fuzz ${target} 60)
+               COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh ${RELMC_CLANGXX} ${CMAKE_BINARY_DIR}/fuzz-clang ${target} 60)
       set_tests_properties(fuzz_${target} PROPERTIES LABELS fuzz TIMEOUT 1200 RUN_SERIAL TRUE)
     endforeach()
   else()

@@ -436,3 +436,95 @@ TEST(TimeSeriesAccumulator, DeserializeRejectsTruncatedState)
 }
 
 } // namespace
+
+// --- memory bounded by design (issue 15) ----------------------------------------------------------------------
+
+// The windowed exact_sum stores only the limbs the values touched: a sum of values within a few binades holds a
+// handful of limbs (not the 70 of the full range), and widening the window later (a huge and a tiny value, then
+// a negative sum) keeps the exact value. Reference: the same sums in one ordering, compared bit for bit, and
+// values that are exactly representable as a fixed-point integer sum.
+TEST(ExactSum, WindowHoldsOnlyTouchedLimbs)
+{
+    exact_sum s;
+    for (int k = 0; k < 1000; ++k) s.add(1.0 + k * 0x1p-20);
+    EXPECT_LE(s.allocated_limbs(), 6U) << "values in [1, 2) touch 3 limbs plus one for carries";
+    // 1000 + 0x1p-20 * (0 + ... + 999) = 1000 + 499500 * 2^-20, exact in a double.
+    EXPECT_EQ(s.value(), 1000.0 + 499500.0 * 0x1p-20);
+    s.add(0x1p900);
+    s.add(0x1p-1000);
+    s.add(-0x1p900);
+    s.add(-2000.0);
+    EXPECT_EQ(s.value(), -1000.0 + 499500.0 * 0x1p-20 + 0x1p-1000);
+    exact_sum t; // the same multiset in another order and split
+    exact_sum t2;
+    t2.add(-2000.0);
+    t2.add(-0x1p900);
+    t.add(0x1p-1000);
+    t.add(0x1p900);
+    for (int k = 999; k >= 0; --k) t.add(1.0 + k * 0x1p-20);
+    t.merge(t2);
+    EXPECT_TRUE(s == t);
+    std::vector<std::uint64_t> ws, wt;
+    s.serialize(ws);
+    t.serialize(wt);
+    EXPECT_EQ(ws, wt) << "canonical serialization must not depend on the window";
+}
+
+// A bounded sketch keeps at most max_binades 2^p buckets, and its state is a function of the multiset: any
+// split and merge order gives the same state (the collapse of the low buckets only depends on the largest key).
+TEST(QuantileSketch, BoundedSketchIsOrderIndependentAndBounded)
+{
+    std::mt19937_64 rng(15);
+    std::uniform_real_distribution<double> expo(-60.0, 10.0);
+    std::vector<double> xs(20000);
+    for (double& x : xs) x = std::exp2(expo(rng));
+    const int p = 3, binades = 16;
+    relmc::quantile_sketch whole(p, binades);
+    for (double x : xs) whole.add(x);
+    EXPECT_LE(whole.allocated_buckets(), static_cast<std::size_t>(binades << p) * 9 / 8 + 2) << "window plus 1/8 slack";
+    for (int trial = 0; trial < 5; ++trial) {
+        std::shuffle(xs.begin(), xs.end(), rng);
+        std::vector<relmc::quantile_sketch> parts(7, relmc::quantile_sketch(p, binades));
+        for (std::size_t i = 0; i < xs.size(); ++i) parts[i % parts.size()].add(xs[i]);
+        relmc::quantile_sketch merged(p, binades);
+        for (std::size_t j = parts.size(); j-- > 0;) merged.merge(parts[j]);
+        EXPECT_TRUE(merged == whole);
+        std::vector<std::uint64_t> a, b;
+        merged.serialize(a);
+        whole.serialize(b);
+        EXPECT_EQ(a, b);
+    }
+}
+
+// Accuracy of a per-time accumulator (bounded to time_series_binades at time_series_max_precision_bits):
+// quantiles whose value is within 2^-16 of the maximum are within 2^-4 relative of the exact order statistic
+// (statistics.hpp); smaller ones are reported at most as the lowest window bucket, and never below the minimum.
+TEST(TimeSeriesAccumulator, BoundedQuantilesKeepTheirStatedAccuracy)
+{
+    ASSERT_EQ(relmc::time_series_max_precision_bits, 3);
+    std::mt19937_64 rng(1515);
+    std::uniform_real_distribution<double> expo(-30.0, 3.0); // 33 binades: the low half is collapsed
+    std::vector<double> xs(5001);
+    for (double& x : xs) x = std::exp2(expo(rng));
+    time_series_accumulator ts(1, 7); // asks for 7 bits, gets 3
+    EXPECT_EQ(ts.precision_bits(), 3);
+    EXPECT_EQ(ts.quantile_relative_accuracy(), 0x1p-4);
+    for (double x : xs) ts.add(0, x);
+    std::vector<double> sorted = xs;
+    std::sort(sorted.begin(), sorted.end());
+    const double mx = sorted.back();
+    const double floor = std::ldexp(mx, -relmc::time_series_binades);
+    for (double q : {0.01, 0.1, 0.25, 0.5, 0.75, 0.9, 0.99}) {
+        const auto k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size())));
+        const double exact = sorted[k - 1];
+        const double est = ts.at(0).quantile(q);
+        if (exact >= 2 * floor) {
+            EXPECT_LE(std::fabs(est - exact), 0x1p-4 * exact) << "q = " << q;
+        } else {
+            EXPECT_LE(est, 4 * floor) << "q = " << q << ": collapsed quantile is bounded by the window's bottom";
+            EXPECT_GE(est, sorted.front());
+        }
+    }
+    EXPECT_EQ(ts.at(0).max(), mx);
+    EXPECT_EQ(ts.at(0).min(), sorted.front());
+}

@@ -9,7 +9,8 @@ namespace relmc {
 
 std::string value_domain::interval() const
 {
-    const std::string u = unit.empty() ? std::string() : " " + std::string(unit);
+    std::string u;
+    if (!unit.empty()) u.append(1, ' ').append(unit);
     const double l = bounded_below() ? lo : -limit;
     const double h = bounded_above() ? hi : limit;
     const bool lo_o = bounded_below() ? lo_open : false;

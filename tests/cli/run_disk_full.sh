@@ -11,23 +11,33 @@ mnt="$tmp/small"; mkdir -p "$mnt"
 mount -t tmpfs -o size=6m tmpfs "$mnt" || { echo "disk full: skipped (mount failed)"; exit 0; }
 trap 'umount "$mnt" 2>/dev/null; rm -rf "$tmp"' EXIT
 "$relmc" run "$study" --output "$tmp/ref.h5" --threads 2 --quiet >/dev/null 2>"$tmp/ref.err" || fail "reference run: $(cat "$tmp/ref.err")"
-# Fill the tmpfs so that the skeleton fits but not the whole file.
+# 1. Up front: less free space than the estimated output: refused before anything is written.
 size=$(stat -c %s "$tmp/ref.h5")
-head -c $((6 * 1024 * 1024 - size / 2)) /dev/zero > "$mnt/filler" 2>/dev/null || true
+head -c $((6 * 1024 * 1024 - size / 4)) /dev/zero > "$mnt/filler" 2>/dev/null || true
 err=$("$relmc" run "$study" --output "$mnt/d.h5" --threads 2 --quiet 2>&1 >/dev/null); rc=$?
-echo "full disk run: exit $rc: $err"
+[ "$rc" -eq 2 ] || fail "too little space up front: exit $rc, expected 2: $err"
+grep -q "free on its file system" <<<"$err" || fail "up-front refusal does not mention the free space: $err"
+[ ! -e "$mnt/d.h5" ] || fail "up-front refusal wrote a file"
+echo "ok   refused up front: $err"
+rm -f "$mnt/filler"
+# 2. The disk fills while the run writes (another process takes the space once the file exists).
+mount -o remount,size=24m "$mnt" || fail "cannot resize the tmpfs"
+"$relmc" run "$study" --output "$mnt/d.h5" --threads 2 --quiet >/dev/null 2>"$tmp/full.err" &
+pid=$!
+for _ in $(seq 200); do [ -f "$mnt/d.h5" ] && break; sleep 0.02; done
+head -c $((24 * 1024 * 1024)) /dev/zero > "$mnt/filler" 2>/dev/null || true
+wait "$pid"; rc=$?
+err=$(cat "$tmp/full.err")
+echo "disk filled during the run: exit $rc: $err"
 [ "$rc" -ne 0 ] && [ "$rc" -lt 128 ] || fail "full disk: exit $rc, expected a clean non-zero exit"
-[ "$(wc -l <<<"$err")" -le 2 ] || fail "full disk: more than one message line: $err"
+[ "$(wc -l <<<"$err")" -eq 1 ] || fail "full disk: not one message line: $err"
 grep -qiE "disk|space" <<<"$err" || fail "full disk: message does not say the disk is full: $err"
-if [ -e "$mnt/d.h5" ]; then
-  "$relmc" info "$mnt/d.h5" --verify >/dev/null 2>"$tmp/info.err" || fail "full disk left an unreadable file: $(cat "$tmp/info.err")"
-  mount -o remount,size=64m "$mnt" || fail "cannot enlarge the tmpfs"
-  "$relmc" run "$study" --output "$mnt/d.h5" --threads 2 --resume --quiet >/dev/null 2>"$tmp/resume.err" \
-    || fail "--resume after freeing space: $(cat "$tmp/resume.err")"
-  "$py" "$src/tests/py/compare_results.py" "$tmp/ref.h5" "$mnt/d.h5" >/dev/null || fail "resumed file differs from the uninterrupted run"
-  echo "ok   resumed after freeing space to the uninterrupted result"
-else
-  echo "ok   refused before writing (no file)"
-fi
+[ -e "$mnt/d.h5" ] || fail "full disk: the file is gone"
+"$relmc" info "$mnt/d.h5" --verify >/dev/null 2>"$tmp/info.err" || fail "full disk left an unreadable file: $(cat "$tmp/info.err")"
+rm -f "$mnt/filler" # space freed
+"$relmc" run "$study" --output "$mnt/d.h5" --threads 2 --resume --quiet >/dev/null 2>"$tmp/resume.err" \
+  || fail "--resume after freeing space: $(cat "$tmp/resume.err")"
+"$py" "$src/tests/py/compare_results.py" "$tmp/ref.h5" "$mnt/d.h5" >/dev/null || fail "resumed file differs from the uninterrupted run"
+echo "ok   resumed after freeing space to the uninterrupted result"
 ls -a "$mnt" | grep -q partial && fail "a temporary file is left on the full disk"
 echo "disk full: ok"

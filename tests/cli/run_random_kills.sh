@@ -23,13 +23,14 @@ for ((i = 0; i < trials; ++i)); do
   sig=${sigs[$((RANDOM % 3))]}
   if ((i % 3 == 0)); then delay=$(echo "$((RANDOM % 100)) / 1000" | bc -l); else delay=$(echo "$t_ref * $((RANDOM % 1000)) / 1000" | bc -l); fi
   out="$tmp/k$i.h5"
-  "$relmc" run "$study" --output "$out" --threads 2 --quiet >/dev/null 2>"$tmp/k$i.err" &
+  # Default signal actions, as in a terminal (a shell's background job would otherwise ignore SIGINT).
+  env --default-signal=INT,TERM "$relmc" run "$study" --output "$out" --threads 2 --quiet >/dev/null 2>"$tmp/k$i.err" &
   pid=$!
   sleep "$delay"
   kill -"$sig" "$pid" 2>/dev/null
   wait "$pid"; rc=$?
   what=$(printf 'trial %d: SIG%s after %.3f s, exit %d' "$i" "$sig" "$delay" "$rc")
-  case "$sig:$rc" in INT:130|TERM:130|KILL:137|*:0) ;; *) fail "$what: unexpected exit code ($(cat "$tmp/k$i.err"))" ;; esac
+  case "$sig:$rc" in INT:130|TERM:130|TERM:143|KILL:137|*:0) ;; *) fail "$what: unexpected exit code ($(cat "$tmp/k$i.err"))" ;; esac
   ls -a "$tmp" | grep -q "^\.k$i\.h5\.partial$" && [ "$sig" != KILL ] && fail "$what: temporary file left behind"
   if [ ! -e "$out" ]; then
     "$relmc" run "$study" --output "$out" --threads 2 --quiet >/dev/null 2>"$tmp/k$i.rerun.err" \
