@@ -37,14 +37,15 @@ void add_validate_command(CLI::App& app)
                        ? std::string(" (explicit)")
                        : fmt::format(" ({} orbits x {} per orbit)", st.time.orbits, st.time.points_per_orbit));
         if (st.control.enabled)
-            fmt::print("  control: Hou sec. 4 loose control, a maneuver every {} revolutions ({} slots){}, control grid "
-                       "{} per orbit\n",
-                       st.control.every_revs, st.time.orbits / st.control.every_revs,
-                       st.control.apply ? "" : ", not applied (recorded only)", st.control.points_per_orbit);
+            fmt::print(
+                "  control: Hou sec. 4 loose control, a maneuver every {} revolutions ({} slots){}, control grid "
+                "{} per orbit\n",
+                st.control.every_revs, st.time.orbits / st.control.every_revs,
+                st.control.apply ? "" : ", not applied (recorded only)", st.control.points_per_orbit);
         fmt::print("  output:  {}\n", st.output.path);
         // What a run on this machine would need (all cores, the run's chunk size), and whether it fits.
-        const run_estimate est = estimate_run(st, 0, st.control.enabled ? truth_batch_lanes : run_options{}.chunk_samples,
-                                              st.output.path);
+        const run_estimate est =
+            estimate_run(st, 0, st.control.enabled ? truth_batch_lanes : run_options{}.chunk_samples, st.output.path);
         fmt::print("  needs:   {}\n", describe(est));
         if (const std::string why = refusal(est, st); !why.empty())
             throw input_error(fmt::format("{}: {}", *path, why));

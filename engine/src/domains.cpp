@@ -19,7 +19,10 @@ std::string value_domain::interval() const
                        u);
 }
 
-std::string value_domain::reason() const { return fmt::format("{} must be in {}", what, interval()); }
+std::string value_domain::reason() const
+{
+    return fmt::format("{} must be in {}", what, interval());
+}
 
 const value_domain& param_domain(param_id id) noexcept
 {

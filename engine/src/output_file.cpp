@@ -25,7 +25,10 @@ std::filesystem::path directory_of(const std::filesystem::path& output)
     return dir.empty() ? std::filesystem::path(".") : dir;
 }
 
-std::string reason(int err) { return std::strerror(err); }
+std::string reason(int err)
+{
+    return std::strerror(err);
+}
 
 // The registered file under construction, as a fixed buffer a signal handler can read.
 std::array<char, PATH_MAX> g_partial{};
@@ -76,11 +79,14 @@ output_lock output_lock::acquire(const std::filesystem::path& output)
         }
         ::close(fd);
     }
-    throw output_error(fmt::format("{}: could not take the lock {} (it keeps being replaced)", output.string(),
-                                   sidecar.string()));
+    throw output_error(
+        fmt::format("{}: could not take the lock {} (it keeps being replaced)", output.string(), sidecar.string()));
 }
 
-output_lock::output_lock(output_lock&& o) noexcept : fd_(o.fd_), sidecar_(std::move(o.sidecar_)) { o.fd_ = -1; }
+output_lock::output_lock(output_lock&& o) noexcept : fd_(o.fd_), sidecar_(std::move(o.sidecar_))
+{
+    o.fd_ = -1;
+}
 
 output_lock& output_lock::operator=(output_lock&& o) noexcept
 {
@@ -93,7 +99,10 @@ output_lock& output_lock::operator=(output_lock&& o) noexcept
     return *this;
 }
 
-output_lock::~output_lock() { release(); }
+output_lock::~output_lock()
+{
+    release();
+}
 
 void output_lock::release() noexcept
 {
@@ -120,7 +129,8 @@ void check_output_path(const std::filesystem::path& output, bool must_exist)
     if (::stat(output.c_str(), &st) == 0) {
         if (S_ISDIR(st.st_mode)) throw output_error(fmt::format("{}: is a directory, not a result file", p));
         if (!S_ISREG(st.st_mode))
-            throw output_error(fmt::format("{}: is not a regular file (a device or pipe cannot hold a result file)", p));
+            throw output_error(
+                fmt::format("{}: is not a regular file (a device or pipe cannot hold a result file)", p));
     } else if (errno == ENAMETOOLONG) {
         throw output_error(fmt::format("{}: {}", p, reason(errno)));
     } else if (must_exist) {

@@ -44,7 +44,10 @@ std::uint64_t available_memory() noexcept
     return avail;
 }
 
-double mb(std::uint64_t b) { return static_cast<double>(b) / 1e6; }
+double mb(std::uint64_t b)
+{
+    return static_cast<double>(b) / 1e6;
+}
 
 // a * b saturating at UINT64_MAX (sample counts up to 2^48 times row sizes).
 std::uint64_t sat_mul(std::uint64_t a, std::uint64_t b) noexcept
@@ -55,7 +58,8 @@ std::uint64_t sat_mul(std::uint64_t a, std::uint64_t b) noexcept
 
 } // namespace
 
-run_estimate estimate_run(const study& st, int threads, std::uint64_t chunk_samples, const std::filesystem::path& output)
+run_estimate estimate_run(const study& st, int threads, std::uint64_t chunk_samples,
+                          const std::filesystem::path& output)
 {
     const std::uint64_t W = static_cast<std::uint64_t>(threads > 0 ? threads : omp_get_max_threads());
     const std::uint64_t R = st.rules.size();
@@ -105,18 +109,20 @@ std::string describe(const run_estimate& e)
 
 std::string refusal(const run_estimate& e, const study& st, std::uint64_t existing_file_bytes)
 {
-    const std::string time_keys =
-        st.time.explicit_times ? std::string("the number of [time] t_s") : std::string("[time] points_per_orbit or orbits");
+    const std::string time_keys = st.time.explicit_times ? std::string("the number of [time] t_s")
+                                                         : std::string("[time] points_per_orbit or orbits");
     // A fifth of the available memory stays for the page cache, the other processes and the estimate's error.
     if (e.memory_available > 0 && e.memory_bytes > e.memory_available / 5 * 4)
-        return fmt::format("the run needs about {:.0f} MB of memory, {:.0f} MB are available: reduce {}{}, or --threads",
-                           mb(e.memory_bytes), mb(e.memory_available), time_keys,
-                           st.output.trajectories > 0 ? ", [output] trajectories" : "");
+        return fmt::format(
+            "the run needs about {:.0f} MB of memory, {:.0f} MB are available: reduce {}{}, or --threads",
+            mb(e.memory_bytes), mb(e.memory_available), time_keys,
+            st.output.trajectories > 0 ? ", [output] trajectories" : "");
     const std::uint64_t still = e.file_bytes > existing_file_bytes ? e.file_bytes - existing_file_bytes : 0;
     if (e.disk_available > 0 && still > e.disk_available)
         return fmt::format("the result file needs up to {:.0f} MB, {:.0f} MB are free on its file system: reduce "
                            "[study] samples (or the sweep){}, or write it elsewhere (--output)",
-                           mb(still), mb(e.disk_available), st.output.trajectories > 0 ? ", [output] trajectories" : "");
+                           mb(still), mb(e.disk_available),
+                           st.output.trajectories > 0 ? ", [output] trajectories" : "");
     return {};
 }
 

@@ -20,8 +20,8 @@
 namespace relmc {
 
 struct value_domain {
-    std::string_view what;  //!< "semi-major axis", for messages
-    std::string_view unit;  //!< "m", "deg", "" for dimensionless
+    std::string_view what; //!< "semi-major axis", for messages
+    std::string_view unit; //!< "m", "deg", "" for dimensionless
     double lo = -std::numeric_limits<double>::infinity();
     double hi = std::numeric_limits<double>::infinity();
     bool lo_open = false;

@@ -23,18 +23,18 @@ namespace relmc {
 
 // A problem with the output path or its file system that the user can fix (the CLI exits with code 2).
 class output_error : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 
 // The disk cannot take the next write (the CLI stops the run cleanly; --resume finishes it later).
 class disk_space_error : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 
 class output_lock {
-public:
+  public:
     output_lock() = default;
     // Lock `output`; throws output_error when another process holds it or the sidecar cannot be created.
     [[nodiscard]] static output_lock acquire(const std::filesystem::path& output);
@@ -47,7 +47,7 @@ public:
     void release() noexcept;
     [[nodiscard]] bool held() const noexcept { return fd_ >= 0; }
 
-private:
+  private:
     int fd_ = -1;
     std::filesystem::path sidecar_;
 };
