@@ -29,10 +29,15 @@ else
 fi
 artifacts="$build/artifacts-$target"
 mkdir -p "$artifacts"
+parallel=()
+# With -jobs libFuzzer writes each job's output to ./fuzz-N.log: run in a directory of this target's own.
+[ "$jobs" -gt 1 ] && parallel=(-jobs="$jobs" -workers="$jobs")
+mkdir -p "$build/jobs-$target"
 set +e
-"$exe" "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 -jobs="$jobs" \
-  -workers="$jobs" -artifact_prefix="$artifacts/" -print_final_stats=1 > "$build/fuzz-$target.log" 2>&1
+(cd "$build/jobs-$target" && "$exe" "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  -max_len=8192 "${parallel[@]}" -artifact_prefix="$artifacts/" -print_final_stats=1) > "$build/fuzz-$target.log" 2>&1
 rc=$?
+cat "$build/jobs-$target"/fuzz-*.log >> "$build/fuzz-$target.log" 2>/dev/null
 set -e
 grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb|^#[0-9]+.*DONE" "$build/fuzz-$target.log" | tail -3 || true
 if [ "$rc" -ne 0 ] || compgen -G "$artifacts/*" > /dev/null; then
