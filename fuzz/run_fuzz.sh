@@ -6,10 +6,10 @@
 #   fuzz/seeds/case_input. Exit 0 when nothing crashed, hung (10 s per input) or leaked; a finding is left in
 #   BUILD_DIR/artifacts-TARGET/ and printed.
 set -euo pipefail
-clangxx="$1"; build="$2"; target="$3"; seconds="$4"; jobs="${5:-1}"
+clangxx="$1"; target="$3"; seconds="$4"; jobs="${5:-1}"
+mkdir -p "$2"; build="$(cd "$2" && pwd)"
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(dirname "$here")"
-mkdir -p "$build"
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$here" -B "$build" -DCMAKE_CXX_COMPILER="$clangxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$build/configure.log"
 fi
@@ -41,7 +41,7 @@ cat "$build/jobs-$target"/fuzz-*.log >> "$build/fuzz-$target.log" 2>/dev/null
 set -e
 grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb|^#[0-9]+.*DONE" "$build/fuzz-$target.log" | tail -3 || true
 if [ "$rc" -ne 0 ] || compgen -G "$artifacts/*" > /dev/null; then
-  grep -E "ERROR|SUMMARY|Test unit written" "$build/fuzz-$target.log" | head -10
+  grep -E "ERROR|SUMMARY|Test unit written" "$build/fuzz-$target.log" | head -10 || tail -5 "$build/fuzz-$target.log"
   echo "FAIL: fuzz_$target found a crash, hang or leak (inputs in $artifacts)"
   exit 1
 fi
