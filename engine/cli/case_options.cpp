@@ -73,8 +73,12 @@ force_model parse_forces(const case_options& o)
             throw input_error(fmt::format("--forces: unknown force '{}' (expected two_body, j2, moon)", f));
     }
     if (!fm.two_body) throw input_error("--forces: two_body is required (the other forces perturb it)");
-    fm.moon_params.inclination = o.moon_inclination_deg * deg;
-    fm.moon_params.phase = o.moon_phase_deg * deg;
+    auto in = [](const char* flag, double v, const value_domain& d) {
+        if (!d.contains(v)) throw input_error(fmt::format("{} {:g}: {}", flag, v, d.reason()));
+        return v;
+    };
+    fm.moon_params.inclination = in("--moon_inclination_deg", o.moon_inclination_deg, domains::moon_inclination_deg) * deg;
+    fm.moon_params.phase = in("--moon_phase_deg", o.moon_phase_deg, domains::moon_phase_deg) * deg;
     return fm;
 }
 

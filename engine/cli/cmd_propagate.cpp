@@ -24,14 +24,6 @@ struct propagate_options {
     double rtol = 0.0;
 };
 
-std::vector<double> parse_times(const std::string& text)
-{
-    std::vector<double> t;
-    for (const std::string& item : split_list(text))
-        t.push_back(parse_number("--t_s", fmt::format("time #{}", t.size() + 1), item));
-    return t;
-}
-
 } // namespace
 
 void add_propagate_command(CLI::App& app)
@@ -54,7 +46,10 @@ void add_propagate_command(CLI::App& app)
     cmd->add_option("--rtol", o->rtol,
                     "Truth only, expert override: the relative state's tolerance instead of the one\n"
                     "derived from --accuracy (the chief's keeps its derived ratio to it)")
-        ->check(CLI::Range(1e-15, 1e-3));
+        ->check([](const std::string& text) {
+            const double v = parse_number("--rtol", "value", text);
+            return domains::rtol.contains(v) ? std::string() : std::string(domains::rtol.reason());
+        });
     add_case_options(*cmd, o->c, true);
     cmd->footer("Positions and velocities are printed in the chief's LVLH frame at each time. A given rotating\n"
                 "velocity is d/dt of the LVLH coordinates with the frame's true rate under --forces. Truth prints\n"
@@ -72,9 +67,6 @@ void add_propagate_command(CLI::App& app)
         }
         const std::vector<double> times = parse_times(o->times);
         const single_case sc = resolve_case(o->c, o->rule);
-        for (std::size_t k = 1; k < times.size(); ++k)
-            if (times[k] < times[k - 1]) throw input_error("--t_s: times must be non-decreasing");
-        if (times.front() < 0.0) throw input_error("--t_s: times must be >= 0");
         std::vector<printed_state> states;
         if (truth) {
             truth_options topt = truth_options_for(o->accuracy, *truth_integrator_from_string(o->integrator));
@@ -92,6 +84,14 @@ void add_propagate_command(CLI::App& app)
                 const vec3 omega = lvlh_from_elements(kepler_advance(sc.chief, sc.c.mu, t), sc.c.mu).omega_HN_H;
                 states.push_back(both_conventions(rel, omega));
             }
+        // A state that is not finite is not an answer: say which and fail (a study flags such samples instead).
+        for (std::size_t k = 0; k < times.size(); ++k) {
+            const auto& s = states[k];
+            if (!s.position_m.allFinite() || !s.velocity_rotating_mps.allFinite() ||
+                !s.velocity_inertial_mps.allFinite())
+                throw prediction_error(fmt::format("{} gives no finite state at t = {:g} s (time #{})", o->model,
+                                                   times[k], k + 1));
+        }
         if (o->c.json) {
             std::string body;
             for (std::size_t k = 0; k < times.size(); ++k)

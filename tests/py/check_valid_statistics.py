@@ -10,7 +10,7 @@ with /results/<rule>/<model>/error_vs_time/position_error:
   count: exact; min, max: within 4 ulp (relmc forms |r_model - r_truth| with FMA contraction under -march, NumPy
   without, so the same norm can round differently in its last bits); mean, rms: within 1e-12 relative (the file's are exact sums rounded once, NumPy's are
   pairwise sums: both within ~n eps); p50, p90, p99: within quantile_relative_accuracy of the order statistic
-  x_(ceil(q n)) (the documented sketch accuracy, 1.5625 % at 5 bits).
+  x_(ceil(q n)) (the per-time sketch's documented accuracy, its error_vs_time attribute).
 The test can fail: it also shows that the statistics with the excluded samples added differ (for the impact samples
 their errors before the impact are finite), so a run loop that counted them would be caught.
 Also checked: the unbound deputies really have energy >= 0 from their stored inputs, and the summary tables'
@@ -34,7 +34,6 @@ def order_statistic(x, q):
 
 def main(path):
     with h5py.File(path, "r") as f:
-        acc = float(f.attrs["quantile_relative_accuracy"])
         n = int(f.attrs["samples_total"])
         if f["/trajectories/sample_index"].shape[0] != n:
             fail("the study must store the trajectory of every sample")
@@ -66,6 +65,8 @@ def main(path):
                 err = np.linalg.norm(r_model - r_truth, axis=2)  # [N, T]
                 g = f[f"/results/{rule}/{model}/error_vs_time/position_error"]
                 stored = {k: g[k][()] for k in ("count", "mean", "rms", "min", "max", "p50", "p90", "p99")}
+                # The per-time sketch's own documented accuracy (attribute of the error_vs_time group).
+                acc = float(g.parent.attrs["quantile_relative_accuracy"])
                 changed_by_invalid = 0
                 for k in range(err.shape[1]):
                     x = err[valid, k]
