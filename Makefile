@@ -1,9 +1,20 @@
-# relmc: two commands on a fresh Debian 12 machine, as root.
-#   make run   installs what is missing, builds (Release, -O3) and runs the default study
-#   make test  the same, then runs the whole test suite
+# relmc: two commands on a fresh Debian 12 machine, as root (README "Two commands"): scripts/bootstrap.sh installs
+# make and the rest, then runs these targets.
+#   make run   installs what is missing, builds relmc (Release, -O3) and runs the default study
+#   make test  the same, then builds and runs the whole test suite
+# Variables: BUILD (build directory), JOBS, STUDY, RELMC_ARCH (-march value: native, x86-64-v3, ...),
+# RELMC_WERROR (ON: warnings are errors, as in CI), UPDATE_DOCS (1: make bench rewrites docs/benchmarks.md).
+SHELL := /bin/bash
+.SHELLFLAGS := -o pipefail -c
+# No "Entering directory" lines from the make that cmake --build runs.
+MAKEFLAGS += --no-print-directory
 BUILD ?= build
 JOBS ?= 2
 STUDY ?= studies/default.toml
+RELMC_ARCH ?= native
+RELMC_WERROR ?= OFF
+UPDATE_DOCS ?= 0
+CMAKE_ARGS ?=
 
 .PHONY: all deps configure build relmc run test bench figures clean asan
 
@@ -12,8 +23,12 @@ all: build
 deps:
 	@bash scripts/install-deps.sh
 
+# CMake's full output goes to $(BUILD).configure.log; its "relmc:" progress lines are shown (all of it on failure).
 configure: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD).configure.log 2>&1 || (cat $(BUILD).configure.log; exit 1)
+	@echo "relmc: configuring $(BUILD)/ (RELMC_ARCH=$(RELMC_ARCH), log in $(BUILD).configure.log)"
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DRELMC_ARCH=$(RELMC_ARCH) -DRELMC_WERROR=$(RELMC_WERROR) \
+	  $(CMAKE_ARGS) 2>&1 | tee $(BUILD).configure.log | sed -n 's/^-- relmc: /relmc: /p' \
+	  || { cat $(BUILD).configure.log; exit 1; }
 
 build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
@@ -28,9 +43,10 @@ run: relmc
 	./$(BUILD)/relmc run $(STUDY) --output results/$(notdir $(STUDY:.toml=.h5)) --force
 
 # Benchmarks (SPEC section 7): every Google Benchmark program (bench/) with its JSON in results/bench/, the SciPy
-# truth baseline, the peak RSS of a 1e6-sample study, then docs/benchmarks.md from all of them. Builds only relmc and
-# the benchmark programs.
+# truth baseline, the peak RSS of a 1e6-sample study, then the report results/bench/benchmarks.md from all of them
+# (docs/benchmarks.md, the tracked copy, only with UPDATE_DOCS=1). Builds only relmc and the benchmark programs.
 BENCH_PROGRAMS = $(basename $(notdir $(wildcard bench/bench_*.cpp)))
+BENCH_REPORT = $(if $(filter 1,$(UPDATE_DOCS)),docs/benchmarks.md,results/bench/benchmarks.md)
 bench: configure
 	@cmake --build $(BUILD) -j$(JOBS) --target relmc $(BENCH_PROGRAMS)
 	@mkdir -p results/bench
@@ -38,7 +54,8 @@ bench: configure
 	  ./$(BUILD)/bench/$$b --benchmark_out=results/bench/$$b.json --benchmark_out_format=json || exit 1; done
 	/usr/bin/python3 bench/baselines/truth_scipy.py results/bench/truth_scipy.json --relmc $(BUILD)/relmc
 	bash scripts/bench_memory.sh $(BUILD)/relmc
-	/usr/bin/python3 scripts/bench_report.py --results results/bench --output docs/benchmarks.md
+	/usr/bin/python3 scripts/bench_report.py --results results/bench --output $(BENCH_REPORT)
+	@echo "relmc: benchmark report in $(BENCH_REPORT)"
 
 # Paper studies and the figures of docs/figures/.
 figures: relmc
@@ -49,9 +66,11 @@ test: build
 
 # AddressSanitizer + UndefinedBehaviorSanitizer build of the same suite.
 asan: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRELMC_SANITIZE=ON -DRELMC_BUILD_BENCH=OFF
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRELMC_SANITIZE=ON -DRELMC_BUILD_BENCH=OFF \
+	  -DRELMC_ARCH=$(RELMC_ARCH) $(CMAKE_ARGS)
 	cmake --build build-asan -j$(JOBS)
 	ctest --test-dir build-asan --output-on-failure -j$(JOBS)
 
+# Build outputs only: results/ (study files, benchmark JSON) is the user's and stays.
 clean:
-	rm -rf $(BUILD) build-asan $(BUILD).configure.log results
+	rm -rf $(BUILD) build-asan $(BUILD).configure.log

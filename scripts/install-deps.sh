@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages relmc needs, only those missing. Run as root (make run / make test do).
+# Installs the Debian 12 packages relmc needs, only those missing; a no-op when everything is there. Run as root
+# (scripts/bootstrap.sh and every make target that builds call it). One group a line: add packages to the group they
+# serve, or add a group. Every tool a build, test, benchmark or script runs must come from this list: a minimal Debian
+# 12 (debootstrap --variant=minbase, the debian:12 image) has bash and coreutils but no make, compiler or python3.
 set -euo pipefail
 packages=(
-  build-essential cmake git pkg-config
-  libeigen3-dev libsundials-dev libhdf5-dev hdf5-tools
-  libgtest-dev libgmock-dev libbenchmark-dev
-  libtomlplusplus-dev libcli11-dev librandom123-dev libfmt-dev
-  python3 python3-h5py python3-numpy python3-matplotlib python3-pandas python3-scipy
+  build-essential cmake pkg-config git                                     # toolchain (make, g++); git stamps the commit
+  libeigen3-dev libsundials-dev libhdf5-dev libfmt-dev                     # engine and kernel libraries
+  libtomlplusplus-dev libcli11-dev librandom123-dev                        # study files, command line, random numbers
+  libgtest-dev libgmock-dev libbenchmark-dev                               # tests and benchmarks
+  hdf5-tools bc time                                                       # tools the tests and make bench run
+  python3 python3-h5py python3-numpy python3-scipy python3-matplotlib python3-pandas   # /usr/bin/python3 scripts
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -15,7 +19,7 @@ done
 if [ ${#missing[@]} -eq 0 ]; then
   exit 0
 fi
-echo "relmc: installing missing Debian packages: ${missing[*]}"
+echo "relmc: installing ${#missing[@]} missing Debian packages (and their dependencies): ${missing[*]}"
 if [ "$(id -u)" -ne 0 ]; then
   echo "relmc: not root; run as root or install these packages yourself: ${missing[*]}" >&2
   exit 1

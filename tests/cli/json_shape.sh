@@ -6,7 +6,7 @@ relmc="$1"
 chief="a_m=1.3156e7,e=0.5,i_deg=45,raan_deg=0,argp_deg=30,f_deg=30"
 out=$("$relmc" init --rule j2_rule1 --constants hou2012 --chief "$chief" \
       --deputy x_m=344.2817,y_m=0,z_m=68.8564,vz_mps=0.1070 --velocity inertial --json)
-python3 - "$out" <<'PY'
+/usr/bin/python3 - "$out" <<'PY'
 import json, sys
 d = json.loads(sys.argv[1])
 assert set(d) == {"rule", "position_m", "velocity_rotating_mps", "velocity_inertial_mps"}, d
@@ -20,7 +20,7 @@ assert d["position_m"] == [344.2817, 0.0, 68.8564], d
 PY
 out=$("$relmc" propagate --model cw --chief a_m=7e6,e=0 \
       --deputy x_m=100,y_m=0,z_m=50,vx_mps=0,vy_mps=-0.2,vz_mps=0.1 --t_s 0,3000,6000 --json)
-python3 - "$out" <<'PY'
+/usr/bin/python3 - "$out" <<'PY'
 import json, sys
 d = json.loads(sys.argv[1])
 assert set(d) == {"model", "states"} and d["model"] == "cw", d
