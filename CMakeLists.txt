@@ -5,72 +5,94 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 
-option(RELMC_NATIVE "Optimize for the building machine (-march=native)" ON)
+option(RELMC_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(RELMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(RELMC_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(RELMC_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(RELMC_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(RELMC_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(RELMC_INSTALL "Install rules for relmc, its libraries, headers and CMake package" ${PROJECT_IS_TOP_LEVEL})
+include(relmc_arch) # RELMC_ARCH -> RELMC_ARCH_OPTIONS, RELMC_CPU_FEATURES
+message(STATUS "relmc: ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}, ${CMAKE_BUILD_TYPE}, RELMC_ARCH=${RELMC_ARCH}"
+               " (${RELMC_ARCH_OPTIONS}), RELMC_WERROR=${RELMC_WERROR}")
 
+# Warnings for relmc's own code (this directory and below); third-party headers come in as system includes.
 add_compile_options(-Wall -Wextra -Wpedantic)
-if(RELMC_NATIVE)
-  add_compile_options(-march=native)
+if(RELMC_WERROR)
+  add_compile_options(-Werror)
 endif()
 if(RELMC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenMP REQUIRED)
-find_package(SUNDIALS 6 REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS C HL)
-find_package(fmt REQUIRED)
-find_package(tomlplusplus 3 REQUIRED)
-find_package(CLI11 REQUIRED)
+message(STATUS "relmc: finding dependencies (Eigen, OpenMP, SUNDIALS, HDF5, fmt, toml++, CLI11, Random123)")
+include(relmc_dependencies) # every dependency as an imported target
+message(STATUS "relmc: dependencies found: Eigen ${Eigen3_VERSION}, SUNDIALS ${SUNDIALS_VERSION}, HDF5 ${HDF5_VERSION},"
+               " fmt ${fmt_VERSION}, toml++ ${tomlplusplus_VERSION}, CLI11 ${CLI11_VERSION}, OpenMP ${OpenMP_CXX_VERSION}")
 
 # Engine version and commit, stamped into every result file.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE RELMC_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+find_package(Git QUIET)
+if(Git_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE RELMC_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+endif()
 if(NOT RELMC_GIT_COMMIT)
   set(RELMC_GIT_COMMIT "unknown")
 endif()
 
 # --- kernels: pure maths --------------------------------------------------------------------------
-file(GLOB RELMC_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/src/*.cpp)
+file(GLOB RELMC_KERNEL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/kernels/src/*.cpp)
 add_library(relmc_kernels STATIC ${RELMC_KERNEL_SOURCES})
 add_library(relmc::kernels ALIAS relmc_kernels)
-target_include_directories(relmc_kernels PUBLIC ${CMAKE_SOURCE_DIR}/kernels/include)
-target_link_libraries(relmc_kernels PUBLIC Eigen3::Eigen)
+set_target_properties(relmc_kernels PROPERTIES EXPORT_NAME kernels OUTPUT_NAME relmc_kernels)
+target_include_directories(relmc_kernels PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/kernels/include>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(relmc_kernels PUBLIC Eigen3::Eigen mvec)
+# -march is public: the headers pass vector types by value (vector_math.hpp), whose ABI depends on it.
+target_compile_options(relmc_kernels PUBLIC ${RELMC_ARCH_OPTIONS})
 # The batch kernels' vector code (kernels/include/relmc/kernels/vector_math.hpp): -fno-math-errno lets the sqrt, fma and
 # nearbyint lane loops compile to single vector instructions (nothing in relmc reads errno); atan2, cbrt, expm1, log1p
 # come from glibc's libmvec. Never -ffast-math: several kernels rely on IEEE rounding (compensated sums).
-# -Wno-psabi: GCC notes that passing 128-byte vectors by value changed ABI in GCC 4.6; every caller is compiled here.
-target_compile_options(relmc_kernels PRIVATE -fno-math-errno -Wno-psabi)
-target_link_libraries(relmc_kernels PUBLIC mvec)
+# -Wno-psabi (for relmc's code only, not its users): GCC notes that passing 64-byte vectors by value changed ABI in
+# GCC 4.6; every caller is compiled with the same compiler and -march.
+target_compile_options(relmc_kernels PRIVATE -fno-math-errno)
+target_compile_options(relmc_kernels PUBLIC $<BUILD_INTERFACE:-Wno-psabi>)
 
 # --- engine: orchestration, truth, studies, output ------------------------------------------------
-file(GLOB RELMC_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/src/*.cpp)
+file(GLOB RELMC_ENGINE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/src/*.cpp)
 add_library(relmc_engine STATIC ${RELMC_ENGINE_SOURCES})
 add_library(relmc::engine ALIAS relmc_engine)
+set_target_properties(relmc_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME relmc_engine)
 # sqrt without errno lets the truth's per-lane loops (error weights) vectorize; nothing in relmc reads errno.
-set_source_files_properties(${CMAKE_SOURCE_DIR}/engine/src/truth.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
-target_include_directories(relmc_engine PUBLIC ${CMAKE_SOURCE_DIR}/engine/include ${HDF5_INCLUDE_DIRS})
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+target_include_directories(relmc_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine/include>
+                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Only version.cpp sees the version and commit: a new commit recompiles one file, not every target.
-set_source_files_properties(${CMAKE_SOURCE_DIR}/engine/src/version.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/version.cpp PROPERTIES COMPILE_DEFINITIONS
                             "RELMC_VERSION=\"${PROJECT_VERSION}\";RELMC_GIT_COMMIT=\"${RELMC_GIT_COMMIT}\"")
-target_link_libraries(relmc_engine PUBLIC relmc::kernels OpenMP::OpenMP_CXX
-  SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
-  ${HDF5_LIBRARIES} ${HDF5_HL_LIBRARIES} fmt::fmt tomlplusplus::tomlplusplus)
+# The start-up CPU check runs before any code compiled for RELMC_ARCH, so it is compiled for baseline x86-64 (the
+# last -march wins); engine/src/cpu_check.cpp says why. Everything linking the engine keeps it.
+relmc_cpu_check_properties(${PROJECT_SOURCE_DIR}/engine/src/cpu_check.cpp "${RELMC_CPU_FEATURES}")
+target_link_options(relmc_engine INTERFACE "LINKER:--undefined=relmc_check_cpu")
+# Public: what the engine's headers (hdf5_file.hpp) or its users (the CLI, tests: fmt, OpenMP, toml++, H5LT) use.
+target_link_libraries(relmc_engine
+  PUBLIC relmc::kernels hdf5::hdf5 hdf5::hdf5_hl fmt::fmt tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared $<BUILD_INTERFACE:relmc::random123>)
 
 # --- the relmc command ----------------------------------------------------------------------------
-file(GLOB RELMC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/cli/*.cpp)
+file(GLOB RELMC_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/cli/*.cpp)
 add_executable(relmc ${RELMC_CLI_SOURCES})
 target_link_libraries(relmc PRIVATE relmc::engine CLI11::CLI11)
 
+if(RELMC_INSTALL)
+  include(relmc_install) # relmc, libraries, headers, relmcConfig.cmake exporting relmc::kernels / relmc::engine
+endif()
 if(RELMC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -78,3 +100,5 @@ endif()
 if(RELMC_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+message(STATUS "relmc: configured: relmc, relmc::kernels, relmc::engine; tests ${RELMC_BUILD_TESTS}, benchmarks "
+               "${RELMC_BUILD_BENCH}, install rules ${RELMC_INSTALL}")

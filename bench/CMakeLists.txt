@@ -6,7 +6,6 @@ foreach(src ${RELMC_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE relmc::engine benchmark::benchmark)
-  target_compile_options(${name} PRIVATE -Wno-psabi) # vector_math.hpp types by value: see CMakeLists.txt
   if(RELMC_BUILD_TESTS)
     # Smoke run: every benchmark compiles and runs once at minimal time (no timing is judged here).
     add_test(NAME smoke_${name} COMMAND ${name} --benchmark_min_time=0.001)

@@ -8,8 +8,8 @@ foreach(src ${RELMC_TEST_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE relmc::engine GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE RELMC_BINARY_DIR="${CMAKE_BINARY_DIR}"
-                                             RELMC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(${name} PRIVATE RELMC_BINARY_DIR="${PROJECT_BINARY_DIR}"
+                                             RELMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
 
@@ -17,11 +17,33 @@ endforeach()
 file(GLOB RELMC_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${RELMC_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
-  add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:relmc> ${CMAKE_SOURCE_DIR})
+  add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:relmc> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_${name} PROPERTIES LABELS cli)
 endforeach()
 
 # Post-processing script check (Debian's python3 has h5py and matplotlib; pyenv's may not).
 add_test(NAME py_plot_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/test_plot_study.py
-                                    $<TARGET_FILE:relmc> ${CMAKE_SOURCE_DIR})
+                                    $<TARGET_FILE:relmc> ${PROJECT_SOURCE_DIR})
 set_tests_properties(py_plot_study PROPERTIES LABELS python)
+
+# The start-up CPU check (engine/src/cpu_check.cpp) refuses to run a program built for a feature this CPU lacks:
+# avx5124fmaps, which only Intel's Knights Mill (2017) had. main() must never be reached.
+add_executable(cpu_check_refuses ${PROJECT_SOURCE_DIR}/engine/src/cpu_check.cpp cpu_check/reached_main.cpp)
+relmc_cpu_check_properties(${PROJECT_SOURCE_DIR}/engine/src/cpu_check.cpp avx5124fmaps)
+add_test(NAME cpu_check_refuses_missing_feature COMMAND cpu_check_refuses)
+set_tests_properties(cpu_check_refuses_missing_feature PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "built for RELMC_ARCH=${RELMC_ARCH} but this CPU lacks avx5124fmaps\\." FAIL_REGULAR_EXPRESSION "main reached")
+
+# The installed package (cmake --install) used by a consumer project with find_package(relmc), and relmc used
+# through add_subdirectory: tests/consumer/check_package.cmake.
+if(RELMC_INSTALL)
+  add_test(NAME package_find_package
+           COMMAND ${CMAKE_COMMAND} -DMODE=find_package -DRELMC_BINARY_DIR=${PROJECT_BINARY_DIR}
+                   -DRELMC_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_find_package
+                   -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_package.cmake)
+  add_test(NAME package_add_subdirectory
+           COMMAND ${CMAKE_COMMAND} -DMODE=add_subdirectory -DRELMC_BINARY_DIR=${PROJECT_BINARY_DIR}
+                   -DRELMC_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_add_subdirectory
+                   -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_package.cmake)
+  set_tests_properties(package_find_package package_add_subdirectory PROPERTIES LABELS package)
+endif()
