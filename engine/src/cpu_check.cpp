@@ -8,8 +8,8 @@
 //  - It uses only C library calls: an inline C++ library function instantiated here could be merged by the linker
 //    with a copy compiled for RELMC_ARCH elsewhere, and run before the check.
 //  - It is a constructor of priority 101 (the first one applications may use), so it runs before every default-priority
-//    constructor of the program's own code, and before main. The linker keeps it (the engine is a static library) through
-//    -Wl,--undefined=relmc_check_cpu, which CMakeLists.txt adds to everything that links relmc::engine.
+//    constructor of the program's own code, and before main. The linker keeps it (the engine is a static library)
+//    through -Wl,--undefined=relmc_check_cpu, which CMakeLists.txt adds to everything that links relmc::engine.
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -32,8 +32,9 @@ extern "C" __attribute__((constructor(101))) void relmc_check_cpu() noexcept
     if (n_missing == 0) return;
     fputs("relmc: this program was built for RELMC_ARCH=" RELMC_ARCH_NAME " but this CPU lacks", stderr);
     for (int k = 0; k < n_missing; ++k) fprintf(stderr, " %s", missing[k]);
-    fputs(".\nrelmc: rebuild it on this machine, or for the oldest CPU it must run on, e.g. cmake -DRELMC_ARCH=x86-64-v3"
-          " (README, \"Architecture\").\n",
-          stderr);
+    fputs(
+        ".\nrelmc: rebuild it on this machine, or for the oldest CPU it must run on, e.g. cmake -DRELMC_ARCH=x86-64-v3"
+        " (README, \"Architecture\").\n",
+        stderr);
     exit(EXIT_FAILURE);
 }

@@ -7,7 +7,15 @@
 // Batch data are structure-of-arrays, component-major: component j of lane i sits at index j * n + i.
 #pragma once
 
+// GCC 12.2 (Debian 12) raises false -Wmaybe-uninitialized (GCC bug 105593: the self-initialized result of
+// _mm512_undefined_pd) and -Warray-bounds (vector loads on Eigen paths not taken for small fixed-size matrices) in
+// its AVX-512 intrinsics when Eigen's packet code is inlined into relmc's under -march=native or x86-64-v4. The
+// pragmas cover only the code of Eigen's headers and the intrinsics they include, not relmc's.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Warray-bounds"
 #include <Eigen/Dense>
+#pragma GCC diagnostic pop
 
 #include <cstddef>
 #include <span>
