@@ -28,7 +28,7 @@ configure: deps
 	@echo "relmc: configuring $(BUILD)/ (RELMC_ARCH=$(RELMC_ARCH), log in $(BUILD).configure.log)"
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DRELMC_ARCH=$(RELMC_ARCH) -DRELMC_WERROR=$(RELMC_WERROR) \
 	  $(CMAKE_ARGS) 2>&1 | tee $(BUILD).configure.log | sed -n 's/^-- relmc: /relmc: /p' \
-	  || { cat $(BUILD).configure.log; exit 1; }
+	  || { echo "relmc: configure failed; CMake's output:"; cat $(BUILD).configure.log; exit 1; }
 
 build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
