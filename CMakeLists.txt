@@ -18,8 +18,8 @@ option(RELMC_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(RELMC_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(RELMC_INSTALL "Install rules for relmc, its libraries, headers and CMake package" ${PROJECT_IS_TOP_LEVEL})
 include(relmc_arch) # RELMC_ARCH -> RELMC_ARCH_OPTIONS, RELMC_CPU_FEATURES
-message(STATUS "relmc: ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}, ${CMAKE_BUILD_TYPE}, RELMC_ARCH=${RELMC_ARCH}"
-               " (${RELMC_ARCH_OPTIONS}), RELMC_WERROR=${RELMC_WERROR}")
+message(STATUS "relmc: ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}, ${CMAKE_BUILD_TYPE}, "
+               "RELMC_ARCH=${RELMC_ARCH} (${RELMC_ARCH_OPTIONS}), RELMC_WERROR=${RELMC_WERROR}")
 
 # Warnings for relmc's own code (this directory and below); third-party headers come in as system includes.
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -33,8 +33,9 @@ endif()
 
 message(STATUS "relmc: finding dependencies (Eigen, OpenMP, SUNDIALS, HDF5, fmt, toml++, CLI11, Random123)")
 include(relmc_dependencies) # every dependency as an imported target
-message(STATUS "relmc: dependencies found: Eigen ${Eigen3_VERSION}, SUNDIALS ${SUNDIALS_VERSION}, HDF5 ${HDF5_VERSION},"
-               " fmt ${fmt_VERSION}, toml++ ${tomlplusplus_VERSION}, CLI11 ${CLI11_VERSION}, OpenMP ${OpenMP_CXX_VERSION}")
+message(STATUS "relmc: dependencies found: Eigen ${Eigen3_VERSION}, SUNDIALS ${SUNDIALS_VERSION}, "
+               "HDF5 ${HDF5_VERSION}, fmt ${fmt_VERSION}, toml++ ${tomlplusplus_VERSION}, CLI11 ${CLI11_VERSION}, "
+               "OpenMP ${OpenMP_CXX_VERSION}")
 
 # Engine version and commit, stamped into every result file.
 find_package(Git QUIET)
@@ -83,7 +84,8 @@ target_link_options(relmc_engine INTERFACE "LINKER:--undefined=relmc_check_cpu")
 # Public: what the engine's headers (hdf5_file.hpp) or its users (the CLI, tests: fmt, OpenMP, toml++, H5LT) use.
 target_link_libraries(relmc_engine
   PUBLIC relmc::kernels hdf5::hdf5 hdf5::hdf5_hl fmt::fmt tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX
-  PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared $<BUILD_INTERFACE:relmc::random123>)
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
+          $<BUILD_INTERFACE:relmc::random123>)
 
 # --- the relmc command ----------------------------------------------------------------------------
 file(GLOB RELMC_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/cli/*.cpp)

@@ -125,13 +125,15 @@ summary=$(grep -h 'tests passed, ' "$work/test.log" | tail -1 || true)
 study=$(grep -h -m1 '^Study default:' "$work/run.log" || true)
 
 echo
-echo "==== check-fresh-debian summary ($(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg))"
+echo "==== check-fresh-debian summary ($(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores," \
+  "load $(cut -d' ' -f1-3 /proc/loadavg))"
 echo "minimal Debian 12:   debootstrap --variant=minbase bookworm, $packages0 packages, $mb0 MB, in $t_debootstrap"
 echo "1. $run_cmd:   exit $rc_run, wall $t_run"
 echo "     ${study:-(no study summary line)}"
 echo "2. $test_cmd:  exit $rc_test, wall $t_test"
 echo "     ${summary:-(no ctest summary line)}"
-echo "install cost:        $((packages1 - packages0)) packages added ($packages1 installed); system $mb0 -> $mb1 MB (+$((mb1 - mb0)) MB)"
+echo "install cost:        $((packages1 - packages0)) packages added ($packages1 installed);" \
+  "system $mb0 -> $mb1 MB (+$((mb1 - mb0)) MB)"
 echo "     apt: ${apt_get:-?} / ${apt_disk:-?}"
 echo "     build tree: $build_mb MB"
 [ "$rc_run" -eq 0 ] || die "'$run_cmd' exited $rc_run"

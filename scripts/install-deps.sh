@@ -5,12 +5,13 @@
 # 12 (debootstrap --variant=minbase, the debian:12 image) has bash and coreutils but no make, compiler or python3.
 set -euo pipefail
 packages=(
-  build-essential cmake pkg-config git                                     # toolchain (make, g++); git stamps the commit
-  libeigen3-dev libsundials-dev libhdf5-dev libfmt-dev                     # engine and kernel libraries
-  libtomlplusplus-dev libcli11-dev librandom123-dev                        # study files, command line, random numbers
-  libgtest-dev libgmock-dev libbenchmark-dev                               # tests and benchmarks
-  hdf5-tools bc time                                                       # tools the tests and make bench run
-  python3 python3-h5py python3-numpy python3-scipy python3-matplotlib python3-pandas   # /usr/bin/python3 scripts
+  build-essential cmake pkg-config git                        # toolchain (make, g++); git stamps the commit
+  libeigen3-dev libsundials-dev libhdf5-dev libfmt-dev        # engine and kernel libraries
+  libtomlplusplus-dev libcli11-dev librandom123-dev           # study files, command line, random numbers
+  libgtest-dev libgmock-dev libbenchmark-dev                  # tests and benchmarks
+  hdf5-tools bc time                                          # tools the tests and make bench run
+  python3 python3-h5py python3-numpy python3-scipy            # /usr/bin/python3 for scripts, tests, baselines
+  python3-matplotlib python3-pandas
 )
 missing=()
 for p in "${packages[@]}"; do

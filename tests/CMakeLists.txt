@@ -32,18 +32,18 @@ add_executable(cpu_check_refuses ${PROJECT_SOURCE_DIR}/engine/src/cpu_check.cpp 
 relmc_cpu_check_properties(${PROJECT_SOURCE_DIR}/engine/src/cpu_check.cpp avx5124fmaps)
 add_test(NAME cpu_check_refuses_missing_feature COMMAND cpu_check_refuses)
 set_tests_properties(cpu_check_refuses_missing_feature PROPERTIES LABELS unit
-  PASS_REGULAR_EXPRESSION "built for RELMC_ARCH=${RELMC_ARCH} but this CPU lacks avx5124fmaps\\." FAIL_REGULAR_EXPRESSION "main reached")
+  PASS_REGULAR_EXPRESSION "built for RELMC_ARCH=${RELMC_ARCH} but this CPU lacks avx5124fmaps\\."
+  FAIL_REGULAR_EXPRESSION "main reached")
 
 # The installed package (cmake --install) used by a consumer project with find_package(relmc), and relmc used
 # through add_subdirectory: tests/consumer/check_package.cmake.
 if(RELMC_INSTALL)
-  add_test(NAME package_find_package
-           COMMAND ${CMAKE_COMMAND} -DMODE=find_package -DRELMC_BINARY_DIR=${PROJECT_BINARY_DIR}
-                   -DRELMC_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_find_package
-                   -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_package.cmake)
-  add_test(NAME package_add_subdirectory
-           COMMAND ${CMAKE_COMMAND} -DMODE=add_subdirectory -DRELMC_BINARY_DIR=${PROJECT_BINARY_DIR}
-                   -DRELMC_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_add_subdirectory
-                   -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_package.cmake)
-  set_tests_properties(package_find_package package_add_subdirectory PROPERTIES LABELS package)
+  foreach(mode find_package add_subdirectory)
+    add_test(NAME package_${mode}
+             COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DRELMC_BINARY_DIR=${PROJECT_BINARY_DIR}
+                     -DRELMC_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_${mode}
+                     -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_package.cmake)
+    set_tests_properties(package_${mode} PROPERTIES LABELS package)
+  endforeach()
 endif()
