@@ -8,8 +8,8 @@ foreach(src ${RELMC_TEST_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE relmc::engine GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE RELMC_BINARY_DIR="${CMAKE_BINARY_DIR}"
-                                             RELMC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(${name} PRIVATE RELMC_BINARY_DIR="${PROJECT_BINARY_DIR}"
+                                             RELMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(name STREQUAL "test_truth_default_study")
     # The default study's 10240 samples against the long-double reference: tens of seconds, label `accuracy`.
     target_link_libraries(${name} PRIVATE OpenMP::OpenMP_CXX)
@@ -23,19 +23,41 @@ endforeach()
 file(GLOB RELMC_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${RELMC_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
-  add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:relmc> ${CMAKE_SOURCE_DIR})
+  add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:relmc> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_${name} PROPERTIES LABELS cli)
 endforeach()
 
 # Post-processing script check (Debian's python3 has h5py and matplotlib; pyenv's may not).
 add_test(NAME py_plot_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/test_plot_study.py
-                                    $<TARGET_FILE:relmc> ${CMAKE_SOURCE_DIR})
+                                    $<TARGET_FILE:relmc> ${PROJECT_SOURCE_DIR})
 set_tests_properties(py_plot_study PROPERTIES LABELS python)
 
 # Octave 7 (Debian's) reads the result file with its own `load`; only where octave is installed.
 find_program(RELMC_OCTAVE octave)
 if(RELMC_OCTAVE)
   add_test(NAME octave_readback COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/octave/run_octave_readback.sh
-                                        $<TARGET_FILE:relmc> ${CMAKE_SOURCE_DIR} ${RELMC_OCTAVE})
+                                        $<TARGET_FILE:relmc> ${PROJECT_SOURCE_DIR} ${RELMC_OCTAVE})
   set_tests_properties(octave_readback PROPERTIES LABELS octave)
+endif()
+
+# The start-up CPU check (engine/src/cpu_check.cpp) refuses to run a program built for a feature this CPU lacks:
+# avx5124fmaps, which only Intel's Knights Mill (2017) had. main() must never be reached.
+add_executable(cpu_check_refuses ${PROJECT_SOURCE_DIR}/engine/src/cpu_check.cpp cpu_check/reached_main.cpp)
+relmc_cpu_check_properties(${PROJECT_SOURCE_DIR}/engine/src/cpu_check.cpp avx5124fmaps)
+add_test(NAME cpu_check_refuses_missing_feature COMMAND cpu_check_refuses)
+set_tests_properties(cpu_check_refuses_missing_feature PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "built for RELMC_ARCH=${RELMC_ARCH} but this CPU lacks avx5124fmaps\\."
+  FAIL_REGULAR_EXPRESSION "main reached")
+
+# The installed package (cmake --install) used by a consumer project with find_package(relmc), and relmc used
+# through add_subdirectory: tests/consumer/check_package.cmake.
+if(RELMC_INSTALL)
+  foreach(mode find_package add_subdirectory)
+    add_test(NAME package_${mode}
+             COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DRELMC_BINARY_DIR=${PROJECT_BINARY_DIR}
+                     -DRELMC_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_${mode}
+                     -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_package.cmake)
+    set_tests_properties(package_${mode} PROPERTIES LABELS package)
+  endforeach()
 endif()
