@@ -42,7 +42,7 @@ run: relmc
 	@mkdir -p results
 	./$(BUILD)/relmc run $(STUDY) --output results/$(notdir $(STUDY:.toml=.h5)) --force
 
-# Benchmarks (SPEC section 7): every Google Benchmark program (bench/) with its JSON in results/bench/, the SciPy
+# Benchmarks (docs/targets.md section 3): every Google Benchmark program (bench/) with its JSON in results/bench/, the SciPy
 # truth baseline, the peak RSS of a 1e6-sample study, then the report results/bench/benchmarks.md from all of them
 # (docs/benchmarks.md, the tracked copy, only with UPDATE_DOCS=1). Builds only relmc and the benchmark programs.
 BENCH_PROGRAMS = $(basename $(notdir $(wildcard bench/bench_*.cpp)))

@@ -1,4 +1,4 @@
-// Analytic prediction models: throughput of the scalar and the batch kernel paths, SPEC section 7 ("analytic kernels,
+// Analytic prediction models: throughput of the scalar and the batch kernel paths, docs/targets.md section 3 ("analytic kernels,
 // batch of 4096 initial conditions x 256 times, errors reduced in cache").
 //
 // Workload, the same for every benchmark: 4096 initial conditions (chief a uniform in [7000, 7200] km, the model's

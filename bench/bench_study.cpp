@@ -1,4 +1,4 @@
-// End-to-end study throughput (SPEC section 7 "default study end to end"): studies/default.toml run in-process by
+// End-to-end study throughput (docs/targets.md section 3 "default study end to end"): studies/default.toml run in-process by
 // run_study (relmc/engine/runner.hpp) exactly as `relmc run` does it (engine/cli/cmd_run.cpp), at 1 and 2 OpenMP
 // threads.
 //

@@ -5,7 +5,7 @@
 // e <= 0.002, i = 51.6 deg +- 0.5 deg, angles spread) with deputies at 100 m .. 10 km; 2 orbits with an output
 // every 1/8 orbit. Default tolerances (rtol 1e-13 on the relative state, 1e-15 on the chief): verified in
 // tests/test_truth.cpp to keep the separation within 2.2e-10 of the exact two-body solution over 10 LEO orbits
-// (the SPEC asks 1e-9), and batch lanes within 6e-11 of the per-sample path. Both paths run the same tolerances,
+// (docs/targets.md asks 1e-9), and batch lanes within 6e-11 of the per-sample path. Both paths run the same tolerances,
 // so the ratio is at equal accuracy.
 //
 // Counters: sample_orbits/s (wall clock), steps per orbit of one system, lanes per system, and max_rel_err: the

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Peak resident memory of a large study without trajectories (SPEC section 7: 1e6 samples under 500 MB peak RSS).
+# Peak resident memory of a large study without trajectories (docs/targets.md section 3: 1e6 samples under 500 MB peak RSS).
 #
 # Runs bench/studies/memory_1e6.toml with `relmc run` under /usr/bin/time -f "%e %M" (wall seconds, peak RSS in kB)
 # and writes results/bench/memory.json: {samples, seconds, peak_rss_kB, threads, study, ...}, after a run of the same
@@ -8,7 +8,7 @@
 # Usage: scripts/bench_memory.sh [RELMC]
 #   RELMC    relmc executable (default: $RELMC, else build/relmc)
 #   SAMPLES  override the study's sample count (default: the file's 1000000), e.g. SAMPLES=100000
-#   THREADS  relmc run --threads (default: 2, the SPEC machine)
+#   THREADS  relmc run --threads (default: 2, the 2-core target machine)
 #   OUT      JSON output (default: results/bench/memory.json)
 set -euo pipefail
 

@@ -199,7 +199,7 @@ TEST(forces, moon_orbit_is_circular_kepler_orbit)
     m.inclination = 0.4;
     m.phase = 0.0;
     const double n = moon_rate(m, egm2008.mu);
-    // Kepler's third law with mu_earth + mu_moon (SPEC section 2): n^2 R^3 = mu + mu_M; period ~ 27.3 days.
+    // Kepler's third law with mu_earth + mu_moon (docs/conventions.md section 4): n^2 R^3 = mu + mu_M; period ~ 27.3 days.
     EXPECT_NEAR(n * n * std::pow(m.radius, 3) / (egm2008.mu + m.mu), 1.0, 1e-15);
     EXPECT_NEAR(two_pi / n / 86400.0, 27.3, 0.1);
     // On +X at t = 0 (phase 0); a quarter period later at (0, R cos i, R sin i): the plane is turned about +X.

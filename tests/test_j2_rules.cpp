@@ -136,7 +136,7 @@ state6 solve_with(const constants& c, const mat36& paper, const state6& rel_w, i
 
 } // namespace
 
-// Hou sec. 3 (text under Fig. 1): eq. (28) gives 0.9664 / -0.4864 m/s (inertial-difference convention, SPEC
+// Hou sec. 3 (text under Fig. 1): eq. (28) gives 0.9664 / -0.4864 m/s (inertial-difference convention, docs/conventions.md
 // erratum 3); text under Fig. 3: eq. (30) gives 0.9660 / -0.4864. The paper prints 4 decimals: 2e-4 covers its
 // rounding (5e-5) and the unknown rounding of its inputs.
 TEST(j2_rules, rule1_reproduces_hou_section3)
@@ -157,7 +157,7 @@ TEST(j2_rules, rule1_reproduces_hou_section3)
         EXPECT_EQ(nl[j], in[j]);
     }
     // The rotating-rate reading of the same numbers would be off by f_dot * x ~ 0.2 m/s: the published
-    // numbers are inertial differences (SPEC erratum 3).
+    // numbers are inertial differences (docs/conventions.md erratum 3).
     const state6 rot = j2_rule1_rule(hou2012, hou_chief_sec3, in, p);
     EXPECT_GT(std::abs(rot[4] - (-0.4864)), 0.05);
 }

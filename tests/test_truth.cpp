@@ -22,7 +22,7 @@ using namespace relmc;
 
 using namespace truth_reference;
 
-// Two-body truth against quad-precision Kepler propagation (SPEC section 4, e = 0 .. 0.7, 1 m .. 100 km, up to 50
+// Two-body truth against quad-precision Kepler propagation (docs/targets.md section 2, e = 0 .. 0.7, 1 m .. 100 km, up to 50
 // orbits): tests/test_truth_accuracy.cpp.
 
 // ---- J2: secular node and perigee rates ------------------------------------------------------------------------
@@ -213,7 +213,7 @@ void sample_set(std::size_t n, std::vector<double>& el, std::vector<double>& rel
 }
 } // namespace
 
-// SPEC section 4: a sample's result does not depend on the batch it was integrated in. Each lane of batches
+// docs/targets.md section 2: a sample's result does not depend on the batch it was integrated in. Each lane of batches
 // B = 1, 2, 5, 8, 33 (J2 + Moon, 3 orbits of the first chief; 33 lanes fill two 16-slot chunks and part of a third)
 // is compared with the same sample integrated alone. The DOP853 gives every lane its own steps through the same vector
 // code (truth_dop853.hpp): the bits must be identical. CVODE shares one step sequence over a batch: its lanes must

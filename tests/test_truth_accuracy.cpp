@@ -204,7 +204,7 @@ TEST(truth_accuracy, requested_accuracy_is_met_and_buys_steps)
     EXPECT_LT(steps_loose, steps_tight);
 }
 
-// SPEC section 4: the two integrators agree within the accuracy target, on a cloud like bench/bench_truth.cpp's (LEO
+// docs/targets.md section 2: the two integrators agree within the accuracy target, on a cloud like bench/bench_truth.cpp's (LEO
 // two-body + J2, a = 6978 km +- 10 km, e <= 0.002, 100 m .. 10 km, 2 orbits) and on eccentric chiefs (e = 0.3 .. 0.7,
 // 5 orbits).
 TEST(truth_accuracy, dop853_and_cvode_agree_within_target)

@@ -1,4 +1,4 @@
-// The default study's truth against an independent reference (SPEC section 4: 1e-9 of the separation on every rule's
+// The default study's truth against an independent reference (docs/targets.md section 2: 1e-9 of the separation on every rule's
 // samples). Every sample of studies/default.toml (1024 samples x 10 rules: LEO chiefs e = 0 and 0.1, 500 km perigee,
 // separations up to ~2 km, two-body + J2, 5 orbits, 64 points per orbit) is integrated as the study integrates it
 // (evaluate.cpp: batches of truth_batch_lanes samples on the union of their grids, study_truth_options) and compared

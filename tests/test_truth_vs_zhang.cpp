@@ -1,5 +1,5 @@
 // Two-body truth (engine/truth.hpp) against Zhang's exact solution (kernels/zhang_exact.hpp), circular chief:
-// SPEC section 4, "two-body truth equals zhang_exact ... to <= 1e-9 of the separation after 10 orbits".
+// docs/targets.md section 2, "two-body truth equals zhang_exact ... to <= 1e-9 of the separation after 10 orbits".
 #include "relmc/engine/truth.hpp"
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/zhang_exact.hpp"
@@ -34,7 +34,7 @@ TEST(truth_vs_zhang_exact, two_body_truth_equals_zhang_exact_after_ten_orbits)
                 worst = std::max(worst, (tr.rel_H[k].head<3>() - z.head<3>()).norm());
                 scale = std::max(scale, z.head<3>().norm());
             }
-            // 1e-9 of the largest separation reached: the SPEC's requirement; truth's default tolerances keep the
+            // 1e-9 of the largest separation reached: the requirement of docs/targets.md section 2; truth's default tolerances keep the
             // relative state to ~1e-10 (test_truth) and the long-double reference to ~5e-10 of rho.
             EXPECT_LT(worst, 1e-9 * scale) << "rho " << rho << " vy factor " << vy_factor << ": " << worst / scale;
             RecordProperty("rel_err_rho_" + std::to_string(static_cast<long>(rho)), std::to_string(worst / scale));

@@ -211,7 +211,7 @@ TEST(zhang_exact, equals_two_body_propagation_long_double_reference)
             worst_vel_ext = std::max(worst_vel_ext, ev_ext);
             worst_dbl = std::max(worst_dbl, e_dbl / s.rho);
             worst_dbl_floor = std::max(worst_dbl_floor, e_dbl / (1e-9 * s.rho + floor));
-            // Extended: 1e-9 of the separation, at every separation (the SPEC's truth-verification budget).
+            // Extended: 1e-9 of the separation, at every separation (the truth-verification budget of docs/targets.md section 2).
             EXPECT_LT(e_ext, 1e-9) << "rho " << s.rho << " t " << t;
             EXPECT_LT(ev_ext, 1e-9) << "rho " << s.rho << " t " << t;
             // Double: 1e-9 of the separation above a floor of 8 eps R0 (1.2e-8 m for R0 = 7000 km), so 1e-9
@@ -260,7 +260,7 @@ TEST(zhang_exact, equals_elements_route_for_km_separations)
     std::printf("zhang_exact vs elements route (rho 10 km..1000 km): worst %.3g rho\n", worst);
 }
 
-// Erratum 1 (SPEC): (8a) as printed, with omega_f t inside the trigonometric arguments, does not match two-body
+// Erratum 1 (docs/conventions.md): (8a) as printed, with omega_f t inside the trigonometric arguments, does not match two-body
 // motion; with omega_r t it does (previous tests). Evaluated here from the kernel's own (8b) coefficients.
 TEST(zhang_exact, printed_omega_f_in_8a_is_wrong)
 {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# relmc run is deterministic (SPEC section 5: "results never depend on thread count, batch size, or how a run was
+# relmc run is deterministic (docs/targets.md section 2: "results never depend on thread count, batch size, or how a run was
 # split"; evaluate.hpp: "Thread count, chunk size and how a run is split or resumed then never change a result
 # bit"). One study of 600 samples (3 run chunks of 256, the last one short; e-sweep x LHS draws, J2 truth, 4 rules,
 # 3 models, 5 trajectories) is run

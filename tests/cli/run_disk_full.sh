@@ -20,6 +20,10 @@ grep -q "free on its file system" <<<"$err" || fail "up-front refusal does not m
 [ ! -e "$mnt/d.h5" ] || fail "up-front refusal wrote a file"
 echo "ok   refused up front: $err"
 rm -f "$mnt/filler"
+if [ "${RELMC_DISK_FULL_DURING_RUN:-0}" != 1 ]; then
+  echo "disk full: up-front refusal ok (the fill-during-run case is cli_run_disk_full_during_run)"
+  exit 0
+fi
 # 2. The disk fills while the run writes (another process takes the space once the file exists).
 mount -o remount,size=24m "$mnt" || fail "cannot resize the tmpfs"
 "$relmc" run "$study" --output "$mnt/d.h5" --threads 2 --quiet >/dev/null 2>"$tmp/full.err" &

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Hou et al. 2012 sec. 3, Figs 1-7 through relmc run (SPEC section 6): on a shortened copy of
+# Hou et al. 2012 sec. 3, Figs 1-7 through relmc run (docs/targets.md section 1): on a shortened copy of
 # studies/hou2012_rules.toml (same chief, deputy, rules, constants, J2 truth; 20 revolutions), the measured drift
 # rates agree with first-order J2 theory of each rule's initial state, and rule 2 + compensation < rule 1 +
 # compensation < rule 1 < Lawden for the drift of Delta(M + omega); Delta Omega and Delta M as Hou describes.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# relmc run interrupted and resumed (SPEC section 8, docs/hdf5-schema.md "Interruption and --resume"):
+# relmc run interrupted and resumed (docs/targets.md section 4, docs/hdf5-schema.md "Interruption and --resume"):
 #  - SIGINT mid-run: exit 130, the file opens with h5py, some but not all chunks are marked written and their rows
 #    are final; `relmc run --resume` completes it to the same bytes (every dataset outside /checkpoint) as an
 #    uninterrupted run;

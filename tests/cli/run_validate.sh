@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# relmc validate / relmc run on good and broken study files (SPEC section 8: "A malformed or invalid study file
+# relmc validate / relmc run on good and broken study files (docs/targets.md section 4: "A malformed or invalid study file
 # gets one clear message naming the file, line and key, and exit code 2; nothing is written"):
 #  - every shipped study in studies/ validates (exit 0, "valid study '<name>'");
 #  - every file of tests/data/studies/invalid/ is refused by validate with exit 2 and exactly the one-line message

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Zhang et al. 2002 Fig. 3 through relmc run (SPEC section 6): on a shortened copy of studies/zhang2002_fig3.toml
+# Zhang et al. 2002 Fig. 3 through relmc run (docs/targets.md section 1): on a shortened copy of studies/zhang2002_fig3.toml
 # (same physics, 4 orbits), the zhang_circle design has no along-track drift, the hill_circle design drifts, more
 # so at larger track radius (10, 150, 1000 km), quadratically. Numbers and tolerances: tests/py/check_orderings.py.
 set -uo pipefail

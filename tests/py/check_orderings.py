@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Paper orderings on the drift columns of /results/<rule>/truth/samples (SPEC section 6).
+"""Paper orderings on the drift columns of /results/<rule>/truth/samples (docs/targets.md section 1).
 
 Usage: check_orderings.py zhang RESULT.h5      (tests/data/studies/e2e/zhang2002_fig3_short.toml)
        check_orderings.py hou STUDY.toml RESULT.h5   (tests/data/studies/e2e/hou2012_rules_short.toml)
@@ -16,7 +16,7 @@ hou (Hou et al. 2012 sec. 3, Figs 1-7; J2 truth; drift rates per revolution, Hou
     first-order J2 mean rates (Hou eqs 14-16, mean a from the osculating one by Hou eq. 17) of its stored initial
     state, computed here independently (own element conversion), to 1e-9 rad/rev + 1 %: this ties the truth and the
     drift metric to the theory the rules are built on (the differences seen with a correct truth are <= 5e-10);
-  - SPEC ordering for Delta(M + omega): |j2_rule2_nl| < |j2_rule1_nl| < |j2_rule1| < |lawden_periodic|;
+  - paper ordering (docs/targets.md section 1) for Delta(M + omega): |j2_rule2_nl| < |j2_rule1_nl| < |j2_rule1| < |lawden_periodic|;
   - Delta Omega: every J2 rule's |rate| <= 1e-2 of Lawden's (all four impose Delta Omega-dot = 0, eq. 28);
   - Delta M: |j2_rule2_nl| <= 1/30 of every other rule's (only rule 2 imposes Delta M-dot = 0, eqs 31-32; Hou
     Figs 5 and 7; the others are >= 7e-8 rad/rev, rule 2 + compensation at the theory's ~3e-10 floor).
@@ -128,7 +128,7 @@ def hou(study_path, path):
 
     a = {r: np.abs(v) for r, v in rate.items()}
     c = [a[r][1] for r in ("j2_rule2_nl", "j2_rule1_nl", "j2_rule1", "lawden_periodic")]
-    check(c[0] < c[1] < c[2] < c[3], "SPEC ordering |d(M+w) rate|: rule2_nl < rule1_nl < rule1 < Lawden: "
+    check(c[0] < c[1] < c[2] < c[3], "paper ordering (docs/targets.md section 1) |d(M+w) rate|: rule2_nl < rule1_nl < rule1 < Lawden: "
           + " < ".join(f"{x:.3e}" for x in c))
     for r in order[1:]:
         check(a[r][0] <= 1e-2 * a["lawden_periodic"][0],

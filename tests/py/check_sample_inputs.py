@@ -16,7 +16,7 @@ Uses h5py, NumPy and SciPy only (matplotlib for --plot); nothing of relmc.
    Tolerance: max over the grid of |delta rho| / |rho| <= 2e-8 for rule `given`. That is the documented accuracy
    of the default truth tolerances (docs/studies.md: rtol 1e-10 keeps the truth within 2e-8 of the separation for
    e = 0 and 0.1); measured on tests/data/studies/e2e/inputs.toml: 2.8e-9 (e = 0) .. 1.2e-8 (e = 0.1). A more
-   accurate truth only lowers it (SPEC's target is 1e-9), and any convention, frame, unit or input error shows at
+   accurate truth only lowers it (docs/targets.md: 1e-9), and any convention, frame, unit or input error shows at
    1e-4 or more. Other rules must stay within 1e-5 of the largest separation of the run: the truth's error is about
    1e-4 m absolute over 5 orbits whatever the rule (measured), and the deputies of the drift-free rules come as
    close as 36 m to the chief, where the pointwise ratio reaches 6e-6 (printed, not tested).

@@ -9,7 +9,7 @@
 // formed without cancellation, so that a 1 m separation keeps its digits next to a 7000 km radius.
 //
 // Accuracy. truth_options_for(accuracy) derives the tolerances from the accuracy the user asks for (the relative
-// position error over the run relative to the separation, SPEC section 4), per integrator, and each lane scales them
+// position error over the run relative to the separation, docs/targets.md section 2), per integrator, and each lane scales them
 // to its own run (lane_tolerances_for: run length in chief periods, chief eccentricity). The chief gets the tighter
 // tolerance: its phase error rotates the relative motion and drives the separation's error.
 //
@@ -106,12 +106,12 @@ struct lane_tolerances {
                                                   double mu) noexcept;
 
 // The tolerances that give `accuracy` [-] (the relative position error over the run, relative to the separation,
-// SPEC section 4) with integrator i. Calibrated against quad-precision Kepler references and long-double reference
+// docs/targets.md section 2) with integrator i. Calibrated against quad-precision Kepler references and long-double reference
 // integrations (tests/test_truth_accuracy.cpp, which gives the numbers behind each factor); accuracy is clamped to
 // [1e-12, 1e-3] (below 1e-12 the chief's tolerance would reach double rounding).
 [[nodiscard]] truth_tolerances truth_tolerances_for(truth_integrator i, double accuracy) noexcept;
 
-inline constexpr double default_truth_accuracy = 1e-9; //!< [-] SPEC section 4
+inline constexpr double default_truth_accuracy = 1e-9; //!< [-] docs/targets.md section 2
 
 struct truth_options {
     truth_integrator integrator = truth_integrator::dop853;

@@ -1,4 +1,4 @@
-// Physical constants of the central body and the third body, with the named presets of the SPEC.
+// Physical constants of the central body and the third body, with the named presets of docs/conventions.md section 4.
 //
 // All values SI. A study or CLI call picks a preset by name and may override single values.
 #pragma once

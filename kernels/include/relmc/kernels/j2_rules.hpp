@@ -3,7 +3,7 @@
 // The linearized rate differences of the deputy relative to the chief are
 //   Delta Omega_dot       = A . s,   Delta (M + omega)_dot = B . s,   Delta M_dot = C . s,
 // s = [x, y, z, wx, wy, wz] the deputy's LVLH position [m] and INERTIAL-DIFFERENCE velocity [m/s]
-// (w = dcm_HN (v_D - v_C), the convention of Hou eqs (23)-(33), SPEC sec. 2). The rows are built as the chain
+// (w = dcm_HN (v_D - v_C), the convention of Hou eqs (23)-(33), docs/conventions.md section 3). The rows are built as the chain
 // rule of eqs (21)-(22): the partial derivatives of the rates (14), (18) and (16)+(17) with respect to
 // (a, e, i, a/r, sin phi) (j2_mean_rates.hpp) times the linear map (23)-(27) (j2_linear_map.hpp).
 // Units SI: rad/s per m for the position columns, rad/s per (m/s) for the velocity columns.

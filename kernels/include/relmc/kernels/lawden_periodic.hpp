@@ -22,7 +22,7 @@
 // Rule (eq. (11), the periodic solution's x- and y-rates for given x, y; k = 1 + e cos f):
 //     x_dot = f_dot [ e sin f / (4 + e cos f) x + 2 k / (4 + e cos f) y ],
 //     y_dot = f_dot [ -(8 + 6 e cos f + e^2) / ((4 + e cos f) k) x + e sin f (2 - e cos f) / ((4 + e cos f) k) y ].
-// Erratum (SPEC 2): the transcription of the second line reads -[ ... x + e sin f (2 - e cos f)/(...) y ], i.e.
+// Erratum (docs/conventions.md erratum 2): the transcription of the second line reads -[ ... x + e sin f (2 - e cos f)/(...) y ], i.e.
 // the y term with a minus sign. Derivation from (9) and (10): y_dot = f_dot (e sin f / k y + r eta'), and (9)
 // gives r eta' = -(8 + 6 e cos f + e^2)/((4 + e cos f) k) x - 2 e sin f/(4 + e cos f) y, so the y coefficient is
 // e sin f [1/k - 2/(4 + e cos f)] = e sin f (2 - e cos f) / ((4 + e cos f) k), with a PLUS sign. The test

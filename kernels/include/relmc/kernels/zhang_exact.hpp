@@ -1,6 +1,6 @@
 // Exact two-body relative motion about a circular reference orbit by geometric mapping: Zhang, Xu & Zhang (2002)
 // Theorem 1 / Corollary 1, in the paper's own formulation, eqs (6a)-(6c), (7a)-(7c), (8a)-(8b) with the v1..v6
-// coefficients, and erratum 1 of the SPEC: the trigonometric arguments of (8a) are theta +- omega_r t (the paper
+// coefficients, and erratum 1 of docs/conventions.md: the trigonometric arguments of (8a) are theta +- omega_r t (the paper
 // prints omega_f t; the product-to-sum expansion of the deputy's position on the rotating axes gives omega_r t).
 //
 // State [x, y, z, vx, vy, vz] in the LVLH frame of the circular reference orbit (x radial outward, y along-track,
