@@ -26,9 +26,6 @@ foreach(script ${RELMC_CLI_TESTS})
   add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:relmc> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_${name} PROPERTIES LABELS cli)
 endforeach()
-# Known open defect (issue 15): a disk that fills while the run writes can crash HDF5 on close or leave the last
-# chunk unreadable; the script says how often. Listed as "Disabled" in every ctest summary until it is fixed.
-set_tests_properties(cli_run_disk_full_during_run PROPERTIES DISABLED TRUE)
 
 # Post-processing script check (Debian's python3 has h5py and matplotlib; pyenv's may not).
 add_test(NAME py_plot_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/test_plot_study.py

@@ -199,34 +199,13 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
             }
             out.work += tr.stats;
 
-            // Model predictions, pred[m]: component j of lane i at grid point k at (6 k + j) B + i. One multi-time
-            // batch call per model when the lanes share the grid, else one per lane on its own grid (the kernels
-            // give a lane the same bits either way, models.hpp).
-            std::vector<std::vector<double>> pred(M, std::vector<double>(6 * B * K));
-            for (std::size_t m = 0; m < M; ++m) {
-                if (same_grid) {
-                    predict_batch_times(st.models[m], c, chief_v, rel_v, std::span<const double>(t_all).first(K), pred[m]);
-                } else {
-                    std::vector<double> el1(6), rel1(6), one(6 * K);
-                    for (std::size_t i = 0; i < B; ++i) {
-                        set_lane_elements({el1, 1}, 0, samples[b0 + i].chief);
-                        set_lane6({rel1, 1}, 0, lane6(rel_v, i));
-                        predict_batch_times(st.models[m], c, {el1, 1}, {rel1, 1}, std::span<const double>(lane_t[i]).first(K),
-                                            one);
-                        for (std::size_t k = 0; k < K; ++k)
-                            for (std::size_t j = 0; j < 6; ++j) pred[m][(6 * k + j) * B + i] = one[6 * k + j];
-                    }
-                }
-            }
-            auto predicted = [&](std::size_t m, std::size_t i, std::size_t k) {
-                state6 x;
-                for (std::size_t j = 0; j < 6; ++j) x[static_cast<Eigen::Index>(j)] = pred[m][(6 * k + j) * B + i];
-                return x;
-            };
-
+            // Each lane's truth row, its grid indices into t_all and (if kept) its truth trajectory.
+            std::vector<std::vector<std::size_t>> lane_idx(B);
+            std::vector<sample_trajectory> lane_traj(B);
             for (std::size_t i = 0; i < B; ++i) {
                 const sample_values& s = samples[b0 + i];
-                std::vector<std::size_t> idx(K);
+                std::vector<std::size_t>& idx = lane_idx[i];
+                idx.resize(K);
                 for (std::size_t k = 0; k < K; ++k)
                     idx[k] = same_grid
                                  ? k
@@ -254,19 +233,44 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 ds.rates[2].add(row.drift.d_mean_anomaly_rate);
                 ds.rates[3].add(row.drift.along_track_rate);
                 ds.rates[4].add(row.drift.max_separation_rate);
-
-                const bool keep = s.index < st.output.trajectories;
-                sample_trajectory traj;
-                if (keep) {
+                if (s.index < st.output.trajectories) {
+                    sample_trajectory& traj = lane_traj[i];
                     traj.sample = s.index;
                     traj.t = lane_t[i];
                     traj.truth.resize(K);
                     for (std::size_t k = 0; k < K; ++k) traj.truth[k] = tr.lane(tr.rel_H, idx[k], i);
                 }
-                for (std::size_t m = 0; m < M; ++m) {
+            }
+
+            // One model at a time (its predictions for the batch are 6 B K doubles: tens of MB on a fine grid),
+            // pred: component j of lane i at grid point k at (6 k + j) B + i. One multi-time batch call when the
+            // lanes share the grid, else one per lane on its own grid (the kernels give a lane the same bits
+            // either way, models.hpp).
+            std::vector<double> pred(6 * B * K);
+            for (std::size_t m = 0; m < M; ++m) {
+                if (same_grid) {
+                    predict_batch_times(st.models[m], c, chief_v, rel_v, std::span<const double>(t_all).first(K), pred);
+                } else {
+                    std::vector<double> el1(6), rel1(6), one(6 * K);
+                    for (std::size_t i = 0; i < B; ++i) {
+                        set_lane_elements({el1, 1}, 0, samples[b0 + i].chief);
+                        set_lane6({rel1, 1}, 0, lane6(rel_v, i));
+                        predict_batch_times(st.models[m], c, {el1, 1}, {rel1, 1}, std::span<const double>(lane_t[i]).first(K),
+                                            one);
+                        for (std::size_t k = 0; k < K; ++k)
+                            for (std::size_t j = 0; j < 6; ++j) pred[(6 * k + j) * B + i] = one[6 * k + j];
+                    }
+                }
+                auto predicted = [&](std::size_t i, std::size_t k) {
+                    state6 x;
+                    for (std::size_t j = 0; j < 6; ++j) x[static_cast<Eigen::Index>(j)] = pred[(6 * k + j) * B + i];
+                    return x;
+                };
+                for (std::size_t i = 0; i < B; ++i) {
+                    const rule_sample_row& row = out.rule_rows[r][b0 + i];
                     for (std::size_t k = 0; k < K; ++k) {
-                        const state6 truth = tr.lane(tr.rel_H, idx[k], i);
-                        const state6 d = predicted(m, i, k) - truth;
+                        const state6 truth = tr.lane(tr.rel_H, lane_idx[i][k], i);
+                        const state6 d = predicted(i, k) - truth;
                         pos_err[k] = d.head<3>().norm();
                         vel_err[k] = d.tail<3>().norm();
                     }
@@ -275,14 +279,14 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                     e.velocity = summarize_errors(vel_err);
                     e.position_normalized = normalized(e.position, row.separation0);
                     e.velocity_normalized = normalized(e.velocity, row.separation0);
-                    if (keep) {
+                    if (samples[b0 + i].index < st.output.trajectories) {
                         std::vector<state6> series(K);
-                        for (std::size_t k = 0; k < K; ++k) series[k] = predicted(m, i, k);
-                        traj.model.push_back(std::move(series));
+                        for (std::size_t k = 0; k < K; ++k) series[k] = predicted(i, k);
+                        lane_traj[i].model.push_back(std::move(series));
                     }
                     // Statistics over the valid samples only (status 0), as the file's summary tables: an
                     // impacting sample's errors before its impact, or an unbound deputy's, would skew them.
-                    if (!valid) continue;
+                    if (row.status != sample_status::ok) continue;
                     model_statistics& ms = out.model_stats[r][m];
                     ms.position_vs_time.add_series(pos_err);
                     ms.position[0].add(e.position.max);
@@ -294,8 +298,9 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                     ms.velocity[2].add(e.velocity.final);
                     ms.velocity[3].add(e.velocity_normalized.max);
                 }
-                if (keep) out.trajectories[r].push_back(std::move(traj));
             }
+            for (std::size_t i = 0; i < B; ++i)
+                if (samples[b0 + i].index < st.output.trajectories) out.trajectories[r].push_back(std::move(lane_traj[i]));
         }
     }
     out.samples = std::move(samples);

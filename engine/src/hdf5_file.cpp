@@ -290,6 +290,18 @@ file open_file_unlocked(const std::filesystem::path& path)
 
 void flush(const file& f) { check(H5Fflush(f.id(), H5F_SCOPE_GLOBAL), "H5Fflush", object_name(f.id())); }
 
+int posix_descriptor(const file& f) noexcept
+{
+    quiet_errors();
+    const hid_t fapl = H5Fget_access_plist(f.id());
+    if (fapl < 0) return -1;
+    const bool sec2 = H5Pget_driver(fapl) == H5FD_SEC2;
+    H5Pclose(fapl);
+    void* handle = nullptr;
+    if (!sec2 || H5Fget_vfd_handle(f.id(), H5P_DEFAULT, &handle) < 0 || handle == nullptr) return -1;
+    return *static_cast<int*>(handle);
+}
+
 void close(file& f)
 {
     if (!f.valid()) return;

@@ -177,4 +177,22 @@ std::uint64_t available_bytes(const std::filesystem::path& output) noexcept
     return static_cast<std::uint64_t>(vfs.f_bavail) * static_cast<std::uint64_t>(vfs.f_frsize);
 }
 
+block_reservation reserve_blocks(int fd, std::uint64_t bytes) noexcept
+{
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) return block_reservation::unsupported;
+    int rc = 0;
+    do {
+        rc = ::fallocate(fd, FALLOC_FL_KEEP_SIZE, st.st_size, static_cast<off_t>(bytes));
+    } while (rc != 0 && errno == EINTR);
+    if (rc == 0) return block_reservation::reserved;
+    return errno == ENOSPC || errno == EDQUOT ? block_reservation::no_space : block_reservation::unsupported;
+}
+
+void release_reserved_blocks(const std::filesystem::path& path) noexcept
+{
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0) (void)::truncate(path.c_str(), st.st_size);
+}
+
 } // namespace relmc

@@ -572,9 +572,9 @@ chunk_data::chunk_data(const result_layout& l, std::uint64_t chunk_index)
     for (std::size_t r = 0; r < n_rules_; ++r)
         for (std::uint64_t i = 0; i < size_; ++i) truth_rows_[r * size_ + i].sample_index = first_ + i;
     stats_.assign(n_rules_ * n_models_ * n_metrics_, time_series_accumulator(n_times_, l.precision_bits));
-    traj_t_.assign(n_rules_ * n_traj_ * n_times_, nan_v);
-    traj_r_.assign(n_rules_ * (1 + n_models_) * n_traj_ * n_times_ * 3, nan_v);
-    traj_v_.assign(traj_r_.size(), nan_v);
+    traj_t_.resize(n_rules_);
+    traj_r_.resize(n_rules_ * (1 + n_models_));
+    traj_v_.resize(traj_r_.size());
     if (l.control_slots > 0) {
         n_slots_ = l.control_slots;
         n_revs_ = l.control_revolutions;
@@ -654,29 +654,47 @@ const time_series_accumulator& chunk_data::time_stats(std::size_t r, std::size_t
 {
     return stats_.at((r * n_models_ + m) * n_metrics_ + k);
 }
+namespace {
+
+// The block of a chunk's trajectories, allocated as NaN on first write.
+std::span<double> writable_block(std::vector<double>& block, std::size_t size)
+{
+    if (block.empty()) block.assign(size, nan_v);
+    return block;
+}
+
+std::span<const double> readable_block(const std::vector<double>& block) { return block; }
+
+} // namespace
+
 std::span<double> chunk_data::trajectory_t(std::size_t r, std::size_t j)
 {
-    return {traj_t_.data() + (r * n_traj_ + j) * n_times_, n_times_};
+    return writable_block(traj_t_.at(r), n_traj_ * n_times_).subspan(j * n_times_, n_times_);
 }
 std::span<const double> chunk_data::trajectory_t(std::size_t r, std::size_t j) const
 {
-    return {traj_t_.data() + (r * n_traj_ + j) * n_times_, n_times_};
+    const auto b = readable_block(traj_t_.at(r));
+    return b.empty() ? b : b.subspan(j * n_times_, n_times_);
 }
 std::span<double> chunk_data::trajectory_r(std::size_t r, std::size_t s, std::size_t j)
 {
-    return {traj_r_.data() + ((r * (1 + n_models_) + s) * n_traj_ + j) * n_times_ * 3, n_times_ * 3};
+    return writable_block(traj_r_.at(r * (1 + n_models_) + s), n_traj_ * n_times_ * 3)
+        .subspan(j * n_times_ * 3, n_times_ * 3);
 }
 std::span<const double> chunk_data::trajectory_r(std::size_t r, std::size_t s, std::size_t j) const
 {
-    return {traj_r_.data() + ((r * (1 + n_models_) + s) * n_traj_ + j) * n_times_ * 3, n_times_ * 3};
+    const auto b = readable_block(traj_r_.at(r * (1 + n_models_) + s));
+    return b.empty() ? b : b.subspan(j * n_times_ * 3, n_times_ * 3);
 }
 std::span<double> chunk_data::trajectory_v(std::size_t r, std::size_t s, std::size_t j)
 {
-    return {traj_v_.data() + ((r * (1 + n_models_) + s) * n_traj_ + j) * n_times_ * 3, n_times_ * 3};
+    return writable_block(traj_v_.at(r * (1 + n_models_) + s), n_traj_ * n_times_ * 3)
+        .subspan(j * n_times_ * 3, n_times_ * 3);
 }
 std::span<const double> chunk_data::trajectory_v(std::size_t r, std::size_t s, std::size_t j) const
 {
-    return {traj_v_.data() + ((r * (1 + n_models_) + s) * n_traj_ + j) * n_times_ * 3, n_times_ * 3};
+    const auto b = readable_block(traj_v_.at(r * (1 + n_models_) + s));
+    return b.empty() ? b : b.subspan(j * n_times_ * 3, n_times_ * 3);
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -1070,6 +1088,23 @@ std::uint64_t result_writer::samples_done() const noexcept
     return n;
 }
 
+namespace {
+
+// Write a chunk's trajectory block starting at `first` (its first trajectory; the block is contiguous), or NaN
+// for a block the chunk never wrote (chunk_data's lazily allocated blocks).
+template <std::size_t N>
+void write_trajectory_block(hid_t ds, const std::array<hsize_t, N>& offset, const std::array<hsize_t, N>& count,
+                            std::span<const double> first)
+{
+    if (!first.empty()) return h5::write_block(ds, H5T_NATIVE_DOUBLE, offset, count, first.data());
+    hsize_t n = 1;
+    for (hsize_t c : count) n *= c;
+    const std::vector<double> nan_block(n, nan_v);
+    h5::write_block(ds, H5T_NATIVE_DOUBLE, offset, count, nan_block.data());
+}
+
+} // namespace
+
 void result_writer::write_rows(const chunk_data& chunk)
 {
     const auto& l = layout_;
@@ -1128,16 +1163,16 @@ void result_writer::write_rows(const chunk_data& chunk)
                 h5::dataset ds = h5::open_dataset(root, base + "/t");
                 const std::array<hsize_t, 2> o2{off, 0};
                 const std::array<hsize_t, 2> c2{nt, T};
-                h5::write_block(ds.id(), H5T_NATIVE_DOUBLE, o2, c2, chunk.trajectory_t(r, 0).data());
+                write_trajectory_block(ds.id(), o2, c2, chunk.trajectory_t(r, 0));
             }
             for (std::size_t s = 0; s <= l.models.size(); ++s) {
                 const std::string g = base + "/" + (s == 0 ? std::string(reserved_truth) : l.models[s - 1]);
                 const std::array<hsize_t, 3> o3{off, 0, 0};
                 const std::array<hsize_t, 3> c3{nt, T, 3};
                 h5::dataset dr = h5::open_dataset(root, g + "/r_DC_H");
-                h5::write_block(dr.id(), H5T_NATIVE_DOUBLE, o3, c3, chunk.trajectory_r(r, s, 0).data());
+                write_trajectory_block(dr.id(), o3, c3, chunk.trajectory_r(r, s, 0));
                 h5::dataset dv = h5::open_dataset(root, g + "/v_DC_H");
-                h5::write_block(dv.id(), H5T_NATIVE_DOUBLE, o3, c3, chunk.trajectory_v(r, s, 0).data());
+                write_trajectory_block(dv.id(), o3, c3, chunk.trajectory_v(r, s, 0));
             }
         }
     }
@@ -1455,6 +1490,7 @@ void result_writer::close()
     } catch (...) {
         if (!failure) failure = std::current_exception();
     }
+    release_reserved_blocks(path_);
     if (failure) std::rethrow_exception(failure);
 }
 
@@ -1463,8 +1499,12 @@ void result_writer::require_space(std::uint64_t bytes)
     // Margin: the flushes rewrite metadata (B-tree nodes, attributes) and a checkpoint is as large as the last.
     constexpr std::uint64_t metadata_margin = std::uint64_t{4} << 20;
     const std::uint64_t need = bytes + 2 * last_checkpoint_bytes_ + metadata_margin;
+    // Held, not only checked: the blocks are this file's before HDF5 writes into them (output_file.hpp).
+    const int fd = h5::posix_descriptor(file_);
+    const block_reservation r = fd >= 0 ? reserve_blocks(fd, need) : block_reservation::unsupported;
+    if (r == block_reservation::reserved) return;
     const std::uint64_t have = available_bytes(path_);
-    if (have < need)
+    if (r == block_reservation::no_space || have < need)
         throw disk_space_error(fmt::format("{}: disk nearly full ({:.1f} MB free, the next chunk needs about {:.1f} "
                                            "MB); the file holds every completed chunk: free space, then finish "
                                            "with --resume",

@@ -267,19 +267,17 @@ void quantile_sketch::store::add(std::int64_t key, std::uint64_t n)
     const auto size = static_cast<std::int64_t>(counts.size());
     if (counts.empty()) {
         offset = key;
-        counts.assign(1, 0);
+        counts.assign_zeros(1);
     } else if (key < offset || key >= offset + size) {
         // A new window of the needed size plus 1/8 slack on the growing side, allocated exactly (std::vector's
         // own growth would double the capacity: the per-time sketches are most of a run's memory).
         const std::int64_t slack = std::max<std::int64_t>(2, size / 8);
         const std::int64_t lo = key < offset ? key - slack : offset;
         const std::int64_t hi = key < offset ? offset + size - 1 : key + slack;
-        std::vector<std::uint64_t> w(static_cast<std::size_t>(hi - lo + 1), 0);
-        std::copy(counts.begin(), counts.end(), w.begin() + (offset - lo));
-        counts = std::move(w);
+        counts = counts.window(lo - offset, static_cast<std::size_t>(hi - lo + 1));
         offset = lo;
     }
-    counts[static_cast<std::size_t>(key - offset)] += n;
+    counts.add(static_cast<std::size_t>(key - offset), n);
     total += n;
     if (n > 0) top = std::max(top, key);
 }
@@ -290,10 +288,8 @@ void quantile_sketch::store::collapse_below(std::int64_t floor)
     const auto below = static_cast<std::size_t>(std::min<std::int64_t>(floor - offset, static_cast<std::int64_t>(counts.size())));
     std::uint64_t moved = 0;
     for (std::size_t i = 0; i < below; ++i) moved += counts[i];
-    std::vector<std::uint64_t> w(counts.begin() + static_cast<std::ptrdiff_t>(below), counts.end());
-    if (w.empty()) w.assign(1, 0);
-    w.front() += moved;
-    counts = std::move(w);
+    counts = counts.window(static_cast<std::ptrdiff_t>(below), std::max<std::size_t>(1, counts.size() - below));
+    counts.add(0, moved);
     offset = floor;
 }
 
@@ -323,7 +319,7 @@ void quantile_sketch::store::merge(const store& other, std::int64_t max_buckets)
     add(other.offset + static_cast<std::int64_t>(lo), 0);
     add(other.offset + static_cast<std::int64_t>(hi), 0);
     for (std::size_t i = lo; i <= hi; ++i)
-        counts[static_cast<std::size_t>(other.offset + static_cast<std::int64_t>(i) - offset)] += other.counts[i];
+        counts.add(static_cast<std::size_t>(other.offset + static_cast<std::int64_t>(i) - offset), other.counts[i]);
     total += other.total;
     top = std::max(top, other.top);
 }
@@ -343,9 +339,9 @@ bool quantile_sketch::store::same_as(const store& other) const noexcept
     const auto [b0, b1] = trimmed(other);
     if (offset + static_cast<std::int64_t>(a0) != other.offset + static_cast<std::int64_t>(b0) || a1 - a0 != b1 - b0)
         return false;
-    return std::equal(counts.begin() + static_cast<std::ptrdiff_t>(a0),
-                      counts.begin() + static_cast<std::ptrdiff_t>(a1 + 1),
-                      other.counts.begin() + static_cast<std::ptrdiff_t>(b0));
+    for (std::size_t i = 0; i <= a1 - a0; ++i)
+        if (counts[a0 + i] != other.counts[b0 + i]) return false;
+    return true;
 }
 
 // Encoding: [0] empty; [1, first key, n, n counts] dense; [2, nnz, nnz (key, count) pairs] sparse. The shorter
@@ -367,8 +363,7 @@ void quantile_sketch::store::serialize(std::vector<std::uint64_t>& out) const
         out.push_back(1);
         out.push_back(static_cast<std::uint64_t>(offset + static_cast<std::int64_t>(lo)));
         out.push_back(n);
-        out.insert(out.end(), counts.begin() + static_cast<std::ptrdiff_t>(lo),
-                   counts.begin() + static_cast<std::ptrdiff_t>(hi + 1));
+        for (std::size_t i = lo; i <= hi; ++i) out.push_back(counts[i]);
         return;
     }
     out.push_back(2);
@@ -391,7 +386,7 @@ quantile_sketch::store quantile_sketch::store::deserialize(std::span<const std::
         if (n == 0 || n > (std::uint64_t{1} << 24) || n > in.size())
             throw std::invalid_argument("statistics state: histogram length " + std::to_string(n) + " is not plausible");
         s.offset = static_cast<std::int64_t>(first);
-        s.counts.assign(in.begin(), in.begin() + static_cast<std::ptrdiff_t>(n));
+        s.counts.assign(in.first(static_cast<std::size_t>(n)));
         in = in.subspan(n);
     } else if (mode == 2) {
         const auto nnz = take(in, "histogram bucket count");
@@ -408,9 +403,9 @@ quantile_sketch::store quantile_sketch::store::deserialize(std::span<const std::
         if (last - first >= (std::int64_t{1} << 24))
             throw std::invalid_argument("statistics state: sparse histogram range is not plausible");
         s.offset = first;
-        s.counts.assign(static_cast<std::size_t>(last - first + 1), 0);
+        s.counts.assign_zeros(static_cast<std::size_t>(last - first + 1));
         for (std::uint64_t i = 0; i < nnz; ++i)
-            s.counts[static_cast<std::size_t>(static_cast<std::int64_t>(in[2 * i]) - first)] = in[2 * i + 1];
+            s.counts.add(static_cast<std::size_t>(static_cast<std::int64_t>(in[2 * i]) - first), in[2 * i + 1]);
         in = in.subspan(2 * nnz);
     } else {
         throw std::invalid_argument("statistics state: unknown histogram encoding " + std::to_string(mode));

@@ -92,6 +92,8 @@ hid_t check(hid_t status, std::string_view call, std::string_view what);
 [[nodiscard]] file open_file_unlocked(const std::filesystem::path& path);
 // Flush all buffers of the file to disk (H5Fflush, global scope).
 void flush(const file& f);
+// The POSIX file descriptor under an open file (the default sec2 driver), or -1 for another driver.
+[[nodiscard]] int posix_descriptor(const file& f) noexcept;
 // Close the file now and report a failure (the handle is released either way).
 void close(file& f);
 // Close every HDF5 object still open in the process (the exit path after a failure, so that the library's

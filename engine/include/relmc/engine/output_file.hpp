@@ -12,6 +12,12 @@
 // - check_output_path(): the path problems a user can fix (missing directory, a directory, not a regular file,
 //   read-only or unwritable directory, name too long), each as one output_error line.
 // - available_bytes(): free space for an unprivileged writer in the output's directory (statvfs f_bavail).
+// - reserve_blocks(): disk blocks held past the end of an open file (fallocate(2), FALLOC_FL_KEEP_SIZE) before
+//   writing into them. HDF5 1.10 does not survive a write that fails for lack of space (its metadata cache is
+//   left dirty: H5Fclose crashes or the file's end-of-address is lost), so the writer never lets a write find a
+//   full disk: it reserves what the next chunk, checkpoint and flushes can take, and stops cleanly when the
+//   reservation fails. Blocks reserved this way are the writer's alone: another process filling the disk takes
+//   only what is left. Closing the file returns what was not used (result_writer::close truncates to size).
 #pragma once
 
 #include <cstdint>
@@ -67,5 +73,16 @@ void discard_partial_output() noexcept;
 
 // [bytes] free space an unprivileged process can use in the directory of `output` (0 if it cannot be read).
 [[nodiscard]] std::uint64_t available_bytes(const std::filesystem::path& output) noexcept;
+
+enum class block_reservation {
+    reserved,    //!< the blocks are allocated: writes up to that far past the end cannot fail for lack of space
+    no_space,    //!< the file system has not that much free space
+    unsupported, //!< the file system has no fallocate (the caller falls back to available_bytes)
+};
+// Allocate disk blocks for `bytes` past the current end of the open file `fd`, without changing its size.
+[[nodiscard]] block_reservation reserve_blocks(int fd, std::uint64_t bytes) noexcept;
+// Give back blocks reserved past the end of `path` (truncate(2) to its own size). Errors are ignored: the blocks
+// are then released when the file is next truncated or removed.
+void release_reserved_blocks(const std::filesystem::path& path) noexcept;
 
 } // namespace relmc

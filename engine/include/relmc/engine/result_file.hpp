@@ -294,9 +294,12 @@ private:
     std::vector<model_sample_row> model_rows_;   // [(r * M + m) * size + i]
     std::vector<truth_sample_row> truth_rows_;   // [r * size + i]
     std::vector<time_series_accumulator> stats_; // [(r * M + m) * n_metrics + k]
-    std::vector<double> traj_t_;                 // [(r * n_traj + j) * T + k]
-    std::vector<double> traj_r_;                 // [((r * (1 + M) + s) * n_traj + j) * T * 3 + ...]
-    std::vector<double> traj_v_;
+    // Trajectory blocks, allocated (NaN) on first write through the non-const accessors, so that a chunk's
+    // trajectories are held once while they are copied in rather than twice (they can be hundreds of MB on a
+    // fine time grid); a block never written is written out as NaN.
+    std::vector<std::vector<double>> traj_t_; // [r][j * T + k]
+    std::vector<std::vector<double>> traj_r_; // [r * (1 + M) + s][(j * T + k) * 3 + c]
+    std::vector<std::vector<double>> traj_v_;
     std::uint64_t n_slots_ = 0, n_revs_ = 0;
     std::vector<control_sample_row> control_rows_;    // [r * size + i]
     std::vector<control_maneuver_row> maneuver_rows_; // [(r * size + i) * J + j]

@@ -41,6 +41,8 @@
 // Units: the accumulators are unit-agnostic; whatever the caller adds (e.g. [m]) comes out in the same unit.
 #pragma once
 
+#include "relmc/engine/bucket_counts.hpp"
+
 #include <array>
 #include <limits>
 #include <cmath>
@@ -121,7 +123,7 @@ public:
 private:
     struct store {
         std::int64_t offset = 0;            //!< [-] key of counts[0]
-        std::vector<std::uint64_t> counts;  //!< [-] dense window of bucket counts
+        bucket_counts counts;               //!< [-] dense window of bucket counts
         std::uint64_t total = 0;            //!< [-] sum of counts
         std::int64_t top = std::numeric_limits<std::int64_t>::min(); //!< [-] highest key with a count
         void add(std::int64_t key, std::uint64_t n);
