@@ -290,6 +290,18 @@ file open_file_unlocked(const std::filesystem::path& path)
 
 void flush(const file& f) { check(H5Fflush(f.id(), H5F_SCOPE_GLOBAL), "H5Fflush", object_name(f.id())); }
 
+bool repair_end_of_address(const std::filesystem::path& path)
+{
+    file f = open_file(path, true);
+    haddr_t eoa = 0;
+    check(H5Fget_eoa(f.id(), &eoa), "H5Fget_eoa", path.string());
+    const auto eof = static_cast<haddr_t>(std::filesystem::file_size(path));
+    const bool behind = eof > eoa;
+    if (behind) check(H5Fincrement_filesize(f.id(), 0), "H5Fincrement_filesize", path.string());
+    close(f);
+    return behind;
+}
+
 int posix_descriptor(const file& f) noexcept
 {
     quiet_errors();

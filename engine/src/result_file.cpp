@@ -558,7 +558,8 @@ void result_layout::validate() const
 
 chunk_data::chunk_data(const result_layout& l, std::uint64_t chunk_index)
     : n_rules_(l.rules.size()), n_models_(l.models.size()), n_metrics_(l.time_metrics.size()), n_times_(l.time.size()),
-      index_(chunk_index), first_(l.chunk_first(chunk_index)), size_(l.chunk_length(chunk_index))
+      index_(chunk_index), first_(l.chunk_first(chunk_index)), size_(l.chunk_length(chunk_index)),
+      precision_bits_(l.precision_bits)
 {
     if (chunk_index >= l.n_chunks())
         throw std::out_of_range("chunk index " + std::to_string(chunk_index) + " >= " + std::to_string(l.n_chunks()));
@@ -571,7 +572,7 @@ chunk_data::chunk_data(const result_layout& l, std::uint64_t chunk_index)
         for (std::uint64_t i = 0; i < size_; ++i) model_rows_[p * size_ + i].sample_index = first_ + i;
     for (std::size_t r = 0; r < n_rules_; ++r)
         for (std::uint64_t i = 0; i < size_; ++i) truth_rows_[r * size_ + i].sample_index = first_ + i;
-    stats_.assign(n_rules_ * n_models_ * n_metrics_, time_series_accumulator(n_times_, l.precision_bits));
+    stats_.resize(n_rules_ * n_models_ * n_metrics_);
     traj_t_.resize(n_rules_);
     traj_r_.resize(n_rules_ * (1 + n_models_));
     traj_v_.resize(traj_r_.size());
@@ -648,7 +649,9 @@ std::span<const truth_sample_row> chunk_data::truth_rows(std::size_t r) const
 }
 time_series_accumulator& chunk_data::time_stats(std::size_t r, std::size_t m, std::size_t k)
 {
-    return stats_.at((r * n_models_ + m) * n_metrics_ + k);
+    time_series_accumulator& a = stats_.at((r * n_models_ + m) * n_metrics_ + k);
+    if (a.size() == 0 && n_times_ > 0) a = time_series_accumulator(n_times_, precision_bits_);
+    return a;
 }
 const time_series_accumulator& chunk_data::time_stats(std::size_t r, std::size_t m, std::size_t k) const
 {
@@ -1057,6 +1060,7 @@ result_writer result_writer::resume(const std::filesystem::path& path, const res
     w.layout_ = layout;
     w.options_ = options;
     // Read back and check everything on disk first: a damaged chunk would otherwise be kept as "complete".
+    h5::repair_end_of_address(path); // a run killed inside a flush (hdf5_file.hpp)
     verify_result_file(path);
     w.file_ = h5::open_file(path, true);
     if (h5::read_attribute_string(w.file_.id(), "status") == "complete")
@@ -1230,7 +1234,8 @@ void result_writer::append(const chunk_data& chunk)
     for (std::size_t p = 0; p < merged_.size(); ++p) {
         const std::size_t k = p % layout_.time_metrics.size();
         const std::size_t rm = p / layout_.time_metrics.size();
-        merged_[p].merge(chunk.time_stats(rm / layout_.models.size(), rm % layout_.models.size(), k));
+        const time_series_accumulator& part = chunk.time_stats(rm / layout_.models.size(), rm % layout_.models.size(), k);
+        if (part.size() > 0) merged_[p].merge(part); // size 0: the chunk never touched this series
     }
     done_[c] = true;
     dirty_ = true;

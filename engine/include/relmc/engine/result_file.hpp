@@ -293,7 +293,10 @@ private:
     std::vector<sample_input_row> input_rows_;   // [i]
     std::vector<model_sample_row> model_rows_;   // [(r * M + m) * size + i]
     std::vector<truth_sample_row> truth_rows_;   // [r * size + i]
-    std::vector<time_series_accumulator> stats_; // [(r * M + m) * n_metrics + k]
+    // [(r * M + m) * n_metrics + k], sized on first use through the non-const accessor: the runner moves its
+    // own series in, so that an empty T-point copy per series is never allocated (tens of MB on a fine grid).
+    std::vector<time_series_accumulator> stats_;
+    int precision_bits_;
     // Trajectory blocks, allocated (NaN) on first write through the non-const accessors, so that a chunk's
     // trajectories are held once while they are copied in rather than twice (they can be hundreds of MB on a
     // fine time grid); a block never written is written out as NaN.
