@@ -1,9 +1,9 @@
-// Analytic prediction models: throughput of the scalar and the batch kernel paths, docs/targets.md section 3 ("analytic kernels,
-// batch of 4096 initial conditions x 256 times, errors reduced in cache").
+// Analytic prediction models: throughput of the scalar and the batch kernel paths, docs/targets.md section 3 ("analytic
+// kernels, batch of 4096 initial conditions x 256 times, errors reduced in cache").
 //
-// Workload, the same for every benchmark: 4096 initial conditions (chief a uniform in [7000, 7200] km, the model's
-// eccentricity, f0 uniform in [-3, 3] rad; relative positions uniform in [-1, 1] km, velocities in [-n, n] km/s), each
-// predicted at the 256 times t_k = k T / 256 over one orbit (T = 5800 s): 4096 x 256 = 1048576 evaluations per
+// Workload, the same for every benchmark: 4096 initial conditions (chief a uniform in [7000, 7200] km,
+// eccentricity 0.1, f0 uniform in [-3, 3] rad; relative positions uniform in [-1, 1] km, velocities in [-n, n] km/s),
+// each predicted at the 256 times t_k = k T / 256 over one orbit (T = 5800 s): 4096 x 256 = 1048576 evaluations per
 // iteration. "Errors reduced in cache": every predicted state is compared with a reference state and the error is
 // folded into per-time accumulators (max and sum of squares of |position error| and of |velocity error|), and no
 // prediction is ever written to a buffer larger than the cache:
@@ -11,16 +11,19 @@
 //     in for a truth tile held in cache, with the same arithmetic per evaluation);
 //   - accumulators: for each time k and slot l = i mod 8, max |dr|^2, sum |dr|^2, max |dv|^2, sum |dv|^2 (64 KB per
 //     thread), merged over threads and slots after the timed loop;
-//   - batch path (path "batch"): the initial conditions are cut into batches of B lanes (B = 64, 512, 4096), the times
-//     into two halves of 128; each (batch, half) is one call of relmc::predict_batch_reduce, which runs each block of
-//     16 lanes through all its times (per-lane constants once per block) and hands every (block, time) as 6 x 16
-//     doubles from its stack to the sink, which folds them into the accumulators at once;
+//   - batch path (path "batch"): the path studies use (engine/src/evaluate.cpp): the initial conditions are cut into
+//     batches of B = truth_batch_lanes = 16 lanes (the study's truth batch); each batch is one call of
+//     relmc::predict_batch_times at all 256 times into a 6 x 16 x 256 buffer (196 KB, L2-resident, as the study's
+//     per-batch prediction buffer), which is then reduced;
 //   - scalar path (path "scalar"): relmc::predict(model, ...) per initial condition and time, reduced at once.
-// Threads: OpenMP over the (batch, half) work items, or over initial conditions for the scalar path, static
+// Threads: OpenMP over the batches, or over initial conditions for the scalar path, static
 // schedule; each thread owns its accumulators and buffer. evals/s is per wall-clock second of the timed loop (the
 // Time/CPU columns are Google Benchmark's, of the main thread).
 //
+// Every registered model (relmc::model_registry(), so a new model is benchmarked without an edit here) on the same
+// workload with chief eccentricity 0.1 (the circular-reference models ignore e; their cost does not depend on it).
 // Names: bm_<model>/<path>/<B>/<threads> (B = 1 for the scalar path); counter evals/s = evaluations per second.
+#include "relmc/engine/evaluate.hpp"
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/elements.hpp"
 #include "relmc/kernels/models.hpp"
@@ -144,26 +147,11 @@ void set_counters(benchmark::State& state, wall_clock::time_point t0)
     state.counters["evals/s"] = benchmark::Counter(evals / wall);
 }
 
-// The batch path's consumer: each (block of 16 lanes, time) reduced at once from the kernel's stack buffer.
-class error_sink final : public relmc::prediction_sink {
-  public:
-    error_sink(const double* ref, accumulators& acc) : ref_(ref), acc_(acc) {}
-    void consume(std::size_t k, std::size_t /*i0*/, std::size_t /*m*/, const double* s) override
-    {
-        reduce(s, relmc::prediction_block_lanes, relmc::prediction_block_lanes, k, ref_, acc_);
-    }
-
-  private:
-    const double* ref_;
-    accumulators& acc_;
-};
-
-void run_batch(benchmark::State& state, relmc::model_id model, double ecc, std::size_t B, int threads)
+void run_batch(benchmark::State& state, relmc::model_id model, double ecc, int threads)
 {
+    constexpr std::size_t B = relmc::truth_batch_lanes;
     const workload w = make_workload(ecc);
     const std::size_t n_batches = n_ic / B;
-    constexpr std::size_t n_chunks = 2; // time halves, so that one batch of 4096 still feeds 2 threads
-    constexpr std::size_t chunk = n_t / n_chunks;
     // Batch-major storage: batch b's 6 x B chief elements and relative states contiguous.
     std::vector<double> chief(6 * n_ic), rel(6 * n_ic);
     for (std::size_t b = 0; b < n_batches; ++b)
@@ -174,21 +162,20 @@ void run_batch(benchmark::State& state, relmc::model_id model, double ecc, std::
     std::vector<accumulators> accs(static_cast<std::size_t>(threads));
     const relmc::constants c = relmc::egm2008;
     const double* ref = w.ref.data();
-    const double* t = w.t.data();
-    const std::size_t n_items = n_batches * n_chunks;
+    const std::span<const double> t(w.t);
     const auto t0 = wall_clock::now();
     for (auto _ : state) {
         for (auto& a : accs) a.clear();
-#pragma omp parallel num_threads(threads) default(none) shared(accs, chief, rel, c, ref, t, model, B, n_items)
+#pragma omp parallel num_threads(threads) default(none) shared(accs, chief, rel, c, ref, t, model, n_batches)
         {
-            error_sink sink(ref, accs[static_cast<std::size_t>(omp_get_thread_num())]);
+            accumulators& acc = accs[static_cast<std::size_t>(omp_get_thread_num())];
+            std::vector<double> pred(6 * B * n_t);
 #pragma omp for schedule(static)
-            for (std::size_t item = 0; item < n_items; ++item) {
-                const std::size_t b = item / n_chunks;
-                const std::size_t k0 = (item % n_chunks) * chunk;
+            for (std::size_t b = 0; b < n_batches; ++b) {
                 const relmc::soa_cview cv{std::span<const double>(chief).subspan(6 * B * b, 6 * B), B};
                 const relmc::soa_cview rv{std::span<const double>(rel).subspan(6 * B * b, 6 * B), B};
-                relmc::predict_batch_reduce(model, c, cv, rv, std::span<const double>(t + k0, chunk), sink, k0);
+                relmc::predict_batch_times(*model, c, cv, rv, t, pred);
+                for (std::size_t k = 0; k < n_t; ++k) reduce(pred.data() + 6 * B * k, B, B, k, ref, acc);
             }
         }
         benchmark::DoNotOptimize(checksum(accs));
@@ -215,7 +202,7 @@ void run_scalar(benchmark::State& state, relmc::model_id model, double ecc, int 
                     double p[6 * ref_lanes];
                     for (std::size_t l = 0; l < ref_lanes; ++l) {
                         const std::size_t i = g * ref_lanes + l;
-                        const relmc::state6 s = relmc::predict(model, c, w.chief[i], w.rel[i], w.t[k]);
+                        const relmc::state6 s = relmc::predict(*model, c, w.chief[i], w.rel[i], w.t[k]);
                         for (std::size_t j = 0; j < 6; ++j) p[j * ref_lanes + l] = s[static_cast<Eigen::Index>(j)];
                     }
                     reduce(p, ref_lanes, ref_lanes, k, ref, acc);
@@ -227,33 +214,19 @@ void run_scalar(benchmark::State& state, relmc::model_id model, double ecc, int 
     set_counters(state, t0);
 }
 
-struct model_case {
-    const char* name;
-    relmc::model_id id;
-    double ecc; //!< [-] chief eccentricity of the workload (0 for the circular-reference models)
-};
-
-constexpr model_case models[] = {
-    {"cw", relmc::model_id::cw, 0.0},
-    {"zhang_first_order", relmc::model_id::zhang_first_order, 0.0},
-    {"zhang_exact", relmc::model_id::zhang_exact, 0.0},
-    {"yamanaka_ankersen", relmc::model_id::yamanaka_ankersen, 0.1},
-    {"lawden_periodic", relmc::model_id::lawden_periodic, 0.1},
-};
-
 void register_all()
 {
-    for (const model_case& m : models) {
+    constexpr double ecc = 0.1;
+    for (const relmc::model_id m : relmc::model_registry()) {
         for (int threads : {1, 2}) {
-            const std::string base = std::string("bm_") + m.name;
+            const std::string base = "bm_" + std::string(m->name);
             benchmark::RegisterBenchmark((base + "/scalar/1/" + std::to_string(threads)).c_str(),
-                                         [m, threads](benchmark::State& s) { run_scalar(s, m.id, m.ecc, threads); })
+                                         [m, threads](benchmark::State& s) { run_scalar(s, m, ecc, threads); })
                 ->Unit(benchmark::kMillisecond);
-            for (std::size_t B : {64u, 512u, 4096u})
-                benchmark::RegisterBenchmark(
-                    (base + "/batch/" + std::to_string(B) + "/" + std::to_string(threads)).c_str(),
-                    [m, B, threads](benchmark::State& s) { run_batch(s, m.id, m.ecc, B, threads); })
-                    ->Unit(benchmark::kMillisecond);
+            benchmark::RegisterBenchmark(
+                (base + "/batch/" + std::to_string(relmc::truth_batch_lanes) + "/" + std::to_string(threads)).c_str(),
+                [m, threads](benchmark::State& s) { run_batch(s, m, ecc, threads); })
+                ->Unit(benchmark::kMillisecond);
         }
     }
 }

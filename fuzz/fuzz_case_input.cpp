@@ -40,7 +40,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const cli::input_error&) {
     }
     try {
-        (void)cli::parse_rule_params(part[3], rule_id::zhang_circle);
+        (void)cli::parse_rule_params(part[3], &zhang_circle_init);
         (void)cli::split_key_values("--param", part[3]);
     } catch (const cli::input_error&) {
     }

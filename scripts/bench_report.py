@@ -42,7 +42,7 @@ PATTERNS = {
 TRUTH_MODES = {"batch": "0", "per_sample": "1"}
 TRUTH_INTEGRATORS = {"dop853": "0", "cvode": "1"}
 # docs/targets.md section 3 targets.
-ANALYTIC_BATCH = "4096"  # initial conditions per batch of the docs/targets.md row (x 256 times)
+ANALYTIC_BATCH = "16"  # lanes per predict_batch_times call: the study path's truth batch (4096 x 256 workload)
 ANALYTIC_TARGETS = [  # (model in the benchmark name, label, evals/s on 2 threads)
     ("cw", "CW", 1e9),
     ("yamanaka_ankersen", "Yamanaka-Ankersen", 3e8),
@@ -161,11 +161,11 @@ def spec_rows(files, scipy, memory):
     """Rows of the docs/targets.md table: (what, measured, target, met, baseline ratio)."""
     rows = []
 
-    # --- analytic kernels, batch of 4096 x 256, 2 threads; batch vs scalar per core; thread scaling
+    # --- analytic kernels, 4096 x 256 in the study path's calls of 16 lanes, 2 threads; batch vs scalar per core; thread scaling
     for model, label, target in ANALYTIC_TARGETS:
         b2 = best(family(files, "analytic", model=model, path="batch", batch=ANALYTIC_BATCH, threads=2))
         s2 = best(family(files, "analytic", model=model, path="scalar", threads=2))
-        what = f"analytic {label}, batch {ANALYTIC_BATCH} x 256 times, 2 threads"
+        what = f"analytic {label}, 4096 x 256 in calls of {ANALYTIC_BATCH} lanes (study path), 2 threads"
         if b2 is None:
             rows.append((what, NOT_MEASURED, f">= {target:.0e} evals/s", "-", "-"))
         else:

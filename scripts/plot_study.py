@@ -27,8 +27,10 @@ Exit status: 0 on success, 2 when the file is not a readable relmc result file (
 """
 import argparse
 import io
+import json
 import math
 import os
+import subprocess
 import sys
 import tomllib
 
@@ -60,10 +62,31 @@ PARAM_LABEL = {
     "rho_m": ("track radius rho", "m"),
 }
 
-# Fixed colours per model and rule so that the same model has the same colour in every figure of every study.
-MODEL_ORDER = ["cw", "zhang_exact", "zhang_first_order", "lawden_periodic", "yamanaka_ankersen"]
-RULE_ORDER = ["given", "cw_no_drift", "energy_match", "zhang_circle", "hill_circle", "lawden_periodic", "j2_rule1",
-              "j2_rule1_nl", "j2_rule2", "j2_rule2_nl"]
+# Fixed colours per model and rule, so that the same model has the same colour in every figure of every study: the
+# position in the registry (`relmc models --json`, read once). The relmc program is $RELMC, else the build next to
+# this script (../build/relmc), else relmc on PATH; without one, the result file's own order sets the colours.
+_REGISTRY = None
+
+
+def registry_order():
+    """(model names, rule names) in registry order, or ([], []) when no relmc program answers."""
+    global _REGISTRY
+    if _REGISTRY is None:
+        here = os.path.dirname(os.path.abspath(__file__))
+        candidates = [os.environ.get("RELMC"), os.path.join(here, "..", "build", "relmc"), "relmc"]
+        _REGISTRY = ([], [])
+        for exe in [c for c in candidates if c]:
+            try:
+                out = subprocess.run([exe, "models", "--json"], capture_output=True, text=True, timeout=30,
+                                     check=True).stdout
+                reg = json.loads(out)
+                _REGISTRY = ([m["name"] for m in reg["models"]], [r["name"] for r in reg["rules"]])
+                break
+            except (OSError, subprocess.SubprocessError, ValueError, KeyError):
+                continue
+    return _REGISTRY
+
+
 RULE_LABEL = {"j2_rule1": "j2_rule1 (eq. 28)", "j2_rule1_nl": "j2_rule1_nl (eq. 30)",
               "j2_rule2": "j2_rule2 (eq. 31)", "j2_rule2_nl": "j2_rule2_nl (eq. 32)"}
 
@@ -88,9 +111,18 @@ def text(v):
 
 
 def colour(name, order):
+    """Colour of a model or rule from its position in order (registry order, else the result file's)."""
     cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    i = order.index(name) if name in order else len(order) + abs(hash(name)) % 5
+    i = order.index(name) if name in order else 0
     return cycle[i % len(cycle)]
+
+
+def model_order(res):
+    return registry_order()[0] or res.models
+
+
+def rule_order(res):
+    return registry_order()[1] or res.rules
 
 
 def unit_label(u):
@@ -314,7 +346,7 @@ def fig_error_vs_time(res):
     for ax, rule in zip(axes, res.rules):
         curves = []
         for m, model in enumerate(res.models):
-            c = colour(model, MODEL_ORDER)
+            c = colour(model, model_order(res))
             lw = max(2.4 - 0.45 * m, 0.9)  # earlier models wider: coinciding curves stay visible
             if per_sample:
                 err = res.model_traj.get((rule, model))
@@ -389,7 +421,7 @@ def fig_sweep(res, key, values, is_log):
                     empty.add(v)
                 med.append(np.percentile(y, 50) if len(y) else np.nan)
                 p90.append(np.percentile(y, 90) if len(y) else np.nan)
-            c = colour(model, MODEL_ORDER)
+            c = colour(model, model_order(res))
             lw = max(2.6 - 0.5 * m, 0.9)  # earlier models wider: coinciding curves stay visible
             ax.plot(xs, med, color=c, marker="o", ms=lw + 2, lw=lw, label=model)
             if res.draws > 1:
@@ -424,7 +456,7 @@ def fig_sweep(res, key, values, is_log):
             y = y[np.isfinite(y)]
             med.append(np.percentile(y, 50) if len(y) else np.nan)
         lw = max(2.6 - 0.4 * r, 0.9)
-        ax.plot(xs, med, color=colour(rule, RULE_ORDER), marker="s", ms=lw + 2, lw=lw,
+        ax.plot(xs, med, color=colour(rule, rule_order(res)), marker="s", ms=lw + 2, lw=lw,
                 label=RULE_LABEL.get(rule, rule))
     du = res.units[(res.rules[0], "truth")].get(dcol, "m/rev")
     ax.set_yscale("log", nonpositive="mask")
@@ -479,7 +511,7 @@ def fig_drift(res):
             for p, (y, idx), rule in zip(pos, signed, res.rules):
                 for v, j in zip(y, idx):
                     mk = markers[j % len(markers)] if len(res.samples[(rule, "truth")]) > 1 else "o"
-                    ax.plot([p], [abs(v)], ls="none", marker=mk, ms=6, color=colour(rule, RULE_ORDER))
+                    ax.plot([p], [abs(v)], ls="none", marker=mk, ms=6, color=colour(rule, rule_order(res)))
                     if len(y) == 1:
                         ax.annotate(f"{v:.3g}", (p, abs(v)), textcoords="offset points", xytext=(6, 0),
                                     fontsize=7, va="center")
@@ -530,7 +562,7 @@ def fig_tracks(res):
     for j in range(k):
         tag = sample_tag(res, j)
         for rule, r in res.trajectories.items():
-            c = colour(rule, RULE_ORDER)
+            c = colour(rule, rule_order(res))
             x, y, z = r[j, :, 0] / scale, r[j, :, 1] / scale, r[j, :, 2] / scale
             axes[0][j].plot(y, x, color=c, lw=0.8, label=RULE_LABEL.get(rule, rule))
             axes[1][j].plot(y, z, color=c, lw=0.8, label=RULE_LABEL.get(rule, rule))

@@ -48,14 +48,14 @@ drift_result measure(const state6& rel0, double rho)
     d.period_err = std::pow(aD / chief7500.a, 1.5) - 1.0;
     // y after 10 chief periods, by two-body Kepler propagation; cross-checked with zhang_exact.
     const state6 r10 = kepler_relative(chief7500, rel0, 10.0 * T, mu);
-    const state6 z10 = zhang_exact_predict(zhang2002, chief7500, rel0, 10.0 * T);
+    const state6 z10 = predict(zhang_exact_model, zhang2002, chief7500, rel0, 10.0 * T);
     EXPECT_LT((r10 - z10).head<3>().norm(), 1e-9 * rho); // two independent exact propagations agree
     // Along-track angle seen from the Earth's centre (exact for any separation), times R0.
     const double phi0 = std::atan2(rel0[1], chief7500.a + rel0[0]);
     const double phi10 = std::atan2(r10[1], chief7500.a + r10[0]);
     d.per_orbit = chief7500.a * (phi10 - phi0) / 10.0;
     for (int k = 0; k <= 100; ++k) {
-        const state6 r = zhang_exact_predict(zhang2002, chief7500, rel0, T * k / 100.0);
+        const state6 r = predict(zhang_exact_model, zhang2002, chief7500, rel0, T * k / 100.0);
         d.track_dev = std::max(d.track_dev, std::abs(std::hypot(r[1], r[2]) - rho) / rho);
     }
     return d;
@@ -136,27 +136,4 @@ TEST(circle_designs, zhang_design_does_not_drift_hill_design_does)
     }
     EXPECT_LT(hill_drift[0], hill_drift[1]);
     EXPECT_LT(hill_drift[1], hill_drift[2]);
-}
-
-TEST(circle_designs, batch_equals_scalar)
-{
-    for (std::size_t n : {1u, 2u, 5u, 8u, 33u}) {
-        std::vector<double> chief(6 * n), rel_z(6 * n, 7.0), rel_h(6 * n, 7.0), rho(n);
-        std::vector<elements> ch(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            ch[i] = {7.0e6 + 1.0e5 * static_cast<double>(i), 0.0, 1.0, 2.0, 3.0, 0.1};
-            rho[i] = 1.0e3 * static_cast<double>(i + 1) * static_cast<double>(i + 1);
-            set_lane_elements({chief, n}, i, ch[i]);
-        }
-        zhang_circle_rule_batch(zhang2002, {chief, n}, {rel_z, n}, rho);
-        hill_circle_rule_batch(zhang2002, {chief, n}, {rel_h, n}, rho);
-        for (std::size_t i = 0; i < n; ++i) {
-            const state6 z = zhang_circle_rule(zhang2002, ch[i], state6::Zero(), {rho[i]});
-            const state6 h = hill_circle_rule(zhang2002, ch[i], state6::Zero(), {rho[i]});
-            for (int j = 0; j < 6; ++j) {
-                EXPECT_EQ(rel_z[j * n + i], z[j]) << "lane " << i;
-                EXPECT_EQ(rel_h[j * n + i], h[j]) << "lane " << i;
-            }
-        }
-    }
 }

@@ -138,7 +138,7 @@ TEST(cw, batch_equals_scalar)
 {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     test::expect_batch_equals_scalar(
-        cw_predict, cw_predict_batch, egm2008,
+        cw_model, egm2008,
         [&](std::mt19937_64& rng) { return elements{6.8e6 + 3.0e7 * u(rng), 0.3 * u(rng), 1.0, 2.0, 3.0, 4.0}; }, 1.0e3,
         4321.0, 13);
 }
@@ -156,20 +156,6 @@ TEST(cw, no_drift_rule_removes_secular_term)
         // After one period only round-off of terms of size |rho| remains (sin(2 pi) ~ 2e-16 times 1e3 m).
         EXPECT_LT((back - rel).head<3>().norm(), 1e-9 * rel.head<3>().norm());
     }
-    for (std::size_t n_l : {1u, 2u, 5u, 8u, 33u}) {
-        std::vector<double> ch(6 * n_l), rel(6 * n_l);
-        std::vector<state6> r(n_l);
-        for (std::size_t i = 0; i < n_l; ++i) {
-            set_lane_elements({ch, n_l}, i, {7.0e6 + 1.0e5 * static_cast<double>(i), 0.01, 1.0, 0.0, 0.0, 0.0});
-            r[i] = random_rel(rng, n, 1.0e3);
-            set_lane6({rel, n_l}, i, r[i]);
-        }
-        cw_no_drift_rule_batch(egm2008, {ch, n_l}, {rel, n_l}, {});
-        for (std::size_t i = 0; i < n_l; ++i) {
-            const state6 s = cw_no_drift_rule(egm2008, lane_elements({ch, n_l}, i), r[i], {});
-            for (int j = 0; j < 6; ++j) EXPECT_EQ(rel[j * n_l + i], s[j]) << "lane " << i;
-        }
-    }
 }
 
 // A lane's bits do not depend on its position in a batch, the batch length or the batch form (support header).
@@ -177,7 +163,7 @@ TEST(cw, lane_independent_of_batch_position_and_length)
 {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     test::expect_lane_independent_of_batch(
-        model_id::cw, egm2008,
+        cw_model, egm2008,
         [&](std::mt19937_64& rng) { return elements{6.8e6 + 3.0e7 * u(rng), 0.0, 1.0, 2.0, 3.0, 4.0}; }, 1.0e3, 113);
 }
 
@@ -190,7 +176,7 @@ TEST(cw, propagate_equals_predict)
     for (int k = 0; k < 20; ++k) {
         const state6 rel = random_rel(rng, n, 1.0e3);
         const state6 a = cw_propagate(n, rel, 100.0 * k);
-        const state6 b = cw_predict(egm2008, chief, rel, 100.0 * k);
+        const state6 b = predict(cw_model, egm2008, chief, rel, 100.0 * k);
         for (int j = 0; j < 6; ++j) EXPECT_EQ(test::bits_of(a[j]), test::bits_of(b[j]));
     }
 }

@@ -83,25 +83,3 @@ TEST(energy_match, no_real_root_gives_nan)
     // The other components are left as given.
     EXPECT_EQ(energy_match_rule(egm2008, chief, rel, {})[5], 1.5e4);
 }
-
-TEST(energy_match, batch_equals_scalar)
-{
-    std::mt19937_64 rng(53);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (std::size_t n : {1u, 2u, 5u, 8u, 33u}) {
-        std::vector<double> chief(6 * n), rel(6 * n);
-        std::vector<elements> ch(n);
-        std::vector<state6> r(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            ch[i] = {7.0e6 + 3.0e7 * u(rng), 0.1 * u(rng), 1.0, 2.0, 3.0, two_pi * u(rng)};
-            r[i] = random_rel(rng, mean_motion(ch[i].a, egm2008.mu), 1.0e3);
-            set_lane_elements({chief, n}, i, ch[i]);
-            set_lane6({rel, n}, i, r[i]);
-        }
-        energy_match_rule_batch(egm2008, {chief, n}, {rel, n}, {});
-        for (std::size_t i = 0; i < n; ++i) {
-            const state6 s = energy_match_rule(egm2008, ch[i], r[i], {});
-            for (int j = 0; j < 6; ++j) EXPECT_EQ(rel[j * n + i], s[j]) << "lane " << i;
-        }
-    }
-}

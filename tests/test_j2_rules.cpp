@@ -55,8 +55,12 @@ state6 to_inertial(const elements& chief, const state6& rel_H)
 }
 
 const std::vector<elements> chiefs{
-    hou_chief_sec3, hou_chief_sec4, {7.0e6, 0.01, 98.0 * deg, 0.3, 1.0, 2.0}, {2.6e7, 0.74, 63.4 * deg, 1.0, 4.0, 5.5},
-    {9.0e6, 0.3, 140.0 * deg, 2.0, 0.5, -0.7}, {4.0e7, 0.2, 20.0 * deg, 5.0, 3.0, 3.5},
+    hou_chief_sec3,
+    hou_chief_sec4,
+    {7.0e6, 0.01, 98.0 * deg, 0.3, 1.0, 2.0},
+    {2.6e7, 0.74, 63.4 * deg, 1.0, 4.0, 5.5},
+    {9.0e6, 0.3, 140.0 * deg, 2.0, 0.5, -0.7},
+    {4.0e7, 0.2, 20.0 * deg, 5.0, 3.0, 3.5},
 };
 
 // Hou appendix (A.1)-(A.16) in the paper's units (R_E = 1, mu = 1), columns [x, y, z, wx, wy, wz]
@@ -75,11 +79,12 @@ mat36 appendix(const elements& el, double j2, bool corrected)
     mat36 M;
     M(0, 0) = j2 * ci / (a45 * pow(e2, 4)) *
               ((corrected ? 10.5 : 7.5) + 15 * e * cf + 4.5 * e * e * cf * cf - 6 * e * e - 6 * e * e * e * cf); // A1
-    M(0, 1) = -6 * j2 * e * ci / (a45 * pow(e2, 3)) * sf;                                                    // A2
-    M(0, 3) = (corrected ? 1 : -1) * 9 * j2 * e * ci / (2 * a3 * pow(e2, 2.5)) * sf;                         // A3
-    M(0, 4) = j2 * ci / (2 * a3 * pow(e2, 2.5)) * poly4 / k;                                                 // A4
-    M(0, 2) = (corrected ? 1.0 : -e) * 3 * j2 * si / (2 * a45 * pow(e2, 3)) * (std::sin(u) + e * std::sin(el.argp)); // A5
-    M(0, 5) = 3 * j2 * si / (2 * a3 * pow(e2, 1.5)) * std::cos(u) / k;                                       // A6
+    M(0, 1) = -6 * j2 * e * ci / (a45 * pow(e2, 3)) * sf;                                                        // A2
+    M(0, 3) = (corrected ? 1 : -1) * 9 * j2 * e * ci / (2 * a3 * pow(e2, 2.5)) * sf;                             // A3
+    M(0, 4) = j2 * ci / (2 * a3 * pow(e2, 2.5)) * poly4 / k;                                                     // A4
+    M(0, 2) =
+        (corrected ? 1.0 : -e) * 3 * j2 * si / (2 * a45 * pow(e2, 3)) * (std::sin(u) + e * std::sin(el.argp)); // A5
+    M(0, 5) = 3 * j2 * si / (2 * a3 * pow(e2, 1.5)) * std::cos(u) / k;                                         // A6
     M(1, 0) = -3 * k * k / (pow(a, 2.5) * e2 * e2) - 1.5 * j2 / a45 * pow(q, 4) * lat * (q + 3) -
               j2 / (a45 * pow(e2, 3)) * (10.5 + 4.5 * e * cf - 6 * e * e) * W * q; // B1
     M(1, 1) = corrected ? -9 * j2 / a45 * pow(q, 4) * si * si * std::sin(u) * std::cos(u) +
@@ -90,10 +95,10 @@ mat36 appendix(const elements& el, double j2, bool corrected)
     M(1, 4) = -3 * k / (a * std::sqrt(e2)) - 1.5 * j2 / (a3 * pow(e2, 1.5)) * q * q * lat * k * k -
               j2 * W / (2 * a3 * pow(e2, 2.5) * (corrected ? 1.0 : k)) * poly4 / k; // B4
     M(1, 2) = -9 * j2 / a45 * pow(q, 4) * ci * sp -
-              15 * j2 * si * ci / (2 * a45 * pow(e2, 3)) * (std::sin(u) + e * std::sin(el.argp)); // B5
-    M(1, 5) = -15 * j2 * si * ci / (2 * a3 * pow(e2, 1.5) * k) * std::cos(u);                         // B6
+              15 * j2 * si * ci / (2 * a45 * pow(e2, 3)) * (std::sin(u) + e * std::sin(el.argp));             // B5
+    M(1, 5) = -15 * j2 * si * ci / (2 * a3 * pow(e2, 1.5) * k) * std::cos(u);                                 // B6
     M(2, 0) = -3 / pow(a, 2.5) * q * q - 1.5 * j2 / a45 * pow(q, 5) * lat - 4.5 * j2 / a45 * pow(q, 4) * lat; // C1
-    M(2, 1) = -9 * j2 / a45 * pow(q, 4) * sp * si * std::cos(u);                                            // C2
+    M(2, 1) = -9 * j2 / a45 * pow(q, 4) * sp * si * std::cos(u);                                              // C2
     const double c34 = corrected ? std::sqrt(a3 / e2) : 1 / std::sqrt(a3 * e2);
     M(2, 3) = -(3 / pow(a, 2.5) + 1.5 * j2 / a45 * pow(q, 3) * lat) * e * sf * c34; // C3
     M(2, 4) = -(3 / pow(a, 2.5) + 1.5 * j2 / a45 * pow(q, 3) * lat) * k * c34;      // C4
@@ -136,9 +141,9 @@ state6 solve_with(const constants& c, const mat36& paper, const state6& rel_w, i
 
 } // namespace
 
-// Hou sec. 3 (text under Fig. 1): eq. (28) gives 0.9664 / -0.4864 m/s (inertial-difference convention, docs/conventions.md
-// erratum 3); text under Fig. 3: eq. (30) gives 0.9660 / -0.4864. The paper prints 4 decimals: 2e-4 covers its
-// rounding (5e-5) and the unknown rounding of its inputs.
+// Hou sec. 3 (text under Fig. 1): eq. (28) gives 0.9664 / -0.4864 m/s (inertial-difference convention,
+// docs/conventions.md erratum 3); text under Fig. 3: eq. (30) gives 0.9660 / -0.4864. The paper prints 4 decimals: 2e-4
+// covers its rounding (5e-5) and the unknown rounding of its inputs.
 TEST(j2_rules, rule1_reproduces_hou_section3)
 {
     const rule_params p{};
@@ -339,16 +344,13 @@ TEST(j2_rules, solutions_satisfy_the_linear_conditions)
 TEST(j2_rules, batch_lanes_meet_the_conditions_of_the_exact_rates)
 {
     const constants c = hou2012;
-    using batch_fn = void (*)(const constants&, soa_cview, soa_view, std::span<const double>) noexcept;
     struct rule_case {
-        batch_fn batch;
+        const rule_entry& rule;
         int m;          // conditions imposed (rows of [A; B; C]) = velocity components solved
         bool nonlinear; // one compensation step
     };
-    const rule_case rules[4] = {{j2_rule1_rule_batch, 2, false},
-                                {j2_rule1_nl_rule_batch, 2, true},
-                                {j2_rule2_rule_batch, 3, false},
-                                {j2_rule2_nl_rule_batch, 3, true}};
+    const rule_case rules[4] = {
+        {j2_rule1_init, 2, false}, {j2_rule1_nl_init, 2, true}, {j2_rule2_init, 3, false}, {j2_rule2_nl_init, 3, true}};
     double worst_linear = 0.0, worst_ratio = 0.0;
     for (const rule_case& rc : rules) {
         const std::size_t n = 13;
@@ -363,7 +365,9 @@ TEST(j2_rules, batch_lanes_meet_the_conditions_of_the_exact_rates)
             set_lane6({rel, n}, k, s);
         }
         const std::vector<double> rel0 = rel;
-        rc.batch(c, soa_cview{el, n}, soa_view{rel, n}, {});
+        for (std::size_t k = 0; k < n; ++k)
+            set_lane6(soa_view{rel, n}, k,
+                      initialize(rc.rule, c, lane_elements(soa_cview{el, n}, k), lane6(soa_cview{rel0, n}, k), {}));
         for (std::size_t k = 0; k < n; ++k) {
             const elements ch = lane_elements(soa_cview{el, n}, k);
             const state6 in = lane6(soa_cview{rel0, n}, k), out = lane6(soa_cview{rel, n}, k);

@@ -178,7 +178,7 @@ TEST(lawden_periodic, rule_equals_model_velocity_at_epoch)
         in[3] = 0.7; // ignored by both
         in[4] = -0.1;
         const state6 ruled = lawden_periodic_rule(hou2012, ch, in, {});
-        const state6 model = lawden_periodic_predict(hou2012, ch, in, 0.0);
+        const state6 model = predict(lawden_periodic_model, hou2012, ch, in, 0.0);
         // Same formula through different algebra (eq. (9)+(10) vs (11)): round-off of |v| ~ 1 m/s.
         EXPECT_LT((model - ruled).norm(), 1e-12 * ruled.norm()) << "e = " << ch.e;
         EXPECT_EQ(ruled[0], in[0]);
@@ -207,7 +207,7 @@ TEST(lawden_periodic, model_error_against_two_body_truth_is_second_order)
                 const state6 cc = kepler_propagate(rv_C, c.mu, t);
                 const state6 dd = kepler_propagate(rv_D, c.mu, t);
                 const state6 truth = relative_from_inertial(cc, dd, lvlh_from_chief(cc), velocity_frame::rotating);
-                worst = std::max(worst, (lawden_periodic_predict(c, ch, rel, t) - truth).head<3>().norm());
+                worst = std::max(worst, (predict(lawden_periodic_model, c, ch, rel, t) - truth).head<3>().norm());
             }
             ratio[idx++] = worst / (rho * rho);
             std::printf("e = %.2f rho = %.0e m: max position error over one orbit %.3e m\n", ch.e, rho, worst);
@@ -236,9 +236,11 @@ TEST(lawden_periodic, batch_lanes_equal_integrated_linear_motion)
             s << 100 + t, -40 * t, 60 - t, 0.0, 0.0, 0.002 * t;
             set_lane6({rel, n}, k, s);
         }
-        lawden_periodic_rule_batch(c, soa_cview{el, n}, soa_view{rel, n}, {});
+        for (std::size_t k = 0; k < n; ++k)
+            set_lane6(soa_view{rel, n}, k,
+                      lawden_periodic_rule(c, lane_elements(soa_cview{el, n}, k), lane6(soa_cview{rel, n}, k), {}));
         const double t = 5432.1;
-        lawden_periodic_predict_batch(c, soa_cview{el, n}, soa_cview{rel, n}, t, soa_view{out, n});
+        predict_batch(lawden_periodic_model, c, soa_cview{el, n}, soa_cview{rel, n}, t, soa_view{out, n});
         for (std::size_t k = 0; k < n; ++k) {
             const elements ch = lane_elements(soa_cview{el, n}, k);
             const state6 r0 = lane6(soa_cview{rel, n}, k);
@@ -266,7 +268,7 @@ TEST(lawden_periodic, lane_independent_of_batch_position_and_length)
 {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     test::expect_lane_independent_of_batch(
-        model_id::lawden_periodic, hou2012,
+        lawden_periodic_model, hou2012,
         [&](std::mt19937_64& rng) {
             return elements{6.8e6 + 3.0e7 * u(rng), 0.8 * u(rng), 1.0, 2.0, 3.0, two_pi * u(rng)};
         },

@@ -157,7 +157,7 @@ TEST(lvlh, truth_rotating_velocity_is_derivative_of_lvlh_positions)
     for (std::size_t k = 4; k < grid.size(); k += 4) centre.push_back(grid[k]);
     for (const force_model& fm : {study_forces(st), j2_moon_forces()}) {
         const initial_relative_state init =
-            initialize_deputy(rule_id::given, st.consts, fm, s.chief, s.deputy_H, s.velocity, s.rule);
+            initialize_deputy(&given_init, st.consts, fm, s.chief, s.deputy_H, s.velocity, s.rule);
         std::vector<double> t;
         for (double tk : centre)
             for (int j = -2; j <= 2; ++j) t.push_back(tk + j * h);
@@ -245,7 +245,7 @@ TEST(lvlh, initial_states_keep_the_given_convention_and_the_rules_inertial_veloc
     ASSERT_NE(omega.x(), 0.0);
 
     const initial_relative_state rule1 =
-        initialize_deputy(rule_id::j2_rule1, hou2012, fm, chief, given, velocity_frame::inertial, {});
+        initialize_deputy(&j2_rule1_init, hou2012, fm, chief, given, velocity_frame::inertial, {});
     const state6 w = j2_solve(hou2012, chief, given, j2_rule_kind::rule1, 0);
     // Through the kernel's two-body conversion and back: a few ulp of the 1 m/s velocities.
     EXPECT_LT((rule1.inertial - w).norm(), 1e-15);
@@ -259,7 +259,7 @@ TEST(lvlh, initial_states_keep_the_given_convention_and_the_rules_inertial_veloc
     state6 rel;
     rel << 500.0, -300.0, 200.0, 0.1, -0.2, 0.3;
     for (velocity_frame v : {velocity_frame::rotating, velocity_frame::inertial}) {
-        const initial_relative_state g = initialize_deputy(rule_id::given, hou2012, fm, chief, rel, v, {});
+        const initial_relative_state g = initialize_deputy(&given_init, hou2012, fm, chief, rel, v, {});
         const state6& back = v == velocity_frame::rotating ? g.rotating : g.inertial;
         EXPECT_LT((back - rel).norm(), 1e-15);
         EXPECT_LT((convert_velocity(rel, v, velocity_frame::osculating, omega) - g.osculating).norm(), 1e-15);

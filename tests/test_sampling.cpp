@@ -157,7 +157,7 @@ TEST(sampling, sample_fields_follow_the_study)
         const double r = p / (1.0 + s.chief.e * std::cos(s.chief.f));
         const double w = std::sqrt(st.consts.mu * p) / (r * r);
         const state6 rot =
-            initialize_deputy(rule_id::given, st.consts, force_model{}, s.chief, s.deputy_H, s.velocity, s.rule)
+            initialize_deputy(&given_init, st.consts, force_model{}, s.chief, s.deputy_H, s.velocity, s.rule)
                 .osculating;
         // Rounding of a product of O(1e-3 rad/s x 5 m): 1e-15 m/s absolute is a few ulp.
         EXPECT_NEAR(rot[3], s.deputy_H[3] + w * s.deputy_H[1], 1e-15);
@@ -185,10 +185,10 @@ TEST(sampling, drawn_state_conventions_invert)
     for (std::uint64_t i = 0; i < st.total_samples; ++i) {
         const sample_values s = draw_sample(st, i);
         const initial_relative_state w =
-            initialize_deputy(rule_id::given, st.consts, fm, s.chief, s.deputy_H, velocity_frame::inertial, s.rule);
+            initialize_deputy(&given_init, st.consts, fm, s.chief, s.deputy_H, velocity_frame::inertial, s.rule);
         EXPECT_TRUE(w.inertial == s.deputy_H);
         const initial_relative_state back =
-            initialize_deputy(rule_id::given, st.consts, fm, s.chief, w.rotating, velocity_frame::rotating, s.rule);
+            initialize_deputy(&given_init, st.consts, fm, s.chief, w.rotating, velocity_frame::rotating, s.rule);
         EXPECT_TRUE(back.inertial.head<3>() == s.deputy_H.head<3>());
         const double scale = 1e-3 * s.deputy_H.head<3>().norm(); // [m/s] |omega x rho| with n ~ 1e-3 rad/s
         for (int j = 3; j < 6; ++j) EXPECT_NEAR(back.inertial[j], s.deputy_H[j], 1e-14 * scale + 1e-17) << j;

@@ -1,6 +1,10 @@
 // Tests of the study-file parser: valid files parse to the expected SI values, every invalid file is rejected with
 // its one exact message (file:line:col: key: reason), and every study shipped in studies/ validates.
 #include "relmc/engine/study.hpp"
+#include "relmc/kernels/circle_designs.hpp"
+#include "relmc/kernels/cw.hpp"
+#include "relmc/kernels/j2_rules.hpp"
+#include "relmc/kernels/yamanaka_ankersen.hpp"
 
 #include <gtest/gtest.h>
 
@@ -157,8 +161,8 @@ TEST(study, full_example_parses_to_si_values)
     // Log grid 10 .. 1e5 in 5 values: exact decades (10^k is exact in binary64 for these k).
     EXPECT_EQ(st.param(param_id::rho).values, (std::vector<double>{10.0, 100.0, 1000.0, 1.0e4, 1.0e5}));
 
-    EXPECT_EQ(st.rules, (std::vector<rule_id>{rule_id::j2_rule1, rule_id::zhang_circle, rule_id::given}));
-    EXPECT_EQ(st.models, (std::vector<model_id>{model_id::yamanaka_ankersen, model_id::cw}));
+    EXPECT_EQ(st.rules, (std::vector<rule_id>{&j2_rule1_init, &zhang_circle_init, &given_init}));
+    EXPECT_EQ(st.models, (std::vector<model_id>{&yamanaka_ankersen_model, &cw_model}));
 
     EXPECT_TRUE(st.truth.two_body);
     EXPECT_FALSE(st.truth.j2);
@@ -345,14 +349,15 @@ TEST(study, shipped_studies_hold_the_paper_cases)
     EXPECT_EQ(zh.consts.mu, 3.986e14);
     EXPECT_EQ(zh.param(param_id::a).values.front(), 7500.0e3);
     EXPECT_EQ(zh.param(param_id::rho).values, (std::vector<double>{10.0e3, 150.0e3, 1000.0e3}));
-    EXPECT_EQ(zh.rules, (std::vector<rule_id>{rule_id::zhang_circle, rule_id::hill_circle}));
+    EXPECT_EQ(zh.rules, (std::vector<rule_id>{&zhang_circle_init, &hill_circle_init}));
     EXPECT_FALSE(zh.truth.j2);
     EXPECT_EQ(zh.total_samples, 3U);
 
-    // The default study runs every rule and every model.
+    // The default study runs the ten rules and five models of its README table; models registered later do not
+    // enter it (its results stay bit-identical as the registry grows).
     const study def = parse_study_file(dir / "default.toml");
-    EXPECT_EQ(def.rules.size(), rule_catalogue().size());
-    EXPECT_EQ(def.models.size(), model_catalogue().size());
+    EXPECT_EQ(def.rules.size(), 10U);
+    EXPECT_EQ(def.models.size(), 5U);
     EXPECT_GE(def.total_samples, 1000U);
 }
 
@@ -371,7 +376,7 @@ TEST(study, shipped_control_studies_hold_the_hou_section4_case)
         EXPECT_EQ(st.param(param_id::raan).values.front(), 0.0);
         EXPECT_EQ(st.param(param_id::argp).values.front(), 30.0 * deg);
         EXPECT_EQ(st.param(param_id::f).values.front(), 30.0 * deg);
-        EXPECT_EQ(st.rules, (std::vector<rule_id>{rule_id::j2_rule2_nl}));
+        EXPECT_EQ(st.rules, (std::vector<rule_id>{&j2_rule2_nl_init}));
         EXPECT_EQ(st.deputy_velocity, velocity_frame::inertial);
         EXPECT_TRUE(st.truth.j2);
         EXPECT_EQ(st.time.orbits, 5000U);

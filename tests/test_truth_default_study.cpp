@@ -69,7 +69,7 @@ TEST(truth_default_study, every_rule_within_target_against_long_double_reference
                     t_stop[b0 + i] = tr.t_stop[i];
                 } else {
                     ASSERT_EQ(tr.status[i], invalid ? truth_status::invalid_input : truth_status::ok)
-                        << info(rule).name << " sample " << b0 + i;
+                        << rule->name << " sample " << b0 + i;
                 }
                 chief0[b0 + i] = lane6({cN, B}, i);
                 rel0[b0 + i] = lane6({rN, B}, i);
@@ -118,19 +118,19 @@ TEST(truth_default_study, every_rule_within_target_against_long_double_reference
             err[i] = worst;
         }
         const double ref_conv = *std::max_element(convergence.begin(), convergence.end());
-        EXPECT_LT(ref_conv, 1e-11) << info(rule).name << ": the reference is not converged";
+        EXPECT_LT(ref_conv, 1e-11) << rule->name << ": the reference is not converged";
         const auto worst = std::max_element(err.begin(), err.end());
         const auto at = static_cast<std::size_t>(worst - err.begin());
         std::printf(
             "%-16s worst truth error / separation %.2e (sample %zu, e = %.1f, max separation %.3g m; "
             "reference converged to %.1e; %zu impacts)\n",
-            std::string(info(rule).name).c_str(), *worst, at, samples[at].chief.e,
+            std::string(rule->name).c_str(), *worst, at, samples[at].chief.e,
             [&] {
                 double m = 0.0;
                 for (const vec3& r : rho[at]) m = std::max(m, r.norm());
                 return m;
             }(),
             ref_conv, impacts);
-        EXPECT_LT(*worst, 1e-9) << info(rule).name << " sample " << at;
+        EXPECT_LT(*worst, 1e-9) << rule->name << " sample " << at;
     }
 }

@@ -41,8 +41,8 @@ TEST(yamanaka_ankersen, equals_cw_for_circular_chief)
         const double n = mean_motion(chief.a, egm2008.mu);
         const state6 rel0 = random_rel(rng, n, 1.0e4);
         for (double t : {0.0, 100.0, 0.3 * two_pi / n, 2.0 * two_pi / n, 10.0 * two_pi / n}) {
-            const state6 ya = yamanaka_ankersen_predict(egm2008, chief, rel0, t);
-            const state6 cw = cw_predict(egm2008, chief, rel0, t);
+            const state6 ya = predict(yamanaka_ankersen_model, egm2008, chief, rel0, t);
+            const state6 cw = predict(cw_model, egm2008, chief, rel0, t);
             const double S = motion_scale(rel0, n, t);
             const double err = std::max((ya - cw).head<3>().norm() / S, (ya - cw).tail<3>().norm() / (n * S));
             worst = std::max(worst, err);
@@ -95,9 +95,9 @@ TEST(yamanaka_ankersen, satisfies_linearized_equations_for_elliptic_chief)
             const state6 rel0 = random_rel(rng, n, 1.0e3);
             for (double t : {0.0, 2000.0, 9000.0, 30000.0}) {
                 const double dt = 2.0; // [s]
-                const state6 m = yamanaka_ankersen_predict(egm2008, chief, rel0, t - dt);
-                const state6 c = yamanaka_ankersen_predict(egm2008, chief, rel0, t);
-                const state6 pl = yamanaka_ankersen_predict(egm2008, chief, rel0, t + dt);
+                const state6 m = predict(yamanaka_ankersen_model, egm2008, chief, rel0, t - dt);
+                const state6 c = predict(yamanaka_ankersen_model, egm2008, chief, rel0, t);
+                const state6 pl = predict(yamanaka_ankersen_model, egm2008, chief, rel0, t + dt);
                 const state6 acc = (pl - 2.0 * c + m) / (dt * dt);
                 const state6 vel = (pl - m) / (2.0 * dt);
                 const double f = kepler_advance(chief, mu, t).f;
@@ -143,7 +143,7 @@ TEST(yamanaka_ankersen, error_against_kepler_scales_as_rho_squared)
             const state6 rel0 = rho * unit;
             const state6 rvD = inertial_from_relative(rvC, rel0, fr);
             const state6 truth = relative_from_inertial(rvC1, kepler_propagate(rvD, mu, T), fr1);
-            const state6 ya = yamanaka_ankersen_predict(egm2008, chief, rel0, T);
+            const state6 ya = predict(yamanaka_ankersen_model, egm2008, chief, rel0, T);
             errs.push_back((ya - truth).head<3>().norm());
         }
         double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -188,8 +188,8 @@ TEST(yamanaka_ankersen, stm_and_propagate_equal_numerical_integration)
                 u[j] = j < 3 ? 1.0 : n;
                 const state6 ref = test::linearized_reference(egm2008.mu, a, e, f0, u, t, steps);
                 const double scale = motion_scale(u, n, t);
-                const double err = std::max((stm * u - ref).head<3>().norm() / scale,
-                                            (stm * u - ref).tail<3>().norm() / (n * scale));
+                const double err =
+                    std::max((stm * u - ref).head<3>().norm() / scale, (stm * u - ref).tail<3>().norm() / (n * scale));
                 worst = std::max(worst, err);
                 EXPECT_LT(err, 1e-10) << "e " << e << " t " << t << " column " << j;
             }
@@ -212,7 +212,7 @@ TEST(yamanaka_ankersen, batch_equals_scalar)
 {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     test::expect_batch_equals_scalar(
-        yamanaka_ankersen_predict, yamanaka_ankersen_predict_batch, egm2008,
+        yamanaka_ankersen_model, egm2008,
         [&](std::mt19937_64& rng) {
             return elements{6.8e6 + 3.0e7 * u(rng), 0.9 * u(rng), 1.0, 2.0, 3.0, two_pi * u(rng)};
         },
@@ -224,7 +224,7 @@ TEST(yamanaka_ankersen, lane_independent_of_batch_position_and_length)
 {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     test::expect_lane_independent_of_batch(
-        model_id::yamanaka_ankersen, egm2008,
+        yamanaka_ankersen_model, egm2008,
         [&](std::mt19937_64& rng) {
             return elements{6.8e6 + 3.0e7 * u(rng), 0.9 * u(rng), 1.0, 2.0, 3.0, two_pi * u(rng)};
         },

@@ -172,7 +172,7 @@ TEST(zhang_exact, initial_state_is_reproduced)
     std::mt19937_64 rng(22);
     for (int k = 0; k < 200; ++k) {
         const sample s = random_sample(rng, 1.0, 1.0e6);
-        const state6 p = zhang_exact_predict(egm2008, s.el, s.rel0, 0.0);
+        const state6 p = predict(zhang_exact_model, egm2008, s.el, s.rel0, 0.0);
         const state6 q = zhang_exact_predict_extended(egm2008, s.el, s.rel0, 0.0);
         // Double: x = (R0-sized term) - R0 carries ~eps R0 per rounding; 8 eps R0.
         EXPECT_LT((p - s.rel0).head<3>().norm(), 8.0 * 2.2e-16 * s.el.a);
@@ -199,7 +199,7 @@ TEST(zhang_exact, equals_two_body_propagation_long_double_reference)
         for (double t : {0.37 * T, 1.0 * T, 3.71 * T, 10.0 * T}) {
             const state6 ref = reference_ld(s.chief, s.rel0, static_cast<ld>(t));
             const state6 ext = zhang_exact_predict_extended(egm2008, s.el, s.rel0, t);
-            const state6 dbl = zhang_exact_predict(egm2008, s.el, s.rel0, t);
+            const state6 dbl = predict(zhang_exact_model, egm2008, s.el, s.rel0, t);
             const double e_ext = (ext - ref).head<3>().norm() / s.rho;
             const double ev_ext = (ext - ref).tail<3>().norm() / (w * s.rho);
             const double e_dbl = (dbl - ref).head<3>().norm();
@@ -211,7 +211,8 @@ TEST(zhang_exact, equals_two_body_propagation_long_double_reference)
             worst_vel_ext = std::max(worst_vel_ext, ev_ext);
             worst_dbl = std::max(worst_dbl, e_dbl / s.rho);
             worst_dbl_floor = std::max(worst_dbl_floor, e_dbl / (1e-9 * s.rho + floor));
-            // Extended: 1e-9 of the separation, at every separation (the truth-verification budget of docs/targets.md section 2).
+            // Extended: 1e-9 of the separation, at every separation (the truth-verification budget of docs/targets.md
+            // section 2).
             EXPECT_LT(e_ext, 1e-9) << "rho " << s.rho << " t " << t;
             EXPECT_LT(ev_ext, 1e-9) << "rho " << s.rho << " t " << t;
             // Double: 1e-9 of the separation above a floor of 8 eps R0 (1.2e-8 m for R0 = 7000 km), so 1e-9
@@ -251,7 +252,7 @@ TEST(zhang_exact, equals_elements_route_for_km_separations)
             const state6 c1 = cartesian_from_elements(kepler_advance(s.el, egm2008.mu, t), egm2008.mu);
             const state6 d1 = kepler_propagate(rvD, egm2008.mu, t);
             const state6 ref = relative_from_inertial(c1, d1, lvlh_from_chief(c1), velocity_frame::rotating);
-            const state6 got = zhang_exact_predict(egm2008, s.el, s.rel0, t);
+            const state6 got = predict(zhang_exact_model, egm2008, s.el, s.rel0, t);
             const double err = (got - ref).head<3>().norm() / s.rho;
             worst = std::max(worst, err);
             EXPECT_LT(err, 1e-9) << "rho " << s.rho << " t " << t;
@@ -260,8 +261,8 @@ TEST(zhang_exact, equals_elements_route_for_km_separations)
     std::printf("zhang_exact vs elements route (rho 10 km..1000 km): worst %.3g rho\n", worst);
 }
 
-// Erratum 1 (docs/conventions.md): (8a) as printed, with omega_f t inside the trigonometric arguments, does not match two-body
-// motion; with omega_r t it does (previous tests). Evaluated here from the kernel's own (8b) coefficients.
+// Erratum 1 (docs/conventions.md): (8a) as printed, with omega_f t inside the trigonometric arguments, does not match
+// two-body motion; with omega_r t it does (previous tests). Evaluated here from the kernel's own (8b) coefficients.
 TEST(zhang_exact, printed_omega_f_in_8a_is_wrong)
 {
     std::mt19937_64 rng(25);
@@ -303,17 +304,17 @@ TEST(zhang_exact, batch_equals_scalar)
             set_lane6({rel, n}, i, ss.back().rel0);
         }
         const double t = 12345.0;
-        zhang_exact_predict_batch(egm2008, {chief, n}, {rel, n}, t, {out, n});
+        predict_batch(zhang_exact_model, egm2008, {chief, n}, {rel, n}, t, {out, n});
         zhang_exact_predict_extended_batch(egm2008, {chief, n}, {rel, n}, t, {out_ext, n});
         for (std::size_t i = 0; i < n; ++i) {
-            const state6 s = zhang_exact_predict(egm2008, ss[i].el, ss[i].rel0, t);
+            const state6 s = predict(zhang_exact_model, egm2008, ss[i].el, ss[i].rel0, t);
             const state6 q = zhang_exact_predict_extended(egm2008, ss[i].el, ss[i].rel0, t);
             for (int j = 0; j < 6; ++j) {
                 EXPECT_EQ(out[j * n + i], s[j]) << "lane " << i;
                 EXPECT_EQ(out_ext[j * n + i], q[j]) << "lane " << i;
             }
         }
-        zhang_exact_predict_batch(egm2008, {chief, n}, {rel, n}, t, {rel, n}); // in place
+        predict_batch(zhang_exact_model, egm2008, {chief, n}, {rel, n}, t, {rel, n}); // in place
         for (std::size_t k = 0; k < 6 * n; ++k) EXPECT_EQ(rel[k], out[k]);
     }
 }
@@ -323,6 +324,6 @@ TEST(zhang_exact, lane_independent_of_batch_position_and_length)
 {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     test::expect_lane_independent_of_batch(
-        model_id::zhang_exact, egm2008,
+        zhang_exact_model, egm2008,
         [&](std::mt19937_64& rng) { return elements{6.8e6 + 3.0e7 * u(rng), 0.0, 1.0, 2.0, 3.0, 4.0}; }, 1.0e5, 27);
 }

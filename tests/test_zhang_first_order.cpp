@@ -64,8 +64,8 @@ TEST(zhang_first_order, equals_cw_for_no_drift_states_on_the_y0_zero_plane)
         rel0[1] = 0.0;
         rel0 = cw_no_drift_rule(zhang2002, chief, rel0, {});
         for (double t : {0.0, 1000.0, 7000.0, 50000.0}) {
-            const state6 a = zhang_first_order_predict(zhang2002, chief, rel0, t);
-            const state6 b = cw_predict(zhang2002, chief, rel0, t);
+            const state6 a = predict(zhang_first_order_model, zhang2002, chief, rel0, t);
+            const state6 b = predict(cw_model, zhang2002, chief, rel0, t);
             // Round-off of terms of size |rho0| and |v0| / w: a few eps; CW's secular coefficient 6 w x0 + 3 vy0
             // cancels only to round-off (~eps 6 w |x0|), which the t factor carries.
             EXPECT_LT((a - b).head<3>().norm(), 1e-14 * 1.0e4 * (1.0 + w * t));
@@ -94,8 +94,8 @@ TEST(zhang_first_order, error_against_zhang_exact_is_order_e_squared)
             const state6 rel0 = relative_from_inertial(rvC, cartesian_from_elements(dep, mu), fr);
             for (int k = 0; k <= 40; ++k) {
                 const double t = 2.0 * T * k / 40.0;
-                const state6 ex = zhang_exact_predict(egm2008, chief, rel0, t);
-                const state6 fo = zhang_first_order_predict(egm2008, chief, rel0, t);
+                const state6 ex = predict(zhang_exact_model, egm2008, chief, rel0, t);
+                const state6 fo = predict(zhang_first_order_model, egm2008, chief, rel0, t);
                 worst = std::max(worst, (ex - fo).head<3>().norm());
             }
         }
@@ -127,7 +127,7 @@ TEST(zhang_first_order, batch_equals_scalar)
 {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     test::expect_batch_equals_scalar(
-        zhang_first_order_predict, zhang_first_order_predict_batch, egm2008,
+        zhang_first_order_model, egm2008,
         [&](std::mt19937_64& rng) { return elements{6.8e6 + 3.0e7 * u(rng), 0.0, 1.0, 2.0, 3.0, 4.0}; }, 1.0e4, 2345.0,
         47);
 }
@@ -137,6 +137,6 @@ TEST(zhang_first_order, lane_independent_of_batch_position_and_length)
 {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     test::expect_lane_independent_of_batch(
-        model_id::zhang_first_order, egm2008,
+        zhang_first_order_model, egm2008,
         [&](std::mt19937_64& rng) { return elements{6.8e6 + 3.0e7 * u(rng), 0.0, 1.0, 2.0, 3.0, 4.0}; }, 1.0e4, 48);
 }

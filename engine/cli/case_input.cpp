@@ -148,9 +148,9 @@ rule_params parse_rule_params(const std::string& text, rule_id rule)
         p.rho_m = parse_in_domain(kv.flag, key, value, param_domain(param_id::rho));
         have_rho = true;
     }
-    if (info(rule).needs_rho) {
+    if (rule->needs_rho) {
         if (!have_rho)
-            throw input_error(fmt::format("--param: rule {} needs rho_m (track radius, m)", info(rule).name));
+            throw input_error(fmt::format("--param: rule {} needs rho_m (track radius, m)", rule->name));
         if (p.rho_m <= 0.0) throw input_error(fmt::format("--param: rho_m = {} must be positive", p.rho_m));
     }
     return p;
@@ -183,7 +183,7 @@ velocity_frame parse_velocity_frame(const std::string& text)
 
 state6 assemble_deputy(const deputy_components& given, rule_id rule)
 {
-    const rule_info& r = info(rule);
+    const rule_entry& r = *rule;
     state6 rel = state6::Zero();
     for (std::size_t j = 0; j < 6; ++j) {
         if (r.solves[j]) continue;

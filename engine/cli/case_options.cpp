@@ -40,11 +40,7 @@ single_case resolve_case(const case_options& o, const std::string& rule_name)
 {
     single_case sc;
     const auto rule = rule_from_name(rule_name);
-    if (!rule) {
-        std::string names;
-        for (const auto& r : rule_catalogue()) names += fmt::format("{}{}", names.empty() ? "" : ", ", r.name);
-        throw input_error(fmt::format("--rule: unknown rule '{}' (known: {})", rule_name, names));
-    }
+    if (!rule) throw input_error(fmt::format("--rule: unknown rule '{}' (known: {})", rule_name, rule_names()));
     sc.rule = *rule;
     sc.c = resolve_constants(o.preset, o.mu, o.re, o.j2);
     sc.chief = parse_chief(o.chief, sc.c);

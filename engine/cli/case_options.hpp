@@ -31,7 +31,7 @@ struct single_case {
     constants c;
     force_model fm; //!< forces of the truth and of the LVLH frame's true rate (lvlh.hpp)
     elements chief;
-    rule_id rule = rule_id::given;
+    rule_id rule = &given_init;
     rule_params params;
     initial_relative_state rel0; //!< deputy after the rule: osculating (models), rotating (truth), inertial
 };

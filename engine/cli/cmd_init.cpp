@@ -35,7 +35,7 @@ void add_init_command(CLI::App& app)
                 json_vec3(s.velocity_inertial_mps));
             return;
         }
-        fmt::print("rule {} ({})\n", o->rule, info(sc.rule).source);
+        fmt::print("rule {} ({})\n", o->rule, sc.rule->source);
         fmt::print("{:>26} {:>16} {:>16} {:>16}\n", "", "x", "y", "z");
         auto row = [](const char* name, const vec3& v) {
             fmt::print("{:>26} {:>16.10g} {:>16.10g} {:>16.10g}\n", name, v.x(), v.y(), v.z());

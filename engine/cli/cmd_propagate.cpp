@@ -60,11 +60,8 @@ void add_propagate_command(CLI::App& app)
     cmd->callback([o] {
         const bool truth = o->model == "truth";
         const auto model = model_from_name(o->model);
-        if (!model && !truth) {
-            std::string names;
-            for (const auto& m : model_catalogue()) names += fmt::format("{}{}", names.empty() ? "" : ", ", m.name);
-            throw input_error(fmt::format("--model: unknown model '{}' (known: {}, truth)", o->model, names));
-        }
+        if (!model && !truth)
+            throw input_error(fmt::format("--model: unknown model '{}' (known: {}, truth)", o->model, model_names()));
         const std::vector<double> times = parse_times(o->times);
         const single_case sc = resolve_case(o->c, o->rule);
         std::vector<printed_state> states;
@@ -80,7 +77,7 @@ void add_propagate_command(CLI::App& app)
         }
         if (!truth)
             for (double t : times) {
-                const state6 rel = predict(*model, sc.c, sc.chief, sc.rel0.osculating, t);
+                const state6 rel = predict(**model, sc.c, sc.chief, sc.rel0.osculating, t);
                 const vec3 omega = lvlh_from_elements(kepler_advance(sc.chief, sc.c.mu, t), sc.c.mu).omega_HN_H;
                 states.push_back(both_conventions(rel, omega));
             }
@@ -107,7 +104,7 @@ void add_propagate_command(CLI::App& app)
                    truth ? fmt::format("{}, forces {}, accuracy {:g}{}",
                                        o->integrator == "cvode" ? "SUNDIALS CVODE" : "DOP853", o->c.forces, o->accuracy,
                                        o->rtol > 0.0 ? fmt::format(", rtol {:g}", o->rtol) : std::string())
-                         : info(*model).source);
+                         : (*model)->source);
         fmt::print("{:>12} {:>15} {:>15} {:>15} {:>13} {:>13} {:>13}\n", "t [s]", "x [m]", "y [m]", "z [m]", "vx [m/s]",
                    "vy [m/s]", "vz [m/s]");
         for (std::size_t k = 0; k < times.size(); ++k) {

@@ -24,8 +24,8 @@ void add_validate_command(CLI::App& app)
     cmd->callback([path] {
         const study st = parse_study_file(*path);
         std::string rules, models;
-        for (auto r : st.rules) rules += fmt::format("{}{}", rules.empty() ? "" : ", ", info(r).name);
-        for (auto m : st.models) models += fmt::format("{}{}", models.empty() ? "" : ", ", info(m).name);
+        for (auto r : st.rules) rules += fmt::format("{}{}", rules.empty() ? "" : ", ", r->name);
+        for (auto m : st.models) models += fmt::format("{}{}", models.empty() ? "" : ", ", m->name);
         fmt::print("{}: valid study '{}'\n", *path, st.name);
         fmt::print("  samples: {} ({} sweep points x {} draws, {} sampling, seed {})\n", st.total_samples,
                    st.sweep_points, st.samples, name(st.method), st.seed);

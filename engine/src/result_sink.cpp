@@ -56,7 +56,7 @@ void fill_input_row(sample_input_row& row, const sample_values& s, const constan
     row.period = chief_period(s, c);
     row.x_m = s.deputy_H[0], row.y_m = s.deputy_H[1], row.z_m = s.deputy_H[2];
     row.vx_mps = s.deputy_H[3], row.vy_mps = s.deputy_H[4], row.vz_mps = s.deputy_H[5];
-    const initial_relative_state drawn = initialize_deputy(rule_id::given, c, fm, s.chief, s.deputy_H, s.velocity, s.rule);
+    const initial_relative_state drawn = initialize_deputy(&given_init, c, fm, s.chief, s.deputy_H, s.velocity, s.rule);
     const state6& rot = drawn.rotating;
     const state6& w = drawn.inertial;
     row.vx_rot = rot[3], row.vy_rot = rot[4], row.vz_rot = rot[5];
@@ -149,8 +149,8 @@ void fill_control_rows(std::span<control_sample_row> rows, std::span<control_man
 result_layout study_result_layout(const study& st, std::uint64_t chunk_samples)
 {
     result_layout l;
-    for (auto r : st.rules) l.rules.emplace_back(info(r).name);
-    for (auto m : st.models) l.models.emplace_back(info(m).name);
+    for (auto r : st.rules) l.rules.emplace_back(r->name);
+    for (auto m : st.models) l.models.emplace_back(m->name);
     l.time = grid_axis(st);
     l.time_units = grid_in_orbits(st) ? "orbit" : "s";
     l.n_samples = st.total_samples;

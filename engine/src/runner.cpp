@@ -209,8 +209,8 @@ std::string summary_table(const study& st, const run_report& rep)
         for (std::size_t m = 0; m < st.models.size(); ++m) {
             const auto& a = rep.model_stats[r][m].position[0];
             const auto& n = rep.model_stats[r][m].position[3];
-            s += fmt::format("  {:<16} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12}\n", info(st.rules[r]).name,
-                             info(st.models[m]).name, a.count(), fmt_g(a.quantile(0.5)), fmt_g(a.quantile(0.9)),
+            s += fmt::format("  {:<16} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12}\n", st.rules[r]->name,
+                             st.models[m]->name, a.count(), fmt_g(a.quantile(0.5)), fmt_g(a.quantile(0.9)),
                              fmt_g(a.max()), fmt_g(n.quantile(0.5)));
         }
     s += "\nFormation drift under truth: rates per revolution (median over the valid samples; columns d_raan_rate,\n"
@@ -219,7 +219,7 @@ std::string summary_table(const study& st, const run_report& rep)
                      "dM [rad/rev]", "along [m/rev]", "max sep [m/rev]");
     for (std::size_t r = 0; r < st.rules.size(); ++r) {
         const auto& d = rep.drift_stats[r].rates;
-        s += fmt::format("  {:<16} {:>17} {:>17} {:>17} {:>17} {:>17}\n", info(st.rules[r]).name,
+        s += fmt::format("  {:<16} {:>17} {:>17} {:>17} {:>17} {:>17}\n", st.rules[r]->name,
                          fmt_g(d[0].quantile(0.5)), fmt_g(d[1].quantile(0.5)), fmt_g(d[2].quantile(0.5)),
                          fmt_g(d[3].quantile(0.5)), fmt_g(d[4].quantile(0.5)));
     }
@@ -231,7 +231,7 @@ std::string summary_table(const study& st, const run_report& rep)
                          "max");
         for (std::size_t r = 0; r < st.rules.size(); ++r) {
             const auto& a = rep.control_dv[r];
-            s += fmt::format("  {:<16} {:>8} {:>12} {:>12} {:>12} {:>12}\n", info(st.rules[r]).name, a.count(),
+            s += fmt::format("  {:<16} {:>8} {:>12} {:>12} {:>12} {:>12}\n", st.rules[r]->name, a.count(),
                              fmt_g4(a.mean()), fmt_g4(a.min()), fmt_g4(a.quantile(0.5)), fmt_g4(a.max()));
         }
     }

@@ -249,7 +249,7 @@ initial_relative_state initialize_deputy(rule_id rule, const constants& c, const
 {
     const vec3 omega = lvlh_from_chief(c, fm, 0.0, cartesian_from_elements(chief, c.mu)).omega_HN_H;
     initial_relative_state s;
-    s.osculating = initialize(rule, c, chief, convert_velocity(deputy_H, given, velocity_frame::osculating, omega), p);
+    s.osculating = initialize(*rule, c, chief, convert_velocity(deputy_H, given, velocity_frame::osculating, omega), p);
     s.rotating = convert_velocity(s.osculating, velocity_frame::osculating, velocity_frame::rotating, omega);
     s.inertial = convert_velocity(s.osculating, velocity_frame::osculating, velocity_frame::inertial, omega);
     return s;

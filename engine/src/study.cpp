@@ -468,9 +468,8 @@ void parse_deputy_section(const parser& p, const section& sec, study& st)
                                  : velocity_frame::rotating;
 }
 
-template <class Id, class Catalogue, class FromName>
-std::vector<Id> parse_names(const parser& p, const field& f, const Catalogue& cat, FromName from_name,
-                            std::string_view what)
+template <class Id, class FromName, class Names>
+std::vector<Id> parse_names(const parser& p, const field& f, FromName from_name, Names names, std::string_view what)
 {
     const toml::array& arr = get_array(p, f, fmt::format("{} names", what));
     std::vector<Id> out;
@@ -478,11 +477,7 @@ std::vector<Id> parse_names(const parser& p, const field& f, const Catalogue& ca
         const field el = element(f, j, *arr.get(j));
         const std::string s = get_string(p, el);
         const auto id = from_name(s);
-        if (!id) {
-            std::string list;
-            for (const auto& c : cat) list += (list.empty() ? "" : ", ") + std::string(c.name);
-            p.fail(el, fmt::format("unknown {} (known: {})", what, list));
-        }
+        if (!id) p.fail(el, fmt::format("unknown {} (known: {})", what, names()));
         if (std::find(out.begin(), out.end(), *id) != out.end()) p.fail(el, fmt::format("{} listed twice", what));
         out.push_back(*id);
     }
@@ -645,13 +640,13 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
     if (!s_init.present()) p.fail_at({}, "[initializations]", "missing section (rules = [...])");
     s_init.allow_only({"rules"});
     const field frules = s_init.require("rules", "list of initialization rule names");
-    st.rules = parse_names<rule_id>(p, frules, rule_catalogue(), rule_from_name, "rule");
+    st.rules = parse_names<rule_id>(p, frules, rule_from_name, rule_names, "rule");
 
     const section s_models = get_section("models");
     if (!s_models.present()) p.fail_at({}, "[models]", "missing section (list = [...])");
     s_models.allow_only({"list"});
-    st.models = parse_names<model_id>(p, s_models.require("list", "list of prediction model names"), model_catalogue(),
-                                      model_from_name, "model");
+    st.models = parse_names<model_id>(p, s_models.require("list", "list of prediction model names"), model_from_name,
+                                      model_names, "model");
 
     parse_truth_section(p, get_section("truth"), st);
     parse_time_section(p, get_section("time"), st);
@@ -661,7 +656,7 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
     // A rule that designs a circular track needs its radius.
     if (!st.param(param_id::rho).present) {
         for (std::size_t j = 0; j < st.rules.size(); ++j) {
-            if (info(st.rules[j]).needs_rho)
+            if (st.rules[j]->needs_rho)
                 p.fail(element(frules, j, *frules.node->as_array()->get(j)), "this rule needs [deputy] rho_m");
         }
     }

@@ -66,18 +66,6 @@ inline state6 to_state(const double o[6]) noexcept
     return s;
 }
 
-// A circle rule over a batch: each lane from its chief's a and its track radius.
-template <void (*lane_fn)(double, double, double, double[6]) noexcept>
-void circle_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double> rho_m) noexcept
-{
-    const double* a = chief.comp(0);
-    for (std::size_t i = 0; i < rel.n; ++i) {
-        double o[6];
-        lane_fn(c.mu, a[i], rho_m[i], o);
-        for (std::size_t j = 0; j < 6; ++j) rel.at(j, i) = o[j];
-    }
-}
-
 } // namespace
 
 state6 zhang_circle_rule(const constants& c, const elements& chief, const state6& /*rel_H*/,
@@ -96,14 +84,20 @@ state6 hill_circle_rule(const constants& c, const elements& chief, const state6&
     return to_state(o);
 }
 
-void zhang_circle_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double> rho_m) noexcept
-{
-    circle_rule_batch<zhang_circle_lane>(c, chief, rel, rho_m);
-}
+constexpr rule_entry zhang_circle_init{
+    "zhang_circle",
+    "Zhang et al. 2002 Example 1: y0 = 0, vx0 = 0, vz0 = 0, vy0 = omega_r z0, z0 = rho, x0 from energy",
+    "circular chief; circular sub-satellite track of radius rho in the y-z plane",
+    solves_all,
+    true,
+    zhang_circle_rule};
 
-void hill_circle_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double> rho_m) noexcept
-{
-    circle_rule_batch<hill_circle_lane>(c, chief, rel, rho_m);
-}
+constexpr rule_entry hill_circle_init{
+    "hill_circle",
+    "Zhang et al. 2002 Fig. 3 dashed lines (Hill design): x0 = rho/2, vy0 = -n rho, z0 = rho",
+    "circular chief, rho << orbit radius",
+    solves_all,
+    true,
+    hill_circle_rule};
 
 } // namespace relmc

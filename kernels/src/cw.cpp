@@ -91,27 +91,12 @@ state6 cw_propagate(double n, const state6& rel0_H, double t) noexcept
     return r;
 }
 
-state6 cw_predict(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept
-{
-    return simd::run_scalar<cw_block>(c, chief0, rel0_H, t);
-}
-
-void cw_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept
-{
-    simd::run_batch<cw_block>(c, chief0, rel0, t, out);
-}
-
-void cw_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                            std::span<double> out) noexcept
-{
-    simd::run_batch_times<cw_block>(c, chief0, rel0, t, out);
-}
-
-void cw_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                             prediction_sink& sink, std::size_t k0)
-{
-    simd::run_batch_sink<cw_block>(c, chief0, rel0, t, sink, k0);
-}
+constexpr model_entry cw_model{"cw",
+                               "Hill / Clohessy-Wiltshire closed form, Zhang et al. 2002 eq. (11)",
+                               "circular chief (uses the chief's mean motion), separation << orbit radius",
+                               {},
+                               {},
+                               simd::model_kernel_of<cw_block>};
 
 state6 cw_no_drift_rule(const constants& c, const elements& chief, const state6& rel_H,
                         const rule_params& /*p*/) noexcept
@@ -121,14 +106,11 @@ state6 cw_no_drift_rule(const constants& c, const elements& chief, const state6&
     return r;
 }
 
-void cw_no_drift_rule_batch(const constants& c, soa_cview chief, soa_view rel,
-                            std::span<const double> /*rho_m*/) noexcept
-{
-    const std::size_t n = rel.n;
-    const double* a = chief.comp(0);
-    const double* x = rel.comp(0);
-    double* vy = rel.comp(4);
-    for (std::size_t i = 0; i < n; ++i) vy[i] = -2.0 * mean_motion(a[i], c.mu) * x[i];
-}
+constexpr rule_entry cw_no_drift_init{"cw_no_drift",
+                                      "Zhang et al. 2002 sec. 3, text after eq. (11): y-rate = -2 n x",
+                                      "circular chief; linear (no along-track drift to first order)",
+                                      solves_vy,
+                                      false,
+                                      cw_no_drift_rule};
 
 } // namespace relmc

@@ -1,161 +1,64 @@
-// Dispatch from model and rule ids to the kernels. The engine never re-implements a formula: it calls these.
+// Dispatch to a registered model or rule (models.hpp): the model's chief inputs computed, its options defaulted,
+// its kernel called. The engine never re-implements a formula: it calls these.
 #include "relmc/kernels/models.hpp"
 
-#include "relmc/kernels/circle_designs.hpp"
-#include "relmc/kernels/cw.hpp"
-#include "relmc/kernels/energy_match.hpp"
-#include "relmc/kernels/j2_rules.hpp"
-#include "relmc/kernels/lawden_periodic.hpp"
-#include "relmc/kernels/yamanaka_ankersen.hpp"
-#include "relmc/kernels/zhang_exact.hpp"
-#include "relmc/kernels/zhang_first_order.hpp"
-
-#include <limits>
+#include <cassert>
 
 namespace relmc {
 
-state6 predict(model_id id, const constants& c, const elements& chief0, const state6& rel0_H, double t)
+std::vector<double> default_options(const model_entry& m)
 {
-    switch (id) {
-    case model_id::cw:
-        return cw_predict(c, chief0, rel0_H, t);
-    case model_id::zhang_exact:
-        return zhang_exact_predict(c, chief0, rel0_H, t);
-    case model_id::zhang_first_order:
-        return zhang_first_order_predict(c, chief0, rel0_H, t);
-    case model_id::lawden_periodic:
-        return lawden_periodic_predict(c, chief0, rel0_H, t);
-    case model_id::yamanaka_ankersen:
-        return yamanaka_ankersen_predict(c, chief0, rel0_H, t);
-    }
-    return state6::Constant(std::numeric_limits<double>::quiet_NaN());
+    std::vector<double> v;
+    for (const model_option& o : m.options) v.push_back(o.default_value);
+    return v;
 }
 
-void predict_batch(model_id id, const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out)
+void predict_batch_times(const model_entry& m, const constants& c, soa_cview chief0, soa_cview rel0,
+                         std::span<const double> t, std::span<double> out, std::span<const double> options)
 {
-    switch (id) {
-    case model_id::cw:
-        cw_predict_batch(c, chief0, rel0, t, out);
-        return;
-    case model_id::zhang_exact:
-        zhang_exact_predict_batch(c, chief0, rel0, t, out);
-        return;
-    case model_id::zhang_first_order:
-        zhang_first_order_predict_batch(c, chief0, rel0, t, out);
-        return;
-    case model_id::lawden_periodic:
-        lawden_periodic_predict_batch(c, chief0, rel0, t, out);
-        return;
-    case model_id::yamanaka_ankersen:
-        yamanaka_ankersen_predict_batch(c, chief0, rel0, t, out);
-        return;
+    const std::size_t n = rel0.n;
+    // The chief inputs the model asks for, each from its transform kernel: storage for all, then views on it.
+    std::vector<double> derived(6 * n * m.chief_inputs.size());
+    std::vector<soa_cview> views;
+    views.reserve(m.chief_inputs.size());
+    for (std::size_t q = 0; q < m.chief_inputs.size(); ++q) {
+        const soa_view v{std::span<double>(derived).subspan(6 * n * q, 6 * n), n};
+        m.chief_inputs[q]->kernel(c, chief0, v);
+        views.emplace_back(v);
     }
+    std::vector<double> defaults;
+    if (options.empty() && !m.options.empty()) {
+        defaults = default_options(m);
+        options = defaults;
+    }
+    assert(options.size() == m.options.size());
+    m.kernel(model_batch{c, chief0, views, rel0, options}, t, out);
 }
 
-void predict_batch_times(model_id id, const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                         std::span<double> out)
+void predict_batch(const model_entry& m, const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out,
+                   std::span<const double> options)
 {
-    switch (id) {
-    case model_id::cw:
-        cw_predict_batch_times(c, chief0, rel0, t, out);
-        return;
-    case model_id::zhang_exact:
-        zhang_exact_predict_batch_times(c, chief0, rel0, t, out);
-        return;
-    case model_id::zhang_first_order:
-        zhang_first_order_predict_batch_times(c, chief0, rel0, t, out);
-        return;
-    case model_id::lawden_periodic:
-        lawden_periodic_predict_batch_times(c, chief0, rel0, t, out);
-        return;
-    case model_id::yamanaka_ankersen:
-        yamanaka_ankersen_predict_batch_times(c, chief0, rel0, t, out);
-        return;
-    }
+    // One time: the multi-time layout (6 k + j) n + i at k = 0 is the 6 x n layout (the kernels read a block's lanes
+    // before they write it, so out may alias rel0).
+    predict_batch_times(m, c, chief0, rel0, std::span<const double>(&t, 1), out.data, options);
 }
 
-void predict_batch_reduce(model_id id, const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                          prediction_sink& sink, std::size_t k0)
+state6 predict(const model_entry& m, const constants& c, const elements& chief0, const state6& rel0_H, double t,
+               std::span<const double> options)
 {
-    switch (id) {
-    case model_id::cw:
-        cw_predict_batch_reduce(c, chief0, rel0, t, sink, k0);
-        return;
-    case model_id::zhang_exact:
-        zhang_exact_predict_batch_reduce(c, chief0, rel0, t, sink, k0);
-        return;
-    case model_id::zhang_first_order:
-        zhang_first_order_predict_batch_reduce(c, chief0, rel0, t, sink, k0);
-        return;
-    case model_id::lawden_periodic:
-        lawden_periodic_predict_batch_reduce(c, chief0, rel0, t, sink, k0);
-        return;
-    case model_id::yamanaka_ankersen:
-        yamanaka_ankersen_predict_batch_reduce(c, chief0, rel0, t, sink, k0);
-        return;
-    }
+    double chief[6], rel[6], out[6];
+    set_lane_elements(soa_view{chief, 1}, 0, chief0);
+    set_lane6(soa_view{rel, 1}, 0, rel0_H);
+    predict_batch_times(m, c, soa_cview{chief, 1}, soa_cview{rel, 1}, std::span<const double>(&t, 1), out, options);
+    state6 r;
+    for (int j = 0; j < 6; ++j) r[j] = out[j];
+    return r;
 }
 
-state6 initialize(rule_id id, const constants& c, const elements& chief, const state6& rel_H, const rule_params& p)
+state6 initialize(const rule_entry& r, const constants& c, const elements& chief, const state6& rel_H,
+                  const rule_params& p)
 {
-    switch (id) {
-    case rule_id::given:
-        return rel_H;
-    case rule_id::cw_no_drift:
-        return cw_no_drift_rule(c, chief, rel_H, p);
-    case rule_id::energy_match:
-        return energy_match_rule(c, chief, rel_H, p);
-    case rule_id::zhang_circle:
-        return zhang_circle_rule(c, chief, rel_H, p);
-    case rule_id::hill_circle:
-        return hill_circle_rule(c, chief, rel_H, p);
-    case rule_id::lawden_periodic:
-        return lawden_periodic_rule(c, chief, rel_H, p);
-    case rule_id::j2_rule1:
-        return j2_rule1_rule(c, chief, rel_H, p);
-    case rule_id::j2_rule1_nl:
-        return j2_rule1_nl_rule(c, chief, rel_H, p);
-    case rule_id::j2_rule2:
-        return j2_rule2_rule(c, chief, rel_H, p);
-    case rule_id::j2_rule2_nl:
-        return j2_rule2_nl_rule(c, chief, rel_H, p);
-    }
-    return rel_H;
-}
-
-void initialize_batch(rule_id id, const constants& c, soa_cview chief, soa_view rel, std::span<const double> rho_m)
-{
-    switch (id) {
-    case rule_id::given:
-        return;
-    case rule_id::cw_no_drift:
-        cw_no_drift_rule_batch(c, chief, rel, rho_m);
-        return;
-    case rule_id::energy_match:
-        energy_match_rule_batch(c, chief, rel, rho_m);
-        return;
-    case rule_id::zhang_circle:
-        zhang_circle_rule_batch(c, chief, rel, rho_m);
-        return;
-    case rule_id::hill_circle:
-        hill_circle_rule_batch(c, chief, rel, rho_m);
-        return;
-    case rule_id::lawden_periodic:
-        lawden_periodic_rule_batch(c, chief, rel, rho_m);
-        return;
-    case rule_id::j2_rule1:
-        j2_rule1_rule_batch(c, chief, rel, rho_m);
-        return;
-    case rule_id::j2_rule1_nl:
-        j2_rule1_nl_rule_batch(c, chief, rel, rho_m);
-        return;
-    case rule_id::j2_rule2:
-        j2_rule2_rule_batch(c, chief, rel, rho_m);
-        return;
-    case rule_id::j2_rule2_nl:
-        j2_rule2_nl_rule_batch(c, chief, rel, rho_m);
-        return;
-    }
+    return r.kernel(c, chief, rel_H, p);
 }
 
 } // namespace relmc

@@ -72,13 +72,12 @@ state6 energy_match_rule(const constants& c, const elements& chief, const state6
     return out;
 }
 
-void energy_match_rule_batch(const constants& c, soa_cview chief, soa_view rel,
-                             std::span<const double> /*rho_m*/) noexcept
-{
-    const std::size_t n = rel.n;
-    for (std::size_t i = 0; i < n; ++i)
-        rel.at(4, i) = energy_match_lane(c.mu, lane_elements(chief, i), rel.at(0, i), rel.at(1, i), rel.at(2, i),
-                                         rel.at(3, i), rel.at(5, i));
-}
+constexpr rule_entry energy_match_init{
+    "energy_match",
+    "Zhang et al. 2002 Example 1, 4th equation: deputy semi-major axis equals the chief's",
+    "any chief; exact two-body period match (along-track rate solved)",
+    solves_vy,
+    false,
+    energy_match_rule};
 
 } // namespace relmc

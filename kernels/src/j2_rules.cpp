@@ -13,7 +13,10 @@ mat36 j2_rate_coefficients(const constants& c, const elements& chief) noexcept
 
 namespace {
 
-vec3 rate_vector(const j2_rates& r) noexcept { return {r.raan_dot, r.argp_mean_dot, r.mean_anomaly_dot}; }
+vec3 rate_vector(const j2_rates& r) noexcept
+{
+    return {r.raan_dot, r.argp_mean_dot, r.mean_anomaly_dot};
+}
 
 vec3 differences(const constants& c, const state6& rv_C_N, const lvlh_frame& frame, const vec3& chief_rates,
                  const state6& rel_w_H) noexcept
@@ -24,8 +27,7 @@ vec3 differences(const constants& c, const state6& rv_C_N, const lvlh_frame& fra
 
 // Solve the first m rows of [A; B; C] for the first m velocity components given the rest of rel_w_H, plus
 // `steps` chord-Newton steps on the exact differences.
-template <int m>
-state6 solve(const constants& c, const elements& chief, const state6& rel_w_H, int steps) noexcept
+template <int m> state6 solve(const constants& c, const elements& chief, const state6& rel_w_H, int steps) noexcept
 {
     const mat36 J = j2_rate_coefficients(c, chief);
     const Eigen::Matrix<double, m, m> Jv = J.template block<m, m>(0, 3);
@@ -56,13 +58,6 @@ state6 rule(const constants& c, const elements& chief, const state6& rel_H, j2_r
     out.head<3>() = rel_H.head<3>();
     if (kind == j2_rule_kind::rule1) out[5] = rel_H[5];
     return out;
-}
-
-template <j2_rule_kind kind, int steps>
-void rule_batch(const constants& c, soa_cview chief, soa_view rel) noexcept
-{
-    for (std::size_t k = 0; k < rel.n; ++k)
-        set_lane6(rel, k, rule(c, lane_elements(chief, k), lane6(rel, k), kind, steps));
 }
 
 } // namespace
@@ -100,24 +95,30 @@ state6 j2_rule2_nl_rule(const constants& c, const elements& chief, const state6&
     return rule(c, chief, rel_H, j2_rule_kind::rule2, j2_nl_steps);
 }
 
-void j2_rule1_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double>) noexcept
-{
-    rule_batch<j2_rule_kind::rule1, 0>(c, chief, rel);
-}
+constexpr rule_entry j2_rule1_init{
+    "j2_rule1",
+    "Hou et al. 2012 eq. (28): Delta Omega_dot = 0, Delta(M + omega)_dot = 0, linearized",
+    "0 < e < 1 with J2, sin f != 0 (at e sin f = 0 the radial velocity drops out: no solution, NaN); x-, y-velocities "
+    "solved (inertial-difference convention)",
+    solves_vx_vy,
+    false,
+    j2_rule1_rule};
 
-void j2_rule1_nl_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double>) noexcept
-{
-    rule_batch<j2_rule_kind::rule1, j2_nl_steps>(c, chief, rel);
-}
+constexpr rule_entry j2_rule1_nl_init{
+    "j2_rule1_nl", "Hou et al. 2012 eqs (29)-(30): eq. (28) with nonlinear compensation",
+    "as j2_rule1", solves_vx_vy,
+    false,         j2_rule1_nl_rule};
 
-void j2_rule2_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double>) noexcept
-{
-    rule_batch<j2_rule_kind::rule2, 0>(c, chief, rel);
-}
+constexpr rule_entry j2_rule2_init{
+    "j2_rule2",
+    "Hou et al. 2012 eq. (31): eq. (28) plus Delta M_dot = 0",
+    "0 < e < 1 with J2, sin f != 0 (singular at e sin f = 0, NaN); all three velocities solved",
+    solves_v,
+    false,
+    j2_rule2_rule};
 
-void j2_rule2_nl_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double>) noexcept
-{
-    rule_batch<j2_rule_kind::rule2, j2_nl_steps>(c, chief, rel);
-}
+constexpr rule_entry j2_rule2_nl_init{"j2_rule2_nl", "Hou et al. 2012 eq. (32): eq. (31) with nonlinear compensation",
+                                      "as j2_rule2", solves_v,
+                                      false,         j2_rule2_nl_rule};
 
 } // namespace relmc

@@ -158,28 +158,13 @@ state6 lawden_periodic_scaled(const lawden_amplitudes& k, double e, double f) no
     return q;
 }
 
-state6 lawden_periodic_predict(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept
-{
-    return simd::run_scalar<lawden_block>(c, chief0, rel0_H, t);
-}
-
-void lawden_periodic_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t,
-                                   soa_view out) noexcept
-{
-    simd::run_batch<lawden_block>(c, chief0, rel0, t, out);
-}
-
-void lawden_periodic_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0,
-                                         std::span<const double> t, std::span<double> out) noexcept
-{
-    simd::run_batch_times<lawden_block>(c, chief0, rel0, t, out);
-}
-
-void lawden_periodic_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0,
-                                          std::span<const double> t, prediction_sink& sink, std::size_t k0)
-{
-    simd::run_batch_sink<lawden_block>(c, chief0, rel0, t, sink, k0);
-}
+constexpr model_entry lawden_periodic_model{
+    "lawden_periodic",
+    "Hou et al. 2012 eqs (7)-(12): periodic solution of Lawden's equation fitted to the initial positions",
+    "any 0 <= e < 1; exact for linearized two-body motion of states on the periodic solution",
+    {},
+    {},
+    simd::model_kernel_of<lawden_block>};
 
 state6 lawden_periodic_rule(const constants& c, const elements& chief, const state6& rel_H, const rule_params&) noexcept
 {
@@ -196,11 +181,11 @@ state6 lawden_periodic_rule(const constants& c, const elements& chief, const sta
     return out;
 }
 
-void lawden_periodic_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double>) noexcept
-{
-    const std::size_t n = rel.n;
-    for (std::size_t i = 0; i < n; ++i)
-        set_lane6(rel, i, lawden_periodic_rule(c, lane_elements(chief, i), lane6(rel, i), rule_params{}));
-}
+constexpr rule_entry lawden_periodic_init{"lawden_periodic",
+                                          "Hou et al. 2012 eq. (11) (eta-bar sign corrected, erratum 2)",
+                                          "any 0 <= e < 1; Delta a = O(rho^2) under two-body motion",
+                                          solves_vx_vy,
+                                          false,
+                                          lawden_periodic_rule};
 
 } // namespace relmc

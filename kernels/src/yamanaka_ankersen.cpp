@@ -113,27 +113,12 @@ mat6 yamanaka_ankersen_stm(double mu, double a, double e, double f0, double t) n
     return m;
 }
 
-state6 yamanaka_ankersen_predict(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept
-{
-    return simd::run_scalar<ya_block>(c, chief0, rel0_H, t);
-}
-
-void yamanaka_ankersen_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t,
-                                     soa_view out) noexcept
-{
-    simd::run_batch<ya_block>(c, chief0, rel0, t, out);
-}
-
-void yamanaka_ankersen_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0,
-                                           std::span<const double> t, std::span<double> out) noexcept
-{
-    simd::run_batch_times<ya_block>(c, chief0, rel0, t, out);
-}
-
-void yamanaka_ankersen_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0,
-                                            std::span<const double> t, prediction_sink& sink, std::size_t k0)
-{
-    simd::run_batch_sink<ya_block>(c, chief0, rel0, t, sink, k0);
-}
+constexpr model_entry yamanaka_ankersen_model{
+    "yamanaka_ankersen",
+    "Yamanaka & Ankersen, JGCD 25(1) 2002: state transition matrix of the Tschauner-Hempel equations",
+    "any 0 <= e < 1, linearized two-body relative motion (error grows as separation^2)",
+    {},
+    {},
+    simd::model_kernel_of<ya_block>};
 
 } // namespace relmc

@@ -267,27 +267,13 @@ state6 zhang_exact_propagate_extended(double mu, double r0_ref, const state6& re
     return propagate_ld(mu, r0_ref, rel0_H, t);
 }
 
-state6 zhang_exact_predict(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept
-{
-    return simd::run_scalar<zhang_exact_block>(c, chief0, rel0_H, t);
-}
-
-void zhang_exact_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept
-{
-    simd::run_batch<zhang_exact_block>(c, chief0, rel0, t, out);
-}
-
-void zhang_exact_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                                     std::span<double> out) noexcept
-{
-    simd::run_batch_times<zhang_exact_block>(c, chief0, rel0, t, out);
-}
-
-void zhang_exact_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                                      prediction_sink& sink, std::size_t k0)
-{
-    simd::run_batch_sink<zhang_exact_block>(c, chief0, rel0, t, sink, k0);
-}
+constexpr model_entry zhang_exact_model{
+    "zhang_exact",
+    "Zhang et al. 2002 Theorem 1 / Corollary 1, eqs (6)-(8), with omega_r t in (8a) (erratum 1)",
+    "circular chief (R0 = a, omega_r = mean motion); exact two-body motion of the deputy at any separation",
+    {},
+    {},
+    simd::model_kernel_of<zhang_exact_block>};
 
 state6 zhang_exact_predict_extended(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept
 {

@@ -50,27 +50,12 @@ state6 zhang_first_order_propagate(double mu, double r0_ref, const state6& rel0_
     return simd::run_scalar<first_order_block>(constants{mu, 0.0, 0.0}, ref, rel0_H, t);
 }
 
-state6 zhang_first_order_predict(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept
-{
-    return simd::run_scalar<first_order_block>(c, chief0, rel0_H, t);
-}
-
-void zhang_first_order_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t,
-                                     soa_view out) noexcept
-{
-    simd::run_batch<first_order_block>(c, chief0, rel0, t, out);
-}
-
-void zhang_first_order_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0,
-                                           std::span<const double> t, std::span<double> out) noexcept
-{
-    simd::run_batch_times<first_order_block>(c, chief0, rel0, t, out);
-}
-
-void zhang_first_order_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0,
-                                            std::span<const double> t, prediction_sink& sink, std::size_t k0)
-{
-    simd::run_batch_sink<first_order_block>(c, chief0, rel0, t, sink, k0);
-}
+constexpr model_entry zhang_first_order_model{
+    "zhang_first_order",
+    "Zhang et al. 2002 Theorem 2, eq. (10): e^2 and Delta_i^2 neglected, omega_f = omega_r",
+    "circular chief, deputy with the chief's period (energy matched), small deputy eccentricity",
+    {},
+    {},
+    simd::model_kernel_of<first_order_block>};
 
 } // namespace relmc

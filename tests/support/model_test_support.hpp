@@ -27,8 +27,8 @@ inline state6 random_rel(std::mt19937_64& rng, double n, double scale)
 // Every lane of a model's batch form equals its scalar call bit for bit (the engine's results must not depend on
 // the batch a sample is evaluated in), for n in {1, 2, 5, 8, 33} lanes, and in place (out aliasing rel0).
 // make_chief(rng) draws one chief; relative states are random_rel at rel_scale.
-template <class Scalar, class Batch, class ChiefGen>
-void expect_batch_equals_scalar(Scalar scalar, Batch batch, const constants& c, ChiefGen make_chief, double rel_scale,
+template <class ChiefGen>
+void expect_batch_equals_scalar(const model_entry& m, const constants& c, ChiefGen make_chief, double rel_scale,
                                 double t, std::uint64_t seed)
 {
     std::mt19937_64 rng(seed);
@@ -42,12 +42,12 @@ void expect_batch_equals_scalar(Scalar scalar, Batch batch, const constants& c, 
             set_lane_elements({chief, n}, i, ch[i]);
             set_lane6({rel, n}, i, r[i]);
         }
-        batch(c, soa_cview{chief, n}, soa_cview{rel, n}, t, soa_view{out, n});
+        predict_batch(m, c, soa_cview{chief, n}, soa_cview{rel, n}, t, soa_view{out, n});
         for (std::size_t i = 0; i < n; ++i) {
-            const state6 s = scalar(c, ch[i], r[i], t);
+            const state6 s = predict(m, c, ch[i], r[i], t);
             for (int j = 0; j < 6; ++j) EXPECT_EQ(out[j * n + i], s[j]) << "n " << n << " lane " << i << " comp " << j;
         }
-        batch(c, soa_cview{chief, n}, soa_cview{rel, n}, t, soa_view{rel, n});
+        predict_batch(m, c, soa_cview{chief, n}, soa_cview{rel, n}, t, soa_view{rel, n});
         for (std::size_t k = 0; k < 6 * n; ++k) EXPECT_EQ(rel[k], out[k]) << "in place, n " << n;
     }
 }
@@ -62,25 +62,10 @@ inline std::uint64_t bits_of(double x)
 
 // Determinism of the batch forms (the engine's results must not depend on how samples fall into batches): one probe
 // lane, placed at every position of batches of lengths 1..19 and 37 (blocks of 16 lanes) (so it falls in vector
-// bodies and in padded tails), gets bit for bit the scalar call's result from predict_batch, predict_batch_times and
-// predict_batch_reduce, at three times.
-class collect_sink final : public prediction_sink {
-  public:
-    collect_sink(std::size_t n, std::size_t nt) : n_(n), out_(6 * n * nt) {}
-    void consume(std::size_t k, std::size_t i0, std::size_t m, const double* s) override
-    {
-        for (std::size_t l = 0; l < m; ++l)
-            for (std::size_t j = 0; j < 6; ++j) out_[(6 * k + j) * n_ + i0 + l] = s[j * prediction_block_lanes + l];
-    }
-    [[nodiscard]] double at(std::size_t k, std::size_t j, std::size_t i) const { return out_[(6 * k + j) * n_ + i]; }
-
-  private:
-    std::size_t n_;
-    std::vector<double> out_;
-};
-
+// bodies and in padded tails), gets bit for bit the scalar call's result from predict_batch and predict_batch_times,
+// at three times.
 template <class ChiefGen>
-void expect_lane_independent_of_batch(model_id id, const constants& c, ChiefGen make_chief, double rel_scale,
+void expect_lane_independent_of_batch(const model_entry& id, const constants& c, ChiefGen make_chief, double rel_scale,
                                       std::uint64_t seed)
 {
     std::mt19937_64 rng(seed);
@@ -101,15 +86,12 @@ void expect_lane_independent_of_batch(model_id id, const constants& c, ChiefGen 
                 set_lane6({rel, n}, i, i == pos ? probe_rel : random_rel(rng, mean_motion(ch.a, c.mu), rel_scale));
             }
             predict_batch_times(id, c, soa_cview{chief, n}, soa_cview{rel, n}, t, out_t);
-            collect_sink sink(n, t.size());
-            predict_batch_reduce(id, c, soa_cview{chief, n}, soa_cview{rel, n}, t, sink);
             for (std::size_t k = 0; k < t.size(); ++k) {
                 predict_batch(id, c, soa_cview{chief, n}, soa_cview{rel, n}, t[k], soa_view{out, n});
                 for (std::size_t j = 0; j < 6; ++j) {
                     const std::uint64_t w = bits_of(want[k][static_cast<Eigen::Index>(j)]);
                     EXPECT_EQ(bits_of(out[j * n + pos]), w) << "batch, n " << n << " pos " << pos << " t " << t[k];
                     EXPECT_EQ(bits_of(out_t[(6 * k + j) * n + pos]), w) << "times, n " << n << " pos " << pos;
-                    EXPECT_EQ(bits_of(sink.at(k, j, pos)), w) << "reduce, n " << n << " pos " << pos;
                 }
             }
         }

@@ -32,8 +32,7 @@ namespace relmc {
 [[nodiscard]] state6 hill_circle_rule(const constants& c, const elements& chief, const state6& rel_H,
                                       const rule_params& p) noexcept;
 
-// Batch: chief 6 x n elements, rel 6 x n (overwritten), rho_m n track radii [m].
-void zhang_circle_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double> rho_m) noexcept;
-void hill_circle_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double> rho_m) noexcept;
+extern const rule_entry zhang_circle_init; //!< registry entry of the rule `zhang_circle` (models.hpp)
+extern const rule_entry hill_circle_init;  //!< registry entry of the rule `hill_circle` (models.hpp)
 
 } // namespace relmc

@@ -23,25 +23,14 @@ namespace relmc {
 // Eq. (11) with mean motion n [rad/s]: the relative state t seconds after rel0_H.
 [[nodiscard]] state6 cw_propagate(double n, const state6& rel0_H, double t) noexcept;
 
-// Uniform model signature (models.hpp): n from the chief's semi-major axis chief0.a and c.mu.
-[[nodiscard]] state6 cw_predict(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept;
-
-// Batch: chief0 is 6 x n elements (a, e, i, raan, argp, f), rel0 and out are 6 x n relative states; out may be the
-// same storage as rel0.
-void cw_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept;
-// Multi-time batch: the n lanes at every time t[k]; out holds t.size() consecutive 6 x n blocks (component j of lane
-// i at t[k] at out[(6 k + j) n + i]), out.size() >= 6 n t.size(). Same bits as the single-time and scalar forms.
-void cw_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                            std::span<double> out) noexcept;
-// Multi-time batch into a sink (models.hpp predict_batch_reduce).
-void cw_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                             prediction_sink& sink, std::size_t k0 = 0);
+// Registry entry of the model `cw` (models.hpp): n from the chief's semi-major axis chief0.a and c.mu.
+extern const model_entry cw_model;
 
 // Rule cw_no_drift: returns rel_H with vy = -2 n x (n = sqrt(mu / a^3) of the chief), which makes the secular
 // along-track rate -(6 n x0 + 3 vy0) of eq. (11) vanish. Only vy is overwritten; p is unused.
 [[nodiscard]] state6 cw_no_drift_rule(const constants& c, const elements& chief, const state6& rel_H,
                                       const rule_params& p) noexcept;
-// Batch: chief is 6 x n elements, rel is 6 x n (read and overwritten); rho_m is unused (may be empty).
-void cw_no_drift_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double> rho_m) noexcept;
+
+extern const rule_entry cw_no_drift_init; //!< registry entry of the rule `cw_no_drift` (models.hpp)
 
 } // namespace relmc

@@ -24,12 +24,12 @@ namespace relmc {
 // Returns rel_H with vy overwritten (the other five components are inputs); p is unused.
 [[nodiscard]] state6 energy_match_rule(const constants& c, const elements& chief, const state6& rel_H,
                                        const rule_params& p) noexcept;
-// Batch: chief 6 x n elements, rel 6 x n (read, vy overwritten); rho_m is unused (may be empty).
-void energy_match_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double> rho_m) noexcept;
 
 // The along-track rate alone, for a chief at radius r, radial rate r_dot, angular momentum h, semi-major axis a
 // (target) and mean motion n (root selection): the building block of the rule and of zhang_circle.
 [[nodiscard]] double energy_match_vy(double mu, double r, double r_dot, double h, double n, double x, double y,
                                      double z, double vx, double vz) noexcept;
+
+extern const rule_entry energy_match_init; //!< registry entry of the rule `energy_match` (models.hpp)
 
 } // namespace relmc

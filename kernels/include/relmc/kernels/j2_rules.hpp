@@ -3,10 +3,10 @@
 // The linearized rate differences of the deputy relative to the chief are
 //   Delta Omega_dot       = A . s,   Delta (M + omega)_dot = B . s,   Delta M_dot = C . s,
 // s = [x, y, z, wx, wy, wz] the deputy's LVLH position [m] and INERTIAL-DIFFERENCE velocity [m/s]
-// (w = dcm_HN (v_D - v_C), the convention of Hou eqs (23)-(33), docs/conventions.md section 3). The rows are built as the chain
-// rule of eqs (21)-(22): the partial derivatives of the rates (14), (18) and (16)+(17) with respect to
-// (a, e, i, a/r, sin phi) (j2_mean_rates.hpp) times the linear map (23)-(27) (j2_linear_map.hpp).
-// Units SI: rad/s per m for the position columns, rad/s per (m/s) for the velocity columns.
+// (w = dcm_HN (v_D - v_C), the convention of Hou eqs (23)-(33), docs/conventions.md section 3). The rows are built as
+// the chain rule of eqs (21)-(22): the partial derivatives of the rates (14), (18) and (16)+(17) with respect to (a, e,
+// i, a/r, sin phi) (j2_mean_rates.hpp) times the linear map (23)-(27) (j2_linear_map.hpp). Units SI: rad/s per m for
+// the position columns, rad/s per (m/s) for the velocity columns.
 //
 // Rules (unknown velocity components solved, the other components given):
 //   rule 1   (eq. 28): A . s = 0, B . s = 0 for (wx, wy);
@@ -62,12 +62,9 @@ inline constexpr int j2_nl_steps = 1;
 [[nodiscard]] state6 j2_rule2_nl_rule(const constants& c, const elements& chief, const state6& rel_H,
                                       const rule_params& p) noexcept;
 
-// Batch forms: chief 6 x n elements, rel 6 x n read and overwritten; rho_m is not used (may be empty).
-void j2_rule1_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double> rho_m) noexcept;
-void j2_rule1_nl_rule_batch(const constants& c, soa_cview chief, soa_view rel,
-                            std::span<const double> rho_m) noexcept;
-void j2_rule2_rule_batch(const constants& c, soa_cview chief, soa_view rel, std::span<const double> rho_m) noexcept;
-void j2_rule2_nl_rule_batch(const constants& c, soa_cview chief, soa_view rel,
-                            std::span<const double> rho_m) noexcept;
+extern const rule_entry j2_rule1_init;    //!< registry entry of the rule `j2_rule1` (models.hpp)
+extern const rule_entry j2_rule1_nl_init; //!< registry entry of the rule `j2_rule1_nl` (models.hpp)
+extern const rule_entry j2_rule2_init;    //!< registry entry of the rule `j2_rule2` (models.hpp)
+extern const rule_entry j2_rule2_nl_init; //!< registry entry of the rule `j2_rule2_nl` (models.hpp)
 
 } // namespace relmc

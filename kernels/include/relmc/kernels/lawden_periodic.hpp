@@ -22,11 +22,11 @@
 // Rule (eq. (11), the periodic solution's x- and y-rates for given x, y; k = 1 + e cos f):
 //     x_dot = f_dot [ e sin f / (4 + e cos f) x + 2 k / (4 + e cos f) y ],
 //     y_dot = f_dot [ -(8 + 6 e cos f + e^2) / ((4 + e cos f) k) x + e sin f (2 - e cos f) / ((4 + e cos f) k) y ].
-// Erratum (docs/conventions.md erratum 2): the transcription of the second line reads -[ ... x + e sin f (2 - e cos f)/(...) y ], i.e.
-// the y term with a minus sign. Derivation from (9) and (10): y_dot = f_dot (e sin f / k y + r eta'), and (9)
-// gives r eta' = -(8 + 6 e cos f + e^2)/((4 + e cos f) k) x - 2 e sin f/(4 + e cos f) y, so the y coefficient is
-// e sin f [1/k - 2/(4 + e cos f)] = e sin f (2 - e cos f) / ((4 + e cos f) k), with a PLUS sign. The test
-// tests/test_lawden_periodic.cpp shows the corrected rule gives Delta a = O(rho^2) and the printed one O(rho).
+// Erratum (docs/conventions.md erratum 2): the transcription of the second line reads -[ ... x + e sin f (2 - e cos
+// f)/(...) y ], i.e. the y term with a minus sign. Derivation from (9) and (10): y_dot = f_dot (e sin f / k y + r
+// eta'), and (9) gives r eta' = -(8 + 6 e cos f + e^2)/((4 + e cos f) k) x - 2 e sin f/(4 + e cos f) y, so the y
+// coefficient is e sin f [1/k - 2/(4 + e cos f)] = e sin f (2 - e cos f) / ((4 + e cos f) k), with a PLUS sign. The
+// test tests/test_lawden_periodic.cpp shows the corrected rule gives Delta a = O(rho^2) and the printed one O(rho).
 #pragma once
 
 #include "relmc/kernels/constants.hpp"
@@ -61,25 +61,14 @@ struct lawden_amplitudes {
 // reduced to [0, 2 pi)).
 [[nodiscard]] state6 lawden_periodic_scaled(const lawden_amplitudes& k, double e, double f) noexcept;
 
-// Prediction model (uniform signature, models.hpp): fit at epoch, chief's f(t) from Kepler's equation, back to
-// LVLH with the rotating-frame rate. Elliptic chiefs, 0 <= e < 1.
-[[nodiscard]] state6 lawden_periodic_predict(const constants& c, const elements& chief0, const state6& rel0_H,
-                                             double t) noexcept;
-// Batch form: chief0 and rel0 are 6 x n (elements a, e, i, raan, argp, f; rel0 rotating-frame rate), out 6 x n.
-void lawden_periodic_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t,
-                                   soa_view out) noexcept;
-// Multi-time batch, layout as cw_predict_batch_times (cw.hpp): out[(6 k + j) n + i] for time t[k].
-void lawden_periodic_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0,
-                                         std::span<const double> t, std::span<double> out) noexcept;
-// Multi-time batch into a sink (models.hpp predict_batch_reduce).
-void lawden_periodic_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0,
-                                          std::span<const double> t, prediction_sink& sink, std::size_t k0 = 0);
+// Registry entry of the model `lawden_periodic` (models.hpp): fit at epoch, chief's f(t) from Kepler's equation, back
+// to LVLH with the rotating-frame rate. Elliptic chiefs, 0 <= e < 1.
+extern const model_entry lawden_periodic_model;
 
 // Initialization rule (eq. (11), corrected): overwrite the x- and y-rates (rotating-frame rate) of rel_H.
 [[nodiscard]] state6 lawden_periodic_rule(const constants& c, const elements& chief, const state6& rel_H,
                                           const rule_params& p) noexcept;
-// Batch form: chief 6 x n, rel 6 x n read and overwritten; rho_m is not used (may be empty).
-void lawden_periodic_rule_batch(const constants& c, soa_cview chief, soa_view rel,
-                                std::span<const double> rho_m) noexcept;
+
+extern const rule_entry lawden_periodic_init; //!< registry entry of the rule `lawden_periodic` (models.hpp)
 
 } // namespace relmc

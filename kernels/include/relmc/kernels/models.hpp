@@ -1,15 +1,29 @@
-// The catalogue of prediction models and initialization rules, and one dispatch entry point for each kind.
+// The registry of prediction models and initialization rules, and one dispatch entry point for each kind.
 //
-// Every model has the uniform signature
-//     state6 model(const constants& c, const elements& chief0, const state6& rel0_H, double t)
-// : the chief's osculating elements and the deputy's relative state at epoch (LVLH, rotating-frame rate of the
-// chief's osculating two-body orbit, lvlh.hpp's `osculating` convention), and the predicted relative state (LVLH of
-// the chief at epoch + t, same convention) t seconds later.
-// The batch form takes per-lane chiefs and states in structure-of-arrays form (6 x n each) and one time; the
-// multi-time batch form a list of times. All three forms give a lane the same bits (kernels evaluate every lane, also
-// a scalar call, through one vector code path of prediction_block_lanes lanes: vector_math.hpp).
+// A model or a rule is declared once, by an entry (model_entry, rule_entry) defined in the kernel's own source file
+// next to its formulas: its name, source equations, validity domain, the inputs it needs and its kernel. The
+// registry (kernels/src/registry.cpp) lists the entries, one line each; everything else (the CLI's models, init and
+// propagate commands, the study parser and its validation, the HDF5 layout's names, bench_analytic, the plotting
+// scripts through `relmc models --json`, the generated model list of docs/studies.md) reads from it.
+// docs/adding-a-model.md walks through adding a model.
 //
-// Every initialization rule has the uniform signature
+// Models. A model's kernel predicts, for a batch of n lanes, the relative state at the times t[k]:
+//     void kernel(const model_batch& in, std::span<const double> t, std::span<double> out)
+// in.chief0 holds the chief's osculating elements and in.rel0 the deputy's relative state at epoch (LVLH,
+// rotating-frame rate of the chief's osculating two-body orbit, lvlh.hpp's `osculating` convention); out receives
+// the predicted relative states (LVLH of the chief at epoch + t[k], same convention) as t.size() consecutive 6 x n
+// blocks: component j of lane i at t[k] at out[(6 k + j) n + i]. A model that needs more than that declares it in
+// its entry and finds it in model_batch:
+//  - chief_inputs: chief elements derived from the osculating ones by a transform kernel (chief_transform), e.g.
+//    the mean J2 elements of a mean/osculating map; the dispatch runs each transform once per batch and hands the
+//    results to the kernel in the same order (in.chief_inputs[q] is the output of entry.chief_inputs[q]);
+//  - options: named numeric settings with a default and a domain, set per study (`[models.NAME]` tables) and
+//    handed to the kernel in declaration order (in.options[q] is the value of entry.options[q]).
+// Kernels evaluate every lane through one vector code path of prediction_block_lanes lanes (vector_math.hpp), so
+// a lane's bits never depend on the batch it is in or on the entry point used (predict, predict_batch,
+// predict_batch_times).
+//
+// Rules. Every initialization rule has the signature
 //     state6 rule(const constants& c, const elements& chief, const state6& rel_H, const rule_params& p)
 // : it returns rel_H with the components it solves for overwritten (osculating two-body frame rate, lvlh.hpp, on
 // input and output; rules whose equations use the inertial difference convert inside).
@@ -20,91 +34,118 @@
 #include "relmc/kernels/types.hpp"
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <span>
 #include <string_view>
+#include <vector>
 
 namespace relmc {
 
-enum class model_id { cw, zhang_exact, zhang_first_order, lawden_periodic, yamanaka_ankersen };
+// ---- models --------------------------------------------------------------------------------------------------------
 
-enum class rule_id {
-    given,
-    cw_no_drift,
-    energy_match,
-    zhang_circle,
-    hill_circle,
-    lawden_periodic,
-    j2_rule1,
-    j2_rule1_nl,
-    j2_rule2,
-    j2_rule2_nl,
+// A transform of the chief's osculating elements into elements a model reads instead or as well (e.g. mean J2
+// elements). kernel maps the 6 x n osculating elements (a, e, i, raan, argp, f) to 6 x n elements of the same layout
+// (what each component means is the transform's to state in `source`); it must give a lane the same bits in any
+// batch.
+struct chief_transform {
+    std::string_view name;   //!< identifier, e.g. "mean_j2"
+    std::string_view source; //!< paper and equations implemented, and the meaning of the six output components
+    void (*kernel)(const constants& c, soa_cview osculating, soa_view out) noexcept;
 };
 
-struct model_info {
-    model_id id;
-    std::string_view name;     //!< identifier used in study files and on the command line
-    std::string_view source;   //!< paper and equations implemented
-    std::string_view validity; //!< where the model holds
+// A model option: a number set per study, in [min, max], default_value when the study does not set it.
+struct model_option {
+    std::string_view name;    //!< key in the study's [models.MODEL] table
+    std::string_view unit;    //!< e.g. "m", "-"
+    std::string_view meaning; //!< one line for `relmc models`
+    double default_value;
+    double min;
+    double max;
 };
 
-struct rule_info {
-    rule_id id;
-    std::string_view name;
-    std::string_view source;
-    std::string_view validity;
-    std::array<bool, 6> solves; //!< which of [x, y, z, vx, vy, vz] the rule sets (the others are inputs)
-    bool needs_rho;             //!< takes the track radius rule_params::rho_m
+// Everything a model kernel reads for a batch of n lanes (see the header comment).
+struct model_batch {
+    const constants& c;
+    soa_cview chief0;                        //!< [6 x n] osculating chief elements at epoch (a, e, i, raan, argp, f)
+    std::span<const soa_cview> chief_inputs; //!< [6 x n each] the entry's chief_inputs, in order
+    soa_cview rel0;                          //!< [6 x n] relative state at epoch, LVLH, osculating frame rate
+    std::span<const double> options;         //!< the entry's options, in order
 };
 
-// Parameters of the rules that need more than the given state components.
-struct rule_params {
-    double rho_m = 0.0; //!< [m] track radius of the circle designs (zhang_circle, hill_circle)
+using model_kernel = void (*)(const model_batch& in, std::span<const double> t, std::span<double> out);
+
+struct model_entry {
+    std::string_view name;                                //!< identifier in study files and on the command line
+    std::string_view source;                              //!< paper and equations implemented
+    std::string_view validity;                            //!< where the model holds
+    std::span<const chief_transform* const> chief_inputs; //!< derived chief elements the kernel reads
+    std::span<const model_option> options;                //!< settings the kernel reads
+    model_kernel kernel;
 };
 
-[[nodiscard]] std::span<const model_info> model_catalogue() noexcept;
-[[nodiscard]] std::span<const rule_info> rule_catalogue() noexcept;
+// A model of the registry. Compares by identity: there is one entry per model.
+using model_id = const model_entry*;
+
+// Registered models, in the order `relmc models` lists them.
+[[nodiscard]] std::span<const model_id> model_registry() noexcept;
 [[nodiscard]] std::optional<model_id> model_from_name(std::string_view name) noexcept;
-[[nodiscard]] std::optional<rule_id> rule_from_name(std::string_view name) noexcept;
-[[nodiscard]] const model_info& info(model_id id) noexcept;
-[[nodiscard]] const rule_info& info(rule_id id) noexcept;
-
-// Prediction by model `id`; see the header comment for the meaning of the arguments.
-[[nodiscard]] state6 predict(model_id id, const constants& c, const elements& chief0, const state6& rel0_H, double t);
-// Batch prediction: chief0 and rel0 are 6 x n structure-of-arrays, out is 6 x n.
-void predict_batch(model_id id, const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out);
-// Multi-time batch prediction: the n lanes at every time t[k]; out holds t.size() consecutive 6 x n blocks (component j
-// of lane i at t[k] at out[(6 k + j) n + i]), out.size() >= 6 n t.size(). Every lane has the same bits as from
-// predict_batch and predict at the same time.
-void predict_batch_times(model_id id, const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                         std::span<double> out);
+// The registered models' names, comma separated (for messages).
+[[nodiscard]] std::string model_names();
+// Default option values of a model, in declaration order.
+[[nodiscard]] std::vector<double> default_options(const model_entry& m);
 
 // Lanes per block of the batch kernels (vector_math.hpp): batches are evaluated in blocks of this many lanes.
 inline constexpr std::size_t prediction_block_lanes = 16;
 
-// Consumer of predictions that are reduced at once instead of stored (e.g. errors against a truth tile in cache).
-// consume(k, i0, m, s) receives the states of batch lanes [i0, i0 + m) (m <= prediction_block_lanes) at time index k:
-// component j of lane i0 + l at s[j * prediction_block_lanes + l]; s is valid during the call only.
-// consume is called from noexcept kernels: it must not throw (an exception would end the program).
-class prediction_sink {
-  public:
-    virtual void consume(std::size_t k, std::size_t i0, std::size_t m, const double* s) = 0;
+// Multi-time batch prediction: chief0 and rel0 are 6 x n structure-of-arrays; out holds t.size() consecutive 6 x n
+// blocks (component j of lane i at t[k] at out[(6 k + j) n + i]), out.size() >= 6 n t.size(). options are the model's
+// option values in declaration order (empty: the defaults). The chief inputs the model needs are computed here.
+void predict_batch_times(const model_entry& m, const constants& c, soa_cview chief0, soa_cview rel0,
+                         std::span<const double> t, std::span<double> out, std::span<const double> options = {});
+// Batch prediction at one time: out is 6 x n and may be the same storage as rel0. Same bits as predict_batch_times.
+void predict_batch(const model_entry& m, const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out,
+                   std::span<const double> options = {});
+// One lane at one time. Same bits as the batch forms.
+[[nodiscard]] state6 predict(const model_entry& m, const constants& c, const elements& chief0, const state6& rel0_H,
+                             double t, std::span<const double> options = {});
 
-  protected:
-    ~prediction_sink() = default;
+// ---- rules ---------------------------------------------------------------------------------------------------------
+
+// Per-sample parameters of the rules that need more than the given state components.
+struct rule_params {
+    double rho_m = 0.0; //!< [m] track radius of the circle designs (zhang_circle, hill_circle)
 };
 
-// Batch prediction at the times t into a sink: the n lanes in blocks of prediction_block_lanes, each block at every
-// time before the next block (per-lane constants formed once per block), time indices k0 + [0, t.size()). Same bits as
-// predict_batch.
-void predict_batch_reduce(model_id id, const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                          prediction_sink& sink, std::size_t k0 = 0);
+// Which of [x, y, z, vx, vy, vz] a rule solves for (rule_entry::solves).
+inline constexpr std::array<bool, 6> solves_none{false, false, false, false, false, false};
+inline constexpr std::array<bool, 6> solves_vy{false, false, false, false, true, false};
+inline constexpr std::array<bool, 6> solves_vx_vy{false, false, false, true, true, false};
+inline constexpr std::array<bool, 6> solves_v{false, false, false, true, true, true};
+inline constexpr std::array<bool, 6> solves_all{true, true, true, true, true, true};
 
-// Initialization by rule `id`; see the header comment.
-[[nodiscard]] state6 initialize(rule_id id, const constants& c, const elements& chief, const state6& rel_H,
+using rule_kernel = state6 (*)(const constants& c, const elements& chief, const state6& rel_H, const rule_params& p);
+
+struct rule_entry {
+    std::string_view name;
+    std::string_view source;
+    std::string_view validity;
+    std::array<bool, 6> solves; //!< which of [x, y, z, vx, vy, vz] the rule sets (the others are inputs)
+    bool needs_rho;             //!< takes the track radius rule_params::rho_m (a per-sample parameter)
+    rule_kernel kernel;
+};
+
+// A rule of the registry; compares by identity.
+using rule_id = const rule_entry*;
+
+[[nodiscard]] std::span<const rule_id> rule_registry() noexcept;
+[[nodiscard]] std::optional<rule_id> rule_from_name(std::string_view name) noexcept;
+[[nodiscard]] std::string rule_names();
+// The rule that changes nothing: all six components given (registry.cpp).
+extern const rule_entry given_init;
+
+// Initialization by a rule; see the header comment.
+[[nodiscard]] state6 initialize(const rule_entry& r, const constants& c, const elements& chief, const state6& rel_H,
                                 const rule_params& p);
-// Batch initialization: chief is 6 x n elements, rel (6 x n) is read and overwritten, rho_m has n values
-// (or is empty for rules that take no track radius).
-void initialize_batch(rule_id id, const constants& c, soa_cview chief, soa_view rel, std::span<const double> rho_m);
 
 } // namespace relmc

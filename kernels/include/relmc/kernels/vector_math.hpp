@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <span>
 
 namespace relmc::simd {
 
@@ -104,8 +105,7 @@ inline void set_half(vd& x, std::size_t h, v8df a) noexcept
 // which GCC's SLP vectorizer turns into the vector instruction (checked in the disassembly; kernels build with
 // -fno-math-errno). Correctly rounded, so the fallback gives the same bits.
 // f applied to every lane of x (and of s): the loop GCC turns into one vector instruction when f is one.
-template <class F>
-[[nodiscard]] inline vd lanewise(vd x, F f) noexcept
+template <class F> [[nodiscard]] inline vd lanewise(vd x, F f) noexcept
 {
     vd r;
     for (std::size_t i = 0; i < width; ++i) r.v[i] = f(x.v[i]);
@@ -293,25 +293,15 @@ inline void store(double* p, vd x, std::size_t m) noexcept
 // ---- blocks of lanes: the batch kernels' common driver ----------------------------------------------------------
 
 // Where a block of up to `width` lanes puts its predicted states: component j at time index k of block lane l goes to
-// p[k * time_stride + j * comp_stride + l], for l < m; or, with a sink, each time's 6 x 8 states are handed to
-// sink->consume(t_index + k, lane0, m, s) from a stack buffer (s[j * width + l]) and never stored elsewhere.
+// p[k * time_stride + j * comp_stride + l], for l < m.
 struct block_out {
     double* p;
     std::size_t comp_stride;
     std::size_t time_stride;
     std::size_t m;
-    prediction_sink* sink = nullptr;
-    std::size_t lane0 = 0;
-    std::size_t t_index = 0;
 
-    void put(std::size_t k, const vd (&s)[6]) const
+    void put(std::size_t k, const vd (&s)[6]) const noexcept
     {
-        if (sink != nullptr) {
-            alignas(64) double buf[6 * width];
-            for (std::size_t j = 0; j < 6; ++j) store(buf + j * width, s[j], width);
-            sink->consume(t_index + k, lane0, m, buf);
-            return;
-        }
         for (std::size_t j = 0; j < 6; ++j) store(p + k * time_stride + j * comp_stride, s[j], m);
     }
 };
@@ -346,33 +336,12 @@ inline void run_blocks(const constants& c, soa_cview chief0, soa_cview rel0, con
     }
 }
 
-// One time for n lanes, out 6 x n.
-template <block_fn F>
-inline void run_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept
-{
-    run_blocks<F>(c, chief0, rel0, &t, 1, out.data.data(), out.n, 6 * out.n);
-}
-
 // Many times for n lanes: out holds t.size() consecutive 6 x n blocks.
 template <block_fn F>
 inline void run_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
                             std::span<double> out) noexcept
 {
     run_blocks<F>(c, chief0, rel0, t.data(), t.size(), out.data(), rel0.n, 6 * rel0.n);
-}
-
-// Many times for n lanes, every (block, time) handed to sink (t_index0 is added to the time index it sees).
-template <block_fn F>
-inline void run_batch_sink(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                           prediction_sink& sink, std::size_t t_index0)
-{
-    const std::size_t n = rel0.n;
-    for (std::size_t i0 = 0; i0 < n; i0 += width) {
-        const std::size_t m = std::min(width, n - i0);
-        vd chief[6], rel[6];
-        load_block(chief0, rel0, i0, m, chief, rel);
-        F(c, chief, rel, t.data(), t.size(), block_out{nullptr, 0, 0, m, &sink, i0, t_index0});
-    }
 }
 
 // Scalar call: every lane of the block a copy of the one input, lane 0 kept.
@@ -386,6 +355,43 @@ inline state6 run_scalar(const constants& c, const elements& chief0, const state
     state6 r;
     for (int j = 0; j < 6; ++j) r[j] = o[j];
     return r;
+}
+
+// The registry kernel (models.hpp) of a block function that reads the osculating chief and the relative state only.
+template <block_fn F>
+void model_kernel_of(const model_batch& in, std::span<const double> t, std::span<double> out) noexcept
+{
+    run_batch_times<F>(in.c, in.chief0, in.rel0, t, out);
+}
+
+// ---- models that read more: chief inputs and options (models.hpp model_batch) ----------------------------------
+
+inline constexpr std::size_t max_chief_inputs = 2; //!< [-] chief transforms a model may ask for
+
+// One block's lanes of everything a model_batch holds: osculating chief, derived chief inputs, relative state.
+struct block_inputs {
+    vd chief[6];
+    vd chief_inputs[max_chief_inputs][6]; //!< [q] the model entry's chief_inputs[q]; unused slots zero
+    vd rel[6];
+};
+
+// A block function of a model that reads block_inputs (and in.options, in.c).
+using full_block_fn = void (*)(const model_batch& in, const block_inputs& b, const double* t, std::size_t nt,
+                               const block_out& out);
+
+// The registry kernel of a full block function: lanes in blocks of `width` as run_blocks, out as run_batch_times.
+template <full_block_fn F>
+void full_model_kernel_of(const model_batch& in, std::span<const double> t, std::span<double> out) noexcept
+{
+    const std::size_t n = in.rel0.n;
+    for (std::size_t i0 = 0; i0 < n; i0 += width) {
+        const std::size_t m = std::min(width, n - i0);
+        block_inputs b;
+        load_block(in.chief0, in.rel0, i0, m, b.chief, b.rel);
+        for (std::size_t q = 0; q < in.chief_inputs.size() && q < max_chief_inputs; ++q)
+            for (std::size_t j = 0; j < 6; ++j) b.chief_inputs[q][j] = load(in.chief_inputs[q].comp(j) + i0, m);
+        F(in, b, t.data(), t.size(), block_out{out.data() + i0, n, 6 * n, m});
+    }
 }
 
 } // namespace relmc::simd

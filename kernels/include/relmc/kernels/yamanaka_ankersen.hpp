@@ -36,17 +36,7 @@ namespace relmc {
 // The same as a 6 x 6 state transition matrix: rel(t) = stm * rel(0).
 [[nodiscard]] mat6 yamanaka_ankersen_stm(double mu, double a, double e, double f0, double t) noexcept;
 
-// Uniform model signature (models.hpp): a, e, f from chief0 (orientation angles do not enter).
-[[nodiscard]] state6 yamanaka_ankersen_predict(const constants& c, const elements& chief0, const state6& rel0_H,
-                                               double t) noexcept;
-// Batch: chief0 6 x n elements, rel0 and out 6 x n; out may be the same storage as rel0.
-void yamanaka_ankersen_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t,
-                                     soa_view out) noexcept;
-// Multi-time batch, layout as cw_predict_batch_times (cw.hpp): out[(6 k + j) n + i] for time t[k].
-void yamanaka_ankersen_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0,
-                                           std::span<const double> t, std::span<double> out) noexcept;
-// Multi-time batch into a sink (models.hpp predict_batch_reduce).
-void yamanaka_ankersen_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0,
-                                            std::span<const double> t, prediction_sink& sink, std::size_t k0 = 0);
+// Registry entry of the model `yamanaka_ankersen` (models.hpp): a, e, f from chief0 (orientation angles do not enter).
+extern const model_entry yamanaka_ankersen_model;
 
 } // namespace relmc

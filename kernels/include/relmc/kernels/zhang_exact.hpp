@@ -1,7 +1,7 @@
 // Exact two-body relative motion about a circular reference orbit by geometric mapping: Zhang, Xu & Zhang (2002)
 // Theorem 1 / Corollary 1, in the paper's own formulation, eqs (6a)-(6c), (7a)-(7c), (8a)-(8b) with the v1..v6
-// coefficients, and erratum 1 of docs/conventions.md: the trigonometric arguments of (8a) are theta +- omega_r t (the paper
-// prints omega_f t; the product-to-sum expansion of the deputy's position on the rotating axes gives omega_r t).
+// coefficients, and erratum 1 of docs/conventions.md: the trigonometric arguments of (8a) are theta +- omega_r t (the
+// paper prints omega_f t; the product-to-sum expansion of the deputy's position on the rotating axes gives omega_r t).
 //
 // State [x, y, z, vx, vy, vz] in the LVLH frame of the circular reference orbit (x radial outward, y along-track,
 // z orbit normal), velocity the rotating-frame rate; m, m/s, s. Reference orbit: radius R0, rate
@@ -53,18 +53,10 @@ struct zhang_exact_coefficients {
 // The same formulas evaluated in long double (see the accuracy note above); result rounded to double.
 [[nodiscard]] state6 zhang_exact_propagate_extended(double mu, double r0_ref, const state6& rel0_H, double t) noexcept;
 
-// Uniform model signature (models.hpp): R0 = chief0.a; the chief is taken as circular (chief0.e and the angles do not
-// enter: about a circular reference the relative motion does not depend on the orbit's orientation or phase).
-[[nodiscard]] state6 zhang_exact_predict(const constants& c, const elements& chief0, const state6& rel0_H,
-                                         double t) noexcept;
-// Batch: chief0 6 x n elements, rel0 and out 6 x n; out may be the same storage as rel0.
-void zhang_exact_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept;
-// Multi-time batch, layout as cw_predict_batch_times (cw.hpp): out[(6 k + j) n + i] for time t[k].
-void zhang_exact_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                                     std::span<double> out) noexcept;
-// Multi-time batch into a sink (models.hpp predict_batch_reduce).
-void zhang_exact_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                                      prediction_sink& sink, std::size_t k0 = 0);
+// Registry entry of the model `zhang_exact` (models.hpp): R0 = chief0.a; the chief is taken as circular (chief0.e and
+// the angles do not enter: about a circular reference the relative motion does not depend on the orbit's orientation or
+// phase).
+extern const model_entry zhang_exact_model;
 
 // Long double versions of the two above.
 [[nodiscard]] state6 zhang_exact_predict_extended(const constants& c, const elements& chief0, const state6& rel0_H,

@@ -28,17 +28,7 @@ namespace relmc {
 // Eq. (10) for a reference orbit of radius r0_ref [m].
 [[nodiscard]] state6 zhang_first_order_propagate(double mu, double r0_ref, const state6& rel0_H, double t) noexcept;
 
-// Uniform model signature (models.hpp): R0 = chief0.a (the chief taken as circular).
-[[nodiscard]] state6 zhang_first_order_predict(const constants& c, const elements& chief0, const state6& rel0_H,
-                                               double t) noexcept;
-// Batch: chief0 6 x n elements, rel0 and out 6 x n; out may be the same storage as rel0.
-void zhang_first_order_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t,
-                                     soa_view out) noexcept;
-// Multi-time batch, layout as cw_predict_batch_times (cw.hpp): out[(6 k + j) n + i] for time t[k].
-void zhang_first_order_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0,
-                                           std::span<const double> t, std::span<double> out) noexcept;
-// Multi-time batch into a sink (models.hpp predict_batch_reduce).
-void zhang_first_order_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0,
-                                            std::span<const double> t, prediction_sink& sink, std::size_t k0 = 0);
+// Registry entry of the model `zhang_first_order` (models.hpp): R0 = chief0.a (the chief taken as circular).
+extern const model_entry zhang_first_order_model;
 
 } // namespace relmc

@@ -1,0 +1,84 @@
+// The registry: every prediction model and initialization rule, one line each, in the order `relmc models` lists
+// them. An entry is defined in its kernel's source file (name, source, validity, inputs, kernel); this file only
+// lists it, and dispatches to it. docs/adding-a-model.md: adding a model is its kernel file, its test file and one
+// line here.
+#include "relmc/kernels/models.hpp"
+
+#include "relmc/kernels/circle_designs.hpp"
+#include "relmc/kernels/cw.hpp"
+#include "relmc/kernels/energy_match.hpp"
+#include "relmc/kernels/j2_rules.hpp"
+#include "relmc/kernels/lawden_periodic.hpp"
+#include "relmc/kernels/yamanaka_ankersen.hpp"
+#include "relmc/kernels/zhang_exact.hpp"
+#include "relmc/kernels/zhang_first_order.hpp"
+
+#include <algorithm>
+
+namespace relmc {
+
+namespace {
+
+constexpr model_id models[] = {
+    &cw_model, &zhang_exact_model, &zhang_first_order_model, &lawden_periodic_model, &yamanaka_ankersen_model,
+};
+
+state6 given_rule(const constants& /*c*/, const elements& /*chief*/, const state6& rel_H,
+                  const rule_params& /*p*/) noexcept
+{
+    return rel_H;
+}
+
+} // namespace
+
+constexpr rule_entry given_init{"given", "all six components given", "any", solves_none, false, given_rule};
+
+namespace {
+
+constexpr rule_id rules[] = {
+    &given_init,           &cw_no_drift_init, &energy_match_init, &zhang_circle_init, &hill_circle_init,
+    &lawden_periodic_init, &j2_rule1_init,    &j2_rule1_nl_init,  &j2_rule2_init,     &j2_rule2_nl_init,
+};
+
+template <class Id> std::optional<Id> find_by_name(std::span<const Id> all, std::string_view name) noexcept
+{
+    const auto it = std::find_if(all.begin(), all.end(), [&](Id x) { return x->name == name; });
+    if (it == all.end()) return std::nullopt;
+    return *it;
+}
+
+template <class Id> std::string names_of(std::span<const Id> all)
+{
+    std::string s;
+    for (Id x : all) (s += s.empty() ? "" : ", ") += x->name;
+    return s;
+}
+
+} // namespace
+
+std::span<const model_id> model_registry() noexcept
+{
+    return models;
+}
+std::span<const rule_id> rule_registry() noexcept
+{
+    return rules;
+}
+std::optional<model_id> model_from_name(std::string_view name) noexcept
+{
+    return find_by_name(model_registry(), name);
+}
+std::optional<rule_id> rule_from_name(std::string_view name) noexcept
+{
+    return find_by_name(rule_registry(), name);
+}
+std::string model_names()
+{
+    return names_of(model_registry());
+}
+std::string rule_names()
+{
+    return names_of(rule_registry());
+}
+
+} // namespace relmc
