@@ -96,6 +96,26 @@ file(GLOB RELMC_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/cli/*
 add_executable(relmc ${RELMC_CLI_SOURCES})
 target_link_libraries(relmc PRIVATE relmc::engine CLI11::CLI11)
 
+# --- MPI (optional): `mpirun -np N relmc run STUDY` (docs/cluster.md) ----------------------------------------------
+# Only the relmc command links MPI (engine/mpi/, a library of its own): the installed engine package does not depend
+# on it. Without MPI the command still runs every study in one process and says so in `relmc --version`.
+option(RELMC_MPI "Build relmc with MPI support when CMake's FindMPI finds an MPI (Debian 12: libopenmpi-dev)" ON)
+if(RELMC_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(RELMC_MPI AND MPI_CXX_FOUND)
+  file(GLOB RELMC_MPI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/mpi/src/*.cpp)
+  add_library(relmc_mpi STATIC ${RELMC_MPI_SOURCES})
+  target_include_directories(relmc_mpi PUBLIC ${PROJECT_SOURCE_DIR}/engine/mpi/include)
+  target_link_libraries(relmc_mpi PUBLIC relmc::engine MPI::MPI_CXX)
+  target_link_libraries(relmc PRIVATE relmc_mpi)
+  target_compile_definitions(relmc PRIVATE RELMC_HAVE_MPI=1)
+  set(RELMC_MPIEXEC ${MPIEXEC_EXECUTABLE})
+  message(STATUS "relmc: MPI ${MPI_CXX_VERSION}, mpiexec ${MPIEXEC_EXECUTABLE}")
+else()
+  message(STATUS "relmc: built without MPI (RELMC_MPI=${RELMC_MPI}; libopenmpi-dev installs it on Debian 12)")
+endif()
+
 if(RELMC_INSTALL)
   include(relmc_install) # relmc, libraries, headers, relmcConfig.cmake exporting relmc::kernels / relmc::engine
 endif()

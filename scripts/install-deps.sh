@@ -10,6 +10,7 @@ packages=(
   libtomlplusplus-dev libcli11-dev librandom123-dev           # study files, command line, random numbers
   libgtest-dev libgmock-dev libbenchmark-dev                  # tests and benchmarks
   hdf5-tools bc time                                          # tools the tests and make bench run
+  openmpi-bin libopenmpi-dev                                  # mpirun -np N relmc run (docs/cluster.md)
   python3 python3-h5py python3-numpy python3-scipy            # /usr/bin/python3 for scripts, tests, baselines
   python3-matplotlib python3-pandas
   clang libclang-rt-14-dev                                    # libFuzzer harnesses (fuzz/, ctest label fuzz)

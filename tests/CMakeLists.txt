@@ -30,6 +30,20 @@ endforeach()
 # chunk unreadable; the script says how often. Listed as "Disabled" in every ctest summary until it is fixed.
 set_tests_properties(cli_run_disk_full_during_run PROPERTIES DISABLED TRUE)
 
+# MPI tests (tests/mpi/*.sh): mpirun -np 2 and an oversubscribed -np 4, only in a build with MPI. Open MPI refuses to
+# run as root without the two variables (CI containers run as root). Label mpi; one at a time (RUN_SERIAL): each
+# already runs 2-4 ranks on the machine's cores.
+if(TARGET relmc_mpi)
+  file(GLOB RELMC_MPI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.sh)
+  list(FILTER RELMC_MPI_TESTS EXCLUDE REGEX "/lib\\.sh$")
+  foreach(script ${RELMC_MPI_TESTS})
+    get_filename_component(name ${script} NAME_WE)
+    add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:relmc> ${PROJECT_SOURCE_DIR} ${RELMC_MPIEXEC})
+    set_tests_properties(${name} PROPERTIES LABELS mpi RUN_SERIAL TRUE TIMEOUT 900
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endforeach()
+endif()
+
 # Post-processing script check (Debian's python3 has h5py and matplotlib; pyenv's may not).
 add_test(NAME py_plot_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/test_plot_study.py
                                     $<TARGET_FILE:relmc> ${PROJECT_SOURCE_DIR})

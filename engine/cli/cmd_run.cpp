@@ -6,14 +6,21 @@
 #include "relmc/engine/result_sink.hpp"
 #include "relmc/engine/run_estimate.hpp"
 #include "relmc/engine/runner.hpp"
+#include "relmc/engine/shard.hpp"
 #include "relmc/engine/study.hpp"
+
+#if RELMC_HAVE_MPI
+#include "relmc/mpi/mpi_runner.hpp"
+#endif
 
 #include <fmt/core.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <thread>
 
 namespace relmc::cli {
@@ -27,7 +34,41 @@ struct run_cli_options {
     bool force = false;
     bool resume = false;
     bool quiet = false;
+    std::string shard;
 };
+
+// The shard to compute (--shard K/N), and a resumed part must be resumed as the same shard.
+shard_spec shard_option(const run_cli_options& o, const std::filesystem::path& out)
+{
+    shard_spec s;
+    if (!o.shard.empty()) {
+        try {
+            s = parse_shard_spec(o.shard);
+        } catch (const std::invalid_argument& e) {
+            throw input_error(e.what());
+        }
+    }
+    if (o.resume && std::filesystem::exists(out)) {
+        const std::optional<shard_spec> stored = read_shard_attributes(out);
+        if (stored && *stored != s)
+            throw input_error(fmt::format("{}: is the part of shard {}; resume it with --shard {}", out.string(),
+                                          to_string(*stored), to_string(*stored)));
+    }
+    return s;
+}
+
+#if RELMC_HAVE_MPI
+// The end of the writer rank's run: what one writer sustained (docs/cluster.md, capacity plan).
+void print_writer_stats(const mpi::writer_stats& w)
+{
+    fmt::print(stderr,
+               "relmc: MPI: {} ranks; the writer (rank 0) appended {} chunks ({} from other ranks), {} rows in {:.3f} s "
+               "of {:.3f} s ({:.0f} rows/s while writing, {:.1f} % busy)\n",
+               w.ranks, w.chunks, w.remote_chunks, w.rows, w.write_seconds, w.seconds,
+               w.write_seconds > 0 ? static_cast<double>(w.rows) / w.write_seconds : 0.0,
+               w.seconds > 0 ? 100.0 * w.write_seconds / w.seconds : 0.0);
+}
+#endif
 
 } // namespace
 
@@ -43,18 +84,36 @@ void add_run_command(CLI::App& app)
     cmd->add_flag("--resume", o->resume,
                   "Finish an interrupted run: keep its completed chunks, compute the rest (same study file)");
     cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
+    cmd->add_option("--shard", o->shard,
+                    "Compute only shard K of N (chunks j with j mod N = K, 0 <= K < N) into a part file for "
+                    "`relmc merge` (job arrays; docs/cluster.md)");
     cmd->footer(
         "Ctrl-C or SIGTERM stops after the chunks in progress and leaves a valid file holding every\n"
         "completed chunk (exit code 130); `relmc run STUDY --resume` completes it. A second Ctrl-C stops at once.\n"
-        "Results do not depend on --threads: samples, batches and statistics are fixed by the study.");
+        "Results do not depend on --threads: samples, batches and statistics are fixed by the study.\n"
+        "Under mpirun (relmc built with MPI: relmc --version) the chunks are spread over the ranks, rank 0\n"
+        "writes the file, and the bits are those of one process; docs/cluster.md.");
     cmd->callback([o] {
         // Before any file work: a Ctrl-C from now on stops cleanly (runner.hpp).
         install_stop_handlers();
+#if RELMC_HAVE_MPI
+        const mpi::session mpi_session; // MPI_Init when started by mpirun / srun; nothing otherwise
+        if (mpi_session.rank() > 0) {
+            if (const int code = mpi::run_compute_rank(mpi_session, o->threads); code != 0) throw command_exit{code};
+            return;
+        }
+        mpi::setup_guard mpi_setup(mpi_session); // a set-up error below ends the compute ranks too
+#else
+        if (const char* n = std::getenv("OMPI_COMM_WORLD_SIZE"); n != nullptr && std::string(n) != "1")
+            throw input_error("this relmc is built without MPI (relmc --version), so under mpirun every rank would run "
+                              "the whole study; rebuild with MPI (Debian 12: libopenmpi-dev) or run it once");
+#endif
         if (o->force && o->resume) throw input_error("--force and --resume exclude each other");
         const study st = parse_study_file(o->study_path);
         const std::filesystem::path out =
             o->output.empty() ? std::filesystem::path(st.output.path) : std::filesystem::path(o->output);
         run_options ro;
+        ro.shard = shard_option(*o, out);
         ro.threads = o->threads;
         ro.progress = !o->quiet;
         // Controlled samples each run their own control loop: the smallest chunks spread them over the threads.
@@ -85,17 +144,31 @@ void add_run_command(CLI::App& app)
         } catch (const output_error& e) {
             throw input_error(e.what());
         }
+#if RELMC_HAVE_MPI
+        mpi::writer_stats wstats;
+        const run_report rep = mpi_session.parallel()
+                                   ? mpi::run_writer_rank(mpi_session, mpi_setup, st, ro, *sink, wstats)
+                                   : run_study(st, ro, *sink);
+        if (mpi_session.parallel() && !o->quiet) print_writer_stats(wstats);
+#else
         const run_report rep = run_study(st, ro, *sink);
+#endif
         sink.reset();
+        if (!ro.shard.whole()) write_shard_attributes(out, ro.shard);
         lock.release();
         fmt::print("{}", summary_table(st, rep));
         if (rep.interrupted) {
             fmt::print(stderr, "relmc: interrupted: {} of {} samples are in {}; finish with: relmc run {} --resume{}\n",
                        rep.samples_done, rep.samples_total, out.string(), o->study_path,
-                       o->output.empty() ? "" : " --output " + o->output);
+                       (o->output.empty() ? "" : " --output " + o->output) +
+                           (ro.shard.whole() ? "" : " --shard " + to_string(ro.shard)));
             throw command_exit{130};
         }
-        fmt::print("\nwrote {}\n", out.string());
+        if (!ro.shard.whole())
+            fmt::print("\nwrote shard {} to {}; join the parts with: relmc merge PART... --output FILE\n",
+                       to_string(ro.shard), out.string());
+        else
+            fmt::print("\nwrote {}\n", out.string());
     });
 }
 

@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <string>
+
 namespace relmc::cli {
 
 // Thrown by a subcommand that has cleaned up and wants the process to end with `code` (e.g. 130 after an
@@ -18,5 +20,8 @@ void add_models_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_info_command(CLI::App& app);
+void add_merge_command(CLI::App& app);
+// What `relmc --version` says about optional parts of the build (MPI).
+[[nodiscard]] std::string build_features();
 
 } // namespace relmc::cli

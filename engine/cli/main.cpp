@@ -32,7 +32,8 @@ int main(int argc, char** argv)
                  "Relative states are in the chief's LVLH frame: x radial, y along-track, z orbit normal.",
                  "relmc"};
     app.set_version_flag("--version",
-                         std::string(relmc::engine_version()) + " (" + std::string(relmc::engine_commit()) + ")");
+                         std::string(relmc::engine_version()) + " (" + std::string(relmc::engine_commit()) + ")\n" +
+                             relmc::cli::build_features());
     app.require_subcommand(1);
     relmc::cli::add_init_command(app);
     relmc::cli::add_propagate_command(app);
@@ -40,6 +41,7 @@ int main(int argc, char** argv)
     relmc::cli::add_run_command(app);
     relmc::cli::add_validate_command(app);
     relmc::cli::add_info_command(app);
+    relmc::cli::add_merge_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {

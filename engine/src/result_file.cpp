@@ -1070,52 +1070,43 @@ std::uint64_t result_writer::samples_done() const noexcept
     return n;
 }
 
-void result_writer::write_rows(const chunk_data& chunk)
+namespace {
+
+// Every block of the file a chunk's data occupy: f(dataset path, memory type, offset, count, the chunk's buffer,
+// rows the dataset must have, 0 for fixed-size ones). One list for writing (result_writer::append) and reading
+// (read_result_chunk), so that the two cannot disagree. Chunk is chunk_data or const chunk_data.
+template <class Chunk, class F>
+void for_each_chunk_block(const result_layout& l, Chunk& chunk, F&& f)
 {
-    const auto& l = layout_;
-    const hid_t root = file_.id();
     const hsize_t off = chunk.first_sample();
     const hsize_t cnt = chunk.size();
+    const std::array<hsize_t, 1> o1{off}, c1{cnt};
+    const auto it = make_row_types(input_columns, sizeof(sample_input_row));
     const auto mt = make_row_types(model_columns, sizeof(model_sample_row));
     const auto tt = make_row_types(truth_span(), sizeof(truth_sample_row));
-    {
-        const auto it = make_row_types(input_columns, sizeof(sample_input_row));
-        h5::dataset ds = h5::open_dataset(root, "/samples");
-        h5::ensure_extent0(ds.id(), off + cnt);
-        h5::write_block(ds.id(), it.mem.id(), std::span<const hsize_t>(&off, 1), std::span<const hsize_t>(&cnt, 1),
-                        chunk.input_rows().data());
-    }
+    f("/samples", it.mem.id(), o1, c1, chunk.input_rows().data(), off + cnt);
     for (std::size_t r = 0; r < l.rules.size(); ++r) {
         for (std::size_t m = 0; m <= l.models.size(); ++m) {
             const bool truth = m == l.models.size();
-            h5::dataset ds = h5::open_dataset(root, model_group(l, r, truth ? npos : m) + "/samples");
-            h5::ensure_extent0(ds.id(), off + cnt);
-            const void* data = truth ? static_cast<const void*>(chunk.truth_rows(r).data())
-                                     : static_cast<const void*>(chunk.model_rows(r, m).data());
-            h5::write_block(ds.id(), truth ? tt.mem.id() : mt.mem.id(), std::span<const hsize_t>(&off, 1),
-                            std::span<const hsize_t>(&cnt, 1), data);
+            const std::string path = model_group(l, r, truth ? result_writer::npos : m) + "/samples";
+            if (truth)
+                f(path, tt.mem.id(), o1, c1, chunk.truth_rows(r).data(), off + cnt);
+            else
+                f(path, mt.mem.id(), o1, c1, chunk.model_rows(r, m).data(), off + cnt);
         }
     }
     if (l.control_slots > 0) {
         const auto ct = make_row_types(control_columns, sizeof(control_sample_row));
         const auto mt2 = make_row_types(maneuver_columns, sizeof(control_maneuver_row));
-        const hsize_t moff = off * l.control_slots;
-        const hsize_t mcnt = cnt * l.control_slots;
+        const std::array<hsize_t, 1> mo{off * l.control_slots}, mc{cnt * l.control_slots};
         for (std::size_t r = 0; r < l.rules.size(); ++r) {
             const std::string base = "/control/" + l.rules[r];
-            h5::dataset ds = h5::open_dataset(root, base + "/samples");
-            h5::ensure_extent0(ds.id(), off + cnt);
-            h5::write_block(ds.id(), ct.mem.id(), std::span<const hsize_t>(&off, 1), std::span<const hsize_t>(&cnt, 1),
-                            chunk.control_rows(r).data());
-            h5::dataset md = h5::open_dataset(root, base + "/maneuvers");
-            h5::ensure_extent0(md.id(), moff + mcnt);
-            h5::write_block(md.id(), mt2.mem.id(), std::span<const hsize_t>(&moff, 1),
-                            std::span<const hsize_t>(&mcnt, 1), chunk.maneuver_rows(r).data());
+            f(base + "/samples", ct.mem.id(), o1, c1, chunk.control_rows(r).data(), off + cnt);
+            f(base + "/maneuvers", mt2.mem.id(), mo, mc, chunk.maneuver_rows(r).data(), mo[0] + mc[0]);
             if (chunk.trajectory_count() > 0) {
-                h5::dataset ra = h5::open_dataset(root, base + "/revolution_averages");
                 const std::array<hsize_t, 3> o3{off, 0, 0};
                 const std::array<hsize_t, 3> c3{chunk.trajectory_count(), l.control_revolutions, 3};
-                h5::write_block(ra.id(), H5T_NATIVE_DOUBLE, o3, c3, chunk.revolution_averages(r, 0).data());
+                f(base + "/revolution_averages", H5T_NATIVE_DOUBLE, o3, c3, chunk.revolution_averages(r, 0).data(), 0);
             }
         }
     }
@@ -1124,23 +1115,42 @@ void result_writer::write_rows(const chunk_data& chunk)
         const hsize_t T = l.time.size();
         for (std::size_t r = 0; r < l.rules.size(); ++r) {
             const std::string base = "/trajectories/" + l.rules[r];
-            {
-                h5::dataset ds = h5::open_dataset(root, base + "/t");
-                const std::array<hsize_t, 2> o2{off, 0};
-                const std::array<hsize_t, 2> c2{nt, T};
-                h5::write_block(ds.id(), H5T_NATIVE_DOUBLE, o2, c2, chunk.trajectory_t(r, 0).data());
-            }
+            const std::array<hsize_t, 2> o2{off, 0}, c2{nt, T};
+            f(base + "/t", H5T_NATIVE_DOUBLE, o2, c2, chunk.trajectory_t(r, 0).data(), 0);
             for (std::size_t s = 0; s <= l.models.size(); ++s) {
                 const std::string g = base + "/" + (s == 0 ? std::string(reserved_truth) : l.models[s - 1]);
-                const std::array<hsize_t, 3> o3{off, 0, 0};
-                const std::array<hsize_t, 3> c3{nt, T, 3};
-                h5::dataset dr = h5::open_dataset(root, g + "/r_DC_H");
-                h5::write_block(dr.id(), H5T_NATIVE_DOUBLE, o3, c3, chunk.trajectory_r(r, s, 0).data());
-                h5::dataset dv = h5::open_dataset(root, g + "/v_DC_H");
-                h5::write_block(dv.id(), H5T_NATIVE_DOUBLE, o3, c3, chunk.trajectory_v(r, s, 0).data());
+                const std::array<hsize_t, 3> o3{off, 0, 0}, c3{nt, T, 3};
+                f(g + "/r_DC_H", H5T_NATIVE_DOUBLE, o3, c3, chunk.trajectory_r(r, s, 0).data(), 0);
+                f(g + "/v_DC_H", H5T_NATIVE_DOUBLE, o3, c3, chunk.trajectory_v(r, s, 0).data(), 0);
             }
         }
     }
+}
+
+} // namespace
+
+void result_writer::write_rows(const chunk_data& chunk)
+{
+    const hid_t root = file_.id();
+    for_each_chunk_block(layout_, chunk,
+                         [&](const std::string& path, hid_t type, std::span<const hsize_t> off,
+                             std::span<const hsize_t> cnt, const void* data, hsize_t rows) {
+                             h5::dataset ds = h5::open_dataset(root, path);
+                             if (rows > 0) h5::ensure_extent0(ds.id(), rows);
+                             h5::write_block(ds.id(), type, off, cnt, data);
+                         });
+}
+
+chunk_data read_result_chunk(const h5::file& file, const result_layout& layout, std::uint64_t chunk_index)
+{
+    chunk_data chunk(layout, chunk_index);
+    for_each_chunk_block(layout, chunk,
+                         [&](const std::string& path, hid_t type, std::span<const hsize_t> off,
+                             std::span<const hsize_t> cnt, void* data, hsize_t) {
+                             h5::dataset ds = h5::open_dataset(file.id(), path);
+                             h5::read_block(ds.id(), type, off, cnt, data);
+                         });
+    return chunk;
 }
 
 void result_writer::append(const chunk_data& chunk)
@@ -1264,50 +1274,60 @@ void result_writer::checkpoint()
     last_checkpoint_ = std::chrono::steady_clock::now();
 }
 
-void result_writer::load_checkpoint()
+std::optional<result_checkpoint> read_result_checkpoint(const h5::file& file, const result_layout& layout)
 {
-    const std::uint64_t fp = layout_fingerprint(layout_);
+    const std::uint64_t fp = layout_fingerprint(layout);
+    const std::uint64_t n_chunks = layout.n_chunks();
+    const std::size_t n_series = layout.rules.size() * layout.models.size() * layout.time_metrics.size();
+    std::optional<result_checkpoint> best;
     std::size_t best_count = 0;
-    bool have = false;
     for (int slot = 0; slot < 2; ++slot) {
         std::vector<std::uint64_t> w;
         try {
-            h5::dataset ds = h5::open_dataset(file_.id(), "/checkpoint/state_" + std::to_string(slot));
+            h5::dataset ds = h5::open_dataset(file.id(), "/checkpoint/state_" + std::to_string(slot));
             w = read_u64_dataset(ds.id());
         } catch (const h5::error&) { // unreadable slot (interrupted write): ignore it
             continue;
         }
-        if (w.size() < 7 || w[0] != state_magic || w[1] != state_format || w[2] != fp || w[3] != done_.size()) continue;
+        if (w.size() < 7 || w[0] != state_magic || w[1] != state_format || w[2] != fp || w[3] != n_chunks) continue;
         if (word_checksum(w.data(), w.size() - 1) != w.back()) continue;
         try {
             std::span<const std::uint64_t> in(w.data() + 4, w.size() - 5);
             const std::uint64_t nwords = in.front();
             in = in.subspan(1);
-            if (nwords != (done_.size() + 63) / 64 || in.size() < nwords + 1) continue;
-            std::vector<bool> done(done_.size());
+            if (nwords != (n_chunks + 63) / 64 || in.size() < nwords + 1) continue;
+            result_checkpoint cp;
+            cp.slot = slot;
+            cp.chunks.resize(n_chunks);
             std::size_t count = 0;
-            for (std::size_t c = 0; c < done.size(); ++c) {
-                done[c] = ((in[c / 64] >> (c % 64)) & 1U) != 0;
-                count += done[c] ? 1 : 0;
+            for (std::size_t c = 0; c < n_chunks; ++c) {
+                cp.chunks[c] = ((in[c / 64] >> (c % 64)) & 1U) != 0;
+                count += cp.chunks[c] ? 1 : 0;
             }
             in = in.subspan(nwords);
             const std::uint64_t nseries = in.front();
             in = in.subspan(1);
-            if (nseries != merged_.size()) continue;
-            std::vector<time_series_accumulator> series;
-            for (std::uint64_t i = 0; i < nseries; ++i) series.push_back(time_series_accumulator::deserialize(in));
+            if (nseries != n_series) continue;
+            for (std::uint64_t i = 0; i < nseries; ++i) cp.series.push_back(time_series_accumulator::deserialize(in));
             if (!in.empty()) continue;
-            if (!have || count > best_count) {
-                have = true;
+            if (!best || count > best_count) {
                 best_count = count;
-                done_ = std::move(done);
-                merged_ = std::move(series);
-                active_slot_ = slot;
+                best = std::move(cp);
             }
         } catch (const std::invalid_argument&) {
             continue;
         }
     }
+    return best;
+}
+
+void result_writer::load_checkpoint()
+{
+    std::optional<result_checkpoint> cp = read_result_checkpoint(file_, layout_);
+    if (!cp) return;
+    done_ = std::move(cp->chunks);
+    merged_ = std::move(cp->series);
+    active_slot_ = cp->slot;
 }
 
 const time_series_accumulator& result_writer::merged_time_stats(std::size_t r, std::size_t m, std::size_t k) const

@@ -225,24 +225,24 @@ void result_sink::previous_control_statistics(std::vector<scalar_accumulator>& d
     for (std::size_t r = 0; r < dv_total.size(); ++r) dv_total[r].merge(writer_.control_column_statistics(r, "dv_total"));
 }
 
-chunk_data result_sink::convert(std::uint64_t chunk_index, chunk_result& res) const
+chunk_data to_chunk_data(const study& st, const result_layout& layout, std::uint64_t chunk_index, chunk_result& res)
 {
-    chunk_data cd = writer_.make_chunk(chunk_index);
-    const force_model fm = study_forces(st_);
-    for (std::size_t i = 0; i < res.count; ++i) fill_input_row(cd.input_rows()[i], res.samples[i], st_.consts, fm);
-    for (std::size_t r = 0; r < st_.rules.size(); ++r) {
+    chunk_data cd(layout, chunk_index);
+    const force_model fm = study_forces(st);
+    for (std::size_t i = 0; i < res.count; ++i) fill_input_row(cd.input_rows()[i], res.samples[i], st.consts, fm);
+    for (std::size_t r = 0; r < st.rules.size(); ++r) {
         auto truth = cd.truth_rows(r);
         for (std::size_t i = 0; i < res.count; ++i) fill_truth_row(truth[i], res.rule_rows[r][i]);
-        for (std::size_t m = 0; m < st_.models.size(); ++m) {
+        for (std::size_t m = 0; m < st.models.size(); ++m) {
             auto rows = cd.model_rows(r, m);
             for (std::size_t i = 0; i < res.count; ++i)
                 fill_model_row(rows[i], res.rule_rows[r][i], res.model_rows[r][m][i]);
             cd.time_stats(r, m, 0) = std::move(res.model_stats[r][m].position_vs_time); // moved: no copy
         }
         if (!res.control.empty()) {
-            fill_control_rows(cd.control_rows(r), cd.maneuver_rows(r), writer_.layout().control_slots,
+            fill_control_rows(cd.control_rows(r), cd.maneuver_rows(r), layout.control_slots,
                               res.control[r]);
-            for (std::size_t i = 0; i < res.count && cd.first_sample() + i < writer_.layout().n_trajectories; ++i) {
+            for (std::size_t i = 0; i < res.count && cd.first_sample() + i < layout.n_trajectories; ++i) {
                 const auto& avg = res.control[r][i].revolution_averages;
                 auto dst = cd.revolution_averages(r, i);
                 for (std::size_t w = 0; w < avg.size() && 3 * w + 2 < dst.size(); ++w)
@@ -259,6 +259,11 @@ chunk_data result_sink::convert(std::uint64_t chunk_index, chunk_result& res) co
         }
     }
     return cd;
+}
+
+chunk_data result_sink::convert(std::uint64_t chunk_index, chunk_result& res) const
+{
+    return to_chunk_data(st_, writer_.layout(), chunk_index, res);
 }
 
 void result_sink::prepare_chunk(std::uint64_t chunk_index, chunk_result& res)
@@ -281,6 +286,11 @@ void result_sink::write_chunk(std::uint64_t chunk_index, chunk_result& res)
     prepared_.erase(it);
     lock.unlock();
     writer_.append(cd);
+}
+
+void result_sink::write_converted(const chunk_data& chunk)
+{
+    writer_.append(chunk);
 }
 
 void result_sink::finish(const std::vector<std::vector<model_statistics>>&, const std::vector<drift_statistics>&,

@@ -1,6 +1,7 @@
 #include "relmc/engine/runner.hpp"
 
 #include "relmc/engine/output_file.hpp"
+#include "relmc/engine/progress_meter.hpp"
 #include "relmc/kernels/models.hpp"
 
 #include <fmt/core.h>
@@ -27,52 +28,6 @@ extern "C" void on_stop_signal(int)
     }
 }
 
-// Progress on stderr: a bar redrawn in place on a terminal, a plain line every few seconds otherwise.
-class progress_meter {
-  public:
-    progress_meter(bool enabled, std::uint64_t total, std::uint64_t done)
-        : enabled_(enabled), tty_(isatty(STDERR_FILENO) != 0), total_(total), start_done_(done), done_(done),
-          start_(clock::now()), last_(start_)
-    {
-    }
-
-    void advance(std::uint64_t n)
-    {
-        done_ += n;
-        if (!enabled_) return;
-        const auto now = clock::now();
-        const bool last = done_ >= total_;
-        if (!last && now - last_ < (tty_ ? std::chrono::milliseconds(100) : std::chrono::seconds(5))) return;
-        last_ = now;
-        const double elapsed = std::chrono::duration<double>(now - start_).count();
-        const double rate = elapsed > 0 ? static_cast<double>(done_ - start_done_) / elapsed : 0.0;
-        const double eta = rate > 0 ? static_cast<double>(total_ - done_) / rate : 0.0;
-        const double frac = total_ ? static_cast<double>(done_) / static_cast<double>(total_) : 1.0;
-        if (tty_) {
-            constexpr int width = 30;
-            const int filled = static_cast<int>(frac * width);
-            fmt::print(stderr, "\r[{}{}] {}/{} samples  {:.0f}/s  ETA {:.0f} s   ", std::string(filled, '#'),
-                       std::string(width - filled, '.'), done_, total_, rate, eta);
-            if (last) fmt::print(stderr, "\n");
-        } else {
-            fmt::print(stderr, "relmc: {}/{} samples ({:.0f} %), {:.0f} samples/s, ETA {:.0f} s\n", done_, total_,
-                       100.0 * frac, rate, eta);
-        }
-        std::fflush(stderr);
-    }
-
-    void interrupted() const
-    {
-        if (enabled_ && tty_) fmt::print(stderr, "\n");
-    }
-
-  private:
-    using clock = std::chrono::steady_clock;
-    bool enabled_, tty_;
-    std::uint64_t total_, start_done_, done_;
-    clock::time_point start_, last_;
-};
-
 std::string fmt_g(double v)
 {
     return std::isfinite(v) ? fmt::format("{:.3g}", v) : std::string("-");
@@ -96,15 +51,16 @@ void install_stop_handlers()
     std::signal(SIGTERM, on_stop_signal);
 }
 
-run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
+run_plan plan_run(const study& st, const run_options& opt, chunk_sink& sink)
 {
-    const auto t0 = std::chrono::steady_clock::now();
     const std::uint64_t N = st.total_samples;
     const std::uint64_t L = truth_batch_lanes;
-    const std::uint64_t C = std::max<std::uint64_t>(L, (opt.chunk_samples + L - 1) / L * L);
+    run_plan plan;
+    plan.chunk_samples = std::max<std::uint64_t>(L, (opt.chunk_samples + L - 1) / L * L);
+    const std::uint64_t C = plan.chunk_samples;
     const std::uint64_t n_chunks = (N + C - 1) / C;
 
-    run_report rep;
+    run_report& rep = plan.report;
     rep.samples_total = N;
     rep.chunks_total = n_chunks;
     rep.model_stats = empty_model_statistics(st);
@@ -121,52 +77,103 @@ run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
 
     std::vector<bool> done = sink.completed_chunks(n_chunks);
     done.resize(n_chunks, false);
-    std::vector<std::uint64_t> todo;
-    std::uint64_t already = 0;
     for (std::uint64_t j = 0; j < n_chunks; ++j) {
+        if (!opt.shard.owns(j)) continue;
+        const std::uint64_t count = std::min(C, N - j * C);
+        plan.shard_samples += count;
         if (done[j])
-            already += std::min(C, N - j * C);
+            rep.samples_done += count;
         else
-            todo.push_back(j);
+            plan.todo.push_back(j);
     }
-    rep.samples_done = already;
+    rep.threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+    return plan;
+}
 
-    const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
-    rep.threads = threads;
-    progress_meter meter(opt.progress, N, already);
+std::uint64_t chunk_first_sample(const run_plan& plan, std::uint64_t chunk) noexcept
+{
+    return chunk * plan.chunk_samples;
+}
+
+std::uint64_t chunk_sample_count(const run_plan& plan, std::uint64_t chunk) noexcept
+{
+    return std::min(plan.chunk_samples, plan.report.samples_total - chunk_first_sample(plan, chunk));
+}
+
+chunk_summary summarize_chunk(const chunk_result& res)
+{
+    chunk_summary s;
+    s.count = res.count;
+    s.model_stats.resize(res.model_stats.size());
+    for (std::size_t r = 0; r < res.model_stats.size(); ++r)
+        for (const model_statistics& m : res.model_stats[r]) {
+            model_statistics& copy = s.model_stats[r].emplace_back();
+            copy.position = m.position;
+            copy.velocity = m.velocity;
+        }
+    s.drift_stats = res.drift_stats;
+    s.control_dv.reserve(res.control.size());
+    for (const auto& per_rule : res.control) {
+        scalar_accumulator& dv = s.control_dv.emplace_back(statistics_precision_bits);
+        for (const control_record& cr : per_rule)
+            if (cr.status == truth_status::ok) dv.add(cr.dv_total);
+    }
+    s.work = res.work;
+    return s;
+}
+
+void add_chunk(run_report& rep, const chunk_summary& s)
+{
+    merge_into(rep.model_stats, s.model_stats);
+    merge_into(rep.drift_stats, s.drift_stats);
+    for (std::size_t r = 0; r < s.control_dv.size(); ++r) rep.control_dv[r].merge(s.control_dv[r]);
+    rep.samples_done += s.count;
+    rep.samples_this_run += s.count;
+    rep.work += s.work;
+}
+
+void finish_run(run_plan& plan, chunk_sink& sink, std::chrono::steady_clock::time_point t0)
+{
+    run_report& rep = plan.report;
+    rep.interrupted = rep.samples_done < plan.shard_samples;
+    // A shard's part file stays unfinalized: `relmc merge` finalizes the joined file.
+    sink.finish(rep.model_stats, rep.drift_stats, !rep.interrupted && plan.shard_samples == rep.samples_total);
+    rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    run_plan plan = plan_run(st, opt, sink);
+    run_report& rep = plan.report;
+    const int threads = rep.threads;
+    progress_meter meter(opt.progress, plan.shard_samples, rep.samples_done);
     const force_model fm = study_forces(st);
     const truth_options topt = study_truth_options(st);
+    const std::vector<std::uint64_t>& todo = plan.todo;
     const auto n_todo = static_cast<std::int64_t>(todo.size());
     std::exception_ptr failure;      // written under the critical section only
     std::atomic<bool> failed{false}; // read by every thread before it starts a chunk
     std::atomic<bool>& stop = g_stop;
 
 #pragma omp parallel num_threads(threads) default(none)                                                                \
-    shared(st, fm, topt, todo, n_todo, C, N, sink, rep, meter, failure, failed, stop)
+    shared(st, fm, topt, todo, n_todo, plan, sink, rep, meter, failure, failed, stop)
     {
         truth_propagator prop(st.consts, fm, topt);
 #pragma omp for schedule(dynamic, 1)
         for (std::int64_t q = 0; q < n_todo; ++q) {
             if (stop.load() || failed.load()) continue;
             const std::uint64_t j = todo[static_cast<std::size_t>(q)];
-            const std::uint64_t first = j * C;
-            const std::uint64_t count = std::min(C, N - first);
             try {
-                chunk_result res = evaluate_chunk(st, first, count, prop);
+                chunk_result res = evaluate_chunk(st, chunk_first_sample(plan, j), chunk_sample_count(plan, j), prop);
                 sink.prepare_chunk(j, res);
+                const chunk_summary summary = summarize_chunk(res);
 #pragma omp critical(relmc_run_output)
                 {
                     try {
                         sink.write_chunk(j, res);
-                        merge_into(rep.model_stats, res.model_stats);
-                        merge_into(rep.drift_stats, res.drift_stats);
-                        for (std::size_t r = 0; r < res.control.size(); ++r)
-                            for (const control_record& cr : res.control[r])
-                                if (cr.status == truth_status::ok) rep.control_dv[r].add(cr.dv_total);
-                        rep.samples_done += count;
-                        rep.samples_this_run += count;
-                        rep.work += res.work;
-                        meter.advance(count);
+                        add_chunk(rep, summary);
+                        meter.advance(summary.count);
                     } catch (...) {
                         if (!failure) failure = std::current_exception();
                         failed = true;
@@ -189,10 +196,8 @@ run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
         }
         std::rethrow_exception(failure);
     }
-    rep.interrupted = rep.samples_done < N;
+    finish_run(plan, sink, t0);
     if (rep.interrupted) meter.interrupted();
-    sink.finish(rep.model_stats, rep.drift_stats, !rep.interrupted);
-    rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return rep;
 }
 

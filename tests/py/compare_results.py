@@ -4,8 +4,12 @@
 Usage: compare_results.py A.h5 B.h5
 
 Every dataset outside /checkpoint must exist in both files with the same shape, dtype and bytes (so NaNs compare
-equal, and -0.0 differs from +0.0). /checkpoint holds the writer's internal resume state and is skipped. Attributes
-of every group and dataset are compared too, except the wall-clock stamps creation_time and completion_time.
+equal, and -0.0 differs from +0.0). /checkpoint holds the writer's resume state in two slots written alternately:
+which slot holds the newest state depends on how many checkpoints the run wrote (wall-clock timing), so the slots
+are not compared by name; instead the state of each file's best slot (the one holding the most chunks, as the
+writer's resume takes it) must be the same words: chunk list and merged error-vs-time accumulators, whose
+serialization is canonical (statistics.hpp). Attributes of every group and dataset are compared too, except the
+wall-clock stamps creation_time and completion_time.
 Also requires that both files hold /results and, if either holds /trajectories, both do. Exit 0 when identical;
 otherwise prints every difference (first differing element of each dataset) and exits 1.
 """
@@ -73,6 +77,36 @@ def first_difference(x, y):
     return "bytes differ (padding?)"
 
 
+STATE_MAGIC_WORDS = 4  # magic, format, layout fingerprint, chunk count; then the chunk bit words
+
+
+def best_checkpoint(f):
+    """The words of the checkpoint slot holding the most chunks (None if no slot holds a state)."""
+    best, best_count = None, -1
+    for name in ("state_0", "state_1"):
+        w = f["checkpoint"][name][()] if "checkpoint" in f and name in f["checkpoint"] else np.zeros(0, np.uint64)
+        if w.size < 7:
+            continue
+        nwords = int(w[STATE_MAGIC_WORDS])
+        bits = w[STATE_MAGIC_WORDS + 1:STATE_MAGIC_WORDS + 1 + nwords]
+        count = sum(bin(int(x)).count("1") for x in bits)
+        if count > best_count:
+            best, best_count = w, count
+    return best
+
+
+def compare_checkpoints(fa, fb, out):
+    a, b = best_checkpoint(fa), best_checkpoint(fb)
+    if (a is None) != (b is None):
+        out.append(f"/checkpoint: a state in only one file ({'A' if a is not None else 'B'})")
+    elif a is not None and a.tobytes() != b.tobytes():
+        n = min(a.size, b.size)
+        bad = np.nonzero(a[:n] != b[:n])[0]
+        where = f"first differing word {int(bad[0])}" if bad.size else "one is a prefix of the other"
+        out.append(f"/checkpoint: best slots differ ({a.size} vs {b.size} words, {where})")
+    return 0 if a is None else a.nbytes
+
+
 def compare(path_a, path_b):
     out = []
     with h5py.File(path_a, "r") as fa, h5py.File(path_b, "r") as fb:
@@ -103,6 +137,7 @@ def compare(path_a, path_b):
             compare_attrs("/" + name, a, b, out)
         for name in sorted(set(ga) & set(gb)):
             compare_attrs(name if name == "/" else "/" + name, ga[name], gb[name], out)
+        n_bytes += compare_checkpoints(fa, fb, out)
         n_sets = len(set(da) & set(db))
     for msg in out:
         print("DIFF:", msg)

@@ -58,6 +58,7 @@
 #include <filesystem>
 #include <iosfwd>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -385,6 +386,23 @@ private:
     bool finalized_ = false;
     std::chrono::steady_clock::time_point last_checkpoint_{};
 };
+
+// Read-only access to the chunks of a result file, for joining shard parts (result_merge.hpp). `file` is open
+// (h5::open_file_unlocked) and holds `layout` (read_result_layout).
+//
+// The rows and trajectories of chunk `chunk_index` as written; its per-time statistics are not in the file (only
+// their merge over the chunks of a checkpoint is) and are left empty.
+[[nodiscard]] chunk_data read_result_chunk(const h5::file& file, const result_layout& layout,
+                                           std::uint64_t chunk_index);
+// The valid checkpoint slot holding the most chunks (what resume() takes): its chunks and merged error-vs-time
+// statistics, [(r * M + m) * n_metrics + k]. nullopt when no slot is valid.
+struct result_checkpoint {
+    int slot = -1;
+    std::vector<bool> chunks;
+    std::vector<time_series_accumulator> series;
+};
+[[nodiscard]] std::optional<result_checkpoint> read_result_checkpoint(const h5::file& file,
+                                                                      const result_layout& layout);
 
 // What `relmc info` prints.
 struct result_info {

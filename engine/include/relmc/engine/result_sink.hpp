@@ -15,6 +15,11 @@ namespace relmc {
 [[nodiscard]] result_layout study_result_layout(const study& st, std::uint64_t chunk_samples);
 [[nodiscard]] result_metadata study_result_metadata(const study& st);
 
+// A computed chunk as the file's rows and statistics (what result_sink::prepare_chunk does; also on the MPI ranks
+// that compute chunks for a writer rank). Moves the chunk's error-vs-time statistics and trajectories out of `chunk`.
+[[nodiscard]] chunk_data to_chunk_data(const study& st, const result_layout& layout, std::uint64_t chunk_index,
+                                       chunk_result& chunk);
+
 class result_sink final : public chunk_sink {
 public:
     // Create `path` (refusing an existing file unless force) or, with resume, reopen it; a resumed file must
@@ -30,6 +35,8 @@ public:
     void prepare_chunk(std::uint64_t chunk_index, chunk_result& chunk) override;
     // Appends the prepared chunk (prepares it first if prepare_chunk was not called).
     void write_chunk(std::uint64_t chunk_index, chunk_result& chunk) override;
+    // Appends a chunk converted elsewhere (to_chunk_data on another MPI rank).
+    void write_converted(const chunk_data& chunk);
     void finish(const std::vector<std::vector<model_statistics>>& models, const std::vector<drift_statistics>& drift,
                 bool complete) override;
 

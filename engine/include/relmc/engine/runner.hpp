@@ -8,9 +8,11 @@
 #pragma once
 
 #include "relmc/engine/evaluate.hpp"
+#include "relmc/engine/shard.hpp"
 #include "relmc/engine/study.hpp"
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -43,6 +45,7 @@ struct run_options {
     int threads = 0;                     //!< [-] OpenMP threads; <= 0: all cores
     std::uint64_t chunk_samples = 256;   //!< [-] samples per chunk, rounded up to a multiple of truth_batch_lanes
     bool progress = true;                //!< [-] progress on stderr
+    shard_spec shard;                    //!< the chunks to compute (shard.hpp); default: all of them
 };
 
 struct run_report {
@@ -70,6 +73,36 @@ struct run_report {
 void install_stop_handlers();
 
 [[nodiscard]] run_report run_study(const study& st, const run_options& opt, chunk_sink& sink);
+
+// The pieces run_study is made of, shared with the MPI run loop (engine/mpi/mpi_runner.hpp).
+//
+// What a run is to do: the report as it stands before the first new chunk (statistics of the chunks the sink
+// already holds merged in), and the chunks still to compute, in index order (the shard's only).
+struct run_plan {
+    run_report report;
+    std::uint64_t chunk_samples = 0;  //!< [-] C, the rounded chunk size
+    std::vector<std::uint64_t> todo;  //!< chunk indices
+    std::uint64_t shard_samples = 0;  //!< [-] samples of the shard's chunks (done or not); N for the whole study
+};
+[[nodiscard]] run_plan plan_run(const study& st, const run_options& opt, chunk_sink& sink);
+// Samples [first, first + count) of chunk j of the plan.
+[[nodiscard]] std::uint64_t chunk_first_sample(const run_plan& plan, std::uint64_t chunk) noexcept;
+[[nodiscard]] std::uint64_t chunk_sample_count(const run_plan& plan, std::uint64_t chunk) noexcept;
+
+// What a completed chunk adds to the run report: per-sample statistics (no error-vs-time series: the sink merges
+// those), control delta-v, integrator work. Small, so that it can travel with the chunk between MPI ranks.
+struct chunk_summary {
+    std::uint64_t count = 0;                                //!< [-] samples
+    std::vector<std::vector<model_statistics>> model_stats; //!< [rule][model], position_vs_time empty
+    std::vector<drift_statistics> drift_stats;              //!< [rule]
+    std::vector<scalar_accumulator> control_dv;             //!< [rule] status-0 samples; empty without [control]
+    truth_stats work;
+};
+[[nodiscard]] chunk_summary summarize_chunk(const chunk_result& chunk);
+void add_chunk(run_report& report, const chunk_summary& chunk);
+// The end of a run: interrupted unless every chunk of the shard is done; the sink finishes (finalized when the
+// whole study is complete); seconds since t0.
+void finish_run(run_plan& plan, chunk_sink& sink, std::chrono::steady_clock::time_point t0);
 
 // The end-of-run table: per rule and model, median / p90 / max of the per-sample maximum position error, and
 // per rule the median drift rates.

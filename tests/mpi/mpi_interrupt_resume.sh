@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Stops, failures and resume under MPI (issue 14; engine/mpi/mpi_runner.hpp "Stopping"):
+#  - SIGTERM to a compute rank (rank 1 of mpirun -np 2) mid-run: every rank stops after its chunks in progress, the
+#    job exits 130, the file is a valid partial one (tests/py/check_partial.py); `--resume` under mpirun -np 4
+#    (another rank count) completes it to the bits of one process;
+#  - SIGINT to the writer rank (rank 0 of -np 4): the same, resumed by one process (no mpirun);
+#  - kill -9 of a compute rank (rank 1 of -np 2): the job fails (non-zero exit), the writer's file is left in its
+#    last flushed state, which is resumable: `--resume` under -np 2 completes it to the same bits.
+# Signal times are fractions of the measured one-process run, so the test adapts to the machine's speed; a run that
+# ends before the signal would make the test fail (not pass vacuously): check_partial.py requires missing chunks.
+set -uo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
+reference
+
+# rank_pid MPIRUN_PID RANK: the pid of that rank of the job (Open MPI sets OMPI_COMM_WORLD_RANK in its environment).
+rank_pid() {
+  local p
+  for _ in $(seq 100); do
+    for p in $(pgrep -P "$1"); do
+      if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$2"; then echo "$p"; return 0; fi
+    done
+    sleep 0.05
+  done
+  return 1
+}
+
+# interrupt NAME NP RANK SIGNAL FRACTION WANT_RC RESUME_NP: a run on NP ranks, SIGNAL to RANK after FRACTION of
+# the reference time, the exit code checked (WANT_RC "nonzero": any failure), the partial file checked, then resumed
+# on RESUME_NP ranks (0: one process, no mpirun) and compared with the reference.
+interrupt() {
+  local name="$1" np="$2" rank="$3" sig="$4" frac="$5" want="$6" resume_np="$7"
+  local out="$tmp/$name.h5"
+  mpi "$np" run "$study" --output "$out" --threads 1 --quiet >"$tmp/$name.out" 2>"$tmp/$name.err" &
+  local job=$!
+  local pid; pid=$(rank_pid "$job" "$rank") || fail "$name: rank $rank of the job not found"
+  sleep "$(echo "$ref_s * $frac" | bc -l)"
+  kill -"$sig" "$pid" 2>/dev/null || fail "$name: rank $rank ended before the signal"
+  wait "$job"; local rc=$?
+  if [ "$want" = nonzero ]; then
+    [ "$rc" -ne 0 ] || fail "$name: exit code 0 after SIG$sig of rank $rank, expected a failure"
+  else
+    [ "$rc" -eq "$want" ] || fail "$name: exit code $rc after SIG$sig of rank $rank, expected $want ($(tail -3 "$tmp/$name.err"))"
+  fi
+  [ -f "$out" ] || fail "$name: no output file after the interruption"
+  "$py" "$src/tests/py/check_partial.py" "$out" "$tmp/ref.h5" || fail "$name: partial file check"
+  if [ "$resume_np" -eq 0 ]; then
+    "$relmc" run "$study" --output "$out" --threads 2 --resume --quiet >"$tmp/$name.resume.out" 2>"$tmp/$name.resume.err"
+  else
+    mpi "$resume_np" run "$study" --output "$out" --threads 1 --resume --quiet >"$tmp/$name.resume.out" 2>"$tmp/$name.resume.err"
+  fi || fail "$name: --resume on $resume_np ranks exited $?: $(tail -3 "$tmp/$name.resume.err")"
+  same "$name (exit $rc, resumed on ${resume_np/#0/1 process, no} ranks)" "$out"
+}
+
+interrupt term_rank1 2 1 TERM 0.25 130 4
+grep -q -- "--resume" "$tmp/term_rank1.err" || fail "term_rank1: no hint to --resume on stderr: $(cat "$tmp/term_rank1.err")"
+interrupt int_rank0 4 0 INT 0.3 130 0
+interrupt kill_rank1 2 1 KILL 0.3 nonzero 2
+echo "mpi interrupt and resume: ok"
