@@ -12,11 +12,12 @@ set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 reference
 
-# rank_pid MPIRUN_PID RANK: the pid of that rank of the job (Open MPI sets OMPI_COMM_WORLD_RANK in its environment).
+# rank_pid JOB_PID RANK: the pid of that rank of the job started as JOB_PID (a subshell running mpirun: the ranks
+# are its grandchildren; Open MPI sets OMPI_COMM_WORLD_RANK in each rank's environment).
 rank_pid() {
-  local p
+  local p c
   for _ in $(seq 100); do
-    for p in $(pgrep -P "$1"); do
+    for p in $(for c in $(pgrep -P "$1"); do pgrep -P "$c"; done); do
       if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$2"; then echo "$p"; return 0; fi
     done
     sleep 0.05
@@ -48,7 +49,8 @@ interrupt() {
   else
     mpi "$resume_np" run "$study" --output "$out" --threads 1 --resume --quiet >"$tmp/$name.resume.out" 2>"$tmp/$name.resume.err"
   fi || fail "$name: --resume on $resume_np ranks exited $?: $(tail -3 "$tmp/$name.resume.err")"
-  same "$name (exit $rc, resumed on ${resume_np/#0/1 process, no} ranks)" "$out"
+  local where="mpirun -np $resume_np"; [ "$resume_np" -eq 0 ] && where="one process"
+  same "$name (exit $rc, resumed by $where)" "$out"
 }
 
 interrupt term_rank1 2 1 TERM 0.25 130 4
