@@ -5,7 +5,8 @@
 #    (another rank count) completes it to the bits of one process;
 #  - SIGINT to the writer rank (rank 0 of -np 4): the same, resumed by one process (no mpirun);
 #  - kill -9 of a compute rank (rank 1 of -np 2): the job fails (non-zero exit), the writer's file is left in its
-#    last flushed state, which is resumable: `--resume` under -np 2 completes it to the same bits.
+#    last flushed state, which is resumable: `--resume` under -np 2 completes it to the same bits;
+#  - SIGTERM to mpirun (a scheduler's time limit): forwarded to the ranks; resumed under -np 3.
 # Signal times are fractions of the measured one-process run, so the test adapts to the machine's speed; a run that
 # ends before the signal would make the test fail (not pass vacuously): check_partial.py requires missing chunks.
 set -uo pipefail
@@ -33,7 +34,12 @@ interrupt() {
   local out="$tmp/$name.h5"
   mpi "$np" run "$study" --output "$out" --threads 1 --quiet >"$tmp/$name.out" 2>"$tmp/$name.err" &
   local job=$!
-  local pid; pid=$(rank_pid "$job" "$rank") || fail "$name: rank $rank of the job not found"
+  local pid
+  if [ "$rank" = mpirun ]; then
+    for _ in $(seq 100); do pid=$(pgrep -P "$job" | head -1); [ -n "$pid" ] && break; sleep 0.05; done
+  else
+    pid=$(rank_pid "$job" "$rank") || fail "$name: rank $rank of the job not found"
+  fi
   sleep "$(echo "$ref_s * $frac" | bc -l)"
   kill -"$sig" "$pid" 2>/dev/null || fail "$name: rank $rank ended before the signal"
   wait "$job"; local rc=$?
@@ -57,4 +63,7 @@ interrupt term_rank1 2 1 TERM 0.25 130 4
 grep -q -- "--resume" "$tmp/term_rank1.err" || fail "term_rank1: no hint to --resume on stderr: $(cat "$tmp/term_rank1.err")"
 interrupt int_rank0 4 0 INT 0.3 130 0
 interrupt kill_rank1 2 1 KILL 0.3 nonzero 2
+# SIGTERM to mpirun itself (what a scheduler's time limit does): Open MPI forwards it to every rank, which stop
+# cleanly (exit 130); mpirun's own exit code is then 1.
+interrupt term_mpirun 2 mpirun TERM 0.3 nonzero 3
 echo "mpi interrupt and resume: ok"
