@@ -13,8 +13,7 @@ constexpr std::uint64_t wire_magic = 0x72656c6d63636b31ULL; // "relmcck1"
 
 // Every array of a chunk_data, in message order, handed to `f` as a span (const when packing, mutable when
 // unpacking): one list, so that pack and unpack cannot disagree on the order.
-template <class Chunk, class F>
-void for_each_array(Chunk& cd, std::size_t rules, std::size_t models, F&& f)
+template <class Chunk, class F> void for_each_array(Chunk& cd, std::size_t rules, std::size_t models, F&& f)
 {
     f(cd.input_rows());
     for (std::size_t r = 0; r < rules; ++r) {
@@ -33,8 +32,7 @@ void for_each_array(Chunk& cd, std::size_t rules, std::size_t models, F&& f)
     }
 }
 
-template <class T>
-void put_array(std::vector<std::uint64_t>& out, std::span<const T> a)
+template <class T> void put_array(std::vector<std::uint64_t>& out, std::span<const T> a)
 {
     static_assert(std::is_trivially_copyable_v<T> && sizeof(T) % sizeof(std::uint64_t) == 0);
     out.push_back(a.size());
@@ -51,15 +49,14 @@ std::uint64_t take(std::span<const std::uint64_t>& in, const char* what)
     return v;
 }
 
-template <class T>
-void take_array(std::span<const std::uint64_t>& in, std::span<T> a)
+template <class T> void take_array(std::span<const std::uint64_t>& in, std::span<T> a)
 {
     const std::uint64_t n = take(in, "array length");
     const std::size_t words = a.size_bytes() / sizeof(std::uint64_t);
     if (n != a.size() || in.size() < words)
         throw std::invalid_argument("chunk message: array of " + std::to_string(n) + " elements where the layout has " +
                                     std::to_string(a.size()));
-    if (!a.empty()) std::memcpy(a.data(), in.data(), a.size_bytes());
+    if (!a.empty()) std::memcpy(static_cast<void*>(a.data()), in.data(), a.size_bytes()); // trivially copyable
     in = in.subspan(words);
 }
 

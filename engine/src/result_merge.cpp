@@ -83,8 +83,8 @@ std::vector<const part_identity*> order_by_shard(const std::vector<part_identity
     for (const part_identity& p : parts) {
         const part_identity*& slot = by_index[p.shard.index];
         if (slot != nullptr)
-            throw merge_error(fmt::format("{} and {} are both shard {}", slot->path.string(), p.path.string(),
-                                          to_string(p.shard)));
+            throw merge_error(
+                fmt::format("{} and {} are both shard {}", slot->path.string(), p.path.string(), to_string(p.shard)));
         slot = &p;
     }
     std::vector<std::uint64_t> missing;
@@ -112,9 +112,10 @@ result_checkpoint complete_checkpoint(const part_identity& p, const h5::file& f)
             ++owned;
             have += in ? 1 : 0;
         } else if (in) {
-            throw merge_error(fmt::format("{}: holds chunk {}, which is not one of shard {} (j mod N = K): the part was "
-                                          "resumed with another --shard",
-                                          p.path.string(), c, to_string(p.shard)));
+            throw merge_error(
+                fmt::format("{}: holds chunk {}, which is not one of shard {} (j mod N = K): the part was "
+                            "resumed with another --shard",
+                            p.path.string(), c, to_string(p.shard)));
         }
     }
     if (have != owned)
@@ -150,8 +151,8 @@ merge_report merge_result_parts(std::span<const std::filesystem::path> paths, co
     const study st = parse_study_text(first.study_text, first.path.string() + ":/study/text");
     const result_layout layout = study_result_layout(st, first.layout.chunk_size);
     if (!(layout == first.layout))
-        throw merge_error(fmt::format("{}: its layout is not the one its study gives (file modified?)",
-                                      first.path.string()));
+        throw merge_error(
+            fmt::format("{}: its layout is not the one its study gives (file modified?)", first.path.string()));
     writer_options wo;
     wo.force = force;
     result_writer out = result_writer::create(output, layout, study_result_metadata(st), wo);
@@ -167,7 +168,8 @@ merge_report merge_result_parts(std::span<const std::filesystem::path> paths, co
                 for (std::size_t r = 0; r < layout.rules.size(); ++r)
                     for (std::size_t m = 0; m < layout.models.size(); ++m)
                         for (std::size_t k = 0; k < n_metrics; ++k)
-                            cd.time_stats(r, m, k) = std::move(cp.series[(r * layout.models.size() + m) * n_metrics + k]);
+                            cd.time_stats(r, m, k) =
+                                std::move(cp.series[(r * layout.models.size() + m) * n_metrics + k]);
                 first_chunk = false;
             }
             out.append(cd);

@@ -28,12 +28,13 @@ shard_spec parse_shard_spec(std::string_view text)
     shard_spec s;
     if (slash == std::string_view::npos || !parse_u64(text.substr(0, slash), s.index) ||
         !parse_u64(text.substr(slash + 1), s.count))
-        throw std::invalid_argument(fmt::format("--shard {}: expected K/N with whole numbers 0 <= K < N, e.g. 0/8", text));
+        throw std::invalid_argument(
+            fmt::format("--shard {}: expected K/N with whole numbers 0 <= K < N, e.g. 0/8", text));
     if (s.count == 0 || s.count > max_shards)
         throw std::invalid_argument(fmt::format("--shard {}: N = {} outside 1..{}", text, s.count, max_shards));
     if (s.index >= s.count)
-        throw std::invalid_argument(
-            fmt::format("--shard {}: K = {} must be below N = {} (shards are numbered 0..N-1)", text, s.index, s.count));
+        throw std::invalid_argument(fmt::format("--shard {}: K = {} must be below N = {} (shards are numbered 0..N-1)",
+                                                text, s.index, s.count));
     return s;
 }
 

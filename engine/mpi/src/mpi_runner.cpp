@@ -7,6 +7,7 @@
 #include <mpi.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -44,19 +45,32 @@ void check(int rc, const char* call)
     throw std::runtime_error(fmt::format("MPI: {} failed: {}", call, std::string(text, static_cast<std::size_t>(len))));
 }
 
-// Waits sleep instead of spinning inside MPI: the rank's compute threads need the core.
-void nap()
-{
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
-}
+// Waits sleep instead of spinning inside MPI: the rank's compute threads need the core. The idle sleep of a rank's
+// message loop: 50 us after activity, doubling while nothing happens up to 2 ms. A chunk takes tens of milliseconds at
+// least, so 2 ms of latency costs nothing, and 64 ranks on 2 cores (the oversubscribed benchmark) do not spend the
+// cores waking up.
+class idle_backoff {
+  public:
+    void busy() noexcept { wait_ = min_wait; }
+    void idle()
+    {
+        std::this_thread::sleep_for(wait_);
+        wait_ = std::min(2 * wait_, max_wait);
+    }
+
+  private:
+    static constexpr std::chrono::microseconds min_wait{50}, max_wait{2000};
+    std::chrono::microseconds wait_ = min_wait;
+};
 
 void wait_for(MPI_Request& r)
 {
+    idle_backoff backoff;
     for (;;) {
         int done = 0;
         check(MPI_Test(&r, &done, MPI_STATUS_IGNORE), "MPI_Test");
         if (done) return;
-        nap();
+        backoff.idle();
     }
 }
 
@@ -101,7 +115,8 @@ std::vector<std::uint64_t> receive_words(const MPI_Status& st)
     int n = 0;
     check(MPI_Get_count(&st, MPI_UINT64_T, &n), "MPI_Get_count");
     std::vector<std::uint64_t> w(static_cast<std::size_t>(n));
-    check(MPI_Recv(w.data(), n, MPI_UINT64_T, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+    check(MPI_Recv(w.data(), n, MPI_UINT64_T, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+          "MPI_Recv");
     return w;
 }
 
@@ -114,8 +129,7 @@ std::string receive_text(const MPI_Status& st)
     return s;
 }
 
-template <class T>
-void broadcast(T* data, int n, MPI_Datatype type)
+template <class T> void broadcast(T* data, int n, MPI_Datatype type)
 {
     MPI_Request r = MPI_REQUEST_NULL;
     check(MPI_Ibcast(data, n, type, 0, MPI_COMM_WORLD, &r), "MPI_Ibcast");
@@ -145,7 +159,7 @@ void broadcast_setup(run_setup& s)
 
 // Where a rank's compute threads get chunk indices and leave finished chunks.
 class chunk_exchange {
-public:
+  public:
     virtual ~chunk_exchange() = default;
     [[nodiscard]] virtual std::optional<std::uint64_t> next() = 0;
     virtual void deliver(chunk_data&& data, chunk_summary&& summary) = 0;
@@ -195,7 +209,7 @@ std::uint64_t table_rows(const result_layout& l, std::uint64_t samples)
 // A compute rank's exchange: threads queue requests and results; the rank's main thread (compute_rank_loop) sends
 // them to rank 0 and hands back its grants.
 class remote_exchange final : public chunk_exchange {
-public:
+  public:
     std::optional<std::uint64_t> next() override
     {
         if (stop_requested().load()) return std::nullopt;
@@ -251,7 +265,7 @@ public:
         ready_.notify_all();
     }
 
-private:
+  private:
     std::mutex mutex_;
     std::condition_variable ready_;
     int wanted_ = 0;
@@ -333,6 +347,7 @@ int run_compute_rank(const session& s, int threads)
     std::deque<sending> in_flight;
     bool stop_sent = false, finished_sent = false;
     std::optional<std::uint64_t> outcome;
+    idle_backoff backoff;
     try {
         while (!outcome) {
             bool busy = false;
@@ -372,7 +387,10 @@ int run_compute_rank(const session& s, int threads)
                 send_word(0, 0, tag_finished);
                 finished_sent = true;
             }
-            if (!busy) nap();
+            if (busy)
+                backoff.busy();
+            else
+                backoff.idle();
         }
     } catch (...) {
         ex.no_more();
@@ -391,7 +409,7 @@ namespace {
 
 // Rank 0's exchange: its own threads take chunks from the plan's queue directly and leave them for the writer.
 class local_exchange final : public chunk_exchange {
-public:
+  public:
     explicit local_exchange(const std::vector<std::uint64_t>& todo) : todo_(todo.begin(), todo.end()) {}
 
     std::optional<std::uint64_t> next() override
@@ -438,7 +456,7 @@ public:
         return failure_;
     }
 
-private:
+  private:
     std::mutex mutex_;
     std::deque<std::uint64_t> todo_;
     bool granting_ = true;
@@ -487,6 +505,7 @@ run_report run_writer_rank(const session& s, setup_guard& guard, const study& st
     };
 
     int finished = 0;
+    idle_backoff backoff;
     try {
         for (;;) {
             bool busy = false;
@@ -540,7 +559,10 @@ run_report run_writer_rank(const session& s, setup_guard& guard, const study& st
                 for (const wire_chunk& c : ex.take_done()) append(c, false);
                 break;
             }
-            if (!busy) nap();
+            if (busy)
+                backoff.busy();
+            else
+                backoff.idle();
         }
     } catch (...) {
         ex.fail(std::current_exception());

@@ -8,7 +8,7 @@
 namespace relmc {
 
 class progress_meter {
-public:
+  public:
     // total: samples of the run; done: samples already complete before it starts (a resumed run).
     progress_meter(bool enabled, std::uint64_t total, std::uint64_t done);
 
@@ -17,7 +17,7 @@ public:
     // Ends the bar's line after an interruption (terminal only).
     void interrupted() const;
 
-private:
+  private:
     using clock = std::chrono::steady_clock;
     bool enabled_, tty_;
     std::uint64_t total_, start_done_, done_;

@@ -20,7 +20,7 @@ namespace relmc {
 
 // Thrown for parts that cannot be merged (exit code 2 in the CLI).
 class merge_error : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 

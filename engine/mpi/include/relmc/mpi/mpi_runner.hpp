@@ -32,7 +32,7 @@ namespace relmc::mpi {
 
 // MPI for the lifetime of the object when launched_by_mpi(), nothing otherwise (rank 0 of 1).
 class session {
-public:
+  public:
     session();
     ~session();
     session(const session&) = delete;
@@ -41,7 +41,7 @@ public:
     [[nodiscard]] int size() const noexcept { return size_; }
     [[nodiscard]] bool parallel() const noexcept { return size_ > 1; }
 
-private:
+  private:
     bool initialized_ = false;
     int rank_ = 0, size_ = 1;
 };
@@ -49,14 +49,14 @@ private:
 // Rank 0, until the run starts: if it is destroyed before run_writer_rank took over (the set-up threw: a bad study,
 // an existing output, ...), it tells the compute ranks to end with `exit code` 2 (the writer reports the error).
 class setup_guard {
-public:
+  public:
     explicit setup_guard(const session& s) : session_(s) {}
     ~setup_guard();
     setup_guard(const setup_guard&) = delete;
     setup_guard& operator=(const setup_guard&) = delete;
     void release() noexcept { released_ = true; }
 
-private:
+  private:
     const session& session_;
     bool released_ = false;
 };
@@ -64,16 +64,16 @@ private:
 // What the writer rank measured: the throughput one writer sustains, which bounds the ranks it can feed.
 struct writer_stats {
     int ranks = 0;
-    std::uint64_t chunks = 0;       //!< [-] chunks appended in this run
-    std::uint64_t rows = 0;         //!< [-] table rows appended (/samples, every truth and model table, control)
+    std::uint64_t chunks = 0;        //!< [-] chunks appended in this run
+    std::uint64_t rows = 0;          //!< [-] table rows appended (/samples, every truth and model table, control)
     std::uint64_t remote_chunks = 0; //!< [-] of which computed by other ranks
-    double write_seconds = 0;       //!< [s] wall time in unpacking and appending
-    double seconds = 0;             //!< [s] wall time of the run loop
+    double write_seconds = 0;        //!< [s] wall time in unpacking and appending
+    double seconds = 0;              //!< [s] wall time of the run loop
 };
 
 // Rank 0: runs the study over every rank, writing through `sink` (created or resumed by the caller).
-[[nodiscard]] run_report run_writer_rank(const session& s, setup_guard& guard, const study& st,
-                                         const run_options& opt, result_sink& sink, writer_stats& stats);
+[[nodiscard]] run_report run_writer_rank(const session& s, setup_guard& guard, const study& st, const run_options& opt,
+                                         result_sink& sink, writer_stats& stats);
 // Ranks > 0: computes the chunks rank 0 grants; returns the exit code of the run (0, 130 interrupted, 1 failed,
 // 2 rank 0's set-up failed).
 [[nodiscard]] int run_compute_rank(const session& s, int threads);
