@@ -61,12 +61,13 @@ shard_spec shard_option(const run_cli_options& o, const std::filesystem::path& o
 // The end of the writer rank's run: what one writer sustained (docs/cluster.md, capacity plan).
 void print_writer_stats(const mpi::writer_stats& w)
 {
-    fmt::print(stderr,
-               "relmc: MPI: {} ranks; the writer (rank 0) appended {} chunks ({} from other ranks), {} rows in {:.3f} s "
-               "of {:.3f} s ({:.0f} rows/s while writing, {:.1f} % busy)\n",
-               w.ranks, w.chunks, w.remote_chunks, w.rows, w.write_seconds, w.seconds,
-               w.write_seconds > 0 ? static_cast<double>(w.rows) / w.write_seconds : 0.0,
-               w.seconds > 0 ? 100.0 * w.write_seconds / w.seconds : 0.0);
+    fmt::print(
+        stderr,
+        "relmc: MPI: {} ranks; the writer (rank 0) appended {} chunks ({} from other ranks), {} rows in {:.3f} s "
+        "of {:.3f} s ({:.0f} rows/s while writing, {:.1f} % busy)\n",
+        w.ranks, w.chunks, w.remote_chunks, w.rows, w.write_seconds, w.seconds,
+        w.write_seconds > 0 ? static_cast<double>(w.rows) / w.write_seconds : 0.0,
+        w.seconds > 0 ? 100.0 * w.write_seconds / w.seconds : 0.0);
 }
 #endif
 

@@ -80,9 +80,9 @@ void install_stop_handlers();
 // already holds merged in), and the chunks still to compute, in index order (the shard's only).
 struct run_plan {
     run_report report;
-    std::uint64_t chunk_samples = 0;  //!< [-] C, the rounded chunk size
-    std::vector<std::uint64_t> todo;  //!< chunk indices
-    std::uint64_t shard_samples = 0;  //!< [-] samples of the shard's chunks (done or not); N for the whole study
+    std::uint64_t chunk_samples = 0; //!< [-] C, the rounded chunk size
+    std::vector<std::uint64_t> todo; //!< chunk indices
+    std::uint64_t shard_samples = 0; //!< [-] samples of the shard's chunks (done or not); N for the whole study
 };
 [[nodiscard]] run_plan plan_run(const study& st, const run_options& opt, chunk_sink& sink);
 // Samples [first, first + count) of chunk j of the plan.
