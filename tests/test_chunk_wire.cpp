@@ -1,0 +1,135 @@
+// Tests of relmc/engine/chunk_wire.hpp: a chunk packed on one MPI rank and unpacked on the writer rank is the same
+// chunk (every row byte, trajectory, control row and accumulator state), and a message that does not fit the
+// writer's layout is refused instead of being written.
+#include "relmc/engine/chunk_wire.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+namespace {
+
+using namespace relmc;
+
+result_layout wire_layout()
+{
+    result_layout l;
+    l.rules = {"cw_no_drift", "j2_rule1"};
+    l.models = {"cw", "yamanaka_ankersen"};
+    for (int k = 0; k < 12; ++k) l.time.push_back(100.0 * k);
+    l.n_samples = 100;
+    l.chunk_size = 32;
+    l.n_trajectories = 40; // chunk 1 holds trajectories 32..39
+    l.control_slots = 3;   // control tables present
+    l.control_revolutions = 4;
+    return l;
+}
+
+// Every element of the chunk set from (index, position): a packing that drops or shifts anything shows.
+void fill(chunk_data& c, const result_layout& l)
+{
+    double v = 1.0 + static_cast<double>(c.index());
+    auto next = [&] { return v *= 1.000123; };
+    for (auto& row : c.input_rows()) row.a_m = next(), row.vz_w = next();
+    for (std::size_t r = 0; r < l.rules.size(); ++r) {
+        for (auto& row : c.truth_rows(r)) row.status = 1, row.max_separation_rate = next();
+        for (std::size_t m = 0; m < l.models.size(); ++m) {
+            for (auto& row : c.model_rows(r, m)) row.status = 0, row.vel_err_norm_final = next();
+            for (std::size_t k = 0; k < l.time.size(); ++k) c.time_stats(r, m, 0).add(k, next());
+        }
+        for (auto& row : c.control_rows(r)) row.dv_total = next();
+        for (auto& row : c.maneuver_rows(r)) row.condition = next();
+        for (std::size_t j = 0; j < c.trajectory_count(); ++j) {
+            for (double& x : c.trajectory_t(r, j)) x = next();
+            for (std::size_t s = 0; s <= l.models.size(); ++s)
+                for (double& x : c.trajectory_v(r, s, j)) x = next();
+            for (double& x : c.revolution_averages(r, j)) x = next();
+        }
+    }
+}
+
+chunk_summary summary_for(const result_layout& l)
+{
+    chunk_summary s;
+    s.count = 32;
+    s.model_stats.assign(l.rules.size(), std::vector<model_statistics>(l.models.size()));
+    s.drift_stats.resize(l.rules.size());
+    s.control_dv.assign(l.rules.size(), scalar_accumulator(5));
+    s.model_stats[1][0].position[2].add(3.5);
+    s.drift_stats[0].rates[4].add(-2.25);
+    s.control_dv[1].add(0.125);
+    s.work.rhs_evals = 123456;
+    return s;
+}
+
+template <class T> bool same_bytes(std::span<const T> a, std::span<const T> b)
+{
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size_bytes()) == 0;
+}
+
+std::vector<std::uint64_t> state(const time_series_accumulator& a)
+{
+    std::vector<std::uint64_t> w;
+    a.serialize(w);
+    return w;
+}
+
+TEST(chunk_wire, round_trip_keeps_every_byte)
+{
+    const result_layout l = wire_layout();
+    chunk_data c(l, 1);
+    fill(c, l);
+    ASSERT_EQ(c.trajectory_count(), 8U);
+    const chunk_summary s = summary_for(l);
+    const wire_chunk back = unpack_chunk(pack_chunk(c, s), l);
+    const chunk_data& d = back.data;
+    EXPECT_EQ(d.index(), 1U);
+    // Row structs hold padding: compare the columns' bytes through the same span types the writer uses.
+    EXPECT_TRUE(same_bytes(std::span<const sample_input_row>(c.input_rows()), d.input_rows()));
+    for (std::size_t r = 0; r < l.rules.size(); ++r) {
+        for (std::size_t i = 0; i < c.size(); ++i) {
+            EXPECT_EQ(c.truth_rows(r)[i].max_separation_rate, d.truth_rows(r)[i].max_separation_rate);
+            EXPECT_EQ(c.control_rows(r)[i].dv_total, d.control_rows(r)[i].dv_total);
+        }
+        EXPECT_TRUE(same_bytes(std::span<const control_maneuver_row>(c.maneuver_rows(r)), d.maneuver_rows(r)));
+        for (std::size_t m = 0; m < l.models.size(); ++m) {
+            for (std::size_t i = 0; i < c.size(); ++i)
+                EXPECT_EQ(c.model_rows(r, m)[i].vel_err_norm_final, d.model_rows(r, m)[i].vel_err_norm_final);
+            EXPECT_EQ(state(c.time_stats(r, m, 0)), state(d.time_stats(r, m, 0)));
+        }
+        for (std::size_t j = 0; j < c.trajectory_count(); ++j) {
+            EXPECT_TRUE(same_bytes(std::span<const double>(c.trajectory_t(r, j)), d.trajectory_t(r, j)));
+            EXPECT_TRUE(same_bytes(std::span<const double>(c.trajectory_v(r, 2, j)), d.trajectory_v(r, 2, j)));
+            EXPECT_TRUE(same_bytes(std::span<const double>(c.revolution_averages(r, j)), d.revolution_averages(r, j)));
+        }
+    }
+    const chunk_summary& t = back.summary;
+    EXPECT_EQ(t.count, 32U);
+    EXPECT_EQ(t.model_stats[1][0].position[2].count(), 1U);
+    EXPECT_EQ(t.model_stats[1][0].position[2].max(), 3.5);
+    EXPECT_EQ(t.drift_stats[0].rates[4].min(), -2.25);
+    EXPECT_EQ(t.control_dv[1].mean(), 0.125);
+    EXPECT_EQ(t.work.rhs_evals, 123456);
+}
+
+TEST(chunk_wire, refuses_messages_that_do_not_fit)
+{
+    const result_layout l = wire_layout();
+    chunk_data c(l, 3); // the short last chunk: 4 samples
+    fill(c, l);
+    const std::vector<std::uint64_t> msg = pack_chunk(c, summary_for(l));
+    EXPECT_NO_THROW((void)unpack_chunk(msg, l));
+    std::vector<std::uint64_t> cut(msg.begin(), msg.end() - 1);
+    EXPECT_THROW((void)unpack_chunk(cut, l), std::invalid_argument);
+    std::vector<std::uint64_t> longer = msg;
+    longer.push_back(0);
+    EXPECT_THROW((void)unpack_chunk(longer, l), std::invalid_argument);
+    std::vector<std::uint64_t> bad_magic = msg;
+    bad_magic[0] ^= 1U;
+    EXPECT_THROW((void)unpack_chunk(bad_magic, l), std::invalid_argument);
+    result_layout other = l;
+    other.models.pop_back(); // the writer's layout has one model fewer
+    EXPECT_THROW((void)unpack_chunk(msg, other), std::invalid_argument);
+}
+
+} // namespace
