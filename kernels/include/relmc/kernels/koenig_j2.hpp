@@ -1,0 +1,52 @@
+// Relative motion under J2 for a chief of any eccentricity (0 <= e < 1): the state transition matrix of Koenig,
+// Guffanti & D'Amico, "New state transition matrices for spacecraft relative motion in perturbed orbits", JGCD 40(7),
+// 2017, for the quasi-nonsingular relative orbital elements of mean elements (roe.hpp), sec. "J2" of the paper.
+//
+// With the chief's mean elements (a, e, i, omega) at t0, tau = t - t0, eta = sqrt(1 - e^2), n = sqrt(mu / a^3),
+//   kappa = 3/4 J2 R_E^2 sqrt(mu) / (a^7/2 eta^4),  E = 1 + eta,  F = 4 + 3 eta,  G = 1 / eta^2,
+//   P = 3 cos^2 i - 1,  Q = 5 cos^2 i - 1,  S = sin 2i,  T = sin^2 i,  omega_dot = kappa Q,
+//   (e_xi, e_yi) = e (cos omega, sin omega) at t0,  (e_xf, e_yf) = the same at omega + omega_dot tau,
+// the STM (rows and columns [da, dlambda, dex, dey, dix, diy]) is
+//   [ 1                              0  0                               0                               0           0 ]
+//   [ -(7/2 kappa E P + 3/2 n) tau   1  kappa e_xi F G P tau            kappa e_yi F G P tau            -kappa F S tau 0 ]
+//   [ 7/2 kappa e_yf Q tau           0  cos(w' tau) - 4 kappa e_xi e_yf G Q tau  -sin(w' tau) - 4 kappa e_yi e_yf G Q tau  5 kappa e_yf S tau  0 ]
+//   [ -7/2 kappa e_xf Q tau          0  sin(w' tau) + 4 kappa e_xi e_xf G Q tau   cos(w' tau) + 4 kappa e_yi e_xf G Q tau  -5 kappa e_xf S tau 0 ]
+//   [ 0                              0  0                               0                               1           0 ]
+//   [ 7/2 kappa S tau                0  -4 kappa e_xi G S tau           -4 kappa e_yi G S tau           2 kappa T tau 1 ]
+// It is the linearization of the secular J2 motion of the mean elements (j2_mean_elements.hpp) about the chief's;
+// every entry was re-derived from the rates Omega_dot = -2 kappa cos i, omega_dot = kappa Q, M_dot = n + kappa eta P
+// and is tested against finite differences of the exact secular flow (tests/test_koenig_j2.cpp).
+//
+// Prediction (models.hpp signature): chief0 and rel0_H (LVLH, osculating convention) give the osculating chief and
+// deputy; both go to mean elements (first-order Brouwer-Lyddane map, j2_mean_elements.hpp); their mean ROE
+// (roe_from_elements) are propagated by the STM; the chief's mean elements by the secular rates; the deputy's mean
+// elements at t are rebuilt from the propagated ROE, both sets are mapped back to osculating elements, and the result
+// is the deputy's state in the chief's LVLH frame at t with the frame's true rate under J2 (lvlh.hpp `rotating`, the
+// truth's convention; omega_x = O(J2)). Only the STM is linear in the separation; the maps are exact.
+// Validity: J2-perturbed (no drag, no third body) motion, separations small enough for the linear ROE dynamics
+// (error O(|roe|^2) per orbit), inclination away from 0 (ROE) and from the critical 63.43 / 116.57 deg (the
+// long-period terms of the mean-element map). With J2 = 0 it is the linearized two-body solution in ROE, equal to
+// Yamanaka-Ankersen to first order in the separation.
+#pragma once
+
+#include "relmc/kernels/constants.hpp"
+#include "relmc/kernels/elements.hpp"
+#include "relmc/kernels/types.hpp"
+
+#include <span>
+
+namespace relmc {
+
+// The STM over tau seconds for a chief with mean elements chief_mean at t0 (only a, e, i, argp enter).
+[[nodiscard]] mat6 koenig_j2_stm(const constants& c, const elements& chief_mean, double tau) noexcept;
+
+// Uniform model signature (models.hpp); see the header comment.
+[[nodiscard]] state6 koenig_j2_predict(const constants& c, const elements& chief0, const state6& rel0_H,
+                                       double t) noexcept;
+// Batch: chief0 6 x n elements, rel0 and out 6 x n; out may be the same storage as rel0.
+void koenig_j2_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept;
+// Multi-time batch, layout as cw_predict_batch_times (cw.hpp): out[(6 k + j) n + i] for time t[k].
+void koenig_j2_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                                   std::span<double> out) noexcept;
+
+} // namespace relmc

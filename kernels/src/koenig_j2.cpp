@@ -1,0 +1,105 @@
+#include "relmc/kernels/koenig_j2.hpp"
+
+#include "relmc/kernels/forces.hpp"
+#include "relmc/kernels/j2_mean_elements.hpp"
+#include "relmc/kernels/lvlh.hpp"
+#include "relmc/kernels/roe.hpp"
+
+#include <cmath>
+
+namespace relmc {
+
+mat6 koenig_j2_stm(const constants& c, const elements& chief_mean, double tau) noexcept
+{
+    const double a = chief_mean.a, e = chief_mean.e, i = chief_mean.i;
+    const double eta2 = (1.0 - e) * (1.0 + e);
+    const double eta = std::sqrt(eta2);
+    const double n = std::sqrt(c.mu / (a * a * a));
+    const double ra = c.r_e / a;
+    const double kappa = 0.75 * c.j2 * ra * ra * n / (eta2 * eta2);
+    const double E = 1.0 + eta, F = 4.0 + 3.0 * eta, G = 1.0 / eta2;
+    const double ci = std::cos(i), si = std::sin(i);
+    const double P = 3.0 * ci * ci - 1.0, Q = 5.0 * ci * ci - 1.0, S = 2.0 * si * ci, T = si * si;
+    const double wdot = kappa * Q;
+    const double wf = chief_mean.argp + wdot * tau;
+    const double exi = e * std::cos(chief_mean.argp), eyi = e * std::sin(chief_mean.argp);
+    const double exf = e * std::cos(wf), eyf = e * std::sin(wf);
+    const double cw = std::cos(wdot * tau), sw = std::sin(wdot * tau);
+    const double kt = kappa * tau;
+
+    mat6 m = mat6::Identity();
+    m(1, 0) = -(3.5 * kappa * E * P + 1.5 * n) * tau;
+    m(1, 2) = kt * exi * F * G * P;
+    m(1, 3) = kt * eyi * F * G * P;
+    m(1, 4) = -kt * F * S;
+    m(2, 0) = 3.5 * kt * eyf * Q;
+    m(2, 2) = cw - 4.0 * kt * exi * eyf * G * Q;
+    m(2, 3) = -sw - 4.0 * kt * eyi * eyf * G * Q;
+    m(2, 4) = 5.0 * kt * eyf * S;
+    m(3, 0) = -3.5 * kt * exf * Q;
+    m(3, 2) = sw + 4.0 * kt * exi * exf * G * Q;
+    m(3, 3) = cw + 4.0 * kt * eyi * exf * G * Q;
+    m(3, 4) = -5.0 * kt * exf * S;
+    m(5, 0) = 3.5 * kt * S;
+    m(5, 2) = -4.0 * kt * exi * G * S;
+    m(5, 3) = -4.0 * kt * eyi * G * S;
+    m(5, 4) = 2.0 * kt * T;
+    return m;
+}
+
+namespace {
+
+// What a prediction needs from the epoch, formed once per lane: the chief's mean elements and the mean ROE.
+struct koenig_epoch {
+    elements chief_mean;
+    state6 roe;
+};
+
+koenig_epoch epoch_of(const constants& c, const elements& chief0, const state6& rel0_H) noexcept
+{
+    const state6 rv_c = cartesian_from_elements(chief0, c.mu);
+    const state6 rv_d = inertial_from_relative(rv_c, rel0_H, lvlh_from_elements(chief0, c.mu), velocity_frame::osculating);
+    koenig_epoch ep;
+    ep.chief_mean = mean_from_osculating(c, chief0);
+    ep.roe = roe_from_elements(ep.chief_mean, mean_from_osculating(c, elements_from_cartesian(rv_d, c.mu)));
+    return ep;
+}
+
+state6 predict_at(const constants& c, const koenig_epoch& ep, double t) noexcept
+{
+    const state6 roe_t = koenig_j2_stm(c, ep.chief_mean, t) * ep.roe;
+    const elements chief_mean_t = j2_secular_advance(c, ep.chief_mean, t);
+    const state6 rv_c = cartesian_from_elements(osculating_from_mean(c, chief_mean_t), c.mu);
+    const state6 rv_d = cartesian_from_elements(osculating_from_mean(c, elements_from_roe(chief_mean_t, roe_t)), c.mu);
+    force_model j2_only;
+    j2_only.j2 = true;
+    return relative_from_inertial(rv_c, rv_d, lvlh_from_chief(c, j2_only, t, rv_c), velocity_frame::rotating);
+}
+
+} // namespace
+
+state6 koenig_j2_predict(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept
+{
+    return predict_at(c, epoch_of(c, chief0, rel0_H), t);
+}
+
+void koenig_j2_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept
+{
+    for (std::size_t i = 0; i < rel0.n; ++i)
+        set_lane6(out, i, koenig_j2_predict(c, lane_elements(chief0, i), lane6(rel0, i), t));
+}
+
+void koenig_j2_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                                   std::span<double> out) noexcept
+{
+    const std::size_t n = rel0.n;
+    for (std::size_t i = 0; i < n; ++i) {
+        const koenig_epoch ep = epoch_of(c, lane_elements(chief0, i), lane6(rel0, i));
+        for (std::size_t k = 0; k < t.size(); ++k) {
+            const state6 s = predict_at(c, ep, t[k]);
+            for (std::size_t j = 0; j < 6; ++j) out[(6 * k + j) * n + i] = s[static_cast<Eigen::Index>(j)];
+        }
+    }
+}
+
+} // namespace relmc

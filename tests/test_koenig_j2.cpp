@@ -1,0 +1,204 @@
+// Tests of relmc/kernels/koenig_j2.hpp: the Koenig, Guffanti & D'Amico (2017) J2 state transition matrix in mean
+// quasi-nonsingular ROE, and the model built on it.
+//
+// References, each independent of the STM's closed form:
+//  - the exact secular J2 flow of the mean elements (j2_secular_advance: the classical rates, tests/test_j2_mean_rates),
+//    differentiated by central differences (each STM entry) and propagated nonlinearly (the STM's error is
+//    O(|roe|^2));
+//  - Yamanaka-Ankersen (yamanaka_ankersen.hpp) for J2 = 0: equal to first order in the separation;
+//  - the engine's J2 truth (DOP853, tolerances from accuracy 1e-9): the error stays bounded where the J2-free models
+//    (cw, yamanaka_ankersen) drift.
+#include "relmc/kernels/koenig_j2.hpp"
+
+#include "relmc/kernels/cw.hpp"
+#include "relmc/kernels/j2_mean_elements.hpp"
+#include "relmc/kernels/lvlh.hpp"
+#include "relmc/kernels/roe.hpp"
+#include "relmc/kernels/yamanaka_ankersen.hpp"
+#include "relmc/engine/truth.hpp"
+
+#include "support/model_test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+using namespace relmc;
+
+namespace {
+
+struct orbit_case {
+    const char* name;
+    elements el;
+};
+
+const std::vector<orbit_case> chiefs{
+    {"e=0.001 i=50", {6.878e6, 0.001, 50.0 * deg, 0.4, 1.0, 0.3}},
+    {"e=0.05 i=98", {7.2e6, 0.05, 98.0 * deg, 2.0, 0.5, 2.0}},
+    {"e=0.3 i=28.5", {9.8e6, 0.3, 28.5 * deg, -1.0, 2.0, 4.0}},
+    {"e=0.7 i=40", {2.26e7, 0.7, 40.0 * deg, 0.5, -2.5, 1.0}},
+};
+
+// The exact secular flow of the mean ROE over tau: both spacecraft's mean elements advanced at their own rates.
+state6 secular_roe_flow(const constants& c, const elements& chief_mean, const state6& roe0, double tau)
+{
+    const elements dep = elements_from_roe(chief_mean, roe0);
+    return roe_from_elements(j2_secular_advance(c, chief_mean, tau), j2_secular_advance(c, dep, tau));
+}
+
+// A formation of size ~rho m about the chief: the LVLH state (osculating convention) of the osculating ROE
+// a [0, -0.8, 0.6, -0.3, 0.5, 0.4] rho / |.|, da = 0 so that the two-body relative motion is bounded (an along-track
+// drift would make every linear model's error grow with the drifted distance, not with rho).
+state6 formation(const constants& c, const elements& chief, double rho)
+{
+    state6 roe;
+    roe << 0.0, -0.8, 0.6, -0.3, 0.5, 0.4;
+    roe *= rho / (roe.norm() * chief.a);
+    return lvlh_from_roe(c.mu, chief, roe);
+}
+
+} // namespace
+
+// Each STM entry against central differences of the exact secular flow (step 1e-7: truncation ~1e-14 relative,
+// rounding ~1e-16 * 1e2 rad / 1e-7 ~ 1e-7 absolute on the dlambda row's O(1e2) phase). Over 15 orbits, bound 1e-6 of
+// the column's norm (the largest column, da's, is ~1e2: its dlambda entry -3/2 n tau).
+TEST(koenig_j2, stm_is_the_jacobian_of_the_secular_j2_flow)
+{
+    for (const auto& o : chiefs) {
+        const double T = two_pi / mean_motion(o.el.a, egm2008.mu);
+        for (double orbits : {1.0, 15.0}) {
+            const double tau = orbits * T;
+            const mat6 phi = koenig_j2_stm(egm2008, o.el, tau);
+            const double h = 1e-7;
+            for (int j = 0; j < 6; ++j) {
+                state6 dp = state6::Zero(), dm = state6::Zero();
+                dp[j] = h;
+                dm[j] = -h;
+                const state6 fd =
+                    (secular_roe_flow(egm2008, o.el, dp, tau) - secular_roe_flow(egm2008, o.el, dm, tau)) / (2.0 * h);
+                EXPECT_LT((fd - phi.col(j)).norm(), 1e-6 * std::max(1.0, phi.col(j).norm()))
+                    << o.name << " orbits " << orbits << " column " << j << "\nfd " << fd.transpose() << "\nstm "
+                    << phi.col(j).transpose();
+            }
+        }
+    }
+}
+
+// The STM against the nonlinear secular propagation of the mean ROE: the difference is second order in |roe|
+// (dividing roe0 by 10 divides the relative error by 10: measured ratios printed, bound 8-12), and at |roe| ~ 1e-4
+// (700 m in LEO) after 15 orbits it is below 1e-3 of |roe| ... the da-driven along-track drift dominates.
+TEST(koenig_j2, stm_error_against_the_secular_flow_is_second_order)
+{
+    for (const auto& o : chiefs) {
+        const double tau = 15.0 * two_pi / mean_motion(o.el.a, egm2008.mu);
+        state6 dir;
+        dir << 0.3, -0.5, 0.4, -0.2, 0.6, 0.35;
+        double prev = 0.0;
+        for (double s : {1e-3, 1e-4, 1e-5}) {
+            const state6 roe0 = s * dir;
+            const state6 exact = secular_roe_flow(egm2008, o.el, roe0, tau);
+            const state6 lin = koenig_j2_stm(egm2008, o.el, tau) * roe0;
+            const double rel = (exact - lin).norm() / exact.norm();
+            std::printf("%-14s |roe0| %.0e: STM vs secular flow after 15 orbits %.3g of |roe|\n", o.name, s, rel);
+            if (prev > 0.0) {
+                EXPECT_GT(prev / rel, 8.0) << o.name;
+                EXPECT_LT(prev / rel, 12.0) << o.name;
+            }
+            prev = rel;
+        }
+        EXPECT_LT(prev, 1e-4) << o.name;
+    }
+}
+
+// J2 = 0: mean = osculating and the STM is the Keplerian one (only dlambda drifts, by -3/2 n tau da): the model is the
+// linearized two-body solution, so it equals Yamanaka-Ankersen to first order in the separation: their difference
+// relative to the separation falls 10x per 10x separation (measured 9.98-10.02, printed; bound 8-12). At 100 m it is
+// 4.7e-4 .. 9.3e-4 of the separation for e <= 0.3 and 0.37 at e = 0.7, where Yamanaka-Ankersen's own second-order
+// error is large (the formation spans 350 m at perigee and several km at apogee). For da = 0 the linearization drops
+// out entirely: the model is exact two-body motion, checked against Kepler propagation of both spacecraft
+// (kepler_propagate) to 1e-6 of the separation (rounding of the element conversions).
+TEST(koenig_j2, keplerian_case_matches_yamanaka_ankersen_to_first_order)
+{
+    constants c = egm2008;
+    c.j2 = 0.0;
+    for (const auto& o : chiefs) {
+        const double n = mean_motion(o.el.a, c.mu);
+        const state6 rv_c = cartesian_from_elements(o.el, c.mu);
+        double prev = 0.0;
+        for (double rho : {1e4, 1e3, 1e2}) {
+            const state6 rel0 = formation(c, o.el, rho);
+            const state6 rv_d =
+                inertial_from_relative(rv_c, rel0, lvlh_from_elements(o.el, c.mu), velocity_frame::osculating);
+            double worst = 0.0, worst_kepler = 0.0;
+            for (int k = 1; k <= 30; ++k) {
+                const double t = 0.5 * k * two_pi / n;
+                const state6 kj = koenig_j2_predict(c, o.el, rel0, t);
+                const state6 d = kj - yamanaka_ankersen_predict(c, o.el, rel0, t);
+                worst = std::max(worst, d.head<3>().norm() / rho);
+                const state6 rc = kepler_propagate(rv_c, c.mu, t);
+                const state6 kepler =
+                    relative_from_inertial(rc, kepler_propagate(rv_d, c.mu, t), lvlh_from_chief(rc));
+                worst_kepler = std::max(worst_kepler, (kj - kepler).head<3>().norm() / rho);
+            }
+            std::printf("%-14s rho %.0e m, 15 orbits: |koenig_j2 - yamanaka_ankersen| / rho %.3g, |koenig_j2 - "
+                        "kepler| / rho %.3g\n",
+                        o.name, rho, worst, worst_kepler);
+            EXPECT_LT(worst_kepler, 1e-6) << o.name << " rho " << rho;
+            if (prev > 0.0) {
+                EXPECT_GT(prev / worst, 8.0) << o.name;
+                EXPECT_LT(prev / worst, 12.0) << o.name;
+            }
+            prev = worst;
+        }
+        EXPECT_LT(prev, o.el.e < 0.5 ? 2e-3 : 0.5) << o.name;
+    }
+}
+
+// Under J2 truth the model's error stays bounded where cw and yamanaka_ankersen drift. 1 km formation (osculating
+// da = 0), 10 orbits, worst position error relative to the separation scale (printed): measured koenig_j2 1.3e-4 ..
+// 1.6e-3, yamanaka_ankersen 0.066 .. 4.5, cw 0.29 .. 800. Bounds: koenig_j2 < 5e-3, and at least 30x below
+// yamanaka_ankersen.
+TEST(koenig_j2, bounded_error_under_j2_truth_where_j2_free_models_drift)
+{
+    const constants c = egm2008;
+    force_model fm;
+    fm.j2 = true;
+    for (const auto& o : chiefs) {
+        const double n = mean_motion(o.el.a, c.mu);
+        const double rho = 1e3;
+        // The truth takes the rotating-frame rate, the models the osculating convention (models.hpp).
+        const lvlh_frame fr = lvlh_from_chief(c, fm, 0.0, cartesian_from_elements(o.el, c.mu));
+        const state6 rel0 = formation(c, o.el, rho);
+        const state6 rel_rot = convert_velocity(rel0, velocity_frame::osculating, velocity_frame::rotating, fr.omega_HN_H);
+        std::vector<double> t;
+        for (int k = 0; k <= 40; ++k) t.push_back(10.0 * two_pi / n * k / 40.0);
+        const truth_trajectory tr = truth_propagate(c, fm, o.el, rel_rot, t);
+        ASSERT_EQ(tr.status, truth_status::ok);
+        double e_k = 0, e_ya = 0, e_cw = 0;
+        for (std::size_t k = 0; k < t.size(); ++k) {
+            e_k = std::max(e_k, (koenig_j2_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
+            e_ya = std::max(e_ya, (yamanaka_ankersen_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
+            e_cw = std::max(e_cw, (cw_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
+        }
+        std::printf("%-14s 1 km, 10 orbits, worst position error / separation: koenig_j2 %.3g, yamanaka_ankersen %.3g, "
+                    "cw %.3g\n",
+                    o.name, e_k, e_ya, e_cw);
+        EXPECT_LT(e_k, 5e-3) << o.name;
+        EXPECT_LT(30.0 * e_k, e_ya) << o.name;
+    }
+}
+
+TEST(koenig_j2, batch_equals_scalar)
+{
+    auto chief = [](std::mt19937_64& rng) {
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        const double e = 0.6 * u(rng);
+        return elements{(6.9e6 + 1e6 * u(rng)) / (1.0 - e), e, (20.0 + 30.0 * u(rng)) * deg, 6.0 * u(rng),
+                        6.0 * u(rng), 6.0 * u(rng)};
+    };
+    relmc::test::expect_batch_equals_scalar(koenig_j2_predict, koenig_j2_predict_batch, egm2008, chief, 500.0, 7000.0,
+                                            71);
+}
