@@ -5,7 +5,7 @@ namespace relmc {
 
 namespace {
 
-constexpr std::array<model_info, 5> models{{
+constexpr std::array<model_info, 6> models{{
     {model_id::cw, "cw", "Hill / Clohessy-Wiltshire closed form, Zhang et al. 2002 eq. (11)",
      "circular chief (uses the chief's mean motion), separation << orbit radius"},
     {model_id::zhang_exact, "zhang_exact",
@@ -20,6 +20,11 @@ constexpr std::array<model_info, 5> models{{
     {model_id::yamanaka_ankersen, "yamanaka_ankersen",
      "Yamanaka & Ankersen, JGCD 25(1) 2002: state transition matrix of the Tschauner-Hempel equations",
      "any 0 <= e < 1, linearized two-body relative motion (error grows as separation^2)"},
+    {model_id::koenig_j2, "koenig_j2",
+     "Koenig, Guffanti & D'Amico, JGCD 40(7) 2017: J2 state transition matrix of the mean quasi-nonsingular ROE, "
+     "with the first-order Brouwer-Lyddane mean elements of Schaub & Junkins App. F",
+     "any 0 <= e < 1 under J2; linear in the ROE (error grows as separation^2); i away from 0 and from the critical "
+     "63.4 / 116.6 deg"},
 }};
 
 // [x, y, z, vx, vy, vz]

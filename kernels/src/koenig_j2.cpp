@@ -5,7 +5,10 @@
 #include "relmc/kernels/lvlh.hpp"
 #include "relmc/kernels/roe.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <vector>
 
 namespace relmc {
 
@@ -98,6 +101,26 @@ void koenig_j2_predict_batch_times(const constants& c, soa_cview chief0, soa_cvi
         for (std::size_t k = 0; k < t.size(); ++k) {
             const state6 s = predict_at(c, ep, t[k]);
             for (std::size_t j = 0; j < 6; ++j) out[(6 * k + j) * n + i] = s[static_cast<Eigen::Index>(j)];
+        }
+    }
+}
+
+void koenig_j2_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                                    prediction_sink& sink, std::size_t k0)
+{
+    constexpr std::size_t w = prediction_block_lanes;
+    const std::size_t n = rel0.n;
+    std::vector<koenig_epoch> ep(w);
+    std::array<double, 6 * w> buf{};
+    for (std::size_t i0 = 0; i0 < n; i0 += w) {
+        const std::size_t m = std::min(w, n - i0);
+        for (std::size_t l = 0; l < m; ++l) ep[l] = epoch_of(c, lane_elements(chief0, i0 + l), lane6(rel0, i0 + l));
+        for (std::size_t k = 0; k < t.size(); ++k) {
+            for (std::size_t l = 0; l < m; ++l) {
+                const state6 s = predict_at(c, ep[l], t[k]);
+                for (std::size_t j = 0; j < 6; ++j) buf[j * w + l] = s[static_cast<Eigen::Index>(j)];
+            }
+            sink.consume(k0 + k, i0, m, buf.data());
         }
     }
 }

@@ -31,6 +31,7 @@
 
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/elements.hpp"
+#include "relmc/kernels/models.hpp"
 #include "relmc/kernels/types.hpp"
 
 #include <span>
@@ -48,5 +49,8 @@ void koenig_j2_predict_batch(const constants& c, soa_cview chief0, soa_cview rel
 // Multi-time batch, layout as cw_predict_batch_times (cw.hpp): out[(6 k + j) n + i] for time t[k].
 void koenig_j2_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
                                    std::span<double> out) noexcept;
+// Multi-time batch into a sink (models.hpp predict_batch_reduce): lanes in blocks of prediction_block_lanes.
+void koenig_j2_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
+                                    prediction_sink& sink, std::size_t k0 = 0);
 
 } // namespace relmc
