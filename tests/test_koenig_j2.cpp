@@ -13,6 +13,7 @@
 #include "relmc/kernels/cw.hpp"
 #include "relmc/kernels/j2_mean_elements.hpp"
 #include "relmc/kernels/lvlh.hpp"
+#include "relmc/kernels/models.hpp"
 #include "relmc/kernels/roe.hpp"
 #include "relmc/kernels/yamanaka_ankersen.hpp"
 #include "relmc/engine/truth.hpp"
@@ -191,14 +192,17 @@ TEST(koenig_j2, bounded_error_under_j2_truth_where_j2_free_models_drift)
     }
 }
 
-TEST(koenig_j2, batch_equals_scalar)
+// Every entry point through the dispatch (models.hpp: the registration) gives a lane the scalar call's bits, wherever
+// the lane sits in a batch (the lane driver's indexing of the structure-of-arrays layout and of the sink's blocks).
+TEST(koenig_j2, lane_independent_of_batch_position_and_length_through_dispatch)
 {
-    auto chief = [](std::mt19937_64& rng) {
-        std::uniform_real_distribution<double> u(0.0, 1.0);
-        const double e = 0.6 * u(rng);
-        return elements{(6.9e6 + 1e6 * u(rng)) / (1.0 - e), e, (20.0 + 30.0 * u(rng)) * deg, 6.0 * u(rng),
-                        6.0 * u(rng), 6.0 * u(rng)};
-    };
-    relmc::test::expect_batch_equals_scalar(koenig_j2_predict, koenig_j2_predict_batch, egm2008, chief, 500.0, 7000.0,
-                                            71);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    test::expect_lane_independent_of_batch(
+        model_id::koenig_j2, egm2008,
+        [&](std::mt19937_64& rng) {
+            const double e = 0.0 + 0.6 * u(rng);
+            return elements{(6.9e6 + 1e6 * u(rng)) / (1.0 - e), e, (20.0 + 30.0 * u(rng)) * deg, 6.0 * u(rng),
+                            6.0 * u(rng), 6.0 * u(rng)};
+        },
+        500.0, 71);
 }

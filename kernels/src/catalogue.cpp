@@ -5,7 +5,7 @@ namespace relmc {
 
 namespace {
 
-constexpr std::array<model_info, 6> models{{
+constexpr std::array<model_info, 7> models{{
     {model_id::cw, "cw", "Hill / Clohessy-Wiltshire closed form, Zhang et al. 2002 eq. (11)",
      "circular chief (uses the chief's mean motion), separation << orbit radius"},
     {model_id::zhang_exact, "zhang_exact",
@@ -25,6 +25,11 @@ constexpr std::array<model_info, 6> models{{
      "with the first-order Brouwer-Lyddane mean elements of Schaub & Junkins App. F",
      "any 0 <= e < 1 under J2; linear in the ROE (error grows as separation^2); i away from 0 and from the critical "
      "63.4 / 116.6 deg"},
+    {model_id::gim_alfriend, "gim_alfriend",
+     "Gim & Alfriend, JGCD 26(6) 2003: J2 state transition matrix Sigma D Phi_mean D^-1 Sigma^-1 (mean STM of "
+     "Koenig et al. 2017, D the Jacobian of the Brouwer-Lyddane map of Schaub & Junkins App. F)",
+     "0 < e < 1 under J2; linear in the separation (error grows as separation^2); i away from 0 and from the "
+     "critical 63.4 / 116.6 deg"},
 }};
 
 // [x, y, z, vx, vy, vz]

@@ -4,6 +4,7 @@
 #include "relmc/kernels/circle_designs.hpp"
 #include "relmc/kernels/cw.hpp"
 #include "relmc/kernels/energy_match.hpp"
+#include "relmc/kernels/gim_alfriend.hpp"
 #include "relmc/kernels/j2_rules.hpp"
 #include "relmc/kernels/koenig_j2.hpp"
 #include "relmc/kernels/lawden_periodic.hpp"
@@ -30,6 +31,8 @@ state6 predict(model_id id, const constants& c, const elements& chief0, const st
         return yamanaka_ankersen_predict(c, chief0, rel0_H, t);
     case model_id::koenig_j2:
         return koenig_j2_predict(c, chief0, rel0_H, t);
+    case model_id::gim_alfriend:
+        return gim_alfriend_predict(c, chief0, rel0_H, t);
     }
     return state6::Constant(std::numeric_limits<double>::quiet_NaN());
 }
@@ -54,6 +57,9 @@ void predict_batch(model_id id, const constants& c, soa_cview chief0, soa_cview 
         return;
     case model_id::koenig_j2:
         koenig_j2_predict_batch(c, chief0, rel0, t, out);
+        return;
+    case model_id::gim_alfriend:
+        gim_alfriend_predict_batch(c, chief0, rel0, t, out);
         return;
     }
 }
@@ -80,6 +86,9 @@ void predict_batch_times(model_id id, const constants& c, soa_cview chief0, soa_
     case model_id::koenig_j2:
         koenig_j2_predict_batch_times(c, chief0, rel0, t, out);
         return;
+    case model_id::gim_alfriend:
+        gim_alfriend_predict_batch_times(c, chief0, rel0, t, out);
+        return;
     }
 }
 
@@ -104,6 +113,9 @@ void predict_batch_reduce(model_id id, const constants& c, soa_cview chief0, soa
         return;
     case model_id::koenig_j2:
         koenig_j2_predict_batch_reduce(c, chief0, rel0, t, sink, k0);
+        return;
+    case model_id::gim_alfriend:
+        gim_alfriend_predict_batch_reduce(c, chief0, rel0, t, sink, k0);
         return;
     }
 }

@@ -5,10 +5,9 @@
 #include "relmc/kernels/lvlh.hpp"
 #include "relmc/kernels/roe.hpp"
 
-#include <algorithm>
-#include <array>
+#include "lane_model_driver.hpp"
+
 #include <cmath>
-#include <vector>
 
 namespace relmc {
 
@@ -79,6 +78,15 @@ state6 predict_at(const constants& c, const koenig_epoch& ep, double t) noexcept
     return relative_from_inertial(rv_c, rv_d, lvlh_from_chief(c, j2_only, t, rv_c), velocity_frame::rotating);
 }
 
+auto epoch_fn(const constants& c) noexcept
+{
+    return [&c](const elements& chief0, const state6& rel0_H) { return epoch_of(c, chief0, rel0_H); };
+}
+auto predict_fn(const constants& c) noexcept
+{
+    return [&c](const koenig_epoch& ep, double t) { return predict_at(c, ep, t); };
+}
+
 } // namespace
 
 state6 koenig_j2_predict(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept
@@ -88,41 +96,19 @@ state6 koenig_j2_predict(const constants& c, const elements& chief0, const state
 
 void koenig_j2_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept
 {
-    for (std::size_t i = 0; i < rel0.n; ++i)
-        set_lane6(out, i, koenig_j2_predict(c, lane_elements(chief0, i), lane6(rel0, i), t));
+    lane_model::batch(chief0, rel0, t, out, epoch_fn(c), predict_fn(c));
 }
 
 void koenig_j2_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
                                    std::span<double> out) noexcept
 {
-    const std::size_t n = rel0.n;
-    for (std::size_t i = 0; i < n; ++i) {
-        const koenig_epoch ep = epoch_of(c, lane_elements(chief0, i), lane6(rel0, i));
-        for (std::size_t k = 0; k < t.size(); ++k) {
-            const state6 s = predict_at(c, ep, t[k]);
-            for (std::size_t j = 0; j < 6; ++j) out[(6 * k + j) * n + i] = s[static_cast<Eigen::Index>(j)];
-        }
-    }
+    lane_model::batch_times(chief0, rel0, t, out, epoch_fn(c), predict_fn(c));
 }
 
 void koenig_j2_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
                                     prediction_sink& sink, std::size_t k0)
 {
-    constexpr std::size_t w = prediction_block_lanes;
-    const std::size_t n = rel0.n;
-    std::vector<koenig_epoch> ep(w);
-    std::array<double, 6 * w> buf{};
-    for (std::size_t i0 = 0; i0 < n; i0 += w) {
-        const std::size_t m = std::min(w, n - i0);
-        for (std::size_t l = 0; l < m; ++l) ep[l] = epoch_of(c, lane_elements(chief0, i0 + l), lane6(rel0, i0 + l));
-        for (std::size_t k = 0; k < t.size(); ++k) {
-            for (std::size_t l = 0; l < m; ++l) {
-                const state6 s = predict_at(c, ep[l], t[k]);
-                for (std::size_t j = 0; j < 6; ++j) buf[j * w + l] = s[static_cast<Eigen::Index>(j)];
-            }
-            sink.consume(k0 + k, i0, m, buf.data());
-        }
-    }
+    lane_model::batch_sink(chief0, rel0, t, sink, k0, epoch_fn(c), predict_fn(c));
 }
 
 } // namespace relmc

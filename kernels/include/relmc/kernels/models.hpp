@@ -26,7 +26,7 @@
 
 namespace relmc {
 
-enum class model_id { cw, zhang_exact, zhang_first_order, lawden_periodic, yamanaka_ankersen, koenig_j2 };
+enum class model_id { cw, zhang_exact, zhang_first_order, lawden_periodic, yamanaka_ankersen, koenig_j2, gim_alfriend };
 
 enum class rule_id {
     given,

@@ -1,0 +1,155 @@
+// Tests of relmc/kernels/gim_alfriend.hpp: the Gim & Alfriend (2003) structure Sigma D Phi_mean D^-1 Sigma^-1.
+//
+// References: (1) J2 = 0: D = I and the STM is the two-body linearization about the chief, which the Yamanaka-Ankersen
+// STM (an independent closed form, yamanaka_ankersen.hpp) also is; (2) with J2, koenig_j2 (exact maps, linear ROE
+// dynamics) agrees with it to first order in the separation; (3) the engine's J2 truth.
+#include "relmc/kernels/gim_alfriend.hpp"
+
+#include "relmc/kernels/j2_mean_elements.hpp"
+#include "relmc/kernels/koenig_j2.hpp"
+#include "relmc/kernels/lvlh.hpp"
+#include "relmc/kernels/models.hpp"
+#include "relmc/kernels/roe.hpp"
+#include "relmc/kernels/yamanaka_ankersen.hpp"
+#include "relmc/engine/truth.hpp"
+
+#include "support/model_test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+using namespace relmc;
+
+namespace {
+
+struct orbit_case {
+    const char* name;
+    elements el;
+};
+
+const std::vector<orbit_case> chiefs{
+    {"e=0.001 i=50", {6.878e6, 0.001, 50.0 * deg, 0.4, 1.0, 0.3}},
+    {"e=0.05 i=98", {7.2e6, 0.05, 98.0 * deg, 2.0, 0.5, 2.0}},
+    {"e=0.3 i=28.5", {9.8e6, 0.3, 28.5 * deg, -1.0, 2.0, 4.0}},
+    {"e=0.7 i=40", {2.26e7, 0.7, 40.0 * deg, 0.5, -2.5, 1.0}},
+};
+
+// The formation of tests/test_koenig_j2.cpp: osculating ROE of norm rho / a with da = 0.
+state6 formation(const constants& c, const elements& chief, double rho)
+{
+    state6 roe;
+    roe << 0.0, -0.8, 0.6, -0.3, 0.5, 0.4;
+    roe *= rho / (roe.norm() * chief.a);
+    return lvlh_from_roe(c.mu, chief, roe);
+}
+
+} // namespace
+
+// J2 = 0: equal to the Yamanaka-Ankersen STM. Entries compared per block in the units of the state (position rows in
+// m per m or per m/s times n...): the STMs are scaled by diag(1, 1, 1, 1/n, 1/n, 1/n) on both sides so every entry is
+// dimensionless, then the difference is bounded by 1e-7 of the scaled matrix's norm over 15 orbits (measured: printed;
+// the 1 / e of Sigma at e = 0.001 costs ~3 digits of the ~1e-13 of the element algebra).
+TEST(gim_alfriend, keplerian_case_is_the_yamanaka_ankersen_stm)
+{
+    constants c = egm2008;
+    c.j2 = 0.0;
+    for (const auto& o : chiefs) {
+        const double n = mean_motion(o.el.a, c.mu);
+        mat6 S = mat6::Identity();
+        for (int j = 3; j < 6; ++j) S(j, j) = 1.0 / n;
+        double worst = 0.0;
+        for (double orbits : {0.3, 1.0, 7.5, 15.0}) {
+            const double t = orbits * two_pi / n;
+            const mat6 ga = S * gim_alfriend_stm(c, o.el, t) * S.inverse();
+            const mat6 ya = S * yamanaka_ankersen_stm(c.mu, o.el.a, o.el.e, o.el.f, t) * S.inverse();
+            worst = std::max(worst, (ga - ya).norm() / ya.norm());
+        }
+        std::printf("%-14s J2 = 0: |gim_alfriend - yamanaka_ankersen STM| / |STM| %.3g\n", o.name, worst);
+        EXPECT_LT(worst, 1e-7) << o.name;
+    }
+}
+
+// With J2: koenig_j2 (exact maps) and gim_alfriend (linearized maps) share the mean dynamics, so they differ at second
+// order in the separation only: dividing it by 10 divides the difference / separation by at least 8 (measured
+// 9.9-15), and at 100 m over 15 orbits it is 5e-4 .. 8e-4 of the separation for e <= 0.3 (bound 2e-3) and 0.40 at
+// e = 0.7 (bound 0.5), the size of Yamanaka-Ankersen's own second-order error there (test_koenig_j2.cpp).
+TEST(gim_alfriend, agrees_with_koenig_j2_to_first_order)
+{
+    const constants c = egm2008;
+    for (const auto& o : chiefs) {
+        const double n = mean_motion(o.el.a, c.mu);
+        double prev = 0.0;
+        for (double rho : {1e4, 1e3, 1e2}) {
+            const state6 rel0 = formation(c, o.el, rho);
+            double worst = 0.0;
+            for (int k = 1; k <= 30; ++k) {
+                const double t = 0.5 * k * two_pi / n;
+                const state6 d = gim_alfriend_predict(c, o.el, rel0, t) - koenig_j2_predict(c, o.el, rel0, t);
+                worst = std::max(worst, d.head<3>().norm() / rho);
+            }
+            std::printf("%-14s rho %.0e m: |gim_alfriend - koenig_j2| / rho over 15 orbits %.3g\n", o.name, rho, worst);
+            if (prev > 0.0) {
+                EXPECT_GT(prev / worst, 8.0) << o.name;
+            }
+            prev = worst;
+        }
+        EXPECT_LT(prev, o.el.e < 0.5 ? 2e-3 : 0.5) << o.name;
+    }
+}
+
+// Under J2 truth (1 km formation, 10 orbits) the error stays bounded where yamanaka_ankersen drifts (measured:
+// printed, gim_alfriend 4.3e-3 .. 6.4e-3 of the separation for e <= 0.3 against yamanaka_ankersen's 0.066 .. 0.23;
+// the linearized maps' O(rho^2) error in da becomes an along-track drift, which koenig_j2's exact maps do not have).
+// Bounds for e <= 0.3: < 1e-2 of the separation and 10x below yamanaka_ankersen. At e = 0.7 this formation (several km
+// at apogee) is beyond both linearizations: measured 2.6 against yamanaka_ankersen's 4.5 (koenig_j2: 1.6e-3); only
+// gim_alfriend < yamanaka_ankersen is asserted there.
+TEST(gim_alfriend, bounded_error_under_j2_truth)
+{
+    const constants c = egm2008;
+    force_model fm;
+    fm.j2 = true;
+    for (const auto& o : chiefs) {
+        const double n = mean_motion(o.el.a, c.mu);
+        const double rho = 1e3;
+        const lvlh_frame fr = lvlh_from_chief(c, fm, 0.0, cartesian_from_elements(o.el, c.mu));
+        const state6 rel0 = formation(c, o.el, rho);
+        const state6 rel_rot = convert_velocity(rel0, velocity_frame::osculating, velocity_frame::rotating, fr.omega_HN_H);
+        std::vector<double> t;
+        for (int k = 0; k <= 40; ++k) t.push_back(10.0 * two_pi / n * k / 40.0);
+        const truth_trajectory tr = truth_propagate(c, fm, o.el, rel_rot, t);
+        ASSERT_EQ(tr.status, truth_status::ok);
+        double e_ga = 0, e_ya = 0;
+        for (std::size_t k = 0; k < t.size(); ++k) {
+            e_ga = std::max(e_ga, (gim_alfriend_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
+            e_ya = std::max(e_ya, (yamanaka_ankersen_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
+        }
+        std::printf("%-14s 1 km, 10 orbits, worst position error / separation: gim_alfriend %.3g, yamanaka_ankersen "
+                    "%.3g\n",
+                    o.name, e_ga, e_ya);
+        if (o.el.e < 0.5) {
+            EXPECT_LT(e_ga, 1e-2) << o.name;
+            EXPECT_LT(10.0 * e_ga, e_ya) << o.name;
+        } else {
+            EXPECT_LT(e_ga, e_ya) << o.name;
+        }
+    }
+}
+
+// Every entry point through the dispatch (models.hpp: the registration) gives a lane the scalar call's bits, wherever
+// the lane sits in a batch (the lane driver's indexing of the structure-of-arrays layout and of the sink's blocks).
+TEST(gim_alfriend, lane_independent_of_batch_position_and_length_through_dispatch)
+{
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    test::expect_lane_independent_of_batch(
+        model_id::gim_alfriend, egm2008,
+        [&](std::mt19937_64& rng) {
+            const double e = 0.01 + 0.6 * u(rng);
+            return elements{(6.9e6 + 1e6 * u(rng)) / (1.0 - e), e, (20.0 + 30.0 * u(rng)) * deg, 6.0 * u(rng),
+                            6.0 * u(rng), 6.0 * u(rng)};
+        },
+        500.0, 72);
+}
