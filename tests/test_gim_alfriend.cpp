@@ -5,13 +5,13 @@
 // dynamics) agrees with it to first order in the separation; (3) the engine's J2 truth.
 #include "relmc/kernels/gim_alfriend.hpp"
 
+#include "relmc/engine/truth.hpp"
 #include "relmc/kernels/j2_mean_elements.hpp"
 #include "relmc/kernels/koenig_j2.hpp"
 #include "relmc/kernels/lvlh.hpp"
 #include "relmc/kernels/models.hpp"
 #include "relmc/kernels/roe.hpp"
 #include "relmc/kernels/yamanaka_ankersen.hpp"
-#include "relmc/engine/truth.hpp"
 
 #include "support/model_test_support.hpp"
 
@@ -117,7 +117,8 @@ TEST(gim_alfriend, bounded_error_under_j2_truth)
         const double rho = 1e3;
         const lvlh_frame fr = lvlh_from_chief(c, fm, 0.0, cartesian_from_elements(o.el, c.mu));
         const state6 rel0 = formation(c, o.el, rho);
-        const state6 rel_rot = convert_velocity(rel0, velocity_frame::osculating, velocity_frame::rotating, fr.omega_HN_H);
+        const state6 rel_rot =
+            convert_velocity(rel0, velocity_frame::osculating, velocity_frame::rotating, fr.omega_HN_H);
         std::vector<double> t;
         for (int k = 0; k <= 40; ++k) t.push_back(10.0 * two_pi / n * k / 40.0);
         const truth_trajectory tr = truth_propagate(c, fm, o.el, rel_rot, t);
@@ -125,7 +126,8 @@ TEST(gim_alfriend, bounded_error_under_j2_truth)
         double e_ga = 0, e_ya = 0;
         for (std::size_t k = 0; k < t.size(); ++k) {
             e_ga = std::max(e_ga, (gim_alfriend_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
-            e_ya = std::max(e_ya, (yamanaka_ankersen_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
+            e_ya =
+                std::max(e_ya, (yamanaka_ankersen_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
         }
         std::printf("%-14s 1 km, 10 orbits, worst position error / separation: gim_alfriend %.3g, yamanaka_ankersen "
                     "%.3g\n",
@@ -148,8 +150,12 @@ TEST(gim_alfriend, lane_independent_of_batch_position_and_length_through_dispatc
         model_id::gim_alfriend, egm2008,
         [&](std::mt19937_64& rng) {
             const double e = 0.01 + 0.6 * u(rng);
-            return elements{(6.9e6 + 1e6 * u(rng)) / (1.0 - e), e, (20.0 + 30.0 * u(rng)) * deg, 6.0 * u(rng),
-                            6.0 * u(rng), 6.0 * u(rng)};
+            return elements{(6.9e6 + 1e6 * u(rng)) / (1.0 - e),
+                            e,
+                            (20.0 + 30.0 * u(rng)) * deg,
+                            6.0 * u(rng),
+                            6.0 * u(rng),
+                            6.0 * u(rng)};
         },
         500.0, 72);
 }

@@ -39,7 +39,10 @@ const std::vector<orbit_case> orbits{
     {"e=0.7 i=40", {2.26e7, 0.7, 40.0 * deg, 0.5, -2.5, 1.0}},
 };
 
-double wrap(double x) { return std::remainder(x, two_pi); }
+double wrap(double x)
+{
+    return std::remainder(x, two_pi);
+}
 
 // Largest element difference of a round trip, in units of a for a and of radians for e, i and the angles on the
 // regular combinations (e cos w, e sin w; the argument of latitude M + w; i; Omega).
@@ -140,11 +143,10 @@ line_fit fit_line(const std::vector<double>& t, const std::vector<double>& y)
 // Truth: 3 orbits, 240 outputs, long-double GBS (truth_reference.hpp, rounding ~1e-15 of the state).
 // Measured (printed; egm2008, the four study orbits): mean a spread (max - min) / a 1.0-5.2 J2^2 against 800-2400 J2^2
 // for the osculating a; mean e and i spreads <= 1.5 J2^2; the fitted rates of raan, M + omega and M differ from
-// j2_secular_rates_of by <= 2.0 J2^2 n (M: e dM <= 0.6 J2^2) (the first-order theory leaves the J2^2 secular terms out), while J2's
-// first-order rates are ~1e3 J2^2 n; residuals about the fitted lines <= 2 J2^2 rad. Bounds: 8 J2^2 (spreads),
-// 5 J2^2 n (rates), 5 J2^2 (residuals).
-// Without the e eta^2 / (1 + eta) term of M + omega + Omega (header comment) the M + omega residual was 130 J2^2 at
-// e = 0.3: this test fails on it.
+// j2_secular_rates_of by <= 2.0 J2^2 n (M: e dM <= 0.6 J2^2) (the first-order theory leaves the J2^2 secular terms
+// out), while J2's first-order rates are ~1e3 J2^2 n; residuals about the fitted lines <= 2 J2^2 rad. Bounds: 8 J2^2
+// (spreads), 5 J2^2 n (rates), 5 J2^2 (residuals). Without the e eta^2 / (1 + eta) term of M + omega + Omega (header
+// comment) the M + omega residual was 130 J2^2 at e = 0.3: this test fails on it.
 TEST(j2_mean_elements, mean_elements_are_secular_under_j2_truth)
 {
     using namespace truth_reference;

@@ -2,7 +2,8 @@
 // quasi-nonsingular ROE, and the model built on it.
 //
 // References, each independent of the STM's closed form:
-//  - the exact secular J2 flow of the mean elements (j2_secular_advance: the classical rates, tests/test_j2_mean_rates),
+//  - the exact secular J2 flow of the mean elements (j2_secular_advance: the classical rates,
+//  tests/test_j2_mean_rates),
 //    differentiated by central differences (each STM entry) and propagated nonlinearly (the STM's error is
 //    O(|roe|^2));
 //  - Yamanaka-Ankersen (yamanaka_ankersen.hpp) for J2 = 0: equal to first order in the separation;
@@ -10,13 +11,13 @@
 //    (cw, yamanaka_ankersen) drift.
 #include "relmc/kernels/koenig_j2.hpp"
 
+#include "relmc/engine/truth.hpp"
 #include "relmc/kernels/cw.hpp"
 #include "relmc/kernels/j2_mean_elements.hpp"
 #include "relmc/kernels/lvlh.hpp"
 #include "relmc/kernels/models.hpp"
 #include "relmc/kernels/roe.hpp"
 #include "relmc/kernels/yamanaka_ankersen.hpp"
-#include "relmc/engine/truth.hpp"
 
 #include "support/model_test_support.hpp"
 
@@ -140,8 +141,7 @@ TEST(koenig_j2, keplerian_case_matches_yamanaka_ankersen_to_first_order)
                 const state6 d = kj - yamanaka_ankersen_predict(c, o.el, rel0, t);
                 worst = std::max(worst, d.head<3>().norm() / rho);
                 const state6 rc = kepler_propagate(rv_c, c.mu, t);
-                const state6 kepler =
-                    relative_from_inertial(rc, kepler_propagate(rv_d, c.mu, t), lvlh_from_chief(rc));
+                const state6 kepler = relative_from_inertial(rc, kepler_propagate(rv_d, c.mu, t), lvlh_from_chief(rc));
                 worst_kepler = std::max(worst_kepler, (kj - kepler).head<3>().norm() / rho);
             }
             std::printf("%-14s rho %.0e m, 15 orbits: |koenig_j2 - yamanaka_ankersen| / rho %.3g, |koenig_j2 - "
@@ -173,7 +173,8 @@ TEST(koenig_j2, bounded_error_under_j2_truth_where_j2_free_models_drift)
         // The truth takes the rotating-frame rate, the models the osculating convention (models.hpp).
         const lvlh_frame fr = lvlh_from_chief(c, fm, 0.0, cartesian_from_elements(o.el, c.mu));
         const state6 rel0 = formation(c, o.el, rho);
-        const state6 rel_rot = convert_velocity(rel0, velocity_frame::osculating, velocity_frame::rotating, fr.omega_HN_H);
+        const state6 rel_rot =
+            convert_velocity(rel0, velocity_frame::osculating, velocity_frame::rotating, fr.omega_HN_H);
         std::vector<double> t;
         for (int k = 0; k <= 40; ++k) t.push_back(10.0 * two_pi / n * k / 40.0);
         const truth_trajectory tr = truth_propagate(c, fm, o.el, rel_rot, t);
@@ -181,7 +182,8 @@ TEST(koenig_j2, bounded_error_under_j2_truth_where_j2_free_models_drift)
         double e_k = 0, e_ya = 0, e_cw = 0;
         for (std::size_t k = 0; k < t.size(); ++k) {
             e_k = std::max(e_k, (koenig_j2_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
-            e_ya = std::max(e_ya, (yamanaka_ankersen_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
+            e_ya =
+                std::max(e_ya, (yamanaka_ankersen_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
             e_cw = std::max(e_cw, (cw_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
         }
         std::printf("%-14s 1 km, 10 orbits, worst position error / separation: koenig_j2 %.3g, yamanaka_ankersen %.3g, "
@@ -201,8 +203,12 @@ TEST(koenig_j2, lane_independent_of_batch_position_and_length_through_dispatch)
         model_id::koenig_j2, egm2008,
         [&](std::mt19937_64& rng) {
             const double e = 0.0 + 0.6 * u(rng);
-            return elements{(6.9e6 + 1e6 * u(rng)) / (1.0 - e), e, (20.0 + 30.0 * u(rng)) * deg, 6.0 * u(rng),
-                            6.0 * u(rng), 6.0 * u(rng)};
+            return elements{(6.9e6 + 1e6 * u(rng)) / (1.0 - e),
+                            e,
+                            (20.0 + 30.0 * u(rng)) * deg,
+                            6.0 * u(rng),
+                            6.0 * u(rng),
+                            6.0 * u(rng)};
         },
         500.0, 71);
 }

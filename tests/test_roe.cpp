@@ -21,8 +21,8 @@ using namespace relmc;
 namespace {
 
 const std::vector<elements> chiefs{
-    {6.878e6, 0.001, 50.0 * deg, 0.4, 1.0, 0.3},   {7.2e6, 0.05, 98.0 * deg, 2.0, 0.5, 2.0},
-    {9.8e6, 0.3, 28.5 * deg, -1.0, 2.0, 4.0},      {2.26e7, 0.7, 40.0 * deg, 0.5, -2.5, 1.0},
+    {6.878e6, 0.001, 50.0 * deg, 0.4, 1.0, 0.3}, {7.2e6, 0.05, 98.0 * deg, 2.0, 0.5, 2.0},
+    {9.8e6, 0.3, 28.5 * deg, -1.0, 2.0, 4.0},    {2.26e7, 0.7, 40.0 * deg, 0.5, -2.5, 1.0},
     {2.26e7, 0.7, 140.0 * deg, 3.0, 1.0, 3.0},
 };
 
@@ -105,11 +105,11 @@ TEST(roe, near_circular_linear_map_is_damicos_closed_form)
         const double a = c.a, n = mean_motion(a, egm2008.mu), u = c.argp + c.f;
         const double cu = std::cos(u), su = std::sin(u);
         mat6 D;
-        D << a, 0, -a * cu, -a * su, 0, 0,                                       //
-            0, a, 2 * a * su, -2 * a * cu, 0, 0,                                 //
-            0, 0, 0, 0, a * su, -a * cu,                                         //
-            0, 0, a * n * su, -a * n * cu, 0, 0,                                 //
-            -1.5 * a * n, 0, 2 * a * n * cu, 2 * a * n * su, 0, 0,              //
+        D << a, 0, -a * cu, -a * su, 0, 0,                         //
+            0, a, 2 * a * su, -2 * a * cu, 0, 0,                   //
+            0, 0, 0, 0, a * su, -a * cu,                           //
+            0, 0, a * n * su, -a * n * cu, 0, 0,                   //
+            -1.5 * a * n, 0, 2 * a * n * cu, 2 * a * n * su, 0, 0, //
             0, 0, 0, 0, a * n * cu, a * n * su;
         const mat6 T = lvlh_from_roe_matrix(egm2008.mu, c);
         for (int r = 0; r < 6; ++r) {

@@ -40,8 +40,7 @@ ga_epoch epoch_of(const constants& c, const elements& chief0, const state6& rel0
     ga_epoch ep;
     ep.rel0_H = rel0_H;
     ep.chief_mean = mean_from_osculating(c, chief0);
-    ep.to_mean_roe =
-        mean_to_osculating_roe_jacobian(c, ep.chief_mean).inverse() * roe_from_lvlh_matrix(c.mu, chief0);
+    ep.to_mean_roe = mean_to_osculating_roe_jacobian(c, ep.chief_mean).inverse() * roe_from_lvlh_matrix(c.mu, chief0);
     return ep;
 }
 

@@ -52,14 +52,13 @@ elements brouwer_lyddane_map(const elements& el, double gamma2) noexcept
     // +gamma2'/4 eta^2 / e of it, so their sum in M + omega keeps gamma2'/4 e eta^2 / (1 + eta) of it).
     const double mean_anomaly_sp = 2.0 * (3.0 * c2 - 1.0) * (aeor2 + aor + 1.0) * sf +
                                    3.0 * s2 * ((-aeor2 - aor + 1.0) * sw1 + (aeor2 + aor + 1.0 / 3.0) * sw3);
-    const double lambda_shift = g2p / 4.0 * e * eta2 / (1.0 + eta) * mean_anomaly_sp +
-        g2p / 8.0 * eta3 * lp * s2w -
-        g2p / 16.0 *
-            (2.0 + e * e - 11.0 * (2.0 + 3.0 * e * e) * c2 - 40.0 * (2.0 + 5.0 * e * e) * c4 / crit -
-             400.0 * e * e * c6 / (crit * crit)) *
-            s2w +
-        g2p / 4.0 * (-6.0 * crit * center + (3.0 - 5.0 * c2) * sp_arg) - g2p / 8.0 * e * e * ci * node_lp * s2w -
-        g2p / 2.0 * ci * (6.0 * center - sp_arg);
+    const double lambda_shift = g2p / 4.0 * e * eta2 / (1.0 + eta) * mean_anomaly_sp + g2p / 8.0 * eta3 * lp * s2w -
+                                g2p / 16.0 *
+                                    (2.0 + e * e - 11.0 * (2.0 + 3.0 * e * e) * c2 -
+                                     40.0 * (2.0 + 5.0 * e * e) * c4 / crit - 400.0 * e * e * c6 / (crit * crit)) *
+                                    s2w +
+                                g2p / 4.0 * (-6.0 * crit * center + (3.0 - 5.0 * c2) * sp_arg) -
+                                g2p / 8.0 * e * e * ci * node_lp * s2w - g2p / 2.0 * ci * (6.0 * center - sp_arg);
     const double e_dM = g2p / 8.0 * e * eta3 * lp * s2w - g2p / 4.0 * eta3 * mean_anomaly_sp;
     const double draan = -g2p / 8.0 * e * e * ci * node_lp * s2w - g2p / 2.0 * ci * (6.0 * center - sp_arg);
 

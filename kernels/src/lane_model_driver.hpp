@@ -53,7 +53,8 @@ void batch_sink(soa_cview chief0, soa_cview rel0, std::span<const double> t, pre
     for (std::size_t i0 = 0; i0 < n; i0 += w) {
         const std::size_t m = std::min(w, n - i0);
         ep.clear();
-        for (std::size_t l = 0; l < m; ++l) ep.push_back(make_epoch(lane_elements(chief0, i0 + l), lane6(rel0, i0 + l)));
+        for (std::size_t l = 0; l < m; ++l)
+            ep.push_back(make_epoch(lane_elements(chief0, i0 + l), lane6(rel0, i0 + l)));
         for (std::size_t k = 0; k < t.size(); ++k) {
             for (std::size_t l = 0; l < m; ++l) {
                 const state6 s = predict(ep[l], t[k]);

@@ -65,7 +65,8 @@ mat6 cartesian_partials(double mu, const elements& el) noexcept
     const double sE = std::sin(E), cE = std::cos(E);
     const double D = 1.0 - e * cE;
     const double dE_de = sE / D; // at fixed M
-    // e-partials at fixed M of the perifocal position a (cos E - e, eta sin E) and velocity n a (-sin E, eta cos E) / D.
+    // e-partials at fixed M of the perifocal position a (cos E - e, eta sin E) and velocity n a (-sin E, eta cos E) /
+    // D.
     const double dX = -a * sE * dE_de - a;
     const double dY = -a * e / eta * sE + a * eta * cE * dE_de;
     const double dD = -cE + e * sE * dE_de; // d D / d e
@@ -85,12 +86,12 @@ mat6 cartesian_partials(double mu, const elements& el) noexcept
     const double rn = r.norm();
 
     mat6 J;
-    J.col(0) << r / a, -0.5 * v / a;                                   // a at fixed M
-    J.col(1) << dX * P + dY * Q, dXd * P + dYd * Q;                    // e at fixed M
-    J.col(2) << node.cross(r), node.cross(v);                          // i: turn about the node line
-    J.col(3) << Z.cross(r), Z.cross(v);                                // raan: turn about Z
-    J.col(4) << h_hat.cross(r), h_hat.cross(v);                        // argp: turn in the plane
-    J.col(5) << v / n, -mu * r / (n * rn * rn * rn);                   // M: d/dt over n
+    J.col(0) << r / a, -0.5 * v / a;                 // a at fixed M
+    J.col(1) << dX * P + dY * Q, dXd * P + dYd * Q;  // e at fixed M
+    J.col(2) << node.cross(r), node.cross(v);        // i: turn about the node line
+    J.col(3) << Z.cross(r), Z.cross(v);              // raan: turn about Z
+    J.col(4) << h_hat.cross(r), h_hat.cross(v);      // argp: turn in the plane
+    J.col(5) << v / n, -mu * r / (n * rn * rn * rn); // M: d/dt over n
     return J;
 }
 

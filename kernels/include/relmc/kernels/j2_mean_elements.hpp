@@ -10,13 +10,21 @@
 //   de  = de1 + eta^2/2 {gamma2 [(3 cos^2 i - 1)/eta^6 (e eta + e/(1 + eta) + 3 cos f + 3 e cos^2 f + e^2 cos^3 f)
 //                               + 3 (1 - cos^2 i)/eta^6 (e + 3 cos f + 3 e cos^2 f + e^2 cos^3 f) cos(2 omega + 2 f)]
 //                        - gamma2' (1 - cos^2 i)(3 cos(2 omega + f) + cos(2 omega + 3 f))}
-//   di  = -e de1 / (eta^2 tan i) + gamma2'/2 cos i sin i [3 cos(2 omega + 2 f) + 3 e cos(2 omega + f) + e cos(2 omega + 3 f)]
+//   di  = -e de1 / (eta^2 tan i)
+//         + gamma2'/2 cos i sin i [3 cos(2 omega + 2 f) + 3 e cos(2 omega + f) + e cos(2 omega + 3 f)]
 //   (M + omega + Omega)', e dM, dOmega: the further three expressions of the appendix, written out in
 //   j2_mean_elements.cpp; then Lyddane's recombination:
 //   d1 = (e + de) sin M + (e dM) cos M,  d2 = (e + de) cos M - (e dM) sin M:  M' = atan2(d1, d2), e' = |(d1, d2)|,
 //   d3 = (sin(i/2) + cos(i/2) di/2) sin Omega + sin(i/2) dOmega cos Omega,
 //   d4 = (sin(i/2) + cos(i/2) di/2) cos Omega - sin(i/2) dOmega sin Omega:  Omega' = atan2(d3, d4),
 //   i' = 2 asin |(d3, d4)|,  omega' = (M + omega + Omega)' - M' - Omega'.
+// The (M + omega + Omega)' expression we worked from lacked one short-period term, restored here from Brouwer's theory:
+// Brouwer's dl carries -gamma2'/4 eta^3 / e B and dg +gamma2'/4 eta^2 / e B of the same bracket
+//   B = 2 (3 cos^2 i - 1)((a eta / r)^2 + a/r + 1) sin f
+//       + 3 (1 - cos^2 i)[(-(a eta / r)^2 - a/r + 1) sin(2 omega + f) + ((a eta / r)^2 + a/r + 1/3) sin(2 omega + 3 f)]
+// (e dM above is the first), so their sum in l + g + h keeps +gamma2'/4 e eta^2 / (1 + eta) B. Without it the mean
+// M + omega of a J2 orbit oscillates by 1.5e-4 rad at e = 0.3 (tests/test_j2_mean_elements.cpp fails on it); with it,
+// by < 3e-6.
 // Mean -> osculating uses gamma2 > 0 with mean elements on the right; osculating -> mean the same formulas with
 // gamma2 -> -gamma2 and osculating elements on the right. Each direction is first order: a round trip returns the
 // elements to O(J2^2) (tests/test_j2_mean_elements.cpp measures it), and the mean elements of a J2 orbit carry
@@ -42,8 +50,8 @@ namespace relmc {
 // evaluated at mean elements, which is what this calls): with kappa = 3/4 J2 n (R_E/p)^2 [rad/s], n = sqrt(mu / a^3),
 //   Omega_dot = -2 kappa cos i,  omega_dot = kappa (5 cos^2 i - 1),  M_dot = n + kappa eta (3 cos^2 i - 1).
 struct j2_secular_rates {
-    double raan_dot = 0.0; //!< [rad/s]
-    double argp_dot = 0.0; //!< [rad/s]
+    double raan_dot = 0.0;         //!< [rad/s]
+    double argp_dot = 0.0;         //!< [rad/s]
     double mean_anomaly_dot = 0.0; //!< [rad/s] including the mean motion n
 };
 [[nodiscard]] j2_secular_rates j2_secular_rates_of(const constants& c, const elements& mean) noexcept;

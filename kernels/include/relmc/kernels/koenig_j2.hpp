@@ -6,13 +6,16 @@
 //   kappa = 3/4 J2 R_E^2 sqrt(mu) / (a^7/2 eta^4),  E = 1 + eta,  F = 4 + 3 eta,  G = 1 / eta^2,
 //   P = 3 cos^2 i - 1,  Q = 5 cos^2 i - 1,  S = sin 2i,  T = sin^2 i,  omega_dot = kappa Q,
 //   (e_xi, e_yi) = e (cos omega, sin omega) at t0,  (e_xf, e_yf) = the same at omega + omega_dot tau,
-// the STM (rows and columns [da, dlambda, dex, dey, dix, diy]) is
-//   [ 1                              0  0                               0                               0           0 ]
-//   [ -(7/2 kappa E P + 3/2 n) tau   1  kappa e_xi F G P tau            kappa e_yi F G P tau            -kappa F S tau 0 ]
-//   [ 7/2 kappa e_yf Q tau           0  cos(w' tau) - 4 kappa e_xi e_yf G Q tau  -sin(w' tau) - 4 kappa e_yi e_yf G Q tau  5 kappa e_yf S tau  0 ]
-//   [ -7/2 kappa e_xf Q tau          0  sin(w' tau) + 4 kappa e_xi e_xf G Q tau   cos(w' tau) + 4 kappa e_yi e_xf G Q tau  -5 kappa e_xf S tau 0 ]
-//   [ 0                              0  0                               0                               1           0 ]
-//   [ 7/2 kappa S tau                0  -4 kappa e_xi G S tau           -4 kappa e_yi G S tau           2 kappa T tau 1 ]
+// the STM Phi (rows and columns [da, dlambda, dex, dey, dix, diy]; c = cos(omega_dot tau), s = sin(omega_dot tau);
+// entries not listed are those of the identity) is
+//   dlambda row: Phi_10 = -(7/2 kappa E P + 3/2 n) tau, Phi_12 = kappa e_xi F G P tau, Phi_13 = kappa e_yi F G P tau,
+//                Phi_14 = -kappa F S tau;
+//   dex row:     Phi_20 = 7/2 kappa e_yf Q tau, Phi_22 = c - 4 kappa e_xi e_yf G Q tau,
+//                Phi_23 = -s - 4 kappa e_yi e_yf G Q tau, Phi_24 = 5 kappa e_yf S tau;
+//   dey row:     Phi_30 = -7/2 kappa e_xf Q tau, Phi_32 = s + 4 kappa e_xi e_xf G Q tau,
+//                Phi_33 = c + 4 kappa e_yi e_xf G Q tau, Phi_34 = -5 kappa e_xf S tau;
+//   diy row:     Phi_50 = 7/2 kappa S tau, Phi_52 = -4 kappa e_xi G S tau, Phi_53 = -4 kappa e_yi G S tau,
+//                Phi_54 = 2 kappa T tau.
 // It is the linearization of the secular J2 motion of the mean elements (j2_mean_elements.hpp) about the chief's;
 // every entry was re-derived from the rates Omega_dot = -2 kappa cos i, omega_dot = kappa Q, M_dot = n + kappa eta P
 // and is tested against finite differences of the exact secular flow (tests/test_koenig_j2.cpp).
