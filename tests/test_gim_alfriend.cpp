@@ -13,6 +13,7 @@
 #include "relmc/kernels/roe.hpp"
 #include "relmc/kernels/yamanaka_ankersen.hpp"
 
+#include "support/j2_model_cases.hpp"
 #include "support/model_test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -26,26 +27,8 @@ using namespace relmc;
 
 namespace {
 
-struct orbit_case {
-    const char* name;
-    elements el;
-};
-
-const std::vector<orbit_case> chiefs{
-    {"e=0.001 i=50", {6.878e6, 0.001, 50.0 * deg, 0.4, 1.0, 0.3}},
-    {"e=0.05 i=98", {7.2e6, 0.05, 98.0 * deg, 2.0, 0.5, 2.0}},
-    {"e=0.3 i=28.5", {9.8e6, 0.3, 28.5 * deg, -1.0, 2.0, 4.0}},
-    {"e=0.7 i=40", {2.26e7, 0.7, 40.0 * deg, 0.5, -2.5, 1.0}},
-};
-
-// The formation of tests/test_koenig_j2.cpp: osculating ROE of norm rho / a with da = 0.
-state6 formation(const constants& c, const elements& chief, double rho)
-{
-    state6 roe;
-    roe << 0.0, -0.8, 0.6, -0.3, 0.5, 0.4;
-    roe *= rho / (roe.norm() * chief.a);
-    return lvlh_from_roe(c.mu, chief, roe);
-}
+using test::formation;
+const std::vector<test::orbit_case>& chiefs = test::j2_chiefs;
 
 } // namespace
 
@@ -109,34 +92,17 @@ TEST(gim_alfriend, agrees_with_koenig_j2_to_first_order)
 // gim_alfriend < yamanaka_ankersen is asserted there.
 TEST(gim_alfriend, bounded_error_under_j2_truth)
 {
-    const constants c = egm2008;
-    force_model fm;
-    fm.j2 = true;
     for (const auto& o : chiefs) {
-        const double n = mean_motion(o.el.a, c.mu);
-        const double rho = 1e3;
-        const lvlh_frame fr = lvlh_from_chief(c, fm, 0.0, cartesian_from_elements(o.el, c.mu));
-        const state6 rel0 = formation(c, o.el, rho);
-        const state6 rel_rot =
-            convert_velocity(rel0, velocity_frame::osculating, velocity_frame::rotating, fr.omega_HN_H);
-        std::vector<double> t;
-        for (int k = 0; k <= 40; ++k) t.push_back(10.0 * two_pi / n * k / 40.0);
-        const truth_trajectory tr = truth_propagate(c, fm, o.el, rel_rot, t);
-        ASSERT_EQ(tr.status, truth_status::ok);
-        double e_ga = 0, e_ya = 0;
-        for (std::size_t k = 0; k < t.size(); ++k) {
-            e_ga = std::max(e_ga, (gim_alfriend_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
-            e_ya =
-                std::max(e_ya, (yamanaka_ankersen_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
-        }
+        const test::j2_truth_errors e =
+            test::worst_errors_under_j2_truth(gim_alfriend_predict, egm2008, o.el, 1e3, 10.0);
         std::printf("%-14s 1 km, 10 orbits, worst position error / separation: gim_alfriend %.3g, yamanaka_ankersen "
                     "%.3g\n",
-                    o.name, e_ga, e_ya);
+                    o.name, e.model, e.yamanaka_ankersen);
         if (o.el.e < 0.5) {
-            EXPECT_LT(e_ga, 1e-2) << o.name;
-            EXPECT_LT(10.0 * e_ga, e_ya) << o.name;
+            EXPECT_LT(e.model, 1e-2) << o.name;
+            EXPECT_LT(10.0 * e.model, e.yamanaka_ankersen) << o.name;
         } else {
-            EXPECT_LT(e_ga, e_ya) << o.name;
+            EXPECT_LT(e.model, e.yamanaka_ankersen) << o.name;
         }
     }
 }

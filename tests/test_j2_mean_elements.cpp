@@ -11,6 +11,7 @@
 
 #include "relmc/kernels/elements.hpp"
 #include "relmc/kernels/j2_mean_rates.hpp"
+#include "support/j2_model_cases.hpp"
 #include "support/truth_reference.hpp"
 
 #include <gtest/gtest.h>
@@ -25,19 +26,7 @@ using namespace relmc;
 
 namespace {
 
-struct orbit_case {
-    const char* name;
-    elements el;
-};
-
-// LEO chiefs of the assessment study: e from 0.001 to 0.7 with the perigee at least 400 km up, inclinations away from
-// the critical 63.4 deg.
-const std::vector<orbit_case> orbits{
-    {"e=0.001 i=50", {6.878e6, 0.001, 50.0 * deg, 0.4, 1.0, 0.3}},
-    {"e=0.05 i=98", {7.2e6, 0.05, 98.0 * deg, 2.0, 0.5, 2.0}},
-    {"e=0.3 i=28.5", {9.8e6, 0.3, 28.5 * deg, -1.0, 2.0, 0.0}},
-    {"e=0.7 i=40", {2.26e7, 0.7, 40.0 * deg, 0.5, -2.5, 1.0}},
-};
+const std::vector<test::orbit_case>& orbits = test::j2_chiefs;
 
 double wrap(double x)
 {

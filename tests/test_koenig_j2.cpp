@@ -19,6 +19,7 @@
 #include "relmc/kernels/roe.hpp"
 #include "relmc/kernels/yamanaka_ankersen.hpp"
 
+#include "support/j2_model_cases.hpp"
 #include "support/model_test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -32,34 +33,14 @@ using namespace relmc;
 
 namespace {
 
-struct orbit_case {
-    const char* name;
-    elements el;
-};
-
-const std::vector<orbit_case> chiefs{
-    {"e=0.001 i=50", {6.878e6, 0.001, 50.0 * deg, 0.4, 1.0, 0.3}},
-    {"e=0.05 i=98", {7.2e6, 0.05, 98.0 * deg, 2.0, 0.5, 2.0}},
-    {"e=0.3 i=28.5", {9.8e6, 0.3, 28.5 * deg, -1.0, 2.0, 4.0}},
-    {"e=0.7 i=40", {2.26e7, 0.7, 40.0 * deg, 0.5, -2.5, 1.0}},
-};
+using test::formation;
+const std::vector<test::orbit_case>& chiefs = test::j2_chiefs;
 
 // The exact secular flow of the mean ROE over tau: both spacecraft's mean elements advanced at their own rates.
 state6 secular_roe_flow(const constants& c, const elements& chief_mean, const state6& roe0, double tau)
 {
     const elements dep = elements_from_roe(chief_mean, roe0);
     return roe_from_elements(j2_secular_advance(c, chief_mean, tau), j2_secular_advance(c, dep, tau));
-}
-
-// A formation of size ~rho m about the chief: the LVLH state (osculating convention) of the osculating ROE
-// a [0, -0.8, 0.6, -0.3, 0.5, 0.4] rho / |.|, da = 0 so that the two-body relative motion is bounded (an along-track
-// drift would make every linear model's error grow with the drifted distance, not with rho).
-state6 formation(const constants& c, const elements& chief, double rho)
-{
-    state6 roe;
-    roe << 0.0, -0.8, 0.6, -0.3, 0.5, 0.4;
-    roe *= rho / (roe.norm() * chief.a);
-    return lvlh_from_roe(c.mu, chief, roe);
 }
 
 } // namespace
@@ -164,33 +145,13 @@ TEST(koenig_j2, keplerian_case_matches_yamanaka_ankersen_to_first_order)
 // yamanaka_ankersen.
 TEST(koenig_j2, bounded_error_under_j2_truth_where_j2_free_models_drift)
 {
-    const constants c = egm2008;
-    force_model fm;
-    fm.j2 = true;
     for (const auto& o : chiefs) {
-        const double n = mean_motion(o.el.a, c.mu);
-        const double rho = 1e3;
-        // The truth takes the rotating-frame rate, the models the osculating convention (models.hpp).
-        const lvlh_frame fr = lvlh_from_chief(c, fm, 0.0, cartesian_from_elements(o.el, c.mu));
-        const state6 rel0 = formation(c, o.el, rho);
-        const state6 rel_rot =
-            convert_velocity(rel0, velocity_frame::osculating, velocity_frame::rotating, fr.omega_HN_H);
-        std::vector<double> t;
-        for (int k = 0; k <= 40; ++k) t.push_back(10.0 * two_pi / n * k / 40.0);
-        const truth_trajectory tr = truth_propagate(c, fm, o.el, rel_rot, t);
-        ASSERT_EQ(tr.status, truth_status::ok);
-        double e_k = 0, e_ya = 0, e_cw = 0;
-        for (std::size_t k = 0; k < t.size(); ++k) {
-            e_k = std::max(e_k, (koenig_j2_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
-            e_ya =
-                std::max(e_ya, (yamanaka_ankersen_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
-            e_cw = std::max(e_cw, (cw_predict(c, o.el, rel0, t[k]) - tr.rel_H[k]).head<3>().norm() / rho);
-        }
+        const test::j2_truth_errors e = test::worst_errors_under_j2_truth(koenig_j2_predict, egm2008, o.el, 1e3, 10.0);
         std::printf("%-14s 1 km, 10 orbits, worst position error / separation: koenig_j2 %.3g, yamanaka_ankersen %.3g, "
                     "cw %.3g\n",
-                    o.name, e_k, e_ya, e_cw);
-        EXPECT_LT(e_k, 5e-3) << o.name;
-        EXPECT_LT(30.0 * e_k, e_ya) << o.name;
+                    o.name, e.model, e.yamanaka_ankersen, e.cw);
+        EXPECT_LT(e.model, 5e-3) << o.name;
+        EXPECT_LT(30.0 * e.model, e.yamanaka_ankersen) << o.name;
     }
 }
 

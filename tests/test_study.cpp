@@ -350,8 +350,9 @@ TEST(study, shipped_studies_hold_the_paper_cases)
     EXPECT_EQ(zh.total_samples, 3U);
 
     // The default study runs every rule and every model but the J2 models koenig_j2 and gim_alfriend: their per-lane
-    // scalar code costs ~10x (koenig_j2) and ~50x (gim_alfriend) a vector kernel per prediction, and the default
-    // study's run time is a benchmark; studies/j2_model_assessment.toml runs every model.
+    // scalar code costs ~200x (koenig_j2) and ~1000x (gim_alfriend) yamanaka_ankersen's vector kernel per prediction
+    // (README "Which model to use where"), and the default study's run time is a benchmark;
+    // studies/j2_model_assessment.toml runs every model.
     const study def = parse_study_file(dir / "default.toml");
     EXPECT_EQ(def.rules.size(), rule_catalogue().size());
     EXPECT_EQ(def.models.size(), model_catalogue().size() - 2);
