@@ -2,10 +2,10 @@
 //
 // References: (1) the exact maps invert each other (round trip to rounding); (2) the linearized map T is the
 // Jacobian of the exact map: central finite differences of lvlh_from_roe agree with T, and the exact map minus T roe
-// shrinks as |roe|^2; (3) for a near-circular chief T equals D'Amico's closed form (D'Amico 2010, PhD thesis, eq. 2.19
-// with the rotating-frame velocity): x = a (da - dex cos u - dey sin u), y = a (dlambda + 2 dex sin u - 2 dey cos u),
-// z = a (dix sin u - diy cos u), vx = a n (dex sin u - dey cos u), vy = a n (-3/2 da + 2 dex cos u + 2 dey sin u),
-// vz = a n (dix cos u + diy sin u), u the chief's argument of latitude.
+// shrinks as |roe|^2; (3) for a near-circular chief T equals D'Amico's closed form (D'Amico 2010, PhD thesis, the
+// linear map with the rotating-frame velocity): x = a (da - dex cos u - dey sin u), y = a (dlambda + 2 dex sin u - 2
+// dey cos u), z = a (dix sin u - diy cos u), vx = a n (dex sin u - dey cos u), vy = a n (-3/2 da + 2 dex cos u + 2 dey
+// sin u), vz = a n (dix cos u + diy sin u), u the chief's argument of latitude.
 #include "relmc/kernels/roe.hpp"
 
 #include "relmc/kernels/constants.hpp"

@@ -1,6 +1,6 @@
 // Linearized relative motion under J2 for an eccentric chief: the state transition matrix of Gim & Alfriend, "State
 // transition matrix of relative motion for the perturbed noncircular reference orbit", JGCD 26(6), 2003, built as
-// the paper builds it (its eq. (53) structure):
+// the paper builds it:
 //   rel_H(t) = Sigma(t) D(t) Phi_mean(t, t0) D(t0)^-1 Sigma(t0)^-1 rel_H(t0)
 // with
 //  - Sigma(t): d rel_H / d (osculating differential elements) at the chief's osculating elements at t (the geometric

@@ -1,6 +1,6 @@
 // Quasi-nonsingular relative orbital elements (ROE) and their maps to and from LVLH relative states.
 //
-// Definition (D'Amico 2010, PhD thesis TU Delft, sec. 2.2; Koenig, Guffanti & D'Amico, JGCD 40(7) 2017, eq. (3)),
+// Definition (D'Amico 2010, PhD thesis TU Delft; Koenig, Guffanti & D'Amico, JGCD 40(7) 2017),
 // chief c, deputy d, u = M + omega the mean argument of latitude:
 //   roe = [da, dlambda, dex, dey, dix, diy]
 //       = [(a_d - a_c) / a_c, (u_d - u_c) + (Omega_d - Omega_c) cos i_c, e_d cos w_d - e_c cos w_c,
