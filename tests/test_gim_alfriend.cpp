@@ -28,6 +28,19 @@ using namespace relmc;
 namespace {
 
 using test::formation;
+
+// The registered model through the registry's dispatch (models.hpp), one lane at one time.
+state6 gim_alfriend_at(const constants& c, const elements& chief0, const state6& rel0_H, double t)
+{
+    return predict(gim_alfriend_model, c, chief0, rel0_H, t);
+}
+
+// The registered model through the registry's dispatch (models.hpp), one lane at one time.
+state6 koenig_j2_at(const constants& c, const elements& chief0, const state6& rel0_H, double t)
+{
+    return predict(koenig_j2_model, c, chief0, rel0_H, t);
+}
+
 const std::vector<test::orbit_case>& chiefs = test::j2_chiefs;
 
 } // namespace
@@ -71,7 +84,7 @@ TEST(gim_alfriend, agrees_with_koenig_j2_to_first_order)
             double worst = 0.0;
             for (int k = 1; k <= 30; ++k) {
                 const double t = 0.5 * k * two_pi / n;
-                const state6 d = gim_alfriend_predict(c, o.el, rel0, t) - koenig_j2_predict(c, o.el, rel0, t);
+                const state6 d = gim_alfriend_at(c, o.el, rel0, t) - koenig_j2_at(c, o.el, rel0, t);
                 worst = std::max(worst, d.head<3>().norm() / rho);
             }
             std::printf("%-14s rho %.0e m: |gim_alfriend - koenig_j2| / rho over 15 orbits %.3g\n", o.name, rho, worst);
@@ -93,8 +106,7 @@ TEST(gim_alfriend, agrees_with_koenig_j2_to_first_order)
 TEST(gim_alfriend, bounded_error_under_j2_truth)
 {
     for (const auto& o : chiefs) {
-        const test::j2_truth_errors e =
-            test::worst_errors_under_j2_truth(gim_alfriend_predict, egm2008, o.el, 1e3, 10.0);
+        const test::j2_truth_errors e = test::worst_errors_under_j2_truth(gim_alfriend_at, egm2008, o.el, 1e3, 10.0);
         std::printf("%-14s 1 km, 10 orbits, worst position error / separation: gim_alfriend %.3g, yamanaka_ankersen "
                     "%.3g\n",
                     o.name, e.model, e.yamanaka_ankersen);
@@ -113,7 +125,7 @@ TEST(gim_alfriend, lane_independent_of_batch_position_and_length_through_dispatc
 {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     test::expect_lane_independent_of_batch(
-        model_id::gim_alfriend, egm2008,
+        gim_alfriend_model, egm2008,
         [&](std::mt19937_64& rng) {
             const double e = 0.01 + 0.6 * u(rng);
             return elements{(6.9e6 + 1e6 * u(rng)) / (1.0 - e),

@@ -34,6 +34,13 @@ using namespace relmc;
 namespace {
 
 using test::formation;
+
+// The registered model through the registry's dispatch (models.hpp), one lane at one time.
+state6 koenig_j2_at(const constants& c, const elements& chief0, const state6& rel0_H, double t)
+{
+    return predict(koenig_j2_model, c, chief0, rel0_H, t);
+}
+
 const std::vector<test::orbit_case>& chiefs = test::j2_chiefs;
 
 // The exact secular flow of the mean ROE over tau: both spacecraft's mean elements advanced at their own rates.
@@ -118,8 +125,8 @@ TEST(koenig_j2, keplerian_case_matches_yamanaka_ankersen_to_first_order)
             double worst = 0.0, worst_kepler = 0.0;
             for (int k = 1; k <= 30; ++k) {
                 const double t = 0.5 * k * two_pi / n;
-                const state6 kj = koenig_j2_predict(c, o.el, rel0, t);
-                const state6 d = kj - yamanaka_ankersen_predict(c, o.el, rel0, t);
+                const state6 kj = koenig_j2_at(c, o.el, rel0, t);
+                const state6 d = kj - predict(yamanaka_ankersen_model, c, o.el, rel0, t);
                 worst = std::max(worst, d.head<3>().norm() / rho);
                 const state6 rc = kepler_propagate(rv_c, c.mu, t);
                 const state6 kepler = relative_from_inertial(rc, kepler_propagate(rv_d, c.mu, t), lvlh_from_chief(rc));
@@ -146,7 +153,7 @@ TEST(koenig_j2, keplerian_case_matches_yamanaka_ankersen_to_first_order)
 TEST(koenig_j2, bounded_error_under_j2_truth_where_j2_free_models_drift)
 {
     for (const auto& o : chiefs) {
-        const test::j2_truth_errors e = test::worst_errors_under_j2_truth(koenig_j2_predict, egm2008, o.el, 1e3, 10.0);
+        const test::j2_truth_errors e = test::worst_errors_under_j2_truth(koenig_j2_at, egm2008, o.el, 1e3, 10.0);
         std::printf("%-14s 1 km, 10 orbits, worst position error / separation: koenig_j2 %.3g, yamanaka_ankersen %.3g, "
                     "cw %.3g\n",
                     o.name, e.model, e.yamanaka_ankersen, e.cw);
@@ -161,7 +168,7 @@ TEST(koenig_j2, lane_independent_of_batch_position_and_length_through_dispatch)
 {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     test::expect_lane_independent_of_batch(
-        model_id::koenig_j2, egm2008,
+        koenig_j2_model, egm2008,
         [&](std::mt19937_64& rng) {
             const double e = 0.0 + 0.6 * u(rng);
             return elements{(6.9e6 + 1e6 * u(rng)) / (1.0 - e),

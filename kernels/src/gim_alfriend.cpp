@@ -35,11 +35,12 @@ struct ga_epoch {
     state6 rel0_H;    //!< the state the prediction propagates (unused by the STM itself)
 };
 
-ga_epoch epoch_of(const constants& c, const elements& chief0, const state6& rel0_H = state6::Zero()) noexcept
+ga_epoch epoch_of(const constants& c, const elements& chief0, const elements& chief_mean,
+                  const state6& rel0_H = state6::Zero()) noexcept
 {
     ga_epoch ep;
     ep.rel0_H = rel0_H;
-    ep.chief_mean = mean_from_osculating(c, chief0);
+    ep.chief_mean = chief_mean;
     ep.to_mean_roe = mean_to_osculating_roe_jacobian(c, ep.chief_mean).inverse() * roe_from_lvlh_matrix(c.mu, chief0);
     return ep;
 }
@@ -64,43 +65,34 @@ state6 predict_at(const constants& c, const ga_epoch& ep, double t) noexcept
                             lvlh_from_chief(c, j2_only, t, rv_c).omega_HN_H);
 }
 
-auto epoch_fn(const constants& c) noexcept
+void gim_alfriend_kernel(const model_batch& in, std::span<const double> t, std::span<double> out)
 {
-    return [&c](const elements& chief0, const state6& rel0_H) { return epoch_of(c, chief0, rel0_H); };
+    lane_model::batch_times(
+        in, t, out,
+        [&](std::size_t i) {
+            return epoch_of(in.c, lane_elements(in.chief0, i), lane_elements(in.chief_inputs[0], i), lane6(in.rel0, i));
+        },
+        [&](const ga_epoch& ep, double tk) { return predict_at(in.c, ep, tk); });
 }
-auto predict_fn(const constants& c) noexcept
-{
-    return [&c](const ga_epoch& ep, double t) { return predict_at(c, ep, t); };
-}
+
+constexpr const chief_transform* gim_alfriend_inputs[] = {&mean_j2_transform};
 
 } // namespace
 
 mat6 gim_alfriend_stm(const constants& c, const elements& chief0, double t) noexcept
 {
     state6 rv_c;
-    return stm_at(c, epoch_of(c, chief0), t, rv_c);
+    return stm_at(c, epoch_of(c, chief0, mean_from_osculating(c, chief0)), t, rv_c);
 }
 
-state6 gim_alfriend_predict(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept
-{
-    return predict_at(c, epoch_of(c, chief0, rel0_H), t);
-}
-
-void gim_alfriend_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept
-{
-    lane_model::batch(chief0, rel0, t, out, epoch_fn(c), predict_fn(c));
-}
-
-void gim_alfriend_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                                      std::span<double> out) noexcept
-{
-    lane_model::batch_times(chief0, rel0, t, out, epoch_fn(c), predict_fn(c));
-}
-
-void gim_alfriend_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                                       prediction_sink& sink, std::size_t k0)
-{
-    lane_model::batch_sink(chief0, rel0, t, sink, k0, epoch_fn(c), predict_fn(c));
-}
+constexpr model_entry gim_alfriend_model{
+    "gim_alfriend",
+    "Gim & Alfriend, JGCD 26(6) 2003: J2 state transition matrix Sigma D Phi_mean D^-1 Sigma^-1 (mean STM of Koenig "
+    "et al. 2017, D the Jacobian of the Brouwer-Lyddane map of Schaub & Junkins App. F)",
+    "0 < e < 1 under J2; linear in the separation (error grows as separation^2); i away from 0 and from the critical "
+    "63.4 / 116.6 deg",
+    gim_alfriend_inputs,
+    {},
+    gim_alfriend_kernel};
 
 } // namespace relmc

@@ -123,4 +123,20 @@ elements j2_secular_advance(const constants& c, const elements& mean, double dt)
     return out;
 }
 
+namespace {
+
+void mean_j2_kernel(const constants& c, soa_cview osculating, soa_view out) noexcept
+{
+    for (std::size_t i = 0; i < osculating.n; ++i)
+        set_lane_elements(out, i, mean_from_osculating(c, lane_elements(osculating, i)));
+}
+
+} // namespace
+
+constexpr chief_transform mean_j2_transform{
+    "mean_j2",
+    "first-order Brouwer-Lyddane mean elements (Schaub & Junkins App. F, j2_mean_elements.hpp): mean a, e, i, raan, "
+    "argp and the true anomaly of the mean anomaly",
+    mean_j2_kernel};
+
 } // namespace relmc

@@ -79,37 +79,28 @@ state6 predict_at(const constants& c, const koenig_epoch& ep, double t) noexcept
     return relative_from_inertial(rv_c, rv_d, lvlh_from_chief(c, j2_only, t, rv_c), velocity_frame::rotating);
 }
 
-auto epoch_fn(const constants& c) noexcept
+void koenig_j2_kernel(const model_batch& in, std::span<const double> t, std::span<double> out)
 {
-    return [&c](const elements& chief0, const state6& rel0_H) { return epoch_of(c, chief0, rel0_H); };
+    lane_model::batch_times(
+        in, t, out,
+        [&](std::size_t i) {
+            return epoch_of(in.c, lane_elements(in.chief0, i), lane_elements(in.chief_inputs[0], i), lane6(in.rel0, i));
+        },
+        [&](const koenig_epoch& ep, double tk) { return predict_at(in.c, ep, tk); });
 }
-auto predict_fn(const constants& c) noexcept
-{
-    return [&c](const koenig_epoch& ep, double t) { return predict_at(c, ep, t); };
-}
+
+constexpr const chief_transform* koenig_j2_inputs[] = {&mean_j2_transform};
 
 } // namespace
 
-state6 koenig_j2_predict(const constants& c, const elements& chief0, const state6& rel0_H, double t) noexcept
-{
-    return predict_at(c, epoch_of(c, chief0, rel0_H), t);
-}
-
-void koenig_j2_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept
-{
-    lane_model::batch(chief0, rel0, t, out, epoch_fn(c), predict_fn(c));
-}
-
-void koenig_j2_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                                   std::span<double> out) noexcept
-{
-    lane_model::batch_times(chief0, rel0, t, out, epoch_fn(c), predict_fn(c));
-}
-
-void koenig_j2_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                                    prediction_sink& sink, std::size_t k0)
-{
-    lane_model::batch_sink(chief0, rel0, t, sink, k0, epoch_fn(c), predict_fn(c));
-}
+constexpr model_entry koenig_j2_model{
+    "koenig_j2",
+    "Koenig, Guffanti & D'Amico, JGCD 40(7) 2017: J2 state transition matrix of the mean quasi-nonsingular ROE, with "
+    "the first-order Brouwer-Lyddane mean elements of Schaub & Junkins App. F",
+    "any 0 <= e < 1 under J2; linear in the ROE (error grows as separation^2); i away from 0 and from the critical "
+    "63.4 / 116.6 deg",
+    koenig_j2_inputs,
+    {},
+    koenig_j2_kernel};
 
 } // namespace relmc

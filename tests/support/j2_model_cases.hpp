@@ -51,8 +51,8 @@ struct j2_truth_errors {
     double cw = 0.0;
 };
 template <class Predict>
-j2_truth_errors worst_errors_under_j2_truth(Predict predict, const constants& c, const elements& chief, double rho,
-                                            double orbits)
+j2_truth_errors worst_errors_under_j2_truth(Predict model_predict, const constants& c, const elements& chief,
+                                            double rho, double orbits)
 {
     force_model fm;
     fm.j2 = true;
@@ -68,9 +68,10 @@ j2_truth_errors worst_errors_under_j2_truth(Predict predict, const constants& c,
     j2_truth_errors e;
     for (std::size_t k = 0; k < t.size(); ++k) {
         auto err = [&](const state6& s) { return (s - tr.rel_H[k]).head<3>().norm() / rho; };
-        e.model = std::max(e.model, err(predict(c, chief, rel0, t[k])));
-        e.yamanaka_ankersen = std::max(e.yamanaka_ankersen, err(yamanaka_ankersen_predict(c, chief, rel0, t[k])));
-        e.cw = std::max(e.cw, err(cw_predict(c, chief, rel0, t[k])));
+        e.model = std::max(e.model, err(model_predict(c, chief, rel0, t[k])));
+        e.yamanaka_ankersen =
+            std::max(e.yamanaka_ankersen, err(predict(yamanaka_ankersen_model, c, chief, rel0, t[k])));
+        e.cw = std::max(e.cw, err(predict(cw_model, c, chief, rel0, t[k])));
     }
     return e;
 }

@@ -26,8 +26,6 @@
 #include "relmc/kernels/models.hpp"
 #include "relmc/kernels/types.hpp"
 
-#include <span>
-
 namespace relmc {
 
 // D: d (osculating ROE) / d (mean ROE) at a chief with mean elements chief_mean (central differences, header).
@@ -36,15 +34,8 @@ namespace relmc {
 // The STM from t0 = 0 to t for a chief with osculating elements chief0 at t0; both ends in the osculating convention.
 [[nodiscard]] mat6 gim_alfriend_stm(const constants& c, const elements& chief0, double t) noexcept;
 
-// Uniform model signature (models.hpp); see the header comment.
-[[nodiscard]] state6 gim_alfriend_predict(const constants& c, const elements& chief0, const state6& rel0_H,
-                                          double t) noexcept;
-void gim_alfriend_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept;
-// Multi-time batch, layout as cw_predict_batch_times (cw.hpp): out[(6 k + j) n + i] for time t[k].
-void gim_alfriend_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                                      std::span<double> out) noexcept;
-// Multi-time batch into a sink (models.hpp predict_batch_reduce).
-void gim_alfriend_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                                       prediction_sink& sink, std::size_t k0 = 0);
+// Registry entry of the model `gim_alfriend` (models.hpp): reads the chief's mean elements (mean_j2_transform); see the
+// header comment.
+extern const model_entry gim_alfriend_model;
 
 } // namespace relmc

@@ -37,6 +37,7 @@
 
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/elements.hpp"
+#include "relmc/kernels/models.hpp"
 
 namespace relmc {
 
@@ -55,6 +56,10 @@ struct j2_secular_rates {
     double mean_anomaly_dot = 0.0; //!< [rad/s] including the mean motion n
 };
 [[nodiscard]] j2_secular_rates j2_secular_rates_of(const constants& c, const elements& mean) noexcept;
+
+// Registry chief transform "mean_j2" (models.hpp): the mean elements of mean_from_osculating, lane by lane; a model
+// lists it in its chief_inputs to receive the chief's mean elements (koenig_j2, gim_alfriend).
+extern const chief_transform mean_j2_transform;
 
 // Mean elements after dt seconds of secular J2 motion (a, e, i fixed; raan, argp, M linear in time; f from M).
 [[nodiscard]] elements j2_secular_advance(const constants& c, const elements& mean, double dt) noexcept;

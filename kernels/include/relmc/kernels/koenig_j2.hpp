@@ -20,16 +20,16 @@
 // every entry was re-derived from the rates Omega_dot = -2 kappa cos i, omega_dot = kappa Q, M_dot = n + kappa eta P
 // and is tested against finite differences of the exact secular flow (tests/test_koenig_j2.cpp).
 //
-// Prediction (models.hpp signature): chief0 and rel0_H (LVLH, osculating convention) give the osculating chief and
-// deputy; both go to mean elements (first-order Brouwer-Lyddane map, j2_mean_elements.hpp); their mean ROE
-// (roe_from_elements) are propagated by the STM; the chief's mean elements by the secular rates; the deputy's mean
-// elements at t are rebuilt from the propagated ROE, both sets are mapped back to osculating elements, and the result
-// is the deputy's state in the chief's LVLH frame at t with the frame's true rate under J2 (lvlh.hpp `rotating`, the
-// truth's convention; omega_x = O(J2)). Only the STM is linear in the separation; the maps are exact.
-// Validity: J2-perturbed (no drag, no third body) motion, separations small enough for the linear ROE dynamics
-// (error O(|roe|^2) per orbit), inclination away from 0 (ROE) and from the critical 63.43 / 116.57 deg (the
-// long-period terms of the mean-element map). With J2 = 0 it is the linearized two-body solution in ROE, equal to
-// Yamanaka-Ankersen to first order in the separation.
+// Prediction (models.hpp): chief0 and rel0_H (LVLH, osculating convention) give the osculating chief and
+// deputy; both go to mean elements (the chief's from the registry's chief input mean_j2) (first-order Brouwer-Lyddane
+// map, j2_mean_elements.hpp); their mean ROE (roe_from_elements) are propagated by the STM; the chief's mean elements
+// by the secular rates; the deputy's mean elements at t are rebuilt from the propagated ROE, both sets are mapped back
+// to osculating elements, and the result is the deputy's state in the chief's LVLH frame at t with the frame's true
+// rate under J2 (lvlh.hpp `rotating`, the truth's convention; omega_x = O(J2)). Only the STM is linear in the
+// separation; the maps are exact. Validity: J2-perturbed (no drag, no third body) motion, separations small enough for
+// the linear ROE dynamics (error O(|roe|^2) per orbit), inclination away from 0 (ROE) and from the critical 63.43 /
+// 116.57 deg (the long-period terms of the mean-element map). With J2 = 0 it is the linearized two-body solution in
+// ROE, equal to Yamanaka-Ankersen to first order in the separation.
 #pragma once
 
 #include "relmc/kernels/constants.hpp"
@@ -37,23 +37,13 @@
 #include "relmc/kernels/models.hpp"
 #include "relmc/kernels/types.hpp"
 
-#include <span>
-
 namespace relmc {
 
 // The STM over tau seconds for a chief with mean elements chief_mean at t0 (only a, e, i, argp enter).
 [[nodiscard]] mat6 koenig_j2_stm(const constants& c, const elements& chief_mean, double tau) noexcept;
 
-// Uniform model signature (models.hpp); see the header comment.
-[[nodiscard]] state6 koenig_j2_predict(const constants& c, const elements& chief0, const state6& rel0_H,
-                                       double t) noexcept;
-// Batch: chief0 6 x n elements, rel0 and out 6 x n; out may be the same storage as rel0.
-void koenig_j2_predict_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out) noexcept;
-// Multi-time batch, layout as cw_predict_batch_times (cw.hpp): out[(6 k + j) n + i] for time t[k].
-void koenig_j2_predict_batch_times(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                                   std::span<double> out) noexcept;
-// Multi-time batch into a sink (models.hpp predict_batch_reduce): lanes in blocks of prediction_block_lanes.
-void koenig_j2_predict_batch_reduce(const constants& c, soa_cview chief0, soa_cview rel0, std::span<const double> t,
-                                    prediction_sink& sink, std::size_t k0 = 0);
+// Registry entry of the model `koenig_j2` (models.hpp): reads the chief's mean elements (mean_j2_transform) and the
+// osculating chief and relative state; see the header comment.
+extern const model_entry koenig_j2_model;
 
 } // namespace relmc
