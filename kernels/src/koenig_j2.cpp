@@ -57,13 +57,14 @@ struct koenig_epoch {
     state6 roe;
 };
 
-koenig_epoch epoch_of(const constants& c, const elements& chief0, const state6& rel0_H) noexcept
+koenig_epoch epoch_of(const constants& c, const elements& chief0, const elements& chief_mean,
+                      const state6& rel0_H) noexcept
 {
     const state6 rv_c = cartesian_from_elements(chief0, c.mu);
     const state6 rv_d =
         inertial_from_relative(rv_c, rel0_H, lvlh_from_elements(chief0, c.mu), velocity_frame::osculating);
     koenig_epoch ep;
-    ep.chief_mean = mean_from_osculating(c, chief0);
+    ep.chief_mean = chief_mean;
     ep.roe = roe_from_elements(ep.chief_mean, mean_from_osculating(c, elements_from_cartesian(rv_d, c.mu)));
     return ep;
 }
