@@ -221,7 +221,8 @@ TEST(study, perigee_altitude_alternative_and_grid_endpoints)
     // hp_m with e up to 0.8: a = (R_E + hp) / (1 - e) is always above the surface, so this is valid although
     // a fixed a_m with the same e would not be.
     std::string text(minimal_study);
-    text.replace(text.find("a_m = 7.0e6"), 11, "hp_m = 400e3\ne = {grid = \"linear\", from = 0.0, to = 0.8, count = 9}");
+    text.replace(text.find("a_m = 7.0e6"), 11,
+                 "hp_m = 400e3\ne = {grid = \"linear\", from = 0.0, to = 0.8, count = 9}");
     const study st = parse_study_text(text, "inline/hp.toml");
     EXPECT_TRUE(st.chief_by_perigee_altitude);
     EXPECT_EQ(st.param(param_id::hp).values.front(), 400e3);
@@ -359,6 +360,9 @@ TEST(study, shipped_studies_hold_the_paper_cases)
     EXPECT_EQ(def.rules.size(), 10U);
     EXPECT_EQ(def.models.size(), 5U);
     EXPECT_GE(def.total_samples, 1000U);
+    // The J2 model assessment runs every registered model.
+    const study j2a = parse_study_file(dir / "j2_model_assessment.toml");
+    EXPECT_EQ(j2a.models.size(), model_registry().size());
 }
 
 // Hou et al. 2012 sec. 4 (text after Fig. 9): the control studies hold the paper's case and the [control] table.

@@ -7,7 +7,9 @@
 #include "relmc/kernels/circle_designs.hpp"
 #include "relmc/kernels/cw.hpp"
 #include "relmc/kernels/energy_match.hpp"
+#include "relmc/kernels/gim_alfriend.hpp"
 #include "relmc/kernels/j2_rules.hpp"
+#include "relmc/kernels/koenig_j2.hpp"
 #include "relmc/kernels/lawden_periodic.hpp"
 #include "relmc/kernels/yamanaka_ankersen.hpp"
 #include "relmc/kernels/zhang_exact.hpp"
@@ -20,7 +22,8 @@ namespace relmc {
 namespace {
 
 constexpr model_id models[] = {
-    &cw_model, &zhang_exact_model, &zhang_first_order_model, &lawden_periodic_model, &yamanaka_ankersen_model,
+    &cw_model,        &zhang_exact_model,  &zhang_first_order_model, &lawden_periodic_model, &yamanaka_ankersen_model,
+    &koenig_j2_model, &gim_alfriend_model,
 };
 
 state6 given_rule(const constants& /*c*/, const elements& /*chief*/, const state6& rel_H,

@@ -1,0 +1,49 @@
+// Relative motion under J2 for a chief of any eccentricity (0 <= e < 1): the state transition matrix of Koenig,
+// Guffanti & D'Amico, "New state transition matrices for spacecraft relative motion in perturbed orbits", JGCD 40(7),
+// 2017, for the quasi-nonsingular relative orbital elements of mean elements (roe.hpp), sec. "J2" of the paper.
+//
+// With the chief's mean elements (a, e, i, omega) at t0, tau = t - t0, eta = sqrt(1 - e^2), n = sqrt(mu / a^3),
+//   kappa = 3/4 J2 R_E^2 sqrt(mu) / (a^7/2 eta^4),  E = 1 + eta,  F = 4 + 3 eta,  G = 1 / eta^2,
+//   P = 3 cos^2 i - 1,  Q = 5 cos^2 i - 1,  S = sin 2i,  T = sin^2 i,  omega_dot = kappa Q,
+//   (e_xi, e_yi) = e (cos omega, sin omega) at t0,  (e_xf, e_yf) = the same at omega + omega_dot tau,
+// the STM Phi (rows and columns [da, dlambda, dex, dey, dix, diy]; c = cos(omega_dot tau), s = sin(omega_dot tau);
+// entries not listed are those of the identity) is
+//   dlambda row: Phi_10 = -(7/2 kappa E P + 3/2 n) tau, Phi_12 = kappa e_xi F G P tau, Phi_13 = kappa e_yi F G P tau,
+//                Phi_14 = -kappa F S tau;
+//   dex row:     Phi_20 = 7/2 kappa e_yf Q tau, Phi_22 = c - 4 kappa e_xi e_yf G Q tau,
+//                Phi_23 = -s - 4 kappa e_yi e_yf G Q tau, Phi_24 = 5 kappa e_yf S tau;
+//   dey row:     Phi_30 = -7/2 kappa e_xf Q tau, Phi_32 = s + 4 kappa e_xi e_xf G Q tau,
+//                Phi_33 = c + 4 kappa e_yi e_xf G Q tau, Phi_34 = -5 kappa e_xf S tau;
+//   diy row:     Phi_50 = 7/2 kappa S tau, Phi_52 = -4 kappa e_xi G S tau, Phi_53 = -4 kappa e_yi G S tau,
+//                Phi_54 = 2 kappa T tau.
+// It is the linearization of the secular J2 motion of the mean elements (j2_mean_elements.hpp) about the chief's;
+// every entry was re-derived from the rates Omega_dot = -2 kappa cos i, omega_dot = kappa Q, M_dot = n + kappa eta P
+// and is tested against finite differences of the exact secular flow (tests/test_koenig_j2.cpp).
+//
+// Prediction (models.hpp): chief0 and rel0_H (LVLH, osculating convention) give the osculating chief and
+// deputy; both go to mean elements (the chief's from the registry's chief input mean_j2) (first-order Brouwer-Lyddane
+// map, j2_mean_elements.hpp); their mean ROE (roe_from_elements) are propagated by the STM; the chief's mean elements
+// by the secular rates; the deputy's mean elements at t are rebuilt from the propagated ROE, both sets are mapped back
+// to osculating elements, and the result is the deputy's state in the chief's LVLH frame at t with the frame's true
+// rate under J2 (lvlh.hpp `rotating`, the truth's convention; omega_x = O(J2)). Only the STM is linear in the
+// separation; the maps are exact. Validity: J2-perturbed (no drag, no third body) motion, separations small enough for
+// the linear ROE dynamics (error O(|roe|^2) per orbit), inclination away from 0 (ROE) and from the critical 63.43 /
+// 116.57 deg (the long-period terms of the mean-element map). With J2 = 0 it is the linearized two-body solution in
+// ROE, equal to Yamanaka-Ankersen to first order in the separation.
+#pragma once
+
+#include "relmc/kernels/constants.hpp"
+#include "relmc/kernels/elements.hpp"
+#include "relmc/kernels/models.hpp"
+#include "relmc/kernels/types.hpp"
+
+namespace relmc {
+
+// The STM over tau seconds for a chief with mean elements chief_mean at t0 (only a, e, i, argp enter).
+[[nodiscard]] mat6 koenig_j2_stm(const constants& c, const elements& chief_mean, double tau) noexcept;
+
+// Registry entry of the model `koenig_j2` (models.hpp): reads the chief's mean elements (mean_j2_transform) and the
+// osculating chief and relative state; see the header comment.
+extern const model_entry koenig_j2_model;
+
+} // namespace relmc

@@ -1,0 +1,107 @@
+#include "relmc/kernels/koenig_j2.hpp"
+
+#include "relmc/kernels/forces.hpp"
+#include "relmc/kernels/j2_mean_elements.hpp"
+#include "relmc/kernels/lvlh.hpp"
+#include "relmc/kernels/roe.hpp"
+
+#include "lane_model_driver.hpp"
+
+#include <cmath>
+
+namespace relmc {
+
+mat6 koenig_j2_stm(const constants& c, const elements& chief_mean, double tau) noexcept
+{
+    const double a = chief_mean.a, e = chief_mean.e, i = chief_mean.i;
+    const double eta2 = (1.0 - e) * (1.0 + e);
+    const double eta = std::sqrt(eta2);
+    const double n = std::sqrt(c.mu / (a * a * a));
+    const double ra = c.r_e / a;
+    const double kappa = 0.75 * c.j2 * ra * ra * n / (eta2 * eta2);
+    const double E = 1.0 + eta, F = 4.0 + 3.0 * eta, G = 1.0 / eta2;
+    const double ci = std::cos(i), si = std::sin(i);
+    const double P = 3.0 * ci * ci - 1.0, Q = 5.0 * ci * ci - 1.0, S = 2.0 * si * ci, T = si * si;
+    const double wdot = kappa * Q;
+    const double wf = chief_mean.argp + wdot * tau;
+    const double exi = e * std::cos(chief_mean.argp), eyi = e * std::sin(chief_mean.argp);
+    const double exf = e * std::cos(wf), eyf = e * std::sin(wf);
+    const double cw = std::cos(wdot * tau), sw = std::sin(wdot * tau);
+    const double kt = kappa * tau;
+
+    mat6 m = mat6::Identity();
+    m(1, 0) = -(3.5 * kappa * E * P + 1.5 * n) * tau;
+    m(1, 2) = kt * exi * F * G * P;
+    m(1, 3) = kt * eyi * F * G * P;
+    m(1, 4) = -kt * F * S;
+    m(2, 0) = 3.5 * kt * eyf * Q;
+    m(2, 2) = cw - 4.0 * kt * exi * eyf * G * Q;
+    m(2, 3) = -sw - 4.0 * kt * eyi * eyf * G * Q;
+    m(2, 4) = 5.0 * kt * eyf * S;
+    m(3, 0) = -3.5 * kt * exf * Q;
+    m(3, 2) = sw + 4.0 * kt * exi * exf * G * Q;
+    m(3, 3) = cw + 4.0 * kt * eyi * exf * G * Q;
+    m(3, 4) = -5.0 * kt * exf * S;
+    m(5, 0) = 3.5 * kt * S;
+    m(5, 2) = -4.0 * kt * exi * G * S;
+    m(5, 3) = -4.0 * kt * eyi * G * S;
+    m(5, 4) = 2.0 * kt * T;
+    return m;
+}
+
+namespace {
+
+// What a prediction needs from the epoch, formed once per lane: the chief's mean elements and the mean ROE.
+struct koenig_epoch {
+    elements chief_mean;
+    state6 roe;
+};
+
+koenig_epoch epoch_of(const constants& c, const elements& chief0, const elements& chief_mean,
+                      const state6& rel0_H) noexcept
+{
+    const state6 rv_c = cartesian_from_elements(chief0, c.mu);
+    const state6 rv_d =
+        inertial_from_relative(rv_c, rel0_H, lvlh_from_elements(chief0, c.mu), velocity_frame::osculating);
+    koenig_epoch ep;
+    ep.chief_mean = chief_mean;
+    ep.roe = roe_from_elements(ep.chief_mean, mean_from_osculating(c, elements_from_cartesian(rv_d, c.mu)));
+    return ep;
+}
+
+state6 predict_at(const constants& c, const koenig_epoch& ep, double t) noexcept
+{
+    const state6 roe_t = koenig_j2_stm(c, ep.chief_mean, t) * ep.roe;
+    const elements chief_mean_t = j2_secular_advance(c, ep.chief_mean, t);
+    const state6 rv_c = cartesian_from_elements(osculating_from_mean(c, chief_mean_t), c.mu);
+    const state6 rv_d = cartesian_from_elements(osculating_from_mean(c, elements_from_roe(chief_mean_t, roe_t)), c.mu);
+    force_model j2_only;
+    j2_only.j2 = true;
+    return relative_from_inertial(rv_c, rv_d, lvlh_from_chief(c, j2_only, t, rv_c), velocity_frame::rotating);
+}
+
+void koenig_j2_kernel(const model_batch& in, std::span<const double> t, std::span<double> out)
+{
+    lane_model::batch_times(
+        in, t, out,
+        [&](std::size_t i) {
+            return epoch_of(in.c, lane_elements(in.chief0, i), lane_elements(in.chief_inputs[0], i), lane6(in.rel0, i));
+        },
+        [&](const koenig_epoch& ep, double tk) { return predict_at(in.c, ep, tk); });
+}
+
+constexpr const chief_transform* koenig_j2_inputs[] = {&mean_j2_transform};
+
+} // namespace
+
+constexpr model_entry koenig_j2_model{
+    "koenig_j2",
+    "Koenig, Guffanti & D'Amico, JGCD 40(7) 2017: J2 state transition matrix of the mean quasi-nonsingular ROE, with "
+    "the first-order Brouwer-Lyddane mean elements of Schaub & Junkins App. F",
+    "any 0 <= e < 1 under J2; linear in the ROE (error grows as separation^2); i away from 0 and from the critical "
+    "63.4 / 116.6 deg",
+    koenig_j2_inputs,
+    {},
+    koenig_j2_kernel};
+
+} // namespace relmc
