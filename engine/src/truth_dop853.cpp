@@ -93,67 +93,159 @@ inline constexpr double dop_e5[12] = {0.1312004499419488073250102996e-1,
                                       0.8192320648511571246570742613e-1,
                                       -0.2235530786388629525884427845e-1};
 
-// One chunk of W slots. Component r of slot l at [r][l]; k[0] = f(t, y), k[1..11] the stages, k[12] = f(t + h, y_new).
+// ---- the same method in Runge-Kutta-Nystrom form. The forces depend on positions only, so for the position-type
+// variables (r_C, rho: y' = velocity) the stage values need no stage velocities: with V_j = v + h sum_k a_jk F_k,
+//     y_S = r + h sum_j a_Sj V_j = r + h (c_S v + h sum_k (A^2)_Sk F_k)          (sum_j a_Sj = c_S),
+//     r_new = r + h (v + h sum_k (b A)_k F_k),   v_new = v + h sum_k b_k F_k,
+// and the position parts of the error estimates, sum_j e_j V_j = h sum_k (e A)_k F_k since sum_j e_j = 0 for both
+// error weight vectors. This is DOP853 itself (the same numbers up to rounding), with stage sums over the 6
+// accelerations instead of the 12 derivatives. The products are formed at compile time in long double.
+struct rkn_tableau {
+    double a2[12][12] = {}; //!< A^2: stage positions
+    double bA[12] = {};     //!< b A: new position
+    double e5A[12] = {};    //!< e5 A: 5th-order error of the positions
+    double e3[12] = {};     //!< b - bhh: 3rd-order error of the velocities
+    double e3A[12] = {};    //!< (b - bhh) A: 3rd-order error of the positions
+};
+
+constexpr rkn_tableau make_rkn_tableau() noexcept
+{
+    rkn_tableau t;
+    for (std::size_t k = 0; k < 12; ++k) {
+        long double e5A = 0.0L, e3A = 0.0L;
+        for (std::size_t j = 0; j < 12; ++j) {
+            const long double a = dop_a[j][k];
+            e5A += static_cast<long double>(dop_e5[j]) * a;
+            e3A += (static_cast<long double>(dop_b[j]) - dop_bhh[j]) * a;
+        }
+        // DOP853 satisfies sum_j b_j a_jk = b_k (1 - c_k) (checked below): the exact form keeps b's zeros.
+        t.bA[k] = static_cast<double>(static_cast<long double>(dop_b[k]) * (1.0L - dop_c[k]));
+        t.e5A[k] = static_cast<double>(e5A);
+        t.e3A[k] = static_cast<double>(e3A);
+        t.e3[k] = static_cast<double>(static_cast<long double>(dop_b[k]) - dop_bhh[k]);
+        for (std::size_t s = 0; s < 12; ++s) {
+            long double a2 = 0.0L;
+            for (std::size_t j = 0; j < 12; ++j)
+                a2 += static_cast<long double>(dop_a[s][j]) * static_cast<long double>(dop_a[j][k]);
+            t.a2[s][k] = static_cast<double>(a2);
+        }
+    }
+    return t;
+}
+inline constexpr rkn_tableau rkn = make_rkn_tableau();
+
+// Checks of the derived weights against conditions DOP853 satisfies: sum_k (A^2)_Sk = (A c)_S = c_S^2 / 2 for every
+// stage but the second (DOP853's simplifying assumption; the second stage has A c = 0), b A = b (1 - c) column by
+// column, sum (b A) = b . c = 1/2, (b A) . c = 1/6, and the error weights e A sum to e . c = 0 (both estimates are
+// exact for low-order polynomials). Tolerance 1e-13: the tableau's entries (up to 44 in size) rounded to double; a
+// wrong index or coefficient breaks a condition by far more.
+constexpr bool rkn_conditions_hold() noexcept
+{
+    auto near = [](long double x, long double y) { return (x > y ? x - y : y - x) < 1e-13L; };
+    bool ok = true;
+    for (std::size_t k = 0; k < 12; ++k) {
+        long double bA = 0.0L;
+        for (std::size_t j = 0; j < 12; ++j) bA += static_cast<long double>(dop_b[j]) * dop_a[j][k];
+        ok = ok && near(bA, rkn.bA[k]);
+    }
+    for (std::size_t s = 0; s < 12; ++s) {
+        long double sum = 0.0L;
+        for (std::size_t k = 0; k < 12; ++k) sum += rkn.a2[s][k];
+        ok = ok && near(sum, s == 1 ? 0.0L : 0.5L * dop_c[s] * dop_c[s]);
+    }
+    long double sb = 0.0L, sbc = 0.0L, s5 = 0.0L, s3 = 0.0L;
+    for (std::size_t k = 0; k < 12; ++k) {
+        sb += rkn.bA[k];
+        sbc += static_cast<long double>(rkn.bA[k]) * dop_c[k];
+        s5 += rkn.e5A[k];
+        s3 += rkn.e3A[k];
+    }
+    return ok && near(sb, 0.5L) && near(sbc, 1.0L / 6.0L) && near(s5, 0.0L) && near(s3, 0.0L);
+}
+static_assert(rkn_conditions_hold(), "DOP853 in Nystrom form: the derived weights break an order condition");
+
+// Rows of a state: chief position 0..2, chief velocity 3..5, relative position 6..8, relative velocity 9..11; the
+// accelerations F of a stage: chief 0..2, deputy minus chief 3..5. Position-type variable p = 3 b + j (body b: 0
+// chief, 1 relative; axis j) is row 6 b + j of the state, its velocity row 6 b + j + 3. (Loops run over b and j:
+// GCC 12 -O3 miscompiled a 16-lane copy loop indexed by p < 3 ? p : p + 3, measured.)
+constexpr std::size_t npos = 6;
+
+// The position-type rows of the states y.
+inline void positions_of(const double (&y)[nvar][W], double (&x)[npos][W]) noexcept
+{
+    for (std::size_t j = 0; j < 3; ++j)
+        for (std::size_t l = 0; l < W; ++l) {
+            x[j][l] = y[j][l];
+            x[3 + j][l] = y[6 + j][l];
+        }
+}
+
+// One chunk of W slots. Variable r of slot l at [r][l]; F[0] = accelerations at (t, y), F[1..11] those of the stages,
+// F[12] those at (t + h, y_new).
 struct alignas(64) chunk {
     double y[nvar][W];
-    double k[13][nvar][W];
-    double ys[nvar][W]; // stage state
+    double F[13][npos][W];
+    double ys[npos][W]; // stage positions
     double yn[nvar][W]; // candidate state at t + h
     double t[W];        // [s] slot time
     double h[W];        // [s] step being attempted
     double ts[W];       // [s] stage time
     double err[W];      // [-] error norm of the attempt
     double g[W];        // [-] impact function at y_new
-    double fin[W];      // [-] sum of y_new and k[12]: finite iff both are
+    double fin[W];      // [-] sum of y_new and F[12]: finite iff both are
     double rtol[W];     // [-] slot's relative-state tolerance (lane_tolerances_for)
     double rtol_c[W];   // [-] slot's chief tolerance
+    // The last accepted step's start (dense output): time, state and accelerations.
+    double t_prev[W];
+    double y_prev[nvar][W];
+    double F_prev[npos][W];
+    double t_new[W]; // [s] time the slot moves to if its attempt is accepted
 };
 
-// acc = sum_j coef[j] k[j] over the non-zero coefficients j < J, expanded at compile time.
+// acc = sum_j coef[j] F[j] over the non-zero coefficients j < J, expanded at compile time.
 template <const double* coef, std::size_t... J>
-inline void combine(const chunk& ch, std::size_t r, double (&acc)[W], std::index_sequence<J...>) noexcept
+inline void combine(const chunk& ch, [[maybe_unused]] std::size_t p, double (&acc)[W],
+                    std::index_sequence<J...>) noexcept
 {
     for (std::size_t l = 0; l < W; ++l) acc[l] = 0.0;
     (
         [&] {
             if constexpr (coef[J] != 0.0)
-                for (std::size_t l = 0; l < W; ++l) acc[l] += coef[J] * ch.k[J][r][l];
+                for (std::size_t l = 0; l < W; ++l) acc[l] += coef[J] * ch.F[J][p][l];
         }(),
         ...);
 }
 
-template <std::size_t S> inline void stage_state(chunk& ch) noexcept
+// Stage S's positions r + h (c_S v + h sum_k (A^2)_Sk F_k) and time.
+template <std::size_t S> inline void stage_positions(chunk& ch) noexcept
 {
-    for (std::size_t r = 0; r < nvar; ++r) {
-        double acc[W];
-        combine<dop_a[S]>(ch, r, acc, std::make_index_sequence<S>{});
-        for (std::size_t l = 0; l < W; ++l) ch.ys[r][l] = ch.y[r][l] + ch.h[l] * acc[l];
-    }
+    for (std::size_t b = 0; b < 2; ++b)
+        for (std::size_t j = 0; j < 3; ++j) {
+            const std::size_t p = 3 * b + j, r = 6 * b + j;
+            double acc[W];
+            combine<rkn.a2[S]>(ch, p, acc, std::make_index_sequence<S - 1>{}); // (A^2)_Sk = 0 for k >= S - 1
+            for (std::size_t l = 0; l < W; ++l)
+                ch.ys[p][l] = ch.y[r][l] + ch.h[l] * (dop_c[S] * ch.y[r + 3][l] + ch.h[l] * acc[l]);
+        }
     for (std::size_t l = 0; l < W; ++l) ch.ts[l] = ch.t[l] + dop_c[S] * ch.h[l];
 }
 
-// dy/dt of the states x at the times tt into dx: velocities copied, accelerations from the force kernel.
-inline void rhs(const constants& c, const force_model& fm, const double* tt, const double (&x)[nvar][W],
-                double (&dx)[nvar][W]) noexcept
+// The accelerations F at the positions x (chief 0..2, relative 3..5; rows of W lanes) and the times tt.
+inline void accelerations(const constants& c, const force_model& fm, const double* tt, const double* x,
+                          double (&F)[npos][W]) noexcept
 {
-    for (std::size_t l = 0; l < W; ++l) {
-        for (std::size_t j = 0; j < 3; ++j) {
-            dx[j][l] = x[3 + j][l];
-            dx[6 + j][l] = x[9 + j][l];
-        }
-    }
-    accelerations_batch_lanes(c, fm, std::span<const double>(tt, W), {std::span<const double>(&x[0][0], 3 * W), W},
-                              {std::span<const double>(&x[6][0], 3 * W), W}, {std::span<double>(&dx[3][0], 3 * W), W},
-                              {std::span<double>(&dx[9][0], 3 * W), W});
+    accelerations_batch_lanes(c, fm, std::span<const double>(tt, W), {std::span<const double>(x, 3 * W), W},
+                              {std::span<const double>(x + 3 * W, 3 * W), W}, {std::span<double>(&F[0][0], 3 * W), W},
+                              {std::span<double>(&F[3][0], 3 * W), W});
 }
 
 template <std::size_t... S>
 inline void all_stages(const constants& c, const force_model& fm, chunk& ch, std::index_sequence<S...>) noexcept
 {
-    ((stage_state<S + 1>(ch), rhs(c, fm, ch.ts, ch.ys, ch.k[S + 1])), ...);
+    ((stage_positions<S + 1>(ch), accelerations(c, fm, ch.ts, &ch.ys[0][0], ch.F[S + 1])), ...);
 }
 
-// One DOP853 attempt of every slot from (t, y, k[0]) with its step h: y_new, the error norm, f(t + h, y_new), the
+// One DOP853 attempt of every slot from (t, y, F[0]) with its step h: y_new, the error norm, F(t + h, y_new), the
 // impact function and the finiteness check.
 void attempt(const constants& c, const force_model& fm, const truth_tolerances& tol, chunk& ch) noexcept
 {
@@ -172,25 +264,35 @@ void attempt(const constants& c, const force_model& fm, const truth_tolerances& 
         sc[3][l] = 1.0 / (ch.rtol[l] * (n2[3] + n2[1] / n2[0] * n2[2]) + tol.atol_vel);
     }
     double s5[W] = {}, s3[W] = {};
-    for (std::size_t r = 0; r < nvar; ++r) {
-        double acc[W], e5[W], eb[W];
-        combine<dop_b>(ch, r, acc, std::make_index_sequence<12>{});
-        combine<dop_e5>(ch, r, e5, std::make_index_sequence<12>{});
-        combine<dop_bhh>(ch, r, eb, std::make_index_sequence<12>{});
-        for (std::size_t l = 0; l < W; ++l) {
-            ch.yn[r][l] = ch.y[r][l] + ch.h[l] * acc[l];
-            const double w = sc[r / 3][l];
-            const double d5 = e5[l] * w, d3 = (acc[l] - eb[l]) * w;
-            s5[l] += d5 * d5;
-            s3[l] += d3 * d3;
+    for (std::size_t b = 0; b < 2; ++b)
+        for (std::size_t j = 0; j < 3; ++j) {
+            const std::size_t p = 3 * b + j, r = 6 * b + j;
+            double bv[W], bx[W], e5v[W], e5x[W], e3v[W], e3x[W];
+            combine<dop_b>(ch, p, bv, std::make_index_sequence<12>{});
+            combine<rkn.bA>(ch, p, bx, std::make_index_sequence<12>{});
+            combine<dop_e5>(ch, p, e5v, std::make_index_sequence<12>{});
+            combine<rkn.e5A>(ch, p, e5x, std::make_index_sequence<12>{});
+            combine<rkn.e3>(ch, p, e3v, std::make_index_sequence<12>{});
+            combine<rkn.e3A>(ch, p, e3x, std::make_index_sequence<12>{});
+            for (std::size_t l = 0; l < W; ++l) {
+                const double h = ch.h[l];
+                ch.yn[r][l] = ch.y[r][l] + h * (ch.y[r + 3][l] + h * bx[l]);
+                ch.yn[r + 3][l] = ch.y[r + 3][l] + h * bv[l];
+                // Hairer's sums e . k without the factor h: for a position, e . V = h (e A) . F; for a velocity e . F.
+                const double wx = sc[2 * b][l], wv = sc[2 * b + 1][l];
+                const double d5x = h * e5x[l] * wx, d3x = h * e3x[l] * wx, d5v = e5v[l] * wv, d3v = e3v[l] * wv;
+                s5[l] += d5x * d5x + d5v * d5v;
+                s3[l] += d3x * d3x + d3v * d3v;
+            }
         }
-    }
     for (std::size_t l = 0; l < W; ++l) {
         const double den = s5[l] + 0.01 * s3[l];
         ch.err[l] = den > 0.0 ? std::abs(ch.h[l]) * s5[l] / std::sqrt(den * double(nvar)) : 0.0;
         ch.ts[l] = ch.t[l] + ch.h[l];
     }
-    rhs(c, fm, ch.ts, ch.yn, ch.k[12]);
+    double xn[npos][W];
+    positions_of(ch.yn, xn);
+    accelerations(c, fm, ch.ts, &xn[0][0], ch.F[12]);
     const double ire2 = 1.0 / (c.r_e * c.r_e);
     for (std::size_t l = 0; l < W; ++l) {
         double rc2 = 0.0, rd2 = 0.0, s = 0.0;
@@ -199,9 +301,68 @@ void attempt(const constants& c, const force_model& fm, const truth_tolerances& 
             rc2 += a * a;
             rd2 += b * b;
         }
-        for (std::size_t r = 0; r < nvar; ++r) s += ch.yn[r][l] + ch.k[12][r][l];
+        for (std::size_t r = 0; r < nvar; ++r) s += ch.yn[r][l];
+        for (std::size_t p = 0; p < npos; ++p) s += ch.F[12][p][l];
         ch.g[l] = std::min(rc2, rd2) * ire2 - 1.0;
         ch.fin[l] = s + ch.err[l];
+    }
+}
+
+// Dense output: the degree-8 Hermite interpolant of a position-type variable through the last three points of its
+// lane (the accepted step's start t0, the current step's start t1 and end t2), matching value, first and second
+// derivative (position, velocity, acceleration) at each. Its error is f^(9) (t - t0)^3 (t - t1)^3 (t - t2)^3 / 9!,
+// O(h^9) like the method's local error, and it needs no extra force evaluations; the velocity is its derivative
+// (O(h^8)). Nodes and times are local to t1, the values of each variable [node][derivative].
+struct hermite_nodes {
+    double z[9];      // [s] the nodes, each three times
+    double inv[9][9]; // [1/s] 1 / (z[i + j] - z[i]) where the nodes differ (entries with i + j > 8 unused)
+};
+
+[[nodiscard]] hermite_nodes make_hermite_nodes(double x0, double x2) noexcept
+{
+    hermite_nodes n{};
+    const double x[3] = {x0, 0.0, x2};
+    for (std::size_t i = 0; i < 9; ++i) n.z[i] = x[i / 3];
+    for (std::size_t j = 1; j < 9; ++j)
+        for (std::size_t i = 0; i + j < 9; ++i) n.inv[j][i] = i / 3 == (i + j) / 3 ? 0.0 : 1.0 / (n.z[i + j] - n.z[i]);
+    return n;
+}
+
+// p(s) and p'(s) of the six position-type variables (lanes 0..5 of 8; 6, 7 padding) from their values
+// f[node][derivative order][variable]: Newton's confluent divided differences, one 8-wide vector operation per entry.
+inline void hermite_eval(const hermite_nodes& n, const double (&f)[3][3][8], double s, double (&p)[8],
+                         double (&dp)[8]) noexcept
+{
+    double d[9][8], newton[9][8];
+    for (std::size_t i = 0; i < 9; ++i)
+        for (std::size_t v = 0; v < 8; ++v) d[i][v] = f[i / 3][0][v];
+    for (std::size_t v = 0; v < 8; ++v) newton[0][v] = d[0][v];
+    // Fully unrolled (fixed trip counts): the node pattern resolves at compile time, the table stays in registers.
+#pragma GCC unroll 8
+    for (std::size_t j = 1; j < 9; ++j) {
+        // d[i] <- f[z_i .. z_{i+j}]; on one node (j <= 2) the j-th derivative / j!.
+#pragma GCC unroll 8
+        for (std::size_t i = 0; i + j < 9; ++i) {
+            if (i / 3 == (i + j) / 3) {
+                const double w = j == 2 ? 0.5 : 1.0;
+                for (std::size_t v = 0; v < 8; ++v) d[i][v] = w * f[i / 3][j][v];
+            } else {
+                const double w = n.inv[j][i];
+                for (std::size_t v = 0; v < 8; ++v) d[i][v] = (d[i + 1][v] - d[i][v]) * w;
+            }
+        }
+        for (std::size_t v = 0; v < 8; ++v) newton[j][v] = d[0][v];
+    }
+    for (std::size_t v = 0; v < 8; ++v) {
+        p[v] = newton[8][v];
+        dp[v] = 0.0;
+    }
+    for (std::size_t j = 8; j-- > 0;) {
+        const double x = s - n.z[j];
+        for (std::size_t v = 0; v < 8; ++v) {
+            dp[v] = dp[v] * x + p[v];
+            p[v] = p[v] * x + newton[j][v];
+        }
     }
 }
 
@@ -214,6 +375,7 @@ struct slot {
     double h_next = 0.0;   // [s] step the controller proposes
     bool rejected = false; // last attempt was rejected
     bool clipped = false;  // the current attempt was shortened to reach t[k]
+    bool has_prev = false; // an accepted step lies behind (dense output possible)
     long steps_since_output = 0;
     // Root search on the step length from the step start: g(lo) > 0 >= g(hi).
     double lo = 0.0, g_lo = 0.0, hi = 0.0, g_hi = 0.0;
@@ -252,7 +414,14 @@ class chunk_runner {
             }
         while (std::any_of(slots_, slots_ + W, [](const slot& s) { return s.mode != slot_mode::idle; })) {
             if (std::any_of(slots_, slots_ + W, [](const slot& s) { return s.mode == slot_mode::init; })) {
-                rhs(c_, fm_, ch_.t, ch_.y, ch_.k[0]);
+                // F at the start of the new lanes only: the others keep theirs (a lane's bits never depend on when
+                // its chunk-mates start).
+                double x[npos][W], F0[npos][W];
+                positions_of(ch_.y, x);
+                accelerations(c_, fm_, ch_.t, &x[0][0], F0);
+                for (std::size_t p = 0; p < npos; ++p)
+                    for (std::size_t l = 0; l < W; ++l)
+                        if (slots_[l].mode == slot_mode::init) ch_.F[0][p][l] = F0[p][l];
                 out_.stats.rhs_evals +=
                     std::count_if(slots_, slots_ + W, [](const slot& s) { return s.mode == slot_mode::init; });
                 for (std::size_t l = 0; l < W; ++l)
@@ -334,7 +503,7 @@ class chunk_runner {
             // First step: 1/50 rad of the chief's angular motion at its current radius and speed (the controller
             // corrects it within a few steps).
             s.h_next = 0.02 * rvC.head<3>().norm() / rvC.tail<3>().norm();
-            write_due_outputs(l, false);
+            write_start_outputs(l);
             if (s.k == t_.size()) {
                 // Every output at t = 0: done at once, the slot takes the next lane.
                 out_.t_stop[g] = t_.back();
@@ -346,15 +515,61 @@ class chunk_runner {
         s.mode = slot_mode::idle;
     }
 
-    // Outputs whose time is the slot's current time; from_new reads the candidate state y_new (just accepted).
-    void write_due_outputs(std::size_t l, bool from_new)
+    [[nodiscard]] bool near(double a, double b) const noexcept
+    {
+        return std::abs(a - b) <= 4.0 * eps * std::max(std::abs(a), std::abs(b));
+    }
+
+    // Outputs at the slot's start time, from its state.
+    void write_start_outputs(std::size_t l)
     {
         slot& s = slots_[l];
-        const auto& x = from_new ? ch_.yn : ch_.y;
-        const double tc = ch_.t[l];
-        while (s.k < t_.size() && at_time(t_[s.k], tc)) {
-            store_truth_output(c_, fm_, t_[s.k], lane_state(x, l, 0), lane_state(x, l, 6), s.k, s.lane, out_);
+        while (s.k < t_.size() && at_time(t_[s.k], ch_.t[l])) {
+            store_truth_output(c_, fm_, t_[s.k], lane_state(ch_.y, l, 0), lane_state(ch_.y, l, 6), s.k, s.lane, out_);
             ++s.k;
+        }
+    }
+
+    // Outputs up to t2, the end of the slot's accepted step (state y_new): at t2 the state itself, inside the step the
+    // Hermite interpolant through the previous step's start, this step's start and t2. Without a previous step the
+    // step was clipped at the next output, so every output it reaches is at t2.
+    void write_outputs_through(std::size_t l, double t2)
+    {
+        slot& s = slots_[l];
+        if (s.k == t_.size() || !at_time(t_[s.k], t2)) return;
+        const double t1 = ch_.t[l];
+        hermite_nodes nodes;
+        double f[3][3][8] = {};
+        bool have_nodes = false;
+        for (; s.k < t_.size() && at_time(t_[s.k], t2); ++s.k) {
+            const double tk = t_[s.k];
+            state6 chief = lane_state(ch_.yn, l, 0), rel = lane_state(ch_.yn, l, 6);
+            if (s.has_prev && !near(tk, t2)) {
+                if (!have_nodes) {
+                    nodes = make_hermite_nodes(ch_.t_prev[l] - t1, t2 - t1);
+                    const double(*const y[3])[W] = {ch_.y_prev, ch_.y, ch_.yn};
+                    const double(*const F[3])[W] = {ch_.F_prev, ch_.F[0], ch_.F[12]};
+                    for (std::size_t q = 0; q < 3; ++q) {
+                        for (std::size_t o = 0; o < 3; ++o) f[q][o][6] = f[q][o][7] = 0.0;
+                        for (std::size_t b = 0; b < 2; ++b)
+                            for (std::size_t j = 0; j < 3; ++j) {
+                                f[q][0][3 * b + j] = y[q][6 * b + j][l];
+                                f[q][1][3 * b + j] = y[q][6 * b + j + 3][l];
+                                f[q][2][3 * b + j] = F[q][3 * b + j][l];
+                            }
+                    }
+                    have_nodes = true;
+                }
+                double x[8], v[8];
+                hermite_eval(nodes, f, tk - t1, x, v);
+                for (Eigen::Index j = 0; j < 3; ++j) {
+                    chief[j] = x[j];
+                    chief[j + 3] = v[j];
+                    rel[j] = x[j + 3];
+                    rel[j + 3] = v[j + 3];
+                }
+            }
+            store_truth_output(c_, fm_, tk, chief, rel, s.k, s.lane, out_);
             s.steps_since_output = 0;
         }
     }
@@ -379,7 +594,8 @@ class chunk_runner {
     {
         slot& s = slots_[l];
         if (s.mode == slot_mode::step) {
-            const double to_out = t_[s.k] - ch_.t[l];
+            // The first step ends at the next output (no interpolant yet), later ones only at the last.
+            const double to_out = (s.has_prev ? t_.back() : t_[s.k]) - ch_.t[l];
             s.clipped = s.h_next >= to_out;
             ch_.h[l] = s.clipped ? to_out : s.h_next;
         } else if (s.mode == slot_mode::root) {
@@ -426,11 +642,12 @@ class chunk_runner {
             s.h_next = s.clipped ? std::max(h * fac, s.h_next) : h * fac;
             s.rejected = false;
             accept_[l] = 1.0;
-            ch_.t[l] = s.clipped ? t_[s.k] : ch_.t[l] + h;
+            ch_.t_new[l] = s.clipped ? (s.has_prev ? t_.back() : t_[s.k]) : ch_.t[l] + h;
             out_.stats.steps += 1;
             out_.stats.lane_steps += 1;
             ++s.steps_since_output;
-            write_due_outputs(l, true);
+            write_outputs_through(l, ch_.t_new[l]);
+            s.has_prev = true;
             if (s.k == t_.size()) {
                 finish_ok(l);
             } else if (s.steps_since_output > opt_.max_steps) {
@@ -469,13 +686,13 @@ class chunk_runner {
         if (h == s.hi) {
             // The bracket's upper end: the lane stops here (|r| = R_E to the bracket width).
             accept_[l] = 1.0;
-            ch_.t[l] += h;
+            ch_.t_new[l] = ch_.t[l] + h;
             out_.stats.steps += 1;
             out_.stats.lane_steps += 1;
             const std::size_t g_lane = s.lane;
             out_.status[g_lane] = truth_status::impact;
-            out_.t_stop[g_lane] = ch_.t[l];
-            write_due_outputs(l, true);
+            out_.t_stop[g_lane] = ch_.t_new[l];
+            write_outputs_through(l, ch_.t_new[l]);
             out_.set_nan_from(g_lane, s.k);
             s.mode = slot_mode::idle;
             finished_[l] = true;
@@ -495,14 +712,26 @@ class chunk_runner {
         return false;
     }
 
-    // Move y_new and f(t + h, y_new) into the slots whose attempt was accepted.
+    // In the slots whose attempt was accepted: the step's start becomes the previous point (dense output), y_new and
+    // F(t + h, y_new) the current one.
     void commit() noexcept
     {
+        for (std::size_t l = 0; l < W; ++l) {
+            const bool a = accept_[l] != 0.0;
+            ch_.t_prev[l] = a ? ch_.t[l] : ch_.t_prev[l];
+            ch_.t[l] = a ? ch_.t_new[l] : ch_.t[l];
+        }
         for (std::size_t r = 0; r < nvar; ++r)
             for (std::size_t l = 0; l < W; ++l) {
                 const bool a = accept_[l] != 0.0;
+                ch_.y_prev[r][l] = a ? ch_.y[r][l] : ch_.y_prev[r][l];
                 ch_.y[r][l] = a ? ch_.yn[r][l] : ch_.y[r][l];
-                ch_.k[0][r][l] = a ? ch_.k[12][r][l] : ch_.k[0][r][l];
+            }
+        for (std::size_t p = 0; p < npos; ++p)
+            for (std::size_t l = 0; l < W; ++l) {
+                const bool a = accept_[l] != 0.0;
+                ch_.F_prev[p][l] = a ? ch_.F[0][p][l] : ch_.F_prev[p][l];
+                ch_.F[0][p][l] = a ? ch_.F[12][p][l] : ch_.F[0][p][l];
             }
     }
 };
