@@ -230,19 +230,18 @@ template <std::size_t S> inline void stage_positions(chunk& ch) noexcept
     for (std::size_t l = 0; l < W; ++l) ch.ts[l] = ch.t[l] + dop_c[S] * ch.h[l];
 }
 
-// The accelerations F at the positions x (chief 0..2, relative 3..5; rows of W lanes) and the times tt.
-inline void accelerations(const constants& c, const force_model& fm, const double* tt, const double* x,
+// The accelerations F at the positions x (chief 0..2, relative 3..5) and the times tt of the W slots.
+inline void accelerations(const constants& c, const force_model& fm, const double (&tt)[W], const double (&x)[npos][W],
                           double (&F)[npos][W]) noexcept
 {
-    accelerations_batch_lanes(c, fm, std::span<const double>(tt, W), {std::span<const double>(x, 3 * W), W},
-                              {std::span<const double>(x + 3 * W, 3 * W), W}, {std::span<double>(&F[0][0], 3 * W), W},
-                              {std::span<double>(&F[3][0], 3 * W), W});
+    static_assert(W == force_block_lanes && npos == 6);
+    accelerations_block(c, fm, tt, x, F);
 }
 
 template <std::size_t... S>
 inline void all_stages(const constants& c, const force_model& fm, chunk& ch, std::index_sequence<S...>) noexcept
 {
-    ((stage_positions<S + 1>(ch), accelerations(c, fm, ch.ts, &ch.ys[0][0], ch.F[S + 1])), ...);
+    ((stage_positions<S + 1>(ch), accelerations(c, fm, ch.ts, ch.ys, ch.F[S + 1])), ...);
 }
 
 // One DOP853 attempt of every slot from (t, y, F[0]) with its step h: y_new, the error norm, F(t + h, y_new), the
@@ -292,7 +291,7 @@ void attempt(const constants& c, const force_model& fm, const truth_tolerances& 
     }
     double xn[npos][W];
     positions_of(ch.yn, xn);
-    accelerations(c, fm, ch.ts, &xn[0][0], ch.F[12]);
+    accelerations(c, fm, ch.ts, xn, ch.F[12]);
     const double ire2 = 1.0 / (c.r_e * c.r_e);
     for (std::size_t l = 0; l < W; ++l) {
         double rc2 = 0.0, rd2 = 0.0, s = 0.0;
@@ -337,7 +336,7 @@ inline void hermite_eval(const hermite_nodes& n, const double (&f)[3][3][8], dou
     for (std::size_t i = 0; i < 9; ++i)
         for (std::size_t v = 0; v < 8; ++v) d[i][v] = f[i / 3][0][v];
     for (std::size_t v = 0; v < 8; ++v) newton[0][v] = d[0][v];
-    // Fully unrolled (fixed trip counts): the node pattern resolves at compile time, the table stays in registers.
+        // Fully unrolled (fixed trip counts): the node pattern resolves at compile time, the table stays in registers.
 #pragma GCC unroll 8
     for (std::size_t j = 1; j < 9; ++j) {
         // d[i] <- f[z_i .. z_{i+j}]; on one node (j <= 2) the j-th derivative / j!.
@@ -418,7 +417,7 @@ class chunk_runner {
                 // its chunk-mates start).
                 double x[npos][W], F0[npos][W];
                 positions_of(ch_.y, x);
-                accelerations(c_, fm_, ch_.t, &x[0][0], F0);
+                accelerations(c_, fm_, ch_.t, x, F0);
                 for (std::size_t p = 0; p < npos; ++p)
                     for (std::size_t l = 0; l < W; ++l)
                         if (slots_[l].mode == slot_mode::init) ch_.F[0][p][l] = F0[p][l];

@@ -21,17 +21,27 @@ namespace {
 using pack = Eigen::Array<double, 8, 1>;
 constexpr std::size_t pack_width = 8;
 
-inline double vsqrt(double x) noexcept { return std::sqrt(x); }
-inline pack vsqrt(const pack& x) noexcept { return x.sqrt(); }
+inline double vsqrt(double x) noexcept
+{
+    return std::sqrt(x);
+}
+inline pack vsqrt(const pack& x) noexcept
+{
+    return x.sqrt();
+}
+inline simd::vd vsqrt(const simd::vd& x) noexcept
+{
+    return simd::sqrt(x);
+}
 
 // Per-call data shared by all lanes.
 struct force_params {
-    double mu = 0.0;     //!< [m^3/s^2] central body
-    double k_j2 = 0.0;   //!< [m^5/s^2] -3/2 J2 mu R_E^2
-    double mu_m = 0.0;   //!< [m^3/s^2] Moon
-    double r_M[3] = {};  //!< [m] Moon position at the call's time
-    double rm2 = 0.0;    //!< [m^2] |r_M|^2
-    double rm3 = 0.0;    //!< [m^3] |r_M|^3
+    double mu = 0.0;    //!< [m^3/s^2] central body
+    double k_j2 = 0.0;  //!< [m^5/s^2] -3/2 J2 mu R_E^2
+    double mu_m = 0.0;  //!< [m^3/s^2] Moon
+    double r_M[3] = {}; //!< [m] Moon position at the call's time
+    double rm2 = 0.0;   //!< [m^2] |r_M|^2
+    double rm3 = 0.0;   //!< [m^3] |r_M|^3
     bool two_body = false;
     bool j2 = false;
     bool moon = false;
@@ -40,13 +50,11 @@ struct force_params {
 // Quantities of the chief/deputy geometry that several forces need. Divisions are the slow vector operations: the
 // powers of 1/r come from two reciprocals (1/r^3 of chief and deputy) and the square roots, everything else by
 // multiplication.
-template <class T>
-struct geometry {
+template <class T> struct geometry {
     T rc2, d, q, rd2, rc3, rd3, irc2, ird2, irc3, ird3, s3; // s3 = (r_D / r_C)^3 = (1+q)^{3/2}
 };
 
-template <class T>
-inline geometry<T> make_geometry(const T rc[3], const T rh[3]) noexcept
+template <class T> inline geometry<T> make_geometry(const T rc[3], const T rh[3]) noexcept
 {
     geometry<T> g;
     g.rc2 = rc[0] * rc[0] + rc[1] * rc[1] + rc[2] * rc[2];
@@ -66,8 +74,7 @@ inline geometry<T> make_geometry(const T rc[3], const T rh[3]) noexcept
 }
 
 // F(q) = (1+q)^{3/2} - 1 given s3 = (1+q)^{3/2} computed independently.
-template <class T>
-inline T encke_f_t(const T& q, const T& s3) noexcept
+template <class T> inline T encke_f_t(const T& q, const T& s3) noexcept
 {
     return T(q * (3.0 + q * (3.0 + q)) / (1.0 + s3));
 }
@@ -86,8 +93,7 @@ inline void add_two_body(const force_params& p, const geometry<T>& g, const T rc
 }
 
 template <class T>
-inline void add_j2(const force_params& p, const geometry<T>& g, const T rc[3], const T rh[3], T ac[3],
-                   T da[3]) noexcept
+inline void add_j2(const force_params& p, const geometry<T>& g, const T rc[3], const T rh[3], T ac[3], T da[3]) noexcept
 {
     const T P_C = p.k_j2 * (g.irc3 * g.irc2);
     const T P_D = p.k_j2 * (g.ird3 * g.ird2);
@@ -126,9 +132,8 @@ inline void add_moon(const force_params& p, const M r_M[3], const M& rm2, const 
     const T s2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
     const T sn = vsqrt(s2);
     const T s3 = s2 * sn;
-    const T qc = (rc[0] * (rc[0] - 2.0 * r_M[0]) + rc[1] * (rc[1] - 2.0 * r_M[1]) +
-                  rc[2] * (rc[2] - 2.0 * r_M[2])) /
-                 rm2;
+    const T qc =
+        (rc[0] * (rc[0] - 2.0 * r_M[0]) + rc[1] * (rc[1] - 2.0 * r_M[1]) + rc[2] * (rc[2] - 2.0 * r_M[2])) / rm2;
     const T Fc = encke_f_t<T>(qc, T(s3 / rm3));
     const T kc = -p.mu_m / s3;
     for (int j = 0; j < 3; ++j) ac[j] += kc * (rc[j] + Fc * r_M[j]);
@@ -145,8 +150,8 @@ inline void add_moon(const force_params& p, const M r_M[3], const M& rm2, const 
 
 // All forces; r_M (with rm2, rm3) is the Moon per lane, or nullptr for the call's one Moon position p.r_M.
 template <class T>
-inline void all_forces(const force_params& p, const T rc[3], const T rh[3], T ac[3], T da[3],
-                       const T* r_M = nullptr, const T* rm2 = nullptr, const T* rm3 = nullptr) noexcept
+inline void all_forces(const force_params& p, const T rc[3], const T rh[3], T ac[3], T da[3], const T* r_M = nullptr,
+                       const T* rm2 = nullptr, const T* rm3 = nullptr) noexcept
 {
     for (int j = 0; j < 3; ++j) {
         ac[j] = T(0.0 * rc[j]);
@@ -212,7 +217,10 @@ double encke_f(double q) noexcept
     return encke_f_t<double>(q, (1.0 + q) * s);
 }
 
-vec3 accel_two_body(double mu, const vec3& r_N) noexcept { return -mu / (r_N.squaredNorm() * r_N.norm()) * r_N; }
+vec3 accel_two_body(double mu, const vec3& r_N) noexcept
+{
+    return -mu / (r_N.squaredNorm() * r_N.norm()) * r_N;
+}
 
 vec3 accel_j2(const constants& c, const vec3& r_N) noexcept
 {
@@ -337,30 +345,62 @@ void accelerations_batch_lanes(const constants& c, const force_model& fm, std::s
             simd::store(rm2, r2, W);
             simd::store(rm3, r2 * simd::sqrt(r2), W);
         }
-        for (std::size_t l = 0; l < W; l += pack_width) {
-            pack prc[3], prh[3], pac[3], pda[3];
-            for (std::size_t j = 0; j < 3; ++j) {
-                prc[j] = Eigen::Map<const pack>(rc[j] + l);
-                prh[j] = Eigen::Map<const pack>(rh[j] + l);
-            }
-            if (fm.moon) {
-                pack pM[3];
-                for (std::size_t j = 0; j < 3; ++j) pM[j] = Eigen::Map<const pack>(rM[j] + l);
-                const pack pm2 = Eigen::Map<const pack>(rm2 + l), pm3 = Eigen::Map<const pack>(rm3 + l);
-                all_forces<pack>(p, prc, prh, pac, pda, pM, &pm2, &pm3);
-            } else {
-                all_forces<pack>(p, prc, prh, pac, pda);
-            }
-            for (std::size_t j = 0; j < 3; ++j) {
-                Eigen::Map<pack>(ac[j] + l) = pac[j];
-                Eigen::Map<pack>(da[j] + l) = pda[j];
-            }
+        // All W lanes as one 16-lane vector expression (two AVX-512 registers a value: two independent chains).
+        simd::vd vrc[3], vrh[3], vac[3], vda[3];
+        for (std::size_t j = 0; j < 3; ++j) {
+            vrc[j] = simd::load(rc[j], W);
+            vrh[j] = simd::load(rh[j], W);
+        }
+        if (fm.moon) {
+            simd::vd vM[3];
+            for (std::size_t j = 0; j < 3; ++j) vM[j] = simd::load(rM[j], W);
+            const simd::vd vm2 = simd::load(rm2, W), vm3 = simd::load(rm3, W);
+            all_forces<simd::vd>(p, vrc, vrh, vac, vda, vM, &vm2, &vm3);
+        } else {
+            all_forces<simd::vd>(p, vrc, vrh, vac, vda);
+        }
+        for (std::size_t j = 0; j < 3; ++j) {
+            simd::store(ac[j], vac[j], W);
+            simd::store(da[j], vda[j], W);
         }
         for (std::size_t j = 0; j < 3; ++j)
             for (std::size_t l = 0; l < m; ++l) {
                 a_C_N.at(j, i0 + l) = ac[j][l];
                 da_N.at(j, i0 + l) = da[j][l];
             }
+    }
+}
+
+} // namespace relmc
+
+namespace relmc {
+
+void accelerations_block(const constants& c, const force_model& fm, const double (&t)[force_block_lanes],
+                         const double (&r_N)[6][force_block_lanes], double (&a_N)[6][force_block_lanes]) noexcept
+{
+    static_assert(force_block_lanes == simd::width);
+    constexpr std::size_t W = simd::width;
+    const force_params p = make_params(c, fm, 0.0);
+    simd::vd rc[3], rh[3], ac[3], da[3];
+    for (std::size_t j = 0; j < 3; ++j) {
+        rc[j] = simd::load(r_N[j], W);
+        rh[j] = simd::load(r_N[3 + j], W);
+    }
+    if (fm.moon) {
+        // moon_position() for each lane's own time: R (cos u, sin u cos i, sin u sin i), u = phase + rate t.
+        const moon_model& mm = fm.moon_params;
+        const simd::vd u = simd::vd(mm.phase) + simd::vd(moon_rate(mm, c.mu)) * simd::load(t, W);
+        const simd::sincos_result sc = simd::sincos(u);
+        const simd::vd rM[3] = {mm.radius * sc.c, mm.radius * (sc.s * std::cos(mm.inclination)),
+                                mm.radius * (sc.s * std::sin(mm.inclination))};
+        const simd::vd r2 = rM[0] * rM[0] + rM[1] * rM[1] + rM[2] * rM[2], r3 = r2 * simd::sqrt(r2);
+        all_forces<simd::vd>(p, rc, rh, ac, da, rM, &r2, &r3);
+    } else {
+        all_forces<simd::vd>(p, rc, rh, ac, da);
+    }
+    for (std::size_t j = 0; j < 3; ++j) {
+        simd::store(a_N[j], ac[j], W);
+        simd::store(a_N[3 + j], da[j], W);
     }
 }
 

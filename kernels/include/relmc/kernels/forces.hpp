@@ -15,12 +15,14 @@
 // algebraic rearrangements whose rounding error stays relative to |rho| (so that a 1 m separation keeps its digits
 // next to a 7000 km radius; a direct difference would lose r / rho ~ 1e7 of the 1e16):
 //  - two-body (Encke / Battin): with q = rho . (2 r_C + rho) / r_C^2 (so r_D^2 = r_C^2 (1 + q)),
-//        a(r_D) - a(r_C) = -mu / r_D^3 (rho - F(q) r_C),  F(q) = (1+q)^{3/2} - 1 = q (3 + 3q + q^2) / (1 + (1+q)^{3/2});
+//        a(r_D) - a(r_C) = -mu / r_D^3 (rho - F(q) r_C),  F(q) = (1+q)^{3/2} - 1 = q (3 + 3q + q^2) / (1 +
+//        (1+q)^{3/2});
 //  - J2: a_J2 = P(r) A(r) with P = -3/2 J2 mu R_E^2 / r^5 and A = [x (1 - 5w), y (1 - 5w), z (3 - 5w)], w = z^2/r^2;
 //        Delta(P A) = Delta P A(r_D) + P(r_C) Delta A, with
 //        Delta P = -P(r_D) G(q),  G(q) = (1+q)^{5/2} - 1 = q (5 + 10q + 10q^2 + 5q^3 + q^4) / (1 + (1+q)^{5/2}),
 //        Delta w = (rho_z (2 z_C + rho_z) - w_C r_C^2 q) / r_D^2,
-//        Delta A = [rho_x (1 - 5 w_D) - 5 x_C Delta w, rho_y (1 - 5 w_D) - 5 y_C Delta w, rho_z (3 - 5 w_D) - 5 z_C Delta w];
+//        Delta A = [rho_x (1 - 5 w_D) - 5 x_C Delta w, rho_y (1 - 5 w_D) - 5 y_C Delta w, rho_z (3 - 5 w_D) - 5 z_C
+//        Delta w];
 //  - Moon: with s = r_M - r the direct term is mu_M s/|s|^3, the same function as two-body, so the Encke form applies
 //        to s_D = s_C - rho; the indirect term cancels exactly. The chief's own third-body acceleration uses Battin's
 //        form of the same identity, -mu_M / |s|^3 (r + F(q) r_M) with q = r . (r - 2 r_M) / r_M^2, which avoids the
@@ -76,8 +78,8 @@ struct force_model {
                                            const vec3& r_N) noexcept;
 
 struct chief_deputy_accel {
-    vec3 a_C_N;  //!< [m/s^2] chief's total acceleration
-    vec3 da_N;   //!< [m/s^2] deputy's minus chief's total acceleration
+    vec3 a_C_N; //!< [m/s^2] chief's total acceleration
+    vec3 da_N;  //!< [m/s^2] deputy's minus chief's total acceleration
 };
 // Chief acceleration and deputy-minus-chief differential acceleration at time t.
 [[nodiscard]] chief_deputy_accel accelerations(const constants& c, const force_model& fm, double t, const vec3& r_C_N,
@@ -93,5 +95,14 @@ void accelerations_batch(const constants& c, const force_model& fm, double t, so
 // on its position in the batch or on the batch length.
 void accelerations_batch_lanes(const constants& c, const force_model& fm, std::span<const double> t, soa_cview r_C_N,
                                soa_cview rho_N, soa_view a_C_N, soa_view da_N) noexcept;
+
+// The fixed-width form for integrators that keep their lanes in blocks (truth_dop853.hpp): force_block_lanes lanes,
+// lane l at its own time t[l]; r_N rows 0..2 the chief's position r_C, rows 3..5 the relative position rho (each row
+// one component over the lanes), a_N rows 0..2 the chief's acceleration, rows 3..5 the differential one. One 16-lane
+// vector expression (vector_math.hpp), so a lane's bits depend on its own data only; equal to accelerations() to
+// rounding.
+inline constexpr std::size_t force_block_lanes = 16; //!< [-] lanes of accelerations_block
+void accelerations_block(const constants& c, const force_model& fm, const double (&t)[force_block_lanes],
+                         const double (&r_N)[6][force_block_lanes], double (&a_N)[6][force_block_lanes]) noexcept;
 
 } // namespace relmc
