@@ -191,6 +191,7 @@ struct alignas(64) chunk {
     double h[W];        // [s] step being attempted
     double ts[W];       // [s] stage time
     double err[W];      // [-] error norm of the attempt
+    double q[W];        // [-] err^(-1/8), the controller's step factor before safety and limits
     double g[W];        // [-] impact function at y_new
     double fin[W];      // [-] sum of y_new and F[12]: finite iff both are
     double rtol[W];     // [-] slot's relative-state tolerance (lane_tolerances_for)
@@ -289,6 +290,11 @@ void attempt(const constants& c, const force_model& fm, const truth_tolerances& 
         ch.err[l] = den > 0.0 ? std::abs(ch.h[l]) * s5[l] / std::sqrt(den * double(nvar)) : 0.0;
         ch.ts[l] = ch.t[l] + ch.h[l];
     }
+    // err^(-1/8) as three square roots, for all slots in one vector pass (the controller reads it per slot).
+    for (std::size_t l = 0; l < W; ++l) {
+        const double e = ch.err[l];
+        ch.q[l] = e > 0.0 ? 1.0 / std::sqrt(std::sqrt(std::sqrt(e))) : 1e3;
+    }
     double xn[npos][W];
     positions_of(ch.yn, xn);
     accelerations(c, fm, ch.ts, xn, ch.F[12]);
@@ -307,62 +313,67 @@ void attempt(const constants& c, const force_model& fm, const truth_tolerances& 
     }
 }
 
-// Dense output: the degree-8 Hermite interpolant of a position-type variable through the last three points of its
-// lane (the accepted step's start t0, the current step's start t1 and end t2), matching value, first and second
-// derivative (position, velocity, acceleration) at each. Its error is f^(9) (t - t0)^3 (t - t1)^3 (t - t2)^3 / 9!,
-// O(h^9) like the method's local error, and it needs no extra force evaluations; the velocity is its derivative
-// (O(h^8)). Nodes and times are local to t1, the values of each variable [node][derivative].
-struct hermite_nodes {
-    double z[9];      // [s] the nodes, each three times
-    double inv[9][9]; // [1/s] 1 / (z[i + j] - z[i]) where the nodes differ (entries with i + j > 8 unused)
+// Dense output: the degree-8 Hermite interpolant of each position-type variable through the last three points of its
+// lane (the accepted step's start t0, the current step's start t1 and end t2 = t1 + h), matching value, first and
+// second derivative (position, velocity, acceleration) at each. Its error is
+// f^(9) (t - t0)^3 (t - t1)^3 (t - t2)^3 / 9!, O(h^9) like the method's local error, and it needs no extra force
+// evaluations; the velocity is its derivative (O(h^8)). Newton form on the nodes z = (x0, x0, x0, 0, 0, 0, h, h, h)
+// in local time x = t - t1 (x0 = t0 - t1 < 0): p(x) = sum_j newton_j prod_{i < j} (x - z_i), the coefficients the
+// confluent divided differences, for every slot at once (one vector operation per table entry and variable).
+// Node group of table row i: i / 3; the three distinct node differences per slot are h - 0, 0 - x0 and h - x0.
+struct dense_output {
+    double newton[9][npos][W]; // Newton coefficients per variable and slot
+    double x0[W];              // [s] t0 - t1
 };
 
-[[nodiscard]] hermite_nodes make_hermite_nodes(double x0, double x2) noexcept
+void make_dense_output(const chunk& ch, dense_output& d) noexcept
 {
-    hermite_nodes n{};
-    const double x[3] = {x0, 0.0, x2};
-    for (std::size_t i = 0; i < 9; ++i) n.z[i] = x[i / 3];
-    for (std::size_t j = 1; j < 9; ++j)
-        for (std::size_t i = 0; i + j < 9; ++i) n.inv[j][i] = i / 3 == (i + j) / 3 ? 0.0 : 1.0 / (n.z[i + j] - n.z[i]);
-    return n;
-}
-
-// p(s) and p'(s) of the six position-type variables (lanes 0..5 of 8; 6, 7 padding) from their values
-// f[node][derivative order][variable]: Newton's confluent divided differences, one 8-wide vector operation per entry.
-inline void hermite_eval(const hermite_nodes& n, const double (&f)[3][3][8], double s, double (&p)[8],
-                         double (&dp)[8]) noexcept
-{
-    double d[9][8], newton[9][8];
-    for (std::size_t i = 0; i < 9; ++i)
-        for (std::size_t v = 0; v < 8; ++v) d[i][v] = f[i / 3][0][v];
-    for (std::size_t v = 0; v < 8; ++v) newton[0][v] = d[0][v];
-        // Fully unrolled (fixed trip counts): the node pattern resolves at compile time, the table stays in registers.
+    double inv[3][W]; // [1/s] 1 / (z_b - z_a) for node groups (a, b) = (0, 1), (1, 2), (0, 2)
+    for (std::size_t l = 0; l < W; ++l) {
+        d.x0[l] = ch.t_prev[l] - ch.t[l];
+        inv[0][l] = 1.0 / -d.x0[l];
+        inv[1][l] = 1.0 / ch.h[l];
+        inv[2][l] = 1.0 / (ch.h[l] - d.x0[l]);
+    }
+    // Values, first and second derivatives at the three nodes (variable v = 3 b + j is state row 6 b + j).
+    const double(*const y[3])[W] = {ch.y_prev, ch.y, ch.yn};
+    const double(*const acc[3])[W] = {ch.F_prev, ch.F[0], ch.F[12]};
+    for (std::size_t b = 0; b < 2; ++b)
+        for (std::size_t j = 0; j < 3; ++j) {
+            const std::size_t v = 3 * b + j, r = 6 * b + j;
+            double dd[9][W];
+            for (std::size_t i = 0; i < 9; ++i)
+                for (std::size_t l = 0; l < W; ++l) dd[i][l] = y[i / 3][r][l];
+            for (std::size_t l = 0; l < W; ++l) d.newton[0][v][l] = dd[0][l];
 #pragma GCC unroll 8
-    for (std::size_t j = 1; j < 9; ++j) {
-        // d[i] <- f[z_i .. z_{i+j}]; on one node (j <= 2) the j-th derivative / j!.
+            for (std::size_t k = 1; k < 9; ++k) {
 #pragma GCC unroll 8
-        for (std::size_t i = 0; i + j < 9; ++i) {
-            if (i / 3 == (i + j) / 3) {
-                const double w = j == 2 ? 0.5 : 1.0;
-                for (std::size_t v = 0; v < 8; ++v) d[i][v] = w * f[i / 3][j][v];
-            } else {
-                const double w = n.inv[j][i];
-                for (std::size_t v = 0; v < 8; ++v) d[i][v] = (d[i + 1][v] - d[i][v]) * w;
+                for (std::size_t i = 0; i + k < 9; ++i) {
+                    const std::size_t ga = i / 3, gb = (i + k) / 3;
+                    if (ga == gb) { // one node: the k-th derivative / k! (k <= 2)
+                        for (std::size_t l = 0; l < W; ++l) dd[i][l] = k == 1 ? y[ga][r + 3][l] : 0.5 * acc[ga][v][l];
+                    } else {
+                        const double(&w)[W] = inv[ga == 0 && gb == 1 ? 0 : ga == 1 ? 1 : 2];
+                        for (std::size_t l = 0; l < W; ++l) dd[i][l] = (dd[i + 1][l] - dd[i][l]) * w[l];
+                    }
+                }
+                for (std::size_t l = 0; l < W; ++l) d.newton[k][v][l] = dd[0][l];
             }
         }
-        for (std::size_t v = 0; v < 8; ++v) newton[j][v] = d[0][v];
-    }
-    for (std::size_t v = 0; v < 8; ++v) {
-        p[v] = newton[8][v];
-        dp[v] = 0.0;
-    }
+}
+
+// Position and velocity of variable v of slot l at local time x from the Newton form (Horner, with its derivative).
+[[nodiscard]] std::pair<double, double> dense_eval(const dense_output& d, const chunk& ch, std::size_t v, std::size_t l,
+                                                   double x) noexcept
+{
+    const double z[3] = {d.x0[l], 0.0, ch.h[l]};
+    double p = d.newton[8][v][l], dp = 0.0;
     for (std::size_t j = 8; j-- > 0;) {
-        const double x = s - n.z[j];
-        for (std::size_t v = 0; v < 8; ++v) {
-            dp[v] = dp[v] * x + p[v];
-            p[v] = p[v] * x + newton[j][v];
-        }
+        const double u = x - z[j / 3];
+        dp = dp * u + p;
+        p = p * u + d.newton[j][v][l];
     }
+    return {p, dp};
 }
 
 enum class slot_mode : std::uint8_t { idle, init, step, root };
@@ -431,6 +442,7 @@ class chunk_runner {
             out_.stats.rhs_evals +=
                 12 * std::count_if(slots_, slots_ + W, [](const slot& s) { return s.mode != slot_mode::idle; });
             bool any_accept = false;
+            dense_ready_ = false;
             for (std::size_t l = 0; l < W; ++l) {
                 accept_[l] = 0.0;
                 if (slots_[l].mode == slot_mode::step) {
@@ -462,6 +474,8 @@ class chunk_runner {
     slot slots_[W];
     double accept_[W] = {};
     bool finished_[W] = {};
+    dense_output dense_{};     // the Newton tables of the current attempt (made for all slots when one needs them)
+    bool dense_ready_ = false; // dense_ is that of the current attempt
 
     static constexpr double eps = std::numeric_limits<double>::epsilon();
 
@@ -535,37 +549,22 @@ class chunk_runner {
     void write_outputs_through(std::size_t l, double t2)
     {
         slot& s = slots_[l];
-        if (s.k == t_.size() || !at_time(t_[s.k], t2)) return;
         const double t1 = ch_.t[l];
-        hermite_nodes nodes;
-        double f[3][3][8] = {};
-        bool have_nodes = false;
         for (; s.k < t_.size() && at_time(t_[s.k], t2); ++s.k) {
             const double tk = t_[s.k];
             state6 chief = lane_state(ch_.yn, l, 0), rel = lane_state(ch_.yn, l, 6);
             if (s.has_prev && !near(tk, t2)) {
-                if (!have_nodes) {
-                    nodes = make_hermite_nodes(ch_.t_prev[l] - t1, t2 - t1);
-                    const double(*const y[3])[W] = {ch_.y_prev, ch_.y, ch_.yn};
-                    const double(*const F[3])[W] = {ch_.F_prev, ch_.F[0], ch_.F[12]};
-                    for (std::size_t q = 0; q < 3; ++q) {
-                        for (std::size_t o = 0; o < 3; ++o) f[q][o][6] = f[q][o][7] = 0.0;
-                        for (std::size_t b = 0; b < 2; ++b)
-                            for (std::size_t j = 0; j < 3; ++j) {
-                                f[q][0][3 * b + j] = y[q][6 * b + j][l];
-                                f[q][1][3 * b + j] = y[q][6 * b + j + 3][l];
-                                f[q][2][3 * b + j] = F[q][3 * b + j][l];
-                            }
-                    }
-                    have_nodes = true;
+                if (!dense_ready_) {
+                    make_dense_output(ch_, dense_);
+                    dense_ready_ = true;
                 }
-                double x[8], v[8];
-                hermite_eval(nodes, f, tk - t1, x, v);
                 for (Eigen::Index j = 0; j < 3; ++j) {
-                    chief[j] = x[j];
-                    chief[j + 3] = v[j];
-                    rel[j] = x[j + 3];
-                    rel[j + 3] = v[j + 3];
+                    const auto [xc, vc] = dense_eval(dense_, ch_, static_cast<std::size_t>(j), l, tk - t1);
+                    const auto [xr, vr] = dense_eval(dense_, ch_, static_cast<std::size_t>(j) + 3, l, tk - t1);
+                    chief[j] = xc;
+                    chief[j + 3] = vc;
+                    rel[j] = xr;
+                    rel[j + 3] = vr;
                 }
             }
             store_truth_output(c_, fm_, tk, chief, rel, s.k, s.lane, out_);
@@ -622,8 +621,7 @@ class chunk_runner {
             if (s.h_next <= 4.0 * eps * std::abs(ch_.t[l])) fail(l);
             return false;
         }
-        // err^(-1/8) as three square roots: vectorizable and exact enough for a step factor.
-        const double q = err > 0.0 ? 1.0 / std::sqrt(std::sqrt(std::sqrt(err))) : 1e3;
+        const double q = ch_.q[l];
         if (err <= 1.0) {
             if (opt_.detect_impact && ch_.g[l] < 0.0) {
                 s.mode = slot_mode::root;
