@@ -1,18 +1,17 @@
-// Throughput of the numerical truth (relmc/engine/truth.hpp): sample-orbits per second, batch vs per-sample CVODE
-// path, 1 and 2 OpenMP threads (truth_propagate_parallel).
+// Throughput of the numerical truth (relmc/engine/truth.hpp): sample-orbits per second of the default integrator
+// (the structure-of-arrays DOP853 of engine/src/truth_dop853.hpp) beside the CVODE batch and per-sample paths, 1 and 2
+// OpenMP threads (truth_propagate_parallel), all in one run so that the ratios are measured side by side.
 //
 // Problem: LEO two-body + J2 (egm2008), a Monte Carlo cloud around one nominal chief (a = 6978 km +- 10 km,
 // e <= 0.002, i = 51.6 deg +- 0.5 deg, angles spread) with deputies at 100 m .. 10 km; 2 orbits with an output
-// every 1/8 orbit. Default tolerances (rtol 1e-13 on the relative state, 1e-15 on the chief): verified in
-// tests/test_truth.cpp to keep the separation within 2.2e-10 of the exact two-body solution over 10 LEO orbits
-// (docs/targets.md asks 1e-9), and batch lanes within 6e-11 of the per-sample path. Both paths run the same tolerances,
-// so the ratio is at equal accuracy.
+// every 1/8 orbit. Every integrator runs the tolerances it derives from the default accuracy 1e-9 of the separation
+// (truth_options_for), so the ratios are at equal accuracy target; max_rel_err reports what each run achieved.
 //
-// Counters: sample_orbits/s (wall clock), steps per orbit of one system, lanes per system, and max_rel_err: the
+// Counters: sample_orbits/s (wall clock), steps per orbit of one system (per lane for the DOP853: every lane has its
+// own steps; per batch for CVODE), right-hand sides per orbit and system, lanes per system, and max_rel_err: the
 // largest position error over all samples and output times, relative to the separation, against a reference run of
-// the same cloud at tolerances 100 times tighter (rtol 1e-15, rtol_chief 3e-16, near the rounding
-// limit), measured once per benchmark outside the timed loop, so that each rate is reported with the accuracy it
-// was obtained at.
+// the same cloud with CVODE at rtol 1e-15, chief 3e-16 (near the rounding limit), measured once per benchmark outside
+// the timed loop, so that each rate is reported with the accuracy it was obtained at.
 #include "relmc/engine/truth.hpp"
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/elements.hpp"

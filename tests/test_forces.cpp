@@ -30,11 +30,26 @@ quad qsqrt(quad x)
     for (int k = 0; k < 3; ++k) y = 0.5 * (y + x / y);
     return y;
 }
-q3 to_q(const vec3& v) { return {v.x(), v.y(), v.z()}; }
-q3 add(const q3& a, const q3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-q3 sub(const q3& a, const q3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-quad norm(const q3& a) { return qsqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
-vec3 to_d(const q3& a) { return {double(a[0]), double(a[1]), double(a[2])}; }
+q3 to_q(const vec3& v)
+{
+    return {v.x(), v.y(), v.z()};
+}
+q3 add(const q3& a, const q3& b)
+{
+    return {a[0] + b[0], a[1] + b[1], a[2] + b[2]};
+}
+q3 sub(const q3& a, const q3& b)
+{
+    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+quad norm(const q3& a)
+{
+    return qsqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+}
+vec3 to_d(const q3& a)
+{
+    return {double(a[0]), double(a[1]), double(a[2])};
+}
 
 // Direct textbook formulas (not the rearranged forms under test).
 q3 ref_two_body(quad mu, const q3& r)
@@ -43,7 +58,8 @@ q3 ref_two_body(quad mu, const q3& r)
     const quad k = -mu / (rn * rn * rn);
     return {k * r[0], k * r[1], k * r[2]};
 }
-// a = -grad V, V = -mu/r + mu J2 R^2 / r^3 P2(z/r): a = -3/2 J2 mu R^2 / r^5 [x (1 - 5 z^2/r^2), ..., z (3 - 5 z^2/r^2)]
+// a = -grad V, V = -mu/r + mu J2 R^2 / r^3 P2(z/r): a = -3/2 J2 mu R^2 / r^5 [x (1 - 5 z^2/r^2), ..., z (3 - 5
+// z^2/r^2)]
 q3 ref_j2(const constants& c, const q3& r)
 {
     const quad rn = norm(r);
@@ -61,8 +77,7 @@ q3 ref_third(quad mu_b, const q3& r_B, const q3& r)
     return {ks * s[0] - kb * r_B[0], ks * s[1] - kb * r_B[1], ks * s[2] - kb * r_B[2]};
 }
 
-template <class F>
-vec3 ref_diff(F&& accel, const vec3& r_C, const vec3& rho)
+template <class F> vec3 ref_diff(F&& accel, const vec3& r_C, const vec3& rho)
 {
     const q3 rc = to_q(r_C);
     const q3 rd = add(rc, to_q(rho));
@@ -94,7 +109,10 @@ std::vector<geometry_case> cases()
     return out;
 }
 
-double rel_err(const vec3& got, const vec3& ref) { return (got - ref).norm() / ref.norm(); }
+double rel_err(const vec3& got, const vec3& ref)
+{
+    return (got - ref).norm() / ref.norm();
+}
 
 } // namespace
 
@@ -199,7 +217,8 @@ TEST(forces, moon_orbit_is_circular_kepler_orbit)
     m.inclination = 0.4;
     m.phase = 0.0;
     const double n = moon_rate(m, egm2008.mu);
-    // Kepler's third law with mu_earth + mu_moon (docs/conventions.md section 4): n^2 R^3 = mu + mu_M; period ~ 27.3 days.
+    // Kepler's third law with mu_earth + mu_moon (docs/conventions.md section 4): n^2 R^3 = mu + mu_M; period ~ 27.3
+    // days.
     EXPECT_NEAR(n * n * std::pow(m.radius, 3) / (egm2008.mu + m.mu), 1.0, 1e-15);
     EXPECT_NEAR(two_pi / n / 86400.0, 27.3, 0.1);
     // On +X at t = 0 (phase 0); a quarter period later at (0, R cos i, R sin i): the plane is turned about +X.
@@ -269,5 +288,37 @@ TEST(forces, batch_lanes_equal_scalar_call)
             EXPECT_LT((a - s.a_C_N).norm(), 1e-15 * s.a_C_N.norm()) << "n = " << n << " lane " << i;
             EXPECT_LT((d - s.da_N).norm(), 1e-14 * s.da_N.norm()) << "n = " << n << " lane " << i;
         }
+    }
+}
+
+// accelerations_block (the DOP853's chunk form): each of the 16 lanes, at its own time, equals the scalar call to a
+// few ulp (same formulas; FMA contraction and the vector sincos of the Moon's phase, <= 1.5 ulp, may differ), and a
+// lane's bits do not depend on its slot or on the other lanes (the lanes reversed give the same bits).
+TEST(forces, block_lanes_equal_scalar_call_and_ignore_their_neighbours)
+{
+    force_model fm;
+    fm.j2 = true;
+    fm.moon = true;
+    fm.moon_params.inclination = 0.2;
+    const auto cs = cases();
+    constexpr std::size_t W = force_block_lanes;
+    double t[W], x[6][W], a[6][W], tr[W], xr[6][W], ar[6][W];
+    for (std::size_t l = 0; l < W; ++l) {
+        t[l] = 1000.0 * static_cast<double>(l * l);
+        tr[W - 1 - l] = t[l];
+        for (std::size_t j = 0; j < 3; ++j) {
+            x[j][l] = xr[j][W - 1 - l] = cs[(5 * l) % cs.size()].r_C[static_cast<Eigen::Index>(j)];
+            x[3 + j][l] = xr[3 + j][W - 1 - l] = cs[(5 * l) % cs.size()].rho[static_cast<Eigen::Index>(j)];
+        }
+    }
+    accelerations_block(egm2008, fm, t, x, a);
+    accelerations_block(egm2008, fm, tr, xr, ar);
+    for (std::size_t l = 0; l < W; ++l) {
+        const vec3 r(x[0][l], x[1][l], x[2][l]), p(x[3][l], x[4][l], x[5][l]);
+        const auto s = accelerations(egm2008, fm, t[l], r, p);
+        const vec3 ac(a[0][l], a[1][l], a[2][l]), da(a[3][l], a[4][l], a[5][l]);
+        EXPECT_LT((ac - s.a_C_N).norm(), 1e-15 * s.a_C_N.norm()) << "lane " << l;
+        EXPECT_LT((da - s.da_N).norm(), 1e-14 * s.da_N.norm()) << "lane " << l;
+        for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(a[j][l], ar[j][W - 1 - l]) << "lane " << l << " row " << j;
     }
 }

@@ -22,8 +22,8 @@ using namespace relmc;
 
 using namespace truth_reference;
 
-// Two-body truth against quad-precision Kepler propagation (docs/targets.md section 2, e = 0 .. 0.7, 1 m .. 100 km, up to 50
-// orbits): tests/test_truth_accuracy.cpp.
+// Two-body truth against quad-precision Kepler propagation (docs/targets.md section 2, e = 0 .. 0.7, 1 m .. 100 km, up
+// to 50 orbits): tests/test_truth_accuracy.cpp.
 
 // ---- J2: secular node and perigee rates ------------------------------------------------------------------------
 
@@ -330,8 +330,17 @@ void check_impacts_and_invalid_lanes(truth_integrator integ)
         truth_batch_result one;
         const std::vector<double> t1{0.0, r.t_stop[4]};
         prop.propagate({e1, 1}, {r1, 1}, t1, one);
-        const vec3 rD = (one.lane(one.chief_N, 1, 0) + one.lane(one.rel_N, 1, 0)).head<3>();
-        EXPECT_NEAR(rD.norm(), egm2008.r_e, 1e-3);
+        // The two runs take different steps, so they place the root to their integration error: the DOP853's
+        // ~1e-9 of the 620 km separation, ~6e-4 m, over a radial speed of ~100 m/s is ~1e-5 s. Either this run ends
+        // at t_stop above the surface by at most that (|r_D| - R_E < 1e-3 m), or it finds its own impact within 1e-5 s.
+        if (one.status[0] == truth_status::ok) {
+            const vec3 rD = (one.lane(one.chief_N, 1, 0) + one.lane(one.rel_N, 1, 0)).head<3>();
+            EXPECT_NEAR(rD.norm(), egm2008.r_e, 1e-3);
+        } else {
+            EXPECT_EQ(one.status[0], truth_status::impact);
+            EXPECT_NEAR(one.t_stop[0], r.t_stop[4], 1e-5);
+            std::printf("per-sample deputy impact at %.9f s, batch %.9f s\n", one.t_stop[0], r.t_stop[4]);
+        }
     }
     // Neighbours: same as a batch of the good lanes only.
     const std::vector<std::size_t> good{0, 1, 3, 6};
@@ -377,7 +386,8 @@ TEST(truth, outputs_follow_lvlh_conventions)
     for (std::size_t k = 0; k < t.size(); ++k) {
         // The frame's true rate under the forces, relmc's convention for the rotating-frame velocity (lvlh.hpp).
         const lvlh_frame fr = lvlh_from_chief(egm2008, fm, t[k], tr.chief_N[k]);
-        const state6 w = convert_velocity(tr.rel_H[k], velocity_frame::rotating, velocity_frame::inertial, fr.omega_HN_H);
+        const state6 w =
+            convert_velocity(tr.rel_H[k], velocity_frame::rotating, velocity_frame::inertial, fr.omega_HN_H);
         EXPECT_LT((w - tr.rel_w_H[k]).norm(), 1e-12 * rel0.norm());
         EXPECT_LT((tr.deputy_N[k] - tr.chief_N[k] - tr.rel_N[k]).norm(), 1e-6);
         EXPECT_LT((fr.dcm_HN * tr.rel_N[k].head<3>() - tr.rel_H[k].head<3>()).norm(), 1e-12 * rel0.norm());

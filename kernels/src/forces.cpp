@@ -47,11 +47,14 @@ struct force_params {
     bool moon = false;
 };
 
-// Quantities of the chief/deputy geometry that several forces need. Divisions are the slow vector operations: the
-// powers of 1/r come from two reciprocals (1/r^3 of chief and deputy) and the square roots, everything else by
-// multiplication.
+// Quantities of the chief/deputy geometry that several forces need. Divisions are the slow vector operations (a
+// 16-lane division costs several multiplications' throughput): the four reciprocals the forces need, 1/r_C^3, 1/r_D^3
+// and the denominators of F(q) and G(q), 1/(1 + s3) = r_C^3 / (r_C^3 + r_D^3), 1/(1 + s5) = r_C^5 / (r_C^5 + r_D^5),
+// come from ONE division, 1 / (r_C^3 r_D^3 (r_C^3 + r_D^3) (r_C^5 + r_D^5)), times products of the other factors (a
+// few ulp more rounding; r^14 stays far from overflow for any r below 1e20 m).
 template <class T> struct geometry {
-    T rc2, d, q, rd2, rc3, rd3, irc2, ird2, irc3, ird3, s3; // s3 = (r_D / r_C)^3 = (1+q)^{3/2}
+    T rc2, d, q, rd2, rc3, rd3, irc2, ird2, irc3, ird3;
+    T i3p, i5p; // 1 / (1 + s3), 1 / (1 + s5); s3 = (r_D / r_C)^3 = (1+q)^{3/2}, s5 = (r_D / r_C)^5 = (1+q)^{5/2}
 };
 
 template <class T> inline geometry<T> make_geometry(const T rc[3], const T rh[3]) noexcept
@@ -64,12 +67,17 @@ template <class T> inline geometry<T> make_geometry(const T rc[3], const T rh[3]
     const T rcn = vsqrt(g.rc2), rdn = vsqrt(g.rd2);
     g.rc3 = g.rc2 * rcn;
     g.rd3 = g.rd2 * rdn;
-    g.irc3 = 1.0 / g.rc3;
-    g.ird3 = 1.0 / g.rd3;
+    const T rc5 = g.rc3 * g.rc2, rd5 = g.rd3 * g.rd2;
+    const T cd = g.rc3 * g.rd3, a3 = g.rc3 + g.rd3, a5 = rc5 + rd5;
+    const T inv = 1.0 / (cd * (a3 * a5));
+    const T icd = (a3 * a5) * inv; // 1 / (r_C^3 r_D^3)
+    g.irc3 = g.rd3 * icd;
+    g.ird3 = g.rc3 * icd;
+    g.i3p = g.rc3 * (cd * a5 * inv);
+    g.i5p = rc5 * (cd * a3 * inv);
     g.irc2 = rcn * g.irc3;
     g.ird2 = rdn * g.ird3;
     g.q = g.d * g.irc2;
-    g.s3 = g.rd3 * g.irc3;
     return g;
 }
 
@@ -85,7 +93,7 @@ inline void add_two_body(const force_params& p, const geometry<T>& g, const T rc
 {
     const T kc = -p.mu * g.irc3;
     const T kd = -p.mu * g.ird3;
-    const T F = encke_f_t<T>(g.q, g.s3);
+    const T F = g.q * (3.0 + g.q * (3.0 + g.q)) * g.i3p; // encke_f_t with the geometry's reciprocal
     for (int j = 0; j < 3; ++j) {
         ac[j] += kc * rc[j];
         da[j] += kd * (rh[j] - F * rc[j]);
@@ -97,9 +105,8 @@ inline void add_j2(const force_params& p, const geometry<T>& g, const T rc[3], c
 {
     const T P_C = p.k_j2 * (g.irc3 * g.irc2);
     const T P_D = p.k_j2 * (g.ird3 * g.ird2);
-    const T s5 = g.s3 * (g.rd2 * g.irc2); // (1+q)^{5/2}
     const T& q = g.q;
-    const T G = q * (5.0 + q * (10.0 + q * (10.0 + q * (5.0 + q)))) / (1.0 + s5);
+    const T G = q * (5.0 + q * (10.0 + q * (10.0 + q * (5.0 + q)))) * g.i5p; // (1+q)^{5/2} - 1
     const T w_C = rc[2] * rc[2] * g.irc2;
     const T dw = (rh[2] * (2.0 * rc[2] + rh[2]) - w_C * g.d) * g.ird2;
     const T w_D = w_C + dw;
