@@ -382,8 +382,10 @@ void accelerations_batch_lanes(const constants& c, const force_model& fm, std::s
 
 namespace relmc {
 
-void accelerations_block(const constants& c, const force_model& fm, const double (&t)[force_block_lanes],
-                         const double (&r_N)[6][force_block_lanes], double (&a_N)[6][force_block_lanes]) noexcept
+[[gnu::flatten]] void accelerations_block(const constants& c, const force_model& fm,
+                                          const double (&t)[force_block_lanes],
+                                          const double (&r_N)[6][force_block_lanes],
+                                          double (&a_N)[6][force_block_lanes]) noexcept
 {
     static_assert(force_block_lanes == simd::width);
     constexpr std::size_t W = simd::width;
