@@ -167,7 +167,8 @@ static_assert(rkn_conditions_hold(), "DOP853 in Nystrom form: the derived weight
 // Rows of a state: chief position 0..2, chief velocity 3..5, relative position 6..8, relative velocity 9..11; the
 // accelerations F of a stage: chief 0..2, deputy minus chief 3..5. Position-type variable p = 3 b + j (body b: 0
 // chief, 1 relative; axis j) is row 6 b + j of the state, its velocity row 6 b + j + 3. (Loops run over b and j:
-// GCC 12 -O3 miscompiled a 16-lane copy loop indexed by p < 3 ? p : p + 3, measured.)
+// a 16-lane copy loop indexed by p < 3 ? p : p + 3 gave wrong rows in this file under GCC 12 -O3; seen in a debug
+// run, not reduced to a compiler report.)
 constexpr std::size_t npos = 6;
 
 // The position-type rows of the states y.

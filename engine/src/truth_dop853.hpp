@@ -1,15 +1,17 @@
 // The default truth integrator: Dormand-Prince 8(5,3) (DOP853, Hairer, Norsett & Wanner, Solving Ordinary
 // Differential Equations I, 2nd ed., sec. II.10; coefficients of their dop853.f) on structure-of-arrays chunks of
-// lanes, each lane with its own step size, error control, output clipping and impact search.
+// lanes, each lane with its own step size, error control, dense output and impact search.
 //
 // State per lane: the 12 variables of truth.hpp (chief r_C, v_C; relative rho, rho_dot, N axes, SI units).
 //
 // Layout and fusion. Lanes are integrated in chunks of dop853_chunk_lanes slots (16: two AVX-512 vectors, four AVX2
-// vectors per component). A chunk's state, its 13 stage derivatives and its stage state (12 x 16 doubles each, 24 KB
-// in all) stay in the L1 cache; each stage's sum over the earlier stages is one straight-line pass over the chunk
-// (the tableau's zeros are skipped at compile time) followed by the right-hand side of all 16 slots
-// (accelerations_batch_lanes, each slot at its own time). A slot whose lane finishes takes the next lane of the call,
-// so the vectors stay full until the call's last lanes.
+// vectors per component). The forces depend on positions only, so the method runs in its Runge-Kutta-Nystrom form
+// (the same DOP853, stage weights A^2 and b A derived at compile time, truth_dop853.cpp): a stage needs sums over the
+// 6 accelerations of the earlier stages, not over 12 derivatives. A chunk's state, its 13 stage accelerations, the
+// previous point and the stage positions (~25 KB) stay in the L1 cache; each stage's sum is one straight-line pass
+// over the chunk (the tableau's zeros skipped at compile time) followed by the force kernel's 16-lane block
+// (accelerations_block, each slot at its own time). A slot whose lane finishes takes the next lane of the call, so
+// the vectors stay full until the call's last lanes.
 //
 // Per-lane control. Every slot has its own t, h and error norm: its step is accepted, rejected or clipped on its own
 // data only, and every slot goes through the same vector instructions, so a lane's result is bit-identical whatever
@@ -18,8 +20,10 @@
 //    weights in truth.hpp: chief position / velocity by rtol_chief |r_C| / |v_C|, relative position by rtol |rho|,
 //    relative velocity by rtol (|rho_dot| + n_C |rho|), n_C = |v_C| / |r_C| (plus the atol floors), at the step start;
 //  - step factor 0.9 err^(-1/8) within [1/3, 6] (no increase right after a rejection);
-//  - steps end exactly on the output times (clipping; the step before the clip is resumed after it), so outputs are
-//    integrator states, not interpolants.
+//  - dense output: outputs inside a step come from the degree-8 Hermite interpolant through the previous step's
+//    start, this step's start and its end (positions, velocities and accelerations at each: O(h^9), no extra force
+//    evaluations); an output at a step's end is the state itself. Steps are clipped only at the last output time and,
+//    for a lane's first step (no previous point yet), at its first output.
 // Impacts: after each accepted step min(|r_C|^2, |r_C + rho|^2) / R_E^2 - 1 is checked; a sign change starts an
 // Illinois root search on the step length from the step's start (each trial one DOP853 step), the lane stops at the
 // root with status impact. Failures (non-finite state or error, step below rounding of t, more than max_steps steps

@@ -128,7 +128,7 @@ inline void add_j2(const force_params& p, const geometry<T>& g, const T rc[3], c
 }
 
 // The Moon at r_M (|r_M|^2 = rm2, |r_M|^3 = rm3): M = double for one Moon position shared by all lanes, M = T for a
-// Moon position per lane (lanes at different times, accelerations_batch_lanes).
+// Moon position per lane (lanes at different times, accelerations_block).
 template <class T, class M>
 inline void add_moon(const force_params& p, const M r_M[3], const M& rm2, const M& rm3, const T rc[3], const T rh[3],
                      T ac[3], T da[3]) noexcept
@@ -320,67 +320,6 @@ void accelerations_batch(const constants& c, const force_model& fm, double t, so
         }
     }
 }
-
-void accelerations_batch_lanes(const constants& c, const force_model& fm, std::span<const double> t, soa_cview r_C_N,
-                               soa_cview rho_N, soa_view a_C_N, soa_view da_N) noexcept
-{
-    constexpr std::size_t W = simd::width;
-    static_assert(W % pack_width == 0);
-    const force_params p = make_params(c, fm, 0.0);
-    const moon_model& mm = fm.moon_params;
-    const double rate = fm.moon ? moon_rate(mm, c.mu) : 0.0;
-    const double ci = fm.moon ? std::cos(mm.inclination) : 0.0, si = fm.moon ? std::sin(mm.inclination) : 0.0;
-    const std::size_t n = r_C_N.n;
-    for (std::size_t i0 = 0; i0 < n; i0 += W) {
-        // Every lane, also those of a short last block, goes through the same vector code: padding lanes repeat
-        // the block's first lane (simd::load), so a lane's bits do not depend on its position or the batch length.
-        const std::size_t m = std::min(W, n - i0);
-        alignas(64) double rc[3][W], rh[3][W], rM[3][W], rm2[W], rm3[W], ac[3][W], da[3][W];
-        for (std::size_t j = 0; j < 3; ++j) {
-            simd::store(rc[j], simd::load(r_C_N.comp(j) + i0, m), W);
-            simd::store(rh[j], simd::load(rho_N.comp(j) + i0, m), W);
-        }
-        if (fm.moon) {
-            // moon_position() for each lane's own time: R (cos u, sin u cos i, sin u sin i), u = phase + rate t.
-            const simd::vd u = simd::vd(mm.phase) + simd::vd(rate) * simd::load(t.data() + i0, m);
-            const simd::sincos_result sc = simd::sincos(u);
-            const simd::vd x = mm.radius * sc.c, y = mm.radius * (sc.s * ci), z = mm.radius * (sc.s * si);
-            const simd::vd r2 = x * x + y * y + z * z;
-            simd::store(rM[0], x, W);
-            simd::store(rM[1], y, W);
-            simd::store(rM[2], z, W);
-            simd::store(rm2, r2, W);
-            simd::store(rm3, r2 * simd::sqrt(r2), W);
-        }
-        // All W lanes as one 16-lane vector expression (two AVX-512 registers a value: two independent chains).
-        simd::vd vrc[3], vrh[3], vac[3], vda[3];
-        for (std::size_t j = 0; j < 3; ++j) {
-            vrc[j] = simd::load(rc[j], W);
-            vrh[j] = simd::load(rh[j], W);
-        }
-        if (fm.moon) {
-            simd::vd vM[3];
-            for (std::size_t j = 0; j < 3; ++j) vM[j] = simd::load(rM[j], W);
-            const simd::vd vm2 = simd::load(rm2, W), vm3 = simd::load(rm3, W);
-            all_forces<simd::vd>(p, vrc, vrh, vac, vda, vM, &vm2, &vm3);
-        } else {
-            all_forces<simd::vd>(p, vrc, vrh, vac, vda);
-        }
-        for (std::size_t j = 0; j < 3; ++j) {
-            simd::store(ac[j], vac[j], W);
-            simd::store(da[j], vda[j], W);
-        }
-        for (std::size_t j = 0; j < 3; ++j)
-            for (std::size_t l = 0; l < m; ++l) {
-                a_C_N.at(j, i0 + l) = ac[j][l];
-                da_N.at(j, i0 + l) = da[j][l];
-            }
-    }
-}
-
-} // namespace relmc
-
-namespace relmc {
 
 [[gnu::flatten]] void accelerations_block(const constants& c, const force_model& fm,
                                           const double (&t)[force_block_lanes],

@@ -37,7 +37,6 @@
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/types.hpp"
 
-#include <span>
 
 namespace relmc {
 
@@ -89,12 +88,6 @@ struct chief_deputy_accel {
 // the same time t. Inputs and outputs must not overlap.
 void accelerations_batch(const constants& c, const force_model& fm, double t, soa_cview r_C_N, soa_cview rho_N,
                          soa_view a_C_N, soa_view da_N) noexcept;
-
-// The same with a time per lane, t[i] for lane i (the Moon's position is each lane's own): the form for integrators
-// whose lanes take their own steps. Every lane goes through one vector code path, so a lane's result does not depend
-// on its position in the batch or on the batch length.
-void accelerations_batch_lanes(const constants& c, const force_model& fm, std::span<const double> t, soa_cview r_C_N,
-                               soa_cview rho_N, soa_view a_C_N, soa_view da_N) noexcept;
 
 // The fixed-width form for integrators that keep their lanes in blocks (truth_dop853.hpp): force_block_lanes lanes,
 // lane l at its own time t[l]; r_N rows 0..2 the chief's position r_C, rows 3..5 the relative position rho (each row
