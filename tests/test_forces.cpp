@@ -271,3 +271,35 @@ TEST(forces, batch_lanes_equal_scalar_call)
         }
     }
 }
+
+// accelerations_block (the DOP853's chunk form): each of the 16 lanes, at its own time, equals the scalar call to a
+// few ulp (same formulas; FMA contraction and the vector sincos of the Moon's phase, <= 1.5 ulp, may differ), and a
+// lane's bits do not depend on its slot or on the other lanes (the lanes reversed give the same bits).
+TEST(forces, block_lanes_equal_scalar_call_and_ignore_their_neighbours)
+{
+    force_model fm;
+    fm.j2 = true;
+    fm.moon = true;
+    fm.moon_params.inclination = 0.2;
+    const auto cs = cases();
+    constexpr std::size_t W = force_block_lanes;
+    double t[W], x[6][W], a[6][W], tr[W], xr[6][W], ar[6][W];
+    for (std::size_t l = 0; l < W; ++l) {
+        t[l] = 1000.0 * static_cast<double>(l * l);
+        tr[W - 1 - l] = t[l];
+        for (std::size_t j = 0; j < 3; ++j) {
+            x[j][l] = xr[j][W - 1 - l] = cs[(5 * l) % cs.size()].r_C[static_cast<Eigen::Index>(j)];
+            x[3 + j][l] = xr[3 + j][W - 1 - l] = cs[(5 * l) % cs.size()].rho[static_cast<Eigen::Index>(j)];
+        }
+    }
+    accelerations_block(egm2008, fm, t, x, a);
+    accelerations_block(egm2008, fm, tr, xr, ar);
+    for (std::size_t l = 0; l < W; ++l) {
+        const vec3 r(x[0][l], x[1][l], x[2][l]), p(x[3][l], x[4][l], x[5][l]);
+        const auto s = accelerations(egm2008, fm, t[l], r, p);
+        const vec3 ac(a[0][l], a[1][l], a[2][l]), da(a[3][l], a[4][l], a[5][l]);
+        EXPECT_LT((ac - s.a_C_N).norm(), 1e-15 * s.a_C_N.norm()) << "lane " << l;
+        EXPECT_LT((da - s.da_N).norm(), 1e-14 * s.da_N.norm()) << "lane " << l;
+        for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(a[j][l], ar[j][W - 1 - l]) << "lane " << l << " row " << j;
+    }
+}

@@ -21,32 +21,43 @@ namespace {
 using pack = Eigen::Array<double, 8, 1>;
 constexpr std::size_t pack_width = 8;
 
-inline double vsqrt(double x) noexcept { return std::sqrt(x); }
-inline pack vsqrt(const pack& x) noexcept { return x.sqrt(); }
+inline double vsqrt(double x) noexcept
+{
+    return std::sqrt(x);
+}
+inline pack vsqrt(const pack& x) noexcept
+{
+    return x.sqrt();
+}
+inline simd::vd vsqrt(const simd::vd& x) noexcept
+{
+    return simd::sqrt(x);
+}
 
 // Per-call data shared by all lanes.
 struct force_params {
-    double mu = 0.0;     //!< [m^3/s^2] central body
-    double k_j2 = 0.0;   //!< [m^5/s^2] -3/2 J2 mu R_E^2
-    double mu_m = 0.0;   //!< [m^3/s^2] Moon
-    double r_M[3] = {};  //!< [m] Moon position at the call's time
-    double rm2 = 0.0;    //!< [m^2] |r_M|^2
-    double rm3 = 0.0;    //!< [m^3] |r_M|^3
+    double mu = 0.0;    //!< [m^3/s^2] central body
+    double k_j2 = 0.0;  //!< [m^5/s^2] -3/2 J2 mu R_E^2
+    double mu_m = 0.0;  //!< [m^3/s^2] Moon
+    double r_M[3] = {}; //!< [m] Moon position at the call's time
+    double rm2 = 0.0;   //!< [m^2] |r_M|^2
+    double rm3 = 0.0;   //!< [m^3] |r_M|^3
     bool two_body = false;
     bool j2 = false;
     bool moon = false;
 };
 
-// Quantities of the chief/deputy geometry that several forces need. Divisions are the slow vector operations: the
-// powers of 1/r come from two reciprocals (1/r^3 of chief and deputy) and the square roots, everything else by
-// multiplication.
-template <class T>
-struct geometry {
-    T rc2, d, q, rd2, rc3, rd3, irc2, ird2, irc3, ird3, s3; // s3 = (r_D / r_C)^3 = (1+q)^{3/2}
+// Quantities of the chief/deputy geometry that several forces need. Divisions are the slow vector operations (a
+// 16-lane division costs several multiplications' throughput): the four reciprocals the forces need, 1/r_C^3, 1/r_D^3
+// and the denominators of F(q) and G(q), 1/(1 + s3) = r_C^3 / (r_C^3 + r_D^3), 1/(1 + s5) = r_C^5 / (r_C^5 + r_D^5),
+// come from ONE division, 1 / (r_C^3 r_D^3 (r_C^3 + r_D^3) (r_C^5 + r_D^5)), times products of the other factors (a
+// few ulp more rounding; r^14 stays far from overflow for any r below 1e20 m).
+template <class T> struct geometry {
+    T rc2, d, q, rd2, rc3, rd3, irc2, ird2, irc3, ird3;
+    T i3p, i5p; // 1 / (1 + s3), 1 / (1 + s5); s3 = (r_D / r_C)^3 = (1+q)^{3/2}, s5 = (r_D / r_C)^5 = (1+q)^{5/2}
 };
 
-template <class T>
-inline geometry<T> make_geometry(const T rc[3], const T rh[3]) noexcept
+template <class T> inline geometry<T> make_geometry(const T rc[3], const T rh[3]) noexcept
 {
     geometry<T> g;
     g.rc2 = rc[0] * rc[0] + rc[1] * rc[1] + rc[2] * rc[2];
@@ -56,18 +67,22 @@ inline geometry<T> make_geometry(const T rc[3], const T rh[3]) noexcept
     const T rcn = vsqrt(g.rc2), rdn = vsqrt(g.rd2);
     g.rc3 = g.rc2 * rcn;
     g.rd3 = g.rd2 * rdn;
-    g.irc3 = 1.0 / g.rc3;
-    g.ird3 = 1.0 / g.rd3;
+    const T rc5 = g.rc3 * g.rc2, rd5 = g.rd3 * g.rd2;
+    const T cd = g.rc3 * g.rd3, a3 = g.rc3 + g.rd3, a5 = rc5 + rd5;
+    const T inv = 1.0 / (cd * (a3 * a5));
+    const T icd = (a3 * a5) * inv; // 1 / (r_C^3 r_D^3)
+    g.irc3 = g.rd3 * icd;
+    g.ird3 = g.rc3 * icd;
+    g.i3p = g.rc3 * (cd * a5 * inv);
+    g.i5p = rc5 * (cd * a3 * inv);
     g.irc2 = rcn * g.irc3;
     g.ird2 = rdn * g.ird3;
     g.q = g.d * g.irc2;
-    g.s3 = g.rd3 * g.irc3;
     return g;
 }
 
 // F(q) = (1+q)^{3/2} - 1 given s3 = (1+q)^{3/2} computed independently.
-template <class T>
-inline T encke_f_t(const T& q, const T& s3) noexcept
+template <class T> inline T encke_f_t(const T& q, const T& s3) noexcept
 {
     return T(q * (3.0 + q * (3.0 + q)) / (1.0 + s3));
 }
@@ -78,7 +93,7 @@ inline void add_two_body(const force_params& p, const geometry<T>& g, const T rc
 {
     const T kc = -p.mu * g.irc3;
     const T kd = -p.mu * g.ird3;
-    const T F = encke_f_t<T>(g.q, g.s3);
+    const T F = g.q * (3.0 + g.q * (3.0 + g.q)) * g.i3p; // encke_f_t with the geometry's reciprocal
     for (int j = 0; j < 3; ++j) {
         ac[j] += kc * rc[j];
         da[j] += kd * (rh[j] - F * rc[j]);
@@ -86,14 +101,12 @@ inline void add_two_body(const force_params& p, const geometry<T>& g, const T rc
 }
 
 template <class T>
-inline void add_j2(const force_params& p, const geometry<T>& g, const T rc[3], const T rh[3], T ac[3],
-                   T da[3]) noexcept
+inline void add_j2(const force_params& p, const geometry<T>& g, const T rc[3], const T rh[3], T ac[3], T da[3]) noexcept
 {
     const T P_C = p.k_j2 * (g.irc3 * g.irc2);
     const T P_D = p.k_j2 * (g.ird3 * g.ird2);
-    const T s5 = g.s3 * (g.rd2 * g.irc2); // (1+q)^{5/2}
     const T& q = g.q;
-    const T G = q * (5.0 + q * (10.0 + q * (10.0 + q * (5.0 + q)))) / (1.0 + s5);
+    const T G = q * (5.0 + q * (10.0 + q * (10.0 + q * (5.0 + q)))) * g.i5p; // (1+q)^{5/2} - 1
     const T w_C = rc[2] * rc[2] * g.irc2;
     const T dw = (rh[2] * (2.0 * rc[2] + rh[2]) - w_C * g.d) * g.ird2;
     const T w_D = w_C + dw;
@@ -115,7 +128,7 @@ inline void add_j2(const force_params& p, const geometry<T>& g, const T rc[3], c
 }
 
 // The Moon at r_M (|r_M|^2 = rm2, |r_M|^3 = rm3): M = double for one Moon position shared by all lanes, M = T for a
-// Moon position per lane (lanes at different times, accelerations_batch_lanes).
+// Moon position per lane (lanes at different times, accelerations_block).
 template <class T, class M>
 inline void add_moon(const force_params& p, const M r_M[3], const M& rm2, const M& rm3, const T rc[3], const T rh[3],
                      T ac[3], T da[3]) noexcept
@@ -126,9 +139,8 @@ inline void add_moon(const force_params& p, const M r_M[3], const M& rm2, const 
     const T s2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
     const T sn = vsqrt(s2);
     const T s3 = s2 * sn;
-    const T qc = (rc[0] * (rc[0] - 2.0 * r_M[0]) + rc[1] * (rc[1] - 2.0 * r_M[1]) +
-                  rc[2] * (rc[2] - 2.0 * r_M[2])) /
-                 rm2;
+    const T qc =
+        (rc[0] * (rc[0] - 2.0 * r_M[0]) + rc[1] * (rc[1] - 2.0 * r_M[1]) + rc[2] * (rc[2] - 2.0 * r_M[2])) / rm2;
     const T Fc = encke_f_t<T>(qc, T(s3 / rm3));
     const T kc = -p.mu_m / s3;
     for (int j = 0; j < 3; ++j) ac[j] += kc * (rc[j] + Fc * r_M[j]);
@@ -145,8 +157,8 @@ inline void add_moon(const force_params& p, const M r_M[3], const M& rm2, const 
 
 // All forces; r_M (with rm2, rm3) is the Moon per lane, or nullptr for the call's one Moon position p.r_M.
 template <class T>
-inline void all_forces(const force_params& p, const T rc[3], const T rh[3], T ac[3], T da[3],
-                       const T* r_M = nullptr, const T* rm2 = nullptr, const T* rm3 = nullptr) noexcept
+inline void all_forces(const force_params& p, const T rc[3], const T rh[3], T ac[3], T da[3], const T* r_M = nullptr,
+                       const T* rm2 = nullptr, const T* rm3 = nullptr) noexcept
 {
     for (int j = 0; j < 3; ++j) {
         ac[j] = T(0.0 * rc[j]);
@@ -212,7 +224,10 @@ double encke_f(double q) noexcept
     return encke_f_t<double>(q, (1.0 + q) * s);
 }
 
-vec3 accel_two_body(double mu, const vec3& r_N) noexcept { return -mu / (r_N.squaredNorm() * r_N.norm()) * r_N; }
+vec3 accel_two_body(double mu, const vec3& r_N) noexcept
+{
+    return -mu / (r_N.squaredNorm() * r_N.norm()) * r_N;
+}
 
 vec3 accel_j2(const constants& c, const vec3& r_N) noexcept
 {
@@ -306,61 +321,34 @@ void accelerations_batch(const constants& c, const force_model& fm, double t, so
     }
 }
 
-void accelerations_batch_lanes(const constants& c, const force_model& fm, std::span<const double> t, soa_cview r_C_N,
-                               soa_cview rho_N, soa_view a_C_N, soa_view da_N) noexcept
+[[gnu::flatten]] void accelerations_block(const constants& c, const force_model& fm,
+                                          const double (&t)[force_block_lanes],
+                                          const double (&r_N)[6][force_block_lanes],
+                                          double (&a_N)[6][force_block_lanes]) noexcept
 {
+    static_assert(force_block_lanes == simd::width);
     constexpr std::size_t W = simd::width;
-    static_assert(W % pack_width == 0);
     const force_params p = make_params(c, fm, 0.0);
-    const moon_model& mm = fm.moon_params;
-    const double rate = fm.moon ? moon_rate(mm, c.mu) : 0.0;
-    const double ci = fm.moon ? std::cos(mm.inclination) : 0.0, si = fm.moon ? std::sin(mm.inclination) : 0.0;
-    const std::size_t n = r_C_N.n;
-    for (std::size_t i0 = 0; i0 < n; i0 += W) {
-        // Every lane, also those of a short last block, goes through the same vector code: padding lanes repeat
-        // the block's first lane (simd::load), so a lane's bits do not depend on its position or the batch length.
-        const std::size_t m = std::min(W, n - i0);
-        alignas(64) double rc[3][W], rh[3][W], rM[3][W], rm2[W], rm3[W], ac[3][W], da[3][W];
-        for (std::size_t j = 0; j < 3; ++j) {
-            simd::store(rc[j], simd::load(r_C_N.comp(j) + i0, m), W);
-            simd::store(rh[j], simd::load(rho_N.comp(j) + i0, m), W);
-        }
-        if (fm.moon) {
-            // moon_position() for each lane's own time: R (cos u, sin u cos i, sin u sin i), u = phase + rate t.
-            const simd::vd u = simd::vd(mm.phase) + simd::vd(rate) * simd::load(t.data() + i0, m);
-            const simd::sincos_result sc = simd::sincos(u);
-            const simd::vd x = mm.radius * sc.c, y = mm.radius * (sc.s * ci), z = mm.radius * (sc.s * si);
-            const simd::vd r2 = x * x + y * y + z * z;
-            simd::store(rM[0], x, W);
-            simd::store(rM[1], y, W);
-            simd::store(rM[2], z, W);
-            simd::store(rm2, r2, W);
-            simd::store(rm3, r2 * simd::sqrt(r2), W);
-        }
-        for (std::size_t l = 0; l < W; l += pack_width) {
-            pack prc[3], prh[3], pac[3], pda[3];
-            for (std::size_t j = 0; j < 3; ++j) {
-                prc[j] = Eigen::Map<const pack>(rc[j] + l);
-                prh[j] = Eigen::Map<const pack>(rh[j] + l);
-            }
-            if (fm.moon) {
-                pack pM[3];
-                for (std::size_t j = 0; j < 3; ++j) pM[j] = Eigen::Map<const pack>(rM[j] + l);
-                const pack pm2 = Eigen::Map<const pack>(rm2 + l), pm3 = Eigen::Map<const pack>(rm3 + l);
-                all_forces<pack>(p, prc, prh, pac, pda, pM, &pm2, &pm3);
-            } else {
-                all_forces<pack>(p, prc, prh, pac, pda);
-            }
-            for (std::size_t j = 0; j < 3; ++j) {
-                Eigen::Map<pack>(ac[j] + l) = pac[j];
-                Eigen::Map<pack>(da[j] + l) = pda[j];
-            }
-        }
-        for (std::size_t j = 0; j < 3; ++j)
-            for (std::size_t l = 0; l < m; ++l) {
-                a_C_N.at(j, i0 + l) = ac[j][l];
-                da_N.at(j, i0 + l) = da[j][l];
-            }
+    simd::vd rc[3], rh[3], ac[3], da[3];
+    for (std::size_t j = 0; j < 3; ++j) {
+        rc[j] = simd::load(r_N[j], W);
+        rh[j] = simd::load(r_N[3 + j], W);
+    }
+    if (fm.moon) {
+        // moon_position() for each lane's own time: R (cos u, sin u cos i, sin u sin i), u = phase + rate t.
+        const moon_model& mm = fm.moon_params;
+        const simd::vd u = simd::vd(mm.phase) + simd::vd(moon_rate(mm, c.mu)) * simd::load(t, W);
+        const simd::sincos_result sc = simd::sincos(u);
+        const simd::vd rM[3] = {mm.radius * sc.c, mm.radius * (sc.s * std::cos(mm.inclination)),
+                                mm.radius * (sc.s * std::sin(mm.inclination))};
+        const simd::vd r2 = rM[0] * rM[0] + rM[1] * rM[1] + rM[2] * rM[2], r3 = r2 * simd::sqrt(r2);
+        all_forces<simd::vd>(p, rc, rh, ac, da, rM, &r2, &r3);
+    } else {
+        all_forces<simd::vd>(p, rc, rh, ac, da);
+    }
+    for (std::size_t j = 0; j < 3; ++j) {
+        simd::store(a_N[j], ac[j], W);
+        simd::store(a_N[3 + j], da[j], W);
     }
 }
 
