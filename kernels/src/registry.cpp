@@ -19,9 +19,16 @@ namespace relmc {
 
 namespace {
 
+// One entry a line, so that adding one is a one-line change.
+// clang-format off
 constexpr model_id models[] = {
-    &cw_model, &zhang_exact_model, &zhang_first_order_model, &lawden_periodic_model, &yamanaka_ankersen_model,
+    &cw_model,
+    &zhang_exact_model,
+    &zhang_first_order_model,
+    &lawden_periodic_model,
+    &yamanaka_ankersen_model,
 };
+// clang-format on
 
 state6 given_rule(const constants& /*c*/, const elements& /*chief*/, const state6& rel_H,
                   const rule_params& /*p*/) noexcept
@@ -35,10 +42,20 @@ constexpr rule_entry given_init{"given", "all six components given", "any", solv
 
 namespace {
 
+// clang-format off
 constexpr rule_id rules[] = {
-    &given_init,           &cw_no_drift_init, &energy_match_init, &zhang_circle_init, &hill_circle_init,
-    &lawden_periodic_init, &j2_rule1_init,    &j2_rule1_nl_init,  &j2_rule2_init,     &j2_rule2_nl_init,
+    &given_init,
+    &cw_no_drift_init,
+    &energy_match_init,
+    &zhang_circle_init,
+    &hill_circle_init,
+    &lawden_periodic_init,
+    &j2_rule1_init,
+    &j2_rule1_nl_init,
+    &j2_rule2_init,
+    &j2_rule2_nl_init,
 };
+// clang-format on
 
 template <class Id> std::optional<Id> find_by_name(std::span<const Id> all, std::string_view name) noexcept
 {
