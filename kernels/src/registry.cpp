@@ -9,6 +9,7 @@
 #include "relmc/kernels/energy_match.hpp"
 #include "relmc/kernels/j2_rules.hpp"
 #include "relmc/kernels/lawden_periodic.hpp"
+#include "relmc/kernels/schweighart_sedwick.hpp"
 #include "relmc/kernels/yamanaka_ankersen.hpp"
 #include "relmc/kernels/zhang_exact.hpp"
 #include "relmc/kernels/zhang_first_order.hpp"
@@ -27,6 +28,7 @@ constexpr model_id models[] = {
     &zhang_first_order_model,
     &lawden_periodic_model,
     &yamanaka_ankersen_model,
+    &schweighart_sedwick_model,
 };
 // clang-format on
 
