@@ -1,5 +1,5 @@
 // Throughput of the numerical truth (relmc/engine/truth.hpp): sample-orbits per second, batch vs per-sample CVODE
-// path, 1 and 2 OpenMP threads (truth_propagate_parallel).
+// path, 1 and 2 OpenMP threads (propagate_parallel below: one truth_propagator a thread, as the runner).
 //
 // Problem: LEO two-body + J2 (egm2008), a Monte Carlo cloud around one nominal chief (a = 6978 km +- 10 km,
 // e <= 0.002, i = 51.6 deg +- 0.5 deg, angles spread) with deputies at 100 m .. 10 km; 2 orbits with an output
@@ -18,15 +18,91 @@
 #include "relmc/kernels/elements.hpp"
 
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 using namespace relmc;
 
 namespace {
+
+// The study path's truth over OpenMP threads, as the runner drives it: samples cut into consecutive batches of
+// batch_size lanes (the last may be shorter), each thread owning a truth_propagator and taking batches dynamically;
+// out holds all N lanes in input order, out.stats every thread's work.
+void propagate_parallel(const constants& c, const force_model& fm, const truth_options& opt, soa_cview chief0_el,
+                        soa_cview rel0_H, std::span<const double> t, std::size_t batch_size, int n_threads,
+                        truth_batch_result& out, truth_mode mode)
+{
+    if (rel0_H.n != chief0_el.n) throw std::invalid_argument("truth: chief and relative batches differ in size");
+    if (batch_size == 0) throw std::invalid_argument("truth: batch size 0");
+    const std::size_t N = chief0_el.n, M = t.size();
+    out.resize(N, M);
+    std::copy(t.begin(), t.end(), out.t.begin());
+    const std::size_t n_batches = (N + batch_size - 1) / batch_size;
+    const int threads = n_threads > 0 ? n_threads : omp_get_max_threads();
+    const long nb_long = static_cast<long>(n_batches);
+    std::exception_ptr error;
+    truth_stats total{};
+
+#pragma omp parallel num_threads(threads) default(none)                                                                \
+    shared(c, fm, opt, chief0_el, rel0_H, t, batch_size, out, mode, N, M, nb_long, error, total)
+    {
+        truth_stats mine{};
+        std::unique_ptr<truth_propagator> prop;
+        try {
+            prop = std::make_unique<truth_propagator>(c, fm, opt);
+        } catch (...) {
+#pragma omp critical(relmc_truth_error)
+            if (!error) error = std::current_exception();
+        }
+        truth_batch_result part;
+        std::vector<double> el, rel;
+#pragma omp for schedule(dynamic, 1)
+        for (long b = 0; b < nb_long; ++b) {
+            if (!prop) continue;
+            // Exceptions must not leave an iteration of a worksharing loop: caught here, rethrown after the region.
+            try {
+                const std::size_t i0 = static_cast<std::size_t>(b) * batch_size;
+                const std::size_t nb = std::min(batch_size, N - i0);
+                el.resize(6 * nb);
+                rel.resize(6 * nb);
+                for (std::size_t j = 0; j < 6; ++j)
+                    for (std::size_t i = 0; i < nb; ++i) {
+                        el[j * nb + i] = chief0_el.at(j, i0 + i);
+                        rel[j * nb + i] = rel0_H.at(j, i0 + i);
+                    }
+                prop->propagate({el, nb}, {rel, nb}, t, part, mode);
+                for (std::size_t k = 0; k < M; ++k)
+                    for (std::size_t j = 0; j < 6; ++j)
+                        for (std::size_t i = 0; i < nb; ++i) {
+                            const std::size_t src = 6 * nb * k + j * nb + i, dst = 6 * N * k + j * N + i0 + i;
+                            out.rel_H[dst] = part.rel_H[src];
+                            out.rel_w_H[dst] = part.rel_w_H[src];
+                            out.chief_N[dst] = part.chief_N[src];
+                            out.rel_N[dst] = part.rel_N[src];
+                        }
+                for (std::size_t i = 0; i < nb; ++i) {
+                    out.status[i0 + i] = part.status[i];
+                    out.t_stop[i0 + i] = part.t_stop[i];
+                }
+                mine += part.stats;
+            } catch (...) {
+#pragma omp critical(relmc_truth_error)
+                if (!error) error = std::current_exception();
+            }
+        }
+#pragma omp critical(relmc_truth_stats)
+        total += mine;
+    }
+    if (error) std::rethrow_exception(error);
+    out.stats = total;
+}
 
 struct cloud {
     std::vector<double> el, rel, t;
@@ -78,8 +154,8 @@ const truth_batch_result& reference_run(const cloud& c)
         tight.integrator = truth_integrator::cvode;
         tight.tol.rtol = 1e-15;
         tight.tol.rtol_chief = 3e-16;
-        truth_propagate_parallel(egm2008, {true, true, false, {}}, tight, {c.el, c.n}, {c.rel, c.n}, c.t, 64, 0, ref,
-                                 truth_mode::batch);
+        propagate_parallel(egm2008, {true, true, false, {}}, tight, {c.el, c.n}, {c.rel, c.n}, c.t, 64, 0, ref,
+                           truth_mode::batch);
     }
     return ref;
 }
@@ -99,7 +175,7 @@ void bm_truth(benchmark::State& state)
     truth_batch_result out;
     long steps = 0, systems = 0, rhs = 0;
     for (auto _ : state) {
-        truth_propagate_parallel(egm2008, fm, opt, {c.el, n}, {c.rel, n}, c.t, batch, threads, out, mode);
+        propagate_parallel(egm2008, fm, opt, {c.el, n}, {c.rel, n}, c.t, batch, threads, out, mode);
         benchmark::DoNotOptimize(out.rel_H.data());
         steps += out.stats.steps;
         systems += out.stats.systems;

@@ -44,8 +44,8 @@
 //  - invalid_input: non-finite initial values or chief elements outside 0 <= e < 1, a > 0; never integrated,
 //    outputs NaN.
 //
-// Threads. A truth_propagator owns one SUNContext and its CVODE instances: use one per thread. The parallel
-// driver truth_propagate_parallel does exactly that over OpenMP threads.
+// Threads. A truth_propagator owns one SUNContext and its CVODE instances: use one per thread (the runner does,
+// engine/src/runner.cpp).
 #pragma once
 
 #include "relmc/kernels/constants.hpp"
@@ -237,14 +237,5 @@ struct truth_trajectory {
 [[nodiscard]] truth_trajectory truth_propagate(const constants& c, const force_model& fm, const elements& chief0,
                                                const state6& rel0_H, std::span<const double> t,
                                                const truth_options& opt = {});
-
-// Many samples over OpenMP threads: samples are cut into consecutive batches of batch_size lanes (the last may be
-// shorter), each thread owns a truth_propagator and takes batches dynamically. Inputs 6 x N SoA as in
-// truth_propagator::propagate; out holds all N lanes in input order; out.stats sums every thread's work.
-// n_threads <= 0 uses the OpenMP default. Results do not depend on the thread count; with the DOP853 not on
-// batch_size or mode either (bit for bit), with CVODE on those only within the tolerances (header comment).
-void truth_propagate_parallel(const constants& c, const force_model& fm, const truth_options& opt, soa_cview chief0_el,
-                              soa_cview rel0_H, std::span<const double> t, std::size_t batch_size, int n_threads,
-                              truth_batch_result& out, truth_mode mode = truth_mode::batch);
 
 } // namespace relmc

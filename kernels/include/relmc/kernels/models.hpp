@@ -17,8 +17,9 @@
 //  - chief_inputs: chief elements derived from the osculating ones by a transform kernel (chief_transform), e.g.
 //    the mean J2 elements of a mean/osculating map; the dispatch runs each transform once per batch and hands the
 //    results to the kernel in the same order (in.chief_inputs[q] is the output of entry.chief_inputs[q]);
-//  - options: named numeric settings with a default and a domain, set per study (`[models.NAME]` tables) and
-//    handed to the kernel in declaration order (in.options[q] is the value of entry.options[q]).
+//  - options: named numeric settings with a default and a domain, handed to the kernel in declaration order
+//    (in.options[q] is the value of entry.options[q]); callers of the dispatch may pass values, else the defaults
+//    apply (study files cannot set them yet: no registered model declares one).
 // Kernels evaluate every lane through one vector code path of prediction_block_lanes lanes (vector_math.hpp), so
 // a lane's bits never depend on the batch it is in or on the entry point used (predict, predict_batch,
 // predict_batch_times).
@@ -54,9 +55,9 @@ struct chief_transform {
     void (*kernel)(const constants& c, soa_cview osculating, soa_view out) noexcept;
 };
 
-// A model option: a number set per study, in [min, max], default_value when the study does not set it.
+// A model option: a number in [min, max], default_value unless the caller of the dispatch passes one.
 struct model_option {
-    std::string_view name;    //!< key in the study's [models.MODEL] table
+    std::string_view name;    //!< identifier, for `relmc models`
     std::string_view unit;    //!< e.g. "m", "-"
     std::string_view meaning; //!< one line for `relmc models`
     double default_value;
