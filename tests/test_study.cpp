@@ -272,7 +272,8 @@ TEST(study, file_errors_name_the_path_given)
 }
 
 // Each file in tests/data/studies/invalid/ starts with "# expect: <message>", the exact what() of the error it
-// must raise when parsed under the pseudo-path "invalid/<file name>".
+// must raise when parsed under the pseudo-path "invalid/<file name>"; {models} and {rules} in it stand for the
+// registry's names (model_names(), rule_names()), so that a new model does not edit the corpus.
 TEST(study, every_invalid_file_gets_its_exact_message)
 {
     std::vector<fs::path> files;
@@ -284,7 +285,10 @@ TEST(study, every_invalid_file_gets_its_exact_message)
         const std::string text = read_text(p);
         const std::string tag = "# expect: ";
         ASSERT_EQ(text.rfind(tag, 0), 0U) << p;
-        const std::string expected = text.substr(tag.size(), text.find('\n') - tag.size());
+        std::string expected = text.substr(tag.size(), text.find('\n') - tag.size());
+        for (const auto& [key, names] : {std::pair{std::string("{models}"), model_names()},
+                                         std::pair{std::string("{rules}"), rule_names()}})
+            if (const auto at = expected.find(key); at != std::string::npos) expected.replace(at, key.size(), names);
         const std::string pseudo = "invalid/" + p.filename().string();
         try {
             (void)parse_study_text(text, pseudo);
