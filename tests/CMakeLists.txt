@@ -11,8 +11,8 @@ foreach(src ${RELMC_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE RELMC_BINARY_DIR="${PROJECT_BINARY_DIR}"
                                              RELMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(name STREQUAL "test_truth_default_study")
-    # The default study's 10240 samples against the long-double reference, label `accuracy`: about a minute on
-    # an idle machine, 640 s measured at load ~10 on 2 cores (hence the timeout).
+    # The default study's 10240 samples against the long-double reference, label `accuracy`; 640 s measured at
+    # load ~10 on 2 cores, hence the long timeout.
     target_link_libraries(${name} PRIVATE OpenMP::OpenMP_CXX)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS accuracy TIMEOUT 1800)
   else()
