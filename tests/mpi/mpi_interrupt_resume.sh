@@ -11,6 +11,7 @@
 # ends before the signal would make the test fail (not pass vacuously): check_partial.py requires missing chunks.
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
+study="$src/tests/data/studies/e2e/mpi_interrupt.toml"
 reference
 
 # rank_pid JOB_PID RANK: the pid of that rank of the job started as JOB_PID (a subshell running mpirun: the ranks
@@ -22,6 +23,16 @@ rank_pid() {
       if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$2"; then echo "$p"; return 0; fi
     done
     sleep 0.05
+  done
+  return 1
+}
+
+# first_chunk_written FILE: wait (up to 60 s) until the file being written reports a chunk done (the writer's
+# flushed progress, which `relmc info` reads without the writer's lock).
+first_chunk_written() {
+  for _ in $(seq 3000); do
+    if [ -f "$1" ] && "$relmc" info "$1" 2>/dev/null | grep -qE '\(chunks [1-9][0-9]* /'; then return 0; fi
+    sleep 0.01
   done
   return 1
 }
@@ -40,6 +51,9 @@ interrupt() {
   else
     pid=$(rank_pid "$job" "$rank") || fail "$name: rank $rank of the job not found"
   fi
+  # Not before the first chunk is on disk (MPI start-up takes a varying share of the run, and a kill -9 before any
+  # chunk leaves nothing to resume), then after FRACTION of the reference time.
+  first_chunk_written "$out" || fail "$name: no chunk written within 60 s"
   sleep "$(echo "$ref_s * $frac" | bc -l)"
   kill -"$sig" "$pid" 2>/dev/null || fail "$name: rank $rank ended before the signal"
   wait "$job"; local rc=$?
@@ -59,11 +73,11 @@ interrupt() {
   same "$name (exit $rc, resumed by $where)" "$out"
 }
 
-interrupt term_rank1 2 1 TERM 0.25 130 4
+interrupt term_rank1 2 1 TERM 0.05 130 4
 grep -q -- "--resume" "$tmp/term_rank1.err" || fail "term_rank1: no hint to --resume on stderr: $(cat "$tmp/term_rank1.err")"
-interrupt int_rank0 4 0 INT 0.3 130 0
-interrupt kill_rank1 2 1 KILL 0.3 nonzero 2
+interrupt int_rank0 4 0 INT 0.05 130 0
+interrupt kill_rank1 2 1 KILL 0.05 nonzero 2
 # SIGTERM to mpirun itself (what a scheduler's time limit does): Open MPI forwards it to every rank, which stop
 # cleanly (exit 130); mpirun's own exit code is then 1.
-interrupt term_mpirun 2 mpirun TERM 0.3 nonzero 3
+interrupt term_mpirun 2 mpirun TERM 0.05 nonzero 3
 echo "mpi interrupt and resume: ok"
