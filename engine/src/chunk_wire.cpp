@@ -52,10 +52,6 @@ std::uint64_t take(std::span<const std::uint64_t>& in, const char* what)
 template <class T> void take_array(std::span<const std::uint64_t>& in, std::span<T> a)
 {
     const std::uint64_t n = take(in, "array length");
-    // A trajectory block the sender never wrote travels empty (chunk_data allocates them on first write); the
-    // receiver's block stays NaN, as the sender's file would have it.
-    if constexpr (std::is_same_v<std::remove_const_t<T>, double>)
-        if (n == 0) return;
     const std::size_t words = a.size_bytes() / sizeof(std::uint64_t);
     if (n != a.size() || in.size() < words)
         throw std::invalid_argument("chunk message: array of " + std::to_string(n) + " elements where the layout has " +

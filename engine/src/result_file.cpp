@@ -573,9 +573,9 @@ chunk_data::chunk_data(const result_layout& l, std::uint64_t chunk_index)
     for (std::size_t r = 0; r < n_rules_; ++r)
         for (std::uint64_t i = 0; i < size_; ++i) truth_rows_[r * size_ + i].sample_index = first_ + i;
     stats_.resize(n_rules_ * n_models_ * n_metrics_);
-    traj_t_.resize(n_rules_);
-    traj_r_.resize(n_rules_ * (1 + n_models_));
-    traj_v_.resize(traj_r_.size());
+    traj_t_.assign(n_rules_ * n_traj_ * n_times_, nan_v);
+    traj_r_.assign(n_rules_ * (1 + n_models_) * n_traj_ * n_times_ * 3, nan_v);
+    traj_v_.assign(traj_r_.size(), nan_v);
     if (l.control_slots > 0) {
         n_slots_ = l.control_slots;
         n_revs_ = l.control_revolutions;
@@ -657,47 +657,29 @@ const time_series_accumulator& chunk_data::time_stats(std::size_t r, std::size_t
 {
     return stats_.at((r * n_models_ + m) * n_metrics_ + k);
 }
-namespace {
-
-// The block of a chunk's trajectories, allocated as NaN on first write.
-std::span<double> writable_block(std::vector<double>& block, std::size_t size)
-{
-    if (block.empty()) block.assign(size, nan_v);
-    return block;
-}
-
-std::span<const double> readable_block(const std::vector<double>& block) { return block; }
-
-} // namespace
-
 std::span<double> chunk_data::trajectory_t(std::size_t r, std::size_t j)
 {
-    return writable_block(traj_t_.at(r), n_traj_ * n_times_).subspan(j * n_times_, n_times_);
+    return {traj_t_.data() + (r * n_traj_ + j) * n_times_, n_times_};
 }
 std::span<const double> chunk_data::trajectory_t(std::size_t r, std::size_t j) const
 {
-    const auto b = readable_block(traj_t_.at(r));
-    return b.empty() ? b : b.subspan(j * n_times_, n_times_);
+    return {traj_t_.data() + (r * n_traj_ + j) * n_times_, n_times_};
 }
 std::span<double> chunk_data::trajectory_r(std::size_t r, std::size_t s, std::size_t j)
 {
-    return writable_block(traj_r_.at(r * (1 + n_models_) + s), n_traj_ * n_times_ * 3)
-        .subspan(j * n_times_ * 3, n_times_ * 3);
+    return {traj_r_.data() + ((r * (1 + n_models_) + s) * n_traj_ + j) * n_times_ * 3, n_times_ * 3};
 }
 std::span<const double> chunk_data::trajectory_r(std::size_t r, std::size_t s, std::size_t j) const
 {
-    const auto b = readable_block(traj_r_.at(r * (1 + n_models_) + s));
-    return b.empty() ? b : b.subspan(j * n_times_ * 3, n_times_ * 3);
+    return {traj_r_.data() + ((r * (1 + n_models_) + s) * n_traj_ + j) * n_times_ * 3, n_times_ * 3};
 }
 std::span<double> chunk_data::trajectory_v(std::size_t r, std::size_t s, std::size_t j)
 {
-    return writable_block(traj_v_.at(r * (1 + n_models_) + s), n_traj_ * n_times_ * 3)
-        .subspan(j * n_times_ * 3, n_times_ * 3);
+    return {traj_v_.data() + ((r * (1 + n_models_) + s) * n_traj_ + j) * n_times_ * 3, n_times_ * 3};
 }
 std::span<const double> chunk_data::trajectory_v(std::size_t r, std::size_t s, std::size_t j) const
 {
-    const auto b = readable_block(traj_v_.at(r * (1 + n_models_) + s));
-    return b.empty() ? b : b.subspan(j * n_times_ * 3, n_times_ * 3);
+    return {traj_v_.data() + ((r * (1 + n_models_) + s) * n_traj_ + j) * n_times_ * 3, n_times_ * 3};
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -1159,12 +1141,7 @@ void result_writer::write_rows(const chunk_data& chunk)
                              std::span<const hsize_t> cnt, const void* data, hsize_t rows) {
                              h5::dataset ds = h5::open_dataset(root, path);
                              if (rows > 0) h5::ensure_extent0(ds.id(), rows);
-                             if (data != nullptr) return h5::write_block(ds.id(), type, off, cnt, data);
-                             // A trajectory block the chunk never wrote (allocated on first write): NaN.
-                             hsize_t n = 1;
-                             for (hsize_t c : cnt) n *= c;
-                             const std::vector<double> nan_block(n, nan_v);
-                             h5::write_block(ds.id(), H5T_NATIVE_DOUBLE, off, cnt, nan_block.data());
+                             h5::write_block(ds.id(), type, off, cnt, data);
                          });
 }
 

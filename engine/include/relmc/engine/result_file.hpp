@@ -298,12 +298,9 @@ private:
     // own series in, so that an empty T-point copy per series is never allocated (tens of MB on a fine grid).
     std::vector<time_series_accumulator> stats_;
     int precision_bits_;
-    // Trajectory blocks, allocated (NaN) on first write through the non-const accessors, so that a chunk's
-    // trajectories are held once while they are copied in rather than twice (they can be hundreds of MB on a
-    // fine time grid); a block never written is written out as NaN.
-    std::vector<std::vector<double>> traj_t_; // [r][j * T + k]
-    std::vector<std::vector<double>> traj_r_; // [r * (1 + M) + s][(j * T + k) * 3 + c]
-    std::vector<std::vector<double>> traj_v_;
+    std::vector<double> traj_t_; // [(r * n_traj + j) * T + k]
+    std::vector<double> traj_r_; // [((r * (1 + M) + s) * n_traj + j) * T * 3 + ...]
+    std::vector<double> traj_v_;
     std::uint64_t n_slots_ = 0, n_revs_ = 0;
     std::vector<control_sample_row> control_rows_;    // [r * size + i]
     std::vector<control_maneuver_row> maneuver_rows_; // [(r * size + i) * J + j]
