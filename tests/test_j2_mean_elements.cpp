@@ -12,6 +12,7 @@
 #include "relmc/kernels/elements.hpp"
 #include "relmc/kernels/j2_mean_rates.hpp"
 #include "support/j2_model_cases.hpp"
+#include "support/line_fit.hpp"
 #include "support/truth_reference.hpp"
 
 #include <gtest/gtest.h>
@@ -105,28 +106,8 @@ TEST(j2_mean_elements, semi_major_axis_term_matches_hou_eq17)
     }
 }
 
-// Least-squares straight line through (t, y): slope and the largest residual.
-struct line_fit {
-    double slope = 0.0;
-    double max_residual = 0.0;
-};
-line_fit fit_line(const std::vector<double>& t, const std::vector<double>& y)
-{
-    const double n = static_cast<double>(t.size());
-    double st = 0, sy = 0, stt = 0, sty = 0;
-    for (std::size_t k = 0; k < t.size(); ++k) {
-        st += t[k];
-        sy += y[k];
-        stt += t[k] * t[k];
-        sty += t[k] * y[k];
-    }
-    line_fit f;
-    f.slope = (n * sty - st * sy) / (n * stt - st * st);
-    const double y0 = (sy - f.slope * st) / n;
-    for (std::size_t k = 0; k < t.size(); ++k)
-        f.max_residual = std::max(f.max_residual, std::abs(y[k] - y0 - f.slope * t[k]));
-    return f;
-}
+using test::fit_line;
+using test::line_fit;
 
 // Mean elements along a J2 orbit: constant a, e, i and angles linear in time at the secular rates, to O(J2^2).
 // Truth: 3 orbits, 240 outputs, long-double GBS (truth_reference.hpp, rounding ~1e-15 of the state).

@@ -18,6 +18,7 @@
 
 using namespace relmc;
 
+#include "support/line_fit.hpp"
 #include "support/truth_reference.hpp"
 
 using namespace truth_reference;
@@ -33,19 +34,6 @@ double unwrap(double x, double prev)
     return x + two_pi * std::nearbyint((prev - x) / two_pi);
 }
 
-// Least-squares slope of y against x.
-double slope(const std::vector<double>& x, const std::vector<double>& y)
-{
-    const double n = static_cast<double>(x.size());
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    for (std::size_t k = 0; k < x.size(); ++k) {
-        sx += x[k];
-        sy += y[k];
-        sxx += x[k] * x[k];
-        sxy += x[k] * y[k];
-    }
-    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
 } // namespace
 
 // Hou eqs (14)-(15) (classical first-order secular rates, e.g. Vallado eqs 9-41, 9-39):
@@ -93,7 +81,7 @@ TEST(truth, j2_reproduces_secular_node_and_perigee_rates)
         const double k = n * egm2008.j2 * std::pow(egm2008.r_e / p, 2);
         const double dOmega = -1.5 * k * std::cos(i);
         const double domega = 0.75 * k * (5 * std::cos(i) * std::cos(i) - 1);
-        const double fit_O = slope(tm, Om), fit_w = slope(tm, om);
+        const double fit_O = test::fit_line(tm, Om).slope, fit_w = test::fit_line(tm, om).slope;
         std::printf("i = %5.1f deg: dOmega/dt fit %.6e formula %.6e (rel %.2e); domega/dt fit %.6e formula %.6e "
                     "(rel %.2e)\n",
                     inc_deg, fit_O, dOmega, fit_O / dOmega - 1, fit_w, domega, fit_w / domega - 1);
