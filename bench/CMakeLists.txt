@@ -24,3 +24,25 @@ if(RELMC_BUILD_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/smoke_truth_scipy.json --samples 2)
   set_tests_properties(smoke_truth_scipy PROPERTIES LABELS bench_smoke)
 endif()
+
+# Writer rank or parallel HDF5 (docs/cluster.md): a program of its own, linked to Debian's MPI build of HDF5
+# (libhdf5-openmpi-dev) and not to the engine, whose serial HDF5 cannot share a program with it.
+if(RELMC_MPI AND MPI_CXX_FOUND)
+  find_path(RELMC_HDF5_MPI_INCLUDE H5FDmpio.h PATHS /usr/include/hdf5/openmpi NO_DEFAULT_PATH)
+  find_library(RELMC_HDF5_MPI_LIBRARY NAMES hdf5_openmpi)
+  if(RELMC_HDF5_MPI_INCLUDE AND RELMC_HDF5_MPI_LIBRARY)
+    add_executable(bench_parallel_hdf5 ${CMAKE_CURRENT_SOURCE_DIR}/parallel_hdf5/bench_parallel_hdf5.cpp)
+    target_include_directories(bench_parallel_hdf5 PRIVATE ${RELMC_HDF5_MPI_INCLUDE})
+    target_link_libraries(bench_parallel_hdf5 PRIVATE ${RELMC_HDF5_MPI_LIBRARY} MPI::MPI_CXX z)
+    if(RELMC_BUILD_TESTS)
+      # Smoke run on 2 ranks and 4 small chunks: every mode runs and its file holds exactly the rows written.
+      add_test(NAME smoke_bench_parallel_hdf5
+               COMMAND ${RELMC_MPIEXEC} --oversubscribe -np 2 $<TARGET_FILE:bench_parallel_hdf5>
+                       ${CMAKE_CURRENT_BINARY_DIR} 4 64)
+      set_tests_properties(smoke_bench_parallel_hdf5 PROPERTIES LABELS "bench_smoke;mpi"
+        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+    endif()
+  else()
+    message(STATUS "relmc: bench_parallel_hdf5 not built (libhdf5-openmpi-dev not found)")
+  endif()
+endif()
