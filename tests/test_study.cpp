@@ -3,6 +3,7 @@
 #include "relmc/engine/study.hpp"
 #include "relmc/kernels/circle_designs.hpp"
 #include "relmc/kernels/cw.hpp"
+#include "relmc/kernels/force_registry.hpp"
 #include "relmc/kernels/j2_rules.hpp"
 #include "relmc/kernels/yamanaka_ankersen.hpp"
 
@@ -164,16 +165,16 @@ TEST(study, full_example_parses_to_si_values)
     EXPECT_EQ(st.rules, (std::vector<rule_id>{&j2_rule1_init, &zhang_circle_init, &given_init}));
     EXPECT_EQ(st.models, (std::vector<model_id>{&yamanaka_ankersen_model, &cw_model}));
 
-    EXPECT_TRUE(st.truth.two_body);
-    EXPECT_FALSE(st.truth.j2);
-    EXPECT_TRUE(st.truth.moon);
+    EXPECT_TRUE(st.truth.forces.two_body);
+    EXPECT_FALSE(st.truth.forces.j2);
+    EXPECT_TRUE(st.truth.forces.moon);
     EXPECT_EQ(st.truth.accuracy, 1e-10);
     EXPECT_TRUE(st.truth.cvode);
     EXPECT_EQ(st.truth.rtol, 1e-11);
     EXPECT_EQ(st.truth.atol_m, 1e-7);
-    EXPECT_EQ(st.truth.moon_params.inclination, 5.0 * deg);
-    EXPECT_EQ(st.truth.moon_params.phase, 90.0 * deg);
-    EXPECT_EQ(st.truth.moon_params.mu, 4.9028e12); // Hou section 4, untouched
+    EXPECT_EQ(st.truth.forces.moon_params.inclination, 5.0 * deg);
+    EXPECT_EQ(st.truth.forces.moon_params.phase, 90.0 * deg);
+    EXPECT_EQ(st.truth.forces.moon_params.mu, 4.9028e12); // Hou section 4, untouched
 
     EXPECT_TRUE(st.time.explicit_times);
     EXPECT_EQ(st.time.t_s, (std::vector<double>{0.0, 60.0, 120.5}));
@@ -198,9 +199,9 @@ TEST(study, minimal_example_takes_the_documented_defaults)
     EXPECT_EQ(st.consts.j2, egm2008.j2);
     EXPECT_EQ(st.param(param_id::e).present, false);
     EXPECT_EQ(st.deputy_velocity, velocity_frame::rotating);
-    EXPECT_TRUE(st.truth.two_body);
-    EXPECT_TRUE(st.truth.j2);
-    EXPECT_FALSE(st.truth.moon);
+    EXPECT_TRUE(st.truth.forces.two_body);
+    EXPECT_TRUE(st.truth.forces.j2);
+    EXPECT_FALSE(st.truth.forces.moon);
     // No rtol / atol_m: the integrator's tolerances are derived from the default accuracy (truth.hpp).
     EXPECT_EQ(st.truth.accuracy, 1e-9);
     EXPECT_FALSE(st.truth.cvode);
@@ -273,8 +274,9 @@ TEST(study, file_errors_name_the_path_given)
 }
 
 // Each file in tests/data/studies/invalid/ starts with "# expect: <message>", the exact what() of the error it
-// must raise when parsed under the pseudo-path "invalid/<file name>"; {models} and {rules} in it stand for the
-// registry's names (model_names(), rule_names()), so that a new model does not edit the corpus.
+// must raise when parsed under the pseudo-path "invalid/<file name>"; {models}, {rules} and {forces} in it stand for
+// the registries' names (model_names(), rule_names(), force_names()), so that a new model or force does not edit the
+// corpus.
 TEST(study, every_invalid_file_gets_its_exact_message)
 {
     std::vector<fs::path> files;
@@ -288,7 +290,8 @@ TEST(study, every_invalid_file_gets_its_exact_message)
         ASSERT_EQ(text.rfind(tag, 0), 0U) << p;
         std::string expected = text.substr(tag.size(), text.find('\n') - tag.size());
         for (const auto& [key, names] : {std::pair{std::string("{models}"), model_names()},
-                                         std::pair{std::string("{rules}"), rule_names()}})
+                                         std::pair{std::string("{rules}"), rule_names()},
+                                         std::pair{std::string("{forces}"), force_names()}})
             if (const auto at = expected.find(key); at != std::string::npos) expected.replace(at, key.size(), names);
         const std::string pseudo = "invalid/" + p.filename().string();
         try {
@@ -346,7 +349,7 @@ TEST(study, shipped_studies_hold_the_paper_cases)
     EXPECT_EQ(hou.param(param_id::vz).values.front(), 0.1070);
     EXPECT_EQ(hou.deputy_velocity, velocity_frame::inertial);
     EXPECT_EQ(hou.time.orbits, 50U);
-    EXPECT_TRUE(hou.truth.j2);
+    EXPECT_TRUE(hou.truth.forces.j2);
     EXPECT_EQ(hou.rules.size(), 5U);
 
     // Zhang et al. 2002 Example 1 / Fig. 3.
@@ -355,7 +358,7 @@ TEST(study, shipped_studies_hold_the_paper_cases)
     EXPECT_EQ(zh.param(param_id::a).values.front(), 7500.0e3);
     EXPECT_EQ(zh.param(param_id::rho).values, (std::vector<double>{10.0e3, 150.0e3, 1000.0e3}));
     EXPECT_EQ(zh.rules, (std::vector<rule_id>{&zhang_circle_init, &hill_circle_init}));
-    EXPECT_FALSE(zh.truth.j2);
+    EXPECT_FALSE(zh.truth.forces.j2);
     EXPECT_EQ(zh.total_samples, 3U);
 
     // The default study runs the ten rules and five models of its README table; models registered later do not
@@ -386,7 +389,7 @@ TEST(study, shipped_control_studies_hold_the_hou_section4_case)
         EXPECT_EQ(st.param(param_id::f).values.front(), 30.0 * deg);
         EXPECT_EQ(st.rules, (std::vector<rule_id>{&j2_rule2_nl_init}));
         EXPECT_EQ(st.deputy_velocity, velocity_frame::inertial);
-        EXPECT_TRUE(st.truth.j2);
+        EXPECT_TRUE(st.truth.forces.j2);
         EXPECT_EQ(st.time.orbits, 5000U);
         ASSERT_TRUE(st.control.enabled);
         EXPECT_EQ(st.control.every_revs, 1000U);
@@ -394,7 +397,7 @@ TEST(study, shipped_control_studies_hold_the_hou_section4_case)
         EXPECT_EQ(st.control.points_per_orbit % st.time.points_per_orbit, 0U);
         const std::string n(name);
         EXPECT_EQ(st.control.apply, n.find("free") == std::string::npos);
-        EXPECT_EQ(st.truth.moon, n.find("moon") != std::string::npos);
+        EXPECT_EQ(st.truth.forces.moon, n.find("moon") != std::string::npos);
         if (n == "hou2012_control_mc") {
             EXPECT_EQ(st.param(param_id::x).kind, param_kind::uniform);
             EXPECT_DOUBLE_EQ(st.param(param_id::x).lo, 0.5 * 6378.1363);

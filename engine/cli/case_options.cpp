@@ -1,5 +1,7 @@
 #include "case_options.hpp"
 
+#include "relmc/kernels/force_registry.hpp"
+
 #include <fmt/core.h>
 
 namespace relmc::cli {
@@ -25,8 +27,10 @@ void add_case_options(CLI::App& cmd, case_options& o, bool deputy_required)
     cmd.add_option("--re", o.re, "Override the Earth's equatorial radius [m]");
     cmd.add_option("--j2", o.j2, "Override J2 [-]");
     cmd.add_option("--forces", o.forces,
-                   "Forces two_body[,j2][,moon]: the truth's, and those that set the LVLH frame's true rate\n"
-                   "(its roll r (a_p . h_hat) / |h| under J2 and the Moon), which rotating velocities use")
+                   fmt::format("Forces, comma separated, of {} (relmc models lists them): the truth's, and\n"
+                               "those that set the LVLH frame's true rate (its roll r (a_p . h_hat) / |h| under the\n"
+                               "perturbations), which rotating velocities use",
+                               force_names()))
         ->capture_default_str();
     cmd.add_option("--moon_inclination_deg", o.moon_inclination_deg,
                    "Inclination of the Moon's circular orbit to the equator (with --forces ..,moon)")
@@ -57,18 +61,15 @@ single_case resolve_case(const case_options& o, const std::string& rule_name)
 force_model parse_forces(const case_options& o)
 {
     force_model fm;
-    fm.two_body = false;
+    for (const force_id x : force_registry()) fm.*(x->on) = false;
     for (const std::string& f : split_list(o.forces)) {
-        if (f == "two_body")
-            fm.two_body = true;
-        else if (f == "j2")
-            fm.j2 = true;
-        else if (f == "moon")
-            fm.moon = true;
-        else
-            throw input_error(fmt::format("--forces: unknown force '{}' (expected two_body, j2, moon)", f));
+        const auto x = force_from_name(f);
+        if (!x) throw input_error(fmt::format("--forces: unknown force '{}' (expected {})", f, force_names()));
+        fm.*((*x)->on) = true;
     }
-    if (!fm.two_body) throw input_error("--forces: two_body is required (the other forces perturb it)");
+    for (const force_id x : force_registry())
+        if (x->required && !(fm.*(x->on)))
+            throw input_error(fmt::format("--forces: {} is required (the other forces perturb it)", x->name));
     auto in = [](const char* flag, double v, const value_domain& d) {
         if (!d.contains(v)) throw input_error(fmt::format("{} {:g}: {}", flag, v, d.reason()));
         return v;

@@ -2,6 +2,7 @@
 #include "case_input.hpp"
 #include "commands.hpp"
 
+#include "relmc/engine/hdf5_file.hpp"
 #include "relmc/engine/output_file.hpp"
 #include "relmc/engine/result_sink.hpp"
 #include "relmc/engine/run_estimate.hpp"
@@ -37,8 +38,8 @@ struct run_cli_options {
     std::string shard;
 };
 
-// The shard to compute (--shard K/N), and a resumed part must be resumed as the same shard.
-shard_spec shard_option(const run_cli_options& o, const std::filesystem::path& out)
+// The shard to compute (--shard K/N).
+shard_spec shard_option(const run_cli_options& o)
 {
     shard_spec s;
     if (!o.shard.empty()) {
@@ -48,13 +49,23 @@ shard_spec shard_option(const run_cli_options& o, const std::filesystem::path& o
             throw input_error(e.what());
         }
     }
-    if (o.resume && std::filesystem::exists(out)) {
-        const std::optional<shard_spec> stored = read_shard_attributes(out);
-        if (stored && *stored != s)
-            throw input_error(fmt::format("{}: is the part of shard {}; resume it with --shard {}", out.string(),
-                                          to_string(*stored), to_string(*stored)));
-    }
     return s;
+}
+
+// A resumed part must be resumed as the same shard. Reads the file: call it holding the output's lock, since a run
+// still writing the file may leave it unreadable to anyone else for a moment (its end-of-address ahead of its data).
+void check_resumed_shard(const run_cli_options& o, const std::filesystem::path& out, const shard_spec& s)
+{
+    if (!o.resume || !std::filesystem::exists(out)) return;
+    std::optional<shard_spec> stored;
+    try {
+        stored = read_shard_attributes(out);
+    } catch (const h5::error&) {
+        return; // not a readable HDF5 file: opening it for the resume says what is wrong with it, in its words
+    }
+    if (stored && *stored != s)
+        throw input_error(fmt::format("{}: is the part of shard {}; resume it with --shard {}", out.string(),
+                                      to_string(*stored), to_string(*stored)));
 }
 
 #if RELMC_HAVE_MPI
@@ -114,7 +125,7 @@ void add_run_command(CLI::App& app)
         const std::filesystem::path out =
             o->output.empty() ? std::filesystem::path(st.output.path) : std::filesystem::path(o->output);
         run_options ro;
-        ro.shard = shard_option(*o, out);
+        ro.shard = shard_option(*o);
         ro.threads = o->threads;
         ro.progress = !o->quiet;
         // Controlled samples each run their own control loop: the smallest chunks spread them over the threads.
@@ -134,6 +145,7 @@ void add_run_command(CLI::App& app)
             if (!o->resume && !o->force && std::filesystem::exists(out))
                 throw input_error(
                     fmt::format("{}: exists; use --force to overwrite it or --resume to finish it", out.string()));
+            check_resumed_shard(*o, out, ro.shard);
         } catch (const output_error& e) {
             throw input_error(e.what());
         }

@@ -7,6 +7,7 @@
 #include "relmc/engine/run_estimate.hpp"
 #include "relmc/engine/runner.hpp"
 #include "relmc/engine/study.hpp"
+#include "relmc/kernels/force_registry.hpp"
 #include "relmc/kernels/models.hpp"
 
 #include <fmt/core.h>
@@ -30,8 +31,8 @@ void add_validate_command(CLI::App& app)
         fmt::print("  samples: {} ({} sweep points x {} draws, {} sampling, seed {})\n", st.total_samples,
                    st.sweep_points, st.samples, name(st.method), st.seed);
         fmt::print("  rules:   {}\n  models:  {}\n", rules, models);
-        fmt::print("  truth:   two_body{}{}, {}, accuracy {:g}{}\n", st.truth.j2 ? " + j2" : "",
-                   st.truth.moon ? " + moon" : "", st.truth.cvode ? "cvode" : "dop853", st.truth.accuracy,
+        fmt::print("  truth:   {}, {}, accuracy {:g}{}\n", enabled_force_names(st.truth.forces, " + "),
+                   st.truth.cvode ? "cvode" : "dop853", st.truth.accuracy,
                    st.truth.rtol > 0.0 ? fmt::format(" (rtol override {:g})", st.truth.rtol) : std::string());
         fmt::print("  time:    {} grid points{}\n", grid_points(st),
                    st.time.explicit_times

@@ -112,12 +112,7 @@ void merge_into(std::vector<drift_statistics>& into, const std::vector<drift_sta
 
 force_model study_forces(const study& st)
 {
-    force_model fm;
-    fm.two_body = st.truth.two_body;
-    fm.j2 = st.truth.j2;
-    fm.moon = st.truth.moon;
-    fm.moon_params = st.truth.moon_params;
-    return fm;
+    return st.truth.forces;
 }
 
 truth_options study_truth_options(const study& st)

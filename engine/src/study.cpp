@@ -2,6 +2,7 @@
 #include "relmc/engine/study.hpp"
 
 #include "relmc/engine/domains.hpp"
+#include "relmc/kernels/force_registry.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -487,21 +488,22 @@ std::vector<Id> parse_names(const parser& p, const field& f, FromName from_name,
 void parse_truth_section(const parser& p, const section& sec, study& st)
 {
     sec.allow_only({"forces", "accuracy", "integrator", "rtol", "atol_m", "moon_inclination_deg", "moon_phase_deg"});
+    force_model& fm = st.truth.forces;
     if (auto f = sec.get("forces")) {
         const toml::array& arr = get_array(p, *f, "forces");
-        st.truth.two_body = st.truth.j2 = st.truth.moon = false;
-        std::vector<std::string> seen;
+        for (const force_id x : force_registry()) fm.*(x->on) = false;
         for (std::size_t j = 0; j < arr.size(); ++j) {
             const field el = element(*f, j, *arr.get(j));
-            const std::string s = get_choice(p, el, std::array{"two_body", "j2", "moon"}, "force");
-            if (std::find(seen.begin(), seen.end(), s) != seen.end()) p.fail(el, "force listed twice");
-            seen.push_back(s);
-            (s == "two_body" ? st.truth.two_body : s == "j2" ? st.truth.j2 : st.truth.moon) = true;
+            const auto x = force_from_name(get_string(p, el));
+            if (!x) p.fail(el, fmt::format("unknown force (known: {})", force_names()));
+            if (fm.*((*x)->on)) p.fail(el, "force listed twice");
+            fm.*((*x)->on) = true;
         }
-        if (!st.truth.two_body) p.fail(*f, "forces must include \"two_body\"");
+        for (const force_id x : force_registry())
+            if (x->required && !(fm.*(x->on))) p.fail(*f, fmt::format("forces must include \"{}\"", x->name));
     } else {
-        st.truth.two_body = true;
-        st.truth.j2 = true;
+        fm.two_body = true;
+        fm.j2 = true;
     }
     if (auto f = sec.get("accuracy")) {
         st.truth.accuracy = get_number(p, *f);
@@ -512,9 +514,9 @@ void parse_truth_section(const parser& p, const section& sec, study& st)
     if (auto f = sec.get("rtol")) st.truth.rtol = get_in_domain(p, *f, domains::rtol);
     if (auto f = sec.get("atol_m")) st.truth.atol_m = get_in_domain(p, *f, domains::atol_m);
     if (auto f = sec.get("moon_inclination_deg"))
-        st.truth.moon_params.inclination = get_in_domain(p, *f, domains::moon_inclination_deg) * deg;
+        fm.moon_params.inclination = get_in_domain(p, *f, domains::moon_inclination_deg) * deg;
     if (auto f = sec.get("moon_phase_deg"))
-        st.truth.moon_params.phase = get_in_domain(p, *f, domains::moon_phase_deg) * deg;
+        fm.moon_params.phase = get_in_domain(p, *f, domains::moon_phase_deg) * deg;
 }
 
 void parse_time_section(const parser& p, const section& sec, study& st)

@@ -28,14 +28,17 @@ echo "ok   $n shipped studies validate"
 mkdir "$tmp/work"
 n=0
 cd "$src/tests/data/studies" || exit 1
-# {models} and {rules} in an expected message stand for the registry's names (relmc models --json), comma separated.
+# {models}, {rules} and {forces} in an expected message stand for the registries' names (relmc models --json), comma
+# separated.
 names() { "$relmc" models --json | /usr/bin/python3 -c "import json, sys; print(', '.join(x['name'] for x in json.load(sys.stdin)['$1']))"; }
 models_list="$(names models)"
 rules_list="$(names rules)"
+forces_list="$(names forces)"
 for f in invalid/*.toml; do
   want="relmc: $(sed -n 's/^# expect: //p' "$f" | head -1)"
   want="${want//\{models\}/$models_list}"
   want="${want//\{rules\}/$rules_list}"
+  want="${want//\{forces\}/$forces_list}"
   [ "$want" != "relmc: " ] || { bad "$f has no '# expect:' line"; continue; }
   cmds=validate; [ $((n % 4)) -eq 0 ] && cmds="validate run"
   for cmd in $cmds; do

@@ -12,6 +12,7 @@
 
 #include "relmc/engine/parameter.hpp"
 #include "relmc/kernels/constants.hpp"
+#include "relmc/kernels/forces.hpp"
 #include "relmc/kernels/lvlh.hpp"
 #include "relmc/kernels/models.hpp"
 
@@ -52,14 +53,13 @@ enum class sampling_method { random, lhs, sobol };
 [[nodiscard]] std::string_view name(sampling_method m) noexcept;
 
 struct truth_config {
-    bool two_body = true; //!< always true in a valid study
-    bool j2 = false;
-    bool moon = false;
+    //! [truth] forces (force_registry.hpp) and the Moon's orbit (inclination and phase from the study, radians);
+    //! two-body is on in every valid study
+    force_model forces{};
     double accuracy = 1e-9; //!< [-] target relative position error over the run, relative to the separation
     bool cvode = false;     //!< [-] integrator = "cvode" (the reference) instead of the default "dop853"
     double rtol = 0.0;      //!< [-] expert override of the relative-state tolerance (0: derived from accuracy)
     double atol_m = 0.0;    //!< [m] expert override of the relative position floor (0: derived)
-    moon_model moon_params{}; //!< inclination and phase from the study, radians
 };
 
 // Output times: either `orbits` chief periods with `points_per_orbit` steps each (t_k = k T / points_per_orbit,

@@ -1,0 +1,38 @@
+// The registry of the truth's forces: each force declared once, by an entry giving the name study files and the
+// command line use, the formulas it implements, where it holds, and the switch of force_model (forces.hpp) that
+// turns it on. Everything that names forces reads this list: the study parser ([truth] forces) and its messages,
+// the CLI's --forces, `relmc validate`, `relmc models` (text, --json, --markdown: docs/studies.md's generated
+// section). The formulas themselves are in forces.cpp, where the three forces share one vectorized expression
+// (accelerations_block: one pass over the geometry for two-body and J2); docs/adding-a-model.md, "Adding a force",
+// lists what a new force touches.
+#pragma once
+
+#include "relmc/kernels/forces.hpp"
+
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace relmc {
+
+struct force_entry {
+    std::string_view name;     //!< identifier in study files ([truth] forces) and on the command line (--forces)
+    std::string_view source;   //!< the acceleration and the differential form implemented (forces.hpp)
+    std::string_view validity; //!< where the model of the force holds
+    bool force_model::*on;     //!< the switch of force_model this force sets
+    bool required;             //!< every force model includes it (the central term the others perturb)
+};
+
+// A force of the registry. Compares by identity: there is one entry per force.
+using force_id = const force_entry*;
+
+// Registered forces, in the order listings show them.
+[[nodiscard]] std::span<const force_id> force_registry() noexcept;
+[[nodiscard]] std::optional<force_id> force_from_name(std::string_view name) noexcept;
+// The registered forces' names, comma separated (for messages).
+[[nodiscard]] std::string force_names();
+// The forces fm turns on, in registry order, joined by `separator` (e.g. "two_body + j2").
+[[nodiscard]] std::string enabled_force_names(const force_model& fm, std::string_view separator);
+
+} // namespace relmc
