@@ -87,8 +87,7 @@ hid_t row_type()
     for (int c = 0; c < row_doubles; ++c) {
         std::array<char, 8> name{};
         std::snprintf(name.data(), name.size(), "c%d", c);
-        check(H5Tinsert(t, name.data(), static_cast<std::size_t>(c) * sizeof(double), H5T_NATIVE_DOUBLE),
-              "H5Tinsert");
+        check(H5Tinsert(t, name.data(), static_cast<std::size_t>(c) * sizeof(double), H5T_NATIVE_DOUBLE), "H5Tinsert");
     }
     return t;
 }
@@ -154,8 +153,8 @@ void run_writer(const setup& s, const std::string& path, bool gzip)
     for (std::uint64_t n = s.mine.size(); n < s.chunks; ++n) {
         MPI_Status st;
         MPI_Recv(buf.data(), static_cast<int>(bytes), MPI_BYTE, MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
-        write_rows(ds, type, H5P_DEFAULT, static_cast<std::uint64_t>(st.MPI_TAG) * s.rows_per_chunk,
-                   s.rows_per_chunk, buf.data());
+        write_rows(ds, type, H5P_DEFAULT, static_cast<std::uint64_t>(st.MPI_TAG) * s.rows_per_chunk, s.rows_per_chunk,
+                   buf.data());
     }
     H5Dclose(ds);
     H5Fclose(file);
@@ -303,7 +302,8 @@ int main(int argc, char** argv)
         s.dir = argv[1];
         s.chunks = argc > 2 ? positive_arg(argv[2], "CHUNKS") : 128;
         s.rows_per_chunk = argc > 3 ? positive_arg(argv[3], "CHUNK_ROWS") : 3328; // 256 samples x 13 rows
-        for (std::uint64_t j = static_cast<std::uint64_t>(s.rank); j < s.chunks; j += static_cast<std::uint64_t>(s.ranks))
+        for (std::uint64_t j = static_cast<std::uint64_t>(s.rank); j < s.chunks;
+             j += static_cast<std::uint64_t>(s.ranks))
             s.mine.push_back(chunk_rows(j, s.rows_per_chunk));
         H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // failures are reported by check(), once
 
@@ -319,7 +319,7 @@ int main(int argc, char** argv)
                                          {"mpio_indep", path_kind::mpio, false, false},
                                          {"mpio_coll", path_kind::mpio, true, false},
                                          {"mpio_coll_gzip", path_kind::mpio, true, true}}};
-                                         
+
         const std::string writer_file = s.dir + "/bench_parallel_hdf5_writer.h5";
         if (s.rank == 0) std::printf("mode ranks rows seconds rows_per_s file_ok\n");
         for (const mode& m : modes) {
@@ -327,9 +327,15 @@ int main(int argc, char** argv)
             MPI_Barrier(MPI_COMM_WORLD);
             const double t0 = MPI_Wtime();
             switch (m.kind) {
-            case path_kind::writer: run_writer(s, path, m.gzip); break;
-            case path_kind::writer_precompressed: run_writer_precompressed(s, path); break;
-            case path_kind::mpio: run_mpio(s, path, m.collective, m.gzip); break;
+            case path_kind::writer:
+                run_writer(s, path, m.gzip);
+                break;
+            case path_kind::writer_precompressed:
+                run_writer_precompressed(s, path);
+                break;
+            case path_kind::mpio:
+                run_mpio(s, path, m.collective, m.gzip);
+                break;
             }
             MPI_Barrier(MPI_COMM_WORLD);
             const double seconds = MPI_Wtime() - t0;

@@ -65,8 +65,7 @@ double parse_number(const std::string& flag, const std::string& key, const std::
     return v;
 }
 
-double parse_in_domain(const std::string& flag, const std::string& key, const std::string& text,
-                       const value_domain& d)
+double parse_in_domain(const std::string& flag, const std::string& key, const std::string& text, const value_domain& d)
 {
     const double v = parse_number(flag, key, text);
     if (!d.contains(v)) throw input_error(fmt::format("{}: {} = {}: {}", flag, key, text, d.reason()));
@@ -104,12 +103,24 @@ elements parse_chief(const std::string& text, const constants& c)
                 fmt::format("--chief: unknown element '{}' (expected a_m, e, i_deg, raan_deg, argp_deg, f_deg)", key));
         const double v = parse_in_domain(kv.flag, key, value, param_domain(it->second));
         switch (it->second) {
-        case param_id::a: a = v; break;
-        case param_id::e: e = v; break;
-        case param_id::i: el.i = v * deg; break;
-        case param_id::raan: el.raan = v * deg; break;
-        case param_id::argp: el.argp = v * deg; break;
-        default: el.f = v * deg; break;
+        case param_id::a:
+            a = v;
+            break;
+        case param_id::e:
+            e = v;
+            break;
+        case param_id::i:
+            el.i = v * deg;
+            break;
+        case param_id::raan:
+            el.raan = v * deg;
+            break;
+        case param_id::argp:
+            el.argp = v * deg;
+            break;
+        default:
+            el.f = v * deg;
+            break;
         }
     }
     if (!a) throw input_error("--chief: a_m (semi-major axis, m) is missing");
@@ -149,8 +160,7 @@ rule_params parse_rule_params(const std::string& text, rule_id rule)
         have_rho = true;
     }
     if (rule->needs_rho) {
-        if (!have_rho)
-            throw input_error(fmt::format("--param: rule {} needs rho_m (track radius, m)", rule->name));
+        if (!have_rho) throw input_error(fmt::format("--param: rule {} needs rho_m (track radius, m)", rule->name));
         if (p.rho_m <= 0.0) throw input_error(fmt::format("--param: rho_m = {} must be positive", p.rho_m));
     }
     return p;

@@ -74,7 +74,8 @@ force_model parse_forces(const case_options& o)
         if (!d.contains(v)) throw input_error(fmt::format("{} {:g}: {}", flag, v, d.reason()));
         return v;
     };
-    fm.moon_params.inclination = in("--moon_inclination_deg", o.moon_inclination_deg, domains::moon_inclination_deg) * deg;
+    fm.moon_params.inclination =
+        in("--moon_inclination_deg", o.moon_inclination_deg, domains::moon_inclination_deg) * deg;
     fm.moon_params.phase = in("--moon_phase_deg", o.moon_phase_deg, domains::moon_phase_deg) * deg;
     return fm;
 }

@@ -1,6 +1,6 @@
 // relmc models: every registered prediction model and initialization rule (models.hpp) and every force of the
-// truth (force_registry.hpp) with its source, validity domain and inputs; --json for scripts (plot_study.py, bench_report.py), --markdown for docs/studies.md's
-// generated section (scripts/update_docs_models.sh).
+// truth (force_registry.hpp) with its source, validity domain and inputs; --json for scripts (plot_study.py,
+// bench_report.py), --markdown for docs/studies.md's generated section (scripts/update_docs_models.sh).
 #include "commands.hpp"
 #include "json_out.hpp"
 
@@ -65,9 +65,9 @@ void print_json()
                          x->needs_rho ? "true" : "false", json_string(x->source), json_string(x->validity));
     std::string f;
     for (const force_id x : force_registry())
-        f += fmt::format("{}{{\"name\": {}, \"required\": {}, \"source\": {}, \"validity\": {}}}", f.empty() ? "" : ", ",
-                         json_string(x->name), x->required ? "true" : "false", json_string(x->source),
-                         json_string(x->validity));
+        f += fmt::format("{}{{\"name\": {}, \"required\": {}, \"source\": {}, \"validity\": {}}}",
+                         f.empty() ? "" : ", ", json_string(x->name), x->required ? "true" : "false",
+                         json_string(x->source), json_string(x->validity));
     fmt::print("{{\"models\": [{}], \"rules\": [{}], \"forces\": [{}]}}\n", m, r, f);
 }
 

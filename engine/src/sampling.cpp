@@ -30,7 +30,10 @@ std::uint64_t philox_word(std::uint64_t k0, std::uint64_t k1, std::uint64_t c0, 
 }
 
 // Clamp into the open interval (0, 1) that the quantile functions need.
-double open01(double u) noexcept { return std::clamp(u, 0x1p-54, 1.0 - 0x1p-53); }
+double open01(double u) noexcept
+{
+    return std::clamp(u, 0x1p-54, 1.0 - 0x1p-53);
+}
 
 // 64-bit finalizer of SplitMix64 (Steele, Lea & Flood 2014): a fast bijective mixer, used where a hash of a few
 // words is needed per bit (Owen scrambling) and Philox would be needlessly slow.
@@ -97,7 +100,10 @@ constexpr direction_table directions = make_directions();
 
 } // namespace
 
-const std::array<std::uint32_t, 32>& sobol_directions(unsigned dim) noexcept { return directions[dim]; }
+const std::array<std::uint32_t, 32>& sobol_directions(unsigned dim) noexcept
+{
+    return directions[dim];
+}
 
 std::uint32_t sobol_u32(std::uint64_t k, unsigned dim) noexcept
 {
@@ -164,7 +170,8 @@ double unit_draw(const study& st, std::uint64_t k, param_id id)
 {
     const auto p = static_cast<std::uint64_t>(index(id));
     switch (st.method) {
-    case sampling_method::random: return philox_u01(st.seed, tag_random, k, p, 0);
+    case sampling_method::random:
+        return philox_u01(st.seed, tag_random, k, p, 0);
     case sampling_method::lhs: {
         const std::uint64_t stratum = keyed_permutation(k, st.samples, st.seed ^ mix64(p), tag_lhs_perm);
         const double v = philox_u01(st.seed, tag_lhs_jitter, k, p, 0);
@@ -228,8 +235,8 @@ sample_values draw_sample(const study& st, std::uint64_t i)
         s.value[index(param_id::hp)] = s[param_id::a] * (1.0 - e) - st.consts.r_e;
 
     s.chief = elements{s[param_id::a], e, s[param_id::i], s[param_id::raan], s[param_id::argp], s[param_id::f]};
-    constexpr std::array<param_id, 6> comps{param_id::x, param_id::y, param_id::z, param_id::vx, param_id::vy,
-                                            param_id::vz};
+    constexpr std::array<param_id, 6> comps{param_id::x,  param_id::y,  param_id::z,
+                                            param_id::vx, param_id::vy, param_id::vz};
     for (std::size_t j = 0; j < 6; ++j) {
         s.deputy_H[static_cast<Eigen::Index>(j)] = s[comps[j]];
         s.deputy_given[j] = st.param(comps[j]).present;

@@ -45,9 +45,12 @@ study_error::study_error(std::string file, int line, int column, std::string key
 std::string_view name(sampling_method m) noexcept
 {
     switch (m) {
-    case sampling_method::random: return "random";
-    case sampling_method::lhs: return "lhs";
-    case sampling_method::sobol: return "sobol";
+    case sampling_method::random:
+        return "random";
+    case sampling_method::lhs:
+        return "lhs";
+    case sampling_method::sobol:
+        return "sobol";
     }
     return "?";
 }
@@ -87,7 +90,7 @@ std::optional<std::string> display(const toml::node& n)
 }
 
 class parser {
-public:
+  public:
     parser(std::string file) : file_(std::move(file)) {}
 
     [[noreturn]] void fail(const field& f, const std::string& reason) const
@@ -105,7 +108,7 @@ public:
 
     const std::string& file() const noexcept { return file_; }
 
-private:
+  private:
     std::string file_;
 };
 
@@ -160,9 +163,12 @@ field element(const field& parent, std::size_t idx, const toml::node& n)
 double get_number(const parser& p, const field& f)
 {
     double v = 0.0;
-    if (const auto* i = f.node->as_integer()) v = static_cast<double>(i->get());
-    else if (const auto* d = f.node->as_floating_point()) v = d->get();
-    else p.fail(f, "expected a number");
+    if (const auto* i = f.node->as_integer())
+        v = static_cast<double>(i->get());
+    else if (const auto* d = f.node->as_floating_point())
+        v = d->get();
+    else
+        p.fail(f, "expected a number");
     if (!std::isfinite(v)) p.fail(f, "must be a finite number");
     return v;
 }
@@ -258,7 +264,8 @@ parameter parse_parameter(const parser& p, const field& f, const param_info& pi)
     const toml::node* g = tbl->get("grid");
     const toml::node* dn = tbl->get("dist");
     if ((g == nullptr) == (dn == nullptr))
-        p.fail(f, "a table parameter needs exactly one of grid = \"linear\" | \"log\" or dist = \"uniform\" | \"normal\"");
+        p.fail(f,
+               "a table parameter needs exactly one of grid = \"linear\" | \"log\" or dist = \"uniform\" | \"normal\"");
 
     // Sub-fields of the inline table, with their keys' positions.
     auto subfield = [&](std::string_view key) -> std::optional<field> {
@@ -299,7 +306,8 @@ parameter parse_parameter(const parser& p, const field& f, const param_info& pi)
             const double l0 = std::log10(from);
             const double l1 = std::log10(to);
             for (std::uint64_t j = 0; j < count; ++j)
-                out.values[j] = std::pow(10.0, l0 + (l1 - l0) * static_cast<double>(j) / static_cast<double>(count - 1));
+                out.values[j] =
+                    std::pow(10.0, l0 + (l1 - l0) * static_cast<double>(j) / static_cast<double>(count - 1));
         } else {
             for (std::uint64_t j = 0; j < count; ++j)
                 out.values[j] = from + (to - from) * static_cast<double>(j) / static_cast<double>(count - 1);
@@ -351,7 +359,8 @@ parameter parse_parameter(const parser& p, const field& f, const param_info& pi)
     // The truncated normal must keep a usable probability mass for the inverse-CDF map.
     const double plo = fmin ? normal_cdf((lo - mean) / sd) : 0.0;
     const double phi = fmax ? normal_cdf((hi - mean) / sd) : 1.0;
-    if (!(phi - plo > 1e-12)) p.fail(f, "the truncation [min, max] holds almost no probability (< 1e-12) of the normal");
+    if (!(phi - plo > 1e-12))
+        p.fail(f, "the truncation [min, max] holds almost no probability (< 1e-12) of the normal");
     out.lo = s * lo;
     out.hi = s * hi;
     return out;
@@ -359,9 +368,9 @@ parameter parse_parameter(const parser& p, const field& f, const param_info& pi)
 
 // --- sections -------------------------------------------------------------------------------------------------
 
-constexpr std::array<std::string_view, 11> section_names{"study",  "sampling", "constants",       "chief",
-                                                         "deputy", "initializations", "models", "truth",
-                                                         "time",   "output",   "control"};
+constexpr std::array<std::string_view, 11> section_names{"study",  "sampling",        "constants", "chief",
+                                                         "deputy", "initializations", "models",    "truth",
+                                                         "time",   "output",          "control"};
 
 bool valid_name(std::string_view s)
 {
@@ -515,8 +524,7 @@ void parse_truth_section(const parser& p, const section& sec, study& st)
     if (auto f = sec.get("atol_m")) st.truth.atol_m = get_in_domain(p, *f, domains::atol_m);
     if (auto f = sec.get("moon_inclination_deg"))
         fm.moon_params.inclination = get_in_domain(p, *f, domains::moon_inclination_deg) * deg;
-    if (auto f = sec.get("moon_phase_deg"))
-        fm.moon_params.phase = get_in_domain(p, *f, domains::moon_phase_deg) * deg;
+    if (auto f = sec.get("moon_phase_deg")) fm.moon_params.phase = get_in_domain(p, *f, domains::moon_phase_deg) * deg;
 }
 
 void parse_time_section(const parser& p, const section& sec, study& st)
@@ -684,12 +692,12 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
         p.fail(*samples_field, "no parameter is a distribution, so every sweep point would repeat identically; "
                                "use samples = 1 or give a distribution");
     if (st.samples > max_total_samples / st.sweep_points)
-        p.fail(samples_field ? *samples_field : field{nullptr, s_study.pos, "[study]"},
-               fmt::format("sweep points * samples = {} * {} exceeds {}", st.sweep_points, st.samples,
-                           max_total_samples));
+        p.fail(
+            samples_field ? *samples_field : field{nullptr, s_study.pos, "[study]"},
+            fmt::format("sweep points * samples = {} * {} exceeds {}", st.sweep_points, st.samples, max_total_samples));
     if (st.method == sampling_method::sobol && st.samples > max_sobol_samples)
-        p.fail(*samples_field, fmt::format("method = \"sobol\" allows at most {} samples per sweep point",
-                                           max_sobol_samples));
+        p.fail(*samples_field,
+               fmt::format("method = \"sobol\" allows at most {} samples per sweep point", max_sobol_samples));
     st.total_samples = st.sweep_points * st.samples;
     if (st.output.trajectories > st.total_samples)
         p.fail(*traj_field, fmt::format("trajectories must be <= the number of samples ({})", st.total_samples));
@@ -718,7 +726,9 @@ study parse_study_file(const std::filesystem::path& path)
     if (std::filesystem::is_directory(path, ec))
         throw study_error(path.string(), 0, 0, "", "is a directory, not a study file");
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw study_error(path.string(), 0, 0, "", fmt::format("cannot read the study file ({})", std::strerror(errno)));
+    if (!in)
+        throw study_error(path.string(), 0, 0, "",
+                          fmt::format("cannot read the study file ({})", std::strerror(errno)));
     std::ostringstream ss;
     ss << in.rdbuf();
     return parse_study_text(ss.str(), path.string());

@@ -8,8 +8,7 @@ namespace relmc {
 namespace {
 
 constexpr force_entry two_body_force{
-    "two_body",
-    "central term a = -mu r / r^3; differential form Encke / Battin, F(q) = (1 + q)^{3/2} - 1 (forces.hpp)",
+    "two_body", "central term a = -mu r / r^3; differential form Encke / Battin, F(q) = (1 + q)^{3/2} - 1 (forces.hpp)",
     "always on: the term the other forces perturb", &force_model::two_body, true};
 
 constexpr force_entry j2_force{
