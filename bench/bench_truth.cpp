@@ -8,11 +8,12 @@
 // every 1/8 orbit. Every integrator runs the tolerances it derives from the default accuracy 1e-9 of the separation
 // (truth_options_for), so the ratios are at equal accuracy target; max_rel_err reports what each run achieved.
 //
-// Counters: sample_orbits/s (wall clock), steps per orbit of one system (per lane for the DOP853: every lane has its
-// own steps; per batch for CVODE), right-hand sides per orbit and system, lanes per system, and max_rel_err: the
-// largest position error over all samples and output times, relative to the separation, against a reference run of
-// the same cloud with CVODE at rtol 1e-15, chief 3e-16 (near the rounding limit), measured once per benchmark outside
-// the timed loop, so that each rate is reported with the accuracy it was obtained at.
+// Counters: sample_orbits/s (wall clock), sample_orbits/cpu_s (per second of process CPU time), steps per orbit of one
+// system (per lane for the DOP853: every lane has its own steps; per batch for CVODE), right-hand sides per orbit and
+// system, lanes per system, and max_rel_err: the largest position error over all samples and output times, relative to
+// the separation, against a reference run of the same cloud with CVODE at rtol 1e-15, chief 3e-16 (near the rounding
+// limit), measured once per benchmark outside the timed loop, so that each rate is reported with the accuracy it was
+// obtained at.
 #include "relmc/engine/truth.hpp"
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/elements.hpp"
@@ -22,6 +23,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <exception>
 #include <memory>
 #include <stdexcept>
@@ -174,6 +176,7 @@ void bm_truth(benchmark::State& state)
     const truth_options opt = truth_options_for(default_truth_accuracy, integrator);
     truth_batch_result out;
     long steps = 0, systems = 0, rhs = 0;
+    const std::clock_t cpu0 = std::clock();
     for (auto _ : state) {
         propagate_parallel(egm2008, fm, opt, {c.el, n}, {c.rel, n}, c.t, batch, threads, out, mode);
         benchmark::DoNotOptimize(out.rel_H.data());
@@ -181,10 +184,15 @@ void bm_truth(benchmark::State& state)
         systems += out.stats.systems;
         rhs += out.stats.rhs_evals;
     }
+    const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
     for (std::size_t i = 0; i < n; ++i)
         if (out.status[i] != truth_status::ok) state.SkipWithError("a sample failed");
     state.counters["sample_orbits/s"] = benchmark::Counter(
         static_cast<double>(n) * c.orbits * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+    // The same work per second of the process's CPU time (all threads): comparable on a loaded machine, where the
+    // wall-clock rate is not; its ratio to the wall rate is the parallel speed-up actually obtained.
+    state.counters["sample_orbits/cpu_s"] =
+        static_cast<double>(n) * c.orbits * static_cast<double>(state.iterations()) / std::max(cpu_s, 1e-9);
     state.counters["steps/orbit"] = static_cast<double>(steps) / static_cast<double>(systems) / c.orbits;
     state.counters["rhs/orbit"] = static_cast<double>(rhs) / static_cast<double>(systems) / c.orbits;
     state.counters["lanes/system"] =

@@ -265,3 +265,45 @@ TEST(lvlh, initial_states_keep_the_given_convention_and_the_rules_inertial_veloc
         EXPECT_LT((convert_velocity(rel, v, velocity_frame::osculating, omega) - g.osculating).norm(), 1e-15);
     }
 }
+
+// The block form the truth's outputs use (relative_from_inertial_block) against the scalar frame and conversions, lane
+// by lane, for 16 different chiefs (e = 0 .. 0.6, inclinations 0.1 .. 100 deg) with J2 + Moon perturbing accelerations
+// (so the roll omega_x is not zero) and deputies 1 m .. 100 km away. Tolerance: a few ulp of each quantity's scale
+// (|rho| for positions, |w| + |omega| |rho| for velocities); an axis, sign or index error is off by O(1) of it.
+TEST(lvlh, block_form_equals_scalar_frame_and_conversions)
+{
+    constexpr std::size_t W = force_block_lanes;
+    double chief[6][W], acc[3][W], rel[6][W], w_H[6][W], v_H[6][W];
+    std::vector<state6> rvC(W), rho(W);
+    std::vector<vec3> a(W);
+    for (std::size_t l = 0; l < W; ++l) {
+        const double u = static_cast<double>(l) / W;
+        const elements el{7.0e6 / (1.0 - 0.6 * u), 0.6 * u, (0.1 + 100.0 * u) * deg, 3.0 * u, 1.0 + u, 6.0 * u};
+        rvC[l] = cartesian_from_elements(el, egm2008.mu);
+        a[l] = perturbing_acceleration(egm2008, j2_moon_forces(), 1e3 * u, rvC[l].head<3>());
+        const double sep = std::pow(10.0, 5.0 * u);
+        rho[l] << sep * std::sin(7.0 * u), -sep, 0.5 * sep * std::cos(3.0 * u), 1e-3 * sep, 2e-3 * sep * u, -1e-3 * sep;
+        for (std::size_t j = 0; j < 6; ++j) {
+            chief[j][l] = rvC[l][static_cast<Eigen::Index>(j)];
+            rel[j][l] = rho[l][static_cast<Eigen::Index>(j)];
+        }
+        for (std::size_t j = 0; j < 3; ++j) acc[j][l] = a[l][static_cast<Eigen::Index>(j)];
+    }
+    relative_from_inertial_block(chief, acc, rel, w_H, v_H);
+    for (std::size_t l = 0; l < W; ++l) {
+        const lvlh_frame fr = lvlh_from_chief(rvC[l], a[l]);
+        ASSERT_GT(std::abs(fr.omega_HN_H.x()), 1e-12);
+        // The scalar path from rho itself (relative_from_inertial would round rho through r_D = r_C + rho).
+        state6 w;
+        w.head<3>() = fr.dcm_HN * rho[l].head<3>();
+        w.tail<3>() = fr.dcm_HN * rho[l].tail<3>();
+        const state6 v = convert_velocity(w, velocity_frame::inertial, velocity_frame::rotating, fr.omega_HN_H);
+        const double pos_scale = rho[l].head<3>().norm();
+        const double vel_scale = w.tail<3>().norm() + fr.omega_HN_H.norm() * pos_scale;
+        for (std::size_t j = 0; j < 6; ++j) {
+            const double scale = j < 3 ? pos_scale : vel_scale;
+            EXPECT_NEAR(w_H[j][l], w[static_cast<Eigen::Index>(j)], 1e-14 * scale) << "lane " << l << " row " << j;
+            EXPECT_NEAR(v_H[j][l], v[static_cast<Eigen::Index>(j)], 1e-14 * scale) << "lane " << l << " row " << j;
+        }
+    }
+}

@@ -471,14 +471,16 @@ struct truth_propagator::impl {
                       truth_batch_result& out) const
     {
         const std::size_t n = nb;
+        truth_output_writer writer(c, fm, out);
         for (std::size_t i = 0; i < n; ++i) {
             state6 rvC, rel;
             for (std::size_t j = 0; j < 6; ++j) {
                 rvC[static_cast<Eigen::Index>(j)] = Y[j * n + i];
                 rel[static_cast<Eigen::Index>(j)] = Y[(j + 6) * n + i];
             }
-            store_truth_output(c, fm, tk, rvC, rel, k, lanes[i], out);
+            writer.add(tk, rvC, rel, k, lanes[i]);
         }
+        writer.flush();
     }
 
     // Integrate the lanes `lanes` of the call (initial states y0: 12 x N SoA over all N lanes of out) as one system.
@@ -591,28 +593,6 @@ struct truth_propagator::impl {
             if (out.status[lanes[i]] == truth_status::ok) out.t_stop[lanes[i]] = t_end;
     }
 };
-
-void store_truth_output(const constants& c, const force_model& fm, double t, const state6& chief_N,
-                        const state6& rel_N, std::size_t k, std::size_t lane, truth_batch_result& out) noexcept
-{
-    const std::size_t N = out.n, base = 6 * N * k;
-    const bool gone = out.status[lane] != truth_status::ok && t > out.t_stop[lane];
-    // The frame's true rate, its roll from the chief's perturbing acceleration included (lvlh.hpp): rel_H is d/dt of
-    // the LVLH coordinates.
-    const lvlh_frame fr = lvlh_from_chief(c, fm, t, chief_N);
-    state6 w;
-    w.head<3>() = fr.dcm_HN * rel_N.head<3>();
-    w.tail<3>() = fr.dcm_HN * rel_N.tail<3>();
-    const state6 rot = convert_velocity(w, velocity_frame::inertial, velocity_frame::rotating, fr.omega_HN_H);
-    for (std::size_t j = 0; j < 6; ++j) {
-        const auto jj = static_cast<Eigen::Index>(j);
-        const std::size_t idx = base + j * N + lane;
-        out.chief_N[idx] = gone ? nan : chief_N[jj];
-        out.rel_N[idx] = gone ? nan : rel_N[jj];
-        out.rel_w_H[idx] = gone ? nan : w[jj];
-        out.rel_H[idx] = gone ? nan : rot[jj];
-    }
-}
 
 // ---- public API ------------------------------------------------------------------------------------------------
 

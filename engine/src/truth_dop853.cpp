@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <utility>
@@ -218,6 +219,59 @@ inline void combine(const chunk& ch, [[maybe_unused]] std::size_t p, double (&ac
         ...);
 }
 
+// The six weight vectors of a step's result and error estimates, one row each: velocity and position of the new point
+// (b, b A), the 5th-order error (e5, e5 A) and the 3rd-order error (e3, e3 A), velocity then position.
+enum : std::size_t { w_bv, w_bx, w_e5v, w_e5x, w_e3v, w_e3x, n_step_weights };
+struct step_weight_table {
+    double w[n_step_weights][12] = {};
+};
+constexpr step_weight_table make_step_weights() noexcept
+{
+    const double* const rows[n_step_weights] = {dop_b, rkn.bA, dop_e5, rkn.e5A, rkn.e3, rkn.e3A};
+    step_weight_table t;
+    for (std::size_t i = 0; i < n_step_weights; ++i)
+        for (std::size_t j = 0; j < 12; ++j) t.w[i][j] = rows[i][j];
+    return t;
+}
+inline constexpr step_weight_table step_weights = make_step_weights();
+
+// The W lanes of one chunk row as a GCC vector (two AVX-512 registers): the six sums below stay in registers.
+using lanes_v = double __attribute__((vector_size(sizeof(double) * W)));
+using lanes_u = std::uint64_t __attribute__((vector_size(sizeof(double) * W))); // bit masks over the lanes
+inline constexpr std::uint64_t all_lanes_set = ~std::uint64_t{0};
+[[nodiscard]] inline lanes_v load_lanes(const double (&x)[W]) noexcept
+{
+    lanes_v v;
+    std::memcpy(&v, x, sizeof v);
+    return v;
+}
+inline void store_lanes(double (&x)[W], const lanes_v& v) noexcept
+{
+    std::memcpy(x, &v, sizeof v);
+}
+
+// acc[I] = sum_j step_weights[I][j] F[j] of variable p for all six rows in ONE pass over the stages (each stage's
+// accelerations loaded once, not six times); every sum adds its non-zero terms in increasing j from 0, the same
+// operations as one combine() per row.
+template <std::size_t i, std::size_t j> inline void add_step_term(lanes_v& acc, const lanes_v& f) noexcept
+{
+    if constexpr (step_weights.w[i][j] != 0.0) acc += step_weights.w[i][j] * f;
+}
+template <std::size_t j, std::size_t... I>
+inline void add_step_stage(const chunk& ch, std::size_t p, lanes_v (&acc)[n_step_weights],
+                           std::index_sequence<I...>) noexcept
+{
+    const lanes_v f = load_lanes(ch.F[j][p]);
+    (add_step_term<I, j>(acc[I], f), ...);
+}
+template <std::size_t... J>
+inline void combine_step_weights(const chunk& ch, std::size_t p, lanes_v (&acc)[n_step_weights],
+                                 std::index_sequence<J...>) noexcept
+{
+    for (lanes_v& a : acc) a = lanes_v{};
+    (add_step_stage<J>(ch, p, acc, std::make_index_sequence<n_step_weights>{}), ...);
+}
+
 // Stage S's positions r + h (c_S v + h sum_k (A^2)_Sk F_k) and time.
 template <std::size_t S> inline void stage_positions(chunk& ch) noexcept
 {
@@ -264,31 +318,28 @@ void attempt(const constants& c, const force_model& fm, const truth_tolerances& 
         sc[2][l] = 1.0 / (ch.rtol[l] * n2[2] + tol.atol_pos);
         sc[3][l] = 1.0 / (ch.rtol[l] * (n2[3] + n2[1] / n2[0] * n2[2]) + tol.atol_vel);
     }
-    double s5[W] = {}, s3[W] = {};
+    lanes_v s5{}, s3{};
     for (std::size_t b = 0; b < 2; ++b)
         for (std::size_t j = 0; j < 3; ++j) {
             const std::size_t p = 3 * b + j, r = 6 * b + j;
-            double bv[W], bx[W], e5v[W], e5x[W], e3v[W], e3x[W];
-            combine<dop_b>(ch, p, bv, std::make_index_sequence<12>{});
-            combine<rkn.bA>(ch, p, bx, std::make_index_sequence<12>{});
-            combine<dop_e5>(ch, p, e5v, std::make_index_sequence<12>{});
-            combine<rkn.e5A>(ch, p, e5x, std::make_index_sequence<12>{});
-            combine<rkn.e3>(ch, p, e3v, std::make_index_sequence<12>{});
-            combine<rkn.e3A>(ch, p, e3x, std::make_index_sequence<12>{});
-            for (std::size_t l = 0; l < W; ++l) {
-                const double h = ch.h[l];
-                ch.yn[r][l] = ch.y[r][l] + h * (ch.y[r + 3][l] + h * bx[l]);
-                ch.yn[r + 3][l] = ch.y[r + 3][l] + h * bv[l];
-                // Hairer's sums e . k without the factor h: for a position, e . V = h (e A) . F; for a velocity e . F.
-                const double wx = sc[2 * b][l], wv = sc[2 * b + 1][l];
-                const double d5x = h * e5x[l] * wx, d3x = h * e3x[l] * wx, d5v = e5v[l] * wv, d3v = e3v[l] * wv;
-                s5[l] += d5x * d5x + d5v * d5v;
-                s3[l] += d3x * d3x + d3v * d3v;
-            }
+            lanes_v acc[n_step_weights];
+            combine_step_weights(ch, p, acc, std::make_index_sequence<12>{});
+            const lanes_v h = load_lanes(ch.h), x = load_lanes(ch.y[r]), v = load_lanes(ch.y[r + 3]);
+            store_lanes(ch.yn[r], x + h * (v + h * acc[w_bx]));
+            store_lanes(ch.yn[r + 3], v + h * acc[w_bv]);
+            // Hairer's sums e . k without the factor h: for a position, e . V = h (e A) . F; for a velocity e . F.
+            const lanes_v wx = load_lanes(sc[2 * b]), wv = load_lanes(sc[2 * b + 1]);
+            const lanes_v d5x = h * acc[w_e5x] * wx, d3x = h * acc[w_e3x] * wx;
+            const lanes_v d5v = acc[w_e5v] * wv, d3v = acc[w_e3v] * wv;
+            s5 += d5x * d5x + d5v * d5v;
+            s3 += d3x * d3x + d3v * d3v;
         }
+    double s5_l[W], s3_l[W];
+    store_lanes(s5_l, s5);
+    store_lanes(s3_l, s3);
     for (std::size_t l = 0; l < W; ++l) {
-        const double den = s5[l] + 0.01 * s3[l];
-        ch.err[l] = den > 0.0 ? std::abs(ch.h[l]) * s5[l] / std::sqrt(den * double(nvar)) : 0.0;
+        const double den = s5_l[l] + 0.01 * s3_l[l];
+        ch.err[l] = den > 0.0 ? std::abs(ch.h[l]) * s5_l[l] / std::sqrt(den * double(nvar)) : 0.0;
         ch.ts[l] = ch.t[l] + ch.h[l];
     }
     // err^(-1/8) as three square roots, for all slots in one vector pass (the controller reads it per slot).
@@ -406,7 +457,7 @@ class chunk_runner {
     chunk_runner(const constants& c, const force_model& fm, const truth_options& opt,
                  std::span<const std::size_t> lanes, const std::vector<double>& y0, std::span<const double> t,
                  truth_batch_result& out, std::vector<std::size_t>& failed)
-        : c_(c), fm_(fm), opt_(opt), lanes_(lanes), y0_(y0), t_(t), out_(out), failed_(failed)
+        : c_(c), fm_(fm), opt_(opt), lanes_(lanes), y0_(y0), t_(t), out_(out), failed_(failed), writer_(c, fm, out)
     {
     }
 
@@ -445,7 +496,7 @@ class chunk_runner {
             bool any_accept = false;
             dense_ready_ = false;
             for (std::size_t l = 0; l < W; ++l) {
-                accept_[l] = 0.0;
+                accept_[l] = 0;
                 if (slots_[l].mode == slot_mode::step) {
                     any_accept |= after_step(l);
                 } else if (slots_[l].mode == slot_mode::root) {
@@ -459,6 +510,7 @@ class chunk_runner {
                     fill(l);
                 }
         }
+        writer_.flush();
     }
 
   private:
@@ -470,10 +522,11 @@ class chunk_runner {
     std::span<const double> t_;
     truth_batch_result& out_;
     std::vector<std::size_t>& failed_;
-    std::size_t next_ = 0; // next lane of lanes_ to load
+    truth_output_writer writer_; // flushed at the end of run(), before any failed lane is re-run
+    std::size_t next_ = 0;       // next lane of lanes_ to load
     chunk ch_{};
     slot slots_[W];
-    double accept_[W] = {};
+    std::uint64_t accept_[W] = {}; // all bits set in a slot whose attempt was accepted, else 0
     bool finished_[W] = {};
     dense_output dense_{};     // the Newton tables of the current attempt (made for all slots when one needs them)
     bool dense_ready_ = false; // dense_ is that of the current attempt
@@ -505,8 +558,7 @@ class chunk_runner {
                 out_.status[g] = truth_status::impact;
                 out_.t_stop[g] = 0.0;
                 std::size_t k = 0;
-                for (; k < t_.size() && at_time(t_[k], 0.0); ++k)
-                    store_truth_output(c_, fm_, t_[k], rvC, rel, k, g, out_);
+                for (; k < t_.size() && at_time(t_[k], 0.0); ++k) writer_.add(t_[k], rvC, rel, k, g);
                 out_.set_nan_from(g, k);
                 continue;
             }
@@ -539,7 +591,7 @@ class chunk_runner {
     {
         slot& s = slots_[l];
         while (s.k < t_.size() && at_time(t_[s.k], ch_.t[l])) {
-            store_truth_output(c_, fm_, t_[s.k], lane_state(ch_.y, l, 0), lane_state(ch_.y, l, 6), s.k, s.lane, out_);
+            writer_.add(t_[s.k], lane_state(ch_.y, l, 0), lane_state(ch_.y, l, 6), s.k, s.lane);
             ++s.k;
         }
     }
@@ -568,7 +620,7 @@ class chunk_runner {
                     rel[j + 3] = vr;
                 }
             }
-            store_truth_output(c_, fm_, tk, chief, rel, s.k, s.lane, out_);
+            writer_.add(tk, chief, rel, s.k, s.lane);
             s.steps_since_output = 0;
         }
     }
@@ -639,7 +691,7 @@ class chunk_runner {
             // After a clipped step, resume the step the controller wanted before the clip.
             s.h_next = s.clipped ? std::max(h * fac, s.h_next) : h * fac;
             s.rejected = false;
-            accept_[l] = 1.0;
+            accept_[l] = all_lanes_set;
             ch_.t_new[l] = s.clipped ? (s.has_prev ? t_.back() : t_[s.k]) : ch_.t[l] + h;
             out_.stats.steps += 1;
             out_.stats.lane_steps += 1;
@@ -683,7 +735,7 @@ class chunk_runner {
         }
         if (h == s.hi) {
             // The bracket's upper end: the lane stops here (|r| = R_E to the bracket width).
-            accept_[l] = 1.0;
+            accept_[l] = all_lanes_set;
             ch_.t_new[l] = ch_.t[l] + h;
             out_.stats.steps += 1;
             out_.stats.lane_steps += 1;
@@ -714,23 +766,26 @@ class chunk_runner {
     // F(t + h, y_new) the current one.
     void commit() noexcept
     {
-        for (std::size_t l = 0; l < W; ++l) {
-            const bool a = accept_[l] != 0.0;
-            ch_.t_prev[l] = a ? ch_.t[l] : ch_.t_prev[l];
-            ch_.t[l] = a ? ch_.t_new[l] : ch_.t[l];
+        // Bitwise selects on the lane mask, whole vectors at a time (a loop of data-dependent branches otherwise).
+        lanes_u accepted;
+        std::memcpy(&accepted, accept_, sizeof accepted);
+        const auto move = [&](double(&dst)[W], const double(&src)[W]) {
+            lanes_u d, s;
+            std::memcpy(&d, dst, sizeof d);
+            std::memcpy(&s, src, sizeof s);
+            d = (s & accepted) | (d & ~accepted);
+            std::memcpy(dst, &d, sizeof d);
+        };
+        move(ch_.t_prev, ch_.t);
+        move(ch_.t, ch_.t_new);
+        for (std::size_t r = 0; r < nvar; ++r) {
+            move(ch_.y_prev[r], ch_.y[r]);
+            move(ch_.y[r], ch_.yn[r]);
         }
-        for (std::size_t r = 0; r < nvar; ++r)
-            for (std::size_t l = 0; l < W; ++l) {
-                const bool a = accept_[l] != 0.0;
-                ch_.y_prev[r][l] = a ? ch_.y[r][l] : ch_.y_prev[r][l];
-                ch_.y[r][l] = a ? ch_.yn[r][l] : ch_.y[r][l];
-            }
-        for (std::size_t p = 0; p < npos; ++p)
-            for (std::size_t l = 0; l < W; ++l) {
-                const bool a = accept_[l] != 0.0;
-                ch_.F_prev[p][l] = a ? ch_.F[0][p][l] : ch_.F_prev[p][l];
-                ch_.F[0][p][l] = a ? ch_.F[12][p][l] : ch_.F[0][p][l];
-            }
+        for (std::size_t p = 0; p < npos; ++p) {
+            move(ch_.F_prev[p], ch_.F[0][p]);
+            move(ch_.F[0][p], ch_.F[12][p]);
+        }
     }
 };
 

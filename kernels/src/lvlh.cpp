@@ -1,5 +1,7 @@
 #include "relmc/kernels/lvlh.hpp"
 
+#include "relmc/kernels/vector_math.hpp"
+
 namespace relmc {
 
 lvlh_frame lvlh_from_chief(const state6& rv_C_N, const vec3& a_C_N) noexcept
@@ -87,6 +89,54 @@ state6 inertial_from_relative(const state6& rv_C_N, const state6& rel_H, const l
     d.head<3>() = frame.dcm_HN.transpose() * w.head<3>();
     d.tail<3>() = frame.dcm_HN.transpose() * w.tail<3>();
     return rv_C_N + d;
+}
+
+void relative_from_inertial_block(const double (&chief_N)[6][force_block_lanes],
+                                  const double (&a_C_N)[3][force_block_lanes],
+                                  const double (&rel_N)[6][force_block_lanes], double (&rel_w_H)[6][force_block_lanes],
+                                  double (&rel_H)[6][force_block_lanes]) noexcept
+{
+    static_assert(force_block_lanes == simd::width);
+    constexpr std::size_t W = simd::width;
+    using simd::vd;
+    vd r[3], v[3], a[3], d[3], dv[3];
+    for (std::size_t j = 0; j < 3; ++j) {
+        r[j] = simd::load(chief_N[j], W);
+        v[j] = simd::load(chief_N[3 + j], W);
+        a[j] = simd::load(a_C_N[j], W);
+        d[j] = simd::load(rel_N[j], W);
+        dv[j] = simd::load(rel_N[3 + j], W);
+    }
+    const auto cross = [](const vd(&x)[3], const vd(&y)[3], vd(&z)[3]) {
+        z[0] = x[1] * y[2] - x[2] * y[1];
+        z[1] = x[2] * y[0] - x[0] * y[2];
+        z[2] = x[0] * y[1] - x[1] * y[0];
+    };
+    const auto dot = [](const vd(&x)[3], const vd(&y)[3]) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+    // The frame of lvlh_from_chief: x along r, z along h = r x v, y = z x x; omega = (r (a . z) / |h|, 0, |h| / r^2).
+    vd h[3], e[3][3];
+    cross(r, v, h);
+    const vd rn = simd::sqrt(dot(r, r)), hn = simd::sqrt(dot(h, h));
+    const vd irn = 1.0 / rn, ihn = 1.0 / hn;
+    for (std::size_t j = 0; j < 3; ++j) {
+        e[0][j] = r[j] * irn;
+        e[2][j] = h[j] * ihn;
+    }
+    cross(e[2], e[0], e[1]);
+    const vd om_x = rn * dot(a, e[2]) * ihn, om_z = hn * (irn * irn);
+    vd p[3], w[3];
+    for (std::size_t i = 0; i < 3; ++i) {
+        p[i] = dot(e[i], d);
+        w[i] = dot(e[i], dv);
+    }
+    // Rotating-frame rate: w - omega x rho_H, omega = (om_x, 0, om_z).
+    const vd u[3] = {w[0] + om_z * p[1], w[1] - (om_z * p[0] - om_x * p[2]), w[2] - om_x * p[1]};
+    for (std::size_t i = 0; i < 3; ++i) {
+        simd::store(rel_w_H[i], p[i], W);
+        simd::store(rel_w_H[3 + i], w[i], W);
+        simd::store(rel_H[i], p[i], W);
+        simd::store(rel_H[3 + i], u[i], W);
+    }
 }
 
 } // namespace relmc

@@ -32,8 +32,8 @@
 //
 // Output. At each requested time (non-decreasing, >= 0, first time may be 0 = epoch): the DOP853 ends a step on it,
 // CVODE interpolates (CV_NORMAL, with the stop time at the last output). Both convert to the chief's LVLH frame in
-// one function (store_truth_output) with the frame's true rate from relmc::lvlh_from_chief(c, fm, t, chief) (the
-// roll from the chief's perturbing acceleration included, lvlh.hpp): rel_H's velocity is d/dt of the LVLH coordinates.
+// one writer (engine/src/truth_output.hpp, blocks of 16 outputs) with the frame's true rate, the roll from the chief's
+// perturbing acceleration included (lvlh.hpp): rel_H's velocity is d/dt of the LVLH coordinates.
 //
 // Faults. A sample is flagged with a truth_status, never thrown:
 //  - impact: the chief or the deputy reaches |r| = R_E (root finding on min(|r_C|^2, |r_D|^2) / R_E^2 - 1, decreasing

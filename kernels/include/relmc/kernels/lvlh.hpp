@@ -73,4 +73,15 @@ struct lvlh_frame {
 [[nodiscard]] state6 inertial_from_relative(const state6& rv_C_N, const state6& rel_H, const lvlh_frame& frame,
                                             velocity_frame velocity = velocity_frame::rotating) noexcept;
 
+// Block form for the truth's outputs (force_block_lanes lanes, each row one component over the lanes): from the
+// chiefs' inertial states chief_N, their perturbing accelerations a_C_N (J2, Moon: the frame's roll) and the
+// deputy-minus-chief states rel_N (N axes), the relative states on the LVLH axes with the inertial difference velocity
+// (rel_w_H, as relative_from_inertial(..., velocity_frame::inertial)) and with the rotating-frame rate of the true
+// frame rate (rel_H, as relative_from_inertial(..., velocity_frame::rotating) with lvlh_from_chief(rv_C_N, a_C_N)).
+// One 16-lane vector expression: a lane's bits depend on its own data only; equal to the scalar forms to rounding.
+void relative_from_inertial_block(const double (&chief_N)[6][force_block_lanes],
+                                  const double (&a_C_N)[3][force_block_lanes],
+                                  const double (&rel_N)[6][force_block_lanes], double (&rel_w_H)[6][force_block_lanes],
+                                  double (&rel_H)[6][force_block_lanes]) noexcept;
+
 } // namespace relmc
