@@ -251,6 +251,59 @@ TEST(truth, batch_lanes_equal_per_sample_path)
     }
 }
 
+// Lanes whose chiefs have different periods each get their own orbit grid (output_grid): 3 periods of the lane's
+// chief, 31 outputs, in one batch of 19 lanes (two 16-slot chunks). Each lane is compared with the same sample
+// integrated alone on its own grid. DOP853: a lane's steps are its own and it ends at its own last time, so the bits
+// must be identical, and the result records each lane's own times. CVODE integrates the batch on the union of the
+// grids and picks each lane's outputs from it: within the accuracy target of the lane alone, as in
+// batch_lanes_equal_per_sample_path.
+TEST(truth, lanes_on_their_own_grids_equal_each_alone)
+{
+    force_model fm{true, true, true, {}};
+    fm.moon_params.inclination = 0.2;
+    const std::size_t n = 19, m = 31; // grid(T, 30): 31 times from 0 to T
+    std::vector<double> el, rel;
+    sample_set(n, el, rel);
+    std::vector<std::vector<double>> own(n);
+    std::vector<double> times;
+    for (std::size_t i = 0; i < n; ++i) {
+        own[i] = grid(3 * two_pi / mean_motion(soa_cview{el, n}.at(0, i), egm2008.mu), 30);
+        times.insert(times.end(), own[i].begin(), own[i].end());
+    }
+    ASSERT_NE(own[0].back(), own[1].back()) << "the test needs lanes with different periods";
+    for (truth_integrator integ : {truth_integrator::dop853, truth_integrator::cvode}) {
+        SCOPED_TRACE(std::string(to_string(integ)));
+        truth_propagator prop(egm2008, fm, truth_options_for(default_truth_accuracy, integ));
+        truth_batch_result rb;
+        prop.propagate({el, n}, {rel, n}, output_grid{times, m}, rb);
+        ASSERT_EQ(rb.m, m);
+        for (std::size_t i = 0; i < n; ++i) {
+            std::vector<double> el1(6), rel1(6);
+            set_lane6({el1, 1}, 0, lane6(soa_cview{el, n}, i));
+            set_lane6({rel1, 1}, 0, lane6(soa_cview{rel, n}, i));
+            truth_batch_result rs;
+            prop.propagate({el1, 1}, {rel1, 1}, own[i], rs);
+            ASSERT_EQ(rb.status[i], truth_status::ok) << "lane " << i;
+            ASSERT_EQ(rs.status[0], truth_status::ok) << "lane " << i;
+            EXPECT_EQ(rb.t_stop[i], own[i].back()) << "lane " << i;
+            const std::span<const double> tb = rb.times_of(i);
+            ASSERT_TRUE(std::equal(tb.begin(), tb.end(), own[i].begin(), own[i].end())) << "lane " << i;
+            double rho_max = 0.0, err = 0.0;
+            for (std::size_t k = 0; k < m; ++k) {
+                const state6 b = rb.lane(rb.rel_H, k, i), s = rs.lane(rs.rel_H, k, 0);
+                rho_max = std::max(rho_max, s.head<3>().norm());
+                err = std::max(err, (b - s).head<3>().norm());
+                if (integ == truth_integrator::dop853) {
+                    for (int j = 0; j < 6; ++j) ASSERT_EQ(b[j], s[j]) << "lane " << i << " k " << k;
+                    const state6 cb = rb.lane(rb.chief_N, k, i), cs = rs.lane(rs.chief_N, k, 0);
+                    for (int j = 0; j < 6; ++j) ASSERT_EQ(cb[j], cs[j]) << "lane " << i << " k " << k;
+                }
+            }
+            EXPECT_LT(err, default_truth_accuracy * rho_max) << "lane " << i;
+        }
+    }
+}
+
 // ---- faults ----------------------------------------------------------------------------------------------------
 
 // An impacting chief, an impacting deputy and a non-finite input in one batch are flagged; the other lanes equal

@@ -23,19 +23,19 @@ drift_metrics nan_drift()
     return d;
 }
 
-// Drift of one lane from the truth outputs idx[k] (k over the lane's own grid t).
-drift_metrics lane_drift(const constants& c, const truth_batch_result& tr, std::size_t lane,
-                         std::span<const std::size_t> idx, std::span<const double> t, double period)
+// Drift of one lane from its truth outputs at its own grid t.
+drift_metrics lane_drift(const constants& c, const truth_batch_result& tr, std::size_t lane, std::span<const double> t,
+                         double period)
 {
-    std::vector<element_differences> diffs(idx.size());
-    std::vector<vec3> r(idx.size());
+    std::vector<element_differences> diffs(t.size());
+    std::vector<vec3> r(t.size());
     element_differences prev{0.0, 0.0, 0.0};
-    for (std::size_t k = 0; k < idx.size(); ++k) {
-        const state6 chief = tr.lane(tr.chief_N, idx[k], lane);
-        const state6 deputy = chief + tr.lane(tr.rel_N, idx[k], lane);
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        const state6 chief = tr.lane(tr.chief_N, k, lane);
+        const state6 deputy = chief + tr.lane(tr.rel_N, k, lane);
         prev = diffs[k] =
             element_difference(elements_from_cartesian(chief, c.mu), elements_from_cartesian(deputy, c.mu), prev);
-        r[k] = tr.lane(tr.rel_H, idx[k], lane).head<3>();
+        r[k] = tr.lane(tr.rel_H, k, lane).head<3>();
     }
     return compute_drift_metrics(t, diffs, r, period);
 }
@@ -179,41 +179,33 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 lane_t[i] = output_times(st, s);
                 same_grid = same_grid && lane_t[i] == lane_t[0];
             }
-            // Lanes with different grids (different chief periods) share one integration on the union of grids.
+            // Lanes with different grids (different chief periods) are integrated each on its own grid
+            // (output_grid), in one batch: output k of lane i is lane_t[i][k] either way.
             std::vector<double> t_all;
             if (same_grid) {
                 t_all = lane_t[0];
             } else {
                 for (const auto& t : lane_t) t_all.insert(t_all.end(), t.begin(), t.end());
-                std::sort(t_all.begin(), t_all.end());
-                t_all.erase(std::unique(t_all.begin(), t_all.end()), t_all.end());
             }
+            const output_grid grid = same_grid ? output_grid::shared(t_all) : output_grid{t_all, K};
             if (st.control.enabled) {
+                if (!same_grid) throw std::logic_error("evaluate_chunk: a control batch holds one lane, one grid");
                 std::unique_ptr<bool[]> keep(new bool[B]);
                 for (std::size_t i = 0; i < B; ++i) keep[i] = samples[b0 + i].index < st.output.trajectories;
                 propagate_with_control_batch(st, prop, soa_cview(chief_v), soa_cview(rel_truth_v), t_all,
                                              std::span<const bool>(keep.get(), B), tr,
                                              std::span<control_record>(out.control[r]).subspan(b0, B));
             } else {
-                prop.propagate(soa_cview(chief_v), soa_cview(rel_truth_v), t_all, tr);
+                prop.propagate(soa_cview(chief_v), soa_cview(rel_truth_v), grid, tr);
             }
             out.work += tr.stats;
 
-            // Each lane's truth row, its grid indices into t_all and (if kept) its truth trajectory.
-            std::vector<std::vector<std::size_t>> lane_idx(B);
+            // Each lane's truth row and (if kept) its truth trajectory.
             std::vector<sample_trajectory> lane_traj(B);
             for (std::size_t i = 0; i < B; ++i) {
                 const sample_values& s = samples[b0 + i];
-                std::vector<std::size_t>& idx = lane_idx[i];
-                idx.resize(K);
-                for (std::size_t k = 0; k < K; ++k)
-                    idx[k] = same_grid
-                                 ? k
-                                 : static_cast<std::size_t>(std::lower_bound(t_all.begin(), t_all.end(), lane_t[i][k]) -
-                                                            t_all.begin());
                 rule_sample_row& row = out.rule_rows[r][b0 + i];
                 row.sample = s.index;
-                // A lane integrated on the union of several grids reports its own last time, not the union's.
                 row.t_stop = tr.status[i] == truth_status::ok ? lane_t[i].back() : tr.t_stop[i];
                 row.rel0_H = init[i].rotating;
                 row.rel0_w_H = init[i].inertial;
@@ -226,7 +218,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 const bool valid = row.status == sample_status::ok;
                 row.separation0 = row.rel0_H.head<3>().norm();
                 const double period = two_pi / mean_motion(s.chief.a, c.mu);
-                row.drift = valid ? lane_drift(c, tr, i, idx, lane_t[i], period) : nan_drift();
+                row.drift = valid ? lane_drift(c, tr, i, lane_t[i], period) : nan_drift();
                 drift_statistics& ds = out.drift_stats[r];
                 ds.rates[0].add(row.drift.d_raan_rate);
                 ds.rates[1].add(row.drift.d_arglat_rate);
@@ -238,7 +230,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                     traj.sample = s.index;
                     traj.t = lane_t[i];
                     traj.truth.resize(K);
-                    for (std::size_t k = 0; k < K; ++k) traj.truth[k] = tr.lane(tr.rel_H, idx[k], i);
+                    for (std::size_t k = 0; k < K; ++k) traj.truth[k] = tr.lane(tr.rel_H, k, i);
                 }
             }
 
@@ -269,7 +261,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 for (std::size_t i = 0; i < B; ++i) {
                     const rule_sample_row& row = out.rule_rows[r][b0 + i];
                     for (std::size_t k = 0; k < K; ++k) {
-                        const state6 truth = tr.lane(tr.rel_H, lane_idx[i][k], i);
+                        const state6 truth = tr.lane(tr.rel_H, k, i);
                         const state6 d = predicted(i, k) - truth;
                         pos_err[k] = d.head<3>().norm();
                         vel_err[k] = d.tail<3>().norm();

@@ -656,11 +656,50 @@ static void check_times(std::span<const double> t)
 void truth_propagator::propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, std::span<const double> t,
                                           truth_batch_result& out, truth_mode mode)
 {
-    check_times(t);
+    propagate_inertial(chief0_N, rel0_N, output_grid::shared(t), out, mode);
+}
+
+// CVODE's batch is one system with one step sequence: lanes with grids of their own are integrated on the union of
+// the grids (into `scratch`) and each lane's outputs picked from it.
+void truth_propagator::run_cvode_on_union(std::span<const std::size_t> lanes, const std::vector<double>& y0,
+                                          output_grid grid, truth_batch_result& out)
+{
+    std::vector<double> u(grid.times.begin(), grid.times.end());
+    std::sort(u.begin(), u.end());
+    u.erase(std::unique(u.begin(), u.end()), u.end());
+    truth_batch_result scratch;
+    scratch.resize(out.n, u.size());
+    std::copy(u.begin(), u.end(), scratch.t.begin());
+    impl_->run(lanes, y0, u, scratch);
+    out.stats += scratch.stats;
+    for (const std::size_t g : lanes) {
+        const std::span<const double> tg = grid.of(g);
+        // The lane's run ends at its own last time: an impact or failure after it is outside its run.
+        const bool done = scratch.status[g] == truth_status::ok || scratch.t_stop[g] > tg.back();
+        out.status[g] = done ? truth_status::ok : scratch.status[g];
+        out.t_stop[g] = done ? tg.back() : scratch.t_stop[g];
+        for (std::size_t k = 0; k < grid.m; ++k) {
+            const auto ku = static_cast<std::size_t>(std::lower_bound(u.begin(), u.end(), tg[k]) - u.begin());
+            for (auto arr : {&truth_batch_result::rel_H, &truth_batch_result::rel_w_H, &truth_batch_result::chief_N,
+                             &truth_batch_result::rel_N})
+                for (std::size_t j = 0; j < 6; ++j)
+                    (out.*arr)[6 * out.n * k + j * out.n + g] = (scratch.*arr)[6 * out.n * ku + j * out.n + g];
+        }
+    }
+}
+
+void truth_propagator::propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, output_grid grid,
+                                          truth_batch_result& out, truth_mode mode)
+{
     if (rel0_N.n != chief0_N.n) throw std::invalid_argument("truth: chief and relative batches differ in size");
     const std::size_t N = chief0_N.n;
-    out.resize(N, t.size());
-    std::copy(t.begin(), t.end(), out.t.begin());
+    if (grid.per_lane() && grid.times.size() != N * grid.m)
+        throw std::invalid_argument("truth: a grid a lane needs " + std::to_string(N) + " x " +
+                                    std::to_string(grid.m) + " times, got " + std::to_string(grid.times.size()));
+    for (std::size_t i = 0; i < (grid.per_lane() ? N : std::min<std::size_t>(N, 1)); ++i) check_times(grid.of(i));
+    if (N == 0) check_times(grid.times);
+    out.resize(N, grid.m);
+    out.t.assign(grid.times.begin(), grid.times.end());
     std::vector<double> y0(nvar * N);
     std::vector<std::size_t> valid;
     valid.reserve(N);
@@ -677,36 +716,45 @@ void truth_propagator::propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, 
         }
     }
     if (impl_->opt.integrator == truth_integrator::cvode) {
-        if (mode == truth_mode::batch) {
-            impl_->run(valid, y0, t, out);
+        if (mode == truth_mode::batch && grid.per_lane()) {
+            run_cvode_on_union(valid, y0, grid, out);
+        } else if (mode == truth_mode::batch) {
+            impl_->run(valid, y0, grid.times, out);
         } else {
-            for (std::size_t g : valid) impl_->run(std::span<const std::size_t>(&g, 1), y0, t, out);
+            for (std::size_t g : valid) impl_->run(std::span<const std::size_t>(&g, 1), y0, grid.of(g), out);
         }
         return;
     }
     // DOP853: a lane's bits do not depend on its batch (truth_dop853.hpp), so per_sample mode only changes the work.
     std::vector<std::size_t> failed;
     if (mode == truth_mode::batch) {
-        dop853_integrate(impl_->c, impl_->fm, impl_->opt, valid, y0, t, out, failed);
+        dop853_integrate(impl_->c, impl_->fm, impl_->opt, valid, y0, grid, out, failed);
     } else {
         for (std::size_t g : valid)
-            dop853_integrate(impl_->c, impl_->fm, impl_->opt, std::span<const std::size_t>(&g, 1), y0, t, out, failed);
+            dop853_integrate(impl_->c, impl_->fm, impl_->opt, std::span<const std::size_t>(&g, 1), y0, grid, out,
+                             failed);
     }
     // Lanes the DOP853 could not finish: CVODE alone (which flags solver_failure if it cannot either).
     for (std::size_t g : failed) {
         out.status[g] = truth_status::ok;
         out.t_stop[g] = 0.0;
-        impl_->run(std::span<const std::size_t>(&g, 1), y0, t, out);
+        impl_->run(std::span<const std::size_t>(&g, 1), y0, grid.of(g), out);
     }
 }
 
 void truth_propagator::propagate(soa_cview chief0_el, soa_cview rel0_H, std::span<const double> t,
                                  truth_batch_result& out, truth_mode mode)
 {
+    propagate(chief0_el, rel0_H, output_grid::shared(t), out, mode);
+}
+
+void truth_propagator::propagate(soa_cview chief0_el, soa_cview rel0_H, output_grid grid, truth_batch_result& out,
+                                 truth_mode mode)
+{
     if (rel0_H.n != chief0_el.n) throw std::invalid_argument("truth: chief and relative batches differ in size");
     std::vector<double> cN, rN;
     truth_initial_states(impl_->c, impl_->fm, chief0_el, rel0_H, cN, rN);
-    propagate_inertial({cN, chief0_el.n}, {rN, chief0_el.n}, t, out, mode);
+    propagate_inertial({cN, chief0_el.n}, {rN, chief0_el.n}, grid, out, mode);
 }
 
 truth_trajectory truth_propagate(const constants& c, const force_model& fm, const elements& chief0,

@@ -438,6 +438,7 @@ struct slot {
     bool rejected = false; // last attempt was rejected
     bool clipped = false;  // the current attempt was shortened to reach t[k]
     bool has_prev = false; // an accepted step lies behind (dense output possible)
+    std::span<const double> t; // [s] the lane's output times
     long steps_since_output = 0;
     // Root search on the step length from the step start: g(lo) > 0 >= g(hi).
     double lo = 0.0, g_lo = 0.0, hi = 0.0, g_hi = 0.0;
@@ -455,9 +456,9 @@ state6 lane_state(const double (&x)[nvar][W], std::size_t l, std::size_t offset)
 class chunk_runner {
   public:
     chunk_runner(const constants& c, const force_model& fm, const truth_options& opt,
-                 std::span<const std::size_t> lanes, const std::vector<double>& y0, std::span<const double> t,
+                 std::span<const std::size_t> lanes, const std::vector<double>& y0, output_grid grid,
                  truth_batch_result& out, std::vector<std::size_t>& failed)
-        : c_(c), fm_(fm), opt_(opt), lanes_(lanes), y0_(y0), t_(t), out_(out), failed_(failed), writer_(c, fm, out)
+        : c_(c), fm_(fm), opt_(opt), lanes_(lanes), y0_(y0), grid_(grid), out_(out), failed_(failed), writer_(c, fm, out)
     {
     }
 
@@ -519,7 +520,7 @@ class chunk_runner {
     const truth_options& opt_;
     std::span<const std::size_t> lanes_;
     const std::vector<double>& y0_;
-    std::span<const double> t_;
+    output_grid grid_;
     truth_batch_result& out_;
     std::vector<std::size_t>& failed_;
     truth_output_writer writer_; // flushed at the end of run(), before any failed lane is re-run
@@ -550,6 +551,7 @@ class chunk_runner {
             for (std::size_t r = 0; r < nvar; ++r) ch_.y[r][l] = y0_[r * N + g];
             ch_.t[l] = 0.0;
             s.lane = g;
+            s.t = grid_.of(g);
             out_.stats.systems += 1;
             // A lane that starts below the surface is an impact at t = 0 (outputs at t = 0 kept).
             const state6 rvC = lane_state(ch_.y, l, 0), rel = lane_state(ch_.y, l, 6);
@@ -558,21 +560,21 @@ class chunk_runner {
                 out_.status[g] = truth_status::impact;
                 out_.t_stop[g] = 0.0;
                 std::size_t k = 0;
-                for (; k < t_.size() && at_time(t_[k], 0.0); ++k) writer_.add(t_[k], rvC, rel, k, g);
+                for (; k < s.t.size() && at_time(s.t[k], 0.0); ++k) writer_.add(s.t[k], rvC, rel, k, g);
                 out_.set_nan_from(g, k);
                 continue;
             }
             s.mode = slot_mode::init;
-            const lane_tolerances lt = lane_tolerances_for(opt_.tol, rvC, t_.back(), c_.mu);
+            const lane_tolerances lt = lane_tolerances_for(opt_.tol, rvC, s.t.back(), c_.mu);
             ch_.rtol[l] = lt.rtol;
             ch_.rtol_c[l] = lt.rtol_chief;
             // First step: 1/50 rad of the chief's angular motion at its current radius and speed (the controller
             // corrects it within a few steps).
             s.h_next = 0.02 * rvC.head<3>().norm() / rvC.tail<3>().norm();
             write_start_outputs(l);
-            if (s.k == t_.size()) {
+            if (s.k == s.t.size()) {
                 // Every output at t = 0: done at once, the slot takes the next lane.
-                out_.t_stop[g] = t_.back();
+                out_.t_stop[g] = s.t.back();
                 continue;
             }
             return;
@@ -590,8 +592,8 @@ class chunk_runner {
     void write_start_outputs(std::size_t l)
     {
         slot& s = slots_[l];
-        while (s.k < t_.size() && at_time(t_[s.k], ch_.t[l])) {
-            writer_.add(t_[s.k], lane_state(ch_.y, l, 0), lane_state(ch_.y, l, 6), s.k, s.lane);
+        while (s.k < s.t.size() && at_time(s.t[s.k], ch_.t[l])) {
+            writer_.add(s.t[s.k], lane_state(ch_.y, l, 0), lane_state(ch_.y, l, 6), s.k, s.lane);
             ++s.k;
         }
     }
@@ -603,8 +605,8 @@ class chunk_runner {
     {
         slot& s = slots_[l];
         const double t1 = ch_.t[l];
-        for (; s.k < t_.size() && at_time(t_[s.k], t2); ++s.k) {
-            const double tk = t_[s.k];
+        for (; s.k < s.t.size() && at_time(s.t[s.k], t2); ++s.k) {
+            const double tk = s.t[s.k];
             state6 chief = lane_state(ch_.yn, l, 0), rel = lane_state(ch_.yn, l, 6);
             if (s.has_prev && !near(tk, t2)) {
                 if (!dense_ready_) {
@@ -628,7 +630,7 @@ class chunk_runner {
     void finish_ok(std::size_t l)
     {
         slot& s = slots_[l];
-        out_.t_stop[s.lane] = t_.back();
+        out_.t_stop[s.lane] = s.t.back();
         s.mode = slot_mode::idle;
         finished_[l] = true;
     }
@@ -646,7 +648,7 @@ class chunk_runner {
         slot& s = slots_[l];
         if (s.mode == slot_mode::step) {
             // The first step ends at the next output (no interpolant yet), later ones only at the last.
-            const double to_out = (s.has_prev ? t_.back() : t_[s.k]) - ch_.t[l];
+            const double to_out = (s.has_prev ? s.t.back() : s.t[s.k]) - ch_.t[l];
             s.clipped = s.h_next >= to_out;
             ch_.h[l] = s.clipped ? to_out : s.h_next;
         } else if (s.mode == slot_mode::root) {
@@ -692,13 +694,13 @@ class chunk_runner {
             s.h_next = s.clipped ? std::max(h * fac, s.h_next) : h * fac;
             s.rejected = false;
             accept_[l] = all_lanes_set;
-            ch_.t_new[l] = s.clipped ? (s.has_prev ? t_.back() : t_[s.k]) : ch_.t[l] + h;
+            ch_.t_new[l] = s.clipped ? (s.has_prev ? s.t.back() : s.t[s.k]) : ch_.t[l] + h;
             out_.stats.steps += 1;
             out_.stats.lane_steps += 1;
             ++s.steps_since_output;
             write_outputs_through(l, ch_.t_new[l]);
             s.has_prev = true;
-            if (s.k == t_.size()) {
+            if (s.k == s.t.size()) {
                 finish_ok(l);
             } else if (s.steps_since_output > opt_.max_steps) {
                 fail(l);
@@ -792,10 +794,10 @@ class chunk_runner {
 } // namespace
 
 void dop853_integrate(const constants& c, const force_model& fm, const truth_options& opt,
-                      std::span<const std::size_t> lanes, const std::vector<double>& y0, std::span<const double> t,
+                      std::span<const std::size_t> lanes, const std::vector<double>& y0, output_grid grid,
                       truth_batch_result& out, std::vector<std::size_t>& failed)
 {
-    auto runner = std::make_unique<chunk_runner>(c, fm, opt, lanes, y0, t, out, failed);
+    auto runner = std::make_unique<chunk_runner>(c, fm, opt, lanes, y0, grid, out, failed);
     runner->run();
 }
 

@@ -158,12 +158,27 @@ struct truth_stats {
     }
 };
 
-// Results of n samples on a grid of m output times. Each trajectory array holds m blocks of 6 x n
+// Output times of a batch: one grid all lanes share (times.size() == m), or a grid of m times for each lane (lane
+// i's at times[i m, (i + 1) m)), each non-decreasing from t >= 0. Lanes whose chiefs have different periods have
+// different orbit grids; with a grid each they are integrated to their own last time and output only at their own
+// times, rather than at the union of the batch's grids (which cost every lane the outputs of all of them).
+struct output_grid {
+    std::span<const double> times;
+    std::size_t m = 0; //!< [-] outputs per lane
+    [[nodiscard]] static output_grid shared(std::span<const double> t) noexcept { return {t, t.size()}; }
+    [[nodiscard]] bool per_lane() const noexcept { return times.size() != m; }
+    [[nodiscard]] std::span<const double> of(std::size_t lane) const noexcept
+    {
+        return per_lane() ? times.subspan(lane * m, m) : times;
+    }
+};
+
+// Results of n samples on a grid of m output times (shared, or one a lane: see output_grid). Each trajectory array holds m blocks of 6 x n
 // structure-of-arrays: component j of lane i at output k sits at 6 n k + j n + i (see block()).
 struct truth_batch_result {
     std::size_t n = 0;                //!< [-] samples (lanes)
     std::size_t m = 0;                //!< [-] output times
-    std::vector<double> t;            //!< [s] output times, m values
+    std::vector<double> t;            //!< [s] output times: m values (shared grid), or n x m (a grid a lane)
     std::vector<double> rel_H;        //!< [m, m/s] r_DC_H and its rotating-frame rate, LVLH of the chief at t
     std::vector<double> rel_w_H;      //!< [m, m/s] r_DC_H and the inertial difference v_D - v_C on H axes
     std::vector<double> chief_N;      //!< [m, m/s] chief inertial state
@@ -174,6 +189,11 @@ struct truth_batch_result {
 
     // Resize for n lanes and m times (values unspecified until a propagator call fills them).
     void resize(std::size_t n_lanes, std::size_t n_times);
+    // Lane i's output times (m values).
+    [[nodiscard]] std::span<const double> times_of(std::size_t i) const noexcept
+    {
+        return output_grid{t, m}.of(i);
+    }
     // Lane `lane` at outputs k >= k0 set to NaN in every trajectory array (an impacted, failed or invalid lane).
     void set_nan_from(std::size_t lane, std::size_t k0) noexcept;
     // The 6 x n block of output k of one of the trajectory arrays.
@@ -209,8 +229,14 @@ class truth_propagator {
     // (non-decreasing, t[0] >= 0; throws std::invalid_argument otherwise). out is resized to n x t.size().
     void propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, std::span<const double> t, truth_batch_result& out,
                             truth_mode mode = truth_mode::batch);
+    // Same with a grid of output times for each lane (output_grid; each lane's checked as t above). DOP853 gives a
+    // lane the same bits as alone on its own grid; CVODE's batch integrates on the union of the grids.
+    void propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, output_grid grid, truth_batch_result& out,
+                            truth_mode mode = truth_mode::batch);
     // Same from chief elements and LVLH relative states (rotating-frame rate), see truth_initial_states.
     void propagate(soa_cview chief0_el, soa_cview rel0_H, std::span<const double> t, truth_batch_result& out,
+                   truth_mode mode = truth_mode::batch);
+    void propagate(soa_cview chief0_el, soa_cview rel0_H, output_grid grid, truth_batch_result& out,
                    truth_mode mode = truth_mode::batch);
 
     [[nodiscard]] const constants& constants_used() const noexcept;
@@ -220,6 +246,8 @@ class truth_propagator {
   private:
     struct impl;
     std::unique_ptr<impl> impl_;
+    void run_cvode_on_union(std::span<const std::size_t> lanes, const std::vector<double>& y0, output_grid grid,
+                            truth_batch_result& out);
 };
 
 // One case, as the CLI needs it (relmc propagate --model truth).
