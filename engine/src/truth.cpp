@@ -694,8 +694,8 @@ void truth_propagator::propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, 
     if (rel0_N.n != chief0_N.n) throw std::invalid_argument("truth: chief and relative batches differ in size");
     const std::size_t N = chief0_N.n;
     if (grid.per_lane() && grid.times.size() != N * grid.m)
-        throw std::invalid_argument("truth: a grid a lane needs " + std::to_string(N) + " x " +
-                                    std::to_string(grid.m) + " times, got " + std::to_string(grid.times.size()));
+        throw std::invalid_argument("truth: a grid a lane needs " + std::to_string(N) + " x " + std::to_string(grid.m) +
+                                    " times, got " + std::to_string(grid.times.size()));
     for (std::size_t i = 0; i < (grid.per_lane() ? N : std::min<std::size_t>(N, 1)); ++i) check_times(grid.of(i));
     if (N == 0) check_times(grid.times);
     out.resize(N, grid.m);

@@ -2,13 +2,13 @@
 // model's prediction from the same initialized state, per-sample error and drift metrics, and mergeable
 // cross-sample statistics.
 //
-// Reproducibility. The default truth (DOP853) gives every sample its own steps, but samples batched together share
-// the union of their output grids (the steps end on every one of them), and CVODE (`integrator = "cvode"`) shares one
-// step size over a batch: either way a sample's truth depends (within tolerance) on the samples it is batched with.
-// Batches are therefore fixed by the sample index alone: samples [b L, (b + 1) L) of one rule form batch b, with L = truth_batch_lanes, and
-// chunks are whole numbers of batches. Thread count, chunk size and how a run is split or resumed then never
-// change a result bit. Statistics are exact-sum / fixed-bucket accumulators (statistics.hpp): merging chunks in
-// any order gives the same bits.
+// Reproducibility. The default truth (DOP853) gives every sample its own steps on its own output grid
+// (output_grid, truth.hpp): a sample's truth has the bits it has alone. CVODE (`integrator = "cvode"`) shares one step
+// sequence over a batch, on the union of the batch's grids: its samples' truth depends (within tolerance) on the
+// samples they are batched with. Batches are therefore fixed by the sample index alone: samples [b L, (b + 1) L) of one
+// rule form batch b, with L = truth_batch_lanes, and chunks are whole numbers of batches. Thread count, chunk size and
+// how a run is split or resumed then never change a result bit. Statistics are exact-sum / fixed-bucket accumulators
+// (statistics.hpp): merging chunks in any order gives the same bits.
 //
 // Time axis. A study's grid is either explicit times [s] (the same for every sample), or `orbits` x
 // `points_per_orbit` steps of the sample's own chief period: then every sample has the same number of grid
@@ -64,18 +64,18 @@ static_assert(to_sample_status(truth_status::impact) == sample_status::impact &&
 
 // Per-sample truth outcome for one rule.
 struct rule_sample_row {
-    std::uint64_t sample = 0;          //!< [-] global sample index
+    std::uint64_t sample = 0; //!< [-] global sample index
     sample_status status = sample_status::ok;
-    double t_stop = 0;                 //!< [s] see truth_batch_result::t_stop
-    state6 rel0_H = state6::Zero();    //!< [m, m/s] initialized deputy state, rotating-frame rate
-    state6 rel0_w_H = state6::Zero();  //!< [m, m/s] the same with the inertial-difference velocity
-    double separation0 = 0;            //!< [m] |rho_0|
-    drift_metrics drift;               //!< formation drift under truth
+    double t_stop = 0;                //!< [s] see truth_batch_result::t_stop
+    state6 rel0_H = state6::Zero();   //!< [m, m/s] initialized deputy state, rotating-frame rate
+    state6 rel0_w_H = state6::Zero(); //!< [m, m/s] the same with the inertial-difference velocity
+    double separation0 = 0;           //!< [m] |rho_0|
+    drift_metrics drift;              //!< formation drift under truth
 };
 
 // Statistics of one (rule, model) pair.
 struct model_statistics {
-    time_series_accumulator position_vs_time; //!< [m] position error at each grid point
+    time_series_accumulator position_vs_time;   //!< [m] position error at each grid point
     std::array<scalar_accumulator, 4> position; //!< [m]: max, rms, final, and normalized max [-]
     std::array<scalar_accumulator, 4> velocity; //!< [m/s]: max, rms, final, and normalized max [1/s]
 };
@@ -96,16 +96,16 @@ struct sample_trajectory {
 
 // Everything a chunk produces. Index order: rules r (study.rules order), models m (study.models order).
 struct chunk_result {
-    std::uint64_t first = 0; //!< [-] first sample index
-    std::uint64_t count = 0; //!< [-] samples in the chunk
+    std::uint64_t first = 0;                                           //!< [-] first sample index
+    std::uint64_t count = 0;                                           //!< [-] samples in the chunk
     std::vector<std::vector<rule_sample_row>> rule_rows;               //!< [r][sample in chunk]
     std::vector<std::vector<std::vector<model_error_row>>> model_rows; //!< [r][m][sample in chunk]
     std::vector<std::vector<model_statistics>> model_stats;            //!< [r][m]
     std::vector<drift_statistics> drift_stats;                         //!< [r]
     std::vector<std::vector<sample_trajectory>> trajectories;          //!< [r][kept sample]
-    std::vector<std::vector<control_record>> control;                  //!< [r][sample in chunk]; empty without [control]
-    std::vector<sample_values> samples;                                //!< [sample in chunk] the drawn inputs
-    truth_stats work;                                                  //!< integrator work of the chunk
+    std::vector<std::vector<control_record>> control; //!< [r][sample in chunk]; empty without [control]
+    std::vector<sample_values> samples;               //!< [sample in chunk] the drawn inputs
+    truth_stats work;                                 //!< integrator work of the chunk
 };
 
 // Number of grid points every sample has (see header comment).
@@ -118,7 +118,8 @@ struct chunk_result {
 [[nodiscard]] std::vector<std::vector<model_statistics>> empty_model_statistics(const study& st);
 [[nodiscard]] std::vector<drift_statistics> empty_drift_statistics(const study& st);
 // A target whose position_vs_time is empty (size 0) does not merge the time series.
-void merge_into(std::vector<std::vector<model_statistics>>& into, const std::vector<std::vector<model_statistics>>& from);
+void merge_into(std::vector<std::vector<model_statistics>>& into,
+                const std::vector<std::vector<model_statistics>>& from);
 void merge_into(std::vector<drift_statistics>& into, const std::vector<drift_statistics>& from);
 
 // The force model the study's [truth] section asks for.

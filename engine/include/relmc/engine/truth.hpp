@@ -9,9 +9,9 @@
 // formed without cancellation, so that a 1 m separation keeps its digits next to a 7000 km radius.
 //
 // Accuracy. truth_options_for(accuracy) derives the tolerances from the accuracy the user asks for (the relative
-// position error over the run relative to the separation, docs/targets.md section 2), per integrator, and each lane scales them
-// to its own run (lane_tolerances_for: run length in chief periods, chief eccentricity). The chief gets the tighter
-// tolerance: its phase error rotates the relative motion and drives the separation's error.
+// position error over the run relative to the separation, docs/targets.md section 2), per integrator, and each lane
+// scales them to its own run (lane_tolerances_for: run length in chief periods, chief eccentricity). The chief gets the
+// tighter tolerance: its phase error rotates the relative motion and drives the separation's error.
 //
 // DOP853 (default). Every lane has its own steps and error control and goes through the same vector code, so a lane's
 // result is bit-identical whatever its batch, position or thread (truth_dop853.hpp).
@@ -106,9 +106,9 @@ struct lane_tolerances {
                                                   double mu) noexcept;
 
 // The tolerances that give `accuracy` [-] (the relative position error over the run, relative to the separation,
-// docs/targets.md section 2) with integrator i. Calibrated against quad-precision Kepler references and long-double reference
-// integrations (tests/test_truth_accuracy.cpp, which gives the numbers behind each factor); accuracy is clamped to
-// [1e-12, 1e-3] (below 1e-12 the chief's tolerance would reach double rounding).
+// docs/targets.md section 2) with integrator i. Calibrated against quad-precision Kepler references and long-double
+// reference integrations (tests/test_truth_accuracy.cpp, which gives the numbers behind each factor); accuracy is
+// clamped to [1e-12, 1e-3] (below 1e-12 the chief's tolerance would reach double rounding).
 [[nodiscard]] truth_tolerances truth_tolerances_for(truth_integrator i, double accuracy) noexcept;
 
 inline constexpr double default_truth_accuracy = 1e-9; //!< [-] docs/targets.md section 2
@@ -173,8 +173,8 @@ struct output_grid {
     }
 };
 
-// Results of n samples on a grid of m output times (shared, or one a lane: see output_grid). Each trajectory array holds m blocks of 6 x n
-// structure-of-arrays: component j of lane i at output k sits at 6 n k + j n + i (see block()).
+// Results of n samples on a grid of m output times (shared, or one a lane: see output_grid). Each trajectory array
+// holds m blocks of 6 x n structure-of-arrays: component j of lane i at output k sits at 6 n k + j n + i (see block()).
 struct truth_batch_result {
     std::size_t n = 0;                //!< [-] samples (lanes)
     std::size_t m = 0;                //!< [-] output times
@@ -190,10 +190,7 @@ struct truth_batch_result {
     // Resize for n lanes and m times (values unspecified until a propagator call fills them).
     void resize(std::size_t n_lanes, std::size_t n_times);
     // Lane i's output times (m values).
-    [[nodiscard]] std::span<const double> times_of(std::size_t i) const noexcept
-    {
-        return output_grid{t, m}.of(i);
-    }
+    [[nodiscard]] std::span<const double> times_of(std::size_t i) const noexcept { return output_grid{t, m}.of(i); }
     // Lane `lane` at outputs k >= k0 set to NaN in every trajectory array (an impacted, failed or invalid lane).
     void set_nan_from(std::size_t lane, std::size_t k0) noexcept;
     // The 6 x n block of output k of one of the trajectory arrays.
