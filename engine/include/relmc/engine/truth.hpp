@@ -9,9 +9,9 @@
 // formed without cancellation, so that a 1 m separation keeps its digits next to a 7000 km radius.
 //
 // Accuracy. truth_options_for(accuracy) derives the tolerances from the accuracy the user asks for (the relative
-// position error over the run relative to the separation, docs/targets.md section 2), per integrator, and each lane scales them
-// to its own run (lane_tolerances_for: run length in chief periods, chief eccentricity). The chief gets the tighter
-// tolerance: its phase error rotates the relative motion and drives the separation's error.
+// position error over the run relative to the separation, docs/targets.md section 2), per integrator, and each lane
+// scales them to its own run (lane_tolerances_for: run length in chief periods, chief eccentricity). The chief gets the
+// tighter tolerance: its phase error rotates the relative motion and drives the separation's error.
 //
 // DOP853 (default). Every lane has its own steps and error control and goes through the same vector code, so a lane's
 // result is bit-identical whatever its batch, position or thread (truth_dop853.hpp).
@@ -32,8 +32,8 @@
 //
 // Output. At each requested time (non-decreasing, >= 0, first time may be 0 = epoch): the DOP853 ends a step on it,
 // CVODE interpolates (CV_NORMAL, with the stop time at the last output). Both convert to the chief's LVLH frame in
-// one function (store_truth_output) with the frame's true rate from relmc::lvlh_from_chief(c, fm, t, chief) (the
-// roll from the chief's perturbing acceleration included, lvlh.hpp): rel_H's velocity is d/dt of the LVLH coordinates.
+// one writer (engine/src/truth_output.hpp, blocks of 16 outputs) with the frame's true rate, the roll from the chief's
+// perturbing acceleration included (lvlh.hpp): rel_H's velocity is d/dt of the LVLH coordinates.
 //
 // Faults. A sample is flagged with a truth_status, never thrown:
 //  - impact: the chief or the deputy reaches |r| = R_E (root finding on min(|r_C|^2, |r_D|^2) / R_E^2 - 1, decreasing
@@ -106,9 +106,9 @@ struct lane_tolerances {
                                                   double mu) noexcept;
 
 // The tolerances that give `accuracy` [-] (the relative position error over the run, relative to the separation,
-// docs/targets.md section 2) with integrator i. Calibrated against quad-precision Kepler references and long-double reference
-// integrations (tests/test_truth_accuracy.cpp, which gives the numbers behind each factor); accuracy is clamped to
-// [1e-12, 1e-3] (below 1e-12 the chief's tolerance would reach double rounding).
+// docs/targets.md section 2) with integrator i. Calibrated against quad-precision Kepler references and long-double
+// reference integrations (tests/test_truth_accuracy.cpp, which gives the numbers behind each factor); accuracy is
+// clamped to [1e-12, 1e-3] (below 1e-12 the chief's tolerance would reach double rounding).
 [[nodiscard]] truth_tolerances truth_tolerances_for(truth_integrator i, double accuracy) noexcept;
 
 inline constexpr double default_truth_accuracy = 1e-9; //!< [-] docs/targets.md section 2
@@ -158,12 +158,27 @@ struct truth_stats {
     }
 };
 
-// Results of n samples on a grid of m output times. Each trajectory array holds m blocks of 6 x n
-// structure-of-arrays: component j of lane i at output k sits at 6 n k + j n + i (see block()).
+// Output times of a batch: one grid all lanes share (times.size() == m), or a grid of m times for each lane (lane
+// i's at times[i m, (i + 1) m)), each non-decreasing from t >= 0. Lanes whose chiefs have different periods have
+// different orbit grids; with a grid each they are integrated to their own last time and output only at their own
+// times, rather than at the union of the batch's grids (which cost every lane the outputs of all of them).
+struct output_grid {
+    std::span<const double> times;
+    std::size_t m = 0; //!< [-] outputs per lane
+    [[nodiscard]] static output_grid shared(std::span<const double> t) noexcept { return {t, t.size()}; }
+    [[nodiscard]] bool per_lane() const noexcept { return times.size() != m; }
+    [[nodiscard]] std::span<const double> of(std::size_t lane) const noexcept
+    {
+        return per_lane() ? times.subspan(lane * m, m) : times;
+    }
+};
+
+// Results of n samples on a grid of m output times (shared, or one a lane: see output_grid). Each trajectory array
+// holds m blocks of 6 x n structure-of-arrays: component j of lane i at output k sits at 6 n k + j n + i (see block()).
 struct truth_batch_result {
     std::size_t n = 0;                //!< [-] samples (lanes)
     std::size_t m = 0;                //!< [-] output times
-    std::vector<double> t;            //!< [s] output times, m values
+    std::vector<double> t;            //!< [s] output times: m values (shared grid), or n x m (a grid a lane)
     std::vector<double> rel_H;        //!< [m, m/s] r_DC_H and its rotating-frame rate, LVLH of the chief at t
     std::vector<double> rel_w_H;      //!< [m, m/s] r_DC_H and the inertial difference v_D - v_C on H axes
     std::vector<double> chief_N;      //!< [m, m/s] chief inertial state
@@ -174,6 +189,8 @@ struct truth_batch_result {
 
     // Resize for n lanes and m times (values unspecified until a propagator call fills them).
     void resize(std::size_t n_lanes, std::size_t n_times);
+    // Lane i's output times (m values).
+    [[nodiscard]] std::span<const double> times_of(std::size_t i) const noexcept { return output_grid{t, m}.of(i); }
     // Lane `lane` at outputs k >= k0 set to NaN in every trajectory array (an impacted, failed or invalid lane).
     void set_nan_from(std::size_t lane, std::size_t k0) noexcept;
     // The 6 x n block of output k of one of the trajectory arrays.
@@ -209,8 +226,14 @@ class truth_propagator {
     // (non-decreasing, t[0] >= 0; throws std::invalid_argument otherwise). out is resized to n x t.size().
     void propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, std::span<const double> t, truth_batch_result& out,
                             truth_mode mode = truth_mode::batch);
+    // Same with a grid of output times for each lane (output_grid; each lane's checked as t above). DOP853 gives a
+    // lane the same bits as alone on its own grid; CVODE's batch integrates on the union of the grids.
+    void propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, output_grid grid, truth_batch_result& out,
+                            truth_mode mode = truth_mode::batch);
     // Same from chief elements and LVLH relative states (rotating-frame rate), see truth_initial_states.
     void propagate(soa_cview chief0_el, soa_cview rel0_H, std::span<const double> t, truth_batch_result& out,
+                   truth_mode mode = truth_mode::batch);
+    void propagate(soa_cview chief0_el, soa_cview rel0_H, output_grid grid, truth_batch_result& out,
                    truth_mode mode = truth_mode::batch);
 
     [[nodiscard]] const constants& constants_used() const noexcept;
@@ -220,6 +243,8 @@ class truth_propagator {
   private:
     struct impl;
     std::unique_ptr<impl> impl_;
+    void run_cvode_on_union(std::span<const std::size_t> lanes, const std::vector<double>& y0, output_grid grid,
+                            truth_batch_result& out);
 };
 
 // One case, as the CLI needs it (relmc propagate --model truth).
