@@ -88,7 +88,7 @@ target_link_options(relmc_engine INTERFACE "LINKER:--undefined=relmc_check_cpu")
 # Public: what the engine's headers (hdf5_file.hpp) or its users (the CLI, tests: fmt, OpenMP, toml++, H5LT) use.
 target_link_libraries(relmc_engine
   PUBLIC relmc::kernels hdf5::hdf5 hdf5::hdf5_hl fmt::fmt tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX
-  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared ZLIB::ZLIB
           $<BUILD_INTERFACE:relmc::random123>)
 
 # --- the relmc command ----------------------------------------------------------------------------

@@ -27,22 +27,15 @@ using namespace relmc;
 
 namespace {
 
-// A sink that keeps nothing: the run's statistics still come back in the run_report.
+// A sink that keeps nothing (no rows, no statistics): what the run costs without its result file.
 class discard_sink final : public chunk_sink {
   public:
     [[nodiscard]] std::vector<bool> completed_chunks(std::uint64_t /*n_chunks*/) override { return {}; }
-    void previous_statistics(std::vector<std::vector<model_statistics>>& /*models*/,
-                             std::vector<drift_statistics>& /*drift*/) override
-    {
-    }
     void write_chunk(std::uint64_t /*chunk_index*/, chunk_result& chunk) override
     {
         benchmark::DoNotOptimize(chunk.count);
     }
-    void finish(const std::vector<std::vector<model_statistics>>& /*models*/,
-                const std::vector<drift_statistics>& /*drift*/, bool /*complete*/) override
-    {
-    }
+    void finish(bool /*complete*/) override {}
 };
 
 std::filesystem::path study_path()

@@ -4,6 +4,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)               # Eigen3::Eigen
 find_package(OpenMP REQUIRED)                             # OpenMP::OpenMP_CXX
 find_package(SUNDIALS 6 REQUIRED)                         # SUNDIALS::cvode_shared, ...
 find_package(HDF5 REQUIRED COMPONENTS C HL)               # hdf5::hdf5, hdf5::hdf5_hl (CMake's FindHDF5)
+find_package(ZLIB REQUIRED)                               # ZLIB::ZLIB (chunk_filter.cpp; HDF5 links it too)
 find_package(fmt REQUIRED)                                # fmt::fmt
 find_package(tomlplusplus 3 REQUIRED)                     # tomlplusplus::tomlplusplus
 find_package(CLI11 REQUIRED)                              # CLI11::CLI11

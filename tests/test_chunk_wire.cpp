@@ -48,16 +48,10 @@ void fill(chunk_data& c, const result_layout& l)
     }
 }
 
-chunk_summary summary_for(const result_layout& l)
+chunk_summary summary_for()
 {
     chunk_summary s;
     s.count = 32;
-    s.model_stats.assign(l.rules.size(), std::vector<model_statistics>(l.models.size()));
-    s.drift_stats.resize(l.rules.size());
-    s.control_dv.assign(l.rules.size(), scalar_accumulator(5));
-    s.model_stats[1][0].position[2].add(3.5);
-    s.drift_stats[0].rates[4].add(-2.25);
-    s.control_dv[1].add(0.125);
     s.work.rhs_evals = 123456;
     return s;
 }
@@ -79,8 +73,9 @@ TEST(chunk_wire, round_trip_keeps_every_byte)
     const result_layout l = wire_layout();
     chunk_data c(l, 1);
     fill(c, l);
+    c.summarize_rows();
     ASSERT_EQ(c.trajectory_count(), 8U);
-    const chunk_summary s = summary_for(l);
+    const chunk_summary s = summary_for();
     const wire_chunk back = unpack_chunk(pack_chunk(c, s), l);
     const chunk_data& d = back.data;
     EXPECT_EQ(d.index(), 1U);
@@ -105,10 +100,12 @@ TEST(chunk_wire, round_trip_keeps_every_byte)
     }
     const chunk_summary& t = back.summary;
     EXPECT_EQ(t.count, 32U);
-    EXPECT_EQ(t.model_stats[1][0].position[2].count(), 1U);
-    EXPECT_EQ(t.model_stats[1][0].position[2].max(), 3.5);
-    EXPECT_EQ(t.drift_stats[0].rates[4].min(), -2.25);
-    EXPECT_EQ(t.control_dv[1].mean(), 0.125);
+    // The rows' statistics travel as the compute rank made them; the truth rows have status 1 (all excluded).
+    ASSERT_TRUE(d.summarized());
+    EXPECT_TRUE(d.statistics() == c.statistics());
+    EXPECT_TRUE(d.statistics() == d.rows_statistics());
+    EXPECT_EQ(d.statistics().of_model(1, 0)[model_column::vel_err_norm_final].count(), c.size());
+    EXPECT_EQ(d.statistics().truth[0].excluded(), c.size());
     EXPECT_EQ(t.work.rhs_evals, 123456);
 }
 
@@ -117,7 +114,7 @@ TEST(chunk_wire, refuses_messages_that_do_not_fit)
     const result_layout l = wire_layout();
     chunk_data c(l, 3); // the short last chunk: 4 samples
     fill(c, l);
-    const std::vector<std::uint64_t> msg = pack_chunk(c, summary_for(l));
+    const std::vector<std::uint64_t> msg = pack_chunk(c, summary_for());
     EXPECT_NO_THROW((void)unpack_chunk(msg, l));
     std::vector<std::uint64_t> cut(msg.begin(), msg.end() - 1);
     EXPECT_THROW((void)unpack_chunk(cut, l), std::invalid_argument);

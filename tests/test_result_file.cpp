@@ -498,7 +498,7 @@ TEST_F(ResultFile, InterruptedGracefullyThenResumed)
         }
         EXPECT_TRUE(w.merged_time_stats(1, 2, 1) == expect);
         // Column statistics rebuilt from the rows in the file.
-        const auto col = w.column_statistics(0, 1, "vel_err_rms");
+        const auto& col = w.statistics().of_model(0, 1)[model_column::vel_err_rms];
         scalar_accumulator col_ref(l.precision_bits);
         for (std::uint64_t c : {0, 2}) {
             chunk_data ch(l, c);

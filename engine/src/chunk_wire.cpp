@@ -64,23 +64,17 @@ template <class T> void take_array(std::span<const std::uint64_t>& in, std::span
 
 std::vector<std::uint64_t> pack_chunk(const chunk_data& cd, const chunk_summary& s)
 {
-    std::vector<std::uint64_t> out{wire_magic, cd.index(), cd.size(), s.model_stats.size(), s.control_dv.size()};
+    // The rows' statistics as the compute rank made them (chunk_data::summarize_rows), or made now.
+    const result_statistics stats = cd.summarized() ? cd.statistics() : cd.rows_statistics();
     // Both sides know the layout; its counts travel so that the writer can check them.
-    const std::size_t rules = s.model_stats.size();
-    const std::size_t models = rules ? s.model_stats[0].size() : 0;
-    out.push_back(models);
+    const std::size_t rules = stats.truth.size();
+    const std::size_t models = stats.n_models;
+    std::vector<std::uint64_t> out{wire_magic, cd.index(), cd.size(), rules, stats.control.size(), models};
     out.push_back(cd.trajectory_count());
     for_each_array(cd, rules, models, [&](auto a) { put_array(out, std::span(a.data(), a.size())); });
     for (std::size_t r = 0; r < rules; ++r)
         for (std::size_t m = 0; m < models; ++m) cd.time_stats(r, m, 0).serialize(out);
-    for (std::size_t r = 0; r < rules; ++r) {
-        for (std::size_t m = 0; m < models; ++m) {
-            for (const auto& a : s.model_stats[r][m].position) a.serialize(out);
-            for (const auto& a : s.model_stats[r][m].velocity) a.serialize(out);
-        }
-        for (const auto& a : s.drift_stats[r].rates) a.serialize(out);
-    }
-    for (const auto& a : s.control_dv) a.serialize(out);
+    stats.serialize(out);
     const truth_stats& w = s.work;
     for (long v : {w.steps, w.rhs_evals, w.err_fails, w.restarts, w.systems, w.lane_steps})
         out.push_back(static_cast<std::uint64_t>(v));
@@ -102,25 +96,15 @@ wire_chunk unpack_chunk(std::span<const std::uint64_t> in, const result_layout& 
     const std::uint64_t models = take(in, "model count");
     const std::uint64_t n_traj = take(in, "trajectory count");
     if (size != cd.size() || rules != l.rules.size() || models != l.models.size() || n_traj != cd.trajectory_count() ||
-        (n_dv != 0 && n_dv != rules))
+        (n_dv != 0 && n_dv != rules) || (n_dv != 0) != (l.control_slots > 0))
         throw std::invalid_argument("chunk message: chunk " + std::to_string(index) +
                                     " does not fit the layout (samples, rules, models or trajectories)");
     for_each_array(cd, rules, models, [&](auto a) { take_array(in, a); });
     for (std::size_t r = 0; r < rules; ++r)
         for (std::size_t m = 0; m < models; ++m) cd.time_stats(r, m, 0) = time_series_accumulator::deserialize(in);
+    cd.set_statistics(result_statistics::deserialize(in, rules, models, n_dv != 0, l.precision_bits));
     chunk_summary& s = w.summary;
     s.count = size;
-    s.model_stats.resize(rules);
-    s.drift_stats.resize(rules);
-    for (std::size_t r = 0; r < rules; ++r) {
-        s.model_stats[r].resize(models);
-        for (std::size_t m = 0; m < models; ++m) {
-            for (auto& a : s.model_stats[r][m].position) a = scalar_accumulator::deserialize(in);
-            for (auto& a : s.model_stats[r][m].velocity) a = scalar_accumulator::deserialize(in);
-        }
-        for (auto& a : s.drift_stats[r].rates) a = scalar_accumulator::deserialize(in);
-    }
-    for (std::uint64_t r = 0; r < n_dv; ++r) s.control_dv.push_back(scalar_accumulator::deserialize(in));
     truth_stats& wk = s.work;
     for (long* v : {&wk.steps, &wk.rhs_evals, &wk.err_fails, &wk.restarts, &wk.systems, &wk.lane_steps})
         *v = static_cast<long>(take(in, "integrator work"));

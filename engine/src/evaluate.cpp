@@ -68,48 +68,6 @@ std::vector<double> grid_axis(const study& st)
     return x;
 }
 
-std::vector<std::vector<model_statistics>> empty_model_statistics(const study& st)
-{
-    const std::size_t K = grid_points(st);
-    std::vector<std::vector<model_statistics>> s(st.rules.size());
-    for (auto& per_rule : s) {
-        per_rule.resize(st.models.size());
-        for (auto& m : per_rule) {
-            m.position_vs_time = time_series_accumulator(K, statistics_precision_bits);
-            m.position.fill(scalar_accumulator(statistics_precision_bits));
-            m.velocity.fill(scalar_accumulator(statistics_precision_bits));
-        }
-    }
-    return s;
-}
-
-std::vector<drift_statistics> empty_drift_statistics(const study& st)
-{
-    std::vector<drift_statistics> d(st.rules.size());
-    for (auto& r : d) r.rates.fill(scalar_accumulator(statistics_precision_bits));
-    return d;
-}
-
-void merge_into(std::vector<std::vector<model_statistics>>& into,
-                const std::vector<std::vector<model_statistics>>& from)
-{
-    for (std::size_t r = 0; r < into.size(); ++r)
-        for (std::size_t m = 0; m < into[r].size(); ++m) {
-            if (into[r][m].position_vs_time.size() > 0) // a target without time series keeps none
-                into[r][m].position_vs_time.merge(from[r][m].position_vs_time);
-            for (std::size_t j = 0; j < 4; ++j) {
-                into[r][m].position[j].merge(from[r][m].position[j]);
-                into[r][m].velocity[j].merge(from[r][m].velocity[j]);
-            }
-        }
-}
-
-void merge_into(std::vector<drift_statistics>& into, const std::vector<drift_statistics>& from)
-{
-    for (std::size_t r = 0; r < into.size(); ++r)
-        for (std::size_t j = 0; j < into[r].rates.size(); ++j) into[r].rates[j].merge(from[r].rates[j]);
-}
-
 force_model study_forces(const study& st)
 {
     force_model fm;
@@ -142,8 +100,8 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
     out.count = count;
     out.rule_rows.assign(R, std::vector<rule_sample_row>(count));
     out.model_rows.assign(R, std::vector<std::vector<model_error_row>>(M, std::vector<model_error_row>(count)));
-    out.model_stats = empty_model_statistics(st);
-    out.drift_stats = empty_drift_statistics(st);
+    out.position_vs_time.assign(
+        R, std::vector<time_series_accumulator>(M, time_series_accumulator(K, statistics_precision_bits)));
     out.trajectories.resize(R);
     if (st.control.enabled) out.control.assign(R, std::vector<control_record>(count));
     // Controlled samples are integrated one at a time (hou_control.hpp), uncontrolled ones in batches.
@@ -227,12 +185,6 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 row.separation0 = row.rel0_H.head<3>().norm();
                 const double period = two_pi / mean_motion(s.chief.a, c.mu);
                 row.drift = valid ? lane_drift(c, tr, i, idx, lane_t[i], period) : nan_drift();
-                drift_statistics& ds = out.drift_stats[r];
-                ds.rates[0].add(row.drift.d_raan_rate);
-                ds.rates[1].add(row.drift.d_arglat_rate);
-                ds.rates[2].add(row.drift.d_mean_anomaly_rate);
-                ds.rates[3].add(row.drift.along_track_rate);
-                ds.rates[4].add(row.drift.max_separation_rate);
                 if (s.index < st.output.trajectories) {
                     sample_trajectory& traj = lane_traj[i];
                     traj.sample = s.index;
@@ -284,19 +236,9 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                         for (std::size_t k = 0; k < K; ++k) series[k] = predicted(i, k);
                         lane_traj[i].model.push_back(std::move(series));
                     }
-                    // Statistics over the valid samples only (status 0), as the file's summary tables: an
-                    // impacting sample's errors before its impact, or an unbound deputy's, would skew them.
-                    if (row.status != sample_status::ok) continue;
-                    model_statistics& ms = out.model_stats[r][m];
-                    ms.position_vs_time.add_series(pos_err);
-                    ms.position[0].add(e.position.max);
-                    ms.position[1].add(e.position.rms);
-                    ms.position[2].add(e.position.final);
-                    ms.position[3].add(e.position_normalized.max);
-                    ms.velocity[0].add(e.velocity.max);
-                    ms.velocity[1].add(e.velocity.rms);
-                    ms.velocity[2].add(e.velocity.final);
-                    ms.velocity[3].add(e.velocity_normalized.max);
+                    // Over the valid samples only (status 0), as the file's summary tables: an impacting
+                    // sample's errors before its impact, or an unbound deputy's, would skew them.
+                    if (row.status == sample_status::ok) out.position_vs_time[r][m].add_series(pos_err);
                 }
             }
             for (std::size_t i = 0; i < B; ++i)

@@ -663,6 +663,13 @@ void write_block(hid_t ds, hid_t mem_type, std::span<const hsize_t> offset, std:
     check(H5Dwrite(ds, mem_type, b.memory_space.id(), b.file_space.id(), b.transfer.id(), data), "H5Dwrite", b.what);
 }
 
+void write_raw_chunk(hid_t ds, std::span<const hsize_t> offset, std::span<const unsigned char> bytes)
+{
+    quiet_errors();
+    check(H5Dwrite_chunk(ds, H5P_DEFAULT, 0, offset.data(), bytes.size(), bytes.data()), "H5Dwrite_chunk",
+          object_name(ds));
+}
+
 void read_block(hid_t ds, hid_t mem_type, std::span<const hsize_t> offset, std::span<const hsize_t> count, void* data)
 {
     const block_selection b = select_block(ds, mem_type, offset, count);

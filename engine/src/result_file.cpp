@@ -1,8 +1,9 @@
 // The relmc result file; see result_file.hpp and docs/hdf5-schema.md.
 #include "relmc/engine/result_file.hpp"
 
-#include "relmc/engine/sample_status.hpp"
+#include "relmc/engine/chunk_filter.hpp"
 #include "relmc/engine/output_file.hpp"
+#include "relmc/engine/sample_status.hpp"
 #include "relmc/engine/version.hpp"
 
 #include <fmt/core.h>
@@ -22,6 +23,7 @@
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace relmc {
 
@@ -38,111 +40,6 @@ constexpr const char* rotating_velocity_description =
 const std::vector<std::string> lvlh_components{"x (radial)", "y (along-track)", "z (orbit normal)"};
 
 using ck = column_def::kind;
-
-const std::array<column_def, 28> input_columns{{
-    {"sample_index", "1", offsetof(sample_input_row, sample_index), ck::u64},
-    {"sweep_point", "1", offsetof(sample_input_row, sweep_point), ck::u64},
-    {"draw", "1", offsetof(sample_input_row, draw), ck::u64},
-    {"a_m", "m", offsetof(sample_input_row, a_m), ck::f64},
-    {"hp_m", "m", offsetof(sample_input_row, hp_m), ck::f64},
-    {"e", "1", offsetof(sample_input_row, e), ck::f64},
-    {"i_deg", "deg", offsetof(sample_input_row, i_deg), ck::f64},
-    {"raan_deg", "deg", offsetof(sample_input_row, raan_deg), ck::f64},
-    {"argp_deg", "deg", offsetof(sample_input_row, argp_deg), ck::f64},
-    {"f_deg", "deg", offsetof(sample_input_row, f_deg), ck::f64},
-    {"i_rad", "rad", offsetof(sample_input_row, i_rad), ck::f64},
-    {"raan_rad", "rad", offsetof(sample_input_row, raan_rad), ck::f64},
-    {"argp_rad", "rad", offsetof(sample_input_row, argp_rad), ck::f64},
-    {"f_rad", "rad", offsetof(sample_input_row, f_rad), ck::f64},
-    {"period", "s", offsetof(sample_input_row, period), ck::f64},
-    {"x_m", "m", offsetof(sample_input_row, x_m), ck::f64},
-    {"y_m", "m", offsetof(sample_input_row, y_m), ck::f64},
-    {"z_m", "m", offsetof(sample_input_row, z_m), ck::f64},
-    {"vx_mps", "m/s", offsetof(sample_input_row, vx_mps), ck::f64},
-    {"vy_mps", "m/s", offsetof(sample_input_row, vy_mps), ck::f64},
-    {"vz_mps", "m/s", offsetof(sample_input_row, vz_mps), ck::f64},
-    {"vx_rot", "m/s", offsetof(sample_input_row, vx_rot), ck::f64},
-    {"vy_rot", "m/s", offsetof(sample_input_row, vy_rot), ck::f64},
-    {"vz_rot", "m/s", offsetof(sample_input_row, vz_rot), ck::f64},
-    {"vx_w", "m/s", offsetof(sample_input_row, vx_w), ck::f64},
-    {"vy_w", "m/s", offsetof(sample_input_row, vy_w), ck::f64},
-    {"vz_w", "m/s", offsetof(sample_input_row, vz_w), ck::f64},
-    {"rho_m", "m", offsetof(sample_input_row, rho_m), ck::f64},
-}};
-
-const std::array<column_def, 14> model_columns{{
-    {"sample_index", "1", offsetof(model_sample_row, sample_index), ck::u64},
-    {"status", "1", offsetof(model_sample_row, status), ck::i32},
-    {"pos_err_max", "m", offsetof(model_sample_row, pos_err_max), ck::f64},
-    {"pos_err_rms", "m", offsetof(model_sample_row, pos_err_rms), ck::f64},
-    {"pos_err_final", "m", offsetof(model_sample_row, pos_err_final), ck::f64},
-    {"pos_err_norm_max", "1", offsetof(model_sample_row, pos_err_norm_max), ck::f64},
-    {"pos_err_norm_rms", "1", offsetof(model_sample_row, pos_err_norm_rms), ck::f64},
-    {"pos_err_norm_final", "1", offsetof(model_sample_row, pos_err_norm_final), ck::f64},
-    {"vel_err_max", "m/s", offsetof(model_sample_row, vel_err_max), ck::f64},
-    {"vel_err_rms", "m/s", offsetof(model_sample_row, vel_err_rms), ck::f64},
-    {"vel_err_final", "m/s", offsetof(model_sample_row, vel_err_final), ck::f64},
-    {"vel_err_norm_max", "1/s", offsetof(model_sample_row, vel_err_norm_max), ck::f64},
-    {"vel_err_norm_rms", "1/s", offsetof(model_sample_row, vel_err_norm_rms), ck::f64},
-    {"vel_err_norm_final", "1/s", offsetof(model_sample_row, vel_err_norm_final), ck::f64},
-}};
-
-const std::array<column_def, 22> truth_columns{{
-    {"sample_index", "1", offsetof(truth_sample_row, sample_index), ck::u64},
-    {"status", "1", offsetof(truth_sample_row, status), ck::i32},
-    {"revolutions", "1", offsetof(truth_sample_row, revolutions), ck::i32},
-    {"t_stop", "s", offsetof(truth_sample_row, t_stop), ck::f64},
-    {"x0", "m", offsetof(truth_sample_row, x0), ck::f64},
-    {"y0", "m", offsetof(truth_sample_row, y0), ck::f64},
-    {"z0", "m", offsetof(truth_sample_row, z0), ck::f64},
-    {"vx0", "m/s", offsetof(truth_sample_row, vx0), ck::f64},
-    {"vy0", "m/s", offsetof(truth_sample_row, vy0), ck::f64},
-    {"vz0", "m/s", offsetof(truth_sample_row, vz0), ck::f64},
-    {"vx0_w", "m/s", offsetof(truth_sample_row, vx0_w), ck::f64},
-    {"vy0_w", "m/s", offsetof(truth_sample_row, vy0_w), ck::f64},
-    {"vz0_w", "m/s", offsetof(truth_sample_row, vz0_w), ck::f64},
-    {"separation0", "m", offsetof(truth_sample_row, separation0), ck::f64},
-    {"d_raan_first", "rad", offsetof(truth_sample_row, d_raan_first), ck::f64},
-    {"d_raan_rate", "rad/rev", offsetof(truth_sample_row, d_raan_rate), ck::f64},
-    {"d_arglat_first", "rad", offsetof(truth_sample_row, d_arglat_first), ck::f64},
-    {"d_arglat_rate", "rad/rev", offsetof(truth_sample_row, d_arglat_rate), ck::f64},
-    {"d_mean_anomaly_first", "rad", offsetof(truth_sample_row, d_mean_anomaly_first), ck::f64},
-    {"d_mean_anomaly_rate", "rad/rev", offsetof(truth_sample_row, d_mean_anomaly_rate), ck::f64},
-    {"along_track_rate", "m/rev", offsetof(truth_sample_row, along_track_rate), ck::f64},
-    {"max_separation_rate", "m/rev", offsetof(truth_sample_row, max_separation_rate), ck::f64},
-}};
-
-std::span<const column_def> truth_span() noexcept { return truth_columns; }
-
-const std::array<column_def, 8> control_columns{{
-    {"sample_index", "1", offsetof(control_sample_row, sample_index), ck::u64},
-    {"status", "1", offsetof(control_sample_row, status), ck::i32},
-    {"maneuvers", "1", offsetof(control_sample_row, maneuvers), ck::i32},
-    {"final_revolutions", "1", offsetof(control_sample_row, final_revolutions), ck::i32},
-    {"dv_total", "m/s", offsetof(control_sample_row, dv_total), ck::f64},
-    {"final_d_raan_rate", "rad/s", offsetof(control_sample_row, final_d_raan_rate), ck::f64},
-    {"final_d_arglat_rate", "rad/s", offsetof(control_sample_row, final_d_arglat_rate), ck::f64},
-    {"final_d_mean_anomaly_rate", "rad/s", offsetof(control_sample_row, final_d_mean_anomaly_rate), ck::f64},
-}};
-
-const std::array<column_def, 16> maneuver_columns{{
-    {"sample_index", "1", offsetof(control_maneuver_row, sample_index), ck::u64},
-    {"maneuver", "1", offsetof(control_maneuver_row, maneuver), ck::i32},
-    {"status", "1", offsetof(control_maneuver_row, status), ck::i32},
-    {"revolutions", "1", offsetof(control_maneuver_row, revolutions), ck::i32},
-    {"first_window", "1", offsetof(control_maneuver_row, first_window), ck::i32},
-    {"t", "s", offsetof(control_maneuver_row, t), ck::f64},
-    {"revolution", "orbit", offsetof(control_maneuver_row, revolution), ck::f64},
-    {"chief_f", "rad", offsetof(control_maneuver_row, chief_f), ck::f64},
-    {"dv_x", "m/s", offsetof(control_maneuver_row, dv_x), ck::f64},
-    {"dv_y", "m/s", offsetof(control_maneuver_row, dv_y), ck::f64},
-    {"dv_z", "m/s", offsetof(control_maneuver_row, dv_z), ck::f64},
-    {"dv", "m/s", offsetof(control_maneuver_row, dv), ck::f64},
-    {"condition", "1", offsetof(control_maneuver_row, condition), ck::f64},
-    {"d_raan_rate", "rad/s", offsetof(control_maneuver_row, d_raan_rate), ck::f64},
-    {"d_arglat_rate", "rad/s", offsetof(control_maneuver_row, d_arglat_rate), ck::f64},
-    {"d_mean_anomaly_rate", "rad/s", offsetof(control_maneuver_row, d_mean_anomaly_rate), ck::f64},
-}};
 
 // Row with every f64 column NaN (fill value of the tables).
 template <class Row>
@@ -332,28 +229,18 @@ void write_column_units(hid_t obj, std::span<const column_def> cols)
     h5::write_attribute_strings(obj, "units", u);
 }
 
-double read_f64_at(const void* row, std::size_t offset)
-{
-    double v;
-    std::memcpy(&v, static_cast<const char*>(row) + offset, sizeof v);
-    return v;
-}
-
 void copy_fixed(char* dst, std::size_t n, const std::string& s)
 {
     std::memset(dst, 0, n);
     std::memcpy(dst, s.data(), std::min(s.size(), n - 1));
 }
 
-// Accumulate every f64 column of the rows of the given chunks; returns per-column accumulators and the number
-// of rows excluded (status != 0). Rows are read chunk by chunk (memory O(chunk)).
+// Add the rows of the given chunks of table `ds` to `stats` (what each chunk's worker added when it made them).
+// Rows are read chunk by chunk (memory O(chunk)).
 template <class Row>
-std::pair<std::vector<scalar_accumulator>, std::uint64_t>
-accumulate_columns(hid_t ds, std::span<const column_def> cols, const result_layout& l, const std::vector<bool>& chunks)
+void add_table_rows(hid_t ds, const result_layout& l, const std::vector<bool>& chunks, table_statistics& stats)
 {
-    const auto types = make_row_types(cols, sizeof(Row));
-    std::vector<scalar_accumulator> acc(cols.size(), scalar_accumulator(l.precision_bits));
-    std::uint64_t excluded = 0;
+    const auto types = make_row_types(columns_of<Row>(), sizeof(Row));
     std::vector<Row> rows;
     for (std::uint64_t c = 0; c < l.n_chunks(); ++c) {
         if (!chunks[c]) continue;
@@ -362,31 +249,24 @@ accumulate_columns(hid_t ds, std::span<const column_def> cols, const result_layo
         rows.assign(cnt, Row{});
         h5::read_block(ds, types.mem.id(), std::span<const hsize_t>(&off, 1), std::span<const hsize_t>(&cnt, 1),
                        rows.data());
-        for (const auto& row : rows) {
-            if (row.status != sample_status_ok) {
-                ++excluded;
-                continue;
-            }
-            for (std::size_t i = 0; i < cols.size(); ++i)
-                if (cols[i].type == ck::f64) acc[i].add(read_f64_at(&row, cols[i].offset));
-        }
+        stats.add_rows(std::span<const Row>(rows));
     }
-    return {std::move(acc), excluded};
 }
 
 void write_summary_table(hid_t loc, const std::string& name, std::span<const column_def> cols,
-                         const std::vector<scalar_accumulator>& acc, std::uint64_t excluded, int gzip)
+                         const table_statistics& stats, int gzip)
 {
     std::vector<summary_row> rows;
     for (std::size_t i = 0; i < cols.size(); ++i) {
         if (cols[i].type != ck::f64) continue;
-        const auto s = acc[i].summary();
+        const scalar_accumulator& acc = stats.column(i);
+        const auto s = acc.summary();
         summary_row r{};
         copy_fixed(r.column, sizeof r.column, cols[i].name);
         copy_fixed(r.units, sizeof r.units, cols[i].units);
         r.count = s.count;
-        r.nonfinite = acc[i].nonfinite_count();
-        r.excluded = excluded;
+        r.nonfinite = acc.nonfinite_count();
+        r.excluded = stats.excluded();
         r.mean = s.mean;
         r.rms = s.rms;
         r.min = s.min;
@@ -494,15 +374,6 @@ std::uint64_t chunk_bytes(const result_layout& l, std::uint64_t samples, std::ui
 
 } // namespace
 
-std::span<const column_def> sample_input_columns() noexcept
-{
-    return input_columns;
-}
-std::span<const column_def> model_sample_columns() noexcept { return model_columns; }
-std::span<const column_def> truth_sample_columns() noexcept { return truth_span(); }
-std::span<const column_def> control_sample_columns() noexcept { return control_columns; }
-std::span<const column_def> control_maneuver_columns() noexcept { return maneuver_columns; }
-
 // ---------------------------------------------------------------------------------------------------------
 // result_layout
 
@@ -559,12 +430,13 @@ void result_layout::validate() const
 chunk_data::chunk_data(const result_layout& l, std::uint64_t chunk_index)
     : n_rules_(l.rules.size()), n_models_(l.models.size()), n_metrics_(l.time_metrics.size()), n_times_(l.time.size()),
       index_(chunk_index), first_(l.chunk_first(chunk_index)), size_(l.chunk_length(chunk_index)),
-      precision_bits_(l.precision_bits)
+      precision_bits_(l.precision_bits),
+      table_stats_(l.rules.size(), l.models.size(), l.control_slots > 0, l.precision_bits)
 {
     if (chunk_index >= l.n_chunks())
         throw std::out_of_range("chunk index " + std::to_string(chunk_index) + " >= " + std::to_string(l.n_chunks()));
     n_traj_ = first_ >= l.n_trajectories ? 0 : std::min(size_, l.n_trajectories - first_);
-    input_rows_.assign(size_, nan_row<sample_input_row>(input_columns));
+    input_rows_.assign(size_, nan_row<sample_input_row>(sample_input_columns()));
     for (std::uint64_t i = 0; i < size_; ++i) input_rows_[i].sample_index = first_ + i;
     model_rows_.resize(n_rules_ * n_models_ * size_);
     truth_rows_.resize(n_rules_ * size_);
@@ -579,8 +451,8 @@ chunk_data::chunk_data(const result_layout& l, std::uint64_t chunk_index)
     if (l.control_slots > 0) {
         n_slots_ = l.control_slots;
         n_revs_ = l.control_revolutions;
-        control_rows_.assign(n_rules_ * size_, nan_row<control_sample_row>(control_columns));
-        maneuver_rows_.assign(n_rules_ * size_ * n_slots_, nan_row<control_maneuver_row>(maneuver_columns));
+        control_rows_.assign(n_rules_ * size_, nan_row<control_sample_row>(control_sample_columns()));
+        maneuver_rows_.assign(n_rules_ * size_ * n_slots_, nan_row<control_maneuver_row>(control_maneuver_columns()));
         for (std::size_t r = 0; r < n_rules_; ++r)
             for (std::uint64_t i = 0; i < size_; ++i) {
                 control_rows_[r * size_ + i].sample_index = first_ + i;
@@ -624,6 +496,30 @@ std::span<const double> chunk_data::revolution_averages(std::size_t r, std::size
 {
     return n_slots_ ? std::span<const double>(rev_avg_.data() + (r * n_traj_ + j) * n_revs_ * 3, n_revs_ * 3)
                     : std::span<const double>{};
+}
+
+result_statistics chunk_data::rows_statistics() const
+{
+    result_statistics s(n_rules_, n_models_, n_slots_ > 0, precision_bits_);
+    for (std::size_t r = 0; r < n_rules_; ++r) {
+        for (std::size_t m = 0; m < n_models_; ++m) s.of_model(r, m).add_rows(model_rows(r, m));
+        s.truth[r].add_rows(truth_rows(r));
+        if (n_slots_ > 0) s.control[r].add_rows(control_rows(r));
+    }
+    return s;
+}
+
+void chunk_data::summarize_rows()
+{
+    if (summarized_) return;
+    table_stats_ = rows_statistics();
+    summarized_ = true;
+}
+
+void chunk_data::set_statistics(result_statistics stats)
+{
+    table_stats_ = std::move(stats);
+    summarized_ = true;
 }
 
 std::span<sample_input_row> chunk_data::input_rows()
@@ -699,6 +595,7 @@ result_writer& result_writer::operator=(result_writer&& o) noexcept
         file_ = std::move(o.file_);
         done_ = std::move(o.done_);
         merged_ = std::move(o.merged_);
+        tables_ = std::move(o.tables_);
         active_slot_ = o.active_slot_;
         dirty_ = o.dirty_;
         finalized_ = o.finalized_;
@@ -725,6 +622,8 @@ void result_writer::init_state()
     written_.assign(layout_.n_chunks(), false);
     merged_.assign(layout_.rules.size() * layout_.models.size() * layout_.time_metrics.size(),
                    time_series_accumulator(layout_.time.size(), layout_.precision_bits));
+    tables_ = result_statistics(layout_.rules.size(), layout_.models.size(), layout_.control_slots > 0,
+                                layout_.precision_bits);
     last_checkpoint_ = std::chrono::steady_clock::now();
 }
 
@@ -834,7 +733,7 @@ result_writer result_writer::create_skeleton(const std::filesystem::path& path, 
         h5::make_dimension_scale(index_ds.id(), "sample index");
     }
     (void)create_row_table<sample_input_row>(
-        root, "samples", input_columns, table_chunk_rows(l), gz,
+        root, "samples", sample_input_columns(), table_chunk_rows(l), gz,
         "per sample, shared by every rule: the drawn inputs (chief osculating elements at t = 0, deputy LVLH state "
         "before any rule, track radius) and the chief period that scales an orbit time grid; columns named as the "
         "study keys are in the study's units",
@@ -867,7 +766,7 @@ result_writer result_writer::create_skeleton(const std::filesystem::path& path, 
                 h5::group g = h5::create_group(root, model_group(l, r, truth ? npos : m));
                 if (truth) {
                     h5::dataset ds = create_row_table<truth_sample_row>(
-                        g.id(), "samples", truth_span(), table_chunk_rows(l), gz,
+                        g.id(), "samples", truth_sample_columns(), table_chunk_rows(l), gz,
                         "per sample: status, initialized state (both velocity conventions), formation drift",
                         index_ds.id());
                     h5::write_attribute(ds.id(), "velocity",
@@ -875,7 +774,7 @@ result_writer result_writer::create_skeleton(const std::filesystem::path& path, 
                                             "; vx0_w, vy0_w, vz0_w: inertial difference v_D - v_C on LVLH axes");
                 } else
                     (void)create_row_table<model_sample_row>(
-                        g.id(), "samples", model_columns, table_chunk_rows(l), gz,
+                        g.id(), "samples", model_sample_columns(), table_chunk_rows(l), gz,
                         "per sample: model prediction error against truth over the time grid", index_ds.id());
                 h5::write_attribute(g.id(), "rule", l.rules[r]);
                 h5::write_attribute(g.id(), "model", truth ? std::string(reserved_truth) : l.models[m]);
@@ -953,10 +852,10 @@ result_writer result_writer::create_skeleton(const std::filesystem::path& path, 
         for (const auto& rule : l.rules) {
             h5::group g = h5::create_group(cg.id(), rule);
             h5::write_attribute(g.id(), "rule", rule);
-            (void)create_row_table<control_sample_row>(g.id(), "samples", control_columns, table_chunk_rows(l), gz,
-                                                       "per sample: outcome of the control loop", index_ds.id());
+            (void)create_row_table<control_sample_row>(g.id(), "samples", control_sample_columns(), table_chunk_rows(l),
+                                                       gz, "per sample: outcome of the control loop", index_ds.id());
             (void)create_row_table<control_maneuver_row>(
-                g.id(), "maneuvers", maneuver_columns, table_chunk_rows(l) * l.control_slots, gz,
+                g.id(), "maneuvers", control_maneuver_columns(), table_chunk_rows(l) * l.control_slots, gz,
                 "row sample * maneuver_slots + j: maneuver slot j of the sample; status 0 applied, 1 singular (not "
                 "applied), 2 recorded only (apply = false), 3 no maneuver",
                 H5I_INVALID_HID);
@@ -1063,6 +962,7 @@ result_writer result_writer::resume(const std::filesystem::path& path, const res
             w.samples_written_ += layout.chunk_length(c);
         }
     }
+    w.restore_table_statistics();
     return w;
 }
 
@@ -1076,72 +976,162 @@ std::uint64_t result_writer::samples_done() const noexcept
 
 namespace {
 
-// Every block of the file a chunk's data occupy: f(dataset path, memory type, offset, count, the chunk's buffer,
-// rows the dataset must have, 0 for fixed-size ones). One list for writing (result_writer::append) and reading
-// (read_result_chunk), so that the two cannot disagree. Chunk is chunk_data or const chunk_data.
+// How a block's elements are laid out: rows of a table (the column list, the row struct's size) or doubles, and the
+// HDF5 chunk dims of its dataset (as create_skeleton makes them; the first `rank` entries are used).
+struct block_format {
+    std::span<const column_def> columns;    //!< compound rows; empty: doubles
+    std::size_t row_bytes = sizeof(double); //!< [bytes] an element in memory
+    std::array<hsize_t, 3> chunk{};         //!< [-] HDF5 chunk dims of the dataset
+};
+
+template <class Row> block_format table_format(hsize_t chunk_rows)
+{
+    return {columns_of<Row>(), sizeof(Row), {chunk_rows, 0, 0}};
+}
+
+// Every block of the file a chunk's data occupy: f(dataset path, format, offset, count, the chunk's buffer, rows the
+// dataset must have, 0 for fixed-size ones). One list for writing (result_writer::append), filtering
+// (result_writer::filter_chunks, in a worker thread: no HDF5 call here) and reading (read_result_chunk), so that
+// they cannot disagree. Chunk is chunk_data or const chunk_data.
 template <class Chunk, class F>
 void for_each_chunk_block(const result_layout& l, Chunk& chunk, F&& f)
 {
     const hsize_t off = chunk.first_sample();
     const hsize_t cnt = chunk.size();
     const std::array<hsize_t, 1> o1{off}, c1{cnt};
-    const auto it = make_row_types(input_columns, sizeof(sample_input_row));
-    const auto mt = make_row_types(model_columns, sizeof(model_sample_row));
-    const auto tt = make_row_types(truth_span(), sizeof(truth_sample_row));
-    f("/samples", it.mem.id(), o1, c1, chunk.input_rows().data(), off + cnt);
+    const hsize_t rows = table_chunk_rows(l);
+    f("/samples", table_format<sample_input_row>(rows), o1, c1, chunk.input_rows().data(), off + cnt);
     for (std::size_t r = 0; r < l.rules.size(); ++r) {
         for (std::size_t m = 0; m <= l.models.size(); ++m) {
             const bool truth = m == l.models.size();
             const std::string path = model_group(l, r, truth ? result_writer::npos : m) + "/samples";
             if (truth)
-                f(path, tt.mem.id(), o1, c1, chunk.truth_rows(r).data(), off + cnt);
+                f(path, table_format<truth_sample_row>(rows), o1, c1, chunk.truth_rows(r).data(), off + cnt);
             else
-                f(path, mt.mem.id(), o1, c1, chunk.model_rows(r, m).data(), off + cnt);
+                f(path, table_format<model_sample_row>(rows), o1, c1, chunk.model_rows(r, m).data(), off + cnt);
         }
     }
     if (l.control_slots > 0) {
-        const auto ct = make_row_types(control_columns, sizeof(control_sample_row));
-        const auto mt2 = make_row_types(maneuver_columns, sizeof(control_maneuver_row));
         const std::array<hsize_t, 1> mo{off * l.control_slots}, mc{cnt * l.control_slots};
         for (std::size_t r = 0; r < l.rules.size(); ++r) {
             const std::string base = "/control/" + l.rules[r];
-            f(base + "/samples", ct.mem.id(), o1, c1, chunk.control_rows(r).data(), off + cnt);
-            f(base + "/maneuvers", mt2.mem.id(), mo, mc, chunk.maneuver_rows(r).data(), mo[0] + mc[0]);
+            f(base + "/samples", table_format<control_sample_row>(rows), o1, c1, chunk.control_rows(r).data(),
+              off + cnt);
+            f(base + "/maneuvers", table_format<control_maneuver_row>(rows * l.control_slots), mo, mc,
+              chunk.maneuver_rows(r).data(), mo[0] + mc[0]);
             if (chunk.trajectory_count() > 0) {
                 const std::array<hsize_t, 3> o3{off, 0, 0};
                 const std::array<hsize_t, 3> c3{chunk.trajectory_count(), l.control_revolutions, 3};
-                f(base + "/revolution_averages", H5T_NATIVE_DOUBLE, o3, c3, chunk.revolution_averages(r, 0).data(), 0);
+                f(base + "/revolution_averages", block_format{{}, sizeof(double), {1, l.control_revolutions, 3}}, o3,
+                  c3, chunk.revolution_averages(r, 0).data(), 0);
             }
         }
     }
     const std::uint64_t nt = chunk.trajectory_count();
     if (nt > 0) {
         const hsize_t T = l.time.size();
+        const hsize_t tc = trajectory_chunk_rows(l);
         for (std::size_t r = 0; r < l.rules.size(); ++r) {
             const std::string base = "/trajectories/" + l.rules[r];
             const std::array<hsize_t, 2> o2{off, 0}, c2{nt, T};
-            f(base + "/t", H5T_NATIVE_DOUBLE, o2, c2, chunk.trajectory_t(r, 0).data(), 0);
+            f(base + "/t", block_format{{}, sizeof(double), {tc, T, 0}}, o2, c2, chunk.trajectory_t(r, 0).data(), 0);
             for (std::size_t s = 0; s <= l.models.size(); ++s) {
                 const std::string g = base + "/" + (s == 0 ? std::string(reserved_truth) : l.models[s - 1]);
                 const std::array<hsize_t, 3> o3{off, 0, 0}, c3{nt, T, 3};
-                f(g + "/r_DC_H", H5T_NATIVE_DOUBLE, o3, c3, chunk.trajectory_r(r, s, 0).data(), 0);
-                f(g + "/v_DC_H", H5T_NATIVE_DOUBLE, o3, c3, chunk.trajectory_v(r, s, 0).data(), 0);
+                const block_format f3{{}, sizeof(double), {tc, T, 3}};
+                f(g + "/r_DC_H", f3, o3, c3, chunk.trajectory_r(r, s, 0).data(), 0);
+                f(g + "/v_DC_H", f3, o3, c3, chunk.trajectory_v(r, s, 0).data(), 0);
             }
+        }
+    }
+}
+
+// The HDF5 memory type of a block's elements.
+row_types block_types(const block_format& fmt)
+{
+    if (fmt.columns.empty()) return {h5::copy_type(H5T_NATIVE_DOUBLE), h5::copy_type(H5T_IEEE_F64LE)};
+    return make_row_types(fmt.columns, fmt.row_bytes);
+}
+
+// [bytes] an element in the file (compound tables are stored packed, hdf5_file.hpp compound_builder).
+std::size_t file_element_bytes(const block_format& fmt) noexcept
+{
+    if (fmt.columns.empty()) return sizeof(double);
+    std::size_t n = 0;
+    for (const column_def& c : fmt.columns) n += c.type == ck::i32 ? 4 : 8;
+    return n;
+}
+
+// Elements [first, first + n) of a block in the file's byte layout (little-endian, compound columns packed).
+void pack_elements(const block_format& fmt, const void* data, std::size_t first, std::size_t n,
+                   std::vector<unsigned char>& out)
+{
+    static_assert(std::endian::native == std::endian::little, "the file types are little-endian");
+    const auto* in = static_cast<const unsigned char*>(data) + first * fmt.row_bytes;
+    const std::size_t eb = file_element_bytes(fmt);
+    out.resize(n * eb);
+    if (fmt.columns.empty()) {
+        std::memcpy(out.data(), in, n * eb);
+        return;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        unsigned char* o = out.data() + i * eb;
+        for (const column_def& c : fmt.columns) {
+            const std::size_t size = c.type == ck::i32 ? 4 : 8;
+            std::memcpy(o, in + i * fmt.row_bytes + c.offset, size);
+            o += size;
         }
     }
 }
 
 } // namespace
 
+void result_writer::filter_chunks(chunk_data& chunk) const
+{
+    std::vector<std::vector<stored_chunk>> blocks;
+    std::vector<unsigned char> raw;
+    for_each_chunk_block(layout_, std::as_const(chunk),
+                         [&](const std::string&, const block_format& fmt, std::span<const hsize_t> off,
+                             std::span<const hsize_t> cnt, const void* data, hsize_t) {
+                             std::vector<stored_chunk>& out = blocks.emplace_back();
+                             // Whole HDF5 chunks only: along dimension 0 a multiple of the chunk rows, the others
+                             // complete. The rest (a short last chunk) is written through HDF5's own filters.
+                             const hsize_t rows = fmt.chunk[0];
+                             if (rows == 0 || off[0] % rows != 0 || cnt[0] % rows != 0) return;
+                             hsize_t per_row = 1; // elements per index of dimension 0
+                             for (std::size_t d = 1; d < off.size(); ++d) {
+                                 if (off[d] != 0 || cnt[d] != fmt.chunk[d]) return;
+                                 per_row *= cnt[d];
+                             }
+                             const std::size_t eb = file_element_bytes(fmt);
+                             for (hsize_t k = 0; k < cnt[0] / rows; ++k) {
+                                 pack_elements(fmt, data, k * rows * per_row, rows * per_row, raw);
+                                 stored_chunk& c = out.emplace_back();
+                                 c.offset.assign(off.begin(), off.end());
+                                 c.offset[0] += k * rows;
+                                 c.bytes = filter_chunk(raw, eb, options_.gzip_level);
+                             }
+                         });
+    chunk.set_stored_chunks(std::move(blocks));
+}
+
 void result_writer::write_rows(const chunk_data& chunk)
 {
     const hid_t root = file_.id();
+    const auto& stored = chunk.stored_chunks();
+    std::size_t block = 0;
     for_each_chunk_block(layout_, chunk,
-                         [&](const std::string& path, hid_t type, std::span<const hsize_t> off,
+                         [&](const std::string& path, const block_format& fmt, std::span<const hsize_t> off,
                              std::span<const hsize_t> cnt, const void* data, hsize_t rows) {
                              h5::dataset ds = h5::open_dataset(root, path);
                              if (rows > 0) h5::ensure_extent0(ds.id(), rows);
-                             h5::write_block(ds.id(), type, off, cnt, data);
+                             const std::size_t b = block++;
+                             if (b < stored.size() && !stored[b].empty()) {
+                                 for (const stored_chunk& c : stored[b])
+                                     h5::write_raw_chunk(ds.id(), c.offset, c.bytes);
+                                 return;
+                             }
+                             h5::write_block(ds.id(), block_types(fmt).mem.id(), off, cnt, data);
                          });
 }
 
@@ -1149,11 +1139,12 @@ chunk_data read_result_chunk(const h5::file& file, const result_layout& layout, 
 {
     chunk_data chunk(layout, chunk_index);
     for_each_chunk_block(layout, chunk,
-                         [&](const std::string& path, hid_t type, std::span<const hsize_t> off,
+                         [&](const std::string& path, const block_format& fmt, std::span<const hsize_t> off,
                              std::span<const hsize_t> cnt, void* data, hsize_t) {
                              h5::dataset ds = h5::open_dataset(file.id(), path);
-                             h5::read_block(ds.id(), type, off, cnt, data);
+                             h5::read_block(ds.id(), block_types(fmt).mem.id(), off, cnt, data);
                          });
+    chunk.summarize_rows();
     return chunk;
 }
 
@@ -1212,6 +1203,10 @@ void result_writer::append(const chunk_data& chunk)
         const time_series_accumulator& part = chunk.time_stats(rm / layout_.models.size(), rm % layout_.models.size(), k);
         if (part.size() > 0) merged_[p].merge(part); // size 0: the chunk never touched this series
     }
+    if (chunk.summarized())
+        tables_.merge(chunk.statistics());
+    else
+        tables_.merge(chunk.rows_statistics());
     done_[c] = true;
     dirty_ = true;
     const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint_).count();
@@ -1340,33 +1335,21 @@ const time_series_accumulator& result_writer::merged_time_stats(std::size_t r, s
     return merged_.at((r * layout_.models.size() + m) * layout_.time_metrics.size() + k);
 }
 
-scalar_accumulator result_writer::column_statistics(std::size_t r, std::size_t m, const std::string& column) const
+void result_writer::restore_table_statistics()
 {
-    const bool truth = m == npos;
-    const auto cols = truth ? truth_span() : std::span<const column_def>(model_columns);
-    const auto it = std::find_if(cols.begin(), cols.end(), [&](const column_def& c) { return column == c.name; });
-    if (it == cols.end() || it->type != ck::f64)
-        throw std::invalid_argument("column_statistics: no numeric column '" + column + "'");
-    h5::dataset ds = h5::open_dataset(file_.id(), model_group(layout_, r, m) + "/samples");
-    // Status is needed for the filter: read it along with the column.
-    std::vector<column_def> with_status{cols[1], *it};
-    auto [acc, excluded] = truth ? accumulate_columns<truth_sample_row>(ds.id(), with_status, layout_, done_)
-                                 : accumulate_columns<model_sample_row>(ds.id(), with_status, layout_, done_);
-    (void)excluded;
-    return acc[1];
-}
-
-scalar_accumulator result_writer::control_column_statistics(std::size_t r, const std::string& column) const
-{
-    const auto it = std::find_if(control_columns.begin(), control_columns.end(),
-                                 [&](const column_def& c) { return column == c.name; });
-    if (layout_.control_slots == 0 || it == control_columns.end() || it->type != ck::f64)
-        throw std::invalid_argument("control_column_statistics: no numeric control column '" + column + "'");
-    h5::dataset ds = h5::open_dataset(file_.id(), "/control/" + layout_.rules[r] + "/samples");
-    std::vector<column_def> with_status{control_columns[1], *it};
-    auto [acc, excluded] = accumulate_columns<control_sample_row>(ds.id(), with_status, layout_, done_);
-    (void)excluded;
-    return acc[1];
+    const hid_t root = file_.id();
+    for (std::size_t r = 0; r < layout_.rules.size(); ++r) {
+        for (std::size_t m = 0; m < layout_.models.size(); ++m) {
+            h5::dataset ds = h5::open_dataset(root, model_group(layout_, r, m) + "/samples");
+            add_table_rows<model_sample_row>(ds.id(), layout_, done_, tables_.of_model(r, m));
+        }
+        h5::dataset ds = h5::open_dataset(root, model_group(layout_, r, npos) + "/samples");
+        add_table_rows<truth_sample_row>(ds.id(), layout_, done_, tables_.truth[r]);
+        if (layout_.control_slots > 0) {
+            h5::dataset cs = h5::open_dataset(root, "/control/" + layout_.rules[r] + "/samples");
+            add_table_rows<control_sample_row>(cs.id(), layout_, done_, tables_.control[r]);
+        }
+    }
 }
 
 void result_writer::finalize()
@@ -1400,12 +1383,10 @@ void result_writer::finalize()
             h5::dataset ds = h5::open_dataset(g.id(), "samples");
             h5::ensure_extent0(ds.id(), l.n_samples);
             if (truth) {
-                auto [acc, ex] = accumulate_columns<truth_sample_row>(ds.id(), truth_span(), l, done_);
-                write_summary_table(g.id(), "summary", truth_span(), acc, ex, options_.gzip_level);
+                write_summary_table(g.id(), "summary", truth_sample_columns(), tables_.truth[r], options_.gzip_level);
                 continue;
             }
-            auto [acc, ex] = accumulate_columns<model_sample_row>(ds.id(), model_columns, l, done_);
-            write_summary_table(g.id(), "summary", model_columns, acc, ex, options_.gzip_level);
+            write_summary_table(g.id(), "summary", model_sample_columns(), tables_.of_model(r, m), options_.gzip_level);
             h5::unlink_if_exists(g.id(), "error_vs_time");
             h5::group evt = h5::create_group(g.id(), "error_vs_time");
             h5::write_attribute_f64(evt.id(), "quantile_relative_accuracy",
@@ -1453,8 +1434,7 @@ void result_writer::finalize()
             h5::ensure_extent0(ds.id(), l.n_samples);
             h5::dataset md = h5::open_dataset(g.id(), "maneuvers");
             h5::ensure_extent0(md.id(), l.n_samples * l.control_slots);
-            auto [acc, ex] = accumulate_columns<control_sample_row>(ds.id(), control_columns, l, done_);
-            write_summary_table(g.id(), "summary", control_columns, acc, ex, options_.gzip_level);
+            write_summary_table(g.id(), "summary", control_sample_columns(), tables_.control[r], options_.gzip_level);
         }
     }
     h5::write_attribute(root, "status", "complete");

@@ -197,34 +197,6 @@ std::vector<bool> result_sink::completed_chunks(std::uint64_t)
     return writer_.completed_chunks();
 }
 
-void result_sink::previous_statistics(std::vector<std::vector<model_statistics>>& models,
-                                      std::vector<drift_statistics>& drift)
-{
-    if (writer_.samples_done() == 0) return;
-    static constexpr std::array<const char*, 4> pos{"pos_err_max", "pos_err_rms", "pos_err_final", "pos_err_norm_max"};
-    static constexpr std::array<const char*, 4> vel{"vel_err_max", "vel_err_rms", "vel_err_final", "vel_err_norm_max"};
-    static constexpr std::array<const char*, 5> rates{"d_raan_rate", "d_arglat_rate", "d_mean_anomaly_rate",
-                                                      "along_track_rate", "max_separation_rate"};
-    for (std::size_t r = 0; r < st_.rules.size(); ++r) {
-        for (std::size_t m = 0; m < st_.models.size(); ++m) {
-            if (models[r][m].position_vs_time.size() > 0)
-                models[r][m].position_vs_time.merge(writer_.merged_time_stats(r, m, 0));
-            for (std::size_t j = 0; j < 4; ++j) {
-                models[r][m].position[j].merge(writer_.column_statistics(r, m, pos[j]));
-                models[r][m].velocity[j].merge(writer_.column_statistics(r, m, vel[j]));
-            }
-        }
-        for (std::size_t j = 0; j < rates.size(); ++j)
-            drift[r].rates[j].merge(writer_.column_statistics(r, result_writer::npos, rates[j]));
-    }
-}
-
-void result_sink::previous_control_statistics(std::vector<scalar_accumulator>& dv_total)
-{
-    if (writer_.samples_done() == 0 || writer_.layout().control_slots == 0) return;
-    for (std::size_t r = 0; r < dv_total.size(); ++r) dv_total[r].merge(writer_.control_column_statistics(r, "dv_total"));
-}
-
 chunk_data to_chunk_data(const study& st, const result_layout& layout, std::uint64_t chunk_index, chunk_result& res)
 {
     chunk_data cd(layout, chunk_index);
@@ -237,7 +209,7 @@ chunk_data to_chunk_data(const study& st, const result_layout& layout, std::uint
             auto rows = cd.model_rows(r, m);
             for (std::size_t i = 0; i < res.count; ++i)
                 fill_model_row(rows[i], res.rule_rows[r][i], res.model_rows[r][m][i]);
-            cd.time_stats(r, m, 0) = std::move(res.model_stats[r][m].position_vs_time); // moved: no copy
+            cd.time_stats(r, m, 0) = std::move(res.position_vs_time[r][m]); // moved: no copy
         }
         if (!res.control.empty()) {
             fill_control_rows(cd.control_rows(r), cd.maneuver_rows(r), layout.control_slots,
@@ -258,6 +230,7 @@ chunk_data to_chunk_data(const study& st, const result_layout& layout, std::uint
             tr = sample_trajectory{}; // copied: freed now, so that a chunk's trajectories exist once at a time
         }
     }
+    cd.summarize_rows();
     return cd;
 }
 
@@ -269,6 +242,7 @@ chunk_data result_sink::convert(std::uint64_t chunk_index, chunk_result& res) co
 void result_sink::prepare_chunk(std::uint64_t chunk_index, chunk_result& res)
 {
     chunk_data cd = convert(chunk_index, res);
+    writer_.filter_chunks(cd); // compression here, in the worker, not under the output lock
     const std::lock_guard<std::mutex> lock(prepared_mutex_);
     prepared_.insert_or_assign(chunk_index, std::move(cd));
 }
@@ -293,8 +267,7 @@ void result_sink::write_converted(const chunk_data& chunk)
     writer_.append(chunk);
 }
 
-void result_sink::finish(const std::vector<std::vector<model_statistics>>&, const std::vector<drift_statistics>&,
-                         bool complete)
+void result_sink::finish(bool complete)
 {
     if (complete) writer_.finalize();
     writer_.close();

@@ -7,6 +7,7 @@
 #include <fmt/core.h>
 #include <omp.h>
 
+#include <array>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -63,18 +64,8 @@ run_plan plan_run(const study& st, const run_options& opt, chunk_sink& sink)
     run_report& rep = plan.report;
     rep.samples_total = N;
     rep.chunks_total = n_chunks;
-    rep.model_stats = empty_model_statistics(st);
-    // The error-vs-time statistics are merged by the sink (the result file), which owns them: the report keeps
-    // the per-sample ones only, so that no second copy of T accumulators per (rule, model) exists.
-    for (auto& per_rule : rep.model_stats)
-        for (auto& m : per_rule) m.position_vs_time = time_series_accumulator();
-    rep.drift_stats = empty_drift_statistics(st);
-    sink.previous_statistics(rep.model_stats, rep.drift_stats);
-    if (st.control.enabled) {
-        rep.control_dv.assign(st.rules.size(), scalar_accumulator(statistics_precision_bits));
-        sink.previous_control_statistics(rep.control_dv);
-    }
-
+    // Every statistic is merged by the sink (the result file), which owns them and, resumed, restores them from
+    // the file: the report takes them from it at the end (finish_run).
     std::vector<bool> done = sink.completed_chunks(n_chunks);
     done.resize(n_chunks, false);
     for (std::uint64_t j = 0; j < n_chunks; ++j) {
@@ -102,31 +93,11 @@ std::uint64_t chunk_sample_count(const run_plan& plan, std::uint64_t chunk) noex
 
 chunk_summary summarize_chunk(const chunk_result& res)
 {
-    chunk_summary s;
-    s.count = res.count;
-    s.model_stats.resize(res.model_stats.size());
-    for (std::size_t r = 0; r < res.model_stats.size(); ++r)
-        for (const model_statistics& m : res.model_stats[r]) {
-            model_statistics& copy = s.model_stats[r].emplace_back();
-            copy.position = m.position;
-            copy.velocity = m.velocity;
-        }
-    s.drift_stats = res.drift_stats;
-    s.control_dv.reserve(res.control.size());
-    for (const auto& per_rule : res.control) {
-        scalar_accumulator& dv = s.control_dv.emplace_back(statistics_precision_bits);
-        for (const control_record& cr : per_rule)
-            if (cr.status == truth_status::ok) dv.add(cr.dv_total);
-    }
-    s.work = res.work;
-    return s;
+    return {res.count, res.work};
 }
 
 void add_chunk(run_report& rep, const chunk_summary& s)
 {
-    merge_into(rep.model_stats, s.model_stats);
-    merge_into(rep.drift_stats, s.drift_stats);
-    for (std::size_t r = 0; r < s.control_dv.size(); ++r) rep.control_dv[r].merge(s.control_dv[r]);
     rep.samples_done += s.count;
     rep.samples_this_run += s.count;
     rep.work += s.work;
@@ -137,7 +108,8 @@ void finish_run(run_plan& plan, chunk_sink& sink, std::chrono::steady_clock::tim
     run_report& rep = plan.report;
     rep.interrupted = rep.samples_done < plan.shard_samples;
     // A shard's part file stays unfinalized: `relmc merge` finalizes the joined file.
-    sink.finish(rep.model_stats, rep.drift_stats, !rep.interrupted && plan.shard_samples == rep.samples_total);
+    sink.finish(!rep.interrupted && plan.shard_samples == rep.samples_total);
+    rep.statistics = sink.statistics();
     rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -166,8 +138,8 @@ run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
             const std::uint64_t j = todo[static_cast<std::size_t>(q)];
             try {
                 chunk_result res = evaluate_chunk(st, chunk_first_sample(plan, j), chunk_sample_count(plan, j), prop);
-                sink.prepare_chunk(j, res);
                 const chunk_summary summary = summarize_chunk(res);
+                sink.prepare_chunk(j, res);
 #pragma omp critical(relmc_run_output)
                 {
                     try {
@@ -191,7 +163,7 @@ run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
     if (failure) {
         // Keep what is complete: close the sink (checkpoint, flush, close) before reporting the failure.
         try {
-            sink.finish(rep.model_stats, rep.drift_stats, false);
+            sink.finish(false);
         } catch (...) { // NOLINT(bugprone-empty-catch): the first failure is the one to report
         }
         std::rethrow_exception(failure);
@@ -210,32 +182,43 @@ std::string summary_table(const study& st, const run_report& rep)
          "invalid: status != 0 in the file: the truth hit the Earth or failed, no solution, or an unbound deputy)\n";
     s += fmt::format("  {:<16} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12}\n", "rule", "model", "valid", "median", "p90",
                      "max", "median norm.");
+    const result_statistics& stats = rep.statistics;
+    if (stats.truth.size() != st.rules.size()) return s; // a sink without statistics
     for (std::size_t r = 0; r < st.rules.size(); ++r)
         for (std::size_t m = 0; m < st.models.size(); ++m) {
-            const auto& a = rep.model_stats[r][m].position[0];
-            const auto& n = rep.model_stats[r][m].position[3];
+            const auto& a = stats.of_model(r, m)[model_column::pos_err_max];
+            const auto& n = stats.of_model(r, m)[model_column::pos_err_norm_max];
             s += fmt::format("  {:<16} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12}\n", st.rules[r]->name,
                              st.models[m]->name, a.count(), fmt_g(a.quantile(0.5)), fmt_g(a.quantile(0.9)),
                              fmt_g(a.max()), fmt_g(n.quantile(0.5)));
         }
-    s += "\nFormation drift under truth: rates per revolution (median over the valid samples; columns d_raan_rate,\n"
-         "d_arglat_rate, d_mean_anomaly_rate, along_track_rate, max_separation_rate of the truth table)\n";
+    constexpr std::array drift_columns{truth_column::d_raan_rate, truth_column::d_arglat_rate,
+                                       truth_column::d_mean_anomaly_rate, truth_column::along_track_rate,
+                                       truth_column::max_separation_rate};
+    std::string names; // the first on the heading's first line
+    for (truth_column c : drift_columns)
+        names += (names.empty()                          ? ""
+                  : names.find(',') == std::string::npos ? ",\n"
+                                                         : ", ") +
+                 std::string(truth_sample_columns()[static_cast<std::size_t>(c)].name);
+    s += fmt::format("\nFormation drift under truth: rates per revolution (median over the valid samples; columns {} "
+                     "of the truth table)\n",
+                     names);
     s += fmt::format("  {:<16} {:>17} {:>17} {:>17} {:>17} {:>17}\n", "rule", "dOmega [rad/rev]", "d(M+w) [rad/rev]",
                      "dM [rad/rev]", "along [m/rev]", "max sep [m/rev]");
     for (std::size_t r = 0; r < st.rules.size(); ++r) {
-        const auto& d = rep.drift_stats[r].rates;
-        s += fmt::format("  {:<16} {:>17} {:>17} {:>17} {:>17} {:>17}\n", st.rules[r]->name,
-                         fmt_g(d[0].quantile(0.5)), fmt_g(d[1].quantile(0.5)), fmt_g(d[2].quantile(0.5)),
-                         fmt_g(d[3].quantile(0.5)), fmt_g(d[4].quantile(0.5)));
+        s += fmt::format("  {:<16}", st.rules[r]->name);
+        for (truth_column c : drift_columns) s += fmt::format(" {:>17}", fmt_g(stats.truth[r][c].quantile(0.5)));
+        s += "\n";
     }
-    if (st.control.enabled && !rep.control_dv.empty()) {
+    if (st.control.enabled && stats.control.size() == st.rules.size()) {
         s += fmt::format("\nHou sec. 4 loose control: one maneuver every {} revolutions{} (total delta-v per sample "
                          "[m/s], samples with truth status ok; paper: 0.0944 m/s for its 5000-revolution case)\n",
                          st.control.every_revs, st.control.apply ? "" : ", NOT applied (maneuvers only recorded)");
         s += fmt::format("  {:<16} {:>8} {:>12} {:>12} {:>12} {:>12}\n", "rule", "samples", "mean", "min", "median",
                          "max");
         for (std::size_t r = 0; r < st.rules.size(); ++r) {
-            const auto& a = rep.control_dv[r];
+            const auto& a = stats.control[r][control_column::dv_total];
             s += fmt::format("  {:<16} {:>8} {:>12} {:>12} {:>12} {:>12}\n", st.rules[r]->name, a.count(),
                              fmt_g4(a.mean()), fmt_g4(a.min()), fmt_g4(a.quantile(0.5)), fmt_g4(a.max()));
         }

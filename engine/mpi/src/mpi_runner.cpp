@@ -568,7 +568,7 @@ run_report run_writer_rank(const session& s, setup_guard& guard, const study& st
         ex.fail(std::current_exception());
         compute.join();
         try {
-            sink.finish(rep.model_stats, rep.drift_stats, false);
+            sink.finish(false);
         } catch (...) { // NOLINT(bugprone-empty-catch): the first failure is the one to report
         }
         throw; // MPI itself failed: the compute ranks cannot be told; the launcher ends them
@@ -581,7 +581,7 @@ run_report run_writer_rank(const session& s, setup_guard& guard, const study& st
     if (const std::exception_ptr failure = ex.failure()) {
         // Keep what is complete: close the file (checkpoint, flush, close) before reporting the failure.
         try {
-            sink.finish(rep.model_stats, rep.drift_stats, false);
+            sink.finish(false);
         } catch (...) { // NOLINT(bugprone-empty-catch): the first failure is the one to report
         }
         tell_outcome(1);

@@ -73,19 +73,6 @@ struct rule_sample_row {
     drift_metrics drift;               //!< formation drift under truth
 };
 
-// Statistics of one (rule, model) pair.
-struct model_statistics {
-    time_series_accumulator position_vs_time; //!< [m] position error at each grid point
-    std::array<scalar_accumulator, 4> position; //!< [m]: max, rms, final, and normalized max [-]
-    std::array<scalar_accumulator, 4> velocity; //!< [m/s]: max, rms, final, and normalized max [1/s]
-};
-
-// Statistics of one rule's truth drift.
-struct drift_statistics {
-    std::array<scalar_accumulator, 5> rates; //!< d_raan, d_arglat, d_mean_anomaly [rad/rev], along-track,
-                                             //!< max-separation growth [m/rev]
-};
-
 // Trajectory of one sample for one rule: truth and every model, relative state (rotating rate) per grid point.
 struct sample_trajectory {
     std::uint64_t sample = 0;
@@ -100,8 +87,9 @@ struct chunk_result {
     std::uint64_t count = 0; //!< [-] samples in the chunk
     std::vector<std::vector<rule_sample_row>> rule_rows;               //!< [r][sample in chunk]
     std::vector<std::vector<std::vector<model_error_row>>> model_rows; //!< [r][m][sample in chunk]
-    std::vector<std::vector<model_statistics>> model_stats;            //!< [r][m]
-    std::vector<drift_statistics> drift_stats;                         //!< [r]
+    //! [r][m] [m] per grid point, the position error over the valid samples (status 0); the per-sample columns'
+    //! statistics are made from the rows (to_chunk_data, result_statistics.hpp)
+    std::vector<std::vector<time_series_accumulator>> position_vs_time;
     std::vector<std::vector<sample_trajectory>> trajectories;          //!< [r][kept sample]
     std::vector<std::vector<control_record>> control;                  //!< [r][sample in chunk]; empty without [control]
     std::vector<sample_values> samples;                                //!< [sample in chunk] the drawn inputs
@@ -113,13 +101,6 @@ struct chunk_result {
 // Grid axis for output: explicit times [s], or the phase k / points_per_orbit [orbits].
 [[nodiscard]] std::vector<double> grid_axis(const study& st);
 [[nodiscard]] bool grid_in_orbits(const study& st) noexcept;
-
-// Empty statistics shaped for the study (for merging into).
-[[nodiscard]] std::vector<std::vector<model_statistics>> empty_model_statistics(const study& st);
-[[nodiscard]] std::vector<drift_statistics> empty_drift_statistics(const study& st);
-// A target whose position_vs_time is empty (size 0) does not merge the time series.
-void merge_into(std::vector<std::vector<model_statistics>>& into, const std::vector<std::vector<model_statistics>>& from);
-void merge_into(std::vector<drift_statistics>& into, const std::vector<drift_statistics>& from);
 
 // The force model the study's [truth] section asks for.
 [[nodiscard]] force_model study_forces(const study& st);

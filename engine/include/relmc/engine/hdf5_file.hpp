@@ -191,6 +191,9 @@ void ensure_extent0(hid_t ds, hsize_t n0);
 // Set the full extent (may shrink).
 void set_extent(hid_t ds, std::span<const hsize_t> new_dims);
 // Write the block at `offset` of size `count` from memory of type mem_type.
+// Store one chunk's bytes as they are, already filtered by the dataset's whole pipeline (H5Dwrite_chunk, filter
+// mask 0), at chunk offset `offset` (element coordinates of the chunk's first element).
+void write_raw_chunk(hid_t ds, std::span<const hsize_t> offset, std::span<const unsigned char> bytes);
 void write_block(hid_t ds, hid_t mem_type, std::span<const hsize_t> offset, std::span<const hsize_t> count,
                  const void* data);
 void read_block(hid_t ds, hid_t mem_type, std::span<const hsize_t> offset, std::span<const hsize_t> count,

@@ -32,8 +32,9 @@
 // and saves the merged state (exact integers, statistics.hpp) in one of two checkpoint slots, alternately, each
 // with a checksum and the list of chunks it holds, every `checkpoint_interval_s` and on close(). resume() takes
 // the valid slot holding the most chunks; chunks written after it are simply computed again and their rows
-// rewritten with the same values. Summary tables are computed at finalize() from the rows in the file. The final
-// file of an interrupted and resumed run therefore holds the same data values as an uninterrupted one.
+// rewritten with the same values. Summary tables are written at finalize() from the merged table statistics
+// (result_statistics.hpp), which a resumed writer rebuilds from the rows of its completed chunks. The final file of an
+// interrupted and resumed run therefore holds the same data values as an uninterrupted one.
 //
 // Units: SI; the `units` attribute of every numeric dataset says which ("1" = dimensionless); compound tables
 // carry a `units` string array aligned with their columns. String attributes are variable-length UTF-8. Velocities in
@@ -50,6 +51,8 @@
 #pragma once
 
 #include "relmc/engine/hdf5_file.hpp"
+#include "relmc/engine/result_columns.hpp"
+#include "relmc/engine/result_statistics.hpp"
 #include "relmc/engine/statistics.hpp"
 #include "relmc/kernels/constants.hpp"
 
@@ -67,136 +70,8 @@ namespace relmc {
 
 inline constexpr std::int64_t result_schema_version = 2;
 
-// Reserved status codes of the sample tables; the runner's own codes (sample_status.hpp) are >= 0 with 0 = ok.
-inline constexpr std::int32_t sample_status_ok = 0;
-inline constexpr std::int32_t sample_status_not_computed = -1; //!< fill value: the row's chunk is not written
-
-// Per sample, shared by every rule (/samples): the inputs the sampler drew, so that a sample can be re-run, binned or
-// plotted from the file alone. Columns named as the study keys hold the study's units (degrees for _deg keys).
-struct sample_input_row {
-    std::uint64_t sample_index = std::numeric_limits<std::uint64_t>::max(); //!< [-] global sample index i
-    std::uint64_t sweep_point = 0; //!< [-] g = i div samples: row of /sweep/points
-    std::uint64_t draw = 0;        //!< [-] k = i mod samples
-    double a_m = 0;                //!< [m] chief osculating semi-major axis at t = 0
-    double hp_m = 0;               //!< [m] chief perigee altitude a (1 - e) - R_E
-    double e = 0;                  //!< [1] chief eccentricity
-    double i_deg = 0;              //!< [deg] chief inclination
-    double raan_deg = 0;           //!< [deg] chief right ascension of the ascending node
-    double argp_deg = 0;           //!< [deg] chief argument of perigee
-    double f_deg = 0;              //!< [deg] chief true anomaly at t = 0
-    double i_rad = 0;              //!< [rad] the same four angles in radians
-    double raan_rad = 0;           //!< [rad]
-    double argp_rad = 0;           //!< [rad]
-    double f_rad = 0;              //!< [rad]
-    double period = 0;             //!< [s] chief two-body period 2 pi sqrt(a^3 / mu): scale of an orbit time grid
-    double x_m = 0;                //!< [m] deputy LVLH position as drawn (before any rule)
-    double y_m = 0;                //!< [m]
-    double z_m = 0;                //!< [m]
-    double vx_mps = 0;             //!< [m/s] deputy LVLH velocity as drawn, in the study's convention
-    double vy_mps = 0;             //!< [m/s] (root attribute deputy_velocity)
-    double vz_mps = 0;             //!< [m/s]
-    double vx_rot = 0;             //!< [m/s] the drawn velocity as a rotating-frame rate
-    double vy_rot = 0;             //!< [m/s]
-    double vz_rot = 0;             //!< [m/s]
-    double vx_w = 0;               //!< [m/s] the drawn velocity as an inertial difference on LVLH axes
-    double vy_w = 0;               //!< [m/s]
-    double vz_w = 0;               //!< [m/s]
-    double rho_m = 0;              //!< [m] track radius of the circle rules (0 when the study does not give it)
-};
-
-// Per sample, per (rule, model): prediction error against truth over the time grid.
-struct model_sample_row {
-    std::uint64_t sample_index = std::numeric_limits<std::uint64_t>::max(); //!< [-] global sample index
-    std::int32_t status = sample_status_not_computed;                      //!< [-] 0 = ok
-    double pos_err_max = 0;        //!< [m] max over the grid of |r_model - r_truth|
-    double pos_err_rms = 0;        //!< [m] RMS over the grid
-    double pos_err_final = 0;      //!< [m] at the last grid point
-    double pos_err_norm_max = 0;   //!< [1] the same divided by the initial separation |rho_0|
-    double pos_err_norm_rms = 0;   //!< [1]
-    double pos_err_norm_final = 0; //!< [1]
-    double vel_err_max = 0;        //!< [m/s] max over the grid of |v_model - v_truth| (rotating-frame rates)
-    double vel_err_rms = 0;        //!< [m/s]
-    double vel_err_final = 0;      //!< [m/s]
-    double vel_err_norm_max = 0;   //!< [1/s] the same divided by |rho_0|
-    double vel_err_norm_rms = 0;   //!< [1/s]
-    double vel_err_norm_final = 0; //!< [1/s]
-};
-
-// Per sample, per rule: the initialized state and the truth outcome, including formation drift (Hou eqs 34-35).
-struct truth_sample_row {
-    std::uint64_t sample_index = std::numeric_limits<std::uint64_t>::max(); //!< [-] global sample index
-    std::int32_t status = sample_status_not_computed;                      //!< [-] 0 = ok
-    std::int32_t revolutions = 0;     //!< [-] complete revolutions on the grid used for the drift rates
-    double t_stop = 0;                //!< [s] time the truth integration reached
-    double x0 = 0;                    //!< [m] initial relative position, LVLH x (radial)
-    double y0 = 0;                    //!< [m] LVLH y (along-track)
-    double z0 = 0;                    //!< [m] LVLH z (orbit normal)
-    double vx0 = 0;                   //!< [m/s] initial relative velocity, rotating-frame rate
-    double vy0 = 0;                   //!< [m/s]
-    double vz0 = 0;                   //!< [m/s]
-    double vx0_w = 0;                 //!< [m/s] initial relative velocity, inertial difference on LVLH axes
-    double vy0_w = 0;                 //!< [m/s]
-    double vz0_w = 0;                 //!< [m/s]
-    double separation0 = 0;           //!< [m] |rho_0|
-    double d_raan_first = 0;          //!< [rad] revolution-averaged Omega_D - Omega_C, first revolution
-    double d_raan_rate = 0;           //!< [rad/rev] its drift rate
-    double d_arglat_first = 0;        //!< [rad] revolution-averaged (M + omega)_D - (M + omega)_C
-    double d_arglat_rate = 0;         //!< [rad/rev]
-    double d_mean_anomaly_first = 0;  //!< [rad] revolution-averaged M_D - M_C
-    double d_mean_anomaly_rate = 0;   //!< [rad/rev]
-    double along_track_rate = 0;      //!< [m/rev] drift of the revolution-averaged along-track coordinate
-    double max_separation_rate = 0;   //!< [m/rev] growth of the per-revolution maximum of |rho|
-};
-
-// Studies with [control] (Hou sec. 4 loose control, hou_control.hpp) only: per sample, per rule, the outcome of
-// the control loop (/control/<rule>/samples).
-struct control_sample_row {
-    std::uint64_t sample_index = std::numeric_limits<std::uint64_t>::max(); //!< [-] global sample index
-    std::int32_t status = sample_status_not_computed; //!< [-] truth status of the controlled run, 0 = ok
-    std::int32_t maneuvers = 0;                       //!< [-] impulses applied
-    std::int32_t final_revolutions = 0;               //!< [-] N of eq. (35) of the final drift estimate
-    std::int32_t pad = 0;                             //!< [-] alignment only, not a column of the file
-    double dv_total = 0;                              //!< [m/s] sum of |dv| over the applied impulses
-    double final_d_raan_rate = 0;                     //!< [rad/s] Delta_1 over the segment after the last maneuver
-    double final_d_arglat_rate = 0;                   //!< [rad/s] Delta_2
-    double final_d_mean_anomaly_rate = 0;             //!< [rad/s] Delta_3
-};
-
 // Maneuver status codes of control_maneuver_row (0..2 as hou_control.hpp maneuver_status).
 inline constexpr std::int32_t maneuver_status_none = 3; //!< no maneuver in this slot (truth failed, or past the end)
-
-// One maneuver slot j of one sample (/control/<rule>/maneuvers, row sample * J + j).
-struct control_maneuver_row {
-    std::uint64_t sample_index = std::numeric_limits<std::uint64_t>::max(); //!< [-] global sample index
-    std::int32_t maneuver = -1;                       //!< [-] j, 0-based
-    std::int32_t status = sample_status_not_computed; //!< [-] 0 applied, 1 singular, 2 recorded only, 3 none
-    std::int32_t revolutions = 0;                     //!< [-] N of eq. (35) of the drift estimate
-    std::int32_t first_window = 0;                    //!< [-] first revolution window of the estimate
-    double t = 0;                                     //!< [s] time of the impulse (control point)
-    double revolution = 0;                            //!< [orbit] t / T, T the chief's two-body period at epoch
-    double chief_f = 0;                               //!< [rad] chief osculating true anomaly at t
-    double dv_x = 0;                                  //!< [m/s] impulse, LVLH x (radial)
-    double dv_y = 0;                                  //!< [m/s] LVLH y (along-track)
-    double dv_z = 0;                                  //!< [m/s] LVLH z (orbit normal)
-    double dv = 0;                                    //!< [m/s] |dv|
-    double condition = 0;                             //!< [1] condition number of the 3x3 of eq. (33)
-    double d_raan_rate = 0;                           //!< [rad/s] Delta_1 estimated before the maneuver
-    double d_arglat_rate = 0;                         //!< [rad/s] Delta_2
-    double d_mean_anomaly_rate = 0;                   //!< [rad/s] Delta_3
-};
-
-// One column of a per-sample table: name, unit, byte offset in the row struct and kind.
-struct column_def {
-    const char* name;
-    const char* units;
-    std::size_t offset;
-    enum class kind { u64, i32, f64 } type;
-};
-[[nodiscard]] std::span<const column_def> sample_input_columns() noexcept;
-[[nodiscard]] std::span<const column_def> model_sample_columns() noexcept;
-[[nodiscard]] std::span<const column_def> truth_sample_columns() noexcept;
-[[nodiscard]] std::span<const column_def> control_sample_columns() noexcept;
-[[nodiscard]] std::span<const column_def> control_maneuver_columns() noexcept;
 
 // A per-time-step metric of the model errors (e.g. {"position_error", "m"}).
 struct metric_def {
@@ -247,6 +122,13 @@ struct result_metadata {
     std::vector<std::uint64_t> sweep_points;
 };
 
+// One HDF5 chunk of a dataset as it is stored (result_writer::filter_chunks): its offset in the dataset and its
+// bytes after the dataset's filters (chunk_filter.hpp).
+struct stored_chunk {
+    std::vector<hsize_t> offset;
+    std::vector<unsigned char> bytes;
+};
+
 // Everything one chunk produces, shaped by the layout; filled by the caller, handed to result_writer::append.
 class chunk_data {
 public:
@@ -288,7 +170,22 @@ public:
     [[nodiscard]] std::span<double> revolution_averages(std::size_t rule, std::size_t j);
     [[nodiscard]] std::span<const double> revolution_averages(std::size_t rule, std::size_t j) const;
 
-private:
+    // Statistics of the chunk's table rows (result_statistics.hpp), made once the rows are filled: the worker
+    // that fills them calls summarize_rows() (to_chunk_data; later calls do nothing), or they arrive with the rows
+    // (set_statistics: the MPI wire). result_writer::append merges them, summarizing the rows itself for a chunk
+    // that was not.
+    void summarize_rows();
+    void set_statistics(result_statistics stats);
+    [[nodiscard]] result_statistics rows_statistics() const; //!< computed from the rows now
+    [[nodiscard]] bool summarized() const noexcept { return summarized_; }
+    [[nodiscard]] const result_statistics& statistics() const noexcept { return table_stats_; }
+
+    // The HDF5 chunks of the chunk's blocks, filtered by result_writer::filter_chunks: per block of the file (in
+    // the writer's order), the stored chunks, or none when the block is written through HDF5's filters.
+    [[nodiscard]] const std::vector<std::vector<stored_chunk>>& stored_chunks() const noexcept { return stored_; }
+    void set_stored_chunks(std::vector<std::vector<stored_chunk>> blocks) { stored_ = std::move(blocks); }
+
+  private:
     std::size_t n_rules_, n_models_, n_metrics_, n_times_;
     std::uint64_t index_, first_, size_, n_traj_;
     std::vector<sample_input_row> input_rows_;   // [i]
@@ -305,6 +202,9 @@ private:
     std::vector<control_sample_row> control_rows_;    // [r * size + i]
     std::vector<control_maneuver_row> maneuver_rows_; // [(r * size + i) * J + j]
     std::vector<double> rev_avg_;                     // [((r * n_traj + j) * R + w) * 3 + c]
+    result_statistics table_stats_;
+    bool summarized_ = false;
+    std::vector<std::vector<stored_chunk>> stored_;
 };
 
 struct writer_options {
@@ -342,6 +242,10 @@ public:
     [[nodiscard]] bool finalized() const noexcept { return finalized_; }
 
     [[nodiscard]] chunk_data make_chunk(std::uint64_t chunk_index) const { return {layout_, chunk_index}; }
+    // Filter the HDF5 chunks the chunk's data fill completely (shuffle, deflate, Fletcher-32: the bytes HDF5 would
+    // store) into the chunk, for append to store as they are. Thread-safe (reads the layout and options only, no
+    // HDF5 call): the run loop calls it in the worker, outside the output lock, so that compression runs in parallel.
+    void filter_chunks(chunk_data& chunk) const;
     // Write one completed chunk (rows, trajectories), flush, mark it, merge its per-time statistics, and
     // checkpoint if the interval has passed. Throws std::logic_error for a chunk already completed.
     void append(const chunk_data& chunk);
@@ -351,13 +255,11 @@ public:
     // Merged error-vs-time statistics of the completed chunks.
     [[nodiscard]] const time_series_accumulator& merged_time_stats(std::size_t rule, std::size_t model,
                                                                    std::size_t metric) const;
-    // Statistics of one column over the rows of completed chunks with status 0 (as finalize() computes them).
-    // model = npos selects the rule's truth table.
+    // Statistics of the tables' columns over the rows of the completed chunks (merged from each appended chunk's
+    // own; on resume rebuilt from the rows on disk). finalize() writes the summary tables from them.
+    [[nodiscard]] const result_statistics& statistics() const noexcept { return tables_; }
+    // Where the model table of (rule, model) lives; model = npos selects the rule's truth table.
     static constexpr std::size_t npos = static_cast<std::size_t>(-1);
-    [[nodiscard]] scalar_accumulator column_statistics(std::size_t rule, std::size_t model,
-                                                       const std::string& column) const;
-    // The same for a column of /control/<rule>/samples.
-    [[nodiscard]] scalar_accumulator control_column_statistics(std::size_t rule, const std::string& column) const;
 
     // All chunks complete: write summaries and error-vs-time statistics, mark the file complete, flush.
     void finalize();
@@ -371,6 +273,7 @@ private:
     void init_state();
     void write_checkpoint_slot(int slot);
     void load_checkpoint();
+    void restore_table_statistics();
     void write_rows(const chunk_data& chunk);
 
     std::filesystem::path path_;
@@ -384,6 +287,7 @@ private:
     std::uint64_t chunks_written_ = 0, samples_written_ = 0;
     std::uint64_t last_checkpoint_bytes_ = 0;     // [bytes] size of the last checkpoint state
     std::vector<time_series_accumulator> merged_; // [(r * M + m) * n_metrics + k]
+    result_statistics tables_;                    // per-sample tables, completed chunks
     int active_slot_ = -1;                        // slot holding the newest valid checkpoint
     bool dirty_ = false;                          // chunks merged since the last checkpoint
     bool finalized_ = false;

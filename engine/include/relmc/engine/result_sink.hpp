@@ -16,7 +16,8 @@ namespace relmc {
 [[nodiscard]] result_metadata study_result_metadata(const study& st);
 
 // A computed chunk as the file's rows and statistics (what result_sink::prepare_chunk does; also on the MPI ranks
-// that compute chunks for a writer rank). Moves the chunk's error-vs-time statistics and trajectories out of `chunk`.
+// that compute chunks for a writer rank), with the statistics of its rows (chunk_data::summarize_rows). Moves the
+// chunk's error-vs-time statistics and trajectories out of `chunk`.
 [[nodiscard]] chunk_data to_chunk_data(const study& st, const result_layout& layout, std::uint64_t chunk_index,
                                        chunk_result& chunk);
 
@@ -28,17 +29,14 @@ public:
                 bool resume);
 
     [[nodiscard]] std::vector<bool> completed_chunks(std::uint64_t n_chunks) override;
-    void previous_statistics(std::vector<std::vector<model_statistics>>& models,
-                             std::vector<drift_statistics>& drift) override;
-    void previous_control_statistics(std::vector<scalar_accumulator>& dv_total) override;
     // Converts the chunk into the file's rows and statistics (thread-safe; kept until write_chunk takes it).
     void prepare_chunk(std::uint64_t chunk_index, chunk_result& chunk) override;
     // Appends the prepared chunk (prepares it first if prepare_chunk was not called).
     void write_chunk(std::uint64_t chunk_index, chunk_result& chunk) override;
     // Appends a chunk converted elsewhere (to_chunk_data on another MPI rank).
     void write_converted(const chunk_data& chunk);
-    void finish(const std::vector<std::vector<model_statistics>>& models, const std::vector<drift_statistics>& drift,
-                bool complete) override;
+    void finish(bool complete) override;
+    [[nodiscard]] result_statistics statistics() const override { return writer_.statistics(); }
 
     [[nodiscard]] const result_writer& writer() const noexcept { return writer_; }
 

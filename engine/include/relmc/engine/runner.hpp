@@ -8,6 +8,7 @@
 #pragma once
 
 #include "relmc/engine/evaluate.hpp"
+#include "relmc/engine/result_statistics.hpp"
 #include "relmc/engine/shard.hpp"
 #include "relmc/engine/study.hpp"
 
@@ -24,11 +25,6 @@ public:
     virtual ~chunk_sink() = default;
     // Chunks already complete (a resumed run): flags per chunk index, or empty when none.
     [[nodiscard]] virtual std::vector<bool> completed_chunks(std::uint64_t n_chunks) = 0;
-    // Statistics of the chunks already complete, to merge with the new ones (resumed runs).
-    virtual void previous_statistics(std::vector<std::vector<model_statistics>>& models,
-                                     std::vector<drift_statistics>& drift) = 0;
-    // Per rule, total delta-v of the controlled samples already complete (studies with [control]; resumed runs).
-    virtual void previous_control_statistics(std::vector<scalar_accumulator>& /*dv_total*/) {}
     // Called by the thread that computed the chunk, outside the output lock, before write_chunk: work that needs
     // no shared state (result_sink formats the chunk's rows and statistics here), so that what runs under the lock
     // is the writing alone. Calls for different chunks may run concurrently. Default: nothing. The sink may move
@@ -37,8 +33,10 @@ public:
     virtual void prepare_chunk(std::uint64_t /*chunk_index*/, chunk_result& /*chunk*/) {}
     virtual void write_chunk(std::uint64_t chunk_index, chunk_result& chunk) = 0;
     // After the last chunk (also after an interruption: complete = false).
-    virtual void finish(const std::vector<std::vector<model_statistics>>& models,
-                        const std::vector<drift_statistics>& drift, bool complete) = 0;
+    virtual void finish(bool complete) = 0;
+    // Statistics of the per-sample tables over every complete chunk, including those of earlier (resumed) runs:
+    // what the sink merged from the chunks it was given (result_statistics.hpp). Default: none.
+    [[nodiscard]] virtual result_statistics statistics() const { return {}; }
 };
 
 struct run_options {
@@ -57,11 +55,9 @@ struct run_report {
     double seconds = 0;               //!< [s] wall time of this run
     int threads = 0;
     truth_stats work;                 //!< integrator work of this run
-    std::vector<std::vector<model_statistics>> model_stats; //!< [rule][model], all complete chunks
-    std::vector<drift_statistics> drift_stats;              //!< [rule]
-    std::vector<scalar_accumulator> control_dv;             //!< [rule] total delta-v [m/s], status-0 samples
-                                                            //!< (studies with [control]; empty otherwise)
-    // model_stats[r][m].position_vs_time is empty: the sink merges the error-vs-time statistics.
+    //! the sink's statistics of the per-sample tables at the end of the run (chunk_sink::statistics): every
+    //! complete chunk, earlier runs' included
+    result_statistics statistics;
 };
 
 // The stop flag the signal handlers set (install_stop_handlers). A run checks it before each chunk.
@@ -89,23 +85,20 @@ struct run_plan {
 [[nodiscard]] std::uint64_t chunk_first_sample(const run_plan& plan, std::uint64_t chunk) noexcept;
 [[nodiscard]] std::uint64_t chunk_sample_count(const run_plan& plan, std::uint64_t chunk) noexcept;
 
-// What a completed chunk adds to the run report: per-sample statistics (no error-vs-time series: the sink merges
-// those), control delta-v, integrator work. Small, so that it can travel with the chunk between MPI ranks.
+// What a completed chunk adds to the run report: its sample count and integrator work (its statistics travel with
+// its rows, chunk_data::statistics). Small, so that it can travel with the chunk between MPI ranks.
 struct chunk_summary {
-    std::uint64_t count = 0;                                //!< [-] samples
-    std::vector<std::vector<model_statistics>> model_stats; //!< [rule][model], position_vs_time empty
-    std::vector<drift_statistics> drift_stats;              //!< [rule]
-    std::vector<scalar_accumulator> control_dv;             //!< [rule] status-0 samples; empty without [control]
+    std::uint64_t count = 0; //!< [-] samples
     truth_stats work;
 };
 [[nodiscard]] chunk_summary summarize_chunk(const chunk_result& chunk);
 void add_chunk(run_report& report, const chunk_summary& chunk);
 // The end of a run: interrupted unless every chunk of the shard is done; the sink finishes (finalized when the
-// whole study is complete); seconds since t0.
+// whole study is complete) and gives its statistics; seconds since t0.
 void finish_run(run_plan& plan, chunk_sink& sink, std::chrono::steady_clock::time_point t0);
 
-// The end-of-run table: per rule and model, median / p90 / max of the per-sample maximum position error, and
-// per rule the median drift rates.
+// The end-of-run table (from report.statistics): per rule and model, median / p90 / max of the per-sample maximum
+// position error, per rule the median drift rates, and with [control] the total delta-v.
 [[nodiscard]] std::string summary_table(const study& st, const run_report& report);
 
 } // namespace relmc
