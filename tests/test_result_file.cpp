@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -507,6 +508,16 @@ TEST_F(ResultFile, InterruptedGracefullyThenResumed)
                 if (row.status == 0) col_ref.add(row.vel_err_rms);
         }
         EXPECT_TRUE(col == col_ref);
+        // Every table's statistics rebuilt from the rows on disk equal those the chunks' rows make in memory (what
+        // an uninterrupted writer merged from them), excluded rows included.
+        result_statistics expect_tables(l.rules.size(), l.models.size(), false, l.precision_bits);
+        for (std::uint64_t c : {0, 2}) {
+            chunk_data ch(l, c);
+            fill_chunk(l, ch);
+            expect_tables.merge(ch.rows_statistics());
+        }
+        EXPECT_TRUE(w.statistics() == expect_tables);
+        EXPECT_GT(w.statistics().truth[0].excluded(), 0U); // the synthetic rows include invalid samples
         append_chunk(w, 3);
         append_chunk(w, 1);
         w.finalize();
@@ -794,6 +805,114 @@ TEST_F(ResultFile, PythonH5pyAndPandasReadTheFile)
     const auto p = write_uninterrupted("py.h5", l);
     const std::string cmd = python + " " RELMC_SOURCE_DIR "/tests/py/check_result_file.py " + p.string();
     EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+// Each column is declared once (result_columns.hpp); the file's tables carry exactly the declared columns, in order,
+// with the declared kinds and units. Read through the plain C API, not through the writer's own type builder.
+TEST_F(ResultFile, EveryDeclaredColumnIsInTheFileWithItsUnits)
+{
+    result_layout l = small_layout();
+    l.control_slots = 3;
+    l.control_revolutions = 2;
+    const auto p = file("columns.h5");
+    {
+        auto w = result_writer::create(p, l, meta());
+        w.close();
+    }
+    h5::file f = h5::open_file(p, false);
+    const std::vector<std::pair<std::string, std::span<const column_def>>> tables{
+        {"/samples", sample_input_columns()},
+        {"/results/j2_rule1/zhang_exact/samples", model_sample_columns()},
+        {"/results/cw_no_drift/truth/samples", truth_sample_columns()},
+        {"/control/j2_rule1/samples", control_sample_columns()},
+        {"/control/cw_no_drift/maneuvers", control_maneuver_columns()},
+    };
+    for (const auto& [path, cols] : tables) {
+        SCOPED_TRACE(path);
+        h5::dataset ds = h5::open_dataset(f.id(), path);
+        const hid_t type = H5Dget_type(ds.id());
+        ASSERT_EQ(H5Tget_nmembers(type), static_cast<int>(cols.size()));
+        const auto units = h5::read_attribute_strings(ds.id(), "units");
+        ASSERT_EQ(units.size(), cols.size());
+        for (std::size_t i = 0; i < cols.size(); ++i) {
+            char* name = H5Tget_member_name(type, static_cast<unsigned>(i));
+            EXPECT_STREQ(name, cols[i].name);
+            H5free_memory(name);
+            const hid_t mt = H5Tget_member_type(type, static_cast<unsigned>(i));
+            const bool is_float = H5Tget_class(mt) == H5T_FLOAT;
+            EXPECT_EQ(is_float, cols[i].type == column_def::kind::f64) << cols[i].name;
+            EXPECT_EQ(H5Tget_size(mt), cols[i].type == column_def::kind::i32 ? 4U : 8U) << cols[i].name;
+            H5Tclose(mt);
+            EXPECT_EQ(units[i], cols[i].units) << cols[i].name;
+            EXPECT_GT(std::strlen(cols[i].description), 0U) << cols[i].name;
+        }
+        H5Tclose(type);
+    }
+    // The column indices name the columns they index.
+    EXPECT_STREQ(column(model_column::vel_err_rms).name, "vel_err_rms");
+    EXPECT_STREQ(column(truth_column::max_separation_rate).name, "max_separation_rate");
+    EXPECT_STREQ(column(control_column::dv_total).name, "dv_total");
+    EXPECT_STREQ(column(maneuver_column::condition).name, "condition");
+    EXPECT_STREQ(column(input_column::rho_m).name, "rho_m");
+}
+
+// Chunks filtered in the worker (filter_chunks, stored with H5Dwrite_chunk) give the file HDF5's own filters give:
+// the same data and the same stored bytes of every chunk (H5Dread_chunk), which HDF5 reads and checksums as usual.
+// small_layout's chunk 1 holds 50 of a 250-row trajectory chunk: that block goes through HDF5's filters.
+TEST_F(ResultFile, ChunksFilteredInTheWorkerAreStoredAsHdf5StoresThem)
+{
+    const auto l = small_layout();
+    const auto ref = write_uninterrupted("hdf5_filters.h5", l);
+    const auto p = file("worker_filters.h5");
+    std::size_t direct = 0;
+    {
+        writer_options o;
+        o.checkpoint_interval_s = 0;
+        auto w = result_writer::create(p, l, meta(), o);
+        for (std::uint64_t c = 0; c < l.n_chunks(); ++c) {
+            auto chunk = w.make_chunk(c);
+            fill_chunk(l, chunk);
+            w.filter_chunks(chunk);
+            for (const auto& block : chunk.stored_chunks()) direct += block.size();
+            w.append(chunk);
+        }
+        w.finalize();
+    }
+    EXPECT_GT(direct, 4U * (1 + 2 * 4)); // every table chunk and chunk 0's trajectories went the direct way
+    expect_same_data(ref, p);
+    h5::file fa = h5::open_file(ref, false);
+    h5::file fb = h5::open_file(p, false);
+    std::size_t chunks = 0;
+    for (const auto& o : h5::describe_objects(fa.id())) {
+        if (o.is_group || o.dims.empty() || o.path.rfind("/checkpoint", 0) == 0) continue;
+        h5::dataset a = h5::open_dataset(fa.id(), o.path);
+        h5::dataset b = h5::open_dataset(fb.id(), o.path);
+        const hid_t plist = H5Dget_create_plist(a.id());
+        const bool chunked = H5Pget_layout(plist) == H5D_CHUNKED;
+        H5Pclose(plist);
+        if (!chunked) continue;
+        const hid_t space = H5Dget_space(a.id());
+        hsize_t n = 0;
+        ASSERT_GE(H5Dget_num_chunks(a.id(), space, &n), 0) << o.path;
+        for (hsize_t i = 0; i < n; ++i) {
+            std::array<hsize_t, 3> off{};
+            unsigned mask = 0;
+            haddr_t addr = 0;
+            hsize_t size_a = 0, size_b = 0;
+            ASSERT_GE(H5Dget_chunk_info(a.id(), space, i, off.data(), &mask, &addr, &size_a), 0);
+            ASSERT_GE(H5Dget_chunk_storage_size(b.id(), off.data(), &size_b), 0) << o.path;
+            ASSERT_EQ(size_a, size_b) << o.path << " chunk " << i;
+            std::vector<unsigned char> ba(size_a), bb(size_b);
+            std::uint32_t ma = 0, mb = 0;
+            ASSERT_GE(H5Dread_chunk(a.id(), H5P_DEFAULT, off.data(), &ma, ba.data()), 0);
+            ASSERT_GE(H5Dread_chunk(b.id(), H5P_DEFAULT, off.data(), &mb, bb.data()), 0);
+            EXPECT_EQ(ma, mb);
+            EXPECT_TRUE(ba == bb) << o.path << " chunk " << i << " stored differently";
+            ++chunks;
+        }
+        H5Sclose(space);
+    }
+    EXPECT_GT(chunks, direct);
 }
 
 } // namespace

@@ -1540,7 +1540,7 @@ namespace {
 std::vector<std::pair<std::int32_t, std::uint64_t>> count_statuses(hid_t ds)
 {
     h5::compound_builder b(sizeof(std::int32_t));
-    b.add("status", 0, H5T_NATIVE_INT32, H5T_STD_I32LE);
+    b.add(column(truth_column::status).name, 0, H5T_NATIVE_INT32, H5T_STD_I32LE);
     const h5::datatype mem = b.memory_type();
     const hsize_t n = h5::dims(ds).at(0);
     std::map<std::int32_t, std::uint64_t> counts;
@@ -1563,7 +1563,7 @@ result_info::model_headline read_model_headline(hid_t summary, const std::string
     if (!rows.empty()) h5::read_all(summary, types.mem.id(), rows.data());
     result_info::model_headline h{model, nan_v, nan_v};
     for (const auto& r : rows)
-        if (std::string_view(r.column) == "pos_err_max") {
+        if (std::string_view(r.column) == column(model_column::pos_err_max).name) {
             h.pos_err_max_p50 = r.p50;
             h.pos_err_max_p90 = r.p90;
         }

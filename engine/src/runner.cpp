@@ -196,11 +196,8 @@ std::string summary_table(const study& st, const run_report& rep)
                                        truth_column::d_mean_anomaly_rate, truth_column::along_track_rate,
                                        truth_column::max_separation_rate};
     std::string names; // the first on the heading's first line
-    for (truth_column c : drift_columns)
-        names += (names.empty()                          ? ""
-                  : names.find(',') == std::string::npos ? ",\n"
-                                                         : ", ") +
-                 std::string(truth_sample_columns()[static_cast<std::size_t>(c)].name);
+    for (std::size_t i = 0; i < drift_columns.size(); ++i)
+        names += std::string(i == 0 ? "" : i == 1 ? ",\n" : ", ") + column(drift_columns[i]).name;
     s += fmt::format("\nFormation drift under truth: rates per revolution (median over the valid samples; columns {} "
                      "of the truth table)\n",
                      names);

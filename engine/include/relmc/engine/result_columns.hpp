@@ -180,6 +180,28 @@ RELMC_DECLARE_TABLE(control_maneuver_row, maneuver_column, RELMC_CONTROL_MANEUVE
 [[nodiscard]] std::span<const column_def> control_sample_columns() noexcept;
 [[nodiscard]] std::span<const column_def> control_maneuver_columns() noexcept;
 
+// The declaration of one column, by its index.
+[[nodiscard]] inline const column_def& column(input_column c) noexcept
+{
+    return sample_input_columns()[static_cast<std::size_t>(c)];
+}
+[[nodiscard]] inline const column_def& column(model_column c) noexcept
+{
+    return model_sample_columns()[static_cast<std::size_t>(c)];
+}
+[[nodiscard]] inline const column_def& column(truth_column c) noexcept
+{
+    return truth_sample_columns()[static_cast<std::size_t>(c)];
+}
+[[nodiscard]] inline const column_def& column(control_column c) noexcept
+{
+    return control_sample_columns()[static_cast<std::size_t>(c)];
+}
+[[nodiscard]] inline const column_def& column(maneuver_column c) noexcept
+{
+    return control_maneuver_columns()[static_cast<std::size_t>(c)];
+}
+
 // The column list of a row struct (templates over the tables: fill rows, statistics).
 template <class Row> [[nodiscard]] std::span<const column_def> columns_of() noexcept;
 template <> inline std::span<const column_def> columns_of<sample_input_row>() noexcept

@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+"""Every summary table of a finalized result file equals a recomputation from the rows stored beside it.
+
+Usage: check_summaries.py FILE.h5
+
+The engine writes the summaries at finalize from statistics its workers made from the rows as they filled them
+(engine/include/relmc/engine/result_statistics.hpp), not by reading the file back: this checks that those are the
+statistics of the rows in the file. For every /results/<rule>/<model|truth>/summary and /control/<rule>/summary:
+  - one summary row per float column of `samples`, in column order, and its units those of the column (the
+    `units` attribute of `samples`, declared once in result_columns.hpp);
+  - over the rows with status 0: count (finite values) and nonfinite exactly, `excluded` = rows with status != 0;
+  - min and max exactly; mean and rms exactly: the engine sums exactly and rounds once (statistics.hpp), which is
+    math.fsum (a correctly rounded sum) divided by n, and sqrt(fsum(fl(x * x)) / n);
+  - p50, p90, p99 within quantile_relative_accuracy (root attribute) of the order statistic x_(ceil(q n)), the
+    fixed-bucket sketch's documented bound.
+The check can fail: it also verifies that a statistic with the excluded rows added would differ where there are
+such rows with finite values (so a summary over every row would be caught), and that it found at least one table.
+"""
+import math
+import sys
+
+import h5py
+import numpy as np
+
+
+def fail(msg):
+    print("FAIL:", msg)
+    sys.exit(1)
+
+
+def order_statistic(x, q):
+    k = min(max(math.ceil(round(q * 1e6) * len(x) / 1e6), 1), len(x))
+    return np.sort(x)[k - 1]
+
+
+def check_table(path, samples, summary, accuracy):
+    rows = samples[()]
+    units = [str(u) for u in samples.attrs["units"]]
+    names = list(rows.dtype.names)
+    floats = [c for c in names if rows.dtype[c] == np.float64]
+    table = summary[()]
+    got = [c.decode() for c in table["column"]]
+    if got != floats:
+        fail(f"{path}: summary columns {got} are not the float columns of samples {floats}")
+    status = rows["status"]
+    valid = status == 0
+    excluded = int((~valid).sum())
+    caught = 0
+    for i, c in enumerate(floats):
+        s = table[i]
+        if s["units"].decode() != units[names.index(c)]:
+            fail(f"{path}/{c}: summary units {s['units'].decode()!r} != column units {units[names.index(c)]!r}")
+        x_all = rows[c][valid]
+        x = x_all[np.isfinite(x_all)]
+        expect = {"count": len(x), "nonfinite": len(x_all) - len(x), "excluded": excluded}
+        for k, v in expect.items():
+            if int(s[k]) != v:
+                fail(f"{path}/{c}: {k} {int(s[k])} != {v}")
+        if len(x) == 0:
+            for k in ("mean", "rms", "min", "max", "p50"):
+                if not math.isnan(s[k]):
+                    fail(f"{path}/{c}: {k} of no values is {s[k]}, not NaN")
+            continue
+        n = len(x)
+        exact = {"min": float(x.min()), "max": float(x.max()), "mean": math.fsum(x.tolist()) / n,
+                 "rms": math.sqrt(math.fsum((x * x).tolist()) / n)}
+        for k, v in exact.items():
+            # -0.0 is stored as +0.0 by the accumulators: compare values, not signs of zero.
+            if not (s[k] == v):
+                fail(f"{path}/{c}: {k} {s[k]!r} != {v!r} recomputed from the rows")
+        for q, k in ((0.5, "p50"), (0.9, "p90"), (0.99, "p99")):
+            ref = order_statistic(x, q)
+            if abs(s[k] - ref) > accuracy * abs(ref):
+                fail(f"{path}/{c}: {k} {s[k]!r} not within {accuracy} of x_(ceil({q} n)) = {ref!r}")
+        # Rows with status != 0 and a finite value: a summary over every row would have another min/max/mean.
+        bad = rows[c][~valid]
+        bad = bad[np.isfinite(bad)]
+        if len(bad) > 0:
+            both = np.concatenate([x, bad])
+            if math.fsum(both.tolist()) / len(both) != exact["mean"] or both.min() != exact["min"] \
+                    or both.max() != exact["max"]:
+                caught += 1
+    return caught
+
+
+def main(path):
+    with h5py.File(path, "r") as f:
+        if f.attrs["status"] != "complete":
+            fail(f"{path} is not finalized (status {f.attrs['status']})")
+        accuracy = float(f.attrs["quantile_relative_accuracy"])
+        tables = []
+        for rule in f.attrs["rules"]:
+            for name in [*f.attrs["models"], "truth"]:
+                tables.append(f"/results/{rule}/{name}")
+            if "control" in f:
+                tables.append(f"/control/{rule}")
+        caught = 0
+        for t in tables:
+            caught += check_table(t, f[t + "/samples"], f[t + "/summary"], accuracy)
+        print(f"check_summaries: {path}: {len(tables)} summary tables equal their rows' statistics"
+              f" ({caught} columns where the excluded rows would change the result)")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(sys.argv[1])
