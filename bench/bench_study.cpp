@@ -72,7 +72,7 @@ void bm_study_default(benchmark::State& state)
                      ("relmc_bench_study_" + std::to_string(static_cast<long>(::getpid())) + ".h5");
     run_report rep;
     for (auto _ : state) {
-        result_sink sink(st, out, ro.chunk_samples, /*force=*/true, /*resume=*/false);
+        result_sink sink(st, out, ro.chunk_samples, /*force=*/true, /*resume=*/false, threads);
         rep = run_study(st, ro, sink);
     }
     std::error_code ec;

@@ -14,6 +14,8 @@
 #endif
 
 #include <fmt/core.h>
+#include <omp.h>
+#include <omp.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -139,7 +141,8 @@ void add_run_command(CLI::App& app)
         }
         std::unique_ptr<result_sink> sink;
         try {
-            sink = std::make_unique<result_sink>(st, out, ro.chunk_samples, o->force, o->resume);
+            sink = std::make_unique<result_sink>(st, out, ro.chunk_samples, o->force, o->resume,
+                                                 ro.threads > 0 ? ro.threads : omp_get_max_threads());
         } catch (const result_file_error& e) {
             throw input_error(e.what());
         } catch (const output_error& e) {

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <exception>
 #include <ctime>
 #include <iomanip>
 #include <map>
@@ -38,6 +39,11 @@ constexpr const char* rotating_velocity_description =
     "rotating-frame rate: d/dt of the LVLH coordinates, frame angular velocity including the chief's perturbing "
     "acceleration";
 const std::vector<std::string> lvlh_components{"x (radial)", "y (along-track)", "z (orbit normal)"};
+// The /checkpoint state datasets: HDF5 chunks of 65536 words, deflated at level 1 (written often: speed over size);
+// a checkpoint stores its whole chunks in batches of 16 (1 MiB words), so that the state never exists twice in memory.
+constexpr std::size_t checkpoint_chunk_words = 65536;
+constexpr int checkpoint_gzip_level = 1;
+constexpr std::size_t checkpoint_batch_chunks = 16;
 
 using ck = column_def::kind;
 
@@ -888,8 +894,8 @@ result_writer result_writer::create_skeleton(const std::filesystem::path& path, 
         const hsize_t zero = 0;
         const hsize_t unlimited = H5S_UNLIMITED;
         h5::dataset_options o;
-        o.chunk = {65536};
-        o.gzip_level = 1; // written often; speed over size
+        o.chunk = {checkpoint_chunk_words};
+        o.gzip_level = checkpoint_gzip_level;
         for (const char* name : {"state_0", "state_1"}) {
             h5::dataset ds = h5::create_dataset(g.id(), name, H5T_STD_U64LE, std::span<const hsize_t>(&zero, 1),
                                                 std::span<const hsize_t>(&unlimited, 1), o);
@@ -1244,13 +1250,43 @@ void result_writer::write_checkpoint_slot(int slot)
     h5::set_extent(ds.id(), std::span<const hsize_t>(&total, 1));
     word_hasher hash(n);
     hsize_t offset = 0;
+    // Whole HDF5 chunks of the state are filtered on options_.threads threads (the run's: this is the serial end of
+    // a run) and stored as they are; the short last one goes through HDF5's filters. The same stored bytes.
+    const int threads = std::max(1, options_.threads);
+    std::vector<std::vector<unsigned char>> stored;
     auto write_out = [&](bool last) {
-        if (w.empty() || (!last && w.size() < (std::size_t{1} << 20))) return;
-        const hsize_t cnt = w.size();
-        h5::write_block(ds.id(), H5T_NATIVE_UINT64, std::span<const hsize_t>(&offset, 1),
-                        std::span<const hsize_t>(&cnt, 1), w.data());
-        offset += cnt;
-        w.clear();
+        const std::size_t full = w.size() / checkpoint_chunk_words;
+        if (!last && full < checkpoint_batch_chunks) return;
+        stored.assign(full, {});
+        std::exception_ptr failure;
+        const auto n_full = static_cast<std::int64_t>(full);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) default(none) shared(stored, w, n_full, failure)
+        for (std::int64_t i = 0; i < n_full; ++i) {
+            try {
+                const auto words = std::span<const std::uint64_t>(w).subspan(
+                    static_cast<std::size_t>(i) * checkpoint_chunk_words, checkpoint_chunk_words);
+                stored[static_cast<std::size_t>(i)] = filter_chunk(
+                    {reinterpret_cast<const unsigned char*>(words.data()), words.size_bytes()}, sizeof(std::uint64_t),
+                    checkpoint_gzip_level);
+            } catch (...) {
+#pragma omp critical(relmc_checkpoint_failure)
+                if (!failure) failure = std::current_exception();
+            }
+        }
+        if (failure) std::rethrow_exception(failure);
+        for (std::size_t i = 0; i < full; ++i) {
+            const std::array<hsize_t, 1> at{offset + i * checkpoint_chunk_words};
+            h5::write_raw_chunk(ds.id(), at, stored[i]);
+        }
+        offset += full * checkpoint_chunk_words;
+        w.erase(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(full * checkpoint_chunk_words));
+        if (last && !w.empty()) {
+            const hsize_t cnt = w.size();
+            h5::write_block(ds.id(), H5T_NATIVE_UINT64, std::span<const hsize_t>(&offset, 1),
+                            std::span<const hsize_t>(&cnt, 1), w.data());
+            offset += cnt;
+            w.clear();
+        }
     };
     hash.add(w.data(), w.size());
     for (const auto& s : merged_) {

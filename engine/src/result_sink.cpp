@@ -12,20 +12,19 @@ namespace relmc {
 namespace {
 
 result_writer open_writer(const study& st, const std::filesystem::path& path, std::uint64_t chunk_samples, bool force,
-                          bool resume)
+                          bool resume, int threads)
 {
     const result_layout layout = study_result_layout(st, chunk_samples);
-    if (!resume) {
-        writer_options o;
-        o.force = force;
-        return result_writer::create(path, layout, study_result_metadata(st), o);
-    }
+    writer_options o;
+    o.force = force;
+    o.threads = threads;
+    if (!resume) return result_writer::create(path, layout, study_result_metadata(st), o);
     if (!std::filesystem::exists(path))
         throw result_file_error(fmt::format("{}: --resume given but the file does not exist", path.string()));
     if (read_study_text(path) != st.text)
         throw result_file_error(
             fmt::format("{}: holds a different study than {}; cannot resume", path.string(), st.file));
-    return result_writer::resume(path, layout);
+    return result_writer::resume(path, layout, o);
 }
 
 // The file's units of a parameter's study key: degrees for _deg keys, else the SI unit ("-" written as "1").
@@ -187,8 +186,8 @@ result_metadata study_result_metadata(const study& st)
 }
 
 result_sink::result_sink(const study& st, const std::filesystem::path& path, std::uint64_t chunk_samples, bool force,
-                         bool resume)
-    : st_(st), writer_(open_writer(st, path, chunk_samples, force, resume))
+                         bool resume, int threads)
+    : st_(st), writer_(open_writer(st, path, chunk_samples, force, resume, threads))
 {
 }
 

@@ -211,6 +211,7 @@ struct writer_options {
     bool force = false;                 //!< overwrite an existing file (create only)
     double checkpoint_interval_s = 10;  //!< [s] min wall time between checkpoints; 0: after every chunk
     int gzip_level = 4;                 //!< [-] deflate level of the datasets, 1..9
+    int threads = 1;                    //!< [-] threads that compress a checkpoint (the run's)
 };
 
 // Thrown for anything wrong with a result file as a result file (exists, wrong layout, not resumable, ...).
