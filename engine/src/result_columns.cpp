@@ -1,6 +1,7 @@
 // The column lists of the result file's per-sample tables, generated from their declarations (result_columns.hpp).
 #include "relmc/engine/result_columns.hpp"
 
+#include <array>
 #include <cstddef>
 
 namespace relmc {
@@ -8,27 +9,24 @@ namespace relmc {
 namespace {
 
 #define RELMC_COLUMN_DEF(type, name, fill, units, description)                                                         \
-    column_def{#name, units, description, offsetof(RELMC_ROW, name), detail::column_kind<type>()},
+    column_def{#name, units, description, offsetof(R, name), detail::column_kind<type>()},
+// The column list of table `list` with row struct `row`.
+#define RELMC_COLUMNS(row, list)                                                                                       \
+    [] {                                                                                                               \
+        using R = row;                                                                                                 \
+        return std::array{list(RELMC_COLUMN_DEF)};                                                                     \
+    }()
 
-#define RELMC_ROW sample_input_row
-constexpr column_def input_columns[] = {RELMC_SAMPLE_INPUT_COLUMNS(RELMC_COLUMN_DEF)};
-#undef RELMC_ROW
-#define RELMC_ROW model_sample_row
-constexpr column_def model_columns[] = {RELMC_MODEL_SAMPLE_COLUMNS(RELMC_COLUMN_DEF)};
-#undef RELMC_ROW
-#define RELMC_ROW truth_sample_row
-constexpr column_def truth_columns[] = {RELMC_TRUTH_SAMPLE_COLUMNS(RELMC_COLUMN_DEF)};
-#undef RELMC_ROW
-#define RELMC_ROW control_sample_row
-constexpr column_def control_columns[] = {RELMC_CONTROL_SAMPLE_COLUMNS(RELMC_COLUMN_DEF)};
-#undef RELMC_ROW
-#define RELMC_ROW control_maneuver_row
-constexpr column_def maneuver_columns[] = {RELMC_CONTROL_MANEUVER_COLUMNS(RELMC_COLUMN_DEF)};
-#undef RELMC_ROW
+constexpr auto input_columns = RELMC_COLUMNS(sample_input_row, RELMC_SAMPLE_INPUT_COLUMNS);
+constexpr auto model_columns = RELMC_COLUMNS(model_sample_row, RELMC_MODEL_SAMPLE_COLUMNS);
+constexpr auto truth_columns = RELMC_COLUMNS(truth_sample_row, RELMC_TRUTH_SAMPLE_COLUMNS);
+constexpr auto control_columns = RELMC_COLUMNS(control_sample_row, RELMC_CONTROL_SAMPLE_COLUMNS);
+constexpr auto maneuver_columns = RELMC_COLUMNS(control_maneuver_row, RELMC_CONTROL_MANEUVER_COLUMNS);
+#undef RELMC_COLUMNS
 #undef RELMC_COLUMN_DEF
 
 // Every byte of a row is a column (or the alignment padding before a double): the column list covers the struct.
-template <class Row, std::size_t N> constexpr bool covers(const column_def (&cols)[N])
+template <class Row, std::size_t N> constexpr bool covers(const std::array<column_def, N>& cols)
 {
     std::size_t end = 0;
     for (const column_def& c : cols) {
