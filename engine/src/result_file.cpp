@@ -1235,13 +1235,19 @@ void result_writer::write_checkpoint_slot(int slot)
     w.push_back(merged_.size());
     // The state is written in blocks, serialized one series at a time, so that it never exists twice in memory
     // (it is as large as the merged error-vs-time statistics). Pass 1 sizes it (the checksum is seeded with the
-    // length), pass 2 writes it.
-    std::vector<std::uint64_t> series;
+    // length; on the run's threads), pass 2 writes it.
+    const int threads = std::max(1, options_.threads);
     std::uint64_t n = w.size();
-    for (const auto& s : merged_) {
-        series.clear();
-        s.serialize(series);
-        n += series.size();
+    const auto n_series = static_cast<std::int64_t>(merged_.size());
+#pragma omp parallel num_threads(threads) default(none) shared(n_series) reduction(+ : n)
+    {
+        std::vector<std::uint64_t> series;
+#pragma omp for schedule(static)
+        for (std::int64_t i = 0; i < n_series; ++i) {
+            series.clear();
+            merged_[static_cast<std::size_t>(i)].serialize(series);
+            n += series.size();
+        }
     }
     last_checkpoint_bytes_ = (n + 1) * sizeof(std::uint64_t);
     require_space(0);
@@ -1252,7 +1258,6 @@ void result_writer::write_checkpoint_slot(int slot)
     hsize_t offset = 0;
     // Whole HDF5 chunks of the state are filtered on options_.threads threads (the run's: this is the serial end of
     // a run) and stored as they are; the short last one goes through HDF5's filters. The same stored bytes.
-    const int threads = std::max(1, options_.threads);
     std::vector<std::vector<unsigned char>> stored;
     auto write_out = [&](bool last) {
         const std::size_t full = w.size() / checkpoint_chunk_words;
