@@ -1052,6 +1052,28 @@ void for_each_chunk_block(const result_layout& l, Chunk& chunk, F&& f)
     }
 }
 
+// f(i) for i in [0, n) on `threads` OpenMP threads (dynamic schedule); the first exception thrown is rethrown.
+template <class F> void for_each_parallel(std::size_t n, int threads, F&& f)
+{
+    std::exception_ptr failure;
+    const auto count = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, threads)) default(none) shared(f, count, failure)
+    for (std::int64_t i = 0; i < count; ++i) {
+        try {
+            f(static_cast<std::size_t>(i));
+        } catch (...) {
+#pragma omp critical(relmc_parallel_failure)
+            if (!failure) failure = std::current_exception();
+        }
+    }
+    if (failure) std::rethrow_exception(failure);
+}
+
+template <class T> std::span<const unsigned char> bytes_of(std::span<const T> v) noexcept
+{
+    return {reinterpret_cast<const unsigned char*>(v.data()), v.size_bytes()};
+}
+
 // The HDF5 memory type of a block's elements.
 row_types block_types(const block_format& fmt)
 {
@@ -1263,22 +1285,11 @@ void result_writer::write_checkpoint_slot(int slot)
         const std::size_t full = w.size() / checkpoint_chunk_words;
         if (!last && full < checkpoint_batch_chunks) return;
         stored.assign(full, {});
-        std::exception_ptr failure;
-        const auto n_full = static_cast<std::int64_t>(full);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) default(none) shared(stored, w, n_full, failure)
-        for (std::int64_t i = 0; i < n_full; ++i) {
-            try {
-                const auto words = std::span<const std::uint64_t>(w).subspan(
-                    static_cast<std::size_t>(i) * checkpoint_chunk_words, checkpoint_chunk_words);
-                stored[static_cast<std::size_t>(i)] = filter_chunk(
-                    {reinterpret_cast<const unsigned char*>(words.data()), words.size_bytes()}, sizeof(std::uint64_t),
-                    checkpoint_gzip_level);
-            } catch (...) {
-#pragma omp critical(relmc_checkpoint_failure)
-                if (!failure) failure = std::current_exception();
-            }
-        }
-        if (failure) std::rethrow_exception(failure);
+        for_each_parallel(full, threads, [&](std::size_t i) {
+            const auto words =
+                std::span<const std::uint64_t>(w).subspan(i * checkpoint_chunk_words, checkpoint_chunk_words);
+            stored[i] = filter_chunk(bytes_of(words), sizeof(std::uint64_t), checkpoint_gzip_level);
+        });
         for (std::size_t i = 0; i < full; ++i) {
             const std::array<hsize_t, 1> at{offset + i * checkpoint_chunk_words};
             h5::write_raw_chunk(ds.id(), at, stored[i]);
@@ -1416,6 +1427,28 @@ void result_writer::finalize()
     }
     h5::dataset time_ds = h5::open_dataset(root, "/time/t");
     const hsize_t T = l.time.size();
+    // Every error-vs-time column (count, mean, rms, min, max, p50, p90, p99 of each merged series) computed and
+    // filtered as stored (one HDF5 chunk a dataset) on the run's threads: this is the serial end of a run.
+    std::vector<std::array<std::vector<unsigned char>, stat_names.size()>> evt_stored(merged_.size());
+    for_each_parallel(merged_.size(), options_.threads, [&](std::size_t p) {
+        const auto s = merged_[p].summaries();
+        std::vector<std::uint64_t> count(T);
+        std::array<std::vector<double>, stat_names.size() - 1> cols;
+        for (auto& c : cols) c.resize(T);
+        for (hsize_t t = 0; t < T; ++t) {
+            count[t] = s[t].count;
+            cols[0][t] = s[t].mean;
+            cols[1][t] = s[t].rms;
+            cols[2][t] = s[t].min;
+            cols[3][t] = s[t].max;
+            cols[4][t] = s[t].p50;
+            cols[5][t] = s[t].p90;
+            cols[6][t] = s[t].p99;
+        }
+        evt_stored[p][0] = filter_chunk(bytes_of(std::span<const std::uint64_t>(count)), 8, options_.gzip_level);
+        for (std::size_t j = 1; j < stat_names.size(); ++j)
+            evt_stored[p][j] = filter_chunk(bytes_of(std::span<const double>(cols[j - 1])), 8, options_.gzip_level);
+    });
     for (std::size_t r = 0; r < l.rules.size(); ++r) {
         for (std::size_t m = 0; m <= l.models.size(); ++m) {
             const bool truth = m == l.models.size();
@@ -1437,31 +1470,16 @@ void result_writer::finalize()
                 "per time grid point, over the valid samples (status 0) with a finite value there: count, mean, "
                 "RMS, min, max and order-statistic quantiles k = ceil(q n)");
             for (std::size_t k = 0; k < l.time_metrics.size(); ++k) {
-                const auto s = merged_time_stats(r, m, k).summaries();
+                const auto& stored = evt_stored[(r * l.models.size() + m) * l.time_metrics.size() + k];
                 h5::group mg = h5::create_group(evt.id(), l.time_metrics[k].name);
-                std::array<std::vector<double>, 7> cols;
-                std::vector<std::uint64_t> count(T);
-                for (auto& c : cols) c.resize(T);
-                for (hsize_t t = 0; t < T; ++t) {
-                    count[t] = s[t].count;
-                    cols[0][t] = s[t].mean;
-                    cols[1][t] = s[t].rms;
-                    cols[2][t] = s[t].min;
-                    cols[3][t] = s[t].max;
-                    cols[4][t] = s[t].p50;
-                    cols[5][t] = s[t].p90;
-                    cols[6][t] = s[t].p99;
-                }
                 h5::dataset_options o;
                 o.chunk = {T};
                 o.gzip_level = options_.gzip_level;
                 for (std::size_t j = 0; j < stat_names.size(); ++j) {
                     h5::dataset d = h5::create_dataset(mg.id(), stat_names[j], j == 0 ? H5T_STD_U64LE : H5T_IEEE_F64LE,
                                                        std::span<const hsize_t>(&T, 1), {}, o);
-                    if (j == 0)
-                        h5::write_all(d.id(), H5T_NATIVE_UINT64, count.data());
-                    else
-                        h5::write_all(d.id(), H5T_NATIVE_DOUBLE, cols[j - 1].data());
+                    const std::array<hsize_t, 1> origin{0};
+                    h5::write_raw_chunk(d.id(), origin, stored[j]); // the dataset is one chunk
                     write_units(d.id(), j == 0 ? std::string("1") : l.time_metrics[k].units);
                     h5::attach_dimension_scale(d.id(), time_ds.id(), 0);
                 }
