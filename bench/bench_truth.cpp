@@ -211,8 +211,8 @@ BENCHMARK(bm_truth)
     ->Args({64, 2, 0, 512, 1})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
-// DOP853 (the default): batches of 64 lanes (the study path's), 256, and 16 (one integrator chunk: the 8 batches of 64
-// leave the second thread idle at the end; a lane's bits do not depend on its batch) on 1 and 2 threads.
+// DOP853 (the default): batches of 64 lanes (the study path's), 256, and 16 (one integrator chunk: a finer split of
+// the 512 samples over the threads; a lane's bits do not depend on its batch) on 1 and 2 threads.
 BENCHMARK(bm_truth)
     ->Args({64, 1, 0, 512, 0})
     ->Args({64, 2, 0, 512, 0})
