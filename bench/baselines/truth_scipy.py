@@ -164,9 +164,15 @@ def relmc_check(relmc, inputs, t, ref_rtol, y0s):
         a, e, inc, raan, argp, f = el
         chief = (f"a_m={a!r},e={e!r},i_deg={inc / DEG!r},raan_deg={raan / DEG!r},argp_deg={argp / DEG!r},"
                  f"f_deg={f / DEG!r}")
-        deputy = ",".join(f"{k}={v!r}" for k, v in zip(["x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"], rel))
+        # The deputy's velocity as the inertial difference on LVLH axes, exactly this script's initial state: a
+        # rotating-frame rate would be read by relmc with the frame's true rate (its roll under J2, lvlh.hpp),
+        # not the two-body rate make_cloud converts with, and start relmc from another state.
+        dcm_HN, _ = lvlh_dcm(y0[0:3], y0[3:6])
+        v_w_H = dcm_HN @ y0[9:12]
+        deputy = ",".join(f"{k}={v!r}" for k, v in zip(["x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"],
+                                                       [*rel[:3], *v_w_H]))
         cmd = [relmc, "propagate", "--model", "truth", "--forces", "two_body,j2", "--chief", chief,
-               "--deputy", deputy, "--t_s", f"0,{t[-1]!r}", "--json"]
+               "--deputy", deputy, "--velocity", "inertial", "--t_s", f"0,{t[-1]!r}", "--json"]
         out = json.loads(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout)
         rho_H = np.array(out["states"][-1]["position_m"])
         ref = integrate(y0, t, ref_rtol, full=True)[0][:, -1]
