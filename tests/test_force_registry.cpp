@@ -55,8 +55,12 @@ TEST(ForceRegistry, EachSwitchTurnsOnItsForce)
     const vec3 r(6.9e6, 1.2e6, 2.3e6); // LEO, off the equator (J2 has all three components)
     force_model base;
     base.moon_params = moon;
-    for (const force_id f : force_registry()) base.*(f->on) = false;
+    switch_off_all_forces(base);
+    EXPECT_EQ(enabled_force_names(base, ","), "");
+    ASSERT_TRUE(missing_required_force(base).has_value());
+    EXPECT_EQ((*missing_required_force(base))->name, "two_body");
     base.two_body = true;
+    EXPECT_FALSE(missing_required_force(base).has_value());
     const vec3 a_two_body = acceleration(c, base, t, r);
     for (const force_id f : force_registry()) {
         force_model fm = base;

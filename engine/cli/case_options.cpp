@@ -61,15 +61,14 @@ single_case resolve_case(const case_options& o, const std::string& rule_name)
 force_model parse_forces(const case_options& o)
 {
     force_model fm;
-    for (const force_id x : force_registry()) fm.*(x->on) = false;
+    switch_off_all_forces(fm);
     for (const std::string& f : split_list(o.forces)) {
         const auto x = force_from_name(f);
         if (!x) throw input_error(fmt::format("--forces: unknown force '{}' (expected {})", f, force_names()));
         fm.*((*x)->on) = true;
     }
-    for (const force_id x : force_registry())
-        if (x->required && !(fm.*(x->on)))
-            throw input_error(fmt::format("--forces: {} is required (the other forces perturb it)", x->name));
+    if (const auto x = missing_required_force(fm))
+        throw input_error(fmt::format("--forces: {} is required (the other forces perturb it)", (*x)->name));
     auto in = [](const char* flag, double v, const value_domain& d) {
         if (!d.contains(v)) throw input_error(fmt::format("{} {:g}: {}", flag, v, d.reason()));
         return v;

@@ -500,7 +500,7 @@ void parse_truth_section(const parser& p, const section& sec, study& st)
     force_model& fm = st.truth.forces;
     if (auto f = sec.get("forces")) {
         const toml::array& arr = get_array(p, *f, "forces");
-        for (const force_id x : force_registry()) fm.*(x->on) = false;
+        switch_off_all_forces(fm);
         for (std::size_t j = 0; j < arr.size(); ++j) {
             const field el = element(*f, j, *arr.get(j));
             const auto x = force_from_name(get_string(p, el));
@@ -508,8 +508,8 @@ void parse_truth_section(const parser& p, const section& sec, study& st)
             if (fm.*((*x)->on)) p.fail(el, "force listed twice");
             fm.*((*x)->on) = true;
         }
-        for (const force_id x : force_registry())
-            if (x->required && !(fm.*(x->on))) p.fail(*f, fmt::format("forces must include \"{}\"", x->name));
+        if (const auto x = missing_required_force(fm))
+            p.fail(*f, fmt::format("forces must include \"{}\"", (*x)->name));
     } else {
         fm.two_body = true;
         fm.j2 = true;

@@ -696,8 +696,10 @@ void truth_propagator::propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, 
     if (grid.per_lane() && grid.times.size() != N * grid.m)
         throw std::invalid_argument("truth: a grid a lane needs " + std::to_string(N) + " x " + std::to_string(grid.m) +
                                     " times, got " + std::to_string(grid.times.size()));
-    for (std::size_t i = 0; i < (grid.per_lane() ? N : std::min<std::size_t>(N, 1)); ++i) check_times(grid.of(i));
-    if (N == 0) check_times(grid.times);
+    if (grid.per_lane())
+        for (std::size_t i = 0; i < N; ++i) check_times(grid.of(i));
+    else
+        check_times(grid.times);
     out.resize(N, grid.m);
     out.t.assign(grid.times.begin(), grid.times.end());
     std::vector<double> y0(nvar * N);

@@ -55,6 +55,19 @@ std::string force_names()
     return s;
 }
 
+void switch_off_all_forces(force_model& fm) noexcept
+{
+    for (const force_id f : forces) fm.*(f->on) = false;
+}
+
+std::optional<force_id> missing_required_force(const force_model& fm) noexcept
+{
+    const auto it =
+        std::find_if(std::begin(forces), std::end(forces), [&](force_id f) { return f->required && !(fm.*(f->on)); });
+    if (it == std::end(forces)) return std::nullopt;
+    return *it;
+}
+
 std::string enabled_force_names(const force_model& fm, std::string_view separator)
 {
     std::string s;

@@ -59,10 +59,8 @@ state6 predict_at(const constants& c, const ga_epoch& ep, double t) noexcept
 {
     state6 rv_c;
     const state6 rel_osc = stm_at(c, ep, t, rv_c) * ep.rel0_H;
-    force_model j2_only;
-    j2_only.j2 = true;
     return convert_velocity(rel_osc, velocity_frame::osculating, velocity_frame::rotating,
-                            lvlh_from_chief(c, j2_only, t, rv_c).omega_HN_H);
+                            lvlh_from_chief(c, two_body_j2(), t, rv_c).omega_HN_H);
 }
 
 void gim_alfriend_kernel(const model_batch& in, std::span<const double> t, std::span<double> out)

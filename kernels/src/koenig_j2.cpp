@@ -75,9 +75,7 @@ state6 predict_at(const constants& c, const koenig_epoch& ep, double t) noexcept
     const elements chief_mean_t = j2_secular_advance(c, ep.chief_mean, t);
     const state6 rv_c = cartesian_from_elements(osculating_from_mean(c, chief_mean_t), c.mu);
     const state6 rv_d = cartesian_from_elements(osculating_from_mean(c, elements_from_roe(chief_mean_t, roe_t)), c.mu);
-    force_model j2_only;
-    j2_only.j2 = true;
-    return relative_from_inertial(rv_c, rv_d, lvlh_from_chief(c, j2_only, t, rv_c), velocity_frame::rotating);
+    return relative_from_inertial(rv_c, rv_d, lvlh_from_chief(c, two_body_j2(), t, rv_c), velocity_frame::rotating);
 }
 
 void koenig_j2_kernel(const model_batch& in, std::span<const double> t, std::span<double> out)

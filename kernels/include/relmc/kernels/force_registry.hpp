@@ -32,6 +32,10 @@ using force_id = const force_entry*;
 [[nodiscard]] std::optional<force_id> force_from_name(std::string_view name) noexcept;
 // The registered forces' names, comma separated (for messages).
 [[nodiscard]] std::string force_names();
+// Every registered force switched off (the Moon's parameters kept): the start of a list of forces given by name.
+void switch_off_all_forces(force_model& fm) noexcept;
+// A required force that fm leaves off, if any (a force list given by name must include it).
+[[nodiscard]] std::optional<force_id> missing_required_force(const force_model& fm) noexcept;
 // The forces fm turns on, in registry order, joined by `separator` (e.g. "two_body + j2").
 [[nodiscard]] std::string enabled_force_names(const force_model& fm, std::string_view separator);
 

@@ -48,6 +48,14 @@ struct force_model {
     moon_model moon_params{};
 };
 
+// Two-body plus J2: the forces of the J2 models' own frame (the LVLH frame rate they report their predictions in).
+[[nodiscard]] constexpr force_model two_body_j2() noexcept
+{
+    force_model fm;
+    fm.j2 = true;
+    return fm;
+}
+
 // Angular rate of the Moon's circular orbit, Kepler's third law with mu_earth + mu_moon [rad/s].
 [[nodiscard]] double moon_rate(const moon_model& m, double mu_earth) noexcept;
 // Moon position in N at time t: phase + rate t along its orbit, the equatorial circle turned by the inclination
