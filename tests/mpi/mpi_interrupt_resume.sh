@@ -75,7 +75,10 @@ interrupt() {
 
 interrupt term_rank1 2 1 TERM 0.05 130 4
 grep -q -- "--resume" "$tmp/term_rank1.err" || fail "term_rank1: no hint to --resume on stderr: $(cat "$tmp/term_rank1.err")"
-interrupt int_rank0 4 0 INT 0.05 130 0
+# Rank 0 right after the first chunk. With 0.05 of the reference time this case exited 0 in the minimal-Debian check
+# and failed 1 of 4 runs here (2026-12-15), presumably because a stop after the last of the 12 chunks was granted
+# lets the chunks in progress complete the study (exit 0, a complete file): not confirmed.
+interrupt int_rank0 4 0 INT 0 130 0
 interrupt kill_rank1 2 1 KILL 0.05 nonzero 2
 # SIGTERM to mpirun itself (what a scheduler's time limit does): Open MPI forwards it to every rank, which stop
 # cleanly (exit 130); mpirun's own exit code is then 1.
