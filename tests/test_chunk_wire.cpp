@@ -1,6 +1,6 @@
 // Tests of relmc/engine/chunk_wire.hpp: a chunk packed on one MPI rank and unpacked on the writer rank is the same
-// chunk (every row byte, trajectory, control row and accumulator state), and a message that does not fit the
-// writer's layout is refused instead of being written.
+// chunk (every row byte, trajectory, control row and accumulator state, and the HDF5 chunks the sending rank
+// filtered), and a message that does not fit the writer's layout is refused instead of being written.
 #include "relmc/engine/chunk_wire.hpp"
 
 #include <gtest/gtest.h>
@@ -127,6 +127,46 @@ TEST(chunk_wire, refuses_messages_that_do_not_fit)
     result_layout other = l;
     other.models.pop_back(); // the writer's layout has one model fewer
     EXPECT_THROW((void)unpack_chunk(msg, other), std::invalid_argument);
+}
+
+// A compute rank filters its chunk before sending it (filter_result_chunks): the stored chunks arrive as they left,
+// offsets and bytes (deflated, so of lengths that are not whole words), and a length that runs past the message's end
+// is refused.
+TEST(chunk_wire, filtered_chunks_travel_as_stored)
+{
+    const result_layout l = wire_layout();
+    chunk_data c(l, 1);
+    fill(c, l);
+    filter_result_chunks(l, 4, c);
+    std::size_t n_stored = 0, odd_lengths = 0;
+    for (const auto& block : c.stored_chunks())
+        for (const stored_chunk& sc : block) {
+            ++n_stored;
+            odd_lengths += sc.bytes.size() % 8 != 0 ? 1 : 0;
+        }
+    ASSERT_GT(n_stored, 0U);   // chunk 1 of 32 samples fills whole HDF5 chunks of its tables
+    ASSERT_GT(odd_lengths, 0U); // the padding to whole words is exercised
+    const std::vector<std::uint64_t> msg = pack_chunk(c, summary_for());
+    const chunk_data d = unpack_chunk(msg, l).data;
+    ASSERT_EQ(d.stored_chunks().size(), c.stored_chunks().size());
+    for (std::size_t b = 0; b < c.stored_chunks().size(); ++b) {
+        ASSERT_EQ(d.stored_chunks()[b].size(), c.stored_chunks()[b].size()) << "block " << b;
+        for (std::size_t k = 0; k < c.stored_chunks()[b].size(); ++k) {
+            EXPECT_EQ(d.stored_chunks()[b][k].offset, c.stored_chunks()[b][k].offset) << "block " << b;
+            EXPECT_EQ(d.stored_chunks()[b][k].bytes, c.stored_chunks()[b][k].bytes) << "block " << b;
+        }
+    }
+    // The first stored chunk's byte length sits after its offsets; make it reach past the message.
+    chunk_data unfiltered(l, 1);
+    fill(unfiltered, l);
+    const std::size_t stored_at = pack_chunk(unfiltered, summary_for()).size() - 6 - 1; // before the 6 work words
+    std::size_t first_block = 0;
+    while (c.stored_chunks()[first_block].empty()) ++first_block;
+    const std::size_t length_at = stored_at + 1 + first_block + 1 + 1 + c.stored_chunks()[first_block][0].offset.size();
+    ASSERT_EQ(msg[length_at], c.stored_chunks()[first_block][0].bytes.size());
+    std::vector<std::uint64_t> bad = msg;
+    bad[length_at] = 8 * msg.size();
+    EXPECT_THROW((void)unpack_chunk(bad, l), std::invalid_argument);
 }
 
 } // namespace

@@ -60,6 +60,50 @@ template <class T> void take_array(std::span<const std::uint64_t>& in, std::span
     in = in.subspan(words);
 }
 
+// The chunk's filtered HDF5 chunks (chunk_data::stored_chunks: per block, its stored chunks): the block count, then
+// per block its chunk count, then per chunk its offset (rank, coordinates) and its bytes (length, then the bytes
+// padded to whole words).
+void put_stored(std::vector<std::uint64_t>& out, const std::vector<std::vector<stored_chunk>>& blocks)
+{
+    out.push_back(blocks.size());
+    for (const std::vector<stored_chunk>& block : blocks) {
+        out.push_back(block.size());
+        for (const stored_chunk& c : block) {
+            out.push_back(c.offset.size());
+            out.insert(out.end(), c.offset.begin(), c.offset.end());
+            out.push_back(c.bytes.size());
+            const std::size_t at = out.size();
+            out.resize(at + (c.bytes.size() + sizeof(std::uint64_t) - 1) / sizeof(std::uint64_t), 0);
+            if (!c.bytes.empty()) std::memcpy(out.data() + at, c.bytes.data(), c.bytes.size());
+        }
+    }
+}
+
+std::vector<std::vector<stored_chunk>> take_stored(std::span<const std::uint64_t>& in)
+{
+    // Bounds: a count can never exceed the words left, so that a corrupt length fails here, not in an allocation.
+    auto count = [&](const char* what) {
+        const std::uint64_t n = take(in, what);
+        if (n > in.size()) throw std::invalid_argument(std::string("chunk message: ") + what + " beyond its end");
+        return static_cast<std::size_t>(n);
+    };
+    std::vector<std::vector<stored_chunk>> blocks(count("stored block count"));
+    for (std::vector<stored_chunk>& block : blocks) {
+        block.resize(count("stored chunk count"));
+        for (stored_chunk& c : block) {
+            c.offset.resize(count("stored chunk rank"));
+            for (hsize_t& o : c.offset) o = take(in, "stored chunk offset");
+            const std::uint64_t bytes = take(in, "stored chunk length");
+            const std::size_t words = (bytes + sizeof(std::uint64_t) - 1) / sizeof(std::uint64_t);
+            if (words > in.size()) throw std::invalid_argument("chunk message: stored chunk beyond its end");
+            c.bytes.resize(bytes);
+            if (bytes > 0) std::memcpy(c.bytes.data(), in.data(), bytes);
+            in = in.subspan(words);
+        }
+    }
+    return blocks;
+}
+
 } // namespace
 
 std::vector<std::uint64_t> pack_chunk(const chunk_data& cd, const chunk_summary& s)
@@ -75,6 +119,7 @@ std::vector<std::uint64_t> pack_chunk(const chunk_data& cd, const chunk_summary&
     for (std::size_t r = 0; r < rules; ++r)
         for (std::size_t m = 0; m < models; ++m) cd.time_stats(r, m, 0).serialize(out);
     stats.serialize(out);
+    put_stored(out, cd.stored_chunks());
     const truth_stats& w = s.work;
     for (long v : {w.steps, w.rhs_evals, w.err_fails, w.restarts, w.systems, w.lane_steps})
         out.push_back(static_cast<std::uint64_t>(v));
@@ -103,6 +148,7 @@ wire_chunk unpack_chunk(std::span<const std::uint64_t> in, const result_layout& 
     for (std::size_t r = 0; r < rules; ++r)
         for (std::size_t m = 0; m < models; ++m) cd.time_stats(r, m, 0) = time_series_accumulator::deserialize(in);
     cd.set_statistics(result_statistics::deserialize(in, rules, models, n_dv != 0, l.precision_bits));
+    cd.set_stored_chunks(take_stored(in));
     chunk_summary& s = w.summary;
     s.count = size;
     truth_stats& wk = s.work;

@@ -1116,9 +1116,14 @@ void pack_elements(const block_format& fmt, const void* data, std::size_t first,
 
 void result_writer::filter_chunks(chunk_data& chunk) const
 {
+    filter_result_chunks(layout_, options_.gzip_level, chunk);
+}
+
+void filter_result_chunks(const result_layout& layout, int gzip_level, chunk_data& chunk)
+{
     std::vector<std::vector<stored_chunk>> blocks;
     std::vector<unsigned char> raw;
-    for_each_chunk_block(layout_, std::as_const(chunk),
+    for_each_chunk_block(layout, std::as_const(chunk),
                          [&](const std::string&, const block_format& fmt, std::span<const hsize_t> off,
                              std::span<const hsize_t> cnt, const void* data, hsize_t) {
                              std::vector<stored_chunk>& out = blocks.emplace_back();
@@ -1137,7 +1142,7 @@ void result_writer::filter_chunks(chunk_data& chunk) const
                                  stored_chunk& c = out.emplace_back();
                                  c.offset.assign(off.begin(), off.end());
                                  c.offset[0] += k * rows;
-                                 c.bytes = filter_chunk(raw, eb, options_.gzip_level);
+                                 c.bytes = filter_chunk(raw, eb, gzip_level);
                              }
                          });
     chunk.set_stored_chunks(std::move(blocks));

@@ -141,18 +141,21 @@ template <class T> void broadcast(T* data, int n, MPI_Datatype type)
 struct run_setup {
     bool ok = false;
     std::uint64_t chunk_samples = 0;
+    int gzip_level = 0; //!< [-] the result file's deflate level: compute ranks filter their chunks at it
     std::string study_text, study_file;
 };
 
 void broadcast_setup(run_setup& s)
 {
-    std::array<std::uint64_t, 4> head{s.ok ? 1U : 0U, s.chunk_samples, s.study_text.size(), s.study_file.size()};
-    broadcast(head.data(), 4, MPI_UINT64_T);
+    std::array<std::uint64_t, 5> head{s.ok ? 1U : 0U, s.chunk_samples, static_cast<std::uint64_t>(s.gzip_level),
+                                      s.study_text.size(), s.study_file.size()};
+    broadcast(head.data(), static_cast<int>(head.size()), MPI_UINT64_T);
     s.ok = head[0] != 0;
     if (!s.ok) return;
     s.chunk_samples = head[1];
-    s.study_text.resize(head[2]);
-    s.study_file.resize(head[3]);
+    s.gzip_level = static_cast<int>(head[2]);
+    s.study_text.resize(head[3]);
+    s.study_file.resize(head[4]);
     broadcast(s.study_text.data(), word_count(s.study_text.size()), MPI_CHAR);
     broadcast(s.study_file.data(), word_count(s.study_file.size()), MPI_CHAR);
 }
@@ -166,19 +169,22 @@ class chunk_exchange {
     virtual void fail(std::exception_ptr e) = 0;
 };
 
-// The rank's OpenMP threads, each with its own propagator, compute chunks until the exchange has none left.
-void compute_chunks(const study& st, const result_layout& layout, int threads, chunk_exchange& ex)
+// The rank's OpenMP threads, each with its own propagator, compute chunks until the exchange has none left. Each
+// chunk's HDF5 chunks are filtered here, at the file's deflate level, so that the writer only stores them.
+void compute_chunks(const study& st, const result_layout& layout, int gzip_level, int threads, chunk_exchange& ex)
 {
     const force_model fm = study_forces(st);
     const truth_options topt = study_truth_options(st);
-#pragma omp parallel num_threads(threads) default(none) shared(st, layout, fm, topt, ex)
+#pragma omp parallel num_threads(threads) default(none) shared(st, layout, gzip_level, fm, topt, ex)
     {
         try {
             truth_propagator prop(st.consts, fm, topt);
             while (const auto j = ex.next()) {
                 chunk_result res = evaluate_chunk(st, layout.chunk_first(*j), layout.chunk_length(*j), prop);
                 chunk_summary summary = summarize_chunk(res);
-                ex.deliver(to_chunk_data(st, layout, *j, res), std::move(summary));
+                chunk_data data = to_chunk_data(st, layout, *j, res);
+                filter_result_chunks(layout, gzip_level, data);
+                ex.deliver(std::move(data), std::move(summary));
             }
         } catch (...) {
             ex.fail(std::current_exception());
@@ -206,15 +212,20 @@ std::uint64_t table_rows(const result_layout& l, std::uint64_t samples)
 
 // --- compute ranks ------------------------------------------------------------------------------------------
 
-// A compute rank's exchange: threads queue requests and results; the rank's main thread (compute_rank_loop) sends
-// them to rank 0 and hands back its grants.
+// A compute rank's exchange: threads queue requests and results; the rank's main thread (run_compute_rank) sends
+// them to rank 0 and hands back its grants. Each thread keeps one grant in reserve: its first call asks for two
+// chunks, every later one for the one it takes, so that a thread finds its next chunk waiting instead of waiting
+// for the round trip to rank 0 (both message loops sleep up to 2 ms between polls, and rank 0 may be writing).
 class remote_exchange final : public chunk_exchange {
   public:
+    explicit remote_exchange(int threads) : unprimed_(threads) {}
+
     std::optional<std::uint64_t> next() override
     {
         if (stop_requested().load()) return std::nullopt;
         std::unique_lock lock(mutex_);
-        ++wanted_;
+        wanted_ += unprimed_ > 0 ? 2 : 1;
+        unprimed_ = std::max(0, unprimed_ - 1);
         ready_.wait(lock, [&] { return !grants_.empty() || no_more_; });
         if (grants_.empty()) return std::nullopt;
         const std::uint64_t j = grants_.front();
@@ -268,6 +279,7 @@ class remote_exchange final : public chunk_exchange {
   private:
     std::mutex mutex_;
     std::condition_variable ready_;
+    int unprimed_;   //!< threads that have not asked yet (each asks for its reserve once)
     int wanted_ = 0;
     std::deque<std::uint64_t> grants_;
     bool no_more_ = false;
@@ -338,10 +350,11 @@ int run_compute_rank(const session& s, int threads)
     if (!setup.ok) return 0; // rank 0 reports its set-up error and sets the job's exit code
     const study st = parse_study_text(setup.study_text, setup.study_file);
     const result_layout layout = study_result_layout(st, setup.chunk_samples);
-    remote_exchange ex;
+    const int n_threads = threads > 0 ? threads : omp_get_max_threads();
+    remote_exchange ex(n_threads);
     std::atomic<bool> computing{true};
     std::thread compute([&] {
-        compute_chunks(st, layout, threads > 0 ? threads : omp_get_max_threads(), ex);
+        compute_chunks(st, layout, setup.gzip_level, n_threads, ex);
         computing = false;
     });
     std::deque<sending> in_flight;
@@ -473,7 +486,7 @@ run_report run_writer_rank(const session& s, setup_guard& guard, const study& st
     run_plan plan = plan_run(st, opt, sink);
     run_report& rep = plan.report;
     {
-        run_setup setup{true, plan.chunk_samples, st.text, st.file};
+        run_setup setup{true, plan.chunk_samples, sink.writer().gzip_level(), st.text, st.file};
         broadcast_setup(setup);
         guard.release();
     }
@@ -483,7 +496,7 @@ run_report run_writer_rank(const session& s, setup_guard& guard, const study& st
     local_exchange ex(plan.todo);
     std::atomic<bool> computing{true};
     std::thread compute([&] {
-        compute_chunks(st, layout, rep.threads, ex);
+        compute_chunks(st, layout, sink.writer().gzip_level(), rep.threads, ex);
         computing = false;
     });
 

@@ -243,9 +243,8 @@ public:
     [[nodiscard]] bool finalized() const noexcept { return finalized_; }
 
     [[nodiscard]] chunk_data make_chunk(std::uint64_t chunk_index) const { return {layout_, chunk_index}; }
-    // Filter the HDF5 chunks the chunk's data fill completely (shuffle, deflate, Fletcher-32: the bytes HDF5 would
-    // store) into the chunk, for append to store as they are. Thread-safe (reads the layout and options only, no
-    // HDF5 call): the run loop calls it in the worker, outside the output lock, so that compression runs in parallel.
+    [[nodiscard]] int gzip_level() const noexcept { return options_.gzip_level; }
+    // filter_result_chunks (below) at this writer's layout and deflate level.
     void filter_chunks(chunk_data& chunk) const;
     // Write one completed chunk (rows, trajectories), flush, mark it, merge its per-time statistics, and
     // checkpoint if the interval has passed. Throws std::logic_error for a chunk already completed.
@@ -294,6 +293,12 @@ private:
     bool finalized_ = false;
     std::chrono::steady_clock::time_point last_checkpoint_{};
 };
+
+// Filter the HDF5 chunks that the chunk's data fill completely (shuffle, deflate at gzip_level, Fletcher-32: the bytes
+// HDF5 would store in a file of `layout`) into the chunk, for result_writer::append to store as they are. Thread-safe
+// and no HDF5 call: worker threads call it outside the output lock, and MPI compute ranks before they send a chunk
+// (the writer's level, gzip_level()), so that compression runs in parallel and never on the writer.
+void filter_result_chunks(const result_layout& layout, int gzip_level, chunk_data& chunk);
 
 // Read-only access to the chunks of a result file, for joining shard parts (result_merge.hpp). `file` is open
 // (h5::open_file_unlocked) and holds `layout` (read_result_layout).
