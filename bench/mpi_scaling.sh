@@ -3,9 +3,12 @@
 #  1. Scaling on this machine for a truth-dominated study (bench/studies/mpi_truth.toml): 1 process x 1 thread, then
 #     mpirun -np 2 x 1 thread, in the same run, the ratio of wall times (target >= 1.85x); and ranks x threads mixes
 #     (1 x 2, 2 x 2, 4 x 1). Every MPI output is compared with the 1 x 1 file (tests/py/compare_results.py).
-#  2. 64 ranks oversubscribed on a writer-bound study (bench/studies/mpi_writer.toml): the file must equal the one
+#  2. The MPI start-up on its own: a 32-sample study (bench/studies/smoke_study.toml) in one process and under
+#     mpirun -np 2; the difference is what mpirun, MPI_Init and MPI_Finalize add to any run, whatever its length.
+#  3. 64 ranks oversubscribed on a writer-bound study (bench/studies/mpi_writer.toml): the file must equal the one
 #     of one process, and the writer's line gives its throughput in rows/s (rows appended per second of appending),
-#     which bounds how many ranks one writer can feed.
+#     which bounds how many ranks one writer can feed; and the default study (output-heavy) on 2 ranks, for its
+#     writer rate.
 # Each case records wall time, CPU time (user + sys of every process) and the load average when it started: on a
 # shared machine the wall-time ratio is only meaningful when the load stays below the core count.
 set -uo pipefail
@@ -49,12 +52,24 @@ for spec in "r1t1 0 1" "r2t1 2 1" "r1t2 0 2" "r2t2 2 2" "r4t1 4 1"; do
 done
 ratio=$(echo "${wall_of[r1t1]} / ${wall_of[r2t1]}" | bc -l)
 
+tiny="$src/bench/studies/smoke_study.toml"
+case_run s1 "$tiny" 0 1
+s1_wall=$wall
+case_run s2 "$tiny" 2 1
+s2_wall=$wall; s2_load=$load
+startup=$(echo "$s2_wall - $s1_wall" | bc -l)
+echo "start-up: one process $s1_wall s, mpirun -np 2 $s2_wall s (load $s2_load)"
+
 writer="$src/bench/studies/mpi_writer.toml"
 case_run w1 "$writer" 0 1
 w1_wall=$wall; w1_cpu=$cpu; w1_load=$load
 case_run w64 "$writer" 64 1
 w64_same=$(identical w64 w1)
 echo "w64: wall $wall s, CPU $cpu s, load $load, $w64_same; $line"
+w64_wall=$wall; w64_cpu=$cpu; w64_load=$load; w64_line=$line
+case_run d2 "$src/studies/default.toml" 2 1
+d2_line=$line
+echo "default study 2 x 1: wall $wall s, load $load; $d2_line"
 
 {
   echo "# MPI benchmark ($(date -u +%Y-%m-%dT%H:%M:%SZ), $(nproc) cores, $("$relmc" --version | tr '\n' ' '))"
@@ -65,9 +80,16 @@ echo "w64: wall $wall s, CPU $cpu s, load $load, $w64_same; $line"
   echo
   printf 'Scaling 1 -> 2 ranks x 1 thread (wall time ratio, same run): **%.2fx** (target >= 1.85x)\n' "$ratio"
   echo
-  echo "Writer-bound study bench/studies/mpi_writer.toml: 1 process x 1 thread ${w1_wall} s wall, ${w1_cpu} s CPU (load $w1_load);"
-  echo "64 ranks oversubscribed: ${wall} s wall, ${cpu} s CPU (load $load), file vs one process: $w64_same"
+  printf 'MPI start-up (32-sample study: one process %s s, mpirun -np 2 %s s, load %s): **%.2f s** a run\n' \
+    "$s1_wall" "$s2_wall" "$s2_load" "$startup"
   echo
-  echo "    ${line#relmc: }"
+  echo "Writer-bound study bench/studies/mpi_writer.toml: 1 process x 1 thread ${w1_wall} s wall, ${w1_cpu} s CPU (load $w1_load);"
+  echo "64 ranks oversubscribed: ${w64_wall} s wall, ${w64_cpu} s CPU (load $w64_load), file vs one process: $w64_same"
+  echo
+  echo "    ${w64_line#relmc: }"
+  echo
+  echo "Output-heavy default study (studies/default.toml), 2 x 1:"
+  echo
+  echo "    ${d2_line#relmc: }"
 } >"$out"
 cat "$out"

@@ -30,7 +30,7 @@ enum message_tag : int {
     tag_grant,       //!< 0 -> compute rank: compute chunk j (one word)
     tag_none,        //!< 0 -> compute rank: no more chunks
     tag_result,      //!< compute rank -> 0: a finished chunk (chunk_wire.hpp)
-    tag_stop,        //!< compute rank -> 0: this rank got SIGINT / SIGTERM
+    tag_stop,        //!< compute rank -> 0: this rank got SIGINT / SIGTERM; 0 -> compute rank: the run stops
     tag_error,       //!< compute rank -> 0: a chunk failed (the message text)
     tag_finished,    //!< compute rank -> 0: every thread done, every result sent
     tag_outcome,     //!< 0 -> compute rank: the run is over (exit code of rank 0)
@@ -45,27 +45,68 @@ void check(int rc, const char* call)
     throw std::runtime_error(fmt::format("MPI: {} failed: {}", call, std::string(text, static_cast<std::size_t>(len))));
 }
 
-// Waits sleep instead of spinning inside MPI: the rank's compute threads need the core. The idle sleep of a rank's
-// message loop: 50 us after activity, doubling while nothing happens up to 2 ms. A chunk takes tens of milliseconds at
-// least, so 2 ms of latency costs nothing, and 64 ranks on 2 cores (the oversubscribed benchmark) do not spend the
-// cores waking up.
-class idle_backoff {
+// Wakes a rank's message loop as soon as its own compute threads leave it something to do (a request, a result, an
+// error, the end of their work), so that the loop can sleep long between MPI polls without delaying them.
+class doorbell {
   public:
-    void busy() noexcept { wait_ = min_wait; }
-    void idle()
+    void ring()
     {
-        std::this_thread::sleep_for(wait_);
-        wait_ = std::min(2 * wait_, max_wait);
+        {
+            const std::lock_guard lock(mutex_);
+            rung_ = true;
+        }
+        ready_.notify_one();
+    }
+    // Returns when rung (at once if rung since the last wait) or after d.
+    void wait(std::chrono::microseconds d)
+    {
+        std::unique_lock lock(mutex_);
+        ready_.wait_for(lock, d, [&] { return rung_; });
+        rung_ = false;
     }
 
   private:
-    static constexpr std::chrono::microseconds min_wait{50}, max_wait{2000};
+    std::mutex mutex_;
+    std::condition_variable ready_;
+    bool rung_ = false;
+};
+
+// Waits sleep instead of spinning inside MPI: the rank's compute threads need the core. The idle sleep of a rank's
+// message loop: 50 us after activity, doubling while nothing happens up to 10 ms, cut short by the rank's doorbell.
+// What then waits for an MPI poll is a message from another rank: a grant (hidden by each thread's reserve,
+// remote_exchange), a request or result at rank 0 (the requester has its reserve), the end-of-run handshake (at most
+// one interval per side). Every wake-up of a loop is a context switch away from the core's compute thread, which costs
+// it more than the switch itself on a virtual machine: 64 ranks on 2 cores (the oversubscribed benchmark) would
+// spend the cores waking up at shorter intervals.
+class idle_backoff {
+  public:
+    explicit idle_backoff(std::chrono::microseconds longest = std::chrono::microseconds{10000}) : max_wait_(longest) {}
+    void busy() noexcept { wait_ = min_wait; }
+    // Sleeps the current interval (at most `cap`), then doubles it.
+    void idle(doorbell* bell = nullptr, std::chrono::microseconds cap = std::chrono::microseconds::max())
+    {
+        const std::chrono::microseconds d = std::min(wait_, cap);
+        if (bell != nullptr)
+            bell->wait(d);
+        else
+            std::this_thread::sleep_for(d);
+        wait_ = std::min(2 * wait_, max_wait_);
+    }
+
+  private:
+    static constexpr std::chrono::microseconds min_wait{50};
+    std::chrono::microseconds max_wait_;
     std::chrono::microseconds wait_ = min_wait;
 };
 
+// The longest sleep between polls while a message is moving: a large message moves in fragments, each needing a
+// poll on both sides (Open MPI's shared-memory transport without single-copy support).
+constexpr std::chrono::microseconds sending_poll{1000};
+
+// Completes one request, polling with sleeps of at most sending_poll: a blocking MPI call would spin on the core.
 void wait_for(MPI_Request& r)
 {
-    idle_backoff backoff;
+    idle_backoff backoff(sending_poll);
     for (;;) {
         int done = 0;
         check(MPI_Test(&r, &done, MPI_STATUS_IGNORE), "MPI_Test");
@@ -115,8 +156,9 @@ std::vector<std::uint64_t> receive_words(const MPI_Status& st)
     int n = 0;
     check(MPI_Get_count(&st, MPI_UINT64_T, &n), "MPI_Get_count");
     std::vector<std::uint64_t> w(static_cast<std::size_t>(n));
-    check(MPI_Recv(w.data(), n, MPI_UINT64_T, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
-          "MPI_Recv");
+    MPI_Request r = MPI_REQUEST_NULL;
+    check(MPI_Irecv(w.data(), n, MPI_UINT64_T, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, &r), "MPI_Irecv");
+    wait_for(r);
     return w;
 }
 
@@ -125,7 +167,9 @@ std::string receive_text(const MPI_Status& st)
     int n = 0;
     check(MPI_Get_count(&st, MPI_CHAR, &n), "MPI_Get_count");
     std::string s(static_cast<std::size_t>(n), '\0');
-    check(MPI_Recv(s.data(), n, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+    MPI_Request r = MPI_REQUEST_NULL;
+    check(MPI_Irecv(s.data(), n, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, &r), "MPI_Irecv");
+    wait_for(r);
     return s;
 }
 
@@ -226,6 +270,7 @@ class remote_exchange final : public chunk_exchange {
         std::unique_lock lock(mutex_);
         wanted_ += unprimed_ > 0 ? 2 : 1;
         unprimed_ = std::max(0, unprimed_ - 1);
+        bell_.ring();
         ready_.wait(lock, [&] { return !grants_.empty() || no_more_; });
         if (grants_.empty()) return std::nullopt;
         const std::uint64_t j = grants_.front();
@@ -235,14 +280,21 @@ class remote_exchange final : public chunk_exchange {
     void deliver(chunk_data&& data, chunk_summary&& summary) override
     {
         std::vector<std::uint64_t> msg = pack_chunk(data, summary);
-        const std::lock_guard lock(mutex_);
-        outbox_.push_back(std::move(msg));
+        {
+            const std::lock_guard lock(mutex_);
+            outbox_.push_back(std::move(msg));
+        }
+        bell_.ring();
     }
     void fail(std::exception_ptr e) override
     {
-        const std::lock_guard lock(mutex_);
-        if (error_.empty()) error_ = what(e);
+        {
+            const std::lock_guard lock(mutex_);
+            if (error_.empty()) error_ = what(e);
+        }
+        bell_.ring();
     }
+    [[nodiscard]] doorbell& bell() noexcept { return bell_; }
 
     // Main thread: what the compute threads queued since the last call.
     struct pending {
@@ -277,6 +329,7 @@ class remote_exchange final : public chunk_exchange {
     }
 
   private:
+    doorbell bell_;
     std::mutex mutex_;
     std::condition_variable ready_;
     int unprimed_;   //!< threads that have not asked yet (each asks for its reserve once)
@@ -356,6 +409,7 @@ int run_compute_rank(const session& s, int threads)
     std::thread compute([&] {
         compute_chunks(st, layout, setup.gzip_level, n_threads, ex);
         computing = false;
+        ex.bell().ring();
     });
     std::deque<sending> in_flight;
     bool stop_sent = false, finished_sent = false;
@@ -393,6 +447,8 @@ int run_compute_rank(const session& s, int threads)
                     ex.grant(w[0]);
                 else if (st0->MPI_TAG == tag_none)
                     ex.no_more();
+                else if (st0->MPI_TAG == tag_stop)
+                    stop_requested() = true; // the run stops: the reserved grants are not started
                 else if (st0->MPI_TAG == tag_outcome && !w.empty())
                     outcome = w[0];
             }
@@ -400,10 +456,12 @@ int run_compute_rank(const session& s, int threads)
                 send_word(0, 0, tag_finished);
                 finished_sent = true;
             }
+            // While a result is being sent, poll at least every millisecond: a large message moves in fragments, each
+            // needing a poll on this side too (without sleeping in between, which would spin the core).
             if (busy)
                 backoff.busy();
             else
-                backoff.idle();
+                backoff.idle(&ex.bell(), in_flight.empty() ? std::chrono::microseconds::max() : sending_poll);
         }
     } catch (...) {
         ex.no_more();
@@ -432,15 +490,22 @@ class local_exchange final : public chunk_exchange {
     }
     void deliver(chunk_data&& data, chunk_summary&& summary) override
     {
-        const std::lock_guard lock(mutex_);
-        done_.push_back(wire_chunk{std::move(data), std::move(summary)});
+        {
+            const std::lock_guard lock(mutex_);
+            done_.push_back(wire_chunk{std::move(data), std::move(summary)});
+        }
+        bell_.ring();
     }
     void fail(std::exception_ptr e) override
     {
-        const std::lock_guard lock(mutex_);
-        if (!failure_) failure_ = e;
-        granting_ = false;
+        {
+            const std::lock_guard lock(mutex_);
+            if (!failure_) failure_ = e;
+            granting_ = false;
+        }
+        bell_.ring();
     }
+    [[nodiscard]] doorbell& bell() noexcept { return bell_; }
 
     // A chunk for any rank; none once stopped or failed.
     std::optional<std::uint64_t> grant()
@@ -470,6 +535,7 @@ class local_exchange final : public chunk_exchange {
     }
 
   private:
+    doorbell bell_;
     std::mutex mutex_;
     std::deque<std::uint64_t> todo_;
     bool granting_ = true;
@@ -498,6 +564,7 @@ run_report run_writer_rank(const session& s, setup_guard& guard, const study& st
     std::thread compute([&] {
         compute_chunks(st, layout, sink.writer().gzip_level(), rep.threads, ex);
         computing = false;
+        ex.bell().ring();
     });
 
     auto append = [&](const wire_chunk& c, bool remote) {
@@ -518,11 +585,17 @@ run_report run_writer_rank(const session& s, setup_guard& guard, const study& st
     };
 
     int finished = 0;
+    bool stop_told = false;
     idle_backoff backoff;
     try {
         for (;;) {
             bool busy = false;
-            if (stop_requested().load()) ex.stop_granting();
+            if (stop_requested().load() && !stop_told) {
+                // Chunks in progress finish; the compute ranks' reserved grants (remote_exchange) must not start.
+                ex.stop_granting();
+                for (int r = 1; r < s.size(); ++r) send_word(0, r, tag_stop);
+                stop_told = true;
+            }
             const bool all_computed = !computing.load();
             for (const wire_chunk& c : ex.take_done()) {
                 append(c, false);
@@ -575,7 +648,7 @@ run_report run_writer_rank(const session& s, setup_guard& guard, const study& st
             if (busy)
                 backoff.busy();
             else
-                backoff.idle();
+                backoff.idle(&ex.bell());
         }
     } catch (...) {
         ex.fail(std::current_exception());

@@ -2,17 +2,20 @@
 //
 // Rank 0 is the writer: it owns the result file (result_sink), hands out chunk indices one at a time on request
 // (dynamic load balancing: truth cost varies per sample), receives each finished chunk as a message (chunk_wire.hpp:
-// rows and statistics, already in file form) and appends it; it also computes chunks with its own OpenMP threads.
-// Ranks 1..N-1 compute chunks with their OpenMP threads. On every rank the main thread does all MPI calls
-// (MPI_THREAD_FUNNELED) and the compute threads run in a thread of their own, so a request is answered while the
-// rank computes. Waits poll with short sleeps instead of spinning in MPI: ranks share cores with compute threads.
+// rows and statistics, already in file form, its HDF5 chunks already compressed by the rank that computed it) and
+// stores it; it also computes chunks with its own OpenMP threads. Ranks 1..N-1 compute chunks with their OpenMP
+// threads, each thread holding one granted chunk in reserve so that it never waits for rank 0's answer. On every rank
+// the main thread does all MPI calls (MPI_THREAD_FUNNELED) and the compute threads run in a thread of their own, so
+// a request is answered while the rank computes. Waits poll with sleeps instead of spinning in MPI (ranks share
+// cores with compute threads), woken at once by the rank's own threads.
 //
 // Bits. A chunk's results depend on (study, chunk index) only (evaluate.hpp), rows go to fixed positions and the
 // statistics merge exactly, so which rank computed which chunk, and in which order they arrive, never shows in the
 // file.
 //
 // Stopping. SIGINT / SIGTERM on any rank set its stop flag (runner.hpp); a compute rank tells rank 0, which stops
-// granting; chunks in progress are finished and written, then every rank ends with exit code 130 and the file is a
+// granting and tells every compute rank to stop (their reserved chunks are not started); chunks in progress are
+// finished and written, then every rank ends with exit code 130 and the file is a
 // valid, resumable one (`--resume`, with any rank count or none). A rank that dies (kill -9): Open MPI ends the whole
 // job; the writer's file is then in its last flushed state, which is resumable by the file's design (result_file.hpp:
 // rows flushed before they are marked, checkpoints of the merged statistics), and resume recomputes what is missing.
