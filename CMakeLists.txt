@@ -37,15 +37,15 @@ message(STATUS "relmc: dependencies found: Eigen ${Eigen3_VERSION}, SUNDIALS ${S
                "HDF5 ${HDF5_VERSION}, fmt ${fmt_VERSION}, toml++ ${tomlplusplus_VERSION}, CLI11 ${CLI11_VERSION}, "
                "OpenMP ${OpenMP_CXX_VERSION}")
 
-# Engine version and commit, stamped into every result file.
+# Engine version and commit, stamped into every result file. The commit is read at every build, not at configure
+# time (cmake/relmc_commit.cmake), into a generated header that only version.cpp includes.
 find_package(Git QUIET)
-if(Git_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                  OUTPUT_VARIABLE RELMC_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-endif()
-if(NOT RELMC_GIT_COMMIT)
-  set(RELMC_GIT_COMMIT "unknown")
-endif()
+set(RELMC_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated)
+add_custom_target(relmc_commit
+  COMMAND ${CMAKE_COMMAND} -DGIT=${GIT_EXECUTABLE} -DSRC=${PROJECT_SOURCE_DIR}
+          -DOUT=${RELMC_GENERATED_DIR}/relmc_commit.hpp -P ${PROJECT_SOURCE_DIR}/cmake/relmc_commit.cmake
+  BYPRODUCTS ${RELMC_GENERATED_DIR}/relmc_commit.hpp
+  COMMENT "relmc: source commit" VERBATIM)
 
 # --- kernels: pure maths --------------------------------------------------------------------------
 file(GLOB RELMC_KERNEL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/kernels/src/*.cpp)
@@ -79,8 +79,11 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth_dop853.cpp PR
 target_include_directories(relmc_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine/include>
                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Only version.cpp sees the version and commit: a new commit recompiles one file, not every target.
-set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/version.cpp PROPERTIES COMPILE_DEFINITIONS
-                            "RELMC_VERSION=\"${PROJECT_VERSION}\";RELMC_GIT_COMMIT=\"${RELMC_GIT_COMMIT}\"")
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/version.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "RELMC_VERSION=\"${PROJECT_VERSION}\""
+                            INCLUDE_DIRECTORIES ${RELMC_GENERATED_DIR}
+                            OBJECT_DEPENDS ${RELMC_GENERATED_DIR}/relmc_commit.hpp)
+add_dependencies(relmc_engine relmc_commit)
 # The start-up CPU check runs before any code compiled for RELMC_ARCH, so it is compiled for baseline x86-64 (the
 # last -march wins); engine/src/cpu_check.cpp says why. Everything linking the engine keeps it.
 relmc_cpu_check_properties(${PROJECT_SOURCE_DIR}/engine/src/cpu_check.cpp "${RELMC_CPU_FEATURES}")
