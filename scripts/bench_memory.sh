@@ -59,7 +59,7 @@ cat > "$out" <<EOF
   "small_samples": $small,
   "small_seconds": $small_seconds,
   "small_peak_rss_kB": $small_rss_kb,
-  "relmc_version": "$("$relmc" --version)",
+  "relmc_version": "$("$relmc" --version | head -1)",
   "measured_with": "/usr/bin/time -f '%e %M' relmc run --threads $threads",
   "date": "$(date -u +%Y-%m-%dT%H:%M:%SZ)"
 }
