@@ -1,7 +1,5 @@
 #include "relmc/kernels/forces.hpp"
 
-#include "relmc/kernels/vector_math.hpp"
-
 #include <cmath>
 
 // GCC 12 reports -Wmaybe-uninitialized inside avx512fintrin.h for _mm512_sqrt_pd (its _mm512_undefined_pd()
@@ -11,149 +9,17 @@
 #pragma GCC diagnostic ignored "-Wuninitialized" // the same operand, reported so once inlined into the per-lane form
 #endif
 
+// Each force's formula is in a file of its own; all_forces below sums them in one pass over the geometry.
+#include "force_j2.hpp"
+#include "force_moon.hpp"
+#include "force_two_body.hpp"
+#include "force_terms.hpp"
+
 namespace relmc {
 
 namespace {
 
-// The formulas are written once, templated on the lane type T: double for the scalar calls, an 8-lane Eigen array
-// for the batch loop (Eigen maps +, -, *, / and sqrt to SIMD instructions; plain loops over std::sqrt do not
-// vectorize under the default -fmath-errno).
-using pack = Eigen::Array<double, 8, 1>;
-constexpr std::size_t pack_width = 8;
-
-inline double vsqrt(double x) noexcept
-{
-    return std::sqrt(x);
-}
-inline pack vsqrt(const pack& x) noexcept
-{
-    return x.sqrt();
-}
-inline simd::vd vsqrt(const simd::vd& x) noexcept
-{
-    return simd::sqrt(x);
-}
-
-// Per-call data shared by all lanes.
-struct force_params {
-    double mu = 0.0;    //!< [m^3/s^2] central body
-    double k_j2 = 0.0;  //!< [m^5/s^2] -3/2 J2 mu R_E^2
-    double mu_m = 0.0;  //!< [m^3/s^2] Moon
-    double r_M[3] = {}; //!< [m] Moon position at the call's time
-    double rm2 = 0.0;   //!< [m^2] |r_M|^2
-    double rm3 = 0.0;   //!< [m^3] |r_M|^3
-    bool two_body = false;
-    bool j2 = false;
-    bool moon = false;
-};
-
-// Quantities of the chief/deputy geometry that several forces need. Divisions are the slow vector operations (a
-// 16-lane division costs several multiplications' throughput): the four reciprocals the forces need, 1/r_C^3, 1/r_D^3
-// and the denominators of F(q) and G(q), 1/(1 + s3) = r_C^3 / (r_C^3 + r_D^3), 1/(1 + s5) = r_C^5 / (r_C^5 + r_D^5),
-// come from ONE division, 1 / (r_C^3 r_D^3 (r_C^3 + r_D^3) (r_C^5 + r_D^5)), times products of the other factors (a
-// few ulp more rounding; r^14 stays far from overflow for any r below 1e20 m).
-template <class T> struct geometry {
-    T rc2, d, q, rd2, rc3, rd3, irc2, ird2, irc3, ird3;
-    T i3p, i5p; // 1 / (1 + s3), 1 / (1 + s5); s3 = (r_D / r_C)^3 = (1+q)^{3/2}, s5 = (r_D / r_C)^5 = (1+q)^{5/2}
-};
-
-template <class T> inline geometry<T> make_geometry(const T rc[3], const T rh[3]) noexcept
-{
-    geometry<T> g;
-    g.rc2 = rc[0] * rc[0] + rc[1] * rc[1] + rc[2] * rc[2];
-    // d = rho . (2 r_C + rho) = r_D^2 - r_C^2, formed from O(rho) terms only.
-    g.d = rh[0] * (2.0 * rc[0] + rh[0]) + rh[1] * (2.0 * rc[1] + rh[1]) + rh[2] * (2.0 * rc[2] + rh[2]);
-    g.rd2 = g.rc2 + g.d;
-    const T rcn = vsqrt(g.rc2), rdn = vsqrt(g.rd2);
-    g.rc3 = g.rc2 * rcn;
-    g.rd3 = g.rd2 * rdn;
-    const T rc5 = g.rc3 * g.rc2, rd5 = g.rd3 * g.rd2;
-    const T cd = g.rc3 * g.rd3, a3 = g.rc3 + g.rd3, a5 = rc5 + rd5;
-    const T inv = 1.0 / (cd * (a3 * a5));
-    const T icd = (a3 * a5) * inv; // 1 / (r_C^3 r_D^3)
-    g.irc3 = g.rd3 * icd;
-    g.ird3 = g.rc3 * icd;
-    g.i3p = g.rc3 * (cd * a5 * inv);
-    g.i5p = rc5 * (cd * a3 * inv);
-    g.irc2 = rcn * g.irc3;
-    g.ird2 = rdn * g.ird3;
-    g.q = g.d * g.irc2;
-    return g;
-}
-
-// F(q) = (1+q)^{3/2} - 1 given s3 = (1+q)^{3/2} computed independently.
-template <class T> inline T encke_f_t(const T& q, const T& s3) noexcept
-{
-    return T(q * (3.0 + q * (3.0 + q)) / (1.0 + s3));
-}
-
-template <class T>
-inline void add_two_body(const force_params& p, const geometry<T>& g, const T rc[3], const T rh[3], T ac[3],
-                         T da[3]) noexcept
-{
-    const T kc = -p.mu * g.irc3;
-    const T kd = -p.mu * g.ird3;
-    const T F = g.q * (3.0 + g.q * (3.0 + g.q)) * g.i3p; // encke_f_t with the geometry's reciprocal
-    for (int j = 0; j < 3; ++j) {
-        ac[j] += kc * rc[j];
-        da[j] += kd * (rh[j] - F * rc[j]);
-    }
-}
-
-template <class T>
-inline void add_j2(const force_params& p, const geometry<T>& g, const T rc[3], const T rh[3], T ac[3], T da[3]) noexcept
-{
-    const T P_C = p.k_j2 * (g.irc3 * g.irc2);
-    const T P_D = p.k_j2 * (g.ird3 * g.ird2);
-    const T& q = g.q;
-    const T G = q * (5.0 + q * (10.0 + q * (10.0 + q * (5.0 + q)))) * g.i5p; // (1+q)^{5/2} - 1
-    const T w_C = rc[2] * rc[2] * g.irc2;
-    const T dw = (rh[2] * (2.0 * rc[2] + rh[2]) - w_C * g.d) * g.ird2;
-    const T w_D = w_C + dw;
-    const T dP = -P_D * G;
-    const T c_C = 1.0 - 5.0 * w_C;
-    const T c_D = 1.0 - 5.0 * w_D;
-    // Chief: P_C A(r_C).
-    ac[0] += P_C * rc[0] * c_C;
-    ac[1] += P_C * rc[1] * c_C;
-    ac[2] += P_C * rc[2] * T(c_C + 2.0);
-    // Deputy minus chief: Delta P A(r_D) + P(r_C) Delta A.
-    for (int j = 0; j < 2; ++j) {
-        const T xD = rc[j] + rh[j];
-        da[j] += dP * xD * c_D + P_C * (rh[j] * c_D - 5.0 * rc[j] * dw);
-    }
-    const T zD = rc[2] + rh[2];
-    const T c3_D = c_D + 2.0;
-    da[2] += dP * zD * c3_D + P_C * (rh[2] * c3_D - 5.0 * rc[2] * dw);
-}
-
-// The Moon at r_M (|r_M|^2 = rm2, |r_M|^3 = rm3): M = double for one Moon position shared by all lanes, M = T for a
-// Moon position per lane (lanes at different times, accelerations_block).
-template <class T, class M>
-inline void add_moon(const force_params& p, const M r_M[3], const M& rm2, const M& rm3, const T rc[3], const T rh[3],
-                     T ac[3], T da[3]) noexcept
-{
-    // Chief, Battin's form: a = -mu_M / |s|^3 (r + F(q) r_M), s = r_M - r, q = r . (r - 2 r_M) / |r_M|^2.
-    T s[3];
-    for (int j = 0; j < 3; ++j) s[j] = r_M[j] - rc[j];
-    const T s2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
-    const T sn = vsqrt(s2);
-    const T s3 = s2 * sn;
-    const T qc =
-        (rc[0] * (rc[0] - 2.0 * r_M[0]) + rc[1] * (rc[1] - 2.0 * r_M[1]) + rc[2] * (rc[2] - 2.0 * r_M[2])) / rm2;
-    const T Fc = encke_f_t<T>(qc, T(s3 / rm3));
-    const T kc = -p.mu_m / s3;
-    for (int j = 0; j < 3; ++j) ac[j] += kc * (rc[j] + Fc * r_M[j]);
-    // Deputy minus chief: Encke form about s_C with offset -rho:
-    //   -mu_M / |s_D|^3 (rho + F(q) s_C), q = rho . (rho - 2 s_C) / |s_C|^2.
-    const T dq = rh[0] * (rh[0] - 2.0 * s[0]) + rh[1] * (rh[1] - 2.0 * s[1]) + rh[2] * (rh[2] - 2.0 * s[2]);
-    const T q = dq / s2;
-    const T sd2 = s2 + dq;
-    const T sd3 = sd2 * vsqrt(sd2);
-    const T F = encke_f_t<T>(q, T(sd3 / s3));
-    const T kd = -p.mu_m / sd3;
-    for (int j = 0; j < 3; ++j) da[j] += kd * (rh[j] + F * s[j]);
-}
+using namespace force_terms;
 
 // All forces; r_M (with rm2, rm3) is the Moon per lane, or nullptr for the call's one Moon position p.r_M.
 template <class T>

@@ -2,9 +2,9 @@
 // command line use, the formulas it implements, where it holds, and the switch of force_model (forces.hpp) that
 // turns it on. Everything that names forces reads this list: the study parser ([truth] forces) and its messages,
 // the CLI's --forces, `relmc validate`, `relmc models` (text, --json, --markdown: docs/studies.md's generated
-// section). The formulas themselves are in forces.cpp, where the three forces share one vectorized expression
-// (accelerations_block: one pass over the geometry for two-body and J2); docs/adding-a-model.md, "Adding a force",
-// lists what a new force touches.
+// section). The formulas themselves are in a file each (kernels/src/force_two_body.hpp, force_j2.hpp,
+// force_moon.hpp), summed by forces.cpp in one vectorized expression (accelerations_block: one pass over the
+// geometry for two-body and J2); docs/adding-a-model.md, "Adding a force", lists what a new force touches.
 #pragma once
 
 #include "relmc/kernels/forces.hpp"
