@@ -4,7 +4,8 @@
 
 #include "force_terms.hpp"
 
-namespace relmc::force_terms {
+namespace relmc {
+namespace {
 
 template <class T>
 inline void add_j2(const force_params& p, const geometry<T>& g, const T rc[3], const T rh[3], T ac[3], T da[3]) noexcept
@@ -33,4 +34,5 @@ inline void add_j2(const force_params& p, const geometry<T>& g, const T rc[3], c
     da[2] += dP * zD * c3_D + P_C * (rh[2] * c3_D - 5.0 * rc[2] * dw);
 }
 
-} // namespace relmc::force_terms
+} // namespace
+} // namespace relmc

@@ -4,7 +4,8 @@
 
 #include "force_terms.hpp"
 
-namespace relmc::force_terms {
+namespace relmc {
+namespace {
 
 // The Moon at r_M (|r_M|^2 = rm2, |r_M|^3 = rm3): M = double for one Moon position shared by all lanes, M = T for a
 // Moon position per lane (lanes at different times, accelerations_block).
@@ -34,4 +35,5 @@ inline void add_moon(const force_params& p, const M r_M[3], const M& rm2, const 
     for (int j = 0; j < 3; ++j) da[j] += kd * (rh[j] + F * s[j]);
 }
 
-} // namespace relmc::force_terms
+} // namespace
+} // namespace relmc

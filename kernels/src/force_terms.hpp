@@ -1,6 +1,11 @@
 // What the force formulas (force_two_body.hpp, force_j2.hpp, force_moon.hpp) share, private to kernels/src/forces.cpp,
 // which sums them (all_forces): the lane types they are written for, the per-call parameters and the chief / deputy
 // geometry that two-body and J2 both need, formed once a call.
+//
+// These headers are included by forces.cpp alone, and their contents have internal linkage (an unnamed namespace), as
+// when they were one file: with external linkage GCC inlined the 8-lane Eigen path (accelerations_batch, CVODE's)
+// differently, its FMA contractions changed the last bits of the accelerations, and the CVODE batch took 379.5
+// steps an orbit on bench_truth's cloud instead of 358.6 (measured). The DOP853's 16-lane block was unaffected.
 #pragma once
 
 #include "relmc/kernels/vector_math.hpp"
@@ -10,7 +15,8 @@
 #include <cmath>
 #include <cstddef>
 
-namespace relmc::force_terms {
+namespace relmc {
+namespace {
 
 // The formulas are written once, templated on the lane type T: double for the scalar calls, an 8-lane Eigen array
 // for the batch loop (Eigen maps +, -, *, / and sqrt to SIMD instructions; plain loops over std::sqrt do not
@@ -84,4 +90,5 @@ template <class T> inline T encke_f_t(const T& q, const T& s3) noexcept
     return T(q * (3.0 + q * (3.0 + q)) / (1.0 + s3));
 }
 
-} // namespace relmc::force_terms
+} // namespace
+} // namespace relmc

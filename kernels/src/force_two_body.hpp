@@ -4,7 +4,8 @@
 
 #include "force_terms.hpp"
 
-namespace relmc::force_terms {
+namespace relmc {
+namespace {
 
 template <class T>
 inline void add_two_body(const force_params& p, const geometry<T>& g, const T rc[3], const T rh[3], T ac[3],
@@ -19,4 +20,5 @@ inline void add_two_body(const force_params& p, const geometry<T>& g, const T rc
     }
 }
 
-} // namespace relmc::force_terms
+} // namespace
+} // namespace relmc

@@ -19,8 +19,6 @@ namespace relmc {
 
 namespace {
 
-using namespace force_terms;
-
 // All forces; r_M (with rm2, rm3) is the Moon per lane, or nullptr for the call's one Moon position p.r_M.
 template <class T>
 inline void all_forces(const force_params& p, const T rc[3], const T rh[3], T ac[3], T da[3], const T* r_M = nullptr,
