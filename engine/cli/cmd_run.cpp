@@ -96,7 +96,8 @@ void add_run_command(CLI::App& app)
     cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
     cmd->add_flag("--force", o->force, "Overwrite an existing result file");
     cmd->add_flag("--resume", o->resume,
-                  "Finish an interrupted run: keep its completed chunks, compute the rest (same study file)");
+                  "Finish an interrupted run: keep its completed chunks, compute the rest (same study file); "
+                  "a file whose run is already complete is left as it is (exit code 0)");
     cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
     cmd->add_option("--shard", o->shard,
                     "Compute only shard K of N (chunks j with j mod N = K, 0 <= K < N) into a part file for "
@@ -155,6 +156,9 @@ void add_run_command(CLI::App& app)
         try {
             sink = std::make_unique<result_sink>(st, out, ro.chunk_samples, o->force, o->resume,
                                                  ro.threads > 0 ? ro.threads : omp_get_max_threads());
+        } catch (const result_already_complete& e) {
+            fmt::print(stderr, "relmc: {} (relmc info {} shows it)\n", e.what(), out.string());
+            throw command_exit{0};
         } catch (const result_file_error& e) {
             throw input_error(e.what());
         } catch (const output_error& e) {

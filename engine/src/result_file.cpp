@@ -951,7 +951,7 @@ result_writer result_writer::resume(const std::filesystem::path& path, const res
     verify_result_file(path);
     w.file_ = h5::open_file(path, true);
     if (h5::read_attribute_string(w.file_.id(), "status") == "complete")
-        throw result_file_error("cannot resume " + path.string() + ": the run is already complete");
+        throw result_already_complete(path.string() + ": the run is already complete; nothing to resume");
     w.init_state();
     w.load_checkpoint();
     // Only chunks both in the checkpoint and marked written count as done.

@@ -66,12 +66,22 @@ echo "ok   existing output refused: $err"
 "$py" "$src/tests/py/compare_results.py" "$tmp/ref.h5" "$tmp/existing.h5" || fail "--force result differs from the reference"
 echo "ok   --force overwrote the existing file"
 
-# --resume of a complete file is refused and leaves it unchanged.
+# --resume of a complete file has nothing to do: exit 0, the file unchanged, one line saying so (a run killed after its
+# last write, or a requeued job that always resumes, ends cleanly; tests/cli/run_random_kills.sh reaches this).
 sum0=$(md5sum <"$tmp/ref.h5")
 err=$("$relmc" run "$study" --output "$tmp/ref.h5" --resume --quiet 2>&1 >/dev/null); rc=$?
-[ "$rc" -eq 2 ] || fail "--resume of a complete file: exit $rc, expected 2 ($err)"
+[ "$rc" -eq 0 ] || fail "--resume of a complete file: exit $rc, expected 0 ($err)"
 [ "$(md5sum <"$tmp/ref.h5")" = "$sum0" ] || fail "--resume of a complete file changed it"
-echo "ok   --resume of a complete file refused: $err"
+grep -q "already complete" <<<"$err" || fail "--resume of a complete file: no message saying so ($err)"
+echo "ok   --resume of a complete file leaves it as it is: $err"
+# ... but of a complete file of another study it is refused (exit 2), the file unchanged.
+other="$tmp/other_study.toml"
+sed 's/^seed = .*/seed = 999/' "$study" >"$other"
+grep -q "^seed = 999" "$other" || fail "could not make a second study from $study"
+err=$("$relmc" run "$other" --output "$tmp/ref.h5" --resume --quiet 2>&1 >/dev/null); rc=$?
+[ "$rc" -eq 2 ] || fail "--resume of a complete file of another study: exit $rc, expected 2 ($err)"
+[ "$(md5sum <"$tmp/ref.h5")" = "$sum0" ] || fail "--resume with another study changed the file"
+echo "ok   --resume of a complete file with another study refused: $err"
 
 # --resume of a missing file is refused and creates nothing.
 err=$("$relmc" run "$study" --output "$tmp/missing.h5" --resume --quiet 2>&1 >/dev/null); rc=$?

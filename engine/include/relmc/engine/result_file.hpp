@@ -219,6 +219,13 @@ class result_file_error : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
 };
+// Thrown by result_writer::resume for a file of this study whose run is already complete (checked and verified):
+// nothing to resume, which `relmc run --resume` reports as success, so that a job that always resumes (a requeued
+// batch job, a run killed after its last write) ends cleanly.
+class result_already_complete : public result_file_error {
+public:
+    using result_file_error::result_file_error;
+};
 
 class result_writer {
 public:
