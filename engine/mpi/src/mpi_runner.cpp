@@ -259,7 +259,7 @@ std::uint64_t table_rows(const result_layout& l, std::uint64_t samples)
 // A compute rank's exchange: threads queue requests and results; the rank's main thread (run_compute_rank) sends
 // them to rank 0 and hands back its grants. Each thread keeps one grant in reserve: its first call asks for two
 // chunks, every later one for the one it takes, so that a thread finds its next chunk waiting instead of waiting
-// for the round trip to rank 0 (both message loops sleep up to 2 ms between polls, and rank 0 may be writing).
+// for the round trip to rank 0 (both message loops sleep up to 10 ms between polls, and rank 0 may be writing).
 class remote_exchange final : public chunk_exchange {
   public:
     explicit remote_exchange(int threads) : unprimed_(threads) {}
