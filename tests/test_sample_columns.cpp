@@ -1,0 +1,44 @@
+// The /samples table and the study's parameter catalogue name the same quantities twice: the catalogue
+// (engine/src/parameter.cpp) declares each study key, the table (RELMC_SAMPLE_INPUT_COLUMNS, result_columns.hpp)
+// the column that records its drawn value, named as the key so that a reader finds a_m or i_deg under the name the
+// study used (docs/hdf5-schema.md). This test keeps the two in step: a parameter added to the catalogue without its
+// column, a column renamed, or one in units other than the study key's fails here.
+#include "relmc/engine/parameter.hpp"
+#include "relmc/engine/result_columns.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+#include <string_view>
+
+namespace {
+
+using namespace relmc;
+
+// The units a column named as a study key holds: the key's own (degrees for _deg keys), else the SI unit, with the
+// file's "1" for dimensionless.
+std::string key_units(const param_info& p)
+{
+    if (p.key.ends_with("_deg")) return "deg";
+    return p.unit == "-" ? std::string("1") : std::string(p.unit);
+}
+
+TEST(sample_columns, every_study_parameter_has_its_column_in_its_units)
+{
+    const auto cols = columns_of<sample_input_row>();
+    std::size_t checked = 0;
+    for (const param_info& p : param_catalogue()) {
+        const column_def* found = nullptr;
+        for (const column_def& c : cols)
+            if (std::string_view(c.name) == p.key) found = &c;
+        ASSERT_NE(found, nullptr) << "study key " << p.section << "." << p.key << " has no /samples column";
+        EXPECT_EQ(std::string(found->units), key_units(p)) << "column " << p.key;
+        EXPECT_EQ(found->type, column_def::kind::f64) << "column " << p.key;
+        ++checked;
+    }
+    EXPECT_EQ(checked, param_catalogue().size());
+    EXPECT_GE(checked, 14U); // a, hp, e, i, raan, argp, f, x, y, z, vx, vy, vz, rho: the catalogue is not empty
+}
+
+} // namespace
