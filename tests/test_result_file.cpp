@@ -856,7 +856,7 @@ TEST_F(ResultFile, EveryDeclaredColumnIsInTheFileWithItsUnits)
     EXPECT_STREQ(column(input_column::rho_m).name, "rho_m");
 }
 
-// Chunks filtered in the worker (filter_chunks, stored with H5Dwrite_chunk) give the file HDF5's own filters give:
+// Chunks filtered in the worker (filter_result_chunks, stored with H5Dwrite_chunk) give the file HDF5's own filters give:
 // the same data and the same stored bytes of every chunk (H5Dread_chunk), which HDF5 reads and checksums as usual.
 // small_layout's chunk 1 holds 50 of a 250-row trajectory chunk: that block goes through HDF5's filters.
 TEST_F(ResultFile, ChunksFilteredInTheWorkerAreStoredAsHdf5StoresThem)
@@ -872,7 +872,7 @@ TEST_F(ResultFile, ChunksFilteredInTheWorkerAreStoredAsHdf5StoresThem)
         for (std::uint64_t c = 0; c < l.n_chunks(); ++c) {
             auto chunk = w.make_chunk(c);
             fill_chunk(l, chunk);
-            w.filter_chunks(chunk);
+            filter_result_chunks(l, w.gzip_level(), chunk);
             for (const auto& block : chunk.stored_chunks()) direct += block.size();
             w.append(chunk);
         }

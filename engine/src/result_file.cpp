@@ -997,7 +997,7 @@ template <class Row> block_format table_format(hsize_t chunk_rows)
 
 // Every block of the file a chunk's data occupy: f(dataset path, format, offset, count, the chunk's buffer, rows the
 // dataset must have, 0 for fixed-size ones). One list for writing (result_writer::append), filtering
-// (result_writer::filter_chunks, in a worker thread: no HDF5 call here) and reading (read_result_chunk), so that
+// (filter_result_chunks, in a worker thread: no HDF5 call here) and reading (read_result_chunk), so that
 // they cannot disagree. Chunk is chunk_data or const chunk_data.
 template <class Chunk, class F>
 void for_each_chunk_block(const result_layout& l, Chunk& chunk, F&& f)
@@ -1113,11 +1113,6 @@ void pack_elements(const block_format& fmt, const void* data, std::size_t first,
 }
 
 } // namespace
-
-void result_writer::filter_chunks(chunk_data& chunk) const
-{
-    filter_result_chunks(layout_, options_.gzip_level, chunk);
-}
 
 void filter_result_chunks(const result_layout& layout, int gzip_level, chunk_data& chunk)
 {

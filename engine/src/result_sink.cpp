@@ -241,7 +241,7 @@ chunk_data result_sink::convert(std::uint64_t chunk_index, chunk_result& res) co
 void result_sink::prepare_chunk(std::uint64_t chunk_index, chunk_result& res)
 {
     chunk_data cd = convert(chunk_index, res);
-    writer_.filter_chunks(cd); // compression here, in the worker, not under the output lock
+    filter_result_chunks(writer_.layout(), writer_.gzip_level(), cd); // in the worker, not under the output lock
     const std::lock_guard<std::mutex> lock(prepared_mutex_);
     prepared_.insert_or_assign(chunk_index, std::move(cd));
 }

@@ -80,7 +80,6 @@ class doorbell {
 // spend the cores waking up at shorter intervals.
 class idle_backoff {
   public:
-    explicit idle_backoff(std::chrono::microseconds longest = std::chrono::microseconds{10000}) : max_wait_(longest) {}
     void busy() noexcept { wait_ = min_wait; }
     // Sleeps the current interval (at most `cap`), then doubles it.
     void idle(doorbell* bell = nullptr, std::chrono::microseconds cap = std::chrono::microseconds::max())
@@ -90,12 +89,11 @@ class idle_backoff {
             bell->wait(d);
         else
             std::this_thread::sleep_for(d);
-        wait_ = std::min(2 * wait_, max_wait_);
+        wait_ = std::min(2 * wait_, max_wait);
     }
 
   private:
-    static constexpr std::chrono::microseconds min_wait{50};
-    std::chrono::microseconds max_wait_;
+    static constexpr std::chrono::microseconds min_wait{50}, max_wait{10000};
     std::chrono::microseconds wait_ = min_wait;
 };
 
@@ -106,12 +104,12 @@ constexpr std::chrono::microseconds sending_poll{1000};
 // Completes one request, polling with sleeps of at most sending_poll: a blocking MPI call would spin on the core.
 void wait_for(MPI_Request& r)
 {
-    idle_backoff backoff(sending_poll);
+    idle_backoff backoff;
     for (;;) {
         int done = 0;
         check(MPI_Test(&r, &done, MPI_STATUS_IGNORE), "MPI_Test");
         if (done) return;
-        backoff.idle();
+        backoff.idle(nullptr, sending_poll);
     }
 }
 
@@ -204,13 +202,18 @@ void broadcast_setup(run_setup& s)
     broadcast(s.study_file.data(), word_count(s.study_file.size()), MPI_CHAR);
 }
 
-// Where a rank's compute threads get chunk indices and leave finished chunks.
+// Where a rank's compute threads get chunk indices and leave finished chunks. Each implementation rings the
+// doorbell whenever it leaves the rank's message loop something to do.
 class chunk_exchange {
   public:
     virtual ~chunk_exchange() = default;
     [[nodiscard]] virtual std::optional<std::uint64_t> next() = 0;
     virtual void deliver(chunk_data&& data, chunk_summary&& summary) = 0;
     virtual void fail(std::exception_ptr e) = 0;
+    [[nodiscard]] doorbell& bell() noexcept { return bell_; }
+
+  private:
+    doorbell bell_;
 };
 
 // The rank's OpenMP threads, each with its own propagator, compute chunks until the exchange has none left. Each
@@ -270,7 +273,7 @@ class remote_exchange final : public chunk_exchange {
         std::unique_lock lock(mutex_);
         wanted_ += unprimed_ > 0 ? 2 : 1;
         unprimed_ = std::max(0, unprimed_ - 1);
-        bell_.ring();
+        bell().ring();
         ready_.wait(lock, [&] { return !grants_.empty() || no_more_; });
         if (grants_.empty()) return std::nullopt;
         const std::uint64_t j = grants_.front();
@@ -284,7 +287,7 @@ class remote_exchange final : public chunk_exchange {
             const std::lock_guard lock(mutex_);
             outbox_.push_back(std::move(msg));
         }
-        bell_.ring();
+        bell().ring();
     }
     void fail(std::exception_ptr e) override
     {
@@ -292,9 +295,8 @@ class remote_exchange final : public chunk_exchange {
             const std::lock_guard lock(mutex_);
             if (error_.empty()) error_ = what(e);
         }
-        bell_.ring();
+        bell().ring();
     }
-    [[nodiscard]] doorbell& bell() noexcept { return bell_; }
 
     // Main thread: what the compute threads queued since the last call.
     struct pending {
@@ -329,7 +331,6 @@ class remote_exchange final : public chunk_exchange {
     }
 
   private:
-    doorbell bell_;
     std::mutex mutex_;
     std::condition_variable ready_;
     int unprimed_;   //!< threads that have not asked yet (each asks for its reserve once)
@@ -456,8 +457,7 @@ int run_compute_rank(const session& s, int threads)
                 send_word(0, 0, tag_finished);
                 finished_sent = true;
             }
-            // While a result is being sent, poll at least every millisecond: a large message moves in fragments, each
-            // needing a poll on this side too (without sleeping in between, which would spin the core).
+            // While a result is being sent, poll at least every sending_poll: each poll moves its fragments on.
             if (busy)
                 backoff.busy();
             else
@@ -494,7 +494,7 @@ class local_exchange final : public chunk_exchange {
             const std::lock_guard lock(mutex_);
             done_.push_back(wire_chunk{std::move(data), std::move(summary)});
         }
-        bell_.ring();
+        bell().ring();
     }
     void fail(std::exception_ptr e) override
     {
@@ -503,9 +503,8 @@ class local_exchange final : public chunk_exchange {
             if (!failure_) failure_ = e;
             granting_ = false;
         }
-        bell_.ring();
+        bell().ring();
     }
-    [[nodiscard]] doorbell& bell() noexcept { return bell_; }
 
     // A chunk for any rank; none once stopped or failed.
     std::optional<std::uint64_t> grant()
@@ -535,7 +534,6 @@ class local_exchange final : public chunk_exchange {
     }
 
   private:
-    doorbell bell_;
     std::mutex mutex_;
     std::deque<std::uint64_t> todo_;
     bool granting_ = true;

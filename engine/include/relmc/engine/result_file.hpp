@@ -122,7 +122,7 @@ struct result_metadata {
     std::vector<std::uint64_t> sweep_points;
 };
 
-// One HDF5 chunk of a dataset as it is stored (result_writer::filter_chunks): its offset in the dataset and its
+// One HDF5 chunk of a dataset as it is stored (filter_result_chunks): its offset in the dataset and its
 // bytes after the dataset's filters (chunk_filter.hpp).
 struct stored_chunk {
     std::vector<hsize_t> offset;
@@ -180,7 +180,7 @@ public:
     [[nodiscard]] bool summarized() const noexcept { return summarized_; }
     [[nodiscard]] const result_statistics& statistics() const noexcept { return table_stats_; }
 
-    // The HDF5 chunks of the chunk's blocks, filtered by result_writer::filter_chunks: per block of the file (in
+    // The HDF5 chunks of the chunk's blocks, filtered by filter_result_chunks: per block of the file (in
     // the writer's order), the stored chunks, or none when the block is written through HDF5's filters.
     [[nodiscard]] const std::vector<std::vector<stored_chunk>>& stored_chunks() const noexcept { return stored_; }
     void set_stored_chunks(std::vector<std::vector<stored_chunk>> blocks) { stored_ = std::move(blocks); }
@@ -250,9 +250,8 @@ public:
     [[nodiscard]] bool finalized() const noexcept { return finalized_; }
 
     [[nodiscard]] chunk_data make_chunk(std::uint64_t chunk_index) const { return {layout_, chunk_index}; }
+    //! [-] deflate level of the file's datasets: what filter_result_chunks (below) must apply for append
     [[nodiscard]] int gzip_level() const noexcept { return options_.gzip_level; }
-    // filter_result_chunks (below) at this writer's layout and deflate level.
-    void filter_chunks(chunk_data& chunk) const;
     // Write one completed chunk (rows, trajectories), flush, mark it, merge its per-time statistics, and
     // checkpoint if the interval has passed. Throws std::logic_error for a chunk already completed.
     void append(const chunk_data& chunk);
