@@ -72,9 +72,9 @@ add_library(relmc::engine ALIAS relmc_engine)
 set_target_properties(relmc_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME relmc_engine)
 # sqrt without errno lets the truth's per-lane loops (error weights) vectorize; nothing in relmc reads errno.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
-# The DOP853 chunk loops (16 lanes a component): full-width vectors where the machine has them (GCC prefers 256-bit
+# The Runge-Kutta-Nystrom chunk loops (16 lanes a component): full-width vectors where the machine has them (GCC prefers 256-bit
 # vectors on AVX-512 machines unless told; a no-op without AVX-512).
-set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth_dop853.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth_nystrom.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-mprefer-vector-width=512")
 target_include_directories(relmc_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine/include>
                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -1,5 +1,6 @@
 // Throughput of the numerical truth (relmc/engine/truth.hpp): sample-orbits per second of the default integrator
-// (the structure-of-arrays DOP853 of engine/src/truth_dop853.hpp) beside the CVODE batch and per-sample paths, 1 and 2
+// (the structure-of-arrays RKN 8(6) of engine/src/truth_nystrom.hpp) beside DOP853 on the same path and the CVODE
+// batch and per-sample paths, 1 and 2
 // OpenMP threads (propagate_parallel below: one truth_propagator a thread, as the runner), all in one run so that
 // the ratios are measured side by side.
 //
@@ -9,7 +10,7 @@
 // (truth_options_for), so the ratios are at equal accuracy target; max_rel_err reports what each run achieved.
 //
 // Counters: sample_orbits/s (wall clock), sample_orbits/cpu_s (per second of process CPU time), steps per orbit of one
-// system (per lane for the DOP853: every lane has its own steps; per batch for CVODE), right-hand sides per orbit and
+// system (per lane for the Runge-Kutta-Nystrom methods: every lane has its own steps; per batch for CVODE), right-hand sides per orbit and
 // system, lanes per system, and max_rel_err: the largest position error over all samples and output times, relative to
 // the separation, against a reference run of the same cloud with CVODE at rtol 1e-15, chief 3e-16 (near the rounding
 // limit), measured once per benchmark outside the timed loop, so that each rate is reported with the accuracy it was
@@ -162,14 +163,15 @@ const truth_batch_result& reference_run(const cloud& c)
     return ref;
 }
 
-// args: batch size, threads, mode (0 batch, 1 per-sample), samples, integrator (0 dop853, 1 cvode)
+// args: batch size, threads, mode (0 batch, 1 per-sample), samples, integrator (truth_integrator: 0 rkn86, 1 dop853,
+// 2 cvode)
 void bm_truth(benchmark::State& state)
 {
     const auto batch = static_cast<std::size_t>(state.range(0));
     const int threads = static_cast<int>(state.range(1));
     const truth_mode mode = state.range(2) == 0 ? truth_mode::batch : truth_mode::per_sample;
     const auto n = static_cast<std::size_t>(state.range(3));
-    const truth_integrator integrator = state.range(4) == 0 ? truth_integrator::dop853 : truth_integrator::cvode;
+    const auto integrator = static_cast<truth_integrator>(state.range(4));
     state.SetLabel(std::string(to_string(integrator)) + (mode == truth_mode::batch ? " batch" : " per-sample"));
     const cloud c = make_cloud(n);
     const force_model fm{true, true, false, {}};
@@ -205,13 +207,21 @@ void bm_truth(benchmark::State& state)
 
 // CVODE (the reference integrator): per-sample path (B = 1) and batch path.
 BENCHMARK(bm_truth)
-    ->Args({1, 1, 1, 64, 1})
-    ->Args({1, 2, 1, 64, 1})
-    ->Args({64, 1, 0, 512, 1})
-    ->Args({64, 2, 0, 512, 1})
+    ->Args({1, 1, 1, 64, 2})
+    ->Args({1, 2, 1, 64, 2})
+    ->Args({64, 1, 0, 512, 2})
+    ->Args({64, 2, 0, 512, 2})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
-// DOP853 (the default): batches of 64 lanes (the study path's), 256, and 16 (one integrator chunk: a finer split of
+// DOP853 on the same structure-of-arrays path: batches of 64 lanes (the study path's) and 16, 1 and 2 threads.
+BENCHMARK(bm_truth)
+    ->Args({64, 1, 0, 512, 1})
+    ->Args({64, 2, 0, 512, 1})
+    ->Args({16, 1, 0, 512, 1})
+    ->Args({16, 2, 0, 512, 1})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+// RKN 8(6) (the default): batches of 64 lanes (the study path's), 256, and 16 (one integrator chunk: a finer split of
 // the 512 samples over the threads; a lane's bits do not depend on its batch) on 1 and 2 threads.
 BENCHMARK(bm_truth)
     ->Args({64, 1, 0, 512, 0})

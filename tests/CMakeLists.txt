@@ -10,6 +10,10 @@ foreach(src ${RELMC_TEST_SOURCES})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE RELMC_BINARY_DIR="${PROJECT_BINARY_DIR}"
                                              RELMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(name STREQUAL "test_nystrom_methods")
+    # The tableaus are the engine's internals (engine/src), tested on their own.
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+  endif()
   if(name STREQUAL "test_truth_default_study")
     # The default study's 10240 samples against the long-double reference, label `accuracy`; 640 s measured at
     # load ~10 on 2 cores, hence the long timeout.

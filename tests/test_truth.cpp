@@ -203,19 +203,19 @@ void sample_set(std::size_t n, std::vector<double>& el, std::vector<double>& rel
 
 // docs/targets.md section 2: a sample's result does not depend on the batch it was integrated in. Each lane of batches
 // B = 1, 2, 5, 8, 33 (J2 + Moon, 3 orbits of the first chief; 33 lanes fill two 16-slot chunks and part of a third)
-// is compared with the same sample integrated alone. The DOP853 gives every lane its own steps through the same vector
-// code (truth_dop853.hpp): the bits must be identical. CVODE shares one step sequence over a batch: its lanes must
-// agree within the accuracy target, 1e-9 of the separation (both runs are within it of the exact solution,
-// tests/test_truth_accuracy.cpp), chiefs within 1e-10 of the radius (a chief error of that relative size turns the
-// relative motion by at most ~1e-10 rad, a tenth of the target; measured up to 4e-11).
+// is compared with the same sample integrated alone. The Runge-Kutta-Nystrom methods give every lane its own steps
+// through the same vector code (truth_nystrom.hpp): the bits must be identical. CVODE shares one step sequence over a
+// batch: its lanes must agree within the accuracy target, 1e-9 of the separation (both runs are within it of the exact
+// solution, tests/test_truth_accuracy.cpp), chiefs within 1e-10 of the radius (a chief error of that relative size
+// turns the relative motion by at most ~1e-10 rad, a tenth of the target; measured up to 4e-11).
 TEST(truth, batch_lanes_equal_per_sample_path)
 {
     force_model fm{true, true, true, {}};
     fm.moon_params.inclination = 0.2;
     const std::vector<double> t = grid(3 * 5830.0, 30);
-    for (truth_integrator integ : {truth_integrator::dop853, truth_integrator::cvode}) {
+    for (truth_integrator integ : {truth_integrator::rkn86, truth_integrator::dop853, truth_integrator::cvode}) {
         truth_propagator prop(egm2008, fm, truth_options_for(default_truth_accuracy, integ));
-        const bool bitwise = integ == truth_integrator::dop853;
+        const bool bitwise = integ != truth_integrator::cvode;
         for (std::size_t n : {1, 2, 5, 8, 33}) {
             std::vector<double> el, rel;
             sample_set(n, el, rel);
@@ -271,7 +271,7 @@ TEST(truth, lanes_on_their_own_grids_equal_each_alone)
         times.insert(times.end(), own[i].begin(), own[i].end());
     }
     ASSERT_NE(own[0].back(), own[1].back()) << "the test needs lanes with different periods";
-    for (truth_integrator integ : {truth_integrator::dop853, truth_integrator::cvode}) {
+    for (truth_integrator integ : {truth_integrator::rkn86, truth_integrator::dop853, truth_integrator::cvode}) {
         SCOPED_TRACE(std::string(to_string(integ)));
         truth_propagator prop(egm2008, fm, truth_options_for(default_truth_accuracy, integ));
         truth_batch_result rb;
@@ -293,7 +293,7 @@ TEST(truth, lanes_on_their_own_grids_equal_each_alone)
                 const state6 b = rb.lane(rb.rel_H, k, i), s = rs.lane(rs.rel_H, k, 0);
                 rho_max = std::max(rho_max, s.head<3>().norm());
                 err = std::max(err, (b - s).head<3>().norm());
-                if (integ == truth_integrator::dop853) {
+                if (integ != truth_integrator::cvode) {
                     for (int j = 0; j < 6; ++j) ASSERT_EQ(b[j], s[j]) << "lane " << i << " k " << k;
                     const state6 cb = rb.lane(rb.chief_N, k, i), cs = rs.lane(rs.chief_N, k, 0);
                     for (int j = 0; j < 6; ++j) ASSERT_EQ(cb[j], cs[j]) << "lane " << i << " k " << k;
@@ -408,7 +408,7 @@ void check_impacts_and_invalid_lanes(truth_integrator integ)
 
 TEST(truth, impact_and_invalid_lanes_are_flagged_neighbours_unchanged)
 {
-    for (truth_integrator integ : {truth_integrator::dop853, truth_integrator::cvode})
+    for (truth_integrator integ : {truth_integrator::rkn86, truth_integrator::dop853, truth_integrator::cvode})
         check_impacts_and_invalid_lanes(integ);
 }
 

@@ -59,11 +59,11 @@ std::vector<vec3> kepler_rho(const pair_case& pc, const std::vector<double>& t)
 } // namespace
 
 // Two-body: every chief e = 0, 0.1, 0.4, 0.7, separations 1 m, 1 km, 100 km, over 50 orbits (20 outputs an orbit, so
-// the error over 1, 10 and 50 orbits are all inside the run's maximum), default accuracy 1e-9, both integrators.
+// the error over 1, 10 and 50 orbits are all inside the run's maximum), default accuracy 1e-9, every integrator.
 TEST(truth_accuracy, two_body_within_target_against_quad_kepler)
 {
     const force_model fm{true, false, false, {}};
-    for (truth_integrator integ : {truth_integrator::dop853, truth_integrator::cvode}) {
+    for (truth_integrator integ : {truth_integrator::rkn86, truth_integrator::dop853, truth_integrator::cvode}) {
         const truth_options opt = truth_options_for(default_truth_accuracy, integ);
         for (double e : {0.0, 0.1, 0.4, 0.7}) {
             const double a = 7.0e6 / (1.0 - e);
@@ -155,7 +155,7 @@ TEST(truth_accuracy, long_double_reference_is_converged)
 
 // J2 and J2 + Moon truth against the long-double reference: e = 0, 0.1, 0.7, separations 1 m .. 100 km, 10 orbits
 // (50 for one near-circular and one eccentric case; 3 for e = 0.7 at 1 m, whose quad-difference reference is slow),
-// both integrators, at the default accuracy 1e-9.
+// every integrator, at the default accuracy 1e-9.
 TEST(truth_accuracy, j2_and_moon_within_target_against_long_double_reference)
 {
     force_model j2{true, true, false, {}}, j2_moon{true, true, true, {}};
@@ -172,7 +172,7 @@ TEST(truth_accuracy, j2_and_moon_within_target_against_long_double_reference)
     for (const spec& s : cases) {
         const perturbed_case c = make_case(s.e, s.sep, s.orbits);
         const std::vector<vec3> ref = reference_rho(*s.fm, c, macro_steps(s.e));
-        for (truth_integrator integ : {truth_integrator::dop853, truth_integrator::cvode}) {
+        for (truth_integrator integ : {truth_integrator::rkn86, truth_integrator::dop853, truth_integrator::cvode}) {
             if (integ == truth_integrator::cvode && s.orbits > 10) continue; // CVODE: 10 orbits (its run time)
             const truth_batch_result res =
                 run_one(truth_options_for(default_truth_accuracy, integ), *s.fm, c.pc.chief_N, c.pc.rel_N, c.t);
@@ -204,32 +204,36 @@ TEST(truth_accuracy, requested_accuracy_is_met_and_buys_steps)
     EXPECT_LT(steps_loose, steps_tight);
 }
 
-// docs/targets.md section 2: the two integrators agree within the accuracy target, on a cloud like bench/bench_truth.cpp's (LEO
-// two-body + J2, a = 6978 km +- 10 km, e <= 0.002, 100 m .. 10 km, 2 orbits) and on eccentric chiefs (e = 0.3 .. 0.7,
-// 5 orbits).
-TEST(truth_accuracy, dop853_and_cvode_agree_within_target)
+// docs/targets.md section 2: each Runge-Kutta-Nystrom method and CVODE agree within the accuracy target, on a cloud
+// like bench/bench_truth.cpp's (LEO two-body + J2, a = 6978 km +- 10 km, e <= 0.002, 100 m .. 10 km, 2 orbits) and on
+// eccentric chiefs (e = 0.3 .. 0.7, 5 orbits).
+TEST(truth_accuracy, nystrom_methods_and_cvode_agree_within_target)
 {
     const force_model fm{true, true, false, {}};
     auto compare = [&](const char* what, const std::vector<double>& el, const std::vector<double>& rel, std::size_t n,
                        const std::vector<double>& t) {
-        truth_propagator a(egm2008, fm, truth_options_for(default_truth_accuracy, truth_integrator::dop853));
         truth_propagator b(egm2008, fm, truth_options_for(default_truth_accuracy, truth_integrator::cvode));
-        truth_batch_result ra, rb;
-        a.propagate({el, n}, {rel, n}, t, ra);
+        truth_batch_result rb;
         b.propagate({el, n}, {rel, n}, t, rb);
-        double worst = 0.0;
-        for (std::size_t i = 0; i < n; ++i) {
-            ASSERT_EQ(ra.status[i], truth_status::ok);
-            ASSERT_EQ(rb.status[i], truth_status::ok);
-            std::vector<vec3> pa, pb;
-            for (std::size_t k = 0; k < t.size(); ++k) {
-                pa.push_back(ra.lane(ra.rel_N, k, i).head<3>());
-                pb.push_back(rb.lane(rb.rel_N, k, i).head<3>());
+        for (const truth_integrator method : {truth_integrator::rkn86, truth_integrator::dop853}) {
+            truth_propagator a(egm2008, fm, truth_options_for(default_truth_accuracy, method));
+            truth_batch_result ra;
+            a.propagate({el, n}, {rel, n}, t, ra);
+            double worst = 0.0;
+            for (std::size_t i = 0; i < n; ++i) {
+                ASSERT_EQ(ra.status[i], truth_status::ok);
+                ASSERT_EQ(rb.status[i], truth_status::ok);
+                std::vector<vec3> pa, pb;
+                for (std::size_t k = 0; k < t.size(); ++k) {
+                    pa.push_back(ra.lane(ra.rel_N, k, i).head<3>());
+                    pb.push_back(rb.lane(rb.rel_N, k, i).head<3>());
+                }
+                worst = std::max(worst, max_relative_difference(pa, pb));
             }
-            worst = std::max(worst, max_relative_difference(pa, pb));
+            std::printf("%s: worst |rho_%s - rho_cvode| / max|rho| = %.2e over %zu samples\n", what,
+                        std::string(to_string(method)).c_str(), worst, n);
+            EXPECT_LT(worst, default_truth_accuracy) << what << " " << to_string(method);
         }
-        std::printf("%s: worst |rho_dop853 - rho_cvode| / max|rho| = %.2e over %zu samples\n", what, worst, n);
-        EXPECT_LT(worst, default_truth_accuracy) << what;
     };
     {
         const std::size_t n = 48;

@@ -1,6 +1,6 @@
 #include "relmc/engine/truth.hpp"
 
-#include "truth_dop853.hpp"
+#include "truth_nystrom.hpp"
 #include "truth_output.hpp"
 
 #include "relmc/kernels/lvlh.hpp"
@@ -20,6 +20,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 // GCC 12 reports -Wmaybe-uninitialized inside avx512fintrin.h for _mm512_sqrt_pd (its _mm512_undefined_pd()
 // pass-through operand), a known false positive, wherever Eigen's packet sqrt is inlined.
@@ -32,6 +33,8 @@ namespace relmc {
 namespace {
 
 // Tolerances per unit of accuracy (truth_tolerances_for), calibrated in tests/test_truth_accuracy.cpp.
+constexpr double rkn86_rel_factor = 3e1;
+constexpr double rkn86_chief_factor = 3.0;
 constexpr double dop853_rel_factor = 1e-1;
 constexpr double dop853_chief_factor = 1e-2;
 constexpr double cvode_rel_factor = 1e-3;
@@ -61,6 +64,8 @@ std::string_view to_string(truth_status s) noexcept
 std::string_view to_string(truth_integrator i) noexcept
 {
     switch (i) {
+    case truth_integrator::rkn86:
+        return "rkn86";
     case truth_integrator::dop853:
         return "dop853";
     case truth_integrator::cvode:
@@ -71,7 +76,7 @@ std::string_view to_string(truth_integrator i) noexcept
 
 std::optional<truth_integrator> truth_integrator_from_string(std::string_view name) noexcept
 {
-    for (const truth_integrator i : {truth_integrator::dop853, truth_integrator::cvode})
+    for (const truth_integrator i : {truth_integrator::rkn86, truth_integrator::dop853, truth_integrator::cvode})
         if (name == to_string(i)) return i;
     return std::nullopt;
 }
@@ -80,13 +85,19 @@ truth_tolerances truth_tolerances_for(truth_integrator i, double accuracy) noexc
 {
     const double a = std::clamp(accuracy, 1e-12, 1e-3);
     truth_tolerances t;
-    if (i == truth_integrator::dop853) {
-        t.rtol = a * dop853_rel_factor;
-        t.rtol_chief = std::max(a * dop853_chief_factor, chief_rtol_floor);
-    } else {
-        t.rtol = a * cvode_rel_factor;
-        t.rtol_chief = std::max(a * cvode_chief_factor, chief_rtol_floor);
-    }
+    const auto [rel, chief] = [i] {
+        switch (i) {
+        case truth_integrator::rkn86:
+            return std::pair{rkn86_rel_factor, rkn86_chief_factor};
+        case truth_integrator::dop853:
+            return std::pair{dop853_rel_factor, dop853_chief_factor};
+        case truth_integrator::cvode:
+            break;
+        }
+        return std::pair{cvode_rel_factor, cvode_chief_factor};
+    }();
+    t.rtol = a * rel;
+    t.rtol_chief = std::max(a * chief, chief_rtol_floor);
     return t;
 }
 
@@ -307,7 +318,8 @@ struct truth_propagator::impl {
     constants c;
     force_model fm;
     truth_options opt;
-    truth_tolerances cvode_tol; // the active integrator's tolerances, or the fallback's under the DOP853
+    truth_tolerances
+        cvode_tol; // the active integrator's tolerances, or the fallback's under a Runge-Kutta-Nystrom method
     context_ptr ctx;
 
     // Current system.
@@ -727,16 +739,18 @@ void truth_propagator::propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, 
         }
         return;
     }
-    // DOP853: a lane's bits do not depend on its batch (truth_dop853.hpp), so per_sample mode only changes the work.
+    // Runge-Kutta-Nystrom: a lane's bits do not depend on its batch (truth_nystrom.hpp), so per_sample mode only
+    // changes the work.
+    const truth_integrator method = impl_->opt.integrator;
     std::vector<std::size_t> failed;
     if (mode == truth_mode::batch) {
-        dop853_integrate(impl_->c, impl_->fm, impl_->opt, valid, y0, grid, out, failed);
+        nystrom_integrate(method, impl_->c, impl_->fm, impl_->opt, valid, y0, grid, out, failed);
     } else {
         for (std::size_t g : valid)
-            dop853_integrate(impl_->c, impl_->fm, impl_->opt, std::span<const std::size_t>(&g, 1), y0, grid, out,
-                             failed);
+            nystrom_integrate(method, impl_->c, impl_->fm, impl_->opt, std::span<const std::size_t>(&g, 1), y0, grid,
+                              out, failed);
     }
-    // Lanes the DOP853 could not finish: CVODE alone (which flags solver_failure if it cannot either).
+    // Lanes the method could not finish: CVODE alone (which flags solver_failure if it cannot either).
     for (std::size_t g : failed) {
         out.status[g] = truth_status::ok;
         out.t_stop[g] = 0.0;

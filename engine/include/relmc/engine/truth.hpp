@@ -1,6 +1,6 @@
-// Numerical truth: nonlinear relative motion, integrated by the structure-of-arrays DOP853 of truth_dop853.hpp (the
-// default) or by SUNDIALS CVODE (Adams, fixed-point iteration; the reference, and the fallback for a lane the DOP853
-// cannot finish).
+// Numerical truth: nonlinear relative motion, integrated by a structure-of-arrays Runge-Kutta-Nystrom method of
+// truth_nystrom.hpp (the RKN 8(6), the default, or DOP853) or by SUNDIALS CVODE (Adams, fixed-point iteration; the
+// reference, and the fallback for a lane the Runge-Kutta-Nystrom method cannot finish).
 //
 // Formulation (Encke-like). Each sample is a (chief, deputy) pair; its 12 state variables are the chief's
 // inertial state [r_C, v_C] and the deputy's inertial state relative to the chief [rho, rho_dot] = [r_D - r_C,
@@ -13,8 +13,8 @@
 // scales them to its own run (lane_tolerances_for: run length in chief periods, chief eccentricity). The chief gets the
 // tighter tolerance: its phase error rotates the relative motion and drives the separation's error.
 //
-// DOP853 (default). Every lane has its own steps and error control and goes through the same vector code, so a lane's
-// result is bit-identical whatever its batch, position or thread (truth_dop853.hpp).
+// RKN 8(6) (default) and DOP853. Every lane has its own steps and error control and goes through the same vector
+// code, so a lane's result is bit-identical whatever its batch, position or thread (truth_nystrom.hpp).
 //
 // CVODE batching. B samples are integrated as one ODE system of 12 B variables stored structure-of-arrays
 // (component j of lane i at j * B + i; components r_C x,y,z, v_C x,y,z, rho x,y,z, rho_dot x,y,z), with the
@@ -26,11 +26,12 @@
 // chief position and velocity components are weighted by 1 / (rtol_chief |r_C| + atol_pos) and
 // 1 / (rtol_chief |v_C| + atol_vel); relative components by 1 / (rtol |rho| + atol_pos) and 1 / (rtol (|rho_dot| + n_C
 // |rho|) + atol_vel) with n_C = |v_C| / |r_C|, so the relative state is controlled relative to the separation, not to
-// the orbit radius (the DOP853 weights its error norm the same way). The N_Vector's WRMS norm is replaced by the
+// the orbit radius (the Runge-Kutta-Nystrom methods weight their error norms the same way). The N_Vector's WRMS norm is replaced by the
 // maximum over lanes of each lane's own WRMS norm (over its 12 components), so CVODE's error test, step and order
 // selection and nonlinear convergence test require every lane to meet the test it would meet alone.
 //
-// Output. At each requested time (non-decreasing, >= 0, first time may be 0 = epoch): the DOP853 ends a step on it,
+// Output. At each requested time (non-decreasing, >= 0, first time may be 0 = epoch): the Runge-Kutta-Nystrom
+// methods interpolate within or end a step on it,
 // CVODE interpolates (CV_NORMAL, with the stop time at the last output). Both convert to the chief's LVLH frame in
 // one writer (engine/src/truth_output.hpp, blocks of 16 outputs) with the frame's true rate, the roll from the chief's
 // perturbing acceleration included (lvlh.hpp): rel_H's velocity is d/dt of the LVLH coordinates.
@@ -39,7 +40,7 @@
 //  - impact: the chief or the deputy reaches |r| = R_E (root finding on min(|r_C|^2, |r_D|^2) / R_E^2 - 1, decreasing
 //    crossings, per lane); t_stop records the impact time; outputs after it are NaN. A lane that starts below R_E is
 //    flagged at t = 0. CVODE freezes the lane and restarts (CVodeReInit) so the other lanes continue smoothly.
-//  - solver_failure: the lane could not be integrated (the DOP853 hands it to CVODE alone; CVODE failed too; in a
+//  - solver_failure: the lane could not be integrated (the Runge-Kutta-Nystrom method hands it to CVODE alone; CVODE failed too; in a
 //    CVODE batch every lane is re-run alone first). Outputs NaN from the failing interval on.
 //  - invalid_input: non-finite initial values or chief elements outside 0 <= e < 1, a > 0; never integrated,
 //    outputs NaN.
@@ -72,14 +73,15 @@ enum class truth_status : std::uint8_t {
 
 // Which integrator a propagator uses.
 enum class truth_integrator : std::uint8_t {
-    dop853, //!< the structure-of-arrays DOP853 with per-lane step control (truth_dop853.hpp): the default
+    rkn86,  //!< the structure-of-arrays RKN 8(6) with per-lane step control (truth_nystrom.hpp): the default
+    dop853, //!< DOP853 on the same structure-of-arrays path (truth_nystrom.hpp)
     cvode,  //!< SUNDIALS CVODE Adams, lanes batched into one system: the reference and the fallback
 };
 [[nodiscard]] std::string_view to_string(truth_integrator i) noexcept;
-// "dop853" or "cvode"; anything else is an empty optional.
+// "rkn86", "dop853" or "cvode"; anything else is an empty optional.
 [[nodiscard]] std::optional<truth_integrator> truth_integrator_from_string(std::string_view name) noexcept;
 
-// Integrator tolerances (the weights of the error norm; see the header comment and truth_dop853.hpp).
+// Integrator tolerances (the weights of the error norm; see the header comment and truth_nystrom.hpp).
 // The relative state's error is driven by the chief's: a chief phase error d_theta rotates the relative motion by
 // d_theta (|rho| d_theta of error), and in eccentric orbits a timing error near perigee moves it along its fast
 // perigee arc. So the chief is integrated to a tighter relative tolerance than the separation.
@@ -114,17 +116,17 @@ struct lane_tolerances {
 inline constexpr double default_truth_accuracy = 1e-9; //!< [-] docs/targets.md section 2
 
 struct truth_options {
-    truth_integrator integrator = truth_integrator::dop853;
+    truth_integrator integrator = truth_integrator::rkn86;
     //! [-] tolerances of `integrator` (default: those of default_truth_accuracy)
-    truth_tolerances tol = truth_tolerances_for(truth_integrator::dop853, default_truth_accuracy);
-    //! [-] CVODE's tolerances when it re-runs a lane the DOP853 could not finish
+    truth_tolerances tol = truth_tolerances_for(truth_integrator::rkn86, default_truth_accuracy);
+    //! [-] CVODE's tolerances when it re-runs a lane the Runge-Kutta-Nystrom method could not finish
     truth_tolerances cvode_tol = truth_tolerances_for(truth_integrator::cvode, default_truth_accuracy);
     bool detect_impact = true;   //!< [-] root finding on |r| = R_E for chief and deputy
     int max_order = 12;          //!< [-] maximum Adams order (1..12), CVODE only
     long max_steps = 10'000'000; //!< [-] maximum steps between two output times before the lane fails
 };
 // Options of integrator i with the tolerances of `accuracy` (and CVODE's as fallback).
-[[nodiscard]] truth_options truth_options_for(double accuracy, truth_integrator i = truth_integrator::dop853) noexcept;
+[[nodiscard]] truth_options truth_options_for(double accuracy, truth_integrator i = truth_integrator::rkn86) noexcept;
 // Expert overrides ([truth] rtol / atol_m, relmc propagate --rtol), each ignored when <= 0: rtol replaces the
 // relative state's tolerance and scales the chief's with it (keeping the derived ratio); atol_m [m] replaces the
 // relative position floor, and the velocity floor becomes atol_m times 1e-3 rad/s (a LEO mean motion).
