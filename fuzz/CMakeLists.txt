@@ -19,7 +19,7 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   get_filename_component(root ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
   file(GLOB kernel_sources ${root}/kernels/src/*.cpp)
   set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
-  add_library(relmc_fuzz_parsers STATIC ${kernel_sources} ${root}/engine/src/study.cpp
+  add_library(relmc_fuzz_parsers STATIC ${kernel_sources} ${root}/engine/src/study.cpp ${root}/engine/src/truth_integrator.cpp
               ${root}/engine/src/parameter.cpp ${root}/engine/src/domains.cpp ${root}/engine/cli/case_input.cpp)
   target_include_directories(relmc_fuzz_parsers PUBLIC ${root}/kernels/include ${root}/engine/include
                                                        ${root}/engine/cli)

@@ -34,13 +34,13 @@ PATTERNS = {
     ),
     "truth": (
         "bench_truth",
-        r"bm_truth/(?P<batch>\d+)/(?P<threads>\d+)/(?P<mode>[01])/(?P<samples>\d+)/(?P<integrator>[01])",
+        r"bm_truth/(?P<batch>\d+)/(?P<threads>\d+)/(?P<mode>[01])/(?P<samples>\d+)/(?P<integrator>[012])",
         "sample_orbits/s",
     ),
     "study": ("bench_study", r"bm_study_default/(?P<threads>\d+)", "seconds"),
 }
 TRUTH_MODES = {"batch": "0", "per_sample": "1"}
-TRUTH_INTEGRATORS = {"dop853": "0", "cvode": "1"}
+TRUTH_INTEGRATORS = {"rkn86": "0", "dop853": "1", "cvode": "2"}  # bench_truth's last argument (truth_integrator)
 # docs/targets.md section 3 targets.
 ANALYTIC_BATCH = "16"  # lanes per predict_batch_times call: the study path's truth batch (4096 x 256 workload)
 ANALYTIC_TARGETS = [  # (model in the benchmark name, label, evals/s on 2 threads)
@@ -51,7 +51,7 @@ ANALYTIC_TARGETS = [  # (model in the benchmark name, label, evals/s on 2 thread
 ]
 BATCH_VS_SCALAR_TARGET = 4.0  # per core (1 thread)
 TRUTH_TARGET = 5e5  # sample-orbits/s on 2 threads (issue 10)
-TRUTH_VS_CVODE_TARGET = 10.0  # DOP853 vs the CVODE batch path, same run, equal accuracy (issue 10)
+TRUTH_VS_CVODE_TARGET = 10.0  # the default (RKN 8(6)) vs the CVODE batch path, same run, equal accuracy (issue 10)
 TRUTH_VS_PER_SAMPLE_TARGET = 20.0
 TRUTH_ACCURACY = 1e-9  # relative accuracy on the separation
 SCALING_TARGET = 1.85  # 2 threads / 1 thread
@@ -183,9 +183,11 @@ def spec_rows(files, scipy, memory):
             rows.append((what, f"{r:.1f}x", f">= {BATCH_VS_SCALAR_TARGET:g}x", verdict(r >= BATCH_VS_SCALAR_TARGET),
                          f"{fmt_rate(b1[1], 'evals/s')} vs {fmt_rate(s1[1], 'evals/s')}"))
 
-    # --- truth: the DOP853 (default) beside CVODE's batch and per-sample paths, all in the same bench_truth run
+    # --- truth: the RKN 8(6) (default) beside DOP853 and CVODE's batch and per-sample paths, all in the same
+    # bench_truth run
     cv = TRUTH_INTEGRATORS["cvode"]
-    dp = TRUTH_INTEGRATORS["dop853"]
+    dp = TRUTH_INTEGRATORS["rkn86"]
+    dop2 = best(family(files, "truth", mode=TRUTH_MODES["batch"], threads=2, integrator=TRUTH_INTEGRATORS["dop853"]))
     db2 = best(family(files, "truth", mode=TRUTH_MODES["batch"], threads=2, integrator=dp))
     db1 = best(family(files, "truth", mode=TRUTH_MODES["batch"], threads=1, integrator=dp))
     tb2 = best(family(files, "truth", mode=TRUTH_MODES["batch"], threads=2, integrator=cv))
@@ -198,7 +200,7 @@ def spec_rows(files, scipy, memory):
         b = files["bench_truth"].runs.get(row[0], {}) if row else {}
         return b.get("max_rel_err")
 
-    what = "truth (DOP853), two-body + J2, LEO, <= 1e-9 of the separation, 2 threads"
+    what = "truth (RKN 8(6)), two-body + J2, LEO, <= 1e-9 of the separation, 2 threads"
     if db2 is None:
         rows.append((what, NOT_MEASURED, f">= {TRUTH_TARGET:.0e} sample-orbits/s", "-", "-"))
     else:
@@ -209,11 +211,15 @@ def spec_rows(files, scipy, memory):
             cpu = truth_cpu_rate(files, db1[0])
             ratios.append(f"1 thread {fmt_rate(db1[1], 'sample-orbits/s')}" +
                           (f" ({fmt_rate(cpu, 'on CPU time')})" if cpu else ""))
+        if dop2:
+            e_dop = err_of(dop2)
+            ratios.append(f"{db2[1] / dop2[1]:.2f}x relmc's DOP853 (2 threads, {fmt_rate(dop2[1], 'sample-orbits/s')}" +
+                          (f", max rel. error {e_dop:.1e})" if e_dop is not None else ")"))
         if sp:
             ratios.append(f"{db2[1] / sp:.0f}x SciPy DOP853 (relmc 2 threads vs SciPy 1 core)")
         rows.append((what, f"{fmt_rate(db2[1], 'sample-orbits/s')} (batch {db2[2].get('batch')})",
                      f">= {TRUTH_TARGET:.0e} sample-orbits/s", verdict(ok), "; ".join(ratios)))
-    what = "truth: DOP853 vs CVODE batch path, same run, equal accuracy target"
+    what = "truth: RKN 8(6) vs CVODE batch path, same run, equal accuracy target"
     pairs = [(t, d[1] / c[1]) for t, d, c in ((1, db1, tb1), (2, db2, tb2)) if d and c]
     if not pairs:
         rows.append((what, NOT_MEASURED, f">= {TRUTH_VS_CVODE_TARGET:g}x", "-", "-"))
@@ -259,7 +265,7 @@ def spec_rows(files, scipy, memory):
                 g = dict(rest)
                 if key == "truth":
                     mode = "per-sample" if g.get("mode") == TRUTH_MODES["per_sample"] else "batch"
-                    integ = "cvode" if g.get("integrator") == TRUTH_INTEGRATORS["cvode"] else "dop853"
+                    integ = {v: k for k, v in TRUTH_INTEGRATORS.items()}.get(g.get("integrator"), "?")
                     desc = f"{integ} {mode}, batch size {g.get('batch')}, {g.get('samples')} samples"
                 else:
                     desc = f"{g.get('model')} {g.get('path')}"
@@ -394,7 +400,7 @@ def main():
         "- Analytic rows: `evals/s` = (initial condition, time) evaluations per second, errors reduced in cache "
         "(bench/bench_analytic.cpp). \"Scalar path\" is the one-sample-at-a-time kernel.",
         "- Truth rows: bench/bench_truth.cpp, LEO two-body + J2 Monte Carlo cloud, 2 orbits, output every 1/8 orbit; "
-        "the DOP853 (default) and CVODE's batch and per-sample paths run tolerances derived from the same accuracy "
+        "the RKN 8(6) (default), DOP853 and CVODE's batch and per-sample paths run tolerances derived from the same accuracy "
         "1e-9 (`max_rel_err`: each run's error against a CVODE reference at rtol 1e-15 / chief 3e-16). The SciPy baseline "
         "(bench/baselines/truth_scipy.py) integrates the same cloud in the same 12-variable Encke formulation with "
         "solve_ivp(DOP853), its tolerance chosen so that its measured error on the separation at the final time, "
@@ -428,7 +434,7 @@ def main():
             ]
         if scipy.get("relmc_truth_max_rel_sep_error_final") is not None:
             lines += [
-                f"relmc's truth (`relmc propagate --model truth`, default DOP853 at accuracy 1e-9 as in bench_truth) on the first "
+                f"relmc's truth (`relmc propagate --model truth`, default RKN 8(6) at accuracy 1e-9 as in bench_truth) on the first "
                 f"{scipy['relmc_truth_check_samples']} samples against the same reference: max relative separation "
                 f"error {scipy['relmc_truth_max_rel_sep_error_final']:.2e} at the final time. Both integrators meet "
                 f"the 1e-9 of docs/targets.md; relmc's default truth is the more accurate of the two, so the ratios "

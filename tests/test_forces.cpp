@@ -272,7 +272,7 @@ TEST(forces, batch_lanes_equal_scalar_call)
     }
 }
 
-// accelerations_block (the DOP853's chunk form): each of the 16 lanes, at its own time, equals the scalar call to a
+// accelerations_block (the Runge-Kutta-Nystrom methods' chunk form): each of the 16 lanes, at its own time, equals the scalar call to a
 // few ulp (same formulas; FMA contraction and the vector sincos of the Moon's phase, <= 1.5 ulp, may differ), and a
 // lane's bits do not depend on its slot or on the other lanes (the lanes reversed give the same bits).
 TEST(forces, block_lanes_equal_scalar_call_and_ignore_their_neighbours)

@@ -7,7 +7,7 @@
 //    differentiated by central differences (each STM entry) and propagated nonlinearly (the STM's error is
 //    O(|roe|^2));
 //  - Yamanaka-Ankersen (yamanaka_ankersen.hpp) for J2 = 0: equal to first order in the separation;
-//  - the engine's J2 truth (DOP853, tolerances from accuracy 1e-9): the error stays bounded where the J2-free models
+//  - the engine's J2 truth (the default RKN 8(6), tolerances from accuracy 1e-9): the error stays bounded where the J2-free models
 //    (cw, yamanaka_ankersen) drift.
 #include "relmc/kernels/koenig_j2.hpp"
 

@@ -169,7 +169,7 @@ TEST(study, full_example_parses_to_si_values)
     EXPECT_FALSE(st.truth.forces.j2);
     EXPECT_TRUE(st.truth.forces.moon);
     EXPECT_EQ(st.truth.accuracy, 1e-10);
-    EXPECT_TRUE(st.truth.cvode);
+    EXPECT_EQ(st.truth.integrator, truth_integrator::cvode);
     EXPECT_EQ(st.truth.rtol, 1e-11);
     EXPECT_EQ(st.truth.atol_m, 1e-7);
     EXPECT_EQ(st.truth.forces.moon_params.inclination, 5.0 * deg);
@@ -204,7 +204,7 @@ TEST(study, minimal_example_takes_the_documented_defaults)
     EXPECT_FALSE(st.truth.forces.moon);
     // No rtol / atol_m: the integrator's tolerances are derived from the default accuracy (truth.hpp).
     EXPECT_EQ(st.truth.accuracy, 1e-9);
-    EXPECT_FALSE(st.truth.cvode);
+    EXPECT_EQ(st.truth.integrator, truth_integrator::rkn86);
     EXPECT_EQ(st.truth.rtol, 0.0);
     EXPECT_EQ(st.truth.atol_m, 0.0);
     EXPECT_FALSE(st.time.explicit_times);
@@ -289,9 +289,9 @@ TEST(study, every_invalid_file_gets_its_exact_message)
         const std::string tag = "# expect: ";
         ASSERT_EQ(text.rfind(tag, 0), 0U) << p;
         std::string expected = text.substr(tag.size(), text.find('\n') - tag.size());
-        for (const auto& [key, names] : {std::pair{std::string("{models}"), model_names()},
-                                         std::pair{std::string("{rules}"), rule_names()},
-                                         std::pair{std::string("{forces}"), force_names()}})
+        for (const auto& [key, names] :
+             {std::pair{std::string("{models}"), model_names()}, std::pair{std::string("{rules}"), rule_names()},
+              std::pair{std::string("{forces}"), force_names()}})
             if (const auto at = expected.find(key); at != std::string::npos) expected.replace(at, key.size(), names);
         const std::string pseudo = "invalid/" + p.filename().string();
         try {

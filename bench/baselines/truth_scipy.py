@@ -157,7 +157,7 @@ def integrate(y0, t, rtol, full=False):
 
 
 def relmc_check(relmc, inputs, t, ref_rtol, y0s):
-    """relmc's own truth (`relmc propagate --model truth`, its defaults: DOP853 at accuracy 1e-9, as in bench_truth)
+    """relmc's own truth (`relmc propagate --model truth`, its defaults: RKN 8(6) at accuracy 1e-9, as in bench_truth)
     for the given samples against this script's reference: max relative separation error at the final time."""
     worst = 0.0
     for (el, rel), y0 in zip(inputs, y0s):

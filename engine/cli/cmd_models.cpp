@@ -4,6 +4,8 @@
 #include "commands.hpp"
 #include "json_out.hpp"
 
+#include "relmc/engine/truth_integrator.hpp"
+
 #include "relmc/kernels/force_registry.hpp"
 #include "relmc/kernels/models.hpp"
 
@@ -105,9 +107,10 @@ void print_text()
         if (!x->chief_inputs.empty()) fmt::print("  {:<20} reads: {}\n", "", chief_inputs(*x));
         if (!x->options.empty()) fmt::print("  {:<20} options: {}\n", "", options_text(*x));
     }
-    fmt::print("  {:<20} {}\n\n", "truth",
-               fmt::format("numerical integration (DOP853 SIMD batch; SUNDIALS CVODE as reference), forces {}",
-                           force_names()));
+    fmt::print("  {:<20} numerical integration, forces {}\n", "truth", force_names());
+    for (const truth_integrator i : all_truth_integrators)
+        fmt::print("  {:<20} --integrator {}: {}\n", "", to_string(i), describe(i));
+    fmt::print("\n");
     fmt::print("Initialization rules (relmc init --rule NAME; [initializations] in a study):\n");
     for (const rule_id x : rule_registry())
         fmt::print("  {:<16} solves {:<9} {}\n  {:<16}        {:<9} valid: {}{}\n", x->name, solved(*x), x->source, "",

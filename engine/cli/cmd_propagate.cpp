@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace relmc::cli {
@@ -20,7 +21,7 @@ struct propagate_options {
     std::string rule = "given";
     std::string times;
     double accuracy = default_truth_accuracy;
-    std::string integrator = "dop853";
+    std::string integrator{to_string(all_truth_integrators[0])};
     double rtol = 0.0;
 };
 
@@ -40,9 +41,15 @@ void add_propagate_command(CLI::App& app)
                     "separation (the integrator's tolerances are derived from it)")
         ->capture_default_str()
         ->check(CLI::Range(1e-12, 1e-3));
-    cmd->add_option("--integrator", o->integrator, "Truth only: dop853 (default) or cvode (the reference)")
+    std::vector<std::string> integrators;
+    std::string integrator_help = "Truth only: the integrator:";
+    for (const truth_integrator i : all_truth_integrators) {
+        integrators.emplace_back(to_string(i));
+        integrator_help += fmt::format("\n  {}: {}", to_string(i), describe(i));
+    }
+    cmd->add_option("--integrator", o->integrator, integrator_help)
         ->capture_default_str()
-        ->check(CLI::IsMember({"dop853", "cvode"}));
+        ->check(CLI::IsMember(integrators));
     cmd->add_option("--rtol", o->rtol,
                     "Truth only, expert override: the relative state's tolerance instead of the one\n"
                     "derived from --accuracy (the chief's keeps its derived ratio to it)")
@@ -86,8 +93,8 @@ void add_propagate_command(CLI::App& app)
             const auto& s = states[k];
             if (!s.position_m.allFinite() || !s.velocity_rotating_mps.allFinite() ||
                 !s.velocity_inertial_mps.allFinite())
-                throw prediction_error(fmt::format("{} gives no finite state at t = {:g} s (time #{})", o->model,
-                                                   times[k], k + 1));
+                throw prediction_error(
+                    fmt::format("{} gives no finite state at t = {:g} s (time #{})", o->model, times[k], k + 1));
         }
         if (o->c.json) {
             std::string body;
@@ -102,7 +109,7 @@ void add_propagate_command(CLI::App& app)
         }
         fmt::print("model {} ({})\n", o->model,
                    truth ? fmt::format("{}, forces {}, accuracy {:g}{}",
-                                       o->integrator == "cvode" ? "SUNDIALS CVODE" : "DOP853", o->c.forces, o->accuracy,
+                                       describe(*truth_integrator_from_string(o->integrator)), o->c.forces, o->accuracy,
                                        o->rtol > 0.0 ? fmt::format(", rtol {:g}", o->rtol) : std::string())
                          : (*model)->source);
         fmt::print("{:>12} {:>15} {:>15} {:>15} {:>13} {:>13} {:>13}\n", "t [s]", "x [m]", "y [m]", "z [m]", "vx [m/s]",

@@ -32,7 +32,7 @@ void add_validate_command(CLI::App& app)
                    st.sweep_points, st.samples, name(st.method), st.seed);
         fmt::print("  rules:   {}\n  models:  {}\n", rules, models);
         fmt::print("  truth:   {}, {}, accuracy {:g}{}\n", enabled_force_names(st.truth.forces, " + "),
-                   st.truth.cvode ? "cvode" : "dop853", st.truth.accuracy,
+                   to_string(st.truth.integrator), st.truth.accuracy,
                    st.truth.rtol > 0.0 ? fmt::format(" (rtol override {:g})", st.truth.rtol) : std::string());
         fmt::print("  time:    {} grid points{}\n", grid_points(st),
                    st.time.explicit_times

@@ -77,8 +77,7 @@ truth_options study_truth_options(const study& st)
 {
     // The tolerances follow from the accuracy the study asks for (truth_tolerances_for: the chief's is the tighter,
     // since its error drives the separation's); rtol and atol_m are expert overrides of the derived values.
-    truth_options o =
-        truth_options_for(st.truth.accuracy, st.truth.cvode ? truth_integrator::cvode : truth_integrator::dop853);
+    truth_options o = truth_options_for(st.truth.accuracy, st.truth.integrator);
     apply_tolerance_overrides(o, st.truth.rtol, st.truth.atol_m);
     return o;
 }

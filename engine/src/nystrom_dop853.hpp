@@ -1,6 +1,6 @@
 // DOP853 (Dormand-Prince 8(5,3); Hairer, Norsett & Wanner, Solving Ordinary Differential Equations I, 2nd ed.,
 // sec. II.10; coefficients of their dop853.f) in Runge-Kutta-Nystrom form (nystrom_method.hpp): the truth's first
-// batch method, kept beside the RKN 8(6) as `integrator = "dop853"` (docs/truth.md).
+// batch method, kept beside the RKN 8(6) as `integrator = "dop853"` (docs/studies.md, [truth]).
 //
 // The forces depend on positions only, so for the position-type variables the stage values need no stage
 // velocities: with V_j = v + h sum_k a_jk F_k,

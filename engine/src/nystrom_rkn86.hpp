@@ -1,6 +1,6 @@
 // The Runge-Kutta-Nystrom 8(6) pair of Dormand, El-Mikkawy & Prince (IMA J. Numer. Anal. 7, 1987, 423-430): nine
 // stages, the last at the new point (first same as last), so 8 force evaluations a step for an 8th-order solution
-// with a 6th-order embedded one; the default truth integrator (truth_nystrom.hpp, docs/truth.md).
+// with a 6th-order embedded one; the default truth integrator (truth_nystrom.hpp; docs/studies.md, [truth]).
 //
 // The coefficients are the paper's rationals, each rounded once to double by the division. Checked when written:
 // every row of a sums to c^2 / 2 and the quadrature conditions below hold, in exact rational arithmetic; the orders 8

@@ -518,8 +518,12 @@ void parse_truth_section(const parser& p, const section& sec, study& st)
         st.truth.accuracy = get_number(p, *f);
         if (!(st.truth.accuracy >= 1e-12 && st.truth.accuracy <= 1e-3)) p.fail(*f, "accuracy must be in [1e-12, 1e-3]");
     }
-    if (auto f = sec.get("integrator"))
-        st.truth.cvode = get_choice(p, *f, std::array{"dop853", "cvode"}, "integrator") == "cvode";
+    if (auto f = sec.get("integrator")) {
+        std::array<std::string_view, all_truth_integrators.size()> names;
+        std::transform(all_truth_integrators.begin(), all_truth_integrators.end(), names.begin(),
+                       [](truth_integrator i) { return to_string(i); });
+        st.truth.integrator = *truth_integrator_from_string(get_choice(p, *f, names, "integrator"));
+    }
     if (auto f = sec.get("rtol")) st.truth.rtol = get_in_domain(p, *f, domains::rtol);
     if (auto f = sec.get("atol_m")) st.truth.atol_m = get_in_domain(p, *f, domains::atol_m);
     if (auto f = sec.get("moon_inclination_deg"))

@@ -61,26 +61,6 @@ std::string_view to_string(truth_status s) noexcept
     return "unknown";
 }
 
-std::string_view to_string(truth_integrator i) noexcept
-{
-    switch (i) {
-    case truth_integrator::rkn86:
-        return "rkn86";
-    case truth_integrator::dop853:
-        return "dop853";
-    case truth_integrator::cvode:
-        return "cvode";
-    }
-    return "unknown";
-}
-
-std::optional<truth_integrator> truth_integrator_from_string(std::string_view name) noexcept
-{
-    for (const truth_integrator i : {truth_integrator::rkn86, truth_integrator::dop853, truth_integrator::cvode})
-        if (name == to_string(i)) return i;
-    return std::nullopt;
-}
-
 truth_tolerances truth_tolerances_for(truth_integrator i, double accuracy) noexcept
 {
     const double a = std::clamp(accuracy, 1e-12, 1e-3);

@@ -5,7 +5,7 @@
 // These headers are included by forces.cpp alone, and their contents have internal linkage (an unnamed namespace), as
 // when they were one file: with external linkage GCC inlined the 8-lane Eigen path (accelerations_batch, CVODE's)
 // differently, its FMA contractions changed the last bits of the accelerations, and the CVODE batch took 379.5
-// steps an orbit on bench_truth's cloud instead of 358.6 (measured). The DOP853's 16-lane block was unaffected.
+// steps an orbit on bench_truth's cloud instead of 358.6 (measured). The Runge-Kutta-Nystrom 16-lane block was unaffected.
 #pragma once
 
 #include "relmc/kernels/vector_math.hpp"

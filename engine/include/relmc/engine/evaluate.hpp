@@ -2,7 +2,7 @@
 // model's prediction from the same initialized state, per-sample error and drift metrics, and mergeable
 // cross-sample statistics.
 //
-// Reproducibility. The default truth (DOP853) gives every sample its own steps on its own output grid
+// Reproducibility. The default truth (RKN 8(6); DOP853 alike) gives every sample its own steps on its own output grid
 // (output_grid, truth.hpp): a sample's truth has the bits it has alone. CVODE (`integrator = "cvode"`) shares one step
 // sequence over a batch, on the union of the batch's grids: its samples' truth depends (within tolerance) on the
 // samples they are batched with. Batches are therefore fixed by the sample index alone: samples [b L, (b + 1) L) of one

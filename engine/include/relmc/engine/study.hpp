@@ -11,6 +11,7 @@
 #pragma once
 
 #include "relmc/engine/parameter.hpp"
+#include "relmc/engine/truth_integrator.hpp"
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/forces.hpp"
 #include "relmc/kernels/lvlh.hpp"
@@ -57,7 +58,8 @@ struct truth_config {
     //! two-body is on in every valid study
     force_model forces{};
     double accuracy = 1e-9; //!< [-] target relative position error over the run, relative to the separation
-    bool cvode = false;     //!< [-] integrator = "cvode" (the reference) instead of the default "dop853"
+    //! [-] [truth] integrator (truth.hpp; the default is all_truth_integrators[0])
+    truth_integrator integrator = all_truth_integrators[0];
     double rtol = 0.0;      //!< [-] expert override of the relative-state tolerance (0: derived from accuracy)
     double atol_m = 0.0;    //!< [m] expert override of the relative position floor (0: derived)
 };

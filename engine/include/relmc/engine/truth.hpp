@@ -26,9 +26,9 @@
 // chief position and velocity components are weighted by 1 / (rtol_chief |r_C| + atol_pos) and
 // 1 / (rtol_chief |v_C| + atol_vel); relative components by 1 / (rtol |rho| + atol_pos) and 1 / (rtol (|rho_dot| + n_C
 // |rho|) + atol_vel) with n_C = |v_C| / |r_C|, so the relative state is controlled relative to the separation, not to
-// the orbit radius (the Runge-Kutta-Nystrom methods weight their error norms the same way). The N_Vector's WRMS norm is replaced by the
-// maximum over lanes of each lane's own WRMS norm (over its 12 components), so CVODE's error test, step and order
-// selection and nonlinear convergence test require every lane to meet the test it would meet alone.
+// the orbit radius (the Runge-Kutta-Nystrom methods weight their error norms the same way). The N_Vector's WRMS norm is
+// replaced by the maximum over lanes of each lane's own WRMS norm (over its 12 components), so CVODE's error test, step
+// and order selection and nonlinear convergence test require every lane to meet the test it would meet alone.
 //
 // Output. At each requested time (non-decreasing, >= 0, first time may be 0 = epoch): the Runge-Kutta-Nystrom
 // methods interpolate within or end a step on it,
@@ -40,7 +40,8 @@
 //  - impact: the chief or the deputy reaches |r| = R_E (root finding on min(|r_C|^2, |r_D|^2) / R_E^2 - 1, decreasing
 //    crossings, per lane); t_stop records the impact time; outputs after it are NaN. A lane that starts below R_E is
 //    flagged at t = 0. CVODE freezes the lane and restarts (CVodeReInit) so the other lanes continue smoothly.
-//  - solver_failure: the lane could not be integrated (the Runge-Kutta-Nystrom method hands it to CVODE alone; CVODE failed too; in a
+//  - solver_failure: the lane could not be integrated (the Runge-Kutta-Nystrom method hands it to CVODE alone; CVODE
+//  failed too; in a
 //    CVODE batch every lane is re-run alone first). Outputs NaN from the failing interval on.
 //  - invalid_input: non-finite initial values or chief elements outside 0 <= e < 1, a > 0; never integrated,
 //    outputs NaN.
@@ -49,6 +50,7 @@
 // engine/src/runner.cpp).
 #pragma once
 
+#include "relmc/engine/truth_integrator.hpp"
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/elements.hpp"
 #include "relmc/kernels/forces.hpp"
@@ -70,16 +72,6 @@ enum class truth_status : std::uint8_t {
     invalid_input = 3,  //!< initial conditions not finite or not an elliptic chief orbit
 };
 [[nodiscard]] std::string_view to_string(truth_status s) noexcept;
-
-// Which integrator a propagator uses.
-enum class truth_integrator : std::uint8_t {
-    rkn86,  //!< the structure-of-arrays RKN 8(6) with per-lane step control (truth_nystrom.hpp): the default
-    dop853, //!< DOP853 on the same structure-of-arrays path (truth_nystrom.hpp)
-    cvode,  //!< SUNDIALS CVODE Adams, lanes batched into one system: the reference and the fallback
-};
-[[nodiscard]] std::string_view to_string(truth_integrator i) noexcept;
-// "rkn86", "dop853" or "cvode"; anything else is an empty optional.
-[[nodiscard]] std::optional<truth_integrator> truth_integrator_from_string(std::string_view name) noexcept;
 
 // Integrator tolerances (the weights of the error norm; see the header comment and truth_nystrom.hpp).
 // The relative state's error is driven by the chief's: a chief phase error d_theta rotates the relative motion by

@@ -97,7 +97,7 @@ struct chief_deputy_accel {
 void accelerations_batch(const constants& c, const force_model& fm, double t, soa_cview r_C_N, soa_cview rho_N,
                          soa_view a_C_N, soa_view da_N) noexcept;
 
-// The fixed-width form for integrators that keep their lanes in blocks (truth_dop853.hpp): force_block_lanes lanes,
+// The fixed-width form for integrators that keep their lanes in blocks (truth_nystrom.hpp): force_block_lanes lanes,
 // lane l at its own time t[l]; r_N rows 0..2 the chief's position r_C, rows 3..5 the relative position rho (each row
 // one component over the lanes), a_N rows 0..2 the chief's acceleration, rows 3..5 the differential one. One 16-lane
 // vector expression (vector_math.hpp), so a lane's bits depend on its own data only; equal to accelerations() to
