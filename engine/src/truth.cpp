@@ -39,10 +39,18 @@ constexpr double dop853_rel_factor = 1e-1;
 constexpr double dop853_chief_factor = 1e-2;
 constexpr double cvode_rel_factor = 1e-3;
 constexpr double cvode_chief_factor = 1e-5;
-// Below this the chief's tolerance asks for less than double rounding of |r_C| accumulates over a step.
+// Below this the chief's tolerance asks for less than double rounding of |r_C| accumulates over a step (DOP853 and
+// CVODE, whose error estimates are their methods' errors).
 constexpr double chief_rtol_floor = 1e-16;
 // The relative state's floor: ten times the chief's (its rounding is relative to |rho|, the chief's to |r_C|).
 constexpr double rel_rtol_floor = 1e-15;
+// The RKN 8(6) controls the error of its 6th-order solution and keeps the 8th-order one, which is far more accurate
+// than its tolerance: at equal accuracy its tolerances are 300 times DOP853's (the factors above), and so are its
+// floors, the tolerances at which it reaches DOP853's accuracy at DOP853's floors. (The Hou control study's
+// 1000-revolution segments run at the floors: with DOP853's floors the RKN 8(6) took 1.77 s against DOP853's 1.35 s,
+// with these 1.05 s, all three with the same impulses to 5 digits.)
+constexpr double rkn86_floor_ratio = rkn86_chief_factor / dop853_chief_factor;
+static_assert(rkn86_rel_factor / dop853_rel_factor == rkn86_floor_ratio, "one ratio for both tolerances");
 
 } // namespace
 
@@ -76,8 +84,11 @@ truth_tolerances truth_tolerances_for(truth_integrator i, double accuracy) noexc
         }
         return std::pair{cvode_rel_factor, cvode_chief_factor};
     }();
-    t.rtol = a * rel;
-    t.rtol_chief = std::max(a * chief, chief_rtol_floor);
+    const double floor_ratio = i == truth_integrator::rkn86 ? rkn86_floor_ratio : 1.0;
+    t.rtol_floor = rel_rtol_floor * floor_ratio;
+    t.rtol_chief_floor = chief_rtol_floor * floor_ratio;
+    t.rtol = std::max(a * rel, t.rtol_floor);
+    t.rtol_chief = std::max(a * chief, t.rtol_chief_floor);
     return t;
 }
 
@@ -93,7 +104,7 @@ lane_tolerances lane_tolerances_for(const truth_tolerances& tol, const state6& c
     const double N = std::isfinite(period) && period > 0.0 ? std::max(1.0, t_end / period) : 1.0;
     const double g = (1.0 + e) / (1.0 - e);
     const double s = N * N * g * g * g;
-    return {std::max(tol.rtol / s, rel_rtol_floor), std::max(tol.rtol_chief / s, chief_rtol_floor)};
+    return {std::max(tol.rtol / s, tol.rtol_floor), std::max(tol.rtol_chief / s, tol.rtol_chief_floor)};
 }
 
 truth_options truth_options_for(double accuracy, truth_integrator i) noexcept
@@ -110,6 +121,9 @@ void apply_tolerance_overrides(truth_options& o, double rtol, double atol_m) noe
     if (rtol > 0.0) {
         o.tol.rtol_chief *= rtol / o.tol.rtol;
         o.tol.rtol = rtol;
+        // The expert's tolerances are taken as they are: floored only where double rounding is the limit.
+        o.tol.rtol_floor = rel_rtol_floor;
+        o.tol.rtol_chief_floor = chief_rtol_floor;
     }
     if (atol_m > 0.0) {
         o.tol.atol_pos = atol_m;

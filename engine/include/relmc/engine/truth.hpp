@@ -78,10 +78,12 @@ enum class truth_status : std::uint8_t {
 // d_theta (|rho| d_theta of error), and in eccentric orbits a timing error near perigee moves it along its fast
 // perigee arc. So the chief is integrated to a tighter relative tolerance than the separation.
 struct truth_tolerances {
-    double rtol = 1e-13;       //!< [-] relative tolerance on each lane's |rho| and |rho_dot| + n_C |rho|
-    double rtol_chief = 1e-15; //!< [-] relative tolerance on each lane's |r_C| and |v_C|
-    double atol_pos = 1e-30;   //!< [m] floor of the position scales (only keeps the weights finite for rho = 0)
-    double atol_vel = 1e-33;   //!< [m/s] floor of the velocity scales
+    double rtol = 1e-13;             //!< [-] relative tolerance on each lane's |rho| and |rho_dot| + n_C |rho|
+    double rtol_chief = 1e-15;       //!< [-] relative tolerance on each lane's |r_C| and |v_C|
+    double atol_pos = 1e-30;         //!< [m] floor of the position scales (only keeps the weights finite for rho = 0)
+    double atol_vel = 1e-33;         //!< [m/s] floor of the velocity scales
+    double rtol_floor = 1e-15;       //!< [-] a lane's rtol is never below this (lane_tolerances_for)
+    double rtol_chief_floor = 1e-16; //!< [-] a lane's rtol_chief is never below this
 };
 
 // A lane's own tolerances, derived from the options' tolerances (which are those of a one-orbit circular run) and the
@@ -90,8 +92,9 @@ struct truth_tolerances {
 // so both tolerances are divided by
 //   s = N^2 ((1 + e) / (1 - e))^3,   N = max(1, t_end / T) chief periods of the run, e the chief's
 // osculating eccentricity at t = 0 (clamped to 0.9), an envelope fitted to the measured error growth of both
-// integrators (tests/test_truth_accuracy.cpp). The tolerances are floored at 1e-16 (chief) and 1e-15 (relative
-// state): below, double rounding is the limit.
+// integrators (tests/test_truth_accuracy.cpp). The tolerances are floored at the integrator's floors (truth_tolerances:
+// DOP853 and CVODE 1e-16 chief and 1e-15 relative state, where double rounding is the limit; the RKN 8(6) 300 times
+// that, where it reaches the same accuracy, truth.cpp).
 struct lane_tolerances {
     double rtol = 0.0;       //!< [-] relative state
     double rtol_chief = 0.0; //!< [-] chief
@@ -120,7 +123,8 @@ struct truth_options {
 // Options of integrator i with the tolerances of `accuracy` (and CVODE's as fallback).
 [[nodiscard]] truth_options truth_options_for(double accuracy, truth_integrator i = truth_integrator::rkn86) noexcept;
 // Expert overrides ([truth] rtol / atol_m, relmc propagate --rtol), each ignored when <= 0: rtol replaces the
-// relative state's tolerance and scales the chief's with it (keeping the derived ratio); atol_m [m] replaces the
+// relative state's tolerance and scales the chief's with it (keeping the derived ratio; the floors become the rounding
+// limits, 1e-15 and 1e-16, for every integrator); atol_m [m] replaces the
 // relative position floor, and the velocity floor becomes atol_m times 1e-3 rad/s (a LEO mean motion).
 void apply_tolerance_overrides(truth_options& o, double rtol, double atol_m) noexcept;
 
