@@ -153,8 +153,9 @@ const truth_batch_result& reference_run(const cloud& c)
 {
     static truth_batch_result ref;
     if (ref.n != c.n) {
-        truth_options tight{};
-        tight.integrator = truth_integrator::cvode;
+        // CVODE's options (and its floors, 1e-15 / 1e-16: tolerances of the other integrators would floor the
+        // reference at theirs) with the tolerances near the rounding limit.
+        truth_options tight = truth_options_for(default_truth_accuracy, truth_integrator::cvode);
         tight.tol.rtol = 1e-15;
         tight.tol.rtol_chief = 3e-16;
         propagate_parallel(egm2008, {true, true, false, {}}, tight, {c.el, c.n}, {c.rel, c.n}, c.t, 64, 0, ref,
