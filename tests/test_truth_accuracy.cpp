@@ -89,6 +89,36 @@ TEST(truth_accuracy, two_body_within_target_against_quad_kepler)
     }
 }
 
+// Short runs, where the per-lane tolerance scaling (lane_tolerances_for) gives the loosest tolerances: a quarter, one
+// and two orbits, with one output (the end) or 8 an orbit, e = 0 .. 0.7, 1 m and 100 km, every integrator against
+// the quad Kepler reference. The one-orbit runs are the worst case of the default accuracy (measured: RKN 8(6) up
+// to 4.8e-10, DOP853 8.1e-10 at e = 0.1, 100 km, one output; a wider scan of e = 0 .. 0.7, 0.1 .. 3 orbits and
+// 1 .. 200 outputs an orbit found nothing larger).
+TEST(truth_accuracy, short_runs_within_target_against_quad_kepler)
+{
+    const force_model fm{true, false, false, {}};
+    for (const truth_integrator integ : all_truth_integrators) {
+        const truth_options opt = truth_options_for(default_truth_accuracy, integ);
+        double worst = 0.0;
+        for (double e : {0.0, 0.1, 0.4, 0.7})
+            for (double sep : {1.0, 1e5})
+                for (double orbits : {0.25, 1.0, 2.0})
+                    for (int per_orbit : {1, 8}) {
+                        const pair_case pc = make_pair(7.0e6 / (1.0 - e), e, sep, egm2008.mu);
+                        const int outputs = std::max(1, static_cast<int>(per_orbit * orbits));
+                        const std::vector<double> t = grid(orbits * pc.period, outputs);
+                        const truth_batch_result res = run_one(opt, fm, pc.chief_N, pc.rel_N, t);
+                        ASSERT_EQ(res.status[0], truth_status::ok);
+                        const double err = run_error(res, 0, kepler_rho(pc, t));
+                        worst = std::max(worst, err);
+                        EXPECT_LT(err, default_truth_accuracy) << to_string(integ) << " e = " << e << " sep = " << sep
+                                                               << " orbits = " << orbits << " outputs = " << outputs;
+                    }
+        std::printf("%-6s short runs (0.25 .. 2 orbits): worst error / separation %.2e\n",
+                    std::string(to_string(integ)).c_str(), worst);
+    }
+}
+
 namespace {
 
 // A chief with perigee radius 7000 km and eccentricity e, a deputy sep away (make_pair), both inertial.
