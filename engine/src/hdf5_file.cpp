@@ -521,6 +521,7 @@ std::vector<std::string> read_attribute_strings(hid_t obj, const std::string& na
     datatype t(check(H5Aget_type(a.id()), "H5Aget_type", what));
     dataspace s(check(H5Aget_space(a.id()), "H5Aget_space", what));
     const auto n = static_cast<std::size_t>(H5Sget_simple_extent_npoints(s.id()));
+    if (n == 0) return {}; // an empty list (H5Aread refuses the buffer of zero elements)
     return read_strings(t.id(), n, what, [&a](hid_t mt, void* buf) { return H5Aread(a.id(), mt, buf); });
 }
 

@@ -698,6 +698,14 @@ result_writer result_writer::create_skeleton(const std::filesystem::path& path, 
         h5::write_attribute(g.id(), "format", "TOML");
     }
     {
+        h5::group g = h5::create_group(root, "truth");
+        h5::write_attribute(g.id(), "integrator", meta.truth_integrator);
+        h5::write_attribute_f64(g.id(), "accuracy", meta.truth_accuracy);
+        h5::write_attribute_strings(g.id(), "forces", meta.truth_forces);
+        h5::write_attribute_f64(g.id(), "rtol", meta.truth_rtol);
+        h5::write_attribute_f64(g.id(), "rtol_chief", meta.truth_rtol_chief);
+    }
+    {
         h5::group g = h5::create_group(root, "constants");
         h5::write_attribute(g.id(), "preset", meta.constants_preset);
         const std::array<std::tuple<const char*, double, const char*>, 3> c{{
@@ -1689,6 +1697,12 @@ result_info read_result_info(const std::filesystem::path& path)
     i.study_name = h5::read_attribute_string(root, "study_name");
     i.status = h5::read_attribute_string(root, "status");
     i.seed = h5::read_attribute_u64(root, "seed");
+    if (h5::exists(root, "truth")) {
+        const h5::group g = h5::open_group(root, "truth");
+        i.truth_integrator = h5::read_attribute_string(g.id(), "integrator");
+        i.truth_accuracy = h5::read_attribute_f64(g.id(), "accuracy");
+        i.truth_forces = h5::read_attribute_strings(g.id(), "forces");
+    }
     i.samples_total = l.n_samples;
     i.samples_done = h5::read_attribute_u64(root, "samples_done");
     i.chunks_total = l.n_chunks();
@@ -1728,6 +1742,9 @@ void print_result_summary(const result_info& i, std::ostream& out)
         << " samples written (chunks " << i.chunks_done << " / " << i.chunks_total << " of " << i.chunk_size << ")\n";
     out << "rules:     " << i.rules.size() << ": " << join(i.rules, ", ") << "\n";
     out << "models:    " << i.models.size() << ": " << join(i.models, ", ") << "\n";
+    if (!i.truth_integrator.empty())
+        out << "truth:     " << i.truth_integrator << ", accuracy " << i.truth_accuracy << ", forces "
+            << join(i.truth_forces, ", ") << "\n";
     out << "time grid: " << i.time.size() << " points";
     if (!i.time.empty()) out << ", " << i.time.front() << " .. " << i.time.back() << " [" << i.time_units << "]";
     out << "; trajectories stored for " << i.n_trajectories << " samples\n";

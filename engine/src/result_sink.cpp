@@ -3,6 +3,7 @@
 #include "relmc/engine/evaluate.hpp"
 #include "relmc/engine/sampling.hpp"
 
+#include "relmc/kernels/force_registry.hpp"
 #include "relmc/kernels/models.hpp"
 
 #include <fmt/core.h>
@@ -173,6 +174,13 @@ result_metadata study_result_metadata(const study& st)
     m.constants_preset = st.constants_preset;
     m.constants = st.consts;
     m.deputy_velocity = st.deputy_velocity == velocity_frame::inertial ? "inertial" : "rotating";
+    const truth_options truth = study_truth_options(st);
+    m.truth_integrator = std::string(to_string(truth.integrator));
+    m.truth_accuracy = st.truth.accuracy;
+    for (const force_id f : force_registry())
+        if (st.truth.forces.*(f->on)) m.truth_forces.emplace_back(f->name);
+    m.truth_rtol = truth.tol.rtol;
+    m.truth_rtol_chief = truth.tol.rtol_chief;
     for (param_id id : st.swept) {
         const param_info& p = info(id);
         sweep_axis a{std::string(p.key), key_units(p), {}};

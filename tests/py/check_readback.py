@@ -7,6 +7,8 @@ For a study whose inputs are all fixed (one sample, explicit t_s times, one stor
 tests/data/studies/e2e/readback.toml), checks (docs/hdf5-schema.md):
   - root provenance attributes (schema_version 2, engine_version, engine_commit, creation_time in UTC ISO 8601,
     study_name, seed = the study's, status complete) and /study/text equal to the study file, byte for byte;
+  - /truth: the integrator, accuracy and forces the study asks for (or the documented defaults of docs/studies.md:
+    rkn86, 1e-9), and derived tolerances with the chief's the tighter (truth.hpp);
   - every numeric dataset has a `units` attribute, compound tables one entry per column, and the documented units
     of the key datasets and columns;
   - every per-sample table and summary table loads into a pandas DataFrame with the documented columns;
@@ -115,6 +117,12 @@ def main(relmc, study_path, path):
         check([text(m) for m in a["models"]] == models, f"models attribute {a['models']}")
         stored = f["/study/text"][()]
         check(stored == raw, "/study/text differs from the study file")
+        tr, want = f["/truth"].attrs, st.get("truth", {})
+        check(text(tr["integrator"]) == want.get("integrator", "rkn86"), f"/truth integrator {tr['integrator']!r}")
+        check(float(tr["accuracy"]) == want.get("accuracy", 1e-9), f"/truth accuracy {tr['accuracy']!r}")
+        check([text(x) for x in tr["forces"]] == want.get("forces", ["two_body", "j2"]), f"/truth forces {tr['forces']}")
+        check(0.0 < float(tr["rtol_chief"]) < float(tr["rtol"]) < 1.0,
+              f"/truth tolerances rtol {tr['rtol']!r}, rtol_chief {tr['rtol_chief']!r}")
 
         # Units on every numeric dataset.
         n_units = 0

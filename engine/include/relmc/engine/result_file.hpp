@@ -117,6 +117,12 @@ struct result_metadata {
     std::string constants_preset;      //!< e.g. "egm2008"
     relmc::constants constants{};      //!< [SI] mu, r_e, j2 actually used
     std::string deputy_velocity = "rotating"; //!< convention of the drawn vx_mps, vy_mps, vz_mps
+    //! The truth as run (/truth): the integrator's name, the requested accuracy, the forces, and the tolerances
+    //! derived from them for a one-orbit circular run (each sample scales them to its own run, truth.hpp)
+    std::string truth_integrator;
+    double truth_accuracy = 0.0;
+    std::vector<std::string> truth_forces;
+    double truth_rtol = 0.0, truth_rtol_chief = 0.0;
     std::vector<sweep_axis> sweep;            //!< swept parameters, nesting order (the last varies fastest)
     //! [-] G x S: index into sweep[s].values of sweep point g at [g * S + s] (G = product of the value counts)
     std::vector<std::uint64_t> sweep_points;
@@ -344,6 +350,9 @@ struct result_info {
     std::uint64_t samples_total = 0, samples_done = 0, chunks_total = 0, chunks_done = 0, chunk_size = 0;
     std::uint64_t n_trajectories = 0;
     std::vector<std::string> rules, models;
+    std::string truth_integrator;          //!< /truth (empty in files written before it was recorded)
+    double truth_accuracy = 0.0;           //!< [-]
+    std::vector<std::string> truth_forces; //!< names of the force registry
     std::vector<double> time;
     std::string time_units;
     std::vector<rule_headline> headlines; //!< [rule]
