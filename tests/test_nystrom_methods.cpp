@@ -22,29 +22,24 @@
 #include <cmath>
 #include <cstdio>
 
+#include "support/truth_reference.hpp"
+
 namespace {
 
 using relmc::nystrom_method;
-using quad = __float128;
+using truth_reference::quad;
 using vec = std::array<quad, 2>;
-
-quad qsqrt(quad x)
-{
-    quad y = std::sqrt(static_cast<double>(x));
-    for (int k = 0; k < 3; ++k) y = quad(0.5) * (y + x / y); // Newton: 53 -> 106 -> 212 bits
-    return y;
-}
 
 vec kepler_acceleration(const vec& r)
 {
     const quad r2 = r[0] * r[0] + r[1] * r[1];
-    const quad ir3 = 1 / (r2 * qsqrt(r2));
+    const quad ir3 = 1 / (r2 * truth_reference::sqrt(r2));
     return {-r[0] * ir3, -r[1] * ir3};
 }
 
 constexpr double ecc = 0.5;
 const vec r0{quad(1.0 - ecc), 0};
-const vec v0{0, qsqrt(quad(1.0 + ecc) / quad(1.0 - ecc))};
+const vec v0{0, truth_reference::sqrt(quad(1.0 + ecc) / quad(1.0 - ecc))};
 
 struct step_result {
     vec x, v;             // new point
@@ -103,10 +98,7 @@ double norm(const vec& a)
 // Position plus velocity error after one period in n steps.
 double orbit_error(const nystrom_method& M, int n)
 {
-    // pi as a sum of three doubles (triple-double, exact to quad precision): the period itself, not its double rounding
-    // (which would leave a 4e-16 error of its own).
-    const quad pi = quad(3.141592653589793116e+00) + quad(1.224646799147353207e-16) + quad(-2.994769809718339666e-33);
-    const quad h = 2 * pi / n;
+    const quad h = 2 * truth_reference::quad_pi / n; // the period itself, not its double rounding (4e-16 off)
     vec x = r0, v = v0;
     for (int i = 0; i < n; ++i) {
         const step_result s = nystrom_step(M, x, v, h);

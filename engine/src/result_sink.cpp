@@ -177,8 +177,7 @@ result_metadata study_result_metadata(const study& st)
     const truth_options truth = study_truth_options(st);
     m.truth_integrator = std::string(to_string(truth.integrator));
     m.truth_accuracy = st.truth.accuracy;
-    for (const force_id f : force_registry())
-        if (st.truth.forces.*(f->on)) m.truth_forces.emplace_back(f->name);
+    for (const force_id f : enabled_forces(st.truth.forces)) m.truth_forces.emplace_back(f->name);
     m.truth_rtol = truth.tol.rtol;
     m.truth_rtol_chief = truth.tol.rtol_chief;
     for (param_id id : st.swept) {

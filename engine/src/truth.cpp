@@ -32,25 +32,41 @@ namespace relmc {
 
 namespace {
 
-// Tolerances per unit of accuracy (truth_tolerances_for), calibrated in tests/test_truth_accuracy.cpp.
-constexpr double rkn86_rel_factor = 3e1;
-constexpr double rkn86_chief_factor = 3.0;
-constexpr double dop853_rel_factor = 1e-1;
-constexpr double dop853_chief_factor = 1e-2;
-constexpr double cvode_rel_factor = 1e-3;
-constexpr double cvode_chief_factor = 1e-5;
 // Below this the chief's tolerance asks for less than double rounding of |r_C| accumulates over a step (DOP853 and
 // CVODE, whose error estimates are their methods' errors).
 constexpr double chief_rtol_floor = 1e-16;
 // The relative state's floor: ten times the chief's (its rounding is relative to |rho|, the chief's to |r_C|).
 constexpr double rel_rtol_floor = 1e-15;
+
+// An integrator's calibration: tolerances per unit of accuracy (calibrated in tests/test_truth_accuracy.cpp) and the
+// factor on the rounding floors above.
+struct calibration {
+    double rel_factor, chief_factor, floor_factor;
+};
 // The RKN 8(6) controls the error of its 6th-order solution and keeps the 8th-order one, which is far more accurate
-// than its tolerance: at equal accuracy its tolerances are 300 times DOP853's (the factors above), and so are its
-// floors, the tolerances at which it reaches DOP853's accuracy at DOP853's floors. (The Hou control study's
-// 1000-revolution segments run at the floors: with DOP853's floors the RKN 8(6) took 1.77 s against DOP853's 1.35 s,
-// with these 1.05 s, all three with the same impulses to 5 digits.)
-constexpr double rkn86_floor_ratio = rkn86_chief_factor / dop853_chief_factor;
-static_assert(rkn86_rel_factor / dop853_rel_factor == rkn86_floor_ratio, "one ratio for both tolerances");
+// than its tolerance: at equal accuracy its tolerances are 300 times DOP853's, and so are its floors, the tolerances
+// at which it reaches DOP853's accuracy at DOP853's floors. (The Hou control study's 1000-revolution segments run at
+// the floors: with DOP853's floors the RKN 8(6) took 1.77 s against DOP853's 1.35 s, with these 1.05 s, all three
+// with the same impulses to 5 digits.)
+constexpr calibration rkn86_calibration{3e1, 3.0, 300.0};
+constexpr calibration dop853_calibration{1e-1, 1e-2, 1.0};
+constexpr calibration cvode_calibration{1e-3, 1e-5, 1.0};
+static_assert(rkn86_calibration.rel_factor / dop853_calibration.rel_factor == rkn86_calibration.floor_factor &&
+                  rkn86_calibration.chief_factor / dop853_calibration.chief_factor == rkn86_calibration.floor_factor,
+              "the RKN 8(6)'s floors follow its tolerances' ratio to DOP853's");
+
+[[nodiscard]] constexpr const calibration& calibration_of(truth_integrator i) noexcept
+{
+    switch (i) {
+    case truth_integrator::rkn86:
+        return rkn86_calibration;
+    case truth_integrator::dop853:
+        return dop853_calibration;
+    case truth_integrator::cvode:
+        break;
+    }
+    return cvode_calibration;
+}
 
 } // namespace
 
@@ -73,22 +89,11 @@ truth_tolerances truth_tolerances_for(truth_integrator i, double accuracy) noexc
 {
     const double a = std::clamp(accuracy, 1e-12, 1e-3);
     truth_tolerances t;
-    const auto [rel, chief] = [i] {
-        switch (i) {
-        case truth_integrator::rkn86:
-            return std::pair{rkn86_rel_factor, rkn86_chief_factor};
-        case truth_integrator::dop853:
-            return std::pair{dop853_rel_factor, dop853_chief_factor};
-        case truth_integrator::cvode:
-            break;
-        }
-        return std::pair{cvode_rel_factor, cvode_chief_factor};
-    }();
-    const double floor_ratio = i == truth_integrator::rkn86 ? rkn86_floor_ratio : 1.0;
-    t.rtol_floor = rel_rtol_floor * floor_ratio;
-    t.rtol_chief_floor = chief_rtol_floor * floor_ratio;
-    t.rtol = std::max(a * rel, t.rtol_floor);
-    t.rtol_chief = std::max(a * chief, t.rtol_chief_floor);
+    const calibration& k = calibration_of(i);
+    t.rtol_floor = rel_rtol_floor * k.floor_factor;
+    t.rtol_chief_floor = chief_rtol_floor * k.floor_factor;
+    t.rtol = std::max(a * k.rel_factor, t.rtol_floor);
+    t.rtol_chief = std::max(a * k.chief_factor, t.rtol_chief_floor);
     return t;
 }
 

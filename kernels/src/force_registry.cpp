@@ -68,11 +68,18 @@ std::optional<force_id> missing_required_force(const force_model& fm) noexcept
     return *it;
 }
 
+std::vector<force_id> enabled_forces(const force_model& fm)
+{
+    std::vector<force_id> on;
+    for (const force_id f : forces)
+        if (fm.*(f->on)) on.push_back(f);
+    return on;
+}
+
 std::string enabled_force_names(const force_model& fm, std::string_view separator)
 {
     std::string s;
-    for (const force_id f : forces)
-        if (fm.*(f->on)) (s += s.empty() ? "" : separator) += f->name;
+    for (const force_id f : enabled_forces(fm)) (s += s.empty() ? "" : separator) += f->name;
     return s;
 }
 

@@ -13,6 +13,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace relmc {
 
@@ -36,7 +37,9 @@ using force_id = const force_entry*;
 void switch_off_all_forces(force_model& fm) noexcept;
 // A required force that fm leaves off, if any (a force list given by name must include it).
 [[nodiscard]] std::optional<force_id> missing_required_force(const force_model& fm) noexcept;
-// The forces fm turns on, in registry order, joined by `separator` (e.g. "two_body + j2").
+// The forces fm turns on, in registry order.
+[[nodiscard]] std::vector<force_id> enabled_forces(const force_model& fm);
+// Their names joined by `separator` (e.g. "two_body + j2").
 [[nodiscard]] std::string enabled_force_names(const force_model& fm, std::string_view separator);
 
 } // namespace relmc
