@@ -162,6 +162,36 @@ TEST(koenig_j2, bounded_error_under_j2_truth_where_j2_free_models_drift)
     }
 }
 
+// The option mean_map (models.hpp). Without J2 the mean-element map is the identity, so both settings agree to
+// rounding (the option changes the maps, not the STM; bound 1e-9 of the separation, rounding of the element round
+// trips is ~1e-12). Under J2 truth the map is what holds the deputy's mean drift: 1 km formation, 10 orbits, worst
+// position error / separation (printed), measured with mean_map = 1: 1.3e-4 .. 1.6e-3, with mean_map = 0: 0.068 ..
+// 2.1 (250x .. 1300x more; docs/studies.md quotes them); bound: the map at least 50x better on every chief.
+TEST(koenig_j2, mean_map_option_what_the_map_is_worth)
+{
+    const std::vector<double> off = {0.0};
+    constants c0 = egm2008;
+    c0.j2 = 0.0;
+    for (const auto& o : chiefs) {
+        const state6 rel0 = formation(c0, o.el, 1e3);
+        const double n = mean_motion(o.el.a, c0.mu);
+        for (int k = 1; k <= 10; ++k) {
+            const double t = 1.5 * k * two_pi / n;
+            const state6 d = predict(koenig_j2_model, c0, o.el, rel0, t, off) - koenig_j2_at(c0, o.el, rel0, t);
+            EXPECT_LT(d.head<3>().norm(), 1e-9 * 1e3) << o.name << " t " << t;
+        }
+    }
+    for (const auto& o : chiefs) {
+        const auto osculating_as_mean = [&](const constants& c, const elements& chief0, const state6& rel0_H,
+                                            double t) { return predict(koenig_j2_model, c, chief0, rel0_H, t, off); };
+        const double with_map = test::worst_errors_under_j2_truth(koenig_j2_at, egm2008, o.el, 1e3, 10.0).model;
+        const double without = test::worst_errors_under_j2_truth(osculating_as_mean, egm2008, o.el, 1e3, 10.0).model;
+        std::printf("%-14s 1 km, 10 orbits, worst position error / separation: mean_map = 1 %.3g, mean_map = 0 %.3g\n",
+                    o.name, with_map, without);
+        EXPECT_LT(50.0 * with_map, without) << o.name;
+    }
+}
+
 // Every entry point through the dispatch (models.hpp: the registration) gives a lane the scalar call's bits, wherever
 // the lane sits in a batch (the lane driver's indexing of the structure-of-arrays layout and of the sink's blocks).
 TEST(koenig_j2, lane_independent_of_batch_position_and_length_through_dispatch)

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -50,8 +52,10 @@ void doubled_a(const constants& /*c*/, soa_cview osc, soa_view out) noexcept
 }
 constexpr chief_transform doubled_a_transform{"doubled_a", "test transform", doubled_a};
 constexpr const chief_transform* probe_inputs[] = {&doubled_a_transform, &doubled_a_transform};
-constexpr model_option probe_options[] = {{"gain", "-", "test option", 3.0, 0.0, 10.0},
-                                          {"offset", "m", "test option", -1.0, -5.0, 5.0}};
+constexpr model_option probe_options[] = {{"gain", "-", "test option", 3.0, 0.0, 10.0, false},
+                                          {"offset", "m", "test option", -1.0, -5.0, 5.0, false},
+                                          {"order", "-", "test option", 2.0, 1.0, 4.0, true},
+                                          {"use_map", "-", "test option", 1.0, 0.0, 1.0, true}};
 
 // A probe model that writes what it was handed: (chief input 0's a, chief input 1's e, option 0, option 1, t, rel x).
 void probe_kernel(const model_batch& in, std::span<const double> t, std::span<double> out)
@@ -62,7 +66,7 @@ void probe_kernel(const model_batch& in, std::span<const double> t, std::span<do
             const double v[6] = {in.chief_inputs[0].at(0, i),
                                  in.chief_inputs[1].at(1, i),
                                  in.options[0],
-                                 in.options[1],
+                                 in.options[1] + 10.0 * in.options[2] + 100.0 * in.options[3],
                                  t[k],
                                  in.rel0.at(0, i)};
             for (std::size_t j = 0; j < 6; ++j) out[(6 * k + j) * n + i] = v[j];
@@ -85,17 +89,53 @@ TEST(models, chief_inputs_and_options_reach_the_kernel)
             EXPECT_EQ(out[(6 * k + 0) * n + i], 2.0 * (7.0e6 + static_cast<double>(i)));
             EXPECT_EQ(out[(6 * k + 1) * n + i], 0.25);
             EXPECT_EQ(out[(6 * k + 2) * n + i], 3.0);
-            EXPECT_EQ(out[(6 * k + 3) * n + i], -1.0);
+            EXPECT_EQ(out[(6 * k + 3) * n + i], -1.0 + 20.0 + 100.0);
             EXPECT_EQ(out[(6 * k + 4) * n + i], t[k]);
             EXPECT_EQ(out[(6 * k + 5) * n + i], 10.0 * static_cast<double>(i));
         }
-    const std::vector<double> opts = {4.5, 2.0};
+    const std::vector<double> opts = {4.5, 2.0, 3.0, 0.0};
     const state6 s = predict(probe_model, egm2008, {7.0e6, 0.0, 0.0, 0.0, 0.0, 0.0}, state6::Zero(), 9.0, opts);
     EXPECT_EQ(s[0], 1.4e7);
     EXPECT_EQ(s[2], 4.5);
-    EXPECT_EQ(s[3], 2.0);
+    EXPECT_EQ(s[3], 2.0 + 30.0);
     EXPECT_EQ(s[4], 9.0);
-    EXPECT_EQ(default_options(probe_model), (std::vector<double>{3.0, -1.0}));
+    EXPECT_EQ(default_options(probe_model), (std::vector<double>{3.0, -1.0, 2.0, 1.0}));
+}
+
+// The option helpers the study parser and --option use: lookup by name, domain and whole-number checks, switches.
+TEST(models, option_lookup_and_domains)
+{
+    EXPECT_EQ(option_index(probe_model, "offset"), std::optional<std::size_t>(1));
+    EXPECT_EQ(option_index(probe_model, "gains"), std::nullopt);
+    EXPECT_EQ(option_names(probe_model), "gain, offset, order, use_map");
+    EXPECT_EQ(option_names(cw_model), "none");
+    const model_option& gain = probe_model.options[0];
+    const model_option& order = probe_model.options[2];
+    EXPECT_TRUE(option_allows(gain, 0.0));
+    EXPECT_TRUE(option_allows(gain, 2.5));
+    EXPECT_TRUE(option_allows(gain, 10.0));
+    EXPECT_FALSE(option_allows(gain, -1e-12));
+    EXPECT_FALSE(option_allows(gain, 10.000001));
+    EXPECT_FALSE(option_allows(gain, std::nan("")));
+    EXPECT_TRUE(option_allows(order, 3.0));
+    EXPECT_FALSE(option_allows(order, 2.5));
+    EXPECT_FALSE(gain.is_switch());
+    EXPECT_FALSE(order.is_switch());
+    EXPECT_TRUE(probe_model.options[3].is_switch());
+}
+
+// Every registered option is usable: a unique name, a range, a default inside it.
+TEST(models, registered_options_are_well_formed)
+{
+    for (const model_id m : model_registry())
+        for (std::size_t q = 0; q < m->options.size(); ++q) {
+            const model_option& o = m->options[q];
+            EXPECT_FALSE(o.name.empty()) << m->name;
+            EXPECT_EQ(option_index(*m, o.name), std::optional<std::size_t>(q)) << m->name << " " << o.name;
+            EXPECT_LT(o.min, o.max) << m->name << " " << o.name;
+            EXPECT_TRUE(option_allows(o, o.default_value)) << m->name << " " << o.name;
+            EXPECT_FALSE(o.meaning.empty()) << m->name << " " << o.name;
+        }
 }
 
 // predict_batch at one time writes the 6 x n layout, also in place over rel0 (a registered model).

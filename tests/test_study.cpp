@@ -4,7 +4,9 @@
 #include "relmc/kernels/circle_designs.hpp"
 #include "relmc/kernels/cw.hpp"
 #include "relmc/kernels/force_registry.hpp"
+#include "relmc/kernels/gim_alfriend.hpp"
 #include "relmc/kernels/j2_rules.hpp"
+#include "relmc/kernels/koenig_j2.hpp"
 #include "relmc/kernels/yamanaka_ankersen.hpp"
 
 #include <gtest/gtest.h>
@@ -302,6 +304,29 @@ TEST(study, every_invalid_file_gets_its_exact_message)
             EXPECT_EQ(err.file(), pseudo);
         }
     }
+}
+
+// Model options (docs/studies.md [models]): a sub-table sets some, the rest and the other models keep the defaults,
+// in declaration order; a switch may be written as a boolean.
+TEST(study, model_options_from_a_sub_table)
+{
+    const study st = parse_study_file(data_dir / "valid" / "model_options.toml");
+    ASSERT_EQ(st.models, (std::vector<model_id>{&cw_model, &koenig_j2_model, &gim_alfriend_model}));
+    ASSERT_EQ(st.model_options.size(), 3U);
+    EXPECT_TRUE(st.model_options[0].empty());
+    EXPECT_EQ(st.model_options[1], std::vector<double>{0.0});
+    EXPECT_TRUE(st.model_options[2].empty());
+    EXPECT_EQ(st.options_of(1).size(), 1U);
+    const study dflt = parse_study_text(
+        "[study]\nname = \"t\"\nseed = 1\n[chief]\na_m = 7e6\n[initializations]\nrules = [\"given\"]\n"
+        "[models]\nlist = [\"koenig_j2\"]\n[time]\norbits = 1\n",
+        "inline");
+    EXPECT_EQ(dflt.model_options.at(0), default_options(koenig_j2_model));
+    const study one = parse_study_text(
+        "[study]\nname = \"t\"\nseed = 1\n[chief]\na_m = 7e6\n[initializations]\nrules = [\"given\"]\n"
+        "[models]\nlist = [\"koenig_j2\"]\nkoenig_j2 = {mean_map = 0}\n[time]\norbits = 1\n",
+        "inline");
+    EXPECT_EQ(one.model_options.at(0), std::vector<double>{0.0});
 }
 
 TEST(study, every_valid_test_file_parses)

@@ -166,6 +166,30 @@ rule_params parse_rule_params(const std::string& text, rule_id rule)
     return p;
 }
 
+std::vector<double> parse_model_options(const std::string& text, const model_entry& model)
+{
+    std::vector<double> values = default_options(model);
+    if (text.empty()) return values;
+    const key_values kv = split_key_values("--option", text);
+    for (const auto& [key, value] : kv.items) {
+        const auto q = option_index(model, key);
+        if (!q)
+            throw input_error(fmt::format("--option: {} has no option '{}' (options: {})", model.name, key,
+                                          option_names(model)));
+        const model_option& o = model.options[*q];
+        const double v = o.is_switch() && (value == "true" || value == "false") ? (value == "true" ? 1.0 : 0.0)
+                                                                                 : parse_number(kv.flag, key, value);
+        if (!option_allows(o, v))
+            throw input_error(fmt::format("--option: {} = {} must be {} in [{:g}, {:g}]", key, value,
+                                          o.is_switch() ? "true / false, or a whole number"
+                                          : o.whole     ? "a whole number"
+                                                        : "a number",
+                                          o.min, o.max));
+        values[*q] = v;
+    }
+    return values;
+}
+
 constants resolve_constants(const std::string& preset, std::optional<double> mu, std::optional<double> re,
                             std::optional<double> j2)
 {

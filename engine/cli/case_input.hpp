@@ -57,6 +57,9 @@ using deputy_components = std::array<std::optional<double>, 6>;
 
 // Rule parameters from --param NAME=VALUE,.. (rho_m).
 [[nodiscard]] rule_params parse_rule_params(const std::string& text, rule_id rule);
+// --option NAME=VALUE,..: option values of `model` in declaration order, defaults for those not given (models.hpp);
+// a switch takes true / false as well as 1 / 0.
+[[nodiscard]] std::vector<double> parse_model_options(const std::string& text, const model_entry& model);
 
 // Constants from --constants PRESET and the single overrides --mu, --re, --j2 (each nullopt when not given).
 [[nodiscard]] constants resolve_constants(const std::string& preset, std::optional<double> mu, std::optional<double> re,

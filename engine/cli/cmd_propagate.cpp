@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "json_out.hpp"
 
+#include "relmc/engine/study.hpp"
 #include "relmc/engine/truth.hpp"
 
 #include <fmt/core.h>
@@ -19,6 +20,7 @@ struct propagate_options {
     case_options c;
     std::string model;
     std::string rule = "given";
+    std::string options;
     std::string times;
     double accuracy = default_truth_accuracy;
     std::string integrator{to_string(all_truth_integrators[0])};
@@ -34,6 +36,9 @@ void add_propagate_command(CLI::App& app)
     cmd->add_option("--model", o->model, "Prediction model (relmc models lists them), or truth (numerical integration)")
         ->required();
     cmd->add_option("--t_s", o->times, "Times after epoch [s], comma separated, e.g. 0,600,1200")->required();
+    cmd->add_option("--option", o->options,
+                    "Model options NAME=VALUE,.. (relmc models lists each model's, with default and\n"
+                    "range; a switch takes true / false), e.g. --option mean_map=false for koenig_j2");
     cmd->add_option("--rule", o->rule, "Initialize the deputy by this rule first (default: given, all six components)")
         ->capture_default_str();
     cmd->add_option("--accuracy", o->accuracy,
@@ -62,6 +67,8 @@ void add_propagate_command(CLI::App& app)
                 "velocity is d/dt of the LVLH coordinates with the frame's true rate under --forces. Truth prints\n"
                 "that rate; a model prints its own prediction of it, made in the osculating two-body frame of its\n"
                 "chief (omega_x = 0), which it starts from the deputy's exact inertial state (docs/studies.md).\n"
+                "--json prints {\"model\", \"states\": [{t_s, position_m, velocity_rotating_mps,\n"
+                "velocity_inertial_mps}, ..]}, and \"options\": {NAME: VALUE} for a model that has options.\n"
                 "Example: relmc propagate --model yamanaka_ankersen --chief a_m=7.5e6,e=0.1 \\\n"
                 "           --deputy x_m=100,y_m=0,z_m=50,vx_mps=0,vy_mps=-0.2,vz_mps=0.1 --t_s 0,3000,6000 --json");
     cmd->callback([o] {
@@ -69,6 +76,8 @@ void add_propagate_command(CLI::App& app)
         const auto model = model_from_name(o->model);
         if (!model && !truth)
             throw input_error(fmt::format("--model: unknown model '{}' (known: {}, truth)", o->model, model_names()));
+        if (truth && !o->options.empty()) throw input_error("--option: the truth has no model options");
+        const std::vector<double> options = truth ? std::vector<double>() : parse_model_options(o->options, **model);
         const std::vector<double> times = parse_times(o->times);
         const single_case sc = resolve_case(o->c, o->rule);
         std::vector<printed_state> states;
@@ -84,7 +93,7 @@ void add_propagate_command(CLI::App& app)
         }
         if (!truth)
             for (double t : times) {
-                const state6 rel = predict(**model, sc.c, sc.chief, sc.rel0.osculating, t);
+                const state6 rel = predict(**model, sc.c, sc.chief, sc.rel0.osculating, t, options);
                 const vec3 omega = lvlh_from_elements(kepler_advance(sc.chief, sc.c.mu, t), sc.c.mu).omega_HN_H;
                 states.push_back(both_conventions(rel, omega));
             }
@@ -104,10 +113,17 @@ void add_propagate_command(CLI::App& app)
                                 "\"velocity_inertial_mps\": {}}}",
                                 k ? ", " : "", json_number(times[k]), json_vec3(states[k].position_m),
                                 json_vec3(states[k].velocity_rotating_mps), json_vec3(states[k].velocity_inertial_mps));
-            fmt::print("{{\"model\": {}, \"states\": [{}]}}\n", json_string(o->model), body);
+            // "options" only for a model that has options, so that the shape of the others stays as it was.
+            std::string opts;
+            if (!truth)
+                for (std::size_t q = 0; q < (*model)->options.size(); ++q)
+                    opts += fmt::format("{}{}: {}", q ? ", " : "", json_string((*model)->options[q].name),
+                                        json_number(options[q]));
+            fmt::print("{{\"model\": {}, {}\"states\": [{}]}}\n", json_string(o->model),
+                       opts.empty() ? std::string() : fmt::format("\"options\": {{{}}}, ", opts), body);
             return;
         }
-        fmt::print("model {} ({})\n", o->model,
+        fmt::print("model {} ({})\n", truth ? o->model : model_with_options(**model, options),
                    truth ? fmt::format("{}, forces {}, accuracy {:g}{}",
                                        describe(*truth_integrator_from_string(o->integrator)), o->c.forces, o->accuracy,
                                        o->rtol > 0.0 ? fmt::format(", rtol {:g}", o->rtol) : std::string())

@@ -188,14 +188,14 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
             for (std::size_t m = 0; m < M; ++m) {
                 if (same_grid) {
                     predict_batch_times(*st.models[m], c, chief_v, rel_v, std::span<const double>(t_all).first(K),
-                                        pred);
+                                        pred, st.options_of(m));
                 } else {
                     std::vector<double> el1(6), rel1(6), one(6 * K);
                     for (std::size_t i = 0; i < B; ++i) {
                         set_lane_elements({el1, 1}, 0, samples[b0 + i].chief);
                         set_lane6({rel1, 1}, 0, lane6(rel_v, i));
                         predict_batch_times(*st.models[m], c, {el1, 1}, {rel1, 1},
-                                            std::span<const double>(lane_t[i]).first(K), one);
+                                            std::span<const double>(lane_t[i]).first(K), one, st.options_of(m));
                         for (std::size_t k = 0; k < K; ++k)
                             for (std::size_t j = 0; j < 6; ++j) pred[(6 * k + j) * B + i] = one[6 * k + j];
                     }

@@ -502,7 +502,9 @@ void write_attribute_f64s(hid_t obj, const std::string& name, std::span<const do
     const hsize_t n = values.size();
     dataspace s = simple_space(std::span<const hsize_t>(&n, 1));
     attribute a = create_or_open_attribute(obj, name, H5T_IEEE_F64LE, s.id());
-    check(H5Awrite(a.id(), H5T_NATIVE_DOUBLE, values.data()), "H5Awrite", object_name(obj) + "@" + name);
+    const double none = 0.0; // H5Awrite refuses a null buffer, which an empty span may hold
+    check(H5Awrite(a.id(), H5T_NATIVE_DOUBLE, values.empty() ? &none : values.data()), "H5Awrite",
+          object_name(obj) + "@" + name);
 }
 
 bool has_attribute(hid_t obj, const std::string& name)
@@ -536,6 +538,17 @@ double read_attribute_f64(hid_t obj, const std::string& name)
 {
     quiet_errors();
     return read_scalar_attribute<double>(obj, name, H5T_NATIVE_DOUBLE);
+}
+
+std::vector<double> read_attribute_f64s(hid_t obj, const std::string& name)
+{
+    quiet_errors();
+    const std::string what = object_name(obj) + "@" + name;
+    attribute a(check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "H5Aopen", what));
+    dataspace s(check(H5Aget_space(a.id()), "H5Aget_space", what));
+    std::vector<double> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(s.id())));
+    if (!v.empty()) check(H5Aread(a.id(), H5T_NATIVE_DOUBLE, v.data()), "H5Aread", what);
+    return v;
 }
 
 std::int64_t read_attribute_i64(hid_t obj, const std::string& name)

@@ -706,6 +706,16 @@ result_writer result_writer::create_skeleton(const std::filesystem::path& path, 
         h5::write_attribute_f64(g.id(), "rtol_chief", meta.truth_rtol_chief);
     }
     {
+        h5::group g = h5::create_group(root, "models");
+        for (const model_record& m : meta.models) {
+            h5::group mg = h5::create_group(g.id(), m.name);
+            h5::write_attribute(mg.id(), "source", m.source);
+            h5::write_attribute(mg.id(), "validity", m.validity);
+            h5::write_attribute_strings(mg.id(), "option_names", m.option_names);
+            h5::write_attribute_f64s(mg.id(), "option_values", m.option_values);
+        }
+    }
+    {
         h5::group g = h5::create_group(root, "constants");
         h5::write_attribute(g.id(), "preset", meta.constants_preset);
         const std::array<std::tuple<const char*, double, const char*>, 3> c{{
@@ -1703,6 +1713,17 @@ result_info read_result_info(const std::filesystem::path& path)
         i.truth_accuracy = h5::read_attribute_f64(g.id(), "accuracy");
         i.truth_forces = h5::read_attribute_strings(g.id(), "forces");
     }
+    if (h5::exists(root, "models")) {
+        const h5::group g = h5::open_group(root, "models");
+        for (const std::string& name : l.models) {
+            const h5::group mg = h5::open_group(g.id(), name);
+            model_record m{name, h5::read_attribute_string(mg.id(), "source"),
+                           h5::read_attribute_string(mg.id(), "validity"),
+                           h5::read_attribute_strings(mg.id(), "option_names"),
+                           h5::read_attribute_f64s(mg.id(), "option_values")};
+            i.model_records.push_back(std::move(m));
+        }
+    }
     i.samples_total = l.n_samples;
     i.samples_done = h5::read_attribute_u64(root, "samples_done");
     i.chunks_total = l.n_chunks();
@@ -1742,6 +1763,13 @@ void print_result_summary(const result_info& i, std::ostream& out)
         << " samples written (chunks " << i.chunks_done << " / " << i.chunks_total << " of " << i.chunk_size << ")\n";
     out << "rules:     " << i.rules.size() << ": " << join(i.rules, ", ") << "\n";
     out << "models:    " << i.models.size() << ": " << join(i.models, ", ") << "\n";
+    for (const model_record& m : i.model_records) {
+        if (m.option_names.empty()) continue;
+        out << "options:   " << m.name << ":";
+        for (std::size_t q = 0; q < m.option_names.size() && q < m.option_values.size(); ++q)
+            out << (q == 0 ? " " : ", ") << m.option_names[q] << " = " << m.option_values[q];
+        out << "\n";
+    }
     if (!i.truth_integrator.empty())
         out << "truth:     " << i.truth_integrator << ", accuracy " << i.truth_accuracy << ", forces "
             << join(i.truth_forces, ", ") << "\n";

@@ -180,6 +180,16 @@ result_metadata study_result_metadata(const study& st)
     for (const force_id f : enabled_forces(st.truth.forces)) m.truth_forces.emplace_back(f->name);
     m.truth_rtol = truth.tol.rtol;
     m.truth_rtol_chief = truth.tol.rtol_chief;
+    for (std::size_t k = 0; k < st.models.size(); ++k) {
+        const model_entry& e = *st.models[k];
+        model_record r{std::string(e.name), std::string(e.source), std::string(e.validity), {}, {}};
+        const std::span<const double> values = st.options_of(k);
+        for (std::size_t q = 0; q < e.options.size(); ++q) {
+            r.option_names.emplace_back(e.options[q].name);
+            r.option_values.push_back(q < values.size() ? values[q] : e.options[q].default_value);
+        }
+        m.models.push_back(std::move(r));
+    }
     for (param_id id : st.swept) {
         const param_info& p = info(id);
         sweep_axis a{std::string(p.key), key_units(p), {}};

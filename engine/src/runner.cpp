@@ -178,6 +178,9 @@ std::string summary_table(const study& st, const run_report& rep)
     std::string s;
     s += fmt::format("Study {}: {} of {} samples, {} rules x {} models, {:.2f} s on {} threads\n", st.name,
                      rep.samples_done, rep.samples_total, st.rules.size(), st.models.size(), rep.seconds, rep.threads);
+    for (std::size_t m = 0; m < st.models.size(); ++m)
+        if (!st.models[m]->options.empty())
+            s += fmt::format("Model {}\n", model_with_options(*st.models[m], st.options_of(m)));
     s += "\nMaximum position error over the time grid, model vs truth [m] (median / p90 / max over the valid samples;\n"
          "invalid: status != 0 in the file: the truth hit the Earth or failed, no solution, or an unbound deputy)\n";
     s += fmt::format("  {:<16} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12}\n", "rule", "model", "valid", "median", "p90",

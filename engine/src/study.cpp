@@ -494,6 +494,54 @@ std::vector<Id> parse_names(const parser& p, const field& f, FromName from_name,
     return out;
 }
 
+// An option value: a number in the option's domain; a switch (models.hpp) may also be written true / false.
+double get_model_option(const parser& p, const field& f, const model_option& o)
+{
+    if (const auto* b = f.node->as_boolean()) {
+        if (!o.is_switch()) p.fail(f, fmt::format("{} is a number in [{:g}, {:g}], not a switch", o.name, o.min, o.max));
+        return b->get() ? 1.0 : 0.0;
+    }
+    const double v = get_number(p, f);
+    if (!option_allows(o, v)) {
+        if (o.is_switch()) p.fail(f, fmt::format("{} is a switch: true / false (or 1 / 0)", o.name));
+        p.fail(f, fmt::format("{} must be {} in [{:g}, {:g}]", o.name, o.whole ? "a whole number" : "a number", o.min,
+                              o.max));
+    }
+    return v;
+}
+
+// [models]: list = [...] and, for a listed model that declares options, a sub-table [models.<model>] of option
+// values; the options not given keep their defaults (models.hpp).
+void parse_models_section(const parser& p, const section& sec, study& st)
+{
+    if (!sec.present()) p.fail_at({}, "[models]", "missing section (list = [...])");
+    st.models = parse_names<model_id>(p, sec.require("list", "list of prediction model names"), model_from_name,
+                                      model_names, "model");
+    st.model_options.clear();
+    for (const model_id m : st.models) st.model_options.push_back(default_options(*m));
+    for (auto&& [k, v] : *sec.tbl) {
+        if (k.str() == "list") continue;
+        const field f{&v, k.source().begin, fmt::format("[models] {}", k.str())};
+        const auto id = model_from_name(k.str());
+        if (!id) p.fail(f, fmt::format("unknown key (allowed in [models]: list, and a table of options for a listed "
+                                       "model: {})", model_names()));
+        const auto at = std::find(st.models.begin(), st.models.end(), *id);
+        if (at == st.models.end()) p.fail(f, "options of a model that is not in [models] list");
+        if ((*id)->options.empty()) p.fail(f, fmt::format("{} has no options", k.str()));
+        const toml::table* tbl = v.as_table();
+        if (tbl == nullptr)
+            p.fail(f, fmt::format("expected a table of options ([models.{}], options: {})", k.str(),
+                                  option_names(**id)));
+        std::vector<double>& values = st.model_options[static_cast<std::size_t>(at - st.models.begin())];
+        for (auto&& [ok, ov] : *tbl) {
+            const field of = sub(f, ok, ov);
+            const auto q = option_index(**id, ok.str());
+            if (!q) p.fail(of, fmt::format("unknown option of {} (options: {})", k.str(), option_names(**id)));
+            values[*q] = get_model_option(p, of, (*id)->options[*q]);
+        }
+    }
+}
+
 void parse_truth_section(const parser& p, const section& sec, study& st)
 {
     sec.allow_only({"forces", "accuracy", "integrator", "rtol", "atol_m", "moon_inclination_deg", "moon_phase_deg"});
@@ -656,11 +704,7 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
     const field frules = s_init.require("rules", "list of initialization rule names");
     st.rules = parse_names<rule_id>(p, frules, rule_from_name, rule_names, "rule");
 
-    const section s_models = get_section("models");
-    if (!s_models.present()) p.fail_at({}, "[models]", "missing section (list = [...])");
-    s_models.allow_only({"list"});
-    st.models = parse_names<model_id>(p, s_models.require("list", "list of prediction model names"), model_from_name,
-                                      model_names, "model");
+    parse_models_section(p, get_section("models"), st);
 
     parse_truth_section(p, get_section("truth"), st);
     parse_time_section(p, get_section("time"), st);
@@ -709,6 +753,15 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
 }
 
 } // namespace
+
+std::string model_with_options(const model_entry& model, std::span<const double> values)
+{
+    std::string s;
+    for (std::size_t q = 0; q < model.options.size(); ++q)
+        s += fmt::format("{}{} = {:g}", s.empty() ? "" : ", ", model.options[q].name,
+                         q < values.size() ? values[q] : model.options[q].default_value);
+    return s.empty() ? std::string(model.name) : fmt::format("{} ({})", model.name, s);
+}
 
 study parse_study_text(std::string_view text, std::string_view pseudo_path)
 {

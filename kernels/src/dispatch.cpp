@@ -3,6 +3,7 @@
 #include "relmc/kernels/models.hpp"
 
 #include <cassert>
+#include <cmath>
 
 namespace relmc {
 
@@ -11,6 +12,25 @@ std::vector<double> default_options(const model_entry& m)
     std::vector<double> v;
     for (const model_option& o : m.options) v.push_back(o.default_value);
     return v;
+}
+
+std::optional<std::size_t> option_index(const model_entry& m, std::string_view name) noexcept
+{
+    for (std::size_t q = 0; q < m.options.size(); ++q)
+        if (m.options[q].name == name) return q;
+    return std::nullopt;
+}
+
+bool option_allows(const model_option& o, double v) noexcept
+{
+    return v >= o.min && v <= o.max && (!o.whole || std::floor(v) == v);
+}
+
+std::string option_names(const model_entry& m)
+{
+    std::string s;
+    for (const model_option& o : m.options) (s += s.empty() ? "" : ", ") += o.name;
+    return s.empty() ? std::string("none") : s;
 }
 
 void predict_batch_times(const model_entry& m, const constants& c, soa_cview chief0, soa_cview rel0,

@@ -51,21 +51,25 @@ mat6 koenig_j2_stm(const constants& c, const elements& chief_mean, double tau) n
 
 namespace {
 
-// What a prediction needs from the epoch, formed once per lane: the chief's mean elements and the mean ROE.
+// What a prediction needs from the epoch, formed once per lane: the chief's mean elements and the mean ROE (with
+// mean_map = 0: the osculating elements and ROE, taken as mean).
 struct koenig_epoch {
     elements chief_mean;
     state6 roe;
+    bool mean_map;
 };
 
-koenig_epoch epoch_of(const constants& c, const elements& chief0, const elements& chief_mean,
-                      const state6& rel0_H) noexcept
+koenig_epoch epoch_of(const constants& c, const elements& chief0, const elements& chief_mean, const state6& rel0_H,
+                      bool mean_map) noexcept
 {
     const state6 rv_c = cartesian_from_elements(chief0, c.mu);
     const state6 rv_d =
         inertial_from_relative(rv_c, rel0_H, lvlh_from_elements(chief0, c.mu), velocity_frame::osculating);
+    const elements deputy0 = elements_from_cartesian(rv_d, c.mu);
     koenig_epoch ep;
-    ep.chief_mean = chief_mean;
-    ep.roe = roe_from_elements(ep.chief_mean, mean_from_osculating(c, elements_from_cartesian(rv_d, c.mu)));
+    ep.mean_map = mean_map;
+    ep.chief_mean = mean_map ? chief_mean : chief0;
+    ep.roe = roe_from_elements(ep.chief_mean, mean_map ? mean_from_osculating(c, deputy0) : deputy0);
     return ep;
 }
 
@@ -73,22 +77,35 @@ state6 predict_at(const constants& c, const koenig_epoch& ep, double t) noexcept
 {
     const state6 roe_t = koenig_j2_stm(c, ep.chief_mean, t) * ep.roe;
     const elements chief_mean_t = j2_secular_advance(c, ep.chief_mean, t);
-    const state6 rv_c = cartesian_from_elements(osculating_from_mean(c, chief_mean_t), c.mu);
-    const state6 rv_d = cartesian_from_elements(osculating_from_mean(c, elements_from_roe(chief_mean_t, roe_t)), c.mu);
+    const elements deputy_mean_t = elements_from_roe(chief_mean_t, roe_t);
+    const state6 rv_c = cartesian_from_elements(ep.mean_map ? osculating_from_mean(c, chief_mean_t) : chief_mean_t, c.mu);
+    const state6 rv_d =
+        cartesian_from_elements(ep.mean_map ? osculating_from_mean(c, deputy_mean_t) : deputy_mean_t, c.mu);
     return relative_from_inertial(rv_c, rv_d, lvlh_from_chief(c, two_body_j2(), t, rv_c), velocity_frame::rotating);
 }
 
 void koenig_j2_kernel(const model_batch& in, std::span<const double> t, std::span<double> out)
 {
+    const bool mean_map = in.options[0] != 0.0;
     lane_model::batch_times(
         in, t, out,
         [&](std::size_t i) {
-            return epoch_of(in.c, lane_elements(in.chief0, i), lane_elements(in.chief_inputs[0], i), lane6(in.rel0, i));
+            return epoch_of(in.c, lane_elements(in.chief0, i), lane_elements(in.chief_inputs[0], i), lane6(in.rel0, i),
+                            mean_map);
         },
         [&](const koenig_epoch& ep, double tk) { return predict_at(in.c, ep, tk); });
 }
 
 constexpr const chief_transform* koenig_j2_inputs[] = {&mean_j2_transform};
+
+// The STM is that of the mean ROE; mean_map = 0 hands it the osculating elements instead, as a flight code without a
+// mean-element map would, so that a study measures what the map is worth (docs/studies.md, [models]).
+constexpr model_option koenig_j2_options[] = {
+    {"mean_map", "-",
+     "1: osculating <-> mean Brouwer-Lyddane maps at epoch and at t (the paper's use); 0: the osculating elements "
+     "taken as mean",
+     1.0, 0.0, 1.0, true},
+};
 
 } // namespace
 
@@ -99,7 +116,7 @@ constexpr model_entry koenig_j2_model{
     "any 0 <= e < 1 under J2; linear in the ROE (error grows as separation^2); i away from 0 and from the critical "
     "63.4 / 116.6 deg",
     koenig_j2_inputs,
-    {},
+    koenig_j2_options,
     koenig_j2_kernel};
 
 } // namespace relmc

@@ -16,6 +16,11 @@ expect() { # expect "description" "needle in stderr" command...
 }
 expect "unknown rule" "--rule" "$relmc" init --rule nope --chief "$chief" --deputy "$dep"
 expect "unknown model" "--model" "$relmc" propagate --model nope --chief "$chief" --deputy "$dep" --t_s 1
+expect "unknown model option" "mean_mapp" "$relmc" propagate --model koenig_j2 --option mean_mapp=0 --chief "$chief" --deputy "$dep" --t_s 1
+expect "option of a model without options" "cw has no option" "$relmc" propagate --model cw --option gain=1 --chief "$chief" --deputy "$dep" --t_s 1
+expect "switch option not whole" "mean_map = 0.5" "$relmc" propagate --model koenig_j2 --option mean_map=0.5 --chief "$chief" --deputy "$dep" --t_s 1
+expect "option not a number" "mean_map" "$relmc" propagate --model koenig_j2 --option mean_map=yes --chief "$chief" --deputy "$dep" --t_s 1
+expect "option for the truth" "--option" "$relmc" propagate --model truth --option mean_map=0 --chief "$chief" --deputy "$dep" --t_s 1
 expect "missing component" "vz_mps" "$relmc" init --rule j2_rule1 --chief "$chief" --deputy x_m=1,y_m=2,z_m=3
 expect "e above 1" "e = 1.2" "$relmc" init --rule given --chief a_m=7e6,e=1.2 --deputy "$dep"
 expect "e negative" "e = -0.1" "$relmc" init --rule given --chief a_m=7e6,e=-0.1 --deputy "$dep"

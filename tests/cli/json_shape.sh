@@ -33,4 +33,15 @@ s0 = d["states"][0]
 for got, want in zip(s0["position_m"] + s0["velocity_rotating_mps"], [100.0, 0.0, 50.0, 0.0, -0.2, 0.1]):
     assert abs(got - want) < 1e-12, s0
 PY
+# A model with options adds "options" with the values it ran with (--option, else the defaults).
+for opt in "" "--option mean_map=false"; do
+    out=$("$relmc" propagate --model koenig_j2 --chief a_m=7e6,e=0.01,i_deg=50 \
+          --deputy x_m=100,y_m=0,z_m=50,vx_mps=0,vy_mps=-0.2,vz_mps=0.1 --t_s 0,3000 $opt --json)
+    /usr/bin/python3 - "$out" "$opt" <<'PY'
+import json, sys
+d = json.loads(sys.argv[1])
+assert set(d) == {"model", "options", "states"} and d["model"] == "koenig_j2", d
+assert d["options"] == {"mean_map": 0.0 if sys.argv[2] else 1.0}, d["options"]
+PY
+done
 echo "json shape: ok"

@@ -7,6 +7,7 @@ For a study whose inputs are all fixed (one sample, explicit t_s times, one stor
 tests/data/studies/e2e/readback.toml), checks (docs/hdf5-schema.md):
   - root provenance attributes (schema_version 2, engine_version, engine_commit, creation_time in UTC ISO 8601,
     study_name, seed = the study's, status complete) and /study/text equal to the study file, byte for byte;
+  - /models: source, validity and option values of each model (`relmc models --json`, the study's [models.<model>]);
   - /truth: the integrator, accuracy and forces the study asks for (or the documented defaults of docs/studies.md:
     rkn86, 1e-9), and derived tolerances with the chief's the tighter (truth.hpp);
   - every numeric dataset has a `units` attribute, compound tables one entry per column, and the documented units
@@ -16,7 +17,8 @@ tests/data/studies/e2e/readback.toml), checks (docs/hdf5-schema.md):
   - the initial state in /results/<rule>/truth/samples equals `relmc init --rule <rule> --json` (both velocity
     conventions), and separation0 = |rho_0|;
   - /trajectories/<rule>/<model>/{r_DC_H, v_DC_H} equal `relmc propagate --model <model> --rule <rule> --json` at
-    the same times, to 1e-9 relative (the run uses the batch kernels, the CLI the scalar ones; both are the same
+    the same times (with --option for the options the study sets; those trajectories must also differ from the
+    defaults'), to 1e-9 relative (the run uses the batch kernels, the CLI the scalar ones; both are the same
     closed form evaluated in double precision, so they agree to rounding, ~1e-15; 1e-9 leaves room for the
     Kepler-solver iterations and the conversion of times);
   - the error columns of /results/<rule>/<model>/samples (pos/vel, max/rms/final, absolute and normalized) equal
@@ -117,6 +119,15 @@ def main(relmc, study_path, path):
         check([text(m) for m in a["models"]] == models, f"models attribute {a['models']}")
         stored = f["/study/text"][()]
         check(stored == raw, "/study/text differs from the study file")
+        # /models: each model as `relmc models --json` declares it, with the study's option values over the defaults.
+        registry = {m["name"]: m for m in cli_json(relmc, ["models"])["models"]}
+        for model in models:
+            g, reg = f[f"/models/{model}"].attrs, registry[model]
+            check(text(g["source"]) == reg["source"], f"/models/{model} source")
+            check(text(g["validity"]) == reg["validity"], f"/models/{model} validity")
+            want_opts = {o["name"]: float(st["models"].get(model, {}).get(o["name"], o["default"])) for o in reg["options"]}
+            got_opts = dict(zip([text(x) for x in g["option_names"]], [float(x) for x in g["option_values"]]))
+            check(got_opts == want_opts, f"/models/{model} options {got_opts}, expected {want_opts}")
         tr, want = f["/truth"].attrs, st.get("truth", {})
         check(text(tr["integrator"]) == want.get("integrator", "rkn86"), f"/truth integrator {tr['integrator']!r}")
         check(float(tr["accuracy"]) == want.get("accuracy", 1e-9), f"/truth accuracy {tr['accuracy']!r}")
@@ -173,8 +184,14 @@ def main(relmc, study_path, path):
                 check(text(f[base + "/r_DC_H"].attrs["units"]) == "m", f"{base}/r_DC_H units")
                 check(text(f[base + "/v_DC_H"].attrs["units"]) == "m/s", f"{base}/v_DC_H units")
                 r_m, v_m = f[base + "/r_DC_H"][()][0], f[base + "/v_DC_H"][()][0]
-                prop = cli_json(relmc, ["propagate", "--model", model, "--rule", rule,
-                                        "--t_s", ",".join(repr(float(t)) for t in t_s)] + common)
+                times = ["--t_s", ",".join(repr(float(t)) for t in t_s)]
+                set_opts = st["models"].get(model, {})
+                opt_arg = ["--option", ",".join(f"{k}={str(v).lower()}" for k, v in set_opts.items())] if set_opts else []
+                prop = cli_json(relmc, ["propagate", "--model", model, "--rule", rule] + times + opt_arg + common)
+                if set_opts:  # the option reached the run: the defaults give another trajectory
+                    dflt = cli_json(relmc, ["propagate", "--model", model, "--rule", rule] + times + common)
+                    r_d = np.array([s["position_m"] for s in dflt["states"]])
+                    check(rel_dev(r_m, r_d) > 1e-6, f"{base}: the option {set_opts} made no difference")
                 check([s["t_s"] for s in prop["states"]] == list(t_s), f"{model}: propagate times")
                 r_c = np.array([s["position_m"] for s in prop["states"]])
                 v_c = np.array([s["velocity_rotating_mps"] for s in prop["states"]])

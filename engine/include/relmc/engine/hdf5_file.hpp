@@ -162,6 +162,7 @@ void write_attribute_f64s(hid_t obj, const std::string& name, std::span<const do
 [[nodiscard]] std::string read_attribute_string(hid_t obj, const std::string& name);
 [[nodiscard]] std::vector<std::string> read_attribute_strings(hid_t obj, const std::string& name);
 [[nodiscard]] double read_attribute_f64(hid_t obj, const std::string& name);
+[[nodiscard]] std::vector<double> read_attribute_f64s(hid_t obj, const std::string& name); // any length, also 0
 [[nodiscard]] std::int64_t read_attribute_i64(hid_t obj, const std::string& name);
 [[nodiscard]] std::uint64_t read_attribute_u64(hid_t obj, const std::string& name);
 

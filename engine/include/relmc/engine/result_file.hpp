@@ -7,6 +7,8 @@
 //                           quantile_precision_bits, quantile_relative_accuracy, deputy_velocity
 //   /study/text             the full study TOML, one fixed-length string (bytes of the UTF-8 text)
 //   /constants/{mu,r_e,j2}  scalars with units; attribute preset
+//   /truth                  attributes: integrator, accuracy, forces, rtol, rtol_chief (the truth as run)
+//   /models/<model>         attributes: source, validity, option_names, option_values (the model as run)
 //   /time/t                 [T] time grid, dimension scale; units "s" (or "orbit" for grids in chief orbits)
 //   /sample_index           [N] uint64 0..N-1, dimension scale of every per-sample table
 //   /samples                [N] compound sample_input_row: each sample's drawn inputs (chief, deputy, rho, period)
@@ -109,6 +111,14 @@ struct sweep_axis {
     std::vector<double> values; //!< [units] the swept values, in order
 };
 
+// A prediction model as run (/models/<name>): what the registry says of it and the option values it ran with.
+struct model_record {
+    std::string name, source, validity;
+    std::vector<std::string> option_names; //!< the model's options, declaration order (models.hpp)
+    std::vector<double> option_values;     //!< their values in this study
+    bool operator==(const model_record&) const = default;
+};
+
 // Study-level description stamped into the file.
 struct result_metadata {
     std::string study_name;
@@ -123,6 +133,7 @@ struct result_metadata {
     double truth_accuracy = 0.0;
     std::vector<std::string> truth_forces;
     double truth_rtol = 0.0, truth_rtol_chief = 0.0;
+    std::vector<model_record> models; //!< the models as run, in the layout's order (/models)
     std::vector<sweep_axis> sweep;            //!< swept parameters, nesting order (the last varies fastest)
     //! [-] G x S: index into sweep[s].values of sweep point g at [g * S + s] (G = product of the value counts)
     std::vector<std::uint64_t> sweep_points;
@@ -353,6 +364,7 @@ struct result_info {
     std::string truth_integrator;          //!< /truth (empty in files written before it was recorded)
     double truth_accuracy = 0.0;           //!< [-]
     std::vector<std::string> truth_forces; //!< names of the force registry
+    std::vector<model_record> model_records; //!< /models (empty in files written before it was recorded)
     std::vector<double> time;
     std::string time_units;
     std::vector<rule_headline> headlines; //!< [rule]

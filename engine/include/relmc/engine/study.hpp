@@ -20,6 +20,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -115,6 +116,8 @@ struct study {
     // --- [initializations], [models]
     std::vector<rule_id> rules;
     std::vector<model_id> models;
+    //! each model's option values, declaration order (models.hpp), defaults where [models.<model>] sets none
+    std::vector<std::vector<double>> model_options;
 
     truth_config truth;
     time_config time;
@@ -128,7 +131,17 @@ struct study {
     std::uint64_t total_samples = 1;   //!< sweep_points * samples
 
     [[nodiscard]] const parameter& param(param_id id) const noexcept { return params[index(id)]; }
+    // Option values of models[m] for the dispatch (models.hpp); empty (the defaults) when the study was built in code
+    // without model_options.
+    [[nodiscard]] std::span<const double> options_of(std::size_t m) const noexcept
+    {
+        return m < model_options.size() ? std::span<const double>(model_options[m]) : std::span<const double>();
+    }
 };
+
+// "name (option = value, ..)" for a model with options, "name" for one without (run summary, validate, propagate);
+// values in declaration order, the defaults where values is shorter.
+[[nodiscard]] std::string model_with_options(const model_entry& model, std::span<const double> values);
 
 // Parse and validate a study file. Throws study_error (also when the file cannot be read).
 [[nodiscard]] study parse_study_file(const std::filesystem::path& path);

@@ -19,7 +19,7 @@
 //    results to the kernel in the same order (in.chief_inputs[q] is the output of entry.chief_inputs[q]);
 //  - options: named numeric settings with a default and a domain, handed to the kernel in declaration order
 //    (in.options[q] is the value of entry.options[q]); callers of the dispatch may pass values, else the defaults
-//    apply (study files cannot set them yet: no registered model declares one).
+//    apply. Study files set them in a sub-table of [models] (docs/studies.md), `relmc propagate` with --option.
 // Kernels evaluate every lane through one vector code path of prediction_block_lanes lanes (vector_math.hpp), so
 // a lane's bits never depend on the batch it is in or on the entry point used (predict, predict_batch,
 // predict_batch_times).
@@ -55,14 +55,18 @@ struct chief_transform {
     void (*kernel)(const constants& c, soa_cview osculating, soa_view out) noexcept;
 };
 
-// A model option: a number in [min, max], default_value unless the caller of the dispatch passes one.
+// A model option: a number in [min, max] (a whole number when `whole`), default_value unless the caller of the
+// dispatch passes one. A whole-number option on [0, 1] is a switch: study files may write it true / false.
 struct model_option {
-    std::string_view name;    //!< identifier, for `relmc models`
+    std::string_view name;    //!< identifier in study files, on the command line and in result files
     std::string_view unit;    //!< e.g. "m", "-"
     std::string_view meaning; //!< one line for `relmc models`
     double default_value;
     double min;
     double max;
+    bool whole; //!< only whole numbers (a count, a choice, a switch)
+
+    [[nodiscard]] bool is_switch() const noexcept { return whole && min == 0.0 && max == 1.0; }
 };
 
 // Everything a model kernel reads for a batch of n lanes (see the header comment).
@@ -95,6 +99,12 @@ using model_id = const model_entry*;
 [[nodiscard]] std::string model_names();
 // Default option values of a model, in declaration order.
 [[nodiscard]] std::vector<double> default_options(const model_entry& m);
+// Index of the option called `name` in m.options, or nothing.
+[[nodiscard]] std::optional<std::size_t> option_index(const model_entry& m, std::string_view name) noexcept;
+// Whether v is an allowed value of o (in [min, max], whole when o.whole).
+[[nodiscard]] bool option_allows(const model_option& o, double v) noexcept;
+// The names of m's options, comma separated, or "none" (for messages).
+[[nodiscard]] std::string option_names(const model_entry& m);
 
 // Lanes per block of the batch kernels (vector_math.hpp): batches are evaluated in blocks of this many lanes.
 inline constexpr std::size_t prediction_block_lanes = 16;
