@@ -1716,6 +1716,7 @@ result_info read_result_info(const std::filesystem::path& path)
     if (h5::exists(root, "models")) {
         const h5::group g = h5::open_group(root, "models");
         for (const std::string& name : l.models) {
+            if (!h5::exists(g.id(), name)) continue; // a writer handed no record of it (hand-made metadata)
             const h5::group mg = h5::open_group(g.id(), name);
             model_record m{name, h5::read_attribute_string(mg.id(), "source"),
                            h5::read_attribute_string(mg.id(), "validity"),
