@@ -37,9 +37,13 @@ std::string chief_inputs(const model_entry& m)
 std::string options_text(const model_entry& m)
 {
     std::string s;
-    for (const model_option& o : m.options)
-        s += fmt::format("{}{} [{}] = {:g} in [{:g}, {:g}]: {}", s.empty() ? "" : "; ", o.name, o.unit, o.default_value,
-                         o.min, o.max, o.meaning);
+    for (const model_option& o : m.options) {
+        const std::string domain = o.is_switch() ? std::string("a switch, true / false or 1 / 0")
+                                                 : fmt::format("{} in [{:g}, {:g}]", o.whole ? "whole number" : "number",
+                                                               o.min, o.max);
+        s += fmt::format("{}{} [{}] = {:g} ({}): {}", s.empty() ? "" : "; ", o.name, o.unit, o.default_value, domain,
+                         o.meaning);
+    }
     return s;
 }
 
@@ -53,9 +57,10 @@ void print_json()
                                   json_string(t->name), json_string(t->source));
         for (const model_option& o : x->options)
             options += fmt::format(
-                "{}{{\"name\": {}, \"unit\": {}, \"meaning\": {}, \"default\": {}, \"min\": {}, \"max\": {}}}",
+                "{}{{\"name\": {}, \"unit\": {}, \"meaning\": {}, \"default\": {}, \"min\": {}, \"max\": {}, "
+                "\"whole\": {}}}",
                 options.empty() ? "" : ", ", json_string(o.name), json_string(o.unit), json_string(o.meaning),
-                json_number(o.default_value), json_number(o.min), json_number(o.max));
+                json_number(o.default_value), json_number(o.min), json_number(o.max), o.whole ? "true" : "false");
         m += fmt::format("{}{{\"name\": {}, \"source\": {}, \"validity\": {}, \"chief_inputs\": [{}], "
                          "\"options\": [{}]}}",
                          m.empty() ? "" : ", ", json_string(x->name), json_string(x->source), json_string(x->validity),
