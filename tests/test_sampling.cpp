@@ -69,12 +69,33 @@ bool same_sample(const sample_values& a, const sample_values& b)
     return a.index == b.index && a.sweep_point == b.sweep_point && a.draw == b.draw &&
            std::memcmp(a.value.data(), b.value.data(), sizeof(a.value)) == 0 && a.deputy_H == b.deputy_H &&
            a.chief.a == b.chief.a && a.chief.e == b.chief.e && a.chief.f == b.chief.f &&
-           a.rule.rho_m == b.rule.rho_m && a.deputy_given == b.deputy_given;
+           a.rule.values == b.rule.values && a.deputy_given == b.deputy_given;
 }
 
 const std::array<std::string_view, 3> methods{"random", "lhs", "sobol"};
 
 } // namespace
+
+// Every per-sample rule input (models.hpp rule_inputs) is carried by a [deputy] parameter of the catalogue with its
+// key, its own unit, and is read by at least one registered rule; the rules' needs name only declared inputs.
+TEST(sampling, every_rule_input_is_a_deputy_parameter)
+{
+    for (std::size_t k = 0; k < rule_inputs.size(); ++k) {
+        const rule_input_info& q = rule_inputs[k];
+        EXPECT_EQ(static_cast<std::size_t>(q.id), k) << q.key; // rule_params indexes by id
+        EXPECT_EQ(rule_input_from_key(q.key), q.id) << q.key;
+        const param_info& p = info(param_of(q.id));
+        EXPECT_EQ(p.section, "deputy") << q.key;
+        EXPECT_EQ(p.key, q.key);
+        EXPECT_EQ(p.unit, q.unit) << q.key;
+        bool read = false;
+        for (const rule_id r : rule_registry()) read = read || rule_needs(*r, q.id);
+        EXPECT_TRUE(read) << q.key << " is read by no rule";
+    }
+    EXPECT_EQ(rule_input_from_key("a_m"), std::nullopt);
+    EXPECT_EQ(param_from_key("deputy", "rho_m"), param_id::rho);
+    EXPECT_EQ(param_from_key("chief", "rho_m"), std::nullopt);
+}
 
 TEST(sampling, same_seed_same_samples_and_another_seed_other_samples)
 {
@@ -123,7 +144,7 @@ rho_m = {grid = "log", from = 1.0, to = 100.0, count = 3})";
         EXPECT_EQ(s.draw, i % 4);
         // Canonical order a before rho; the last swept parameter varies fastest.
         EXPECT_EQ(s.chief.a, a[g / 3]);
-        EXPECT_EQ(s.rule.rho_m, rho[g % 3]);
+        EXPECT_EQ(s.rule[rule_input::rho], rho[g % 3]);
         EXPECT_EQ(sweep_coordinates(st, g), (std::vector<std::size_t>{g / 3, g % 3}));
         // Draw k is the same at every sweep point.
         EXPECT_EQ(s[param_id::x], draw_sample(st, i % 4)[param_id::x]);
@@ -148,7 +169,7 @@ TEST(sampling, sample_fields_follow_the_study)
         EXPECT_EQ(s.deputy_H[1], 0.0);
         EXPECT_EQ(s.deputy_given, (std::array<bool, 6>{true, false, false, false, true, false}));
         EXPECT_EQ(s.velocity, velocity_frame::inertial);
-        EXPECT_EQ(s.rule.rho_m, 50.0);
+        EXPECT_EQ(s.rule[rule_input::rho], 50.0);
 
         // Inertial difference -> rotating rate (the models' osculating one, and the true rate of a two-body chief):
         // v = w - omega x rho with omega = (0, 0, h / r^2) for a two-body chief (h = sqrt(mu p), r = p / (1 + e cos

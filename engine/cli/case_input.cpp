@@ -152,17 +152,20 @@ deputy_components parse_deputy(const std::string& text)
 rule_params parse_rule_params(const std::string& text, rule_id rule)
 {
     const key_values kv = split_key_values("--param", text);
+    std::string known;
+    for (const rule_input_info& q : rule_inputs) known += fmt::format("{}{}", known.empty() ? "" : ", ", q.key);
     rule_params p;
-    bool have_rho = false;
+    std::vector<rule_input> given;
     for (const auto& [key, value] : kv.items) {
-        if (key != "rho_m") throw input_error(fmt::format("--param: unknown parameter '{}' (expected rho_m)", key));
-        p.rho_m = parse_in_domain(kv.flag, key, value, param_domain(param_id::rho));
-        have_rho = true;
+        const auto q = rule_input_from_key(key);
+        if (!q) throw input_error(fmt::format("--param: unknown parameter '{}' (expected {})", key, known));
+        p[*q] = parse_in_domain(kv.flag, key, value, param_domain(param_of(*q)));
+        given.push_back(*q);
     }
-    if (rule->needs_rho) {
-        if (!have_rho) throw input_error(fmt::format("--param: rule {} needs rho_m (track radius, m)", rule->name));
-        if (p.rho_m <= 0.0) throw input_error(fmt::format("--param: rho_m = {} must be positive", p.rho_m));
-    }
+    for (const rule_input q : rule->needs)
+        if (std::find(given.begin(), given.end(), q) == given.end())
+            throw input_error(fmt::format("--param: rule {} needs {} ({}, {})", rule->name, input_info(q).key,
+                                          input_info(q).meaning, input_info(q).unit));
     return p;
 }
 

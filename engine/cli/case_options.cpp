@@ -21,7 +21,10 @@ void add_case_options(CLI::App& cmd, case_options& o, bool deputy_required)
                    "How the given deputy velocities are to be read: rotating (d/dt of the LVLH coordinates)\n"
                    "or inertial (v_deputy - v_chief on LVLH axes, Hou's convention)")
         ->capture_default_str();
-    cmd.add_option("--param", o.params, "Rule parameters NAME=VALUE,..: rho_m (track radius of the circle designs)");
+    std::string inputs;
+    for (const rule_input_info& q : rule_inputs)
+        inputs += fmt::format("{}{} ({}, {})", inputs.empty() ? "" : "; ", q.key, q.meaning, q.unit);
+    cmd.add_option("--param", o.params, "Rule parameters NAME=VALUE,..: " + inputs);
     cmd.add_option("--constants", o.preset, "Constants preset: egm2008, hou2012 or zhang2002")->capture_default_str();
     cmd.add_option("--mu", o.mu, "Override the gravitational parameter [m^3/s^2]");
     cmd.add_option("--re", o.re, "Override the Earth's equatorial radius [m]");

@@ -26,6 +26,14 @@ std::string solved(const rule_entry& r)
     return s.empty() ? std::string("none") : s;
 }
 
+// The per-sample inputs a rule reads (models.hpp rule_inputs), their keys comma separated.
+std::string needs(const rule_entry& r)
+{
+    std::string s;
+    for (const rule_input q : r.needs) s += fmt::format("{}{}", s.empty() ? "" : ",", input_info(q).key);
+    return s;
+}
+
 // The inputs a model reads beyond (constants, osculating chief, relative state, t), for the listings.
 std::string chief_inputs(const model_entry& m)
 {
@@ -66,10 +74,14 @@ void print_json()
                          m.empty() ? "" : ", ", json_string(x->name), json_string(x->source), json_string(x->validity),
                          inputs, options);
     }
-    for (const rule_id x : rule_registry())
-        r += fmt::format("{}{{\"name\": {}, \"solves\": {}, \"needs_rho\": {}, \"source\": {}, \"validity\": {}}}",
-                         r.empty() ? "" : ", ", json_string(x->name), json_string(solved(*x)),
-                         x->needs_rho ? "true" : "false", json_string(x->source), json_string(x->validity));
+    for (const rule_id x : rule_registry()) {
+        std::string keys;
+        for (const rule_input q : x->needs)
+            keys += fmt::format("{}{}", keys.empty() ? "" : ", ", json_string(input_info(q).key));
+        r += fmt::format("{}{{\"name\": {}, \"solves\": {}, \"needs\": [{}], \"source\": {}, \"validity\": {}}}",
+                         r.empty() ? "" : ", ", json_string(x->name), json_string(solved(*x)), keys,
+                         json_string(x->source), json_string(x->validity));
+    }
     std::string f;
     for (const force_id x : force_registry())
         f += fmt::format("{}{{\"name\": {}, \"required\": {}, \"source\": {}, \"validity\": {}}}",
@@ -96,7 +108,8 @@ void print_markdown()
     }
     fmt::print("\n| rule | solves | source | valid |\n|---|---|---|---|\n");
     for (const rule_id x : rule_registry())
-        fmt::print("| `{}` | {}{} | {} | {} |\n", x->name, solved(*x), x->needs_rho ? " (needs `rho_m`)" : "",
+        fmt::print("| `{}` | {}{} | {} | {} |\n", x->name, solved(*x),
+                   x->needs.empty() ? std::string() : fmt::format(" (needs `{}`)", needs(*x)),
                    cell(x->source), cell(x->validity));
     fmt::print("\n| force (`[truth] forces`) | source | valid |\n|---|---|---|\n");
     for (const force_id x : force_registry())
@@ -119,7 +132,8 @@ void print_text()
     fmt::print("Initialization rules (relmc init --rule NAME; [initializations] in a study):\n");
     for (const rule_id x : rule_registry())
         fmt::print("  {:<16} solves {:<9} {}\n  {:<16}        {:<9} valid: {}{}\n", x->name, solved(*x), x->source, "",
-                   "", x->validity, x->needs_rho ? " (needs --param rho_m=..)" : "");
+                   "", x->validity,
+                   x->needs.empty() ? std::string() : fmt::format(" (needs --param {}=..)", needs(*x)));
     fmt::print("\nForces of the truth (--forces A,B; [truth] forces in a study):\n");
     for (const force_id x : force_registry())
         fmt::print("  {:<16} {}{}\n  {:<16} valid: {}\n", x->name, x->source, x->required ? " (required)" : "", "",

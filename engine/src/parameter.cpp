@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace relmc {
 
@@ -30,6 +32,19 @@ constexpr std::array<param_info, n_params> params{{
 } // namespace
 
 std::span<const param_info> param_catalogue() noexcept { return params; }
+
+std::optional<param_id> param_from_key(std::string_view section, std::string_view key) noexcept
+{
+    for (const param_info& p : params)
+        if (p.section == section && p.key == key) return p.id;
+    return std::nullopt;
+}
+
+param_id param_of(rule_input q)
+{
+    if (const auto id = param_from_key("deputy", input_info(q).key)) return *id;
+    throw std::logic_error("no [deputy] parameter carries the rule input " + std::string(input_info(q).key));
+}
 const param_info& info(param_id id) noexcept { return params[index(id)]; }
 
 double normal_cdf(double x) noexcept { return 0.5 * std::erfc(-x * std::numbers::sqrt2 * 0.5); }

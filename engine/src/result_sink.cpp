@@ -61,7 +61,7 @@ void fill_input_row(sample_input_row& row, const sample_values& s, const constan
     const state6& w = drawn.inertial;
     row.vx_rot = rot[3], row.vy_rot = rot[4], row.vz_rot = rot[5];
     row.vx_w = w[3], row.vy_w = w[4], row.vz_w = w[5];
-    row.rho_m = s.rule.rho_m;
+    row.rho_m = s.rule[rule_input::rho];
 }
 
 void fill_model_row(model_sample_row& row, const rule_sample_row& truth, const model_error_row& e)

@@ -242,7 +242,7 @@ sample_values draw_sample(const study& st, std::uint64_t i)
         s.deputy_given[j] = st.param(comps[j]).present;
     }
     s.velocity = st.deputy_velocity;
-    s.rule.rho_m = s[param_id::rho];
+    for (const rule_input_info& q : rule_inputs) s.rule[q.id] = s[param_of(q.id)];
     return s;
 }
 

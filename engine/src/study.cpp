@@ -136,6 +136,10 @@ struct section {
     }
     void allow_only(std::initializer_list<std::string_view> keys) const
     {
+        allow_only(std::span<const std::string_view>(keys.begin(), keys.size()));
+    }
+    void allow_only(std::span<const std::string_view> keys) const
+    {
         if (tbl == nullptr) return;
         for (auto&& [k, v] : *tbl) {
             if (std::find(keys.begin(), keys.end(), k.str()) == keys.end()) {
@@ -433,10 +437,20 @@ void parse_parameters(const parser& p, const section& sec, study& st, std::strin
     }
 }
 
+// The keys a section allows: its parameters of the catalogue (parameter.cpp), then `extra`.
+std::vector<std::string_view> catalogue_keys(std::string_view section, std::initializer_list<std::string_view> extra = {})
+{
+    std::vector<std::string_view> keys;
+    for (const param_info& pi : param_catalogue())
+        if (pi.section == section) keys.push_back(pi.key);
+    keys.insert(keys.end(), extra.begin(), extra.end());
+    return keys;
+}
+
 void parse_chief_section(const parser& p, const section& sec, study& st)
 {
     if (!sec.present()) p.fail_at({}, "[chief]", "missing section (the chief's orbital elements)");
-    sec.allow_only({"a_m", "hp_m", "e", "i_deg", "raan_deg", "argp_deg", "f_deg"});
+    sec.allow_only(catalogue_keys("chief"));
     parse_parameters(p, sec, st, "chief");
     const bool has_a = st.param(param_id::a).present;
     const bool has_hp = st.param(param_id::hp).present;
@@ -470,7 +484,7 @@ void parse_chief_section(const parser& p, const section& sec, study& st)
 
 void parse_deputy_section(const parser& p, const section& sec, study& st)
 {
-    sec.allow_only({"x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps", "velocity", "rho_m"});
+    sec.allow_only(catalogue_keys("deputy", {"velocity"}));
     parse_parameters(p, sec, st, "deputy");
     if (auto f = sec.get("velocity"))
         st.deputy_velocity = get_choice(p, *f, std::array{"rotating", "inertial"}, "velocity convention") == "inertial"
@@ -711,13 +725,12 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
     parse_output_section(p, get_section("output"), st, traj_field);
     parse_control_section(p, get_section("control"), st);
 
-    // A rule that designs a circular track needs its radius.
-    if (!st.param(param_id::rho).present) {
-        for (std::size_t j = 0; j < st.rules.size(); ++j) {
-            if (st.rules[j]->needs_rho)
-                p.fail(element(frules, j, *frules.node->as_array()->get(j)), "this rule needs [deputy] rho_m");
-        }
-    }
+    // A rule's per-sample inputs (models.hpp rule_inputs) must be given: e.g. a circle design needs its radius.
+    for (std::size_t j = 0; j < st.rules.size(); ++j)
+        for (const rule_input q : st.rules[j]->needs)
+            if (!st.param(param_of(q)).present)
+                p.fail(element(frules, j, *frules.node->as_array()->get(j)),
+                       fmt::format("this rule needs [deputy] {} ({})", input_info(q).key, input_info(q).meaning));
 
     // Derived sweep and sampling structure.
     for (const auto& pi : param_catalogue()) {

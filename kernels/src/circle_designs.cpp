@@ -72,7 +72,7 @@ state6 zhang_circle_rule(const constants& c, const elements& chief, const state6
                          const rule_params& p) noexcept
 {
     double o[6];
-    zhang_circle_lane(c.mu, chief.a, p.rho_m, o);
+    zhang_circle_lane(c.mu, chief.a, p[rule_input::rho], o);
     return to_state(o);
 }
 
@@ -80,16 +80,20 @@ state6 hill_circle_rule(const constants& c, const elements& chief, const state6&
                         const rule_params& p) noexcept
 {
     double o[6];
-    hill_circle_lane(c.mu, chief.a, p.rho_m, o);
+    hill_circle_lane(c.mu, chief.a, p[rule_input::rho], o);
     return to_state(o);
 }
+
+namespace {
+constexpr rule_input circle_design_inputs[] = {rule_input::rho};
+} // namespace
 
 constexpr rule_entry zhang_circle_init{
     "zhang_circle",
     "Zhang et al. 2002 Example 1: y0 = 0, vx0 = 0, vz0 = 0, vy0 = omega_r z0, z0 = rho, x0 from energy",
     "circular chief; circular sub-satellite track of radius rho in the y-z plane",
     solves_all,
-    true,
+    circle_design_inputs,
     zhang_circle_rule};
 
 constexpr rule_entry hill_circle_init{
@@ -97,7 +101,7 @@ constexpr rule_entry hill_circle_init{
     "Zhang et al. 2002 Fig. 3 dashed lines (Hill design): x0 = rho/2, vy0 = -n rho, z0 = rho",
     "circular chief, rho << orbit radius",
     solves_all,
-    true,
+    circle_design_inputs,
     hill_circle_rule};
 
 } // namespace relmc

@@ -110,7 +110,7 @@ constexpr rule_entry cw_no_drift_init{"cw_no_drift",
                                       "Zhang et al. 2002 sec. 3, text after eq. (11): y-rate = -2 n x",
                                       "circular chief; linear (no along-track drift to first order)",
                                       solves_vy,
-                                      false,
+                                      {},
                                       cw_no_drift_rule};
 
 } // namespace relmc

@@ -77,7 +77,7 @@ constexpr rule_entry energy_match_init{
     "Zhang et al. 2002 Example 1, 4th equation: deputy semi-major axis equals the chief's",
     "any chief; exact two-body period match (along-track rate solved)",
     solves_vy,
-    false,
+    {},
     energy_match_rule};
 
 } // namespace relmc

@@ -101,24 +101,24 @@ constexpr rule_entry j2_rule1_init{
     "0 < e < 1 with J2, sin f != 0 (at e sin f = 0 the radial velocity drops out: no solution, NaN); x-, y-velocities "
     "solved (inertial-difference convention)",
     solves_vx_vy,
-    false,
+    {},
     j2_rule1_rule};
 
 constexpr rule_entry j2_rule1_nl_init{
     "j2_rule1_nl", "Hou et al. 2012 eqs (29)-(30): eq. (28) with nonlinear compensation",
     "as j2_rule1", solves_vx_vy,
-    false,         j2_rule1_nl_rule};
+    {},         j2_rule1_nl_rule};
 
 constexpr rule_entry j2_rule2_init{
     "j2_rule2",
     "Hou et al. 2012 eq. (31): eq. (28) plus Delta M_dot = 0",
     "0 < e < 1 with J2, sin f != 0 (singular at e sin f = 0, NaN); all three velocities solved",
     solves_v,
-    false,
+    {},
     j2_rule2_rule};
 
 constexpr rule_entry j2_rule2_nl_init{"j2_rule2_nl", "Hou et al. 2012 eq. (32): eq. (31) with nonlinear compensation",
                                       "as j2_rule2", solves_v,
-                                      false,         j2_rule2_nl_rule};
+                                      {},         j2_rule2_nl_rule};
 
 } // namespace relmc

@@ -185,7 +185,7 @@ constexpr rule_entry lawden_periodic_init{"lawden_periodic",
                                           "Hou et al. 2012 eq. (11) (eta-bar sign corrected, erratum 2)",
                                           "any 0 <= e < 1; Delta a = O(rho^2) under two-body motion",
                                           solves_vx_vy,
-                                          false,
+                                          {},
                                           lawden_periodic_rule};
 
 } // namespace relmc

@@ -44,7 +44,7 @@ state6 given_rule(const constants& /*c*/, const elements& /*chief*/, const state
 
 } // namespace
 
-constexpr rule_entry given_init{"given", "all six components given", "any", solves_none, false, given_rule};
+constexpr rule_entry given_init{"given", "all six components given", "any", solves_none, {}, given_rule};
 
 namespace {
 
@@ -102,6 +102,16 @@ std::string model_names()
 std::string rule_names()
 {
     return names_of(rule_registry());
+}
+bool rule_needs(const rule_entry& r, rule_input q) noexcept
+{
+    return std::find(r.needs.begin(), r.needs.end(), q) != r.needs.end();
+}
+std::optional<rule_input> rule_input_from_key(std::string_view key) noexcept
+{
+    for (const rule_input_info& x : rule_inputs)
+        if (x.key == key) return x.id;
+    return std::nullopt;
 }
 
 } // namespace relmc

@@ -6,10 +6,13 @@
 // plain random, Latin hypercube and Sobol sampling all go through the same map.
 #pragma once
 
+#include "relmc/kernels/models.hpp"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -48,6 +51,11 @@ struct param_info {
 };
 
 [[nodiscard]] std::span<const param_info> param_catalogue() noexcept;
+// The parameter of `section` with study key `key`, or nothing.
+[[nodiscard]] std::optional<param_id> param_from_key(std::string_view section, std::string_view key) noexcept;
+// The [deputy] parameter that carries a rule's per-sample input: the one whose key is the input's (models.hpp
+// rule_inputs). Throws std::logic_error if the catalogue has none (a registry out of step; tests/test_sampling.cpp).
+[[nodiscard]] param_id param_of(rule_input q);
 [[nodiscard]] const param_info& info(param_id id) noexcept;
 [[nodiscard]] constexpr std::size_t index(param_id id) noexcept { return static_cast<std::size_t>(id); }
 

@@ -44,7 +44,7 @@ struct sample_values {
     state6 deputy_H = state6::Zero(); //!< [m, m/s] deputy LVLH components as given (velocity convention below)
     std::array<bool, 6> deputy_given{}; //!< which of [x, y, z, vx, vy, vz] the study gave (others are 0)
     velocity_frame velocity = velocity_frame::rotating; //!< convention of deputy_H's velocity
-    rule_params rule;              //!< rho_m (0 when not given)
+    rule_params rule;              //!< the rules' per-sample inputs (models.hpp rule_inputs; 0 when not given)
 
     [[nodiscard]] double operator[](param_id id) const noexcept { return value[::relmc::index(id)]; }
 };

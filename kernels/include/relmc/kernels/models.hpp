@@ -27,7 +27,9 @@
 // Rules. Every initialization rule has the signature
 //     state6 rule(const constants& c, const elements& chief, const state6& rel_H, const rule_params& p)
 // : it returns rel_H with the components it solves for overwritten (osculating two-body frame rate, lvlh.hpp, on
-// input and output; rules whose equations use the inertial difference convert inside).
+// input and output; rules whose equations use the inertial difference convert inside). A rule that needs a per-sample
+// input besides the state (the circle designs' track radius) lists it in its entry (rule_entry::needs) and reads it
+// from p (p[rule_input::rho]).
 #pragma once
 
 #include "relmc/kernels/constants.hpp"
@@ -36,6 +38,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -123,9 +126,34 @@ void predict_batch(const model_entry& m, const constants& c, soa_cview chief0, s
 
 // ---- rules ---------------------------------------------------------------------------------------------------------
 
-// Per-sample parameters of the rules that need more than the given state components.
+// Per-sample inputs of the rules beyond the given state components, each declared once here: its key (the study's
+// [deputy] key, drawn per sample like every [deputy] key, and the name `relmc init --param` takes), unit and
+// meaning. A rule lists the ones it reads in its entry (rule_entry::needs) and finds them in rule_params. A new input
+// is an enumerator and a row here, and a sampled parameter with the same key in the engine's catalogue
+// (engine/src/parameter.cpp; tests/test_sampling.cpp checks that every input has one). docs/adding-a-model.md.
+enum class rule_input : std::uint8_t {
+    rho, //!< [m] track radius of the circle designs
+};
+struct rule_input_info {
+    rule_input id;
+    std::string_view key;     //!< [deputy] key and --param name
+    std::string_view unit;    //!< SI unit
+    std::string_view meaning; //!< one line for `relmc models`
+};
+inline constexpr std::array<rule_input_info, 1> rule_inputs{{
+    {rule_input::rho, "rho_m", "m", "track radius of the circle designs"},
+}};
+[[nodiscard]] constexpr const rule_input_info& input_info(rule_input q) noexcept
+{
+    return rule_inputs[static_cast<std::size_t>(q)];
+}
+[[nodiscard]] std::optional<rule_input> rule_input_from_key(std::string_view key) noexcept;
+
+// The per-sample inputs of one sample, by rule_input (0 where the study gives none).
 struct rule_params {
-    double rho_m = 0.0; //!< [m] track radius of the circle designs (zhang_circle, hill_circle)
+    std::array<double, rule_inputs.size()> values{};
+    [[nodiscard]] double operator[](rule_input q) const noexcept { return values[static_cast<std::size_t>(q)]; }
+    [[nodiscard]] double& operator[](rule_input q) noexcept { return values[static_cast<std::size_t>(q)]; }
 };
 
 // Which of [x, y, z, vx, vy, vz] a rule solves for (rule_entry::solves).
@@ -142,7 +170,7 @@ struct rule_entry {
     std::string_view source;
     std::string_view validity;
     std::array<bool, 6> solves; //!< which of [x, y, z, vx, vy, vz] the rule sets (the others are inputs)
-    bool needs_rho;             //!< takes the track radius rule_params::rho_m (a per-sample parameter)
+    std::span<const rule_input> needs; //!< the per-sample inputs the rule reads (rule_params)
     rule_kernel kernel;
 };
 
@@ -152,6 +180,8 @@ using rule_id = const rule_entry*;
 [[nodiscard]] std::span<const rule_id> rule_registry() noexcept;
 [[nodiscard]] std::optional<rule_id> rule_from_name(std::string_view name) noexcept;
 [[nodiscard]] std::string rule_names();
+// Whether rule r reads the input q.
+[[nodiscard]] bool rule_needs(const rule_entry& r, rule_input q) noexcept;
 // The rule that changes nothing: all six components given (registry.cpp).
 extern const rule_entry given_init;
 
