@@ -11,6 +11,7 @@
 
 #include "relmc/engine/truth.hpp"
 #include "relmc/kernels/cw.hpp"
+#include "relmc/kernels/koenig_j2.hpp"
 #include "relmc/kernels/lvlh.hpp"
 #include "support/model_test_support.hpp"
 
@@ -240,6 +241,60 @@ TEST(schweighart_sedwick, against_j2_truth_cross_track_better_than_cw)
         std::printf("i %.1f deg in-plane x0 500 m: max along-track error ss %.4g m, cw %.4g m\n", cc.chief.i / deg,
                     e.ss_y, e.cw_y);
     }
+}
+
+// Why the along-track error of an out-of-plane deputy is cw's: the along-track drift it sees under J2 is outside
+// SS's equations, whose in-plane part has no z coupling. Deputy z0 = 1 km (osculating convention, zero velocity),
+// chief of the test above at i = 51.6 deg, 15 orbits; drift = least-squares slope of y over the orbits (printed).
+// koenig_j2 (tested on its own against the secular J2 flow, test_koenig_j2) holds the truth's drift, so it is the
+// reference for what SS leaves out. Of what SS misses, the differential-inclination term of the mean
+// argument-of-latitude rate, Koenig et al.'s STM entry Phi_14 = -kappa (4 + 3 eta) sin 2i tau (e = 0: eta = 1) on
+// dix = z0 sin u / a, is the larger part; the mean-element map (koenig_j2 with mean_map = 1 against 0) is most of the
+// rest. Measured: truth -19.02 m/orbit, koenig_j2 -19.03, SS 0.00 (its in-plane state is zero); of the -19.02 SS
+// misses, Phi_14 -12.34 and the map -5.34 (1.34 left). Bounds: koenig_j2 within 1 % of the truth; Phi_14 at least
+// half of what SS misses; Phi_14 plus the map within 25 % of it. docs/schweighart-sedwick.md quotes the figures.
+TEST(schweighart_sedwick, out_of_plane_along_track_drift_is_outside_the_model)
+{
+    const constants c = egm2008;
+    const force_model fm{true, true, false, {}};
+    const elements chief{7.0e6, 0.0, 51.6 * deg, 1.0, 0.7, 2.0};
+    const double n = mean_motion(chief.a, c.mu), T = two_pi / n;
+    state6 rel0 = state6::Zero();
+    rel0[2] = 1.0e3;
+    std::vector<double> t, orbit;
+    for (int k = 0; k <= 15 * 24; ++k) {
+        t.push_back(T * k / 24.0);
+        orbit.push_back(k / 24.0);
+    }
+    const vec3 omega = lvlh_from_chief(c, fm, 0.0, cartesian_from_elements(chief, c.mu)).omega_HN_H;
+    const state6 rel0_rot = convert_velocity(rel0, velocity_frame::osculating, velocity_frame::rotating, omega);
+    const truth_trajectory tr = truth_propagate(c, fm, chief, rel0_rot, t);
+    ASSERT_EQ(tr.status, truth_status::ok);
+    auto slope = [&](auto y_at) { // least-squares slope of y over the orbits [m / orbit]
+        double sx = 0, sy = 0, sxx = 0, sxy = 0;
+        const double m = static_cast<double>(t.size());
+        for (std::size_t k = 0; k < t.size(); ++k) {
+            const double y = y_at(k);
+            sx += orbit[k], sy += y, sxx += orbit[k] * orbit[k], sxy += orbit[k] * y;
+        }
+        return (m * sxy - sx * sy) / (m * sxx - sx * sx);
+    };
+    const std::vector<double> map_off = {0.0};
+    const double truth = slope([&](std::size_t k) { return tr.rel_H[k][1]; });
+    const double ss = slope([&](std::size_t k) { return predict(schweighart_sedwick_model, c, chief, rel0, t[k])[1]; });
+    const double kj = slope([&](std::size_t k) { return predict(koenig_j2_model, c, chief, rel0, t[k])[1]; });
+    const double kj_osc =
+        slope([&](std::size_t k) { return predict(koenig_j2_model, c, chief, rel0, t[k], map_off)[1]; });
+    const double kappa = 0.75 * c.j2 * std::pow(c.r_e / chief.a, 2) * n;
+    const double dix = rel0[2] * std::sin(chief.argp + chief.f) / chief.a;
+    const double phi14 = -kappa * 7.0 * std::sin(2.0 * chief.i) * dix * chief.a * T;
+    std::printf("along-track drift [m/orbit]: truth %.3f, koenig_j2 %.3f, schweighart_sedwick %.3f; SS misses %.3f, "
+                "of which Phi_14 %.3f and the mean map %.3f\n",
+                truth, kj, ss, truth - ss, phi14, kj - kj_osc);
+    EXPECT_NEAR(kj, truth, 0.01 * std::abs(truth));
+    EXPECT_GT(std::abs(truth - ss), 0.5 * std::abs(truth));
+    EXPECT_GT(phi14 / (truth - ss), 0.5);
+    EXPECT_LT(std::abs(truth - ss - phi14 - (kj - kj_osc)), 0.25 * std::abs(truth - ss));
 }
 
 TEST(schweighart_sedwick, lane_independent_of_batch_position_and_length)

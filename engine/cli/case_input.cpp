@@ -177,11 +177,11 @@ std::vector<double> parse_model_options(const std::string& text, const model_ent
     for (const auto& [key, value] : kv.items) {
         const auto q = option_index(model, key);
         if (!q)
-            throw input_error(fmt::format("--option: {} has no option '{}' (options: {})", model.name, key,
-                                          option_names(model)));
+            throw input_error(
+                fmt::format("--option: {} has no option '{}' (options: {})", model.name, key, option_names(model)));
         const model_option& o = model.options[*q];
         const double v = o.is_switch() && (value == "true" || value == "false") ? (value == "true" ? 1.0 : 0.0)
-                                                                                 : parse_number(kv.flag, key, value);
+                                                                                : parse_number(kv.flag, key, value);
         if (!option_allows(o, v))
             throw input_error(fmt::format("--option: {} = {} must be {} in [{:g}, {:g}]", key, value,
                                           o.is_switch() ? "true / false, or a whole number"

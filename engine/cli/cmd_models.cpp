@@ -46,9 +46,9 @@ std::string options_text(const model_entry& m)
 {
     std::string s;
     for (const model_option& o : m.options) {
-        const std::string domain = o.is_switch() ? std::string("a switch, true / false or 1 / 0")
-                                                 : fmt::format("{} in [{:g}, {:g}]", o.whole ? "whole number" : "number",
-                                                               o.min, o.max);
+        const std::string domain =
+            o.is_switch() ? std::string("a switch, true / false or 1 / 0")
+                          : fmt::format("{} in [{:g}, {:g}]", o.whole ? "whole number" : "number", o.min, o.max);
         s += fmt::format("{}{} [{}] = {:g} ({}): {}", s.empty() ? "" : "; ", o.name, o.unit, o.default_value, domain,
                          o.meaning);
     }

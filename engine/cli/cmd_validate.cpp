@@ -27,7 +27,8 @@ void add_validate_command(CLI::App& app)
         std::string rules, models;
         for (auto r : st.rules) rules += fmt::format("{}{}", rules.empty() ? "" : ", ", r->name);
         for (std::size_t m = 0; m < st.models.size(); ++m)
-            models += fmt::format("{}{}", models.empty() ? "" : ", ", model_with_options(*st.models[m], st.options_of(m)));
+            models +=
+                fmt::format("{}{}", models.empty() ? "" : ", ", model_with_options(*st.models[m], st.options_of(m)));
         fmt::print("{}: valid study '{}'\n", *path, st.name);
         fmt::print("  samples: {} ({} sweep points x {} draws, {} sampling, seed {})\n", st.total_samples,
                    st.sweep_points, st.samples, name(st.method), st.seed);

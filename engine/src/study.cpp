@@ -438,7 +438,8 @@ void parse_parameters(const parser& p, const section& sec, study& st, std::strin
 }
 
 // The keys a section allows: its parameters of the catalogue (parameter.cpp), then `extra`.
-std::vector<std::string_view> catalogue_keys(std::string_view section, std::initializer_list<std::string_view> extra = {})
+std::vector<std::string_view> catalogue_keys(std::string_view section,
+                                             std::initializer_list<std::string_view> extra = {})
 {
     std::vector<std::string_view> keys;
     for (const param_info& pi : param_catalogue())
@@ -512,7 +513,8 @@ std::vector<Id> parse_names(const parser& p, const field& f, FromName from_name,
 double get_model_option(const parser& p, const field& f, const model_option& o)
 {
     if (const auto* b = f.node->as_boolean()) {
-        if (!o.is_switch()) p.fail(f, fmt::format("{} is a number in [{:g}, {:g}], not a switch", o.name, o.min, o.max));
+        if (!o.is_switch())
+            p.fail(f, fmt::format("{} is a number in [{:g}, {:g}], not a switch", o.name, o.min, o.max));
         return b->get() ? 1.0 : 0.0;
     }
     const double v = get_number(p, f);
@@ -537,15 +539,17 @@ void parse_models_section(const parser& p, const section& sec, study& st)
         if (k.str() == "list") continue;
         const field f{&v, k.source().begin, fmt::format("[models] {}", k.str())};
         const auto id = model_from_name(k.str());
-        if (!id) p.fail(f, fmt::format("unknown key (allowed in [models]: list, and a table of options for a listed "
-                                       "model: {})", model_names()));
+        if (!id)
+            p.fail(f, fmt::format("unknown key (allowed in [models]: list, and a table of options for a listed "
+                                  "model: {})",
+                                  model_names()));
         const auto at = std::find(st.models.begin(), st.models.end(), *id);
         if (at == st.models.end()) p.fail(f, "options of a model that is not in [models] list");
         if ((*id)->options.empty()) p.fail(f, fmt::format("{} has no options", k.str()));
         const toml::table* tbl = v.as_table();
         if (tbl == nullptr)
-            p.fail(f, fmt::format("expected a table of options ([models.{}], options: {})", k.str(),
-                                  option_names(**id)));
+            p.fail(f,
+                   fmt::format("expected a table of options ([models.{}], options: {})", k.str(), option_names(**id)));
         std::vector<double>& values = st.model_options[static_cast<std::size_t>(at - st.models.begin())];
         for (auto&& [ok, ov] : *tbl) {
             const field of = sub(f, ok, ov);

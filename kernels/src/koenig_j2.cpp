@@ -78,7 +78,8 @@ state6 predict_at(const constants& c, const koenig_epoch& ep, double t) noexcept
     const state6 roe_t = koenig_j2_stm(c, ep.chief_mean, t) * ep.roe;
     const elements chief_mean_t = j2_secular_advance(c, ep.chief_mean, t);
     const elements deputy_mean_t = elements_from_roe(chief_mean_t, roe_t);
-    const state6 rv_c = cartesian_from_elements(ep.mean_map ? osculating_from_mean(c, chief_mean_t) : chief_mean_t, c.mu);
+    const state6 rv_c =
+        cartesian_from_elements(ep.mean_map ? osculating_from_mean(c, chief_mean_t) : chief_mean_t, c.mu);
     const state6 rv_d =
         cartesian_from_elements(ep.mean_map ? osculating_from_mean(c, deputy_mean_t) : deputy_mean_t, c.mu);
     return relative_from_inertial(rv_c, rv_d, lvlh_from_chief(c, two_body_j2(), t, rv_c), velocity_frame::rotating);

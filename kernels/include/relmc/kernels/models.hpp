@@ -169,7 +169,7 @@ struct rule_entry {
     std::string_view name;
     std::string_view source;
     std::string_view validity;
-    std::array<bool, 6> solves; //!< which of [x, y, z, vx, vy, vz] the rule sets (the others are inputs)
+    std::array<bool, 6> solves;        //!< which of [x, y, z, vx, vy, vz] the rule sets (the others are inputs)
     std::span<const rule_input> needs; //!< the per-sample inputs the rule reads (rule_params)
     rule_kernel kernel;
 };
