@@ -42,6 +42,29 @@ double unwrap(double x, double prev)
 // revolution (removing the short-period terms to O(J2^2)) and the rate is the least-squares slope of the 20
 // revolution means. The formula is evaluated with the run-averaged a, e, i (mean elements to O(J2)); first-order
 // theory and that O(J2) element offset leave ~1e-3 relative disagreement, so 1% is the test's tolerance.
+// Tolerances carry the integrator they were calibrated for (truth_tolerances_for); a propagator refuses options whose
+// integrator was changed afterwards (the default options hold the RKN 8(6)'s, 3e4 times CVODE's), and accepts
+// tolerances set by hand (no calibration recorded) for any integrator.
+TEST(truth, options_with_another_integrators_tolerances_are_refused)
+{
+    const force_model fm{true, true, false, {}};
+    for (const truth_integrator i : all_truth_integrators) {
+        EXPECT_EQ(truth_tolerances_for(i, 1e-9).calibrated_for, i);
+        EXPECT_NO_THROW(truth_propagator(egm2008, fm, truth_options_for(1e-9, i))) << to_string(i);
+        truth_options o = truth_options_for(1e-9, i);
+        apply_tolerance_overrides(o, 1e-11, 0.0);
+        EXPECT_NO_THROW(truth_propagator(egm2008, fm, o)) << to_string(i) << " with an rtol override";
+    }
+    truth_options trap;
+    trap.integrator = truth_integrator::cvode;
+    EXPECT_THROW(truth_propagator(egm2008, fm, trap), std::invalid_argument);
+    trap.tol.calibrated_for.reset(); // tolerances set by hand
+    EXPECT_NO_THROW(truth_propagator(egm2008, fm, trap));
+    truth_options fallback = truth_options_for(1e-9, truth_integrator::rkn86);
+    fallback.cvode_tol = truth_tolerances_for(truth_integrator::dop853, 1e-9);
+    EXPECT_THROW(truth_propagator(egm2008, fm, fallback), std::invalid_argument);
+}
+
 TEST(truth, j2_reproduces_secular_node_and_perigee_rates)
 {
     const force_model fm{true, true, false, {}};

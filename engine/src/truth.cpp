@@ -94,6 +94,7 @@ truth_tolerances truth_tolerances_for(truth_integrator i, double accuracy) noexc
     t.rtol_chief_floor = chief_rtol_floor * k.floor_factor;
     t.rtol = std::max(a * k.rel_factor, t.rtol_floor);
     t.rtol_chief = std::max(a * k.chief_factor, t.rtol_chief_floor);
+    t.calibrated_for = i;
     return t;
 }
 
@@ -631,8 +632,29 @@ void truth_initial_states(const constants& c, const force_model& fm, soa_cview c
     }
 }
 
+namespace {
+
+// Tolerances calibrated for one integrator are wrong for another (the calibration factors above differ by 100x to
+// 30000x): refuse them.
+const truth_options& checked(const truth_options& opt)
+{
+    auto refuse = [](const char* which, truth_integrator calibrated, truth_integrator runs) {
+        throw std::invalid_argument(std::string("truth_options: ") + which + " tolerances are calibrated for " +
+                                    std::string(to_string(calibrated)) + ", the integrator is " +
+                                    std::string(to_string(runs)) + " (derive them with truth_options_for)");
+    };
+    if (opt.tol.calibrated_for && *opt.tol.calibrated_for != opt.integrator)
+        refuse("the", *opt.tol.calibrated_for, opt.integrator);
+    if (opt.integrator != truth_integrator::cvode && opt.cvode_tol.calibrated_for &&
+        *opt.cvode_tol.calibrated_for != truth_integrator::cvode)
+        refuse("the CVODE fallback's", *opt.cvode_tol.calibrated_for, truth_integrator::cvode);
+    return opt;
+}
+
+} // namespace
+
 truth_propagator::truth_propagator(const constants& c, const force_model& fm, const truth_options& opt)
-    : impl_(std::make_unique<impl>(c, fm, opt))
+    : impl_(std::make_unique<impl>(c, fm, checked(opt)))
 {
 }
 truth_propagator::~truth_propagator() = default;

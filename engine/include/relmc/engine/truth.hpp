@@ -84,6 +84,10 @@ struct truth_tolerances {
     double atol_vel = 1e-33;         //!< [m/s] floor of the velocity scales
     double rtol_floor = 1e-15;       //!< [-] a lane's rtol is never below this (lane_tolerances_for)
     double rtol_chief_floor = 1e-16; //!< [-] a lane's rtol_chief is never below this
+    //! the integrator truth_tolerances_for calibrated these for; nothing for tolerances set by hand. The propagator
+    //! refuses tolerances calibrated for another integrator than the one it runs (an options struct whose
+    //! integrator was changed without truth_options_for).
+    std::optional<truth_integrator> calibrated_for;
 };
 
 // A lane's own tolerances, derived from the options' tolerances (which are those of a one-orbit circular run) and the
