@@ -107,6 +107,14 @@ BENCHMARK(bm_study_default)
     ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Unit(benchmark::kSecond);
-BENCHMARK(bm_study_discard)->Arg(2)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime()->Unit(benchmark::kSecond);
+// At 1 and 2 threads: the computation's own scaling, without the file's serial end (finalize: the last checkpoint and
+// the summaries).
+BENCHMARK(bm_study_discard)
+    ->Arg(1)
+    ->Arg(2)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
 
 BENCHMARK_MAIN();

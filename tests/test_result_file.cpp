@@ -74,6 +74,7 @@ result_metadata meta()
     m.constants_preset = "egm2008";
     m.constants = egm2008;
     m.deputy_velocity = "inertial";
+    for (const std::string& name : small_layout().models) m.models.push_back({name, "test source", "test validity", {}, {}});
     // Two swept keys, 2 x 3 sweep points: [g * 2 + s].
     m.sweep = {{"e", "1", {0.0, 0.1}}, {"i_deg", "deg", {10.0, 50.0, 90.0}}};
     m.sweep_points = {0, 0, 0, 1, 0, 2, 1, 0, 1, 1, 1, 2};
@@ -323,6 +324,12 @@ TEST_F(ResultFile, InvalidLayoutIsRejected)
     l = small_layout();
     l.rules[0] = "a/b";
     EXPECT_THROW((void)result_writer::create(file("x.h5"), l, meta()), std::invalid_argument);
+    // The metadata holds one model record per layout model, in the layout's order (/models).
+    result_metadata m = meta();
+    std::swap(m.models[0], m.models[1]);
+    EXPECT_THROW((void)result_writer::create(file("x.h5"), small_layout(), m), std::invalid_argument);
+    m.models.pop_back();
+    EXPECT_THROW((void)result_writer::create(file("x.h5"), small_layout(), m), std::invalid_argument);
     EXPECT_FALSE(fs::exists(file("x.h5"))); // nothing is written for an invalid layout
 }
 

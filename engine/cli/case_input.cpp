@@ -1,5 +1,7 @@
 #include "case_input.hpp"
 
+#include "relmc/engine/study.hpp"
+
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -183,11 +185,7 @@ std::vector<double> parse_model_options(const std::string& text, const model_ent
         const double v = o.is_switch() && (value == "true" || value == "false") ? (value == "true" ? 1.0 : 0.0)
                                                                                 : parse_number(kv.flag, key, value);
         if (!option_allows(o, v))
-            throw input_error(fmt::format("--option: {} = {} must be {} in [{:g}, {:g}]", key, value,
-                                          o.is_switch() ? "true / false, or a whole number"
-                                          : o.whole     ? "a whole number"
-                                                        : "a number",
-                                          o.min, o.max));
+            throw input_error(fmt::format("--option: {} = {}: {} takes {}", key, value, key, option_domain(o)));
         values[*q] = v;
     }
     return values;

@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "json_out.hpp"
 
+#include "relmc/engine/study.hpp"
 #include "relmc/engine/truth_integrator.hpp"
 
 #include "relmc/kernels/force_registry.hpp"
@@ -45,13 +46,9 @@ std::string chief_inputs(const model_entry& m)
 std::string options_text(const model_entry& m)
 {
     std::string s;
-    for (const model_option& o : m.options) {
-        const std::string domain =
-            o.is_switch() ? std::string("a switch, true / false or 1 / 0")
-                          : fmt::format("{} in [{:g}, {:g}]", o.whole ? "whole number" : "number", o.min, o.max);
-        s += fmt::format("{}{} [{}] = {:g} ({}): {}", s.empty() ? "" : "; ", o.name, o.unit, o.default_value, domain,
-                         o.meaning);
-    }
+    for (const model_option& o : m.options)
+        s += fmt::format("{}{} [{}] = {:g} ({}): {}", s.empty() ? "" : "; ", o.name, o.unit, o.default_value,
+                         option_domain(o), o.meaning);
     return s;
 }
 

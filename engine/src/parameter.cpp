@@ -42,8 +42,17 @@ std::optional<param_id> param_from_key(std::string_view section, std::string_vie
 
 param_id param_of(rule_input q)
 {
-    if (const auto id = param_from_key("deputy", input_info(q).key)) return *id;
-    throw std::logic_error("no [deputy] parameter carries the rule input " + std::string(input_info(q).key));
+    // Looked up once (sampling asks for every input of every sample).
+    static const std::array<param_id, rule_inputs.size()> carriers = [] {
+        std::array<param_id, rule_inputs.size()> t{};
+        for (std::size_t k = 0; k < rule_inputs.size(); ++k) {
+            const auto id = param_from_key("deputy", rule_inputs[k].key);
+            if (!id) throw std::logic_error("no [deputy] parameter carries the rule input " + std::string(rule_inputs[k].key));
+            t[k] = *id;
+        }
+        return t;
+    }();
+    return carriers[static_cast<std::size_t>(q)];
 }
 const param_info& info(param_id id) noexcept { return params[index(id)]; }
 

@@ -30,6 +30,13 @@ namespace relmc {
 
 namespace {
 
+std::string join(const std::vector<std::string>& v, const char* sep)
+{
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+    return s;
+}
+
 constexpr double nan_v = std::numeric_limits<double>::quiet_NaN();
 constexpr std::uint64_t state_magic = 0x3154534d4c4552ULL; // "RELMST1" little-endian
 constexpr std::uint64_t state_format = 1;
@@ -637,6 +644,11 @@ result_writer result_writer::create(const std::filesystem::path& path, const res
                                     const result_metadata& meta, const writer_options& options)
 {
     layout.validate();
+    std::vector<std::string> recorded;
+    for (const model_record& m : meta.models) recorded.push_back(m.name);
+    if (recorded != layout.models)
+        throw std::invalid_argument("result_metadata: model records " + join(recorded, ", ") +
+                                    " are not the layout's models " + join(layout.models, ", "));
     tune_allocator_once();
     std::error_code ec;
     if (!options.force && std::filesystem::exists(path, ec))
@@ -933,13 +945,8 @@ result_writer result_writer::resume(const std::filesystem::path& path, const res
         throw result_file_error("cannot resume " + path.string() + ": " + what + " in the file is " + file_v +
                                 ", the study gives " + now_v);
     };
-    auto join = [](const std::vector<std::string>& v) {
-        std::string s;
-        for (const auto& x : v) s += (s.empty() ? "" : ",") + x;
-        return s;
-    };
-    if (stored.rules != layout.rules) mismatch("rules", join(stored.rules), join(layout.rules));
-    if (stored.models != layout.models) mismatch("models", join(stored.models), join(layout.models));
+    if (stored.rules != layout.rules) mismatch("rules", join(stored.rules, ","), join(layout.rules, ","));
+    if (stored.models != layout.models) mismatch("models", join(stored.models, ","), join(layout.models, ","));
     if (stored.n_samples != layout.n_samples)
         mismatch("samples_total", std::to_string(stored.n_samples), std::to_string(layout.n_samples));
     if (stored.chunk_size != layout.chunk_size)
@@ -1647,13 +1654,6 @@ result_info::model_headline read_model_headline(hid_t summary, const std::string
     return h;
 }
 
-std::string join(const std::vector<std::string>& v, const char* sep)
-{
-    std::string s;
-    for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
-    return s;
-}
-
 std::string fmt_g3(double v)
 {
     std::ostringstream s;
@@ -1716,7 +1716,6 @@ result_info read_result_info(const std::filesystem::path& path)
     if (h5::exists(root, "models")) {
         const h5::group g = h5::open_group(root, "models");
         for (const std::string& name : l.models) {
-            if (!h5::exists(g.id(), name)) continue; // a writer handed no record of it (hand-made metadata)
             const h5::group mg = h5::open_group(g.id(), name);
             model_record m{name, h5::read_attribute_string(mg.id(), "source"),
                            h5::read_attribute_string(mg.id(), "validity"),

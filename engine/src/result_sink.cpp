@@ -182,12 +182,10 @@ result_metadata study_result_metadata(const study& st)
     m.truth_rtol_chief = truth.tol.rtol_chief;
     for (std::size_t k = 0; k < st.models.size(); ++k) {
         const model_entry& e = *st.models[k];
-        model_record r{std::string(e.name), std::string(e.source), std::string(e.validity), {}, {}};
         const std::span<const double> values = st.options_of(k);
-        for (std::size_t q = 0; q < e.options.size(); ++q) {
-            r.option_names.emplace_back(e.options[q].name);
-            r.option_values.push_back(q < values.size() ? values[q] : e.options[q].default_value);
-        }
+        model_record r{std::string(e.name), std::string(e.source), std::string(e.validity), {},
+                       std::vector<double>(values.begin(), values.end())};
+        for (const model_option& o : e.options) r.option_names.emplace_back(o.name);
         m.models.push_back(std::move(r));
     }
     for (param_id id : st.swept) {

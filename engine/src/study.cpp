@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -513,16 +514,11 @@ std::vector<Id> parse_names(const parser& p, const field& f, FromName from_name,
 double get_model_option(const parser& p, const field& f, const model_option& o)
 {
     if (const auto* b = f.node->as_boolean()) {
-        if (!o.is_switch())
-            p.fail(f, fmt::format("{} is a number in [{:g}, {:g}], not a switch", o.name, o.min, o.max));
+        if (!o.is_switch()) p.fail(f, fmt::format("{} takes {}, not true / false", o.name, option_domain(o)));
         return b->get() ? 1.0 : 0.0;
     }
     const double v = get_number(p, f);
-    if (!option_allows(o, v)) {
-        if (o.is_switch()) p.fail(f, fmt::format("{} is a switch: true / false (or 1 / 0)", o.name));
-        p.fail(f, fmt::format("{} must be {} in [{:g}, {:g}]", o.name, o.whole ? "a whole number" : "a number", o.min,
-                              o.max));
-    }
+    if (!option_allows(o, v)) p.fail(f, fmt::format("{} takes {}", o.name, option_domain(o)));
     return v;
 }
 
@@ -773,11 +769,17 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
 
 std::string model_with_options(const model_entry& model, std::span<const double> values)
 {
+    assert(values.size() == model.options.size());
     std::string s;
     for (std::size_t q = 0; q < model.options.size(); ++q)
-        s += fmt::format("{}{} = {:g}", s.empty() ? "" : ", ", model.options[q].name,
-                         q < values.size() ? values[q] : model.options[q].default_value);
+        s += fmt::format("{}{} = {:g}", s.empty() ? "" : ", ", model.options[q].name, values[q]);
     return s.empty() ? std::string(model.name) : fmt::format("{} ({})", model.name, s);
+}
+
+std::string option_domain(const model_option& o)
+{
+    if (o.is_switch()) return "a switch: true / false (or 1 / 0)";
+    return fmt::format("{} in [{:g}, {:g}]", o.whole ? "a whole number" : "a number", o.min, o.max);
 }
 
 study parse_study_text(std::string_view text, std::string_view pseudo_path)

@@ -133,7 +133,7 @@ struct result_metadata {
     double truth_accuracy = 0.0;
     std::vector<std::string> truth_forces;
     double truth_rtol = 0.0, truth_rtol_chief = 0.0;
-    std::vector<model_record> models; //!< the models as run, in the layout's order (/models)
+    std::vector<model_record> models; //!< the models as run: one per layout model, in its order (/models)
     std::vector<sweep_axis> sweep;            //!< swept parameters, nesting order (the last varies fastest)
     //! [-] G x S: index into sweep[s].values of sweep point g at [g * S + s] (G = product of the value counts)
     std::vector<std::uint64_t> sweep_points;

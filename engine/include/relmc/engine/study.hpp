@@ -116,7 +116,8 @@ struct study {
     // --- [initializations], [models]
     std::vector<rule_id> rules;
     std::vector<model_id> models;
-    //! each model's option values, declaration order (models.hpp), defaults where [models.<model>] sets none
+    //! each model's option values, declaration order (models.hpp), defaults where [models.<model>] sets none; the
+    //! parser fills one vector per model
     std::vector<std::vector<double>> model_options;
 
     truth_config truth;
@@ -131,17 +132,16 @@ struct study {
     std::uint64_t total_samples = 1;   //!< sweep_points * samples
 
     [[nodiscard]] const parameter& param(param_id id) const noexcept { return params[index(id)]; }
-    // Option values of models[m] for the dispatch (models.hpp); empty (the defaults) when the study was built in code
-    // without model_options.
-    [[nodiscard]] std::span<const double> options_of(std::size_t m) const noexcept
-    {
-        return m < model_options.size() ? std::span<const double>(model_options[m]) : std::span<const double>();
-    }
+    // Option values of models[m], declaration order (models.hpp).
+    [[nodiscard]] std::span<const double> options_of(std::size_t m) const noexcept { return model_options[m]; }
 };
 
 // "name (option = value, ..)" for a model with options, "name" for one without (run summary, validate, propagate);
-// values in declaration order, the defaults where values is shorter.
+// values: one per option, declaration order.
 [[nodiscard]] std::string model_with_options(const model_entry& model, std::span<const double> values);
+// What values an option takes, for messages and listings: "a switch: true / false (or 1 / 0)", "a whole number in
+// [1, 4]", "a number in [0, 10]".
+[[nodiscard]] std::string option_domain(const model_option& o);
 
 // Parse and validate a study file. Throws study_error (also when the file cannot be read).
 [[nodiscard]] study parse_study_file(const std::filesystem::path& path);
