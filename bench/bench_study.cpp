@@ -96,25 +96,17 @@ void bm_study_discard(benchmark::State& state)
     report(state, rep, threads);
 }
 
+// One run at 1 and one at 2 threads, wall time. Process CPU time (all threads): CPU time / (wall time x threads) shows
+// how much of the cores the run got on a shared machine.
+void at_one_and_two_threads(benchmark::internal::Benchmark* b)
+{
+    b->Arg(1)->Arg(2)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime()->Unit(benchmark::kSecond);
+}
+
 } // namespace
 
-// Process CPU time (all threads): CPU time / (wall time x threads) shows how much of the cores the run got on a
-// shared machine.
-BENCHMARK(bm_study_default)
-    ->Arg(1)
-    ->Arg(2)
-    ->Iterations(1)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime()
-    ->Unit(benchmark::kSecond);
-// At 1 and 2 threads: the computation's own scaling, without the file's serial end (finalize: the last checkpoint and
-// the summaries).
-BENCHMARK(bm_study_discard)
-    ->Arg(1)
-    ->Arg(2)
-    ->Iterations(1)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime()
-    ->Unit(benchmark::kSecond);
+BENCHMARK(bm_study_default)->Apply(at_one_and_two_threads);
+// The computation's own scaling, without the file's serial end (finalize: the last checkpoint and the summaries).
+BENCHMARK(bm_study_discard)->Apply(at_one_and_two_threads);
 
 BENCHMARK_MAIN();
