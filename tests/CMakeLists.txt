@@ -51,6 +51,14 @@ add_test(NAME py_plot_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}
                                     $<TARGET_FILE:relmc> ${PROJECT_SOURCE_DIR})
 set_tests_properties(py_plot_study PROPERTIES LABELS python)
 
+# The gravity field against an independent mpmath sum of explicit Legendre polynomials; gravity_probe prints relmc's
+# accelerations for the script's points.
+add_executable(gravity_probe tools/gravity_probe.cpp)
+target_link_libraries(gravity_probe PRIVATE relmc::kernels)
+add_test(NAME py_gravity_field COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/check_gravity_field.py
+                                       $<TARGET_FILE:gravity_probe> ${PROJECT_SOURCE_DIR})
+set_tests_properties(py_gravity_field PROPERTIES LABELS python TIMEOUT 600)
+
 # Octave 7 (Debian's) reads the result file with its own `load`; only where octave is installed.
 find_program(RELMC_OCTAVE octave)
 if(RELMC_OCTAVE)
