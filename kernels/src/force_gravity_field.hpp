@@ -5,23 +5,35 @@
 // rows in the order they are evaluated here. Axes: Earth-fixed F (any axes with Z the spin axis for order 0).
 //
 // Vector code: the loops run over the rows of g, the same for every lane, so there is no per-lane branch; the only
-// per-lane function is the square root (two a call), plus three divisions.
+// per-lane functions are two square roots (vsqrtpd) and four divisions a call; no libm call (checked in the
+// disassembly of gravity_field_lanes: vmulpd / vfmadd / vaddpd on zmm registers, no call instruction).
 //
 // Cost per lane and call (FMA counted as two flops; a call evaluates the chief and the differential together):
-//  - inputs (make_gf_inputs): 2 sqrt, 3 divisions, 52 other flops;
-//  - a column row (V, W, their differences): 2 x (5 + 9 + 1) = 30 flops, plus 24 for the six sums; the sectoral row 34
-//    + 24; a row of column 0 (no W): 15 + 12;
-//  - zonal path: a row 15 + 4 (one sum for the value, one for the difference), the end 10.
-// Rows: (N + 2) + sum_{j=1..M+1} (N + 2 - j); for 20 x 20 that is 22 + 231 = 253 rows, ~13.3 kflop; for J2..J6
-// (N = 6, M = 0) 8 + 7 = 15 rows, ~340 flop. docs/gravity-fields.md has the measured times.
+//  - inputs (make_gf_inputs): ~46 flops, 2 sqrt, 4 divisions;
+//  - a row of a column j >= 1 (V, W, their differences, V_D, W_D): 2 x 16 flops, plus 24 for the six sums: 56;
+//    a sectoral row 28 + 24 = 52; a row of column 0 (no W) 16 + 12 = 28 (16 + 4 on the zonal path);
+//  - zonal path: a T row 16 + 4, the end 9.
+// Rows: (N + 2) + sum_{j=1..M+1} (N + 2 - j). 20 x 20: 22 + 231 = 253 rows, 22 x 28 + 21 x 52 + 210 x 56 + 46 =
+// 13.5 kflop; J2..J6 (N = 6, M = 0): 8 + 7 rows, ~355 flop. (Rows of degree n + 1 < 3 carry zero sums and are
+// evaluated anyway: 6 of 253 rows.) Measured (docs/gravity-fields.md): 20 x 20 ~150 ns a lane, J2..J6 ~7 ns.
 #pragma once
 
 #include "relmc/kernels/gravity_field.hpp"
 
 #include "force_terms.hpp"
 
+#include <cmath>
+#include <type_traits>
+
 namespace relmc {
 namespace {
+
+// The fourth lane type: one 8-lane half of a simd::vd (add_gravity_field).
+inline simd::v8df vsqrt(simd::v8df x) noexcept
+{
+    for (int i = 0; i < 8; ++i) x[i] = std::sqrt(x[i]); // one vsqrtpd (vector_math.hpp's lanewise)
+    return x;
+}
 
 // The recursion's inputs at the chief and their deputy - chief differences, formed from O(rho) terms only
 // (gravity_field.hpp): X = x R/r^2, Y, Z alike, Q = R^2/r^2, V00 = R/r.
@@ -64,8 +76,9 @@ inline void gf_column_step(const gravity_term_row& r, const gf_inputs<T>& in, co
     dv = T(r.alpha * (in.dZ * v1D + in.Z * dv1) - r.beta * (in.dQ * v2D + in.Q * dv2));
 }
 
+// The kernel on one lane type; add_gravity_field below routes simd::vd through it by 8-lane halves.
 template <class T>
-inline void add_gravity_field(const gravity_terms& g, const T rc[3], const T rh[3], T ac[3], T da[3]) noexcept
+inline void add_gravity_field_lanes(const gravity_terms& g, const T rc[3], const T rh[3], T ac[3], T da[3]) noexcept
 {
     const gf_inputs<T> in = make_gf_inputs<T>(g.r_ref, rc, rh);
     const gravity_term_row* row = g.rows.data();
@@ -157,6 +170,33 @@ inline void add_gravity_field(const gravity_terms& g, const T rc[3], const T rh[
     da[0] += e0;
     da[1] += e1;
     da[2] += e2;
+}
+
+// The entry point. simd::vd (16 lanes, two AVX-512 registers a value) runs as two 8-lane halves (simd::v8df, one
+// register): the recursion keeps ~22 values live, which as 16-lane values spill (measured 20 x 20: 16 lanes at once
+// 319 ns a lane, by halves ~180 ns, the Eigen pack's speed); the halves are independent lanes, so a lane's bits are
+// the same either way.
+template <class T>
+inline void add_gravity_field(const gravity_terms& g, const T rc[3], const T rh[3], T ac[3], T da[3]) noexcept
+{
+    if constexpr (std::is_same_v<T, simd::vd>) {
+        for (std::size_t h = 0; h < simd::width / 8; ++h) {
+            simd::v8df rc8[3], rh8[3], ac8[3], da8[3];
+            for (int j = 0; j < 3; ++j) {
+                rc8[j] = simd::half(rc[j], h);
+                rh8[j] = simd::half(rh[j], h);
+                ac8[j] = simd::half(ac[j], h);
+                da8[j] = simd::half(da[j], h);
+            }
+            add_gravity_field_lanes<simd::v8df>(g, rc8, rh8, ac8, da8);
+            for (int j = 0; j < 3; ++j) {
+                simd::set_half(ac[j], h, ac8[j]);
+                simd::set_half(da[j], h, da8[j]);
+            }
+        }
+    } else {
+        add_gravity_field_lanes<T>(g, rc, rh, ac, da);
+    }
 }
 
 } // namespace

@@ -131,7 +131,8 @@ def main():
                 rhos.append(None)
         lines = []
         for p, rho in zip(pts, rhos):
-            lines.append(" ".join(f"{c:.17g}" for c in p) + ("" if rho is None else " " + " ".join(f"{c:.17g}" for c in rho)))
+            cols = list(p) + ([] if rho is None else list(rho))
+            lines.append(" ".join(f"{c:.17g}" for c in cols))
         res = subprocess.run([probe, path, str(N), str(N)], input="\n".join(lines) + "\n", capture_output=True,
                              text=True, check=True)
         outs = [list(map(float, l.split())) for l in res.stdout.strip().splitlines()]
