@@ -231,15 +231,17 @@ TEST(gravity_field, parses_header_and_coefficients)
     EXPECT_EQ(f.S(2, 1), 1.4e-9);
     EXPECT_EQ(f.S(2, 2), -1.4e-6);
     EXPECT_EQ(f.C(1, 1), 0.0);
-    // CRLF line ends and no tide_system: "unknown".
+    // CRLF line ends, no tide_system ("unknown"), a leading '+' and extra columns.
     std::string crlf;
     for (char ch : replace_line(mini, 7, "# no tide system")) {
         if (ch == '\n') crlf += '\r';
         crlf += ch;
     }
-    const gravity_field g = parse_gravity_field(crlf, "crlf.txt");
+    const gravity_field g =
+        parse_gravity_field(replace_line(crlf, 11, "2 2 +2.4e-6 -1.4e-6 extra columns\r"), "crlf.txt");
     EXPECT_EQ(g.tide_system, "unknown");
     EXPECT_EQ(g.S(2, 2), -1.4e-6);
+    EXPECT_EQ(g.C(2, 2), 2.4e-6);
 }
 
 TEST(gravity_field, malformed_files_name_their_line_and_token)
@@ -268,6 +270,7 @@ TEST(gravity_field, malformed_files_name_their_line_and_token)
         {9, "2 0 -4.84e-4", "bad.txt:9: expected n m C S ('2 0 -4.84e-4')"},
         {9, "2 x -4.84e-4 0.0", "bad.txt:9: order m: not an integer ('x')"},
         {9, "2 0 -4.84e-4x 0.0", "bad.txt:9: C: not a number ('-4.84e-4x')"},
+        {9, "2 0 +-4.84e-4 0.0", "bad.txt:9: C: not a number ('+-4.84e-4')"},
     };
     for (const bad& b : cases) {
         const std::string text = replace_line(mini, b.line, b.with);

@@ -39,8 +39,10 @@ struct line_reader {
     [[nodiscard]] double number(std::string_view tok, const char* what) const
     {
         double v = 0.0;
-        const auto [p, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
-        if (ec != std::errc() || p != tok.data() + tok.size()) fail(std::string(what) + ": not a number", tok);
+        // from_chars takes no leading '+', which strtod and the published tables allow.
+        const std::string_view t = tok.size() > 1 && tok[0] == '+' && tok[1] != '-' ? tok.substr(1) : tok;
+        const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+        if (ec != std::errc() || p != t.data() + t.size()) fail(std::string(what) + ": not a number", tok);
         if (!std::isfinite(v)) fail(std::string(what) + ": not finite", tok);
         return v;
     }
