@@ -31,7 +31,7 @@ if(RELMC_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-message(STATUS "relmc: finding dependencies (Eigen, OpenMP, SUNDIALS, HDF5, fmt, toml++, CLI11, Random123)")
+message(STATUS "relmc: finding dependencies (Eigen, OpenMP, SUNDIALS, HDF5, fmt, toml++, CLI11, Random123, ERFA)")
 include(relmc_dependencies) # every dependency as an imported target
 message(STATUS "relmc: dependencies found: Eigen ${Eigen3_VERSION}, SUNDIALS ${SUNDIALS_VERSION}, "
                "HDF5 ${HDF5_VERSION}, fmt ${fmt_VERSION}, toml++ ${tomlplusplus_VERSION}, CLI11 ${CLI11_VERSION}, "
@@ -54,7 +54,9 @@ add_library(relmc::kernels ALIAS relmc_kernels)
 set_target_properties(relmc_kernels PROPERTIES EXPORT_NAME kernels OUTPUT_NAME relmc_kernels)
 target_include_directories(relmc_kernels PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/kernels/include>
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(relmc_kernels PUBLIC Eigen3::Eigen mvec)
+# ERFA (time scales, Earth rotation, Sun and Moon) is private; users of the installed static library link it by name.
+target_link_libraries(relmc_kernels PUBLIC Eigen3::Eigen mvec
+                                    PRIVATE $<BUILD_INTERFACE:relmc::erfa> $<INSTALL_INTERFACE:erfa>)
 # -march is public: the headers pass vector types by value (vector_math.hpp), whose ABI depends on it.
 target_compile_options(relmc_kernels PUBLIC ${RELMC_ARCH_OPTIONS})
 # The batch kernels' vector code (kernels/include/relmc/kernels/vector_math.hpp): -fno-math-errno lets the sqrt, fma and

@@ -158,7 +158,7 @@ const truth_batch_result& reference_run(const cloud& c)
         truth_options tight = truth_options_for(default_truth_accuracy, truth_integrator::cvode);
         tight.tol.rtol = 1e-15;
         tight.tol.rtol_chief = 3e-16;
-        propagate_parallel(egm2008, {true, true, false, {}}, tight, {c.el, c.n}, {c.rel, c.n}, c.t, 64, 0, ref,
+        propagate_parallel(egm2008, classic_forces(true, true, false), tight, {c.el, c.n}, {c.rel, c.n}, c.t, 64, 0, ref,
                            truth_mode::batch);
     }
     return ref;
@@ -175,7 +175,7 @@ void bm_truth(benchmark::State& state)
     const auto integrator = static_cast<truth_integrator>(state.range(4));
     state.SetLabel(std::string(to_string(integrator)) + (mode == truth_mode::batch ? " batch" : " per-sample"));
     const cloud c = make_cloud(n);
-    const force_model fm{true, true, false, {}};
+    const force_model fm = classic_forces(true, true, false);
     const truth_options opt = truth_options_for(default_truth_accuracy, integrator);
     truth_batch_result out;
     long steps = 0, systems = 0, rhs = 0;

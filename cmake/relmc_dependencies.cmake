@@ -9,6 +9,7 @@ find_package(fmt REQUIRED)                                # fmt::fmt
 find_package(tomlplusplus 3 REQUIRED)                     # tomlplusplus::tomlplusplus
 find_package(CLI11 REQUIRED)                              # CLI11::CLI11
 find_package(Random123 REQUIRED)                          # relmc::random123 (cmake/FindRandom123.cmake)
+find_package(ERFA REQUIRED)                               # relmc::erfa (cmake/FindERFA.cmake)
 foreach(target Eigen3::Eigen OpenMP::OpenMP_CXX SUNDIALS::cvode_shared hdf5::hdf5 hdf5::hdf5_hl fmt::fmt
                tomlplusplus::tomlplusplus CLI11::CLI11)
   if(NOT TARGET ${target})

@@ -8,6 +8,8 @@ packages=(
   build-essential cmake pkg-config git                        # toolchain (make, g++); git stamps the commit
   libeigen3-dev libsundials-dev libhdf5-dev libfmt-dev        # engine and kernel libraries
   libtomlplusplus-dev libcli11-dev librandom123-dev           # study files, command line, random numbers
+  liberfa-dev                                                 # Earth rotation, time scales, Sun and Moon (truth forces)
+  python3-mpmath                                              # independent references of the force tests (tests/py)
   libgtest-dev libgmock-dev libbenchmark-dev                  # tests and benchmarks
   hdf5-tools bc time                                          # tools the tests and make bench run
   openmpi-bin libopenmpi-dev                                  # mpirun -np N relmc run (docs/cluster.md)

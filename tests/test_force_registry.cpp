@@ -21,7 +21,7 @@ vec3 single_force(std::string_view name, const constants& c, const moon_model& m
 {
     if (name == "two_body") return accel_two_body(c.mu, r);
     if (name == "j2") return accel_j2(c, r);
-    if (name == "moon") return accel_third_body(moon.mu, moon_position(moon, c.mu, t), r);
+    if (name == "moon_circular") return accel_third_body(moon.mu, moon_position(moon, c.mu, t), r);
     ADD_FAILURE() << "no single-force reference for registered force " << name << ": add one to this test";
     return vec3::Zero();
 }
@@ -42,7 +42,7 @@ TEST(ForceRegistry, NamesAreUniqueAndFound)
     }
     EXPECT_EQ(required, 1) << "exactly one force (the central term) is required";
     EXPECT_FALSE(force_from_name("drag").has_value());
-    EXPECT_EQ(force_names(), "two_body, j2, moon");
+    EXPECT_EQ(force_names(), "two_body, j2, moon_circular");
 }
 
 TEST(ForceRegistry, EachSwitchTurnsOnItsForce)
@@ -78,8 +78,8 @@ TEST(ForceRegistry, EnabledNamesFollowTheSwitches)
     force_model fm;
     fm.two_body = true;
     fm.j2 = false;
-    fm.moon = true;
-    EXPECT_EQ(enabled_force_names(fm, " + "), "two_body + moon");
+    fm.moon_circular = true;
+    EXPECT_EQ(enabled_force_names(fm, " + "), "two_body + moon_circular");
     fm.j2 = true;
-    EXPECT_EQ(enabled_force_names(fm, ","), "two_body,j2,moon");
+    EXPECT_EQ(enabled_force_names(fm, ","), "two_body,j2,moon_circular");
 }

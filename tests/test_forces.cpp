@@ -225,7 +225,7 @@ TEST(forces, totals_are_sums_of_switched_forces)
     force_model fm;
     fm.two_body = true;
     fm.j2 = true;
-    fm.moon = true;
+    fm.moon_circular = true;
     fm.moon_params.phase = 0.7;
     const double t = 5000.0;
     const vec3 rM = moon_position(fm.moon_params, egm2008.mu, t);
@@ -238,9 +238,9 @@ TEST(forces, totals_are_sums_of_switched_forces)
     EXPECT_LT((both.da_N - da).norm(), 1e-15 * da.norm());
     EXPECT_LT((acceleration(egm2008, fm, t, rc) - a).norm(), 1e-15 * a.norm());
     // Switched off means absent.
-    force_model none{false, false, false, {}};
+    force_model none = classic_forces(false, false, false);
     EXPECT_EQ(accelerations(egm2008, none, t, rc, rho).a_C_N.norm(), 0.0);
-    force_model j2only{false, true, false, {}};
+    force_model j2only = classic_forces(false, true, false);
     EXPECT_LT((accelerations(egm2008, j2only, t, rc, rho).da_N - daccel_j2(egm2008, rc, rho)).norm(),
               1e-15 * da.norm());
 }
@@ -249,7 +249,7 @@ TEST(forces, batch_lanes_equal_scalar_call)
 {
     force_model fm;
     fm.j2 = true;
-    fm.moon = true;
+    fm.moon_circular = true;
     fm.moon_params.inclination = 0.2;
     const double t = 12345.0;
     const auto cs = cases();
@@ -279,7 +279,7 @@ TEST(forces, block_lanes_equal_scalar_call_and_ignore_their_neighbours)
 {
     force_model fm;
     fm.j2 = true;
-    fm.moon = true;
+    fm.moon_circular = true;
     fm.moon_params.inclination = 0.2;
     const auto cs = cases();
     constexpr std::size_t W = force_block_lanes;

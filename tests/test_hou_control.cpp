@@ -76,7 +76,7 @@ run control_run(bool moon, bool apply, std::size_t r = revs, std::size_t k = eve
 {
     force_model fm;
     fm.j2 = true;
-    fm.moon = moon;
+    fm.moon_circular = moon;
     truth_propagator prop(hou2012, fm, opt);
     const std::vector<double> t = grid(r);
     run x;
@@ -175,7 +175,7 @@ TEST(hou_control, uncontrolled_segments_equal_one_integration_with_the_moon)
     const run free = control_run(true, false, revs, every, sec4_chief.f, tight_options());
     force_model fm;
     fm.j2 = true;
-    fm.moon = true;
+    fm.moon_circular = true;
     truth_propagator prop(hou2012, fm, tight_options());
     const std::vector<double> t = grid(revs);
     std::vector<double> el(6), rel(6);

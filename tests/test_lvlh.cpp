@@ -89,7 +89,7 @@ force_model j2_forces()
 force_model j2_moon_forces()
 {
     force_model fm = j2_forces();
-    fm.moon = true;
+    fm.moon_circular = true;
     fm.moon_params.inclination = 28.0 * deg;
     fm.moon_params.phase = 1.0;
     return fm;
@@ -134,11 +134,11 @@ TEST(lvlh, true_rate_is_the_rate_of_the_frame_axes)
         // (1e-16) over 2h.
         std::printf("moon %d: |omega - frame finite difference| %.2e rad/s (J2's roll alone: %.2e), min |omega_x| "
                     "%.2e rad/s\n",
-                    fm.moon ? 1 : 0, worst, worst_j2_roll, roll_min);
+                    fm.moon_circular ? 1 : 0, worst, worst_j2_roll, roll_min);
         // Measured 2.1e-15 rad/s; the roll itself is ~1e-6 rad/s under J2, the Moon's part ~1e-10 rad/s.
-        EXPECT_LT(worst, 2e-14) << "moon " << fm.moon;
-        EXPECT_GT(roll_min, 1e-8) << "moon " << fm.moon;
-        if (fm.moon) {
+        EXPECT_LT(worst, 2e-14) << "moon " << fm.moon_circular;
+        EXPECT_GT(roll_min, 1e-8) << "moon " << fm.moon_circular;
+        if (fm.moon_circular) {
             EXPECT_GT(worst_j2_roll, 100.0 * worst);
         }
     }
@@ -182,14 +182,14 @@ TEST(lvlh, truth_rotating_velocity_is_derivative_of_lvlh_positions)
         }
         std::printf("moon %d: max |rho| %.3e m; |v - finite difference| true rate %.2e, J2 roll only %.2e, "
                     "two-body rate %.3f m/s\n",
-                    fm.moon ? 1 : 0, rho_max, err_true, err_no_moon, err_two_body);
+                    fm.moon_circular ? 1 : 0, rho_max, err_true, err_no_moon, err_two_body);
         // Finite-difference accuracy: h^4/30 |rho^(5)| ~ 256/30 n^5 |rho| = 3.4e-9 m/s at |rho| = 2.5e5 m
         // (n = 1.1e-3 rad/s), plus the integrator's smooth position error differenced over 2h (below that). Measured
         // 1.5e-9 m/s with and without the Moon; the two-body rate is off by 0.35 m/s, J2's roll alone (Moon on) by
         // 1.5e-5 m/s.
         EXPECT_LT(err_true, 1e-8);
         EXPECT_GT(err_two_body, 0.1);
-        if (fm.moon) {
+        if (fm.moon_circular) {
             EXPECT_GT(err_no_moon, 10.0 * err_true);
         }
     }

@@ -740,7 +740,7 @@ TEST_F(ResultFile, InfoListsStudyProgressAndDatasets)
     print_result_datasets(info, datasets);
     const std::string all = datasets.str();
     for (const char* expect :
-         {"/results/j2_rule1/zhang_exact/samples", "table(14 columns)", "/samples ", "table(28 columns)",
+         {"/results/j2_rule1/zhang_exact/samples", "table(14 columns)", "/samples ", "table(32 columns)",
           "/trajectories/j2_rule1/truth/v_DC_H", "300 x 24 x 3", "[m/s]", "/sweep/points", "6 x 2"})
         EXPECT_NE(all.find(expect), std::string::npos) << "missing '" << expect << "' in\n" << all;
 }

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 #include <string_view>
@@ -24,17 +25,27 @@ std::string key_units(const param_info& p)
     return p.unit == "-" ? std::string("1") : std::string(p.unit);
 }
 
+// The column of a study key: named as the key, or key_<section> for a key that [chief] and [deputy] both have (the
+// spacecraft coefficients cd_area_over_mass, cr_area_over_mass).
+std::string column_name(const param_info& p)
+{
+    const auto cat = param_catalogue();
+    const auto shared = std::count_if(cat.begin(), cat.end(), [&](const param_info& q) { return q.key == p.key; });
+    return shared > 1 ? std::string(p.key) + "_" + std::string(p.section) : std::string(p.key);
+}
+
 TEST(sample_columns, every_study_parameter_has_its_column_in_its_units)
 {
     const auto cols = columns_of<sample_input_row>();
     std::size_t checked = 0;
     for (const param_info& p : param_catalogue()) {
         const column_def* found = nullptr;
+        const std::string name = column_name(p);
         for (const column_def& c : cols)
-            if (std::string_view(c.name) == p.key) found = &c;
-        ASSERT_NE(found, nullptr) << "study key " << p.section << "." << p.key << " has no /samples column";
-        EXPECT_EQ(std::string(found->units), key_units(p)) << "column " << p.key;
-        EXPECT_EQ(found->type, column_def::kind::f64) << "column " << p.key;
+            if (std::string_view(c.name) == name) found = &c;
+        ASSERT_NE(found, nullptr) << "study key " << p.section << "." << p.key << " has no /samples column " << name;
+        EXPECT_EQ(std::string(found->units), key_units(p)) << "column " << name;
+        EXPECT_EQ(found->type, column_def::kind::f64) << "column " << name;
         ++checked;
     }
     EXPECT_EQ(checked, param_catalogue().size());

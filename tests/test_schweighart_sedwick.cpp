@@ -177,7 +177,7 @@ struct truth_errors {
 truth_errors errors_against_j2_truth(const elements& chief, const state6& rel0_osc)
 {
     const constants c = egm2008;
-    const force_model fm{true, true, false, {}};
+    const force_model fm = classic_forces(true, true, false);
     const double T = two_pi / mean_motion(chief.a, c.mu);
     std::vector<double> t;
     for (int k = 0; k <= 15 * 24; ++k) t.push_back(T * k / 24.0);
@@ -256,7 +256,7 @@ TEST(schweighart_sedwick, against_j2_truth_cross_track_better_than_cw)
 TEST(schweighart_sedwick, out_of_plane_along_track_drift_is_outside_the_model)
 {
     const constants c = egm2008;
-    const force_model fm{true, true, false, {}};
+    const force_model fm = classic_forces(true, true, false);
     const elements chief{7.0e6, 0.0, 51.6 * deg, 1.0, 0.7, 2.0};
     const double n = mean_motion(chief.a, c.mu), T = two_pi / n;
     state6 rel0 = state6::Zero();

@@ -72,7 +72,7 @@ rules = ["j2_rule1", "zhang_circle", "given"]
 list = ["yamanaka_ankersen", "cw"]
 
 [truth]
-forces = ["two_body", "moon"]
+forces = ["two_body", "moon_circular"]
 accuracy = 1e-10
 integrator = "cvode"
 rtol = 1e-11
@@ -169,7 +169,7 @@ TEST(study, full_example_parses_to_si_values)
 
     EXPECT_TRUE(st.truth.forces.two_body);
     EXPECT_FALSE(st.truth.forces.j2);
-    EXPECT_TRUE(st.truth.forces.moon);
+    EXPECT_TRUE(st.truth.forces.moon_circular);
     EXPECT_EQ(st.truth.accuracy, 1e-10);
     EXPECT_EQ(st.truth.integrator, truth_integrator::cvode);
     EXPECT_EQ(st.truth.rtol, 1e-11);
@@ -203,7 +203,7 @@ TEST(study, minimal_example_takes_the_documented_defaults)
     EXPECT_EQ(st.deputy_velocity, velocity_frame::rotating);
     EXPECT_TRUE(st.truth.forces.two_body);
     EXPECT_TRUE(st.truth.forces.j2);
-    EXPECT_FALSE(st.truth.forces.moon);
+    EXPECT_FALSE(st.truth.forces.moon_circular);
     // No rtol / atol_m: the integrator's tolerances are derived from the default accuracy (truth.hpp).
     EXPECT_EQ(st.truth.accuracy, 1e-9);
     EXPECT_EQ(st.truth.integrator, truth_integrator::rkn86);
@@ -422,7 +422,7 @@ TEST(study, shipped_control_studies_hold_the_hou_section4_case)
         EXPECT_EQ(st.control.points_per_orbit % st.time.points_per_orbit, 0U);
         const std::string n(name);
         EXPECT_EQ(st.control.apply, n.find("free") == std::string::npos);
-        EXPECT_EQ(st.truth.forces.moon, n.find("moon") != std::string::npos);
+        EXPECT_EQ(st.truth.forces.moon_circular, n.find("moon") != std::string::npos);
         if (n == "hou2012_control_mc") {
             EXPECT_EQ(st.param(param_id::x).kind, param_kind::uniform);
             EXPECT_DOUBLE_EQ(st.param(param_id::x).lo, 0.5 * 6378.1363);

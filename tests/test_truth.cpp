@@ -47,7 +47,7 @@ double unwrap(double x, double prev)
 // tolerances set by hand (no calibration recorded) for any integrator.
 TEST(truth, options_with_another_integrators_tolerances_are_refused)
 {
-    const force_model fm{true, true, false, {}};
+    const force_model fm = classic_forces(true, true, false);
     for (const truth_integrator i : all_truth_integrators) {
         EXPECT_EQ(truth_tolerances_for(i, 1e-9).calibrated_for, i);
         EXPECT_NO_THROW(truth_propagator(egm2008, fm, truth_options_for(1e-9, i))) << to_string(i);
@@ -67,7 +67,7 @@ TEST(truth, options_with_another_integrators_tolerances_are_refused)
 
 TEST(truth, j2_reproduces_secular_node_and_perigee_rates)
 {
-    const force_model fm{true, true, false, {}};
+    const force_model fm = classic_forces(true, true, false);
     for (double inc_deg : {28.5, 50.0, 98.0}) {
         const elements chief0{8.0e6, 0.1, inc_deg * deg, 0.3, 0.7, 0.2};
         const double T = two_pi / mean_motion(chief0.a, egm2008.mu);
@@ -165,7 +165,7 @@ TEST(truth, moon_perturbation_matches_independent_integration)
     moon_model m;
     m.inclination = 0.3;
     m.phase = 0.8;
-    force_model with{true, false, true, m}, without{true, false, false, m};
+    force_model with = classic_forces(true, false, true, m), without = classic_forces(true, false, false, m);
     const elements chief0{6.9e6, 0.01, 51.6 * deg, 0.2, 0.4, 0.1};
     const double T = two_pi / mean_motion(chief0.a, egm2008.mu);
     const std::vector<double> t{0.0, T};
@@ -233,7 +233,7 @@ void sample_set(std::size_t n, std::vector<double>& el, std::vector<double>& rel
 // turns the relative motion by at most ~1e-10 rad, a tenth of the target; measured up to 4e-11).
 TEST(truth, batch_lanes_equal_per_sample_path)
 {
-    force_model fm{true, true, true, {}};
+    force_model fm = classic_forces(true, true, true);
     fm.moon_params.inclination = 0.2;
     const std::vector<double> t = grid(3 * 5830.0, 30);
     for (truth_integrator integ : {truth_integrator::rkn86, truth_integrator::dop853, truth_integrator::cvode}) {
@@ -282,7 +282,7 @@ TEST(truth, batch_lanes_equal_per_sample_path)
 // batch_lanes_equal_per_sample_path.
 TEST(truth, lanes_on_their_own_grids_equal_each_alone)
 {
-    force_model fm{true, true, true, {}};
+    force_model fm = classic_forces(true, true, true);
     fm.moon_params.inclination = 0.2;
     const std::size_t n = 19, m = 31; // grid(T, 30): 31 times from 0 to T
     std::vector<double> el, rel;
@@ -338,7 +338,7 @@ namespace {
 void check_impacts_and_invalid_lanes(truth_integrator integ)
 {
     SCOPED_TRACE(std::string(to_string(integ)));
-    const force_model fm{true, false, false, {}};
+    const force_model fm = classic_forces(true, false, false);
     truth_propagator prop(egm2008, fm, truth_options_for(default_truth_accuracy, integ));
     const std::size_t n = 7;
     std::vector<double> el, rel;
@@ -439,7 +439,7 @@ TEST(truth, impact_and_invalid_lanes_are_flagged_neighbours_unchanged)
 // omega_HN x rho (lvlh.hpp); deputy_N = chief_N + rel_N.
 TEST(truth, outputs_follow_lvlh_conventions)
 {
-    const force_model fm{true, true, false, {}};
+    const force_model fm = classic_forces(true, true, false);
     const elements chief0{7.2e6, 0.05, 0.9, 0.3, 0.2, 0.1};
     state6 rel0;
     rel0 << 300.0, -200.0, 100.0, 0.1, -0.3, 0.05;

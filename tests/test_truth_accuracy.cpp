@@ -62,7 +62,7 @@ std::vector<vec3> kepler_rho(const pair_case& pc, const std::vector<double>& t)
 // the error over 1, 10 and 50 orbits are all inside the run's maximum), default accuracy 1e-9, every integrator.
 TEST(truth_accuracy, two_body_within_target_against_quad_kepler)
 {
-    const force_model fm{true, false, false, {}};
+    const force_model fm = classic_forces(true, false, false);
     for (truth_integrator integ : {truth_integrator::rkn86, truth_integrator::dop853, truth_integrator::cvode}) {
         const truth_options opt = truth_options_for(default_truth_accuracy, integ);
         for (double e : {0.0, 0.1, 0.4, 0.7}) {
@@ -96,7 +96,7 @@ TEST(truth_accuracy, two_body_within_target_against_quad_kepler)
 // 1 .. 200 outputs an orbit found nothing larger).
 TEST(truth_accuracy, short_runs_within_target_against_quad_kepler)
 {
-    const force_model fm{true, false, false, {}};
+    const force_model fm = classic_forces(true, false, false);
     for (const truth_integrator integ : all_truth_integrators) {
         const truth_options opt = truth_options_for(default_truth_accuracy, integ);
         double worst = 0.0;
@@ -171,9 +171,9 @@ double max_relative_difference(const std::vector<vec3>& a, const std::vector<vec
 TEST(truth_accuracy, long_double_reference_is_converged)
 {
     const perturbed_case c = make_case(0.7, 1.0, 2);
-    const std::vector<vec3> ref = reference_rho({true, false, false, {}}, c, macro_steps(0.7));
+    const std::vector<vec3> ref = reference_rho(classic_forces(true, false, false), c, macro_steps(0.7));
     const double vs_kepler = max_relative_difference(ref, kepler_rho(c.pc, c.t));
-    force_model fm{true, true, true, {}};
+    force_model fm = classic_forces(true, true, true);
     fm.moon_params.inclination = 0.4;
     const std::vector<vec3> a = reference_rho(fm, c, macro_steps(0.7)), b = reference_rho(fm, c, 2 * macro_steps(0.7));
     const double halving = max_relative_difference(a, b);
@@ -188,7 +188,7 @@ TEST(truth_accuracy, long_double_reference_is_converged)
 // every integrator, at the default accuracy 1e-9.
 TEST(truth_accuracy, j2_and_moon_within_target_against_long_double_reference)
 {
-    force_model j2{true, true, false, {}}, j2_moon{true, true, true, {}};
+    force_model j2 = classic_forces(true, true, false), j2_moon = classic_forces(true, true, true);
     j2_moon.moon_params.inclination = 0.4;
     j2_moon.moon_params.phase = 1.0;
     struct spec {
@@ -220,7 +220,7 @@ TEST(truth_accuracy, j2_and_moon_within_target_against_long_double_reference)
 // within their target, and the looser one takes fewer steps.
 TEST(truth_accuracy, requested_accuracy_is_met_and_buys_steps)
 {
-    const force_model fm{true, true, false, {}};
+    const force_model fm = classic_forces(true, true, false);
     const perturbed_case c = make_case(0.4, 1e3, 10);
     const std::vector<vec3> ref = reference_rho(fm, c, macro_steps(0.4));
     long steps_loose = 0, steps_tight = 0;
@@ -239,7 +239,7 @@ TEST(truth_accuracy, requested_accuracy_is_met_and_buys_steps)
 // eccentric chiefs (e = 0.3 .. 0.7, 5 orbits).
 TEST(truth_accuracy, nystrom_methods_and_cvode_agree_within_target)
 {
-    const force_model fm{true, true, false, {}};
+    const force_model fm = classic_forces(true, true, false);
     auto compare = [&](const char* what, const std::vector<double>& el, const std::vector<double>& rel, std::size_t n,
                        const std::vector<double>& t) {
         truth_propagator b(egm2008, fm, truth_options_for(default_truth_accuracy, truth_integrator::cvode));

@@ -43,6 +43,10 @@ const value_domain& param_domain(param_id id) noexcept
         {"along-track velocity", "m/s", -inf, inf, false, false, 1e4},
         {"cross-track velocity", "m/s", -inf, inf, false, false, 1e4},
         {"track radius", "m", 0.0, inf, true, false, 1e8},
+        {"chief C_D A / m", "m^2/kg", 0.0, inf, false, false, 100.0},
+        {"deputy C_D A / m", "m^2/kg", 0.0, inf, false, false, 100.0},
+        {"chief C_R A / m", "m^2/kg", 0.0, inf, false, false, 100.0},
+        {"deputy C_R A / m", "m^2/kg", 0.0, inf, false, false, 100.0},
     }};
     return table[index(id)];
 }

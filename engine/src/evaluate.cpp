@@ -105,7 +105,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
     draw_samples(st, first, samples);
 
     truth_batch_result tr;
-    std::vector<double> chief_soa, rel_soa, rel_truth_soa;
+    std::vector<double> chief_soa, rel_soa, rel_truth_soa, spacecraft_soa;
     std::vector<initial_relative_state> init;
     std::vector<double> pos_err(K), vel_err(K);
 
@@ -116,6 +116,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
             chief_soa.assign(6 * B, 0.0);
             rel_soa.assign(6 * B, 0.0);
             rel_truth_soa.assign(6 * B, 0.0);
+            spacecraft_soa.assign(spacecraft_rows * B, 0.0);
             init.resize(B);
             const soa_view chief_v{chief_soa, B};
             const soa_view rel_v{rel_soa, B};             // models' input: osculating frame rate (lvlh.hpp)
@@ -125,7 +126,11 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
             for (std::size_t i = 0; i < B; ++i) {
                 const sample_values& s = samples[b0 + i];
                 set_lane_elements(chief_v, i, s.chief);
-                init[i] = initialize_deputy(rule, c, prop.forces(), s.chief, s.deputy_H, s.velocity, s.rule);
+                const spacecraft_pair sc = spacecraft_of(s);
+                init[i] = initialize_deputy(rule, c, prop.forces(), s.chief, s.deputy_H, s.velocity, s.rule, sc);
+                const double sc_rows[spacecraft_rows] = {sc.cd_area_over_mass_chief, sc.cd_area_over_mass_deputy,
+                                                         sc.cr_area_over_mass_chief, sc.cr_area_over_mass_deputy};
+                for (std::size_t q = 0; q < spacecraft_rows; ++q) spacecraft_soa[q * B + i] = sc_rows[q];
                 set_lane6(rel_v, i, init[i].osculating);
                 set_lane6(rel_truth_v, i, init[i].rotating);
                 lane_t[i] = output_times(st, s);
@@ -148,7 +153,10 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                                              std::span<const bool>(keep.get(), B), tr,
                                              std::span<control_record>(out.control[r]).subspan(b0, B));
             } else {
-                prop.propagate(soa_cview(chief_v), soa_cview(rel_truth_v), grid, tr);
+                const soa_cview spacecraft = depends_on_spacecraft(prop.forces())
+                                                 ? soa_cview{spacecraft_soa, B}
+                                                 : soa_cview{};
+                prop.propagate(soa_cview(chief_v), soa_cview(rel_truth_v), grid, tr, truth_mode::batch, spacecraft);
             }
             out.work += tr.stats;
 

@@ -52,7 +52,7 @@ class segment_integrator {
             r0[j] = s.rel_N[static_cast<Eigen::Index>(j)];
         }
         const soa_cview cv{c0, 1}, rv{r0, 1};
-        if (!base_.forces().moon || t0 == 0.0) {
+        if (!base_.forces().moon_circular || t0 == 0.0) {
             base_.propagate_inertial(cv, rv, tau, r);
             return;
         }

@@ -119,6 +119,7 @@ inline constexpr nystrom_method dop853_method = [] {
             for (std::size_t j = 0; j < 12; ++j)
                 a2 += static_cast<long double>(a[s][j]) * static_cast<long double>(a[j][k]);
             M.a[s][k] = static_cast<double>(a2);
+            M.av[s][k] = a[s][k]; // DOP853's own stage velocities (nystrom_method.hpp)
         }
     }
     return M;

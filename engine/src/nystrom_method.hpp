@@ -10,6 +10,15 @@
 //     position  h^2 sum_k ex_k F_k,   velocity  h sum_k ev_k F_k   (k = 0 .. m + 1),
 // and a method with a second estimate (DOP853's 3rd-order one, ex3 / ev3) combines the two as Hairer does
 // (truth_nystrom.cpp).
+//
+// Velocity-dependent forces (drag: y'' = F(t, y, y')) need a velocity at each stage:
+//     v_S = v + h sum_{k<S} av_Sk F_k.
+// A Runge-Kutta method written in this form has them exactly (DOP853: av = its own stage matrix, so the method is
+// DOP853 on the first-order system). A Nystrom method built for y'' = F(t, y) has none; stage_velocity_weights()
+// gives each stage the weights that integrate v' = F exactly for F a polynomial of degree < S in t over the nodes
+// c_0 .. c_{S-1} (sum_k av_Sk c_k^j = c_S^{j+1} / (j + 1), j < S), so stage S's velocity is of order S. The forces
+// that use it are ~1e-7 of the central term in LEO, so the order they lose costs the truth far less than its
+// tolerance: tests/test_truth_forces.cpp measures the RKN 8(6) with drag against DOP853 and CVODE.
 #pragma once
 
 #include <cstddef>
@@ -30,7 +39,43 @@ struct nystrom_method {
     bool two_estimates = false;                          //!< [-] Hairer's combined estimate with ex3 / ev3
     double ex3[nystrom_max_evals] = {};                  //!< [-] second estimate, position (two_estimates only)
     double ev3[nystrom_max_evals] = {};                  //!< [-] second estimate, velocity (two_estimates only)
+    double av[nystrom_max_evals][nystrom_max_evals] = {}; //!< [-] stage velocity weights av_Sk, k < S <= m
 };
+
+// The stage velocity weights of the header comment for the nodes of M (distinct, as every Nystrom method's here
+// are): for each stage S the Vandermonde system over c_0 .. c_{S-1}, solved in long double by Gaussian elimination.
+constexpr void set_stage_velocity_weights(nystrom_method& M) noexcept
+{
+    for (std::size_t S = 1; S <= M.m; ++S) {
+        long double A[nystrom_max_evals][nystrom_max_evals + 1] = {};
+        for (std::size_t j = 0; j < S; ++j) {
+            long double cj = 1.0L, cs = M.c[S];
+            for (std::size_t k = 0; k < S; ++k) {
+                long double p = 1.0L;
+                for (std::size_t q = 0; q < j; ++q) p *= M.c[k];
+                A[j][k] = p;
+            }
+            for (std::size_t q = 0; q < j; ++q) cj *= cs;
+            A[j][S] = cj * cs / static_cast<long double>(j + 1);
+        }
+        for (std::size_t col = 0; col < S; ++col) {
+            std::size_t piv = col;
+            for (std::size_t r = col + 1; r < S; ++r)
+                if ((A[r][col] < 0 ? -A[r][col] : A[r][col]) > (A[piv][col] < 0 ? -A[piv][col] : A[piv][col])) piv = r;
+            for (std::size_t k = 0; k <= S; ++k) {
+                const long double tmp = A[col][k];
+                A[col][k] = A[piv][k];
+                A[piv][k] = tmp;
+            }
+            for (std::size_t r = 0; r < S; ++r) {
+                if (r == col) continue;
+                const long double f = A[r][col] / A[col][col];
+                for (std::size_t k = col; k <= S; ++k) A[r][k] -= f * A[col][k];
+            }
+        }
+        for (std::size_t k = 0; k < S; ++k) M.av[S][k] = static_cast<double>(A[k][S] / A[k][k]);
+    }
+}
 
 namespace nystrom_checks {
 

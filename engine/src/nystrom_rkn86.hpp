@@ -57,6 +57,7 @@ inline constexpr nystrom_method rkn86_method = [] {
         M.ex[k] = bx[k] - bx6[k];
     }
     for (std::size_t k = 0; k < 9; ++k) M.ev[k] = (k < 8 ? bv[k] : 0.0) - bv6[k];
+    set_stage_velocity_weights(M); // the pair has none of its own (nystrom_method.hpp)
     return M;
 }();
 

@@ -27,6 +27,10 @@ constexpr std::array<param_info, n_params> params{{
     {param_id::vy, "deputy", "vy_mps", "m/s", 1.0, 0.0},
     {param_id::vz, "deputy", "vz_mps", "m/s", 1.0, 0.0},
     {param_id::rho, "deputy", "rho_m", "m", 1.0, 0.0},
+    {param_id::cd_chief, "chief", "cd_area_over_mass", "m^2/kg", 1.0, 0.0},
+    {param_id::cd_deputy, "deputy", "cd_area_over_mass", "m^2/kg", 1.0, 0.0},
+    {param_id::cr_chief, "chief", "cr_area_over_mass", "m^2/kg", 1.0, 0.0},
+    {param_id::cr_deputy, "deputy", "cr_area_over_mass", "m^2/kg", 1.0, 0.0},
 }};
 
 } // namespace

@@ -56,12 +56,17 @@ void fill_input_row(sample_input_row& row, const sample_values& s, const constan
     row.period = chief_period(s, c);
     row.x_m = s.deputy_H[0], row.y_m = s.deputy_H[1], row.z_m = s.deputy_H[2];
     row.vx_mps = s.deputy_H[3], row.vy_mps = s.deputy_H[4], row.vz_mps = s.deputy_H[5];
-    const initial_relative_state drawn = initialize_deputy(&given_init, c, fm, s.chief, s.deputy_H, s.velocity, s.rule);
+    const initial_relative_state drawn = initialize_deputy(&given_init, c, fm, s.chief, s.deputy_H, s.velocity, s.rule,
+                                                           spacecraft_of(s));
     const state6& rot = drawn.rotating;
     const state6& w = drawn.inertial;
     row.vx_rot = rot[3], row.vy_rot = rot[4], row.vz_rot = rot[5];
     row.vx_w = w[3], row.vy_w = w[4], row.vz_w = w[5];
     row.rho_m = s.rule[rule_input::rho];
+    row.cd_area_over_mass_chief = s[param_id::cd_chief];
+    row.cd_area_over_mass_deputy = s[param_id::cd_deputy];
+    row.cr_area_over_mass_chief = s[param_id::cr_chief];
+    row.cr_area_over_mass_deputy = s[param_id::cr_deputy];
 }
 
 void fill_model_row(model_sample_row& row, const rule_sample_row& truth, const model_error_row& e)

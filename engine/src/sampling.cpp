@@ -252,14 +252,20 @@ void draw_samples(const study& st, std::uint64_t first, std::span<sample_values>
 }
 
 initial_relative_state initialize_deputy(rule_id rule, const constants& c, const force_model& fm, const elements& chief,
-                                         const state6& deputy_H, velocity_frame given, const rule_params& p)
+                                         const state6& deputy_H, velocity_frame given, const rule_params& p,
+                                         const spacecraft_pair& sc)
 {
-    const vec3 omega = lvlh_from_chief(c, fm, 0.0, cartesian_from_elements(chief, c.mu)).omega_HN_H;
+    const vec3 omega = lvlh_from_chief(c, fm, 0.0, cartesian_from_elements(chief, c.mu), sc).omega_HN_H;
     initial_relative_state s;
     s.osculating = initialize(*rule, c, chief, convert_velocity(deputy_H, given, velocity_frame::osculating, omega), p);
     s.rotating = convert_velocity(s.osculating, velocity_frame::osculating, velocity_frame::rotating, omega);
     s.inertial = convert_velocity(s.osculating, velocity_frame::osculating, velocity_frame::inertial, omega);
     return s;
+}
+
+spacecraft_pair spacecraft_of(const sample_values& s) noexcept
+{
+    return {s[param_id::cd_chief], s[param_id::cd_deputy], s[param_id::cr_chief], s[param_id::cr_deputy]};
 }
 
 double chief_period(const sample_values& s, const constants& c) noexcept

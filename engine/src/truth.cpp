@@ -338,6 +338,8 @@ struct truth_propagator::impl {
     std::vector<double> ewt_scratch;            // per-lane norms in the weight function
     std::vector<double> ewt_weights;            // per-lane weights in the weight function
     std::vector<double> lane_rtol, lane_rtol_c; // per-lane tolerances of the current system (lane_tolerances_for)
+    std::vector<double> call_spacecraft;        // the call's lanes' coefficients, spacecraft_rows x N (or empty)
+    std::vector<double> system_spacecraft;      // the current system's, spacecraft_rows x nb (or empty)
 
     impl(const constants& c_, const force_model& fm_, const truth_options& o)
         : c(c_), fm(fm_), opt(o), cvode_tol(o.integrator == truth_integrator::cvode ? o.tol : o.cvode_tol)
@@ -357,9 +359,15 @@ struct truth_propagator::impl {
         double* D = N_VGetArrayPointer(ydot);
         std::memcpy(D, Y + 3 * n, 3 * n * sizeof(double));         // r_C' = v_C
         std::memcpy(D + 6 * n, Y + 9 * n, 3 * n * sizeof(double)); // rho' = rho_dot
+        batch_inputs in;
+        if (depends_on_velocity(P->fm)) {
+            in.v_C_N = {std::span<const double>(Y + 3 * n, 3 * n), n};
+            in.rho_dot_N = {std::span<const double>(Y + 9 * n, 3 * n), n};
+        }
+        if (depends_on_spacecraft(P->fm)) in.spacecraft = {P->system_spacecraft, n};
         accelerations_batch(P->c, P->fm, t, {std::span<const double>(Y, 3 * n), n},
                             {std::span<const double>(Y + 6 * n, 3 * n), n}, {std::span<double>(D + 3 * n, 3 * n), n},
-                            {std::span<double>(D + 9 * n, 3 * n), n});
+                            {std::span<double>(D + 9 * n, 3 * n), n}, in);
         if (P->any_frozen)
             for (std::size_t i = 0; i < n; ++i)
                 if (P->frozen[i])
@@ -483,7 +491,7 @@ struct truth_propagator::impl {
                       truth_batch_result& out) const
     {
         const std::size_t n = nb;
-        truth_output_writer writer(c, fm, out);
+        truth_output_writer writer(c, fm, out, call_spacecraft);
         for (std::size_t i = 0; i < n; ++i) {
             state6 rvC, rel;
             for (std::size_t j = 0; j < 6; ++j) {
@@ -509,6 +517,11 @@ struct truth_propagator::impl {
         double* Y = N_VGetArrayPointer(s.y.get());
         for (std::size_t i = 0; i < n; ++i)
             for (std::size_t j = 0; j < nvar; ++j) Y[j * n + i] = y0[j * N + lanes[i]];
+        system_spacecraft.assign(call_spacecraft.empty() ? 0 : spacecraft_rows * n, 0.0);
+        if (!call_spacecraft.empty())
+            for (std::size_t i = 0; i < n; ++i)
+                for (std::size_t r = 0; r < spacecraft_rows; ++r)
+                    system_spacecraft[r * n + i] = call_spacecraft[r * N + lanes[i]];
         lane_rtol.resize(n);
         lane_rtol_c.resize(n);
         for (std::size_t i = 0; i < n; ++i) {
@@ -608,8 +621,14 @@ struct truth_propagator::impl {
 
 // ---- public API ------------------------------------------------------------------------------------------------
 
+spacecraft_pair spacecraft_of(soa_cview spacecraft, std::size_t i) noexcept
+{
+    if (spacecraft.n == 0) return {};
+    return {spacecraft.at(0, i), spacecraft.at(1, i), spacecraft.at(2, i), spacecraft.at(3, i)};
+}
+
 void truth_initial_states(const constants& c, const force_model& fm, soa_cview chief0_el, soa_cview rel0_H,
-                          std::vector<double>& chief0_N, std::vector<double>& rel0_N)
+                          std::vector<double>& chief0_N, std::vector<double>& rel0_N, soa_cview spacecraft)
 {
     const std::size_t n = chief0_el.n;
     chief0_N.assign(6 * n, nan);
@@ -621,7 +640,7 @@ void truth_initial_states(const constants& c, const force_model& fm, soa_cview c
         const state6 rvC = cartesian_from_elements(el, c.mu);
         // The true rate at epoch, the one the output at t = 0 uses (lvlh.hpp): the engine converts a rule's result to
         // this convention with the same frame, so the rule's inertial velocity is what is integrated.
-        const lvlh_frame fr = lvlh_from_chief(c, fm, 0.0, rvC);
+        const lvlh_frame fr = lvlh_from_chief(c, fm, 0.0, rvC, spacecraft_of(spacecraft, i));
         const state6 w =
             convert_velocity(lane6(rel0_H, i), velocity_frame::rotating, velocity_frame::inertial, fr.omega_HN_H);
         state6 rel;
@@ -633,6 +652,19 @@ void truth_initial_states(const constants& c, const force_model& fm, soa_cview c
 }
 
 namespace {
+
+// Forces that read the spacecraft coefficients need them for every lane; others accept none or any.
+void check_spacecraft(const force_model& fm, soa_cview spacecraft, std::size_t n)
+{
+    if (spacecraft.n == 0 && spacecraft.data.empty()) {
+        if (depends_on_spacecraft(fm))
+            throw std::invalid_argument("truth: the forces (drag, srp) need each lane's spacecraft coefficients");
+        return;
+    }
+    if (spacecraft.n != n || spacecraft.data.size() != spacecraft_rows * n)
+        throw std::invalid_argument("truth: spacecraft coefficients for " + std::to_string(spacecraft.n) +
+                                    " lanes, the batch has " + std::to_string(n));
+}
 
 // Tolerances calibrated for one integrator are wrong for another (the calibration factors above differ by 100x to
 // 30000x): refuse them.
@@ -687,9 +719,9 @@ static void check_times(std::span<const double> t)
 }
 
 void truth_propagator::propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, std::span<const double> t,
-                                          truth_batch_result& out, truth_mode mode)
+                                          truth_batch_result& out, truth_mode mode, soa_cview spacecraft)
 {
-    propagate_inertial(chief0_N, rel0_N, output_grid::shared(t), out, mode);
+    propagate_inertial(chief0_N, rel0_N, output_grid::shared(t), out, mode, spacecraft);
 }
 
 // CVODE's batch is one system with one step sequence: lanes with grids of their own are integrated on the union of
@@ -722,10 +754,12 @@ void truth_propagator::run_cvode_on_union(std::span<const std::size_t> lanes, co
 }
 
 void truth_propagator::propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, output_grid grid,
-                                          truth_batch_result& out, truth_mode mode)
+                                          truth_batch_result& out, truth_mode mode, soa_cview spacecraft)
 {
     if (rel0_N.n != chief0_N.n) throw std::invalid_argument("truth: chief and relative batches differ in size");
     const std::size_t N = chief0_N.n;
+    check_spacecraft(impl_->fm, spacecraft, N);
+    impl_->call_spacecraft.assign(spacecraft.data.begin(), spacecraft.data.end());
     if (grid.per_lane() && grid.times.size() != N * grid.m)
         throw std::invalid_argument("truth: a grid a lane needs " + std::to_string(N) + " x " + std::to_string(grid.m) +
                                     " times, got " + std::to_string(grid.times.size()));
@@ -765,11 +799,12 @@ void truth_propagator::propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, 
     const truth_integrator method = impl_->opt.integrator;
     std::vector<std::size_t> failed;
     if (mode == truth_mode::batch) {
-        nystrom_integrate(method, impl_->c, impl_->fm, impl_->opt, valid, y0, grid, out, failed);
+        nystrom_integrate(method, impl_->c, impl_->fm, impl_->opt, valid, y0, impl_->call_spacecraft, grid, out,
+                          failed);
     } else {
         for (std::size_t g : valid)
-            nystrom_integrate(method, impl_->c, impl_->fm, impl_->opt, std::span<const std::size_t>(&g, 1), y0, grid,
-                              out, failed);
+            nystrom_integrate(method, impl_->c, impl_->fm, impl_->opt, std::span<const std::size_t>(&g, 1), y0,
+                              impl_->call_spacecraft, grid, out, failed);
     }
     // Lanes the method could not finish: CVODE alone (which flags solver_failure if it cannot either).
     for (std::size_t g : failed) {
@@ -780,18 +815,19 @@ void truth_propagator::propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, 
 }
 
 void truth_propagator::propagate(soa_cview chief0_el, soa_cview rel0_H, std::span<const double> t,
-                                 truth_batch_result& out, truth_mode mode)
+                                 truth_batch_result& out, truth_mode mode, soa_cview spacecraft)
 {
-    propagate(chief0_el, rel0_H, output_grid::shared(t), out, mode);
+    propagate(chief0_el, rel0_H, output_grid::shared(t), out, mode, spacecraft);
 }
 
 void truth_propagator::propagate(soa_cview chief0_el, soa_cview rel0_H, output_grid grid, truth_batch_result& out,
-                                 truth_mode mode)
+                                 truth_mode mode, soa_cview spacecraft)
 {
     if (rel0_H.n != chief0_el.n) throw std::invalid_argument("truth: chief and relative batches differ in size");
+    check_spacecraft(impl_->fm, spacecraft, chief0_el.n);
     std::vector<double> cN, rN;
-    truth_initial_states(impl_->c, impl_->fm, chief0_el, rel0_H, cN, rN);
-    propagate_inertial({cN, chief0_el.n}, {rN, chief0_el.n}, grid, out, mode);
+    truth_initial_states(impl_->c, impl_->fm, chief0_el, rel0_H, cN, rN, spacecraft);
+    propagate_inertial({cN, chief0_el.n}, {rN, chief0_el.n}, grid, out, mode, spacecraft);
 }
 
 truth_trajectory truth_propagate(const constants& c, const force_model& fm, const elements& chief0,

@@ -48,6 +48,8 @@ template <const nystrom_method& M> struct alignas(64) chunk {
     double y[nvar][W];
     double F[M.m + 2][npos][W];
     double ys[npos][W]; // stage positions
+    double vs[npos][W]; // stage velocities (velocity-dependent forces only; nystrom_method.hpp)
+    double sc[spacecraft_rows][W]; // [m^2/kg] slot's spacecraft coefficients (forces.hpp)
     double yn[nvar][W]; // candidate state at t + h
     double t[W];        // [s] slot time
     double h[W];        // [s] step being attempted
@@ -156,18 +158,49 @@ template <const nystrom_method& M, std::size_t S> inline void stage_positions(ch
     for (std::size_t l = 0; l < W; ++l) ch.ts[l] = ch.t[l] + M.c[S] * ch.h[l];
 }
 
-// The accelerations F at the positions x (chief 0..2, relative 3..5) and the times tt of the W slots.
+// Stage S's velocities v + h sum_k av_Sk F_k (velocity-dependent forces only).
+template <const nystrom_method& M, std::size_t S> inline void stage_velocities(chunk<M>& ch) noexcept
+{
+    for (std::size_t b = 0; b < 2; ++b)
+        for (std::size_t j = 0; j < 3; ++j) {
+            const std::size_t p = 3 * b + j, r = 6 * b + j;
+            double acc[W];
+            combine<M.av[S]>(ch, p, acc, std::make_index_sequence<S>{});
+            for (std::size_t l = 0; l < W; ++l) ch.vs[p][l] = ch.y[r + 3][l] + ch.h[l] * acc[l];
+        }
+}
+
+// The velocity-type rows of the states y (chief 0..2, relative 3..5).
+inline void velocities_of(const double (&y)[nvar][W], double (&v)[npos][W]) noexcept
+{
+    for (std::size_t j = 0; j < 3; ++j)
+        for (std::size_t l = 0; l < W; ++l) {
+            v[j][l] = y[3 + j][l];
+            v[3 + j][l] = y[9 + j][l];
+        }
+}
+
+// The accelerations F at the positions x (chief 0..2, relative 3..5), velocities v (rows alike; read only by
+// velocity-dependent forces) and the times tt of the W slots, with the slots' spacecraft coefficients sc.
 inline void accelerations(const constants& c, const force_model& fm, const double (&tt)[W], const double (&x)[npos][W],
+                          const double (&v)[npos][W], const double (&sc)[spacecraft_rows][W],
                           double (&F)[npos][W]) noexcept
 {
     static_assert(W == force_block_lanes && npos == 6);
-    accelerations_block(c, fm, tt, x, F);
+    accelerations_block(c, fm, tt, x, F, v, sc);
+}
+
+template <const nystrom_method& M, std::size_t S> inline void stage(const constants& c, const force_model& fm, chunk<M>& ch)
+{
+    stage_positions<M, S>(ch);
+    if (depends_on_velocity(fm)) stage_velocities<M, S>(ch);
+    accelerations(c, fm, ch.ts, ch.ys, ch.vs, ch.sc, ch.F[S]);
 }
 
 template <const nystrom_method& M, std::size_t... S>
 inline void all_stages(const constants& c, const force_model& fm, chunk<M>& ch, std::index_sequence<S...>) noexcept
 {
-    ((stage_positions<M, S + 1>(ch), accelerations(c, fm, ch.ts, ch.ys, ch.F[S + 1])), ...);
+    (stage<M, S + 1>(c, fm, ch), ...);
 }
 
 // One attempt of every slot from (t, y, F[0]) with its step h: y_new, F(t + h, y_new), the error norm, the impact
@@ -187,9 +220,10 @@ void attempt(const constants& c, const force_model& fm, const truth_tolerances& 
             store_lanes(ch.yn[r + 3], v + h * acc[0]);
         }
     for (std::size_t l = 0; l < W; ++l) ch.ts[l] = ch.t[l] + ch.h[l];
-    double xn[npos][W];
+    double xn[npos][W], vn[npos][W];
     positions_of(ch.yn, xn);
-    accelerations(c, fm, ch.ts, xn, ch.F[n_new]);
+    velocities_of(ch.yn, vn);
+    accelerations(c, fm, ch.ts, xn, vn, ch.sc, ch.F[n_new]);
     // Error scales per slot from the state at the step start.
     double sc[4][W];
     for (std::size_t l = 0; l < W; ++l) {
@@ -344,10 +378,10 @@ state6 lane_state(const double (&x)[nvar][W], std::size_t l, std::size_t offset)
 template <const nystrom_method& M> class chunk_runner {
   public:
     chunk_runner(const constants& c, const force_model& fm, const truth_options& opt,
-                 std::span<const std::size_t> lanes, const std::vector<double>& y0, output_grid grid,
-                 truth_batch_result& out, std::vector<std::size_t>& failed)
-        : c_(c), fm_(fm), opt_(opt), lanes_(lanes), y0_(y0), grid_(grid), out_(out), failed_(failed),
-          writer_(c, fm, out)
+                 std::span<const std::size_t> lanes, const std::vector<double>& y0, std::span<const double> spacecraft,
+                 output_grid grid, truth_batch_result& out, std::vector<std::size_t>& failed)
+        : c_(c), fm_(fm), opt_(opt), lanes_(lanes), y0_(y0), spacecraft_(spacecraft), grid_(grid), out_(out),
+          failed_(failed), writer_(c, fm, out, spacecraft)
     {
     }
 
@@ -368,9 +402,10 @@ template <const nystrom_method& M> class chunk_runner {
             if (std::any_of(slots_, slots_ + W, [](const slot& s) { return s.mode == slot_mode::init; })) {
                 // F at the start of the new lanes only: the others keep theirs (a lane's bits never depend on when
                 // its chunk-mates start).
-                double x[npos][W], F0[npos][W];
+                double x[npos][W], v[npos][W], F0[npos][W];
                 positions_of(ch_.y, x);
-                accelerations(c_, fm_, ch_.t, x, F0);
+                velocities_of(ch_.y, v);
+                accelerations(c_, fm_, ch_.t, x, v, ch_.sc, F0);
                 for (std::size_t p = 0; p < npos; ++p)
                     for (std::size_t l = 0; l < W; ++l)
                         if (slots_[l].mode == slot_mode::init) ch_.F[0][p][l] = F0[p][l];
@@ -409,6 +444,7 @@ template <const nystrom_method& M> class chunk_runner {
     const truth_options& opt_;
     std::span<const std::size_t> lanes_;
     const std::vector<double>& y0_;
+    std::span<const double> spacecraft_; // spacecraft_rows x out_.n, or empty
     output_grid grid_;
     truth_batch_result& out_;
     std::vector<std::size_t>& failed_;
@@ -438,6 +474,8 @@ template <const nystrom_method& M> class chunk_runner {
             const std::size_t g = lanes_[next_++];
             const std::size_t N = out_.n;
             for (std::size_t r = 0; r < nvar; ++r) ch_.y[r][l] = y0_[r * N + g];
+            for (std::size_t r = 0; r < spacecraft_rows; ++r)
+                ch_.sc[r][l] = spacecraft_.empty() ? 0.0 : spacecraft_[r * N + g];
             ch_.t[l] = 0.0;
             s.lane = g;
             s.t = grid_.of(g);
@@ -683,15 +721,16 @@ template <const nystrom_method& M> class chunk_runner {
 } // namespace
 
 void nystrom_integrate(truth_integrator method, const constants& c, const force_model& fm, const truth_options& opt,
-                       std::span<const std::size_t> lanes, const std::vector<double>& y0, output_grid grid,
-                       truth_batch_result& out, std::vector<std::size_t>& failed)
+                       std::span<const std::size_t> lanes, const std::vector<double>& y0,
+                       std::span<const double> spacecraft, output_grid grid, truth_batch_result& out,
+                       std::vector<std::size_t>& failed)
 {
     switch (method) {
     case truth_integrator::rkn86:
-        std::make_unique<chunk_runner<rkn86_method>>(c, fm, opt, lanes, y0, grid, out, failed)->run();
+        std::make_unique<chunk_runner<rkn86_method>>(c, fm, opt, lanes, y0, spacecraft, grid, out, failed)->run();
         return;
     case truth_integrator::dop853:
-        std::make_unique<chunk_runner<dop853_method>>(c, fm, opt, lanes, y0, grid, out, failed)->run();
+        std::make_unique<chunk_runner<dop853_method>>(c, fm, opt, lanes, y0, spacecraft, grid, out, failed)->run();
         return;
     case truth_integrator::cvode:
         break;

@@ -41,11 +41,13 @@ namespace relmc {
 inline constexpr std::size_t nystrom_chunk_lanes = 16; //!< [-] slots of a chunk
 
 // Integrate the lanes `lanes` of y0 (12 x N structure-of-arrays over the N lanes of out, N = out.n) with `method`
-// (rkn86 or dop853) to their output times (grid.of(lane): each lane to its own last time), writing out's outputs,
+// (rkn86 or dop853) to their output times (grid.of(lane): each lane to its own last time), with the lanes' spacecraft
+// coefficients `spacecraft` (spacecraft_rows x N, forces.hpp; empty if fm needs none), writing out's outputs,
 // status and t_stop for them; lanes the method could not finish are appended to `failed` (their outputs are then
 // incomplete). Work is added to out.stats.
 void nystrom_integrate(truth_integrator method, const constants& c, const force_model& fm, const truth_options& opt,
-                       std::span<const std::size_t> lanes, const std::vector<double>& y0, output_grid grid,
-                       truth_batch_result& out, std::vector<std::size_t>& failed);
+                       std::span<const std::size_t> lanes, const std::vector<double>& y0,
+                       std::span<const double> spacecraft, output_grid grid, truth_batch_result& out,
+                       std::vector<std::size_t>& failed);
 
 } // namespace relmc

@@ -7,8 +7,9 @@
 
 namespace relmc {
 
-truth_output_writer::truth_output_writer(const constants& c, const force_model& fm, truth_batch_result& out) noexcept
-    : c_(c), perturbations_(fm), out_(out)
+truth_output_writer::truth_output_writer(const constants& c, const force_model& fm, truth_batch_result& out,
+                                         std::span<const double> spacecraft) noexcept
+    : c_(c), perturbations_(fm), out_(out), spacecraft_(spacecraft)
 {
     perturbations_.two_body = false;
 }
@@ -38,16 +39,23 @@ void truth_output_writer::flush() noexcept
         }
     }
     // The chiefs' perturbing accelerations: chief positions with a zero relative position (its rows unused).
-    double x[6][W] = {}, acc[6][W];
+    // Velocity-dependent forces (drag) get the chiefs' velocities, and coefficient-dependent ones their lanes'.
+    double x[6][W] = {}, v[6][W] = {}, sc[spacecraft_rows][W] = {}, acc[6][W];
     for (std::size_t j = 0; j < 3; ++j)
-        for (std::size_t l = 0; l < W; ++l) x[j][l] = chief_[j][l];
-    accelerations_block(c_, perturbations_, t_, x, acc);
+        for (std::size_t l = 0; l < W; ++l) {
+            x[j][l] = chief_[j][l];
+            v[j][l] = chief_[3 + j][l];
+        }
+    const std::size_t N = out_.n;
+    if (!spacecraft_.empty())
+        for (std::size_t r = 0; r < spacecraft_rows; ++r)
+            for (std::size_t l = 0; l < W; ++l) sc[r][l] = spacecraft_[r * N + lane_[l < n_ ? l : 0]];
+    accelerations_block(c_, perturbations_, t_, x, acc, v, sc);
     double a_C[3][W], rel_w_H[6][W], rel_H[6][W];
     for (std::size_t j = 0; j < 3; ++j)
         for (std::size_t l = 0; l < W; ++l) a_C[j][l] = acc[j][l];
     relative_from_inertial_block(chief_, a_C, rel_, rel_w_H, rel_H);
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-    const std::size_t N = out_.n;
     for (std::size_t l = 0; l < n_; ++l) {
         const std::size_t lane = lane_[l], base = 6 * N * k_[l];
         const bool gone = out_.status[lane] != truth_status::ok && t_[l] > out_.t_stop[lane];

@@ -7,6 +7,7 @@
 #include "relmc/kernels/forces.hpp"
 
 #include <cstddef>
+#include <span>
 
 namespace relmc {
 
@@ -18,7 +19,9 @@ namespace relmc {
 // t > t_stop at the flush) gets NaN.
 class truth_output_writer {
   public:
-    truth_output_writer(const constants& c, const force_model& fm, truth_batch_result& out) noexcept;
+    // spacecraft: the lanes' coefficients (spacecraft_rows x out.n, forces.hpp), or empty if fm needs none.
+    truth_output_writer(const constants& c, const force_model& fm, truth_batch_result& out,
+                        std::span<const double> spacecraft = {}) noexcept;
     truth_output_writer(const truth_output_writer&) = delete;
     truth_output_writer& operator=(const truth_output_writer&) = delete;
 
@@ -32,6 +35,7 @@ class truth_output_writer {
     const constants& c_;
     force_model perturbations_; // fm without the central term
     truth_batch_result& out_;
+    std::span<const double> spacecraft_;
     std::size_t n_ = 0; // outputs pending
     double t_[W] = {};
     double chief_[6][W] = {};

@@ -17,20 +17,20 @@ constexpr force_entry j2_force{
     "(forces.hpp)",
     "zonal J2 only (no J3.., no tesseral terms); constants' j2, re_m, mu_m3ps2", &force_model::j2, false};
 
-constexpr force_entry moon_force{
-    "moon",
-    "lunar third body on a circular orbit (moon_model: radius, inclination, phase at t = 0), direct minus indirect "
+constexpr force_entry moon_circular_force{
+    "moon_circular",
+    "lunar third body on Hou's circular orbit (moon_model: radius, inclination, phase at t = 0), direct minus indirect "
     "term in Battin's form (forces.hpp)",
     "the Moon's orbit as a circle: no eccentricity (0.055) or nodal regression; moon_inclination_deg, "
     "moon_phase_deg",
-    &force_model::moon, false};
+    &force_model::moon_circular, false};
 
 // One entry a line, so that adding one is a one-line change.
 // clang-format off
 constexpr force_id forces[] = {
     &two_body_force,
     &j2_force,
-    &moon_force,
+    &moon_circular_force,
 };
 // clang-format on
 

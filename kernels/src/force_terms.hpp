@@ -1,4 +1,4 @@
-// What the force formulas (force_two_body.hpp, force_j2.hpp, force_moon.hpp) share, private to kernels/src/forces.cpp,
+// What the force formulas (force_two_body.hpp, force_j2.hpp, force_third_body.hpp, ...) share, private to kernels/src/forces.cpp,
 // which sums them (all_forces): the lane types they are written for, the per-call parameters and the chief / deputy
 // geometry that two-body and J2 both need, formed once a call.
 //
@@ -41,13 +41,10 @@ inline simd::vd vsqrt(const simd::vd& x) noexcept
 struct force_params {
     double mu = 0.0;    //!< [m^3/s^2] central body
     double k_j2 = 0.0;  //!< [m^5/s^2] -3/2 J2 mu R_E^2
-    double mu_m = 0.0;  //!< [m^3/s^2] Moon
-    double r_M[3] = {}; //!< [m] Moon position at the call's time
-    double rm2 = 0.0;   //!< [m^2] |r_M|^2
-    double rm3 = 0.0;   //!< [m^3] |r_M|^3
+    double mu_mc = 0.0; //!< [m^3/s^2] Hou's circular Moon
     bool two_body = false;
     bool j2 = false;
-    bool moon = false;
+    bool moon_circular = false;
 };
 
 // Quantities of the chief/deputy geometry that several forces need. Divisions are the slow vector operations (a

@@ -11,18 +11,31 @@
 
 // Each force's formula is in a file of its own; all_forces below sums them in one pass over the geometry.
 #include "force_j2.hpp"
-#include "force_moon.hpp"
-#include "force_two_body.hpp"
 #include "force_terms.hpp"
+#include "force_third_body.hpp"
+#include "force_two_body.hpp"
 
 namespace relmc {
 
 namespace {
 
-// All forces; r_M (with rm2, rm3) is the Moon per lane, or nullptr for the call's one Moon position p.r_M.
+// What each lane's time decides (the bodies' positions, the Earth's rotation), one value a lane: the block form's lanes
+// are at their own times, the scalar and batch forms fill every lane from their one time.
+template <class T> struct lane_environment {
+    T r_mc[3], r_mc2, r_mc3; // [m, m^2, m^3] Hou's circular Moon, |r|^2, |r|^3
+};
+
+// The velocities and coefficients of each lane (depends_on_velocity / depends_on_spacecraft forces only).
+template <class T> struct lane_motion {
+    T vc[3];                   // [m/s] chief velocity
+    T vh[3];                   // [m/s] relative velocity
+    T cd_c, cd_d, cr_c, cr_d;  // [m^2/kg] C_D A / m and C_R A / m of chief and deputy
+};
+
+// All forces of p on the lanes' chiefs (ac) and their deputy-minus-chief differences (da), N axes.
 template <class T>
-inline void all_forces(const force_params& p, const T rc[3], const T rh[3], T ac[3], T da[3], const T* r_M = nullptr,
-                       const T* rm2 = nullptr, const T* rm3 = nullptr) noexcept
+inline void all_forces(const force_params& p, const lane_environment<T>& env, [[maybe_unused]] const lane_motion<T>& mo,
+                       const T rc[3], const T rh[3], T ac[3], T da[3]) noexcept
 {
     for (int j = 0; j < 3; ++j) {
         ac[j] = T(0.0 * rc[j]);
@@ -33,42 +46,87 @@ inline void all_forces(const force_params& p, const T rc[3], const T rh[3], T ac
         if (p.two_body) add_two_body<T>(p, g, rc, rh, ac, da);
         if (p.j2) add_j2<T>(p, g, rc, rh, ac, da);
     }
-    if (p.moon) {
-        if (r_M != nullptr)
-            add_moon<T, T>(p, r_M, *rm2, *rm3, rc, rh, ac, da);
-        else
-            add_moon<T, double>(p, p.r_M, p.rm2, p.rm3, rc, rh, ac, da);
-    }
+    if (p.moon_circular) add_third_body<T>(p.mu_mc, env.r_mc, env.r_mc2, env.r_mc3, rc, rh, ac, da);
 }
 
-force_params make_params(const constants& c, const force_model& fm, double t) noexcept
+force_params make_params(const constants& c, const force_model& fm) noexcept
 {
     force_params p;
     p.mu = c.mu;
     p.k_j2 = -1.5 * c.j2 * c.mu * c.r_e * c.r_e;
     p.two_body = fm.two_body;
     p.j2 = fm.j2;
-    p.moon = fm.moon;
-    if (fm.moon) {
-        const vec3 rm = moon_position(fm.moon_params, c.mu, t);
-        for (int j = 0; j < 3; ++j) p.r_M[j] = rm[j];
-        p.rm2 = rm.squaredNorm();
-        p.rm3 = p.rm2 * std::sqrt(p.rm2);
-        p.mu_m = fm.moon_params.mu;
-    }
+    p.moon_circular = fm.moon_circular;
+    p.mu_mc = fm.moon_params.mu;
     return p;
 }
 
-chief_deputy_accel eval_scalar(const force_params& p, const vec3& r_C, const vec3& rho) noexcept
+// The environment of every lane at one time t.
+template <class T> lane_environment<T> environment_at(const constants& c, const force_model& fm, double t) noexcept
 {
+    lane_environment<T> env;
+    if (fm.moon_circular) {
+        const vec3 rm = moon_position(fm.moon_params, c.mu, t);
+        for (int j = 0; j < 3; ++j) env.r_mc[j] = T(rm[j]);
+        env.r_mc2 = T(rm.squaredNorm());
+        env.r_mc3 = T(rm.squaredNorm() * rm.norm());
+    }
+    return env;
+}
+
+chief_deputy_accel eval_scalar(const constants& c, const force_model& fm, double t, const vec3& r_C, const vec3& rho,
+                               const pair_inputs& in) noexcept
+{
+    const force_params p = make_params(c, fm);
+    const lane_environment<double> env = environment_at<double>(c, fm, t);
+    lane_motion<double> mo{};
+    for (int j = 0; j < 3; ++j) {
+        mo.vc[j] = in.v_C_N[j];
+        mo.vh[j] = in.rho_dot_N[j];
+    }
+    mo.cd_c = in.spacecraft.cd_area_over_mass_chief;
+    mo.cd_d = in.spacecraft.cd_area_over_mass_deputy;
+    mo.cr_c = in.spacecraft.cr_area_over_mass_chief;
+    mo.cr_d = in.spacecraft.cr_area_over_mass_deputy;
     const double rc[3] = {r_C.x(), r_C.y(), r_C.z()};
     const double rh[3] = {rho.x(), rho.y(), rho.z()};
     double ac[3], da[3];
-    all_forces<double>(p, rc, rh, ac, da);
+    all_forces<double>(p, env, mo, rc, rh, ac, da);
+    return {vec3(ac[0], ac[1], ac[2]), vec3(da[0], da[1], da[2])};
+}
+
+// A lone force of fm's kind: fm with every switch off but the one named by `on`.
+force_model only(bool force_model::*on) noexcept
+{
+    force_model fm;
+    fm.two_body = false;
+    fm.*on = true;
+    return fm;
+}
+
+// The single-force parameters of a third body mu_b at r_B (the circular-Moon slot, whose position is given).
+chief_deputy_accel third_body_scalar(double mu_b, const vec3& r_B, const vec3& r_C, const vec3& rho) noexcept
+{
+    force_params p;
+    p.moon_circular = true;
+    p.mu_mc = mu_b;
+    lane_environment<double> env;
+    for (int j = 0; j < 3; ++j) env.r_mc[j] = r_B[j];
+    env.r_mc2 = r_B.squaredNorm();
+    env.r_mc3 = env.r_mc2 * r_B.norm();
+    const double rc[3] = {r_C.x(), r_C.y(), r_C.z()};
+    const double rh[3] = {rho.x(), rho.y(), rho.z()};
+    double ac[3], da[3];
+    all_forces<double>(p, env, lane_motion<double>{}, rc, rh, ac, da);
     return {vec3(ac[0], ac[1], ac[2]), vec3(da[0], da[1], da[2])};
 }
 
 } // namespace
+
+bool needs_ephemeris(const force_model& fm) noexcept
+{
+    return fm.sun || fm.moon || fm.srp || fm.drag;
+}
 
 double moon_rate(const moon_model& m, double mu_earth) noexcept
 {
@@ -95,121 +153,135 @@ vec3 accel_two_body(double mu, const vec3& r_N) noexcept
 
 vec3 accel_j2(const constants& c, const vec3& r_N) noexcept
 {
-    force_params p = make_params(c, force_model{false, true, false, {}}, 0.0);
-    return eval_scalar(p, r_N, vec3::Zero()).a_C_N;
-}
-
-// Parameters of a lone third body of gravitational parameter mu_b at r_B_N.
-static force_params third_body_params(double mu_b, const vec3& r_B_N) noexcept
-{
-    force_params p;
-    p.moon = true;
-    p.mu_m = mu_b;
-    for (int j = 0; j < 3; ++j) p.r_M[j] = r_B_N[j];
-    p.rm2 = r_B_N.squaredNorm();
-    p.rm3 = p.rm2 * std::sqrt(p.rm2);
-    return p;
+    return eval_scalar(c, only(&force_model::j2), 0.0, r_N, vec3::Zero(), {}).a_C_N;
 }
 
 vec3 accel_third_body(double mu_b, const vec3& r_B_N, const vec3& r_N) noexcept
 {
-    return eval_scalar(third_body_params(mu_b, r_B_N), r_N, vec3::Zero()).a_C_N;
+    return third_body_scalar(mu_b, r_B_N, r_N, vec3::Zero()).a_C_N;
 }
 
 vec3 daccel_two_body(double mu, const vec3& r_C_N, const vec3& rho_N) noexcept
 {
-    force_params p;
-    p.mu = mu;
-    p.two_body = true;
-    return eval_scalar(p, r_C_N, rho_N).da_N;
+    constants c;
+    c.mu = mu;
+    return eval_scalar(c, only(&force_model::two_body), 0.0, r_C_N, rho_N, {}).da_N;
 }
 
 vec3 daccel_j2(const constants& c, const vec3& r_C_N, const vec3& rho_N) noexcept
 {
-    force_params p = make_params(c, force_model{false, true, false, {}}, 0.0);
-    return eval_scalar(p, r_C_N, rho_N).da_N;
+    return eval_scalar(c, only(&force_model::j2), 0.0, r_C_N, rho_N, {}).da_N;
 }
 
 vec3 daccel_third_body(double mu_b, const vec3& r_B_N, const vec3& r_C_N, const vec3& rho_N) noexcept
 {
-    return eval_scalar(third_body_params(mu_b, r_B_N), r_C_N, rho_N).da_N;
+    return third_body_scalar(mu_b, r_B_N, r_C_N, rho_N).da_N;
 }
 
-vec3 acceleration(const constants& c, const force_model& fm, double t, const vec3& r_N) noexcept
+vec3 acceleration(const constants& c, const force_model& fm, double t, const vec3& r_N, const vec3& v_N,
+                  const spacecraft_pair& sc) noexcept
 {
-    return eval_scalar(make_params(c, fm, t), r_N, vec3::Zero()).a_C_N;
+    pair_inputs in;
+    in.v_C_N = v_N;
+    in.spacecraft = sc;
+    return eval_scalar(c, fm, t, r_N, vec3::Zero(), in).a_C_N;
 }
 
-vec3 perturbing_acceleration(const constants& c, const force_model& fm, double t, const vec3& r_N) noexcept
+vec3 perturbing_acceleration(const constants& c, const force_model& fm, double t, const vec3& r_N, const vec3& v_N,
+                             const spacecraft_pair& sc) noexcept
 {
     force_model perturbations = fm;
     perturbations.two_body = false;
-    return acceleration(c, perturbations, t, r_N);
+    return acceleration(c, perturbations, t, r_N, v_N, sc);
 }
 
 chief_deputy_accel accelerations(const constants& c, const force_model& fm, double t, const vec3& r_C_N,
-                                 const vec3& rho_N) noexcept
+                                 const vec3& rho_N, const pair_inputs& in) noexcept
 {
-    return eval_scalar(make_params(c, fm, t), r_C_N, rho_N);
+    return eval_scalar(c, fm, t, r_C_N, rho_N, in);
 }
 
 void accelerations_batch(const constants& c, const force_model& fm, double t, soa_cview r_C_N, soa_cview rho_N,
-                         soa_view a_C_N, soa_view da_N) noexcept
+                         soa_view a_C_N, soa_view da_N, const batch_inputs& in) noexcept
 {
-    const force_params p = make_params(c, fm, t);
+    const force_params p = make_params(c, fm);
+    const bool velocity = depends_on_velocity(fm), spacecraft = depends_on_spacecraft(fm);
     const std::size_t n = r_C_N.n;
+    const lane_environment<pack> env_pack = environment_at<pack>(c, fm, t);
+    const lane_environment<double> env_one = environment_at<double>(c, fm, t);
+    // One lane group (an 8-lane pack, or one lane of the tail) at lane i through the same all_forces.
+    auto group = [&]<class T>(std::size_t i, const lane_environment<T>& env, auto load, auto store) {
+        T rc[3], rh[3], ac[3], da[3];
+        lane_motion<T> mo{};
+        for (std::size_t j = 0; j < 3; ++j) {
+            rc[j] = load(r_C_N.comp(j) + i);
+            rh[j] = load(rho_N.comp(j) + i);
+            if (velocity) {
+                mo.vc[j] = load(in.v_C_N.comp(j) + i);
+                mo.vh[j] = load(in.rho_dot_N.comp(j) + i);
+            }
+        }
+        if (spacecraft) {
+            mo.cd_c = load(in.spacecraft.comp(0) + i);
+            mo.cd_d = load(in.spacecraft.comp(1) + i);
+            mo.cr_c = load(in.spacecraft.comp(2) + i);
+            mo.cr_d = load(in.spacecraft.comp(3) + i);
+        }
+        all_forces<T>(p, env, mo, rc, rh, ac, da);
+        for (std::size_t j = 0; j < 3; ++j) {
+            store(a_C_N.comp(j) + i, ac[j]);
+            store(da_N.comp(j) + i, da[j]);
+        }
+    };
     std::size_t i = 0;
-    for (; i + pack_width <= n; i += pack_width) {
-        pack rc[3], rh[3], ac[3], da[3];
-        for (std::size_t j = 0; j < 3; ++j) {
-            rc[j] = Eigen::Map<const pack>(r_C_N.comp(j) + i);
-            rh[j] = Eigen::Map<const pack>(rho_N.comp(j) + i);
-        }
-        all_forces<pack>(p, rc, rh, ac, da);
-        for (std::size_t j = 0; j < 3; ++j) {
-            Eigen::Map<pack>(a_C_N.comp(j) + i) = ac[j];
-            Eigen::Map<pack>(da_N.comp(j) + i) = da[j];
-        }
-    }
-    for (; i < n; ++i) {
-        double rc[3], rh[3], ac[3], da[3];
-        for (std::size_t j = 0; j < 3; ++j) {
-            rc[j] = r_C_N.at(j, i);
-            rh[j] = rho_N.at(j, i);
-        }
-        all_forces<double>(p, rc, rh, ac, da);
-        for (std::size_t j = 0; j < 3; ++j) {
-            a_C_N.at(j, i) = ac[j];
-            da_N.at(j, i) = da[j];
-        }
-    }
+    for (; i + pack_width <= n; i += pack_width)
+        group.template operator()<pack>(
+            i, env_pack, [](const double* x) { return pack(Eigen::Map<const pack>(x)); },
+            [](double* x, const pack& v) { Eigen::Map<pack>{x} = v; });
+    for (; i < n; ++i)
+        group.template operator()<double>(
+            i, env_one, [](const double* x) { return *x; }, [](double* x, double v) { *x = v; });
 }
 
 [[gnu::flatten]] void accelerations_block(const constants& c, const force_model& fm,
                                           const double (&t)[force_block_lanes],
                                           const double (&r_N)[6][force_block_lanes],
-                                          double (&a_N)[6][force_block_lanes]) noexcept
+                                          double (&a_N)[6][force_block_lanes], const force_block_rows* v_N,
+                                          const force_block_rows* spacecraft) noexcept
 {
     static_assert(force_block_lanes == simd::width);
     constexpr std::size_t W = simd::width;
-    const force_params p = make_params(c, fm, 0.0);
+    const force_params p = make_params(c, fm);
     simd::vd rc[3], rh[3], ac[3], da[3];
     for (std::size_t j = 0; j < 3; ++j) {
         rc[j] = simd::load(r_N[j], W);
         rh[j] = simd::load(r_N[3 + j], W);
     }
-    if (fm.moon) {
+    lane_motion<simd::vd> mo{};
+    if (depends_on_velocity(fm))
+        for (std::size_t j = 0; j < 3; ++j) {
+            mo.vc[j] = simd::load(v_N[j], W);
+            mo.vh[j] = simd::load(v_N[3 + j], W);
+        }
+    if (depends_on_spacecraft(fm)) {
+        mo.cd_c = simd::load(spacecraft[0], W);
+        mo.cd_d = simd::load(spacecraft[1], W);
+        mo.cr_c = simd::load(spacecraft[2], W);
+        mo.cr_d = simd::load(spacecraft[3], W);
+    }
+    lane_environment<simd::vd> env;
+    const simd::vd tl = simd::load(t, W);
+    if (fm.moon_circular) {
         // moon_position() for each lane's own time: R (cos u, sin u cos i, sin u sin i), u = phase + rate t.
         const moon_model& mm = fm.moon_params;
-        const simd::vd u = simd::vd(mm.phase) + simd::vd(moon_rate(mm, c.mu)) * simd::load(t, W);
-        const simd::sincos_result sc = simd::sincos(u);
-        const simd::vd rM[3] = {mm.radius * sc.c, mm.radius * (sc.s * std::cos(mm.inclination)),
-                                mm.radius * (sc.s * std::sin(mm.inclination))};
-        const simd::vd r2 = rM[0] * rM[0] + rM[1] * rM[1] + rM[2] * rM[2], r3 = r2 * simd::sqrt(r2);
-        all_forces<simd::vd>(p, rc, rh, ac, da, rM, &r2, &r3);
-    } else {
-        all_forces<simd::vd>(p, rc, rh, ac, da);
+        const simd::sincos_result sc = simd::sincos(simd::vd(mm.phase) + simd::vd(moon_rate(mm, c.mu)) * tl);
+        env.r_mc[0] = mm.radius * sc.c;
+        env.r_mc[1] = mm.radius * (sc.s * std::cos(mm.inclination));
+        env.r_mc[2] = mm.radius * (sc.s * std::sin(mm.inclination));
+        env.r_mc2 = env.r_mc[0] * env.r_mc[0] + env.r_mc[1] * env.r_mc[1] + env.r_mc[2] * env.r_mc[2];
+        env.r_mc3 = env.r_mc2 * simd::sqrt(env.r_mc2);
     }
+    all_forces<simd::vd>(p, env, mo, rc, rh, ac, da);
     for (std::size_t j = 0; j < 3; ++j) {
         simd::store(a_N[j], ac[j], W);
         simd::store(a_N[3 + j], da[j], W);

@@ -22,9 +22,10 @@ lvlh_frame lvlh_from_chief(const state6& rv_C_N, const vec3& a_C_N) noexcept
     return fr;
 }
 
-lvlh_frame lvlh_from_chief(const constants& c, const force_model& fm, double t, const state6& rv_C_N) noexcept
+lvlh_frame lvlh_from_chief(const constants& c, const force_model& fm, double t, const state6& rv_C_N,
+                           const spacecraft_pair& sc) noexcept
 {
-    return lvlh_from_chief(rv_C_N, perturbing_acceleration(c, fm, t, rv_C_N.head<3>()));
+    return lvlh_from_chief(rv_C_N, perturbing_acceleration(c, fm, t, rv_C_N.head<3>(), rv_C_N.tail<3>(), sc));
 }
 
 lvlh_frame lvlh_from_elements(const elements& chief, double mu) noexcept

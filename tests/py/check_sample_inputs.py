@@ -67,7 +67,7 @@ def reference_relative_positions(f, inputs, truth_row, t_s):
     mu, r_e, j2 = (float(f[f"/constants/{k}"][()]) for k in ("mu", "r_e", "j2"))
     study = tomllib.loads(f["/study/text"][()].decode())
     forces = study.get("truth", {}).get("forces", ["two_body", "j2"])
-    if "moon" in forces:
+    if set(forces) - {"two_body", "j2"}:
         raise ValueError("this check integrates two-body + J2 only")
     use_j2 = "j2" in forces
     rc, vc = cartesian_from_elements(inputs["a_m"], inputs["e"], inputs["i_rad"], inputs["raan_rad"],

@@ -211,7 +211,7 @@ using ld12 = std::array<ld, 12>;
 
 struct reference_forces {
     ld mu = 0, k_j2 = 0; // k_j2 = 3/2 J2 mu R_E^2 (0: no J2)
-    bool moon = false;
+    bool moon_circular = false;
     ld mu_m = 0, moon_radius = 0, moon_rate = 0, moon_phase = 0, moon_inc = 0;
 };
 inline reference_forces make_reference_forces(const constants& c, const force_model& fm)
@@ -219,7 +219,7 @@ inline reference_forces make_reference_forces(const constants& c, const force_mo
     reference_forces f;
     f.mu = c.mu;
     f.k_j2 = fm.j2 ? 1.5L * ld(c.j2) * ld(c.mu) * ld(c.r_e) * ld(c.r_e) : 0.0L;
-    f.moon = fm.moon;
+    f.moon_circular = fm.moon_circular;
     f.mu_m = fm.moon_params.mu;
     f.moon_radius = fm.moon_params.radius;
     f.moon_rate = std::sqrt((ld(c.mu) + ld(fm.moon_params.mu)) / (f.moon_radius * f.moon_radius * f.moon_radius));
@@ -240,7 +240,7 @@ template <class T> std::array<T, 3> reference_accel(const reference_forces& f, l
         a[1] += k * r[1] * (1 - 5 * w);
         a[2] += k * r[2] * (3 - 5 * w);
     }
-    if (f.moon) {
+    if (f.moon_circular) {
         const T u = T(f.moon_phase) + T(f.moon_rate) * T(t), R = f.moon_radius;
         const T rm[3] = {R * cos(u), R * sin(u) * cos(T(f.moon_inc)), R * sin(u) * sin(T(f.moon_inc))};
         const T s[3] = {rm[0] - r[0], rm[1] - r[1], rm[2] - r[2]};

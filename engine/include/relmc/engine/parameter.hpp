@@ -38,8 +38,12 @@ enum class param_id : std::uint8_t {
     vy,   //!< [m/s] deputy along-track velocity    ([deputy] vy_mps)
     vz,   //!< [m/s] deputy cross-track velocity    ([deputy] vz_mps)
     rho,  //!< [m] track radius of circle rules     ([deputy] rho_m)
+    cd_chief,  //!< [m^2/kg] chief C_D A / m, drag           ([chief] cd_area_over_mass)
+    cd_deputy, //!< [m^2/kg] deputy C_D A / m, drag          ([deputy] cd_area_over_mass)
+    cr_chief,  //!< [m^2/kg] chief C_R A / m, solar pressure ([chief] cr_area_over_mass)
+    cr_deputy, //!< [m^2/kg] deputy C_R A / m                ([deputy] cr_area_over_mass)
 };
-inline constexpr std::size_t n_params = 14;
+inline constexpr std::size_t n_params = 18;
 
 struct param_info {
     param_id id;

@@ -71,10 +71,13 @@ struct initial_relative_state {
 // forces fm: deputy_H converted to the osculating convention the rule kernels take, the rule, and its result in
 // the three conventions, all through the chief's LVLH frame at t = 0 with its true rate. The inertial velocity of
 // the rule's result (e.g. the inertial difference a J2 rule solves for) is therefore what the truth integrates, to
-// rounding.
+// rounding. sc: the spacecraft coefficients (the chief's enter the frame's roll under drag and srp).
 [[nodiscard]] initial_relative_state initialize_deputy(rule_id rule, const constants& c, const force_model& fm,
                                                        const elements& chief, const state6& deputy_H,
-                                                       velocity_frame given, const rule_params& p);
+                                                       velocity_frame given, const rule_params& p,
+                                                       const spacecraft_pair& sc = {});
+// The sample's spacecraft coefficients ([chief] / [deputy] cd_area_over_mass, cr_area_over_mass).
+[[nodiscard]] spacecraft_pair spacecraft_of(const sample_values& s) noexcept;
 // The chief's two-body period 2 pi sqrt(a^3 / mu) [s]: the scale of an orbit time grid (output_times).
 [[nodiscard]] double chief_period(const sample_values& s, const constants& c) noexcept;
 

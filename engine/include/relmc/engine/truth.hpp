@@ -210,8 +210,11 @@ struct truth_batch_result {
 // Inertial initial conditions of a batch from chief elements (6 x n SoA: a, e, i, raan, argp, f) and LVLH
 // relative states (6 x n SoA, rotating-frame rate): chief0_N and rel0_N are resized to 6 x n. The LVLH frame at
 // epoch has its true rate under the forces fm (lvlh.hpp), the convention of the output rel_H.
+// spacecraft: the lanes' coefficients (spacecraft_rows x n, forces.hpp; the chief's enter the frame's roll), or empty.
 void truth_initial_states(const constants& c, const force_model& fm, soa_cview chief0_el, soa_cview rel0_H,
-                          std::vector<double>& chief0_N, std::vector<double>& rel0_N);
+                          std::vector<double>& chief0_N, std::vector<double>& rel0_N, soa_cview spacecraft = {});
+// Lane i of a spacecraft_rows x n coefficient view (all zero for an empty view).
+[[nodiscard]] spacecraft_pair spacecraft_of(soa_cview spacecraft, std::size_t i) noexcept;
 
 // Per-thread propagator: one SUNContext and a small cache of CVODE instances (one per system size; a size
 // change re-creates, same size re-initializes with CVodeReInit). Not thread-safe: one object per thread.
@@ -226,17 +229,19 @@ class truth_propagator {
 
     // Propagate n samples from inertial initial conditions (chief0_N, rel0_N: 6 x n SoA, N axes) to the times t
     // (non-decreasing, t[0] >= 0; throws std::invalid_argument otherwise). out is resized to n x t.size().
+    // spacecraft: each lane's coefficients (spacecraft_rows x n, rows of spacecraft_pair: forces.hpp), required when
+    // the forces read them (drag, srp; std::invalid_argument otherwise), ignored when they do not.
     void propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, std::span<const double> t, truth_batch_result& out,
-                            truth_mode mode = truth_mode::batch);
+                            truth_mode mode = truth_mode::batch, soa_cview spacecraft = {});
     // Same with a grid of output times for each lane (output_grid; each lane's checked as t above). DOP853 gives a
     // lane the same bits as alone on its own grid; CVODE's batch integrates on the union of the grids.
     void propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, output_grid grid, truth_batch_result& out,
-                            truth_mode mode = truth_mode::batch);
+                            truth_mode mode = truth_mode::batch, soa_cview spacecraft = {});
     // Same from chief elements and LVLH relative states (rotating-frame rate), see truth_initial_states.
     void propagate(soa_cview chief0_el, soa_cview rel0_H, std::span<const double> t, truth_batch_result& out,
-                   truth_mode mode = truth_mode::batch);
+                   truth_mode mode = truth_mode::batch, soa_cview spacecraft = {});
     void propagate(soa_cview chief0_el, soa_cview rel0_H, output_grid grid, truth_batch_result& out,
-                   truth_mode mode = truth_mode::batch);
+                   truth_mode mode = truth_mode::batch, soa_cview spacecraft = {});
 
     [[nodiscard]] const constants& constants_used() const noexcept;
     [[nodiscard]] const force_model& forces() const noexcept;

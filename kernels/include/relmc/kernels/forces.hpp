@@ -37,19 +37,75 @@
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/types.hpp"
 
+#include <memory>
+
 
 namespace relmc {
 
-// Which forces act. Two-body is on by default, the perturbations off.
+struct gravity_terms;       // gravity_field.hpp: a spherical-harmonic field truncated for evaluation
+class sun_moon_ephemeris;   // ephemerides.hpp: Sun and Moon positions on N axes from the epoch on
+struct atmosphere_model;    // atmosphere.hpp: the density model of the drag force
+struct srp_model;           // atmosphere.hpp: solar radiation pressure constants and shadow model
+
+// Which forces act, and the parameters of those that have any. Two-body is on by default, the perturbations off.
+// The first four members keep their order (aggregate initialization in tests and callers).
 struct force_model {
-    bool two_body = true; //!< [-] central term -mu r / r^3
-    bool j2 = false;      //!< [-] Earth oblateness (constants::j2)
-    bool moon = false;    //!< [-] lunar third body, direct minus indirect term
+    bool two_body = true;       //!< [-] central term -mu r / r^3
+    bool j2 = false;            //!< [-] Earth oblateness (constants::j2)
+    bool moon_circular = false; //!< [-] lunar third body on Hou's circular orbit (moon_params), direct minus indirect
     moon_model moon_params{};
+    bool zonal = false;         //!< [-] zonal harmonics J2 .. Jn of a coefficient file (zonal_terms), inertial axes
+    bool gravity_field = false; //!< [-] spherical harmonics to degree and order (field_terms), Earth-fixed axes
+    bool drag = false;          //!< [-] atmospheric drag, co-rotating atmosphere (atmosphere), per-lane C_D A / m
+    bool srp = false;           //!< [-] solar radiation pressure, cannonball with Earth shadow, per-lane C_R A / m
+    bool sun = false;           //!< [-] solar third body from the ephemeris
+    bool moon = false;          //!< [-] lunar third body from the ephemeris
+    std::shared_ptr<const gravity_terms> zonal_terms; //!< the zonal force's truncation (order 0)
+    std::shared_ptr<const gravity_terms> field_terms; //!< the gravity_field force's truncation
+    std::shared_ptr<const atmosphere_model> atmosphere;
+    std::shared_ptr<const srp_model> radiation;
+    //! [-] Sun and Moon positions (sun, moon, and the Sun that drag's bulge and srp need); covers the run
+    std::shared_ptr<const sun_moon_ephemeris> ephemeris;
+    double earth_rotation_angle0 = 0.0; //!< [rad] Earth rotation angle at t = 0 (epoch.hpp), for gravity_field
 };
 
+// Per-lane inputs of the forces besides the positions: the velocities (drag depends on them) and each spacecraft's
+// surface coefficients. Rows of a coefficient block: the chief's and the deputy's C_D A / m, then their C_R A / m.
+inline constexpr std::size_t spacecraft_rows = 4;
+struct spacecraft_pair {
+    double cd_area_over_mass_chief = 0.0;  //!< [m^2/kg] C_D A / m of the chief (drag)
+    double cd_area_over_mass_deputy = 0.0; //!< [m^2/kg] C_D A / m of the deputy
+    double cr_area_over_mass_chief = 0.0;  //!< [m^2/kg] C_R A / m of the chief (solar radiation pressure)
+    double cr_area_over_mass_deputy = 0.0; //!< [m^2/kg] C_R A / m of the deputy
+};
+// Whether the accelerations of fm depend on the velocities (drag) or on the spacecraft coefficients (drag, srp): the
+// integrators give them these inputs only then.
+[[nodiscard]] constexpr bool depends_on_velocity(const force_model& fm) noexcept
+{
+    return fm.drag;
+}
+[[nodiscard]] constexpr bool depends_on_spacecraft(const force_model& fm) noexcept
+{
+    return fm.drag || fm.srp;
+}
+// Whether fm needs the Sun's position (the sun force, srp's shadow and pressure, drag's diurnal bulge) or the Moon's
+// ephemeris position: the ephemeris must then be set.
+[[nodiscard]] bool needs_ephemeris(const force_model& fm) noexcept;
+
+// A force model of the switches two-body, J2 and Hou's circular Moon (with its orbit m) alone.
+[[nodiscard]] inline force_model classic_forces(bool two_body, bool j2, bool moon_circular,
+                                                const moon_model& m = {}) noexcept
+{
+    force_model fm;
+    fm.two_body = two_body;
+    fm.j2 = j2;
+    fm.moon_circular = moon_circular;
+    fm.moon_params = m;
+    return fm;
+}
+
 // Two-body plus J2: the forces of the J2 models' own frame (the LVLH frame rate they report their predictions in).
-[[nodiscard]] constexpr force_model two_body_j2() noexcept
+[[nodiscard]] inline force_model two_body_j2() noexcept
 {
     force_model fm;
     fm.j2 = true;
@@ -76,13 +132,22 @@ struct force_model {
 [[nodiscard]] vec3 daccel_j2(const constants& c, const vec3& r_C_N, const vec3& rho_N) noexcept;
 [[nodiscard]] vec3 daccel_third_body(double mu_b, const vec3& r_B_N, const vec3& r_C_N, const vec3& rho_N) noexcept;
 
-// Total acceleration of a body at r under the force model at time t.
-[[nodiscard]] vec3 acceleration(const constants& c, const force_model& fm, double t, const vec3& r_N) noexcept;
+// Velocities and coefficients of one chief / deputy pair: what depends_on_velocity and depends_on_spacecraft forces
+// read besides the positions (zero by default: leave them so only for forces that need neither).
+struct pair_inputs {
+    vec3 v_C_N = vec3::Zero();      //!< [m/s] chief inertial velocity
+    vec3 rho_dot_N = vec3::Zero();  //!< [m/s] deputy minus chief inertial velocity
+    spacecraft_pair spacecraft{};   //!< [m^2/kg] both spacecraft's coefficients
+};
+
+// Total acceleration of a body at r (velocity v, coefficients those of the chief in sc) under fm at time t.
+[[nodiscard]] vec3 acceleration(const constants& c, const force_model& fm, double t, const vec3& r_N,
+                                const vec3& v_N = vec3::Zero(), const spacecraft_pair& sc = {}) noexcept;
 
 // The perturbing part of acceleration(): every force of fm but the central two-body term (zero for two-body
 // alone). Its component normal to the orbit plane rolls the chief's LVLH frame (lvlh.hpp).
-[[nodiscard]] vec3 perturbing_acceleration(const constants& c, const force_model& fm, double t,
-                                           const vec3& r_N) noexcept;
+[[nodiscard]] vec3 perturbing_acceleration(const constants& c, const force_model& fm, double t, const vec3& r_N,
+                                           const vec3& v_N = vec3::Zero(), const spacecraft_pair& sc = {}) noexcept;
 
 struct chief_deputy_accel {
     vec3 a_C_N; //!< [m/s^2] chief's total acceleration
@@ -90,20 +155,30 @@ struct chief_deputy_accel {
 };
 // Chief acceleration and deputy-minus-chief differential acceleration at time t.
 [[nodiscard]] chief_deputy_accel accelerations(const constants& c, const force_model& fm, double t, const vec3& r_C_N,
-                                               const vec3& rho_N) noexcept;
+                                               const vec3& rho_N, const pair_inputs& in = {}) noexcept;
 
-// Batch form of accelerations(): r_C, rho, a_C, da are 3 x n structure-of-arrays views (x, y, z rows), all lanes at
-// the same time t. Inputs and outputs must not overlap.
+// Batch form of accelerations(): r_C, rho, v_C, rho_dot, a_C, da are 3 x n structure-of-arrays views (x, y, z rows),
+// spacecraft a spacecraft_rows x n view (rows of spacecraft_pair's order), all lanes at the same time t. v_C and
+// rho_dot are read only if depends_on_velocity(fm), spacecraft only if depends_on_spacecraft(fm) (empty views
+// otherwise). Inputs and outputs must not overlap.
+struct batch_inputs {
+    soa_cview v_C_N{};
+    soa_cview rho_dot_N{};
+    soa_cview spacecraft{};
+};
 void accelerations_batch(const constants& c, const force_model& fm, double t, soa_cview r_C_N, soa_cview rho_N,
-                         soa_view a_C_N, soa_view da_N) noexcept;
+                         soa_view a_C_N, soa_view da_N, const batch_inputs& in = {}) noexcept;
 
 // The fixed-width form for integrators that keep their lanes in blocks (truth_nystrom.hpp): force_block_lanes lanes,
 // lane l at its own time t[l]; r_N rows 0..2 the chief's position r_C, rows 3..5 the relative position rho (each row
-// one component over the lanes), a_N rows 0..2 the chief's acceleration, rows 3..5 the differential one. One 16-lane
-// vector expression (vector_math.hpp), so a lane's bits depend on its own data only; equal to accelerations() to
-// rounding.
+// one component over the lanes), a_N rows 0..2 the chief's acceleration, rows 3..5 the differential one; v_N (rows as
+// r_N, velocities; read only if depends_on_velocity(fm), may be null otherwise) and spacecraft (spacecraft_rows rows;
+// read only if depends_on_spacecraft(fm)). One 16-lane vector expression (vector_math.hpp), so a lane's bits depend
+// on its own data only; equal to accelerations() to rounding.
 inline constexpr std::size_t force_block_lanes = 16; //!< [-] lanes of accelerations_block
+using force_block_rows = double[force_block_lanes];
 void accelerations_block(const constants& c, const force_model& fm, const double (&t)[force_block_lanes],
-                         const double (&r_N)[6][force_block_lanes], double (&a_N)[6][force_block_lanes]) noexcept;
+                         const double (&r_N)[6][force_block_lanes], double (&a_N)[6][force_block_lanes],
+                         const force_block_rows* v_N = nullptr, const force_block_rows* spacecraft = nullptr) noexcept;
 
 } // namespace relmc

@@ -47,9 +47,10 @@ struct lvlh_frame {
 [[nodiscard]] lvlh_frame lvlh_from_chief(const state6& rv_C_N, const vec3& a_C_N = vec3::Zero()) noexcept;
 
 // LVLH frame with its true rate for a chief moving under the forces fm at time t [s since epoch]:
-// lvlh_from_chief(rv_C_N, perturbing_acceleration(c, fm, t, r_C_N)). Two-body forces give omega_x = 0 exactly.
-[[nodiscard]] lvlh_frame lvlh_from_chief(const constants& c, const force_model& fm, double t,
-                                         const state6& rv_C_N) noexcept;
+// lvlh_from_chief(rv_C_N, perturbing_acceleration(c, fm, t, r_C_N, v_C_N, sc)), sc the spacecraft coefficients
+// (the chief's enter; drag's and srp's part of the roll). Two-body forces give omega_x = 0 exactly.
+[[nodiscard]] lvlh_frame lvlh_from_chief(const constants& c, const force_model& fm, double t, const state6& rv_C_N,
+                                         const spacecraft_pair& sc = {}) noexcept;
 
 // Frame of a two-body chief given by elements.
 [[nodiscard]] lvlh_frame lvlh_from_elements(const elements& chief, double mu) noexcept;
