@@ -104,7 +104,7 @@ q3 ref_accel(const gravity_field& f, int N, int M, const q3& r)
             const quad dp = -(quad(n) * t * p - quad(n + m) * pprev) / u; // dP_nm / dphi
             quad Rr = 1;
             for (int k = 0; k < n; ++k) Rr *= quad(f.r_ref) / rn;
-            const quad C = f.C(n, m), S = f.S(n, m);
+            const quad C = f.c_nm(n, m), S = f.s_nm(n, m);
             const quad cs = C * cm + S * sm, sc = S * cm - C * sm;
             gr += -quad(n + 1) * Rr * Nnm * p * cs;
             gphi += Rr * Nnm * dp * cs;
@@ -226,11 +226,11 @@ TEST(gravity_field, parses_header_and_coefficients)
     EXPECT_EQ(f.mu, 3.986004415e14);
     EXPECT_EQ(f.r_ref, 6378136.3);
     EXPECT_EQ(f.max_degree, 2);
-    EXPECT_EQ(f.C(2, 0), -4.84e-4);
-    EXPECT_EQ(f.C(2, 1), -2.0e-10);
-    EXPECT_EQ(f.S(2, 1), 1.4e-9);
-    EXPECT_EQ(f.S(2, 2), -1.4e-6);
-    EXPECT_EQ(f.C(1, 1), 0.0);
+    EXPECT_EQ(f.c_nm(2, 0), -4.84e-4);
+    EXPECT_EQ(f.c_nm(2, 1), -2.0e-10);
+    EXPECT_EQ(f.s_nm(2, 1), 1.4e-9);
+    EXPECT_EQ(f.s_nm(2, 2), -1.4e-6);
+    EXPECT_EQ(f.c_nm(1, 1), 0.0);
     // CRLF line ends, no tide_system ("unknown"), a leading '+' and extra columns.
     std::string crlf;
     for (char ch : replace_line(mini, 7, "# no tide system")) {
@@ -240,8 +240,8 @@ TEST(gravity_field, parses_header_and_coefficients)
     const gravity_field g =
         parse_gravity_field(replace_line(crlf, 11, "2 2 +2.4e-6 -1.4e-6 extra columns\r"), "crlf.txt");
     EXPECT_EQ(g.tide_system, "unknown");
-    EXPECT_EQ(g.S(2, 2), -1.4e-6);
-    EXPECT_EQ(g.C(2, 2), 2.4e-6);
+    EXPECT_EQ(g.s_nm(2, 2), -1.4e-6);
+    EXPECT_EQ(g.c_nm(2, 2), 2.4e-6);
 }
 
 TEST(gravity_field, malformed_files_name_their_line_and_token)
@@ -294,10 +294,10 @@ TEST(gravity_field, shipped_ggm03s_parses)
     EXPECT_EQ(f.max_degree, 180);
     EXPECT_EQ(f.mu, 3.986004415e14);
     EXPECT_EQ(f.r_ref, 6378136.3);
-    EXPECT_EQ(f.C(2, 0), -4.841692638330e-04); // the source file's line "2, 0, -4.841692638330E-04, ..."
-    EXPECT_EQ(f.S(180, 180), -1.992132347325e-09);
+    EXPECT_EQ(f.c_nm(2, 0), -4.841692638330e-04); // the source file's line "2, 0, -4.841692638330E-04, ..."
+    EXPECT_EQ(f.s_nm(180, 180), -1.992132347325e-09);
     // J2 = -sqrt(5) C20 = 1.0826e-3, EGM2008's value to 4e-6 relative (constants.hpp).
-    EXPECT_NEAR(-std::sqrt(5.0) * f.C(2, 0) / egm2008.j2, 1.0, 1e-5);
+    EXPECT_NEAR(-std::sqrt(5.0) * f.c_nm(2, 0) / egm2008.j2, 1.0, 1e-5);
 }
 
 TEST(gravity_field, terms_check_degree_and_order)
@@ -316,7 +316,7 @@ TEST(gravity_field, degree_two_zonal_is_forces_j2)
     // r_ref. Both are few-ulp formulas of the same function: 1e-14 for the accelerations, 1e-13 for the
     // differentials (tests/test_forces.cpp's tolerance of the J2 differential).
     const gravity_field& f = ggm03s();
-    const constants c{f.mu, f.r_ref, -std::sqrt(5.0) * f.C(2, 0)};
+    const constants c{f.mu, f.r_ref, -std::sqrt(5.0) * f.c_nm(2, 0)};
     const gravity_terms g = make_gravity_terms(f, 2, 0);
     std::mt19937_64 rng(20261223);
     for (const vec3& rc : chiefs()) {

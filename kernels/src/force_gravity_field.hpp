@@ -44,7 +44,7 @@ template <class T> struct gf_inputs {
 
 template <class T> inline gf_inputs<T> make_gf_inputs(double R, const T rc[3], const T rh[3]) noexcept
 {
-    gf_inputs<T> in;
+    gf_inputs<T> in{};
     const T rc2 = rc[0] * rc[0] + rc[1] * rc[1] + rc[2] * rc[2];
     // d = rho . (2 r_C + rho) = r_D^2 - r_C^2.
     const T d = rh[0] * (2.0 * rc[0] + rh[0]) + rh[1] * (2.0 * rc[1] + rh[1]) + rh[2] * (2.0 * rc[2] + rh[2]);

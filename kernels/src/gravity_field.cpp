@@ -129,18 +129,18 @@ void fill_sums(const gravity_field& f, int N, int M, int k, int j, double scale,
     double Ca = 0, Sa = 0, Cb = 0, Sb = 0, Cc = 0, Sc = 0;
     if (j - 1 >= 0 && j - 1 <= top) {
         const double a = a_factor(n, j - 1) * scale;
-        Ca = a * f.C(n, j - 1);
-        Sa = a * f.S(n, j - 1);
+        Ca = a * f.c_nm(n, j - 1);
+        Sa = a * f.s_nm(n, j - 1);
     }
     if (j + 1 <= top) {
         const double b = b_factor(n, j + 1) * scale;
-        Cb = b * f.C(n, j + 1);
-        Sb = b * f.S(n, j + 1);
+        Cb = b * f.c_nm(n, j + 1);
+        Sb = b * f.s_nm(n, j + 1);
     }
     if (j <= top) {
         const double c = c_factor(n, j) * scale;
-        Cc = c * f.C(n, j);
-        Sc = c * f.S(n, j);
+        Cc = c * f.c_nm(n, j);
+        Sc = c * f.s_nm(n, j);
     }
     row.p[0] = -Ca + Cb;
     row.p[1] = -Sa + Sb;
@@ -324,7 +324,7 @@ gravity_terms make_gravity_terms(const gravity_field& field, int degree, int ord
         for (int k = 1; k <= N1; ++k) {
             gravity_term_row r = column_row(k, 1);
             const int n = k - 1;
-            if (n >= 2) r.p[0] = -a_factor(n, 0) * scale * field.C(n, 0);
+            if (n >= 2) r.p[0] = -a_factor(n, 0) * scale * field.c_nm(n, 0);
             g.rows.push_back(r);
         }
         return g;

@@ -97,8 +97,8 @@ struct gravity_field {
     {
         return static_cast<std::size_t>(n) * static_cast<std::size_t>(n + 1) / 2 + static_cast<std::size_t>(m);
     }
-    [[nodiscard]] double C(int n, int m) const noexcept { return c[index(n, m)]; }
-    [[nodiscard]] double S(int n, int m) const noexcept { return s[index(n, m)]; }
+    [[nodiscard]] double c_nm(int n, int m) const noexcept { return c[index(n, m)]; }
+    [[nodiscard]] double s_nm(int n, int m) const noexcept { return s[index(n, m)]; }
 };
 
 // Parse the text of a coefficient file (format above). source_name labels error messages. Throws
