@@ -200,7 +200,7 @@ TEST(drag, differential_matches_quad_difference)
     std::mt19937_64 rng(20261223);
     const vec3 es = vec3(0.3, -0.8, 0.2).normalized();
     double worst = 0.0;
-    for (const atmosphere_model& m : {hp(2.0), hp(6.0), expo()})
+    for (const atmosphere_model& m : {hp(2.0), hp(6.0), hp(3.0), expo()})
         for (double h : {255.0e3, 415.0e3, 705.0e3})
             for (double inc : {0.0, 51.6 * deg, 97.5 * deg})
                 for (const rel_case& rc : rel_cases(chief(h, inc, 1.3), rng))
@@ -219,6 +219,15 @@ TEST(drag, differential_matches_quad_difference)
                             << "h " << h << " i " << inc << " rho " << rc.rho.transpose() << " B_D " << bD;
                     }
     std::printf("drag differential: worst relative error %.3g (1 m .. 10 km, no node crossing)\n", worst);
+    // A 1 m radial pair straddling the 400 km node (equator, so the altitude is |r| - R): the direct difference of
+    // the header, ~1e-16 H / Delta h relative.
+    const atmosphere_model m = hp(2.0);
+    const vec3 rc(m.r_ref + 400.0e3 + 0.4, 0.0, 0.0), rho(-1.0, 0.0, 0.0), vc(0.0, 7670.0, 0.0), dv(0.0, 1e-3, 0.0);
+    const vec3 ref = to_d(sub(ref_drag(m, add(to_q(rc), to_q(rho)), add(to_q(vc), to_q(dv)), es, 0.01),
+                              ref_drag(m, to_q(rc), to_q(vc), es, 0.01)));
+    const double e = rel_err(daccel_drag(m, rc, rho, vc, dv, es, 0.01, 0.01), ref);
+    std::printf("drag differential, 1 m pair across the 400 km node: relative error %.3g\n", e);
+    EXPECT_LT(e, 1e-10);
 }
 
 TEST(drag, naive_difference_fails_at_one_metre)
@@ -369,7 +378,25 @@ TEST(drag_srp, lanes_equal_scalar_calls)
         si.cr_C[l] = 0.02;
         si.cr_D[l] = 0.02 * (1.0 + 0.1 * U(rng));
     }
-    for (const atmosphere_model& m : {hp(2.0), hp(6.0), expo()}) {
+    // Lane 3 at the bulge's antapex (the odd-n direct difference), lane 5 a pair across the 400 km node.
+    {
+        const double cl = std::cos(30.0 * deg), sl = std::sin(30.0 * deg);
+        const vec3 e = ess[3] = vec3(-cs[3].r.x(), -cs[3].r.y(), -cs[3].r.z()).normalized();
+        // e_b = R3(-lag) e_sun must point away from r: e_sun = R3(lag) (-e_r).
+        ess[3] = vec3(cl * e.x() + sl * e.y(), -sl * e.x() + cl * e.y(), e.z());
+        for (int j = 0; j < 3; ++j) di.e_sun[j][3] = ess[3][j];
+        cs[5].r = vec3(6378137.0 + 400.0e3 + 0.4, 0.0, 0.0);
+        cs[5].v = vec3(0.0, 7670.0, 0.0);
+        rhos[5] = vec3(-1.0, 0.0, 0.0);
+        for (int j = 0; j < 3; ++j) {
+            di.r_C[j][5] = cs[5].r[j];
+            di.v_C[j][5] = cs[5].v[j];
+            di.rho[j][5] = rhos[5][j];
+            si.r_C[j][5] = cs[5].r[j];
+            si.rho[j][5] = rhos[5][j];
+        }
+    }
+    for (const atmosphere_model& m : {hp(2.0), hp(6.0), hp(3.0), expo()}) {
         double a[3][16], d[3][16];
         drag_lanes(m, di, a, d);
         for (int l = 0; l < 16; ++l) {
@@ -414,6 +441,17 @@ TEST(drag_srp, lanes_equal_scalar_calls)
         sink += d[0][3];
     }
     const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("SRP (conical shadow): %.1f ns per lane\n", ns / (16.0 * reps));
+    std::printf("SRP (conical shadow, lanes on both sides of the Earth): %.1f ns per lane\n", ns / (16.0 * reps));
+    // All lanes on the sunward side: the shadow's exact fast path (nu = 1 without the cone geometry).
+    for (int l = 0; l < 16; ++l)
+        for (int j = 0; j < 3; ++j) si.r_C[j][l] = 7.0e6 * r_sun.normalized()[j] + 1e5 * l * (j == 2);
+    const auto t1 = std::chrono::steady_clock::now();
+    for (int k = 0; k < reps; ++k) {
+        si.rho[0][k % 16] += 1e-9;
+        srp_lanes(m, si, a, d);
+        sink += d[0][3];
+    }
+    const double ns1 = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t1).count();
+    std::printf("SRP (conical shadow, all lanes sunward): %.1f ns per lane\n", ns1 / (16.0 * reps));
     EXPECT_TRUE(std::isfinite(sink));
 }

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -189,4 +190,19 @@ TEST(ephemerides, lanes_equal_scalar_calls)
         EXPECT_EQ(rs1[j][0], rs2[j][0]);
         EXPECT_EQ(rm1[j][0], rm2[j][0]);
     }
+    // Cost per lane (printed for the report): one segment for all lanes, and lanes spread over several segments.
+    const int reps = 20000;
+    double sink = 0.0;
+    for (double* tt : {t1, t2}) {
+        const auto c0 = std::chrono::steady_clock::now();
+        for (int k = 0; k < reps; ++k) {
+            tt[1 + k % 15] += 1e-6;
+            sun_moon_lanes(eph, *reinterpret_cast<const double(*)[16]>(tt), rs1, rm1);
+            sink += rm1[0][5];
+        }
+        const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - c0).count();
+        std::printf("Sun + Moon lanes (%s): %.1f ns per lane\n", tt == t1 ? "one segment" : "several segments",
+                    ns / (16.0 * reps));
+    }
+    EXPECT_TRUE(std::isfinite(sink));
 }

@@ -8,12 +8,14 @@
 // Harris-Priester, rho = rho_m (1 - c) + rho_M c with c = u^(n/2), u = (1 + e_b . e_r) / 2:
 //     Delta rho = Delta rho_m (1 - c_D) + Delta rho_M c_D + (rho_M,C - rho_m,C) Delta c,
 //     Delta rho_m = rho_m,C expm1(-Delta h / H_m,i) (the same for rho_M), when r_C and r_D lie in the same segment i,
+//     Delta c = Delta u sum_j u_C^j u_D^(n/2-1-j) for even n <= 10 (polynomial: M&G's n = 2 and 6), else
 //     Delta c = c_C expm1((n/2) log1p(Delta u / u_C)), Delta u = e_b . Delta e_r / 2,
 //     Delta e_r = rho / |r_D| - r_C Delta|r| / (|r_C| |r_D|).
 // Direct differences, where no O(rho) form exists (documented cost): a pair straddling a table node (Delta rho_m =
 // rho_m(h_D) - rho_m(h_C), each from its own segment: relative error ~1e-16 H / |Delta h|, 6e-12 at 1 m and
 // H = 60 km; a pair is in this case for a fraction |Delta h| / (10..40 km) of the time), and a chief within 1e-12 of
-// the bulge's antapex (u_C < 1e-12: Delta c = c_D - c_C, where c <= 1e-12 makes the bulge term negligible anyway).
+// the bulge's antapex for odd or fractional n (u_C < 1e-12: Delta c = c_D - c_C, where c <= 1e-12 makes the bulge term
+// negligible anyway).
 // exp(x) is formed as 2^k (1 + expm1(x - k ln 2)) (simd::vd has no exp; the reduction keeps 1 + expm1 to ~1 ulp).
 #pragma once
 
@@ -21,7 +23,6 @@
 #include "relmc/kernels/atmosphere.hpp"
 
 #include <cmath>
-#include <cstdint>
 #include <cstring>
 
 namespace relmc {
@@ -46,13 +47,10 @@ inline simd::vd lexp(const simd::vd& x) noexcept
     const simd::vd k = simd::nearbyint(xc * inv_ln2);
     const simd::vd r = (xc - k * ln2_hi) - k * ln2_lo;
     const simd::vd e = 1.0 + simd::expm1(r);
+    using v16di = long long __attribute__((vector_size(8 * simd::width)));
+    const v16di bits = (__builtin_convertvector(k.v, v16di) + 1023) << 52; // 2^k, |k| < 1022
     simd::vd p2;
-    for (std::size_t i = 0; i < simd::width; ++i) {
-        const std::int64_t bits = (static_cast<std::int64_t>(k[i]) + 1023) << 52;
-        double v;
-        std::memcpy(&v, &bits, sizeof v);
-        p2.set(i, v);
-    }
+    std::memcpy(&p2.v, &bits, sizeof bits);
     return e * p2;
 }
 
@@ -96,33 +94,41 @@ inline density_pair<T> density_lanes(const atmosphere_model& m, const T rc[3], c
 
     const harris_priester_table& tb = harris_priester_mean();
     const harris_priester_atmosphere& hp = m.harris_priester;
-    // Per-lane segment data of the chief and the deputy.
-    T h0C = h_C, rmC = h_C, rMC = h_C, imC = h_C, iMC = h_C;
-    T h0D = h_C, rmD = h_C, rMD = h_C, imD = h_C, iMD = h_C;
+    // Per-lane segment data of the chief (and, only if some pair straddles a node, of the deputy), gathered into
+    // arrays, then loaded.
+    alignas(64) double g[11][W];
+    std::size_t seg_D[W];
     bool any_cross = false;
-    T cross = T(0.0 * h_C);
     for (std::size_t l = 0; l < W; ++l) {
         const double hc = lane_get(h_C, l);
         const std::size_t sc = hp_segment_of(tb, hc), sd = hp_segment_of(tb, hc + lane_get(dh, l));
-        lane_put(h0C, l, tb.h[sc]);
-        lane_put(rmC, l, tb.rho_min[sc]);
-        lane_put(rMC, l, tb.rho_max[sc]);
-        lane_put(imC, l, tb.inv_h_min[sc]);
-        lane_put(iMC, l, tb.inv_h_max[sc]);
-        lane_put(h0D, l, tb.h[sd]);
-        lane_put(rmD, l, tb.rho_min[sd]);
-        lane_put(rMD, l, tb.rho_max[sd]);
-        lane_put(imD, l, tb.inv_h_min[sd]);
-        lane_put(iMD, l, tb.inv_h_max[sd]);
-        lane_put(cross, l, sc == sd ? 0.0 : 1.0);
+        g[0][l] = tb.h[sc];
+        g[1][l] = tb.rho_min[sc];
+        g[2][l] = tb.rho_max[sc];
+        g[3][l] = tb.inv_h_min[sc];
+        g[4][l] = tb.inv_h_max[sc];
+        g[10][l] = sc == sd ? 0.0 : 1.0;
+        seg_D[l] = sd;
         any_cross = any_cross || sc != sd;
     }
+    const T h0C = lane_load<T>(g[0]), rmC = lane_load<T>(g[1]), rMC = lane_load<T>(g[2]);
+    const T imC = lane_load<T>(g[3]), iMC = lane_load<T>(g[4]);
     const T x_C = h_C - h0C;
     const T rho_m_C = rmC * lexp(T(-x_C * imC));
     const T rho_M_C = rMC * lexp(T(-x_C * iMC));
     T d_rho_m = rho_m_C * lexpm1(T(-dh * imC));
     T d_rho_M = rho_M_C * lexpm1(T(-dh * iMC));
     if (any_cross) {
+        for (std::size_t l = 0; l < W; ++l) {
+            const std::size_t sd = seg_D[l];
+            g[5][l] = tb.h[sd];
+            g[6][l] = tb.rho_min[sd];
+            g[7][l] = tb.rho_max[sd];
+            g[8][l] = tb.inv_h_min[sd];
+            g[9][l] = tb.inv_h_max[sd];
+        }
+        const T h0D = lane_load<T>(g[5]), rmD = lane_load<T>(g[6]), rMD = lane_load<T>(g[7]);
+        const T imD = lane_load<T>(g[8]), iMD = lane_load<T>(g[9]), cross = lane_load<T>(g[10]);
         const T x_D = (h_C + dh) - h0D;
         const T cm = rmD * lexp(T(-x_D * imD)) - rho_m_C;
         const T cM = rMD * lexp(T(-x_D * iMD)) - rho_M_C;
@@ -142,12 +148,29 @@ inline density_pair<T> density_lanes(const atmosphere_model& m, const T rc[3], c
     const T u_C = lane_max(T(0.5 + 0.5 * cos_C), T(0.0 * cos_C));
     const T du = 0.5 * d_cos;
     const T u_D = lane_max(T(u_C + du), T(0.0 * cos_C));
-    const T tiny = T(1e-12 + 0.0 * cos_C);
-    const T u_Cs = lane_max(u_C, tiny);
-    const T c_C = where_lt(u_C, tiny, T(0.0 * u_C), lexp(T(half_n * llog1p(T(u_Cs - 1.0)))));
-    const T c_D_direct = lexp(T(half_n * llog1p(T(lane_max(u_D, tiny) - 1.0))));
-    const T dc_log = c_C * lexpm1(T(half_n * llog1p(lane_max(T(du / u_Cs), T(-1.0 + 0.0 * du)))));
-    const T dc = where_lt(u_C, tiny, T(where_lt(u_D, tiny, T(0.0 * u_C), c_D_direct) - c_C), dc_log);
+    T c_C, dc;
+    const int k = static_cast<int>(hp.n / 2.0);
+    if (hp.n == 2.0 * k && k >= 1 && k <= 5) {
+        // Even n = 2k (M&G's 2 and 6): c = u^k, Delta c = Delta u sum_j u_C^j u_D^(k-1-j), no transcendental.
+        T s = T(1.0 + 0.0 * u_C);
+        c_C = u_C;
+        for (int j = 1; j < k; ++j) {
+            s = s * u_D + c_C;
+            c_C = c_C * u_C;
+        }
+        dc = du * s;
+    } else {
+        const T tiny = T(1e-12 + 0.0 * cos_C);
+        const T u_Cs = lane_max(u_C, tiny);
+        c_C = where_lt(u_C, tiny, T(0.0 * u_C), lexp(T(half_n * llog1p(T(u_Cs - 1.0)))));
+        dc = c_C * lexpm1(T(half_n * llog1p(lane_max(T(du / u_Cs), T(-1.0 + 0.0 * du)))));
+        bool any_antapex = false;
+        for (std::size_t l = 0; l < W; ++l) any_antapex = any_antapex || lane_get(u_C, l) < 1e-12;
+        if (any_antapex) { // the direct difference, only in lanes with u_C < 1e-12 (others keep their bits)
+            const T c_D_direct = lexp(T(half_n * llog1p(T(lane_max(u_D, tiny) - 1.0))));
+            dc = where_lt(u_C, tiny, T(where_lt(u_D, tiny, T(0.0 * u_C), c_D_direct) - c_C), dc);
+        }
+    }
     const T c_D = c_C + dc;
     out.rho_C = rho_m_C + (rho_M_C - rho_m_C) * c_C;
     out.d_rho = d_rho_m * (1.0 - c_D) + d_rho_M * c_D + (rho_M_C - rho_m_C) * dc;

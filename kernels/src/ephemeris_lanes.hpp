@@ -27,7 +27,7 @@ template <class T> inline void sun_moon_at(const sun_moon_ephemeris& eph, const 
     const double* coef = eph.coefficients();
 
     std::size_t seg[W];
-    T tc = t, start = t;
+    alignas(64) double tcl[W], st[W];
     bool same = true;
     for (std::size_t l = 0; l < W; ++l) {
         double tl = lane_get(t, l);
@@ -37,10 +37,10 @@ template <class T> inline void sun_moon_at(const sun_moon_ephemeris& eph, const 
         const std::size_t i = k < 0 ? 0 : (static_cast<std::size_t>(k) > last ? last : static_cast<std::size_t>(k));
         seg[l] = i;
         same = same && i == seg[0];
-        lane_put(tc, l, tl);
-        lane_put(start, l, static_cast<double>(k0 + static_cast<long>(i)) * L);
+        tcl[l] = tl;
+        st[l] = static_cast<double>(k0 + static_cast<long>(i)) * L;
     }
-    const T tau = (tc - start) * (2.0 / L) - 1.0;
+    const T tau = (lane_load<T>(tcl) - lane_load<T>(st)) * (2.0 / L) - 1.0;
     const T tau2 = 2.0 * tau;
     for (std::size_t c = 0; c < 6; ++c) {
         T cf[N];
@@ -48,11 +48,12 @@ template <class T> inline void sun_moon_at(const sun_moon_ephemeris& eph, const 
             const double* p = coef + seg[0] * S + c * N;
             for (std::size_t n = 0; n < N; ++n) cf[n] = T(p[n]);
         } else {
-            for (std::size_t n = 0; n < N; ++n) cf[n] = T(0.0 * tau);
+            alignas(64) double g[N][W];
             for (std::size_t l = 0; l < W; ++l) {
                 const double* p = coef + seg[l] * S + c * N;
-                for (std::size_t n = 0; n < N; ++n) lane_put(cf[n], l, p[n]);
+                for (std::size_t n = 0; n < N; ++n) g[n][l] = p[n];
             }
+            for (std::size_t n = 0; n < N; ++n) cf[n] = lane_load<T>(g[n]);
         }
         // Clenshaw: b_k = c_k + 2 tau b_{k+1} - b_{k+2}, p = c_0 + tau b_1 - b_2.
         T b1 = cf[N - 1], b2 = T(0.0 * tau);

@@ -37,6 +37,16 @@ inline T shadow_lanes(const srp_model& m, const T r[3], const T s[3], const T& s
         const double re2 = m.r_earth * m.r_earth;
         return where_lt(proj, zero, where_lt(perp2, T(re2 + 0.0 * sn), zero, one), one);
     }
+    // Fast path, exact: on the sunward side (r . s > 0) the separation c exceeds 90 deg >= a + b whenever
+    // |r| > R_E / cos a (~70 m above the surface; 1.0001 R_E^2 is taken), so nu = 1 there, as the full formula gives.
+    {
+        const T rs = r[0] * s[0] + r[1] * s[1] + r[2] * s[2];
+        const double re2 = 1.0001 * m.r_earth * m.r_earth;
+        bool all_lit = true;
+        for (std::size_t l = 0; l < lane_count_v<T>; ++l)
+            all_lit = all_lit && lane_get(rs, l) > 0.0 && lane_get(r2, l) > re2;
+        if (all_lit) return one;
+    }
     const T rn = vsqrt(r2);
     const T a = lasin(T(m.r_sun / sn));
     const T b = lasin(T(m.r_earth / rn));

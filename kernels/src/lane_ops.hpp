@@ -53,6 +53,21 @@ inline void lane_put(simd::vd& x, std::size_t i, double v) noexcept
     x.set(i, v);
 }
 
+// The lanes of T from p[0 .. lane count) (a gather goes through a plain array, then one vector load).
+template <class T> inline T lane_load(const double* p) noexcept;
+template <> inline double lane_load<double>(const double* p) noexcept
+{
+    return p[0];
+}
+template <> inline pack lane_load<pack>(const double* p) noexcept
+{
+    return Eigen::Map<const pack>(p);
+}
+template <> inline simd::vd lane_load<simd::vd>(const double* p) noexcept
+{
+    return simd::load(p, simd::width);
+}
+
 // a < b ? x : y, lane by lane.
 inline double where_lt(double a, double b, double x, double y) noexcept
 {
