@@ -466,3 +466,35 @@ TEST(gravity_field, degree_180_at_the_reference_radius)
         }
     }
 }
+
+TEST(gravity_field, finite_and_continuous_at_the_pole)
+{
+    // Cunningham's functions have no singularity on the spin axis (the reference above has one): at x = y = 0 the
+    // 20 x 20 acceleration and differential are finite and within 1e-9 of their values 1 mm off the axis (the
+    // field's own change over 1 mm, ~3e-10 measured, printed).
+    const gravity_terms g = make_gravity_terms(ggm03s(), 20, 20);
+    for (double z : {7.0e6, -6.9e6}) {
+        const vec3 pole(0.0, 0.0, z), near(1e-3, 0.0, z), rho(0.3, -0.4, 0.5);
+        const vec3 a = gravity_field_acceleration(g, pole);
+        ASSERT_TRUE(a.allFinite());
+        const double ea = rel_err(a, gravity_field_acceleration(g, near));
+        const double ed = rel_err(gravity_field_daccel(g, pole, rho), gravity_field_daccel(g, near, rho));
+        std::printf("pole z = %g: 1 mm off changes the acceleration by %.3g, the differential by %.3g\n", z, ea, ed);
+        EXPECT_LT(ea, 1e-9);
+        EXPECT_LT(ed, 1e-9);
+    }
+}
+
+TEST(gravity_field, zonal_path_is_axisymmetric)
+{
+    // The zonal force is evaluated on inertial axes (gravity_field.hpp): turning the position about Z by any angle
+    // turns the acceleration and the differential with it, to rounding (1e-14 / diff_tol).
+    const gravity_terms g = make_gravity_terms(ggm03s(), 12, 0);
+    const vec3 rc(4.1e6, -2.2e6, 5.0e6), rho(30.0, -12.0, 7.0);
+    for (double th : {0.3, 2.0, -1.1}) {
+        const Eigen::AngleAxisd rot(th, vec3::UnitZ());
+        EXPECT_LT(rel_err(gravity_field_acceleration(g, rot * rc), rot * gravity_field_acceleration(g, rc)), 1e-14);
+        EXPECT_LT(rel_err(gravity_field_daccel(g, rot * rc, rot * rho), rot * gravity_field_daccel(g, rc, rho)),
+                  diff_tol);
+    }
+}
