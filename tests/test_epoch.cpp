@@ -49,6 +49,9 @@ TEST(epoch, accepts_the_three_forms_and_normalizes_the_text)
     EXPECT_EQ(c.utc_iso, a.utc_iso);
     // TT - UTC = 32.184 s + (TAI - UTC = 37 s since 2017-01-01, IERS Bulletin C).
     EXPECT_NEAR(((a.tt1 - a.utc1) + (a.tt2 - a.utc2)) * 86400.0, 69.184, 1e-5);
+    // After 2026 ERFA 2.0.0 calls the year "dubious" (no leap second announced yet): accepted, 37 s kept.
+    const epoch late = parse_epoch_utc("2030-06-01T00:00:00");
+    EXPECT_NEAR(((late.tt1 - late.utc1) + (late.tt2 - late.utc2)) * 86400.0, 69.184, 1e-5);
     // UT1 = UTC (header).
     EXPECT_EQ(a.ut11, a.utc1);
     EXPECT_EQ(a.ut12, a.utc2);

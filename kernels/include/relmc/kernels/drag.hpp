@@ -8,7 +8,11 @@
 // co-rotates with the Earth; winds neglected). Frame N (epoch.hpp); positions [m], velocities [m/s] (inertial, the
 // d/dt of N coordinates), B [m^2/kg], accelerations [m/s^2]. Drag depends on velocity, unlike the other truth forces:
 // the caller passes the chief's velocity and the relative velocity v_D - v_C. The Sun's unit vector enters only
-// Harris-Priester's bulge. Differential precision: tests/test_drag_srp.cpp (1 m .. 10 km against quad precision).
+// Harris-Priester's bulge. Differential precision (tests/test_drag_srp.cpp, against a quad-precision direct
+// difference, 1 m .. 10 km, Harris-Priester n = 2, 3, 6 and exponential, 255 .. 705 km, equal and different B):
+// worst 1.5e-14 relative; 3.7e-12 for a 1 m pair straddling a table node (the documented direct difference,
+// atmosphere_lanes.hpp). The naive double difference is off by 1.4e-8 at 1 m along-track. Cost of the 16-lane path
+// (2 loaded cores): ~7 ns a lane exponential, ~36-44 ns Harris-Priester.
 #pragma once
 
 #include "relmc/kernels/atmosphere.hpp"

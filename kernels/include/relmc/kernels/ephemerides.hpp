@@ -21,6 +21,9 @@
 // (eraEpv00's positions jitter by mm from call to call), unchanged from degree 5 to 9, not truncation. Adjacent
 // segments differ at their common end by the same amount. A table costs 16 eraEpv00 + eraMoon98 calls a day.
 //
+// Per-lane evaluation (ephemeris_lanes.hpp, 16 lanes, Sun and Moon together): ~8 ns a lane when the lanes share a
+// segment (coefficients broadcast), ~30 ns when they spread over several (per-lane gather); measured on 2 loaded cores.
+//
 // A table built for [t0, t1] covers the whole segments from floor(t0 / L) to floor(t1 / L) (t_begin() <= t0,
 // t_end() >= t1). Times outside [t_begin(), t_end()] are clamped to it (the body stays where it was at the table's
 // end): the caller guarantees coverage, the clamp only keeps a stray lane from reading outside the table.

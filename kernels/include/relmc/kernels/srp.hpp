@@ -20,8 +20,11 @@
 // Encke form of forces.hpp's Moon term gives Delta(s / |s|^3) = -(rho + F(q) s_C) / |s_D|^3, q = rho . (rho -
 // 2 s_C) / |s_C|^2, and
 //     Delta a = -K [((cr_D - cr_C) nu_D + cr_C (nu_D - nu_C)) s_D / |s_D|^3 + nu_C cr_C Delta(s / |s|^3)].
-// nu_D - nu_C is a direct difference (exactly 0 in full sun and in the umbra; in the penumbra nu changes by ~1 over
-// ~10 s of flight, so a 1 m separation gives ~1e-5 and a relative error ~1e-11 of that term).
+// nu_D - nu_C is a direct difference (exactly 0 in full sun and in the umbra; in the penumbra nu changes by 1 over
+// ~20 km of flight in LEO, so a 1 m separation gives ~5e-5 and a relative error ~2e-12 of that term). Measured in full
+// sun, 1 m .. 10 km, equal and different C_R A / m: worst 9.1e-16 relative against quad (tests/test_drag_srp.cpp).
+// Cost (16-lane path, tests/test_drag_srp.cpp, 2 loaded cores): ~57-70 ns a lane with lanes on both sides of the
+// Earth, 4-17 ns when every lane is on the sunward side (an exact fast path: nu = 1 there without the cone geometry).
 #pragma once
 
 #include "relmc/kernels/ephemerides.hpp"
