@@ -3,11 +3,12 @@
 // accelerations and the pair-recursion differential against an independent quad-precision reference, the lane paths
 // against the scalar call, degree 180 at the Earth's surface.
 //
-// Reference (ref_accel): the gradient of the potential in spherical coordinates (Heiskanen & Moritz 1967 eq. 1-31 in
-// fully normalized form) with UNNORMALIZED associated Legendre functions P_nm(sin phi) from the textbook recursion
-// ((n-m) P_nm = (2n-1) t P_{n-1,m} - (n+m-1) P_{n-2,m}, P_mm = (2m-1)!! cos^m phi), their latitude derivative from
-// (t^2 - 1) dP_nm/dt = n t P_nm - (n+m) P_{n-1,m}, and N_nm = sqrt((2 - delta_m0)(2n+1)(n-m)!/(n+m)!) from factorials:
-// none of the kernel's normalized recursion constants, Cartesian V/W functions or acceleration factors is shared. In
+// Reference (ref_accel): the gradient of the potential in spherical coordinates (radial, latitude, longitude
+// derivatives of the fully normalized series) with UNNORMALIZED associated Legendre functions P_nm(sin phi) from the
+// textbook recursion ((n-m) P_nm = (2n-1) t P_{n-1,m} - (n+m-1) P_{n-2,m}, P_mm = (2m-1)!! cos^m phi), their latitude
+// derivative from (t^2 - 1) dP_nm/dt = n t P_nm - (n+m) P_{n-1,m}, and N_nm = sqrt((2 - delta_m0)(2n+1)(n-m)!/(n+m)!)
+// from factorials: none of the kernel's normalized recursion constants, Cartesian V/W functions or acceleration
+// factors is shared. In
 // __float128 (113 bits; 360! ~ 1e768 is inside its range): the direct difference at 1 m loses log2(r/rho) ~ 23 bits,
 // leaving ~1e-26 relative, far below the tolerances, so it is exact for the purpose (as in tests/test_forces.cpp).
 #include "relmc/kernels/constants.hpp"

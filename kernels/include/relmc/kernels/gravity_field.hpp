@@ -6,27 +6,27 @@
 // [m/s^2]. The terms EXCLUDE degrees 0 and 1: the central term -mu r / r^3 is the separate two-body force, with the
 // study's mu; the field terms use the FILE's mu and r_ref (for GGM03S the same GM as EGM2008, 3.986004415e14).
 //
-// Potential (Montenbruck & Gill 2000, eq. 3.18 with fully normalized coefficients, Heiskanen & Moritz 1967 sec. 1-14):
+// Potential (Montenbruck & Gill 2000, Satellite Orbits, sec. 3.2.1 and 3.2.3 for the normalization):
 //     U = GM/r sum_{n=2..N} sum_{m=0..min(n,M)} (R/r)^n Pbar_nm(sin phi) (Cbar_nm cos m lam + Sbar_nm sin m lam),
 // Pbar_nm = N_nm P_nm, P_nm without the Condon-Shortley phase, N_nm = sqrt((2 - delta_m0) (2n+1) (n-m)! / (n+m)!), so
 // that Cbar = C / N_nm; J_n = -sqrt(2n+1) Cbar_n0. The acceleration is a = grad U.
 //
 // Evaluation: Cunningham's Cartesian functions (Montenbruck & Gill sec. 3.2.4-3.2.5), fully normalized,
 //     Vbar_nm + i Wbar_nm = N_nm (R/r)^{n+1} P_nm(sin phi) (cos m lambda + i sin m lambda)
-//     (= N_nm (V_nm + i W_nm) of M&G eq. 3.29),
+//     (= N_nm (V_nm + i W_nm) of M&G sec. 3.2.4),
 // with X = x R/r^2, Y = y R/r^2, Z = z R/r^2, Q = R^2/r^2 (all bounded by 1 for r >= R):
 //     Vbar_00 = R/r,  Wbar_00 = 0,
-//     sectoral (M&G eq. 3.30 times N_mm / N_{m-1,m-1}):
+//     sectoral (M&G sec. 3.2.4's recursion times N_mm / N_{m-1,m-1}):
 //         Vbar_mm = s_m (X Vbar_{m-1,m-1} - Y Wbar_{m-1,m-1}),  Wbar_mm = s_m (X Wbar_{m-1,m-1} + Y Vbar_{m-1,m-1}),
 //         s_1 = sqrt(3), s_m = sqrt((2m+1) / (2m)) for m >= 2;
-//     along a column (M&G eq. 3.31 times the ratios of N; the fully normalized recursion coefficients of Holmes &
-//     Featherstone 2002, eq. 11-12):
+//     along a column (M&G's recursion times the ratios of N: the fully normalized forward column recursion of
+//     Holmes & Featherstone 2002, J. Geodesy 76, 279-299):
 //         Vbar_nm = alpha_nm Z Vbar_{n-1,m} - beta_nm Q Vbar_{n-2,m}  (the same for Wbar),
 //         alpha_nm = sqrt((2n-1)(2n+1) / ((n-m)(n+m))),
 //         beta_nm  = sqrt((2n+1)(n+m-1)(n-m-1) / ((2n-3)(n+m)(n-m)))   (beta_{m+1,m} multiplies Vbar_{m-1,m} = 0).
 // Every Vbar, Wbar is (R/r)^{n+1} times a fully normalized Legendre function times cos / sin, O(sqrt(2n+1)), so no
 // scaling is needed for N <= 180 at r >= R_E (Vbar_mm ~ (cos phi)^m may underflow to zero near the poles, where its
-// true value is below 1e-300 too). Acceleration (M&G eq. 3.33), with the unnormalized factors turned into ratios of
+// true value is below 1e-300 too). Acceleration (M&G sec. 3.2.5), with the unnormalized factors turned into ratios of
 // N (coefficient (n, m) meets Vbar_{n+1,j}, j = m-1, m, m+1):
 //     a_x = GM/R^2 sum [ -a_nm (Cbar_nm Vbar_{n+1,m+1} + Sbar_nm Wbar_{n+1,m+1})
 //                        + b_nm (Cbar_nm Vbar_{n+1,m-1} + Sbar_nm Wbar_{n+1,m-1}) ],
@@ -68,8 +68,8 @@
 // then the coefficient lines, which start at the first line whose first token is not a keyword:
 //     n m Cbar_nm Sbar_nm [further columns, e.g. sigmas, ignored]
 // sorted by n, then m (0 <= m <= n <= max_degree, each (n, m) once), every (n, m) with 2 <= n <= max_degree present;
-// lines with n = 0 or 1 are optional and not used (the terms exclude them); Sbar_n0 must be 0. Numbers are C/Fortran
-// decimal literals (1.5, -4.84E-04; not D exponents), finite.
+// lines with n = 0 or 1 are optional and not used (the terms exclude them); Sbar_n0 must be 0. Numbers are decimal
+// literals as strtod reads them (1.5, +2e-3, -4.84E-04; no Fortran D exponents, no hex), finite.
 #pragma once
 
 #include "relmc/kernels/types.hpp"
@@ -127,7 +127,7 @@ struct gravity_terms {
 };
 
 // The terms of degrees 2..degree and orders 0..order of the field. Throws std::invalid_argument unless
-// 2 <= degree <= field.max_degree and 0 <= order <= degree. Cost O(N M), microseconds for 20 x 20.
+// 2 <= degree <= field.max_degree and 0 <= order <= degree. Cost O(N M): ~70 us for 20 x 20, ~8 ms for 180 x 180.
 [[nodiscard]] gravity_terms make_gravity_terms(const gravity_field& field, int degree, int order);
 
 // Perturbing acceleration of the terms (degrees >= 2) at r_F, Earth-fixed axes (or any axes with Z the spin axis for
