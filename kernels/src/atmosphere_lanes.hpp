@@ -83,7 +83,7 @@ inline density_pair<T> density_lanes(const atmosphere_model& m, const T rc[3], c
     const T h_C = rcn - (m.r_ref - Rf * w_C);
     const T dh = dr + Rf * dw;
 
-    density_pair<T> out;
+    density_pair<T> out{h_C, h_C};
     if (m.kind == atmosphere_kind::exponential) {
         const exponential_atmosphere& ex = m.exponential;
         const double ih = 1.0 / ex.scale_height;
