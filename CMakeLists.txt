@@ -80,6 +80,9 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth_nystrom.cpp P
                             "-fno-math-errno;-mprefer-vector-width=512")
 target_include_directories(relmc_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine/include>
                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The shipped coefficient files (data/gravity) are found here unless RELMC_DATA_DIR says otherwise (truth_forces.hpp).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth_forces.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "RELMC_DATA_DIR_DEFAULT=\"${PROJECT_SOURCE_DIR}/data\"")
 # Only version.cpp sees the version and commit: a new commit recompiles one file, not every target.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/version.cpp PROPERTIES
                             COMPILE_DEFINITIONS "RELMC_VERSION=\"${PROJECT_VERSION}\""

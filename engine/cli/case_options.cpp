@@ -1,8 +1,12 @@
 #include "case_options.hpp"
 
+#include "relmc/engine/truth_forces.hpp"
 #include "relmc/kernels/force_registry.hpp"
 
 #include <fmt/core.h>
+
+#include <array>
+#include <filesystem>
 
 namespace relmc::cli {
 
@@ -36,10 +40,23 @@ void add_case_options(CLI::App& cmd, case_options& o, bool deputy_required)
                                force_names()))
         ->capture_default_str();
     cmd.add_option("--moon_inclination_deg", o.moon_inclination_deg,
-                   "Inclination of the Moon's circular orbit to the equator (with --forces ..,moon)")
+                   "Inclination of the Moon's circular orbit to the equator (with --forces ..,moon_circular)")
         ->capture_default_str();
-    cmd.add_option("--moon_phase_deg", o.moon_phase_deg, "The Moon's angle from +X at t = 0 (with --forces ..,moon)")
+    cmd.add_option("--moon_phase_deg", o.moon_phase_deg,
+                   "The circular Moon's angle from +X at t = 0 (with --forces ..,moon_circular)")
         ->capture_default_str();
+    cmd.add_option("--epoch", o.epoch,
+                   "UTC epoch, ISO 8601 (e.g. 2026-03-20T12:00:00Z): the Earth's orientation and the Sun and Moon\n"
+                   "for gravity_field, drag (Harris-Priester), srp, sun and moon");
+    std::string opts;
+    for (const force_option& q : force_options())
+        opts += fmt::format("\n  {}.{} [{}] {} (default {}; {})", q.force, q.name, q.unit.empty() ? "-" : q.unit,
+                            q.meaning, q.default_text, force_option_domain(q));
+    cmd.add_option("--force-option", o.force_options, "A force's option FORCE.NAME=VALUE (repeatable):" + opts);
+    cmd.add_option("--cd_area_over_mass", o.cd_area_over_mass,
+                   "C_D A / m of chief and deputy, CHIEF,DEPUTY [m^2/kg] (the drag force's; default 0,0)");
+    cmd.add_option("--cr_area_over_mass", o.cr_area_over_mass,
+                   "C_R A / m of chief and deputy, CHIEF,DEPUTY [m^2/kg] (the srp force's; default 0,0)");
     cmd.add_flag("--json", o.json, "Print JSON instead of a table");
 }
 
@@ -53,9 +70,10 @@ single_case resolve_case(const case_options& o, const std::string& rule_name)
     sc.chief = parse_chief(o.chief, sc.c);
     sc.params = parse_rule_params(o.params, sc.rule);
     sc.fm = parse_forces(o);
+    sc.spacecraft = parse_spacecraft(o);
     const velocity_frame frame = parse_velocity_frame(o.velocity);
     const state6 given = assemble_deputy(parse_deputy(o.deputy), sc.rule);
-    sc.rel0 = initialize_deputy(sc.rule, sc.c, sc.fm, sc.chief, given, frame, sc.params);
+    sc.rel0 = initialize_deputy(sc.rule, sc.c, sc.fm, sc.chief, given, frame, sc.params, sc.spacecraft);
     if (!sc.rel0.osculating.allFinite())
         throw input_error(fmt::format("--rule: {} has no solution for this chief and deputy", rule_name));
     return sc;
@@ -79,7 +97,51 @@ force_model parse_forces(const case_options& o)
     fm.moon_params.inclination =
         in("--moon_inclination_deg", o.moon_inclination_deg, domains::moon_inclination_deg) * deg;
     fm.moon_params.phase = in("--moon_phase_deg", o.moon_phase_deg, domains::moon_phase_deg) * deg;
-    return fm;
+    force_settings fs;
+    fs.epoch_utc = o.epoch;
+    fs.base_dir = std::filesystem::current_path();
+    for (const std::string& item : o.force_options) {
+        const auto eq = item.find('='), dot = item.find('.');
+        if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+            throw input_error(fmt::format("--force-option '{}': expected FORCE.NAME=VALUE", item));
+        const std::string force = item.substr(0, dot), name = item.substr(dot + 1, eq - dot - 1),
+                          value = item.substr(eq + 1);
+        const force_option* q = find_force_option(force, name);
+        if (q == nullptr) {
+            std::string known;
+            for (const force_option& k : force_options()) (known += known.empty() ? "" : ", ") += fmt::format("{}.{}", k.force, k.name);
+            throw input_error(fmt::format("--force-option '{}': unknown option (known: {})", item, known));
+        }
+        force_option_value v;
+        if (q->text)
+            v = value;
+        else
+            v = parse_number("--force-option", item, value);
+        if (const std::string why = force_option_violation(*q, v); !why.empty())
+            throw input_error(fmt::format("--force-option '{}': {}", item, why));
+        fs.options[force][name] = v;
+    }
+    try {
+        return configure_forces(fm, fs).model;
+    } catch (const std::invalid_argument& e) {
+        throw input_error(fmt::format("--forces: {}", e.what()));
+    }
+}
+
+spacecraft_pair parse_spacecraft(const case_options& o)
+{
+    auto pair = [](const char* flag, const std::string& text) -> std::array<double, 2> {
+        if (text.empty()) return {0.0, 0.0};
+        const std::vector<std::string> parts = split_list(text);
+        if (parts.size() != 2) throw input_error(fmt::format("{} '{}': expected CHIEF,DEPUTY", flag, text));
+        std::array<double, 2> v{parse_number(flag, "chief", parts[0]), parse_number(flag, "deputy", parts[1])};
+        for (double x : v)
+            if (!(x >= 0.0 && x <= 100.0)) throw input_error(fmt::format("{} '{}': each must be in [0, 100] m^2/kg", flag, text));
+        return v;
+    };
+    const auto cd = pair("--cd_area_over_mass", o.cd_area_over_mass);
+    const auto cr = pair("--cr_area_over_mass", o.cr_area_over_mass);
+    return {cd[0], cd[1], cr[0], cr[1]};
 }
 
 printed_state both_conventions(const state6& rel_H_osculating, const vec3& omega_HN_H)

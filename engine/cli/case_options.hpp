@@ -10,6 +10,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace relmc::cli {
 
@@ -23,6 +24,10 @@ struct case_options {
     std::string forces = "two_body";
     double moon_inclination_deg = 0.0;
     double moon_phase_deg = 0.0;
+    std::string epoch;                      //!< --epoch (UTC ISO 8601)
+    std::vector<std::string> force_options; //!< --force-option FORCE.NAME=VALUE, repeatable
+    std::string cd_area_over_mass;          //!< --cd_area_over_mass CHIEF,DEPUTY [m^2/kg]
+    std::string cr_area_over_mass;          //!< --cr_area_over_mass CHIEF,DEPUTY [m^2/kg]
     bool json = false;
 };
 
@@ -34,13 +39,16 @@ struct single_case {
     rule_id rule = &given_init;
     rule_params params;
     initial_relative_state rel0; //!< deputy after the rule: osculating (models), rotating (truth), inertial
+    spacecraft_pair spacecraft;  //!< [m^2/kg] C_D A / m and C_R A / m of chief and deputy (drag, srp)
 };
 
 void add_case_options(CLI::App& cmd, case_options& o, bool deputy_required);
 [[nodiscard]] single_case resolve_case(const case_options& o, const std::string& rule_name);
 
-// Forces from --forces two_body[,j2][,moon] and the Moon's orbit flags.
+// Forces from --forces two_body[,j2][,...], the Moon's orbit flags, --epoch and --force-option (truth_forces.hpp).
 [[nodiscard]] force_model parse_forces(const case_options& o);
+// The spacecraft coefficients of --cd_area_over_mass and --cr_area_over_mass.
+[[nodiscard]] spacecraft_pair parse_spacecraft(const case_options& o);
 
 // The relative state in both conventions, as printed by init and propagate.
 struct printed_state {

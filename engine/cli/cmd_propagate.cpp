@@ -84,7 +84,8 @@ void add_propagate_command(CLI::App& app)
         if (truth) {
             truth_options topt = truth_options_for(o->accuracy, *truth_integrator_from_string(o->integrator));
             apply_tolerance_overrides(topt, o->rtol, 0.0);
-            const truth_trajectory tr = truth_propagate(sc.c, sc.fm, sc.chief, sc.rel0.rotating, times, topt);
+            const truth_trajectory tr =
+                truth_propagate(sc.c, sc.fm, sc.chief, sc.rel0.rotating, times, topt, sc.spacecraft);
             if (tr.status != truth_status::ok)
                 fmt::print(stderr, "relmc: truth: {} at t = {} s; later states are NaN\n", to_string(tr.status),
                            tr.t_stop);

@@ -1,6 +1,8 @@
 // Study-file parsing and validation (see study.hpp and docs/studies.md).
 #include "relmc/engine/study.hpp"
 
+#include "relmc/kernels/epoch.hpp"
+
 #include "relmc/engine/domains.hpp"
 #include "relmc/kernels/force_registry.hpp"
 
@@ -556,22 +558,43 @@ void parse_models_section(const parser& p, const section& sec, study& st)
     }
 }
 
+// A force option's value as the study wrote it: text for text options, a number (integers too) for the others.
+force_option_value get_force_option(const parser& p, const field& f, const force_option& o)
+{
+    force_option_value v;
+    if (o.text) {
+        if (f.node->as_string() == nullptr) p.fail(f, fmt::format("expected text ({})", force_option_domain(o)));
+        v = get_string(p, f);
+    } else {
+        if (f.node->as_integer() == nullptr && f.node->as_floating_point() == nullptr)
+            p.fail(f, fmt::format("expected a number ({})", force_option_domain(o)));
+        v = get_number(p, f);
+    }
+    if (const std::string why = force_option_violation(o, v); !why.empty()) p.fail(f, why);
+    return v;
+}
+
 void parse_truth_section(const parser& p, const section& sec, study& st)
 {
-    sec.allow_only({"forces", "accuracy", "integrator", "rtol", "atol_m", "moon_inclination_deg", "moon_phase_deg"});
-    force_model& fm = st.truth.forces;
-    if (auto f = sec.get("forces")) {
-        const toml::array& arr = get_array(p, *f, "forces");
+    std::vector<std::string_view> allowed{"forces", "accuracy",  "integrator",     "rtol",
+                                          "atol_m", "epoch",     "moon_inclination_deg", "moon_phase_deg"};
+    for (const force_id f : force_registry())
+        if (!options_of_force(f->name).empty()) allowed.push_back(f->name);
+    sec.allow_only(allowed);
+    force_model fm = st.truth.forces;
+    std::optional<field> forces_field = sec.get("forces");
+    if (forces_field) {
+        const toml::array& arr = get_array(p, *forces_field, "forces");
         switch_off_all_forces(fm);
         for (std::size_t j = 0; j < arr.size(); ++j) {
-            const field el = element(*f, j, *arr.get(j));
+            const field el = element(*forces_field, j, *arr.get(j));
             const auto x = force_from_name(get_string(p, el));
             if (!x) p.fail(el, fmt::format("unknown force (known: {})", force_names()));
             if (fm.*((*x)->on)) p.fail(el, "force listed twice");
             fm.*((*x)->on) = true;
         }
         if (const auto x = missing_required_force(fm))
-            p.fail(*f, fmt::format("forces must include \"{}\"", (*x)->name));
+            p.fail(*forces_field, fmt::format("forces must include \"{}\"", (*x)->name));
     } else {
         fm.two_body = true;
         fm.j2 = true;
@@ -591,6 +614,50 @@ void parse_truth_section(const parser& p, const section& sec, study& st)
     if (auto f = sec.get("moon_inclination_deg"))
         fm.moon_params.inclination = get_in_domain(p, *f, domains::moon_inclination_deg) * deg;
     if (auto f = sec.get("moon_phase_deg")) fm.moon_params.phase = get_in_domain(p, *f, domains::moon_phase_deg) * deg;
+
+    // The forces' parameters: [truth] epoch and a [truth.<force>] table a force.
+    force_settings& fs = st.truth.force_options;
+    fs.base_dir = std::filesystem::path(p.file()).parent_path();
+    std::optional<field> epoch_field = sec.get("epoch");
+    if (epoch_field) {
+        fs.epoch_utc = get_string(p, *epoch_field);
+        try {
+            (void)parse_epoch_utc(fs.epoch_utc);
+        } catch (const std::invalid_argument& e) {
+            p.fail(*epoch_field, e.what());
+        }
+    }
+    std::optional<field> first_table;
+    for (const force_id force : force_registry()) {
+        const auto f = sec.get(force->name);
+        if (!f) continue;
+        if (!first_table) first_table = f;
+        const toml::table* tbl = f->node->as_table();
+        if (tbl == nullptr)
+            p.fail(*f, fmt::format("expected a table of options ([truth.{}])", force->name));
+        if (!(fm.*(force->on))) p.fail(*f, fmt::format("options of a force that is not in [truth] forces"));
+        for (auto&& [k, v] : *tbl) {
+            const field of = sub(*f, k, v);
+            const force_option* o = find_force_option(force->name, k.str());
+            if (o == nullptr) {
+                std::string names;
+                for (const force_option* q : options_of_force(force->name)) (names += names.empty() ? "" : ", ") += q->name;
+                p.fail(of, fmt::format("unknown option of {} (options: {})", force->name, names));
+            }
+            fs.options[std::string(force->name)][std::string(k.str())] = get_force_option(p, of, *o);
+        }
+    }
+    try {
+        configured_forces cf = configure_forces(fm, fs);
+        st.truth.forces = std::move(cf.model);
+        st.truth.force_records = std::move(cf.records);
+        st.truth.epoch_utc = std::move(cf.epoch_utc);
+    } catch (const std::invalid_argument& e) {
+        const field where = first_table ? *first_table
+                            : forces_field ? *forces_field
+                                           : field{nullptr, sec.pos, "[truth]"};
+        p.fail(where, e.what());
+    }
 }
 
 void parse_time_section(const parser& p, const section& sec, study& st)
@@ -724,6 +791,9 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
     parse_time_section(p, get_section("time"), st);
     parse_output_section(p, get_section("output"), st, traj_field);
     parse_control_section(p, get_section("control"), st);
+    if (st.control.enabled && depends_on_spacecraft(st.truth.forces))
+        p.fail_at(get_section("control").pos, "[control]",
+                  "the loose control runs with position-only forces: drop drag and srp from [truth] forces");
 
     // A rule's per-sample inputs (models.hpp rule_inputs) must be given: e.g. a circle design needs its radius.
     for (std::size_t j = 0; j < st.rules.size(); ++j)

@@ -1,5 +1,7 @@
 #include "relmc/engine/truth.hpp"
 
+#include "relmc/engine/truth_forces.hpp"
+
 #include "truth_nystrom.hpp"
 #include "truth_output.hpp"
 
@@ -412,7 +414,7 @@ struct truth_propagator::impl {
         auto* P = static_cast<impl*>(ud);
         const std::size_t n = P->nb;
         const double* Y = N_VGetArrayPointer(y);
-        const double ire2 = 1.0 / (P->c.r_e * P->c.r_e);
+        const double r_stop = stop_radius(P->c.r_e, P->fm), ire2 = 1.0 / (r_stop * r_stop);
         for (std::size_t i = 0; i < n; ++i) {
             double rc2 = 0.0, rd2 = 0.0;
             for (std::size_t j = 0; j < 3; ++j) {
@@ -760,6 +762,13 @@ void truth_propagator::propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, 
     const std::size_t N = chief0_N.n;
     check_spacecraft(impl_->fm, spacecraft, N);
     impl_->call_spacecraft.assign(spacecraft.data.begin(), spacecraft.data.end());
+    if (needs_ephemeris(impl_->fm)) {
+        if (!impl_->fm.ephemeris)
+            throw std::invalid_argument("truth: the forces need the Sun's or the Moon's position: no ephemeris (epoch)");
+        // The table covers every output time (its values at a time do not depend on its span: ephemerides.hpp).
+        const double t_max = grid.times.empty() ? 0.0 : *std::max_element(grid.times.begin(), grid.times.end());
+        cover_ephemeris(impl_->fm, t_max);
+    }
     if (grid.per_lane() && grid.times.size() != N * grid.m)
         throw std::invalid_argument("truth: a grid a lane needs " + std::to_string(N) + " x " + std::to_string(grid.m) +
                                     " times, got " + std::to_string(grid.times.size()));
@@ -831,14 +840,18 @@ void truth_propagator::propagate(soa_cview chief0_el, soa_cview rel0_H, output_g
 }
 
 truth_trajectory truth_propagate(const constants& c, const force_model& fm, const elements& chief0,
-                                 const state6& rel0_H, std::span<const double> t, const truth_options& opt)
+                                 const state6& rel0_H, std::span<const double> t, const truth_options& opt,
+                                 const spacecraft_pair& sc)
 {
     std::vector<double> el(6), rel(6);
     set_lane_elements({el, 1}, 0, chief0);
     set_lane6({rel, 1}, 0, rel0_H);
     truth_propagator prop(c, fm, opt);
     truth_batch_result r;
-    prop.propagate({el, 1}, {rel, 1}, t, r, truth_mode::per_sample);
+    const std::vector<double> sc_rows{sc.cd_area_over_mass_chief, sc.cd_area_over_mass_deputy,
+                                      sc.cr_area_over_mass_chief, sc.cr_area_over_mass_deputy};
+    prop.propagate({el, 1}, {rel, 1}, t, r, truth_mode::per_sample,
+                   depends_on_spacecraft(fm) ? soa_cview{sc_rows, 1} : soa_cview{});
     truth_trajectory out;
     out.status = r.status[0];
     out.t_stop = r.t_stop[0];

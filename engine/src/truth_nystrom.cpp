@@ -272,7 +272,7 @@ void attempt(const constants& c, const force_model& fm, const truth_tolerances& 
         const double e = ch.err[l];
         ch.q[l] = e > 0.0 ? 1.0 / std::sqrt(std::sqrt(std::sqrt(e))) : 1e3;
     }
-    const double ire2 = 1.0 / (c.r_e * c.r_e);
+    const double r_stop = stop_radius(c.r_e, fm), ire2 = 1.0 / (r_stop * r_stop);
     for (std::size_t l = 0; l < W; ++l) {
         double rc2 = 0.0, rd2 = 0.0, s = 0.0;
         for (std::size_t j = 0; j < 3; ++j) {
@@ -483,7 +483,8 @@ template <const nystrom_method& M> class chunk_runner {
             // A lane that starts below the surface is an impact at t = 0 (outputs at t = 0 kept).
             const state6 rvC = lane_state(ch_.y, l, 0), rel = lane_state(ch_.y, l, 6);
             if (opt_.detect_impact &&
-                std::min(rvC.head<3>().squaredNorm(), (rvC + rel).head<3>().squaredNorm()) < c_.r_e * c_.r_e) {
+                std::min(rvC.head<3>().squaredNorm(), (rvC + rel).head<3>().squaredNorm()) <
+                    stop_radius(c_.r_e, fm_) * stop_radius(c_.r_e, fm_)) {
                 out_.status[g] = truth_status::impact;
                 out_.t_stop[g] = 0.0;
                 std::size_t k = 0;
@@ -649,7 +650,8 @@ template <const nystrom_method& M> class chunk_runner {
             rc2 += a * a;
             rd2 += b * b;
         }
-        return std::min(rc2, rd2) / (c_.r_e * c_.r_e) - 1.0;
+        const double r_stop = stop_radius(c_.r_e, fm_);
+        return std::min(rc2, rd2) / (r_stop * r_stop) - 1.0;
     }
 
     // Root search after one trial step of length h from the step start.

@@ -10,10 +10,20 @@
 #endif
 
 // Each force's formula is in a file of its own; all_forces below sums them in one pass over the geometry.
+#include "ephemeris_lanes.hpp"
+#include "force_drag.hpp"
+#include "force_gravity_field.hpp"
 #include "force_j2.hpp"
+#include "force_srp.hpp"
 #include "force_terms.hpp"
 #include "force_third_body.hpp"
 #include "force_two_body.hpp"
+
+#include "relmc/kernels/atmosphere.hpp"
+#include "relmc/kernels/ephemerides.hpp"
+#include "relmc/kernels/epoch.hpp"
+#include "relmc/kernels/gravity_field.hpp"
+#include "relmc/kernels/srp.hpp"
 
 namespace relmc {
 
@@ -22,8 +32,22 @@ namespace {
 // What each lane's time decides (the bodies' positions, the Earth's rotation), one value a lane: the block form's lanes
 // are at their own times, the scalar and batch forms fill every lane from their one time.
 template <class T> struct lane_environment {
-    T r_mc[3], r_mc2, r_mc3; // [m, m^2, m^3] Hou's circular Moon, |r|^2, |r|^3
+    T r_mc[3], r_mc2, r_mc3;   // [m, m^2, m^3] Hou's circular Moon, |r|^2, |r|^3
+    T r_sun[3], r_s2, r_s3;    // [m, m^2, m^3] the Sun (ephemeris), |r|^2, |r|^3
+    T e_sun[3];                // [-] the Sun's unit vector (drag's bulge)
+    T r_moon[3], r_m2, r_m3;   // [m, m^2, m^3] the Moon (ephemeris)
+    T cos_theta, sin_theta;    // [-] Earth rotation angle theta(t): r_F = R3(theta) r_N
 };
+
+// |r|^2, |r|^3 and r / |r| of a body's position (the third-body and bulge forms take them).
+template <class T> inline void body_norms(const T r[3], T& r2, T& r3, T* unit) noexcept
+{
+    r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+    const T rn = vsqrt(r2);
+    r3 = r2 * rn;
+    if (unit != nullptr)
+        for (int j = 0; j < 3; ++j) unit[j] = r[j] / rn;
+}
 
 // The velocities and coefficients of each lane (depends_on_velocity / depends_on_spacecraft forces only).
 template <class T> struct lane_motion {
@@ -34,8 +58,8 @@ template <class T> struct lane_motion {
 
 // All forces of p on the lanes' chiefs (ac) and their deputy-minus-chief differences (da), N axes.
 template <class T>
-inline void all_forces(const force_params& p, const lane_environment<T>& env, [[maybe_unused]] const lane_motion<T>& mo,
-                       const T rc[3], const T rh[3], T ac[3], T da[3]) noexcept
+inline void all_forces(const force_params& p, const force_model& fm, const lane_environment<T>& env,
+                       const lane_motion<T>& mo, const T rc[3], const T rh[3], T ac[3], T da[3]) noexcept
 {
     for (int j = 0; j < 3; ++j) {
         ac[j] = T(0.0 * rc[j]);
@@ -46,7 +70,54 @@ inline void all_forces(const force_params& p, const lane_environment<T>& env, [[
         if (p.two_body) add_two_body<T>(p, g, rc, rh, ac, da);
         if (p.j2) add_j2<T>(p, g, rc, rh, ac, da);
     }
+    // The zonal field is axisymmetric about N's Z (the spin axis at the epoch): no rotation.
+    if (fm.zonal) add_gravity_field<T>(*fm.zonal_terms, rc, rh, ac, da);
+    if (fm.gravity_field) {
+        // N -> F: x_F = c x + s y, y_F = -s x + c y, z_F = z; the accelerations back with the transpose.
+        const T& c = env.cos_theta;
+        const T& s = env.sin_theta;
+        const T rc_F[3] = {c * rc[0] + s * rc[1], c * rc[1] - s * rc[0], rc[2]};
+        const T rh_F[3] = {c * rh[0] + s * rh[1], c * rh[1] - s * rh[0], rh[2]};
+        T ac_F[3], da_F[3];
+        for (int j = 0; j < 3; ++j) ac_F[j] = da_F[j] = T(0.0 * rc[j]);
+        add_gravity_field<T>(*fm.field_terms, rc_F, rh_F, ac_F, da_F);
+        ac[0] += c * ac_F[0] - s * ac_F[1];
+        ac[1] += s * ac_F[0] + c * ac_F[1];
+        ac[2] += ac_F[2];
+        da[0] += c * da_F[0] - s * da_F[1];
+        da[1] += s * da_F[0] + c * da_F[1];
+        da[2] += da_F[2];
+    }
     if (p.moon_circular) add_third_body<T>(p.mu_mc, env.r_mc, env.r_mc2, env.r_mc3, rc, rh, ac, da);
+    if (fm.sun) add_third_body<T>(mu_sun, env.r_sun, env.r_s2, env.r_s3, rc, rh, ac, da);
+    if (fm.moon) add_third_body<T>(mu_moon, env.r_moon, env.r_m2, env.r_m3, rc, rh, ac, da);
+    if (fm.drag)
+        add_drag<T>(*fm.atmosphere, earth_rotation_rate, rc, rh, mo.vc, mo.vh, mo.cd_c, mo.cd_d, env.e_sun, ac, da);
+    if (fm.srp) add_srp<T>(*fm.radiation, rc, rh, env.r_sun, mo.cr_c, mo.cr_d, ac, da);
+}
+
+// What each lane's time decides, for lanes at the times t (one value a lane, or one shared time broadcast).
+template <class T> inline void fill_environment(const force_model& fm, const T& t, lane_environment<T>& env) noexcept
+{
+    if (fm.gravity_field) {
+        const T theta = T(fm.earth_rotation_angle0 + earth_rotation_rate * t);
+        if constexpr (std::is_same_v<T, simd::vd>) {
+            const simd::sincos_result sc = simd::sincos(theta);
+            env.cos_theta = sc.c;
+            env.sin_theta = sc.s;
+        } else if constexpr (std::is_same_v<T, double>) {
+            env.cos_theta = std::cos(theta);
+            env.sin_theta = std::sin(theta);
+        } else {
+            env.cos_theta = theta.cos();
+            env.sin_theta = theta.sin();
+        }
+    }
+    if (fm.ephemeris && needs_ephemeris(fm)) {
+        sun_moon_at<T>(*fm.ephemeris, t, env.r_sun, env.r_moon);
+        body_norms<T>(env.r_sun, env.r_s2, env.r_s3, env.e_sun);
+        body_norms<T>(env.r_moon, env.r_m2, env.r_m3, nullptr);
+    }
 }
 
 force_params make_params(const constants& c, const force_model& fm) noexcept
@@ -64,13 +135,24 @@ force_params make_params(const constants& c, const force_model& fm) noexcept
 // The environment of every lane at one time t.
 template <class T> lane_environment<T> environment_at(const constants& c, const force_model& fm, double t) noexcept
 {
-    lane_environment<T> env;
+    lane_environment<T> env{};
     if (fm.moon_circular) {
         const vec3 rm = moon_position(fm.moon_params, c.mu, t);
         for (int j = 0; j < 3; ++j) env.r_mc[j] = T(rm[j]);
         env.r_mc2 = T(rm.squaredNorm());
         env.r_mc3 = T(rm.squaredNorm() * rm.norm());
     }
+    // One time for every lane: the scalar environment, broadcast (the same values as the block form's lanes).
+    lane_environment<double> one{};
+    fill_environment<double>(fm, t, one);
+    env.cos_theta = T(one.cos_theta);
+    env.sin_theta = T(one.sin_theta);
+    for (int j = 0; j < 3; ++j) {
+        env.r_sun[j] = T(one.r_sun[j]);
+        env.e_sun[j] = T(one.e_sun[j]);
+        env.r_moon[j] = T(one.r_moon[j]);
+    }
+    env.r_s2 = T(one.r_s2), env.r_s3 = T(one.r_s3), env.r_m2 = T(one.r_m2), env.r_m3 = T(one.r_m3);
     return env;
 }
 
@@ -91,7 +173,7 @@ chief_deputy_accel eval_scalar(const constants& c, const force_model& fm, double
     const double rc[3] = {r_C.x(), r_C.y(), r_C.z()};
     const double rh[3] = {rho.x(), rho.y(), rho.z()};
     double ac[3], da[3];
-    all_forces<double>(p, env, mo, rc, rh, ac, da);
+    all_forces<double>(p, fm, env, mo, rc, rh, ac, da);
     return {vec3(ac[0], ac[1], ac[2]), vec3(da[0], da[1], da[2])};
 }
 
@@ -110,14 +192,17 @@ chief_deputy_accel third_body_scalar(double mu_b, const vec3& r_B, const vec3& r
     force_params p;
     p.moon_circular = true;
     p.mu_mc = mu_b;
-    lane_environment<double> env;
+    force_model fm;
+    fm.two_body = false;
+    fm.moon_circular = true;
+    lane_environment<double> env{};
     for (int j = 0; j < 3; ++j) env.r_mc[j] = r_B[j];
     env.r_mc2 = r_B.squaredNorm();
     env.r_mc3 = env.r_mc2 * r_B.norm();
     const double rc[3] = {r_C.x(), r_C.y(), r_C.z()};
     const double rh[3] = {rho.x(), rho.y(), rho.z()};
     double ac[3], da[3];
-    all_forces<double>(p, env, lane_motion<double>{}, rc, rh, ac, da);
+    all_forces<double>(p, fm, env, lane_motion<double>{}, rc, rh, ac, da);
     return {vec3(ac[0], ac[1], ac[2]), vec3(da[0], da[1], da[2])};
 }
 
@@ -125,7 +210,9 @@ chief_deputy_accel third_body_scalar(double mu_b, const vec3& r_B, const vec3& r
 
 bool needs_ephemeris(const force_model& fm) noexcept
 {
-    return fm.sun || fm.moon || fm.srp || fm.drag;
+    // Drag needs the Sun for the Harris-Priester bulge only.
+    const bool bulge = fm.drag && (!fm.atmosphere || fm.atmosphere->kind == atmosphere_kind::harris_priester);
+    return fm.sun || fm.moon || fm.srp || bulge;
 }
 
 double moon_rate(const moon_model& m, double mu_earth) noexcept
@@ -227,7 +314,7 @@ void accelerations_batch(const constants& c, const force_model& fm, double t, so
             mo.cr_c = load(in.spacecraft.comp(2) + i);
             mo.cr_d = load(in.spacecraft.comp(3) + i);
         }
-        all_forces<T>(p, env, mo, rc, rh, ac, da);
+        all_forces<T>(p, fm, env, mo, rc, rh, ac, da);
         for (std::size_t j = 0; j < 3; ++j) {
             store(a_C_N.comp(j) + i, ac[j]);
             store(da_N.comp(j) + i, da[j]);
@@ -271,6 +358,7 @@ void accelerations_batch(const constants& c, const force_model& fm, double t, so
     }
     lane_environment<simd::vd> env;
     const simd::vd tl = simd::load(t, W);
+    fill_environment<simd::vd>(fm, tl, env);
     if (fm.moon_circular) {
         // moon_position() for each lane's own time: R (cos u, sin u cos i, sin u sin i), u = phase + rate t.
         const moon_model& mm = fm.moon_params;
@@ -281,7 +369,7 @@ void accelerations_batch(const constants& c, const force_model& fm, double t, so
         env.r_mc2 = env.r_mc[0] * env.r_mc[0] + env.r_mc[1] * env.r_mc[1] + env.r_mc[2] * env.r_mc[2];
         env.r_mc3 = env.r_mc2 * simd::sqrt(env.r_mc2);
     }
-    all_forces<simd::vd>(p, env, mo, rc, rh, ac, da);
+    all_forces<simd::vd>(p, fm, env, mo, rc, rh, ac, da);
     for (std::size_t j = 0; j < 3; ++j) {
         simd::store(a_N[j], ac[j], W);
         simd::store(a_N[3 + j], da[j], W);

@@ -11,6 +11,7 @@
 #pragma once
 
 #include "relmc/engine/parameter.hpp"
+#include "relmc/engine/truth_forces.hpp"
 #include "relmc/engine/truth_integrator.hpp"
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/forces.hpp"
@@ -58,6 +59,9 @@ struct truth_config {
     //! [truth] forces (force_registry.hpp) and the Moon's orbit (inclination and phase from the study, radians);
     //! two-body is on in every valid study
     force_model forces{};
+    force_settings force_options;        //!< [truth] epoch and [truth.<force>] tables as given (truth_forces.hpp)
+    std::vector<force_record> force_records; //!< each enabled force with all its parameters (/truth/<force>)
+    std::string epoch_utc;               //!< [truth] epoch, normalized ("" if none)
     double accuracy = 1e-9; //!< [-] target relative position error over the run, relative to the separation
     //! [-] [truth] integrator (truth.hpp; the default is all_truth_integrators[0])
     truth_integrator integrator = all_truth_integrators[0];

@@ -37,9 +37,10 @@
 // perturbing acceleration included (lvlh.hpp): rel_H's velocity is d/dt of the LVLH coordinates.
 //
 // Faults. A sample is flagged with a truth_status, never thrown:
-//  - impact: the chief or the deputy reaches |r| = R_E (root finding on min(|r_C|^2, |r_D|^2) / R_E^2 - 1, decreasing
-//    crossings, per lane); t_stop records the impact time; outputs after it are NaN. A lane that starts below R_E is
-//    flagged at t = 0. CVODE freezes the lane and restarts (CVodeReInit) so the other lanes continue smoothly.
+//  - impact: the chief or the deputy reaches |r| = R_E, or under drag R_E + the drag force's re-entry altitude
+//    (stop_radius, forces.hpp; root finding on min(|r_C|^2, |r_D|^2) / r_stop^2 - 1, decreasing crossings, per
+//    lane); t_stop records the impact time; outputs after it are NaN. A lane that starts below r_stop is flagged at
+//    t = 0. CVODE freezes the lane and restarts (CVodeReInit) so the other lanes continue smoothly.
 //  - solver_failure: the lane could not be integrated (the Runge-Kutta-Nystrom method hands it to CVODE alone; CVODE
 //  failed too; in a
 //    CVODE batch every lane is re-run alone first). Outputs NaN from the failing interval on.
@@ -67,7 +68,7 @@ namespace relmc {
 
 enum class truth_status : std::uint8_t {
     ok = 0,             //!< integrated to the last output time
-    impact = 1,         //!< chief or deputy reached the Earth's surface (|r| = R_E) at t_stop
+    impact = 1,         //!< chief or deputy reached |r| = R_E at t_stop, or re-entered under drag (stop_radius)
     solver_failure = 2, //!< the integrators failed at t_stop
     invalid_input = 3,  //!< initial conditions not finite or not an elliptic chief orbit
 };
@@ -268,6 +269,6 @@ struct truth_trajectory {
 };
 [[nodiscard]] truth_trajectory truth_propagate(const constants& c, const force_model& fm, const elements& chief0,
                                                const state6& rel0_H, std::span<const double> t,
-                                               const truth_options& opt = {});
+                                               const truth_options& opt = {}, const spacecraft_pair& sc = {});
 
 } // namespace relmc

@@ -67,7 +67,16 @@ struct force_model {
     //! [-] Sun and Moon positions (sun, moon, and the Sun that drag's bulge and srp need); covers the run
     std::shared_ptr<const sun_moon_ephemeris> ephemeris;
     double earth_rotation_angle0 = 0.0; //!< [rad] Earth rotation angle at t = 0 (epoch.hpp), for gravity_field
+    //! [m] with drag on: a chief or deputy below R_E + this altitude has re-entered (the truth stops it, status
+    //! impact); without drag the limit is the surface, R_E
+    double reentry_altitude = 100e3;
 };
+
+// The radius below which the truth stops a lane (truth.hpp, impact): R_E, or R_E + reentry_altitude under drag.
+[[nodiscard]] inline double stop_radius(double r_e, const force_model& fm) noexcept
+{
+    return fm.drag ? r_e + fm.reentry_altitude : r_e;
+}
 
 // Per-lane inputs of the forces besides the positions: the velocities (drag depends on them) and each spacecraft's
 // surface coefficients. Rows of a coefficient block: the chief's and the deputy's C_D A / m, then their C_R A / m.
