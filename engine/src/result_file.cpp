@@ -714,8 +714,14 @@ result_writer result_writer::create_skeleton(const std::filesystem::path& path, 
         h5::write_attribute(g.id(), "integrator", meta.truth_integrator);
         h5::write_attribute_f64(g.id(), "accuracy", meta.truth_accuracy);
         h5::write_attribute_strings(g.id(), "forces", meta.truth_forces);
+        h5::write_attribute(g.id(), "epoch", meta.truth_epoch);
         h5::write_attribute_f64(g.id(), "rtol", meta.truth_rtol);
         h5::write_attribute_f64(g.id(), "rtol_chief", meta.truth_rtol_chief);
+        for (const force_record& r : meta.truth_force_records) {
+            h5::group fg = h5::create_group(g.id(), r.name);
+            h5::write_attribute_strings(fg.id(), "parameter_names", r.parameter_names);
+            h5::write_attribute_strings(fg.id(), "parameter_values", r.parameter_values);
+        }
     }
     {
         h5::group g = h5::create_group(root, "models");
@@ -1712,6 +1718,13 @@ result_info read_result_info(const std::filesystem::path& path)
         i.truth_integrator = h5::read_attribute_string(g.id(), "integrator");
         i.truth_accuracy = h5::read_attribute_f64(g.id(), "accuracy");
         i.truth_forces = h5::read_attribute_strings(g.id(), "forces");
+        if (h5::has_attribute(g.id(), "epoch")) i.truth_epoch = h5::read_attribute_string(g.id(), "epoch");
+        for (const std::string& name : i.truth_forces) {
+            if (!h5::exists(g.id(), name.c_str())) continue; // files written before the records
+            const h5::group fg = h5::open_group(g.id(), name);
+            i.truth_force_records.push_back({name, h5::read_attribute_strings(fg.id(), "parameter_names"),
+                                             h5::read_attribute_strings(fg.id(), "parameter_values")});
+        }
     }
     if (h5::exists(root, "models")) {
         const h5::group g = h5::open_group(root, "models");
@@ -1772,7 +1785,14 @@ void print_result_summary(const result_info& i, std::ostream& out)
     }
     if (!i.truth_integrator.empty())
         out << "truth:     " << i.truth_integrator << ", accuracy " << i.truth_accuracy << ", forces "
-            << join(i.truth_forces, ", ") << "\n";
+            << join(i.truth_forces, ", ") << (i.truth_epoch.empty() ? "" : ", epoch " + i.truth_epoch) << "\n";
+    for (const force_record& r : i.truth_force_records) {
+        if (r.parameter_names.empty()) continue;
+        out << "  " << r.name << ":";
+        for (std::size_t q = 0; q < r.parameter_names.size() && q < r.parameter_values.size(); ++q)
+            out << (q == 0 ? " " : ", ") << r.parameter_names[q] << " = " << r.parameter_values[q];
+        out << "\n";
+    }
     out << "time grid: " << i.time.size() << " points";
     if (!i.time.empty()) out << ", " << i.time.front() << " .. " << i.time.back() << " [" << i.time_units << "]";
     out << "; trajectories stored for " << i.n_trajectories << " samples\n";

@@ -183,6 +183,8 @@ result_metadata study_result_metadata(const study& st)
     m.truth_integrator = std::string(to_string(truth.integrator));
     m.truth_accuracy = st.truth.accuracy;
     for (const force_id f : enabled_forces(st.truth.forces)) m.truth_forces.emplace_back(f->name);
+    m.truth_epoch = st.truth.epoch_utc;
+    m.truth_force_records = st.truth.force_records;
     m.truth_rtol = truth.tol.rtol;
     m.truth_rtol_chief = truth.tol.rtol_chief;
     for (std::size_t k = 0; k < st.models.size(); ++k) {

@@ -61,7 +61,7 @@ const force_option options_table[] = {
 
 std::string number_text(double v)
 {
-    return fmt::format("{:.17g}", v);
+    return fmt::format("{}", v); // shortest text that reads back to the same double
 }
 
 // The option's value in settings, or its default (numbers only; "degree" for order's default is resolved by the caller).

@@ -7,7 +7,8 @@
 //                           quantile_precision_bits, quantile_relative_accuracy, deputy_velocity
 //   /study/text             the full study TOML, one fixed-length string (bytes of the UTF-8 text)
 //   /constants/{mu,r_e,j2}  scalars with units; attribute preset
-//   /truth                  attributes: integrator, accuracy, forces, rtol, rtol_chief (the truth as run)
+//   /truth                  attributes: integrator, accuracy, forces, epoch, rtol, rtol_chief (the truth as run)
+//   /truth/<force>          attributes parameter_names, parameter_values (text): each force with all its parameters
 //   /models/<model>         attributes: source, validity, option_names, option_values (the model as run)
 //   /time/t                 [T] time grid, dimension scale; units "s" (or "orbit" for grids in chief orbits)
 //   /sample_index           [N] uint64 0..N-1, dimension scale of every per-sample table
@@ -56,6 +57,7 @@
 #include "relmc/engine/result_columns.hpp"
 #include "relmc/engine/result_statistics.hpp"
 #include "relmc/engine/statistics.hpp"
+#include "relmc/engine/truth_forces.hpp"
 #include "relmc/kernels/constants.hpp"
 
 #include <chrono>
@@ -132,6 +134,8 @@ struct result_metadata {
     std::string truth_integrator;
     double truth_accuracy = 0.0;
     std::vector<std::string> truth_forces;
+    std::string truth_epoch;                        //!< [truth] epoch, UTC ISO 8601 ("" if none)
+    std::vector<force_record> truth_force_records; //!< /truth/<force>: every enabled force's parameters
     double truth_rtol = 0.0, truth_rtol_chief = 0.0;
     std::vector<model_record> models; //!< the models as run: one per layout model, in its order (/models)
     std::vector<sweep_axis> sweep;            //!< swept parameters, nesting order (the last varies fastest)
@@ -364,6 +368,8 @@ struct result_info {
     std::string truth_integrator;          //!< /truth (empty in files written before it was recorded)
     double truth_accuracy = 0.0;           //!< [-]
     std::vector<std::string> truth_forces; //!< names of the force registry
+    std::string truth_epoch;               //!< /truth epoch ("" if none or not recorded)
+    std::vector<force_record> truth_force_records; //!< /truth/<force> (empty in files written before them)
     std::vector<model_record> model_records; //!< /models (empty in files written before it was recorded)
     std::vector<double> time;
     std::string time_units;
