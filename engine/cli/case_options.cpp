@@ -123,8 +123,11 @@ force_model parse_forces(const case_options& o)
     }
     try {
         return configure_forces(fm, fs).model;
-    } catch (const std::invalid_argument& e) {
-        throw input_error(fmt::format("--forces: {}", e.what()));
+    } catch (const force_config_error& e) {
+        throw input_error(e.option == "epoch"  ? fmt::format("--epoch '{}': {}", o.epoch, e.reason)
+                          : e.force.empty()    ? fmt::format("--forces: {}", e.reason)
+                          : e.option.empty()   ? fmt::format("--force-option {}: {}", e.force, e.reason)
+                                               : fmt::format("--force-option {}.{}: {}", e.force, e.option, e.reason));
     }
 }
 

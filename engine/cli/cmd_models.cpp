@@ -5,6 +5,7 @@
 #include "json_out.hpp"
 
 #include "relmc/engine/study.hpp"
+#include "relmc/engine/truth_forces.hpp"
 #include "relmc/engine/truth_integrator.hpp"
 
 #include "relmc/kernels/force_registry.hpp"
@@ -52,6 +53,17 @@ std::string options_text(const model_entry& m)
     return s;
 }
 
+// A force's options (truth_forces.hpp) as "name [unit] = default (domain): meaning; ..." for the listings.
+std::string force_options_text(std::string_view force)
+{
+    std::string s;
+    for (const force_option* o : options_of_force(force))
+        s += fmt::format("{}{}{} = {} ({}): {}", s.empty() ? "" : "; ", o->name,
+                         o->unit.empty() ? std::string() : fmt::format(" [{}]", o->unit), o->default_text,
+                         force_option_domain(*o), o->meaning);
+    return s;
+}
+
 void print_json()
 {
     std::string m, r;
@@ -80,10 +92,17 @@ void print_json()
                          json_string(x->source), json_string(x->validity));
     }
     std::string f;
-    for (const force_id x : force_registry())
-        f += fmt::format("{}{{\"name\": {}, \"required\": {}, \"source\": {}, \"validity\": {}}}",
+    for (const force_id x : force_registry()) {
+        std::string options;
+        for (const force_option* o : options_of_force(x->name))
+            options += fmt::format("{}{{\"name\": {}, \"unit\": {}, \"default\": {}, \"domain\": {}, \"meaning\": {}}}",
+                                   options.empty() ? "" : ", ", json_string(o->name), json_string(o->unit),
+                                   json_string(o->default_text), json_string(force_option_domain(*o)),
+                                   json_string(o->meaning));
+        f += fmt::format("{}{{\"name\": {}, \"required\": {}, \"source\": {}, \"validity\": {}, \"options\": [{}]}}",
                          f.empty() ? "" : ", ", json_string(x->name), x->required ? "true" : "false",
-                         json_string(x->source), json_string(x->validity));
+                         json_string(x->source), json_string(x->validity), options);
+    }
     fmt::print("{{\"models\": [{}], \"rules\": [{}], \"forces\": [{}]}}\n", m, r, f);
 }
 
@@ -108,10 +127,12 @@ void print_markdown()
         fmt::print("| `{}` | {}{} | {} | {} |\n", x->name, solved(*x),
                    x->needs.empty() ? std::string() : fmt::format(" (needs `{}`)", needs(*x)),
                    cell(x->source), cell(x->validity));
-    fmt::print("\n| force (`[truth] forces`) | source | valid |\n|---|---|---|\n");
-    for (const force_id x : force_registry())
-        fmt::print("| `{}`{} | {} | {} |\n", x->name, x->required ? " (required)" : "", cell(x->source),
-                   cell(x->validity));
+    fmt::print("\n| force (`[truth] forces`) | source | valid | options (`[truth.<force>]`) |\n|---|---|---|---|\n");
+    for (const force_id x : force_registry()) {
+        const std::string opts = force_options_text(x->name);
+        fmt::print("| `{}`{} | {} | {} | {} |\n", x->name, x->required ? " (required)" : "", cell(x->source),
+                   cell(x->validity), opts.empty() ? "-" : cell(opts));
+    }
 }
 
 void print_text()
@@ -132,9 +153,13 @@ void print_text()
                    "", x->validity,
                    x->needs.empty() ? std::string() : fmt::format(" (needs --param {}=..)", needs(*x)));
     fmt::print("\nForces of the truth (--forces A,B; [truth] forces in a study):\n");
-    for (const force_id x : force_registry())
+    for (const force_id x : force_registry()) {
         fmt::print("  {:<16} {}{}\n  {:<16} valid: {}\n", x->name, x->source, x->required ? " (required)" : "", "",
                    x->validity);
+        if (const std::string opts = force_options_text(x->name); !opts.empty())
+            fmt::print("  {:<16} options ([truth.{}], --force-option {}.NAME=VALUE): {}\n", "", x->name, x->name, opts);
+    }
+    fmt::print("  {:<16} [truth] epoch (--epoch): UTC, ISO 8601, for gravity_field, drag, srp, sun and moon\n", "");
 }
 
 } // namespace

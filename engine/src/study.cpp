@@ -627,17 +627,15 @@ void parse_truth_section(const parser& p, const section& sec, study& st)
             p.fail(*epoch_field, e.what());
         }
     }
-    std::optional<field> first_table;
     for (const force_id force : force_registry()) {
         const auto f = sec.get(force->name);
         if (!f) continue;
-        if (!first_table) first_table = f;
         const toml::table* tbl = f->node->as_table();
         if (tbl == nullptr)
             p.fail(*f, fmt::format("expected a table of options ([truth.{}])", force->name));
-        if (!(fm.*(force->on))) p.fail(*f, fmt::format("options of a force that is not in [truth] forces"));
+        if (!(fm.*(force->on))) p.fail(*f, "options of a force that is not in [truth] forces");
         for (auto&& [k, v] : *tbl) {
-            const field of = sub(*f, k, v);
+            const field of{&v, k.source().begin, fmt::format("[truth.{}] {}", force->name, k.str())};
             const force_option* o = find_force_option(force->name, k.str());
             if (o == nullptr) {
                 std::string names;
@@ -652,11 +650,19 @@ void parse_truth_section(const parser& p, const section& sec, study& st)
         st.truth.forces = std::move(cf.model);
         st.truth.force_records = std::move(cf.records);
         st.truth.epoch_utc = std::move(cf.epoch_utc);
-    } catch (const std::invalid_argument& e) {
-        const field where = first_table ? *first_table
-                            : forces_field ? *forces_field
-                                           : field{nullptr, sec.pos, "[truth]"};
-        p.fail(where, e.what());
+    } catch (const force_config_error& e) {
+        // The message points at the option it concerns, else at the list of forces.
+        if (e.option == "epoch" && epoch_field) p.fail(*epoch_field, e.reason);
+        if (!e.force.empty())
+            if (const auto t = sec.get(e.force)) {
+                if (const toml::table* tbl = t->node->as_table(); tbl != nullptr && !e.option.empty())
+                    if (const auto it = tbl->find(e.option); it != tbl->end())
+                        p.fail(field{&it->second, it->first.source().begin,
+                                     fmt::format("[truth.{}] {}", e.force, e.option)},
+                               e.reason);
+                p.fail(*t, e.reason);
+            }
+        p.fail(forces_field ? *forces_field : field{nullptr, sec.pos, "[truth]"}, e.what());
     }
 }
 

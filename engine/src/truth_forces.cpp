@@ -110,8 +110,7 @@ loaded_field load_field(const force_settings& s, std::string_view force)
         p = s.base_dir / p;
     lf.path = p.string();
     std::ifstream in(p, std::ios::binary);
-    if (!in)
-        throw std::invalid_argument(fmt::format("[truth.{}] file = \"{}\": cannot read {}", force, lf.given, lf.path));
+    if (!in) throw force_config_error(std::string(force), "file", fmt::format("cannot read {}", lf.path));
     std::ostringstream buf;
     buf << in.rdbuf();
     const std::string bytes = buf.str();
@@ -119,7 +118,7 @@ loaded_field load_field(const force_settings& s, std::string_view force)
     try {
         lf.field = parse_gravity_field(bytes, lf.path);
     } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(fmt::format("[truth.{}] file = \"{}\": {}", force, lf.given, e.what()));
+        throw force_config_error(std::string(force), "file", e.what());
     }
     return lf;
 }
@@ -195,7 +194,9 @@ std::string force_option_violation(const force_option& o, const force_option_val
 
 bool needs_epoch(const force_model& fm) noexcept
 {
-    return fm.gravity_field || fm.drag || fm.srp || fm.sun || fm.moon;
+    // Drag's exponential model needs no Sun (the atmosphere's rotation is the Earth's rate, not its angle).
+    const bool bulge = fm.drag && (!fm.atmosphere || fm.atmosphere->kind == atmosphere_kind::harris_priester);
+    return fm.gravity_field || bulge || fm.srp || fm.sun || fm.moon;
 }
 
 std::filesystem::path relmc_data_dir()
@@ -215,13 +216,13 @@ configured_forces configure_forces(const force_model& switches, const force_sett
     fm.radiation.reset();
     fm.ephemeris.reset();
     if (fm.zonal && fm.j2)
-        throw std::invalid_argument("zonal includes J2: list j2 or zonal, not both");
+        throw force_config_error("", "", "zonal includes J2: list j2 or zonal, not both");
     if (fm.gravity_field && (fm.j2 || fm.zonal))
-        throw std::invalid_argument("gravity_field includes J2 and the zonal terms: list neither with it");
+        throw force_config_error("", "", "gravity_field includes J2 and the zonal terms: list neither with it");
     for (const auto& [force, opts] : s.options) {
         const auto id = force_from_name(force);
         if (!id || !(fm.*((*id)->on)))
-            throw std::invalid_argument(fmt::format("[truth.{}]: options of a force not in [truth] forces", force));
+            throw force_config_error(force, "", "options of a force that is not in [truth] forces");
     }
 
     std::optional<epoch> ep;
@@ -229,19 +230,20 @@ configured_forces configure_forces(const force_model& switches, const force_sett
         try {
             ep = parse_epoch_utc(s.epoch_utc);
         } catch (const std::invalid_argument& e) {
-            throw std::invalid_argument(fmt::format("[truth] epoch = \"{}\": {}", s.epoch_utc, e.what()));
+            throw force_config_error("", "epoch", e.what());
         }
         out.epoch_utc = ep->utc_iso;
     }
-    if (needs_epoch(fm) && !ep) {
+    const bool hp = fm.drag && text(s, "drag", "density") == "harris_priester";
+    if ((fm.gravity_field || hp || fm.srp || fm.sun || fm.moon) && !ep) {
         std::string which;
         for (const force_id f : enabled_forces(fm))
-            if (f->on == &force_model::gravity_field || f->on == &force_model::drag || f->on == &force_model::srp ||
-                f->on == &force_model::sun || f->on == &force_model::moon)
+            if (f->on == &force_model::gravity_field || (f->on == &force_model::drag && hp) ||
+                f->on == &force_model::srp || f->on == &force_model::sun || f->on == &force_model::moon)
                 (which += which.empty() ? "" : ", ") += f->name;
-        throw std::invalid_argument(
-            fmt::format("{} need{} [truth] epoch (UTC, e.g. \"2026-03-20T12:00:00Z\")", which,
-                        which.find(',') == std::string::npos ? "s" : ""));
+        throw force_config_error("", "",
+                                 fmt::format("{} need{} [truth] epoch (UTC, e.g. \"2026-03-20T12:00:00Z\")", which,
+                                             which.find(',') == std::string::npos ? "s" : ""));
     }
 
     for (const force_id f : enabled_forces(fm)) {
@@ -251,8 +253,8 @@ configured_forces configure_forces(const force_model& switches, const force_sett
             const loaded_field lf = load_field(s, "zonal");
             const int n = static_cast<int>(number(s, "zonal", "degree"));
             if (n > lf.field.max_degree)
-                throw std::invalid_argument(fmt::format("[truth.zonal] degree = {}: the file {} stops at degree {}", n,
-                                                        lf.given, lf.field.max_degree));
+                throw force_config_error("zonal", "degree",
+                                         fmt::format("the file {} stops at degree {}", lf.given, lf.field.max_degree));
             fm.zonal_terms = std::make_shared<const gravity_terms>(make_gravity_terms(lf.field, n, 0));
             record_field(r, lf, n, 0);
         } else if (f->on == &force_model::gravity_field) {
@@ -260,12 +262,10 @@ configured_forces configure_forces(const force_model& switches, const force_sett
             const int n = static_cast<int>(number(s, "gravity_field", "degree"));
             const int m = given(s, "gravity_field", "order") ? static_cast<int>(number(s, "gravity_field", "order")) : n;
             if (n > lf.field.max_degree)
-                throw std::invalid_argument(fmt::format("[truth.gravity_field] degree = {}: the file {} stops at degree "
-                                                        "{}",
-                                                        n, lf.given, lf.field.max_degree));
+                throw force_config_error("gravity_field", "degree",
+                                         fmt::format("the file {} stops at degree {}", lf.given, lf.field.max_degree));
             if (m > n)
-                throw std::invalid_argument(
-                    fmt::format("[truth.gravity_field] order = {}: must not exceed degree = {}", m, n));
+                throw force_config_error("gravity_field", "order", fmt::format("must not exceed degree = {}", n));
             fm.field_terms = std::make_shared<const gravity_terms>(make_gravity_terms(lf.field, n, m));
             fm.earth_rotation_angle0 = earth_rotation_angle(*ep);
             record_field(r, lf, n, m);
@@ -322,7 +322,7 @@ configured_forces configure_forces(const force_model& switches, const force_sett
             add(r, "inclination_rad", number_text(fm.moon_params.inclination));
             add(r, "phase_rad", number_text(fm.moon_params.phase));
         }
-        if (needs_epoch(fm) && f->on != &force_model::two_body) add(r, "epoch_utc", out.epoch_utc);
+        if (!out.epoch_utc.empty() && f->on != &force_model::two_body) add(r, "epoch_utc", out.epoch_utc);
         out.records.push_back(std::move(r));
     }
     if (needs_ephemeris(fm)) {

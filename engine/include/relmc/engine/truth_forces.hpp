@@ -74,9 +74,20 @@ struct force_record {
     std::vector<std::string> parameter_values;
 };
 
+// A configuration that cannot be built: the force and option it concerns ("" where none: the force list; option
+// "epoch" for [truth] epoch), and the reason, for the study parser's and the command line's messages.
+struct force_config_error : std::invalid_argument {
+    std::string force, option, reason;
+    force_config_error(std::string f, std::string o, std::string why)
+        : std::invalid_argument(f.empty() ? why : "[truth." + f + "] " + o + ": " + why), force(std::move(f)),
+          option(std::move(o)), reason(std::move(why))
+    {
+    }
+};
+
 // fm's switches with the parameter objects of settings built (coefficient file read and truncated, epoch, Sun and
-// Moon table for [0, ephemeris_span_s], atmosphere, radiation). Throws std::invalid_argument with the option and the
-// reason (unreadable or malformed file, degree beyond the file's, a missing or malformed epoch).
+// Moon table for [0, ephemeris_span_s], atmosphere, radiation). Throws force_config_error (unreadable or malformed
+// file, degree beyond the file's, a missing or malformed epoch, forces that exclude each other).
 struct configured_forces {
     force_model model;
     std::vector<force_record> records; //!< each enabled force, registry order
