@@ -49,6 +49,17 @@ for entry in "${studies[@]}"; do
     "$python" scripts/plot_study.py "$out" --out "$figures" --figures "$kinds"
 done
 
+# The LEO truth ladder (README "Which model to use where"): studies/leo_truth_ladder.toml and the four lower rungs
+# truth_ladder.py writes from it, 1728 samples each (~1.5 min on 2 cores); the Markdown tables go to a file.
+start=$(date +%s%N)
+"$python" scripts/truth_ladder.py "$relmc" --results "$results/leo_truth_ladder" \
+    --figure "$figures/leo_truth_ladder.png" ${THREADS:+--threads "$THREADS"} >"$results/leo_truth_ladder.md"
+end=$(date +%s%N)
+ms=$(( (end - start) / 1000000 ))
+printf 'leo_truth_ladder: 5 rungs %d.%01d s (tables in %s)\n' $((ms / 1000)) $((ms % 1000 / 100)) \
+    "$results/leo_truth_ladder.md"
+echo "$figures/leo_truth_ladder.png"
+
 # Hou sec. 4 control studies (docs/hou-control.md): four single-sample runs of 5000 revolutions, ~10 s each, and
 # the 32-sample Monte Carlo (~2 min on 2 cores).
 for name in hou2012_control hou2012_control_free hou2012_control_moon hou2012_control_moon_free hou2012_control_mc; do
