@@ -20,20 +20,26 @@ orbit) and /time/t (in orbits). Only samples with status 0 at every rung enter, 
 samples. Quantiles are order statistics x_(ceil(q n)) (numpy's "inverted_cdf"), the definition of the file's
 summary tables.
 
-Prints a Markdown table: per model and rung the median and p90 of the largest position error over 1 and over 15
-orbits [m], the median divided by the initial separation, and the change of the 15-orbit median from the rung
-below; then the 15-orbit median by perigee altitude band and ballistic-coefficient difference at rungs c and d.
-Draws FIGURE: per model, the median error at each rung (grouped bars, log scale) and the increments.
+Prints Markdown tables (order statistics over the samples valid at every rung):
+  - what each rung does to the truth itself: median / p90 of max |r_truth - r_truth of the rung below| over 1 and
+    over 15 orbits;
+  - per model and rung: median / p90 of the largest position error over 1 and over 15 orbits [m], the median of it
+    divided by the initial separation, and the median over the samples of its change from the rung below;
+  - the drag step (rung c -> d) by chief perigee altitude and ballistic-coefficient difference;
+  - rungs a and e by chief eccentricity, and rungs a, c, e by formation size (normalized).
+Draws FIGURE: per model, the median error at each rung (grouped bars, log scale) and the median size of each rung's
+step, with the truth's own shift, for 1 and for 15 orbits.
 
 Cross-checks (exit 1 with a message on any mismatch): every rung's /samples table equals the top rung's (same
 draws; the drawn velocity's other convention goes through the truth's frame rate and may differ) and so does the
-initialized inertial state (x0 .. z0, vx0_w .. vz0_w of truth/samples); at every rung the file's summary p50 and p90 of pos_err_max of every model equal the order statistics
-recomputed here from the per-sample table within the stored quantile_relative_accuracy, and its count equals the
-number of status-0 rows; pos_err_max equals the largest error recomputed from the stored trajectories (relative
-1e-12); every model's trajectories are the same bits at every rung (the models never see the truth's forces), so a
+initialized inertial state (x0 .. z0, vx0_w .. vz0_w of truth/samples); at every rung the file's summary p50 and
+p90 of pos_err_max of every model equal the order statistics recomputed here from the per-sample table within the
+stored quantile_relative_accuracy, and its count equals the number of status-0 rows; pos_err_max equals the
+largest error recomputed from the stored trajectories (relative 1e-12); every model's trajectories are the same bits at every rung (the models never see the truth's forces), so a
 model's error moves between rungs by at most the truth's own shift, checked sample by sample; every valid truth
 trajectory is smooth on its grid (second differences below 4 h^2 of its median |r|, h the grid's phase step), which
-catches output values that jump although the sample's status is 0. Exit 2 on bad arguments or a study without the expected forces.
+catches output values that jump although the sample's status is 0. Exit 2 on bad arguments or a study without the
+expected forces.
 """
 import argparse
 import os
@@ -212,7 +218,8 @@ def load(path):
                               "need every sample's ([output] trajectories = samples)")
         d = {
             "rule": rule, "models": models, "samples": f["/samples"][()], "status": truth["status"],
-            "sep0": truth["separation0"], "init": truth, "dt_orbit": dt_orbit, "velocity": as_str(f.attrs["deputy_velocity"]), "forces": [as_str(x) for x in f["/truth"].attrs["forces"]],
+            "sep0": truth["separation0"], "init": truth, "dt_orbit": dt_orbit,
+            "velocity": as_str(f.attrs["deputy_velocity"]), "forces": [as_str(x) for x in f["/truth"].attrs["forces"]],
             "qacc": float(f.attrs["quantile_relative_accuracy"]), "max15": {}, "max1": {}, "max15_traj": {},
             "summary": {}, "one": one, "r_truth": r_truth, "r_model": {},
         }
