@@ -35,9 +35,9 @@ draws; the drawn velocity's other convention goes through the truth's frame rate
 initialized inertial state (x0 .. z0, vx0_w .. vz0_w of truth/samples); at every rung the file's summary p50 and
 p90 of pos_err_max of every model equal the order statistics recomputed here from the per-sample table within the
 stored quantile_relative_accuracy, and its count equals the number of status-0 rows; pos_err_max equals the
-largest error recomputed from the stored trajectories (relative 1e-12); every model's trajectories are the same bits at every rung (the models never see the truth's forces), so a
-model's error moves between rungs by at most the truth's own shift, checked sample by sample; every valid truth
-trajectory is smooth on its grid (second differences below 4 h^2 of its median |r|, h the grid's phase step), which
+largest error recomputed from the stored trajectories (relative 1e-12); every model's trajectories are the same
+bits at every rung (the models never see the truth's forces), so a model's error moves between rungs by at most the
+truth's own shift, checked sample by sample; every valid truth trajectory is smooth on its grid (second differences below 4 h^2 of its median |r|, h the grid's phase step), which
 catches output values that jump although the sample's status is 0. Exit 2 on bad arguments or a study without the
 expected forces.
 """
