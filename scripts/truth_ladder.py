@@ -30,16 +30,16 @@ Prints Markdown tables (order statistics over the samples valid at every rung):
 Draws FIGURE: per model, the median error at each rung (grouped bars, log scale) and the median size of each rung's
 step, with the truth's own shift, for 1 and for 15 orbits.
 
-Cross-checks (exit 1 with a message on any mismatch): every rung's /samples table equals the top rung's (same
-draws; the drawn velocity's other convention goes through the truth's frame rate and may differ) and so does the
-initialized inertial state (x0 .. z0, vx0_w .. vz0_w of truth/samples); at every rung the file's summary p50 and
-p90 of pos_err_max of every model equal the order statistics recomputed here from the per-sample table within the
-stored quantile_relative_accuracy, and its count equals the number of status-0 rows; pos_err_max equals the
-largest error recomputed from the stored trajectories (relative 1e-12); every model's trajectories are the same
-bits at every rung (the models never see the truth's forces), so a model's error moves between rungs by at most the
-truth's own shift, checked sample by sample; every valid truth trajectory is smooth on its grid (second differences below 4 h^2 of its median |r|, h the grid's phase step), which
-catches output values that jump although the sample's status is 0. Exit 2 on bad arguments or a study without the
-expected forces.
+Cross-checks (exit 1 with a message on any mismatch): every rung's /samples table equals the top rung's (same draws;
+the drawn velocity's other convention goes through the truth's frame rate and may differ) and so does the
+initialized inertial state (x0 .. z0, vx0_w .. vz0_w of truth/samples); at every rung the file's summary p50 and p90
+of pos_err_max of every model equal the order statistics recomputed here from the per-sample table within the stored
+quantile_relative_accuracy, and its count equals the number of status-0 rows; pos_err_max equals the largest error
+recomputed from the stored trajectories (relative 1e-12); every model's trajectories are the same bits at every rung
+(the models never see the truth's forces), so a model's error moves between rungs by at most the truth's own shift,
+checked sample by sample; every valid truth trajectory is smooth on its grid (second differences below 4 h^2 of its
+median |r|, h the grid's phase step), which catches output values that jump although the sample's status is 0. Exit
+2 on bad arguments or a study without the expected forces.
 """
 import argparse
 import os
