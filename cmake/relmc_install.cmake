@@ -10,6 +10,8 @@ install(TARGETS relmc_kernels relmc_engine EXPORT relmcTargets
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/kernels/include/ ${PROJECT_SOURCE_DIR}/engine/include/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+# The shipped coefficient files, found beside an installed relmc (truth_forces.hpp, relmc_data_dir).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/relmc/data)
 install(EXPORT relmcTargets NAMESPACE relmc:: DESTINATION ${RELMC_INSTALL_CMAKEDIR})
 
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/relmcConfig.cmake.in

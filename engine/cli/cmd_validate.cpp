@@ -36,6 +36,17 @@ void add_validate_command(CLI::App& app)
         fmt::print("  truth:   {}, {}, accuracy {:g}{}\n", enabled_force_names(st.truth.forces, " + "),
                    to_string(st.truth.integrator), st.truth.accuracy,
                    st.truth.rtol > 0.0 ? fmt::format(" (rtol override {:g})", st.truth.rtol) : std::string());
+        if (!st.truth.epoch_utc.empty()) fmt::print("  epoch:   {} (UTC)\n", st.truth.epoch_utc);
+        // The forces' parameters that decide what the truth is (the full record is in the result file's /truth).
+        for (const force_record& r : st.truth.force_records) {
+            std::string shown;
+            for (std::size_t q = 0; q < r.parameter_names.size(); ++q) {
+                const std::string& n = r.parameter_names[q];
+                if (n == "file" || n == "degree" || n == "order" || n == "density" || n == "shadow" || n == "sha256")
+                    shown += fmt::format("{}{} = {}", shown.empty() ? "" : ", ", n, r.parameter_values[q]);
+            }
+            if (!shown.empty()) fmt::print("  {:<8} {}\n", r.name + ":", shown);
+        }
         fmt::print("  time:    {} grid points{}\n", grid_points(st),
                    st.time.explicit_times
                        ? std::string(" (explicit)")

@@ -202,6 +202,14 @@ bool needs_epoch(const force_model& fm) noexcept
 std::filesystem::path relmc_data_dir()
 {
     if (const char* env = std::getenv("RELMC_DATA_DIR"); env != nullptr && *env != '\0') return env;
+    // The source tree's data/ (a build tree's relmc), else share/relmc/data beside an installed relmc's bin/.
+    std::error_code ec;
+    if (std::filesystem::is_directory(RELMC_DATA_DIR_DEFAULT, ec)) return RELMC_DATA_DIR_DEFAULT;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        const std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "relmc" / "data";
+        if (std::filesystem::is_directory(installed, ec)) return installed;
+    }
     return RELMC_DATA_DIR_DEFAULT;
 }
 

@@ -64,7 +64,8 @@ struct force_settings {
 // Forces that need [truth] epoch (the Earth's orientation or the Sun and Moon).
 [[nodiscard]] bool needs_epoch(const force_model& fm) noexcept;
 
-// The folder of the coefficient files shipped with relmc (data/ of the source tree, or $RELMC_DATA_DIR).
+// The folder of the coefficient files shipped with relmc: $RELMC_DATA_DIR, else the source tree's data/, else
+// share/relmc/data of an installed relmc.
 [[nodiscard]] std::filesystem::path relmc_data_dir();
 
 // The record of one enabled force (/truth/<force> in the result file): its parameters as text, in a fixed order.
