@@ -30,16 +30,17 @@ Prints Markdown tables (order statistics over the samples valid at every rung):
 Draws FIGURE: per model, the median error at each rung (grouped bars, log scale) and the median size of each rung's
 step, with the truth's own shift, for 1 and for 15 orbits.
 
-Cross-checks (exit 1 with a message on any mismatch): every rung's /samples table equals the top rung's (same draws;
-the drawn velocity's other convention goes through the truth's frame rate and may differ) and so does the
-initialized inertial state (x0 .. z0, vx0_w .. vz0_w of truth/samples); at every rung the file's summary p50 and p90
-of pos_err_max of every model equal the order statistics recomputed here from the per-sample table within the stored
-quantile_relative_accuracy, and its count equals the number of status-0 rows; pos_err_max equals the largest error
-recomputed from the stored trajectories (relative 1e-12); every model's trajectories are the same bits at every rung
-(the models never see the truth's forces), so a model's error moves between rungs by at most the truth's own shift,
-checked sample by sample; every valid truth trajectory is smooth on its grid (second differences below 4 h^2 of its
-median |r|, h the grid's phase step), which catches output values that jump although the sample's status is 0. Exit
-2 on bad arguments or a study without the expected forces.
+Cross-checks (exit 1 with a message on any mismatch): each file's /truth record has the rung's forces and every
+[truth.<force>] option the rung set, and a force shared with the top rung ran with the same parameters; every rung's
+/samples table equals the top rung's (same draws; the drawn velocity's other convention goes through the truth's
+frame rate and may differ) and so does the initialized inertial state (x0 .. z0, vx0_w .. vz0_w of truth/samples);
+at every rung the file's summary p50 and p90 of pos_err_max of every model equal the order statistics recomputed
+here from the per-sample table within the stored quantile_relative_accuracy, and its count equals the number of
+status-0 rows; pos_err_max equals the largest error recomputed from the stored trajectories (relative 1e-12); every
+model's trajectories are the same bits at every rung (the models never see the truth's forces), so a model's error
+moves between rungs by at most the truth's own shift, checked sample by sample; every valid truth trajectory is
+smooth on its grid (second differences below 4 h^2 of its median |r|, h the grid's phase step), which catches output
+values that jump although the sample's status is 0. Exit 2 on bad arguments or a study without the expected forces.
 """
 import argparse
 import os
@@ -221,6 +222,9 @@ def load(path):
             "sep0": truth["separation0"], "init": truth, "dt_orbit": dt_orbit,
             "velocity": as_str(f.attrs["deputy_velocity"]), "forces": [as_str(x) for x in f["/truth"].attrs["forces"]],
             "qacc": float(f.attrs["quantile_relative_accuracy"]), "max15": {}, "max1": {}, "max15_traj": {},
+            "records": {k: dict(zip([as_str(x) for x in g.attrs["parameter_names"]],
+                                    [as_str(x) for x in g.attrs["parameter_values"]]))
+                        for k, g in f["/truth"].items() if "parameter_names" in g.attrs},
             "summary": {}, "one": one, "r_truth": r_truth, "r_model": {},
         }
         for m in models:
@@ -236,6 +240,29 @@ def load(path):
             row = summ[[as_str(c) == "pos_err_max" for c in summ["column"]]][0]
             d["summary"][m] = {k: float(row[k]) for k in ("count", "p50", "p90")}
     return d
+
+
+def check_records(key, d, truth_table, top):
+    """The file's /truth/<force> record (what the engine ran) holds every option the rung's [truth.<force>] table
+    set, and a force shared with the top rung ran with the same parameters there (same field file, same density
+    model). Files written before relmc recorded the forces have no records and skip this check."""
+    if not d["records"]:
+        return
+    for force, table in ((k, v) for k, v in truth_table.items() if isinstance(v, dict)):
+        rec = d["records"].get(force)
+        if rec is None:
+            raise CheckFailed(f"rung {key}: no /truth/{force} record in the file")
+        for name, value in table.items():
+            got = rec.get(name)
+            same = got is not None and (got == str(value) if isinstance(value, str) else
+                                        np.isclose(float(got), float(value), rtol=1e-15, atol=0))
+            if not same:
+                raise CheckFailed(f"rung {key}: [truth.{force}] {name} = {value!r}, the file's record has {got!r}")
+    for force, rec in d["records"].items():
+        if force in top["records"] and rec != top["records"][force]:
+            other = top["records"][force]
+            diff = sorted(k for k in set(rec) | set(other) if rec.get(k) != other.get(k))
+            raise CheckFailed(f"rung {key}: /truth/{force} differs from the top rung's in {diff}")
 
 
 def cross_check(key, d, top):
@@ -337,9 +364,10 @@ def main():
                   f"{load1[0]:.1f} after", file=sys.stderr)
         data = {key: load(outdir / f"rung_{key}.h5") for key, *_ in rungs}
         top = data[rungs[-1][0]]
-        for key, _, forces, _ in rungs:
+        for key, _, forces, path in rungs:
             if data[key]["forces"] != list(forces):
                 raise CheckFailed(f"rung {key}: the file's /truth forces {data[key]['forces']} are not {forces}")
+            check_records(key, data[key], tomllib.loads(path.read_text())["truth"], top)
             cross_check(key, data[key], top)
     except CheckFailed as exc:
         print(f"truth_ladder.py: CHECK FAILED: {exc}", file=sys.stderr)
