@@ -12,6 +12,8 @@
 #include "relmc/kernels/epoch.hpp"
 #include "relmc/kernels/srp.hpp"
 
+#include "support/quad_vectors.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -26,16 +28,9 @@ using namespace relmc;
 
 namespace {
 
-using quad = __float128;
-using q3 = std::array<quad, 3>;
+using namespace quad_vectors;
 
-quad qsqrt(quad x)
-{
-    if (x <= 0) return 0;
-    quad y = std::sqrt(static_cast<double>(x));
-    for (int k = 0; k < 3; ++k) y = 0.5 * (y + x / y);
-    return y;
-}
+
 // ln 2 = 2 atanh(1/3) = 2 sum (1/3)^(2k+1) / (2k+1).
 quad qln2()
 {
@@ -67,34 +62,6 @@ quad qlog(quad x)
         y += 2 * (x - e) / (x + e);
     }
     return y;
-}
-q3 to_q(const vec3& v)
-{
-    return {v.x(), v.y(), v.z()};
-}
-q3 add(const q3& a, const q3& b)
-{
-    return {a[0] + b[0], a[1] + b[1], a[2] + b[2]};
-}
-q3 sub(const q3& a, const q3& b)
-{
-    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-quad dot(const q3& a, const q3& b)
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-quad norm(const q3& a)
-{
-    return qsqrt(dot(a, a));
-}
-vec3 to_d(const q3& a)
-{
-    return {double(a[0]), double(a[1]), double(a[2])};
-}
-double rel_err(const vec3& got, const vec3& ref)
-{
-    return (got - ref).norm() / ref.norm();
 }
 
 // Density written out from the header's formulas (M&G sec. 3.5.2 / Vallado eq. 8-33), in quad.

@@ -16,6 +16,8 @@
 #include "relmc/kernels/gravity_field.hpp"
 #include "relmc/kernels/sha256.hpp"
 
+#include "support/quad_vectors.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -32,40 +34,9 @@ using namespace relmc;
 
 namespace {
 
-using quad = __float128;
-using q3 = std::array<quad, 3>;
+using namespace quad_vectors;
 
-// sqrt in quad for any positive x: scaled by exact powers of two into double range, seeded by the double sqrt,
-// three Newton steps (quadratic convergence from 53 to > 113 bits).
-quad qsqrt(quad x)
-{
-    if (x <= 0) return 0;
-    quad scale = 1;
-    const quad two500 = [] {
-        quad p = 1;
-        for (int i = 0; i < 500; ++i) p *= 2;
-        return p;
-    }();
-    while (x < quad(1e-280)) {
-        x *= two500 * two500;
-        scale /= two500;
-    }
-    while (x > quad(1e280)) {
-        x /= two500 * two500;
-        scale *= two500;
-    }
-    quad y = std::sqrt(static_cast<double>(x));
-    for (int k = 0; k < 3; ++k) y = 0.5 * (y + x / y);
-    return y * scale;
-}
-q3 to_q(const vec3& v)
-{
-    return {v.x(), v.y(), v.z()};
-}
-vec3 to_d(const q3& a)
-{
-    return {double(a[0]), double(a[1]), double(a[2])};
-}
+
 
 // Field acceleration of degrees 2..N, orders 0..min(n, M), at r (Earth-fixed), in quad. Not at the poles (x = y = 0).
 q3 ref_accel(const gravity_field& f, int N, int M, const q3& r)
@@ -126,10 +97,6 @@ vec3 ref_diff(const gravity_field& f, int N, int M, const vec3& r_C, const vec3&
     return to_d(q3{aD[0] - aC[0], aD[1] - aC[1], aD[2] - aC[2]});
 }
 
-double rel_err(const vec3& got, const vec3& ref)
-{
-    return (got - ref).norm() / ref.norm();
-}
 
 std::string read_text(const std::string& path)
 {
