@@ -1776,23 +1776,21 @@ void print_result_summary(const result_info& i, std::ostream& out)
         << " samples written (chunks " << i.chunks_done << " / " << i.chunks_total << " of " << i.chunk_size << ")\n";
     out << "rules:     " << i.rules.size() << ": " << join(i.rules, ", ") << "\n";
     out << "models:    " << i.models.size() << ": " << join(i.models, ", ") << "\n";
-    for (const model_record& m : i.model_records) {
-        if (m.option_names.empty()) continue;
-        out << "options:   " << m.name << ":";
-        for (std::size_t q = 0; q < m.option_names.size() && q < m.option_values.size(); ++q)
-            out << (q == 0 ? " " : ", ") << m.option_names[q] << " = " << m.option_values[q];
+    // One line "<prefix><name>: a = 1, b = 2" of a model's options or a force's parameters (none if it has none).
+    const auto named_values = [&out](std::string_view prefix, const std::string& name, const auto& names,
+                                     const auto& values) {
+        if (names.empty()) return;
+        out << prefix << name << ":";
+        for (std::size_t q = 0; q < names.size() && q < values.size(); ++q)
+            out << (q == 0 ? " " : ", ") << names[q] << " = " << values[q];
         out << "\n";
-    }
+    };
+    for (const model_record& m : i.model_records) named_values("options:   ", m.name, m.option_names, m.option_values);
     if (!i.truth_integrator.empty())
         out << "truth:     " << i.truth_integrator << ", accuracy " << i.truth_accuracy << ", forces "
             << join(i.truth_forces, ", ") << (i.truth_epoch.empty() ? "" : ", epoch " + i.truth_epoch) << "\n";
-    for (const force_record& r : i.truth_force_records) {
-        if (r.parameter_names.empty()) continue;
-        out << "  " << r.name << ":";
-        for (std::size_t q = 0; q < r.parameter_names.size() && q < r.parameter_values.size(); ++q)
-            out << (q == 0 ? " " : ", ") << r.parameter_names[q] << " = " << r.parameter_values[q];
-        out << "\n";
-    }
+    for (const force_record& r : i.truth_force_records)
+        named_values("  ", r.name, r.parameter_names, r.parameter_values);
     out << "time grid: " << i.time.size() << " points";
     if (!i.time.empty()) out << ", " << i.time.front() << " .. " << i.time.back() << " [" << i.time_units << "]";
     out << "; trajectories stored for " << i.n_trajectories << " samples\n";
