@@ -3,13 +3,15 @@
 
 Reads the Google Benchmark JSON files bench_analytic.json, bench_truth.json, bench_elements.json, bench_study.json,
 the SciPy baseline truth_scipy.json (bench/baselines/truth_scipy.py) and memory.json (scripts/bench_memory.sh), and
-writes one table with every row of docs/targets.md section 3: the figure measured, its target, met or not, and its baseline
-ratio; then every benchmark as measured. A figure whose benchmark is missing is reported as "not measured".
+writes one table with every row of docs/targets.md section 3: the figure measured, its target, met or not, and its
+baseline ratio; then the truth per force set (bench_truth's bm_truth_forces rows beside CVODE's, and the cost of one
+right-hand side of each force, bm_force_block); then every benchmark as measured. A figure whose benchmark is missing
+is reported as "not measured".
 
 Usage: bench_report.py [--results results/bench] [--output docs/benchmarks.md]
 
-Benchmark names are mapped to docs/targets.md rows by the table PATTERNS below (one regular expression per benchmark family,
-with named groups for the fields the rows select on): adapt it there when a benchmark is renamed.
+Benchmark names are mapped to docs/targets.md rows by the table PATTERNS below (one regular expression per benchmark
+family, with named groups for the fields the rows select on): adapt it there when a benchmark is renamed.
 """
 
 import argparse
@@ -38,6 +40,14 @@ PATTERNS = {
         "sample_orbits/s",
     ),
     "study": ("bench_study", r"bm_study_default/(?P<threads>\d+)", "seconds"),
+    # The truth per force set (set: index in bench_truth.cpp's force_sets; the forces are in the label, "... forces
+    # two_body + gravity_field 20x20 + ..."), and one right-hand side of each set (accelerations_block).
+    "truth_forces": (
+        "bench_truth",
+        r"bm_truth_forces/(?P<set>\d+)/(?P<batch>\d+)/(?P<threads>\d+)/(?P<samples>\d+)/(?P<integrator>[012])",
+        "sample_orbits/s",
+    ),
+    "force_block": ("bench_truth", r"bm_force_block/(?P<set>\d+)", "ns/lane"),
 }
 TRUTH_MODES = {"batch": "0", "per_sample": "1"}
 TRUTH_INTEGRATORS = {"rkn86": "0", "dop853": "1", "cvode": "2"}  # bench_truth's last argument (truth_integrator)
@@ -58,6 +68,21 @@ SCALING_TARGET = 1.85  # 2 threads / 1 thread
 MEMORY_TARGET_MB = 500.0  # peak RSS, 1e6 samples without trajectories
 MEMORY_SAMPLES = 1_000_000
 STUDY_TARGET_S = 2.0  # default study end to end on 2 cores (issue 10)
+# The truth per force set (bm_truth_forces), named as the benchmarks label them.
+FORCE_SET_J2 = "two_body + j2"  # today's default: its speed must not change with the new forces
+# bm_truth's J2 row (RKN 8(6), batch 64, 1 thread) before the forces, on CPU time: docs/benchmarks.md of 2026-12-22,
+# commit c48b722, 100 % CPU share (so wall = CPU rate). Its CPU-time rate today must be within the tolerance of it.
+J2_BASELINE_CPU_RATE = 4.60e5  # sample-orbits per CPU second
+J2_BASELINE_SOURCE = "c48b722 (2026-12-22 report)"
+FORCE_SET_J2_TOLERANCE = 0.10  # [-] allowed loss (noise of a 1-thread CPU-time rate on the shared machine: ~2 %)
+FORCE_SET_FULL = "two_body + gravity_field 20x20 + drag + srp + sun + moon"
+FORCE_SET_FULL_TARGET = 1e5  # sample-orbits/s, RKN 8(6), 2 threads
+FORCE_SET_FULL_VS_CVODE_TARGET = 10.0  # RKN 8(6) vs the CVODE batch path on the same forces, same run
+FORCE_SET_TWO_BODY = "two_body"  # the bm_force_block row the other forces' own costs are measured over
+# A force-set rate or ratio counts only if the RKN 8(6) run's max. relative error is within 10x the truth's accuracy
+# target (1e-9): truth_options_for's tolerances are calibrated on two-body + J2 (docs/targets.md section 2), and a
+# rate at an error far beyond it is not the same work as CVODE's.
+FORCE_SET_ACCURACY_LIMIT = 10 * TRUTH_ACCURACY
 # ---------------------------------------------------------------------------------------------------------------------
 
 SUFFIX = re.compile(r"(/(real_time|process_time|manual_time|iterations:\d+|min_time:[0-9.e+-]+s?|repeats:\d+))+$")
@@ -161,7 +186,8 @@ def spec_rows(files, scipy, memory):
     """Rows of the docs/targets.md table: (what, measured, target, met, baseline ratio)."""
     rows = []
 
-    # --- analytic kernels, 4096 x 256 in the study path's calls of 16 lanes, 2 threads; batch vs scalar per core; thread scaling
+    # --- analytic kernels, 4096 x 256 in the study path's calls of 16 lanes, 2 threads; batch vs scalar per core;
+    # thread scaling
     for model, label, target in ANALYTIC_TARGETS:
         b2 = best(family(files, "analytic", model=model, path="batch", batch=ANALYTIC_BATCH, threads=2))
         s2 = best(family(files, "analytic", model=model, path="scalar", threads=2))
@@ -253,6 +279,8 @@ def spec_rows(files, scipy, memory):
                      (f"; relmc truth {scipy['relmc_truth_max_rel_sep_error_final']:.1e} on the same reference"
                       if scipy.get("relmc_truth_max_rel_sep_error_final") is not None else "")))
 
+    rows += force_set_spec_rows(files)
+
     # --- thread scaling: every hot path measured at 1 and 2 threads with otherwise identical arguments
     for key, label, unit in (("analytic", "analytic", "evals/s"), ("truth", "truth", "sample-orbits/s")):
         by_rest = {}
@@ -307,6 +335,181 @@ def spec_rows(files, scipy, memory):
         rows.append((what, f"{st['2']:.2f} s{rate}", f"< {STUDY_TARGET_S:g} s", verdict(st["2"] < STUDY_TARGET_S),
                      f"{st['1'] / st['2']:.2f}x 1 thread ({st['1']:.2f} s)" if "1" in st else "-"))
     return rows
+
+
+INTEGRATOR_NAMES = {v: k for k, v in TRUTH_INTEGRATORS.items()}
+
+
+def forces_label(b, g):
+    """The forces of a bm_truth_forces or bm_force_block run, from its label ("... forces <names>")."""
+    m = re.search(r"forces (.+)$", b.get("label", ""))
+    return m.group(1) if m else f"force set {g.get('set')}"
+
+
+def force_set_runs(files):
+    """bm_truth_forces runs by force set: {forces: {(integrator name, threads): run}}, in the benchmarks' set order."""
+    by_set = {}
+    for name, _, g in sorted(family(files, "truth_forces"), key=lambda r: int(r[2]["set"])):
+        b = files["bench_truth"].runs[name]
+        by_set.setdefault(forces_label(b, g), {})[(INTEGRATOR_NAMES.get(g["integrator"], "?"), g["threads"])] = b
+    return by_set
+
+
+def force_block_runs(files):
+    """bm_force_block runs: {forces: ns per lane and call}, in the benchmarks' set order."""
+    out = {}
+    for name, v, g in sorted(family(files, "force_block"), key=lambda r: int(r[2]["set"])):
+        out[forces_label(files["bench_truth"].runs[name], g)] = v
+    return out
+
+
+def ns_per_lane_rhs(b):
+    """Nanoseconds of process CPU time per lane and right-hand side, integrator included: CPU time per sample-orbit
+    over right-hand sides per orbit (per lane for the RKN 8(6); per system for CVODE, whose every call covers each lane
+    of it once)."""
+    if not b or not b.get("sample_orbits/cpu_s") or not b.get("rhs/orbit"):
+        return None
+    return 1e9 / (float(b["sample_orbits/cpu_s"]) * float(b["rhs/orbit"]))
+
+
+def accuracy_verdict(ok, err):
+    """verdict(ok), but not met when the RKN 8(6) run's error is beyond FORCE_SET_ACCURACY_LIMIT."""
+    if err > FORCE_SET_ACCURACY_LIMIT:
+        return (f"**not met** ({'' if ok else 'rate short, and '}max rel. error {err:.1e} > "
+                f"{FORCE_SET_ACCURACY_LIMIT:.0e}: not comparable work)")
+    return verdict(ok)
+
+
+def force_set_spec_rows(files):
+    """docs/targets.md rows of the truth per force set: J2 unchanged, the full set's rate and its ratio to CVODE."""
+    rows = []
+    sets = force_set_runs(files)
+    j2 = sets.get(FORCE_SET_J2, {})
+    base = best(family(files, "truth", batch=64, threads=1, mode=TRUTH_MODES["batch"], samples=512,
+                       integrator=TRUTH_INTEGRATORS["rkn86"]))
+    b_base = files["bench_truth"].runs.get(base[0]) if base else None
+    c_new, c_base = ns_per_lane_rhs(j2.get(("rkn86", "1"))), ns_per_lane_rhs(b_base)
+    what = (f"truth per force set: {FORCE_SET_J2} unchanged: bm_truth's J2 row (RKN 8(6), batch 64, 1 thread) on "
+            f"CPU time vs {J2_BASELINE_SOURCE}")
+    target = f">= {1 - FORCE_SET_J2_TOLERANCE:g}x {J2_BASELINE_CPU_RATE:.3g} sample-orbits per CPU s (unchanged)"
+    if b_base is None or not b_base.get("sample_orbits/cpu_s"):
+        rows.append((what, NOT_MEASURED, target, "-", "-"))
+    else:
+        v = float(b_base["sample_orbits/cpu_s"])
+        r = v / J2_BASELINE_CPU_RATE
+        same_run = (f"the force-set cloud's {FORCE_SET_J2} row: {c_new:.3g} ns per lane and right-hand side vs "
+                    f"{c_base:.3g} ns for bm_truth's ({c_new / c_base:.2f}x, same run)" if c_new and c_base else
+                    f"{FORCE_SET_J2} row of the force-set cloud {NOT_MEASURED}")
+        rows.append((what, f"{v:.3g} ({r:.2f}x)", target, verdict(r >= 1 - FORCE_SET_J2_TOLERANCE), same_run))
+    full = sets.get(FORCE_SET_FULL, {})
+    what = f"truth per force set: {FORCE_SET_FULL}, RKN 8(6), 2 threads"
+    target = f">= {FORCE_SET_FULL_TARGET:.0e} sample-orbits/s"
+    r2, r1 = full.get(("rkn86", "2")), full.get(("rkn86", "1"))
+    if r2 is None:
+        rows.append((what, NOT_MEASURED, target, "-", "-"))
+    else:
+        v, e = float(r2["sample_orbits/s"]), float(r2["max_rel_err"])
+        extra = [f"max rel. error {e:.1e}"]
+        if r1:
+            extra.append(f"1 thread {fmt_rate(float(r1['sample_orbits/s']), 'sample-orbits/s')}")
+        rows.append((what, fmt_rate(v, "sample-orbits/s"), target, accuracy_verdict(v >= FORCE_SET_FULL_TARGET, e),
+                     "; ".join(extra)))
+    what = f"truth per force set: {FORCE_SET_FULL}, RKN 8(6) vs CVODE batch path, same forces, same run"
+    target = f">= {FORCE_SET_FULL_VS_CVODE_TARGET:g}x"
+    pairs = [(t, float(full[("rkn86", t)]["sample_orbits/s"]) / float(full[("cvode", t)]["sample_orbits/s"]))
+             for t in ("1", "2") if ("rkn86", t) in full and ("cvode", t) in full]
+    if not pairs:
+        rows.append((what, NOT_MEASURED, target, "-", "-"))
+    else:
+        r = dict(pairs).get("2", pairs[-1][1])
+        cv = full.get(("cvode", "2"))
+        e = float((full.get(("rkn86", "2")) or full.get(("rkn86", "1")))["max_rel_err"])
+        rows.append((what, ", ".join(f"{v:.1f}x ({t} thr.)" for t, v in pairs), target,
+                     accuracy_verdict(r >= FORCE_SET_FULL_VS_CVODE_TARGET, e),
+                     f"CVODE batch {fmt_rate(float(cv['sample_orbits/s']), 'sample-orbits/s')} (2 threads), max rel. "
+                     f"error {float(cv['max_rel_err']):.1e}; RKN 8(6) {e:.1e}" if cv else "-"))
+    return rows
+
+
+def force_set_lines(files):
+    """The section of the truth per force set: the rates beside CVODE's, and the cost of one right-hand side."""
+    sets = force_set_runs(files)
+    blocks = force_block_runs(files)
+    lines = ["## Truth per force set", ""]
+    if not sets and not blocks:
+        return lines + [f"bench_truth's bm_truth_forces and bm_force_block rows: {NOT_MEASURED}.", ""]
+    lines += [
+        "bench/bench_truth.cpp, bm_truth_forces: each force set configured as a study configures it "
+        "(configure_forces, epoch 2026-03-20T12:00:00Z; gravity_field: GGM03S; drag: Harris-Priester; srp: conical "
+        "shadow), 512 samples of a LEO cloud (perigee altitudes 350 .. 700 km, e <= 0.05, deputies at 100 m .. 10 km, "
+        "C_D A / m 0.02 m^2/kg +- 10 %, C_R A / m 0.02 m^2/kg), 2 orbits, batches of 64 lanes, accuracy 1e-9 for both "
+        "integrators (max rel. error against CVODE at rtol 1e-15 on the same forces). Rates in sample-orbits/s, "
+        "wall clock; ns / lane-rhs: process CPU time per lane and right-hand side on 1 thread, integrator included.",
+        "",
+        "| forces | RKN 8(6) 1 thr. | RKN 8(6) 2 thr. | 2 / 1 thr. | CVODE batch 1 thr. | CVODE batch 2 thr. "
+        "| RKN / CVODE (1, 2 thr.) | rhs/orbit RKN, CVODE | max rel. error RKN, CVODE | ns / lane-rhs RKN, CVODE |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+
+    def rate(b):
+        return float(b["sample_orbits/s"]) if b else None
+
+    def cell(v, f):
+        return f(v) if v is not None else NOT_MEASURED
+
+    for forces, runs in sets.items():
+        k1, k2, c1, c2 = (runs.get(k) for k in (("rkn86", "1"), ("rkn86", "2"), ("cvode", "1"), ("cvode", "2")))
+        ratio = ", ".join(f"{rate(a) / rate(c):.1f}x" if a and c else "-" for a, c in ((k1, c1), (k2, c2)))
+        rhs = ", ".join(f"{float(b['rhs/orbit']):.0f}" if b else "-" for b in (k1 or k2, c1 or c2))
+        err = ", ".join(f"{float(b['max_rel_err']):.1e}" if b else "-" for b in (k1 or k2, c1 or c2))
+        cost = ", ".join(f"{ns_per_lane_rhs(b):.3g}" if ns_per_lane_rhs(b) else "-" for b in (k1, c1))
+        lines.append(f"| {forces} | {cell(rate(k1), lambda v: f'{v:.3g}')} | {cell(rate(k2), lambda v: f'{v:.3g}')} "
+                     f"| {f'{rate(k2) / rate(k1):.2f}x' if k1 and k2 else '-'} "
+                     f"| {cell(rate(c1), lambda v: f'{v:.3g}')} | {cell(rate(c2), lambda v: f'{v:.3g}')} "
+                     f"| {ratio} | {rhs} | {err} | {cost} |")
+    lines += [
+        "",
+        "### Cost per right-hand side",
+        "",
+        "A sample-orbit costs its right-hand sides per orbit times the cost of one: the forces' (below) plus the "
+        "integrator's own work per call (the difference between the ns / lane-rhs above and the forces' ns per lane). "
+        "bm_force_block times accelerations_block (forces.hpp, the RKN 8(6)'s right-hand side) on 16-lane blocks of "
+        "the same cloud's states, lanes at times spread over the run (Sun and Moon table lookups, Earth rotation, "
+        "lit and shadowed lanes mixed): ns per lane and call, chief and deputy-minus-chief differential together. "
+        "Process CPU time (robust on a loaded machine; Google Benchmark's rates use CPU time unless a benchmark asks "
+        "for real time). A force's own cost is its row minus two_body's.",
+        "",
+        "Flops per lane and call of the field (kernels/src/force_gravity_field.hpp's header, FMA = 2 flops): "
+        "20 x 20 253 recursion rows, ~13.5 kflop; J2..J6 15 rows, ~355 flop; ~56 flops per (n, m) plus 2 square "
+        "roots and 4 divisions. The kernel engineers' own figures (docs/gravity-fields.md and the drag, srp and "
+        "ephemeris work): gravity_field 20 x 20 ~141-148 ns a lane, drag Harris-Priester ~36-44 ns, srp 57-70 ns "
+        "(lit and shadowed lanes mixed), Sun + Moon 8-30 ns.",
+        "",
+    ]
+    base = blocks.get(FORCE_SET_TWO_BODY)
+    if blocks:
+        full_rkn = sets.get(FORCE_SET_FULL, {})
+        lines += ["| forces | ns per lane and call | over two_body alone | RKN 8(6) sample-orbits/s a core if the "
+                  "forces were all the cost (1e9 / (rhs/orbit x ns)), the set's own rhs/orbit |", "|---|---|---|---|"]
+        for forces, ns in blocks.items():
+            own = f"{ns - base:.1f}" if base is not None and forces != FORCE_SET_TWO_BODY else "-"
+            rhs = next((float(b["rhs/orbit"]) for k, b in sorted(sets.get(forces, {}).items()) if k[0] == "rkn86"),
+                       None)
+            bound = f"{1e9 / (rhs * ns):.3g} (at {rhs:.0f} rhs/orbit)" if rhs else "-"
+            lines.append(f"| {forces} | {ns:.1f} | {own} | {bound} |")
+        full_ns = blocks.get(FORCE_SET_FULL)
+        k1 = full_rkn.get(("rkn86", "1"))
+        if full_ns and k1 and ns_per_lane_rhs(k1):
+            per = ns_per_lane_rhs(k1)
+            lines += ["", f"Full set: {per:.0f} ns of CPU time per lane and right-hand side in the RKN 8(6) run, of "
+                      f"which the forces are {full_ns:.0f} ns ({full_ns / per:.0%}); at {float(k1['rhs/orbit']):.0f} "
+                      f"right-hand sides per orbit that is {per * float(k1['rhs/orbit']) / 1e3:.0f} us a sample-orbit, "
+                      f"{1e9 / (per * float(k1['rhs/orbit'])):.3g} sample-orbits/s a core, "
+                      f"{2e9 / (per * float(k1['rhs/orbit'])):.3g} on 2 cores at perfect scaling "
+                      f"(target {FORCE_SET_FULL_TARGET:.0e} on 2 threads). The ratio to CVODE tends to the ratio of "
+                      "right-hand sides per orbit as the forces' cost dominates both integrators' own work."]
+    lines.append("")
+    return lines
 
 
 def cpu_share(b):
@@ -384,7 +587,8 @@ def main():
     if scipy:
         lines.append(f"- SciPy baseline: Python {scipy.get('python')}, SciPy {scipy.get('scipy')}, "
                      f"NumPy {scipy.get('numpy')}, on {scipy.get('machine', {}).get('cpu_model', 'unknown')}")
-    lines += ["", "## docs/targets.md section 3", "", "| what | measured | target | | baseline ratio |", "|---|---|---|---|---|"]
+    lines += ["", "## docs/targets.md section 3", "", "| what | measured | target | | baseline ratio |",
+              "|---|---|---|---|---|"]
     for row in spec_rows(files, scipy, memory):
         lines.append("| " + " | ".join(row) + " |")
     unmatched = [(key, stem) for key, (stem, regex, counter) in PATTERNS.items()
@@ -400,8 +604,9 @@ def main():
         "- Analytic rows: `evals/s` = (initial condition, time) evaluations per second, errors reduced in cache "
         "(bench/bench_analytic.cpp). \"Scalar path\" is the one-sample-at-a-time kernel.",
         "- Truth rows: bench/bench_truth.cpp, LEO two-body + J2 Monte Carlo cloud, 2 orbits, output every 1/8 orbit; "
-        "the RKN 8(6) (default), DOP853 and CVODE's batch and per-sample paths run tolerances derived from the same accuracy "
-        "1e-9 (`max_rel_err`: each run's error against a CVODE reference at rtol 1e-15 / chief 3e-16). The SciPy baseline "
+        "the RKN 8(6) (default), DOP853 and CVODE's batch and per-sample paths run tolerances derived from the same "
+        "accuracy 1e-9 (`max_rel_err`: each run's error against a CVODE reference at rtol 1e-15 / chief 3e-16). The "
+        "SciPy baseline "
         "(bench/baselines/truth_scipy.py) integrates the same cloud in the same 12-variable Encke formulation with "
         "solve_ivp(DOP853), its tolerance chosen so that its measured error on the separation at the final time, "
         "against a rtol 1e-13 reference, is within 1e-9.",
@@ -434,13 +639,15 @@ def main():
             ]
         if scipy.get("relmc_truth_max_rel_sep_error_final") is not None:
             lines += [
-                f"relmc's truth (`relmc propagate --model truth`, default RKN 8(6) at accuracy 1e-9 as in bench_truth) on the first "
+                f"relmc's truth (`relmc propagate --model truth`, default RKN 8(6) at accuracy 1e-9 as in bench_truth) "
+                f"on the first "
                 f"{scipy['relmc_truth_check_samples']} samples against the same reference: max relative separation "
                 f"error {scipy['relmc_truth_max_rel_sep_error_final']:.2e} at the final time. Both integrators meet "
                 f"the 1e-9 of docs/targets.md; relmc's default truth is the more accurate of the two, so the ratios "
                 f"favour the baseline.",
                 "",
             ]
+    lines += force_set_lines(files)
     lines += ["## Every benchmark", ""] + all_runs_table(files) + [""]
     os.makedirs(os.path.dirname(args.output), exist_ok=True)
     with open(args.output, "w") as fh:
