@@ -57,25 +57,17 @@ template <class T> struct lane_motion {
 };
 
 // All forces of p on the lanes' chiefs (ac) and their deputy-minus-chief differences (da), N axes.
+// The forces beyond two-body, J2 and the circular Moon (all_forces<T, true>).
 template <class T>
-inline void all_forces(const force_params& p, const force_model& fm, const lane_environment<T>& env,
-                       const lane_motion<T>& mo, const T rc[3], const T rh[3], T ac[3], T da[3]) noexcept
+inline void add_general_forces(const force_model& fm, const lane_environment<T>* env_p, const lane_motion<T>* mo_p,
+                               const T rc[3], const T rh[3], T ac[3], T da[3]) noexcept
 {
-    for (int j = 0; j < 3; ++j) {
-        ac[j] = T(0.0 * rc[j]);
-        da[j] = ac[j];
-    }
-    if (p.two_body || p.j2) {
-        const geometry<T> g = make_geometry<T>(rc, rh);
-        if (p.two_body) add_two_body<T>(p, g, rc, rh, ac, da);
-        if (p.j2) add_j2<T>(p, g, rc, rh, ac, da);
-    }
     // The zonal field is axisymmetric about N's Z (the spin axis at the epoch): no rotation.
     if (fm.zonal) add_gravity_field<T>(*fm.zonal_terms, rc, rh, ac, da);
     if (fm.gravity_field) {
         // N -> F: x_F = c x + s y, y_F = -s x + c y, z_F = z; the accelerations back with the transpose.
-        const T& c = env.cos_theta;
-        const T& s = env.sin_theta;
+        const T& c = env_p->cos_theta;
+        const T& s = env_p->sin_theta;
         const T rc_F[3] = {c * rc[0] + s * rc[1], c * rc[1] - s * rc[0], rc[2]};
         const T rh_F[3] = {c * rh[0] + s * rh[1], c * rh[1] - s * rh[0], rh[2]};
         T ac_F[3], da_F[3];
@@ -88,12 +80,40 @@ inline void all_forces(const force_params& p, const force_model& fm, const lane_
         da[1] += s * da_F[0] + c * da_F[1];
         da[2] += da_F[2];
     }
-    if (p.moon_circular) add_third_body<T>(p.mu_mc, env.r_mc, env.r_mc2, env.r_mc3, rc, rh, ac, da);
-    if (fm.sun) add_third_body<T>(mu_sun, env.r_sun, env.r_s2, env.r_s3, rc, rh, ac, da);
-    if (fm.moon) add_third_body<T>(mu_moon, env.r_moon, env.r_m2, env.r_m3, rc, rh, ac, da);
+    if (fm.sun) add_third_body<T>(mu_sun, env_p->r_sun, env_p->r_s2, env_p->r_s3, rc, rh, ac, da);
+    if (fm.moon) add_third_body<T>(mu_moon, env_p->r_moon, env_p->r_m2, env_p->r_m3, rc, rh, ac, da);
     if (fm.drag)
-        add_drag<T>(*fm.atmosphere, earth_rotation_rate, rc, rh, mo.vc, mo.vh, mo.cd_c, mo.cd_d, env.e_sun, ac, da);
-    if (fm.srp) add_srp<T>(*fm.radiation, rc, rh, env.r_sun, mo.cr_c, mo.cr_d, ac, da);
+        add_drag<T>(*fm.atmosphere, earth_rotation_rate, rc, rh, mo_p->vc, mo_p->vh, mo_p->cd_c, mo_p->cd_d,
+                    env_p->e_sun, ac, da);
+    if (fm.srp) add_srp<T>(*fm.radiation, rc, rh, env_p->r_sun, mo_p->cr_c, mo_p->cr_d, ac, da);
+}
+
+// Whether fm has only the forces of two-body, J2 and the circular Moon: the truth's default and the Hou studies, which
+// take all_forces<T, false>, compiled without the others (the general form's code around the J2 path, under
+// [[gnu::flatten]], slowed the RKN 8(6)'s J2-only truth by 22 %: bench_truth, measured).
+[[nodiscard]] inline bool classic_only(const force_model& fm) noexcept
+{
+    return !(fm.zonal || fm.gravity_field || fm.drag || fm.srp || fm.sun || fm.moon);
+}
+
+template <class T, bool general = true>
+inline void all_forces(const force_params& p, const force_model& fm, const lane_environment<T>* env_p,
+                       const lane_motion<T>* mo_p, const T rc[3], const T rh[3], T ac[3], T da[3]) noexcept
+{
+    // env_p and mo_p may be null when fm needs neither (two-body, J2: the truth's default, whose 16-lane call would
+    // otherwise zero ~3 kB of unused vectors each time); they are dereferenced only under the switches that need them.
+
+    for (int j = 0; j < 3; ++j) {
+        ac[j] = T(0.0 * rc[j]);
+        da[j] = ac[j];
+    }
+    if (p.two_body || p.j2) {
+        const geometry<T> g = make_geometry<T>(rc, rh);
+        if (p.two_body) add_two_body<T>(p, g, rc, rh, ac, da);
+        if (p.j2) add_j2<T>(p, g, rc, rh, ac, da);
+    }
+    if (p.moon_circular) add_third_body<T>(p.mu_mc, env_p->r_mc, env_p->r_mc2, env_p->r_mc3, rc, rh, ac, da);
+    if constexpr (general) add_general_forces<T>(fm, env_p, mo_p, rc, rh, ac, da);
 }
 
 // What each lane's time decides, for lanes at the times t (one value a lane, or one shared time broadcast).
@@ -173,7 +193,7 @@ chief_deputy_accel eval_scalar(const constants& c, const force_model& fm, double
     const double rc[3] = {r_C.x(), r_C.y(), r_C.z()};
     const double rh[3] = {rho.x(), rho.y(), rho.z()};
     double ac[3], da[3];
-    all_forces<double>(p, fm, env, mo, rc, rh, ac, da);
+    all_forces<double>(p, fm, &env, &mo, rc, rh, ac, da);
     return {vec3(ac[0], ac[1], ac[2]), vec3(da[0], da[1], da[2])};
 }
 
@@ -202,7 +222,8 @@ chief_deputy_accel third_body_scalar(double mu_b, const vec3& r_B, const vec3& r
     const double rc[3] = {r_C.x(), r_C.y(), r_C.z()};
     const double rh[3] = {rho.x(), rho.y(), rho.z()};
     double ac[3], da[3];
-    all_forces<double>(p, fm, env, lane_motion<double>{}, rc, rh, ac, da);
+    const lane_motion<double> mo{};
+    all_forces<double>(p, fm, &env, &mo, rc, rh, ac, da);
     return {vec3(ac[0], ac[1], ac[2]), vec3(da[0], da[1], da[2])};
 }
 
@@ -314,7 +335,7 @@ void accelerations_batch(const constants& c, const force_model& fm, double t, so
             mo.cr_c = load(in.spacecraft.comp(2) + i);
             mo.cr_d = load(in.spacecraft.comp(3) + i);
         }
-        all_forces<T>(p, fm, env, mo, rc, rh, ac, da);
+        all_forces<T>(p, fm, &env, &mo, rc, rh, ac, da);
         for (std::size_t j = 0; j < 3; ++j) {
             store(a_C_N.comp(j) + i, ac[j]);
             store(da_N.comp(j) + i, da[j]);
@@ -330,21 +351,65 @@ void accelerations_batch(const constants& c, const force_model& fm, double t, so
             i, env_one, [](const double* x) { return *x; }, [](double* x, double v) { *x = v; });
 }
 
-[[gnu::flatten]] void accelerations_block(const constants& c, const force_model& fm,
-                                          const double (&t)[force_block_lanes],
-                                          const double (&r_N)[6][force_block_lanes],
-                                          double (&a_N)[6][force_block_lanes], const force_block_rows* v_N,
-                                          const force_block_rows* spacecraft) noexcept
-{
-    static_assert(force_block_lanes == simd::width);
-    constexpr std::size_t W = simd::width;
-    const force_params p = make_params(c, fm);
+namespace {
+
+// The 16-lane block in two forms, each flattened on its own and kept out of line, so that the classic forces' form
+// (the default truth's) carries none of the general form's per-lane inputs: their vectors are zero-initialized where
+// they are declared (simd::vd's constructor), which cost the J2-only truth ~2 ns a lane (bench_truth, measured).
+// The block's positions as vectors, and its results stored back (both forms).
+struct block_lanes {
     simd::vd rc[3], rh[3], ac[3], da[3];
-    for (std::size_t j = 0; j < 3; ++j) {
-        rc[j] = simd::load(r_N[j], W);
-        rh[j] = simd::load(r_N[3 + j], W);
+    explicit block_lanes(const double (&r_N)[6][force_block_lanes]) noexcept
+    {
+        for (std::size_t j = 0; j < 3; ++j) {
+            rc[j] = simd::load(r_N[j], simd::width);
+            rh[j] = simd::load(r_N[3 + j], simd::width);
+        }
     }
-    lane_motion<simd::vd> mo{};
+    void store(double (&a_N)[6][force_block_lanes]) const noexcept
+    {
+        for (std::size_t j = 0; j < 3; ++j) {
+            simd::store(a_N[j], ac[j], simd::width);
+            simd::store(a_N[3 + j], da[j], simd::width);
+        }
+    }
+};
+
+[[gnu::flatten, gnu::noinline]] void block_classic(const force_params& p, const constants& c, const force_model& fm,
+                                                   const double (&t)[force_block_lanes],
+                                                   const double (&r_N)[6][force_block_lanes],
+                                                   double (&a_N)[6][force_block_lanes]) noexcept
+{
+    constexpr std::size_t W = simd::width;
+    block_lanes b(r_N);
+    if (!fm.moon_circular) {
+        all_forces<simd::vd, false>(p, fm, nullptr, nullptr, b.rc, b.rh, b.ac, b.da);
+        b.store(a_N);
+        return;
+    }
+    // moon_position() for each lane's own time: R (cos u, sin u cos i, sin u sin i), u = phase + rate t.
+    lane_environment<simd::vd> env;
+    const moon_model& mm = fm.moon_params;
+    const simd::sincos_result sc =
+        simd::sincos(simd::vd(mm.phase) + simd::vd(moon_rate(mm, c.mu)) * simd::load(t, W));
+    env.r_mc[0] = mm.radius * sc.c;
+    env.r_mc[1] = mm.radius * (sc.s * std::cos(mm.inclination));
+    env.r_mc[2] = mm.radius * (sc.s * std::sin(mm.inclination));
+    env.r_mc2 = env.r_mc[0] * env.r_mc[0] + env.r_mc[1] * env.r_mc[1] + env.r_mc[2] * env.r_mc[2];
+    env.r_mc3 = env.r_mc2 * simd::sqrt(env.r_mc2);
+    all_forces<simd::vd, false>(p, fm, &env, nullptr, b.rc, b.rh, b.ac, b.da);
+    b.store(a_N);
+}
+
+[[gnu::flatten, gnu::noinline]] void block_general(const force_params& p, const constants& c, const force_model& fm,
+                                                   const double (&t)[force_block_lanes],
+                                                   const double (&r_N)[6][force_block_lanes],
+                                                   double (&a_N)[6][force_block_lanes], const force_block_rows* v_N,
+                                                   const force_block_rows* spacecraft) noexcept
+{
+    constexpr std::size_t W = simd::width;
+    block_lanes b(r_N);
+    lane_motion<simd::vd> mo; // velocities and coefficients: read only by the forces that need them
     if (depends_on_velocity(fm))
         for (std::size_t j = 0; j < 3; ++j) {
             mo.vc[j] = simd::load(v_N[j], W);
@@ -356,11 +421,10 @@ void accelerations_batch(const constants& c, const force_model& fm, double t, so
         mo.cr_c = simd::load(spacecraft[2], W);
         mo.cr_d = simd::load(spacecraft[3], W);
     }
-    lane_environment<simd::vd> env;
+    lane_environment<simd::vd> env; // each lane at its own time; e_sun stays zero without an ephemeris
     const simd::vd tl = simd::load(t, W);
     fill_environment<simd::vd>(fm, tl, env);
     if (fm.moon_circular) {
-        // moon_position() for each lane's own time: R (cos u, sin u cos i, sin u sin i), u = phase + rate t.
         const moon_model& mm = fm.moon_params;
         const simd::sincos_result sc = simd::sincos(simd::vd(mm.phase) + simd::vd(moon_rate(mm, c.mu)) * tl);
         env.r_mc[0] = mm.radius * sc.c;
@@ -369,11 +433,22 @@ void accelerations_batch(const constants& c, const force_model& fm, double t, so
         env.r_mc2 = env.r_mc[0] * env.r_mc[0] + env.r_mc[1] * env.r_mc[1] + env.r_mc[2] * env.r_mc[2];
         env.r_mc3 = env.r_mc2 * simd::sqrt(env.r_mc2);
     }
-    all_forces<simd::vd>(p, fm, env, mo, rc, rh, ac, da);
-    for (std::size_t j = 0; j < 3; ++j) {
-        simd::store(a_N[j], ac[j], W);
-        simd::store(a_N[3 + j], da[j], W);
-    }
+    all_forces<simd::vd, true>(p, fm, &env, &mo, b.rc, b.rh, b.ac, b.da);
+    b.store(a_N);
+}
+
+} // namespace
+
+void accelerations_block(const constants& c, const force_model& fm, const double (&t)[force_block_lanes],
+                         const double (&r_N)[6][force_block_lanes], double (&a_N)[6][force_block_lanes],
+                         const force_block_rows* v_N, const force_block_rows* spacecraft) noexcept
+{
+    static_assert(force_block_lanes == simd::width);
+    const force_params p = make_params(c, fm);
+    if (classic_only(fm))
+        block_classic(p, c, fm, t, r_N, a_N);
+    else
+        block_general(p, c, fm, t, r_N, a_N, v_N, spacecraft);
 }
 
 } // namespace relmc
