@@ -6,13 +6,18 @@
 // quad (it needs ~75 bits), and the direct difference a(r_C + rho) - a(r_C) loses log2(r / rho) ~ 23 bits of the
 // 113, leaving ~1e-27 relative: the reference is exact for the purpose. long double (64 bits) would leave only
 // ~1e-19 * r / rho ~ 1e-12 at 1 m, the very size of the error being tested.
+#include "relmc/engine/truth_forces.hpp"
 #include "relmc/kernels/constants.hpp"
+#include "relmc/kernels/ephemerides.hpp"
 #include "relmc/kernels/forces.hpp"
+#include "relmc/kernels/srp.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -301,5 +306,96 @@ TEST(forces, block_lanes_equal_scalar_call_and_ignore_their_neighbours)
         EXPECT_LT((ac - s.a_C_N).norm(), 1e-15 * s.a_C_N.norm()) << "lane " << l;
         EXPECT_LT((da - s.da_N).norm(), 1e-14 * s.da_N.norm()) << "lane " << l;
         for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(a[j][l], ar[j][W - 1 - l]) << "lane " << l << " row " << j;
+    }
+}
+
+// The same with every force on (two-body, both Moons, gravity field 20 x 20 or zonal J2 .. J6, drag, srp with the
+// conical shadow, Sun; configured by configure_forces at an epoch), each lane with its own velocities and spacecraft
+// coefficients and at its own time: lanes in full sun, in the umbra and across the penumbra (the chief placed by
+// bisection on the shadow function), separations 1 m .. 10 km. Tolerances as above, a few ulp of the total; the
+// differential's is 1e-13 of its norm, and 1e-9 of the radiation-pressure acceleration in the penumbra, where the
+// direct difference nu_D - nu_C of two shadow functions (srp.hpp) is rounded differently by the vector and scalar
+// atan2 (~1e-16 of nu, i.e. up to ~1e-11 of a 1 m pair's difference of ~1e-5).
+namespace {
+
+// Every lane of one block with the forces fm against the scalar call, and the block with its lanes reversed.
+void block_lanes_check(const force_model& fm)
+{
+    constexpr std::size_t W = force_block_lanes;
+    double t[W], x[6][W], v[6][W], sc[spacecraft_rows][W], a[6][W];
+    double tr[W], xr[6][W], vr[6][W], scr[spacecraft_rows][W], ar[6][W];
+    std::mt19937_64 rng(20261223);
+    std::normal_distribution<double> nd;
+    const double R = egm2008.r_e + 450e3;
+    for (std::size_t l = 0; l < W; ++l) {
+        t[l] = 3000.0 * static_cast<double>(l * l);
+        // Chief on the great circle through the anti-Sun direction and the pole of the Sun's hour circle: angle phi
+        // from the anti-Sun point. Lanes 0..5 across the penumbra (offsets of -30 .. +45 km along the circle from the
+        // half-shadow point), 6..9 in the umbra, the rest in full sun.
+        const vec3 e_s = fm.ephemeris->sun(t[l]).normalized();
+        const vec3 q = e_s.cross(vec3(0.0, 0.0, 1.0)).normalized();
+        auto chief_at = [&](double phi) { return vec3(R * (-std::cos(phi) * e_s + std::sin(phi) * q)); };
+        double lo = 0.0, hi = 0.5 * std::numbers::pi; // nu(lo) = 0, nu(hi) = 1: bisection for nu = 1/2
+        for (int it = 0; it < 60; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (shadow_function(*fm.radiation, chief_at(mid), fm.ephemeris->sun(t[l])) < 0.5 ? lo : hi) = mid;
+        }
+        const double phi = l < 6 ? lo + (-30e3 + 15e3 * double(l)) / R : l < 10 ? 0.1 * double(l - 6) : 1.0 + double(l);
+        const vec3 rc = chief_at(phi);
+        const double sep = std::pow(10.0, double(l % 5));
+        const vec3 rho = sep * vec3(nd(rng), nd(rng), nd(rng)).normalized();
+        const vec3 vc = std::sqrt(egm2008.mu / R) * vec3(e_s.cross(q)).normalized().cross(rc.normalized());
+        const vec3 vh = 1e-3 * sep * vec3(nd(rng), nd(rng), nd(rng)).normalized();
+        const double coef[spacecraft_rows] = {0.02 + 0.001 * double(l), 0.025, 0.015, 0.01 + 0.002 * double(l)};
+        tr[W - 1 - l] = t[l];
+        for (std::size_t j = 0; j < 3; ++j) {
+            const auto J = static_cast<Eigen::Index>(j);
+            x[j][l] = xr[j][W - 1 - l] = rc[J];
+            x[3 + j][l] = xr[3 + j][W - 1 - l] = rho[J];
+            v[j][l] = vr[j][W - 1 - l] = vc[J];
+            v[3 + j][l] = vr[3 + j][W - 1 - l] = vh[J];
+        }
+        for (std::size_t r = 0; r < spacecraft_rows; ++r) sc[r][l] = scr[r][W - 1 - l] = coef[r];
+    }
+    accelerations_block(egm2008, fm, t, x, a, v, sc);
+    accelerations_block(egm2008, fm, tr, xr, ar, vr, scr);
+    int in_penumbra = 0;
+    for (std::size_t l = 0; l < W; ++l) {
+        const vec3 r(x[0][l], x[1][l], x[2][l]), p(x[3][l], x[4][l], x[5][l]);
+        pair_inputs in;
+        in.v_C_N = vec3(v[0][l], v[1][l], v[2][l]);
+        in.rho_dot_N = vec3(v[3][l], v[4][l], v[5][l]);
+        in.spacecraft = {sc[0][l], sc[1][l], sc[2][l], sc[3][l]};
+        const auto s = accelerations(egm2008, fm, t[l], r, p, in);
+        const vec3 ac(a[0][l], a[1][l], a[2][l]), da(a[3][l], a[4][l], a[5][l]);
+        const double nu = shadow_function(*fm.radiation, r, fm.ephemeris->sun(t[l]));
+        const bool penumbra = nu > 0.0 && nu < 1.0;
+        in_penumbra += penumbra ? 1 : 0;
+        const double srp_scale = fm.radiation->p_sun * std::max(sc[2][l], sc[3][l]);
+        EXPECT_LT((ac - s.a_C_N).norm(), 1e-15 * s.a_C_N.norm()) << "lane " << l << " nu = " << nu;
+        EXPECT_LT((da - s.da_N).norm(), 1e-13 * s.da_N.norm() + (penumbra ? 1e-9 * srp_scale : 0.0))
+            << "lane " << l << " nu = " << nu;
+        for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(a[j][l], ar[j][W - 1 - l]) << "lane " << l << " row " << j;
+    }
+    EXPECT_GE(in_penumbra, 3) << "the penumbra lanes must be in the penumbra";
+}
+
+} // namespace
+
+TEST(forces, block_lanes_with_every_force_equal_scalar_call_and_ignore_their_neighbours)
+{
+    // The gravity field includes J2 and the zonal terms (configure_forces refuses them with it): once with the
+    // field, once with the zonal terms and J2 from them.
+    for (const bool field : {true, false}) {
+        force_model sw;
+        sw.moon_circular = true;
+        sw.moon_params.inclination = 0.2;
+        sw.gravity_field = field;
+        sw.zonal = !field;
+        sw.drag = sw.srp = sw.sun = sw.moon = true;
+        force_settings settings;
+        settings.epoch_utc = "2026-03-20T12:00:00Z";
+        SCOPED_TRACE(field ? "gravity_field" : "zonal");
+        block_lanes_check(configure_forces(sw, settings, 2.0 * 86400.0).model);
     }
 }

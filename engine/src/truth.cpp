@@ -2,9 +2,11 @@
 
 #include "relmc/engine/truth_forces.hpp"
 
+#include "shadow_events.hpp"
 #include "truth_nystrom.hpp"
 #include "truth_output.hpp"
 
+#include "relmc/kernels/ephemerides.hpp"
 #include "relmc/kernels/lvlh.hpp"
 
 #include <cvode/cvode.h>
@@ -323,6 +325,7 @@ struct truth_propagator::impl {
     truth_tolerances
         cvode_tol; // the active integrator's tolerances, or the fallback's under a Runge-Kutta-Nystrom method
     context_ptr ctx;
+    shadow_events events; // the srp shadow's contacts, root functions after the impact ones
 
     // Current system.
     std::size_t nb = 0;                // lanes in the system being integrated
@@ -335,16 +338,19 @@ struct truth_propagator::impl {
         cvode_ptr mem;
         nls_ptr nls;
         std::vector<int> rootsfound;
+        nvector_ptr y_step_start; // the state at the start of the step that crossed a shadow contact
     };
     std::vector<std::unique_ptr<solver>> cache; // most recently used last
     std::vector<double> ewt_scratch;            // per-lane norms in the weight function
     std::vector<double> ewt_weights;            // per-lane weights in the weight function
     std::vector<double> lane_rtol, lane_rtol_c; // per-lane tolerances of the current system (lane_tolerances_for)
+    std::vector<double> lane_contact;           // per lane: contact_tolerance_factor near a shadow contact, else 1
     std::vector<double> call_spacecraft;        // the call's lanes' coefficients, spacecraft_rows x N (or empty)
     std::vector<double> system_spacecraft;      // the current system's, spacecraft_rows x nb (or empty)
 
     impl(const constants& c_, const force_model& fm_, const truth_options& o)
-        : c(c_), fm(fm_), opt(o), cvode_tol(o.integrator == truth_integrator::cvode ? o.tol : o.cvode_tol)
+        : c(c_), fm(fm_), opt(o), cvode_tol(o.integrator == truth_integrator::cvode ? o.tol : o.cvode_tol),
+          events(fm_)
     {
         SUNContext raw = nullptr;
         check(SUNContext_Create(nullptr, &raw), "SUNContext_Create");
@@ -398,7 +404,7 @@ struct truth_propagator::impl {
         double* __restrict V = P->ewt_weights.data();
         for (std::size_t i = 0; i < n; ++i) {
             const double rc = S[i], vc = S[n + i], rh = S[2 * n + i], vh = S[3 * n + i];
-            const double rtol_c = P->lane_rtol_c[i], rtol = P->lane_rtol[i];
+            const double f = P->lane_contact[i], rtol_c = P->lane_rtol_c[i] / f, rtol = P->lane_rtol[i] / f;
             V[i] = 1.0 / (rtol_c * rc + tol.atol_pos);
             V[n + i] = 1.0 / (rtol_c * vc + tol.atol_vel);
             V[2 * n + i] = 1.0 / (rtol * rh + tol.atol_pos);
@@ -409,20 +415,44 @@ struct truth_propagator::impl {
         return 0;
     }
 
-    static int roots(sunrealtype, N_Vector y, sunrealtype* g, void* ud)
+    // Root functions: lane i's impact function at g[i] (with impact detection; n_impact_roots() of them), then its
+    // shadow event function k (shadow_events.hpp) at g[n_impact_roots() + k n + i]. A frozen lane's are constant.
+    [[nodiscard]] std::size_t n_impact_roots(std::size_t n) const noexcept { return opt.detect_impact ? n : 0; }
+    [[nodiscard]] std::size_t n_roots(std::size_t n) const noexcept
+    {
+        return n_impact_roots(n) + events.count() * n;
+    }
+    static int roots(sunrealtype t, N_Vector y, sunrealtype* g, void* ud)
     {
         auto* P = static_cast<impl*>(ud);
         const std::size_t n = P->nb;
         const double* Y = N_VGetArrayPointer(y);
-        const double r_stop = stop_radius(P->c.r_e, P->fm), ire2 = 1.0 / (r_stop * r_stop);
-        for (std::size_t i = 0; i < n; ++i) {
-            double rc2 = 0.0, rd2 = 0.0;
-            for (std::size_t j = 0; j < 3; ++j) {
-                const double a = Y[j * n + i], b = Y[(j + 6) * n + i];
-                rc2 += a * a;
-                rd2 += (a + b) * (a + b);
+        if (P->opt.detect_impact) {
+            const double r_stop = stop_radius(P->c.r_e, P->fm), ire2 = 1.0 / (r_stop * r_stop);
+            for (std::size_t i = 0; i < n; ++i) {
+                double rc2 = 0.0, rd2 = 0.0;
+                for (std::size_t j = 0; j < 3; ++j) {
+                    const double a = Y[j * n + i], b = Y[(j + 6) * n + i];
+                    rc2 += a * a;
+                    rd2 += (a + b) * (a + b);
+                }
+                g[i] = P->frozen[i] ? 1.0 : std::min(rc2, rd2) * ire2 - 1.0;
             }
-            g[i] = P->frozen[i] ? 1.0 : std::min(rc2, rd2) * ire2 - 1.0;
+        }
+        if (P->events.count() > 0) {
+            const vec3 r_sun = P->fm.ephemeris->sun(t);
+            double* ge = g + P->n_impact_roots(n);
+            for (std::size_t i = 0; i < n; ++i) {
+                double gi[max_shadow_events];
+                const vec3 r_C(Y[i], Y[n + i], Y[2 * n + i]), rho(Y[6 * n + i], Y[7 * n + i], Y[8 * n + i]);
+                P->events.values(r_C, rho, r_sun, gi);
+                for (std::size_t k = 0; k < P->events.count(); ++k) ge[k * n + i] = P->frozen[i] ? 1.0 : gi[k];
+                // Where CVODE's steps end (it calls this after each): the lane's tolerances for the next step.
+                P->lane_contact[i] =
+                    P->events.near_contact(gi) ? floored_tolerance_factor(contact_tolerance_factor(truth_integrator::cvode),
+                                                                          P->lane_rtol[i], P->lane_rtol_c[i])
+                                               : 1.0;
+            }
         }
         return 0;
     }
@@ -475,13 +505,16 @@ struct truth_propagator::impl {
         check(CVodeSetMaxNumSteps(m, opt.max_steps), "CVodeSetMaxNumSteps");
         check(CVodeSetErrHandlerFn(m, &silent_handler, nullptr), "CVodeSetErrHandlerFn");
         check(CVodeSetMaxHnilWarns(m, -1), "CVodeSetMaxHnilWarns");
-        if (opt.detect_impact) {
-            check(CVodeRootInit(m, static_cast<int>(n), &impl::roots), "CVodeRootInit");
-            std::vector<int> dir(n, -1);
+        if (n_roots(n) > 0) {
+            // Impacts: decreasing crossings only; shadow contacts: both ways (entry and exit).
+            check(CVodeRootInit(m, static_cast<int>(n_roots(n)), &impl::roots), "CVodeRootInit");
+            std::vector<int> dir(n_roots(n), 0);
+            std::fill(dir.begin(), dir.begin() + static_cast<long>(n_impact_roots(n)), -1);
             check(CVodeSetRootDirection(m, dir.data()), "CVodeSetRootDirection");
             check(CVodeSetNoInactiveRootWarn(m), "CVodeSetNoInactiveRootWarn");
-            s->rootsfound.resize(n);
+            s->rootsfound.resize(n_roots(n));
         }
+        if (events.count() > 0) s->y_step_start.reset(N_VClone(s->y.get()));
         cache.push_back(std::move(s));
         return *cache.back();
     }
@@ -526,6 +559,7 @@ struct truth_propagator::impl {
                     system_spacecraft[r * n + i] = call_spacecraft[r * N + lanes[i]];
         lane_rtol.resize(n);
         lane_rtol_c.resize(n);
+        lane_contact.assign(n, 1.0);
         for (std::size_t i = 0; i < n; ++i) {
             state6 rvC;
             for (std::size_t j = 0; j < 6; ++j) rvC[static_cast<Eigen::Index>(j)] = Y[j * n + i];
@@ -535,7 +569,7 @@ struct truth_propagator::impl {
         }
         // A lane that starts below the surface is an impact at t = 0.
         if (opt.detect_impact) {
-            std::vector<double> g(n);
+            std::vector<double> g(n_roots(n));
             roots(0.0, s.y.get(), g.data(), this);
             for (std::size_t i = 0; i < n; ++i)
                 if (g[i] < 0.0) {
@@ -547,12 +581,6 @@ struct truth_propagator::impl {
         }
         void* m = s.mem.get();
         const double t_end = t.back();
-        auto restart = [&](double t0) {
-            check(CVodeReInit(m, t0, s.y.get()), "CVodeReInit");
-            if (t_end > t0) check(CVodeSetStopTime(m, t_end), "CVodeSetStopTime");
-        };
-        restart(0.0);
-        out.stats.systems += 1;
         double tcur = 0.0;
         long steps_before = 0, rhs_before = 0, fails_before = 0;
         auto collect = [&]() {
@@ -568,9 +596,30 @@ struct truth_propagator::impl {
             rhs_before = nf;
             fails_before = ne;
         };
+        double t_reinit = 0.0;
+        bool started = false;
+        auto restart = [&](double t0, double t_stop) {
+            t_reinit = t0;
+            if (started) collect(); // CVodeReInit zeroes CVODE's counters (a cached instance's are the last run's)
+            started = true;
+            check(CVodeReInit(m, t0, s.y.get()), "CVodeReInit");
+            steps_before = rhs_before = fails_before = 0;
+            if (t_stop > t0) check(CVodeSetStopTime(m, t_stop), "CVodeSetStopTime");
+        };
+        restart(0.0, t_end);
+        out.stats.systems += 1;
+        // A shadow contact (shadow_events.hpp) is passed as the Runge-Kutta-Nystrom methods pass it: CVODE finds it
+        // as a root of the step that crossed it; that step is undone (the state at its start is the Nordsieck
+        // polynomial's value there, exact for Adams methods: Hindmarsh et al., ACM TOMS 31, 2005, sec. 2.1, and
+        // CVODE's l polynomial with Lambda(-1) = 0), and the integration restarts there with a stop time
+        // contact_margin / 2 before the contact (phase land), restarts and steps across to contact_margin / 2 after
+        // it (phase cross), and restarts again: no step and no Adams history reaches across the contact.
+        event_phase phase = event_phase::none;
+        double t_contact = 0.0;
         constexpr double eps = std::numeric_limits<double>::epsilon();
-        for (std::size_t k = 0; k < t.size(); ++k) {
+        for (std::size_t k = 0; k < t.size();) {
             const double tk = t[k];
+            bool undone = false; // a step was undone: the outputs from k on are redone
             // CVODE cannot start a step for a vanishing interval: an output within rounding of the current
             // time (t = 0, repeated times, an impact just before tk) is the current state.
             while (tk - tcur > 4.0 * eps * std::max(std::abs(tk), std::abs(tcur))) {
@@ -578,18 +627,53 @@ struct truth_propagator::impl {
                 const int flag = CVode(m, tk, s.y.get(), &tret, CV_NORMAL);
                 if (flag == CV_ROOT_RETURN) {
                     check(CVodeGetRootInfo(m, s.rootsfound.data()), "CVodeGetRootInfo");
-                    for (std::size_t i = 0; i < n; ++i)
+                    bool impact = false;
+                    for (std::size_t i = 0; i < n_impact_roots(n); ++i)
                         if (s.rootsfound[i] != 0 && !frozen[i]) {
                             frozen[i] = 1;
                             any_frozen = true;
+                            impact = true;
                             out.status[lanes[i]] = truth_status::impact;
                             out.t_stop[lanes[i]] = tret;
                         }
                     collect();
+                    if (!impact && phase == event_phase::cross) continue; // the contact being crossed
+                    if (!impact) {
+                        // Undo the step that crossed the contact: back to its start, outputs after it redone.
+                        sunrealtype tn = 0.0, h_last = 0.0;
+                        check(CVodeGetCurrentTime(m, &tn), "CVodeGetCurrentTime");
+                        check(CVodeGetLastStep(m, &h_last), "CVodeGetLastStep");
+                        const double t_start = std::max(tn - h_last, t_reinit);
+                        check(CVodeGetDky(m, t_start, 0, s.y_step_start.get()), "CVodeGetDky");
+                        N_VScale(1.0, s.y_step_start.get(), s.y.get());
+                        t_contact = tret;
+                        tcur = t_start;
+                        // Land before the contact, or across it at once if the step started within its window.
+                        const double t_land = t_contact - 0.5 * contact_margin(t_contact);
+                        phase = t_land > tcur ? event_phase::land : event_phase::cross;
+                        restart(tcur, std::min(phase == event_phase::land
+                                                   ? t_land
+                                                   : t_contact + 0.5 * contact_margin(t_contact),
+                                               t_end));
+                        out.stats.restarts += 1;
+                        while (k > 0 && t[k - 1] > tcur) --k;
+                        undone = true;
+                        break;
+                    }
                     tcur = tret;
-                    restart(tcur);
+                    phase = event_phase::none;
+                    restart(tcur, t_end);
                     out.stats.restarts += 1;
                     continue;
+                }
+                if (flag == CV_TSTOP_RETURN && phase != event_phase::none && tret < t_end) {
+                    tcur = tret;
+                    const bool landed = phase == event_phase::land;
+                    phase = landed ? event_phase::cross : event_phase::none;
+                    restart(tcur, landed ? std::min(t_contact + 0.5 * contact_margin(t_contact), t_end) : t_end);
+                    out.stats.restarts += 1;
+                    if (tk - tcur > 4.0 * eps * std::max(std::abs(tk), std::abs(tcur))) continue;
+                    break;
                 }
                 if (flag < 0) {
                     collect();
@@ -613,7 +697,9 @@ struct truth_propagator::impl {
                 tcur = tret; // CV_SUCCESS: tret == tk; CV_TSTOP_RETURN: tret == t_end == tk
                 break;
             }
+            if (undone) continue;
             write_output(Y, lanes, tk, k, out);
+            ++k;
         }
         collect();
         for (std::size_t i = 0; i < n; ++i)

@@ -3,9 +3,11 @@
 
 #include "nystrom_dop853.hpp"
 #include "nystrom_rkn86.hpp"
+#include "shadow_events.hpp"
 
 #include "truth_output.hpp"
 
+#include "relmc/kernels/ephemerides.hpp"
 #include "relmc/kernels/forces.hpp"
 
 #include <algorithm>
@@ -55,6 +57,7 @@ template <const nystrom_method& M> struct alignas(64) chunk {
     double h[W];        // [s] step being attempted
     double ts[W];       // [s] stage time
     double err[W];      // [-] error norm of the attempt
+    double err_scale[W]; // [-] factor on the error norm (1, or shadow_events::contact_error_factor near a contact)
     double q[W];        // [-] err^(-1/8), the controller's step factor before safety and limits
     double g[W];        // [-] impact function at y_new
     double fin[W];      // [-] sum of y_new and F[m + 1]: finite iff both are
@@ -264,6 +267,7 @@ void attempt(const constants& c, const force_model& fm, const truth_tolerances& 
         } else {
             ch.err[l] = std::abs(ch.h[l]) * std::sqrt(s1_l[l] / double(nvar));
         }
+        ch.err[l] *= ch.err_scale[l];
     }
     // err^(-1/8) as three square roots, for all slots in one vector pass (the controller reads it per slot). For the
     // RKN 8(6), whose estimate is O(h^7), 1/7 would be the textbook exponent; 1/8 reacts a little more gently and
@@ -366,6 +370,17 @@ struct slot {
     double lo = 0.0, g_lo = 0.0, hi = 0.0, g_hi = 0.0;
     int side = 0; // Illinois: which end was kept last (-1 lo, +1 hi)
     int root_iter = 0;
+    // Shadow events (shadow_events.hpp): each function's side at the step start (g >= 0); a contact found inside an
+    // attempt is passed in two steps, one that lands contact_margin / 2 before it and one across it to
+    // contact_margin / 2 after it (the force of each step's start on the side of the step).
+    bool lit[max_shadow_events] = {};
+    event_phase phase = event_phase::none;
+    bool at_event = false;      // the current attempt ends on t_event
+    unsigned event_targets = 0; // bit k: function k changes side at t_root
+    double t_root = 0.0;        // [s] the contact
+    double t_event = 0.0;       // [s] end of the phase's step
+    double h_resume = 0.0;      // [s] the step the controller wanted before the contact
+    bool near_contact = false;  // the step starts near a contact (shadow_events::near_contact)
 };
 
 state6 lane_state(const double (&x)[nvar][W], std::size_t l, std::size_t offset) noexcept
@@ -456,6 +471,21 @@ template <const nystrom_method& M> class chunk_runner {
     bool finished_[W] = {};
     dense_output dense_{};     // the Newton tables of the current attempt (made for all slots when one needs them)
     bool dense_ready_ = false; // dense_ is that of the current attempt
+    shadow_events events_{fm_};
+    static constexpr truth_integrator method_id =
+        &M == &rkn86_method ? truth_integrator::rkn86 : truth_integrator::dop853;
+    // Forces the RKN 8(6)'s calibration (truth.cpp, on two-body, J2 and the Moon) does not cover, where its 8th-order
+    // solution's error is no longer far below its 6th-order estimate, divide its tolerances by a factor (floored at
+    // the rounding limits, floored_tolerance_factor), measured against DOP853 and CVODE at accuracy 1e-12
+    // (tests/test_truth_forces.cpp, error / separation at accuracy 1e-9):
+    //  - velocity-dependent forces (drag), which reach it through stage velocities of order S at stage S
+    //    (nystrom_method.hpp): 1000 (1 day at 500 km, exponential atmosphere, 1 km: 5.8e-9 without, 1.1e-9 with 30,
+    //    2.3e-10 with 300);
+    //  - the gravity field (degree 20: short-period terms at 1/20 of an orbit): 30 (one orbit at 350 km: 8.3e-9
+    //    without).
+    double force_factor_ = method_id != truth_integrator::rkn86
+                               ? 1.0
+                               : (depends_on_velocity(fm_) ? 1000.0 : 1.0) * (fm_.gravity_field ? 30.0 : 1.0);
 
     static constexpr double eps = std::numeric_limits<double>::epsilon();
 
@@ -493,6 +523,12 @@ template <const nystrom_method& M> class chunk_runner {
                 continue;
             }
             s.mode = slot_mode::init;
+            if (events_.count() > 0) {
+                double g[max_shadow_events];
+                events_.values(rvC.head<3>(), rel.head<3>(), fm_.ephemeris->sun(0.0), g);
+                for (std::size_t k = 0; k < events_.count(); ++k) s.lit[k] = g[k] >= 0.0;
+                s.near_contact = events_.near_contact(g);
+            }
             const lane_tolerances lt = lane_tolerances_for(opt_.tol, rvC, s.t.back(), c_.mu);
             ch_.rtol[l] = lt.rtol;
             ch_.rtol_c[l] = lt.rtol_chief;
@@ -536,7 +572,13 @@ template <const nystrom_method& M> class chunk_runner {
         for (; s.k < s.t.size() && at_time(s.t[s.k], t2); ++s.k) {
             const double tk = s.t[s.k];
             state6 chief = lane_state(ch_.yn, l, 0), rel = lane_state(ch_.yn, l, 6);
-            if (s.has_prev && !near(tk, t2)) {
+            const double h_prev = t1 - ch_.t_prev[l], h = ch_.h[l];
+            if (s.has_prev && !near(tk, t2) && std::min(h_prev, h) < 1e-3 * std::max(h_prev, h)) {
+                // Next to a shadow contact's tiny step the three-point interpolant's divided differences over it
+                // would amplify rounding by its length^-3: the quintic Hermite of this step alone, O(h^6) (its
+                // error ~ (n h)^6 / 46080 relative, 4e-11 for 100 s steps in LEO).
+                attempt_positions(l, tk - t1, chief, rel);
+            } else if (s.has_prev && !near(tk, t2)) {
                 if (!dense_ready_) {
                     make_dense_output(ch_, dense_);
                     dense_ready_ = true;
@@ -574,11 +616,22 @@ template <const nystrom_method& M> class chunk_runner {
     void choose_step(std::size_t l) noexcept
     {
         slot& s = slots_[l];
+        const double f = s.near_contact ? std::max(contact_tolerance_factor(method_id), force_factor_) : force_factor_;
+        ch_.err_scale[l] = s.mode == slot_mode::step ? floored_tolerance_factor(f, ch_.rtol[l], ch_.rtol_c[l]) : 1.0;
         if (s.mode == slot_mode::step) {
             // The first step ends at the next output (no interpolant yet), later ones only at the last.
             const double to_out = (s.has_prev ? s.t.back() : s.t[s.k]) - ch_.t[l];
             s.clipped = s.h_next >= to_out;
             ch_.h[l] = s.clipped ? to_out : s.h_next;
+            // A contact found inside an earlier attempt: end on it (the outputs' clip when that is earlier).
+            const double to_event = s.t_event - ch_.t[l];
+            // (The step across a contact is always taken whole: any shorter one would end inside its window.)
+            s.at_event = s.phase == event_phase::cross || (s.phase == event_phase::land && to_event <= ch_.h[l]);
+            if (s.at_event) {
+                s.clipped = false;
+                ch_.h[l] = to_event;
+            }
+
         } else if (s.mode == slot_mode::root) {
             // Regula falsi on the step length, Illinois-weighted; the bracket's upper end once it is tight enough.
             const double width = s.hi - s.lo;
@@ -605,7 +658,9 @@ template <const nystrom_method& M> class chunk_runner {
             return false;
         }
         const double q = ch_.q[l];
-        if (err <= 1.0) {
+        // The step across a shadow contact is accepted whatever its estimate: it errs by at most the force's jump
+        // times contact_margin (< 1e-14 m/s), which an estimate built for smooth forces overstates.
+        if (err <= 1.0 || (s.at_event && s.phase == event_phase::cross)) {
             if (opt_.detect_impact && ch_.g[l] < 0.0) {
                 s.mode = slot_mode::root;
                 s.lo = 0.0;
@@ -618,11 +673,23 @@ template <const nystrom_method& M> class chunk_runner {
             }
             double fac = std::clamp(0.9 * q, 1.0 / 3.0, 6.0);
             if (s.rejected) fac = std::min(fac, 1.0);
-            // After a clipped step, resume the step the controller wanted before the clip.
-            s.h_next = s.clipped ? std::max(h * fac, s.h_next) : h * fac;
+            if (events_.count() > 0 && !update_shadow_sides(l, h * fac)) return false;
+            // After a clipped step, resume the step the controller wanted before the clip (or the contact).
+            if (s.at_event && s.phase == event_phase::cross)
+                s.h_next = std::max(h * fac, s.h_resume);
+            else if (!s.at_event)
+                s.h_next = s.clipped ? std::max(h * fac, s.h_next) : h * fac;
             s.rejected = false;
             accept_[l] = all_lanes_set;
-            ch_.t_new[l] = s.clipped ? (s.has_prev ? s.t.back() : s.t[s.k]) : ch_.t[l] + h;
+            ch_.t_new[l] = s.at_event ? s.t_event : s.clipped ? (s.has_prev ? s.t.back() : s.t[s.k]) : ch_.t[l] + h;
+            if (s.at_event) {
+                if (s.phase == event_phase::land) {
+                    s.phase = event_phase::cross;
+                    s.t_event = s.t_root + 0.5 * contact_margin(s.t_root);
+                } else {
+                    s.phase = event_phase::none;
+                }
+            }
             out_.stats.steps += 1;
             out_.stats.lane_steps += 1;
             ++s.steps_since_output;
@@ -639,6 +706,114 @@ template <const nystrom_method& M> class chunk_runner {
         s.h_next = h * std::max(0.9 * q, 1.0 / 3.0);
         s.rejected = true;
         if (s.h_next <= 4.0 * eps * std::abs(ch_.t[l])) fail(l);
+        return false;
+    }
+
+    // Slot l's chief and relative states at tau in [0, h] of its attempt: the quintic Hermite interpolant through the
+    // step's ends (positions, velocities, accelerations), O(h^6), and its derivative; no force evaluations.
+    void attempt_positions(std::size_t l, double tau, state6& chief, state6& rel) const noexcept
+    {
+        const double h = ch_.h[l], u = tau / h, u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
+        const double w[6] = {1.0 - 10.0 * u3 + 15.0 * u4 - 6.0 * u5,      (u - 6.0 * u3 + 8.0 * u4 - 3.0 * u5) * h,
+                             0.5 * (u2 - 3.0 * u3 + 3.0 * u4 - u5) * h * h, 10.0 * u3 - 15.0 * u4 + 6.0 * u5,
+                             (-4.0 * u3 + 7.0 * u4 - 3.0 * u5) * h,        0.5 * (u3 - 2.0 * u4 + u5) * h * h};
+        const double dw[6] = {(-30.0 * u2 + 60.0 * u3 - 30.0 * u4) / h, 1.0 - 18.0 * u2 + 32.0 * u3 - 15.0 * u4,
+                              0.5 * (2.0 * u - 9.0 * u2 + 12.0 * u3 - 5.0 * u4) * h, (30.0 * u2 - 60.0 * u3 + 30.0 * u4) / h,
+                              -12.0 * u2 + 28.0 * u3 - 15.0 * u4,                    0.5 * (3.0 * u2 - 8.0 * u3 + 5.0 * u4) * h};
+        for (std::size_t b = 0; b < 2; ++b)
+            for (std::size_t j = 0; j < 3; ++j) {
+                const std::size_t r = 6 * b + j, p = 3 * b + j;
+                const double f[6] = {ch_.y[r][l],  ch_.y[r + 3][l],  ch_.F[0][p][l],
+                                     ch_.yn[r][l], ch_.yn[r + 3][l], ch_.F[chunk<M>::n_new][p][l]};
+                double x = 0.0, v = 0.0;
+                for (std::size_t i = 0; i < 6; ++i) {
+                    x += w[i] * f[i];
+                    v += dw[i] * f[i];
+                }
+                state6& out = b == 0 ? chief : rel;
+                out[static_cast<Eigen::Index>(j)] = x;
+                out[static_cast<Eigen::Index>(j) + 3] = v;
+            }
+    }
+
+    // The shadow event functions of slot l at tau in [0, h] of its attempt.
+    void event_values(std::size_t l, double tau, double (&g)[max_shadow_events]) const noexcept
+    {
+        state6 chief, rel;
+        attempt_positions(l, tau, chief, rel);
+        events_.values(chief.head<3>(), rel.head<3>(), fm_.ephemeris->sun(ch_.t[l] + tau), g);
+    }
+
+    // Event location after an attempt of slot l that passed the error test (h_wanted: the step the controller would
+    // take next). A function whose side differs at the attempt's end has a contact inside the step: its root is found
+    // on the interpolant (Illinois), and the attempt is retried to end contact_margin / 2 before the earliest contact
+    // (returns false; the step across it follows, after which the targeted functions change side). Otherwise the
+    // step is accepted (returns true) and the sides are those at its end.
+    bool update_shadow_sides(std::size_t l, double h_wanted)
+    {
+        slot& s = slots_[l];
+        const double h = ch_.h[l], t = ch_.t[l];
+        const bool crossing_step = s.at_event && s.phase == event_phase::cross;
+        const unsigned skip = crossing_step ? s.event_targets : 0U;
+        double g_end[max_shadow_events];
+        event_values(l, h, g_end);
+        const double tol = 1e-9 + 16.0 * eps * (std::abs(t) + h); // [s] contacts closer than this coincide
+        double tau_first = h;
+        double tau_k[max_shadow_events];
+        unsigned crossing = 0;
+        for (std::size_t k = 0; k < events_.count(); ++k) {
+            tau_k[k] = h;
+            if ((skip >> k & 1U) != 0 || (g_end[k] >= 0.0) == s.lit[k]) continue;
+            crossing |= 1U << k;
+            double g[max_shadow_events];
+            event_values(l, 0.0, g);
+            double lo = 0.0, hi = h, g_lo = g[k], g_hi = g_end[k];
+            if ((g_lo >= 0.0) != s.lit[k]) { // already across at the step's start (within rounding of a contact)
+                tau_k[k] = tau_first = 0.0;
+                continue;
+            }
+            int kept = 0; // Illinois: -1 lo kept twice, +1 hi kept twice
+            for (int it = 0; it < 100 && hi - lo > tol; ++it) {
+                double tau = lo + (hi - lo) * g_lo / (g_lo - g_hi);
+                if (!(tau > lo && tau < hi)) tau = 0.5 * (lo + hi);
+                event_values(l, tau, g);
+                if ((g[k] >= 0.0) == s.lit[k]) {
+                    lo = tau;
+                    g_lo = g[k];
+                    if (kept == -1) g_hi *= 0.5;
+                    kept = -1;
+                } else {
+                    hi = tau;
+                    g_hi = g[k];
+                    if (kept == 1) g_lo *= 0.5;
+                    kept = 1;
+                }
+            }
+            tau_k[k] = 0.5 * (lo + hi);
+            tau_first = std::min(tau_first, tau_k[k]);
+        }
+        if (crossing == 0) {
+            for (std::size_t k = 0; k < events_.count(); ++k)
+                s.lit[k] = (skip >> k & 1U) != 0 ? !s.lit[k] : g_end[k] >= 0.0;
+            s.near_contact = events_.near_contact(g_end);
+            return true;
+        }
+        unsigned targets = crossing_step ? s.event_targets : 0U;
+        for (std::size_t k = 0; k < events_.count(); ++k)
+            if ((crossing >> k & 1U) != 0 && tau_k[k] <= tau_first + tol) targets |= 1U << k;
+        if (s.phase == event_phase::none) s.h_resume = std::max(h_wanted, h);
+        const double margin = contact_margin(t + tau_first);
+        if (tau_first > 0.5 * margin + tol) {
+            s.phase = event_phase::land;
+            s.t_root = t + tau_first;
+            s.t_event = s.t_root - 0.5 * margin;
+        } else { // the contact is within the window of the step's start: across it at once
+            s.phase = event_phase::cross;
+            s.t_root = crossing_step ? std::min(s.t_root, t + tau_first) : t + tau_first;
+            s.t_event = s.t_root + 0.5 * margin;
+        }
+        s.event_targets = targets;
+        out_.stats.restarts += 1; // an attempt retried to end on a contact
         return false;
     }
 

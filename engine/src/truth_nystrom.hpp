@@ -25,6 +25,15 @@
 //    start, this step's start and its end (positions, velocities and accelerations at each: O(h^9), no extra force
 //    evaluations); an output at a step's end is the state itself. Steps are clipped only at the last output time and,
 //    for a lane's first step (no previous point yet), at its first output.
+// Shadow contacts (srp with a conical or cylindrical shadow; shadow_events.hpp): after each attempt that passes the
+// error test, the shadow event functions of the chief and the deputy are evaluated at its end; a function whose sign
+// changed has a contact inside the step, located (Illinois) on the quintic Hermite interpolant of the step's ends
+// (no force evaluations), and the attempt is retried to end contact_margin / 2 before the earliest contact, followed
+// by a step across it (Hairer, Norsett & Wanner I, sec. II.6; shadow_events.hpp), so that no step's forces are
+// non-smooth inside it; the step after it resumes the step the controller wanted. Near a conical shadow's contacts,
+// and for the RKN 8(6) under drag or the gravity field, the error norm is scaled up (the tolerances divided:
+// contact_tolerance_factor, floored_tolerance_factor; truth_nystrom.cpp). Without srp (or with shadow = none) none
+// of the event code runs.
 // Impacts: after each accepted step min(|r_C|^2, |r_C + rho|^2) / R_E^2 - 1 is checked; a sign change starts an
 // Illinois root search on the step length from the step's start (each trial one step of the method), the lane stops at
 // the root with status impact. Failures (non-finite state or error, step below rounding of t, more than max_steps

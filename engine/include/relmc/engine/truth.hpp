@@ -36,6 +36,11 @@
 // one writer (engine/src/truth_output.hpp, blocks of 16 outputs) with the frame's true rate, the roll from the chief's
 // perturbing acceleration included (lvlh.hpp): rel_H's velocity is d/dt of the LVLH coordinates.
 //
+// Shadow contacts. Under srp with an Earth shadow the forces are not smooth where the chief or the deputy enters or
+// leaves the penumbra or the umbra: every integrator ends a step on each such contact, per lane (event location,
+// engine/src/shadow_events.hpp; the Runge-Kutta-Nystrom methods retry the attempt that crossed it, CVODE finds it as a
+// root and restarts there, all lanes of its system with it).
+//
 // Faults. A sample is flagged with a truth_status, never thrown:
 //  - impact: the chief or the deputy reaches |r| = R_E, or under drag R_E + the drag force's re-entry altitude
 //    (stop_radius, forces.hpp; root finding on min(|r_C|^2, |r_D|^2) / r_stop^2 - 1, decreasing crossings, per
@@ -144,7 +149,8 @@ struct truth_stats {
     long steps = 0;      //!< [-] steps: CVODE's of each system; the DOP853's of each lane (systems = lanes)
     long rhs_evals = 0;  //!< [-] right-hand-side calls (CVODE: each over all lanes of its system; DOP853: per lane)
     long err_fails = 0;  //!< [-] local error test failures
-    long restarts = 0;   //!< [-] CVodeReInit calls after impacts
+    long restarts = 0;   //!< [-] restarts at events: CVodeReInit after impacts and shadow contacts; attempts of the
+                         //!< Runge-Kutta-Nystrom methods retried to end on a shadow contact (shadow_events.hpp)
     long systems = 0;    //!< [-] systems integrated (CVODE: 1 per batch, n per per-sample call, + re-runs; DOP853:
                          //!< 1 per lane)
     long lane_steps = 0; //!< [-] sum over systems of steps x lanes
