@@ -349,8 +349,7 @@ struct truth_propagator::impl {
     std::vector<double> system_spacecraft;      // the current system's, spacecraft_rows x nb (or empty)
 
     impl(const constants& c_, const force_model& fm_, const truth_options& o)
-        : c(c_), fm(fm_), opt(o), cvode_tol(o.integrator == truth_integrator::cvode ? o.tol : o.cvode_tol),
-          events(fm_)
+        : c(c_), fm(fm_), opt(o), cvode_tol(o.integrator == truth_integrator::cvode ? o.tol : o.cvode_tol), events(fm_)
     {
         SUNContext raw = nullptr;
         check(SUNContext_Create(nullptr, &raw), "SUNContext_Create");
@@ -418,10 +417,7 @@ struct truth_propagator::impl {
     // Root functions: lane i's impact function at g[i] (with impact detection; n_impact_roots() of them), then its
     // shadow event function k (shadow_events.hpp) at g[n_impact_roots() + k n + i]. A frozen lane's are constant.
     [[nodiscard]] std::size_t n_impact_roots(std::size_t n) const noexcept { return opt.detect_impact ? n : 0; }
-    [[nodiscard]] std::size_t n_roots(std::size_t n) const noexcept
-    {
-        return n_impact_roots(n) + events.count() * n;
-    }
+    [[nodiscard]] std::size_t n_roots(std::size_t n) const noexcept { return n_impact_roots(n) + events.count() * n; }
     static int roots(sunrealtype t, N_Vector y, sunrealtype* g, void* ud)
     {
         auto* P = static_cast<impl*>(ud);
@@ -448,10 +444,9 @@ struct truth_propagator::impl {
                 P->events.values(r_C, rho, r_sun, gi);
                 for (std::size_t k = 0; k < P->events.count(); ++k) ge[k * n + i] = P->frozen[i] ? 1.0 : gi[k];
                 // Where CVODE's steps end (it calls this after each): the lane's tolerances for the next step.
+                const double f = contact_tolerance_factor(truth_integrator::cvode);
                 P->lane_contact[i] =
-                    P->events.near_contact(gi) ? floored_tolerance_factor(contact_tolerance_factor(truth_integrator::cvode),
-                                                                          P->lane_rtol[i], P->lane_rtol_c[i])
-                                               : 1.0;
+                    P->events.near_contact(gi) ? floored_tolerance_factor(f, P->lane_rtol[i], P->lane_rtol_c[i]) : 1.0;
             }
         }
         return 0;
@@ -651,9 +646,8 @@ struct truth_propagator::impl {
                         // Land before the contact, or across it at once if the step started within its window.
                         const double t_land = t_contact - 0.5 * contact_margin(t_contact);
                         phase = t_land > tcur ? event_phase::land : event_phase::cross;
-                        restart(tcur, std::min(phase == event_phase::land
-                                                   ? t_land
-                                                   : t_contact + 0.5 * contact_margin(t_contact),
+                        restart(tcur, std::min(phase == event_phase::land ? t_land
+                                                                          : t_contact + 0.5 * contact_margin(t_contact),
                                                t_end));
                         out.stats.restarts += 1;
                         while (k > 0 && t[k - 1] > tcur) --k;

@@ -49,20 +49,20 @@ template <const nystrom_method& M> struct alignas(64) chunk {
     static constexpr std::size_t n_new = M.m + 1; //!< index of F(t + h, y_new)
     double y[nvar][W];
     double F[M.m + 2][npos][W];
-    double ys[npos][W]; // stage positions
-    double vs[npos][W]; // stage velocities (velocity-dependent forces only; nystrom_method.hpp)
+    double ys[npos][W];            // stage positions
+    double vs[npos][W];            // stage velocities (velocity-dependent forces only; nystrom_method.hpp)
     double sc[spacecraft_rows][W]; // [m^2/kg] slot's spacecraft coefficients (forces.hpp)
-    double yn[nvar][W]; // candidate state at t + h
-    double t[W];        // [s] slot time
-    double h[W];        // [s] step being attempted
-    double ts[W];       // [s] stage time
-    double err[W];      // [-] error norm of the attempt
-    double err_scale[W]; // [-] factor on the error norm (1, or shadow_events::contact_error_factor near a contact)
-    double q[W];        // [-] err^(-1/8), the controller's step factor before safety and limits
-    double g[W];        // [-] impact function at y_new
-    double fin[W];      // [-] sum of y_new and F[m + 1]: finite iff both are
-    double rtol[W];     // [-] slot's relative-state tolerance (lane_tolerances_for)
-    double rtol_c[W];   // [-] slot's chief tolerance
+    double yn[nvar][W];            // candidate state at t + h
+    double t[W];                   // [s] slot time
+    double h[W];                   // [s] step being attempted
+    double ts[W];                  // [s] stage time
+    double err[W];                 // [-] error norm of the attempt
+    double err_scale[W];           // [-] factor on the error norm, the tolerances' divisor (floored_tolerance_factor)
+    double q[W];                   // [-] err^(-1/8), the controller's step factor before safety and limits
+    double g[W];                   // [-] impact function at y_new
+    double fin[W];                 // [-] sum of y_new and F[m + 1]: finite iff both are
+    double rtol[W];                // [-] slot's relative-state tolerance (lane_tolerances_for)
+    double rtol_c[W];              // [-] slot's chief tolerance
     // The last accepted step's start (dense output): time, state and accelerations.
     double t_prev[W];
     double y_prev[nvar][W];
@@ -512,9 +512,8 @@ template <const nystrom_method& M> class chunk_runner {
             out_.stats.systems += 1;
             // A lane that starts below the surface is an impact at t = 0 (outputs at t = 0 kept).
             const state6 rvC = lane_state(ch_.y, l, 0), rel = lane_state(ch_.y, l, 6);
-            if (opt_.detect_impact &&
-                std::min(rvC.head<3>().squaredNorm(), (rvC + rel).head<3>().squaredNorm()) <
-                    stop_radius(c_.r_e, fm_) * stop_radius(c_.r_e, fm_)) {
+            if (opt_.detect_impact && std::min(rvC.head<3>().squaredNorm(), (rvC + rel).head<3>().squaredNorm()) <
+                                          stop_radius(c_.r_e, fm_) * stop_radius(c_.r_e, fm_)) {
                 out_.status[g] = truth_status::impact;
                 out_.t_stop[g] = 0.0;
                 std::size_t k = 0;
@@ -714,12 +713,15 @@ template <const nystrom_method& M> class chunk_runner {
     void attempt_positions(std::size_t l, double tau, state6& chief, state6& rel) const noexcept
     {
         const double h = ch_.h[l], u = tau / h, u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
-        const double w[6] = {1.0 - 10.0 * u3 + 15.0 * u4 - 6.0 * u5,      (u - 6.0 * u3 + 8.0 * u4 - 3.0 * u5) * h,
+        const double w[6] = {1.0 - 10.0 * u3 + 15.0 * u4 - 6.0 * u5,        (u - 6.0 * u3 + 8.0 * u4 - 3.0 * u5) * h,
                              0.5 * (u2 - 3.0 * u3 + 3.0 * u4 - u5) * h * h, 10.0 * u3 - 15.0 * u4 + 6.0 * u5,
-                             (-4.0 * u3 + 7.0 * u4 - 3.0 * u5) * h,        0.5 * (u3 - 2.0 * u4 + u5) * h * h};
-        const double dw[6] = {(-30.0 * u2 + 60.0 * u3 - 30.0 * u4) / h, 1.0 - 18.0 * u2 + 32.0 * u3 - 15.0 * u4,
-                              0.5 * (2.0 * u - 9.0 * u2 + 12.0 * u3 - 5.0 * u4) * h, (30.0 * u2 - 60.0 * u3 + 30.0 * u4) / h,
-                              -12.0 * u2 + 28.0 * u3 - 15.0 * u4,                    0.5 * (3.0 * u2 - 8.0 * u3 + 5.0 * u4) * h};
+                             (-4.0 * u3 + 7.0 * u4 - 3.0 * u5) * h,         0.5 * (u3 - 2.0 * u4 + u5) * h * h};
+        const double dw[6] = {(-30.0 * u2 + 60.0 * u3 - 30.0 * u4) / h,
+                              1.0 - 18.0 * u2 + 32.0 * u3 - 15.0 * u4,
+                              0.5 * (2.0 * u - 9.0 * u2 + 12.0 * u3 - 5.0 * u4) * h,
+                              (30.0 * u2 - 60.0 * u3 + 30.0 * u4) / h,
+                              -12.0 * u2 + 28.0 * u3 - 15.0 * u4,
+                              0.5 * (3.0 * u2 - 8.0 * u3 + 5.0 * u4) * h};
         for (std::size_t b = 0; b < 2; ++b)
             for (std::size_t j = 0; j < 3; ++j) {
                 const std::size_t r = 6 * b + j, p = 3 * b + j;
