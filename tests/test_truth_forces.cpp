@@ -232,3 +232,21 @@ TEST(truth_forces, srp_shadow_day_meets_the_accuracy)
         EXPECT_LT(err, integ == truth_integrator::cvode ? 2e-9 : default_truth_accuracy) << to_string(integ);
     }
 }
+
+// A lane's steps, shadow contacts included, depend on its own data only (truth_nystrom.hpp): under the full force
+// set each lane of the 8-lane batch has the same bits as alone (per_sample mode), for both Runge-Kutta-Nystrom
+// methods.
+TEST(truth_forces, shadow_events_keep_a_lanes_bits_whatever_its_batch)
+{
+    const case_batch b = make_cases(1);
+    const rung full = ladder().back();
+    for (const truth_integrator integ : {truth_integrator::rkn86, truth_integrator::dop853}) {
+        truth_propagator prop(egm2008, full.model, truth_options_for(default_truth_accuracy, integ));
+        truth_batch_result batch, alone;
+        prop.propagate({b.el, b.n}, {b.rel, b.n}, output_grid{b.t, b.m}, batch, truth_mode::batch, {b.sc, b.n});
+        prop.propagate({b.el, b.n}, {b.rel, b.n}, output_grid{b.t, b.m}, alone, truth_mode::per_sample, {b.sc, b.n});
+        EXPECT_GT(batch.stats.restarts, 0) << "the lanes must cross the shadow";
+        EXPECT_EQ(batch.rel_N, alone.rel_N) << to_string(integ);
+        EXPECT_EQ(batch.chief_N, alone.chief_N) << to_string(integ);
+    }
+}
