@@ -59,6 +59,12 @@ add_test(NAME py_gravity_field COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_D
                                        $<TARGET_FILE:gravity_probe> ${PROJECT_SOURCE_DIR})
 set_tests_properties(py_gravity_field PROPERTIES LABELS python TIMEOUT 600)
 
+# The truth under two-body + J2 + exponential drag in every integrator against SciPy's DOP853 on forces written
+# out in the script.
+add_test(NAME py_truth_drag_scipy COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/check_truth_drag_scipy.py
+                                          $<TARGET_FILE:relmc>)
+set_tests_properties(py_truth_drag_scipy PROPERTIES LABELS python TIMEOUT 600)
+
 # Octave 7 (Debian's) reads the result file with its own `load`; only where octave is installed.
 find_program(RELMC_OCTAVE octave)
 if(RELMC_OCTAVE)

@@ -12,6 +12,8 @@
 #include "relmc/kernels/forces.hpp"
 #include "relmc/kernels/srp.hpp"
 
+#include "support/quad_vectors.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -25,21 +27,9 @@ using namespace relmc;
 
 namespace {
 
-using quad = __float128;
-using q3 = std::array<quad, 3>;
+using namespace quad_vectors;
 
-quad qsqrt(quad x)
-{
-    if (x <= 0) return 0;
-    quad y = std::sqrt(static_cast<double>(x));
-    for (int k = 0; k < 3; ++k) y = 0.5 * (y + x / y);
-    return y;
-}
-q3 to_q(const vec3& v) { return {v.x(), v.y(), v.z()}; }
-q3 add(const q3& a, const q3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-q3 sub(const q3& a, const q3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-quad norm(const q3& a) { return qsqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
-vec3 to_d(const q3& a) { return {double(a[0]), double(a[1]), double(a[2])}; }
+
 
 // Direct textbook formulas (not the rearranged forms under test).
 q3 ref_two_body(quad mu, const q3& r)
@@ -99,7 +89,6 @@ std::vector<geometry_case> cases()
     return out;
 }
 
-double rel_err(const vec3& got, const vec3& ref) { return (got - ref).norm() / ref.norm(); }
 
 } // namespace
 
