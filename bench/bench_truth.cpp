@@ -136,6 +136,17 @@ struct cloud {
     double orbits = 2.0;
 };
 
+// A cloud's deputy i: separation 100 m .. 10 km log-spaced by u in [0, 1), its direction and velocity spread by s1,
+// s2 in [-1, 1] (LVLH, rotating-frame rates of the order of the chief's mean motion times the separation).
+state6 cloud_deputy(const elements& chief, double u, double s1, double s2)
+{
+    const double sep = 100.0 * std::pow(100.0, u);
+    const double nn = mean_motion(chief.a, egm2008.mu);
+    state6 r;
+    r << 0.5 * sep * s1, sep, 0.5 * sep * s2, 0.5 * nn * sep * s2, -nn * sep * s1, nn * sep * s1;
+    return r;
+}
+
 cloud make_cloud(std::size_t n)
 {
     cloud c;
@@ -148,11 +159,7 @@ cloud make_cloud(std::size_t n)
         const double s1 = std::sin(12.9898 * static_cast<double>(i)), s2 = std::cos(78.233 * static_cast<double>(i));
         const elements ch{a0 + 1.0e4 * s1, 0.001 * (1.0 + s2), (51.6 + 0.5 * s2) * deg, 0.3 * u, 1.0 + s1, two_pi * u};
         set_lane_elements({c.el, n}, i, ch);
-        const double sep = 100.0 * std::pow(100.0, u); // 100 m .. 10 km
-        const double nn = mean_motion(ch.a, egm2008.mu);
-        state6 r;
-        r << 0.5 * sep * s1, sep, 0.5 * sep * s2, 0.5 * nn * sep * s2, -nn * sep * s1, nn * sep * s1;
-        set_lane6({c.rel, n}, i, r);
+        set_lane6({c.rel, n}, i, cloud_deputy(ch, u, s1, s2));
     }
     const double T = two_pi / mean_motion(a0, egm2008.mu);
     const int outputs = static_cast<int>(8 * c.orbits);
@@ -182,11 +189,7 @@ cloud make_force_cloud(std::size_t n)
         a_sum += a;
         const elements ch{a, e, (51.6 + 0.5 * s2) * deg, 0.3 * u, 1.0 + s1, two_pi * u};
         set_lane_elements({c.el, n}, i, ch);
-        const double sep = 100.0 * std::pow(100.0, u); // 100 m .. 10 km
-        const double nn = mean_motion(ch.a, egm2008.mu);
-        state6 r;
-        r << 0.5 * sep * s1, sep, 0.5 * sep * s2, 0.5 * nn * sep * s2, -nn * sep * s1, nn * sep * s1;
-        set_lane6({c.rel, n}, i, r);
+        set_lane6({c.rel, n}, i, cloud_deputy(ch, u, s1, s2));
         const spacecraft_pair p{cd * (1.0 + 0.1 * s3), cd * (1.0 + 0.1 * std::cos(19.31 * x)), cr, cr};
         c.sc[0 * n + i] = p.cd_area_over_mass_chief;
         c.sc[1 * n + i] = p.cd_area_over_mass_deputy;

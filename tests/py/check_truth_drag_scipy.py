@@ -15,11 +15,15 @@ is really on (the positions must differ by > 100 m).
 """
 
 import json
+import pathlib
 import subprocess
 import sys
 
 import numpy as np
 from scipy.integrate import solve_ivp
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from orbit_elements import cartesian_from_elements  # noqa: E402
 
 relmc = sys.argv[1]
 MU, RE, J2 = 3.986004415e14, 6378136.3, 1.08262668e-3  # egm2008 preset (constants.hpp)
@@ -29,18 +33,6 @@ RHO0, H0, SCALE = 3.725e-12, 400.0e3, 58.515e3  # exponential defaults (atmosphe
 B_C, B_D = 0.022, 0.0242  # C_D A / m of chief and deputy [m^2/kg]
 A_M, E, I_DEG = RE + 400.0e3, 0.001, 51.6
 T = [0.0, 3000.0, 20000.0, 86400.0]
-
-
-def cartesian(a, e, i, raan, argp, f):
-    p = a * (1 - e * e)
-    r = p / (1 + e * np.cos(f))
-    rp = np.array([r * np.cos(f), r * np.sin(f), 0.0])
-    vp = np.sqrt(MU / p) * np.array([-np.sin(f), e + np.cos(f), 0.0])
-    cO, sO, ci, si, cw, sw = np.cos(raan), np.sin(raan), np.cos(i), np.sin(i), np.cos(argp), np.sin(argp)
-    R = np.array([[cO * cw - sO * sw * ci, -cO * sw - sO * cw * ci, sO * si],
-                  [sO * cw + cO * sw * ci, -sO * sw + cO * cw * ci, -cO * si],
-                  [sw * si, cw * si, ci]])
-    return R @ rp, R @ vp
 
 
 def lvlh(r, v):
@@ -65,7 +57,7 @@ def accel(r, v, b, drag):
 
 
 def reference(drag):
-    rc, vc = cartesian(A_M, E, np.radians(I_DEG), 0.0, 0.0, 0.0)
+    rc, vc = cartesian_from_elements(A_M, E, np.radians(I_DEG), 0.0, 0.0, 0.0, MU)
     C = lvlh(rc, vc)
     rd, vd = rc + C.T @ np.array([0.0, 1000.0, 0.0]), vc.copy()  # inertial velocity difference 0 (--velocity inertial)
 
