@@ -52,9 +52,10 @@ void add_propagate_command(CLI::App& app)
         integrators.emplace_back(to_string(i));
         integrator_help += fmt::format("\n  {}: {}", to_string(i), describe(i));
     }
-    cmd->add_option("--integrator", o->integrator, integrator_help)
-        ->capture_default_str()
-        ->check(CLI::IsMember(integrators));
+    integrator_help += "\n(default rkn86; dop853 when --forces has drag, as in a study: the RKN 8(6) needs 1000x\n"
+                       "tighter tolerances under velocity-dependent forces)";
+    CLI::Option* integrator_option =
+        cmd->add_option("--integrator", o->integrator, integrator_help)->check(CLI::IsMember(integrators));
     cmd->add_option("--rtol", o->rtol,
                     "Truth only, expert override: the relative state's tolerance instead of the one\n"
                     "derived from --accuracy (the chief's keeps its derived ratio to it)")
@@ -71,7 +72,7 @@ void add_propagate_command(CLI::App& app)
                 "velocity_inertial_mps}, ..]}, and \"options\": {NAME: VALUE} for a model that has options.\n"
                 "Example: relmc propagate --model yamanaka_ankersen --chief a_m=7.5e6,e=0.1 \\\n"
                 "           --deputy x_m=100,y_m=0,z_m=50,vx_mps=0,vy_mps=-0.2,vz_mps=0.1 --t_s 0,3000,6000 --json");
-    cmd->callback([o] {
+    cmd->callback([o, integrator_option] {
         const bool truth = o->model == "truth";
         const auto model = model_from_name(o->model);
         if (!model && !truth)
@@ -80,6 +81,8 @@ void add_propagate_command(CLI::App& app)
         const std::vector<double> options = truth ? std::vector<double>() : parse_model_options(o->options, **model);
         const std::vector<double> times = parse_times(o->times);
         const single_case sc = resolve_case(o->c, o->rule);
+        if (truth && integrator_option->count() == 0 && depends_on_velocity(sc.fm))
+            o->integrator = to_string(truth_integrator::dop853);
         std::vector<printed_state> states;
         if (truth) {
             truth_options topt = truth_options_for(o->accuracy, *truth_integrator_from_string(o->integrator));

@@ -650,6 +650,11 @@ void parse_truth_section(const parser& p, const section& sec, study& st)
         st.truth.forces = std::move(cf.model);
         st.truth.force_records = std::move(cf.records);
         st.truth.epoch_utc = std::move(cf.epoch_utc);
+        // The RKN 8(6) is a method for y'' = F(t, y): under drag its stage velocities need tolerances 1000 times
+        // tighter (truth_nystrom.cpp), 2.3x DOP853's force evaluations for the same accuracy (tests/
+        // test_truth_forces.cpp): without an integrator named, a study with drag runs DOP853.
+        if (!sec.get("integrator") && depends_on_velocity(st.truth.forces))
+            st.truth.integrator = truth_integrator::dop853;
     } catch (const force_config_error& e) {
         // The message points at the option it concerns, else at the list of forces.
         if (e.option == "epoch" && epoch_field) p.fail(*epoch_field, e.reason);
