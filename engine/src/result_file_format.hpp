@@ -1,0 +1,215 @@
+// What the result file's writer (result_file.cpp), its chunk model (result_chunk.cpp) and its reader
+// (result_reader.cpp) share about the file's format: the reserved group name of the truth, the NaN fill rows, the
+// summary tables' row type, HDF5 compound types of the column tables, the names a group may have, and the bytes a
+// chunk of results takes. Private to engine/src.
+#pragma once
+
+#include "relmc/engine/chunk_filter.hpp"
+#include "relmc/engine/result_file.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstddef>
+#include <cstring>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace relmc::result_format {
+
+constexpr double nan_v = std::numeric_limits<double>::quiet_NaN();
+constexpr const char* reserved_truth = "truth";
+
+using ck = column_def::kind;
+
+// Row with every f64 column NaN (fill value of the tables).
+template <class Row>
+Row nan_row(std::span<const column_def> cols)
+{
+    Row r{};
+    for (const auto& c : cols)
+        if (c.type == ck::f64) std::memcpy(reinterpret_cast<char*>(&r) + c.offset, &nan_v, sizeof nan_v);
+    return r;
+}
+
+// One row of a summary table: statistics of one column over the samples with status 0.
+struct summary_row {
+    char column[32];
+    char units[16];
+    std::uint64_t count;     // finite values among rows with status 0
+    std::uint64_t nonfinite; // NaN / inf among rows with status 0
+    std::uint64_t excluded;  // rows with status != 0
+    double mean, rms, min, max, p50, p90, p99;
+};
+
+struct row_types {
+    h5::datatype mem;
+    h5::datatype file;
+};
+
+inline row_types make_row_types(std::span<const column_def> cols, std::size_t struct_size)
+{
+    h5::compound_builder b(struct_size);
+    for (const auto& c : cols) {
+        switch (c.type) {
+        case ck::u64: b.add(c.name, c.offset, H5T_NATIVE_UINT64, H5T_STD_U64LE); break;
+        case ck::i32: b.add(c.name, c.offset, H5T_NATIVE_INT32, H5T_STD_I32LE); break;
+        case ck::f64: b.add(c.name, c.offset, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE); break;
+        }
+    }
+    return {b.memory_type(), b.file_type()};
+}
+
+inline row_types summary_types()
+{
+    h5::compound_builder b(sizeof(summary_row));
+    const h5::datatype s32 = h5::string_type(32);
+    const h5::datatype s16 = h5::string_type(16);
+    b.add("column", offsetof(summary_row, column), s32.id(), s32.id());
+    b.add("units", offsetof(summary_row, units), s16.id(), s16.id());
+    b.add("count", offsetof(summary_row, count), H5T_NATIVE_UINT64, H5T_STD_U64LE);
+    b.add("nonfinite", offsetof(summary_row, nonfinite), H5T_NATIVE_UINT64, H5T_STD_U64LE);
+    b.add("excluded", offsetof(summary_row, excluded), H5T_NATIVE_UINT64, H5T_STD_U64LE);
+    b.add("mean", offsetof(summary_row, mean), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+    b.add("rms", offsetof(summary_row, rms), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+    b.add("min", offsetof(summary_row, min), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+    b.add("max", offsetof(summary_row, max), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+    b.add("p50", offsetof(summary_row, p50), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+    b.add("p90", offsetof(summary_row, p90), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+    b.add("p99", offsetof(summary_row, p99), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+    return {b.memory_type(), b.file_type()};
+}
+
+// Whether n may name a rule or model group (HDF5-safe, no path separators).
+inline bool valid_name(const std::string& n)
+{
+    if (n.empty() || n.size() > 63 || n == "." || n == "..") return false;
+    return std::all_of(n.begin(), n.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+    });
+}
+
+// Bytes of a chunk of `samples` samples, `trajectories` of them with trajectories, in memory.
+inline std::uint64_t chunk_bytes(const result_layout& l, std::uint64_t samples, std::uint64_t trajectories)
+{
+    const std::uint64_t R = l.rules.size();
+    const std::uint64_t M = l.models.size();
+    const std::uint64_t T = l.time.size();
+    std::uint64_t b = samples * R * (M * sizeof(model_sample_row) + sizeof(truth_sample_row));
+    b += samples * sizeof(sample_input_row); // the /samples table
+    b += trajectories * R * (T + (1 + M) * 6 * T) * sizeof(double);
+    if (l.control_slots > 0) {
+        b += samples * R * (sizeof(control_sample_row) + l.control_slots * sizeof(control_maneuver_row));
+        b += trajectories * R * l.control_revolutions * 3 * sizeof(double);
+    }
+    return b;
+}
+
+inline std::string join(const std::vector<std::string>& v, const char* sep)
+{
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+    return s;
+}
+
+inline std::string model_group(const result_layout& l, std::size_t r, std::size_t m)
+{
+    return "/results/" + l.rules[r] + "/" + (m == result_writer::npos ? std::string(reserved_truth) : l.models[m]);
+}
+
+// The checkpoint's format and the hashing that guards it (result_checkpoint.cpp; the writer's resume reads it).
+constexpr std::uint64_t state_magic = 0x3154534d4c4552ULL; // "RELMST1" little-endian
+
+constexpr std::uint64_t state_format = 1;
+
+// The /checkpoint state datasets: HDF5 chunks of 65536 words, deflated at level 1 (written often: speed over size);
+// a checkpoint stores its whole chunks in batches of 16 (1 MiB words), so that the state never exists twice in memory.
+constexpr std::size_t checkpoint_chunk_words = 65536;
+
+constexpr int checkpoint_gzip_level = 1;
+
+constexpr std::size_t checkpoint_batch_chunks = 16;
+
+inline std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = 0xcbf29ce484222325ULL) noexcept
+{
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) {
+        h ^= p[i];
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+// Checksum of the checkpoint words (word-wise multiply-xorshift; detects torn or partial writes), fed in pieces.
+class word_hasher {
+public:
+    explicit word_hasher(std::size_t n_words) noexcept : h_(0x9E3779B97F4A7C15ULL ^ n_words) {}
+    void add(const std::uint64_t* w, std::size_t n) noexcept
+    {
+        for (std::size_t i = 0; i < n; ++i) {
+            h_ = (h_ ^ w[i]) * 0xBF58476D1CE4E5B9ULL;
+            h_ ^= h_ >> 31;
+        }
+    }
+    [[nodiscard]] std::uint64_t value() const noexcept { return h_; }
+
+private:
+    std::uint64_t h_;
+};
+
+inline std::uint64_t word_checksum(const std::uint64_t* w, std::size_t n) noexcept
+{
+    word_hasher h(n);
+    h.add(w, n);
+    return h.value();
+}
+
+inline std::uint64_t layout_fingerprint(const result_layout& l)
+{
+    std::ostringstream s;
+    for (const auto& r : l.rules) s << r << '\x1f';
+    s << '\x1e';
+    for (const auto& m : l.models) s << m << '\x1f';
+    s << '\x1e';
+    for (double t : l.time) s << std::bit_cast<std::uint64_t>(t) << ',';
+    s << '\x1e' << l.time_units << '\x1e' << l.n_samples << '\x1e' << l.chunk_size << '\x1e';
+    for (const auto& m : l.time_metrics) s << m.name << '\x1f' << m.units << '\x1f';
+    s << '\x1e' << l.n_trajectories << '\x1e' << l.precision_bits;
+    if (l.control_slots > 0) s << '\x1e' << "control" << '\x1f' << l.control_slots << '\x1f' << l.control_revolutions;
+    const std::string str = s.str();
+    return fnv1a(str.data(), str.size());
+}
+
+inline std::vector<std::uint64_t> read_u64_dataset(hid_t ds)
+{
+    std::vector<std::uint64_t> v(h5::element_count(ds));
+    if (!v.empty()) h5::read_all(ds, H5T_NATIVE_UINT64, v.data());
+    return v;
+}
+
+// f(i) for i in [0, n) on `threads` OpenMP threads (dynamic schedule); the first exception thrown is rethrown.
+template <class F> inline void for_each_parallel(std::size_t n, int threads, F&& f)
+{
+    std::exception_ptr failure;
+    const auto count = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, threads)) default(none) shared(f, count, failure)
+    for (std::int64_t i = 0; i < count; ++i) {
+        try {
+            f(static_cast<std::size_t>(i));
+        } catch (...) {
+#pragma omp critical(relmc_parallel_failure)
+            if (!failure) failure = std::current_exception();
+        }
+    }
+    if (failure) std::rethrow_exception(failure);
+}
+
+template <class T> inline std::span<const unsigned char> bytes_of(std::span<const T> v) noexcept
+{
+    return {reinterpret_cast<const unsigned char*>(v.data()), v.size_bytes()};
+}
+
+} // namespace relmc::result_format
