@@ -128,8 +128,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 set_lane_elements(chief_v, i, s.chief);
                 const spacecraft_pair sc = spacecraft_of(s);
                 init[i] = initialize_deputy(rule, c, prop.forces(), s.chief, s.deputy_H, s.velocity, s.rule, sc);
-                const double sc_rows[spacecraft_rows] = {sc.cd_area_over_mass_chief, sc.cd_area_over_mass_deputy,
-                                                         sc.cr_area_over_mass_chief, sc.cr_area_over_mass_deputy};
+                const auto sc_rows = rows_of(sc);
                 for (std::size_t q = 0; q < spacecraft_rows; ++q) spacecraft_soa[q * B + i] = sc_rows[q];
                 set_lane6(rel_v, i, init[i].osculating);
                 set_lane6(rel_truth_v, i, init[i].rotating);

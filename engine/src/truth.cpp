@@ -928,8 +928,7 @@ truth_trajectory truth_propagate(const constants& c, const force_model& fm, cons
     set_lane6({rel, 1}, 0, rel0_H);
     truth_propagator prop(c, fm, opt);
     truth_batch_result r;
-    const std::vector<double> sc_rows{sc.cd_area_over_mass_chief, sc.cd_area_over_mass_deputy,
-                                      sc.cr_area_over_mass_chief, sc.cr_area_over_mass_deputy};
+    const auto sc_rows = rows_of(sc);
     prop.propagate({el, 1}, {rel, 1}, t, r, truth_mode::per_sample,
                    depends_on_spacecraft(fm) ? soa_cview{sc_rows, 1} : soa_cview{});
     truth_trajectory out;

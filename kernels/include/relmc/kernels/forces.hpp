@@ -37,6 +37,7 @@
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/types.hpp"
 
+#include <array>
 #include <memory>
 
 
@@ -87,6 +88,12 @@ struct spacecraft_pair {
     double cr_area_over_mass_chief = 0.0;  //!< [m^2/kg] C_R A / m of the chief (solar radiation pressure)
     double cr_area_over_mass_deputy = 0.0; //!< [m^2/kg] C_R A / m of the deputy
 };
+// The pair as the rows of a coefficient block (spacecraft_rows, in the order above).
+[[nodiscard]] inline std::array<double, spacecraft_rows> rows_of(const spacecraft_pair& sc) noexcept
+{
+    return {sc.cd_area_over_mass_chief, sc.cd_area_over_mass_deputy, sc.cr_area_over_mass_chief,
+            sc.cr_area_over_mass_deputy};
+}
 // Whether the accelerations of fm depend on the velocities (drag) or on the spacecraft coefficients (drag, srp): the
 // integrators give them these inputs only then.
 [[nodiscard]] constexpr bool depends_on_velocity(const force_model& fm) noexcept
