@@ -84,8 +84,18 @@ target_include_directories(relmc_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURC
 set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth_forces.cpp PROPERTIES
                             COMPILE_DEFINITIONS "RELMC_DATA_DIR_DEFAULT=\"${PROJECT_SOURCE_DIR}/data\"")
 # Only version.cpp sees the version and commit: a new commit recompiles one file, not every target.
+# What besides the source decides the bits of a result (engine_build(), checked by --resume and merge): compiler,
+# flags, RELMC_ARCH and the sanitizer build.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _relmc_config)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_relmc_config}}" _relmc_flags)
+string(REPLACE ";" " " _relmc_arch_flags "${RELMC_ARCH_OPTIONS}")
+string(MD5 _relmc_features "${RELMC_CPU_FEATURES}") # what -march enabled (native differs from machine to machine)
+string(SUBSTRING "${_relmc_features}" 0 12 _relmc_features)
+# (No ';' in it: it is one element of a COMPILE_DEFINITIONS list.)
+set(RELMC_BUILD_ID "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}, ${CMAKE_BUILD_TYPE} [${_relmc_flags}], \
+RELMC_ARCH=${RELMC_ARCH} [${_relmc_arch_flags}] features ${_relmc_features}, sanitize=${RELMC_SANITIZE}")
 set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/version.cpp PROPERTIES
-                            COMPILE_DEFINITIONS "RELMC_VERSION=\"${PROJECT_VERSION}\""
+                            COMPILE_DEFINITIONS "RELMC_VERSION=\"${PROJECT_VERSION}\";RELMC_BUILD_ID=\"${RELMC_BUILD_ID}\""
                             INCLUDE_DIRECTORIES ${RELMC_GENERATED_DIR}
                             OBJECT_DEPENDS ${RELMC_GENERATED_DIR}/relmc_commit.hpp)
 add_dependencies(relmc_engine relmc_commit)

@@ -36,11 +36,23 @@ std::vector<std::string> split_list(const std::string& text)
     }
 }
 
+std::vector<std::string> split_nonempty_list(const std::string& flag, const std::string& text)
+{
+    std::vector<std::string> items = split_list(text);
+    for (std::size_t k = 0; k < items.size(); ++k)
+        if (items[k].empty())
+            throw input_error(text.find_first_not_of(" \t") == std::string::npos
+                                  ? fmt::format("{}: the list is empty", flag)
+                                  : fmt::format("{}: item {} of '{}' is empty (a doubled or trailing comma?)", flag,
+                                                k + 1, text.size() > 60 ? text.substr(0, 60) + "..." : text));
+    return items;
+}
+
 key_values split_key_values(const std::string& flag, const std::string& text)
 {
     key_values kv{flag, {}};
-    for (const std::string& item : split_list(text)) {
-        if (item.empty()) continue;
+    if (text.empty()) return kv; // the flag not given
+    for (const std::string& item : split_nonempty_list(flag, text)) {
         const std::size_t eq = item.find('=');
         if (eq == std::string::npos)
             throw input_error(fmt::format("{}: '{}' is not of the form key=value", flag, item));
@@ -52,32 +64,57 @@ key_values split_key_values(const std::string& flag, const std::string& text)
     return kv;
 }
 
-double parse_number(const std::string& flag, const std::string& key, const std::string& text)
+namespace {
+
+// Why `text` is not a finite number in `d` ("" when it is; then v holds it): "'x' is not a number", "nan is not a
+// finite number", "1e-320: gravitational parameter must be in ...". The one check of every number the command line
+// reads, against the study parser's domains.
+std::string number_violation(const std::string& text, const value_domain* d, double& v)
 {
-    if (text.empty()) throw input_error(fmt::format("{}: {} has no value", flag, key));
+    if (text.empty()) return "no value";
     errno = 0;
     char* end = nullptr;
-    const double v = std::strtod(text.c_str(), &end);
-    if (end != text.c_str() + text.size())
-        throw input_error(fmt::format("{}: {} = '{}' is not a number", flag, key, text));
+    v = std::strtod(text.c_str(), &end);
+    if (end != text.c_str() + text.size()) return fmt::format("'{}' is not a number", text);
     // ERANGE on underflow gives the subnormal (or zero) the text denotes, which domains then judge; on overflow
-    // HUGE_VAL, refused below with NaN and inf.
+    // HUGE_VAL, refused with NaN and inf.
     if (!std::isfinite(v) || (errno == ERANGE && std::fabs(v) == HUGE_VAL))
-        throw input_error(fmt::format("{}: {} = {} is not a finite number", flag, key, text));
+        return fmt::format("{} is not a finite number", text);
+    if (d != nullptr && !d->contains(v)) return fmt::format("{}: {}", text, d->reason());
+    return {};
+}
+
+double checked_number(const std::string& flag, const std::string& key, const std::string& text, const value_domain* d)
+{
+    if (text.empty()) throw input_error(fmt::format("{}: {} has no value", flag, key));
+    double v = 0.0;
+    if (const std::string why = number_violation(text, d, v); !why.empty())
+        throw input_error(fmt::format("{}: {} = {}", flag, key, why));
     return v;
+}
+
+} // namespace
+
+double parse_number(const std::string& flag, const std::string& key, const std::string& text)
+{
+    return checked_number(flag, key, text, nullptr);
 }
 
 double parse_in_domain(const std::string& flag, const std::string& key, const std::string& text, const value_domain& d)
 {
-    const double v = parse_number(flag, key, text);
-    if (!d.contains(v)) throw input_error(fmt::format("{}: {} = {}: {}", flag, key, text, d.reason()));
-    return v;
+    return checked_number(flag, key, text, &d);
+}
+
+std::string domain_violation(const std::string& text, const value_domain& d)
+{
+    double v = 0.0;
+    return number_violation(text, &d, v);
 }
 
 std::vector<double> parse_times(const std::string& text)
 {
     std::vector<double> t;
-    for (const std::string& item : split_list(text))
+    for (const std::string& item : split_nonempty_list("--t_s", text))
         t.push_back(parse_in_domain("--t_s", fmt::format("time #{}", t.size() + 1), item, domains::time_s));
     for (std::size_t k = 1; k < t.size(); ++k)
         if (t[k] < t[k - 1]) throw input_error("--t_s: times must be non-decreasing");

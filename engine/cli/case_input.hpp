@@ -37,12 +37,18 @@ struct key_values {
 
 // The comma-separated items of `text`, each trimmed of blanks (empty items kept, so callers can reject them).
 [[nodiscard]] std::vector<std::string> split_list(const std::string& text);
+// The same, with an empty item (",,", a trailing comma, an empty `text`) an input_error naming `flag`.
+[[nodiscard]] std::vector<std::string> split_nonempty_list(const std::string& flag, const std::string& text);
 [[nodiscard]] key_values split_key_values(const std::string& flag, const std::string& text);
 // The finite number in `text`, or input_error naming flag and key.
 [[nodiscard]] double parse_number(const std::string& flag, const std::string& key, const std::string& text);
 // The same, inside domain `d` (domains.hpp: the study parser's ranges).
 [[nodiscard]] double parse_in_domain(const std::string& flag, const std::string& key, const std::string& text,
                                      const value_domain& d);
+
+// The CLI11 check of a number flag (--accuracy, --rtol, --mu, ...): "" when `text` is a finite number inside `d`,
+// else the reason parse_in_domain gives ("= nan is not a finite number"; CLI::Range lets NaN through).
+[[nodiscard]] std::string domain_violation(const std::string& text, const value_domain& d);
 
 // Output times from --t_s T1,T2,..: each in domains::time_s, non-decreasing.
 [[nodiscard]] std::vector<double> parse_times(const std::string& text);

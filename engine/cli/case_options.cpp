@@ -10,6 +10,11 @@
 
 namespace relmc::cli {
 
+CLI::Validator domain_check(const value_domain& d)
+{
+    return CLI::Validator([&d](const std::string& text) { return domain_violation(text, d); }, d.interval());
+}
+
 void add_case_options(CLI::App& cmd, case_options& o, bool deputy_required)
 {
     cmd.add_option("--chief", o.chief,
@@ -30,9 +35,9 @@ void add_case_options(CLI::App& cmd, case_options& o, bool deputy_required)
         inputs += fmt::format("{}{} ({}, {})", inputs.empty() ? "" : "; ", q.key, q.meaning, q.unit);
     cmd.add_option("--param", o.params, "Rule parameters NAME=VALUE,..: " + inputs);
     cmd.add_option("--constants", o.preset, "Constants preset: egm2008, hou2012 or zhang2002")->capture_default_str();
-    cmd.add_option("--mu", o.mu, "Override the gravitational parameter [m^3/s^2]");
-    cmd.add_option("--re", o.re, "Override the Earth's equatorial radius [m]");
-    cmd.add_option("--j2", o.j2, "Override J2 [-]");
+    cmd.add_option("--mu", o.mu, "Override the gravitational parameter [m^3/s^2]")->check(domain_check(domains::mu));
+    cmd.add_option("--re", o.re, "Override the Earth's equatorial radius [m]")->check(domain_check(domains::r_e));
+    cmd.add_option("--j2", o.j2, "Override J2 [-]")->check(domain_check(domains::j2));
     cmd.add_option("--forces", o.forces,
                    fmt::format("Forces, comma separated, of {} (relmc models lists them): the truth's, and\n"
                                "those that set the LVLH frame's true rate (its roll r (a_p . h_hat) / |h| under the\n"
@@ -41,10 +46,12 @@ void add_case_options(CLI::App& cmd, case_options& o, bool deputy_required)
         ->capture_default_str();
     cmd.add_option("--moon_inclination_deg", o.moon_inclination_deg,
                    "Inclination of the Moon's circular orbit to the equator (with --forces ..,moon_circular)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(domain_check(domains::moon_inclination_deg));
     cmd.add_option("--moon_phase_deg", o.moon_phase_deg,
                    "The circular Moon's angle from +X at t = 0 (with --forces ..,moon_circular)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(domain_check(domains::moon_phase_deg));
     cmd.add_option("--epoch", o.epoch,
                    "UTC epoch, ISO 8601 (e.g. 2026-03-20T12:00:00Z): the Earth's orientation and the Sun and Moon\n"
                    "for gravity_field, drag (Harris-Priester), srp, sun and moon");
@@ -83,9 +90,10 @@ force_model parse_forces(const case_options& o)
 {
     force_model fm;
     switch_off_all_forces(fm);
-    for (const std::string& f : split_list(o.forces)) {
+    for (const std::string& f : split_nonempty_list("--forces", o.forces)) {
         const auto x = force_from_name(f);
         if (!x) throw input_error(fmt::format("--forces: unknown force '{}' (expected {})", f, force_names()));
+        if (fm.*((*x)->on)) throw input_error(fmt::format("--forces: {} is listed twice", f));
         fm.*((*x)->on) = true;
     }
     if (const auto x = missing_required_force(fm))
@@ -133,17 +141,16 @@ force_model parse_forces(const case_options& o)
 
 spacecraft_pair parse_spacecraft(const case_options& o)
 {
-    auto pair = [](const char* flag, const std::string& text) -> std::array<double, 2> {
+    // The study's [chief] / [deputy] domains of the coefficients (domains.cpp).
+    auto pair = [](const char* flag, const std::string& text, param_id chief, param_id deputy) -> std::array<double, 2> {
         if (text.empty()) return {0.0, 0.0};
-        const std::vector<std::string> parts = split_list(text);
+        const std::vector<std::string> parts = split_nonempty_list(flag, text);
         if (parts.size() != 2) throw input_error(fmt::format("{} '{}': expected CHIEF,DEPUTY", flag, text));
-        std::array<double, 2> v{parse_number(flag, "chief", parts[0]), parse_number(flag, "deputy", parts[1])};
-        for (double x : v)
-            if (!(x >= 0.0 && x <= 100.0)) throw input_error(fmt::format("{} '{}': each must be in [0, 100] m^2/kg", flag, text));
-        return v;
+        return {parse_in_domain(flag, "chief", parts[0], param_domain(chief)),
+                parse_in_domain(flag, "deputy", parts[1], param_domain(deputy))};
     };
-    const auto cd = pair("--cd_area_over_mass", o.cd_area_over_mass);
-    const auto cr = pair("--cr_area_over_mass", o.cr_area_over_mass);
+    const auto cd = pair("--cd_area_over_mass", o.cd_area_over_mass, param_id::cd_chief, param_id::cd_deputy);
+    const auto cr = pair("--cr_area_over_mass", o.cr_area_over_mass, param_id::cr_chief, param_id::cr_deputy);
     return {cd[0], cd[1], cr[0], cr[1]};
 }
 

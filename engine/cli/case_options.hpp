@@ -42,6 +42,10 @@ struct single_case {
     spacecraft_pair spacecraft;  //!< [m^2/kg] C_D A / m and C_R A / m of chief and deputy (drag, srp)
 };
 
+// The CLI11 check of a number flag against its domain (domain_violation): NaN, inf and out-of-range values refused
+// with the study parser's reason.
+[[nodiscard]] CLI::Validator domain_check(const value_domain& d);
+
 void add_case_options(CLI::App& cmd, case_options& o, bool deputy_required);
 [[nodiscard]] single_case resolve_case(const case_options& o, const std::string& rule_name);
 

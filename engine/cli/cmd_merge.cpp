@@ -20,6 +20,7 @@ struct merge_cli_options {
     std::vector<std::string> parts;
     std::string output;
     bool force = false;
+    bool other_build = false;
 };
 
 } // namespace
@@ -32,8 +33,12 @@ void add_merge_command(CLI::App& app)
     cmd->add_option("PART", o->parts, "Part files, one per shard 0..N-1, in any order")->required();
     cmd->add_option("--output", o->output, "Result file to write")->required();
     cmd->add_flag("--force", o->force, "Overwrite an existing result file");
-    cmd->footer("Refuses parts of different studies or relmc versions, missing, duplicate or incomplete shards\n"
-                "(exit code 2). The joined file has the same bits in every dataset as `relmc run` of the study.");
+    cmd->add_flag("--force-build-mismatch", o->other_build,
+                  "Merge parts written by another build of relmc (compiler, flags, RELMC_ARCH, sanitizer: relmc\n"
+                  "--version); the joined file then need not match any one build's run bit for bit");
+    cmd->footer("Refuses parts of different studies, relmc versions or builds, missing, duplicate or incomplete\n"
+                "shards (exit code 2). The joined file has the same bits in every dataset as `relmc run` of the study\n"
+                "by the same build. A disk that fills during the merge: exit 1, the incomplete output removed.");
     cmd->callback([o] {
         const std::filesystem::path out(o->output);
         std::vector<std::filesystem::path> parts(o->parts.begin(), o->parts.end());
@@ -51,9 +56,20 @@ void add_merge_command(CLI::App& app)
         }
         merge_report rep;
         try {
-            rep = merge_result_parts(parts, out, o->force);
+            rep = merge_result_parts(parts, out, o->force, o->other_build);
         } catch (const merge_error& e) {
             throw input_error(e.what());
+        } catch (const disk_space_error&) {
+            // The parts are read only; the output holds a part of the merge, which nothing can finish: remove it.
+            std::error_code ec;
+            std::filesystem::remove(out, ec);
+            std::uintmax_t need = 0;
+            for (const auto& p : parts) need += std::filesystem::file_size(p, ec);
+            fmt::print(stderr,
+                       "relmc: {}: the disk filled during the merge; the incomplete output was removed and the parts "
+                       "are untouched: free about {:.1f} MB and run the same relmc merge again\n",
+                       out.string(), static_cast<double>(need) / 1e6);
+            throw command_exit{1};
         }
         lock.release();
         fmt::print("merged {} parts ({} chunks, {} samples) into {}\n", rep.parts, rep.chunks, rep.samples,

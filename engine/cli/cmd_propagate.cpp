@@ -45,7 +45,7 @@ void add_propagate_command(CLI::App& app)
                     "Truth only: target relative position error over the run, relative to the\n"
                     "separation (the integrator's tolerances are derived from it)")
         ->capture_default_str()
-        ->check(CLI::Range(1e-12, 1e-3));
+        ->check(domain_check(domains::accuracy));
     std::vector<std::string> integrators;
     std::string integrator_help = "Truth only: the integrator:";
     for (const truth_integrator i : all_truth_integrators) {
@@ -59,10 +59,7 @@ void add_propagate_command(CLI::App& app)
     cmd->add_option("--rtol", o->rtol,
                     "Truth only, expert override: the relative state's tolerance instead of the one\n"
                     "derived from --accuracy (the chief's keeps its derived ratio to it)")
-        ->check([](const std::string& text) {
-            const double v = parse_number("--rtol", "value", text);
-            return domains::rtol.contains(v) ? std::string() : std::string(domains::rtol.reason());
-        });
+        ->check(domain_check(domains::rtol));
     add_case_options(*cmd, o->c, true);
     cmd->footer("Positions and velocities are printed in the chief's LVLH frame at each time. A given rotating\n"
                 "velocity is d/dt of the LVLH coordinates with the frame's true rate under --forces. Truth prints\n"

@@ -4,6 +4,7 @@
 
 #include "relmc/engine/hdf5_file.hpp"
 #include "relmc/engine/output_file.hpp"
+#include "relmc/engine/result_merge.hpp"
 #include "relmc/engine/result_sink.hpp"
 #include "relmc/engine/run_estimate.hpp"
 #include "relmc/engine/runner.hpp"
@@ -18,12 +19,15 @@
 #include <omp.h>
 #include <omp.h>
 
+#include <array>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <string_view>
 #include <thread>
 
 namespace relmc::cli {
@@ -37,6 +41,7 @@ struct run_cli_options {
     bool force = false;
     bool resume = false;
     bool quiet = false;
+    bool other_build = false;
     std::string shard;
 };
 
@@ -54,20 +59,42 @@ shard_spec shard_option(const run_cli_options& o)
     return s;
 }
 
-// A resumed part must be resumed as the same shard. Reads the file: call it holding the output's lock, since a run
-// still writing the file may leave it unreadable to anyone else for a moment (its end-of-address ahead of its data).
-void check_resumed_shard(const run_cli_options& o, const std::filesystem::path& out, const shard_spec& s)
+// What --resume may continue: a relmc result file (else exit 2, one line), of the same shard (a part records its
+// shard when it is created) and written by this build (version.hpp engine_build) unless --force-build-mismatch.
+// Reads the file: call it holding the output's lock, since a run still writing the file may leave it unreadable
+// to anyone else for a moment (its end-of-address ahead of its data).
+void check_resumable(const run_cli_options& o, const std::filesystem::path& out, const shard_spec& s)
 {
-    if (!o.resume || !std::filesystem::exists(out)) return;
+    if (!o.resume) return;
+    // HDF5's signature first, read by hand: the repair below opens the file for writing, which must never touch a
+    // file that is not HDF5 at all (an empty file, a text file).
+    std::array<char, 8> sig{};
+    std::ifstream in(out, std::ios::binary);
+    if (!in.read(sig.data(), sig.size()) || std::string_view(sig.data(), sig.size()) != "\211HDF\r\n\032\n")
+        throw input_error(fmt::format("{}: cannot be resumed: not a relmc result file (no HDF5 signature); start it "
+                                      "again with --force",
+                                      out.string()));
     std::optional<shard_spec> stored;
+    std::string build;
     try {
+        (void)h5::repair_end_of_address(out); // a run killed inside a flush (hdf5_file.hpp); the resume repairs it too
         stored = read_shard_attributes(out);
-    } catch (const h5::error&) {
-        return; // not a readable HDF5 file: opening it for the resume says what is wrong with it, in its words
+        build = other_build(out);
+    } catch (const h5::error& e) {
+        throw input_error(fmt::format("{}: cannot be resumed: not a readable relmc result file ({}); start it again "
+                                      "with --force",
+                                      out.string(), e.what()));
     }
     if (stored && *stored != s)
         throw input_error(fmt::format("{}: is the part of shard {}; resume it with --shard {}", out.string(),
                                       to_string(*stored), to_string(*stored)));
+    if (!stored && !s.whole())
+        throw input_error(fmt::format("{}: was written without --shard (the whole study); resume it without --shard {}",
+                                      out.string(), to_string(s)));
+    if (!build.empty() && !o.other_build)
+        throw input_error(fmt::format("{}: cannot be resumed by this build: {} (results are bit-identical only within "
+                                      "one build; --force-build-mismatch resumes anyway)",
+                                      out.string(), build));
 }
 
 #if RELMC_HAVE_MPI
@@ -92,14 +119,17 @@ void add_run_command(CLI::App& app)
     auto* cmd =
         app.add_subcommand("run", "Run a study: sample, initialize, propagate truth, compare every model, write HDF5");
     cmd->add_option("STUDY", o->study_path, "Study file (TOML); docs/studies.md documents every key")->required();
-    cmd->add_option("--output", o->output, "Result file (default: the study's [output] path)");
+    CLI::Option* output_flag = cmd->add_option("--output", o->output, "Result file (default: the study's [output] path)");
     cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
     cmd->add_flag("--force", o->force, "Overwrite an existing result file");
     cmd->add_flag("--resume", o->resume,
                   "Finish an interrupted run: keep its completed chunks, compute the rest (same study file); "
                   "a file whose run is already complete is left as it is (exit code 0)");
     cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
-    cmd->add_option("--shard", o->shard,
+    cmd->add_flag("--force-build-mismatch", o->other_build,
+                  "With --resume: continue a file started by another build of relmc (compiler, flags, RELMC_ARCH,\n"
+                  "sanitizer: relmc --version); the finished file then need not match any one build's run");
+    CLI::Option* shard_flag = cmd->add_option("--shard", o->shard,
                     "Compute only shard K of N (chunks j with j mod N = K, 0 <= K < N) into a part file for "
                     "`relmc merge` (job arrays; docs/cluster.md)");
     cmd->footer(
@@ -108,7 +138,7 @@ void add_run_command(CLI::App& app)
         "Results do not depend on --threads: samples, batches and statistics are fixed by the study.\n"
         "Under mpirun (relmc built with MPI: relmc --version) the chunks are spread over the ranks, rank 0\n"
         "writes the file, and the bits are those of one process; docs/cluster.md.");
-    cmd->callback([o] {
+    cmd->callback([o, output_flag, shard_flag] {
         // Before any file work: a Ctrl-C from now on stops cleanly (runner.hpp).
         install_stop_handlers();
 #if RELMC_HAVE_MPI
@@ -124,7 +154,13 @@ void add_run_command(CLI::App& app)
                               "the whole study; rebuild with MPI (Debian 12: libopenmpi-dev) or run it once");
 #endif
         if (o->force && o->resume) throw input_error("--force and --resume exclude each other");
+        if (output_flag->count() > 0 && o->output.empty()) throw input_error("--output: the path is empty");
+        if (shard_flag->count() > 0 && o->shard.empty()) throw input_error("--shard: empty; expected K/N, e.g. 0/8");
         const study st = parse_study_file(o->study_path);
+        if (stop_requested()) { // a signal while the study was read: nothing is written yet
+            fmt::print(stderr, "relmc: stopped before the run started; nothing was written\n");
+            throw command_exit{130};
+        }
         const std::filesystem::path out =
             o->output.empty() ? std::filesystem::path(st.output.path) : std::filesystem::path(o->output);
         run_options ro;
@@ -148,14 +184,14 @@ void add_run_command(CLI::App& app)
             if (!o->resume && !o->force && std::filesystem::exists(out))
                 throw input_error(
                     fmt::format("{}: exists; use --force to overwrite it or --resume to finish it", out.string()));
-            check_resumed_shard(*o, out, ro.shard);
+            check_resumable(*o, out, ro.shard);
         } catch (const output_error& e) {
             throw input_error(e.what());
         }
         std::unique_ptr<result_sink> sink;
         try {
             sink = std::make_unique<result_sink>(st, out, ro.chunk_samples, o->force, o->resume,
-                                                 ro.threads > 0 ? ro.threads : omp_get_max_threads());
+                                                 ro.threads > 0 ? ro.threads : omp_get_max_threads(), ro.shard);
         } catch (const result_already_complete& e) {
             fmt::print(stderr, "relmc: {} (relmc info {} shows it)\n", e.what(), out.string());
             throw command_exit{0};
@@ -163,6 +199,11 @@ void add_run_command(CLI::App& app)
             throw input_error(e.what());
         } catch (const output_error& e) {
             throw input_error(e.what());
+        } catch (const h5::error& e) {
+            if (!o->resume) throw;
+            throw input_error(fmt::format("{}: damaged, cannot be resumed ({}); relmc info --verify names the damage, "
+                                          "--force starts the run again",
+                                          out.string(), e.what()));
         }
 #if RELMC_HAVE_MPI
         mpi::writer_stats wstats;
@@ -174,7 +215,6 @@ void add_run_command(CLI::App& app)
         const run_report rep = run_study(st, ro, *sink);
 #endif
         sink.reset();
-        if (!ro.shard.whole()) write_shard_attributes(out, ro.shard);
         lock.release();
         fmt::print("{}", summary_table(st, rep));
         if (rep.interrupted) {

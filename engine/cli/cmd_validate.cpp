@@ -3,6 +3,7 @@
 
 #include "case_input.hpp"
 
+#include "relmc/engine/domains.hpp"
 #include "relmc/engine/evaluate.hpp"
 #include "relmc/engine/run_estimate.hpp"
 #include "relmc/engine/runner.hpp"
@@ -19,10 +20,19 @@ namespace relmc::cli {
 void add_validate_command(CLI::App& app)
 {
     auto path = std::make_shared<std::string>();
+    auto bounds = std::make_shared<bool>(false);
     auto* cmd =
         app.add_subcommand("validate", "Check a study file without running it (exit 2 and one message if invalid)");
-    cmd->add_option("STUDY", *path, "Study file (TOML), see docs/studies.md")->required();
-    cmd->callback([path] {
+    cmd->add_option("STUDY", *path, "Study file (TOML), see docs/studies.md");
+    cmd->add_flag("--bounds", *bounds,
+                  "Print the range every number of a study or flag must lie in (Markdown; the table of docs/studies.md "
+                  "Bounds) instead of checking a study");
+    cmd->callback([path, bounds] {
+        if (*bounds) {
+            fmt::print("{}", bounds_markdown());
+            return;
+        }
+        if (path->empty()) throw input_error("validate: give a STUDY file (or --bounds)");
         const study st = parse_study_file(*path);
         std::string rules, models;
         for (auto r : st.rules) rules += fmt::format("{}{}", rules.empty() ? "" : ", ", r->name);

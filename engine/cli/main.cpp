@@ -32,7 +32,8 @@ int main(int argc, char** argv)
                  "Relative states are in the chief's LVLH frame: x radial, y along-track, z orbit normal.",
                  "relmc"};
     app.set_version_flag("--version", std::string(relmc::engine_version()) + " (" +
-                                          std::string(relmc::engine_commit()) + ")\n" + relmc::cli::build_features());
+                                          std::string(relmc::engine_commit()) + ")\n" + "build: " +
+                                          std::string(relmc::engine_build()) + "\n" + relmc::cli::build_features());
     app.require_subcommand(1);
     relmc::cli::add_init_command(app);
     relmc::cli::add_propagate_command(app);

@@ -51,4 +51,66 @@ const value_domain& param_domain(param_id id) noexcept
     return table[index(id)];
 }
 
+std::span<const bound_row> bound_table() noexcept
+{
+    static constexpr std::array<bound_row, 10> rows{{
+        {"[constants] mu_m3ps2", "--mu", &domains::mu},
+        {"[constants] re_m", "--re", &domains::r_e},
+        {"[constants] j2", "--j2", &domains::j2},
+        {"[truth] accuracy", "--accuracy", &domains::accuracy},
+        {"[truth] rtol", "--rtol", &domains::rtol},
+        {"[truth] atol_m", "", &domains::atol_m},
+        {"[truth] moon_inclination_deg", "--moon_inclination_deg", &domains::moon_inclination_deg},
+        {"[truth] moon_phase_deg", "--moon_phase_deg", &domains::moon_phase_deg},
+        {"[time] t_s", "--t_s", &domains::time_s},
+        {"[control] control_f_deg", "", &domains::control_f_deg},
+    }};
+    return rows;
+}
+
+namespace {
+
+// The command-line flag that takes a study parameter, as docs/studies.md names it.
+std::string cli_of(const param_info& pi)
+{
+    switch (pi.id) {
+    case param_id::hp:
+        return "";
+    case param_id::rho:
+        return fmt::format("--param {}", pi.key);
+    case param_id::cd_chief:
+    case param_id::cd_deputy:
+        return "--cd_area_over_mass";
+    case param_id::cr_chief:
+    case param_id::cr_deputy:
+        return "--cr_area_over_mass";
+    default:
+        return fmt::format("--{} {}", pi.section, pi.key);
+    }
+}
+
+std::string row(std::string_view key, std::string_view cli, const value_domain& d)
+{
+    return fmt::format("| {} | {} | {} | `{}` |\n", key.empty() ? "-" : fmt::format("`{}`", key),
+                       cli.empty() ? "-" : fmt::format("`{}`", cli), d.what, d.interval());
+}
+
+} // namespace
+
+std::string bounds_markdown()
+{
+    std::string s = "| study key | flag | value | must lie in |\n|---|---|---|---|\n";
+    for (const param_info& pi : param_catalogue())
+        s += row(fmt::format("[{}] {}", pi.section, pi.key), cli_of(pi), param_domain(pi.id));
+    for (const bound_row& r : bound_table()) s += row(r.study_key, r.cli, *r.domain);
+    s += "\nEvery value is a finite number (NaN, inf and numbers that overflow are refused); a subnormal number "
+         "counts as zero. ";
+    s += fmt::format("Counts and sizes: `[time] orbits` <= {}; output times (`t_s`, or `orbits` x "
+                     "`points_per_orbit`) <= {}; a grid's `count` in [2, {}]; `[study] name` at most {} characters; "
+                     "a study file at most {} bytes. The last output time of an `orbits` grid, `orbits` x the chief's "
+                     "period 2 pi sqrt(a^3 / mu) at the largest `a_m`, must lie in the output time's range.\n",
+                     max_orbits, max_time_points, max_grid_count, max_name_length, max_study_bytes);
+    return s;
+}
+
 } // namespace relmc

@@ -45,9 +45,20 @@ std::string lock_owner(const std::filesystem::path& sidecar)
 
 } // namespace
 
+std::filesystem::path lock_path(const std::filesystem::path& output)
+{
+    // The file's identity, not the name it was given: a symlink to it, "./a.h5", "dir/../a.h5" all resolve to
+    // the one path, so they take the one lock. weakly_canonical resolves every symlink of the part that exists.
+    std::error_code ec;
+    const std::filesystem::path real = std::filesystem::weakly_canonical(std::filesystem::absolute(output, ec), ec);
+    if (ec)
+        throw output_error(fmt::format("{}: cannot resolve the path: {}", output.string(), ec.message()));
+    return real.string() + ".lock";
+}
+
 output_lock output_lock::acquire(const std::filesystem::path& output)
 {
-    const std::filesystem::path sidecar = output.string() + ".lock";
+    const std::filesystem::path sidecar = lock_path(output);
     for (int attempt = 0; attempt < 8; ++attempt) {
         const int fd = ::open(sidecar.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
         if (fd < 0)
@@ -131,8 +142,10 @@ void check_output_path(const std::filesystem::path& output, bool must_exist)
         if (!S_ISREG(st.st_mode))
             throw output_error(
                 fmt::format("{}: is not a regular file (a device or pipe cannot hold a result file)", p));
-    } else if (errno == ENAMETOOLONG) {
+    } else if (errno != ENOENT) { // ELOOP (a symlink loop), ENAMETOOLONG, EACCES, ENOTDIR, a dangling symlink's
         throw output_error(fmt::format("{}: {}", p, reason(errno)));
+    } else if (::lstat(output.c_str(), &st) == 0) {
+        throw output_error(fmt::format("{}: is a symbolic link to a file that does not exist", p));
     } else if (must_exist) {
         throw output_error(fmt::format("{}: --resume given but the file does not exist", p));
     }

@@ -343,6 +343,11 @@ result_writer result_writer::create_skeleton(const std::filesystem::path& path, 
     h5::write_attribute_i64(root, "schema_version", result_schema_version);
     h5::write_attribute(root, "engine_version", engine_version());
     h5::write_attribute(root, "engine_commit", engine_commit());
+    h5::write_attribute(root, "engine_build", engine_build());
+    if (!options.shard.whole()) { // a part file says which shard it is from its creation (docs/cluster.md)
+        h5::write_attribute_u64(root, "shard_index", options.shard.index);
+        h5::write_attribute_u64(root, "shard_count", options.shard.count);
+    }
     h5::write_attribute(root, "creation_time", utc_now_iso8601());
     h5::write_attribute(root, "study_name", meta.study_name);
     h5::write_attribute_u64(root, "seed", meta.seed);

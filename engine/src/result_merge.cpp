@@ -19,10 +19,17 @@ namespace {
 // What decides whether parts belong together.
 struct part_identity {
     std::filesystem::path path;
-    std::string engine_version, engine_commit, study_text;
+    std::string engine_version, engine_commit, engine_build, study_text;
     result_layout layout;
     shard_spec shard;
 };
+
+// The build a file was written by (version.hpp engine_build); files from before it was recorded say so.
+std::string recorded_build(hid_t root)
+{
+    return h5::has_attribute(root, "engine_build") ? h5::read_attribute_string(root, "engine_build")
+                                                   : std::string("(not recorded)");
+}
 
 part_identity read_identity(const std::filesystem::path& p)
 {
@@ -34,13 +41,12 @@ part_identity read_identity(const std::filesystem::path& p)
         id.study_text = read_study_text(p);
         const std::optional<shard_spec> s = read_shard_attributes(p);
         if (!s)
-            throw merge_error(fmt::format("{}: not a shard part (written without --shard K/N, or its run was killed "
-                                          "before it ended: finish it with --resume --shard K/N)",
-                                          p.string()));
+            throw merge_error(fmt::format("{}: not a shard part (written without --shard K/N)", p.string()));
         id.shard = *s;
         h5::file f = h5::open_file_unlocked(p);
         id.engine_version = h5::read_attribute_string(f.id(), "engine_version");
         id.engine_commit = h5::read_attribute_string(f.id(), "engine_commit");
+        id.engine_build = recorded_build(f.id());
     } catch (const result_file_error& e) {
         throw merge_error(e.what());
     } catch (const h5::error& e) {
@@ -49,10 +55,16 @@ part_identity read_identity(const std::filesystem::path& p)
     return id;
 }
 
-// Every part agrees with the first one, and with this program.
-void check_same_run(const std::vector<part_identity>& parts)
+// Every part agrees with the first one, and with this program (its build too unless `other_build`).
+void check_same_run(const std::vector<part_identity>& parts, bool other_build)
 {
     const part_identity& a = parts.front();
+    if (!other_build)
+        for (const part_identity& b : parts)
+            if (b.engine_build != engine_build())
+                throw merge_error(fmt::format("{}: written by another build of relmc ({}), this is {}; merge with the "
+                                              "build that wrote the parts, or --force-build-mismatch",
+                                              b.path.string(), b.engine_build, engine_build()));
     if (a.engine_version != engine_version() || a.engine_commit != engine_commit())
         throw merge_error(fmt::format("{}: written by relmc {} ({}), this is relmc {} ({}); merge with the relmc that "
                                       "wrote the parts",
@@ -128,13 +140,24 @@ result_checkpoint complete_checkpoint(const part_identity& p, const h5::file& f)
 
 } // namespace
 
+std::string other_build(const std::filesystem::path& file)
+{
+    const h5::file f = h5::open_file_unlocked(file);
+    const std::string version = h5::read_attribute_string(f.id(), "engine_version");
+    const std::string commit = h5::read_attribute_string(f.id(), "engine_commit");
+    const std::string build = recorded_build(f.id());
+    if (version == engine_version() && commit == engine_commit() && build == engine_build()) return {};
+    return fmt::format("written by relmc {} ({}) built {}; this is relmc {} ({}) built {}", version, commit, build,
+                       engine_version(), engine_commit(), engine_build());
+}
+
 merge_report merge_result_parts(std::span<const std::filesystem::path> paths, const std::filesystem::path& output,
-                                bool force)
+                                bool force, bool other_build)
 {
     if (paths.empty()) throw merge_error("no part files given");
     std::vector<part_identity> parts;
     for (const auto& p : paths) parts.push_back(read_identity(p));
-    check_same_run(parts);
+    check_same_run(parts, other_build);
     const std::vector<const part_identity*> by_index = order_by_shard(parts);
     for (const part_identity* p : by_index) {
         try {

@@ -13,12 +13,13 @@ namespace relmc {
 namespace {
 
 result_writer open_writer(const study& st, const std::filesystem::path& path, std::uint64_t chunk_samples, bool force,
-                          bool resume, int threads)
+                          bool resume, int threads, const shard_spec& shard)
 {
     const result_layout layout = study_result_layout(st, chunk_samples);
     writer_options o;
     o.force = force;
     o.threads = threads;
+    o.shard = shard;
     if (!resume) return result_writer::create(path, layout, study_result_metadata(st), o);
     if (!std::filesystem::exists(path))
         throw result_file_error(fmt::format("{}: --resume given but the file does not exist", path.string()));
@@ -208,8 +209,8 @@ result_metadata study_result_metadata(const study& st)
 }
 
 result_sink::result_sink(const study& st, const std::filesystem::path& path, std::uint64_t chunk_samples, bool force,
-                         bool resume, int threads)
-    : st_(st), writer_(open_writer(st, path, chunk_samples, force, resume, threads))
+                         bool resume, int threads, const shard_spec& shard)
+    : st_(st), writer_(open_writer(st, path, chunk_samples, force, resume, threads, shard))
 {
 }
 

@@ -43,15 +43,6 @@ std::string to_string(const shard_spec& s)
     return fmt::format("{}/{}", s.index, s.count);
 }
 
-void write_shard_attributes(const std::filesystem::path& part, const shard_spec& s)
-{
-    h5::file f = h5::open_file(part, true);
-    h5::write_attribute_u64(f.id(), "shard_index", s.index);
-    h5::write_attribute_u64(f.id(), "shard_count", s.count);
-    h5::flush(f);
-    h5::close(f);
-}
-
 std::optional<shard_spec> read_shard_attributes(const std::filesystem::path& file)
 {
     h5::file f = h5::open_file_unlocked(file);

@@ -14,10 +14,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <limits>
 #include <optional>
-#include <sstream>
 
 namespace relmc {
 
@@ -63,7 +64,6 @@ namespace {
 // Upper limits that keep index arithmetic exact and runs finite.
 constexpr std::uint64_t max_total_samples = std::uint64_t{1} << 48;
 constexpr std::uint64_t max_sobol_samples = std::uint64_t{1} << 32;
-constexpr std::uint64_t max_time_points = 10'000'000;
 
 // A value in the study together with where it was written and how to name it in a message.
 struct field {
@@ -303,7 +303,7 @@ parameter parse_parameter(const parser& p, const field& f, const param_info& pi)
         const double from = get_in_domain(p, ff, dom);
         const double to = get_in_domain(p, ft, dom);
         const std::uint64_t count = get_count(p, fc, 2, "count");
-        if (count > 1'000'000) p.fail(fc, "count must be <= 1000000");
+        if (count > max_grid_count) p.fail(fc, fmt::format("count must be <= {}", max_grid_count));
         if (from == to) p.fail(ft, "to must differ from from");
         out.kind = param_kind::grid;
         out.values.resize(count);
@@ -393,9 +393,10 @@ void parse_study_section(const parser& p, const section& sec, study& st, std::op
     sec.allow_only({"name", "seed", "samples", "description"});
     const field fname = sec.require("name", "a short identifier of the study");
     st.name = get_string(p, fname);
-    if (!valid_name(st.name) || st.name.front() == '.' || st.name.front() == '-' || st.name.size() > 200)
-        p.fail(fname, "name must start with a letter, a digit or '_', use only letters, digits, '_', '-' and '.', "
-                      "and have at most 200 characters (it names the default output file)");
+    if (!valid_name(st.name) || st.name.front() == '.' || st.name.front() == '-' || st.name.size() > max_name_length)
+        p.fail(fname, fmt::format("name must start with a letter, a digit or '_', use only letters, digits, '_', '-' "
+                                  "and '.', and have at most {} characters (it names the default output file)",
+                                  max_name_length));
     const field fseed = sec.require("seed", "the integer seed of the random draws");
     st.seed = get_count(p, fseed, 0, "seed");
     if (auto f = sec.get("samples")) {
@@ -600,8 +601,7 @@ void parse_truth_section(const parser& p, const section& sec, study& st)
         fm.j2 = true;
     }
     if (auto f = sec.get("accuracy")) {
-        st.truth.accuracy = get_number(p, *f);
-        if (!(st.truth.accuracy >= 1e-12 && st.truth.accuracy <= 1e-3)) p.fail(*f, "accuracy must be in [1e-12, 1e-3]");
+        st.truth.accuracy = get_in_domain(p, *f, domains::accuracy);
     }
     if (auto f = sec.get("integrator")) {
         std::array<std::string_view, all_truth_integrators.size()> names;
@@ -700,6 +700,22 @@ void parse_time_section(const parser& p, const section& sec, study& st)
     if (st.time.orbits > max_time_points || st.time.points_per_orbit > max_time_points ||
         st.time.orbits * st.time.points_per_orbit > max_time_points)
         p.fail(fp ? *fp : *fo, fmt::format("orbits * points_per_orbit must be <= {}", max_time_points));
+    // The grid t_k = k T / points_per_orbit (sampling.cpp output_times) with the chief's period T = 2 pi sqrt(a^3 /
+    // mu) over every a the study can take: its last time within the output time's domain, its first step above
+    // zero, so that every time is finite and the grid increasing.
+    const double a_max = st.chief_by_perigee_altitude
+                             ? (st.consts.r_e + st.param(param_id::hp).max_value()) /
+                                   (1.0 - (st.param(param_id::e).present ? st.param(param_id::e).max_value() : 0.0))
+                             : st.param(param_id::a).max_value();
+    const double a_min = st.chief_by_perigee_altitude ? st.consts.r_e + st.param(param_id::hp).min_value()
+                                                      : st.param(param_id::a).min_value();
+    const double t_last = static_cast<double>(st.time.orbits) * two_pi * std::sqrt(a_max / st.consts.mu * a_max * a_max);
+    const double t_step = two_pi * std::sqrt(a_min / st.consts.mu * a_min * a_min) /
+                          static_cast<double>(st.time.points_per_orbit);
+    if (!domains::time_s.contains(t_last) || !(t_step >= std::numeric_limits<double>::min()))
+        p.fail(*fo, fmt::format("the last output time, orbits x 2 pi sqrt(a^3 / mu) = {:g} s at the largest a_m and "
+                                "[constants] mu_m3ps2 = {:g}, is outside {}",
+                                t_last, st.consts.mu, domains::time_s.interval()));
 }
 
 void parse_output_section(const parser& p, const section& sec, study& st, std::optional<field>& traj_field)
@@ -727,7 +743,7 @@ void parse_control_section(const parser& p, const section& sec, study& st)
     if (auto f = sec.get("apply")) st.control.apply = get_bool(p, *f);
     if (auto f = sec.get("control_f_deg")) {
         st.control.f_given = true;
-        st.control.f_control = get_number(p, *f) * deg;
+        st.control.f_control = get_in_domain(p, *f, domains::control_f_deg) * deg;
     }
     if (st.time.explicit_times)
         p.fail_at(sec.pos, "[control]",
@@ -877,18 +893,44 @@ study parse_study_text(std::string_view text, std::string_view pseudo_path)
     return parse_table(p, root, text);
 }
 
+namespace {
+
+// The bytes of a study file: a regular file (a device, FIFO or socket could block or never end) of at most
+// max_study_bytes, read with a bound (a file that grows while being read stops there).
+std::string read_study_file(const std::filesystem::path& path)
+{
+    auto refuse = [&path](const std::string& why) { throw study_error(path.string(), 0, 0, "", why); };
+    // O_NONBLOCK: opening a FIFO without a writer would otherwise wait for one.
+    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) refuse(fmt::format("cannot read the study file ({})", std::strerror(errno)));
+    struct fd_closer {
+        int fd;
+        ~fd_closer() { ::close(fd); }
+    } closer{fd};
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) refuse(fmt::format("cannot read the study file ({})", std::strerror(errno)));
+    if (S_ISDIR(st.st_mode)) refuse("is a directory, not a study file");
+    if (!S_ISREG(st.st_mode)) refuse("is not a regular file (a device, pipe or socket is not a study file)");
+    if (static_cast<std::uintmax_t>(st.st_size) > max_study_bytes)
+        refuse(fmt::format("is {} bytes; a study file has at most {} (is this a study?)", st.st_size, max_study_bytes));
+    std::string text(static_cast<std::size_t>(st.st_size), '\0');
+    std::size_t have = 0;
+    while (have < text.size()) {
+        const ssize_t n = ::read(fd, text.data() + have, text.size() - have);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) refuse(fmt::format("cannot read the study file ({})", std::strerror(errno)));
+        if (n == 0) break; // shrank while being read
+        have += static_cast<std::size_t>(n);
+    }
+    text.resize(have);
+    return text;
+}
+
+} // namespace
+
 study parse_study_file(const std::filesystem::path& path)
 {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec))
-        throw study_error(path.string(), 0, 0, "", "is a directory, not a study file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw study_error(path.string(), 0, 0, "",
-                          fmt::format("cannot read the study file ({})", std::strerror(errno)));
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return parse_study_text(ss.str(), path.string());
+    return parse_study_text(read_study_file(path), path.string());
 }
 
 } // namespace relmc

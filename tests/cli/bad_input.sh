@@ -35,4 +35,27 @@ expect "bad velocity frame" "--velocity" "$relmc" init --rule given --chief "$ch
 expect "bad preset" "--constants" "$relmc" init --rule given --chief "$chief" --deputy "$dep" --constants mars
 expect "missing rho" "rho_m" "$relmc" init --rule zhang_circle --chief "$chief"
 expect "missing flag" "--chief" "$relmc" init --rule given --deputy "$dep"
+# Non-finite numbers through every flag that reads one (CLI::Range alone lets NaN through), and empty list items.
+tr=(propagate --model truth --chief "$chief" --deputy "$dep" --t_s 0,3000)
+expect "accuracy NaN" "--accuracy" "$relmc" "${tr[@]}" --accuracy nan
+expect "accuracy inf" "--accuracy" "$relmc" "${tr[@]}" --accuracy inf
+expect "accuracy -NaN" "--accuracy" "$relmc" "${tr[@]}" --accuracy -nan
+expect "rtol NaN" "--rtol" "$relmc" "${tr[@]}" --rtol nan
+expect "mu NaN" "--mu" "$relmc" "${tr[@]}" --mu nan
+expect "mu subnormal" "--mu" "$relmc" "${tr[@]}" --mu 1e-320
+expect "re inf" "--re" "$relmc" "${tr[@]}" --re inf
+expect "j2 NaN" "--j2" "$relmc" "${tr[@]}" --j2 nan
+expect "moon phase inf" "--moon_phase_deg" "$relmc" "${tr[@]}" --moon_phase_deg inf
+expect "moon inclination NaN" "--moon_inclination_deg" "$relmc" "${tr[@]}" --moon_inclination_deg nan
+expect "drag coefficient NaN" "--cd_area_over_mass" "$relmc" "${tr[@]}" --forces two_body,drag --epoch 2026-03-20T12:00:00Z --cd_area_over_mass nan,0
+expect "drag coefficient beyond bound" "--cd_area_over_mass" "$relmc" "${tr[@]}" --forces two_body,drag --epoch 2026-03-20T12:00:00Z --cd_area_over_mass 0,101
+expect "option list of commas" "--option" "$relmc" propagate --model koenig_j2 --option ,,, --chief "$chief" --deputy "$dep" --t_s 1
+expect "chief with trailing commas" "--chief" "$relmc" init --rule given --chief "$chief$(printf ',%.0s' $(seq 1000))" --deputy "$dep"
+expect "deputy with an empty item" "--deputy" "$relmc" init --rule given --chief "$chief" --deputy "x_m=1,,y_m=0,z_m=0,vx_mps=0,vy_mps=0,vz_mps=0"
+expect "time list with an empty item" "--t_s" "$relmc" propagate --model cw --chief "$chief" --deputy "$dep" --t_s 0,,10
+expect "force listed twice" "two_body is listed twice" "$relmc" "${tr[@]}" --forces two_body,two_body
+expect "force list with an empty item" "--forces" "$relmc" "${tr[@]}" --forces two_body,
+expect "empty force list" "--forces" "$relmc" "${tr[@]}" --forces ""
+expect "anomaly beyond bound" "f_deg" "$relmc" init --rule given --chief a_m=7e6,e=0,f_deg=2e6 --deputy "$dep"
+expect "offset beyond bound" "x_m" "$relmc" init --rule given --chief "$chief" --deputy x_m=2e8,y_m=0,z_m=0,vx_mps=0,vy_mps=0,vz_mps=0
 exit $fail

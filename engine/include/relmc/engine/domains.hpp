@@ -13,7 +13,9 @@
 #include "relmc/engine/parameter.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -30,6 +32,9 @@ struct value_domain {
 
     [[nodiscard]] bool contains(double v) const noexcept
     {
+        // A subnormal stands for the zero it nearly is: inside only where zero is (1e-320 is no gravitational
+        // parameter: the chief's period 2 pi sqrt(a^3 / mu) overflows).
+        if (std::fpclassify(v) == FP_SUBNORMAL) return contains(0.0);
         return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi) &&
                std::fabs(v) <= limit;
     }
@@ -54,9 +59,31 @@ inline constexpr value_domain atol_m{"absolute tolerance", "m", 1e-15, 1e3, fals
 inline constexpr value_domain moon_inclination_deg{"Moon inclination", "deg", 0.0, 180.0, false, false, inf};
 inline constexpr value_domain moon_phase_deg{"Moon phase", "deg", -inf, inf, false, false, 1e6};
 inline constexpr value_domain time_s{"output time", "s", 0.0, inf, false, false, 1e10};
+inline constexpr value_domain accuracy{"truth accuracy", "", 1e-12, 1e-3, false, false, inf};
+inline constexpr value_domain control_f_deg{"control anomaly", "deg", -inf, inf, false, false, 1e6};
 } // namespace domains
 
 // Largest number of chief orbits of a [time] grid.
 inline constexpr std::uint64_t max_orbits = 1'000'000;
+// Largest number of output times of a study ([time] t_s, or orbits x points_per_orbit).
+inline constexpr std::uint64_t max_time_points = 10'000'000;
+// Largest number of values of a grid (count).
+inline constexpr std::uint64_t max_grid_count = 1'000'000;
+// Longest study name ([study] name; it names the default output file).
+inline constexpr std::size_t max_name_length = 200;
+// Largest study file relmc reads (a study is a few kB; this bounds a read of a wrong file).
+inline constexpr std::uintmax_t max_study_bytes = 16u << 20;
+
+// One row of the bounds table: where a value is written (study key and CLI flag) and its domain. The table is
+// what docs/studies.md's generated "Bounds" section prints (relmc validate --bounds), so the docs state exactly
+// what the parser enforces.
+struct bound_row {
+    std::string_view study_key; //!< "[chief] a_m", "" when only a flag takes it
+    std::string_view cli;       //!< "--chief a_m", "" when only a study takes it
+    const value_domain* domain;
+};
+[[nodiscard]] std::span<const bound_row> bound_table() noexcept;
+// The bounds table in Markdown (one row a value, then the counts and sizes above).
+[[nodiscard]] std::string bounds_markdown();
 
 } // namespace relmc

@@ -1,7 +1,8 @@
 // The life cycle of a run's output path, below HDF5: who may write it, where a new file is built, and whether
 // the disk can take what comes next.
 //
-// - output_lock: an exclusive, non-blocking flock(2) on the sidecar file "<output>.lock", taken before anything
+// - output_lock: an exclusive, non-blocking flock(2) on the sidecar file "<realpath of output>.lock" (one lock per
+//   file however it is named: through a symlink, a relative path or ".."; hard links are not resolved), taken before anything
 //   touches the output (a second run on the same output is refused before it can truncate or open the file).
 //   The kernel drops the lock when the process ends, however it ends, so a lock is never stale; the sidecar
 //   holds the owner's pid for the message and is removed on release. Acquisition re-checks after locking that
@@ -57,6 +58,9 @@ class output_lock {
     int fd_ = -1;
     std::filesystem::path sidecar_;
 };
+
+// The sidecar output_lock takes for `output`: its resolved path (symlinks followed) with ".lock" appended.
+[[nodiscard]] std::filesystem::path lock_path(const std::filesystem::path& output);
 
 // Throws output_error naming what is wrong with `output` as a place to write a result file. `must_exist`:
 // --resume (the file must be there); otherwise an existing file must be a regular file.

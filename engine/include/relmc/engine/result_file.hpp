@@ -56,6 +56,7 @@
 #include "relmc/engine/hdf5_file.hpp"
 #include "relmc/engine/result_columns.hpp"
 #include "relmc/engine/result_statistics.hpp"
+#include "relmc/engine/shard.hpp"
 #include "relmc/engine/statistics.hpp"
 #include "relmc/engine/truth_forces.hpp"
 #include "relmc/kernels/constants.hpp"
@@ -233,6 +234,7 @@ struct writer_options {
     double checkpoint_interval_s = 10;  //!< [s] min wall time between checkpoints; 0: after every chunk
     int gzip_level = 4;                 //!< [-] deflate level of the datasets, 1..9
     int threads = 1;                    //!< [-] threads that compress a checkpoint (the run's)
+    shard_spec shard{};                 //!< create only: a part file's shard, stamped when it is created
 };
 
 // Thrown for anything wrong with a result file as a result file (exists, wrong layout, not resumable, ...).

@@ -2,7 +2,8 @@
 // process writes for the whole study, with the same bits in every dataset and in the checkpoint.
 //
 // Parts are refused, with one line naming the file, when they are not parts (written without --shard), come from
-// another study, another relmc version or commit than each other or than this program, another layout or shard
+// another study, another relmc version, commit or build (version.hpp engine_build: compiler, flags, RELMC_ARCH,
+// sanitizer, integrator tables) than each other or than this program, another layout or shard
 // count, when a shard is missing or given twice, when a part does not hold exactly its shard's chunks (an
 // interrupted part: finish it with --resume), or when a part is damaged (checksums, verify_result_file).
 //
@@ -14,6 +15,7 @@
 
 #include <filesystem>
 #include <span>
+#include <string>
 #include <stdexcept>
 
 namespace relmc {
@@ -29,7 +31,14 @@ struct merge_report {
 };
 
 // Writes `output` (refusing an existing file unless force) from every part. The caller holds the output's lock.
+// `other_build`: accept parts of another build of the same version and commit (their bits may differ from this
+// build's: the joined file then matches no single build's run).
 merge_report merge_result_parts(std::span<const std::filesystem::path> parts, const std::filesystem::path& output,
-                                bool force);
+                                bool force, bool other_build = false);
+
+// "" when `file` was written by this program (engine version, commit and build alike), else one line saying by
+// what ("written by relmc 0.3.0 (abc) built <...>; this is relmc 0.3.0 (abc) built <...>"). A file from before
+// the build was recorded counts as another build. Throws h5::error for a file HDF5 cannot open.
+[[nodiscard]] std::string other_build(const std::filesystem::path& file);
 
 } // namespace relmc

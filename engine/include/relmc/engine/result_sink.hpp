@@ -25,9 +25,9 @@ class result_sink final : public chunk_sink {
 public:
     // Create `path` (refusing an existing file unless force) or, with resume, reopen it; a resumed file must
     // hold the same study text and layout (result_file_error otherwise). `threads`: the run's, which also compress
-    // the checkpoints (writer_options::threads).
+    // the checkpoints (writer_options::threads). `shard`: the part a new file is (stamped at creation).
     result_sink(const study& st, const std::filesystem::path& path, std::uint64_t chunk_samples, bool force,
-                bool resume, int threads = 1);
+                bool resume, int threads = 1, const shard_spec& shard = {});
 
     [[nodiscard]] std::vector<bool> completed_chunks(std::uint64_t n_chunks) override;
     // Converts the chunk into the file's rows and statistics (thread-safe; kept until write_chunk takes it).

@@ -26,9 +26,8 @@ struct shard_spec {
 [[nodiscard]] shard_spec parse_shard_spec(std::string_view text);
 [[nodiscard]] std::string to_string(const shard_spec& s);
 
-// The shard stamped into a part file (root attributes shard_index, shard_count), written when its run ends.
-void write_shard_attributes(const std::filesystem::path& part, const shard_spec& s);
-// The shard of a part file; nullopt for a file written without --shard.
+// The shard of a part file (root attributes shard_index, shard_count, written when the part is created:
+// writer_options::shard); nullopt for a file written without --shard.
 [[nodiscard]] std::optional<shard_spec> read_shard_attributes(const std::filesystem::path& file);
 
 } // namespace relmc
