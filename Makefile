@@ -64,7 +64,8 @@ figures: relmc
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
 
-# AddressSanitizer + UndefinedBehaviorSanitizer build of the same suite.
+# AddressSanitizer + UndefinedBehaviorSanitizer build of the same suite (the MPI tests run with LeakSanitizer
+# suppressions for Open MPI's own allocations, tests/lsan_openmpi.supp, set by tests/CMakeLists.txt).
 asan: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRELMC_SANITIZE=ON -DRELMC_BUILD_BENCH=OFF \
 	  -DRELMC_ARCH=$(RELMC_ARCH) $(CMAKE_ARGS)

@@ -32,6 +32,11 @@ foreach(script ${RELMC_CLI_TESTS})
   set_tests_properties(cli_${name} PROPERTIES LABELS cli)
 endforeach()
 
+# In a sanitizer build, LeakSanitizer ignores Open MPI's own start-up allocations (tests/lsan_openmpi.supp).
+set(RELMC_LSAN_MPI "")
+if(RELMC_SANITIZE)
+  set(RELMC_LSAN_MPI ";LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_openmpi.supp:print_suppressions=0")
+endif()
 # MPI tests (tests/mpi/*.sh): mpirun -np 2 and an oversubscribed -np 4, only in a build with MPI. Open MPI refuses to
 # run as root without the two variables (CI containers run as root). Label mpi; one at a time (RUN_SERIAL): each
 # already runs 2-4 ranks on the machine's cores.
@@ -42,7 +47,20 @@ if(TARGET relmc_mpi)
     get_filename_component(name ${script} NAME_WE)
     add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:relmc> ${PROJECT_SOURCE_DIR} ${RELMC_MPIEXEC})
     set_tests_properties(${name} PROPERTIES LABELS mpi RUN_SERIAL TRUE TIMEOUT 900
-                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1${RELMC_LSAN_MPI}")
+  endforeach()
+  # Kill / resume at random under MPI (tests/stress/, label stress): 3 trials take ~3 min here, so they are not part
+  # of the default run: configure with -DRELMC_STRESS_TESTS=ON, then `ctest -L stress` (RELMC_MPI_KILL_TRIALS for more).
+  option(RELMC_STRESS_TESTS "Register the long kill / resume stress tests (label stress)" OFF)
+  set(RELMC_STRESS_SCRIPTS "")
+  if(RELMC_STRESS_TESTS)
+    file(GLOB RELMC_STRESS_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stress/*.sh)
+  endif()
+  foreach(script ${RELMC_STRESS_SCRIPTS})
+    get_filename_component(name ${script} NAME_WE)
+    add_test(NAME stress_${name} COMMAND bash ${script} $<TARGET_FILE:relmc> ${PROJECT_SOURCE_DIR} ${RELMC_MPIEXEC})
+    set_tests_properties(stress_${name} PROPERTIES LABELS stress RUN_SERIAL TRUE TIMEOUT 1800
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1${RELMC_LSAN_MPI}")
   endforeach()
 endif()
 
