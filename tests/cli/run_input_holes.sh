@@ -40,6 +40,20 @@ expect 2 "output a symlink loop, --resume" "loop1.h5" "$relmc" run "$study" --ou
 ln -s nowhere/x.h5 dangling.h5
 expect 2 "output a dangling symlink" "dangling.h5" "$relmc" run "$study" --output dangling.h5 --quiet
 
+# The first SIGTERM counts from the start: one that arrives while a (large, valid) study is being read stops the
+# run before anything is written (exit 130; 143 if it came before the handler), never after a first chunk.
+{ cat "$study"; for _ in $(seq 200000); do echo "# padding padding padding padding padding padding"; done; } > padded.toml
+env --default-signal=TERM "$relmc" run padded.toml --output sig.h5 --quiet >/dev/null 2>sig.err &
+pid=$!
+sleep 0.3 # start-up takes ~0.15 s here, reading the 10 MB study ~0.6 s
+kill -TERM "$pid"
+t0=$(date +%s)
+wait "$pid"; rc=$?
+[ $(($(date +%s) - t0)) -lt 15 ] || fail "run after SIGTERM while reading the study took over 15 s"
+case "$rc" in 130|143) ;; *) fail "SIGTERM while the study is read: exit $rc, expected 130 or 143: $(cat sig.err)" ;; esac
+[ ! -e sig.h5 ] || fail "SIGTERM while the study is read: the run went on and wrote sig.h5"
+echo "ok   SIGTERM while the study is read: exit $rc, nothing written ($(cat sig.err))"
+
 # --resume onto files that are not (whole) relmc result files.
 echo "not hdf5" > text.h5
 : > empty.h5
