@@ -32,10 +32,13 @@ foreach(script ${RELMC_CLI_TESTS})
   set_tests_properties(cli_${name} PROPERTIES LABELS cli)
 endforeach()
 
-# In a sanitizer build, LeakSanitizer ignores Open MPI's own start-up allocations (tests/lsan_openmpi.supp).
+# In a sanitizer build, LeakSanitizer ignores Open MPI's own start-up allocations (tests/lsan_openmpi.supp). The
+# slow unwinder is needed for the suppressions to see them: the fast one stops in Open MPI's frames (built without
+# frame pointers) and leaves stacks of "<unknown module>" that no library pattern matches.
 set(RELMC_LSAN_MPI "")
 if(RELMC_SANITIZE)
-  set(RELMC_LSAN_MPI ";LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_openmpi.supp:print_suppressions=0")
+  set(RELMC_LSAN_MPI
+      ";LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_openmpi.supp:print_suppressions=0;ASAN_OPTIONS=fast_unwind_on_malloc=0")
 endif()
 # MPI tests (tests/mpi/*.sh): mpirun -np 2 and an oversubscribed -np 4, only in a build with MPI. Open MPI refuses to
 # run as root without the two variables (CI containers run as root). Label mpi; one at a time (RUN_SERIAL): each

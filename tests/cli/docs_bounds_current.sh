@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # docs/studies.md's generated Bounds table equals what the validator prints (`relmc validate --bounds`, from the
 # table the study parser and the command line check against, engine/src/domains.cpp): a bound changed without
-# regenerating the section (scripts/update_docs_bounds.sh) fails here.
+# regenerating the section (scripts/update_docs_models.sh) fails here.
 set -uo pipefail
 relmc="$1"
 root="$2"
@@ -11,7 +11,7 @@ doc="$(awk -v b="$begin" -v e="$end" '$0 == e {on = 0} on {print} $0 == b {on = 
 want="$("$relmc" validate --bounds)" || { echo "FAIL: relmc validate --bounds exited $?"; exit 1; }
 if [ -z "$doc" ]; then echo "FAIL: docs/studies.md has no generated Bounds section"; exit 1; fi
 if [ "$doc" != "$want" ]; then
-  echo "FAIL: docs/studies.md's Bounds section is stale; run scripts/update_docs_bounds.sh"
+  echo "FAIL: docs/studies.md's Bounds section is stale; run scripts/update_docs_models.sh (it rewrites every generated section)"
   diff <(echo "$want") <(echo "$doc")
   exit 1
 fi
