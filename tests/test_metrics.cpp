@@ -71,3 +71,76 @@ TEST(error_metrics, summary_of_known_series)
     const std::vector<double> bad{1.0, std::nan("")};
     EXPECT_TRUE(std::isnan(summarize_errors(bad).max));
 }
+
+namespace {
+
+// Mean anomaly from the true anomaly in long double by the tangent half-angle relation (an independent route from
+// elements_simd.hpp's atan2 form): tan(E/2) = sqrt((1 - e) / (1 + e)) tan(f/2), M = E - e sin E.
+long double mean_anomaly_reference(long double f, long double e)
+{
+    const long double E = 2.0L * std::atan2(std::sqrt(1.0L - e) * std::sin(f / 2.0L), std::sqrt(1.0L + e) * std::cos(f / 2.0L));
+    return E - e * std::sin(E);
+}
+
+// x wrapped to within pi of `near`.
+long double wrap_near(long double x, long double near)
+{
+    const long double tau = 2.0L * 3.14159265358979323846264338327950288L;
+    return x - tau * std::nearbyint((x - near) / tau);
+}
+
+} // namespace
+
+// element_differences_batch against the elements the states were built from: chief and deputy from known elements
+// (cartesian_from_elements), the differences of raan, M + argp and M computed in long double from those elements.
+// Cases cover a circular and an equatorial chief (the conventions argp = 0 and raan = 0 of elements_from_cartesian),
+// e up to 0.7, angles near the 0 / 2 pi seam and 37 lanes (two full vector blocks and a padded one). Tolerance
+// 2e-12 rad: the round trip elements -> Cartesian -> angles loses a few ulp of the 7e6 m state (~1e-16 relative,
+// amplified by 1 / e in argp and M for the e = 1e-3 lanes), far below any drift the metrics resolve (the smallest
+// rates of the studies are ~1e-9 rad/rev); a wrong branch or a swapped angle is off by O(1).
+TEST(drift_metrics, element_differences_batch_matches_the_elements_they_come_from)
+{
+    const double mu = 3.986004418e14;
+    const std::size_t n = 37;
+    std::vector<double> chief(6 * n), rel(6 * n), prev(3 * n, 0.0), out(3 * n);
+    std::vector<elements> C(n), D(n);
+    for (std::size_t l = 0; l < n; ++l) {
+        const double s = static_cast<double>(l);
+        elements c{6.9e6 + 1e4 * s, l % 5 == 0 ? 0.0 : 1e-3 + 0.02 * s, l % 7 == 0 ? 0.0 : 0.1 + 0.07 * s,
+                   std::fmod(6.2 + 0.37 * s, two_pi), std::fmod(0.3 + 1.1 * s, two_pi), std::fmod(6.25 + 0.9 * s, two_pi)};
+        if (c.e > 0.7) c.e = 0.7;
+        if (c.e == 0.0) c.argp = 0.0;
+        if (c.i == 0.0) c.raan = 0.0;
+        elements d = c;
+        d.a += 300.0 - 20.0 * s;
+        d.e = c.e == 0.0 ? 0.0 : c.e + 1e-5;
+        d.i = c.i == 0.0 ? 0.0 : c.i + 2e-5;
+        d.raan = c.i == 0.0 ? 0.0 : c.raan + 3e-5 * (s - 18.0);
+        d.f = c.f + 1e-4;
+        C[l] = c;
+        D[l] = d;
+        const state6 xc = cartesian_from_elements(c, mu);
+        const state6 xd = cartesian_from_elements(d, mu);
+        for (std::size_t j = 0; j < 6; ++j) {
+            chief[j * n + l] = xc[static_cast<Eigen::Index>(j)];
+            rel[j * n + l] = xd[static_cast<Eigen::Index>(j)] - xc[static_cast<Eigen::Index>(j)];
+        }
+    }
+    element_differences_batch(mu, {chief, n}, {rel, n}, {prev, n}, {out, n});
+    for (std::size_t l = 0; l < n; ++l) {
+        const elements& c = C[l];
+        const elements& d = D[l];
+        const long double Mc = mean_anomaly_reference(c.f, c.e), Md = mean_anomaly_reference(d.f, d.e);
+        const long double d_raan = wrap_near(static_cast<long double>(d.raan) - c.raan, 0.0L);
+        const long double d_arglat = wrap_near((Md + d.argp) - (Mc + c.argp), 0.0L);
+        const long double d_mean = wrap_near(Md - Mc, 0.0L);
+        EXPECT_NEAR(out[l], static_cast<double>(d_raan), 2e-12) << "lane " << l;
+        EXPECT_NEAR(out[n + l], static_cast<double>(d_arglat), 2e-12) << "lane " << l;
+        EXPECT_NEAR(out[2 * n + l], static_cast<double>(d_mean), 2e-12) << "lane " << l;
+    }
+    // A lane's bits do not depend on its batch: lane 20 alone gives the same three values.
+    std::vector<double> c1(6), r1(6), p1(3, 0.0), o1(3);
+    for (std::size_t j = 0; j < 6; ++j) c1[j] = chief[j * n + 20], r1[j] = rel[j * n + 20];
+    element_differences_batch(mu, {c1, 1}, {r1, 1}, {p1, 1}, {o1, 1});
+    for (std::size_t q = 0; q < 3; ++q) EXPECT_EQ(o1[q], out[q * n + 20]) << "component " << q;
+}

@@ -1,6 +1,7 @@
 #include "relmc/engine/evaluate.hpp"
 
 #include "relmc/engine/sampling.hpp"
+#include "truth_drift.hpp"
 #include "relmc/kernels/lvlh.hpp"
 #include "relmc/kernels/models.hpp"
 
@@ -10,37 +11,6 @@
 #include <memory>
 
 namespace relmc {
-
-namespace {
-
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-drift_metrics nan_drift()
-{
-    drift_metrics d;
-    d.d_raan_first = d.d_raan_rate = d.d_arglat_first = d.d_arglat_rate = nan;
-    d.d_mean_anomaly_first = d.d_mean_anomaly_rate = d.along_track_rate = d.max_separation_rate = nan;
-    return d;
-}
-
-// Drift of one lane from its truth outputs at its own grid t.
-drift_metrics lane_drift(const constants& c, const truth_batch_result& tr, std::size_t lane, std::span<const double> t,
-                         double period)
-{
-    std::vector<element_differences> diffs(t.size());
-    std::vector<vec3> r(t.size());
-    element_differences prev{0.0, 0.0, 0.0};
-    for (std::size_t k = 0; k < t.size(); ++k) {
-        const state6 chief = tr.lane(tr.chief_N, k, lane);
-        const state6 deputy = chief + tr.lane(tr.rel_N, k, lane);
-        prev = diffs[k] =
-            element_difference(elements_from_cartesian(chief, c.mu), elements_from_cartesian(deputy, c.mu), prev);
-        r[k] = tr.lane(tr.rel_H, k, lane).head<3>();
-    }
-    return compute_drift_metrics(t, diffs, r, period);
-}
-
-} // namespace
 
 bool bound_orbit(const state6& rv_N, double mu) noexcept
 {
@@ -161,6 +131,8 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
 
             // Each lane's truth row and (if kept) its truth trajectory.
             std::vector<sample_trajectory> lane_traj(B);
+            std::unique_ptr<bool[]> lane_valid(new bool[B]);
+            std::vector<double> periods(B);
             for (std::size_t i = 0; i < B; ++i) {
                 const sample_values& s = samples[b0 + i];
                 rule_sample_row& row = out.rule_rows[r][b0 + i];
@@ -176,8 +148,8 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                                                                                   : sample_status::unbound;
                 const bool valid = row.status == sample_status::ok;
                 row.separation0 = row.rel0_H.head<3>().norm();
-                const double period = two_pi / mean_motion(s.chief.a, c.mu);
-                row.drift = valid ? lane_drift(c, tr, i, lane_t[i], period) : nan_drift();
+                lane_valid[i] = valid;
+                periods[i] = two_pi / mean_motion(s.chief.a, c.mu);
                 if (s.index < st.output.trajectories) {
                     sample_trajectory& traj = lane_traj[i];
                     traj.sample = s.index;
@@ -186,6 +158,9 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                     for (std::size_t k = 0; k < K; ++k) traj.truth[k] = tr.lane(tr.rel_H, k, i);
                 }
             }
+            const std::vector<drift_metrics> drift =
+                truth_drift(c, tr, lane_t, periods, std::span<const bool>(lane_valid.get(), B));
+            for (std::size_t i = 0; i < B; ++i) out.rule_rows[r][b0 + i].drift = drift[i];
 
             // One model at a time (its predictions for the batch are 6 B K doubles: tens of MB on a fine grid),
             // pred: component j of lane i at grid point k at (6 k + j) B + i. One multi-time batch call when the

@@ -1,6 +1,9 @@
 #include "relmc/kernels/drift_metrics.hpp"
 
+#include "elements_simd.hpp"
+#include "lane_ops.hpp"
 #include "relmc/kernels/constants.hpp"
+#include "relmc/kernels/vector_math.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -18,7 +21,91 @@ double continuous_difference(double a, double b, double near) noexcept
     return d - two_pi * std::nearbyint((d - near) / two_pi);
 }
 
+// The three angles of one spacecraft the differences are made of, in vector lanes: raan, the mean argument of
+// latitude M + argp and the mean anomaly M, each in some revolution (the differences are wrapped afterwards).
+// Same geometry as elements_from_cartesian: the node line from h (the X axis for an equatorial orbit), argp = 0 for
+// a circular one; M from f through the half-angle form of elements_simd.hpp.
+struct mean_angles {
+    simd::vd raan, arglat, mean_anomaly;
+};
+
+mean_angles mean_angles_of(const simd::vd (&rv)[6], double mu) noexcept
+{
+    using simd::vd;
+    const vd rx = rv[0], ry = rv[1], rz = rv[2], vx = rv[3], vy = rv[4], vz = rv[5];
+    const vd hx = ry * vz - rz * vy, hy = rz * vx - rx * vz, hz = rx * vy - ry * vx;
+    const vd rn = simd::sqrt(rx * rx + ry * ry + rz * rz);
+    const vd hn = simd::sqrt(hx * hx + hy * hy + hz * hz);
+    // Eccentricity vector (v x h) / mu - r / |r|.
+    const vd ex = (vy * hz - vz * hy) / mu - rx / rn;
+    const vd ey = (vz * hx - vx * hz) / mu - ry / rn;
+    const vd ez = (vx * hy - vy * hx) / mu - rz / rn;
+    const vd e = simd::sqrt(ex * ex + ey * ey + ez * ez);
+    // Node line z x h = (-h_y, h_x, 0); n_hat its unit vector, X for an equatorial orbit.
+    const vd node_n = simd::sqrt(hx * hx + hy * hy);
+    const vd equatorial_limit = 1e-14 * hn;
+    const vd safe_node = where_lt(equatorial_limit, node_n, node_n, vd(1.0));
+    const vd nx = where_lt(equatorial_limit, node_n, -hy / safe_node, vd(1.0));
+    const vd ny = where_lt(equatorial_limit, node_n, hx / safe_node, vd(0.0));
+    mean_angles out;
+    out.raan = where_lt(equatorial_limit, node_n, simd::atan2(hx, -hy), vd(0.0));
+    // m_hat = h_hat x n_hat (n_hat has no z component).
+    const vd mx = -(hz / hn) * ny, my = (hz / hn) * nx, mz = (hx * ny - hy * nx) / hn;
+    const vd u = simd::atan2(rx * mx + ry * my + rz * mz, rx * nx + ry * ny);
+    const vd argp = where_lt(vd(1e-14), e, simd::atan2(ex * mx + ey * my + ez * mz, ex * nx + ey * ny), vd(0.0));
+    const vd f = u - argp;
+    const simd::sincos_result sf = simd::sincos(f);
+    const vd E = simd::eccentric_from_true(f, sf.s, sf.c, e);
+    // sin E = sqrt(1 - e^2) sin f / (1 + e cos f).
+    const vd sin_E = simd::sqrt((1.0 - e) * (1.0 + e)) * sf.s / (1.0 + e * sf.c);
+    out.mean_anomaly = E - e * sin_E;
+    out.arglat = out.mean_anomaly + argp;
+    return out;
+}
+
+// Revolution of grid time t, the window it belongs to, and the complete revolutions of a grid ending at t_last
+// (drift_metrics.hpp).
+std::size_t revolution_of(double t, double revolution_s) noexcept
+{
+    return static_cast<std::size_t>(std::floor(t / revolution_s + 1e-12));
+}
+
+int complete_revolutions(double t_last, double revolution_s) noexcept
+{
+    return static_cast<int>(std::floor(t_last / revolution_s + 1e-9));
+}
+
+// continuous_difference in vector lanes.
+simd::vd continuous_difference(simd::vd a, simd::vd b, simd::vd near) noexcept
+{
+    const simd::vd d = a - b;
+    return d - two_pi * simd::nearbyint((d - near) * (1.0 / two_pi));
+}
+
 } // namespace
+
+void element_differences_batch(double mu, soa_cview chief_N, soa_cview rel_N, soa_cview previous,
+                               soa_view out) noexcept
+{
+    using simd::vd;
+    const std::size_t n = chief_N.n;
+    for (std::size_t i0 = 0; i0 < n; i0 += simd::width) {
+        const std::size_t m = std::min(simd::width, n - i0);
+        vd chief[6], deputy[6];
+        for (std::size_t j = 0; j < 6; ++j) {
+            chief[j] = simd::load(chief_N.comp(j) + i0, m);
+            deputy[j] = chief[j] + simd::load(rel_N.comp(j) + i0, m);
+        }
+        const mean_angles C = mean_angles_of(chief, mu);
+        const mean_angles D = mean_angles_of(deputy, mu);
+        const vd prev_raan = simd::load(previous.comp(0) + i0, m);
+        const vd prev_arglat = simd::load(previous.comp(1) + i0, m);
+        const vd prev_mean = simd::load(previous.comp(2) + i0, m);
+        simd::store(out.comp(0) + i0, continuous_difference(D.raan, C.raan, prev_raan), m);
+        simd::store(out.comp(1) + i0, continuous_difference(D.arglat, C.arglat, prev_arglat), m);
+        simd::store(out.comp(2) + i0, continuous_difference(D.mean_anomaly, C.mean_anomaly, prev_mean), m);
+    }
+}
 
 element_differences element_difference(const elements& chief, const elements& deputy,
                                        const element_differences& previous) noexcept
@@ -36,14 +123,14 @@ drift_metrics compute_drift_metrics(std::span<const double> t, std::span<const e
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     drift_metrics m;
     const std::size_t n = t.size();
-    m.revolutions = n == 0 ? 0 : static_cast<int>(std::floor(t[n - 1] / revolution_s + 1e-9));
+    m.revolutions = n == 0 ? 0 : complete_revolutions(t[n - 1], revolution_s);
     struct window {
         double raan = 0, arglat = 0, mean_anomaly = 0, y = 0, max_sep = 0;
         std::size_t count = 0;
     };
     std::vector<window> w(static_cast<std::size_t>(std::max(m.revolutions, 0)));
     for (std::size_t k = 0; k < n; ++k) {
-        const auto j = static_cast<std::size_t>(std::floor(t[k] / revolution_s + 1e-12));
+        const std::size_t j = revolution_of(t[k], revolution_s);
         if (j >= w.size()) continue;
         window& x = w[j];
         x.raan += diffs[k].d_raan;

@@ -42,6 +42,14 @@ struct element_differences {
 [[nodiscard]] element_differences element_difference(const elements& chief, const elements& deputy,
                                                      const element_differences& previous) noexcept;
 
+// The element differences of n lanes at one time from their inertial states (chief_N and rel_N 6 x n, the deputy
+// is chief + rel, [m, m/s]), each continuous relative to `previous` (3 x n rows d_raan, d_arglat, d_mean_anomaly),
+// into out (3 x n; may be the same storage as previous). The same quantities as element_difference of
+// elements_from_cartesian, in vector lanes (vector_math.hpp: atan2 from libmvec, <= 4 ulp): the angles agree with
+// the scalar form to a few ulp of 2 pi (tests/test_metrics.cpp), and a lane's bits do not depend on its batch.
+void element_differences_batch(double mu, soa_cview chief_N, soa_cview rel_N, soa_cview previous,
+                               soa_view out) noexcept;
+
 // Drift metrics from the series. t, diffs, r_DC_H all have one entry per grid point.
 [[nodiscard]] drift_metrics compute_drift_metrics(std::span<const double> t, std::span<const element_differences> diffs,
                                                   std::span<const vec3> r_DC_H, double revolution_s) noexcept;
