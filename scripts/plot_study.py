@@ -5,7 +5,8 @@ Usage: plot_study.py FILE.h5 --out DIR [--prefix NAME] [--dpi N] [--figures erro
 
 Writes into DIR (created if missing) and prints the path of every PNG it wrote, one per line:
 
-  PREFIX_error_vs_time.png   position error against time: median (p50) line, p50..p90 band and p99 dotted line
+  PREFIX_error_vs_time.png   position error against time: median (p50) line, p25..p75 and p5..p95 bands and p99
+                             dotted line
                              per model, log y, one panel per initialization rule
                              (/results/<rule>/<model>/error_vs_time/position_error/*)
   PREFIX_sweep_<param>.png   only for studies with a swept parameter (a list or grid of at least two values):
@@ -367,9 +368,10 @@ def fig_error_vs_time(res):
             ax.plot(res.t, s["p50"], color=c, lw=lw, label=model)
             curves.append(s["p50"])
             if n_max > 1:
-                ax.fill_between(res.t, s["p50"], s["p90"], color=c, alpha=0.15, lw=0)
+                ax.fill_between(res.t, s["p25"], s["p75"], color=c, alpha=0.2, lw=0)
+                ax.fill_between(res.t, s["p5"], s["p95"], color=c, alpha=0.08, lw=0)
                 ax.plot(res.t, s["p99"], color=c, lw=0.8, ls=":")
-                curves.append(s["p99"])
+                curves += [s["p5"], s["p99"]]
         ax.set_yscale("log", nonpositive="mask")
         log_floor(ax, curves, res.t)
         ax.set_title(RULE_LABEL.get(rule, rule), fontsize=10)
@@ -388,7 +390,7 @@ def fig_error_vs_time(res):
         else:
             how = "one sample: |r_model - r_truth| from its stored trajectory"
     elif n_max > 1:
-        how = (f"line: median over samples; band: median to p90; dotted: p99 "
+        how = (f"line: median over samples; bands: p25..p75 and p5..p95; dotted: p99 "
                f"(up to {n_max} samples per time point)")
     else:
         how = "one sample: the line is that sample's error"

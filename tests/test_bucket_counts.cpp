@@ -1,5 +1,5 @@
-// bucket_counts: 32-bit storage that widens to 64 bits when a count passes 2^32 - 1. Reference: plain uint64
-// arithmetic on the same operations (a std::vector<std::uint64_t> model kept beside it).
+// bucket_counts: 1-byte counts that widen to 2, 4 and 8 bytes when a count passes 2^8 - 1, 2^16 - 1, 2^32 - 1.
+// Reference: plain uint64 arithmetic on the same operations (a std::vector<std::uint64_t> model kept beside it).
 #include "relmc/engine/bucket_counts.hpp"
 
 #include <gtest/gtest.h>
@@ -15,6 +15,28 @@ void expect_equal(const bucket_counts& c, const std::vector<std::uint64_t>& mode
 {
     ASSERT_EQ(c.size(), model.size());
     for (std::size_t i = 0; i < model.size(); ++i) EXPECT_EQ(c[i], model[i]) << "count " << i;
+}
+
+TEST(BucketCounts, WidensAtEachWordBoundary)
+{
+    bucket_counts c;
+    c.assign_zeros(3);
+    std::vector<std::uint64_t> model(3, 0);
+    EXPECT_EQ(c.word_bytes(), 1U);
+    c.add(0, 255), model[0] += 255; // the largest 1-byte count
+    EXPECT_EQ(c.word_bytes(), 1U);
+    c.add(0, 1), model[0] += 1; // 256: 2 bytes, the other counts kept
+    c.add(2, 17), model[2] += 17;
+    EXPECT_EQ(c.word_bytes(), 2U);
+    expect_equal(c, model);
+    c.add(1, 0xffff), model[1] += 0xffff;
+    EXPECT_EQ(c.word_bytes(), 2U);
+    c.add(1, 1), model[1] += 1;
+    EXPECT_EQ(c.word_bytes(), 4U);
+    expect_equal(c, model);
+    c.add(2, 1ULL << 50), model[2] += 1ULL << 50; // straight from 4 to 8 bytes
+    EXPECT_EQ(c.word_bytes(), 8U);
+    expect_equal(c, model);
 }
 
 TEST(BucketCounts, AddsAndWidensPastThirtyTwoBits)
@@ -33,7 +55,7 @@ TEST(BucketCounts, AddsAndWidensPastThirtyTwoBits)
 
 TEST(BucketCounts, WindowShiftsAndPadsWithZeros)
 {
-    for (std::uint64_t big : {std::uint64_t{9}, std::uint64_t{1} << 35}) { // narrow and wide storage
+    for (std::uint64_t big : {std::uint64_t{9}, std::uint64_t{300}, std::uint64_t{70000}, std::uint64_t{1} << 35}) {
         bucket_counts c;
         c.assign_zeros(4);
         std::vector<std::uint64_t> model{1, 2, big, 4};

@@ -35,7 +35,9 @@ void fill(chunk_data& c, const result_layout& l)
         for (auto& row : c.truth_rows(r)) row.status = 1, row.max_separation_rate = next();
         for (std::size_t m = 0; m < l.models.size(); ++m) {
             for (auto& row : c.model_rows(r, m)) row.status = 0, row.vel_err_norm_final = next();
-            for (std::size_t k = 0; k < l.time.size(); ++k) c.time_stats(r, m, 0).add(k, next());
+            std::vector<double> series(l.time.size());
+            for (double& x : series) x = next();
+            c.time_stats(r, m, 0).add_series(series);
         }
         for (auto& row : c.control_rows(r)) row.dv_total = next();
         for (auto& row : c.maneuver_rows(r)) row.condition = next();

@@ -36,9 +36,10 @@ void expect_bit_equal(const stat_summary& a, const stat_summary& b, const std::s
     EXPECT_EQ(bits(a.rms), bits(b.rms)) << what << " rms";
     EXPECT_EQ(bits(a.min), bits(b.min)) << what << " min";
     EXPECT_EQ(bits(a.max), bits(b.max)) << what << " max";
-    EXPECT_EQ(bits(a.p50), bits(b.p50)) << what << " p50";
-    EXPECT_EQ(bits(a.p90), bits(b.p90)) << what << " p90";
-    EXPECT_EQ(bits(a.p99), bits(b.p99)) << what << " p99";
+    const double qa[] = {a.p1, a.p5, a.p25, a.p50, a.p75, a.p90, a.p95, a.p99};
+    const double qb[] = {b.p1, b.p5, b.p25, b.p50, b.p75, b.p90, b.p95, b.p99};
+    for (std::size_t i = 0; i < std::size(qa); ++i)
+        EXPECT_EQ(bits(qa[i]), bits(qb[i])) << what << " p" << relmc::summary_percents[i];
 }
 
 // Distributions the statistics must handle. Values span 1e-12 .. 1e6, include exact zeros, ties, negatives.
@@ -320,7 +321,7 @@ TEST(ScalarAccumulator, MeanAndRmsAgainstLongDoubleReference)
 
 TEST(ScalarAccumulator, QuantilesWithinStatedRelativeAccuracy)
 {
-    for (int precision : {7, 4, 10}) {
+    for (int precision : {7, 4, 10, relmc::quantile_sketch::percent_buckets}) {
         double worst = 0; // observed max relative error
 
         for (const auto& kind : kinds) {
@@ -332,8 +333,15 @@ TEST(ScalarAccumulator, QuantilesWithinStatedRelativeAccuracy)
                 for (auto& v : sorted)
                     if (v == 0.0) v = 0.0;
                 std::sort(sorted.begin(), sorted.end());
-                const double bound = std::ldexp(1.0, -(precision + 1)); // stated: 2^-(p+1)
-                EXPECT_EQ(a.quantile_relative_accuracy(), bound);
+                // Stated: 2^-(p+1); the logarithmic scheme: 1/101 (its buckets' (hi - lo) / (hi + lo) <= 1/101 for
+                // hi / lo <= 51/50) plus its rounding.
+                const double bound = precision == relmc::quantile_sketch::percent_buckets
+                                         ? (1.0 / 101) * (1 + 0x1p-50)
+                                         : std::ldexp(1.0, -(precision + 1));
+                EXPECT_LE(a.quantile_relative_accuracy(), bound);
+                EXPECT_GE(a.quantile_relative_accuracy(), precision == relmc::quantile_sketch::percent_buckets
+                                                              ? 0.0098
+                                                              : bound);
                 for (double q : {0.0, 0.01, 0.1, 0.25, 0.5, 0.9, 0.99, 0.999, 1.0}) {
                     // Exact order statistic, rank k = ceil(q n) clamped to [1, n], computed in integers from
                     // q in millionths.
@@ -357,7 +365,7 @@ TEST(ScalarAccumulator, QuantilesWithinStatedRelativeAccuracy)
             }
         }
         std::cout << "precision " << precision << ": worst quantile relative error " << worst << " (bound "
-                  << std::ldexp(1.0, -(precision + 1)) << ")\n";
+                  << relmc::quantile_sketch(precision).relative_accuracy() << ")\n";
     }
 }
 
@@ -470,61 +478,158 @@ TEST(ExactSum, WindowHoldsOnlyTouchedLimbs)
     EXPECT_EQ(ws, wt) << "canonical serialization must not depend on the window";
 }
 
-// A bounded sketch keeps at most max_binades 2^p buckets, and its state is a function of the multiset: any
-// split and merge order gives the same state (the collapse of the low buckets only depends on the largest key).
-TEST(QuantileSketch, BoundedSketchIsOrderIndependentAndBounded)
+// --- per-time quantiles: no clamp, documented accuracy over the whole range -----------------------------------
+
+namespace {
+
+// Every stored quantile level (stat_summary) and every whole percent, checked against the exact order statistic
+// x_(k), k = ceil(q n), of the same values sorted (the definition, docs/hdf5-schema.md). Returns the worst relative
+// error seen; fails a test for any error above the sketch's 2^-(p+1) or above 1 %.
+double check_against_order_statistics(const relmc::scalar_accumulator& a, std::vector<double> values,
+                                      const std::string& what)
 {
-    std::mt19937_64 rng(15);
-    std::uniform_real_distribution<double> expo(-60.0, 10.0);
-    std::vector<double> xs(20000);
-    for (double& x : xs) x = std::exp2(expo(rng));
-    const int p = 3, binades = 16;
-    relmc::quantile_sketch whole(p, binades);
-    for (double x : xs) whole.add(x);
-    EXPECT_LE(whole.allocated_buckets(), static_cast<std::size_t>(binades << p) * 9 / 8 + 2) << "window plus 1/8 slack";
-    for (int trial = 0; trial < 5; ++trial) {
-        std::shuffle(xs.begin(), xs.end(), rng);
-        std::vector<relmc::quantile_sketch> parts(7, relmc::quantile_sketch(p, binades));
-        for (std::size_t i = 0; i < xs.size(); ++i) parts[i % parts.size()].add(xs[i]);
-        relmc::quantile_sketch merged(p, binades);
-        for (std::size_t j = parts.size(); j-- > 0;) merged.merge(parts[j]);
-        EXPECT_TRUE(merged == whole);
-        std::vector<std::uint64_t> a, b;
-        merged.serialize(a);
-        whole.serialize(b);
-        EXPECT_EQ(a, b);
+    std::sort(values.begin(), values.end());
+    const auto n = values.size();
+    const double bound = a.quantile_relative_accuracy();
+    EXPECT_LE(bound, 0.01) << what;
+    double worst = 0;
+    for (unsigned pct = 0; pct <= 100; ++pct) {
+        const auto k = std::clamp<std::size_t>((pct * n + 99) / 100, 1, n); // ceil(pct n / 100), exact in integers
+        const double exact = values[k - 1];
+        const double est = a.quantile_ratio(pct, 100);
+        const double rel = exact == 0 ? std::fabs(est) : std::fabs(est - exact) / std::fabs(exact);
+        worst = std::max(worst, rel);
+        EXPECT_LE(rel, bound) << what << ": p" << pct << " = " << est << ", exact " << exact;
     }
+    const auto s = a.summary();
+    const std::pair<double, unsigned> stored[] = {{s.p1, 1},   {s.p5, 5},   {s.p25, 25}, {s.p50, 50},
+                                                  {s.p75, 75}, {s.p90, 90}, {s.p95, 95}, {s.p99, 99}};
+    for (const auto& [v, pct] : stored) EXPECT_EQ(v, a.quantile_ratio(pct, 100)) << what << " stored p" << pct;
+    EXPECT_EQ(s.max, values.back()) << what;
+    EXPECT_EQ(s.min, values.front()) << what;
+    return worst;
 }
 
-// Accuracy of a per-time accumulator (bounded to time_series_binades at time_series_max_precision_bits):
-// quantiles whose value is within 2^-16 of the maximum are within 2^-4 relative of the exact order statistic
-// (statistics.hpp); smaller ones are reported at most as the lowest window bucket, and never below the minimum.
-TEST(TimeSeriesAccumulator, BoundedQuantilesKeepTheirStatedAccuracy)
+} // namespace
+
+// Adversarial per-time distributions, through the per-time accumulator the engine uses (time_series_accumulator in
+// the logarithmic scheme, statistics_precision_bits; and the linear p = 6), split into 256-sample chunks and 2 groups, merged in reverse): (a) one 1e7 m outlier
+// among 1 m errors (the J2-rule deputy that lifted the old sketch's floor to ~200 m); (b) log-uniform values over 15
+// decades; (c) two clusters 12 decades apart with the quantiles p1 / p5 in the low one; (d) values across the whole
+// normal double range. Reference: the exact order statistics of the same values (std::sort). Tolerance: the
+// sketch's stated bound (0.991 %: (hi - lo) / (hi + lo) of its widest bucket; p = 6: 2^-7 = 0.78 %, the bucket's
+// half-width over its lower edge), both <= 1 %.
+TEST(TimeSeriesAccumulator, AdversarialDistributionsMeetTheBoundAtEveryQuantile)
 {
-    ASSERT_EQ(relmc::time_series_max_precision_bits, 3);
-    std::mt19937_64 rng(1515);
-    std::uniform_real_distribution<double> expo(-30.0, 3.0); // 33 binades: the low half is collapsed
-    std::vector<double> xs(5001);
-    for (double& x : xs) x = std::exp2(expo(rng));
-    time_series_accumulator ts(1, 7); // asks for 7 bits, gets 3
-    EXPECT_EQ(ts.precision_bits(), 3);
-    EXPECT_EQ(ts.quantile_relative_accuracy(), 0x1p-4);
-    for (double x : xs) ts.add(0, x);
-    std::vector<double> sorted = xs;
-    std::sort(sorted.begin(), sorted.end());
-    const double mx = sorted.back();
-    const double floor = std::ldexp(mx, -relmc::time_series_binades);
-    for (double q : {0.01, 0.1, 0.25, 0.5, 0.75, 0.9, 0.99}) {
-        const auto k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size())));
-        const double exact = sorted[k - 1];
-        const double est = ts.at(0).quantile(q);
-        if (exact >= 2 * floor) {
-            EXPECT_LE(std::fabs(est - exact), 0x1p-4 * exact) << "q = " << q;
-        } else {
-            EXPECT_LE(est, 4 * floor) << "q = " << q << ": collapsed quantile is bounded by the window's bottom";
-            EXPECT_GE(est, sorted.front());
-        }
+  for (const int p : {relmc::quantile_sketch::percent_buckets, 6}) {
+    std::mt19937_64 rng(2512);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<std::pair<std::string, std::vector<double>>> cases;
+    {
+        std::vector<double> v(1024);
+        for (double& x : v) x = 1.0 + 0.5 * (u(rng) - 0.5); // 1 m errors, spread +-25 %
+        v[517] = 1e7;
+        cases.emplace_back("one 1e7 outlier among 1 m", v);
     }
-    EXPECT_EQ(ts.at(0).max(), mx);
-    EXPECT_EQ(ts.at(0).min(), sorted.front());
+    {
+        std::vector<double> v(5000);
+        for (double& x : v) x = std::pow(10.0, -8.0 + 15.0 * u(rng));
+        cases.emplace_back("log-uniform over 15 decades", v);
+    }
+    {
+        std::vector<double> v(2000);
+        for (std::size_t i = 0; i < v.size(); ++i) v[i] = (i < 120 ? 1e-5 : 1e7) * (1.0 + u(rng));
+        cases.emplace_back("clusters 12 decades apart", v);
+    }
+    {
+        std::vector<double> v(3000);
+        for (double& x : v) x = std::ldexp(1.0 + u(rng), static_cast<int>(-1020 + 2040 * u(rng)));
+        v[0] = 0.0; // an exact zero
+        cases.emplace_back("the normal double range", v);
+    }
+    for (const auto& [what, values] : cases) {
+        time_series_accumulator whole(1, p, 2);
+        std::vector<time_series_accumulator> chunks;
+        for (std::size_t c = 0; c * 256 < values.size(); ++c) {
+            time_series_accumulator part(1, p, 2);
+            for (std::size_t i = c * 256; i < std::min(values.size(), (c + 1) * 256); ++i) {
+                const std::vector<double> one{values[i]};
+                part.add_series(one, i % 2);
+                whole.add_series(one, i % 2);
+            }
+            chunks.push_back(std::move(part));
+        }
+        time_series_accumulator merged(1, p, 2);
+        for (std::size_t c = chunks.size(); c-- > 0;) merged.merge(chunks[c]);
+        EXPECT_TRUE(merged == whole) << what;
+        const double worst = check_against_order_statistics(merged.at(0), values, what);
+        std::vector<double> even;
+        for (std::size_t i = 0; i < values.size(); i += 2) even.push_back(values[i]);
+        const double worst0 = check_against_order_statistics(merged.at(0, 0), even, what + ", group 0");
+        std::cout << "precision " << p << ", " << what << ": worst quantile relative error " << worst
+                  << " pooled, " << worst0 << " group 0 (bound " << merged.quantile_relative_accuracy() << ")\n";
+    }
+  }
+}
+
+// Groups (sweep points): a group's statistics are those of an accumulator fed only that group's series, the pooled
+// ones those of an accumulator fed every series; a group that received nothing is empty; serialization round-trips
+// with empty groups. Reference: separately fed single-group accumulators, compared bit for bit.
+TEST(TimeSeriesAccumulator, GroupsAreTheirOwnSamplesAndPoolToAll)
+{
+    const std::size_t n_times = 5;
+    std::mt19937_64 rng(7);
+    std::lognormal_distribution<double> ln(0.0, 3.0);
+    time_series_accumulator grouped(n_times, 6, 3);
+    time_series_accumulator all(n_times, 6);
+    time_series_accumulator g2(n_times, 6);
+    for (int i = 0; i < 700; ++i) {
+        std::vector<double> s(n_times);
+        for (double& x : s) x = ln(rng);
+        const std::size_t g = i % 3 == 1 ? 2 : 0; // group 1 stays empty
+        grouped.add_series(s, g);
+        all.add_series(s);
+        if (g == 2) g2.add_series(s);
+    }
+    const auto pooled = grouped.summaries();
+    const auto ref = all.summaries();
+    const auto in2 = grouped.summaries(2);
+    const auto ref2 = g2.summaries();
+    for (std::size_t k = 0; k < n_times; ++k) {
+        expect_bit_equal(pooled[k], ref[k], "pooled " + std::to_string(k));
+        expect_bit_equal(in2[k], ref2[k], "group 2 " + std::to_string(k));
+        EXPECT_EQ(grouped.summaries(1)[k].count, 0U);
+    }
+    std::vector<std::uint64_t> w;
+    grouped.serialize(w);
+    std::span<const std::uint64_t> in(w);
+    const auto back = time_series_accumulator::deserialize(in);
+    EXPECT_TRUE(in.empty());
+    EXPECT_TRUE(back == grouped);
+    EXPECT_EQ(back.groups(), 3U);
+    EXPECT_THROW(grouped.add_series(std::vector<double>(n_times), 3), std::invalid_argument);
+    time_series_accumulator two(n_times, 6, 2);
+    EXPECT_THROW(two.merge(grouped), std::invalid_argument);
+}
+
+// Memory per time point (statistics.hpp's figure): n values spanning D decades hold at most 120 D x 9/8 + 4 buckets
+// (logarithmic scheme, 36 a binade) of 1 byte while every count is < 256, and the whole accumulator stays under the
+// documented 2.6 kB for 65535 values spread over 15 decades. Reference: allocated_bytes() of the accumulator (heap
+// windows and inline).
+TEST(TimeSeriesAccumulator, MemoryPerTimePointIsBounded)
+{
+    constexpr int p = relmc::quantile_sketch::percent_buckets;
+    EXPECT_EQ(relmc::quantile_sketch::percent_buckets_per_binade(), 36);
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    {
+        relmc::scalar_accumulator a(p);
+        for (int i = 0; i < 255; ++i) a.add(std::pow(10.0, 5.0 * u(rng)));
+        EXPECT_LE(a.allocated_buckets(), static_cast<std::size_t>(120 * 5 * 9 / 8 + 4));
+    }
+    relmc::scalar_accumulator a(p);
+    for (int i = 0; i < 65535; ++i) a.add(std::pow(10.0, -8.0 + 15.0 * u(rng)));
+    EXPECT_LE(a.allocated_bytes(), 2600U);
+    std::cout << "65535 values over 15 decades: " << a.allocated_bytes() << " bytes, " << a.allocated_buckets()
+              << " buckets\n";
 }

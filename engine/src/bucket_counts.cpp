@@ -1,20 +1,66 @@
 #include "relmc/engine/bucket_counts.hpp"
 
+#include <algorithm>
+#include <cstring>
+
 namespace relmc {
+
+std::uint64_t bucket_counts::operator[](std::size_t i) const noexcept
+{
+    const std::uint8_t* p = bytes_.data() + (i << shift_);
+    switch (shift_) {
+    case 0: return *p;
+    case 1: {
+        std::uint16_t v;
+        std::memcpy(&v, p, sizeof v);
+        return v;
+    }
+    case 2: {
+        std::uint32_t v;
+        std::memcpy(&v, p, sizeof v);
+        return v;
+    }
+    default: {
+        std::uint64_t v;
+        std::memcpy(&v, p, sizeof v);
+        return v;
+    }
+    }
+}
+
+void bucket_counts::set(std::size_t i, std::uint64_t v) noexcept
+{
+    std::uint8_t* p = bytes_.data() + (i << shift_);
+    switch (shift_) {
+    case 0: *p = static_cast<std::uint8_t>(v); break;
+    case 1: {
+        const auto w = static_cast<std::uint16_t>(v);
+        std::memcpy(p, &w, sizeof w);
+        break;
+    }
+    case 2: {
+        const auto w = static_cast<std::uint32_t>(v);
+        std::memcpy(p, &w, sizeof w);
+        break;
+    }
+    default: std::memcpy(p, &v, sizeof v); break;
+    }
+}
 
 void bucket_counts::add(std::size_t i, std::uint64_t n)
 {
     const std::uint64_t v = (*this)[i] + n;
-    if (!wide_ && (v >> 32) != 0) widen();
-    words_[i] = static_cast<std::uint32_t>(v);
-    if (wide_) words_[size() + i] = static_cast<std::uint32_t>(v >> 32);
+    unsigned need = shift_;
+    while (need < 3 && (v >> (8U << need)) != 0) ++need;
+    if (need != shift_) widen_to(need);
+    set(i, v);
 }
 
 void bucket_counts::assign_zeros(std::size_t n)
 {
-    words_.assign(n, 0);
-    words_.shrink_to_fit();
-    wide_ = false;
+    bytes_.assign(n, 0);
+    bytes_.shrink_to_fit();
+    shift_ = 0;
 }
 
 void bucket_counts::assign(std::span<const std::uint64_t> values)
@@ -26,27 +72,25 @@ void bucket_counts::assign(std::span<const std::uint64_t> values)
 bucket_counts bucket_counts::window(std::ptrdiff_t first, std::size_t n) const
 {
     bucket_counts w;
-    w.wide_ = wide_;
-    w.words_.assign(wide_ ? 2 * n : n, 0);
+    w.shift_ = shift_;
+    w.bytes_.assign(n << shift_, 0);
     const auto old = static_cast<std::ptrdiff_t>(size());
-    for (std::ptrdiff_t j = 0; j < static_cast<std::ptrdiff_t>(n); ++j) {
-        const std::ptrdiff_t i = j + first;
-        if (i < 0 || i >= old) continue;
-        const auto ju = static_cast<std::size_t>(j);
-        const auto iu = static_cast<std::size_t>(i);
-        w.words_[ju] = words_[iu];
-        if (wide_) w.words_[n + ju] = words_[static_cast<std::size_t>(old) + iu];
-    }
+    const std::ptrdiff_t j0 = std::max<std::ptrdiff_t>(0, -first);
+    const std::ptrdiff_t j1 = std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(n), old - first);
+    if (j1 > j0)
+        std::memcpy(w.bytes_.data() + (static_cast<std::size_t>(j0) << shift_),
+                    bytes_.data() + (static_cast<std::size_t>(j0 + first) << shift_),
+                    static_cast<std::size_t>(j1 - j0) << shift_);
     return w;
 }
 
-void bucket_counts::widen()
+void bucket_counts::widen_to(unsigned shift)
 {
-    const std::size_t n = words_.size();
-    std::vector<std::uint32_t> w(2 * n, 0);
-    std::copy(words_.begin(), words_.end(), w.begin());
-    words_ = std::move(w);
-    wide_ = true;
+    bucket_counts w;
+    w.shift_ = shift;
+    w.bytes_.assign(size() << shift, 0);
+    for (std::size_t i = 0; i < size(); ++i) w.set(i, (*this)[i]);
+    *this = std::move(w);
 }
 
 } // namespace relmc

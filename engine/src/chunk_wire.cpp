@@ -147,7 +147,7 @@ wire_chunk unpack_chunk(std::span<const std::uint64_t> in, const result_layout& 
     for_each_array(cd, rules, models, [&](auto a) { take_array(in, a); });
     for (std::size_t r = 0; r < rules; ++r)
         for (std::size_t m = 0; m < models; ++m) cd.time_stats(r, m, 0) = time_series_accumulator::deserialize(in);
-    cd.set_statistics(result_statistics::deserialize(in, rules, models, n_dv != 0, l.precision_bits));
+    cd.set_statistics(result_statistics::deserialize(in, rules, models, n_dv != 0, l.precision_bits, l.groups()));
     cd.set_stored_chunks(take_stored(in));
     chunk_summary& s = w.summary;
     s.count = size;

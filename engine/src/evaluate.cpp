@@ -65,7 +65,8 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
     out.rule_rows.assign(R, std::vector<rule_sample_row>(count));
     out.model_rows.assign(R, std::vector<std::vector<model_error_row>>(M, std::vector<model_error_row>(count)));
     out.position_vs_time.assign(
-        R, std::vector<time_series_accumulator>(M, time_series_accumulator(K, statistics_precision_bits)));
+        R, std::vector<time_series_accumulator>(
+               M, time_series_accumulator(K, statistics_precision_bits, static_cast<std::size_t>(st.sweep_points))));
     out.trajectories.resize(R);
     if (st.control.enabled) out.control.assign(R, std::vector<control_record>(count));
     // Controlled samples are integrated one at a time (hou_control.hpp), uncontrolled ones in batches.
@@ -207,7 +208,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                     }
                     // Over the valid samples only (status 0), as the file's summary tables: an impacting
                     // sample's errors before its impact, or an unbound deputy's, would skew them.
-                    if (row.status == sample_status::ok) out.position_vs_time[r][m].add_series(pos_err);
+                    if (row.status == sample_status::ok) out.position_vs_time[r][m].add_series(pos_err, samples[b0 + i].sweep_point);
                 }
             }
             for (std::size_t i = 0; i < B; ++i)

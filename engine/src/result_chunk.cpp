@@ -52,6 +52,7 @@ void result_layout::validate() const
     if (n_samples == 0) fail("n_samples = 0");
     if (chunk_size == 0) fail("chunk_size = 0");
     if (n_trajectories > n_samples) fail("n_trajectories > n_samples");
+    if (sweep_points == 0 || n_samples % sweep_points != 0) fail("n_samples is not a multiple of sweep_points");
     std::vector<std::string> mnames;
     for (const auto& m : time_metrics) {
         mnames.push_back(m.name);
@@ -69,7 +70,7 @@ void result_layout::validate() const
 chunk_data::chunk_data(const result_layout& l, std::uint64_t chunk_index)
     : n_rules_(l.rules.size()), n_models_(l.models.size()), n_metrics_(l.time_metrics.size()), n_times_(l.time.size()),
       index_(chunk_index), first_(l.chunk_first(chunk_index)), size_(l.chunk_length(chunk_index)),
-      precision_bits_(l.precision_bits),
+      precision_bits_(l.precision_bits), n_groups_(l.sweep_points), groups_(l.groups()),
       table_stats_(l.rules.size(), l.models.size(), l.control_slots > 0, l.precision_bits)
 {
     if (chunk_index >= l.n_chunks())
@@ -139,7 +140,7 @@ std::span<const double> chunk_data::revolution_averages(std::size_t r, std::size
 
 result_statistics chunk_data::rows_statistics() const
 {
-    result_statistics s(n_rules_, n_models_, n_slots_ > 0, precision_bits_);
+    result_statistics s(n_rules_, n_models_, n_slots_ > 0, precision_bits_, groups_);
     for (std::size_t r = 0; r < n_rules_; ++r) {
         for (std::size_t m = 0; m < n_models_; ++m) s.of_model(r, m).add_rows(model_rows(r, m));
         s.truth[r].add_rows(truth_rows(r));
@@ -185,7 +186,7 @@ std::span<const truth_sample_row> chunk_data::truth_rows(std::size_t r) const
 time_series_accumulator& chunk_data::time_stats(std::size_t r, std::size_t m, std::size_t k)
 {
     time_series_accumulator& a = stats_.at((r * n_models_ + m) * n_metrics_ + k);
-    if (a.size() == 0 && n_times_ > 0) a = time_series_accumulator(n_times_, precision_bits_);
+    if (a.size() == 0 && n_times_ > 0) a = time_series_accumulator(n_times_, precision_bits_, n_groups_);
     return a;
 }
 const time_series_accumulator& chunk_data::time_stats(std::size_t r, std::size_t m, std::size_t k) const

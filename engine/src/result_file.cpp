@@ -44,7 +44,10 @@ const std::vector<std::string> lvlh_components{"x (radial)", "y (along-track)", 
 
 
 
-const std::array<const char*, 8> stat_names{"count", "mean", "rms", "min", "max", "p50", "p90", "p99"};
+// The error-vs-time datasets of a metric: count, then the summary's values (result_file_format.hpp).
+const std::array<const char*, 1 + summary_value_names.size()> stat_names{
+    "count", "mean", "rms", "min", "max", "p1", "p5", "p25", "p50", "p75", "p90", "p95", "p99"};
+
 
 
 
@@ -126,6 +129,27 @@ void copy_fixed(char* dst, std::size_t n, const std::string& s)
     std::memcpy(dst, s.data(), std::min(s.size(), n - 1));
 }
 
+// The values of a summary in summary_value_names order.
+std::array<double, summary_value_names.size()> summary_values(const stat_summary& s)
+{
+    return {s.mean, s.rms, s.min, s.max, s.p1, s.p5, s.p25, s.p50, s.p75, s.p90, s.p95, s.p99};
+}
+
+summary_row make_summary_row(const column_def& col, const scalar_accumulator& acc, std::uint64_t excluded)
+{
+    summary_row r{};
+    copy_fixed(r.column, sizeof r.column, col.name);
+    copy_fixed(r.units, sizeof r.units, col.units);
+    const auto s = acc.summary();
+    r.count = s.count;
+    r.nonfinite = acc.nonfinite_count();
+    r.excluded = excluded;
+    const auto v = summary_values(s);
+    std::memcpy(&r.mean, v.data(), sizeof v);
+    static_assert(offsetof(summary_row, p99) - offsetof(summary_row, mean) == sizeof v - sizeof(double));
+    return r;
+}
+
 // Add the rows of the given chunks of table `ds` to `stats` (what each chunk's worker added when it made them).
 // Rows are read chunk by chunk (memory O(chunk)).
 template <class Row>
@@ -147,41 +171,38 @@ void add_table_rows(hid_t ds, const result_layout& l, const std::vector<bool>& c
 void write_summary_table(hid_t loc, const std::string& name, std::span<const column_def> cols,
                          const table_statistics& stats, int gzip)
 {
+    // The pooled table, then (with more than one sweep point) name + "_by_sweep_point": G rows per column, sweep
+    // point fastest.
     std::vector<summary_row> rows;
+    std::vector<sweep_summary_row> by_point;
+    const sample_groups& groups = stats.groups();
     for (std::size_t i = 0; i < cols.size(); ++i) {
         if (cols[i].type != ck::f64) continue;
-        const scalar_accumulator& acc = stats.column(i);
-        const auto s = acc.summary();
-        summary_row r{};
-        copy_fixed(r.column, sizeof r.column, cols[i].name);
-        copy_fixed(r.units, sizeof r.units, cols[i].units);
-        r.count = s.count;
-        r.nonfinite = acc.nonfinite_count();
-        r.excluded = stats.excluded();
-        r.mean = s.mean;
-        r.rms = s.rms;
-        r.min = s.min;
-        r.max = s.max;
-        r.p50 = s.p50;
-        r.p90 = s.p90;
-        r.p99 = s.p99;
-        rows.push_back(r);
+        rows.push_back(make_summary_row(cols[i], stats.column(i), stats.excluded()));
+        if (groups.count > 1)
+            for (std::uint64_t g = 0; g < groups.count; ++g)
+                by_point.push_back({g, make_summary_row(cols[i], stats.group_column(g, i), stats.group_excluded(g))});
     }
-    h5::unlink_if_exists(loc, name);
-    const auto types = summary_types();
-    const hsize_t n = rows.size();
-    h5::dataset_options o;
-    o.chunk = {std::max<hsize_t>(1, n)};
-    o.gzip_level = gzip;
-    h5::dataset ds = h5::create_dataset(loc, name, types.file.id(), std::span<const hsize_t>(&n, 1), {}, o);
-    if (n > 0) h5::write_all(ds.id(), types.mem.id(), rows.data());
-    h5::write_attribute_strings(ds.id(), "units", std::vector<std::string>{"", "", "1", "1", "1", "(units column)",
-                                                                           "(units column)", "(units column)",
-                                                                           "(units column)", "(units column)",
-                                                                           "(units column)", "(units column)"});
-    h5::write_attribute(ds.id(), "description",
-                        "statistics of each numeric column of `samples` over the rows with status 0; quantile k = "
-                        "ceil(q n) order statistic within quantile_relative_accuracy");
+    auto write_table = [&](const std::string& table, bool sweep, const void* data, hsize_t n) {
+        h5::unlink_if_exists(loc, table);
+        const auto types = summary_types(sweep);
+        h5::dataset_options o;
+        o.chunk = {std::max<hsize_t>(1, n)};
+        o.gzip_level = gzip;
+        h5::dataset ds = h5::create_dataset(loc, table, types.file.id(), std::span<const hsize_t>(&n, 1), {}, o);
+        if (n > 0) h5::write_all(ds.id(), types.mem.id(), data);
+        std::vector<std::string> units{"", "", "1", "1", "1"};
+        if (sweep) units.insert(units.begin(), "1");
+        units.resize(units.size() + summary_value_names.size(), "(units column)");
+        h5::write_attribute_strings(ds.id(), "units", units);
+        h5::write_attribute(ds.id(), "description",
+                            std::string("statistics of each numeric column of `samples` over the rows with status 0") +
+                                (sweep ? " of each sweep point (column sweep_point: row of /sweep/points)" : "") +
+                                "; quantile pq: the order statistic x_(k), k = ceil(q n), no interpolation, within "
+                                "quantile_relative_accuracy");
+    };
+    write_table(name, false, rows.data(), rows.size());
+    if (groups.count > 1) write_table(name + "_by_sweep_point", true, by_point.data(), by_point.size());
 }
 
 // An extendible per-sample table: rows are added as chunks are written, unwritten rows read as the fill row
@@ -289,9 +310,9 @@ void result_writer::init_state()
     done_.assign(layout_.n_chunks(), false);
     written_.assign(layout_.n_chunks(), false);
     merged_.assign(layout_.rules.size() * layout_.models.size() * layout_.time_metrics.size(),
-                   time_series_accumulator(layout_.time.size(), layout_.precision_bits));
+                   time_series_accumulator(layout_.time.size(), layout_.precision_bits, layout_.sweep_points));
     tables_ = result_statistics(layout_.rules.size(), layout_.models.size(), layout_.control_slots > 0,
-                                layout_.precision_bits);
+                                layout_.precision_bits, layout_.groups());
     last_checkpoint_ = std::chrono::steady_clock::now();
 }
 
@@ -361,7 +382,8 @@ result_writer result_writer::create_skeleton(const std::filesystem::path& path, 
     h5::write_attribute_strings(root, "models", l.models);
     h5::write_attribute_u64(root, "n_trajectories", l.n_trajectories);
     h5::write_attribute_i64(root, "quantile_precision_bits", l.precision_bits);
-    h5::write_attribute_f64(root, "quantile_relative_accuracy", std::ldexp(1.0, -(l.precision_bits + 1)));
+    h5::write_attribute_u64(root, "sweep_points", l.sweep_points);
+    h5::write_attribute_f64(root, "quantile_relative_accuracy", quantile_sketch(l.precision_bits).relative_accuracy());
     h5::write_attribute(root, "deputy_velocity", meta.deputy_velocity);
 
     {
@@ -632,6 +654,8 @@ result_writer result_writer::resume(const std::filesystem::path& path, const res
                  std::to_string(layout.control_slots) + "/" + std::to_string(layout.control_revolutions));
     if (stored.precision_bits != layout.precision_bits)
         mismatch("quantile_precision_bits", std::to_string(stored.precision_bits), std::to_string(layout.precision_bits));
+    if (stored.sweep_points != layout.sweep_points)
+        mismatch("sweep_points", std::to_string(stored.sweep_points), std::to_string(layout.sweep_points));
 
     result_writer w;
     w.path_ = path;
@@ -957,27 +981,27 @@ void result_writer::finalize()
     }
     h5::dataset time_ds = h5::open_dataset(root, "/time/t");
     const hsize_t T = l.time.size();
-    // Every error-vs-time column (count, mean, rms, min, max, p50, p90, p99 of each merged series) computed and
-    // filtered as stored (one HDF5 chunk a dataset) on the run's threads: this is the serial end of a run.
-    std::vector<std::array<std::vector<unsigned char>, stat_names.size()>> evt_stored(merged_.size());
-    for_each_parallel(merged_.size(), options_.threads, [&](std::size_t p) {
-        const auto s = merged_[p].summaries();
+    // Every error-vs-time column (count, mean, rms, min, max, quantiles of each merged series: pooled, then per
+    // sweep point g = 1..G when G > 1) computed and filtered as stored (one HDF5 chunk a dataset or, per sweep
+    // point, a row) on the run's threads: this is the serial end of a run.
+    const std::size_t G = l.sweep_points > 1 ? l.sweep_points : 0;
+    using stored_stats = std::array<std::vector<unsigned char>, stat_names.size()>;
+    std::vector<std::vector<stored_stats>> evt_stored(merged_.size(), std::vector<stored_stats>(1 + G));
+    for_each_parallel(merged_.size() * (1 + G), options_.threads, [&](std::size_t q) {
+        const std::size_t p = q / (1 + G);
+        const std::size_t g = q % (1 + G);
+        const auto s = g == 0 ? merged_[p].summaries() : merged_[p].summaries(g - 1);
         std::vector<std::uint64_t> count(T);
         std::array<std::vector<double>, stat_names.size() - 1> cols;
         for (auto& c : cols) c.resize(T);
         for (hsize_t t = 0; t < T; ++t) {
             count[t] = s[t].count;
-            cols[0][t] = s[t].mean;
-            cols[1][t] = s[t].rms;
-            cols[2][t] = s[t].min;
-            cols[3][t] = s[t].max;
-            cols[4][t] = s[t].p50;
-            cols[5][t] = s[t].p90;
-            cols[6][t] = s[t].p99;
+            const auto v = summary_values(s[t]);
+            for (std::size_t j = 0; j < v.size(); ++j) cols[j][t] = v[j];
         }
-        evt_stored[p][0] = filter_chunk(bytes_of(std::span<const std::uint64_t>(count)), 8, options_.gzip_level);
+        evt_stored[p][g][0] = filter_chunk(bytes_of(std::span<const std::uint64_t>(count)), 8, options_.gzip_level);
         for (std::size_t j = 1; j < stat_names.size(); ++j)
-            evt_stored[p][j] = filter_chunk(bytes_of(std::span<const double>(cols[j - 1])), 8, options_.gzip_level);
+            evt_stored[p][g][j] = filter_chunk(bytes_of(std::span<const double>(cols[j - 1])), 8, options_.gzip_level);
     });
     for (std::size_t r = 0; r < l.rules.size(); ++r) {
         for (std::size_t m = 0; m <= l.models.size(); ++m) {
@@ -998,20 +1022,35 @@ void result_writer::finalize()
             h5::write_attribute(
                 evt.id(), "description",
                 "per time grid point, over the valid samples (status 0) with a finite value there: count, mean, "
-                "RMS, min, max and order-statistic quantiles k = ceil(q n)");
+                "RMS, min, max and order-statistic quantiles pq = x_(k), k = ceil(q n), no interpolation; "
+                "<metric>/by_sweep_point/<stat> [G, T]: the same per sweep point (row g of /sweep/points)");
             for (std::size_t k = 0; k < l.time_metrics.size(); ++k) {
                 const auto& stored = evt_stored[(r * l.models.size() + m) * l.time_metrics.size() + k];
                 h5::group mg = h5::create_group(evt.id(), l.time_metrics[k].name);
+                h5::group sg = G > 0 ? h5::create_group(mg.id(), "by_sweep_point") : h5::group{};
                 h5::dataset_options o;
                 o.chunk = {T};
                 o.gzip_level = options_.gzip_level;
+                h5::dataset_options og = o;
+                og.chunk = {1, T};
+                const std::array<hsize_t, 2> dims2{G, T};
                 for (std::size_t j = 0; j < stat_names.size(); ++j) {
-                    h5::dataset d = h5::create_dataset(mg.id(), stat_names[j], j == 0 ? H5T_STD_U64LE : H5T_IEEE_F64LE,
-                                                       std::span<const hsize_t>(&T, 1), {}, o);
+                    const hid_t type = j == 0 ? H5T_STD_U64LE : H5T_IEEE_F64LE;
+                    const std::string units = j == 0 ? std::string("1") : l.time_metrics[k].units;
+                    h5::dataset d = h5::create_dataset(mg.id(), stat_names[j], type, std::span<const hsize_t>(&T, 1),
+                                                       {}, o);
                     const std::array<hsize_t, 1> origin{0};
-                    h5::write_raw_chunk(d.id(), origin, stored[j]); // the dataset is one chunk
-                    write_units(d.id(), j == 0 ? std::string("1") : l.time_metrics[k].units);
+                    h5::write_raw_chunk(d.id(), origin, stored[0][j]); // the dataset is one chunk
+                    write_units(d.id(), units);
                     h5::attach_dimension_scale(d.id(), time_ds.id(), 0);
+                    if (G == 0) continue;
+                    h5::dataset dg = h5::create_dataset(sg.id(), stat_names[j], type, dims2, {}, og);
+                    for (std::size_t g = 0; g < G; ++g) {
+                        const std::array<hsize_t, 2> at{g, 0};
+                        h5::write_raw_chunk(dg.id(), at, stored[1 + g][j]); // row g is one chunk
+                    }
+                    write_units(dg.id(), units);
+                    h5::attach_dimension_scale(dg.id(), time_ds.id(), 1);
                 }
             }
         }

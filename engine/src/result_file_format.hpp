@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cstddef>
 #include <cstring>
@@ -42,7 +43,13 @@ struct summary_row {
     std::uint64_t count;     // finite values among rows with status 0
     std::uint64_t nonfinite; // NaN / inf among rows with status 0
     std::uint64_t excluded;  // rows with status != 0
-    double mean, rms, min, max, p50, p90, p99;
+    double mean, rms, min, max, p1, p5, p25, p50, p75, p90, p95, p99;
+};
+
+// A row of a per-sweep-point summary table: the sweep point, then the summary row of one column at it.
+struct sweep_summary_row {
+    std::uint64_t sweep_point; // row of /sweep/points
+    summary_row s;
 };
 
 struct row_types {
@@ -63,23 +70,26 @@ inline row_types make_row_types(std::span<const column_def> cols, std::size_t st
     return {b.memory_type(), b.file_type()};
 }
 
-inline row_types summary_types()
+// The summary row's columns after `column`, `units` and the three counts, in order (file and docs use these names).
+inline constexpr std::array<const char*, 12> summary_value_names{"mean", "rms", "min", "max", "p1",  "p5",
+                                                                 "p25",  "p50", "p75", "p90", "p95", "p99"};
+
+// The summary table's compound type (sweep = false) or the per-sweep-point one (a `sweep_point` column first).
+inline row_types summary_types(bool sweep = false)
 {
-    h5::compound_builder b(sizeof(summary_row));
+    const std::size_t base = sweep ? offsetof(sweep_summary_row, s) : 0;
+    h5::compound_builder b(sweep ? sizeof(sweep_summary_row) : sizeof(summary_row));
     const h5::datatype s32 = h5::string_type(32);
     const h5::datatype s16 = h5::string_type(16);
-    b.add("column", offsetof(summary_row, column), s32.id(), s32.id());
-    b.add("units", offsetof(summary_row, units), s16.id(), s16.id());
-    b.add("count", offsetof(summary_row, count), H5T_NATIVE_UINT64, H5T_STD_U64LE);
-    b.add("nonfinite", offsetof(summary_row, nonfinite), H5T_NATIVE_UINT64, H5T_STD_U64LE);
-    b.add("excluded", offsetof(summary_row, excluded), H5T_NATIVE_UINT64, H5T_STD_U64LE);
-    b.add("mean", offsetof(summary_row, mean), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
-    b.add("rms", offsetof(summary_row, rms), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
-    b.add("min", offsetof(summary_row, min), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
-    b.add("max", offsetof(summary_row, max), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
-    b.add("p50", offsetof(summary_row, p50), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
-    b.add("p90", offsetof(summary_row, p90), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
-    b.add("p99", offsetof(summary_row, p99), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+    if (sweep) b.add("sweep_point", offsetof(sweep_summary_row, sweep_point), H5T_NATIVE_UINT64, H5T_STD_U64LE);
+    b.add("column", base + offsetof(summary_row, column), s32.id(), s32.id());
+    b.add("units", base + offsetof(summary_row, units), s16.id(), s16.id());
+    b.add("count", base + offsetof(summary_row, count), H5T_NATIVE_UINT64, H5T_STD_U64LE);
+    b.add("nonfinite", base + offsetof(summary_row, nonfinite), H5T_NATIVE_UINT64, H5T_STD_U64LE);
+    b.add("excluded", base + offsetof(summary_row, excluded), H5T_NATIVE_UINT64, H5T_STD_U64LE);
+    for (std::size_t j = 0; j < summary_value_names.size(); ++j)
+        b.add(summary_value_names[j], base + offsetof(summary_row, mean) + j * sizeof(double), H5T_NATIVE_DOUBLE,
+              H5T_IEEE_F64LE);
     return {b.memory_type(), b.file_type()};
 }
 
@@ -123,7 +133,7 @@ inline std::string model_group(const result_layout& l, std::size_t r, std::size_
 // The checkpoint's format and the hashing that guards it (result_checkpoint.cpp; the writer's resume reads it).
 constexpr std::uint64_t state_magic = 0x3154534d4c4552ULL; // "RELMST1" little-endian
 
-constexpr std::uint64_t state_format = 1;
+constexpr std::uint64_t state_format = 2; // 2: per-sweep-point groups, packed histogram counts
 
 // The /checkpoint state datasets: HDF5 chunks of 65536 words, deflated at level 1 (written often: speed over size);
 // a checkpoint stores its whole chunks in batches of 16 (1 MiB words), so that the state never exists twice in memory.
@@ -178,6 +188,7 @@ inline std::uint64_t layout_fingerprint(const result_layout& l)
     s << '\x1e' << l.time_units << '\x1e' << l.n_samples << '\x1e' << l.chunk_size << '\x1e';
     for (const auto& m : l.time_metrics) s << m.name << '\x1f' << m.units << '\x1f';
     s << '\x1e' << l.n_trajectories << '\x1e' << l.precision_bits;
+    if (l.sweep_points > 1) s << '\x1e' << "sweep" << '\x1f' << l.sweep_points;
     if (l.control_slots > 0) s << '\x1e' << "control" << '\x1f' << l.control_slots << '\x1f' << l.control_revolutions;
     const std::string str = s.str();
     return fnv1a(str.data(), str.size());

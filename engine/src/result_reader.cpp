@@ -45,6 +45,8 @@ result_layout read_result_layout(const std::filesystem::path& path)
     l.n_samples = h5::read_attribute_u64(root, "samples_total");
     l.chunk_size = h5::read_attribute_u64(root, "chunk_size");
     l.n_trajectories = h5::read_attribute_u64(root, "n_trajectories");
+    // Files written before the per-sweep-point statistics have no sweep_points (one group).
+    if (h5::has_attribute(root, "sweep_points")) l.sweep_points = h5::read_attribute_u64(root, "sweep_points");
     l.precision_bits = static_cast<int>(h5::read_attribute_i64(root, "quantile_precision_bits"));
     if (h5::exists(root, "control")) {
         h5::group cg = h5::open_group(root, "control");

@@ -160,6 +160,7 @@ result_layout study_result_layout(const study& st, std::uint64_t chunk_samples)
     l.time = grid_axis(st);
     l.time_units = grid_in_orbits(st) ? "orbit" : "s";
     l.n_samples = st.total_samples;
+    l.sweep_points = st.sweep_points;
     const std::uint64_t L = truth_batch_lanes;
     l.chunk_size = std::max<std::uint64_t>(L, (chunk_samples + L - 1) / L * L);
     l.n_trajectories = std::min<std::uint64_t>(st.output.trajectories, st.total_samples);

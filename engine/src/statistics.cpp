@@ -226,33 +226,75 @@ exact_sum exact_sum::deserialize(std::span<const std::uint64_t>& in)
 // ---------------------------------------------------------------------------------------------------------
 // quantile_sketch
 
-quantile_sketch::quantile_sketch(int precision_bits, int max_binades) : p_(precision_bits), max_binades_(max_binades)
+namespace {
+
+// The logarithmic scheme's table (statistics.hpp): fine bucket j (top 10 mantissa bits) -> bucket of its binade, and
+// the first fine index of each bucket (start[G] = 1024).
+struct percent_table {
+    std::array<std::uint8_t, 1024> group{};
+    std::array<std::uint16_t, 1025> start{};
+    int n = 0;
+    double accuracy = 0;
+    percent_table()
+    {
+        int s = 0;
+        while (s < 1024) {
+            // The largest e with (1024 + e) * 50 <= (1024 + s) * 51, at least s + 1: fine indices [s, e).
+            int e = std::max(s + 1, std::min(1024, ((1024 + s) * 51) / 50 - 1024));
+            start[static_cast<std::size_t>(n)] = static_cast<std::uint16_t>(s);
+            for (int j = s; j < e; ++j) group[static_cast<std::size_t>(j)] = static_cast<std::uint8_t>(n);
+            const double lo = 1024.0 + s;
+            const double hi = 1024.0 + e;
+            accuracy = std::max(accuracy, (hi - lo) / (hi + lo));
+            ++n;
+            s = e;
+        }
+        start[static_cast<std::size_t>(n)] = 1024;
+        accuracy *= 1 + 0x1p-50; // the estimate's one rounding and the ratio's
+    }
+};
+
+const percent_table& percent() noexcept
+{
+    static const percent_table t;
+    return t;
+}
+
+} // namespace
+
+double quantile_sketch::percent_accuracy() noexcept { return percent().accuracy; }
+int quantile_sketch::percent_buckets_per_binade() noexcept { return percent().n; }
+
+quantile_sketch::quantile_sketch(int precision_bits) : p_(precision_bits)
 {
     if (precision_bits < 0 || precision_bits > max_precision_bits)
         throw std::invalid_argument("quantile_sketch: precision_bits = " + std::to_string(precision_bits) +
                                     " outside [0, " + std::to_string(max_precision_bits) + "]");
-    if (max_binades < 0 || max_binades > 2048)
-        throw std::invalid_argument("quantile_sketch: max_binades = " + std::to_string(max_binades) +
-                                    " outside [0, 2048]");
-}
-
-void quantile_sketch::bound(int max_binades)
-{
-    if (max_binades < 0 || max_binades > 2048)
-        throw std::invalid_argument("quantile_sketch: max_binades = " + std::to_string(max_binades));
-    max_binades_ = max_binades;
-    if (max_buckets() <= 0) return;
-    for (store* st : {&neg_, &pos_})
-        if (st->total > 0) st->collapse_below(st->top - max_buckets() + 1);
 }
 
 std::int64_t quantile_sketch::key_of(double magnitude) const noexcept
 {
-    return static_cast<std::int64_t>(std::bit_cast<std::uint64_t>(magnitude) >> (52 - p_));
+    const auto bits = std::bit_cast<std::uint64_t>(magnitude);
+    if (p_ == percent_buckets) {
+        const auto& t = percent();
+        return static_cast<std::int64_t>(bits >> 52) * t.n + t.group[(bits >> 42) & 1023];
+    }
+    return static_cast<std::int64_t>(bits >> (52 - p_));
 }
 
 double quantile_sketch::midpoint_of(std::int64_t key) const noexcept
 {
+    if (p_ == percent_buckets) {
+        const auto& t = percent();
+        const auto e = static_cast<int>(key / t.n);
+        const auto g = static_cast<std::size_t>(key % t.n);
+        const double lo = t.start[g];
+        const double hi = t.start[g + 1];
+        if (e == 0) return std::ldexp(0.5 * (lo + hi), -1032); // subnormal: fine index j is j 2^-1032
+        const double ml = 1024.0 + lo;
+        const double mh = 1024.0 + hi;
+        return std::ldexp(2.0 * ml * mh / (ml + mh), e - 1023 - 10); // harmonic mean; 2 ml mh and ml + mh exact
+    }
     const int shift = 52 - p_;
     const double lo = std::bit_cast<double>(static_cast<std::uint64_t>(key) << shift);
     const double hi = std::bit_cast<double>(static_cast<std::uint64_t>(key + 1) << shift);
@@ -260,7 +302,10 @@ double quantile_sketch::midpoint_of(std::int64_t key) const noexcept
     return lo + 0.5 * (hi - lo);    // exact: p + 1 significant bits
 }
 
-double quantile_sketch::relative_accuracy() const noexcept { return std::ldexp(1.0, -(p_ + 1)); }
+double quantile_sketch::relative_accuracy() const noexcept
+{
+    return p_ == percent_buckets ? percent_accuracy() : std::ldexp(1.0, -(p_ + 1));
+}
 
 void quantile_sketch::store::add(std::int64_t key, std::uint64_t n)
 {
@@ -279,49 +324,21 @@ void quantile_sketch::store::add(std::int64_t key, std::uint64_t n)
     }
     counts.add(static_cast<std::size_t>(key - offset), n);
     total += n;
-    if (n > 0) top = std::max(top, key);
 }
 
-void quantile_sketch::store::collapse_below(std::int64_t floor)
-{
-    if (total == 0 || offset >= floor) return;
-    const auto below = static_cast<std::size_t>(std::min<std::int64_t>(floor - offset, static_cast<std::int64_t>(counts.size())));
-    std::uint64_t moved = 0;
-    for (std::size_t i = 0; i < below; ++i) moved += counts[i];
-    counts = counts.window(static_cast<std::ptrdiff_t>(below), std::max<std::size_t>(1, counts.size() - below));
-    counts.add(0, moved);
-    offset = floor;
-}
-
-void quantile_sketch::store::add_bounded(std::int64_t key, std::uint64_t n, std::int64_t max_buckets)
-{
-    if (max_buckets <= 0 || n == 0) return add(key, n);
-    if (total == 0 || key > top) {
-        if (total > 0) collapse_below(key - max_buckets + 1);
-        top = key;
-    }
-    add(std::max(key, top - max_buckets + 1), n);
-}
-
-void quantile_sketch::store::merge(const store& other, std::int64_t max_buckets)
+void quantile_sketch::store::merge(const store& other)
 {
     if (other.total == 0) return;
     std::size_t lo = 0;
     while (other.counts[lo] == 0) ++lo;
     std::size_t hi = other.counts.size() - 1;
     while (other.counts[hi] == 0) --hi;
-    if (max_buckets > 0) { // highest first, so that the window is placed once
-        for (std::size_t i = hi + 1; i-- > lo;)
-            if (other.counts[i] != 0) add_bounded(other.offset + static_cast<std::int64_t>(i), other.counts[i], max_buckets);
-        return;
-    }
     // Make room for the whole range first, then add bucket by bucket.
     add(other.offset + static_cast<std::int64_t>(lo), 0);
     add(other.offset + static_cast<std::int64_t>(hi), 0);
     for (std::size_t i = lo; i <= hi; ++i)
         counts.add(static_cast<std::size_t>(other.offset + static_cast<std::int64_t>(i) - offset), other.counts[i]);
     total += other.total;
-    top = std::max(top, other.top);
 }
 
 bool quantile_sketch::store::same_as(const store& other) const noexcept
@@ -344,8 +361,9 @@ bool quantile_sketch::store::same_as(const store& other) const noexcept
     return true;
 }
 
-// Encoding: [0] empty; [1, first key, n, n counts] dense; [2, nnz, nnz (key, count) pairs] sparse. The shorter
-// one is used (dense on a tie), so equal histograms give equal words.
+// Encoding: [0] empty; [1, first key, n, w, ceil(n 2^w / 8) words] dense, the n counts packed little-endian in
+// 2^w bytes each (w the smallest that holds the largest count); [2, nnz, nnz (key, count) pairs] sparse. The
+// shorter one is used (dense on a tie), so equal histograms give equal words.
 void quantile_sketch::store::serialize(std::vector<std::uint64_t>& out) const
 {
     if (total == 0) {
@@ -358,12 +376,27 @@ void quantile_sketch::store::serialize(std::vector<std::uint64_t>& out) const
     while (counts[hi] == 0) --hi;
     const std::size_t n = hi - lo + 1;
     std::size_t nnz = 0;
-    for (std::size_t i = lo; i <= hi; ++i) nnz += counts[i] != 0 ? 1 : 0;
-    if (n <= 2 * nnz) {
+    std::uint64_t largest = 0;
+    for (std::size_t i = lo; i <= hi; ++i) {
+        nnz += counts[i] != 0 ? 1 : 0;
+        largest = std::max(largest, counts[i]);
+    }
+    unsigned w = 0;
+    while (w < 3 && (largest >> (8U << w)) != 0) ++w;
+    const std::size_t per_word = 8U >> w;
+    const std::size_t words = (n + per_word - 1) / per_word;
+    if (2 + words <= 2 * nnz) {
         out.push_back(1);
         out.push_back(static_cast<std::uint64_t>(offset + static_cast<std::int64_t>(lo)));
         out.push_back(n);
-        for (std::size_t i = lo; i <= hi; ++i) out.push_back(counts[i]);
+        out.push_back(w);
+        const unsigned bits = 8U << w;
+        for (std::size_t k = 0; k < words; ++k) {
+            std::uint64_t word = 0;
+            for (std::size_t b = 0; b < per_word && k * per_word + b < n; ++b)
+                word |= counts[lo + k * per_word + b] << (b * bits % 64);
+            out.push_back(word);
+        }
         return;
     }
     out.push_back(2);
@@ -383,11 +416,21 @@ quantile_sketch::store quantile_sketch::store::deserialize(std::span<const std::
     if (mode == 1) {
         const auto first = take(in, "histogram offset");
         const auto n = take(in, "histogram length");
-        if (n == 0 || n > (std::uint64_t{1} << 24) || n > in.size())
+        const auto w = take(in, "histogram count width");
+        if (w > 3) throw std::invalid_argument("statistics state: histogram count width " + std::to_string(w));
+        const std::uint64_t per_word = 8U >> w;
+        const std::uint64_t words = (n + per_word - 1) / per_word;
+        if (n == 0 || n > (std::uint64_t{1} << 24) || words > in.size())
             throw std::invalid_argument("statistics state: histogram length " + std::to_string(n) + " is not plausible");
+        const unsigned bits = 8U << w;
+        const std::uint64_t mask = bits == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bits) - 1;
         s.offset = static_cast<std::int64_t>(first);
-        s.counts.assign(in.first(static_cast<std::size_t>(n)));
-        in = in.subspan(n);
+        s.counts.assign_zeros(static_cast<std::size_t>(n));
+        for (std::uint64_t i = 0; i < n; ++i) {
+            const std::uint64_t v = (in[i / per_word] >> (i % per_word * bits % 64)) & mask;
+            if (v != 0) s.counts.add(static_cast<std::size_t>(i), v);
+        }
+        in = in.subspan(words);
     } else if (mode == 2) {
         const auto nnz = take(in, "histogram bucket count");
         if (nnz == 0 || nnz > in.size() / 2)
@@ -410,10 +453,7 @@ quantile_sketch::store quantile_sketch::store::deserialize(std::span<const std::
     } else {
         throw std::invalid_argument("statistics state: unknown histogram encoding " + std::to_string(mode));
     }
-    for (std::size_t i = 0; i < s.counts.size(); ++i) {
-        s.total += s.counts[i];
-        if (s.counts[i] != 0) s.top = s.offset + static_cast<std::int64_t>(i);
-    }
+    for (std::size_t i = 0; i < s.counts.size(); ++i) s.total += s.counts[i];
     return s;
 }
 
@@ -422,9 +462,9 @@ void quantile_sketch::add(double x)
     if (x == 0.0) {
         ++zero_;
     } else if (x > 0.0) {
-        pos_.add_bounded(key_of(x), 1, max_buckets());
+        pos_.add(key_of(x), 1);
     } else {
-        neg_.add_bounded(key_of(-x), 1, max_buckets());
+        neg_.add(key_of(-x), 1);
     }
 }
 
@@ -434,8 +474,8 @@ void quantile_sketch::merge(const quantile_sketch& other)
         throw std::invalid_argument("quantile_sketch::merge: precision_bits differ (" + std::to_string(p_) + " vs " +
                                     std::to_string(other.p_) + ")");
     zero_ += other.zero_;
-    neg_.merge(other.neg_, max_buckets());
-    pos_.merge(other.pos_, max_buckets());
+    neg_.merge(other.neg_);
+    pos_.merge(other.pos_);
 }
 
 double quantile_sketch::value_at_rank(std::uint64_t k) const noexcept
@@ -484,7 +524,7 @@ quantile_sketch quantile_sketch::deserialize(std::span<const std::uint64_t>& in)
 // ---------------------------------------------------------------------------------------------------------
 // scalar_accumulator
 
-scalar_accumulator::scalar_accumulator(int precision_bits, int max_binades) : sketch_(precision_bits, max_binades) {}
+scalar_accumulator::scalar_accumulator(int precision_bits) : sketch_(precision_bits) {}
 
 void scalar_accumulator::add(double x)
 {
@@ -568,8 +608,11 @@ double scalar_accumulator::quantile(double q) const noexcept
 
 stat_summary scalar_accumulator::summary() const noexcept
 {
-    return {count_, mean(), rms(), min(), max(), quantile_ratio(50, 100), quantile_ratio(90, 100),
-            quantile_ratio(99, 100)};
+    stat_summary s{count_, mean(), rms(), min(), max()};
+    double* q[] = {&s.p1, &s.p5, &s.p25, &s.p50, &s.p75, &s.p90, &s.p95, &s.p99};
+    static_assert(std::size(q) == summary_percents.size());
+    for (std::size_t i = 0; i < summary_percents.size(); ++i) *q[i] = quantile_ratio(summary_percents[i], 100);
+    return s;
 }
 
 bool scalar_accumulator::operator==(const scalar_accumulator& other) const noexcept
@@ -618,64 +661,136 @@ scalar_accumulator scalar_accumulator::deserialize(std::span<const std::uint64_t
 // ---------------------------------------------------------------------------------------------------------
 // time_series_accumulator
 
-time_series_accumulator::time_series_accumulator(std::size_t n_times, int precision_bits)
-    : p_(std::min(precision_bits, time_series_max_precision_bits)),
-      acc_(n_times, scalar_accumulator(p_, time_series_binades))
+time_series_accumulator::time_series_accumulator(std::size_t n_times, int precision_bits, std::size_t n_groups)
+    : p_(precision_bits), n_times_(n_times), groups_(n_groups)
 {
+    (void)quantile_sketch(precision_bits); // validates the precision
+    if (n_groups == 0) throw std::invalid_argument("time_series_accumulator: no groups");
 }
 
-void time_series_accumulator::add_series(std::span<const double> series)
+void time_series_accumulator::add_series(std::span<const double> series, std::size_t group)
 {
-    if (series.size() != acc_.size())
+    if (series.size() != n_times_ || group >= groups_.size())
         throw std::invalid_argument("time_series_accumulator::add_series: series of " +
-                                    std::to_string(series.size()) + " values for " + std::to_string(acc_.size()) +
-                                    " time points");
-    for (std::size_t k = 0; k < acc_.size(); ++k) acc_[k].add(series[k]);
+                                    std::to_string(series.size()) + " values for " + std::to_string(n_times_) +
+                                    " time points, group " + std::to_string(group) + " of " +
+                                    std::to_string(groups_.size()));
+    auto& acc = groups_[group];
+    if (acc.empty()) acc.assign(n_times_, scalar_accumulator(p_));
+    for (std::size_t k = 0; k < n_times_; ++k) acc[k].add(series[k]);
 }
 
 void time_series_accumulator::merge(const time_series_accumulator& other)
 {
-    if (other.acc_.size() != acc_.size() || other.p_ != p_)
-        throw std::invalid_argument("time_series_accumulator::merge: " + std::to_string(acc_.size()) +
-                                    " time points, precision " + std::to_string(p_) + " vs " +
-                                    std::to_string(other.acc_.size()) + ", precision " + std::to_string(other.p_));
-    for (std::size_t k = 0; k < acc_.size(); ++k) acc_[k].merge(other.acc_[k]);
+    if (other.n_times_ != n_times_ || other.p_ != p_ || other.groups_.size() != groups_.size())
+        throw std::invalid_argument("time_series_accumulator::merge: " + std::to_string(n_times_) + " time points, " +
+                                    std::to_string(groups_.size()) + " groups, precision " + std::to_string(p_) +
+                                    " vs " + std::to_string(other.n_times_) + ", " +
+                                    std::to_string(other.groups_.size()) + ", " + std::to_string(other.p_));
+    for (std::size_t g = 0; g < groups_.size(); ++g) {
+        const auto& from = other.groups_[g];
+        if (from.empty()) continue;
+        auto& into = groups_[g];
+        if (into.empty()) {
+            into = from;
+            continue;
+        }
+        for (std::size_t k = 0; k < n_times_; ++k) into[k].merge(from[k]);
+    }
+}
+
+scalar_accumulator time_series_accumulator::at(std::size_t k) const
+{
+    if (k >= n_times_) throw std::out_of_range("time_series_accumulator::at: time index out of range");
+    scalar_accumulator a(p_);
+    for (const auto& g : groups_)
+        if (!g.empty()) a.merge(g[k]);
+    return a;
+}
+
+scalar_accumulator time_series_accumulator::at(std::size_t k, std::size_t group) const
+{
+    if (k >= n_times_ || group >= groups_.size())
+        throw std::out_of_range("time_series_accumulator::at: time index or group out of range");
+    return groups_[group].empty() ? scalar_accumulator(p_) : groups_[group][k];
 }
 
 std::vector<stat_summary> time_series_accumulator::summaries() const
 {
     std::vector<stat_summary> out;
-    out.reserve(acc_.size());
-    for (const auto& a : acc_) out.push_back(a.summary());
+    out.reserve(n_times_);
+    for (std::size_t k = 0; k < n_times_; ++k) out.push_back(groups_.size() == 1 && !groups_[0].empty()
+                                                                  ? groups_[0][k].summary()
+                                                                  : at(k).summary());
     return out;
+}
+
+std::vector<stat_summary> time_series_accumulator::summaries(std::size_t group) const
+{
+    if (group >= groups_.size()) throw std::out_of_range("time_series_accumulator::summaries: group out of range");
+    std::vector<stat_summary> out;
+    out.reserve(n_times_);
+    const scalar_accumulator empty(p_);
+    for (std::size_t k = 0; k < n_times_; ++k)
+        out.push_back(groups_[group].empty() ? empty.summary() : groups_[group][k].summary());
+    return out;
+}
+
+std::size_t time_series_accumulator::allocated_bytes() const noexcept
+{
+    std::size_t n = 0;
+    for (const auto& g : groups_)
+        for (const auto& a : g) n += a.allocated_bytes();
+    return n;
 }
 
 bool time_series_accumulator::operator==(const time_series_accumulator& other) const noexcept
 {
-    return p_ == other.p_ && acc_ == other.acc_;
+    if (p_ != other.p_ || n_times_ != other.n_times_ || groups_.size() != other.groups_.size()) return false;
+    const scalar_accumulator empty(p_);
+    for (std::size_t g = 0; g < groups_.size(); ++g) {
+        const auto& a = groups_[g];
+        const auto& b = other.groups_[g];
+        for (std::size_t k = 0; k < n_times_; ++k)
+            if (!((a.empty() ? empty : a[k]) == (b.empty() ? empty : b[k]))) return false;
+    }
+    return true;
 }
 
+// Encoding: p, n_times, n_groups, then per group a flag (0: holds nothing, 1: n_times accumulators follow).
 void time_series_accumulator::serialize(std::vector<std::uint64_t>& out) const
 {
     out.push_back(static_cast<std::uint64_t>(p_));
-    out.push_back(acc_.size());
-    for (const auto& a : acc_) a.serialize(out);
+    out.push_back(n_times_);
+    out.push_back(groups_.size());
+    for (const auto& g : groups_) {
+        bool any = false;
+        for (const auto& a : g) any = any || a.count() > 0 || a.nonfinite_count() > 0;
+        out.push_back(any ? 1 : 0);
+        if (any)
+            for (const auto& a : g) a.serialize(out);
+    }
 }
 
 time_series_accumulator time_series_accumulator::deserialize(std::span<const std::uint64_t>& in)
 {
     const auto p = take(in, "series precision");
     const auto n = take(in, "series length");
-    if (p > static_cast<std::uint64_t>(quantile_sketch::max_precision_bits) || n > in.size())
+    const auto groups = take(in, "series groups");
+    if (p > static_cast<std::uint64_t>(quantile_sketch::max_precision_bits) || n > in.size() || groups == 0 ||
+        groups > in.size())
         throw std::invalid_argument("statistics state: malformed time series header");
-    time_series_accumulator s;
-    s.p_ = static_cast<int>(p);
-    s.acc_.reserve(n);
-    for (std::uint64_t k = 0; k < n; ++k) {
-        s.acc_.push_back(scalar_accumulator::deserialize(in));
-        s.acc_.back().bound_quantiles(time_series_binades);
-        if (s.acc_.back().precision_bits() != s.p_)
-            throw std::invalid_argument("statistics state: time point precision differs from the series");
+    time_series_accumulator s(static_cast<std::size_t>(n), static_cast<int>(p), static_cast<std::size_t>(groups));
+    for (auto& g : s.groups_) {
+        const auto flag = take(in, "series group flag");
+        if (flag > 1) throw std::invalid_argument("statistics state: malformed time series group flag");
+        if (flag == 0) continue;
+        g.reserve(n);
+        for (std::uint64_t k = 0; k < n; ++k) {
+            g.push_back(scalar_accumulator::deserialize(in));
+            if (g.back().precision_bits() != s.p_)
+                throw std::invalid_argument("statistics state: time point precision differs from the series");
+        }
     }
     return s;
 }

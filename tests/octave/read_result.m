@@ -13,7 +13,8 @@ function read_result(file, rule, model, T, K)
   e = s.results.(rule).(model).error_vs_time.position_error;
   assert(numel(e.p90) == T && numel(e.count) == T, 'error_vs_time length');
   ok = e.count > 0;
-  assert(all(e.min(ok) <= e.p50(ok) & e.p50(ok) <= e.p90(ok) & e.p90(ok) <= e.max(ok)), 'quantile order');
+  q = [e.min(:), e.p1(:), e.p5(:), e.p25(:), e.p50(:), e.p75(:), e.p90(:), e.p95(:), e.p99(:), e.max(:)];
+  assert(all(all(diff(q(ok, :), 1, 2) >= 0)), 'quantile order min <= p1 <= .. <= p99 <= max');
   assert(abs(s.constants.mu - 3.986004415e14) < 1, 'mu');
   assert(ischar(s.study.text) && ~isempty(strfind(s.study.text, '[study]')), 'study text');
   if K > 0

@@ -46,8 +46,8 @@ TRUTH_UNITS = {"sample_index": "1", "status": "1", "revolutions": "1", "t_stop":
                "separation0": "m", "d_raan_first": "rad", "d_raan_rate": "rad/rev", "d_arglat_first": "rad",
                "d_arglat_rate": "rad/rev", "d_mean_anomaly_first": "rad", "d_mean_anomaly_rate": "rad/rev",
                "along_track_rate": "m/rev", "max_separation_rate": "m/rev"}
-SUMMARY_COLUMNS = ["column", "units", "count", "nonfinite", "excluded", "mean", "rms", "min", "max", "p50", "p90",
-                   "p99"]
+SUMMARY_COLUMNS = ["column", "units", "count", "nonfinite", "excluded", "mean", "rms", "min", "max", "p1", "p5",
+                   "p25", "p50", "p75", "p90", "p95", "p99"]
 
 failures = []
 

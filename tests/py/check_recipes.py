@@ -3,16 +3,16 @@
 
 Usage: check_recipes.py docs/hdf5-schema.md FILE.h5
 
-Every fenced block that opens with ```python under the "## Recipes" heading is run in its own namespace with
-`path` set to FILE.h5 and matplotlib on the Agg backend; a block that raises fails the check. Each recipe ends with
-assertions on what it computed, so a recipe that runs but computes nothing fails too.
+Every fenced block that opens with ```python under the "## Recipes" heading is run as written, as a script of its
+own: `python3 - FILE.h5` with the block on stdin, in a scratch directory, matplotlib on the Agg backend (MPLBACKEND);
+a block that exits non-zero fails the check. Each recipe ends with assertions on what it computed, so a recipe that
+runs but computes nothing fails too.
 """
+import os
 import re
+import subprocess
 import sys
-
-import matplotlib
-
-matplotlib.use("Agg")
+import tempfile
 
 
 def recipes(markdown):
@@ -29,10 +29,11 @@ def main(doc, path):
         raise SystemExit(f"FAIL: {len(blocks)} recipes, expected at least 3")
     for n, code in enumerate(blocks, 1):
         title = code.strip().splitlines()[0]
-        try:
-            exec(compile(code, f"recipe {n}", "exec"), {"path": path, "__name__": "recipe"})
-        except Exception as e:  # noqa: BLE001 - any failure of a documented recipe is a test failure
-            raise SystemExit(f"FAIL: recipe {n} ({title}): {type(e).__name__}: {e}")
+        with tempfile.TemporaryDirectory() as scratch:
+            p = subprocess.run([sys.executable, "-", os.path.abspath(path)], input=code, text=True,
+                               capture_output=True, cwd=scratch, env={**os.environ, "MPLBACKEND": "Agg"})
+        if p.returncode != 0:
+            raise SystemExit(f"FAIL: recipe {n} ({title}): exit {p.returncode}: {p.stderr.strip()[-2000:]}")
         print(f"recipe {n} ok: {title}")
     print("recipes: ok")
 

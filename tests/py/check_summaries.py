@@ -11,8 +11,9 @@ statistics of the rows in the file. For every /results/<rule>/<model|truth>/summ
   - over the rows with status 0: count (finite values) and nonfinite exactly, `excluded` = rows with status != 0;
   - min and max exactly; mean and rms exactly: the engine sums exactly and rounds once (statistics.hpp), which is
     math.fsum (a correctly rounded sum) divided by n, and sqrt(fsum(fl(x * x)) / n);
-  - p50, p90, p99 within quantile_relative_accuracy (root attribute) of the order statistic x_(ceil(q n)), the
-    fixed-bucket sketch's documented bound.
+  - p1, p5, p25, p50, p75, p90, p95, p99 within quantile_relative_accuracy (root attribute) of the order statistic
+    x_(ceil(q n)), the fixed-bucket sketch's documented bound (and that bound <= 1 %);
+  - with a sweep, `summary_by_sweep_point` the same over the rows of each sweep point (`/samples` sweep_point).
 The check can fail: it also verifies that a statistic with the excluded rows added would differ where there are
 such rows with finite values (so a summary over every row would be caught), and that it found at least one table.
 """
@@ -33,12 +34,21 @@ def order_statistic(x, q):
     return np.sort(x)[k - 1]
 
 
-def check_table(path, samples, summary, accuracy):
+QUANTILES = (("p1", 0.01), ("p5", 0.05), ("p25", 0.25), ("p50", 0.5), ("p75", 0.75), ("p90", 0.9), ("p95", 0.95),
+             ("p99", 0.99))
+
+
+def check_table(path, samples, summary, accuracy, sweep_point=None):
+    """summary: the summary table's rows; sweep_point: (the sweep point of each row of samples, g) or None."""
     rows = samples[()]
     units = [str(u) for u in samples.attrs["units"]]
+    if sweep_point is not None:
+        of_row, g = sweep_point
+        rows = rows[of_row == g]
+        path = f"{path} sweep point {g}"
     names = list(rows.dtype.names)
     floats = [c for c in names if rows.dtype[c] == np.float64]
-    table = summary[()]
+    table = summary
     got = [c.decode() for c in table["column"]]
     if got != floats:
         fail(f"{path}: summary columns {got} are not the float columns of samples {floats}")
@@ -68,7 +78,7 @@ def check_table(path, samples, summary, accuracy):
             # -0.0 is stored as +0.0 by the accumulators: compare values, not signs of zero.
             if not (s[k] == v):
                 fail(f"{path}/{c}: {k} {s[k]!r} != {v!r} recomputed from the rows")
-        for q, k in ((0.5, "p50"), (0.9, "p90"), (0.99, "p99")):
+        for k, q in QUANTILES:
             ref = order_statistic(x, q)
             if abs(s[k] - ref) > accuracy * abs(ref):
                 fail(f"{path}/{c}: {k} {s[k]!r} not within {accuracy} of x_(ceil({q} n)) = {ref!r}")
@@ -88,6 +98,10 @@ def main(path):
         if f.attrs["status"] != "complete":
             fail(f"{path} is not finalized (status {f.attrs['status']})")
         accuracy = float(f.attrs["quantile_relative_accuracy"])
+        if not accuracy <= 0.01:
+            fail(f"quantile_relative_accuracy {accuracy} is above the 1 % docs/hdf5-schema.md states")
+        groups = int(f.attrs.get("sweep_points", 1))
+        point_of_sample = f["/samples"]["sweep_point"]
         tables = []
         for rule in f.attrs["rules"]:
             for name in [*f.attrs["models"], "truth"]:
@@ -95,10 +109,20 @@ def main(path):
             if "control" in f:
                 tables.append(f"/control/{rule}")
         caught = 0
+        per_point = 0
         for t in tables:
-            caught += check_table(t, f[t + "/samples"], f[t + "/summary"], accuracy)
-        print(f"check_summaries: {path}: {len(tables)} summary tables equal their rows' statistics"
-              f" ({caught} columns where the excluded rows would change the result)")
+            caught += check_table(t, f[t + "/samples"], f[t + "/summary"][()], accuracy)
+            if groups > 1:
+                by_point = f[t + "/summary_by_sweep_point"][()]
+                of_row = point_of_sample[f[t + "/samples"]["sample_index"]]
+                for g in range(groups):
+                    caught += check_table(t, f[t + "/samples"], by_point[by_point["sweep_point"] == g], accuracy,
+                                          (of_row, g))
+                    per_point += 1
+            elif t + "/summary_by_sweep_point" in f:
+                fail(f"{t}: summary_by_sweep_point without a sweep")
+        print(f"check_summaries: {path}: {len(tables)} summary tables and {per_point} per-sweep-point ones equal "
+              f"their rows' statistics ({caught} columns where the excluded rows would change the result)")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
-// The counts of a quantile sketch's window of histogram buckets, in 32-bit words: a count is at most the number of
-// values added (a chunk's samples, or a run's), so the high 32 bits are almost always zero. They are stored only
-// once some count needs them (then the window holds n low words followed by n high words). The per-time sketches
-// are most of a run's memory (statistics.hpp); this halves their buckets without bounding any count.
+// The counts of a quantile sketch's window of histogram buckets, in words of 1, 2, 4 or 8 bytes: a count is at most
+// the number of values added (a chunk's samples, or a run's), so most counts fit in a byte or two. The window starts
+// with 1-byte words and every word of it widens to the next size once some count needs it. The per-time sketches
+// are most of a run's memory (statistics.hpp); this keeps their buckets at 1-2 bytes without bounding any count.
 #pragma once
 
 #include <cstddef>
@@ -13,12 +13,9 @@ namespace relmc {
 
 class bucket_counts {
   public:
-    [[nodiscard]] std::size_t size() const noexcept { return wide_ ? words_.size() / 2 : words_.size(); }
-    [[nodiscard]] bool empty() const noexcept { return words_.empty(); }
-    [[nodiscard]] std::uint64_t operator[](std::size_t i) const noexcept
-    {
-        return wide_ ? (std::uint64_t{words_[size() + i]} << 32) | words_[i] : words_[i];
-    }
+    [[nodiscard]] std::size_t size() const noexcept { return bytes_.size() >> shift_; }
+    [[nodiscard]] bool empty() const noexcept { return bytes_.empty(); }
+    [[nodiscard]] std::uint64_t operator[](std::size_t i) const noexcept;
     // Add n to count i (i < size()); may widen the storage (std::bad_alloc).
     void add(std::size_t i, std::uint64_t n);
     // n zero counts.
@@ -28,11 +25,14 @@ class bucket_counts {
     // A new window of exactly n counts (allocated to size: std::vector's doubling would waste the memory this class
     // saves) whose count j is this window's count j + first, zero outside this window.
     [[nodiscard]] bucket_counts window(std::ptrdiff_t first, std::size_t n) const;
+    // Bytes a count takes now: 1, 2, 4 or 8 (memory diagnostics).
+    [[nodiscard]] std::size_t word_bytes() const noexcept { return std::size_t{1} << shift_; }
 
   private:
-    void widen();
-    std::vector<std::uint32_t> words_;
-    bool wide_ = false;
+    void set(std::size_t i, std::uint64_t v) noexcept;
+    void widen_to(unsigned shift);
+    std::vector<std::uint8_t> bytes_;
+    unsigned shift_ = 0; //!< [-] log2 of the bytes of a count
 };
 
 } // namespace relmc

@@ -35,11 +35,12 @@
 namespace relmc {
 
 inline constexpr std::size_t truth_batch_lanes = 16; //!< [-] samples per truth system (see header comment)
-// Quantile precision of every statistic of a run (and of its result file): 2^5 buckets per binade, relative
-// accuracy 2^-6 = 1.6 %. The error-vs-time statistics hold one accumulator per (rule, model, grid point) (16 050
-// in the default study); at the sketch's default precision (0.39 %) their histograms took four times the memory
-// and dominated the run time.
-inline constexpr int statistics_precision_bits = 5;
+// Quantile scheme of every statistic of a run (and of its result file): the logarithmic buckets, 36 per binade,
+// relative accuracy 0.991 % (<= 1 % as docs/hdf5-schema.md promises) for every quantile of every summary and time
+// point, over the whole normal double range (statistics.hpp). The error-vs-time statistics hold one accumulator
+// per (rule, model, grid point, sweep point) (32 100 in the default study): their buckets are most of a run's
+// memory, and the linear p = 6 (0.78 %) took 1.8x as many.
+inline constexpr int statistics_precision_bits = quantile_sketch::percent_buckets;
 
 // Per-sample error of one model against truth.
 struct model_error_row {

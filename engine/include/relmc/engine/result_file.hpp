@@ -93,6 +93,7 @@ struct result_layout {
     std::string time_units = "s";     //!< "s", or "orbit" when the grid is in chief orbits
     std::uint64_t n_samples = 0;      //!< [-] N
     std::uint64_t chunk_size = 0;     //!< [-] samples per chunk C; chunk c = samples [c C, min((c+1) C, N))
+    std::uint64_t sweep_points = 1;   //!< [-] G; sample i is at sweep point i div (N / G) (N a multiple of G)
     std::vector<metric_def> time_metrics{{"position_error", "m"}}; //!< per-time-step error statistics
     std::uint64_t n_trajectories = 0; //!< [-] K: trajectories stored for samples [0, K)
     int precision_bits = quantile_sketch::default_precision_bits; //!< quantile sketch precision
@@ -102,6 +103,11 @@ struct result_layout {
     [[nodiscard]] std::uint64_t n_chunks() const noexcept;
     [[nodiscard]] std::uint64_t chunk_first(std::uint64_t c) const noexcept { return c * chunk_size; }
     [[nodiscard]] std::uint64_t chunk_length(std::uint64_t c) const noexcept;
+    // The sweep points as sample groups of the statistics (result_statistics.hpp).
+    [[nodiscard]] sample_groups groups() const noexcept
+    {
+        return {sweep_points, sweep_points > 1 ? n_samples / sweep_points : 0};
+    }
     // Throws std::invalid_argument naming the offending field.
     void validate() const;
     bool operator==(const result_layout&) const = default;
@@ -217,6 +223,8 @@ public:
     // own series in, so that an empty T-point copy per series is never allocated (tens of MB on a fine grid).
     std::vector<time_series_accumulator> stats_;
     int precision_bits_;
+    std::size_t n_groups_; // sweep points: the groups of every time_series_accumulator
+    sample_groups groups_; // and of the table statistics
     std::vector<double> traj_t_; // [(r * n_traj + j) * T + k]
     std::vector<double> traj_r_; // [((r * (1 + M) + s) * n_traj + j) * T * 3 + ...]
     std::vector<double> traj_v_;

@@ -12,31 +12,36 @@
 //  - mean = fl(S / n) with S the correctly rounded exact sum: relative error <= 2 u (u = 2^-53) against the
 //    exact mean. rms = sqrt(fl(Q / n)) with Q the exactly summed rounded squares: relative error <= 2 u.
 //  - min and max are order-independent; -0.0 is stored as +0.0 so that min(-0, +0) cannot depend on order.
-//  - Quantiles come from a log-linear histogram with FIXED bucket boundaries (HDR-histogram style): the bucket
-//    of |x| is its IEEE-754 bit pattern shifted right by (52 - p), i.e. the binary exponent and the top p
-//    mantissa bits. Bucket keys are pure bit operations (no libm), counts are integers, so merging is exact and
-//    order-independent. Zeros are counted exactly and negative values have a mirrored histogram.
+//  - Quantiles come from a log-linear histogram with FIXED bucket boundaries (HDR-histogram style) over the whole
+//    double range: the bucket of |x| is its IEEE-754 bit pattern shifted right by (52 - p), i.e. the binary
+//    exponent and the top p mantissa bits. Bucket keys are pure bit operations (no libm), counts are integers, so
+//    merging is exact and order-independent. Zeros are counted exactly and negative values have a mirrored
+//    histogram. Nothing is clamped or collapsed: every bucket holds exactly the values inside its boundaries.
 //    Quantile q is the order statistic x_(k), k = ceil(q n) (1-based, k clamped to [1, n]; q is rounded to a
-//    multiple of 1e-6 before use so that 0.9 * 10 gives k = 9); the estimate is the midpoint of the bucket
-//    that holds x_(k), clamped to [min, max], with
+//    multiple of 1e-6 before use so that 0.9 * 10 gives k = 9; no interpolation between order statistics); the
+//    estimate is the midpoint of the bucket that holds x_(k), clamped to [min, max], with
 //        |estimate - x_(k)| <= 2^-(p+1) |x_(k)|     for |x_(k)| >= 2^-1022 (normal doubles),
-//    exact when x_(k) == 0, and exact for k == 1 (min) and k == n (max).
+//    whatever the other values are (a bucket [2^e (1 + j 2^-p), 2^e (1 + (j+1) 2^-p)) has half-width 2^(e-p-1) <=
+//    2^-(p+1) |x|), exact when x_(k) == 0, and exact for k == 1 (min) and k == n (max).
 //    Default p = 7: relative error <= 2^-8 = 0.39 %, 128 buckets per binade (about 425 per decade).
+//  - The logarithmic scheme (precision code percent_buckets = 13; relmc runs use it, statistics_precision_bits in
+//    evaluate.hpp): the same IEEE key at 10 mantissa bits, with the 1024 fine buckets of a binade joined by a fixed
+//    table into G = 36 buckets of mantissa [1 + s/1024, 1 + e/1024) each with e/s ratio (1024 + e) / (1024 + s) <=
+//    51/50 (greedy from s = 0, integer arithmetic: the table is the same everywhere). The estimate is the bucket's
+//    harmonic mean r = 2 lo hi / (lo + hi) (one rounding), so |r - x| / x <= (hi - lo) / (hi + lo) <= 1/101 for
+//    every x in the bucket: percent_accuracy() = 0.991 % (the largest over the table, rounded up). Still pure bit
+//    operations, integer counts and fixed boundaries; 36 buckets per binade (about 120 per decade), 0.56x the
+//    buckets of p = 6 (0.78 %). Subnormal magnitudes (< 2^-1022) get midpoints and no relative bound.
 //  - Non-finite values (NaN, +-inf) are not part of any statistic; they are counted in `nonfinite_count()`.
 //
-//  - Bounded sketches (max_binades B > 0, used for every per-time accumulator): each sign's histogram keeps at
-//    most B 2^p buckets, the window [top - B 2^p + 1, top] below the highest key `top` seen; a value below the
-//    window counts in the window's lowest bucket. top only grows and collapsing twice equals collapsing once, so
-//    the state is still a function of the multiset of values (merging stays exact and order-independent). The
-//    accuracy bound above then holds for every x_(k) with |x_(k)| >= 2^-B max|x|; a smaller x_(k) is reported as
-//    at most the lowest window bucket (<= 2^-B max|x| (1 + 2^-p)), never below min.
-//
-// Memory (sizes measured by allocated_limbs() / allocated_buckets()): an exact_sum stores only the window of its
-// 70 limbs that the added values touched (a few limbs for values spanning a few binades; 70 at most, 560 B), an
-// unbounded sketch the buckets between the smallest and the largest |x| seen (8 bytes a bucket). A
-// `time_series_accumulator` holds one accumulator per time grid point with sketches bounded to
-// time_series_binades at time_series_max_precision_bits: at most 2 x 8 x 2^3 x 16 + 2 x 560 + 224 bytes a time
-// point (3.4 kB), in practice 0.3-1 kB (one sign, the errors at one time point span 5-15 binades).
+// Memory (sizes measured by allocated_limbs() / allocated_buckets() / allocated_bytes()): an exact_sum stores only
+// the window of its 70 limbs that the added values touched (a few limbs for values spanning a few binades; 70 at
+// most, 560 B), a sketch the dense window of buckets between the smallest and the largest |x| seen in counts of 1, 2,
+// 4 or 8 bytes (bucket_counts.hpp: 1 byte while every count is < 256). A per-time accumulator of n values spanning
+// D decades (min to max) therefore holds at most 2^p x 3.33 D x 9/8 + 4 buckets (1/8 growth slack) of 1 byte while
+// every count is < 256, 2 bytes while < 65536 (its largest count decides), plus about 330 bytes of fixed state (sums,
+// counts, min, max): p = 6, 15 decades: <= 3.6 k buckets, 4.1 kB measured for 65535 values spread over them
+// (tests/test_statistics.cpp). The logarithmic scheme: 120 x D x 9/8 + 4 buckets, 2.4 kB for those 65535 values.
 //
 // Units: the accumulators are unit-agnostic; whatever the caller adds (e.g. [m]) comes out in the same unit.
 #pragma once
@@ -92,16 +97,16 @@ private:
 class quantile_sketch {
 public:
     static constexpr int default_precision_bits = 7; //!< [-] 2^7 buckets per binade, rel. error <= 2^-8
-    static constexpr int max_precision_bits = 12;
+    static constexpr int max_linear_precision_bits = 12;
+    // Precision code of the logarithmic scheme (header comment): 36 buckets per binade, relative error <= 0.991 %.
+    static constexpr int percent_buckets = 13;
+    static constexpr int max_precision_bits = percent_buckets;
 
-    // precision_bits p in [0, 12]: 2^p buckets per binade, relative error <= 2^-(p+1). max_binades B > 0 bounds
-    // the memory to B 2^p buckets per sign (see the header comment); 0: unbounded.
-    explicit quantile_sketch(int precision_bits = default_precision_bits, int max_binades = 0);
+    // precision_bits p in [0, 12]: 2^p linear buckets per binade, relative error <= 2^-(p+1); p = percent_buckets:
+    // the logarithmic ~1 % buckets.
+    explicit quantile_sketch(int precision_bits = default_precision_bits);
 
     void add(double x); // finite x only (callers filter); -0.0 counts as zero. May allocate.
-    // Bound the sketch to max_binades from now on (collapsing what is below the window); 0: unbounded.
-    void bound(int max_binades);
-    [[nodiscard]] int max_binades() const noexcept { return max_binades_; }
     // Throws std::invalid_argument if the precisions differ.
     void merge(const quantile_sketch& other);
 
@@ -110,8 +115,12 @@ public:
     // Representative of the bucket holding the order statistic of 1-based rank k (1 <= k <= count()),
     // not yet clamped to [min, max]; NaN if k is out of range.
     [[nodiscard]] double value_at_rank(std::uint64_t k) const noexcept;
-    // Bound on the relative error of a quantile: 2^-(p+1).
+    // Bound on the relative error of a quantile: 2^-(p+1), or percent_accuracy() for the logarithmic scheme.
     [[nodiscard]] double relative_accuracy() const noexcept;
+    // The logarithmic scheme's bound: the largest (hi - lo) / (hi + lo) of its buckets, rounded up (0.991 %).
+    [[nodiscard]] static double percent_accuracy() noexcept;
+    // Buckets per binade of the logarithmic scheme (36).
+    [[nodiscard]] static int percent_buckets_per_binade() noexcept;
 
     [[nodiscard]] bool operator==(const quantile_sketch& other) const noexcept;
     void serialize(std::vector<std::uint64_t>& out) const;
@@ -119,19 +128,19 @@ public:
 
     // Number of histogram buckets currently allocated (memory diagnostics).
     [[nodiscard]] std::size_t allocated_buckets() const noexcept { return neg_.counts.size() + pos_.counts.size(); }
+    // Heap bytes of the bucket windows (memory diagnostics).
+    [[nodiscard]] std::size_t allocated_bytes() const noexcept
+    {
+        return neg_.counts.size() * neg_.counts.word_bytes() + pos_.counts.size() * pos_.counts.word_bytes();
+    }
 
 private:
     struct store {
         std::int64_t offset = 0;            //!< [-] key of counts[0]
         bucket_counts counts;               //!< [-] dense window of bucket counts
         std::uint64_t total = 0;            //!< [-] sum of counts
-        std::int64_t top = std::numeric_limits<std::int64_t>::min(); //!< [-] highest key with a count
         void add(std::int64_t key, std::uint64_t n);
-        // Add with at most max_buckets keys below and including `top` (0: unbounded): keys below the window
-        // count in its lowest bucket. The state is a function of the multiset of keys (top only grows).
-        void add_bounded(std::int64_t key, std::uint64_t n, std::int64_t max_buckets);
-        void collapse_below(std::int64_t floor); // counts of keys < floor move to key floor
-        void merge(const store& other, std::int64_t max_buckets);
+        void merge(const store& other);
         [[nodiscard]] bool same_as(const store& other) const noexcept; // trimmed comparison
         void serialize(std::vector<std::uint64_t>& out) const;
         static store deserialize(std::span<const std::uint64_t>& in);
@@ -139,13 +148,7 @@ private:
     [[nodiscard]] std::int64_t key_of(double magnitude) const noexcept;
     [[nodiscard]] double midpoint_of(std::int64_t key) const noexcept;
 
-    [[nodiscard]] std::int64_t max_buckets() const noexcept
-    {
-        return static_cast<std::int64_t>(max_binades_) << p_;
-    }
-
     int p_;
-    int max_binades_ = 0;
     std::uint64_t zero_ = 0;
     store neg_; //!< histogram of |x| for x < 0
     store pos_; //!< histogram of x for x > 0
@@ -158,20 +161,26 @@ struct stat_summary {
     double rms = 0;          //!< [unit] sqrt(mean of x^2)
     double min = 0;          //!< [unit]
     double max = 0;          //!< [unit]
-    double p50 = 0;          //!< [unit] median, order statistic k = ceil(0.5 n)
+    double p1 = 0;           //!< [unit] order statistic k = ceil(0.01 n)
+    double p5 = 0;           //!< [unit] k = ceil(0.05 n)
+    double p25 = 0;          //!< [unit] k = ceil(0.25 n)
+    double p50 = 0;          //!< [unit] median, the lower one for even n: k = ceil(0.5 n)
+    double p75 = 0;          //!< [unit] k = ceil(0.75 n)
     double p90 = 0;          //!< [unit] k = ceil(0.9 n)
+    double p95 = 0;          //!< [unit] k = ceil(0.95 n)
     double p99 = 0;          //!< [unit] k = ceil(0.99 n)
 };
+
+// The quantile levels of a stat_summary, in percent, in member order (p1 .. p99).
+inline constexpr std::array<unsigned, 8> summary_percents{1, 5, 25, 50, 75, 90, 95, 99};
 
 // Mergeable accumulator of one scalar metric across samples.
 class scalar_accumulator {
 public:
-    explicit scalar_accumulator(int precision_bits = quantile_sketch::default_precision_bits, int max_binades = 0);
+    explicit scalar_accumulator(int precision_bits = quantile_sketch::default_precision_bits);
 
     void add(double x);                   // may allocate (std::bad_alloc)
     void add(std::span<const double> xs);
-    // Bound the quantile sketch to max_binades below the largest magnitude (quantile_sketch::bound).
-    void bound_quantiles(int max_binades) { sketch_.bound(max_binades); }
     // Throws std::invalid_argument if the quantile precisions differ.
     void merge(const scalar_accumulator& other);
 
@@ -190,6 +199,11 @@ public:
     [[nodiscard]] int precision_bits() const noexcept { return sketch_.precision_bits(); }
     [[nodiscard]] double quantile_relative_accuracy() const noexcept { return sketch_.relative_accuracy(); }
     [[nodiscard]] std::size_t allocated_buckets() const noexcept { return sketch_.allocated_buckets(); }
+    // Heap and inline bytes of this accumulator (memory diagnostics; malloc's own overhead not included).
+    [[nodiscard]] std::size_t allocated_bytes() const noexcept
+    {
+        return sizeof *this + sketch_.allocated_bytes() + 8 * (sum_.allocated_limbs() + sumsq_.allocated_limbs());
+    }
 
     [[nodiscard]] bool operator==(const scalar_accumulator& other) const noexcept;
     void serialize(std::vector<std::uint64_t>& out) const;
@@ -205,34 +219,33 @@ private:
     quantile_sketch sketch_;
 };
 
-// Binades kept by every per-time quantile sketch (bounded sketch, header comment): quantiles of values down to
-// 2^-16 = 1/65536 of the largest value at that time point keep the sketch's relative accuracy.
-inline constexpr int time_series_binades = 16;
-// Finest quantile precision of a per-time sketch: a time_series_accumulator made with a finer precision uses
-// this one (2^3 buckets per binade, relative accuracy 2^-4 = 6.25 %). The per-time sketches are most of a run's
-// memory (one per rule, model and grid point); bands over time need less precision than the per-sample tables.
-inline constexpr int time_series_max_precision_bits = 3;
-
-// One accumulator per time grid point, for error-vs-time statistics and percentile bands. Sketches bounded to
-// time_series_binades.
+// One accumulator per time grid point and group, for error-vs-time statistics and percentile bands. A group is a
+// part of the samples whose statistics are also wanted on their own (a sweep point); the pooled statistics of a
+// time point are the merge of its groups' accumulators (made when asked: only the groups are stored). A group's
+// accumulators are allocated when its first series is added (a chunk holds one or two sweep points of many).
 class time_series_accumulator {
 public:
     time_series_accumulator() = default;
-    // Precision min(precision_bits, time_series_max_precision_bits), sketches bounded to time_series_binades.
-    time_series_accumulator(std::size_t n_times, int precision_bits = quantile_sketch::default_precision_bits);
+    // n_times time points, n_groups >= 1 groups, quantile sketches of precision_bits.
+    time_series_accumulator(std::size_t n_times, int precision_bits = quantile_sketch::default_precision_bits,
+                            std::size_t n_groups = 1);
 
-    [[nodiscard]] std::size_t size() const noexcept { return acc_.size(); }
-    // Add value x at time index k (k < size(); checked only in debug builds).
-    void add(std::size_t k, double x) { acc_[k].add(x); }
-    // Add one sample's whole series: series[k] at time index k; series.size() must equal size().
-    void add_series(std::span<const double> series);
-    // Throws std::invalid_argument if sizes or precisions differ.
+    [[nodiscard]] std::size_t size() const noexcept { return n_times_; }
+    [[nodiscard]] std::size_t groups() const noexcept { return groups_.size(); }
+    // Add one sample's whole series to group g: series[k] at time index k; series.size() must equal size().
+    void add_series(std::span<const double> series, std::size_t group = 0);
+    // Throws std::invalid_argument if sizes, group counts or precisions differ.
     void merge(const time_series_accumulator& other);
 
-    [[nodiscard]] const scalar_accumulator& at(std::size_t k) const { return acc_.at(k); }
-    [[nodiscard]] std::vector<stat_summary> summaries() const;
+    // The pooled accumulator of time point k (the merge of every group's), and group g's (empty if g holds none).
+    [[nodiscard]] scalar_accumulator at(std::size_t k) const;
+    [[nodiscard]] scalar_accumulator at(std::size_t k, std::size_t group) const;
+    [[nodiscard]] std::vector<stat_summary> summaries() const;                  //!< pooled, [time point]
+    [[nodiscard]] std::vector<stat_summary> summaries(std::size_t group) const; //!< of group g, [time point]
     [[nodiscard]] int precision_bits() const noexcept { return p_; }
-    [[nodiscard]] double quantile_relative_accuracy() const noexcept { return std::ldexp(1.0, -(p_ + 1)); }
+    [[nodiscard]] double quantile_relative_accuracy() const { return quantile_sketch(p_).relative_accuracy(); }
+    // Bytes of every accumulator held (memory diagnostics, scalar_accumulator::allocated_bytes).
+    [[nodiscard]] std::size_t allocated_bytes() const noexcept;
 
     [[nodiscard]] bool operator==(const time_series_accumulator& other) const noexcept;
     void serialize(std::vector<std::uint64_t>& out) const;
@@ -240,7 +253,8 @@ public:
 
 private:
     int p_ = quantile_sketch::default_precision_bits;
-    std::vector<scalar_accumulator> acc_;
+    std::size_t n_times_ = 0;
+    std::vector<std::vector<scalar_accumulator>> groups_; //!< [group][time point]; empty: the group holds nothing
 };
 
 } // namespace relmc
