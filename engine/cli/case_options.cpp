@@ -78,7 +78,7 @@ single_case resolve_case(const case_options& o, const std::string& rule_name)
     sc.params = parse_rule_params(o.params, sc.rule);
     sc.fm = parse_forces(o);
     sc.spacecraft = parse_spacecraft(o);
-    const velocity_frame frame = parse_velocity_frame(o.velocity);
+    const velocity_frame frame = velocity_frame_from_name(o.velocity);
     const state6 given = assemble_deputy(parse_deputy(o.deputy), sc.rule);
     sc.rel0 = initialize_deputy(sc.rule, sc.c, sc.fm, sc.chief, given, frame, sc.params, sc.spacecraft);
     if (!sc.rel0.osculating.allFinite())
@@ -88,70 +88,20 @@ single_case resolve_case(const case_options& o, const std::string& rule_name)
 
 force_model parse_forces(const case_options& o)
 {
-    force_model fm;
-    switch_off_all_forces(fm);
-    for (const std::string& f : split_nonempty_list("--forces", o.forces)) {
-        const auto x = force_from_name(f);
-        if (!x) throw input_error(fmt::format("--forces: unknown force '{}' (expected {})", f, force_names()));
-        if (fm.*((*x)->on)) throw input_error(fmt::format("--forces: {} is listed twice", f));
-        fm.*((*x)->on) = true;
-    }
-    if (const auto x = missing_required_force(fm))
-        throw input_error(fmt::format("--forces: {} is required (the other forces perturb it)", (*x)->name));
-    auto in = [](const char* flag, double v, const value_domain& d) {
-        if (!d.contains(v)) throw input_error(fmt::format("{} {:g}: {}", flag, v, d.reason()));
-        return v;
-    };
-    fm.moon_params.inclination =
-        in("--moon_inclination_deg", o.moon_inclination_deg, domains::moon_inclination_deg) * deg;
-    fm.moon_params.phase = in("--moon_phase_deg", o.moon_phase_deg, domains::moon_phase_deg) * deg;
-    force_settings fs;
-    fs.epoch_utc = o.epoch;
-    fs.base_dir = std::filesystem::current_path();
-    for (const std::string& item : o.force_options) {
-        const auto eq = item.find('='), dot = item.find('.');
-        if (eq == std::string::npos || dot == std::string::npos || dot > eq)
-            throw input_error(fmt::format("--force-option '{}': expected FORCE.NAME=VALUE", item));
-        const std::string force = item.substr(0, dot), name = item.substr(dot + 1, eq - dot - 1),
-                          value = item.substr(eq + 1);
-        const force_option* q = find_force_option(force, name);
-        if (q == nullptr) {
-            std::string known;
-            for (const force_option& k : force_options()) (known += known.empty() ? "" : ", ") += fmt::format("{}.{}", k.force, k.name);
-            throw input_error(fmt::format("--force-option '{}': unknown option (known: {})", item, known));
-        }
-        force_option_value v;
-        if (q->text)
-            v = value;
-        else
-            v = parse_number("--force-option", item, value);
-        if (const std::string why = force_option_violation(*q, v); !why.empty())
-            throw input_error(fmt::format("--force-option '{}': {}", item, why));
-        fs.options[force][name] = v;
-    }
-    try {
-        return configure_forces(fm, fs).model;
-    } catch (const force_config_error& e) {
-        throw input_error(e.option == "epoch"  ? fmt::format("--epoch '{}': {}", o.epoch, e.reason)
-                          : e.force.empty()    ? fmt::format("--forces: {}", e.reason)
-                          : e.option.empty()   ? fmt::format("--force-option {}: {}", e.force, e.reason)
-                                               : fmt::format("--force-option {}.{}: {}", e.force, e.option, e.reason));
-    }
+    return forces_from_request({split_nonempty_list("--forces", o.forces), o.moon_inclination_deg, o.moon_phase_deg,
+                                o.epoch, o.force_options});
 }
 
 spacecraft_pair parse_spacecraft(const case_options& o)
 {
-    // The study's [chief] / [deputy] domains of the coefficients (domains.cpp).
-    auto pair = [](const char* flag, const std::string& text, param_id chief, param_id deputy) -> std::array<double, 2> {
+    auto pair = [](const char* flag, const std::string& text) -> std::array<double, 2> {
         if (text.empty()) return {0.0, 0.0};
         const std::vector<std::string> parts = split_nonempty_list(flag, text);
         if (parts.size() != 2) throw input_error(fmt::format("{} '{}': expected CHIEF,DEPUTY", flag, text));
-        return {parse_in_domain(flag, "chief", parts[0], param_domain(chief)),
-                parse_in_domain(flag, "deputy", parts[1], param_domain(deputy))};
+        return {parse_number(flag, "chief", parts[0]), parse_number(flag, "deputy", parts[1])};
     };
-    const auto cd = pair("--cd_area_over_mass", o.cd_area_over_mass, param_id::cd_chief, param_id::cd_deputy);
-    const auto cr = pair("--cr_area_over_mass", o.cr_area_over_mass, param_id::cr_chief, param_id::cr_deputy);
-    return {cd[0], cd[1], cr[0], cr[1]};
+    return spacecraft_from_values(pair("--cd_area_over_mass", o.cd_area_over_mass),
+                                  pair("--cr_area_over_mass", o.cr_area_over_mass));
 }
 
 printed_state both_conventions(const state6& rel_H_osculating, const vec3& omega_HN_H)
