@@ -134,6 +134,16 @@ else()
   message(STATUS "relmc: built without MPI (RELMC_MPI=${RELMC_MPI}; libopenmpi-dev installs it on Debian 12)")
 endif()
 
+# --- the Python module (docs/python.md): relmc._core over relmc::engine and the relmc package ------------------------
+option(RELMC_PYTHON "Build the relmc Python module (pybind11; Debian 12: pybind11-dev, python3-dev)" ON)
+set(RELMC_PYTHON_MODULE OFF)
+if(RELMC_PYTHON)
+  # The extension is a shared object: the static libraries it links are compiled position-independent (in the relmc
+  # executable the linker relaxes the GOT and thread-local accesses again).
+  set_target_properties(relmc_kernels relmc_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_subdirectory(python)
+endif()
+
 if(RELMC_INSTALL)
   include(relmc_install) # relmc, libraries, headers, relmcConfig.cmake exporting relmc::kernels / relmc::engine
 endif()

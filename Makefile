@@ -1,6 +1,7 @@
 # relmc: two commands on a fresh Debian 12 machine, as root (README "Two commands"): scripts/bootstrap.sh installs
 # make and the rest, then runs these targets.
-#   make run   installs what is missing, builds relmc (Release, -O3) and runs the default study
+#   make run   installs what is missing, builds relmc (Release, -O3) and its Python module, installs the module
+#              (as root) and runs the default study
 #   make test  the same, then builds and runs the whole test suite
 # Variables: BUILD (build directory), JOBS, STUDY, RELMC_ARCH (-march value: native, x86-64-v3, ...),
 # RELMC_WERROR (ON: warnings are errors, as in CI), UPDATE_DOCS (1: make bench rewrites docs/benchmarks.md).
@@ -16,7 +17,7 @@ RELMC_WERROR ?= OFF
 UPDATE_DOCS ?= 0
 CMAKE_ARGS ?=
 
-.PHONY: all deps configure build relmc run test bench figures clean asan
+.PHONY: all deps configure build relmc python run test bench figures clean asan
 
 all: build
 
@@ -37,8 +38,15 @@ build: configure
 relmc: configure
 	@cmake --build $(BUILD) -j$(JOBS) --target relmc
 
+# The Python module (docs/python.md), built and, as root (scripts/bootstrap.sh is), installed for the system python3
+# (cmake --install, component python: /usr/local/lib/python3.11/dist-packages); otherwise used from $(BUILD)/python.
+python: configure
+	@cmake --build $(BUILD) -j$(JOBS) --target relmc_python
+	@if [ "$$(id -u)" -eq 0 ]; then cmake --install $(BUILD) --component python | sed -n 's/^-- Installing: /relmc: installed /p'; \
+	  else echo "relmc: not root, the module is not installed: PYTHONPATH=$(BUILD)/python python3 -c 'import relmc'"; fi
+
 # The default study; the result file is rewritten on every `make run` (hence --force).
-run: relmc
+run: relmc python
 	@mkdir -p results
 	./$(BUILD)/relmc run $(STUDY) --output results/$(notdir $(STUDY:.toml=.h5)) --force
 

@@ -25,6 +25,17 @@ if(RELMC_BUILD_TESTS)
   set_tests_properties(smoke_truth_scipy PROPERTIES LABELS bench_smoke)
 endif()
 
+# The C++ batch path the Python module is measured against (bench/python/bench_python.py, docs/python.md "Speed").
+add_executable(python_batch_baseline ${CMAKE_CURRENT_SOURCE_DIR}/python/batch_baseline.cpp)
+target_link_libraries(python_batch_baseline PRIVATE relmc::engine)
+if(RELMC_BUILD_TESTS AND RELMC_PYTHON_MODULE)
+  # Smoke run of the comparison on 2000 deputies (no timing is judged here).
+  add_test(NAME smoke_bench_python COMMAND ${RELMC_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/bench_python.py
+                                           $<TARGET_FILE:python_batch_baseline> --n 2000 --times 10 --repeats 1)
+  set_tests_properties(smoke_bench_python PROPERTIES LABELS "bench_smoke;python"
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+endif()
+
 # Writer rank or parallel HDF5 (docs/cluster.md): a program of its own, linked to Debian's MPI build of HDF5
 # (libhdf5-openmpi-dev) and not to the engine, whose serial HDF5 cannot share a program with it.
 if(RELMC_MPI AND MPI_CXX_FOUND)

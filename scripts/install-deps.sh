@@ -17,6 +17,8 @@ packages=(
   python3-matplotlib python3-pandas
   clang libclang-rt-14-dev                                    # libFuzzer harnesses (fuzz/, ctest label fuzz)
   octave python3-tables                                       # the other readers the result-file tests open files with
+  pybind11-dev python3-pybind11 python3-dev                   # the relmc Python module (python/, docs/python.md)
+  python3-pytest python3-xarray                               # its tests (pytest) and relmc.open's xarray Dataset
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -72,6 +72,14 @@ add_test(NAME py_plot_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}
                                     $<TARGET_FILE:relmc> ${PROJECT_SOURCE_DIR})
 set_tests_properties(py_plot_study PROPERTIES LABELS python)
 
+# The Python module (python/, docs/python.md) against the relmc command, bit for bit, and its refusals (pytest).
+if(RELMC_PYTHON_MODULE)
+  add_test(NAME py_module COMMAND ${RELMC_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                                  ${CMAKE_CURRENT_SOURCE_DIR}/py/test_relmc_module.py)
+  set_tests_properties(py_module PROPERTIES LABELS python TIMEOUT 900 ENVIRONMENT
+                       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;RELMC=$<TARGET_FILE:relmc>;RELMC_SOURCE=${PROJECT_SOURCE_DIR}")
+endif()
+
 # The gravity field against an independent mpmath sum of explicit Legendre polynomials; gravity_probe prints relmc's
 # accelerations for the script's points.
 add_executable(gravity_probe tools/gravity_probe.cpp)

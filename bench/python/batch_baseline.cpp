@@ -1,0 +1,115 @@
+// The C++ batch path that relmc.propagate is measured against (bench/python/bench_python.py): n lanes read from raw
+// float64 files, propagated by one model's multi-time batch kernel (predict_batch_times, blocks of 1024 lanes) or by
+// the truth (truth_propagator, batches of truth_batch_lanes) over OpenMP threads, into a structure-of-arrays output
+// allocated in the timed region as NumPy's is. No initialization, validation or layout change: the kernels alone.
+//   python_batch_baseline MODEL CHIEF.f64 REL.f64 TIMES.f64 THREADS REPEATS
+// CHIEF: n x 6 osculating elements (a [m], e, i, raan, argp, f [rad]); REL: n x 6 LVLH states (under two-body
+// forces the rotating and osculating conventions coincide: the models' and the truth's input); TIMES: m [s].
+// Prints one line of JSON: {"model", "n", "m", "threads", "seconds": [..]}.
+#include "relmc/engine/evaluate.hpp"
+#include "relmc/engine/truth.hpp"
+#include "relmc/kernels/models.hpp"
+#include "relmc/kernels/force_registry.hpp"
+
+#include <fmt/core.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cstdint>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+
+std::vector<double> read_f64(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    if (!in) throw std::runtime_error("cannot read " + path);
+    const auto bytes = static_cast<std::size_t>(in.tellg());
+    std::vector<double> v(bytes / sizeof(double));
+    in.seekg(0);
+    in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(double)));
+    return v;
+}
+
+// Blocks of `lanes` lanes in structure-of-arrays form (component j of lane q at j * nb + q), built before timing.
+struct block {
+    std::vector<double> el, rel;
+    std::size_t nb = 0;
+};
+std::vector<block> blocks_of(const std::vector<double>& chief, const std::vector<double>& rel, std::size_t lanes)
+{
+    const std::size_t n = rel.size() / 6;
+    std::vector<block> bs;
+    for (std::size_t i0 = 0; i0 < n; i0 += lanes) {
+        block b;
+        b.nb = std::min(lanes, n - i0);
+        b.el.resize(6 * b.nb);
+        b.rel.resize(6 * b.nb);
+        for (std::size_t q = 0; q < b.nb; ++q)
+            for (std::size_t j = 0; j < 6; ++j) {
+                b.el[j * b.nb + q] = chief[6 * (i0 + q) + j];
+                b.rel[j * b.nb + q] = rel[6 * (i0 + q) + j];
+            }
+        bs.push_back(std::move(b));
+    }
+    return bs;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    using namespace relmc;
+    if (argc != 7) {
+        fmt::print(stderr, "usage: python_batch_baseline MODEL CHIEF.f64 REL.f64 TIMES.f64 THREADS REPEATS\n");
+        return 2;
+    }
+    const std::string model_name = argv[1];
+    const std::vector<double> chief = read_f64(argv[2]), rel = read_f64(argv[3]), t = read_f64(argv[4]);
+    const int threads = std::stoi(argv[5]), repeats = std::stoi(argv[6]);
+    const std::size_t n = rel.size() / 6, m = t.size();
+    const constants c = *constants_preset("egm2008");
+    const bool truth = model_name == "truth";
+    const auto model = model_from_name(model_name);
+    if (!truth && !model) throw std::runtime_error("unknown model " + model_name);
+    const std::size_t lanes = truth ? truth_batch_lanes : 1024;
+    const std::vector<block> bs = blocks_of(chief, rel, lanes);
+    force_model fm;
+    switch_off_all_forces(fm);
+    fm.two_body = true;
+    fm.j2 = true;
+    const truth_options topt = truth_options_for(default_truth_accuracy);
+    std::vector<double> seconds;
+    for (int r = 0; r < repeats; ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const std::unique_ptr<double[]> out(new double[6 * n * m]); // uninitialized, as numpy.empty
+        const auto nblocks = static_cast<std::int64_t>(bs.size());
+#pragma omp parallel num_threads(threads) default(none) shared(bs, nblocks, out, t, m, model, truth, c, fm, topt, lanes)
+        {
+            std::unique_ptr<truth_propagator> prop;
+            truth_batch_result tr;
+            if (truth) prop = std::make_unique<truth_propagator>(c, fm, topt);
+#pragma omp for schedule(dynamic, 1)
+            for (std::int64_t b = 0; b < nblocks; ++b) {
+                const block& x = bs[static_cast<std::size_t>(b)];
+                double* o = out.get() + 6 * m * lanes * static_cast<std::size_t>(b);
+                if (truth) {
+                    prop->propagate({x.el, x.nb}, {x.rel, x.nb}, t, tr, truth_mode::batch);
+                    std::copy(tr.rel_H.begin(), tr.rel_H.end(), o);
+                } else {
+                    predict_batch_times(**model, c, {x.el, x.nb}, {x.rel, x.nb}, t, {o, 6 * m * x.nb});
+                }
+            }
+        }
+        seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::string s;
+    for (double x : seconds) s += fmt::format("{}{}", s.empty() ? "" : ", ", x);
+    fmt::print("{{\"model\": \"{}\", \"n\": {}, \"m\": {}, \"threads\": {}, \"seconds\": [{}]}}\n", model_name, n, m,
+               threads, s);
+    return 0;
+}

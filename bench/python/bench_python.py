@@ -1,0 +1,82 @@
+#!/usr/bin/env python3
+"""relmc.propagate from Python against the C++ batch path, in the same run (docs/python.md "Speed").
+
+1e5 deputies x 100 times through yamanaka_ankersen, and the same deputies through the two-body + J2 truth (RKN 8(6),
+accuracy 1e-9) over one chief orbit: the Python call (validation, initialization, threads, the (N, T, 6) result)
+against bench/python/batch_baseline.cpp, the kernels alone on the same inputs and threads (predict_batch_times /
+truth_propagator). Runs alternate (C++, Python, C++, ...) so that a load change hits both; the ratio of the medians is
+reported with the load average before and after.
+
+Usage: bench_python.py BASELINE_PROGRAM [--n 100000] [--times 100] [--threads 2] [--repeats 5] [--json OUT]
+(PYTHONPATH must hold the built relmc package, e.g. build/python).
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+import relmc
+
+
+def load():
+    return os.getloadavg()
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("baseline")
+    ap.add_argument("--n", type=int, default=100_000)
+    ap.add_argument("--times", type=int, default=100)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--truth-n", type=int, default=None, help="deputies of the truth run (default: --n)")
+    ap.add_argument("--json")
+    a = ap.parse_args()
+    rng = np.random.default_rng(20261223)
+    mu = 3.986004415e14
+    chief = {"a_m": 7.0e6, "e": 0.01, "i_deg": 51.6, "raan_deg": 30.0, "argp_deg": 40.0, "f_deg": 50.0}
+    period = 2 * np.pi * np.sqrt(chief["a_m"] ** 3 / mu)
+    results = {"load_before": load()}
+    with tempfile.TemporaryDirectory() as tmp:
+        for model, n in (("yamanaka_ankersen", a.n), ("truth", a.truth_n or a.n)):
+            d = np.empty((n, 6))
+            d[:, :3] = rng.uniform(-1000, 1000, (n, 3))
+            d[:, 3:] = rng.normal(0, 0.1, (n, 3))
+            t = np.linspace(0.0, period, a.times)
+            el = np.array([chief["a_m"], chief["e"], *np.radians([chief[k] for k in
+                                                                  ("i_deg", "raan_deg", "argp_deg", "f_deg")])])
+            files = [os.path.join(tmp, f) for f in ("chief.f64", "rel.f64", "t.f64")]
+            np.tile(el, (n, 1)).tofile(files[0])
+            d.tofile(files[1])
+            t.tofile(files[2])
+            forces = "two_body,j2" if model == "truth" else "two_body"
+            cpp, py = [], []
+            for _ in range(a.repeats):
+                r = subprocess.run([a.baseline, model, *files, str(a.threads), "1"], capture_output=True, text=True,
+                                   check=True)
+                cpp.append(json.loads(r.stdout)["seconds"][0])
+                t0 = time.perf_counter()
+                s, st = relmc.propagate(model, chief, d, t, forces=forces, threads=a.threads)
+                py.append(time.perf_counter() - t0)
+                assert s.shape == (n, a.times, 6) and (st == 0).all()
+                del s
+            results[model] = {"n": n, "times": a.times, "threads": a.threads, "cpp_s": cpp, "python_s": py,
+                              "ratio_of_medians": statistics.median(py) / statistics.median(cpp)}
+            print(f"{model:18} n={n} T={a.times} threads={a.threads}: C++ median {statistics.median(cpp):.3f} s "
+                  f"(min {min(cpp):.3f}), Python median {statistics.median(py):.3f} s (min {min(py):.3f}); "
+                  f"ratio {results[model]['ratio_of_medians']:.3f}", flush=True)
+    results["load_after"] = load()
+    print(f"load average before {results['load_before'][0]:.2f}, after {results['load_after'][0]:.2f}")
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(results, f, indent=1)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

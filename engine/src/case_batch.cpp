@@ -1,0 +1,183 @@
+#include "relmc/engine/case_batch.hpp"
+
+#include "relmc/engine/evaluate.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <exception>
+
+namespace relmc {
+
+static_assert(static_cast<int>(case_status::impact) == static_cast<int>(truth_status::impact) &&
+              static_cast<int>(case_status::solver_failure) == static_cast<int>(truth_status::solver_failure) &&
+              static_cast<int>(case_status::invalid_input) == static_cast<int>(truth_status::invalid_input));
+
+namespace {
+
+int thread_count(int threads) noexcept
+{
+    return threads > 0 ? threads : omp_get_max_threads();
+}
+
+// Lanes a model block: whole vector blocks, its predictions (6 x lanes x m doubles) about 4 MB.
+std::size_t model_block_lanes(std::size_t m) noexcept
+{
+    const std::size_t L = prediction_block_lanes;
+    const std::size_t lanes = (std::size_t{1} << 19) / std::max<std::size_t>(1, 6 * m);
+    return std::clamp(lanes / L * L, L, 64 * L);
+}
+
+// Runs body(b) for b in [0, blocks) over `threads` threads (dynamic schedule, one block a time), each thread with
+// its own state from make_state(); the first exception of any block is rethrown after the loop.
+template <class MakeState, class Body>
+void for_blocks(std::size_t blocks, int threads, MakeState make_state, Body body)
+{
+    std::exception_ptr failure;
+    const auto nb = static_cast<std::int64_t>(blocks);
+#pragma omp parallel num_threads(thread_count(threads)) default(none) shared(nb, make_state, body, failure)
+    {
+        auto state = make_state();
+#pragma omp for schedule(dynamic, 1)
+        for (std::int64_t b = 0; b < nb; ++b) {
+            try {
+                body(state, static_cast<std::size_t>(b));
+            } catch (...) {
+#pragma omp critical(relmc_case_batch_failure)
+                if (!failure) failure = std::current_exception();
+            }
+        }
+    }
+    if (failure) std::rethrow_exception(failure);
+}
+
+// One lane's states at its m outputs into the (n, m, 6) arrays; state(k) gives output k in the rotating convention
+// of the propagator, inertial_of(k, state) its inertial-difference form.
+template <class State, class Inertial>
+case_status store_lane(std::size_t i, std::size_t m, State state, Inertial inertial_of, const case_outputs& out)
+{
+    const std::span<double> rotating = out.rotating, inertial = out.inertial;
+    bool finite = true;
+    for (std::size_t k = 0; k < m; ++k) {
+        const state6 s = state(k);
+        finite = finite && s.allFinite();
+        const std::size_t at = (i * m + k) * 6;
+        if (!rotating.empty())
+            for (std::size_t j = 0; j < 6; ++j) rotating[at + j] = s[static_cast<Eigen::Index>(j)];
+        if (!inertial.empty()) {
+            const state6 w = inertial_of(k, s);
+            for (std::size_t j = 0; j < 6; ++j) inertial[at + j] = w[static_cast<Eigen::Index>(j)];
+        }
+    }
+    return finite ? case_status::ok : case_status::not_finite;
+}
+
+void propagate_model(const case_setup& s, std::span<const initial_relative_state> rel0, output_grid grid,
+                     const propagator_choice& with, int threads, const case_outputs& out)
+{
+    const model_entry& model = *with.model;
+    const std::size_t n = rel0.size(), m = grid.m;
+    // A grid a lane: each lane is its own block (a lane's bits do not depend on its block, models.hpp).
+    const std::size_t B = grid.per_lane() ? 1 : model_block_lanes(m);
+    struct buffers {
+        std::vector<double> el, r0, pred;
+    };
+    for_blocks((n + B - 1) / B, threads, [] { return buffers{}; }, [&](buffers& w, std::size_t b) {
+        const std::size_t i0 = b * B, nb = std::min(B, n - i0);
+        w.el.resize(6 * nb);
+        w.r0.resize(6 * nb);
+        w.pred.resize(6 * nb * m);
+        for (std::size_t q = 0; q < nb; ++q) {
+            set_lane_elements({w.el, nb}, q, s.chief(i0 + q));
+            set_lane6({w.r0, nb}, q, rel0[i0 + q].osculating);
+        }
+        const std::span<const double> t = grid.of(i0);
+        predict_batch_times(model, s.c, {w.el, nb}, {w.r0, nb}, t, w.pred, with.options);
+        for (std::size_t q = 0; q < nb; ++q) {
+            const std::size_t i = i0 + q;
+            // A model's rotating velocity is its two-body chief's frame rate (osculating convention), the inertial
+            // difference follows from that chief's rate at t (lvlh.hpp).
+            auto state = [&](std::size_t k) {
+                state6 x;
+                for (std::size_t j = 0; j < 6; ++j) x[static_cast<Eigen::Index>(j)] = w.pred[(6 * k + j) * nb + q];
+                return x;
+            };
+            auto inertial_of = [&](std::size_t k, const state6& x) {
+                const vec3 omega = lvlh_from_elements(kepler_advance(s.chief(i), s.c.mu, t[k]), s.c.mu).omega_HN_H;
+                return convert_velocity(x, velocity_frame::osculating, velocity_frame::inertial, omega);
+            };
+            const case_status st = store_lane(i, m, state, inertial_of, out);
+            if (!out.status.empty()) out.status[i] = st;
+        }
+    });
+}
+
+void propagate_truth(const case_setup& s, std::span<const initial_relative_state> rel0, output_grid grid,
+                     const propagator_choice& with, int threads, const case_outputs& out)
+{
+    const std::size_t n = rel0.size(), m = grid.m;
+    const std::size_t B = truth_batch_lanes;
+    // CVODE's lanes share the steps of their system: one lane a system, so that a lane has its bits alone.
+    const truth_mode mode = with.truth.integrator == truth_integrator::cvode ? truth_mode::per_sample : truth_mode::batch;
+    const bool coefficients = depends_on_spacecraft(s.fm);
+    struct worker {
+        truth_propagator prop;
+        truth_batch_result tr;
+        std::vector<double> el, r0, sc;
+    };
+    for_blocks(
+        (n + B - 1) / B, threads, [&] { return worker{truth_propagator(s.c, s.fm, with.truth), {}, {}, {}, {}}; },
+        [&](worker& w, std::size_t b) {
+            const std::size_t i0 = b * B, nb = std::min(B, n - i0);
+            w.el.resize(6 * nb);
+            w.r0.resize(6 * nb);
+            w.sc.assign(coefficients ? spacecraft_rows * nb : 0, 0.0);
+            for (std::size_t q = 0; q < nb; ++q) {
+                set_lane_elements({w.el, nb}, q, s.chief(i0 + q));
+                set_lane6({w.r0, nb}, q, rel0[i0 + q].rotating);
+                if (coefficients) {
+                    const auto rows = rows_of(s.spacecraft_of(i0 + q));
+                    for (std::size_t r = 0; r < spacecraft_rows; ++r) w.sc[r * nb + q] = rows[r];
+                }
+            }
+            const output_grid g = grid.per_lane() ? output_grid{grid.times.subspan(i0 * m, nb * m), m} : grid;
+            w.prop.propagate({w.el, nb}, {w.r0, nb}, g, w.tr, mode,
+                             coefficients ? soa_cview{w.sc, nb} : soa_cview{});
+            for (std::size_t q = 0; q < nb; ++q) {
+                const std::size_t i = i0 + q;
+                (void)store_lane(
+                    i, m, [&](std::size_t k) { return w.tr.lane(w.tr.rel_H, k, q); },
+                    [&](std::size_t k, const state6&) { return w.tr.lane(w.tr.rel_w_H, k, q); }, out);
+                if (!out.status.empty()) out.status[i] = static_cast<case_status>(static_cast<std::uint8_t>(w.tr.status[q]));
+                if (!out.t_stop.empty()) out.t_stop[i] = w.tr.t_stop[q];
+            }
+        });
+}
+
+} // namespace
+
+void initialize_cases(const case_setup& s, rule_id rule, std::span<const state6> given, velocity_frame frame,
+                      std::span<const rule_params> p, int threads, std::span<initial_relative_state> out,
+                      std::span<bool> ok)
+{
+    const std::size_t n = given.size(), B = 256;
+    for_blocks((n + B - 1) / B, threads, [] { return 0; }, [&](int, std::size_t b) {
+        for (std::size_t i = b * B; i < std::min(n, (b + 1) * B); ++i) {
+            out[i] = initialize_deputy(rule, s.c, s.fm, s.chief(i), given[i], frame, p[p.size() == 1 ? 0 : i],
+                                       s.spacecraft_of(i));
+            ok[i] = out[i].osculating.allFinite();
+        }
+    });
+}
+
+void propagate_cases(const case_setup& s, std::span<const initial_relative_state> rel0, output_grid grid,
+                     const propagator_choice& with, int threads, const case_outputs& out)
+{
+    if (with.model != nullptr)
+        propagate_model(s, rel0, grid, with, threads, out);
+    else
+        propagate_truth(s, rel0, grid, with, threads, out);
+}
+
+} // namespace relmc

@@ -1,0 +1,506 @@
+// relmc._core: the engine's single-case batches (case_batch.hpp), study runs (study_run.hpp) and registries for
+// Python. Inputs are NumPy arrays taken as they are (float64, C-contiguous: anything else is refused, never copied
+// silently); every check and message is the engine's (case_values.hpp). The pure-Python layer (relmc/__init__.py)
+// normalizes dictionaries and keywords and documents the API; docs/python.md is the guide.
+#include "relmc/engine/case_batch.hpp"
+#include "relmc/engine/case_values.hpp"
+#include "relmc/engine/hdf5_file.hpp"
+#include "relmc/engine/runner.hpp"
+#include "relmc/engine/study.hpp"
+#include "relmc/engine/study_run.hpp"
+#include "relmc/engine/truth_forces.hpp"
+#include "relmc/engine/truth_integrator.hpp"
+#include "relmc/engine/version.hpp"
+#include "relmc/kernels/force_registry.hpp"
+#include "relmc/kernels/models.hpp"
+
+#include <fmt/core.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <csignal>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace py = pybind11;
+
+namespace {
+
+using namespace relmc;
+
+// A float64, C-contiguous array of `ndim` dimensions whose last is `last` (0: any), or a TypeError / ValueError
+// naming `name` and what was wrong.
+py::array_t<double> f64_array(const py::handle& obj, const char* name, std::initializer_list<py::ssize_t> ndims,
+                              py::ssize_t last, const char* shape_text)
+{
+    if (!py::isinstance<py::array>(obj))
+        throw py::type_error(fmt::format("{}: expected a NumPy float64 array of shape {}, got {}", name, shape_text,
+                                         std::string(py::str(py::type::of(obj).attr("__name__")))));
+    const auto a = py::reinterpret_borrow<py::array>(obj);
+    if (!a.dtype().is(py::dtype::of<double>()))
+        throw py::type_error(fmt::format("{}: expected dtype float64, got {} (convert with .astype(np.float64))", name,
+                                         std::string(py::str(a.dtype()))));
+    bool ndim_ok = false;
+    for (const py::ssize_t d : ndims) ndim_ok = ndim_ok || a.ndim() == d;
+    if (!ndim_ok || (last > 0 && a.shape(a.ndim() - 1) != last)) {
+        std::string got;
+        for (py::ssize_t d = 0; d < a.ndim(); ++d) got += fmt::format("{}{}", d ? ", " : "", a.shape(d));
+        throw py::value_error(fmt::format("{}: expected shape {}, got ({}{})", name, shape_text, got,
+                                          a.ndim() == 1 ? "," : ""));
+    }
+    if (!(a.flags() & py::array::c_style))
+        throw py::value_error(fmt::format("{}: the array is not C-contiguous (a slice or a transpose?); pass "
+                                          "np.ascontiguousarray(...)",
+                                          name));
+    return py::reinterpret_borrow<py::array_t<double>>(a);
+}
+
+// The rows of a (rows, len(keys)) array as named values; row r of a one-row array for every r.
+keyed_values row_values(const std::vector<std::string>& keys, const double* v, std::size_t row)
+{
+    keyed_values items;
+    for (std::size_t q = 0; q < keys.size(); ++q) items.emplace_back(keys[q], v[row * keys.size() + q]);
+    return items;
+}
+
+std::string lane_note(std::size_t n, std::size_t i)
+{
+    return n > 1 ? fmt::format(" (row {})", i) : std::string();
+}
+
+// Inputs common to init and propagate, as the Python layer normalized them.
+struct case_args {
+    std::vector<std::string> chief_keys;
+    py::object chief_values = py::none();    //!< (C, len(chief_keys)) float64
+    std::string preset = "egm2008";
+    std::optional<double> mu, re, j2;
+    force_request forces;
+    py::object spacecraft = py::none();      //!< None or (S, 4) float64: cd chief, cd deputy, cr chief, cr deputy
+};
+
+case_setup make_setup(const case_args& a, std::size_t n)
+{
+    case_setup s;
+    s.c = resolve_constants(a.preset, a.mu, a.re, a.j2);
+    s.fm = forces_from_request(a.forces);
+    const auto cv = f64_array(a.chief_values, "chief", {2}, static_cast<py::ssize_t>(a.chief_keys.size()),
+                              "(N, number of elements)");
+    const auto rows = static_cast<std::size_t>(cv.shape(0));
+    if (rows != 1 && rows != n)
+        throw py::value_error(fmt::format("chief: {} chiefs for {} deputies (give one, or one a deputy)", rows, n));
+    for (std::size_t r = 0; r < rows; ++r) {
+        try {
+            s.chiefs.push_back(chief_from_values(row_values(a.chief_keys, cv.data(), r), s.c));
+        } catch (const input_error& e) {
+            throw input_error(e.what() + lane_note(rows, r));
+        }
+    }
+    if (!a.spacecraft.is_none()) {
+        const auto sc = f64_array(a.spacecraft, "spacecraft", {2}, 4, "(N, 4)");
+        const auto srows = static_cast<std::size_t>(sc.shape(0));
+        if (srows != 1 && srows != n)
+            throw py::value_error(fmt::format("spacecraft: {} rows for {} deputies", srows, n));
+        for (std::size_t r = 0; r < srows; ++r) {
+            const double* v = sc.data() + 4 * r;
+            try {
+                s.spacecraft.push_back(spacecraft_from_values({v[0], v[1]}, {v[2], v[3]}));
+            } catch (const input_error& e) {
+                throw input_error(e.what() + lane_note(srows, r));
+            }
+        }
+    }
+    return s;
+}
+
+// Deputies (n, 6) in the given convention; the components `rule` solves are not read (any value, NaN included).
+std::vector<state6> deputies_of(const py::array_t<double>& d, rule_id rule)
+{
+    const auto n = static_cast<std::size_t>(d.shape(0));
+    std::vector<state6> out(n);
+    const double* v = d.data();
+    for (std::size_t i = 0; i < n; ++i) {
+        deputy_components c{};
+        for (std::size_t j = 0; j < 6; ++j) {
+            if (rule->solves[j]) continue;
+            try {
+                c[j] = check_deputy_component(j, v[6 * i + j]);
+            } catch (const input_error& e) {
+                throw input_error(e.what() + lane_note(n, i));
+            }
+        }
+        out[i] = assemble_deputy(c, rule);
+    }
+    return out;
+}
+
+py::tuple propagate(const std::string& model_name, const case_args& a, const py::object& deputies_obj,
+                    const py::object& times_obj, const std::string& velocity, const std::string& output_velocity,
+                    const std::vector<std::pair<std::string, double>>& options, int threads, double accuracy,
+                    const std::optional<std::string>& integrator, double rtol)
+{
+    const bool truth = model_name == "truth";
+    const auto model = model_from_name(model_name);
+    if (!model && !truth)
+        throw input_error(fmt::format("--model: unknown model '{}' (known: {}, truth)", model_name, model_names()));
+    if (truth && !options.empty()) throw input_error("--option: the truth has no model options");
+    const auto deputies = f64_array(deputies_obj, "deputies", {2}, 6, "(N, 6)");
+    const auto n = static_cast<std::size_t>(deputies.shape(0));
+    const auto times = f64_array(times_obj, "times", {1, 2}, 0, "(T,) or (N, T)");
+    const bool per_lane = times.ndim() == 2;
+    if (per_lane && static_cast<std::size_t>(times.shape(0)) != n)
+        throw py::value_error(fmt::format("times: {} rows for {} deputies", times.shape(0), n));
+    const auto m = static_cast<std::size_t>(times.shape(times.ndim() - 1));
+    const std::span<const double> t(times.data(), per_lane ? n * m : m);
+    for (std::size_t r = 0; r < (per_lane ? n : 1); ++r) {
+        try {
+            check_times(t.subspan(r * m, m));
+        } catch (const input_error& e) {
+            throw input_error(e.what() + lane_note(per_lane ? n : 1, r));
+        }
+    }
+    const velocity_frame frame = velocity_frame_from_name(velocity);
+    const bool inertial = velocity_frame_from_name(output_velocity) == velocity_frame::inertial;
+    const case_setup s = make_setup(a, n);
+    propagator_choice with;
+    with.model = truth ? nullptr : *model;
+    if (!truth) with.options = model_options_from_values(options, **model);
+    if (truth) {
+        truth_integrator ti = truth_integrator::rkn86;
+        if (integrator) {
+            const auto x = truth_integrator_from_string(*integrator);
+            if (!x) throw input_error(fmt::format("--integrator: unknown integrator '{}'", *integrator));
+            ti = *x;
+        } else if (depends_on_velocity(s.fm)) {
+            ti = truth_integrator::dop853; // as relmc propagate and a study: the RKN 8(6) needs far tighter tolerances
+        }
+        (void)check_in_domain("--accuracy", "value", accuracy, domains::accuracy);
+        if (rtol > 0.0) (void)check_in_domain("--rtol", "value", rtol, domains::rtol);
+        with.truth = truth_options_for(accuracy, ti);
+        apply_tolerance_overrides(with.truth, rtol, 0.0);
+    }
+    const std::vector<state6> given = deputies_of(deputies, &given_init);
+    py::array_t<double> states({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(m), py::ssize_t{6}});
+    py::array_t<std::uint8_t> status(static_cast<py::ssize_t>(n));
+    const std::span<double> out(states.mutable_data(), n * m * 6);
+    std::uint8_t* const status_out = status.mutable_data();
+    {
+        const py::gil_scoped_release release;
+        std::vector<initial_relative_state> rel0(n);
+        const std::unique_ptr<bool[]> ok(new bool[n]);
+        const rule_params none{};
+        initialize_cases(s, &given_init, given, frame, {&none, 1}, threads, rel0, {ok.get(), n});
+        std::vector<case_status> st(n);
+        propagate_cases(s, rel0, {t, m}, with, threads,
+                        {inertial ? std::span<double>() : out, inertial ? out : std::span<double>(), st, {}});
+        for (std::size_t i = 0; i < n; ++i) status_out[i] = static_cast<std::uint8_t>(st[i]);
+    }
+    return py::make_tuple(states, status);
+}
+
+py::dict init(const std::string& rule_name, const case_args& a, const py::object& deputies_obj,
+              const std::string& velocity, const std::vector<std::string>& param_keys, const py::object& param_values,
+              int threads)
+{
+    const auto rule = rule_from_name(rule_name);
+    if (!rule) throw input_error(fmt::format("--rule: unknown rule '{}' (known: {})", rule_name, rule_names()));
+    const auto deputies = f64_array(deputies_obj, "deputies", {2}, 6, "(N, 6)");
+    const auto n = static_cast<std::size_t>(deputies.shape(0));
+    const velocity_frame frame = velocity_frame_from_name(velocity);
+    const case_setup s = make_setup(a, n);
+    const auto pv = f64_array(param_values, "params", {2}, static_cast<py::ssize_t>(param_keys.size()),
+                              "(N, number of parameters)");
+    const auto prow = static_cast<std::size_t>(pv.shape(0));
+    if (prow != 1 && prow != n) throw py::value_error(fmt::format("params: {} rows for {} deputies", prow, n));
+    std::vector<rule_params> params;
+    for (std::size_t r = 0; r < prow; ++r) {
+        try {
+            params.push_back(rule_params_from_values(row_values(param_keys, pv.data(), r), *rule));
+        } catch (const input_error& e) {
+            throw input_error(e.what() + lane_note(prow, r));
+        }
+    }
+    const std::vector<state6> given = deputies_of(deputies, *rule);
+    py::array_t<double> rotating({static_cast<py::ssize_t>(n), py::ssize_t{6}});
+    py::array_t<double> inertial({static_cast<py::ssize_t>(n), py::ssize_t{6}});
+    py::array_t<bool> valid(static_cast<py::ssize_t>(n));
+    double* const rot = rotating.mutable_data();
+    double* const ine = inertial.mutable_data();
+    bool* const ok = valid.mutable_data();
+    {
+        const py::gil_scoped_release release;
+        std::vector<initial_relative_state> rel0(n);
+        initialize_cases(s, *rule, given, frame, params, threads, rel0, {ok, n});
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t j = 0; j < 6; ++j) {
+                rot[6 * i + j] = ok[i] ? rel0[i].rotating[static_cast<Eigen::Index>(j)] : std::nan("");
+                ine[6 * i + j] = ok[i] ? rel0[i].inertial[static_cast<Eigen::Index>(j)] : std::nan("");
+            }
+    }
+    py::dict out;
+    out["rotating"] = rotating;
+    out["inertial"] = inertial;
+    out["valid"] = valid;
+    return out;
+}
+
+// Forwards chunks to the result file's sink and reports each written chunk to a Python callable
+// callback(samples_done, samples_total) under the GIL; an exception from it stops the run after the chunks in
+// progress (as Ctrl-C does) and is raised when the run has ended.
+class progress_sink : public chunk_sink {
+  public:
+    progress_sink(chunk_sink& inner, py::object callback, const study& st, std::uint64_t chunk_samples,
+                  std::optional<py::error_already_set>& error)
+        : error_(error), inner_(inner), callback_(std::move(callback)), total_(st.total_samples), chunk_(chunk_samples)
+    {
+    }
+    ~progress_sink() override
+    {
+        const py::gil_scoped_acquire gil;
+        callback_ = py::object();
+    }
+    progress_sink(const progress_sink&) = delete;
+    progress_sink& operator=(const progress_sink&) = delete;
+
+    std::vector<bool> completed_chunks(std::uint64_t n_chunks) override
+    {
+        std::vector<bool> done = inner_.completed_chunks(n_chunks);
+        for (std::size_t j = 0; j < done.size(); ++j)
+            if (done[j]) done_ += std::min<std::uint64_t>(chunk_, total_ - j * chunk_);
+        report();
+        return done;
+    }
+    void prepare_chunk(std::uint64_t j, chunk_result& c) override { inner_.prepare_chunk(j, c); }
+    void write_chunk(std::uint64_t j, chunk_result& c) override
+    {
+        inner_.write_chunk(j, c);
+        done_ += c.count;
+        report();
+    }
+    void finish(bool complete) override { inner_.finish(complete); }
+    [[nodiscard]] result_statistics statistics() const override { return inner_.statistics(); }
+
+  private:
+    void report()
+    {
+        if (error_) return;
+        const py::gil_scoped_acquire gil;
+        if (callback_.is_none()) return;
+        try {
+            callback_(done_, total_);
+        } catch (py::error_already_set& e) {
+            error_ = std::move(e);
+            stop_requested() = true;
+        }
+    }
+    std::optional<py::error_already_set>& error_;
+    chunk_sink& inner_;
+    py::object callback_;
+    std::uint64_t total_, chunk_, done_ = 0;
+};
+
+// SIGINT / SIGTERM as in relmc run (runner.hpp) while a study runs, Python's handlers again afterwards.
+class stop_handlers {
+  public:
+    stop_handlers()
+    {
+        sigaction(SIGINT, nullptr, &int_);
+        sigaction(SIGTERM, nullptr, &term_);
+        stop_requested() = false;
+        install_stop_handlers();
+    }
+    ~stop_handlers()
+    {
+        sigaction(SIGINT, &int_, nullptr);
+        sigaction(SIGTERM, &term_, nullptr);
+    }
+    stop_handlers(const stop_handlers&) = delete;
+    stop_handlers& operator=(const stop_handlers&) = delete;
+
+  private:
+    struct sigaction int_{}, term_{};
+};
+
+py::dict run(const std::string& study_text, const std::string& study_label, bool from_file,
+             const std::optional<std::string>& output, int threads, bool force, bool resume, const py::object& callback,
+             bool meter)
+{
+    const study st = from_file ? parse_study_file(study_label) : parse_study_text(study_text, study_label);
+    run_options ro;
+    ro.threads = threads;
+    ro.progress = meter;
+    if (st.control.enabled) ro.chunk_samples = truth_batch_lanes;
+    study_output_request r;
+    r.out = output ? std::filesystem::path(*output) : std::filesystem::path(st.output.path);
+    r.study_label = study_label;
+    r.force = force;
+    r.resume = resume;
+    const std::uint64_t L = truth_batch_lanes, C = std::max<std::uint64_t>(L, (ro.chunk_samples + L - 1) / L * L);
+    std::optional<py::error_already_set> callback_error;
+    study_file_report rep;
+    {
+        const stop_handlers handlers;
+        const py::gil_scoped_release release;
+        rep = run_study_to_file(st, ro, r, [&](chunk_sink& inner) {
+            const py::gil_scoped_acquire gil;
+            return std::unique_ptr<chunk_sink>(std::make_unique<progress_sink>(inner, callback, st, C, callback_error));
+        });
+    }
+    py::dict out;
+    out["path"] = r.out.string();
+    out["samples_total"] = rep.report.samples_total;
+    out["samples_done"] = rep.report.samples_done;
+    out["samples_this_run"] = rep.report.samples_this_run;
+    out["interrupted"] = rep.report.interrupted;
+    out["seconds"] = rep.report.seconds;
+    out["threads"] = rep.report.threads;
+    out["already_complete"] = !rep.complete.empty();
+    out["summary"] = rep.complete.empty() ? summary_table(st, rep.report) : rep.complete;
+    if (callback_error) throw std::move(*callback_error);
+    return out;
+}
+
+py::list option_list(const model_entry& m)
+{
+    py::list l;
+    for (const model_option& o : m.options) {
+        py::dict d;
+        d["name"] = std::string(o.name);
+        d["unit"] = std::string(o.unit);
+        d["meaning"] = std::string(o.meaning);
+        d["default"] = o.default_value;
+        d["min"] = o.min;
+        d["max"] = o.max;
+        d["whole"] = o.whole;
+        d["domain"] = option_domain(o);
+        l.append(d);
+    }
+    return l;
+}
+
+py::list models()
+{
+    py::list l;
+    for (const model_id x : model_registry()) {
+        py::dict d;
+        d["name"] = std::string(x->name);
+        d["source"] = std::string(x->source);
+        d["validity"] = std::string(x->validity);
+        py::list inputs;
+        for (const chief_transform* t : x->chief_inputs) inputs.append(std::string(t->name));
+        d["chief_inputs"] = inputs;
+        d["options"] = option_list(*x);
+        // models.hpp: a kernel takes and returns the rate of its own osculating two-body frame
+        d["velocity"] = "rotating (the rate of the model's osculating two-body chief frame)";
+        l.append(d);
+    }
+    return l;
+}
+
+py::list rules()
+{
+    static constexpr std::array<const char*, 6> comp{"x", "y", "z", "vx", "vy", "vz"};
+    py::list l;
+    for (const rule_id x : rule_registry()) {
+        py::dict d;
+        d["name"] = std::string(x->name);
+        d["source"] = std::string(x->source);
+        d["validity"] = std::string(x->validity);
+        py::list solves, needs;
+        for (std::size_t j = 0; j < 6; ++j)
+            if (x->solves[j]) solves.append(comp[j]);
+        for (const rule_input q : x->needs) needs.append(std::string(input_info(q).key));
+        d["solves"] = solves;
+        d["needs"] = needs;
+        // models.hpp: rules work in the osculating convention; relmc.init converts from and to both others
+        d["velocity"] = "given: rotating or inertial (velocity=); returns both";
+        l.append(d);
+    }
+    return l;
+}
+
+py::list forces()
+{
+    py::list l;
+    for (const force_id x : force_registry()) {
+        py::dict d;
+        d["name"] = std::string(x->name);
+        d["source"] = std::string(x->source);
+        d["validity"] = std::string(x->validity);
+        d["required"] = x->required;
+        py::list opts;
+        for (const force_option* o : options_of_force(x->name)) {
+            py::dict od;
+            od["name"] = std::string(o->name);
+            od["unit"] = std::string(o->unit);
+            od["default"] = std::string(o->default_text);
+            od["domain"] = force_option_domain(*o);
+            od["meaning"] = std::string(o->meaning);
+            opts.append(od);
+        }
+        d["options"] = opts;
+        l.append(d);
+    }
+    return l;
+}
+
+} // namespace
+
+PYBIND11_MODULE(_core, m)
+{
+    m.doc() = "relmc's engine for Python (the documented API is the relmc package; see help(relmc))";
+    m.attr("__version__") = std::string(engine_version());
+    m.attr("__commit__") = std::string(engine_commit());
+    static py::exception<input_error> input_exc(m, "InputError", PyExc_ValueError);
+    static py::exception<prediction_error> prediction_exc(m, "PredictionError", PyExc_RuntimeError);
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const input_error& e) {
+            PyErr_SetString(input_exc.ptr(), e.what());
+        } catch (const run_input_error& e) {
+            PyErr_SetString(input_exc.ptr(), e.what());
+        } catch (const study_error& e) {
+            PyErr_SetString(input_exc.ptr(), e.what());
+        } catch (const prediction_error& e) {
+            PyErr_SetString(prediction_exc.ptr(), e.what());
+        }
+    });
+    py::class_<case_args>(m, "_CaseArgs")
+        .def(py::init<>())
+        .def_readwrite("chief_keys", &case_args::chief_keys)
+        .def_readwrite("chief_values", &case_args::chief_values)
+        .def_readwrite("preset", &case_args::preset)
+        .def_readwrite("mu", &case_args::mu)
+        .def_readwrite("re", &case_args::re)
+        .def_readwrite("j2", &case_args::j2)
+        .def_property(
+            "forces", [](const case_args& a) { return a.forces.names; },
+            [](case_args& a, std::vector<std::string> v) { a.forces.names = std::move(v); })
+        .def_property(
+            "force_options", [](const case_args& a) { return a.forces.options; },
+            [](case_args& a, std::vector<std::string> v) { a.forces.options = std::move(v); })
+        .def_property(
+            "epoch", [](const case_args& a) { return a.forces.epoch; },
+            [](case_args& a, std::string v) { a.forces.epoch = std::move(v); })
+        .def_property(
+            "moon_inclination_deg", [](const case_args& a) { return a.forces.moon_inclination_deg; },
+            [](case_args& a, double v) { a.forces.moon_inclination_deg = v; })
+        .def_property(
+            "moon_phase_deg", [](const case_args& a) { return a.forces.moon_phase_deg; },
+            [](case_args& a, double v) { a.forces.moon_phase_deg = v; })
+        .def_readwrite("spacecraft", &case_args::spacecraft);
+    m.def("propagate", &propagate, py::arg("model"), py::arg("case"), py::arg("deputies"), py::arg("times"),
+          py::arg("velocity"), py::arg("output_velocity"), py::arg("options"), py::arg("threads"), py::arg("accuracy"), py::arg("integrator"),
+          py::arg("rtol"));
+    m.def("init", &init, py::arg("rule"), py::arg("case"), py::arg("deputies"), py::arg("velocity"),
+          py::arg("param_keys"), py::arg("param_values"), py::arg("threads"));
+    m.def("run", &run, py::arg("study_text"), py::arg("study_label"), py::arg("from_file"), py::arg("output"),
+          py::arg("threads"), py::arg("force"), py::arg("resume"), py::arg("callback"), py::arg("meter"));
+    m.def("models", &models);
+    m.def("rules", &rules);
+    m.def("forces", &forces);
+}
