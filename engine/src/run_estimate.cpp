@@ -70,8 +70,13 @@ run_estimate estimate_run(const study& st, int threads, std::uint64_t chunk_samp
                                                     std::max<std::uint64_t>(st.total_samples, 1));
     const std::uint64_t K = std::min<std::uint64_t>(st.output.trajectories, C);
     const std::uint64_t accumulators = R * M * T;
+    // The merged statistics hold one accumulator per sweep point G, a chunk's those of the sweep points it touches.
+    const std::uint64_t G = std::max<std::uint64_t>(1, st.sweep_points);
+    const std::uint64_t per_point = std::max<std::uint64_t>(1, st.total_samples / G);
+    const bool aligned = per_point % C == 0 || C % per_point == 0; // chunks never straddle a sweep point's edge
+    const std::uint64_t chunk_groups = std::min<std::uint64_t>(G, (C + per_point - 1) / per_point + (aligned ? 0 : 1));
     run_estimate e;
-    e.memory_bytes = (1 + 2 * W) * accumulators * time_point_bytes; // merged + chunks in flight
+    e.memory_bytes = (G + 2 * W * chunk_groups) * accumulators * time_point_bytes; // merged + chunks in flight
     e.memory_bytes += accumulators * 16 * sizeof(std::uint64_t);    // checkpoint read back on --resume
     e.memory_bytes += 2 * W * C * R * (M + 1) * 200;
     // Chunks holding trajectories in flight at once (each thread's), plus the file's copy of one.

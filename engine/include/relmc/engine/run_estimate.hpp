@@ -2,11 +2,12 @@
 // has, so that `relmc validate` and `relmc run` can refuse a study that cannot finish before doing any work.
 //
 // Memory model (bytes), with R rules, M models, T grid points, C samples a chunk, W threads, K trajectories:
-//  - error-vs-time statistics: one accumulator per (rule, model, grid point) merged in the result writer, plus
-//    one per chunk in flight (each thread's chunk, moved into the file's chunk): (1 + 2 W) R M T a, with a the
-//    size of an accumulator (statistics.hpp: its bound is 3.4 kB; `time_point_bytes` is the measured typical
-//    size, per-time sketches over a few binades), and the checkpoint state read back by --resume (the writer
-//    streams it);
+//  - error-vs-time statistics: one accumulator per (rule, model, grid point, sweep point) merged in the result
+//    writer, plus one per sweep point a chunk touches (g <= G) for each chunk in flight (each thread's chunk, moved
+//    into the file's chunk): (G + 2 W g) R M T a, with a the size of an accumulator (statistics.hpp: about 120
+//    buckets of 1-2 bytes per decade its values span plus ~330 bytes; `time_point_bytes` is the measured typical
+//    size: 445 bytes of heap a merged one in the default study at 5001 points), and the checkpoint state read
+//    back by --resume (the writer streams it);
 //  - per-sample rows of the chunks in flight: 2 W C R (M + 1) 200;
 //  - trajectories of the chunks that hold them: (w + 1) K R (M + 2) T 7 8 with w = min(W, chunks holding
 //    trajectories) (each thread's evaluated states and the file's copy of one chunk), K = min(trajectories, C);
