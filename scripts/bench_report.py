@@ -40,6 +40,10 @@ PATTERNS = {
         "sample_orbits/s",
     ),
     "study": ("bench_study", r"bm_study_default/(?P<threads>\d+)", "seconds"),
+    # A study the truth dominates (bench/studies/truth_dominated.toml) with the default truth against CVODE, and the
+    # share of its one-thread time spent outside the truth.
+    "study_vs_cvode": ("bench_study", r"bm_study_truth_vs_cvode/(?P<threads>\d+)", "ratio"),
+    "study_outside_truth": ("bench_study", r"bm_study_truth_share/(?P<threads>\d+)", "outside_truth"),
     # The truth per force set (set: index in bench_truth.cpp's force_sets; the forces are in the label, "... forces
     # two_body + gravity_field 20x20 + ..."), and one right-hand side of each set (accelerations_block).
     "truth_forces": (
@@ -67,7 +71,8 @@ TRUTH_ACCURACY = 1e-9  # relative accuracy on the separation
 SCALING_TARGET = 1.85  # 2 threads / 1 thread
 MEMORY_TARGET_MB = 500.0  # peak RSS, 1e6 samples without trajectories
 MEMORY_SAMPLES = 1_000_000
-STUDY_TARGET_S = 2.0  # default study end to end on 2 cores (issue 10)
+STUDY_TARGET_S = 1.0  # default study end to end on 2 cores (docs/targets.md section 3)
+STUDY_VS_CVODE_TARGET = 8.0  # a truth-dominated study, default truth vs CVODE, 2 threads, same run (docs/targets.md)
 # The truth per force set (bm_truth_forces), named as the benchmarks label them.
 FORCE_SET_J2 = "two_body + j2"  # today's default: its speed must not change with the new forces
 # bm_truth's J2 row (RKN 8(6), batch 64, 1 thread) before the forces, on CPU time: docs/benchmarks.md of 2026-12-22,
@@ -334,6 +339,21 @@ def spec_rows(files, scipy, memory):
         rate = f", {fmt_rate(sps[1], 'samples/s')}" if sps else ""
         rows.append((what, f"{st['2']:.2f} s{rate}", f"< {STUDY_TARGET_S:g} s", verdict(st["2"] < STUDY_TARGET_S),
                      f"{st['1'] / st['2']:.2f}x 1 thread ({st['1']:.2f} s)" if "1" in st else "-"))
+
+    # --- the study path at the truth's speed
+    what = "truth-dominated study (bench/studies/truth_dominated.toml), default truth vs CVODE, 2 threads"
+    vs = best(family(files, "study_vs_cvode", threads=2))
+    if not vs:
+        rows.append((what, NOT_MEASURED, f">= {STUDY_VS_CVODE_TARGET:g}x", "-", "-"))
+    else:
+        b = files["bench_study"].runs[vs[0]]
+        rows.append((what, f"{vs[1]:.1f}x", f">= {STUDY_VS_CVODE_TARGET:g}x", verdict(vs[1] >= STUDY_VS_CVODE_TARGET),
+                     f"{b['seconds_default']:.2f} s vs {b['seconds_cvode']:.2f} s"))
+    share = best(family(files, "study_outside_truth", threads=1))
+    if share:
+        b = files["bench_study"].runs[share[0]]
+        rows.append(("the same study on 1 thread: share of its time outside the truth", f"{100 * share[1]:.0f} %",
+                     "reported", "-", f"study {b['seconds_study']:.2f} s, its truth alone {b['seconds_truth']:.2f} s"))
     return rows
 
 
