@@ -1,20 +1,31 @@
 // The C++ batch path that relmc.propagate is measured against (bench/python/bench_python.py): n lanes read from raw
-// float64 files, propagated by one model's multi-time batch kernel (predict_batch_times, blocks of 1024 lanes) or by
-// the truth (truth_propagator, batches of truth_batch_lanes) over OpenMP threads, into a structure-of-arrays output
-// allocated in the timed region as NumPy's is. No initialization, validation or layout change: the kernels alone.
+// float64 files, propagated by one model's multi-time batch kernel (predict_batch_times, blocks of 1024 lanes, into a
+// buffer of each thread's, then copied block by block) or by the truth (truth_propagator, batches of
+// truth_batch_lanes, its rel_H copied) over OpenMP threads, into one structure-of-arrays output allocated in the timed
+// region as NumPy's is (2 MB aligned and madvise(MADV_HUGEPAGE), as NumPy does for large arrays on Linux: with 4 kB
+// pages the first touch of 480 MB alone cost more than the kernels). No initialization, validation or layout change:
+// the kernels and one copy of their output.
+// (Writing the kernels' output straight into the fresh array is 4x slower: each 16-lane block touches 600 scattered
+// pieces of fresh pages.)
 //   python_batch_baseline MODEL CHIEF.f64 REL.f64 TIMES.f64 THREADS REPEATS
 // CHIEF: n x 6 osculating elements (a [m], e, i, raan, argp, f [rad]); REL: n x 6 LVLH states (under two-body
 // forces the rotating and osculating conventions coincide: the models' and the truth's input); TIMES: m [s].
-// Prints one line of JSON: {"model", "n", "m", "threads", "seconds": [..]}.
+// Prints one line of JSON: {"model", "n", "m", "threads", "seconds": [..], "cpu_seconds": [..]} (wall and process
+// CPU time of each repeat: on a loaded machine the CPU time is the steadier measure).
 #include "relmc/engine/evaluate.hpp"
 #include "relmc/engine/truth.hpp"
+#include "relmc/engine/truth_forces.hpp"
 #include "relmc/kernels/models.hpp"
 #include "relmc/kernels/force_registry.hpp"
 
 #include <fmt/core.h>
 #include <omp.h>
 
+#include <sys/mman.h>
+
 #include <chrono>
+#include <cstdlib>
+#include <ctime>
 #include <cstdint>
 #include <fstream>
 #include <memory>
@@ -82,16 +93,27 @@ int main(int argc, char** argv)
     switch_off_all_forces(fm);
     fm.two_body = true;
     fm.j2 = true;
+    fm = configure_forces(fm, {}).model; // as relmc.propagate's forces=["two_body", "j2"]
     const truth_options topt = truth_options_for(default_truth_accuracy);
-    std::vector<double> seconds;
+    auto cpu_now = [] {
+        timespec ts{};
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+        return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+    };
+    std::vector<double> seconds, cpu_seconds;
     for (int r = 0; r < repeats; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
-        const std::unique_ptr<double[]> out(new double[6 * n * m]); // uninitialized, as numpy.empty
+        const double c0 = cpu_now();
+        const std::size_t bytes = (6 * n * m * sizeof(double) + (std::size_t{2} << 20) - 1) / (std::size_t{2} << 20) * (std::size_t{2} << 20);
+        const std::unique_ptr<double, decltype(&std::free)> out(static_cast<double*>(std::aligned_alloc(std::size_t{2} << 20, bytes)),
+                                                           &std::free); // uninitialized, as numpy.empty
+        madvise(out.get(), bytes, MADV_HUGEPAGE);
         const auto nblocks = static_cast<std::int64_t>(bs.size());
 #pragma omp parallel num_threads(threads) default(none) shared(bs, nblocks, out, t, m, model, truth, c, fm, topt, lanes)
         {
             std::unique_ptr<truth_propagator> prop;
             truth_batch_result tr;
+            std::vector<double> buf(truth ? 0 : 6 * m * lanes);
             if (truth) prop = std::make_unique<truth_propagator>(c, fm, topt);
 #pragma omp for schedule(dynamic, 1)
             for (std::int64_t b = 0; b < nblocks; ++b) {
@@ -101,15 +123,20 @@ int main(int argc, char** argv)
                     prop->propagate({x.el, x.nb}, {x.rel, x.nb}, t, tr, truth_mode::batch);
                     std::copy(tr.rel_H.begin(), tr.rel_H.end(), o);
                 } else {
-                    predict_batch_times(**model, c, {x.el, x.nb}, {x.rel, x.nb}, t, {o, 6 * m * x.nb});
+                    predict_batch_times(**model, c, {x.el, x.nb}, {x.rel, x.nb}, t, buf);
+                    std::copy(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(6 * m * x.nb), o);
                 }
             }
         }
         seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        cpu_seconds.push_back(cpu_now() - c0);
     }
-    std::string s;
-    for (double x : seconds) s += fmt::format("{}{}", s.empty() ? "" : ", ", x);
-    fmt::print("{{\"model\": \"{}\", \"n\": {}, \"m\": {}, \"threads\": {}, \"seconds\": [{}]}}\n", model_name, n, m,
-               threads, s);
+    auto list = [](const std::vector<double>& v) {
+        std::string s;
+        for (double x : v) s += fmt::format("{}{}", s.empty() ? "" : ", ", x);
+        return s;
+    };
+    fmt::print("{{\"model\": \"{}\", \"n\": {}, \"m\": {}, \"threads\": {}, \"seconds\": [{}], \"cpu_seconds\": [{}]}}\n",
+               model_name, n, m, threads, list(seconds), list(cpu_seconds));
     return 0;
 }

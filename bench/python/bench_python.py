@@ -4,7 +4,8 @@
 1e5 deputies x 100 times through yamanaka_ankersen, and the same deputies through the two-body + J2 truth (RKN 8(6),
 accuracy 1e-9) over one chief orbit: the Python call (validation, initialization, threads, the (N, T, 6) result)
 against bench/python/batch_baseline.cpp, the kernels alone on the same inputs and threads (predict_batch_times /
-truth_propagator). Runs alternate (C++, Python, C++, ...) so that a load change hits both; the ratio of the medians is
+truth_propagator). Warm calls only (the C++ program's second of two, the Python
+calls after a first); runs alternate (C++, Python, C++, ...) so that a load change hits both; the ratio of the medians is
 reported with the load average before and after.
 
 Usage: bench_python.py BASELINE_PROGRAM [--n 100000] [--times 100] [--threads 2] [--repeats 5] [--json OUT]
@@ -56,21 +57,27 @@ def main():
             d.tofile(files[1])
             t.tofile(files[2])
             forces = "two_body,j2" if model == "truth" else "two_body"
-            cpp, py = [], []
+            cpp, py, cpp_cpu, py_cpu = [], [], [], []
+            # Warm calls on both sides: a first call in a process pays for its threads and its first large pages
+            relmc.propagate(model, chief, d, t, forces=forces, threads=a.threads)
             for _ in range(a.repeats):
-                r = subprocess.run([a.baseline, model, *files, str(a.threads), "1"], capture_output=True, text=True,
+                r = subprocess.run([a.baseline, model, *files, str(a.threads), "2"], capture_output=True, text=True,
                                    check=True)
-                cpp.append(json.loads(r.stdout)["seconds"][0])
-                t0 = time.perf_counter()
+                cpp.append(json.loads(r.stdout)["seconds"][-1])
+                cpp_cpu.append(json.loads(r.stdout)["cpu_seconds"][-1])
+                t0, c0 = time.perf_counter(), time.process_time()
                 s, st = relmc.propagate(model, chief, d, t, forces=forces, threads=a.threads)
                 py.append(time.perf_counter() - t0)
+                py_cpu.append(time.process_time() - c0)
                 assert s.shape == (n, a.times, 6) and (st == 0).all()
                 del s
+            med = statistics.median
             results[model] = {"n": n, "times": a.times, "threads": a.threads, "cpp_s": cpp, "python_s": py,
-                              "ratio_of_medians": statistics.median(py) / statistics.median(cpp)}
-            print(f"{model:18} n={n} T={a.times} threads={a.threads}: C++ median {statistics.median(cpp):.3f} s "
-                  f"(min {min(cpp):.3f}), Python median {statistics.median(py):.3f} s (min {min(py):.3f}); "
-                  f"ratio {results[model]['ratio_of_medians']:.3f}", flush=True)
+                              "cpp_cpu_s": cpp_cpu, "python_cpu_s": py_cpu, "wall_ratio": med(py) / med(cpp),
+                              "cpu_ratio": med(py_cpu) / med(cpp_cpu)}
+            print(f"{model:18} n={n} T={a.times} threads={a.threads}: wall C++ {med(cpp):.3f} s, Python {med(py):.3f} s "
+                  f"(ratio {results[model]['wall_ratio']:.3f}); CPU C++ {med(cpp_cpu):.3f} s, Python "
+                  f"{med(py_cpu):.3f} s (ratio {results[model]['cpu_ratio']:.3f}); medians of {a.repeats}", flush=True)
     results["load_after"] = load()
     print(f"load average before {results['load_before'][0]:.2f}, after {results['load_after'][0]:.2f}")
     if a.json:

@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <exception>
 
@@ -21,11 +22,11 @@ int thread_count(int threads) noexcept
     return threads > 0 ? threads : omp_get_max_threads();
 }
 
-// Lanes a model block: whole vector blocks, its predictions (6 x lanes x m doubles) about 4 MB.
+// Lanes a model block: whole vector blocks, its predictions (6 x lanes x m doubles) about 1 MB, within a core's L2.
 std::size_t model_block_lanes(std::size_t m) noexcept
 {
     const std::size_t L = prediction_block_lanes;
-    const std::size_t lanes = (std::size_t{1} << 19) / std::max<std::size_t>(1, 6 * m);
+    const std::size_t lanes = (std::size_t{1} << 17) / std::max<std::size_t>(1, 6 * m);
     return std::clamp(lanes / L * L, L, 64 * L);
 }
 
@@ -94,21 +95,33 @@ void propagate_model(const case_setup& s, std::span<const initial_relative_state
         }
         const std::span<const double> t = grid.of(i0);
         predict_batch_times(model, s.c, {w.el, nb}, {w.r0, nb}, t, w.pred, with.options);
+        // The rotating states: (6 k + j) nb + q -> ((i0 + q) m + k) 6 + j, 16 lanes at a time so that what is read
+        // (16 lanes of each output) and written (16 rows of m 6 values) stays in cache.
+        if (!out.rotating.empty())
+            for (std::size_t q0 = 0; q0 < nb; q0 += prediction_block_lanes) {
+                const std::size_t q1 = std::min(nb, q0 + prediction_block_lanes);
+                for (std::size_t k = 0; k < m; ++k)
+                    for (std::size_t j = 0; j < 6; ++j) {
+                        const double* from = w.pred.data() + (6 * k + j) * nb;
+                        for (std::size_t q = q0; q < q1; ++q) out.rotating[((i0 + q) * m + k) * 6 + j] = from[q];
+                    }
+            }
         for (std::size_t q = 0; q < nb; ++q) {
             const std::size_t i = i0 + q;
+            bool ok = true;
+            for (std::size_t k = 0; k < m && ok; ++k)
+                for (std::size_t j = 0; j < 6; ++j) ok = ok && std::isfinite(w.pred[(6 * k + j) * nb + q]);
+            if (!out.status.empty()) out.status[i] = ok ? case_status::ok : case_status::not_finite;
+            if (out.inertial.empty()) continue;
             // A model's rotating velocity is its two-body chief's frame rate (osculating convention), the inertial
             // difference follows from that chief's rate at t (lvlh.hpp).
-            auto state = [&](std::size_t k) {
+            for (std::size_t k = 0; k < m; ++k) {
                 state6 x;
                 for (std::size_t j = 0; j < 6; ++j) x[static_cast<Eigen::Index>(j)] = w.pred[(6 * k + j) * nb + q];
-                return x;
-            };
-            auto inertial_of = [&](std::size_t k, const state6& x) {
                 const vec3 omega = lvlh_from_elements(kepler_advance(s.chief(i), s.c.mu, t[k]), s.c.mu).omega_HN_H;
-                return convert_velocity(x, velocity_frame::osculating, velocity_frame::inertial, omega);
-            };
-            const case_status st = store_lane(i, m, state, inertial_of, out);
-            if (!out.status.empty()) out.status[i] = st;
+                const state6 v = convert_velocity(x, velocity_frame::osculating, velocity_frame::inertial, omega);
+                for (std::size_t j = 0; j < 6; ++j) out.inertial[(i * m + k) * 6 + j] = v[static_cast<Eigen::Index>(j)];
+            }
         }
     });
 }
@@ -162,10 +175,13 @@ void initialize_cases(const case_setup& s, rule_id rule, std::span<const state6>
                       std::span<bool> ok)
 {
     const std::size_t n = given.size(), B = 256;
+    // One chief and one spacecraft pair for all: the frame's rate once (initialize_deputy's first part).
+    const bool shared = s.chiefs.size() == 1 && s.spacecraft.size() <= 1;
+    const vec3 omega0 = shared ? initial_frame_rate(s.c, s.fm, s.chief(0), s.spacecraft_of(0)) : vec3::Zero();
     for_blocks((n + B - 1) / B, threads, [] { return 0; }, [&](int, std::size_t b) {
         for (std::size_t i = b * B; i < std::min(n, (b + 1) * B); ++i) {
-            out[i] = initialize_deputy(rule, s.c, s.fm, s.chief(i), given[i], frame, p[p.size() == 1 ? 0 : i],
-                                       s.spacecraft_of(i));
+            const vec3 omega = shared ? omega0 : initial_frame_rate(s.c, s.fm, s.chief(i), s.spacecraft_of(i));
+            out[i] = initialize_deputy_in_frame(rule, s.c, s.chief(i), given[i], frame, p[p.size() == 1 ? 0 : i], omega);
             ok[i] = out[i].osculating.allFinite();
         }
     });

@@ -251,11 +251,22 @@ void draw_samples(const study& st, std::uint64_t first, std::span<sample_values>
     for (std::size_t j = 0; j < out.size(); ++j) out[j] = draw_sample(st, first + j);
 }
 
+vec3 initial_frame_rate(const constants& c, const force_model& fm, const elements& chief, const spacecraft_pair& sc)
+{
+    return lvlh_from_chief(c, fm, 0.0, cartesian_from_elements(chief, c.mu), sc).omega_HN_H;
+}
+
 initial_relative_state initialize_deputy(rule_id rule, const constants& c, const force_model& fm, const elements& chief,
                                          const state6& deputy_H, velocity_frame given, const rule_params& p,
                                          const spacecraft_pair& sc)
 {
-    const vec3 omega = lvlh_from_chief(c, fm, 0.0, cartesian_from_elements(chief, c.mu), sc).omega_HN_H;
+    return initialize_deputy_in_frame(rule, c, chief, deputy_H, given, p, initial_frame_rate(c, fm, chief, sc));
+}
+
+initial_relative_state initialize_deputy_in_frame(rule_id rule, const constants& c, const elements& chief,
+                                                  const state6& deputy_H, velocity_frame given, const rule_params& p,
+                                                  const vec3& omega)
+{
     initial_relative_state s;
     s.osculating = initialize(*rule, c, chief, convert_velocity(deputy_H, given, velocity_frame::osculating, omega), p);
     s.rotating = convert_velocity(s.osculating, velocity_frame::osculating, velocity_frame::rotating, omega);

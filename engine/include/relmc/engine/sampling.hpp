@@ -76,6 +76,13 @@ struct initial_relative_state {
                                                        const elements& chief, const state6& deputy_H,
                                                        velocity_frame given, const rule_params& p,
                                                        const spacecraft_pair& sc = {});
+// Its two parts, for many deputies of one chief (case_batch.hpp): the true rate omega_HN_H [rad/s] of the chief's
+// LVLH frame at epoch under fm, and the rule in that frame (the same bits as initialize_deputy).
+[[nodiscard]] vec3 initial_frame_rate(const constants& c, const force_model& fm, const elements& chief,
+                                      const spacecraft_pair& sc = {});
+[[nodiscard]] initial_relative_state initialize_deputy_in_frame(rule_id rule, const constants& c, const elements& chief,
+                                                                const state6& deputy_H, velocity_frame given,
+                                                                const rule_params& p, const vec3& omega_HN_H);
 // The sample's spacecraft coefficients ([chief] / [deputy] cd_area_over_mass, cr_area_over_mass).
 [[nodiscard]] spacecraft_pair spacecraft_of(const sample_values& s) noexcept;
 // The chief's two-body period 2 pi sqrt(a^3 / mu) [s]: the scale of an orbit time grid (output_times).
