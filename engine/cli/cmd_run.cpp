@@ -10,6 +10,7 @@
 #include "relmc/engine/runner.hpp"
 #include "relmc/engine/shard.hpp"
 #include "relmc/engine/study.hpp"
+#include "relmc/engine/study_run.hpp"
 
 #if RELMC_HAVE_MPI
 #include "relmc/mpi/mpi_runner.hpp"
@@ -57,44 +58,6 @@ shard_spec shard_option(const run_cli_options& o)
         }
     }
     return s;
-}
-
-// What --resume may continue: a relmc result file (else exit 2, one line), of the same shard (a part records its
-// shard when it is created) and written by this build (version.hpp engine_build) unless --force-build-mismatch.
-// Reads the file: call it holding the output's lock, since a run still writing the file may leave it unreadable
-// to anyone else for a moment (its end-of-address ahead of its data).
-void check_resumable(const run_cli_options& o, const std::filesystem::path& out, const shard_spec& s)
-{
-    if (!o.resume) return;
-    // HDF5's signature first, read by hand: the repair below opens the file for writing, which must never touch a
-    // file that is not HDF5 at all (an empty file, a text file).
-    std::array<char, 8> sig{};
-    std::ifstream in(out, std::ios::binary);
-    if (!in.read(sig.data(), sig.size()) || std::string_view(sig.data(), sig.size()) != "\211HDF\r\n\032\n")
-        throw input_error(fmt::format("{}: cannot be resumed: not a relmc result file (no HDF5 signature); start it "
-                                      "again with --force",
-                                      out.string()));
-    std::optional<shard_spec> stored;
-    std::string build;
-    try {
-        (void)h5::repair_end_of_address(out); // a run killed inside a flush (hdf5_file.hpp); the resume repairs it too
-        stored = read_shard_attributes(out);
-        build = other_build(out);
-    } catch (const h5::error& e) {
-        throw input_error(fmt::format("{}: cannot be resumed: not a readable relmc result file ({}); start it again "
-                                      "with --force",
-                                      out.string(), e.what()));
-    }
-    if (stored && *stored != s)
-        throw input_error(fmt::format("{}: is the part of shard {}; resume it with --shard {}", out.string(),
-                                      to_string(*stored), to_string(*stored)));
-    if (!stored && !s.whole())
-        throw input_error(fmt::format("{}: was written without --shard (the whole study); resume it without --shard {}",
-                                      out.string(), to_string(s)));
-    if (!build.empty() && !o.other_build)
-        throw input_error(fmt::format("{}: cannot be resumed by this build: {} (results are bit-identical only within "
-                                      "one build; --force-build-mismatch resumes anyway)",
-                                      out.string(), build));
 }
 
 #if RELMC_HAVE_MPI
@@ -169,42 +132,20 @@ void add_run_command(CLI::App& app)
         ro.progress = !o->quiet;
         // Controlled samples each run their own control loop: the smallest chunks spread them over the threads.
         if (st.control.enabled) ro.chunk_samples = truth_batch_lanes;
-        output_lock lock;
-        std::uint64_t existing_bytes = 0;
-        try {
-            check_output_path(out, o->resume);
-            const run_estimate est = estimate_run(st, ro.threads, ro.chunk_samples, out);
-            std::error_code ec;
-            if (o->resume) existing_bytes = std::filesystem::file_size(out, ec);
-            if (!o->quiet) fmt::print(stderr, "relmc: {}\n", describe(est));
-            if (const std::string why = refusal(est, st, existing_bytes); !why.empty())
-                throw input_error(fmt::format("{}: {}", o->study_path, why));
-            // The lock first: nothing below touches an existing file without it.
-            lock = output_lock::acquire(out);
-            if (!o->resume && !o->force && std::filesystem::exists(out))
-                throw input_error(
-                    fmt::format("{}: exists; use --force to overwrite it or --resume to finish it", out.string()));
-            check_resumable(*o, out, ro.shard);
-        } catch (const output_error& e) {
-            throw input_error(e.what());
-        }
-        std::unique_ptr<result_sink> sink;
-        try {
-            sink = std::make_unique<result_sink>(st, out, ro.chunk_samples, o->force, o->resume,
-                                                 ro.threads > 0 ? ro.threads : omp_get_max_threads(), ro.shard);
-        } catch (const result_already_complete& e) {
-            fmt::print(stderr, "relmc: {} (relmc info {} shows it)\n", e.what(), out.string());
+        study_output_request req;
+        req.out = out;
+        req.study_label = o->study_path;
+        req.force = o->force;
+        req.resume = o->resume;
+        req.other_build = o->other_build;
+        req.shard = ro.shard;
+        if (!o->quiet) req.on_estimate = [](const std::string& e) { fmt::print(stderr, "relmc: {}\n", e); };
+        study_output so = prepare_study_output(st, ro, req);
+        if (!so.complete.empty()) {
+            fmt::print(stderr, "relmc: {} (relmc info {} shows it)\n", so.complete, out.string());
             throw command_exit{0};
-        } catch (const result_file_error& e) {
-            throw input_error(e.what());
-        } catch (const output_error& e) {
-            throw input_error(e.what());
-        } catch (const h5::error& e) {
-            if (!o->resume) throw;
-            throw input_error(fmt::format("{}: damaged, cannot be resumed ({}); relmc info --verify names the damage, "
-                                          "--force starts the run again",
-                                          out.string(), e.what()));
         }
+        std::unique_ptr<result_sink>& sink = so.sink;
 #if RELMC_HAVE_MPI
         mpi::writer_stats wstats;
         const run_report rep = mpi_session.parallel()
@@ -215,7 +156,7 @@ void add_run_command(CLI::App& app)
         const run_report rep = run_study(st, ro, *sink);
 #endif
         sink.reset();
-        lock.release();
+        so.lock.release();
         fmt::print("{}", summary_table(st, rep));
         if (rep.interrupted) {
             fmt::print(stderr, "relmc: interrupted: {} of {} samples are in {}; finish with: relmc run {} --resume{}\n",

@@ -461,8 +461,6 @@ PYBIND11_MODULE(_core, m)
             if (p) std::rethrow_exception(p);
         } catch (const input_error& e) {
             PyErr_SetString(input_exc.ptr(), e.what());
-        } catch (const run_input_error& e) {
-            PyErr_SetString(input_exc.ptr(), e.what());
         } catch (const study_error& e) {
             PyErr_SetString(input_exc.ptr(), e.what());
         } catch (const prediction_error& e) {
