@@ -5,7 +5,8 @@
 accuracy 1e-9) over one chief orbit: the Python call (validation, initialization, threads, the (N, T, 6) result)
 against bench/python/batch_baseline.cpp, the kernels alone on the same inputs and threads (predict_batch_times /
 truth_propagator). Warm calls only (the C++ program's second of two, the Python
-calls after a first); runs alternate (C++, Python, C++, ...) so that a load change hits both; the ratio of the medians is
+calls after a first; the Python call both into a new array and, with out=, into one reused array as the C++
+program reuses its output's pages); runs alternate (C++, Python, C++, ...) so that a load change hits both; the ratio of the medians is
 reported with the load average before and after.
 
 Usage: bench_python.py BASELINE_PROGRAM [--n 100000] [--times 100] [--threads 2] [--repeats 5] [--json OUT]
@@ -57,7 +58,8 @@ def main():
             d.tofile(files[1])
             t.tofile(files[2])
             forces = "two_body,j2" if model == "truth" else "two_body"
-            cpp, py, cpp_cpu, py_cpu = [], [], [], []
+            cpp, py, cpp_cpu, py_cpu, py_out, py_out_cpu = [], [], [], [], [], []
+            buf = np.empty((n, a.times, 6))
             # Warm calls on both sides: a first call in a process pays for its threads and its first large pages
             relmc.propagate(model, chief, d, t, forces=forces, threads=a.threads)
             for _ in range(a.repeats):
@@ -71,13 +73,22 @@ def main():
                 py_cpu.append(time.process_time() - c0)
                 assert s.shape == (n, a.times, 6) and (st == 0).all()
                 del s
+                # the same into one reused array (out=), as the C++ program reuses its output's pages
+                t0, c0 = time.perf_counter(), time.process_time()
+                relmc.propagate(model, chief, d, t, forces=forces, threads=a.threads, out=buf)
+                py_out.append(time.perf_counter() - t0)
+                py_out_cpu.append(time.process_time() - c0)
             med = statistics.median
             results[model] = {"n": n, "times": a.times, "threads": a.threads, "cpp_s": cpp, "python_s": py,
                               "cpp_cpu_s": cpp_cpu, "python_cpu_s": py_cpu, "wall_ratio": med(py) / med(cpp),
-                              "cpu_ratio": med(py_cpu) / med(cpp_cpu)}
+                              "cpu_ratio": med(py_cpu) / med(cpp_cpu), "python_out_s": py_out,
+                              "python_out_cpu_s": py_out_cpu, "out_wall_ratio": med(py_out) / med(cpp),
+                              "out_cpu_ratio": med(py_out_cpu) / med(cpp_cpu)}
             print(f"{model:18} n={n} T={a.times} threads={a.threads}: wall C++ {med(cpp):.3f} s, Python {med(py):.3f} s "
                   f"(ratio {results[model]['wall_ratio']:.3f}); CPU C++ {med(cpp_cpu):.3f} s, Python "
-                  f"{med(py_cpu):.3f} s (ratio {results[model]['cpu_ratio']:.3f}); medians of {a.repeats}", flush=True)
+                  f"{med(py_cpu):.3f} s (ratio {results[model]['cpu_ratio']:.3f}); with out=: wall {med(py_out):.3f} s "
+                  f"(ratio {results[model]['out_wall_ratio']:.3f}), CPU {med(py_out_cpu):.3f} s "
+                  f"(ratio {results[model]['out_cpu_ratio']:.3f}); medians of {a.repeats}", flush=True)
     results["load_after"] = load()
     print(f"load average before {results['load_before'][0]:.2f}, after {results['load_after'][0]:.2f}")
     if a.json:

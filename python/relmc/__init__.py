@@ -107,7 +107,7 @@ def _options(options):
 def propagate(model, chief, deputies, times, *, velocity="rotating", output_velocity=None, forces=("two_body",),
               force_options=None,
               epoch=None, moon_inclination_deg=0.0, moon_phase_deg=0.0, spacecraft=None, constants="egm2008",
-              options=None, accuracy=1e-9, integrator=None, rtol=0.0, threads=0):
+              options=None, accuracy=1e-9, integrator=None, rtol=0.0, threads=0, out=None):
     """Predict N deputies' relative states at given times with one model, or with the numerical truth.
 
     The batch form of ``relmc propagate`` (same engine, same bits): every lane goes through the models' vector
@@ -148,6 +148,9 @@ def propagate(model, chief, deputies, times, *, velocity="rotating", output_velo
         (``rkn86`` default, ``dop853`` under drag, ``cvode``); an expert override of the relative tolerance.
     threads : int
         Engine threads; 0: all cores. Results do not depend on it.
+    out : numpy.ndarray, (N, T, 6) float64, C-contiguous, optional
+        Where to write the states (NumPy's ``out=``): a loop over batches can reuse one array instead of a new
+        one a call (for 1e5 x 100 states, 480 MB whose fresh pages cost about as much as the prediction).
 
     Returns
     -------
@@ -173,7 +176,7 @@ def propagate(model, chief, deputies, times, *, velocity="rotating", output_velo
     case = _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, moon_phase_deg, spacecraft)
     return _core.propagate(str(model), case, deputies, times, str(velocity),
                            str(velocity if output_velocity is None else output_velocity), _options(options), int(threads),
-                           float(accuracy), integrator, float(rtol))
+                           float(accuracy), integrator, float(rtol), out)
 
 
 def init(rule, chief, deputies, *, params=None, velocity="rotating", forces=("two_body",), force_options=None,

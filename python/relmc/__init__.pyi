@@ -58,6 +58,7 @@ def propagate(
     integrator: Literal["rkn86", "dop853", "cvode"] | None = None,
     rtol: float = 0.0,
     threads: int = 0,
+    out: npt.NDArray[np.float64] | None = None,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.uint8]]: ...
 def init(
     rule: str,

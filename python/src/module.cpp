@@ -140,7 +140,7 @@ std::vector<state6> deputies_of(const py::array_t<double>& d, rule_id rule)
 py::tuple propagate(const std::string& model_name, const case_args& a, const py::object& deputies_obj,
                     const py::object& times_obj, const std::string& velocity, const std::string& output_velocity,
                     const std::vector<std::pair<std::string, double>>& options, int threads, double accuracy,
-                    const std::optional<std::string>& integrator, double rtol)
+                    const std::optional<std::string>& integrator, double rtol, const py::object& out_obj)
 {
     const bool truth = model_name == "truth";
     const auto model = model_from_name(model_name);
@@ -183,7 +183,16 @@ py::tuple propagate(const std::string& model_name, const case_args& a, const py:
         apply_tolerance_overrides(with.truth, rtol, 0.0);
     }
     const std::vector<state6> given = deputies_of(deputies, &given_init);
-    py::array_t<double> states({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(m), py::ssize_t{6}});
+    py::array_t<double> states;
+    if (out_obj.is_none()) {
+        states = py::array_t<double>({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(m), py::ssize_t{6}});
+    } else {
+        states = f64_array(out_obj, "out", {3}, 6, "(N, T, 6)");
+        if (static_cast<std::size_t>(states.shape(0)) != n || static_cast<std::size_t>(states.shape(1)) != m)
+            throw py::value_error(fmt::format("out: expected shape ({}, {}, 6), got ({}, {}, 6)", n, m,
+                                              states.shape(0), states.shape(1)));
+        if (!states.writeable()) throw py::value_error("out: the array is read-only");
+    }
     py::array_t<std::uint8_t> status(static_cast<py::ssize_t>(n));
     const std::span<double> out(states.mutable_data(), n * m * 6);
     std::uint8_t* const status_out = status.mutable_data();
@@ -493,7 +502,7 @@ PYBIND11_MODULE(_core, m)
         .def_readwrite("spacecraft", &case_args::spacecraft);
     m.def("propagate", &propagate, py::arg("model"), py::arg("case"), py::arg("deputies"), py::arg("times"),
           py::arg("velocity"), py::arg("output_velocity"), py::arg("options"), py::arg("threads"), py::arg("accuracy"), py::arg("integrator"),
-          py::arg("rtol"));
+          py::arg("rtol"), py::arg("out"));
     m.def("init", &init, py::arg("rule"), py::arg("case"), py::arg("deputies"), py::arg("velocity"),
           py::arg("param_keys"), py::arg("param_values"), py::arg("threads"));
     m.def("run", &run, py::arg("study_text"), py::arg("study_label"), py::arg("from_file"), py::arg("output"),

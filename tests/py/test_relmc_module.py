@@ -85,6 +85,10 @@ def test_propagate_equals_cli(model, options, extra):
     ine, _ = relmc.propagate(model, CHIEF, d, t, options=options, velocity="inertial", threads=2)
     mixed, _ = relmc.propagate(model, CHIEF, d, t, options=options, output_velocity="inertial", threads=1)
     assert rot.shape == (37, 5, 6) and st.shape == (37,) and st.dtype == np.uint8 and (st == 0).all()
+    buf = np.full((37, 5, 6), np.nan)
+    again, _ = relmc.propagate(model, CHIEF, d, t, options=options, threads=2, out=buf)
+    assert np.shares_memory(again, buf)
+    np.testing.assert_array_equal(buf, rot)
     for i in (0, 1, 15, 16, 17, 31, 36):
         r_cli, w_cli = cli_states(model, CHIEF, d[i], t, extra)
         np.testing.assert_array_equal(rot[i], r_cli)
@@ -180,6 +184,8 @@ def test_init_params_per_deputy_and_no_solution():
     (lambda: relmc.propagate("cw", CHIEF, deputies(1), np.array([0.0]), velocity="sideways"), relmc.InputError,
      "--velocity"),
     (lambda: relmc.propagate("cw", CHIEF, [[0.0] * 6], np.array([0.0])), TypeError, "NumPy float64 array"),
+    (lambda: relmc.propagate("cw", CHIEF, deputies(2), np.array([0.0, 1.0]), out=np.zeros((2, 3, 6))), ValueError,
+     "out: expected shape (2, 2, 6)"),
     (lambda: relmc.init("zhang_circle", CHIEF, deputies(1)), relmc.InputError, "rho_m"),
     (lambda: relmc.init("nope", CHIEF, deputies(1)), relmc.InputError, "unknown rule 'nope'"),
 ])
