@@ -4,6 +4,7 @@
 #include "relmc/kernels/epoch.hpp"
 
 #include "relmc/engine/domains.hpp"
+#include "relmc/engine/input_file.hpp"
 #include "relmc/kernels/force_registry.hpp"
 
 #include <fmt/format.h>
@@ -14,9 +15,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 #include <limits>
 #include <optional>
 
@@ -893,44 +891,16 @@ study parse_study_text(std::string_view text, std::string_view pseudo_path)
     return parse_table(p, root, text);
 }
 
-namespace {
-
-// The bytes of a study file: a regular file (a device, FIFO or socket could block or never end) of at most
-// max_study_bytes, read with a bound (a file that grows while being read stops there).
-std::string read_study_file(const std::filesystem::path& path)
-{
-    auto refuse = [&path](const std::string& why) { throw study_error(path.string(), 0, 0, "", why); };
-    // O_NONBLOCK: opening a FIFO without a writer would otherwise wait for one.
-    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (fd < 0) refuse(fmt::format("cannot read the study file ({})", std::strerror(errno)));
-    struct fd_closer {
-        int fd;
-        ~fd_closer() { ::close(fd); }
-    } closer{fd};
-    struct stat st {};
-    if (::fstat(fd, &st) != 0) refuse(fmt::format("cannot read the study file ({})", std::strerror(errno)));
-    if (S_ISDIR(st.st_mode)) refuse("is a directory, not a study file");
-    if (!S_ISREG(st.st_mode)) refuse("is not a regular file (a device, pipe or socket is not a study file)");
-    if (static_cast<std::uintmax_t>(st.st_size) > max_study_bytes)
-        refuse(fmt::format("is {} bytes; a study file has at most {} (is this a study?)", st.st_size, max_study_bytes));
-    std::string text(static_cast<std::size_t>(st.st_size), '\0');
-    std::size_t have = 0;
-    while (have < text.size()) {
-        const ssize_t n = ::read(fd, text.data() + have, text.size() - have);
-        if (n < 0 && errno == EINTR) continue;
-        if (n < 0) refuse(fmt::format("cannot read the study file ({})", std::strerror(errno)));
-        if (n == 0) break; // shrank while being read
-        have += static_cast<std::size_t>(n);
-    }
-    text.resize(have);
-    return text;
-}
-
-} // namespace
-
 study parse_study_file(const std::filesystem::path& path)
 {
-    return parse_study_text(read_study_file(path), path.string());
+    std::string text;
+    try {
+        text = read_input_file(path, max_study_bytes, "study file");
+    } catch (const input_file_error& e) {
+        throw study_error(path.string(), 0, 0, "",
+                          e.io() ? fmt::format("cannot read the study file ({})", e.what()) : std::string(e.what()));
+    }
+    return parse_study_text(text, path.string());
 }
 
 } // namespace relmc

@@ -1,6 +1,8 @@
 // The truth's force options and their configuration (truth_forces.hpp).
 #include "relmc/engine/truth_forces.hpp"
 
+#include "relmc/engine/input_file.hpp"
+
 #include "relmc/kernels/atmosphere.hpp"
 #include "relmc/kernels/ephemerides.hpp"
 #include "relmc/kernels/epoch.hpp"
@@ -14,8 +16,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #ifndef RELMC_DATA_DIR_DEFAULT
@@ -109,11 +109,13 @@ loaded_field load_field(const force_settings& s, std::string_view force)
     else if (p.is_relative())
         p = s.base_dir / p;
     lf.path = p.string();
-    std::ifstream in(p, std::ios::binary);
-    if (!in) throw force_config_error(std::string(force), "file", fmt::format("cannot read {}", lf.path));
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    const std::string bytes = buf.str();
+    std::string bytes;
+    try { // a regular file of at most 1 GiB (EGM2008 to degree 2190 is ~0.25 GB); a device or FIFO is refused
+        bytes = read_input_file(p, std::uintmax_t{1} << 30, "coefficient file");
+    } catch (const input_file_error& e) {
+        throw force_config_error(std::string(force), "file",
+                                 e.io() ? fmt::format("cannot read {}", lf.path) : fmt::format("{} {}", lf.path, e.what()));
+    }
     lf.sha256 = sha256_hex(bytes);
     try {
         lf.field = parse_gravity_field(bytes, lf.path);

@@ -14,29 +14,6 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 study="$src/tests/data/studies/e2e/mpi_interrupt.toml"
 reference
 
-# rank_pid JOB_PID RANK: the pid of that rank of the job started as JOB_PID (a subshell running mpirun: the ranks
-# are its grandchildren; Open MPI sets OMPI_COMM_WORLD_RANK in each rank's environment).
-rank_pid() {
-  local p c
-  for _ in $(seq 100); do
-    for p in $(for c in $(pgrep -P "$1"); do pgrep -P "$c"; done); do
-      if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$2"; then echo "$p"; return 0; fi
-    done
-    sleep 0.05
-  done
-  return 1
-}
-
-# first_chunk_written FILE: wait (up to 60 s) until the file being written reports a chunk done (the writer's
-# flushed progress, which `relmc info` reads without the writer's lock).
-first_chunk_written() {
-  for _ in $(seq 3000); do
-    if [ -f "$1" ] && "$relmc" info "$1" 2>/dev/null | grep -qE '\(chunks [1-9][0-9]* /'; then return 0; fi
-    sleep 0.01
-  done
-  return 1
-}
-
 # interrupt NAME NP RANK SIGNAL FRACTION WANT_RC RESUME_NP: a run on NP ranks, SIGNAL to RANK after FRACTION of
 # the reference time, the exit code checked (WANT_RC "nonzero": any failure), the partial file checked, then resumed
 # on RESUME_NP ranks (0: one process, no mpirun) and compared with the reference.

@@ -15,17 +15,6 @@ seed="${RELMC_KILL_SEED:-$RANDOM}"
 RANDOM=$seed
 reference
 echo "$trials trials, seed $seed"
-# rank_pid JOB_PID RANK: that rank's pid (the ranks are grandchildren of the job's subshell; OMPI_COMM_WORLD_RANK).
-rank_pid() {
-  local p c
-  for _ in $(seq 100); do
-    for p in $(for c in $(pgrep -P "$1"); do pgrep -P "$c"; done); do
-      if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$2"; then echo "$p"; return 0; fi
-    done
-    sleep 0.05
-  done
-  return 1
-}
 sigs=(TERM INT KILL)
 targets=(mpirun 0 1) # mpirun, the writer rank, a compute rank
 counts=""
@@ -41,10 +30,7 @@ for ((i = 0; i < trials; ++i)); do
   else
     pid=$(rank_pid "$job" "$target") || fail "trial $i: rank $target not found"
   fi
-  for _ in $(seq 3000); do
-    "$relmc" info "$out" 2>/dev/null | grep -qE '\(chunks [1-9][0-9]* /' && break
-    sleep 0.01
-  done
+  first_chunk_written "$out" || fail "trial $i: no chunk written within 60 s"
   sleep "$(echo "$ref_s * $frac" | bc -l)"
   kill -"$sig" "$pid" 2>/dev/null
   wait "$job" 2>/dev/null; rc=$?
