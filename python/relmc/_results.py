@@ -64,6 +64,10 @@ def _axes(ds, n_time, n_sweep):
 class Results:
     """A relmc result file, read into memory.
 
+    ``error_vs_time`` holds a variable a metric and statistic group as stored: ``position_error`` (rule, model,
+    quantile, time), ``position_error_count`` / ``_mean`` / ... (rule, model, time), and with a sweep
+    ``position_error_by_sweep_point`` (rule, model, quantile, sweep_point, time) with the swept values as coordinates.
+
     Attributes
     ----------
     attrs : dict
@@ -123,6 +127,8 @@ class Results:
             self.error_vs_time = self._read_error_vs_time(f)
 
     def _read_error_vs_time(self, f):
+        import h5py
+
         n_time = len(self.time)
         n_sweep = 0 if self.sweep_points is None else len(self.sweep_points)
         # metric -> statistic -> (rule, model) -> (array, axis names, attrs)
@@ -133,9 +139,17 @@ class Results:
                 if path not in f:
                     continue
                 for metric, g in f[path].items():
-                    for stat, ds in g.items():
-                        found.setdefault(metric, {}).setdefault(stat, {})[(rule, model)] = (
+                    # statistics of the metric, and of its subgroups (by_sweep_point: one row a sweep point) as the
+                    # variable <metric>_<subgroup>
+                    def visit(name, ds, metric=metric):
+                        if not isinstance(ds, h5py.Dataset):
+                            return
+                        group, _, stat = name.rpartition("/")
+                        var = metric if not group else f"{metric}_{group.replace('/', '_')}"
+                        found.setdefault(var, {}).setdefault(stat, {})[(rule, model)] = (
                             ds[()], _axes(ds, n_time, n_sweep), dict(ds.attrs), _quantile_of(stat, ds))
+
+                    g.visititems(visit)
         try:
             import xarray as xr
         except ImportError:

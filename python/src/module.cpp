@@ -154,6 +154,7 @@ py::tuple propagate(const std::string& model_name, const case_args& a, const py:
     if (per_lane && static_cast<std::size_t>(times.shape(0)) != n)
         throw py::value_error(fmt::format("times: {} rows for {} deputies", times.shape(0), n));
     const auto m = static_cast<std::size_t>(times.shape(times.ndim() - 1));
+    if (m == 0) throw input_error("--t_s: the list is empty"); // relmc propagate's message for no time
     const std::span<const double> t(times.data(), per_lane ? n * m : m);
     for (std::size_t r = 0; r < (per_lane ? n : 1); ++r) {
         try {

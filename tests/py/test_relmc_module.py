@@ -174,6 +174,7 @@ def test_init_params_per_deputy_and_no_solution():
      "--deputy: y_m = nan is not a finite number"),
     (lambda: relmc.propagate("cw", CHIEF, deputies(1), np.array([0.0, np.nan])), relmc.InputError, "time #2"),
     (lambda: relmc.propagate("cw", CHIEF, deputies(1), np.array([5.0, 1.0])), relmc.InputError, "non-decreasing"),
+    (lambda: relmc.propagate("truth", CHIEF, deputies(1), np.zeros(0)), relmc.InputError, "--t_s: the list is empty"),
     (lambda: relmc.propagate("cw", dict(CHIEF, e=1.2), deputies(1), np.array([0.0])), relmc.InputError,
      "--chief: e = 1.2"),
     (lambda: relmc.propagate("cw", {"e": 0.1}, deputies(1), np.array([0.0])), relmc.InputError, "a_m"),
@@ -380,17 +381,23 @@ def test_open(tmp_path):
         for rule in res.rules:
             for model in res.models:
                 g = f[f"/results/{rule}/{model}/error_vs_time"]
-                for metric in g:
-                    for stat, d in g[metric].items():
-                        q = relmc._results._quantile_of(stat, d)
-                        if q is not None:
-                            got = ds[metric].sel(rule=rule, model=model, quantile=q).to_numpy()
-                        else:
-                            got = ds[f"{metric}_{stat}"].sel(rule=rule, model=model).to_numpy()
-                        np.testing.assert_array_equal(got, d[()])
-                        n_checked += 1
+                stored = []
+                g.visititems(lambda name, d: stored.append((name, d)) if isinstance(d, h5py.Dataset) else None)
+                for name, d in stored:
+                    group, _, stat = name.rpartition("/")
+                    var = group.replace("/", "_")
+                    q = relmc._results._quantile_of(stat, d)
+                    if q is not None:
+                        got = ds[var].sel(rule=rule, model=model, quantile=q).to_numpy()
+                    else:
+                        got = ds[f"{var}_{stat}"].sel(rule=rule, model=model).to_numpy()
+                    np.testing.assert_array_equal(got, d[()])
+                    n_checked += 1
         assert n_checked >= 4 * 8
         assert "time" in ds.dims and "quantile" in ds.coords and ds["quantile"].min() > 0
+        if "position_error_by_sweep_point" in ds:  # the study sweeps e over two values: a row each
+            assert ds["position_error_by_sweep_point"].sizes["sweep_point"] == 2
+            np.testing.assert_array_equal(ds["e"].to_numpy(), [0.0, 0.05])
         np.testing.assert_array_equal(ds["time"].to_numpy(), f["/time/t"][()])
     s = res.summaries
     assert {"rule", "model", "column", "count"} <= set(s.columns) and set(s["model"]) == {"cw", "yamanaka_ankersen",
