@@ -63,8 +63,10 @@ void add_propagate_command(CLI::App& app)
     add_case_options(*cmd, o->c, true);
     cmd->footer("Positions and velocities are printed in the chief's LVLH frame at each time. A given rotating\n"
                 "velocity is d/dt of the LVLH coordinates with the frame's true rate under --forces. Truth prints\n"
-                "that rate; a model prints its own prediction of it, made in the osculating two-body frame of its\n"
-                "chief (omega_x = 0), which it starts from the deputy's exact inertial state (docs/studies.md).\n"
+                "that rate; a model prints its own prediction of it in its declared convention: the osculating\n"
+                "two-body frame of its chief (omega_x = 0), or for koenig_j2 and gim_alfriend the chief's frame\n"
+                "under J2 (its roll included); every model starts from the deputy's exact inertial state, and\n"
+                "velocity_inertial_mps converts through that convention (docs/studies.md).\n"
                 "--json prints {\"model\", \"states\": [{t_s, position_m, velocity_rotating_mps,\n"
                 "velocity_inertial_mps}, ..]}, and \"options\": {NAME: VALUE} for a model that has options.\n"
                 "Example: relmc propagate --model yamanaka_ankersen --chief a_m=7.5e6,e=0.1 \\\n"
@@ -95,8 +97,15 @@ void add_propagate_command(CLI::App& app)
         if (!truth)
             for (double t : times) {
                 const state6 rel = predict(**model, sc.c, sc.chief, sc.rel0.osculating, t, options);
-                const vec3 omega = lvlh_from_elements(kepler_advance(sc.chief, sc.c.mu, t), sc.c.mu).omega_HN_H;
-                states.push_back(both_conventions(rel, omega));
+                // The inertial difference through the model's declared velocity convention (models.hpp), the frame
+                // of its chief advanced on the two-body orbit (exact at t = 0).
+                const state6 chief_N = cartesian_from_elements(kepler_advance(sc.chief, sc.c.mu, t), sc.c.mu);
+                const vec3 omega = model_frame_rate(**model, sc.c, chief_N);
+                const velocity_frame frame = velocity_convention(**model) == model_velocity::j2_rolling
+                                                 ? velocity_frame::rotating
+                                                 : velocity_frame::osculating;
+                const state6 w = convert_velocity(rel, frame, velocity_frame::inertial, omega);
+                states.push_back({rel.head<3>(), rel.tail<3>(), w.tail<3>()});
             }
         // A state that is not finite is not an answer: say which and fail (a study flags such samples instead).
         for (std::size_t k = 0; k < times.size(); ++k) {

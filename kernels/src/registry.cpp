@@ -4,6 +4,9 @@
 // line here.
 #include "relmc/kernels/models.hpp"
 
+#include "relmc/kernels/forces.hpp"
+#include "relmc/kernels/lvlh.hpp"
+
 #include "relmc/kernels/circle_designs.hpp"
 #include "relmc/kernels/cw.hpp"
 #include "relmc/kernels/energy_match.hpp"
@@ -34,6 +37,8 @@ constexpr model_id models[] = {
     &koenig_j2_model,
     &gim_alfriend_model,
 };
+// The models whose output velocity is j2_rolling (models.hpp, model_velocity); every other model's is osculating.
+constexpr model_id j2_rolling_models[] = {&koenig_j2_model, &gim_alfriend_model};
 // clang-format on
 
 state6 given_rule(const constants& /*c*/, const elements& /*chief*/, const state6& rel_H,
@@ -112,6 +117,19 @@ std::optional<rule_input> rule_input_from_key(std::string_view key) noexcept
     for (const rule_input_info& x : rule_inputs)
         if (x.key == key) return x.id;
     return std::nullopt;
+}
+
+model_velocity velocity_convention(const model_entry& m) noexcept
+{
+    return std::find(std::begin(j2_rolling_models), std::end(j2_rolling_models), &m) != std::end(j2_rolling_models)
+               ? model_velocity::j2_rolling
+               : model_velocity::osculating;
+}
+
+vec3 model_frame_rate(const model_entry& m, const constants& c, const state6& chief_N) noexcept
+{
+    const vec3 a = velocity_convention(m) == model_velocity::j2_rolling ? accel_j2(c, chief_N.head<3>()) : vec3::Zero();
+    return lvlh_from_chief(chief_N, a).omega_HN_H;
 }
 
 } // namespace relmc

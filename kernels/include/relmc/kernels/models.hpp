@@ -95,6 +95,19 @@ struct model_entry {
 // A model of the registry. Compares by identity: there is one entry per model.
 using model_id = const model_entry*;
 
+// What the velocity a model kernel returns is (its input velocity is always the osculating one, above):
+//  - osculating: the rotating-frame rate of the chief's osculating two-body orbit, omega = (0, 0, |h| / r^2);
+//  - j2_rolling: the rotating-frame rate of the chief's frame under two-body + J2, with its roll omega_x =
+//    r (a_J2 . h_hat) / |h| (lvlh.hpp): the J2 mean-element theories (koenig_j2, gim_alfriend) map back to the
+//    osculating LVLH state of a J2 chief, whose frame rolls.
+// Each model's is declared in the registry (registry.cpp, beside its line in the model list).
+enum class model_velocity { osculating, j2_rolling };
+[[nodiscard]] model_velocity velocity_convention(const model_entry& m) noexcept;
+// The frame rate omega_HN_H [rad/s] (LVLH components) that turns model m's output velocity into the inertial
+// difference, w = v + omega x rho, for a chief at the inertial state chief_N: (0, 0, |h| / r^2) plus, for a
+// j2_rolling model, the J2 roll omega_x. The osculating convention ignores omega_x (convert_velocity).
+[[nodiscard]] vec3 model_frame_rate(const model_entry& m, const constants& c, const state6& chief_N) noexcept;
+
 // Registered models, in the order `relmc models` lists them.
 [[nodiscard]] std::span<const model_id> model_registry() noexcept;
 [[nodiscard]] std::optional<model_id> model_from_name(std::string_view name) noexcept;
