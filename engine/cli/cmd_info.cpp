@@ -63,8 +63,8 @@ void run_info(const info_options& o)
     if (::stat(o.path.c_str(), &st) != 0) throw input_error(fmt::format("{}: {}", o.path, std::strerror(errno)));
     if (S_ISDIR(st.st_mode)) throw input_error(fmt::format("{}: is a directory", o.path));
     if (!S_ISREG(st.st_mode))
-        throw input_error(fmt::format("{}: is not a regular file (a device, pipe or socket is not a result file)",
-                                      o.path));
+        throw input_error(
+            fmt::format("{}: is not a regular file (a device, pipe or socket is not a result file)", o.path));
     // A run writing the file may be in the middle of a flush: a read that fails then is tried again.
     result_info info;
     for (int attempt = 0;; ++attempt) {

@@ -82,7 +82,8 @@ void add_run_command(CLI::App& app)
     auto* cmd =
         app.add_subcommand("run", "Run a study: sample, initialize, propagate truth, compare every model, write HDF5");
     cmd->add_option("STUDY", o->study_path, "Study file (TOML); docs/studies.md documents every key")->required();
-    CLI::Option* output_flag = cmd->add_option("--output", o->output, "Result file (default: the study's [output] path)");
+    CLI::Option* output_flag =
+        cmd->add_option("--output", o->output, "Result file (default: the study's [output] path)");
     cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
     cmd->add_flag("--force", o->force, "Overwrite an existing result file");
     cmd->add_flag("--resume", o->resume,
@@ -92,9 +93,10 @@ void add_run_command(CLI::App& app)
     cmd->add_flag("--force-build-mismatch", o->other_build,
                   "With --resume: continue a file started by another build of relmc (compiler, flags, RELMC_ARCH,\n"
                   "sanitizer: relmc --version); the finished file then need not match any one build's run");
-    CLI::Option* shard_flag = cmd->add_option("--shard", o->shard,
-                    "Compute only shard K of N (chunks j with j mod N = K, 0 <= K < N) into a part file for "
-                    "`relmc merge` (job arrays; docs/cluster.md)");
+    CLI::Option* shard_flag =
+        cmd->add_option("--shard", o->shard,
+                        "Compute only shard K of N (chunks j with j mod N = K, 0 <= K < N) into a part file for "
+                        "`relmc merge` (job arrays; docs/cluster.md)");
     cmd->footer(
         "Ctrl-C or SIGTERM stops after the chunks in progress and leaves a valid file holding every\n"
         "completed chunk (exit code 130); `relmc run STUDY --resume` completes it. A second Ctrl-C stops at once.\n"

@@ -24,7 +24,8 @@ std::string read_input_file(const std::filesystem::path& path, std::uintmax_t ma
     if (::fstat(fd, &st) != 0) throw input_file_error(std::strerror(errno), true);
     if (S_ISDIR(st.st_mode)) throw input_file_error(fmt::format("is a directory, not a {}", what), false);
     if (!S_ISREG(st.st_mode))
-        throw input_file_error(fmt::format("is not a regular file (a device, pipe or socket is not a {})", what), false);
+        throw input_file_error(fmt::format("is not a regular file (a device, pipe or socket is not a {})", what),
+                               false);
     if (static_cast<std::uintmax_t>(st.st_size) > max_bytes)
         throw input_file_error(
             fmt::format("is {} bytes; a {} has at most {} (is this one?)", st.st_size, what, max_bytes), false);

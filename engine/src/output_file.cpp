@@ -51,8 +51,7 @@ std::filesystem::path lock_path(const std::filesystem::path& output)
     // the one path, so they take the one lock. weakly_canonical resolves every symlink of the part that exists.
     std::error_code ec;
     const std::filesystem::path real = std::filesystem::weakly_canonical(std::filesystem::absolute(output, ec), ec);
-    if (ec)
-        throw output_error(fmt::format("{}: cannot resolve the path: {}", output.string(), ec.message()));
+    if (ec) throw output_error(fmt::format("{}: cannot resolve the path: {}", output.string(), ec.message()));
     return real.string() + ".lock";
 }
 

@@ -40,8 +40,7 @@ part_identity read_identity(const std::filesystem::path& p)
         id.layout = read_result_layout(p); // refuses non-relmc files and other schema versions
         id.study_text = read_study_text(p);
         const std::optional<shard_spec> s = read_shard_attributes(p);
-        if (!s)
-            throw merge_error(fmt::format("{}: not a shard part (written without --shard K/N)", p.string()));
+        if (!s) throw merge_error(fmt::format("{}: not a shard part (written without --shard K/N)", p.string()));
         id.shard = *s;
         h5::file f = h5::open_file_unlocked(p);
         id.engine_version = h5::read_attribute_string(f.id(), "engine_version");

@@ -2,8 +2,8 @@
 // the disk can take what comes next.
 //
 // - output_lock: an exclusive, non-blocking flock(2) on the sidecar file "<realpath of output>.lock" (one lock per
-//   file however it is named: through a symlink, a relative path or ".."; hard links are not resolved), taken before anything
-//   touches the output (a second run on the same output is refused before it can truncate or open the file).
+//   file however it is named: through a symlink, a relative path or ".."; hard links are not resolved), taken before
+//   anything touches the output (a second run on the same output is refused before it can truncate or open the file).
 //   The kernel drops the lock when the process ends, however it ends, so a lock is never stale; the sidecar
 //   holds the owner's pid for the message and is removed on release. Acquisition re-checks after locking that
 //   the sidecar is still the one on disk (a releasing owner may have unlinked it in between).

@@ -15,8 +15,8 @@
 
 #include <filesystem>
 #include <span>
-#include <string>
 #include <stdexcept>
+#include <string>
 
 namespace relmc {
 
