@@ -12,6 +12,10 @@ set -uo pipefail
 relmc="$1"; src="$2"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 declare -A tried clean crash hang wrong partial corrupt
+# Virtual memory per command (a build that reads /dev/zero without bound would otherwise take the machine's memory);
+# unlimited for a sanitizer build, whose shadow memory needs terabytes of address space.
+vmem=8000000
+"$relmc" --version | grep -q "sanitize=ON" && vmem=unlimited
 corpora=()
 # classify CORPUS COMMAND...: run it in an empty directory and count how it ended.
 classify() {
@@ -19,11 +23,15 @@ classify() {
   [[ " ${corpora[*]} " == *" $corpus "* ]] || { corpora+=("$corpus"); tried[$corpus]=0; clean[$corpus]=0; crash[$corpus]=0
     hang[$corpus]=0; wrong[$corpus]=0; partial[$corpus]=0; corrupt[$corpus]=0; }
   local work="$tmp/w"; rm -rf "$work"; mkdir "$work"
-  local err rc
-  err=$(cd "$work" && timeout 20 "$@" 2>&1 >/dev/null); rc=$?
+  local err rc t0 t1
+  # SIGTERM at 20 s, SIGKILL 5 s later (a process that ignores the first SIGTERM would otherwise never end); a
+  # command still running at 20 s is a hang, whatever its exit code then.
+  t0=$(date +%s)
+  err=$(cd "$work" && ulimit -v "$vmem" && timeout -k 5 20 "$@" 2>&1 >/dev/null); rc=$?
+  t1=$(date +%s)
   tried[$corpus]=$((tried[$corpus] + 1))
   local written; written=$(ls -A "$work")
-  if [ "$rc" -eq 124 ]; then hang[$corpus]=$((hang[$corpus] + 1)); echo "hang: $*" >&2
+  if [ "$rc" -eq 124 ] || [ $((t1 - t0)) -ge 20 ]; then hang[$corpus]=$((hang[$corpus] + 1)); echo "hang ($rc): $*" >&2
   elif [ "$rc" -ge 128 ] || grep -qE "Sanitizer|runtime error:" <<<"$err"; then crash[$corpus]=$((crash[$corpus] + 1)); echo "crash ($rc): $*: $err" >&2
   elif [ -n "$written" ]; then
     local bad=0 f
