@@ -82,6 +82,10 @@ void add_propagate_command(CLI::App& app)
         const single_case sc = resolve_case(o->c, o->rule);
         if (truth && integrator_option->count() == 0 && depends_on_velocity(sc.fm))
             o->integrator = to_string(truth_integrator::dop853);
+        // A model outside its declared domain still prints its state, flagged on stderr (models.hpp).
+        if (!truth)
+            if (const std::string why = outside_domain(**model, sc.chief); !why.empty())
+                fmt::print(stderr, "relmc: warning: {}\n", why);
         std::vector<printed_state> states;
         if (truth) {
             truth_options topt = truth_options_for(o->accuracy, *truth_integrator_from_string(o->integrator));

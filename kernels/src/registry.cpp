@@ -20,6 +20,8 @@
 #include "relmc/kernels/zhang_first_order.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 namespace relmc {
 
@@ -37,6 +39,8 @@ constexpr model_id models[] = {
     &koenig_j2_model,
     &gim_alfriend_model,
 };
+// The models whose domain excludes the critical inclination (models.hpp, outside_domain).
+constexpr model_id critical_inclination_models[] = {&koenig_j2_model, &gim_alfriend_model};
 // The models whose output velocity is j2_rolling (models.hpp, model_velocity); every other model's is osculating.
 constexpr model_id j2_rolling_models[] = {&koenig_j2_model, &gim_alfriend_model};
 // clang-format on
@@ -130,6 +134,21 @@ vec3 model_frame_rate(const model_entry& m, const constants& c, const state6& ch
 {
     const vec3 a = velocity_convention(m) == model_velocity::j2_rolling ? accel_j2(c, chief_N.head<3>()) : vec3::Zero();
     return lvlh_from_chief(chief_N, a).omega_HN_H;
+}
+
+std::string outside_domain(const model_entry& m, const elements& chief)
+{
+    if (std::find(std::begin(critical_inclination_models), std::end(critical_inclination_models), &m) ==
+        std::end(critical_inclination_models))
+        return {};
+    constexpr double critical_deg = 63.43494882292201; // acos(1 / sqrt(5))
+    const double i_deg = chief.i * 180.0 / 3.14159265358979323846;
+    const double off = std::min(std::fabs(i_deg - critical_deg), std::fabs(i_deg - (180.0 - critical_deg)));
+    if (off >= critical_inclination_margin_deg) return {};
+    return std::string(m.name) + " is outside its domain: i = " + std::to_string(i_deg).substr(0, 7) + " deg is " +
+           std::to_string(off).substr(0, 5) + " deg from the critical inclination (margin " +
+           std::to_string(critical_inclination_margin_deg).substr(0, 3) +
+           " deg: its mean-element map is singular there); the state printed is not reliable";
 }
 
 } // namespace relmc

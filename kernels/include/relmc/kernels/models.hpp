@@ -108,6 +108,15 @@ enum class model_velocity { osculating, j2_rolling };
 // j2_rolling model, the J2 roll omega_x. The osculating convention ignores omega_x (convert_velocity).
 [[nodiscard]] vec3 model_frame_rate(const model_entry& m, const constants& c, const state6& chief_N) noexcept;
 
+// Where model m's declared domain excludes a chief (registry.cpp): a one-line reason, or empty. Declared: the J2
+// mean-element theories (koenig_j2, gim_alfriend) exclude inclinations within critical_inclination_margin_deg of
+// the critical 63.435 / 116.565 deg, where the long-period terms of their Brouwer-Lyddane map divide by
+// 1 - 5 cos^2 i. The margin, measured against the truth (two-body + J2, 5 orbits, 1 km deputy): koenig_j2's error
+// is 1.6x its value far from it at 0.53 deg off (e = 0.05) but 100x at e = 0.3; at ~1 deg off 1.2x-9x for e = 0.05
+// and 0.3; larger eccentricities need a larger margin (not measured).
+inline constexpr double critical_inclination_margin_deg = 1.0;
+[[nodiscard]] std::string outside_domain(const model_entry& m, const elements& chief);
+
 // Registered models, in the order `relmc models` lists them.
 [[nodiscard]] std::span<const model_id> model_registry() noexcept;
 [[nodiscard]] std::optional<model_id> model_from_name(std::string_view name) noexcept;
