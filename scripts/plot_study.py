@@ -195,7 +195,8 @@ class Result:
                     self.units[(rule, model)] = column_units(ds)
                     g = f"{base}/error_vs_time/{self.metric}"
                     if model != "truth" and g in f:
-                        self.evt[(rule, model)] = {k: f[g][k][()] for k in f[g].keys()}
+                        self.evt[(rule, model)] = {k: v[()] for k, v in f[g].items()
+                                                   if isinstance(v, h5py.Dataset)}  # not by_sweep_point/
 
             # Stored trajectories: the truth of the first (at most 3) samples for the track figure, and every
             # model's when all samples are stored and there are few of them (per-sample error curves).
