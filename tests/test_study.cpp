@@ -231,8 +231,11 @@ TEST(study, perigee_altitude_alternative_and_grid_endpoints)
     EXPECT_EQ(st.param(param_id::hp).values.front(), 400e3);
     const auto& e = st.param(param_id::e).values;
     ASSERT_EQ(e.size(), 9U);
-    // Linear grid: from + (to - from) j / (count - 1); rounding of one product and one sum, < 2 ulp of 0.8.
-    for (std::size_t j = 0; j < e.size(); ++j) EXPECT_NEAR(e[j], 0.1 * static_cast<double>(j), 2e-16) << j;
+    // Linear grid: from + (to - from) j / (count - 1), then the nearest double of its 12-digit decimal: the double
+    // of the decimal j / 10 exactly (the literal's value, as a user's df[df.e == 0.3] compares with), where the
+    // unrounded 0.8 * 3 / 8 is 0.30000000000000004.
+    const double decimals[] = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8};
+    for (std::size_t j = 0; j < e.size(); ++j) EXPECT_EQ(e[j], decimals[j]) << j;
     EXPECT_EQ(e.back(), 0.8); // the endpoint is exactly the written value
 }
 

@@ -319,7 +319,10 @@ parameter parse_parameter(const parser& p, const field& f, const param_info& pi)
         }
         out.values.front() = from;
         out.values.back() = to;
-        for (double& v : out.values) v *= s;
+        // Grid values are the nearest doubles of their 12-significant-digit decimals (docs/studies.md): a decimal
+        // grid then holds exact decimals (0.3, not 0.1 * 3 = 0.30000000000000004), so that df[df.e == 0.3] finds
+        // them; a log grid moves by < 5e-13 relative.
+        for (double& v : out.values) v = std::stod(fmt::format("{:.12g}", v)) * s;
         return out;
     }
 
