@@ -22,6 +22,9 @@
 //
 // Every registered model (relmc::model_registry(), so a new model is benchmarked without an edit here) on the same
 // workload with chief eccentricity 0.1 (the circular-reference models ignore e; their cost does not depend on it).
+// A model with per-lane inputs (the koenig drag models' drag derivatives, models.hpp model_input) gets them as a study
+// hands them over, one needs.size() x B block a batch, and runs with its default options (derivatives = gauss: the
+// kernel reads the inputs; their computation is the engine's, drag_derivatives.hpp, and is not timed here).
 // Names: bm_<model>/<path>/<B>/<threads> (B = 1 for the scalar path); counter evals/s = evaluations per second.
 #include "relmc/engine/evaluate.hpp"
 #include "relmc/kernels/constants.hpp"
@@ -66,6 +69,9 @@ struct accumulators {
 struct workload {
     std::vector<relmc::elements> chief;
     std::vector<relmc::state6> rel;
+    //! per-lane model inputs (models.hpp model_input), the drag derivatives of the koenig drag models: input q of
+    //! initial condition i at [3 i + q] (da_dot, dex_dot, dey_dot; a model reads the first needs.size())
+    std::vector<double> lane_inputs;
     std::vector<double> t;
     std::vector<double> ref; //!< ref[(k * 6 + j) * ref_lanes + l]
 };
@@ -83,6 +89,14 @@ workload make_workload(double ecc)
         const double n = relmc::mean_motion(a, relmc::egm2008.mu);
         for (int j = 0; j < 3; ++j) w.rel[i][j] = 1.0e3 * u(rng);
         for (int j = 3; j < 6; ++j) w.rel[i][j] = 1.0e3 * n * u(rng);
+    }
+    // Drag derivatives of a 0 .. 20 % C_D A / m difference at 350 .. 700 km (drag_derivatives.hpp's gauss): |da_dot|
+    // 1e-12 .. 1e-10 / s, the eccentricity ones a tenth of it.
+    w.lane_inputs.resize(3 * n_ic);
+    for (std::size_t i = 0; i < n_ic; ++i) {
+        w.lane_inputs[3 * i] = -5e-11 * (1.0 + u(rng));
+        w.lane_inputs[3 * i + 1] = 5e-12 * u(rng);
+        w.lane_inputs[3 * i + 2] = 5e-12 * u(rng);
     }
     w.t.resize(n_t);
     for (std::size_t k = 0; k < n_t; ++k) w.t[k] = period_s * static_cast<double>(k) / static_cast<double>(n_t);
@@ -154,10 +168,14 @@ void run_batch(benchmark::State& state, relmc::model_id model, double ecc, int t
     const std::size_t n_batches = n_ic / B;
     // Batch-major storage: batch b's 6 x B chief elements and relative states contiguous.
     std::vector<double> chief(6 * n_ic), rel(6 * n_ic);
+    // A model's per-lane inputs as a study hands them over (evaluate_chunk): needs.size() x B a batch.
+    const std::size_t q_n = model->needs.size();
+    std::vector<double> inputs(q_n * n_ic);
     for (std::size_t b = 0; b < n_batches; ++b)
         for (std::size_t i = 0; i < B; ++i) {
             relmc::set_lane_elements({std::span<double>(chief).subspan(6 * B * b, 6 * B), B}, i, w.chief[b * B + i]);
             relmc::set_lane6({std::span<double>(rel).subspan(6 * B * b, 6 * B), B}, i, w.rel[b * B + i]);
+            for (std::size_t q = 0; q < q_n; ++q) inputs[q_n * B * b + q * B + i] = w.lane_inputs[3 * (b * B + i) + q];
         }
     std::vector<accumulators> accs(static_cast<std::size_t>(threads));
     const relmc::constants c = relmc::egm2008;
@@ -166,7 +184,8 @@ void run_batch(benchmark::State& state, relmc::model_id model, double ecc, int t
     const auto t0 = wall_clock::now();
     for (auto _ : state) {
         for (auto& a : accs) a.clear();
-#pragma omp parallel num_threads(threads) default(none) shared(accs, chief, rel, c, ref, t, model, n_batches)
+#pragma omp parallel num_threads(threads) default(none)                                                                \
+    shared(accs, chief, rel, inputs, c, ref, t, model, n_batches, q_n)
         {
             accumulators& acc = accs[static_cast<std::size_t>(omp_get_thread_num())];
             std::vector<double> pred(6 * B * n_t);
@@ -174,7 +193,8 @@ void run_batch(benchmark::State& state, relmc::model_id model, double ecc, int t
             for (std::size_t b = 0; b < n_batches; ++b) {
                 const relmc::soa_cview cv{std::span<const double>(chief).subspan(6 * B * b, 6 * B), B};
                 const relmc::soa_cview rv{std::span<const double>(rel).subspan(6 * B * b, 6 * B), B};
-                relmc::predict_batch_times(*model, c, cv, rv, t, pred);
+                const relmc::soa_cview iv{std::span<const double>(inputs).subspan(q_n * B * b, q_n * B), B};
+                relmc::predict_batch_times(*model, c, cv, rv, t, pred, {}, iv);
                 for (std::size_t k = 0; k < n_t; ++k) reduce(pred.data() + 6 * B * k, B, B, k, ref, acc);
             }
         }
@@ -202,7 +222,9 @@ void run_scalar(benchmark::State& state, relmc::model_id model, double ecc, int 
                     double p[6 * ref_lanes];
                     for (std::size_t l = 0; l < ref_lanes; ++l) {
                         const std::size_t i = g * ref_lanes + l;
-                        const relmc::state6 s = relmc::predict(*model, c, w.chief[i], w.rel[i], w.t[k]);
+                        const relmc::state6 s =
+                            relmc::predict(*model, c, w.chief[i], w.rel[i], w.t[k], {},
+                                           std::span<const double>(w.lane_inputs).subspan(3 * i, model->needs.size()));
                         for (std::size_t j = 0; j < 6; ++j) p[j * ref_lanes + l] = s[static_cast<Eigen::Index>(j)];
                     }
                     reduce(p, ref_lanes, ref_lanes, k, ref, acc);

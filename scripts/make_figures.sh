@@ -60,6 +60,18 @@ printf 'leo_truth_ladder: 5 rungs %d.%01d s (tables in %s)\n' $((ms / 1000)) $((
     "$results/leo_truth_ladder.md"
 echo "$figures/leo_truth_ladder.png"
 
+# The LEO drag assessment (README "Which model to use where"): studies/leo_drag_assessment.toml and the three variants
+# drag_assessment.py writes from it (derivatives gauss / fit, truth J2 + drag / 20 x 20 field + drag), 864 samples
+# each (~1 min on 2 cores); the Markdown tables go to a file.
+start=$(date +%s%N)
+"$python" scripts/drag_assessment.py "$relmc" --results "$results/leo_drag_assessment" \
+    --figure "$figures/leo_drag_assessment.png" ${THREADS:+--threads "$THREADS"} >"$results/leo_drag_assessment.md"
+end=$(date +%s%N)
+ms=$(( (end - start) / 1000000 ))
+printf 'leo_drag_assessment: 4 runs %d.%01d s (tables in %s)\n' $((ms / 1000)) $((ms % 1000 / 100)) \
+    "$results/leo_drag_assessment.md"
+echo "$figures/leo_drag_assessment.png"
+
 # Hou sec. 4 control studies (docs/hou-control.md): four single-sample runs of 5000 revolutions, ~10 s each, and
 # the 32-sample Monte Carlo (~2 min on 2 cores).
 for name in hou2012_control hou2012_control_free hou2012_control_moon hou2012_control_moon_free hou2012_control_mc; do

@@ -395,9 +395,17 @@ TEST(study, shipped_studies_hold_the_paper_cases)
     EXPECT_EQ(def.rules.size(), 10U);
     EXPECT_EQ(def.models.size(), 5U);
     EXPECT_GE(def.total_samples, 1000U);
-    // The J2 model assessment runs every registered model.
+    // The J2 model assessment runs every registered model but the drag models (under its J2 truth their derivatives
+    // from the density model are zero: they are koenig_j2); the LEO drag assessment runs every registered model.
     const study j2a = parse_study_file(dir / "j2_model_assessment.toml");
-    EXPECT_EQ(j2a.models.size(), model_registry().size());
+    std::size_t drag_models = 0;
+    for (const model_id m : model_registry()) drag_models += m->needs.empty() ? 0 : 1;
+    EXPECT_EQ(drag_models, 2U);
+    EXPECT_EQ(j2a.models.size(), model_registry().size() - drag_models);
+    for (const model_id m : j2a.models) EXPECT_TRUE(m->needs.empty()) << m->name;
+    const study drag = parse_study_file(dir / "leo_drag_assessment.toml");
+    EXPECT_EQ(drag.models.size(), model_registry().size());
+    EXPECT_TRUE(drag.truth.forces.drag);
 }
 
 // Hou et al. 2012 sec. 4 (text after Fig. 9): the control studies hold the paper's case and the [control] table.

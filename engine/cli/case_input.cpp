@@ -104,6 +104,12 @@ std::vector<double> parse_model_options(const std::string& text, const model_ent
             throw input_error(
                 fmt::format("--option: {} has no option '{}' (options: {})", model.name, key, option_names(model)));
         const model_option& o = model.options[*q];
+        if (o.is_choice()) {
+            const auto v = choice_value(o, value);
+            if (!v) throw input_error(fmt::format("--option: {} = {}: {} takes {}", key, value, key, option_domain(o)));
+            values[*q] = *v;
+            continue;
+        }
         const double v = o.is_switch() && (value == "true" || value == "false") ? (value == "true" ? 1.0 : 0.0)
                                                                                 : parse_number(kv.flag, key, value);
         if (!option_allows(o, v))

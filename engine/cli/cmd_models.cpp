@@ -48,8 +48,20 @@ std::string options_text(const model_entry& m)
 {
     std::string s;
     for (const model_option& o : m.options)
-        s += fmt::format("{}{} [{}] = {:g} ({}): {}", s.empty() ? "" : "; ", o.name, o.unit, o.default_value,
+        s += fmt::format("{}{} [{}] = {} ({}): {}", s.empty() ? "" : "; ", o.name, o.unit,
+                         o.is_choice() ? fmt::format("\"{}\"", choice_name(o, o.default_value))
+                                       : fmt::format("{:g}", o.default_value),
                          option_domain(o), o.meaning);
+    return s;
+}
+
+// The per-lane inputs a model reads (models.hpp model_inputs), "key [unit]: meaning; ..".
+std::string lane_inputs_text(const model_entry& m)
+{
+    std::string s;
+    for (const model_input q : m.needs)
+        s += fmt::format("{}{} [{}]: {}", s.empty() ? "" : "; ", input_info(q).key, input_info(q).unit,
+                         input_info(q).meaning);
     return s;
 }
 
@@ -72,16 +84,26 @@ void print_json()
         for (const chief_transform* t : x->chief_inputs)
             inputs += fmt::format("{}{{\"name\": {}, \"source\": {}}}", inputs.empty() ? "" : ", ",
                                   json_string(t->name), json_string(t->source));
-        for (const model_option& o : x->options)
+        for (const model_option& o : x->options) {
+            std::string choices;
+            for (const std::string_view ch : o.choices)
+                choices += fmt::format("{}{}", choices.empty() ? "" : ", ", json_string(ch));
             options += fmt::format(
                 "{}{{\"name\": {}, \"unit\": {}, \"meaning\": {}, \"default\": {}, \"min\": {}, \"max\": {}, "
-                "\"whole\": {}}}",
+                "\"whole\": {}{}}}",
                 options.empty() ? "" : ", ", json_string(o.name), json_string(o.unit), json_string(o.meaning),
-                json_number(o.default_value), json_number(o.min), json_number(o.max), o.whole ? "true" : "false");
+                json_number(o.default_value), json_number(o.min), json_number(o.max), o.whole ? "true" : "false",
+                o.is_choice() ? fmt::format(", \"choices\": [{}]", choices) : std::string());
+        }
+        std::string needs_json;
+        for (const model_input q : x->needs)
+            needs_json += fmt::format("{}{{\"name\": {}, \"unit\": {}, \"meaning\": {}}}",
+                                      needs_json.empty() ? "" : ", ", json_string(input_info(q).key),
+                                      json_string(input_info(q).unit), json_string(input_info(q).meaning));
         m += fmt::format("{}{{\"name\": {}, \"source\": {}, \"validity\": {}, \"chief_inputs\": [{}], "
-                         "\"options\": [{}]}}",
+                         "\"options\": [{}], \"lane_inputs\": [{}]}}",
                          m.empty() ? "" : ", ", json_string(x->name), json_string(x->source), json_string(x->validity),
-                         inputs, options);
+                         inputs, options, needs_json);
     }
     for (const rule_id x : rule_registry()) {
         std::string keys;
@@ -119,6 +141,8 @@ void print_markdown()
         std::string extra = chief_inputs(*x);
         const std::string opts = options_text(*x);
         if (!opts.empty()) extra += (extra.empty() ? "options: " : "; options: ") + opts;
+        const std::string lane = lane_inputs_text(*x);
+        if (!lane.empty()) extra += (extra.empty() ? "per-lane inputs: " : "; per-lane inputs: ") + lane;
         fmt::print("| `{}` | {} | {} | {} |\n", x->name, cell(x->source), cell(x->validity),
                    extra.empty() ? "-" : cell(extra));
     }
@@ -142,6 +166,8 @@ void print_text()
         fmt::print("  {:<20} {}\n  {:<20} valid: {}\n", x->name, x->source, "", x->validity);
         if (!x->chief_inputs.empty()) fmt::print("  {:<20} reads: {}\n", "", chief_inputs(*x));
         if (!x->options.empty()) fmt::print("  {:<20} options: {}\n", "", options_text(*x));
+        if (!x->needs.empty())
+            fmt::print("  {:<20} per-lane inputs (from a study's truth): {}\n", "", lane_inputs_text(*x));
     }
     fmt::print("  {:<20} numerical integration, forces {}\n", "truth", force_names());
     for (const truth_integrator i : all_truth_integrators)

@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "json_out.hpp"
 
+#include "relmc/engine/drag_derivatives.hpp"
 #include "relmc/engine/study.hpp"
 #include "relmc/engine/truth.hpp"
 
@@ -80,7 +81,7 @@ void add_propagate_command(CLI::App& app)
         const std::vector<double> options = truth ? std::vector<double>() : parse_model_options(o->options, **model);
         const std::vector<double> times = parse_times(o->times);
         const single_case sc = resolve_case(o->c, o->rule);
-        if (truth && integrator_option->count() == 0 && depends_on_velocity(sc.fm))
+        if (integrator_option->count() == 0 && depends_on_velocity(sc.fm))
             o->integrator = to_string(truth_integrator::dop853);
         // A model outside its declared domain still prints its state, flagged on stderr (models.hpp).
         if (!truth)
@@ -98,9 +99,14 @@ void add_propagate_command(CLI::App& app)
             for (std::size_t k = 0; k < times.size(); ++k)
                 states.push_back({tr.rel_H[k].head<3>(), tr.rel_H[k].tail<3>(), tr.rel_w_H[k].tail<3>()});
         }
-        if (!truth)
+        if (!truth) {
+            // A drag model's derivatives from --forces and the coefficients (gauss) or the truth's first orbit (fit).
+            truth_options topt = truth_options_for(o->accuracy, *truth_integrator_from_string(o->integrator));
+            apply_tolerance_overrides(topt, o->rtol, 0.0);
+            const std::vector<double> inputs = case_lane_inputs(
+                **model, options, sc.c, sc.fm, sc.chief, sc.rel0.osculating, sc.rel0.rotating, sc.spacecraft, topt);
             for (double t : times) {
-                const state6 rel = predict(**model, sc.c, sc.chief, sc.rel0.osculating, t, options);
+                const state6 rel = predict(**model, sc.c, sc.chief, sc.rel0.osculating, t, options, inputs);
                 // The inertial difference through the model's declared velocity convention (models.hpp), the frame
                 // of its chief advanced on the two-body orbit (exact at t = 0).
                 const state6 chief_N = cartesian_from_elements(kepler_advance(sc.chief, sc.c.mu, t), sc.c.mu);
@@ -111,6 +117,7 @@ void add_propagate_command(CLI::App& app)
                 const state6 w = convert_velocity(rel, frame, velocity_frame::inertial, omega);
                 states.push_back({rel.head<3>(), rel.tail<3>(), w.tail<3>()});
             }
+        }
         // A state that is not finite is not an answer: say which and fail (a study flags such samples instead).
         for (std::size_t k = 0; k < times.size(); ++k) {
             const auto& s = states[k];
@@ -132,7 +139,9 @@ void add_propagate_command(CLI::App& app)
             if (!truth)
                 for (std::size_t q = 0; q < (*model)->options.size(); ++q)
                     opts += fmt::format("{}{}: {}", q ? ", " : "", json_string((*model)->options[q].name),
-                                        json_number(options[q]));
+                                        (*model)->options[q].is_choice()
+                                            ? json_string(choice_name((*model)->options[q], options[q]))
+                                            : json_number(options[q]));
             fmt::print("{{\"model\": {}, {}\"states\": [{}]}}\n", json_string(o->model),
                        opts.empty() ? std::string() : fmt::format("\"options\": {{{}}}, ", opts), body);
             return;

@@ -1,9 +1,10 @@
 #include "relmc/engine/evaluate.hpp"
 
+#include "relmc/engine/drag_derivatives.hpp"
 #include "relmc/engine/sampling.hpp"
-#include "truth_drift.hpp"
 #include "relmc/kernels/lvlh.hpp"
 #include "relmc/kernels/models.hpp"
+#include "truth_drift.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -168,17 +169,21 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
             // lanes share the grid, else one per lane on its own grid (the kernels give a lane the same bits
             // either way, models.hpp).
             std::vector<double> pred(6 * B * K);
+            // A model's per-lane inputs (the drag models' derivatives, drag_derivatives.hpp), from the truth above.
+            const lane_input_context inputs_from{c, prop.forces(), chief_v, rel_v, {spacecraft_soa, B}, tr, lane_t};
             for (std::size_t m = 0; m < M; ++m) {
+                const std::vector<double> inputs = model_lane_inputs(*st.models[m], st.options_of(m), inputs_from);
                 if (same_grid) {
-                    predict_batch_times(*st.models[m], c, chief_v, rel_v, std::span<const double>(t_all).first(K),
-                                        pred, st.options_of(m));
+                    predict_batch_times(*st.models[m], c, chief_v, rel_v, std::span<const double>(t_all).first(K), pred,
+                                        st.options_of(m), {inputs, B});
                 } else {
                     std::vector<double> el1(6), rel1(6), one(6 * K);
                     for (std::size_t i = 0; i < B; ++i) {
                         set_lane_elements({el1, 1}, 0, samples[b0 + i].chief);
                         set_lane6({rel1, 1}, 0, lane6(rel_v, i));
                         predict_batch_times(*st.models[m], c, {el1, 1}, {rel1, 1},
-                                            std::span<const double>(lane_t[i]).first(K), one, st.options_of(m));
+                                            std::span<const double>(lane_t[i]).first(K), one, st.options_of(m),
+                                            {lane_inputs_of(inputs, B, i), 1});
                         for (std::size_t k = 0; k < K; ++k)
                             for (std::size_t j = 0; j < 6; ++j) pred[(6 * k + j) * B + i] = one[6 * k + j];
                     }

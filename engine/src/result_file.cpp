@@ -413,6 +413,7 @@ result_writer result_writer::create_skeleton(const std::filesystem::path& path, 
             h5::write_attribute(mg.id(), "validity", m.validity);
             h5::write_attribute_strings(mg.id(), "option_names", m.option_names);
             h5::write_attribute_f64s(mg.id(), "option_values", m.option_values);
+            h5::write_attribute_strings(mg.id(), "option_texts", m.option_texts);
         }
     }
     {

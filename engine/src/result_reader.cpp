@@ -185,6 +185,8 @@ result_info read_result_info(const std::filesystem::path& path)
                            h5::read_attribute_string(mg.id(), "validity"),
                            h5::read_attribute_strings(mg.id(), "option_names"),
                            h5::read_attribute_f64s(mg.id(), "option_values")};
+            if (h5::has_attribute(mg.id(), "option_texts"))
+                m.option_texts = h5::read_attribute_strings(mg.id(), "option_texts");
             i.model_records.push_back(std::move(m));
         }
     }
@@ -236,7 +238,11 @@ void print_result_summary(const result_info& i, std::ostream& out)
             out << (q == 0 ? " " : ", ") << names[q] << " = " << values[q];
         out << "\n";
     };
-    for (const model_record& m : i.model_records) named_values("options:   ", m.name, m.option_names, m.option_values);
+    for (const model_record& m : i.model_records)
+        if (m.option_texts.size() == m.option_names.size())
+            named_values("options:   ", m.name, m.option_names, m.option_texts);
+        else
+            named_values("options:   ", m.name, m.option_names, m.option_values);
     if (!i.truth_integrator.empty())
         out << "truth:     " << i.truth_integrator << ", accuracy " << i.truth_accuracy << ", forces "
             << join(i.truth_forces, ", ") << (i.truth_epoch.empty() ? "" : ", epoch " + i.truth_epoch) << "\n";

@@ -194,7 +194,10 @@ result_metadata study_result_metadata(const study& st)
         const std::span<const double> values = st.options_of(k);
         model_record r{std::string(e.name), std::string(e.source), std::string(e.validity), {},
                        std::vector<double>(values.begin(), values.end())};
-        for (const model_option& o : e.options) r.option_names.emplace_back(o.name);
+        for (std::size_t q = 0; q < e.options.size(); ++q) {
+            r.option_names.emplace_back(e.options[q].name);
+            r.option_texts.push_back(option_value_text(e.options[q], values[q]));
+        }
         m.models.push_back(std::move(r));
     }
     for (param_id id : st.swept) {

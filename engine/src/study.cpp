@@ -514,9 +514,16 @@ std::vector<Id> parse_names(const parser& p, const field& f, FromName from_name,
     return out;
 }
 
-// An option value: a number in the option's domain; a switch (models.hpp) may also be written true / false.
+// An option value: a number in the option's domain; a switch (models.hpp) may also be written true / false, a choice
+// is written by name.
 double get_model_option(const parser& p, const field& f, const model_option& o)
 {
+    if (o.is_choice()) {
+        const auto* name = f.node->as_string();
+        const auto v = name ? choice_value(o, name->get()) : std::nullopt;
+        if (!v) p.fail(f, fmt::format("{} takes {}", o.name, option_domain(o)));
+        return *v;
+    }
     if (const auto* b = f.node->as_boolean()) {
         if (!o.is_switch()) p.fail(f, fmt::format("{} takes {}, not true / false", o.name, option_domain(o)));
         return b->get() ? 1.0 : 0.0;
@@ -870,13 +877,21 @@ std::string model_with_options(const model_entry& model, std::span<const double>
     assert(values.size() == model.options.size());
     std::string s;
     for (std::size_t q = 0; q < model.options.size(); ++q)
-        s += fmt::format("{}{} = {:g}", s.empty() ? "" : ", ", model.options[q].name, values[q]);
+        s += model.options[q].is_choice()
+                 ? fmt::format("{}{} = {}", s.empty() ? "" : ", ", model.options[q].name,
+                               choice_name(model.options[q], values[q]))
+                 : fmt::format("{}{} = {:g}", s.empty() ? "" : ", ", model.options[q].name, values[q]);
     return s.empty() ? std::string(model.name) : fmt::format("{} ({})", model.name, s);
 }
 
 std::string option_domain(const model_option& o)
 {
     if (o.is_switch()) return "a switch: true / false (or 1 / 0)";
+    if (o.is_choice()) {
+        std::string s = "one of ";
+        for (std::size_t k = 0; k < o.choices.size(); ++k) s += fmt::format("{}\"{}\"", k ? ", " : "", o.choices[k]);
+        return s;
+    }
     return fmt::format("{} in [{:g}, {:g}]", o.whole ? "a whole number" : "a number", o.min, o.max);
 }
 

@@ -49,18 +49,8 @@ mat6 koenig_j2_stm(const constants& c, const elements& chief_mean, double tau) n
     return m;
 }
 
-namespace {
-
-// What a prediction needs from the epoch, formed once per lane: the chief's mean elements and the mean ROE (with
-// mean_map = 0: the osculating elements and ROE, taken as mean).
-struct koenig_epoch {
-    elements chief_mean;
-    state6 roe;
-    bool mean_map;
-};
-
-koenig_epoch epoch_of(const constants& c, const elements& chief0, const elements& chief_mean, const state6& rel0_H,
-                      bool mean_map) noexcept
+koenig_epoch koenig_epoch_of(const constants& c, const elements& chief0, const elements& chief_mean,
+                             const state6& rel0_H, bool mean_map) noexcept
 {
     const state6 rv_c = cartesian_from_elements(chief0, c.mu);
     const state6 rv_d =
@@ -73,9 +63,8 @@ koenig_epoch epoch_of(const constants& c, const elements& chief0, const elements
     return ep;
 }
 
-state6 predict_at(const constants& c, const koenig_epoch& ep, double t) noexcept
+state6 koenig_state_at(const constants& c, const koenig_epoch& ep, const state6& roe_t, double t) noexcept
 {
-    const state6 roe_t = koenig_j2_stm(c, ep.chief_mean, t) * ep.roe;
     const elements chief_mean_t = j2_secular_advance(c, ep.chief_mean, t);
     const elements deputy_mean_t = elements_from_roe(chief_mean_t, roe_t);
     const state6 rv_c =
@@ -85,16 +74,28 @@ state6 predict_at(const constants& c, const koenig_epoch& ep, double t) noexcept
     return relative_from_inertial(rv_c, rv_d, lvlh_from_chief(c, two_body_j2(), t, rv_c), velocity_frame::rotating);
 }
 
+state6 koenig_roe_of_states(const constants& c, const state6& chief_N, const state6& deputy_N, bool mean_map) noexcept
+{
+    const elements chief = elements_from_cartesian(chief_N, c.mu);
+    const elements deputy = elements_from_cartesian(deputy_N, c.mu);
+    return mean_map ? roe_from_elements(mean_from_osculating(c, chief), mean_from_osculating(c, deputy))
+                    : roe_from_elements(chief, deputy);
+}
+
+namespace {
+
 void koenig_j2_kernel(const model_batch& in, std::span<const double> t, std::span<double> out)
 {
     const bool mean_map = in.options[0] != 0.0;
     lane_model::batch_times(
         in, t, out,
         [&](std::size_t i) {
-            return epoch_of(in.c, lane_elements(in.chief0, i), lane_elements(in.chief_inputs[0], i), lane6(in.rel0, i),
-                            mean_map);
+            return koenig_epoch_of(in.c, lane_elements(in.chief0, i), lane_elements(in.chief_inputs[0], i),
+                                   lane6(in.rel0, i), mean_map);
         },
-        [&](const koenig_epoch& ep, double tk) { return predict_at(in.c, ep, tk); });
+        [&](const koenig_epoch& ep, double tk) {
+            return koenig_state_at(in.c, ep, koenig_j2_stm(in.c, ep.chief_mean, tk) * ep.roe, tk);
+        });
 }
 
 constexpr const chief_transform* koenig_j2_inputs[] = {&mean_j2_transform};

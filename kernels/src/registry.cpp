@@ -13,6 +13,8 @@
 #include "relmc/kernels/gim_alfriend.hpp"
 #include "relmc/kernels/j2_rules.hpp"
 #include "relmc/kernels/koenig_j2.hpp"
+#include "relmc/kernels/koenig_j2_drag.hpp"
+#include "relmc/kernels/koenig_j2_drag_eccentric.hpp"
 #include "relmc/kernels/lawden_periodic.hpp"
 #include "relmc/kernels/schweighart_sedwick.hpp"
 #include "relmc/kernels/yamanaka_ankersen.hpp"
@@ -37,12 +39,15 @@ constexpr model_id models[] = {
     &yamanaka_ankersen_model,
     &schweighart_sedwick_model,
     &koenig_j2_model,
+    &koenig_j2_drag_eccentric_model,
+    &koenig_j2_drag_model,
     &gim_alfriend_model,
 };
 // The models whose domain excludes the critical inclination (models.hpp, outside_domain).
-constexpr model_id critical_inclination_models[] = {&koenig_j2_model, &gim_alfriend_model};
+constexpr model_id critical_inclination_models[] = {&koenig_j2_model, &koenig_j2_drag_eccentric_model, &koenig_j2_drag_model, &gim_alfriend_model};
 // The models whose output velocity is j2_rolling (models.hpp, model_velocity); every other model's is osculating.
-constexpr model_id j2_rolling_models[] = {&koenig_j2_model, &gim_alfriend_model};
+constexpr model_id j2_rolling_models[] = {&koenig_j2_model, &koenig_j2_drag_eccentric_model, &koenig_j2_drag_model,
+                                          &gim_alfriend_model};
 // clang-format on
 
 state6 given_rule(const constants& /*c*/, const elements& /*chief*/, const state6& rel_H,

@@ -125,6 +125,9 @@ struct model_record {
     std::string name, source, validity;
     std::vector<std::string> option_names; //!< the model's options, declaration order (models.hpp)
     std::vector<double> option_values;     //!< their values in this study
+    //! their values as text (a choice option's name, e.g. derivatives = "gauss"; the shortest decimal otherwise);
+    //! empty when read from a file written before relmc recorded it
+    std::vector<std::string> option_texts{};
     bool operator==(const model_record&) const = default;
 };
 

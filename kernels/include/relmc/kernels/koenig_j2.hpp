@@ -42,6 +42,28 @@ namespace relmc {
 // The STM over tau seconds for a chief with mean elements chief_mean at t0 (only a, e, i, argp enter).
 [[nodiscard]] mat6 koenig_j2_stm(const constants& c, const elements& chief_mean, double tau) noexcept;
 
+// What a prediction needs from the epoch, formed once per lane (koenig_j2 and the drag models of
+// koenig_j2_drag.hpp): the chief's mean elements and the mean ROE (with mean_map = false: the osculating elements
+// and ROE, taken as mean).
+struct koenig_epoch {
+    elements chief_mean;
+    state6 roe;
+    bool mean_map = true;
+};
+// The epoch of a lane: chief0 its osculating chief, chief_mean the chief's mean elements (the mean_j2 transform's),
+// rel0_H its relative state (LVLH, osculating convention).
+[[nodiscard]] koenig_epoch koenig_epoch_of(const constants& c, const elements& chief0, const elements& chief_mean,
+                                           const state6& rel0_H, bool mean_map) noexcept;
+// The relative state at t (LVLH of the chief at t, rotating convention) of the ROE roe_t of the lane at epoch ep:
+// the chief's mean elements advanced by the secular J2 rates, the deputy's rebuilt from roe_t, both mapped back to
+// osculating (when ep.mean_map).
+[[nodiscard]] state6 koenig_state_at(const constants& c, const koenig_epoch& ep, const state6& roe_t,
+                                     double t) noexcept;
+// The ROE of a deputy relative to its chief from their inertial states, of their mean elements when mean_map (what
+// the epoch forms from the relative state; the drag models' fit of the truth, engine/src/drag_derivatives.cpp).
+[[nodiscard]] state6 koenig_roe_of_states(const constants& c, const state6& chief_N, const state6& deputy_N,
+                                          bool mean_map) noexcept;
+
 // Registry entry of the model `koenig_j2` (models.hpp): reads the chief's mean elements (mean_j2_transform) and the
 // osculating chief and relative state; see the header comment.
 extern const model_entry koenig_j2_model;

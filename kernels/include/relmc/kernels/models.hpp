@@ -20,6 +20,11 @@
 //  - options: named numeric settings with a default and a domain, handed to the kernel in declaration order
 //    (in.options[q] is the value of entry.options[q]); callers of the dispatch may pass values, else the defaults
 //    apply. Study files set them in a sub-table of [models] (docs/studies.md), `relmc propagate` with --option.
+//    A choice option names its values (model_option::choices; its number is the index of the name);
+//  - needs: per-lane inputs (model_input) that depend on more than the lane's initial state, e.g. the drag
+//    derivatives the engine derives from the truth's density model or fits to the truth (engine/src/
+//    drag_derivatives.cpp); the caller of the dispatch hands them over as in.lane_inputs (row q: input
+//    entry.needs[q]), or none (an empty view), and the entry's `validity` says what the kernel does then.
 // Kernels evaluate every lane through one vector code path of prediction_block_lanes lanes (vector_math.hpp), so
 // a lane's bits never depend on the batch it is in or on the entry point used (predict, predict_batch,
 // predict_batch_times).
@@ -41,6 +46,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -59,7 +65,9 @@ struct chief_transform {
 };
 
 // A model option: a number in [min, max] (a whole number when `whole`), default_value unless the caller of the
-// dispatch passes one. A whole-number option on [0, 1] is a switch: study files may write it true / false.
+// dispatch passes one. A whole-number option on [0, 1] is a switch: study files may write it true / false. A choice
+// option lists the names of its values in `choices` (whole, min 0, max choices.size() - 1; its number is the index
+// of the name): study files and --option write the name, result files record it (choice_name).
 struct model_option {
     std::string_view name;    //!< identifier in study files, on the command line and in result files
     std::string_view unit;    //!< e.g. "m", "-"
@@ -67,10 +75,34 @@ struct model_option {
     double default_value;
     double min;
     double max;
-    bool whole; //!< only whole numbers (a count, a choice, a switch)
+    bool whole;                                  //!< only whole numbers (a count, a choice, a switch)
+    std::span<const std::string_view> choices{}; //!< a choice option's value names (value = index), else empty
 
-    [[nodiscard]] bool is_switch() const noexcept { return whole && min == 0.0 && max == 1.0; }
+    [[nodiscard]] bool is_choice() const noexcept { return !choices.empty(); }
+    [[nodiscard]] bool is_switch() const noexcept { return whole && min == 0.0 && max == 1.0 && !is_choice(); }
 };
+
+// A per-lane input of a model (model_entry::needs): declared once, with its key, unit and meaning.
+enum class model_input : std::uint8_t {
+    da_dot,  //!< drag derivative of the relative semi-major axis (koenig_j2_drag.hpp)
+    dex_dot, //!< drag derivative of the relative eccentricity vector, x in the chief's perigee frame
+    dey_dot, //!< the same, y
+};
+struct model_input_info {
+    model_input id;
+    std::string_view key;     //!< name in listings
+    std::string_view unit;    //!< e.g. "1/s"
+    std::string_view meaning; //!< one line for `relmc models`
+};
+inline constexpr std::array<model_input_info, 3> model_inputs{{
+    {model_input::da_dot, "da_dot", "1/s", "drag derivative of the relative semi-major axis"},
+    {model_input::dex_dot, "dex_dot", "1/s", "drag derivative of the relative eccentricity vector, chief perigee x"},
+    {model_input::dey_dot, "dey_dot", "1/s", "drag derivative of the relative eccentricity vector, chief perigee y"},
+}};
+[[nodiscard]] constexpr const model_input_info& input_info(model_input q) noexcept
+{
+    return model_inputs[static_cast<std::size_t>(q)];
+}
 
 // Everything a model kernel reads for a batch of n lanes (see the header comment).
 struct model_batch {
@@ -79,6 +111,8 @@ struct model_batch {
     std::span<const soa_cview> chief_inputs; //!< [6 x n each] the entry's chief_inputs, in order
     soa_cview rel0;                          //!< [6 x n] relative state at epoch, LVLH, osculating frame rate
     std::span<const double> options;         //!< the entry's options, in order
+    //! [needs.size() x n] the entry's per-lane inputs (row q: entry.needs[q]), or empty (data.empty()): none
+    soa_cview lane_inputs{};
 };
 
 using model_kernel = void (*)(const model_batch& in, std::span<const double> t, std::span<double> out);
@@ -90,6 +124,7 @@ struct model_entry {
     std::span<const chief_transform* const> chief_inputs; //!< derived chief elements the kernel reads
     std::span<const model_option> options;                //!< settings the kernel reads
     model_kernel kernel;
+    std::span<const model_input> needs{}; //!< per-lane inputs the kernel reads (model_batch::lane_inputs)
 };
 
 // A model of the registry. Compares by identity: there is one entry per model.
@@ -130,6 +165,14 @@ inline constexpr double critical_inclination_margin_deg = 1.0;
 [[nodiscard]] bool option_allows(const model_option& o, double v) noexcept;
 // The names of m's options, comma separated, or "none" (for messages).
 [[nodiscard]] std::string option_names(const model_entry& m);
+// The value of choice option o called `name` (the index of the name in o.choices), or nothing.
+[[nodiscard]] std::optional<double> choice_value(const model_option& o, std::string_view name) noexcept;
+// The name of value v of choice option o ("" if v names none).
+[[nodiscard]] std::string_view choice_name(const model_option& o, double v) noexcept;
+// Value v of option o as text: a choice option's name, else the shortest decimal that reads back to v.
+[[nodiscard]] std::string option_value_text(const model_option& o, double v);
+// Whether model m reads the per-lane input q.
+[[nodiscard]] bool model_needs(const model_entry& m, model_input q) noexcept;
 
 // Lanes per block of the batch kernels (vector_math.hpp): batches are evaluated in blocks of this many lanes.
 inline constexpr std::size_t prediction_block_lanes = 16;
@@ -137,14 +180,17 @@ inline constexpr std::size_t prediction_block_lanes = 16;
 // Multi-time batch prediction: chief0 and rel0 are 6 x n structure-of-arrays; out holds t.size() consecutive 6 x n
 // blocks (component j of lane i at t[k] at out[(6 k + j) n + i]), out.size() >= 6 n t.size(). options are the model's
 // option values in declaration order (empty: the defaults). The chief inputs the model needs are computed here.
+// lane_inputs: m.needs.size() x n per-lane inputs (row q: m.needs[q]), or empty (none given; the model's validity
+// says what it does then).
 void predict_batch_times(const model_entry& m, const constants& c, soa_cview chief0, soa_cview rel0,
-                         std::span<const double> t, std::span<double> out, std::span<const double> options = {});
+                         std::span<const double> t, std::span<double> out, std::span<const double> options = {},
+                         soa_cview lane_inputs = {});
 // Batch prediction at one time: out is 6 x n and may be the same storage as rel0. Same bits as predict_batch_times.
 void predict_batch(const model_entry& m, const constants& c, soa_cview chief0, soa_cview rel0, double t, soa_view out,
-                   std::span<const double> options = {});
-// One lane at one time. Same bits as the batch forms.
+                   std::span<const double> options = {}, soa_cview lane_inputs = {});
+// One lane at one time (lane_inputs: the m.needs.size() inputs of the lane, or empty). Same bits as the batch forms.
 [[nodiscard]] state6 predict(const model_entry& m, const constants& c, const elements& chief0, const state6& rel0_H,
-                             double t, std::span<const double> options = {});
+                             double t, std::span<const double> options = {}, std::span<const double> lane_inputs = {});
 
 // ---- rules ---------------------------------------------------------------------------------------------------------
 
