@@ -608,6 +608,15 @@ TEST(TimeSeriesAccumulator, GroupsAreTheirOwnSamplesAndPoolToAll)
     EXPECT_TRUE(back == grouped);
     EXPECT_EQ(back.groups(), 3U);
     EXPECT_THROW(grouped.add_series(std::vector<double>(n_times), 3), std::invalid_argument);
+    // A long series no group holds (a chunk whose samples are all invalid) is a few words and reads back, also as
+    // the last state of a checkpoint (nothing after it).
+    const time_series_accumulator none(5001, 6, 2);
+    std::vector<std::uint64_t> wn;
+    none.serialize(wn);
+    EXPECT_EQ(wn.size(), 5U);
+    std::span<const std::uint64_t> inn(wn);
+    EXPECT_TRUE(time_series_accumulator::deserialize(inn) == none);
+    EXPECT_TRUE(inn.empty());
     time_series_accumulator two(n_times, 6, 2);
     EXPECT_THROW(two.merge(grouped), std::invalid_argument);
 }

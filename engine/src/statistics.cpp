@@ -777,14 +777,16 @@ time_series_accumulator time_series_accumulator::deserialize(std::span<const std
     const auto p = take(in, "series precision");
     const auto n = take(in, "series length");
     const auto groups = take(in, "series groups");
-    if (p > static_cast<std::uint64_t>(quantile_sketch::max_precision_bits) || n > in.size() || groups == 0 ||
-        groups > in.size())
+    // n is checked against the words left only where a group holds accumulators: a series no group holds is 3 + G
+    // words whatever its length (e.g. a rule none of whose samples in a chunk is valid).
+    if (p > static_cast<std::uint64_t>(quantile_sketch::max_precision_bits) || groups == 0 || groups > in.size())
         throw std::invalid_argument("statistics state: malformed time series header");
     time_series_accumulator s(static_cast<std::size_t>(n), static_cast<int>(p), static_cast<std::size_t>(groups));
     for (auto& g : s.groups_) {
         const auto flag = take(in, "series group flag");
         if (flag > 1) throw std::invalid_argument("statistics state: malformed time series group flag");
         if (flag == 0) continue;
+        if (n > in.size()) throw std::invalid_argument("statistics state: time series longer than its state");
         g.reserve(n);
         for (std::uint64_t k = 0; k < n; ++k) {
             g.push_back(scalar_accumulator::deserialize(in));
