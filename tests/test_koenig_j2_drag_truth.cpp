@@ -182,7 +182,7 @@ TEST(koenig_j2_drag_truth, gauss_rates_match_the_truths_mean_element_drift)
 //   HP,  e = 0.08        332 / 1.3 m     0.86 / 0.18 m   6.3 / 0.25 m      0.99 m
 // (koenig_j2_drag_eccentric on the e = 0.08 chief: 1.45 and 1.47 m with gauss, 59.5 and 8.7 m with the fit). The
 // one-orbit fit sees the within-orbit variation of the density (the oblate Earth's altitude, Harris-Priester's
-// diurnal bulge) and extrapolates it: its da_dot is 6 .. 28 % off near-circular, 20 % at e = 0.08; fitted to more
+// diurnal bulge) and extrapolates it: its da_dot is 2 .. 28 % off the truth's mean da slope; fitted to more
 // orbits it converges (HP at e = 0.001, 1, 2, 5, 15 orbits: -3.94, -4.71, -5.16, -5.38e-11 / s; gauss -5.47e-11, the
 // truth's mean da slope -5.49e-11). Bounds: gauss <= 1/10 of koenig_j2, fit <= 1/2 of it over 15 orbits, both <= it
 // over the first orbit, the 15-orbit fit <= 1/20.
