@@ -1,5 +1,6 @@
 #include "relmc/engine/case_batch.hpp"
 
+#include "relmc/engine/drag_derivatives.hpp"
 #include "relmc/engine/evaluate.hpp"
 
 #include <omp.h>
@@ -82,7 +83,7 @@ void propagate_model(const case_setup& s, std::span<const initial_relative_state
     // A grid a lane: each lane is its own block (a lane's bits do not depend on its block, models.hpp).
     const std::size_t B = grid.per_lane() ? 1 : model_block_lanes(m);
     struct buffers {
-        std::vector<double> el, r0, pred;
+        std::vector<double> el, r0, pred, in;
     };
     for_blocks((n + B - 1) / B, threads, [] { return buffers{}; }, [&](buffers& w, std::size_t b) {
         const std::size_t i0 = b * B, nb = std::min(B, n - i0);
@@ -94,7 +95,17 @@ void propagate_model(const case_setup& s, std::span<const initial_relative_state
             set_lane6({w.r0, nb}, q, rel0[i0 + q].osculating);
         }
         const std::span<const double> t = grid.of(i0);
-        predict_batch_times(model, s.c, {w.el, nb}, {w.r0, nb}, t, w.pred, with.options);
+        // A model's per-lane inputs (a drag model's derivatives), lane by lane as relmc propagate computes them.
+        const std::size_t n_in = model.needs.size();
+        w.in.assign(n_in * nb, 0.0);
+        for (std::size_t q = 0; q < nb && n_in > 0; ++q) {
+            const std::vector<double> v = case_lane_inputs(model, with.options, s.c, s.fm, s.chief(i0 + q),
+                                                           rel0[i0 + q].osculating, rel0[i0 + q].rotating,
+                                                           s.spacecraft_of(i0 + q), with.truth);
+            for (std::size_t r = 0; r < n_in; ++r) w.in[r * nb + q] = v[r];
+        }
+        predict_batch_times(model, s.c, {w.el, nb}, {w.r0, nb}, t, w.pred, with.options,
+                            n_in > 0 ? soa_cview{w.in, nb} : soa_cview{});
         // The rotating states: (6 k + j) nb + q -> ((i0 + q) m + k) 6 + j, 16 lanes at a time so that what is read
         // (16 lanes of each output) and written (16 rows of m 6 values) stays in cache.
         if (!out.rotating.empty())
@@ -113,13 +124,16 @@ void propagate_model(const case_setup& s, std::span<const initial_relative_state
                 for (std::size_t j = 0; j < 6; ++j) ok = ok && std::isfinite(w.pred[(6 * k + j) * nb + q]);
             if (!out.status.empty()) out.status[i] = ok ? case_status::ok : case_status::not_finite;
             if (out.inertial.empty()) continue;
-            // A model's rotating velocity is its two-body chief's frame rate (osculating convention), the inertial
-            // difference follows from that chief's rate at t (lvlh.hpp).
+            // The inertial difference through the model's declared velocity convention (models.hpp), the frame of
+            // its chief advanced on the two-body orbit (as relmc propagate converts it).
+            const velocity_frame from = velocity_convention(model) == model_velocity::j2_rolling
+                                            ? velocity_frame::rotating
+                                            : velocity_frame::osculating;
             for (std::size_t k = 0; k < m; ++k) {
                 state6 x;
                 for (std::size_t j = 0; j < 6; ++j) x[static_cast<Eigen::Index>(j)] = w.pred[(6 * k + j) * nb + q];
-                const vec3 omega = lvlh_from_elements(kepler_advance(s.chief(i), s.c.mu, t[k]), s.c.mu).omega_HN_H;
-                const state6 v = convert_velocity(x, velocity_frame::osculating, velocity_frame::inertial, omega);
+                const state6 chief_N = cartesian_from_elements(kepler_advance(s.chief(i), s.c.mu, t[k]), s.c.mu);
+                const state6 v = convert_velocity(x, from, velocity_frame::inertial, model_frame_rate(model, s.c, chief_N));
                 for (std::size_t j = 0; j < 6; ++j) out.inertial[(i * m + k) * 6 + j] = v[static_cast<Eigen::Index>(j)];
             }
         }

@@ -169,7 +169,8 @@ py::tuple propagate(const std::string& model_name, const case_args& a, const py:
     propagator_choice with;
     with.model = truth ? nullptr : *model;
     if (!truth) with.options = model_options_from_values(options, **model);
-    if (truth) {
+    {
+        // The truth's options; a drag model's fitted inputs integrate the truth too (relmc propagate does both).
         truth_integrator ti = truth_integrator::rkn86;
         if (integrator) {
             const auto x = truth_integrator_from_string(*integrator);

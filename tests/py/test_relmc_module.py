@@ -96,6 +96,24 @@ def test_propagate_equals_cli(model, options, extra):
         np.testing.assert_array_equal(ine[i], cli_states(model, CHIEF, d[i], t, extra, velocity="inertial")[1])
 
 
+def test_drag_model_equals_cli():
+    # koenig_j2_drag reads per-lane inputs (its drag derivatives, from the forces and coefficients) besides the state
+    chief = dict(CHIEF, a_m=6.9e6, e=0.01)
+    d = deputies(18, seed=6)
+    t = np.array([0.0, 3000.0, 6000.0])
+    kw = {"forces": "two_body,j2,drag", "force_options": {"drag.density": "exponential"},
+          "spacecraft": {"cd_area_over_mass": (0.01, 0.02)}}
+    extra = ("--forces", "two_body,j2,drag", "--force-option", "drag.density=exponential", "--cd_area_over_mass",
+             "0.01,0.02")
+    rot, st = relmc.propagate("koenig_j2_drag", chief, d, t, threads=2, **kw)
+    ine, _ = relmc.propagate("koenig_j2_drag", chief, d, t, output_velocity="inertial", threads=2, **kw)
+    assert (st == 0).all()
+    for i in (0, 16, 17):
+        r_cli, w_cli = cli_states("koenig_j2_drag", chief, d[i], t, extra)
+        np.testing.assert_array_equal(rot[i], r_cli)
+        np.testing.assert_array_equal(ine[i], w_cli)
+
+
 def test_propagate_chief_per_deputy_and_times_per_deputy():
     d = deputies(20, seed=2)
     chiefs = np.zeros(20, dtype=[(k, "f8") for k in ("a_m", "e", "i_deg", "f_deg")])
