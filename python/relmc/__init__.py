@@ -7,7 +7,8 @@ ending in ``_deg``; relative states ``[x, y, z, vx, vy, vz]`` in the chief's LVL
 z orbit normal). Velocities come in two conventions and every function says which:
 
 * ``"rotating"``: d/dt of the LVLH coordinates (the frame's true rate under the chosen forces; a model predicts the
-  rate of its own osculating two-body frame);
+  rate of the frame it declares, :func:`models` ``velocity``: its osculating two-body frame, or the J2 frame with its
+  roll for koenig_j2 / gim_alfriend);
 * ``"inertial"``: the inertial difference v_D - v_C on LVLH axes (Hou's J2 rules use it).
 
 Functions: :func:`propagate`, :func:`init`, :func:`run`, :func:`open`, :func:`models`, :func:`rules`,

@@ -404,8 +404,10 @@ py::list models()
         for (const chief_transform* t : x->chief_inputs) inputs.append(std::string(t->name));
         d["chief_inputs"] = inputs;
         d["options"] = option_list(*x);
-        // models.hpp: a kernel takes and returns the rate of its own osculating two-body frame
-        d["velocity"] = "rotating (the rate of the model's osculating two-body chief frame)";
+        // models.hpp model_velocity: what the rotating velocity a model returns is the rate of
+        d["velocity"] = velocity_convention(*x) == model_velocity::j2_rolling
+                            ? "rotating: the rate of the chief's frame under two-body + J2, with its roll"
+                            : "rotating: the rate of the chief's osculating two-body frame";
         l.append(d);
     }
     return l;
