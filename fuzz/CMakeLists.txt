@@ -23,7 +23,9 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
   add_library(relmc_fuzz_parsers STATIC ${kernel_sources} ${root}/engine/src/study.cpp ${root}/engine/src/truth_integrator.cpp
               ${root}/engine/src/truth_forces.cpp
-              ${root}/engine/src/parameter.cpp ${root}/engine/src/domains.cpp ${root}/engine/cli/case_input.cpp)
+              ${root}/engine/src/parameter.cpp ${root}/engine/src/domains.cpp ${root}/engine/src/case_values.cpp
+              ${root}/engine/src/input_file.cpp
+              ${root}/engine/cli/case_input.cpp)
   target_include_directories(relmc_fuzz_parsers PUBLIC ${root}/kernels/include ${root}/engine/include
                                                        ${root}/engine/cli)
   target_compile_options(relmc_fuzz_parsers PUBLIC ${sanitizers} -fsanitize=fuzzer-no-link -Wno-psabi)

@@ -92,7 +92,9 @@ double check_in_domain(const std::string& flag, const std::string& key, double v
 elements chief_from_values(const keyed_values& items, const constants& c)
 {
     std::array<std::optional<double>, 6> given{};
-    for (const auto& [key, value] : items) {
+    for (const auto& item : items) {
+        const std::string& key = item.first; // a plain reference: clang 14 (the fuzz build) captures no bindings
+        const double value = item.second;
         const auto it =
             std::find_if(chief_keys.begin(), chief_keys.end(), [&key](const auto& k) { return key == k.first; });
         if (it == chief_keys.end())
