@@ -9,11 +9,14 @@
 
 #include <omp.h>
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <cstddef>
 #include <cstring>
+#include <ctime>
 #include <limits>
 #include <span>
 #include <string>
@@ -222,5 +225,69 @@ template <class T> inline std::span<const unsigned char> bytes_of(std::span<cons
 {
     return {reinterpret_cast<const unsigned char*>(v.data()), v.size_bytes()};
 }
+
+// ---- shared by the writer (result_file.cpp) and the skeleton it creates (result_skeleton.cpp) ----
+
+// zlib allocates and frees ~270 kB of deflate state for every compressed HDF5 chunk. With glibc's default dynamic
+// thresholds each free at the top of the heap trims it (brk), and on virtual machines the TLB shootdown of that
+// trim cost milliseconds: it dominated append() (measured 50 ms per 64-sample chunk, 2 rules x 4 tables). Keep
+// freed memory up to 256 MiB in the heap instead; this raises neither the peak RSS nor the work done. Process-wide,
+// set once.
+inline void tune_allocator_once()
+{
+    static const bool done = [] {
+        mallopt(M_MMAP_THRESHOLD, 32 << 20);
+        mallopt(M_TRIM_THRESHOLD, 256 << 20);
+        return true;
+    }();
+    (void)done;
+}
+
+inline std::string utc_now_iso8601()
+{
+    const std::time_t t = std::time(nullptr);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return buf;
+}
+
+// HDF5 chunk rows for per-sample tables: a divisor of the run's chunk size, so that every run chunk writes whole
+// HDF5 chunks (written once, never rewritten in place), and not larger than 16384 rows when a divisor allows.
+inline hsize_t table_chunk_rows(const result_layout& l)
+{
+    const std::uint64_t c = l.chunk_size;
+    std::uint64_t rows = c;
+    if (c > 16384) {
+        for (std::uint64_t d = 16384; d >= 256; --d)
+            if (c % d == 0) {
+                rows = d;
+                break;
+            }
+    }
+    return std::max<hsize_t>(1, std::min<std::uint64_t>(rows, l.n_samples));
+}
+
+// HDF5 chunk rows (samples) for trajectories: a divisor of the chunk size with at most ~1 MiB per HDF5 chunk of
+// a [K, T, 3] dataset. One sample per HDF5 chunk would cost a deflate setup (~270 kB zeroed state) per sample.
+inline hsize_t trajectory_chunk_rows(const result_layout& l)
+{
+    const std::uint64_t per_sample = std::max<std::uint64_t>(1, l.time.size() * 3 * sizeof(double));
+    const std::uint64_t cap = std::max<std::uint64_t>(1, (std::uint64_t{1} << 20) / per_sample);
+    std::uint64_t rows = 1;
+    for (std::uint64_t d = std::min(cap, l.chunk_size); d >= 1; --d)
+        if (l.chunk_size % d == 0) {
+            rows = d;
+            break;
+        }
+    return std::max<hsize_t>(1, std::min<std::uint64_t>(rows, l.n_trajectories));
+}
+
+inline void write_units(hid_t obj, std::string_view units) { h5::write_attribute(obj, "units", units); }
+
+// The error-vs-time datasets of a metric: count, then the summary's values (result_file_format.hpp).
+inline const std::array<const char*, 1 + summary_value_names.size()> stat_names{
+    "count", "mean", "rms", "min", "max", "p1", "p5", "p25", "p50", "p75", "p90", "p95", "p99"};
 
 } // namespace relmc::result_format
