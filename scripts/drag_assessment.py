@@ -48,6 +48,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from truth_ladder import count_samples  # noqa: E402  (same folder: the sweep-point count of a study)
+
 try:
     import h5py  # noqa: E402
 except ImportError:  # pragma: no cover
@@ -92,17 +94,6 @@ def run_text(text, name, field, derivatives):
     if field:
         out += ["", "[truth.gravity_field]", "degree = 20"]
     return "\n".join(out) + "\n"
-
-
-def count_samples(study):
-    g = 1
-    for section in ("chief", "deputy"):
-        for v in study.get(section, {}).values():
-            if isinstance(v, list):
-                g *= len(v)
-            elif isinstance(v, dict) and "grid" in v:
-                g *= int(v["count"])
-    return g * int(study["study"].get("samples", 1))
 
 
 def make_runs(study_path, outdir, samples):

@@ -61,8 +61,8 @@ printf 'leo_truth_ladder: 5 rungs %d.%01d s (tables in %s)\n' $((ms / 1000)) $((
 echo "$figures/leo_truth_ladder.png"
 
 # The LEO drag assessment (README "Which model to use where"): studies/leo_drag_assessment.toml and the three variants
-# drag_assessment.py writes from it (derivatives gauss / fit, truth J2 + drag / 20 x 20 field + drag), 864 samples
-# each (~1 min on 2 cores); the Markdown tables go to a file.
+# drag_assessment.py writes from it (derivatives gauss / fit, truth J2 + drag / 20 x 20 field + drag), 1296 samples
+# each; the Markdown tables go to a file.
 start=$(date +%s%N)
 "$python" scripts/drag_assessment.py "$relmc" --results "$results/leo_drag_assessment" \
     --figure "$figures/leo_drag_assessment.png" ${THREADS:+--threads "$THREADS"} >"$results/leo_drag_assessment.md"
