@@ -229,13 +229,17 @@ def labelled(data):
     return rows
 
 
-def tables(data, ok):
+def sample_axes(data):
+    """The per-sample axes every table and panel is cut along (the samples of the first run; all runs share them):
+    the /samples columns, the initial separation, the eccentric chiefs, the ballistic difference, perigee [km]."""
     first = data["j2_gauss"]
     s = first["samples"]
-    sep = first["sep0"]
-    ecc = s["e"] >= 0.05
-    dB = s["cd_area_over_mass_deputy"] / s["cd_area_over_mass_chief"] - 1.0
-    hp = s["hp_m"] / 1e3
+    return (s, first["sep0"], s["e"] >= 0.05,
+            s["cd_area_over_mass_deputy"] / s["cd_area_over_mass_chief"] - 1.0, s["hp_m"] / 1e3)
+
+
+def tables(data, ok):
+    s, sep, ecc, dB, hp = sample_axes(data)
     size = np.maximum(np.abs(s["x_m"]), np.abs(s["z_m"]))
     out = []
     for truth, label in (("j2", "J2 + drag"), ("field", "20x20 field + drag")):
@@ -289,12 +293,7 @@ def tables(data, ok):
 
 
 def figure(data, ok, path):
-    first = data["j2_gauss"]
-    s = first["samples"]
-    sep = first["sep0"]
-    ecc = s["e"] >= 0.05
-    dB = s["cd_area_over_mass_deputy"] / s["cd_area_over_mass_chief"] - 1.0
-    hp = s["hp_m"] / 1e3
+    s, sep, ecc, dB, hp = sample_axes(data)
     curves = [("koenig_j2", "gauss", "koenig_j2", "C0", "-"), ("gim_alfriend", "gauss", "gim_alfriend", "C1", "-"),
               ("yamanaka_ankersen", "gauss", "yamanaka_ankersen", "C2", "-"),
               ("koenig_j2_drag, gauss", "gauss", "koenig_j2_drag", "C3", "-"),
