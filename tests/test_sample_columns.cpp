@@ -12,6 +12,8 @@
 #include <cstring>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -50,6 +52,40 @@ TEST(sample_columns, every_study_parameter_has_its_column_in_its_units)
     }
     EXPECT_EQ(checked, param_catalogue().size());
     EXPECT_GE(checked, 14U); // a, hp, e, i, raan, argp, f, x, y, z, vx, vy, vz, rho: the catalogue is not empty
+}
+
+// One unit per quantity across the tables (result_columns.hpp, docs/hdf5-schema.md): a column name, with the control
+// table's final_ prefix taken off (final_d_raan_rate is d_raan_rate over the last segment), has the same units in
+// every table it appears in. The truth table's drift rates are per revolution of the chief (Hou eq. 35); the control
+// tables once stored the same rates in rad/s, which this test refused.
+TEST(sample_columns, a_quantity_has_one_unit_in_every_table)
+{
+    struct seen {
+        std::string units, table;
+    };
+    std::vector<std::pair<std::string, seen>> first;
+    std::size_t shared = 0;
+    auto check = [&](const char* table, std::span<const column_def> cols) {
+        for (const column_def& c : cols) {
+            std::string name(c.name);
+            if (name.starts_with("final_")) name.erase(0, 6);
+            const auto it = std::find_if(first.begin(), first.end(), [&](const auto& q) { return q.first == name; });
+            if (it == first.end()) {
+                first.push_back({name, {c.units, table}});
+                continue;
+            }
+            ++shared;
+            EXPECT_EQ(std::string(c.units), it->second.units)
+                << "column " << c.name << " of " << table << " against " << name << " of " << it->second.table;
+        }
+    };
+    check("/samples", columns_of<sample_input_row>());
+    check("truth/samples", columns_of<truth_sample_row>());
+    check("<model>/samples", columns_of<model_sample_row>());
+    check("/control/<rule>/samples", columns_of<control_sample_row>());
+    check("/control/<rule>/maneuvers", columns_of<control_maneuver_row>());
+    // sample_index and status in every table, the three drift rates in truth, control samples and maneuvers.
+    EXPECT_GE(shared, 4U + 3U + 6U);
 }
 
 } // namespace

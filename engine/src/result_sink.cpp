@@ -115,20 +115,23 @@ void copy_trajectory(std::span<double> r, std::span<double> v, const std::vector
         }
 }
 
+// The control records of a chunk's samples as rows. The drift rates, Hou's Delta_1..3 in rad/s as eq. (33) takes
+// them, are stored per revolution of the chief (times its period, /samples `period`), the truth table's unit.
 void fill_control_rows(std::span<control_sample_row> rows, std::span<control_maneuver_row> mrows, std::uint64_t J,
-                       const std::vector<control_record>& recs)
+                       const std::vector<control_record>& recs, std::span<const sample_input_row> inputs)
 {
     for (std::size_t i = 0; i < recs.size(); ++i) {
         const control_record& cr = recs[i];
+        const double per_rev = inputs[i].period; // [s/rev]
         control_sample_row& row = rows[i];
         row.status = static_cast<std::int32_t>(cr.status);
         row.maneuvers = 0;
         for (const auto& mv : cr.maneuvers) row.maneuvers += mv.status == maneuver_status::applied ? 1 : 0;
         row.final_revolutions = cr.final_revolutions;
         row.dv_total = cr.dv_total;
-        row.final_d_raan_rate = cr.final_drift_rates.x();
-        row.final_d_arglat_rate = cr.final_drift_rates.y();
-        row.final_d_mean_anomaly_rate = cr.final_drift_rates.z();
+        row.final_d_raan_rate = cr.final_drift_rates.x() * per_rev;
+        row.final_d_arglat_rate = cr.final_drift_rates.y() * per_rev;
+        row.final_d_mean_anomaly_rate = cr.final_drift_rates.z() * per_rev;
         for (const auto& mv : cr.maneuvers) {
             if (mv.index < 0 || static_cast<std::uint64_t>(mv.index) >= J) continue;
             control_maneuver_row& m = mrows[i * J + static_cast<std::size_t>(mv.index)];
@@ -143,9 +146,9 @@ void fill_control_rows(std::span<control_sample_row> rows, std::span<control_man
             m.dv_z = mv.dv_H.z();
             m.dv = mv.dv;
             m.condition = mv.condition;
-            m.d_raan_rate = mv.drift_rates.x();
-            m.d_arglat_rate = mv.drift_rates.y();
-            m.d_mean_anomaly_rate = mv.drift_rates.z();
+            m.d_raan_rate = mv.drift_rates.x() * per_rev;
+            m.d_arglat_rate = mv.drift_rates.y() * per_rev;
+            m.d_mean_anomaly_rate = mv.drift_rates.z() * per_rev;
         }
     }
 }
@@ -238,8 +241,8 @@ chunk_data to_chunk_data(const study& st, const result_layout& layout, std::uint
             cd.time_stats(r, m, 0) = std::move(res.position_vs_time[r][m]); // moved: no copy
         }
         if (!res.control.empty()) {
-            fill_control_rows(cd.control_rows(r), cd.maneuver_rows(r), layout.control_slots,
-                              res.control[r]);
+            fill_control_rows(cd.control_rows(r), cd.maneuver_rows(r), layout.control_slots, res.control[r],
+                              cd.input_rows());
             for (std::size_t i = 0; i < res.count && cd.first_sample() + i < layout.n_trajectories; ++i) {
                 const auto& avg = res.control[r][i].revolution_averages;
                 auto dst = cd.revolution_averages(r, i);

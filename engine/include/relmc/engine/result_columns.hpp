@@ -10,7 +10,9 @@
 // How a column is computed: every f64 column of a table with a status column feeds one scalar_accumulator of its
 // table's table_statistics (result_statistics.hpp), over the rows with status 0; the integer columns feed none.
 //
-// Units: SI ("1" = dimensionless); the file's `units` attribute of a table lists them in column order.
+// Units: SI ("1" = dimensionless), drift rates per revolution of the chief (rad/rev, m/rev); the file's `units`
+// attribute of a table lists them in column order. A quantity has one unit in every table
+// (tests/test_sample_columns.cpp).
 #pragma once
 
 #include <cstddef>
@@ -134,9 +136,9 @@ template <class T> constexpr column_def::kind column_kind() noexcept
     X(std::int32_t, maneuvers, 0, "1", "impulses applied")                                                             \
     X(std::int32_t, final_revolutions, 0, "1", "N of eq. (35) of the final drift estimate")                            \
     X(double, dv_total, 0, "m/s", "sum of |dv| over the applied impulses")                                             \
-    X(double, final_d_raan_rate, 0, "rad/s", "Delta_1 over the segment after the last maneuver")                       \
-    X(double, final_d_arglat_rate, 0, "rad/s", "Delta_2 over the segment after the last maneuver")                     \
-    X(double, final_d_mean_anomaly_rate, 0, "rad/s", "Delta_3 over the segment after the last maneuver")
+    X(double, final_d_raan_rate, 0, "rad/rev", "Delta_1 over the segment after the last maneuver")                     \
+    X(double, final_d_arglat_rate, 0, "rad/rev", "Delta_2 over the segment after the last maneuver")                   \
+    X(double, final_d_mean_anomaly_rate, 0, "rad/rev", "Delta_3 over the segment after the last maneuver")
 
 // One maneuver slot j of one sample (/control/<rule>/maneuvers, row sample * J + j). No summary.
 #define RELMC_CONTROL_MANEUVER_COLUMNS(X)                                                                              \
@@ -153,9 +155,9 @@ template <class T> constexpr column_def::kind column_kind() noexcept
     X(double, dv_z, 0, "m/s", "impulse, LVLH z (orbit normal)")                                                        \
     X(double, dv, 0, "m/s", "|dv|")                                                                                    \
     X(double, condition, 0, "1", "condition number of the 3x3 of eq. (33)")                                            \
-    X(double, d_raan_rate, 0, "rad/s", "Delta_1 estimated before the maneuver")                                        \
-    X(double, d_arglat_rate, 0, "rad/s", "Delta_2 estimated before the maneuver")                                      \
-    X(double, d_mean_anomaly_rate, 0, "rad/s", "Delta_3 estimated before the maneuver")
+    X(double, d_raan_rate, 0, "rad/rev", "Delta_1 estimated before the maneuver")                                      \
+    X(double, d_arglat_rate, 0, "rad/rev", "Delta_2 estimated before the maneuver")                                    \
+    X(double, d_mean_anomaly_rate, 0, "rad/rev", "Delta_3 estimated before the maneuver")
 
 #define RELMC_COLUMN_MEMBER(type, name, fill, units, description) type name = fill;
 #define RELMC_COLUMN_INDEX(type, name, fill, units, description) name,
