@@ -201,9 +201,8 @@ TEST(study, minimal_example_takes_the_documented_defaults)
     EXPECT_EQ(st.consts.j2, egm2008.j2);
     EXPECT_EQ(st.param(param_id::e).present, false);
     EXPECT_EQ(st.deputy_velocity, velocity_frame::rotating);
-    EXPECT_TRUE(st.truth.forces.two_body);
-    EXPECT_TRUE(st.truth.forces.j2);
-    EXPECT_FALSE(st.truth.forces.moon_circular);
+    // Without [truth] forces: the default forces, relmc propagate's without --forces (force_registry.hpp), two-body.
+    EXPECT_EQ(enabled_force_names(st.truth.forces, ","), "two_body");
     // No rtol / atol_m: the integrator's tolerances are derived from the default accuracy (truth.hpp).
     EXPECT_EQ(st.truth.accuracy, 1e-9);
     EXPECT_EQ(st.truth.integrator, truth_integrator::rkn86);

@@ -38,6 +38,7 @@ void add_case_options(CLI::App& cmd, case_options& o, bool deputy_required)
     cmd.add_option("--mu", o.mu, "Override the gravitational parameter [m^3/s^2]")->check(domain_check(domains::mu));
     cmd.add_option("--re", o.re, "Override the Earth's equatorial radius [m]")->check(domain_check(domains::r_e));
     cmd.add_option("--j2", o.j2, "Override J2 [-]")->check(domain_check(domains::j2));
+    for (const std::string& f : default_force_names()) (o.forces += o.forces.empty() ? "" : ",") += f;
     cmd.add_option("--forces", o.forces,
                    fmt::format("Forces, comma separated, of {} (relmc models lists them): the truth's, and\n"
                                "those that set the LVLH frame's true rate (its roll r (a_p . h_hat) / |h| under the\n"

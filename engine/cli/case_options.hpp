@@ -21,7 +21,7 @@ struct case_options {
     std::string params;
     std::string preset = "egm2008";
     std::optional<double> mu, re, j2;
-    std::string forces = "two_body";
+    std::string forces; //!< --forces, comma separated (add_case_options sets the default: default_force_names)
     double moon_inclination_deg = 0.0;
     double moon_phase_deg = 0.0;
     std::string epoch;                      //!< --epoch (UTC ISO 8601)

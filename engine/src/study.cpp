@@ -604,9 +604,9 @@ void parse_truth_section(const parser& p, const section& sec, study& st)
         }
         if (const auto x = missing_required_force(fm))
             p.fail(*forces_field, fmt::format("forces must include \"{}\"", (*x)->name));
-    } else {
-        fm.two_body = true;
-        fm.j2 = true;
+    } else { // the default forces (force_registry.hpp default_force_names), as relmc propagate's
+        switch_off_all_forces(fm);
+        for (const std::string& name : default_force_names()) fm.*((*force_from_name(name))->on) = true;
     }
     if (auto f = sec.get("accuracy")) {
         st.truth.accuracy = get_in_domain(p, *f, domains::accuracy);

@@ -137,4 +137,11 @@ std::string enabled_force_names(const force_model& fm, std::string_view separato
     return s;
 }
 
+std::vector<std::string> default_force_names()
+{
+    std::vector<std::string> names;
+    for (const force_id f : enabled_forces(force_model{})) names.emplace_back(f->name);
+    return names;
+}
+
 } // namespace relmc

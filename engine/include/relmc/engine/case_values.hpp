@@ -8,6 +8,7 @@
 #include "relmc/engine/domains.hpp"
 #include "relmc/kernels/constants.hpp"
 #include "relmc/kernels/elements.hpp"
+#include "relmc/kernels/force_registry.hpp"
 #include "relmc/kernels/forces.hpp"
 #include "relmc/kernels/lvlh.hpp"
 #include "relmc/kernels/models.hpp"
@@ -91,7 +92,7 @@ void check_times(std::span<const double> t);
 // The truth's forces and the settings they read, as named by the user: --forces, the circular Moon's orbit,
 // --epoch and --force-option FORCE.NAME=VALUE items (values as text: a file path, a density model or a number).
 struct force_request {
-    std::vector<std::string> names{"two_body"}; //!< force names (force_registry.hpp)
+    std::vector<std::string> names = default_force_names(); //!< force names (force_registry.hpp)
     double moon_inclination_deg = 0.0;          //!< [deg] the circular Moon's inclination to the equator
     double moon_phase_deg = 0.0;                //!< [deg] the circular Moon's angle from +X at t = 0
     std::string epoch;                          //!< UTC ISO 8601, "" for none

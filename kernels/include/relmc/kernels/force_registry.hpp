@@ -41,5 +41,9 @@ void switch_off_all_forces(force_model& fm) noexcept;
 [[nodiscard]] std::vector<force_id> enabled_forces(const force_model& fm);
 // Their names joined by `separator` (e.g. "two_body + j2").
 [[nodiscard]] std::string enabled_force_names(const force_model& fm, std::string_view separator);
+// The forces of a truth whose forces are not named: force_model{}'s switches, the required two-body term alone. A
+// study without [truth] forces and relmc propagate / init without --forces read it, so that one case gives one truth
+// in both (docs/studies.md, [truth]).
+[[nodiscard]] std::vector<std::string> default_force_names();
 
 } // namespace relmc
