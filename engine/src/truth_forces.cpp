@@ -131,15 +131,30 @@ void add(force_record& r, std::string_view name, std::string value)
     r.parameter_values.push_back(std::move(value));
 }
 
-void record_field(force_record& r, const loaded_field& lf, int degree, int order)
+// The value a force runs with for one of its declared options, as text: the given value, else the default; a
+// default that names another option of the force (gravity_field's order = "degree") is that option's value.
+std::string option_value_text(const force_settings& s, const force_option& o)
 {
-    add(r, "file", lf.given);
+    if (o.text) return text(s, o.force, o.name);
+    if (!given(s, o.force, o.name))
+        if (const force_option* other = find_force_option(o.force, o.default_text)) return option_value_text(s, *other);
+    return number_text(number(s, o.force, o.name));
+}
+
+// Every declared option of a force (options_table) with the value it runs with: the record holds each parameter a
+// study or --force-option can set, whether or not the chosen variant reads it (drag's exponential constants under
+// Harris-Priester), so that the record and the declaration cannot drift apart (tests/cli/run_truth_forces.sh).
+void record_options(force_record& r, const force_settings& s, std::string_view force)
+{
+    for (const force_option* o : options_of_force(force)) add(r, o->name, option_value_text(s, *o));
+}
+
+void record_field(force_record& r, const loaded_field& lf)
+{
     add(r, "path", lf.path);
     add(r, "sha256", lf.sha256);
     add(r, "model", lf.field.name);
     add(r, "tide_system", lf.field.tide_system);
-    add(r, "degree", std::to_string(degree));
-    add(r, "order", std::to_string(order));
     add(r, "mu_m3ps2", number_text(lf.field.mu));
     add(r, "r_ref_m", number_text(lf.field.r_ref));
 }
@@ -259,6 +274,7 @@ configured_forces configure_forces(const force_model& switches, const force_sett
     for (const force_id f : enabled_forces(fm)) {
         force_record r;
         r.name = std::string(f->name);
+        record_options(r, s, f->name);
         if (f->on == &force_model::zonal) {
             const loaded_field lf = load_field(s, "zonal");
             const int n = static_cast<int>(number(s, "zonal", "degree"));
@@ -266,7 +282,7 @@ configured_forces configure_forces(const force_model& switches, const force_sett
                 throw force_config_error("zonal", "degree",
                                          fmt::format("the file {} stops at degree {}", lf.given, lf.field.max_degree));
             fm.zonal_terms = std::make_shared<const gravity_terms>(make_gravity_terms(lf.field, n, 0));
-            record_field(r, lf, n, 0);
+            record_field(r, lf);
         } else if (f->on == &force_model::gravity_field) {
             const loaded_field lf = load_field(s, "gravity_field");
             const int n = static_cast<int>(number(s, "gravity_field", "degree"));
@@ -278,7 +294,7 @@ configured_forces configure_forces(const force_model& switches, const force_sett
                 throw force_config_error("gravity_field", "order", fmt::format("must not exceed degree = {}", n));
             fm.field_terms = std::make_shared<const gravity_terms>(make_gravity_terms(lf.field, n, m));
             fm.earth_rotation_angle0 = earth_rotation_angle(*ep);
-            record_field(r, lf, n, m);
+            record_field(r, lf);
             add(r, "earth_rotation_angle0_rad", number_text(fm.earth_rotation_angle0));
             add(r, "earth_rotation", "ERA(UT1 = UTC) + omega t, IERS 2010 eq. 5.15; N = CIRS of the epoch, frozen; "
                                      "no polar motion");
@@ -292,19 +308,12 @@ configured_forces configure_forces(const force_model& switches, const force_sett
             am.exponential.scale_height = number(s, "drag", "scale_height_m");
             fm.reentry_altitude = number(s, "drag", "reentry_altitude_m");
             fm.atmosphere = std::make_shared<const atmosphere_model>(am);
-            add(r, "density", density);
             if (am.kind == atmosphere_kind::harris_priester) {
-                add(r, "hp_exponent", number_text(am.harris_priester.n));
                 add(r, "hp_lag_rad", number_text(am.harris_priester.lag));
                 add(r, "hp_table", "Montenbruck & Gill 2000 Table 3.8, mean solar activity");
-            } else {
-                add(r, "rho0_kgpm3", number_text(am.exponential.rho0));
-                add(r, "h0_m", number_text(am.exponential.h0));
-                add(r, "scale_height_m", number_text(am.exponential.scale_height));
             }
             add(r, "altitude_reference", fmt::format("ellipsoid a = {:.17g} m, f = {:.17g}", am.r_ref, am.flattening));
             add(r, "atmosphere_rotation_radps", number_text(earth_rotation_rate));
-            add(r, "reentry_altitude_m", number_text(fm.reentry_altitude));
             add(r, "coefficients", "per sample: [chief] / [deputy] cd_area_over_mass (/samples columns)");
         } else if (f->on == &force_model::srp) {
             srp_model sm = default_srp;
@@ -314,8 +323,6 @@ configured_forces configure_forces(const force_model& switches, const force_sett
                                                   : shadow_model::conical;
             sm.p_sun = number(s, "srp", "p_sun_npm2");
             fm.radiation = std::make_shared<const srp_model>(sm);
-            add(r, "shadow", shadow);
-            add(r, "p_sun_npm2", number_text(sm.p_sun));
             add(r, "au_m", number_text(sm.au));
             add(r, "r_sun_m", number_text(sm.r_sun));
             add(r, "r_earth_shadow_m", number_text(sm.r_earth));
