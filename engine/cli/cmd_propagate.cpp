@@ -1,15 +1,18 @@
-// relmc propagate: the relative state predicted by one model (or numerical truth) at given times.
+// relmc propagate: the relative state predicted by one model (or numerical truth) at given times, through the engine's
+// path of many cases (case_batch.hpp's propagate_cases, one lane), the one the Python module's relmc.propagate runs.
 #include "case_options.hpp"
 #include "commands.hpp"
 #include "json_out.hpp"
 
-#include "relmc/engine/drag_derivatives.hpp"
+#include "relmc/engine/case_batch.hpp"
 #include "relmc/engine/study.hpp"
 #include "relmc/engine/truth.hpp"
 
 #include <fmt/core.h>
 
+#include <cmath>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -25,8 +28,158 @@ struct propagate_options {
     std::string times;
     double accuracy = default_truth_accuracy;
     std::string integrator{to_string(all_truth_integrators[0])};
+    bool integrator_given = false; //!< --integrator on the command line (else dop853 under drag, rkn86 otherwise)
     double rtol = 0.0;
 };
+
+// The truth flags: --accuracy, --integrator, --rtol.
+void add_truth_flags(CLI::App& cmd, propagate_options& o, CLI::Option*& integrator_option)
+{
+    cmd.add_option("--accuracy", o.accuracy,
+                   "Truth only: target relative position error over the run, relative to the\n"
+                   "separation (the integrator's tolerances are derived from it)")
+        ->capture_default_str()
+        ->check(domain_check(domains::accuracy));
+    std::vector<std::string> integrators;
+    std::string integrator_help = "Truth only: the integrator:";
+    for (const truth_integrator i : all_truth_integrators) {
+        integrators.emplace_back(to_string(i));
+        integrator_help += fmt::format("\n  {}: {}", to_string(i), describe(i));
+    }
+    integrator_help += "\n(default rkn86; dop853 when --forces has drag, as in a study: the RKN 8(6) needs 1000x\n"
+                       "tighter tolerances under velocity-dependent forces)";
+    integrator_option =
+        cmd.add_option("--integrator", o.integrator, integrator_help)->check(CLI::IsMember(integrators));
+    cmd.add_option("--rtol", o.rtol,
+                   "Truth only, expert override: the relative state's tolerance instead of the one\n"
+                   "derived from --accuracy (the chief's keeps its derived ratio to it)")
+        ->check(domain_check(domains::rtol));
+}
+
+constexpr const char* propagate_footer =
+    "Positions and velocities are printed in the chief's LVLH frame at each time. A given rotating\n"
+    "velocity is d/dt of the LVLH coordinates with the frame's true rate under --forces. Truth prints\n"
+    "that rate; a model prints its own prediction of it in its declared convention: the osculating\n"
+    "two-body frame of its chief (omega_x = 0), or for koenig_j2 and gim_alfriend the chief's frame\n"
+    "under J2 (its roll included); every model starts from the deputy's exact inertial state, and\n"
+    "velocity_inertial_mps converts through that convention (docs/studies.md).\n"
+    "--json prints {\"model\", \"states\": [{t_s, position_m, velocity_rotating_mps,\n"
+    "velocity_inertial_mps}, ..]}, and \"options\": {NAME: VALUE} for a model that has options.\n"
+    "Example: relmc propagate --model yamanaka_ankersen --chief a_m=7.5e6,e=0.1 \\\n"
+    "           --deputy x_m=100,y_m=0,z_m=50,vx_mps=0,vy_mps=-0.2,vz_mps=0.1 --t_s 0,3000,6000 --json";
+
+// One case propagated: the states at the m times in both conventions, (m, 6) each, and the lane's outcome.
+struct propagated {
+    std::vector<double> rotating, inertial;
+    case_status status = case_status::ok;
+    double t_stop = 0.0; //!< [s] truth: where it stopped (truth_batch_result::t_stop)
+};
+
+propagated propagate_case(const single_case& sc, const propagator_choice& with, std::span<const double> times)
+{
+    case_setup s;
+    s.c = sc.c;
+    s.fm = sc.fm;
+    s.chiefs = {sc.chief};
+    s.spacecraft = {sc.spacecraft};
+    const std::size_t m = times.size();
+    propagated p{std::vector<double>(6 * m), std::vector<double>(6 * m)};
+    propagate_cases(s, {&sc.rel0, 1}, output_grid::shared(times), with, 1,
+                    {p.rotating, p.inertial, {&p.status, 1}, {&p.t_stop, 1}});
+    return p;
+}
+
+[[nodiscard]] vec3 part(const std::vector<double>& x, std::size_t k, std::size_t at)
+{
+    return {x[6 * k + at], x[6 * k + at + 1], x[6 * k + at + 2]};
+}
+
+// "options": {NAME: VALUE, ..}, for a model that has options (the others' JSON keeps its shape).
+std::string json_options(const propagator_choice& with)
+{
+    std::string opts;
+    if (with.model == nullptr) return opts;
+    for (std::size_t q = 0; q < with.model->options.size(); ++q) {
+        const model_option& o = with.model->options[q];
+        opts +=
+            fmt::format("{}{}: {}", q ? ", " : "", json_string(o.name),
+                        o.is_choice() ? json_string(choice_name(o, with.options[q])) : json_number(with.options[q]));
+    }
+    return opts.empty() ? opts : fmt::format("\"options\": {{{}}}, ", opts);
+}
+
+void print_json(const std::string& name, const propagator_choice& with, std::span<const double> times,
+                const propagated& p)
+{
+    std::string body;
+    for (std::size_t k = 0; k < times.size(); ++k)
+        body += fmt::format("{}{{\"t_s\": {}, \"position_m\": {}, \"velocity_rotating_mps\": {}, "
+                            "\"velocity_inertial_mps\": {}}}",
+                            k ? ", " : "", json_number(times[k]), json_vec3(part(p.rotating, k, 0)),
+                            json_vec3(part(p.rotating, k, 3)), json_vec3(part(p.inertial, k, 3)));
+    fmt::print("{{\"model\": {}, {}\"states\": [{}]}}\n", json_string(name), json_options(with), body);
+}
+
+void print_table(const propagate_options& o, const propagator_choice& with, std::span<const double> times,
+                 const propagated& p)
+{
+    if (with.model == nullptr)
+        fmt::print("model {} ({}, forces {}, accuracy {:g}{})\n", o.model, describe(with.truth.integrator), o.c.forces,
+                   o.accuracy, o.rtol > 0.0 ? fmt::format(", rtol {:g}", o.rtol) : std::string());
+    else
+        fmt::print("model {} ({})\n", model_with_options(*with.model, with.options), with.model->source);
+    fmt::print("{:>12} {:>15} {:>15} {:>15} {:>13} {:>13} {:>13}\n", "t [s]", "x [m]", "y [m]", "z [m]", "vx [m/s]",
+               "vy [m/s]", "vz [m/s]");
+    for (std::size_t k = 0; k < times.size(); ++k) {
+        const double* s = p.rotating.data() + 6 * k;
+        fmt::print("{:>12.6g} {:>15.8g} {:>15.8g} {:>15.8g} {:>13.6g} {:>13.6g} {:>13.6g}\n", times[k], s[0], s[1],
+                   s[2], s[3], s[4], s[5]);
+    }
+    fmt::print("(velocities: rotating-frame rate; --json also gives the inertial difference)\n");
+}
+
+// The model or the truth the flags name, with its option values and the truth's options (the truth's, and a drag
+// model's derivatives from --forces and the coefficients (gauss) or the truth's first orbit (fit)).
+propagator_choice choice_of(propagate_options& o, const force_model& fm)
+{
+    const bool truth = o.model == "truth";
+    const auto model = model_from_name(o.model);
+    if (!model && !truth)
+        throw input_error(fmt::format("--model: unknown model '{}' (known: {}, truth)", o.model, model_names()));
+    if (truth && !o.options.empty()) throw input_error("--option: the truth has no model options");
+    if (!o.integrator_given && depends_on_velocity(fm)) o.integrator = to_string(truth_integrator::dop853);
+    propagator_choice with;
+    with.model = truth ? nullptr : *model;
+    if (!truth) with.options = parse_model_options(o.options, **model);
+    with.truth = truth_options_for(o.accuracy, *truth_integrator_from_string(o.integrator));
+    apply_tolerance_overrides(with.truth, o.rtol, 0.0);
+    return with;
+}
+
+void run_propagate(propagate_options& o)
+{
+    const std::vector<double> times = parse_times(o.times);
+    const single_case sc = resolve_case(o.c, o.rule);
+    const propagator_choice with = choice_of(o, sc.fm);
+    // A model outside its declared domain still prints its state, flagged on stderr (models.hpp).
+    if (with.model != nullptr)
+        if (const std::string why = outside_domain(*with.model, sc.chief); !why.empty())
+            fmt::print(stderr, "relmc: warning: {}\n", why);
+    const propagated p = propagate_case(sc, with, times);
+    if (with.model == nullptr && p.status != case_status::ok)
+        fmt::print(stderr, "relmc: truth: {} at t = {} s; later states are NaN\n",
+                   to_string(static_cast<truth_status>(p.status)), p.t_stop);
+    // A state that is not finite is not an answer: say which and fail (a study flags such samples instead).
+    for (std::size_t k = 0; k < times.size(); ++k)
+        for (std::size_t j = 0; j < 6; ++j)
+            if (!std::isfinite(p.rotating[6 * k + j]) || !std::isfinite(p.inertial[6 * k + j]))
+                throw prediction_error(
+                    fmt::format("{} gives no finite state at t = {:g} s (time #{})", o.model, times[k], k + 1));
+    if (o.c.json)
+        print_json(o.model, with, times, p);
+    else
+        print_table(o, with, times, p);
+}
 
 } // namespace
 
@@ -42,124 +195,13 @@ void add_propagate_command(CLI::App& app)
                     "range; a switch takes true / false), e.g. --option mean_map=false for koenig_j2");
     cmd->add_option("--rule", o->rule, "Initialize the deputy by this rule first (default: given, all six components)")
         ->capture_default_str();
-    cmd->add_option("--accuracy", o->accuracy,
-                    "Truth only: target relative position error over the run, relative to the\n"
-                    "separation (the integrator's tolerances are derived from it)")
-        ->capture_default_str()
-        ->check(domain_check(domains::accuracy));
-    std::vector<std::string> integrators;
-    std::string integrator_help = "Truth only: the integrator:";
-    for (const truth_integrator i : all_truth_integrators) {
-        integrators.emplace_back(to_string(i));
-        integrator_help += fmt::format("\n  {}: {}", to_string(i), describe(i));
-    }
-    integrator_help += "\n(default rkn86; dop853 when --forces has drag, as in a study: the RKN 8(6) needs 1000x\n"
-                       "tighter tolerances under velocity-dependent forces)";
-    CLI::Option* integrator_option =
-        cmd->add_option("--integrator", o->integrator, integrator_help)->check(CLI::IsMember(integrators));
-    cmd->add_option("--rtol", o->rtol,
-                    "Truth only, expert override: the relative state's tolerance instead of the one\n"
-                    "derived from --accuracy (the chief's keeps its derived ratio to it)")
-        ->check(domain_check(domains::rtol));
+    CLI::Option* integrator_option = nullptr;
+    add_truth_flags(*cmd, *o, integrator_option);
     add_case_options(*cmd, o->c, true);
-    cmd->footer("Positions and velocities are printed in the chief's LVLH frame at each time. A given rotating\n"
-                "velocity is d/dt of the LVLH coordinates with the frame's true rate under --forces. Truth prints\n"
-                "that rate; a model prints its own prediction of it in its declared convention: the osculating\n"
-                "two-body frame of its chief (omega_x = 0), or for koenig_j2 and gim_alfriend the chief's frame\n"
-                "under J2 (its roll included); every model starts from the deputy's exact inertial state, and\n"
-                "velocity_inertial_mps converts through that convention (docs/studies.md).\n"
-                "--json prints {\"model\", \"states\": [{t_s, position_m, velocity_rotating_mps,\n"
-                "velocity_inertial_mps}, ..]}, and \"options\": {NAME: VALUE} for a model that has options.\n"
-                "Example: relmc propagate --model yamanaka_ankersen --chief a_m=7.5e6,e=0.1 \\\n"
-                "           --deputy x_m=100,y_m=0,z_m=50,vx_mps=0,vy_mps=-0.2,vz_mps=0.1 --t_s 0,3000,6000 --json");
+    cmd->footer(propagate_footer);
     cmd->callback([o, integrator_option] {
-        const bool truth = o->model == "truth";
-        const auto model = model_from_name(o->model);
-        if (!model && !truth)
-            throw input_error(fmt::format("--model: unknown model '{}' (known: {}, truth)", o->model, model_names()));
-        if (truth && !o->options.empty()) throw input_error("--option: the truth has no model options");
-        const std::vector<double> options = truth ? std::vector<double>() : parse_model_options(o->options, **model);
-        const std::vector<double> times = parse_times(o->times);
-        const single_case sc = resolve_case(o->c, o->rule);
-        if (integrator_option->count() == 0 && depends_on_velocity(sc.fm))
-            o->integrator = to_string(truth_integrator::dop853);
-        // A model outside its declared domain still prints its state, flagged on stderr (models.hpp).
-        if (!truth)
-            if (const std::string why = outside_domain(**model, sc.chief); !why.empty())
-                fmt::print(stderr, "relmc: warning: {}\n", why);
-        std::vector<printed_state> states;
-        if (truth) {
-            truth_options topt = truth_options_for(o->accuracy, *truth_integrator_from_string(o->integrator));
-            apply_tolerance_overrides(topt, o->rtol, 0.0);
-            const truth_trajectory tr =
-                truth_propagate(sc.c, sc.fm, sc.chief, sc.rel0.rotating, times, topt, sc.spacecraft);
-            if (tr.status != truth_status::ok)
-                fmt::print(stderr, "relmc: truth: {} at t = {} s; later states are NaN\n", to_string(tr.status),
-                           tr.t_stop);
-            for (std::size_t k = 0; k < times.size(); ++k)
-                states.push_back({tr.rel_H[k].head<3>(), tr.rel_H[k].tail<3>(), tr.rel_w_H[k].tail<3>()});
-        }
-        if (!truth) {
-            // A drag model's derivatives from --forces and the coefficients (gauss) or the truth's first orbit (fit).
-            truth_options topt = truth_options_for(o->accuracy, *truth_integrator_from_string(o->integrator));
-            apply_tolerance_overrides(topt, o->rtol, 0.0);
-            const std::vector<double> inputs = case_lane_inputs(
-                **model, options, sc.c, sc.fm, sc.chief, sc.rel0.osculating, sc.rel0.rotating, sc.spacecraft, topt);
-            for (double t : times) {
-                const state6 rel = predict(**model, sc.c, sc.chief, sc.rel0.osculating, t, options, inputs);
-                // The inertial difference through the model's declared velocity convention (models.hpp), the frame
-                // of its chief advanced on the two-body orbit (exact at t = 0).
-                const state6 chief_N = cartesian_from_elements(kepler_advance(sc.chief, sc.c.mu, t), sc.c.mu);
-                const vec3 omega = model_frame_rate(**model, sc.c, chief_N);
-                const velocity_frame frame = velocity_convention(**model) == model_velocity::j2_rolling
-                                                 ? velocity_frame::rotating
-                                                 : velocity_frame::osculating;
-                const state6 w = convert_velocity(rel, frame, velocity_frame::inertial, omega);
-                states.push_back({rel.head<3>(), rel.tail<3>(), w.tail<3>()});
-            }
-        }
-        // A state that is not finite is not an answer: say which and fail (a study flags such samples instead).
-        for (std::size_t k = 0; k < times.size(); ++k) {
-            const auto& s = states[k];
-            if (!s.position_m.allFinite() || !s.velocity_rotating_mps.allFinite() ||
-                !s.velocity_inertial_mps.allFinite())
-                throw prediction_error(
-                    fmt::format("{} gives no finite state at t = {:g} s (time #{})", o->model, times[k], k + 1));
-        }
-        if (o->c.json) {
-            std::string body;
-            for (std::size_t k = 0; k < times.size(); ++k)
-                body +=
-                    fmt::format("{}{{\"t_s\": {}, \"position_m\": {}, \"velocity_rotating_mps\": {}, "
-                                "\"velocity_inertial_mps\": {}}}",
-                                k ? ", " : "", json_number(times[k]), json_vec3(states[k].position_m),
-                                json_vec3(states[k].velocity_rotating_mps), json_vec3(states[k].velocity_inertial_mps));
-            // "options" only for a model that has options, so that the shape of the others stays as it was.
-            std::string opts;
-            if (!truth)
-                for (std::size_t q = 0; q < (*model)->options.size(); ++q)
-                    opts += fmt::format("{}{}: {}", q ? ", " : "", json_string((*model)->options[q].name),
-                                        (*model)->options[q].is_choice()
-                                            ? json_string(choice_name((*model)->options[q], options[q]))
-                                            : json_number(options[q]));
-            fmt::print("{{\"model\": {}, {}\"states\": [{}]}}\n", json_string(o->model),
-                       opts.empty() ? std::string() : fmt::format("\"options\": {{{}}}, ", opts), body);
-            return;
-        }
-        fmt::print("model {} ({})\n", truth ? o->model : model_with_options(**model, options),
-                   truth ? fmt::format("{}, forces {}, accuracy {:g}{}",
-                                       describe(*truth_integrator_from_string(o->integrator)), o->c.forces, o->accuracy,
-                                       o->rtol > 0.0 ? fmt::format(", rtol {:g}", o->rtol) : std::string())
-                         : (*model)->source);
-        fmt::print("{:>12} {:>15} {:>15} {:>15} {:>13} {:>13} {:>13}\n", "t [s]", "x [m]", "y [m]", "z [m]", "vx [m/s]",
-                   "vy [m/s]", "vz [m/s]");
-        for (std::size_t k = 0; k < times.size(); ++k) {
-            const auto& s = states[k];
-            fmt::print("{:>12.6g} {:>15.8g} {:>15.8g} {:>15.8g} {:>13.6g} {:>13.6g} {:>13.6g}\n", times[k],
-                       s.position_m.x(), s.position_m.y(), s.position_m.z(), s.velocity_rotating_mps.x(),
-                       s.velocity_rotating_mps.y(), s.velocity_rotating_mps.z());
-        }
-        fmt::print("(velocities: rotating-frame rate; --json also gives the inertial difference)\n");
+        o->integrator_given = integrator_option->count() > 0;
+        run_propagate(*o);
     });
 }
 

@@ -33,8 +33,7 @@ std::size_t model_block_lanes(std::size_t m) noexcept
 
 // Runs body(b) for b in [0, blocks) over `threads` threads (dynamic schedule, one block a time), each thread with
 // its own state from make_state(); the first exception of any block is rethrown after the loop.
-template <class MakeState, class Body>
-void for_blocks(std::size_t blocks, int threads, MakeState make_state, Body body)
+template <class MakeState, class Body> void for_blocks(std::size_t blocks, int threads, MakeState make_state, Body body)
 {
     std::exception_ptr failure;
     const auto nb = static_cast<std::int64_t>(blocks);
@@ -75,6 +74,67 @@ case_status store_lane(std::size_t i, std::size_t m, State state, Inertial inert
     return finite ? case_status::ok : case_status::not_finite;
 }
 
+// A model's per-lane inputs (a drag model's derivatives) for lanes [i0, i0 + nb) into `in` (needs.size() x nb),
+// lane by lane as relmc propagate computes them; false (in empty) when the model reads none under these options.
+bool block_lane_inputs(const case_setup& s, std::span<const initial_relative_state> rel0, const propagator_choice& with,
+                       std::size_t i0, std::size_t nb, std::vector<double>& in)
+{
+    const model_entry& model = *with.model;
+    const std::size_t n_in = model.needs.size();
+    in.clear();
+    for (std::size_t q = 0; q < nb && n_in > 0; ++q) {
+        const std::size_t i = i0 + q;
+        const std::vector<double> v = case_lane_inputs(model, with.options, s.c, s.fm, s.chief(i), rel0[i].osculating,
+                                                       rel0[i].rotating, s.spacecraft_of(i), with.truth);
+        if (v.empty()) return false; // none under these options (derivatives = zero or given): the same for every lane
+        in.resize(n_in * nb, 0.0);
+        for (std::size_t r = 0; r < n_in; ++r) in[r * nb + q] = v[r];
+    }
+    return !in.empty();
+}
+
+// A block's predictions (6 k + j) nb + q -> ((i0 + q) m + k) 6 + j of the lane-major output, 16 lanes at a time so
+// that what is read (16 lanes of each output) and written (16 rows of m 6 values) stays in cache.
+void store_block(std::span<const double> pred, std::size_t i0, std::size_t nb, std::size_t m, std::span<double> to)
+{
+    for (std::size_t q0 = 0; q0 < nb; q0 += prediction_block_lanes) {
+        const std::size_t q1 = std::min(nb, q0 + prediction_block_lanes);
+        for (std::size_t k = 0; k < m; ++k)
+            for (std::size_t j = 0; j < 6; ++j) {
+                const double* from = pred.data() + (6 * k + j) * nb;
+                for (std::size_t q = q0; q < q1; ++q) to[((i0 + q) * m + k) * 6 + j] = from[q];
+            }
+    }
+}
+
+// Lane q of a block's predictions at output k.
+state6 block_state(std::span<const double> pred, std::size_t nb, std::size_t q, std::size_t k) noexcept
+{
+    state6 x;
+    for (std::size_t j = 0; j < 6; ++j) x[static_cast<Eigen::Index>(j)] = pred[(6 * k + j) * nb + q];
+    return x;
+}
+
+// Lane i's status, and its inertial differences through the model's declared velocity convention (models.hpp), the
+// frame of its chief advanced on the two-body orbit (as relmc propagate converts it).
+void store_lane_extras(const case_setup& s, const model_entry& model, std::span<const double> pred, std::size_t nb,
+                       std::size_t q, std::size_t i, std::span<const double> t, const case_outputs& out)
+{
+    const std::size_t m = t.size();
+    bool ok = true;
+    for (std::size_t k = 0; k < m && ok; ++k) ok = block_state(pred, nb, q, k).allFinite();
+    if (!out.status.empty()) out.status[i] = ok ? case_status::ok : case_status::not_finite;
+    if (out.inertial.empty()) return;
+    const velocity_frame from = velocity_convention(model) == model_velocity::j2_rolling ? velocity_frame::rotating
+                                                                                         : velocity_frame::osculating;
+    for (std::size_t k = 0; k < m; ++k) {
+        const state6 chief_N = cartesian_from_elements(kepler_advance(s.chief(i), s.c.mu, t[k]), s.c.mu);
+        const state6 v = convert_velocity(block_state(pred, nb, q, k), from, velocity_frame::inertial,
+                                          model_frame_rate(model, s.c, chief_N));
+        for (std::size_t j = 0; j < 6; ++j) out.inertial[(i * m + k) * 6 + j] = v[static_cast<Eigen::Index>(j)];
+    }
+}
+
 void propagate_model(const case_setup& s, std::span<const initial_relative_state> rel0, output_grid grid,
                      const propagator_choice& with, int threads, const case_outputs& out)
 {
@@ -85,59 +145,23 @@ void propagate_model(const case_setup& s, std::span<const initial_relative_state
     struct buffers {
         std::vector<double> el, r0, pred, in;
     };
-    for_blocks((n + B - 1) / B, threads, [] { return buffers{}; }, [&](buffers& w, std::size_t b) {
-        const std::size_t i0 = b * B, nb = std::min(B, n - i0);
-        w.el.resize(6 * nb);
-        w.r0.resize(6 * nb);
-        w.pred.resize(6 * nb * m);
-        for (std::size_t q = 0; q < nb; ++q) {
-            set_lane_elements({w.el, nb}, q, s.chief(i0 + q));
-            set_lane6({w.r0, nb}, q, rel0[i0 + q].osculating);
-        }
-        const std::span<const double> t = grid.of(i0);
-        // A model's per-lane inputs (a drag model's derivatives), lane by lane as relmc propagate computes them.
-        const std::size_t n_in = model.needs.size();
-        w.in.assign(n_in * nb, 0.0);
-        for (std::size_t q = 0; q < nb && n_in > 0; ++q) {
-            const std::vector<double> v = case_lane_inputs(model, with.options, s.c, s.fm, s.chief(i0 + q),
-                                                           rel0[i0 + q].osculating, rel0[i0 + q].rotating,
-                                                           s.spacecraft_of(i0 + q), with.truth);
-            for (std::size_t r = 0; r < n_in; ++r) w.in[r * nb + q] = v[r];
-        }
-        predict_batch_times(model, s.c, {w.el, nb}, {w.r0, nb}, t, w.pred, with.options,
-                            n_in > 0 ? soa_cview{w.in, nb} : soa_cview{});
-        // The rotating states: (6 k + j) nb + q -> ((i0 + q) m + k) 6 + j, 16 lanes at a time so that what is read
-        // (16 lanes of each output) and written (16 rows of m 6 values) stays in cache.
-        if (!out.rotating.empty())
-            for (std::size_t q0 = 0; q0 < nb; q0 += prediction_block_lanes) {
-                const std::size_t q1 = std::min(nb, q0 + prediction_block_lanes);
-                for (std::size_t k = 0; k < m; ++k)
-                    for (std::size_t j = 0; j < 6; ++j) {
-                        const double* from = w.pred.data() + (6 * k + j) * nb;
-                        for (std::size_t q = q0; q < q1; ++q) out.rotating[((i0 + q) * m + k) * 6 + j] = from[q];
-                    }
-            }
-        for (std::size_t q = 0; q < nb; ++q) {
-            const std::size_t i = i0 + q;
-            bool ok = true;
-            for (std::size_t k = 0; k < m && ok; ++k)
-                for (std::size_t j = 0; j < 6; ++j) ok = ok && std::isfinite(w.pred[(6 * k + j) * nb + q]);
-            if (!out.status.empty()) out.status[i] = ok ? case_status::ok : case_status::not_finite;
-            if (out.inertial.empty()) continue;
-            // The inertial difference through the model's declared velocity convention (models.hpp), the frame of
-            // its chief advanced on the two-body orbit (as relmc propagate converts it).
-            const velocity_frame from = velocity_convention(model) == model_velocity::j2_rolling
-                                            ? velocity_frame::rotating
-                                            : velocity_frame::osculating;
-            for (std::size_t k = 0; k < m; ++k) {
-                state6 x;
-                for (std::size_t j = 0; j < 6; ++j) x[static_cast<Eigen::Index>(j)] = w.pred[(6 * k + j) * nb + q];
-                const state6 chief_N = cartesian_from_elements(kepler_advance(s.chief(i), s.c.mu, t[k]), s.c.mu);
-                const state6 v = convert_velocity(x, from, velocity_frame::inertial, model_frame_rate(model, s.c, chief_N));
-                for (std::size_t j = 0; j < 6; ++j) out.inertial[(i * m + k) * 6 + j] = v[static_cast<Eigen::Index>(j)];
-            }
-        }
-    });
+    for_blocks((n + B - 1) / B, threads, [] { return buffers{}; },
+               [&](buffers& w, std::size_t b) {
+                   const std::size_t i0 = b * B, nb = std::min(B, n - i0);
+                   w.el.resize(6 * nb);
+                   w.r0.resize(6 * nb);
+                   w.pred.resize(6 * nb * m);
+                   for (std::size_t q = 0; q < nb; ++q) {
+                       set_lane_elements({w.el, nb}, q, s.chief(i0 + q));
+                       set_lane6({w.r0, nb}, q, rel0[i0 + q].osculating);
+                   }
+                   const std::span<const double> t = grid.of(i0);
+                   const bool inputs = block_lane_inputs(s, rel0, with, i0, nb, w.in);
+                   predict_batch_times(model, s.c, {w.el, nb}, {w.r0, nb}, t, w.pred, with.options,
+                                       inputs ? soa_cview{w.in, nb} : soa_cview{});
+                   if (!out.rotating.empty()) store_block(w.pred, i0, nb, m, out.rotating);
+                   for (std::size_t q = 0; q < nb; ++q) store_lane_extras(s, model, w.pred, nb, q, i0 + q, t, out);
+               });
 }
 
 void propagate_truth(const case_setup& s, std::span<const initial_relative_state> rel0, output_grid grid,
@@ -146,7 +170,8 @@ void propagate_truth(const case_setup& s, std::span<const initial_relative_state
     const std::size_t n = rel0.size(), m = grid.m;
     const std::size_t B = truth_batch_lanes;
     // CVODE's lanes share the steps of their system: one lane a system, so that a lane has its bits alone.
-    const truth_mode mode = with.truth.integrator == truth_integrator::cvode ? truth_mode::per_sample : truth_mode::batch;
+    const truth_mode mode =
+        with.truth.integrator == truth_integrator::cvode ? truth_mode::per_sample : truth_mode::batch;
     const bool coefficients = depends_on_spacecraft(s.fm);
     struct worker {
         truth_propagator prop;
@@ -154,7 +179,10 @@ void propagate_truth(const case_setup& s, std::span<const initial_relative_state
         std::vector<double> el, r0, sc;
     };
     for_blocks(
-        (n + B - 1) / B, threads, [&] { return worker{truth_propagator(s.c, s.fm, with.truth), {}, {}, {}, {}}; },
+        (n + B - 1) / B, threads,
+        [&] {
+            return worker{truth_propagator(s.c, s.fm, with.truth), {}, {}, {}, {}};
+        },
         [&](worker& w, std::size_t b) {
             const std::size_t i0 = b * B, nb = std::min(B, n - i0);
             w.el.resize(6 * nb);
@@ -169,14 +197,14 @@ void propagate_truth(const case_setup& s, std::span<const initial_relative_state
                 }
             }
             const output_grid g = grid.per_lane() ? output_grid{grid.times.subspan(i0 * m, nb * m), m} : grid;
-            w.prop.propagate({w.el, nb}, {w.r0, nb}, g, w.tr, mode,
-                             coefficients ? soa_cview{w.sc, nb} : soa_cview{});
+            w.prop.propagate({w.el, nb}, {w.r0, nb}, g, w.tr, mode, coefficients ? soa_cview{w.sc, nb} : soa_cview{});
             for (std::size_t q = 0; q < nb; ++q) {
                 const std::size_t i = i0 + q;
                 (void)store_lane(
                     i, m, [&](std::size_t k) { return w.tr.lane(w.tr.rel_H, k, q); },
                     [&](std::size_t k, const state6&) { return w.tr.lane(w.tr.rel_w_H, k, q); }, out);
-                if (!out.status.empty()) out.status[i] = static_cast<case_status>(static_cast<std::uint8_t>(w.tr.status[q]));
+                if (!out.status.empty())
+                    out.status[i] = static_cast<case_status>(static_cast<std::uint8_t>(w.tr.status[q]));
                 if (!out.t_stop.empty()) out.t_stop[i] = w.tr.t_stop[q];
             }
         });
@@ -192,13 +220,16 @@ void initialize_cases(const case_setup& s, rule_id rule, std::span<const state6>
     // One chief and one spacecraft pair for all: the frame's rate once (initialize_deputy's first part).
     const bool shared = s.chiefs.size() == 1 && s.spacecraft.size() <= 1;
     const vec3 omega0 = shared ? initial_frame_rate(s.c, s.fm, s.chief(0), s.spacecraft_of(0)) : vec3::Zero();
-    for_blocks((n + B - 1) / B, threads, [] { return 0; }, [&](int, std::size_t b) {
-        for (std::size_t i = b * B; i < std::min(n, (b + 1) * B); ++i) {
-            const vec3 omega = shared ? omega0 : initial_frame_rate(s.c, s.fm, s.chief(i), s.spacecraft_of(i));
-            out[i] = initialize_deputy_in_frame(rule, s.c, s.chief(i), given[i], frame, p[p.size() == 1 ? 0 : i], omega);
-            ok[i] = out[i].osculating.allFinite();
-        }
-    });
+    for_blocks((n + B - 1) / B, threads, [] { return 0; },
+               [&](int, std::size_t b) {
+                   for (std::size_t i = b * B; i < std::min(n, (b + 1) * B); ++i) {
+                       const vec3 omega =
+                           shared ? omega0 : initial_frame_rate(s.c, s.fm, s.chief(i), s.spacecraft_of(i));
+                       out[i] = initialize_deputy_in_frame(rule, s.c, s.chief(i), given[i], frame,
+                                                           p[p.size() == 1 ? 0 : i], omega);
+                       ok[i] = out[i].osculating.allFinite();
+                   }
+               });
 }
 
 void propagate_cases(const case_setup& s, std::span<const initial_relative_state> rel0, output_grid grid,

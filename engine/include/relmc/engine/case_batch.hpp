@@ -7,8 +7,10 @@
 // array: component j of lane i at output k at states[(i m + k) 6 + j]. Positions in the chief's LVLH frame [m],
 // velocities [m/s] in one of two conventions (lvlh.hpp, docs/studies.md "Velocity conventions"):
 //  - rotating: d/dt of the LVLH coordinates. The truth's is the frame's true rate under its forces (truth.hpp);
-//    a model's is the rate of its own osculating two-body frame, as the model predicts it (models.hpp).
-//  - inertial: v_D - v_C on LVLH axes (a model's converted with the rate of its two-body chief at t).
+//    a model's is the rate of the frame it declares (models.hpp model_velocity: its osculating two-body frame, or the
+//    J2 frame with its roll), as the model predicts it.
+//  - inertial: v_D - v_C on LVLH axes (a model's converted through its declared convention, with the rate of its
+//    chief advanced on the two-body orbit to t: model_frame_rate).
 //
 // Bits. Model kernels evaluate every lane through one vector code path, so a lane's prediction does not depend on
 // its block (models.hpp); lanes are evaluated in blocks of whole prediction_block_lanes. The truth runs the
