@@ -100,10 +100,11 @@ void print_json()
             needs_json += fmt::format("{}{{\"name\": {}, \"unit\": {}, \"meaning\": {}}}",
                                       needs_json.empty() ? "" : ", ", json_string(input_info(q).key),
                                       json_string(input_info(q).unit), json_string(input_info(q).meaning));
-        m += fmt::format("{}{{\"name\": {}, \"source\": {}, \"validity\": {}, \"chief_inputs\": [{}], "
-                         "\"options\": [{}], \"lane_inputs\": [{}]}}",
+        const model_velocity_info& v = velocity_info(velocity_convention(*x));
+        m += fmt::format("{}{{\"name\": {}, \"source\": {}, \"validity\": {}, \"velocity\": {}, "
+                         "\"velocity_meaning\": {}, \"chief_inputs\": [{}], \"options\": [{}], \"lane_inputs\": [{}]}}",
                          m.empty() ? "" : ", ", json_string(x->name), json_string(x->source), json_string(x->validity),
-                         inputs, options, needs_json);
+                         json_string(v.name), json_string(v.meaning), inputs, options, needs_json);
     }
     for (const rule_id x : rule_registry()) {
         std::string keys;
@@ -136,15 +137,16 @@ void print_markdown()
         for (char ch : s) out += ch == '|' ? std::string("\\|") : std::string(1, ch);
         return out;
     };
-    fmt::print("| model | source | valid | reads besides the osculating chief |\n|---|---|---|---|\n");
+    fmt::print("| model | source | valid | velocity it returns | reads besides the osculating chief |\n"
+               "|---|---|---|---|---|\n");
     for (const model_id x : model_registry()) {
         std::string extra = chief_inputs(*x);
         const std::string opts = options_text(*x);
         if (!opts.empty()) extra += (extra.empty() ? "options: " : "; options: ") + opts;
         const std::string lane = lane_inputs_text(*x);
         if (!lane.empty()) extra += (extra.empty() ? "per-lane inputs: " : "; per-lane inputs: ") + lane;
-        fmt::print("| `{}` | {} | {} | {} |\n", x->name, cell(x->source), cell(x->validity),
-                   extra.empty() ? "-" : cell(extra));
+        fmt::print("| `{}` | {} | {} | `{}` | {} |\n", x->name, cell(x->source), cell(x->validity),
+                   velocity_info(velocity_convention(*x)).name, extra.empty() ? "-" : cell(extra));
     }
     fmt::print("\n| rule | solves | source | valid |\n|---|---|---|---|\n");
     for (const rule_id x : rule_registry())
@@ -161,9 +163,13 @@ void print_markdown()
 
 void print_text()
 {
-    fmt::print("Prediction models (relmc propagate --model NAME; [models] list in a study):\n");
+    fmt::print("Prediction models (relmc propagate --model NAME; [models] list in a study). Each takes the osculating\n"
+               "relative velocity and returns its velocity in the convention it declares:\n");
+    for (const model_velocity_info& v : model_velocities) fmt::print("  {:<20} {}\n", v.name, v.meaning);
+    fmt::print("\n");
     for (const model_id x : model_registry()) {
         fmt::print("  {:<20} {}\n  {:<20} valid: {}\n", x->name, x->source, "", x->validity);
+        fmt::print("  {:<20} velocity: {}\n", "", velocity_info(velocity_convention(*x)).name);
         if (!x->chief_inputs.empty()) fmt::print("  {:<20} reads: {}\n", "", chief_inputs(*x));
         if (!x->options.empty()) fmt::print("  {:<20} options: {}\n", "", options_text(*x));
         if (!x->needs.empty())

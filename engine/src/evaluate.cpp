@@ -7,6 +7,7 @@
 #include "truth_drift.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -18,6 +19,51 @@ bool bound_orbit(const state6& rv_N, double mu) noexcept
     const double energy = 0.5 * rv_N.tail<3>().squaredNorm() - mu / rv_N.head<3>().norm();
     return std::isfinite(energy) && energy < 0.0;
 }
+
+namespace {
+
+// The truth's relative state x (rotating: its frame's true rate, lvlh.hpp) read in a frame whose roll rate is smaller
+// by d_omega_x [rad/s] (both frames' z rate is the chief's |h| / r^2): v + (d_omega_x, 0, 0) x rho (lvlh.hpp's v_osc -
+// v_rot for d_omega_x = omega_x). d_omega_x = 0 changes no bit.
+state6 in_frame_with_less_roll(state6 x, double d_omega_x) noexcept
+{
+    x[4] -= d_omega_x * x[2];
+    x[5] += d_omega_x * x[1];
+    return x;
+}
+
+// Per grid point k and lane i of a truth batch (at k B + i) [rad/s]: the roll omega_x of the truth's chief frame at
+// its state there under the truth's forces (lvlh_from_chief; zero under two-body forces) minus the roll model m's
+// declared velocity convention gives that chief (model_frame_rate: zero for osculating, the J2 roll for j2_rolling).
+std::vector<double> roll_difference(const model_entry& m, const constants& c, const force_model& fm,
+                                    const truth_batch_result& tr, const std::vector<std::vector<double>>& lane_t,
+                                    std::span<const spacecraft_pair> sc, std::size_t K)
+{
+    const std::size_t B = lane_t.size();
+    std::vector<double> d(K * B);
+    for (std::size_t i = 0; i < B; ++i)
+        for (std::size_t k = 0; k < K; ++k) {
+            const state6 chief_N = tr.lane(tr.chief_N, k, i);
+            d[k * B + i] = lvlh_from_chief(c, fm, lane_t[i][k], chief_N, sc[i]).omega_HN_H.x() -
+                           model_frame_rate(m, c, chief_N).x();
+        }
+    return d;
+}
+
+// The status of a sample in model m's table: the rule's (truth) status, else outside_domain where the chief is
+// outside m's declared domain, else not_finite where some error is not finite (sample_status.hpp).
+sample_status model_status(sample_status truth, bool in_domain, std::span<const double> pos_err,
+                           std::span<const double> vel_err) noexcept
+{
+    if (truth != sample_status::ok) return truth;
+    if (!in_domain) return sample_status::outside_domain;
+    const auto finite = [](std::span<const double> v) {
+        return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+    };
+    return finite(pos_err) && finite(vel_err) ? sample_status::ok : sample_status::not_finite;
+}
+
+} // namespace
 
 std::size_t grid_points(const study& st) noexcept
 {
@@ -75,6 +121,11 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
 
     std::vector<sample_values> samples(count);
     draw_samples(st, first, samples);
+    // [m count + i] whether sample i's chief is inside model m's declared domain (models.hpp outside_domain).
+    std::vector<std::uint8_t> in_domain(M * count);
+    for (std::size_t m = 0; m < M; ++m)
+        for (std::size_t i = 0; i < count; ++i)
+            in_domain[m * count + i] = outside_domain(*st.models[m], samples[i].chief, c, st.options_of(m)).empty();
 
     truth_batch_result tr;
     std::vector<double> chief_soa, rel_soa, rel_truth_soa, spacecraft_soa;
@@ -171,7 +222,18 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
             std::vector<double> pred(6 * B * K);
             // A model's per-lane inputs (the drag models' derivatives, drag_derivatives.hpp), from the truth above.
             const lane_input_context inputs_from{c, prop.forces(), chief_v, rel_v, {spacecraft_soa, B}, tr, lane_t};
+            // The truth's velocity is compared in each model's declared convention (models.hpp model_velocity): the
+            // roll difference per convention, formed once a batch.
+            std::vector<spacecraft_pair> lane_sc(B);
+            for (std::size_t i = 0; i < B; ++i) lane_sc[i] = spacecraft_of(samples[b0 + i]);
+            std::array<std::vector<double>, model_velocities.size()> roll_diff;
             for (std::size_t m = 0; m < M; ++m) {
+                auto& d = roll_diff[static_cast<std::size_t>(velocity_convention(*st.models[m]))];
+                if (d.empty()) d = roll_difference(*st.models[m], c, prop.forces(), tr, lane_t, lane_sc, K);
+            }
+            for (std::size_t m = 0; m < M; ++m) {
+                const std::vector<double>& d_roll =
+                    roll_diff[static_cast<std::size_t>(velocity_convention(*st.models[m]))];
                 const std::vector<double> inputs = model_lane_inputs(*st.models[m], st.options_of(m), inputs_from);
                 if (same_grid) {
                     predict_batch_times(*st.models[m], c, chief_v, rel_v, std::span<const double>(t_all).first(K), pred,
@@ -196,12 +258,13 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 for (std::size_t i = 0; i < B; ++i) {
                     const rule_sample_row& row = out.rule_rows[r][b0 + i];
                     for (std::size_t k = 0; k < K; ++k) {
-                        const state6 truth = tr.lane(tr.rel_H, k, i);
+                        const state6 truth = in_frame_with_less_roll(tr.lane(tr.rel_H, k, i), d_roll[k * B + i]);
                         const state6 d = predicted(i, k) - truth;
                         pos_err[k] = d.head<3>().norm();
                         vel_err[k] = d.tail<3>().norm();
                     }
                     model_error_row& e = out.model_rows[r][m][b0 + i];
+                    e.status = model_status(row.status, in_domain[m * count + b0 + i] != 0, pos_err, vel_err);
                     e.position = summarize_errors(pos_err);
                     e.velocity = summarize_errors(vel_err);
                     e.position_normalized = normalized(e.position, row.separation0);
@@ -211,9 +274,11 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                         for (std::size_t k = 0; k < K; ++k) series[k] = predicted(i, k);
                         lane_traj[i].model.push_back(std::move(series));
                     }
-                    // Over the valid samples only (status 0), as the file's summary tables: an impacting
-                    // sample's errors before its impact, or an unbound deputy's, would skew them.
-                    if (row.status == sample_status::ok) out.position_vs_time[r][m].add_series(pos_err, samples[b0 + i].sweep_point);
+                    // Over the model's valid samples only (status 0), as the file's summary tables: an impacting
+                    // sample's errors before its impact, an unbound deputy's, or a model's outside its domain would
+                    // skew them.
+                    if (e.status == sample_status::ok)
+                        out.position_vs_time[r][m].add_series(pos_err, samples[b0 + i].sweep_point);
                 }
             }
             for (std::size_t i = 0; i < B; ++i)

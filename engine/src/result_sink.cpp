@@ -70,9 +70,9 @@ void fill_input_row(sample_input_row& row, const sample_values& s, const constan
     row.cr_area_over_mass_deputy = s[param_id::cr_deputy];
 }
 
-void fill_model_row(model_sample_row& row, const rule_sample_row& truth, const model_error_row& e)
+void fill_model_row(model_sample_row& row, const model_error_row& e)
 {
-    row.status = static_cast<std::int32_t>(truth.status);
+    row.status = static_cast<std::int32_t>(e.status);
     row.pos_err_max = e.position.max;
     row.pos_err_rms = e.position.rms;
     row.pos_err_final = e.position.final;
@@ -236,8 +236,7 @@ chunk_data to_chunk_data(const study& st, const result_layout& layout, std::uint
         for (std::size_t i = 0; i < res.count; ++i) fill_truth_row(truth[i], res.rule_rows[r][i]);
         for (std::size_t m = 0; m < st.models.size(); ++m) {
             auto rows = cd.model_rows(r, m);
-            for (std::size_t i = 0; i < res.count; ++i)
-                fill_model_row(rows[i], res.rule_rows[r][i], res.model_rows[r][m][i]);
+            for (std::size_t i = 0; i < res.count; ++i) fill_model_row(rows[i], res.model_rows[r][m][i]);
             cd.time_stats(r, m, 0) = std::move(res.position_vs_time[r][m]); // moved: no copy
         }
         if (!res.control.empty()) {

@@ -8,6 +8,7 @@
 #include "relmc/engine/output_file.hpp"
 #include "relmc/engine/sample_status.hpp"
 #include "relmc/engine/version.hpp"
+#include "relmc/kernels/models.hpp"
 
 #include <fmt/core.h>
 #include <hdf5_hl.h>
@@ -24,6 +25,7 @@
 #include <ctime>
 #include <iomanip>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -35,11 +37,20 @@ using namespace result_format;
 
 namespace {
 
-// What every stored rotating-frame velocity is (v_DC_H, the truth tables' vx0.. and the model errors).
+// What the truth's stored rotating-frame velocities are (its v_DC_H, the truth tables' vx0..).
 constexpr const char* rotating_velocity_description =
     "rotating-frame rate: d/dt of the LVLH coordinates, frame angular velocity including the chief's perturbing "
     "acceleration";
 const std::vector<std::string> lvlh_components{"x (radial)", "y (along-track)", "z (orbit normal)"};
+
+// What a model's stored v_DC_H is: the velocity convention its registry entry declares (models.hpp model_velocity).
+std::string model_velocity_description(const std::string& model)
+{
+    const std::optional<model_id> m = model_from_name(model);
+    if (!m) return "rotating-frame rate in the model's own convention";
+    const model_velocity_info& v = velocity_info(velocity_convention(**m));
+    return fmt::format("{}: {} (docs/studies.md \"Velocity conventions\")", v.name, v.meaning);
+}
 
 void write_column_units(hid_t obj, std::span<const column_def> cols)
 {
@@ -336,7 +347,9 @@ result_writer result_writer::create_skeleton(const std::filesystem::path& path, 
                         // (segfault) on dimension labels.
                         h5::write_attribute_strings(ds.id(), "components", lvlh_components);
                     }
-                    h5::write_attribute(sg.id(), "velocity", rotating_velocity_description);
+                    h5::write_attribute(sg.id(), "velocity",
+                                        s == 0 ? std::string(rotating_velocity_description)
+                                               : model_velocity_description(l.models[s - 1]));
                 }
             }
         }

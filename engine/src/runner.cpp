@@ -182,7 +182,8 @@ std::string summary_table(const study& st, const run_report& rep)
         if (!st.models[m]->options.empty())
             s += fmt::format("Model {}\n", model_with_options(*st.models[m], st.options_of(m)));
     s += "\nMaximum position error over the time grid, model vs truth [m] (median / p90 / max over the valid samples;\n"
-         "invalid: status != 0 in the file: the truth hit the Earth or failed, no solution, or an unbound deputy)\n";
+         "invalid: status != 0 in the file: the truth hit the Earth or failed, no solution, an unbound deputy, or the\n"
+         "chief outside the model's domain)\n";
     s += fmt::format("  {:<16} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12}\n", "rule", "model", "valid", "median", "p90",
                      "max", "median norm.");
     const result_statistics& stats = rep.statistics;

@@ -5,6 +5,7 @@
 #include "relmc/kernels/models.hpp"
 
 #include "relmc/kernels/forces.hpp"
+#include "relmc/kernels/j2_mean_elements.hpp"
 #include "relmc/kernels/lvlh.hpp"
 
 #include "relmc/kernels/circle_designs.hpp"
@@ -22,6 +23,7 @@
 #include "relmc/kernels/zhang_first_order.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -44,7 +46,11 @@ constexpr model_id models[] = {
     &gim_alfriend_model,
 };
 // The models whose domain excludes the critical inclination (models.hpp, outside_domain).
-constexpr model_id critical_inclination_models[] = {&koenig_j2_model, &koenig_j2_drag_eccentric_model, &koenig_j2_drag_model, &gim_alfriend_model};
+constexpr model_id critical_inclination_models[] = {&koenig_j2_model, &koenig_j2_drag_eccentric_model,
+                                                    &koenig_j2_drag_model, &gim_alfriend_model};
+// The models whose domain is a chief of mean e >= koenig_eccentric_min_e (models.hpp, outside_domain); the mean
+// elements are those the model reads (its option mean_map: Brouwer-Lyddane mean, or the osculating ones).
+constexpr model_id eccentric_chief_models[] = {&koenig_j2_drag_eccentric_model};
 // The models whose output velocity is j2_rolling (models.hpp, model_velocity); every other model's is osculating.
 constexpr model_id j2_rolling_models[] = {&koenig_j2_model, &koenig_j2_drag_eccentric_model, &koenig_j2_drag_model,
                                           &gim_alfriend_model};
@@ -141,19 +147,50 @@ vec3 model_frame_rate(const model_entry& m, const constants& c, const state6& ch
     return lvlh_from_chief(chief_N, a).omega_HN_H;
 }
 
-std::string outside_domain(const model_entry& m, const elements& chief)
+namespace {
+
+template <std::size_t N> bool listed(const model_id (&list)[N], const model_entry& m) noexcept
 {
-    if (std::find(std::begin(critical_inclination_models), std::end(critical_inclination_models), &m) ==
-        std::end(critical_inclination_models))
-        return {};
-    constexpr double critical_deg = 63.43494882292201; // acos(1 / sqrt(5))
-    const double i_deg = chief.i * 180.0 / 3.14159265358979323846;
-    const double off = std::min(std::fabs(i_deg - critical_deg), std::fabs(i_deg - (180.0 - critical_deg)));
-    if (off >= critical_inclination_margin_deg) return {};
-    return std::string(m.name) + " is outside its domain: i = " + std::to_string(i_deg).substr(0, 7) + " deg is " +
-           std::to_string(off).substr(0, 5) + " deg from the critical inclination (margin " +
-           std::to_string(critical_inclination_margin_deg).substr(0, 3) +
-           " deg: its mean-element map is singular there); the state printed is not reliable";
+    return std::find(std::begin(list), std::end(list), &m) != std::end(list);
+}
+
+// The chief's elements as model m reads them: the mean J2 elements (mean_j2_transform) unless its option mean_map is
+// off, one lane through the transform kernel the model's dispatch runs.
+elements chief_as_read(const model_entry& m, const constants& c, const elements& chief, std::span<const double> options)
+{
+    const std::optional<std::size_t> q = option_index(m, "mean_map");
+    const bool mean = !q || (options.empty() ? m.options[*q].default_value : options[*q]) != 0.0;
+    if (!mean) return chief;
+    std::array<double, 6> in{}, out{};
+    set_lane_elements({in, 1}, 0, chief);
+    mean_j2_transform.kernel(c, {in, 1}, {out, 1});
+    return lane_elements({out, 1}, 0);
+}
+
+} // namespace
+
+std::string outside_domain(const model_entry& m, const elements& chief, const constants& c,
+                           std::span<const double> options)
+{
+    if (listed(critical_inclination_models, m)) {
+        constexpr double critical_deg = 63.43494882292201; // acos(1 / sqrt(5))
+        const double i_deg = chief.i * 180.0 / 3.14159265358979323846;
+        const double off = std::min(std::fabs(i_deg - critical_deg), std::fabs(i_deg - (180.0 - critical_deg)));
+        if (off < critical_inclination_margin_deg)
+            return std::string(m.name) + " is outside its domain: i = " + std::to_string(i_deg).substr(0, 7) +
+                   " deg is " + std::to_string(off).substr(0, 5) + " deg from the critical inclination (margin " +
+                   std::to_string(critical_inclination_margin_deg).substr(0, 3) +
+                   " deg: its mean-element map is singular there); the state printed is not reliable";
+    }
+    if (listed(eccentric_chief_models, m)) {
+        const double e = chief_as_read(m, c, chief, options).e;
+        if (!(e >= koenig_eccentric_min_e))
+            return std::string(m.name) +
+                   " is outside its domain: the chief's mean e = " + std::to_string(e).substr(0, 8) + " is below " +
+                   std::to_string(koenig_eccentric_min_e).substr(0, 4) +
+                   " (its circularization constraint needs an eccentric chief; koenig_j2_drag holds there)";
+    }
+    return {};
 }
 
 } // namespace relmc

@@ -75,9 +75,9 @@ def main(path):
         points = 0
         deep = 0
         for rule in f.attrs["rules"]:
-            valid = f[f"/results/{rule}/truth/samples"]["status"][traj_index] == 0
             r_truth = f[f"/trajectories/{rule}/truth/r_DC_H"][()]
             for model in f.attrs["models"]:
+                valid = f[f"/results/{rule}/{model}/samples"]["status"][traj_index] == 0  # the model's status
                 err = np.linalg.norm(f[f"/trajectories/{rule}/{model}/r_DC_H"][()] - r_truth, axis=2)  # [K, T]
                 g = f[f"/results/{rule}/{model}/error_vs_time/position_error"]
                 pooled = {s: g[s][()] for s in names}

@@ -23,7 +23,9 @@ tests/data/studies/e2e/readback.toml), checks (docs/hdf5-schema.md):
     Kepler-solver iterations and the conversion of times);
   - the error columns of /results/<rule>/<model>/samples (pos/vel, max/rms/final, absolute and normalized) equal
     the errors recomputed from the stored model and truth trajectories, to 1e-12 relative (the same doubles, only
-    the order of the norm's operations may differ), and error_vs_time/position_error/{mean,max} (one sample)
+    the order of the norm's operations may differ), the truth's velocity read in each model's declared convention
+    (`relmc models --json` velocity; an osculating model's without the truth frame's roll, the roll derived from
+    relmc propagate's two readings of the truth), and error_vs_time/position_error/{mean,max} (one sample)
     equal |model - truth| at each time point to the same tolerance.
 Prints each check's worst deviation; exit 0 when all pass.
 """
@@ -178,6 +180,17 @@ def main(relmc, study_path, path):
             r_truth = f[f"/trajectories/{rule}/truth/r_DC_H"][()]
             v_truth = f[f"/trajectories/{rule}/truth/v_DC_H"][()]
             check(r_truth.shape == (1, len(t_s), 3), f"{rule}: truth r_DC_H shape {r_truth.shape}")
+            # The truth frame's rate (omega_x, 0, omega_z) at each time from relmc propagate's two readings of the
+            # truth: w - v_rot = omega x rho = (-omega_z y, omega_z x - omega_x z, omega_x y), least squares.
+            pt = cli_json(relmc, ["propagate", "--model", "truth", "--rule", rule, "--t_s",
+                                  ",".join(repr(float(t)) for t in t_s)] + common)["states"]
+            roll = []
+            for s, (x, y, z) in zip(pt, r_truth[0]):
+                a = np.array([[0.0, -y], [-z, x], [y, 0.0]])
+                dw = np.array(s["velocity_inertial_mps"]) - np.array(s["velocity_rotating_mps"])
+                roll.append(np.linalg.lstsq(a, dw, rcond=None)[0][0])
+            roll = np.array(roll)  # [rad/s] the truth frame's roll omega_x
+            check(np.all(np.abs(roll) > 1e-7), f"{rule}: the truth (J2) frame does not roll; the check is vacuous")
             check(np.allclose(r_truth[0, 0], want[:3], rtol=1e-12, atol=0), f"{rule}: truth r at t = 0")
             for model in models:
                 base = f"/trajectories/{rule}/{model}"
@@ -206,7 +219,17 @@ def main(relmc, study_path, path):
                 check(list(df.columns) == MODEL_COLUMNS, f"{rule}/{model}/samples columns")
                 check([text(x) for x in ds.attrs["units"]] == MODEL_UNITS, f"{rule}/{model}/samples units")
                 ep = np.linalg.norm(r_m - r_truth[0], axis=1)
-                ev = np.linalg.norm(v_m - v_truth[0], axis=1)
+                # The truth's velocity in the model's declared convention (docs/studies.md "Velocity conventions"):
+                # an osculating model's frame does not roll, so the truth's is read without its roll,
+                # v + omega_x (0, -z, y); a j2_rolling model's has the J2 roll, the truth's own under J2 alone.
+                v_ref = v_truth[0].copy()
+                if registry[model]["velocity"] == "osculating":
+                    v_ref[:, 1] -= roll * r_truth[0][:, 2]
+                    v_ref[:, 2] += roll * r_truth[0][:, 1]
+                else:
+                    check(registry[model]["velocity"] == "j2_rolling" and st["truth"]["forces"] == ["two_body", "j2"],
+                          f"{model}: convention {registry[model]['velocity']} under {st['truth']['forces']}")
+                ev = np.linalg.norm(v_m - v_ref, axis=1)
                 rec = {"pos_err_max": ep.max(), "pos_err_rms": np.sqrt(np.mean(ep ** 2)), "pos_err_final": ep[-1],
                        "vel_err_max": ev.max(), "vel_err_rms": np.sqrt(np.mean(ev ** 2)), "vel_err_final": ev[-1]}
                 for k in list(rec):

@@ -61,6 +61,10 @@ def main(path):
                     fail(f"{rule} sample {i}: status unbound but energy {energy:.6g} J/kg < 0")
             r_truth = f[f"/trajectories/{rule}/truth/r_DC_H"][()]
             for model in f.attrs["models"]:
+                # A model's valid samples: the truth's, less those outside the model's domain (status 5, 6).
+                valid = f[f"/results/{rule}/{model}/samples"]["status"] == 0
+                if np.any(valid & (status != 0)):
+                    fail(f"{rule}/{model}: a sample invalid for the truth is valid for the model")
                 r_model = f[f"/trajectories/{rule}/{model}/r_DC_H"][()]
                 err = np.linalg.norm(r_model - r_truth, axis=2)  # [N, T]
                 g = f[f"/results/{rule}/{model}/error_vs_time/position_error"]

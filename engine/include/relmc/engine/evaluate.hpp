@@ -42,11 +42,17 @@ inline constexpr std::size_t truth_batch_lanes = 16; //!< [-] samples per truth 
 // memory, and the linear p = 6 (0.78 %) took 1.8x as many.
 inline constexpr int statistics_precision_bits = quantile_sketch::percent_buckets;
 
-// Per-sample error of one model against truth.
+// Per-sample error of one model against truth. Velocities are compared in the model's declared convention
+// (models.hpp model_velocity): the truth's rotating-frame rate read in a frame with the roll that convention gives
+// the truth's chief (none for osculating, the J2 roll for j2_rolling), so that the roll the model's convention does
+// not carry is not counted as its error (a model exact at t = 0 has zero velocity error there; tests/
+// test_evaluate.cpp).
 struct model_error_row {
+    //! the rule's status, or outside_domain / not_finite for this model (sample_status.hpp)
+    sample_status status = sample_status::ok;
     error_summary position;            //!< [m] |r_model - r_truth| over the grid
     error_summary position_normalized; //!< [-] the same divided by the initial separation |rho_0|
-    error_summary velocity;            //!< [m/s] |v_model - v_truth| (rotating-frame rates)
+    error_summary velocity;            //!< [m/s] |v_model - v_truth|, rotating-frame rates in the model's convention
     error_summary velocity_normalized; //!< [1/s] the same divided by |rho_0|
 };
 

@@ -89,14 +89,15 @@ template <class T> constexpr column_def::kind column_kind() noexcept
 // Per sample, per (rule, model): prediction error against truth over the time grid.
 #define RELMC_MODEL_SAMPLE_COLUMNS(X)                                                                                  \
     X(std::uint64_t, sample_index, no_sample_index, "1", "global sample index")                                        \
-    X(std::int32_t, status, sample_status_not_computed, "1", "truth status of the sample, 0 = ok")                     \
+    X(std::int32_t, status, sample_status_not_computed, "1",                                                           \
+      "status of the sample for this model, 0 = ok: the truth's, or 5 outside the model's domain, 6 not finite")       \
     X(double, pos_err_max, 0, "m", "max over the grid of |r_model - r_truth|")                                         \
     X(double, pos_err_rms, 0, "m", "RMS over the grid of |r_model - r_truth|")                                         \
     X(double, pos_err_final, 0, "m", "|r_model - r_truth| at the last grid point")                                     \
     X(double, pos_err_norm_max, 0, "1", "pos_err_max divided by the initial separation |rho_0|")                       \
     X(double, pos_err_norm_rms, 0, "1", "pos_err_rms divided by |rho_0|")                                              \
     X(double, pos_err_norm_final, 0, "1", "pos_err_final divided by |rho_0|")                                          \
-    X(double, vel_err_max, 0, "m/s", "max over the grid of |v_model - v_truth| (rotating-frame rates)")                \
+    X(double, vel_err_max, 0, "m/s", "max over the grid of |v_model - v_truth|, model's velocity convention")          \
     X(double, vel_err_rms, 0, "m/s", "RMS over the grid of |v_model - v_truth|")                                       \
     X(double, vel_err_final, 0, "m/s", "|v_model - v_truth| at the last grid point")                                   \
     X(double, vel_err_norm_max, 0, "1/s", "vel_err_max divided by |rho_0|")                                            \

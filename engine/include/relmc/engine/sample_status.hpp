@@ -1,5 +1,6 @@
-// Status of one sample under one rule: the `status` column of the result file's per-sample tables. Only `ok`
-// samples enter a statistic (summary tables, error_vs_time, the printed tables).
+// Status of one sample under one rule (codes 0-4: the truth table's, and every model table's unless below), and under
+// one model of that rule (5-6: that model's table only): the `status` column of the result file's per-sample tables.
+// Only `ok` rows enter a statistic (summary tables, error_vs_time, the printed tables).
 #pragma once
 
 #include <array>
@@ -18,10 +19,17 @@ enum class sample_status : std::int32_t {
     //! e sin f = 0). The deputy is still integrated and its rows are kept; its status says unbound whatever the
     //! truth did.
     unbound = 4,
+    //! Model tables only, the sample's truth valid: the chief is outside the model's declared domain
+    //! (models.hpp outside_domain: koenig_j2 and the J2 mean-element models near the critical inclination,
+    //! koenig_j2_drag_eccentric below mean e = 0.05). Its error columns are kept for inspection.
+    outside_domain = 5,
+    //! Model tables only, the sample's truth valid and inside the model's declared domain: the model's prediction is
+    //! not finite at some grid point (a limit the model does not declare).
+    not_finite = 6,
 };
 
-inline constexpr std::array<std::string_view, 5> sample_status_names{"ok", "impact", "solver_failure", "invalid_input",
-                                                                     "unbound"};
+inline constexpr std::array<std::string_view, 7> sample_status_names{
+    "ok", "impact", "solver_failure", "invalid_input", "unbound", "outside_domain", "not_finite"};
 
 // Name of a status code of the tables; -1 is a row not computed yet.
 [[nodiscard]] constexpr std::string_view sample_status_name(std::int32_t code) noexcept

@@ -136,21 +136,46 @@ using model_id = const model_entry*;
 //    r (a_J2 . h_hat) / |h| (lvlh.hpp): the J2 mean-element theories (koenig_j2, gim_alfriend) map back to the
 //    osculating LVLH state of a J2 chief, whose frame rolls.
 // Each model's is declared in the registry (registry.cpp, beside its line in the model list).
-enum class model_velocity { osculating, j2_rolling };
+enum class model_velocity : std::uint8_t { osculating, j2_rolling };
 [[nodiscard]] model_velocity velocity_convention(const model_entry& m) noexcept;
+// Each convention's name and meaning, declared once (relmc models, the result file's trajectory groups).
+struct model_velocity_info {
+    model_velocity id;
+    std::string_view name;
+    std::string_view meaning; //!< one line
+};
+inline constexpr std::array<model_velocity_info, 2> model_velocities{{
+    {model_velocity::osculating, "osculating",
+     "rotating-frame rate of the chief's osculating two-body orbit, omega = (0, 0, |h| / r^2): no roll"},
+    {model_velocity::j2_rolling, "j2_rolling",
+     "rotating-frame rate of the chief's frame under two-body + J2, its roll omega_x = r (a_J2 . h_hat) / |h| "
+     "included"},
+}};
+[[nodiscard]] constexpr const model_velocity_info& velocity_info(model_velocity v) noexcept
+{
+    return model_velocities[static_cast<std::size_t>(v)];
+}
 // The frame rate omega_HN_H [rad/s] (LVLH components) that turns model m's output velocity into the inertial
 // difference, w = v + omega x rho, for a chief at the inertial state chief_N: (0, 0, |h| / r^2) plus, for a
 // j2_rolling model, the J2 roll omega_x. The osculating convention ignores omega_x (convert_velocity).
 [[nodiscard]] vec3 model_frame_rate(const model_entry& m, const constants& c, const state6& chief_N) noexcept;
 
-// Where model m's declared domain excludes a chief (registry.cpp): a one-line reason, or empty. Declared: the J2
-// mean-element theories (koenig_j2, gim_alfriend) exclude inclinations within critical_inclination_margin_deg of
-// the critical 63.435 / 116.565 deg, where the long-period terms of their Brouwer-Lyddane map divide by
-// 1 - 5 cos^2 i. The margin, measured against the truth (two-body + J2, 5 orbits, 1 km deputy): koenig_j2's error
-// is 1.6x its value far from it at 0.53 deg off (e = 0.05) but 100x at e = 0.3; at ~1 deg off 1.2x-9x for e = 0.05
-// and 0.3; larger eccentricities need a larger margin (not measured).
+// Where model m's declared domain excludes a chief (registry.cpp, the one place a domain is declared): a one-line
+// reason, or empty. chief: osculating elements at epoch; c and options (m's, declaration order; empty: the defaults)
+// give the elements the model reads. Declared:
+//  - the J2 mean-element theories (koenig_j2, koenig_j2_drag, koenig_j2_drag_eccentric, gim_alfriend) exclude
+//    inclinations within critical_inclination_margin_deg of the critical 63.435 / 116.565 deg, where the long-period
+//    terms of their Brouwer-Lyddane map divide by 1 - 5 cos^2 i. The margin, measured against the truth (two-body +
+//    J2, 5 orbits, 1 km deputy): koenig_j2's error is 1.6x its value far from it at 0.53 deg off (e = 0.05) but 100x
+//    at e = 0.3; at ~1 deg off 1.2x-9x for e = 0.05 and 0.3; larger eccentricities need a larger margin (not
+//    measured);
+//  - koenig_j2_drag_eccentric excludes chiefs of mean e < koenig_eccentric_min_e = 0.05 (koenig_j2_drag_eccentric.hpp:
+//    its kernel returns NaN there), e the mean e it reads (the osculating one with mean_map off).
+// Studies give such a sample the status outside_domain in that model's table (sample_status.hpp); relmc propagate
+// warns.
 inline constexpr double critical_inclination_margin_deg = 1.0;
-[[nodiscard]] std::string outside_domain(const model_entry& m, const elements& chief);
+[[nodiscard]] std::string outside_domain(const model_entry& m, const elements& chief, const constants& c = egm2008,
+                                         std::span<const double> options = {});
 
 // Registered models, in the order `relmc models` lists them.
 [[nodiscard]] std::span<const model_id> model_registry() noexcept;
