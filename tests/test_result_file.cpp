@@ -26,6 +26,22 @@
 
 namespace {
 
+// The path of the one dimension scale attached to dimension dim of ds ("" for none or several), through the
+// dataset's DIMENSION_LIST alone (H5DSiterate_scales), as h5py's .dims reads it.
+std::string attached_scale_name(hid_t ds, unsigned dim)
+{
+    if (H5DSget_num_scales(ds, dim) != 1) return {};
+    std::string name;
+    auto visit = [](hid_t, unsigned, hid_t scale, void* out) -> herr_t {
+        std::array<char, 256> buf{};
+        if (H5Iget_name(scale, buf.data(), buf.size()) < 0) return -1;
+        *static_cast<std::string*>(out) = buf.data();
+        return 1;
+    };
+    if (H5DSiterate_scales(ds, dim, nullptr, visit, &name) < 0) return {};
+    return name;
+}
+
 namespace fs = std::filesystem;
 using namespace relmc;
 
@@ -372,9 +388,13 @@ TEST_F(ResultFile, UninterruptedWriteHasTheDocumentedContents)
     h5::dataset t = h5::open_dataset(root, "/time/t");
     h5::dataset idx = h5::open_dataset(root, "/sample_index");
     EXPECT_GT(H5DSis_scale(t.id()), 0);
-    EXPECT_GT(H5DSis_attached(samples.id(), idx.id(), 0), 0);
     h5::dataset p90 = h5::open_dataset(root, "/results/j2_rule1/cw/error_vs_time/position_error/p90");
-    EXPECT_GT(H5DSis_attached(p90.id(), t.id(), 0), 0);
+    // Attached one way (hdf5_file.hpp attach_dimension_scale): each dataset's DIMENSION_LIST names its scale, which
+    // keeps no REFERENCE_LIST (PyTables 3.7 fails on the whole file over it: tests/py/check_pytables.py).
+    EXPECT_EQ(attached_scale_name(samples.id(), 0), "/sample_index");
+    EXPECT_EQ(attached_scale_name(p90.id(), 0), "/time/t");
+    EXPECT_EQ(H5Aexists(t.id(), "REFERENCE_LIST"), 0);
+    EXPECT_EQ(H5Aexists(idx.id(), "REFERENCE_LIST"), 0);
     h5::dataset traj = h5::open_dataset(root, "/trajectories/cw_no_drift/zhang_exact/r_DC_H");
     EXPECT_EQ(h5::dims(traj.id()), (std::vector<hsize_t>{300, 24, 3}));
 

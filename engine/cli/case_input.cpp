@@ -95,28 +95,7 @@ rule_params parse_rule_params(const std::string& text, rule_id rule)
 
 std::vector<double> parse_model_options(const std::string& text, const model_entry& model)
 {
-    std::vector<double> values = default_options(model);
-    if (text.empty()) return values;
-    const key_values kv = split_key_values("--option", text);
-    for (const auto& [key, value] : kv.items) {
-        const auto q = option_index(model, key);
-        if (!q)
-            throw input_error(
-                fmt::format("--option: {} has no option '{}' (options: {})", model.name, key, option_names(model)));
-        const model_option& o = model.options[*q];
-        if (o.is_choice()) {
-            const auto v = choice_value(o, value);
-            if (!v) throw input_error(fmt::format("--option: {} = {}: {} takes {}", key, value, key, option_domain(o)));
-            values[*q] = *v;
-            continue;
-        }
-        const double v = o.is_switch() && (value == "true" || value == "false") ? (value == "true" ? 1.0 : 0.0)
-                                                                                : parse_number(kv.flag, key, value);
-        if (!option_allows(o, v))
-            throw input_error(fmt::format("--option: {} = {}: {} takes {}", key, value, key, option_domain(o)));
-        values[*q] = v;
-    }
-    return values;
+    return model_options_from_texts(text.empty() ? keyed_texts{} : split_key_values("--option", text).items, model);
 }
 
 } // namespace relmc::cli

@@ -18,11 +18,11 @@ namespace {
 
 // The study's [chief] keys (domains.hpp), in the order of chief_from_ordered.
 constexpr std::array<std::pair<const char*, param_id>, 6> chief_keys{{{"a_m", param_id::a},
-                                                                     {"e", param_id::e},
-                                                                     {"i_deg", param_id::i},
-                                                                     {"raan_deg", param_id::raan},
-                                                                     {"argp_deg", param_id::argp},
-                                                                     {"f_deg", param_id::f}}};
+                                                                      {"e", param_id::e},
+                                                                      {"i_deg", param_id::i},
+                                                                      {"raan_deg", param_id::raan},
+                                                                      {"argp_deg", param_id::argp},
+                                                                      {"f_deg", param_id::f}}};
 
 elements checked_chief(elements el, const constants& c)
 {
@@ -159,22 +159,22 @@ rule_params rule_params_from_values(const keyed_values& items, rule_id rule)
     return p;
 }
 
-double check_model_option(const model_option& o, double v, const std::string& text)
-{
-    if (!option_allows(o, v))
-        throw input_error(fmt::format("--option: {} = {}: {} takes {}", o.name, text, o.name, option_domain(o)));
-    return v;
-}
-
-std::vector<double> model_options_from_values(const keyed_values& items, const model_entry& model)
+std::vector<double> model_options_from_texts(const keyed_texts& items, const model_entry& model)
 {
     std::vector<double> values = default_options(model);
-    for (const auto& [key, value] : items) {
+    for (const auto& [key, text] : items) {
         const auto q = option_index(model, key);
         if (!q)
             throw input_error(
                 fmt::format("--option: {} has no option '{}' (options: {})", model.name, key, option_names(model)));
-        values[*q] = check_model_option(model.options[*q], value, fmt::format("{}", value));
+        const model_option& o = model.options[*q];
+        const std::optional<double> v = o.is_choice() ? choice_value(o, text)
+                                        : o.is_switch() && (text == "true" || text == "false")
+                                            ? (text == "true" ? 1.0 : 0.0)
+                                            : parse_number("--option", key, text);
+        if (!v || !option_allows(o, *v))
+            throw input_error(fmt::format("--option: {} = {}: {} takes {}", key, text, key, option_domain(o)));
+        values[*q] = *v;
     }
     return values;
 }
@@ -274,10 +274,10 @@ force_model forces_from_request(const force_request& r)
     try {
         return configure_forces(fm, fs).model;
     } catch (const force_config_error& e) {
-        throw input_error(e.option == "epoch"  ? fmt::format("--epoch '{}': {}", r.epoch, e.reason)
-                          : e.force.empty()    ? fmt::format("--forces: {}", e.reason)
-                          : e.option.empty()   ? fmt::format("--force-option {}: {}", e.force, e.reason)
-                                               : fmt::format("--force-option {}.{}: {}", e.force, e.option, e.reason));
+        throw input_error(e.option == "epoch" ? fmt::format("--epoch '{}': {}", r.epoch, e.reason)
+                          : e.force.empty()   ? fmt::format("--forces: {}", e.reason)
+                          : e.option.empty()  ? fmt::format("--force-option {}: {}", e.force, e.reason)
+                                              : fmt::format("--force-option {}.{}: {}", e.force, e.option, e.reason));
     }
 }
 

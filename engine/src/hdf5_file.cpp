@@ -735,6 +735,8 @@ void attach_dimension_scale(hid_t ds, hid_t scale, unsigned dim)
 {
     quiet_errors();
     check(H5DSattach_scale(ds, scale, dim), "H5DSattach_scale", object_name(ds) + " <- " + object_name(scale));
+    if (H5Aexists(scale, "REFERENCE_LIST") > 0)
+        check(H5Adelete(scale, "REFERENCE_LIST"), "H5Adelete REFERENCE_LIST", object_name(scale));
 }
 
 // --- introspection -------------------------------------------------------------------------------------------

@@ -95,13 +95,17 @@ def _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, 
 
 
 def _options(options):
+    """(name, text) pairs as ``relmc propagate --option NAME=VALUE`` takes them: a choice option's value by name
+    (e.g. ``"gauss"``), a switch's bool, any other value a real number (written so that it reads back exactly)."""
     out = []
     for k, v in (options or {}).items():
         if isinstance(v, bool):
-            v = 1.0 if v else 0.0
-        if not isinstance(v, _numbers.Real):
-            raise InputError(f"--option: {k} = {v!r} is not a number")
-        out.append((str(k), float(v)))
+            v = "true" if v else "false"
+        elif isinstance(v, _numbers.Real):
+            v = repr(float(v))
+        elif not isinstance(v, str):
+            raise InputError(f"--option: {k} = {v!r} is not a number or a choice's name")
+        out.append((str(k), v))
     return out
 
 
@@ -143,7 +147,9 @@ def propagate(model, chief, deputies, times, *, velocity="rotating", output_velo
     constants : str or dict
         A preset (``egm2008``, ``hou2012``, ``zhang2002``) or ``{"preset": .., "mu": .., "re": .., "j2": ..}``.
     options : dict, optional
-        The model's options by name (:func:`models` lists them; switches take bools), defaults otherwise.
+        The model's options by name, as ``relmc propagate --option`` takes them (:func:`models` lists each
+        model's, with default and range): numbers; a switch a bool; a choice option its value's name, e.g.
+        ``{"derivatives": "gauss"}`` for koenig_j2_drag. Options not given take their defaults.
     accuracy, integrator, rtol
         Truth only: target relative position error (relative to the separation, 1e-12 .. 1e-3); the integrator
         (``rkn86`` default, ``dop853`` under drag, ``cvode``); an expert override of the relative tolerance.

@@ -53,7 +53,7 @@ def propagate(
     moon_phase_deg: float = 0.0,
     spacecraft: Spacecraft | None = None,
     constants: Constants = "egm2008",
-    options: Mapping[str, float | bool] | None = None,
+    options: Mapping[str, float | bool | str] | None = None,
     accuracy: float = 1e-9,
     integrator: Literal["rkn86", "dop853", "cvode"] | None = None,
     rtol: float = 0.0,

@@ -139,7 +139,7 @@ std::vector<state6> deputies_of(const py::array_t<double>& d, rule_id rule)
 
 py::tuple propagate(const std::string& model_name, const case_args& a, const py::object& deputies_obj,
                     const py::object& times_obj, const std::string& velocity, const std::string& output_velocity,
-                    const std::vector<std::pair<std::string, double>>& options, int threads, double accuracy,
+                    const keyed_texts& options, int threads, double accuracy,
                     const std::optional<std::string>& integrator, double rtol, const py::object& out_obj)
 {
     const bool truth = model_name == "truth";
@@ -168,7 +168,7 @@ py::tuple propagate(const std::string& model_name, const case_args& a, const py:
     const case_setup s = make_setup(a, n);
     propagator_choice with;
     with.model = truth ? nullptr : *model;
-    if (!truth) with.options = model_options_from_values(options, **model);
+    if (!truth) with.options = model_options_from_texts(options, **model);
     {
         // The truth's options; a drag model's fitted inputs integrate the truth too (relmc propagate does both).
         truth_integrator ti = truth_integrator::rkn86;

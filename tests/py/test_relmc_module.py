@@ -114,6 +114,28 @@ def test_drag_model_equals_cli():
         np.testing.assert_array_equal(ine[i], w_cli)
 
 
+@pytest.mark.parametrize("options,extra", [
+    ({"derivatives": "given", "da_dot": -2e-8, "dey_dot": 1e-9},
+     ("--option", "derivatives=given,da_dot=-2e-08,dey_dot=1e-09")),
+    ({"derivatives": "zero", "mean_map": False}, ("--option", "derivatives=zero,mean_map=false")),
+])
+def test_choice_options_by_name_equal_cli(options, extra):
+    # A choice option by its value's name, as --option takes it (model_option::choices); under derivatives = given or
+    # zero the model reads no per-lane inputs (the case of an empty lane-input array, which once read past its end).
+    chief = dict(CHIEF, a_m=6.9e6, e=0.01)
+    d = deputies(17, seed=7)
+    t = np.array([0.0, 3000.0, 6000.0])
+    rot, st = relmc.propagate("koenig_j2_drag", chief, d, t, options=options, forces="two_body,j2", threads=2)
+    assert (st == 0).all()
+    for i in (0, 16):
+        r_cli, _ = cli_states("koenig_j2_drag", chief, d[i], t, ("--forces", "two_body,j2", *extra))
+        np.testing.assert_array_equal(rot[i], r_cli)
+    # the name is the value: derivatives = zero is koenig_j2 bit for bit (the drag model's own test says so)
+    if options["derivatives"] == "zero":
+        k, _ = relmc.propagate("koenig_j2", chief, d, t, options={"mean_map": False}, forces="two_body,j2")
+        np.testing.assert_array_equal(rot, k)
+
+
 def test_propagate_chief_per_deputy_and_times_per_deputy():
     d = deputies(20, seed=2)
     chiefs = np.zeros(20, dtype=[(k, "f8") for k in ("a_m", "e", "i_deg", "f_deg")])
@@ -200,6 +222,12 @@ def test_init_params_per_deputy_and_no_solution():
      "--forces: unknown force 'nope'"),
     (lambda: relmc.propagate("koenig_j2", CHIEF, deputies(1), np.array([0.0]), options={"mean_mapp": 1}),
      relmc.InputError, "mean_mapp"),
+    (lambda: relmc.propagate("koenig_j2_drag", CHIEF, deputies(1), np.array([0.0]), options={"derivatives": "nope"}),
+     relmc.InputError, 'derivatives = nope: derivatives takes one of "zero", "gauss", "fit", "given"'),
+    (lambda: relmc.propagate("koenig_j2_drag", CHIEF, deputies(1), np.array([0.0]), options={"derivatives": None}),
+     relmc.InputError, "derivatives = None is not a number or a choice's name"),
+    (lambda: relmc.propagate("koenig_j2", CHIEF, deputies(1), np.array([0.0]), options={"mean_map": 2}),
+     relmc.InputError, "mean_map = 2.0: mean_map takes a switch"),
     (lambda: relmc.propagate("cw", CHIEF, deputies(1), np.array([0.0]), velocity="sideways"), relmc.InputError,
      "--velocity"),
     (lambda: relmc.propagate("cw", CHIEF, [[0.0] * 6], np.array([0.0])), TypeError, "NumPy float64 array"),

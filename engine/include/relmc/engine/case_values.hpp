@@ -67,10 +67,12 @@ double check_deputy_component(std::size_t j, double v);
 
 // Rule parameters by key (rule_inputs: rho_m), each in its domain; every input the rule needs must be there.
 [[nodiscard]] rule_params rule_params_from_values(const keyed_values& items, rule_id rule);
-// Option values of `model` in declaration order, defaults for those not given (models.hpp). Messages name --option.
-[[nodiscard]] std::vector<double> model_options_from_values(const keyed_values& items, const model_entry& model);
-// The option's value v checked against its domain, `text` as the user wrote it for the message.
-double check_model_option(const model_option& o, double v, const std::string& text);
+// Named texts as given, in the order given: (key, text) pairs.
+using keyed_texts = std::vector<std::pair<std::string, std::string>>;
+// Option values of `model` in declaration order from NAME = VALUE texts as --option writes them, defaults for those
+// not given (models.hpp): a choice option's value by name (model_option::choices), a switch's true / false or a
+// number, any other option's a number (parse_number) in its domain. Messages name --option.
+[[nodiscard]] std::vector<double> model_options_from_texts(const keyed_texts& items, const model_entry& model);
 
 // Constants from a preset name (egm2008, hou2012, zhang2002) and the single overrides mu, re, j2 (each nullopt when
 // not given). Messages name --constants, --mu, --re, --j2.

@@ -216,6 +216,12 @@ void verify_datasets(hid_t loc, std::string_view skip_prefix = {});
 
 // --- dimension scales ----------------------------------------------------------------------------------------
 void make_dimension_scale(hid_t ds, const std::string& name);
+// Attaches scale to dimension dim of ds (H5DS: ds's DIMENSION_LIST names the scale, which h5py's .dims and HDFView
+// read) and then removes the scale's REFERENCE_LIST, H5DS's back-pointers from the scale to the datasets: PyTables
+// 3.7 cannot parse an attribute of object references inside a compound and fails on the whole file (print(file),
+// walk_nodes(), KeyError 'Reference'), and under the earliest file format the list's 64 KiB attribute limit caps a
+// scale at ~4000 datasets. H5DSis_attached is then false; nothing in relmc or the readers we test needs it
+// (docs/hdf5-schema.md, "Other tools"; tests/py/check_pytables.py).
 void attach_dimension_scale(hid_t ds, hid_t scale, unsigned dim);
 
 // --- introspection -------------------------------------------------------------------------------------------
