@@ -17,6 +17,7 @@ packages=(
   python3-matplotlib python3-pandas
   clang libclang-rt-14-dev                                    # libFuzzer harnesses (fuzz/, ctest label fuzz)
   octave python3-tables                                       # the other readers the result-file tests open files with
+  gnuplot-nox fonts-freefont-otf                              # Octave's headless plots (tests/octave: -dpngcairo)
   pybind11-dev python3-pybind11 python3-dev                   # the relmc Python module (python/, docs/python.md)
   python3-pytest python3-xarray                               # its tests (pytest) and relmc.open's xarray Dataset
 )
