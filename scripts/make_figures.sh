@@ -10,6 +10,8 @@
 #   THREADS      relmc run --threads (default: relmc's own default)
 #
 # Run from anywhere; paths are relative to the source directory. Prints each study's wall time and every PNG.
+# plot_study.py writes each figure's plotted numbers beside its PNG (PREFIX_KIND.json), which
+# tests/cli/figures_current.sh recomputes from this build: commit them with the PNG files.
 set -euo pipefail
 
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -3,7 +3,8 @@
 
 Usage: plot_study.py FILE.h5 --out DIR [--prefix NAME] [--dpi N] [--figures error_vs_time,sweep,drift,tracks]
 
-Writes into DIR (created if missing) and prints the path of every PNG it wrote, one per line:
+Writes into DIR (created if missing) and prints the path of every PNG it wrote, one per line; beside each PNG a
+PREFIX_KIND.json with the numbers it plots (figure_data):
 
   PREFIX_error_vs_time.png   position error against time: median (p50) line, p25..p75 and p5..p95 bands and p99
                              dotted line
@@ -586,6 +587,35 @@ def fig_tracks(res):
     return fig
 
 
+def figure_data(fig):
+    """The numbers a figure plots, for a data file beside its PNG (PREFIX_KIND.json): per axes (its title) each line
+    (label, x, y) and each scatter (offsets), at 7 significant digits (null for NaN). tests/cli/figures_current.sh
+    recomputes them from a fresh run and compares, so a figure drawn by an older build fails there."""
+    def num(v):
+        return [None if not np.isfinite(x) else float(f"{x:.7g}") for x in v]
+
+    def entry(ax_id, label, x, y):
+        x, y = np.asarray(x, dtype=float).ravel(), np.asarray(y, dtype=float).ravel()
+        e = {"axes": ax_id, "label": label, "n": int(len(y))}
+        if len(y) > 65:  # a long curve (tracks, error against time): 33 points spread over it, and its y range
+            k = np.unique(np.linspace(0, len(y) - 1, 33).round().astype(int))
+            fin = y[np.isfinite(y)]
+            e["range"] = num([fin.min(), fin.max()] if len(fin) else [np.nan, np.nan])
+            x, y = x[k], y[k]
+        e["x"], e["y"] = num(x), num(y)
+        return e
+
+    out = []
+    for a, ax in enumerate(fig.axes):
+        for ln in ax.get_lines():
+            out.append(entry(f"{a}: {ax.get_title()}", ln.get_label(), ln.get_xdata(), ln.get_ydata()))
+        for c in ax.collections:
+            xy = np.asarray(c.get_offsets(), dtype=float).reshape(-1, 2)
+            if len(xy):
+                out.append(entry(f"{a}: {ax.get_title()}", c.get_label(), xy[:, 0], xy[:, 1]))
+    return out
+
+
 def save_png(fig, path, dpi):
     """PNG with a 256-colour palette when Pillow is there and the palette keeps every pixel within 16 levels per
     channel of the full-colour image (a third of the file size); the full-colour PNG otherwise."""
@@ -648,6 +678,9 @@ def main(argv=None):
     for tag, fig in figures:
         path = os.path.join(args.out, f"{prefix}_{tag}.png")
         save_png(fig, path, args.dpi)
+        with open(os.path.splitext(path)[0] + ".json", "w", encoding="utf-8") as out:
+            json.dump(figure_data(fig), out, separators=(",", ":"))
+            out.write("\n")
         plt.close(fig)
         print(path)
     return 0
