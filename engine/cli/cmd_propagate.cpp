@@ -63,6 +63,9 @@ constexpr const char* propagate_footer =
     "two-body frame of its chief (omega_x = 0), or for koenig_j2 and gim_alfriend the chief's frame\n"
     "under J2 (its roll included); every model starts from the deputy's exact inertial state, and\n"
     "velocity_inertial_mps converts through that convention (docs/studies.md).\n"
+    "A chief outside the model's declared domain (docs/studies.md \"Model domains\", e.g. koenig_j2 within 1 deg\n"
+    "of an equatorial or the critical inclination) gets one line on stderr: a warning, with the states, where\n"
+    "the model still gives finite ones; an error (exit 2) where it gives none.\n"
     "--json prints {\"model\", \"states\": [{t_s, position_m, velocity_rotating_mps,\n"
     "velocity_inertial_mps}, ..]}, and \"options\": {NAME: VALUE} for a model that has options.\n"
     "Example: relmc propagate --model yamanaka_ankersen --chief a_m=7.5e6,e=0.1 \\\n"
@@ -161,20 +164,25 @@ void run_propagate(propagate_options& o)
     const std::vector<double> times = parse_times(o.times);
     const single_case sc = resolve_case(o.c, o.rule);
     const propagator_choice with = choice_of(o, sc.fm);
-    // A model outside its declared domain still prints its state, flagged on stderr (models.hpp).
-    if (with.model != nullptr)
-        if (const std::string why = outside_domain(*with.model, sc.chief); !why.empty())
-            fmt::print(stderr, "relmc: warning: {}\n", why);
     const propagated p = propagate_case(sc, with, times);
     if (with.model == nullptr && p.status != case_status::ok)
         fmt::print(stderr, "relmc: truth: {} at t = {} s; later states are NaN\n",
                    to_string(static_cast<truth_status>(p.status)), p.t_stop);
-    // A state that is not finite is not an answer: say which and fail (a study flags such samples instead).
-    for (std::size_t k = 0; k < times.size(); ++k)
-        for (std::size_t j = 0; j < 6; ++j)
-            if (!std::isfinite(p.rotating[6 * k + j]) || !std::isfinite(p.inertial[6 * k + j]))
-                throw prediction_error(
-                    fmt::format("{} gives no finite state at t = {:g} s (time #{})", o.model, times[k], k + 1));
+    std::size_t bad = 6 * times.size(); // the first component that is not finite
+    for (std::size_t x = 0; x < 6 * times.size() && bad == 6 * times.size(); ++x)
+        if (!std::isfinite(p.rotating[x]) || !std::isfinite(p.inertial[x])) bad = x;
+    const bool finite = bad == 6 * times.size();
+    // Outside the model's declared domain (models.hpp outside_domain): one line, a warning with the states where the
+    // model gives finite ones, an input error (exit 2) where it gives none.
+    if (const std::string why = with.model ? outside_domain(*with.model, sc.chief, sc.c, with.options) : "";
+        !why.empty()) {
+        if (!finite) throw input_error(fmt::format("--chief: {}; it gives no finite state there", why));
+        fmt::print(stderr, "relmc: warning: {}; the state printed is not reliable\n", why);
+    }
+    // A state that is not finite elsewhere is not an answer: say which and fail (a study flags such samples instead).
+    if (!finite)
+        throw prediction_error(
+            fmt::format("{} gives no finite state at t = {:g} s (time #{})", o.model, times[bad / 6], bad / 6 + 1));
     if (o.c.json)
         print_json(o.model, with, times, p);
     else

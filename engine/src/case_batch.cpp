@@ -2,6 +2,7 @@
 
 #include "relmc/engine/drag_derivatives.hpp"
 #include "relmc/engine/evaluate.hpp"
+#include "relmc/engine/sample_status.hpp"
 
 #include <omp.h>
 
@@ -12,6 +13,9 @@
 
 namespace relmc {
 
+static_assert(static_cast<int>(case_status::outside_domain) == static_cast<int>(sample_status::outside_domain) &&
+              static_cast<int>(case_status::not_finite) == static_cast<int>(sample_status::not_finite) &&
+              static_cast<int>(case_status::invalid_input) == static_cast<int>(sample_status::invalid_input));
 static_assert(static_cast<int>(case_status::impact) == static_cast<int>(truth_status::impact) &&
               static_cast<int>(case_status::solver_failure) == static_cast<int>(truth_status::solver_failure) &&
               static_cast<int>(case_status::invalid_input) == static_cast<int>(truth_status::invalid_input));
@@ -115,15 +119,20 @@ state6 block_state(std::span<const double> pred, std::size_t nb, std::size_t q, 
     return x;
 }
 
-// Lane i's status, and its inertial differences through the model's declared velocity convention (models.hpp), the
-// frame of its chief advanced on the two-body orbit (as relmc propagate converts it).
-void store_lane_extras(const case_setup& s, const model_entry& model, std::span<const double> pred, std::size_t nb,
-                       std::size_t q, std::size_t i, std::span<const double> t, const case_outputs& out)
+// Lane i's status (the registry's domain, then finiteness), and its inertial differences through the model's declared
+// velocity convention (models.hpp), the frame of its chief advanced on the two-body orbit (as relmc propagate converts
+// it).
+void store_lane_extras(const case_setup& s, const model_entry& model, std::span<const double> with_options,
+                       std::span<const double> pred, std::size_t nb, std::size_t q, std::size_t i,
+                       std::span<const double> t, const case_outputs& out)
 {
     const std::size_t m = t.size();
     bool ok = true;
     for (std::size_t k = 0; k < m && ok; ++k) ok = block_state(pred, nb, q, k).allFinite();
-    if (!out.status.empty()) out.status[i] = ok ? case_status::ok : case_status::not_finite;
+    if (!out.status.empty())
+        out.status[i] = !outside_domain(model, s.chief(i), s.c, with_options).empty() ? case_status::outside_domain
+                        : ok                                                          ? case_status::ok
+                                                                                      : case_status::not_finite;
     if (out.inertial.empty()) return;
     const velocity_frame from = velocity_convention(model) == model_velocity::j2_rolling ? velocity_frame::rotating
                                                                                          : velocity_frame::osculating;
@@ -160,7 +169,8 @@ void propagate_model(const case_setup& s, std::span<const initial_relative_state
                    predict_batch_times(model, s.c, {w.el, nb}, {w.r0, nb}, t, w.pred, with.options,
                                        inputs ? soa_cview{w.in, nb} : soa_cview{});
                    if (!out.rotating.empty()) store_block(w.pred, i0, nb, m, out.rotating);
-                   for (std::size_t q = 0; q < nb; ++q) store_lane_extras(s, model, w.pred, nb, q, i0 + q, t, out);
+                   for (std::size_t q = 0; q < nb; ++q)
+                       store_lane_extras(s, model, with.options, w.pred, nb, q, i0 + q, t, out);
                });
 }
 

@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace relmc {
@@ -48,6 +49,12 @@ constexpr model_id models[] = {
 // The models whose domain excludes the critical inclination (models.hpp, outside_domain).
 constexpr model_id critical_inclination_models[] = {&koenig_j2_model, &koenig_j2_drag_eccentric_model,
                                                     &koenig_j2_drag_model, &gim_alfriend_model};
+// The models whose domain excludes chiefs within equatorial_margin_deg of i = 0 and 180 deg (models.hpp,
+// outside_domain).
+constexpr model_id non_equatorial_models[] = {&koenig_j2_model, &koenig_j2_drag_eccentric_model, &koenig_j2_drag_model,
+                                              &gim_alfriend_model};
+// The models whose domain excludes a circular chief, e = 0 (models.hpp, outside_domain).
+constexpr model_id noncircular_models[] = {&gim_alfriend_model};
 // The models whose domain is a chief of mean e >= koenig_eccentric_min_e (models.hpp, outside_domain); the mean
 // elements are those the model reads (its option mean_map: Brouwer-Lyddane mean, or the osculating ones).
 constexpr model_id eccentric_chief_models[] = {&koenig_j2_drag_eccentric_model};
@@ -149,6 +156,14 @@ vec3 model_frame_rate(const model_entry& m, const constants& c, const state6& ch
 
 namespace {
 
+// x in 4 significant digits, for messages.
+std::string g4(double x)
+{
+    std::array<char, 32> b{};
+    std::snprintf(b.data(), b.size(), "%.4g", x);
+    return b.data();
+}
+
 template <std::size_t N> bool listed(const model_id (&list)[N], const model_entry& m) noexcept
 {
     return std::find(std::begin(list), std::end(list), &m) != std::end(list);
@@ -172,22 +187,31 @@ elements chief_as_read(const model_entry& m, const constants& c, const elements&
 std::string outside_domain(const model_entry& m, const elements& chief, const constants& c,
                            std::span<const double> options)
 {
+    constexpr double deg = 180.0 / 3.14159265358979323846;
+    const double i_deg = chief.i * deg;
     if (listed(critical_inclination_models, m)) {
         constexpr double critical_deg = 63.43494882292201; // acos(1 / sqrt(5))
-        const double i_deg = chief.i * 180.0 / 3.14159265358979323846;
         const double off = std::min(std::fabs(i_deg - critical_deg), std::fabs(i_deg - (180.0 - critical_deg)));
         if (off < critical_inclination_margin_deg)
-            return std::string(m.name) + " is outside its domain: i = " + std::to_string(i_deg).substr(0, 7) +
-                   " deg is " + std::to_string(off).substr(0, 5) + " deg from the critical inclination (margin " +
-                   std::to_string(critical_inclination_margin_deg).substr(0, 3) +
-                   " deg: its mean-element map is singular there); the state printed is not reliable";
+            return std::string(m.name) + " is outside its domain: i = " + g4(i_deg) + " deg is " + g4(off) +
+                   " deg from the critical inclination (margin " + g4(critical_inclination_margin_deg) +
+                   " deg: its mean-element map is singular there)";
     }
+    if (listed(non_equatorial_models, m)) {
+        const double off = std::min(i_deg, 180.0 - i_deg);
+        if (off < equatorial_margin_deg)
+            return std::string(m.name) + " is outside its domain: i = " + g4(i_deg) + " deg is " + g4(off) +
+                   " deg from an equatorial orbit (margin " + g4(equatorial_margin_deg) +
+                   " deg: its relative orbital elements divide by sin i)";
+    }
+    if (listed(noncircular_models, m) && chief.e == 0.0)
+        return std::string(m.name) +
+               " is outside its domain: e = 0 (it needs 0 < e < 1: its state transition divides by e)";
     if (listed(eccentric_chief_models, m)) {
         const double e = chief_as_read(m, c, chief, options).e;
         if (!(e >= koenig_eccentric_min_e))
-            return std::string(m.name) +
-                   " is outside its domain: the chief's mean e = " + std::to_string(e).substr(0, 8) + " is below " +
-                   std::to_string(koenig_eccentric_min_e).substr(0, 4) +
+            return std::string(m.name) + " is outside its domain: the chief's mean e = " + g4(e) + " is below " +
+                   g4(koenig_eccentric_min_e) +
                    " (its circularization constraint needs an eccentric chief; koenig_j2_drag holds there)";
     }
     return {};

@@ -35,8 +35,9 @@ __commit__: str = _core.__commit__
 __all__ = ["propagate", "init", "run", "open", "models", "rules", "forces", "study_toml", "Results", "InputError",
            "PredictionError", "STATUS", "__version__"]
 
-#: Codes of the status array :func:`propagate` returns (the truth's are those of the result file's status column).
-STATUS = {0: "ok", 1: "impact", 2: "solver_failure", 3: "invalid_input", 4: "not_finite"}
+#: Codes of the status array :func:`propagate` returns: those of the result file's status column (docs/hdf5-schema.md
+#: "Sample status"), but 4 (unbound), a study rule's verdict on a deputy rather than an outcome of a propagation.
+STATUS = {code: name for code, name in enumerate(_core._status_names) if code != 4}
 
 _CHIEF_KEYS = ("a_m", "e", "i_deg", "raan_deg", "argp_deg", "f_deg")
 
@@ -165,7 +166,10 @@ def propagate(model, chief, deputies, times, *, velocity="rotating", output_velo
         Relative states at each time, positions [m] and velocities [m/s] in the convention ``output_velocity``.
     status : numpy.ndarray, (N,) uint8
         Per deputy: 0 ok; truth 1 impact, 2 solver_failure, 3 invalid_input (states NaN from the stop on);
-        a model's 4 not_finite (some state outside the model's domain). :data:`STATUS` names them.
+        a model's 5 outside_domain (the chief is outside the model's declared domain, :func:`models` ``validity``:
+        e.g. koenig_j2 within 1 deg of the critical or an equatorial inclination; the states are the model's, not
+        reliable, NaN where it has none: ``relmc propagate`` warns or refuses) or 6 not_finite (a state that is not
+        finite elsewhere). :data:`STATUS` names them, as the result file's status column does.
 
     Raises
     ------

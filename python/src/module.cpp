@@ -6,6 +6,7 @@
 #include "relmc/engine/case_values.hpp"
 #include "relmc/engine/hdf5_file.hpp"
 #include "relmc/engine/runner.hpp"
+#include "relmc/engine/sample_status.hpp"
 #include "relmc/engine/study.hpp"
 #include "relmc/engine/study_run.hpp"
 #include "relmc/engine/truth_forces.hpp"
@@ -467,6 +468,10 @@ PYBIND11_MODULE(_core, m)
     m.doc() = "relmc's engine for Python (the documented API is the relmc package; see help(relmc))";
     m.attr("__version__") = std::string(engine_version());
     m.attr("__commit__") = std::string(engine_commit());
+    // The result file's status codes by name (sample_status.hpp), which propagate's status shares (case_batch.hpp).
+    py::list status_names;
+    for (const std::string_view x : sample_status_names) status_names.append(std::string(x));
+    m.attr("_status_names") = status_names;
     static py::exception<input_error> input_exc(m, "InputError", PyExc_ValueError);
     static py::exception<prediction_error> prediction_exc(m, "PredictionError", PyExc_RuntimeError);
     py::register_exception_translator([](std::exception_ptr p) {

@@ -136,6 +136,29 @@ def test_choice_options_by_name_equal_cli(options, extra):
         np.testing.assert_array_equal(rot, k)
 
 
+def test_domains_as_the_cli():
+    # Every model at chiefs probing each declared limit (models.hpp outside_domain), one chief a lane: a lane's status
+    # is 5 (outside_domain) exactly where relmc propagate prints the domain line (warning or error, the rule of
+    # tests/cli/model_domains.sh), else 0; the codes are the result file's (sample_status.hpp).
+    assert relmc.STATUS[5] == "outside_domain" and relmc.STATUS[6] == "not_finite" and 4 not in relmc.STATUS
+    chiefs = [{"a_m": 7.0e6, "e": e, "i_deg": i} for e, i in
+              ((0.05, 63.4), (0.05, 0.0), (0.05, 0.5), (0.0, 40.0), (0.01, 40.0), (0.06, 51.6))]
+    table = {k: np.array([c[k] for c in chiefs]) for k in chiefs[0]}
+    d = np.tile([100.0, 200.0, 50.0, 0.0, -0.2, 0.0], (len(chiefs), 1))
+    t = np.array([0.0, 1000.0])
+    flagged = 0
+    for m in relmc.models():
+        s, st = relmc.propagate(m["name"], table, d, t, forces="two_body,j2")
+        for c, code, lane in zip(chiefs, st, s):
+            r = cli("propagate", "--model", m["name"], "--chief", chief_text(c), "--deputy", deputy_text(d[0]),
+                    "--t_s", "0,1000", "--forces", "two_body,j2", "--json")
+            outside = "is outside its domain" in r.stderr
+            assert code == (5 if outside else 0), (m["name"], c, code, r.stderr)
+            assert r.returncode == (0 if np.isfinite(lane).all() else 2), (m["name"], c, r.returncode)
+            flagged += outside
+    assert flagged >= 10  # koenig_j2, its drag forms and gim_alfriend at 63.4, 0 and 0.5 deg at least
+
+
 def test_propagate_chief_per_deputy_and_times_per_deputy():
     d = deputies(20, seed=2)
     chiefs = np.zeros(20, dtype=[(k, "f8") for k in ("a_m", "e", "i_deg", "f_deg")])

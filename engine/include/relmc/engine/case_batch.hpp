@@ -33,14 +33,17 @@
 
 namespace relmc {
 
-// Outcome of one lane of a propagation: the truth's codes (truth_status), and not_finite for a model that gave a
-// state that is not finite (outside its domain, e.g. an unbound deputy in zhang_exact).
+// Outcome of one lane of a propagation, with the codes of the result file's status column (sample_status.hpp): the
+// truth's (truth_status), and for a model outside_domain where the registry's outside_domain excludes the lane's chief
+// (models.hpp; the states are the model's, NaN where it has none) or not_finite for a state that is not finite
+// elsewhere (a limit the model does not declare, e.g. an unbound deputy in zhang_exact).
 enum class case_status : std::uint8_t {
     ok = 0,
     impact = 1,         //!< truth: chief or deputy reached the surface (or re-entered under drag); later states NaN
     solver_failure = 2, //!< truth: the integrators failed; later states NaN
     invalid_input = 3,  //!< truth: initial conditions not finite or not an elliptic chief orbit; states NaN
-    not_finite = 4,     //!< model: some predicted state is not finite
+    outside_domain = 5, //!< model: the chief is outside the model's declared domain
+    not_finite = 6,     //!< model: some predicted state is not finite, the chief inside the declared domain
 };
 
 // The lanes' common inputs.

@@ -169,11 +169,21 @@ inline constexpr std::array<model_velocity_info, 2> model_velocities{{
 //    J2, 5 orbits, 1 km deputy): koenig_j2's error is 1.6x its value far from it at 0.53 deg off (e = 0.05) but 100x
 //    at e = 0.3; at ~1 deg off 1.2x-9x for e = 0.05 and 0.3; larger eccentricities need a larger margin (not
 //    measured);
+//  - the same four exclude inclinations within equatorial_margin_deg of 0 and 180 deg, where the relative orbital
+//    elements' diy = sin(i) dOmega (roe.hpp) make dOmega of order one for any cross-track separation; at i = 0 the
+//    kernels return NaN (gim_alfriend also at 179.9 deg). Measured against the truth (two-body + J2, 5 orbits,
+//    e = 0.05, deputies of 0.23, 2.3 and 23 km; ratios to koenig_j2's error at i = 5 deg, 3 cm, 2.7 m, 330 m): 0.65x,
+//    2.2x, 1.6x at 0.1 deg; 10x, 11x, 3.4x at 0.03 deg; 7e4x, 760x, 7.5x at 1e-6 deg; within 1.1x from 0.3 to 5 deg.
+//    Retrograde it grows earlier: 22x, 2.6x, 1.0x at 179 deg (1 deg off, not flagged), 59x, 6.6x, 1.2x at 179.5 deg,
+//    2.9e3x, 330x, 24x at 179.9 deg. gim_alfriend's grows below 1e-3 deg and above 179.5 deg;
+//  - gim_alfriend excludes circular chiefs, e = 0 (its Sigma passes through 1 / e: gim_alfriend.hpp; NaN there);
 //  - koenig_j2_drag_eccentric excludes chiefs of mean e < koenig_eccentric_min_e = 0.05 (koenig_j2_drag_eccentric.hpp:
 //    its kernel returns NaN there), e the mean e it reads (the osculating one with mean_map off).
 // Studies give such a sample the status outside_domain in that model's table (sample_status.hpp); relmc propagate
-// warns.
+// prints the reason on one line: a warning where the model still gives finite states (exit 0), an error where it
+// gives none (exit 2); relmc.propagate gives the lane the status outside_domain.
 inline constexpr double critical_inclination_margin_deg = 1.0;
+inline constexpr double equatorial_margin_deg = 1.0;
 [[nodiscard]] std::string outside_domain(const model_entry& m, const elements& chief, const constants& c = egm2008,
                                          std::span<const double> options = {});
 
