@@ -2,7 +2,9 @@
 # Repeats the README's "Two commands" on a minimal Debian 12 (debootstrap --variant=minbase bookworm, the package set
 # of the debian:12 image, with its apt sources), as root, in a chroot with nothing installed beforehand:
 #   1. copies this source tree in (tracked and untracked-but-not-ignored files, as they are in the working tree),
-#   2. runs the README's first command (install + build + default study), then its second (the whole test suite),
+#   2. runs the README's first command (install + build + default study), the README's import of the installed
+#      Python module (python3 -c "import relmc; print(relmc.__version__)", from /root), then its second command
+#      (the whole test suite),
 #   3. prints both commands with their wall times, the ctest summary line, and what the install cost (packages
 #      installed, apt's download and disk figures, disk used by the system outside the source tree).
 # The chroot and its mounts (proc, sys, dev) are removed on exit, whether the check passed, failed or was
@@ -11,6 +13,7 @@
 #   RELMC_CHECK_MIRROR  Debian mirror (default http://deb.debian.org/debian)
 #   RELMC_CHECK_CACHE   a directory kept between runs for the downloaded .deb files (default: none, download all)
 #   RELMC_CHECK_KEEP=1  leave the chroot in place for inspection (mounts are still removed)
+#   RELMC_CHECK_RUN_ONLY=1  the first command (and the module's import) only, not the test suite
 set -euo pipefail
 src=$(cd "$(dirname "$0")/.." && pwd)
 mirror=${RELMC_CHECK_MIRROR:-http://deb.debian.org/debian}
@@ -114,7 +117,16 @@ run_step() { # NAME COMMAND: runs COMMAND in /root/relmc, its output to the cons
   eval "t_$name=\"\$(elapsed \"\$t\" \"\$(now)\")\"; rc_$name=$rc"
 }
 run_step run "$run_cmd"
-run_step test "$test_cmd"
+# The README's check after the first command: the installed module, from outside the source tree.
+py_cmd='python3 -c "import relmc; print(relmc.__version__)"'
+grep -qF -- "$py_cmd" "$src/README.md" || die "README.md does not show '$py_cmd'"
+say "running (in /root): $py_cmd"
+set +e
+py_version=$(in_chroot "cd /root && $py_cmd" 2>&1)
+rc_py=$?
+set -e
+say "$py_version (exit $rc_py)"
+[ "${RELMC_CHECK_RUN_ONLY:-0}" = 1 ] && { t_test="(not run)"; rc_test=0; : >"$work/test.log"; } || run_step test "$test_cmd"
 
 packages1=$(installed_packages)
 mb1=$(system_mb)
@@ -130,6 +142,7 @@ echo "==== check-fresh-debian summary ($(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc
 echo "minimal Debian 12:   debootstrap --variant=minbase bookworm, $packages0 packages, $mb0 MB, in $t_debootstrap"
 echo "1. $run_cmd:   exit $rc_run, wall $t_run"
 echo "     ${study:-(no study summary line)}"
+echo "   $py_cmd: exit $rc_py: $py_version"
 echo "2. $test_cmd:  exit $rc_test, wall $t_test"
 echo "     ${summary:-(no ctest summary line)}"
 echo "install cost:        $((packages1 - packages0)) packages added ($packages1 installed);" \
@@ -137,6 +150,8 @@ echo "install cost:        $((packages1 - packages0)) packages added ($packages1
 echo "     apt: ${apt_get:-?} / ${apt_disk:-?}"
 echo "     build tree: $build_mb MB"
 [ "$rc_run" -eq 0 ] || die "'$run_cmd' exited $rc_run"
+[ "$rc_py" -eq 0 ] || die "'$py_cmd' exited $rc_py"
+[ "${RELMC_CHECK_RUN_ONLY:-0}" = 1 ] && { say "PASS (first command only: RELMC_CHECK_RUN_ONLY=1)"; exit 0; }
 [ "$rc_test" -eq 0 ] || die "'$test_cmd' exited $rc_test"
 [ -n "$summary" ] && grep -q '100% tests passed' <<<"$summary" || die "no '100% tests passed' line"
 say "PASS"
