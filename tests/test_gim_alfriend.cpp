@@ -13,6 +13,7 @@
 #include "relmc/kernels/roe.hpp"
 #include "relmc/kernels/yamanaka_ankersen.hpp"
 
+#include "support/j2_batch_reference.hpp"
 #include "support/j2_model_cases.hpp"
 #include "support/model_test_support.hpp"
 
@@ -136,4 +137,28 @@ TEST(gim_alfriend, lane_independent_of_batch_position_and_length_through_dispatc
                             6.0 * u(rng)};
         },
         500.0, 72);
+}
+
+// The batch path (vector lanes: D(t) Phi x0 as a central difference along Phi x0, kernels/src/gim_alfriend.cpp)
+// against the scalar reference: gim_alfriend_stm (the full Jacobians D(t), D(t0) by central differences in each unit
+// direction, the matrix products) times rel0, in the rotating convention of the J2 frame at the chief's osculating
+// state (lvlh_from_chief with two_body_j2()). Spread of support/j2_batch_reference.hpp, with the e = 0 chiefs invalid
+// (Sigma(t0) divides by e: NaN) among valid neighbours. Both forms take the derivative of the map by central
+// differences of step 1e-6 in the mean ROE, whose rounding (~1e-16 of the elements over 2e-6, and in the scalar form
+// ulp(M) of its unreduced mean anomaly, 1.4e-14 at 15 orbits, over 2e-6) is 1e-10 .. 1e-8 of D's entries, which
+// Sigma's 1 / e and the e = 0.7 orbit's conditioning amplify: the two differ by that, not by the last bits. Measured
+// worst (printed) 9.4e-8 of the reference's norm (velocity, e = 0.7, t = 0; positions <= 2.5e-8); bound 5e-7.
+TEST(gim_alfriend, batch_equals_the_scalar_reference_to_the_jacobians_rounding)
+{
+    const constants& c = egm2008;
+    auto cases = test::j2_batch_cases(c, {0.0, 0.001, 0.05, 0.3, 0.7}, 1e3, 83);
+    for (auto& bc : cases) bc.valid = bc.valid && bc.chief.e > 0.0;
+    const std::vector<double> t = {0.0, 1234.5, 5800.0, 31900.0, 87000.0};
+    const auto reference = [&](const test::batch_case& bc, double tk) {
+        const elements mean_t = j2_secular_advance(c, mean_from_osculating(c, bc.chief), tk);
+        const state6 rv_c = cartesian_from_elements(osculating_from_mean(c, mean_t), c.mu);
+        return convert_velocity(gim_alfriend_stm(c, bc.chief, tk) * bc.rel0, velocity_frame::osculating,
+                                velocity_frame::rotating, lvlh_from_chief(c, two_body_j2(), tk, rv_c).omega_HN_H);
+    };
+    test::expect_batch_near_reference(gim_alfriend_model, c, cases, t, reference, {0.0, 0.0, 5e-7});
 }

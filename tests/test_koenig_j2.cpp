@@ -7,7 +7,8 @@
 //    differentiated by central differences (each STM entry) and propagated nonlinearly (the STM's error is
 //    O(|roe|^2));
 //  - Yamanaka-Ankersen (yamanaka_ankersen.hpp) for J2 = 0: equal to first order in the separation;
-//  - the engine's J2 truth (the default RKN 8(6), tolerances from accuracy 1e-9): the error stays bounded where the J2-free models
+//  - the engine's J2 truth (the default RKN 8(6), tolerances from accuracy 1e-9): the error stays bounded where the
+//  J2-free models
 //    (cw, yamanaka_ankersen) drift.
 #include "relmc/kernels/koenig_j2.hpp"
 
@@ -19,6 +20,7 @@
 #include "relmc/kernels/roe.hpp"
 #include "relmc/kernels/yamanaka_ankersen.hpp"
 
+#include "support/j2_batch_reference.hpp"
 #include "support/j2_model_cases.hpp"
 #include "support/model_test_support.hpp"
 
@@ -209,4 +211,27 @@ TEST(koenig_j2, lane_independent_of_batch_position_and_length_through_dispatch)
                             6.0 * u(rng)};
         },
         500.0, 71);
+}
+
+// The batch path (vector lanes, kernels/src/koenig_j2_lanes.hpp) against the scalar reference composed of the public
+// scalar functions (koenig_epoch_of, koenig_j2_stm, koenig_state_at: the per-lane code the kernel ran before), over
+// e = 0 .. 0.7, i = 10 .. 140 deg, random angles, 1 km, t = 0 .. 87000 s, both settings of mean_map, with invalid
+// lanes in the batch (support/j2_batch_reference.hpp). The two differ in rounding only: the lanes carry M with the
+// Kepler solution's sin E, cos E instead of f, reduce M to [-pi, pi], and use libmvec's atan2 and the own sincos
+// (<= 4 and 1.5 ulp) where the scalar code calls libm. Measured worst (printed): 15 eps a and 26 eps v per orbit
+// elapsed (support/j2_batch_reference.hpp's units; 125 eps a = 2e-7 m at 15 orbits of a 7000 km chief, most of
+// it the scalar reference's unreduced M); bounds 64 of each.
+TEST(koenig_j2, batch_equals_the_scalar_reference_to_rounding)
+{
+    const constants& c = egm2008;
+    const auto cases = test::j2_batch_cases(c, {0.0, 0.001, 0.05, 0.3, 0.7}, 1e3, 81);
+    const std::vector<double> t = {0.0, 1234.5, 5800.0, 31900.0, 87000.0};
+    for (double mean_map : {1.0, 0.0}) {
+        const auto reference = [&](const test::batch_case& bc, double tk) {
+            const koenig_epoch ep =
+                koenig_epoch_of(c, bc.chief, mean_from_osculating(c, bc.chief), bc.rel0, mean_map != 0.0);
+            return koenig_state_at(c, ep, koenig_j2_stm(c, ep.chief_mean, tk) * ep.roe, tk);
+        };
+        test::expect_batch_near_reference(koenig_j2_model, c, cases, t, reference, {64.0, 64.0}, {mean_map});
+    }
 }

@@ -20,6 +20,7 @@
 #include "relmc/kernels/koenig_j2_drag_eccentric.hpp"
 #include "relmc/kernels/models.hpp"
 
+#include "support/j2_batch_reference.hpp"
 #include "support/j2_model_cases.hpp"
 #include "support/model_test_support.hpp"
 
@@ -29,6 +30,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -294,9 +296,11 @@ TEST(koenig_j2_drag, zero_derivatives_reproduce_koenig_j2_exactly)
         }
 }
 
-// The model adds D(t) d to koenig_j2's mean ROE at t: with the drag columns' ROE rebuilt into the state by koenig_j2's
-// own back-map (koenig_state_at), the model's state is the same bits; and derivatives = gauss or fit read the lane
-// inputs (equal to given with the same values), or give NaN without them.
+// The model adds D(t) d to koenig_j2's mean ROE at t: the model's state is that of the drag columns' ROE rebuilt by
+// koenig_j2's scalar back-map (koenig_state_at) to rounding (the batch path's lanes, kernels/src/koenig_j2_lanes.hpp,
+// round differently: bound 64 eps a per orbit elapsed in position and 64 eps v in velocity, as
+// koenig_j2.batch_equals_the_scalar_reference_to_rounding, measured below 16 and 30 there); and derivatives = gauss
+// or fit read the lane inputs (equal to given with the same values, bit for bit), or give NaN without them.
 TEST(koenig_j2_drag, prediction_is_koenig_j2_plus_the_drag_columns)
 {
     const constants& c = egm2008;
@@ -318,7 +322,11 @@ TEST(koenig_j2_drag, prediction_is_koenig_j2_plus_the_drag_columns)
         const drag_columns3 D = koenig_j2_drag_columns(c, ep.chief_mean, t);
         for (int q = 0; q < 3; ++q) roe_t += D.col(q) * d[static_cast<std::size_t>(q)];
         const state6 expected = koenig_state_at(c, ep, roe_t, t);
-        for (int j = 0; j < 6; ++j) EXPECT_EQ(test::bits_of(s[j]), test::bits_of(expected[j])) << "t " << t;
+        constexpr double eps = std::numeric_limits<double>::epsilon();
+        const double orbits_elapsed = 1.0 + orbits;
+        EXPECT_LT((s - expected).head<3>().norm(), 64.0 * eps * o.el.a * orbits_elapsed) << "t " << t;
+        EXPECT_LT((s - expected).tail<3>().norm(), 64.0 * eps * std::sqrt(c.mu / o.el.a) * orbits_elapsed) << "t " << t;
+        EXPECT_GT((s - predict(koenig_j2_model, c, o.el, rel0, t)).head<3>().norm(), 1e-3) << "the drag adds nothing";
         for (drag_derivatives src : {drag_derivatives::gauss, drag_derivatives::fit}) {
             const std::vector<double> opt =
                 options_of(koenig_j2_drag_model, {{"derivatives", choice(koenig_j2_drag_model, src)}});
@@ -433,4 +441,40 @@ TEST(koenig_j2_drag, registry_entries)
     EXPECT_EQ(koenig_j2_drag_eccentric_model.needs.size(), 1U);
     EXPECT_EQ(koenig_j2_drag_model.needs.size(), 3U);
     EXPECT_EQ(koenig_drag_model_of(koenig_j2_drag_eccentric_model)->min_e, 0.05);
+}
+
+// Both drag models' batch path against the scalar reference (koenig_epoch_of, koenig_j2_stm plus the drag columns,
+// koenig_state_at) over the spread of support/j2_batch_reference.hpp with derivatives = given, mean_map = 1; the
+// eccentric model's lanes of mean e < 0.05 are NaN among valid neighbours. Bounds as koenig_j2's (64 eps a and
+// 64 eps v per orbit elapsed; measured: printed).
+TEST(koenig_j2_drag, batch_equals_the_scalar_reference_to_rounding)
+{
+    const constants& c = egm2008;
+    const std::array<double, 3> d{-3e-10, 2e-10, -1.5e-10};
+    const std::vector<double> t = {0.0, 1234.5, 5800.0, 31900.0, 87000.0};
+    for (const model_entry* m : {&koenig_j2_drag_model, &koenig_j2_drag_eccentric_model}) {
+        const bool eccentric = m == &koenig_j2_drag_eccentric_model;
+        auto cases = test::j2_batch_cases(c, {0.0, 0.001, 0.05, 0.07, 0.3, 0.7}, 1e3, 82);
+        if (eccentric)
+            for (auto& bc : cases)
+                bc.valid = bc.valid && !(mean_from_osculating(c, bc.chief).e < koenig_eccentric_min_e);
+        const std::vector<double> opt =
+            eccentric ? options_of(*m, {{"derivatives", choice(*m, drag_derivatives::given)}, {"da_dot", d[0]}})
+                      : options_of(*m, {{"derivatives", choice(*m, drag_derivatives::given)},
+                                        {"da_dot", d[0]},
+                                        {"dex_dot", d[1]},
+                                        {"dey_dot", d[2]}});
+        const auto reference = [&](const test::batch_case& bc, double tk) {
+            const koenig_epoch ep = koenig_epoch_of(c, bc.chief, mean_from_osculating(c, bc.chief), bc.rel0, true);
+            state6 roe_t = koenig_j2_stm(c, ep.chief_mean, tk) * ep.roe;
+            if (eccentric) {
+                roe_t += koenig_j2_drag_eccentric_column(c, ep.chief_mean, tk) * d[0];
+            } else {
+                const drag_columns3 D = koenig_j2_drag_columns(c, ep.chief_mean, tk);
+                for (int q = 0; q < 3; ++q) roe_t += D.col(q) * d[static_cast<std::size_t>(q)];
+            }
+            return koenig_state_at(c, ep, roe_t, tk);
+        };
+        test::expect_batch_near_reference(*m, c, cases, t, reference, {64.0, 64.0}, opt);
+    }
 }

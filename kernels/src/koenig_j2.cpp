@@ -5,6 +5,7 @@
 #include "relmc/kernels/lvlh.hpp"
 #include "relmc/kernels/roe.hpp"
 
+#include "koenig_j2_lanes.hpp"
 #include "lane_model_driver.hpp"
 
 #include <cmath>
@@ -13,39 +14,30 @@ namespace relmc {
 
 mat6 koenig_j2_stm(const constants& c, const elements& chief_mean, double tau) noexcept
 {
-    const double a = chief_mean.a, e = chief_mean.e, i = chief_mean.i;
-    const double eta2 = (1.0 - e) * (1.0 + e);
-    const double eta = std::sqrt(eta2);
-    const double n = std::sqrt(c.mu / (a * a * a));
-    const double ra = c.r_e / a;
-    const double kappa = 0.75 * c.j2 * ra * ra * n / (eta2 * eta2);
-    const double E = 1.0 + eta, F = 4.0 + 3.0 * eta, G = 1.0 / eta2;
-    const double ci = std::cos(i), si = std::sin(i);
-    const double P = 3.0 * ci * ci - 1.0, Q = 5.0 * ci * ci - 1.0, S = 2.0 * si * ci, T = si * si;
-    const double wdot = kappa * Q;
+    const koenig_factors f = koenig_factors_of(c, chief_mean);
+    const double e = chief_mean.e;
+    const double wdot = f.kappa * f.Q;
     const double wf = chief_mean.argp + wdot * tau;
-    const double exi = e * std::cos(chief_mean.argp), eyi = e * std::sin(chief_mean.argp);
-    const double exf = e * std::cos(wf), eyf = e * std::sin(wf);
-    const double cw = std::cos(wdot * tau), sw = std::sin(wdot * tau);
-    const double kt = kappa * tau;
-
+    const koenig_stm_entries<double> s =
+        koenig_stm_entries_of<double>(f, tau, e * std::cos(chief_mean.argp), e * std::sin(chief_mean.argp),
+                                      e * std::cos(wf), e * std::sin(wf), std::cos(wdot * tau), std::sin(wdot * tau));
     mat6 m = mat6::Identity();
-    m(1, 0) = -(3.5 * kappa * E * P + 1.5 * n) * tau;
-    m(1, 2) = kt * exi * F * G * P;
-    m(1, 3) = kt * eyi * F * G * P;
-    m(1, 4) = -kt * F * S;
-    m(2, 0) = 3.5 * kt * eyf * Q;
-    m(2, 2) = cw - 4.0 * kt * exi * eyf * G * Q;
-    m(2, 3) = -sw - 4.0 * kt * eyi * eyf * G * Q;
-    m(2, 4) = 5.0 * kt * eyf * S;
-    m(3, 0) = -3.5 * kt * exf * Q;
-    m(3, 2) = sw + 4.0 * kt * exi * exf * G * Q;
-    m(3, 3) = cw + 4.0 * kt * eyi * exf * G * Q;
-    m(3, 4) = -5.0 * kt * exf * S;
-    m(5, 0) = 3.5 * kt * S;
-    m(5, 2) = -4.0 * kt * exi * G * S;
-    m(5, 3) = -4.0 * kt * eyi * G * S;
-    m(5, 4) = 2.0 * kt * T;
+    m(1, 0) = s.m10;
+    m(1, 2) = s.m12;
+    m(1, 3) = s.m13;
+    m(1, 4) = s.m14;
+    m(2, 0) = s.m20;
+    m(2, 2) = s.m22;
+    m(2, 3) = s.m23;
+    m(2, 4) = s.m24;
+    m(3, 0) = s.m30;
+    m(3, 2) = s.m32;
+    m(3, 3) = s.m33;
+    m(3, 4) = s.m34;
+    m(5, 0) = s.m50;
+    m(5, 2) = s.m52;
+    m(5, 3) = s.m53;
+    m(5, 4) = s.m54;
     return m;
 }
 
@@ -87,14 +79,19 @@ namespace {
 void koenig_j2_kernel(const model_batch& in, std::span<const double> t, std::span<double> out)
 {
     const bool mean_map = in.options[0] != 0.0;
-    lane_model::batch_times(
+    lane_model::batch_blocks(
         in, t, out,
         [&](std::size_t i) {
-            return koenig_epoch_of(in.c, lane_elements(in.chief0, i), lane_elements(in.chief_inputs[0], i),
-                                   lane6(in.rel0, i), mean_map);
+            return simd::koenig_lane_of(in.c, koenig_epoch_of(in.c, lane_elements(in.chief0, i),
+                                                              lane_elements(in.chief_inputs[0], i), lane6(in.rel0, i),
+                                                              mean_map));
         },
-        [&](const koenig_epoch& ep, double tk) {
-            return koenig_state_at(in.c, ep, koenig_j2_stm(in.c, ep.chief_mean, tk) * ep.roe, tk);
+        simd::koenig_block_of,
+        [&](const simd::koenig_block& b, double tk, simd::vd(&s)[6]) {
+            const simd::koenig_chief_at ch = simd::koenig_chief_of(b, tk);
+            simd::vd roe[6];
+            simd::koenig_roe_at(b, ch, tk, roe);
+            simd::koenig_state_at(in.c, b, ch, roe, s);
         });
 }
 

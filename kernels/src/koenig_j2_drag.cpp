@@ -6,26 +6,41 @@
 
 namespace relmc {
 
+namespace {
+
+// The columns of koenig_j2_drag.hpp for T = double or simd::vd (K the factors of that lane type).
+template <class T, class K> void columns3(const K& f, T tau, const koenig_drag::apsides<T>& ap, T (&D)[6][3]) noexcept
+{
+    const T kt2 = f.kappa * tau * tau;
+    for (auto& row : D)
+        for (T& x : row) x = T(0.0);
+    // da_dot
+    D[0][0] = tau;
+    D[1][0] = -(0.75 * f.n * tau * tau + 1.75 * kt2 * f.E * f.P);
+    D[2][0] = 1.75 * kt2 * ap.eyf * f.Q;
+    D[3][0] = -1.75 * kt2 * ap.exf * f.Q;
+    D[5][0] = 1.75 * kt2 * f.S;
+    // dex_dot' (along the chief's eccentricity vector)
+    D[1][1] = 0.5 * kt2 * f.e * f.F * f.G * f.P;
+    D[2][1] = ap.cf * tau - 2.0 * kt2 * f.e * ap.eyf * f.G * f.Q;
+    D[3][1] = ap.sf * tau + 2.0 * kt2 * f.e * ap.exf * f.G * f.Q;
+    D[5][1] = -2.0 * kt2 * f.e * f.G * f.S;
+    // dey_dot' (normal to it)
+    D[2][2] = -ap.sf * tau;
+    D[3][2] = ap.cf * tau;
+}
+
+} // namespace
+
 drag_columns3 koenig_j2_drag_columns(const constants& c, const elements& chief_mean, double tau) noexcept
 {
     const koenig_drag::factors f = koenig_drag::factors_of(c, chief_mean, tau);
-    const double kt2 = f.kappa * tau * tau;
-    drag_columns3 D = drag_columns3::Zero();
-    // da_dot
-    D(0, 0) = tau;
-    D(1, 0) = -(0.75 * f.n * tau * tau + 1.75 * kt2 * f.E * f.P);
-    D(2, 0) = 1.75 * kt2 * f.eyf * f.Q;
-    D(3, 0) = -1.75 * kt2 * f.exf * f.Q;
-    D(5, 0) = 1.75 * kt2 * f.S;
-    // dex_dot' (along the chief's eccentricity vector)
-    D(1, 1) = 0.5 * kt2 * f.e * f.F * f.G * f.P;
-    D(2, 1) = f.cf * tau - 2.0 * kt2 * f.e * f.eyf * f.G * f.Q;
-    D(3, 1) = f.sf * tau + 2.0 * kt2 * f.e * f.exf * f.G * f.Q;
-    D(5, 1) = -2.0 * kt2 * f.e * f.G * f.S;
-    // dey_dot' (normal to it)
-    D(2, 2) = -f.sf * tau;
-    D(3, 2) = f.cf * tau;
-    return D;
+    double D[6][3];
+    columns3<double>(f, tau, {f.cf, f.sf, f.exf, f.eyf}, D);
+    drag_columns3 m;
+    for (int r = 0; r < 6; ++r)
+        for (int q = 0; q < 3; ++q) m(r, q) = D[r][q];
+    return m;
 }
 
 mat9 koenig_j2_drag_stm(const constants& c, const elements& chief_mean, double tau) noexcept
@@ -40,7 +55,7 @@ namespace {
 
 void drag_kernel(const model_batch& in, std::span<const double> t, std::span<double> out)
 {
-    koenig_drag::kernel<3>(in, t, out, 0.0, koenig_j2_drag_columns);
+    koenig_drag::kernel<3>(in, t, out, 0.0, columns3<simd::vd, simd::koenig_factors_lanes>);
 }
 
 void drag_sensitivity(const constants& c, const elements& chief_mean, double tau, double* out) noexcept

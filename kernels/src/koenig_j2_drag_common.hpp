@@ -6,6 +6,7 @@
 #include "relmc/kernels/koenig_j2.hpp"
 #include "relmc/kernels/koenig_j2_drag.hpp"
 
+#include "koenig_j2_lanes.hpp"
 #include "lane_model_driver.hpp"
 
 #include <array>
@@ -57,56 +58,59 @@ inline constexpr model_option dey_dot_option{
     false};
 
 // The orbital factors of koenig_j2.hpp for a chief's mean elements, and the apsidal state at tau.
-struct factors {
-    double n, e, eta, kappa, E, F, G, P, Q, S, cf, sf, exf, eyf;
+struct factors : koenig_factors {
+    double cf, sf, exf, eyf;
 };
 inline factors factors_of(const constants& c, const elements& chief_mean, double tau) noexcept
 {
     factors f{};
-    const double a = chief_mean.a, e = chief_mean.e, i = chief_mean.i;
-    const double eta2 = (1.0 - e) * (1.0 + e);
-    f.n = std::sqrt(c.mu / (a * a * a));
-    f.e = e;
-    f.eta = std::sqrt(eta2);
-    const double ra = c.r_e / a;
-    f.kappa = 0.75 * c.j2 * ra * ra * f.n / (eta2 * eta2);
-    f.E = 1.0 + f.eta;
-    f.F = 4.0 + 3.0 * f.eta;
-    f.G = 1.0 / eta2;
-    const double ci = std::cos(i), si = std::sin(i);
-    f.P = 3.0 * ci * ci - 1.0;
-    f.Q = 5.0 * ci * ci - 1.0;
-    f.S = 2.0 * si * ci;
+    static_cast<koenig_factors&>(f) = koenig_factors_of(c, chief_mean);
     const double wf = chief_mean.argp + f.kappa * f.Q * tau;
     f.cf = std::cos(wf);
     f.sf = std::sin(wf);
-    f.exf = e * f.cf;
-    f.eyf = e * f.sf;
+    f.exf = f.e * f.cf;
+    f.eyf = f.e * f.sf;
     return f;
 }
 
+// The drag columns D (6 x k) at tau of the chief with factors f (koenig_factors or its lanes) and apsidal state cf,
+// sf (cos, sin of omega + omega_dot tau), exf = e cf, eyf = e sf: T = double (the scalar functions) or simd::vd.
+template <class T> struct apsides {
+    T cf, sf, exf, eyf;
+};
+
 // One lane's epoch: koenig_j2's, the lane's drag derivatives (k of them) and whether the model predicts for it.
 struct lane_epoch {
-    koenig_epoch ep;
+    simd::koenig_lane kl;
     std::array<double, 3> d{};
     bool drag = false; // some derivative is not zero (NaN included)
     bool valid = true; // the chief's mean e is in the model's domain
 };
 
-// The registry kernel of a drag model with k = entry.needs.size() inputs; Columns(c, chief_mean, tau) -> 6 x k.
+// A block of lane_epochs.
+struct block_epoch {
+    simd::koenig_block kb;
+    simd::vd d[3];
+    simd::vmask drag, valid;
+};
+
+// The registry kernel of a drag model with k = entry.needs.size() inputs; columns(f, tau, apsides, D) fills the
+// 6 x k columns D[r][q] over lanes.
 template <std::size_t k, class Columns>
 void kernel(const model_batch& in, std::span<const double> t, std::span<double> out, double min_e, Columns columns)
 {
+    using simd::vd;
     const bool mean_map = in.options[opt_mean_map] != 0.0;
     const auto source = static_cast<drag_derivatives>(in.options[opt_derivatives]);
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-    lane_model::batch_times(
+    lane_model::batch_blocks(
         in, t, out,
         [&](std::size_t i) {
             lane_epoch le;
-            le.ep = koenig_epoch_of(in.c, lane_elements(in.chief0, i), lane_elements(in.chief_inputs[0], i),
-                                    lane6(in.rel0, i), mean_map);
-            le.valid = !(le.ep.chief_mean.e < min_e);
+            le.kl = simd::koenig_lane_of(in.c, koenig_epoch_of(in.c, lane_elements(in.chief0, i),
+                                                               lane_elements(in.chief_inputs[0], i), lane6(in.rel0, i),
+                                                               mean_map));
+            le.valid = !(le.kl.ep.chief_mean.e < min_e);
             for (std::size_t q = 0; q < k; ++q) {
                 switch (source) {
                 case drag_derivatives::zero:
@@ -124,15 +128,32 @@ void kernel(const model_batch& in, std::span<const double> t, std::span<double> 
             }
             return le;
         },
-        [&](const lane_epoch& le, double tk) -> state6 {
-            if (!le.valid) return state6::Constant(nan);
-            state6 roe_t = koenig_j2_stm(in.c, le.ep.chief_mean, tk) * le.ep.roe;
-            // d = 0 adds nothing: the prediction is then koenig_j2's, to the bit.
-            if (le.drag) {
-                const Eigen::Matrix<double, 6, k> D = columns(in.c, le.ep.chief_mean, tk);
-                for (std::size_t q = 0; q < k; ++q) roe_t += D.col(static_cast<Eigen::Index>(q)) * le.d[q];
+        [&](const lane_epoch* p) {
+            block_epoch b;
+            simd::koenig_lane kl[simd::width];
+            for (std::size_t l = 0; l < simd::width; ++l) kl[l] = p[l].kl;
+            b.kb = simd::koenig_block_of(kl);
+            for (std::size_t q = 0; q < k; ++q) b.d[q] = simd::gather(p, [q](const lane_epoch& le) { return le.d[q]; });
+            const vd drag = simd::gather(p, [](const lane_epoch& le) { return le.drag ? 1.0 : 0.0; });
+            const vd valid = simd::gather(p, [](const lane_epoch& le) { return le.valid ? 1.0 : 0.0; });
+            b.drag = drag.v != 0.0;
+            b.valid = valid.v != 0.0;
+            return b;
+        },
+        [&](const block_epoch& b, double tk, vd(&s)[6]) {
+            const simd::koenig_chief_at ch = simd::koenig_chief_of(b.kb, tk);
+            vd roe[6];
+            simd::koenig_roe_at(b.kb, ch, tk, roe);
+            // d = 0 adds nothing: the lane's prediction is then koenig_j2's, to the bit.
+            vd D[6][k];
+            columns(b.kb.f, vd(tk), apsides<vd>{ch.mean.cw, ch.mean.sw, ch.exf, ch.eyf}, D);
+            for (std::size_t r = 0; r < 6; ++r) {
+                vd add = 0.0;
+                for (std::size_t q = 0; q < k; ++q) add += D[r][q] * b.d[q];
+                roe[r] = simd::select(b.drag, roe[r] + add, roe[r]);
             }
-            return koenig_state_at(in.c, le.ep, roe_t, tk);
+            simd::koenig_state_at(in.c, b.kb, ch, roe, s);
+            for (std::size_t j = 0; j < 6; ++j) s[j] = simd::select(b.valid, s[j], vd(nan));
         });
 }
 

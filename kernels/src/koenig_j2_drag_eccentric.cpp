@@ -4,20 +4,32 @@
 
 namespace relmc {
 
+namespace {
+
+// The column of koenig_j2_drag_eccentric.hpp for T = double or simd::vd (K the factors of that lane type).
+template <class T, class K> void column1(const K& f, T tau, const koenig_drag::apsides<T>& ap, T (&C)[6][1]) noexcept
+{
+    const T kt2 = f.kappa * tau * tau;
+    const T e1 = f.e * (1.0 - f.e);
+    const T W = 1.75 - 2.0 * e1 * f.G;
+    C[0][0] = tau;
+    C[1][0] = -0.75 * f.n * tau * tau - kt2 * f.P * (1.75 * f.E - 0.5 * e1 * f.F * f.G);
+    C[2][0] = (1.0 - f.e) * ap.cf * tau + kt2 * ap.eyf * f.Q * W;
+    C[3][0] = (1.0 - f.e) * ap.sf * tau - kt2 * ap.exf * f.Q * W;
+    C[4][0] = T(0.0);
+    C[5][0] = kt2 * f.S * W;
+}
+
+} // namespace
+
 state6 koenig_j2_drag_eccentric_column(const constants& c, const elements& chief_mean, double tau) noexcept
 {
     const koenig_drag::factors f = koenig_drag::factors_of(c, chief_mean, tau);
-    const double kt2 = f.kappa * tau * tau;
-    const double e1 = f.e * (1.0 - f.e);
-    const double W = 1.75 - 2.0 * e1 * f.G;
-    state6 C;
-    C[0] = tau;
-    C[1] = -0.75 * f.n * tau * tau - kt2 * f.P * (1.75 * f.E - 0.5 * e1 * f.F * f.G);
-    C[2] = (1.0 - f.e) * f.cf * tau + kt2 * f.eyf * f.Q * W;
-    C[3] = (1.0 - f.e) * f.sf * tau - kt2 * f.exf * f.Q * W;
-    C[4] = 0.0;
-    C[5] = kt2 * f.S * W;
-    return C;
+    double C[6][1];
+    column1<double>(f, tau, {f.cf, f.sf, f.exf, f.eyf}, C);
+    state6 s;
+    for (int r = 0; r < 6; ++r) s[r] = C[r][0];
+    return s;
 }
 
 mat7 koenig_j2_drag_eccentric_stm(const constants& c, const elements& chief_mean, double tau) noexcept
@@ -32,7 +44,7 @@ namespace {
 
 void eccentric_kernel(const model_batch& in, std::span<const double> t, std::span<double> out)
 {
-    koenig_drag::kernel<1>(in, t, out, koenig_eccentric_min_e, koenig_j2_drag_eccentric_column);
+    koenig_drag::kernel<1>(in, t, out, koenig_eccentric_min_e, column1<simd::vd, simd::koenig_factors_lanes>);
 }
 
 constexpr model_option eccentric_options[] = {koenig_drag::mean_map_option, koenig_drag::derivatives_option,

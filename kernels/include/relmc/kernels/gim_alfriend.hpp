@@ -15,6 +15,13 @@
 //    linearization does not depend on the coordinates it is written in).
 // Unlike koenig_j2, every step is linear in the separation (the maps too), as in the paper.
 //
+// Evaluation: gim_alfriend_stm forms the matrices. The registry kernel forms each lane's D(t0)^-1 Sigma(t0)^-1
+// rel_H(t0) once (scalar code, the full Jacobian) and every output time over blocks of 16 lanes in vector code, right
+// to left: Phi_mean on that vector (koenig_j2's lanes, kernels/src/koenig_j2_lanes.hpp), D(t) on the result as one
+// central difference along it (step 1e-6 in the direction, two maps instead of the Jacobian's twelve), Sigma(t) on that
+// through the partials without forming the matrix. It equals the matrices' product to the finite differences'
+// rounding (tests/test_gim_alfriend.cpp batch_equals_the_scalar_reference_to_the_jacobians_rounding).
+//
 // State [x, y, z, vx, vy, vz] in the chief's LVLH frame (m, m/s). Input rel0_H in the osculating convention
 // (models.hpp); the prediction is returned with the frame's true rate under J2 (lvlh.hpp `rotating`, as koenig_j2).
 // Validity: J2 only; e > 0 (Sigma passes through 1 / e: roe.hpp), i away from 0 and the critical inclination; error

@@ -30,6 +30,10 @@
 // the linear ROE dynamics (error O(|roe|^2) per orbit), inclination away from 0 (ROE) and from the critical 63.43 /
 // 116.57 deg (the long-period terms of the mean-element map). With J2 = 0 it is the linearized two-body solution in
 // ROE, equal to Yamanaka-Ankersen to first order in the separation.
+//
+// Evaluation: the registry kernel forms each lane's epoch (both mean maps at t0, the mean ROE) once in scalar code
+// and every output time over blocks of 16 lanes in vector code (kernels/src/koenig_j2_lanes.hpp: the STM, the secular
+// advance, the deputy's elements, both mean -> osculating maps, the LVLH state), equal to koenig_state_at to rounding.
 #pragma once
 
 #include "relmc/kernels/constants.hpp"
@@ -56,7 +60,9 @@ struct koenig_epoch {
                                            const state6& rel0_H, bool mean_map) noexcept;
 // The relative state at t (LVLH of the chief at t, rotating convention) of the ROE roe_t of the lane at epoch ep:
 // the chief's mean elements advanced by the secular J2 rates, the deputy's rebuilt from roe_t, both mapped back to
-// osculating (when ep.mean_map).
+// osculating (when ep.mean_map). The scalar form of the prediction: the registry kernels (koenig_j2 and the drag
+// models) evaluate the same formulas over vector lanes (kernels/src/koenig_j2_lanes.hpp), equal to this to rounding
+// (tests/test_koenig_j2.cpp batch_equals_the_scalar_reference_to_rounding).
 [[nodiscard]] state6 koenig_state_at(const constants& c, const koenig_epoch& ep, const state6& roe_t,
                                      double t) noexcept;
 // The ROE of a deputy relative to its chief from their inertial states, of their mean elements when mean_map (what
