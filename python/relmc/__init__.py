@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import os as _os
 import numbers as _numbers
+from collections.abc import Mapping as _Mapping
 
 import numpy as _np
 
@@ -77,7 +78,10 @@ def _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, 
     else:
         raise TypeError("constants: expected a preset name (egm2008, hou2012, zhang2002) or a dict "
                         "{'preset': .., 'mu': .., 're': .., 'j2': ..}")
-    a.forces = [f.strip() for f in forces.split(",")] if isinstance(forces, str) else list(forces)
+    if isinstance(forces, str):
+        a.forces = [f.strip() for f in forces.split(",")]
+    elif forces is not None:  # None: the engine's default (force_registry.hpp default_force_names), as the command's
+        a.forces = list(forces)
     a.force_options = [f"{k}={v}" for k, v in (force_options or {}).items()]
     a.epoch = epoch or ""
     a.moon_inclination_deg = float(moon_inclination_deg)
@@ -88,19 +92,32 @@ def _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, 
             if unknown:
                 raise InputError(f"spacecraft: unknown key(s) {sorted(unknown)} "
                                  "(expected cd_area_over_mass, cr_area_over_mass)")
-            cd = spacecraft.get("cd_area_over_mass", (0.0, 0.0))
-            cr = spacecraft.get("cr_area_over_mass", (0.0, 0.0))
-            spacecraft = _np.array([[cd[0], cd[1], cr[0], cr[1]]], dtype=_np.float64)
+            pairs = []
+            for key in ("cd_area_over_mass", "cr_area_over_mass"):
+                v = spacecraft.get(key, (0.0, 0.0))
+                if _np.ndim(v) != 1 or len(v) != 2:
+                    raise InputError(f"spacecraft: {key} = {v!r}: expected (chief, deputy) [m^2/kg]")
+                pairs += [float(v[0]), float(v[1])]
+            spacecraft = _np.array([pairs], dtype=_np.float64)
         a.spacecraft = spacecraft
     return a
+
+
+def _threads(threads):
+    """The engine's thread count: a whole number >= 0 (0: all cores), as --threads takes it."""
+    if isinstance(threads, bool) or not isinstance(threads, _numbers.Integral) or threads < 0:
+        raise InputError(f"threads: {threads!r}: expected a whole number >= 0 (0: all cores)")
+    return int(threads)
 
 
 def _options(options):
     """(name, text) pairs as ``relmc propagate --option NAME=VALUE`` takes them: a choice option's value by name
     (e.g. ``"gauss"``), a switch's bool, any other value a real number (written so that it reads back exactly)."""
+    if options is not None and not isinstance(options, _Mapping):
+        raise TypeError(f"options: expected a dict {{name: value}}, got {type(options).__name__}")
     out = []
     for k, v in (options or {}).items():
-        if isinstance(v, bool):
+        if isinstance(v, (bool, _np.bool_)):
             v = "true" if v else "false"
         elif isinstance(v, _numbers.Real):
             v = repr(float(v))
@@ -110,7 +127,7 @@ def _options(options):
     return out
 
 
-def propagate(model, chief, deputies, times, *, velocity="rotating", output_velocity=None, forces=("two_body",),
+def propagate(model, chief, deputies, times, *, velocity="rotating", output_velocity=None, forces=None,
               force_options=None,
               epoch=None, moon_inclination_deg=0.0, moon_phase_deg=0.0, spacecraft=None, constants="egm2008",
               options=None, accuracy=1e-9, integrator=None, rtol=0.0, threads=0, out=None):
@@ -138,9 +155,10 @@ def propagate(model, chief, deputies, times, *, velocity="rotating", output_velo
         Convention of the given deputy velocities (see help(relmc)).
     output_velocity : {"rotating", "inertial"}, optional
         Convention of the returned velocities; default: ``velocity``.
-    forces : sequence of str or str
+    forces : sequence of str or str, optional
         The truth's forces (:func:`forces`; ``two_body`` required), which also set the LVLH frame's true rate that
-        rotating velocities are read with. ``force_options`` maps ``"FORCE.NAME"`` to a value (``relmc propagate
+        rotating velocities are read with; default: the engine's default, two-body alone, as ``relmc propagate``
+        without ``--forces`` and a study without ``[truth] forces``. ``force_options`` maps ``"FORCE.NAME"`` to a value (``relmc propagate
         --force-option``); ``epoch`` is a UTC ISO 8601 time (gravity_field, drag, srp, sun, moon);
         ``moon_inclination_deg`` / ``moon_phase_deg`` place the circular Moon (``moon_circular``).
     spacecraft : dict, optional
@@ -186,11 +204,11 @@ def propagate(model, chief, deputies, times, *, velocity="rotating", output_velo
     """
     case = _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, moon_phase_deg, spacecraft)
     return _core.propagate(str(model), case, deputies, times, str(velocity),
-                           str(velocity if output_velocity is None else output_velocity), _options(options), int(threads),
+                           str(velocity if output_velocity is None else output_velocity), _options(options), _threads(threads),
                            float(accuracy), integrator, float(rtol), out)
 
 
-def init(rule, chief, deputies, *, params=None, velocity="rotating", forces=("two_body",), force_options=None,
+def init(rule, chief, deputies, *, params=None, velocity="rotating", forces=None, force_options=None,
          epoch=None, moon_inclination_deg=0.0, moon_phase_deg=0.0, spacecraft=None, constants="egm2008", threads=0):
     """Initialize N deputies by a rule; the batch form of ``relmc init``.
 
@@ -222,7 +240,7 @@ def init(rule, chief, deputies, *, params=None, velocity="rotating", forces=("tw
     values = (_np.stack([_np.broadcast_to(c, (rows,)) for c in cols], axis=1) if keys
               else _np.zeros((1, 0), dtype=_np.float64))
     return _core.init(str(rule), case, deputies, str(velocity), keys, _np.ascontiguousarray(values),
-                      int(threads))
+                      _threads(threads))
 
 
 def _tqdm_progress():
@@ -298,7 +316,7 @@ def run(study, *, output=None, threads=0, progress=None, force=False, resume=Fal
         callback, close = _tqdm_progress()
         meter = progress is True and callback is None
     try:
-        out = _core.run(text, label, from_file, None if output is None else _os.fspath(output), int(threads),
+        out = _core.run(text, label, from_file, None if output is None else _os.fspath(output), _threads(threads),
                         bool(force), bool(resume), callback, meter)
     finally:
         if close is not None:

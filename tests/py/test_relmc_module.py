@@ -159,6 +159,18 @@ def test_domains_as_the_cli():
     assert flagged >= 10  # koenig_j2, its drag forms and gim_alfriend at 63.4, 0 and 0.5 deg at least
 
 
+def test_defaults_are_the_commands():
+    # No forces: the engine's default (force_registry.hpp default_force_names), as relmc propagate without --forces;
+    # a NumPy bool is a switch's value like a Python bool.
+    d = deputies(3, seed=8)
+    t = np.array([0.0, 3000.0])
+    s, st = relmc.propagate("truth", CHIEF, d, t)
+    np.testing.assert_array_equal(s[1], cli_states("truth", CHIEF, d[1], t)[0])
+    a, _ = relmc.propagate("koenig_j2", CHIEF, d, t, options={"mean_map": np.bool_(False)})
+    b, _ = relmc.propagate("koenig_j2", CHIEF, d, t, options={"mean_map": False})
+    np.testing.assert_array_equal(a, b)
+
+
 def test_propagate_chief_per_deputy_and_times_per_deputy():
     d = deputies(20, seed=2)
     chiefs = np.zeros(20, dtype=[(k, "f8") for k in ("a_m", "e", "i_deg", "f_deg")])
@@ -251,6 +263,14 @@ def test_init_params_per_deputy_and_no_solution():
      relmc.InputError, "derivatives = None is not a number or a choice's name"),
     (lambda: relmc.propagate("koenig_j2", CHIEF, deputies(1), np.array([0.0]), options={"mean_map": 2}),
      relmc.InputError, "mean_map = 2.0: mean_map takes a switch"),
+    (lambda: relmc.propagate("cw", CHIEF, deputies(1), np.array([0.0]), threads=-1), relmc.InputError,
+     "threads: -1: expected a whole number >= 0"),
+    (lambda: relmc.propagate("cw", CHIEF, deputies(1), np.array([0.0]), threads=2.5), relmc.InputError,
+     "threads: 2.5"),
+    (lambda: relmc.propagate("koenig_j2", CHIEF, deputies(1), np.array([0.0]), options=[("mean_map", 0)]),
+     TypeError, "options: expected a dict"),
+    (lambda: relmc.propagate("truth", CHIEF, deputies(1), np.array([0.0]), spacecraft={"cd_area_over_mass": 0.01}),
+     relmc.InputError, "spacecraft: cd_area_over_mass = 0.01: expected (chief, deputy)"),
     (lambda: relmc.propagate("cw", CHIEF, deputies(1), np.array([0.0]), velocity="sideways"), relmc.InputError,
      "--velocity"),
     (lambda: relmc.propagate("cw", CHIEF, [[0.0] * 6], np.array([0.0])), TypeError, "NumPy float64 array"),
