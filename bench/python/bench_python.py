@@ -15,6 +15,7 @@ Usage: bench_python.py BASELINE_PROGRAM [--n 100000] [--times 100] [--threads 2]
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -28,6 +29,13 @@ import relmc
 
 def load():
     return os.getloadavg()
+
+
+def kernel_side():
+    """(system CPU seconds, minor page faults) of this process so far: the kernel's share of a call (page faults of
+    a fresh array: zeroing its pages, and compaction when no free 2 MB page is at hand)."""
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_stime, r.ru_minflt
 
 
 def main():
@@ -59,6 +67,7 @@ def main():
             t.tofile(files[2])
             forces = "two_body,j2" if model == "truth" else "two_body"
             cpp, py, cpp_cpu, py_cpu, py_out, py_out_cpu = [], [], [], [], [], []
+            py_sys, py_faults, py_out_sys, py_out_faults = [], [], [], []
             buf = np.empty((n, a.times, 6))
             # Warm calls on both sides: a first call in a process pays for its threads and its first large pages
             relmc.propagate(model, chief, d, t, forces=forces, threads=a.threads)
@@ -67,28 +76,38 @@ def main():
                                    check=True)
                 cpp.append(json.loads(r.stdout)["seconds"][-1])
                 cpp_cpu.append(json.loads(r.stdout)["cpu_seconds"][-1])
-                t0, c0 = time.perf_counter(), time.process_time()
+                k0, t0, c0 = kernel_side(), time.perf_counter(), time.process_time()
                 s, st = relmc.propagate(model, chief, d, t, forces=forces, threads=a.threads)
                 py.append(time.perf_counter() - t0)
                 py_cpu.append(time.process_time() - c0)
+                k1 = kernel_side()
+                py_sys.append(k1[0] - k0[0])
+                py_faults.append(k1[1] - k0[1])
                 assert s.shape == (n, a.times, 6) and (st == 0).all()
                 del s
                 # the same into one reused array (out=), as the C++ program reuses its output's pages
-                t0, c0 = time.perf_counter(), time.process_time()
+                k0, t0, c0 = kernel_side(), time.perf_counter(), time.process_time()
                 relmc.propagate(model, chief, d, t, forces=forces, threads=a.threads, out=buf)
                 py_out.append(time.perf_counter() - t0)
                 py_out_cpu.append(time.process_time() - c0)
+                k1 = kernel_side()
+                py_out_sys.append(k1[0] - k0[0])
+                py_out_faults.append(k1[1] - k0[1])
             med = statistics.median
             results[model] = {"n": n, "times": a.times, "threads": a.threads, "cpp_s": cpp, "python_s": py,
                               "cpp_cpu_s": cpp_cpu, "python_cpu_s": py_cpu, "wall_ratio": med(py) / med(cpp),
                               "cpu_ratio": med(py_cpu) / med(cpp_cpu), "python_out_s": py_out,
                               "python_out_cpu_s": py_out_cpu, "out_wall_ratio": med(py_out) / med(cpp),
-                              "out_cpu_ratio": med(py_out_cpu) / med(cpp_cpu)}
+                              "out_cpu_ratio": med(py_out_cpu) / med(cpp_cpu), "python_sys_s": py_sys,
+                              "python_minor_faults": py_faults, "python_out_sys_s": py_out_sys,
+                              "python_out_minor_faults": py_out_faults}
             print(f"{model:18} n={n} T={a.times} threads={a.threads}: wall C++ {med(cpp):.3f} s, Python {med(py):.3f} s "
                   f"(ratio {results[model]['wall_ratio']:.3f}); CPU C++ {med(cpp_cpu):.3f} s, Python "
                   f"{med(py_cpu):.3f} s (ratio {results[model]['cpu_ratio']:.3f}); with out=: wall {med(py_out):.3f} s "
                   f"(ratio {results[model]['out_wall_ratio']:.3f}), CPU {med(py_out_cpu):.3f} s "
-                  f"(ratio {results[model]['out_cpu_ratio']:.3f}); medians of {a.repeats}", flush=True)
+                  f"(ratio {results[model]['out_cpu_ratio']:.3f}); kernel side (system CPU, minor faults): new "
+                  f"array {med(py_sys):.3f} s, {med(py_faults):.0f}; out= {med(py_out_sys):.3f} s, "
+                  f"{med(py_out_faults):.0f}; medians of {a.repeats}", flush=True)
     results["load_after"] = load()
     print(f"load average before {results['load_before'][0]:.2f}, after {results['load_after'][0]:.2f}")
     if a.json:
