@@ -94,41 +94,14 @@ t_s = [0.0]
     }
 }
 
-// Model domains in a study: i swept over 51.6 deg and 63.4 deg (0.035 deg from the critical inclination), a chief of
-// osculating e = 0.01 (mean e ~ 0.01, below koenig_j2_drag_eccentric's 0.05). koenig_j2 and gim_alfriend are
-// outside their domain at 63.4 deg only, koenig_j2_drag_eccentric everywhere (the critical inclination or the
-// eccentricity), yamanaka_ankersen nowhere; the truth's status is ok throughout, and error_vs_time counts a
-// model's valid samples only.
+// Model domains in a study (tests/data/studies/e2e/model_domains.toml): i swept over 51.6 deg and 63.4 deg (0.035 deg
+// from the critical inclination), a chief of osculating e = 0.01 (mean e ~ 0.01, below koenig_j2_drag_eccentric's
+// 0.05). koenig_j2 and gim_alfriend are outside their domain at 63.4 deg only, koenig_j2_drag_eccentric everywhere
+// (the critical inclination or the eccentricity), yamanaka_ankersen nowhere; the truth's status is ok throughout, and
+// error_vs_time counts a model's valid samples only.
 TEST(evaluate, a_chief_outside_a_models_domain_gets_its_status_in_that_models_rows)
 {
-    const std::string text = R"(
-[study]
-name = "model_domains"
-seed = 2
-samples = 3
-[chief]
-a_m = 7.0e6
-e = 0.01
-i_deg = [51.6, 63.4]
-raan_deg = {dist = "uniform", min = 0.0, max = 360.0}
-f_deg = {dist = "uniform", min = 0.0, max = 360.0}
-[deputy]
-velocity = "rotating"
-x_m = 100.0
-y_m = 200.0
-z_m = 50.0
-vy_mps = -0.2
-[initializations]
-rules = ["given"]
-[models]
-list = ["yamanaka_ankersen", "koenig_j2", "gim_alfriend", "koenig_j2_drag_eccentric"]
-[truth]
-forces = ["two_body", "j2"]
-[time]
-orbits = 1
-points_per_orbit = 8
-)";
-    const study st = parse_study_text(text, "model_domains.toml");
+    const study st = parse_study_file(std::string(RELMC_SOURCE_DIR) + "/tests/data/studies/e2e/model_domains.toml");
     truth_propagator prop(st.consts, study_forces(st), study_truth_options(st));
     const chunk_result res = evaluate_chunk(st, 0, st.total_samples, prop);
     for (std::size_t i = 0; i < st.total_samples; ++i) {
@@ -142,14 +115,14 @@ points_per_orbit = 8
         EXPECT_EQ(status(3), sample_status::outside_domain) << "koenig_j2_drag_eccentric, sample " << i;
     }
     const std::size_t K = grid_points(st);
-    EXPECT_EQ(res.position_vs_time[0][0].at(K - 1).count(), 6u); // yamanaka_ankersen: every sample
-    EXPECT_EQ(res.position_vs_time[0][1].at(K - 1).count(), 3u); // koenig_j2: i = 51.6 deg only
+    EXPECT_EQ(res.position_vs_time[0][0].at(K - 1).count(), 8u); // yamanaka_ankersen: every sample
+    EXPECT_EQ(res.position_vs_time[0][1].at(K - 1).count(), 4u); // koenig_j2: i = 51.6 deg only
     EXPECT_EQ(res.position_vs_time[0][3].at(K - 1).count(), 0u); // koenig_j2_drag_eccentric: none
 }
 
-// The domain is the registry's (models.hpp outside_domain): koenig_j2_drag_eccentric's limit is on the mean e it
-// reads, so an osculating e just above 0.05 can still be outside (the mean map lowers e by O(J2)), and with
-// mean_map off the osculating e decides.
+// The domain is the registry's (models.hpp outside_domain): koenig_j2_drag_eccentric's limit is on the e it reads,
+// the mean e by default (osculating 0.04 outside, 0.2 inside), the osculating e with mean_map off (0.05 inside,
+// 0.0499 outside); koenig_j2 has no such limit.
 TEST(evaluate, koenig_j2_drag_eccentric_domain_is_on_the_e_it_reads)
 {
     const model_entry& m = koenig_j2_drag_eccentric_model;

@@ -1,42 +1,14 @@
 #!/usr/bin/env bash
 # Model domains in a study's result file (docs/studies.md "Model domains", docs/hdf5-schema.md "Sample status"): a
 # chief outside a model's declared domain (models.hpp outside_domain) gets status 5 (outside_domain) in that model's
-# table only, and the model's summary counts it in `excluded`, not in `count`. The study sweeps i over 51.6 deg and
-# 63.4 deg (0.035 deg from the critical inclination) at osculating e = 0.01 (mean e ~ 0.01 < 0.05): koenig_j2 is
-# outside at 63.4 deg, koenig_j2_drag_eccentric everywhere, yamanaka_ankersen nowhere; the truth is valid throughout.
+# table only, and the model's summary counts it in `excluded`, not in `count`; the study is
+# tests/data/studies/e2e/model_domains.toml (tests/test_evaluate.cpp checks the same statuses through evaluate_chunk).
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib/setup.sh" "$@"
-cat >"$tmp/s.toml" <<'TOML'
-[study]
-name = "model_domains"
-seed = 3
-samples = 4
-[chief]
-a_m = 7.0e6
-e = 0.01
-i_deg = [51.6, 63.4]
-raan_deg = {dist = "uniform", min = 0.0, max = 360.0}
-f_deg = {dist = "uniform", min = 0.0, max = 360.0}
-[deputy]
-x_m = 100.0
-y_m = 200.0
-z_m = 50.0
-vy_mps = -0.2
-[initializations]
-rules = ["given"]
-[models]
-list = ["yamanaka_ankersen", "koenig_j2", "koenig_j2_drag_eccentric"]
-[truth]
-forces = ["two_body", "j2"]
-[time]
-orbits = 1
-points_per_orbit = 8
-[output]
-trajectories = 0
-TOML
-"$relmc" run "$tmp/s.toml" --output "$tmp/r.h5" >"$tmp/run.out" 2>"$tmp/run.err" || fail "run exited $?: $(cat "$tmp/run.err")"
-# The printed table's valid column: 8, 4 and 0 of the 8 samples.
-for want in "yamanaka_ankersen +8 " "koenig_j2 +4 " "koenig_j2_drag_eccentric +0 "; do
+study="$src/tests/data/studies/e2e/model_domains.toml"
+"$relmc" run "$study" --output "$tmp/r.h5" >"$tmp/run.out" 2>"$tmp/run.err" || fail "run exited $?: $(cat "$tmp/run.err")"
+# The printed table's valid column: 8, 4, 4 and 0 of the 8 samples.
+for want in "yamanaka_ankersen +8 " "koenig_j2 +4 " "gim_alfriend +4 " "koenig_j2_drag_eccentric +0 "; do
     grep -Eq "given +$want" "$tmp/run.out" || fail "run summary lacks 'given $want': $(cat "$tmp/run.out")"
 done
 "$py" - "$tmp/r.h5" <<'PY' || fail "status checks"
@@ -46,7 +18,9 @@ with h5py.File(sys.argv[1], "r") as f:
     truth = f["/results/given/truth/samples"]["status"]
     assert np.all(truth == 0), truth
     critical = np.isclose(i_deg, 63.4)
-    want = {"yamanaka_ankersen": np.zeros(8), "koenig_j2": np.where(critical, 5, 0), "koenig_j2_drag_eccentric": np.full(8, 5)}
+    outside = np.where(critical, 5, 0)
+    want = {"yamanaka_ankersen": np.zeros(8), "koenig_j2": outside, "gim_alfriend": outside,
+            "koenig_j2_drag_eccentric": np.full(8, 5)}
     for model, w in want.items():
         st = f[f"/results/given/{model}/samples"]["status"]
         assert np.array_equal(st, w), (model, st, w)
