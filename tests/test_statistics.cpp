@@ -385,6 +385,44 @@ TEST(ScalarAccumulator, QuantileRankConvention)
     EXPECT_EQ(bits(s.p90), bits(a.quantile(0.9)));
 }
 
+TEST(QuantileSketch, EveryRankInOneScanMatchesExactOrderStatistics)
+{
+    // values_at_ranks (the summaries' one scan a histogram) against the sorted data at every rank 0 .. n + 1:
+    // negative, zero and positive values, so the scan crosses both histograms and the zero count; 300 repeats of
+    // one value make a count of 300 (a bucket's 1-byte word widens to 2). Each estimate is within the sketch's
+    // relative accuracy of the exact order statistic (the bucket's representative, unclamped), 0 for a zero, NaN
+    // for ranks 0 and n + 1.
+    std::mt19937_64 rng(11);
+    std::vector<double> x;
+    for (int i = 0; i < 2000; ++i) x.push_back(std::ldexp(std::uniform_real_distribution<double>(-1, 1)(rng), i % 40 - 20));
+    for (int i = 0; i < 37; ++i) x.push_back(0.0);
+    for (int i = 0; i < 300; ++i) x.push_back(-3.25);
+    relmc::quantile_sketch q(relmc::quantile_sketch::percent_buckets);
+    for (double v : x) q.add(v);
+    std::sort(x.begin(), x.end());
+    std::vector<std::uint64_t> ranks(x.size() + 2);
+    std::iota(ranks.begin(), ranks.end(), 0);
+    std::vector<double> est(ranks.size());
+    q.values_at_ranks(ranks, est);
+    const double bound = q.relative_accuracy();
+    EXPECT_TRUE(std::isnan(est.front()));
+    EXPECT_TRUE(std::isnan(est.back()));
+    for (std::size_t k = 1; k <= x.size(); ++k) {
+        const double exact = x[k - 1];
+        if (exact == 0.0) {
+            EXPECT_EQ(est[k], 0.0) << "rank " << k;
+        } else {
+            EXPECT_LE(std::fabs(est[k] - exact), bound * std::fabs(exact)) << "rank " << k << " exact " << exact;
+        }
+        EXPECT_EQ(bits(est[k]), bits(q.value_at_rank(k))) << "rank " << k;
+    }
+    // A subset of ranks gives each one the value it has in the full scan.
+    const std::vector<std::uint64_t> some{3, 250, 251, 1000, 2337};
+    std::vector<double> part(some.size());
+    q.values_at_ranks(some, part);
+    for (std::size_t j = 0; j < some.size(); ++j) EXPECT_EQ(bits(part[j]), bits(est[some[j]])) << "rank " << some[j];
+}
+
 // ------------------------------------------------------------------------------------------------------
 // Time series
 

@@ -28,6 +28,20 @@ std::uint64_t bucket_counts::operator[](std::size_t i) const noexcept
     }
 }
 
+std::size_t bucket_counts::first_nonzero() const noexcept
+{
+    for (std::size_t b = 0; b < bytes_.size(); ++b)
+        if (bytes_[b] != 0) return b >> shift_;
+    return size();
+}
+
+std::size_t bucket_counts::last_nonzero() const noexcept
+{
+    for (std::size_t b = bytes_.size(); b-- > 0;)
+        if (bytes_[b] != 0) return b >> shift_;
+    return size();
+}
+
 void bucket_counts::set(std::size_t i, std::uint64_t v) noexcept
 {
     std::uint8_t* p = bytes_.data() + (i << shift_);
@@ -47,7 +61,7 @@ void bucket_counts::set(std::size_t i, std::uint64_t v) noexcept
     }
 }
 
-void bucket_counts::add(std::size_t i, std::uint64_t n)
+void bucket_counts::add_widening(std::size_t i, std::uint64_t n)
 {
     const std::uint64_t v = (*this)[i] + n;
     unsigned need = shift_;

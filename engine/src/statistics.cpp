@@ -329,15 +329,16 @@ void quantile_sketch::store::add(std::int64_t key, std::uint64_t n)
 void quantile_sketch::store::merge(const store& other)
 {
     if (other.total == 0) return;
-    std::size_t lo = 0;
-    while (other.counts[lo] == 0) ++lo;
-    std::size_t hi = other.counts.size() - 1;
-    while (other.counts[hi] == 0) --hi;
+    const std::size_t lo = other.counts.first_nonzero();
+    const std::size_t hi = other.counts.last_nonzero();
     // Make room for the whole range first, then add bucket by bucket.
     add(other.offset + static_cast<std::int64_t>(lo), 0);
     add(other.offset + static_cast<std::int64_t>(hi), 0);
-    for (std::size_t i = lo; i <= hi; ++i)
-        counts.add(static_cast<std::size_t>(other.offset + static_cast<std::int64_t>(i) - offset), other.counts[i]);
+    const std::int64_t shift = other.offset - offset;
+    other.counts.scan(lo, hi + 1, [&](std::size_t i, std::uint64_t c) {
+        if (c != 0) counts.add(static_cast<std::size_t>(static_cast<std::int64_t>(i) + shift), c);
+        return false;
+    });
     total += other.total;
 }
 
@@ -345,20 +346,18 @@ bool quantile_sketch::store::same_as(const store& other) const noexcept
 {
     if (total != other.total) return false;
     if (total == 0) return true;
-    auto trimmed = [](const store& s) {
-        std::size_t lo = 0;
-        while (s.counts[lo] == 0) ++lo;
-        std::size_t hi = s.counts.size() - 1;
-        while (s.counts[hi] == 0) --hi;
-        return std::pair{lo, hi};
-    };
-    const auto [a0, a1] = trimmed(*this);
-    const auto [b0, b1] = trimmed(other);
+    const std::size_t a0 = counts.first_nonzero();
+    const std::size_t a1 = counts.last_nonzero();
+    const std::size_t b0 = other.counts.first_nonzero();
+    const std::size_t b1 = other.counts.last_nonzero();
     if (offset + static_cast<std::int64_t>(a0) != other.offset + static_cast<std::int64_t>(b0) || a1 - a0 != b1 - b0)
         return false;
-    for (std::size_t i = 0; i <= a1 - a0; ++i)
-        if (counts[a0 + i] != other.counts[b0 + i]) return false;
-    return true;
+    bool equal = true;
+    counts.scan(a0, a1 + 1, [&](std::size_t i, std::uint64_t c) {
+        equal = c == other.counts[b0 + (i - a0)];
+        return !equal;
+    });
+    return equal;
 }
 
 // Encoding: [0] empty; [1, first key, n, w, ceil(n 2^w / 8) words] dense, the n counts packed little-endian in
@@ -370,17 +369,16 @@ void quantile_sketch::store::serialize(std::vector<std::uint64_t>& out) const
         out.push_back(0);
         return;
     }
-    std::size_t lo = 0;
-    while (counts[lo] == 0) ++lo;
-    std::size_t hi = counts.size() - 1;
-    while (counts[hi] == 0) --hi;
+    const std::size_t lo = counts.first_nonzero();
+    const std::size_t hi = counts.last_nonzero();
     const std::size_t n = hi - lo + 1;
     std::size_t nnz = 0;
     std::uint64_t largest = 0;
-    for (std::size_t i = lo; i <= hi; ++i) {
-        nnz += counts[i] != 0 ? 1 : 0;
-        largest = std::max(largest, counts[i]);
-    }
+    counts.scan(lo, hi + 1, [&](std::size_t, std::uint64_t c) {
+        nnz += c != 0 ? 1 : 0;
+        largest = std::max(largest, c);
+        return false;
+    });
     unsigned w = 0;
     while (w < 3 && (largest >> (8U << w)) != 0) ++w;
     const std::size_t per_word = 8U >> w;
@@ -391,21 +389,24 @@ void quantile_sketch::store::serialize(std::vector<std::uint64_t>& out) const
         out.push_back(n);
         out.push_back(w);
         const unsigned bits = 8U << w;
-        for (std::size_t k = 0; k < words; ++k) {
-            std::uint64_t word = 0;
-            for (std::size_t b = 0; b < per_word && k * per_word + b < n; ++b)
-                word |= counts[lo + k * per_word + b] << (b * bits % 64);
-            out.push_back(word);
-        }
+        const std::size_t first_word = out.size();
+        out.resize(first_word + words, 0);
+        counts.scan(lo, hi + 1, [&](std::size_t i, std::uint64_t c) {
+            const std::size_t j = i - lo;
+            out[first_word + j / per_word] |= c << (j % per_word * bits % 64);
+            return false;
+        });
         return;
     }
     out.push_back(2);
     out.push_back(nnz);
-    for (std::size_t i = lo; i <= hi; ++i) {
-        if (counts[i] == 0) continue;
-        out.push_back(static_cast<std::uint64_t>(offset + static_cast<std::int64_t>(i)));
-        out.push_back(counts[i]);
-    }
+    counts.scan(lo, hi + 1, [&](std::size_t i, std::uint64_t c) {
+        if (c != 0) {
+            out.push_back(static_cast<std::uint64_t>(offset + static_cast<std::int64_t>(i)));
+            out.push_back(c);
+        }
+        return false;
+    });
 }
 
 quantile_sketch::store quantile_sketch::store::deserialize(std::span<const std::uint64_t>& in)
@@ -453,7 +454,10 @@ quantile_sketch::store quantile_sketch::store::deserialize(std::span<const std::
     } else {
         throw std::invalid_argument("statistics state: unknown histogram encoding " + std::to_string(mode));
     }
-    for (std::size_t i = 0; i < s.counts.size(); ++i) s.total += s.counts[i];
+    s.counts.scan(0, s.counts.size(), [&](std::size_t, std::uint64_t c) {
+        s.total += c;
+        return false;
+    });
     return s;
 }
 
@@ -480,20 +484,40 @@ void quantile_sketch::merge(const quantile_sketch& other)
 
 double quantile_sketch::value_at_rank(std::uint64_t k) const noexcept
 {
-    if (k == 0 || k > count()) return nan_value();
+    double v = nan_value();
+    values_at_ranks(std::span<const std::uint64_t>(&k, 1), std::span<double>(&v, 1));
+    return v;
+}
+
+void quantile_sketch::values_at_ranks(std::span<const std::uint64_t> ranks, std::span<double> out) const noexcept
+{
+    // Each side's histogram is scanned once, in key order, for all the ranks that fall in it. A negative value of
+    // rank k (most negative first) is the |x| of ascending rank n_neg + 1 - k: so the negative side's ranks are
+    // visited last to first.
+    const std::uint64_t n_neg = neg_.total;
+    const std::uint64_t n_low = n_neg + zero_;
+    std::size_t first_pos = 0;
+    while (first_pos < ranks.size() && ranks[first_pos] <= n_low) ++first_pos;
+    std::size_t first_zero = first_pos;
+    while (first_zero > 0 && ranks[first_zero - 1] > n_neg) --first_zero;
+    for (std::size_t j = first_zero; j < first_pos; ++j) out[j] = 0.0;
+    std::size_t next = first_zero; // negative side: ranks[next - 1] is the one still to find
     std::uint64_t seen = 0;
-    // Negative values, most negative first: keys of |x| descending.
-    for (std::size_t i = neg_.counts.size(); i-- > 0;) {
-        seen += neg_.counts[i];
-        if (seen >= k) return -midpoint_of(neg_.offset + static_cast<std::int64_t>(i));
-    }
-    seen += zero_;
-    if (seen >= k) return 0.0;
-    for (std::size_t i = 0; i < pos_.counts.size(); ++i) {
-        seen += pos_.counts[i];
-        if (seen >= k) return midpoint_of(pos_.offset + static_cast<std::int64_t>(i));
-    }
-    return nan_value(); // unreachable: counts add up to count()
+    neg_.counts.scan(0, neg_.counts.size(), [&](std::size_t i, std::uint64_t c) {
+        seen += c;
+        while (next > 0 && ranks[next - 1] > 0 && seen >= n_neg + 1 - ranks[next - 1])
+            out[--next] = -midpoint_of(neg_.offset + static_cast<std::int64_t>(i));
+        return next == 0;
+    });
+    for (std::size_t j = 0; j < next; ++j) out[j] = nan_value(); // k = 0
+    std::size_t j = first_pos;
+    seen = n_low;
+    pos_.counts.scan(0, pos_.counts.size(), [&](std::size_t i, std::uint64_t c) {
+        seen += c;
+        while (j < ranks.size() && ranks[j] <= seen) out[j++] = midpoint_of(pos_.offset + static_cast<std::int64_t>(i));
+        return j == ranks.size();
+    });
+    for (; j < ranks.size(); ++j) out[j] = nan_value(); // k > count()
 }
 
 bool quantile_sketch::operator==(const quantile_sketch& other) const noexcept
@@ -588,15 +612,29 @@ double scalar_accumulator::rms() const noexcept
 double scalar_accumulator::min() const noexcept { return count_ == 0 ? nan_value() : min_; }
 double scalar_accumulator::max() const noexcept { return count_ == 0 ? nan_value() : max_; }
 
+namespace {
+
+// Rank k = ceil(num n / den) of the order statistic of quantile num / den among n > 0 values, in [1, n].
+std::uint64_t quantile_rank(std::uint64_t num, std::uint64_t den, std::uint64_t n) noexcept
+{
+    const auto prod = static_cast<u128>(num) * n;
+    return std::clamp<std::uint64_t>(static_cast<std::uint64_t>((prod + den - 1) / den), 1, n);
+}
+
+} // namespace
+
+double scalar_accumulator::value_of_rank(std::uint64_t k, double sketched) const noexcept
+{
+    if (k == 1) return min_;
+    if (k == count_) return max_;
+    return std::clamp(sketched, min_, max_);
+}
+
 double scalar_accumulator::quantile_ratio(std::uint64_t num, std::uint64_t den) const noexcept
 {
     if (count_ == 0 || den == 0 || num > den) return nan_value();
-    const auto prod = static_cast<u128>(num) * count_;
-    auto k = static_cast<std::uint64_t>((prod + den - 1) / den); // ceil(num * n / den)
-    k = std::clamp<std::uint64_t>(k, 1, count_);
-    if (k == 1) return min_;
-    if (k == count_) return max_;
-    return std::clamp(sketch_.value_at_rank(k), min_, max_);
+    const std::uint64_t k = quantile_rank(num, den, count_);
+    return value_of_rank(k, k == 1 || k == count_ ? 0.0 : sketch_.value_at_rank(k));
 }
 
 double scalar_accumulator::quantile(double q) const noexcept
@@ -611,7 +649,16 @@ stat_summary scalar_accumulator::summary() const noexcept
     stat_summary s{count_, mean(), rms(), min(), max()};
     double* q[] = {&s.p1, &s.p5, &s.p25, &s.p50, &s.p75, &s.p90, &s.p95, &s.p99};
     static_assert(std::size(q) == summary_percents.size());
-    for (std::size_t i = 0; i < summary_percents.size(); ++i) *q[i] = quantile_ratio(summary_percents[i], 100);
+    if (count_ == 0) {
+        for (double* v : q) *v = nan_value();
+        return s;
+    }
+    // All eight quantiles from one scan of the histogram (summary_percents ascend, so do their ranks).
+    std::array<std::uint64_t, summary_percents.size()> ranks{};
+    std::array<double, summary_percents.size()> sketched{};
+    for (std::size_t i = 0; i < ranks.size(); ++i) ranks[i] = quantile_rank(summary_percents[i], 100, count_);
+    sketch_.values_at_ranks(ranks, sketched);
+    for (std::size_t i = 0; i < ranks.size(); ++i) *q[i] = value_of_rank(ranks[i], sketched[i]);
     return s;
 }
 

@@ -14,7 +14,7 @@ error_summary summarize_errors(std::span<const double> err) noexcept
     bool bad = false;
     for (double e : err) {
         bad = bad || !std::isfinite(e);
-        s.max = std::fmax(s.max, e);
+        s.max = e > s.max ? e : s.max; // std::fmax is a libm call; a NaN e makes the result NaN below anyway
         sum_sq += e * e;
     }
     if (bad) return {nan, nan, nan};

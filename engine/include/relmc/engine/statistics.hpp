@@ -115,6 +115,8 @@ public:
     // Representative of the bucket holding the order statistic of 1-based rank k (1 <= k <= count()),
     // not yet clamped to [min, max]; NaN if k is out of range.
     [[nodiscard]] double value_at_rank(std::uint64_t k) const noexcept;
+    // value_at_rank of every rank, ranks in ascending order, in one scan of each histogram (out.size() >= ranks.size()).
+    void values_at_ranks(std::span<const std::uint64_t> ranks, std::span<double> out) const noexcept;
     // Bound on the relative error of a quantile: 2^-(p+1), or percent_accuracy() for the logarithmic scheme.
     [[nodiscard]] double relative_accuracy() const noexcept;
     // The logarithmic scheme's bound: the largest (hi - lo) / (hi + lo) of its buckets, rounded up (0.991 %).
@@ -210,6 +212,10 @@ public:
     [[nodiscard]] static scalar_accumulator deserialize(std::span<const std::uint64_t>& in);
 
 private:
+    // The value of order statistic k (1 <= k <= count_): min or max at the ends (exact), else the sketch's
+    // representative `sketched` clamped to [min, max].
+    [[nodiscard]] double value_of_rank(std::uint64_t k, double sketched) const noexcept;
+
     std::uint64_t count_ = 0;
     std::uint64_t nonfinite_ = 0;
     double min_ = 0; //!< valid when count_ > 0
