@@ -388,11 +388,12 @@ TEST(study, shipped_studies_hold_the_paper_cases)
     EXPECT_FALSE(zh.truth.forces.j2);
     EXPECT_EQ(zh.total_samples, 3U);
 
-    // The default study runs the ten rules and five models of its README table; models registered later do not
-    // enter it (its results stay bit-identical as the registry grows).
+    // The default study runs the ten rules and the six models of its README table (the five J2-free ones and
+    // koenig_j2); models registered later do not enter it (its results stay bit-identical as the registry grows).
     const study def = parse_study_file(dir / "default.toml");
     EXPECT_EQ(def.rules.size(), 10U);
-    EXPECT_EQ(def.models.size(), 5U);
+    EXPECT_EQ(def.models.size(), 6U);
+    EXPECT_EQ(def.models.back(), &koenig_j2_model);
     EXPECT_GE(def.total_samples, 1000U);
     // The J2 model assessment runs every registered model but the drag models (under its J2 truth their derivatives
     // from the density model are zero: they are koenig_j2); the LEO drag assessment runs every registered model.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every error_vs_time statistic of the default study's layout (10 rules x 5 models, e = 0 and 0.1 swept, 5 orbits
+# Every error_vs_time statistic of the default study's layout (10 rules x 6 models, e = 0 and 0.1 swept, 5 orbits
 # at 64 points), recomputed from the per-sample errors of a run that stores every sample's trajectory
 # (tests/py/check_error_vs_time.py: pooled and per sweep point, every quantile within the root attribute
 # quantile_relative_accuracy <= 1 % of the exact order statistic); the summary tables, pooled and per sweep point,
