@@ -62,6 +62,8 @@ ANALYTIC_TARGETS = [  # (model in the benchmark name, label, evals/s on 2 thread
     ("yamanaka_ankersen", "Yamanaka-Ankersen", 3e8),
     ("lawden_periodic", "Lawden periodic", 3e8),
     ("zhang_exact", "zhang_exact", 5e7),
+    ("koenig_j2", "koenig_j2", 2e7),
+    ("gim_alfriend", "gim_alfriend", 2e6),
 ]
 BATCH_VS_SCALAR_TARGET = 4.0  # per core (1 thread)
 TRUTH_TARGET = 5e5  # sample-orbits/s on 2 threads (issue 10)
