@@ -53,6 +53,7 @@ mat6 stm_at(const constants& c, const ga_epoch& ep, double t, state6& rv_chief_t
            koenig_j2_stm(c, ep.chief_mean, t) * ep.to_mean_roe;
 }
 
+using simd::relative_in_frame;
 using simd::vd;
 
 // roe_from_elements (roe.hpp) of two osculating sets over lanes, written in the small differences the map produced
@@ -77,7 +78,8 @@ void roe_of_osculating(const simd::osculating_lanes& chief, const simd::osculati
 
 // Sigma z: lvlh_from_roe_matrix(mu, chief) z (roe.hpp) for the chief's osculating orbit o with Cartesian state rv and
 // frame f, without forming the matrix: z -> classical element differences (K) -> Cartesian (the partials of
-// cartesian_partials) -> LVLH, osculating convention.
+// cartesian_partials) -> LVLH, and there in the rotating convention of f's rate (Sigma's osculating convention turned
+// by f's roll om_x, lvlh.hpp convert_velocity, in the same step).
 void lvlh_of_roe(double mu, const simd::orbit_lanes& o, const vd (&rv)[6], const simd::lvlh_lanes& f, const vd (&z)[6],
                  vd (&out)[6]) noexcept
 {
@@ -121,15 +123,7 @@ void lvlh_of_roe(double mu, const simd::orbit_lanes& o, const vd (&rv)[6], const
         dv[j] = -0.5 * v[j] / a * da + (dXd * P[j] + dYd * Q[j]) * de + cross(node, v, j) * di + z_v * dO +
                 cross(h, v, j) * dw + k_M * r[j] * dM;
     }
-    const auto dot = [](const vd(&x)[3], const vd(&y)[3]) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
-    const vd p[3] = {dot(f.x, dr), dot(f.y, dr), dot(f.z, dr)};
-    const vd w[3] = {dot(f.x, dv), dot(f.y, dv), dot(f.z, dv)};
-    out[0] = p[0];
-    out[1] = p[1];
-    out[2] = p[2];
-    out[3] = w[0] + f.om_z * p[1];
-    out[4] = w[1] - f.om_z * p[0];
-    out[5] = w[2];
+    relative_in_frame(f, dr, dv, out);
 }
 
 // A block: the mean dynamics of koenig_j2 (koenig_block, its ROE at epoch the lanes' D(t0)^-1 Sigma(t0)^-1 rel0_H).
@@ -166,13 +160,7 @@ void ga_predict(const constants& c, const ga_block& b, double t, vd (&out)[6]) n
     vd rv_c[6];
     simd::cartesian_of(c.mu, chief.o, rv_c);
     const simd::lvlh_lanes f = simd::lvlh_j2_of(c, rv_c);
-    vd rel[6];
-    lvlh_of_roe(c.mu, chief.o, rv_c, f, z, rel);
-    // Osculating -> rotating convention: v_rot = v_osc + (0, om_x z, -om_x y) (lvlh.hpp convert_velocity).
-    for (std::size_t j = 0; j < 3; ++j) out[j] = rel[j];
-    out[3] = rel[3];
-    out[4] = rel[4] + f.om_x * rel[2];
-    out[5] = rel[5] - f.om_x * rel[1];
+    lvlh_of_roe(c.mu, chief.o, rv_c, f, z, out);
 }
 
 void gim_alfriend_kernel(const model_batch& in, std::span<const double> t, std::span<double> out)

@@ -34,13 +34,7 @@ template <class T, class K> void columns3(const K& f, T tau, const koenig_drag::
 
 drag_columns3 koenig_j2_drag_columns(const constants& c, const elements& chief_mean, double tau) noexcept
 {
-    const koenig_drag::factors f = koenig_drag::factors_of(c, chief_mean, tau);
-    double D[6][3];
-    columns3<double>(f, tau, {f.cf, f.sf, f.exf, f.eyf}, D);
-    drag_columns3 m;
-    for (int r = 0; r < 6; ++r)
-        for (int q = 0; q < 3; ++q) m(r, q) = D[r][q];
-    return m;
+    return koenig_drag::scalar_columns<3>(c, chief_mean, tau, columns3<double, koenig_drag::factors>);
 }
 
 mat9 koenig_j2_drag_stm(const constants& c, const elements& chief_mean, double tau) noexcept

@@ -79,6 +79,21 @@ template <class T> struct apsides {
     T cf, sf, exf, eyf;
 };
 
+// The scalar form of a drag model's columns: fn (the model's column template at T = double, filling D[6][k]) at the
+// chief's mean elements and tau, as a 6 x k matrix.
+template <int k, class Fn>
+[[nodiscard]] Eigen::Matrix<double, 6, k> scalar_columns(const constants& c, const elements& chief_mean, double tau,
+                                                         Fn fn) noexcept
+{
+    const factors f = factors_of(c, chief_mean, tau);
+    double D[6][k];
+    fn(f, tau, apsides<double>{f.cf, f.sf, f.exf, f.eyf}, D);
+    Eigen::Matrix<double, 6, k> m;
+    for (int r = 0; r < 6; ++r)
+        for (int q = 0; q < k; ++q) m(r, q) = D[r][q];
+    return m;
+}
+
 // One lane's epoch: koenig_j2's, the lane's drag derivatives (k of them) and whether the model predicts for it.
 struct lane_epoch {
     simd::koenig_lane kl;

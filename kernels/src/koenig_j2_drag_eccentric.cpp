@@ -24,12 +24,7 @@ template <class T, class K> void column1(const K& f, T tau, const koenig_drag::a
 
 state6 koenig_j2_drag_eccentric_column(const constants& c, const elements& chief_mean, double tau) noexcept
 {
-    const koenig_drag::factors f = koenig_drag::factors_of(c, chief_mean, tau);
-    double C[6][1];
-    column1<double>(f, tau, {f.cf, f.sf, f.exf, f.eyf}, C);
-    state6 s;
-    for (int r = 0; r < 6; ++r) s[r] = C[r][0];
-    return s;
+    return koenig_drag::scalar_columns<1>(c, chief_mean, tau, column1<double, koenig_drag::factors>);
 }
 
 mat7 koenig_j2_drag_eccentric_stm(const constants& c, const elements& chief_mean, double tau) noexcept

@@ -122,15 +122,7 @@ void relative_in_j2_frame(const constants& c, const vd (&rv_c)[6], const vd (&rv
         d[j] = rv_d[j] - rv_c[j];
         dv[j] = rv_d[3 + j] - rv_c[3 + j];
     }
-    const auto dot = [](const vd(&a)[3], const vd(&b)[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
-    const vd p[3] = {dot(f.x, d), dot(f.y, d), dot(f.z, d)};
-    const vd w[3] = {dot(f.x, dv), dot(f.y, dv), dot(f.z, dv)};
-    out[0] = p[0];
-    out[1] = p[1];
-    out[2] = p[2];
-    out[3] = w[0] + f.om_z * p[1];
-    out[4] = w[1] - (f.om_z * p[0] - f.om_x * p[2]);
-    out[5] = w[2] - f.om_x * p[1];
+    relative_in_frame(f, d, dv, out);
 }
 
 } // namespace

@@ -177,6 +177,21 @@ struct lvlh_lanes {
     return f;
 }
 
+// The relative state in the frame f of an inertial difference (d, dv) (N axes), velocity in the rotating convention
+// of f's rate: rho_H = dcm d, v = dcm dv - omega x rho_H (lvlh.hpp relative_from_inertial).
+inline void relative_in_frame(const lvlh_lanes& f, const vd (&d)[3], const vd (&dv)[3], vd (&out)[6]) noexcept
+{
+    const auto dot = [](const vd(&a)[3], const vd(&b)[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+    const vd p[3] = {dot(f.x, d), dot(f.y, d), dot(f.z, d)};
+    const vd w[3] = {dot(f.x, dv), dot(f.y, dv), dot(f.z, dv)};
+    out[0] = p[0];
+    out[1] = p[1];
+    out[2] = p[2];
+    out[3] = w[0] + f.om_z * p[1];
+    out[4] = w[1] - (f.om_z * p[0] - f.om_x * p[2]);
+    out[5] = w[2] - f.om_x * p[1];
+}
+
 // The state at t of the mean ROE roe (at t) of the block's lanes: koenig_state_at over lanes.
 void koenig_state_at(const constants& c, const koenig_block& b, const koenig_chief_at& ch, const vd (&roe)[6],
                      vd (&out)[6]) noexcept;

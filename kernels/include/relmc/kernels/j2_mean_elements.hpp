@@ -30,6 +30,9 @@
 // elements to O(J2^2) (tests/test_j2_mean_elements.cpp measures it), and the mean elements of a J2 orbit carry
 // O(J2^2) short-period residuals.
 //
+// The batch kernels of the J2 mean-element models run these maps over vector lanes (kernels/src/
+// j2_mean_elements_simd.hpp: the same formulas with the angles carried as sines and cosines), equal to rounding.
+//
 // Validity: 0 <= e < 1, away from the critical inclination (1 - 5 cos^2 i = 0, i = 63.43 deg or 116.57 deg: the
 // long-period terms are singular there, a property of Brouwer's theory) and from i = 0 (di divides by tan i when
 // e != 0). J2 only, first order.
