@@ -5,8 +5,10 @@
 #include "relmc/engine/sample_status.hpp"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <exception>
@@ -111,6 +113,19 @@ void store_block(std::span<const double> pred, std::size_t i0, std::size_t nb, s
     }
 }
 
+// Which lanes of a block's predictions have a state that is not finite (flags[q] != 0): one contiguous pass over the
+// rows, the exponent bits of each value (all ones: inf or NaN), so that it vectorizes.
+void nonfinite_lanes(std::span<const double> pred, std::size_t nb, std::span<std::uint64_t> flags) noexcept
+{
+    constexpr std::uint64_t exponent = 0x7ff0000000000000ULL;
+    std::fill(flags.begin(), flags.end(), std::uint64_t{0});
+    for (std::size_t r = 0; r < pred.size() / nb; ++r) {
+        const double* row = pred.data() + r * nb;
+        for (std::size_t q = 0; q < nb; ++q)
+            flags[q] |= static_cast<std::uint64_t>((std::bit_cast<std::uint64_t>(row[q]) & exponent) == exponent);
+    }
+}
+
 // Lane q of a block's predictions at output k.
 state6 block_state(std::span<const double> pred, std::size_t nb, std::size_t q, std::size_t k) noexcept
 {
@@ -122,17 +137,13 @@ state6 block_state(std::span<const double> pred, std::size_t nb, std::size_t q, 
 // Lane i's status (the registry's domain, then finiteness), and its inertial differences through the model's declared
 // velocity convention (models.hpp), the frame of its chief advanced on the two-body orbit (as relmc propagate converts
 // it).
-void store_lane_extras(const case_setup& s, const model_entry& model, std::span<const double> with_options,
+void store_lane_extras(const case_setup& s, const model_entry& model, bool outside, bool finite,
                        std::span<const double> pred, std::size_t nb, std::size_t q, std::size_t i,
                        std::span<const double> t, const case_outputs& out)
 {
     const std::size_t m = t.size();
-    bool ok = true;
-    for (std::size_t k = 0; k < m && ok; ++k) ok = block_state(pred, nb, q, k).allFinite();
     if (!out.status.empty())
-        out.status[i] = !outside_domain(model, s.chief(i), s.c, with_options).empty() ? case_status::outside_domain
-                        : ok                                                          ? case_status::ok
-                                                                                      : case_status::not_finite;
+        out.status[i] = outside ? case_status::outside_domain : finite ? case_status::ok : case_status::not_finite;
     if (out.inertial.empty()) return;
     const velocity_frame from = velocity_convention(model) == model_velocity::j2_rolling ? velocity_frame::rotating
                                                                                          : velocity_frame::osculating;
@@ -153,6 +164,12 @@ void propagate_model(const case_setup& s, std::span<const initial_relative_state
     const std::size_t B = grid.per_lane() ? 1 : model_block_lanes(m);
     struct buffers {
         std::vector<double> el, r0, pred, in;
+        std::vector<std::uint64_t> bad;
+    };
+    // Lane i outside the model's declared domain (models.hpp outside_domain): once for a chief shared by all.
+    const bool shared_outside = s.chiefs.size() == 1 && !outside_domain(model, s.chief(0), s.c, with.options).empty();
+    const auto outside = [&](std::size_t i) {
+        return s.chiefs.size() == 1 ? shared_outside : !outside_domain(model, s.chief(i), s.c, with.options).empty();
     };
     for_blocks((n + B - 1) / B, threads, [] { return buffers{}; },
                [&](buffers& w, std::size_t b) {
@@ -169,8 +186,10 @@ void propagate_model(const case_setup& s, std::span<const initial_relative_state
                    predict_batch_times(model, s.c, {w.el, nb}, {w.r0, nb}, t, w.pred, with.options,
                                        inputs ? soa_cview{w.in, nb} : soa_cview{});
                    if (!out.rotating.empty()) store_block(w.pred, i0, nb, m, out.rotating);
+                   w.bad.resize(nb);
+                   nonfinite_lanes({w.pred.data(), 6 * nb * m}, nb, w.bad);
                    for (std::size_t q = 0; q < nb; ++q)
-                       store_lane_extras(s, model, with.options, w.pred, nb, q, i0 + q, t, out);
+                       store_lane_extras(s, model, outside(i0 + q), w.bad[q] == 0, w.pred, nb, q, i0 + q, t, out);
                });
 }
 
@@ -240,6 +259,15 @@ void initialize_cases(const case_setup& s, rule_id rule, std::span<const state6>
                        ok[i] = out[i].osculating.allFinite();
                    }
                });
+}
+
+void touch_pages(std::span<double> a, int threads) noexcept
+{
+    const auto page = static_cast<std::int64_t>(sysconf(_SC_PAGESIZE) / static_cast<long>(sizeof(double)));
+    const auto n = static_cast<std::int64_t>(a.size());
+    double* const p = a.data();
+#pragma omp parallel for num_threads(thread_count(threads)) default(none) shared(n, page, p) schedule(static)
+    for (std::int64_t k = 0; k < n; k += page) p[k] = 0.0;
 }
 
 void propagate_cases(const case_setup& s, std::span<const initial_relative_state> rel0, output_grid grid,

@@ -27,8 +27,6 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 namespace py = pybind11;
 
 namespace {
@@ -140,16 +138,6 @@ std::vector<state6> deputies_of(const py::array_t<double>& d, rule_id rule)
     return out;
 }
 
-// One write a memory page of a fresh array, before the engine's threads fill it: its pages (2 MB ones, NumPy asks
-// for them for large arrays) are faulted in and zeroed by the kernel here in one pass, not one at a time amid the
-// threads' work, which cost the truth's 480 MB array of 1e5 deputies x 100 times 0.27 s of system time against 0.02 s
-// this way (bench/python/bench_python.py, docs/python.md "Speed").
-void touch_pages(std::span<double> a) noexcept
-{
-    const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE)) / sizeof(double);
-    for (std::size_t k = 0; k < a.size(); k += page) a[k] = 0.0;
-}
-
 py::tuple propagate(const std::string& model_name, const case_args& a, const py::object& deputies_obj,
                     const py::object& times_obj, const std::string& velocity, const std::string& output_velocity,
                     const keyed_texts& options, int threads, double accuracy,
@@ -214,7 +202,7 @@ py::tuple propagate(const std::string& model_name, const case_args& a, const py:
     std::uint8_t* const status_out = status.mutable_data();
     {
         const py::gil_scoped_release release;
-        if (fresh) touch_pages(out);
+        if (fresh) touch_pages(out, threads); // its pages faulted in at once (case_batch.hpp)
         std::vector<initial_relative_state> rel0(n);
         const std::unique_ptr<bool[]> ok(new bool[n]);
         const rule_params none{};
