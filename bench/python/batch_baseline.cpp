@@ -10,8 +10,8 @@
 //   python_batch_baseline MODEL CHIEF.f64 REL.f64 TIMES.f64 THREADS REPEATS
 // CHIEF: n x 6 osculating elements (a [m], e, i, raan, argp, f [rad]); REL: n x 6 LVLH states (under two-body
 // forces the rotating and osculating conventions coincide: the models' and the truth's input); TIMES: m [s].
-// Prints one line of JSON: {"model", "n", "m", "threads", "seconds": [..], "cpu_seconds": [..]} (wall and process
-// CPU time of each repeat: on a loaded machine the CPU time is the steadier measure).
+// Prints one line of JSON: {"model", "n", "m", "threads", "seconds": [..], "cpu_seconds": [..], "sys_seconds": [..]}
+// (wall, process CPU and its system part for each repeat: on a loaded machine the CPU time is the steadier measure).
 #include "relmc/engine/evaluate.hpp"
 #include "relmc/engine/truth.hpp"
 #include "relmc/engine/truth_forces.hpp"
@@ -22,6 +22,7 @@
 #include <omp.h>
 
 #include <sys/mman.h>
+#include <sys/resource.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -100,10 +101,15 @@ int main(int argc, char** argv)
         clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
         return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
     };
-    std::vector<double> seconds, cpu_seconds;
+    auto sys_now = [] {
+        rusage u{};
+        getrusage(RUSAGE_SELF, &u);
+        return static_cast<double>(u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_stime.tv_usec);
+    };
+    std::vector<double> seconds, cpu_seconds, sys_seconds;
     for (int r = 0; r < repeats; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
-        const double c0 = cpu_now();
+        const double c0 = cpu_now(), s0 = sys_now();
         const std::size_t bytes = (6 * n * m * sizeof(double) + (std::size_t{2} << 20) - 1) / (std::size_t{2} << 20) * (std::size_t{2} << 20);
         const std::unique_ptr<double, decltype(&std::free)> out(static_cast<double*>(std::aligned_alloc(std::size_t{2} << 20, bytes)),
                                                            &std::free); // uninitialized, as numpy.empty
@@ -130,13 +136,15 @@ int main(int argc, char** argv)
         }
         seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         cpu_seconds.push_back(cpu_now() - c0);
+        sys_seconds.push_back(sys_now() - s0);
     }
     auto list = [](const std::vector<double>& v) {
         std::string s;
         for (double x : v) s += fmt::format("{}{}", s.empty() ? "" : ", ", x);
         return s;
     };
-    fmt::print("{{\"model\": \"{}\", \"n\": {}, \"m\": {}, \"threads\": {}, \"seconds\": [{}], \"cpu_seconds\": [{}]}}\n",
-               model_name, n, m, threads, list(seconds), list(cpu_seconds));
+    fmt::print("{{\"model\": \"{}\", \"n\": {}, \"m\": {}, \"threads\": {}, \"seconds\": [{}], \"cpu_seconds\": [{}], "
+               "\"sys_seconds\": [{}]}}\n",
+               model_name, n, m, threads, list(seconds), list(cpu_seconds), list(sys_seconds));
     return 0;
 }

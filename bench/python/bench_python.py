@@ -67,7 +67,7 @@ def main():
             t.tofile(files[2])
             forces = "two_body,j2" if model == "truth" else "two_body"
             cpp, py, cpp_cpu, py_cpu, py_out, py_out_cpu = [], [], [], [], [], []
-            py_sys, py_faults, py_out_sys, py_out_faults = [], [], [], []
+            py_sys, py_faults, py_out_sys, py_out_faults, cpp_sys = [], [], [], [], []
             buf = np.empty((n, a.times, 6))
             # Warm calls on both sides: a first call in a process pays for its threads and its first large pages
             relmc.propagate(model, chief, d, t, forces=forces, threads=a.threads)
@@ -76,6 +76,7 @@ def main():
                                    check=True)
                 cpp.append(json.loads(r.stdout)["seconds"][-1])
                 cpp_cpu.append(json.loads(r.stdout)["cpu_seconds"][-1])
+                cpp_sys.append(json.loads(r.stdout)["sys_seconds"][-1])
                 k0, t0, c0 = kernel_side(), time.perf_counter(), time.process_time()
                 s, st = relmc.propagate(model, chief, d, t, forces=forces, threads=a.threads)
                 py.append(time.perf_counter() - t0)
@@ -100,12 +101,13 @@ def main():
                               "python_out_cpu_s": py_out_cpu, "out_wall_ratio": med(py_out) / med(cpp),
                               "out_cpu_ratio": med(py_out_cpu) / med(cpp_cpu), "python_sys_s": py_sys,
                               "python_minor_faults": py_faults, "python_out_sys_s": py_out_sys,
-                              "python_out_minor_faults": py_out_faults}
+                              "python_out_minor_faults": py_out_faults, "cpp_sys_s": cpp_sys}
             print(f"{model:18} n={n} T={a.times} threads={a.threads}: wall C++ {med(cpp):.3f} s, Python {med(py):.3f} s "
                   f"(ratio {results[model]['wall_ratio']:.3f}); CPU C++ {med(cpp_cpu):.3f} s, Python "
                   f"{med(py_cpu):.3f} s (ratio {results[model]['cpu_ratio']:.3f}); with out=: wall {med(py_out):.3f} s "
                   f"(ratio {results[model]['out_wall_ratio']:.3f}), CPU {med(py_out_cpu):.3f} s "
-                  f"(ratio {results[model]['out_cpu_ratio']:.3f}); kernel side (system CPU, minor faults): new "
+                  f"(ratio {results[model]['out_cpu_ratio']:.3f}); system CPU of C++ {med(cpp_sys):.3f} s; "
+                  f"kernel side of Python (system CPU, minor faults): new "
                   f"array {med(py_sys):.3f} s, {med(py_faults):.0f}; out= {med(py_out_sys):.3f} s, "
                   f"{med(py_out_faults):.0f}; medians of {a.repeats}", flush=True)
     results["load_after"] = load()
