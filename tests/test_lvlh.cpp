@@ -129,6 +129,10 @@ TEST(lvlh, true_rate_is_the_rate_of_the_frame_axes)
             const vec3 omega_j2 = lvlh_from_chief(egm2008, j2_forces(), t[k], tr.chief_N[k]).omega_HN_H;
             worst_j2_roll = std::max(worst_j2_roll, (omega_fd - omega_j2).norm());
             roll_min = std::min(roll_min, std::abs(omega.x()));
+            // roll_rate, the roll alone (a study's velocity comparison, evaluate.cpp): the same roll to rounding of
+            // the reordered product r (a . h) / |h|^2 (a few ulp).
+            const vec3 a = perturbing_acceleration(egm2008, fm, t[k], tr.chief_N[k].head<3>(), tr.chief_N[k].tail<3>());
+            EXPECT_NEAR(roll_rate(tr.chief_N[k], a), omega.x(), 1e-14 * std::abs(omega.x()));
         }
         // The difference is h^4/30 of the fifth derivative (~ 16/30 n^5 = 1e-15 rad/s) plus rounding of the axes
         // (1e-16) over 2h.

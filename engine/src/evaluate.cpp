@@ -33,19 +33,33 @@ state6 in_frame_with_less_roll(state6 x, double d_omega_x) noexcept
 }
 
 // Per grid point k and lane i of a truth batch (at k B + i) [rad/s]: the roll omega_x of the truth's chief frame at
-// its state there under the truth's forces (lvlh_from_chief; zero under two-body forces) minus the roll model m's
-// declared velocity convention gives that chief (model_frame_rate: zero for osculating, the J2 roll for j2_rolling).
-std::vector<double> roll_difference(const model_entry& m, const constants& c, const force_model& fm,
-                                    const truth_batch_result& tr, const std::vector<std::vector<double>>& lane_t,
-                                    std::span<const spacecraft_pair> sc, std::size_t K)
+// its state there under the truth's forces (roll_rate, lvlh.hpp; zero under two-body forces).
+std::vector<double> truth_roll(const constants& c, const force_model& fm, const truth_batch_result& tr,
+                               const std::vector<std::vector<double>>& lane_t, std::span<const spacecraft_pair> sc,
+                               std::size_t K)
 {
     const std::size_t B = lane_t.size();
-    std::vector<double> d(K * B);
+    std::vector<double> roll(K * B);
     for (std::size_t i = 0; i < B; ++i)
         for (std::size_t k = 0; k < K; ++k) {
             const state6 chief_N = tr.lane(tr.chief_N, k, i);
-            d[k * B + i] = lvlh_from_chief(c, fm, lane_t[i][k], chief_N, sc[i]).omega_HN_H.x() -
-                           model_frame_rate(m, c, chief_N).x();
+            const vec3 a = perturbing_acceleration(c, fm, lane_t[i][k], chief_N.head<3>(), chief_N.tail<3>(), sc[i]);
+            roll[k * B + i] = roll_rate(chief_N, a);
+        }
+    return roll;
+}
+
+// The truth's roll (truth_roll, at k B + i) minus the roll model m's declared velocity convention gives the truth's
+// chief there (model_frame_acceleration: none for osculating, J2's for j2_rolling), both through roll_rate, so that
+// equal accelerations differ by exactly zero.
+std::vector<double> roll_difference(const model_entry& m, const constants& c, const truth_batch_result& tr,
+                                    std::span<const double> roll, std::size_t B, std::size_t K)
+{
+    std::vector<double> d(roll.begin(), roll.end());
+    for (std::size_t i = 0; i < B; ++i)
+        for (std::size_t k = 0; k < K; ++k) {
+            const state6 chief_N = tr.lane(tr.chief_N, k, i);
+            d[k * B + i] -= roll_rate(chief_N, model_frame_acceleration(m, c, chief_N));
         }
     return d;
 }
@@ -226,10 +240,11 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
             // roll difference per convention, formed once a batch.
             std::vector<spacecraft_pair> lane_sc(B);
             for (std::size_t i = 0; i < B; ++i) lane_sc[i] = spacecraft_of(samples[b0 + i]);
+            const std::vector<double> roll = truth_roll(c, prop.forces(), tr, lane_t, lane_sc, K);
             std::array<std::vector<double>, model_velocities.size()> roll_diff;
             for (std::size_t m = 0; m < M; ++m) {
                 auto& d = roll_diff[static_cast<std::size_t>(velocity_convention(*st.models[m]))];
-                if (d.empty()) d = roll_difference(*st.models[m], c, prop.forces(), tr, lane_t, lane_sc, K);
+                if (d.empty()) d = roll_difference(*st.models[m], c, tr, roll, B, K);
             }
             for (std::size_t m = 0; m < M; ++m) {
                 const std::vector<double>& d_roll =

@@ -28,6 +28,13 @@ lvlh_frame lvlh_from_chief(const constants& c, const force_model& fm, double t, 
     return lvlh_from_chief(rv_C_N, perturbing_acceleration(c, fm, t, rv_C_N.head<3>(), rv_C_N.tail<3>(), sc));
 }
 
+double roll_rate(const state6& rv_C_N, const vec3& a_C_N) noexcept
+{
+    const vec3 r = rv_C_N.head<3>();
+    const vec3 h = r.cross(vec3(rv_C_N.tail<3>()));
+    return r.norm() * a_C_N.dot(h) / h.squaredNorm();
+}
+
 lvlh_frame lvlh_from_elements(const elements& chief, double mu) noexcept
 {
     return lvlh_from_chief(cartesian_from_elements(chief, mu));

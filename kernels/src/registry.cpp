@@ -148,10 +148,14 @@ model_velocity velocity_convention(const model_entry& m) noexcept
                : model_velocity::osculating;
 }
 
+vec3 model_frame_acceleration(const model_entry& m, const constants& c, const state6& chief_N) noexcept
+{
+    return velocity_convention(m) == model_velocity::j2_rolling ? accel_j2(c, chief_N.head<3>()) : vec3::Zero();
+}
+
 vec3 model_frame_rate(const model_entry& m, const constants& c, const state6& chief_N) noexcept
 {
-    const vec3 a = velocity_convention(m) == model_velocity::j2_rolling ? accel_j2(c, chief_N.head<3>()) : vec3::Zero();
-    return lvlh_from_chief(chief_N, a).omega_HN_H;
+    return lvlh_from_chief(chief_N, model_frame_acceleration(m, c, chief_N)).omega_HN_H;
 }
 
 namespace {

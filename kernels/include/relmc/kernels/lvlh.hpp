@@ -52,6 +52,10 @@ struct lvlh_frame {
 [[nodiscard]] lvlh_frame lvlh_from_chief(const constants& c, const force_model& fm, double t, const state6& rv_C_N,
                                          const spacecraft_pair& sc = {}) noexcept;
 
+// omega_x of lvlh_from_chief(rv_C_N, a_C_N) alone [rad/s]: the roll r (a_C_N . h) / |h|^2, without forming the axes
+// (equal to it to rounding).
+[[nodiscard]] double roll_rate(const state6& rv_C_N, const vec3& a_C_N) noexcept;
+
 // Frame of a two-body chief given by elements.
 [[nodiscard]] lvlh_frame lvlh_from_elements(const elements& chief, double mu) noexcept;
 

@@ -159,6 +159,10 @@ inline constexpr std::array<model_velocity_info, 2> model_velocities{{
 // difference, w = v + omega x rho, for a chief at the inertial state chief_N: (0, 0, |h| / r^2) plus, for a
 // j2_rolling model, the J2 roll omega_x. The osculating convention ignores omega_x (convert_velocity).
 [[nodiscard]] vec3 model_frame_rate(const model_entry& m, const constants& c, const state6& chief_N) noexcept;
+// [m/s^2] The acceleration whose part normal to the orbit plane rolls model m's velocity frame (lvlh.hpp): the J2
+// acceleration at chief_N for a j2_rolling model, zero for an osculating one; model_frame_rate is
+// lvlh_from_chief(chief_N, model_frame_acceleration(m, c, chief_N)).omega_HN_H.
+[[nodiscard]] vec3 model_frame_acceleration(const model_entry& m, const constants& c, const state6& chief_N) noexcept;
 
 // Where model m's declared domain excludes a chief (registry.cpp, the one place a domain is declared): a one-line
 // reason, or empty. chief: osculating elements at epoch; c and options (m's, declaration order; empty: the defaults)
