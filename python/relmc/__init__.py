@@ -176,7 +176,8 @@ def propagate(model, chief, deputies, times, *, velocity="rotating", output_velo
         Engine threads; 0: all cores. Results do not depend on it.
     out : numpy.ndarray, (N, T, 6) float64, C-contiguous, optional
         Where to write the states (NumPy's ``out=``): a loop over batches can reuse one array instead of a new
-        one a call (for 1e5 x 100 states, 480 MB whose fresh pages cost about as much as the prediction).
+        one a call (for 1e5 x 100 states, 480 MB whose fresh pages the kernel zeroes: about 0.04 s of 0.25 s CPU for
+        yamanaka_ankersen, docs/python.md "Speed").
 
     Returns
     -------
