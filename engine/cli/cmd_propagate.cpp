@@ -28,7 +28,7 @@ struct propagate_options {
     std::string times;
     double accuracy = default_truth_accuracy;
     std::string integrator{to_string(all_truth_integrators[0])};
-    bool integrator_given = false; //!< --integrator on the command line (else dop853 under drag, rkn86 otherwise)
+    bool integrator_given = false; //!< --integrator on the command line (else choose_propagator's default)
     double rtol = 0.0;
 };
 
@@ -141,29 +141,13 @@ void print_table(const propagate_options& o, const propagator_choice& with, std:
     fmt::print("(velocities: rotating-frame rate; --json also gives the inertial difference)\n");
 }
 
-// The model or the truth the flags name, with its option values and the truth's options (the truth's, and a drag
-// model's derivatives from --forces and the coefficients (gauss) or the truth's first orbit (fit)).
-propagator_choice choice_of(propagate_options& o, const force_model& fm)
-{
-    const bool truth = o.model == "truth";
-    const auto model = model_from_name(o.model);
-    if (!model && !truth)
-        throw input_error(fmt::format("--model: unknown model '{}' (known: {}, truth)", o.model, model_names()));
-    if (truth && !o.options.empty()) throw input_error("--option: the truth has no model options");
-    if (!o.integrator_given && depends_on_velocity(fm)) o.integrator = to_string(truth_integrator::dop853);
-    propagator_choice with;
-    with.model = truth ? nullptr : *model;
-    if (!truth) with.options = parse_model_options(o.options, **model);
-    with.truth = truth_options_for(o.accuracy, *truth_integrator_from_string(o.integrator));
-    apply_tolerance_overrides(with.truth, o.rtol, 0.0);
-    return with;
-}
-
 void run_propagate(propagate_options& o)
 {
     const std::vector<double> times = parse_times(o.times);
     const single_case sc = resolve_case(o.c, o.rule);
-    const propagator_choice with = choice_of(o, sc.fm);
+    const propagator_choice with =
+        choose_propagator(o.model, o.options.empty() ? keyed_texts{} : split_key_values("--option", o.options).items,
+                          sc.fm, o.accuracy, o.integrator_given ? o.integrator : std::string(), o.rtol);
     const propagated p = propagate_case(sc, with, times);
     if (with.model == nullptr && p.status != case_status::ok)
         fmt::print(stderr, "relmc: truth: {} at t = {} s; later states are NaN\n",

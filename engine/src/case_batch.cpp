@@ -3,6 +3,9 @@
 #include "relmc/engine/drag_derivatives.hpp"
 #include "relmc/engine/evaluate.hpp"
 #include "relmc/engine/sample_status.hpp"
+#include "relmc/engine/truth_integrator.hpp"
+
+#include <fmt/core.h>
 
 #include <omp.h>
 #include <unistd.h>
@@ -259,6 +262,30 @@ void initialize_cases(const case_setup& s, rule_id rule, std::span<const state6>
                        ok[i] = out[i].osculating.allFinite();
                    }
                });
+}
+
+propagator_choice choose_propagator(const std::string& name, const keyed_texts& options, const force_model& fm,
+                                    double accuracy, const std::string& integrator, double rtol)
+{
+    const bool truth = name == "truth";
+    const auto model = model_from_name(name);
+    if (!model && !truth)
+        throw input_error(fmt::format("--model: unknown model '{}' (known: {}, truth)", name, model_names()));
+    if (truth && !options.empty()) throw input_error("--option: the truth has no model options");
+    truth_integrator ti = depends_on_velocity(fm) ? truth_integrator::dop853 : truth_integrator::rkn86;
+    if (!integrator.empty()) {
+        const auto x = truth_integrator_from_string(integrator);
+        if (!x) throw input_error(fmt::format("--integrator: unknown integrator '{}'", integrator));
+        ti = *x;
+    }
+    (void)check_in_domain("--accuracy", "value", accuracy, domains::accuracy);
+    if (rtol > 0.0) (void)check_in_domain("--rtol", "value", rtol, domains::rtol);
+    propagator_choice with;
+    with.model = truth ? nullptr : *model;
+    if (!truth) with.options = model_options_from_texts(options, **model);
+    with.truth = truth_options_for(accuracy, ti);
+    apply_tolerance_overrides(with.truth, rtol, 0.0);
+    return with;
 }
 
 void touch_pages(std::span<double> a, int threads) noexcept

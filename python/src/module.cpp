@@ -143,11 +143,6 @@ py::tuple propagate(const std::string& model_name, const case_args& a, const py:
                     const keyed_texts& options, int threads, double accuracy,
                     const std::optional<std::string>& integrator, double rtol, const py::object& out_obj)
 {
-    const bool truth = model_name == "truth";
-    const auto model = model_from_name(model_name);
-    if (!model && !truth)
-        throw input_error(fmt::format("--model: unknown model '{}' (known: {}, truth)", model_name, model_names()));
-    if (truth && !options.empty()) throw input_error("--option: the truth has no model options");
     const auto deputies = f64_array(deputies_obj, "deputies", {2}, 6, "(N, 6)");
     const auto n = static_cast<std::size_t>(deputies.shape(0));
     const auto times = f64_array(times_obj, "times", {1, 2}, 0, "(T,) or (N, T)");
@@ -167,24 +162,8 @@ py::tuple propagate(const std::string& model_name, const case_args& a, const py:
     const velocity_frame frame = velocity_frame_from_name(velocity);
     const bool inertial = velocity_frame_from_name(output_velocity) == velocity_frame::inertial;
     const case_setup s = make_setup(a, n);
-    propagator_choice with;
-    with.model = truth ? nullptr : *model;
-    if (!truth) with.options = model_options_from_texts(options, **model);
-    {
-        // The truth's options; a drag model's fitted inputs integrate the truth too (relmc propagate does both).
-        truth_integrator ti = truth_integrator::rkn86;
-        if (integrator) {
-            const auto x = truth_integrator_from_string(*integrator);
-            if (!x) throw input_error(fmt::format("--integrator: unknown integrator '{}'", *integrator));
-            ti = *x;
-        } else if (depends_on_velocity(s.fm)) {
-            ti = truth_integrator::dop853; // as relmc propagate and a study: the RKN 8(6) needs far tighter tolerances
-        }
-        (void)check_in_domain("--accuracy", "value", accuracy, domains::accuracy);
-        if (rtol > 0.0) (void)check_in_domain("--rtol", "value", rtol, domains::rtol);
-        with.truth = truth_options_for(accuracy, ti);
-        apply_tolerance_overrides(with.truth, rtol, 0.0);
-    }
+    const propagator_choice with =
+        choose_propagator(model_name, options, s.fm, accuracy, integrator.value_or(std::string()), rtol);
     const std::vector<state6> given = deputies_of(deputies, &given_init);
     py::array_t<double> states;
     const bool fresh = out_obj.is_none();

@@ -19,6 +19,7 @@
 // lane alone is what relmc propagate computes). Threads never change a bit.
 #pragma once
 
+#include "relmc/engine/case_values.hpp"
 #include "relmc/engine/sampling.hpp"
 #include "relmc/engine/truth.hpp"
 #include "relmc/kernels/constants.hpp"
@@ -29,6 +30,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace relmc {
@@ -49,7 +51,7 @@ enum class case_status : std::uint8_t {
 // The lanes' common inputs.
 struct case_setup {
     constants c;
-    force_model fm;             //!< the truth's forces, and those that set the LVLH frame's true rate (lvlh.hpp)
+    force_model fm;               //!< the truth's forces, and those that set the LVLH frame's true rate (lvlh.hpp)
     std::vector<elements> chiefs; //!< osculating chief elements at epoch: 1 (every lane's) or one a lane
     std::vector<spacecraft_pair> spacecraft; //!< [m^2/kg] 0 (all zero), 1 (every lane's) or one a lane
 
@@ -74,6 +76,15 @@ struct propagator_choice {
     std::vector<double> options;
     truth_options truth;
 };
+
+// The model `name` names (or the truth, "truth") with its options as --option texts (case_values.hpp
+// model_options_from_texts), and the truth's options: the integrator `integrator` names ("": rkn86, or dop853 when the
+// forces depend on velocity, as in a study: the RKN 8(6) needs far tighter tolerances there), the accuracy and, when
+// rtol > 0, the relative tolerance overriding the derived one, each checked against its domain. What relmc propagate
+// and relmc.propagate run; input_error naming --model, --option, --integrator, --accuracy or --rtol otherwise.
+[[nodiscard]] propagator_choice choose_propagator(const std::string& name, const keyed_texts& options,
+                                                  const force_model& fm, double accuracy, const std::string& integrator,
+                                                  double rtol);
 
 // Where propagate_cases writes, for n lanes on m outputs (layout above); any span may be empty (not wanted).
 struct case_outputs {
