@@ -637,6 +637,8 @@ def main():
         "- Memory: scripts/bench_memory.sh, `relmc run bench/studies/memory_1e6.toml` under `/usr/bin/time`.",
         "- Default study: bench/bench_study.cpp, studies/default.toml through run_study with the HDF5 result sink, "
         "as `relmc run` (parsing excluded).",
+        "- What bounds the analytic kernels and the 2-thread scaling (flops and bytes per evaluation against the "
+        "machine's FMA and bandwidth ceilings, bench/bench_machine.cpp): docs/performance-bounds.md.",
         "",
     ]
     if scipy:
