@@ -140,20 +140,21 @@ double choice(const model_entry& m, drag_derivatives d)
 
 } // namespace
 
-// The 9 x 9 STM against the integration of the linear dynamics, every column (unit initial states), 1 and 15 orbits.
-// Scale of the comparison: each column's norm. Measured worst 1.1e-13 (printed); bound 1e-11.
-TEST(koenig_j2_drag, stm_equals_the_integrated_linear_dynamics)
+// The N x N STM stm(c, chief, tau) against the integration of the linear dynamics (N = 9: the full model; N = 7: the
+// eccentric model, its state the first 7 of the integration's), every column (unit initial states), 1 and 15 orbits,
+// each chief of chiefs(). Scale of the comparison: each column's norm; bound 1e-11. Returns the worst error.
+template <int N, class Stm> double worst_stm_column_error(Stm stm, bool eccentric)
 {
     double worst = 0.0;
     for (const auto& o : chiefs()) {
         const double T = two_pi / mean_motion(o.el.a, egm2008.mu);
         for (double orbits : {1.0, 15.0}) {
             const double tau = orbits * T;
-            const mat9 phi = koenig_j2_drag_stm(egm2008, o.el, tau);
-            for (int j = 0; j < 9; ++j) {
+            const Eigen::Matrix<double, N, N> phi = stm(egm2008, o.el, tau);
+            for (int j = 0; j < N; ++j) {
                 vec9 x0 = vec9::Zero();
                 x0[j] = 1.0;
-                const vec9 ref = integrate(egm2008, o.el, x0, tau, false);
+                const Eigen::Matrix<double, N, 1> ref = integrate(egm2008, o.el, x0, tau, eccentric).head<N>();
                 const double err = (phi.col(j) - ref).norm() / ref.norm();
                 worst = std::max(worst, err);
                 EXPECT_LT(err, 1e-11) << o.name << " orbits " << orbits << " column " << j << "\nstm "
@@ -161,33 +162,22 @@ TEST(koenig_j2_drag, stm_equals_the_integrated_linear_dynamics)
             }
         }
     }
+    return worst;
+}
+
+// The 9 x 9 STM. Measured worst 1.1e-13 (printed).
+TEST(koenig_j2_drag, stm_equals_the_integrated_linear_dynamics)
+{
+    const double worst = worst_stm_column_error<9>(koenig_j2_drag_stm, false);
     std::printf("koenig_j2_drag STM vs integrated linear dynamics: worst column error %.3g of the column's norm\n",
                 worst);
 }
 
-// The same for the 7 x 7 STM of the eccentric model (its drag column under the circularization constraint), for the
-// chiefs it is for (e >= 0.05) and, as a statement about the formula, below. Measured worst 1.1e-13; bound 1e-11.
+// The 7 x 7 STM of the eccentric model (its drag column under the circularization constraint), for the chiefs it is
+// for (e >= 0.05) and, as a statement about the formula, below. Measured worst 1.1e-13.
 TEST(koenig_j2_drag_eccentric, stm_equals_the_integrated_linear_dynamics)
 {
-    double worst = 0.0;
-    for (const auto& o : chiefs()) {
-        const double T = two_pi / mean_motion(o.el.a, egm2008.mu);
-        for (double orbits : {1.0, 15.0}) {
-            const double tau = orbits * T;
-            const mat7 phi = koenig_j2_drag_eccentric_stm(egm2008, o.el, tau);
-            for (int j = 0; j < 7; ++j) {
-                vec9 x0 = vec9::Zero();
-                x0[j] = 1.0;
-                const vec9 ref9 = integrate(egm2008, o.el, x0, tau, true);
-                Eigen::Matrix<double, 7, 1> ref;
-                ref << ref9.head<6>(), ref9[6];
-                const double err = (phi.col(j) - ref).norm() / ref.norm();
-                worst = std::max(worst, err);
-                EXPECT_LT(err, 1e-11) << o.name << " orbits " << orbits << " column " << j << "\nstm "
-                                      << phi.col(j).transpose() << "\nref " << ref.transpose();
-            }
-        }
-    }
+    const double worst = worst_stm_column_error<7>(koenig_j2_drag_eccentric_stm, true);
     std::printf("koenig_j2_drag_eccentric STM vs integrated linear dynamics: worst column error %.3g of the column's "
                 "norm\n",
                 worst);
