@@ -552,44 +552,6 @@ TEST_F(ResultFile, InterruptedGracefullyThenResumed)
     expect_same_data(ref, p);
 }
 
-// A process killed inside H5Fflush can leave the superblock's end-of-address behind data the B-trees already point
-// to (the superblock is flushed last). Simulated by lowering the end-of-address field of the version-0
-// superblock (bytes 40..47 of the file, HDF5 File Format Specification, section II.A) below the address of the
-// last chunk written: the file then reads "addr overflow"; resume repairs it and completes the same data.
-TEST_F(ResultFile, EndOfAddressBehindTheDataIsRepairedOnResume)
-{
-    const auto l = small_layout();
-    const auto ref = write_uninterrupted("ref.h5", l);
-    const auto p = file("eoa_behind.h5");
-    {
-        auto w = result_writer::create(p, l, meta(), writer_options{});
-        append_chunk(w, 0);
-        append_chunk(w, 1);
-        w.close();
-    }
-    const auto size = fs::file_size(p);
-    {
-        std::FILE* f = std::fopen(p.c_str(), "r+b");
-        ASSERT_NE(f, nullptr);
-        unsigned char sig[8];
-        ASSERT_EQ(std::fread(sig, 1, 8, f), 8U);
-        ASSERT_EQ(std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8), 0);
-        ASSERT_EQ(std::fgetc(f), 0) << "superblock version 0 expected";
-        const std::uint64_t behind = size / 2; // little-endian 8-byte address
-        ASSERT_EQ(std::fseek(f, 40, SEEK_SET), 0);
-        for (int b = 0; b < 8; ++b) std::fputc(static_cast<int>((behind >> (8 * b)) & 0xff), f);
-        std::fclose(f);
-    }
-    EXPECT_THROW(verify_result_file(p), std::exception); // the damage is real: something now reads past the EOA
-    auto w = result_writer::resume(p, l);
-    EXPECT_EQ(w.completed_chunks(), (std::vector<bool>{true, true, false, false}));
-    append_chunk(w, 2);
-    append_chunk(w, 3);
-    w.finalize();
-    w.close();
-    expect_same_data(ref, p);
-}
-
 TEST_F(ResultFile, ProcessDiesWithoutCloseThenResumed)
 {
     // The child appends two chunks with no checkpoint due and ends with _exit (no close, no HDF5 atexit):
@@ -664,24 +626,16 @@ TEST_F(ResultFile, SigkillAtRandomTimesLeavesAReadableResumableFile)
         waitpid(pid, &status, 0);
         if (WIFSIGNALED(status)) ++killed_mid_run;
 
-        // Readable; every chunk marked written holds the right rows. One exception, measured rarely (about 1 kill
-        // in 100 at load ~10): a kill inside H5Fflush leaves the superblock's end-of-address behind the B-tree
-        // nodes already written ("addr overflow", hdf5_file.hpp); resume repairs that, so such a file must be
-        // resumable to the same data (checked below), and is then readable.
+        // Readable; every chunk marked written holds the right rows. Before the journaling driver
+        // (hdf5_journal.hpp) about 1 run of this test in 3 failed here at load 9 (a kill inside H5Fflush: "truncated
+        // file" or "addr overflow"); now every flush is atomic and no kill may leave an unreadable file.
         const auto written = chunk_written(p);
         std::uint64_t n_written = 0;
-        bool eoa_behind = false;
         for (std::uint64_t c = 0; c < written.size(); ++c)
             if (written[c]) {
                 ++n_written;
-                try {
-                    expect_chunk_rows(p, l, c);
-                } catch (const std::exception& e) {
-                    ASSERT_NE(std::string(e.what()).find("addr overflow"), std::string::npos) << e.what();
-                    eoa_behind = true;
-                }
+                expect_chunk_rows(p, l, c);
             }
-        if (eoa_behind) std::cout << "trial " << trial << ": killed inside a flush (end-of-address behind)\n";
         const auto info = read_result_info(p);
         std::cout << "trial " << trial << ": " << n_written << " of " << l.n_chunks() << " chunks written, status "
                   << info.status << (WIFSIGNALED(status) ? " (killed)" : " (finished first)") << "\n";

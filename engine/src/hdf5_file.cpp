@@ -1,6 +1,8 @@
 // RAII layer over the HDF5 C API; see hdf5_file.hpp.
 #include "relmc/engine/hdf5_file.hpp"
 
+#include "hdf5_journal.hpp"
+
 #include <hdf5_hl.h>
 
 #include <algorithm>
@@ -81,6 +83,8 @@ plist file_access_plist()
     cfg.max_size = std::max(cfg.max_size, cfg.initial_size);
     cfg.min_size = std::min(cfg.min_size, cfg.initial_size);
     check(H5Pset_mdc_config(fapl.id(), &cfg), "H5Pset_mdc_config", "file access property list");
+    // Every flush an atomic checkpoint, whatever kills the process (hdf5_journal.hpp).
+    use_journal_driver(fapl.id());
     return fapl;
 }
 
@@ -284,33 +288,23 @@ file open_file_unlocked(const std::filesystem::path& path)
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw error(path.string() + ": no such file");
     plist fapl(check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate", "file access property list"));
+    use_journal_driver(fapl.id()); // finishes a checkpoint a killed writer left half-applied (hdf5_journal.hpp)
     check(H5Pset_file_locking(fapl.id(), false, true), "H5Pset_file_locking", path.string());
     return file(check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id()), "H5Fopen", path.string()));
 }
 
 void flush(const file& f) { check(H5Fflush(f.id(), H5F_SCOPE_GLOBAL), "H5Fflush", object_name(f.id())); }
 
-bool repair_end_of_address(const std::filesystem::path& path)
-{
-    file f = open_file(path, true);
-    haddr_t eoa = 0;
-    check(H5Fget_eoa(f.id(), &eoa), "H5Fget_eoa", path.string());
-    const auto eof = static_cast<haddr_t>(std::filesystem::file_size(path));
-    const bool behind = eof > eoa;
-    if (behind) check(H5Fincrement_filesize(f.id(), 0), "H5Fincrement_filesize", path.string());
-    close(f);
-    return behind;
-}
-
 int posix_descriptor(const file& f) noexcept
 {
     quiet_errors();
     const hid_t fapl = H5Fget_access_plist(f.id());
     if (fapl < 0) return -1;
-    const bool sec2 = H5Pget_driver(fapl) == H5FD_SEC2;
+    const hid_t driver = H5Pget_driver(fapl);
+    const bool posix = driver == H5FD_SEC2 || driver == journal_driver();
     H5Pclose(fapl);
     void* handle = nullptr;
-    if (!sec2 || H5Fget_vfd_handle(f.id(), H5P_DEFAULT, &handle) < 0 || handle == nullptr) return -1;
+    if (!posix || H5Fget_vfd_handle(f.id(), H5P_DEFAULT, &handle) < 0 || handle == nullptr) return -1;
     return *static_cast<int*>(handle);
 }
 

@@ -208,7 +208,6 @@ result_writer result_writer::resume(const std::filesystem::path& path, const res
     w.layout_ = layout;
     w.options_ = options;
     // Read back and check everything on disk first: a damaged chunk would otherwise be kept as "complete".
-    h5::repair_end_of_address(path); // a run killed inside a flush (hdf5_file.hpp)
     verify_result_file(path);
     w.file_ = h5::open_file(path, true);
     if (h5::read_attribute_string(w.file_.id(), "status") == "complete")

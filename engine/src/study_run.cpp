@@ -20,8 +20,7 @@ namespace {
 
 // What a resume may continue: a relmc result file, of the same shard (a part records its shard when it is created)
 // and written by this build (version.hpp engine_build) unless other_build. Reads the file: call it holding the
-// output's lock, since a run still writing the file may leave it unreadable to anyone else for a moment (its
-// end-of-address ahead of its data).
+// output's lock, since a run still writing the file may be applying a checkpoint (hdf5_journal.hpp).
 void check_resumable(const study_output_request& r)
 {
     if (!r.resume) return;
@@ -37,7 +36,6 @@ void check_resumable(const study_output_request& r)
     std::optional<shard_spec> stored;
     std::string build;
     try {
-        (void)h5::repair_end_of_address(out); // a run killed inside a flush (hdf5_file.hpp); the resume repairs it too
         stored = read_shard_attributes(out);
         build = other_build(out);
     } catch (const h5::error& e) {

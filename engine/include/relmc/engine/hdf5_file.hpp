@@ -9,9 +9,10 @@
 //   little-endian IEEE / two's-complement numbers, packed compound types without variable-length members, chunked
 //   datasets with shuffle + gzip, dimension scales (H5DS). Files use the default (earliest) format, readable by
 //   HDF5 1.8 and later.
-// - Files are opened with a metadata cache that never evicts dirty entries: between two flushes the file on disk
-//   keeps its previously flushed, consistent metadata, so a process killed between flushes leaves the last
-//   flushed state readable (raw data written after it are ignored).
+// - Files are opened with a metadata cache that never evicts dirty entries (metadata reach the file only when it
+//   is flushed) and through a journaling driver that makes every flush an atomic checkpoint (hdf5_journal.hpp):
+//   a process killed at any moment, inside a flush too, leaves the last flushed state readable (raw data written
+//   after it are ignored).
 #pragma once
 
 #include <hdf5.h>
@@ -92,11 +93,6 @@ hid_t check(hid_t status, std::string_view call, std::string_view what);
 [[nodiscard]] file open_file_unlocked(const std::filesystem::path& path);
 // Flush all buffers of the file to disk (H5Fflush, global scope).
 void flush(const file& f);
-// A process killed inside H5Fflush can leave the superblock's end-of-address (written last) behind the B-tree
-// nodes already written, which then point past it ("addr overflow" on read) although the data are on disk. Set
-// the end-of-address to the file's size when it is behind (what h5clear --increment does). Returns whether it
-// was. Needs write access.
-bool repair_end_of_address(const std::filesystem::path& path);
 // The POSIX file descriptor under an open file (the default sec2 driver), or -1 for another driver.
 [[nodiscard]] int posix_descriptor(const file& f) noexcept;
 // Close the file now and report a failure (the handle is released either way).

@@ -30,7 +30,8 @@
 // Crash tolerance and resume. Rows of chunk c go to rows [c C, c C + len) of every table (C = chunk_size), so the
 // tables do not depend on the order in which chunks complete. append() writes a chunk's rows, flushes, marks the
 // chunk in /progress/chunk_written, flushes again. The metadata cache never evicts between flushes
-// (hdf5_file.hpp), so a process killed at any time leaves the last flushed state readable. Error-vs-time
+// and every flush is atomic (hdf5_file.hpp, hdf5_journal.hpp), so a process killed at any time leaves the last
+// flushed state readable. Error-vs-time
 // statistics need the per-time accumulators of every chunk, which are not in the tables: the writer merges them
 // and saves the merged state (exact integers, statistics.hpp) in one of two checkpoint slots, alternately, each
 // with a checksum and the list of chunks it holds, every `checkpoint_interval_s` and on close(). resume() takes
