@@ -2,6 +2,7 @@
 #include "case_input.hpp"
 #include "commands.hpp"
 
+#include "relmc/engine/case_values.hpp"
 #include "relmc/engine/hdf5_file.hpp"
 #include "relmc/engine/output_file.hpp"
 #include "relmc/engine/result_merge.hpp"
@@ -84,7 +85,8 @@ void add_run_command(CLI::App& app)
     cmd->add_option("STUDY", o->study_path, "Study file (TOML); docs/studies.md documents every key")->required();
     CLI::Option* output_flag =
         cmd->add_option("--output", o->output, "Result file (default: the study's [output] path)");
-    cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--threads", o->threads, fmt::format("Worker threads, at most {} (default: all cores)", max_threads))
+        ->check(CLI::Validator(threads_violation, fmt::format("[0, {}]", max_threads)));
     cmd->add_flag("--force", o->force, "Overwrite an existing result file");
     cmd->add_flag("--resume", o->resume,
                   "Finish an interrupted run: keep its completed chunks, compute the rest (same study file); "

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -80,6 +81,15 @@ std::string domain_violation(const std::string& text, const value_domain& d)
 {
     double v = 0.0;
     return number_violation(text, &d, v);
+}
+
+std::string threads_violation(const std::string& text)
+{
+    int v = -1;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+    if (ec == std::errc() && ptr == end && v >= 0 && v <= max_threads) return {};
+    return fmt::format("{}: expected a whole number in [0, {}] (0: all cores)", text, max_threads);
 }
 
 double check_in_domain(const std::string& flag, const std::string& key, double v, const value_domain& d)

@@ -104,10 +104,11 @@ def _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, 
 
 
 def _threads(threads):
-    """The engine's thread count: a whole number >= 0 (0: all cores), as --threads takes it."""
-    if isinstance(threads, bool) or not isinstance(threads, _numbers.Integral) or threads < 0:
-        raise InputError(f"threads: {threads!r}: expected a whole number >= 0 (0: all cores)")
-    return int(threads)
+    """The engine's thread count as ``relmc run --threads`` takes it: a whole number in [0, 1024] (0: all cores),
+    checked by the command's own rule (its text: an integer's digits; anything else by its repr, which the rule
+    refuses), so that both accept and refuse the same values with the same message."""
+    integral = isinstance(threads, _numbers.Integral) and not isinstance(threads, bool)
+    return _core._threads(str(int(threads)) if integral else repr(threads))
 
 
 def _options(options):
@@ -173,7 +174,7 @@ def propagate(model, chief, deputies, times, *, velocity="rotating", output_velo
         Truth only: target relative position error (relative to the separation, 1e-12 .. 1e-3); the integrator
         (``rkn86`` default, ``dop853`` under drag, ``cvode``); an expert override of the relative tolerance.
     threads : int
-        Engine threads; 0: all cores. Results do not depend on it.
+        Engine threads, 0 to 1024 (as ``relmc run --threads``); 0: all cores. Results do not depend on it.
     out : numpy.ndarray, (N, T, 6) float64, C-contiguous, optional
         Where to write the states (NumPy's ``out=``): a loop over batches can reuse one array instead of a new
         one a call (for 1e5 x 100 states, 480 MB whose fresh pages the kernel zeroes: about 0.04 s of 0.25 s CPU for
@@ -276,7 +277,7 @@ def run(study, *, output=None, threads=0, progress=None, force=False, resume=Fal
     output : str, optional
         The result file (default: the study's ``[output] path``, relative to the working directory).
     threads : int
-        Worker threads; 0: all cores. Results do not depend on it.
+        Worker threads, 0 to 1024 (``relmc run --threads``); 0: all cores. Results do not depend on it.
     progress : None, bool or callable
         ``callable(samples_done, samples_total)`` after each chunk; None: a tqdm bar when tqdm is installed, else
         nothing; True: tqdm, else the command line's meter on stderr; False: nothing. An exception from the

@@ -264,9 +264,9 @@ def test_init_params_per_deputy_and_no_solution():
     (lambda: relmc.propagate("koenig_j2", CHIEF, deputies(1), np.array([0.0]), options={"mean_map": 2}),
      relmc.InputError, "mean_map = 2.0: mean_map takes a switch"),
     (lambda: relmc.propagate("cw", CHIEF, deputies(1), np.array([0.0]), threads=-1), relmc.InputError,
-     "threads: -1: expected a whole number >= 0"),
+     "--threads: -1: expected a whole number in [0, 1024] (0: all cores)"),
     (lambda: relmc.propagate("cw", CHIEF, deputies(1), np.array([0.0]), threads=2.5), relmc.InputError,
-     "threads: 2.5"),
+     "--threads: 2.5"),
     (lambda: relmc.propagate("koenig_j2", CHIEF, deputies(1), np.array([0.0]), options=[("mean_map", 0)]),
      TypeError, "options: expected a dict"),
     (lambda: relmc.propagate("truth", CHIEF, deputies(1), np.array([0.0]), spacecraft={"cd_area_over_mass": 0.01}),
@@ -303,6 +303,32 @@ def test_bad_input_messages_are_the_cli_ones():
         r = cli(*args)
         assert r.returncode == 2
         assert r.stderr.strip() == f"relmc: {e.value}"
+
+
+def test_threads_rule_is_the_commands(tmp_path):
+    # relmc run --threads and threads= share one rule (case_values.hpp threads_violation): a whole number in [0, 1024];
+    # above it libgomp can end the process when it cannot create the threads (a Python session with it), so both
+    # refuse, with the same message. 2**40 once reached pybind11 as an int it could not convert (TypeError listing
+    # the signature). Each value is refused by the command at parsing, before the study is read.
+    path = tmp_path / "s.toml"
+    path.write_text(STUDY)
+    for value in (-1, 1025, 2**40, 2.5):
+        with pytest.raises(relmc.InputError) as e:
+            relmc.run(str(path), output=str(tmp_path / "x.h5"), threads=value, progress=False)
+        assert str(e.value) == f"--threads: {value}: expected a whole number in [0, 1024] (0: all cores)"
+        r = cli("run", str(path), "--output", str(tmp_path / "x.h5"), "--threads", str(value))
+        assert r.returncode == 2 and r.stderr.startswith(f"relmc: {e.value} "), r.stderr
+        assert not (tmp_path / "x.h5").exists()
+    for value in (True, None, "2"):  # not a whole number as Python types go, shown by repr
+        with pytest.raises(relmc.InputError) as e:
+            relmc.propagate("cw", CHIEF, deputies(1), np.array([0.0]), threads=value)
+        assert str(e.value).startswith(f"--threads: {value!r}: expected")
+    # the bound itself and 1000 are accepted, and do not change a bit (n = 3: most threads get no block)
+    d, t = deputies(3), np.array([0.0, 3000.0])
+    ref, _ = relmc.propagate("yamanaka_ankersen", CHIEF, d, t, threads=1)
+    for value in (1000, 1024, np.int64(2)):
+        s, st = relmc.propagate("yamanaka_ankersen", CHIEF, d, t, threads=value)
+        np.testing.assert_array_equal(s, ref)
 
 
 def test_gil_released_during_propagate():

@@ -82,6 +82,14 @@ using keyed_texts = std::vector<std::pair<std::string, std::string>>;
 // "rotating" or "inertial" (the conventions a given deputy velocity may be in, lvlh.hpp). Message names --velocity.
 [[nodiscard]] velocity_frame velocity_frame_from_name(const std::string& text);
 
+// Worker threads as relmc run --threads and the Python module's threads= take them: a whole number in
+// [0, max_threads], 0 meaning all cores. Results never depend on it; the bound keeps a typo from ending the process:
+// libgomp exits the process when the system cannot create a parallel region's threads (threads=40000 did, from
+// Python, on the 2-core test machine; 5000 still started), and no machine relmc runs on has more than 1024 cores.
+inline constexpr int max_threads = 1024;
+// "" when `text` is such a number, else the reason: "{text}: expected a whole number in [0, 1024] (0: all cores)".
+[[nodiscard]] std::string threads_violation(const std::string& text);
+
 // Output times: each in domains::time_s, non-decreasing. Messages name --t_s and the time's 1-based position.
 void check_times(std::span<const double> t);
 
