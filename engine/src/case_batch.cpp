@@ -102,18 +102,22 @@ bool block_lane_inputs(const case_setup& s, std::span<const initial_relative_sta
     return !in.empty();
 }
 
-// A block's predictions (6 k + j) nb + q -> ((i0 + q) m + k) 6 + j of the lane-major output, 16 lanes at a time so
-// that what is read (16 lanes of each output) and written (16 rows of m 6 values) stays in cache.
+// A block's predictions (6 k + j) nb + q -> ((i0 + q) m + k) 6 + j of the lane-major output: a transposition of the
+// (6 m) x nb rows into nb lanes of 6 m contiguous values, in tiles of 8 lanes (one cache line of each row read) x 64
+// rows (each lane's 512 bytes written in order), so that every write streams. Writing 16 lanes one value each in
+// turn (stride 6 m doubles) was 14 % of relmc.propagate's CPU time for yamanaka_ankersen 1e5 x 100 (perf).
 void store_block(std::span<const double> pred, std::size_t i0, std::size_t nb, std::size_t m, std::span<double> to)
 {
-    for (std::size_t q0 = 0; q0 < nb; q0 += prediction_block_lanes) {
-        const std::size_t q1 = std::min(nb, q0 + prediction_block_lanes);
-        for (std::size_t k = 0; k < m; ++k)
-            for (std::size_t j = 0; j < 6; ++j) {
-                const double* from = pred.data() + (6 * k + j) * nb;
-                for (std::size_t q = q0; q < q1; ++q) to[((i0 + q) * m + k) * 6 + j] = from[q];
+    constexpr std::size_t lanes = 8, rows = 64;
+    const std::size_t r_all = 6 * m;
+    for (std::size_t q0 = 0; q0 < nb; q0 += lanes)
+        for (std::size_t r0 = 0; r0 < r_all; r0 += rows) {
+            const std::size_t q1 = std::min(nb, q0 + lanes), r1 = std::min(r_all, r0 + rows);
+            for (std::size_t q = q0; q < q1; ++q) {
+                double* const lane = to.data() + (i0 + q) * r_all;
+                for (std::size_t r = r0; r < r1; ++r) lane[r] = pred[r * nb + q];
             }
-    }
+        }
 }
 
 // Which lanes of a block's predictions have a state that is not finite (flags[q] != 0): one contiguous pass over the

@@ -182,12 +182,14 @@ py::tuple propagate(const std::string& model_name, const case_args& a, const py:
     {
         const py::gil_scoped_release release;
         if (fresh) touch_pages(out, threads); // its pages faulted in at once (case_batch.hpp)
-        std::vector<initial_relative_state> rel0(n);
+        // Default-initialized (initialize_cases writes every lane): a std::vector's value-initialization zeroed
+        // these 14 MB for 1e5 deputies first (memset and its page faults: 2.6 % of the call's CPU samples, perf).
+        const std::unique_ptr<initial_relative_state[]> rel0(new initial_relative_state[n]);
         const std::unique_ptr<bool[]> ok(new bool[n]);
         const rule_params none{};
-        initialize_cases(s, &given_init, given, frame, {&none, 1}, threads, rel0, {ok.get(), n});
+        initialize_cases(s, &given_init, given, frame, {&none, 1}, threads, {rel0.get(), n}, {ok.get(), n});
         std::vector<case_status> st(n);
-        propagate_cases(s, rel0, {t, m}, with, threads,
+        propagate_cases(s, {rel0.get(), n}, {t, m}, with, threads,
                         {inertial ? std::span<double>() : out, inertial ? out : std::span<double>(), st, {}});
         for (std::size_t i = 0; i < n; ++i) status_out[i] = static_cast<std::uint8_t>(st[i]);
     }
@@ -497,6 +499,13 @@ PYBIND11_MODULE(_core, m)
           py::arg("param_keys"), py::arg("param_values"), py::arg("threads"));
     m.def("run", &run, py::arg("study_text"), py::arg("study_label"), py::arg("from_file"), py::arg("output"),
           py::arg("threads"), py::arg("force"), py::arg("resume"), py::arg("callback"), py::arg("meter"));
+    // relmc run --threads' rule (case_values.hpp threads_violation), for relmc/__init__.py _threads: the count, or
+    // InputError with the command's message.
+    m.attr("_max_threads") = max_threads;
+    m.def("_threads", [](const std::string& text) {
+        if (const std::string why = threads_violation(text); !why.empty()) throw input_error("--threads: " + why);
+        return std::stoi(text);
+    });
     m.def("models", &models);
     m.def("rules", &rules);
     m.def("forces", &forces);
