@@ -49,9 +49,11 @@ def _chief_table(chief):
         keys = list(chief.dtype.names)
         values = _np.stack([_np.asarray(chief[k], dtype=_np.float64).reshape(-1) for k in keys], axis=1)
         return keys, _np.ascontiguousarray(values)
-    if isinstance(chief, dict):
-        keys = list(chief)
-        cols = [_np.asarray(chief[k], dtype=_np.float64).reshape(-1) for k in keys]
+    # a dict, any other mapping, or a pandas DataFrame (its columns, e.g. relmc.open(...).samples[[...]]) or Series
+    if isinstance(chief, _Mapping) or (hasattr(chief, "keys") and hasattr(chief, "__getitem__")
+                                       and type(chief).__module__.startswith("pandas")):
+        keys = [str(k) for k in chief.keys()]
+        cols = [_np.asarray(chief[k], dtype=_np.float64).reshape(-1) for k in chief.keys()]
         rows = max((c.size for c in cols), default=1)
         for k, c in zip(keys, cols):
             if c.size not in (1, rows):
@@ -59,7 +61,8 @@ def _chief_table(chief):
         values = _np.stack([_np.broadcast_to(c, (rows,)) for c in cols], axis=1) if keys else _np.zeros((1, 0))
         return keys, _np.ascontiguousarray(values, dtype=_np.float64)
     raise TypeError("chief: expected a dict {'a_m': .., 'e': .., 'i_deg': .., 'raan_deg': .., 'argp_deg': .., "
-                    "'f_deg': ..} (numbers, or arrays of one value a deputy) or a structured array with those fields")
+                    "'f_deg': ..} (numbers, or arrays of one value a deputy), a pandas DataFrame or a structured array "
+                    f"with those fields, got {type(chief).__name__}")
 
 
 def _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, moon_phase_deg, spacecraft):
@@ -145,7 +148,8 @@ def propagate(model, chief, deputies, times, *, velocity="rotating", output_velo
     chief : dict or structured array
         Osculating chief elements at epoch: ``{"a_m": .., "e": .., "i_deg": .., "raan_deg": .., "argp_deg": ..,
         "f_deg": ..}`` (a_m and e required, angles default to 0). Values may be numbers (one chief for every
-        deputy) or arrays of N (one chief a deputy); a structured array with these fields works the same.
+        deputy) or arrays of N (one chief a deputy); a pandas DataFrame or a structured array with these fields
+        (columns) works the same.
         0 <= e < 1, perigee above the surface.
     deputies : numpy.ndarray, (N, 6) float64, C-contiguous
         Initial relative states ``[x_m, y_m, z_m, vx_mps, vy_mps, vz_mps]`` in the chief's LVLH frame at epoch,
@@ -309,6 +313,9 @@ def run(study, *, output=None, threads=0, progress=None, force=False, resume=Fal
         text, label, from_file = study, "<string>", False
     else:
         raise TypeError("study: expected a path, a TOML string or a dict")
+    if not (progress is None or isinstance(progress, bool) or callable(progress)):
+        raise TypeError(f"progress: expected None, True, False or a callable(samples_done, samples_total), got "
+                        f"{type(progress).__name__}")
     close = None
     meter = False
     callback = None

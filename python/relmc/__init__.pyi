@@ -4,6 +4,7 @@ from typing import Any, Callable, Literal, Mapping, Sequence, TypedDict
 
 import numpy as np
 import numpy.typing as npt
+import pandas as pd
 
 from ._results import Results as Results
 
@@ -15,7 +16,7 @@ class InputError(ValueError): ...
 class PredictionError(RuntimeError): ...
 
 Velocity = Literal["rotating", "inertial"]
-Chief = Mapping[str, float | npt.ArrayLike] | np.ndarray
+Chief = Mapping[str, float | npt.ArrayLike] | np.ndarray | pd.DataFrame | pd.Series
 Constants = Literal["egm2008", "hou2012", "zhang2002"] | Mapping[str, Any]
 
 class Spacecraft(TypedDict, total=False):

@@ -85,7 +85,8 @@ class Results:
         Every ``summary`` table stacked, with ``rule`` and ``model`` (``truth`` for the truth's table) columns.
     error_vs_time : xarray.Dataset or pandas.DataFrame
         One variable a metric (``position_error``, ...), dimensions (rule, model, quantile or statistic axes as
-        stored, time, ...), coordinates named; with xarray missing, one long DataFrame.
+        stored, time, ...), coordinates named; with xarray missing, one long DataFrame (rule, model, metric,
+        statistic, quantile, the axes as stored, e.g. sweep_point with the swept values by name, time, value).
     time : numpy.ndarray
         ``/time/t`` (units in ``time_units``: ``s`` or ``orbit``).
     """
@@ -202,13 +203,19 @@ class Results:
                     df = pd.DataFrame({"value": arr.reshape(-1)}, index=idx).reset_index()
                     if "time" in df:
                         df["time"] = self.time[df["time"].to_numpy()]
+                    if "sweep_point" in df:  # the swept values by name, as the Dataset's coordinates on sweep_point
+                        for k, key in enumerate(self.sweep):
+                            df[key] = self.sweep[key][self.sweep_points[df["sweep_point"].to_numpy(), k]]
                     df.insert(0, "quantile", q)
                     df.insert(0, "statistic", stat)
                     df.insert(0, "metric", metric)
                     df.insert(0, "model", model)
                     df.insert(0, "rule", rule)
                     frames.append(df)
-        return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+        out = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+        if "sweep_point" in out:  # missing (NaN) on the rows of the statistics over all sweep points
+            out["sweep_point"] = out["sweep_point"].astype("Int64")
+        return out
 
     def __repr__(self):
         return (f"<relmc.Results {self.path}: study {self.attrs.get('study_name')!r}, "

@@ -185,6 +185,45 @@ def test_propagate_chief_per_deputy_and_times_per_deputy():
         np.testing.assert_array_equal(s[i], cli_states("yamanaka_ankersen", c, d[i], times[i])[0])
 
 
+@pytest.mark.parametrize("model", [m["name"] for m in relmc.models()] + ["truth"])
+def test_every_model_both_conventions_per_deputy_chiefs_and_times(model):
+    # Every model (and the truth) with a chief and a time grid a deputy, deputies given in either velocity convention
+    # and returned in either: lanes 0 and 3 equal the command's single case (its rotating and inertial output for the
+    # same --velocity), bit for bit. The chiefs stay inside every model's declared domain (e >= 0.06, i away from 0 and
+    # the critical 63.4 deg).
+    n = 5
+    chiefs = {"a_m": np.linspace(6.9e6, 8e6, n), "e": np.linspace(0.06, 0.2, n), "i_deg": np.linspace(20, 98, n),
+              "raan_deg": 10.0, "argp_deg": np.linspace(0, 300, n), "f_deg": np.linspace(5, 355, n)}
+    d = deputies(n, seed=11)
+    times = np.sort(np.random.default_rng(12).uniform(0, 9000, (n, 3)), axis=1)
+    for given in ("rotating", "inertial"):
+        out = {v: relmc.propagate(model, chiefs, d, times, velocity=given, output_velocity=v, forces="two_body,j2",
+                                  threads=2) for v in ("rotating", "inertial")}
+        assert all((st == 0).all() for _, st in out.values()), (model, given)
+        for i in (0, 3):
+            c = {k: float(np.broadcast_to(v, (n,))[i]) for k, v in chiefs.items()}
+            r_cli, w_cli = cli_states(model, c, d[i], times[i], ("--forces", "two_body,j2"), velocity=given)
+            np.testing.assert_array_equal(out["rotating"][0][i], r_cli)
+            np.testing.assert_array_equal(out["inertial"][0][i], w_cli)
+
+
+def test_chief_as_dataframe_or_series():
+    # A pandas DataFrame of chiefs (one a deputy) and a Series (one for all) are read by column name as a dict is:
+    # the same bits; an unknown column is the command's --chief message.
+    pd = pytest.importorskip("pandas")
+    d = deputies(4, seed=13)
+    t = np.array([0.0, 2000.0])
+    table = {"a_m": np.linspace(8e6, 9e6, 4), "e": [0.01, 0.05, 0.1, 0.2], "i_deg": 45.0, "f_deg": [0, 90, 180, 270]}
+    ref, _ = relmc.propagate("yamanaka_ankersen", table, d, t)
+    got, _ = relmc.propagate("yamanaka_ankersen", pd.DataFrame(table), d, t)
+    np.testing.assert_array_equal(got, ref)
+    one, _ = relmc.propagate("yamanaka_ankersen", CHIEF, d, t)
+    np.testing.assert_array_equal(relmc.propagate("yamanaka_ankersen", pd.Series(CHIEF), d, t)[0], one)
+    with pytest.raises(relmc.InputError) as e:
+        relmc.propagate("cw", pd.DataFrame(dict(table, sample_index=np.arange(4))), d, t)
+    assert "--chief: unknown element 'sample_index'" in str(e.value)
+
+
 @pytest.mark.parametrize("forces,integrator", [("two_body,j2", None), ("two_body,j2", "cvode"),
                                                 ("two_body,j2,drag", None)])
 def test_truth_equals_cli(forces, integrator):
@@ -276,6 +315,9 @@ def test_init_params_per_deputy_and_no_solution():
     (lambda: relmc.propagate("cw", CHIEF, [[0.0] * 6], np.array([0.0])), TypeError, "NumPy float64 array"),
     (lambda: relmc.propagate("cw", CHIEF, deputies(2), np.array([0.0, 1.0]), out=np.zeros((2, 3, 6))), ValueError,
      "out: expected shape (2, 2, 6)"),
+    (lambda: relmc.propagate("cw", [CHIEF], deputies(1), np.array([0.0])), TypeError, "chief: expected a dict"),
+    (lambda: relmc.run(STUDY, progress=1), TypeError, "progress: expected None, True, False or a callable"),
+    (lambda: relmc.run(STUDY, progress="yes"), TypeError, "got str"),
     (lambda: relmc.init("zhang_circle", CHIEF, deputies(1)), relmc.InputError, "rho_m"),
     (lambda: relmc.init("nope", CHIEF, deputies(1)), relmc.InputError, "unknown rule 'nope'"),
 ])
@@ -517,6 +559,29 @@ def test_open(tmp_path):
     s = res.summaries
     assert {"rule", "model", "column", "count"} <= set(s.columns) and set(s["model"]) == {"cw", "yamanaka_ankersen",
                                                                                            "truth"}
+
+
+def test_open_without_xarray(tmp_path, monkeypatch):
+    # Without xarray, error_vs_time is one long DataFrame holding the Dataset's values: each (rule, model, metric,
+    # statistic) row set equals the Dataset's array, the per-sweep-point rows carry the swept values by name (e) as
+    # the Dataset's coordinate does, and sweep_point stays an integer (missing on the rows over all sweep points).
+    out = tmp_path / "o.h5"
+    relmc.run(STUDY, output=str(out), progress=False)
+    ds = relmc.open(str(out)).error_vs_time
+    monkeypatch.setitem(sys.modules, "xarray", None)  # import xarray raises ImportError
+    df = relmc.open(str(out)).error_vs_time
+    assert not hasattr(df, "data_vars") and str(df["sweep_point"].dtype) == "Int64"
+    rows = df[(df.rule == "cw_no_drift") & (df.model == "yamanaka_ankersen")]
+    p50 = rows[(rows.metric == "position_error") & (rows.statistic == "p50")]
+    np.testing.assert_array_equal(p50["value"].to_numpy(),
+                                  ds["position_error"].sel(rule="cw_no_drift", model="yamanaka_ankersen",
+                                                           quantile=0.5).to_numpy())
+    np.testing.assert_array_equal(p50["time"].to_numpy(), ds["time"].to_numpy())
+    by = rows[(rows.metric == "position_error_by_sweep_point") & (rows.statistic == "p90")]
+    want = ds["position_error_by_sweep_point"].sel(rule="cw_no_drift", model="yamanaka_ankersen", quantile=0.9)
+    np.testing.assert_array_equal(by["value"].to_numpy(), want.to_numpy().reshape(-1))
+    np.testing.assert_array_equal(by["e"].to_numpy(), np.repeat(ds["e"].to_numpy(), ds.sizes["time"]))
+    assert p50["sweep_point"].isna().all() and (by["sweep_point"].to_numpy() == np.repeat([0, 1], ds.sizes["time"])).all()
 
 
 def test_quantile_names():
