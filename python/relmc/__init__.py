@@ -43,17 +43,34 @@ STATUS = {code: name for code, name in enumerate(_core._status_names) if code !=
 _CHIEF_KEYS = ("a_m", "e", "i_deg", "raan_deg", "argp_deg", "f_deg")
 
 
+def _values(flag, key, v):
+    """v as a flat float64 array, or InputError with the command line's message for a value that is not a number
+    ("--chief: a_m = 'abc' is not a number"), not NumPy's, which names neither argument nor key."""
+    try:
+        return _np.asarray(v, dtype=_np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise InputError(f"{flag}: {key} = {v!r} is not a number") from None
+
+
+def _real(flag, v):
+    """One number, or InputError as the command line words it ("--accuracy: 'abc' is not a number")."""
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        raise InputError(f"{flag}: {v!r} is not a number") from None
+
+
 def _chief_table(chief):
     """(keys, (C, K) float64) of a dict of numbers or arrays, or of a structured array with fields by key."""
     if isinstance(chief, _np.ndarray) and chief.dtype.names:
         keys = list(chief.dtype.names)
-        values = _np.stack([_np.asarray(chief[k], dtype=_np.float64).reshape(-1) for k in keys], axis=1)
+        values = _np.stack([_values("--chief", k, chief[k]) for k in keys], axis=1)
         return keys, _np.ascontiguousarray(values)
     # a dict, any other mapping, or a pandas DataFrame (its columns, e.g. relmc.open(...).samples[[...]]) or Series
     if isinstance(chief, _Mapping) or (hasattr(chief, "keys") and hasattr(chief, "__getitem__")
                                        and type(chief).__module__.startswith("pandas")):
         keys = [str(k) for k in chief.keys()]
-        cols = [_np.asarray(chief[k], dtype=_np.float64).reshape(-1) for k in chief.keys()]
+        cols = [_values("--chief", str(k), chief[k]) for k in chief.keys()]
         rows = max((c.size for c in cols), default=1)
         for k, c in zip(keys, cols):
             if c.size not in (1, rows):
@@ -77,7 +94,8 @@ def _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, 
         if unknown:
             raise InputError(f"constants: unknown key(s) {sorted(unknown)} (expected preset, mu, re, j2)")
         a.preset = constants.get("preset", "egm2008")
-        a.mu, a.re, a.j2 = (None if constants.get(k) is None else float(constants[k]) for k in ("mu", "re", "j2"))
+        a.mu, a.re, a.j2 = (None if constants.get(k) is None else _real(f"--{k}", constants[k])
+                             for k in ("mu", "re", "j2"))
     else:
         raise TypeError("constants: expected a preset name (egm2008, hou2012, zhang2002) or a dict "
                         "{'preset': .., 'mu': .., 're': .., 'j2': ..}")
@@ -87,8 +105,8 @@ def _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, 
         a.forces = list(forces)
     a.force_options = [f"{k}={v}" for k, v in (force_options or {}).items()]
     a.epoch = epoch or ""
-    a.moon_inclination_deg = float(moon_inclination_deg)
-    a.moon_phase_deg = float(moon_phase_deg)
+    a.moon_inclination_deg = _real("--moon_inclination_deg", moon_inclination_deg)
+    a.moon_phase_deg = _real("--moon_phase_deg", moon_phase_deg)
     if spacecraft is not None:
         if isinstance(spacecraft, dict):
             unknown = set(spacecraft) - {"cd_area_over_mass", "cr_area_over_mass"}
@@ -211,7 +229,7 @@ def propagate(model, chief, deputies, times, *, velocity="rotating", output_velo
     case = _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, moon_phase_deg, spacecraft)
     return _core.propagate(str(model), case, deputies, times, str(velocity),
                            str(velocity if output_velocity is None else output_velocity), _options(options), _threads(threads),
-                           float(accuracy), integrator, float(rtol), out)
+                           _real("--accuracy", accuracy), integrator, _real("--rtol", rtol), out)
 
 
 def init(rule, chief, deputies, *, params=None, velocity="rotating", forces=None, force_options=None,
@@ -241,7 +259,7 @@ def init(rule, chief, deputies, *, params=None, velocity="rotating", forces=None
     case = _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, moon_phase_deg, spacecraft)
     params = params or {}
     keys = list(params)
-    cols = [_np.asarray(params[k], dtype=_np.float64).reshape(-1) for k in keys]
+    cols = [_values("--param", k, params[k]) for k in keys]
     rows = max((c.size for c in cols), default=1)
     values = (_np.stack([_np.broadcast_to(c, (rows,)) for c in cols], axis=1) if keys
               else _np.zeros((1, 0), dtype=_np.float64))

@@ -316,6 +316,10 @@ def test_init_params_per_deputy_and_no_solution():
     (lambda: relmc.propagate("cw", CHIEF, deputies(2), np.array([0.0, 1.0]), out=np.zeros((2, 3, 6))), ValueError,
      "out: expected shape (2, 2, 6)"),
     (lambda: relmc.propagate("cw", [CHIEF], deputies(1), np.array([0.0])), TypeError, "chief: expected a dict"),
+    (lambda: relmc.propagate("truth", CHIEF, deputies(1), np.array([0.0]), accuracy="abc"), relmc.InputError,
+     "--accuracy: 'abc' is not a number"),
+    (lambda: relmc.propagate("cw", CHIEF, deputies(1), np.array([0.0]), constants={"mu": "x"}), relmc.InputError,
+     "--mu: 'x' is not a number"),
     (lambda: relmc.run(STUDY, progress=1), TypeError, "progress: expected None, True, False or a callable"),
     (lambda: relmc.run(STUDY, progress="yes"), TypeError, "got str"),
     (lambda: relmc.init("zhang_circle", CHIEF, deputies(1)), relmc.InputError, "rho_m"),
@@ -339,6 +343,11 @@ def test_bad_input_messages_are_the_cli_ones():
          ["init", "--rule", "given", "--chief", "a_m=7e6,e=0.5", "--deputy", d]),
         (lambda: relmc.init("given", CHIEF, deputies(1), constants="mars"),
          ["init", "--rule", "given", "--chief", chief_text(CHIEF), "--deputy", d, "--constants", "mars"]),
+        # a value that is not a number, by key (NumPy's "could not convert string to float" named neither)
+        (lambda: relmc.init("given", {"a_m": "abc", "e": 0.05}, deputies(1)),
+         ["init", "--rule", "given", "--chief", "a_m=abc,e=0.05", "--deputy", d]),
+        (lambda: relmc.init("zhang_circle", CHIEF, deputies(1), params={"rho_m": "abc"}),
+         ["init", "--rule", "zhang_circle", "--chief", chief_text(CHIEF), "--deputy", d, "--param", "rho_m=abc"]),
     ]:
         with pytest.raises(relmc.InputError) as e:
             py_call()
