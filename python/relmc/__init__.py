@@ -43,15 +43,34 @@ STATUS = {code: name for code, name in enumerate(_core._status_names) if code !=
 _CHIEF_KEYS = ("a_m", "e", "i_deg", "raan_deg", "argp_deg", "f_deg")
 
 
+def _values(flag, key, v):
+    """v as a flat float64 array, or InputError with the command line's message for a value that is not a number
+    ("--chief: a_m = 'abc' is not a number"), not NumPy's, which names neither argument nor key."""
+    try:
+        return _np.asarray(v, dtype=_np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise InputError(f"{flag}: {key} = {v!r} is not a number") from None
+
+
+def _real(flag, v):
+    """One number, or InputError as the command line words it ("--accuracy: 'abc' is not a number")."""
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        raise InputError(f"{flag}: {v!r} is not a number") from None
+
+
 def _chief_table(chief):
     """(keys, (C, K) float64) of a dict of numbers or arrays, or of a structured array with fields by key."""
     if isinstance(chief, _np.ndarray) and chief.dtype.names:
         keys = list(chief.dtype.names)
-        values = _np.stack([_np.asarray(chief[k], dtype=_np.float64).reshape(-1) for k in keys], axis=1)
+        values = _np.stack([_values("--chief", k, chief[k]) for k in keys], axis=1)
         return keys, _np.ascontiguousarray(values)
-    if isinstance(chief, dict):
-        keys = list(chief)
-        cols = [_np.asarray(chief[k], dtype=_np.float64).reshape(-1) for k in keys]
+    # a dict, any other mapping, or a pandas DataFrame (its columns, e.g. relmc.open(...).samples[[...]]) or Series
+    if isinstance(chief, _Mapping) or (hasattr(chief, "keys") and hasattr(chief, "__getitem__")
+                                       and type(chief).__module__.startswith("pandas")):
+        keys = [str(k) for k in chief.keys()]
+        cols = [_values("--chief", str(k), chief[k]) for k in chief.keys()]
         rows = max((c.size for c in cols), default=1)
         for k, c in zip(keys, cols):
             if c.size not in (1, rows):
@@ -59,7 +78,8 @@ def _chief_table(chief):
         values = _np.stack([_np.broadcast_to(c, (rows,)) for c in cols], axis=1) if keys else _np.zeros((1, 0))
         return keys, _np.ascontiguousarray(values, dtype=_np.float64)
     raise TypeError("chief: expected a dict {'a_m': .., 'e': .., 'i_deg': .., 'raan_deg': .., 'argp_deg': .., "
-                    "'f_deg': ..} (numbers, or arrays of one value a deputy) or a structured array with those fields")
+                    "'f_deg': ..} (numbers, or arrays of one value a deputy), a pandas DataFrame or a structured array "
+                    f"with those fields, got {type(chief).__name__}")
 
 
 def _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, moon_phase_deg, spacecraft):
@@ -74,7 +94,8 @@ def _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, 
         if unknown:
             raise InputError(f"constants: unknown key(s) {sorted(unknown)} (expected preset, mu, re, j2)")
         a.preset = constants.get("preset", "egm2008")
-        a.mu, a.re, a.j2 = (None if constants.get(k) is None else float(constants[k]) for k in ("mu", "re", "j2"))
+        a.mu, a.re, a.j2 = (None if constants.get(k) is None else _real(f"--{k}", constants[k])
+                             for k in ("mu", "re", "j2"))
     else:
         raise TypeError("constants: expected a preset name (egm2008, hou2012, zhang2002) or a dict "
                         "{'preset': .., 'mu': .., 're': .., 'j2': ..}")
@@ -84,8 +105,8 @@ def _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, 
         a.forces = list(forces)
     a.force_options = [f"{k}={v}" for k, v in (force_options or {}).items()]
     a.epoch = epoch or ""
-    a.moon_inclination_deg = float(moon_inclination_deg)
-    a.moon_phase_deg = float(moon_phase_deg)
+    a.moon_inclination_deg = _real("--moon_inclination_deg", moon_inclination_deg)
+    a.moon_phase_deg = _real("--moon_phase_deg", moon_phase_deg)
     if spacecraft is not None:
         if isinstance(spacecraft, dict):
             unknown = set(spacecraft) - {"cd_area_over_mass", "cr_area_over_mass"}
@@ -104,10 +125,11 @@ def _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, 
 
 
 def _threads(threads):
-    """The engine's thread count: a whole number >= 0 (0: all cores), as --threads takes it."""
-    if isinstance(threads, bool) or not isinstance(threads, _numbers.Integral) or threads < 0:
-        raise InputError(f"threads: {threads!r}: expected a whole number >= 0 (0: all cores)")
-    return int(threads)
+    """The engine's thread count as ``relmc run --threads`` takes it: a whole number in [0, 1024] (0: all cores),
+    checked by the command's own rule (its text: an integer's digits; anything else by its repr, which the rule
+    refuses), so that both accept and refuse the same values with the same message."""
+    integral = isinstance(threads, _numbers.Integral) and not isinstance(threads, bool)
+    return _core._threads(str(int(threads)) if integral else repr(threads))
 
 
 def _options(options):
@@ -144,7 +166,8 @@ def propagate(model, chief, deputies, times, *, velocity="rotating", output_velo
     chief : dict or structured array
         Osculating chief elements at epoch: ``{"a_m": .., "e": .., "i_deg": .., "raan_deg": .., "argp_deg": ..,
         "f_deg": ..}`` (a_m and e required, angles default to 0). Values may be numbers (one chief for every
-        deputy) or arrays of N (one chief a deputy); a structured array with these fields works the same.
+        deputy) or arrays of N (one chief a deputy); a pandas DataFrame or a structured array with these fields
+        (columns) works the same.
         0 <= e < 1, perigee above the surface.
     deputies : numpy.ndarray, (N, 6) float64, C-contiguous
         Initial relative states ``[x_m, y_m, z_m, vx_mps, vy_mps, vz_mps]`` in the chief's LVLH frame at epoch,
@@ -173,7 +196,7 @@ def propagate(model, chief, deputies, times, *, velocity="rotating", output_velo
         Truth only: target relative position error (relative to the separation, 1e-12 .. 1e-3); the integrator
         (``rkn86`` default, ``dop853`` under drag, ``cvode``); an expert override of the relative tolerance.
     threads : int
-        Engine threads; 0: all cores. Results do not depend on it.
+        Engine threads, 0 to 1024 (as ``relmc run --threads``); 0: all cores. Results do not depend on it.
     out : numpy.ndarray, (N, T, 6) float64, C-contiguous, optional
         Where to write the states (NumPy's ``out=``): a loop over batches can reuse one array instead of a new
         one a call (for 1e5 x 100 states, 480 MB whose fresh pages the kernel zeroes: about 0.04 s of 0.25 s CPU for
@@ -206,7 +229,7 @@ def propagate(model, chief, deputies, times, *, velocity="rotating", output_velo
     case = _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, moon_phase_deg, spacecraft)
     return _core.propagate(str(model), case, deputies, times, str(velocity),
                            str(velocity if output_velocity is None else output_velocity), _options(options), _threads(threads),
-                           float(accuracy), integrator, float(rtol), out)
+                           _real("--accuracy", accuracy), integrator, _real("--rtol", rtol), out)
 
 
 def init(rule, chief, deputies, *, params=None, velocity="rotating", forces=None, force_options=None,
@@ -236,7 +259,7 @@ def init(rule, chief, deputies, *, params=None, velocity="rotating", forces=None
     case = _case(chief, constants, forces, force_options, epoch, moon_inclination_deg, moon_phase_deg, spacecraft)
     params = params or {}
     keys = list(params)
-    cols = [_np.asarray(params[k], dtype=_np.float64).reshape(-1) for k in keys]
+    cols = [_values("--param", k, params[k]) for k in keys]
     rows = max((c.size for c in cols), default=1)
     values = (_np.stack([_np.broadcast_to(c, (rows,)) for c in cols], axis=1) if keys
               else _np.zeros((1, 0), dtype=_np.float64))
@@ -276,7 +299,7 @@ def run(study, *, output=None, threads=0, progress=None, force=False, resume=Fal
     output : str, optional
         The result file (default: the study's ``[output] path``, relative to the working directory).
     threads : int
-        Worker threads; 0: all cores. Results do not depend on it.
+        Worker threads, 0 to 1024 (``relmc run --threads``); 0: all cores. Results do not depend on it.
     progress : None, bool or callable
         ``callable(samples_done, samples_total)`` after each chunk; None: a tqdm bar when tqdm is installed, else
         nothing; True: tqdm, else the command line's meter on stderr; False: nothing. An exception from the
@@ -308,6 +331,9 @@ def run(study, *, output=None, threads=0, progress=None, force=False, resume=Fal
         text, label, from_file = study, "<string>", False
     else:
         raise TypeError("study: expected a path, a TOML string or a dict")
+    if not (progress is None or isinstance(progress, bool) or callable(progress)):
+        raise TypeError(f"progress: expected None, True, False or a callable(samples_done, samples_total), got "
+                        f"{type(progress).__name__}")
     close = None
     meter = False
     callback = None
