@@ -48,7 +48,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from truth_ladder import count_samples  # noqa: E402  (same folder: the sweep-point count of a study)
 
 try:
     import h5py  # noqa: E402
@@ -100,8 +99,8 @@ def make_runs(study_path, outdir, samples):
     text = study_path.read_text()
     if samples:
         text = re.sub(r"(?m)^(samples\s*=\s*)\d+", rf"\g<1>{samples}", text, count=1)
-        n = count_samples(tomllib.loads(text))
-        text = re.sub(r"(?m)^(trajectories\s*=\s*)\d+", rf"\g<1>{n}", text, count=1)
+        # every draw of every sweep point keeps its trajectory (the study says trajectories_of = "all")
+        text = re.sub(r"(?m)^(trajectories\s*=\s*)\d+", rf"\g<1>{samples}", text, count=1)
     study = tomllib.loads(text)
     if study["truth"]["forces"] != ["two_body", "j2", "drag"]:
         raise ValueError(f"{study_path}: [truth] forces = {study['truth']['forces']}, expected two_body, j2, drag")
@@ -155,9 +154,9 @@ def load(path, derivatives):
                                   f"asked for {derivatives!r}")
         truth = f[f"/results/{rule}/truth/samples"][()]
         r_truth = f[f"/trajectories/{rule}/truth/r_DC_H"][()]
-        if r_truth.shape[0] != len(truth):
-            raise CheckFailed(f"{path}: {r_truth.shape[0]} trajectories for {len(truth)} samples; every sample's is "
-                              "needed ([output] trajectories = samples)")
+        if not np.array_equal(f["/trajectories/sample_index"][()], np.arange(len(truth))):
+            raise CheckFailed(f"{path}: trajectories of {r_truth.shape[0]} of {len(truth)} samples; every sample's is "
+                              "needed ([output] trajectories = samples, trajectories_of = \"all\")")
         d = {"t": t, "samples": f["/samples"][()], "status": truth["status"], "sep0": truth["separation0"],
              "models": models, "r_model": {}, "err": {}}
         for m in models:

@@ -46,12 +46,13 @@ def load(path):
         if f"/trajectories/{rule}" not in f:
             raise KeyError("no trajectories")
         r_truth = f[f"/trajectories/{rule}/truth/r_DC_H"][:]
-        K = r_truth.shape[0]
-        out = {"models": models, "e": e[:K], "sep0": sep0[:K], "ok": ok[:K], "t": t_orbits, "err_t": {}, "max": {}}
+        kept = f["/trajectories/sample_index"][:]  # row j of the trajectories is sample kept[j]
+        out = {"models": models, "e": e[kept], "sep0": sep0[kept], "ok": ok[kept], "t": t_orbits, "err_t": {},
+               "max": {}}
         for m in models:
             r_m = f[f"/trajectories/{rule}/{m}/r_DC_H"][:]
-            out["err_t"][m] = np.linalg.norm(r_m - r_truth, axis=2) / sep0[:K, None]
-            out["max"][m] = f[f"/results/{rule}/{m}/samples"]["pos_err_norm_max"][:K]
+            out["err_t"][m] = np.linalg.norm(r_m - r_truth, axis=2) / sep0[kept, None]
+            out["max"][m] = f[f"/results/{rule}/{m}/samples"]["pos_err_norm_max"][kept]
     return out
 
 

@@ -199,13 +199,16 @@ class Result:
                         self.evt[(rule, model)] = {k: v[()] for k, v in f[g].items()
                                                    if isinstance(v, h5py.Dataset)}  # not by_sweep_point/
 
-            # Stored trajectories: the truth of the first (at most 3) samples for the track figure, and every
-            # model's when all samples are stored and there are few of them (per-sample error curves).
+            # Stored trajectories: the truth of the first (at most 3) stored samples for the track figure, and
+            # every model's when all samples are stored and there are few of them (per-sample error curves). Row
+            # j of /trajectories is sample /trajectories/sample_index[j].
             self.trajectories = {}  # rule -> truth r_DC_H[k, T, 3]
             self.model_traj = {}    # (rule, model) -> r_DC_H[N, T, 3], only when N <= FEW and K == N
             self.traj_units = "m"
             self.n_traj = int(f.attrs.get("n_trajectories", 0))
+            self.traj_samples = []  # the samples of self.trajectories' rows
             if self.n_traj > 0 and "/trajectories" in f:
+                self.traj_samples = [int(i) for i in f["/trajectories/sample_index"][:min(self.n_traj, 3)]]
                 per_sample = self.n_traj >= self.samples_total and self.samples_total <= FEW
                 for rule in self.rules:
                     p = f"/trajectories/{rule}/truth/r_DC_H"
@@ -564,7 +567,7 @@ def fig_tracks(res):
     fig, axes = plt.subplots(2, k, figsize=(4.2 * k + 0.6, 8.0), squeeze=False)
     scale, su = (1e3, " [km]") if res.traj_units == "m" else (1.0, unit_label(res.traj_units))
     for j in range(k):
-        tag = sample_tag(res, j)
+        tag = sample_tag(res, res.traj_samples[j])
         for rule, r in res.trajectories.items():
             c = colour(rule, rule_order(res))
             x, y, z = r[j, :, 0] / scale, r[j, :, 1] / scale, r[j, :, 2] / scale

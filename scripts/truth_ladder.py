@@ -127,8 +127,8 @@ def make_rungs(study_path, outdir, samples):
     top_text = study_path.read_text()
     if samples:
         top_text = set_samples(top_text, samples)
-        n = count_samples(tomllib.loads(top_text))  # every sample keeps its trajectory (the one-orbit maxima)
-        top_text = re.sub(r"(?m)^(trajectories\s*=\s*)\d+", rf"\g<1>{n}", top_text, count=1)
+        # every draw of every sweep point keeps its trajectory (the one-orbit maxima; trajectories_of = "all")
+        top_text = re.sub(r"(?m)^(trajectories\s*=\s*)\d+", rf"\g<1>{samples}", top_text, count=1)
     top = tomllib.loads(top_text)
     top_forces = top["truth"]["forces"]
     top_tables = {k: v for k, v in top["truth"].items() if isinstance(v, dict)}
@@ -161,18 +161,6 @@ def make_rungs(study_path, outdir, samples):
         path.write_text(text)
         out.append((key, label, forces, path))
     return out
-
-
-def count_samples(study):
-    """G x samples: the sweep points are the lists and grids of [chief] / [deputy]."""
-    g = 1
-    for section in ("chief", "deputy"):
-        for v in study.get(section, {}).values():
-            if isinstance(v, list):
-                g *= len(v)
-            elif isinstance(v, dict) and "grid" in v:
-                g *= int(v["count"])
-    return g * int(study["study"].get("samples", 1))
 
 
 def run_rungs(relmc, rungs, outdir, threads):
@@ -214,9 +202,9 @@ def load(path):
         truth = f[f"/results/{rule}/truth/samples"][()]
         n = len(truth)
         r_truth = f[f"/trajectories/{rule}/truth/r_DC_H"][()]
-        if r_truth.shape[0] != n:
-            raise CheckFailed(f"{path}: {r_truth.shape[0]} trajectories for {n} samples; the one-orbit maxima "
-                              "need every sample's ([output] trajectories = samples)")
+        if not np.array_equal(f["/trajectories/sample_index"][()], np.arange(n)):
+            raise CheckFailed(f"{path}: trajectories of {r_truth.shape[0]} of {n} samples; the one-orbit maxima "
+                              "need every sample's ([output] trajectories = samples, trajectories_of = \"all\")")
         d = {
             "rule": rule, "models": models, "samples": f["/samples"][()], "status": truth["status"],
             "sep0": truth["separation0"], "init": truth, "dt_orbit": dt_orbit,

@@ -19,7 +19,7 @@ result_layout wire_layout()
     for (int k = 0; k < 12; ++k) l.time.push_back(100.0 * k);
     l.n_samples = 100;
     l.chunk_size = 32;
-    l.n_trajectories = 40; // chunk 1 holds trajectories 32..39
+    for (std::uint64_t i = 0; i < 40; ++i) l.trajectory_samples.push_back(i); // chunk 1 holds samples 32..39
     l.control_slots = 3;   // control tables present
     l.control_revolutions = 4;
     return l;

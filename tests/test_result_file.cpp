@@ -59,6 +59,14 @@ double synth(std::uint64_t a, std::uint64_t b, std::uint64_t c = 0, std::uint64_
 
 std::int32_t synth_status(std::uint64_t sample) { return sample % 37 == 5 ? 2 : 0; }
 
+// Samples 0 .. n - 1 (the trajectory selection of the first n samples).
+std::vector<std::uint64_t> first_samples(std::uint64_t n)
+{
+    std::vector<std::uint64_t> v(n);
+    for (std::uint64_t i = 0; i < n; ++i) v[i] = i;
+    return v;
+}
+
 result_layout small_layout()
 {
     result_layout l;
@@ -68,7 +76,7 @@ result_layout small_layout()
     l.n_samples = 1000;
     l.chunk_size = 250;
     l.time_metrics = {{"position_error", "m"}, {"velocity_error", "m/s"}};
-    l.n_trajectories = 300; // chunk 0 and part of chunk 1
+    l.trajectory_samples = first_samples(300); // chunk 0 and part of chunk 1
     return l;
 }
 
@@ -77,7 +85,7 @@ result_layout long_layout()
     result_layout l = small_layout();
     l.n_samples = 3000;
     l.chunk_size = 64; // 47 chunks, the last one partial
-    l.n_trajectories = 70;
+    l.trajectory_samples = first_samples(70);
     return l;
 }
 
@@ -177,7 +185,7 @@ void fill_chunk(const result_layout& l, chunk_data& c)
             }
         }
         for (std::size_t j = 0; j < c.trajectory_count(); ++j) {
-            const std::uint64_t s = c.first_sample() + j;
+            const std::uint64_t s = c.trajectory_sample(j);
             auto t = c.trajectory_t(r, j);
             for (std::size_t k = 0; k < T; ++k) t[k] = l.time[k];
             for (std::size_t src = 0; src <= l.models.size(); ++src) {
@@ -940,6 +948,59 @@ TEST_F(ResultFile, ChunksFilteredInTheWorkerAreStoredAsHdf5StoresThem)
         H5Sclose(space);
     }
     EXPECT_GT(chunks, direct);
+}
+
+// Kept samples anywhere in the run (the per-sweep-point selection, trajectory_selection.hpp): row j of every
+// trajectory dataset is sample trajectory_samples[j], whatever order the chunks are written in; the reader gives the
+// list and the HDF5 chunking back; every run chunk writes whole HDF5 chunks (a common count: 10 a chunk), or the
+// chunking falls to one row (scattered counts 3, 2, 1, 1).
+TEST_F(ResultFile, SelectedTrajectorySamplesAreStoredAtTheirRows)
+{
+    struct scenario {
+        std::vector<std::uint64_t> kept;
+        hsize_t hdf5_rows; // derived_trajectory_chunk_rows, by hand: gcd of the counts but the last
+    };
+    std::vector<std::uint64_t> common;
+    for (std::uint64_t c = 0; c < 4; ++c)
+        for (std::uint64_t k = 0; k < 10; ++k) common.push_back(c * 250 + 3 * k + 1);
+    for (const scenario& sc : {scenario{{3, 17, 249, 250, 251, 600, 999}, 1}, scenario{common, 10}}) {
+        result_layout l = small_layout();
+        l.trajectory_samples = sc.kept;
+        const auto p = file("selected_" + std::to_string(sc.hdf5_rows) + ".h5");
+        {
+            writer_options o;
+            o.checkpoint_interval_s = 0;
+            auto w = result_writer::create(p, l, meta(), o);
+            for (const std::uint64_t c : {2U, 0U, 3U, 1U}) {
+                auto chunk = w.make_chunk(c);
+                fill_chunk(l, chunk);
+                filter_result_chunks(l, w.gzip_level(), chunk); // the worker's way: whole HDF5 chunks direct
+                w.append(chunk);
+            }
+            w.finalize();
+        }
+        const result_layout back = read_result_layout(p);
+        EXPECT_EQ(back.trajectory_samples, sc.kept);
+        EXPECT_EQ(back.trajectory_chunk, sc.hdf5_rows);
+        h5::file f = h5::open_file(p, false);
+        h5::dataset idx = h5::open_dataset(f.id(), "/trajectories/sample_index");
+        std::vector<std::uint64_t> stored(h5::element_count(idx.id()));
+        h5::read_all(idx.id(), H5T_NATIVE_UINT64, stored.data());
+        EXPECT_EQ(stored, sc.kept);
+        const std::size_t T = l.time.size();
+        h5::dataset r = h5::open_dataset(f.id(), "/trajectories/j2_rule1/zhang_exact/r_DC_H");
+        ASSERT_EQ(h5::dims(r.id()), (std::vector<hsize_t>{sc.kept.size(), T, 3}));
+        std::vector<double> all(sc.kept.size() * T * 3);
+        h5::read_all(r.id(), H5T_NATIVE_DOUBLE, all.data());
+        for (std::size_t j = 0; j < sc.kept.size(); ++j)
+            for (std::size_t q = 0; q < 3 * T; ++q)
+                ASSERT_EQ(all[j * 3 * T + q], synth(sc.kept[j], 1, 200 + 3, q)) << "row " << j << " element " << q;
+        for (std::uint64_t c = 0; c < l.n_chunks(); ++c) { // and read back through the chunk model
+            const chunk_data cd = read_result_chunk(f, back, c);
+            for (std::size_t j = 0; j < cd.trajectory_count(); ++j)
+                EXPECT_EQ(cd.trajectory_r(0, 0, j)[5], synth(cd.trajectory_sample(j), 0, 200, 5));
+        }
+    }
 }
 
 } // namespace

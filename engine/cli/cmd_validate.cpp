@@ -8,14 +8,39 @@
 #include "relmc/engine/run_estimate.hpp"
 #include "relmc/engine/runner.hpp"
 #include "relmc/engine/study.hpp"
+#include "relmc/engine/trajectory_selection.hpp"
 #include "relmc/kernels/force_registry.hpp"
 #include "relmc/kernels/models.hpp"
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <memory>
 
 namespace relmc::cli {
+
+namespace {
+
+// The samples that will keep their trajectories ([output] trajectories, trajectories_of), and the sweep points that
+// have fewer valid draws than asked.
+void print_trajectory_selection(const study& st)
+{
+    const std::uint64_t K = st.output.trajectories;
+    if (K == 0) return;
+    const bool all = st.output.trajectories_of == trajectory_choice::all;
+    const std::vector<std::uint64_t> per =
+        kept_per_sweep_point(st.output.trajectory_samples, st.sweep_points, st.samples);
+    const auto shorter = std::find_if(per.begin(), per.end(), [K](std::uint64_t n) { return n < K; });
+    fmt::print("  trajectories: {} samples, the first {} draws of each sweep point{}", st.output.trajectory_samples.size(),
+               K, all ? "" : " valid at t = 0 under every rule");
+    if (shorter != per.end())
+        fmt::print("; {} of {} sweep points have fewer (sweep point {}: {})",
+                   std::count_if(per.begin(), per.end(), [K](std::uint64_t n) { return n < K; }), per.size(),
+                   shorter - per.begin(), *shorter);
+    fmt::print("\n");
+}
+
+} // namespace
 
 void add_validate_command(CLI::App& app)
 {
@@ -68,6 +93,7 @@ void add_validate_command(CLI::App& app)
                 st.control.every_revs, st.time.orbits / st.control.every_revs,
                 st.control.apply ? "" : ", not applied (recorded only)", st.control.points_per_orbit);
         fmt::print("  output:  {}\n", st.output.path);
+        print_trajectory_selection(st);
         // What a run on this machine would need (all cores, the run's chunk size), and whether it fits.
         const run_estimate est =
             estimate_run(st, 0, st.control.enabled ? truth_batch_lanes : run_options{}.chunk_samples, st.output.path);

@@ -184,7 +184,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
             if (st.control.enabled) {
                 if (!same_grid) throw std::logic_error("evaluate_chunk: a control batch holds one lane, one grid");
                 std::unique_ptr<bool[]> keep(new bool[B]);
-                for (std::size_t i = 0; i < B; ++i) keep[i] = samples[b0 + i].index < st.output.trajectories;
+                for (std::size_t i = 0; i < B; ++i) keep[i] = st.output.keeps_trajectory(samples[b0 + i].index);
                 propagate_with_control_batch(st, prop, soa_cview(chief_v), soa_cview(rel_truth_v), t_all,
                                              std::span<const bool>(keep.get(), B), tr,
                                              std::span<control_record>(out.control[r]).subspan(b0, B));
@@ -217,7 +217,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 row.separation0 = row.rel0_H.head<3>().norm();
                 lane_valid[i] = valid;
                 periods[i] = two_pi / mean_motion(s.chief.a, c.mu);
-                if (s.index < st.output.trajectories) {
+                if (st.output.keeps_trajectory(s.index)) {
                     sample_trajectory& traj = lane_traj[i];
                     traj.sample = s.index;
                     traj.t = lane_t[i];
@@ -284,7 +284,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                     e.velocity = summarize_errors(vel_err);
                     e.position_normalized = normalized(e.position, row.separation0);
                     e.velocity_normalized = normalized(e.velocity, row.separation0);
-                    if (samples[b0 + i].index < st.output.trajectories) {
+                    if (st.output.keeps_trajectory(samples[b0 + i].index)) {
                         std::vector<state6> series(K);
                         for (std::size_t k = 0; k < K; ++k) series[k] = predicted(i, k);
                         lane_traj[i].model.push_back(std::move(series));
@@ -297,7 +297,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 }
             }
             for (std::size_t i = 0; i < B; ++i)
-                if (samples[b0 + i].index < st.output.trajectories)
+                if (st.output.keeps_trajectory(samples[b0 + i].index))
                     out.trajectories[r].push_back(std::move(lane_traj[i]));
         }
     }

@@ -27,6 +27,13 @@ std::uint64_t result_layout::chunk_length(std::uint64_t c) const noexcept
     return first >= n_samples ? 0 : std::min(chunk_size, n_samples - first);
 }
 
+result_layout::trajectory_rows result_layout::chunk_trajectory_rows(std::uint64_t c) const noexcept
+{
+    const auto lo = std::lower_bound(trajectory_samples.begin(), trajectory_samples.end(), chunk_first(c));
+    const auto hi = std::lower_bound(lo, trajectory_samples.end(), chunk_first(c) + chunk_length(c));
+    return {static_cast<std::uint64_t>(lo - trajectory_samples.begin()), static_cast<std::uint64_t>(hi - lo)};
+}
+
 void result_layout::validate() const
 {
     auto fail = [](const std::string& m) { throw std::invalid_argument("result layout: " + m); };
@@ -51,7 +58,9 @@ void result_layout::validate() const
     if (time_units.empty()) fail("time_units empty");
     if (n_samples == 0) fail("n_samples = 0");
     if (chunk_size == 0) fail("chunk_size = 0");
-    if (n_trajectories > n_samples) fail("n_trajectories > n_samples");
+    for (std::size_t j = 0; j < trajectory_samples.size(); ++j)
+        if (trajectory_samples[j] >= n_samples || (j > 0 && trajectory_samples[j] <= trajectory_samples[j - 1]))
+            fail("trajectory_samples not strictly increasing sample indices below n_samples at " + std::to_string(j));
     if (sweep_points == 0 || n_samples % sweep_points != 0) fail("n_samples is not a multiple of sweep_points");
     std::vector<std::string> mnames;
     for (const auto& m : time_metrics) {
@@ -75,7 +84,11 @@ chunk_data::chunk_data(const result_layout& l, std::uint64_t chunk_index)
 {
     if (chunk_index >= l.n_chunks())
         throw std::out_of_range("chunk index " + std::to_string(chunk_index) + " >= " + std::to_string(l.n_chunks()));
-    n_traj_ = first_ >= l.n_trajectories ? 0 : std::min(size_, l.n_trajectories - first_);
+    const result_layout::trajectory_rows kept = l.chunk_trajectory_rows(chunk_index);
+    n_traj_ = kept.count;
+    traj_row_ = kept.first;
+    const auto kept_first = l.trajectory_samples.begin() + static_cast<std::ptrdiff_t>(kept.first);
+    traj_samples_.assign(kept_first, kept_first + static_cast<std::ptrdiff_t>(kept.count));
     input_rows_.assign(size_, nan_row<sample_input_row>(sample_input_columns()));
     for (std::uint64_t i = 0; i < size_; ++i) input_rows_[i].sample_index = first_ + i;
     model_rows_.resize(n_rules_ * n_models_ * size_);
@@ -105,6 +118,15 @@ chunk_data::chunk_data(const result_layout& l, std::uint64_t chunk_index)
             }
         rev_avg_.assign(n_rules_ * n_traj_ * n_revs_ * 3, nan_v);
     }
+}
+
+std::size_t chunk_data::trajectory_slot(std::uint64_t i) const
+{
+    const auto it = std::lower_bound(traj_samples_.begin(), traj_samples_.end(), i);
+    if (it == traj_samples_.end() || *it != i)
+        throw std::out_of_range("chunk " + std::to_string(index_) + ": sample " + std::to_string(i) +
+                                " keeps no trajectory");
+    return static_cast<std::size_t>(it - traj_samples_.begin());
 }
 
 std::span<control_sample_row> chunk_data::control_rows(std::size_t r)

@@ -192,8 +192,10 @@ result_writer result_writer::resume(const std::filesystem::path& path, const res
             mismatch("time[" + std::to_string(k) + "]", std::to_string(stored.time[k]), std::to_string(layout.time[k]));
     if (stored.time_units != layout.time_units) mismatch("time units", stored.time_units, layout.time_units);
     if (stored.time_metrics != layout.time_metrics) mismatch("time metrics", "different", "different");
-    if (stored.n_trajectories != layout.n_trajectories)
-        mismatch("n_trajectories", std::to_string(stored.n_trajectories), std::to_string(layout.n_trajectories));
+    if (stored.n_trajectories() != layout.n_trajectories())
+        mismatch("n_trajectories", std::to_string(stored.n_trajectories()), std::to_string(layout.n_trajectories()));
+    if (stored.trajectory_samples != layout.trajectory_samples)
+        mismatch("/trajectories/sample_index", "different", "different");
     if (stored.control_slots != layout.control_slots || stored.control_revolutions != layout.control_revolutions)
         mismatch("control maneuver slots / revolutions",
                  std::to_string(stored.control_slots) + "/" + std::to_string(stored.control_revolutions),
@@ -287,7 +289,7 @@ void for_each_chunk_block(const result_layout& l, Chunk& chunk, F&& f)
             f(base + "/maneuvers", table_format<control_maneuver_row>(rows * l.control_slots), mo, mc,
               chunk.maneuver_rows(r).data(), mo[0] + mc[0]);
             if (chunk.trajectory_count() > 0) {
-                const std::array<hsize_t, 3> o3{off, 0, 0};
+                const std::array<hsize_t, 3> o3{chunk.trajectory_row(), 0, 0};
                 const std::array<hsize_t, 3> c3{chunk.trajectory_count(), l.control_revolutions, 3};
                 f(base + "/revolution_averages", block_format{{}, sizeof(double), {1, l.control_revolutions, 3}}, o3,
                   c3, chunk.revolution_averages(r, 0).data(), 0);
@@ -300,11 +302,11 @@ void for_each_chunk_block(const result_layout& l, Chunk& chunk, F&& f)
         const hsize_t tc = trajectory_chunk_rows(l);
         for (std::size_t r = 0; r < l.rules.size(); ++r) {
             const std::string base = "/trajectories/" + l.rules[r];
-            const std::array<hsize_t, 2> o2{off, 0}, c2{nt, T};
+            const std::array<hsize_t, 2> o2{chunk.trajectory_row(), 0}, c2{nt, T};
             f(base + "/t", block_format{{}, sizeof(double), {tc, T, 0}}, o2, c2, chunk.trajectory_t(r, 0).data(), 0);
             for (std::size_t s = 0; s <= l.models.size(); ++s) {
                 const std::string g = base + "/" + (s == 0 ? std::string(reserved_truth) : l.models[s - 1]);
-                const std::array<hsize_t, 3> o3{off, 0, 0}, c3{nt, T, 3};
+                const std::array<hsize_t, 3> o3{chunk.trajectory_row(), 0, 0}, c3{nt, T, 3};
                 const block_format f3{{}, sizeof(double), {tc, T, 3}};
                 f(g + "/r_DC_H", f3, o3, c3, chunk.trajectory_r(r, s, 0).data(), 0);
                 f(g + "/v_DC_H", f3, o3, c3, chunk.trajectory_v(r, s, 0).data(), 0);

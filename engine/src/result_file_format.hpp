@@ -18,6 +18,7 @@
 #include <cstring>
 #include <ctime>
 #include <limits>
+#include <numeric>
 #include <span>
 #include <string>
 #include <vector>
@@ -190,7 +191,7 @@ inline std::uint64_t layout_fingerprint(const result_layout& l)
     for (double t : l.time) s << std::bit_cast<std::uint64_t>(t) << ',';
     s << '\x1e' << l.time_units << '\x1e' << l.n_samples << '\x1e' << l.chunk_size << '\x1e';
     for (const auto& m : l.time_metrics) s << m.name << '\x1f' << m.units << '\x1f';
-    s << '\x1e' << l.n_trajectories << '\x1e' << l.precision_bits;
+    s << '\x1e' << l.n_trajectories() << '\x1e' << l.precision_bits;
     if (l.sweep_points > 1) s << '\x1e' << "sweep" << '\x1f' << l.sweep_points;
     if (l.control_slots > 0) s << '\x1e' << "control" << '\x1f' << l.control_slots << '\x1f' << l.control_revolutions;
     const std::string str = s.str();
@@ -269,19 +270,44 @@ inline hsize_t table_chunk_rows(const result_layout& l)
     return std::max<hsize_t>(1, std::min<std::uint64_t>(rows, l.n_samples));
 }
 
-// HDF5 chunk rows (samples) for trajectories: a divisor of the chunk size with at most ~1 MiB per HDF5 chunk of
-// a [K, T, 3] dataset. One sample per HDF5 chunk would cost a deflate setup (~270 kB zeroed state) per sample.
-inline hsize_t trajectory_chunk_rows(const result_layout& l)
+// HDF5 chunk rows (samples) for trajectories: at most ~1 MiB per HDF5 chunk of a [K, T, 3] dataset, and a divisor
+// of every run chunk's trajectory count but the last one's (which are then the offsets too: the rows are
+// consecutive), so that every run chunk writes whole HDF5 chunks that no other chunk touches (filter_result_chunks;
+// the last one's tail goes through HDF5's filters). With the first K samples kept that is a divisor of the chunk
+// size, as before the trajectories were selected. One sample per HDF5 chunk would cost a deflate setup (~270 kB
+// zeroed state) per sample, so selections with a common count a chunk do better than scattered ones.
+// O(K): study_result_layout stores it in the layout (trajectory_chunk), the reader takes the file's.
+inline hsize_t derived_trajectory_chunk_rows(const result_layout& l)
 {
+    if (l.trajectory_samples.empty()) return 0; // no trajectory datasets (and what a file without them reads)
     const std::uint64_t per_sample = std::max<std::uint64_t>(1, l.time.size() * 3 * sizeof(double));
     const std::uint64_t cap = std::max<std::uint64_t>(1, (std::uint64_t{1} << 20) / per_sample);
+    // gcd of the trajectory counts of the run chunks holding trajectories, the last one's left out: one pass over
+    // the sorted list, counting runs of equal chunk index.
+    std::uint64_t g = 0, pending = 0, chunk = std::numeric_limits<std::uint64_t>::max();
+    for (const std::uint64_t i : l.trajectory_samples) {
+        const std::uint64_t c = l.chunk_size == 0 ? 0 : i / l.chunk_size;
+        if (c != chunk) {
+            g = std::gcd(g, pending);
+            pending = 0;
+            chunk = c;
+        }
+        ++pending;
+    }
+    if (g == 0) g = std::max<std::uint64_t>(1, pending); // one run chunk holds them all
     std::uint64_t rows = 1;
-    for (std::uint64_t d = std::min(cap, l.chunk_size); d >= 1; --d)
-        if (l.chunk_size % d == 0) {
+    for (std::uint64_t d = std::min(cap, g); d >= 1; --d)
+        if (g % d == 0) {
             rows = d;
             break;
         }
-    return std::max<hsize_t>(1, std::min<std::uint64_t>(rows, l.n_trajectories));
+    return std::max<hsize_t>(1, std::min<std::uint64_t>(rows, l.n_trajectories()));
+}
+
+// The layout's stored choice (a file's own chunking, or study_result_layout's), else derived now (O(K)).
+inline hsize_t trajectory_chunk_rows(const result_layout& l)
+{
+    return l.trajectory_chunk > 0 ? l.trajectory_chunk : derived_trajectory_chunk_rows(l);
 }
 
 inline void write_units(hid_t obj, std::string_view units) { h5::write_attribute(obj, "units", units); }

@@ -10,6 +10,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <ostream>
@@ -23,6 +24,29 @@ using namespace result_format;
 
 // ---------------------------------------------------------------------------------------------------------
 // reader
+
+namespace {
+
+// The kept samples (/trajectories/sample_index: the first K before the selection existed, so older files read the
+// same way) and the HDF5 chunk rows their datasets were made with.
+void read_trajectory_samples(hid_t root, result_layout& l)
+{
+    const std::uint64_t K = h5::read_attribute_u64(root, "n_trajectories");
+    if (K == 0) return;
+    h5::dataset idx = h5::open_dataset(root, "/trajectories/sample_index");
+    l.trajectory_samples = read_u64_dataset(idx.id());
+    if (l.trajectory_samples.size() != K)
+        throw result_file_error("/trajectories/sample_index holds " + std::to_string(l.trajectory_samples.size()) +
+                                " samples, the root attribute n_trajectories says " + std::to_string(K));
+    h5::dataset t = h5::open_dataset(root, "/trajectories/" + l.rules.at(0) + "/t");
+    const h5::plist dcpl(H5Dget_create_plist(t.id()));
+    std::array<hsize_t, 2> chunk{};
+    if (H5Pget_chunk(dcpl.id(), 2, chunk.data()) != 2)
+        throw result_file_error("/trajectories/" + l.rules.at(0) + "/t is not a chunked [K, T] dataset");
+    l.trajectory_chunk = chunk[0];
+}
+
+} // namespace
 
 result_layout read_result_layout(const std::filesystem::path& path)
 {
@@ -44,7 +68,7 @@ result_layout read_result_layout(const std::filesystem::path& path)
     l.models = h5::read_attribute_strings(root, "models");
     l.n_samples = h5::read_attribute_u64(root, "samples_total");
     l.chunk_size = h5::read_attribute_u64(root, "chunk_size");
-    l.n_trajectories = h5::read_attribute_u64(root, "n_trajectories");
+    read_trajectory_samples(root, l);
     // Files written before the per-sweep-point statistics have no sweep_points (one group).
     if (h5::has_attribute(root, "sweep_points")) l.sweep_points = h5::read_attribute_u64(root, "sweep_points");
     l.precision_bits = static_cast<int>(h5::read_attribute_i64(root, "quantile_precision_bits"));
@@ -125,7 +149,7 @@ std::uint64_t estimate_file_bytes(const result_layout& l)
     const std::uint64_t chunks = l.n_chunks();
     const std::uint64_t T = l.time.size();
     const std::uint64_t pairs = l.rules.size() * l.models.size() * l.time_metrics.size();
-    std::uint64_t b = chunk_bytes(l, l.n_samples, l.n_trajectories);
+    std::uint64_t b = chunk_bytes(l, l.n_samples, l.n_trajectories());
     b += l.n_samples * sizeof(std::uint64_t);                      // /sample_index
     b += chunks * (64 + l.rules.size() * (l.models.size() + 1) * 64); // progress flags and chunk index entries
     b += pairs * T * (8 * sizeof(double) + 2 * 64 * sizeof(std::uint64_t)); // error-vs-time tables, checkpoints
@@ -195,7 +219,7 @@ result_info read_result_info(const std::filesystem::path& path)
     i.chunks_total = l.n_chunks();
     i.chunks_done = h5::read_attribute_u64(root, "chunks_done");
     i.chunk_size = l.chunk_size;
-    i.n_trajectories = l.n_trajectories;
+    i.n_trajectories = l.n_trajectories();
     i.rules = l.rules;
     i.models = l.models;
     i.time = l.time;

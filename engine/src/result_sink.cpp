@@ -3,6 +3,8 @@
 #include "relmc/engine/evaluate.hpp"
 #include "relmc/engine/sampling.hpp"
 
+#include "result_file_format.hpp"
+
 #include "relmc/kernels/force_registry.hpp"
 #include "relmc/kernels/models.hpp"
 
@@ -166,7 +168,8 @@ result_layout study_result_layout(const study& st, std::uint64_t chunk_samples)
     l.sweep_points = st.sweep_points;
     const std::uint64_t L = truth_batch_lanes;
     l.chunk_size = std::max<std::uint64_t>(L, (chunk_samples + L - 1) / L * L);
-    l.n_trajectories = std::min<std::uint64_t>(st.output.trajectories, st.total_samples);
+    l.trajectory_samples = st.output.trajectory_samples;
+    l.trajectory_chunk = result_format::derived_trajectory_chunk_rows(l);
     l.precision_bits = statistics_precision_bits;
     if (st.control.enabled) {
         l.control_slots = control_maneuver_slots(st.time.orbits, st.control.every_revs);
@@ -184,6 +187,8 @@ result_metadata study_result_metadata(const study& st)
     m.constants_preset = st.constants_preset;
     m.constants = st.consts;
     m.deputy_velocity = st.deputy_velocity == velocity_frame::inertial ? "inertial" : "rotating";
+    m.trajectories_per_sweep_point = st.output.trajectories;
+    m.trajectories_of = st.output.trajectories_of == trajectory_choice::all ? "all" : "valid";
     const truth_options truth = study_truth_options(st);
     m.truth_integrator = std::string(to_string(truth.integrator));
     m.truth_accuracy = st.truth.accuracy;
@@ -242,15 +247,15 @@ chunk_data to_chunk_data(const study& st, const result_layout& layout, std::uint
         if (!res.control.empty()) {
             fill_control_rows(cd.control_rows(r), cd.maneuver_rows(r), layout.control_slots, res.control[r],
                               cd.input_rows());
-            for (std::size_t i = 0; i < res.count && cd.first_sample() + i < layout.n_trajectories; ++i) {
-                const auto& avg = res.control[r][i].revolution_averages;
-                auto dst = cd.revolution_averages(r, i);
+            for (std::size_t j = 0; j < cd.trajectory_count(); ++j) {
+                const auto& avg = res.control[r][cd.trajectory_sample(j) - cd.first_sample()].revolution_averages;
+                auto dst = cd.revolution_averages(r, j);
                 for (std::size_t w = 0; w < avg.size() && 3 * w + 2 < dst.size(); ++w)
                     for (std::size_t c = 0; c < 3; ++c) dst[3 * w + c] = avg[w][static_cast<Eigen::Index>(c)];
             }
         }
         for (sample_trajectory& tr : res.trajectories[r]) {
-            const std::size_t j = tr.sample - cd.first_sample();
+            const std::size_t j = cd.trajectory_slot(tr.sample);
             std::copy(tr.t.begin(), tr.t.end(), cd.trajectory_t(r, j).begin());
             copy_trajectory(cd.trajectory_r(r, 0, j), cd.trajectory_v(r, 0, j), tr.truth);
             for (std::size_t m = 0; m < tr.model.size(); ++m)

@@ -68,7 +68,14 @@ run_estimate estimate_run(const study& st, int threads, std::uint64_t chunk_samp
     const std::uint64_t L = truth_batch_lanes;
     const std::uint64_t C = std::min<std::uint64_t>(std::max<std::uint64_t>(L, (chunk_samples + L - 1) / L * L),
                                                     std::max<std::uint64_t>(st.total_samples, 1));
-    const std::uint64_t K = std::min<std::uint64_t>(st.output.trajectories, C);
+    // The kept samples' chunks: K the most any one holds, traj_held how many hold some.
+    std::uint64_t K = 0, traj_held = 0;
+    for (std::size_t j = 0, run = 0; j < st.output.trajectory_samples.size(); ++j) {
+        const std::uint64_t c = st.output.trajectory_samples[j] / C;
+        run = j > 0 && st.output.trajectory_samples[j - 1] / C == c ? run + 1 : 1;
+        traj_held += run == 1 ? 1 : 0;
+        K = std::max<std::uint64_t>(K, run);
+    }
     const std::uint64_t accumulators = R * M * T;
     // The merged statistics hold one accumulator per sweep point G, a chunk's those of the sweep points it touches.
     const std::uint64_t G = std::max<std::uint64_t>(1, st.sweep_points);
@@ -80,7 +87,7 @@ run_estimate estimate_run(const study& st, int threads, std::uint64_t chunk_samp
     e.memory_bytes += accumulators * 16 * sizeof(std::uint64_t);    // checkpoint read back on --resume
     e.memory_bytes += 2 * W * C * R * (M + 1) * 200;
     // Chunks holding trajectories in flight at once (each thread's), plus the file's copy of one.
-    const std::uint64_t traj_chunks = std::min<std::uint64_t>(W, (st.output.trajectories + C - 1) / C);
+    const std::uint64_t traj_chunks = std::min<std::uint64_t>(W, traj_held);
     e.memory_bytes += (traj_chunks + (traj_chunks > 0 ? 1 : 0)) * K * R * (M + 2) * T * 7 * sizeof(double);
     e.memory_bytes += W * (M + 2) * 6 * L * T * sizeof(double);
     e.memory_bytes += std::uint64_t{64} << 20; // program, HDF5 caches, deflate state
@@ -89,13 +96,13 @@ run_estimate estimate_run(const study& st, int threads, std::uint64_t chunk_samp
     // result_file.hpp's estimate on a one-chunk layout; sample-proportional terms saturate instead of overflowing.
     result_layout l = study_result_layout(st, chunk_samples);
     const std::uint64_t n = l.n_samples;
-    const std::uint64_t n_traj = l.n_trajectories;
+    const std::uint64_t n_traj = l.n_trajectories();
     l.n_samples = 0;
-    l.n_trajectories = 0;
+    l.trajectory_samples.clear();
     const std::uint64_t fixed = estimate_file_bytes(l);
     l.n_samples = C;
     const std::uint64_t one_chunk = estimate_file_bytes(l) - fixed;
-    l.n_trajectories = 1;
+    l.trajectory_samples = {0};
     const std::uint64_t one_trajectory = estimate_file_bytes(l) - fixed - one_chunk;
     const std::uint64_t chunks = (n + C - 1) / C;
     e.file_bytes = fixed + sat_mul(chunks, one_chunk);

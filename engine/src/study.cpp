@@ -5,6 +5,7 @@
 
 #include "relmc/engine/domains.hpp"
 #include "relmc/engine/input_file.hpp"
+#include "relmc/engine/trajectory_selection.hpp"
 #include "relmc/kernels/force_registry.hpp"
 
 #include <fmt/format.h>
@@ -728,7 +729,7 @@ void parse_time_section(const parser& p, const section& sec, study& st)
 
 void parse_output_section(const parser& p, const section& sec, study& st, std::optional<field>& traj_field)
 {
-    sec.allow_only({"path", "trajectories"});
+    sec.allow_only({"path", "trajectories", "trajectories_of"});
     st.output.path = st.name + ".h5";
     if (auto f = sec.get("path")) {
         st.output.path = get_string(p, *f);
@@ -738,6 +739,10 @@ void parse_output_section(const parser& p, const section& sec, study& st, std::o
         st.output.trajectories = get_count(p, *f, 0, "trajectories");
         traj_field = f;
     }
+    if (auto f = sec.get("trajectories_of"))
+        st.output.trajectories_of =
+            get_choice(p, *f, std::array{"valid", "all"}, "trajectories_of") == "all" ? trajectory_choice::all
+                                                                                       : trajectory_choice::valid;
 }
 
 // [control] (optional): Hou sec. 4 loose control (hou_control.hpp). Needs the [time] grid in chief revolutions.
@@ -865,8 +870,10 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
         p.fail(*samples_field,
                fmt::format("method = \"sobol\" allows at most {} samples per sweep point", max_sobol_samples));
     st.total_samples = st.sweep_points * st.samples;
-    if (st.output.trajectories > st.total_samples)
-        p.fail(*traj_field, fmt::format("trajectories must be <= the number of samples ({})", st.total_samples));
+    if (st.output.trajectories > st.samples)
+        p.fail(*traj_field, fmt::format("trajectories must be <= [study] samples ({}): it is a count per sweep point",
+                                        st.samples));
+    st.output.trajectory_samples = select_trajectory_samples(st);
     return st;
 }
 

@@ -61,15 +61,17 @@ def main(partial, complete):
                     if not fill.all():
                         fails.append(f"{name}: unwritten chunk {j} holds rows that are neither fill nor final")
         if "trajectories" in c:
-            K = int(c.attrs["n_trajectories"])
+            kept = c["/trajectories/sample_index"][()]  # row j holds sample kept[j]: chunk j's are a range
+            if p["/trajectories/sample_index"][()].tobytes() != kept.tobytes():
+                fails.append("/trajectories/sample_index differs from the complete run's")
             trajs = []
             c["/trajectories"].visititems(lambda n, o: trajs.append("/trajectories/" + n)
                                           if isinstance(o, h5py.Dataset) and o.ndim >= 2 else None)
             for name in trajs:
                 a, b = p[name], c[name][()]
                 for j in range(n_chunks):
-                    lo, hi = j * C, min((j + 1) * C, K)
-                    if lo >= K or not written[j]:
+                    lo, hi = (int(x) for x in np.searchsorted(kept, [j * C, (j + 1) * C]))
+                    if lo == hi or not written[j]:
                         continue
                     if a.shape[0] < hi or a[lo:hi].tobytes() != b[lo:hi].tobytes():
                         fails.append(f"{name}: trajectories of written chunk {j} differ from the complete run")

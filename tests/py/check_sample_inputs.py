@@ -105,22 +105,23 @@ def check_truth(f, per_rule):
         fail("the file stores no trajectories")
     inputs = f["/samples"][()]
     rules = list(f.attrs["rules"])
-    k_traj = f["/trajectories/sample_index"].shape[0]
+    kept = f["/trajectories/sample_index"][()]  # row j of the trajectory datasets is sample kept[j]
     worst = {}
     for rule in rules:
         truth = f[f"/results/{rule}/truth/samples"][()]
-        ok = [int(i) for i in np.flatnonzero(truth["status"][:k_traj] == 0)]
-        # A few samples of each sweep point (the default study's trajectories are all at its first one).
+        ok = [int(i) for i in kept if truth["status"][i] == 0]
+        # A few samples of each sweep point that stores some.
         picked = []
         for g in np.unique(inputs["sweep_point"][ok]):
             picked += [i for i in ok if inputs["sweep_point"][i] == g][:per_rule]
         for i in picked:
+            j = int(np.searchsorted(kept, i))
             t_s = sample_time_grid(f, inputs[i])
-            stored_t = f[f"/trajectories/{rule}/t"][i]
+            stored_t = f[f"/trajectories/{rule}/t"][j]
             if not np.allclose(t_s, stored_t, rtol=1e-14, atol=1e-9):
                 fail(f"{rule} sample {i}: /time/t x period is not the stored time grid")
             ref = reference_relative_positions(f, inputs[i], truth[i], t_s)
-            stored = f[f"/trajectories/{rule}/truth/r_DC_H"][i]
+            stored = f[f"/trajectories/{rule}/truth/r_DC_H"][j]
             diff = np.linalg.norm(stored - ref, axis=1)
             sep = np.linalg.norm(ref, axis=1)
             pointwise, of_max = np.max(diff / sep), diff.max() / sep.max()

@@ -49,7 +49,8 @@ orbits = 2
 points_per_orbit = 16
 
 [output]
-trajectories = 8          # every sample: /trajectories/<rule>/t holds each sample's own time grid
+trajectories = 2          # every draw of each of the 4 sweep points: /trajectories/<rule>/t holds each sample's
+trajectories_of = "all"   # own time grid
 """
 
 

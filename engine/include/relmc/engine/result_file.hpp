@@ -20,6 +20,7 @@
 //   /results/<rule>/<model>/samples            [N] compound model_sample_row (errors vs truth)
 //   /results/<rule>/<model>/summary            compound summary_row per numeric column (finalize)
 //   /results/<rule>/<model>/error_vs_time/<metric>/{count,mean,rms,min,max,p50,p90,p99}  [T] (finalize)
+//   /trajectories/sample_index  [K] uint64 the kept samples, sorted (layout.trajectory_samples; optional)
 //   /trajectories/<rule>/t, /trajectories/<rule>/{truth,<model>}/{r_DC_H,v_DC_H}  [K,T] / [K,T,3] (optional)
 //   /control/<rule>/samples    [N] compound control_sample_row (studies with [control] only)
 //   /control/<rule>/maneuvers  [N J] compound control_maneuver_row, row sample * J + slot
@@ -95,7 +96,12 @@ struct result_layout {
     std::uint64_t chunk_size = 0;     //!< [-] samples per chunk C; chunk c = samples [c C, min((c+1) C, N))
     std::uint64_t sweep_points = 1;   //!< [-] G; sample i is at sweep point i div (N / G) (N a multiple of G)
     std::vector<metric_def> time_metrics{{"position_error", "m"}}; //!< per-time-step error statistics
-    std::uint64_t n_trajectories = 0; //!< [-] K: trajectories stored for samples [0, K)
+    //! [-] the samples whose trajectories are stored, sorted: row j of the /trajectories datasets is sample
+    //! trajectory_samples[j] (/trajectories/sample_index; [output] trajectories, trajectory_selection.hpp)
+    std::vector<std::uint64_t> trajectory_samples;
+    //! [-] HDF5 chunk rows of the trajectory datasets; 0: derived from trajectory_samples when needed
+    //! (result_file_format.hpp trajectory_chunk_rows)
+    std::uint64_t trajectory_chunk = 0;
     int precision_bits = quantile_sketch::default_precision_bits; //!< quantile sketch precision
     std::uint64_t control_slots = 0;       //!< [-] J maneuver slots per sample; 0: the study has no [control]
     std::uint64_t control_revolutions = 0; //!< [-] R revolution windows of the stored averages (with control)
@@ -103,6 +109,13 @@ struct result_layout {
     [[nodiscard]] std::uint64_t n_chunks() const noexcept;
     [[nodiscard]] std::uint64_t chunk_first(std::uint64_t c) const noexcept { return c * chunk_size; }
     [[nodiscard]] std::uint64_t chunk_length(std::uint64_t c) const noexcept;
+    [[nodiscard]] std::uint64_t n_trajectories() const noexcept { return trajectory_samples.size(); } //!< K
+    // The rows [first, first + count) of the trajectory datasets that chunk c's kept samples occupy: first is the
+    // lower bound of the chunk's first sample in trajectory_samples.
+    struct trajectory_rows {
+        std::uint64_t first = 0, count = 0;
+    };
+    [[nodiscard]] trajectory_rows chunk_trajectory_rows(std::uint64_t c) const noexcept;
     // The sweep points as sample groups of the statistics (result_statistics.hpp).
     [[nodiscard]] sample_groups groups() const noexcept
     {
@@ -149,6 +162,8 @@ struct result_metadata {
     double truth_rtol = 0.0, truth_rtol_chief = 0.0;
     std::vector<model_record> models; //!< the models as run: one per layout model, in its order (/models)
     std::vector<sweep_axis> sweep;            //!< swept parameters, nesting order (the last varies fastest)
+    std::uint64_t trajectories_per_sweep_point = 0; //!< [-] [output] trajectories: K asked for a sweep point
+    std::string trajectories_of = "valid";           //!< [output] trajectories_of: "valid" or "all"
     //! [-] G x S: index into sweep[s].values of sweep point g at [g * S + s] (G = product of the value counts)
     std::vector<std::uint64_t> sweep_points;
 };
@@ -181,9 +196,14 @@ public:
     [[nodiscard]] const time_series_accumulator& time_stats(std::size_t rule, std::size_t model,
                                                             std::size_t metric) const;
 
-    // Trajectories of the samples of this chunk with index < K: j = 0 .. trajectory_count() - 1 is sample
-    // first_sample() + j. source 0 = truth, 1 + m = model m. Time-major: element [k * 3 + c]. Preset to NaN.
+    // Trajectories of the samples of this chunk that keep theirs (layout.trajectory_samples): j = 0 ..
+    // trajectory_count() - 1 is sample trajectory_sample(j), row trajectory_row() + j of the trajectory datasets.
+    // source 0 = truth, 1 + m = model m. Time-major: element [k * 3 + c]. Preset to NaN.
     [[nodiscard]] std::uint64_t trajectory_count() const noexcept { return n_traj_; }
+    [[nodiscard]] std::uint64_t trajectory_row() const noexcept { return traj_row_; }
+    [[nodiscard]] std::uint64_t trajectory_sample(std::size_t j) const { return traj_samples_.at(j); }
+    // j of sample i (which must keep its trajectory; std::out_of_range otherwise).
+    [[nodiscard]] std::size_t trajectory_slot(std::uint64_t i) const;
     [[nodiscard]] std::span<double> trajectory_t(std::size_t rule, std::size_t j);                 //!< [s] T
     [[nodiscard]] std::span<double> trajectory_r(std::size_t rule, std::size_t source, std::size_t j); //!< [m] T*3
     [[nodiscard]] std::span<double> trajectory_v(std::size_t rule, std::size_t source, std::size_t j); //!< [m/s] T*3
@@ -218,7 +238,8 @@ public:
 
   private:
     std::size_t n_rules_, n_models_, n_metrics_, n_times_;
-    std::uint64_t index_, first_, size_, n_traj_;
+    std::uint64_t index_, first_, size_, n_traj_, traj_row_;
+    std::vector<std::uint64_t> traj_samples_; // the chunk's kept samples, sorted
     std::vector<sample_input_row> input_rows_;   // [i]
     std::vector<model_sample_row> model_rows_;   // [(r * M + m) * size + i]
     std::vector<truth_sample_row> truth_rows_;   // [r * size + i]

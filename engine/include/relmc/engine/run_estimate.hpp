@@ -10,7 +10,8 @@
 //    back by --resume (the writer streams it);
 //  - per-sample rows of the chunks in flight: 2 W C R (M + 1) 200;
 //  - trajectories of the chunks that hold them: (w + 1) K R (M + 2) T 7 8 with w = min(W, chunks holding
-//    trajectories) (each thread's evaluated states and the file's copy of one chunk), K = min(trajectories, C);
+//    trajectories) (each thread's evaluated states and the file's copy of one chunk), K the most kept samples
+//    (study output.trajectory_samples) one chunk holds;
 //  - the truth integrator and model batches: W (M + 2) 6 L T 8 (L = truth_batch_lanes), plus a fixed base.
 // The output size is result_file.hpp's estimate_file_bytes (uncompressed, an upper bound).
 #pragma once

@@ -18,6 +18,7 @@
 #include "relmc/kernels/lvlh.hpp"
 #include "relmc/kernels/models.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -78,9 +79,25 @@ struct time_config {
     std::vector<double> t_s;            //!< [s] explicit output times, strictly increasing, >= 0
 };
 
+// [output] trajectories_of: which draws of a sweep point keep their trajectories (docs/studies.md [output]).
+enum class trajectory_choice {
+    valid, //!< the first `trajectories` draws valid at t = 0 under every rule (trajectory_selection.hpp)
+    all,   //!< the first `trajectories` draws
+};
+
 struct output_config {
     std::string path;               //!< result file (as written in the study; default "<study name>.h5")
-    std::uint64_t trajectories = 0; //!< [-] number of samples (indices 0 .. trajectories-1) that keep trajectories
+    std::uint64_t trajectories = 0; //!< [-] K: draws per sweep point that keep their trajectories (<= samples)
+    trajectory_choice trajectories_of = trajectory_choice::valid; //!< which K draws
+    //! [-] the kept sample indices, sorted (select_trajectory_samples, filled by the parser): at most K a sweep
+    //! point, fewer where a sweep point has fewer than K valid draws
+    std::vector<std::uint64_t> trajectory_samples;
+
+    //! Whether sample i keeps its trajectory (in trajectory_samples).
+    [[nodiscard]] bool keeps_trajectory(std::uint64_t i) const noexcept
+    {
+        return std::binary_search(trajectory_samples.begin(), trajectory_samples.end(), i);
+    }
 };
 
 // [control]: Hou sec. 4 loose control inside the truth integration (hou_control.hpp); absent = no control.
