@@ -85,7 +85,7 @@ t_s = [0.0, 60.0, 120.5]
 
 [output]
 path = "out/full.h5"
-trajectories = 7
+trajectories = 2
 )";
 
 // The smallest valid study: every optional section and key left to its default.
@@ -181,7 +181,14 @@ TEST(study, full_example_parses_to_si_values)
     EXPECT_TRUE(st.time.explicit_times);
     EXPECT_EQ(st.time.t_s, (std::vector<double>{0.0, 60.0, 120.5}));
     EXPECT_EQ(st.output.path, "out/full.h5");
-    EXPECT_EQ(st.output.trajectories, 7U);
+    EXPECT_EQ(st.output.trajectories, 2U);
+    EXPECT_EQ(st.output.trajectories_of, trajectory_choice::valid);
+    // Two draws a sweep point (g = (a, e, rho) with rho fastest), valid under every rule: none where e = 0 (j2_rule1
+    // divides by e), the first two elsewhere (every draw there is valid: tests/test_trajectory_selection.cpp).
+    std::vector<std::uint64_t> kept;
+    for (std::uint64_t g = 0; g < 30; ++g)
+        if ((g / 5) % 3 != 0) kept.insert(kept.end(), {3 * g, 3 * g + 1});
+    EXPECT_EQ(st.output.trajectory_samples, kept);
 
     // Sweep: a (2) x e (3) x rho (5) = 30 points in canonical order; raan, f, z distributed.
     EXPECT_EQ(st.swept, (std::vector<param_id>{param_id::a, param_id::e, param_id::rho}));

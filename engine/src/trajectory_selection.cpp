@@ -39,9 +39,10 @@ std::vector<std::uint64_t> select_trajectory_samples(const study& st)
     std::vector<std::uint64_t> kept;
     if (K == 0) return kept;
     const bool all = st.output.trajectories_of == trajectory_choice::all;
+    const std::uint64_t scanned = std::min(st.samples, trajectory_scan_factor * K);
     for (std::uint64_t g = 0; g < st.sweep_points; ++g) {
         std::uint64_t n = 0;
-        for (std::uint64_t k = 0; k < st.samples && n < K; ++k) {
+        for (std::uint64_t k = 0; k < scanned && n < K; ++k) {
             const std::uint64_t i = g * st.samples + k;
             if (!all) {
                 const sample_values s = draw_sample(st, i);

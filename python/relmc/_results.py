@@ -88,6 +88,9 @@ class Results:
         stored, time, ...), coordinates named; with xarray missing, one long DataFrame.
     time : numpy.ndarray
         ``/time/t`` (units in ``time_units``: ``s`` or ``orbit``).
+    trajectory_samples : numpy.ndarray
+        ``/trajectories/sample_index``: the samples whose trajectories the file stores, sorted (empty without
+        trajectories); :meth:`trajectory` reads one of them.
     """
 
     def __init__(self, path):
@@ -107,6 +110,8 @@ class Results:
             self.sweep = {_text(k): f["/sweep"][_text(k)][()] for k in f["/sweep"].attrs.get("parameters", [])} \
                 if "/sweep" in f else {}
             self.sweep_points = f["/sweep/points"][()] if "/sweep/points" in f else None
+            self.trajectory_samples = (f["/trajectories/sample_index"][()] if "/trajectories/sample_index" in f
+                                       else np.zeros(0, dtype=np.uint64))
             self.truth = {}
             self.errors = {}
             summaries = []
@@ -209,6 +214,27 @@ class Results:
                     df.insert(0, "rule", rule)
                     frames.append(df)
         return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+
+    def trajectory(self, rule, source, sample):
+        """Sample ``sample``'s stored trajectory under ``rule`` from ``source`` (``"truth"`` or a model), read from
+        the file: a DataFrame with ``t`` [s] and ``x y z`` [m], ``vx vy vz`` [m/s] (LVLH; the velocity convention is
+        the group's ``velocity`` attribute, docs/hdf5-schema.md). KeyError when the file keeps no trajectory of
+        that sample (``trajectory_samples`` lists those it keeps: row j of ``/trajectories`` is sample
+        ``trajectory_samples[j]``)."""
+        import h5py
+        import pandas as pd
+
+        kept = self.trajectory_samples
+        j = int(np.searchsorted(kept, sample))
+        if j >= len(kept) or int(kept[j]) != int(sample):
+            raise KeyError(f"sample {sample} keeps no trajectory in {self.path} "
+                           f"({len(kept)} do: Results.trajectory_samples)")
+        with h5py.File(self.path, "r") as f:
+            g = f["/trajectories"][rule][source]
+            r, v = g["r_DC_H"][j], g["v_DC_H"][j]
+            t = f["/trajectories"][rule]["t"][j]
+        return pd.DataFrame({"t": t, "x": r[:, 0], "y": r[:, 1], "z": r[:, 2],
+                             "vx": v[:, 0], "vy": v[:, 1], "vz": v[:, 2]})
 
     def __repr__(self):
         return (f"<relmc.Results {self.path}: study {self.attrs.get('study_name')!r}, "

@@ -8,7 +8,7 @@
 # Both checks must refuse a copy with one stored quantile 2 % off.
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib/setup.sh" "$@"
-sed 's/^samples = 512 .*/samples = 40/; s/^trajectories = 16/trajectories = 80/' "$src/studies/default.toml" \
+sed 's/^samples = 512 .*/samples = 40/; s/^trajectories = 16 .*/trajectories = 40\ntrajectories_of = "all"/' "$src/studies/default.toml" \
     > "$tmp/all.toml"
 "$relmc" run "$tmp/all.toml" --output "$tmp/all.h5" --quiet >"$tmp/run.out" 2>&1 ||
     fail "run exited $?: $(tail -3 "$tmp/run.out")"

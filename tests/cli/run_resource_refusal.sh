@@ -7,7 +7,7 @@ set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib/setup.sh" "$@"
 base="$src/studies/default.toml"
 sed "s/^samples = 512 .*/samples = 1000000000000/; s|^path = .*|path = \"$tmp/big.h5\"|" "$base" > "$tmp/big.toml"
-sed "s/^points_per_orbit = 64/points_per_orbit = 20000/; s/^trajectories = 16/trajectories = 1024/; s|^path = .*|path = \"$tmp/mem.h5\"|" "$base" > "$tmp/mem.toml"
+sed "s/^points_per_orbit = 64/points_per_orbit = 20000/; s/^trajectories = 16 .*/trajectories = 512\ntrajectories_of = \"all\"/; s|^path = .*|path = \"$tmp/mem.h5\"|" "$base" > "$tmp/mem.toml"
 sed "s|^path = .*|path = \"$tmp/ok.h5\"|" "$base" > "$tmp/ok.toml"
 for cmd in validate run; do
   for case in big:"samples" mem:"trajectories"; do

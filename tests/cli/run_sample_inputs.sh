@@ -6,10 +6,31 @@
 # recipes run. Also checks `relmc info` (one screen, --datasets) on the same files.
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib/setup.sh" "$@"
-# The default study's own file: one sample per rule re-integrated, errors against e (its trajectories are all at
-# e = 0; inputs.toml covers e = 0.1).
+# The default study's own file: one sample per rule re-integrated, errors against e (its trajectories are the first
+# 16 draws of a chief case valid under every rule: none at e = 0, where the J2 rules are invalid; inputs.toml keeps
+# both chief cases).
 "$relmc" run "$src/studies/default.toml" --output "$tmp/default.h5" --quiet >"$tmp/default.out" 2>&1 ||
     fail "run default exited $?: $(tail -3 "$tmp/default.out")"
+# Its stored trajectories are all at e = 0.1 and finite for every rule and model, the J2 rules' included (they were
+# all NaN when the first 16 samples, all at e = 0, were kept), and the file says e = 0 fell short.
+"$py" - "$tmp/default.h5" <<'PY' || fail "default study: stored trajectories at e = 0.1 not all finite"
+import sys
+import h5py, numpy as np
+with h5py.File(sys.argv[1], "r") as f:
+    kept = f["/trajectories/sample_index"][()]
+    e = f["/samples"]["e"][kept]
+    assert len(kept) == 16 and (e == 0.1).all(), (kept, e)
+    assert f.attrs["trajectories_per_sweep_point"] == 16 and f.attrs["trajectories_of"] == "valid"
+    assert f.attrs["trajectory_sweep_points_short"] == 1
+    n = 0
+    for rule in f.attrs["rules"]:
+        assert (f[f"/results/{rule}/truth/samples"]["status"][kept] == 0).all(), rule
+        for src in ["truth", *f.attrs["models"]]:
+            r = f[f"/trajectories/{rule}/{src}/r_DC_H"][()]
+            assert np.isfinite(r).all(), (rule, src)
+            n += r.size
+    print(f"default study: {len(kept)} trajectories at e = 0.1, {n} stored positions, all finite")
+PY
 "$py" "$src/tests/py/check_sample_inputs.py" "$tmp/default.h5" --samples 1 --plot "$tmp/default_ecc.png" ||
     fail "sample inputs (default study)"
 for name in inputs invalid_samples; do

@@ -488,6 +488,15 @@ def test_open(tmp_path):
             assert ds["position_error_by_sweep_point"].sizes["sweep_point"] == 2
             np.testing.assert_array_equal(ds["e"].to_numpy(), [0.0, 0.05])
         np.testing.assert_array_equal(ds["time"].to_numpy(), f["/time/t"][()])
+        # trajectories = 4 a sweep point, the first valid ones (given and cw_no_drift: every draw): samples 0..3 of
+        # e = 0 and 40..43 of e = 0.05; row j of /trajectories is trajectory_samples[j]
+        np.testing.assert_array_equal(res.trajectory_samples, [0, 1, 2, 3, 40, 41, 42, 43])
+        tr = res.trajectory("cw_no_drift", "yamanaka_ankersen", 41)
+        np.testing.assert_array_equal(tr[["x", "y", "z"]].to_numpy(),
+                                      f["/trajectories/cw_no_drift/yamanaka_ankersen/r_DC_H"][5])
+        np.testing.assert_array_equal(tr["t"].to_numpy(), f["/trajectories/cw_no_drift/t"][5])
+        with pytest.raises(KeyError):
+            res.trajectory("given", "truth", 4)
     s = res.summaries
     assert {"rule", "model", "column", "count"} <= set(s.columns) and set(s["model"]) == {"cw", "yamanaka_ankersen",
                                                                                            "truth"}

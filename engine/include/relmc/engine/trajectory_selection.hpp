@@ -4,7 +4,9 @@
 //
 // K = trajectories draws per sweep point: at sweep point g, the draws k = 0, 1, .. in order (sample g S + k, S the
 // draws a sweep point), the first K of them with trajectories_of = "all", the first K that are valid at t = 0 under
-// every rule of the study with "valid". A sweep point with fewer valid draws keeps those it has.
+// every rule of the study among its first min(S, 64 K) draws with "valid" (the bound keeps the work before the run
+// proportional to what is stored: at a sweep point where no draw is valid, e.g. a circular chief under the J2 rules,
+// it would otherwise be every draw's initialization). A sweep point with fewer valid draws keeps those it has.
 //
 // Valid at t = 0 under a rule: the status evaluate_chunk gives the sample's truth row before the integration has
 // said anything is ok, i.e. neither invalid_input nor unbound (sample_status.hpp):
@@ -24,12 +26,14 @@
 
 namespace relmc {
 
+inline constexpr std::uint64_t trajectory_scan_factor = 64; //!< [-] "valid" looks at the first 64 K draws a point
+
 // Whether sample s is valid at t = 0 under rule `rule` (above). Costs one rule initialization.
 [[nodiscard]] bool valid_at_start(const study& st, rule_id rule, const sample_values& s);
 
 // The sorted sample indices that keep trajectories (above); empty when [output] trajectories = 0. Costs
-// sweep points x (K + the invalid draws before the K-th valid one) x rules initializations with "valid" (at most
-// every sample's), nothing with "all".
+// sweep points x (K + the invalid draws before the K-th valid one, at most 64 K) x rules initializations with
+// "valid", nothing with "all".
 [[nodiscard]] std::vector<std::uint64_t> select_trajectory_samples(const study& st);
 
 // [-] Kept samples per sweep point of a sorted list (samples_per_point = [study] samples): row g counts g's.
