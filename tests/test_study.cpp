@@ -183,12 +183,9 @@ TEST(study, full_example_parses_to_si_values)
     EXPECT_EQ(st.output.path, "out/full.h5");
     EXPECT_EQ(st.output.trajectories, 2U);
     EXPECT_EQ(st.output.trajectories_of, trajectory_choice::valid);
-    // Two draws a sweep point (g = (a, e, rho) with rho fastest), valid under every rule: none where e = 0 (j2_rule1
-    // divides by e), the first two elsewhere (every draw there is valid: tests/test_trajectory_selection.cpp).
-    std::vector<std::uint64_t> kept;
-    for (std::uint64_t g = 0; g < 30; ++g)
-        if ((g / 5) % 3 != 0) kept.insert(kept.end(), {3 * g, 3 * g + 1});
-    EXPECT_EQ(st.output.trajectory_samples, kept);
+    // Two draws a sweep point valid at t = 0 under every rule: none, since j2_rule1 is invalid at e = 0 (it divides
+    // by e) and unbound at every other draw of this study (j2 = 1e-3; a run of it gives invalid_input 30, unbound 60).
+    EXPECT_TRUE(st.output.trajectory_samples.empty());
 
     // Sweep: a (2) x e (3) x rho (5) = 30 points in canonical order; raan, f, z distributed.
     EXPECT_EQ(st.swept, (std::vector<param_id>{param_id::a, param_id::e, param_id::rho}));

@@ -32,7 +32,9 @@ const fs::path source_dir = RELMC_SOURCE_DIR;
 // Text with the whole line that starts with `key` replaced by `line` (which may hold several lines).
 std::string with_line(std::string text, std::string_view key, std::string_view line)
 {
-    const std::size_t at = text.find("\n" + std::string(key));
+    std::string needle(1, '\n'); // not "\n" + key: GCC 12's -Wrestrict false positive on that operator+
+    needle.append(key);
+    const std::size_t at = text.find(needle);
     if (at == std::string::npos) throw std::invalid_argument("no line " + std::string(key));
     const std::size_t end = text.find('\n', at + 1);
     return text.replace(at + 1, end - at - 1, line);
@@ -156,8 +158,12 @@ TEST(TrajectorySelection, EvaluateChunkKeepsTheSelectedSamplesWhateverTheChunks)
                     // and none of these impacts).
                     for (const state6& x : t.truth) EXPECT_TRUE(x.allFinite()) << st.rules[r]->name << " " << t.sample;
                 }
-                if (r > 0) EXPECT_EQ(of_rule, std::vector<std::uint64_t>(kept.end() - of_rule.size(), kept.end()));
-                if (r == 0) kept.insert(kept.end(), of_rule.begin(), of_rule.end());
+                if (r == 0) {
+                    kept.insert(kept.end(), of_rule.begin(), of_rule.end());
+                } else { // every rule keeps the same samples
+                    const auto n = static_cast<std::ptrdiff_t>(of_rule.size());
+                    EXPECT_EQ(of_rule, std::vector<std::uint64_t>(kept.end() - n, kept.end()));
+                }
             }
         }
         EXPECT_EQ(kept, st.output.trajectory_samples) << "chunks of " << chunk;
