@@ -2,6 +2,7 @@
 
 #include "relmc/engine/drag_derivatives.hpp"
 #include "relmc/engine/sampling.hpp"
+#include "relmc/engine/trajectory_selection.hpp"
 #include "relmc/kernels/lvlh.hpp"
 #include "relmc/kernels/models.hpp"
 #include "truth_drift.hpp"
@@ -135,6 +136,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
 
     std::vector<sample_values> samples(count);
     draw_samples(st, first, samples);
+    const std::vector<std::uint8_t> keep_trajectory = trajectory_flags(st, first, count);
     // [m count + i] whether sample i's chief is inside model m's declared domain (models.hpp outside_domain).
     std::vector<std::uint8_t> in_domain(M * count);
     for (std::size_t m = 0; m < M; ++m)
@@ -184,7 +186,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
             if (st.control.enabled) {
                 if (!same_grid) throw std::logic_error("evaluate_chunk: a control batch holds one lane, one grid");
                 std::unique_ptr<bool[]> keep(new bool[B]);
-                for (std::size_t i = 0; i < B; ++i) keep[i] = st.output.keeps_trajectory(samples[b0 + i].index);
+                for (std::size_t i = 0; i < B; ++i) keep[i] = keep_trajectory[b0 + i] != 0;
                 propagate_with_control_batch(st, prop, soa_cview(chief_v), soa_cview(rel_truth_v), t_all,
                                              std::span<const bool>(keep.get(), B), tr,
                                              std::span<control_record>(out.control[r]).subspan(b0, B));
@@ -217,7 +219,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 row.separation0 = row.rel0_H.head<3>().norm();
                 lane_valid[i] = valid;
                 periods[i] = two_pi / mean_motion(s.chief.a, c.mu);
-                if (st.output.keeps_trajectory(s.index)) {
+                if (keep_trajectory[b0 + i] != 0) {
                     sample_trajectory& traj = lane_traj[i];
                     traj.sample = s.index;
                     traj.t = lane_t[i];
@@ -284,7 +286,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                     e.velocity = summarize_errors(vel_err);
                     e.position_normalized = normalized(e.position, row.separation0);
                     e.velocity_normalized = normalized(e.velocity, row.separation0);
-                    if (st.output.keeps_trajectory(samples[b0 + i].index)) {
+                    if (keep_trajectory[b0 + i] != 0) {
                         std::vector<state6> series(K);
                         for (std::size_t k = 0; k < K; ++k) series[k] = predicted(i, k);
                         lane_traj[i].model.push_back(std::move(series));
@@ -297,7 +299,7 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                 }
             }
             for (std::size_t i = 0; i < B; ++i)
-                if (st.output.keeps_trajectory(samples[b0 + i].index))
+                if (keep_trajectory[b0 + i] != 0)
                     out.trajectories[r].push_back(std::move(lane_traj[i]));
         }
     }

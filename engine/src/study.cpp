@@ -873,6 +873,9 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
     if (st.output.trajectories > st.samples)
         p.fail(*traj_field, fmt::format("trajectories must be <= [study] samples ({}): it is a count per sweep point",
                                         st.samples));
+    if (st.output.trajectories > max_trajectories / st.sweep_points)
+        p.fail(*traj_field, fmt::format("trajectories x sweep points = {} x {} exceeds {} stored trajectories",
+                                        st.output.trajectories, st.sweep_points, max_trajectories));
     st.output.trajectory_samples = select_trajectory_samples(st);
     return st;
 }

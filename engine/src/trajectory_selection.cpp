@@ -57,6 +57,15 @@ std::vector<std::uint64_t> select_trajectory_samples(const study& st)
     return kept;
 }
 
+std::vector<std::uint8_t> trajectory_flags(const study& st, std::uint64_t first, std::uint64_t count)
+{
+    std::vector<std::uint8_t> keep(count, 0);
+    const std::vector<std::uint64_t>& kept = st.output.trajectory_samples;
+    for (auto it = std::lower_bound(kept.begin(), kept.end(), first); it != kept.end() && *it < first + count; ++it)
+        keep[*it - first] = 1;
+    return keep;
+}
+
 std::vector<std::uint64_t> kept_per_sweep_point(const std::vector<std::uint64_t>& kept, std::uint64_t sweep_points,
                                                 std::uint64_t samples_per_point)
 {

@@ -69,6 +69,10 @@ inline constexpr std::uint64_t max_orbits = 1'000'000;
 inline constexpr std::uint64_t max_time_points = 10'000'000;
 // Largest number of values of a grid (count).
 inline constexpr std::uint64_t max_grid_count = 1'000'000;
+// Most stored trajectories ([output] trajectories x sweep points): the parser lists the kept samples and, for
+// trajectories_of = "valid", initializes up to 64 draws a kept one (trajectory_selection.hpp), before any estimate
+// of the run's size can refuse it.
+inline constexpr std::uint64_t max_trajectories = 1'048'576;
 // Longest study name ([study] name; it names the default output file).
 inline constexpr std::size_t max_name_length = 200;
 // Largest study file relmc reads (a study is a few kB; this bounds a read of a wrong file).

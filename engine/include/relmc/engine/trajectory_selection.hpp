@@ -36,6 +36,10 @@ inline constexpr std::uint64_t trajectory_scan_factor = 64; //!< [-] "valid" loo
 // "valid", nothing with "all".
 [[nodiscard]] std::vector<std::uint64_t> select_trajectory_samples(const study& st);
 
+// [-] 1 where sample first + i keeps its trajectory, i < count (evaluate_chunk's predicate; out of line on purpose:
+// evaluate_chunk's code, and so its floating-point contractions, stay those of a plain array read).
+[[nodiscard]] std::vector<std::uint8_t> trajectory_flags(const study& st, std::uint64_t first, std::uint64_t count);
+
 // [-] Kept samples per sweep point of a sorted list (samples_per_point = [study] samples): row g counts g's.
 [[nodiscard]] std::vector<std::uint64_t> kept_per_sweep_point(const std::vector<std::uint64_t>& kept,
                                                               std::uint64_t sweep_points,
