@@ -181,7 +181,7 @@ TEST(study, full_example_parses_to_si_values)
     EXPECT_TRUE(st.time.explicit_times);
     EXPECT_EQ(st.time.t_s, (std::vector<double>{0.0, 60.0, 120.5}));
     EXPECT_EQ(st.output.path, "out/full.h5");
-    EXPECT_EQ(st.output.trajectories, 2U);
+    EXPECT_EQ(st.output.per_sweep_point, 2U);
     EXPECT_EQ(st.output.trajectories_of, trajectory_choice::valid);
     // Two draws a sweep point valid at t = 0 under every rule: none, since j2_rule1 is invalid at e = 0 (it divides
     // by e) and unbound at every other draw of this study (j2 = 1e-3; a run of it gives invalid_input 30, unbound 60).
@@ -216,7 +216,7 @@ TEST(study, minimal_example_takes_the_documented_defaults)
     EXPECT_EQ(st.time.orbits, 2U);
     EXPECT_EQ(st.time.points_per_orbit, 64U);
     EXPECT_EQ(st.output.path, "t.h5");
-    EXPECT_EQ(st.output.trajectories, 0U);
+    EXPECT_EQ(st.output.per_sweep_point, 0U);
     EXPECT_TRUE(st.swept.empty());
     EXPECT_TRUE(st.random.empty());
     EXPECT_EQ(st.total_samples, 1U);

@@ -25,7 +25,7 @@ namespace {
 // have fewer valid draws than asked.
 void print_trajectory_selection(const study& st)
 {
-    const std::uint64_t K = st.output.trajectories;
+    const std::uint64_t K = st.output.per_sweep_point;
     if (K == 0) return;
     const bool all = st.output.trajectories_of == trajectory_choice::all;
     const std::vector<std::uint64_t> per =

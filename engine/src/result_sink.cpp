@@ -187,7 +187,7 @@ result_metadata study_result_metadata(const study& st)
     m.constants_preset = st.constants_preset;
     m.constants = st.consts;
     m.deputy_velocity = st.deputy_velocity == velocity_frame::inertial ? "inertial" : "rotating";
-    m.trajectories_per_sweep_point = st.output.trajectories;
+    m.trajectories_per_sweep_point = st.output.per_sweep_point;
     m.trajectories_of = st.output.trajectories_of == trajectory_choice::all ? "all" : "valid";
     const truth_options truth = study_truth_options(st);
     m.truth_integrator = std::string(to_string(truth.integrator));

@@ -128,13 +128,13 @@ std::string refusal(const run_estimate& e, const study& st, std::uint64_t existi
         return fmt::format(
             "the run needs about {:.0f} MB of memory, {:.0f} MB are available: reduce {}{}, or --threads",
             mb(e.memory_bytes), mb(e.memory_available), time_keys,
-            st.output.trajectories > 0 ? ", [output] trajectories" : "");
+            st.output.per_sweep_point > 0 ? ", [output] trajectories" : "");
     const std::uint64_t still = e.file_bytes > existing_file_bytes ? e.file_bytes - existing_file_bytes : 0;
     if (e.disk_available > 0 && still > e.disk_available)
         return fmt::format("the result file needs up to {:.0f} MB, {:.0f} MB are free on its file system: reduce "
                            "[study] samples (or the sweep){}, or write it elsewhere (--output)",
                            mb(still), mb(e.disk_available),
-                           st.output.trajectories > 0 ? ", [output] trajectories" : "");
+                           st.output.per_sweep_point > 0 ? ", [output] trajectories" : "");
     return {};
 }
 

@@ -736,7 +736,7 @@ void parse_output_section(const parser& p, const section& sec, study& st, std::o
         if (st.output.path.empty()) p.fail(*f, "path must not be empty");
     }
     if (auto f = sec.get("trajectories")) {
-        st.output.trajectories = get_count(p, *f, 0, "trajectories");
+        st.output.per_sweep_point = get_count(p, *f, 0, "trajectories");
         traj_field = f;
     }
     if (auto f = sec.get("trajectories_of"))
@@ -870,12 +870,12 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
         p.fail(*samples_field,
                fmt::format("method = \"sobol\" allows at most {} samples per sweep point", max_sobol_samples));
     st.total_samples = st.sweep_points * st.samples;
-    if (st.output.trajectories > st.samples)
+    if (st.output.per_sweep_point > st.samples)
         p.fail(*traj_field, fmt::format("trajectories must be <= [study] samples ({}): it is a count per sweep point",
                                         st.samples));
-    if (st.output.trajectories > max_trajectories / st.sweep_points)
+    if (st.output.per_sweep_point > max_trajectories / st.sweep_points)
         p.fail(*traj_field, fmt::format("trajectories x sweep points = {} x {} exceeds {} stored trajectories",
-                                        st.output.trajectories, st.sweep_points, max_trajectories));
+                                        st.output.per_sweep_point, st.sweep_points, max_trajectories));
     st.output.trajectory_samples = select_trajectory_samples(st);
     return st;
 }

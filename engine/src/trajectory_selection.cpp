@@ -35,7 +35,7 @@ bool valid_at_start(const study& st, rule_id rule, const sample_values& s)
 
 std::vector<std::uint64_t> select_trajectory_samples(const study& st)
 {
-    const std::uint64_t K = std::min(st.output.trajectories, st.samples);
+    const std::uint64_t K = std::min(st.output.per_sweep_point, st.samples);
     std::vector<std::uint64_t> kept;
     if (K == 0) return kept;
     const bool all = st.output.trajectories_of == trajectory_choice::all;

@@ -87,7 +87,9 @@ enum class trajectory_choice {
 
 struct output_config {
     std::string path;               //!< result file (as written in the study; default "<study name>.h5")
-    std::uint64_t trajectories = 0; //!< [-] K: draws per sweep point that keep their trajectories (<= samples)
+    //! [-] [output] trajectories, K: draws per sweep point that keep their trajectories (<= samples). Not named
+    //! `trajectories`: it is no longer a count of samples from 0 (trajectory_samples lists them).
+    std::uint64_t per_sweep_point = 0;
     trajectory_choice trajectories_of = trajectory_choice::valid; //!< which K draws
     //! [-] the kept sample indices, sorted (select_trajectory_samples, filled by the parser): at most K a sweep
     //! point, fewer where a sweep point has fewer than K valid draws
