@@ -5,6 +5,7 @@
 
 #include "relmc/engine/domains.hpp"
 #include "relmc/engine/input_file.hpp"
+#include "relmc/engine/trajectory_selection.hpp"
 #include "relmc/kernels/force_registry.hpp"
 
 #include <fmt/format.h>
@@ -728,16 +729,20 @@ void parse_time_section(const parser& p, const section& sec, study& st)
 
 void parse_output_section(const parser& p, const section& sec, study& st, std::optional<field>& traj_field)
 {
-    sec.allow_only({"path", "trajectories"});
+    sec.allow_only({"path", "trajectories", "trajectories_of"});
     st.output.path = st.name + ".h5";
     if (auto f = sec.get("path")) {
         st.output.path = get_string(p, *f);
         if (st.output.path.empty()) p.fail(*f, "path must not be empty");
     }
     if (auto f = sec.get("trajectories")) {
-        st.output.trajectories = get_count(p, *f, 0, "trajectories");
+        st.output.per_sweep_point = get_count(p, *f, 0, "trajectories");
         traj_field = f;
     }
+    if (auto f = sec.get("trajectories_of"))
+        st.output.trajectories_of =
+            get_choice(p, *f, std::array{"valid", "all"}, "trajectories_of") == "all" ? trajectory_choice::all
+                                                                                       : trajectory_choice::valid;
 }
 
 // [control] (optional): Hou sec. 4 loose control (hou_control.hpp). Needs the [time] grid in chief revolutions.
@@ -865,8 +870,13 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
         p.fail(*samples_field,
                fmt::format("method = \"sobol\" allows at most {} samples per sweep point", max_sobol_samples));
     st.total_samples = st.sweep_points * st.samples;
-    if (st.output.trajectories > st.total_samples)
-        p.fail(*traj_field, fmt::format("trajectories must be <= the number of samples ({})", st.total_samples));
+    if (st.output.per_sweep_point > st.samples)
+        p.fail(*traj_field, fmt::format("trajectories must be <= [study] samples ({}): it is a count per sweep point",
+                                        st.samples));
+    if (st.output.per_sweep_point > max_trajectories / st.sweep_points)
+        p.fail(*traj_field, fmt::format("trajectories x sweep points = {} x {} exceeds {} stored trajectories",
+                                        st.output.per_sweep_point, st.sweep_points, max_trajectories));
+    st.output.trajectory_samples = select_trajectory_samples(st);
     return st;
 }
 
