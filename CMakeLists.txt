@@ -48,12 +48,15 @@ add_custom_target(relmc_commit
   COMMENT "relmc: source commit" VERBATIM)
 
 # --- kernels: pure maths --------------------------------------------------------------------------
-file(GLOB RELMC_KERNEL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/kernels/src/*.cpp)
+# Sources in the folders of docs/architecture.md (kernels/src/<area>/); their private headers are included by their
+# path below kernels/src ("core/lane_ops.hpp"), so that a folder's private header is reached the same way from any.
+file(GLOB_RECURSE RELMC_KERNEL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/kernels/src/*.cpp)
 add_library(relmc_kernels STATIC ${RELMC_KERNEL_SOURCES})
 add_library(relmc::kernels ALIAS relmc_kernels)
 set_target_properties(relmc_kernels PROPERTIES EXPORT_NAME kernels OUTPUT_NAME relmc_kernels)
 target_include_directories(relmc_kernels PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/kernels/include>
-                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                                         PRIVATE ${PROJECT_SOURCE_DIR}/kernels/src)
 # ERFA (time scales, Earth rotation, Sun and Moon) is private; users of the installed static library link it by name.
 target_link_libraries(relmc_kernels PUBLIC Eigen3::Eigen mvec
                                     PRIVATE $<BUILD_INTERFACE:relmc::erfa> $<INSTALL_INTERFACE:erfa>)
@@ -68,7 +71,7 @@ target_compile_options(relmc_kernels PRIVATE -fno-math-errno)
 target_compile_options(relmc_kernels PUBLIC $<BUILD_INTERFACE:-Wno-psabi>)
 
 # --- engine: orchestration, truth, studies, output ------------------------------------------------
-file(GLOB RELMC_ENGINE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/src/*.cpp)
+file(GLOB_RECURSE RELMC_ENGINE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/src/*.cpp)
 add_library(relmc_engine STATIC ${RELMC_ENGINE_SOURCES})
 add_library(relmc::engine ALIAS relmc_engine)
 set_target_properties(relmc_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME relmc_engine)
@@ -79,7 +82,8 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth.cpp PROPERTIE
 set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth_nystrom.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-mprefer-vector-width=512")
 target_include_directories(relmc_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine/include>
-                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                                        PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 # The shipped coefficient files (data/gravity) are found here unless RELMC_DATA_DIR says otherwise (truth_forces.hpp).
 set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth_forces.cpp PROPERTIES
                             COMPILE_DEFINITIONS "RELMC_DATA_DIR_DEFAULT=\"${PROJECT_SOURCE_DIR}/data\"")

@@ -1,8 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test program per header under test: tests/test_<concept>.cpp.
-file(GLOB RELMC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# One test program per header under test: tests/<lib>/<area>/test_<concept>.cpp for relmc/<lib>/<area>/<concept>.hpp.
+file(GLOB_RECURSE RELMC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${RELMC_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
