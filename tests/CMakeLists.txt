@@ -67,6 +67,11 @@ if(TARGET relmc_mpi)
   endforeach()
 endif()
 
+# The include direction of docs/architecture.md over every #include line (its rules are that page's tables).
+add_test(NAME include_direction COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_include_direction.py
+                                        ${PROJECT_SOURCE_DIR})
+set_tests_properties(include_direction PROPERTIES LABELS unit)
+
 # Post-processing script check (Debian's python3 has h5py and matplotlib; pyenv's may not).
 add_test(NAME py_plot_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/test_plot_study.py
                                     $<TARGET_FILE:relmc> ${PROJECT_SOURCE_DIR})
