@@ -148,6 +148,15 @@ if(RELMC_PYTHON)
   add_subdirectory(python)
 endif()
 
+# Formatting with the repository's .clang-format (scripts/format.sh): `format` rewrites relmc's C++ files in place,
+# `format-check` lists those that differ; ctest format_check (tests/CMakeLists.txt) runs the check in `make test`.
+find_program(RELMC_CLANG_FORMAT NAMES clang-format clang-format-14)
+if(RELMC_CLANG_FORMAT)
+  add_custom_target(format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh ${RELMC_CLANG_FORMAT} VERBATIM)
+  add_custom_target(format-check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check ${RELMC_CLANG_FORMAT}
+                    VERBATIM)
+endif()
+
 if(RELMC_INSTALL)
   include(relmc_install) # relmc, libraries, headers, relmcConfig.cmake exporting relmc::kernels / relmc::engine
 endif()

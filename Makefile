@@ -17,7 +17,7 @@ RELMC_WERROR ?= OFF
 UPDATE_DOCS ?= 0
 CMAKE_ARGS ?=
 
-.PHONY: all deps configure build relmc python run test bench figures clean asan
+.PHONY: all deps configure build relmc python run test bench figures clean asan format format-check
 
 all: build
 
@@ -79,6 +79,13 @@ asan: deps
 	  -DRELMC_ARCH=$(RELMC_ARCH) $(CMAKE_ARGS)
 	cmake --build build-asan -j$(JOBS)
 	ctest --test-dir build-asan --output-on-failure -j$(JOBS)
+
+# clang-format with .clang-format over every tracked C++ file (scripts/format.sh): format rewrites, format-check
+# lists what differs and fails (ctest format_check runs the same check in `make test`).
+format:
+	@bash scripts/format.sh
+format-check:
+	@bash scripts/format.sh --check
 
 # Build outputs only: results/ (study files, benchmark JSON) is the user's and stays.
 clean:

@@ -16,6 +16,7 @@ packages=(
   python3 python3-h5py python3-numpy python3-scipy            # /usr/bin/python3 for scripts, tests, baselines
   python3-matplotlib python3-pandas
   clang libclang-rt-14-dev                                    # libFuzzer harnesses (fuzz/, ctest label fuzz)
+  clang-format                                                # make format, ctest format_check (scripts/format.sh)
   octave python3-tables                                       # the other readers the result-file tests open files with
   gnuplot-nox fonts-freefont-otf                              # Octave's headless plots (tests/octave: -dpngcairo)
   pybind11-dev python3-pybind11 python3-dev                   # the relmc Python module (python/, docs/python.md)

@@ -72,6 +72,12 @@ add_test(NAME include_direction COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_
                                         ${PROJECT_SOURCE_DIR})
 set_tests_properties(include_direction PROPERTIES LABELS unit)
 
+# Every C++ file follows .clang-format (scripts/format.sh --check: one line against the style fails it).
+if(RELMC_CLANG_FORMAT)
+  add_test(NAME format_check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check ${RELMC_CLANG_FORMAT})
+  set_tests_properties(format_check PROPERTIES LABELS unit)
+endif()
+
 # Post-processing script check (Debian's python3 has h5py and matplotlib; pyenv's may not).
 add_test(NAME py_plot_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/test_plot_study.py
                                     $<TARGET_FILE:relmc> ${PROJECT_SOURCE_DIR})
