@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Compare two relmc result files dataset by dataset, byte for byte (docs/hdf5-schema.md).
 
-Usage: compare_results.py A.h5 B.h5
+Usage: compare_results.py [--ignore-attribute NAME]... A.h5 B.h5
 
 Every dataset outside /checkpoint must exist in both files with the same shape, dtype and bytes (so NaNs compare
 equal, and -0.0 differs from +0.0). /checkpoint holds the writer's resume state in two slots written alternately:
@@ -9,7 +9,8 @@ which slot holds the newest state depends on how many checkpoints the run wrote 
 are not compared by name; instead the state of each file's best slot (the one holding the most chunks, as the
 writer's resume takes it) must be the same words: chunk list and merged error-vs-time accumulators, whose
 serialization is canonical (statistics.hpp). Attributes of every group and dataset are compared too, except the
-wall-clock stamps creation_time and completion_time.
+wall-clock stamps creation_time and completion_time, and any attribute named by --ignore-attribute (files of two
+builds of one source change, scripts/compare_builds.sh: engine_commit).
 Also requires that both files hold /results and, if either holds /trajectories, both do. Exit 0 when identical;
 otherwise prints every difference (first differing element of each dataset) and exits 1.
 """
@@ -147,6 +148,10 @@ def compare(path_a, path_b):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
+    args = sys.argv[1:]
+    while len(args) > 2 and args[0] == "--ignore-attribute":
+        SKIP_ATTRS.add(args[1])
+        args = args[2:]
+    if len(args) != 2 or args[0].startswith("--"):
         sys.exit(__doc__)
-    sys.exit(compare(sys.argv[1], sys.argv[2]))
+    sys.exit(compare(args[0], args[1]))
