@@ -112,9 +112,9 @@ TEST(j2_linear_map, deltas_are_the_map_times_the_state)
     for (int k = 0; k < 5; ++k) EXPECT_EQ(d[k], m[k]);
 }
 
-// Batch lanes against the finite-difference Jacobian of the exact element map (finite_difference_map above,
-// independent of eqs (23)-(27)) applied to each lane's state.
-TEST(j2_linear_map, batch_lanes_equal_finite_difference_map)
+// j2_linear_deltas (L * state) against the finite-difference Jacobian of the exact element map
+// (finite_difference_map above, independent of eqs (23)-(27)) applied to each state.
+TEST(j2_linear_map, deltas_equal_finite_difference_map)
 {
     double worst = 0.0;
     for (std::size_t n : {1u, 5u, 33u}) {
@@ -128,10 +128,11 @@ TEST(j2_linear_map, batch_lanes_equal_finite_difference_map)
             s << 100 + t, -50 * t, 30 - t, 0.1 * t, -0.2, 0.05 * t;
             set_lane6({rel, n}, k, s);
         }
-        j2_linear_deltas_batch(hou2012, soa_cview{el, n}, soa_cview{rel, n}, soa_view{out, n});
         for (std::size_t k = 0; k < n; ++k) {
             const elements ch = lane_elements(soa_cview{el, n}, k);
             const state6 s = lane6(soa_cview{rel, n}, k);
+            const vec5 d = j2_linear_deltas(hou2012, ch, s);
+            for (std::size_t r = 0; r < 5; ++r) out[r * n + k] = d[static_cast<Eigen::Index>(r)];
             const mat56 F = finite_difference_map(hou2012, ch);
             const vec5 ref = F * s;
             const double nm = mean_motion(ch.a, hou2012.mu);

@@ -131,24 +131,3 @@ TEST(j2_mean_rates, args_from_cartesian_equal_args_from_elements)
         EXPECT_NEAR(y.sin_phi, x.sin_phi, 1e-13);
     }
 }
-
-TEST(j2_mean_rates, batch_equals_scalar)
-{
-    for (std::size_t n : {1u, 2u, 5u, 8u, 33u}) {
-        std::vector<double> el(6 * n), out(4 * n);
-        for (std::size_t k = 0; k < n; ++k) {
-            const elements& s = sample_orbits[k % sample_orbits.size()];
-            const double t = static_cast<double>(k);
-            const elements v{s.a * (1 + 0.01 * t), s.e, s.i + 0.01 * t, s.raan, s.argp, s.f + 0.3 * t};
-            set_lane_elements({el, n}, k, v);
-        }
-        j2_mean_rates_batch(hou2012, soa_cview{el, n}, soa_view{out, n});
-        for (std::size_t k = 0; k < n; ++k) {
-            const j2_rates r = j2_mean_rates(hou2012, lane_elements(soa_cview{el, n}, k));
-            EXPECT_EQ(out[0 * n + k], r.raan_dot);
-            EXPECT_EQ(out[1 * n + k], r.argp_dot);
-            EXPECT_EQ(out[2 * n + k], r.mean_anomaly_dot);
-            EXPECT_EQ(out[3 * n + k], r.argp_mean_dot);
-        }
-    }
-}

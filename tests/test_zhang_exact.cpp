@@ -296,7 +296,7 @@ TEST(zhang_exact, batch_equals_scalar)
 {
     std::mt19937_64 rng(26);
     for (std::size_t n : {1u, 2u, 5u, 8u, 33u}) {
-        std::vector<double> chief(6 * n), rel(6 * n), out(6 * n), out_ext(6 * n);
+        std::vector<double> chief(6 * n), rel(6 * n), out(6 * n);
         std::vector<sample> ss;
         for (std::size_t i = 0; i < n; ++i) {
             ss.push_back(random_sample(rng, 1.0, 1.0e6));
@@ -305,14 +305,9 @@ TEST(zhang_exact, batch_equals_scalar)
         }
         const double t = 12345.0;
         predict_batch(zhang_exact_model, egm2008, {chief, n}, {rel, n}, t, {out, n});
-        zhang_exact_predict_extended_batch(egm2008, {chief, n}, {rel, n}, t, {out_ext, n});
         for (std::size_t i = 0; i < n; ++i) {
             const state6 s = predict(zhang_exact_model, egm2008, ss[i].el, ss[i].rel0, t);
-            const state6 q = zhang_exact_predict_extended(egm2008, ss[i].el, ss[i].rel0, t);
-            for (int j = 0; j < 6; ++j) {
-                EXPECT_EQ(out[j * n + i], s[j]) << "lane " << i;
-                EXPECT_EQ(out_ext[j * n + i], q[j]) << "lane " << i;
-            }
+            for (int j = 0; j < 6; ++j) EXPECT_EQ(out[j * n + i], s[j]) << "lane " << i;
         }
         predict_batch(zhang_exact_model, egm2008, {chief, n}, {rel, n}, t, {rel, n}); // in place
         for (std::size_t k = 0; k < 6 * n; ++k) EXPECT_EQ(rel[k], out[k]);

@@ -47,13 +47,4 @@ vec5 j2_linear_deltas(const constants& c, const elements& chief, const state6& r
     return j2_linear_map(c, chief) * rel_w_H;
 }
 
-void j2_linear_deltas_batch(const constants& c, soa_cview chief, soa_cview rel_w, soa_view out) noexcept
-{
-    const std::size_t n = chief.n;
-    for (std::size_t k = 0; k < n; ++k) {
-        const vec5 d = j2_linear_deltas(c, lane_elements(chief, k), lane6(rel_w, k));
-        for (std::size_t j = 0; j < 5; ++j) out.at(j, k) = d[static_cast<Eigen::Index>(j)];
-    }
-}
-
 } // namespace relmc

@@ -116,16 +116,4 @@ mat35 j2_rate_partials(const constants& c, const j2_rate_args& x) noexcept
     return p;
 }
 
-void j2_mean_rates_batch(const constants& c, soa_cview el, soa_view out) noexcept
-{
-    const std::size_t n = el.n;
-    for (std::size_t k = 0; k < n; ++k) {
-        const j2_rates r = j2_mean_rates(c, lane_elements(el, k));
-        out.at(0, k) = r.raan_dot;
-        out.at(1, k) = r.argp_dot;
-        out.at(2, k) = r.mean_anomaly_dot;
-        out.at(3, k) = r.argp_mean_dot;
-    }
-}
-
 } // namespace relmc

@@ -280,11 +280,4 @@ state6 zhang_exact_predict_extended(const constants& c, const elements& chief0, 
     return propagate_ld(c.mu, chief0.a, rel0_H, t);
 }
 
-void zhang_exact_predict_extended_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t,
-                                        soa_view out) noexcept
-{
-    const std::size_t n = rel0.n;
-    for (std::size_t i = 0; i < n; ++i) set_lane6(out, i, propagate_ld(c.mu, chief0.at(0, i), lane6(rel0, i), t));
-}
-
 } // namespace relmc

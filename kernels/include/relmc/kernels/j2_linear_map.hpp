@@ -34,7 +34,4 @@ using vec5 = Eigen::Matrix<double, 5, 1>;
 // L * rel_w_H (inertial-difference velocity).
 [[nodiscard]] vec5 j2_linear_deltas(const constants& c, const elements& chief, const state6& rel_w_H) noexcept;
 
-// Batch form: chief 6 x n elements, rel_w 6 x n (inertial-difference velocity), out 5 x n.
-void j2_linear_deltas_batch(const constants& c, soa_cview chief, soa_cview rel_w, soa_view out) noexcept;
-
 } // namespace relmc

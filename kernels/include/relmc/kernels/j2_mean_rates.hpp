@@ -62,9 +62,4 @@ struct j2_rates {
 using mat35 = Eigen::Matrix<double, 3, 5>;
 [[nodiscard]] mat35 j2_rate_partials(const constants& c, const j2_rate_args& x) noexcept;
 
-// Batch form: el is 6 x n elements (a, e, i, raan, argp, f); out is 4 x n rows
-// (raan_dot, argp_dot, mean_anomaly_dot, argp_mean_dot) [rad/s].
-inline constexpr std::size_t j2_rates_components = 4;
-void j2_mean_rates_batch(const constants& c, soa_cview el, soa_view out) noexcept;
-
 } // namespace relmc

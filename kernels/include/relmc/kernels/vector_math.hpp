@@ -364,34 +364,4 @@ void model_kernel_of(const model_batch& in, std::span<const double> t, std::span
     run_batch_times<F>(in.c, in.chief0, in.rel0, t, out);
 }
 
-// ---- models that read more: chief inputs and options (models.hpp model_batch) ----------------------------------
-
-inline constexpr std::size_t max_chief_inputs = 2; //!< [-] chief transforms a model may ask for
-
-// One block's lanes of everything a model_batch holds: osculating chief, derived chief inputs, relative state.
-struct block_inputs {
-    vd chief[6];
-    vd chief_inputs[max_chief_inputs][6]; //!< [q] the model entry's chief_inputs[q]; unused slots zero
-    vd rel[6];
-};
-
-// A block function of a model that reads block_inputs (and in.options, in.c).
-using full_block_fn = void (*)(const model_batch& in, const block_inputs& b, const double* t, std::size_t nt,
-                               const block_out& out);
-
-// The registry kernel of a full block function: lanes in blocks of `width` as run_blocks, out as run_batch_times.
-template <full_block_fn F>
-void full_model_kernel_of(const model_batch& in, std::span<const double> t, std::span<double> out) noexcept
-{
-    const std::size_t n = in.rel0.n;
-    for (std::size_t i0 = 0; i0 < n; i0 += width) {
-        const std::size_t m = std::min(width, n - i0);
-        block_inputs b;
-        load_block(in.chief0, in.rel0, i0, m, b.chief, b.rel);
-        for (std::size_t q = 0; q < in.chief_inputs.size() && q < max_chief_inputs; ++q)
-            for (std::size_t j = 0; j < 6; ++j) b.chief_inputs[q][j] = load(in.chief_inputs[q].comp(j) + i0, m);
-        F(in, b, t.data(), t.size(), block_out{out.data() + i0, n, 6 * n, m});
-    }
-}
-
 } // namespace relmc::simd

@@ -58,10 +58,8 @@ struct zhang_exact_coefficients {
 // phase).
 extern const model_entry zhang_exact_model;
 
-// Long double versions of the two above.
+// Long double version of the model's map (the tests' reference).
 [[nodiscard]] state6 zhang_exact_predict_extended(const constants& c, const elements& chief0, const state6& rel0_H,
                                                   double t) noexcept;
-void zhang_exact_predict_extended_batch(const constants& c, soa_cview chief0, soa_cview rel0, double t,
-                                        soa_view out) noexcept;
 
 } // namespace relmc
