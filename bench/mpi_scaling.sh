@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# MPI benchmark (issue 14; docs/cluster.md): usage bench/mpi_scaling.sh RELMC [OUT.md]
+# MPI benchmark (docs/cluster.md "Measured on this machine"): usage bench/mpi_scaling.sh RELMC [OUT.md]
 #  1. Scaling on this machine for a truth-dominated study (bench/studies/mpi_truth.toml): 1 process x 1 thread, then
 #     mpirun -np 2 x 1 thread, in the same run, the ratio of wall times (target >= 1.85x); and ranks x threads mixes
 #     (1 x 2, 2 x 2, 4 x 1). Every MPI output is compared with the 1 x 1 file (tests/py/compare_results.py).

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Peak resident memory against the time grid (issue 15: memory bounded by design). Runs studies/default.toml with
+# Peak resident memory against the time grid (docs/targets.md section 3, memory: O(threads x batch), bounded by design). Runs studies/default.toml with
 # [time] points_per_orbit = 64 (321 points), 1000 (5001 points) and 4000 (20001 points) under
 # /usr/bin/time -f "%e %M" and prints one line each: points, wall seconds, peak RSS [MB], relmc's own estimate;
 # then checks that `relmc validate` refuses samples = 10^12 (exit 2) at once. Targets: 5001 points under 1 GB,

@@ -66,8 +66,8 @@ ANALYTIC_TARGETS = [  # (model in the benchmark name, label, evals/s on 2 thread
     ("gim_alfriend", "gim_alfriend", 2e6),
 ]
 BATCH_VS_SCALAR_TARGET = 4.0  # per core (1 thread)
-TRUTH_TARGET = 5e5  # sample-orbits/s on 2 threads (issue 10)
-TRUTH_VS_CVODE_TARGET = 10.0  # the default (RKN 8(6)) vs the CVODE batch path, same run, equal accuracy (issue 10)
+TRUTH_TARGET = 5e5  # sample-orbits/s on 2 threads (docs/targets.md section 3, truth)
+TRUTH_VS_CVODE_TARGET = 10.0  # the default (RKN 8(6)) vs the CVODE batch path, same run, equal accuracy (docs/targets.md section 3)
 TRUTH_VS_PER_SAMPLE_TARGET = 20.0
 TRUTH_ACCURACY = 1e-9  # relative accuracy on the separation
 SCALING_TARGET = 1.85  # 2 threads / 1 thread

@@ -150,7 +150,7 @@ TEST(lvlh, true_rate_is_the_rate_of_the_frame_axes)
 
 // The rotating-frame velocity the truth stores (rel_H) against a fourth-order central difference of the LVLH
 // positions it stores, under J2 and under J2 + Moon, on the deputy of the default study's `given` sample 777
-// (issue 10: its separation grows to ~1e5 m, where the two-body rate was off by up to 0.36 m/s).
+// (its separation grows to ~1e5 m, where the two-body rate was off by up to 0.36 m/s).
 TEST(lvlh, truth_rotating_velocity_is_derivative_of_lvlh_positions)
 {
     const study st = parse_study_file(std::string(RELMC_SOURCE_DIR) + "/studies/default.toml");

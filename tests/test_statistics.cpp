@@ -483,7 +483,7 @@ TEST(TimeSeriesAccumulator, DeserializeRejectsTruncatedState)
 
 } // namespace
 
-// --- memory bounded by design (issue 15) ----------------------------------------------------------------------
+// --- memory bounded by design (docs/targets.md section 3) ------------------------------------------------------------
 
 // The windowed exact_sum stores only the limbs the values touched: a sum of values within a few binades holds a
 // handful of limbs (not the 70 of the full range), and widening the window later (a huge and a tiny value, then

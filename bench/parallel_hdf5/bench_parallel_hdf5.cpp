@@ -1,4 +1,4 @@
-// Writer rank or parallel HDF5 (issue 14; docs/cluster.md, "Writer rank or parallel HDF5"): how fast can P MPI
+// Writer rank or parallel HDF5 (docs/cluster.md, "Writer rank or parallel HDF5"): how fast can P MPI
 // ranks put the rows they computed into one HDF5 file?
 //
 //   mpirun -np P bench_parallel_hdf5 DIR [CHUNKS] [CHUNK_ROWS]

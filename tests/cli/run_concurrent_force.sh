@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A concurrent --force (issue 15, finding 1): while a run writes d.h5, a second `relmc run --force` (and a
+# A concurrent --force (docs/targets.md section 4; README "When a run is interrupted or fails"): while a run writes d.h5, a second `relmc run --force` (and a
 # --resume, and a plain run) on the same output is refused with exit 2 and one line naming the lock, before it
 # touches the file; the first run completes to the same bytes as an undisturbed run. `relmc info` reads the file
 # meanwhile (no writer lock needed) and shows its progress.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A damaged file (issue 15, finding 6): 4 KiB of random bytes over a trajectory chunk of an interrupted run.
+# A damaged file (docs/targets.md section 4, bad input and faults): 4 KiB of random bytes over a trajectory chunk of an interrupted run.
 # `relmc info --verify` and `relmc run --resume` must refuse it (non-zero exit, one line naming the damaged
 # dataset) and --resume must leave it unchanged (never marked complete). The Fletcher32 checksum of every chunked
 # dataset is what makes the damage visible; an undamaged interrupted file passes --verify (the check can pass).

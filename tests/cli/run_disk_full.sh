@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A full disk (issue 15, finding 2), on a small tmpfs (root only; skipped otherwise): the run stops with a non-zero
+# A full disk (docs/targets.md section 4), on a small tmpfs (root only; skipped otherwise): the run stops with a non-zero
 # exit and one line saying the disk is full, with no crash (no exit >= 128) and a file that `relmc info --verify`
 # accepts; after space is freed (the tmpfs is enlarged), `relmc run --resume` completes it to the same bytes as an
 # uninterrupted run. A study whose estimated output exceeds the free space is refused up front (exit 2).

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every output-path problem and bad study path (issue 15, finding 7) exits 2 with one line naming the path and
+# Every output-path problem and bad study path (docs/targets.md section 4) exits 2 with one line naming the path and
 # the reason, and writes nothing: a missing directory, a read-only file system (root: a read-only tmpfs), a
 # directory as the output (with --force too), /dev/full, a name too long, a directory as the study file, a
 # study named "." (which would write the hidden file "..h5").

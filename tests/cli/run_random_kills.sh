@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Kills at random times (issue 15, finding 3): SIGINT, SIGTERM or SIGKILL at a random moment of a run, a third of
+# Kills at random times (docs/targets.md section 4: an interrupted run resumes to the same bytes): SIGINT, SIGTERM or SIGKILL at a random moment of a run, a third of
 # them within its first 0.1 s (while the file is being created). After every kill the output path holds either
 # no file (killed before the skeleton was complete; then a plain re-run must start without --force) or a file
 # that opens, that `relmc info --verify` accepts, and that `relmc run --resume` completes to the same bytes

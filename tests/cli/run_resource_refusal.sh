@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Studies a machine cannot hold (issue 15, finding 4): `validate` and `run` print the estimated memory and output
+# Studies a machine cannot hold (docs/targets.md sections 3 and 4): `validate` and `run` print the estimated memory and output
 # size and refuse with exit 2 and one line naming what to change - a study needing more memory than there is
 # (a huge trajectory request), one whose output exceeds the free disk (samples = 10^12) - before writing
 # anything; the default study is accepted and its estimate printed.
