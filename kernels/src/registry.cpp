@@ -1,7 +1,8 @@
 // The registry: every prediction model and initialization rule, one line each, in the order `relmc models` lists
-// them. An entry is defined in its kernel's source file (name, source, validity, inputs, kernel); this file only
-// lists it, and dispatches to it. docs/adding-a-model.md: adding a model is its kernel file, its test file and one
-// line here.
+// them, and the lists of models with a rolling velocity or a domain (below). An entry is defined in its kernel's
+// source file (name, source, validity, inputs, kernel); this file only lists it (dispatch.cpp calls it).
+// docs/adding-a-model.md: adding a model is its header, its source, its test and two lines here (the include and
+// the entry's address).
 #include "relmc/kernels/models.hpp"
 
 #include "relmc/kernels/forces.hpp"

@@ -22,8 +22,8 @@
 //    apply. Study files set them in a sub-table of [models] (docs/studies.md), `relmc propagate` with --option.
 //    A choice option names its values (model_option::choices; its number is the index of the name);
 //  - needs: per-lane inputs (model_input) that depend on more than the lane's initial state, e.g. the drag
-//    derivatives the engine derives from the truth's density model or fits to the truth (engine/src/
-//    drag_derivatives.cpp); the caller of the dispatch hands them over as in.lane_inputs (row q: input
+//    derivatives the engine derives from the truth's density model or fits to the truth
+//    (engine/src/drag_derivatives.cpp); the caller of the dispatch hands them over as in.lane_inputs (row q: input
 //    entry.needs[q]), or none (an empty view), and the entry's `validity` says what the kernel does then.
 // Kernels evaluate every lane through one vector code path of prediction_block_lanes lanes (vector_math.hpp), so
 // a lane's bits never depend on the batch it is in or on the entry point used (predict, predict_batch,
