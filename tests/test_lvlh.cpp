@@ -235,6 +235,36 @@ TEST(lvlh, conventions_round_trip_with_roll)
     EXPECT_TRUE(convert_velocity(rel, velocity_frame::rotating, velocity_frame::osculating, kep.omega_HN_H) == rel);
 }
 
+// in_frame_with_less_roll (the truth's rotating-frame state read with another roll, as the models' conventions need):
+// against the same deputy read through its inertial state in a frame whose roll is smaller by d, built independently
+// (lvlh_frame with omega_x - d, relative_from_inertial). d = omega_x is the osculating reading, d = 0 changes no bit.
+// Tolerance: a few ulp of |w| + |omega| |rho| (~100 m/s here); a sign or component error is off by 2 |d| |rho| ~ 0.1 m/s.
+TEST(lvlh, state_in_frame_with_less_roll_is_the_inertial_state_in_that_frame)
+{
+    const elements chief{6.9e6, 0.02, 97.0 * deg, 1.0, 2.0, 0.5};
+    const state6 rvC = cartesian_from_elements(chief, egm2008.mu);
+    const lvlh_frame fr = lvlh_from_chief(egm2008, j2_moon_forces(), 300.0, rvC);
+    const double wx = fr.omega_HN_H.x();
+    ASSERT_GT(std::abs(wx), 1e-7);
+    state6 rel;
+    rel << 2.0e4, -5.0e4, 3.0e4, 1.5, -40.0, 12.0;
+    const state6 rvD = inertial_from_relative(rvC, rel, fr, velocity_frame::rotating);
+    for (const double d : {wx, -3.0 * wx, 0.5 * wx, 1e-3}) {
+        lvlh_frame less = fr;
+        less.omega_HN_H.x() -= d;
+        const state6 want = relative_from_inertial(rvC, rvD, less, velocity_frame::rotating);
+        const state6 got = in_frame_with_less_roll(rel, d);
+        EXPECT_TRUE(got.head<3>() == rel.head<3>());
+        EXPECT_LT((got - want).tail<3>().norm(), 1e-10) << "d = " << d;
+        EXPECT_GT((got - rel).tail<3>().norm(), 0.9 * std::abs(d) * 3.0e4) << "d = " << d; // not vacuous
+    }
+    EXPECT_LT((in_frame_with_less_roll(rel, wx) -
+               convert_velocity(rel, velocity_frame::rotating, velocity_frame::osculating, fr.omega_HN_H))
+                  .norm(),
+              1e-14 * 1e2);
+    EXPECT_TRUE(in_frame_with_less_roll(rel, 0.0) == rel);
+}
+
 // The engine's initial states (initialize_deputy): a given deputy keeps its components in the convention it was
 // given in, and a J2 rule's inertial difference (Hou eq. 28, solved by j2_solve) is the inertial state the truth
 // integrates, under J2 truth, to rounding.
@@ -277,7 +307,7 @@ TEST(lvlh, initial_states_keep_the_given_convention_and_the_rules_inertial_veloc
 TEST(lvlh, block_form_equals_scalar_frame_and_conversions)
 {
     constexpr std::size_t W = force_block_lanes;
-    double chief[6][W], acc[3][W], rel[6][W], w_H[6][W], v_H[6][W];
+    double chief[6][W], acc[3][W], rel[6][W], w_H[6][W], v_H[6][W], om_x[W];
     std::vector<state6> rvC(W), rho(W);
     std::vector<vec3> a(W);
     for (std::size_t l = 0; l < W; ++l) {
@@ -293,10 +323,13 @@ TEST(lvlh, block_form_equals_scalar_frame_and_conversions)
         }
         for (std::size_t j = 0; j < 3; ++j) acc[j][l] = a[l][static_cast<Eigen::Index>(j)];
     }
-    relative_from_inertial_block(chief, acc, rel, w_H, v_H);
+    relative_from_inertial_block(chief, acc, rel, w_H, v_H, om_x);
     for (std::size_t l = 0; l < W; ++l) {
         const lvlh_frame fr = lvlh_from_chief(rvC[l], a[l]);
         ASSERT_GT(std::abs(fr.omega_HN_H.x()), 1e-12);
+        // The roll the block's rel_H holds: the scalar frame's and roll_rate's, to a few ulp of itself.
+        EXPECT_NEAR(om_x[l], fr.omega_HN_H.x(), 1e-14 * std::abs(fr.omega_HN_H.x())) << "lane " << l;
+        EXPECT_NEAR(om_x[l], roll_rate(rvC[l], a[l]), 1e-14 * std::abs(fr.omega_HN_H.x())) << "lane " << l;
         // The scalar path from rho itself (relative_from_inertial would round rho through r_D = r_C + rho).
         state6 w;
         w.head<3>() = fr.dcm_HN * rho[l].head<3>();
@@ -310,4 +343,8 @@ TEST(lvlh, block_form_equals_scalar_frame_and_conversions)
             EXPECT_NEAR(v_H[j][l], v[static_cast<Eigen::Index>(j)], 1e-14 * scale) << "lane " << l << " row " << j;
         }
     }
+    // No perturbing acceleration (two-body forces): no roll, exactly.
+    const double none[3][W] = {};
+    relative_from_inertial_block(chief, none, rel, w_H, v_H, om_x);
+    for (std::size_t l = 0; l < W; ++l) EXPECT_EQ(om_x[l], 0.0) << "lane " << l;
 }

@@ -23,44 +23,17 @@ bool bound_orbit(const state6& rv_N, double mu) noexcept
 
 namespace {
 
-// The truth's relative state x (rotating: its frame's true rate, lvlh.hpp) read in a frame whose roll rate is smaller
-// by d_omega_x [rad/s] (both frames' z rate is the chief's |h| / r^2): v + (d_omega_x, 0, 0) x rho (lvlh.hpp's v_osc -
-// v_rot for d_omega_x = omega_x). d_omega_x = 0 changes no bit.
-state6 in_frame_with_less_roll(state6 x, double d_omega_x) noexcept
+// The truth's roll (truth_batch_result::roll, the rate its rel_H holds; at k B + i) minus the roll model m's declared
+// velocity convention gives the truth's chief there (model_frame_acceleration through roll_rate: none for osculating,
+// so the truth's roll itself; J2's for j2_rolling).
+std::vector<double> roll_difference(const model_entry& m, const constants& c, const truth_batch_result& tr)
 {
-    x[4] -= d_omega_x * x[2];
-    x[5] += d_omega_x * x[1];
-    return x;
-}
-
-// Per grid point k and lane i of a truth batch (at k B + i) [rad/s]: the roll omega_x of the truth's chief frame at
-// its state there under the truth's forces (roll_rate, lvlh.hpp; zero under two-body forces).
-std::vector<double> truth_roll(const constants& c, const force_model& fm, const truth_batch_result& tr,
-                               const std::vector<std::vector<double>>& lane_t, std::span<const spacecraft_pair> sc,
-                               std::size_t K)
-{
-    const std::size_t B = lane_t.size();
-    std::vector<double> roll(K * B);
-    for (std::size_t i = 0; i < B; ++i)
-        for (std::size_t k = 0; k < K; ++k) {
+    std::vector<double> d = tr.roll;
+    if (velocity_convention(m) == model_velocity::osculating) return d;
+    for (std::size_t k = 0; k < tr.m; ++k)
+        for (std::size_t i = 0; i < tr.n; ++i) {
             const state6 chief_N = tr.lane(tr.chief_N, k, i);
-            const vec3 a = perturbing_acceleration(c, fm, lane_t[i][k], chief_N.head<3>(), chief_N.tail<3>(), sc[i]);
-            roll[k * B + i] = roll_rate(chief_N, a);
-        }
-    return roll;
-}
-
-// The truth's roll (truth_roll, at k B + i) minus the roll model m's declared velocity convention gives the truth's
-// chief there (model_frame_acceleration: none for osculating, J2's for j2_rolling), both through roll_rate, so that
-// equal accelerations differ by exactly zero.
-std::vector<double> roll_difference(const model_entry& m, const constants& c, const truth_batch_result& tr,
-                                    std::span<const double> roll, std::size_t B, std::size_t K)
-{
-    std::vector<double> d(roll.begin(), roll.end());
-    for (std::size_t i = 0; i < B; ++i)
-        for (std::size_t k = 0; k < K; ++k) {
-            const state6 chief_N = tr.lane(tr.chief_N, k, i);
-            d[k * B + i] -= roll_rate(chief_N, model_frame_acceleration(m, c, chief_N));
+            d[k * tr.n + i] -= roll_rate(chief_N, model_frame_acceleration(m, c, chief_N));
         }
     return d;
 }
@@ -240,13 +213,10 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
             const lane_input_context inputs_from{c, prop.forces(), chief_v, rel_v, {spacecraft_soa, B}, tr, lane_t};
             // The truth's velocity is compared in each model's declared convention (models.hpp model_velocity): the
             // roll difference per convention, formed once a batch.
-            std::vector<spacecraft_pair> lane_sc(B);
-            for (std::size_t i = 0; i < B; ++i) lane_sc[i] = spacecraft_of(samples[b0 + i]);
-            const std::vector<double> roll = truth_roll(c, prop.forces(), tr, lane_t, lane_sc, K);
             std::array<std::vector<double>, model_velocities.size()> roll_diff;
             for (std::size_t m = 0; m < M; ++m) {
                 auto& d = roll_diff[static_cast<std::size_t>(velocity_convention(*st.models[m]))];
-                if (d.empty()) d = roll_difference(*st.models[m], c, tr, roll, B, K);
+                if (d.empty()) d = roll_difference(*st.models[m], c, tr);
             }
             for (std::size_t m = 0; m < M; ++m) {
                 const std::vector<double>& d_roll =

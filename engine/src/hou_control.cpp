@@ -77,6 +77,7 @@ void copy_output(const truth_batch_result& seg, std::size_t q, truth_batch_resul
     for (auto [src, dst] : {std::pair{&seg.rel_H, &out.rel_H}, std::pair{&seg.rel_w_H, &out.rel_w_H},
                             std::pair{&seg.chief_N, &out.chief_N}, std::pair{&seg.rel_N, &out.rel_N}})
         for (std::size_t j = 0; j < 6; ++j) (*dst)[6 * out.n * k + j * out.n + lane] = (*src)[6 * q + j];
+    out.roll[out.n * k + lane] = seg.roll[q];
 }
 
 

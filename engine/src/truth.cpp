@@ -147,6 +147,7 @@ void truth_batch_result::resize(std::size_t n_lanes, std::size_t n_times)
     m = n_times;
     t.resize(m);
     for (auto* v : {&rel_H, &rel_w_H, &chief_N, &rel_N}) v->resize(6 * n * m);
+    roll.resize(n * m);
     status.assign(n, truth_status::ok);
     t_stop.assign(n, 0.0);
     stats = {};
@@ -163,6 +164,7 @@ void truth_batch_result::set_nan_from(std::size_t lane, std::size_t k0) noexcept
     for (std::size_t k = k0; k < m; ++k)
         for (auto* arr : {&rel_H, &rel_w_H, &chief_N, &rel_N})
             for (std::size_t j = 0; j < 6; ++j) (*arr)[6 * n * k + j * n + lane] = nan;
+    for (std::size_t k = k0; k < m; ++k) roll[n * k + lane] = nan;
 }
 
 namespace {
@@ -831,6 +833,7 @@ void truth_propagator::run_cvode_on_union(std::span<const std::size_t> lanes, co
                              &truth_batch_result::rel_N})
                 for (std::size_t j = 0; j < 6; ++j)
                     (out.*arr)[6 * out.n * k + j * out.n + g] = (scratch.*arr)[6 * out.n * ku + j * out.n + g];
+            out.roll[out.n * k + g] = scratch.roll[out.n * ku + g];
         }
     }
 }

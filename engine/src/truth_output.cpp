@@ -51,10 +51,10 @@ void truth_output_writer::flush() noexcept
         for (std::size_t r = 0; r < spacecraft_rows; ++r)
             for (std::size_t l = 0; l < W; ++l) sc[r][l] = spacecraft_[r * N + lane_[l < n_ ? l : 0]];
     accelerations_block(c_, perturbations_, t_, x, acc, v, sc);
-    double a_C[3][W], rel_w_H[6][W], rel_H[6][W];
+    double a_C[3][W], rel_w_H[6][W], rel_H[6][W], roll[W];
     for (std::size_t j = 0; j < 3; ++j)
         for (std::size_t l = 0; l < W; ++l) a_C[j][l] = acc[j][l];
-    relative_from_inertial_block(chief_, a_C, rel_, rel_w_H, rel_H);
+    relative_from_inertial_block(chief_, a_C, rel_, rel_w_H, rel_H, roll);
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t l = 0; l < n_; ++l) {
         const std::size_t lane = lane_[l], base = 6 * N * k_[l];
@@ -66,6 +66,7 @@ void truth_output_writer::flush() noexcept
             out_.rel_w_H[idx] = gone ? nan : rel_w_H[j][l];
             out_.rel_H[idx] = gone ? nan : rel_H[j][l];
         }
+        out_.roll[N * k_[l] + lane] = gone ? nan : roll[l];
     }
     n_ = 0;
 }

@@ -102,7 +102,7 @@ state6 inertial_from_relative(const state6& rv_C_N, const state6& rel_H, const l
 void relative_from_inertial_block(const double (&chief_N)[6][force_block_lanes],
                                   const double (&a_C_N)[3][force_block_lanes],
                                   const double (&rel_N)[6][force_block_lanes], double (&rel_w_H)[6][force_block_lanes],
-                                  double (&rel_H)[6][force_block_lanes]) noexcept
+                                  double (&rel_H)[6][force_block_lanes], double (&omega_x)[force_block_lanes]) noexcept
 {
     static_assert(force_block_lanes == simd::width);
     constexpr std::size_t W = simd::width;
@@ -145,6 +145,7 @@ void relative_from_inertial_block(const double (&chief_N)[6][force_block_lanes],
         simd::store(rel_H[i], p[i], W);
         simd::store(rel_H[3 + i], u[i], W);
     }
+    simd::store(omega_x, om_x, W);
 }
 
 } // namespace relmc

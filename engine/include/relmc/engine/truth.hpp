@@ -192,6 +192,9 @@ struct truth_batch_result {
     std::vector<double> rel_w_H;      //!< [m, m/s] r_DC_H and the inertial difference v_D - v_C on H axes
     std::vector<double> chief_N;      //!< [m, m/s] chief inertial state
     std::vector<double> rel_N;        //!< [m, m/s] deputy minus chief inertial state on N axes (deputy = chief + rel)
+    //! [rad/s] roll omega_x of the chief's LVLH frame under the truth's forces (lvlh.hpp; 0 under two-body), the rate
+    //! rel_H's velocity holds: output k of lane i at k n + i
+    std::vector<double> roll;
     std::vector<truth_status> status; //!< [-] per lane
     std::vector<double> t_stop;       //!< [s] per lane: last output time if ok, impact or failure time otherwise
     truth_stats stats{};
@@ -200,7 +203,8 @@ struct truth_batch_result {
     void resize(std::size_t n_lanes, std::size_t n_times);
     // Lane i's output times (m values).
     [[nodiscard]] std::span<const double> times_of(std::size_t i) const noexcept { return output_grid{t, m}.of(i); }
-    // Lane `lane` at outputs k >= k0 set to NaN in every trajectory array (an impacted, failed or invalid lane).
+    // Lane `lane` at outputs k >= k0 set to NaN in every trajectory array and roll (an impacted, failed or invalid
+    // lane).
     void set_nan_from(std::size_t lane, std::size_t k0) noexcept;
     // The 6 x n block of output k of one of the trajectory arrays.
     [[nodiscard]] soa_cview block(const std::vector<double>& arr, std::size_t k) const noexcept

@@ -71,6 +71,17 @@ struct lvlh_frame {
 [[nodiscard]] state6 convert_velocity(const state6& rel_H, velocity_frame from, velocity_frame to,
                                       const vec3& omega_HN_H) noexcept;
 
+// A rotating-frame relative state x (rotating: its frame's true rate) read in a frame whose roll rate is smaller by
+// d_omega_x [rad/s], both frames' z rate the chief's |h| / r^2: v + (d_omega_x, 0, 0) x rho, i.e.
+// (vy - d_omega_x z, vz + d_omega_x y). With d_omega_x = omega_x it is convert_velocity(x, rotating, osculating,
+// omega_HN_H); d_omega_x = 0 changes no bit. Inline: evaluate_chunk calls it per sample and output time.
+[[nodiscard]] inline state6 in_frame_with_less_roll(state6 x, double d_omega_x) noexcept
+{
+    x[4] -= d_omega_x * x[2];
+    x[5] += d_omega_x * x[1];
+    return x;
+}
+
 // Relative state of the deputy in the chief's LVLH frame, velocity in the convention asked for.
 [[nodiscard]] state6 relative_from_inertial(const state6& rv_C_N, const state6& rv_D_N, const lvlh_frame& frame,
                                             velocity_frame velocity = velocity_frame::rotating) noexcept;
@@ -82,11 +93,12 @@ struct lvlh_frame {
 // chiefs' inertial states chief_N, their perturbing accelerations a_C_N (J2, Moon: the frame's roll) and the
 // deputy-minus-chief states rel_N (N axes), the relative states on the LVLH axes with the inertial difference velocity
 // (rel_w_H, as relative_from_inertial(..., velocity_frame::inertial)) and with the rotating-frame rate of the true
-// frame rate (rel_H, as relative_from_inertial(..., velocity_frame::rotating) with lvlh_from_chief(rv_C_N, a_C_N)).
+// frame rate (rel_H, as relative_from_inertial(..., velocity_frame::rotating) with lvlh_from_chief(rv_C_N, a_C_N)),
+// and that frame's roll omega_x (the one rel_H's velocity holds; roll_rate to rounding, 0 where a_C_N is).
 // One 16-lane vector expression: a lane's bits depend on its own data only; equal to the scalar forms to rounding.
 void relative_from_inertial_block(const double (&chief_N)[6][force_block_lanes],
                                   const double (&a_C_N)[3][force_block_lanes],
                                   const double (&rel_N)[6][force_block_lanes], double (&rel_w_H)[6][force_block_lanes],
-                                  double (&rel_H)[6][force_block_lanes]) noexcept;
+                                  double (&rel_H)[6][force_block_lanes], double (&omega_x)[force_block_lanes]) noexcept;
 
 } // namespace relmc
