@@ -224,7 +224,7 @@ void predict_batch(const study& st, std::size_t m, std::span<const sample_values
 // Position and velocity errors of predictions pred (predict_batch's layout) against the truth, its velocity read with
 // the roll smaller by d_roll (in_frame_with_less_roll, lvlh.hpp; at k B + i): lane i's series at i K + k. Over the
 // lanes of a grid point in vectors of simd::width (the same operations per lane, so a lane's bits do not depend on its
-// neighbours); the inverse of nothing, so a NaN truth (a stopped lane) gives NaN errors.
+// neighbours); a NaN truth (a stopped lane) gives NaN errors there.
 void prediction_errors(std::span<const double> pred, const truth_batch_result& tr, std::span<const double> d_roll,
                        std::vector<double>& pos_err, std::vector<double>& vel_err)
 {
