@@ -199,9 +199,9 @@ TEST(hou_control, uncontrolled_segments_equal_one_integration_with_the_moon)
                 worst);
     EXPECT_LT(worst, 1e-6);
     // The frame's roll (truth_batch_result::roll, what evaluate_chunk reads the models' conventions with) is carried
-    // through the segments too: the chief's J2 + Moon roll (at most 7.8e-8 rad/s for this chief, through zero twice an orbit), equal to
-    // the uninterrupted run's to the chief's own difference (bound 1e-6 of its largest value, as above; a roll not
-    // copied would be off by up to all of it).
+    // through the segments too: the chief's J2 + Moon roll (at most 7.8e-8 rad/s for this chief, through zero twice an
+    // orbit), equal to the uninterrupted run's to the chief's own difference (bound 1e-6 of its largest value, as
+    // above; a roll not copied would be off by up to all of it).
     double roll_scale = 0, worst_roll = 0;
     for (std::size_t k = 0; k < t.size(); ++k) roll_scale = std::max(roll_scale, std::abs(ref.roll[k]));
     ASSERT_GT(roll_scale, 1e-8);

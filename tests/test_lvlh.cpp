@@ -238,7 +238,8 @@ TEST(lvlh, conventions_round_trip_with_roll)
 // in_frame_with_less_roll (the truth's rotating-frame state read with another roll, as the models' conventions need):
 // against the same deputy read through its inertial state in a frame whose roll is smaller by d, built independently
 // (lvlh_frame with omega_x - d, relative_from_inertial). d = omega_x is the osculating reading, d = 0 changes no bit.
-// Tolerance: a few ulp of |w| + |omega| |rho| (~100 m/s here); a sign or component error is off by 2 |d| |rho| ~ 0.1 m/s.
+// Tolerance: a few ulp of |w| + |omega| |rho| (~100 m/s here); a sign or component error is off by 2 |d| |rho|,
+// ~0.1 m/s.
 TEST(lvlh, state_in_frame_with_less_roll_is_the_inertial_state_in_that_frame)
 {
     const elements chief{6.9e6, 0.02, 97.0 * deg, 1.0, 2.0, 0.5};

@@ -192,11 +192,11 @@ struct truth_batch_result {
     std::vector<double> rel_w_H;      //!< [m, m/s] r_DC_H and the inertial difference v_D - v_C on H axes
     std::vector<double> chief_N;      //!< [m, m/s] chief inertial state
     std::vector<double> rel_N;        //!< [m, m/s] deputy minus chief inertial state on N axes (deputy = chief + rel)
+    std::vector<truth_status> status; //!< [-] per lane
+    std::vector<double> t_stop;       //!< [s] per lane: last output time if ok, impact or failure time otherwise
     //! [rad/s] roll omega_x of the chief's LVLH frame under the truth's forces (lvlh.hpp; 0 under two-body), the rate
     //! rel_H's velocity holds: output k of lane i at k n + i
     std::vector<double> roll;
-    std::vector<truth_status> status; //!< [-] per lane
-    std::vector<double> t_stop;       //!< [s] per lane: last output time if ok, impact or failure time otherwise
     truth_stats stats{};
 
     // Resize for n lanes and m times (values unspecified until a propagator call fills them).
