@@ -56,7 +56,7 @@ kernels models     koenig_j2_lanes koenig_j2_drag koenig_j2_drag_common koenig_j
 kernels models     zhang_exact zhang_first_order lawden_periodic
 engine  study      study parameter domains input_file truth_forces truth_integrator
 engine  sampling   sampling
-engine  truth      truth truth_calibration truth_cvode truth_drift truth_nystrom truth_output nystrom_method
+engine  truth      truth truth_calibration truth_cvode truth_drift truth_nystrom truth_output truth_initial_states nystrom_method
 engine  truth      nystrom_dop853 nystrom_rkn86 nystrom_methods shadow_events hou_control truth_accuracy
 engine  truth      truth_default_study truth_vs_zhang koenig_j2_drag_truth
 engine  evaluate   evaluate drag_derivatives sample_status case_batch case_values trajectory_selection

@@ -16,12 +16,6 @@
 
 namespace relmc {
 
-bool bound_orbit(const state6& rv_N, double mu) noexcept
-{
-    const double energy = 0.5 * rv_N.tail<3>().squaredNorm() - mu / rv_N.head<3>().norm();
-    return std::isfinite(energy) && energy < 0.0;
-}
-
 namespace {
 
 // The truth's roll (truth_batch_result::roll, the rate its rel_H holds; at k B + i) minus the roll model m's declared

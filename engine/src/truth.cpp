@@ -705,36 +705,6 @@ struct truth_propagator::impl {
 
 // ---- public API ------------------------------------------------------------------------------------------------
 
-spacecraft_pair spacecraft_of(soa_cview spacecraft, std::size_t i) noexcept
-{
-    if (spacecraft.n == 0) return {};
-    return {spacecraft.at(0, i), spacecraft.at(1, i), spacecraft.at(2, i), spacecraft.at(3, i)};
-}
-
-void truth_initial_states(const constants& c, const force_model& fm, soa_cview chief0_el, soa_cview rel0_H,
-                          std::vector<double>& chief0_N, std::vector<double>& rel0_N, soa_cview spacecraft)
-{
-    const std::size_t n = chief0_el.n;
-    chief0_N.assign(6 * n, nan);
-    rel0_N.assign(6 * n, nan);
-    const soa_view cN{chief0_N, n}, rN{rel0_N, n};
-    for (std::size_t i = 0; i < n; ++i) {
-        const elements el = lane_elements(chief0_el, i);
-        if (!finite6(chief0_el, i) || !finite6(rel0_H, i) || !(el.a > 0.0) || !(el.e >= 0.0 && el.e < 1.0)) continue;
-        const state6 rvC = cartesian_from_elements(el, c.mu);
-        // The true rate at epoch, the one the output at t = 0 uses (lvlh.hpp): the engine converts a rule's result to
-        // this convention with the same frame, so the rule's inertial velocity is what is integrated.
-        const lvlh_frame fr = lvlh_from_chief(c, fm, 0.0, rvC, spacecraft_of(spacecraft, i));
-        const state6 w =
-            convert_velocity(lane6(rel0_H, i), velocity_frame::rotating, velocity_frame::inertial, fr.omega_HN_H);
-        state6 rel;
-        rel.head<3>() = fr.dcm_HN.transpose() * w.head<3>();
-        rel.tail<3>() = fr.dcm_HN.transpose() * w.tail<3>();
-        set_lane6(cN, i, rvC);
-        set_lane6(rN, i, rel);
-    }
-}
-
 namespace {
 
 // Forces that read the spacecraft coefficients need them for every lane; others accept none or any.
@@ -847,7 +817,8 @@ void truth_propagator::propagate_inertial(soa_cview chief0_N, soa_cview rel0_N, 
     impl_->call_spacecraft.assign(spacecraft.data.begin(), spacecraft.data.end());
     if (needs_ephemeris(impl_->fm)) {
         if (!impl_->fm.ephemeris)
-            throw std::invalid_argument("truth: the forces need the Sun's or the Moon's position: no ephemeris (epoch)");
+            throw std::invalid_argument(
+                "truth: the forces need the Sun's or the Moon's position: no ephemeris (epoch)");
         // The table covers every output time (its values at a time do not depend on its span: ephemerides.hpp).
         const double t_max = grid.times.empty() ? 0.0 : *std::max_element(grid.times.begin(), grid.times.end());
         cover_ephemeris(impl_->fm, t_max);

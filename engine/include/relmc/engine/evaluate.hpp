@@ -67,7 +67,12 @@ static_assert(to_sample_status(truth_status::impact) == sample_status::impact &&
 
 // True when the inertial state rv_N [m, m/s] is on a bound two-body orbit: finite, specific energy
 // |v|^2 / 2 - mu / |r| < 0.
-[[nodiscard]] bool bound_orbit(const state6& rv_N, double mu) noexcept;
+// Inline: the study parser's trajectory selection (trajectory_selection.hpp) uses it without the evaluation's code.
+[[nodiscard]] inline bool bound_orbit(const state6& rv_N, double mu) noexcept
+{
+    const double energy = 0.5 * rv_N.tail<3>().squaredNorm() - mu / rv_N.head<3>().norm();
+    return std::isfinite(energy) && energy < 0.0;
+}
 
 // Per-sample truth outcome for one rule.
 struct rule_sample_row {
@@ -97,10 +102,10 @@ struct chunk_result {
     //! [r][m] [m] per grid point, the position error over the valid samples (status 0); the per-sample columns'
     //! statistics are made from the rows (to_chunk_data, result_statistics.hpp)
     std::vector<std::vector<time_series_accumulator>> position_vs_time;
-    std::vector<std::vector<sample_trajectory>> trajectories;          //!< [r][kept sample]
-    std::vector<std::vector<control_record>> control; //!< [r][sample in chunk]; empty without [control]
-    std::vector<sample_values> samples;               //!< [sample in chunk] the drawn inputs
-    truth_stats work;                                 //!< integrator work of the chunk
+    std::vector<std::vector<sample_trajectory>> trajectories; //!< [r][kept sample]
+    std::vector<std::vector<control_record>> control;         //!< [r][sample in chunk]; empty without [control]
+    std::vector<sample_values> samples;                       //!< [sample in chunk] the drawn inputs
+    truth_stats work;                                         //!< integrator work of the chunk
 };
 
 // Number of grid points every sample has (see header comment).
