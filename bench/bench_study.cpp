@@ -1,6 +1,6 @@
-// End-to-end study throughput (docs/targets.md section 3 "default study end to end"): studies/default.toml run in-process by
-// run_study (relmc/engine/runner.hpp) exactly as `relmc run` does it (engine/cli/cmd_run.cpp), at 1 and 2 OpenMP
-// threads.
+// End-to-end study throughput (docs/targets.md section 3 "default study end to end"): studies/default.toml run
+// in-process by run_study (relmc/engine/runner.hpp) exactly as `relmc run` does it (engine/cli/cmd_run.cpp), at 1 and 2
+// OpenMP threads.
 //
 //  - bm_study_default/<threads>: result_sink writing a temporary HDF5 result file (removed afterwards), the whole of
 //    `relmc run` except parsing the study (done once, outside the timing) and printing the summary table;

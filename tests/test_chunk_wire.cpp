@@ -20,7 +20,7 @@ result_layout wire_layout()
     l.n_samples = 100;
     l.chunk_size = 32;
     for (std::uint64_t i = 0; i < 40; ++i) l.trajectory_samples.push_back(i); // chunk 1 holds samples 32..39
-    l.control_slots = 3;   // control tables present
+    l.control_slots = 3;                                                      // control tables present
     l.control_revolutions = 4;
     return l;
 }
@@ -146,7 +146,7 @@ TEST(chunk_wire, filtered_chunks_travel_as_stored)
             ++n_stored;
             odd_lengths += sc.bytes.size() % 8 != 0 ? 1 : 0;
         }
-    ASSERT_GT(n_stored, 0U);   // chunk 1 of 32 samples fills whole HDF5 chunks of its tables
+    ASSERT_GT(n_stored, 0U);    // chunk 1 of 32 samples fills whole HDF5 chunks of its tables
     ASSERT_GT(odd_lengths, 0U); // the padding to whole words is exercised
     const std::vector<std::uint64_t> msg = pack_chunk(c, summary_for());
     const chunk_data d = unpack_chunk(msg, l).data;

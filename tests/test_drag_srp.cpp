@@ -30,7 +30,6 @@ namespace {
 
 using namespace quad_vectors;
 
-
 // ln 2 = 2 atanh(1/3) = 2 sum (1/3)^(2k+1) / (2k+1).
 quad qln2()
 {

@@ -74,8 +74,8 @@ TEST(ForceRegistry, EachSwitchTurnsOnItsForce)
     moon.inclination = 0.3;
     moon.phase = 1.1;
     const double t = 5000.0;
-    const vec3 r(6.9e6, 1.2e6, 2.3e6); // LEO, off the equator (J2 has all three components)
-    const vec3 v(-1.1e3, 7.0e3, 1.2e3); // about circular at r: drag's relative wind is mostly along-track
+    const vec3 r(6.9e6, 1.2e6, 2.3e6);              // LEO, off the equator (J2 has all three components)
+    const vec3 v(-1.1e3, 7.0e3, 1.2e3);             // about circular at r: drag's relative wind is mostly along-track
     const spacecraft_pair sc{0.05, 0.0, 0.05, 0.0}; // the chief's coefficients act on acceleration()'s body
     force_settings settings;
     settings.epoch_utc = "2026-03-20T12:00:00Z"; // r is sunlit then (the srp reference would be zero in shadow)

@@ -29,8 +29,6 @@ namespace {
 
 using namespace quad_vectors;
 
-
-
 // Direct textbook formulas (not the rearranged forms under test).
 q3 ref_two_body(quad mu, const q3& r)
 {
@@ -38,7 +36,8 @@ q3 ref_two_body(quad mu, const q3& r)
     const quad k = -mu / (rn * rn * rn);
     return {k * r[0], k * r[1], k * r[2]};
 }
-// a = -grad V, V = -mu/r + mu J2 R^2 / r^3 P2(z/r): a = -3/2 J2 mu R^2 / r^5 [x (1 - 5 z^2/r^2), ..., z (3 - 5 z^2/r^2)]
+// a = -grad V, V = -mu/r + mu J2 R^2 / r^3 P2(z/r): a = -3/2 J2 mu R^2 / r^5 [x (1 - 5 z^2/r^2), ..., z (3 - 5
+// z^2/r^2)]
 q3 ref_j2(const constants& c, const q3& r)
 {
     const quad rn = norm(r);
@@ -56,8 +55,7 @@ q3 ref_third(quad mu_b, const q3& r_B, const q3& r)
     return {ks * s[0] - kb * r_B[0], ks * s[1] - kb * r_B[1], ks * s[2] - kb * r_B[2]};
 }
 
-template <class F>
-vec3 ref_diff(F&& accel, const vec3& r_C, const vec3& rho)
+template <class F> vec3 ref_diff(F&& accel, const vec3& r_C, const vec3& rho)
 {
     const q3 rc = to_q(r_C);
     const q3 rd = add(rc, to_q(rho));
@@ -88,7 +86,6 @@ std::vector<geometry_case> cases()
     }
     return out;
 }
-
 
 } // namespace
 
@@ -193,7 +190,8 @@ TEST(forces, moon_orbit_is_circular_kepler_orbit)
     m.inclination = 0.4;
     m.phase = 0.0;
     const double n = moon_rate(m, egm2008.mu);
-    // Kepler's third law with mu_earth + mu_moon (docs/conventions.md section 4): n^2 R^3 = mu + mu_M; period ~ 27.3 days.
+    // Kepler's third law with mu_earth + mu_moon (docs/conventions.md section 4): n^2 R^3 = mu + mu_M; period ~ 27.3
+    // days.
     EXPECT_NEAR(n * n * std::pow(m.radius, 3) / (egm2008.mu + m.mu), 1.0, 1e-15);
     EXPECT_NEAR(two_pi / n / 86400.0, 27.3, 0.1);
     // On +X at t = 0 (phase 0); a quarter period later at (0, R cos i, R sin i): the plane is turned about +X.
@@ -266,9 +264,9 @@ TEST(forces, batch_lanes_equal_scalar_call)
     }
 }
 
-// accelerations_block (the Runge-Kutta-Nystrom methods' chunk form): each of the 16 lanes, at its own time, equals the scalar call to a
-// few ulp (same formulas; FMA contraction and the vector sincos of the Moon's phase, <= 1.5 ulp, may differ), and a
-// lane's bits do not depend on its slot or on the other lanes (the lanes reversed give the same bits).
+// accelerations_block (the Runge-Kutta-Nystrom methods' chunk form): each of the 16 lanes, at its own time, equals the
+// scalar call to a few ulp (same formulas; FMA contraction and the vector sincos of the Moon's phase, <= 1.5 ulp, may
+// differ), and a lane's bits do not depend on its slot or on the other lanes (the lanes reversed give the same bits).
 TEST(forces, block_lanes_equal_scalar_call_and_ignore_their_neighbours)
 {
     force_model fm;

@@ -36,8 +36,6 @@ namespace {
 
 using namespace quad_vectors;
 
-
-
 // Field acceleration of degrees 2..N, orders 0..min(n, M), at r (Earth-fixed), in quad. Not at the poles (x = y = 0).
 q3 ref_accel(const gravity_field& f, int N, int M, const q3& r)
 {
@@ -96,7 +94,6 @@ vec3 ref_diff(const gravity_field& f, int N, int M, const vec3& r_C, const vec3&
     const q3 aD = ref_accel(f, N, M, rd), aC = ref_accel(f, N, M, rc);
     return to_d(q3{aD[0] - aC[0], aD[1] - aC[1], aD[2] - aC[2]});
 }
-
 
 std::string read_text(const std::string& path)
 {

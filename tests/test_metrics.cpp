@@ -23,8 +23,8 @@ TEST(drift_metrics, linear_drift_with_periodic_term_gives_exact_rate)
         const double tk = k * T / P;
         const double phase = two_pi * tk / T;
         t.push_back(tk);
-        d.push_back({1e-6 + 2e-7 * tk / T + 1e-5 * std::sin(phase), -3e-7 * tk / T + 1e-5 * std::cos(phase),
-                     5e-8 * tk / T});
+        d.push_back(
+            {1e-6 + 2e-7 * tk / T + 1e-5 * std::sin(phase), -3e-7 * tk / T + 1e-5 * std::cos(phase), 5e-8 * tk / T});
         r.push_back(vec3(100.0 * std::cos(phase), 7.0 * tk / T + 200.0 * std::sin(phase), 0.0));
     }
     const drift_metrics m = compute_drift_metrics(t, d, r, T);
@@ -78,7 +78,8 @@ namespace {
 // elements_simd.hpp's atan2 form): tan(E/2) = sqrt((1 - e) / (1 + e)) tan(f/2), M = E - e sin E.
 long double mean_anomaly_reference(long double f, long double e)
 {
-    const long double E = 2.0L * std::atan2(std::sqrt(1.0L - e) * std::sin(f / 2.0L), std::sqrt(1.0L + e) * std::cos(f / 2.0L));
+    const long double E =
+        2.0L * std::atan2(std::sqrt(1.0L - e) * std::sin(f / 2.0L), std::sqrt(1.0L + e) * std::cos(f / 2.0L));
     return E - e * std::sin(E);
 }
 
@@ -106,8 +107,12 @@ TEST(drift_metrics, element_differences_batch_matches_the_elements_they_come_fro
     std::vector<elements> C(n), D(n);
     for (std::size_t l = 0; l < n; ++l) {
         const double s = static_cast<double>(l);
-        elements c{6.9e6 + 1e4 * s, l % 5 == 0 ? 0.0 : 1e-3 + 0.02 * s, l % 7 == 0 ? 0.0 : 0.1 + 0.07 * s,
-                   std::fmod(6.2 + 0.37 * s, two_pi), std::fmod(0.3 + 1.1 * s, two_pi), std::fmod(6.25 + 0.9 * s, two_pi)};
+        elements c{6.9e6 + 1e4 * s,
+                   l % 5 == 0 ? 0.0 : 1e-3 + 0.02 * s,
+                   l % 7 == 0 ? 0.0 : 0.1 + 0.07 * s,
+                   std::fmod(6.2 + 0.37 * s, two_pi),
+                   std::fmod(0.3 + 1.1 * s, two_pi),
+                   std::fmod(6.25 + 0.9 * s, two_pi)};
         if (c.e > 0.7) c.e = 0.7;
         if (c.e == 0.0) c.argp = 0.0;
         if (c.i == 0.0) c.raan = 0.0;

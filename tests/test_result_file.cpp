@@ -57,7 +57,10 @@ double synth(std::uint64_t a, std::uint64_t b, std::uint64_t c = 0, std::uint64_
     return std::exp(18.0 * (u - 0.5)); // spans about 1e-4 .. 1e4
 }
 
-std::int32_t synth_status(std::uint64_t sample) { return sample % 37 == 5 ? 2 : 0; }
+std::int32_t synth_status(std::uint64_t sample)
+{
+    return sample % 37 == 5 ? 2 : 0;
+}
 
 // Samples 0 .. n - 1 (the trajectory selection of the first n samples).
 std::vector<std::uint64_t> first_samples(std::uint64_t n)
@@ -98,7 +101,8 @@ result_metadata meta()
     m.constants_preset = "egm2008";
     m.constants = egm2008;
     m.deputy_velocity = "inertial";
-    for (const std::string& name : small_layout().models) m.models.push_back({name, "test source", "test validity", {}, {}});
+    for (const std::string& name : small_layout().models)
+        m.models.push_back({name, "test source", "test validity", {}, {}});
     // Two swept keys, 2 x 3 sweep points: [g * 2 + s].
     m.sweep = {{"e", "1", {0.0, 0.1}}, {"i_deg", "deg", {10.0, 50.0, 90.0}}};
     m.sweep_points = {0, 0, 0, 1, 0, 2, 1, 0, 1, 1, 1, 2};
@@ -156,7 +160,8 @@ void fill_chunk(const result_layout& l, chunk_data& c)
                 auto& row = mr[i];
                 row.status = synth_status(s);
                 for (std::size_t metric = 0; metric < l.time_metrics.size(); ++metric) {
-                    for (std::size_t k = 0; k < T; ++k) series[k] = k == 0 ? 0.0 : synth(s, r, 100 + m, k + 50 * metric) * static_cast<double>(k);
+                    for (std::size_t k = 0; k < T; ++k)
+                        series[k] = k == 0 ? 0.0 : synth(s, r, 100 + m, k + 50 * metric) * static_cast<double>(k);
                     if (row.status == sample_status_ok) c.time_stats(r, m, metric).add_series(series);
                     double mx = 0;
                     double ss = 0;
@@ -208,12 +213,11 @@ void append_chunk(result_writer& w, std::uint64_t c)
 }
 
 class ResultFile : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override
     {
-        dir_ = fs::temp_directory_path() /
-               ("relmc_test_result_file_" + std::to_string(::getpid()) + "_" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        dir_ = fs::temp_directory_path() / ("relmc_test_result_file_" + std::to_string(::getpid()) + "_" +
+                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
         fs::remove_all(dir_);
         fs::create_directories(dir_);
     }
@@ -322,7 +326,9 @@ TEST_F(ResultFile, RefusesToOverwriteWithoutForce)
 {
     const auto l = small_layout();
     const auto p = file("a.h5");
-    { auto w = result_writer::create(p, l, meta()); }
+    {
+        auto w = result_writer::create(p, l, meta());
+    }
     const auto size = fs::file_size(p);
     try {
         auto w = result_writer::create(p, l, meta());
@@ -781,7 +787,8 @@ TEST_F(ResultFile, InputsSweepAndStringAttributes)
 TEST_F(ResultFile, PythonH5pyAndPandasReadTheFile)
 {
     std::string python;
-    for (const char* candidate : {static_cast<const char*>(std::getenv("RELMC_PYTHON")), "/usr/bin/python3", "python3"}) {
+    for (const char* candidate :
+         {static_cast<const char*>(std::getenv("RELMC_PYTHON")), "/usr/bin/python3", "python3"}) {
         if (candidate == nullptr) continue;
         const std::string probe = std::string(candidate) + " -c 'import h5py, pandas' >/dev/null 2>&1";
         if (std::system(probe.c_str()) == 0) {
@@ -845,9 +852,9 @@ TEST_F(ResultFile, EveryDeclaredColumnIsInTheFileWithItsUnits)
     EXPECT_STREQ(column(input_column::rho_m).name, "rho_m");
 }
 
-// Chunks filtered in the worker (filter_result_chunks, stored with H5Dwrite_chunk) give the file HDF5's own filters give:
-// the same data and the same stored bytes of every chunk (H5Dread_chunk), which HDF5 reads and checksums as usual.
-// small_layout's chunk 1 holds 50 of a 250-row trajectory chunk: that block goes through HDF5's filters.
+// Chunks filtered in the worker (filter_result_chunks, stored with H5Dwrite_chunk) give the file HDF5's own filters
+// give: the same data and the same stored bytes of every chunk (H5Dread_chunk), which HDF5 reads and checksums as
+// usual. small_layout's chunk 1 holds 50 of a 250-row trajectory chunk: that block goes through HDF5's filters.
 TEST_F(ResultFile, ChunksFilteredInTheWorkerAreStoredAsHdf5StoresThem)
 {
     const auto l = small_layout();

@@ -153,10 +153,10 @@ rho_m = {grid = "log", from = 1.0, to = 100.0, count = 3})";
 
 TEST(sampling, sample_fields_follow_the_study)
 {
-    const study st =
-        parse_study_text(make_study("random", 1, 8, "hp_m = 500e3\ne = 0.1\nf_deg = {dist = \"uniform\", min = 0, max = 10}",
-                                    "x_m = 5\nvy_mps = {dist = \"normal\", mean = 0, sd = 1}\nrho_m = 50\nvelocity = \"inertial\""),
-                         "a.toml");
+    const study st = parse_study_text(
+        make_study("random", 1, 8, "hp_m = 500e3\ne = 0.1\nf_deg = {dist = \"uniform\", min = 0, max = 10}",
+                   "x_m = 5\nvy_mps = {dist = \"normal\", mean = 0, sd = 1}\nrho_m = 50\nvelocity = \"inertial\""),
+        "a.toml");
     for (std::uint64_t i = 0; i < st.total_samples; ++i) {
         const sample_values s = draw_sample(st, i);
         // a from the perigee altitude: r_p = a (1 - e) = R_E + hp.
@@ -359,7 +359,8 @@ TEST(sampling, sobol_unit_draws_through_a_study)
         for (std::size_t d = 0; d < plain.random.size(); ++d) {
             const param_id id = plain.random[d];
             // Unscrambled: the centre of the finest cell of coordinate d of point k.
-            EXPECT_EQ(unit_draw(plain, k, id), (static_cast<double>(sobol_u32(k, static_cast<unsigned>(d))) + 0.5) * 0x1p-32);
+            EXPECT_EQ(unit_draw(plain, k, id),
+                      (static_cast<double>(sobol_u32(k, static_cast<unsigned>(d))) + 0.5) * 0x1p-32);
             const double u = unit_draw(owen1, k, id);
             EXPECT_GT(u, 0.0);
             EXPECT_LT(u, 1.0);
@@ -434,19 +435,19 @@ TEST(sampling, moments_of_uniform_normal_and_truncated_normal_draws)
     for (auto method : methods) {
         const study st = parse_study_text(make_study(method, 2024, n, chief_dist, deputy_dist), "m.toml");
         const double N = static_cast<double>(n);
-        {   // x ~ U(-1000, 1000): mean 0, variance w^2 / 12, fourth central moment w^4 / 80.
+        { // x ~ U(-1000, 1000): mean 0, variance w^2 / 12, fourth central moment w^4 / 80.
             const double w = 2000.0;
             const moments m = sample_moments(st, param_id::x);
             const double var = w * w / 12.0;
             EXPECT_NEAR(m.mean, 0.0, k * std::sqrt(var / N)) << method;
             EXPECT_NEAR(m.var, var, k * std::sqrt((std::pow(w, 4) / 80.0 - var * var) / N)) << method;
         }
-        {   // y ~ N(3, 2^2): standard error of the mean sd / sqrt(N), of the variance sd^2 sqrt(2 / N).
+        { // y ~ N(3, 2^2): standard error of the mean sd / sqrt(N), of the variance sd^2 sqrt(2 / N).
             const moments m = sample_moments(st, param_id::y);
             EXPECT_NEAR(m.mean, 3.0, k * 2.0 / std::sqrt(N)) << method;
             EXPECT_NEAR(m.var, 4.0, k * 4.0 * std::sqrt(2.0 / N)) << method;
         }
-        {   // e ~ N(0.01, 0.004^2) truncated to [0, 0.03] (alpha = -2.5, beta = 5): mean mu + sd (phi(a) - phi(b)) / Z,
+        { // e ~ N(0.01, 0.004^2) truncated to [0, 0.03] (alpha = -2.5, beta = 5): mean mu + sd (phi(a) - phi(b)) / Z,
             // variance sd^2 [1 + (a phi(a) - b phi(b)) / Z - ((phi(a) - phi(b)) / Z)^2], Z = Phi(b) - Phi(a).
             const double mu = 0.01, sd = 0.004, a = -2.5, b = 5.0;
             auto phi = [](double x) { return std::exp(-0.5 * x * x) / std::sqrt(2.0 * pi); };

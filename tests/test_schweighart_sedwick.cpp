@@ -4,7 +4,8 @@
 //  - its cross-track coefficients against finite differences of the two orbit planes precessing at their J2 nodal
 //    rates (the geometry), and the coplanar limit q = k of SS 2002;
 //  - J2 = 0: it equals cw to rounding;
-//  - J2 truth (the engine's default truth, RKN 8(6), two-body + J2), circular LEO chiefs, 15 orbits: its cross-track error is 1.5x
+//  - J2 truth (the engine's default truth, RKN 8(6), two-body + J2), circular LEO chiefs, 15 orbits: its cross-track
+//  error is 1.5x
 //    below cw's (the brief's "orders of magnitude below cw's, O(rho^2)" is NOT met from osculating initial
 //    states: see the test and docs/schweighart-sedwick.md).
 #include "relmc/kernels/schweighart_sedwick.hpp"
@@ -172,8 +173,8 @@ struct truth_errors {
     double ss_y, ss_z, cw_y, cw_z; //!< [m] largest along-track and cross-track position errors over the grid
 };
 
-// Largest errors of schweighart_sedwick and of cw against J2 truth (the engine's default truth, RKN 8(6), two-body + J2) over 15
-// orbits, one point an orbit and 24 an orbit.
+// Largest errors of schweighart_sedwick and of cw against J2 truth (the engine's default truth, RKN 8(6), two-body +
+// J2) over 15 orbits, one point an orbit and 24 an orbit.
 truth_errors errors_against_j2_truth(const elements& chief, const state6& rel0_osc)
 {
     const constants c = egm2008;

@@ -26,7 +26,10 @@ __extension__ typedef __int128 i128; // NOLINT(modernize-use-using): __extension
 
 constexpr double u = 0x1p-53; // unit roundoff of double
 
-std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+std::uint64_t bits(double x)
+{
+    return std::bit_cast<std::uint64_t>(x);
+}
 
 // Bitwise equality of every field of two summaries (NaN == NaN when the bit patterns agree).
 void expect_bit_equal(const stat_summary& a, const stat_summary& b, const std::string& what)
@@ -72,8 +75,8 @@ std::vector<double> make_data(const std::string& kind, std::size_t n, std::uint6
     return x;
 }
 
-const std::vector<std::string> kinds = {"uniform", "lognormal", "log_uniform_1e-12_1e6", "zeros_and_tiny",
-                                        "normal_signed", "ties", "cancellation"};
+const std::vector<std::string> kinds = {"uniform",       "lognormal", "log_uniform_1e-12_1e6", "zeros_and_tiny",
+                                        "normal_signed", "ties",      "cancellation"};
 
 // ------------------------------------------------------------------------------------------------------
 // exact_sum
@@ -309,7 +312,8 @@ TEST(ScalarAccumulator, MeanAndRmsAgainstLongDoubleReference)
         // rms: (u from squares + u division)/2 + u sqrt = 2 u.
         const double tol_rms = 2.0 * u * static_cast<double>(rms_ref);
         EXPECT_NEAR(a.rms(), static_cast<double>(rms_ref), tol_rms) << kind;
-        worst_mean = std::max(worst_mean, static_cast<double>(std::fabs(a.mean() - mean_ref) / std::fabs(mean_ref)) / u);
+        worst_mean =
+            std::max(worst_mean, static_cast<double>(std::fabs(a.mean() - mean_ref) / std::fabs(mean_ref)) / u);
         worst_rms = std::max(worst_rms, static_cast<double>(std::fabs(a.rms() - rms_ref) / rms_ref) / u);
         const auto [mn, mx] = std::minmax_element(x.begin(), x.end());
         EXPECT_EQ(a.min(), *mn == 0.0 ? 0.0 : *mn) << kind;
@@ -339,9 +343,8 @@ TEST(ScalarAccumulator, QuantilesWithinStatedRelativeAccuracy)
                                          ? (1.0 / 101) * (1 + 0x1p-50)
                                          : std::ldexp(1.0, -(precision + 1));
                 EXPECT_LE(a.quantile_relative_accuracy(), bound);
-                EXPECT_GE(a.quantile_relative_accuracy(), precision == relmc::quantile_sketch::percent_buckets
-                                                              ? 0.0098
-                                                              : bound);
+                EXPECT_GE(a.quantile_relative_accuracy(),
+                          precision == relmc::quantile_sketch::percent_buckets ? 0.0098 : bound);
                 for (double q : {0.0, 0.01, 0.1, 0.25, 0.5, 0.9, 0.99, 0.999, 1.0}) {
                     // Exact order statistic, rank k = ceil(q n) clamped to [1, n], computed in integers from
                     // q in millionths.
@@ -394,7 +397,8 @@ TEST(QuantileSketch, EveryRankInOneScanMatchesExactOrderStatistics)
     // for ranks 0 and n + 1.
     std::mt19937_64 rng(11);
     std::vector<double> x;
-    for (int i = 0; i < 2000; ++i) x.push_back(std::ldexp(std::uniform_real_distribution<double>(-1, 1)(rng), i % 40 - 20));
+    for (int i = 0; i < 2000; ++i)
+        x.push_back(std::ldexp(std::uniform_real_distribution<double>(-1, 1)(rng), i % 40 - 20));
     for (int i = 0; i < 37; ++i) x.push_back(0.0);
     for (int i = 0; i < 300; ++i) x.push_back(-3.25);
     relmc::quantile_sketch q(relmc::quantile_sketch::percent_buckets);
@@ -551,63 +555,63 @@ double check_against_order_statistics(const relmc::scalar_accumulator& a, std::v
 } // namespace
 
 // Adversarial per-time distributions, through the per-time accumulator the engine uses (time_series_accumulator in
-// the logarithmic scheme, statistics_precision_bits; and the linear p = 6), split into 256-sample chunks and 2 groups, merged in reverse): (a) one 1e7 m outlier
-// among 1 m errors (the J2-rule deputy that lifted the old sketch's floor to ~200 m); (b) log-uniform values over 15
-// decades; (c) two clusters 12 decades apart with the quantiles p1 / p5 in the low one; (d) values across the whole
-// normal double range. Reference: the exact order statistics of the same values (std::sort). Tolerance: the
-// sketch's stated bound (0.991 %: (hi - lo) / (hi + lo) of its widest bucket; p = 6: 2^-7 = 0.78 %, the bucket's
-// half-width over its lower edge), both <= 1 %.
+// the logarithmic scheme, statistics_precision_bits; and the linear p = 6), split into 256-sample chunks and 2 groups,
+// merged in reverse): (a) one 1e7 m outlier among 1 m errors (the J2-rule deputy that lifted the old sketch's floor to
+// ~200 m); (b) log-uniform values over 15 decades; (c) two clusters 12 decades apart with the quantiles p1 / p5 in the
+// low one; (d) values across the whole normal double range. Reference: the exact order statistics of the same values
+// (std::sort). Tolerance: the sketch's stated bound (0.991 %: (hi - lo) / (hi + lo) of its widest bucket; p = 6: 2^-7 =
+// 0.78 %, the bucket's half-width over its lower edge), both <= 1 %.
 TEST(TimeSeriesAccumulator, AdversarialDistributionsMeetTheBoundAtEveryQuantile)
 {
-  for (const int p : {relmc::quantile_sketch::percent_buckets, 6}) {
-    std::mt19937_64 rng(2512);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    std::vector<std::pair<std::string, std::vector<double>>> cases;
-    {
-        std::vector<double> v(1024);
-        for (double& x : v) x = 1.0 + 0.5 * (u(rng) - 0.5); // 1 m errors, spread +-25 %
-        v[517] = 1e7;
-        cases.emplace_back("one 1e7 outlier among 1 m", v);
-    }
-    {
-        std::vector<double> v(5000);
-        for (double& x : v) x = std::pow(10.0, -8.0 + 15.0 * u(rng));
-        cases.emplace_back("log-uniform over 15 decades", v);
-    }
-    {
-        std::vector<double> v(2000);
-        for (std::size_t i = 0; i < v.size(); ++i) v[i] = (i < 120 ? 1e-5 : 1e7) * (1.0 + u(rng));
-        cases.emplace_back("clusters 12 decades apart", v);
-    }
-    {
-        std::vector<double> v(3000);
-        for (double& x : v) x = std::ldexp(1.0 + u(rng), static_cast<int>(-1020 + 2040 * u(rng)));
-        v[0] = 0.0; // an exact zero
-        cases.emplace_back("the normal double range", v);
-    }
-    for (const auto& [what, values] : cases) {
-        time_series_accumulator whole(1, p, 2);
-        std::vector<time_series_accumulator> chunks;
-        for (std::size_t c = 0; c * 256 < values.size(); ++c) {
-            time_series_accumulator part(1, p, 2);
-            for (std::size_t i = c * 256; i < std::min(values.size(), (c + 1) * 256); ++i) {
-                const std::vector<double> one{values[i]};
-                part.add_series(one, i % 2);
-                whole.add_series(one, i % 2);
-            }
-            chunks.push_back(std::move(part));
+    for (const int p : {relmc::quantile_sketch::percent_buckets, 6}) {
+        std::mt19937_64 rng(2512);
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        std::vector<std::pair<std::string, std::vector<double>>> cases;
+        {
+            std::vector<double> v(1024);
+            for (double& x : v) x = 1.0 + 0.5 * (u(rng) - 0.5); // 1 m errors, spread +-25 %
+            v[517] = 1e7;
+            cases.emplace_back("one 1e7 outlier among 1 m", v);
         }
-        time_series_accumulator merged(1, p, 2);
-        for (std::size_t c = chunks.size(); c-- > 0;) merged.merge(chunks[c]);
-        EXPECT_TRUE(merged == whole) << what;
-        const double worst = check_against_order_statistics(merged.at(0), values, what);
-        std::vector<double> even;
-        for (std::size_t i = 0; i < values.size(); i += 2) even.push_back(values[i]);
-        const double worst0 = check_against_order_statistics(merged.at(0, 0), even, what + ", group 0");
-        std::cout << "precision " << p << ", " << what << ": worst quantile relative error " << worst
-                  << " pooled, " << worst0 << " group 0 (bound " << merged.quantile_relative_accuracy() << ")\n";
+        {
+            std::vector<double> v(5000);
+            for (double& x : v) x = std::pow(10.0, -8.0 + 15.0 * u(rng));
+            cases.emplace_back("log-uniform over 15 decades", v);
+        }
+        {
+            std::vector<double> v(2000);
+            for (std::size_t i = 0; i < v.size(); ++i) v[i] = (i < 120 ? 1e-5 : 1e7) * (1.0 + u(rng));
+            cases.emplace_back("clusters 12 decades apart", v);
+        }
+        {
+            std::vector<double> v(3000);
+            for (double& x : v) x = std::ldexp(1.0 + u(rng), static_cast<int>(-1020 + 2040 * u(rng)));
+            v[0] = 0.0; // an exact zero
+            cases.emplace_back("the normal double range", v);
+        }
+        for (const auto& [what, values] : cases) {
+            time_series_accumulator whole(1, p, 2);
+            std::vector<time_series_accumulator> chunks;
+            for (std::size_t c = 0; c * 256 < values.size(); ++c) {
+                time_series_accumulator part(1, p, 2);
+                for (std::size_t i = c * 256; i < std::min(values.size(), (c + 1) * 256); ++i) {
+                    const std::vector<double> one{values[i]};
+                    part.add_series(one, i % 2);
+                    whole.add_series(one, i % 2);
+                }
+                chunks.push_back(std::move(part));
+            }
+            time_series_accumulator merged(1, p, 2);
+            for (std::size_t c = chunks.size(); c-- > 0;) merged.merge(chunks[c]);
+            EXPECT_TRUE(merged == whole) << what;
+            const double worst = check_against_order_statistics(merged.at(0), values, what);
+            std::vector<double> even;
+            for (std::size_t i = 0; i < values.size(); i += 2) even.push_back(values[i]);
+            const double worst0 = check_against_order_statistics(merged.at(0, 0), even, what + ", group 0");
+            std::cout << "precision " << p << ", " << what << ": worst quantile relative error " << worst << " pooled, "
+                      << worst0 << " group 0 (bound " << merged.quantile_relative_accuracy() << ")\n";
+        }
     }
-  }
 }
 
 // Groups (sweep points): a group's statistics are those of an accumulator fed only that group's series, the pooled

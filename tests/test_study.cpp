@@ -323,15 +323,15 @@ TEST(study, model_options_from_a_sub_table)
     EXPECT_EQ(st.model_options[1], std::vector<double>{0.0});
     EXPECT_TRUE(st.model_options[2].empty());
     EXPECT_EQ(st.options_of(1).size(), 1U);
-    const study dflt = parse_study_text(
-        "[study]\nname = \"t\"\nseed = 1\n[chief]\na_m = 7e6\n[initializations]\nrules = [\"given\"]\n"
-        "[models]\nlist = [\"koenig_j2\"]\n[time]\norbits = 1\n",
-        "inline");
+    const study dflt =
+        parse_study_text("[study]\nname = \"t\"\nseed = 1\n[chief]\na_m = 7e6\n[initializations]\nrules = [\"given\"]\n"
+                         "[models]\nlist = [\"koenig_j2\"]\n[time]\norbits = 1\n",
+                         "inline");
     EXPECT_EQ(dflt.model_options.at(0), default_options(koenig_j2_model));
-    const study one = parse_study_text(
-        "[study]\nname = \"t\"\nseed = 1\n[chief]\na_m = 7e6\n[initializations]\nrules = [\"given\"]\n"
-        "[models]\nlist = [\"koenig_j2\"]\nkoenig_j2 = {mean_map = 0}\n[time]\norbits = 1\n",
-        "inline");
+    const study one =
+        parse_study_text("[study]\nname = \"t\"\nseed = 1\n[chief]\na_m = 7e6\n[initializations]\nrules = [\"given\"]\n"
+                         "[models]\nlist = [\"koenig_j2\"]\nkoenig_j2 = {mean_map = 0}\n[time]\norbits = 1\n",
+                         "inline");
     EXPECT_EQ(one.model_options.at(0), std::vector<double>{0.0});
 }
 

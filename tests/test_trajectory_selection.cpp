@@ -66,7 +66,8 @@ TEST(TrajectorySelection, BadValuesGiveOneLineNamingTheKey)
     EXPECT_EQ(error_of("trajectories = 513"),
               "studies/x.toml:50:1: [output] trajectories = 513: trajectories must be <= [study] samples (512): it "
               "is a count per sweep point");
-    EXPECT_EQ(error_of("trajectories = -1"), "studies/x.toml:50:1: [output] trajectories = -1: trajectories must be >= 0");
+    EXPECT_EQ(error_of("trajectories = -1"),
+              "studies/x.toml:50:1: [output] trajectories = -1: trajectories must be >= 0");
     EXPECT_EQ(error_of("trajectories = 16\ntrajectories_of = \"first\""),
               "studies/x.toml:51:1: [output] trajectories_of = \"first\": unknown trajectories_of (expected one of "
               "\"valid\", \"all\")");

@@ -1,11 +1,12 @@
-// The default study's truth against an independent reference (docs/targets.md section 2: 1e-9 of the separation on every rule's
-// samples). Every sample of studies/default.toml (1024 samples x 10 rules: LEO chiefs e = 0 and 0.1, 500 km perigee,
-// separations up to ~2 km, two-body + J2, 5 orbits, 64 points per orbit) is integrated as the study integrates it
-// (evaluate.cpp: batches of truth_batch_lanes samples on the union of their grids, study_truth_options) and compared
-// at its own output times with the long-double Gragg-Bulirsch-Stoer reference of tests/support/truth_reference.hpp
-// (one macro step an output interval; its convergence, against two, is checked on every 64th sample). The error of a
-// sample is max_k |rho_k - rho_ref,k| / max_{j <= k} |rho_ref,j|; the test prints the worst per rule and fails if any
-// reaches 1e-9. Run time: a few tens of seconds on 2 cores (the reference dominates); label `accuracy`.
+// The default study's truth against an independent reference (docs/targets.md section 2: 1e-9 of the separation on
+// every rule's samples). Every sample of studies/default.toml (1024 samples x 10 rules: LEO chiefs e = 0 and 0.1, 500
+// km perigee, separations up to ~2 km, two-body + J2, 5 orbits, 64 points per orbit) is integrated as the study
+// integrates it (evaluate.cpp: batches of truth_batch_lanes samples on the union of their grids, study_truth_options)
+// and compared at its own output times with the long-double Gragg-Bulirsch-Stoer reference of
+// tests/support/truth_reference.hpp (one macro step an output interval; its convergence, against two, is checked on
+// every 64th sample). The error of a sample is max_k |rho_k - rho_ref,k| / max_{j <= k} |rho_ref,j|; the test prints
+// the worst per rule and fails if any reaches 1e-9. Run time: a few tens of seconds on 2 cores (the reference
+// dominates); label `accuracy`.
 #include "relmc/engine/evaluate.hpp"
 #include "relmc/engine/sampling.hpp"
 #include "relmc/engine/study.hpp"
@@ -48,7 +49,8 @@ TEST(truth_default_study, every_rule_within_target_against_long_double_reference
             for (std::size_t i = 0; i < B; ++i) {
                 const sample_values& s = samples[b0 + i];
                 set_lane_elements({el, B}, i, s.chief);
-                set_lane6({rel, B}, i, initialize_deputy(rule, c, fm, s.chief, s.deputy_H, s.velocity, s.rule).rotating);
+                set_lane6({rel, B}, i,
+                          initialize_deputy(rule, c, fm, s.chief, s.deputy_H, s.velocity, s.rule).rotating);
                 lane_t[b0 + i] = output_times(st, s);
                 t_all.insert(t_all.end(), lane_t[b0 + i].begin(), lane_t[b0 + i].end());
             }

@@ -34,8 +34,8 @@ TEST(truth_vs_zhang_exact, two_body_truth_equals_zhang_exact_after_ten_orbits)
                 worst = std::max(worst, (tr.rel_H[k].head<3>() - z.head<3>()).norm());
                 scale = std::max(scale, z.head<3>().norm());
             }
-            // 1e-9 of the largest separation reached: the requirement of docs/targets.md section 2; truth's default tolerances keep the
-            // relative state to ~1e-10 (test_truth) and the long-double reference to ~5e-10 of rho.
+            // 1e-9 of the largest separation reached: the requirement of docs/targets.md section 2; truth's default
+            // tolerances keep the relative state to ~1e-10 (test_truth) and the long-double reference to ~5e-10 of rho.
             EXPECT_LT(worst, 1e-9 * scale) << "rho " << rho << " vy factor " << vy_factor << ": " << worst / scale;
             RecordProperty("rel_err_rho_" + std::to_string(static_cast<long>(rho)), std::to_string(worst / scale));
         }

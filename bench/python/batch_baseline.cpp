@@ -15,8 +15,8 @@
 #include "relmc/engine/evaluate.hpp"
 #include "relmc/engine/truth.hpp"
 #include "relmc/engine/truth_forces.hpp"
-#include "relmc/kernels/models.hpp"
 #include "relmc/kernels/force_registry.hpp"
+#include "relmc/kernels/models.hpp"
 
 #include <fmt/core.h>
 #include <omp.h>
@@ -25,9 +25,9 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <ctime>
-#include <cstdint>
 #include <fstream>
 #include <memory>
 #include <stdexcept>
@@ -110,9 +110,11 @@ int main(int argc, char** argv)
     for (int r = 0; r < repeats; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
         const double c0 = cpu_now(), s0 = sys_now();
-        const std::size_t bytes = (6 * n * m * sizeof(double) + (std::size_t{2} << 20) - 1) / (std::size_t{2} << 20) * (std::size_t{2} << 20);
-        const std::unique_ptr<double, decltype(&std::free)> out(static_cast<double*>(std::aligned_alloc(std::size_t{2} << 20, bytes)),
-                                                           &std::free); // uninitialized, as numpy.empty
+        const std::size_t bytes =
+            (6 * n * m * sizeof(double) + (std::size_t{2} << 20) - 1) / (std::size_t{2} << 20) * (std::size_t{2} << 20);
+        const std::unique_ptr<double, decltype(&std::free)> out(
+            static_cast<double*>(std::aligned_alloc(std::size_t{2} << 20, bytes)),
+            &std::free); // uninitialized, as numpy.empty
         madvise(out.get(), bytes, MADV_HUGEPAGE);
         const auto nblocks = static_cast<std::int64_t>(bs.size());
 #pragma omp parallel num_threads(threads) default(none) shared(bs, nblocks, out, t, m, model, truth, c, fm, topt, lanes)

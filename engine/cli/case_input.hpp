@@ -20,9 +20,9 @@
 namespace relmc::cli {
 
 // Bad input (main() prints what() on one line, exit code 2) and no finite prediction (exit code 1): the engine's.
+using relmc::deputy_components;
 using relmc::input_error;
 using relmc::prediction_error;
-using relmc::deputy_components;
 
 // One "key=value" list as given after a flag, in the order given.
 struct key_values {

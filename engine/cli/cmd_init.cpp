@@ -20,15 +20,16 @@ void add_init_command(CLI::App& app)
         app.add_subcommand("init", "Initialize a deputy by a rule and print its state (relmc models lists the rules)");
     cmd->add_option("--rule", o->rule, "Initialization rule, e.g. j2_rule1, lawden_periodic, zhang_circle")->required();
     add_case_options(*cmd, o->c, false);
-    cmd->footer("Velocities (docs/studies.md \"Velocity conventions\"): rotating = d/dt of the LVLH coordinates with the\n"
-                "frame's true rate under --forces (its roll included); inertial = v_D - v_C on LVLH axes; osculating (the\n"
-                "table only) = the rotating-frame rate of the chief's osculating two-body orbit, no roll: what every\n"
-                "model is handed (relmc models lists the convention each returns). Under two-body forces rotating =\n"
-                "osculating.\n\n"
-                "Example (Hou 2012 sec. 3, eq. 28):\n"
-                "  relmc init --rule j2_rule1 --constants hou2012 \\\n"
-                "    --chief a_m=1.3156e7,e=0.5,i_deg=45,raan_deg=0,argp_deg=30,f_deg=30 \\\n"
-                "    --deputy x_m=344.2817,y_m=0,z_m=68.8564,vz_mps=0.1070 --velocity inertial --json");
+    cmd->footer(
+        "Velocities (docs/studies.md \"Velocity conventions\"): rotating = d/dt of the LVLH coordinates with the\n"
+        "frame's true rate under --forces (its roll included); inertial = v_D - v_C on LVLH axes; osculating (the\n"
+        "table only) = the rotating-frame rate of the chief's osculating two-body orbit, no roll: what every\n"
+        "model is handed (relmc models lists the convention each returns). Under two-body forces rotating =\n"
+        "osculating.\n\n"
+        "Example (Hou 2012 sec. 3, eq. 28):\n"
+        "  relmc init --rule j2_rule1 --constants hou2012 \\\n"
+        "    --chief a_m=1.3156e7,e=0.5,i_deg=45,raan_deg=0,argp_deg=30,f_deg=30 \\\n"
+        "    --deputy x_m=344.2817,y_m=0,z_m=68.8564,vz_mps=0.1070 --velocity inertial --json");
     cmd->callback([o] {
         const single_case sc = resolve_case(o->c, o->rule);
         // Rotating: the true rate of the chief's frame under --forces (lvlh.hpp); inertial: v_D - v_C on LVLH axes.

@@ -151,8 +151,8 @@ void print_markdown()
     fmt::print("\n| rule | solves | source | valid |\n|---|---|---|---|\n");
     for (const rule_id x : rule_registry())
         fmt::print("| `{}` | {}{} | {} | {} |\n", x->name, solved(*x),
-                   x->needs.empty() ? std::string() : fmt::format(" (needs `{}`)", needs(*x)),
-                   cell(x->source), cell(x->validity));
+                   x->needs.empty() ? std::string() : fmt::format(" (needs `{}`)", needs(*x)), cell(x->source),
+                   cell(x->validity));
     fmt::print("\n| force (`[truth] forces`) | source | valid | options (`[truth.<force>]`) |\n|---|---|---|---|\n");
     for (const force_id x : force_registry()) {
         const std::string opts = force_options_text(x->name);

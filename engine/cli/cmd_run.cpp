@@ -19,7 +19,6 @@
 
 #include <fmt/core.h>
 #include <omp.h>
-#include <omp.h>
 
 #include <array>
 #include <chrono>
@@ -85,7 +84,8 @@ void add_run_command(CLI::App& app)
     cmd->add_option("STUDY", o->study_path, "Study file (TOML); docs/studies.md documents every key")->required();
     CLI::Option* output_flag =
         cmd->add_option("--output", o->output, "Result file (default: the study's [output] path)");
-    cmd->add_option("--threads", o->threads, fmt::format("Worker threads, at most {} (default: all cores)", max_threads))
+    cmd->add_option("--threads", o->threads,
+                    fmt::format("Worker threads, at most {} (default: all cores)", max_threads))
         ->check(CLI::Validator(threads_violation, fmt::format("[0, {}]", max_threads)));
     cmd->add_flag("--force", o->force, "Overwrite an existing result file");
     cmd->add_flag("--resume", o->resume,

@@ -32,7 +32,8 @@ void print_trajectory_selection(const study& st)
         kept_per_sweep_point(st.output.trajectory_samples, st.sweep_points, st.samples);
     const auto shorter = std::find_if(per.begin(), per.end(), [K](std::uint64_t n) { return n < K; });
     fmt::print("  trajectories: {} samples, the first {} draw{} of each sweep point{}",
-               st.output.trajectory_samples.size(), K, K == 1 ? "" : "s", all ? "" : " valid at t = 0 under every rule");
+               st.output.trajectory_samples.size(), K, K == 1 ? "" : "s",
+               all ? "" : " valid at t = 0 under every rule");
     if (shorter != per.end())
         fmt::print("; {} of {} sweep points have fewer (sweep point {}: {})",
                    std::count_if(per.begin(), per.end(), [K](std::uint64_t n) { return n < K; }), per.size(),

@@ -31,9 +31,9 @@ int main(int argc, char** argv)
                  "Units are SI (m, m/s, s); angles in degrees only where a key or flag ends in _deg.\n"
                  "Relative states are in the chief's LVLH frame: x radial, y along-track, z orbit normal.",
                  "relmc"};
-    app.set_version_flag("--version", std::string(relmc::engine_version()) + " (" +
-                                          std::string(relmc::engine_commit()) + ")\n" + "build: " +
-                                          std::string(relmc::engine_build()) + "\n" + relmc::cli::build_features());
+    app.set_version_flag("--version",
+                         std::string(relmc::engine_version()) + " (" + std::string(relmc::engine_commit()) + ")\n" +
+                             "build: " + std::string(relmc::engine_build()) + "\n" + relmc::cli::build_features());
     app.require_subcommand(1);
     relmc::cli::add_init_command(app);
     relmc::cli::add_propagate_command(app);

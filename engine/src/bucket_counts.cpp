@@ -9,7 +9,8 @@ std::uint64_t bucket_counts::operator[](std::size_t i) const noexcept
 {
     const std::uint8_t* p = bytes_.data() + (i << shift_);
     switch (shift_) {
-    case 0: return *p;
+    case 0:
+        return *p;
     case 1: {
         std::uint16_t v;
         std::memcpy(&v, p, sizeof v);
@@ -46,7 +47,9 @@ void bucket_counts::set(std::size_t i, std::uint64_t v) noexcept
 {
     std::uint8_t* p = bytes_.data() + (i << shift_);
     switch (shift_) {
-    case 0: *p = static_cast<std::uint8_t>(v); break;
+    case 0:
+        *p = static_cast<std::uint8_t>(v);
+        break;
     case 1: {
         const auto w = static_cast<std::uint16_t>(v);
         std::memcpy(p, &w, sizeof w);
@@ -57,7 +60,9 @@ void bucket_counts::set(std::size_t i, std::uint64_t v) noexcept
         std::memcpy(p, &w, sizeof w);
         break;
     }
-    default: std::memcpy(p, &v, sizeof v); break;
+    default:
+        std::memcpy(p, &v, sizeof v);
+        break;
     }
 }
 

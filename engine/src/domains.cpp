@@ -107,7 +107,8 @@ std::string bounds_markdown()
          "counts as zero. ";
     s += fmt::format("Counts and sizes: `[time] orbits` <= {}; output times (`t_s`, or `orbits` x "
                      "`points_per_orbit`) <= {}; a grid's `count` in [2, {}]; `[output] trajectories` x the sweep "
-                     "points <= {}; `[study] name` at most {} characters; a study file at most {} bytes. The last output time of an `orbits` grid, `orbits` x the chief's "
+                     "points <= {}; `[study] name` at most {} characters; a study file at most {} bytes. The last "
+                     "output time of an `orbits` grid, `orbits` x the chief's "
                      "period 2 pi sqrt(a^3 / mu) at the largest `a_m`, must lie in the output time's range.\n",
                      max_orbits, max_time_points, max_grid_count, max_trajectories, max_name_length, max_study_bytes);
     return s;

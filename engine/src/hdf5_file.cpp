@@ -38,8 +38,7 @@ std::string hdf5_message()
     return t.outermost + " (" + t.innermost + ")";
 }
 
-template <kind K>
-herr_t close_id(hid_t id) noexcept
+template <kind K> herr_t close_id(hid_t id) noexcept
 {
     if constexpr (K == kind::file) return H5Fclose(id);
     if constexpr (K == kind::group) return H5Gclose(id);
@@ -148,8 +147,7 @@ void write_scalar_attribute(hid_t obj, const std::string& name, hid_t file_type,
     check(H5Awrite(a.id(), mem_type, &value), "H5Awrite", object_name(obj) + "@" + name);
 }
 
-template <class T>
-T read_scalar_attribute(hid_t obj, const std::string& name, hid_t mem_type)
+template <class T> T read_scalar_attribute(hid_t obj, const std::string& name, hid_t mem_type)
 {
     const std::string what = object_name(obj) + "@" + name;
     attribute a(check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "H5Aopen", what));
@@ -225,8 +223,7 @@ void write_attribute_strings_shaped(hid_t obj, const std::string& name, std::spa
 
 } // namespace
 
-template <kind K>
-void handle<K>::reset() noexcept
+template <kind K> void handle<K>::reset() noexcept
 {
     if (id_ >= 0) {
         quiet_errors();
@@ -255,7 +252,8 @@ void quiet_errors() noexcept
 
 hid_t check(hid_t status, std::string_view call, std::string_view what)
 {
-    if (status < 0) throw error("HDF5 " + std::string(call) + " failed for '" + std::string(what) + "': " + hdf5_message());
+    if (status < 0)
+        throw error("HDF5 " + std::string(call) + " failed for '" + std::string(what) + "': " + hdf5_message());
     return status;
 }
 
@@ -278,8 +276,8 @@ file open_file(const std::filesystem::path& path, bool read_write)
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw error(path.string() + ": no such file");
     plist fapl = file_access_plist();
-    return file(check(H5Fopen(path.c_str(), read_write ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl.id()), "H5Fopen",
-                      path.string()));
+    return file(
+        check(H5Fopen(path.c_str(), read_write ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl.id()), "H5Fopen", path.string()));
 }
 
 file open_file_unlocked(const std::filesystem::path& path)
@@ -293,7 +291,10 @@ file open_file_unlocked(const std::filesystem::path& path)
     return file(check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id()), "H5Fopen", path.string()));
 }
 
-void flush(const file& f) { check(H5Fflush(f.id(), H5F_SCOPE_GLOBAL), "H5Fflush", object_name(f.id())); }
+void flush(const file& f)
+{
+    check(H5Fflush(f.id(), H5F_SCOPE_GLOBAL), "H5Fflush", object_name(f.id()));
+}
 
 int posix_descriptor(const file& f) noexcept
 {
@@ -328,11 +329,16 @@ std::size_t close_all_files() noexcept
         const hid_t id = ids[static_cast<std::size_t>(i)];
         const H5I_type_t t = H5Iget_type(id);
         herr_t r = -1;
-        if (t == H5I_FILE) r = H5Fclose(id);
-        else if (t == H5I_DATASET) r = H5Dclose(id);
-        else if (t == H5I_GROUP) r = H5Gclose(id);
-        else if (t == H5I_DATATYPE) r = H5Tclose(id);
-        else if (t == H5I_ATTR) r = H5Aclose(id);
+        if (t == H5I_FILE)
+            r = H5Fclose(id);
+        else if (t == H5I_DATASET)
+            r = H5Dclose(id);
+        else if (t == H5I_GROUP)
+            r = H5Gclose(id);
+        else if (t == H5I_DATATYPE)
+            r = H5Tclose(id);
+        else if (t == H5I_ATTR)
+            r = H5Aclose(id);
         closed += r >= 0 ? 1 : 0;
     }
     return closed;
@@ -568,7 +574,8 @@ dataset create_dataset(hid_t loc, const std::string& name, hid_t file_type, std:
     if (!o.chunk.empty()) {
         check(H5Pset_chunk(dcpl.id(), static_cast<int>(o.chunk.size()), o.chunk.data()), "H5Pset_chunk", name);
         if (o.shuffle) check(H5Pset_shuffle(dcpl.id()), "H5Pset_shuffle", name);
-        if (o.gzip_level > 0) check(H5Pset_deflate(dcpl.id(), static_cast<unsigned>(o.gzip_level)), "H5Pset_deflate", name);
+        if (o.gzip_level > 0)
+            check(H5Pset_deflate(dcpl.id(), static_cast<unsigned>(o.gzip_level)), "H5Pset_deflate", name);
         // Last in the pipeline: the checksum covers the bytes as stored, so any damage on disk fails the read.
         check(H5Pset_fletcher32(dcpl.id()), "H5Pset_fletcher32", name);
     }
@@ -620,7 +627,8 @@ std::vector<hsize_t> dims(hid_t ds)
     const int r = H5Sget_simple_extent_ndims(s.id());
     check(r, "H5Sget_simple_extent_ndims", object_name(ds));
     std::vector<hsize_t> d(static_cast<std::size_t>(r));
-    if (r > 0) check(H5Sget_simple_extent_dims(s.id(), d.data(), nullptr), "H5Sget_simple_extent_dims", object_name(ds));
+    if (r > 0)
+        check(H5Sget_simple_extent_dims(s.id(), d.data(), nullptr), "H5Sget_simple_extent_dims", object_name(ds));
     return d;
 }
 
@@ -764,9 +772,12 @@ std::string describe_type(hid_t type)
         s += "}";
         return s;
     }
-    case H5T_REFERENCE: return "reference";
-    case H5T_VLEN: return "vlen";
-    default: return "other";
+    case H5T_REFERENCE:
+        return "reference";
+    case H5T_VLEN:
+        return "vlen";
+    default:
+        return "other";
     }
 }
 

@@ -80,7 +80,6 @@ void copy_output(const truth_batch_result& seg, std::size_t q, truth_batch_resul
     out.roll[out.n * k + lane] = seg.roll[q];
 }
 
-
 } // namespace
 
 hou_control_settings study_control_settings(const study& st, double chief_f0) noexcept

@@ -28,17 +28,17 @@ namespace relmc {
 inline constexpr std::size_t nystrom_max_evals = 13; //!< [-] F_0 .. F_{m+1} of the largest method (DOP853: m = 11)
 
 struct nystrom_method {
-    std::size_t m = 0;                                   //!< [-] stages between a step's start and its new point
-    int order = 0;                                       //!< [-] order of the propagated solution
-    double c[nystrom_max_evals] = {};                    //!< [-] nodes of F_0 .. F_m (c_0 = 0)
-    double a[nystrom_max_evals][nystrom_max_evals] = {}; //!< [-] stage position weights a_Sk, k < S <= m
-    double bx[nystrom_max_evals] = {};                   //!< [-] new position weights over F_0 .. F_m
-    double bv[nystrom_max_evals] = {};                   //!< [-] new velocity weights over F_0 .. F_m
-    double ex[nystrom_max_evals] = {};                   //!< [-] position error weights over F_0 .. F_{m+1}
-    double ev[nystrom_max_evals] = {};                   //!< [-] velocity error weights over F_0 .. F_{m+1}
-    bool two_estimates = false;                          //!< [-] Hairer's combined estimate with ex3 / ev3
-    double ex3[nystrom_max_evals] = {};                  //!< [-] second estimate, position (two_estimates only)
-    double ev3[nystrom_max_evals] = {};                  //!< [-] second estimate, velocity (two_estimates only)
+    std::size_t m = 0;                                    //!< [-] stages between a step's start and its new point
+    int order = 0;                                        //!< [-] order of the propagated solution
+    double c[nystrom_max_evals] = {};                     //!< [-] nodes of F_0 .. F_m (c_0 = 0)
+    double a[nystrom_max_evals][nystrom_max_evals] = {};  //!< [-] stage position weights a_Sk, k < S <= m
+    double bx[nystrom_max_evals] = {};                    //!< [-] new position weights over F_0 .. F_m
+    double bv[nystrom_max_evals] = {};                    //!< [-] new velocity weights over F_0 .. F_m
+    double ex[nystrom_max_evals] = {};                    //!< [-] position error weights over F_0 .. F_{m+1}
+    double ev[nystrom_max_evals] = {};                    //!< [-] velocity error weights over F_0 .. F_{m+1}
+    bool two_estimates = false;                           //!< [-] Hairer's combined estimate with ex3 / ev3
+    double ex3[nystrom_max_evals] = {};                   //!< [-] second estimate, position (two_estimates only)
+    double ev3[nystrom_max_evals] = {};                   //!< [-] second estimate, velocity (two_estimates only)
     double av[nystrom_max_evals][nystrom_max_evals] = {}; //!< [-] stage velocity weights av_Sk, k < S <= m
 };
 

@@ -35,7 +35,10 @@ constexpr std::array<param_info, n_params> params{{
 
 } // namespace
 
-std::span<const param_info> param_catalogue() noexcept { return params; }
+std::span<const param_info> param_catalogue() noexcept
+{
+    return params;
+}
 
 std::optional<param_id> param_from_key(std::string_view section, std::string_view key) noexcept
 {
@@ -51,16 +54,24 @@ param_id param_of(rule_input q)
         std::array<param_id, rule_inputs.size()> t{};
         for (std::size_t k = 0; k < rule_inputs.size(); ++k) {
             const auto id = param_from_key("deputy", rule_inputs[k].key);
-            if (!id) throw std::logic_error("no [deputy] parameter carries the rule input " + std::string(rule_inputs[k].key));
+            if (!id)
+                throw std::logic_error("no [deputy] parameter carries the rule input " +
+                                       std::string(rule_inputs[k].key));
             t[k] = *id;
         }
         return t;
     }();
     return carriers[static_cast<std::size_t>(q)];
 }
-const param_info& info(param_id id) noexcept { return params[index(id)]; }
+const param_info& info(param_id id) noexcept
+{
+    return params[index(id)];
+}
 
-double normal_cdf(double x) noexcept { return 0.5 * std::erfc(-x * std::numbers::sqrt2 * 0.5); }
+double normal_cdf(double x) noexcept
+{
+    return 0.5 * std::erfc(-x * std::numbers::sqrt2 * 0.5);
+}
 
 double normal_quantile(double u) noexcept
 {
@@ -72,7 +83,8 @@ double normal_quantile(double u) noexcept
     const double p = upper ? 1.0 - u : u;
     // Abramowitz & Stegun 26.2.23: |error| < 4.5e-4 in x for 0 < p <= 0.5.
     const double t = std::sqrt(-2.0 * std::log(p));
-    double x = -(t - (2.515517 + t * (0.802853 + t * 0.010328)) / (1.0 + t * (1.432788 + t * (0.189269 + t * 0.001308))));
+    double x =
+        -(t - (2.515517 + t * (0.802853 + t * 0.010328)) / (1.0 + t * (1.432788 + t * (0.189269 + t * 0.001308))));
     // Halley steps on f(x) = Phi(x) - p (third-order convergence: 4.5e-4 -> ~1e-10 -> below rounding).
     constexpr double inv_sqrt_2pi = 0.3989422804014327;
     for (int it = 0; it < 3; ++it) {
@@ -87,7 +99,8 @@ double normal_quantile(double u) noexcept
 double parameter::quantile(double u) const noexcept
 {
     switch (kind) {
-    case param_kind::uniform: return std::clamp(lo + u * (hi - lo), lo, hi);
+    case param_kind::uniform:
+        return std::clamp(lo + u * (hi - lo), lo, hi);
     case param_kind::normal: {
         if (std::isinf(lo) && std::isinf(hi)) return mean + sd * normal_quantile(u);
         const double plo = std::isinf(lo) ? 0.0 : normal_cdf((lo - mean) / sd);
@@ -95,7 +108,8 @@ double parameter::quantile(double u) const noexcept
         const double v = mean + sd * normal_quantile(plo + u * (phi - plo));
         return std::clamp(v, lo, hi);
     }
-    default: return values.empty() ? 0.0 : values.front();
+    default:
+        return values.empty() ? 0.0 : values.front();
     }
 }
 

@@ -154,5 +154,4 @@ void result_writer::load_checkpoint()
     active_slot_ = cp->slot;
 }
 
-
 } // namespace relmc

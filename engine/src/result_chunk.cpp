@@ -131,7 +131,8 @@ std::size_t chunk_data::trajectory_slot(std::uint64_t i) const
 
 std::span<control_sample_row> chunk_data::control_rows(std::size_t r)
 {
-    return n_slots_ ? std::span<control_sample_row>(control_rows_.data() + r * size_, size_) : std::span<control_sample_row>{};
+    return n_slots_ ? std::span<control_sample_row>(control_rows_.data() + r * size_, size_)
+                    : std::span<control_sample_row>{};
 }
 std::span<const control_sample_row> chunk_data::control_rows(std::size_t r) const
 {
@@ -145,9 +146,9 @@ std::span<control_maneuver_row> chunk_data::maneuver_rows(std::size_t r)
 }
 std::span<const control_maneuver_row> chunk_data::maneuver_rows(std::size_t r) const
 {
-    return n_slots_ ? std::span<const control_maneuver_row>(maneuver_rows_.data() + r * size_ * n_slots_,
-                                                            size_ * n_slots_)
-                    : std::span<const control_maneuver_row>{};
+    return n_slots_
+               ? std::span<const control_maneuver_row>(maneuver_rows_.data() + r * size_ * n_slots_, size_ * n_slots_)
+               : std::span<const control_maneuver_row>{};
 }
 std::span<double> chunk_data::revolution_averages(std::size_t r, std::size_t j)
 {
@@ -200,7 +201,10 @@ std::span<const model_sample_row> chunk_data::model_rows(std::size_t r, std::siz
 {
     return {model_rows_.data() + (r * n_models_ + m) * size_, size_};
 }
-std::span<truth_sample_row> chunk_data::truth_rows(std::size_t r) { return {truth_rows_.data() + r * size_, size_}; }
+std::span<truth_sample_row> chunk_data::truth_rows(std::size_t r)
+{
+    return {truth_rows_.data() + r * size_, size_};
+}
 std::span<const truth_sample_row> chunk_data::truth_rows(std::size_t r) const
 {
     return {truth_rows_.data() + r * size_, size_};

@@ -19,8 +19,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
-#include <exception>
 #include <ctime>
+#include <exception>
 #include <iomanip>
 #include <map>
 #include <ostream>
@@ -201,7 +201,8 @@ result_writer result_writer::resume(const std::filesystem::path& path, const res
                  std::to_string(stored.control_slots) + "/" + std::to_string(stored.control_revolutions),
                  std::to_string(layout.control_slots) + "/" + std::to_string(layout.control_revolutions));
     if (stored.precision_bits != layout.precision_bits)
-        mismatch("quantile_precision_bits", std::to_string(stored.precision_bits), std::to_string(layout.precision_bits));
+        mismatch("quantile_precision_bits", std::to_string(stored.precision_bits),
+                 std::to_string(layout.precision_bits));
     if (stored.sweep_points != layout.sweep_points)
         mismatch("sweep_points", std::to_string(stored.sweep_points), std::to_string(layout.sweep_points));
 
@@ -261,8 +262,7 @@ template <class Row> block_format table_format(hsize_t chunk_rows)
 // dataset must have, 0 for fixed-size ones). One list for writing (result_writer::append), filtering
 // (filter_result_chunks, in a worker thread: no HDF5 call here) and reading (read_result_chunk), so that
 // they cannot disagree. Chunk is chunk_data or const chunk_data.
-template <class Chunk, class F>
-void for_each_chunk_block(const result_layout& l, Chunk& chunk, F&& f)
+template <class Chunk, class F> void for_each_chunk_block(const result_layout& l, Chunk& chunk, F&& f)
 {
     const hsize_t off = chunk.first_sample();
     const hsize_t cnt = chunk.size();
@@ -468,7 +468,8 @@ void result_writer::append(const chunk_data& chunk)
     for (std::size_t p = 0; p < merged_.size(); ++p) {
         const std::size_t k = p % layout_.time_metrics.size();
         const std::size_t rm = p / layout_.time_metrics.size();
-        const time_series_accumulator& part = chunk.time_stats(rm / layout_.models.size(), rm % layout_.models.size(), k);
+        const time_series_accumulator& part =
+            chunk.time_stats(rm / layout_.models.size(), rm % layout_.models.size(), k);
         if (part.size() > 0) merged_[p].merge(part); // size 0: the chunk never touched this series
     }
     if (chunk.summarized())
@@ -582,8 +583,8 @@ void result_writer::finalize()
                 for (std::size_t j = 0; j < stat_names.size(); ++j) {
                     const hid_t type = j == 0 ? H5T_STD_U64LE : H5T_IEEE_F64LE;
                     const std::string units = j == 0 ? std::string("1") : l.time_metrics[k].units;
-                    h5::dataset d = h5::create_dataset(mg.id(), stat_names[j], type, std::span<const hsize_t>(&T, 1),
-                                                       {}, o);
+                    h5::dataset d =
+                        h5::create_dataset(mg.id(), stat_names[j], type, std::span<const hsize_t>(&T, 1), {}, o);
                     const std::array<hsize_t, 1> origin{0};
                     h5::write_raw_chunk(d.id(), origin, stored[0][j]); // the dataset is one chunk
                     write_units(d.id(), units);

@@ -31,8 +31,7 @@ constexpr const char* reserved_truth = "truth";
 using ck = column_def::kind;
 
 // Row with every f64 column NaN (fill value of the tables).
-template <class Row>
-Row nan_row(std::span<const column_def> cols)
+template <class Row> Row nan_row(std::span<const column_def> cols)
 {
     Row r{};
     for (const auto& c : cols)
@@ -66,9 +65,15 @@ inline row_types make_row_types(std::span<const column_def> cols, std::size_t st
     h5::compound_builder b(struct_size);
     for (const auto& c : cols) {
         switch (c.type) {
-        case ck::u64: b.add(c.name, c.offset, H5T_NATIVE_UINT64, H5T_STD_U64LE); break;
-        case ck::i32: b.add(c.name, c.offset, H5T_NATIVE_INT32, H5T_STD_I32LE); break;
-        case ck::f64: b.add(c.name, c.offset, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE); break;
+        case ck::u64:
+            b.add(c.name, c.offset, H5T_NATIVE_UINT64, H5T_STD_U64LE);
+            break;
+        case ck::i32:
+            b.add(c.name, c.offset, H5T_NATIVE_INT32, H5T_STD_I32LE);
+            break;
+        case ck::f64:
+            b.add(c.name, c.offset, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+            break;
         }
     }
     return {b.memory_type(), b.file_type()};
@@ -159,7 +164,7 @@ inline std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = 0x
 
 // Checksum of the checkpoint words (word-wise multiply-xorshift; detects torn or partial writes), fed in pieces.
 class word_hasher {
-public:
+  public:
     explicit word_hasher(std::size_t n_words) noexcept : h_(0x9E3779B97F4A7C15ULL ^ n_words) {}
     void add(const std::uint64_t* w, std::size_t n) noexcept
     {
@@ -170,7 +175,7 @@ public:
     }
     [[nodiscard]] std::uint64_t value() const noexcept { return h_; }
 
-private:
+  private:
     std::uint64_t h_;
 };
 
@@ -310,7 +315,10 @@ inline hsize_t trajectory_chunk_rows(const result_layout& l)
     return l.trajectory_chunk > 0 ? l.trajectory_chunk : derived_trajectory_chunk_rows(l);
 }
 
-inline void write_units(hid_t obj, std::string_view units) { h5::write_attribute(obj, "units", units); }
+inline void write_units(hid_t obj, std::string_view units)
+{
+    h5::write_attribute(obj, "units", units);
+}
 
 // The error-vs-time datasets of a metric: count, then the summary's values (result_file_format.hpp).
 inline const std::array<const char*, 1 + summary_value_names.size()> stat_names{

@@ -88,7 +88,8 @@ result_layout read_result_layout(const std::filesystem::path& path)
         const auto names = h5::read_attribute_strings(res.id(), "time_metrics");
         const auto units = h5::read_attribute_strings(res.id(), "time_metric_units");
         l.time_metrics.clear();
-        for (std::size_t i = 0; i < names.size() && i < units.size(); ++i) l.time_metrics.push_back({names[i], units[i]});
+        for (std::size_t i = 0; i < names.size() && i < units.size(); ++i)
+            l.time_metrics.push_back({names[i], units[i]});
     }
     return l;
 }
@@ -150,10 +151,10 @@ std::uint64_t estimate_file_bytes(const result_layout& l)
     const std::uint64_t T = l.time.size();
     const std::uint64_t pairs = l.rules.size() * l.models.size() * l.time_metrics.size();
     std::uint64_t b = chunk_bytes(l, l.n_samples, l.n_trajectories());
-    b += l.n_samples * sizeof(std::uint64_t);                      // /sample_index
-    b += chunks * (64 + l.rules.size() * (l.models.size() + 1) * 64); // progress flags and chunk index entries
+    b += l.n_samples * sizeof(std::uint64_t);                               // /sample_index
+    b += chunks * (64 + l.rules.size() * (l.models.size() + 1) * 64);       // progress flags and chunk index entries
     b += pairs * T * (8 * sizeof(double) + 2 * 64 * sizeof(std::uint64_t)); // error-vs-time tables, checkpoints
-    return b + (std::uint64_t{1} << 20);                            // skeleton, attributes, study text
+    return b + (std::uint64_t{1} << 20);                                    // skeleton, attributes, study text
 }
 
 void verify_result_file(const std::filesystem::path& path)
@@ -205,10 +206,9 @@ result_info read_result_info(const std::filesystem::path& path)
         const h5::group g = h5::open_group(root, "models");
         for (const std::string& name : l.models) {
             const h5::group mg = h5::open_group(g.id(), name);
-            model_record m{name, h5::read_attribute_string(mg.id(), "source"),
-                           h5::read_attribute_string(mg.id(), "validity"),
-                           h5::read_attribute_strings(mg.id(), "option_names"),
-                           h5::read_attribute_f64s(mg.id(), "option_values")};
+            model_record m{
+                name, h5::read_attribute_string(mg.id(), "source"), h5::read_attribute_string(mg.id(), "validity"),
+                h5::read_attribute_strings(mg.id(), "option_names"), h5::read_attribute_f64s(mg.id(), "option_values")};
             if (h5::has_attribute(mg.id(), "option_texts"))
                 m.option_texts = h5::read_attribute_strings(mg.id(), "option_texts");
             i.model_records.push_back(std::move(m));

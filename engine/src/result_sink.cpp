@@ -59,8 +59,8 @@ void fill_input_row(sample_input_row& row, const sample_values& s, const constan
     row.period = chief_period(s, c);
     row.x_m = s.deputy_H[0], row.y_m = s.deputy_H[1], row.z_m = s.deputy_H[2];
     row.vx_mps = s.deputy_H[3], row.vy_mps = s.deputy_H[4], row.vz_mps = s.deputy_H[5];
-    const initial_relative_state drawn = initialize_deputy(&given_init, c, fm, s.chief, s.deputy_H, s.velocity, s.rule,
-                                                           spacecraft_of(s));
+    const initial_relative_state drawn =
+        initialize_deputy(&given_init, c, fm, s.chief, s.deputy_H, s.velocity, s.rule, spacecraft_of(s));
     const state6& rot = drawn.rotating;
     const state6& w = drawn.inertial;
     row.vx_rot = rot[3], row.vy_rot = rot[4], row.vz_rot = rot[5];
@@ -200,7 +200,10 @@ result_metadata study_result_metadata(const study& st)
     for (std::size_t k = 0; k < st.models.size(); ++k) {
         const model_entry& e = *st.models[k];
         const std::span<const double> values = st.options_of(k);
-        model_record r{std::string(e.name), std::string(e.source), std::string(e.validity), {},
+        model_record r{std::string(e.name),
+                       std::string(e.source),
+                       std::string(e.validity),
+                       {},
                        std::vector<double>(values.begin(), values.end())};
         for (std::size_t q = 0; q < e.options.size(); ++q) {
             r.option_names.emplace_back(e.options[q].name);

@@ -22,8 +22,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
-#include <exception>
 #include <ctime>
+#include <exception>
 #include <iomanip>
 #include <map>
 #include <optional>
@@ -145,13 +145,13 @@ void write_root_attributes(hid_t root, const result_layout& l, const result_meta
     h5::write_attribute(root, "deputy_velocity", meta.deputy_velocity);
     // What [output] asked for, and where a sweep point could not give it (fewer valid draws than asked).
     const std::uint64_t K = meta.trajectories_per_sweep_point;
-    const std::vector<std::uint64_t> kept =
-        kept_per_sweep_point(l.trajectory_samples, l.sweep_points, l.n_samples / std::max<std::uint64_t>(1, l.sweep_points));
+    const std::vector<std::uint64_t> kept = kept_per_sweep_point(
+        l.trajectory_samples, l.sweep_points, l.n_samples / std::max<std::uint64_t>(1, l.sweep_points));
     h5::write_attribute_u64(root, "trajectories_per_sweep_point", K);
     h5::write_attribute(root, "trajectories_of", meta.trajectories_of);
-    h5::write_attribute_u64(root, "trajectory_sweep_points_short",
-                            static_cast<std::uint64_t>(std::count_if(kept.begin(), kept.end(),
-                                                                     [K](std::uint64_t n) { return n < K; })));
+    h5::write_attribute_u64(
+        root, "trajectory_sweep_points_short",
+        static_cast<std::uint64_t>(std::count_if(kept.begin(), kept.end(), [K](std::uint64_t n) { return n < K; })));
 }
 
 // /study, /truth (the truth as run, every force's parameters), /models (each model as run), /constants.
@@ -189,8 +189,8 @@ void write_study_records(hid_t root, const result_metadata& meta)
     }
     h5::group g = h5::create_group(root, "constants");
     h5::write_attribute(g.id(), "preset", meta.constants_preset);
-    const std::array<std::tuple<const char*, double, const char*>, 3> c{{
-        {"mu", meta.constants.mu, "m^3/s^2"}, {"r_e", meta.constants.r_e, "m"}, {"j2", meta.constants.j2, "1"}}};
+    const std::array<std::tuple<const char*, double, const char*>, 3> c{
+        {{"mu", meta.constants.mu, "m^3/s^2"}, {"r_e", meta.constants.r_e, "m"}, {"j2", meta.constants.j2, "1"}}};
     for (const auto& [name, value, units] : c) {
         h5::dataset ds = h5::create_scalar_dataset(g.id(), name, H5T_IEEE_F64LE);
         h5::write_all(ds.id(), H5T_NATIVE_DOUBLE, &value);
@@ -220,7 +220,8 @@ h5::dataset create_sample_index(hid_t root, const result_layout& l, int gz)
     h5::dataset_options o;
     o.chunk = {std::min<hsize_t>(n, 65536)};
     o.gzip_level = gz;
-    h5::dataset index_ds = h5::create_dataset(root, "sample_index", H5T_STD_U64LE, std::span<const hsize_t>(&n, 1), {}, o);
+    h5::dataset index_ds =
+        h5::create_dataset(root, "sample_index", H5T_STD_U64LE, std::span<const hsize_t>(&n, 1), {}, o);
     std::vector<std::uint64_t> idx(std::min<std::uint64_t>(l.n_samples, 1U << 20));
     for (std::uint64_t first = 0; first < l.n_samples; first += idx.size()) {
         const hsize_t cnt = std::min<std::uint64_t>(idx.size(), l.n_samples - first);
@@ -291,7 +292,8 @@ void create_trajectories(hid_t root, const result_layout& l, int gz, hid_t time_
     h5::dataset_options oi;
     oi.chunk = {K};
     oi.gzip_level = gz;
-    h5::dataset ki = h5::create_dataset(tr.id(), "sample_index", H5T_STD_U64LE, std::span<const hsize_t>(&K, 1), {}, oi);
+    h5::dataset ki =
+        h5::create_dataset(tr.id(), "sample_index", H5T_STD_U64LE, std::span<const hsize_t>(&K, 1), {}, oi);
     h5::write_all(ki.id(), H5T_NATIVE_UINT64, l.trajectory_samples.data());
     write_units(ki.id(), "1");
     h5::write_attribute(ki.id(), "description",
@@ -367,7 +369,8 @@ void create_revolution_averages(hid_t root, hid_t g, const result_layout& l, int
                         "chief, osculating), per trajectory sample and revolution window");
     h5::attach_dimension_scale(ra.id(), h5::open_dataset(root, "/trajectories/sample_index").id(), 0);
     h5::attach_dimension_scale(ra.id(), rev_ds, 1);
-    h5::write_attribute_strings(ra.id(), "components", std::vector<std::string>{"d_raan", "d_arglat", "d_mean_anomaly"});
+    h5::write_attribute_strings(ra.id(), "components",
+                                std::vector<std::string>{"d_raan", "d_arglat", "d_mean_anomaly"});
 }
 
 // /control (studies with [control] only): per rule the samples and maneuvers tables, and with trajectories the
@@ -386,8 +389,8 @@ void create_control(hid_t root, const result_layout& l, int gz, hid_t index_ds)
     for (const auto& rule : l.rules) {
         h5::group g = h5::create_group(cg.id(), rule);
         h5::write_attribute(g.id(), "rule", rule);
-        (void)create_row_table<control_sample_row>(g.id(), "samples", control_sample_columns(), table_chunk_rows(l),
-                                                   gz, "per sample: outcome of the control loop", index_ds);
+        (void)create_row_table<control_sample_row>(g.id(), "samples", control_sample_columns(), table_chunk_rows(l), gz,
+                                                   "per sample: outcome of the control loop", index_ds);
         (void)create_row_table<control_maneuver_row>(
             g.id(), "maneuvers", control_maneuver_columns(), table_chunk_rows(l) * l.control_slots, gz,
             "row sample * maneuver_slots + j: maneuver slot j of the sample; status 0 applied, 1 singular (not "

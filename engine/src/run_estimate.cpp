@@ -84,7 +84,7 @@ run_estimate estimate_run(const study& st, int threads, std::uint64_t chunk_samp
     const std::uint64_t chunk_groups = std::min<std::uint64_t>(G, (C + per_point - 1) / per_point + (aligned ? 0 : 1));
     run_estimate e;
     e.memory_bytes = (G + 2 * W * chunk_groups) * accumulators * time_point_bytes; // merged + chunks in flight
-    e.memory_bytes += accumulators * 16 * sizeof(std::uint64_t);    // checkpoint read back on --resume
+    e.memory_bytes += accumulators * 16 * sizeof(std::uint64_t);                   // checkpoint read back on --resume
     e.memory_bytes += 2 * W * C * R * (M + 1) * 200;
     // Chunks holding trajectories in flight at once (each thread's), plus the file's copy of one.
     const std::uint64_t traj_chunks = std::min<std::uint64_t>(W, traj_held);

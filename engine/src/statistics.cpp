@@ -30,7 +30,10 @@ std::uint64_t take(std::span<const std::uint64_t>& in, const char* what)
     return v;
 }
 
-double nan_value() noexcept { return std::numeric_limits<double>::quiet_NaN(); }
+double nan_value() noexcept
+{
+    return std::numeric_limits<double>::quiet_NaN();
+}
 
 } // namespace
 
@@ -167,9 +170,7 @@ double exact_sum::value() const noexcept
     if (h == n_limbs - 1 && d[h] >= digit_base) // beyond 2^1120: far outside the double range
         return negative ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
     const int lead = h * limb_bits + (63 - std::countl_zero(static_cast<std::uint64_t>(d[h])));
-    auto bit = [&d](int i) -> std::uint64_t {
-        return (static_cast<std::uint64_t>(d[i >> 5]) >> (i & 31)) & 1U;
-    };
+    auto bit = [&d](int i) -> std::uint64_t { return (static_cast<std::uint64_t>(d[i >> 5]) >> (i & 31)) & 1U; };
     constexpr int min_ulp_bit = -1074 - bit0_exponent; // bit index of 2^-1074
     const int ulp = std::max(lead - 52, min_ulp_bit);
     std::uint64_t m = 0;
@@ -262,8 +263,14 @@ const percent_table& percent() noexcept
 
 } // namespace
 
-double quantile_sketch::percent_accuracy() noexcept { return percent().accuracy; }
-int quantile_sketch::percent_buckets_per_binade() noexcept { return percent().n; }
+double quantile_sketch::percent_accuracy() noexcept
+{
+    return percent().accuracy;
+}
+int quantile_sketch::percent_buckets_per_binade() noexcept
+{
+    return percent().n;
+}
 
 quantile_sketch::quantile_sketch(int precision_bits) : p_(precision_bits)
 {
@@ -299,7 +306,7 @@ double quantile_sketch::midpoint_of(std::int64_t key) const noexcept
     const double lo = std::bit_cast<double>(static_cast<std::uint64_t>(key) << shift);
     const double hi = std::bit_cast<double>(static_cast<std::uint64_t>(key + 1) << shift);
     if (std::isinf(hi)) return lo; // top bucket of the double range; the caller clamps to max
-    return lo + 0.5 * (hi - lo);    // exact: p + 1 significant bits
+    return lo + 0.5 * (hi - lo);   // exact: p + 1 significant bits
 }
 
 double quantile_sketch::relative_accuracy() const noexcept
@@ -422,7 +429,8 @@ quantile_sketch::store quantile_sketch::store::deserialize(std::span<const std::
         const std::uint64_t per_word = 8U >> w;
         const std::uint64_t words = (n + per_word - 1) / per_word;
         if (n == 0 || n > (std::uint64_t{1} << 24) || words > in.size())
-            throw std::invalid_argument("statistics state: histogram length " + std::to_string(n) + " is not plausible");
+            throw std::invalid_argument("statistics state: histogram length " + std::to_string(n) +
+                                        " is not plausible");
         const unsigned bits = 8U << w;
         const std::uint64_t mask = bits == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bits) - 1;
         s.offset = static_cast<std::int64_t>(first);
@@ -579,8 +587,8 @@ void scalar_accumulator::merge(const scalar_accumulator& other)
 {
     if (other.precision_bits() != precision_bits())
         throw std::invalid_argument("scalar_accumulator::merge: quantile precision_bits differ (" +
-                                    std::to_string(precision_bits()) + " vs " +
-                                    std::to_string(other.precision_bits()) + ")");
+                                    std::to_string(precision_bits()) + " vs " + std::to_string(other.precision_bits()) +
+                                    ")");
     if (other.count_ > 0) {
         if (count_ == 0) {
             min_ = other.min_;
@@ -597,7 +605,10 @@ void scalar_accumulator::merge(const scalar_accumulator& other)
     sketch_.merge(other.sketch_);
 }
 
-double scalar_accumulator::sum() const noexcept { return sum_.value(); }
+double scalar_accumulator::sum() const noexcept
+{
+    return sum_.value();
+}
 
 double scalar_accumulator::mean() const noexcept
 {
@@ -609,8 +620,14 @@ double scalar_accumulator::rms() const noexcept
     return count_ == 0 ? nan_value() : std::sqrt(sumsq_.value() / static_cast<double>(count_));
 }
 
-double scalar_accumulator::min() const noexcept { return count_ == 0 ? nan_value() : min_; }
-double scalar_accumulator::max() const noexcept { return count_ == 0 ? nan_value() : max_; }
+double scalar_accumulator::min() const noexcept
+{
+    return count_ == 0 ? nan_value() : min_;
+}
+double scalar_accumulator::max() const noexcept
+{
+    return count_ == 0 ? nan_value() : max_;
+}
 
 namespace {
 
@@ -718,10 +735,9 @@ time_series_accumulator::time_series_accumulator(std::size_t n_times, int precis
 void time_series_accumulator::add_series(std::span<const double> series, std::size_t group)
 {
     if (series.size() != n_times_ || group >= groups_.size())
-        throw std::invalid_argument("time_series_accumulator::add_series: series of " +
-                                    std::to_string(series.size()) + " values for " + std::to_string(n_times_) +
-                                    " time points, group " + std::to_string(group) + " of " +
-                                    std::to_string(groups_.size()));
+        throw std::invalid_argument("time_series_accumulator::add_series: series of " + std::to_string(series.size()) +
+                                    " values for " + std::to_string(n_times_) + " time points, group " +
+                                    std::to_string(group) + " of " + std::to_string(groups_.size()));
     auto& acc = groups_[group];
     if (acc.empty()) acc.assign(n_times_, scalar_accumulator(p_));
     for (std::size_t k = 0; k < n_times_; ++k) acc[k].add(series[k]);
@@ -766,9 +782,8 @@ std::vector<stat_summary> time_series_accumulator::summaries() const
 {
     std::vector<stat_summary> out;
     out.reserve(n_times_);
-    for (std::size_t k = 0; k < n_times_; ++k) out.push_back(groups_.size() == 1 && !groups_[0].empty()
-                                                                  ? groups_[0][k].summary()
-                                                                  : at(k).summary());
+    for (std::size_t k = 0; k < n_times_; ++k)
+        out.push_back(groups_.size() == 1 && !groups_[0].empty() ? groups_[0][k].summary() : at(k).summary());
     return out;
 }
 

@@ -586,8 +586,8 @@ force_option_value get_force_option(const parser& p, const field& f, const force
 
 void parse_truth_section(const parser& p, const section& sec, study& st)
 {
-    std::vector<std::string_view> allowed{"forces", "accuracy",  "integrator",     "rtol",
-                                          "atol_m", "epoch",     "moon_inclination_deg", "moon_phase_deg"};
+    std::vector<std::string_view> allowed{"forces", "accuracy", "integrator",           "rtol",
+                                          "atol_m", "epoch",    "moon_inclination_deg", "moon_phase_deg"};
     for (const force_id f : force_registry())
         if (!options_of_force(f->name).empty()) allowed.push_back(f->name);
     sec.allow_only(allowed);
@@ -640,15 +640,15 @@ void parse_truth_section(const parser& p, const section& sec, study& st)
         const auto f = sec.get(force->name);
         if (!f) continue;
         const toml::table* tbl = f->node->as_table();
-        if (tbl == nullptr)
-            p.fail(*f, fmt::format("expected a table of options ([truth.{}])", force->name));
+        if (tbl == nullptr) p.fail(*f, fmt::format("expected a table of options ([truth.{}])", force->name));
         if (!(fm.*(force->on))) p.fail(*f, "options of a force that is not in [truth] forces");
         for (auto&& [k, v] : *tbl) {
             const field of{&v, k.source().begin, fmt::format("[truth.{}] {}", force->name, k.str())};
             const force_option* o = find_force_option(force->name, k.str());
             if (o == nullptr) {
                 std::string names;
-                for (const force_option* q : options_of_force(force->name)) (names += names.empty() ? "" : ", ") += q->name;
+                for (const force_option* q : options_of_force(force->name))
+                    (names += names.empty() ? "" : ", ") += q->name;
                 p.fail(of, fmt::format("unknown option of {} (options: {})", force->name, names));
             }
             fs.options[std::string(force->name)][std::string(k.str())] = get_force_option(p, of, *o);
@@ -718,9 +718,10 @@ void parse_time_section(const parser& p, const section& sec, study& st)
                              : st.param(param_id::a).max_value();
     const double a_min = st.chief_by_perigee_altitude ? st.consts.r_e + st.param(param_id::hp).min_value()
                                                       : st.param(param_id::a).min_value();
-    const double t_last = static_cast<double>(st.time.orbits) * two_pi * std::sqrt(a_max / st.consts.mu * a_max * a_max);
-    const double t_step = two_pi * std::sqrt(a_min / st.consts.mu * a_min * a_min) /
-                          static_cast<double>(st.time.points_per_orbit);
+    const double t_last =
+        static_cast<double>(st.time.orbits) * two_pi * std::sqrt(a_max / st.consts.mu * a_max * a_max);
+    const double t_step =
+        two_pi * std::sqrt(a_min / st.consts.mu * a_min * a_min) / static_cast<double>(st.time.points_per_orbit);
     if (!domains::time_s.contains(t_last) || !(t_step >= std::numeric_limits<double>::min()))
         p.fail(*fo, fmt::format("the last output time, orbits x 2 pi sqrt(a^3 / mu) = {:g} s at the largest a_m and "
                                 "[constants] mu_m3ps2 = {:g}, is outside {}",
@@ -740,9 +741,9 @@ void parse_output_section(const parser& p, const section& sec, study& st, std::o
         traj_field = f;
     }
     if (auto f = sec.get("trajectories_of"))
-        st.output.trajectories_of =
-            get_choice(p, *f, std::array{"valid", "all"}, "trajectories_of") == "all" ? trajectory_choice::all
-                                                                                       : trajectory_choice::valid;
+        st.output.trajectories_of = get_choice(p, *f, std::array{"valid", "all"}, "trajectories_of") == "all"
+                                        ? trajectory_choice::all
+                                        : trajectory_choice::valid;
 }
 
 // [control] (optional): Hou sec. 4 loose control (hou_control.hpp). Needs the [time] grid in chief revolutions.
@@ -871,8 +872,8 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
                fmt::format("method = \"sobol\" allows at most {} samples per sweep point", max_sobol_samples));
     st.total_samples = st.sweep_points * st.samples;
     if (st.output.per_sweep_point > st.samples)
-        p.fail(*traj_field, fmt::format("trajectories must be <= [study] samples ({}): it is a count per sweep point",
-                                        st.samples));
+        p.fail(*traj_field,
+               fmt::format("trajectories must be <= [study] samples ({}): it is a count per sweep point", st.samples));
     if (st.output.per_sweep_point > max_trajectories / st.sweep_points)
         p.fail(*traj_field, fmt::format("trajectories x sweep points = {} x {} exceeds {} stored trajectories",
                                         st.output.per_sweep_point, st.sweep_points, max_trajectories));

@@ -46,8 +46,7 @@ std::vector<std::uint64_t> select_trajectory_samples(const study& st)
             const std::uint64_t i = g * st.samples + k;
             if (!all) {
                 const sample_values s = draw_sample(st, i);
-                if (!std::all_of(st.rules.begin(), st.rules.end(),
-                                 [&](rule_id r) { return valid_at_start(st, r, s); }))
+                if (!std::all_of(st.rules.begin(), st.rules.end(), [&](rule_id r) { return valid_at_start(st, r, s); }))
                     continue;
             }
             kept.push_back(i);

@@ -64,7 +64,8 @@ std::string number_text(double v)
     return fmt::format("{}", v); // shortest text that reads back to the same double
 }
 
-// The option's value in settings, or its default (numbers only; "degree" for order's default is resolved by the caller).
+// The option's value in settings, or its default (numbers only; "degree" for order's default is resolved by the
+// caller).
 double number(const force_settings& s, std::string_view force, std::string_view name)
 {
     const auto f = s.options.find(std::string(force));
@@ -114,7 +115,8 @@ loaded_field load_field(const force_settings& s, std::string_view force)
         bytes = read_input_file(p, std::uintmax_t{1} << 30, "coefficient file");
     } catch (const input_file_error& e) {
         throw force_config_error(std::string(force), "file",
-                                 e.io() ? fmt::format("cannot read {}", lf.path) : fmt::format("{} {}", lf.path, e.what()));
+                                 e.io() ? fmt::format("cannot read {}", lf.path)
+                                        : fmt::format("{} {}", lf.path, e.what()));
     }
     lf.sha256 = sha256_hex(bytes);
     try {
@@ -240,8 +242,7 @@ configured_forces configure_forces(const force_model& switches, const force_sett
     fm.atmosphere.reset();
     fm.radiation.reset();
     fm.ephemeris.reset();
-    if (fm.zonal && fm.j2)
-        throw force_config_error("", "", "zonal includes J2: list j2 or zonal, not both");
+    if (fm.zonal && fm.j2) throw force_config_error("", "", "zonal includes J2: list j2 or zonal, not both");
     if (fm.gravity_field && (fm.j2 || fm.zonal))
         throw force_config_error("", "", "gravity_field includes J2 and the zonal terms: list neither with it");
     for (const auto& [force, opts] : s.options) {
@@ -286,7 +287,8 @@ configured_forces configure_forces(const force_model& switches, const force_sett
         } else if (f->on == &force_model::gravity_field) {
             const loaded_field lf = load_field(s, "gravity_field");
             const int n = static_cast<int>(number(s, "gravity_field", "degree"));
-            const int m = given(s, "gravity_field", "order") ? static_cast<int>(number(s, "gravity_field", "order")) : n;
+            const int m =
+                given(s, "gravity_field", "order") ? static_cast<int>(number(s, "gravity_field", "order")) : n;
             if (n > lf.field.max_degree)
                 throw force_config_error("gravity_field", "degree",
                                          fmt::format("the file {} stops at degree {}", lf.given, lf.field.max_degree));
@@ -296,8 +298,9 @@ configured_forces configure_forces(const force_model& switches, const force_sett
             fm.earth_rotation_angle0 = earth_rotation_angle(*ep);
             record_field(r, lf);
             add(r, "earth_rotation_angle0_rad", number_text(fm.earth_rotation_angle0));
-            add(r, "earth_rotation", "ERA(UT1 = UTC) + omega t, IERS 2010 eq. 5.15; N = CIRS of the epoch, frozen; "
-                                     "no polar motion");
+            add(r, "earth_rotation",
+                "ERA(UT1 = UTC) + omega t, IERS 2010 eq. 5.15; N = CIRS of the epoch, frozen; "
+                "no polar motion");
         } else if (f->on == &force_model::drag) {
             atmosphere_model am;
             const std::string density = text(s, "drag", "density");

@@ -193,7 +193,8 @@ inline void accelerations(const constants& c, const force_model& fm, const doubl
     accelerations_block(c, fm, tt, x, F, v, sc);
 }
 
-template <const nystrom_method& M, std::size_t S> inline void stage(const constants& c, const force_model& fm, chunk<M>& ch)
+template <const nystrom_method& M, std::size_t S>
+inline void stage(const constants& c, const force_model& fm, chunk<M>& ch)
 {
     stage_positions<M, S>(ch);
     if (depends_on_velocity(fm)) stage_velocities<M, S>(ch);

@@ -38,8 +38,14 @@ void hash_method(std::uint64_t& h, const nystrom_method& M) noexcept
 
 } // namespace
 
-std::string_view engine_version() noexcept { return RELMC_VERSION; }
-std::string_view engine_commit() noexcept { return RELMC_GIT_COMMIT; }
+std::string_view engine_version() noexcept
+{
+    return RELMC_VERSION;
+}
+std::string_view engine_commit() noexcept
+{
+    return RELMC_GIT_COMMIT;
+}
 
 std::string_view engine_build() noexcept
 {

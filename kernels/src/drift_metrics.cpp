@@ -84,8 +84,7 @@ simd::vd continuous_difference(simd::vd a, simd::vd b, simd::vd near) noexcept
 
 } // namespace
 
-void element_differences_batch(double mu, soa_cview chief_N, soa_cview rel_N, soa_cview previous,
-                               soa_view out) noexcept
+void element_differences_batch(double mu, soa_cview chief_N, soa_cview rel_N, soa_cview previous, soa_view out) noexcept
 {
     using simd::vd;
     const std::size_t n = chief_N.n;

@@ -1,11 +1,12 @@
-// What the force formulas (force_two_body.hpp, force_j2.hpp, force_third_body.hpp, ...) share, private to kernels/src/forces.cpp,
-// which sums them (all_forces): the lane types they are written for, the per-call parameters and the chief / deputy
-// geometry that two-body and J2 both need, formed once a call.
+// What the force formulas (force_two_body.hpp, force_j2.hpp, force_third_body.hpp, ...) share, private to
+// kernels/src/forces.cpp, which sums them (all_forces): the lane types they are written for, the per-call parameters
+// and the chief / deputy geometry that two-body and J2 both need, formed once a call.
 //
 // These headers are included by forces.cpp alone, and their contents have internal linkage (an unnamed namespace), as
 // when they were one file: with external linkage GCC inlined the 8-lane Eigen path (accelerations_batch, CVODE's)
 // differently, its FMA contractions changed the last bits of the accelerations, and the CVODE batch took 379.5
-// steps an orbit on bench_truth's cloud instead of 358.6 (measured). The Runge-Kutta-Nystrom 16-lane block was unaffected.
+// steps an orbit on bench_truth's cloud instead of 358.6 (measured). The Runge-Kutta-Nystrom 16-lane block was
+// unaffected.
 #pragma once
 
 #include "relmc/kernels/vector_math.hpp"

@@ -32,11 +32,11 @@ namespace {
 // What each lane's time decides (the bodies' positions, the Earth's rotation), one value a lane: the block form's lanes
 // are at their own times, the scalar and batch forms fill every lane from their one time.
 template <class T> struct lane_environment {
-    T r_mc[3], r_mc2, r_mc3;   // [m, m^2, m^3] Hou's circular Moon, |r|^2, |r|^3
-    T r_sun[3], r_s2, r_s3;    // [m, m^2, m^3] the Sun (ephemeris), |r|^2, |r|^3
-    T e_sun[3];                // [-] the Sun's unit vector (drag's bulge)
-    T r_moon[3], r_m2, r_m3;   // [m, m^2, m^3] the Moon (ephemeris)
-    T cos_theta, sin_theta;    // [-] Earth rotation angle theta(t): r_F = R3(theta) r_N
+    T r_mc[3], r_mc2, r_mc3; // [m, m^2, m^3] Hou's circular Moon, |r|^2, |r|^3
+    T r_sun[3], r_s2, r_s3;  // [m, m^2, m^3] the Sun (ephemeris), |r|^2, |r|^3
+    T e_sun[3];              // [-] the Sun's unit vector (drag's bulge)
+    T r_moon[3], r_m2, r_m3; // [m, m^2, m^3] the Moon (ephemeris)
+    T cos_theta, sin_theta;  // [-] Earth rotation angle theta(t): r_F = R3(theta) r_N
 };
 
 // |r|^2, |r|^3 and r / |r| of a body's position (the third-body and bulge forms take them).
@@ -51,9 +51,9 @@ template <class T> inline void body_norms(const T r[3], T& r2, T& r3, T* unit) n
 
 // The velocities and coefficients of each lane (depends_on_velocity / depends_on_spacecraft forces only).
 template <class T> struct lane_motion {
-    T vc[3];                   // [m/s] chief velocity
-    T vh[3];                   // [m/s] relative velocity
-    T cd_c, cd_d, cr_c, cr_d;  // [m^2/kg] C_D A / m and C_R A / m of chief and deputy
+    T vc[3];                  // [m/s] chief velocity
+    T vh[3];                  // [m/s] relative velocity
+    T cd_c, cd_d, cr_c, cr_d; // [m^2/kg] C_D A / m and C_R A / m of chief and deputy
 };
 
 // All forces of p on the lanes' chiefs (ac) and their deputy-minus-chief differences (da), N axes.
@@ -390,8 +390,7 @@ struct block_lanes {
     // moon_position() for each lane's own time: R (cos u, sin u cos i, sin u sin i), u = phase + rate t.
     lane_environment<simd::vd> env;
     const moon_model& mm = fm.moon_params;
-    const simd::sincos_result sc =
-        simd::sincos(simd::vd(mm.phase) + simd::vd(moon_rate(mm, c.mu)) * simd::load(t, W));
+    const simd::sincos_result sc = simd::sincos(simd::vd(mm.phase) + simd::vd(moon_rate(mm, c.mu)) * simd::load(t, W));
     env.r_mc[0] = mm.radius * sc.c;
     env.r_mc[1] = mm.radius * (sc.s * std::cos(mm.inclination));
     env.r_mc[2] = mm.radius * (sc.s * std::sin(mm.inclination));

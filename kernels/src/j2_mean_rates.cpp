@@ -26,11 +26,11 @@ namespace {
 
 // K = 3/2 J2 n (R_E / a)^2 [rad/s]: the paper's 3/2 J2 a^-7/2 in SI.
 struct rate_terms {
-    double n;   //!< [rad/s] mean motion of the given a
-    double k;   //!< [rad/s] 3/2 J2 n (R_E/a)^2
-    double q2;  //!< [-] (1 - e^2)^-1
-    double si;  //!< [-] sin i
-    double ci;  //!< [-] cos i
+    double n;  //!< [rad/s] mean motion of the given a
+    double k;  //!< [rad/s] 3/2 J2 n (R_E/a)^2
+    double q2; //!< [-] (1 - e^2)^-1
+    double si; //!< [-] sin i
+    double ci; //!< [-] cos i
 };
 
 rate_terms terms(const constants& c, double a, double e, double i) noexcept
@@ -79,7 +79,8 @@ double j2_short_period_a(const constants& c, double a_bar, double e_bar, double 
     const double s2 = std::sin(i_bar) * std::sin(i_bar);
     const double ra = c.r_e / a_bar;
     return 1.5 * c.j2 * ra * c.r_e *
-           ((2.0 / 3.0) * (1.0 - 1.5 * s2) * (aor3 - q2 * std::sqrt(q2)) + s2 * aor3 * std::cos(2.0 * (f_bar + argp_bar)));
+           ((2.0 / 3.0) * (1.0 - 1.5 * s2) * (aor3 - q2 * std::sqrt(q2)) +
+            s2 * aor3 * std::cos(2.0 * (f_bar + argp_bar)));
 }
 
 // Derivatives of the rate functions (see the header comment for the variables):

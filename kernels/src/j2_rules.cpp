@@ -104,10 +104,12 @@ constexpr rule_entry j2_rule1_init{
     {},
     j2_rule1_rule};
 
-constexpr rule_entry j2_rule1_nl_init{
-    "j2_rule1_nl", "Hou et al. 2012 eqs (29)-(30): eq. (28) with nonlinear compensation",
-    "as j2_rule1", solves_vx_vy,
-    {},         j2_rule1_nl_rule};
+constexpr rule_entry j2_rule1_nl_init{"j2_rule1_nl",
+                                      "Hou et al. 2012 eqs (29)-(30): eq. (28) with nonlinear compensation",
+                                      "as j2_rule1",
+                                      solves_vx_vy,
+                                      {},
+                                      j2_rule1_nl_rule};
 
 constexpr rule_entry j2_rule2_init{
     "j2_rule2",
@@ -117,8 +119,8 @@ constexpr rule_entry j2_rule2_init{
     {},
     j2_rule2_rule};
 
-constexpr rule_entry j2_rule2_nl_init{"j2_rule2_nl", "Hou et al. 2012 eq. (32): eq. (31) with nonlinear compensation",
-                                      "as j2_rule2", solves_v,
-                                      {},         j2_rule2_nl_rule};
+constexpr rule_entry j2_rule2_nl_init{
+    "j2_rule2_nl",   "Hou et al. 2012 eq. (32): eq. (31) with nonlinear compensation", "as j2_rule2", solves_v, {},
+    j2_rule2_nl_rule};
 
 } // namespace relmc

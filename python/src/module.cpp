@@ -50,8 +50,8 @@ py::array_t<double> f64_array(const py::handle& obj, const char* name, std::init
     if (!ndim_ok || (last > 0 && a.shape(a.ndim() - 1) != last)) {
         std::string got;
         for (py::ssize_t d = 0; d < a.ndim(); ++d) got += fmt::format("{}{}", d ? ", " : "", a.shape(d));
-        throw py::value_error(fmt::format("{}: expected shape {}, got ({}{})", name, shape_text, got,
-                                          a.ndim() == 1 ? "," : ""));
+        throw py::value_error(
+            fmt::format("{}: expected shape {}, got ({}{})", name, shape_text, got, a.ndim() == 1 ? "," : ""));
     }
     if (!(a.flags() & py::array::c_style))
         throw py::value_error(fmt::format("{}: the array is not C-contiguous (a slice or a transpose?); pass "
@@ -76,11 +76,11 @@ std::string lane_note(std::size_t n, std::size_t i)
 // Inputs common to init and propagate, as the Python layer normalized them.
 struct case_args {
     std::vector<std::string> chief_keys;
-    py::object chief_values = py::none();    //!< (C, len(chief_keys)) float64
+    py::object chief_values = py::none(); //!< (C, len(chief_keys)) float64
     std::string preset = "egm2008";
     std::optional<double> mu, re, j2;
     force_request forces;
-    py::object spacecraft = py::none();      //!< None or (S, 4) float64: cd chief, cd deputy, cr chief, cr deputy
+    py::object spacecraft = py::none(); //!< None or (S, 4) float64: cd chief, cd deputy, cr chief, cr deputy
 };
 
 case_setup make_setup(const case_args& a, std::size_t n)
@@ -172,8 +172,8 @@ py::tuple propagate(const std::string& model_name, const case_args& a, const py:
     } else {
         states = f64_array(out_obj, "out", {3}, 6, "(N, T, 6)");
         if (static_cast<std::size_t>(states.shape(0)) != n || static_cast<std::size_t>(states.shape(1)) != m)
-            throw py::value_error(fmt::format("out: expected shape ({}, {}, 6), got ({}, {}, 6)", n, m,
-                                              states.shape(0), states.shape(1)));
+            throw py::value_error(fmt::format("out: expected shape ({}, {}, 6), got ({}, {}, 6)", n, m, states.shape(0),
+                                              states.shape(1)));
         if (!states.writeable()) throw py::value_error("out: the array is read-only");
     }
     py::array_t<std::uint8_t> status(static_cast<py::ssize_t>(n));
@@ -316,7 +316,8 @@ class stop_handlers {
     stop_handlers& operator=(const stop_handlers&) = delete;
 
   private:
-    struct sigaction int_{}, term_{};
+    struct sigaction int_ {
+    }, term_{};
 };
 
 py::dict run(const std::string& study_text, const std::string& study_label, bool from_file,
@@ -493,8 +494,8 @@ PYBIND11_MODULE(_core, m)
             [](case_args& a, double v) { a.forces.moon_phase_deg = v; })
         .def_readwrite("spacecraft", &case_args::spacecraft);
     m.def("propagate", &propagate, py::arg("model"), py::arg("case"), py::arg("deputies"), py::arg("times"),
-          py::arg("velocity"), py::arg("output_velocity"), py::arg("options"), py::arg("threads"), py::arg("accuracy"), py::arg("integrator"),
-          py::arg("rtol"), py::arg("out"));
+          py::arg("velocity"), py::arg("output_velocity"), py::arg("options"), py::arg("threads"), py::arg("accuracy"),
+          py::arg("integrator"), py::arg("rtol"), py::arg("out"));
     m.def("init", &init, py::arg("rule"), py::arg("case"), py::arg("deputies"), py::arg("velocity"),
           py::arg("param_keys"), py::arg("param_values"), py::arg("threads"));
     m.def("run", &run, py::arg("study_text"), py::arg("study_label"), py::arg("from_file"), py::arg("output"),

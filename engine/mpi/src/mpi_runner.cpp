@@ -333,7 +333,7 @@ class remote_exchange final : public chunk_exchange {
   private:
     std::mutex mutex_;
     std::condition_variable ready_;
-    int unprimed_;   //!< threads that have not asked yet (each asks for its reserve once)
+    int unprimed_; //!< threads that have not asked yet (each asks for its reserve once)
     int wanted_ = 0;
     std::deque<std::uint64_t> grants_;
     bool no_more_ = false;

@@ -22,10 +22,17 @@ class bucket_counts {
     void add(std::size_t i, std::uint64_t n)
     {
         switch (shift_) {
-        case 0: if (add_in_place<std::uint8_t>(i, n)) return; break;
-        case 1: if (add_in_place<std::uint16_t>(i, n)) return; break;
-        case 2: if (add_in_place<std::uint32_t>(i, n)) return; break;
-        default: break;
+        case 0:
+            if (add_in_place<std::uint8_t>(i, n)) return;
+            break;
+        case 1:
+            if (add_in_place<std::uint16_t>(i, n)) return;
+            break;
+        case 2:
+            if (add_in_place<std::uint32_t>(i, n)) return;
+            break;
+        default:
+            break;
         }
         add_widening(i, n);
     }
@@ -76,10 +83,18 @@ class bucket_counts {
 template <class F> void bucket_counts::scan(std::size_t lo, std::size_t hi, F&& f) const
 {
     switch (shift_) {
-    case 0: scan_words<std::uint8_t>(lo, hi, f); break;
-    case 1: scan_words<std::uint16_t>(lo, hi, f); break;
-    case 2: scan_words<std::uint32_t>(lo, hi, f); break;
-    default: scan_words<std::uint64_t>(lo, hi, f); break;
+    case 0:
+        scan_words<std::uint8_t>(lo, hi, f);
+        break;
+    case 1:
+        scan_words<std::uint16_t>(lo, hi, f);
+        break;
+    case 2:
+        scan_words<std::uint32_t>(lo, hi, f);
+        break;
+    default:
+        scan_words<std::uint64_t>(lo, hi, f);
+        break;
     }
 }
 

@@ -103,10 +103,10 @@ void check_times(std::span<const double> t);
 // --epoch and --force-option FORCE.NAME=VALUE items (values as text: a file path, a density model or a number).
 struct force_request {
     std::vector<std::string> names = default_force_names(); //!< force names (force_registry.hpp)
-    double moon_inclination_deg = 0.0;          //!< [deg] the circular Moon's inclination to the equator
-    double moon_phase_deg = 0.0;                //!< [deg] the circular Moon's angle from +X at t = 0
-    std::string epoch;                          //!< UTC ISO 8601, "" for none
-    std::vector<std::string> options;           //!< "FORCE.NAME=VALUE"
+    double moon_inclination_deg = 0.0;                      //!< [deg] the circular Moon's inclination to the equator
+    double moon_phase_deg = 0.0;                            //!< [deg] the circular Moon's angle from +X at t = 0
+    std::string epoch;                                      //!< UTC ISO 8601, "" for none
+    std::vector<std::string> options;                       //!< "FORCE.NAME=VALUE"
 };
 // The force model of a request, configured (coefficient files read, epoch parsed; relative paths resolved against
 // the working directory). Messages name --forces, --moon_inclination_deg, --moon_phase_deg, --epoch, --force-option.

@@ -30,16 +30,15 @@ namespace relmc::h5 {
 
 // An HDF5 call failed.
 class error : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 
 enum class kind { file, group, dataset, dataspace, datatype, attribute, plist, object };
 
 // Owning HDF5 identifier.
-template <kind K>
-class handle {
-public:
+template <kind K> class handle {
+  public:
     handle() noexcept = default;
     explicit handle(hid_t id) noexcept : id_(id) {}
     handle(const handle&) = delete;
@@ -65,7 +64,7 @@ public:
     }
     void reset() noexcept; // closes; errors on close are ignored (nothing sensible to do in a destructor)
 
-private:
+  private:
     hid_t id_ = H5I_INVALID_HID;
 };
 
@@ -123,7 +122,7 @@ void unlink_if_exists(hid_t loc, std::string_view path);
 
 // Builds a compound memory type (with the struct's layout) and the matching packed file type.
 class compound_builder {
-public:
+  public:
     explicit compound_builder(std::size_t struct_size);
     // A member at byte `offset` of the struct: memory type `mem_type`, stored in the file as `file_type`.
     compound_builder& add(const std::string& name, std::size_t offset, hid_t mem_type, hid_t file_type);
@@ -131,11 +130,11 @@ public:
     [[nodiscard]] datatype file_type() const;
     [[nodiscard]] const std::vector<std::string>& names() const noexcept { return names_; }
 
-private:
+  private:
     struct member {
         std::string name;
         std::size_t offset;
-        hid_t mem;  // borrowed predefined or owned (kept alive in owned_)
+        hid_t mem; // borrowed predefined or owned (kept alive in owned_)
         hid_t file;
     };
     std::size_t size_;
@@ -164,18 +163,17 @@ void write_attribute_f64s(hid_t obj, const std::string& name, std::span<const do
 
 // --- datasets ------------------------------------------------------------------------------------------------
 struct dataset_options {
-    std::vector<hsize_t> chunk;     //!< [-] chunk dims; empty: contiguous (no filters possible)
-    int gzip_level = 4;             //!< [-] 0: no deflate; 1..9
-    bool shuffle = true;            //!< [-] byte shuffle before deflate
-    const void* fill_value = nullptr; //!< fill value in the FILE type's memory representation, or null
+    std::vector<hsize_t> chunk;        //!< [-] chunk dims; empty: contiguous (no filters possible)
+    int gzip_level = 4;                //!< [-] 0: no deflate; 1..9
+    bool shuffle = true;               //!< [-] byte shuffle before deflate
+    const void* fill_value = nullptr;  //!< fill value in the FILE type's memory representation, or null
     hid_t fill_type = H5I_INVALID_HID; //!< memory type of fill_value (defaults to the file type)
-    bool allocate_early = false;      //!< allocate (and fill) all storage at creation (H5D_ALLOC_TIME_EARLY)
+    bool allocate_early = false;       //!< allocate (and fill) all storage at creation (H5D_ALLOC_TIME_EARLY)
 };
 
 // Create a dataset of `dims`; `maxdims` empty means fixed size; H5S_UNLIMITED entries make it extendible.
-[[nodiscard]] dataset create_dataset(hid_t loc, const std::string& name, hid_t file_type,
-                                     std::span<const hsize_t> dims, std::span<const hsize_t> maxdims,
-                                     const dataset_options& options);
+[[nodiscard]] dataset create_dataset(hid_t loc, const std::string& name, hid_t file_type, std::span<const hsize_t> dims,
+                                     std::span<const hsize_t> maxdims, const dataset_options& options);
 // Scalar dataset (contiguous).
 [[nodiscard]] dataset create_scalar_dataset(hid_t loc, const std::string& name, hid_t file_type);
 // Scalar fixed-length string dataset holding `text` (character set ASCII when every byte is, else UTF-8).
@@ -193,8 +191,7 @@ void set_extent(hid_t ds, std::span<const hsize_t> new_dims);
 void write_raw_chunk(hid_t ds, std::span<const hsize_t> offset, std::span<const unsigned char> bytes);
 void write_block(hid_t ds, hid_t mem_type, std::span<const hsize_t> offset, std::span<const hsize_t> count,
                  const void* data);
-void read_block(hid_t ds, hid_t mem_type, std::span<const hsize_t> offset, std::span<const hsize_t> count,
-                void* data);
+void read_block(hid_t ds, hid_t mem_type, std::span<const hsize_t> offset, std::span<const hsize_t> count, void* data);
 // Whole dataset.
 void write_all(hid_t ds, hid_t mem_type, const void* data);
 void read_all(hid_t ds, hid_t mem_type, void* data);
@@ -222,11 +219,11 @@ void attach_dimension_scale(hid_t ds, hid_t scale, unsigned dim);
 
 // --- introspection -------------------------------------------------------------------------------------------
 struct object_description {
-    std::string path;            //!< absolute path
+    std::string path; //!< absolute path
     bool is_group = false;
-    std::vector<hsize_t> dims;   //!< empty for scalars and groups
-    std::string type;            //!< "float64", "uint64", "int32", "string[32]", "compound{a,b,...}", ...
-    std::string units;           //!< the `units` attribute (array entries joined by ", "), or empty
+    std::vector<hsize_t> dims; //!< empty for scalars and groups
+    std::string type;          //!< "float64", "uint64", "int32", "string[32]", "compound{a,b,...}", ...
+    std::string units;         //!< the `units` attribute (array entries joined by ", "), or empty
 };
 // Every group and dataset below `loc` (depth first, names in order), hard links only.
 [[nodiscard]] std::vector<object_description> describe_objects(hid_t loc);

@@ -24,20 +24,20 @@ namespace relmc {
 // (3) the nesting of the factorial sweep (the last swept parameter varies fastest). Never reorder: it would change
 // the samples of every existing study with the same seed.
 enum class param_id : std::uint8_t {
-    a,    //!< [m] chief semi-major axis            ([chief] a_m)
-    hp,   //!< [m] chief perigee altitude above R_E ([chief] hp_m, alternative to a_m)
-    e,    //!< [-] chief eccentricity               ([chief] e)
-    i,    //!< [rad] chief inclination              ([chief] i_deg)
-    raan, //!< [rad] chief right ascension of node  ([chief] raan_deg)
-    argp, //!< [rad] chief argument of perigee      ([chief] argp_deg)
-    f,    //!< [rad] chief true anomaly at epoch    ([chief] f_deg)
-    x,    //!< [m] deputy radial offset             ([deputy] x_m)
-    y,    //!< [m] deputy along-track offset        ([deputy] y_m)
-    z,    //!< [m] deputy cross-track offset        ([deputy] z_m)
-    vx,   //!< [m/s] deputy radial velocity         ([deputy] vx_mps)
-    vy,   //!< [m/s] deputy along-track velocity    ([deputy] vy_mps)
-    vz,   //!< [m/s] deputy cross-track velocity    ([deputy] vz_mps)
-    rho,  //!< [m] track radius of circle rules     ([deputy] rho_m)
+    a,         //!< [m] chief semi-major axis            ([chief] a_m)
+    hp,        //!< [m] chief perigee altitude above R_E ([chief] hp_m, alternative to a_m)
+    e,         //!< [-] chief eccentricity               ([chief] e)
+    i,         //!< [rad] chief inclination              ([chief] i_deg)
+    raan,      //!< [rad] chief right ascension of node  ([chief] raan_deg)
+    argp,      //!< [rad] chief argument of perigee      ([chief] argp_deg)
+    f,         //!< [rad] chief true anomaly at epoch    ([chief] f_deg)
+    x,         //!< [m] deputy radial offset             ([deputy] x_m)
+    y,         //!< [m] deputy along-track offset        ([deputy] y_m)
+    z,         //!< [m] deputy cross-track offset        ([deputy] z_m)
+    vx,        //!< [m/s] deputy radial velocity         ([deputy] vx_mps)
+    vy,        //!< [m/s] deputy along-track velocity    ([deputy] vy_mps)
+    vz,        //!< [m/s] deputy cross-track velocity    ([deputy] vz_mps)
+    rho,       //!< [m] track radius of circle rules     ([deputy] rho_m)
     cd_chief,  //!< [m^2/kg] chief C_D A / m, drag           ([chief] cd_area_over_mass)
     cd_deputy, //!< [m^2/kg] deputy C_D A / m, drag          ([deputy] cd_area_over_mass)
     cr_chief,  //!< [m^2/kg] chief C_R A / m, solar pressure ([chief] cr_area_over_mass)
@@ -61,7 +61,10 @@ struct param_info {
 // rule_inputs). Throws std::logic_error if the catalogue has none (a registry out of step; tests/test_sampling.cpp).
 [[nodiscard]] param_id param_of(rule_input q);
 [[nodiscard]] const param_info& info(param_id id) noexcept;
-[[nodiscard]] constexpr std::size_t index(param_id id) noexcept { return static_cast<std::size_t>(id); }
+[[nodiscard]] constexpr std::size_t index(param_id id) noexcept
+{
+    return static_cast<std::size_t>(id);
+}
 
 enum class param_kind {
     fixed,   //!< one value
@@ -74,12 +77,12 @@ enum class param_kind {
 // How one parameter varies. All numbers in SI units.
 struct parameter {
     param_kind kind = param_kind::fixed;
-    bool present = false;        //!< the key was given in the study file
-    std::vector<double> values;  //!< [SI] fixed: one value; list and grid: the swept values, in order
+    bool present = false;       //!< the key was given in the study file
+    std::vector<double> values; //!< [SI] fixed: one value; list and grid: the swept values, in order
     double lo = -std::numeric_limits<double>::infinity(); //!< [SI] uniform min / normal truncation bound
     double hi = std::numeric_limits<double>::infinity();  //!< [SI] uniform max / normal truncation bound
-    double mean = 0.0;           //!< [SI] normal mean
-    double sd = 0.0;             //!< [SI] normal standard deviation, > 0
+    double mean = 0.0;                                    //!< [SI] normal mean
+    double sd = 0.0;                                      //!< [SI] normal standard deviation, > 0
 
     [[nodiscard]] bool swept() const noexcept { return kind == param_kind::list || kind == param_kind::grid; }
     [[nodiscard]] bool random() const noexcept { return kind == param_kind::uniform || kind == param_kind::normal; }

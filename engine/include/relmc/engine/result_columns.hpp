@@ -80,10 +80,10 @@ template <class T> constexpr column_def::kind column_kind() noexcept
     X(double, vx_w, 0, "m/s", "the drawn velocity x as an inertial difference on LVLH axes")                           \
     X(double, vy_w, 0, "m/s", "the drawn velocity y as an inertial difference on LVLH axes")                           \
     X(double, vz_w, 0, "m/s", "the drawn velocity z as an inertial difference on LVLH axes")                           \
-    X(double, rho_m, 0, "m", "track radius of the circle rules (0 when the study does not give it)")                 \
+    X(double, rho_m, 0, "m", "track radius of the circle rules (0 when the study does not give it)")                   \
     X(double, cd_area_over_mass_chief, 0, "m^2/kg", "chief C_D A / m (the drag force's; 0 when not given)")            \
-    X(double, cd_area_over_mass_deputy, 0, "m^2/kg", "deputy C_D A / m")                                              \
-    X(double, cr_area_over_mass_chief, 0, "m^2/kg", "chief C_R A / m (solar radiation pressure's; 0 when not given)") \
+    X(double, cd_area_over_mass_deputy, 0, "m^2/kg", "deputy C_D A / m")                                               \
+    X(double, cr_area_over_mass_chief, 0, "m^2/kg", "chief C_R A / m (solar radiation pressure's; 0 when not given)")  \
     X(double, cr_area_over_mass_deputy, 0, "m^2/kg", "deputy C_R A / m")
 
 // Per sample, per (rule, model): prediction error against truth over the time grid.

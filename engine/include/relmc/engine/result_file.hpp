@@ -89,13 +89,13 @@ struct metric_def {
 
 // What a result file holds: rules x models, the time grid, how samples are chunked.
 struct result_layout {
-    std::vector<std::string> rules;   //!< initialization rule ids (group names)
-    std::vector<std::string> models;  //!< prediction model ids (group names); "truth" is reserved
-    std::vector<double> time;         //!< [time_units] grid, shared by every sample
-    std::string time_units = "s";     //!< "s", or "orbit" when the grid is in chief orbits
-    std::uint64_t n_samples = 0;      //!< [-] N
-    std::uint64_t chunk_size = 0;     //!< [-] samples per chunk C; chunk c = samples [c C, min((c+1) C, N))
-    std::uint64_t sweep_points = 1;   //!< [-] G; sample i is at sweep point i div (N / G) (N a multiple of G)
+    std::vector<std::string> rules;  //!< initialization rule ids (group names)
+    std::vector<std::string> models; //!< prediction model ids (group names); "truth" is reserved
+    std::vector<double> time;        //!< [time_units] grid, shared by every sample
+    std::string time_units = "s";    //!< "s", or "orbit" when the grid is in chief orbits
+    std::uint64_t n_samples = 0;     //!< [-] N
+    std::uint64_t chunk_size = 0;    //!< [-] samples per chunk C; chunk c = samples [c C, min((c+1) C, N))
+    std::uint64_t sweep_points = 1;  //!< [-] G; sample i is at sweep point i div (N / G) (N a multiple of G)
     std::vector<metric_def> time_metrics{{"position_error", "m"}}; //!< per-time-step error statistics
     //! [-] the samples whose trajectories are stored, sorted: row j of the /trajectories datasets is sample
     //! trajectory_samples[j] (/trajectories/sample_index; [output] trajectories, trajectory_selection.hpp)
@@ -148,23 +148,23 @@ struct model_record {
 // Study-level description stamped into the file.
 struct result_metadata {
     std::string study_name;
-    std::string study_text;            //!< full TOML text of the study
-    std::uint64_t seed = 0;            //!< [-] study seed
-    std::string constants_preset;      //!< e.g. "egm2008"
-    relmc::constants constants{};      //!< [SI] mu, r_e, j2 actually used
+    std::string study_text;                   //!< full TOML text of the study
+    std::uint64_t seed = 0;                   //!< [-] study seed
+    std::string constants_preset;             //!< e.g. "egm2008"
+    relmc::constants constants{};             //!< [SI] mu, r_e, j2 actually used
     std::string deputy_velocity = "rotating"; //!< convention of the drawn vx_mps, vy_mps, vz_mps
     //! The truth as run (/truth): the integrator's name, the requested accuracy, the forces, and the tolerances
     //! derived from them for a one-orbit circular run (each sample scales them to its own run, truth.hpp)
     std::string truth_integrator;
     double truth_accuracy = 0.0;
     std::vector<std::string> truth_forces;
-    std::string truth_epoch;                        //!< [truth] epoch, UTC ISO 8601 ("" if none)
+    std::string truth_epoch;                       //!< [truth] epoch, UTC ISO 8601 ("" if none)
     std::vector<force_record> truth_force_records; //!< /truth/<force>: every enabled force's parameters
     double truth_rtol = 0.0, truth_rtol_chief = 0.0;
-    std::vector<model_record> models; //!< the models as run: one per layout model, in its order (/models)
-    std::vector<sweep_axis> sweep;            //!< swept parameters, nesting order (the last varies fastest)
+    std::vector<model_record> models;               //!< the models as run: one per layout model, in its order (/models)
+    std::vector<sweep_axis> sweep;                  //!< swept parameters, nesting order (the last varies fastest)
     std::uint64_t trajectories_per_sweep_point = 0; //!< [-] [output] trajectories: K asked for a sweep point
-    std::string trajectories_of = "valid";           //!< [output] trajectories_of: "valid" or "all"
+    std::string trajectories_of = "valid";          //!< [output] trajectories_of: "valid" or "all"
     //! [-] G x S: index into sweep[s].values of sweep point g at [g * S + s] (G = product of the value counts)
     std::vector<std::uint64_t> sweep_points;
 };
@@ -178,7 +178,7 @@ struct stored_chunk {
 
 // Everything one chunk produces, shaped by the layout; filled by the caller, handed to result_writer::append.
 class chunk_data {
-public:
+  public:
     chunk_data(const result_layout& layout, std::uint64_t chunk_index);
 
     [[nodiscard]] std::uint64_t index() const noexcept { return index_; }
@@ -205,7 +205,7 @@ public:
     [[nodiscard]] std::uint64_t trajectory_sample(std::size_t j) const { return traj_samples_.at(j); }
     // j of sample i (which must keep its trajectory; std::out_of_range otherwise).
     [[nodiscard]] std::size_t trajectory_slot(std::uint64_t i) const;
-    [[nodiscard]] std::span<double> trajectory_t(std::size_t rule, std::size_t j);                 //!< [s] T
+    [[nodiscard]] std::span<double> trajectory_t(std::size_t rule, std::size_t j);                     //!< [s] T
     [[nodiscard]] std::span<double> trajectory_r(std::size_t rule, std::size_t source, std::size_t j); //!< [m] T*3
     [[nodiscard]] std::span<double> trajectory_v(std::size_t rule, std::size_t source, std::size_t j); //!< [m/s] T*3
     [[nodiscard]] std::span<const double> trajectory_t(std::size_t rule, std::size_t j) const;
@@ -240,16 +240,16 @@ public:
   private:
     std::size_t n_rules_, n_models_, n_metrics_, n_times_;
     std::uint64_t index_, first_, size_, n_traj_, traj_row_;
-    std::vector<std::uint64_t> traj_samples_; // the chunk's kept samples, sorted
-    std::vector<sample_input_row> input_rows_;   // [i]
-    std::vector<model_sample_row> model_rows_;   // [(r * M + m) * size + i]
-    std::vector<truth_sample_row> truth_rows_;   // [r * size + i]
+    std::vector<std::uint64_t> traj_samples_;  // the chunk's kept samples, sorted
+    std::vector<sample_input_row> input_rows_; // [i]
+    std::vector<model_sample_row> model_rows_; // [(r * M + m) * size + i]
+    std::vector<truth_sample_row> truth_rows_; // [r * size + i]
     // [(r * M + m) * n_metrics + k], sized on first use through the non-const accessor: the runner moves its
     // own series in, so that an empty T-point copy per series is never allocated (tens of MB on a fine grid).
     std::vector<time_series_accumulator> stats_;
     int precision_bits_;
-    std::size_t n_groups_; // sweep points: the groups of every time_series_accumulator
-    sample_groups groups_; // and of the table statistics
+    std::size_t n_groups_;       // sweep points: the groups of every time_series_accumulator
+    sample_groups groups_;       // and of the table statistics
     std::vector<double> traj_t_; // [(r * n_traj + j) * T + k]
     std::vector<double> traj_r_; // [((r * (1 + M) + s) * n_traj + j) * T * 3 + ...]
     std::vector<double> traj_v_;
@@ -263,28 +263,28 @@ public:
 };
 
 struct writer_options {
-    bool force = false;                 //!< overwrite an existing file (create only)
-    double checkpoint_interval_s = 10;  //!< [s] min wall time between checkpoints; 0: after every chunk
-    int gzip_level = 4;                 //!< [-] deflate level of the datasets, 1..9
-    int threads = 1;                    //!< [-] threads that compress a checkpoint (the run's)
-    shard_spec shard{};                 //!< create only: a part file's shard, stamped when it is created
+    bool force = false;                //!< overwrite an existing file (create only)
+    double checkpoint_interval_s = 10; //!< [s] min wall time between checkpoints; 0: after every chunk
+    int gzip_level = 4;                //!< [-] deflate level of the datasets, 1..9
+    int threads = 1;                   //!< [-] threads that compress a checkpoint (the run's)
+    shard_spec shard{};                //!< create only: a part file's shard, stamped when it is created
 };
 
 // Thrown for anything wrong with a result file as a result file (exists, wrong layout, not resumable, ...).
 class result_file_error : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 // Thrown by result_writer::resume for a file of this study whose run is already complete (checked and verified):
 // nothing to resume, which `relmc run --resume` reports as success, so that a job that always resumes (a requeued
 // batch job, a run killed after its last write) ends cleanly.
 class result_already_complete : public result_file_error {
-public:
+  public:
     using result_file_error::result_file_error;
 };
 
 class result_writer {
-public:
+  public:
     // Create a new file; refuses to overwrite an existing one unless options.force.
     [[nodiscard]] static result_writer create(const std::filesystem::path& path, const result_layout& layout,
                                               const result_metadata& meta, const writer_options& options = {});
@@ -328,7 +328,7 @@ public:
     // Checkpoint if needed, flush and close. Idempotent.
     void close();
 
-private:
+  private:
     result_writer() = default;
     [[nodiscard]] static result_writer create_skeleton(const std::filesystem::path& path, const result_layout& layout,
                                                        const result_metadata& meta, const writer_options& options);
@@ -345,7 +345,7 @@ private:
     void require_space(std::uint64_t bytes); // throws disk_space_error (output_file.hpp)
 
     std::vector<bool> done_;
-    std::vector<bool> written_;                   // mirror of /progress/chunk_written
+    std::vector<bool> written_; // mirror of /progress/chunk_written
     std::uint64_t chunks_written_ = 0, samples_written_ = 0;
     std::uint64_t last_checkpoint_bytes_ = 0;     // [bytes] size of the last checkpoint state
     std::vector<time_series_accumulator> merged_; // [(r * M + m) * n_metrics + k]
@@ -400,12 +400,12 @@ struct result_info {
     std::uint64_t samples_total = 0, samples_done = 0, chunks_total = 0, chunks_done = 0, chunk_size = 0;
     std::uint64_t n_trajectories = 0;
     std::vector<std::string> rules, models;
-    std::string truth_integrator;          //!< /truth (empty in files written before it was recorded)
-    double truth_accuracy = 0.0;           //!< [-]
-    std::vector<std::string> truth_forces; //!< names of the force registry
-    std::string truth_epoch;               //!< /truth epoch ("" if none or not recorded)
+    std::string truth_integrator;                  //!< /truth (empty in files written before it was recorded)
+    double truth_accuracy = 0.0;                   //!< [-]
+    std::vector<std::string> truth_forces;         //!< names of the force registry
+    std::string truth_epoch;                       //!< /truth epoch ("" if none or not recorded)
     std::vector<force_record> truth_force_records; //!< /truth/<force> (empty in files written before them)
-    std::vector<model_record> model_records; //!< /models (empty in files written before it was recorded)
+    std::vector<model_record> model_records;       //!< /models (empty in files written before it was recorded)
     std::vector<double> time;
     std::string time_units;
     std::vector<rule_headline> headlines; //!< [rule]

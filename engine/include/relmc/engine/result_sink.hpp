@@ -22,7 +22,7 @@ namespace relmc {
                                        chunk_result& chunk);
 
 class result_sink final : public chunk_sink {
-public:
+  public:
     // Create `path` (refusing an existing file unless force) or, with resume, reopen it; a resumed file must
     // hold the same study text and layout (result_file_error otherwise). `threads`: the run's, which also compress
     // the checkpoints (writer_options::threads). `shard`: the part a new file is (stamped at creation).
@@ -41,7 +41,7 @@ public:
 
     [[nodiscard]] const result_writer& writer() const noexcept { return writer_; }
 
-private:
+  private:
     [[nodiscard]] chunk_data convert(std::uint64_t chunk_index, chunk_result& chunk) const;
 
     const study& st_;

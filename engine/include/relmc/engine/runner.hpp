@@ -21,7 +21,7 @@ namespace relmc {
 
 // Where completed chunks go. Calls come from one thread at a time.
 class chunk_sink {
-public:
+  public:
     virtual ~chunk_sink() = default;
     // Chunks already complete (a resumed run): flags per chunk index, or empty when none.
     [[nodiscard]] virtual std::vector<bool> completed_chunks(std::uint64_t n_chunks) = 0;
@@ -40,21 +40,21 @@ public:
 };
 
 struct run_options {
-    int threads = 0;                     //!< [-] OpenMP threads; <= 0: all cores
-    std::uint64_t chunk_samples = 256;   //!< [-] samples per chunk, rounded up to a multiple of truth_batch_lanes
-    bool progress = true;                //!< [-] progress on stderr
-    shard_spec shard;                    //!< the chunks to compute (shard.hpp); default: all of them
+    int threads = 0;                   //!< [-] OpenMP threads; <= 0: all cores
+    std::uint64_t chunk_samples = 256; //!< [-] samples per chunk, rounded up to a multiple of truth_batch_lanes
+    bool progress = true;              //!< [-] progress on stderr
+    shard_spec shard;                  //!< the chunks to compute (shard.hpp); default: all of them
 };
 
 struct run_report {
     std::uint64_t samples_total = 0;
-    std::uint64_t samples_done = 0;   //!< [-] including chunks done by earlier (resumed) runs
+    std::uint64_t samples_done = 0; //!< [-] including chunks done by earlier (resumed) runs
     std::uint64_t samples_this_run = 0;
     std::uint64_t chunks_total = 0;
     bool interrupted = false;
-    double seconds = 0;               //!< [s] wall time of this run
+    double seconds = 0; //!< [s] wall time of this run
     int threads = 0;
-    truth_stats work;                 //!< integrator work of this run
+    truth_stats work; //!< integrator work of this run
     //! the sink's statistics of the per-sample tables at the end of the run (chunk_sink::statistics): every
     //! complete chunk, earlier runs' included
     result_statistics statistics;

@@ -8,7 +8,8 @@
 // function (parameter::quantile). u depends only on (seed, k, p) and the method, never on the sweep point: the
 // k-th draw is the same at every sweep point (common random numbers, so differences across a sweep are not
 // sampling noise), and never on thread count, batch size or how a run is split.
-//  - random: u = Philox4x64-10 (Random123) of counter (k, p, 0, 0) under key (seed, "random"), 52 random bits + 1/2, in (0, 1).
+//  - random: u = Philox4x64-10 (Random123) of counter (k, p, 0, 0) under key (seed, "random"), 52 random bits + 1/2, in
+//  (0, 1).
 //  - lhs:    u = (pi_p(k) + v) / samples, where pi_p is a pseudo-random permutation of [0, samples) keyed by
 //            (seed, p) (a 4-round Feistel network on the next even power of two, cycle-walked into range: a
 //            bijection evaluated point-wise, no stored state) and v a Philox jitter in (0, 1). Each parameter
@@ -36,15 +37,15 @@ namespace relmc {
 
 // The concrete inputs of one sample.
 struct sample_values {
-    std::uint64_t index = 0;       //!< [-] global sample index i
-    std::uint64_t sweep_point = 0; //!< [-] g = i div samples
-    std::uint64_t draw = 0;        //!< [-] k = i mod samples
+    std::uint64_t index = 0;              //!< [-] global sample index i
+    std::uint64_t sweep_point = 0;        //!< [-] g = i div samples
+    std::uint64_t draw = 0;               //!< [-] k = i mod samples
     std::array<double, n_params> value{}; //!< [SI] every parameter, canonical order; a and hp both filled
-    elements chief;                //!< [m, rad] chief osculating elements at epoch
-    state6 deputy_H = state6::Zero(); //!< [m, m/s] deputy LVLH components as given (velocity convention below)
-    std::array<bool, 6> deputy_given{}; //!< which of [x, y, z, vx, vy, vz] the study gave (others are 0)
+    elements chief;                       //!< [m, rad] chief osculating elements at epoch
+    state6 deputy_H = state6::Zero();     //!< [m, m/s] deputy LVLH components as given (velocity convention below)
+    std::array<bool, 6> deputy_given{};   //!< which of [x, y, z, vx, vy, vz] the study gave (others are 0)
     velocity_frame velocity = velocity_frame::rotating; //!< convention of deputy_H's velocity
-    rule_params rule;              //!< the rules' per-sample inputs (models.hpp rule_inputs; 0 when not given)
+    rule_params rule; //!< the rules' per-sample inputs (models.hpp rule_inputs; 0 when not given)
 
     [[nodiscard]] double operator[](param_id id) const noexcept { return value[::relmc::index(id)]; }
 };

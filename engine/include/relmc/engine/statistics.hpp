@@ -49,10 +49,10 @@
 #include "relmc/engine/bucket_counts.hpp"
 
 #include <array>
-#include <limits>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -60,7 +60,7 @@ namespace relmc {
 
 // Exact sum of doubles (fixed-point superaccumulator). See the header comment.
 class exact_sum {
-public:
+  public:
     // Add x exactly. NaN and +-inf are remembered and make value() NaN / +-inf. May allocate (std::bad_alloc).
     void add(double x);
     // Add the exact value of another sum.
@@ -75,14 +75,14 @@ public:
     void serialize(std::vector<std::uint64_t>& out) const;
     [[nodiscard]] static exact_sum deserialize(std::span<const std::uint64_t>& in);
 
-    static constexpr int n_limbs = 70;     //!< [-] 64-bit limbs, 32-bit digits each
-    static constexpr int limb_bits = 32;   //!< [-] bits of a digit
+    static constexpr int n_limbs = 70;          //!< [-] 64-bit limbs, 32-bit digits each
+    static constexpr int limb_bits = 32;        //!< [-] bits of a digit
     static constexpr int bit0_exponent = -1088; //!< [-] bit 0 of limb 0 weighs 2^-1088
 
     // Limbs held (memory diagnostics): only the window of limbs the added values touched is stored.
     [[nodiscard]] std::size_t allocated_limbs() const noexcept { return limb_.size(); }
 
-private:
+  private:
     void normalize();
     void cover(int lo, int hi); // grow the window to hold limbs [lo, min(hi, n_limbs - 1)]
     [[nodiscard]] std::array<std::int64_t, n_limbs> normalized() const noexcept;
@@ -95,7 +95,7 @@ private:
 
 // Deterministic mergeable quantile sketch: log-linear histogram with fixed bucket boundaries.
 class quantile_sketch {
-public:
+  public:
     static constexpr int default_precision_bits = 7; //!< [-] 2^7 buckets per binade, rel. error <= 2^-8
     static constexpr int max_linear_precision_bits = 12;
     // Precision code of the logarithmic scheme (header comment): 36 buckets per binade, relative error <= 0.991 %.
@@ -115,7 +115,8 @@ public:
     // Representative of the bucket holding the order statistic of 1-based rank k (1 <= k <= count()),
     // not yet clamped to [min, max]; NaN if k is out of range.
     [[nodiscard]] double value_at_rank(std::uint64_t k) const noexcept;
-    // value_at_rank of every rank, ranks in ascending order, in one scan of each histogram (out.size() >= ranks.size()).
+    // value_at_rank of every rank, ranks in ascending order, in one scan of each histogram (out.size() >=
+    // ranks.size()).
     void values_at_ranks(std::span<const std::uint64_t> ranks, std::span<double> out) const noexcept;
     // Bound on the relative error of a quantile: 2^-(p+1), or percent_accuracy() for the logarithmic scheme.
     [[nodiscard]] double relative_accuracy() const noexcept;
@@ -136,11 +137,11 @@ public:
         return neg_.counts.size() * neg_.counts.word_bytes() + pos_.counts.size() * pos_.counts.word_bytes();
     }
 
-private:
+  private:
     struct store {
-        std::int64_t offset = 0;            //!< [-] key of counts[0]
-        bucket_counts counts;               //!< [-] dense window of bucket counts
-        std::uint64_t total = 0;            //!< [-] sum of counts
+        std::int64_t offset = 0; //!< [-] key of counts[0]
+        bucket_counts counts;    //!< [-] dense window of bucket counts
+        std::uint64_t total = 0; //!< [-] sum of counts
         void add(std::int64_t key, std::uint64_t n);
         void merge(const store& other);
         [[nodiscard]] bool same_as(const store& other) const noexcept; // trimmed comparison
@@ -178,21 +179,21 @@ inline constexpr std::array<unsigned, 8> summary_percents{1, 5, 25, 50, 75, 90, 
 
 // Mergeable accumulator of one scalar metric across samples.
 class scalar_accumulator {
-public:
+  public:
     explicit scalar_accumulator(int precision_bits = quantile_sketch::default_precision_bits);
 
-    void add(double x);                   // may allocate (std::bad_alloc)
+    void add(double x); // may allocate (std::bad_alloc)
     void add(std::span<const double> xs);
     // Throws std::invalid_argument if the quantile precisions differ.
     void merge(const scalar_accumulator& other);
 
     [[nodiscard]] std::uint64_t count() const noexcept { return count_; }
     [[nodiscard]] std::uint64_t nonfinite_count() const noexcept { return nonfinite_; }
-    [[nodiscard]] double sum() const noexcept;      //!< correctly rounded exact sum; 0 when empty
-    [[nodiscard]] double mean() const noexcept;     //!< NaN when empty
-    [[nodiscard]] double rms() const noexcept;      //!< NaN when empty
-    [[nodiscard]] double min() const noexcept;      //!< NaN when empty
-    [[nodiscard]] double max() const noexcept;      //!< NaN when empty
+    [[nodiscard]] double sum() const noexcept;  //!< correctly rounded exact sum; 0 when empty
+    [[nodiscard]] double mean() const noexcept; //!< NaN when empty
+    [[nodiscard]] double rms() const noexcept;  //!< NaN when empty
+    [[nodiscard]] double min() const noexcept;  //!< NaN when empty
+    [[nodiscard]] double max() const noexcept;  //!< NaN when empty
     // Quantile for q in [0, 1] (rounded to a multiple of 1e-6); NaN when empty or q outside [0, 1].
     [[nodiscard]] double quantile(double q) const noexcept;
     // Quantile of rational level num/den exactly: order statistic k = ceil(num * n / den) clamped to [1, n].
@@ -211,7 +212,7 @@ public:
     void serialize(std::vector<std::uint64_t>& out) const;
     [[nodiscard]] static scalar_accumulator deserialize(std::span<const std::uint64_t>& in);
 
-private:
+  private:
     // The value of order statistic k (1 <= k <= count_): min or max at the ends (exact), else the sketch's
     // representative `sketched` clamped to [min, max].
     [[nodiscard]] double value_of_rank(std::uint64_t k, double sketched) const noexcept;
@@ -230,7 +231,7 @@ private:
 // time point are the merge of its groups' accumulators (made when asked: only the groups are stored). A group's
 // accumulators are allocated when its first series is added (a chunk holds one or two sweep points of many).
 class time_series_accumulator {
-public:
+  public:
     time_series_accumulator() = default;
     // n_times time points, n_groups >= 1 groups, quantile sketches of precision_bits.
     time_series_accumulator(std::size_t n_times, int precision_bits = quantile_sketch::default_precision_bits,
@@ -257,7 +258,7 @@ public:
     void serialize(std::vector<std::uint64_t>& out) const;
     [[nodiscard]] static time_series_accumulator deserialize(std::span<const std::uint64_t>& in);
 
-private:
+  private:
     int p_ = quantile_sketch::default_precision_bits;
     std::size_t n_times_ = 0;
     std::vector<std::vector<scalar_accumulator>> groups_; //!< [group][time point]; empty: the group holds nothing

@@ -33,7 +33,7 @@ namespace relmc {
 // An invalid study. what() is the full one-line message "file:line:col: context: reason" (line and column are
 // omitted when 0, e.g. for a missing section). The CLI maps it to exit code 2.
 class study_error : public std::runtime_error {
-public:
+  public:
     study_error(std::string file, int line, int column, std::string key, std::string reason);
 
     [[nodiscard]] const std::string& file() const noexcept { return file_; }
@@ -44,7 +44,7 @@ public:
     [[nodiscard]] const std::string& key() const noexcept { return key_; }
     [[nodiscard]] const std::string& reason() const noexcept { return reason_; }
 
-private:
+  private:
     std::string file_;
     int line_ = 0;
     int column_ = 0;
@@ -60,14 +60,14 @@ struct truth_config {
     //! [truth] forces (force_registry.hpp) and the Moon's orbit (inclination and phase from the study, radians);
     //! two-body is on in every valid study
     force_model forces{};
-    force_settings force_options;        //!< [truth] epoch and [truth.<force>] tables as given (truth_forces.hpp)
+    force_settings force_options;            //!< [truth] epoch and [truth.<force>] tables as given (truth_forces.hpp)
     std::vector<force_record> force_records; //!< each enabled force with all its parameters (/truth/<force>)
-    std::string epoch_utc;               //!< [truth] epoch, normalized ("" if none)
+    std::string epoch_utc;                   //!< [truth] epoch, normalized ("" if none)
     double accuracy = 1e-9; //!< [-] target relative position error over the run, relative to the separation
     //! [-] [truth] integrator (truth.hpp; the default is all_truth_integrators[0])
     truth_integrator integrator = all_truth_integrators[0];
-    double rtol = 0.0;      //!< [-] expert override of the relative-state tolerance (0: derived from accuracy)
-    double atol_m = 0.0;    //!< [m] expert override of the relative position floor (0: derived)
+    double rtol = 0.0;   //!< [-] expert override of the relative-state tolerance (0: derived from accuracy)
+    double atol_m = 0.0; //!< [m] expert override of the relative position floor (0: derived)
 };
 
 // Output times: either `orbits` chief periods with `points_per_orbit` steps each (t_k = k T / points_per_orbit,
@@ -86,7 +86,7 @@ enum class trajectory_choice {
 };
 
 struct output_config {
-    std::string path;               //!< result file (as written in the study; default "<study name>.h5")
+    std::string path; //!< result file (as written in the study; default "<study name>.h5")
     //! [-] [output] trajectories, K: draws per sweep point that keep their trajectories (<= samples). Not named
     //! `trajectories`: it is no longer a count of samples from 0 (trajectory_samples lists them).
     std::uint64_t per_sweep_point = 0;
@@ -133,7 +133,7 @@ struct study {
 
     // --- [chief], [deputy]: the sampleable parameters in canonical order (param_catalogue())
     std::array<parameter, n_params> params{};
-    bool chief_by_perigee_altitude = false; //!< hp_m given instead of a_m
+    bool chief_by_perigee_altitude = false;                    //!< hp_m given instead of a_m
     velocity_frame deputy_velocity = velocity_frame::rotating; //!< convention of vx_mps, vy_mps, vz_mps
 
     // --- [initializations], [models]
@@ -149,10 +149,10 @@ struct study {
     control_config control;
 
     // --- derived by the parser
-    std::vector<param_id> swept;       //!< swept parameters, canonical order (last varies fastest)
-    std::vector<param_id> random;      //!< distributed parameters, canonical order (Sobol dimension = rank)
-    std::uint64_t sweep_points = 1;    //!< product of the swept parameters' value counts
-    std::uint64_t total_samples = 1;   //!< sweep_points * samples
+    std::vector<param_id> swept;     //!< swept parameters, canonical order (last varies fastest)
+    std::vector<param_id> random;    //!< distributed parameters, canonical order (Sobol dimension = rank)
+    std::uint64_t sweep_points = 1;  //!< product of the swept parameters' value counts
+    std::uint64_t total_samples = 1; //!< sweep_points * samples
 
     [[nodiscard]] const parameter& param(param_id id) const noexcept { return params[index(id)]; }
     // Option values of models[m], declaration order (models.hpp).

@@ -27,15 +27,15 @@ namespace relmc {
 
 // One option of one force.
 struct force_option {
-    std::string_view force;   //!< the force's registry name
-    std::string_view name;    //!< key in [truth.<force>] and in --force-option <force>.<name>=<value>
-    std::string_view unit;    //!< e.g. "m", "-", "" for text
-    std::string_view meaning; //!< one line for `relmc models` and the docs
+    std::string_view force;        //!< the force's registry name
+    std::string_view name;         //!< key in [truth.<force>] and in --force-option <force>.<name>=<value>
+    std::string_view unit;         //!< e.g. "m", "-", "" for text
+    std::string_view meaning;      //!< one line for `relmc models` and the docs
     std::string_view default_text; //!< the default as a study would write it
     double min = 0.0, max = 0.0;   //!< numbers: the allowed range (closed)
     bool whole = false;            //!< numbers: whole only
     std::span<const std::string_view> choices{}; //!< text with a fixed set of values (empty: free text or a number)
-    bool text = false;             //!< a text value (a choice, or a file)
+    bool text = false;                           //!< a text value (a choice, or a file)
 };
 
 // Every force option, grouped by force in registry order.
@@ -51,7 +51,7 @@ using force_option_value = std::variant<double, std::string>;
 
 // What a study or a command line set: the epoch and the options given (the others keep their defaults).
 struct force_settings {
-    std::string epoch_utc; //!< [truth] epoch as given ("" if none)
+    std::string epoch_utc;                                                    //!< [truth] epoch as given ("" if none)
     std::map<std::string, std::map<std::string, force_option_value>> options; //!< [force][option]
     //! where relative coefficient-file paths are resolved (the study file's folder; the working directory on the
     //! command line)

@@ -50,10 +50,10 @@ inline constexpr std::array<named_constants, 3> constant_presets{{
 // At t = 0 the Moon is at angle `phase` from the +X axis in its orbital plane, which is the equatorial plane
 // turned by `inclination` about +X. Its rate follows Kepler's third law with mu_earth + mu.
 struct moon_model {
-    double mu = 4.9028e12;   //!< [m^3/s^2] gravitational parameter of the Moon (Hou section 4)
-    double radius = 3.84e8;  //!< [m] radius of the Moon's circular orbit (Hou section 4)
-    double inclination = 0;  //!< [rad] inclination of the Moon's orbit to the Earth's equator
-    double phase = 0;        //!< [rad] argument of latitude of the Moon at t = 0
+    double mu = 4.9028e12;  //!< [m^3/s^2] gravitational parameter of the Moon (Hou section 4)
+    double radius = 3.84e8; //!< [m] radius of the Moon's circular orbit (Hou section 4)
+    double inclination = 0; //!< [rad] inclination of the Moon's orbit to the Earth's equator
+    double phase = 0;       //!< [rad] argument of latitude of the Moon at t = 0
 };
 
 } // namespace relmc

@@ -6,9 +6,9 @@
 // (LVLH) at each time; the revolution length T [s] (the chief's two-body period at epoch). Revolution j holds the
 // grid points with j T <= t_k < (j + 1) T. A revolution average of a quantity q is the time average over that
 // window, taken as the mean of the grid points inside it (eq. (34); on a uniform grid this is the trapezoidal
-// rule of a periodic integrand). Revolution j is complete when the grid reaches (j + 1) T. The rate per revolution is eq. (35):
-// (average over the last complete revolution - average over the first) / (number of revolutions between them).
-// Angles in rad, rates in rad per revolution, lengths in m. With fewer than two complete revolutions every rate
+// rule of a periodic integrand). Revolution j is complete when the grid reaches (j + 1) T. The rate per revolution is
+// eq. (35): (average over the last complete revolution - average over the first) / (number of revolutions between
+// them). Angles in rad, rates in rad per revolution, lengths in m. With fewer than two complete revolutions every rate
 // is NaN.
 #pragma once
 
@@ -20,15 +20,15 @@
 namespace relmc {
 
 struct drift_metrics {
-    double d_raan_first = 0;        //!< [rad] revolution-averaged Omega_D - Omega_C, first revolution
-    double d_raan_rate = 0;         //!< [rad/rev] its drift rate, eq. (35)
-    double d_arglat_first = 0;      //!< [rad] revolution-averaged (M + omega)_D - (M + omega)_C, first revolution
-    double d_arglat_rate = 0;       //!< [rad/rev] its drift rate
+    double d_raan_first = 0;         //!< [rad] revolution-averaged Omega_D - Omega_C, first revolution
+    double d_raan_rate = 0;          //!< [rad/rev] its drift rate, eq. (35)
+    double d_arglat_first = 0;       //!< [rad] revolution-averaged (M + omega)_D - (M + omega)_C, first revolution
+    double d_arglat_rate = 0;        //!< [rad/rev] its drift rate
     double d_mean_anomaly_first = 0; //!< [rad] revolution-averaged M_D - M_C, first revolution
-    double d_mean_anomaly_rate = 0; //!< [rad/rev] its drift rate
-    double along_track_rate = 0;    //!< [m/rev] drift of the revolution-averaged along-track coordinate y
-    double max_separation_rate = 0; //!< [m/rev] growth of the per-revolution maximum of |rho|
-    int revolutions = 0;            //!< [-] complete revolutions on the grid
+    double d_mean_anomaly_rate = 0;  //!< [rad/rev] its drift rate
+    double along_track_rate = 0;     //!< [m/rev] drift of the revolution-averaged along-track coordinate y
+    double max_separation_rate = 0;  //!< [m/rev] growth of the per-revolution maximum of |rho|
+    int revolutions = 0;             //!< [-] complete revolutions on the grid
 };
 
 // Element differences deputy - chief at one time, continuous along a time series (see drift_series).

@@ -40,13 +40,12 @@
 #include <array>
 #include <memory>
 
-
 namespace relmc {
 
-struct gravity_terms;       // gravity_field.hpp: a spherical-harmonic field truncated for evaluation
-class sun_moon_ephemeris;   // ephemerides.hpp: Sun and Moon positions on N axes from the epoch on
-struct atmosphere_model;    // atmosphere.hpp: the density model of the drag force
-struct srp_model;           // atmosphere.hpp: solar radiation pressure constants and shadow model
+struct gravity_terms;     // gravity_field.hpp: a spherical-harmonic field truncated for evaluation
+class sun_moon_ephemeris; // ephemerides.hpp: Sun and Moon positions on N axes from the epoch on
+struct atmosphere_model;  // atmosphere.hpp: the density model of the drag force
+struct srp_model;         // atmosphere.hpp: solar radiation pressure constants and shadow model
 
 // Which forces act, and the parameters of those that have any. Two-body is on by default, the perturbations off.
 // The first four members keep their order (aggregate initialization in tests and callers).
@@ -151,9 +150,9 @@ struct spacecraft_pair {
 // Velocities and coefficients of one chief / deputy pair: what depends_on_velocity and depends_on_spacecraft forces
 // read besides the positions (zero by default: leave them so only for forces that need neither).
 struct pair_inputs {
-    vec3 v_C_N = vec3::Zero();      //!< [m/s] chief inertial velocity
-    vec3 rho_dot_N = vec3::Zero();  //!< [m/s] deputy minus chief inertial velocity
-    spacecraft_pair spacecraft{};   //!< [m^2/kg] both spacecraft's coefficients
+    vec3 v_C_N = vec3::Zero();     //!< [m/s] chief inertial velocity
+    vec3 rho_dot_N = vec3::Zero(); //!< [m/s] deputy minus chief inertial velocity
+    spacecraft_pair spacecraft{};  //!< [m^2/kg] both spacecraft's coefficients
 };
 
 // Total acceleration of a body at r (velocity v, coefficients those of the chief in sc) under fm at time t.

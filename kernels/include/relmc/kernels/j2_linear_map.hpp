@@ -3,9 +3,9 @@
 // Delta sin(phi)), deputy minus chief, first order in the separation.
 //
 // rel_w_H = [x, y, z, wx, wy, wz]: position in the chief's LVLH frame H (x radial, y along-track, z orbit normal)
-// [m] and the INERTIAL-DIFFERENCE velocity w = dcm_HN (v_D - v_C) [m/s] (Hou's convention, docs/conventions.md section 3), not
-// the rotating-frame rate. SI throughout; mu from the constants (the paper's mu = 1 factors are restored:
-// n = sqrt(mu/a^3), and the z-rate term of (25) is sqrt(p/mu) cos u / (1 + e cos f)).
+// [m] and the INERTIAL-DIFFERENCE velocity w = dcm_HN (v_D - v_C) [m/s] (Hou's convention, docs/conventions.md section
+// 3), not the rotating-frame rate. SI throughout; mu from the constants (the paper's mu = 1 factors are restored: n =
+// sqrt(mu/a^3), and the z-rate term of (25) is sqrt(p/mu) cos u / (1 + e cos f)).
 //
 // With p = a(1 - e^2), k = 1 + e cos f, r = p/k, u = omega + f:
 //   (23) Delta a      = 2 a^2/r^2 x + 2/(n sqrt(1-e^2)) [e sin f wx + k wy]
