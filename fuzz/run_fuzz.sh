@@ -34,7 +34,9 @@ parallel=()
 [ "$jobs" -gt 1 ] && parallel=(-jobs="$jobs" -workers="$jobs")
 mkdir -p "$build/jobs-$target"
 set +e
-(cd "$build/jobs-$target" && "$exe" "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+# -timeout (s per input): a hang, not slow work: the parser's trajectory selection takes ~1 s under the sanitizers at its
+# limit (domains.hpp max_trajectories).
+(cd "$build/jobs-$target" && "$exe" "$corpus" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 \
   -max_len=8192 "${parallel[@]}" -artifact_prefix="$artifacts/" -print_final_stats=1) > "$build/fuzz-$target.log" 2>&1
 rc=$?
 cat "$build/jobs-$target"/fuzz-*.log >> "$build/fuzz-$target.log" 2>/dev/null
