@@ -25,6 +25,7 @@
 #include "relmc/engine/runner.hpp"
 #include "relmc/engine/sampling.hpp"
 #include "relmc/engine/study.hpp"
+#include "relmc/engine/trajectory_selection.hpp"
 #include "relmc/engine/truth.hpp"
 
 #include <benchmark/benchmark.h>
@@ -60,7 +61,7 @@ std::filesystem::path study_path(const char* fallback)
 
 const study& the_study()
 {
-    static const study st = parse_study_file(study_path("studies/default.toml"));
+    static const study st = with_trajectory_selection(parse_study_file(study_path("studies/default.toml")));
     return st;
 }
 

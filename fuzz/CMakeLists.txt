@@ -19,22 +19,18 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   get_filename_component(root ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
   list(APPEND CMAKE_MODULE_PATH ${root}/cmake)
   find_package(ERFA REQUIRED) # relmc::erfa: the epoch and ephemerides the study parser configures forces with
-  find_package(Random123 REQUIRED) # relmc::random123: the samples the trajectory selection draws
   file(GLOB_RECURSE kernel_sources ${root}/kernels/src/*.cpp)
   set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
   add_library(relmc_fuzz_parsers STATIC ${kernel_sources} ${root}/engine/src/study.cpp ${root}/engine/src/truth_integrator.cpp
               ${root}/engine/src/truth_forces.cpp
               ${root}/engine/src/parameter.cpp ${root}/engine/src/domains.cpp ${root}/engine/src/case_values.cpp
               ${root}/engine/src/input_file.cpp
-              # The parser's trajectory selection initializes each rule and reads the truth's initial states.
-              ${root}/engine/src/trajectory_selection.cpp ${root}/engine/src/sampling.cpp
-              ${root}/engine/src/truth_initial_states.cpp
               ${root}/engine/cli/case_input.cpp)
   target_include_directories(relmc_fuzz_parsers PUBLIC ${root}/kernels/include ${root}/engine/include
                                                        ${root}/engine/cli
                                                 PRIVATE ${root}/kernels/src ${root}/engine/src)
   target_compile_options(relmc_fuzz_parsers PUBLIC ${sanitizers} -fsanitize=fuzzer-no-link -Wno-psabi)
-  target_link_libraries(relmc_fuzz_parsers PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus relmc::erfa relmc::random123)
+  target_link_libraries(relmc_fuzz_parsers PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus relmc::erfa)
   target_link_options(relmc_fuzz_parsers PUBLIC ${sanitizers})
   foreach(target study case_input)
     add_executable(fuzz_${target} fuzz_${target}.cpp)

@@ -31,10 +31,6 @@
 #     does not place: add a line for it and run again.
 # Idempotent: a file already in its folder is skipped and every rewrite leaves an already rewritten path alone, so
 # a second run changes nothing (proven on a scratch worktree: git status is clean after the second run).
-# Known before the move can land: engine/src/study.cpp (engine/study) calls select_trajectory_samples, which lives in
-# engine/evaluate (it initializes each rule and reads the truth's initial states), an include against
-# docs/architecture.md's folder table (include_direction fails on the moved tree). The selection must first move out
-# of the parser into the layer that needs the list (the run set-up, relmc validate, the Python module).
 set -euo pipefail
 
 check_only=0

@@ -1,6 +1,7 @@
 // Tests of the study-file parser: valid files parse to the expected SI values, every invalid file is rejected with
 // its one exact message (file:line:col: key: reason), and every study shipped in studies/ validates.
 #include "relmc/engine/study.hpp"
+#include "relmc/engine/trajectory_selection.hpp"
 #include "relmc/kernels/circle_designs.hpp"
 #include "relmc/kernels/cw.hpp"
 #include "relmc/kernels/force_registry.hpp"
@@ -185,7 +186,7 @@ TEST(study, full_example_parses_to_si_values)
     EXPECT_EQ(st.output.trajectories_of, trajectory_choice::valid);
     // Two draws a sweep point valid at t = 0 under every rule: none, since j2_rule1 is invalid at e = 0 (it divides
     // by e) and unbound at every other draw of this study (j2 = 1e-3; a run of it gives invalid_input 30, unbound 60).
-    EXPECT_TRUE(st.output.trajectory_samples.empty());
+    EXPECT_TRUE(with_trajectory_selection(st).output.trajectory_samples().empty());
 
     // Sweep: a (2) x e (3) x rho (5) = 30 points in canonical order; raan, f, z distributed.
     EXPECT_EQ(st.swept, (std::vector<param_id>{param_id::a, param_id::e, param_id::rho}));

@@ -79,7 +79,7 @@ TEST(TrajectorySelection, BadValuesGiveOneLineNamingTheKey)
 // The per-sweep-point counts of a study's selection.
 std::vector<std::uint64_t> per_point(const study& st)
 {
-    return kept_per_sweep_point(st.output.trajectory_samples, st.sweep_points, st.samples);
+    return kept_per_sweep_point(st.output.trajectory_samples(), st.sweep_points, st.samples);
 }
 
 // The default study: at e = 0 (sweep point 0) every draw is invalid under the J2 rules (they divide by e: status
@@ -87,11 +87,11 @@ std::vector<std::uint64_t> per_point(const study& st)
 // both.
 TEST(TrajectorySelection, DefaultStudyKeepsValidDrawsOfEverySweepPointThatHasThem)
 {
-    const study st = parse_study_file(source_dir / "studies" / "default.toml");
+    const study st = with_trajectory_selection(parse_study_file(source_dir / "studies" / "default.toml"));
     ASSERT_EQ(st.sweep_points, 2U);
     EXPECT_EQ(st.output.trajectories_of, trajectory_choice::valid);
     EXPECT_EQ(per_point(st), (std::vector<std::uint64_t>{0, 16}));
-    const std::vector<std::uint64_t>& kept = st.output.trajectory_samples;
+    const std::vector<std::uint64_t>& kept = st.output.trajectory_samples();
     EXPECT_TRUE(std::is_sorted(kept.begin(), kept.end()));
     // The first 16 valid ones: every draw of sweep point 1 before the last kept one is kept or invalid for a rule.
     for (std::uint64_t i = 512; i <= kept.back(); ++i) {
@@ -100,15 +100,36 @@ TEST(TrajectorySelection, DefaultStudyKeepsValidDrawsOfEverySweepPointThatHasThe
         for (const rule_id r : st.rules) valid = valid && valid_at_start(st, r, s);
         EXPECT_EQ(valid, st.output.keeps_trajectory(i)) << "sample " << i;
     }
-    const study all = parse_study_text(default_study(512, "trajectories = 16\ntrajectories_of = \"all\""), "x.toml");
+    const study all = with_trajectory_selection(
+        parse_study_text(default_study(512, "trajectories = 16\ntrajectories_of = \"all\""), "x.toml"));
     std::vector<std::uint64_t> first;
     for (std::uint64_t g = 0; g < 2; ++g)
         for (std::uint64_t k = 0; k < 16; ++k) first.push_back(g * 512 + k);
-    EXPECT_EQ(all.output.trajectory_samples, first);
+    EXPECT_EQ(all.output.trajectory_samples(), first);
     // A sweep point with fewer draws than asked keeps what it has, and trajectories = samples keeps every draw.
-    const study every = parse_study_text(default_study(4, "trajectories = 4\ntrajectories_of = \"all\""), "x.toml");
-    EXPECT_EQ(every.output.trajectory_samples, (std::vector<std::uint64_t>{0, 1, 2, 3, 4, 5, 6, 7}));
-    EXPECT_TRUE(parse_study_text(default_study(512, "trajectories = 0"), "x.toml").output.trajectory_samples.empty());
+    const study every = with_trajectory_selection(
+        parse_study_text(default_study(4, "trajectories = 4\ntrajectories_of = \"all\""), "x.toml"));
+    EXPECT_EQ(every.output.trajectory_samples(), (std::vector<std::uint64_t>{0, 1, 2, 3, 4, 5, 6, 7}));
+    EXPECT_TRUE(with_trajectory_selection(parse_study_text(default_study(512, "trajectories = 0"), "x.toml"))
+                    .output.trajectory_samples()
+                    .empty());
+}
+
+// The parser leaves the selection to with_trajectory_selection (it initializes every rule: a later stage than
+// parsing), and a study that keeps trajectories refuses to be read unselected rather than keep none.
+TEST(TrajectorySelection, IsMadeAfterParsingAndAnUnmadeOneIsRefused)
+{
+    const study parsed = parse_study_text(default_study(48, "trajectories = 4"), "x.toml");
+    EXPECT_FALSE(parsed.output.selection.has_value());
+    EXPECT_THROW((void)parsed.output.trajectory_samples(), std::logic_error);
+    EXPECT_THROW((void)parsed.output.keeps_trajectory(48), std::logic_error);
+    EXPECT_THROW((void)trajectory_flags(parsed, 0, 48), std::logic_error);
+    const study made = with_trajectory_selection(parsed);
+    EXPECT_EQ(made.output.trajectory_samples(), select_trajectory_samples(parsed));
+    EXPECT_EQ(made.output.trajectory_samples().size(), 4U); // sweep point 1 (e = 0.1); none valid at e = 0
+    // No trajectories asked: nothing to select, and the parsed study reads as made.
+    const study none = parse_study_text(default_study(48, "trajectories = 0"), "x.toml");
+    EXPECT_TRUE(none.output.trajectory_samples().empty());
 }
 
 // valid_at_start under each rule is what evaluate_chunk's truth rows say before the integration does: not
@@ -117,8 +138,9 @@ TEST(TrajectorySelection, DefaultStudyKeepsValidDrawsOfEverySweepPointThatHasThe
 TEST(TrajectorySelection, ValidityAtStartIsTheStatusEvaluateChunkGives)
 {
     const std::vector<study> studies{
-        parse_study_text(default_study(48, "trajectories = 16"), "default48.toml"),
-        parse_study_file(source_dir / "tests" / "data" / "studies" / "e2e" / "invalid_samples.toml")};
+        with_trajectory_selection(parse_study_text(default_study(48, "trajectories = 16"), "default48.toml")),
+        with_trajectory_selection(
+            parse_study_file(source_dir / "tests" / "data" / "studies" / "e2e" / "invalid_samples.toml"))};
     std::array<std::size_t, 8> seen{};
     for (const study& st : studies) {
         truth_propagator prop(st.consts, study_forces(st), study_truth_options(st));
@@ -144,7 +166,8 @@ TEST(TrajectorySelection, ValidityAtStartIsTheStatusEvaluateChunkGives)
 // boundaries (the selection is the study's, not the chunk's).
 TEST(TrajectorySelection, EvaluateChunkKeepsTheSelectedSamplesWhateverTheChunks)
 {
-    const study st = parse_study_text(default_study(24, "trajectories = 5"), "default24.toml");
+    const study st =
+        with_trajectory_selection(parse_study_text(default_study(24, "trajectories = 5"), "default24.toml"));
     ASSERT_EQ(per_point(st), (std::vector<std::uint64_t>{0, 5}));
     truth_propagator prop(st.consts, study_forces(st), study_truth_options(st));
     for (const std::uint64_t chunk : {16U, 48U, 7U}) {
@@ -167,7 +190,7 @@ TEST(TrajectorySelection, EvaluateChunkKeepsTheSelectedSamplesWhateverTheChunks)
                 }
             }
         }
-        EXPECT_EQ(kept, st.output.trajectory_samples) << "chunks of " << chunk;
+        EXPECT_EQ(kept, st.output.trajectory_samples()) << "chunks of " << chunk;
     }
 }
 

@@ -12,6 +12,7 @@
 #include "relmc/engine/shard.hpp"
 #include "relmc/engine/study.hpp"
 #include "relmc/engine/study_run.hpp"
+#include "relmc/engine/trajectory_selection.hpp"
 
 #if RELMC_HAVE_MPI
 #include "relmc/mpi/mpi_runner.hpp"
@@ -123,7 +124,7 @@ void add_run_command(CLI::App& app)
         if (o->force && o->resume) throw input_error("--force and --resume exclude each other");
         if (output_flag->count() > 0 && o->output.empty()) throw input_error("--output: the path is empty");
         if (shard_flag->count() > 0 && o->shard.empty()) throw input_error("--shard: empty; expected K/N, e.g. 0/8");
-        const study st = parse_study_file(o->study_path);
+        const study st = with_trajectory_selection(parse_study_file(o->study_path));
         if (stop_requested()) { // a signal while the study was read: nothing is written yet
             fmt::print(stderr, "relmc: stopped before the run started; nothing was written\n");
             throw command_exit{130};

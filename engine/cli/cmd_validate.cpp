@@ -29,10 +29,10 @@ void print_trajectory_selection(const study& st)
     if (K == 0) return;
     const bool all = st.output.trajectories_of == trajectory_choice::all;
     const std::vector<std::uint64_t> per =
-        kept_per_sweep_point(st.output.trajectory_samples, st.sweep_points, st.samples);
+        kept_per_sweep_point(st.output.trajectory_samples(), st.sweep_points, st.samples);
     const auto shorter = std::find_if(per.begin(), per.end(), [K](std::uint64_t n) { return n < K; });
     fmt::print("  trajectories: {} samples, the first {} draw{} of each sweep point{}",
-               st.output.trajectory_samples.size(), K, K == 1 ? "" : "s",
+               st.output.trajectory_samples().size(), K, K == 1 ? "" : "s",
                all ? "" : " valid at t = 0 under every rule");
     if (shorter != per.end())
         fmt::print("; {} of {} sweep points have fewer (sweep point {}: {})",
@@ -59,7 +59,7 @@ void add_validate_command(CLI::App& app)
             return;
         }
         if (path->empty()) throw input_error("validate: give a STUDY file (or --bounds)");
-        const study st = parse_study_file(*path);
+        const study st = with_trajectory_selection(parse_study_file(*path));
         std::string rules, models;
         for (auto r : st.rules) rules += fmt::format("{}{}", rules.empty() ? "" : ", ", r->name);
         for (std::size_t m = 0; m < st.models.size(); ++m)

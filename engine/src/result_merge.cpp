@@ -4,6 +4,7 @@
 #include "relmc/engine/result_sink.hpp"
 #include "relmc/engine/shard.hpp"
 #include "relmc/engine/study.hpp"
+#include "relmc/engine/trajectory_selection.hpp"
 #include "relmc/engine/version.hpp"
 
 #include <fmt/core.h>
@@ -170,7 +171,8 @@ merge_report merge_result_parts(std::span<const std::filesystem::path> paths, co
 
     // The joined file is the one a one-process run of the study writes: the same layout and metadata.
     const part_identity& first = *by_index.front();
-    const study st = parse_study_text(first.study_text, first.path.string() + ":/study/text");
+    const study st =
+        with_trajectory_selection(parse_study_text(first.study_text, first.path.string() + ":/study/text"));
     const result_layout layout = study_result_layout(st, first.layout.chunk_size);
     if (!(layout == first.layout))
         throw merge_error(

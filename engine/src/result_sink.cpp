@@ -168,7 +168,7 @@ result_layout study_result_layout(const study& st, std::uint64_t chunk_samples)
     l.sweep_points = st.sweep_points;
     const std::uint64_t L = truth_batch_lanes;
     l.chunk_size = std::max<std::uint64_t>(L, (chunk_samples + L - 1) / L * L);
-    l.trajectory_samples = st.output.trajectory_samples;
+    l.trajectory_samples = st.output.trajectory_samples();
     l.trajectory_chunk = result_format::derived_trajectory_chunk_rows(l);
     l.precision_bits = statistics_precision_bits;
     if (st.control.enabled) {

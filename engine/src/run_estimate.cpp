@@ -70,9 +70,10 @@ run_estimate estimate_run(const study& st, int threads, std::uint64_t chunk_samp
                                                     std::max<std::uint64_t>(st.total_samples, 1));
     // The kept samples' chunks: K the most any one holds, traj_held how many hold some.
     std::uint64_t K = 0, traj_held = 0;
-    for (std::size_t j = 0, run = 0; j < st.output.trajectory_samples.size(); ++j) {
-        const std::uint64_t c = st.output.trajectory_samples[j] / C;
-        run = j > 0 && st.output.trajectory_samples[j - 1] / C == c ? run + 1 : 1;
+    const std::vector<std::uint64_t>& kept = st.output.trajectory_samples();
+    for (std::size_t j = 0, run = 0; j < kept.size(); ++j) {
+        const std::uint64_t c = kept[j] / C;
+        run = j > 0 && kept[j - 1] / C == c ? run + 1 : 1;
         traj_held += run == 1 ? 1 : 0;
         K = std::max<std::uint64_t>(K, run);
     }

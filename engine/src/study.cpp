@@ -5,7 +5,6 @@
 
 #include "relmc/engine/domains.hpp"
 #include "relmc/engine/input_file.hpp"
-#include "relmc/engine/trajectory_selection.hpp"
 #include "relmc/kernels/force_registry.hpp"
 
 #include <fmt/format.h>
@@ -877,7 +876,7 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
     if (st.output.per_sweep_point > max_trajectories / st.sweep_points)
         p.fail(*traj_field, fmt::format("trajectories x sweep points = {} x {} exceeds {} stored trajectories",
                                         st.output.per_sweep_point, st.sweep_points, max_trajectories));
-    st.output.trajectory_samples = select_trajectory_samples(st);
+    if (st.output.per_sweep_point == 0) st.output.selection.emplace(); // nothing to select
     return st;
 }
 

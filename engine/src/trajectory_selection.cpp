@@ -56,10 +56,16 @@ std::vector<std::uint64_t> select_trajectory_samples(const study& st)
     return kept;
 }
 
+study with_trajectory_selection(study st)
+{
+    if (!st.output.selection) st.output.selection = select_trajectory_samples(st);
+    return st;
+}
+
 std::vector<std::uint8_t> trajectory_flags(const study& st, std::uint64_t first, std::uint64_t count)
 {
     std::vector<std::uint8_t> keep(count, 0);
-    const std::vector<std::uint64_t>& kept = st.output.trajectory_samples;
+    const std::vector<std::uint64_t>& kept = st.output.trajectory_samples();
     for (auto it = std::lower_bound(kept.begin(), kept.end(), first); it != kept.end() && *it < first + count; ++it)
         keep[*it - first] = 1;
     return keep;

@@ -9,6 +9,7 @@
 #include "relmc/engine/sample_status.hpp"
 #include "relmc/engine/study.hpp"
 #include "relmc/engine/study_run.hpp"
+#include "relmc/engine/trajectory_selection.hpp"
 #include "relmc/engine/truth_forces.hpp"
 #include "relmc/engine/truth_integrator.hpp"
 #include "relmc/engine/version.hpp"
@@ -324,7 +325,8 @@ py::dict run(const std::string& study_text, const std::string& study_label, bool
              const std::optional<std::string>& output, int threads, bool force, bool resume, const py::object& callback,
              bool meter)
 {
-    const study st = from_file ? parse_study_file(study_label) : parse_study_text(study_text, study_label);
+    const study st = with_trajectory_selection(from_file ? parse_study_file(study_label)
+                                                         : parse_study_text(study_text, study_label));
     run_options ro;
     ro.threads = threads;
     ro.progress = meter;

@@ -2,6 +2,7 @@
 
 #include "relmc/engine/chunk_wire.hpp"
 #include "relmc/engine/progress_meter.hpp"
+#include "relmc/engine/trajectory_selection.hpp"
 
 #include <fmt/core.h>
 #include <mpi.h>
@@ -402,7 +403,7 @@ int run_compute_rank(const session& s, int threads)
     run_setup setup;
     broadcast_setup(setup);
     if (!setup.ok) return 0; // rank 0 reports its set-up error and sets the job's exit code
-    const study st = parse_study_text(setup.study_text, setup.study_file);
+    const study st = with_trajectory_selection(parse_study_text(setup.study_text, setup.study_file));
     const result_layout layout = study_result_layout(st, setup.chunk_samples);
     const int n_threads = threads > 0 ? threads : omp_get_max_threads();
     remote_exchange ex(n_threads);

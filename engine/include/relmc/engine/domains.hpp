@@ -69,10 +69,10 @@ inline constexpr std::uint64_t max_orbits = 1'000'000;
 inline constexpr std::uint64_t max_time_points = 10'000'000;
 // Largest number of values of a grid (count).
 inline constexpr std::uint64_t max_grid_count = 1'000'000;
-// Most stored trajectories ([output] trajectories x sweep points): the parser lists the kept samples and, for
+// Most stored trajectories ([output] trajectories x sweep points): the run set-up lists the kept samples and, for
 // trajectories_of = "valid", initializes each rule for up to 64 draws a kept one (trajectory_selection.hpp), before
 // any estimate of the run's size can refuse it. 65536 keeps that under a second where it costs most (about 17 us a
-// draw and rule under the fuzz harness's sanitizers, measured: a study asking for 600000 took over 10 s to parse);
+// draw and rule under the sanitizers, measured: a study asking for 600000 took over 10 s to select);
 // 65536 trajectories of the default study's 5001 times are already 15 GB a rule and model.
 inline constexpr std::uint64_t max_trajectories = 65'536;
 // Longest study name ([study] name; it names the default output file).

@@ -67,7 +67,6 @@ static_assert(to_sample_status(truth_status::impact) == sample_status::impact &&
 
 // True when the inertial state rv_N [m, m/s] is on a bound two-body orbit: finite, specific energy
 // |v|^2 / 2 - mu / |r| < 0.
-// Inline: the study parser's trajectory selection (trajectory_selection.hpp) uses it without the evaluation's code.
 [[nodiscard]] inline bool bound_orbit(const state6& rv_N, double mu) noexcept
 {
     const double energy = 0.5 * rv_N.tail<3>().squaredNorm() - mu / rv_N.head<3>().norm();

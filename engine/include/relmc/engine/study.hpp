@@ -22,6 +22,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -91,14 +92,25 @@ struct output_config {
     //! `trajectories`: it is no longer a count of samples from 0 (trajectory_samples lists them).
     std::uint64_t per_sweep_point = 0;
     trajectory_choice trajectories_of = trajectory_choice::valid; //!< which K draws
-    //! [-] the kept sample indices, sorted (select_trajectory_samples, filled by the parser): at most K a sweep
-    //! point, fewer where a sweep point has fewer than K valid draws
-    std::vector<std::uint64_t> trajectory_samples;
+    //! [-] the kept sample indices, sorted: at most K a sweep point, fewer where a sweep point has fewer than K
+    //! valid draws. Empty (made) when K = 0; otherwise made after parsing by with_trajectory_selection
+    //! (trajectory_selection.hpp), which initializes every rule: a later stage than the parser's.
+    std::optional<std::vector<std::uint64_t>> selection;
 
-    //! Whether sample i keeps its trajectory (in trajectory_samples).
-    [[nodiscard]] bool keeps_trajectory(std::uint64_t i) const noexcept
+    //! The kept sample indices (selection). Throws std::logic_error when the study keeps trajectories and the
+    //! selection was not made: a run, layout or merge of such a study must go through with_trajectory_selection.
+    [[nodiscard]] const std::vector<std::uint64_t>& trajectory_samples() const
     {
-        return std::binary_search(trajectory_samples.begin(), trajectory_samples.end(), i);
+        if (!selection)
+            throw std::logic_error("[output] trajectories: the selection was not made (with_trajectory_selection)");
+        return *selection;
+    }
+
+    //! Whether sample i keeps its trajectory (in trajectory_samples()).
+    [[nodiscard]] bool keeps_trajectory(std::uint64_t i) const
+    {
+        const std::vector<std::uint64_t>& kept = trajectory_samples();
+        return std::binary_search(kept.begin(), kept.end(), i);
     }
 };
 

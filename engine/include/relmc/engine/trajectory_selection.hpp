@@ -36,6 +36,11 @@ inline constexpr std::uint64_t trajectory_scan_factor = 64; //!< [-] "valid" loo
 // "valid", nothing with "all".
 [[nodiscard]] std::vector<std::uint64_t> select_trajectory_samples(const study& st);
 
+// The study with its selection made (output.selection = select_trajectory_samples): what a run, its layout, a merge,
+// relmc validate and the Python module read. The parser leaves it unmade because it initializes every rule, a
+// later stage than parsing (docs/architecture.md: engine/study includes nothing of engine/evaluate).
+[[nodiscard]] study with_trajectory_selection(study st);
+
 // [-] 1 where sample first + i keeps its trajectory, i < count (evaluate_chunk's predicate; out of line on purpose:
 // evaluate_chunk's code, and so its floating-point contractions, stay those of a plain array read).
 [[nodiscard]] std::vector<std::uint8_t> trajectory_flags(const study& st, std::uint64_t first, std::uint64_t count);
