@@ -26,6 +26,9 @@
 #include "elements_simd.hpp"
 
 #include <cmath>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 namespace relmc::simd {
 
@@ -55,6 +58,147 @@ using vmask = decltype(vdf{} < vdf{});
 [[nodiscard]] inline vd remainder_two_pi(vd x) noexcept
 {
     return x - two_pi * nearbyint(x * (1.0 / two_pi));
+}
+
+// A set of lanes as the bits of an integer (lane l: bit l), for the per-time tests of the fast paths below: on
+// AVX-512 a comparison is one instruction a half into a mask register and a choice one blend, where the same on the
+// 16-lane vector masks (vmask) compiles to lane-by-lane scalar code (measured in the profile of bench_analytic
+// bm_koenig_j2: a third of osculating_from_mean's time in the extraction of the masks).
+using lane_set = unsigned;
+inline constexpr lane_set all_lanes = (lane_set{1} << width) - 1;
+static_assert(width <= 8 * sizeof(lane_set));
+
+// The lanes where a <= b (neither NaN).
+[[nodiscard]] inline lane_set lanes_le(vd a, vd b) noexcept
+{
+    lane_set k = 0;
+#if defined(__AVX512F__)
+    for (std::size_t h = 0; h < width / 8; ++h)
+        k |= static_cast<lane_set>(_mm512_cmp_pd_mask(half(a, h), half(b, h), _CMP_LE_OQ)) << (8 * h);
+#else
+    for (std::size_t l = 0; l < width; ++l) k |= (a.v[l] <= b.v[l] ? lane_set{1} : lane_set{0}) << l;
+#endif
+    return k;
+}
+
+// The lanes where a < b (neither NaN).
+[[nodiscard]] inline lane_set lanes_lt(vd a, vd b) noexcept
+{
+    lane_set k = 0;
+#if defined(__AVX512F__)
+    for (std::size_t h = 0; h < width / 8; ++h)
+        k |= static_cast<lane_set>(_mm512_cmp_pd_mask(half(a, h), half(b, h), _CMP_LT_OQ)) << (8 * h);
+#else
+    for (std::size_t l = 0; l < width; ++l) k |= (a.v[l] < b.v[l] ? lane_set{1} : lane_set{0}) << l;
+#endif
+    return k;
+}
+
+// x in the lanes of k, y in the others.
+[[nodiscard]] inline vd choose(lane_set k, vd x, vd y) noexcept
+{
+    vd r;
+#if defined(__AVX512F__)
+    for (std::size_t h = 0; h < width / 8; ++h)
+        set_half(r, h, _mm512_mask_blend_pd(static_cast<__mmask8>(k >> (8 * h)), half(y, h), half(x, h)));
+#else
+    for (std::size_t l = 0; l < width; ++l) r.v[l] = (k >> l) & 1 ? x.v[l] : y.v[l];
+#endif
+    return r;
+}
+
+// sin d and cos d - 1 for |d| <= 0.1: Taylor series to d^11 and d^10, truncation < d^13/13! = 1.6e-23 and d^12/12!
+// = 2.1e-21, far below an ulp of d and of 1 (the coefficients 1/n! rounded to double).
+struct small_rotation {
+    vd s, cm1;
+};
+[[nodiscard]] inline small_rotation small_rotation_of(vd d) noexcept
+{
+    const vd z = d * d;
+    small_rotation r;
+    r.s =
+        d +
+        d * z * (-1.0 / 6.0 + z * (1.0 / 120.0 + z * (-1.0 / 5040.0 + z * (1.0 / 362880.0 + z * (-1.0 / 39916800.0)))));
+    r.cm1 = z * (-0.5 + z * (1.0 / 24.0 + z * (-1.0 / 720.0 + z * (1.0 / 40320.0 + z * (-1.0 / 3628800.0)))));
+    return r;
+}
+
+// sin and cos of a + d from c = cos a, s = sin a, for small d (small_rotation_of); a lane with |d| > 0.1 (or NaN)
+// takes sincos(a_plus_d) instead (a lane's bits depend on its own inputs only).
+[[nodiscard]] inline sincos_result sincos_turned(vd c, vd s, vd d, vd a_plus_d) noexcept
+{
+    const small_rotation r = small_rotation_of(d);
+    sincos_result out;
+    out.s = s + (s * r.cm1 + c * r.s);
+    out.c = c + (c * r.cm1 - s * r.s);
+    const lane_set ok = lanes_le(abs(d), vd(0.1));
+    if (ok != all_lanes) {
+        const sincos_result full = sincos(a_plus_d);
+        out.s = choose(ok, out.s, full.s);
+        out.c = choose(ok, out.c, full.c);
+    }
+    return out;
+}
+
+// atan2(y, x) for x > 0 and |y| <= 0.1 x: the series of atan(r), r = y / x, to r^15 (truncation < r^17 / 17 = 6e-19
+// relative to r, far below an ulp); any other lane (or NaN) takes atan2 (a lane's bits depend on its own inputs
+// only). For the angles the maps turn by, O(J2) or O(separation / a) when e is not small.
+[[nodiscard]] inline vd atan2_small(vd y, vd x) noexcept
+{
+    const vd r = y / x;
+    const vd z = r * r;
+    vd out =
+        r + r * z *
+                (-1.0 / 3.0 +
+                 z * (1.0 / 5.0 +
+                      z * (-1.0 / 7.0 + z * (1.0 / 9.0 + z * (-1.0 / 11.0 + z * (1.0 / 13.0 + z * (-1.0 / 15.0)))))));
+    const lane_set ok = lanes_lt(vd(0.0), x) & lanes_le(abs(y), 0.1 * x);
+    if (ok != all_lanes) out = choose(ok, out, atan2(y, x));
+    return out;
+}
+
+// Kepler's equation M = E - e sin E (solve_kepler of elements_simd.hpp, the same root) started from a nearby angle E0
+// = M + x0 whose sine and cosine are known (sE0, cE0): the osculating orbit from its mean one (E0 the mean orbit's
+// eccentric anomaly, E - E0 = O(J2)) or the deputy's mean orbit from the chief's (E - E0 = O(separation / a)). Two
+// Halley steps on x = E - M, carrying sin E, cos E by the angle sum with each step d: the first by small_rotation_of
+// (|d| <= 0.1), the second by sin d = d, cos d = 1 - d^2/2 (exact to rounding for |d| <= 1e-7): no libm call and no
+// cube root. Halley's error after a step is ~ K d^3 with K = O(1) for moderate e (O(1 / (1 - e)) near perigee), so a
+// second step |d| <= 1e-7 leaves ~ K 1e-21, far below an ulp. A lane whose steps exceed those ranges (a start too far:
+// separations of more than ~10 km, e near 1, e below ~J2 where the map turns M by O(1); a NaN lane) takes
+// solve_kepler's root instead, lane by lane: a lane's bits depend on its own inputs only, not on its neighbours.
+[[nodiscard]] inline kepler_solution solve_kepler_near(vd M, vd e, vd x0, vd sE0, vd cE0) noexcept
+{
+    vd x = x0, sE = sE0, cE = cE0;
+    const auto halley = [&]() {
+        const vd es = e * sE;
+        const vd f0 = x - es;
+        const vd f1 = 1.0 - e * cE;
+        return -2.0 * f0 * f1 / (2.0 * f1 * f1 - f0 * es);
+    };
+    const auto turn = [&](vd s, vd cm1) {
+        const vd s_new = sE + (sE * cm1 + cE * s);
+        cE = cE + (cE * cm1 - sE * s);
+        sE = s_new;
+    };
+    const vd d1 = halley();
+    x += d1;
+    const small_rotation r1 = small_rotation_of(d1);
+    turn(r1.s, r1.cm1);
+    const vd d2 = halley();
+    x += d2;
+    turn(d2, -0.5 * d2 * d2);
+    kepler_solution out;
+    out.E = M + x;
+    out.sE = sE;
+    out.cE = cE;
+    const lane_set ok = lanes_le(abs(d1), vd(0.1)) & lanes_le(abs(d2), vd(1e-7));
+    if (ok != all_lanes) {
+        const kepler_solution full = solve_kepler(M, e);
+        out.E = choose(ok, out.E, full.E);
+        out.sE = choose(ok, out.sE, full.sE);
+        out.cE = choose(ok, out.cE, full.cE);
+    }
+    return out;
 }
 
 // An orbit's elements as the conversions need them: a [m], e, the node, argument of perigee and mean anomaly [rad]
@@ -175,10 +319,10 @@ struct osculating_lanes {
 
     // Lyddane's recombination, rotated by -M and by -Omega (header).
     const vd x_e = e + de;
-    const vd dM = atan2(e_dM, x_e);
+    const vd dM = atan2_small(e_dM, x_e);
     const vd x_i = b.sh + b.ch * di / 2.0;
     const vd y_i = b.sh * draan;
-    const vd dO = atan2(y_i, x_i);
+    const vd dO = atan2_small(y_i, x_i);
     const vd rho = min(vd(1.0), sqrt(x_i * x_i + y_i * y_i));
     const vd irho = 1.0 / sqrt(x_i * x_i + y_i * y_i);
     const vd cdO = x_i * irho, sdO = y_i * irho;
@@ -192,12 +336,14 @@ struct osculating_lanes {
     o.raan = m.raan + dO;
     o.cO = m.cO * cdO - m.sO * sdO;
     o.sO = m.sO * cdO + m.cO * sdO;
-    o.argp = m.argp + lambda_shift - dM - dO;
-    const sincos_result scw = sincos(o.argp);
+    const vd d_argp = lambda_shift - dM - dO;
+    o.argp = m.argp + d_argp;
+    const sincos_result scw = sincos_turned(m.cw, m.sw, d_argp, o.argp);
     o.cw = scw.c;
     o.sw = scw.s;
     o.M = m.M + dM;
-    const kepler_solution ks = solve_kepler(o.M, o.e);
+    // From the mean orbit's E = M + e sin E: x0 = E - o.M = e sin E - dM.
+    const kepler_solution ks = solve_kepler_near(o.M, o.e, e * m.sE - dM, m.sE, m.cE);
     o.sE = ks.sE;
     o.cE = ks.cE;
     out.d_raan = dO;

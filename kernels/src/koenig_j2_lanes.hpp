@@ -126,21 +126,23 @@ void koenig_roe_at(const koenig_block& b, const koenig_chief_at& ch, double t, v
     const vd ex = m.e * m.cw + roe[2], ey = m.e * m.sw + roe[3];
     d.e = sqrt(ex * ex + ey * ey);
     // argp near the chief's (a circular deputy gets the chief's): the turn from the chief's perigee to the deputy's.
-    const vmask eccentric = d.e.v > 0.0;
-    const vd dw = select(eccentric, atan2(ey * m.cw - ex * m.sw, ex * m.cw + ey * m.sw), vd(0.0));
+    const lane_set eccentric = lanes_lt(vd(0.0), d.e);
+    const vd dw = choose(eccentric, atan2_small(ey * m.cw - ex * m.sw, ex * m.cw + ey * m.sw), vd(0.0));
     const vd ie = 1.0 / d.e;
-    d.cw = select(eccentric, ex * ie, m.cw);
-    d.sw = select(eccentric, ey * ie, m.sw);
+    d.cw = choose(eccentric, ex * ie, m.cw);
+    d.sw = choose(eccentric, ey * ie, m.sw);
     d.argp = m.argp + dw;
     d.ci = dep_i.ci;
     d.si = dep_i.si;
     const vd d_raan = roe[5] / m.si;
     d.raan = m.raan + d_raan;
-    const sincos_result sO = sincos(d.raan);
+    const sincos_result sO = sincos_turned(m.cO, m.sO, d_raan, d.raan);
     d.cO = sO.c;
     d.sO = sO.s;
-    d.M = m.M + roe[1] - d_raan * m.ci - dw;
-    const kepler_solution ks = solve_kepler(d.M, d.e);
+    const vd dM = roe[1] - d_raan * m.ci - dw;
+    d.M = m.M + dM;
+    // From the chief's E = M + e sin E: x0 = E - d.M = e sin E - dM.
+    const kepler_solution ks = solve_kepler_near(d.M, d.e, m.e * m.sE - dM, m.sE, m.cE);
     d.sE = ks.sE;
     d.cE = ks.cE;
     return d;
