@@ -134,7 +134,8 @@ struct ga_block {
 // The lanes' states at t: rel_H(t) = Sigma(t) D(t) Phi(t) x0 evaluated right to left, D(t) y by central differences
 // along y (step h = 1e-6 in the direction y / |y|, the scalar Jacobian's step in each unit direction), then the
 // rotating convention with the J2 frame's roll.
-void ga_predict(const constants& c, const ga_block& b, double t, vd (&out)[6]) noexcept
+// Flattened so that the three maps' dependency chains (chief, deputy +, deputy -) overlap (koenig_j2_lanes.cpp).
+[[gnu::flatten]] void ga_predict(const constants& c, const ga_block& b, double t, vd (&out)[6]) noexcept
 {
     const simd::koenig_chief_at ch = simd::koenig_chief_of(b.kb, t);
     vd y[6];
@@ -143,8 +144,8 @@ void ga_predict(const constants& c, const ga_block& b, double t, vd (&out)[6]) n
     vd ny2 = 0.0;
     for (const vd& x : y) ny2 += x * x;
     const vd ny = simd::sqrt(ny2);
-    const simd::vmask nonzero = ny.v > 0.0;
-    const vd step = simd::select(nonzero, 1e-6 / ny, vd(0.0));
+    const simd::lane_set nonzero = simd::lanes_lt(vd(0.0), ny);
+    const vd step = simd::choose(nonzero, 1e-6 / ny, vd(0.0));
     constexpr double h = 1e-6;
     vd roe_p[6], roe_m[6];
     for (int sign : {1, -1}) {
@@ -155,7 +156,7 @@ void ga_predict(const constants& c, const ga_block& b, double t, vd (&out)[6]) n
         roe_of_osculating(chief, dep, r, ch.mean, sign > 0 ? roe_p : roe_m);
     }
     vd z[6];
-    const vd scale = simd::select(nonzero, ny / (2.0 * h), vd(0.0));
+    const vd scale = simd::choose(nonzero, ny / (2.0 * h), vd(0.0));
     for (std::size_t j = 0; j < 6; ++j) z[j] = (roe_p[j] - roe_m[j]) * scale;
     vd rv_c[6];
     simd::cartesian_of(c.mu, chief.o, rv_c);

@@ -224,7 +224,7 @@ struct anomalies {
     an.cf = (cE - e) * an.aor;
     an.sf = eta * sE * an.aor;
     const vd beta = e / (1.0 + eta);
-    an.f_minus_M = e * sE + 2.0 * atan2(beta * sE, 1.0 - beta * cE);
+    an.f_minus_M = e * sE + 2.0 * atan2_small(beta * sE, 1.0 - beta * cE); // the series for e <~ 0.18
     return an;
 }
 

@@ -127,8 +127,11 @@ void relative_in_j2_frame(const constants& c, const vd (&rv_c)[6], const vd (&rv
 
 } // namespace
 
-void koenig_state_at(const constants& c, const koenig_block& b, const koenig_chief_at& ch, const vd (&roe)[6],
-                     vd (&out)[6]) noexcept
+// Flattened: the chief's and the deputy's maps (two independent dependency chains, each latency-bound: Kepler's
+// Halley steps, divisions) inlined side by side so that the core overlaps them (bench_analytic bm_koenig_j2/batch:
+// CPU time 52.6 -> 44.0 ms).
+[[gnu::flatten]] void koenig_state_at(const constants& c, const koenig_block& b, const koenig_chief_at& ch,
+                                      const vd (&roe)[6], vd (&out)[6]) noexcept
 {
     const orbit_lanes dep = elements_from_roe(ch.mean, b.dep_i, roe);
     vd rv_c[6], rv_d[6];
