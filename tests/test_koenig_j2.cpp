@@ -235,3 +235,22 @@ TEST(koenig_j2, batch_equals_the_scalar_reference_to_rounding)
         test::expect_batch_near_reference(koenig_j2_model, c, cases, t, reference, {64.0, 64.0}, {mean_map});
     }
 }
+
+// The same where the lanes' fast paths fall back (j2_mean_elements_simd.hpp solve_kepler_near, sincos_turned,
+// atan2_small): 50 km separations (the deputy's eccentric anomaly up to ~7e-3 from the chief's, beyond the two Halley
+// steps' range: solve_kepler's root) and e = 0.5, 0.7 (the equation of the centre's atan2) beside e = 0 and 0.001
+// (the map turns M by O(1): atan2 and sincos), so that blocks mix lanes on either path; each lane keeps the bits it
+// has alone (support/j2_batch_reference.hpp). Measured worst (printed) 15 eps a, 28.4 eps v per orbit; bounds 64 as
+// above. (At e = 0.9 the velocity reaches ~370 eps v in these units, whose v = sqrt(mu / a) is 4.4x below the perigee
+// speed there, with the fast paths as without them: measured with every lane forced onto the fallbacks.)
+TEST(koenig_j2, batch_equals_the_scalar_reference_where_the_fast_paths_fall_back)
+{
+    const constants& c = egm2008;
+    const auto cases = test::j2_batch_cases(c, {0.0, 0.001, 0.1, 0.5, 0.7}, 5e4, 91);
+    const std::vector<double> t = {0.0, 2345.6, 31900.0, 87000.0};
+    const auto reference = [&](const test::batch_case& bc, double tk) {
+        const koenig_epoch ep = koenig_epoch_of(c, bc.chief, mean_from_osculating(c, bc.chief), bc.rel0, true);
+        return koenig_state_at(c, ep, koenig_j2_stm(c, ep.chief_mean, tk) * ep.roe, tk);
+    };
+    test::expect_batch_near_reference(koenig_j2_model, c, cases, t, reference, {64.0, 64.0}, {1.0});
+}
