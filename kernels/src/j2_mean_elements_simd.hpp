@@ -14,7 +14,15 @@
 //    atan2(sin(i/2) dOmega, sin(i/2) + cos(i/2) di / 2) and sin(i'/2) = |(.., ..)|. The remainder() that keeps the
 //    scalar results in the input's revolution is then not needed (the atan2 is the wrapped difference);
 //  - the angles of 2 omega + k f (k = 1, 2, 3) by angle sums from those of omega and f, and cos i', sin i' from
-//    sin(i'/2) algebraically.
+//    sin(i'/2) algebraically;
+//  - what the map moves by O(J2), and the deputy's elements by O(separation / a), is taken from the unmoved set: the
+//    osculating Kepler solution by two Halley steps from the mean one, the deputy's from the chief's
+//    (solve_kepler_near), sin and cos of the moved omega and Omega by angle sums with the small turn (sincos_turned),
+//    the small atan2 by its series (atan2_small). Each converges to the same quantity to rounding; a lane outside the
+//    fast path's range (small e, where the map turns M by O(1); separations of more than ~10 km; e near 1) takes the
+//    general function instead, lane by lane, so that a lane's bits depend on its own inputs only
+//    (tests/test_koenig_j2.cpp batch_equals_the_scalar_reference_where_the_fast_paths_fall_back). Measured on
+//    bench_analytic bm_koenig_j2/batch/16/1 (e = 0.1, 1 km): CPU time 70.6 -> 52.6 ms with these and the lane sets.
 // So the lanes' results equal the scalar functions' to rounding (tests/test_koenig_j2.cpp and test_gim_alfriend.cpp
 // compare the models with scalar references built from the functions of j2_mean_elements.hpp, koenig_j2.hpp and
 // roe.hpp). Every lane is computed by lane-wise vector operations only: a NaN lane stays in its lane.
