@@ -217,10 +217,11 @@ TEST(koenig_j2, lane_independent_of_batch_position_and_length_through_dispatch)
 // scalar functions (koenig_epoch_of, koenig_j2_stm, koenig_state_at: the per-lane code the kernel ran before), over
 // e = 0 .. 0.7, i = 10 .. 140 deg, random angles, 1 km, t = 0 .. 87000 s, both settings of mean_map, with invalid
 // lanes in the batch (support/j2_batch_reference.hpp). The two differ in rounding only: the lanes carry M with the
-// Kepler solution's sin E, cos E instead of f, reduce M to [-pi, pi], and use libmvec's atan2 and the own sincos
-// (<= 4 and 1.5 ulp) where the scalar code calls libm. Measured worst (printed): 15 eps a and 26 eps v per orbit
-// elapsed (support/j2_batch_reference.hpp's units; 125 eps a = 2e-7 m at 15 orbits of a 7000 km chief, most of
-// it the scalar reference's unreduced M); bounds 64 of each.
+// Kepler solution's sin E, cos E instead of f, reduce M to [-pi, pi], use libmvec's atan2 and the own sincos
+// (<= 4 and 1.5 ulp) where the scalar code calls libm, and take what the maps move by O(J2) from the unmoved set
+// (j2_mean_elements_simd.hpp: near Kepler solutions, angle sums, atan series). Measured worst (printed): 14.1 eps a
+// and 24.7 eps v per orbit elapsed (15 and 26 before the fast paths; support/j2_batch_reference.hpp's units; 125
+// eps a = 2e-7 m at 15 orbits of a 7000 km chief, most of it the scalar reference's unreduced M); bounds 64 of each.
 TEST(koenig_j2, batch_equals_the_scalar_reference_to_rounding)
 {
     const constants& c = egm2008;
