@@ -10,8 +10,9 @@ foreach(src ${RELMC_TEST_SOURCES})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE RELMC_BINARY_DIR="${PROJECT_BINARY_DIR}"
                                              RELMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  if(name STREQUAL "test_nystrom_methods" OR name STREQUAL "test_hdf5_journal")
-    # The tableaus and the journaling HDF5 driver are the engine's internals (engine/src), tested on their own.
+  if(name STREQUAL "test_nystrom_methods" OR name STREQUAL "test_hdf5_journal" OR name STREQUAL "test_truth_drift")
+    # The tableaus, the journaling HDF5 driver and the truth's drift are the engine's internals (engine/src), tested
+    # on their own.
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
   endif()
   if(name STREQUAL "test_truth_default_study")

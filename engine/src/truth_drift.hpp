@@ -1,6 +1,8 @@
 // The drift metrics (drift_metrics.hpp: Hou et al. 2012 eqs (34)-(35)) of every lane of a truth batch, from its
 // outputs. The element differences of the whole batch are computed at once, output by output, in vector lanes
-// (element_differences_batch: a lane's bits do not depend on the batch it is in).
+// (element_differences_batch: a lane's bits do not depend on the batch it is in), at every output of the first and
+// the last complete revolution (the two averages the metrics are made of) and at a stride between them, which keeps
+// the bits of the every-output chain (truth_drift.cpp, tests/test_truth_drift.cpp).
 #pragma once
 
 #include "relmc/engine/truth.hpp"

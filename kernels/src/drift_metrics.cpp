@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -116,6 +117,19 @@ element_differences element_difference(const elements& chief, const elements& de
             continuous_difference(M_D, M_C, previous.d_mean_anomaly)};
 }
 
+void drift_points_used(std::span<const double> t, double revolution_s, std::span<std::uint8_t> used) noexcept
+{
+    const std::size_t n = t.size();
+    if (n == 0) return;
+    const int revolutions = complete_revolutions(t[n - 1], revolution_s);
+    if (revolutions <= 0) return;
+    const auto last = static_cast<std::size_t>(revolutions - 1);
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t j = revolution_of(t[k], revolution_s);
+        if (j == 0 || j == last) used[k] = 1;
+    }
+}
+
 drift_metrics compute_drift_metrics(std::span<const double> t, std::span<const element_differences> diffs,
                                     std::span<const vec3> r_DC_H, double revolution_s) noexcept
 {
@@ -128,9 +142,10 @@ drift_metrics compute_drift_metrics(std::span<const double> t, std::span<const e
         std::size_t count = 0;
     };
     std::vector<window> w(static_cast<std::size_t>(std::max(m.revolutions, 0)));
+    // Only the first and the last window enter the metrics (eq. (35)); the others stay empty (drift_points_used).
     for (std::size_t k = 0; k < n; ++k) {
         const std::size_t j = revolution_of(t[k], revolution_s);
-        if (j >= w.size()) continue;
+        if (j >= w.size() || (j != 0 && j + 1 != w.size())) continue;
         window& x = w[j];
         x.raan += diffs[k].d_raan;
         x.arglat += diffs[k].d_arglat;

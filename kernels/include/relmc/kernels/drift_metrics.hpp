@@ -15,6 +15,7 @@
 #include "relmc/kernels/elements.hpp"
 #include "relmc/kernels/types.hpp"
 
+#include <cstdint>
 #include <span>
 
 namespace relmc {
@@ -50,8 +51,13 @@ struct element_differences {
 void element_differences_batch(double mu, soa_cview chief_N, soa_cview rel_N, soa_cview previous,
                                soa_view out) noexcept;
 
-// Drift metrics from the series. t, diffs, r_DC_H all have one entry per grid point.
+// Drift metrics from the series. t, diffs, r_DC_H all have one entry per grid point; only the entries of the points
+// drift_points_used marks are read (the others may hold anything).
 [[nodiscard]] drift_metrics compute_drift_metrics(std::span<const double> t, std::span<const element_differences> diffs,
                                                   std::span<const vec3> r_DC_H, double revolution_s) noexcept;
+
+// Marks (used[k] = 1; other entries untouched) the grid points whose diffs and r_DC_H compute_drift_metrics reads:
+// those in the first and in the last complete revolution, the two averages of eq. (35). used has t.size() entries.
+void drift_points_used(std::span<const double> t, double revolution_s, std::span<std::uint8_t> used) noexcept;
 
 } // namespace relmc
