@@ -10,14 +10,17 @@
 #include <cstdint>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <numeric>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
 namespace {
 
 using relmc::exact_sum;
+using relmc::quantile_sketch;
 using relmc::scalar_accumulator;
 using relmc::stat_summary;
 using relmc::time_series_accumulator;
@@ -472,6 +475,46 @@ TEST(TimeSeriesAccumulator, SplitAndMergeOrderGiveIdenticalState)
     time_series_accumulator wrong(n_times + 1);
     EXPECT_THROW(wrong.merge(ref), std::invalid_argument);
     EXPECT_THROW(wrong.add_series(series[0]), std::invalid_argument);
+}
+
+// add_series_of (the run's path: a batch's valid lanes time point by time point) must leave the state add_series of
+// each lane in turn leaves, with -0.0, NaN, inf and values over many binades among them, into two groups; and a lane
+// left out must show (the comparison can fail).
+TEST(TimeSeriesAccumulator, AddSeriesOfEqualsOneSeriesAtATime)
+{
+    const std::size_t n_times = 7;
+    const std::size_t n_lanes = 37;
+    std::mt19937_64 rng(5);
+    std::lognormal_distribution<double> ln(0.0, 8.0);
+    std::vector<double> series(n_lanes * n_times);
+    for (double& x : series) x = ln(rng) * (rng() % 3 == 0 ? -1.0 : 1.0);
+    series[3] = -0.0;
+    series[n_times + 2] = std::numeric_limits<double>::quiet_NaN();
+    series[2 * n_times + 5] = std::numeric_limits<double>::infinity();
+    const std::vector<std::size_t> lanes{0, 1, 2, 3, 5, 8, 13, 21, 34, 36};
+    const std::vector<std::size_t> other{4, 6, 7};
+
+    time_series_accumulator one(n_times, quantile_sketch::percent_buckets, 2);
+    for (const std::size_t i : lanes) one.add_series(std::span<const double>(series).subspan(i * n_times, n_times), 1);
+    for (const std::size_t i : other) one.add_series(std::span<const double>(series).subspan(i * n_times, n_times), 0);
+    time_series_accumulator batch(n_times, quantile_sketch::percent_buckets, 2);
+    batch.add_series_of(series, lanes, 1);
+    batch.add_series_of(series, other, 0);
+    batch.add_series_of(series, {}, 0);
+    EXPECT_TRUE(batch == one);
+    std::vector<std::uint64_t> a, b;
+    batch.serialize(a);
+    one.serialize(b);
+    EXPECT_EQ(a, b);
+
+    time_series_accumulator fewer(n_times, quantile_sketch::percent_buckets, 2);
+    fewer.add_series_of(series, std::span<const std::size_t>(lanes).first(lanes.size() - 1), 1);
+    fewer.add_series_of(series, other, 0);
+    EXPECT_FALSE(fewer == one);
+
+    const std::vector<std::size_t> past_end{n_lanes};
+    EXPECT_THROW(batch.add_series_of(series, past_end, 0), std::invalid_argument);
+    EXPECT_THROW(batch.add_series_of(series, lanes, 2), std::invalid_argument);
 }
 
 TEST(TimeSeriesAccumulator, DeserializeRejectsTruncatedState)

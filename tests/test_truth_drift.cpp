@@ -86,8 +86,8 @@ void expect_same_bits(const drift_metrics& a, const drift_metrics& b, std::size_
     const double y[] = {b.d_raan_first,         b.d_raan_rate,         b.d_arglat_first,   b.d_arglat_rate,
                         b.d_mean_anomaly_first, b.d_mean_anomaly_rate, b.along_track_rate, b.max_separation_rate};
     for (std::size_t j = 0; j < 8; ++j)
-        EXPECT_EQ(std::memcmp(&x[j], &y[j], sizeof(double)), 0) << "lane " << lane << " metric " << j << ": " << x[j]
-                                                                  << " vs " << y[j];
+        EXPECT_EQ(std::memcmp(&x[j], &y[j], sizeof(double)), 0)
+            << "lane " << lane << " metric " << j << ": " << x[j] << " vs " << y[j];
     EXPECT_EQ(a.revolutions, b.revolutions);
 }
 
@@ -127,7 +127,8 @@ TEST(TruthDrift, ShortAndOddBatches)
 {
     const constants c = egm2008;
     check(c, make_batch(c, {1.0 + 1e-6}, 0.1, 1));
-    check(c, make_batch(c, {1.0 + 1e-6, 1.01, 0.99, 1.001, 1.0, 1.02, 0.98, 1.03, 0.97, 1.1, 0.9, 1.2, 0.8, 1.3, 0.7,
-                            1.4, 0.6},
-                        0.1, 3));
+    check(c,
+          make_batch(
+              c, {1.0 + 1e-6, 1.01, 0.99, 1.001, 1.0, 1.02, 0.98, 1.03, 0.97, 1.1, 0.9, 1.2, 0.8, 1.3, 0.7, 1.4, 0.6},
+              0.1, 3));
 }

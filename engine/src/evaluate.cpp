@@ -250,12 +250,50 @@ void prediction_errors(std::span<const double> pred, const truth_batch_result& t
     }
 }
 
-// A model's rows for the batch (errors, their summaries, status), its series into the error-vs-time statistics and,
-// for kept samples, its predicted trajectory (into lane_traj).
+// The error-vs-time series of one model's valid lanes over several batches of a rule, added to the statistics
+// together (time_series_accumulator::add_series_of, which gives the state adding them one at a time gives): each
+// time point's accumulator is then touched once a flush instead of once a batch, and its sums' limbs and sketch
+// buckets (a separate allocation each, per time point) are mostly cache misses when touched once a batch (the
+// cpu-clock profile of bench/studies/truth_dominated.toml has exact_sum::add's samples on its first limb load).
+// Kept up to budget_values doubles (at least one batch's), the caller flushes at the end of a rule.
+struct pending_series {
+    std::vector<double> values;       // lane j's series at j K
+    std::vector<std::uint64_t> group; // lane j's sweep point
+    std::size_t budget_values = 0;
+
+    void add(std::span<const double> series, std::uint64_t g)
+    {
+        values.insert(values.end(), series.begin(), series.end());
+        group.push_back(g);
+    }
+    void flush(time_series_accumulator& into)
+    {
+        std::vector<std::size_t> lanes;
+        lanes.reserve(group.size());
+        std::vector<bool> done(group.size(), false);
+        for (std::size_t j0 = 0; j0 < group.size(); ++j0) {
+            if (done[j0]) continue;
+            lanes.clear();
+            for (std::size_t j = j0; j < group.size(); ++j) {
+                if (!done[j] && group[j] == group[j0]) {
+                    lanes.push_back(j);
+                    done[j] = true;
+                }
+            }
+            into.add_series_of(values, lanes, group[j0]);
+        }
+        values.clear();
+        group.clear();
+    }
+};
+
+// A model's rows for the batch (errors, their summaries, status), its valid series for the error-vs-time statistics
+// (into vs_time, flushed into the statistics once over its budget) and, for kept samples, its predicted trajectory
+// (into lane_traj).
 void model_rows(std::span<const sample_values> samples, std::span<const std::uint8_t> keep_trajectory,
                 std::span<const rule_sample_row> rows, std::span<const std::uint8_t> in_domain,
                 std::span<const double> pred, const std::vector<double>& pos_err, const std::vector<double>& vel_err,
-                std::span<model_error_row> out, time_series_accumulator& vs_time,
+                std::span<model_error_row> out, pending_series& vs_time, time_series_accumulator& statistics,
                 std::vector<sample_trajectory>& lane_traj)
 {
     const std::size_t B = samples.size(), K = pos_err.size() / B;
@@ -276,8 +314,9 @@ void model_rows(std::span<const sample_values> samples, std::span<const std::uin
         }
         // Over the model's valid samples only (status 0), as the file's summary tables: an impacting sample's errors
         // before its impact, an unbound deputy's, or a model's outside its domain would skew them.
-        if (e.status == sample_status::ok) vs_time.add_series(pos, samples[i].sweep_point);
+        if (e.status == sample_status::ok) vs_time.add(pos, samples[i].sweep_point);
     }
+    if (vs_time.values.size() >= vs_time.budget_values) vs_time.flush(statistics);
 }
 
 } // namespace
@@ -316,6 +355,10 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
     std::vector<sample_trajectory> lane_traj;
     // One model at a time (its predictions for the batch are 6 B K doubles: tens of MB on a fine grid).
     std::vector<double> pred, pos_err, vel_err;
+    // 8 MB of pending series over the models (a whole chunk's on the studies' grids), at least a batch a model.
+    std::vector<pending_series> pending(M);
+    for (auto& p : pending)
+        p.budget_values = std::max<std::size_t>(lanes * K, (std::size_t{1} << 20) / std::max<std::size_t>(M, 1));
     for (std::size_t r = 0; r < R; ++r) {
         for (std::size_t b0 = 0; b0 < count; b0 += lanes) {
             const std::size_t B = std::min<std::size_t>(lanes, count - b0);
@@ -347,11 +390,12 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
                                   pos_err, vel_err);
                 model_rows(batch, keep, rows, std::span<const std::uint8_t>(in_domain).subspan(m * count + b0, B), pred,
                            pos_err, vel_err, std::span<model_error_row>(out.model_rows[r][m]).subspan(b0, B),
-                           out.position_vs_time[r][m], lane_traj);
+                           pending[m], out.position_vs_time[r][m], lane_traj);
             }
             for (std::size_t i = 0; i < B; ++i)
                 if (keep[i] != 0) out.trajectories[r].push_back(std::move(lane_traj[i]));
         }
+        for (std::size_t m = 0; m < M; ++m) pending[m].flush(out.position_vs_time[r][m]);
     }
     out.samples = std::move(samples);
     return out;

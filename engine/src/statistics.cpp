@@ -66,8 +66,9 @@ void exact_sum::add(double x)
     const auto d0 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v) & digit_mask);
     const auto d1 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v >> 32) & digit_mask);
     const auto d2 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v >> 64));
-    // One limb above the three touched ones takes the carries of the next normalization.
-    cover(k, k + 3);
+    // One limb above the three touched ones takes the carries of the next normalization. The window usually holds
+    // them already (values of one metric span few binades): cover() only when it does not.
+    if (k < first_ || k + 3 >= first_ + static_cast<int>(limb_.size())) cover(k, k + 3);
     std::int64_t* l = limb_.data() + (k - first_);
     if (negative) {
         l[0] -= d0;
@@ -741,6 +742,22 @@ void time_series_accumulator::add_series(std::span<const double> series, std::si
     auto& acc = groups_[group];
     if (acc.empty()) acc.assign(n_times_, scalar_accumulator(p_));
     for (std::size_t k = 0; k < n_times_; ++k) acc[k].add(series[k]);
+}
+
+void time_series_accumulator::add_series_of(std::span<const double> series, std::span<const std::size_t> lanes,
+                                            std::size_t group)
+{
+    for (const std::size_t i : lanes)
+        if (series.size() / std::max<std::size_t>(n_times_, 1) <= i || group >= groups_.size())
+            throw std::invalid_argument("time_series_accumulator::add_series_of: series " + std::to_string(i) + " of " +
+                                        std::to_string(series.size()) + " values for " + std::to_string(n_times_) +
+                                        " time points, group " + std::to_string(group) + " of " +
+                                        std::to_string(groups_.size()));
+    if (lanes.empty()) return;
+    auto& acc = groups_[group];
+    if (acc.empty()) acc.assign(n_times_, scalar_accumulator(p_));
+    for (std::size_t k = 0; k < n_times_; ++k)
+        for (const std::size_t i : lanes) acc[k].add(series[i * n_times_ + k]);
 }
 
 void time_series_accumulator::merge(const time_series_accumulator& other)

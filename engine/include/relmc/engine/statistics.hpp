@@ -241,6 +241,11 @@ class time_series_accumulator {
     [[nodiscard]] std::size_t groups() const noexcept { return groups_.size(); }
     // Add one sample's whole series to group g: series[k] at time index k; series.size() must equal size().
     void add_series(std::span<const double> series, std::size_t group = 0);
+    // add_series of several samples' series: sample i's value at time index k at series[i * size() + k], for each i
+    // in lanes. The same state as add_series of each in turn (every statistic here is independent of the order of its
+    // values); the values of one time point are added together, so that one accumulator's memory is touched at a time
+    // rather than size() accumulators a sample.
+    void add_series_of(std::span<const double> series, std::span<const std::size_t> lanes, std::size_t group = 0);
     // Throws std::invalid_argument if sizes, group counts or precisions differ.
     void merge(const time_series_accumulator& other);
 
