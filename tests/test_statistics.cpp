@@ -151,6 +151,40 @@ TEST(ExactSum, SurvivesCarryPropagation)
     EXPECT_EQ(s.value(), static_cast<double>(n) * x);
 }
 
+// exact_sum::add of a span (the register runs of one limb index) must leave the state add(x) of each value leaves:
+// same serialized words, through runs that share a limb index and runs that do not, both signs, subnormals, inf and
+// NaN, and past the 2^20 adds after which the carries are propagated. A value changed by one ulp must show.
+TEST(ExactSum, SpanAddEqualsOneValueAtATime)
+{
+    std::mt19937_64 rng(17);
+    std::lognormal_distribution<double> near(0.0, 0.3);
+    std::uniform_int_distribution<int> binade(-1074, 1000);
+    std::vector<double> xs;
+    for (int i = 0; i < (1 << 20) + 5000; ++i) {
+        double x = i % 7 == 0 ? std::ldexp(1.0 + near(rng), binade(rng)) : near(rng) * 1e3;
+        if (i % 11 == 0) x = -x;
+        xs.push_back(x);
+    }
+    xs[10] = 0x1p-1074;
+    xs[11] = -0.0;
+    xs[12] = std::numeric_limits<double>::infinity();
+    xs[13] = std::numeric_limits<double>::quiet_NaN();
+    exact_sum one, span;
+    for (const double x : xs) one.add(x);
+    span.add(std::span<const double>(xs).first(777));
+    span.add(std::span<const double>(xs).subspan(777));
+    std::vector<std::uint64_t> a, b;
+    one.serialize(a);
+    span.serialize(b);
+    EXPECT_EQ(a, b);
+    EXPECT_TRUE(one == span);
+
+    xs[20] = std::nextafter(xs[20], 1e300);
+    exact_sum changed;
+    changed.add(xs);
+    EXPECT_FALSE(changed == one);
+}
+
 TEST(ExactSum, NonFiniteFlags)
 {
     exact_sum s;

@@ -82,6 +82,69 @@ void exact_sum::add(double x)
     if (++pending_ >= pending_limit) normalize();
 }
 
+void exact_sum::add(std::span<const double> xs)
+{
+    // As add(x) for each x in turn, with the three digits of consecutive values of the same limb index summed in
+    // registers and added to the limbs once a run of that index (values of one metric at one time point mostly share
+    // it: a limb spans 32 binary exponents). The limbs are the same integers after each normalization (every
+    // 2^20 adds, at the same add as add(x)'s), so the state is the same.
+    int run = -1; // limb index of the run held in a0..a2
+    std::int64_t a0 = 0, a1 = 0, a2 = 0;
+    const auto flush = [&] {
+        if (run < 0) return;
+        if (run < first_ || run + 3 >= first_ + static_cast<int>(limb_.size())) cover(run, run + 3);
+        std::int64_t* l = limb_.data() + (run - first_);
+        l[0] += a0;
+        l[1] += a1;
+        l[2] += a2;
+        a0 = a1 = a2 = 0;
+        run = -1;
+    };
+    for (const double x : xs) {
+        const auto bits = std::bit_cast<std::uint64_t>(x);
+        const auto biased = static_cast<int>((bits >> 52) & 0x7ff);
+        std::uint64_t mant = bits & mantissa_mask;
+        const bool negative = (bits >> 63) != 0;
+        if (biased == 0x7ff) {
+            if (mant != 0)
+                special_ |= 4;
+            else
+                special_ |= negative ? 2 : 1;
+            continue;
+        }
+        int e = -1074;
+        if (biased != 0) {
+            mant |= std::uint64_t{1} << 52;
+            e = biased - 1075;
+        }
+        if (mant == 0) continue;
+        const int pos = e - bit0_exponent;
+        const int k = pos >> 5;
+        const u128 v = static_cast<u128>(mant) << (pos & 31);
+        const auto d0 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v) & digit_mask);
+        const auto d1 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v >> 32) & digit_mask);
+        const auto d2 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v >> 64));
+        if (k != run) {
+            flush();
+            run = k;
+        }
+        if (negative) {
+            a0 -= d0;
+            a1 -= d1;
+            a2 -= d2;
+        } else {
+            a0 += d0;
+            a1 += d1;
+            a2 += d2;
+        }
+        if (++pending_ >= pending_limit) {
+            flush();
+            normalize();
+        }
+    }
+    flush();
+}
+
 void exact_sum::cover(int lo, int hi)
 {
     hi = std::min(hi, n_limbs - 1);
@@ -581,7 +644,35 @@ void scalar_accumulator::add(double x)
 
 void scalar_accumulator::add(std::span<const double> xs)
 {
-    for (double x : xs) add(x);
+    // add(x) for each x, the sums through exact_sum::add of a span (the same state), a block at a time.
+    constexpr std::size_t block = 64;
+    double finite[block], squares[block];
+    for (std::size_t i0 = 0; i0 < xs.size(); i0 += block) {
+        const std::size_t n = std::min(block, xs.size() - i0);
+        std::size_t m = 0;
+        for (std::size_t i = i0; i < i0 + n; ++i) {
+            double x = xs[i];
+            if (!std::isfinite(x)) {
+                ++nonfinite_;
+                continue;
+            }
+            if (x == 0.0) x = 0.0; // -0.0 -> +0.0 (add(x))
+            if (count_ == 0) {
+                min_ = x;
+                max_ = x;
+            } else {
+                min_ = std::min(min_, x);
+                max_ = std::max(max_, x);
+            }
+            ++count_;
+            sketch_.add(x);
+            finite[m] = x;
+            squares[m] = x * x;
+            ++m;
+        }
+        sum_.add(std::span<const double>(finite, m));
+        sumsq_.add(std::span<const double>(squares, m));
+    }
 }
 
 void scalar_accumulator::merge(const scalar_accumulator& other)
@@ -756,8 +847,11 @@ void time_series_accumulator::add_series_of(std::span<const double> series, std:
     if (lanes.empty()) return;
     auto& acc = groups_[group];
     if (acc.empty()) acc.assign(n_times_, scalar_accumulator(p_));
-    for (std::size_t k = 0; k < n_times_; ++k)
-        for (const std::size_t i : lanes) acc[k].add(series[i * n_times_ + k]);
+    std::vector<double> at_k(lanes.size());
+    for (std::size_t k = 0; k < n_times_; ++k) {
+        for (std::size_t j = 0; j < lanes.size(); ++j) at_k[j] = series[lanes[j] * n_times_ + k];
+        acc[k].add(at_k);
+    }
 }
 
 void time_series_accumulator::merge(const time_series_accumulator& other)

@@ -63,6 +63,8 @@ class exact_sum {
   public:
     // Add x exactly. NaN and +-inf are remembered and make value() NaN / +-inf. May allocate (std::bad_alloc).
     void add(double x);
+    // add(x) for each x of xs in turn (the same state), faster for runs of values of similar magnitude.
+    void add(std::span<const double> xs);
     // Add the exact value of another sum.
     void merge(const exact_sum& other);
     // The exact sum rounded once to the nearest double (ties to even); +-inf if it exceeds the double range.
