@@ -67,7 +67,8 @@ const study& the_study()
 
 const study& truth_study()
 {
-    static const study st = parse_study_file(study_path("bench/studies/truth_dominated.toml"));
+    static const study st =
+        with_trajectory_selection(parse_study_file(study_path("bench/studies/truth_dominated.toml")));
     return st;
 }
 
