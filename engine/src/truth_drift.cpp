@@ -23,11 +23,11 @@ namespace {
 // quarter revolution at the studies' 64 points per orbit) instead of at every output: an evaluated difference is
 // d - 2 pi k with k chosen to stay within pi of the previous evaluated one (element_differences_batch), so it has
 // the bits of the every-output chain as long as that chain picks the same k, i.e. as long as no difference turns by
-// about pi within the stride. A stretch over which any difference moved by more than bridge_max_step [rad] (a turn of
-// a fast stretch) is evaluated again at every output. Near-circular orbits are always evaluated at every output: their
-// perigee, hence M, is ill-conditioned (d omega = |d e| / e: J2's short-period terms alone, |d e| ~ 1e-3, turn it
-// by about a radian per revolution at e = 1e-3), so M_D - M_C can wind by whole turns within a stride, which the
-// step test cannot see (measured: with the stride on the circular half of bench/studies/truth_dominated.toml, 72 of
+// about pi within the stride. A stretch over which any lane's difference moved by more than bridge_max_step [rad]
+// between its two ends is evaluated again at every output. Batches with a near-circular orbit are always evaluated
+// at every output: the perigee, hence M, is ill-conditioned there (d omega = |d e| / e, and J2's short-period terms
+// alone move e by ~1e-3 within a revolution), so M_D - M_C can wind by whole turns within a stride, which the step
+// test cannot see (measured: with the stride on the circular half of bench/studies/truth_dominated.toml, 72 of
 // 512 d_mean_anomaly_rate per rule moved by whole multiples of 2 pi / 49; with this rule none did).
 // tests/test_truth_drift.cpp: the metrics equal those of the every-output chain.
 constexpr std::size_t bridge_stride = 16;
