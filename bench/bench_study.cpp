@@ -11,7 +11,9 @@
 //    seconds_cvode and ratio (docs/targets.md: the study path at the truth's speed);
 //  - bm_study_truth_share/1: the same study on one thread, and the truth alone on the same samples and rules (each
 //    rule's initial states propagated in batches of truth_batch_lanes as evaluate_chunk does, nothing else):
-//    counters seconds_study, seconds_truth and outside_truth (the share of the study's time spent outside the truth).
+//    counters seconds_study, seconds_truth and outside_truth (the share of the study's time spent outside the truth),
+//    and the same from process CPU times (cpu_seconds_study, cpu_seconds_truth, cpu_outside_truth: the figure under
+//    load).
 //
 // Counters: seconds (wall time of one run, run_report::seconds), samples/s (wall clock), threads. CPU time is the
 // process's (all threads).
@@ -33,6 +35,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <string>
 #include <unistd.h>
@@ -182,21 +185,38 @@ void bm_study_truth_vs_cvode(benchmark::State& state)
     state.counters["ratio"] = cvode.seconds / fast.seconds;
 }
 
-// arg: threads (1). The truth-dominated study, then its truth alone.
+// [s] CPU time of this process so far (all threads).
+double process_cpu_seconds()
+{
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// arg: threads (1). The truth-dominated study, then its truth alone. outside_truth from wall times; on a shared
+// machine a wall time also holds the time other processes had the CPU, so cpu_outside_truth, from the process CPU
+// time of each part (one thread: the CPU time is the work), is the figure to read under load.
 void bm_study_truth_share(benchmark::State& state)
 {
     const study& st = truth_study();
     const int threads = static_cast<int>(state.range(0));
     run_report rep;
-    double truth_s = 0;
+    double truth_s = 0, cpu_study = 0, cpu_truth = 0;
     for (auto _ : state) {
+        const double c0 = process_cpu_seconds();
         rep = run_to_file(st, threads);
+        const double c1 = process_cpu_seconds();
         truth_s = truth_alone_seconds(st);
+        cpu_study = c1 - c0;
+        cpu_truth = process_cpu_seconds() - c1;
     }
     report(state, rep, threads);
     state.counters["seconds_study"] = rep.seconds;
     state.counters["seconds_truth"] = truth_s;
     state.counters["outside_truth"] = 1.0 - truth_s / rep.seconds;
+    state.counters["cpu_seconds_study"] = cpu_study;
+    state.counters["cpu_seconds_truth"] = cpu_truth;
+    state.counters["cpu_outside_truth"] = 1.0 - cpu_truth / cpu_study;
 }
 
 void once_at(benchmark::internal::Benchmark* b, int threads)
