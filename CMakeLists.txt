@@ -62,7 +62,7 @@ target_link_libraries(relmc_kernels PUBLIC Eigen3::Eigen mvec
                                     PRIVATE $<BUILD_INTERFACE:relmc::erfa> $<INSTALL_INTERFACE:erfa>)
 # -march is public: the headers pass vector types by value (vector_math.hpp), whose ABI depends on it.
 target_compile_options(relmc_kernels PUBLIC ${RELMC_ARCH_OPTIONS})
-# The batch kernels' vector code (kernels/include/relmc/kernels/vector_math.hpp): -fno-math-errno lets the sqrt, fma and
+# The batch kernels' vector code (kernels/include/relmc/kernels/core/vector_math.hpp): -fno-math-errno lets the sqrt, fma and
 # nearbyint lane loops compile to single vector instructions (nothing in relmc reads errno); atan2, cbrt, expm1, log1p
 # come from glibc's libmvec. Never -ffast-math: several kernels rely on IEEE rounding (compensated sums).
 # -Wno-psabi (for relmc's code only, not its users): GCC notes that passing 64-byte vectors by value changed ABI in
@@ -76,16 +76,16 @@ add_library(relmc_engine STATIC ${RELMC_ENGINE_SOURCES})
 add_library(relmc::engine ALIAS relmc_engine)
 set_target_properties(relmc_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME relmc_engine)
 # sqrt without errno lets the truth's per-lane loops (error weights) vectorize; nothing in relmc reads errno.
-set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth/truth.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 # The Runge-Kutta-Nystrom chunk loops (16 lanes a component): full-width vectors where the machine has them (GCC prefers 256-bit
 # vectors on AVX-512 machines unless told; a no-op without AVX-512).
-set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth_nystrom.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth/truth_nystrom.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-mprefer-vector-width=512")
 target_include_directories(relmc_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine/include>
                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                         PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 # The shipped coefficient files (data/gravity) are found here unless RELMC_DATA_DIR says otherwise (truth_forces.hpp).
-set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth_forces.cpp PROPERTIES
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/study/truth_forces.cpp PROPERTIES
                             COMPILE_DEFINITIONS "RELMC_DATA_DIR_DEFAULT=\"${PROJECT_SOURCE_DIR}/data\"")
 # Only version.cpp sees the version and commit: a new commit recompiles one file, not every target.
 # What besides the source decides the bits of a result (engine_build(), checked by --resume and merge): compiler,
@@ -98,14 +98,14 @@ string(SUBSTRING "${_relmc_features}" 0 12 _relmc_features)
 # (No ';' in it: it is one element of a COMPILE_DEFINITIONS list.)
 set(RELMC_BUILD_ID "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}, ${CMAKE_BUILD_TYPE} [${_relmc_flags}], \
 RELMC_ARCH=${RELMC_ARCH} [${_relmc_arch_flags}] features ${_relmc_features}, sanitize=${RELMC_SANITIZE}")
-set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/version.cpp PROPERTIES
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/results/version.cpp PROPERTIES
                             COMPILE_DEFINITIONS "RELMC_VERSION=\"${PROJECT_VERSION}\";RELMC_BUILD_ID=\"${RELMC_BUILD_ID}\""
                             INCLUDE_DIRECTORIES ${RELMC_GENERATED_DIR}
                             OBJECT_DEPENDS ${RELMC_GENERATED_DIR}/relmc_commit.hpp)
 add_dependencies(relmc_engine relmc_commit)
 # The start-up CPU check runs before any code compiled for RELMC_ARCH, so it is compiled for baseline x86-64 (the
-# last -march wins); engine/src/cpu_check.cpp says why. Everything linking the engine keeps it.
-relmc_cpu_check_properties(${PROJECT_SOURCE_DIR}/engine/src/cpu_check.cpp "${RELMC_CPU_FEATURES}")
+# last -march wins); engine/src/run/cpu_check.cpp says why. Everything linking the engine keeps it.
+relmc_cpu_check_properties(${PROJECT_SOURCE_DIR}/engine/src/run/cpu_check.cpp "${RELMC_CPU_FEATURES}")
 target_link_options(relmc_engine INTERFACE "LINKER:--undefined=relmc_check_cpu")
 # Public: what the engine's headers (hdf5_file.hpp) or its users (the CLI, tests: fmt, OpenMP, toml++, H5LT) use.
 target_link_libraries(relmc_engine

@@ -11,7 +11,8 @@
 //     in for a truth tile held in cache, with the same arithmetic per evaluation);
 //   - accumulators: for each time k and slot l = i mod 8, max |dr|^2, sum |dr|^2, max |dv|^2, sum |dv|^2 (64 KB per
 //     thread), merged over threads and slots after the timed loop;
-//   - batch path (path "batch"): the path studies use (engine/src/evaluate.cpp): the initial conditions are cut into
+//   - batch path (path "batch"): the path studies use (engine/src/evaluate/evaluate.cpp): the initial conditions are
+//   cut into
 //     batches of B = truth_batch_lanes = 16 lanes (the study's truth batch); each batch is one call of
 //     relmc::predict_batch_times at all 256 times into a 6 x 16 x 256 buffer (196 KB, L2-resident, as the study's
 //     per-batch prediction buffer), which is then reduced;
@@ -26,10 +27,10 @@
 // hands them over, one needs.size() x B block a batch, and runs with its default options (derivatives = gauss: the
 // kernel reads the inputs; their computation is the engine's, drag_derivatives.hpp, and is not timed here).
 // Names: bm_<model>/<path>/<B>/<threads> (B = 1 for the scalar path); counter evals/s = evaluations per second.
-#include "relmc/engine/evaluate.hpp"
-#include "relmc/kernels/constants.hpp"
-#include "relmc/kernels/elements.hpp"
-#include "relmc/kernels/models.hpp"
+#include "relmc/engine/evaluate/evaluate.hpp"
+#include "relmc/kernels/core/constants.hpp"
+#include "relmc/kernels/core/elements.hpp"
+#include "relmc/kernels/core/models.hpp"
 
 #include <benchmark/benchmark.h>
 #include <omp.h>

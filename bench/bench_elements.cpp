@@ -4,8 +4,8 @@
 // bm_sincos: the kernels' own sin+cos of 16 lanes (vector_math.hpp sincos); bm_sincos_libmvec: glibc libmvec's
 // _ZGVeN8v_sin and _ZGVeN8v_cos on the same 16 lanes (two calls per 8-lane half): the library alternative it replaces.
 // Items = elements (anomalies) processed.
-#include "relmc/kernels/elements.hpp"
-#include "relmc/kernels/vector_math.hpp"
+#include "relmc/kernels/core/elements.hpp"
+#include "relmc/kernels/core/vector_math.hpp"
 
 #include <benchmark/benchmark.h>
 

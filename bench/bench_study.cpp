@@ -1,6 +1,6 @@
 // End-to-end study throughput (docs/targets.md section 3 "default study end to end"): studies/default.toml run
-// in-process by run_study (relmc/engine/runner.hpp) exactly as `relmc run` does it (engine/cli/cmd_run.cpp), at 1 and 2
-// OpenMP threads.
+// in-process by run_study (relmc/engine/run/runner.hpp) exactly as `relmc run` does it (engine/cli/cmd_run.cpp), at 1
+// and 2 OpenMP threads.
 //
 //  - bm_study_default/<threads>: result_sink writing a temporary HDF5 result file (removed afterwards), the whole of
 //    `relmc run` except parsing the study (done once, outside the timing) and printing the summary table;
@@ -22,13 +22,13 @@
 // The study file is studies/default.toml (bench/studies/truth_dominated.toml for the truth rows) of the source tree,
 // or for all of them the file named by the environment variable RELMC_BENCH_STUDY (the ctest smoke run uses a small
 // study, bench/studies/smoke_study.toml).
-#include "relmc/engine/evaluate.hpp"
-#include "relmc/engine/result_sink.hpp"
-#include "relmc/engine/runner.hpp"
-#include "relmc/engine/sampling.hpp"
-#include "relmc/engine/study.hpp"
-#include "relmc/engine/trajectory_selection.hpp"
-#include "relmc/engine/truth.hpp"
+#include "relmc/engine/evaluate/evaluate.hpp"
+#include "relmc/engine/evaluate/trajectory_selection.hpp"
+#include "relmc/engine/run/result_sink.hpp"
+#include "relmc/engine/run/runner.hpp"
+#include "relmc/engine/sampling/sampling.hpp"
+#include "relmc/engine/study/study.hpp"
+#include "relmc/engine/truth/truth.hpp"
 
 #include <benchmark/benchmark.h>
 

@@ -1,5 +1,5 @@
-// Throughput of the numerical truth (relmc/engine/truth.hpp): sample-orbits per second of the default integrator
-// (the structure-of-arrays RKN 8(6) of engine/src/truth_nystrom.hpp) beside DOP853 on the same path and the CVODE
+// Throughput of the numerical truth (relmc/engine/truth/truth.hpp): sample-orbits per second of the default integrator
+// (the structure-of-arrays RKN 8(6) of engine/src/truth/truth_nystrom.hpp) beside DOP853 on the same path and the CVODE
 // batch and per-sample paths, 1 and 2
 // OpenMP threads (propagate_parallel below: one truth_propagator a thread, as the runner), all in one run so that
 // the ratios are measured side by side.
@@ -24,11 +24,11 @@
 // samples and output times, relative to the separation, against a reference run of the same cloud (and forces) with
 // CVODE at rtol 1e-15, chief 3e-16 (near the rounding limit), measured once per cloud and force set outside the timed
 // loop, so that each rate is reported with the accuracy it was obtained at.
-#include "relmc/engine/truth.hpp"
-#include "relmc/engine/truth_forces.hpp"
-#include "relmc/kernels/constants.hpp"
-#include "relmc/kernels/elements.hpp"
-#include "relmc/kernels/force_registry.hpp"
+#include "relmc/engine/study/truth_forces.hpp"
+#include "relmc/engine/truth/truth.hpp"
+#include "relmc/kernels/core/constants.hpp"
+#include "relmc/kernels/core/elements.hpp"
+#include "relmc/kernels/forces/force_registry.hpp"
 
 #include <benchmark/benchmark.h>
 #include <omp.h>

@@ -1,7 +1,7 @@
 # ERFA (Essential Routines for Fundamental Astronomy, the BSD-licensed derivative of IAU SOFA; Debian package
 # liberfa-dev) ships no CMake package: this module finds its header and library and defines the imported target
 # relmc::erfa. relmc uses it for the Earth rotation angle, time scales and the Sun and Moon ephemerides
-# (kernels/include/relmc/kernels/epoch.hpp, ephemerides.hpp).
+# (kernels/include/relmc/kernels/forces/epoch.hpp, ephemerides.hpp).
 find_path(ERFA_INCLUDE_DIR NAMES erfa.h)
 find_library(ERFA_LIBRARY NAMES erfa)
 include(FindPackageHandleStandardArgs)

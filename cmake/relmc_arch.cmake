@@ -4,7 +4,7 @@
 #
 # Sets RELMC_ARCH_OPTIONS (compile options for every relmc target, exported to users of the package: its headers pass
 # vector types by value, whose ABI depends on -march) and RELMC_CPU_FEATURES (the x86 features that -march enables
-# beyond baseline x86-64, as __builtin_cpu_supports names), which engine/src/cpu_check.cpp verifies at start-up.
+# beyond baseline x86-64, as __builtin_cpu_supports names), which engine/src/run/cpu_check.cpp verifies at start-up.
 set(RELMC_ARCH "native" CACHE STRING "Instruction set to compile for (-march value: native, x86-64-v3, ...; none)")
 
 set(RELMC_ARCH_OPTIONS "")
@@ -39,7 +39,7 @@ foreach(pair IN LISTS _relmc_feature_macros)
   endif()
 endforeach()
 
-# relmc_cpu_check_properties(SOURCE FEATURES): compile SOURCE (engine/src/cpu_check.cpp) for baseline x86-64, with
+# relmc_cpu_check_properties(SOURCE FEATURES): compile SOURCE (engine/src/run/cpu_check.cpp) for baseline x86-64, with
 # the list FEATURES (__builtin_cpu_supports names) to verify at start-up, in the current directory's targets.
 function(relmc_cpu_check_properties source features)
   set(checks "")

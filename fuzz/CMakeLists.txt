@@ -21,10 +21,10 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   find_package(ERFA REQUIRED) # relmc::erfa: the epoch and ephemerides the study parser configures forces with
   file(GLOB_RECURSE kernel_sources ${root}/kernels/src/*.cpp)
   set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
-  add_library(relmc_fuzz_parsers STATIC ${kernel_sources} ${root}/engine/src/study.cpp ${root}/engine/src/truth_integrator.cpp
-              ${root}/engine/src/truth_forces.cpp
-              ${root}/engine/src/parameter.cpp ${root}/engine/src/domains.cpp ${root}/engine/src/case_values.cpp
-              ${root}/engine/src/input_file.cpp
+  add_library(relmc_fuzz_parsers STATIC ${kernel_sources} ${root}/engine/src/study/study.cpp ${root}/engine/src/study/truth_integrator.cpp
+              ${root}/engine/src/study/truth_forces.cpp
+              ${root}/engine/src/study/parameter.cpp ${root}/engine/src/study/domains.cpp ${root}/engine/src/evaluate/case_values.cpp
+              ${root}/engine/src/study/input_file.cpp
               ${root}/engine/cli/case_input.cpp)
   target_include_directories(relmc_fuzz_parsers PUBLIC ${root}/kernels/include ${root}/engine/include
                                                        ${root}/engine/cli

@@ -3,7 +3,7 @@
 // is split at the first three newlines into the four flag values. A valid outcome is a value or an input_error;
 // a value outside the shared domains (domains.hpp) is a finding.
 #include "case_input.hpp"
-#include "relmc/kernels/circle_designs.hpp"
+#include "relmc/kernels/rules/circle_designs.hpp"
 
 #include <cmath>
 #include <cstddef>

@@ -2,7 +2,7 @@
 // study_error; anything else (another exception, a crash, a sanitizer report, a hang) is a finding. A parsed study
 // must also satisfy the invariants the runner relies on (checked below), so that a parser that lets an
 // impossible study through is a finding too.
-#include "relmc/engine/study.hpp"
+#include "relmc/engine/study/study.hpp"
 
 #include <cmath>
 #include <cstddef>

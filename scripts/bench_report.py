@@ -501,7 +501,7 @@ def force_set_lines(files):
         "Process CPU time (robust on a loaded machine; Google Benchmark's rates use CPU time unless a benchmark asks "
         "for real time). A force's own cost is its row minus two_body's.",
         "",
-        "Flops per lane and call of the field (kernels/src/force_gravity_field.hpp's header, FMA = 2 flops): "
+        "Flops per lane and call of the field (kernels/src/forces/force_gravity_field.hpp's header, FMA = 2 flops): "
         "20 x 20 253 recursion rows, ~13.5 kflop; J2..J6 15 rows, ~355 flop; ~56 flops per (n, m) plus 2 square "
         "roots and 4 divisions. The kernel engineers' own figures (docs/gravity-fields.md and the drag, srp and "
         "ephemeris work): gravity_field 20 x 20 ~141-148 ns a lane, drag Harris-Priester ~36-44 ns, srp 57-70 ns "

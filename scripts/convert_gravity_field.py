@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Convert a Basilisk / PDS-SHADR-style spherical-harmonic coefficient table into relmc's gravity-field text format
-(docs/gravity-fields.md, kernels/include/relmc/kernels/gravity_field.hpp).
+(docs/gravity-fields.md, kernels/include/relmc/kernels/forces/gravity_field.hpp).
 
 Input (e.g. AVSLab/basilisk supportData/LocalGravData/GGM03S.txt): a first line
     r_ref [m], GM [m^3/s^2], third value (Basilisk: Earth rotation rate [rad/s]), degree, order,

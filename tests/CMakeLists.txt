@@ -114,10 +114,10 @@ if(RELMC_OCTAVE)
   set_tests_properties(octave_readback PROPERTIES LABELS octave)
 endif()
 
-# The start-up CPU check (engine/src/cpu_check.cpp) refuses to run a program built for a feature this CPU lacks:
+# The start-up CPU check (engine/src/run/cpu_check.cpp) refuses to run a program built for a feature this CPU lacks:
 # avx5124fmaps, which only Intel's Knights Mill (2017) had. main() must never be reached.
-add_executable(cpu_check_refuses ${PROJECT_SOURCE_DIR}/engine/src/cpu_check.cpp cpu_check/reached_main.cpp)
-relmc_cpu_check_properties(${PROJECT_SOURCE_DIR}/engine/src/cpu_check.cpp avx5124fmaps)
+add_executable(cpu_check_refuses ${PROJECT_SOURCE_DIR}/engine/src/run/cpu_check.cpp cpu_check/reached_main.cpp)
+relmc_cpu_check_properties(${PROJECT_SOURCE_DIR}/engine/src/run/cpu_check.cpp avx5124fmaps)
 add_test(NAME cpu_check_refuses_missing_feature COMMAND cpu_check_refuses)
 set_tests_properties(cpu_check_refuses_missing_feature PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "built for RELMC_ARCH=${RELMC_ARCH} but this CPU lacks avx5124fmaps\\."

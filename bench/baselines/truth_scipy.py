@@ -2,10 +2,10 @@
 """Plain Python / SciPy baseline of relmc's numerical truth benchmark (bench/bench_truth.cpp).
 
 Problem (the same as bench_truth.cpp): LEO two-body + J2 with the egm2008 constants of
-kernels/include/relmc/kernels/constants.hpp, the Monte Carlo cloud of make_cloud() (chief elements and LVLH relative
+kernels/include/relmc/kernels/core/constants.hpp, the Monte Carlo cloud of make_cloud() (chief elements and LVLH relative
 states, rotating-frame rate), 2 orbits of the nominal chief with an output every 1/8 orbit.
 
-Formulation (the same 12 variables per sample as relmc/engine/truth.hpp): chief inertial state [r_C, v_C] and deputy
+Formulation (the same 12 variables per sample as relmc/engine/truth/truth.hpp): chief inertial state [r_C, v_C] and deputy
 relative state [rho, rho_dot] = [r_D - r_C, v_D - v_C] on N axes, SI units. The deputy's two-body differential
 acceleration uses Encke's form -mu / r_D^3 (rho - F(q) r_C) (forces.hpp), so it keeps its digits at 100 m next to
 7000 km; its J2 differential is the plain difference a_J2(r_C + rho) - a_J2(r_C) (J2 is 1e-3 of the central term,

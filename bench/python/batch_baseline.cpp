@@ -12,11 +12,11 @@
 // forces the rotating and osculating conventions coincide: the models' and the truth's input); TIMES: m [s].
 // Prints one line of JSON: {"model", "n", "m", "threads", "seconds": [..], "cpu_seconds": [..], "sys_seconds": [..]}
 // (wall, process CPU and its system part for each repeat: on a loaded machine the CPU time is the steadier measure).
-#include "relmc/engine/evaluate.hpp"
-#include "relmc/engine/truth.hpp"
-#include "relmc/engine/truth_forces.hpp"
-#include "relmc/kernels/force_registry.hpp"
-#include "relmc/kernels/models.hpp"
+#include "relmc/engine/evaluate/evaluate.hpp"
+#include "relmc/engine/study/truth_forces.hpp"
+#include "relmc/engine/truth/truth.hpp"
+#include "relmc/kernels/core/models.hpp"
+#include "relmc/kernels/forces/force_registry.hpp"
 
 #include <fmt/core.h>
 #include <omp.h>

@@ -1,6 +1,6 @@
 #include "case_input.hpp"
 
-#include "relmc/engine/study.hpp"
+#include "relmc/engine/study/study.hpp"
 
 #include <fmt/core.h>
 

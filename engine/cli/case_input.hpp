@@ -1,15 +1,15 @@
 // Command-line input of a single case (relmc init / relmc propagate): chief elements, deputy components,
 // constants, rule parameters. Values arrive as "key=value,key=value" lists in SI units (degrees where a key
-// ends in _deg); their numbers go to the engine's checks (relmc/engine/case_values.hpp, which the Python module
-// calls too) and leave as validated SI / radian values. Every rejection names the flag and the field.
+// ends in _deg); their numbers go to the engine's checks (relmc/engine/evaluate/case_values.hpp, which the Python
+// module calls too) and leave as validated SI / radian values. Every rejection names the flag and the field.
 #pragma once
 
-#include "relmc/engine/case_values.hpp"
-#include "relmc/engine/domains.hpp"
-#include "relmc/kernels/constants.hpp"
-#include "relmc/kernels/elements.hpp"
-#include "relmc/kernels/lvlh.hpp"
-#include "relmc/kernels/models.hpp"
+#include "relmc/engine/evaluate/case_values.hpp"
+#include "relmc/engine/study/domains.hpp"
+#include "relmc/kernels/core/constants.hpp"
+#include "relmc/kernels/core/elements.hpp"
+#include "relmc/kernels/core/models.hpp"
+#include "relmc/kernels/elements/lvlh.hpp"
 
 #include <array>
 #include <optional>

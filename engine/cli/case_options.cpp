@@ -1,7 +1,7 @@
 #include "case_options.hpp"
 
-#include "relmc/engine/truth_forces.hpp"
-#include "relmc/kernels/force_registry.hpp"
+#include "relmc/engine/study/truth_forces.hpp"
+#include "relmc/kernels/forces/force_registry.hpp"
 
 #include <fmt/core.h>
 

@@ -3,8 +3,8 @@
 
 #include "case_input.hpp"
 
-#include "relmc/engine/sampling.hpp"
-#include "relmc/kernels/forces.hpp"
+#include "relmc/engine/sampling/sampling.hpp"
+#include "relmc/kernels/forces/forces.hpp"
 
 #include <CLI/CLI.hpp>
 

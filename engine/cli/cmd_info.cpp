@@ -4,8 +4,8 @@
 #include "case_input.hpp"
 #include "commands.hpp"
 
-#include "relmc/engine/hdf5_file.hpp"
-#include "relmc/engine/result_file.hpp"
+#include "relmc/engine/results/hdf5_file.hpp"
+#include "relmc/engine/results/result_file.hpp"
 
 #include <fmt/core.h>
 

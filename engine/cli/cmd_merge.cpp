@@ -2,8 +2,8 @@
 #include "case_input.hpp"
 #include "commands.hpp"
 
-#include "relmc/engine/output_file.hpp"
-#include "relmc/engine/result_merge.hpp"
+#include "relmc/engine/results/output_file.hpp"
+#include "relmc/engine/run/result_merge.hpp"
 
 #include <fmt/core.h>
 

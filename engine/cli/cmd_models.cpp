@@ -4,12 +4,12 @@
 #include "commands.hpp"
 #include "json_out.hpp"
 
-#include "relmc/engine/study.hpp"
-#include "relmc/engine/truth_forces.hpp"
-#include "relmc/engine/truth_integrator.hpp"
+#include "relmc/engine/study/study.hpp"
+#include "relmc/engine/study/truth_forces.hpp"
+#include "relmc/engine/study/truth_integrator.hpp"
 
-#include "relmc/kernels/force_registry.hpp"
-#include "relmc/kernels/models.hpp"
+#include "relmc/kernels/core/models.hpp"
+#include "relmc/kernels/forces/force_registry.hpp"
 
 #include <fmt/core.h>
 

@@ -4,9 +4,9 @@
 #include "commands.hpp"
 #include "json_out.hpp"
 
-#include "relmc/engine/case_batch.hpp"
-#include "relmc/engine/study.hpp"
-#include "relmc/engine/truth.hpp"
+#include "relmc/engine/evaluate/case_batch.hpp"
+#include "relmc/engine/study/study.hpp"
+#include "relmc/engine/truth/truth.hpp"
 
 #include <fmt/core.h>
 

@@ -3,14 +3,14 @@
 
 #include "case_input.hpp"
 
-#include "relmc/engine/domains.hpp"
-#include "relmc/engine/evaluate.hpp"
-#include "relmc/engine/run_estimate.hpp"
-#include "relmc/engine/runner.hpp"
-#include "relmc/engine/study.hpp"
-#include "relmc/engine/trajectory_selection.hpp"
-#include "relmc/kernels/force_registry.hpp"
-#include "relmc/kernels/models.hpp"
+#include "relmc/engine/evaluate/evaluate.hpp"
+#include "relmc/engine/evaluate/trajectory_selection.hpp"
+#include "relmc/engine/run/run_estimate.hpp"
+#include "relmc/engine/run/runner.hpp"
+#include "relmc/engine/study/domains.hpp"
+#include "relmc/engine/study/study.hpp"
+#include "relmc/kernels/core/models.hpp"
+#include "relmc/kernels/forces/force_registry.hpp"
 
 #include <fmt/core.h>
 

@@ -2,7 +2,7 @@
 // point or exponent so that every reader sees a floating-point value.
 #pragma once
 
-#include "relmc/kernels/types.hpp"
+#include "relmc/kernels/core/types.hpp"
 
 #include <fmt/core.h>
 

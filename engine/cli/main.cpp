@@ -2,10 +2,10 @@
 #include "case_input.hpp"
 #include "commands.hpp"
 
-#include "relmc/engine/hdf5_file.hpp"
-#include "relmc/engine/output_file.hpp"
-#include "relmc/engine/study.hpp"
-#include "relmc/engine/version.hpp"
+#include "relmc/engine/results/hdf5_file.hpp"
+#include "relmc/engine/results/output_file.hpp"
+#include "relmc/engine/results/version.hpp"
+#include "relmc/engine/study/study.hpp"
 
 #include <fmt/core.h>
 

@@ -2,19 +2,19 @@
 // Python. Inputs are NumPy arrays taken as they are (float64, C-contiguous: anything else is refused, never copied
 // silently); every check and message is the engine's (case_values.hpp). The pure-Python layer (relmc/__init__.py)
 // normalizes dictionaries and keywords and documents the API; docs/python.md is the guide.
-#include "relmc/engine/case_batch.hpp"
-#include "relmc/engine/case_values.hpp"
-#include "relmc/engine/hdf5_file.hpp"
-#include "relmc/engine/runner.hpp"
-#include "relmc/engine/sample_status.hpp"
-#include "relmc/engine/study.hpp"
-#include "relmc/engine/study_run.hpp"
-#include "relmc/engine/trajectory_selection.hpp"
-#include "relmc/engine/truth_forces.hpp"
-#include "relmc/engine/truth_integrator.hpp"
-#include "relmc/engine/version.hpp"
-#include "relmc/kernels/force_registry.hpp"
-#include "relmc/kernels/models.hpp"
+#include "relmc/engine/evaluate/case_batch.hpp"
+#include "relmc/engine/evaluate/case_values.hpp"
+#include "relmc/engine/evaluate/sample_status.hpp"
+#include "relmc/engine/evaluate/trajectory_selection.hpp"
+#include "relmc/engine/results/hdf5_file.hpp"
+#include "relmc/engine/results/version.hpp"
+#include "relmc/engine/run/runner.hpp"
+#include "relmc/engine/run/study_run.hpp"
+#include "relmc/engine/study/study.hpp"
+#include "relmc/engine/study/truth_forces.hpp"
+#include "relmc/engine/study/truth_integrator.hpp"
+#include "relmc/kernels/core/models.hpp"
+#include "relmc/kernels/forces/force_registry.hpp"
 
 #include <fmt/core.h>
 #include <pybind11/numpy.h>

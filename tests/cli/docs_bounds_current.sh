@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # docs/studies.md's generated Bounds table equals what the validator prints (`relmc validate --bounds`, from the
-# table the study parser and the command line check against, engine/src/domains.cpp): a bound changed without
+# table the study parser and the command line check against, engine/src/study/domains.cpp): a bound changed without
 # regenerating the section (scripts/update_docs_models.sh) fails here.
 set -uo pipefail
 relmc="$1"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every model's declared velocity convention (kernels/include/relmc/kernels/models.hpp, model_velocity): at t = 0
+# Every model's declared velocity convention (kernels/include/relmc/kernels/core/models.hpp, model_velocity): at t = 0
 # `relmc propagate --json` must print as velocity_inertial_mps the inertial difference it was given, for every
 # model of the registry, under two-body + J2 with the chief where the frame's J2 roll is large (argument of
 # latitude 140 deg, i = 51.6 deg: omega_x ~ 1e-6 rad/s) and a deputy 5 km cross-track (the roll term omega_x z is

@@ -4,7 +4,7 @@
 # Checks the HDF5 control tables with h5py: 4 maneuver slots per sample, all applied, at the chief's f = 30 deg
 # passage after each 25 revolutions, |dv| the norm of its components, dv_total their sum and the summary line; the
 # same study with apply = false records the same first maneuver and applies nothing; --threads does not change a bit.
-# (That the drift falls after each maneuver is checked on the paper's case in tests/test_hou_control.cpp: on these
+# (That the drift falls after each maneuver is checked on the paper's case in tests/engine/truth/test_hou_control.cpp: on these
 # short 25-revolution segments at rtol 1e-11 the estimates are at their noise floor and it need not.)
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib/setup.sh" "$@"

@@ -2,7 +2,7 @@
 # Model domains in a study's result file (docs/studies.md "Model domains", docs/hdf5-schema.md "Sample status"): a
 # chief outside a model's declared domain (models.hpp outside_domain) gets status 5 (outside_domain) in that model's
 # table only, and the model's summary counts it in `excluded`, not in `count`; the study is
-# tests/data/studies/e2e/model_domains.toml (tests/test_evaluate.cpp checks the same statuses through evaluate_chunk).
+# tests/data/studies/e2e/model_domains.toml (tests/engine/evaluate/test_evaluate.cpp checks the same statuses through evaluate_chunk).
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib/setup.sh" "$@"
 study="$src/tests/data/studies/e2e/model_domains.toml"

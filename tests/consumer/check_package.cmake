@@ -28,8 +28,8 @@ set(consumer_args -S ${RELMC_SOURCE_DIR}/tests/consumer -B ${WORK_DIR}/build -DC
 if(MODE STREQUAL "find_package")
   set(prefix ${WORK_DIR}/prefix)
   run("cmake --install" ${CMAKE_COMMAND} --install ${RELMC_BINARY_DIR} --prefix ${prefix})
-  foreach(f bin/relmc lib/librelmc_kernels.a lib/librelmc_engine.a include/relmc/kernels/cw.hpp
-            include/relmc/engine/version.hpp lib/cmake/relmc/relmcConfig.cmake lib/cmake/relmc/relmcTargets.cmake)
+  foreach(f bin/relmc lib/librelmc_kernels.a lib/librelmc_engine.a include/relmc/kernels/models/cw.hpp
+            include/relmc/engine/results/version.hpp lib/cmake/relmc/relmcConfig.cmake lib/cmake/relmc/relmcTargets.cmake)
     if(NOT EXISTS ${prefix}/${f})
       message(FATAL_ERROR "cmake --install did not install ${f}")
     endif()

@@ -2,8 +2,8 @@
 // relmc::engine) and the engine itself, so it needs the headers, both libraries and their dependencies.
 // Check: a Clohessy-Wiltshire no-drift state (vy0 = -2 n x0) is periodic, so after one orbit (t = 2 pi / n) it is back
 // where it started up to rounding (the STM entries are O(1) in n t = 2 pi: the residual is ~1e-12 of 100 m).
-#include "relmc/engine/version.hpp"
-#include "relmc/kernels/cw.hpp"
+#include "relmc/engine/results/version.hpp"
+#include "relmc/kernels/models/cw.hpp"
 
 #include <cmath>
 #include <cstdio>

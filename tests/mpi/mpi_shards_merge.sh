@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# relmc run --shard K/N and relmc merge (docs/cluster.md "Shards and merge (job arrays)"; engine/include/relmc/engine/shard.hpp, result_merge.hpp):
+# relmc run --shard K/N and relmc merge (docs/cluster.md "Shards and merge (job arrays)"; engine/include/relmc/engine/results/shard.hpp, result_merge.hpp):
 #  - 3 shards (plain processes, one also under mpirun -np 2) merged in two orders give the bits of one process;
 #  - a shard split into more shards than there are chunks (some parts hold no chunk) merges to the same bits;
 #  - bad --shard specs exit 2 with one line naming the spec;

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Independent check of relmc's spherical-harmonic gravity field (kernels/include/relmc/kernels/gravity_field.hpp).
+"""Independent check of relmc's spherical-harmonic gravity field (kernels/include/relmc/kernels/forces/gravity_field.hpp).
 
 Usage: check_gravity_field.py GRAVITY_PROBE SOURCE_DIR
 
@@ -11,7 +11,7 @@ Rodrigues' formula, d^m/dt^m P_n(t) = 1/(2^n n!) d^(n+m)/dt^(n+m) (t^2 - 1)^n, w
     dPbar_nm/dphi = N_nm u^(m-1) (u^2 D^(m+1) P_n - m t D^m P_n),
     U = GM/r sum (R/r)^n Pbar_nm (C cos m lam + S sin m lam),  a = grad U in spherical components, then Cartesian.
 Nothing of this is shared with relmc's kernel (normalized Cunningham recursion) or with the quad reference of
-tests/test_gravity_field.cpp (unnormalized three-term recursion).
+tests/kernels/forces/test_gravity_field.cpp (unnormalized three-term recursion).
 
 Points: seeded random LEO positions (radii 6.5e6 .. 7.5e6 m, latitudes uniform in sin(phi)) plus the equator,
 +-89.9 and +-89.999 degrees and r = R. Each is sent to gravity_probe (17 digits) with 20 x 20 and 70 x 70; a few also

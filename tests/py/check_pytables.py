@@ -6,7 +6,7 @@ Usage: check_pytables.py FILE.h5   (run only where PyTables is installed)
 Browsing the whole file must not fail: print(file) (every node's repr) and walk_nodes(), which load every node's
 attributes; PyTables 3.7 failed on both (KeyError 'Reference') while the dimension scales /time/t, /sample_index,
 /trajectories/sample_index and /control/revolution kept H5DS's REFERENCE_LIST, a compound of object references
-(engine/include/relmc/engine/hdf5_file.hpp attach_dimension_scale). Every dataset must read, the dimension scales
+(engine/include/relmc/engine/results/hdf5_file.hpp attach_dimension_scale). Every dataset must read, the dimension scales
 and the trajectories among them (schema 1's H5DS dimension labels on those crashed PyTables with a segfault), and
 none may be an UnImplemented node; h5py must still find each error-vs-time dataset's time scale through .dims. The
 compound tables read through pandas.read_hdf; the plain arrays do not (pandas.read_hdf reads only what PyTables

@@ -4,7 +4,7 @@
 Usage: check_summaries.py FILE.h5
 
 The engine writes the summaries at finalize from statistics its workers made from the rows as they filled them
-(engine/include/relmc/engine/result_statistics.hpp), not by reading the file back: this checks that those are the
+(engine/include/relmc/engine/results/result_statistics.hpp), not by reading the file back: this checks that those are the
 statistics of the rows in the file. For every /results/<rule>/<model|truth>/summary and /control/<rule>/summary:
   - one summary row per float column of `samples`, in column order, and its units those of the column (the
     `units` attribute of `samples`, declared once in result_columns.hpp);

@@ -1,9 +1,9 @@
 // The batch path of a J2 mean-element model (koenig_j2, its drag variants, gim_alfriend: vector lanes, e.g.
-// kernels/src/koenig_j2_lanes.hpp) against a scalar reference built from the public scalar functions, over a spread of
-// chiefs (e 0 .. 0.7, i 10 .. 140 deg away from the critical inclinations, all angles) and times (0 .. 15 orbits), in
-// one batch that also holds invalid lanes (a NaN relative state, a chief with e = 1.5): the valid lanes within a
-// stated distance of the reference, every invalid lane NaN, and every valid lane the bits it has alone (an invalid
-// neighbour changes nothing).
+// kernels/src/models/koenig_j2_lanes.hpp) against a scalar reference built from the public scalar functions, over a
+// spread of chiefs (e 0 .. 0.7, i 10 .. 140 deg away from the critical inclinations, all angles) and times (0 .. 15
+// orbits), in one batch that also holds invalid lanes (a NaN relative state, a chief with e = 1.5): the valid lanes
+// within a stated distance of the reference, every invalid lane NaN, and every valid lane the bits it has alone (an
+// invalid neighbour changes nothing).
 //
 // Distances are in rounding units of the quantities the model subtracts: the relative position is the difference of
 // two inertial positions of size a, so its rounding is ~eps a (eps = 2^-52) per operation; the velocity's is ~eps v
@@ -13,10 +13,10 @@
 // (printed) and fails above the caller's bounds.
 #pragma once
 
-#include "relmc/kernels/constants.hpp"
-#include "relmc/kernels/elements.hpp"
-#include "relmc/kernels/models.hpp"
-#include "relmc/kernels/types.hpp"
+#include "relmc/kernels/core/constants.hpp"
+#include "relmc/kernels/core/elements.hpp"
+#include "relmc/kernels/core/models.hpp"
+#include "relmc/kernels/core/types.hpp"
 
 #include "support/model_test_support.hpp"
 

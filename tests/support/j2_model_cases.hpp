@@ -3,13 +3,13 @@
 // the J2-free models'.
 #pragma once
 
-#include "relmc/engine/truth.hpp"
-#include "relmc/kernels/constants.hpp"
-#include "relmc/kernels/cw.hpp"
-#include "relmc/kernels/elements.hpp"
-#include "relmc/kernels/lvlh.hpp"
-#include "relmc/kernels/roe.hpp"
-#include "relmc/kernels/yamanaka_ankersen.hpp"
+#include "relmc/engine/truth/truth.hpp"
+#include "relmc/kernels/core/constants.hpp"
+#include "relmc/kernels/core/elements.hpp"
+#include "relmc/kernels/elements/lvlh.hpp"
+#include "relmc/kernels/elements/roe.hpp"
+#include "relmc/kernels/models/cw.hpp"
+#include "relmc/kernels/models/yamanaka_ankersen.hpp"
 
 #include <gtest/gtest.h>
 

@@ -12,14 +12,14 @@
 // along as a seventh variable), which keeps the step uniform in difficulty for eccentric chiefs. Fixed-step classic
 // Runge-Kutta 4 with one Richardson extrapolation, (16 y(h/2) - y(h)) / 15, which removes the h^4 term of the
 // global error (h the step in f). At e = 0.8 over 3.5 orbits, 8000 steps per revolution leave ~3e-10 of the motion,
-// 16000 agree with Yamanaka-Ankersen to 1.8e-11 (tests/test_yamanaka_ankersen.cpp); over one revolution 8000 steps
-// reach ~1e-12 up to e = 0.8 (tests/test_lawden_periodic.cpp).
+// 16000 agree with Yamanaka-Ankersen to 1.8e-11 (tests/kernels/models/test_yamanaka_ankersen.cpp); over one revolution
+// 8000 steps reach ~1e-12 up to e = 0.8 (tests/kernels/models/test_lawden_periodic.cpp).
 //
 // The end anomaly for a time t comes from Kepler's equation solved here by Newton's method (independent of
-// relmc/kernels/elements.hpp).
+// relmc/kernels/core/elements.hpp).
 #pragma once
 
-#include "relmc/kernels/types.hpp"
+#include "relmc/kernels/core/types.hpp"
 
 #include <Eigen/Dense>
 

@@ -1,10 +1,10 @@
 // Helpers shared by the model tests: random relative states and the batch-equals-scalar check every model has.
 #pragma once
 
-#include "relmc/kernels/constants.hpp"
-#include "relmc/kernels/elements.hpp"
-#include "relmc/kernels/models.hpp"
-#include "relmc/kernels/types.hpp"
+#include "relmc/kernels/core/constants.hpp"
+#include "relmc/kernels/core/elements.hpp"
+#include "relmc/kernels/core/models.hpp"
+#include "relmc/kernels/core/types.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 // libquadmath.
 #pragma once
 
-#include "relmc/kernels/types.hpp"
+#include "relmc/kernels/core/types.hpp"
 
 #include <array>
 #include <cmath>

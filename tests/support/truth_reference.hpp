@@ -3,10 +3,10 @@
 // Moon), independent of relmc's force kernels and integrators.
 #pragma once
 
-#include "relmc/kernels/constants.hpp"
-#include "relmc/kernels/elements.hpp"
-#include "relmc/kernels/forces.hpp"
-#include "relmc/kernels/types.hpp"
+#include "relmc/kernels/core/constants.hpp"
+#include "relmc/kernels/core/elements.hpp"
+#include "relmc/kernels/core/types.hpp"
+#include "relmc/kernels/forces/forces.hpp"
 
 #include <array>
 #include <cmath>

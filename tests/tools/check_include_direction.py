@@ -12,8 +12,9 @@ tests) and, in kernels/ and engine/, its folder: kernels/include/relmc/kernels/A
 are in kernels/AREA. An include from unit U of a file in unit V (V != U) is allowed when the layer rows allow V's
 layer from U's layer and, for two folders of one layer, when U's folder row lists V.
 
-On a flat tree (kernels/src/x.cpp, no folders) only the layer rules apply; on the tree of folders every folder must
-have a row, and every row's folder must exist. Includes that resolve to no file of the tree (the generated
+On a flat library (kernels/src/x.cpp, no folders) only the layer rules apply; in a library of folders every folder
+must have a row, every row's folder must exist, and every file must be in a folder (a new file left directly in
+kernels/src or engine/include/relmc/engine belongs to no row). Includes that resolve to no file of the tree (the generated
 relmc_commit.hpp, third-party headers in quotes) are not checked.
 """
 import os
@@ -107,6 +108,8 @@ def check(src, doc=None):
             u = unit_of(rel)
             if u is None:
                 continue
+            if u[0] in ("kernels", "engine") and u[1] is None and any(f.startswith(u[0] + "/") for f in present):
+                problems.append(f"{rel}: not in a folder of docs/architecture.md (move it into the one that owns it)")
             with open(os.path.join(src, rel), encoding="utf-8", errors="replace") as f:
                 for lineno, line in enumerate(f, 1):
                     m = INCLUDE.match(line)
@@ -144,7 +147,8 @@ def self_test():
     bad = {"kernels/src/core/b.cpp": '#include "models/q.hpp"\n',  # folder against its row
            "kernels/src/models/q.hpp": "",
            "kernels/src/models/n.cpp": '#include "relmc/engine/x.hpp"\n',  # layer against its row
-           "engine/include/relmc/engine/x.hpp": ""}
+           "engine/include/relmc/engine/x.hpp": "",
+           "kernels/src/loose.cpp": ""}  # a file outside the folders of a library that has them
     ok = True
     with tempfile.TemporaryDirectory() as d:
         def write(files):

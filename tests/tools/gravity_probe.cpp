@@ -2,7 +2,7 @@
 // Reads lines "x y z" (Earth-fixed position [m]) or "x y z rho_x rho_y rho_z" from stdin and prints, per line, the
 // perturbing acceleration "ax ay az" [m/s^2] of degrees 2..DEGREE, orders 0..ORDER (gravity_field_acceleration),
 // followed for six inputs by the differential "dax day daz" (gravity_field_daccel), 17 significant digits.
-#include "relmc/kernels/gravity_field.hpp"
+#include "relmc/kernels/forces/gravity_field.hpp"
 
 #include <cstdio>
 #include <cstdlib>

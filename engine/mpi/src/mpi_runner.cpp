@@ -1,8 +1,8 @@
 #include "relmc/mpi/mpi_runner.hpp"
 
-#include "relmc/engine/chunk_wire.hpp"
-#include "relmc/engine/progress_meter.hpp"
-#include "relmc/engine/trajectory_selection.hpp"
+#include "relmc/engine/evaluate/trajectory_selection.hpp"
+#include "relmc/engine/run/chunk_wire.hpp"
+#include "relmc/engine/run/progress_meter.hpp"
 
 #include <fmt/core.h>
 #include <mpi.h>

@@ -21,8 +21,8 @@
 // rows flushed before they are marked, checkpoints of the merged statistics), and resume recomputes what is missing.
 #pragma once
 
-#include "relmc/engine/result_sink.hpp"
-#include "relmc/engine/runner.hpp"
+#include "relmc/engine/run/result_sink.hpp"
+#include "relmc/engine/run/runner.hpp"
 
 #include <string>
 
