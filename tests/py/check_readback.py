@@ -11,7 +11,8 @@ tests/data/studies/e2e/readback.toml), checks (docs/hdf5-schema.md):
   - /truth: the integrator, accuracy and forces the study asks for (or the documented defaults of docs/studies.md:
     rkn86, 1e-9), and derived tolerances with the chief's the tighter (truth.hpp);
   - every numeric dataset has a `units` attribute, compound tables one entry per column, and the documented units
-    of the key datasets and columns;
+    of the key datasets; /samples and each rule's truth and model tables have exactly the columns, types and units
+    of docs/hdf5-schema.md's tables, read from the document (schema_columns.py);
   - every per-sample table and summary table loads into a pandas DataFrame with the documented columns;
   - /time/t equals the study's t_s, and /trajectories/<rule>/t too;
   - the initial state in /results/<rule>/truth/samples equals `relmc init --rule <rule> --json` (both velocity
@@ -39,19 +40,29 @@ import h5py
 import numpy as np
 import pandas as pd
 
-MODEL_COLUMNS = ["sample_index", "status", "pos_err_max", "pos_err_rms", "pos_err_final", "pos_err_norm_max",
-                 "pos_err_norm_rms", "pos_err_norm_final", "vel_err_max", "vel_err_rms", "vel_err_final",
-                 "vel_err_norm_max", "vel_err_norm_rms", "vel_err_norm_final"]
-MODEL_UNITS = ["1", "1", "m", "m", "m", "1", "1", "1", "m/s", "m/s", "m/s", "1/s", "1/s", "1/s"]
-TRUTH_UNITS = {"sample_index": "1", "status": "1", "revolutions": "1", "t_stop": "s", "x0": "m", "y0": "m",
-               "z0": "m", "vx0": "m/s", "vy0": "m/s", "vz0": "m/s", "vx0_w": "m/s", "vy0_w": "m/s", "vz0_w": "m/s",
-               "separation0": "m", "d_raan_first": "rad", "d_raan_rate": "rad/rev", "d_arglat_first": "rad",
-               "d_arglat_rate": "rad/rev", "d_mean_anomaly_first": "rad", "d_mean_anomaly_rate": "rad/rev",
-               "along_track_rate": "m/rev", "max_separation_rate": "m/rev"}
+from schema_columns import column_tables
+
+# The documented columns (name, type, units) of each per-sample table: docs/hdf5-schema.md's tables, so that the
+# document is what is checked (schema_columns.py).
+DOC_COLUMNS = column_tables()
 SUMMARY_COLUMNS = ["column", "units", "count", "nonfinite", "excluded", "mean", "rms", "min", "max", "p1", "p5",
                    "p25", "p50", "p75", "p90", "p95", "p99"]
 
 failures = []
+
+
+def documented_columns(ds, table):
+    """The dataset's columns, types and units equal docs/hdf5-schema.md's table (compound dtype, `units` attribute)."""
+    doc = DOC_COLUMNS.get(table)
+    if not check(doc, f"docs/hdf5-schema.md has no column table for {table}"):
+        return
+    names = list(ds.dtype.names)
+    check(names == [n for n, _, _ in doc],
+          f"{ds.name}: columns {names} differ from docs/hdf5-schema.md's {[n for n, _, _ in doc]}")
+    for (n, ty, un), u in zip(doc, ds.attrs["units"]):
+        if n in names:
+            check(str(ds.dtype[n]) == ty, f"{ds.name}: column {n} is {ds.dtype[n]}, docs/hdf5-schema.md says {ty}")
+            check(text(u) == un, f"{ds.name}: column {n} units {text(u)}, docs/hdf5-schema.md says {un}")
 
 
 def check(cond, msg):
@@ -106,6 +117,7 @@ def main(relmc, study_path, path):
         check(int(a["seed"]) == st["study"]["seed"], f"seed {a['seed']}")
         check(text(a["status"]) == "complete", f"status {text(a['status'])!r}")
         # /samples holds the study's inputs exactly (the one fixed sample): the keys' values in the keys' units.
+        documented_columns(f["/samples"], "/samples")
         inp = f["/samples"][0]
         for k in ("a_m", "e", "i_deg", "raan_deg", "argp_deg", "f_deg"):
             check(np.isclose(inp[k], ch[k], rtol=1e-15, atol=0), f"/samples {k} = {inp[k]!r}, study {ch[k]!r}")
@@ -158,9 +170,7 @@ def main(relmc, study_path, path):
 
         for rule in rules:
             tr = pd.DataFrame(f[f"/results/{rule}/truth/samples"][()])
-            u = [text(x) for x in f[f"/results/{rule}/truth/samples"].attrs["units"]]
-            check(list(tr.columns) == list(TRUTH_UNITS), f"{rule}/truth/samples columns {list(tr.columns)}")
-            check(u == list(TRUTH_UNITS.values()), f"{rule}/truth/samples units {u}")
+            documented_columns(f[f"/results/{rule}/truth/samples"], "/results/<rule>/truth/samples")
             check(len(tr) == 1 and tr.status[0] == 0 and tr.sample_index[0] == 0, f"{rule}: truth row {tr}")
             summ = pd.DataFrame(f[f"/results/{rule}/truth/summary"][()])
             check(list(summ.columns) == SUMMARY_COLUMNS, f"{rule}/truth/summary columns {list(summ.columns)}")
@@ -216,8 +226,7 @@ def main(relmc, study_path, path):
                 # Error metrics from the stored trajectories.
                 ds = f[f"/results/{rule}/{model}/samples"]
                 df = pd.DataFrame(ds[()])
-                check(list(df.columns) == MODEL_COLUMNS, f"{rule}/{model}/samples columns")
-                check([text(x) for x in ds.attrs["units"]] == MODEL_UNITS, f"{rule}/{model}/samples units")
+                documented_columns(ds, "/results/<rule>/<model>/samples")
                 ep = np.linalg.norm(r_m - r_truth[0], axis=1)
                 # The truth's velocity in the model's declared convention (docs/studies.md "Velocity conventions"):
                 # an osculating model's frame does not roll, so the truth's is read without its roll,
