@@ -34,7 +34,8 @@ void add_case_options(CLI::App& cmd, case_options& o, bool deputy_required)
     for (const rule_input_info& q : rule_inputs)
         inputs += fmt::format("{}{} ({}, {})", inputs.empty() ? "" : "; ", q.key, q.meaning, q.unit);
     cmd.add_option("--param", o.params, "Rule parameters NAME=VALUE,..: " + inputs);
-    cmd.add_option("--constants", o.preset, "Constants preset: egm2008, hou2012 or zhang2002")->capture_default_str();
+    cmd.add_option("--constants", o.preset, "Constants preset: one of " + constant_preset_names())
+        ->capture_default_str();
     cmd.add_option("--mu", o.mu, "Override the gravitational parameter [m^3/s^2]")->check(domain_check(domains::mu));
     cmd.add_option("--re", o.re, "Override the Earth's equatorial radius [m]")->check(domain_check(domains::r_e));
     cmd.add_option("--j2", o.j2, "Override J2 [-]")->check(domain_check(domains::j2));

@@ -189,13 +189,20 @@ std::vector<double> model_options_from_texts(const keyed_texts& items, const mod
     return values;
 }
 
+std::string constant_preset_names()
+{
+    std::string names;
+    for (const named_constants& p : constant_presets) names += fmt::format("{}{}", names.empty() ? "" : ", ", p.name);
+    return names;
+}
+
 constants resolve_constants(const std::string& preset, std::optional<double> mu, std::optional<double> re,
                             std::optional<double> j2)
 {
     const auto base = constants_preset(preset);
     if (!base)
         throw input_error(
-            fmt::format("--constants: unknown preset '{}' (expected egm2008, hou2012, zhang2002)", preset));
+            fmt::format("--constants: unknown preset '{}' (expected {})", preset, constant_preset_names()));
     constants c = *base;
     auto check = [](const char* flag, double v, const value_domain& d) {
         if (!d.contains(v)) throw input_error(fmt::format("{} {:g}: {}", flag, v, d.reason()));

@@ -74,7 +74,10 @@ using keyed_texts = std::vector<std::pair<std::string, std::string>>;
 // number, any other option's a number (parse_number) in its domain. Messages name --option.
 [[nodiscard]] std::vector<double> model_options_from_texts(const keyed_texts& items, const model_entry& model);
 
-// Constants from a preset name (egm2008, hou2012, zhang2002) and the single overrides mu, re, j2 (each nullopt when
+// The preset names of constant_presets (constants.hpp), comma separated: what --constants takes.
+[[nodiscard]] std::string constant_preset_names();
+
+// Constants from a preset name (constant_presets) and the single overrides mu, re, j2 (each nullopt when
 // not given). Messages name --constants, --mu, --re, --j2.
 [[nodiscard]] constants resolve_constants(const std::string& preset, std::optional<double> mu, std::optional<double> re,
                                           std::optional<double> j2);
