@@ -72,6 +72,10 @@ endif()
 add_test(NAME include_direction COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_include_direction.py
                                         ${PROJECT_SOURCE_DIR})
 set_tests_properties(include_direction PROPERTIES LABELS unit)
+# Every repository path the tree's comments, docs and scripts cite names a file (a move leaves none behind).
+add_test(NAME repo_paths COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_repo_paths.py
+                                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(repo_paths PROPERTIES LABELS unit)
 
 # Every C++ file follows .clang-format (scripts/format.sh --check: one line against the style fails it).
 if(RELMC_CLANG_FORMAT)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# mpirun -np N relmc run gives the bits of one process (docs/cluster.md "MPI runs"; engine/mpi/mpi_runner.hpp): the study of
+# mpirun -np N relmc run gives the bits of one process (docs/cluster.md "MPI runs"; engine/mpi/include/relmc/mpi/mpi_runner.hpp): the study of
 # tests/data/studies/e2e/mpi.toml (12 chunks, e sweep, J2 + Moon truth, trajectories) is run
 #   ref: one process (no mpirun), --threads 1;
 #   np2: mpirun -np 2 --threads 1 (rank 0 writes and computes, rank 1 computes);

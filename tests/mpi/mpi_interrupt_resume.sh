@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Stops, failures and resume under MPI (docs/cluster.md "MPI runs"; engine/mpi/mpi_runner.hpp "Stopping"):
+# Stops, failures and resume under MPI (docs/cluster.md "MPI runs"; engine/mpi/include/relmc/mpi/mpi_runner.hpp "Stopping"):
 #  - SIGTERM to a compute rank (rank 1 of mpirun -np 2) mid-run: every rank stops after its chunks in progress, the
 #    job exits 130, the file is a valid partial one (tests/py/check_partial.py); `--resume` under mpirun -np 4
 #    (another rank count) completes it to the bits of one process;

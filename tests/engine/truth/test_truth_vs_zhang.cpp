@@ -1,5 +1,6 @@
-// Two-body truth (engine/truth.hpp) against Zhang's exact solution (kernels/zhang_exact.hpp), circular chief:
-// docs/targets.md section 2, "two-body truth equals zhang_exact ... to <= 1e-9 of the separation after 10 orbits".
+// Two-body truth (engine/include/relmc/engine/truth/truth.hpp) against Zhang's exact solution
+// (kernels/include/relmc/kernels/models/zhang_exact.hpp), circular chief: docs/targets.md section 2, "two-body truth
+// equals zhang_exact ... to <= 1e-9 of the separation after 10 orbits".
 #include "relmc/engine/truth/truth.hpp"
 #include "relmc/kernels/core/constants.hpp"
 #include "relmc/kernels/models/zhang_exact.hpp"

@@ -1,4 +1,4 @@
-// schweighart_sedwick (kernels/schweighart_sedwick.hpp) against independent references:
+// schweighart_sedwick (kernels/include/relmc/kernels/models/schweighart_sedwick.hpp) against independent references:
 //  - its closed form against a numerical integration (RK4) of the SS equations with the model's own coefficients,
 //    at an exaggerated J2 so that c, q, l are far from their two-body values (the algebra of the solution);
 //  - its cross-track coefficients against finite differences of the two orbit planes precessing at their J2 nodal

@@ -70,7 +70,7 @@ void install_stop_handlers();
 
 [[nodiscard]] run_report run_study(const study& st, const run_options& opt, chunk_sink& sink);
 
-// The pieces run_study is made of, shared with the MPI run loop (engine/mpi/mpi_runner.hpp).
+// The pieces run_study is made of, shared with the MPI run loop (engine/mpi/include/relmc/mpi/mpi_runner.hpp).
 //
 // What a run is to do: the report as it stands before the first new chunk (statistics of the chunks the sink
 // already holds merged in), and the chunks still to compute, in index order (the shard's only).

@@ -18,11 +18,11 @@
 // grid point, to |f - f_c| < 1e-11 rad. The drift estimate of segment j uses the complete windows inside
 // [t_{j-1}, t_j]: from the first window starting at or after t_{j-1} to the last one ending at or before t_j (with
 // K = 1000: windows 0..999 for the first segment, 1001..1999 for the second, ...; eq. (35) N = last - first), through
-// hou_drift_estimate (kernels/hou_loose_control.hpp). Eq. (33) is solved with the chief's osculating elements at
-// t_j; the impulse dv_H (LVLH axes) is added to the deputy's inertial velocity as dcm_HN^T dv_H. There is a maneuver
-// for every j with j K <= R: with R a multiple of K (Hou: 5000 revolutions, one maneuver every 1000, five
-// maneuvers, whose sum reproduces the paper's 0.0944 m/s) the last control point lies just after the end of the
-// grid; the truth is integrated on to reach it, the maneuver is computed and counted, and nothing is integrated
+// hou_drift_estimate (kernels/include/relmc/kernels/rules/hou_loose_control.hpp). Eq. (33) is solved with the chief's
+// osculating elements at t_j; the impulse dv_H (LVLH axes) is added to the deputy's inertial velocity as dcm_HN^T dv_H.
+// There is a maneuver for every j with j K <= R: with R a multiple of K (Hou: 5000 revolutions, one maneuver every
+// 1000, five maneuvers, whose sum reproduces the paper's 0.0944 m/s) the last control point lies just after the end of
+// the grid; the truth is integrated on to reach it, the maneuver is computed and counted, and nothing is integrated
 // after it. The final drift estimate is that of the last segment (the drift the formation had after the previous
 // maneuver; from the last maneuver to the end of the grid when R is not a multiple of K).
 //
