@@ -77,30 +77,31 @@ using lane_set = unsigned;
 inline constexpr lane_set all_lanes = (lane_set{1} << width) - 1;
 static_assert(width <= 8 * sizeof(lane_set));
 
-// The lanes where a <= b (neither NaN).
-[[nodiscard]] inline lane_set lanes_le(vd a, vd b) noexcept
+enum class lane_compare { le, lt };
+
+// The lanes where a <= b (le) or a < b (lt), neither NaN, as mask bits (on AVX-512 the compare's own mask).
+template <lane_compare C> [[nodiscard]] inline lane_set lanes_where(vd a, vd b) noexcept
 {
     lane_set k = 0;
 #if defined(__AVX512F__)
+    constexpr int op = C == lane_compare::le ? _CMP_LE_OQ : _CMP_LT_OQ;
     for (std::size_t h = 0; h < width / 8; ++h)
-        k |= static_cast<lane_set>(_mm512_cmp_pd_mask(half(a, h), half(b, h), _CMP_LE_OQ)) << (8 * h);
+        k |= static_cast<lane_set>(_mm512_cmp_pd_mask(half(a, h), half(b, h), op)) << (8 * h);
 #else
-    for (std::size_t l = 0; l < width; ++l) k |= (a.v[l] <= b.v[l] ? lane_set{1} : lane_set{0}) << l;
+    for (std::size_t l = 0; l < width; ++l)
+        k |= ((C == lane_compare::le ? a.v[l] <= b.v[l] : a.v[l] < b.v[l]) ? lane_set{1} : lane_set{0}) << l;
 #endif
     return k;
 }
 
-// The lanes where a < b (neither NaN).
+// a <= b and a < b.
+[[nodiscard]] inline lane_set lanes_le(vd a, vd b) noexcept
+{
+    return lanes_where<lane_compare::le>(a, b);
+}
 [[nodiscard]] inline lane_set lanes_lt(vd a, vd b) noexcept
 {
-    lane_set k = 0;
-#if defined(__AVX512F__)
-    for (std::size_t h = 0; h < width / 8; ++h)
-        k |= static_cast<lane_set>(_mm512_cmp_pd_mask(half(a, h), half(b, h), _CMP_LT_OQ)) << (8 * h);
-#else
-    for (std::size_t l = 0; l < width; ++l) k |= (a.v[l] < b.v[l] ? lane_set{1} : lane_set{0}) << l;
-#endif
-    return k;
+    return lanes_where<lane_compare::lt>(a, b);
 }
 
 // x in the lanes of k, y in the others.
