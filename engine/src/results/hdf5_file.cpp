@@ -376,11 +376,6 @@ group open_group(hid_t loc, std::string_view path)
     return group(check(H5Gopen2(loc, p.c_str(), H5P_DEFAULT), "H5Gopen2", p));
 }
 
-group require_group(hid_t loc, std::string_view path)
-{
-    return exists(loc, path) ? open_group(loc, path) : create_group(loc, path);
-}
-
 dataset open_dataset(hid_t loc, std::string_view path)
 {
     quiet_errors();

@@ -211,13 +211,6 @@ std::string force_option_violation(const force_option& o, const force_option_val
     return {};
 }
 
-bool needs_epoch(const force_model& fm) noexcept
-{
-    // Drag's exponential model needs no Sun (the atmosphere's rotation is the Earth's rate, not its angle).
-    const bool bulge = fm.drag && (!fm.atmosphere || fm.atmosphere->kind == atmosphere_kind::harris_priester);
-    return fm.gravity_field || bulge || fm.srp || fm.sun || fm.moon;
-}
-
 std::filesystem::path relmc_data_dir()
 {
     if (const char* env = std::getenv("RELMC_DATA_DIR"); env != nullptr && *env != '\0') return env;

@@ -45,11 +45,6 @@ vec3 inertial_from_rotating_velocity(const vec3& r_DC_H, const vec3& v_DC_H, con
     return v_DC_H + omega_HN_H.cross(r_DC_H);
 }
 
-vec3 rotating_from_inertial_velocity(const vec3& r_DC_H, const vec3& w_DC_H, const vec3& omega_HN_H) noexcept
-{
-    return w_DC_H - omega_HN_H.cross(r_DC_H);
-}
-
 namespace {
 
 // The angular velocity whose cross product with rho takes a convention's velocity to the inertial difference.

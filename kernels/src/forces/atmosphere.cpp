@@ -73,11 +73,4 @@ double density(const atmosphere_model& m, const vec3& r_N, const vec3& e_sun_N) 
     return density_lanes<double>(m, rc, rh, es).rho_C;
 }
 
-double density_difference(const atmosphere_model& m, const vec3& r_C_N, const vec3& rho_N, const vec3& e_sun_N) noexcept
-{
-    const double rc[3] = {r_C_N.x(), r_C_N.y(), r_C_N.z()}, rh[3] = {rho_N.x(), rho_N.y(), rho_N.z()};
-    const double es[3] = {e_sun_N.x(), e_sun_N.y(), e_sun_N.z()};
-    return density_lanes<double>(m, rc, rh, es).d_rho;
-}
-
 } // namespace relmc

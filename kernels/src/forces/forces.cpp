@@ -248,12 +248,6 @@ vec3 moon_position(const moon_model& m, double mu_earth, double t) noexcept
     return m.radius * vec3(cu, su * std::cos(m.inclination), su * std::sin(m.inclination));
 }
 
-double encke_f(double q) noexcept
-{
-    const double s = std::sqrt(1.0 + q);
-    return encke_f_t<double>(q, (1.0 + q) * s);
-}
-
 vec3 accel_two_body(double mu, const vec3& r_N) noexcept
 {
     return -mu / (r_N.squaredNorm() * r_N.norm()) * r_N;

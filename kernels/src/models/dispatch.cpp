@@ -49,11 +49,6 @@ std::string option_value_text(const model_option& o, double v)
     return std::string(buf, r.ptr);
 }
 
-bool model_needs(const model_entry& m, model_input q) noexcept
-{
-    return std::find(m.needs.begin(), m.needs.end(), q) != m.needs.end();
-}
-
 std::string option_names(const model_entry& m)
 {
     std::string s;

@@ -255,18 +255,6 @@ zhang_exact_coefficients zhang_exact_coefficients_of(double mu, double r0_ref, c
     return z;
 }
 
-state6 zhang_exact_propagate(double mu, double r0_ref, const state6& rel0_H, double t) noexcept
-{
-    elements ref;
-    ref.a = r0_ref;
-    return simd::run_scalar<zhang_exact_block>(constants{mu, 0.0, 0.0}, ref, rel0_H, t);
-}
-
-state6 zhang_exact_propagate_extended(double mu, double r0_ref, const state6& rel0_H, double t) noexcept
-{
-    return propagate_ld(mu, r0_ref, rel0_H, t);
-}
-
 constexpr model_entry zhang_exact_model{
     "zhang_exact",
     "Zhang et al. 2002 Theorem 1 / Corollary 1, eqs (6)-(8), with omega_r t in (8a) (erratum 1)",

@@ -106,8 +106,6 @@ std::size_t close_all_files() noexcept;
 // Create a group, with the intermediate groups.
 [[nodiscard]] group create_group(hid_t loc, std::string_view path);
 [[nodiscard]] group open_group(hid_t loc, std::string_view path);
-// Open if it exists, create otherwise.
-[[nodiscard]] group require_group(hid_t loc, std::string_view path);
 [[nodiscard]] dataset open_dataset(hid_t loc, std::string_view path);
 // Remove a link if it exists (the space is not reclaimed in the file).
 void unlink_if_exists(hid_t loc, std::string_view path);

@@ -61,9 +61,6 @@ struct force_settings {
 // Checks a value against an option: the message of the first violation, or "" if it is allowed.
 [[nodiscard]] std::string force_option_violation(const force_option& o, const force_option_value& v);
 
-// Forces that need [truth] epoch (the Earth's orientation or the Sun and Moon).
-[[nodiscard]] bool needs_epoch(const force_model& fm) noexcept;
-
 // The folder of the coefficient files shipped with relmc: $RELMC_DATA_DIR, else the source tree's data/, else
 // share/relmc/data of an installed relmc.
 [[nodiscard]] std::filesystem::path relmc_data_dir();

@@ -210,8 +210,6 @@ inline constexpr double equatorial_margin_deg = 1.0;
 [[nodiscard]] std::string_view choice_name(const model_option& o, double v) noexcept;
 // Value v of option o as text: a choice option's name, else the shortest decimal that reads back to v.
 [[nodiscard]] std::string option_value_text(const model_option& o, double v);
-// Whether model m reads the per-lane input q.
-[[nodiscard]] bool model_needs(const model_entry& m, model_input q) noexcept;
 
 // Lanes per block of the batch kernels (vector_math.hpp): batches are evaluated in blocks of this many lanes.
 inline constexpr std::size_t prediction_block_lanes = 16;

@@ -59,10 +59,8 @@ struct lvlh_frame {
 // Frame of a two-body chief given by elements.
 [[nodiscard]] lvlh_frame lvlh_from_elements(const elements& chief, double mu) noexcept;
 
-// omega_HN_H x r_DC_H added to a rotating-frame rate gives the inertial difference, and vice versa.
+// omega_HN_H x r_DC_H added to a rotating-frame rate gives the inertial difference.
 [[nodiscard]] vec3 inertial_from_rotating_velocity(const vec3& r_DC_H, const vec3& v_DC_H,
-                                                   const vec3& omega_HN_H) noexcept;
-[[nodiscard]] vec3 rotating_from_inertial_velocity(const vec3& r_DC_H, const vec3& w_DC_H,
                                                    const vec3& omega_HN_H) noexcept;
 // Whole relative state [r_DC_H, velocity] from one convention to another, omega_HN_H the frame's true rate
 // (the osculating rate is its z component alone). The velocity changes by (Omega_from - Omega_to) x r_DC_H with

@@ -78,8 +78,4 @@ struct harris_priester_table {
 // Density at r [kg/m^3]; e_sun_N the Sun's unit vector (used by Harris-Priester only).
 [[nodiscard]] double density(const atmosphere_model& m, const vec3& r_N, const vec3& e_sun_N) noexcept;
 
-// rho(r_C + rho) - rho(r_C) without cancellation (forms of kernels/src/forces/atmosphere_lanes.hpp) [kg/m^3].
-[[nodiscard]] double density_difference(const atmosphere_model& m, const vec3& r_C_N, const vec3& rho_N,
-                                        const vec3& e_sun_N) noexcept;
-
 } // namespace relmc

@@ -134,9 +134,6 @@ struct spacecraft_pair {
 // about +X, i.e. R (cos u, sin u cos i, sin u sin i) with u = phase + rate t.
 [[nodiscard]] vec3 moon_position(const moon_model& m, double mu_earth, double t) noexcept;
 
-// F(q) = (1 + q)^{3/2} - 1 without cancellation for small q (q > -1).
-[[nodiscard]] double encke_f(double q) noexcept;
-
 // Single-force accelerations of a body at r (N frame).
 [[nodiscard]] vec3 accel_two_body(double mu, const vec3& r_N) noexcept;
 [[nodiscard]] vec3 accel_j2(const constants& c, const vec3& r_N) noexcept;

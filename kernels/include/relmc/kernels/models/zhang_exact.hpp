@@ -49,17 +49,13 @@ struct zhang_exact_coefficients {
 [[nodiscard]] zhang_exact_coefficients zhang_exact_coefficients_of(double mu, double r0_ref,
                                                                    const state6& rel0_H) noexcept;
 
-// Corollary 1 for a reference orbit of radius r0_ref [m]: the relative state t seconds after rel0_H.
-[[nodiscard]] state6 zhang_exact_propagate(double mu, double r0_ref, const state6& rel0_H, double t) noexcept;
-// The same formulas evaluated in long double (see the accuracy note above); result rounded to double.
-[[nodiscard]] state6 zhang_exact_propagate_extended(double mu, double r0_ref, const state6& rel0_H, double t) noexcept;
-
 // Registry entry of the model `zhang_exact` (models.hpp): R0 = chief0.a; the chief is taken as circular (chief0.e and
 // the angles do not enter: about a circular reference the relative motion does not depend on the orbit's orientation or
 // phase).
 extern const model_entry zhang_exact_model;
 
-// Long double version of the model's map (the tests' reference).
+// The model's map evaluated in long double (see the accuracy note above), rounded to double: the precision reference
+// of tests/kernels/models/test_zhang_exact.cpp and tests/engine/truth/test_truth_vs_zhang.cpp.
 [[nodiscard]] state6 zhang_exact_predict_extended(const constants& c, const elements& chief0, const state6& rel0_H,
                                                   double t) noexcept;
 
