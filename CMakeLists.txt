@@ -75,8 +75,13 @@ file(GLOB_RECURSE RELMC_ENGINE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/e
 add_library(relmc_engine STATIC ${RELMC_ENGINE_SOURCES})
 add_library(relmc::engine ALIAS relmc_engine)
 set_target_properties(relmc_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME relmc_engine)
-# sqrt without errno lets the truth's per-lane loops (error weights) vectorize; nothing in relmc reads errno.
-set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth/truth.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# sqrt without errno lets the truth's per-lane loops (CVODE's error weights and root functions) vectorize; nothing in
+# relmc reads errno. The flag decides their bits: every source of the former truth.cpp keeps it (its front, the
+# tolerance calibration, the CVODE back-end).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth/truth.cpp
+                            ${PROJECT_SOURCE_DIR}/engine/src/truth/truth_calibration.cpp
+                            ${PROJECT_SOURCE_DIR}/engine/src/truth/truth_cvode.cpp PROPERTIES COMPILE_OPTIONS
+                            -fno-math-errno)
 # The Runge-Kutta-Nystrom chunk loops (16 lanes a component): full-width vectors where the machine has them (GCC prefers 256-bit
 # vectors on AVX-512 machines unless told; a no-op without AVX-512).
 set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth/truth_nystrom.cpp PROPERTIES COMPILE_OPTIONS

@@ -43,9 +43,9 @@ enum class event_phase : unsigned char { none, land, cross };
 // Near a contact of the conical shadow (shadow_events::near_contact) the forces behave as d^(3/2) in the distance d
 // from it, the error estimates, built for smooth forces, no longer overstate the error (the RKN 8(6)'s 6th-order
 // estimate is then as large as its 8th-order solution's error), and each step near it errs by its whole tolerance:
-// the tolerances there are divided by this factor (the RKN 8(6)'s 300 times DOP853's, as its calibration in truth.cpp),
-// floored at the rounding limits (floored_tolerance_factor). Calibrated on the two-body + srp day of
-// tests/engine/study/test_truth_forces.cpp, error / separation at accuracy 1e-9: without it RKN 8(6) 1.3e-7,
+// the tolerances there are divided by this factor (the RKN 8(6)'s 300 times DOP853's, as its calibration in
+// truth_calibration.cpp), floored at the rounding limits (floored_tolerance_factor). Calibrated on the two-body + srp
+// day of tests/engine/study/test_truth_forces.cpp, error / separation at accuracy 1e-9: without it RKN 8(6) 1.3e-7,
 // DOP853 1.6e-8; DOP853 with 30: 5.9e-10, with 300: 1.8e-11; RKN 8(6) with 1000: 6e-11, with 9000: 2.2e-12. CVODE's
 // tolerances reach the floor first (at accuracy 1e-9 the factor is capped at ~4): 1.4e-9, and 4.5e-10 at accuracy
 // 1e-12.
@@ -54,7 +54,7 @@ enum class event_phase : unsigned char { none, land, cross };
     return i == truth_integrator::rkn86 ? 9000.0 : 300.0;
 }
 // A factor f [-] on a lane's tolerances rtol, rtol_chief [-] that keeps them at or above the rounding limits (1e-15
-// relative state, 1e-16 chief: truth.cpp), and at least 1.
+// relative state, 1e-16 chief: truth_calibration.cpp), and at least 1.
 [[nodiscard]] inline double floored_tolerance_factor(double f, double rtol, double rtol_chief) noexcept
 {
     return std::max(1.0, std::min({f, rtol / 1e-15, rtol_chief / 1e-16}));

@@ -5,6 +5,8 @@
 #include "relmc/kernels/core/elements.hpp"
 #include "relmc/kernels/elements/lvlh.hpp"
 
+#include "truth/truth_lanes.hpp"
+
 #include <cmath>
 #include <limits>
 
@@ -13,13 +15,6 @@ namespace relmc {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-bool finite6(soa_cview v, std::size_t i) noexcept
-{
-    for (std::size_t j = 0; j < 6; ++j)
-        if (!std::isfinite(v.at(j, i))) return false;
-    return true;
-}
 
 } // namespace
 

@@ -475,9 +475,9 @@ template <const nystrom_method& M> class chunk_runner {
     shadow_events events_{fm_};
     static constexpr truth_integrator method_id =
         &M == &rkn86_method ? truth_integrator::rkn86 : truth_integrator::dop853;
-    // Forces the RKN 8(6)'s calibration (truth.cpp, on two-body, J2 and the Moon) does not cover, where its 8th-order
-    // solution's error is no longer far below its 6th-order estimate, divide its tolerances by a factor (floored at
-    // the rounding limits, floored_tolerance_factor), measured against DOP853 and CVODE at accuracy 1e-12
+    // Forces the RKN 8(6)'s calibration (truth_calibration.cpp, on two-body, J2 and the Moon) does not cover, where its
+    // 8th-order solution's error is no longer far below its 6th-order estimate, divide its tolerances by a factor
+    // (floored at the rounding limits, floored_tolerance_factor), measured against DOP853 and CVODE at accuracy 1e-12
     // (tests/engine/study/test_truth_forces.cpp, error / separation at accuracy 1e-9):
     //  - velocity-dependent forces (drag), which reach it through stage velocities of order S at stage S
     //    (nystrom_method.hpp): 1000 (1 day at 500 km, exponential atmosphere, 1 km: 5.8e-9 without, 1.1e-9 with 30,

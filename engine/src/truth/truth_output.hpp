@@ -1,4 +1,4 @@
-// The truth's output at the output times, shared by every integrator (truth.cpp's CVODE path and truth_nystrom.cpp):
+// The truth's output at the output times, shared by every integrator (truth_cvode.cpp and truth_nystrom.cpp):
 // the chief's and the relative inertial states, and the relative state on the chief's LVLH axes in both velocity
 // conventions. One writer, so that the integrators' outputs differ only by their integration error.
 #pragma once

@@ -104,7 +104,7 @@ struct truth_tolerances {
 // osculating eccentricity at t = 0 (clamped to 0.9), an envelope fitted to the measured error growth of both
 // integrators (tests/engine/truth/test_truth_accuracy.cpp). The tolerances are floored at the integrator's floors
 // (truth_tolerances: DOP853 and CVODE 1e-16 chief and 1e-15 relative state, where double rounding is the limit; the RKN
-// 8(6) 300 times that, where it reaches the same accuracy, truth.cpp).
+// 8(6) 300 times that, where it reaches the same accuracy, truth_calibration.cpp).
 struct lane_tolerances {
     double rtol = 0.0;       //!< [-] relative state
     double rtol_chief = 0.0; //!< [-] chief
