@@ -21,7 +21,9 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   find_package(ERFA REQUIRED) # relmc::erfa: the epoch and ephemerides the study parser configures forces with
   file(GLOB_RECURSE kernel_sources ${root}/kernels/src/*.cpp)
   set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
-  add_library(relmc_fuzz_parsers STATIC ${kernel_sources} ${root}/engine/src/study/study.cpp ${root}/engine/src/study/truth_integrator.cpp
+  add_library(relmc_fuzz_parsers STATIC ${kernel_sources} ${root}/engine/src/study/study.cpp
+              ${root}/engine/src/study/study_parameters.cpp ${root}/engine/src/study/study_models_truth.cpp
+              ${root}/engine/src/study/truth_integrator.cpp
               ${root}/engine/src/study/truth_forces.cpp
               ${root}/engine/src/study/parameter.cpp ${root}/engine/src/study/domains.cpp ${root}/engine/src/evaluate/case_values.cpp
               ${root}/engine/src/study/input_file.cpp
