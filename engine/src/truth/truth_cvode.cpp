@@ -320,11 +320,11 @@ void truth_propagator::impl::write_output(const double* Y, std::span<const std::
     writer.flush();
 }
 
-void truth_propagator::impl::run(std::span<const std::size_t> lanes, const std::vector<double>& y0,
-                                 std::span<const double> t, truth_batch_result& out)
+truth_propagator::impl::solver& truth_propagator::impl::load_system(std::span<const std::size_t> lanes,
+                                                                    const std::vector<double>& y0,
+                                                                    std::span<const double> t, truth_batch_result& out)
 {
     const std::size_t n = lanes.size(), N = out.n;
-    if (n == 0) return;
     solver& s = get_solver(n);
     nb = n;
     frozen.assign(n, 0);
@@ -359,6 +359,16 @@ void truth_propagator::impl::run(std::span<const std::size_t> lanes, const std::
                 out.t_stop[lanes[i]] = 0.0;
             }
     }
+    return s;
+}
+
+void truth_propagator::impl::run(std::span<const std::size_t> lanes, const std::vector<double>& y0,
+                                 std::span<const double> t, truth_batch_result& out)
+{
+    const std::size_t n = lanes.size();
+    if (n == 0) return;
+    solver& s = load_system(lanes, y0, t, out);
+    double* Y = N_VGetArrayPointer(s.y.get());
     void* m = s.mem.get();
     const double t_end = t.back();
     double tcur = 0.0;

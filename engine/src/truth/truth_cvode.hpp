@@ -94,6 +94,12 @@ struct truth_propagator::impl {
     void write_output(const double* Y, std::span<const std::size_t> lanes, double tk, std::size_t k,
                       truth_batch_result& out) const;
 
+    // Load the lanes `lanes` of the call (initial states y0: 12 x N SoA over all N lanes of out) as the current system
+    // into the solver of its size: its state, spacecraft coefficients and per-lane tolerances (to t.back()); a lane
+    // that starts below the surface is flagged an impact at t = 0 and frozen.
+    solver& load_system(std::span<const std::size_t> lanes, const std::vector<double>& y0, std::span<const double> t,
+                        truth_batch_result& out);
+
     // Integrate the lanes `lanes` of the call (initial states y0: 12 x N SoA over all N lanes of out) as one system.
     // If CVODE fails, each lane of a system of several is run again alone; a lane that fails alone is flagged
     // solver_failure, its outputs NaN from the failed one on.
