@@ -22,6 +22,39 @@ constexpr std::int64_t digit_base = std::int64_t{1} << 32;
 // well under 1e-4 of the adds it follows.
 constexpr std::uint32_t pending_limit = std::uint32_t{1} << 20;
 
+// A double as the accumulator adds it: for a finite nonzero x, the limb index of its lowest digit and its three
+// 32-bit digits, negated when x is (adding -d is subtracting d: the same limb integers); for a NaN or an infinity,
+// its special_ bit (4 NaN, 1 +inf, 2 -inf); for +-0, nothing.
+struct split_double {
+    enum { zero, finite, special } kind;
+    int limb;
+    std::int64_t d0, d1, d2;
+    std::uint8_t special_bit;
+};
+
+[[gnu::always_inline]] inline split_double split(double x, int bit0_exponent) noexcept
+{
+    const auto bits = std::bit_cast<std::uint64_t>(x);
+    const auto biased = static_cast<int>((bits >> 52) & 0x7ff);
+    std::uint64_t mant = bits & mantissa_mask;
+    const bool negative = (bits >> 63) != 0;
+    if (biased == 0x7ff)
+        return {split_double::special, 0, 0, 0, 0, static_cast<std::uint8_t>(mant != 0 ? 4 : negative ? 2 : 1)};
+    int e = -1074; // exponent of the mantissa's unit bit
+    if (biased != 0) {
+        mant |= std::uint64_t{1} << 52;
+        e = biased - 1075;
+    }
+    if (mant == 0) return {split_double::zero, 0, 0, 0, 0, 0};
+    const int pos = e - bit0_exponent;                    // >= 14
+    const u128 v = static_cast<u128>(mant) << (pos & 31); // < 2^85
+    const auto d0 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v) & digit_mask);
+    const auto d1 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v >> 32) & digit_mask);
+    const auto d2 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v >> 64));
+    return negative ? split_double{split_double::finite, pos >> 5, -d0, -d1, -d2, 0}
+                    : split_double{split_double::finite, pos >> 5, d0, d1, d2, 0};
+}
+
 } // namespace
 
 // ---------------------------------------------------------------------------------------------------------
@@ -29,43 +62,17 @@ constexpr std::uint32_t pending_limit = std::uint32_t{1} << 20;
 
 void exact_sum::add(double x)
 {
-    const auto bits = std::bit_cast<std::uint64_t>(x);
-    const auto biased = static_cast<int>((bits >> 52) & 0x7ff);
-    std::uint64_t mant = bits & mantissa_mask;
-    const bool negative = (bits >> 63) != 0;
-    if (biased == 0x7ff) {
-        if (mant != 0)
-            special_ |= 4;
-        else
-            special_ |= negative ? 2 : 1;
-        return;
-    }
-    int e = -1074; // exponent of the mantissa's unit bit
-    if (biased != 0) {
-        mant |= std::uint64_t{1} << 52;
-        e = biased - 1075;
-    }
-    if (mant == 0) return;
-    const int pos = e - bit0_exponent; // >= 14
-    const int k = pos >> 5;
-    const int s = pos & 31;
-    const u128 v = static_cast<u128>(mant) << s; // < 2^85
-    const auto d0 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v) & digit_mask);
-    const auto d1 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v >> 32) & digit_mask);
-    const auto d2 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v >> 64));
+    const split_double d = split(x, bit0_exponent);
+    if (d.kind == split_double::special) special_ |= d.special_bit;
+    if (d.kind != split_double::finite) return;
+    const int k = d.limb;
     // One limb above the three touched ones takes the carries of the next normalization. The window usually holds
     // them already (values of one metric span few binades): cover() only when it does not.
     if (k < first_ || k + 3 >= first_ + static_cast<int>(limb_.size())) cover(k, k + 3);
     std::int64_t* l = limb_.data() + (k - first_);
-    if (negative) {
-        l[0] -= d0;
-        l[1] -= d1;
-        l[2] -= d2;
-    } else {
-        l[0] += d0;
-        l[1] += d1;
-        l[2] += d2;
-    }
+    l[0] += d.d0;
+    l[1] += d.d1;
+    l[2] += d.d2;
     if (++pending_ >= pending_limit) normalize();
 }
 
@@ -88,42 +95,16 @@ void exact_sum::add(std::span<const double> xs)
         run = -1;
     };
     for (const double x : xs) {
-        const auto bits = std::bit_cast<std::uint64_t>(x);
-        const auto biased = static_cast<int>((bits >> 52) & 0x7ff);
-        std::uint64_t mant = bits & mantissa_mask;
-        const bool negative = (bits >> 63) != 0;
-        if (biased == 0x7ff) {
-            if (mant != 0)
-                special_ |= 4;
-            else
-                special_ |= negative ? 2 : 1;
-            continue;
-        }
-        int e = -1074;
-        if (biased != 0) {
-            mant |= std::uint64_t{1} << 52;
-            e = biased - 1075;
-        }
-        if (mant == 0) continue;
-        const int pos = e - bit0_exponent;
-        const int k = pos >> 5;
-        const u128 v = static_cast<u128>(mant) << (pos & 31);
-        const auto d0 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v) & digit_mask);
-        const auto d1 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v >> 32) & digit_mask);
-        const auto d2 = static_cast<std::int64_t>(static_cast<std::uint64_t>(v >> 64));
-        if (k != run) {
+        const split_double d = split(x, bit0_exponent);
+        if (d.kind == split_double::special) special_ |= d.special_bit;
+        if (d.kind != split_double::finite) continue;
+        if (d.limb != run) {
             flush();
-            run = k;
+            run = d.limb;
         }
-        if (negative) {
-            a0 -= d0;
-            a1 -= d1;
-            a2 -= d2;
-        } else {
-            a0 += d0;
-            a1 += d1;
-            a2 += d2;
-        }
+        a0 += d.d0;
+        a1 += d.d1;
+        a2 += d.d2;
         if (++pending_ >= pending_limit) {
             flush();
             normalize();
