@@ -5,8 +5,9 @@
 #   (none)    rewrite every file in place (make target `format`)
 #   --check   change nothing; list each file that differs from the style and exit 1 if any does (target
 #             `format-check`, ctest format_check, so `make test` and CI fail on an unformatted file)
-# The files: every tracked *.cpp / *.hpp of the repository (git ls-files), or, outside a git checkout, those below
-# kernels/ engine/ tests/ bench/ fuzz/ python/. Third-party code is not in the tree.
+# The files: every *.cpp / *.hpp of the repository that git tracks or would (git ls-files, new files not yet added
+# too), or, outside a git checkout, those below kernels/ engine/ tests/ bench/ fuzz/ python/. Third-party code is
+# not in the tree.
 set -euo pipefail
 check=0
 if [[ "${1:-}" == "--check" ]]; then check=1; shift; fi
@@ -14,7 +15,8 @@ clang_format="${1:-clang-format}"
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$src"
 if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
-    mapfile -d '' files < <(git ls-files -z -- '*.cpp' '*.hpp')
+    # tracked files and new ones not yet added (untracked, not ignored): a new file is checked before its commit
+    mapfile -d '' files < <(git ls-files -z --cached --others --exclude-standard -- '*.cpp' '*.hpp')
 else
     mapfile -d '' files < <(find kernels engine tests bench fuzz python -name '*.[ch]pp' -print0 | sort -z)
 fi

@@ -17,7 +17,7 @@ namespace relmc {
 
 namespace {
 
-// The study's [chief] keys (domains.hpp), in the order of chief_from_ordered.
+// The study's [chief] keys (domains.hpp), in the order of elements: a, e, i, raan, argp, f.
 constexpr std::array<std::pair<const char*, param_id>, 6> chief_keys{{{"a_m", param_id::a},
                                                                       {"e", param_id::e},
                                                                       {"i_deg", param_id::i},
@@ -119,14 +119,6 @@ elements chief_from_values(const keyed_values& items, const constants& c)
     return checked_chief({*given[0], *given[1], given[2].value_or(0.0) * deg, given[3].value_or(0.0) * deg,
                           given[4].value_or(0.0) * deg, given[5].value_or(0.0) * deg},
                          c);
-}
-
-elements chief_from_ordered(const std::array<double, 6>& v, const constants& c)
-{
-    for (std::size_t q = 0; q < 6; ++q)
-        if (!param_domain(chief_keys[q].second).contains(v[q]))
-            (void)check_in_domain("--chief", chief_keys[q].first, v[q], param_domain(chief_keys[q].second));
-    return checked_chief({v[0], v[1], v[2] * deg, v[3] * deg, v[4] * deg, v[5] * deg}, c);
 }
 
 double check_deputy_component(std::size_t j, double v)

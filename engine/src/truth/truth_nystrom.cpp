@@ -4,6 +4,7 @@
 #include "truth/nystrom_dop853.hpp"
 #include "truth/nystrom_rkn86.hpp"
 #include "truth/shadow_events.hpp"
+#include "truth/truth_lanes.hpp"
 
 #include "truth/truth_output.hpp"
 
@@ -24,7 +25,6 @@ namespace relmc {
 namespace {
 
 constexpr std::size_t W = nystrom_chunk_lanes;
-constexpr std::size_t nvar = 12;
 
 // Rows of a state: chief position 0..2, chief velocity 3..5, relative position 6..8, relative velocity 9..11; the
 // accelerations F of a stage: chief 0..2, deputy minus chief 3..5. Position-type variable p = 3 b + j (body b: 0

@@ -56,8 +56,6 @@ inline constexpr std::array<const char*, 6> deputy_keys{"x_m", "y_m", "z_m", "vx
 // Chief from a_m, e, i_deg, raan_deg, argp_deg, f_deg (a_m and e required, angles default to 0). Every element in
 // its study domain (domains.hpp), and the perigee a (1 - e) above the surface r_e. Messages name --chief.
 [[nodiscard]] elements chief_from_values(const keyed_values& items, const constants& c);
-// The same for values known to be the six keys in that order (the Python module's per-lane chiefs): no lookups.
-[[nodiscard]] elements chief_from_ordered(const std::array<double, 6>& a_e_i_raan_argp_f_deg, const constants& c);
 
 // Deputy components by key (deputy_keys); absent ones are nullopt. Each in its domain. Messages name --deputy.
 using deputy_components = std::array<std::optional<double>, 6>;
