@@ -13,6 +13,8 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numeric>
+#include <span>
 
 namespace relmc {
 
@@ -268,19 +270,16 @@ struct pending_series {
     }
     void flush(time_series_accumulator& into)
     {
-        std::vector<std::size_t> lanes;
-        lanes.reserve(group.size());
-        std::vector<bool> done(group.size(), false);
-        for (std::size_t j0 = 0; j0 < group.size(); ++j0) {
-            if (done[j0]) continue;
-            lanes.clear();
-            for (std::size_t j = j0; j < group.size(); ++j) {
-                if (!done[j] && group[j] == group[j0]) {
-                    lanes.push_back(j);
-                    done[j] = true;
-                }
-            }
-            into.add_series_of(values, lanes, group[j0]);
+        // Each sweep point's lanes in the order they came (add_series_of of a group), the groups one after another
+        // (independent accumulators: their order does not matter).
+        std::vector<std::size_t> order(group.size());
+        std::iota(order.begin(), order.end(), std::size_t{0});
+        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return group[a] < group[b]; });
+        for (auto run = order.begin(); run != order.end();) {
+            const auto end = std::find_if(run, order.end(), [&](std::size_t j) { return group[j] != group[*run]; });
+            into.add_series_of(values, std::span<const std::size_t>(&*run, static_cast<std::size_t>(end - run)),
+                               group[*run]);
+            run = end;
         }
         values.clear();
         group.clear();

@@ -19,11 +19,11 @@ namespace relmc {
 
 scalar_accumulator::scalar_accumulator(int precision_bits) : sketch_(precision_bits) {}
 
-void scalar_accumulator::add(double x)
+bool scalar_accumulator::admit(double& x)
 {
     if (!std::isfinite(x)) {
         ++nonfinite_;
-        return;
+        return false;
     }
     if (x == 0.0) x = 0.0; // -0.0 -> +0.0, so that min/max do not depend on the order of +-0
     if (count_ == 0) {
@@ -34,9 +34,15 @@ void scalar_accumulator::add(double x)
         max_ = std::max(max_, x);
     }
     ++count_;
+    sketch_.add(x);
+    return true;
+}
+
+void scalar_accumulator::add(double x)
+{
+    if (!admit(x)) return;
     sum_.add(x);
     sumsq_.add(x * x);
-    sketch_.add(x);
 }
 
 void scalar_accumulator::add(std::span<const double> xs)
@@ -49,20 +55,7 @@ void scalar_accumulator::add(std::span<const double> xs)
         std::size_t m = 0;
         for (std::size_t i = i0; i < i0 + n; ++i) {
             double x = xs[i];
-            if (!std::isfinite(x)) {
-                ++nonfinite_;
-                continue;
-            }
-            if (x == 0.0) x = 0.0; // -0.0 -> +0.0 (add(x))
-            if (count_ == 0) {
-                min_ = x;
-                max_ = x;
-            } else {
-                min_ = std::min(min_, x);
-                max_ = std::max(max_, x);
-            }
-            ++count_;
-            sketch_.add(x);
+            if (!admit(x)) continue;
             finite[m] = x;
             squares[m] = x * x;
             ++m;

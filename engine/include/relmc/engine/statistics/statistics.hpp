@@ -219,6 +219,9 @@ class scalar_accumulator {
     // The value of order statistic k (1 <= k <= count_): min or max at the ends (exact), else the sketch's
     // representative `sketched` clamped to [min, max].
     [[nodiscard]] double value_of_rank(std::uint64_t k, double sketched) const noexcept;
+    // Everything add(x) does but the two sums: false (and counted) for a non-finite x; else x with -0.0 made +0.0,
+    // in min, max, count and the sketch. The caller adds x and x^2 to the sums, one at a time or a span at a time.
+    [[nodiscard]] bool admit(double& x);
 
     std::uint64_t count_ = 0;
     std::uint64_t nonfinite_ = 0;
