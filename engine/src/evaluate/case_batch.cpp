@@ -62,27 +62,6 @@ template <class MakeState, class Body> void for_blocks(std::size_t blocks, int t
     if (failure) std::rethrow_exception(failure);
 }
 
-// One lane's states at its m outputs into the (n, m, 6) arrays; state(k) gives output k in the rotating convention
-// of the propagator, inertial_of(k, state) its inertial-difference form.
-template <class State, class Inertial>
-case_status store_lane(std::size_t i, std::size_t m, State state, Inertial inertial_of, const case_outputs& out)
-{
-    const std::span<double> rotating = out.rotating, inertial = out.inertial;
-    bool finite = true;
-    for (std::size_t k = 0; k < m; ++k) {
-        const state6 s = state(k);
-        finite = finite && s.allFinite();
-        const std::size_t at = (i * m + k) * 6;
-        if (!rotating.empty())
-            for (std::size_t j = 0; j < 6; ++j) rotating[at + j] = s[static_cast<Eigen::Index>(j)];
-        if (!inertial.empty()) {
-            const state6 w = inertial_of(k, s);
-            for (std::size_t j = 0; j < 6; ++j) inertial[at + j] = w[static_cast<Eigen::Index>(j)];
-        }
-    }
-    return finite ? case_status::ok : case_status::not_finite;
-}
-
 // A model's per-lane inputs (a drag model's derivatives) for lanes [i0, i0 + nb) into `in` (needs.size() x nb),
 // lane by lane as relmc propagate computes them; false (in empty) when the model reads none under these options.
 bool block_lane_inputs(const case_setup& s, std::span<const initial_relative_state> rel0, const propagator_choice& with,
@@ -102,10 +81,12 @@ bool block_lane_inputs(const case_setup& s, std::span<const initial_relative_sta
     return !in.empty();
 }
 
-// A block's predictions (6 k + j) nb + q -> ((i0 + q) m + k) 6 + j of the lane-major output: a transposition of the
-// (6 m) x nb rows into nb lanes of 6 m contiguous values, in tiles of 8 lanes (one cache line of each row read) x 64
-// rows (each lane's 512 bytes written in order), so that every write streams. Writing 16 lanes one value each in
-// turn (stride 6 m doubles) was 14 % of relmc.propagate's CPU time for yamanaka_ankersen 1e5 x 100 (perf).
+// A block's states (a model's predictions, the truth's rel_H or rel_w_H) (6 k + j) nb + q -> ((i0 + q) m + k) 6 + j
+// of the lane-major output: a transposition of the (6 m) x nb rows into nb lanes of 6 m contiguous values, in tiles
+// of 8 lanes (one cache line of each row read) x 64 rows (each lane's 512 bytes written in order), so that every
+// write streams. Writing 16 lanes one value each in turn (stride 6 m doubles) was 14 % of relmc.propagate's CPU time
+// for yamanaka_ankersen 1e5 x 100 (perf); the truth's lane-by-lane gather of state6 values, 4.6 % of its call
+// against 1.4 % for the C++ baseline's plain copy (perf, bench/python/bench_python.py's truth case).
 void store_block(std::span<const double> pred, std::size_t i0, std::size_t nb, std::size_t m, std::span<double> to)
 {
     constexpr std::size_t lanes = 8, rows = 64;
@@ -234,11 +215,11 @@ void propagate_truth(const case_setup& s, std::span<const initial_relative_state
             }
             const output_grid g = grid.per_lane() ? output_grid{grid.times.subspan(i0 * m, nb * m), m} : grid;
             w.prop.propagate({w.el, nb}, {w.r0, nb}, g, w.tr, mode, coefficients ? soa_cview{w.sc, nb} : soa_cview{});
+            // The lane's status is the truth's (a lane stopped early is NaN from there on, set_nan_from).
+            if (!out.rotating.empty()) store_block(w.tr.rel_H, i0, nb, m, out.rotating);
+            if (!out.inertial.empty()) store_block(w.tr.rel_w_H, i0, nb, m, out.inertial);
             for (std::size_t q = 0; q < nb; ++q) {
                 const std::size_t i = i0 + q;
-                (void)store_lane(
-                    i, m, [&](std::size_t k) { return w.tr.lane(w.tr.rel_H, k, q); },
-                    [&](std::size_t k, const state6&) { return w.tr.lane(w.tr.rel_w_H, k, q); }, out);
                 if (!out.status.empty())
                     out.status[i] = static_cast<case_status>(static_cast<std::uint8_t>(w.tr.status[q]));
                 if (!out.t_stop.empty()) out.t_stop[i] = w.tr.t_stop[q];
