@@ -3,7 +3,8 @@
 # (same chief, constants, rule and J2 truth; 100 revolutions with a maneuver every 25; two deputy positions).
 # Checks the HDF5 control tables with h5py: 4 maneuver slots per sample, all applied, at the chief's f = 30 deg
 # passage after each 25 revolutions, |dv| the norm of its components, dv_total their sum and the summary line; the
-# same study with apply = false records the same first maneuver and applies nothing; --threads does not change a bit.
+# same study with apply = false records the same first maneuver and applies nothing; --threads does not change a bit;
+# the two tables have the columns, types and units of docs/hdf5-schema.md ("/control/<rule>/samples columns").
 # (That the drift falls after each maneuver is checked on the paper's case in tests/engine/truth/test_hou_control.cpp: on these
 # short 25-revolution segments at rtol 1e-11 the estimates are at their noise floor and it need not.)
 set -uo pipefail
@@ -68,10 +69,12 @@ write_study free false
 "$relmc" run "$tmp/free.toml" --output "$tmp/free.h5" --quiet >"$tmp/free.out" 2>"$tmp/free.err" \
     || fail "free run exited $?: $(cat "$tmp/free.err")"
 grep -q "Hou sec. 4 loose control: one maneuver every 25 revolutions" "$tmp/ctl.out" || fail "no control summary"
-"$py" - "$tmp" <<'PY' || fail "control tables"
+"$py" - "$tmp" "$src/tests/py" <<'PY' || fail "control tables"
 import math, sys
 import h5py, numpy as np
 tmp = sys.argv[1]
+sys.path.insert(0, sys.argv[2])
+from schema_columns import column_tables
 def tables(name):
     f = h5py.File(f"{tmp}/{name}.h5", "r")
     g = f["control/j2_rule2_nl"]
@@ -117,6 +120,15 @@ for i in range(2):
     for c in ("d_raan_rate", "d_arglat_rate", "d_mean_anomaly_rate", "dv_x", "dv_y", "dv_z"):
         assert mf[i * J][c] == m[i * J][c], c
     assert np.isfinite(mf["dv"]).all()
+# the tables have exactly the columns, types and units of docs/hdf5-schema.md's tables (schema_columns.py)
+doc = column_tables()
+for table in ("samples", "maneuvers"):
+    ds = f[f"control/j2_rule2_nl/{table}"]
+    want = doc[f"/control/<rule>/{table}"]
+    assert list(ds.dtype.names) == [n for n, _, _ in want], (table, ds.dtype.names, want)
+    units = [u.decode() if isinstance(u, bytes) else str(u) for u in ds.attrs["units"]]
+    got = [(n, str(ds.dtype[n]), u) for n, u in zip(ds.dtype.names, units)]
+    assert got == want, (table, [(g, w) for g, w in zip(got, want) if g != w])
 print("control tables ok:", s["dv_total"])
 PY
 echo "ok"
