@@ -1,9 +1,8 @@
 """The per-sample column tables of docs/hdf5-schema.md, read from the document itself.
 
 The tests that check a result file's columns (check_readback.py; tests/cli/run_hou_control.sh for the control tables)
-compare them with these tables, so that the
-document is what is checked and a column is declared by hand in one place besides the engine's own declaration
-(engine/src/results/result_columns.cpp): its row in docs/hdf5-schema.md.
+compare them with these tables, so that the document is what is checked and a column is declared by hand in one
+place besides the engine's own declaration (engine/src/results/result_columns.cpp): its row in docs/hdf5-schema.md.
 
 A table is the first Markdown table after a heading `### \\`<path>\\` columns` whose header is
 `| column | type | units | meaning |`. A row's first cell lists its columns in backticks, separated by commas; a name
