@@ -92,8 +92,12 @@ set_tests_properties(py_plot_study PROPERTIES LABELS python)
 if(RELMC_PYTHON_MODULE)
   add_test(NAME py_module COMMAND ${RELMC_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                                   ${CMAKE_CURRENT_SOURCE_DIR}/py/test_relmc_module.py)
+  # journal_stop leaves a file inside an unfinished commit, which relmc.open must finish.
+  add_executable(journal_stop tools/journal_stop.cpp)
+  target_link_libraries(journal_stop PRIVATE relmc::engine)
+  target_include_directories(journal_stop PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
   set_tests_properties(py_module PROPERTIES LABELS python TIMEOUT 900 ENVIRONMENT
-                       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;RELMC=$<TARGET_FILE:relmc>;RELMC_SOURCE=${PROJECT_SOURCE_DIR}")
+                       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;RELMC=$<TARGET_FILE:relmc>;RELMC_SOURCE=${PROJECT_SOURCE_DIR};RELMC_JOURNAL_STOP=$<TARGET_FILE:journal_stop>")
 endif()
 
 # The gravity field against an independent mpmath sum of explicit Legendre polynomials; gravity_probe prints relmc's

@@ -14,6 +14,8 @@ import re
 
 import numpy as np
 
+from . import _core
+
 _QUANTILE = re.compile(r"^p(\d+)(?:[._](\d+))?$")
 
 
@@ -98,6 +100,8 @@ class Results:
         import h5py
 
         self.path = str(path)
+        if h5py.is_hdf5(self.path):  # else h5py's own error below says what the file is not
+            _core._finish_checkpoint(self.path)
         with h5py.File(self.path, "r") as f:
             self.attrs = {k: (_text(v) if isinstance(v, bytes) else
                               [_text(x) for x in v] if isinstance(v, np.ndarray) and v.dtype.kind in "OSU" else v)
@@ -253,5 +257,6 @@ def open(path):  # noqa: A001 (the documented name)
     """Read a relmc result file (``relmc run`` / :func:`relmc.run`) into a :class:`Results`: ``samples``,
     ``truth[rule]``, ``errors[(rule, model)]``, ``summaries`` as pandas DataFrames, ``error_vs_time`` as an xarray
     Dataset with coordinates rule, model, quantile, time (and sweep_point where stored) when xarray is installed,
-    else as a long DataFrame. The layout is read from the file (docs/hdf5-schema.md)."""
+    else as a long DataFrame. The layout is read from the file (docs/hdf5-schema.md). A commit that a killed run
+    left written but not yet applied is finished first, as the relmc commands do, so that h5py reads a whole state."""
     return Results(path)

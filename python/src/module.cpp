@@ -512,4 +512,13 @@ PYBIND11_MODULE(_core, m)
     m.def("models", &models);
     m.def("rules", &rules);
     m.def("forces", &forces);
+    // For relmc.open (relmc/_results.py): one open and close of a result file through the engine's journaling
+    // driver finishes a commit that a killed writer left complete but not yet applied (hdf5_journal.hpp), which
+    // h5py, reading without the driver, would see half made. Without HDF5's file lock, so that a file a live run
+    // is writing opens too (the driver leaves a live writer's journal alone); a pending commit in a file without
+    // write access is an error naming the file.
+    m.def("_finish_checkpoint", [](const std::string& path) {
+        h5::file f = h5::open_file_unlocked(path);
+        h5::close(f);
+    });
 }

@@ -579,6 +579,25 @@ def test_open(tmp_path):
                                                                                            "truth"}
 
 
+@pytest.mark.skipif("RELMC_JOURNAL_STOP" not in os.environ, reason="needs tests/tools/journal_stop (ctest sets it)")
+def test_open_finishes_an_unapplied_commit(tmp_path):
+    # A writer killed inside a commit, once its journal is complete and before any of it is applied, leaves the
+    # previous checkpoint for h5py and the new state for the engine's driver (hdf5_journal.hpp). relmc.open reads
+    # the new one, and after it so does h5py (the commit is finished, the journal spent).
+    import h5py
+    out = tmp_path / "o.h5"
+    relmc.run(STUDY, output=str(out), progress=False)
+    stop = subprocess.run([os.environ["RELMC_JOURNAL_STOP"], str(out), "journal_case", "applied"],
+                          capture_output=True, text=True)
+    assert stop.returncode == 86, stop.stderr
+    with h5py.File(out, "r") as f:
+        assert "journal_case" not in f.attrs, "the stop came after the commit was applied: nothing left to finish"
+    res = relmc.open(str(out))
+    assert res.attrs["journal_case"] == "applied" and len(res.samples) == 80
+    with h5py.File(out, "r") as f:
+        assert f.attrs["journal_case"] == "applied"
+
+
 def test_open_without_xarray(tmp_path, monkeypatch):
     # Without xarray, error_vs_time is one long DataFrame holding the Dataset's values: each (rule, model, metric,
     # statistic) row set equals the Dataset's array, the per-sweep-point rows carry the swept values by name (e) as
