@@ -217,14 +217,12 @@ def horizon_max(d, m, h):
 
 
 def labelled(data):
-    """(row label, run key, model) of the table and figure rows: the drag-blind models from the gauss run, the drag
-    models once per source."""
-    rows = []
-    for m in data["j2_gauss"]["models"]:
-        if m in DRAG_MODELS:
-            rows += [(f"`{m}` gauss", "gauss", m), (f"`{m}` fit", "fit", m)]
-        else:
-            rows.append((f"`{m}`", "gauss", m))
+    """(row label, run key, model) of the table and figure rows: the drag-blind models from the gauss run, then the
+    drag models once per source, each group in the file's order."""
+    models = data["j2_gauss"]["models"]
+    rows = [(f"`{m}`", "gauss", m) for m in models if m not in DRAG_MODELS]
+    for m in (m for m in models if m in DRAG_MODELS):
+        rows += [(f"`{m}` gauss", "gauss", m), (f"`{m}` fit", "fit", m)]
     return rows
 
 

@@ -58,25 +58,50 @@ force_option_value get_force_option(const parser& p, const field& f, const force
     return v;
 }
 
+// [models] list: the names given, or "all": every registered model in the registry's order (`relmc models`), so
+// that a study of every model takes in a model registered later without an edit; less the names of exclude = [...].
+std::vector<model_id> parse_model_list(const parser& p, const section& sec)
+{
+    const field list = sec.require("list", "list of prediction model names, or \"all\"");
+    std::vector<model_id> models;
+    if (const auto* all = list.node->as_string()) {
+        if (all->get() != "all") p.fail(list, "expected a list of model names or \"all\"");
+        const auto registry = model_registry();
+        models.assign(registry.begin(), registry.end());
+    } else {
+        models = parse_names<model_id>(p, list, model_from_name, model_names, "model");
+    }
+    if (const auto ex = sec.get("exclude")) {
+        const std::vector<model_id> out = parse_names<model_id>(p, *ex, model_from_name, model_names, "model");
+        for (std::size_t j = 0; j < out.size(); ++j) {
+            const auto at = std::find(models.begin(), models.end(), out[j]);
+            if (at == models.end()) p.fail(element(*ex, j, *ex->node->as_array()->get(j)), "not in [models] list");
+            models.erase(at);
+        }
+        if (models.empty()) p.fail(*ex, "excludes every model of [models] list");
+    }
+    return models;
+}
+
 } // namespace
 
-// [models]: list = [...] and, for a listed model that declares options, a sub-table [models.<model>] of option
-// values; the options not given keep their defaults (models.hpp).
+// [models]: list (parse_model_list) and, for a listed model that declares options, a sub-table [models.<model>] of
+// option values; the options not given keep their defaults (models.hpp).
 void parse_models_section(const parser& p, const section& sec, study& st)
 {
     if (!sec.present()) p.fail_at({}, "[models]", "missing section (list = [...])");
-    st.models = parse_names<model_id>(p, sec.require("list", "list of prediction model names"), model_from_name,
-                                      model_names, "model");
+    st.models = parse_model_list(p, sec);
     st.model_options.clear();
     for (const model_id m : st.models) st.model_options.push_back(default_options(*m));
     for (auto&& [k, v] : *sec.tbl) {
-        if (k.str() == "list") continue;
+        if (k.str() == "list" || k.str() == "exclude") continue;
         const field f{&v, k.source().begin, fmt::format("[models] {}", k.str())};
         const auto id = model_from_name(k.str());
         if (!id)
-            p.fail(f, fmt::format("unknown key (allowed in [models]: list, and a table of options for a listed "
-                                  "model: {})",
-                                  model_names()));
+            p.fail(f,
+                   fmt::format("unknown key (allowed in [models]: list, exclude, and a table of options for a listed "
+                               "model: {})",
+                               model_names()));
         const auto at = std::find(st.models.begin(), st.models.end(), *id);
         if (at == st.models.end()) p.fail(f, "options of a model that is not in [models] list");
         if ((*id)->options.empty()) p.fail(f, fmt::format("{} has no options", k.str()));

@@ -400,16 +400,17 @@ TEST(study, shipped_studies_hold_the_paper_cases)
     EXPECT_EQ(def.models.size(), 6U);
     EXPECT_EQ(def.models.back(), &koenig_j2_model);
     EXPECT_GE(def.total_samples, 1000U);
-    // The J2 model assessment runs every registered model but the drag models (under its J2 truth their derivatives
-    // from the density model are zero: they are koenig_j2); the LEO drag assessment runs every registered model.
+    // The J2 model assessment runs every registered model (list = "all") but the drag models, which read per-lane
+    // drag inputs (under its J2 truth their derivatives from the density model are zero: they are koenig_j2); the
+    // LEO drag assessment runs every registered model. Both in the registry's order.
     const study j2a = parse_study_file(dir / "j2_model_assessment.toml");
-    std::size_t drag_models = 0;
-    for (const model_id m : model_registry()) drag_models += m->needs.empty() ? 0 : 1;
-    EXPECT_EQ(drag_models, 2U);
-    EXPECT_EQ(j2a.models.size(), model_registry().size() - drag_models);
-    for (const model_id m : j2a.models) EXPECT_TRUE(m->needs.empty()) << m->name;
+    std::vector<model_id> without_inputs;
+    for (const model_id m : model_registry())
+        if (m->needs.empty()) without_inputs.push_back(m);
+    EXPECT_EQ(j2a.models, without_inputs);
     const study drag = parse_study_file(dir / "leo_drag_assessment.toml");
-    EXPECT_EQ(drag.models.size(), model_registry().size());
+    const auto registry = model_registry();
+    EXPECT_EQ(drag.models, std::vector<model_id>(registry.begin(), registry.end()));
     EXPECT_TRUE(drag.truth.forces.drag);
 }
 
