@@ -426,13 +426,17 @@ BENCHMARK(bm_truth)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 // RKN 8(6) (the default): batches of 64 lanes (the study path's), 256, and 16 (one integrator chunk: a finer split of
-// the 512 samples over the threads; a lane's bits do not depend on its batch) on 1 and 2 threads.
+// the 512 samples over the threads; a lane's bits do not depend on its batch) on 1 and 2 threads; and 4096 samples
+// in batches of 64, a call 8 times longer (~20 ms against ~2.4 ms on one thread), whose 2-thread scaling shows what
+// the threads' start and end of a short parallel region cost (docs/performance-bounds.md "Truth thread scaling").
 BENCHMARK(bm_truth)
     ->Args({64, 1, 0, 512, 0})
     ->Args({64, 2, 0, 512, 0})
     ->Args({256, 2, 0, 1024, 0})
     ->Args({16, 1, 0, 512, 0})
     ->Args({16, 2, 0, 512, 0})
+    ->Args({64, 1, 0, 4096, 0})
+    ->Args({64, 2, 0, 4096, 0})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
