@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # relmc run interrupted and resumed (docs/targets.md section 4, docs/hdf5-schema.md "Interruption and --resume"):
-#  - SIGINT mid-run: exit 130, the file opens with h5py, some but not all chunks are marked written and their rows
-#    are final; `relmc run --resume` completes it to the same bytes (every dataset outside /checkpoint) as an
-#    uninterrupted run;
+#  - SIGINT mid-run: exit 130, the file opens with relmc info and then h5py, some but not all chunks are marked
+#    written and their rows are final; `relmc run --resume` completes it to the same bytes (every dataset outside
+#    /checkpoint) as an uninterrupted run;
 #  - a second SIGINT (immediate stop) and SIGKILL mid-run: the same, with exit codes 130 and 137;
 #  - an existing output is refused without --force (exit 2, file unchanged); --force overwrites it;
 #    --resume of a complete file is refused (exit 2, file unchanged); --resume of a missing file exits 2.
@@ -38,6 +38,10 @@ interrupt() {
   wait "$pid"; local rc=$?
   [ "$rc" -eq "$want_rc" ] || fail "$name: exit code $rc after SIG$sigs, expected $want_rc ($(cat "$tmp/$name.err"))"
   [ -f "$out" ] || fail "$name: no output file after the interruption"
+  # A process killed while a checkpoint was being applied leaves it for the next open through relmc's driver to
+  # finish, which h5py alone would read half made (docs/hdf5-schema.md "Interruption and --resume"): relmc opens it
+  # first, as a user is told to.
+  "$relmc" info "$out" >/dev/null 2>"$tmp/$name.info.err" || fail "$name: relmc info: $(cat "$tmp/$name.info.err")"
   "$py" "$src/tests/py/check_partial.py" "$out" "$tmp/ref.h5" || fail "$name: partial file check"
   cp "$out" "$tmp/$name.partial.h5"
   "$relmc" run "$study" --output "$out" --threads 2 --resume --quiet >"$tmp/$name.resume.out" 2>"$tmp/$name.resume.err" \
