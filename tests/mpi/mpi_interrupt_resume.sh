@@ -40,6 +40,9 @@ interrupt() {
     [ "$rc" -eq "$want" ] || fail "$name: exit code $rc after SIG$sig of rank $rank, expected $want ($(tail -3 "$tmp/$name.err"))"
   fi
   [ -f "$out" ] || fail "$name: no output file after the interruption"
+  # relmc opens it first, finishing a checkpoint the killed writer left half applied (h5py alone would read it so;
+  # docs/hdf5-schema.md "Interruption and --resume").
+  "$relmc" info "$out" >/dev/null 2>"$tmp/$name.info.err" || fail "$name: relmc info: $(cat "$tmp/$name.info.err")"
   "$py" "$src/tests/py/check_partial.py" "$out" "$tmp/ref.h5" || fail "$name: partial file check"
   if [ "$resume_np" -eq 0 ]; then
     "$relmc" run "$study" --output "$out" --threads 2 --resume --quiet >"$tmp/$name.resume.out" 2>"$tmp/$name.resume.err"
