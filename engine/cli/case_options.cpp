@@ -46,14 +46,13 @@ void add_case_options(CLI::App& cmd, case_options& o, bool deputy_required)
                                "perturbations), which rotating velocities use",
                                force_names()))
         ->capture_default_str();
-    cmd.add_option("--moon_inclination_deg", o.moon_inclination_deg,
-                   "Inclination of the Moon's circular orbit to the equator (with --forces ..,moon_circular)")
-        ->capture_default_str()
-        ->check(domain_check(domains::moon_inclination_deg));
-    cmd.add_option("--moon_phase_deg", o.moon_phase_deg,
-                   "The circular Moon's angle from +X at t = 0 (with --forces ..,moon_circular)")
-        ->capture_default_str()
-        ->check(domain_check(domains::moon_phase_deg));
+    for (std::size_t k = 0; k < force_parameters.size(); ++k) {
+        const force_parameter& q = force_parameters[k];
+        cmd.add_option(fmt::format("--{}", q.key), o.force_parameters[k],
+                       fmt::format("[{}] {} (with --forces ..,{})", q.domain.unit, q.meaning, q.force))
+            ->capture_default_str()
+            ->check(domain_check(q.domain));
+    }
     cmd.add_option("--epoch", o.epoch,
                    "UTC epoch, ISO 8601 (e.g. 2026-03-20T12:00:00Z): the Earth's orientation and the Sun and Moon\n"
                    "for gravity_field, drag (Harris-Priester), srp, sun and moon");
@@ -90,8 +89,8 @@ single_case resolve_case(const case_options& o, const std::string& rule_name)
 
 force_model parse_forces(const case_options& o)
 {
-    return forces_from_request({split_nonempty_list("--forces", o.forces), o.moon_inclination_deg, o.moon_phase_deg,
-                                o.epoch, o.force_options});
+    return forces_from_request(
+        {split_nonempty_list("--forces", o.forces), o.force_parameters, o.epoch, o.force_options});
 }
 
 spacecraft_pair parse_spacecraft(const case_options& o)

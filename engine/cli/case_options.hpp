@@ -4,6 +4,7 @@
 #include "case_input.hpp"
 
 #include "relmc/engine/sampling/sampling.hpp"
+#include "relmc/engine/study/truth_forces.hpp"
 #include "relmc/kernels/forces/forces.hpp"
 
 #include <CLI/CLI.hpp>
@@ -22,9 +23,8 @@ struct case_options {
     std::string preset = "egm2008";
     std::optional<double> mu, re, j2;
     std::string forces; //!< --forces, comma separated (add_case_options sets the default: default_force_names)
-    double moon_inclination_deg = 0.0;
-    double moon_phase_deg = 0.0;
-    std::string epoch;                      //!< --epoch (UTC ISO 8601)
+    force_parameter_values force_parameters = default_force_parameter_values(); //!< --<key> of truth_forces.hpp
+    std::string epoch;                                                          //!< --epoch (UTC ISO 8601)
     std::vector<std::string> force_options; //!< --force-option FORCE.NAME=VALUE, repeatable
     std::string cd_area_over_mass;          //!< --cd_area_over_mass CHIEF,DEPUTY [m^2/kg]
     std::string cr_area_over_mass;          //!< --cr_area_over_mass CHIEF,DEPUTY [m^2/kg]
@@ -49,7 +49,8 @@ struct single_case {
 void add_case_options(CLI::App& cmd, case_options& o, bool deputy_required);
 [[nodiscard]] single_case resolve_case(const case_options& o, const std::string& rule_name);
 
-// Forces from --forces two_body[,j2][,...], the Moon's orbit flags, --epoch and --force-option (truth_forces.hpp).
+// Forces from --forces two_body[,j2][,...], the force parameters' flags (the Moon's orbit), --epoch and --force-option
+// (truth_forces.hpp).
 [[nodiscard]] force_model parse_forces(const case_options& o);
 // The spacecraft coefficients of --cd_area_over_mass and --cr_area_over_mass.
 [[nodiscard]] spacecraft_pair parse_spacecraft(const case_options& o);

@@ -76,6 +76,13 @@ std::string force_options_text(std::string_view force)
     return s;
 }
 
+// A force's options and then its [truth] parameters (truth_forces.hpp force_parameters), for the Markdown table.
+std::string force_settings_text(std::string_view force)
+{
+    const std::string options = force_options_text(force), parameters = force_parameters_text(force);
+    return options.empty() || parameters.empty() ? options + parameters : options + "; " + parameters;
+}
+
 void print_json()
 {
     std::string m, r;
@@ -122,9 +129,17 @@ void print_json()
                                    options.empty() ? "" : ", ", json_string(o->name), json_string(o->unit),
                                    json_string(o->default_text), json_string(force_option_domain(*o)),
                                    json_string(o->meaning));
-        f += fmt::format("{}{{\"name\": {}, \"required\": {}, \"source\": {}, \"validity\": {}, \"options\": [{}]}}",
+        std::string parameters;
+        for (const force_parameter& q : force_parameters)
+            if (q.force == x->name)
+                parameters +=
+                    fmt::format("{}{{\"key\": {}, \"unit\": {}, \"default\": {}, \"domain\": {}, \"meaning\": {}}}",
+                                parameters.empty() ? "" : ", ", json_string(q.key), json_string(q.domain.unit),
+                                json_number(q.default_value), json_string(q.domain.interval()), json_string(q.meaning));
+        f += fmt::format("{}{{\"name\": {}, \"required\": {}, \"source\": {}, \"validity\": {}, \"options\": [{}], "
+                         "\"parameters\": [{}]}}",
                          f.empty() ? "" : ", ", json_string(x->name), x->required ? "true" : "false",
-                         json_string(x->source), json_string(x->validity), options);
+                         json_string(x->source), json_string(x->validity), options, parameters);
     }
     fmt::print("{{\"models\": [{}], \"rules\": [{}], \"forces\": [{}]}}\n", m, r, f);
 }
@@ -153,9 +168,10 @@ void print_markdown()
         fmt::print("| `{}` | {}{} | {} | {} |\n", x->name, solved(*x),
                    x->needs.empty() ? std::string() : fmt::format(" (needs `{}`)", needs(*x)), cell(x->source),
                    cell(x->validity));
-    fmt::print("\n| force (`[truth] forces`) | source | valid | options (`[truth.<force>]`) |\n|---|---|---|---|\n");
+    fmt::print("\n| force (`[truth] forces`) | source | valid | options (`[truth.<force>]`; `[truth]` parameters) |\n"
+               "|---|---|---|---|\n");
     for (const force_id x : force_registry()) {
-        const std::string opts = force_options_text(x->name);
+        const std::string opts = force_settings_text(x->name);
         fmt::print("| `{}`{} | {} | {} | {} |\n", x->name, x->required ? " (required)" : "", cell(x->source),
                    cell(x->validity), opts.empty() ? "-" : cell(opts));
     }
@@ -190,6 +206,8 @@ void print_text()
                    x->validity);
         if (const std::string opts = force_options_text(x->name); !opts.empty())
             fmt::print("  {:<16} options ([truth.{}], --force-option {}.NAME=VALUE): {}\n", "", x->name, x->name, opts);
+        if (const std::string params = force_parameters_text(x->name); !params.empty())
+            fmt::print("  {:<16} parameters ([truth] KEY, --KEY): {}\n", "", params);
     }
     fmt::print("  {:<16} [truth] epoch (--epoch): UTC, ISO 8601, for gravity_field, drag, srp, sun and moon\n", "");
 }

@@ -471,8 +471,8 @@ PYBIND11_MODULE(_core, m)
             PyErr_SetString(prediction_exc.ptr(), e.what());
         }
     });
-    py::class_<case_args>(m, "_CaseArgs")
-        .def(py::init<>())
+    py::class_<case_args> case_args_class(m, "_CaseArgs");
+    case_args_class.def(py::init<>())
         .def_readwrite("chief_keys", &case_args::chief_keys)
         .def_readwrite("chief_values", &case_args::chief_values)
         .def_readwrite("preset", &case_args::preset)
@@ -488,13 +488,11 @@ PYBIND11_MODULE(_core, m)
         .def_property(
             "epoch", [](const case_args& a) { return a.forces.epoch; },
             [](case_args& a, std::string v) { a.forces.epoch = std::move(v); })
-        .def_property(
-            "moon_inclination_deg", [](const case_args& a) { return a.forces.moon_inclination_deg; },
-            [](case_args& a, double v) { a.forces.moon_inclination_deg = v; })
-        .def_property(
-            "moon_phase_deg", [](const case_args& a) { return a.forces.moon_phase_deg; },
-            [](case_args& a, double v) { a.forces.moon_phase_deg = v; })
         .def_readwrite("spacecraft", &case_args::spacecraft);
+    for (std::size_t k = 0; k < force_parameters.size(); ++k) // the force parameters by key (truth_forces.hpp)
+        case_args_class.def_property(
+            force_parameters[k].key.data(), [k](const case_args& a) { return a.forces.parameters[k]; },
+            [k](case_args& a, double v) { a.forces.parameters[k] = v; });
     m.def("propagate", &propagate, py::arg("model"), py::arg("case"), py::arg("deputies"), py::arg("times"),
           py::arg("velocity"), py::arg("output_velocity"), py::arg("options"), py::arg("threads"), py::arg("accuracy"),
           py::arg("integrator"), py::arg("rtol"), py::arg("out"));

@@ -248,13 +248,12 @@ force_model forces_from_request(const force_request& r)
     }
     if (const auto x = missing_required_force(fm))
         throw input_error(fmt::format("--forces: {} is required (the other forces perturb it)", (*x)->name));
-    auto in = [](const char* flag, double v, const value_domain& d) {
-        if (!d.contains(v)) throw input_error(fmt::format("{} {:g}: {}", flag, v, d.reason()));
-        return v;
-    };
-    fm.moon_params.inclination =
-        in("--moon_inclination_deg", r.moon_inclination_deg, domains::moon_inclination_deg) * deg;
-    fm.moon_params.phase = in("--moon_phase_deg", r.moon_phase_deg, domains::moon_phase_deg) * deg;
+    for (std::size_t k = 0; k < force_parameters.size(); ++k) {
+        const force_parameter& q = force_parameters[k];
+        if (!q.domain.contains(r.parameters[k]))
+            throw input_error(fmt::format("--{} {:g}: {}", q.key, r.parameters[k], q.domain.reason()));
+        q.in(fm) = r.parameters[k] * q.to_si;
+    }
     force_settings fs;
     fs.epoch_utc = r.epoch;
     fs.base_dir = std::filesystem::current_path();

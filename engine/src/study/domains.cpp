@@ -1,6 +1,8 @@
 // Valid ranges of user-given numbers; see domains.hpp.
 #include "relmc/engine/study/domains.hpp"
 
+#include "relmc/engine/study/truth_forces.hpp"
+
 #include <fmt/format.h>
 
 #include <array>
@@ -53,15 +55,13 @@ const value_domain& param_domain(param_id id) noexcept
 
 std::span<const bound_row> bound_table() noexcept
 {
-    static constexpr std::array<bound_row, 10> rows{{
+    static constexpr std::array<bound_row, 8> rows{{
         {"[constants] mu_m3ps2", "--mu", &domains::mu},
         {"[constants] re_m", "--re", &domains::r_e},
         {"[constants] j2", "--j2", &domains::j2},
         {"[truth] accuracy", "--accuracy", &domains::accuracy},
         {"[truth] rtol", "--rtol", &domains::rtol},
         {"[truth] atol_m", "", &domains::atol_m},
-        {"[truth] moon_inclination_deg", "--moon_inclination_deg", &domains::moon_inclination_deg},
-        {"[truth] moon_phase_deg", "--moon_phase_deg", &domains::moon_phase_deg},
         {"[time] t_s", "--t_s", &domains::time_s},
         {"[control] control_f_deg", "", &domains::control_f_deg},
     }};
@@ -73,11 +73,11 @@ namespace {
 // The command-line flag that takes a study parameter, as docs/studies.md names it.
 std::string cli_of(const param_info& pi)
 {
+    // A rule's per-sample input (models.hpp rule_inputs) is a --param of relmc init.
+    if (pi.section == "deputy" && rule_input_from_key(pi.key)) return fmt::format("--param {}", pi.key);
     switch (pi.id) {
     case param_id::hp:
         return "";
-    case param_id::rho:
-        return fmt::format("--param {}", pi.key);
     case param_id::cd_chief:
     case param_id::cd_deputy:
         return "--cd_area_over_mass";
@@ -100,9 +100,11 @@ std::string row(std::string_view key, std::string_view cli, const value_domain& 
 std::string bounds_markdown()
 {
     std::string s = "| study key | flag | value | must lie in |\n|---|---|---|---|\n";
-    for (const param_info& pi : param_catalogue())
-        s += row(fmt::format("[{}] {}", pi.section, pi.key), cli_of(pi), param_domain(pi.id));
+    for (const param_info& param : param_catalogue())
+        s += row(fmt::format("[{}] {}", param.section, param.key), cli_of(param), param_domain(param.id));
     for (const bound_row& r : bound_table()) s += row(r.study_key, r.cli, *r.domain);
+    for (const force_parameter& q : force_parameters)
+        s += row(fmt::format("[truth] {}", q.key), fmt::format("--{}", q.key), q.domain);
     s += "\nEvery value is a finite number (NaN, inf and numbers that overflow are refused); a subnormal number "
          "counts as zero. ";
     s += fmt::format("Counts and sizes: `[time] orbits` <= {}; output times (`t_s`, or `orbits` x "

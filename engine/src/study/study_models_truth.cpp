@@ -119,34 +119,32 @@ void parse_models_section(const parser& p, const section& sec, study& st)
     }
 }
 
-void parse_truth_section(const parser& p, const section& sec, study& st)
+namespace {
+
+// [truth] forces: fm's switches (the registry's default forces without the key).
+void parse_force_list(const parser& p, const std::optional<field>& forces_field, force_model& fm)
 {
-    std::vector<std::string_view> allowed{"forces", "accuracy", "integrator",           "rtol",
-                                          "atol_m", "epoch",    "moon_inclination_deg", "moon_phase_deg"};
-    for (const force_id f : force_registry())
-        if (!options_of_force(f->name).empty()) allowed.push_back(f->name);
-    sec.allow_only(allowed);
-    force_model fm = st.truth.forces;
-    std::optional<field> forces_field = sec.get("forces");
-    if (forces_field) {
-        const toml::array& arr = get_array(p, *forces_field, "forces");
-        switch_off_all_forces(fm);
-        for (std::size_t j = 0; j < arr.size(); ++j) {
-            const field el = element(*forces_field, j, *arr.get(j));
-            const auto x = force_from_name(get_string(p, el));
-            if (!x) p.fail(el, fmt::format("unknown force (known: {})", force_names()));
-            if (fm.*((*x)->on)) p.fail(el, "force listed twice");
-            fm.*((*x)->on) = true;
-        }
-        if (const auto x = missing_required_force(fm))
-            p.fail(*forces_field, fmt::format("forces must include \"{}\"", (*x)->name));
-    } else { // the default forces (force_registry.hpp default_force_names), as relmc propagate's
-        switch_off_all_forces(fm);
+    switch_off_all_forces(fm);
+    if (!forces_field) { // the default forces (force_registry.hpp default_force_names), as relmc propagate's
         for (const std::string& name : default_force_names()) fm.*((*force_from_name(name))->on) = true;
+        return;
     }
-    if (auto f = sec.get("accuracy")) {
-        st.truth.accuracy = get_in_domain(p, *f, domains::accuracy);
+    const toml::array& arr = get_array(p, *forces_field, "forces");
+    for (std::size_t j = 0; j < arr.size(); ++j) {
+        const field el = element(*forces_field, j, *arr.get(j));
+        const auto x = force_from_name(get_string(p, el));
+        if (!x) p.fail(el, fmt::format("unknown force (known: {})", force_names()));
+        if (fm.*((*x)->on)) p.fail(el, "force listed twice");
+        fm.*((*x)->on) = true;
     }
+    if (const auto x = missing_required_force(fm))
+        p.fail(*forces_field, fmt::format("forces must include \"{}\"", (*x)->name));
+}
+
+// [truth] accuracy, integrator, rtol, atol_m.
+void parse_integrator_settings(const parser& p, const section& sec, study& st)
+{
+    if (auto f = sec.get("accuracy")) st.truth.accuracy = get_in_domain(p, *f, domains::accuracy);
     if (auto f = sec.get("integrator")) {
         std::array<std::string_view, all_truth_integrators.size()> names;
         std::transform(all_truth_integrators.begin(), all_truth_integrators.end(), names.begin(),
@@ -155,14 +153,13 @@ void parse_truth_section(const parser& p, const section& sec, study& st)
     }
     if (auto f = sec.get("rtol")) st.truth.rtol = get_in_domain(p, *f, domains::rtol);
     if (auto f = sec.get("atol_m")) st.truth.atol_m = get_in_domain(p, *f, domains::atol_m);
-    if (auto f = sec.get("moon_inclination_deg"))
-        fm.moon_params.inclination = get_in_domain(p, *f, domains::moon_inclination_deg) * deg;
-    if (auto f = sec.get("moon_phase_deg")) fm.moon_params.phase = get_in_domain(p, *f, domains::moon_phase_deg) * deg;
+}
 
-    // The forces' parameters: [truth] epoch and a [truth.<force>] table a force.
-    force_settings& fs = st.truth.force_options;
+// [truth] epoch (checked here, normalized by configure_forces) and a [truth.<force>] table of options a force.
+void parse_force_settings(const parser& p, const section& sec, const std::optional<field>& epoch_field,
+                          const force_model& fm, force_settings& fs)
+{
     fs.base_dir = std::filesystem::path(p.file()).parent_path();
-    std::optional<field> epoch_field = sec.get("epoch");
     if (epoch_field) {
         fs.epoch_utc = get_string(p, *epoch_field);
         try {
@@ -189,29 +186,54 @@ void parse_truth_section(const parser& p, const section& sec, study& st)
             fs.options[std::string(force->name)][std::string(k.str())] = get_force_option(p, of, *o);
         }
     }
+}
+
+// A configuration configure_forces refused, reported at the option it concerns, else at the list of forces.
+[[noreturn]] void fail_force_config(const parser& p, const section& sec, const std::optional<field>& forces_field,
+                                    const std::optional<field>& epoch_field, const force_config_error& e)
+{
+    if (e.option == "epoch" && epoch_field) p.fail(*epoch_field, e.reason);
+    if (!e.force.empty())
+        if (const auto t = sec.get(e.force)) {
+            if (const toml::table* tbl = t->node->as_table(); tbl != nullptr && !e.option.empty())
+                if (const auto it = tbl->find(e.option); it != tbl->end())
+                    p.fail(
+                        field{&it->second, it->first.source().begin, fmt::format("[truth.{}] {}", e.force, e.option)},
+                        e.reason);
+            p.fail(*t, e.reason);
+        }
+    p.fail(forces_field ? *forces_field : field{nullptr, sec.pos, "[truth]"}, e.what());
+}
+
+} // namespace
+
+void parse_truth_section(const parser& p, const section& sec, study& st)
+{
+    std::vector<std::string_view> allowed{"forces", "accuracy", "integrator", "rtol", "atol_m", "epoch"};
+    for (const force_parameter& q : force_parameters) allowed.push_back(q.key);
+    for (const force_id f : force_registry())
+        if (!options_of_force(f->name).empty()) allowed.push_back(f->name);
+    sec.allow_only(allowed);
+    force_model fm = st.truth.forces;
+    const std::optional<field> forces_field = sec.get("forces");
+    parse_force_list(p, forces_field, fm);
+    parse_integrator_settings(p, sec, st);
+    for (const force_parameter& q : force_parameters)
+        if (auto f = sec.get(q.key)) q.in(fm) = get_in_domain(p, *f, q.domain) * q.to_si;
+    const std::optional<field> epoch_field = sec.get("epoch");
+    parse_force_settings(p, sec, epoch_field, fm, st.truth.force_options);
     try {
-        configured_forces cf = configure_forces(fm, fs);
+        configured_forces cf = configure_forces(fm, st.truth.force_options);
         st.truth.forces = std::move(cf.model);
         st.truth.force_records = std::move(cf.records);
         st.truth.epoch_utc = std::move(cf.epoch_utc);
         // The RKN 8(6) is a method for y'' = F(t, y): under drag its stage velocities need tolerances 1000 times
-        // tighter (truth_nystrom.cpp), 2.3x DOP853's force evaluations for the same accuracy (tests/
-        // test_truth_forces.cpp): without an integrator named, a study with drag runs DOP853.
+        // tighter (truth_nystrom.cpp), 2.3x DOP853's force evaluations for the same accuracy
+        // (tests/engine/study/test_truth_forces.cpp): without an integrator named, a study with drag runs DOP853.
         if (!sec.get("integrator") && depends_on_velocity(st.truth.forces))
             st.truth.integrator = truth_integrator::dop853;
     } catch (const force_config_error& e) {
-        // The message points at the option it concerns, else at the list of forces.
-        if (e.option == "epoch" && epoch_field) p.fail(*epoch_field, e.reason);
-        if (!e.force.empty())
-            if (const auto t = sec.get(e.force)) {
-                if (const toml::table* tbl = t->node->as_table(); tbl != nullptr && !e.option.empty())
-                    if (const auto it = tbl->find(e.option); it != tbl->end())
-                        p.fail(field{&it->second, it->first.source().begin,
-                                     fmt::format("[truth.{}] {}", e.force, e.option)},
-                               e.reason);
-                p.fail(*t, e.reason);
-            }
-        p.fail(forces_field ? *forces_field : field{nullptr, sec.pos, "[truth]"}, e.what());
+        fail_force_config(p, sec, forces_field, epoch_field, e);
     }
 }
 

@@ -183,6 +183,16 @@ const force_option* find_force_option(std::string_view force, std::string_view n
     return nullptr;
 }
 
+std::string force_parameters_text(std::string_view force)
+{
+    std::string s;
+    for (const force_parameter& q : force_parameters)
+        if (q.force == force)
+            s += fmt::format("{}[truth] {} = {} (in {}): {}", s.empty() ? "" : "; ", q.key,
+                             number_text(q.default_value), q.domain.interval(), q.meaning);
+    return s;
+}
+
 std::string force_option_domain(const force_option& o)
 {
     if (!o.choices.empty()) {
@@ -225,16 +235,11 @@ std::filesystem::path relmc_data_dir()
     return RELMC_DATA_DIR_DEFAULT;
 }
 
-configured_forces configure_forces(const force_model& switches, const force_settings& s, double ephemeris_span_s)
+namespace {
+
+// The switches that exclude each other, and options of a force that is not switched on.
+void check_force_combination(const force_model& fm, const force_settings& s)
 {
-    configured_forces out;
-    force_model& fm = out.model;
-    fm = switches;
-    fm.zonal_terms.reset();
-    fm.field_terms.reset();
-    fm.atmosphere.reset();
-    fm.radiation.reset();
-    fm.ephemeris.reset();
     if (fm.zonal && fm.j2) throw force_config_error("", "", "zonal includes J2: list j2 or zonal, not both");
     if (fm.gravity_field && (fm.j2 || fm.zonal))
         throw force_config_error("", "", "gravity_field includes J2 and the zonal terms: list neither with it");
@@ -243,7 +248,11 @@ configured_forces configure_forces(const force_model& switches, const force_sett
         if (!id || !(fm.*((*id)->on)))
             throw force_config_error(force, "", "options of a force that is not in [truth] forces");
     }
+}
 
+// [truth] epoch parsed (nothing without one), required by the forces that depend on the date.
+std::optional<epoch> required_epoch(const force_model& fm, const force_settings& s)
+{
     std::optional<epoch> ep;
     if (!s.epoch_utc.empty()) {
         try {
@@ -251,7 +260,6 @@ configured_forces configure_forces(const force_model& switches, const force_sett
         } catch (const std::invalid_argument& e) {
             throw force_config_error("", "epoch", e.what());
         }
-        out.epoch_utc = ep->utc_iso;
     }
     const bool hp = fm.drag && text(s, "drag", "density") == "harris_priester";
     if ((fm.gravity_field || hp || fm.srp || fm.sun || fm.moon) && !ep) {
@@ -264,77 +272,120 @@ configured_forces configure_forces(const force_model& switches, const force_sett
                                  fmt::format("{} need{} [truth] epoch (UTC, e.g. \"2026-03-20T12:00:00Z\")", which,
                                              which.find(',') == std::string::npos ? "s" : ""));
     }
+    return ep;
+}
+
+void configure_zonal(const force_settings& s, force_model& fm, force_record& r)
+{
+    const loaded_field lf = load_field(s, "zonal");
+    const int n = static_cast<int>(number(s, "zonal", "degree"));
+    if (n > lf.field.max_degree)
+        throw force_config_error("zonal", "degree",
+                                 fmt::format("the file {} stops at degree {}", lf.given, lf.field.max_degree));
+    fm.zonal_terms = std::make_shared<const gravity_terms>(make_gravity_terms(lf.field, n, 0));
+    record_field(r, lf);
+}
+
+void configure_gravity_field(const force_settings& s, const epoch& ep, force_model& fm, force_record& r)
+{
+    const loaded_field lf = load_field(s, "gravity_field");
+    const int n = static_cast<int>(number(s, "gravity_field", "degree"));
+    const int m = given(s, "gravity_field", "order") ? static_cast<int>(number(s, "gravity_field", "order")) : n;
+    if (n > lf.field.max_degree)
+        throw force_config_error("gravity_field", "degree",
+                                 fmt::format("the file {} stops at degree {}", lf.given, lf.field.max_degree));
+    if (m > n) throw force_config_error("gravity_field", "order", fmt::format("must not exceed degree = {}", n));
+    fm.field_terms = std::make_shared<const gravity_terms>(make_gravity_terms(lf.field, n, m));
+    fm.earth_rotation_angle0 = earth_rotation_angle(ep);
+    record_field(r, lf);
+    add(r, "earth_rotation_angle0_rad", number_text(fm.earth_rotation_angle0));
+    add(r, "earth_rotation",
+        "ERA(UT1 = UTC) + omega t, IERS 2010 eq. 5.15; N = CIRS of the epoch, frozen; "
+        "no polar motion");
+}
+
+void configure_drag(const force_settings& s, force_model& fm, force_record& r)
+{
+    atmosphere_model am;
+    const std::string density = text(s, "drag", "density");
+    am.kind = density == "exponential" ? atmosphere_kind::exponential : atmosphere_kind::harris_priester;
+    am.harris_priester.n = number(s, "drag", "hp_exponent");
+    am.exponential.rho0 = number(s, "drag", "rho0_kgpm3");
+    am.exponential.h0 = number(s, "drag", "h0_m");
+    am.exponential.scale_height = number(s, "drag", "scale_height_m");
+    fm.reentry_altitude = number(s, "drag", "reentry_altitude_m");
+    fm.atmosphere = std::make_shared<const atmosphere_model>(am);
+    if (am.kind == atmosphere_kind::harris_priester) {
+        add(r, "hp_lag_rad", number_text(am.harris_priester.lag));
+        add(r, "hp_table", "Montenbruck & Gill 2000 Table 3.8, mean solar activity");
+    }
+    add(r, "altitude_reference", fmt::format("ellipsoid a = {:.17g} m, f = {:.17g}", am.r_ref, am.flattening));
+    add(r, "atmosphere_rotation_radps", number_text(earth_rotation_rate));
+    add(r, "coefficients", "per sample: [chief] / [deputy] cd_area_over_mass (/samples columns)");
+}
+
+void configure_srp(const force_settings& s, force_model& fm, force_record& r)
+{
+    srp_model sm = default_srp;
+    const std::string shadow = text(s, "srp", "shadow");
+    sm.shadow = shadow == "none"          ? shadow_model::none
+                : shadow == "cylindrical" ? shadow_model::cylindrical
+                                          : shadow_model::conical;
+    sm.p_sun = number(s, "srp", "p_sun_npm2");
+    fm.radiation = std::make_shared<const srp_model>(sm);
+    add(r, "au_m", number_text(sm.au));
+    add(r, "r_sun_m", number_text(sm.r_sun));
+    add(r, "r_earth_shadow_m", number_text(sm.r_earth));
+    add(r, "coefficients", "per sample: [chief] / [deputy] cr_area_over_mass (/samples columns)");
+}
+
+// The third bodies have no options: their record is their GM and where their position comes from.
+void record_third_body(const force_model& fm, const force_entry& f, force_record& r)
+{
+    if (f.on == &force_model::sun) {
+        add(r, "mu_m3ps2", number_text(mu_sun));
+        add(r, "ephemeris", "ERFA eraEpv00 (geometric), Chebyshev table (ephemerides.hpp)");
+    } else if (f.on == &force_model::moon) {
+        add(r, "mu_m3ps2", number_text(mu_moon));
+        add(r, "ephemeris", "ERFA eraMoon98, Chebyshev table (ephemerides.hpp)");
+    } else if (f.on == &force_model::moon_circular) {
+        add(r, "mu_m3ps2", number_text(fm.moon_params.mu));
+        add(r, "radius_m", number_text(fm.moon_params.radius));
+        add(r, "inclination_rad", number_text(fm.moon_params.inclination));
+        add(r, "phase_rad", number_text(fm.moon_params.phase));
+    }
+}
+
+} // namespace
+
+configured_forces configure_forces(const force_model& switches, const force_settings& s, double ephemeris_span_s)
+{
+    configured_forces out;
+    force_model& fm = out.model;
+    fm = switches;
+    fm.zonal_terms.reset();
+    fm.field_terms.reset();
+    fm.atmosphere.reset();
+    fm.radiation.reset();
+    fm.ephemeris.reset();
+    check_force_combination(fm, s);
+    const std::optional<epoch> ep = required_epoch(fm, s);
+    if (ep) out.epoch_utc = ep->utc_iso;
 
     for (const force_id f : enabled_forces(fm)) {
         force_record r;
         r.name = std::string(f->name);
         record_options(r, s, f->name);
-        if (f->on == &force_model::zonal) {
-            const loaded_field lf = load_field(s, "zonal");
-            const int n = static_cast<int>(number(s, "zonal", "degree"));
-            if (n > lf.field.max_degree)
-                throw force_config_error("zonal", "degree",
-                                         fmt::format("the file {} stops at degree {}", lf.given, lf.field.max_degree));
-            fm.zonal_terms = std::make_shared<const gravity_terms>(make_gravity_terms(lf.field, n, 0));
-            record_field(r, lf);
-        } else if (f->on == &force_model::gravity_field) {
-            const loaded_field lf = load_field(s, "gravity_field");
-            const int n = static_cast<int>(number(s, "gravity_field", "degree"));
-            const int m =
-                given(s, "gravity_field", "order") ? static_cast<int>(number(s, "gravity_field", "order")) : n;
-            if (n > lf.field.max_degree)
-                throw force_config_error("gravity_field", "degree",
-                                         fmt::format("the file {} stops at degree {}", lf.given, lf.field.max_degree));
-            if (m > n)
-                throw force_config_error("gravity_field", "order", fmt::format("must not exceed degree = {}", n));
-            fm.field_terms = std::make_shared<const gravity_terms>(make_gravity_terms(lf.field, n, m));
-            fm.earth_rotation_angle0 = earth_rotation_angle(*ep);
-            record_field(r, lf);
-            add(r, "earth_rotation_angle0_rad", number_text(fm.earth_rotation_angle0));
-            add(r, "earth_rotation",
-                "ERA(UT1 = UTC) + omega t, IERS 2010 eq. 5.15; N = CIRS of the epoch, frozen; "
-                "no polar motion");
-        } else if (f->on == &force_model::drag) {
-            atmosphere_model am;
-            const std::string density = text(s, "drag", "density");
-            am.kind = density == "exponential" ? atmosphere_kind::exponential : atmosphere_kind::harris_priester;
-            am.harris_priester.n = number(s, "drag", "hp_exponent");
-            am.exponential.rho0 = number(s, "drag", "rho0_kgpm3");
-            am.exponential.h0 = number(s, "drag", "h0_m");
-            am.exponential.scale_height = number(s, "drag", "scale_height_m");
-            fm.reentry_altitude = number(s, "drag", "reentry_altitude_m");
-            fm.atmosphere = std::make_shared<const atmosphere_model>(am);
-            if (am.kind == atmosphere_kind::harris_priester) {
-                add(r, "hp_lag_rad", number_text(am.harris_priester.lag));
-                add(r, "hp_table", "Montenbruck & Gill 2000 Table 3.8, mean solar activity");
-            }
-            add(r, "altitude_reference", fmt::format("ellipsoid a = {:.17g} m, f = {:.17g}", am.r_ref, am.flattening));
-            add(r, "atmosphere_rotation_radps", number_text(earth_rotation_rate));
-            add(r, "coefficients", "per sample: [chief] / [deputy] cd_area_over_mass (/samples columns)");
-        } else if (f->on == &force_model::srp) {
-            srp_model sm = default_srp;
-            const std::string shadow = text(s, "srp", "shadow");
-            sm.shadow = shadow == "none"          ? shadow_model::none
-                        : shadow == "cylindrical" ? shadow_model::cylindrical
-                                                  : shadow_model::conical;
-            sm.p_sun = number(s, "srp", "p_sun_npm2");
-            fm.radiation = std::make_shared<const srp_model>(sm);
-            add(r, "au_m", number_text(sm.au));
-            add(r, "r_sun_m", number_text(sm.r_sun));
-            add(r, "r_earth_shadow_m", number_text(sm.r_earth));
-            add(r, "coefficients", "per sample: [chief] / [deputy] cr_area_over_mass (/samples columns)");
-        } else if (f->on == &force_model::sun) {
-            add(r, "mu_m3ps2", number_text(mu_sun));
-            add(r, "ephemeris", "ERFA eraEpv00 (geometric), Chebyshev table (ephemerides.hpp)");
-        } else if (f->on == &force_model::moon) {
-            add(r, "mu_m3ps2", number_text(mu_moon));
-            add(r, "ephemeris", "ERFA eraMoon98, Chebyshev table (ephemerides.hpp)");
-        } else if (f->on == &force_model::moon_circular) {
-            add(r, "mu_m3ps2", number_text(fm.moon_params.mu));
-            add(r, "radius_m", number_text(fm.moon_params.radius));
-            add(r, "inclination_rad", number_text(fm.moon_params.inclination));
-            add(r, "phase_rad", number_text(fm.moon_params.phase));
-        }
+        if (f->on == &force_model::zonal)
+            configure_zonal(s, fm, r);
+        else if (f->on == &force_model::gravity_field)
+            configure_gravity_field(s, *ep, fm, r);
+        else if (f->on == &force_model::drag)
+            configure_drag(s, fm, r);
+        else if (f->on == &force_model::srp)
+            configure_srp(s, fm, r);
+        else
+            record_third_body(fm, *f, r);
         if (!out.epoch_utc.empty() && f->on != &force_model::two_body) add(r, "epoch_utc", out.epoch_utc);
         out.records.push_back(std::move(r));
     }

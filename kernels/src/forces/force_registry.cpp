@@ -21,8 +21,8 @@ constexpr force_entry moon_circular_force{
     "moon_circular",
     "lunar third body on Hou's circular orbit (moon_model: radius, inclination, phase at t = 0), direct minus indirect "
     "term in Battin's form (forces.hpp)",
-    "the Moon's orbit as a circle: no eccentricity (0.055) or nodal regression; moon_inclination_deg, "
-    "moon_phase_deg",
+    "the Moon's orbit as a circle: no eccentricity (0.055) or nodal regression; its inclination and phase are [truth] "
+    "parameters",
     &force_model::moon_circular, false};
 
 constexpr force_entry zonal_force{

@@ -2,6 +2,7 @@
 // its one exact message (file:line:col: key: reason), and every study shipped in studies/ validates.
 #include "relmc/engine/evaluate/trajectory_selection.hpp"
 #include "relmc/engine/study/study.hpp"
+#include "relmc/engine/study/truth_forces.hpp"
 #include "relmc/kernels/forces/force_registry.hpp"
 #include "relmc/kernels/models/cw.hpp"
 #include "relmc/kernels/models/gim_alfriend.hpp"
@@ -193,6 +194,22 @@ TEST(study, full_example_parses_to_si_values)
     EXPECT_EQ(st.random, (std::vector<param_id>{param_id::raan, param_id::f, param_id::z}));
     EXPECT_EQ(st.sweep_points, 30U);
     EXPECT_EQ(st.total_samples, 90U);
+}
+
+// The force parameters ([truth] keys of their own, truth_forces.hpp): each row's default is the value of a default
+// force_model, each force is a registered one, and each row sets its own member (the rows set distinct values and
+// each reads back its own).
+TEST(study, force_parameters_default_to_the_force_model_and_set_their_own_member)
+{
+    force_model fm;
+    for (const force_parameter& q : force_parameters) {
+        EXPECT_EQ(q.in(fm), q.default_value * q.to_si) << q.key;
+        EXPECT_TRUE(force_from_name(q.force).has_value()) << q.key;
+        EXPECT_TRUE(q.domain.contains(q.default_value)) << q.key;
+    }
+    for (std::size_t k = 0; k < force_parameters.size(); ++k) force_parameters[k].in(fm) = 1.0 + double(k);
+    for (std::size_t k = 0; k < force_parameters.size(); ++k)
+        EXPECT_EQ(force_parameters[k].in(fm), 1.0 + double(k)) << force_parameters[k].key;
 }
 
 TEST(study, minimal_example_takes_the_documented_defaults)

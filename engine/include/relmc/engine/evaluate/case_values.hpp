@@ -6,6 +6,7 @@
 #pragma once
 
 #include "relmc/engine/study/domains.hpp"
+#include "relmc/engine/study/truth_forces.hpp"
 #include "relmc/kernels/core/constants.hpp"
 #include "relmc/kernels/core/elements.hpp"
 #include "relmc/kernels/core/models.hpp"
@@ -100,17 +101,17 @@ void check_times(std::span<const double> t);
 // absent is an input_error naming it.
 [[nodiscard]] state6 assemble_deputy(const deputy_components& given, rule_id rule);
 
-// The truth's forces and the settings they read, as named by the user: --forces, the circular Moon's orbit,
-// --epoch and --force-option FORCE.NAME=VALUE items (values as text: a file path, a density model or a number).
+// The truth's forces and the settings they read, as named by the user: --forces, the force parameters (the circular
+// Moon's orbit, truth_forces.hpp), --epoch and --force-option FORCE.NAME=VALUE items (values as text: a file path, a
+// density model or a number).
 struct force_request {
-    std::vector<std::string> names = default_force_names(); //!< force names (force_registry.hpp)
-    double moon_inclination_deg = 0.0;                      //!< [deg] the circular Moon's inclination to the equator
-    double moon_phase_deg = 0.0;                            //!< [deg] the circular Moon's angle from +X at t = 0
-    std::string epoch;                                      //!< UTC ISO 8601, "" for none
-    std::vector<std::string> options;                       //!< "FORCE.NAME=VALUE"
+    std::vector<std::string> names = default_force_names();               //!< force names (force_registry.hpp)
+    force_parameter_values parameters = default_force_parameter_values(); //!< one a force_parameters row
+    std::string epoch;                                                    //!< UTC ISO 8601, "" for none
+    std::vector<std::string> options;                                     //!< "FORCE.NAME=VALUE"
 };
 // The force model of a request, configured (coefficient files read, epoch parsed; relative paths resolved against
-// the working directory). Messages name --forces, --moon_inclination_deg, --moon_phase_deg, --epoch, --force-option.
+// the working directory). Messages name --forces, --<key> of a force parameter, --epoch, --force-option.
 [[nodiscard]] force_model forces_from_request(const force_request& r);
 
 // The spacecraft coefficients C_D A / m and C_R A / m of chief and deputy [m^2/kg], each in the study's [chief] /

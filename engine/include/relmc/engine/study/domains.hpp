@@ -56,8 +56,6 @@ inline constexpr value_domain r_e{"Earth radius", "m", 0.0, inf, true, false, 1e
 inline constexpr value_domain j2{"J2", "", 0.0, 0.1, false, false, inf};
 inline constexpr value_domain rtol{"relative tolerance", "", 1e-15, 1e-3, false, false, inf};
 inline constexpr value_domain atol_m{"absolute tolerance", "m", 1e-15, 1e3, false, false, inf};
-inline constexpr value_domain moon_inclination_deg{"Moon inclination", "deg", 0.0, 180.0, false, false, inf};
-inline constexpr value_domain moon_phase_deg{"Moon phase", "deg", -inf, inf, false, false, 1e6};
 inline constexpr value_domain time_s{"output time", "s", 0.0, inf, false, false, 1e10};
 inline constexpr value_domain accuracy{"truth accuracy", "", 1e-12, 1e-3, false, false, inf};
 inline constexpr value_domain control_f_deg{"control anomaly", "deg", -inf, inf, false, false, 1e6};

@@ -10,11 +10,16 @@
 //                  reentry_altitude_m
 //   srp            shadow (conical | cylindrical | none), p_sun_npm2
 //   sun, moon      none (ERFA's series at the epoch, ephemerides.hpp)
+//   moon_circular  the orbit's inclination and phase, [truth] keys of their own (force_parameters below)
 // and the epoch ([truth] epoch, UTC ISO 8601), which gravity_field, drag, srp, sun and moon need.
 #pragma once
 
+#include "relmc/engine/study/domains.hpp"
+#include "relmc/kernels/core/constants.hpp"
 #include "relmc/kernels/forces/forces.hpp"
 
+#include <array>
+#include <cstddef>
 #include <filesystem>
 #include <map>
 #include <span>
@@ -46,6 +51,46 @@ struct force_option {
 [[nodiscard]] const force_option* find_force_option(std::string_view force, std::string_view name) noexcept;
 // "number in [lo, hi]", "whole number in [lo, hi]", "one of a, b", "a file name or path": for messages.
 [[nodiscard]] std::string force_option_domain(const force_option& o);
+
+// A force's parameter set by a [truth] key of its own rather than a [truth.<force>] option: the circular Moon's orbit
+// (Hou et al. 2012 section 4 leaves it free; docs/hou-control.md). Each is declared once, here, and read by the study
+// parser ([truth] <key>), relmc init and propagate (--<key>), the Python module (the case's <key>) and the docs
+// (relmc models: the force's parameters; relmc validate --bounds).
+struct force_parameter {
+    std::string_view force;         //!< the force's registry name
+    std::string_view key;           //!< [truth] key, the flag --<key>, the Python keyword
+    std::string_view meaning;       //!< one line for --help and the docs
+    value_domain domain;            //!< allowed values, in the key's unit (domain.unit)
+    double default_value;           //!< [key's unit] the value of force_model{} (moon_model's defaults)
+    double to_si;                   //!< [-] factor from the key's unit to the force model's
+    double& (*in)(force_model& fm); //!< where the value goes, in SI
+};
+inline constexpr std::array<force_parameter, 2> force_parameters{{
+    {"moon_circular",
+     "moon_inclination_deg",
+     "the circular Moon's orbit plane turned about +X from the equator",
+     {"Moon inclination", "deg", 0.0, 180.0, false, false, domains::inf},
+     0.0,
+     deg,
+     [](force_model& fm) -> double& { return fm.moon_params.inclination; }},
+    {"moon_circular",
+     "moon_phase_deg",
+     "the circular Moon's argument of latitude at t = 0",
+     {"Moon phase", "deg", -domains::inf, domains::inf, false, false, 1e6},
+     0.0,
+     deg,
+     [](force_model& fm) -> double& { return fm.moon_params.phase; }},
+}};
+// One value a force_parameters row, in the key's unit.
+using force_parameter_values = std::array<double, force_parameters.size()>;
+[[nodiscard]] constexpr force_parameter_values default_force_parameter_values() noexcept
+{
+    force_parameter_values v{};
+    for (std::size_t k = 0; k < force_parameters.size(); ++k) v[k] = force_parameters[k].default_value;
+    return v;
+}
+// The force parameters of `force` as "[truth] key [unit] = default (interval): meaning; ..." ("" for none).
+[[nodiscard]] std::string force_parameters_text(std::string_view force);
 
 using force_option_value = std::variant<double, std::string>;
 
