@@ -3,9 +3,9 @@
 // search impacts and shadow contacts, and hand a finished slot the next lane.
 #include "truth/truth_nystrom.hpp"
 
+#include "truth/nystrom_dense_output.hpp"
 #include "truth/nystrom_dop853.hpp"
 #include "truth/nystrom_rkn86.hpp"
-#include "truth/nystrom_dense_output.hpp"
 #include "truth/nystrom_step.hpp"
 #include "truth/shadow_events.hpp"
 #include "truth/truth_lanes.hpp"
@@ -197,10 +197,10 @@ template <const nystrom_method& M> class chunk_runner {
             }
             s.mode = slot_mode::init;
             if (events_.count() > 0) {
-                double g[max_shadow_events];
-                events_.values(rvC.head<3>(), rel.head<3>(), fm_.ephemeris->sun(0.0), g);
-                for (std::size_t k = 0; k < events_.count(); ++k) s.lit[k] = g[k] >= 0.0;
-                s.near_contact = events_.near_contact(g);
+                double g_start[max_shadow_events]; // the event functions at t = 0
+                events_.values(rvC.head<3>(), rel.head<3>(), fm_.ephemeris->sun(0.0), g_start);
+                for (std::size_t k = 0; k < events_.count(); ++k) s.lit[k] = g_start[k] >= 0.0;
+                s.near_contact = events_.near_contact(g_start);
             }
             const lane_tolerances lt = lane_tolerances_for(opt_.tol, rvC, s.t.back(), c_.mu);
             ch_.rtol[l] = lt.rtol;
