@@ -225,9 +225,9 @@ void parse_control_section(const parser& p, const section& sec, study& st)
     }
 }
 
-study parse_table(const parser& p, const toml::table& root, std::string_view text)
+// Unknown top-level entries first: a misspelt section would otherwise hide behind a "missing section".
+void check_top_level_entries(const parser& p, const toml::table& root)
 {
-    // Unknown top-level entries first: a misspelt section would otherwise hide behind a "missing section".
     for (auto&& [k, v] : root) {
         const bool known = std::find(section_names.begin(), section_names.end(), k.str()) != section_names.end();
         if (!known) {
@@ -242,6 +242,18 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
             p.fail(field{&v, k.source().begin, std::string(k.str())},
                    fmt::format("expected a section [{}], not a value", k.str()));
     }
+}
+
+// Where later checks point: [study] (and its samples), [initializations] rules, [output] trajectories.
+struct checked_fields {
+    toml::source_position study_pos{};
+    std::optional<field> samples, trajectories;
+    field rules;
+};
+
+// Every section into st, in the order of docs/studies.md.
+checked_fields parse_sections(const parser& p, const toml::table& root, study& st)
+{
     auto get_section = [&](std::string_view name) {
         section s;
         s.p = &p;
@@ -252,16 +264,11 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
         }
         return s;
     };
-
-    study st;
-    st.file = p.file();
-    st.text = std::string(text);
-
-    std::optional<field> samples_field;
-    std::optional<field> traj_field;
+    checked_fields cf;
     const section s_study = get_section("study");
     if (!s_study.present()) p.fail_at({}, "[study]", "missing section (name, seed, samples)");
-    parse_study_section(p, s_study, st, samples_field);
+    cf.study_pos = s_study.pos;
+    parse_study_section(p, s_study, st, cf.samples);
     parse_sampling_section(p, get_section("sampling"), st);
     parse_constants_section(p, get_section("constants"), st);
     parse_chief_section(p, get_section("chief"), st);
@@ -270,61 +277,85 @@ study parse_table(const parser& p, const toml::table& root, std::string_view tex
     const section s_init = get_section("initializations");
     if (!s_init.present()) p.fail_at({}, "[initializations]", "missing section (rules = [...])");
     s_init.allow_only({"rules"});
-    const field frules = s_init.require("rules", "list of initialization rule names");
-    st.rules = parse_names<rule_id>(p, frules, rule_from_name, rule_names, "rule");
+    cf.rules = s_init.require("rules", "list of initialization rule names");
+    st.rules = parse_names<rule_id>(p, cf.rules, rule_from_name, rule_names, "rule");
 
     parse_models_section(p, get_section("models"), st);
 
     parse_truth_section(p, get_section("truth"), st);
     parse_time_section(p, get_section("time"), st);
-    parse_output_section(p, get_section("output"), st, traj_field);
+    parse_output_section(p, get_section("output"), st, cf.trajectories);
     parse_control_section(p, get_section("control"), st);
     if (st.control.enabled && depends_on_spacecraft(st.truth.forces))
         p.fail_at(get_section("control").pos, "[control]",
                   "the loose control runs with position-only forces: drop drag and srp from [truth] forces");
+    return cf;
+}
 
-    // A rule's per-sample inputs (models.hpp rule_inputs) must be given: e.g. a circle design needs its radius.
+// A rule's per-sample inputs (models.hpp rule_inputs) must be given: e.g. a circle design needs its radius.
+void check_rule_inputs_given(const parser& p, const field& rules, const study& st)
+{
     for (std::size_t j = 0; j < st.rules.size(); ++j)
         for (const rule_input q : st.rules[j]->needs)
             if (!st.param(param_of(q)).present)
-                p.fail(element(frules, j, *frules.node->as_array()->get(j)),
+                p.fail(element(rules, j, *rules.node->as_array()->get(j)),
                        fmt::format("this rule needs [deputy] {} ({})", input_info(q).key, input_info(q).meaning));
+}
 
-    // Derived sweep and sampling structure.
-    for (const auto& pi : param_catalogue()) {
-        const parameter& prm = st.param(pi.id);
+// The sweep and sampling structure derived from the parameters (swept and random ones, sweep points, total
+// samples), each count within its limit.
+void derive_sampling_structure(const parser& p, const checked_fields& cf, study& st)
+{
+    const toml::source_position study_pos = cf.study_pos;
+    for (const param_info& param : param_catalogue()) {
+        const parameter& prm = st.param(param.id);
         if (!prm.present) continue;
-        if (prm.swept()) st.swept.push_back(pi.id);
-        if (prm.random()) st.random.push_back(pi.id);
+        if (prm.swept()) st.swept.push_back(param.id);
+        if (prm.random()) st.random.push_back(param.id);
     }
     st.sweep_points = 1;
     for (param_id id : st.swept) {
         const auto n = static_cast<std::uint64_t>(st.param(id).values.size());
-        if (st.sweep_points > max_total_samples / n) {
-            const auto& pi = info(id);
-            p.fail_at(s_study.pos, "[study]",
-                      fmt::format("the sweep has more than {} points (at {})", max_total_samples, pi.key));
-        }
+        if (st.sweep_points > max_total_samples / n)
+            p.fail_at(study_pos, "[study]",
+                      fmt::format("the sweep has more than {} points (at {})", max_total_samples, info(id).key));
         st.sweep_points *= n;
     }
     if (st.random.empty() && st.samples > 1)
-        p.fail(*samples_field, "no parameter is a distribution, so every sweep point would repeat identically; "
-                               "use samples = 1 or give a distribution");
+        p.fail(*cf.samples, "no parameter is a distribution, so every sweep point would repeat identically; "
+                            "use samples = 1 or give a distribution");
     if (st.samples > max_total_samples / st.sweep_points)
         p.fail(
-            samples_field ? *samples_field : field{nullptr, s_study.pos, "[study]"},
+            cf.samples ? *cf.samples : field{nullptr, study_pos, "[study]"},
             fmt::format("sweep points * samples = {} * {} exceeds {}", st.sweep_points, st.samples, max_total_samples));
     if (st.method == sampling_method::sobol && st.samples > max_sobol_samples)
-        p.fail(*samples_field,
+        p.fail(*cf.samples,
                fmt::format("method = \"sobol\" allows at most {} samples per sweep point", max_sobol_samples));
     st.total_samples = st.sweep_points * st.samples;
+}
+
+// [output] trajectories: a count per sweep point, within the samples and the stored-trajectory limit.
+void check_trajectory_count(const parser& p, const checked_fields& cf, study& st)
+{
     if (st.output.per_sweep_point > st.samples)
-        p.fail(*traj_field,
+        p.fail(*cf.trajectories,
                fmt::format("trajectories must be <= [study] samples ({}): it is a count per sweep point", st.samples));
     if (st.output.per_sweep_point > max_trajectories / st.sweep_points)
-        p.fail(*traj_field, fmt::format("trajectories x sweep points = {} x {} exceeds {} stored trajectories",
-                                        st.output.per_sweep_point, st.sweep_points, max_trajectories));
+        p.fail(*cf.trajectories, fmt::format("trajectories x sweep points = {} x {} exceeds {} stored trajectories",
+                                             st.output.per_sweep_point, st.sweep_points, max_trajectories));
     if (st.output.per_sweep_point == 0) st.output.selection.emplace(); // nothing to select
+}
+
+study parse_table(const parser& p, const toml::table& root, std::string_view text)
+{
+    check_top_level_entries(p, root);
+    study st;
+    st.file = p.file();
+    st.text = std::string(text);
+    const checked_fields cf = parse_sections(p, root, st);
+    check_rule_inputs_given(p, cf.rules, st);
+    derive_sampling_structure(p, cf, st);
+    check_trajectory_count(p, cf, st);
     return st;
 }
 
