@@ -2,8 +2,6 @@
 // scrambling. See sampling.hpp for the definitions.
 #include "relmc/engine/sampling/sampling.hpp"
 
-#include "relmc/kernels/elements/lvlh.hpp"
-
 #include <Random123/philox.h>
 
 #include <algorithm>
@@ -216,12 +214,12 @@ sample_values draw_sample(const study& st, std::uint64_t i)
     s.sweep_point = i / st.samples;
     s.draw = i % st.samples;
 
-    for (const auto& pi : param_catalogue()) {
-        const parameter& prm = st.param(pi.id);
-        double v = pi.default_value;
+    for (const param_info& param : param_catalogue()) {
+        const parameter& prm = st.param(param.id);
+        double v = param.default_value;
         if (prm.present && prm.kind == param_kind::fixed) v = prm.values.front();
-        if (prm.present && prm.random()) v = prm.quantile(unit_draw(st, s.draw, pi.id));
-        s.value[index(pi.id)] = v;
+        if (prm.present && prm.random()) v = prm.quantile(unit_draw(st, s.draw, param.id));
+        s.value[index(param.id)] = v;
     }
     const auto coords = sweep_coordinates(st, s.sweep_point);
     for (std::size_t j = 0; j < st.swept.size(); ++j)
@@ -249,29 +247,6 @@ sample_values draw_sample(const study& st, std::uint64_t i)
 void draw_samples(const study& st, std::uint64_t first, std::span<sample_values> out)
 {
     for (std::size_t j = 0; j < out.size(); ++j) out[j] = draw_sample(st, first + j);
-}
-
-vec3 initial_frame_rate(const constants& c, const force_model& fm, const elements& chief, const spacecraft_pair& sc)
-{
-    return lvlh_from_chief(c, fm, 0.0, cartesian_from_elements(chief, c.mu), sc).omega_HN_H;
-}
-
-initial_relative_state initialize_deputy(rule_id rule, const constants& c, const force_model& fm, const elements& chief,
-                                         const state6& deputy_H, velocity_frame given, const rule_params& p,
-                                         const spacecraft_pair& sc)
-{
-    return initialize_deputy_in_frame(rule, c, chief, deputy_H, given, p, initial_frame_rate(c, fm, chief, sc));
-}
-
-initial_relative_state initialize_deputy_in_frame(rule_id rule, const constants& c, const elements& chief,
-                                                  const state6& deputy_H, velocity_frame given, const rule_params& p,
-                                                  const vec3& omega)
-{
-    initial_relative_state s;
-    s.osculating = initialize(*rule, c, chief, convert_velocity(deputy_H, given, velocity_frame::osculating, omega), p);
-    s.rotating = convert_velocity(s.osculating, velocity_frame::osculating, velocity_frame::rotating, omega);
-    s.inertial = convert_velocity(s.osculating, velocity_frame::osculating, velocity_frame::inertial, omega);
-    return s;
 }
 
 spacecraft_pair spacecraft_of(const sample_values& s) noexcept
