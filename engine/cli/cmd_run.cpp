@@ -75,6 +75,59 @@ void print_writer_stats(const mpi::writer_stats& w)
 }
 #endif
 
+// The flags' combinations that cannot run, before the study is read.
+void check_run_flags(const run_cli_options& o, const CLI::Option* output_flag, const CLI::Option* shard_flag)
+{
+    if (o.force && o.resume) throw input_error("--force and --resume exclude each other");
+    if (output_flag->count() > 0 && o.output.empty()) throw input_error("--output: the path is empty");
+    if (shard_flag->count() > 0 && o.shard.empty()) throw input_error("--shard: empty; expected K/N, e.g. 0/8");
+}
+
+run_options run_options_of(const run_cli_options& o, const study& st)
+{
+    run_options ro;
+    ro.shard = shard_option(o);
+    ro.threads = o.threads;
+    ro.progress = !o.quiet;
+    // Controlled samples each run their own control loop: the smallest chunks spread them over the threads.
+    if (st.control.enabled) ro.chunk_samples = truth_batch_lanes;
+    return ro;
+}
+
+study_output_request output_request_of(const run_cli_options& o, const std::filesystem::path& out,
+                                       const shard_spec& shard)
+{
+    study_output_request req;
+    req.out = out;
+    req.study_label = o.study_path;
+    req.force = o.force;
+    req.resume = o.resume;
+    req.other_build = o.other_build;
+    req.shard = shard;
+    if (!o.quiet) req.on_estimate = [](const std::string& e) { fmt::print(stderr, "relmc: {}\n", e); };
+    return req;
+}
+
+// The summary table and where the results went (exit code 130 and the command that finishes the run when it was
+// interrupted).
+void report_run_end(const run_cli_options& o, const study& st, const run_options& ro, const run_report& rep,
+                    const std::filesystem::path& out)
+{
+    fmt::print("{}", summary_table(st, rep));
+    if (rep.interrupted) {
+        fmt::print(stderr, "relmc: interrupted: {} of {} samples are in {}; finish with: relmc run {} --resume{}\n",
+                   rep.samples_done, rep.samples_total, out.string(), o.study_path,
+                   (o.output.empty() ? "" : " --output " + o.output) +
+                       (ro.shard.whole() ? "" : " --shard " + to_string(ro.shard)));
+        throw command_exit{130};
+    }
+    if (!ro.shard.whole())
+        fmt::print("\nwrote shard {} to {}; join the parts with: relmc merge PART... --output FILE\n",
+                   to_string(ro.shard), out.string());
+    else
+        fmt::print("\nwrote {}\n", out.string());
+}
+
 } // namespace
 
 void add_run_command(CLI::App& app)
@@ -121,9 +174,7 @@ void add_run_command(CLI::App& app)
             throw input_error("this relmc is built without MPI (relmc --version), so under mpirun every rank would run "
                               "the whole study; rebuild with MPI (Debian 12: libopenmpi-dev) or run it once");
 #endif
-        if (o->force && o->resume) throw input_error("--force and --resume exclude each other");
-        if (output_flag->count() > 0 && o->output.empty()) throw input_error("--output: the path is empty");
-        if (shard_flag->count() > 0 && o->shard.empty()) throw input_error("--shard: empty; expected K/N, e.g. 0/8");
+        check_run_flags(*o, output_flag, shard_flag);
         const study st = with_trajectory_selection(parse_study_file(o->study_path));
         if (stop_requested()) { // a signal while the study was read: nothing is written yet
             fmt::print(stderr, "relmc: stopped before the run started; nothing was written\n");
@@ -131,21 +182,8 @@ void add_run_command(CLI::App& app)
         }
         const std::filesystem::path out =
             o->output.empty() ? std::filesystem::path(st.output.path) : std::filesystem::path(o->output);
-        run_options ro;
-        ro.shard = shard_option(*o);
-        ro.threads = o->threads;
-        ro.progress = !o->quiet;
-        // Controlled samples each run their own control loop: the smallest chunks spread them over the threads.
-        if (st.control.enabled) ro.chunk_samples = truth_batch_lanes;
-        study_output_request req;
-        req.out = out;
-        req.study_label = o->study_path;
-        req.force = o->force;
-        req.resume = o->resume;
-        req.other_build = o->other_build;
-        req.shard = ro.shard;
-        if (!o->quiet) req.on_estimate = [](const std::string& e) { fmt::print(stderr, "relmc: {}\n", e); };
-        study_output so = prepare_study_output(st, ro, req);
+        const run_options ro = run_options_of(*o, st);
+        study_output so = prepare_study_output(st, ro, output_request_of(*o, out, ro.shard));
         if (!so.complete.empty()) {
             fmt::print(stderr, "relmc: {} (relmc info {} shows it)\n", so.complete, out.string());
             throw command_exit{0};
@@ -162,19 +200,7 @@ void add_run_command(CLI::App& app)
 #endif
         sink.reset();
         so.lock.release();
-        fmt::print("{}", summary_table(st, rep));
-        if (rep.interrupted) {
-            fmt::print(stderr, "relmc: interrupted: {} of {} samples are in {}; finish with: relmc run {} --resume{}\n",
-                       rep.samples_done, rep.samples_total, out.string(), o->study_path,
-                       (o->output.empty() ? "" : " --output " + o->output) +
-                           (ro.shard.whole() ? "" : " --shard " + to_string(ro.shard)));
-            throw command_exit{130};
-        }
-        if (!ro.shard.whole())
-            fmt::print("\nwrote shard {} to {}; join the parts with: relmc merge PART... --output FILE\n",
-                       to_string(ro.shard), out.string());
-        else
-            fmt::print("\nwrote {}\n", out.string());
+        report_run_end(*o, st, ro, rep, out);
     });
 }
 

@@ -542,6 +542,149 @@ class local_exchange final : public chunk_exchange {
     std::exception_ptr failure_;
 };
 
+// Rank 0's loop: the chunks of its own threads and the compute ranks' messages (requests, results, stops, errors,
+// ends) until every rank has finished; each chunk is appended to the sink in the order it arrives.
+class writer_loop {
+  public:
+    writer_loop(const session& s, result_sink& sink, run_report& rep, local_exchange& ex, progress_meter& meter,
+                writer_stats& stats, const std::atomic<bool>& computing)
+        : s_(s), sink_(sink), layout_(sink.writer().layout()), rep_(rep), ex_(ex), meter_(meter), stats_(stats),
+          computing_(computing)
+    {
+    }
+
+    void run()
+    {
+        for (;;) {
+            bool busy = false;
+            if (stop_requested().load() && !stop_told_) {
+                // Chunks in progress finish; the compute ranks' reserved grants (remote_exchange) must not start.
+                ex_.stop_granting();
+                for (int r = 1; r < s_.size(); ++r) send_word(0, r, tag_stop);
+                stop_told_ = true;
+            }
+            const bool all_computed = !computing_.load();
+            for (const wire_chunk& c : ex_.take_done()) {
+                append(c, false);
+                busy = true;
+            }
+            while (const auto st0 = poll(MPI_ANY_SOURCE)) {
+                busy = true;
+                handle(*st0);
+            }
+            if (all_computed && finished_ == s_.size() - 1) {
+                for (const wire_chunk& c : ex_.take_done()) append(c, false);
+                break;
+            }
+            if (busy)
+                backoff_.busy();
+            else
+                backoff_.idle(&ex_.bell());
+        }
+    }
+
+  private:
+    // One chunk into the sink and the report (after a failure, results are drained but not written).
+    void append(const wire_chunk& c, bool remote)
+    {
+        if (ex_.failure()) return;
+        const auto w0 = std::chrono::steady_clock::now();
+        try {
+            sink_.write_converted(c.data);
+            add_chunk(rep_, c.summary);
+        } catch (...) {
+            ex_.fail(std::current_exception());
+            return;
+        }
+        stats_.write_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+        ++stats_.chunks;
+        stats_.remote_chunks += remote ? 1 : 0;
+        stats_.rows += table_rows(layout_, c.data.size());
+        meter_.advance(c.summary.count);
+    }
+
+    // One message of a compute rank.
+    void handle(const MPI_Status& st0)
+    {
+        const int from = st0.MPI_SOURCE;
+        switch (st0.MPI_TAG) {
+        case tag_request: {
+            (void)receive_words(st0);
+            if (const auto j = ex_.grant())
+                send_word(*j, from, tag_grant);
+            else
+                send_word(0, from, tag_none);
+            break;
+        }
+        case tag_result: {
+            const std::vector<std::uint64_t> w = receive_words(st0);
+            if (ex_.failure()) break;
+            const auto w0 = std::chrono::steady_clock::now();
+            wire_chunk c = unpack_chunk(w, layout_);
+            stats_.write_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+            append(c, true);
+            break;
+        }
+        case tag_stop:
+            (void)receive_words(st0);
+            stop_requested() = true;
+            ex_.stop_granting();
+            break;
+        case tag_error: {
+            const std::string why = receive_text(st0);
+            ex_.fail(std::make_exception_ptr(std::runtime_error(fmt::format("MPI rank {}: {}", from, why))));
+            break;
+        }
+        case tag_finished:
+            (void)receive_words(st0);
+            ++finished_;
+            break;
+        default:
+            (void)receive_words(st0);
+            break;
+        }
+    }
+
+    const session& s_;
+    result_sink& sink_;
+    const result_layout& layout_;
+    run_report& rep_;
+    local_exchange& ex_;
+    progress_meter& meter_;
+    writer_stats& stats_;
+    const std::atomic<bool>& computing_;
+    int finished_ = 0;       //!< compute ranks that reported the end
+    bool stop_told_ = false; //!< the compute ranks were told to stop
+    idle_backoff backoff_;
+};
+
+// The run's end on rank 0: the file closed (what is complete kept) and the outcome told to every compute rank (1 a
+// failure, rethrown here; 130 an interruption; 0).
+void finish_writer_run(const session& s, run_plan& plan, result_sink& sink, local_exchange& ex, progress_meter& meter,
+                       std::chrono::steady_clock::time_point t0)
+{
+    auto tell_outcome = [&](std::uint64_t code) {
+        for (int r = 1; r < s.size(); ++r) send_word(code, r, tag_outcome);
+    };
+    if (const std::exception_ptr failure = ex.failure()) {
+        // Keep what is complete: close the file (checkpoint, flush, close) before reporting the failure.
+        try {
+            sink.finish(false);
+        } catch (...) { // NOLINT(bugprone-empty-catch): the first failure is the one to report
+        }
+        tell_outcome(1);
+        std::rethrow_exception(failure);
+    }
+    try {
+        finish_run(plan, sink, t0);
+    } catch (...) {
+        tell_outcome(1);
+        throw;
+    }
+    if (plan.report.interrupted) meter.interrupted();
+    tell_outcome(plan.report.interrupted ? 130 : 0);
+}
+
 } // namespace
 
 run_report run_writer_rank(const session& s, setup_guard& guard, const study& st, const run_options& opt,
@@ -565,90 +708,8 @@ run_report run_writer_rank(const session& s, setup_guard& guard, const study& st
         computing = false;
         ex.bell().ring();
     });
-
-    auto append = [&](const wire_chunk& c, bool remote) {
-        if (ex.failure()) return; // after a failure, results are drained but not written
-        const auto w0 = std::chrono::steady_clock::now();
-        try {
-            sink.write_converted(c.data);
-            add_chunk(rep, c.summary);
-        } catch (...) {
-            ex.fail(std::current_exception());
-            return;
-        }
-        stats.write_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-        ++stats.chunks;
-        stats.remote_chunks += remote ? 1 : 0;
-        stats.rows += table_rows(layout, c.data.size());
-        meter.advance(c.summary.count);
-    };
-
-    int finished = 0;
-    bool stop_told = false;
-    idle_backoff backoff;
     try {
-        for (;;) {
-            bool busy = false;
-            if (stop_requested().load() && !stop_told) {
-                // Chunks in progress finish; the compute ranks' reserved grants (remote_exchange) must not start.
-                ex.stop_granting();
-                for (int r = 1; r < s.size(); ++r) send_word(0, r, tag_stop);
-                stop_told = true;
-            }
-            const bool all_computed = !computing.load();
-            for (const wire_chunk& c : ex.take_done()) {
-                append(c, false);
-                busy = true;
-            }
-            while (const auto st0 = poll(MPI_ANY_SOURCE)) {
-                busy = true;
-                const int from = st0->MPI_SOURCE;
-                switch (st0->MPI_TAG) {
-                case tag_request: {
-                    (void)receive_words(*st0);
-                    if (const auto j = ex.grant())
-                        send_word(*j, from, tag_grant);
-                    else
-                        send_word(0, from, tag_none);
-                    break;
-                }
-                case tag_result: {
-                    const std::vector<std::uint64_t> w = receive_words(*st0);
-                    if (ex.failure()) break;
-                    const auto w0 = std::chrono::steady_clock::now();
-                    wire_chunk c = unpack_chunk(w, layout);
-                    stats.write_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-                    append(c, true);
-                    break;
-                }
-                case tag_stop:
-                    (void)receive_words(*st0);
-                    stop_requested() = true;
-                    ex.stop_granting();
-                    break;
-                case tag_error: {
-                    const std::string why = receive_text(*st0);
-                    ex.fail(std::make_exception_ptr(std::runtime_error(fmt::format("MPI rank {}: {}", from, why))));
-                    break;
-                }
-                case tag_finished:
-                    (void)receive_words(*st0);
-                    ++finished;
-                    break;
-                default:
-                    (void)receive_words(*st0);
-                    break;
-                }
-            }
-            if (all_computed && finished == s.size() - 1) {
-                for (const wire_chunk& c : ex.take_done()) append(c, false);
-                break;
-            }
-            if (busy)
-                backoff.busy();
-            else
-                backoff.idle(&ex.bell());
-        }
+        writer_loop(s, sink, rep, ex, meter, stats, computing).run();
     } catch (...) {
         ex.fail(std::current_exception());
         compute.join();
@@ -660,26 +721,7 @@ run_report run_writer_rank(const session& s, setup_guard& guard, const study& st
     }
     compute.join();
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    auto tell_outcome = [&](std::uint64_t code) {
-        for (int r = 1; r < s.size(); ++r) send_word(code, r, tag_outcome);
-    };
-    if (const std::exception_ptr failure = ex.failure()) {
-        // Keep what is complete: close the file (checkpoint, flush, close) before reporting the failure.
-        try {
-            sink.finish(false);
-        } catch (...) { // NOLINT(bugprone-empty-catch): the first failure is the one to report
-        }
-        tell_outcome(1);
-        std::rethrow_exception(failure);
-    }
-    try {
-        finish_run(plan, sink, t0);
-    } catch (...) {
-        tell_outcome(1);
-        throw;
-    }
-    if (rep.interrupted) meter.interrupted();
-    tell_outcome(rep.interrupted ? 130 : 0);
+    finish_writer_run(s, plan, sink, ex, meter, t0);
     return rep;
 }
 
