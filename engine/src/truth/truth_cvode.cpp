@@ -362,92 +362,119 @@ truth_propagator::impl::solver& truth_propagator::impl::load_system(std::span<co
     return s;
 }
 
-void truth_propagator::impl::run(std::span<const std::size_t> lanes, const std::vector<double>& y0,
-                                 std::span<const double> t, truth_batch_result& out)
-{
-    const std::size_t n = lanes.size();
-    if (n == 0) return;
-    solver& s = load_system(lanes, y0, t, out);
-    double* Y = N_VGetArrayPointer(s.y.get());
+// A shadow contact (shadow_events.hpp) is passed as the Runge-Kutta-Nystrom methods pass it: CVODE finds it as a root
+// of the step that crossed it; that step is undone (the state at its start is the Nordsieck polynomial's value there,
+// exact for Adams methods: Hindmarsh et al., ACM TOMS 31, 2005, sec. 2.1, and CVODE's l polynomial with
+// Lambda(-1) = 0), and the integration restarts there with a stop time contact_margin / 2 before the contact (phase
+// land), restarts and steps across to contact_margin / 2 after it (phase cross), and restarts again: no step and no
+// Adams history reaches across the contact.
+struct truth_propagator::impl::pass {
+    // How the steps towards an output time ended.
+    enum class end : unsigned char {
+        reached, //!< the state is at the output time
+        undone,  //!< a step across a shadow contact was undone: the outputs from k on are redone
+        failed,  //!< CVODE failed at t_failed
+    };
+
+    impl& in;
+    solver& s;
+    std::span<const std::size_t> lanes;
+    std::span<const double> t;
+    truth_batch_result& out;
     void* m = s.mem.get();
-    const double t_end = t.back();
-    double tcur = 0.0;
-    long steps_before = 0, rhs_before = 0, fails_before = 0;
-    auto collect = [&]() {
+    double t_end = t.back();
+    double tcur = 0.0;     //!< [s] the state's time
+    double t_reinit = 0.0; //!< [s] the last (re)initialization
+    bool started = false;
+    long steps_before = 0, rhs_before = 0, fails_before = 0; //!< CVODE's counters at the last collect
+    event_phase phase = event_phase::none;
+    double t_contact = 0.0; //!< [s] the contact being passed
+    double t_failed = 0.0;  //!< [s] where CVODE failed
+
+    // CVODE's counters since the last collect, into out.stats.
+    void collect()
+    {
         long ns = 0, nf = 0, ne = 0;
         CVodeGetNumSteps(m, &ns);
         CVodeGetNumRhsEvals(m, &nf);
         CVodeGetNumErrTestFails(m, &ne);
         out.stats.steps += ns - steps_before;
-        out.stats.lane_steps += (ns - steps_before) * static_cast<long>(n);
+        out.stats.lane_steps += (ns - steps_before) * static_cast<long>(lanes.size());
         out.stats.rhs_evals += nf - rhs_before;
         out.stats.err_fails += ne - fails_before;
         steps_before = ns;
         rhs_before = nf;
         fails_before = ne;
-    };
-    double t_reinit = 0.0;
-    bool started = false;
-    auto restart = [&](double t0, double t_stop) {
+    }
+
+    void restart(double t0, double t_stop)
+    {
         t_reinit = t0;
         if (started) collect(); // CVodeReInit zeroes CVODE's counters (a cached instance's are the last run's)
         started = true;
         check(CVodeReInit(m, t0, s.y.get()), "CVodeReInit");
         steps_before = rhs_before = fails_before = 0;
         if (t_stop > t0) check(CVodeSetStopTime(m, t_stop), "CVodeSetStopTime");
-    };
-    restart(0.0, t_end);
-    out.stats.systems += 1;
-    // A shadow contact (shadow_events.hpp) is passed as the Runge-Kutta-Nystrom methods pass it: CVODE finds it
-    // as a root of the step that crossed it; that step is undone (the state at its start is the Nordsieck
-    // polynomial's value there, exact for Adams methods: Hindmarsh et al., ACM TOMS 31, 2005, sec. 2.1, and
-    // CVODE's l polynomial with Lambda(-1) = 0), and the integration restarts there with a stop time
-    // contact_margin / 2 before the contact (phase land), restarts and steps across to contact_margin / 2 after
-    // it (phase cross), and restarts again: no step and no Adams history reaches across the contact.
-    event_phase phase = event_phase::none;
-    double t_contact = 0.0;
-    constexpr double eps = std::numeric_limits<double>::epsilon();
-    for (std::size_t k = 0; k < t.size();) {
+    }
+
+    // CVODE cannot start a step for a vanishing interval: an output within rounding of the current time (t = 0,
+    // repeated times, an impact just before tk) is the current state.
+    [[nodiscard]] bool ahead_of_state(double tk) const noexcept
+    {
+        constexpr double eps = std::numeric_limits<double>::epsilon();
+        return tk - tcur > 4.0 * eps * std::max(std::abs(tk), std::abs(tcur));
+    }
+
+    // The lanes whose impact root was found at tret frozen and flagged; whether there was one.
+    bool freeze_impacts(double tret)
+    {
+        bool impact = false;
+        for (std::size_t i = 0; i < in.n_impact_roots(lanes.size()); ++i)
+            if (s.rootsfound[i] != 0 && !in.frozen[i]) {
+                in.frozen[i] = 1;
+                in.any_frozen = true;
+                impact = true;
+                out.status[lanes[i]] = truth_status::impact;
+                out.t_stop[lanes[i]] = tret;
+            }
+        return impact;
+    }
+
+    // Undo the step that crossed the contact found at tret: back to its start, then land before the contact, or
+    // across it at once if the step started within its window; k back to the first output after the start.
+    void undo_contact_step(double tret, std::size_t& k)
+    {
+        sunrealtype tn = 0.0, h_last = 0.0;
+        check(CVodeGetCurrentTime(m, &tn), "CVodeGetCurrentTime");
+        check(CVodeGetLastStep(m, &h_last), "CVodeGetLastStep");
+        const double t_start = std::max(tn - h_last, t_reinit);
+        check(CVodeGetDky(m, t_start, 0, s.y_step_start.get()), "CVodeGetDky");
+        N_VScale(1.0, s.y_step_start.get(), s.y.get());
+        t_contact = tret;
+        tcur = t_start;
+        const double t_land = t_contact - 0.5 * contact_margin(t_contact);
+        phase = t_land > tcur ? event_phase::land : event_phase::cross;
+        restart(tcur,
+                std::min(phase == event_phase::land ? t_land : t_contact + 0.5 * contact_margin(t_contact), t_end));
+        out.stats.restarts += 1;
+        while (k > 0 && t[k - 1] > tcur) --k;
+    }
+
+    // CVODE's steps from the state to output time k.
+    end advance_to(std::size_t& k)
+    {
         const double tk = t[k];
-        bool undone = false; // a step was undone: the outputs from k on are redone
-        // CVODE cannot start a step for a vanishing interval: an output within rounding of the current
-        // time (t = 0, repeated times, an impact just before tk) is the current state.
-        while (tk - tcur > 4.0 * eps * std::max(std::abs(tk), std::abs(tcur))) {
+        while (ahead_of_state(tk)) {
             sunrealtype tret = tcur;
             const int flag = CVode(m, tk, s.y.get(), &tret, CV_NORMAL);
             if (flag == CV_ROOT_RETURN) {
                 check(CVodeGetRootInfo(m, s.rootsfound.data()), "CVodeGetRootInfo");
-                bool impact = false;
-                for (std::size_t i = 0; i < n_impact_roots(n); ++i)
-                    if (s.rootsfound[i] != 0 && !frozen[i]) {
-                        frozen[i] = 1;
-                        any_frozen = true;
-                        impact = true;
-                        out.status[lanes[i]] = truth_status::impact;
-                        out.t_stop[lanes[i]] = tret;
-                    }
+                const bool impact = freeze_impacts(tret);
                 collect();
                 if (!impact && phase == event_phase::cross) continue; // the contact being crossed
                 if (!impact) {
-                    // Undo the step that crossed the contact: back to its start, outputs after it redone.
-                    sunrealtype tn = 0.0, h_last = 0.0;
-                    check(CVodeGetCurrentTime(m, &tn), "CVodeGetCurrentTime");
-                    check(CVodeGetLastStep(m, &h_last), "CVodeGetLastStep");
-                    const double t_start = std::max(tn - h_last, t_reinit);
-                    check(CVodeGetDky(m, t_start, 0, s.y_step_start.get()), "CVodeGetDky");
-                    N_VScale(1.0, s.y_step_start.get(), s.y.get());
-                    t_contact = tret;
-                    tcur = t_start;
-                    // Land before the contact, or across it at once if the step started within its window.
-                    const double t_land = t_contact - 0.5 * contact_margin(t_contact);
-                    phase = t_land > tcur ? event_phase::land : event_phase::cross;
-                    restart(tcur,
-                            std::min(phase == event_phase::land ? t_land : t_contact + 0.5 * contact_margin(t_contact),
-                                     t_end));
-                    out.stats.restarts += 1;
-                    while (k > 0 && t[k - 1] > tcur) --k;
-                    undone = true;
-                    break;
+                    undo_contact_step(tret, k);
+                    return end::undone;
                 }
                 tcur = tret;
                 phase = event_phase::none;
@@ -455,44 +482,64 @@ void truth_propagator::impl::run(std::span<const std::size_t> lanes, const std::
                 out.stats.restarts += 1;
                 continue;
             }
-            if (flag == CV_TSTOP_RETURN && phase != event_phase::none && tret < t_end) {
+            if (flag == CV_TSTOP_RETURN && phase != event_phase::none && tret < t_end) { // a phase's end
                 tcur = tret;
                 const bool landed = phase == event_phase::land;
                 phase = landed ? event_phase::cross : event_phase::none;
                 restart(tcur, landed ? std::min(t_contact + 0.5 * contact_margin(t_contact), t_end) : t_end);
                 out.stats.restarts += 1;
-                if (tk - tcur > 4.0 * eps * std::max(std::abs(tk), std::abs(tcur))) continue;
-                break;
+                if (ahead_of_state(tk)) continue;
+                return end::reached;
             }
             if (flag < 0) {
-                collect();
-                if (n > 1) {
-                    // Which lane failed is unknown: every lane gets its own run.
-                    const std::vector<std::size_t> all(lanes.begin(), lanes.end());
-                    for (std::size_t g : all) {
-                        out.status[g] = truth_status::ok;
-                        run(std::span<const std::size_t>(&g, 1), y0, t, out);
-                    }
-                    return;
-                }
-                const std::size_t g = lanes[0];
-                if (out.status[g] == truth_status::ok) {
-                    out.status[g] = truth_status::solver_failure;
-                    out.t_stop[g] = tret;
-                }
-                out.set_nan_from(g, k);
-                return;
+                t_failed = tret;
+                return end::failed;
             }
             tcur = tret; // CV_SUCCESS: tret == tk; CV_TSTOP_RETURN: tret == t_end == tk
-            break;
+            return end::reached;
         }
-        if (undone) continue;
-        write_output(Y, lanes, tk, k, out);
+        return end::reached;
+    }
+};
+
+void truth_propagator::impl::run(std::span<const std::size_t> lanes, const std::vector<double>& y0,
+                                 std::span<const double> t, truth_batch_result& out)
+{
+    const std::size_t n = lanes.size();
+    if (n == 0) return;
+    solver& s = load_system(lanes, y0, t, out);
+    const double* Y = N_VGetArrayPointer(s.y.get());
+    pass p{*this, s, lanes, t, out};
+    p.restart(0.0, p.t_end);
+    out.stats.systems += 1;
+    for (std::size_t k = 0; k < t.size();) {
+        const pass::end e = p.advance_to(k);
+        if (e == pass::end::undone) continue;
+        if (e == pass::end::failed) {
+            p.collect();
+            if (n > 1) {
+                // Which lane failed is unknown: every lane gets its own run.
+                const std::vector<std::size_t> all(lanes.begin(), lanes.end());
+                for (std::size_t g : all) {
+                    out.status[g] = truth_status::ok;
+                    run(std::span<const std::size_t>(&g, 1), y0, t, out);
+                }
+                return;
+            }
+            const std::size_t g = lanes[0];
+            if (out.status[g] == truth_status::ok) {
+                out.status[g] = truth_status::solver_failure;
+                out.t_stop[g] = p.t_failed;
+            }
+            out.set_nan_from(g, k);
+            return;
+        }
+        write_output(Y, lanes, t[k], k, out);
         ++k;
     }
-    collect();
+    p.collect();
     for (std::size_t i = 0; i < n; ++i)
-        if (out.status[lanes[i]] == truth_status::ok) out.t_stop[lanes[i]] = t_end;
+        if (out.status[lanes[i]] == truth_status::ok) out.t_stop[lanes[i]] = p.t_end;
 }
 
 } // namespace relmc

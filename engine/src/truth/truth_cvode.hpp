@@ -105,6 +105,10 @@ struct truth_propagator::impl {
     // solver_failure, its outputs NaN from the failed one on.
     void run(std::span<const std::size_t> lanes, const std::vector<double>& y0, std::span<const double> t,
              truth_batch_result& out);
+
+    // One pass of CVODE over the output times of the current system (run): its counters, restarts and the passage
+    // of shadow contacts (truth_cvode.cpp).
+    struct pass;
 };
 
 } // namespace relmc
