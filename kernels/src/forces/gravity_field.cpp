@@ -176,120 +176,155 @@ void lanes_through(const gravity_terms& g, const double (&r_C)[3][gravity_field_
 
 } // namespace
 
+namespace {
+
+// The reader of one coefficient file's lines: the header's keywords, then the coefficient lines in their order.
+class field_file_reader {
+  public:
+    explicit field_file_reader(std::string_view source_name) : rd_{source_name, 0} {}
+
+    line_reader& lines() noexcept { return rd_; }
+
+    // One non-empty, non-comment line of tokens tok.
+    void read(const std::vector<std::string_view>& tok, std::string_view line)
+    {
+        const std::string_view key = tok[0];
+        const bool is_keyword = key == "name" || key == "mu_m3ps2" || key == "r_ref_m" || key == "max_degree" ||
+                                key == "normalization" || key == "tide_system";
+        if (!in_coefficients_ && is_keyword) {
+            header_value(tok, line);
+            return;
+        }
+        if (!in_coefficients_) start_coefficients(key);
+        coefficient(tok, line);
+    }
+
+    // The field, after the last line: every coefficient to (max_degree, max_degree) read.
+    gravity_field finish()
+    {
+        if (!in_coefficients_) rd_.fail("no coefficient lines", "end of file");
+        if (!last_ || *last_ != std::pair{f_.max_degree, f_.max_degree}) {
+            const std::pair<int, int> want = (last_ && last_->first >= 2) ? next_key(*last_) : std::pair{2, 0};
+            rd_.line_no = last_line_no_;
+            rd_.fail("missing coefficient " + key_text(want) + " at the end of the file", last_line_token_);
+        }
+        return std::move(f_);
+    }
+
+  private:
+    // A header keyword and its value, each keyword once.
+    void header_value(const std::vector<std::string_view>& tok, std::string_view line)
+    {
+        const std::string_view key = tok[0];
+        if (tok.size() != 2) rd_.fail("expected one value after the keyword", line);
+        const std::string_view val = tok[1];
+        auto once = [&](bool seen) {
+            if (seen) rd_.fail("repeated header keyword", key);
+        };
+        if (key == "name") {
+            once(have_name_);
+            have_name_ = true;
+            f_.name = std::string(val);
+        } else if (key == "mu_m3ps2") {
+            once(mu_.has_value());
+            mu_ = rd_.number(val, "mu_m3ps2");
+            if (!(*mu_ > 0)) rd_.fail("mu_m3ps2 must be positive", val);
+        } else if (key == "r_ref_m") {
+            once(r_ref_.has_value());
+            r_ref_ = rd_.number(val, "r_ref_m");
+            if (!(*r_ref_ > 0)) rd_.fail("r_ref_m must be positive", val);
+        } else if (key == "max_degree") {
+            once(max_degree_.has_value());
+            max_degree_ = rd_.integer(val, "max_degree");
+            if (*max_degree_ < 2 || *max_degree_ > max_file_degree)
+                rd_.fail("max_degree must be in [2, " + std::to_string(max_file_degree) + "]", val);
+        } else if (key == "normalization") {
+            once(have_norm_);
+            have_norm_ = true;
+            if (val != "fully_normalized") rd_.fail("only normalization fully_normalized is supported", val);
+        } else { // tide_system
+            once(have_tide_);
+            have_tide_ = true;
+            f_.tide_system = std::string(val);
+        }
+    }
+
+    // The first coefficient line: the header must be complete; the coefficient arrays sized.
+    void start_coefficients(std::string_view key)
+    {
+        const char* missing = !have_name_    ? "name"
+                              : !mu_         ? "mu_m3ps2"
+                              : !r_ref_      ? "r_ref_m"
+                              : !max_degree_ ? "max_degree"
+                              : !have_norm_  ? "normalization"
+                                             : nullptr;
+        if (missing != nullptr)
+            rd_.fail(std::string("missing header value ") + missing + " before the coefficients", key);
+        in_coefficients_ = true;
+        f_.mu = *mu_;
+        f_.r_ref = *r_ref_;
+        f_.max_degree = *max_degree_;
+        const std::size_t size = gravity_field::index(f_.max_degree, f_.max_degree) + 1;
+        f_.c.assign(size, 0.0);
+        f_.s.assign(size, 0.0);
+    }
+
+    // "n m C S": in order, none missing from degree 2 on, S = 0 at order 0.
+    void coefficient(const std::vector<std::string_view>& tok, std::string_view line)
+    {
+        if (tok.size() < 4) rd_.fail("expected n m C S", line);
+        const int n = rd_.integer(tok[0], "degree n");
+        const int m = rd_.integer(tok[1], "order m");
+        if (n < 0 || m < 0) rd_.fail("negative degree or order", n < 0 ? tok[0] : tok[1]);
+        if (n > f_.max_degree) rd_.fail("degree above max_degree " + std::to_string(f_.max_degree), tok[0]);
+        if (m > n) rd_.fail("order m > degree n", tok[1]);
+        const std::pair<int, int> k{n, m};
+        if (last_) {
+            if (k == *last_) rd_.fail("duplicate coefficient " + key_text(k), line);
+            if (k < *last_) rd_.fail("coefficient " + key_text(k) + " out of order after " + key_text(*last_), line);
+        }
+        if (n >= 2) {
+            const std::pair<int, int> want = (last_ && last_->first >= 2) ? next_key(*last_) : std::pair{2, 0};
+            if (k != want) rd_.fail("missing coefficient " + key_text(want) + " before this line", line);
+        }
+        const double C = rd_.number(tok[2], "C");
+        const double S = rd_.number(tok[3], "S");
+        if (m == 0 && S != 0.0) rd_.fail("S of order 0 must be 0", tok[3]);
+        f_.c[gravity_field::index(n, m)] = C;
+        f_.s[gravity_field::index(n, m)] = S;
+        last_ = k;
+        last_line_token_ = line;
+        last_line_no_ = rd_.line_no;
+    }
+
+    line_reader rd_;
+    gravity_field f_;
+    std::optional<double> mu_, r_ref_;
+    std::optional<int> max_degree_;
+    bool have_name_ = false, have_norm_ = false, have_tide_ = false, in_coefficients_ = false;
+    std::optional<std::pair<int, int>> last_; // last (n, m) read
+    std::string_view last_line_token_;
+    std::size_t last_line_no_ = 0;
+};
+
+} // namespace
+
 gravity_field parse_gravity_field(std::string_view text, std::string_view source_name)
 {
-    line_reader rd{source_name, 0};
-    gravity_field f;
-    std::optional<double> mu, r_ref;
-    std::optional<int> max_degree;
-    bool have_name = false, have_norm = false, have_tide = false, in_coefficients = false;
-    std::optional<std::pair<int, int>> last; // last (n, m) read
-    std::string_view last_line_token;
-    std::size_t last_line_no = 0;
-
+    field_file_reader reader(source_name);
     std::size_t pos = 0;
     while (pos <= text.size()) {
         std::size_t eol = text.find('\n', pos);
         if (eol == std::string_view::npos) eol = text.size();
         std::string_view line = text.substr(pos, eol - pos);
         pos = eol + 1;
-        ++rd.line_no;
+        ++reader.lines().line_no;
         if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
         const std::vector<std::string_view> tok = tokens_of(line);
-        if (tok.empty() || tok[0].front() == '#') {
-            if (eol == text.size()) break;
-            continue;
-        }
-
-        const std::string_view key = tok[0];
-        const bool is_keyword = key == "name" || key == "mu_m3ps2" || key == "r_ref_m" || key == "max_degree" ||
-                                key == "normalization" || key == "tide_system";
-        if (!in_coefficients && is_keyword) {
-            if (tok.size() != 2) rd.fail("expected one value after the keyword", line);
-            const std::string_view val = tok[1];
-            auto once = [&](bool seen) {
-                if (seen) rd.fail("repeated header keyword", key);
-            };
-            if (key == "name") {
-                once(have_name);
-                have_name = true;
-                f.name = std::string(val);
-            } else if (key == "mu_m3ps2") {
-                once(mu.has_value());
-                mu = rd.number(val, "mu_m3ps2");
-                if (!(*mu > 0)) rd.fail("mu_m3ps2 must be positive", val);
-            } else if (key == "r_ref_m") {
-                once(r_ref.has_value());
-                r_ref = rd.number(val, "r_ref_m");
-                if (!(*r_ref > 0)) rd.fail("r_ref_m must be positive", val);
-            } else if (key == "max_degree") {
-                once(max_degree.has_value());
-                max_degree = rd.integer(val, "max_degree");
-                if (*max_degree < 2 || *max_degree > max_file_degree)
-                    rd.fail("max_degree must be in [2, " + std::to_string(max_file_degree) + "]", val);
-            } else if (key == "normalization") {
-                once(have_norm);
-                have_norm = true;
-                if (val != "fully_normalized") rd.fail("only normalization fully_normalized is supported", val);
-            } else { // tide_system
-                once(have_tide);
-                have_tide = true;
-                f.tide_system = std::string(val);
-            }
-            continue;
-        }
-
-        if (!in_coefficients) {
-            // The first coefficient line: the header must be complete.
-            const char* missing = !have_name    ? "name"
-                                  : !mu         ? "mu_m3ps2"
-                                  : !r_ref      ? "r_ref_m"
-                                  : !max_degree ? "max_degree"
-                                  : !have_norm  ? "normalization"
-                                                : nullptr;
-            if (missing != nullptr)
-                rd.fail(std::string("missing header value ") + missing + " before the coefficients", key);
-            in_coefficients = true;
-            f.mu = *mu;
-            f.r_ref = *r_ref;
-            f.max_degree = *max_degree;
-            const std::size_t size = gravity_field::index(f.max_degree, f.max_degree) + 1;
-            f.c.assign(size, 0.0);
-            f.s.assign(size, 0.0);
-        }
-
-        if (tok.size() < 4) rd.fail("expected n m C S", line);
-        const int n = rd.integer(tok[0], "degree n");
-        const int m = rd.integer(tok[1], "order m");
-        if (n < 0 || m < 0) rd.fail("negative degree or order", n < 0 ? tok[0] : tok[1]);
-        if (n > f.max_degree) rd.fail("degree above max_degree " + std::to_string(f.max_degree), tok[0]);
-        if (m > n) rd.fail("order m > degree n", tok[1]);
-        const std::pair<int, int> k{n, m};
-        if (last) {
-            if (k == *last) rd.fail("duplicate coefficient " + key_text(k), line);
-            if (k < *last) rd.fail("coefficient " + key_text(k) + " out of order after " + key_text(*last), line);
-        }
-        if (n >= 2) {
-            const std::pair<int, int> want = (last && last->first >= 2) ? next_key(*last) : std::pair{2, 0};
-            if (k != want) rd.fail("missing coefficient " + key_text(want) + " before this line", line);
-        }
-        const double C = rd.number(tok[2], "C");
-        const double S = rd.number(tok[3], "S");
-        if (m == 0 && S != 0.0) rd.fail("S of order 0 must be 0", tok[3]);
-        f.c[gravity_field::index(n, m)] = C;
-        f.s[gravity_field::index(n, m)] = S;
-        last = k;
-        last_line_token = line;
-        last_line_no = rd.line_no;
+        if (!tok.empty() && tok[0].front() != '#') reader.read(tok, line);
         if (eol == text.size()) break;
     }
-    if (!in_coefficients) rd.fail("no coefficient lines", "end of file");
-    if (!last || *last != std::pair{f.max_degree, f.max_degree}) {
-        const std::pair<int, int> want = (last && last->first >= 2) ? next_key(*last) : std::pair{2, 0};
-        rd.line_no = last_line_no;
-        rd.fail("missing coefficient " + key_text(want) + " at the end of the file", last_line_token);
-    }
-    return f;
+    return reader.finish();
 }
 
 gravity_terms make_gravity_terms(const gravity_field& field, int degree, int order)
