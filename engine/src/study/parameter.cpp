@@ -12,26 +12,7 @@ namespace relmc {
 
 namespace {
 
-constexpr std::array<param_info, n_params> params{{
-    {param_id::a, "chief", "a_m", "m", 1.0, 0.0},
-    {param_id::hp, "chief", "hp_m", "m", 1.0, 0.0},
-    {param_id::e, "chief", "e", "-", 1.0, 0.0},
-    {param_id::i, "chief", "i_deg", "rad", deg, 0.0},
-    {param_id::raan, "chief", "raan_deg", "rad", deg, 0.0},
-    {param_id::argp, "chief", "argp_deg", "rad", deg, 0.0},
-    {param_id::f, "chief", "f_deg", "rad", deg, 0.0},
-    {param_id::x, "deputy", "x_m", "m", 1.0, 0.0},
-    {param_id::y, "deputy", "y_m", "m", 1.0, 0.0},
-    {param_id::z, "deputy", "z_m", "m", 1.0, 0.0},
-    {param_id::vx, "deputy", "vx_mps", "m/s", 1.0, 0.0},
-    {param_id::vy, "deputy", "vy_mps", "m/s", 1.0, 0.0},
-    {param_id::vz, "deputy", "vz_mps", "m/s", 1.0, 0.0},
-    {param_id::rho, "deputy", "rho_m", "m", 1.0, 0.0},
-    {param_id::cd_chief, "chief", "cd_area_over_mass", "m^2/kg", 1.0, 0.0},
-    {param_id::cd_deputy, "deputy", "cd_area_over_mass", "m^2/kg", 1.0, 0.0},
-    {param_id::cr_chief, "chief", "cr_area_over_mass", "m^2/kg", 1.0, 0.0},
-    {param_id::cr_deputy, "deputy", "cr_area_over_mass", "m^2/kg", 1.0, 0.0},
-}};
+constexpr const auto& params = detail::param_rows;
 
 } // namespace
 

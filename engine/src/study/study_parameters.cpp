@@ -1,6 +1,6 @@
 // The sampled parameters of a study (docs/studies.md "Parameters"): one parameter's value, list, sweep or
 // distribution in file units checked against its domain, and the [chief] and [deputy] sections of the catalogue's
-// parameters (parameter.cpp).
+// parameters (parameter.hpp).
 #include "study/study_sections.hpp"
 
 #include "relmc/kernels/forces/epoch.hpp"
@@ -198,7 +198,7 @@ void parse_parameters(const parser& p, const section& sec, study& st, std::strin
     }
 }
 
-// The keys a section allows: its parameters of the catalogue (parameter.cpp), then `extra`.
+// The keys a section allows: its parameters of the catalogue (parameter.hpp), then `extra`.
 std::vector<std::string_view> catalogue_keys(std::string_view section,
                                              std::initializer_list<std::string_view> extra = {})
 {

@@ -6,6 +6,8 @@
 // plain random, Latin hypercube and Sobol sampling all go through the same map.
 #pragma once
 
+#include "relmc/engine/study/value_domain.hpp"
+#include "relmc/kernels/core/constants.hpp"
 #include "relmc/kernels/core/models.hpp"
 
 #include <array>
@@ -43,7 +45,6 @@ enum class param_id : std::uint8_t {
     cr_chief,  //!< [m^2/kg] chief C_R A / m, solar pressure ([chief] cr_area_over_mass)
     cr_deputy, //!< [m^2/kg] deputy C_R A / m                ([deputy] cr_area_over_mass)
 };
-inline constexpr std::size_t n_params = 18;
 
 struct param_info {
     param_id id;
@@ -52,7 +53,113 @@ struct param_info {
     std::string_view unit;    //!< SI unit of the parsed value ("m", "m/s", "rad", "-")
     double to_si;             //!< [-] factor from file units to SI (pi/180 for _deg keys, else 1)
     double default_value;     //!< [SI] value when the key is absent
+    value_domain domain;      //!< the values a study (or a flag) may give, in the file's units
 };
+
+namespace detail {
+inline constexpr double domains_inf = std::numeric_limits<double>::infinity();
+// The catalogue, one row a param_id in its order (checked below): the key, its units and its domain, declared once.
+inline constexpr std::array param_rows = std::to_array<param_info>({
+    {param_id::a, "chief", "a_m", "m", 1.0, 0.0, {"semi-major axis", "m", 0.0, domains_inf, true, false, 1e9}},
+    {param_id::hp, "chief", "hp_m", "m", 1.0, 0.0, {"perigee altitude", "m", 0.0, domains_inf, true, false, 1e9}},
+    {param_id::e, "chief", "e", "-", 1.0, 0.0, {"eccentricity", "", 0.0, 1.0, false, true, domains_inf}},
+    {param_id::i, "chief", "i_deg", "rad", deg, 0.0, {"inclination", "deg", 0.0, 180.0, false, false, domains_inf}},
+    {param_id::raan,
+     "chief",
+     "raan_deg",
+     "rad",
+     deg,
+     0.0,
+     {"right ascension of the node", "deg", -domains_inf, domains_inf, false, false, 1e6}},
+    {param_id::argp,
+     "chief",
+     "argp_deg",
+     "rad",
+     deg,
+     0.0,
+     {"argument of perigee", "deg", -domains_inf, domains_inf, false, false, 1e6}},
+    {param_id::f,
+     "chief",
+     "f_deg",
+     "rad",
+     deg,
+     0.0,
+     {"true anomaly", "deg", -domains_inf, domains_inf, false, false, 1e6}},
+    {param_id::x, "deputy", "x_m", "m", 1.0, 0.0, {"radial offset", "m", -domains_inf, domains_inf, false, false, 1e8}},
+    {param_id::y,
+     "deputy",
+     "y_m",
+     "m",
+     1.0,
+     0.0,
+     {"along-track offset", "m", -domains_inf, domains_inf, false, false, 1e8}},
+    {param_id::z,
+     "deputy",
+     "z_m",
+     "m",
+     1.0,
+     0.0,
+     {"cross-track offset", "m", -domains_inf, domains_inf, false, false, 1e8}},
+    {param_id::vx,
+     "deputy",
+     "vx_mps",
+     "m/s",
+     1.0,
+     0.0,
+     {"radial velocity", "m/s", -domains_inf, domains_inf, false, false, 1e4}},
+    {param_id::vy,
+     "deputy",
+     "vy_mps",
+     "m/s",
+     1.0,
+     0.0,
+     {"along-track velocity", "m/s", -domains_inf, domains_inf, false, false, 1e4}},
+    {param_id::vz,
+     "deputy",
+     "vz_mps",
+     "m/s",
+     1.0,
+     0.0,
+     {"cross-track velocity", "m/s", -domains_inf, domains_inf, false, false, 1e4}},
+    {param_id::rho, "deputy", "rho_m", "m", 1.0, 0.0, {"track radius", "m", 0.0, domains_inf, true, false, 1e8}},
+    {param_id::cd_chief,
+     "chief",
+     "cd_area_over_mass",
+     "m^2/kg",
+     1.0,
+     0.0,
+     {"chief C_D A / m", "m^2/kg", 0.0, domains_inf, false, false, 100.0}},
+    {param_id::cd_deputy,
+     "deputy",
+     "cd_area_over_mass",
+     "m^2/kg",
+     1.0,
+     0.0,
+     {"deputy C_D A / m", "m^2/kg", 0.0, domains_inf, false, false, 100.0}},
+    {param_id::cr_chief,
+     "chief",
+     "cr_area_over_mass",
+     "m^2/kg",
+     1.0,
+     0.0,
+     {"chief C_R A / m", "m^2/kg", 0.0, domains_inf, false, false, 100.0}},
+    {param_id::cr_deputy,
+     "deputy",
+     "cr_area_over_mass",
+     "m^2/kg",
+     1.0,
+     0.0,
+     {"deputy C_R A / m", "m^2/kg", 0.0, domains_inf, false, false, 100.0}},
+});
+} // namespace detail
+inline constexpr std::size_t n_params = detail::param_rows.size();
+static_assert(
+    [] {
+        for (std::size_t k = 0; k < n_params; ++k)
+            if (static_cast<std::size_t>(detail::param_rows[k].id) != k) return false;
+        return true;
+    }(),
+    "param_rows must list every param_id once, in its order");
 
 [[nodiscard]] std::span<const param_info> param_catalogue() noexcept;
 // The parameter of `section` with study key `key`, or nothing.

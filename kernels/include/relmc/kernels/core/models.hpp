@@ -235,7 +235,8 @@ void predict_batch(const model_entry& m, const constants& c, soa_cview chief0, s
 // [deputy] key, drawn per sample like every [deputy] key, and the name `relmc init --param` takes), unit and
 // meaning. A rule lists the ones it reads in its entry (rule_entry::needs) and finds them in rule_params. A new input
 // is an enumerator and a row here, and a sampled parameter with the same key in the engine's catalogue
-// (engine/src/study/parameter.cpp; tests/engine/sampling/test_sampling.cpp checks that every input has one).
+// (engine/include/relmc/engine/study/parameter.hpp; tests/engine/sampling/test_sampling.cpp checks that every input
+// has one).
 // docs/adding-a-model.md.
 enum class rule_input : std::uint8_t {
     rho, //!< [m] track radius of the circle designs
@@ -246,9 +247,16 @@ struct rule_input_info {
     std::string_view unit;    //!< SI unit
     std::string_view meaning; //!< one line for `relmc models`
 };
-inline constexpr std::array<rule_input_info, 1> rule_inputs{{
+inline constexpr auto rule_inputs = std::to_array<rule_input_info>({
     {rule_input::rho, "rho_m", "m", "track radius of the circle designs"},
-}};
+});
+static_assert(
+    [] {
+        for (std::size_t k = 0; k < rule_inputs.size(); ++k)
+            if (static_cast<std::size_t>(rule_inputs[k].id) != k) return false;
+        return true;
+    }(),
+    "rule_inputs must list every rule_input once, in its order");
 [[nodiscard]] constexpr const rule_input_info& input_info(rule_input q) noexcept
 {
     return rule_inputs[static_cast<std::size_t>(q)];
