@@ -76,16 +76,14 @@ add_library(relmc_engine STATIC ${RELMC_ENGINE_SOURCES})
 add_library(relmc::engine ALIAS relmc_engine)
 set_target_properties(relmc_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME relmc_engine)
 # sqrt without errno lets the truth's per-lane loops (CVODE's error weights and root functions) vectorize; nothing in
-# relmc reads errno. The flag decides their bits: every source of the former truth.cpp keeps it (its front, the
-# tolerance calibration, the CVODE back-end).
-set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth/truth.cpp
-                            ${PROJECT_SOURCE_DIR}/engine/src/truth/truth_calibration.cpp
-                            ${PROJECT_SOURCE_DIR}/engine/src/truth/truth_cvode.cpp PROPERTIES COMPILE_OPTIONS
-                            -fno-math-errno)
+# relmc reads errno. Set for the whole engine, where it was a list of the truth's sources: every studies/*.toml gives
+# the same bits either way (scripts/compare_builds.sh), and one rule for the library cannot fall out of step with
+# the truth's files.
+target_compile_options(relmc_engine PRIVATE -fno-math-errno)
 # The Runge-Kutta-Nystrom chunk loops (16 lanes a component): full-width vectors where the machine has them (GCC prefers 256-bit
 # vectors on AVX-512 machines unless told; a no-op without AVX-512).
 set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/truth/truth_nystrom.cpp PROPERTIES COMPILE_OPTIONS
-                            "-fno-math-errno;-mprefer-vector-width=512")
+                            -mprefer-vector-width=512)
 target_include_directories(relmc_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine/include>
                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                         PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
