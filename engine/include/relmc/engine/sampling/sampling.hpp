@@ -62,7 +62,8 @@ void draw_samples(const study& st, std::uint64_t first, std::span<sample_values>
 // The unit draw u in (0, 1) of distributed parameter id for draw k (see the header comment).
 [[nodiscard]] double unit_draw(const study& st, std::uint64_t k, param_id id);
 
-// The deputy's initial state after its rule (initialize_deputy) is kernels/rules/initial_state.hpp's, included above.
+// The deputy's initial state after its rule (initialize_deputy) is declared in
+// kernels/include/relmc/kernels/rules/initial_state.hpp, included above.
 // The sample's spacecraft coefficients ([chief] / [deputy] cd_area_over_mass, cr_area_over_mass).
 [[nodiscard]] spacecraft_pair spacecraft_of(const sample_values& s) noexcept;
 // The chief's two-body period 2 pi sqrt(a^3 / mu) [s]: the scale of an orbit time grid (output_times).

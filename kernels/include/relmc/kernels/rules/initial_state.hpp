@@ -27,8 +27,9 @@ struct initial_relative_state {
                                                        const elements& chief, const state6& deputy_H,
                                                        velocity_frame given, const rule_params& p,
                                                        const spacecraft_pair& sc = {});
-// Its two parts, for many deputies of one chief (engine/evaluate/case_batch.hpp): the true rate omega_HN_H [rad/s] of
-// the chief's LVLH frame at epoch under fm, and the rule in that frame (the same bits as initialize_deputy).
+// Its two parts, for many deputies of one chief (engine/include/relmc/engine/evaluate/case_batch.hpp): the true rate
+// omega_HN_H [rad/s] of the chief's LVLH frame at epoch under fm, and the rule in that frame (the same bits as
+// initialize_deputy).
 [[nodiscard]] vec3 initial_frame_rate(const constants& c, const force_model& fm, const elements& chief,
                                       const spacecraft_pair& sc = {});
 [[nodiscard]] initial_relative_state initialize_deputy_in_frame(rule_id rule, const constants& c, const elements& chief,
