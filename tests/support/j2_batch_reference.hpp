@@ -114,15 +114,16 @@ batch_distance expect_batch_near_reference(const model_entry& m, const constants
             const double orbits = 1.0 + mean_motion(a, c.mu) * t[k] / two_pi;
             const double dr = (s - ref).head<3>().norm() / (eps * a * orbits);
             const double dv = (s - ref).tail<3>().norm() / (eps * v * orbits);
-            const double rel = std::max((s - ref).head<3>().norm() / ref.head<3>().norm(),
-                                        (s - ref).tail<3>().norm() / ref.tail<3>().norm());
-            const bool ok = bound.relative > 0.0 ? rel <= bound.relative : dr <= bound.position && dv <= bound.velocity;
+            const double relative = std::max((s - ref).head<3>().norm() / ref.head<3>().norm(),
+                                             (s - ref).tail<3>().norm() / ref.tail<3>().norm());
+            const bool ok =
+                bound.relative > 0.0 ? relative <= bound.relative : dr <= bound.position && dv <= bound.velocity;
             EXPECT_TRUE(ok) << m.name << " lane " << i << " e " << bc.chief.e << " i " << bc.chief.i / deg << " t "
-                            << t[k] << ": " << dr << " eps a, " << dv << " eps v, relative " << rel << "\nbatch "
+                            << t[k] << ": " << dr << " eps a, " << dv << " eps v, relative " << relative << "\nbatch "
                             << s.transpose() << "\nref   " << ref.transpose();
             worst.position = std::max(worst.position, dr);
             worst.velocity = std::max(worst.velocity, dv);
-            worst.relative = std::max(worst.relative, rel);
+            worst.relative = std::max(worst.relative, relative);
         }
     }
     std::printf("%s: batch vs scalar reference, worst |dr| %.3g eps a, |dv| %.3g eps v (per orbit elapsed), relative "

@@ -192,8 +192,8 @@ elements chief_as_read(const model_entry& m, const constants& c, const elements&
 std::string outside_domain(const model_entry& m, const elements& chief, const constants& c,
                            std::span<const double> options)
 {
-    constexpr double deg = 180.0 / 3.14159265358979323846;
-    const double i_deg = chief.i * deg;
+    constexpr double deg_per_rad = 180.0 / 3.14159265358979323846;
+    const double i_deg = chief.i * deg_per_rad;
     if (listed(critical_inclination_models, m)) {
         constexpr double critical_deg = 63.43494882292201; // acos(1 / sqrt(5))
         const double off = std::min(std::fabs(i_deg - critical_deg), std::fabs(i_deg - (180.0 - critical_deg)));
