@@ -22,7 +22,7 @@ message(STATUS "relmc: ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}, $
                "RELMC_ARCH=${RELMC_ARCH} (${RELMC_ARCH_OPTIONS}), RELMC_WERROR=${RELMC_WERROR}")
 
 # Warnings for relmc's own code (this directory and below); third-party headers come in as system includes.
-add_compile_options(-Wall -Wextra -Wpedantic)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 if(RELMC_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -591,9 +591,9 @@ void result_writer::finalize()
                     h5::attach_dimension_scale(d.id(), time_ds.id(), 0);
                     if (G == 0) continue;
                     h5::dataset dg = h5::create_dataset(sg.id(), stat_names[j], type, dims2, {}, og);
-                    for (std::size_t g = 0; g < G; ++g) {
-                        const std::array<hsize_t, 2> at{g, 0};
-                        h5::write_raw_chunk(dg.id(), at, stored[1 + g][j]); // row g is one chunk
+                    for (std::size_t point = 0; point < G; ++point) {
+                        const std::array<hsize_t, 2> at{point, 0};
+                        h5::write_raw_chunk(dg.id(), at, stored[1 + point][j]); // row point is one chunk
                     }
                     write_units(dg.id(), units);
                     h5::attach_dimension_scale(dg.id(), time_ds.id(), 1);
