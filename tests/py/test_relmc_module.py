@@ -294,6 +294,8 @@ def test_init_params_per_deputy_and_no_solution():
     (lambda: relmc.propagate("cw", {"e": 0.1}, deputies(1), np.array([0.0])), relmc.InputError, "a_m"),
     (lambda: relmc.propagate("cw", CHIEF, deputies(1), np.array([0.0]), forces="two_body,nope"), relmc.InputError,
      "--forces: unknown force 'nope'"),
+    (lambda: relmc.propagate("truth", CHIEF, deputies(1), np.array([0.0]), forces="two_body,moon"), relmc.InputError,
+     "--forces: moon needs --epoch (UTC"),  # the command line's flag, not the study file's [truth] epoch
     (lambda: relmc.propagate("koenig_j2", CHIEF, deputies(1), np.array([0.0]), options={"mean_mapp": 1}),
      relmc.InputError, "mean_mapp"),
     (lambda: relmc.propagate("koenig_j2_drag", CHIEF, deputies(1), np.array([0.0]), options={"derivatives": "nope"}),

@@ -256,6 +256,7 @@ force_model forces_from_request(const force_request& r)
     }
     force_settings fs;
     fs.epoch_utc = r.epoch;
+    fs.epoch_key = "--epoch";
     fs.base_dir = std::filesystem::current_path();
     for (const std::string& item : r.options) {
         const auto eq = item.find('='), dot = item.find('.');

@@ -269,8 +269,8 @@ std::optional<epoch> required_epoch(const force_model& fm, const force_settings&
                 f->on == &force_model::srp || f->on == &force_model::sun || f->on == &force_model::moon)
                 (which += which.empty() ? "" : ", ") += f->name;
         throw force_config_error("", "",
-                                 fmt::format("{} need{} [truth] epoch (UTC, e.g. \"2026-03-20T12:00:00Z\")", which,
-                                             which.find(',') == std::string::npos ? "s" : ""));
+                                 fmt::format("{} need{} {} (UTC, e.g. \"2026-03-20T12:00:00Z\")", which,
+                                             which.find(',') == std::string::npos ? "s" : "", s.epoch_key));
     }
     return ep;
 }

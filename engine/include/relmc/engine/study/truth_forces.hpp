@@ -96,7 +96,9 @@ using force_option_value = std::variant<double, std::string>;
 
 // What a study or a command line set: the epoch and the options given (the others keep their defaults).
 struct force_settings {
-    std::string epoch_utc;                                                    //!< [truth] epoch as given ("" if none)
+    std::string epoch_utc; //!< [truth] epoch as given ("" if none)
+    //! how the caller's user gives the epoch, for the message when a force needs one ("--epoch" on the command line)
+    std::string epoch_key = "[truth] epoch";
     std::map<std::string, std::map<std::string, force_option_value>> options; //!< [force][option]
     //! where relative coefficient-file paths are resolved (the study file's folder; the working directory on the
     //! command line)
