@@ -8,6 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace relmc {
 
@@ -27,20 +28,30 @@ void result_writer::write_checkpoint_slot(int slot)
     for (std::size_t c = 0; c < done_.size(); ++c)
         if (done_[c]) w[base + c / 64] |= std::uint64_t{1} << (c % 64);
     w.push_back(merged_.size());
-    // The state is written in blocks, serialized one series at a time, so that it never exists twice in memory
-    // (it is as large as the merged error-vs-time statistics). Pass 1 sizes it (the checksum is seeded with the
-    // length; on the run's threads), pass 2 writes it.
+    // Pass 1 serializes every series on the run's threads: their lengths give the state's (the checksum is seeded
+    // with it), and their words are kept up to checkpoint_kept_words in all, for pass 2 to write (this is the serial
+    // end of a run). A series beyond that is serialized again by pass 2, so that a state larger than the budget never
+    // exists twice in memory (it is as large as the merged error-vs-time statistics).
     const int threads = std::max(1, options_.threads);
     std::uint64_t n = w.size();
     const auto n_series = static_cast<std::int64_t>(merged_.size());
-#pragma omp parallel num_threads(threads) default(none) shared(n_series) reduction(+ : n)
+    std::vector<std::vector<std::uint64_t>> kept(merged_.size());
+    std::size_t kept_words = 0;
+#pragma omp parallel num_threads(threads) default(none) shared(n_series, kept, kept_words) reduction(+ : n)
     {
         std::vector<std::uint64_t> series;
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 1)
         for (std::int64_t i = 0; i < n_series; ++i) {
             series.clear();
             merged_[static_cast<std::size_t>(i)].serialize(series);
             n += series.size();
+            bool keep = false;
+#pragma omp critical(relmc_checkpoint_kept)
+            if (kept_words + series.size() <= checkpoint_kept_words) {
+                kept_words += series.size();
+                keep = true;
+            }
+            if (keep) kept[static_cast<std::size_t>(i)] = std::exchange(series, {});
         }
     }
     last_checkpoint_bytes_ = (n + 1) * sizeof(std::uint64_t);
@@ -77,10 +88,15 @@ void result_writer::write_checkpoint_slot(int slot)
         }
     };
     hash.add(w.data(), w.size());
-    for (const auto& s : merged_) {
+    for (std::size_t i = 0; i < merged_.size(); ++i) {
         write_out(false);
         const std::size_t at = w.size();
-        s.serialize(w);
+        if (kept[i].empty()) {
+            merged_[i].serialize(w);
+        } else {
+            w.insert(w.end(), kept[i].begin(), kept[i].end());
+            kept[i] = {};
+        }
         hash.add(w.data() + at, w.size() - at);
     }
     w.push_back(hash.value());

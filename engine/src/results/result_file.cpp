@@ -356,8 +356,18 @@ void pack_elements(const block_format& fmt, const void* data, std::size_t first,
 
 void filter_result_chunks(const result_layout& layout, int gzip_level, chunk_data& chunk)
 {
+    // The HDF5 chunks to filter, listed first, then filtered as OpenMP tasks: in a run's parallel region a thread
+    // with no chunk left to evaluate takes a share (the default study's trajectories are in one chunk, whose deflate
+    // took 0.24 s of one thread's wall time while the other waited). 32 tasks: libgomp runs a taskloop of more than 64
+    // tasks a thread undeferred, all on the calling thread.
+    struct job {
+        block_format fmt;
+        const void* data;
+        std::size_t first, count; //!< [-] elements of the block
+        stored_chunk* out;
+    };
     std::vector<std::vector<stored_chunk>> blocks;
-    std::vector<unsigned char> raw;
+    std::vector<job> jobs;
     for_each_chunk_block(layout, std::as_const(chunk),
                          [&](const std::string&, const block_format& fmt, std::span<const hsize_t> off,
                              std::span<const hsize_t> cnt, const void* data, hsize_t) {
@@ -371,15 +381,31 @@ void filter_result_chunks(const result_layout& layout, int gzip_level, chunk_dat
                                  if (off[d] != 0 || cnt[d] != fmt.chunk[d]) return;
                                  per_row *= cnt[d];
                              }
-                             const std::size_t eb = file_element_bytes(fmt);
+                             out.resize(cnt[0] / rows);
                              for (hsize_t k = 0; k < cnt[0] / rows; ++k) {
-                                 pack_elements(fmt, data, k * rows * per_row, rows * per_row, raw);
-                                 stored_chunk& c = out.emplace_back();
-                                 c.offset.assign(off.begin(), off.end());
-                                 c.offset[0] += k * rows;
-                                 c.bytes = filter_chunk(raw, eb, gzip_level);
+                                 out[k].offset.assign(off.begin(), off.end());
+                                 out[k].offset[0] += k * rows;
+                                 jobs.push_back({fmt, data, k * rows * per_row, rows * per_row, nullptr});
                              }
                          });
+    std::size_t n = 0; // the jobs' outputs, now that `blocks` no longer grows
+    for (auto& b : blocks)
+        for (stored_chunk& c : b) jobs[n++].out = &c;
+    std::exception_ptr failure;
+    const auto n_jobs = static_cast<std::int64_t>(jobs.size());
+#pragma omp taskloop num_tasks(32) default(none) shared(jobs, n_jobs, gzip_level, failure)
+    for (std::int64_t q = 0; q < n_jobs; ++q) {
+        const job& jb = jobs[static_cast<std::size_t>(q)];
+        try {
+            std::vector<unsigned char> raw;
+            pack_elements(jb.fmt, jb.data, jb.first, jb.count, raw);
+            jb.out->bytes = filter_chunk(raw, file_element_bytes(jb.fmt), gzip_level);
+        } catch (...) {
+#pragma omp critical(relmc_filter_failure)
+            if (!failure) failure = std::current_exception();
+        }
+    }
+    if (failure) std::rethrow_exception(failure);
     chunk.set_stored_chunks(std::move(blocks));
 }
 

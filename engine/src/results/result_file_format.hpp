@@ -152,6 +152,10 @@ constexpr int checkpoint_gzip_level = 1;
 
 constexpr std::size_t checkpoint_batch_chunks = 16;
 
+// [words] the serialized series a checkpoint keeps from its sizing pass for its writing pass (64 MiB): the default
+// study's state is 2.2 M words, bench/studies/truth_dominated.toml's 3.7 M.
+constexpr std::size_t checkpoint_kept_words = std::size_t{8} << 20;
+
 inline std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = 0xcbf29ce484222325ULL) noexcept
 {
     const auto* p = static_cast<const unsigned char*>(data);

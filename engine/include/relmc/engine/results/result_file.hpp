@@ -359,7 +359,8 @@ class result_writer {
 // Filter the HDF5 chunks that the chunk's data fill completely (shuffle, deflate at gzip_level, Fletcher-32: the bytes
 // HDF5 would store in a file of `layout`) into the chunk, for result_writer::append to store as they are. Thread-safe
 // and no HDF5 call: worker threads call it outside the output lock, and MPI compute ranks before they send a chunk
-// (the writer's level, gzip_level()), so that compression runs in parallel and never on the writer.
+// (the writer's level, gzip_level()), so that compression runs in parallel and never on the writer. Its HDF5 chunks
+// are filtered as OpenMP tasks, which idle threads of an enclosing parallel region (the run loop's) take up.
 void filter_result_chunks(const result_layout& layout, int gzip_level, chunk_data& chunk);
 
 // Read-only access to the chunks of a result file, for joining shard parts (result_merge.hpp). `file` is open
