@@ -145,7 +145,8 @@ constexpr std::uint64_t state_magic = 0x3154534d4c4552ULL; // "RELMST1" little-e
 constexpr std::uint64_t state_format = 2; // 2: per-sweep-point groups, packed histogram counts
 
 // The /checkpoint state datasets: HDF5 chunks of 65536 words, deflated at level 1 (written often: speed over size);
-// a checkpoint stores its whole chunks in batches of 16 (1 MiB words), so that the state never exists twice in memory.
+// a checkpoint stores its whole chunks in batches of 16 (1 MiB words), so that no more of the state than
+// checkpoint_kept_words exists twice in memory.
 constexpr std::size_t checkpoint_chunk_words = 65536;
 
 constexpr int checkpoint_gzip_level = 1;
