@@ -11,14 +11,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <iterator>
 #include <limits>
 #include <memory>
 #include <numeric>
 #include <span>
-#include <stdexcept>
-#include <string>
-#include <utility>
 
 namespace relmc {
 
@@ -401,42 +397,6 @@ chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t 
         for (std::size_t m = 0; m < M; ++m) pending[m].flush(out.position_vs_time[r][m]);
     }
     out.samples = std::move(samples);
-    return out;
-}
-
-namespace {
-
-template <class T> void append_moved(std::vector<T>& into, std::vector<T>& from)
-{
-    into.insert(into.end(), std::make_move_iterator(from.begin()), std::make_move_iterator(from.end()));
-    from = {};
-}
-
-} // namespace
-
-chunk_result join_chunk_pieces(std::vector<chunk_result>& pieces)
-{
-    if (pieces.empty()) throw std::invalid_argument("join_chunk_pieces: no pieces");
-    chunk_result out = std::move(pieces.front());
-    for (std::size_t q = 1; q < pieces.size(); ++q) {
-        chunk_result& p = pieces[q];
-        if (p.first != out.first + out.count || p.rule_rows.size() != out.rule_rows.size())
-            throw std::invalid_argument("join_chunk_pieces: piece " + std::to_string(q) + " starts at sample " +
-                                        std::to_string(p.first) + ", not " + std::to_string(out.first + out.count));
-        out.count += p.count;
-        for (std::size_t r = 0; r < out.rule_rows.size(); ++r) {
-            append_moved(out.rule_rows[r], p.rule_rows[r]);
-            for (std::size_t m = 0; m < out.model_rows[r].size(); ++m) {
-                append_moved(out.model_rows[r][m], p.model_rows[r][m]);
-                out.position_vs_time[r][m].merge(p.position_vs_time[r][m]);
-            }
-            append_moved(out.trajectories[r], p.trajectories[r]);
-            if (!out.control.empty()) append_moved(out.control[r], p.control[r]);
-        }
-        append_moved(out.samples, p.samples);
-        out.work += p.work;
-        p = chunk_result{};
-    }
     return out;
 }
 

@@ -12,8 +12,6 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <exception>
-#include <mutex>
 #include <string>
 #include <unistd.h>
 
@@ -115,91 +113,6 @@ void finish_run(run_plan& plan, chunk_sink& sink, std::chrono::steady_clock::tim
     rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-namespace {
-
-// The run loop's work items: its chunks, each cut into pieces of whole batches when the chunks are fewer than 4 a
-// thread, so that every thread has work until the end (4 chunks of the default study on 2 threads: the thread of the
-// chunk with the trajectories finished last) and no chunk's evaluation is the run's tail alone. A chunk is written
-// when its last piece is done, by the thread that did it; its pieces joined are the bits of the whole chunk
-// (join_chunk_pieces).
-struct work_items {
-    struct item {
-        std::size_t todo;  //!< [-] index into run_plan::todo
-        std::size_t piece; //!< [-] piece of that chunk
-        std::uint64_t first, count;
-    };
-    std::vector<item> items;
-    std::vector<std::size_t> pieces; //!< [todo index] pieces of the chunk
-};
-
-work_items plan_work(const run_plan& plan, int threads)
-{
-    const std::uint64_t L = truth_batch_lanes;
-    const auto want = static_cast<std::uint64_t>(4 * std::max(1, threads));
-    const std::uint64_t n_todo = plan.todo.size();
-    const std::uint64_t per_chunk = n_todo >= want || n_todo == 0 ? 1 : (want + n_todo - 1) / n_todo;
-    // [-] samples a piece: whole batches
-    const std::uint64_t piece = std::max(L, (plan.chunk_samples / per_chunk + L - 1) / L * L);
-    work_items w;
-    for (std::size_t q = 0; q < n_todo; ++q) {
-        const std::uint64_t first = chunk_first_sample(plan, plan.todo[q]);
-        const std::uint64_t count = chunk_sample_count(plan, plan.todo[q]);
-        std::size_t n = 0;
-        for (std::uint64_t at = 0; at < count; at += piece, ++n)
-            w.items.push_back({q, n, first + at, std::min(piece, count - at)});
-        w.pieces.push_back(n);
-    }
-    return w;
-}
-
-// The pieces of the chunks under way: a piece is stored until its chunk's last one arrives.
-class piece_store {
-  public:
-    explicit piece_store(const work_items& w) : parts_(w.pieces.size()), left_(w.pieces)
-    {
-        for (std::size_t q = 0; q < parts_.size(); ++q) parts_[q].resize(w.pieces[q]);
-    }
-    // Stores the piece; when it completes its chunk, returns the chunk joined (true), else false.
-    bool add(const work_items::item& it, chunk_result& piece)
-    {
-        std::vector<chunk_result> parts;
-        {
-            const std::lock_guard<std::mutex> lock(mutex_);
-            parts_[it.todo][it.piece] = std::move(piece);
-            if (--left_[it.todo] > 0) return false;
-            parts = std::move(parts_[it.todo]);
-        }
-        piece = join_chunk_pieces(parts);
-        return true;
-    }
-
-  private:
-    std::mutex mutex_;
-    std::vector<std::vector<chunk_result>> parts_; //!< [todo index][piece]
-    std::vector<std::size_t> left_;                //!< [todo index] pieces not yet done
-};
-
-// A completed chunk: prepared by this thread, written under the output lock, counted.
-void write_completed(std::uint64_t j, chunk_result& res, chunk_sink& sink, run_report& rep, progress_meter& meter,
-                     std::exception_ptr& failure, std::atomic<bool>& failed)
-{
-    const chunk_summary summary = summarize_chunk(res);
-    sink.prepare_chunk(j, res);
-#pragma omp critical(relmc_run_output)
-    {
-        try {
-            sink.write_chunk(j, res);
-            add_chunk(rep, summary);
-            meter.advance(summary.count);
-        } catch (...) {
-            if (!failure) failure = std::current_exception();
-            failed = true;
-        }
-    }
-}
-
-} // namespace
-
 run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
 {
     const auto t0 = std::chrono::steady_clock::now();
@@ -209,24 +122,35 @@ run_report run_study(const study& st, const run_options& opt, chunk_sink& sink)
     progress_meter meter(opt.progress, plan.shard_samples, rep.samples_done);
     const force_model fm = study_forces(st);
     const truth_options topt = study_truth_options(st);
-    const work_items work = plan_work(plan, threads);
-    piece_store store(work);
-    const auto n_items = static_cast<std::int64_t>(work.items.size());
+    const std::vector<std::uint64_t>& todo = plan.todo;
+    const auto n_todo = static_cast<std::int64_t>(todo.size());
     std::exception_ptr failure;      // written under the critical section only
-    std::atomic<bool> failed{false}; // read by every thread before it starts a piece
+    std::atomic<bool> failed{false}; // read by every thread before it starts a chunk
     std::atomic<bool>& stop = g_stop;
 
 #pragma omp parallel num_threads(threads) default(none)                                                                \
-    shared(st, fm, topt, work, n_items, store, plan, sink, rep, meter, failure, failed, stop)
+    shared(st, fm, topt, todo, n_todo, plan, sink, rep, meter, failure, failed, stop)
     {
         truth_propagator prop(st.consts, fm, topt);
 #pragma omp for schedule(dynamic, 1)
-        for (std::int64_t q = 0; q < n_items; ++q) {
+        for (std::int64_t q = 0; q < n_todo; ++q) {
             if (stop.load() || failed.load()) continue;
-            const work_items::item& it = work.items[static_cast<std::size_t>(q)];
+            const std::uint64_t j = todo[static_cast<std::size_t>(q)];
             try {
-                chunk_result res = evaluate_chunk(st, it.first, it.count, prop);
-                if (store.add(it, res)) write_completed(plan.todo[it.todo], res, sink, rep, meter, failure, failed);
+                chunk_result res = evaluate_chunk(st, chunk_first_sample(plan, j), chunk_sample_count(plan, j), prop);
+                const chunk_summary summary = summarize_chunk(res);
+                sink.prepare_chunk(j, res);
+#pragma omp critical(relmc_run_output)
+                {
+                    try {
+                        sink.write_chunk(j, res);
+                        add_chunk(rep, summary);
+                        meter.advance(summary.count);
+                    } catch (...) {
+                        if (!failure) failure = std::current_exception();
+                        failed = true;
+                    }
+                }
             } catch (...) {
 #pragma omp critical(relmc_run_output)
                 {

@@ -2,18 +2,14 @@
 // in each model's declared convention (models.hpp model_velocity), and a chief outside a model's declared domain
 // gives that model's row a status, not a number (sample_status.hpp).
 #include "relmc/engine/evaluate/evaluate.hpp"
-#include "relmc/engine/evaluate/trajectory_selection.hpp"
 #include "relmc/kernels/core/models.hpp"
 #include "relmc/kernels/models/koenig_j2.hpp"
 #include "relmc/kernels/models/koenig_j2_drag_eccentric.hpp"
 
 #include <gtest/gtest.h>
 
-#include <bit>
-#include <cstdint>
 #include <cstdio>
 #include <string>
-#include <vector>
 
 namespace relmc {
 namespace {
@@ -141,100 +137,6 @@ TEST(evaluate, koenig_j2_drag_eccentric_domain_is_on_the_e_it_reads)
     EXPECT_EQ(outside_domain(m, at_limit, egm2008, osc), "");
     const elements below{7.0e6, 0.0499, 0.9, 0.3, 0.5, 0.7};
     EXPECT_NE(outside_domain(m, below, egm2008, osc), "");
-}
-
-// The run loop evaluates a chunk in pieces when chunks are few (runner.hpp): the pieces joined must be the bits of
-// one evaluate_chunk call over the chunk. 2 sweep points x 32 samples (the error-vs-time statistics' groups), two
-// rules, two models, kept trajectories; pieces of 16, 32 and 16 samples. Exact: no tolerance (the statistics merge
-// exactly, statistics.hpp; every sample's truth and prediction is its batch's, evaluate.hpp).
-TEST(evaluate, a_chunk_evaluated_in_pieces_and_joined_has_the_bits_of_one_evaluation)
-{
-    const std::string text = R"(
-[study]
-name = "pieces"
-seed = 7
-samples = 32
-[sampling]
-method = "lhs"
-[chief]
-hp_m = 500.0e3
-e = [0.0, 0.1]
-i_deg = 51.6
-f_deg = {dist = "uniform", min = 0.0, max = 360.0}
-[deputy]
-x_m = {dist = "uniform", min = -1000.0, max = 1000.0}
-y_m = {dist = "uniform", min = -1000.0, max = 1000.0}
-z_m = {dist = "uniform", min = -1000.0, max = 1000.0}
-[initializations]
-rules = ["given", "cw_no_drift"]
-[models]
-list = ["cw", "yamanaka_ankersen"]
-[truth]
-forces = ["two_body", "j2"]
-[time]
-orbits = 1
-points_per_orbit = 16
-[output]
-trajectories = 2
-)";
-    const study st = with_trajectory_selection(parse_study_text(text, "pieces.toml"));
-    ASSERT_EQ(st.total_samples, 64u);
-    truth_propagator prop(st.consts, study_forces(st), study_truth_options(st));
-    const chunk_result whole = evaluate_chunk(st, 0, 64, prop);
-    std::vector<chunk_result> pieces;
-    pieces.push_back(evaluate_chunk(st, 0, 16, prop));
-    pieces.push_back(evaluate_chunk(st, 16, 32, prop));
-    pieces.push_back(evaluate_chunk(st, 48, 16, prop));
-    const chunk_result joined = join_chunk_pieces(pieces);
-
-    const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
-    const auto same_summary = [&](const error_summary& a, const error_summary& b) {
-        return bits(a.max) == bits(b.max) && bits(a.rms) == bits(b.rms) && bits(a.final) == bits(b.final);
-    };
-    const auto words = [](const time_series_accumulator& a) {
-        std::vector<std::uint64_t> w;
-        a.serialize(w);
-        return w;
-    };
-    ASSERT_EQ(joined.first, 0u);
-    ASSERT_EQ(joined.count, 64u);
-    ASSERT_EQ(joined.samples.size(), 64u);
-    for (std::size_t i = 0; i < 64; ++i) EXPECT_EQ(joined.samples[i].index, whole.samples[i].index);
-    EXPECT_EQ(joined.work.steps, whole.work.steps);
-    EXPECT_EQ(joined.work.rhs_evals, whole.work.rhs_evals);
-    std::size_t kept = 0;
-    for (std::size_t r = 0; r < st.rules.size(); ++r) {
-        for (std::size_t i = 0; i < 64; ++i) {
-            const rule_sample_row &a = joined.rule_rows[r][i], &b = whole.rule_rows[r][i];
-            EXPECT_EQ(a.sample, b.sample);
-            EXPECT_EQ(a.status, b.status);
-            EXPECT_EQ(bits(a.t_stop), bits(b.t_stop));
-            EXPECT_EQ(bits(a.drift.d_raan_rate), bits(b.drift.d_raan_rate)) << "rule " << r << " sample " << i;
-            EXPECT_EQ(bits(a.drift.max_separation_rate), bits(b.drift.max_separation_rate));
-            for (std::size_t m = 0; m < st.models.size(); ++m) {
-                const model_error_row &x = joined.model_rows[r][m][i], &y = whole.model_rows[r][m][i];
-                EXPECT_EQ(x.status, y.status);
-                EXPECT_TRUE(same_summary(x.position, y.position) && same_summary(x.velocity, y.velocity))
-                    << "rule " << r << " model " << m << " sample " << i;
-            }
-        }
-        for (std::size_t m = 0; m < st.models.size(); ++m)
-            EXPECT_EQ(words(joined.position_vs_time[r][m]), words(whole.position_vs_time[r][m]))
-                << "rule " << r << " model " << m;
-        ASSERT_EQ(joined.trajectories[r].size(), whole.trajectories[r].size());
-        for (std::size_t j = 0; j < whole.trajectories[r].size(); ++j) {
-            const sample_trajectory &a = joined.trajectories[r][j], &b = whole.trajectories[r][j];
-            EXPECT_EQ(a.sample, b.sample);
-            ASSERT_EQ(a.truth.size(), b.truth.size());
-            for (std::size_t k = 0; k < a.truth.size(); ++k)
-                for (Eigen::Index c = 0; c < 6; ++c) EXPECT_EQ(bits(a.truth[k][c]), bits(b.truth[k][c]));
-        }
-        kept += whole.trajectories[r].size();
-    }
-    EXPECT_GT(kept, 0u); // not vacuous: trajectories were kept and joined
-    // Not vacuous: a piece alone holds part of the statistics only.
-    const chunk_result first_piece = evaluate_chunk(st, 0, 16, prop);
-    EXPECT_NE(words(first_piece.position_vs_time[0][0]), words(whole.position_vs_time[0][0]));
 }
 
 } // namespace

@@ -122,10 +122,4 @@ struct chunk_result {
 [[nodiscard]] chunk_result evaluate_chunk(const study& st, std::uint64_t first, std::uint64_t count,
                                           truth_propagator& prop);
 
-// Consecutive evaluated pieces of a chunk (evaluate_chunk of [first_0, first_0 + count_0), [first_0 + count_0, ...),
-// each a whole number of batches) as one chunk_result: rows, samples, trajectories and control records concatenated,
-// statistics merged (exact, statistics.hpp), work summed; the same bits as one evaluate_chunk call over their union
-// (tests/engine/evaluate/test_evaluate.cpp). The pieces are moved from.
-[[nodiscard]] chunk_result join_chunk_pieces(std::vector<chunk_result>& pieces);
-
 } // namespace relmc

@@ -1,13 +1,10 @@
 // The run loop of `relmc run`: chunks of samples over OpenMP threads, each thread with its own truth propagator,
 // completed chunks handed to a sink (the HDF5 result file) in completion order under one lock, statistics merged
-// exactly, progress on stderr, and a clean stop after the current pieces on SIGINT / SIGTERM (a chunk not complete
-// then is not written: a resumed run computes it again).
+// exactly, progress on stderr, and a clean stop after the current chunks on SIGINT / SIGTERM.
 //
 // Chunks are fixed by the sample index: chunk j holds samples [j C, min((j + 1) C, N)) with C = chunk_samples
-// (a multiple of truth_batch_lanes); they are the file's and resume's unit. With fewer than 4 chunks a thread to do,
-// each is evaluated in pieces of whole batches on any thread and joined before it is written (join_chunk_pieces).
-// A resumed run skips the chunks its sink reports as complete. See evaluate.hpp for why results do not depend on
-// threads, chunk size, pieces or resumption.
+// (a multiple of truth_batch_lanes). A resumed run skips the chunks its sink reports as complete. See
+// evaluate.hpp for why results do not depend on threads, chunk size or resumption.
 #pragma once
 
 #include "relmc/engine/evaluate/evaluate.hpp"
@@ -63,7 +60,7 @@ struct run_report {
     result_statistics statistics;
 };
 
-// The stop flag the signal handlers set (install_stop_handlers). A run checks it before each piece of a chunk.
+// The stop flag the signal handlers set (install_stop_handlers). A run checks it before each chunk.
 [[nodiscard]] std::atomic<bool>& stop_requested() noexcept;
 // SIGINT and SIGTERM set stop_requested(); a second signal ends the process at once (exit code 130), removing a
 // result file still under construction (output_file.hpp). Completed chunks are already on disk either way.
