@@ -89,8 +89,7 @@ run_options run_options_of(const run_cli_options& o, const study& st)
     ro.shard = shard_option(o);
     ro.threads = o.threads;
     ro.progress = !o.quiet;
-    // Controlled samples each run their own control loop: the smallest chunks spread them over the threads.
-    if (st.control.enabled) ro.chunk_samples = truth_batch_lanes;
+    ro.chunk_samples = study_chunk_samples(st);
     return ro;
 }
 

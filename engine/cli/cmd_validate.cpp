@@ -96,8 +96,7 @@ void add_validate_command(CLI::App& app)
         fmt::print("  output:  {}\n", st.output.path);
         print_trajectory_selection(st);
         // What a run on this machine would need (all cores, the run's chunk size), and whether it fits.
-        const run_estimate est =
-            estimate_run(st, 0, st.control.enabled ? truth_batch_lanes : run_options{}.chunk_samples, st.output.path);
+        const run_estimate est = estimate_run(st, 0, study_chunk_samples(st), st.output.path);
         fmt::print("  needs:   {}\n", describe(est));
         if (const std::string why = refusal(est, st); !why.empty())
             throw input_error(fmt::format("{}: {}", *path, why));

@@ -330,13 +330,13 @@ py::dict run(const std::string& study_text, const std::string& study_label, bool
     run_options ro;
     ro.threads = threads;
     ro.progress = meter;
-    if (st.control.enabled) ro.chunk_samples = truth_batch_lanes;
+    ro.chunk_samples = study_chunk_samples(st);
     study_output_request r;
     r.out = output ? std::filesystem::path(*output) : std::filesystem::path(st.output.path);
     r.study_label = study_label;
     r.force = force;
     r.resume = resume;
-    const std::uint64_t L = truth_batch_lanes, C = std::max<std::uint64_t>(L, (ro.chunk_samples + L - 1) / L * L);
+    const std::uint64_t C = rounded_chunk_samples(ro.chunk_samples);
     std::optional<py::error_already_set> callback_error;
     study_file_report rep;
     {

@@ -1,4 +1,5 @@
 #include "relmc/engine/run/result_sink.hpp"
+#include "relmc/engine/run/runner.hpp"
 
 #include "relmc/engine/evaluate/evaluate.hpp"
 #include "relmc/engine/sampling/sampling.hpp"
@@ -166,8 +167,7 @@ result_layout study_result_layout(const study& st, std::uint64_t chunk_samples)
     l.time_units = grid_in_orbits(st) ? "orbit" : "s";
     l.n_samples = st.total_samples;
     l.sweep_points = st.sweep_points;
-    const std::uint64_t L = truth_batch_lanes;
-    l.chunk_size = std::max<std::uint64_t>(L, (chunk_samples + L - 1) / L * L);
+    l.chunk_size = rounded_chunk_samples(chunk_samples);
     l.trajectory_samples = st.output.trajectory_samples();
     l.trajectory_chunk = result_format::derived_trajectory_chunk_rows(l);
     l.precision_bits = statistics_precision_bits;

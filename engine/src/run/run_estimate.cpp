@@ -1,5 +1,6 @@
 // Resource estimate of a study run; see run_estimate.hpp.
 #include "relmc/engine/run/run_estimate.hpp"
+#include "relmc/engine/run/runner.hpp"
 
 #include "relmc/engine/evaluate/evaluate.hpp"
 #include "relmc/engine/results/output_file.hpp"
@@ -65,9 +66,8 @@ run_estimate estimate_run(const study& st, int threads, std::uint64_t chunk_samp
     const std::uint64_t R = st.rules.size();
     const std::uint64_t M = st.models.size();
     const std::uint64_t T = grid_points(st);
-    const std::uint64_t L = truth_batch_lanes;
-    const std::uint64_t C = std::min<std::uint64_t>(std::max<std::uint64_t>(L, (chunk_samples + L - 1) / L * L),
-                                                    std::max<std::uint64_t>(st.total_samples, 1));
+    const std::uint64_t C =
+        std::min<std::uint64_t>(rounded_chunk_samples(chunk_samples), std::max<std::uint64_t>(st.total_samples, 1));
     // The kept samples' chunks: K the most any one holds, traj_held how many hold some.
     std::uint64_t K = 0, traj_held = 0;
     const std::vector<std::uint64_t>& kept = st.output.trajectory_samples();
@@ -90,7 +90,7 @@ run_estimate estimate_run(const study& st, int threads, std::uint64_t chunk_samp
     // Chunks holding trajectories in flight at once (each thread's), plus the file's copy of one.
     const std::uint64_t traj_chunks = std::min<std::uint64_t>(W, traj_held);
     e.memory_bytes += (traj_chunks + (traj_chunks > 0 ? 1 : 0)) * K * R * (M + 2) * T * 7 * sizeof(double);
-    e.memory_bytes += W * (M + 2) * 6 * L * T * sizeof(double);
+    e.memory_bytes += W * (M + 2) * 6 * truth_batch_lanes * T * sizeof(double);
     e.memory_bytes += std::uint64_t{64} << 20; // program, HDF5 caches, deflate state
 
     // The file: a fixed part (skeleton, error-vs-time tables) plus rows per chunk plus trajectories, each from

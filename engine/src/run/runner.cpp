@@ -52,12 +52,22 @@ void install_stop_handlers()
     std::signal(SIGTERM, on_stop_signal);
 }
 
+std::uint64_t study_chunk_samples(const study& st) noexcept
+{
+    return st.control.enabled ? truth_batch_lanes : run_options{}.chunk_samples;
+}
+
+std::uint64_t rounded_chunk_samples(std::uint64_t requested) noexcept
+{
+    const std::uint64_t L = truth_batch_lanes;
+    return std::max<std::uint64_t>(L, (requested + L - 1) / L * L);
+}
+
 run_plan plan_run(const study& st, const run_options& opt, chunk_sink& sink)
 {
     const std::uint64_t N = st.total_samples;
-    const std::uint64_t L = truth_batch_lanes;
     run_plan plan;
-    plan.chunk_samples = std::max<std::uint64_t>(L, (opt.chunk_samples + L - 1) / L * L);
+    plan.chunk_samples = rounded_chunk_samples(opt.chunk_samples);
     const std::uint64_t C = plan.chunk_samples;
     const std::uint64_t n_chunks = (N + C - 1) / C;
 

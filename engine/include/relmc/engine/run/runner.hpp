@@ -46,6 +46,12 @@ struct run_options {
     shard_spec shard;                  //!< the chunks to compute (shard.hpp); default: all of them
 };
 
+// The chunk size a study runs with (run_options::chunk_samples): the default, or truth_batch_lanes for a study
+// with [control], whose samples each run their own control loop (the smallest chunks spread them over the threads).
+[[nodiscard]] std::uint64_t study_chunk_samples(const study& st) noexcept;
+// A requested chunk size as the runner uses it: rounded up to a multiple of truth_batch_lanes (run_plan).
+[[nodiscard]] std::uint64_t rounded_chunk_samples(std::uint64_t requested) noexcept;
+
 struct run_report {
     std::uint64_t samples_total = 0;
     std::uint64_t samples_done = 0; //!< [-] including chunks done by earlier (resumed) runs
