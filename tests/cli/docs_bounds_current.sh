@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # docs/studies.md's generated Bounds table equals what the validator prints (`relmc validate --bounds`, from the
-# table the study parser and the command line check against, engine/src/study/domains.cpp): a bound changed without
+# tables the study parser and the command line check against: bounds_markdown in engine/src/study/domains.cpp, from the
+# parameter catalogue's rows, the other bounds and the force parameters): a bound changed without
 # regenerating the section (scripts/update_docs_models.sh) fails here.
 set -uo pipefail
 relmc="$1"

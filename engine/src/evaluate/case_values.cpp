@@ -292,7 +292,7 @@ force_model forces_from_request(const force_request& r)
 
 spacecraft_pair spacecraft_from_values(const std::array<double, 2>& cd, const std::array<double, 2>& cr)
 {
-    // The study's [chief] / [deputy] domains of the coefficients (domains.cpp).
+    // The study's [chief] / [deputy] domains of the coefficients (the parameter catalogue, parameter.hpp).
     return {check_in_domain("--cd_area_over_mass", "chief", cd[0], param_domain(param_id::cd_chief)),
             check_in_domain("--cd_area_over_mass", "deputy", cd[1], param_domain(param_id::cd_deputy)),
             check_in_domain("--cr_area_over_mass", "chief", cr[0], param_domain(param_id::cr_chief)),

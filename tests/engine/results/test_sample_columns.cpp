@@ -1,8 +1,9 @@
 // The /samples table and the study's parameter catalogue name the same quantities twice: the catalogue
-// (engine/src/study/parameter.cpp) declares each study key, the table (RELMC_SAMPLE_INPUT_COLUMNS, result_columns.hpp)
-// the column that records its drawn value, named as the key so that a reader finds a_m or i_deg under the name the
-// study used (docs/hdf5-schema.md). This test keeps the two in step: a parameter added to the catalogue without its
-// column, a column renamed, or one in units other than the study key's fails here.
+// (param_rows, engine/include/relmc/engine/study/parameter.hpp) declares each study key, the table
+// (RELMC_SAMPLE_INPUT_COLUMNS, result_columns.hpp) the column that records its drawn value, named as the key so that a
+// reader finds a_m or i_deg under the name the study used (docs/hdf5-schema.md). This test keeps the two in step: a
+// parameter added to the catalogue without its column, a column renamed, or one in units other than the study key's
+// fails here.
 #include "relmc/engine/results/result_columns.hpp"
 #include "relmc/engine/study/parameter.hpp"
 
