@@ -324,21 +324,17 @@ void filter_result_chunks(const result_layout& layout, int gzip_level, chunk_dat
     std::size_t n = 0; // the jobs' outputs, now that `blocks` no longer grows
     for (auto& b : blocks)
         for (stored_chunk& c : b) jobs[n++].out = &c;
-    std::exception_ptr failure;
+    first_failure failure;
     const auto n_jobs = static_cast<std::int64_t>(jobs.size());
 #pragma omp taskloop num_tasks(32) default(none) shared(jobs, n_jobs, gzip_level, failure)
-    for (std::int64_t q = 0; q < n_jobs; ++q) {
-        const job& jb = jobs[static_cast<std::size_t>(q)];
-        try {
+    for (std::int64_t q = 0; q < n_jobs; ++q)
+        failure.run([&] {
+            const job& jb = jobs[static_cast<std::size_t>(q)];
             std::vector<unsigned char> raw;
             pack_elements(jb.fmt, jb.data, jb.first, jb.count, raw);
             jb.out->bytes = filter_chunk(raw, file_element_bytes(jb.fmt), gzip_level);
-        } catch (...) {
-#pragma omp critical(relmc_filter_failure)
-            if (!failure) failure = std::current_exception();
-        }
-    }
-    if (failure) std::rethrow_exception(failure);
+        });
+    failure.rethrow();
     chunk.set_stored_chunks(std::move(blocks));
 }
 

@@ -220,30 +220,21 @@ void result_writer::finalize()
     const std::size_t T = layout_.time.size();
     const int gzip = options_.gzip_level;
     const std::vector<time_series_accumulator>& merged = merged_;
-    std::exception_ptr failure;
+    first_failure failure;
 #pragma omp parallel num_threads(std::max(1, options_.threads)) default(none)                                          \
     shared(stored, n_items, G, T, gzip, merged, failure)
 #pragma omp single
     {
 #pragma omp taskloop nogroup num_tasks(32) default(none) shared(stored, n_items, G, T, gzip, merged, failure)
-        for (std::int64_t q = 0; q < n_items; ++q) {
-            const auto p = static_cast<std::size_t>(q) / (1 + G), g = static_cast<std::size_t>(q) % (1 + G);
-            try {
+        for (std::int64_t q = 0; q < n_items; ++q)
+            failure.run([&] {
+                const auto p = static_cast<std::size_t>(q) / (1 + G), g = static_cast<std::size_t>(q) % (1 + G);
                 stored[p][g] = time_columns(merged[p], g, T, gzip);
-            } catch (...) {
-#pragma omp critical(relmc_finalize_failure)
-                if (!failure) failure = std::current_exception();
-            }
-        }
-        try {
-            write_summary_tables(file_.id(), layout_, tables_, gzip);
-        } catch (...) {
-#pragma omp critical(relmc_finalize_failure)
-            if (!failure) failure = std::current_exception();
-        }
+            });
+        failure.run([&] { write_summary_tables(file_.id(), layout_, tables_, gzip); });
 #pragma omp taskwait
     }
-    if (failure) std::rethrow_exception(failure);
+    failure.rethrow();
     write_error_vs_time(file_.id(), layout_, merged_, stored, gzip);
     h5::write_attribute(file_.id(), "status", "complete");
     h5::write_attribute(file_.id(), "completion_time", utc_now_iso8601());
