@@ -10,6 +10,7 @@
 #include "relmc/engine/results/version.hpp"
 #include "relmc/engine/run/runner.hpp"
 #include "relmc/engine/run/study_run.hpp"
+#include "relmc/engine/study/domains.hpp"
 #include "relmc/engine/study/study.hpp"
 #include "relmc/engine/study/truth_forces.hpp"
 #include "relmc/engine/study/truth_integrator.hpp"
@@ -21,8 +22,12 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <sys/mman.h>
+
+#include <array>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <memory>
 #include <optional>
 #include <string>
@@ -118,25 +123,54 @@ case_setup make_setup(const case_args& a, std::size_t n)
     return s;
 }
 
-// Deputies (n, 6) in the given convention; the components `rule` solves are not read (any value, NaN included).
+// Deputies (n, 6) in the given convention; the components `rule` solves are not read (any value, NaN included) and
+// are zero in the result, as assemble_deputy leaves them. The domains are looked up once and a value's message
+// (check_deputy_component) is built only for the first that fails: per value, that lookup and the exception set-up
+// cost 6 ms a call for 1e5 deputies, on the thread that runs before any engine thread starts.
 std::vector<state6> deputies_of(const py::array_t<double>& d, rule_id rule)
 {
     const auto n = static_cast<std::size_t>(d.shape(0));
+    std::array<const value_domain*, 6> domain{};
+    for (std::size_t j = 0; j < 6; ++j)
+        domain[j] = rule->solves[j] ? nullptr : &param_domain(static_cast<param_id>(index(param_id::x) + j));
     std::vector<state6> out(n);
     const double* v = d.data();
-    for (std::size_t i = 0; i < n; ++i) {
-        deputy_components c{};
+    for (std::size_t i = 0; i < n; ++i)
         for (std::size_t j = 0; j < 6; ++j) {
-            if (rule->solves[j]) continue;
-            try {
-                c[j] = check_deputy_component(j, v[6 * i + j]);
-            } catch (const input_error& e) {
-                throw input_error(e.what() + lane_note(n, i));
+            const double x = v[6 * i + j];
+            if (domain[j] == nullptr) {
+                out[i][static_cast<Eigen::Index>(j)] = 0.0;
+            } else if (domain[j]->contains(x)) {
+                out[i][static_cast<Eigen::Index>(j)] = x;
+            } else {
+                try {
+                    out[i][static_cast<Eigen::Index>(j)] = check_deputy_component(j, x);
+                } catch (const input_error& e) {
+                    throw input_error(e.what() + lane_note(n, i));
+                }
             }
         }
-        out[i] = assemble_deputy(c, rule);
-    }
     return out;
+}
+
+// A new (n, m, 6) float64 array for propagate. One of 4 MB or more gets memory of its own, 2 MB aligned and
+// madvise(MADV_HUGEPAGE), owned by the array (freed with it), as the C++ batch path's output in
+// bench/python/batch_baseline.cpp: NumPy's own large arrays start anywhere in a page, so their first and last 2 MB are
+// small pages and the rest huge only where a 2 MB boundary falls. Measured on the truth 1e5 x 100 (480 MB,
+// bench/python/bench_python.py, idle, medians of 5): 680 page faults and 1.04x-1.06x the C++ wall time with np.empty,
+// 231-238 faults and 1.025x-1.04x with this. Smaller arrays are NumPy's (rounding them up to 2 MB would waste memory).
+py::array_t<double> new_states_array(std::size_t n, std::size_t m)
+{
+    const std::vector<py::ssize_t> shape{static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(m), 6};
+    constexpr std::size_t huge_page = std::size_t{2} << 20;
+    const std::size_t bytes = 6 * n * m * sizeof(double);
+    if (bytes < 2 * huge_page) return py::array_t<double>(shape);
+    const std::size_t rounded = (bytes + huge_page - 1) / huge_page * huge_page;
+    void* const p = std::aligned_alloc(huge_page, rounded);
+    if (p == nullptr) throw std::bad_alloc();
+    (void)madvise(p, rounded, MADV_HUGEPAGE); // advice only: without it the pages are small, the values the same
+    const py::capsule owner(p, [](void* q) { std::free(q); });
+    return py::array_t<double>(shape, static_cast<double*>(p), owner);
 }
 
 py::tuple propagate(const std::string& model_name, const case_args& a, const py::object& deputies_obj,
@@ -169,7 +203,7 @@ py::tuple propagate(const std::string& model_name, const case_args& a, const py:
     py::array_t<double> states;
     const bool fresh = out_obj.is_none();
     if (fresh) {
-        states = py::array_t<double>({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(m), py::ssize_t{6}});
+        states = new_states_array(n, m);
     } else {
         states = f64_array(out_obj, "out", {3}, 6, "(N, T, 6)");
         if (static_cast<std::size_t>(states.shape(0)) != n || static_cast<std::size_t>(states.shape(1)) != m)

@@ -384,6 +384,27 @@ def test_threads_rule_is_the_commands(tmp_path):
         np.testing.assert_array_equal(s, ref)
 
 
+def test_large_result_owns_its_memory():
+    # A result of 4 MB or more is memory of the module's own (2 MB aligned, module.cpp new_states_array), kept alive by
+    # the array: its lanes equal the command's and a small call's bit for bit, it is a writable C-contiguous float64
+    # array, and a view of it outlives the array it came from (the memory is freed with the last reference, not
+    # before: a use after free would show as changed values here or crash under ASan).
+    d = deputies(9000, seed=21)
+    t = np.linspace(0.0, 6000.0, 10)  # 9000 x 10 x 6 doubles: 4.3 MB
+    big, st = relmc.propagate("yamanaka_ankersen", CHIEF, d, t)
+    assert big.nbytes >= 4 << 20 and (st == 0).all()
+    assert big.flags.c_contiguous and big.flags.writeable and big.dtype == np.float64
+    small, _ = relmc.propagate("yamanaka_ankersen", CHIEF, d[8990:], t)
+    assert small.nbytes < 4 << 20
+    np.testing.assert_array_equal(big[8990:], small)
+    np.testing.assert_array_equal(big[8995], cli_states("yamanaka_ankersen", CHIEF, d[8995], t)[0])
+    tail = big[8990:]
+    del big
+    relmc.propagate("yamanaka_ankersen", CHIEF, deputies(9000, seed=22), t)  # new allocations after the del
+    np.testing.assert_array_equal(tail, small)
+    tail[0, 0, 0] = 1.0  # still writable memory
+
+
 def test_gil_released_during_propagate():
     # A second thread counts while a long truth propagation runs: with the GIL held it could not run at all.
     d = deputies(4096, seed=5)
