@@ -50,13 +50,18 @@ using namespace relmc;
 
 namespace {
 
+// What propagate_parallel leaves in `out`: every lane's trajectories in input order (`all`), or the status, t_stop
+// and stats alone (`status_only`), each batch's trajectories left in its thread's buffer, as the runner's
+// evaluate_chunk consumes a batch's truth where it ran it and gathers no trajectory across threads.
+enum class gather { all, status_only };
+
 // The study path's truth over OpenMP threads, as the runner drives it: samples cut into consecutive batches of
 // batch_size lanes (the last may be shorter), each thread owning a truth_propagator and taking batches dynamically;
-// out holds all N lanes in input order, out.stats every thread's work. spacecraft: the lanes' coefficients
-// (spacecraft_rows x N, forces.hpp), or empty for forces that read none.
+// out holds all N lanes in input order (trajectories as `what` says), out.stats every thread's work. spacecraft: the
+// lanes' coefficients (spacecraft_rows x N, forces.hpp), or empty for forces that read none.
 void propagate_parallel(const constants& c, const force_model& fm, const truth_options& opt, soa_cview chief0_el,
                         soa_cview rel0_H, std::span<const double> t, std::size_t batch_size, int n_threads,
-                        truth_batch_result& out, truth_mode mode, soa_cview spacecraft = {})
+                        truth_batch_result& out, truth_mode mode, soa_cview spacecraft = {}, gather what = gather::all)
 {
     if (rel0_H.n != chief0_el.n) throw std::invalid_argument("truth: chief and relative batches differ in size");
     if (spacecraft.n != 0 && spacecraft.n != chief0_el.n)
@@ -72,7 +77,7 @@ void propagate_parallel(const constants& c, const force_model& fm, const truth_o
     truth_stats total{};
 
 #pragma omp parallel num_threads(threads) default(none)                                                                \
-    shared(c, fm, opt, chief0_el, rel0_H, spacecraft, t, batch_size, out, mode, N, M, nb_long, error, total)
+    shared(c, fm, opt, chief0_el, rel0_H, spacecraft, t, batch_size, out, mode, N, M, nb_long, error, total, what)
     {
         truth_stats mine{};
         std::unique_ptr<truth_propagator> prop;
@@ -103,7 +108,7 @@ void propagate_parallel(const constants& c, const force_model& fm, const truth_o
                     for (std::size_t j = 0; j < spacecraft_rows; ++j)
                         for (std::size_t i = 0; i < nb; ++i) sc[j * nb + i] = spacecraft.at(j, i0 + i);
                 prop->propagate({el, nb}, {rel, nb}, t, part, mode, {sc, sc.empty() ? 0 : nb});
-                for (std::size_t k = 0; k < M; ++k)
+                for (std::size_t k = 0; k < (what == gather::all ? M : 0); ++k)
                     for (std::size_t j = 0; j < 6; ++j)
                         for (std::size_t i = 0; i < nb; ++i) {
                             const std::size_t src = 6 * nb * k + j * nb + i, dst = 6 * N * k + j * N + i0 + i;
@@ -294,15 +299,22 @@ void time_truth(benchmark::State& state, const cloud& c, const force_model& fm, 
     const soa_cview sc{c.sc, c.sc.empty() ? 0 : n};
     truth_batch_result out;
     long steps = 0, systems = 0, rhs = 0;
+    // Timed without the gather of every lane's trajectories into one array (gather::status_only), as the runner
+    // uses the truth: that gather's writes to an array the other thread wrote in the previous call (the dynamic
+    // schedule gives a batch to either thread) cost 2 threads 15-20 % of their rate (docs/performance-bounds.md
+    // "Truth thread scaling"). The accuracy is that of one more call, untimed, that gathers them: a lane's bits do
+    // not depend on its batch or thread (truth_nystrom.hpp).
     const std::clock_t cpu0 = std::clock();
     for (auto _ : state) {
-        propagate_parallel(egm2008, fm, opt, {c.el, n}, {c.rel, n}, c.t, batch, threads, out, mode, sc);
-        benchmark::DoNotOptimize(out.rel_H.data());
+        propagate_parallel(egm2008, fm, opt, {c.el, n}, {c.rel, n}, c.t, batch, threads, out, mode, sc,
+                           gather::status_only);
+        benchmark::DoNotOptimize(out.status.data());
         steps += out.stats.steps;
         systems += out.stats.systems;
         rhs += out.stats.rhs_evals;
     }
     const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+    propagate_parallel(egm2008, fm, opt, {c.el, n}, {c.rel, n}, c.t, batch, threads, out, mode, sc);
     for (std::size_t i = 0; i < n; ++i)
         if (out.status[i] != truth_status::ok) state.SkipWithError("a sample failed");
     state.counters["sample_orbits/s"] = benchmark::Counter(
