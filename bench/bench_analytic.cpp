@@ -39,6 +39,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -57,6 +58,12 @@ struct accumulators {
         : pos_max(n_t * ref_lanes, 0.0), pos_ss(n_t * ref_lanes, 0.0), vel_max(n_t * ref_lanes, 0.0),
           vel_ss(n_t * ref_lanes, 0.0)
     {
+    }
+    [[nodiscard]] double sum() const
+    {
+        double s = 0.0;
+        for (std::size_t q = 0; q < pos_max.size(); ++q) s += pos_max[q] + pos_ss[q] + vel_max[q] + vel_ss[q];
+        return s;
     }
     void clear()
     {
@@ -144,12 +151,15 @@ workload make_workload(double ecc)
     }
 }
 
-double checksum(const std::vector<accumulators>& accs)
+// Each thread's accumulators, built (first touched) by the thread itself; each thread clears and reads its own in
+// the timed region. Built and cleared by the main thread, and summed by it after every call, their cache lines
+// moved to its CPU and back each call (docs/performance-bounds.md "Analytic kernels").
+std::vector<std::unique_ptr<accumulators>> per_thread_accumulators(int threads)
 {
-    double s = 0.0;
-    for (const auto& a : accs)
-        for (std::size_t q = 0; q < a.pos_max.size(); ++q) s += a.pos_max[q] + a.pos_ss[q] + a.vel_max[q] + a.vel_ss[q];
-    return s;
+    std::vector<std::unique_ptr<accumulators>> accs(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads) default(none) shared(accs)
+    accs[static_cast<std::size_t>(omp_get_thread_num())] = std::make_unique<accumulators>();
+    return accs;
 }
 
 using wall_clock = std::chrono::steady_clock;
@@ -178,18 +188,23 @@ void run_batch(benchmark::State& state, relmc::model_id model, double ecc, int t
             relmc::set_lane6({std::span<double>(rel).subspan(6 * B * b, 6 * B), B}, i, w.rel[b * B + i]);
             for (std::size_t q = 0; q < q_n; ++q) inputs[q_n * B * b + q * B + i] = w.lane_inputs[3 * (b * B + i) + q];
         }
-    std::vector<accumulators> accs(static_cast<std::size_t>(threads));
+    const auto accs = per_thread_accumulators(threads);
+    // Each thread's prediction buffer (196 KB), allocated once: allocated in every call it was an mmap and munmap a
+    // call and thread.
+    std::vector<std::vector<double>> preds(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads) default(none) shared(preds)
+    preds[static_cast<std::size_t>(omp_get_thread_num())].assign(6 * B * n_t, 0.0);
     const relmc::constants c = relmc::egm2008;
     const double* ref = w.ref.data();
     const std::span<const double> t(w.t);
     const auto t0 = wall_clock::now();
     for (auto _ : state) {
-        for (auto& a : accs) a.clear();
 #pragma omp parallel num_threads(threads) default(none)                                                                \
-    shared(accs, chief, rel, inputs, c, ref, t, model, n_batches, q_n)
+    shared(accs, preds, chief, rel, inputs, c, ref, t, model, n_batches, q_n)
         {
-            accumulators& acc = accs[static_cast<std::size_t>(omp_get_thread_num())];
-            std::vector<double> pred(6 * B * n_t);
+            accumulators& acc = *accs[static_cast<std::size_t>(omp_get_thread_num())];
+            std::vector<double>& pred = preds[static_cast<std::size_t>(omp_get_thread_num())];
+            acc.clear();
 #pragma omp for schedule(static)
             for (std::size_t b = 0; b < n_batches; ++b) {
                 const relmc::soa_cview cv{std::span<const double>(chief).subspan(6 * B * b, 6 * B), B};
@@ -198,8 +213,8 @@ void run_batch(benchmark::State& state, relmc::model_id model, double ecc, int t
                 relmc::predict_batch_times(*model, c, cv, rv, t, pred, {}, iv);
                 for (std::size_t k = 0; k < n_t; ++k) reduce(pred.data() + 6 * B * k, B, B, k, ref, acc);
             }
+            benchmark::DoNotOptimize(acc.sum());
         }
-        benchmark::DoNotOptimize(checksum(accs));
     }
     set_counters(state, t0);
 }
@@ -207,15 +222,15 @@ void run_batch(benchmark::State& state, relmc::model_id model, double ecc, int t
 void run_scalar(benchmark::State& state, relmc::model_id model, double ecc, int threads)
 {
     const workload w = make_workload(ecc);
-    std::vector<accumulators> accs(static_cast<std::size_t>(threads));
+    const auto accs = per_thread_accumulators(threads);
     const relmc::constants c = relmc::egm2008;
     const double* ref = w.ref.data();
     const auto t0 = wall_clock::now();
     for (auto _ : state) {
-        for (auto& a : accs) a.clear();
 #pragma omp parallel num_threads(threads) default(none) shared(accs, w, c, ref, model)
         {
-            accumulators& acc = accs[static_cast<std::size_t>(omp_get_thread_num())];
+            accumulators& acc = *accs[static_cast<std::size_t>(omp_get_thread_num())];
+            acc.clear();
             // Lanes in groups of 8 (one per reference slot) so that the reduction is the batch path's.
 #pragma omp for schedule(static)
             for (std::size_t g = 0; g < n_ic / ref_lanes; ++g) {
@@ -231,8 +246,8 @@ void run_scalar(benchmark::State& state, relmc::model_id model, double ecc, int 
                     reduce(p, ref_lanes, ref_lanes, k, ref, acc);
                 }
             }
+            benchmark::DoNotOptimize(acc.sum());
         }
-        benchmark::DoNotOptimize(checksum(accs));
     }
     set_counters(state, t0);
 }
