@@ -155,10 +155,14 @@ std::vector<state6> deputies_of(const py::array_t<double>& d, rule_id rule)
 
 // A new (n, m, 6) float64 array for propagate. One of 4 MB or more gets memory of its own, 2 MB aligned and
 // madvise(MADV_HUGEPAGE), owned by the array (freed with it), as the C++ batch path's output in
-// bench/python/batch_baseline.cpp: NumPy's own large arrays start anywhere in a page, so their first and last 2 MB are
-// small pages and the rest huge only where a 2 MB boundary falls. Measured on the truth 1e5 x 100 (480 MB,
-// bench/python/bench_python.py, idle, medians of 5): 680 page faults and 1.04x-1.06x the C++ wall time with np.empty,
-// 231-238 faults and 1.025x-1.04x with this. Smaller arrays are NumPy's (rounding them up to 2 MB would waste memory).
+// bench/python/batch_baseline.cpp, and its pages are faulted in by the threads' first writes, as there. NumPy's own
+// large arrays start anywhere in a page, so their first and last 2 MB are small pages and the rest huge only where a
+// 2 MB boundary falls; faulted in amid the threads' work they fell back to small pages (1250 faults, 0.25 s of system
+// time for 480 MB), and touched in one pass first they took 680 faults and 1.04x-1.06x the C++ wall time on the
+// truth 1e5 x 100 (bench/python/bench_python.py, idle). With this: 231-244 faults touched first, 402-419 faulted amid
+// the work; the truth at 1.02x and 1.01-1.03x, yamanaka_ankersen at 1.07x-1.27x and 1.09x-1.11x (three alternations,
+// medians of 7, load 1.3-1.7), so nothing touches them first. Smaller arrays are NumPy's (rounding them up to 2 MB
+// would waste memory).
 py::array_t<double> new_states_array(std::size_t n, std::size_t m)
 {
     const std::vector<py::ssize_t> shape{static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(m), 6};
@@ -201,8 +205,7 @@ py::tuple propagate(const std::string& model_name, const case_args& a, const py:
         choose_propagator(model_name, options, s.fm, accuracy, integrator.value_or(std::string()), rtol);
     const std::vector<state6> given = deputies_of(deputies, &given_init);
     py::array_t<double> states;
-    const bool fresh = out_obj.is_none();
-    if (fresh) {
+    if (out_obj.is_none()) {
         states = new_states_array(n, m);
     } else {
         states = f64_array(out_obj, "out", {3}, 6, "(N, T, 6)");
@@ -216,7 +219,6 @@ py::tuple propagate(const std::string& model_name, const case_args& a, const py:
     std::uint8_t* const status_out = status.mutable_data();
     {
         const py::gil_scoped_release release;
-        if (fresh) touch_pages(out, threads); // its pages faulted in at once (case_batch.hpp)
         // Default-initialized (initialize_cases writes every lane): a std::vector's value-initialization zeroed
         // these 14 MB for 1e5 deputies first (memset and its page faults: 2.6 % of the call's CPU samples, perf).
         const std::unique_ptr<initial_relative_state[]> rel0(new initial_relative_state[n]);

@@ -8,7 +8,6 @@
 #include <fmt/core.h>
 
 #include <omp.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -271,15 +270,6 @@ propagator_choice choose_propagator(const std::string& name, const keyed_texts& 
     with.truth = truth_options_for(accuracy, ti);
     apply_tolerance_overrides(with.truth, rtol, 0.0);
     return with;
-}
-
-void touch_pages(std::span<double> a, int threads) noexcept
-{
-    const auto page = static_cast<std::int64_t>(sysconf(_SC_PAGESIZE) / static_cast<long>(sizeof(double)));
-    const auto n = static_cast<std::int64_t>(a.size());
-    double* const p = a.data();
-#pragma omp parallel for num_threads(thread_count(threads)) default(none) shared(n, page, p) schedule(static)
-    for (std::int64_t k = 0; k < n; k += page) p[k] = 0.0;
 }
 
 void propagate_cases(const case_setup& s, std::span<const initial_relative_state> rel0, output_grid grid,

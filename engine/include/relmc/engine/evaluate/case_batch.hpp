@@ -99,11 +99,4 @@ struct case_outputs {
 void propagate_cases(const case_setup& s, std::span<const initial_relative_state> rel0, output_grid grid,
                      const propagator_choice& with, int threads, const case_outputs& out);
 
-// One write a memory page of a fresh output array (e.g. a new NumPy array for propagate_cases), over `threads`
-// threads, each a contiguous part: its pages faulted in and zeroed by the kernel in one parallel pass before the
-// propagation, not one at a time amid the threads' work. Measured on 1e5 deputies x 100 times (480 MB, 2 MB pages;
-// bench/python/bench_python.py): faulted amid the truth's work, 0.25-0.27 s of system time and 1250 faults (2 MB pages
-// falling back to 4 kB ones); first touched in one pass, 0.025 s and 680 faults.
-void touch_pages(std::span<double> a, int threads) noexcept;
-
 } // namespace relmc
