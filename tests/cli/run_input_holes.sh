@@ -43,10 +43,12 @@ expect 2 "output a dangling symlink" "dangling.h5" "$relmc" run "$study" --outpu
 # The first SIGTERM counts from the start: one that arrives while a (large, valid) study is being read stops the
 # run before anything is written (exit 130; 143 if it came before the handler), never after a first chunk.
 { cat "$study"; for _ in $(seq 200000); do echo "# padding padding padding padding padding padding"; done; } > padded.toml
-# The delay before the signal is tried from 0.3 s down: on a fast, quiet machine the whole run can end before 0.3 s
-# (start-up ~0.15 s and reading the 10 MB study ~0.6 s under load); a run that ends with exit 0 before its signal
-# arrived is tried again sooner. A run that ignores the signal exits 0 at every delay and fails.
-rc=0
+# The delay before the signal is tried from 0.3 s down, until one run stops with 130 or 143 and no file: on a fast,
+# quiet machine the whole run can end before 0.3 s (start-up ~0.15 s and reading the 10 MB study ~0.6 s under
+# load), and on a loaded one a signal at 0.3 s can land after the study was read, when stopping with a resumable
+# sig.h5 is right. At 0.02 s the signal lands in the start-up or the read on any machine, so a run that ignores it
+# while reading (exit 0, or a sig.h5 from its first chunk) fails at every delay.
+ok=""
 for delay in 0.3 0.15 0.08 0.04 0.02; do
   rm -f sig.h5
   env --default-signal=TERM "$relmc" run padded.toml --output sig.h5 --quiet >/dev/null 2>sig.err &
@@ -54,12 +56,12 @@ for delay in 0.3 0.15 0.08 0.04 0.02; do
   sleep "$delay"
   kill -TERM "$pid" 2>/dev/null
   t0=$(date +%s)
-  wait "$pid"; rc=$?
+  rc=0; wait "$pid" || rc=$?
   [ $(($(date +%s) - t0)) -lt 15 ] || fail "run after SIGTERM while reading the study took over 15 s"
-  [ "$rc" -eq 0 ] || break
+  case "$rc" in 130|143) [ -e sig.h5 ] || { ok=1; break; } ;; esac
+  echo "     SIGTERM after ${delay} s: exit $rc$([ -e sig.h5 ] && echo ', sig.h5 written'): tried again sooner"
 done
-case "$rc" in 130|143) ;; *) fail "SIGTERM while the study is read: exit $rc, expected 130 or 143: $(cat sig.err)" ;; esac
-[ ! -e sig.h5 ] || fail "SIGTERM while the study is read: the run went on and wrote sig.h5"
+[ -n "$ok" ] || fail "SIGTERM while the study is read: exit $rc$([ -e sig.h5 ] && echo ' and sig.h5 written') at every delay down to 0.02 s: $(cat sig.err)"
 echo "ok   SIGTERM while the study is read: exit $rc, nothing written ($(cat sig.err))"
 
 # --resume onto files that are not (whole) relmc result files.
