@@ -494,6 +494,11 @@ PYBIND11_MODULE(_core, m)
     py::list status_names;
     for (const std::string_view x : sample_status_names) status_names.append(std::string(x));
     m.attr("_status_names") = status_names;
+    // The force parameters' keys (truth_forces.hpp force_parameters), each a keyword of relmc.propagate and
+    // relmc.init and an attribute of _CaseArgs: tests/py/test_relmc_module.py checks the Python layer against them.
+    py::list parameter_keys;
+    for (const auto& x : force_parameters) parameter_keys.append(std::string(x.key));
+    m.attr("_force_parameter_keys") = parameter_keys;
     static py::exception<input_error> input_exc(m, "InputError", PyExc_ValueError);
     static py::exception<prediction_error> prediction_exc(m, "PredictionError", PyExc_RuntimeError);
     py::register_exception_translator([](std::exception_ptr p) {

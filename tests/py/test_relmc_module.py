@@ -650,6 +650,26 @@ def test_quantile_names():
         [0.05, 0.5, 0.9, 0.99, 0.999, 0.999, None]
 
 
+def test_force_parameters_are_keywords():
+    # Every force parameter the engine declares (truth_forces.hpp force_parameters) is a keyword of propagate and init,
+    # in relmc/__init__.py and its .pyi stub, and set through to the engine: a parameter added to the engine without
+    # its Python keyword fails here.
+    import ast
+    import inspect
+    keys = list(relmc._core._force_parameter_keys)
+    assert keys, "no force parameters declared"
+    stub = ast.parse(open(os.path.join(os.path.dirname(relmc.__file__), "__init__.pyi")).read())
+    stub_args = {f.name: {a.arg for a in f.args.kwonlyargs + f.args.args} for f in stub.body
+                 if isinstance(f, ast.FunctionDef)}
+    for fn in (relmc.propagate, relmc.init):
+        assert set(keys) <= set(inspect.signature(fn).parameters), (fn.__name__, keys)
+        assert set(keys) <= stub_args[fn.__name__], (fn.__name__, keys)
+    a = relmc._core._CaseArgs()
+    for k in keys:
+        setattr(a, k, 12.5)
+        assert getattr(a, k) == 12.5, k
+
+
 def test_registries_equal_cli():
     j = cli_json("models")
     assert [m["name"] for m in relmc.models()] == [m["name"] for m in j["models"]]
