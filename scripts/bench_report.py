@@ -627,8 +627,9 @@ def main():
         "(bench/bench_analytic.cpp). \"Scalar path\" is the one-sample-at-a-time kernel.",
         "- Truth rows: bench/bench_truth.cpp, LEO two-body + J2 Monte Carlo cloud, 2 orbits, output every 1/8 orbit; "
         "the RKN 8(6) (default), DOP853 and CVODE's batch and per-sample paths run tolerances derived from the same "
-        "accuracy 1e-9 (`max_rel_err`: each run's error against a CVODE reference at rtol 1e-15 / chief 3e-16). The "
-        "SciPy baseline "
+        "accuracy 1e-9 (`max_rel_err`: each run's error against a CVODE reference at rtol 1e-15 / chief 3e-16). "
+        "Timed as the runner uses the truth, each batch's trajectories left in its thread's buffer; the error is "
+        "that of one more, untimed call that gathers them into one array. The SciPy baseline "
         "(bench/baselines/truth_scipy.py) integrates the same cloud in the same 12-variable Encke formulation with "
         "solve_ivp(DOP853), its tolerance chosen so that its measured error on the separation at the final time, "
         "against a rtol 1e-13 reference, is within 1e-9.",
