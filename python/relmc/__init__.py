@@ -206,6 +206,9 @@ def propagate(model, chief, deputies, times, *, velocity="rotating", output_velo
     -------
     states : numpy.ndarray, (N, T, 6) float64
         Relative states at each time, positions [m] and velocities [m/s] in the convention ``output_velocity``.
+        ``out`` when given; otherwise a new array, which from 4 MB on holds memory of the module's own (2 MB
+        aligned, freed with the array; docs/python.md "Speed"): an ordinary writable array, but one that
+        ``ndarray.resize`` refuses in place (``np.resize`` or a copy works).
     status : numpy.ndarray, (N,) uint8
         Per deputy: 0 ok; truth 1 impact, 2 solver_failure, 3 invalid_input (states NaN from the stop on);
         a model's 5 outside_domain (the chief is outside the model's declared domain, :func:`models` ``validity``:
