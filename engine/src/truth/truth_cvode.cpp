@@ -235,7 +235,8 @@ int truth_propagator::impl::roots(sunrealtype t, N_Vector y, sunrealtype* g, voi
             double gi[max_shadow_events];
             const vec3 r_C(Y[i], Y[n + i], Y[2 * n + i]), rho(Y[6 * n + i], Y[7 * n + i], Y[8 * n + i]);
             P->events.values(r_C, rho, r_sun, gi);
-            for (std::size_t k = 0; k < P->events.count(); ++k) ge[k * n + i] = P->frozen[i] ? 1.0 : gi[k];
+            for (std::size_t k = 0; k < P->events.count(); ++k)
+                ge[k * n + i] = P->frozen[i] || P->crossing ? 1.0 : gi[k];
             // Where CVODE's steps end (it calls this after each): the lane's tolerances for the next step.
             const double f = contact_tolerance_factor(truth_integrator::cvode);
             P->lane_contact[i] =
@@ -415,6 +416,7 @@ struct truth_propagator::impl::pass {
         check(CVodeReInit(m, t0, s.y.get()), "CVodeReInit");
         steps_before = rhs_before = fails_before = 0;
         if (t_stop > t0) check(CVodeSetStopTime(m, t_stop), "CVodeSetStopTime");
+        in.crossing = phase == event_phase::cross; // from this restart to the next (every phase change restarts)
     }
 
     // CVODE cannot start a step for a vanishing interval: an output within rounding of the current time (t = 0,

@@ -53,6 +53,11 @@ struct truth_propagator::impl {
     std::size_t nb = 0;                // lanes in the system being integrated
     std::vector<unsigned char> frozen; // per lane: derivatives are zero (impacted)
     bool any_frozen = false;
+    // The steps across a shadow contact (the pass's cross phase) run with the shadow roots held constant: CVODE
+    // would find the contact being crossed again, and when that contact lies within the first steps after a
+    // restart it refused the next call (CV_ILL_INPUT, a root "at and very near" t: the bm_truth_forces cloud's lane
+    // 17 under srp, a contact 0.82 s after the start). Any root found there was passed over already.
+    bool crossing = false;
 
     struct solver {
         std::size_t n = 0;
@@ -79,7 +84,8 @@ struct truth_propagator::impl {
     static int ewt(N_Vector y, N_Vector w, void* ud);
 
     // Root functions: lane i's impact function at g[i] (with impact detection; n_impact_roots() of them), then its
-    // shadow event function k (shadow_events.hpp) at g[n_impact_roots() + k n + i]. A frozen lane's are constant.
+    // shadow event function k (shadow_events.hpp) at g[n_impact_roots() + k n + i]. A frozen lane's are constant, and
+    // so are the shadow functions while crossing.
     [[nodiscard]] std::size_t n_impact_roots(std::size_t n) const noexcept { return opt.detect_impact ? n : 0; }
     [[nodiscard]] std::size_t n_roots(std::size_t n) const noexcept { return n_impact_roots(n) + events.count() * n; }
     static int roots(sunrealtype t, N_Vector y, sunrealtype* g, void* ud);

@@ -250,3 +250,52 @@ TEST(truth_forces, shadow_events_keep_a_lanes_bits_whatever_its_batch)
         EXPECT_EQ(batch.chief_N, alone.chief_N) << to_string(integ);
     }
 }
+
+// A shadow contact 0.82 s after the start (lane 17 of bench_truth's make_force_cloud(512): a = 7134.1 km,
+// e = 0.0129, 125 m separation, two_body + srp at epoch 2026-03-20T12:00:00Z, 2 orbits). CVODE found the contact
+// again in the steps that cross it, right after a restart, and refused the next call (CV_ILL_INPUT, "root at and
+// very near t"): solver_failure at t = 0.823 s, where DOP853 and the RKN 8(6) passed. Each integrator at the default
+// accuracy against DOP853 at 1e-12, with the bounds of srp_shadow_day_meets_the_accuracy.
+TEST(truth_forces, a_contact_just_after_the_start_is_passed)
+{
+    const double x = 17.0, u = x / 512.0;
+    const double s1 = std::sin(12.9898 * x), s2 = std::cos(78.233 * x);
+    const double e = 0.025 * (1.0 + s2), a = (egm2008.r_e + 525e3 + 175e3 * s1) / (1.0 - e);
+    const double nn = mean_motion(a, egm2008.mu), sep = 100.0 * std::pow(100.0, u);
+    // The cloud's output grid: 16 steps over 2 orbits at the mean semi-major axis of its 512 chiefs (the failure
+    // needed CVODE's first steps towards the first output, 741.7 s).
+    double a_sum = 0.0;
+    for (int q = 0; q < 512; ++q) {
+        const double eq = 0.025 * (1.0 + std::cos(78.233 * q));
+        a_sum += (egm2008.r_e + 525e3 + 175e3 * std::sin(12.9898 * q)) / (1.0 - eq);
+    }
+    const double T = two_pi / mean_motion(a_sum / 512.0, egm2008.mu);
+    std::vector<double> el(6), rel(6), sc{0.0, 0.0, 0.02, 0.02};
+    set_lane_elements({el, 1}, 0, elements{a, e, (51.6 + 0.5 * s2) * deg, 0.3 * u, 1.0 + s1, two_pi * u});
+    state6 r;
+    r << 0.5 * sep * s1, sep, 0.5 * sep * s2, 0.5 * nn * sep * s2, -nn * sep * s1, nn * sep * s1;
+    set_lane6({rel, 1}, 0, r);
+    std::vector<double> t;
+    for (int k = 0; k <= 16; ++k) t.push_back(2.0 * T * k / 16.0);
+    force_model sw;
+    sw.srp = true;
+    force_settings settings;
+    settings.epoch_utc = "2026-03-20T12:00:00Z";
+    const force_model fm = configure_forces(sw, settings).model;
+    auto run_with = [&](truth_integrator integ, double accuracy) {
+        truth_propagator prop(egm2008, fm, truth_options_for(accuracy, integ));
+        truth_batch_result res;
+        prop.propagate({el, 1}, {rel, 1}, t, res, truth_mode::batch, {sc, 1});
+        return res;
+    };
+    const truth_batch_result ref = run_with(truth_integrator::dop853, reference_accuracy);
+    ASSERT_EQ(ref.status[0], truth_status::ok);
+    for (const truth_integrator integ : all_truth_integrators) {
+        const truth_batch_result res = run_with(integ, default_truth_accuracy);
+        ASSERT_EQ(res.status[0], truth_status::ok) << to_string(integ) << " stopped at t = " << res.t_stop[0] << " s";
+        EXPECT_GT(res.stats.restarts, 0) << "the lane must cross the shadow";
+        const double err = run_error(res, ref, 0);
+        std::printf("contact at 0.82 s, %-6s: error / separation %.2e\n", std::string(to_string(integ)).c_str(), err);
+        EXPECT_LT(err, integ == truth_integrator::cvode ? 2e-9 : default_truth_accuracy) << to_string(integ);
+    }
+}
