@@ -148,30 +148,38 @@ inline constexpr weight_rows<n_error_rows<M>> error_weights = [] {
     return t;
 }();
 
-// Stage S's positions x + h (c_S v + h sum_k a_Sk F_k) and time.
-template <const nystrom_method& M, std::size_t S> inline void stage_positions(chunk<M>& ch) noexcept
+// For each force row p of stage S (chief 0..2, relative 3..5) with its position row r of the states y:
+// store(p, r, acc), acc = sum_k coef_k F_k over the stage's coefficient row coef (k < S). Always inlined: left to
+// GCC, DOP853's 12 stages ran 5 % slower (bench_truth bm_truth/64/1/0/512/1, alternated with the two loops written
+// out).
+template <const double* coef, std::size_t S, class Chunk, class Store>
+[[gnu::always_inline]] inline void for_stage_rows(Chunk& ch, Store store) noexcept
 {
     for (std::size_t b = 0; b < 2; ++b)
         for (std::size_t j = 0; j < 3; ++j) {
             const std::size_t p = 3 * b + j, r = 6 * b + j;
             double acc[W];
-            combine<M.a[S]>(ch, p, acc, std::make_index_sequence<S>{});
-            for (std::size_t l = 0; l < W; ++l)
-                ch.ys[p][l] = ch.y[r][l] + ch.h[l] * (M.c[S] * ch.y[r + 3][l] + ch.h[l] * acc[l]);
+            combine<coef>(ch, p, acc, std::make_index_sequence<S>{});
+            store(p, r, acc);
         }
+}
+
+// Stage S's positions x + h (c_S v + h sum_k a_Sk F_k) and time.
+template <const nystrom_method& M, std::size_t S> inline void stage_positions(chunk<M>& ch) noexcept
+{
+    for_stage_rows<M.a[S], S>(ch, [&ch](std::size_t p, std::size_t r, const double(&acc)[W]) {
+        for (std::size_t l = 0; l < W; ++l)
+            ch.ys[p][l] = ch.y[r][l] + ch.h[l] * (M.c[S] * ch.y[r + 3][l] + ch.h[l] * acc[l]);
+    });
     for (std::size_t l = 0; l < W; ++l) ch.ts[l] = ch.t[l] + M.c[S] * ch.h[l];
 }
 
 // Stage S's velocities v + h sum_k av_Sk F_k (velocity-dependent forces only).
 template <const nystrom_method& M, std::size_t S> inline void stage_velocities(chunk<M>& ch) noexcept
 {
-    for (std::size_t b = 0; b < 2; ++b)
-        for (std::size_t j = 0; j < 3; ++j) {
-            const std::size_t p = 3 * b + j, r = 6 * b + j;
-            double acc[W];
-            combine<M.av[S]>(ch, p, acc, std::make_index_sequence<S>{});
-            for (std::size_t l = 0; l < W; ++l) ch.vs[p][l] = ch.y[r + 3][l] + ch.h[l] * acc[l];
-        }
+    for_stage_rows<M.av[S], S>(ch, [&ch](std::size_t p, std::size_t r, const double(&acc)[W]) {
+        for (std::size_t l = 0; l < W; ++l) ch.vs[p][l] = ch.y[r + 3][l] + ch.h[l] * acc[l];
+    });
 }
 
 // The velocity-type rows of the states y (chief 0..2, relative 3..5).
