@@ -1,5 +1,6 @@
 #include "relmc/engine/evaluate/case_batch.hpp"
 
+#include "parallel/first_failure.hpp"
 #include "relmc/engine/evaluate/drag_derivatives.hpp"
 #include "relmc/engine/evaluate/evaluate.hpp"
 #include "relmc/engine/evaluate/sample_status.hpp"
@@ -43,22 +44,15 @@ std::size_t model_block_lanes(std::size_t m) noexcept
 // its own state from make_state(); the first exception of any block is rethrown after the loop.
 template <class MakeState, class Body> void for_blocks(std::size_t blocks, int threads, MakeState make_state, Body body)
 {
-    std::exception_ptr failure;
+    first_failure failure;
     const auto nb = static_cast<std::int64_t>(blocks);
 #pragma omp parallel num_threads(thread_count(threads)) default(none) shared(nb, make_state, body, failure)
     {
         auto state = make_state();
 #pragma omp for schedule(dynamic, 1)
-        for (std::int64_t b = 0; b < nb; ++b) {
-            try {
-                body(state, static_cast<std::size_t>(b));
-            } catch (...) {
-#pragma omp critical(relmc_case_batch_failure)
-                if (!failure) failure = std::current_exception();
-            }
-        }
+        for (std::int64_t b = 0; b < nb; ++b) failure.run([&] { body(state, static_cast<std::size_t>(b)); });
     }
-    if (failure) std::rethrow_exception(failure);
+    failure.rethrow();
 }
 
 // A model's per-lane inputs (a drag model's derivatives) for lanes [i0, i0 + nb) into `in` (needs.size() x nb),
