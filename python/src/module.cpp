@@ -125,8 +125,9 @@ case_setup make_setup(const case_args& a, std::size_t n)
 
 // Deputies (n, 6) in the given convention; the components `rule` solves are not read (any value, NaN included) and
 // are zero in the result, as assemble_deputy leaves them. The domains are looked up once and a value's message
-// (check_deputy_component) is built only for the first that fails: per value, that lookup and the exception set-up
-// cost 6 ms a call for 1e5 deputies, on the thread that runs before any engine thread starts.
+// (check_deputy_component) is built only for the first that fails. One check_deputy_component call a value and one
+// assemble_deputy a lane took 6 ms a call for 1e5 deputies (this: 1.2 ms), on the thread that runs before any engine
+// thread starts.
 std::vector<state6> deputies_of(const py::array_t<double>& d, rule_id rule)
 {
     const auto n = static_cast<std::size_t>(d.shape(0));
